@@ -1,0 +1,48 @@
+cmake_minimum_required(VERSION 3.20)
+project(curvefold VERSION 0.1.0 LANGUAGES C)
+
+set(CMAKE_C_STANDARD 17)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+
+option(CF_WERROR "Treat warnings as errors" OFF)
+option(CF_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(CF_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+
+find_package(PkgConfig REQUIRED)
+find_package(GSL 2.7 REQUIRED)
+find_package(SUNDIALS 6.4 CONFIG REQUIRED COMPONENTS cvodes)
+pkg_check_modules(MATHEVAL REQUIRED IMPORTED_TARGET libmatheval)
+pkg_check_modules(YAML REQUIRED IMPORTED_TARGET yaml-0.1)
+find_package(Threads REQUIRED)
+
+set(CF_WARN -Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes -Wmissing-prototypes
+    -Wdouble-promotion -Wformat=2 -Wundef)
+# reproducible bits: no fused multiply-add contraction
+add_compile_options(${CF_WARN} -ffp-contract=off)
+if(CF_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(CF_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+add_library(curvefold
+  src/status.c src/expr.c src/field.c src/crease.c src/frame.c src/tile.c src/energy.c
+  src/problem.c src/output.c)
+target_include_directories(curvefold PUBLIC include PRIVATE src)
+target_compile_definitions(curvefold PRIVATE CF_VERSION_STRING="${PROJECT_VERSION}")
+target_link_libraries(curvefold PRIVATE GSL::gsl SUNDIALS::cvodes_shared PkgConfig::MATHEVAL
+  PkgConfig::YAML Threads::Threads PUBLIC m)
+
+add_executable(curvefold_cli src/cli/main.c)
+set_target_properties(curvefold_cli PROPERTIES OUTPUT_NAME curvefold)
+target_link_libraries(curvefold_cli PRIVATE curvefold GSL::gsl)
+
+enable_testing()
+add_subdirectory(tests)
+add_subdirectory(bench)

@@ -1,0 +1,321 @@
+/* curvefold: curved-tile origami. Public API of libcurvefold.
+ *
+ * The module stack (nothing calls upward):
+ *   field (numbers, expressions, tables)  -> crease kinematics (kappa, tau, kappa0, gamma)
+ *   -> reference crease (x0, theta0) and folded frame (helix, CVODES, Magnus)
+ *   -> tiles (rulings, boundaries, ruling lengths) -> energy (quadrature) -> plan
+ *   -> problem files (YAML) and outputs (VTK, OBJ, FOLD) -> the curvefold CLI.
+ *
+ * Conventions and formulas: shared/THEORY.md (cited below as T§n).
+ * Every function that can fail returns a cf_status; results come through out-pointers.
+ * The library never prints, aborts or exits.  A plan is not thread-safe: use one per thread.
+ */
+#ifndef CURVEFOLD_H
+#define CURVEFOLD_H
+
+#include <stddef.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define CF_VERSION "0.1.0"
+
+/* ---------------------------------------------------------------- status codes */
+/* One list for every outcome.  Positive codes are domain outcomes (the requested state is
+ * not an isometric fold); negative codes are usage or numerical failures. */
+#define CF_STATUS_LIST(X)                                                                   \
+  X(CF_OK, 0, "success")                                                                    \
+  X(CF_EKAPPA, 1, "|kappa0| >= |kappa|: the crease cannot be folded isometrically")         \
+  X(CF_EFLAT, 2, "flat state: |kappa0| = |kappa|, the rulings are undefined")               \
+  X(CF_ECROSS, 3, "rulings cross inside the tile (1 + q <= 0)")                             \
+  X(CF_EMISS, 4, "a ruling does not reach the tile boundary")                               \
+  X(CF_ETANGENT, 5, "tangent surface at the crease (x0'.e_perp = 0): infinite energy")     \
+  X(CF_EINFLECT, 6, "kappa = 0 on the folded crease: inflection without a defined ruling")  \
+  X(CF_EINVAL, -1, "invalid argument")                                                      \
+  X(CF_ENOMEM, -2, "out of memory")                                                         \
+  X(CF_EEXPR, -3, "invalid expression")                                                     \
+  X(CF_ESOLVER, -4, "ODE solver failure")                                                   \
+  X(CF_EQUAD, -5, "quadrature did not reach its tolerance")                                 \
+  X(CF_ENONFINITE, -6, "non-finite value in the computation")                               \
+  X(CF_EIO, -7, "input/output error")
+
+typedef enum {
+#define CF_X(name, code, msg) name = code,
+  CF_STATUS_LIST(CF_X)
+#undef CF_X
+} cf_status;
+
+/* The message of a status code ("unknown status" for codes not in the list). */
+const char *cf_strerror(cf_status status);
+/* Nonzero for codes that mean "this state is not an isometric fold" (exit code 3 in the CLI). */
+int cf_status_is_domain(cf_status status);
+
+/* ---------------------------------------------------------------- fields */
+/* A scalar function f(s, t) with its first two s-derivatives: a number, an expression in
+ * s and t (libmatheval, derivatives taken symbolically), or a table of samples in s
+ * (cubic spline, natural ends). */
+typedef struct cf_field cf_field;
+typedef enum { CF_FIELD_CONST, CF_FIELD_EXPR, CF_FIELD_TABLE } cf_field_kind;
+
+cf_field *cf_field_const(double value);
+/* `vars` lists the allowed variable names, e.g. "st" for s and t, "s" for s only, "u".
+ * On failure *out is NULL and `err` (if not NULL) holds a message of at most errlen bytes. */
+cf_status cf_field_expr(const char *text, const char *vars, cf_field **out, char *err,
+                        size_t errlen);
+/* n >= 2 strictly increasing abscissae (n >= 3 gives a cubic spline, n = 2 a line). */
+cf_status cf_field_table(size_t n, const double *s, const double *values, cf_field **out,
+                         char *err, size_t errlen);
+/* A deep copy (expressions get their own evaluators, so the copy can live on another thread). */
+cf_field *cf_field_clone(const cf_field *f);
+void cf_field_free(cf_field *f);
+cf_field_kind cf_field_get_kind(const cf_field *f);
+/* Nonzero when the field does not depend on s (a number, or an expression without s). */
+int cf_field_is_const_in_s(const cf_field *f);
+/* d[0] = f, d[1] = df/ds, d[2] = d2f/ds2 at (s, t).  `order` = 0, 1 or 2 says how many
+ * derivatives are needed (the others are left untouched). */
+void cf_field_eval(const cf_field *f, double s, double t, int order, double d[3]);
+
+/* ---------------------------------------------------------------- crease */
+/* A crease: its arc-length interval, the folded curvature and torsion (T§1), and either the
+ * reference curvature kappa0(s) (folding mode) or gamma(s) (design mode, T§2: the reference
+ * crease is derived, kappa0 = kappa sin gamma).  The crease owns its fields. */
+typedef struct {
+  double s1, s2;            /* s1 < s2 */
+  cf_field *kappa, *tau;    /* folded crease, functions of s and t */
+  cf_field *kappa0;         /* reference curvature (folding mode), or NULL */
+  cf_field *gamma;          /* design mode, or NULL */
+  double start[2];          /* x0(s1) */
+  double heading;           /* angle of x0'(s1) in radians */
+  double y_start[3];        /* y0(s1) */
+  double frame_T[3], frame_p[3]; /* right-handed initial frame; b = T x p */
+} cf_crease;
+
+/* Kinematics of the crease at one s (T§2). */
+typedef struct {
+  double s, t;
+  double kappa, dkappa, ddkappa;
+  double tau, dtau;
+  double kappa0, dkappa0;
+  double gamma, dgamma, ddgamma; /* gamma = asin(kappa0/kappa) and its s-derivatives */
+} cf_crease_point;
+
+/* Fills p; CF_EKAPPA when |kappa0| > |kappa|, CF_EFLAT when cos(gamma) underflows the
+ * tolerance CF_FLAT_TOL, CF_EINFLECT when kappa = 0. */
+#define CF_FLAT_TOL 1e-12
+cf_status cf_crease_eval(const cf_crease *c, double s, double t, cf_crease_point *p);
+void cf_crease_clear(cf_crease *c); /* frees the fields */
+
+/* Ruling data of surface 1 or 2 at a crease point (T§2, T§3): alpha in the robust atan2
+ * form, alpha' = d alpha/ds, a = x0'.e_perp = sin(alpha), b = e'.e_perp = kappa0 - alpha',
+ * and |n'|^2. */
+typedef struct {
+  double alpha, dalpha, a, b, nprime2;
+} cf_ruling;
+void cf_ruling_eval(const cf_crease_point *p, int surface, cf_ruling *r);
+
+/* L = int_{v1}^{v2} dv / |a + d b v| (T§3) with log1p and the b -> 0 limit.  CF_ECROSS when
+ * a + d b v changes sign on [v1, v2] (1 + q <= 0), CF_ETANGENT when a = 0 and v1 = 0. */
+cf_status cf_ruling_length_integral(double a, double b, double d, double v1, double v2,
+                                    double *L);
+
+/* ---------------------------------------------------------------- reference crease */
+/* x0(s), x0'(s) = (cos theta0, sin theta0), theta0 = heading + int kappa0, evaluated in
+ * closed form for constant kappa0 and by piecewise Chebyshev integration otherwise. */
+typedef struct cf_refcrease cf_refcrease;
+cf_status cf_refcrease_alloc(const cf_crease *c, double t, cf_refcrease **out);
+/* Rebuild for another time t (only needed in design mode, where kappa0 depends on t). */
+cf_status cf_refcrease_update(cf_refcrease *r, const cf_crease *c, double t);
+void cf_refcrease_eval(const cf_refcrease *r, double s, double x0[2], double *theta0);
+void cf_refcrease_free(cf_refcrease *r);
+
+/* ---------------------------------------------------------------- folded frame */
+/* The Frenet frame (T, p, b) and position y0 of the folded crease (T§1).  Three methods
+ * behind one interface: the closed-form helix (constant kappa, tau), SUNDIALS CVODES
+ * (Adams, fixed-point iteration) and a fixed-step 4th-order Magnus (Lie-group) stepper. */
+typedef enum { CF_FRAME_AUTO, CF_FRAME_HELIX, CF_FRAME_CVODES, CF_FRAME_MAGNUS } cf_frame_method;
+typedef struct {
+  cf_frame_method method; /* AUTO: helix for constant kappa and tau, else CVODES */
+  double rtol, atol;      /* CVODES tolerances (default 1e-12, 1e-14) */
+  long max_steps;         /* CVODES step limit between outputs (default 100000) */
+  double magnus_h;        /* Magnus step (default 1e-3) */
+} cf_frame_opts;
+void cf_frame_opts_default(cf_frame_opts *o);
+
+typedef struct {
+  double y[3], T[3], p[3], b[3];
+} cf_frame_point;
+
+typedef struct cf_frame cf_frame;
+cf_status cf_frame_alloc(const cf_crease *c, const cf_frame_opts *o, cf_frame **out);
+/* The frame at n nondecreasing s values in [s1, s2] at time t. */
+cf_status cf_frame_solve(cf_frame *f, double t, size_t n, const double *s, cf_frame_point *out);
+/* The method actually used (AUTO resolved), and the number of steps of the last solve. */
+cf_frame_method cf_frame_get_method(const cf_frame *f);
+long cf_frame_get_steps(const cf_frame *f);
+void cf_frame_free(cf_frame *f);
+const char *cf_frame_method_name(cf_frame_method m);
+
+/* ---------------------------------------------------------------- boundaries */
+/* The outer boundary of a tile in the reference plane: a list of pieces.  The ruling length
+ * vtilde(s) is the distance from x0(s) along the ruling to the nearest piece it hits. */
+typedef enum {
+  CF_PIECE_CIRCLE,   /* center, radius */
+  CF_PIECE_LINE,     /* point, direction (an infinite straight line) */
+  CF_PIECE_CONSTANT, /* vtilde = length, whatever the geometry */
+  CF_PIECE_SEGMENT,  /* from point p to q (a polyline is a list of segments) */
+  CF_PIECE_CURVE     /* x(u), y(u) for u in [u1, u2], found by root bracketing */
+} cf_piece_kind;
+
+typedef struct {
+  cf_piece_kind kind;
+  double c[2], r;         /* circle */
+  double p[2], q[2];      /* line: point p, direction q; segment: p -> q */
+  double length;          /* constant */
+  cf_field *x, *y;        /* curve (owned), variable u */
+  double u1, u2;
+  int samples;            /* curve: samples for root bracketing (default 64) */
+} cf_piece;
+
+typedef struct {
+  size_t n;
+  cf_piece *pieces;
+} cf_boundary;
+void cf_boundary_clear(cf_boundary *b);
+
+/* The distance v > 0 along the unit direction w from x to the nearest piece, and the index
+ * of that piece.  CF_EMISS when no piece is hit. */
+cf_status cf_boundary_hit(const cf_boundary *b, const double x[2], const double w[2],
+                          double *v, size_t *piece);
+
+/* ---------------------------------------------------------------- problems */
+typedef enum { CF_LEFT = 0, CF_RIGHT = 1 } cf_side;
+typedef enum { CF_BRANCH_A = 0, CF_BRANCH_B = 1 } cf_branch;
+
+typedef struct {
+  cf_boundary boundary;
+  double thickness;       /* used when h is NULL */
+  cf_field *h;            /* thickness profile h(s), constant along each ruling, or NULL */
+} cf_tile;
+
+typedef enum { CF_QUAD_GAUSS, CF_QUAD_ADAPTIVE } cf_quad_method;
+typedef struct {
+  cf_quad_method method;  /* Gauss-Legendre panels (default) or GSL adaptive (qag, 21 pts) */
+  int nodes;              /* Gauss-Legendre nodes per panel (default 16) */
+  double rtol;            /* target relative error (default 1e-13) */
+  double atol;            /* target absolute error (default 1e-300) */
+  int max_panels;         /* per tile (default 4096) */
+  int kink_samples;       /* samples for locating boundary switches and checks (default 64) */
+} cf_quad_opts;
+void cf_quad_opts_default(cf_quad_opts *o);
+
+typedef struct {
+  double modulus;         /* plate modulus Em = Young / (1 - nu^2) */
+  cf_crease crease;
+  cf_tile tile[2];        /* indexed by cf_side */
+  cf_branch branch;
+  double t;               /* default folding time */
+  cf_quad_opts quad;
+  cf_frame_opts frame;
+} cf_problem;
+
+void cf_problem_init(cf_problem *p); /* zero fields, defaults for options */
+void cf_problem_clear(cf_problem *p);
+
+/* Surface (1 or 2) and direction d (+1 or -1) of a side under a branch (T§2). */
+int cf_side_surface(cf_branch branch, cf_side side);
+double cf_side_direction(cf_branch branch, cf_side side);
+const char *cf_side_name(cf_side side);
+
+/* ---------------------------------------------------------------- problem files */
+/* Where an input error is: file (or "--set"), line and column (1-based, 0 if unknown), the
+ * key path (e.g. "tiles.left.boundary.circle.radius") and a message "what is wrong; what
+ * was expected". */
+typedef struct {
+  char file[256];
+  int line, col;
+  char key[160];
+  char msg[512];
+} cf_diag;
+
+/* Read a YAML problem (format in README.md), apply overrides "key.path=value" (the value is
+ * YAML: a number, a string, or a flow sequence/mapping), and validate every key, type and
+ * range.  On failure p is left cleared and d says what and where (CF_EINVAL, CF_EEXPR,
+ * CF_EIO). */
+cf_status cf_problem_load(const char *path, const char *const *sets, size_t nsets,
+                          cf_problem *p, cf_diag *d);
+cf_status cf_problem_parse(const char *text, size_t len, const char *name,
+                           const char *const *sets, size_t nsets, cf_problem *p, cf_diag *d);
+
+/* ---------------------------------------------------------------- plans and energies */
+typedef struct {
+  cf_side side;
+  int surface;
+  double energy, abserr;
+  int panels, evals;      /* quadrature work */
+  size_t nkinks;          /* boundary switch points found */
+} cf_tile_energy;
+
+typedef struct {
+  cf_tile_energy tile[2];
+  double total, abserr;
+  cf_status status;       /* CF_OK or the first failure */
+  cf_side fail_side;      /* where it failed (when status != CF_OK) */
+  double fail_s;
+  const char *method;     /* "closed-form integrand", "gauss-legendre panels", "gsl qag" */
+} cf_energy;
+
+/* A plan owns everything one problem needs to be evaluated many times: quadrature tables,
+ * the reference crease, scratch.  The problem must outlive the plan. */
+typedef struct cf_plan cf_plan;
+cf_status cf_plan_alloc(const cf_problem *p, cf_plan **out);
+void cf_plan_free(cf_plan *plan);
+/* Energies at time t (T§3).  Never returns NaN or inf: a failure is a status in e->status
+ * (also returned) with the side and s where it happened. */
+cf_status cf_plan_energy(cf_plan *plan, double t, cf_energy *e);
+
+/* The integrand h^3 |n'|^2 L at one s (without Em/24), with vtilde, for tests and outputs. */
+cf_status cf_plan_integrand(cf_plan *plan, cf_side side, double s, double t, double *f,
+                            double *vt);
+
+/* A point of a tile: reference position x = x0 + v d e and, when fr is not NULL (the folded
+ * frame at s), the folded position y = y0 + v d t_sigma and normal n_sigma.  v in [0, vt]. */
+typedef struct {
+  double x[2], y[3], n[3];
+  double vt;              /* ruling length at this s */
+  double lambda2;         /* squared curvature of the tile at the point, Lambda^2 */
+} cf_tile_point;
+cf_status cf_plan_tile_point(cf_plan *plan, cf_side side, double s, double t, double vfrac,
+                             const cf_frame_point *fr, cf_tile_point *out);
+
+/* ---------------------------------------------------------------- meshes and outputs */
+/* A triangulated mesh of both tiles: vertex 0..ns on the crease (shared by the tiles), then
+ * each tile's rows v = vt j/nv, j = 1..nv.  Reference and folded coordinates per vertex. */
+typedef struct {
+  size_t np, nt, ns, nv;
+  double *x;        /* 2 np: reference (flat sheet) coordinates */
+  double *y;        /* 3 np: folded coordinates */
+  double *n;        /* 3 np: folded unit normal (the image of +z) */
+  double *lambda;   /* np: curvature Lambda of the tile at the vertex */
+  double *density;  /* np: energy density (Em h^3/24) Lambda^2 per unit reference area */
+  int *tri;         /* 3 nt */
+  int *tri_tile;    /* nt: 0 left, 1 right */
+  int valley;       /* the crease is a valley fold (else mountain), seen from +z */
+} cf_mesh;
+
+cf_status cf_mesh_build(cf_plan *plan, const cf_problem *p, double t, size_t ns, size_t nv,
+                        cf_mesh *m, cf_side *fail_side, double *fail_s);
+void cf_mesh_clear(cf_mesh *m);
+
+/* Writers.  Each writes to a temporary file in the same directory and renames it over
+ * `path` only when complete: a failed write never leaves a partial file. */
+cf_status cf_write_vtp(const cf_mesh *m, int folded, const char *path);
+cf_status cf_write_obj(const cf_mesh *m, const char *path);
+cf_status cf_write_fold(const cf_mesh *m, const char *path);
+/* Write `len` bytes atomically (temporary file + rename). */
+cf_status cf_write_atomic(const char *path, const char *data, size_t len);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

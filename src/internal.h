@@ -1,0 +1,20 @@
+/* Internal declarations shared between the library's modules (not installed). */
+#ifndef CF_INTERNAL_H
+#define CF_INTERNAL_H
+
+#include "curvefold.h"
+
+/* expr.c: the libmatheval wrapper. */
+typedef struct cf_expr cf_expr;
+cf_status cf_expr_alloc(const char *text, const char *vars, cf_expr **out, char *err,
+                        size_t errlen);
+cf_expr *cf_expr_clone(const cf_expr *e);
+void cf_expr_free(cf_expr *e);
+int cf_expr_uses(const cf_expr *e, char var);
+void cf_expr_eval(const cf_expr *e, double s, double t, int order, double d[3]);
+
+#define CF_PI 3.14159265358979323846
+
+static inline double cf_sq(double x) { return x * x; }
+
+#endif

@@ -1,0 +1,310 @@
+/* Meshes of the folded tiles and their files: VTK XML PolyData (ParaView), OBJ (Blender) and
+ * FOLD (origami tools: crease pattern and folded form), all written atomically. */
+#define _POSIX_C_SOURCE 200809L
+#include "internal.h"
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+void cf_mesh_clear(cf_mesh *m)
+{
+  free(m->x);
+  free(m->y);
+  free(m->n);
+  free(m->lambda);
+  free(m->density);
+  free(m->tri);
+  free(m->tri_tile);
+  memset(m, 0, sizeof *m);
+}
+
+static size_t vid(size_t ns, size_t nv, int side, size_t i, size_t j)
+{
+  if (j == 0) return i;
+  return (ns + 1) + (size_t)side * (ns + 1) * nv + i * nv + (j - 1);
+}
+
+cf_status cf_mesh_build(cf_plan *plan, const cf_problem *p, double t, size_t ns, size_t nv,
+                        cf_mesh *m, cf_side *fail_side, double *fail_s)
+{
+  memset(m, 0, sizeof *m);
+  if (ns < 1 || nv < 1 || ns > 100000 || nv > 100000) return CF_EINVAL;
+  const cf_crease *c = &p->crease;
+  m->ns = ns;
+  m->nv = nv;
+  m->np = (ns + 1) * (1 + 2 * nv);
+  m->nt = 2 * 2 * ns * nv;
+  m->x = calloc(2 * m->np, sizeof *m->x);
+  m->y = calloc(3 * m->np, sizeof *m->y);
+  m->n = calloc(3 * m->np, sizeof *m->n);
+  m->lambda = calloc(m->np, sizeof *m->lambda);
+  m->density = calloc(m->np, sizeof *m->density);
+  m->tri = calloc(3 * m->nt, sizeof *m->tri);
+  m->tri_tile = calloc(m->nt, sizeof *m->tri_tile);
+  double *s = calloc(ns + 1, sizeof *s);
+  cf_frame_point *fr = calloc(ns + 1, sizeof *fr);
+  cf_frame *frame = NULL;
+  cf_status st = CF_ENOMEM;
+  if (!m->x || !m->y || !m->n || !m->lambda || !m->density || !m->tri || !m->tri_tile || !s || !fr)
+    goto out;
+  for (size_t i = 0; i <= ns; i++) s[i] = i == ns ? c->s2 : c->s1 + (c->s2 - c->s1) * (double)i / (double)ns;
+  if ((st = cf_frame_alloc(c, &p->frame, &frame)) != CF_OK) goto out;
+  if ((st = cf_frame_solve(frame, t, ns + 1, s, fr)) != CF_OK) goto out;
+  double nL[3] = {0}, tR[3] = {0};
+  for (int side = 0; side < 2; side++) {
+    for (size_t i = 0; i <= ns; i++) {
+      double h = p->tile[side].thickness;
+      if (p->tile[side].h) {
+        double hd[3];
+        cf_field_eval(p->tile[side].h, s[i], t, 0, hd);
+        h = hd[0];
+      }
+      for (size_t j = 0; j <= nv; j++) {
+        cf_tile_point tp;
+        st = cf_plan_tile_point(plan, (cf_side)side, s[i], t, (double)j / (double)nv, &fr[i], &tp);
+        if (st != CF_OK) {
+          if (fail_side) *fail_side = (cf_side)side;
+          if (fail_s) *fail_s = s[i];
+          goto out;
+        }
+        size_t k = vid(ns, nv, side, i, j);
+        if (j == 0 && side == 1) {
+          /* the crease vertex is shared: keep the left tile's normal there */
+          if (i == ns / 2 && nv >= 1) {
+            cf_tile_point t1;
+            st = cf_plan_tile_point(plan, CF_RIGHT, s[i], t, 1.0, &fr[i], &t1);
+            if (st != CF_OK) goto out;
+            for (int q = 0; q < 3; q++) tR[q] = t1.y[q] - tp.y[q];
+          }
+          continue;
+        }
+        m->x[2 * k] = tp.x[0];
+        m->x[2 * k + 1] = tp.x[1];
+        for (int q = 0; q < 3; q++) {
+          m->y[3 * k + q] = tp.y[q];
+          m->n[3 * k + q] = tp.n[q];
+        }
+        if (j == 0 && i == ns / 2)
+          for (int q = 0; q < 3; q++) nL[q] = tp.n[q];
+        m->lambda[k] = sqrt(tp.lambda2);
+        m->density[k] = p->modulus * h * h * h / 24.0 * tp.lambda2;
+      }
+    }
+  }
+  /* valley when the right tile rises to the front (+z image) side of the left tile */
+  m->valley = nL[0] * tR[0] + nL[1] * tR[1] + nL[2] * tR[2] > 0;
+  size_t q = 0;
+  for (int side = 0; side < 2; side++)
+    for (size_t i = 0; i < ns; i++)
+      for (size_t j = 0; j < nv; j++) {
+        int a = (int)vid(ns, nv, side, i, j), b = (int)vid(ns, nv, side, i + 1, j);
+        int cc = (int)vid(ns, nv, side, i + 1, j + 1), d = (int)vid(ns, nv, side, i, j + 1);
+        /* counter-clockwise in the reference plane: the left tile lies at +v to the left */
+        int ccw = (side == 0);
+        int t1[3] = {a, b, cc}, t2[3] = {a, cc, d};
+        if (!ccw) {
+          t1[1] = cc, t1[2] = b;
+          t2[1] = d, t2[2] = cc;
+        }
+        memcpy(&m->tri[3 * q], t1, sizeof t1);
+        m->tri_tile[q++] = side;
+        memcpy(&m->tri[3 * q], t2, sizeof t2);
+        m->tri_tile[q++] = side;
+      }
+  st = CF_OK;
+out:
+  cf_frame_free(frame);
+  free(s);
+  free(fr);
+  if (st != CF_OK) cf_mesh_clear(m);
+  return st;
+}
+
+/* ---------------------------------------------------------------- a growable text buffer */
+typedef struct {
+  char *b;
+  size_t n, cap;
+  int bad;
+} buf;
+
+static void bp(buf *o, const char *fmt, ...)
+{
+  if (o->bad) return;
+  for (;;) {
+    va_list ap;
+    va_start(ap, fmt);
+    int k = vsnprintf(o->b ? o->b + o->n : NULL, o->b ? o->cap - o->n : 0, fmt, ap);
+    va_end(ap);
+    if (k < 0) {
+      o->bad = 1;
+      return;
+    }
+    if (o->b && o->n + (size_t)k < o->cap) {
+      o->n += (size_t)k;
+      return;
+    }
+    size_t nc = o->cap ? o->cap * 2 : 65536;
+    while (nc < o->n + (size_t)k + 1) nc *= 2;
+    char *nb = realloc(o->b, nc);
+    if (!nb) {
+      o->bad = 1;
+      return;
+    }
+    o->b = nb;
+    o->cap = nc;
+  }
+}
+
+static cf_status finish(buf *o, const char *path)
+{
+  cf_status st = o->bad ? CF_ENOMEM : cf_write_atomic(path, o->b, o->n);
+  free(o->b);
+  return st;
+}
+
+cf_status cf_write_atomic(const char *path, const char *data, size_t len)
+{
+  size_t pl = strlen(path);
+  char *tmp = malloc(pl + 16);
+  if (!tmp) return CF_ENOMEM;
+  snprintf(tmp, pl + 16, "%s.tmpXXXXXX", path);
+  int fd = mkstemp(tmp);
+  if (fd < 0) {
+    free(tmp);
+    return CF_EIO;
+  }
+  FILE *f = fdopen(fd, "wb");
+  int ok = f != NULL;
+  if (ok) ok = fwrite(data, 1, len, f) == len;
+  if (ok) ok = fflush(f) == 0 && fsync(fileno(f)) == 0;
+  if (f) ok = (fclose(f) == 0) && ok;
+  else close(fd);
+  if (ok) ok = rename(tmp, path) == 0;
+  if (!ok) unlink(tmp);
+  free(tmp);
+  return ok ? CF_OK : CF_EIO;
+}
+
+static void vtk_array(buf *o, const char *name, int comps, const double *v, size_t n)
+{
+  bp(o, "        <DataArray type=\"Float64\" Name=\"%s\" NumberOfComponents=\"%d\" format=\"ascii\">\n",
+     name, comps);
+  for (size_t i = 0; i < n; i++) {
+    bp(o, "         ");
+    for (int c = 0; c < comps; c++) bp(o, " %.17g", v[(size_t)comps * i + (size_t)c]);
+    bp(o, "\n");
+  }
+  bp(o, "        </DataArray>\n");
+}
+
+cf_status cf_write_vtp(const cf_mesh *m, int folded, const char *path)
+{
+  buf o = {0};
+  double *ref = malloc(3 * m->np * sizeof *ref);
+  if (!ref) return CF_ENOMEM;
+  for (size_t i = 0; i < m->np; i++) {
+    ref[3 * i] = m->x[2 * i];
+    ref[3 * i + 1] = m->x[2 * i + 1];
+    ref[3 * i + 2] = 0;
+  }
+  bp(&o, "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n");
+  bp(&o, "  <PolyData>\n    <Piece NumberOfPoints=\"%zu\" NumberOfPolys=\"%zu\">\n", m->np, m->nt);
+  bp(&o, "      <Points>\n");
+  vtk_array(&o, "Points", 3, folded ? m->y : ref, m->np);
+  bp(&o, "      </Points>\n      <PointData Scalars=\"energy_density\" Normals=\"normal\">\n");
+  vtk_array(&o, "reference", 3, ref, m->np);
+  if (folded) vtk_array(&o, "normal", 3, m->n, m->np);
+  vtk_array(&o, "curvature", 1, m->lambda, m->np);
+  vtk_array(&o, "energy_density", 1, m->density, m->np);
+  bp(&o, "      </PointData>\n      <CellData Scalars=\"tile\">\n");
+  bp(&o, "        <DataArray type=\"Int32\" Name=\"tile\" format=\"ascii\">\n");
+  for (size_t i = 0; i < m->nt; i++) bp(&o, " %d", m->tri_tile[i]);
+  bp(&o, "\n        </DataArray>\n      </CellData>\n      <Polys>\n");
+  bp(&o, "        <DataArray type=\"Int32\" Name=\"connectivity\" format=\"ascii\">\n");
+  for (size_t i = 0; i < m->nt; i++) bp(&o, " %d %d %d\n", m->tri[3 * i], m->tri[3 * i + 1], m->tri[3 * i + 2]);
+  bp(&o, "        </DataArray>\n        <DataArray type=\"Int32\" Name=\"offsets\" format=\"ascii\">\n");
+  for (size_t i = 0; i < m->nt; i++) bp(&o, " %zu", 3 * (i + 1));
+  bp(&o, "\n        </DataArray>\n      </Polys>\n    </Piece>\n  </PolyData>\n</VTKFile>\n");
+  free(ref);
+  return finish(&o, path);
+}
+
+cf_status cf_write_obj(const cf_mesh *m, const char *path)
+{
+  buf o = {0};
+  bp(&o, "# curvefold %s: folded tiles (g left, g right); vt = reference (flat sheet) coordinates\n",
+     CF_VERSION);
+  for (size_t i = 0; i < m->np; i++) bp(&o, "v %.17g %.17g %.17g\n", m->y[3 * i], m->y[3 * i + 1], m->y[3 * i + 2]);
+  for (size_t i = 0; i < m->np; i++) bp(&o, "vt %.17g %.17g\n", m->x[2 * i], m->x[2 * i + 1]);
+  for (size_t i = 0; i < m->np; i++) bp(&o, "vn %.17g %.17g %.17g\n", m->n[3 * i], m->n[3 * i + 1], m->n[3 * i + 2]);
+  for (int side = 0; side < 2; side++) {
+    bp(&o, "g %s\n", side == 0 ? "left" : "right");
+    for (size_t i = 0; i < m->nt; i++) {
+      if (m->tri_tile[i] != side) continue;
+      int a = m->tri[3 * i] + 1, b = m->tri[3 * i + 1] + 1, c = m->tri[3 * i + 2] + 1;
+      bp(&o, "f %d/%d/%d %d/%d/%d %d/%d/%d\n", a, a, a, b, b, b, c, c, c);
+    }
+  }
+  return finish(&o, path);
+}
+
+/* FOLD 1.1: the grid's edges with the crease as M or V, the outer rows and end rulings as B,
+ * the other rulings and the diagonals as F; the folded form in the root frame, the crease
+ * pattern in a second frame. */
+cf_status cf_write_fold(const cf_mesh *m, const char *path)
+{
+  buf o = {0};
+  size_t ns = m->ns, nv = m->nv;
+  size_t cap = ns + 2 * (ns * nv + (ns + 1) * nv + ns * nv);
+  int *ev = malloc(2 * cap * sizeof *ev);
+  char *ea = malloc(cap);
+  if (!ev || !ea) {
+    free(ev);
+    free(ea);
+    return CF_ENOMEM;
+  }
+  size_t ne = 0;
+#define EDGE(a, b, c)                \
+  do {                               \
+    ev[2 * ne] = (int)(a);           \
+    ev[2 * ne + 1] = (int)(b);       \
+    ea[ne++] = (c);                  \
+  } while (0)
+  for (size_t i = 0; i < ns; i++) EDGE(vid(ns, nv, 0, i, 0), vid(ns, nv, 0, i + 1, 0), m->valley ? 'V' : 'M');
+  for (int side = 0; side < 2; side++) {
+    for (size_t i = 0; i < ns; i++)
+      for (size_t j = 1; j <= nv; j++)
+        EDGE(vid(ns, nv, side, i, j), vid(ns, nv, side, i + 1, j), j == nv ? 'B' : 'F');
+    for (size_t i = 0; i <= ns; i++)
+      for (size_t j = 0; j < nv; j++)
+        EDGE(vid(ns, nv, side, i, j), vid(ns, nv, side, i, j + 1), (i == 0 || i == ns) ? 'B' : 'F');
+    for (size_t i = 0; i < ns; i++)
+      for (size_t j = 0; j < nv; j++) EDGE(vid(ns, nv, side, i, j), vid(ns, nv, side, i + 1, j + 1), 'F');
+  }
+#undef EDGE
+  bp(&o, "{\n  \"file_spec\": 1.1,\n  \"file_creator\": \"curvefold %s\",\n", CF_VERSION);
+  bp(&o, "  \"file_classes\": [\"singleModel\"],\n  \"frame_title\": \"folded form\",\n");
+  bp(&o, "  \"frame_classes\": [\"foldedForm\"],\n  \"frame_attributes\": [\"3D\"],\n");
+  bp(&o, "  \"vertices_coords\": [");
+  for (size_t i = 0; i < m->np; i++)
+    bp(&o, "%s[%.17g, %.17g, %.17g]", i ? ", " : "", m->y[3 * i], m->y[3 * i + 1], m->y[3 * i + 2]);
+  bp(&o, "],\n  \"faces_vertices\": [");
+  for (size_t t = 0; t < m->nt; t++)
+    bp(&o, "%s[%d, %d, %d]", t ? ", " : "", m->tri[3 * t], m->tri[3 * t + 1], m->tri[3 * t + 2]);
+  bp(&o, "],\n  \"edges_vertices\": [");
+  for (size_t e = 0; e < ne; e++) bp(&o, "%s[%d, %d]", e ? ", " : "", ev[2 * e], ev[2 * e + 1]);
+  bp(&o, "],\n  \"edges_assignment\": [");
+  for (size_t e = 0; e < ne; e++) bp(&o, "%s\"%c\"", e ? ", " : "", ea[e]);
+  bp(&o, "],\n  \"file_frames\": [{\n    \"frame_title\": \"crease pattern\",\n");
+  bp(&o, "    \"frame_classes\": [\"creasePattern\"],\n    \"frame_attributes\": [\"2D\"],\n");
+  bp(&o, "    \"frame_inherit\": true,\n    \"frame_parent\": 0,\n    \"vertices_coords\": [");
+  for (size_t i = 0; i < m->np; i++) bp(&o, "%s[%.17g, %.17g]", i ? ", " : "", m->x[2 * i], m->x[2 * i + 1]);
+  bp(&o, "]\n  }]\n}\n");
+  free(ev);
+  free(ea);
+  return finish(&o, path);
+}

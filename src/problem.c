@@ -1,0 +1,882 @@
+/* Problem files: YAML (libyaml) -> a tree with exact line/column marks -> overrides from
+ * the command line -> a validated cf_problem.  The only file that touches the YAML library.
+ *
+ * libyaml rather than libcyaml's schemas: values here are unions (a number, an expression
+ * or a table; one boundary piece or a list), overrides must be applied to the tree before
+ * validation, and every message needs the exact line and column of the offending value,
+ * which libcyaml only gives approximately.  libyaml is the parser libcyaml itself uses. */
+#define _POSIX_C_SOURCE 200809L
+#include "internal.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <yaml.h>
+
+#define MAX_NODES 100000 /* a bound on alias expansion ("billion laughs") */
+#define MAX_DEPTH 64
+
+typedef enum { N_SCALAR, N_MAP, N_SEQ } nkind;
+typedef struct node node;
+struct node {
+  nkind kind;
+  char *text; /* scalar */
+  int line, col;
+  int cli;    /* from --set: no file position */
+  size_t n;
+  char **keys;  /* map keys */
+  node **vals;  /* map values / sequence items */
+  int *used;    /* map: key consumed by the schema */
+};
+
+typedef struct {
+  cf_diag *d;
+  const char *file;
+  size_t count;
+} ctx;
+
+static void node_free(node *n)
+{
+  if (!n) return;
+  free(n->text);
+  for (size_t i = 0; i < n->n; i++) {
+    if (n->keys) free(n->keys[i]);
+    node_free(n->vals[i]);
+  }
+  free(n->keys);
+  free(n->vals);
+  free(n->used);
+  free(n);
+}
+
+static char *dup(const char *s, size_t len)
+{
+  char *r = malloc(len + 1);
+  if (r) {
+    memcpy(r, s, len);
+    r[len] = 0;
+  }
+  return r;
+}
+
+static cf_status fail(ctx *c, const node *n, const char *key, cf_status st, const char *fmt, ...)
+{
+  cf_diag *d = c->d;
+  if (!d) return st;
+  snprintf(d->file, sizeof d->file, "%s", n && n->cli ? "--set" : c->file);
+  d->line = n && !n->cli ? n->line : 0;
+  d->col = n && !n->cli ? n->col : 0;
+  snprintf(d->key, sizeof d->key, "%s", key ? key : "");
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(d->msg, sizeof d->msg, fmt, ap);
+  va_end(ap);
+  return st;
+}
+
+/* ---------------------------------------------------------------- YAML -> tree */
+static node *convert(ctx *c, yaml_document_t *doc, yaml_node_t *y, int depth, cf_status *st)
+{
+  if (++c->count > MAX_NODES || depth > MAX_DEPTH) {
+    *st = fail(c, NULL, NULL, CF_EINVAL, "document too large or too deeply nested; expected a "
+                                         "problem file of at most %d levels", MAX_DEPTH);
+    return NULL;
+  }
+  node *n = calloc(1, sizeof *n);
+  if (!n) {
+    *st = CF_ENOMEM;
+    return NULL;
+  }
+  n->line = (int)y->start_mark.line + 1;
+  n->col = (int)y->start_mark.column + 1;
+  if (y->type == YAML_SCALAR_NODE) {
+    n->kind = N_SCALAR;
+    n->text = dup((const char *)y->data.scalar.value, y->data.scalar.length);
+    if (!n->text) goto nomem;
+    if (strlen(n->text) != y->data.scalar.length) {
+      node_free(n);
+      *st = fail(c, n, NULL, CF_EINVAL, "NUL byte in a value; expected text");
+      return NULL;
+    }
+    return n;
+  }
+  if (y->type == YAML_SEQUENCE_NODE) {
+    n->kind = N_SEQ;
+    size_t k = (size_t)(y->data.sequence.items.top - y->data.sequence.items.start);
+    n->vals = calloc(k ? k : 1, sizeof *n->vals);
+    if (!n->vals) goto nomem;
+    for (size_t i = 0; i < k; i++) {
+      yaml_node_t *it = yaml_document_get_node(doc, y->data.sequence.items.start[i]);
+      if (!it || !(n->vals[i] = convert(c, doc, it, depth + 1, st))) {
+        node_free(n);
+        return NULL;
+      }
+      n->n++;
+    }
+    return n;
+  }
+  if (y->type == YAML_MAPPING_NODE) {
+    n->kind = N_MAP;
+    size_t k = (size_t)(y->data.mapping.pairs.top - y->data.mapping.pairs.start);
+    n->vals = calloc(k ? k : 1, sizeof *n->vals);
+    n->keys = calloc(k ? k : 1, sizeof *n->keys);
+    n->used = calloc(k ? k : 1, sizeof *n->used);
+    if (!n->vals || !n->keys || !n->used) goto nomem;
+    for (size_t i = 0; i < k; i++) {
+      yaml_node_pair_t *pr = &y->data.mapping.pairs.start[i];
+      yaml_node_t *ky = yaml_document_get_node(doc, pr->key);
+      yaml_node_t *vy = yaml_document_get_node(doc, pr->value);
+      if (!ky || !vy || ky->type != YAML_SCALAR_NODE) {
+        *st = fail(c, n, NULL, CF_EINVAL, "a mapping key must be a plain name");
+        node_free(n);
+        return NULL;
+      }
+      char *key = dup((const char *)ky->data.scalar.value, ky->data.scalar.length);
+      if (!key) goto nomem;
+      for (size_t j = 0; j < n->n; j++)
+        if (strcmp(n->keys[j], key) == 0) {
+          node tmp = {.line = (int)ky->start_mark.line + 1, .col = (int)ky->start_mark.column + 1};
+          *st = fail(c, &tmp, key, CF_EINVAL, "duplicate key \"%s\"; expected each key once", key);
+          free(key);
+          node_free(n);
+          return NULL;
+        }
+      n->keys[i] = key;
+      if (!(n->vals[i] = convert(c, doc, vy, depth + 1, st))) {
+        free(key);
+        n->keys[i] = NULL;
+        node_free(n);
+        return NULL;
+      }
+      n->n++;
+    }
+    return n;
+  }
+  *st = fail(c, n, NULL, CF_EINVAL, "unsupported YAML node");
+  node_free(n);
+  return NULL;
+nomem:
+  node_free(n);
+  *st = CF_ENOMEM;
+  return NULL;
+}
+
+static node *parse_yaml(ctx *c, const char *text, size_t len, cf_status *st)
+{
+  yaml_parser_t parser;
+  yaml_document_t doc;
+  if (!yaml_parser_initialize(&parser)) {
+    *st = CF_ENOMEM;
+    return NULL;
+  }
+  yaml_parser_set_input_string(&parser, (const unsigned char *)text, len);
+  node *root = NULL;
+  if (!yaml_parser_load(&parser, &doc)) {
+    node where = {.line = (int)parser.problem_mark.line + 1, .col = (int)parser.problem_mark.column + 1};
+    *st = fail(c, &where, NULL, CF_EINVAL, "malformed YAML: %s%s%s; expected a YAML mapping",
+               parser.problem ? parser.problem : "syntax error", parser.context ? " " : "",
+               parser.context ? parser.context : "");
+    yaml_parser_delete(&parser);
+    return NULL;
+  }
+  yaml_node_t *y = yaml_document_get_root_node(&doc);
+  if (!y) {
+    node where = {.line = 1, .col = 1};
+    *st = fail(c, &where, NULL, CF_EINVAL, "empty document; expected a YAML mapping");
+  } else {
+    root = convert(c, &doc, y, 0, st);
+  }
+  yaml_document_delete(&doc);
+  yaml_parser_delete(&parser);
+  return root;
+}
+
+/* ---------------------------------------------------------------- overrides */
+static void mark_cli(node *n)
+{
+  n->cli = 1;
+  for (size_t i = 0; i < n->n; i++) mark_cli(n->vals[i]);
+}
+
+static cf_status apply_set(ctx *c, node *root, const char *set)
+{
+  const char *eq = strchr(set, '=');
+  node cli = {.cli = 1};
+  if (!eq || eq == set)
+    return fail(c, &cli, set, CF_EINVAL, "override \"%s\" is not KEY.PATH=VALUE", set);
+  char path[160];
+  size_t plen = (size_t)(eq - set);
+  if (plen >= sizeof path) return fail(c, &cli, NULL, CF_EINVAL, "override key path too long");
+  memcpy(path, set, plen);
+  path[plen] = 0;
+  ctx vc = {c->d, "--set", 0};
+  cf_status st = CF_OK;
+  node *val = parse_yaml(&vc, eq + 1, strlen(eq + 1), &st);
+  if (!val) {
+    if (st == CF_EINVAL && c->d) {
+      snprintf(c->d->file, sizeof c->d->file, "--set");
+      snprintf(c->d->key, sizeof c->d->key, "%s", path);
+    }
+    return st;
+  }
+  mark_cli(val);
+  node *cur = root;
+  char *save = NULL, *tok = strtok_r(path, ".", &save);
+  char walked[160] = "";
+  while (tok) {
+    char *next = strtok_r(NULL, ".", &save);
+    size_t wl = strlen(walked);
+    snprintf(walked + wl, sizeof walked - wl, "%s%s", wl ? "." : "", tok);
+    node **slot = NULL;
+    if (cur->kind == N_MAP) {
+      for (size_t i = 0; i < cur->n; i++)
+        if (strcmp(cur->keys[i], tok) == 0) slot = &cur->vals[i];
+      if (!slot) {
+        /* a new key: appended here, judged by the schema like any other key */
+        node **nv = realloc(cur->vals, (cur->n + 1) * sizeof *nv);
+        if (nv) cur->vals = nv;
+        char **nk = realloc(cur->keys, (cur->n + 1) * sizeof *nk);
+        if (nk) cur->keys = nk;
+        int *nu = realloc(cur->used, (cur->n + 1) * sizeof *nu);
+        if (nu) cur->used = nu;
+        char *k = dup(tok, strlen(tok));
+        node *fresh = calloc(1, sizeof *fresh);
+        if (!nv || !nk || !nu || !k || !fresh) {
+          free(k);
+          free(fresh);
+          node_free(val);
+          return CF_ENOMEM;
+        }
+        fresh->kind = N_MAP;
+        fresh->cli = 1;
+        cur->keys[cur->n] = k;
+        cur->vals[cur->n] = fresh;
+        cur->used[cur->n] = 0;
+        slot = &cur->vals[cur->n];
+        cur->n++;
+      }
+    } else if (cur->kind == N_SEQ) {
+      char *end;
+      errno = 0;
+      long idx = strtol(tok, &end, 10);
+      if (*end || errno || idx < 0 || (size_t)idx >= cur->n) {
+        node_free(val);
+        return fail(c, &cli, walked, CF_EINVAL,
+                    "override path \"%s\": \"%s\" is not an index of this list; expected 0..%zu",
+                    set, tok, cur->n ? cur->n - 1 : 0);
+      }
+      slot = &cur->vals[idx];
+    } else {
+      node_free(val);
+      return fail(c, &cli, walked, CF_EINVAL,
+                  "override path \"%s\" goes below a plain value at \"%s\"", set, walked);
+    }
+    if (!next) {
+      node_free(*slot);
+      *slot = val;
+      return CF_OK;
+    }
+    cur = *slot;
+    tok = next;
+  }
+  node_free(val);
+  return fail(c, &cli, set, CF_EINVAL, "empty override path");
+}
+
+/* ---------------------------------------------------------------- schema helpers */
+typedef struct {
+  ctx *c;
+  char path[160];
+} where;
+
+static void sub(const where *w, const char *key, where *out)
+{
+  out->c = w->c;
+  /* key paths longer than the buffer are cut (they only label messages) */
+  size_t a = strlen(w->path), k = strlen(key), cap = sizeof out->path - 1, n = 0;
+  memcpy(out->path, w->path, a < cap ? a : cap);
+  n = a < cap ? a : cap;
+  if (a && n < cap) out->path[n++] = '.';
+  size_t m = k < cap - n ? k : cap - n;
+  memcpy(out->path + n, key, m);
+  out->path[n + m] = 0;
+}
+
+static node *get(node *map, const char *key)
+{
+  for (size_t i = 0; i < map->n; i++)
+    if (strcmp(map->keys[i], key) == 0) {
+      map->used[i] = 1;
+      return map->vals[i];
+    }
+  return NULL;
+}
+
+static cf_status need_map(const where *w, node *n)
+{
+  if (n->kind != N_MAP)
+    return fail(w->c, n, w->path, CF_EINVAL, "wrong type at \"%s\": %s; expected a mapping",
+                w->path, n->kind == N_SEQ ? "a list" : "a plain value");
+  return CF_OK;
+}
+
+static cf_status no_unknown(const where *w, node *map, const char *allowed)
+{
+  for (size_t i = 0; i < map->n; i++)
+    if (!map->used[i]) {
+      where s;
+      sub(w, map->keys[i], &s);
+      return fail(w->c, map->vals[i], s.path, CF_EINVAL,
+                  "unknown key \"%s\" in \"%s\"; expected one of: %s", map->keys[i],
+                  w->path[0] ? w->path : "the top level", allowed);
+    }
+  return CF_OK;
+}
+
+static int parse_number(const char *s, double *v)
+{
+  if (!s || !*s) return 0;
+  char *end;
+  errno = 0;
+  *v = strtod(s, &end);
+  while (*end == ' ') end++;
+  return *end == 0 && end != s;
+}
+
+static cf_status number(const where *w, node *n, double *v)
+{
+  if (n->kind != N_SCALAR)
+    return fail(w->c, n, w->path, CF_EINVAL, "wrong type at \"%s\": %s; expected a number",
+                w->path, n->kind == N_SEQ ? "a list" : "a mapping");
+  const char *t = n->text;
+  int nonfinite = strstr(t, "nan") || strstr(t, "NaN") || strstr(t, "NAN") ||
+                  strstr(t, "inf") || strstr(t, "Inf") || strstr(t, "INF");
+  if (nonfinite || (parse_number(t, v) && !isfinite(*v)))
+    return fail(w->c, n, w->path, CF_EINVAL, "\"%s\" at \"%s\" is not finite; expected a finite number",
+                t, w->path);
+  if (!parse_number(t, v))
+    return fail(w->c, n, w->path, CF_EINVAL, "\"%s\" at \"%s\" is not a number; expected a number",
+                t, w->path);
+  return CF_OK;
+}
+
+static cf_status opt_number(const where *w, node *map, const char *key, double *v, double lo,
+                            double hi, int lo_open)
+{
+  node *n = get(map, key);
+  if (!n) return CF_OK;
+  where s;
+  sub(w, key, &s);
+  cf_status st = number(&s, n, v);
+  if (st != CF_OK) return st;
+  if ((lo_open ? !(*v > lo) : !(*v >= lo)) || !(*v <= hi))
+    return fail(w->c, n, s.path, CF_EINVAL, "%s = %g is out of range; expected %s %g%s", s.path,
+                *v, lo_open ? ">" : ">=", lo, hi < 1e300 ? " and below the upper bound" : "");
+  return CF_OK;
+}
+
+static cf_status vec(const where *w, node *n, int k, double *out)
+{
+  if (n->kind != N_SEQ || (int)n->n != k)
+    return fail(w->c, n, w->path, CF_EINVAL, "wrong type at \"%s\"; expected a list of %d numbers",
+                w->path, k);
+  for (int i = 0; i < k; i++) {
+    cf_status st = number(w, n->vals[i], &out[i]);
+    if (st != CF_OK) return st;
+  }
+  return CF_OK;
+}
+
+static cf_status opt_vec(const where *w, node *map, const char *key, int k, double *out)
+{
+  node *n = get(map, key);
+  if (!n) return CF_OK;
+  where s;
+  sub(w, key, &s);
+  return vec(&s, n, k, out);
+}
+
+static cf_status req(const where *w, node *map, const char *key, node **out)
+{
+  *out = get(map, key);
+  if (!*out)
+    return fail(w->c, map, w->path, CF_EINVAL, "missing key \"%s\" in \"%s\"; expected it to be given",
+                key, w->path[0] ? w->path : "the top level");
+  return CF_OK;
+}
+
+static cf_status list_numbers(const where *w, node *n, size_t *k, double **out)
+{
+  if (n->kind != N_SEQ || n->n < 1)
+    return fail(w->c, n, w->path, CF_EINVAL, "wrong type at \"%s\"; expected a list of numbers",
+                w->path);
+  *out = malloc(n->n * sizeof **out);
+  if (!*out) return CF_ENOMEM;
+  *k = n->n;
+  for (size_t i = 0; i < n->n; i++) {
+    cf_status st = number(w, n->vals[i], &(*out)[i]);
+    if (st != CF_OK) {
+      free(*out);
+      *out = NULL;
+      return st;
+    }
+  }
+  return CF_OK;
+}
+
+/* A field: a number, an expression in `vars`, or {table: {s: [...], values: [...]}}. */
+static cf_status field(const where *w, node *n, const char *vars, cf_field **out)
+{
+  *out = NULL;
+  if (n->kind == N_SCALAR) {
+    double v;
+    if (parse_number(n->text, &v)) {
+      cf_status st = number(w, n, &v);
+      if (st != CF_OK) return st;
+      *out = cf_field_const(v);
+      return *out ? CF_OK : CF_ENOMEM;
+    }
+    char err[300];
+    cf_status st = cf_field_expr(n->text, vars, out, err, sizeof err);
+    if (st == CF_EEXPR)
+      return fail(w->c, n, w->path, CF_EEXPR, "bad expression at \"%s\": %s; expected a number or "
+                  "an expression in %s", w->path, err, strcmp(vars, "st") == 0 ? "s and t" : vars);
+    return st;
+  }
+  if (n->kind == N_MAP) {
+    node *tb = get(n, "table");
+    cf_status st = no_unknown(w, n, "table");
+    if (st != CF_OK) return st;
+    if (!tb) return fail(w->c, n, w->path, CF_EINVAL, "\"%s\" is a mapping without \"table\"; "
+                         "expected a number, an expression or {table: {s: [...], values: [...]}}", w->path);
+    where wt;
+    sub(w, "table", &wt);
+    if ((st = need_map(&wt, tb)) != CF_OK) return st;
+    node *ns, *nv;
+    if ((st = req(&wt, tb, "s", &ns)) != CF_OK || (st = req(&wt, tb, "values", &nv)) != CF_OK)
+      return st;
+    if ((st = no_unknown(&wt, tb, "s, values")) != CF_OK) return st;
+    where ws, wv;
+    sub(&wt, "s", &ws);
+    sub(&wt, "values", &wv);
+    double *s = NULL, *v = NULL;
+    size_t k1, k2;
+    if ((st = list_numbers(&ws, ns, &k1, &s)) != CF_OK) return st;
+    if ((st = list_numbers(&wv, nv, &k2, &v)) != CF_OK) {
+      free(s);
+      return st;
+    }
+    if (k1 != k2) st = fail(w->c, nv, wv.path, CF_EINVAL, "%zu values for %zu abscissae; expected "
+                            "as many values as s samples", k2, k1);
+    else {
+      char err[200];
+      st = cf_field_table(k1, s, v, out, err, sizeof err);
+      if (st == CF_EINVAL) st = fail(w->c, ns, ws.path, CF_EINVAL, "%s", err);
+    }
+    free(s);
+    free(v);
+    return st;
+  }
+  return fail(w->c, n, w->path, CF_EINVAL, "wrong type at \"%s\": a list; expected a number, an "
+              "expression or {table: ...}", w->path);
+}
+
+static cf_status req_field(const where *w, node *map, const char *key, const char *vars,
+                           cf_field **out)
+{
+  node *n;
+  cf_status st = req(w, map, key, &n);
+  if (st != CF_OK) return st;
+  where s;
+  sub(w, key, &s);
+  return field(&s, n, vars, out);
+}
+
+/* ---------------------------------------------------------------- sections */
+static cf_status piece(const where *w, node *n, cf_boundary *b)
+{
+  cf_status st = need_map(w, n);
+  if (st != CF_OK) return st;
+  if (n->n != 1)
+    return fail(w->c, n, w->path, CF_EINVAL, "a boundary piece has %zu keys; expected exactly one "
+                "of circle, line, constant, polyline, curve", n->n);
+  const char *kind = n->keys[0];
+  node *v = n->vals[0];
+  n->used[0] = 1;
+  where s;
+  sub(w, kind, &s);
+  if ((st = need_map(&s, v)) != CF_OK) return st;
+  cf_piece pc;
+  memset(&pc, 0, sizeof pc);
+  size_t add = 1;
+  cf_piece *extra = NULL;
+  if (strcmp(kind, "circle") == 0) {
+    pc.kind = CF_PIECE_CIRCLE;
+    node *t;
+    if ((st = req(&s, v, "center", &t)) != CF_OK || (st = req(&s, v, "radius", &t)) != CF_OK) return st;
+    if ((st = opt_vec(&s, v, "center", 2, pc.c)) != CF_OK) return st;
+    if ((st = opt_number(&s, v, "radius", &pc.r, 0, INFINITY, 1)) != CF_OK) return st;
+    if ((st = no_unknown(&s, v, "center, radius")) != CF_OK) return st;
+  } else if (strcmp(kind, "line") == 0) {
+    pc.kind = CF_PIECE_LINE;
+    node *t;
+    if ((st = req(&s, v, "point", &t)) != CF_OK || (st = req(&s, v, "direction", &t)) != CF_OK) return st;
+    if ((st = opt_vec(&s, v, "point", 2, pc.p)) != CF_OK) return st;
+    if ((st = opt_vec(&s, v, "direction", 2, pc.q)) != CF_OK) return st;
+    if ((st = no_unknown(&s, v, "point, direction")) != CF_OK) return st;
+    if (pc.q[0] == 0 && pc.q[1] == 0)
+      return fail(w->c, t, s.path, CF_EINVAL, "the direction of a line is zero; expected a nonzero vector");
+  } else if (strcmp(kind, "constant") == 0) {
+    pc.kind = CF_PIECE_CONSTANT;
+    node *t;
+    if ((st = req(&s, v, "length", &t)) != CF_OK) return st;
+    if ((st = opt_number(&s, v, "length", &pc.length, 0, INFINITY, 1)) != CF_OK) return st;
+    if ((st = no_unknown(&s, v, "length")) != CF_OK) return st;
+  } else if (strcmp(kind, "polyline") == 0) {
+    node *pts;
+    if ((st = req(&s, v, "points", &pts)) != CF_OK) return st;
+    if ((st = no_unknown(&s, v, "points")) != CF_OK) return st;
+    where wp;
+    sub(&s, "points", &wp);
+    if (pts->kind != N_SEQ || pts->n < 2)
+      return fail(w->c, pts, wp.path, CF_EINVAL, "wrong type at \"%s\"; expected a list of at least "
+                  "2 points [x, y]", wp.path);
+    add = pts->n - 1;
+    extra = calloc(add, sizeof *extra);
+    if (!extra) return CF_ENOMEM;
+    double prev[2];
+    for (size_t i = 0; i < pts->n; i++) {
+      double q[2];
+      if ((st = vec(&wp, pts->vals[i], 2, q)) != CF_OK) {
+        free(extra);
+        return st;
+      }
+      if (i > 0) {
+        extra[i - 1].kind = CF_PIECE_SEGMENT;
+        memcpy(extra[i - 1].p, prev, sizeof prev);
+        memcpy(extra[i - 1].q, q, sizeof q);
+      }
+      memcpy(prev, q, sizeof q);
+    }
+  } else if (strcmp(kind, "curve") == 0) {
+    pc.kind = CF_PIECE_CURVE;
+    pc.samples = 64;
+    double u[2] = {0, 1}, smp = 64;
+    if ((st = req_field(&s, v, "x", "u", &pc.x)) != CF_OK) return st;
+    if ((st = req_field(&s, v, "y", "u", &pc.y)) != CF_OK) goto curve_fail;
+    node *t;
+    if ((st = req(&s, v, "u", &t)) != CF_OK) goto curve_fail;
+    if ((st = opt_vec(&s, v, "u", 2, u)) != CF_OK) goto curve_fail;
+    if ((st = opt_number(&s, v, "samples", &smp, 2, 100000, 0)) != CF_OK) goto curve_fail;
+    if ((st = no_unknown(&s, v, "x, y, u, samples")) != CF_OK) goto curve_fail;
+    if (!(u[0] < u[1])) {
+      st = fail(w->c, t, s.path, CF_EINVAL, "curve parameter range [%g, %g]; expected u1 < u2", u[0], u[1]);
+      goto curve_fail;
+    }
+    pc.u1 = u[0];
+    pc.u2 = u[1];
+    pc.samples = (int)smp;
+    goto curve_ok;
+  curve_fail:
+    cf_field_free(pc.x);
+    cf_field_free(pc.y);
+    return st;
+  curve_ok:;
+  } else {
+    return fail(w->c, n, s.path, CF_EINVAL, "unknown boundary piece \"%s\"; expected one of circle, "
+                "line, constant, polyline, curve", kind);
+  }
+  cf_piece *np = realloc(b->pieces, (b->n + add) * sizeof *np);
+  if (!np) {
+    free(extra);
+    cf_field_free(pc.x);
+    cf_field_free(pc.y);
+    return CF_ENOMEM;
+  }
+  b->pieces = np;
+  if (extra) {
+    memcpy(b->pieces + b->n, extra, add * sizeof *extra);
+    free(extra);
+  } else {
+    b->pieces[b->n] = pc;
+  }
+  b->n += add;
+  return CF_OK;
+}
+
+static cf_status tile(const where *w, node *n, cf_tile *t, double default_h)
+{
+  cf_status st = need_map(w, n);
+  if (st != CF_OK) return st;
+  node *bn;
+  if ((st = req(w, n, "boundary", &bn)) != CF_OK) return st;
+  where wb;
+  sub(w, "boundary", &wb);
+  if (bn->kind == N_SEQ) {
+    if (bn->n == 0) return fail(w->c, bn, wb.path, CF_EINVAL, "empty boundary; expected at least one piece");
+    for (size_t i = 0; i < bn->n; i++) {
+      where wi;
+      char idx[24];
+      snprintf(idx, sizeof idx, "%zu", i);
+      sub(&wb, idx, &wi);
+      if ((st = piece(&wi, bn->vals[i], &t->boundary)) != CF_OK) return st;
+    }
+  } else if ((st = piece(&wb, bn, &t->boundary)) != CF_OK) {
+    return st;
+  }
+  t->thickness = default_h;
+  node *hn = get(n, "thickness");
+  if (hn) {
+    where wh;
+    sub(w, "thickness", &wh);
+    cf_field *h;
+    if ((st = field(&wh, hn, "s", &h)) != CF_OK) return st;
+    if (cf_field_get_kind(h) == CF_FIELD_CONST) {
+      double d[3];
+      cf_field_eval(h, 0, 0, 0, d);
+      cf_field_free(h);
+      if (!(d[0] > 0)) return fail(w->c, hn, wh.path, CF_EINVAL, "%s = %g; expected a thickness > 0", wh.path, d[0]);
+      t->thickness = d[0];
+    } else {
+      t->h = h;
+    }
+  }
+  return no_unknown(w, n, "boundary, thickness");
+}
+
+static cf_status build(ctx *c, node *root, cf_problem *p)
+{
+  where w = {c, ""};
+  cf_status st = need_map(&w, root);
+  if (st != CF_OK) return st;
+  double h = 1.0;
+  node *m = get(root, "material");
+  if (m) {
+    where wm;
+    sub(&w, "material", &wm);
+    if ((st = need_map(&wm, m)) != CF_OK) return st;
+    double E = -1, nu = 0;
+    node *mod = get(m, "modulus"), *young = get(m, "young");
+    if (mod && young) return fail(c, young, wm.path, CF_EINVAL, "both modulus and young given; expected "
+                                  "the plate modulus, or Young's modulus with poisson");
+    if ((st = opt_number(&wm, m, "modulus", &p->modulus, 0, INFINITY, 1)) != CF_OK) return st;
+    if ((st = opt_number(&wm, m, "young", &E, 0, INFINITY, 1)) != CF_OK) return st;
+    if ((st = opt_number(&wm, m, "poisson", &nu, -1, 0.5, 1)) != CF_OK) return st;
+    if (young) p->modulus = E / (1 - nu * nu); /* Em = 2 mu + lambda mu/(mu + lambda/2) */
+    if ((st = opt_number(&wm, m, "thickness", &h, 0, INFINITY, 1)) != CF_OK) return st;
+    if ((st = no_unknown(&wm, m, "modulus, young, poisson, thickness")) != CF_OK) return st;
+  }
+  node *cn;
+  if ((st = req(&w, root, "crease", &cn)) != CF_OK) return st;
+  where wc;
+  sub(&w, "crease", &wc);
+  if ((st = need_map(&wc, cn)) != CF_OK) return st;
+  cf_crease *cr = &p->crease;
+  node *sn;
+  if ((st = req(&wc, cn, "s", &sn)) != CF_OK) return st;
+  double sv[2];
+  where wsv;
+  sub(&wc, "s", &wsv);
+  if ((st = vec(&wsv, sn, 2, sv)) != CF_OK) return st;
+  if (!(sv[0] < sv[1]))
+    return fail(c, sn, wsv.path, CF_EINVAL, "arc-length interval [%g, %g]; expected s1 < s2", sv[0], sv[1]);
+  cr->s1 = sv[0];
+  cr->s2 = sv[1];
+  node *rn, *fn;
+  if ((st = req(&wc, cn, "reference", &rn)) != CF_OK) return st;
+  where wr, wf;
+  sub(&wc, "reference", &wr);
+  if ((st = need_map(&wr, rn)) != CF_OK) return st;
+  node *k0 = get(rn, "kappa0"), *gm = get(rn, "gamma");
+  if (!k0 == !gm)
+    return fail(c, rn, wr.path, CF_EINVAL, "\"%s\" needs exactly one of kappa0 (folding a given "
+                "sheet) and gamma (design mode)", wr.path);
+  where wk;
+  sub(&wr, k0 ? "kappa0" : "gamma", &wk);
+  /* kappa0 and gamma describe the flat sheet: functions of s only */
+  if ((st = field(&wk, k0 ? k0 : gm, "s", k0 ? &cr->kappa0 : &cr->gamma)) != CF_OK) return st;
+  cr->start[0] = cr->start[1] = 0; /* default x0(s1): the origin */
+  if ((st = opt_vec(&wr, rn, "start", 2, cr->start)) != CF_OK) return st;
+  double hd;
+  node *hdn = get(rn, "heading_deg"), *hrn = get(rn, "heading");
+  if (hdn && hrn) return fail(c, hrn, wr.path, CF_EINVAL, "both heading and heading_deg given; expected one");
+  double hdeg = 0, hrad = 0;
+  if ((st = opt_number(&wr, rn, "heading_deg", &hdeg, -1e6, 1e6, 0)) != CF_OK) return st;
+  if ((st = opt_number(&wr, rn, "heading", &hrad, -1e6, 1e6, 0)) != CF_OK) return st;
+  hd = hdn ? hdeg * CF_PI / 180.0 : hrad;
+  cr->heading = hd;
+  if ((st = no_unknown(&wr, rn, "kappa0, gamma, start, heading_deg, heading")) != CF_OK) return st;
+
+  if ((st = req(&wc, cn, "folded", &fn)) != CF_OK) return st;
+  sub(&wc, "folded", &wf);
+  if ((st = need_map(&wf, fn)) != CF_OK) return st;
+  if ((st = req_field(&wf, fn, "kappa", "st", &cr->kappa)) != CF_OK) return st;
+  if ((st = req_field(&wf, fn, "tau", "st", &cr->tau)) != CF_OK) return st;
+  /* default initial frame: the flat state's, so that y0 = x0 when the sheet is flat */
+  cr->y_start[0] = cr->start[0];
+  cr->y_start[1] = cr->start[1];
+  cr->y_start[2] = 0;
+  double T[3] = {cos(hd), sin(hd), 0}, P[3] = {-sin(hd), cos(hd), 0};
+  if ((st = opt_vec(&wf, fn, "start", 3, cr->y_start)) != CF_OK) return st;
+  node *tn = get(fn, "tangent"), *pn = get(fn, "normal");
+  if ((st = opt_vec(&wf, fn, "tangent", 3, T)) != CF_OK) return st;
+  if ((st = opt_vec(&wf, fn, "normal", 3, P)) != CF_OK) return st;
+  if ((st = no_unknown(&wf, fn, "kappa, tau, start, tangent, normal")) != CF_OK) return st;
+  double nT = sqrt(T[0] * T[0] + T[1] * T[1] + T[2] * T[2]);
+  double nP = sqrt(P[0] * P[0] + P[1] * P[1] + P[2] * P[2]);
+  double dot = T[0] * P[0] + T[1] * P[1] + T[2] * P[2];
+  if (!(nT > 0) || !(nP > 0) || fabs(dot) > 1e-9 * nT * nP)
+    return fail(c, pn ? pn : (tn ? tn : fn), wf.path, CF_EINVAL, "the initial frame (tangent, normal) is "
+                "not orthogonal or has a zero vector; expected two orthogonal nonzero vectors");
+  for (int i = 0; i < 3; i++) {
+    cr->frame_T[i] = T[i] / nT;
+    cr->frame_p[i] = P[i] / nP;
+  }
+  if ((st = no_unknown(&wc, cn, "s, reference, folded")) != CF_OK) return st;
+
+  node *tl;
+  if ((st = req(&w, root, "tiles", &tl)) != CF_OK) return st;
+  where wt;
+  sub(&w, "tiles", &wt);
+  if ((st = need_map(&wt, tl)) != CF_OK) return st;
+  const char *names[2] = {"left", "right"};
+  for (int i = 0; i < 2; i++) {
+    node *tn2;
+    if ((st = req(&wt, tl, names[i], &tn2)) != CF_OK) return st;
+    where wi;
+    sub(&wt, names[i], &wi);
+    if ((st = tile(&wi, tn2, &p->tile[i], h)) != CF_OK) return st;
+  }
+  if ((st = no_unknown(&wt, tl, "left, right")) != CF_OK) return st;
+
+  node *bn = get(root, "branch");
+  if (bn) {
+    where wb;
+    sub(&w, "branch", &wb);
+    if (bn->kind != N_SCALAR || (strcmp(bn->text, "A") && strcmp(bn->text, "B")))
+      return fail(c, bn, wb.path, CF_EINVAL, "branch \"%s\"; expected A or B",
+                  bn->kind == N_SCALAR ? bn->text : "(not a value)");
+    p->branch = bn->text[0] == 'A' ? CF_BRANCH_A : CF_BRANCH_B;
+  }
+  if ((st = opt_number(&w, root, "t", &p->t, -1e300, 1e300, 0)) != CF_OK) return st;
+
+  node *qn = get(root, "quadrature");
+  if (qn) {
+    where wq;
+    sub(&w, "quadrature", &wq);
+    if ((st = need_map(&wq, qn)) != CF_OK) return st;
+    node *mn = get(qn, "method");
+    if (mn) {
+      if (mn->kind != N_SCALAR || (strcmp(mn->text, "gauss") && strcmp(mn->text, "adaptive")))
+        return fail(c, mn, wq.path, CF_EINVAL, "quadrature method \"%s\"; expected gauss or adaptive",
+                    mn->kind == N_SCALAR ? mn->text : "(not a value)");
+      p->quad.method = strcmp(mn->text, "gauss") == 0 ? CF_QUAD_GAUSS : CF_QUAD_ADAPTIVE;
+    }
+    double nodes = p->quad.nodes, mp = p->quad.max_panels, ks = p->quad.kink_samples;
+    if ((st = opt_number(&wq, qn, "nodes", &nodes, 2, 64, 0)) != CF_OK) return st;
+    if ((st = opt_number(&wq, qn, "rtol", &p->quad.rtol, 0, 1, 1)) != CF_OK) return st;
+    if ((st = opt_number(&wq, qn, "atol", &p->quad.atol, 0, INFINITY, 1)) != CF_OK) return st;
+    if ((st = opt_number(&wq, qn, "max_panels", &mp, 1, 1e6, 0)) != CF_OK) return st;
+    if ((st = opt_number(&wq, qn, "kink_samples", &ks, 2, 256, 0)) != CF_OK) return st;
+    p->quad.nodes = (int)nodes;
+    p->quad.max_panels = (int)mp;
+    p->quad.kink_samples = (int)ks;
+    if ((st = no_unknown(&wq, qn, "method, nodes, rtol, atol, max_panels, kink_samples")) != CF_OK) return st;
+  }
+  node *frn = get(root, "frame");
+  if (frn) {
+    where wq;
+    sub(&w, "frame", &wq);
+    if ((st = need_map(&wq, frn)) != CF_OK) return st;
+    node *mn = get(frn, "method");
+    if (mn) {
+      const char *ms[4] = {"auto", "helix", "cvodes", "magnus"};
+      int found = -1;
+      for (int i = 0; i < 4; i++)
+        if (mn->kind == N_SCALAR && strcmp(mn->text, ms[i]) == 0) found = i;
+      if (found < 0)
+        return fail(c, mn, wq.path, CF_EINVAL, "frame method \"%s\"; expected auto, helix, cvodes or magnus",
+                    mn->kind == N_SCALAR ? mn->text : "(not a value)");
+      p->frame.method = (cf_frame_method)found;
+    }
+    double ms = (double)p->frame.max_steps;
+    if ((st = opt_number(&wq, frn, "rtol", &p->frame.rtol, 0, 1, 1)) != CF_OK) return st;
+    if ((st = opt_number(&wq, frn, "atol", &p->frame.atol, 0, INFINITY, 1)) != CF_OK) return st;
+    if ((st = opt_number(&wq, frn, "max_steps", &ms, 1, 1e9, 0)) != CF_OK) return st;
+    if ((st = opt_number(&wq, frn, "step", &p->frame.magnus_h, 0, INFINITY, 1)) != CF_OK) return st;
+    p->frame.max_steps = (long)ms;
+    if ((st = no_unknown(&wq, frn, "method, rtol, atol, max_steps, step")) != CF_OK) return st;
+    if (p->frame.method == CF_FRAME_HELIX &&
+        !(cf_field_is_const_in_s(cr->kappa) && cf_field_is_const_in_s(cr->tau)))
+      return fail(c, mn, wq.path, CF_EINVAL, "frame method helix needs constant kappa and tau; "
+                  "expected auto, cvodes or magnus for this crease");
+  }
+  return no_unknown(&w, root, "material, crease, tiles, branch, t, quadrature, frame");
+}
+
+cf_status cf_problem_parse(const char *text, size_t len, const char *name, const char *const *sets,
+                           size_t nsets, cf_problem *p, cf_diag *d)
+{
+  if (d) memset(d, 0, sizeof *d);
+  cf_problem_init(p);
+  ctx c = {d, name ? name : "(input)", 0};
+  cf_status st = CF_OK;
+  node *root = parse_yaml(&c, text, len, &st);
+  if (!root) return st;
+  for (size_t i = 0; i < nsets && st == CF_OK; i++) st = apply_set(&c, root, sets[i]);
+  if (st == CF_OK) st = build(&c, root, p);
+  node_free(root);
+  if (st != CF_OK) cf_problem_clear(p);
+  return st;
+}
+
+cf_status cf_problem_load(const char *path, const char *const *sets, size_t nsets, cf_problem *p,
+                          cf_diag *d)
+{
+  if (d) memset(d, 0, sizeof *d);
+  cf_problem_init(p);
+  FILE *f = fopen(path, "rb");
+  if (!f) {
+    if (d) {
+      snprintf(d->file, sizeof d->file, "%s", path);
+      snprintf(d->msg, sizeof d->msg, "cannot open: %s; expected a readable YAML problem file",
+               strerror(errno));
+    }
+    return CF_EIO;
+  }
+  size_t cap = 4096, len = 0;
+  char *buf = malloc(cap);
+  while (buf) {
+    size_t r = fread(buf + len, 1, cap - len, f);
+    len += r;
+    if (r == 0) break;
+    if (len == cap) {
+      if (cap > (64u << 20)) break; /* 64 MiB: not a problem file */
+      char *nb = realloc(buf, cap * 2);
+      if (!nb) {
+        free(buf);
+        buf = NULL;
+        break;
+      }
+      buf = nb;
+      cap *= 2;
+    }
+  }
+  int rerr = ferror(f);
+  fclose(f);
+  if (!buf) return CF_ENOMEM;
+  if (rerr || len >= (64u << 20)) {
+    free(buf);
+    if (d) {
+      snprintf(d->file, sizeof d->file, "%s", path);
+      snprintf(d->msg, sizeof d->msg, "cannot read the file (error or larger than 64 MiB)");
+    }
+    return CF_EIO;
+  }
+  cf_status st = cf_problem_parse(buf, len, path, sets, nsets, p, d);
+  free(buf);
+  return st;
+}
