@@ -93,7 +93,11 @@ static cf_status ruling_at(cf_plan *pl, cf_side side, double s, double t, cf_cre
   e[0] = ca * ct + sa * sn;
   e[1] = ca * sn - sa * ct;
   double w[2] = {d * e[0], d * e[1]};
-  return cf_boundary_hit(&p->tile[side].boundary, x0, w, vt, piece);
+  st = cf_boundary_hit(&p->tile[side].boundary, x0, w, vt, piece);
+  /* a ruling that meets the envelope of the rulings (a + d b v = 0 at v > 0) before any
+   * boundary: the rulings cross inside the tile, which is the cause to report */
+  if (st == CF_EMISS && r->b != 0.0 && -r->a / (d * r->b) > 0) st = CF_ECROSS;
+  return st;
 }
 
 static cf_status integrand(cf_plan *pl, cf_side side, double s, double t, double *f, double *vt,

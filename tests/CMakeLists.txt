@@ -1,0 +1,15 @@
+# One test program per module; every test runs through run.sh (valgrind when CF_VALGRIND).
+function(cf_test name)
+  cmake_parse_arguments(T "SLOW" "" "" ${ARGN})
+  add_executable(${name} ${name}.c)
+  target_link_libraries(${name} PRIVATE curvefold)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  add_test(NAME ${name} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run.sh $<TARGET_FILE:${name}>)
+  if(T_SLOW)
+    set_tests_properties(${name} PROPERTIES LABELS slow)
+  else()
+    set_tests_properties(${name} PROPERTIES LABELS fast)
+  endif()
+endfunction()
+
+cf_test(test_annulus)

@@ -1,0 +1,76 @@
+# curvefold: the two commands of the README, and the set-up they share.
+#   make demo   install what is missing, build, run the main job on problems/annulus.yaml
+#   make check  install what is missing, build, run the whole test suite (ctest)
+# Other targets: setup build bench check-sanitize check-valgrind fuzz clean
+
+PACKAGES := cmake make pkg-config gcc libc6-dev libgsl-dev libsundials-dev libmatheval-dev \
+            libyaml-dev libnlopt-dev gnuplot-nox valgrind clang libclang-rt-14-dev
+BUILD    ?= build
+JOBS     ?= 2
+OUT      ?= out
+
+.PHONY: all setup build demo check bench check-sanitize check-valgrind fuzz clean
+
+all: build
+
+setup:
+	@missing=""; for p in $(PACKAGES); do \
+	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q "install ok installed" || missing="$$missing $$p"; \
+	done; \
+	if [ -n "$$missing" ]; then \
+	  if [ "$$(id -u)" -eq 0 ]; then \
+	    echo "setup: installing$$missing"; \
+	    apt-get update -q && DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends $$missing; \
+	  else \
+	    echo "setup: missing packages; run as root:"; \
+	    echo "  apt-get update && apt-get install -y --no-install-recommends$$missing"; exit 1; \
+	  fi; \
+	fi
+
+$(BUILD)/CMakeCache.txt:
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCF_WERROR=ON
+
+build: setup $(BUILD)/CMakeCache.txt
+	cmake --build $(BUILD) -j$(JOBS)
+
+demo: build
+	@mkdir -p $(OUT)
+	@echo "== energy of the paper's annulus (problems/annulus.yaml, t = 1: kappa = 2, tau = 0)"
+	$(BUILD)/curvefold energy problems/annulus.yaml
+	@echo "== the same state with torsion (tau = 0.5)"
+	$(BUILD)/curvefold energy problems/annulus.yaml --set crease.folded.tau=0.5
+	@echo "== a crease whose curvature and torsion vary along s (problems/wavy.yaml)"
+	$(BUILD)/curvefold energy problems/wavy.yaml
+	@echo "== folded shape -> $(OUT)/annulus (ParaView: folded.vtp, Blender: folded.obj, FOLD: shape.fold)"
+	$(BUILD)/curvefold shape problems/annulus.yaml --set crease.folded.tau=0.5 --out $(OUT)/annulus
+	$(BUILD)/curvefold shape problems/wavy.yaml --out $(OUT)/wavy
+
+check: build
+	cd $(BUILD) && ctest --no-tests=error --output-on-failure -j$(JOBS)
+
+bench: build
+	$(BUILD)/bench/bench_energy
+
+# ASan + UBSan build of everything, all tests
+check-sanitize: setup
+	cmake -S . -B $(BUILD)-asan -DCMAKE_BUILD_TYPE=Debug -DCF_SANITIZE=ON -DCF_WERROR=ON
+	cmake --build $(BUILD)-asan -j$(JOBS)
+	cd $(BUILD)-asan && ASAN_OPTIONS=detect_leaks=1 ctest --no-tests=error --output-on-failure -j$(JOBS)
+
+# the fast tests under valgrind: any error or leak fails
+check-valgrind: build
+	cd $(BUILD) && CF_VALGRIND=1 ctest --no-tests=error --output-on-failure -L fast -j$(JOBS)
+
+# libFuzzer on the problem-file reader and the expression reader, FUZZ_SECONDS each
+FUZZ_SECONDS ?= 60
+fuzz: setup
+	CC=clang cmake -S . -B $(BUILD)-fuzz -DCMAKE_BUILD_TYPE=Debug -DCF_FUZZ=ON
+	cmake --build $(BUILD)-fuzz -j$(JOBS) --target fuzz_problem fuzz_expr
+	@mkdir -p $(BUILD)-fuzz/corpus-problem $(BUILD)-fuzz/corpus-expr
+	$(BUILD)-fuzz/tests/fuzz_problem -max_total_time=$(FUZZ_SECONDS) -timeout=10 -rss_limit_mb=2048 \
+	  $(BUILD)-fuzz/corpus-problem tests/fuzz/seeds-problem
+	$(BUILD)-fuzz/tests/fuzz_expr -max_total_time=$(FUZZ_SECONDS) -timeout=10 -rss_limit_mb=2048 \
+	  $(BUILD)-fuzz/corpus-expr tests/fuzz/seeds-expr
+
+clean:
+	rm -rf $(BUILD) $(BUILD)-asan $(BUILD)-fuzz $(OUT)
