@@ -13,3 +13,4 @@ function(cf_test name)
 endfunction()
 
 cf_test(test_annulus)
+cf_test(test_surface)
