@@ -14,3 +14,4 @@ endfunction()
 
 cf_test(test_annulus)
 cf_test(test_surface)
+cf_test(test_frames)
