@@ -98,10 +98,13 @@ typedef struct {
   double tau, dtau;
   double kappa0, dkappa0;
   double gamma, dgamma, ddgamma; /* gamma = asin(kappa0/kappa) and its s-derivatives */
+  double cg, sg;                 /* cos(gamma) >= 0 and sin(gamma), accurate near the flat state */
 } cf_crease_point;
 
-/* Fills p; CF_EKAPPA when |kappa0| > |kappa|, CF_EFLAT when cos(gamma) underflows the
- * tolerance CF_FLAT_TOL, CF_EINFLECT when kappa = 0. */
+/* Fills p; CF_EKAPPA when |kappa0| > |kappa| (1 + CF_FLAT_TOL), CF_EFLAT when
+ * |kappa| - |kappa0| <= CF_FLAT_TOL |kappa| (cos(gamma) <= 1.4e-6: the two tiles coincide to
+ * that angle and the rulings are undefined), CF_EINFLECT when kappa = 0, CF_ENONFINITE when a
+ * field is not finite. */
 #define CF_FLAT_TOL 1e-12
 cf_status cf_crease_eval(const cf_crease *c, double s, double t, cf_crease_point *p);
 void cf_crease_clear(cf_crease *c); /* frees the fields */

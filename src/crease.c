@@ -31,6 +31,8 @@ cf_status cf_crease_eval(const cf_crease *c, double s, double t, cf_crease_point
     double cg = cos(g[0]), sg = sin(g[0]);
     if (cg < CF_FLAT_TOL) return CF_EFLAT;
     p->gamma = g[0];
+    p->cg = cg;
+    p->sg = sg;
     p->dgamma = g[1];
     p->ddgamma = g[2];
     p->kappa0 = k[0] * sg;
@@ -49,9 +51,13 @@ cf_status cf_crease_eval(const cf_crease *c, double s, double t, cf_crease_point
   double du = (k0[1] * k[0] - k0[0] * k[1]) / (k[0] * k[0]);
   double ddu = k0[2] / k[0] - 2 * k0[1] * k[1] / (k[0] * k[0]) - k0[0] * k[2] / (k[0] * k[0]) +
                2 * k0[0] * k[1] * k[1] / (k[0] * k[0] * k[0]);
-  /* (1-u)(1+u) rather than 1-u^2: no cancellation near the flat state u -> +-1 */
-  double cg = sqrt((1 - u) * (1 + u));
-  p->gamma = atan2(u, cg);
+  /* cos(gamma) = sqrt((|k| - |k0|)(|k| + |k0|))/|k|: the difference is exact near the flat
+   * state (Sterbenz), whereas 1 - u with u = k0/k already carries the rounding of u */
+  double root = sqrt((ak - ak0) * (ak + ak0));
+  double cg = root / ak;
+  p->cg = cg;
+  p->sg = u;
+  p->gamma = atan2(k[0] > 0 ? k0[0] : -k0[0], root);
   p->dgamma = du / cg;
   p->ddgamma = (ddu + u * p->dgamma * p->dgamma) / cg;
   return CF_OK;
@@ -69,7 +75,7 @@ void cf_crease_clear(cf_crease *c)
 void cf_ruling_eval(const cf_crease_point *p, int surface, cf_ruling *r)
 {
   double sig = p->kappa > 0 ? 1.0 : -1.0;
-  double cg = cos(p->gamma), sg = sin(p->gamma);
+  double cg = p->cg, sg = p->sg;
   double dcgk = p->dkappa * cg - p->kappa * sg * p->dgamma; /* (kappa cos g)' */
   double X, Y, dX, dY, w;
   if (surface == 1) {

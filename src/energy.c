@@ -491,7 +491,7 @@ cf_status cf_plan_tile_point(cf_plan *pl, cf_side side, double s, double t, doub
   out->lambda2 = r.nprime2 / (J * J);
   if (fr) {
     int surface = cf_side_surface(pl->p->branch, side);
-    double cg = cos(cp.gamma), sg = sin(cp.gamma), ca = cos(r.alpha), sa = sin(r.alpha);
+    double cg = cp.cg, sg = cp.sg, ca = cos(r.alpha), sa = sin(r.alpha);
     double sgn = surface == 1 ? 1.0 : -1.0;
     for (int i = 0; i < 3; i++) {
       double n = sgn * cg * fr->p[i] + sg * fr->b[i];
