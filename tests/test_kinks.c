@@ -1,0 +1,97 @@
+/* Boundaries whose ruling length switches between pieces (a kink in the integrand), and the
+ * piece kinds: polyline (closed form by area), parametric curve (against the circle's
+ * closed form), circle + line (against an independent Simpson integration split at the
+ * analytic switch points). */
+#include "check.h"
+#include "curvefold.h"
+
+#include <string.h>
+
+static cf_status energy(const char *text, const char *const *sets, size_t n, cf_energy *e)
+{
+  cf_problem p;
+  cf_diag d;
+  memset(e, 0, sizeof *e);
+  cf_status st = cf_problem_parse(text, strlen(text), "kinks", sets, n, &p, &d);
+  if (st != CF_OK) {
+    printf("parse: %s:%d:%d %s\n", d.file, d.line, d.col, d.msg);
+    return st;
+  }
+  cf_plan *plan;
+  st = cf_plan_alloc(&p, &plan);
+  if (st == CF_OK) {
+    st = cf_plan_energy(plan, 0, e);
+    cf_plan_free(plan);
+  }
+  cf_problem_clear(&p);
+  return st;
+}
+
+static const char *straight =
+    "crease:\n"
+    "  s: [0, 2]\n"
+    "  reference: {kappa0: 0, start: [0, 0], heading_deg: 0}\n"
+    "  folded: {kappa: 1.5, tau: 0}\n"
+    "tiles:\n"
+    "  left:  {boundary: {polyline: {points: [[-1, 1.5], [1, 1], [3, 2]]}}}\n"
+    "  right: {boundary: {constant: {length: 0.5}}}\n";
+
+static const char *annulus =
+    "crease:\n"
+    "  s: [0, 1.5707963267948966]\n"
+    "  reference: {kappa0: 1, start: [1, 0], heading_deg: 90}\n"
+    "  folded: {kappa: 2, tau: 0}\n"
+    "tiles:\n"
+    "  left:  {boundary: {circle: {center: [0, 0], radius: 0.5}}}\n"
+    "  right: {boundary: {circle: {center: [0, 0], radius: 1.5}}}\n";
+
+static double f_line(double s) { return log(fmin(1.5, 1.6 / (cos(s) + sin(s)))); }
+
+static double simpson(double a, double b, int n)
+{
+  double h = (b - a) / n, sum = f_line(a) + f_line(b);
+  for (int i = 1; i < n; i++) sum += (i % 2 ? 4 : 2) * f_line(a + i * h);
+  return sum * h / 3;
+}
+
+int main(void)
+{
+  cf_energy e;
+  const char *methods[2] = {"quadrature.method=gauss", "quadrature.method=adaptive"};
+  for (int m = 0; m < 2; m++) {
+    /* perpendicular rulings (gamma = 0, tau = 0), b = 0: E = (Em h^3/24) kappa^2 int vt ds, and
+     * int vt ds = 2.375 is the area under the polyline, with a kink at s = 1 */
+    const char *sets[1] = {methods[m]};
+    cf_status st = energy(straight, sets, 1, &e);
+    check_int(st, CF_OK, "the polyline tile folds");
+    check_rel(e.tile[0].energy, 2.25 * 2.375 / 24, 1e-13, "polyline boundary: energy = kappa^2 area/24");
+    check_rel(e.tile[1].energy, 2.25 * 0.5 * 2 / 24, 1e-13, "constant ruling length: energy = kappa^2 vt len/24");
+    check_int((long)e.tile[0].nkinks, 1, "one switch between polyline segments is found");
+  }
+
+  /* a parametric curve that is the inner circle: the closed form of the annulus */
+  {
+    const char *sets[1] = {"tiles.left.boundary={curve: {x: \"0.5*cos(u)\", y: \"0.5*sin(u)\", u: [-0.5, 2.2]}}"};
+    cf_status st = energy(annulus, sets, 1, &e);
+    check_int(st, CF_OK, "the curve boundary folds");
+    double K = 3, c = 1.5707963267948966 / 24;
+    check_rel(e.tile[0].energy, c * K / 2 * log(3 / (0.25 * K)), 1e-12,
+              "a parametric-curve boundary equal to the circle gives the circle's energy");
+  }
+
+  /* circle + line: the outer tile is cut by x + y = 1.6; radial rulings (tau = 0) switch at
+   * sin(s + pi/4) = 1.6/(1.5 sqrt 2); E = (kappa^2 - 1)/24 int log(r_hit) ds */
+  for (int m = 0; m < 2; m++) {
+    const char *sets[2] = {"tiles.right.boundary=[{circle: {center: [0, 0], radius: 1.5}}, "
+                           "{line: {point: [0.8, 0.8], direction: [1, -1]}}]",
+                           methods[m]};
+    cf_status st = energy(annulus, sets, 2, &e);
+    check_int(st, CF_OK, "the circle + line tile folds");
+    double s1 = asin(1.6 / (1.5 * sqrt(2.0))) - 0.78539816339744831, s2 = 1.5707963267948966 - s1;
+    double I = simpson(0, s1, 20000) + simpson(s1, s2, 20000) + simpson(s2, 1.5707963267948966, 20000);
+    check_rel(e.tile[1].energy, 3.0 / 24 * I, 1e-12,
+              "circle + line boundary matches Simpson split at the analytic switch points");
+    check_int((long)e.tile[1].nkinks, 2, "both switches between the circle and the line are found");
+  }
+  return check_summary();
+}
