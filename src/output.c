@@ -8,6 +8,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 void cf_mesh_clear(cf_mesh *m)
@@ -177,6 +178,10 @@ cf_status cf_write_atomic(const char *path, const char *data, size_t len)
     free(tmp);
     return CF_EIO;
   }
+  /* mkstemp creates 0600; outputs are ordinary files (0644 before the umask) */
+  mode_t um = umask(0);
+  umask(um);
+  fchmod(fd, 0666 & ~um);
   FILE *f = fdopen(fd, "wb");
   int ok = f != NULL;
   if (ok) ok = fwrite(data, 1, len, f) == len;

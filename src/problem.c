@@ -217,8 +217,14 @@ static cf_status apply_set(ctx *c, node *root, const char *set)
   node *val = parse_yaml(&vc, eq + 1, strlen(eq + 1), &st);
   if (!val) {
     if (st == CF_EINVAL && c->d) {
-      snprintf(c->d->file, sizeof c->d->file, "--set");
-      snprintf(c->d->key, sizeof c->d->key, "%s", path);
+      char why[200];
+      size_t wl = strlen(c->d->msg) < sizeof why - 1 ? strlen(c->d->msg) : sizeof why - 1;
+      memcpy(why, c->d->msg, wl);
+      why[wl] = 0;
+      char *semi = strstr(why, "; expected");
+      if (semi) *semi = 0;
+      fail(c, &cli, path, CF_EINVAL, "malformed value \"%.80s\" for %s (%s); expected a number, "
+           "a string, or a YAML flow list [..] or mapping {..}", eq + 1, path, why);
     }
     return st;
   }

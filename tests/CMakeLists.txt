@@ -17,3 +17,6 @@ cf_test(test_surface)
 cf_test(test_frames)
 cf_test(test_props)
 cf_test(test_kinks)
+add_test(NAME test_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh $<TARGET_FILE:curvefold_cli>
+         ${PROJECT_SOURCE_DIR}/problems)
+set_tests_properties(test_cli PROPERTIES LABELS fast)

@@ -144,7 +144,13 @@ static int report_energy_failure(const char *file, const cf_energy *e)
     return EXIT_DOMAIN;
   }
   if (st == CF_EINVAL) {
-    fprintf(stderr, "%s: invalid value in the %s tile at s=%.17g (for example a thickness <= 0)\n",
+    fprintf(stderr, "%s: invalid value in the %s tile at s=%.17g: the thickness profile is <= 0; "
+            "expected h(s) > 0\n", file, cf_side_name(e->fail_side), e->fail_s);
+    return EXIT_USAGE;
+  }
+  if (st == CF_ENONFINITE) {
+    fprintf(stderr, "%s: a field of the problem is not finite (NaN or inf) in the %s tile at "
+            "s=%.17g; expected expressions that are finite on the crease\n",
             file, cf_side_name(e->fail_side), e->fail_s);
     return EXIT_USAGE;
   }
@@ -180,6 +186,33 @@ static int cmd_energy(const args *a, cf_problem *p, cf_plan *plan)
   return EXIT_OK;
 }
 
+/* mkdir -p: every missing parent of the output folder */
+static int mkdir_p(const char *path)
+{
+  char buf[4096];
+  size_t n = strlen(path);
+  if (n == 0 || n >= sizeof buf) {
+    errno = ENAMETOOLONG;
+    return -1;
+  }
+  memcpy(buf, path, n + 1);
+  for (size_t i = 1; i <= n; i++) {
+    if (buf[i] == '/' || buf[i] == 0) {
+      char c = buf[i];
+      buf[i] = 0;
+      if (mkdir(buf, 0777) != 0 && errno != EEXIST) return -1;
+      buf[i] = c;
+    }
+  }
+  struct stat st;
+  if (stat(path, &st) != 0) return -1;
+  if (!S_ISDIR(st.st_mode)) {
+    errno = ENOTDIR;
+    return -1;
+  }
+  return 0;
+}
+
 static int cmd_shape(const args *a, cf_problem *p, cf_plan *plan)
 {
   if (!a->out) return usage_error(usage_shape, "shape needs --out DIR%s", "");
@@ -188,8 +221,8 @@ static int cmd_shape(const args *a, cf_problem *p, cf_plan *plan)
   cf_energy e;
   cf_plan_energy(plan, t, &e);
   if (e.status != CF_OK) return report_energy_failure(a->file, &e);
-  if (mkdir(a->out, 0777) != 0 && errno != EEXIST) {
-    fprintf(stderr, "curvefold: cannot create %s: %s\n", a->out, strerror(errno));
+  if (mkdir_p(a->out) != 0) {
+    fprintf(stderr, "curvefold: cannot create the folder %s: %s\n", a->out, strerror(errno));
     return EXIT_USAGE;
   }
   cf_mesh m;

@@ -1,0 +1,109 @@
+#!/bin/bash
+# The curvefold CLI end to end: outputs, every failure with its exit code and message, and
+# that a failing command leaves earlier outputs untouched.
+# usage: test_cli.sh CURVEFOLD PROBLEMS_DIR
+set -u
+CF=$1
+PROBLEMS=$2
+RUN=${CF_RUN:-}
+PY=/usr/bin/python3
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+pass=0
+fail=0
+
+# expect CODE PATTERN DESCRIPTION -- ARGS...: exit code and a message (stdout+stderr) matching PATTERN
+expect() {
+  local code=$1 pat=$2 what=$3
+  shift 4
+  local out rc
+  out=$($RUN "$CF" "$@" 2>&1)
+  rc=$?
+  if [ "$rc" -eq "$code" ] && printf '%s' "$out" | grep -qE -- "$pat"; then
+    pass=$((pass + 1))
+  else
+    fail=$((fail + 1))
+    printf 'FAIL: %s (exit %s, want %s; output: %s)\n' "$what" "$rc" "$code" "$out"
+  fi
+}
+ok() { if eval "$1"; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL: $2"; fi; }
+
+A=$PROBLEMS/annulus.yaml
+expect 0 'total: 0\.215712018451450' "energy of the annulus prints the closed-form total" -- energy "$A"
+expect 0 '"feasible":true' "energy --json prints one object" -- energy "$A" --json
+out=$($RUN "$CF" energy "$A" --json)
+ok "printf '%s' '$out' | $PY -c 'import json,sys; d=json.load(sys.stdin); assert [t[\"side\"] for t in d[\"tiles\"]]==[\"left\",\"right\"]; assert d[\"tiles\"][0][\"surface\"]==1; assert abs(d[\"total\"]-0.2157120184514502)<1e-14; assert d[\"tiles\"][0][\"abserr\"]>=0'" \
+  "the JSON has tiles with side, surface, energy, abserr, and the total"
+expect 0 'total: ' "--set overrides a value" -- energy "$A" --set crease.folded.tau=0.5 --set tiles.left.boundary.circle.radius=0.6
+expect 0 't = 0.5' "--t sets the folding time" -- energy "$A" --t 0.5
+for f in "$PROBLEMS"/*.yaml; do expect 0 'valid problem' "check accepts $(basename "$f")" -- check "$f"; done
+expect 0 'usage: curvefold energy' "energy --help" -- energy --help
+expect 0 'usage: curvefold shape' "shape --help" -- shape --help
+expect 0 'usage: curvefold check' "check --help" -- check --help
+expect 0 'commands:' "--help" -- --help
+
+# shapes: four files, each well formed
+expect 0 'wrote .*shape.fold' "shape writes its files" -- shape "$A" --set crease.folded.tau=0.4 --out "$T/shape" --ns 16 --nv 4
+ok "[ -s $T/shape/flat.vtp ] && [ -s $T/shape/folded.vtp ] && [ -s $T/shape/folded.obj ] && [ -s $T/shape/shape.fold ]" "all four shape files exist"
+ok "$PY -c 'import xml.etree.ElementTree as E; r=E.parse(\"$T/shape/folded.vtp\").getroot(); p=r.find(\"PolyData/Piece\"); assert p.get(\"NumberOfPoints\")==\"$(( 17 * 9 ))\"; names=[a.get(\"Name\") for a in p.iter(\"DataArray\")]; assert {\"reference\",\"normal\",\"curvature\",\"energy_density\"} <= set(names)'" \
+  "folded.vtp is VTK PolyData with reference, normal, curvature and energy density"
+ok "$PY -c 'import json; d=json.load(open(\"$T/shape/shape.fold\")); a=d[\"edges_assignment\"]; assert a.count(\"V\")+a.count(\"M\")==16; assert \"B\" in a; assert len(d[\"vertices_coords\"][0])==3; assert len(d[\"file_frames\"][0][\"vertices_coords\"][0])==2; assert max(max(f) for f in d[\"faces_vertices\"]) < len(d[\"vertices_coords\"])'" \
+  "shape.fold has the crease as M/V edges, a 3-D folded frame and a 2-D crease pattern"
+ok "[ \$(grep -c '^v ' $T/shape/folded.obj) -eq $(( 17 * 9 )) ] && [ \$(grep -c '^f ' $T/shape/folded.obj) -eq $(( 2 * 2 * 16 * 4 )) ]" "folded.obj has every vertex and triangle"
+ok "[ -z \"\$(ls $T/shape | grep tmp)\" ]" "no temporary files are left"
+sum1=$(cat "$T"/shape/* | md5sum)
+expect 3 'flat state' "a failing shape reports the failure" -- shape "$A" --t 0 --out "$T/shape"
+ok "[ \"\$(cat $T/shape/* | md5sum)\" = \"$sum1\" ]" "a failing shape leaves the earlier outputs untouched"
+
+# states that are not isometric folds: exit 3, with the cause and where
+expect 3 '\|kappa0\| >= \|kappa\|.*left tile at s=' "kappa < kappa0 cannot fold" -- energy "$A" --set crease.folded.kappa=0.5
+expect 3 'rulings cross inside the tile.*left tile at s=' "rulings crossing is reported with its tile and s" -- energy "$A" --set crease.folded.kappa=1.2 --set crease.folded.tau=1
+expect 3 'flat state' "the flat state is reported" -- energy "$A" --t 0
+expect 3 'does not reach the tile boundary.*right tile at s=' "a ruling that misses its boundary is reported" -- energy "$A" --set tiles.right.boundary.circle.radius=0.8
+expect 3 'kappa = 0.*s=0.5' "an inflection without matching zeros is reported" -- energy "$A" --set 'crease.folded.kappa=s - 0.5' --set crease.s=[0.5,1] --set crease.reference.kappa0=0.1
+
+# invalid input: exit 2, FILE:LINE:COL or the key path, what is wrong and what was expected
+w() { printf '%s\n' "$2" > "$T/$1"; }
+base='material: {modulus: 1.0, thickness: 1.0}
+crease:
+  s: [0, 1.5707963267948966]
+  reference: {kappa0: 1, start: [1, 0], heading_deg: 90}
+  folded: {kappa: "KAPPA", tau: "0"}
+tiles:
+  left:  {boundary: {circle: {center: [0, 0], radius: RADIUS}}}
+  right: {boundary: {circle: {center: [0, 0], radius: 1.5}}}
+branch: A'
+mk() { local s=${base/KAPPA/$2}; s=${s/RADIUS/$3}; w "$1" "$s"; }
+mk bad_expr.yaml '1 + * t' 0.5
+expect 2 'bad_expr.yaml:5:[0-9]+: bad expression at "crease.folded.kappa".*expected' "a bad expression gives its line, column and key" -- energy "$T/bad_expr.yaml"
+mk bad_var.yaml '1 + x' 0.5
+expect 2 'bad_var.yaml:5:[0-9]+: .*unknown variable "x"' "an unknown variable in an expression is named" -- energy "$T/bad_var.yaml"
+mk bad_type.yaml '2' '[1, 2]'
+expect 2 'bad_type.yaml:7:[0-9]+: wrong type at "tiles.left.boundary.circle.radius".*expected a number' "a wrong type gives its line and key" -- energy "$T/bad_type.yaml"
+mk bad_range.yaml '2' '-1'
+expect 2 'bad_range.yaml:7:[0-9]+: .*radius = -1 is out of range; expected > 0' "an out-of-range value is reported" -- energy "$T/bad_range.yaml"
+mk bad_nan.yaml '2' '.nan'
+expect 2 'bad_nan.yaml:7:[0-9]+: .*not finite' "NaN in the input is rejected" -- energy "$T/bad_nan.yaml"
+mk bad_nonfinite.yaml 'sqrt(-1 - s)' 0.5
+expect 2 'not finite .*s=' "an expression that evaluates to NaN is reported with s" -- energy "$T/bad_nonfinite.yaml"
+w bad_yaml.yaml 'crease: [1, 2
+tiles: {'
+expect 2 'bad_yaml.yaml:[0-9]+:[0-9]+: malformed YAML' "malformed YAML gives a position" -- energy "$T/bad_yaml.yaml"
+mk bad_key.yaml '2' '0.5'
+printf 'colour: red\n' >> "$T/bad_key.yaml"
+expect 2 'bad_key.yaml:10:[0-9]+: unknown key "colour"' "an unknown key is reported with its line" -- energy "$T/bad_key.yaml"
+mk missing.yaml '2' '0.5'
+grep -v '^branch' "$T/missing.yaml" | grep -v right > "$T/missing2.yaml"
+expect 2 'missing key "right" in "tiles"' "a missing key is named" -- energy "$T/missing2.yaml"
+expect 2 '^--set: unknown key "kapa" in "crease.folded"' "an override of an unknown key is rejected" -- energy "$A" --set crease.folded.kapa=2
+expect 2 'branch "C"; expected A or B' "a bad branch is rejected" -- energy "$A" --set branch=C
+expect 2 'arc-length interval.*expected s1 < s2' "a reversed interval in the file is rejected" -- energy "$A" --set 'crease.s=[1, 0]'
+expect 2 'thickness profile is <= 0' "a thickness profile that reaches 0 is rejected" -- energy "$A" --set 'tiles.left.thickness=0.5 - s'
+expect 2 'cannot open' "a missing file is reported" -- energy "$T/nonexistent.yaml"
+expect 2 'unknown command' "an unknown command is rejected" -- fold "$A"
+expect 2 'unknown option "--bogus"' "an unknown option is rejected" -- energy "$A" --bogus
+expect 2 '--t needs a finite number' "a non-numeric --t is rejected" -- energy "$A" --t nan
+expect 2 'shape needs --out' "shape without --out is rejected" -- shape "$A"
+
+printf '%d passed, %d failed\n' "$pass" "$fail"
+[ "$fail" -eq 0 ]
