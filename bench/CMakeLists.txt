@@ -1,0 +1,2 @@
+add_executable(bench_energy bench_energy.c)
+target_link_libraries(bench_energy PRIVATE curvefold GSL::gsl)

@@ -54,7 +54,8 @@ int cf_status_is_domain(cf_status status);
 /* ---------------------------------------------------------------- fields */
 /* A scalar function f(s, t) with its first two s-derivatives: a number, an expression in
  * s and t (libmatheval, derivatives taken symbolically), or a table of samples in s
- * (cubic spline, natural ends). */
+ * (cubic spline, natural ends).  A field is used by one thread at a time (it caches):
+ * cf_field_clone gives another thread its own. */
 typedef struct cf_field cf_field;
 typedef enum { CF_FIELD_CONST, CF_FIELD_EXPR, CF_FIELD_TABLE } cf_field_kind;
 
@@ -72,6 +73,9 @@ void cf_field_free(cf_field *f);
 cf_field_kind cf_field_get_kind(const cf_field *f);
 /* Nonzero when the field does not depend on s (a number, or an expression without s). */
 int cf_field_is_const_in_s(const cf_field *f);
+/* The abscissae of a table (the knots, where the spline's third derivative jumps: the plan
+ * splits its quadrature there); 0 for other fields. */
+size_t cf_field_knots(const cf_field *f, const double **s);
 /* d[0] = f, d[1] = df/ds, d[2] = d2f/ds2 at (s, t).  `order` = 0, 1 or 2 says how many
  * derivatives are needed (the others are left untouched). */
 void cf_field_eval(const cf_field *f, double s, double t, int order, double d[3]);

@@ -23,13 +23,19 @@ struct cf_plan {
   gsl_integration_workspace *ws;
   int closed[2];      /* constant integrand */
   int multi[2];       /* more than one piece, or pieces whose hit can switch: find kinks */
-  double kinks[MAX_KINKS + 2];
+  double kinks[2][MAX_KINKS];
+  size_t nkinks[2];
+  /* interior table knots of the fields (per side: h differs), sorted: fixed breakpoints */
+  size_t nknots[2];
+  double *knots[2];
+  double *brk;        /* breakpoints of the integral: knots and kinks of both tiles merged */
   /* context of the current evaluation (the GSL callback has only a void pointer) */
   double t;
   cf_side side;
   cf_status st;
+  cf_side fail_side;
   double fail_s;
-  int evals;
+  int evals[2];
 };
 
 void cf_quad_opts_default(cf_quad_opts *o)
@@ -77,60 +83,96 @@ void cf_problem_clear(cf_problem *p)
 }
 
 /* ---------------------------------------------------------------- the integrand */
-static cf_status ruling_at(cf_plan *pl, cf_side side, double s, double t, cf_crease_point *cp,
-                           cf_ruling *r, double x0[2], double e[2], double *vt, size_t *piece)
+/* The geometry of one side's ruling at a crease point (T§2). */
+typedef struct {
+  cf_ruling r;
+  double e[2];  /* reference ruling e_sigma */
+  double d;     /* the tile lies along d e_sigma */
+  double vt;    /* ruling length */
+  size_t piece; /* boundary piece hit */
+} side_geom;
+
+static cf_status geom(const cf_plan *pl, cf_side side, const cf_crease_point *cp, const double x0[2],
+                      double th, side_geom *g)
 {
   const cf_problem *p = pl->p;
-  cf_status st = cf_crease_eval(&p->crease, s, t, cp);
-  if (st != CF_OK) return st;
-  int surface = cf_side_surface(p->branch, side);
-  double d = cf_side_direction(p->branch, side);
-  cf_ruling_eval(cp, surface, r);
-  double th;
-  cf_refcrease_eval(pl->ref, s, x0, &th);
-  double ct = cos(th), sn = sin(th), ca = cos(r->alpha), sa = sin(r->alpha);
+  g->d = cf_side_direction(p->branch, side);
+  cf_ruling_eval(cp, cf_side_surface(p->branch, side), &g->r);
+  double ct = cos(th), sn = sin(th), ca = cos(g->r.alpha), sa = sin(g->r.alpha);
   /* e = cos(a) x0' - sin(a) p0 with x0' = (cos th, sin th), p0 = (-sin th, cos th) */
-  e[0] = ca * ct + sa * sn;
-  e[1] = ca * sn - sa * ct;
-  double w[2] = {d * e[0], d * e[1]};
-  st = cf_boundary_hit(&p->tile[side].boundary, x0, w, vt, piece);
+  g->e[0] = ca * ct + sa * sn;
+  g->e[1] = ca * sn - sa * ct;
+  double w[2] = {g->d * g->e[0], g->d * g->e[1]};
+  cf_status st = cf_boundary_hit(&p->tile[side].boundary, x0, w, &g->vt, &g->piece);
   /* a ruling that meets the envelope of the rulings (a + d b v = 0 at v > 0) before any
    * boundary: the rulings cross inside the tile, which is the cause to report */
-  if (st == CF_EMISS && r->b != 0.0 && -r->a / (d * r->b) > 0) st = CF_ECROSS;
+  if (st == CF_EMISS && g->r.b != 0.0 && -g->r.a / (g->d * g->r.b) > 0) st = CF_ECROSS;
   return st;
 }
 
-static cf_status integrand(cf_plan *pl, cf_side side, double s, double t, double *f, double *vt,
-                           size_t *piece)
+/* h^3 |n'|^2 L (T§3) */
+static cf_status value(const cf_plan *pl, cf_side side, double s, const side_geom *g, double *f)
 {
-  cf_crease_point cp;
-  cf_ruling r;
-  double x0[2], e[2], v;
-  cf_status st = ruling_at(pl, side, s, t, &cp, &r, x0, e, &v, piece);
-  if (st != CF_OK) return st;
   double L;
-  st = cf_ruling_length_integral(r.a, r.b, cf_side_direction(pl->p->branch, side), 0.0, v, &L);
+  cf_status st = cf_ruling_length_integral(g->r.a, g->r.b, g->d, 0.0, g->vt, &L);
   if (st != CF_OK) return st;
   const cf_tile *tl = &pl->p->tile[side];
   double h = tl->thickness;
   if (tl->h) {
     double hd[3];
-    cf_field_eval(tl->h, s, t, 0, hd);
+    cf_field_eval(tl->h, s, pl->t, 0, hd);
     h = hd[0];
     if (!(h > 0)) return h <= 0 ? CF_EINVAL : CF_ENONFINITE;
   }
-  double val = h * h * h * r.nprime2 * L;
+  double val = h * h * h * g->r.nprime2 * L;
   if (!isfinite(val)) return CF_ENONFINITE;
   *f = val;
-  if (vt) *vt = v;
-  pl->evals++;
   return CF_OK;
 }
 
-cf_status cf_plan_integrand(cf_plan *plan, cf_side side, double s, double t, double *f,
-                            double *vt)
+/* The integrands of the sides in `mask` (bit 0 left, bit 1 right) at s: the crease
+ * kinematics and the reference crease are evaluated once for both tiles.  On failure the
+ * side and s are kept in the plan. */
+static cf_status eval_at(cf_plan *pl, unsigned mask, double s, double f[2], size_t piece[2])
 {
-  return integrand(plan, side, s, t, f, vt, NULL);
+  cf_crease_point cp;
+  cf_status st = cf_crease_eval(&pl->p->crease, s, pl->t, &cp);
+  if (st != CF_OK) {
+    pl->fail_side = (mask & 1u) ? CF_LEFT : CF_RIGHT;
+    pl->fail_s = s;
+    return st;
+  }
+  double x0[2], th;
+  cf_refcrease_eval(pl->ref, s, x0, &th);
+  for (int side = 0; side < 2; side++) {
+    if (!(mask & (1u << side))) continue;
+    side_geom g;
+    st = geom(pl, (cf_side)side, &cp, x0, th, &g);
+    if (st == CF_OK) st = value(pl, (cf_side)side, s, &g, &f[side]);
+    if (st != CF_OK) {
+      pl->fail_side = (cf_side)side;
+      pl->fail_s = s;
+      return st;
+    }
+    if (piece) piece[side] = g.piece;
+    pl->evals[side]++;
+  }
+  return CF_OK;
+}
+
+cf_status cf_plan_integrand(cf_plan *plan, cf_side side, double s, double t, double *f, double *vt)
+{
+  plan->t = t;
+  cf_crease_point cp;
+  cf_status st = cf_crease_eval(&plan->p->crease, s, t, &cp);
+  if (st != CF_OK) return st;
+  double x0[2], th;
+  cf_refcrease_eval(plan->ref, s, x0, &th);
+  side_geom g;
+  st = geom(plan, side, &cp, x0, th, &g);
+  if (st == CF_OK) st = value(plan, side, s, &g, f);
+  if (st == CF_OK && vt) *vt = g.vt;
+  return st;
 }
 
 /* ---------------------------------------------------------------- planning */
@@ -170,6 +212,38 @@ static int needs_kinks(const cf_problem *p, cf_side side)
   return b->n == 1 && b->pieces[0].kind == CF_PIECE_CURVE;
 }
 
+static int cmp_double(const void *a, const void *b)
+{
+  double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
+
+static cf_status collect_knots(const cf_problem *p, cf_side side, double **out, size_t *n)
+{
+  const cf_field *f[5] = {p->crease.kappa, p->crease.tau, p->crease.kappa0, p->crease.gamma,
+                          p->tile[side].h};
+  size_t total = 0;
+  for (int i = 0; i < 5; i++) {
+    const double *k;
+    if (f[i]) total += cf_field_knots(f[i], &k);
+  }
+  *n = 0;
+  *out = malloc((total ? total : 1) * sizeof **out);
+  if (!*out) return CF_ENOMEM;
+  for (int i = 0; i < 5; i++) {
+    const double *k;
+    size_t m = f[i] ? cf_field_knots(f[i], &k) : 0;
+    for (size_t j = 0; j < m; j++)
+      if (k[j] > p->crease.s1 && k[j] < p->crease.s2) (*out)[(*n)++] = k[j];
+  }
+  qsort(*out, *n, sizeof **out, cmp_double);
+  size_t u = 0;
+  for (size_t j = 0; j < *n; j++)
+    if (u == 0 || (*out)[j] != (*out)[u - 1]) (*out)[u++] = (*out)[j];
+  *n = u;
+  return CF_OK;
+}
+
 static cf_status gl_table(int n, double **x, double **w)
 {
   gsl_integration_glfixed_table *tb = gsl_integration_glfixed_table_alloc((size_t)n);
@@ -200,7 +274,7 @@ cf_status cf_plan_alloc(const cf_problem *p, cf_plan **out)
   if (!pl) return CF_ENOMEM;
   pl->p = p;
   pl->n = q->nodes;
-  pl->m = q->nodes / 2 > 1 ? q->nodes / 2 : 1;
+  pl->m = (3 * q->nodes) / 4 > 1 ? (3 * q->nodes) / 4 : 1;
   cf_status st = gl_table(pl->n, &pl->xn, &pl->wn);
   if (st == CF_OK) st = gl_table(pl->m, &pl->xm, &pl->wm);
   if (st == CF_OK && q->method == CF_QUAD_ADAPTIVE) {
@@ -215,9 +289,18 @@ cf_status cf_plan_alloc(const cf_problem *p, cf_plan **out)
     cf_plan_free(pl);
     return st;
   }
-  for (int i = 0; i < 2; i++) {
+  for (int i = 0; i < 2 && st == CF_OK; i++) {
     pl->closed[i] = integrand_is_constant(p, (cf_side)i);
     pl->multi[i] = needs_kinks(p, (cf_side)i);
+    st = collect_knots(p, (cf_side)i, &pl->knots[i], &pl->nknots[i]);
+  }
+  if (st == CF_OK) {
+    pl->brk = malloc((pl->nknots[0] + pl->nknots[1] + 2 * MAX_KINKS + 2) * sizeof *pl->brk);
+    if (!pl->brk) st = CF_ENOMEM;
+  }
+  if (st != CF_OK) {
+    cf_plan_free(pl);
+    return st;
   }
   *out = pl;
   return CF_OK;
@@ -232,79 +315,68 @@ void cf_plan_free(cf_plan *pl)
   free(pl->wm);
   if (pl->ws) gsl_integration_workspace_free(pl->ws);
   cf_refcrease_free(pl->ref);
+  free(pl->knots[0]);
+  free(pl->knots[1]);
+  free(pl->brk);
   free(pl);
 }
 
 /* ---------------------------------------------------------------- kinks */
-static cf_status piece_at(cf_plan *pl, cf_side side, double s, size_t *piece)
-{
-  double f, vt;
-  return integrand(pl, side, s, pl->t, &f, &vt, piece);
-}
-
 /* Sample s, and where the hit piece changes, bisect to the switch point. */
-static cf_status find_kinks(cf_plan *pl, cf_side side, size_t *nk)
+static cf_status find_kinks(cf_plan *pl, cf_side side)
 {
   const cf_crease *c = &pl->p->crease;
   int K = pl->p->quad.kink_samples;
-  size_t n = 0, prev = 0;
-  double sprev = c->s1;
+  unsigned mask = 1u << side;
+  size_t n = 0, prev = 0, pc[2];
+  double sprev = c->s1, f[2];
   for (int i = 0; i <= K; i++) {
     double s = i == K ? c->s2 : c->s1 + (c->s2 - c->s1) * i / K;
-    size_t pc;
-    cf_status st = piece_at(pl, side, s, &pc);
-    if (st != CF_OK) {
-      pl->fail_s = s;
-      return st;
-    }
-    if (i > 0 && pc != prev && n < MAX_KINKS) {
+    cf_status st = eval_at(pl, mask, s, f, pc);
+    if (st != CF_OK) return st;
+    if (i > 0 && pc[side] != prev && n < MAX_KINKS) {
       double a = sprev, b = s;
       for (int it = 0; it < 200 && b - a > 4e-16 * (fabs(a) + fabs(b)); it++) {
         double mid = 0.5 * (a + b);
-        size_t pm;
-        st = piece_at(pl, side, mid, &pm);
-        if (st != CF_OK) {
-          pl->fail_s = mid;
-          return st;
-        }
-        if (pm == prev)
+        size_t pm[2];
+        st = eval_at(pl, mask, mid, f, pm);
+        if (st != CF_OK) return st;
+        if (pm[side] == prev)
           a = mid;
         else
           b = mid;
       }
-      pl->kinks[++n] = 0.5 * (a + b);
+      pl->kinks[side][n++] = 0.5 * (a + b);
     }
-    prev = pc;
+    prev = pc[side];
     sprev = s;
   }
-  *nk = n;
+  pl->nkinks[side] = n;
   return CF_OK;
 }
 
 /* ---------------------------------------------------------------- quadrature */
-static cf_status gl(cf_plan *pl, cf_side side, double a, double b, int n, const double *x,
-                    const double *w, double *q)
+static cf_status gl(cf_plan *pl, unsigned mask, double a, double b, int n, const double *x,
+                    const double *w, double q[2])
 {
-  double hl = 0.5 * (b - a), m = 0.5 * (a + b), sum = 0;
+  double hl = 0.5 * (b - a), m = 0.5 * (a + b), sum[2] = {0, 0}, f[2] = {0, 0};
   for (int i = 0; i < n; i++) {
-    double f, s = m + hl * x[i];
-    cf_status st = integrand(pl, side, s, pl->t, &f, NULL, NULL);
-    if (st != CF_OK) {
-      pl->fail_s = s;
-      return st;
-    }
-    sum += w[i] * f;
+    cf_status st = eval_at(pl, mask, m + hl * x[i], f, NULL);
+    if (st != CF_OK) return st;
+    sum[0] += w[i] * f[0];
+    sum[1] += w[i] * f[1];
   }
-  *q = hl * sum;
+  q[0] = hl * sum[0];
+  q[1] = hl * sum[1];
   return CF_OK;
 }
 
-/* Adaptive Gauss-Legendre panels on [a, b]: accept a panel when the n- and n/2-point rules
- * agree to rtol (relative to the panel) or atol; else bisect.  The reported error is the
- * sum of |Q_n - Q_{n/2}|, an upper estimate: for analytic integrands Q_n converges
- * geometrically, so its error is far below that of Q_{n/2}. */
-static cf_status gauss_adaptive(cf_plan *pl, cf_side side, double a, double b, double *res,
-                                double *err, int *panels)
+/* Adaptive Gauss-Legendre panels on [a, b] for the sides in mask: accept a panel when the n-
+ * and 3n/4-point rules agree to rtol (relative to the panel) or atol for every side; else
+ * bisect.  The reported error is the sum of |Q_n - Q_m|, an upper estimate: for analytic
+ * integrands Q_n converges geometrically, so its error is far below that of Q_m. */
+static cf_status gauss_adaptive(cf_plan *pl, unsigned mask, double a, double b, double res[2],
+                                double err[2], int *panels)
 {
   const cf_quad_opts *o = &pl->p->quad;
   double stack[BISECT_STACK][2];
@@ -312,23 +384,28 @@ static cf_status gauss_adaptive(cf_plan *pl, cf_side side, double a, double b, d
   stack[top][0] = a;
   stack[top][1] = b;
   top++;
-  *res = *err = 0;
   while (top > 0) {
     top--;
-    double lo = stack[top][0], hi = stack[top][1], qn, qm;
-    cf_status st = gl(pl, side, lo, hi, pl->n, pl->xn, pl->wn, &qn);
-    if (st == CF_OK) st = gl(pl, side, lo, hi, pl->m, pl->xm, pl->wm, &qm);
+    double lo = stack[top][0], hi = stack[top][1], qn[2], qm[2], e[2] = {0, 0};
+    cf_status st = gl(pl, mask, lo, hi, pl->n, pl->xn, pl->wn, qn);
+    if (st == CF_OK) st = gl(pl, mask, lo, hi, pl->m, pl->xm, pl->wm, qm);
     if (st != CF_OK) return st;
-    double e = fabs(qn - qm);
-    int accept = e <= fmax(o->rtol * fabs(qn), o->atol * (hi - lo) / (b - a));
+    int accept = 1;
+    for (int k = 0; k < 2; k++) {
+      if (!(mask & (1u << k))) continue;
+      e[k] = fabs(qn[k] - qm[k]);
+      if (e[k] > fmax(o->rtol * fabs(qn[k]), o->atol * (hi - lo) / (b - a))) accept = 0;
+    }
     if (!accept && (top + 2 > BISECT_STACK || *panels + 2 > o->max_panels ||
                     hi - lo < 1e-12 * (fabs(lo) + fabs(hi) + 1))) {
       accept = 1; /* cannot split further: keep the value, report the error honestly */
       pl->st = CF_EQUAD;
     }
     if (accept) {
-      *res += qn;
-      *err += e;
+      for (int k = 0; k < 2; k++) {
+        res[k] += qn[k];
+        err[k] += e[k];
+      }
       (*panels)++;
     } else {
       double mid = 0.5 * (lo + hi);
@@ -348,120 +425,135 @@ static double gsl_cb(double s, void *data)
 {
   cf_plan *pl = data;
   if (pl->st != CF_OK) return 0.0;
-  double f;
-  cf_status st = integrand(pl, pl->side, s, pl->t, &f, NULL, NULL);
+  double f[2] = {0, 0};
+  cf_status st = eval_at(pl, 1u << pl->side, s, f, NULL);
   if (st != CF_OK) {
     pl->st = st;
-    pl->fail_s = s;
     return 0.0;
   }
-  return f;
+  return f[pl->side];
 }
 
-static cf_status tile_energy(cf_plan *pl, cf_side side, cf_tile_energy *te, const char **method)
+/* The integrals of the open (non-constant) sides over [s1, s2], split at every kink and knot. */
+static cf_status integrate_open(cf_plan *pl, unsigned open, cf_energy *e)
 {
   const cf_problem *p = pl->p;
   const cf_crease *c = &p->crease;
-  double len = c->s2 - c->s1, scale = p->modulus / 24.0;
-  te->side = side;
-  te->surface = cf_side_surface(p->branch, side);
-  te->energy = te->abserr = 0;
-  te->panels = te->evals = 0;
-  te->nkinks = 0;
-  pl->evals = 0;
-  pl->side = side;
-  pl->st = CF_OK;
-  if (pl->closed[side]) {
-    double f, s = c->s1 + 0.5 * len;
-    cf_status st = integrand(pl, side, s, pl->t, &f, NULL, NULL);
-    if (st != CF_OK) {
-      pl->fail_s = s;
-      return st;
-    }
-    te->energy = scale * f * len;
-    te->abserr = 8 * 2.220446049250313e-16 * te->energy; /* rounding of a few operations */
-    te->panels = 1;
-    te->evals = 1;
-    *method = "constant integrand (exact)";
-    return CF_OK;
-  }
-  size_t nk = 0;
-  pl->kinks[0] = c->s1;
-  if (pl->multi[side]) {
-    cf_status st = find_kinks(pl, side, &nk);
-    if (st != CF_OK) return st;
-  } else {
-    /* the ends are outside every Gauss node: check that the fold exists there too */
-    size_t pc;
-    cf_status st = piece_at(pl, side, c->s1, &pc);
-    if (st != CF_OK) {
-      pl->fail_s = c->s1;
-      return st;
-    }
-    st = piece_at(pl, side, c->s2, &pc);
-    if (st != CF_OK) {
-      pl->fail_s = c->s2;
-      return st;
-    }
-  }
-  pl->kinks[nk + 1] = c->s2;
-  te->nkinks = nk;
-  double sum = 0, err = 0;
-  for (size_t i = 0; i <= nk; i++) {
-    double a = pl->kinks[i], b = pl->kinks[i + 1], r = 0, e = 0;
-    if (!(b > a)) continue;
-    if (p->quad.method == CF_QUAD_ADAPTIVE) {
-      gsl_function F = {gsl_cb, pl};
-      int gs = gsl_integration_qag(&F, a, b, p->quad.atol, p->quad.rtol, (size_t)p->quad.max_panels,
-                                   GSL_INTEG_GAUSS21, pl->ws, &r, &e);
-      if (pl->st != CF_OK) return pl->st;
-      if (gs != 0) pl->st = CF_EQUAD;
-      te->panels += (int)pl->ws->size;
-      *method = "gsl qag (Gauss-Kronrod 21)";
-    } else {
-      cf_status st = gauss_adaptive(pl, side, a, b, &r, &e, &te->panels);
+  double f[2];
+  for (int side = 0; side < 2; side++) {
+    pl->nkinks[side] = 0;
+    if ((open & (1u << side)) && pl->multi[side]) {
+      cf_status st = find_kinks(pl, (cf_side)side);
       if (st != CF_OK) return st;
-      *method = "gauss-legendre panels";
     }
-    sum += r;
-    err += e;
   }
-  te->energy = scale * sum;
-  te->abserr = scale * err;
-  te->evals = pl->evals;
-  if (!isfinite(te->energy) || !isfinite(te->abserr)) return CF_ENONFINITE;
-  return pl->st; /* CF_OK, or CF_EQUAD when a panel could not reach the tolerance */
+  /* the ends are outside every Gauss node: check that the fold exists there too (the kink
+   * search samples them already) */
+  unsigned ends = open & ~((pl->multi[0] ? 1u : 0u) | (pl->multi[1] ? 2u : 0u));
+  if (ends) {
+    cf_status st = eval_at(pl, ends, c->s1, f, NULL);
+    if (st == CF_OK) st = eval_at(pl, ends, c->s2, f, NULL);
+    if (st != CF_OK) return st;
+  }
+  size_t nb = 0;
+  pl->brk[nb++] = c->s1;
+  pl->brk[nb++] = c->s2;
+  for (int side = 0; side < 2; side++) {
+    if (!(open & (1u << side))) continue;
+    for (size_t i = 0; i < pl->nkinks[side]; i++) pl->brk[nb++] = pl->kinks[side][i];
+    for (size_t i = 0; i < pl->nknots[side]; i++) pl->brk[nb++] = pl->knots[side][i];
+  }
+  qsort(pl->brk, nb, sizeof *pl->brk, cmp_double);
+  size_t u = 0;
+  for (size_t i = 0; i < nb; i++)
+    if (u == 0 || pl->brk[i] > pl->brk[u - 1]) pl->brk[u++] = pl->brk[i];
+  nb = u;
+  double res[2] = {0, 0}, err[2] = {0, 0};
+  int panels = 0;
+  for (size_t i = 0; i + 1 < nb; i++) {
+    double a = pl->brk[i], b = pl->brk[i + 1];
+    if (p->quad.method == CF_QUAD_GAUSS) {
+      cf_status st = gauss_adaptive(pl, open, a, b, res, err, &panels);
+      if (st != CF_OK) return st;
+      continue;
+    }
+    for (int side = 0; side < 2; side++) {
+      if (!(open & (1u << side))) continue;
+      double r = 0, ee = 0;
+      gsl_function F = {gsl_cb, pl};
+      pl->side = (cf_side)side;
+      int gs = gsl_integration_qag(&F, a, b, p->quad.atol, p->quad.rtol, (size_t)p->quad.max_panels,
+                                   GSL_INTEG_GAUSS21, pl->ws, &r, &ee);
+      if (pl->st != CF_OK && pl->st != CF_EQUAD) return pl->st;
+      if (gs != 0) pl->st = CF_EQUAD;
+      e->tile[side].panels += (int)pl->ws->size;
+      res[side] += r;
+      err[side] += ee;
+    }
+  }
+  double scale = p->modulus / 24.0;
+  for (int side = 0; side < 2; side++) {
+    if (!(open & (1u << side))) continue;
+    cf_tile_energy *te = &e->tile[side];
+    te->energy = scale * res[side];
+    te->abserr = scale * err[side];
+    if (p->quad.method == CF_QUAD_GAUSS) te->panels = panels;
+    te->nkinks = pl->nkinks[side];
+    if (!isfinite(te->energy) || !isfinite(te->abserr)) {
+      pl->fail_side = (cf_side)side;
+      return CF_ENONFINITE;
+    }
+  }
+  e->method = p->quad.method == CF_QUAD_GAUSS ? "gauss-legendre panels" : "gsl qag (Gauss-Kronrod 21)";
+  return CF_OK;
 }
 
 cf_status cf_plan_energy(cf_plan *pl, double t, cf_energy *e)
 {
   memset(e, 0, sizeof *e);
   e->method = "none";
+  const cf_problem *p = pl->p;
+  const cf_crease *c = &p->crease;
   if (!isfinite(t)) {
     e->status = CF_EINVAL;
     return e->status;
   }
   pl->t = t;
+  pl->st = CF_OK;
+  pl->fail_side = CF_LEFT;
+  pl->fail_s = c->s1;
+  pl->evals[0] = pl->evals[1] = 0;
+  cf_status st = CF_OK;
   if (pl->ref_depends_on_t && t != pl->ref_t) {
-    cf_status st = cf_refcrease_update(pl->ref, &pl->p->crease, t);
-    if (st != CF_OK) {
-      e->status = st;
-      e->fail_s = pl->p->crease.s1;
-      return st;
-    }
-    pl->ref_t = t;
+    st = cf_refcrease_update(pl->ref, c, t);
+    if (st == CF_OK) pl->ref_t = t;
   }
-  for (int i = 0; i < 2; i++) {
-    pl->fail_s = pl->p->crease.s1;
-    cf_status st = tile_energy(pl, (cf_side)i, &e->tile[i], &e->method);
-    if (st != CF_OK) {
-      e->status = st;
-      e->fail_side = (cf_side)i;
-      e->fail_s = pl->fail_s;
-      e->tile[0].energy = e->tile[1].energy = e->total = 0; /* never a half-valid result */
-      e->tile[0].abserr = e->tile[1].abserr = e->abserr = 0;
-      return st;
+  unsigned open = 0;
+  for (int side = 0; side < 2 && st == CF_OK; side++) {
+    cf_tile_energy *te = &e->tile[side];
+    te->side = (cf_side)side;
+    te->surface = cf_side_surface(p->branch, (cf_side)side);
+    if (!pl->closed[side]) {
+      open |= 1u << side;
+      continue;
     }
+    double f[2], len = c->s2 - c->s1;
+    st = eval_at(pl, 1u << side, c->s1 + 0.5 * len, f, NULL);
+    if (st != CF_OK) break;
+    te->energy = p->modulus / 24.0 * f[side] * len;
+    te->abserr = 8 * 2.220446049250313e-16 * te->energy; /* rounding of a few operations */
+    te->panels = 1;
+    e->method = "constant integrand (exact)";
+  }
+  if (st == CF_OK && open) st = integrate_open(pl, open, e);
+  if (st == CF_OK && pl->st != CF_OK) st = pl->st; /* CF_EQUAD: a panel missed its tolerance */
+  for (int side = 0; side < 2; side++) e->tile[side].evals = pl->evals[side];
+  if (st != CF_OK) {
+    e->status = st;
+    e->fail_side = pl->fail_side;
+    e->fail_s = pl->fail_s;
+    for (int side = 0; side < 2; side++) e->tile[side].energy = e->tile[side].abserr = 0; /* never half-valid */
+    return st;
   }
   e->total = e->tile[0].energy + e->tile[1].energy;
   e->abserr = e->tile[0].abserr + e->tile[1].abserr;
@@ -477,21 +569,26 @@ cf_status cf_plan_tile_point(cf_plan *pl, cf_side side, double s, double t, doub
     if (st != CF_OK) return st;
     pl->ref_t = t;
   }
+  pl->t = t;
   cf_crease_point cp;
-  cf_ruling r;
-  double x0[2], e[2], vt;
-  cf_status st = ruling_at(pl, side, s, t, &cp, &r, x0, e, &vt, NULL);
+  cf_status st = cf_crease_eval(&pl->p->crease, s, t, &cp);
   if (st != CF_OK) return st;
-  double d = cf_side_direction(pl->p->branch, side), v = vfrac * vt;
-  double J = r.a + d * r.b * v;
-  if (J == 0.0 || (r.a + d * r.b * vt) * r.a <= 0) return r.a == 0 ? CF_ETANGENT : CF_ECROSS;
-  out->vt = vt;
-  out->x[0] = x0[0] + v * d * e[0];
-  out->x[1] = x0[1] + v * d * e[1];
-  out->lambda2 = r.nprime2 / (J * J);
+  double x0[2], th;
+  cf_refcrease_eval(pl->ref, s, x0, &th);
+  side_geom g;
+  st = geom(pl, side, &cp, x0, th, &g);
+  if (st != CF_OK) return st;
+  const cf_ruling *r = &g.r;
+  double d = g.d, v = vfrac * g.vt;
+  double J = r->a + d * r->b * v;
+  if (J == 0.0 || (r->a + d * r->b * g.vt) * r->a <= 0) return r->a == 0 ? CF_ETANGENT : CF_ECROSS;
+  out->vt = g.vt;
+  out->x[0] = x0[0] + v * d * g.e[0];
+  out->x[1] = x0[1] + v * d * g.e[1];
+  out->lambda2 = r->nprime2 / (J * J);
   if (fr) {
     int surface = cf_side_surface(pl->p->branch, side);
-    double cg = cp.cg, sg = cp.sg, ca = cos(r.alpha), sa = sin(r.alpha);
+    double cg = cp.cg, sg = cp.sg, ca = cos(r->alpha), sa = sin(r->alpha);
     double sgn = surface == 1 ? 1.0 : -1.0;
     for (int i = 0; i < 3; i++) {
       double n = sgn * cg * fr->p[i] + sg * fr->b[i];

@@ -16,6 +16,9 @@ struct cf_field {
   double *s, *v;
   gsl_spline *spline;
   gsl_interp_accel *acc; /* per field: a clone has its own, so clones are thread-safe */
+  int uses_s;            /* expression: depends on s (else its s-derivatives vanish) */
+  int cached;            /* expression without s: the value at cache_t */
+  double cache_t, cache_v;
 };
 
 cf_field *cf_field_const(double value)
@@ -41,6 +44,7 @@ cf_status cf_field_expr(const char *text, const char *vars, cf_field **out, char
   }
   f->kind = CF_FIELD_EXPR;
   f->expr = e;
+  f->uses_s = cf_expr_uses(e, vars[0]);
   *out = f;
   return CF_OK;
 }
@@ -106,6 +110,7 @@ cf_field *cf_field_clone(const cf_field *f)
     }
     c->kind = CF_FIELD_EXPR;
     c->expr = e;
+    c->uses_s = f->uses_s;
     return c;
   }
   case CF_FIELD_TABLE:
@@ -131,12 +136,36 @@ cf_field_kind cf_field_get_kind(const cf_field *f) { return f->kind; }
 int cf_field_is_const_in_s(const cf_field *f)
 {
   if (f->kind == CF_FIELD_CONST) return 1;
-  if (f->kind == CF_FIELD_EXPR) return !cf_expr_uses(f->expr, 's') && !cf_expr_uses(f->expr, 'u');
+  if (f->kind == CF_FIELD_EXPR) return !f->uses_s;
   return 0;
+}
+
+size_t cf_field_knots(const cf_field *f, const double **s)
+{
+  if (f->kind != CF_FIELD_TABLE) return 0;
+  *s = f->s;
+  return f->n;
 }
 
 void cf_field_eval(const cf_field *f, double s, double t, int order, double d[3])
 {
+  if (f->kind == CF_FIELD_EXPR && !f->uses_s) {
+    /* constant in s: one evaluation per t, and no derivative evaluators (a plan evaluates
+     * the same t at every node).  The cache makes a field single-threaded, like the
+     * spline accelerator of tables: clone fields for other threads. */
+    cf_field *m = (cf_field *)f;
+    if (!m->cached || m->cache_t != t) {
+      double v[3];
+      cf_expr_eval(f->expr, s, t, 0, v);
+      m->cache_v = v[0];
+      m->cache_t = t;
+      m->cached = 1;
+    }
+    d[0] = m->cache_v;
+    if (order >= 1) d[1] = 0.0;
+    if (order >= 2) d[2] = 0.0;
+    return;
+  }
   switch (f->kind) {
   case CF_FIELD_CONST:
     d[0] = f->value;

@@ -20,3 +20,12 @@ cf_test(test_kinks)
 add_test(NAME test_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh $<TARGET_FILE:curvefold_cli>
          ${PROJECT_SOURCE_DIR}/problems)
 set_tests_properties(test_cli PROPERTIES LABELS fast)
+
+if(CF_FUZZ)
+  foreach(t fuzz_problem fuzz_expr)
+    add_executable(${t} fuzz/${t}.c)
+    target_compile_options(${t} PRIVATE -fsanitize=fuzzer,address,undefined)
+    target_link_options(${t} PRIVATE -fsanitize=fuzzer,address,undefined)
+    target_link_libraries(${t} PRIVATE curvefold)
+  endforeach()
+endif()
