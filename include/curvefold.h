@@ -319,6 +319,9 @@ void cf_mesh_clear(cf_mesh *m);
 cf_status cf_write_vtp(const cf_mesh *m, int folded, const char *path);
 cf_status cf_write_obj(const cf_mesh *m, const char *path);
 cf_status cf_write_fold(const cf_mesh *m, const char *path);
+/* A PNG picture through gnuplot: the flat sheet and the folded tiles, coloured by the
+ * energy density.  CF_EIO when gnuplot is missing or fails (nothing is left behind). */
+cf_status cf_write_shape_png(const cf_mesh *m, const char *title, const char *path);
 /* Write `len` bytes atomically (temporary file + rename). */
 cf_status cf_write_atomic(const char *path, const char *data, size_t len);
 

@@ -313,3 +313,68 @@ cf_status cf_write_fold(const cf_mesh *m, const char *path)
   free(ea);
   return finish(&o, path);
 }
+
+/* ---------------------------------------------------------------- pictures */
+cf_status cf_write_shape_png(const cf_mesh *m, const char *title, const char *path)
+{
+  size_t pl = strlen(path);
+  char *dat = malloc(pl + 16), *png = malloc(pl + 16);
+  if (!dat || !png) {
+    free(dat);
+    free(png);
+    return CF_ENOMEM;
+  }
+  snprintf(dat, pl + 16, "%s.tmpXXXXXX", path);
+  int fd = mkstemp(dat);
+  cf_status st = CF_EIO;
+  FILE *f = fd >= 0 ? fdopen(fd, "w") : NULL;
+  if (!f) {
+    if (fd >= 0) close(fd);
+    goto out;
+  }
+  /* one grid per tile (rows along the rulings, a blank line per s), tiles as data blocks */
+  size_t ns = m->ns, nv = m->nv;
+  for (int side = 0; side < 2; side++) {
+    for (size_t i = 0; i <= ns; i++) {
+      for (size_t j = 0; j <= nv; j++) {
+        size_t k = vid(ns, nv, side, i, j);
+        fprintf(f, "%.9g %.9g %.9g %.9g %.9g %.9g\n", m->x[2 * k], m->x[2 * k + 1], m->y[3 * k],
+                m->y[3 * k + 1], m->y[3 * k + 2], m->density[k]);
+      }
+      fprintf(f, "\n");
+    }
+    fprintf(f, "\n");
+  }
+  if (fclose(f) != 0) goto out;
+  snprintf(png, pl + 16, "%s.tmp.png", path);
+  FILE *g = popen("gnuplot 2>/dev/null", "w");
+  if (!g) goto out;
+  /* the title is printed, not interpreted: quotes and backslashes are dropped */
+  char safe[200];
+  size_t q = 0;
+  for (const char *c = title ? title : ""; *c && q + 1 < sizeof safe; c++)
+    if (*c != '"' && *c != '\\' && *c != '\n') safe[q++] = *c;
+  safe[q] = 0;
+  fprintf(g,
+          "set terminal pngcairo size 1400,640 font ',11'\n"
+          "set output '%s'\n"
+          "set multiplot layout 1,2 title \"%s\"\n"
+          "set palette defined (0 '#2c3e91', 0.5 '#f7f7b0', 1 '#b2182b')\n"
+          "set cblabel 'energy density (Em h^3/24) Lambda^2'\n"
+          "set title 'flat sheet (crease pattern)'\n"
+          "set view map\nset size ratio -1\nunset key\nset xlabel 'x'\nset ylabel 'y'\n"
+          "splot '%s' index 0 using 1:2:(0):6 with pm3d, '' index 1 using 1:2:(0):6 with pm3d\n"
+          "set title 'folded tiles'\nset view 60,30\nset size noratio\nset view equal xyz\n"
+          "set xlabel 'X'\nset ylabel 'Y'\nset zlabel 'Z'\nset pm3d depthorder border lc rgb '#404040' lw 0.3\n"
+          "splot '%s' index 0 using 3:4:5:6 with pm3d, '' index 1 using 3:4:5:6 with pm3d\n"
+          "unset multiplot\nset output\n",
+          png, safe, dat, dat);
+  int rc = pclose(g);
+  if (rc == 0 && rename(png, path) == 0) st = CF_OK;
+  else unlink(png);
+out:
+  unlink(dat);
+  free(dat);
+  free(png);
+  return st;
+}

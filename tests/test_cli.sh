@@ -54,6 +54,7 @@ ok "$PY -c 'import xml.etree.ElementTree as E; r=E.parse(\"$T/shape/folded.vtp\"
 ok "$PY -c 'import json; d=json.load(open(\"$T/shape/shape.fold\")); a=d[\"edges_assignment\"]; assert a.count(\"V\")+a.count(\"M\")==16; assert \"B\" in a; assert len(d[\"vertices_coords\"][0])==3; assert len(d[\"file_frames\"][0][\"vertices_coords\"][0])==2; assert max(max(f) for f in d[\"faces_vertices\"]) < len(d[\"vertices_coords\"])'" \
   "shape.fold has the crease as M/V edges, a 3-D folded frame and a 2-D crease pattern"
 ok "[ \$(grep -c '^v ' $T/shape/folded.obj) -eq $(( 17 * 9 )) ] && [ \$(grep -c '^f ' $T/shape/folded.obj) -eq $(( 2 * 2 * 16 * 4 )) ]" "folded.obj has every vertex and triangle"
+ok "[ \"\$(head -c 4 $T/shape/shape.png | od -An -c | tr -d ' ')\" = '211PNG' ]" "shape.png is a PNG picture"
 ok "[ -z \"\$(ls $T/shape | grep tmp)\" ]" "no temporary files are left"
 sum1=$(cat "$T"/shape/* | md5sum)
 expect 3 'flat state' "a failing shape reports the failure" -- shape "$A" --t 0 --out "$T/shape"

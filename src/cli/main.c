@@ -259,6 +259,19 @@ static int cmd_shape(const args *a, cf_problem *p, cf_plan *plan)
     }
     free(path);
   }
+  if (rc == EXIT_OK) {
+    size_t len = strlen(a->out) + 16;
+    char *path = malloc(len), title[160];
+    if (path) {
+      snprintf(path, len, "%s/shape.png", a->out);
+      snprintf(title, sizeof title, "%s  t = %g  total energy %.6g", a->file, t, e.total);
+      if (cf_write_shape_png(&m, title, path) == CF_OK)
+        printf("wrote %s\n", path);
+      else
+        fprintf(stderr, "curvefold: warning: no picture %s (gnuplot missing or failed)\n", path);
+      free(path);
+    }
+  }
   cf_mesh_clear(&m);
   if (rc == EXIT_OK)
     printf("energy: left %.17g  right %.17g  total %.17g  (%s crease)\n", e.tile[0].energy,
