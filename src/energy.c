@@ -89,7 +89,7 @@ typedef struct {
   double e[2];  /* reference ruling e_sigma */
   double d;     /* the tile lies along d e_sigma */
   double vt;    /* ruling length */
-  size_t piece; /* boundary piece hit */
+  size_t piece; /* boundary piece hit (and root bracket for curves) */
 } side_geom;
 
 static cf_status geom(const cf_plan *pl, cf_side side, const cf_crease_point *cp, const double x0[2],
@@ -103,7 +103,7 @@ static cf_status geom(const cf_plan *pl, cf_side side, const cf_crease_point *cp
   g->e[0] = ca * ct + sa * sn;
   g->e[1] = ca * sn - sa * ct;
   double w[2] = {g->d * g->e[0], g->d * g->e[1]};
-  cf_status st = cf_boundary_hit(&p->tile[side].boundary, x0, w, &g->vt, &g->piece);
+  cf_status st = cf_boundary_hit_id(&p->tile[side].boundary, x0, w, &g->vt, &g->piece);
   /* a ruling that meets the envelope of the rulings (a + d b v = 0 at v > 0) before any
    * boundary: the rulings cross inside the tile, which is the cause to report */
   if (st == CF_EMISS && g->r.b != 0.0 && -g->r.a / (g->d * g->r.b) > 0) st = CF_ECROSS;

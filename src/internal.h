@@ -13,6 +13,10 @@ void cf_expr_free(cf_expr *e);
 int cf_expr_uses(const cf_expr *e, char var);
 void cf_expr_eval(const cf_expr *e, double s, double t, int order, double d[3]);
 
+/* tile.c: the hit with an id that distinguishes root brackets of curves (for kinks). */
+cf_status cf_boundary_hit_id(const cf_boundary *b, const double x[2], const double w[2], double *v,
+                             size_t *id);
+
 #define CF_PI 3.14159265358979323846
 
 static inline double cf_sq(double x) { return x * x; }

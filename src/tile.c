@@ -77,14 +77,14 @@ static double curve_g(const cf_piece *p, double u, const double x[2], const doub
 }
 
 static void hit_curve(const cf_piece *p, const double x[2], const double w[2], double *best,
-                      int *hit)
+                      int *hit, size_t *bracket)
 {
   int n = p->samples > 1 ? p->samples : 64;
   double v, ua = p->u1, ga = curve_g(p, ua, x, w, &v);
-  if (ga == 0.0 && take(v, best)) *hit = 1;
+  if (ga == 0.0 && take(v, best)) *hit = 1, *bracket = 0;
   for (int i = 1; i <= n; i++) {
     double ub = p->u1 + (p->u2 - p->u1) * i / n, vb, gb = curve_g(p, ub, x, w, &vb);
-    if (gb == 0.0 && take(vb, best)) *hit = 1;
+    if (gb == 0.0 && take(vb, best)) *hit = 1, *bracket = (size_t)i;
     if (isfinite(ga) && isfinite(gb) && ga * gb < 0) {
       /* Illinois regula falsi on the bracket: superlinear and never leaves it */
       double a = ua, b = ub, fa = ga, fb = gb, c = a, vc = 0;
@@ -106,7 +106,7 @@ static void hit_curve(const cf_piece *p, const double x[2], const double w[2], d
         fb = fc;
       }
       curve_g(p, c, x, w, &vc);
-      if (take(vc, best)) *hit = 1;
+      if (take(vc, best)) *hit = 1, *bracket = (size_t)i;
     }
     ua = ub;
     ga = gb;
@@ -116,8 +116,19 @@ static void hit_curve(const cf_piece *p, const double x[2], const double w[2], d
 cf_status cf_boundary_hit(const cf_boundary *b, const double x[2], const double w[2], double *v,
                           size_t *piece)
 {
+  size_t id;
+  cf_status st = cf_boundary_hit_id(b, x, w, v, &id);
+  if (st == CF_OK && piece) *piece = id >> 20;
+  return st;
+}
+
+/* As cf_boundary_hit, with an id that also changes when the ruling's hit on a curve moves to
+ * another root bracket (a non-convex curve: vtilde jumps or kinks there): piece << 20 | bracket. */
+cf_status cf_boundary_hit_id(const cf_boundary *b, const double x[2], const double w[2], double *v,
+                             size_t *id)
+{
   double best = INFINITY;
-  size_t which = 0;
+  size_t which = 0, bracket = 0, which_bracket = 0;
   for (size_t i = 0; i < b->n; i++) {
     const cf_piece *p = &b->pieces[i];
     int hit = 0;
@@ -136,12 +147,15 @@ cf_status cf_boundary_hit(const cf_boundary *b, const double x[2], const double 
         hit = 1;
       break;
     }
-    case CF_PIECE_CURVE: hit_curve(p, x, w, &best, &hit); break;
+    case CF_PIECE_CURVE: hit_curve(p, x, w, &best, &hit, &bracket); break;
     }
-    if (hit) which = i;
+    if (hit) {
+      which = i;
+      which_bracket = p->kind == CF_PIECE_CURVE ? bracket : 0;
+    }
   }
   if (!isfinite(best)) return CF_EMISS;
   *v = best;
-  if (piece) *piece = which;
+  *id = (which << 20) | which_bracket;
   return CF_OK;
 }

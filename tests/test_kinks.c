@@ -69,6 +69,15 @@ int main(void)
     check_int((long)e.tile[0].nkinks, 1, "one switch between polyline segments is found");
   }
 
+  /* a curve as the graph y = 1 + s^2/2 over the straight crease: int vt ds = 2 + 4/3 (the
+   * hit moves across root brackets; those are split like kinks and must not cost accuracy) */
+  {
+    const char *sets[1] = {"tiles.left.boundary={curve: {x: \"u\", y: \"1 + 0.5*u^2\", u: [-1, 3], samples: 16}}"};
+    cf_status st = energy(straight, sets, 1, &e);
+    check_int(st, CF_OK, "the curve boundary over a straight crease folds");
+    check_rel(e.tile[0].energy, 2.25 * (2 + 4.0 / 3) / 24, 1e-12, "curve boundary y = 1 + s^2/2: energy = kappa^2 area/24");
+  }
+
   /* a parametric curve that is the inner circle: the closed form of the annulus */
   {
     const char *sets[1] = {"tiles.left.boundary={curve: {x: \"0.5*cos(u)\", y: \"0.5*sin(u)\", u: [-0.5, 2.2]}}"};
