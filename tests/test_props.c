@@ -104,6 +104,42 @@ int main(void)
     check_rel(e1.tile[1].energy, e0.tile[1].energy, 1e-12, "a rigid motion leaves the right energy unchanged");
   }
 
+  /* a rigid motion of the folded crease's initial frame moves the folded shape rigidly:
+   * all distances between mesh vertices are unchanged (CVODES at rtol 1e-12 -> 1e-10) */
+  {
+    cf_problem p[2];
+    cf_diag d;
+    const char *mv[3] = {"crease.folded.tangent=[0.3, 0.4, 0.5]", "crease.folded.normal=[0.4, -0.3, 0]",
+                         "crease.folded.start=[5, -3, 2]"};
+    cf_problem_parse(wavy, strlen(wavy), "wavy", NULL, 0, &p[0], &d);
+    cf_problem_parse(wavy, strlen(wavy), "wavy", mv, 3, &p[1], &d);
+    cf_mesh m[2];
+    for (int k = 0; k < 2; k++) {
+      cf_plan *plan;
+      cf_plan_alloc(&p[k], &plan);
+      check_int(cf_mesh_build(plan, &p[k], 0, 8, 4, &m[k], NULL, NULL), CF_OK, "the folded mesh is built");
+      cf_plan_free(plan);
+    }
+    double worst = 0, moved = 0;
+    for (size_t i = 0; i < m[0].np; i++) {
+      moved = fmax(moved, fabs(m[0].y[3 * i] - m[1].y[3 * i]));
+      for (size_t j = i + 1; j < m[0].np; j++) {
+        double d0 = 0, d1 = 0;
+        for (int q = 0; q < 3; q++) {
+          d0 += pow(m[0].y[3 * i + q] - m[0].y[3 * j + q], 2);
+          d1 += pow(m[1].y[3 * i + q] - m[1].y[3 * j + q], 2);
+        }
+        worst = fmax(worst, fabs(sqrt(d0) - sqrt(d1)));
+      }
+    }
+    check_true(moved > 1, "the moved frame really moves the shape");
+    check_abs(worst, 0, 1e-10, "a rigid motion of the initial frame preserves every distance of the folded shape");
+    for (int k = 0; k < 2; k++) {
+      cf_mesh_clear(&m[k]);
+      cf_problem_clear(&p[k]);
+    }
+  }
+
   /* exact scaling in h^3 and in the modulus; Young's modulus and Poisson's ratio */
   energy(wavy, NULL, 0, 0, &e0);
   {
