@@ -160,16 +160,30 @@ static cf_status eval_at(cf_plan *pl, unsigned mask, double s, double f[2], size
   return CF_OK;
 }
 
+/* One side at one (s, t), outside an energy evaluation: the reference crease follows t (design
+ * mode), then the crease point and the side's ruling geometry. */
+static cf_status single(cf_plan *pl, cf_side side, double s, double t, cf_crease_point *cp,
+                        double x0[2], side_geom *g)
+{
+  if (pl->ref_depends_on_t && t != pl->ref_t) {
+    cf_status st = cf_refcrease_update(pl->ref, &pl->p->crease, t);
+    if (st != CF_OK) return st;
+    pl->ref_t = t;
+  }
+  pl->t = t;
+  cf_status st = cf_crease_eval(&pl->p->crease, s, t, cp);
+  if (st != CF_OK) return st;
+  double th;
+  cf_refcrease_eval(pl->ref, s, x0, &th);
+  return geom(pl, side, cp, x0, th, g);
+}
+
 cf_status cf_plan_integrand(cf_plan *plan, cf_side side, double s, double t, double *f, double *vt)
 {
-  plan->t = t;
   cf_crease_point cp;
-  cf_status st = cf_crease_eval(&plan->p->crease, s, t, &cp);
-  if (st != CF_OK) return st;
-  double x0[2], th;
-  cf_refcrease_eval(plan->ref, s, x0, &th);
+  double x0[2];
   side_geom g;
-  st = geom(plan, side, &cp, x0, th, &g);
+  cf_status st = single(plan, side, s, t, &cp, x0, &g);
   if (st == CF_OK) st = value(plan, side, s, &g, f);
   if (st == CF_OK && vt) *vt = g.vt;
   return st;
@@ -564,19 +578,10 @@ cf_status cf_plan_energy(cf_plan *pl, double t, cf_energy *e)
 cf_status cf_plan_tile_point(cf_plan *pl, cf_side side, double s, double t, double vfrac,
                              const cf_frame_point *fr, cf_tile_point *out)
 {
-  if (pl->ref_depends_on_t && t != pl->ref_t) {
-    cf_status st = cf_refcrease_update(pl->ref, &pl->p->crease, t);
-    if (st != CF_OK) return st;
-    pl->ref_t = t;
-  }
-  pl->t = t;
   cf_crease_point cp;
-  cf_status st = cf_crease_eval(&pl->p->crease, s, t, &cp);
-  if (st != CF_OK) return st;
-  double x0[2], th;
-  cf_refcrease_eval(pl->ref, s, x0, &th);
+  double x0[2];
   side_geom g;
-  st = geom(pl, side, &cp, x0, th, &g);
+  cf_status st = single(pl, side, s, t, &cp, x0, &g);
   if (st != CF_OK) return st;
   const cf_ruling *r = &g.r;
   double d = g.d, v = vfrac * g.vt;

@@ -4,28 +4,10 @@
  * analytic switch points). */
 #include "check.h"
 #include "curvefold.h"
+#include "scene.h"
 
 #include <string.h>
 
-static cf_status energy(const char *text, const char *const *sets, size_t n, cf_energy *e)
-{
-  cf_problem p;
-  cf_diag d;
-  memset(e, 0, sizeof *e);
-  cf_status st = cf_problem_parse(text, strlen(text), "kinks", sets, n, &p, &d);
-  if (st != CF_OK) {
-    printf("parse: %s:%d:%d %s\n", d.file, d.line, d.col, d.msg);
-    return st;
-  }
-  cf_plan *plan;
-  st = cf_plan_alloc(&p, &plan);
-  if (st == CF_OK) {
-    st = cf_plan_energy(plan, 0, e);
-    cf_plan_free(plan);
-  }
-  cf_problem_clear(&p);
-  return st;
-}
 
 static const char *straight =
     "crease:\n"
@@ -62,7 +44,7 @@ int main(void)
     /* perpendicular rulings (gamma = 0, tau = 0), b = 0: E = (Em h^3/24) kappa^2 int vt ds, and
      * int vt ds = 2.375 is the area under the polyline, with a kink at s = 1 */
     const char *sets[1] = {methods[m]};
-    cf_status st = energy(straight, sets, 1, &e);
+    cf_status st = scene_energy(straight, sets, 1, 0, &e);
     check_int(st, CF_OK, "the polyline tile folds");
     check_rel(e.tile[0].energy, 2.25 * 2.375 / 24, 1e-13, "polyline boundary: energy = kappa^2 area/24");
     check_rel(e.tile[1].energy, 2.25 * 0.5 * 2 / 24, 1e-13, "constant ruling length: energy = kappa^2 vt len/24");
@@ -73,7 +55,7 @@ int main(void)
    * hit moves across root brackets; those are split like kinks and must not cost accuracy) */
   {
     const char *sets[1] = {"tiles.left.boundary={curve: {x: \"u\", y: \"1 + 0.5*u^2\", u: [-1, 3], samples: 16}}"};
-    cf_status st = energy(straight, sets, 1, &e);
+    cf_status st = scene_energy(straight, sets, 1, 0, &e);
     check_int(st, CF_OK, "the curve boundary over a straight crease folds");
     check_rel(e.tile[0].energy, 2.25 * (2 + 4.0 / 3) / 24, 1e-12, "curve boundary y = 1 + s^2/2: energy = kappa^2 area/24");
   }
@@ -81,7 +63,7 @@ int main(void)
   /* a parametric curve that is the inner circle: the closed form of the annulus */
   {
     const char *sets[1] = {"tiles.left.boundary={curve: {x: \"0.5*cos(u)\", y: \"0.5*sin(u)\", u: [-0.5, 2.2]}}"};
-    cf_status st = energy(annulus, sets, 1, &e);
+    cf_status st = scene_energy(annulus, sets, 1, 0, &e);
     check_int(st, CF_OK, "the curve boundary folds");
     double K = 3, c = 1.5707963267948966 / 24;
     check_rel(e.tile[0].energy, c * K / 2 * log(3 / (0.25 * K)), 1e-12,
@@ -94,7 +76,7 @@ int main(void)
     const char *sets[2] = {"tiles.right.boundary=[{circle: {center: [0, 0], radius: 1.5}}, "
                            "{line: {point: [0.8, 0.8], direction: [1, -1]}}]",
                            methods[m]};
-    cf_status st = energy(annulus, sets, 2, &e);
+    cf_status st = scene_energy(annulus, sets, 2, 0, &e);
     check_int(st, CF_OK, "the circle + line tile folds");
     double s1 = asin(1.6 / (1.5 * sqrt(2.0))) - 0.78539816339744831, s2 = 1.5707963267948966 - s1;
     double I = simpson(0, s1, 20000) + simpson(s1, s2, 20000) + simpson(s2, 1.5707963267948966, 20000);

@@ -4,6 +4,7 @@
  * approach to the flat state. */
 #include "check.h"
 #include "curvefold.h"
+#include "scene.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -33,25 +34,6 @@ static const char *annulus =
     "  left:  {boundary: {circle: {center: [0, 0], radius: 0.5}}}\n"
     "  right: {boundary: {circle: {center: [0, 0], radius: 1.5}}}\n";
 
-static cf_status energy(const char *text, const char *const *sets, size_t n, double t, cf_energy *e)
-{
-  cf_problem p;
-  cf_diag d;
-  memset(e, 0, sizeof *e);
-  cf_status st = cf_problem_parse(text, strlen(text), "props", sets, n, &p, &d);
-  if (st != CF_OK) {
-    printf("parse: %s:%d:%d %s\n", d.file, d.line, d.col, d.msg);
-    return st;
-  }
-  cf_plan *plan;
-  st = cf_plan_alloc(&p, &plan);
-  if (st == CF_OK) {
-    st = cf_plan_energy(plan, t, e);
-    cf_plan_free(plan);
-  }
-  cf_problem_clear(&p);
-  return st;
-}
 
 int main(void)
 {
@@ -71,7 +53,7 @@ int main(void)
     snprintf(buf[1], sizeof buf[1], "crease.folded.tau=%.6f*cos(s) + %.6f", 3 * r[2] - 1.5, r[3] - 0.5);
     snprintf(buf[2], sizeof buf[2], "branch=%s", i % 2 ? "A" : "B");
     const char *sets[3] = {buf[0], buf[1], buf[2]};
-    cf_status st = energy(wavy, sets, 3, 0, &e0);
+    cf_status st = scene_energy(wavy, sets, 3, 0, &e0);
     if (st == CF_OK) {
       ok++;
       if (!(e0.tile[0].energy >= 0 && e0.tile[1].energy >= 0 && isfinite(e0.total))) bad++;
@@ -88,7 +70,7 @@ int main(void)
 
   /* rigid motions: rotate and translate the flat sheet (with its boundaries), and rotate the
    * folded crease's initial frame */
-  energy(annulus, NULL, 0, 0, &e0);
+  scene_energy(annulus, NULL, 0, 0, &e0);
   {
     double phi = 0.7, dx = 2.5, dy = -1.25;
     snprintf(buf[0], sizeof buf[0], "crease.reference.start=[%.17g, %.17g]", cos(phi) + dx, sin(phi) + dy);
@@ -99,7 +81,7 @@ int main(void)
     snprintf(buf[5], sizeof buf[5], "crease.folded.normal=[0.4, -0.3, 0]");
     snprintf(buf[6], sizeof buf[6], "crease.folded.kappa=2 + 0*s"); /* panels: vtilde varies in rounding */
     const char *sets[7] = {buf[0], buf[1], buf[2], buf[3], buf[4], buf[5], buf[6]};
-    energy(annulus, sets, 7, 0, &e1);
+    scene_energy(annulus, sets, 7, 0, &e1);
     check_rel(e1.tile[0].energy, e0.tile[0].energy, 1e-12, "a rigid motion leaves the left energy unchanged");
     check_rel(e1.tile[1].energy, e0.tile[1].energy, 1e-12, "a rigid motion leaves the right energy unchanged");
   }
@@ -141,32 +123,32 @@ int main(void)
   }
 
   /* exact scaling in h^3 and in the modulus; Young's modulus and Poisson's ratio */
-  energy(wavy, NULL, 0, 0, &e0);
+  scene_energy(wavy, NULL, 0, 0, &e0);
   {
     const char *s1[] = {"material.thickness=2"};
-    energy(wavy, s1, 1, 0, &e1);
+    scene_energy(wavy, s1, 1, 0, &e1);
     check_rel(e1.total, 8 * e0.total, RTOL_EXACT, "doubling the thickness multiplies the energy by 8");
     const char *s2[] = {"material.modulus=3"};
-    energy(wavy, s2, 1, 0, &e1);
+    scene_energy(wavy, s2, 1, 0, &e1);
     check_rel(e1.total, 3 * e0.total, RTOL_EXACT, "tripling the modulus triples the energy");
     const char *s3[] = {"material={young: 2.0, poisson: 0.3}"};
-    energy(wavy, s3, 1, 0, &e1);
+    scene_energy(wavy, s3, 1, 0, &e1);
     check_rel(e1.total, 2.0 / (1 - 0.09) * e0.total, RTOL_EXACT, "Em = Young/(1 - nu^2)");
     const char *s4[] = {"tiles.right.thickness=0.5"};
-    energy(wavy, s4, 1, 0, &e1);
+    scene_energy(wavy, s4, 1, 0, &e1);
     check_rel(e1.tile[1].energy, e0.tile[1].energy / 8, RTOL_EXACT, "a per-tile thickness scales only its tile");
     check_rel(e1.tile[0].energy, e0.tile[0].energy, RTOL_EXACT, "the other tile is unchanged");
     const char *s5[] = {"tiles.left.thickness=0.5 + 0*s"};
-    energy(wavy, s5, 1, 0, &e1);
+    scene_energy(wavy, s5, 1, 0, &e1);
     check_rel(e1.tile[0].energy, e0.tile[0].energy / 8, RTOL_QUAD, "a constant profile h(s) equals the constant");
   }
 
   /* a thickness profile on the annulus: E = E(h=1) * int h^3 ds / (pi/2) */
   {
     const char *s1[] = {"crease.folded.tau=0"};
-    energy(annulus, s1, 1, 0, &e0);
+    scene_energy(annulus, s1, 1, 0, &e0);
     const char *s2[] = {"crease.folded.tau=0", "tiles.left.thickness=1 + 0.2*s"};
-    energy(annulus, s2, 2, 0, &e1);
+    scene_energy(annulus, s2, 2, 0, &e1);
     double I = (pow(1 + 0.1 * 3.14159265358979323846, 4) - 1) / 0.8;
     check_rel(e1.tile[0].energy, e0.tile[0].energy * I / 1.5707963267948966, 1e-12,
               "a profile h(s) = 1 + 0.2 s on the annulus matches int h^3 ds");
@@ -184,7 +166,7 @@ int main(void)
     cf_refcrease_eval(ref, 1.5, x2, &th2);
     cf_refcrease_free(ref);
     cf_problem_clear(&p);
-    energy(wavy, NULL, 0, 0, &e0);
+    scene_energy(wavy, NULL, 0, 0, &e0);
     snprintf(buf[0], sizeof buf[0], "crease.reference={kappa0: \"-(0.6 + 0.2*(1.5 - s))\", start: [%.17g, %.17g], heading: %.17g}",
              x2[0], x2[1], th2 + 3.14159265358979323846);
     snprintf(buf[1], sizeof buf[1], "crease.folded.kappa=-(1.5 + 0.3*sin(2*(1.5 - s)))");
@@ -192,7 +174,7 @@ int main(void)
     snprintf(buf[3], sizeof buf[3], "tiles.left.boundary.constant.length=0.25");
     snprintf(buf[4], sizeof buf[4], "tiles.right.boundary.constant.length=0.3");
     const char *sets[5] = {buf[0], buf[1], buf[2], buf[3], buf[4]};
-    cf_status st = energy(wavy, sets, 5, 0, &e1);
+    cf_status st = scene_energy(wavy, sets, 5, 0, &e1);
     check_int(st, CF_OK, "the reversed crease folds");
     check_rel(e1.tile[0].energy, e0.tile[1].energy, RTOL_QUAD, "reversed crease: its left tile is the right tile");
     check_rel(e1.tile[1].energy, e0.tile[0].energy, RTOL_QUAD, "reversed crease: its right tile is the left tile");
@@ -214,12 +196,12 @@ int main(void)
     /* a straight reference crease with parallel rulings has b = 0 exactly; a tiny kappa0 is
      * within O(kappa0) of it */
     const char *s0[] = {"crease.reference.kappa0=0", "crease.folded.kappa=1.5", "crease.folded.tau=0.2"};
-    energy(wavy, s0, 3, 0, &e0);
+    scene_energy(wavy, s0, 3, 0, &e0);
     const char *sp[] = {"crease.reference.kappa0=1e-9", "crease.folded.kappa=1.5", "crease.folded.tau=0.2"};
-    energy(wavy, sp, 3, 0, &e1);
+    scene_energy(wavy, sp, 3, 0, &e1);
     check_rel(e1.total, e0.total, 1e-8, "the energy is continuous as kappa0 (and b) -> 0+");
     const char *sm[] = {"crease.reference.kappa0=-1e-9", "crease.folded.kappa=1.5", "crease.folded.tau=0.2"};
-    energy(wavy, sm, 3, 0, &e1);
+    scene_energy(wavy, sm, 3, 0, &e1);
     check_rel(e1.total, e0.total, 1e-8, "the energy is continuous as kappa0 (and b) -> 0-");
   }
 
@@ -239,10 +221,10 @@ int main(void)
   /* design mode: gamma(s) given equals folding mode with kappa0 = kappa sin(gamma) */
   {
     const char *sd[] = {"crease.reference={gamma: \"0.3 + 0.2*s\", start: [0, 0], heading_deg: 0}"};
-    cf_status st = energy(wavy, sd, 1, 0, &e0);
+    cf_status st = scene_energy(wavy, sd, 1, 0, &e0);
     check_int(st, CF_OK, "design mode evaluates");
     const char *sf[] = {"crease.reference.kappa0=(1.5 + 0.3*sin(2*s))*sin(0.3 + 0.2*s)"};
-    energy(wavy, sf, 1, 0, &e1);
+    scene_energy(wavy, sf, 1, 0, &e1);
     check_rel(e0.total, e1.total, 1e-11, "design mode (gamma given) equals folding mode with kappa0 = kappa sin gamma");
   }
 
@@ -255,12 +237,12 @@ int main(void)
       double want = c * K / 2 * log(9.0);
       snprintf(buf[0], sizeof buf[0], "crease.folded.kappa=1 + t");
       const char *sets[2] = {buf[0], "crease.folded.tau=0"};
-      cf_status st = energy(annulus, sets, 2, t, &e0);
+      cf_status st = scene_energy(annulus, sets, 2, t, &e0);
       check_int(st, CF_OK, "a nearly flat state folds");
       check_rel(e0.total, want, 1e-10, "near the flat state the energy matches the closed form");
     }
     const char *sets[2] = {"crease.folded.kappa=1 + t", "crease.folded.tau=0"};
-    check_int(energy(annulus, sets, 2, 0.0, &e0), CF_EFLAT, "t = 0 is the flat state, reported as such");
+    check_int(scene_energy(annulus, sets, 2, 0.0, &e0), CF_EFLAT, "t = 0 is the flat state, reported as such");
   }
   return check_summary();
 }
