@@ -11,6 +11,7 @@ endif()
 option(CF_WERROR "Treat warnings as errors" OFF)
 option(CF_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(CF_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+option(CF_NO_MPI "Build without MPI even when it is installed" OFF)
 
 find_package(PkgConfig REQUIRED)
 find_package(GSL 2.7 REQUIRED)
@@ -18,6 +19,8 @@ find_package(SUNDIALS 6.4 CONFIG REQUIRED COMPONENTS cvodes)
 pkg_check_modules(MATHEVAL REQUIRED IMPORTED_TARGET libmatheval)
 pkg_check_modules(YAML REQUIRED IMPORTED_TARGET yaml-0.1)
 find_package(Threads REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS C)
+find_package(MPI COMPONENTS C) # optional: curvefold scan across processes
 
 set(CF_WARN -Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes -Wmissing-prototypes
     -Wdouble-promotion -Wformat=2 -Wundef)
@@ -38,15 +41,19 @@ endif()
 
 add_library(curvefold
   src/status.c src/expr.c src/field.c src/crease.c src/frame.c src/tile.c src/energy.c
-  src/problem.c src/output.c)
+  src/problem.c src/param.c src/scan.c src/output.c)
 target_include_directories(curvefold PUBLIC include PRIVATE src)
 target_compile_definitions(curvefold PRIVATE CF_VERSION_STRING="${PROJECT_VERSION}")
 target_link_libraries(curvefold PRIVATE GSL::gsl SUNDIALS::cvodes_shared PkgConfig::MATHEVAL
-  PkgConfig::YAML Threads::Threads PUBLIC m)
+  PkgConfig::YAML Threads::Threads OpenMP::OpenMP_C PUBLIC m)
 
-add_executable(curvefold_cli src/cli/main.c)
+add_executable(curvefold_cli src/cli/main.c src/cli/mpi.c)
 set_target_properties(curvefold_cli PROPERTIES OUTPUT_NAME curvefold)
 target_link_libraries(curvefold_cli PRIVATE curvefold GSL::gsl)
+if(MPI_C_FOUND AND NOT CF_NO_MPI)
+  target_link_libraries(curvefold_cli PRIVATE MPI::MPI_C)
+  target_compile_definitions(curvefold_cli PRIVATE CF_HAVE_MPI=1)
+endif()
 
 enable_testing()
 add_subdirectory(tests)

@@ -71,6 +71,8 @@ cf_status cf_field_table(size_t n, const double *s, const double *values, cf_fie
 cf_field *cf_field_clone(const cf_field *f);
 void cf_field_free(cf_field *f);
 cf_field_kind cf_field_get_kind(const cf_field *f);
+/* A number field takes a new value in place (returns 1); other kinds are left alone (0). */
+int cf_field_set_const(cf_field *f, double value);
 /* Nonzero when the field does not depend on s (a number, or an expression without s). */
 int cf_field_is_const_in_s(const cf_field *f);
 /* The abscissae of a table (the knots, where the spline's third derivative jumps: the plan
@@ -182,6 +184,7 @@ typedef struct {
   cf_field *x, *y;        /* curve (owned), variable u */
   double u1, u2;
   int samples;            /* curve: samples for root bracketing (default 64) */
+  int item, sub;          /* position in the problem file: boundary list item, polyline segment */
 } cf_piece;
 
 typedef struct {
@@ -203,6 +206,7 @@ typedef struct {
   cf_boundary boundary;
   double thickness;       /* used when h is NULL */
   cf_field *h;            /* thickness profile h(s), constant along each ruling, or NULL */
+  int h_given;            /* the file gave this tile a thickness (else material.thickness) */
 } cf_tile;
 
 typedef enum { CF_QUAD_GAUSS, CF_QUAD_ADAPTIVE } cf_quad_method;
@@ -218,6 +222,8 @@ void cf_quad_opts_default(cf_quad_opts *o);
 
 typedef struct {
   double modulus;         /* plate modulus Em = Young / (1 - nu^2) */
+  double young, poisson;  /* when the file gave Young's modulus (young > 0), else 0 */
+  double thickness;       /* material.thickness: the default of tiles without their own */
   cf_crease crease;
   cf_tile tile[2];        /* indexed by cf_side */
   cf_branch branch;
@@ -228,6 +234,10 @@ typedef struct {
 
 void cf_problem_init(cf_problem *p); /* zero fields, defaults for options */
 void cf_problem_clear(cf_problem *p);
+/* A deep copy (its own fields and evaluators: for another thread). */
+cf_status cf_problem_clone(const cf_problem *src, cf_problem *dst);
+
+
 
 /* Surface (1 or 2) and direction d (+1 or -1) of a side under a branch (T§2). */
 int cf_side_surface(cf_branch branch, cf_side side);
@@ -254,6 +264,22 @@ cf_status cf_problem_load(const char *path, const char *const *sets, size_t nset
 cf_status cf_problem_parse(const char *text, size_t len, const char *name,
                            const char *const *sets, size_t nsets, cf_problem *p, cf_diag *d);
 
+/* A numeric key of the problem file, resolved once so that it can be set many times (scans):
+ * "t", "material.modulus", "crease.folded.kappa", "tiles.left.boundary.circle.radius",
+ * "tiles.right.boundary.1.line.point.0", ...  Setting a field key (kappa, tau, kappa0, gamma,
+ * a thickness) to a number replaces what the file had there by that constant. */
+typedef struct {
+  int kind, side, item, member, index;
+  char path[160];
+} cf_param;
+/* CF_EINVAL with d->msg when the key does not exist or is not numeric. */
+cf_status cf_param_resolve(const cf_problem *p, const char *path, cf_param *out, cf_diag *d);
+/* Is v allowed for this key (for example a radius > 0)?  CF_EINVAL with a message if not. */
+cf_status cf_param_check(const cf_param *prm, double v, char *msg, size_t len);
+/* Set the key in p (p may be a clone of the problem it was resolved on).  "t" is not a
+ * problem value: it sets p->t. */
+cf_status cf_param_set(cf_problem *p, const cf_param *prm, double v);
+
 /* ---------------------------------------------------------------- plans and energies */
 typedef struct {
   cf_side side;
@@ -261,6 +287,7 @@ typedef struct {
   double energy, abserr;
   int panels, evals;      /* quadrature work */
   size_t nkinks;          /* boundary switch points found */
+  double margin_rulings;  /* min over the evaluated s of 1 + q (<= 0: rulings cross), or inf */
 } cf_tile_energy;
 
 typedef struct {
@@ -269,7 +296,8 @@ typedef struct {
   cf_status status;       /* CF_OK or the first failure */
   cf_side fail_side;      /* where it failed (when status != CF_OK) */
   double fail_s;
-  const char *method;     /* "closed-form integrand", "gauss-legendre panels", "gsl qag" */
+  const char *method;     /* "constant integrand (exact)", "gauss-legendre panels", "gsl qag" */
+  double margin_kappa;    /* min over the evaluated s of (|kappa| - |kappa0|)/|kappa| (<= 0: no fold) */
 } cf_energy;
 
 /* A plan owns everything one problem needs to be evaluated many times: quadrature tables,
@@ -277,6 +305,8 @@ typedef struct {
 typedef struct cf_plan cf_plan;
 cf_status cf_plan_alloc(const cf_problem *p, cf_plan **out);
 void cf_plan_free(cf_plan *plan);
+/* After the problem changed (cf_param_set): rebuild what the plan derived from it. */
+cf_status cf_plan_update(cf_plan *plan);
 /* Energies at time t (T§3).  Never returns NaN or inf: a failure is a status in e->status
  * (also returned) with the side and s where it happened. */
 cf_status cf_plan_energy(cf_plan *plan, double t, cf_energy *e);
@@ -294,6 +324,54 @@ typedef struct {
 } cf_tile_point;
 cf_status cf_plan_tile_point(cf_plan *plan, cf_side side, double s, double t, double vfrac,
                              const cf_frame_point *fr, cf_tile_point *out);
+
+/* ---------------------------------------------------------------- scans */
+/* An axis: a numeric key (cf_param) taking n values a + (b - a) i/(n - 1), the last exactly b. */
+typedef struct {
+  cf_param param;
+  double a, b;
+  long n;
+} cf_axis;
+#define CF_SCAN_MAX_AXES 6
+
+typedef struct {
+  int threads;            /* OpenMP threads (0: the OpenMP default) */
+  long chunk;             /* points per chunk file (0: chosen from the grid) */
+  int resume;             /* keep the finished chunks of an interrupted scan */
+  int rank, size;         /* this process computes the chunks c with c % size == rank */
+  const char *signature;  /* identifies the scan (problem and axes); checked on resume */
+  /* called from one thread now and then with the points done so far by this process */
+  void (*progress)(void *data, long done, long total);
+  void *progress_data;
+} cf_scan_opts;
+void cf_scan_opts_default(cf_scan_opts *o);
+
+/* The result of a scan, point i = i0 + n0 (i1 + n1 (i2 + ...)): first axis fastest. */
+typedef struct {
+  size_t naxes;
+  cf_axis axes[CF_SCAN_MAX_AXES];
+  long npoints;
+  double *x;              /* npoints x naxes axis values */
+  int *status;            /* cf_status per point */
+  double *energy;         /* npoints x 3: left, right, total (0 where status != CF_OK) */
+  double *abserr;         /* npoints */
+  double *margin;         /* npoints x 3: 1 + q left, right, (|kappa| - |kappa0|)/|kappa| */
+  double *fail_s;         /* npoints: where it failed */
+} cf_scan;
+
+/* The value of axis k at index i. */
+double cf_axis_value(const cf_axis *ax, long i);
+/* Compute this process's chunks of the grid into DIR/chunks/ (each chunk file written
+ * atomically; with resume, existing chunks of the same signature are kept). */
+cf_status cf_scan_run(const cf_problem *p, size_t naxes, const cf_axis *axes, const cf_scan_opts *o,
+                      const char *dir, cf_diag *d);
+/* Read every chunk back (all ranks' chunks must exist) into r, and write DIR/scan.csv
+ * atomically.  CF_EIO with d->msg when a chunk is missing or belongs to another scan. */
+cf_status cf_scan_collect(size_t naxes, const cf_axis *axes, const cf_scan_opts *o, const char *dir,
+                          cf_scan *r, cf_diag *d);
+void cf_scan_clear(cf_scan *r);
+/* The short name of a status in CSV files: ok, kappa, flat, cross, miss, tangent, inflect, ... */
+const char *cf_status_name(cf_status st);
 
 /* ---------------------------------------------------------------- meshes and outputs */
 /* A triangulated mesh of both tiles: vertex 0..ns on the crease (shared by the tiles), then
@@ -322,6 +400,16 @@ cf_status cf_write_fold(const cf_mesh *m, const char *path);
 /* A PNG picture through gnuplot: the flat sheet and the folded tiles, coloured by the
  * energy density.  CF_EIO when gnuplot is missing or fails (nothing is left behind). */
 cf_status cf_write_shape_png(const cf_mesh *m, const char *title, const char *path);
+/* DIR/scan.json: what was scanned (problem, overrides, axes, t, version), the columns of
+ * scan.csv, counts per status and the lowest total energy; no times or thread counts, so
+ * that equal scans give equal files. */
+cf_status cf_write_scan_json(const cf_scan *r, const char *problem, const char *const *sets,
+                             size_t nsets, double t, const char *path);
+/* Pictures of a scan through gnuplot: 1 axis: DIR/scan.png (energies against the axis, the
+ * infeasible points marked by cause); 2 axes: DIR/total.png, left.png, right.png (heat maps
+ * with contour lines and a colour bar, the infeasible region masked and labelled by cause).
+ * More axes: no pictures (CF_OK).  CF_EIO when gnuplot fails. */
+cf_status cf_plot_scan(const cf_scan *r, const char *dir, const char *title);
 /* Write `len` bytes atomically (temporary file + rename). */
 cf_status cf_write_atomic(const char *path, const char *data, size_t len);
 

@@ -36,6 +36,7 @@ struct cf_plan {
   cf_side fail_side;
   double fail_s;
   int evals[2];
+  double margin_rulings[2], margin_kappa; /* minima over the evaluated s */
 };
 
 void cf_quad_opts_default(cf_quad_opts *o)
@@ -60,27 +61,6 @@ double cf_side_direction(cf_branch branch, cf_side side)
 }
 
 const char *cf_side_name(cf_side side) { return side == CF_LEFT ? "left" : "right"; }
-
-void cf_problem_init(cf_problem *p)
-{
-  memset(p, 0, sizeof *p);
-  p->modulus = 1.0;
-  p->tile[0].thickness = p->tile[1].thickness = 1.0;
-  p->crease.frame_T[0] = 1.0;
-  p->crease.frame_p[1] = 1.0;
-  cf_quad_opts_default(&p->quad);
-  cf_frame_opts_default(&p->frame);
-}
-
-void cf_problem_clear(cf_problem *p)
-{
-  cf_crease_clear(&p->crease);
-  for (int i = 0; i < 2; i++) {
-    cf_boundary_clear(&p->tile[i].boundary);
-    cf_field_free(p->tile[i].h);
-    p->tile[i].h = NULL;
-  }
-}
 
 /* ---------------------------------------------------------------- the integrand */
 /* The geometry of one side's ruling at a crease point (T§2). */
@@ -137,6 +117,11 @@ static cf_status eval_at(cf_plan *pl, unsigned mask, double s, double f[2], size
 {
   cf_crease_point cp;
   cf_status st = cf_crease_eval(&pl->p->crease, s, pl->t, &cp);
+  if (st == CF_OK || st == CF_EKAPPA || st == CF_EFLAT) {
+    /* how far from |kappa0| = |kappa|, relative; negative when it cannot fold */
+    double mk = (fabs(cp.kappa) - fabs(cp.kappa0)) / fabs(cp.kappa);
+    if (mk < pl->margin_kappa) pl->margin_kappa = mk;
+  }
   if (st != CF_OK) {
     pl->fail_side = (mask & 1u) ? CF_LEFT : CF_RIGHT;
     pl->fail_s = s;
@@ -148,6 +133,11 @@ static cf_status eval_at(cf_plan *pl, unsigned mask, double s, double f[2], size
     if (!(mask & (1u << side))) continue;
     side_geom g;
     st = geom(pl, (cf_side)side, &cp, x0, th, &g);
+    if (st == CF_OK || st == CF_ECROSS) {
+      /* 1 + q = J(vtilde)/J(0) at the ruling's end (or where it meets the envelope) */
+      double opq = g.r.a != 0 ? (st == CF_OK ? (g.r.a + g.d * g.r.b * g.vt) / g.r.a : 0.0) : 0.0;
+      if (opq < pl->margin_rulings[side]) pl->margin_rulings[side] = opq;
+    }
     if (st == CF_OK) st = value(pl, (cf_side)side, s, &g, &f[side]);
     if (st != CF_OK) {
       pl->fail_side = (cf_side)side;
@@ -230,6 +220,15 @@ static int cmp_double(const void *a, const void *b)
 {
   double x = *(const double *)a, y = *(const double *)b;
   return (x > y) - (x < y);
+}
+
+static int has_tables(const cf_problem *p, cf_side side)
+{
+  const cf_field *f[5] = {p->crease.kappa, p->crease.tau, p->crease.kappa0, p->crease.gamma,
+                          p->tile[side].h};
+  for (int i = 0; i < 5; i++)
+    if (f[i] && cf_field_get_kind(f[i]) == CF_FIELD_TABLE) return 1;
+  return 0;
 }
 
 static cf_status collect_knots(const cf_problem *p, cf_side side, double **out, size_t *n)
@@ -317,6 +316,28 @@ cf_status cf_plan_alloc(const cf_problem *p, cf_plan **out)
     return st;
   }
   *out = pl;
+  return CF_OK;
+}
+
+cf_status cf_plan_update(cf_plan *pl)
+{
+  const cf_problem *p = pl->p;
+  if (!(p->crease.s1 < p->crease.s2)) return CF_EINVAL;
+  cf_status st = cf_refcrease_update(pl->ref, &p->crease, p->t);
+  if (st != CF_OK) return st;
+  pl->ref_t = p->t;
+  for (int i = 0; i < 2; i++) {
+    pl->closed[i] = integrand_is_constant(p, (cf_side)i);
+    pl->multi[i] = needs_kinks(p, (cf_side)i);
+    if (pl->nknots[i] == 0 && !has_tables(p, (cf_side)i)) continue; /* nothing to re-collect */
+    free(pl->knots[i]);
+    pl->knots[i] = NULL;
+    st = collect_knots(p, (cf_side)i, &pl->knots[i], &pl->nknots[i]);
+    if (st != CF_OK) return st;
+  }
+  double *nb = realloc(pl->brk, (pl->nknots[0] + pl->nknots[1] + 2 * MAX_KINKS + 2) * sizeof *nb);
+  if (!nb) return CF_ENOMEM;
+  pl->brk = nb;
   return CF_OK;
 }
 
@@ -537,6 +558,7 @@ cf_status cf_plan_energy(cf_plan *pl, double t, cf_energy *e)
   pl->fail_side = CF_LEFT;
   pl->fail_s = c->s1;
   pl->evals[0] = pl->evals[1] = 0;
+  pl->margin_rulings[0] = pl->margin_rulings[1] = pl->margin_kappa = INFINITY;
   cf_status st = CF_OK;
   if (pl->ref_depends_on_t && t != pl->ref_t) {
     st = cf_refcrease_update(pl->ref, c, t);
@@ -561,7 +583,11 @@ cf_status cf_plan_energy(cf_plan *pl, double t, cf_energy *e)
   }
   if (st == CF_OK && open) st = integrate_open(pl, open, e);
   if (st == CF_OK && pl->st != CF_OK) st = pl->st; /* CF_EQUAD: a panel missed its tolerance */
-  for (int side = 0; side < 2; side++) e->tile[side].evals = pl->evals[side];
+  for (int side = 0; side < 2; side++) {
+    e->tile[side].evals = pl->evals[side];
+    e->tile[side].margin_rulings = pl->margin_rulings[side];
+  }
+  e->margin_kappa = pl->margin_kappa;
   if (st != CF_OK) {
     e->status = st;
     e->fail_side = pl->fail_side;

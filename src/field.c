@@ -133,6 +133,13 @@ void cf_field_free(cf_field *f)
 
 cf_field_kind cf_field_get_kind(const cf_field *f) { return f->kind; }
 
+int cf_field_set_const(cf_field *f, double value)
+{
+  if (f->kind != CF_FIELD_CONST) return 0;
+  f->value = value;
+  return 1;
+}
+
 int cf_field_is_const_in_s(const cf_field *f)
 {
   if (f->kind == CF_FIELD_CONST) return 1;

@@ -17,8 +17,23 @@ void cf_expr_eval(const cf_expr *e, double s, double t, int order, double d[3]);
 cf_status cf_boundary_hit_id(const cf_boundary *b, const double x[2], const double w[2], double *v,
                              size_t *id);
 
+/* output.c: a temporary file next to `path`, renamed over it by commit when ok (else removed). */
+#include <stdio.h>
+FILE *cf_atomic_open(const char *path, char **tmpname);
+cf_status cf_atomic_commit(FILE *f, char *tmpname, const char *path, int ok);
+
 #define CF_PI 3.14159265358979323846
 
 static inline double cf_sq(double x) { return x * x; }
+
+/* Copy a string, cut to the buffer (messages and labels only). */
+#include <string.h>
+static inline void cf_copy_str(char *dst, size_t cap, const char *src)
+{
+  size_t n = strlen(src);
+  if (n >= cap) n = cap - 1;
+  memcpy(dst, src, n);
+  dst[n] = 0;
+}
 
 #endif

@@ -502,7 +502,7 @@ static cf_status req_field(const where *w, node *map, const char *key, const cha
 }
 
 /* ---------------------------------------------------------------- sections */
-static cf_status piece(const where *w, node *n, cf_boundary *b)
+static cf_status piece(const where *w, node *n, cf_boundary *b, int item)
 {
   cf_status st = need_map(w, n);
   if (st != CF_OK) return st;
@@ -604,9 +604,14 @@ static cf_status piece(const where *w, node *n, cf_boundary *b)
   }
   b->pieces = np;
   if (extra) {
+    for (size_t k = 0; k < add; k++) {
+      extra[k].item = item;
+      extra[k].sub = (int)k;
+    }
     memcpy(b->pieces + b->n, extra, add * sizeof *extra);
     free(extra);
   } else {
+    pc.item = item;
     b->pieces[b->n] = pc;
   }
   b->n += add;
@@ -628,13 +633,14 @@ static cf_status tile(const where *w, node *n, cf_tile *t, double default_h)
       char idx[24];
       snprintf(idx, sizeof idx, "%zu", i);
       sub(&wb, idx, &wi);
-      if ((st = piece(&wi, bn->vals[i], &t->boundary)) != CF_OK) return st;
+      if ((st = piece(&wi, bn->vals[i], &t->boundary, (int)i)) != CF_OK) return st;
     }
-  } else if ((st = piece(&wb, bn, &t->boundary)) != CF_OK) {
+  } else if ((st = piece(&wb, bn, &t->boundary, -1)) != CF_OK) {
     return st;
   }
   t->thickness = default_h;
   node *hn = get(n, "thickness");
+  t->h_given = hn != NULL;
   if (hn) {
     where wh;
     sub(w, "thickness", &wh);
@@ -671,10 +677,15 @@ static cf_status build(ctx *c, node *root, cf_problem *p)
     if ((st = opt_number(&wm, m, "modulus", &p->modulus, 0, INFINITY, 1)) != CF_OK) return st;
     if ((st = opt_number(&wm, m, "young", &E, 0, INFINITY, 1)) != CF_OK) return st;
     if ((st = opt_number(&wm, m, "poisson", &nu, -1, 0.5, 1)) != CF_OK) return st;
-    if (young) p->modulus = E / (1 - nu * nu); /* Em = 2 mu + lambda mu/(mu + lambda/2) */
+    if (young) {
+      p->modulus = E / (1 - nu * nu); /* Em = 2 mu + lambda mu/(mu + lambda/2) */
+      p->young = E;
+      p->poisson = nu;
+    }
     if ((st = opt_number(&wm, m, "thickness", &h, 0, INFINITY, 1)) != CF_OK) return st;
     if ((st = no_unknown(&wm, m, "modulus, young, poisson, thickness")) != CF_OK) return st;
   }
+  p->thickness = h;
   node *cn;
   if ((st = req(&w, root, "crease", &cn)) != CF_OK) return st;
   where wc;

@@ -4,6 +4,7 @@
  * 3 the requested state is not an isometric fold. */
 #define _POSIX_C_SOURCE 200809L
 #include "curvefold.h"
+#include "mpi_glue.h"
 
 #include <errno.h>
 #include <gsl/gsl_errno.h>
@@ -13,6 +14,8 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
 
 enum { EXIT_OK = 0, EXIT_INTERNAL = 1, EXIT_USAGE = 2, EXIT_DOMAIN = 3 };
 #define MAX_SETS 256
@@ -27,6 +30,7 @@ static const char *usage_main =
     "  energy FILE   print the energy of each tile and the total\n"
     "  shape FILE    write the flat sheet and folded tiles (VTK .vtp, OBJ, FOLD)\n"
     "  check FILE    validate a problem file\n"
+    "  scan FILE     energy landscape over one or more keys (CSV, JSON, PNG)\n"
     "\n"
     "Run 'curvefold COMMAND --help' for a command's options.\n"
     "exit codes: 0 ok, 1 internal/numerical failure, 2 bad usage or input, 3 not an isometric fold\n";
@@ -41,12 +45,27 @@ static const char *usage_shape =
     "  --out DIR      output folder (created if missing): flat.vtp folded.vtp folded.obj shape.fold\n"
     "  --ns N, --nv N mesh divisions along the crease (default 64) and along rulings (default 16)\n"
     "  --t T, --set   as for energy\n";
+static const char *usage_scan =
+    "usage: curvefold scan FILE --x KEY=A:B:N [--y KEY=A:B:N] [--axis KEY=A:B:N]... --out DIR\n"
+    "                      [--t T] [--set KEY.PATH=VALUE]... [--threads N] [--resume] [--quiet]\n"
+    "  --x, --y, --axis  an axis: a numeric key of the file (or t, the folding time) taking N\n"
+    "                    values from A to B; the first axis varies fastest; at most 6 axes\n"
+    "  --out DIR         scan.csv, scan.json, pictures (1 axis: scan.png; 2 axes: total.png,\n"
+    "                    left.png, right.png), chunks/ (the pieces of an unfinished scan)\n"
+    "  --threads N       OpenMP threads (default: all cores); under mpirun each process runs N\n"
+    "  --resume          finish an interrupted scan, keeping its finished chunks\n"
+    "  --chunk N         points per chunk file (default: about 1/64 of the grid)\n"
+    "  --quiet           no progress bar (it is shown only when stderr is a terminal)\n";
 static const char *usage_check =
     "usage: curvefold check FILE [--set KEY.PATH=VALUE]...\n"
     "  validates FILE: keys, types, ranges, expressions; prints a summary\n";
 
 typedef struct {
   const char *cmd, *file, *out;
+  const char *axis[CF_SCAN_MAX_AXES + 1];
+  size_t naxis;
+  int threads, resume, quiet;
+  long chunk;
   const char *sets[MAX_SETS];
   size_t nsets;
   int json, has_t;
@@ -101,10 +120,27 @@ static int parse_args(int argc, char **argv, args *a, const char *usage)
         return usage_error(usage, "--set needs KEY.PATH=VALUE, got \"%s\"", more ? argv[i + 1] : "");
       if (a->nsets == MAX_SETS) return usage_error(usage, "too many --set options (at most %s)", "256");
       a->sets[a->nsets++] = argv[++i];
+    } else if ((strcmp(o, "--x") == 0 || strcmp(o, "--y") == 0 || strcmp(o, "--axis") == 0) &&
+               strcmp(a->cmd, "scan") == 0) {
+      if (!more) return usage_error(usage, "%s needs KEY=A:B:N", o);
+      if (a->naxis == CF_SCAN_MAX_AXES) return usage_error(usage, "at most %d axes", CF_SCAN_MAX_AXES);
+      if (strcmp(o, "--y") == 0 && a->naxis == 0)
+        return usage_error(usage, "--y needs --x before it%s", "");
+      a->axis[a->naxis++] = argv[++i];
+    } else if ((strcmp(o, "--threads") == 0 || strcmp(o, "--chunk") == 0) && strcmp(a->cmd, "scan") == 0) {
+      long v;
+      if (!more || !parse_long(argv[++i], &v) || v < 1 || v > 100000000)
+        return usage_error(usage, "%s needs a positive integer, got \"%s\"", o, more ? argv[i] : "");
+      if (o[2] == 't') a->threads = (int)v;
+      else a->chunk = v;
+    } else if (strcmp(o, "--resume") == 0 && strcmp(a->cmd, "scan") == 0) {
+      a->resume = 1;
+    } else if (strcmp(o, "--quiet") == 0 && strcmp(a->cmd, "scan") == 0) {
+      a->quiet = 1;
     } else if (strcmp(o, "--out") == 0 && a->cmd[0] == 's') {
       if (!more) return usage_error(usage, "--out needs a folder%s", "");
       a->out = argv[++i];
-    } else if ((strcmp(o, "--ns") == 0 || strcmp(o, "--nv") == 0) && a->cmd[0] == 's') {
+    } else if ((strcmp(o, "--ns") == 0 || strcmp(o, "--nv") == 0) && strcmp(a->cmd, "shape") == 0) {
       long *dst = o[3] == 's' ? &a->ns : &a->nv;
       if (!more || !parse_long(argv[++i], dst) || *dst < 1 || *dst > 10000)
         return usage_error(usage, "--ns/--nv need an integer in 1..10000, got \"%s\"", more ? argv[i] : "");
@@ -279,6 +315,187 @@ static int cmd_shape(const args *a, cf_problem *p, cf_plan *plan)
   return rc;
 }
 
+/* ---------------------------------------------------------------- scan */
+typedef struct {
+  double start, last;
+  int tty;
+} progress;
+
+static double now_s(void)
+{
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static void show_progress(void *data, long done, long total)
+{
+  progress *pr = data;
+  double t = now_s();
+  if (!pr->tty || (t - pr->last < 0.1 && done < total)) return;
+  pr->last = t;
+  double el = t - pr->start, rate = el > 0 ? (double)done / el : 0;
+  int w = 30, fill = total > 0 ? (int)((double)w * (double)done / (double)total) : w;
+  char bar[32];
+  for (int i = 0; i < w; i++) bar[i] = i < fill ? '#' : '.';
+  bar[w] = 0;
+  fprintf(stderr, "\rscan [%s] %3d%% %ld/%ld points, %.3g points/s, %.0f s left ", bar,
+          total > 0 ? (int)(100.0 * (double)done / (double)total) : 100, done, total, rate,
+          rate > 0 ? (double)(total - done) / rate : 0.0);
+  if (done >= total) fprintf(stderr, "\n");
+  fflush(stderr);
+}
+
+/* KEY=A:B:N */
+static int parse_axis(const char *spec, const cf_problem *p, cf_axis *ax, char *msg, size_t len)
+{
+  const char *eq = strchr(spec, '=');
+  if (!eq || eq == spec) {
+    snprintf(msg, len, "axis \"%s\" is not KEY=A:B:N", spec);
+    return 0;
+  }
+  char key[160];
+  size_t kl = (size_t)(eq - spec);
+  if (kl >= sizeof key) {
+    snprintf(msg, len, "axis key too long in \"%s\"", spec);
+    return 0;
+  }
+  memcpy(key, spec, kl);
+  key[kl] = 0;
+  char range[256];
+  snprintf(range, sizeof range, "%s", eq + 1);
+  char *c1 = strchr(range, ':'), *c2 = c1 ? strchr(c1 + 1, ':') : NULL;
+  if (!c1 || !c2 || strchr(c2 + 1, ':')) {
+    snprintf(msg, len, "axis \"%s\": the range \"%s\" is not A:B:N", spec, eq + 1);
+    return 0;
+  }
+  *c1 = *c2 = 0;
+  long n;
+  if (!parse_double(range, &ax->a) || !parse_double(c1 + 1, &ax->b)) {
+    snprintf(msg, len, "axis \"%s\": A and B must be finite numbers", spec);
+    return 0;
+  }
+  if (!parse_long(c2 + 1, &n) || n < 1 || n > 100000000) {
+    snprintf(msg, len, "axis \"%s\": N must be an integer >= 1", spec);
+    return 0;
+  }
+  ax->n = n;
+  if (n > 1 && ax->a > ax->b) {
+    snprintf(msg, len, "axis \"%s\": A > B; expected A <= B (or N = 1)", spec);
+    return 0;
+  }
+  cf_diag d;
+  if (cf_param_resolve(p, key, &ax->param, &d) != CF_OK) {
+    snprintf(msg, len, "axis \"%s\": %s", spec, d.msg);
+    return 0;
+  }
+  for (long i = 0; i < n; i++) {
+    char why[300];
+    if (cf_param_check(&ax->param, cf_axis_value(ax, i), why, sizeof why) != CF_OK) {
+      snprintf(msg, len, "axis \"%s\": %s", spec, why);
+      return 0;
+    }
+  }
+  return 1;
+}
+
+static unsigned long long file_hash(const char *path)
+{
+  unsigned long long h = 1469598103934665603ULL;
+  FILE *f = fopen(path, "rb");
+  if (!f) return 0;
+  int c;
+  while ((c = fgetc(f)) != EOF) {
+    h ^= (unsigned char)c;
+    h *= 1099511628211ULL;
+  }
+  fclose(f);
+  return h;
+}
+
+static int cmd_scan(const args *a, cf_problem *p, int rank, int size)
+{
+  if (!a->out) return usage_error(usage_scan, "scan needs --out DIR%s", "");
+  if (a->naxis == 0) return usage_error(usage_scan, "scan needs at least one axis (--x KEY=A:B:N)%s", "");
+  if (a->has_t) p->t = a->t;
+  cf_axis axes[CF_SCAN_MAX_AXES];
+  double npts = 1;
+  for (size_t k = 0; k < a->naxis; k++) {
+    char msg[700];
+    if (!parse_axis(a->axis[k], p, &axes[k], msg, sizeof msg)) {
+      if (rank == 0) fprintf(stderr, "curvefold: %s\n", msg);
+      return EXIT_USAGE;
+    }
+    for (size_t j = 0; j < k; j++)
+      if (strcmp(axes[j].param.path, axes[k].param.path) == 0) {
+        if (rank == 0) fprintf(stderr, "curvefold: axis key %s is given twice\n", axes[k].param.path);
+        return EXIT_USAGE;
+      }
+    npts *= (double)axes[k].n;
+  }
+  if (npts > 5e7) {
+    if (rank == 0) fprintf(stderr, "curvefold: %.0f points is more than a scan holds (5e7)\n", npts);
+    return EXIT_USAGE;
+  }
+  /* the scan's identity: the problem file's bytes, the overrides, the axes, t */
+  char sig[8192];
+  int n = snprintf(sig, sizeof sig, "%s|%016llx|t=%.17g", a->file, file_hash(a->file), p->t);
+  for (size_t i = 0; i < a->nsets && n < (int)sizeof sig; i++) n += snprintf(sig + n, sizeof sig - (size_t)n, "|set %s", a->sets[i]);
+  for (size_t k = 0; k < a->naxis && n < (int)sizeof sig; k++)
+    n += snprintf(sig + n, sizeof sig - (size_t)n, "|axis %s %.17g %.17g %ld", axes[k].param.path, axes[k].a,
+                  axes[k].b, axes[k].n);
+  cf_scan_opts o;
+  cf_scan_opts_default(&o);
+  o.threads = a->threads;
+  o.chunk = a->chunk;
+  o.resume = a->resume;
+  o.rank = rank;
+  o.size = size;
+  o.signature = sig;
+  progress pr = {now_s(), 0, !a->quiet && isatty(2) && rank == 0};
+  o.progress = show_progress;
+  o.progress_data = &pr;
+  cf_diag d;
+  cf_status st = cf_scan_run(p, a->naxis, axes, &o, a->out, &d);
+  int code = st == CF_OK ? EXIT_OK : st == CF_EINVAL ? EXIT_USAGE : EXIT_INTERNAL;
+  if (st != CF_OK) fprintf(stderr, "curvefold: scan failed: %s: %s\n", d.file[0] ? d.file : a->out, d.msg[0] ? d.msg : cf_strerror(st));
+  code = cf_mpi_worst(code); /* every process has written its chunks */
+  if (code != EXIT_OK || rank != 0) return code;
+  cf_scan r;
+  st = cf_scan_collect(a->naxis, axes, &o, a->out, &r, &d);
+  if (st != CF_OK) {
+    fprintf(stderr, "curvefold: %s: %s\n", d.file, d.msg);
+    return EXIT_INTERNAL;
+  }
+  char path[4200];
+  snprintf(path, sizeof path, "%s/scan.json", a->out);
+  st = cf_write_scan_json(&r, a->file, a->sets, a->nsets, p->t, path);
+  if (st != CF_OK) {
+    fprintf(stderr, "curvefold: cannot write %s\n", path);
+    cf_scan_clear(&r);
+    return EXIT_INTERNAL;
+  }
+  char title[300];
+  snprintf(title, sizeof title, "%s  (t = %g)", a->file, p->t);
+  if (cf_plot_scan(&r, a->out, title) != CF_OK)
+    fprintf(stderr, "curvefold: warning: no pictures (gnuplot missing or failed)\n");
+  long ok = 0, best = -1;
+  for (long i = 0; i < r.npoints; i++)
+    if (r.status[i] == CF_OK) {
+      ok++;
+      if (best < 0 || r.energy[3 * i + 2] < r.energy[3 * best + 2]) best = i;
+    }
+  printf("scanned %ld points (%ld feasible) in %.3g s on %d process(es) -> %s/scan.csv\n", r.npoints, ok,
+         now_s() - pr.start, size, a->out);
+  if (best >= 0) {
+    printf("lowest E_total %.17g at", r.energy[3 * best + 2]);
+    for (size_t k = 0; k < r.naxes; k++) printf(" %s=%.17g", r.axes[k].param.path, r.x[(size_t)best * r.naxes + k]);
+    printf("\n");
+  }
+  cf_scan_clear(&r);
+  return EXIT_OK;
+}
+
 static int cmd_check(const args *a, const cf_problem *p)
 {
   const char *kind[3] = {"number", "expression", "table"};
@@ -311,6 +528,7 @@ int main(int argc, char **argv)
   const char *usage = strcmp(a.cmd, "energy") == 0  ? usage_energy
                       : strcmp(a.cmd, "shape") == 0 ? usage_shape
                       : strcmp(a.cmd, "check") == 0 ? usage_check
+                      : strcmp(a.cmd, "scan") == 0  ? usage_scan
                                                     : NULL;
   if (!usage) return usage_error(usage_main, "unknown command \"%s\"", a.cmd);
   int rc = parse_args(argc, argv, &a, usage);
@@ -323,6 +541,14 @@ int main(int argc, char **argv)
   if (a.cmd[0] == 'c') {
     rc = cmd_check(&a, &p);
     cf_problem_clear(&p);
+    return rc;
+  }
+  if (strcmp(a.cmd, "scan") == 0) {
+    int rank, size;
+    cf_mpi_start(&argc, &argv, &rank, &size);
+    rc = cmd_scan(&a, &p, rank, size);
+    cf_problem_clear(&p);
+    cf_mpi_stop();
     return rc;
   }
   cf_plan *plan = NULL;
