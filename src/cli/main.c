@@ -519,7 +519,7 @@ int main(int argc, char **argv)
     return argc < 2 ? EXIT_USAGE : EXIT_OK;
   }
   if (strcmp(argv[1], "--version") == 0) {
-    printf("curvefold %s\n", CF_VERSION);
+    printf("curvefold %s (scan across processes: %s)\n", CF_VERSION, cf_mpi_available() ? "mpi" : "no mpi");
     return EXIT_OK;
   }
   args a;

@@ -1,0 +1,98 @@
+#!/bin/bash
+# curvefold scan end to end: every grid value equals the single-point energy bit for bit,
+# bad axes fail before any work, threads and MPI ranks give identical files, a scan killed
+# with SIGKILL and resumed equals an uninterrupted one, and the pictures are written.
+# usage: test_scan_cli.sh CURVEFOLD PROBLEMS_DIR
+set -u
+CF=$1
+PROBLEMS=$2
+PY=/usr/bin/python3
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+RUN=""
+if [ -n "${CF_VALGRIND:-}" ]; then
+  RUN="valgrind -q --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite,indirect --suppressions=$(dirname "$0")/valgrind.supp"
+fi
+pass=0
+fail=0
+ok() { if eval "$1"; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL: $2"; fi; }
+W=$PROBLEMS/wavy.yaml
+A=$PROBLEMS/annulus.yaml
+
+# every grid value is the single-point energy, bit for bit (%.17g round-trips doubles)
+$RUN "$CF" scan "$W" --x crease.folded.tau=-0.4:0.4:5 --y t=0.5:1:3 --out "$T/w" --quiet > /dev/null
+ok "[ -s $T/w/scan.csv ] && [ -s $T/w/scan.json ]" "a 2-D scan writes scan.csv and scan.json"
+ok "[ -s $T/w/total.png ] && [ -s $T/w/left.png ] && [ -s $T/w/right.png ]" "a 2-D scan draws total, left and right maps"
+rows=$(tail -n +2 "$T/w/scan.csv" | awk 'NR % 4 == 1')
+n=0
+while IFS=, read -r tau t status el er et rest; do
+  [ "$status" = ok ] || continue
+  json=$($RUN "$CF" energy "$W" --set "crease.folded.tau=$tau" --t "$t" --json)
+  got=$(printf '%s' "$json" | $PY -c 'import json,sys; d=json.load(sys.stdin); print(repr(d["total"]), repr(d["tiles"][0]["energy"]))')
+  want=$($PY -c "print(repr($et), repr($el))")
+  ok "[ \"$got\" = \"$want\" ]" "grid point tau=$tau t=$t equals curvefold energy bit for bit"
+  n=$((n + 1))
+done <<< "$rows"
+ok "[ $n -ge 3 ]" "at least 3 grid points were compared with curvefold energy"
+
+# bad axes: exit 2 with a message, before any work (no output folder)
+bad() {
+  local pat=$1 what=$2
+  shift 2
+  out=$($RUN "$CF" scan "$A" "$@" --out "$T/bad" 2>&1)
+  rc=$?
+  ok "[ $rc -eq 2 ] && printf '%s' \"\$out\" | grep -qE -- \"$pat\" && [ ! -e $T/bad ]" "$what (exit $rc: $out)"
+}
+bad 'unknown key .crease.folded.kapa.' "an unknown axis key is refused" --x crease.folded.kapa=1:2:3
+bad '.branch. is not a numeric key' "a non-numeric axis key is refused" --x branch=1:2:3
+bad 'N must be an integer >= 1' "n < 1 is refused" --x crease.folded.kappa=1:2:0
+bad 'A > B' "a > b with n > 1 is refused" --x crease.folded.kappa=2:1:5
+bad 'A and B must be finite' "NaN in an axis is refused" --x crease.folded.kappa=nan:2:5
+bad 'radius = -0.5 must be > 0' "an axis value out of the key's range is refused" --x tiles.left.boundary.circle.radius=-0.5:0.5:3
+bad 'not KEY=A:B:N|is not A:B:N' "a malformed axis is refused" --x crease.folded.kappa=1:2
+bad 'needs at least one axis' "a scan without axes is refused"
+
+# 1 and 2 threads: identical files
+$RUN "$CF" scan "$A" --x crease.folded.kappa=1:2:40 --y crease.folded.tau=-1:1:30 --threads 1 --out "$T/t1" --quiet > /dev/null
+$RUN "$CF" scan "$A" --x crease.folded.kappa=1:2:40 --y crease.folded.tau=-1:1:30 --threads 2 --out "$T/t2" --quiet > /dev/null
+ok "cmp -s $T/t1/scan.csv $T/t2/scan.csv && cmp -s $T/t1/scan.json $T/t2/scan.json" "1 and 2 threads write identical scan.csv and scan.json"
+ok "$PY -c 'import json; d=json.load(open(\"$T/t1/scan.json\")); assert d[\"points\"]==1200; assert d[\"axes\"][0][\"key\"]==\"crease.folded.kappa\"; assert d[\"status_counts\"][\"ok\"]>0 and d[\"status_counts\"][\"cross\"]>0 and d[\"status_counts\"][\"flat\"]==30'" \
+  "scan.json records the grid, the axes and the counts per status"
+
+# 1-D scan: a line plot
+$RUN "$CF" scan "$A" --x t=0:1:21 --out "$T/line" --quiet > /dev/null
+ok "[ -s $T/line/scan.png ] && [ \$(wc -l < $T/line/scan.csv) -eq 22 ]" "a 1-D scan writes 21 rows and scan.png"
+
+# MPI: 1 and 2 ranks give identical files (when built with MPI and not under valgrind)
+if [ -z "${CF_VALGRIND:-}" ] && "$CF" --version | grep -q '(scan across processes: mpi)' && command -v mpirun > /dev/null; then
+  mpirun --allow-run-as-root --oversubscribe -np 2 "$CF" scan "$A" --x crease.folded.kappa=1:2:40 --y crease.folded.tau=-1:1:30 --threads 1 --out "$T/mpi" --quiet > "$T/mpi.log" 2>&1
+  ok "grep -q 'on 2 process' $T/mpi.log" "mpirun -np 2 runs the scan on 2 processes ($(tail -c 300 $T/mpi.log))"
+  ok "cmp -s $T/t1/scan.csv $T/mpi/scan.csv && cmp -s $T/t1/scan.json $T/mpi/scan.json" "1 and 2 MPI ranks write identical files"
+else
+  echo "note: MPI part skipped (no MPI build, no mpirun, or under valgrind)"
+fi
+
+# SIGKILL mid-way, then --resume: the same files as an uninterrupted scan
+args=(scan "$W" --x crease.folded.tau=-0.4:0.4:60 --y t=0.5:1:50 --threads 1 --chunk 100 --quiet)
+"$CF" "${args[@]}" --out "$T/full" > /dev/null
+$RUN "$CF" "${args[@]}" --out "$T/killed" > /dev/null &
+pid=$!
+for i in $(seq 1 600); do
+  c=$(ls "$T/killed/chunks" 2> /dev/null | grep -c '^chunk-.*\.csv$')
+  [ "$c" -ge 4 ] && break
+  sleep 0.05
+done
+kill -9 $pid 2> /dev/null
+wait $pid 2> /dev/null
+ok "[ ! -e $T/killed/scan.csv ]" "a killed scan leaves no scan.csv that looks complete"
+kept=$(ls "$T/killed/chunks" | grep -c '^chunk-.*\.csv$')
+ok "[ $kept -ge 1 ] && [ $kept -lt 30 ]" "the killed scan left some finished chunks ($kept of 30)"
+$RUN "$CF" "${args[@]}" --out "$T/killed" --resume > /dev/null
+ok "cmp -s $T/full/scan.csv $T/killed/scan.csv && cmp -s $T/full/scan.json $T/killed/scan.json" "the resumed scan equals the uninterrupted one"
+ok "[ -z \"\$(ls $T/killed | grep tmp)\" ]" "no temporary files are left after resuming"
+out=$("$CF" scan "$W" --x crease.folded.tau=-0.3:0.4:60 --y t=0.5:1:50 --threads 1 --chunk 100 --quiet --out "$T/killed" --resume 2>&1)
+rc=$?
+ok "[ $rc -eq 2 ] && printf '%s' \"\$out\" | grep -q 'belongs to another scan'" "resuming a different scan into the folder is refused (exit $rc)"
+
+printf '%d passed, %d failed\n' "$pass" "$fail"
+[ "$fail" -eq 0 ]
