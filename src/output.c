@@ -563,9 +563,12 @@ static cf_status plot_scan_files(const cf_scan *r, const char *dir, const char *
   /* grid: one block per y, NaN where the fold does not exist, and the mask's colour (alpha 0
    * where it folds); mask: one block per cause for the 1-D plot */
   long nx = ax->n, ny = ay ? ay->n : 1;
+  /* a picture needs no more than about 300 x 300 cells (gnuplot contours a 10^6 grid for a
+   * minute): larger grids are sampled; 1-D: 4000 points */
+  long sx = ay ? (nx + 299) / 300 : (nx + 3999) / 4000, sy = (ny + 299) / 300;
   size_t present[NCAUSES] = {0};
-  for (long j = 0; j < ny; j++) {
-    for (long i = 0; i < nx; i++) {
+  for (long j = 0; j < ny; j += sy) {
+    for (long i = 0; i < nx; i += sx) {
       long k = i + nx * j;
       fprintf(f, "%.9g %.9g", r->x[(size_t)k * r->naxes], ay ? r->x[(size_t)k * r->naxes + 1] : 0.0);
       for (int e = 0; e < 3; e++)
@@ -592,8 +595,8 @@ static cf_status plot_scan_files(const cf_scan *r, const char *dir, const char *
   }
   fclose(f);
   fclose(m);
-  double dx = nx > 1 ? fabs(ax->b - ax->a) / (double)(nx - 1) : 1.0;
-  double dy = ay && ny > 1 ? fabs(ay->b - ay->a) / (double)(ny - 1) : 1.0;
+  double dx = nx > 1 ? (double)sx * fabs(ax->b - ax->a) / (double)(nx - 1) : 1.0;
+  double dy = ay && ny > 1 ? (double)sy * fabs(ay->b - ay->a) / (double)(ny - 1) : 1.0;
   const char *names[3] = {"left", "right", "total"}, *labels[3] = {"E_left", "E_right", "E_total"};
   st = CF_OK;
   if (!ay) {

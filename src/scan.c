@@ -19,7 +19,8 @@
 #include <omp.h>
 #endif
 
-#define LINE_MAX_LEN 256
+#define LINE_MAX_LEN 256 /* a row without its axis values */
+#define ROW_MAX_LEN (LINE_MAX_LEN + 26 * CF_SCAN_MAX_AXES)
 
 void cf_scan_opts_default(cf_scan_opts *o)
 {
@@ -110,11 +111,11 @@ static int chunk_ok(const char *path, unsigned long long sig, long c, long first
 {
   FILE *f = fopen(path, "r");
   if (!f) return 0;
-  char line[LINE_MAX_LEN], want[LINE_MAX_LEN];
+  char line[ROW_MAX_LEN], want[ROW_MAX_LEN];
   chunk_header(want, sizeof want, sig, c, first, count);
   int ok = fgets(line, sizeof line, f) && strcmp(line, want) == 0;
   long rows = 0;
-  char last[LINE_MAX_LEN] = "";
+  char last[ROW_MAX_LEN] = "";
   while (ok && fgets(line, sizeof line, f)) {
     if (line[0] == '#') strcpy(last, line);
     else rows++;
@@ -212,7 +213,7 @@ cf_status cf_scan_run(const cf_problem *p, size_t naxes, const cf_axis *axes, co
     char *buf = NULL;
     cf_status st = cf_problem_clone(p, &q);
     if (st == CF_OK) st = cf_plan_alloc(&q, &plan);
-    if (st == CF_OK && !(buf = malloc((size_t)K * LINE_MAX_LEN + 2 * LINE_MAX_LEN))) st = CF_ENOMEM;
+    if (st == CF_OK && !(buf = malloc((size_t)K * (LINE_MAX_LEN + 26 * naxes) + 2 * LINE_MAX_LEN))) st = CF_ENOMEM;
     if (st != CF_OK) {
 #ifdef _OPENMP
 #pragma omp critical
@@ -237,6 +238,11 @@ cf_status cf_scan_run(const cf_problem *p, size_t naxes, const cf_axis *axes, co
           e.status = ps;
           e.tile[0].margin_rulings = e.tile[1].margin_rulings = e.margin_kappa = HUGE_VAL;
           e.fail_s = NAN;
+        }
+        long rest = i;
+        for (size_t k = 0; k < naxes; k++) {
+          w += sprintf(w, "%.17g,", cf_axis_value(&axes[k], rest % axes[k].n));
+          rest /= axes[k].n;
         }
         format_row(w, &e);
         w += strlen(w);
@@ -324,7 +330,7 @@ cf_status cf_scan_collect(size_t naxes, const cf_axis *axes, const cf_scan_opts 
     return CF_ENOMEM;
   }
   /* the CSV, streamed to a temporary file: a header, then every row with its axis values */
-  char path[4200], line[LINE_MAX_LEN], *tmp = NULL;
+  char path[4200], line[ROW_MAX_LEN], *tmp = NULL;
   snprintf(path, sizeof path, "%s/scan.csv", dir);
   FILE *csv = cf_atomic_open(path, &tmp);
   if (!csv) {
@@ -356,18 +362,19 @@ cf_status cf_scan_collect(size_t naxes, const cf_axis *axes, const cf_scan_opts 
     long i = first;
     while (fgets(line, sizeof line, f)) {
       if (line[0] == '#') continue;
-      long rest = i;
-      for (size_t k = 0; k < naxes; k++) {
-        double v = cf_axis_value(&axes[k], rest % axes[k].n);
-        rest /= axes[k].n;
-        r->x[(size_t)i * naxes + k] = v;
-        fprintf(csv, "%.17g,", v);
-      }
       size_t ll = strlen(line);
-      fwrite(line, 1, ll, csv);
-      const char *q = strchr(line, ',');
-      r->status[i] = q ? status_from_name(line, (size_t)(q - line)) : CF_EIO;
-      q = q ? q + 1 : line + ll;
+      fwrite(line, 1, ll, csv); /* the row as the thread wrote it: the same bits, no reformatting */
+      long rest = i;
+      const char *q = line;
+      for (size_t k = 0; k < naxes; k++) {
+        r->x[(size_t)i * naxes + k] = cf_axis_value(&axes[k], rest % axes[k].n);
+        rest /= axes[k].n;
+        q = strchr(q, ',');
+        q = q ? q + 1 : line + ll;
+      }
+      const char *comma = strchr(q, ',');
+      r->status[i] = comma ? status_from_name(q, (size_t)(comma - q)) : CF_EIO;
+      q = comma ? comma + 1 : line + ll;
       double v[8];
       for (int k = 0; k < 8; k++) {
         v[k] = field_value(&q);
