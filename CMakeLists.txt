@@ -44,7 +44,7 @@ add_library(curvefold
   src/problem.c src/param.c src/scan.c src/output.c)
 target_include_directories(curvefold PUBLIC include PRIVATE src)
 target_compile_definitions(curvefold PRIVATE CF_VERSION_STRING="${PROJECT_VERSION}")
-target_link_libraries(curvefold PRIVATE GSL::gsl SUNDIALS::cvodes_shared PkgConfig::MATHEVAL
+target_link_libraries(curvefold PRIVATE GSL::gsl SUNDIALS::cvodes_shared
   PkgConfig::YAML Threads::Threads OpenMP::OpenMP_C PUBLIC m)
 
 add_executable(curvefold_cli src/cli/main.c src/cli/mpi.c)

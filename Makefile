@@ -4,7 +4,8 @@
 # Other targets: setup build bench check-sanitize check-valgrind fuzz clean
 
 PACKAGES := cmake make pkg-config gcc libc6-dev libgsl-dev libsundials-dev libmatheval-dev \
-            libyaml-dev libnlopt-dev gnuplot-nox valgrind clang libclang-rt-14-dev
+            libyaml-dev libnlopt-dev gnuplot-nox valgrind clang libclang-rt-14-dev \
+            libopenmpi-dev openmpi-bin bc
 BUILD    ?= build
 JOBS     ?= 2
 OUT      ?= out
@@ -44,12 +45,22 @@ demo: build
 	@echo "== folded shape -> $(OUT)/annulus (ParaView: folded.vtp, Blender: folded.obj, FOLD: shape.fold)"
 	$(BUILD)/curvefold shape problems/annulus.yaml --set crease.folded.tau=0.5 --out $(OUT)/annulus
 	$(BUILD)/curvefold shape problems/wavy.yaml --out $(OUT)/wavy
+	@echo "== the paper's energy landscape (Fig. fold_paths b-c): E_eff of each tile and of the sum over"
+	@echo "   kappa in [1, 2] and tau in [-1, 1]; modulus 48/pi makes the energy equal E_eff -> $(OUT)/landscape"
+	$(BUILD)/curvefold scan problems/annulus.yaml --x crease.folded.kappa=1:2:201 --y crease.folded.tau=-1:1:201 \
+	  --set material.modulus=15.278874536821951 --out $(OUT)/landscape
+	@echo "== the paper's two folding motions as 1-D scans over t -> $(OUT)/motion1, $(OUT)/motion2"
+	$(BUILD)/curvefold scan problems/annulus.yaml --x t=0:1:101 --set material.modulus=15.278874536821951 --out $(OUT)/motion1
+	$(BUILD)/curvefold scan problems/annulus.yaml --x t=0:1:101 --set material.modulus=15.278874536821951 \
+	  --set 'crease.folded.tau=7*t^2*(t-1)^2' --out $(OUT)/motion2
 
 check: build
 	cd $(BUILD) && ctest --no-tests=error --output-on-failure -j$(JOBS)
 
 bench: build
 	$(BUILD)/bench/bench_energy
+	$(BUILD)/bench/bench_scan problems
+	bench/bench_scan_mpi.sh $(BUILD)/curvefold problems
 
 # ASan + UBSan build of everything, all tests
 check-sanitize: setup

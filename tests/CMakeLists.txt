@@ -13,6 +13,8 @@ function(cf_test name)
 endfunction()
 
 cf_test(test_annulus)
+cf_test(test_expr)
+target_link_libraries(test_expr PRIVATE PkgConfig::MATHEVAL)
 cf_test(test_surface)
 cf_test(test_frames)
 cf_test(test_props)

@@ -476,7 +476,10 @@ static int cmd_scan(const args *a, cf_problem *p, int rank, int size)
     return EXIT_INTERNAL;
   }
   char title[300];
-  snprintf(title, sizeof title, "%s  (t = %g)", a->file, p->t);
+  int t_axis = 0;
+  for (size_t k = 0; k < a->naxis; k++) t_axis |= strcmp(axes[k].param.path, "t") == 0;
+  if (t_axis) snprintf(title, sizeof title, "%s", a->file);
+  else snprintf(title, sizeof title, "%s  (t = %g)", a->file, p->t);
   if (cf_plot_scan(&r, a->out, title) != CF_OK)
     fprintf(stderr, "curvefold: warning: no pictures (gnuplot missing or failed)\n");
   long ok = 0, best = -1;

@@ -1,0 +1,131 @@
+/* Expressions: every value and both s-derivatives of the tape against libmatheval's
+ * evaluator and its symbolic derivatives (an independent implementation), at many points;
+ * parse errors with their columns; thread copies. */
+#include "check.h"
+#include "internal.h"
+
+#include <matheval.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* libmatheval's unsimplified symbolic derivatives round differently from forward-mode
+ * jets; both are exact up to a few hundred ulps of the terms involved */
+#define RTOL 1e-12
+#define ATOL 1e-12
+
+static const char *exprs[] = {
+    "1 + t", "1.5 + 0.3*sin(2*s) + 0.2*t", "0.4*cos(s)*t", "s^3 - 2*s^2 + s - 7", "s^-2 + s^0.5",
+    "exp(-s^2)*t", "log(1 + s^2)", "sqrt(s + 2)", "tan(s/3)", "cot(s + 1)", "sec(s/2)",
+    "csc(s + 1)", "asin(s/3)", "acos(s/3)", "atan(2*s)", "acot(s + 3)", "asec(s + 2)",
+    "acsc(s + 2)", "sinh(s)", "cosh(s)", "tanh(s)", "coth(s + 1)", "sech(s)", "csch(s + 1)",
+    "asinh(s)", "acosh(s + 2)", "atanh(s/3)", "acoth(s + 3)", "asech(s/3 + 0.1)", "acsch(s + 1)",
+    "abs(s - 0.3)", "erf(s)", "(s + 1)^(s + 1)", "2^s", "s^t", "pi*s + e - 1_pi*2_pi + sqrt2*sqrt1_2",
+    "-s^2", "-(s - 1)*(s + 2)/(s*s + 1)", "7*t^2*(t-1)^2 + 0*s", "1/(1 + exp(-10*(s - 0.5)))",
+    NULL};
+
+/* libmatheval 1.1.11 differentiates these wrongly (asinh as 1/sqrt(1 - x^2), acoth with the
+ * wrong sign): for them the derivatives are checked against finite differences only, and
+ * libmatheval's are shown to be off. */
+static int matheval_wrong(const char *x) { return strstr(x, "asinh") || strstr(x, "acoth"); }
+
+/* central differences, h = 1e-5: error ~ h^2 (third derivative) + eps/h ~ 1e-9 */
+#define FD_TOL 1e-7
+
+int main(void)
+{
+  const double ss[] = {0.05, 0.31, 0.77, 1.2, 1.9};
+  const double ts[] = {0.25, 1.5};
+  for (int k = 0; exprs[k]; k++) {
+    cf_expr *e;
+    char err[256];
+    if (!check_int(cf_expr_alloc(exprs[k], "st", &e, err, sizeof err), CF_OK, exprs[k])) {
+      printf("  %s\n", err);
+      continue;
+    }
+    void *f = evaluator_create((char *)exprs[k]);
+    void *f1 = evaluator_derivative(f, "s");
+    void *f2 = evaluator_derivative(f1, "s");
+    char *names[2] = {"s", "t"};
+    for (int i = 0; i < 5; i++)
+      for (int j = 0; j < 2; j++) {
+        double v[2] = {ss[i], ts[j]}, d[3];
+        cf_expr_eval(e, ss[i], ts[j], 2, d);
+        double w0 = evaluator_evaluate(f, 2, names, v), w1 = evaluator_evaluate(f1, 2, names, v);
+        double w2 = evaluator_evaluate(f2, 2, names, v);
+        char what[200];
+        snprintf(what, sizeof what, "%s: value at s=%g t=%g matches libmatheval", exprs[k], ss[i], ts[j]);
+        check_abs(d[0], w0, ATOL + RTOL * fabs(w0), what);
+        double p[3], m[3], h = 1e-5 * (0.1 + ss[i]); /* relative: s^-2 near 0 */
+        cf_expr_eval(e, ss[i] + h, ts[j], 2, p);
+        cf_expr_eval(e, ss[i] - h, ts[j], 2, m);
+        snprintf(what, sizeof what, "%s: d/ds at s=%g matches finite differences", exprs[k], ss[i]);
+        check_abs(d[1], (p[0] - m[0]) / (2 * h), FD_TOL * (1 + fabs(d[1])), what);
+        snprintf(what, sizeof what, "%s: d2/ds2 at s=%g matches finite differences of d/ds", exprs[k], ss[i]);
+        check_abs(d[2], (p[1] - m[1]) / (2 * h), FD_TOL * (1 + fabs(d[2])), what);
+        if (matheval_wrong(exprs[k])) {
+          snprintf(what, sizeof what, "%s: libmatheval's derivative is off at s=%g (its bug)", exprs[k], ss[i]);
+          check_true(!(fabs(w1 - d[1]) <= 1e-6 * fabs(d[1])), what); /* NaN is off too */
+          continue;
+        }
+        snprintf(what, sizeof what, "%s: d/ds at s=%g t=%g matches libmatheval's derivative", exprs[k], ss[i], ts[j]);
+        check_abs(d[1], w1, ATOL + RTOL * fabs(w1), what);
+        snprintf(what, sizeof what, "%s: d2/ds2 at s=%g t=%g matches libmatheval's derivative", exprs[k], ss[i], ts[j]);
+        check_abs(d[2], w2, ATOL + RTOL * fabs(w2), what);
+        double d0[3];
+        cf_expr_eval(e, ss[i], ts[j], 0, d0);
+        check_true(d0[0] == d[0], "the value-only path gives the same bits");
+      }
+    evaluator_destroy(f2);
+    evaluator_destroy(f1);
+    evaluator_destroy(f);
+    cf_expr *c = cf_expr_clone(e);
+    double a[3], b[3];
+    cf_expr_eval(e, 0.4, 0.7, 2, a);
+    cf_expr_eval(c, 0.4, 0.7, 2, b);
+    check_true(memcmp(a, b, sizeof a) == 0, "a clone evaluates to the same bits");
+    cf_expr_free(c);
+    cf_expr_free(e);
+  }
+
+  /* variables used */
+  cf_expr *e;
+  cf_expr_alloc("3 + t*2", "st", &e, NULL, 0);
+  check_true(!cf_expr_uses(e, 's') && cf_expr_uses(e, 't'), "an expression in t only does not use s");
+  cf_expr_free(e);
+  cf_expr_alloc("0.5*cos(u)", "u", &e, NULL, 0);
+  double d[3];
+  cf_expr_eval(e, 1.0, 99, 2, d);
+  check_rel(d[1], -0.5 * sin(1.0), 1e-15, "a curve expression is differentiated in u");
+  cf_expr_free(e);
+
+  /* errors, with the column */
+  struct {
+    const char *text, *vars, *msg;
+  } bad[] = {{"1 + * t", "st", "column 5 of"},
+             {"2s", "st", "a number runs into a name"},
+             {"sin(x)", "st", "unknown variable \"x\""},
+             {"t", "s", "unknown variable \"t\" (allowed: s"},
+             {"sin s", "st", "expected '(' after a function name"},
+             {"(s + 1", "st", "expected ')'"},
+             {"s + 1)", "st", "unexpected text after the expression"},
+             {"", "st", "empty expression"},
+             {"   ", "st", "empty expression"},
+             {"s $ 2", "st", "unexpected text"},
+             {"foo(s)", "st", "unknown variable \"foo\""},
+             {NULL, NULL, NULL}};
+  for (int k = 0; bad[k].text; k++) {
+    char err[256] = "";
+    cf_status st = cf_expr_alloc(bad[k].text, bad[k].vars, &e, err, sizeof err);
+    char what[200];
+    snprintf(what, sizeof what, "\"%s\" is refused", bad[k].text);
+    check_int(st, CF_EEXPR, what);
+    snprintf(what, sizeof what, "\"%s\": the message says \"%s\" (got \"%s\")", bad[k].text, bad[k].msg, err);
+    check_true(strstr(err, bad[k].msg) != NULL, what);
+  }
+  char deep[400];
+  memset(deep, '(', 300);
+  strcpy(deep + 300, "s");
+  char err[256];
+  check_int(cf_expr_alloc(deep, "st", &e, err, sizeof err), CF_EEXPR, "deep nesting is refused, not a stack overflow");
+  return check_summary();
+}
