@@ -116,6 +116,7 @@ cf_status cf_ruling_length_integral(double a, double b, double d, double v1, dou
 #define CHEB_N 16 /* Chebyshev degree per panel: analytic kappa0 on panels <= 1/8 long */
 
 struct cf_refcrease {
+  double costab[(CHEB_N + 1) * (CHEB_N + 1)]; /* cos(pi j k / N): the DCT of every panel */
   int closed;   /* constant kappa0: closed form */
   double s1, s2, start[2], heading, kappa0;
   size_t np;    /* panels */
@@ -125,13 +126,13 @@ struct cf_refcrease {
 
 /* Chebyshev coefficients of values at x_j = cos(j pi / N), in the convention
  * f = sum' c_k T_k (the k = 0 term halved). */
-static void cheb_coef(const double *f, double *c)
+static void cheb_coef(const double *costab, const double *f, double *c)
 {
   for (int k = 0; k <= CHEB_N; k++) {
     double sum = 0;
     for (int j = 0; j <= CHEB_N; j++) {
       double w = (j == 0 || j == CHEB_N) ? 0.5 : 1.0;
-      sum += w * f[j] * cos(CF_PI * j * k / CHEB_N);
+      sum += w * f[j] * costab[j * (CHEB_N + 1) + k];
     }
     c[k] = 2.0 * sum / CHEB_N;
   }
@@ -201,7 +202,7 @@ static cf_status ref_build(cf_refcrease *r, const cf_crease *c, double t)
     double f[CHEB_N + 1], cf[CHEB_N + 1], cs[CHEB_N + 1];
     double *ct = r->coef + i * 3 * (CHEB_N + 1), *cx = ct + CHEB_N + 1, *cy = cx + CHEB_N + 1;
     for (int j = 0; j <= CHEB_N; j++) {
-      double sj = m + hl * cos(CF_PI * j / CHEB_N);
+      double sj = m + hl * r->costab[j * (CHEB_N + 1) + 1];
       cf_crease_point p;
       if (c->gamma) {
         cf_status st = cf_crease_eval(c, sj, t, &p);
@@ -214,16 +215,16 @@ static cf_status ref_build(cf_refcrease *r, const cf_crease *c, double t)
       }
       if (!isfinite(f[j])) return CF_ENONFINITE;
     }
-    cheb_coef(f, cf);
+    cheb_coef(r->costab, f, cf);
     cheb_integrate(cf, hl, theta, ct);
     double fc[CHEB_N + 1], fs[CHEB_N + 1];
     for (int j = 0; j <= CHEB_N; j++) {
-      double th = cheb_eval(ct, cos(CF_PI * j / CHEB_N));
+      double th = cheb_eval(ct, r->costab[j * (CHEB_N + 1) + 1]);
       fc[j] = cos(th);
       fs[j] = sin(th);
     }
-    cheb_coef(fc, cf);
-    cheb_coef(fs, cs);
+    cheb_coef(r->costab, fc, cf);
+    cheb_coef(r->costab, fs, cs);
     cheb_integrate(cf, hl, x, cx);
     cheb_integrate(cs, hl, y, cy);
     theta = cheb_eval(ct, 1.0);
@@ -238,6 +239,8 @@ cf_status cf_refcrease_alloc(const cf_crease *c, double t, cf_refcrease **out)
   *out = NULL;
   cf_refcrease *r = calloc(1, sizeof *r);
   if (!r) return CF_ENOMEM;
+  for (int j = 0; j <= CHEB_N; j++)
+    for (int k = 0; k <= CHEB_N; k++) r->costab[j * (CHEB_N + 1) + k] = cos(CF_PI * j * k / CHEB_N);
   cf_status st = ref_build(r, c, t);
   if (st != CF_OK) {
     cf_refcrease_free(r);

@@ -37,7 +37,21 @@ struct cf_plan {
   double fail_s;
   int evals[2];
   double margin_rulings[2], margin_kappa; /* minima over the evaluated s */
+  double refkey[8];   /* what the reference crease was built from (cf_plan_update) */
 };
+
+/* The inputs of the reference crease; a constant kappa0 counts by value, an expression by
+ * identity (a scan replaces it by a constant when it is an axis). */
+static void ref_key(const cf_problem *p, double k[8])
+{
+  const cf_crease *c = &p->crease;
+  double d[3] = {0, 0, 0};
+  const cf_field *f = c->kappa0 ? c->kappa0 : c->gamma;
+  if (cf_field_get_kind(f) == CF_FIELD_CONST) cf_field_eval(f, c->s1, 0, 0, d);
+  else memcpy(&d[0], &f, sizeof f < sizeof d[0] ? sizeof f : sizeof d[0]);
+  k[0] = c->s1, k[1] = c->s2, k[2] = c->start[0], k[3] = c->start[1], k[4] = c->heading, k[5] = d[0];
+  k[6] = c->gamma ? 1 : 0, k[7] = (double)cf_field_get_kind(f);
+}
 
 void cf_quad_opts_default(cf_quad_opts *o)
 {
@@ -298,6 +312,7 @@ cf_status cf_plan_alloc(const cf_problem *p, cf_plan **out)
   pl->ref_depends_on_t = p->crease.gamma != NULL;
   pl->ref_t = p->t;
   if (st == CF_OK) st = cf_refcrease_alloc(&p->crease, p->t, &pl->ref);
+  ref_key(p, pl->refkey);
   if (st != CF_OK) {
     cf_plan_free(pl);
     return st;
@@ -323,9 +338,15 @@ cf_status cf_plan_update(cf_plan *pl)
 {
   const cf_problem *p = pl->p;
   if (!(p->crease.s1 < p->crease.s2)) return CF_EINVAL;
-  cf_status st = cf_refcrease_update(pl->ref, &p->crease, p->t);
-  if (st != CF_OK) return st;
-  pl->ref_t = p->t;
+  double key[8];
+  ref_key(p, key);
+  cf_status st = CF_OK;
+  if (memcmp(key, pl->refkey, sizeof key) != 0 || (pl->ref_depends_on_t && p->t != pl->ref_t)) {
+    st = cf_refcrease_update(pl->ref, &p->crease, p->t);
+    if (st != CF_OK) return st;
+    memcpy(pl->refkey, key, sizeof key);
+    pl->ref_t = p->t;
+  }
   for (int i = 0; i < 2; i++) {
     pl->closed[i] = integrand_is_constant(p, (cf_side)i);
     pl->multi[i] = needs_kinks(p, (cf_side)i);

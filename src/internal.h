@@ -22,6 +22,9 @@ cf_status cf_boundary_hit_id(const cf_boundary *b, const double x[2], const doub
 FILE *cf_atomic_open(const char *path, char **tmpname);
 cf_status cf_atomic_commit(FILE *f, char *tmpname, const char *path, int ok);
 
+/* fmt.c: exactly printf's "%.17g", faster; returns the length written (at most 25 + 1). */
+int cf_fmt17(double v, char *out);
+
 #define CF_PI 3.14159265358979323846
 
 static inline double cf_sq(double x) { return x * x; }

@@ -69,14 +69,18 @@ static void chunk_path(const char *dir, long c, char *out, size_t len)
 
 static void put_num(char **p, double v)
 {
-  if (isfinite(v)) *p += sprintf(*p, "%.17g", v);
+  if (isfinite(v)) *p += cf_fmt17(v, *p);
 }
 
 /* One point as a CSV row (without the axis values). */
 static void format_row(char *buf, const cf_energy *e)
 {
   char *p = buf;
-  p += sprintf(p, "%s,", cf_status_name(e->status));
+  const char *nm = cf_status_name(e->status);
+  size_t nl = strlen(nm);
+  memcpy(p, nm, nl);
+  p += nl;
+  *p++ = ',';
   if (e->status == CF_OK) {
     put_num(&p, e->tile[0].energy);
     *p++ = ',';
@@ -84,9 +88,10 @@ static void format_row(char *buf, const cf_energy *e)
     *p++ = ',';
     put_num(&p, e->total);
     *p++ = ',';
-    p += sprintf(p, "%.3g", e->abserr);
+    put_num(&p, e->abserr);
   } else {
-    p += sprintf(p, ",,,");
+    memcpy(p, ",,,", 3);
+    p += 3;
   }
   *p++ = ',';
   put_num(&p, e->tile[0].margin_rulings);
@@ -241,7 +246,8 @@ cf_status cf_scan_run(const cf_problem *p, size_t naxes, const cf_axis *axes, co
         }
         long rest = i;
         for (size_t k = 0; k < naxes; k++) {
-          w += sprintf(w, "%.17g,", cf_axis_value(&axes[k], rest % axes[k].n));
+          w += cf_fmt17(cf_axis_value(&axes[k], rest % axes[k].n), w);
+          *w++ = ',';
           rest /= axes[k].n;
         }
         format_row(w, &e);

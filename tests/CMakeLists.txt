@@ -36,3 +36,4 @@ cf_test(test_scan)
 add_test(NAME test_scan_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_scan_cli.sh $<TARGET_FILE:curvefold_cli>
          ${PROJECT_SOURCE_DIR}/problems)
 set_tests_properties(test_scan_cli PROPERTIES LABELS fast)
+cf_test(test_fmt)
