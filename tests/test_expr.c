@@ -116,7 +116,7 @@ int main(void)
   for (int k = 0; bad[k].text; k++) {
     char err[256] = "";
     cf_status st = cf_expr_alloc(bad[k].text, bad[k].vars, &e, err, sizeof err);
-    char what[200];
+    char what[600];
     snprintf(what, sizeof what, "\"%s\" is refused", bad[k].text);
     check_int(st, CF_EEXPR, what);
     snprintf(what, sizeof what, "\"%s\": the message says \"%s\" (got \"%s\")", bad[k].text, bad[k].msg, err);
