@@ -16,6 +16,7 @@ option(CF_NO_MPI "Build without MPI even when it is installed" OFF)
 find_package(PkgConfig REQUIRED)
 find_package(GSL 2.7 REQUIRED)
 find_package(SUNDIALS 6.4 CONFIG REQUIRED COMPONENTS cvodes)
+find_package(NLopt 2.7 CONFIG REQUIRED)
 pkg_check_modules(MATHEVAL REQUIRED IMPORTED_TARGET libmatheval)
 pkg_check_modules(YAML REQUIRED IMPORTED_TARGET yaml-0.1)
 find_package(Threads REQUIRED)
@@ -41,10 +42,10 @@ endif()
 
 add_library(curvefold
   src/status.c src/expr.c src/field.c src/crease.c src/frame.c src/tile.c src/energy.c
-  src/problem.c src/param.c src/scan.c src/fmt.c src/output.c)
+  src/problem.c src/param.c src/scan.c src/path.c src/fmt.c src/output.c)
 target_include_directories(curvefold PUBLIC include PRIVATE src)
 target_compile_definitions(curvefold PRIVATE CF_VERSION_STRING="${PROJECT_VERSION}")
-target_link_libraries(curvefold PRIVATE GSL::gsl SUNDIALS::cvodes_shared
+target_link_libraries(curvefold PRIVATE GSL::gsl SUNDIALS::cvodes_shared NLopt::nlopt
   PkgConfig::YAML Threads::Threads OpenMP::OpenMP_C PUBLIC m)
 
 add_executable(curvefold_cli src/cli/main.c src/cli/mpi.c)

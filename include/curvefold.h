@@ -32,6 +32,7 @@ extern "C" {
   X(CF_EMISS, 4, "a ruling does not reach the tile boundary")                               \
   X(CF_ETANGENT, 5, "tangent surface at the crease (x0'.e_perp = 0): infinite energy")     \
   X(CF_EINFLECT, 6, "kappa = 0 on the folded crease: inflection without a defined ruling")  \
+  X(CF_ENOPATH, 7, "no feasible path between the start and the end")                        \
   X(CF_EINVAL, -1, "invalid argument")                                                      \
   X(CF_ENOMEM, -2, "out of memory")                                                         \
   X(CF_EEXPR, -3, "invalid expression")                                                     \
@@ -57,7 +58,7 @@ int cf_status_is_domain(cf_status status);
  * (cubic spline, natural ends).  A field is used by one thread at a time (it caches):
  * cf_field_clone gives another thread its own. */
 typedef struct cf_field cf_field;
-typedef enum { CF_FIELD_CONST, CF_FIELD_EXPR, CF_FIELD_TABLE } cf_field_kind;
+typedef enum { CF_FIELD_CONST, CF_FIELD_EXPR, CF_FIELD_TABLE, CF_FIELD_LEGENDRE } cf_field_kind;
 
 cf_field *cf_field_const(double value);
 /* `vars` lists the allowed variable names, e.g. "st" for s and t, "s" for s only, "u".
@@ -67,6 +68,14 @@ cf_status cf_field_expr(const char *text, const char *vars, cf_field **out, char
 /* n >= 2 strictly increasing abscissae (n >= 3 gives a cubic spline, n = 2 a line). */
 cf_status cf_field_table(size_t n, const double *s, const double *values, cf_field **out,
                          char *err, size_t errlen);
+/* A Legendre series sum c_k P_k(x), x = (2s - s1 - s2)/(s2 - s1) in [-1, 1], n >= 1 terms:
+ * the states of folding paths.  cf_field_set_coefs changes the coefficients in place. */
+cf_status cf_field_legendre(size_t n, const double *c, double s1, double s2, cf_field **out);
+void cf_field_set_coefs(cf_field *f, const double *c);
+/* The first n Legendre coefficients of f(., t) on [s1, s2] (64-point Gauss projection) and the
+ * largest deviation of the series from f at the nodes. */
+cf_status cf_field_project_legendre(const cf_field *f, double t, size_t n, double s1, double s2,
+                                    double *c, double *resid);
 /* A deep copy (expressions get their own evaluators, so the copy can live on another thread). */
 cf_field *cf_field_clone(const cf_field *f);
 void cf_field_free(cf_field *f);
@@ -372,6 +381,80 @@ cf_status cf_scan_collect(size_t naxes, const cf_axis *axes, const cf_scan_opts 
 void cf_scan_clear(cf_scan *r);
 /* The short name of a status in CSV files: ok, kappa, flat, cross, miss, tangent, inflect, ... */
 const char *cf_status_name(cf_status st);
+
+/* ---------------------------------------------------------------- folding paths */
+/* A path of folded-crease states from a start (the flat sheet unless t_start is given) to the
+ * end state (the problem's kappa, tau at t_end, default the problem's t): N interior images
+ * joined by a Catmull-Rom spline in the state space; a state is the first modes_kappa and
+ * modes_tau Legendre coefficients of kappa(s) and tau(s) on [s1, s2].
+ *   barrier:  min z  s.t.  E(q(u_j)) <= z at every sample u_j (epigraph form);
+ *   integral: min sum_j w_j E(q(u_j)) |q'(u_j)|_G, Gauss-Legendre nodes in every segment,
+ *             |dq|_G^2 = int_{s1}^{s2} (d kappa^2 + d tau^2) ds = sum_k (s2 - s1)/(2k + 1) dc_k^2;
+ * subject at every sample (the Gauss nodes of every segment and the images) to
+ *   1 + q >= margin_rulings on both tiles,  (|kappa| - |kappa0|)/|kappa| > margin_kappa.
+ * Gradients: the energy and margins by central differences in the state (step fd_step,
+ * relative), carried to the images through the spline weights exactly. */
+typedef enum { CF_PATH_BARRIER, CF_PATH_INTEGRAL } cf_path_objective;
+typedef struct {
+  cf_path_objective objective;
+  int images, modes_kappa, modes_tau, samples;
+  double margin_rulings, margin_kappa;
+  const char *algorithm, *local_algorithm; /* NLopt names: LD_SLSQP, LD_CCSAQ, LD_MMA, LN_COBYLA, AUGLAG, GN_ISRES, ... */
+  double xtol_rel, ftol_rel, maxtime;
+  int maxeval;
+  unsigned long seed;
+  int recheck;            /* dense re-check: samples per segment (default 32) */
+  double fd_step;
+  int reference_n;        /* graph-search grid (n x n), two-parameter problems */
+  double kappa_lo, kappa_hi, tau_lo, tau_hi; /* bounds on the first coefficients (NaN: derived) */
+  int start_t_given;
+  double t_start, t_end;  /* t_end NaN: the problem's t */
+} cf_path_opts;
+void cf_path_opts_default(cf_path_opts *o);
+
+typedef struct {
+  double u;               /* progress 0..1 along the path */
+  double t;               /* fixed paths: the folding time */
+  double q[32];           /* the state */
+  double E[3];            /* left, right, total (0 where status != CF_OK) */
+  double margin_rulings, margin_kappa;
+  int status, image;
+} cf_path_sample;
+
+typedef struct {
+  int modes_kappa, modes_tau, D, images, npts;
+  double *pts;            /* npts x D: start, images, end */
+  int start_flat, fixed;
+  /* the dense re-check */
+  cf_path_sample *samples;
+  long nsamples;
+  int verified;           /* every re-checked sample folds with the margins */
+  double fail_u;
+  int fail_status;
+  double peak, integral, worst_margin_rulings, worst_margin_kappa;
+  /* the optimiser */
+  const char *algorithm, *initial, *nlopt_message;
+  int nlopt_result, nlopt_evals;
+  long energy_evals, check_evals;
+  double objective_value, seconds;
+  int samples_used;       /* samples per segment after refinement */
+  /* the graph-search reference */
+  double reference;
+  double *ref_path;       /* ref_n x 2 */
+  int ref_n, ref_grid;
+  double ref_box[4];
+} cf_path;
+
+cf_status cf_path_optimize(const cf_problem *p, const cf_path_opts *o, cf_path *r, cf_diag *d);
+/* Re-check r->pts densely (o->recheck samples per segment) into r->samples. */
+cf_status cf_path_check(const cf_problem *p, cf_path *r, const cf_path_opts *o);
+/* The problem's own motion kappa(s, t), tau(s, t) for t in [t0, t1] at n samples. */
+cf_status cf_path_fixed(const cf_problem *p, double t0, double t1, int n, cf_path *r, cf_diag *d);
+/* The exact reference of a two-parameter problem on an n x n grid (o->reference_n):
+ * minimax Dijkstra for the barrier, Dijkstra with trapezoid edge costs on 16 neighbours for
+ * the integral; r->reference and r->ref_path. */
+cf_status cf_path_graph(const cf_problem *p, const cf_path_opts *o, cf_path *r, cf_diag *d);
+void cf_path_clear(cf_path *r);
 
 /* ---------------------------------------------------------------- meshes and outputs */
 /* A triangulated mesh of both tiles: vertex 0..ns on the crease (shared by the tiles), then

@@ -3,6 +3,7 @@
 #include "internal.h"
 
 #include <gsl/gsl_errno.h>
+#include <gsl/gsl_integration.h>
 #include <gsl/gsl_spline.h>
 #include <math.h>
 #include <stdio.h>
@@ -17,6 +18,7 @@ struct cf_field {
   gsl_spline *spline;
   gsl_interp_accel *acc; /* per field: a clone has its own, so clones are thread-safe */
   int uses_s;            /* expression: depends on s (else its s-derivatives vanish) */
+  double ls1, ls2;       /* Legendre: the interval (coefficients in v, n of them) */
   int cached;            /* expression without s: the value at cache_t */
   double cache_t, cache_v;
 };
@@ -93,11 +95,106 @@ cf_status cf_field_table(size_t n, const double *s, const double *values, cf_fie
   return CF_OK;
 }
 
+cf_status cf_field_legendre(size_t n, const double *c, double s1, double s2, cf_field **out)
+{
+  *out = NULL;
+  if (n < 1 || !(s1 < s2)) return CF_EINVAL;
+  cf_field *f = calloc(1, sizeof *f);
+  if (!f) return CF_ENOMEM;
+  f->kind = CF_FIELD_LEGENDRE;
+  f->n = n;
+  f->ls1 = s1;
+  f->ls2 = s2;
+  f->v = malloc(n * sizeof *f->v);
+  if (!f->v) {
+    free(f);
+    return CF_ENOMEM;
+  }
+  cf_field_set_coefs(f, c);
+  *out = f;
+  return CF_OK;
+}
+
+void cf_field_set_coefs(cf_field *f, const double *c)
+{
+  if (f->kind != CF_FIELD_LEGENDRE) return;
+  for (size_t k = 0; k < f->n; k++) f->v[k] = c[k];
+}
+
+/* P_k, P_k', P_k'' at x by the three-term recurrence */
+static void legendre(const cf_field *f, double s, int order, double d[3])
+{
+  double h = 2.0 / (f->ls2 - f->ls1), x = (2 * s - f->ls1 - f->ls2) / (f->ls2 - f->ls1);
+  double p0 = 1, p1 = x, dp0 = 0, dp1 = 1, ddp0 = 0, ddp1 = 0;
+  double v = f->v[0], dv = 0, ddv = 0;
+  if (f->n > 1) v += f->v[1] * x, dv += f->v[1];
+  for (size_t k = 1; k + 1 < f->n; k++) {
+    double p2 = ((2.0 * (double)k + 1) * x * p1 - (double)k * p0) / ((double)k + 1);
+    double dp2 = dp0 + (2.0 * (double)k + 1) * p1;
+    double ddp2 = ddp0 + (2.0 * (double)k + 1) * dp1;
+    v += f->v[k + 1] * p2;
+    dv += f->v[k + 1] * dp2;
+    ddv += f->v[k + 1] * ddp2;
+    p0 = p1, p1 = p2, dp0 = dp1, dp1 = dp2, ddp0 = ddp1, ddp1 = ddp2;
+  }
+  d[0] = v;
+  if (order >= 1) d[1] = dv * h;
+  if (order >= 2) d[2] = ddv * h * h;
+}
+
+cf_status cf_field_project_legendre(const cf_field *f, double t, size_t n, double s1, double s2,
+                                    double *c, double *resid)
+{
+  enum { NQ = 64 };
+  gsl_integration_glfixed_table *tb = gsl_integration_glfixed_table_alloc(NQ);
+  if (!tb) return CF_ENOMEM;
+  double xs[NQ], ws[NQ], fs[NQ];
+  for (int i = 0; i < NQ; i++) {
+    gsl_integration_glfixed_point(-1, 1, (size_t)i, &xs[i], &ws[i], tb);
+    double d[3];
+    cf_field_eval(f, 0.5 * (s1 + s2) + 0.5 * (s2 - s1) * xs[i], t, 0, d);
+    fs[i] = d[0];
+    if (!isfinite(d[0])) {
+      gsl_integration_glfixed_table_free(tb);
+      return CF_ENONFINITE;
+    }
+  }
+  gsl_integration_glfixed_table_free(tb);
+  for (size_t k = 0; k < n; k++) c[k] = 0;
+  for (int i = 0; i < NQ; i++) {
+    double p0 = 1, p1 = xs[i];
+    for (size_t k = 0; k < n; k++) {
+      double pk = k == 0 ? 1 : (k == 1 ? xs[i] : 0);
+      if (k >= 2) {
+        pk = ((2.0 * (double)k - 1) * xs[i] * p1 - ((double)k - 1) * p0) / (double)k;
+        p0 = p1;
+        p1 = pk;
+      }
+      c[k] += (2.0 * (double)k + 1) / 2 * ws[i] * fs[i] * pk;
+    }
+  }
+  cf_field *g;
+  cf_status st = cf_field_legendre(n, c, s1, s2, &g);
+  if (st != CF_OK) return st;
+  double r = 0;
+  for (int i = 0; i < NQ; i++) {
+    double d[3];
+    legendre(g, 0.5 * (s1 + s2) + 0.5 * (s2 - s1) * xs[i], 0, d);
+    r = fmax(r, fabs(d[0] - fs[i]));
+  }
+  cf_field_free(g);
+  if (resid) *resid = r;
+  return CF_OK;
+}
+
 cf_field *cf_field_clone(const cf_field *f)
 {
   if (!f) return NULL;
   cf_field *c = NULL;
   switch (f->kind) {
+  case CF_FIELD_LEGENDRE:
+    if (cf_field_legendre(f->n, f->v, f->ls1, f->ls2, &c) != CF_OK) return NULL;
+    return c;
   case CF_FIELD_CONST:
     return cf_field_const(f->value);
   case CF_FIELD_EXPR: {
@@ -144,6 +241,11 @@ int cf_field_is_const_in_s(const cf_field *f)
 {
   if (f->kind == CF_FIELD_CONST) return 1;
   if (f->kind == CF_FIELD_EXPR) return !f->uses_s;
+  if (f->kind == CF_FIELD_LEGENDRE) {
+    for (size_t k = 1; k < f->n; k++)
+      if (f->v[k] != 0) return 0;
+    return 1;
+  }
   return 0;
 }
 
@@ -182,6 +284,7 @@ void cf_field_eval(const cf_field *f, double s, double t, int order, double d[3]
   case CF_FIELD_EXPR:
     cf_expr_eval(f->expr, s, t, order, d);
     return;
+  case CF_FIELD_LEGENDRE: legendre(f, s, order, d); return;
   case CF_FIELD_TABLE: {
     /* Outside the table the spline is extended by its end tangent (GSL would refuse). */
     double lo = f->s[0], hi = f->s[f->n - 1];

@@ -17,8 +17,10 @@ static const long double pow10l_tab[28] = {
 
 int cf_fmt17(double v, char *out)
 {
-  /* the fast path needs the x87 80-bit format (64-bit mantissa) */
-  if (!isfinite(v) || LDBL_MANT_DIG < 64) return sprintf(out, "%.17g", v);
+  /* the fast path needs the x87 80-bit format (64-bit mantissa) and arithmetic that honours
+   * it: valgrind, for one, computes long doubles in 64 bits, and then printf is used */
+  volatile long double one = 1.0L, tiny = 0x1p-63L;
+  if (!isfinite(v) || LDBL_MANT_DIG < 64 || one + tiny == one) return sprintf(out, "%.17g", v);
   if (v == 0) return sprintf(out, "%s", signbit(v) ? "-0" : "0");
   char *p = out;
   double a = fabs(v);

@@ -8,7 +8,7 @@ PROBLEMS=$2
 RUN=""
 if [ -n "${CF_VALGRIND:-}" ]; then
   # make check-valgrind: every CLI run under valgrind; an error or leak changes the exit code
-  RUN="valgrind -q --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite,indirect --suppressions=$(dirname "$0")/valgrind.supp"
+  RUN="valgrind -q --error-exitcode=99 --leak-check=full --show-possibly-lost=no --errors-for-leak-kinds=definite,indirect --suppressions=$(dirname "$0")/valgrind.supp"
 fi
 PY=/usr/bin/python3
 T=$(mktemp -d)

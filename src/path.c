@@ -1,0 +1,899 @@
+/* Minimum-energy folding paths (paper Sec. 6.2): a path of folded-crease states from a start
+ * (the flat sheet by default) to an end state, through images joined by a Catmull-Rom spline
+ * in the state space; each state is the Legendre coefficients of kappa(s) and tau(s).  NLopt
+ * minimises the barrier (epigraph form) or the energy integrated along the path, under the
+ * constraints that every sample of the path (images and points inside every segment) is an
+ * isometric fold with margins; every result is re-checked on a dense sampling.  A graph
+ * search on a grid is the exact reference for two-parameter problems.  The only file that
+ * touches NLopt. */
+#define _POSIX_C_SOURCE 200809L
+#include "internal.h"
+
+#include <gsl/gsl_integration.h>
+#include <math.h>
+#include <nlopt.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+void cf_path_opts_default(cf_path_opts *o)
+{
+  memset(o, 0, sizeof *o);
+  o->objective = CF_PATH_BARRIER;
+  o->images = 16;
+  o->modes_kappa = o->modes_tau = 1;
+  o->samples = 4;
+  o->margin_rulings = 0.01;
+  o->margin_kappa = 0.0;
+  o->algorithm = "LD_SLSQP";
+  o->local_algorithm = "LD_MMA";
+  o->xtol_rel = 1e-6;
+  o->ftol_rel = 1e-10;
+  o->maxeval = 2000;
+  o->maxtime = 60;
+  o->seed = 1;
+  o->recheck = 32;
+  o->fd_step = 1e-6;
+  o->reference_n = 0;
+  o->t_end = NAN;
+  o->kappa_lo = o->kappa_hi = o->tau_lo = o->tau_hi = NAN; /* derived from the end points */
+}
+
+static double now_s(void)
+{
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* ---------------------------------------------------------------- states */
+typedef struct {
+  cf_problem q;     /* a copy whose kappa and tau are Legendre series */
+  cf_plan *plan;
+  int mk, mt, D;
+  double len;       /* s2 - s1: the metric weight */
+  long evals;
+} ctx_state;
+
+static cf_status state_open(ctx_state *c, const cf_problem *p, int mk, int mt)
+{
+  memset(c, 0, sizeof *c);
+  cf_status st = cf_problem_clone(p, &c->q);
+  if (st != CF_OK) return st;
+  c->mk = mk;
+  c->mt = mt;
+  c->D = mk + mt;
+  c->len = p->crease.s2 - p->crease.s1;
+  double z[64] = {0};
+  cf_field *k, *t;
+  if (cf_field_legendre((size_t)mk, z, p->crease.s1, p->crease.s2, &k) != CF_OK ||
+      cf_field_legendre((size_t)mt, z, p->crease.s1, p->crease.s2, &t) != CF_OK)
+    return CF_ENOMEM;
+  cf_field_free(c->q.crease.kappa);
+  cf_field_free(c->q.crease.tau);
+  c->q.crease.kappa = k;
+  c->q.crease.tau = t;
+  return cf_plan_alloc(&c->q, &c->plan);
+}
+
+static void state_close(ctx_state *c)
+{
+  cf_plan_free(c->plan);
+  cf_problem_clear(&c->q);
+}
+
+/* the energy and margins of a state */
+static cf_status state_energy(ctx_state *c, const double *x, cf_energy *e)
+{
+  cf_field_set_coefs(c->q.crease.kappa, x);
+  cf_field_set_coefs(c->q.crease.tau, x + c->mk);
+  cf_status st = cf_plan_update(c->plan);
+  c->evals++;
+  if (st != CF_OK) {
+    memset(e, 0, sizeof *e);
+    e->status = st;
+    return st;
+  }
+  return cf_plan_energy(c->plan, 0.0, e);
+}
+
+/* The state of the problem's own kappa(s, t), tau(s, t) at time t, in the basis. */
+static cf_status project_state(const cf_problem *p, double t, int mk, int mt, double *x, double *resid)
+{
+  double r1 = 0, r2 = 0;
+  cf_status st = cf_field_project_legendre(p->crease.kappa, t, (size_t)mk, p->crease.s1, p->crease.s2, x, &r1);
+  if (st == CF_OK)
+    st = cf_field_project_legendre(p->crease.tau, t, (size_t)mt, p->crease.s1, p->crease.s2, x + mk, &r2);
+  *resid = fmax(r1, r2);
+  return st;
+}
+
+/* ---------------------------------------------------------------- the spline */
+/* q(u) = sum_m w_m q_{i+m} on segment i = floor(u) of the n points q_0..q_{n-1}, Catmull-Rom
+ * with end points reflected (q_{-1} = 2 q_0 - q_1).  idx/w/dw: up to 4 points and the weights of
+ * q and of dq/du. */
+static int spline_weights(double u, int n, int idx[4], double w[4], double dw[4])
+{
+  int i = (int)floor(u);
+  if (i > n - 2) i = n - 2;
+  if (i < 0) i = 0;
+  double t = u - i, t2 = t * t, t3 = t2 * t;
+  double cw[4] = {0.5 * (-t + 2 * t2 - t3), 0.5 * (2 - 5 * t2 + 3 * t3), 0.5 * (t + 4 * t2 - 3 * t3), 0.5 * (-t2 + t3)};
+  double cd[4] = {0.5 * (-1 + 4 * t - 3 * t2), 0.5 * (-10 * t + 9 * t2), 0.5 * (1 + 8 * t - 9 * t2), 0.5 * (-2 * t + 3 * t2)};
+  int k = 0;
+  double W[64] = {0}, DW[64] = {0};
+  int lo = i - 1 < 0 ? 0 : i - 1, hi = i + 2 > n - 1 ? n - 1 : i + 2;
+  for (int m = 0; m < 4; m++) {
+    int j = i - 1 + m;
+    if (j < 0) { /* 2 q_0 - q_1 */
+      W[0 - lo] += 2 * cw[m], DW[0 - lo] += 2 * cd[m];
+      W[1 - lo] -= cw[m], DW[1 - lo] -= cd[m];
+    } else if (j > n - 1) { /* 2 q_{n-1} - q_{n-2} */
+      W[n - 1 - lo] += 2 * cw[m], DW[n - 1 - lo] += 2 * cd[m];
+      W[n - 2 - lo] -= cw[m], DW[n - 2 - lo] -= cd[m];
+    } else {
+      W[j - lo] += cw[m], DW[j - lo] += cd[m];
+    }
+  }
+  for (int j = lo; j <= hi; j++) {
+    idx[k] = j;
+    w[k] = W[j - lo];
+    dw[k] = DW[j - lo];
+    k++;
+  }
+  return k;
+}
+
+static void spline_eval(const double *pts, int n, int D, double u, double *q, double *dq)
+{
+  int idx[4];
+  double w[4], dw[4];
+  int k = spline_weights(u, n, idx, w, dw);
+  for (int d = 0; d < D; d++) {
+    q[d] = 0;
+    if (dq) dq[d] = 0;
+    for (int m = 0; m < k; m++) {
+      q[d] += w[m] * pts[idx[m] * D + d];
+      if (dq) dq[d] += dw[m] * pts[idx[m] * D + d];
+    }
+  }
+}
+
+/* |dq|_G: the L2 norm over the crease of (d kappa, d tau), sum c_k^2 (s2-s1)/(2k+1) */
+static double metric_norm(const ctx_state *c, const double *dq, double *g)
+{
+  double n2 = 0;
+  for (int d = 0; d < c->D; d++) {
+    int k = d < c->mk ? d : d - c->mk;
+    double wk = c->len / (2.0 * k + 1);
+    n2 += wk * dq[d] * dq[d];
+    if (g) g[d] = wk * dq[d];
+  }
+  double n = sqrt(n2);
+  if (g)
+    for (int d = 0; d < c->D; d++) g[d] = n > 0 ? g[d] / n : 0;
+  return n;
+}
+
+/* ---------------------------------------------------------------- the optimisation problem */
+typedef struct {
+  ctx_state st;
+  const cf_path_opts *o;
+  int N, D, npts;        /* interior images, state size, points (N + 2) */
+  double *pts;           /* (N + 2) x D: start, images, end */
+  int nsamp;             /* samples per segment (Gauss nodes), all segments */
+  double *su, *sw;       /* sample positions u and quadrature weights (in u) */
+  double *E, *gE;        /* per sample: energy, its gradient in q */
+  double *mr, *mk, *gmr, *gmk;
+  int *status;
+  int barrier;
+  cf_status fatal;
+} opt_ctx;
+
+static void unpack(opt_ctx *c, const double *x)
+{
+  memcpy(c->pts + c->D, x, (size_t)c->N * (size_t)c->D * sizeof *x);
+}
+
+/* energy and margins (with their q-gradients by central differences) at every sample */
+static void sample_all(opt_ctx *c, int grad)
+{
+  int D = c->D;
+  double q[64], qp[64];
+  for (int j = 0; j < c->nsamp; j++) {
+    spline_eval(c->pts, c->npts, D, c->su[j], q, NULL);
+    cf_energy e;
+    cf_status st = state_energy(&c->st, q, &e);
+    c->status[j] = st;
+    c->E[j] = st == CF_OK ? e.total : 0.0;
+    double mr = fmin(e.tile[0].margin_rulings, e.tile[1].margin_rulings);
+    c->mr[j] = isfinite(mr) ? mr : (st == CF_OK ? 1.0 : -1.0);
+    c->mk[j] = isfinite(e.margin_kappa) ? e.margin_kappa : (st == CF_OK ? 1.0 : -1.0);
+    if (st == CF_EMISS) c->mr[j] = -1.0; /* no margin is defined; count it as violated */
+    if (!grad) continue;
+    for (int d = 0; d < D; d++) {
+      double h = c->o->fd_step * fmax(1.0, fabs(q[d])), vals[2][3];
+      for (int sgn = 0; sgn < 2; sgn++) {
+        memcpy(qp, q, (size_t)D * sizeof *q);
+        qp[d] += sgn ? -h : h;
+        cf_energy ep;
+        cf_status s2 = state_energy(&c->st, qp, &ep);
+        double m2 = fmin(ep.tile[0].margin_rulings, ep.tile[1].margin_rulings);
+        vals[sgn][0] = s2 == CF_OK ? ep.total : c->E[j];
+        vals[sgn][1] = isfinite(m2) ? m2 : c->mr[j];
+        vals[sgn][2] = isfinite(ep.margin_kappa) ? ep.margin_kappa : c->mk[j];
+      }
+      c->gE[j * D + d] = (vals[0][0] - vals[1][0]) / (2 * h);
+      c->gmr[j * D + d] = (vals[0][1] - vals[1][1]) / (2 * h);
+      c->gmk[j * D + d] = (vals[0][2] - vals[1][2]) / (2 * h);
+    }
+  }
+}
+
+/* the derivative of q(u) with respect to image k (an interior point k + 1), and of q'(u) */
+static double weight_of(double u, int npts, int point, double *dweight)
+{
+  int idx[4];
+  double w[4], dw[4];
+  int k = spline_weights(u, npts, idx, w, dw);
+  *dweight = 0;
+  for (int m = 0; m < k; m++)
+    if (idx[m] == point) {
+      *dweight = dw[m];
+      return w[m];
+    }
+  return 0;
+}
+
+static double objective(unsigned n, const double *x, double *grad, void *data)
+{
+  opt_ctx *c = data;
+  int D = c->D, nv = c->N * D;
+  if (c->barrier) {
+    if (grad) {
+      memset(grad, 0, n * sizeof *grad);
+      grad[nv] = 1.0;
+    }
+    return x[nv];
+  }
+  unpack(c, x);
+  sample_all(c, grad != NULL);
+  double J = 0, q[64], dq[64], gn[64];
+  if (grad) memset(grad, 0, n * sizeof *grad);
+  for (int j = 0; j < c->nsamp; j++) {
+    spline_eval(c->pts, c->npts, D, c->su[j], q, dq);
+    double len = metric_norm(&c->st, dq, gn);
+    J += c->sw[j] * c->E[j] * len;
+    if (!grad) continue;
+    for (int im = 0; im < c->N; im++) {
+      double dwt, wt = weight_of(c->su[j], c->npts, im + 1, &dwt);
+      if (wt == 0 && dwt == 0) continue;
+      for (int d = 0; d < D; d++)
+        grad[im * D + d] += c->sw[j] * (c->gE[j * D + d] * wt * len + c->E[j] * gn[d] * dwt);
+    }
+  }
+  return J;
+}
+
+#define SLACK 1e-3
+
+/* constraints per sample: rulings margin, kappa margin, and (barrier) E - z <= 0 */
+static void constraints(unsigned m, double *res, unsigned n, const double *x, double *grad, void *data)
+{
+  opt_ctx *c = data;
+  int D = c->D, per = c->barrier ? 3 : 2;
+  unpack(c, x);
+  sample_all(c, grad != NULL);
+  if (grad) memset(grad, 0, (size_t)m * n * sizeof *grad);
+  for (int j = 0; j < c->nsamp; j++) {
+    /* a little slack inside the optimiser: between the samples a path that touches a
+     * constraint at the samples can cross it by O(h^2); the re-check uses the exact margins */
+    res[per * j] = c->o->margin_rulings + SLACK - c->mr[j];
+    res[per * j + 1] = c->o->margin_kappa + SLACK * 1e-2 - c->mk[j];
+    if (c->barrier) res[per * j + 2] = c->E[j] - x[c->N * D];
+    if (!grad) continue;
+    for (int im = 0; im < c->N; im++) {
+      double dwt, wt = weight_of(c->su[j], c->npts, im + 1, &dwt);
+      if (wt == 0) continue;
+      for (int d = 0; d < D; d++) {
+        grad[(size_t)(per * j) * n + (size_t)(im * D + d)] = -c->gmr[j * D + d] * wt;
+        grad[(size_t)(per * j + 1) * n + (size_t)(im * D + d)] = -c->gmk[j * D + d] * wt;
+        if (c->barrier) grad[(size_t)(per * j + 2) * n + (size_t)(im * D + d)] = c->gE[j * D + d] * wt;
+      }
+    }
+    if (c->barrier) grad[(size_t)(per * j + 2) * n + (size_t)(c->N * D)] = -1.0;
+  }
+}
+
+/* ---------------------------------------------------------------- checking a path */
+cf_status cf_path_check(const cf_problem *p, cf_path *r, const cf_path_opts *o)
+{
+  ctx_state c;
+  cf_status st = state_open(&c, p, r->modes_kappa, r->modes_tau);
+  if (st != CF_OK) {
+    state_close(&c);
+    return st;
+  }
+  int D = r->D, M = o->recheck > 1 ? o->recheck : 32, segs = r->npts - 1;
+  long ns = (long)segs * M + 1;
+  free(r->samples);
+  r->samples = calloc((size_t)ns, sizeof *r->samples);
+  if (!r->samples) {
+    state_close(&c);
+    return CF_ENOMEM;
+  }
+  r->nsamples = ns;
+  r->verified = 1;
+  r->peak = 0;
+  r->integral = 0;
+  r->worst_margin_rulings = r->worst_margin_kappa = HUGE_VAL;
+  double prevE = 0, prevlen = 0;
+  for (long k = 0; k < ns; k++) {
+    cf_path_sample *sm = &r->samples[k];
+    double u = (double)k / (double)M, q[64], dq[64];
+    spline_eval(r->pts, r->npts, D, u, q, dq);
+    sm->u = u / (double)segs;
+    memcpy(sm->q, q, (size_t)D * sizeof *q);
+    cf_energy e;
+    cf_status es = state_energy(&c, q, &e);
+    /* the start may be the flat sheet: no energy, no rulings, a fold only in the limit */
+    int flat_start = k == 0 && r->start_flat;
+    sm->status = flat_start ? CF_OK : es;
+    sm->image = k % M == 0;
+    if (es == CF_OK) {
+      sm->E[0] = e.tile[0].energy, sm->E[1] = e.tile[1].energy, sm->E[2] = e.total;
+    }
+    sm->margin_rulings = fmin(e.tile[0].margin_rulings, e.tile[1].margin_rulings);
+    sm->margin_kappa = e.margin_kappa;
+    if (!flat_start) {
+      if (es != CF_OK || !(sm->margin_rulings >= o->margin_rulings - 1e-9) ||
+          !(sm->margin_kappa > o->margin_kappa - 1e-12)) {
+        if (r->verified) {
+          r->fail_u = sm->u;
+          r->fail_status = es;
+        }
+        r->verified = 0;
+      }
+      r->worst_margin_rulings = fmin(r->worst_margin_rulings, sm->margin_rulings);
+      r->worst_margin_kappa = fmin(r->worst_margin_kappa, sm->margin_kappa);
+    }
+    r->peak = fmax(r->peak, sm->E[2]);
+    double len = metric_norm(&c, dq, NULL);
+    if (k > 0) r->integral += 0.5 * (prevE * prevlen + sm->E[2] * len) / M; /* trapezoid in u */
+    prevE = sm->E[2];
+    prevlen = len;
+  }
+  r->check_evals = c.evals;
+  state_close(&c);
+  return CF_OK;
+}
+
+/* ---------------------------------------------------------------- set-up */
+static cf_status endpoints(const cf_problem *p, const cf_path_opts *o, cf_path *r, cf_diag *d)
+{
+  int mk = o->modes_kappa, mt = o->modes_tau, D = mk + mt;
+  double tend = isfinite(o->t_end) ? o->t_end : p->t, resid;
+  double *x0 = r->pts, *x1 = r->pts + (size_t)(r->npts - 1) * (size_t)D;
+  cf_status st = project_state(p, tend, mk, mt, x1, &resid);
+  if (st != CF_OK) return st;
+  if (resid > 1e-9) {
+    snprintf(d->msg, sizeof d->msg, "the end state's kappa and tau are not represented by %d and %d Legendre "
+             "coefficients (deviation %.3g); expected more modes (--modes-kappa, --modes-tau)", mk, mt, resid);
+    return CF_EINVAL;
+  }
+  if (o->start_t_given) {
+    st = project_state(p, o->t_start, mk, mt, x0, &resid);
+    if (st != CF_OK) return st;
+  } else {
+    /* the flat sheet: kappa = kappa0(s), tau = 0 */
+    if (!p->crease.kappa0) {
+      snprintf(d->msg, sizeof d->msg, "design mode has no flat start (kappa0 depends on the fold); expected --start-t");
+      return CF_EINVAL;
+    }
+    double r1 = 0;
+    st = cf_field_project_legendre(p->crease.kappa0, 0, (size_t)mk, p->crease.s1, p->crease.s2, x0, &r1);
+    if (st != CF_OK) return st;
+    for (int k = 0; k < mt; k++) x0[mk + k] = 0;
+    resid = r1;
+    r->start_flat = 1;
+  }
+  if (resid > 1e-9) {
+    snprintf(d->msg, sizeof d->msg, "the start state is not represented by %d and %d Legendre coefficients "
+             "(deviation %.3g); expected more modes", mk, mt, resid);
+    return CF_EINVAL;
+  }
+  return CF_OK;
+}
+
+static cf_status check_state(const cf_problem *p, int mk, int mt, const double *x, const char *which,
+                             const cf_path_opts *o, cf_diag *d)
+{
+  ctx_state c;
+  cf_status st = state_open(&c, p, mk, mt);
+  cf_energy e;
+  if (st == CF_OK) st = state_energy(&c, x, &e);
+  state_close(&c);
+  if (st == CF_OK) {
+    double m = fmin(e.tile[0].margin_rulings, e.tile[1].margin_rulings);
+    if (m < o->margin_rulings) {
+      snprintf(d->msg, sizeof d->msg, "the %s state violates the rulings margin (1 + q = %.3g < %.3g)", which, m,
+               o->margin_rulings);
+      return CF_ECROSS;
+    }
+    return CF_OK;
+  }
+  snprintf(d->msg, sizeof d->msg, "the %s state is not an isometric fold: %s, in the %s tile at s=%.17g", which,
+           cf_strerror(st), cf_side_name(e.fail_side), e.fail_s);
+  return st;
+}
+
+void cf_path_clear(cf_path *r)
+{
+  free(r->pts);
+  free(r->samples);
+  free(r->ref_path);
+  memset(r, 0, sizeof *r);
+}
+
+static nlopt_algorithm algorithm(const char *name, int *ok)
+{
+  *ok = 1;
+  char buf[64];
+  snprintf(buf, sizeof buf, "%s", name);
+  nlopt_algorithm a = nlopt_algorithm_from_string(buf);
+  if ((int)a < 0) *ok = 0;
+  return a;
+}
+
+static const char *result_name(nlopt_result r)
+{
+  switch (r) {
+  case NLOPT_SUCCESS: return "success";
+  case NLOPT_STOPVAL_REACHED: return "stopval reached";
+  case NLOPT_FTOL_REACHED: return "ftol reached";
+  case NLOPT_XTOL_REACHED: return "xtol reached";
+  case NLOPT_MAXEVAL_REACHED: return "maxeval reached";
+  case NLOPT_MAXTIME_REACHED: return "maxtime reached";
+  case NLOPT_FAILURE: return "failure";
+  case NLOPT_INVALID_ARGS: return "invalid arguments";
+  case NLOPT_OUT_OF_MEMORY: return "out of memory";
+  case NLOPT_ROUNDOFF_LIMITED: return "roundoff limited";
+  case NLOPT_FORCED_STOP: return "forced stop";
+  default: return "unknown";
+  }
+}
+
+/* One NLopt run from the path in r->pts with M samples per segment, then the dense re-check. */
+static cf_status run_opt(const cf_problem *p, const cf_path_opts *o, cf_path *r, int M, const double *x0,
+                         const double *x1)
+{
+  int mk = o->modes_kappa, mt = o->modes_tau, D = mk + mt, N = o->images;
+  int aok, lok;
+  nlopt_algorithm alg = algorithm(o->algorithm, &aok);
+  nlopt_algorithm lalg = algorithm(o->local_algorithm ? o->local_algorithm : "LD_MMA", &lok);
+  cf_status st;
+  opt_ctx c;
+  memset(&c, 0, sizeof c);
+  st = state_open(&c.st, p, mk, mt);
+  if (st != CF_OK) {
+    state_close(&c.st);
+    return st;
+  }
+  c.o = o;
+  c.N = N;
+  c.D = D;
+  c.npts = r->npts;
+  c.pts = r->pts;
+  c.barrier = o->objective == CF_PATH_BARRIER;
+  /* samples: Gauss-Legendre nodes inside each segment (quadrature of the integral, and
+   * constraints between images), plus the images themselves */
+  int segs = N + 1;
+  gsl_integration_glfixed_table *tb = gsl_integration_glfixed_table_alloc((size_t)M);
+  c.nsamp = segs * M + N;
+  c.su = malloc((size_t)c.nsamp * sizeof *c.su);
+  c.sw = malloc((size_t)c.nsamp * sizeof *c.sw);
+  c.E = malloc((size_t)c.nsamp * sizeof *c.E);
+  c.mr = malloc((size_t)c.nsamp * sizeof *c.mr);
+  c.mk = malloc((size_t)c.nsamp * sizeof *c.mk);
+  c.gE = malloc((size_t)c.nsamp * (size_t)D * sizeof *c.gE);
+  c.gmr = malloc((size_t)c.nsamp * (size_t)D * sizeof *c.gmr);
+  c.gmk = malloc((size_t)c.nsamp * (size_t)D * sizeof *c.gmk);
+  c.status = malloc((size_t)c.nsamp * sizeof *c.status);
+  int nv = N * D + (c.barrier ? 1 : 0), per = c.barrier ? 3 : 2;
+  double *x = malloc((size_t)nv * sizeof *x), *lb = malloc((size_t)nv * sizeof *lb), *ub = malloc((size_t)nv * sizeof *ub);
+  double *tol = malloc((size_t)c.nsamp * (size_t)per * sizeof *tol);
+  if (!tb || !c.su || !c.sw || !c.E || !c.mr || !c.mk || !c.gE || !c.gmr || !c.gmk || !c.status || !x || !lb || !ub || !tol) {
+    st = CF_ENOMEM;
+    goto out;
+  }
+  int j = 0;
+  for (int sg = 0; sg < segs; sg++) {
+    for (int m = 0; m < M; m++) {
+      double xi, wi;
+      gsl_integration_glfixed_point(0, 1, (size_t)m, &xi, &wi, tb);
+      c.su[j] = sg + xi;
+      c.sw[j] = wi;
+      j++;
+    }
+    if (sg + 1 <= N) {
+      c.su[j] = sg + 1;
+      c.sw[j] = 0; /* an image: a constraint sample only */
+      j++;
+    }
+  }
+  memcpy(x, r->pts + D, (size_t)N * (size_t)D * sizeof *x);
+  /* bounds: the box of the end points, widened by their spread (and at least 0.5) */
+  for (int k = 0; k < D; k++) {
+    double lo = fmin(x0[k], x1[k]), hi = fmax(x0[k], x1[k]), pad = fmax(hi - lo, 0.5);
+    double L = lo - pad, U = hi + pad;
+    if (k == 0 && isfinite(o->kappa_lo)) L = o->kappa_lo;
+    if (k == 0 && isfinite(o->kappa_hi)) U = o->kappa_hi;
+    if (k == mk && isfinite(o->tau_lo)) L = o->tau_lo;
+    if (k == mk && isfinite(o->tau_hi)) U = o->tau_hi;
+    for (int i = 0; i < N; i++) {
+      lb[i * D + k] = L;
+      ub[i * D + k] = U;
+      x[i * D + k] = fmin(fmax(x[i * D + k], L), U);
+    }
+  }
+  if (c.barrier) {
+    x[N * D] = r->peak > 0 ? r->peak * 1.01 : 1.0; /* the re-checked peak of the current path */
+    lb[N * D] = 0;
+    ub[N * D] = HUGE_VAL;
+    if (!(alg == NLOPT_LD_SLSQP || alg == NLOPT_LD_MMA || alg == NLOPT_LD_CCSAQ || alg == NLOPT_LN_COBYLA ||
+          alg == NLOPT_AUGLAG || alg == NLOPT_AUGLAG_EQ))
+      ub[N * D] = 10 * (r->peak + 1); /* global algorithms need a finite box */
+  }
+  for (int k = 0; k < c.nsamp * per; k++) tol[k] = 1e-10;
+  nlopt_srand(o->seed);
+  nlopt_opt opt = nlopt_create(alg, (unsigned)nv);
+  nlopt_opt local = NULL;
+  if (!opt) {
+    st = CF_ENOMEM;
+    goto out;
+  }
+  nlopt_set_lower_bounds(opt, lb);
+  nlopt_set_upper_bounds(opt, ub);
+  nlopt_set_min_objective(opt, objective, &c);
+  nlopt_add_inequality_mconstraint(opt, (unsigned)(c.nsamp * per), constraints, &c, tol);
+  nlopt_set_xtol_rel(opt, o->xtol_rel);
+  nlopt_set_ftol_rel(opt, o->ftol_rel);
+  nlopt_set_maxeval(opt, o->maxeval);
+  nlopt_set_maxtime(opt, o->maxtime);
+  if (alg == NLOPT_LD_MMA || alg == NLOPT_LD_CCSAQ) nlopt_set_param(opt, "dual_ftol_rel", 1e-8);
+  if (alg == NLOPT_AUGLAG || alg == NLOPT_AUGLAG_EQ || alg == NLOPT_G_MLSL || alg == NLOPT_G_MLSL_LDS) {
+    local = nlopt_create(lalg, (unsigned)nv);
+    nlopt_set_xtol_rel(local, o->xtol_rel);
+    nlopt_set_ftol_rel(local, o->ftol_rel);
+    nlopt_set_maxeval(local, o->maxeval / 4 + 1);
+    nlopt_set_local_optimizer(opt, local);
+  }
+  double fmin_v = 0, t0 = now_s();
+  nlopt_result res = nlopt_optimize(opt, x, &fmin_v);
+  r->seconds = now_s() - t0;
+  r->nlopt_result = (int)res;
+  r->nlopt_message = result_name(res);
+  r->nlopt_evals = nlopt_get_numevals(opt);
+  r->objective_value = fmin_v;
+  nlopt_destroy(opt);
+  if (local) nlopt_destroy(local);
+  if (res < 0 && res != NLOPT_ROUNDOFF_LIMITED && res != NLOPT_FORCED_STOP) r->verified = 0;
+  unpack(&c, x);
+  r->energy_evals = c.st.evals;
+  /* independent dense re-check: NLopt 2.7.1 can report success with violated constraints */
+  st = cf_path_check(p, r, o);
+  if (st == CF_OK && res < 0 && res != NLOPT_ROUNDOFF_LIMITED) r->verified = 0;
+  r->algorithm = o->algorithm;
+out:
+  if (tb) gsl_integration_glfixed_table_free(tb);
+  free(c.su);
+  free(c.sw);
+  free(c.E);
+  free(c.mr);
+  free(c.mk);
+  free(c.gE);
+  free(c.gmr);
+  free(c.gmk);
+  free(c.status);
+  free(x);
+  free(lb);
+  free(ub);
+  free(tol);
+  state_close(&c.st);
+  return st;
+}
+
+cf_status cf_path_optimize(const cf_problem *p, const cf_path_opts *o, cf_path *r, cf_diag *d)
+{
+  memset(r, 0, sizeof *r);
+  memset(d, 0, sizeof *d);
+  int mk = o->modes_kappa, mt = o->modes_tau, D = mk + mt, N = o->images;
+  if (mk < 1 || mt < 1 || D > 32 || N < 1 || N > 1000 || o->samples < 1 || o->samples > 64) {
+    snprintf(d->msg, sizeof d->msg, "modes must be 1..16 each, images 1..1000, samples 1..64");
+    return CF_EINVAL;
+  }
+  int aok, lok = 1;
+  (void)algorithm(o->algorithm, &aok);
+  (void)algorithm(o->local_algorithm ? o->local_algorithm : "LD_MMA", &lok);
+  if (!aok || !lok) {
+    snprintf(d->msg, sizeof d->msg, "unknown NLopt algorithm \"%s\"; expected a name such as LD_SLSQP, LD_CCSAQ, "
+             "LD_MMA, LN_COBYLA, AUGLAG, GN_ISRES, G_MLSL_LDS", aok ? o->local_algorithm : o->algorithm);
+    return CF_EINVAL;
+  }
+  r->modes_kappa = mk;
+  r->modes_tau = mt;
+  r->D = D;
+  r->images = N;
+  r->npts = N + 2;
+  r->pts = calloc((size_t)r->npts * (size_t)D, sizeof *r->pts);
+  if (!r->pts) return CF_ENOMEM;
+  cf_status st = endpoints(p, o, r, d);
+  if (st != CF_OK) return st;
+  double *x0 = r->pts, *x1 = r->pts + (size_t)(r->npts - 1) * (size_t)D;
+  if (!r->start_flat && (st = check_state(p, mk, mt, x0, "start", o, d)) != CF_OK) return st;
+  if ((st = check_state(p, mk, mt, x1, "end", o, d)) != CF_OK) return st;
+  /* the first guess: the straight path, or the graph-search path when that is infeasible */
+  for (int i = 1; i <= N; i++)
+    for (int k = 0; k < D; k++) r->pts[i * D + k] = x0[k] + (x1[k] - x0[k]) * i / (N + 1.0);
+  cf_path_opts oc = *o;
+  st = cf_path_check(p, r, &oc);
+  if (st != CF_OK) return st;
+  r->initial = "straight";
+  if (!r->verified && D == 2) {
+    cf_path g;
+    cf_diag gd;
+    cf_path_opts go = *o;
+    if (go.reference_n < 21) go.reference_n = 101;
+    if (cf_path_graph(p, &go, &g, &gd) == CF_OK && g.ref_n > 1) {
+      for (int i = 1; i <= N; i++) {
+        double pos = (double)i / (N + 1.0) * (double)(g.ref_n - 1);
+        int a = (int)floor(pos), b = a + 1 < g.ref_n ? a + 1 : a;
+        double f = pos - a;
+        for (int k = 0; k < D; k++) r->pts[i * D + k] = (1 - f) * g.ref_path[2 * a + k] + f * g.ref_path[2 * b + k];
+      }
+      r->initial = "graph search";
+    }
+    cf_path_clear(&g);
+  }
+
+  /* corner cutting: where the dense re-check finds a violation between the samples, the
+   * samples per segment are doubled and the optimisation resumes from the path it found */
+  int M = o->samples;
+  for (int level = 0; level < 4; level++, M *= 2) {
+    st = run_opt(p, o, r, M, x0, x1);
+    if (st != CF_OK || r->verified || M * 2 > 256) break;
+  }
+  r->samples_used = M;
+  return st;
+}
+
+/* ---------------------------------------------------------------- fixed paths */
+cf_status cf_path_fixed(const cf_problem *p, double t0, double t1, int n, cf_path *r, cf_diag *d)
+{
+  memset(r, 0, sizeof *r);
+  memset(d, 0, sizeof *d);
+  if (n < 2 || !(t1 > t0)) return CF_EINVAL;
+  cf_problem q;
+  cf_status st = cf_problem_clone(p, &q);
+  if (st != CF_OK) return st;
+  cf_plan *plan;
+  st = cf_plan_alloc(&q, &plan);
+  if (st != CF_OK) {
+    cf_problem_clear(&q);
+    return st;
+  }
+  r->samples = calloc((size_t)n, sizeof *r->samples);
+  if (!r->samples) {
+    cf_plan_free(plan);
+    cf_problem_clear(&q);
+    return CF_ENOMEM;
+  }
+  r->nsamples = n;
+  r->fixed = 1;
+  r->verified = 1;
+  r->worst_margin_rulings = r->worst_margin_kappa = HUGE_VAL;
+  for (int k = 0; k < n; k++) {
+    cf_path_sample *sm = &r->samples[k];
+    double t = k == n - 1 ? t1 : t0 + (t1 - t0) * k / (n - 1.0);
+    sm->u = (t - t0) / (t1 - t0);
+    sm->t = t;
+    sm->image = 1;
+    cf_energy e;
+    cf_plan_energy(plan, t, &e);
+    sm->status = e.status;
+    if (e.status == CF_OK) sm->E[0] = e.tile[0].energy, sm->E[1] = e.tile[1].energy, sm->E[2] = e.total;
+    else if (e.status == CF_EFLAT && (k == 0 || k == n - 1)) sm->status = CF_OK; /* the flat end of a motion */
+    else {
+      if (r->verified) r->fail_u = sm->u, r->fail_status = e.status;
+      r->verified = 0;
+    }
+    sm->margin_rulings = fmin(e.tile[0].margin_rulings, e.tile[1].margin_rulings);
+    sm->margin_kappa = e.margin_kappa;
+    r->peak = fmax(r->peak, sm->E[2]);
+  }
+  cf_plan_free(plan);
+  cf_problem_clear(&q);
+  r->algorithm = "fixed (the problem's kappa(s,t), tau(s,t))";
+  return CF_OK;
+}
+
+/* ---------------------------------------------------------------- graph search */
+typedef struct {
+  double key;
+  int node;
+} heap_item;
+
+static void heap_push(heap_item *h, int *n, heap_item it)
+{
+  int i = (*n)++;
+  h[i] = it;
+  while (i > 0) {
+    int p = (i - 1) / 2;
+    if (h[p].key <= h[i].key) break;
+    heap_item t = h[p];
+    h[p] = h[i];
+    h[i] = t;
+    i = p;
+  }
+}
+
+static heap_item heap_pop(heap_item *h, int *n)
+{
+  heap_item top = h[0];
+  h[0] = h[--(*n)];
+  int i = 0;
+  for (;;) {
+    int l = 2 * i + 1, rr = l + 1, m = i;
+    if (l < *n && h[l].key < h[m].key) m = l;
+    if (rr < *n && h[rr].key < h[m].key) m = rr;
+    if (m == i) break;
+    heap_item t = h[m];
+    h[m] = h[i];
+    h[i] = t;
+    i = m;
+  }
+  return top;
+}
+
+cf_status cf_path_graph(const cf_problem *p, const cf_path_opts *o, cf_path *r, cf_diag *d)
+{
+  memset(r, 0, sizeof *r);
+  memset(d, 0, sizeof *d);
+  if (o->modes_kappa != 1 || o->modes_tau != 1) {
+    snprintf(d->msg, sizeof d->msg, "the graph-search reference needs a two-parameter problem (one mode each)");
+    return CF_EINVAL;
+  }
+  int n = o->reference_n > 2 ? o->reference_n : 201;
+  cf_path ends;
+  memset(&ends, 0, sizeof ends);
+  ends.npts = 2;
+  ends.D = 2;
+  ends.pts = calloc(4, sizeof *ends.pts);
+  if (!ends.pts) return CF_ENOMEM;
+  cf_status st = endpoints(p, o, &ends, d);
+  if (st != CF_OK) {
+    cf_path_clear(&ends);
+    return st;
+  }
+  double a[2], b[2];
+  for (int k = 0; k < 2; k++) {
+    double lo = fmin(ends.pts[k], ends.pts[2 + k]), hi = fmax(ends.pts[k], ends.pts[2 + k]), pad = fmax(hi - lo, 0.5);
+    a[k] = lo - pad;
+    b[k] = hi + pad;
+  }
+  if (isfinite(o->kappa_lo)) a[0] = o->kappa_lo;
+  if (isfinite(o->kappa_hi)) b[0] = o->kappa_hi;
+  if (isfinite(o->tau_lo)) a[1] = o->tau_lo;
+  if (isfinite(o->tau_hi)) b[1] = o->tau_hi;
+  /* the grid passes through the start and the end exactly: a whole number of steps between
+   * them in each coordinate, and the box shifted onto the start */
+  double h[2] = {(b[0] - a[0]) / (n - 1), (b[1] - a[1]) / (n - 1)};
+  for (int k = 0; k < 2; k++) {
+    double span = ends.pts[2 + k] - ends.pts[k];
+    if (fabs(span) > 0) {
+      double m = fmax(1.0, round(fabs(span) / h[k]));
+      h[k] = fabs(span) / m;
+    }
+    a[k] = ends.pts[k] - h[k] * round((ends.pts[k] - a[k]) / h[k]);
+  }
+  int s0 = (int)lround((ends.pts[0] - a[0]) / h[0]) + n * (int)lround((ends.pts[1] - a[1]) / h[1]);
+  int s1 = (int)lround((ends.pts[2] - a[0]) / h[0]) + n * (int)lround((ends.pts[3] - a[1]) / h[1]);
+  int start_flat = ends.start_flat;
+  cf_path_clear(&ends);
+  if (s0 < 0 || s0 >= n * n || s1 < 0 || s1 >= n * n) {
+    snprintf(d->msg, sizeof d->msg, "the start or end lies outside the reference grid");
+    return CF_EINVAL;
+  }
+  long nn = (long)n * n;
+  double *E = malloc((size_t)nn * sizeof *E), *cost = malloc((size_t)nn * sizeof *cost);
+  int *ok = malloc((size_t)nn * sizeof *ok), *prev = malloc((size_t)nn * sizeof *prev);
+  heap_item *heap = malloc((size_t)nn * 16 * sizeof *heap);
+  ctx_state c;
+  st = state_open(&c, p, 1, 1);
+  if (!E || !cost || !ok || !prev || !heap || st != CF_OK) {
+    st = st != CF_OK ? st : CF_ENOMEM;
+    goto out;
+  }
+  for (long k = 0; k < nn; k++) {
+    double q[2] = {a[0] + h[0] * (double)(k % n), a[1] + h[1] * (double)(k / n)};
+    cf_energy e;
+    cf_status es = state_energy(&c, q, &e);
+    double m = fmin(e.tile[0].margin_rulings, e.tile[1].margin_rulings);
+    ok[k] = es == CF_OK && m >= o->margin_rulings && e.margin_kappa > o->margin_kappa;
+    E[k] = es == CF_OK ? e.total : 0;
+    cost[k] = HUGE_VAL;
+    prev[k] = -1;
+  }
+  if (start_flat) ok[s0] = 1, E[s0] = 0;
+  if (!ok[s0] || !ok[s1]) {
+    snprintf(d->msg, sizeof d->msg, "the start or end node of the reference grid is not feasible");
+    st = CF_EINVAL;
+    goto out;
+  }
+  /* 16-neighbour stencil: the integral's metric length is then within 3% of Euclidean in
+   * every direction (8 neighbours: 8%) */
+  static const int nb[16][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}, {1, 1}, {1, -1}, {-1, 1}, {-1, -1},
+                                {2, 1}, {2, -1}, {-2, 1}, {-2, -1}, {1, 2}, {1, -2}, {-1, 2}, {-1, -2}};
+  int barrier = o->objective == CF_PATH_BARRIER, hn = 0;
+  cost[s0] = barrier ? E[s0] : 0;
+  heap_push(heap, &hn, (heap_item){cost[s0], s0});
+  while (hn > 0) {
+    heap_item it = heap_pop(heap, &hn);
+    int u = it.node;
+    if (it.key > cost[u]) continue;
+    if (u == s1) break;
+    int ux = u % n, uy = u / n;
+    for (int k = 0; k < 16; k++) {
+      int vx = ux + nb[k][0], vy = uy + nb[k][1];
+      if (vx < 0 || vy < 0 || vx >= n || vy >= n) continue;
+      int v = vx + n * vy;
+      if (!ok[v]) continue;
+      /* knight moves pass between two nodes: both must be feasible */
+      if (k >= 8) {
+        int mx = ux + nb[k][0] / 2, my = uy + nb[k][1] / 2;
+        int m1 = (abs(nb[k][0]) == 2 ? ux + nb[k][0] / 2 : ux) + n * (abs(nb[k][1]) == 2 ? uy + nb[k][1] / 2 : uy);
+        int m2 = (abs(nb[k][0]) == 2 ? mx : vx) + n * (abs(nb[k][1]) == 2 ? my : vy);
+        if (!ok[m1] || !ok[m2]) continue;
+      }
+      double dq[2] = {nb[k][0] * h[0], nb[k][1] * h[1]};
+      double len = metric_norm(&c, dq, NULL);
+      double nc = barrier ? fmax(cost[u], E[v]) : cost[u] + 0.5 * (E[u] + E[v]) * len;
+      if (nc < cost[v]) {
+        cost[v] = nc;
+        prev[v] = u;
+        if (hn < nn * 16) heap_push(heap, &hn, (heap_item){nc, v});
+      }
+    }
+  }
+  if (!isfinite(cost[s1])) {
+    snprintf(d->msg, sizeof d->msg, "no feasible path from the start to the end on the reference grid");
+    st = CF_ENOPATH;
+    goto out;
+  }
+  int len = 0;
+  for (int v = s1; v >= 0; v = prev[v]) len++;
+  r->ref_path = malloc((size_t)len * 2 * sizeof *r->ref_path);
+  if (!r->ref_path) {
+    st = CF_ENOMEM;
+    goto out;
+  }
+  r->ref_n = len;
+  int i = len - 1;
+  for (int v = s1; v >= 0; v = prev[v], i--) {
+    r->ref_path[2 * i] = a[0] + h[0] * (v % n);
+    r->ref_path[2 * i + 1] = a[1] + h[1] * (v / n);
+  }
+  r->reference = cost[s1];
+  r->ref_grid = n;
+  r->ref_box[0] = a[0], r->ref_box[1] = a[0] + h[0] * (n - 1), r->ref_box[2] = a[1], r->ref_box[3] = a[1] + h[1] * (n - 1);
+  st = CF_OK;
+out:
+  free(E);
+  free(cost);
+  free(ok);
+  free(prev);
+  free(heap);
+  state_close(&c);
+  return st;
+}
