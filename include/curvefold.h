@@ -439,7 +439,9 @@ typedef struct {
   double objective_value, seconds;
   int samples_used;       /* samples per segment after refinement */
   /* the graph-search reference */
-  double reference;
+  double reference;       /* barrier: minimax Dijkstra; integral: fast marching, extrapolated */
+  double reference_err;   /* its difference to the grid of half the resolution */
+  double reference_fine;  /* the value on the finest grid */
   double *ref_path;       /* ref_n x 2 */
   int ref_n, ref_grid;
   double ref_box[4];
@@ -455,6 +457,14 @@ cf_status cf_path_fixed(const cf_problem *p, double t0, double t1, int n, cf_pat
  * the integral; r->reference and r->ref_path. */
 cf_status cf_path_graph(const cf_problem *p, const cf_path_opts *o, cf_path *r, cf_diag *d);
 void cf_path_clear(cf_path *r);
+/* A copy of p in the state of the path at progress u in [0, 1] (a fixed path: p itself, at *t). */
+cf_status cf_path_state_problem(const cf_problem *p, const cf_path *r, double u, cf_problem *out, double *t);
+/* The total energy on an n x n grid of (kappa, tau) over box = {k_lo, k_hi, t_lo, t_hi}. */
+cf_status cf_path_grid(const cf_problem *p, const double box[4], int n, double *E, int *ok);
+/* Outputs: path.csv, path.json, energy.png (energy against progress), landscape.png (two
+ * parameters: the path on the energy map), motion.pvd with frames/frame-NNNN.vtp and .obj. */
+cf_status cf_write_path_files(const cf_problem *p, const cf_path *r, const cf_path_opts *o, const char *problem_file,
+                              const char *dir, int frames, cf_diag *d);
 
 /* ---------------------------------------------------------------- meshes and outputs */
 /* A triangulated mesh of both tiles: vertex 0..ns on the crease (shared by the tiles), then

@@ -3,6 +3,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include "internal.h"
 
+#include <errno.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -658,4 +659,282 @@ static cf_status plot_scan_files(const cf_scan *r, const char *dir, const char *
     st = plot_commit(png, fin, run_gnuplot(script));
   }
   return st;
+}
+
+/* ---------------------------------------------------------------- paths */
+static cf_status path_csv(const cf_path *r, const char *path)
+{
+  char *tmp;
+  FILE *f = cf_atomic_open(path, &tmp);
+  if (!f) return CF_EIO;
+  fprintf(f, "u,%s", r->fixed ? "t," : "");
+  for (int k = 0; k < r->modes_kappa; k++) fprintf(f, "kappa_c%d,", k);
+  for (int k = 0; k < r->modes_tau; k++) fprintf(f, "tau_c%d,", k);
+  fprintf(f, "image,status,E_left,E_right,E_total,margin_rulings,margin_kappa\n");
+  char b[40];
+  for (long i = 0; i < r->nsamples; i++) {
+    const cf_path_sample *s = &r->samples[i];
+    cf_fmt17(s->u, b);
+    fprintf(f, "%s,", b);
+    if (r->fixed) {
+      cf_fmt17(s->t, b);
+      fprintf(f, "%s,", b);
+    }
+    for (int k = 0; k < r->D; k++) {
+      cf_fmt17(s->q[k], b);
+      fprintf(f, "%s,", b);
+    }
+    fprintf(f, "%d,%s", s->image, cf_status_name((cf_status)s->status));
+    for (int k = 0; k < 3; k++) {
+      cf_fmt17(s->E[k], b);
+      fprintf(f, ",%s", s->status == CF_OK ? b : "");
+    }
+    double m[2] = {s->margin_rulings, s->margin_kappa};
+    for (int k = 0; k < 2; k++) {
+      if (isfinite(m[k])) cf_fmt17(m[k], b);
+      else b[0] = 0;
+      fprintf(f, ",%s", b);
+    }
+    fprintf(f, "\n");
+  }
+  return cf_atomic_commit(f, tmp, path, 1);
+}
+
+static cf_status path_json(const cf_path *r, const cf_path_opts *o, const char *problem, const char *path)
+{
+  char *tmp;
+  FILE *f = cf_atomic_open(path, &tmp);
+  if (!f) return CF_EIO;
+  fprintf(f, "{\n  \"curvefold\": \"%s\",\n  \"problem\": ", CF_VERSION);
+  json_str(f, problem ? problem : "");
+  fprintf(f, ",\n  \"kind\": \"%s\",\n", r->fixed ? "fixed" : "optimised");
+  if (!r->fixed) {
+    fprintf(f, "  \"objective\": \"%s\",\n  \"objective_value\": %.17g,\n",
+            o->objective == CF_PATH_BARRIER ? "barrier" : "integral", r->objective_value);
+    fprintf(f, "  \"algorithm\": ");
+    json_str(f, r->algorithm ? r->algorithm : "");
+    fprintf(f, ",\n  \"nlopt_result\": ");
+    json_str(f, r->nlopt_message ? r->nlopt_message : "");
+    fprintf(f, ",\n  \"initial_path\": ");
+    json_str(f, r->initial ? r->initial : "");
+    fprintf(f, ",\n  \"images\": %d,\n  \"modes_kappa\": %d,\n  \"modes_tau\": %d,\n  \"samples_per_segment\": %d,\n",
+            r->images, r->modes_kappa, r->modes_tau, r->samples_used);
+    fprintf(f, "  \"margin_rulings\": %.17g,\n  \"margin_kappa\": %.17g,\n", o->margin_rulings, o->margin_kappa);
+    fprintf(f, "  \"evaluations\": {\"nlopt\": %d, \"energy\": %ld, \"recheck\": %ld},\n", r->nlopt_evals,
+            r->energy_evals, r->check_evals);
+    fprintf(f, "  \"seconds\": %.6g,\n", r->seconds);
+  } else {
+    fprintf(f, "  \"algorithm\": ");
+    json_str(f, r->algorithm ? r->algorithm : "");
+    fprintf(f, ",\n");
+  }
+  fprintf(f, "  \"peak_energy\": %.17g,\n", r->peak);
+  if (!r->fixed) fprintf(f, "  \"integral\": %.17g,\n", r->integral);
+  if (r->reference > 0 || r->ref_n > 0)
+    fprintf(f, "  \"reference\": {\"value\": %.17g, \"grid_error\": %.3g, \"grid\": %d},\n", r->reference,
+            r->reference_err, r->ref_grid);
+  fprintf(f, "  \"worst_margin_rulings\": %.17g,\n  \"worst_margin_kappa\": %.17g,\n",
+          isfinite(r->worst_margin_rulings) ? r->worst_margin_rulings : 0.0,
+          isfinite(r->worst_margin_kappa) ? r->worst_margin_kappa : 0.0);
+  fprintf(f, "  \"samples\": %ld,\n  \"verified\": %s", r->nsamples, r->verified ? "true" : "false");
+  if (!r->verified)
+    fprintf(f, ",\n  \"failure\": {\"u\": %.17g, \"status\": \"%s\"}", r->fail_u, cf_status_name((cf_status)r->fail_status));
+  fprintf(f, "\n}\n");
+  return cf_atomic_commit(f, tmp, path, 1);
+}
+
+static cf_status path_energy_png(const cf_path *r, const char *dir)
+{
+  size_t dl = strlen(dir) + 64;
+  char *dat = malloc(dl), *png = malloc(dl), *fin = malloc(dl), *script = malloc(4096);
+  cf_status st = CF_ENOMEM;
+  if (dat && png && fin && script) {
+    snprintf(dat, dl, "%s/.path-energy.tmp", dir);
+    snprintf(png, dl, "%s/.energy.png.tmp", dir);
+    snprintf(fin, dl, "%s/energy.png", dir);
+    FILE *f = fopen(dat, "w");
+    st = CF_EIO;
+    if (f) {
+      for (long i = 0; i < r->nsamples; i++) {
+        const cf_path_sample *s = &r->samples[i];
+        if (s->status == CF_OK) fprintf(f, "%.9g %.9g %.9g %.9g %d\n", s->u, s->E[0], s->E[1], s->E[2], s->image);
+        else fprintf(f, "%.9g NaN NaN NaN %d\n", s->u, s->image);
+      }
+      fclose(f);
+      snprintf(script, 4096,
+               "set terminal pngcairo size 1000,600 font ',11'\nset output '%s'\n"
+               "set title 'energy along the %s path' noenhanced\nset xlabel 'progress u'\n"
+               "set ylabel 'energy (units of Em length^3)'\nset grid\nset key outside right\n"
+               "plot '%s' using 1:2 with lines lw 2 title 'E_left' noenhanced, '' using 1:3 with lines lw 2 title 'E_right' noenhanced, "
+               "'' using 1:4 with lines lw 3 lc rgb 'black' title 'E_total' noenhanced, "
+               "'' using ($5 > 0.5 ? $1 : NaN):4 with points pt 7 ps 0.7 lc rgb 'red' title 'images'\nset output\n",
+               png, r->fixed ? "fixed" : "optimised", dat);
+      st = plot_commit(png, fin, run_gnuplot(script));
+      unlink(dat);
+    }
+  }
+  free(dat);
+  free(png);
+  free(fin);
+  free(script);
+  return st;
+}
+
+static cf_status path_landscape_png(const cf_problem *p, const cf_path *r, const char *dir)
+{
+  double box[4];
+  if (r->ref_grid > 0) memcpy(box, r->ref_box, sizeof box);
+  else {
+    box[0] = box[2] = HUGE_VAL, box[1] = box[3] = -HUGE_VAL;
+    for (int i = 0; i < r->npts; i++) {
+      box[0] = fmin(box[0], r->pts[2 * i]), box[1] = fmax(box[1], r->pts[2 * i]);
+      box[2] = fmin(box[2], r->pts[2 * i + 1]), box[3] = fmax(box[3], r->pts[2 * i + 1]);
+    }
+    double pk = fmax(box[1] - box[0], 0.5) * 0.3, pt = fmax(box[3] - box[2], 0.5) * 0.3;
+    box[0] -= pk, box[1] += pk, box[2] -= pt, box[3] += pt;
+  }
+  enum { G = 151 };
+  double *E = malloc(G * G * sizeof *E);
+  int *ok = malloc(G * G * sizeof *ok);
+  size_t dl = strlen(dir) + 64;
+  char *dat = malloc(dl), *pth = malloc(dl), *png = malloc(dl), *fin = malloc(dl), *script = malloc(8192);
+  cf_status st = CF_ENOMEM;
+  if (E && ok && dat && pth && png && fin && script && cf_path_grid(p, box, G, E, ok) == CF_OK) {
+    snprintf(dat, dl, "%s/.land-grid.tmp", dir);
+    snprintf(pth, dl, "%s/.land-path.tmp", dir);
+    snprintf(png, dl, "%s/.landscape.png.tmp", dir);
+    snprintf(fin, dl, "%s/landscape.png", dir);
+    FILE *f = fopen(dat, "w"), *g = fopen(pth, "w");
+    st = CF_EIO;
+    if (f && g) {
+      double *v = malloc(G * G * sizeof *v), top = 0;
+      long nv = 0;
+      for (int j = 0; j < G; j++) {
+        for (int i = 0; i < G; i++) {
+          int k = i + G * j;
+          fprintf(f, "%.9g %.9g ", box[0] + (box[1] - box[0]) * i / (G - 1.0), box[2] + (box[3] - box[2]) * j / (G - 1.0));
+          if (ok[k]) fprintf(f, "%.9g 0 0 0 0\n", E[k]);
+          else fprintf(f, "NaN 140 140 140 255\n");
+          if (ok[k] && v) v[nv++] = E[k];
+        }
+        fprintf(f, "\n");
+      }
+      if (v && nv) {
+        qsort(v, (size_t)nv, sizeof *v, cmp_dbl);
+        top = v[(long)(0.98 * (double)(nv - 1))];
+      }
+      free(v);
+      for (long i = 0; i < r->nsamples; i++) fprintf(g, "%.9g %.9g\n", r->samples[i].q[0], r->samples[i].q[1]);
+      fprintf(g, "\n\n");
+      for (int i = 1; i + 1 < r->npts; i++) fprintf(g, "%.9g %.9g\n", r->pts[2 * i], r->pts[2 * i + 1]);
+      fprintf(g, "\n\n");
+      for (int i = 0; i < r->ref_n; i++) fprintf(g, "%.9g %.9g\n", r->ref_path[2 * i], r->ref_path[2 * i + 1]);
+      if (r->ref_n == 0) fprintf(g, "NaN NaN\n");
+      fclose(f);
+      fclose(g);
+      f = g = NULL;
+      char cbr[64] = "";
+      if (top > 0) snprintf(cbr, sizeof cbr, "set cbrange [0:%.6g]\n", top);
+      snprintf(script, 8192,
+               "set terminal pngcairo size 1000,800 font ',11'\nset output '%s'\n"
+               "set title 'the path on the energy landscape (grey: not a fold)' noenhanced\n"
+               "set xlabel 'kappa' noenhanced\nset ylabel 'tau' noenhanced\nset cblabel 'E_total' noenhanced\n%s"
+               "set palette defined (0 '#2c3e91', 0.35 '#3f9fb5', 0.65 '#f7f7b0', 1 '#b2182b')\n"
+               "set xrange [%.9g:%.9g]\nset yrange [%.9g:%.9g]\nset key outside bottom center horizontal\n"
+               "plot '%s' using 1:2:3 with image notitle, '' using 1:2:4:5:6:7 with rgbalpha notitle, "
+               "'%s' index 2 with lines lw 1.5 dt 2 lc rgb 'white' title 'graph-search reference', "
+               "'' index 0 with lines lw 3 lc rgb 'black' title 'path', "
+               "'' index 1 with points pt 7 ps 1 lc rgb 'red' title 'images'\nset output\n",
+               png, cbr, box[0], box[1], box[2], box[3], dat, pth);
+      st = plot_commit(png, fin, run_gnuplot(script));
+    }
+    if (f) fclose(f);
+    if (g) fclose(g);
+    unlink(dat);
+    unlink(pth);
+  }
+  free(E);
+  free(ok);
+  free(dat);
+  free(pth);
+  free(png);
+  free(fin);
+  free(script);
+  return st;
+}
+
+static cf_status path_frames(const cf_problem *p, const cf_path *r, const char *dir, int frames, cf_diag *d)
+{
+  size_t dl = strlen(dir) + 64;
+  char *fdir = malloc(dl), *name = malloc(dl);
+  cf_status st = CF_ENOMEM;
+  if (!fdir || !name) goto done;
+  snprintf(fdir, dl, "%s/frames", dir);
+  if (mkdir(fdir, 0777) != 0 && errno != EEXIST) {
+    st = CF_EIO;
+    goto done;
+  }
+  buf pvd = {0};
+  bp(&pvd, "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n  <Collection>\n");
+  st = CF_OK;
+  for (int k = 0; k < frames && st == CF_OK; k++) {
+    double u = frames > 1 ? (double)k / (frames - 1) : 1.0;
+    /* the flat sheet has no rulings: its frame is drawn a hair after the start */
+    double uu = fmin(fmax(u, 1e-4), 1.0), t;
+    cf_problem q;
+    st = cf_path_state_problem(p, r, uu, &q, &t);
+    if (st != CF_OK) break;
+    cf_plan *plan = NULL;
+    cf_mesh m;
+    cf_side fs = CF_LEFT;
+    double fsv = 0;
+    st = cf_plan_alloc(&q, &plan);
+    if (st == CF_OK) st = cf_mesh_build(plan, &q, t, 48, 12, &m, &fs, &fsv);
+    if (st == CF_OK) {
+      snprintf(name, dl, "%s/frame-%04d.vtp", fdir, k);
+      st = cf_write_vtp(&m, 1, name);
+      snprintf(name, dl, "%s/frame-%04d.obj", fdir, k);
+      if (st == CF_OK) st = cf_write_obj(&m, name);
+      bp(&pvd, "    <DataSet timestep=\"%.9g\" group=\"\" part=\"0\" file=\"frames/frame-%04d.vtp\"/>\n", u, k);
+      cf_mesh_clear(&m);
+    } else if (d) {
+      snprintf(d->msg, sizeof d->msg, "frame %d (u = %.3g): %s in the %s tile at s=%.17g", k, u, cf_strerror(st),
+               cf_side_name(fs), fsv);
+    }
+    cf_plan_free(plan);
+    cf_problem_clear(&q);
+  }
+  bp(&pvd, "  </Collection>\n</VTKFile>\n");
+  snprintf(name, dl, "%s/motion.pvd", dir);
+  if (st == CF_OK) st = finish(&pvd, name);
+  else free(pvd.b);
+done:
+  free(fdir);
+  free(name);
+  return st;
+}
+
+cf_status cf_write_path_files(const cf_problem *p, const cf_path *r, const cf_path_opts *o, const char *problem_file,
+                              const char *dir, int frames, cf_diag *d)
+{
+  size_t dl = strlen(dir) + 32;
+  char *path = malloc(dl);
+  if (!path) return CF_ENOMEM;
+  snprintf(path, dl, "%s/path.csv", dir);
+  cf_status st = path_csv(r, path);
+  snprintf(path, dl, "%s/path.json", dir);
+  if (st == CF_OK) st = path_json(r, o, problem_file, path);
+  free(path);
+  if (st != CF_OK) {
+    if (d) snprintf(d->msg, sizeof d->msg, "cannot write path.csv or path.json in %s", dir);
+    return st;
+  }
+  if (path_energy_png(r, dir) != CF_OK && d) snprintf(d->msg, sizeof d->msg, "no energy.png (gnuplot failed)");
+  if (!r->fixed && r->D == 2 && path_landscape_png(p, r, dir) != CF_OK && d)
+    snprintf(d->msg, sizeof d->msg, "no landscape.png (gnuplot failed)");
+  if (frames > 0) {
+    st = path_frames(p, r, dir, frames, d);
+    if (st != CF_OK) return st;
+  }
+  return CF_OK;
 }

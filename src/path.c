@@ -668,6 +668,35 @@ cf_status cf_path_optimize(const cf_problem *p, const cf_path_opts *o, cf_path *
   return st;
 }
 
+static cf_status graph_once(const cf_problem *p, const cf_path_opts *o, int n, cf_path *r, cf_diag *d);
+
+/* The reference on n x n and on a grid of half the resolution: the barrier is the finer
+ * value, the integral (first order in h) its Richardson extrapolation 2 T_n - T_{n/2}; the
+ * difference of the two grids is the reference's error estimate. */
+cf_status cf_path_graph(const cf_problem *p, const cf_path_opts *o, cf_path *r, cf_diag *d)
+{
+  memset(r, 0, sizeof *r);
+  memset(d, 0, sizeof *d);
+  if (o->modes_kappa != 1 || o->modes_tau != 1) {
+    snprintf(d->msg, sizeof d->msg, "the graph-search reference needs a two-parameter problem (one mode each)");
+    return CF_EINVAL;
+  }
+  int n = o->reference_n > 2 ? o->reference_n : 201;
+  if (n % 2 == 0) n++;
+  cf_path coarse;
+  cf_status st = graph_once(p, o, (n + 1) / 2, &coarse, d);
+  if (st != CF_OK) return st;
+  st = graph_once(p, o, n, r, d);
+  if (st == CF_OK) {
+    double fine = r->reference, c = coarse.reference;
+    r->reference_err = fabs(fine - c);
+    if (o->objective == CF_PATH_INTEGRAL) r->reference = 2 * fine - c;
+    r->reference_fine = fine;
+  }
+  cf_path_clear(&coarse);
+  return st;
+}
+
 /* ---------------------------------------------------------------- fixed paths */
 cf_status cf_path_fixed(const cf_problem *p, double t0, double t1, int n, cf_path *r, cf_diag *d)
 {
@@ -756,15 +785,9 @@ static heap_item heap_pop(heap_item *h, int *n)
   return top;
 }
 
-cf_status cf_path_graph(const cf_problem *p, const cf_path_opts *o, cf_path *r, cf_diag *d)
+static cf_status graph_once(const cf_problem *p, const cf_path_opts *o, int n, cf_path *r, cf_diag *d)
 {
   memset(r, 0, sizeof *r);
-  memset(d, 0, sizeof *d);
-  if (o->modes_kappa != 1 || o->modes_tau != 1) {
-    snprintf(d->msg, sizeof d->msg, "the graph-search reference needs a two-parameter problem (one mode each)");
-    return CF_EINVAL;
-  }
-  int n = o->reference_n > 2 ? o->reference_n : 201;
   cf_path ends;
   memset(&ends, 0, sizeof ends);
   ends.npts = 2;
@@ -871,6 +894,79 @@ cf_status cf_path_graph(const cf_problem *p, const cf_path_opts *o, cf_path *r, 
     st = CF_ENOPATH;
     goto out;
   }
+  r->reference = cost[s1];
+  if (!barrier) {
+    /* the value of the integral by fast marching (first-order upwind, |grad T| = E |.|_G):
+     * it converges to the continuous optimum as the grid is refined, where a graph search
+     * keeps the anisotropy of its stencil; the graph path above is kept as the picture */
+    double wmet = sqrt(c.len), *T = cost;
+    char *state = (char *)prev; /* reused after the path is read below: read it first */
+    (void)state;
+    int plen = 0;
+    for (int v = s1; v >= 0; v = prev[v]) plen++;
+    r->ref_path = malloc((size_t)plen * 2 * sizeof *r->ref_path);
+    if (!r->ref_path) {
+      st = CF_ENOMEM;
+      goto out;
+    }
+    r->ref_n = plen;
+    int ii = plen - 1;
+    for (int v = s1; v >= 0; v = prev[v], ii--) {
+      r->ref_path[2 * ii] = a[0] + h[0] * (v % n);
+      r->ref_path[2 * ii + 1] = a[1] + h[1] * (v / n);
+    }
+    char *done = malloc((size_t)nn);
+    if (!done) {
+      st = CF_ENOMEM;
+      goto out;
+    }
+    for (long k = 0; k < nn; k++) T[k] = HUGE_VAL, done[k] = 0;
+    T[s0] = 0;
+    hn = 0;
+    heap_push(heap, &hn, (heap_item){0, s0});
+    while (hn > 0) {
+      heap_item it = heap_pop(heap, &hn);
+      int u = it.node;
+      if (done[u] || it.key > T[u]) continue;
+      done[u] = 1;
+      if (u == s1) break;
+      int ux = u % n, uy = u / n;
+      static const int nb4[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+      for (int k = 0; k < 4; k++) {
+        int vx = ux + nb4[k][0], vy = uy + nb4[k][1];
+        if (vx < 0 || vy < 0 || vx >= n || vy >= n) continue;
+        int v = vx + n * vy;
+        if (!ok[v] || done[v]) continue;
+        double ta = HUGE_VAL, tb = HUGE_VAL;
+        if (vx > 0 && done[v - 1]) ta = fmin(ta, T[v - 1]);
+        if (vx < n - 1 && done[v + 1]) ta = fmin(ta, T[v + 1]);
+        if (vy > 0 && done[v - n]) tb = fmin(tb, T[v - n]);
+        if (vy < n - 1 && done[v + n]) tb = fmin(tb, T[v + n]);
+        double f = E[v] * wmet, tv;
+        if (isfinite(ta) && isfinite(tb)) {
+          /* ((T - ta)/hx)^2 + ((T - tb)/hy)^2 = f^2 */
+          double A = 1 / (h[0] * h[0]) + 1 / (h[1] * h[1]);
+          double B = -2 * (ta / (h[0] * h[0]) + tb / (h[1] * h[1]));
+          double C = ta * ta / (h[0] * h[0]) + tb * tb / (h[1] * h[1]) - f * f;
+          double disc = B * B - 4 * A * C;
+          tv = disc >= 0 ? (-B + sqrt(disc)) / (2 * A) : HUGE_VAL;
+          if (!(tv >= fmax(ta, tb))) tv = fmin(ta + f * h[0], tb + f * h[1]);
+        } else {
+          tv = fmin(isfinite(ta) ? ta + f * h[0] : HUGE_VAL, isfinite(tb) ? tb + f * h[1] : HUGE_VAL);
+        }
+        if (tv < T[v]) {
+          T[v] = tv;
+          if (hn < nn * 16) heap_push(heap, &hn, (heap_item){tv, v});
+        }
+      }
+    }
+    free(done);
+    r->reference = T[s1];
+    r->ref_grid = n;
+    r->ref_box[0] = a[0], r->ref_box[1] = a[0] + h[0] * (n - 1), r->ref_box[2] = a[1], r->ref_box[3] = a[1] + h[1] * (n - 1);
+    st = isfinite(r->reference) ? CF_OK : CF_ENOPATH;
+    goto out;
+  }
   int len = 0;
   for (int v = s1; v >= 0; v = prev[v]) len++;
   r->ref_path = malloc((size_t)len * 2 * sizeof *r->ref_path);
@@ -884,7 +980,6 @@ cf_status cf_path_graph(const cf_problem *p, const cf_path_opts *o, cf_path *r, 
     r->ref_path[2 * i] = a[0] + h[0] * (v % n);
     r->ref_path[2 * i + 1] = a[1] + h[1] * (v / n);
   }
-  r->reference = cost[s1];
   r->ref_grid = n;
   r->ref_box[0] = a[0], r->ref_box[1] = a[0] + h[0] * (n - 1), r->ref_box[2] = a[1], r->ref_box[3] = a[1] + h[1] * (n - 1);
   st = CF_OK;
@@ -896,4 +991,53 @@ out:
   free(heap);
   state_close(&c);
   return st;
+}
+
+/* ---------------------------------------------------------------- states as problems */
+cf_status cf_path_state_problem(const cf_problem *p, const cf_path *r, double u, cf_problem *out, double *t)
+{
+  cf_status st = cf_problem_clone(p, out);
+  if (st != CF_OK) return st;
+  if (r->fixed) {
+    /* the problem's own motion: t runs over [t0, t1] with u */
+    double t0 = r->samples[0].t, t1 = r->samples[r->nsamples - 1].t;
+    *t = t0 + (t1 - t0) * u;
+    return CF_OK;
+  }
+  double q[64];
+  spline_eval(r->pts, r->npts, r->D, u * (r->npts - 1), q, NULL);
+  cf_field *k, *ta;
+  st = cf_field_legendre((size_t)r->modes_kappa, q, p->crease.s1, p->crease.s2, &k);
+  if (st != CF_OK) return st;
+  st = cf_field_legendre((size_t)r->modes_tau, q + r->modes_kappa, p->crease.s1, p->crease.s2, &ta);
+  if (st != CF_OK) {
+    cf_field_free(k);
+    return st;
+  }
+  cf_field_free(out->crease.kappa);
+  cf_field_free(out->crease.tau);
+  out->crease.kappa = k;
+  out->crease.tau = ta;
+  *t = 0;
+  return CF_OK;
+}
+
+cf_status cf_path_grid(const cf_problem *p, const double box[4], int n, double *E, int *ok)
+{
+  ctx_state c;
+  cf_status st = state_open(&c, p, 1, 1);
+  if (st != CF_OK) {
+    state_close(&c);
+    return st;
+  }
+  for (int j = 0; j < n; j++)
+    for (int i = 0; i < n; i++) {
+      double q[2] = {box[0] + (box[1] - box[0]) * i / (n - 1.0), box[2] + (box[3] - box[2]) * j / (n - 1.0)};
+      cf_energy e;
+      cf_status es = state_energy(&c, q, &e);
+      ok[i + n * j] = es == CF_OK;
+      E[i + n * j] = es == CF_OK ? e.total : 0;
+    }
+  state_close(&c);
+  return CF_OK;
 }

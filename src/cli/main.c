@@ -31,6 +31,7 @@ static const char *usage_main =
     "  shape FILE    write the flat sheet and folded tiles (VTK .vtp, OBJ, FOLD)\n"
     "  check FILE    validate a problem file\n"
     "  scan FILE     energy landscape over one or more keys (CSV, JSON, PNG)\n"
+    "  path FILE     minimum-energy folding path from the flat sheet to the file's state\n"
     "\n"
     "Run 'curvefold COMMAND --help' for a command's options.\n"
     "exit codes: 0 ok, 1 internal/numerical failure, 2 bad usage or input, 3 not an isometric fold\n";
@@ -56,6 +57,26 @@ static const char *usage_scan =
     "  --resume          finish an interrupted scan, keeping its finished chunks\n"
     "  --chunk N         points per chunk file (default: about 1/64 of the grid)\n"
     "  --quiet           no progress bar (it is shown only when stderr is a terminal)\n";
+static const char *usage_path =
+    "usage: curvefold path FILE --out DIR [options]\n"
+    "  the path of least energy from the flat sheet (or --start-t T) to the state of FILE at\n"
+    "  its t (or --t T), or with --fixed the file's own motion kappa(s,t), tau(s,t)\n"
+    "  --objective barrier|integral  the peak energy (default) or the energy integrated along\n"
+    "                    the path's length\n"
+    "  --images N        interior images (default 16)\n"
+    "  --modes-kappa M, --modes-tau M  Legendre coefficients of kappa(s), tau(s) (default 1)\n"
+    "  --samples N       samples per segment for the objective and constraints (default 4;\n"
+    "                    doubled while the dense re-check finds a violation)\n"
+    "  --algorithm NAME  NLopt algorithm: LD_SLSQP (default), LD_CCSAQ, LD_MMA, LN_COBYLA,\n"
+    "                    AUGLAG, GN_ISRES, G_MLSL_LDS, ...; --local-algorithm NAME for\n"
+    "                    AUGLAG and MLSL (default LD_MMA); --maxeval N; --seed N\n"
+    "  --margin-rulings X  1 + q >= X on every sample (default 0.01)\n"
+    "  --margin-kappa X    (|kappa| - |kappa0|)/|kappa| > X (default 0)\n"
+    "  --reference N     also solve on an N x N grid (two-parameter problems): minimax Dijkstra\n"
+    "                    for the barrier, fast marching for the integral\n"
+    "  --fixed           evaluate the file's motion from --t0 (default 0) to t\n"
+    "  --frames N        shape frames of the motion (default 21; 0: none)\n"
+    "  --t T, --set K=V  as for energy\n";
 static const char *usage_check =
     "usage: curvefold check FILE [--set KEY.PATH=VALUE]...\n"
     "  validates FILE: keys, types, ranges, expressions; prints a summary\n";
@@ -66,6 +87,9 @@ typedef struct {
   size_t naxis;
   int threads, resume, quiet;
   long chunk;
+  cf_path_opts po;
+  int fixed, has_t0, frames, has_start_t;
+  double t0, start_t;
   const char *sets[MAX_SETS];
   size_t nsets;
   int json, has_t;
@@ -137,7 +161,46 @@ static int parse_args(int argc, char **argv, args *a, const char *usage)
       a->resume = 1;
     } else if (strcmp(o, "--quiet") == 0 && strcmp(a->cmd, "scan") == 0) {
       a->quiet = 1;
-    } else if (strcmp(o, "--out") == 0 && a->cmd[0] == 's') {
+    } else if (strcmp(a->cmd, "path") == 0 && (strcmp(o, "--images") == 0 || strcmp(o, "--modes-kappa") == 0 ||
+                                                strcmp(o, "--modes-tau") == 0 || strcmp(o, "--samples") == 0 ||
+                                                strcmp(o, "--maxeval") == 0 || strcmp(o, "--reference") == 0 ||
+                                                strcmp(o, "--frames") == 0 || strcmp(o, "--seed") == 0)) {
+      long v;
+      long lo = strcmp(o, "--frames") == 0 || strcmp(o, "--reference") == 0 || strcmp(o, "--seed") == 0 ? 0 : 1;
+      long hi = strcmp(o, "--modes-kappa") == 0 || strcmp(o, "--modes-tau") == 0 ? 16
+                : strcmp(o, "--samples") == 0 ? 64 : strcmp(o, "--reference") == 0 ? 4001 : 100000000;
+      if (!more || !parse_long(argv[++i], &v) || v < lo || v > hi)
+        return usage_error(usage, "%s needs an integer in %ld..%ld, got \"%s\"", o, lo, hi, more ? argv[i] : "");
+      if (strcmp(o, "--images") == 0) a->po.images = (int)v;
+      else if (strcmp(o, "--modes-kappa") == 0) a->po.modes_kappa = (int)v;
+      else if (strcmp(o, "--modes-tau") == 0) a->po.modes_tau = (int)v;
+      else if (strcmp(o, "--samples") == 0) a->po.samples = (int)v;
+      else if (strcmp(o, "--maxeval") == 0) a->po.maxeval = (int)v;
+      else if (strcmp(o, "--reference") == 0) a->po.reference_n = (int)v;
+      else if (strcmp(o, "--frames") == 0) a->frames = (int)v;
+      else a->po.seed = (unsigned long)v;
+    } else if (strcmp(a->cmd, "path") == 0 && (strcmp(o, "--margin-rulings") == 0 || strcmp(o, "--margin-kappa") == 0 ||
+                                                strcmp(o, "--t0") == 0 || strcmp(o, "--start-t") == 0)) {
+      double v;
+      if (!more || !parse_double(argv[++i], &v))
+        return usage_error(usage, "%s needs a finite number, got \"%s\"", o, more ? argv[i] : "");
+      if (strcmp(o, "--margin-rulings") == 0) a->po.margin_rulings = v;
+      else if (strcmp(o, "--margin-kappa") == 0) a->po.margin_kappa = v;
+      else if (strcmp(o, "--t0") == 0) a->t0 = v, a->has_t0 = 1;
+      else a->start_t = v, a->has_start_t = 1;
+    } else if (strcmp(a->cmd, "path") == 0 && (strcmp(o, "--objective") == 0 || strcmp(o, "--algorithm") == 0 ||
+                                                strcmp(o, "--local-algorithm") == 0)) {
+      if (!more) return usage_error(usage, "%s needs a value", o);
+      const char *v = argv[++i];
+      if (strcmp(o, "--objective") == 0) {
+        if (strcmp(v, "barrier") == 0) a->po.objective = CF_PATH_BARRIER;
+        else if (strcmp(v, "integral") == 0) a->po.objective = CF_PATH_INTEGRAL;
+        else return usage_error(usage, "--objective is barrier or integral, got \"%s\"", v);
+      } else if (strcmp(o, "--algorithm") == 0) a->po.algorithm = v;
+      else a->po.local_algorithm = v;
+    } else if (strcmp(o, "--fixed") == 0 && strcmp(a->cmd, "path") == 0) {
+      a->fixed = 1;
+    } else if (strcmp(o, "--out") == 0 && (a->cmd[0] == 's' || strcmp(a->cmd, "path") == 0)) {
       if (!more) return usage_error(usage, "--out needs a folder%s", "");
       a->out = argv[++i];
     } else if ((strcmp(o, "--ns") == 0 || strcmp(o, "--nv") == 0) && strcmp(a->cmd, "shape") == 0) {
@@ -499,9 +562,92 @@ static int cmd_scan(const args *a, cf_problem *p, int rank, int size)
   return EXIT_OK;
 }
 
+/* ---------------------------------------------------------------- path */
+static int cmd_path(args *a, cf_problem *p)
+{
+  if (!a->out) return usage_error(usage_path, "path needs --out DIR%s", "");
+  if (a->has_t) p->t = a->t;
+  cf_path_opts *o = &a->po;
+  if (a->has_start_t) o->start_t_given = 1, o->t_start = a->start_t;
+  cf_path r;
+  cf_diag d;
+  cf_status st;
+  memset(&d, 0, sizeof d);
+  if (a->fixed) {
+    double t0 = a->has_t0 ? a->t0 : 0.0;
+    if (!(p->t > t0)) {
+      fprintf(stderr, "curvefold: --fixed needs t0 < t (got %g and %g)\n", t0, p->t);
+      return EXIT_USAGE;
+    }
+    int n = o->recheck > 1 ? 8 * o->recheck + 1 : 257;
+    st = cf_path_fixed(p, t0, p->t, n, &r, &d);
+  } else {
+    st = cf_path_optimize(p, o, &r, &d);
+    if (st == CF_OK && o->reference_n > 0 && o->modes_kappa == 1 && o->modes_tau == 1) {
+      cf_path g;
+      cf_diag gd;
+      if (cf_path_graph(p, o, &g, &gd) == CF_OK) {
+        r.reference = g.reference;
+        r.reference_err = g.reference_err;
+        r.ref_grid = g.ref_grid;
+        memcpy(r.ref_box, g.ref_box, sizeof r.ref_box);
+        r.ref_path = g.ref_path;
+        r.ref_n = g.ref_n;
+        g.ref_path = NULL;
+      } else {
+        fprintf(stderr, "curvefold: warning: no reference: %s\n", gd.msg);
+      }
+      cf_path_clear(&g);
+    }
+  }
+  if (st != CF_OK) {
+    cf_path_clear(&r);
+    if (cf_status_is_domain(st)) {
+      fprintf(stderr, "%s: %s\n", a->file, d.msg[0] ? d.msg : cf_strerror(st));
+      return EXIT_DOMAIN;
+    }
+    fprintf(stderr, "%s: %s\n", a->file, d.msg[0] ? d.msg : cf_strerror(st));
+    return st == CF_EINVAL ? EXIT_USAGE : EXIT_INTERNAL;
+  }
+  if (mkdir_p(a->out) != 0) {
+    fprintf(stderr, "curvefold: cannot create the folder %s: %s\n", a->out, strerror(errno));
+    cf_path_clear(&r);
+    return EXIT_USAGE;
+  }
+  st = cf_write_path_files(p, &r, o, a->file, a->out, a->frames, &d);
+  if (st != CF_OK) {
+    fprintf(stderr, "curvefold: %s\n", d.msg[0] ? d.msg : cf_strerror(st));
+    cf_path_clear(&r);
+    return EXIT_INTERNAL;
+  }
+  if (d.msg[0]) fprintf(stderr, "curvefold: warning: %s\n", d.msg);
+  if (a->fixed)
+    printf("fixed path: peak energy %.17g over %ld samples; verified %s -> %s/path.csv\n", r.peak, r.nsamples,
+           r.verified ? "true" : "false", a->out);
+  else {
+    printf("%s path (%s, %s): objective %.17g, peak energy %.17g, integral %.17g\n",
+           o->objective == CF_PATH_BARRIER ? "barrier" : "integral", r.algorithm, r.nlopt_message, r.objective_value,
+           r.peak, r.integral);
+    printf("  %d images, %d samples per segment, %d NLopt evaluations, %ld energies, %.3g s; verified %s\n", r.images,
+           r.samples_used, r.nlopt_evals, r.energy_evals + r.check_evals, r.seconds, r.verified ? "true" : "false");
+    if (r.ref_grid > 0)
+      printf("  reference on a %d x %d grid: %.17g (grid error %.2g); the path is %+.3g%% from it\n", r.ref_grid,
+             r.ref_grid, r.reference, r.reference_err,
+             100 * ((o->objective == CF_PATH_BARRIER ? r.peak : r.integral) - r.reference) / r.reference);
+    printf("  -> %s/path.csv, path.json, energy.png%s%s\n", a->out, r.D == 2 ? ", landscape.png" : "",
+           a->frames > 0 ? ", motion.pvd" : "");
+  }
+  int rc = r.verified ? EXIT_OK : EXIT_INTERNAL;
+  if (!r.verified)
+    fprintf(stderr, "%s: the path does not pass the dense re-check: %s at u=%.6g (reported as failed)\n", a->file,
+            cf_strerror((cf_status)r.fail_status), r.fail_u);
+  cf_path_clear(&r);
+  return rc;
+}
+
 static int cmd_check(const args *a, const cf_problem *p)
 {
-  const char *kind[3] = {"number", "expression", "table"};
+  const char *kind[4] = {"number", "expression", "table", "legendre series"};
   printf("%s: valid problem\n", a->file);
   printf("  crease s in [%.17g, %.17g], %s mode\n", p->crease.s1, p->crease.s2,
          p->crease.gamma ? "design (gamma given)" : "folding (kappa0 given)");
@@ -528,10 +674,13 @@ int main(int argc, char **argv)
   args a;
   memset(&a, 0, sizeof a);
   a.cmd = argv[1];
+  cf_path_opts_default(&a.po);
+  a.frames = 21;
   const char *usage = strcmp(a.cmd, "energy") == 0  ? usage_energy
                       : strcmp(a.cmd, "shape") == 0 ? usage_shape
                       : strcmp(a.cmd, "check") == 0 ? usage_check
                       : strcmp(a.cmd, "scan") == 0  ? usage_scan
+                      : strcmp(a.cmd, "path") == 0  ? usage_path
                                                     : NULL;
   if (!usage) return usage_error(usage_main, "unknown command \"%s\"", a.cmd);
   int rc = parse_args(argc, argv, &a, usage);
@@ -543,6 +692,11 @@ int main(int argc, char **argv)
   if (st != CF_OK) return report_input(&d, st);
   if (a.cmd[0] == 'c') {
     rc = cmd_check(&a, &p);
+    cf_problem_clear(&p);
+    return rc;
+  }
+  if (strcmp(a.cmd, "path") == 0) {
+    rc = cmd_path(&a, &p);
     cf_problem_clear(&p);
     return rc;
   }
