@@ -60,6 +60,7 @@ check: build
 bench: build
 	$(BUILD)/bench/bench_energy
 	$(BUILD)/bench/bench_scan problems
+	$(BUILD)/bench/bench_path
 	bench/bench_scan_mpi.sh $(BUILD)/curvefold problems
 
 # ASan + UBSan build of everything, all tests

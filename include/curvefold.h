@@ -425,6 +425,7 @@ typedef struct {
   int modes_kappa, modes_tau, D, images, npts;
   double *pts;            /* npts x D: start, images, end */
   int start_flat, fixed;
+  double start_deviation, end_deviation; /* max |state - its Legendre projection| */
   /* the dense re-check */
   cf_path_sample *samples;
   long nsamples;

@@ -720,6 +720,7 @@ static cf_status path_json(const cf_path *r, const cf_path_opts *o, const char *
     fprintf(f, ",\n  \"images\": %d,\n  \"modes_kappa\": %d,\n  \"modes_tau\": %d,\n  \"samples_per_segment\": %d,\n",
             r->images, r->modes_kappa, r->modes_tau, r->samples_used);
     fprintf(f, "  \"margin_rulings\": %.17g,\n  \"margin_kappa\": %.17g,\n", o->margin_rulings, o->margin_kappa);
+    fprintf(f, "  \"projection_deviation\": {\"start\": %.3g, \"end\": %.3g},\n", r->start_deviation, r->end_deviation);
     fprintf(f, "  \"evaluations\": {\"nlopt\": %d, \"energy\": %ld, \"recheck\": %ld},\n", r->nlopt_evals,
             r->energy_evals, r->check_evals);
     fprintf(f, "  \"seconds\": %.6g,\n", r->seconds);

@@ -377,9 +377,11 @@ static cf_status endpoints(const cf_problem *p, const cf_path_opts *o, cf_path *
   double *x0 = r->pts, *x1 = r->pts + (size_t)(r->npts - 1) * (size_t)D;
   cf_status st = project_state(p, tend, mk, mt, x1, &resid);
   if (st != CF_OK) return st;
-  if (resid > 1e-9) {
+  /* the end is the projection of the file's state on the basis: close enough, or refused */
+  r->end_deviation = resid;
+  if (resid > 1e-3) {
     snprintf(d->msg, sizeof d->msg, "the end state's kappa and tau are not represented by %d and %d Legendre "
-             "coefficients (deviation %.3g); expected more modes (--modes-kappa, --modes-tau)", mk, mt, resid);
+             "coefficients (deviation %.3g > 1e-3); expected more modes (--modes-kappa, --modes-tau)", mk, mt, resid);
     return CF_EINVAL;
   }
   if (o->start_t_given) {
@@ -398,9 +400,10 @@ static cf_status endpoints(const cf_problem *p, const cf_path_opts *o, cf_path *
     resid = r1;
     r->start_flat = 1;
   }
-  if (resid > 1e-9) {
+  r->start_deviation = resid;
+  if (resid > 1e-3) {
     snprintf(d->msg, sizeof d->msg, "the start state is not represented by %d and %d Legendre coefficients "
-             "(deviation %.3g); expected more modes", mk, mt, resid);
+             "(deviation %.3g > 1e-3); expected more modes", mk, mt, resid);
     return CF_EINVAL;
   }
   return CF_OK;

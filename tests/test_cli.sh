@@ -110,5 +110,27 @@ expect 2 'unknown option "--bogus"' "an unknown option is rejected" -- energy "$
 expect 2 '--t needs a finite number' "a non-numeric --t is rejected" -- energy "$A" --t nan
 expect 2 'shape needs --out' "shape without --out is rejected" -- shape "$A"
 
+# folding paths
+expect 0 'verified true' "path optimises and verifies the annulus path" -- path "$A" --set crease.folded.tau=0.8 --objective integral --images 8 --frames 5 --out "$T/path"
+ok "[ -s $T/path/path.csv ] && [ -s $T/path/energy.png ] && [ -s $T/path/landscape.png ] && [ \$(grep -c DataSet $T/path/motion.pvd) -eq 5 ] && [ \$(ls $T/path/frames | grep -c vtp) -eq 5 ] && [ \$(ls $T/path/frames | grep -c obj) -eq 5 ]" \
+  "path writes path.csv, energy.png, landscape.png and a 5-frame VTK series with OBJ frames"
+ok "$PY -c 'import json; d=json.load(open(\"$T/path/path.json\")); assert d[\"verified\"] is True and d[\"objective\"]==\"integral\" and d[\"algorithm\"]==\"LD_SLSQP\" and d[\"evaluations\"][\"nlopt\"]>0'" \
+  "path.json records the objective, algorithm, evaluations and the verification"
+expect 0 'fixed path: peak energy' "path --fixed evaluates the file's motion" -- path "$A" --fixed --set 'crease.folded.tau=7*t^2*(t-1)^2' --frames 0 --out "$T/fixed"
+ok "$PY -c '
+import csv, math
+rows = list(csv.DictReader(open(\"$T/fixed/path.csv\")))
+worst = 0
+for r in rows[1:]:
+    t = float(r[\"t\"]); k = 1 + t; tau = 7*t*t*(t-1)**2; K = k*k + tau*tau - 1
+    E = math.pi/48*K/2*math.log((2.25*K - tau*tau)/(0.25*K - tau*tau))
+    worst = max(worst, abs(float(r[\"E_total\"]) - E)/E)
+assert worst < 1e-11, worst
+'" "the fixed motion 2 in path.csv matches the closed form at every t (1e-11)"
+expect 3 'end state.*rulings cross' "an infeasible end state exits 3" -- path "$A" --set crease.folded.kappa=1.2 --set crease.folded.tau=1 --out "$T/bad"
+expect 2 'unknown NLopt algorithm "LD_NOPE"' "an unknown algorithm exits 2" -- path "$A" --algorithm LD_NOPE --out "$T/bad"
+expect 2 '--objective is barrier or integral' "an unknown objective exits 2" -- path "$A" --objective fastest --out "$T/bad"
+ok "[ ! -e $T/bad ]" "failed paths write nothing"
+
 printf '%d passed, %d failed\n' "$pass" "$fail"
 [ "$fail" -eq 0 ]

@@ -1,0 +1,145 @@
+/* Folding paths: the paper's two fixed motions against the closed form; optimised paths of a
+ * two-parameter problem against the graph-search / fast-marching reference, for several
+ * NLopt algorithms; every result re-checked; infeasible ends reported; determinism of a
+ * seeded global algorithm. */
+#include "check.h"
+#include "curvefold.h"
+
+#include <string.h>
+
+#define RTOL_CLOSED 1e-11
+#define REF_TOL 0.005 /* the 0.5 % */
+
+static const char *annulus =
+    "crease:\n"
+    "  s: [0, 1.5707963267948966]\n"
+    "  reference: {kappa0: 1, start: [1, 0], heading_deg: 90}\n"
+    "  folded: {kappa: \"1 + t\", tau: 0}\n"
+    "tiles:\n"
+    "  left:  {boundary: {circle: {center: [0, 0], radius: 0.5}}}\n"
+    "  right: {boundary: {circle: {center: [0, 0], radius: 1.5}}}\n"
+    "t: 1\n";
+
+static double closed(double k, double tau)
+{
+  double K = k * k + tau * tau - 1;
+  return 3.14159265358979323846 / 48 * K / 2 * log((2.25 * K - tau * tau) / (0.25 * K - tau * tau));
+}
+
+static int load(cf_problem *p, const char *const *sets, size_t n)
+{
+  cf_diag d;
+  if (cf_problem_parse(annulus, strlen(annulus), "annulus", sets, n, p, &d) != CF_OK) {
+    printf("parse: %s\n", d.msg);
+    return -1;
+  }
+  return 0;
+}
+
+int main(void)
+{
+  cf_problem p;
+  cf_path r;
+  cf_diag d;
+
+  /* the paper's two motions as fixed paths: E(t) equals the closed form at every t */
+  const char *motion2[] = {"crease.folded.tau=7*t^2*(t-1)^2"};
+  for (int m = 0; m < 2; m++) {
+    load(&p, motion2, (size_t)m);
+    check_int(cf_path_fixed(&p, 0, 1, 101, &r, &d), CF_OK, "a fixed motion is evaluated");
+    double worst = 0;
+    for (long i = 1; i < r.nsamples; i++) {
+      double t = r.samples[i].t, tau = m ? 7 * t * t * (t - 1) * (t - 1) : 0;
+      worst = fmax(worst, fabs(r.samples[i].E[2] - closed(1 + t, tau)) / closed(1 + t, tau));
+    }
+    check_abs(worst, 0, RTOL_CLOSED, m ? "motion 2 (tau = 7 t^2 (t-1)^2): E(t) matches the closed form"
+                                       : "motion 1 (kappa = 1 + t, tau = 0): E(t) matches the closed form");
+    check_true(r.verified, "the fixed motion is a fold at every t > 0");
+    check_rel(r.peak, closed(2, 0), RTOL_CLOSED, "its peak is the end state's energy");
+    cf_path_clear(&r);
+    cf_problem_clear(&p);
+  }
+
+  /* optimised: from the flat sheet to (kappa, tau) = (2, 0.8) */
+  const char *end[] = {"crease.folded.kappa=2", "crease.folded.tau=0.8"};
+  load(&p, end, 2);
+  cf_path_opts o;
+  cf_path_opts_default(&o);
+  o.objective = CF_PATH_INTEGRAL;
+  o.reference_n = 401;
+  cf_path ref;
+  check_int(cf_path_graph(&p, &o, &ref, &d), CF_OK, "the fast-marching reference is computed");
+  printf("integral reference %.10g (grid error %.3g)\n", ref.reference, ref.reference_err);
+  const char *algs[] = {"LD_SLSQP", "LD_MMA", "LD_CCSAQ", "LN_COBYLA", "AUGLAG"};
+  for (int k = 0; k < 5; k++) {
+    o.algorithm = algs[k];
+    o.images = 8;
+    o.maxeval = 1500;
+    cf_status st = cf_path_optimize(&p, &o, &r, &d);
+    char what[200];
+    snprintf(what, sizeof what, "%s: the integral path is optimised", algs[k]);
+    check_int(st, CF_OK, what);
+    printf("%-10s integral %.10g (%+.4f%%), %d evaluations, %.3f s, verified %d\n", algs[k], r.integral,
+           100 * (r.integral - ref.reference) / ref.reference, r.nlopt_evals, r.seconds, r.verified);
+    snprintf(what, sizeof what, "%s: the path passes the dense re-check", algs[k]);
+    check_true(r.verified, what);
+    snprintf(what, sizeof what, "%s: the integral is within 0.5%% of the reference", algs[k]);
+    check_abs((r.integral - ref.reference) / ref.reference, 0, REF_TOL, what);
+    snprintf(what, sizeof what, "%s: the integral is not below the reference by more than its grid error", algs[k]);
+    check_true(r.integral >= ref.reference - ref.reference_err, what);
+    snprintf(what, sizeof what, "%s: the path is below the straight one (0.2416877)", algs[k]);
+    check_true(r.integral < 0.2416877, what);
+    cf_path_clear(&r);
+  }
+  cf_path_clear(&ref);
+
+  /* the barrier: the peak of an energy rising toward the end is the end's energy */
+  o.objective = CF_PATH_BARRIER;
+  o.algorithm = "LD_SLSQP";
+  o.images = 16;
+  check_int(cf_path_graph(&p, &o, &ref, &d), CF_OK, "the minimax reference is computed");
+  check_rel(ref.reference, closed(2, 0.8), 1e-12, "the minimax Dijkstra barrier is the end's energy");
+  check_int(cf_path_optimize(&p, &o, &r, &d), CF_OK, "the barrier path is optimised");
+  check_true(r.verified, "the barrier path passes the dense re-check");
+  check_rel(r.peak, ref.reference, REF_TOL, "the barrier is within 0.5% of the reference");
+  check_true(r.objective_value >= r.peak - 1e-9, "the epigraph variable bounds the re-checked peak");
+  cf_path_clear(&r);
+  cf_path_clear(&ref);
+
+  /* a seeded global algorithm gives the same path twice */
+  o.algorithm = "GN_ISRES";
+  o.images = 3;
+  o.maxeval = 400;
+  o.objective = CF_PATH_INTEGRAL;
+  cf_path r2;
+  cf_path_optimize(&p, &o, &r, &d);
+  cf_path_optimize(&p, &o, &r2, &d);
+  check_true(memcmp(r.pts, r2.pts, (size_t)r.npts * (size_t)r.D * sizeof(double)) == 0,
+             "GN_ISRES with a fixed seed is deterministic");
+  check_true(r.verified || r.fail_status != 0, "a global run is either verified or says why not");
+  cf_path_clear(&r);
+  cf_path_clear(&r2);
+  cf_problem_clear(&p);
+
+  /* an end state that is not a fold: reported, not optimised */
+  const char *bad[] = {"crease.folded.kappa=1.2", "crease.folded.tau=1"};
+  load(&p, bad, 2);
+  cf_path_opts_default(&o);
+  cf_status st = cf_path_optimize(&p, &o, &r, &d);
+  check_int(st, CF_ECROSS, "an end state whose rulings cross is reported as such");
+  check_true(strstr(d.msg, "end state") != NULL, "the message names the end state");
+  cf_path_clear(&r);
+  cf_problem_clear(&p);
+  const char *bad2[] = {"crease.folded.kappa=0.5"};
+  load(&p, bad2, 1);
+  check_int(cf_path_optimize(&p, &o, &r, &d), CF_EKAPPA, "an end state with |kappa| < |kappa0| is reported");
+  cf_path_clear(&r);
+  o.algorithm = "LD_NOPE";
+  cf_problem_clear(&p);
+  load(&p, end, 2);
+  check_int(cf_path_optimize(&p, &o, &r, &d), CF_EINVAL, "an unknown algorithm is refused");
+  check_true(strstr(d.msg, "LD_NOPE") != NULL, "the message names the unknown algorithm");
+  cf_path_clear(&r);
+  cf_problem_clear(&p);
+  return check_summary();
+}
