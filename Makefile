@@ -53,6 +53,10 @@ demo: build
 	$(BUILD)/curvefold scan problems/annulus.yaml --x t=0:1:101 --set material.modulus=15.278874536821951 --out $(OUT)/motion1
 	$(BUILD)/curvefold scan problems/annulus.yaml --x t=0:1:101 --set material.modulus=15.278874536821951 \
 	  --set 'crease.folded.tau=7*t^2*(t-1)^2' --out $(OUT)/motion2
+	@echo "== the main job: the minimum-energy folding path from the flat sheet to kappa = 2, tau = 0.8,"
+	@echo "   checked against the fast-marching reference -> $(OUT)/path (landscape.png, motion.pvd)"
+	$(BUILD)/curvefold path problems/annulus.yaml --set crease.folded.tau=0.8 --objective integral \
+	  --reference 401 --out $(OUT)/path
 
 check: build
 	cd $(BUILD) && ctest --no-tests=error --output-on-failure -j$(JOBS)
