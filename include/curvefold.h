@@ -33,6 +33,7 @@ extern "C" {
   X(CF_ETANGENT, 5, "tangent surface at the crease (x0'.e_perp = 0): infinite energy")     \
   X(CF_EINFLECT, 6, "kappa = 0 on the folded crease: inflection without a defined ruling")  \
   X(CF_ENOPATH, 7, "no feasible path between the start and the end")                        \
+  X(CF_ESELF, 8, "the folded crease comes closer to itself than the allowed gap")            \
   X(CF_EINVAL, -1, "invalid argument")                                                      \
   X(CF_ENOMEM, -2, "out of memory")                                                         \
   X(CF_EEXPR, -3, "invalid expression")                                                     \
@@ -399,6 +400,7 @@ typedef struct {
   cf_path_objective objective;
   int images, modes_kappa, modes_tau, samples;
   double margin_rulings, margin_kappa;
+  double self_gap;        /* the crease keeps this distance from itself (negative: 1 % of its length) */
   const char *algorithm, *local_algorithm; /* NLopt names: LD_SLSQP, LD_CCSAQ, LD_MMA, LN_COBYLA, AUGLAG, GN_ISRES, ... */
   double xtol_rel, ftol_rel, maxtime;
   int maxeval;
@@ -417,7 +419,7 @@ typedef struct {
   double t;               /* fixed paths: the folding time */
   double q[32];           /* the state */
   double E[3];            /* left, right, total (0 where status != CF_OK) */
-  double margin_rulings, margin_kappa;
+  double margin_rulings, margin_kappa, margin_self;
   int status, image;
 } cf_path_sample;
 
@@ -432,7 +434,7 @@ typedef struct {
   int verified;           /* every re-checked sample folds with the margins */
   double fail_u;
   int fail_status;
-  double peak, integral, worst_margin_rulings, worst_margin_kappa;
+  double peak, integral, worst_margin_rulings, worst_margin_kappa, worst_margin_self;
   /* the optimiser */
   const char *algorithm, *initial, *nlopt_message;
   int nlopt_result, nlopt_evals;
@@ -460,8 +462,9 @@ cf_status cf_path_graph(const cf_problem *p, const cf_path_opts *o, cf_path *r, 
 void cf_path_clear(cf_path *r);
 /* A copy of p in the state of the path at progress u in [0, 1] (a fixed path: p itself, at *t). */
 cf_status cf_path_state_problem(const cf_problem *p, const cf_path *r, double u, cf_problem *out, double *t);
-/* The total energy on an n x n grid of (kappa, tau) over box = {k_lo, k_hi, t_lo, t_hi}. */
-cf_status cf_path_grid(const cf_problem *p, const double box[4], int n, double *E, int *ok);
+/* The total energy on an n x n grid of (kappa, tau) over box = {k_lo, k_hi, t_lo, t_hi}; ok: 1
+ * feasible, 0 not a fold, 2 a fold outside the margins, 3 the crease meets itself. */
+cf_status cf_path_grid(const cf_problem *p, const cf_path_opts *o, const double box[4], int n, double *E, int *ok);
 /* Outputs: path.csv, path.json, energy.png (energy against progress), landscape.png (two
  * parameters: the path on the energy map), motion.pvd with frames/frame-NNNN.vtp and .obj. */
 cf_status cf_write_path_files(const cf_problem *p, const cf_path *r, const cf_path_opts *o, const char *problem_file,

@@ -781,7 +781,7 @@ static cf_status path_energy_png(const cf_path *r, const char *dir)
   return st;
 }
 
-static cf_status path_landscape_png(const cf_problem *p, const cf_path *r, const char *dir)
+static cf_status path_landscape_png(const cf_problem *p, const cf_path *r, const cf_path_opts *o, const char *dir)
 {
   double box[4];
   if (r->ref_grid > 0) memcpy(box, r->ref_box, sizeof box);
@@ -800,7 +800,7 @@ static cf_status path_landscape_png(const cf_problem *p, const cf_path *r, const
   size_t dl = strlen(dir) + 64;
   char *dat = malloc(dl), *pth = malloc(dl), *png = malloc(dl), *fin = malloc(dl), *script = malloc(8192);
   cf_status st = CF_ENOMEM;
-  if (E && ok && dat && pth && png && fin && script && cf_path_grid(p, box, G, E, ok) == CF_OK) {
+  if (E && ok && dat && pth && png && fin && script && cf_path_grid(p, o, box, G, E, ok) == CF_OK) {
     snprintf(dat, dl, "%s/.land-grid.tmp", dir);
     snprintf(pth, dl, "%s/.land-path.tmp", dir);
     snprintf(png, dl, "%s/.landscape.png.tmp", dir);
@@ -814,9 +814,11 @@ static cf_status path_landscape_png(const cf_problem *p, const cf_path *r, const
         for (int i = 0; i < G; i++) {
           int k = i + G * j;
           fprintf(f, "%.9g %.9g ", box[0] + (box[1] - box[0]) * i / (G - 1.0), box[2] + (box[3] - box[2]) * j / (G - 1.0));
-          if (ok[k]) fprintf(f, "%.9g 0 0 0 0\n", E[k]);
-          else fprintf(f, "NaN 140 140 140 255\n");
-          if (ok[k] && v) v[nv++] = E[k];
+          if (ok[k] == 1) fprintf(f, "%.9g 0 0 0 0\n", E[k]);
+          else if (ok[k] == 0) fprintf(f, "NaN 140 140 140 255\n");
+          else if (ok[k] == 2) fprintf(f, "%.9g 190 190 190 160\n", E[k]);
+          else fprintf(f, "%.9g 120 60 160 200\n", E[k]);
+          if (ok[k] == 1 && v) v[nv++] = E[k];
         }
         fprintf(f, "\n");
       }
@@ -838,7 +840,7 @@ static cf_status path_landscape_png(const cf_problem *p, const cf_path *r, const
       if (top > 0) snprintf(cbr, sizeof cbr, "set cbrange [0:%.6g]\n", top);
       snprintf(script, 8192,
                "set terminal pngcairo size 1000,800 font ',11'\nset output '%s'\n"
-               "set title 'the path on the energy landscape (grey: not a fold)' noenhanced\n"
+               "set title 'the path on the energy landscape (grey: not a fold; light grey: outside the margins; purple: the crease meets itself)' noenhanced\n"
                "set xlabel 'kappa' noenhanced\nset ylabel 'tau' noenhanced\nset cblabel 'E_total' noenhanced\n%s"
                "set palette defined (0 '#2c3e91', 0.35 '#3f9fb5', 0.65 '#f7f7b0', 1 '#b2182b')\n"
                "set xrange [%.9g:%.9g]\nset yrange [%.9g:%.9g]\nset key outside bottom center horizontal\n"
@@ -931,7 +933,7 @@ cf_status cf_write_path_files(const cf_problem *p, const cf_path *r, const cf_pa
     return st;
   }
   if (path_energy_png(r, dir) != CF_OK && d) snprintf(d->msg, sizeof d->msg, "no energy.png (gnuplot failed)");
-  if (!r->fixed && r->D == 2 && path_landscape_png(p, r, dir) != CF_OK && d)
+  if (!r->fixed && r->D == 2 && path_landscape_png(p, r, o, dir) != CF_OK && d)
     snprintf(d->msg, sizeof d->msg, "no landscape.png (gnuplot failed)");
   if (frames > 0) {
     st = path_frames(p, r, dir, frames, d);

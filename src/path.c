@@ -37,6 +37,7 @@ void cf_path_opts_default(cf_path_opts *o)
   o->fd_step = 1e-6;
   o->reference_n = 0;
   o->t_end = NAN;
+  o->self_gap = -1; /* negative: 1 % of the crease length */
   o->kappa_lo = o->kappa_hi = o->tau_lo = o->tau_hi = NAN; /* derived from the end points */
 }
 
@@ -48,9 +49,14 @@ static double now_s(void)
 }
 
 /* ---------------------------------------------------------------- states */
+#define NSELF 96 /* crease samples for self-intersection (not a helix) */
+
 typedef struct {
   cf_problem q;     /* a copy whose kappa and tau are Legendre series */
   cf_plan *plan;
+  cf_frame *frame;  /* Magnus, fixed step: the crease for the self-intersection margin */
+  double s[NSELF];
+  cf_frame_point fp[NSELF];
   int mk, mt, D;
   double len;       /* s2 - s1: the metric weight */
   long evals;
@@ -74,13 +80,62 @@ static cf_status state_open(ctx_state *c, const cf_problem *p, int mk, int mt)
   cf_field_free(c->q.crease.tau);
   c->q.crease.kappa = k;
   c->q.crease.tau = t;
+  cf_frame_opts fo;
+  cf_frame_opts_default(&fo);
+  fo.method = CF_FRAME_MAGNUS;
+  fo.magnus_h = c->len / NSELF;
+  for (int i = 0; i < NSELF; i++) c->s[i] = p->crease.s1 + c->len * i / (NSELF - 1.0);
+  c->s[NSELF - 1] = p->crease.s2;
+  cf_status st2 = cf_frame_alloc(&c->q.crease, &fo, &c->frame);
+  if (st2 != CF_OK) return st2;
   return cf_plan_alloc(&c->q, &c->plan);
 }
 
 static void state_close(ctx_state *c)
 {
   cf_plan_free(c->plan);
+  cf_frame_free(c->frame);
   cf_problem_clear(&c->q);
+}
+
+/* The crease's distance to itself: the least distance between two of NSELF points whose arc
+ * separation exceeds half a turn (pi/max|kappa|), where a curve can come back to itself;
+ * the crease length if no two points are that far apart.  (Sampling overestimates the least
+ * distance by at most half the spacing, len/(2 NSELF).) */
+static double self_margin(ctx_state *c)
+{
+  if (cf_field_is_const_in_s(c->q.crease.kappa) && cf_field_is_const_in_s(c->q.crease.tau)) {
+    /* a helix: the distance depends on the arc separation D only,
+     * |y(s + D) - y(s)|^2 = (tau D/w)^2 + (2 kappa/w^2 sin(w D/2))^2 */
+    double k[3], t[3];
+    cf_field_eval(c->q.crease.kappa, c->s[0], 0, 0, k);
+    cf_field_eval(c->q.crease.tau, c->s[0], 0, 0, t);
+    double w = hypot(k[0], t[0]), ell = fabs(k[0]) > 0 ? 3.14159265358979323846 / fabs(k[0]) : HUGE_VAL;
+    if (!(w > 0) || ell >= c->len) return c->len;
+    double best = c->len;
+    enum { NH = 512 };
+    for (int i = 0; i <= NH; i++) {
+      double D = ell + (c->len - ell) * i / (double)NH;
+      double a = t[0] * D / w, b = 2 * k[0] / (w * w) * sin(w * D / 2);
+      best = fmin(best, sqrt(a * a + b * b));
+    }
+    return best;
+  }
+  if (cf_frame_solve(c->frame, 0.0, NSELF, c->s, c->fp) != CF_OK) return -1.0;
+  double kmax = 0, d[3];
+  for (int i = 0; i < NSELF; i += 8) {
+    cf_field_eval(c->q.crease.kappa, c->s[i], 0, 0, d);
+    kmax = fmax(kmax, fabs(d[0]));
+  }
+  double ell = kmax > 0 ? 3.14159265358979323846 / kmax : HUGE_VAL, best = c->len;
+  for (int i = 0; i < NSELF; i++)
+    for (int j = i + 1; j < NSELF; j++) {
+      if (c->s[j] - c->s[i] <= ell) continue;
+      double dx = c->fp[i].y[0] - c->fp[j].y[0], dy = c->fp[i].y[1] - c->fp[j].y[1], dz = c->fp[i].y[2] - c->fp[j].y[2];
+      double dd = dx * dx + dy * dy + dz * dz;
+      if (dd < best * best) best = sqrt(dd);
+    }
+  return best;
 }
 
 /* the energy and margins of a state */
@@ -185,7 +240,7 @@ typedef struct {
   int nsamp;             /* samples per segment (Gauss nodes), all segments */
   double *su, *sw;       /* sample positions u and quadrature weights (in u) */
   double *E, *gE;        /* per sample: energy, its gradient in q */
-  double *mr, *mk, *gmr, *gmk;
+  double *mr, *mk, *gmr, *gmk, *ms, *gms;
   int *status;
   int barrier;
   cf_status fatal;
@@ -211,9 +266,10 @@ static void sample_all(opt_ctx *c, int grad)
     c->mr[j] = isfinite(mr) ? mr : (st == CF_OK ? 1.0 : -1.0);
     c->mk[j] = isfinite(e.margin_kappa) ? e.margin_kappa : (st == CF_OK ? 1.0 : -1.0);
     if (st == CF_EMISS) c->mr[j] = -1.0; /* no margin is defined; count it as violated */
+    c->ms[j] = self_margin(&c->st);
     if (!grad) continue;
     for (int d = 0; d < D; d++) {
-      double h = c->o->fd_step * fmax(1.0, fabs(q[d])), vals[2][3];
+      double h = c->o->fd_step * fmax(1.0, fabs(q[d])), vals[2][4];
       for (int sgn = 0; sgn < 2; sgn++) {
         memcpy(qp, q, (size_t)D * sizeof *q);
         qp[d] += sgn ? -h : h;
@@ -223,10 +279,12 @@ static void sample_all(opt_ctx *c, int grad)
         vals[sgn][0] = s2 == CF_OK ? ep.total : c->E[j];
         vals[sgn][1] = isfinite(m2) ? m2 : c->mr[j];
         vals[sgn][2] = isfinite(ep.margin_kappa) ? ep.margin_kappa : c->mk[j];
+        vals[sgn][3] = self_margin(&c->st);
       }
       c->gE[j * D + d] = (vals[0][0] - vals[1][0]) / (2 * h);
       c->gmr[j * D + d] = (vals[0][1] - vals[1][1]) / (2 * h);
       c->gmk[j * D + d] = (vals[0][2] - vals[1][2]) / (2 * h);
+      c->gms[j * D + d] = (vals[0][3] - vals[1][3]) / (2 * h);
     }
   }
 }
@@ -282,7 +340,7 @@ static double objective(unsigned n, const double *x, double *grad, void *data)
 static void constraints(unsigned m, double *res, unsigned n, const double *x, double *grad, void *data)
 {
   opt_ctx *c = data;
-  int D = c->D, per = c->barrier ? 3 : 2;
+  int D = c->D, per = c->barrier ? 4 : 3;
   unpack(c, x);
   sample_all(c, grad != NULL);
   if (grad) memset(grad, 0, (size_t)m * n * sizeof *grad);
@@ -291,7 +349,8 @@ static void constraints(unsigned m, double *res, unsigned n, const double *x, do
      * constraint at the samples can cross it by O(h^2); the re-check uses the exact margins */
     res[per * j] = c->o->margin_rulings + SLACK - c->mr[j];
     res[per * j + 1] = c->o->margin_kappa + SLACK * 1e-2 - c->mk[j];
-    if (c->barrier) res[per * j + 2] = c->E[j] - x[c->N * D];
+    res[per * j + 2] = c->o->self_gap + SLACK * c->st.len - c->ms[j];
+    if (c->barrier) res[per * j + 3] = c->E[j] - x[c->N * D];
     if (!grad) continue;
     for (int im = 0; im < c->N; im++) {
       double dwt, wt = weight_of(c->su[j], c->npts, im + 1, &dwt);
@@ -299,16 +358,27 @@ static void constraints(unsigned m, double *res, unsigned n, const double *x, do
       for (int d = 0; d < D; d++) {
         grad[(size_t)(per * j) * n + (size_t)(im * D + d)] = -c->gmr[j * D + d] * wt;
         grad[(size_t)(per * j + 1) * n + (size_t)(im * D + d)] = -c->gmk[j * D + d] * wt;
-        if (c->barrier) grad[(size_t)(per * j + 2) * n + (size_t)(im * D + d)] = c->gE[j * D + d] * wt;
+        grad[(size_t)(per * j + 2) * n + (size_t)(im * D + d)] = -c->gms[j * D + d] * wt;
+        if (c->barrier) grad[(size_t)(per * j + 3) * n + (size_t)(im * D + d)] = c->gE[j * D + d] * wt;
       }
     }
-    if (c->barrier) grad[(size_t)(per * j + 2) * n + (size_t)(c->N * D)] = -1.0;
+    if (c->barrier) grad[(size_t)(per * j + 3) * n + (size_t)(c->N * D)] = -1.0;
   }
 }
 
 /* ---------------------------------------------------------------- checking a path */
-cf_status cf_path_check(const cf_problem *p, cf_path *r, const cf_path_opts *o)
+/* the options with their derived defaults filled in */
+static const cf_path_opts *resolved(const cf_problem *p, const cf_path_opts *o, cf_path_opts *copy)
 {
+  *copy = *o;
+  if (copy->self_gap < 0) copy->self_gap = 0.01 * (p->crease.s2 - p->crease.s1);
+  return copy;
+}
+
+cf_status cf_path_check(const cf_problem *p, cf_path *r, const cf_path_opts *o_in)
+{
+  cf_path_opts oc;
+  const cf_path_opts *o = resolved(p, o_in, &oc);
   ctx_state c;
   cf_status st = state_open(&c, p, r->modes_kappa, r->modes_tau);
   if (st != CF_OK) {
@@ -327,7 +397,7 @@ cf_status cf_path_check(const cf_problem *p, cf_path *r, const cf_path_opts *o)
   r->verified = 1;
   r->peak = 0;
   r->integral = 0;
-  r->worst_margin_rulings = r->worst_margin_kappa = HUGE_VAL;
+  r->worst_margin_rulings = r->worst_margin_kappa = r->worst_margin_self = HUGE_VAL;
   double prevE = 0, prevlen = 0;
   for (long k = 0; k < ns; k++) {
     cf_path_sample *sm = &r->samples[k];
@@ -346,9 +416,11 @@ cf_status cf_path_check(const cf_problem *p, cf_path *r, const cf_path_opts *o)
     }
     sm->margin_rulings = fmin(e.tile[0].margin_rulings, e.tile[1].margin_rulings);
     sm->margin_kappa = e.margin_kappa;
+    sm->margin_self = self_margin(&c);
     if (!flat_start) {
       if (es != CF_OK || !(sm->margin_rulings >= o->margin_rulings - 1e-9) ||
-          !(sm->margin_kappa > o->margin_kappa - 1e-12)) {
+          !(sm->margin_kappa > o->margin_kappa - 1e-12) || !(sm->margin_self >= o->self_gap)) {
+        if (r->verified && es == CF_OK && sm->margin_self < o->self_gap) es = CF_ESELF;
         if (r->verified) {
           r->fail_u = sm->u;
           r->fail_status = es;
@@ -357,6 +429,7 @@ cf_status cf_path_check(const cf_problem *p, cf_path *r, const cf_path_opts *o)
       }
       r->worst_margin_rulings = fmin(r->worst_margin_rulings, sm->margin_rulings);
       r->worst_margin_kappa = fmin(r->worst_margin_kappa, sm->margin_kappa);
+      r->worst_margin_self = fmin(r->worst_margin_self, sm->margin_self);
     }
     r->peak = fmax(r->peak, sm->E[2]);
     double len = metric_norm(&c, dq, NULL);
@@ -415,8 +488,15 @@ static cf_status check_state(const cf_problem *p, int mk, int mt, const double *
   ctx_state c;
   cf_status st = state_open(&c, p, mk, mt);
   cf_energy e;
+  memset(&e, 0, sizeof e);
+  double ms = 1;
   if (st == CF_OK) st = state_energy(&c, x, &e);
+  if (st == CF_OK) ms = self_margin(&c);
   state_close(&c);
+  if (st == CF_OK && ms < o->self_gap) {
+    snprintf(d->msg, sizeof d->msg, "the %s state's crease comes within %.3g of itself (gap %.3g)", which, ms, o->self_gap);
+    return CF_ESELF;
+  }
   if (st == CF_OK) {
     double m = fmin(e.tile[0].margin_rulings, e.tile[1].margin_rulings);
     if (m < o->margin_rulings) {
@@ -502,11 +582,13 @@ static cf_status run_opt(const cf_problem *p, const cf_path_opts *o, cf_path *r,
   c.gE = malloc((size_t)c.nsamp * (size_t)D * sizeof *c.gE);
   c.gmr = malloc((size_t)c.nsamp * (size_t)D * sizeof *c.gmr);
   c.gmk = malloc((size_t)c.nsamp * (size_t)D * sizeof *c.gmk);
+  c.ms = malloc((size_t)c.nsamp * sizeof *c.ms);
+  c.gms = malloc((size_t)c.nsamp * (size_t)D * sizeof *c.gms);
   c.status = malloc((size_t)c.nsamp * sizeof *c.status);
-  int nv = N * D + (c.barrier ? 1 : 0), per = c.barrier ? 3 : 2;
+  int nv = N * D + (c.barrier ? 1 : 0), per = c.barrier ? 4 : 3;
   double *x = malloc((size_t)nv * sizeof *x), *lb = malloc((size_t)nv * sizeof *lb), *ub = malloc((size_t)nv * sizeof *ub);
   double *tol = malloc((size_t)c.nsamp * (size_t)per * sizeof *tol);
-  if (!tb || !c.su || !c.sw || !c.E || !c.mr || !c.mk || !c.gE || !c.gmr || !c.gmk || !c.status || !x || !lb || !ub || !tol) {
+  if (!tb || !c.su || !c.sw || !c.E || !c.mr || !c.mk || !c.gE || !c.gmr || !c.gmk || !c.ms || !c.gms || !c.status || !x || !lb || !ub || !tol) {
     st = CF_ENOMEM;
     goto out;
   }
@@ -526,9 +608,10 @@ static cf_status run_opt(const cf_problem *p, const cf_path_opts *o, cf_path *r,
     }
   }
   memcpy(x, r->pts + D, (size_t)N * (size_t)D * sizeof *x);
-  /* bounds: the box of the end points, widened by their spread (and at least 0.5) */
+  /* bounds: the box of the end points, widened by their spread, by half their size, and by
+   * at least 0.5 */
   for (int k = 0; k < D; k++) {
-    double lo = fmin(x0[k], x1[k]), hi = fmax(x0[k], x1[k]), pad = fmax(hi - lo, 0.5);
+    double lo = fmin(x0[k], x1[k]), hi = fmax(x0[k], x1[k]), pad = fmax(fmax(hi - lo, 0.5 * fmax(fabs(lo), fabs(hi))), 0.5);
     double L = lo - pad, U = hi + pad;
     if (k == 0 && isfinite(o->kappa_lo)) L = o->kappa_lo;
     if (k == 0 && isfinite(o->kappa_hi)) U = o->kappa_hi;
@@ -598,6 +681,8 @@ out:
   free(c.gE);
   free(c.gmr);
   free(c.gmk);
+  free(c.ms);
+  free(c.gms);
   free(c.status);
   free(x);
   free(lb);
@@ -607,8 +692,10 @@ out:
   return st;
 }
 
-cf_status cf_path_optimize(const cf_problem *p, const cf_path_opts *o, cf_path *r, cf_diag *d)
+cf_status cf_path_optimize(const cf_problem *p, const cf_path_opts *o_in, cf_path *r, cf_diag *d)
 {
+  cf_path_opts ocopy;
+  const cf_path_opts *o = resolved(p, o_in, &ocopy);
   memset(r, 0, sizeof *r);
   memset(d, 0, sizeof *d);
   int mk = o->modes_kappa, mt = o->modes_tau, D = mk + mt, N = o->images;
@@ -676,8 +763,10 @@ static cf_status graph_once(const cf_problem *p, const cf_path_opts *o, int n, c
 /* The reference on n x n and on a grid of half the resolution: the barrier is the finer
  * value, the integral (first order in h) its Richardson extrapolation 2 T_n - T_{n/2}; the
  * difference of the two grids is the reference's error estimate. */
-cf_status cf_path_graph(const cf_problem *p, const cf_path_opts *o, cf_path *r, cf_diag *d)
+cf_status cf_path_graph(const cf_problem *p, const cf_path_opts *o_in, cf_path *r, cf_diag *d)
 {
+  cf_path_opts ocopy;
+  const cf_path_opts *o = resolved(p, o_in, &ocopy);
   memset(r, 0, sizeof *r);
   memset(d, 0, sizeof *d);
   if (o->modes_kappa != 1 || o->modes_tau != 1) {
@@ -804,7 +893,7 @@ static cf_status graph_once(const cf_problem *p, const cf_path_opts *o, int n, c
   }
   double a[2], b[2];
   for (int k = 0; k < 2; k++) {
-    double lo = fmin(ends.pts[k], ends.pts[2 + k]), hi = fmax(ends.pts[k], ends.pts[2 + k]), pad = fmax(hi - lo, 0.5);
+    double lo = fmin(ends.pts[k], ends.pts[2 + k]), hi = fmax(ends.pts[k], ends.pts[2 + k]), pad = fmax(fmax(hi - lo, 0.5 * fmax(fabs(lo), fabs(hi))), 0.5);
     a[k] = lo - pad;
     b[k] = hi + pad;
   }
@@ -847,6 +936,7 @@ static cf_status graph_once(const cf_problem *p, const cf_path_opts *o, int n, c
     cf_status es = state_energy(&c, q, &e);
     double m = fmin(e.tile[0].margin_rulings, e.tile[1].margin_rulings);
     ok[k] = es == CF_OK && m >= o->margin_rulings && e.margin_kappa > o->margin_kappa;
+    if (ok[k] && o->self_gap > 0) ok[k] = self_margin(&c) >= o->self_gap;
     E[k] = es == CF_OK ? e.total : 0;
     cost[k] = HUGE_VAL;
     prev[k] = -1;
@@ -1025,8 +1115,10 @@ cf_status cf_path_state_problem(const cf_problem *p, const cf_path *r, double u,
   return CF_OK;
 }
 
-cf_status cf_path_grid(const cf_problem *p, const double box[4], int n, double *E, int *ok)
+cf_status cf_path_grid(const cf_problem *p, const cf_path_opts *o_in, const double box[4], int n, double *E, int *ok)
 {
+  cf_path_opts oc;
+  const cf_path_opts *o = resolved(p, o_in, &oc);
   ctx_state c;
   cf_status st = state_open(&c, p, 1, 1);
   if (st != CF_OK) {
@@ -1038,7 +1130,10 @@ cf_status cf_path_grid(const cf_problem *p, const double box[4], int n, double *
       double q[2] = {box[0] + (box[1] - box[0]) * i / (n - 1.0), box[2] + (box[3] - box[2]) * j / (n - 1.0)};
       cf_energy e;
       cf_status es = state_energy(&c, q, &e);
-      ok[i + n * j] = es == CF_OK;
+      double m = fmin(e.tile[0].margin_rulings, e.tile[1].margin_rulings);
+      ok[i + n * j] = es == CF_OK && m >= o->margin_rulings && e.margin_kappa > o->margin_kappa;
+      if (ok[i + n * j] == 0 && es == CF_OK) ok[i + n * j] = 2; /* a fold, but outside the margins */
+      if (ok[i + n * j] == 1 && self_margin(&c) < o->self_gap) ok[i + n * j] = 3; /* the crease meets itself */
       E[i + n * j] = es == CF_OK ? e.total : 0;
     }
   state_close(&c);

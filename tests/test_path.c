@@ -5,6 +5,7 @@
 #include "check.h"
 #include "curvefold.h"
 
+#include <stdlib.h>
 #include <string.h>
 
 #define RTOL_CLOSED 1e-11
@@ -120,6 +121,48 @@ int main(void)
   cf_path_clear(&r);
   cf_path_clear(&r2);
   cf_problem_clear(&p);
+
+  /* an obstacle: from (4.5, 0.6) to (4.5, -0.6) the straight path passes where the crease,
+   * a helix of more than one turn, comes closer to itself than the gap; the optimal path goes
+   * around that region (through kappa < 4 at tau = 0), and every constraint holds */
+  {
+    cf_problem h;
+    cf_diag hd;
+    const char *hs[] = {"crease.folded.kappa=4.5", "crease.folded.tau=0.6 - 1.2*t"};
+    load(&h, hs, 2);
+    cf_path_opts_default(&o);
+    o.objective = CF_PATH_INTEGRAL;
+    o.start_t_given = 1;
+    o.t_start = 0;
+    cf_path straight;
+    memset(&straight, 0, sizeof straight);
+    straight.modes_kappa = straight.modes_tau = 1;
+    straight.D = 2;
+    straight.npts = 2;
+    double pts[4] = {4.5, 0.6, 4.5, -0.6};
+    straight.pts = malloc(sizeof pts);
+    memcpy(straight.pts, pts, sizeof pts);
+    cf_path_check(&h, &straight, &o);
+    check_true(!straight.verified && straight.fail_status == CF_ESELF,
+               "the straight path fails: the crease comes closer to itself than the gap");
+    cf_path_clear(&straight);
+    check_int(cf_path_optimize(&h, &o, &r, &hd), CF_OK, "the path around the obstacle is optimised");
+    check_true(r.verified, "every constraint holds on the re-checked path around the obstacle");
+    check_true(strcmp(r.initial, "graph search") == 0, "the first guess came from the graph search");
+    double kmin = 10;
+    for (long i = 0; i < r.nsamples; i++)
+      if (fabs(r.samples[i].q[1]) < 0.05) kmin = fmin(kmin, r.samples[i].q[0]);
+    check_true(kmin < 4.0, "the path crosses tau = 0 only where the helix makes less than a turn");
+    o.reference_n = 601;
+    cf_path_graph(&h, &o, &ref, &hd);
+    printf("obstacle: integral %.10g, reference %.10g (grid error %.3g), %+.3f%%\n", r.integral, ref.reference,
+           ref.reference_err, 100 * (r.integral - ref.reference) / ref.reference);
+    check_abs((r.integral - ref.reference) / ref.reference, 0, REF_TOL, "around the obstacle: within 0.5% of the reference");
+    check_true(r.integral >= ref.reference - ref.reference_err, "around the obstacle: not below the reference by more than its grid error");
+    cf_path_clear(&ref);
+    cf_path_clear(&r);
+    cf_problem_clear(&h);
+  }
 
   /* an end state that is not a fold: reported, not optimised */
   const char *bad[] = {"crease.folded.kappa=1.2", "crease.folded.tau=1"};

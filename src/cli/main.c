@@ -72,6 +72,7 @@ static const char *usage_path =
     "                    AUGLAG and MLSL (default LD_MMA); --maxeval N; --seed N\n"
     "  --margin-rulings X  1 + q >= X on every sample (default 0.01)\n"
     "  --margin-kappa X    (|kappa| - |kappa0|)/|kappa| > X (default 0)\n"
+    "  --gap-self X      the folded crease keeps X from itself (default 1%% of its length)\n"
     "  --reference N     also solve on an N x N grid (two-parameter problems): minimax Dijkstra\n"
     "                    for the barrier, fast marching for the integral\n"
     "  --fixed           evaluate the file's motion from --t0 (default 0) to t\n"
@@ -180,13 +181,15 @@ static int parse_args(int argc, char **argv, args *a, const char *usage)
       else if (strcmp(o, "--frames") == 0) a->frames = (int)v;
       else a->po.seed = (unsigned long)v;
     } else if (strcmp(a->cmd, "path") == 0 && (strcmp(o, "--margin-rulings") == 0 || strcmp(o, "--margin-kappa") == 0 ||
-                                                strcmp(o, "--t0") == 0 || strcmp(o, "--start-t") == 0)) {
+                                                strcmp(o, "--t0") == 0 || strcmp(o, "--start-t") == 0 ||
+                                                strcmp(o, "--gap-self") == 0)) {
       double v;
       if (!more || !parse_double(argv[++i], &v))
         return usage_error(usage, "%s needs a finite number, got \"%s\"", o, more ? argv[i] : "");
       if (strcmp(o, "--margin-rulings") == 0) a->po.margin_rulings = v;
       else if (strcmp(o, "--margin-kappa") == 0) a->po.margin_kappa = v;
       else if (strcmp(o, "--t0") == 0) a->t0 = v, a->has_t0 = 1;
+      else if (strcmp(o, "--gap-self") == 0) a->po.self_gap = v;
       else a->start_t = v, a->has_start_t = 1;
     } else if (strcmp(a->cmd, "path") == 0 && (strcmp(o, "--objective") == 0 || strcmp(o, "--algorithm") == 0 ||
                                                 strcmp(o, "--local-algorithm") == 0)) {
