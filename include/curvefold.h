@@ -34,6 +34,7 @@ extern "C" {
   X(CF_EINFLECT, 6, "kappa = 0 on the folded crease: inflection without a defined ruling")  \
   X(CF_ENOPATH, 7, "no feasible path between the start and the end")                        \
   X(CF_ESELF, 8, "the folded crease comes closer to itself than the allowed gap")            \
+  X(CF_ETILES, 9, "the folded tiles cross or come closer than the allowed gap")              \
   X(CF_EINVAL, -1, "invalid argument")                                                      \
   X(CF_ENOMEM, -2, "out of memory")                                                         \
   X(CF_EEXPR, -3, "invalid expression")                                                     \
@@ -401,6 +402,10 @@ typedef struct {
   int images, modes_kappa, modes_tau, samples;
   double margin_rulings, margin_kappa;
   double self_gap;        /* the crease keeps this distance from itself (negative: 1 % of its length) */
+  double tile_gap;        /* >= 0: the tiles, away from the crease, keep this distance at every
+                           * sample (an optimiser constraint, costly: a mesh per evaluation);
+                           * negative (default): only the re-check, which always requires that
+                           * the tiles do not cross */
   const char *algorithm, *local_algorithm; /* NLopt names: LD_SLSQP, LD_CCSAQ, LD_MMA, LN_COBYLA, AUGLAG, GN_ISRES, ... */
   double xtol_rel, ftol_rel, maxtime;
   int maxeval;
@@ -419,7 +424,7 @@ typedef struct {
   double t;               /* fixed paths: the folding time */
   double q[32];           /* the state */
   double E[3];            /* left, right, total (0 where status != CF_OK) */
-  double margin_rulings, margin_kappa, margin_self;
+  double margin_rulings, margin_kappa, margin_self, margin_tiles;
   int status, image;
 } cf_path_sample;
 
@@ -434,7 +439,7 @@ typedef struct {
   int verified;           /* every re-checked sample folds with the margins */
   double fail_u;
   int fail_status;
-  double peak, integral, worst_margin_rulings, worst_margin_kappa, worst_margin_self;
+  double peak, integral, worst_margin_rulings, worst_margin_kappa, worst_margin_self, worst_margin_tiles;
   /* the optimiser */
   const char *algorithm, *initial, *nlopt_message;
   int nlopt_result, nlopt_evals;
@@ -488,6 +493,16 @@ typedef struct {
 cf_status cf_mesh_build(cf_plan *plan, const cf_problem *p, double t, size_t ns, size_t nv,
                         cf_mesh *m, cf_side *fail_side, double *fail_s);
 void cf_mesh_clear(cf_mesh *m);
+/* The least distance between the folded tiles away from the crease (rows nearer than
+ * band_frac of the ruling length left out), capped at cap (returned when nothing is closer):
+ * vertex-to-triangle distances through a spatial hash of cell size cap. */
+cf_status cf_mesh_tile_distance(const cf_mesh *m, double band_frac, double cap, double *dist);
+/* Exact tests: do two triangles cross (an edge of one through the other)?  Do the two tiles,
+ * away from the crease, cross anywhere (1), or not (0); -1: out of memory. */
+int cf_triangles_intersect(const double *a0, const double *a1, const double *a2, const double *b0, const double *b1,
+                           const double *b2);
+int cf_mesh_tiles_intersect(const cf_mesh *m, double band_frac);
+double cf_point_triangle_distance(const double p[3], const double a[3], const double b[3], const double c[3]);
 
 /* Writers.  Each writes to a temporary file in the same directory and renames it over
  * `path` only when complete: a failed write never leaves a partial file. */

@@ -670,7 +670,7 @@ static cf_status path_csv(const cf_path *r, const char *path)
   fprintf(f, "u,%s", r->fixed ? "t," : "");
   for (int k = 0; k < r->modes_kappa; k++) fprintf(f, "kappa_c%d,", k);
   for (int k = 0; k < r->modes_tau; k++) fprintf(f, "tau_c%d,", k);
-  fprintf(f, "image,status,E_left,E_right,E_total,margin_rulings,margin_kappa\n");
+  fprintf(f, "image,status,E_left,E_right,E_total,margin_rulings,margin_kappa,margin_self,margin_tiles\n");
   char b[40];
   for (long i = 0; i < r->nsamples; i++) {
     const cf_path_sample *s = &r->samples[i];
@@ -689,8 +689,8 @@ static cf_status path_csv(const cf_path *r, const char *path)
       cf_fmt17(s->E[k], b);
       fprintf(f, ",%s", s->status == CF_OK ? b : "");
     }
-    double m[2] = {s->margin_rulings, s->margin_kappa};
-    for (int k = 0; k < 2; k++) {
+    double m[4] = {s->margin_rulings, s->margin_kappa, s->margin_self, s->margin_tiles};
+    for (int k = 0; k < 4; k++) {
       if (isfinite(m[k])) cf_fmt17(m[k], b);
       else b[0] = 0;
       fprintf(f, ",%s", b);
@@ -734,6 +734,8 @@ static cf_status path_json(const cf_path *r, const cf_path_opts *o, const char *
   if (r->reference > 0 || r->ref_n > 0)
     fprintf(f, "  \"reference\": {\"value\": %.17g, \"grid_error\": %.3g, \"grid\": %d},\n", r->reference,
             r->reference_err, r->ref_grid);
+  fprintf(f, "  \"worst_margin_self\": %.17g,\n  \"worst_margin_tiles\": %.17g,\n",
+          isfinite(r->worst_margin_self) ? r->worst_margin_self : 0.0, isfinite(r->worst_margin_tiles) ? r->worst_margin_tiles : 0.0);
   fprintf(f, "  \"worst_margin_rulings\": %.17g,\n  \"worst_margin_kappa\": %.17g,\n",
           isfinite(r->worst_margin_rulings) ? r->worst_margin_rulings : 0.0,
           isfinite(r->worst_margin_kappa) ? r->worst_margin_kappa : 0.0);
@@ -817,6 +819,7 @@ static cf_status path_landscape_png(const cf_problem *p, const cf_path *r, const
           if (ok[k] == 1) fprintf(f, "%.9g 0 0 0 0\n", E[k]);
           else if (ok[k] == 0) fprintf(f, "NaN 140 140 140 255\n");
           else if (ok[k] == 2) fprintf(f, "%.9g 190 190 190 160\n", E[k]);
+          else if (ok[k] == 4) fprintf(f, "%.9g 200 90 40 200\n", E[k]);
           else fprintf(f, "%.9g 120 60 160 200\n", E[k]);
           if (ok[k] == 1 && v) v[nv++] = E[k];
         }
@@ -840,7 +843,7 @@ static cf_status path_landscape_png(const cf_problem *p, const cf_path *r, const
       if (top > 0) snprintf(cbr, sizeof cbr, "set cbrange [0:%.6g]\n", top);
       snprintf(script, 8192,
                "set terminal pngcairo size 1000,800 font ',11'\nset output '%s'\n"
-               "set title 'the path on the energy landscape (grey: not a fold; light grey: outside the margins; purple: the crease meets itself)' noenhanced\n"
+               "set title 'the path on the energy landscape (grey: not a fold; light grey: outside the margins; purple: the crease meets itself; orange: the tiles meet)' noenhanced\n"
                "set xlabel 'kappa' noenhanced\nset ylabel 'tau' noenhanced\nset cblabel 'E_total' noenhanced\n%s"
                "set palette defined (0 '#2c3e91', 0.35 '#3f9fb5', 0.65 '#f7f7b0', 1 '#b2182b')\n"
                "set xrange [%.9g:%.9g]\nset yrange [%.9g:%.9g]\nset key outside bottom center horizontal\n"

@@ -38,6 +38,8 @@ void cf_path_opts_default(cf_path_opts *o)
   o->reference_n = 0;
   o->t_end = NAN;
   o->self_gap = -1; /* negative: 1 % of the crease length */
+  o->tile_gap = -1;  /* negative: not an optimiser constraint (the re-check still requires that
+                      * the tiles do not cross) */
   o->kappa_lo = o->kappa_hi = o->tau_lo = o->tau_hi = NAN; /* derived from the end points */
 }
 
@@ -88,7 +90,40 @@ static cf_status state_open(ctx_state *c, const cf_problem *p, int mk, int mt)
   c->s[NSELF - 1] = p->crease.s2;
   cf_status st2 = cf_frame_alloc(&c->q.crease, &fo, &c->frame);
   if (st2 != CF_OK) return st2;
+  /* meshes of the states (the tiles' distance): Magnus frames, exact for helices */
+  c->q.frame.method = CF_FRAME_MAGNUS;
+  c->q.frame.magnus_h = c->len / 48;
   return cf_plan_alloc(&c->q, &c->plan);
+}
+
+#define TILE_NS 24
+#define TILE_NV 6
+#define TILE_BAND 0.1 /* rows nearer the crease than 10 % of the ruling are left out */
+
+/* The distance between the two tiles away from the crease on a TILE_NS x TILE_NV mesh, 0 when
+ * they cross (the exact triangle test), capped at a quarter of the crease length; -1 when no
+ * mesh can be built. */
+static double tile_margin(ctx_state *c, int ns, int nv)
+{
+  cf_mesh m;
+  cf_side fs;
+  double fsv, d = -1;
+  if (cf_mesh_build(c->plan, &c->q, 0.0, (size_t)ns, (size_t)nv, &m, &fs, &fsv) != CF_OK) return -1;
+  /* if two triangles cross at X, a vertex of one is within its diameter of the other: the
+   * exact (all-pairs) test is needed only when the distance is below the largest diameter */
+  double diam = 0;
+  for (size_t t = 0; t < m.nt; t++)
+    for (int e = 0; e < 3; e++) {
+      const double *a = &m.y[3 * m.tri[3 * t + e]], *b = &m.y[3 * m.tri[3 * t + (e + 1) % 3]];
+      diam = fmax(diam, (a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
+    }
+  diam = sqrt(diam);
+  /* the cap (and hash cell): distances beyond a few triangle sizes are "far"; every margin
+   * the optimiser or the re-check compares is below it */
+  if (cf_mesh_tile_distance(&m, TILE_BAND, fmax(2 * diam, 0.02 * c->len), &d) != CF_OK) d = -1;
+  else if (d <= diam && cf_mesh_tiles_intersect(&m, TILE_BAND)) d = 0;
+  cf_mesh_clear(&m);
+  return d;
 }
 
 static void state_close(ctx_state *c)
@@ -240,7 +275,7 @@ typedef struct {
   int nsamp;             /* samples per segment (Gauss nodes), all segments */
   double *su, *sw;       /* sample positions u and quadrature weights (in u) */
   double *E, *gE;        /* per sample: energy, its gradient in q */
-  double *mr, *mk, *gmr, *gmk, *ms, *gms;
+  double *mr, *mk, *gmr, *gmk, *ms, *gms, *mt, *gmt;
   int *status;
   int barrier;
   cf_status fatal;
@@ -267,9 +302,10 @@ static void sample_all(opt_ctx *c, int grad)
     c->mk[j] = isfinite(e.margin_kappa) ? e.margin_kappa : (st == CF_OK ? 1.0 : -1.0);
     if (st == CF_EMISS) c->mr[j] = -1.0; /* no margin is defined; count it as violated */
     c->ms[j] = self_margin(&c->st);
+    c->mt[j] = c->o->tile_gap >= 0 && st == CF_OK ? tile_margin(&c->st, TILE_NS, TILE_NV) : 1.0;
     if (!grad) continue;
     for (int d = 0; d < D; d++) {
-      double h = c->o->fd_step * fmax(1.0, fabs(q[d])), vals[2][4];
+      double h = c->o->fd_step * fmax(1.0, fabs(q[d])), vals[2][5];
       for (int sgn = 0; sgn < 2; sgn++) {
         memcpy(qp, q, (size_t)D * sizeof *q);
         qp[d] += sgn ? -h : h;
@@ -280,11 +316,13 @@ static void sample_all(opt_ctx *c, int grad)
         vals[sgn][1] = isfinite(m2) ? m2 : c->mr[j];
         vals[sgn][2] = isfinite(ep.margin_kappa) ? ep.margin_kappa : c->mk[j];
         vals[sgn][3] = self_margin(&c->st);
+        vals[sgn][4] = c->o->tile_gap >= 0 && s2 == CF_OK ? tile_margin(&c->st, TILE_NS, TILE_NV) : c->mt[j];
       }
       c->gE[j * D + d] = (vals[0][0] - vals[1][0]) / (2 * h);
       c->gmr[j * D + d] = (vals[0][1] - vals[1][1]) / (2 * h);
       c->gmk[j * D + d] = (vals[0][2] - vals[1][2]) / (2 * h);
       c->gms[j * D + d] = (vals[0][3] - vals[1][3]) / (2 * h);
+      c->gmt[j * D + d] = (vals[0][4] - vals[1][4]) / (2 * h);
     }
   }
 }
@@ -340,7 +378,7 @@ static double objective(unsigned n, const double *x, double *grad, void *data)
 static void constraints(unsigned m, double *res, unsigned n, const double *x, double *grad, void *data)
 {
   opt_ctx *c = data;
-  int D = c->D, per = c->barrier ? 4 : 3;
+  int D = c->D, per = c->barrier ? 5 : 4;
   unpack(c, x);
   sample_all(c, grad != NULL);
   if (grad) memset(grad, 0, (size_t)m * n * sizeof *grad);
@@ -350,7 +388,8 @@ static void constraints(unsigned m, double *res, unsigned n, const double *x, do
     res[per * j] = c->o->margin_rulings + SLACK - c->mr[j];
     res[per * j + 1] = c->o->margin_kappa + SLACK * 1e-2 - c->mk[j];
     res[per * j + 2] = c->o->self_gap + SLACK * c->st.len - c->ms[j];
-    if (c->barrier) res[per * j + 3] = c->E[j] - x[c->N * D];
+    res[per * j + 3] = c->o->tile_gap >= 0 ? c->o->tile_gap + SLACK * c->st.len - c->mt[j] : -1.0;
+    if (c->barrier) res[per * j + 4] = c->E[j] - x[c->N * D];
     if (!grad) continue;
     for (int im = 0; im < c->N; im++) {
       double dwt, wt = weight_of(c->su[j], c->npts, im + 1, &dwt);
@@ -359,10 +398,11 @@ static void constraints(unsigned m, double *res, unsigned n, const double *x, do
         grad[(size_t)(per * j) * n + (size_t)(im * D + d)] = -c->gmr[j * D + d] * wt;
         grad[(size_t)(per * j + 1) * n + (size_t)(im * D + d)] = -c->gmk[j * D + d] * wt;
         grad[(size_t)(per * j + 2) * n + (size_t)(im * D + d)] = -c->gms[j * D + d] * wt;
-        if (c->barrier) grad[(size_t)(per * j + 3) * n + (size_t)(im * D + d)] = c->gE[j * D + d] * wt;
+        if (c->o->tile_gap >= 0) grad[(size_t)(per * j + 3) * n + (size_t)(im * D + d)] = -c->gmt[j * D + d] * wt;
+        if (c->barrier) grad[(size_t)(per * j + 4) * n + (size_t)(im * D + d)] = c->gE[j * D + d] * wt;
       }
     }
-    if (c->barrier) grad[(size_t)(per * j + 3) * n + (size_t)(c->N * D)] = -1.0;
+    if (c->barrier) grad[(size_t)(per * j + 4) * n + (size_t)(c->N * D)] = -1.0;
   }
 }
 
@@ -397,7 +437,7 @@ cf_status cf_path_check(const cf_problem *p, cf_path *r, const cf_path_opts *o_i
   r->verified = 1;
   r->peak = 0;
   r->integral = 0;
-  r->worst_margin_rulings = r->worst_margin_kappa = r->worst_margin_self = HUGE_VAL;
+  r->worst_margin_rulings = r->worst_margin_kappa = r->worst_margin_self = r->worst_margin_tiles = HUGE_VAL;
   double prevE = 0, prevlen = 0;
   for (long k = 0; k < ns; k++) {
     cf_path_sample *sm = &r->samples[k];
@@ -417,10 +457,14 @@ cf_status cf_path_check(const cf_problem *p, cf_path *r, const cf_path_opts *o_i
     sm->margin_rulings = fmin(e.tile[0].margin_rulings, e.tile[1].margin_rulings);
     sm->margin_kappa = e.margin_kappa;
     sm->margin_self = self_margin(&c);
+    sm->margin_tiles = es == CF_OK && !flat_start ? tile_margin(&c, TILE_NS, TILE_NV) : HUGE_VAL;
+    double need = o->tile_gap >= 0 ? o->tile_gap : 0; /* crossing tiles never pass */
     if (!flat_start) {
       if (es != CF_OK || !(sm->margin_rulings >= o->margin_rulings - 1e-9) ||
-          !(sm->margin_kappa > o->margin_kappa - 1e-12) || !(sm->margin_self >= o->self_gap)) {
+          !(sm->margin_kappa > o->margin_kappa - 1e-12) || !(sm->margin_self >= o->self_gap) ||
+          (es == CF_OK && !(sm->margin_tiles > need))) {
         if (r->verified && es == CF_OK && sm->margin_self < o->self_gap) es = CF_ESELF;
+        if (r->verified && es == CF_OK && !(sm->margin_tiles > need)) es = CF_ETILES;
         if (r->verified) {
           r->fail_u = sm->u;
           r->fail_status = es;
@@ -430,6 +474,7 @@ cf_status cf_path_check(const cf_problem *p, cf_path *r, const cf_path_opts *o_i
       r->worst_margin_rulings = fmin(r->worst_margin_rulings, sm->margin_rulings);
       r->worst_margin_kappa = fmin(r->worst_margin_kappa, sm->margin_kappa);
       r->worst_margin_self = fmin(r->worst_margin_self, sm->margin_self);
+      r->worst_margin_tiles = fmin(r->worst_margin_tiles, sm->margin_tiles);
     }
     r->peak = fmax(r->peak, sm->E[2]);
     double len = metric_norm(&c, dq, NULL);
@@ -491,8 +536,14 @@ static cf_status check_state(const cf_problem *p, int mk, int mt, const double *
   memset(&e, 0, sizeof e);
   double ms = 1;
   if (st == CF_OK) st = state_energy(&c, x, &e);
+  double mtl = 1;
   if (st == CF_OK) ms = self_margin(&c);
+  if (st == CF_OK && o->tile_gap >= 0) mtl = tile_margin(&c, 2 * TILE_NS, 2 * TILE_NV);
   state_close(&c);
+  if (st == CF_OK && o->tile_gap >= 0 && !(mtl > o->tile_gap)) {
+    snprintf(d->msg, sizeof d->msg, "the %s state's tiles come within %.3g of each other (gap %.3g)", which, mtl, o->tile_gap);
+    return CF_ETILES;
+  }
   if (st == CF_OK && ms < o->self_gap) {
     snprintf(d->msg, sizeof d->msg, "the %s state's crease comes within %.3g of itself (gap %.3g)", which, ms, o->self_gap);
     return CF_ESELF;
@@ -584,11 +635,13 @@ static cf_status run_opt(const cf_problem *p, const cf_path_opts *o, cf_path *r,
   c.gmk = malloc((size_t)c.nsamp * (size_t)D * sizeof *c.gmk);
   c.ms = malloc((size_t)c.nsamp * sizeof *c.ms);
   c.gms = malloc((size_t)c.nsamp * (size_t)D * sizeof *c.gms);
+  c.mt = malloc((size_t)c.nsamp * sizeof *c.mt);
+  c.gmt = malloc((size_t)c.nsamp * (size_t)D * sizeof *c.gmt);
   c.status = malloc((size_t)c.nsamp * sizeof *c.status);
-  int nv = N * D + (c.barrier ? 1 : 0), per = c.barrier ? 4 : 3;
+  int nv = N * D + (c.barrier ? 1 : 0), per = c.barrier ? 5 : 4;
   double *x = malloc((size_t)nv * sizeof *x), *lb = malloc((size_t)nv * sizeof *lb), *ub = malloc((size_t)nv * sizeof *ub);
   double *tol = malloc((size_t)c.nsamp * (size_t)per * sizeof *tol);
-  if (!tb || !c.su || !c.sw || !c.E || !c.mr || !c.mk || !c.gE || !c.gmr || !c.gmk || !c.ms || !c.gms || !c.status || !x || !lb || !ub || !tol) {
+  if (!tb || !c.su || !c.sw || !c.E || !c.mr || !c.mk || !c.gE || !c.gmr || !c.gmk || !c.ms || !c.gms || !c.mt || !c.gmt || !c.status || !x || !lb || !ub || !tol) {
     st = CF_ENOMEM;
     goto out;
   }
@@ -683,6 +736,8 @@ out:
   free(c.gmk);
   free(c.ms);
   free(c.gms);
+  free(c.mt);
+  free(c.gmt);
   free(c.status);
   free(x);
   free(lb);
@@ -937,6 +992,7 @@ static cf_status graph_once(const cf_problem *p, const cf_path_opts *o, int n, c
     double m = fmin(e.tile[0].margin_rulings, e.tile[1].margin_rulings);
     ok[k] = es == CF_OK && m >= o->margin_rulings && e.margin_kappa > o->margin_kappa;
     if (ok[k] && o->self_gap > 0) ok[k] = self_margin(&c) >= o->self_gap;
+    if (ok[k] && o->tile_gap >= 0 && !(k == s0 && start_flat)) ok[k] = tile_margin(&c, TILE_NS, TILE_NV) > o->tile_gap;
     E[k] = es == CF_OK ? e.total : 0;
     cost[k] = HUGE_VAL;
     prev[k] = -1;
@@ -1134,6 +1190,8 @@ cf_status cf_path_grid(const cf_problem *p, const cf_path_opts *o_in, const doub
       ok[i + n * j] = es == CF_OK && m >= o->margin_rulings && e.margin_kappa > o->margin_kappa;
       if (ok[i + n * j] == 0 && es == CF_OK) ok[i + n * j] = 2; /* a fold, but outside the margins */
       if (ok[i + n * j] == 1 && self_margin(&c) < o->self_gap) ok[i + n * j] = 3; /* the crease meets itself */
+      if (ok[i + n * j] == 1 && o->tile_gap >= 0 && !(tile_margin(&c, TILE_NS, TILE_NV) > o->tile_gap))
+        ok[i + n * j] = 4; /* the tiles meet */
       E[i + n * j] = es == CF_OK ? e.total : 0;
     }
   state_close(&c);

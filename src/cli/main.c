@@ -72,7 +72,9 @@ static const char *usage_path =
     "                    AUGLAG and MLSL (default LD_MMA); --maxeval N; --seed N\n"
     "  --margin-rulings X  1 + q >= X on every sample (default 0.01)\n"
     "  --margin-kappa X    (|kappa| - |kappa0|)/|kappa| > X (default 0)\n"
-    "  --gap-self X      the folded crease keeps X from itself (default 1%% of its length)\n"
+    "  --gap-self X      the folded crease keeps X from itself (default 1% of its length)\n"
+    "  --gap-tiles X     the tiles keep X from each other away from the crease (an optimiser\n"
+    "                    constraint; without it only the re-check, which refuses crossing tiles)\n"
     "  --reference N     also solve on an N x N grid (two-parameter problems): minimax Dijkstra\n"
     "                    for the barrier, fast marching for the integral\n"
     "  --fixed           evaluate the file's motion from --t0 (default 0) to t\n"
@@ -182,7 +184,7 @@ static int parse_args(int argc, char **argv, args *a, const char *usage)
       else a->po.seed = (unsigned long)v;
     } else if (strcmp(a->cmd, "path") == 0 && (strcmp(o, "--margin-rulings") == 0 || strcmp(o, "--margin-kappa") == 0 ||
                                                 strcmp(o, "--t0") == 0 || strcmp(o, "--start-t") == 0 ||
-                                                strcmp(o, "--gap-self") == 0)) {
+                                                strcmp(o, "--gap-self") == 0 || strcmp(o, "--gap-tiles") == 0)) {
       double v;
       if (!more || !parse_double(argv[++i], &v))
         return usage_error(usage, "%s needs a finite number, got \"%s\"", o, more ? argv[i] : "");
@@ -190,6 +192,7 @@ static int parse_args(int argc, char **argv, args *a, const char *usage)
       else if (strcmp(o, "--margin-kappa") == 0) a->po.margin_kappa = v;
       else if (strcmp(o, "--t0") == 0) a->t0 = v, a->has_t0 = 1;
       else if (strcmp(o, "--gap-self") == 0) a->po.self_gap = v;
+      else if (strcmp(o, "--gap-tiles") == 0) a->po.tile_gap = v;
       else a->start_t = v, a->has_start_t = 1;
     } else if (strcmp(a->cmd, "path") == 0 && (strcmp(o, "--objective") == 0 || strcmp(o, "--algorithm") == 0 ||
                                                 strcmp(o, "--local-algorithm") == 0)) {

@@ -1,0 +1,273 @@
+/* The distance between the two folded tiles away from their shared crease: on the meshes of
+ * cf_mesh_build, the least distance from a vertex of one tile to a triangle of the other
+ * (exact point-triangle distances), found through a spatial hash of the triangles (cells of
+ * a triangle's size, sorted keys).  Rows of
+ * the mesh nearer the crease than band_frac of the ruling length are left out: there the
+ * tiles meet by construction. */
+#include "internal.h"
+
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* closest point of triangle abc to p (Ericson, Real-Time Collision Detection, 5.1.5) */
+static double point_triangle(const double *p, const double *a, const double *b, const double *c)
+{
+  double ab[3], ac[3], ap[3], q[3];
+  for (int i = 0; i < 3; i++) ab[i] = b[i] - a[i], ac[i] = c[i] - a[i], ap[i] = p[i] - a[i];
+#define DOT(u, v) ((u)[0] * (v)[0] + (u)[1] * (v)[1] + (u)[2] * (v)[2])
+  double d1 = DOT(ab, ap), d2 = DOT(ac, ap);
+  if (d1 <= 0 && d2 <= 0) {
+    memcpy(q, a, sizeof q);
+    goto done;
+  }
+  double bp[3] = {p[0] - b[0], p[1] - b[1], p[2] - b[2]};
+  double d3 = DOT(ab, bp), d4 = DOT(ac, bp);
+  if (d3 >= 0 && d4 <= d3) {
+    memcpy(q, b, sizeof q);
+    goto done;
+  }
+  double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) {
+    double v = d1 / (d1 - d3);
+    for (int i = 0; i < 3; i++) q[i] = a[i] + v * ab[i];
+    goto done;
+  }
+  double cp[3] = {p[0] - c[0], p[1] - c[1], p[2] - c[2]};
+  double d5 = DOT(ab, cp), d6 = DOT(ac, cp);
+  if (d6 >= 0 && d5 <= d6) {
+    memcpy(q, c, sizeof q);
+    goto done;
+  }
+  double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) {
+    double w = d2 / (d2 - d6);
+    for (int i = 0; i < 3; i++) q[i] = a[i] + w * ac[i];
+    goto done;
+  }
+  double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
+    double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+    for (int i = 0; i < 3; i++) q[i] = b[i] + w * (c[i] - b[i]);
+    goto done;
+  }
+  {
+    double den = 1 / (va + vb + vc), v = vb * den, w = vc * den;
+    for (int i = 0; i < 3; i++) q[i] = a[i] + ab[i] * v + ac[i] * w;
+  }
+done:;
+  double d[3] = {p[0] - q[0], p[1] - q[1], p[2] - q[2]};
+  return sqrt(DOT(d, d));
+#undef DOT
+}
+
+double cf_point_triangle_distance(const double p[3], const double a[3], const double b[3], const double c[3])
+{
+  return point_triangle(p, a, b, c);
+}
+
+/* the row j (distance index along the ruling) of a mesh vertex */
+static size_t row(const cf_mesh *m, size_t k)
+{
+  if (k <= m->ns) return 0;
+  return (k - (m->ns + 1)) % m->nv + 1;
+}
+
+typedef struct {
+  uint64_t key;
+  int tri;
+} cell_entry;
+
+static int cmp_entry(const void *a, const void *b)
+{
+  uint64_t x = ((const cell_entry *)a)->key, y = ((const cell_entry *)b)->key;
+  return (x > y) - (x < y);
+}
+
+static uint64_t cell_key(long x, long y, long z)
+{
+  return ((uint64_t)(x & 0x1fffff) << 42) | ((uint64_t)(y & 0x1fffff) << 21) | (uint64_t)(z & 0x1fffff);
+}
+
+cf_status cf_mesh_tile_distance(const cf_mesh *m, double band_frac, double cap, double *dist)
+{
+  *dist = cap;
+  if (!(cap > 0)) return CF_EINVAL;
+  /* cells of about a triangle's size; a query looks R cells around its point, R cells >= cap */
+  double cell = 0;
+  for (size_t t = 0; t < m->nt; t++)
+    for (int e = 0; e < 3; e++) {
+      const double *a = &m->y[3 * m->tri[3 * t + e]], *b = &m->y[3 * m->tri[3 * t + (e + 1) % 3]];
+      cell = fmax(cell, fabs(a[0] - b[0]) + fabs(a[1] - b[1]) + fabs(a[2] - b[2]));
+    }
+  if (!(cell > 0) || cell > cap) cell = cap;
+  long R = (long)ceil(cap / cell);
+  size_t jb = (size_t)ceil(band_frac * (double)m->nv);
+  /* the triangles of each tile away from the crease */
+  cell_entry *cells = NULL;
+  size_t ncells = 0, capc = 0;
+  cf_status st = CF_OK;
+  /* per triangle: its box, and the last query that tested it (a triangle sits in several cells) */
+  double (*tbox)[6] = malloc(m->nt * sizeof *tbox);
+  long *stamp = malloc(m->nt * sizeof *stamp);
+  if (!tbox || !stamp) {
+    free(tbox);
+    free(stamp);
+    return CF_ENOMEM;
+  }
+  for (size_t t = 0; t < m->nt; t++) {
+    stamp[t] = -1;
+    const int *v = &m->tri[3 * t];
+    for (int i = 0; i < 3; i++) {
+      tbox[t][i] = fmin(fmin(m->y[3 * v[0] + i], m->y[3 * v[1] + i]), m->y[3 * v[2] + i]);
+      tbox[t][3 + i] = fmax(fmax(m->y[3 * v[0] + i], m->y[3 * v[1] + i]), m->y[3 * v[2] + i]);
+    }
+  }
+  for (int target = 0; target < 2 && st == CF_OK; target++) {
+    ncells = 0;
+    for (size_t t = 0; t < m->nt; t++) {
+      if (m->tri_tile[t] != target) continue;
+      const int *v = &m->tri[3 * t];
+      if (row(m, (size_t)v[0]) < jb || row(m, (size_t)v[1]) < jb || row(m, (size_t)v[2]) < jb) continue;
+      /* a triangle goes into the cells its box overlaps; a query looks at the cells within R of
+       * its point, which hold every triangle within R cell sizes (>= cap) */
+      double lo[3], hi[3];
+      for (int i = 0; i < 3; i++) {
+        lo[i] = fmin(fmin(m->y[3 * v[0] + i], m->y[3 * v[1] + i]), m->y[3 * v[2] + i]);
+        hi[i] = fmax(fmax(m->y[3 * v[0] + i], m->y[3 * v[1] + i]), m->y[3 * v[2] + i]);
+      }
+      long l[3], h[3];
+      for (int i = 0; i < 3; i++) l[i] = (long)floor(lo[i] / cell), h[i] = (long)floor(hi[i] / cell);
+      for (long x = l[0]; x <= h[0]; x++)
+        for (long y = l[1]; y <= h[1]; y++)
+          for (long z = l[2]; z <= h[2]; z++) {
+            if (ncells == capc) {
+              size_t nc = capc ? 2 * capc : 4096;
+              cell_entry *ne = realloc(cells, nc * sizeof *ne);
+              if (!ne) {
+                st = CF_ENOMEM;
+                goto out;
+              }
+              cells = ne;
+              capc = nc;
+            }
+            cells[ncells].key = cell_key(x, y, z);
+            cells[ncells].tri = (int)t;
+            ncells++;
+          }
+    }
+    qsort(cells, ncells, sizeof *cells, cmp_entry);
+    /* the vertices of the other tile, away from the crease */
+    for (size_t k = m->ns + 1; k < m->np; k++) {
+      int side = (int)((k - (m->ns + 1)) / ((m->ns + 1) * m->nv));
+      if (side == target || row(m, k) < jb) continue;
+      const double *p = &m->y[3 * k];
+      long cx = (long)floor(p[0] / cell), cy = (long)floor(p[1] / cell), cz = (long)floor(p[2] / cell);
+      for (long dx = -R; dx <= R; dx++)
+        for (long dy = -R; dy <= R; dy++)
+          for (long dz = -R; dz <= R; dz++) {
+            uint64_t key = cell_key(cx + dx, cy + dy, cz + dz);
+            size_t lo = 0, hi = ncells;
+            while (lo < hi) {
+              size_t mid = (lo + hi) / 2;
+              if (cells[mid].key < key) lo = mid + 1;
+              else hi = mid;
+            }
+            for (size_t e = lo; e < ncells && cells[e].key == key; e++) {
+              int t = cells[e].tri;
+              if (stamp[t] == (long)k) continue;
+              stamp[t] = (long)k;
+              /* the distance to the box bounds the distance to the triangle from below */
+              double bd = 0;
+              for (int i = 0; i < 3; i++) {
+                double g = fmax(fmax(tbox[t][i] - p[i], p[i] - tbox[t][3 + i]), 0.0);
+                bd += g * g;
+              }
+              if (bd >= *dist * *dist) continue;
+              const int *v = &m->tri[3 * t];
+              double d = point_triangle(p, &m->y[3 * v[0]], &m->y[3 * v[1]], &m->y[3 * v[2]]);
+              if (d < *dist) *dist = d;
+            }
+          }
+    }
+  }
+out:
+  free(cells);
+  free(tbox);
+  free(stamp);
+  return st;
+}
+
+/* segment pq against triangle abc (Moller-Trumbore on the segment's parameter in [0, 1]) */
+static int segment_triangle(const double *p, const double *q, const double *a, const double *b, const double *c)
+{
+  double d[3], e1[3], e2[3], h[3], s[3], qq[3];
+  for (int i = 0; i < 3; i++) d[i] = q[i] - p[i], e1[i] = b[i] - a[i], e2[i] = c[i] - a[i];
+  h[0] = d[1] * e2[2] - d[2] * e2[1];
+  h[1] = d[2] * e2[0] - d[0] * e2[2];
+  h[2] = d[0] * e2[1] - d[1] * e2[0];
+  double det = e1[0] * h[0] + e1[1] * h[1] + e1[2] * h[2];
+  if (fabs(det) < 1e-300) return 0; /* parallel: a coplanar touch is not a crossing */
+  double inv = 1 / det;
+  for (int i = 0; i < 3; i++) s[i] = p[i] - a[i];
+  double u = inv * (s[0] * h[0] + s[1] * h[1] + s[2] * h[2]);
+  if (u < 0 || u > 1) return 0;
+  qq[0] = s[1] * e1[2] - s[2] * e1[1];
+  qq[1] = s[2] * e1[0] - s[0] * e1[2];
+  qq[2] = s[0] * e1[1] - s[1] * e1[0];
+  double v = inv * (d[0] * qq[0] + d[1] * qq[1] + d[2] * qq[2]);
+  if (v < 0 || u + v > 1) return 0;
+  double t = inv * (e2[0] * qq[0] + e2[1] * qq[1] + e2[2] * qq[2]);
+  return t >= 0 && t <= 1;
+}
+
+int cf_triangles_intersect(const double *a0, const double *a1, const double *a2, const double *b0, const double *b1,
+                           const double *b2)
+{
+  const double *A[3] = {a0, a1, a2}, *B[3] = {b0, b1, b2};
+  for (int i = 0; i < 3; i++) {
+    if (segment_triangle(A[i], A[(i + 1) % 3], b0, b1, b2)) return 1;
+    if (segment_triangle(B[i], B[(i + 1) % 3], a0, a1, a2)) return 1;
+  }
+  return 0;
+}
+
+/* every pair of triangles of the two tiles away from the crease whose boxes overlap */
+int cf_mesh_tiles_intersect(const cf_mesh *m, double band_frac)
+{
+  size_t jb = (size_t)ceil(band_frac * (double)m->nv);
+  size_t n = 0;
+  int *ta = malloc(m->nt * sizeof *ta), *tb = malloc(m->nt * sizeof *tb), na = 0, nb = 0;
+  double (*box)[6] = malloc(m->nt * sizeof *box);
+  int hit = 0;
+  if (!ta || !tb || !box) {
+    hit = -1;
+    goto out;
+  }
+  for (size_t t = 0; t < m->nt; t++) {
+    const int *v = &m->tri[3 * t];
+    if (row(m, (size_t)v[0]) < jb || row(m, (size_t)v[1]) < jb || row(m, (size_t)v[2]) < jb) continue;
+    for (int i = 0; i < 3; i++) {
+      box[t][i] = fmin(fmin(m->y[3 * v[0] + i], m->y[3 * v[1] + i]), m->y[3 * v[2] + i]);
+      box[t][3 + i] = fmax(fmax(m->y[3 * v[0] + i], m->y[3 * v[1] + i]), m->y[3 * v[2] + i]);
+    }
+    if (m->tri_tile[t] == 0) ta[na++] = (int)t;
+    else tb[nb++] = (int)t;
+  }
+  for (int i = 0; i < na && !hit; i++)
+    for (int j = 0; j < nb && !hit; j++) {
+      const double *p = box[ta[i]], *q = box[tb[j]];
+      if (p[0] > q[3] || q[0] > p[3] || p[1] > q[4] || q[1] > p[4] || p[2] > q[5] || q[2] > p[5]) continue;
+      const int *u = &m->tri[3 * ta[i]], *w = &m->tri[3 * tb[j]];
+      n++;
+      hit = cf_triangles_intersect(&m->y[3 * u[0]], &m->y[3 * u[1]], &m->y[3 * u[2]], &m->y[3 * w[0]],
+                                   &m->y[3 * w[1]], &m->y[3 * w[2]]);
+    }
+out:
+  free(ta);
+  free(tb);
+  free(box);
+  (void)n;
+  return hit;
+}
