@@ -41,7 +41,8 @@ extern "C" {
   X(CF_ESOLVER, -4, "ODE solver failure")                                                   \
   X(CF_EQUAD, -5, "quadrature did not reach its tolerance")                                 \
   X(CF_ENONFINITE, -6, "non-finite value in the computation")                               \
-  X(CF_EIO, -7, "input/output error")
+  X(CF_EIO, -7, "input/output error")                                                       \
+  X(CF_ESTEP, -8, "an actuation step did not reach its progress under the constraints")
 
 typedef enum {
 #define CF_X(name, code, msg) name = code,
@@ -397,6 +398,9 @@ const char *cf_status_name(cf_status st);
  * Gradients: the energy and margins by central differences in the state (step fd_step,
  * relative), carried to the images through the spline weights exactly. */
 typedef enum { CF_PATH_BARRIER, CF_PATH_INTEGRAL } cf_path_objective;
+/* Progress coordinates of quasi-static actuation: the distance between the crease's end
+ * points, or the fold angle pi - 2|gamma(s)| (the angle between the tiles' normals) at s. */
+typedef enum { CF_PROGRESS_END_DISTANCE, CF_PROGRESS_FOLD_ANGLE } cf_progress;
 typedef struct {
   cf_path_objective objective;
   int images, modes_kappa, modes_tau, samples;
@@ -416,6 +420,8 @@ typedef struct {
   double kappa_lo, kappa_hi, tau_lo, tau_hi; /* bounds on the first coefficients (NaN: derived) */
   int start_t_given;
   double t_start, t_end;  /* t_end NaN: the problem's t */
+  cf_progress progress;   /* quasi-static actuation */
+  double progress_s;      /* the s of the fold angle */
 } cf_path_opts;
 void cf_path_opts_default(cf_path_opts *o);
 
@@ -425,13 +431,15 @@ typedef struct {
   double q[32];           /* the state */
   double E[3];            /* left, right, total (0 where status != CF_OK) */
   double margin_rulings, margin_kappa, margin_self, margin_tiles;
+  double force;           /* quasi-static: dE/dc along the steps */
   int status, image;
 } cf_path_sample;
 
 typedef struct {
   int modes_kappa, modes_tau, D, images, npts;
   double *pts;            /* npts x D: start, images, end */
-  int start_flat, fixed;
+  int start_flat, fixed, quasistatic;
+  double progress_start, progress_end;
   double start_deviation, end_deviation; /* max |state - its Legendre projection| */
   /* the dense re-check */
   cf_path_sample *samples;
@@ -465,6 +473,12 @@ cf_status cf_path_fixed(const cf_problem *p, double t0, double t1, int n, cf_pat
  * the integral; r->reference and r->ref_path. */
 cf_status cf_path_graph(const cf_problem *p, const cf_path_opts *o, cf_path *r, cf_diag *d);
 void cf_path_clear(cf_path *r);
+/* Quasi-static actuation: the progress coordinate o->progress is stepped from its value at the
+ * start to its value at the end in `steps` steps; at each step the energy is minimised over the
+ * state under the constraints and c(q) = c_k (NLopt SLSQP, COBYLA or AUGLAG; warm started from
+ * the previous step).  samples[k].t is c_k, .force is dE/dc (central differences along the
+ * steps): the curve an experiment would measure. */
+cf_status cf_path_quasistatic(const cf_problem *p, const cf_path_opts *o, int steps, cf_path *r, cf_diag *d);
 /* A copy of p in the state of the path at progress u in [0, 1] (a fixed path: p itself, at *t). */
 cf_status cf_path_state_problem(const cf_problem *p, const cf_path *r, double u, cf_problem *out, double *t);
 /* The total energy on an n x n grid of (kappa, tau) over box = {k_lo, k_hi, t_lo, t_hi}; ok: 1

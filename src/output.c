@@ -667,7 +667,7 @@ static cf_status path_csv(const cf_path *r, const char *path)
   char *tmp;
   FILE *f = cf_atomic_open(path, &tmp);
   if (!f) return CF_EIO;
-  fprintf(f, "u,%s", r->fixed ? "t," : "");
+  fprintf(f, "u,%s", r->fixed ? "t," : r->quasistatic ? "progress,force," : "");
   for (int k = 0; k < r->modes_kappa; k++) fprintf(f, "kappa_c%d,", k);
   for (int k = 0; k < r->modes_tau; k++) fprintf(f, "tau_c%d,", k);
   fprintf(f, "image,status,E_left,E_right,E_total,margin_rulings,margin_kappa,margin_self,margin_tiles\n");
@@ -676,8 +676,12 @@ static cf_status path_csv(const cf_path *r, const char *path)
     const cf_path_sample *s = &r->samples[i];
     cf_fmt17(s->u, b);
     fprintf(f, "%s,", b);
-    if (r->fixed) {
+    if (r->fixed || r->quasistatic) {
       cf_fmt17(s->t, b);
+      fprintf(f, "%s,", b);
+    }
+    if (r->quasistatic) {
+      cf_fmt17(s->force, b);
       fprintf(f, "%s,", b);
     }
     for (int k = 0; k < r->D; k++) {
@@ -707,8 +711,17 @@ static cf_status path_json(const cf_path *r, const cf_path_opts *o, const char *
   if (!f) return CF_EIO;
   fprintf(f, "{\n  \"curvefold\": \"%s\",\n  \"problem\": ", CF_VERSION);
   json_str(f, problem ? problem : "");
-  fprintf(f, ",\n  \"kind\": \"%s\",\n", r->fixed ? "fixed" : "optimised");
-  if (!r->fixed) {
+  fprintf(f, ",\n  \"kind\": \"%s\",\n", r->fixed ? "fixed" : r->quasistatic ? "quasi-static" : "optimised");
+  if (r->quasistatic) {
+    fprintf(f, "  \"progress\": \"%s\",\n", o->progress == CF_PROGRESS_FOLD_ANGLE ? "fold-angle" : "end-distance");
+    if (o->progress == CF_PROGRESS_FOLD_ANGLE) fprintf(f, "  \"progress_s\": %.17g,\n", o->progress_s);
+    fprintf(f, "  \"progress_from\": %.17g,\n  \"progress_to\": %.17g,\n  \"steps\": %ld,\n", r->progress_start,
+            r->progress_end, r->nsamples - 1);
+    fprintf(f, "  \"algorithm\": ");
+    json_str(f, r->algorithm ? r->algorithm : "");
+    fprintf(f, ",\n  \"evaluations\": {\"nlopt\": %d, \"energy\": %ld},\n  \"seconds\": %.6g,\n", r->nlopt_evals,
+            r->energy_evals, r->seconds);
+  } else if (!r->fixed) {
     fprintf(f, "  \"objective\": \"%s\",\n  \"objective_value\": %.17g,\n",
             o->objective == CF_PATH_BARRIER ? "barrier" : "integral", r->objective_value);
     fprintf(f, "  \"algorithm\": ");
@@ -760,10 +773,21 @@ static cf_status path_energy_png(const cf_path *r, const char *dir)
     if (f) {
       for (long i = 0; i < r->nsamples; i++) {
         const cf_path_sample *s = &r->samples[i];
-        if (s->status == CF_OK) fprintf(f, "%.9g %.9g %.9g %.9g %d\n", s->u, s->E[0], s->E[1], s->E[2], s->image);
-        else fprintf(f, "%.9g NaN NaN NaN %d\n", s->u, s->image);
+        double x = r->quasistatic ? s->t : s->u;
+        if (s->status == CF_OK) fprintf(f, "%.9g %.9g %.9g %.9g %d %.9g\n", x, s->E[0], s->E[1], s->E[2], s->image, s->force);
+        else fprintf(f, "%.9g NaN NaN NaN %d NaN\n", x, s->image);
       }
       fclose(f);
+      if (r->quasistatic)
+        snprintf(script, 4096,
+                 "set terminal pngcairo size 1000,600 font ',11'\nset output '%s'\n"
+                 "set title 'quasi-static actuation' noenhanced\nset xlabel 'progress coordinate c'\n"
+                 "set ylabel 'energy (units of Em length^3)'\nset y2label 'force dE/dc'\nset y2tics\nset ytics nomirror\n"
+                 "set grid\nset key outside right\n"
+                 "plot '%s' using 1:4 with linespoints lw 2 pt 7 ps 0.5 lc rgb 'black' title 'E_total' noenhanced, "
+                 "'' using 1:6 axes x1y2 with lines lw 2 lc rgb 'red' title 'dE/dc' noenhanced\nset output\n",
+                 png, dat);
+      else
       snprintf(script, 4096,
                "set terminal pngcairo size 1000,600 font ',11'\nset output '%s'\n"
                "set title 'energy along the %s path' noenhanced\nset xlabel 'progress u'\n"
@@ -936,7 +960,7 @@ cf_status cf_write_path_files(const cf_problem *p, const cf_path *r, const cf_pa
     return st;
   }
   if (path_energy_png(r, dir) != CF_OK && d) snprintf(d->msg, sizeof d->msg, "no energy.png (gnuplot failed)");
-  if (!r->fixed && r->D == 2 && path_landscape_png(p, r, o, dir) != CF_OK && d)
+  if (!r->fixed && !r->quasistatic && r->D == 2 && path_landscape_png(p, r, o, dir) != CF_OK && d)
     snprintf(d->msg, sizeof d->msg, "no landscape.png (gnuplot failed)");
   if (frames > 0) {
     st = path_frames(p, r, dir, frames, d);

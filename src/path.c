@@ -1147,6 +1147,28 @@ cf_status cf_path_state_problem(const cf_problem *p, const cf_path *r, double u,
 {
   cf_status st = cf_problem_clone(p, out);
   if (st != CF_OK) return st;
+  if (r->quasistatic) {
+    /* the steps' states, linearly between the nearest two */
+    double pos = u * (double)(r->nsamples - 1), q[64];
+    long a = (long)floor(pos), b = a + 1 < r->nsamples ? a + 1 : a;
+    if (a >= r->nsamples) a = b = r->nsamples - 1;
+    double f = pos - (double)a;
+    for (int k = 0; k < r->D; k++) q[k] = (1 - f) * r->samples[a].q[k] + f * r->samples[b].q[k];
+    cf_field *k1, *t1;
+    st = cf_field_legendre((size_t)r->modes_kappa, q, p->crease.s1, p->crease.s2, &k1);
+    if (st != CF_OK) return st;
+    st = cf_field_legendre((size_t)r->modes_tau, q + r->modes_kappa, p->crease.s1, p->crease.s2, &t1);
+    if (st != CF_OK) {
+      cf_field_free(k1);
+      return st;
+    }
+    cf_field_free(out->crease.kappa);
+    cf_field_free(out->crease.tau);
+    out->crease.kappa = k1;
+    out->crease.tau = t1;
+    *t = 0;
+    return CF_OK;
+  }
   if (r->fixed) {
     /* the problem's own motion: t runs over [t0, t1] with u */
     double t0 = r->samples[0].t, t1 = r->samples[r->nsamples - 1].t;
@@ -1195,5 +1217,251 @@ cf_status cf_path_grid(const cf_problem *p, const cf_path_opts *o_in, const doub
       E[i + n * j] = es == CF_OK ? e.total : 0;
     }
   state_close(&c);
+  return CF_OK;
+}
+
+/* ---------------------------------------------------------------- quasi-static actuation */
+/* the progress coordinate of a state */
+static double progress_of(ctx_state *c, const cf_path_opts *o, const double *q, int *ok)
+{
+  *ok = 1;
+  if (o->progress == CF_PROGRESS_FOLD_ANGLE) {
+    /* the angle between the tiles' normals at s: n1.n2 = sin^2 g - cos^2 g, so pi - 2|gamma| */
+    cf_field_set_coefs(c->q.crease.kappa, q);
+    cf_field_set_coefs(c->q.crease.tau, q + c->mk);
+    cf_crease_point cp;
+    cf_status st = cf_crease_eval(&c->q.crease, o->progress_s, 0, &cp);
+    if (st == CF_EFLAT) return 0;
+    if (st != CF_OK) {
+      *ok = 0;
+      return 0;
+    }
+    return 3.14159265358979323846 - 2 * fabs(cp.gamma);
+  }
+  /* the distance between the crease's end points */
+  cf_field_set_coefs(c->q.crease.kappa, q);
+  cf_field_set_coefs(c->q.crease.tau, q + c->mk);
+  if (cf_frame_solve(c->frame, 0.0, NSELF, c->s, c->fp) != CF_OK) {
+    *ok = 0;
+    return 0;
+  }
+  const double *a = c->fp[0].y, *b = c->fp[NSELF - 1].y;
+  return sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
+}
+
+typedef struct {
+  ctx_state st;
+  const cf_path_opts *o;
+  int D;
+  double target;
+} qs_ctx;
+
+static double qs_obj(unsigned n, const double *x, double *grad, void *data)
+{
+  qs_ctx *c = data;
+  cf_energy e;
+  cf_status s = state_energy(&c->st, x, &e);
+  double E = s == CF_OK ? e.total : 1e3;
+  if (grad) {
+    double xp[64];
+    for (unsigned d = 0; d < n; d++) {
+      double h = c->o->fd_step * fmax(1.0, fabs(x[d])), v[2];
+      for (int sg = 0; sg < 2; sg++) {
+        memcpy(xp, x, n * sizeof *x);
+        xp[d] += sg ? -h : h;
+        cf_energy ep;
+        v[sg] = state_energy(&c->st, xp, &ep) == CF_OK ? ep.total : E;
+      }
+      grad[d] = (v[0] - v[1]) / (2 * h);
+    }
+  }
+  return E;
+}
+
+static double qs_eq(unsigned n, const double *x, double *grad, void *data)
+{
+  qs_ctx *c = data;
+  int ok;
+  double v = progress_of(&c->st, c->o, x, &ok) - c->target;
+  if (grad) {
+    double xp[64];
+    for (unsigned d = 0; d < n; d++) {
+      double h = c->o->fd_step * fmax(1.0, fabs(x[d])), w[2];
+      for (int sg = 0; sg < 2; sg++) {
+        memcpy(xp, x, n * sizeof *x);
+        xp[d] += sg ? -h : h;
+        w[sg] = progress_of(&c->st, c->o, xp, &ok);
+      }
+      grad[d] = (w[0] - w[1]) / (2 * h);
+    }
+  }
+  return v;
+}
+
+static void qs_ineq(unsigned m, double *res, unsigned n, const double *x, double *grad, void *data)
+{
+  qs_ctx *c = data;
+  (void)m;
+  double xp[64], vals[3][2];
+  for (int pass = -1; pass < (grad ? (int)n : 0); pass++) {
+    for (int sg = 0; sg < (pass < 0 ? 1 : 2); sg++) {
+      memcpy(xp, x, n * sizeof *x);
+      double h = pass >= 0 ? c->o->fd_step * fmax(1.0, fabs(x[pass])) : 0;
+      if (pass >= 0) xp[pass] += sg ? -h : h;
+      cf_energy e;
+      cf_status s = state_energy(&c->st, xp, &e);
+      double mr = fmin(e.tile[0].margin_rulings, e.tile[1].margin_rulings);
+      double r0 = c->o->margin_rulings + SLACK - (isfinite(mr) ? mr : (s == CF_OK ? 1 : -1));
+      double r1 = c->o->margin_kappa + SLACK * 1e-2 - (isfinite(e.margin_kappa) ? e.margin_kappa : -1);
+      double r2 = c->o->self_gap + SLACK * c->st.len - self_margin(&c->st);
+      if (pass < 0) {
+        res[0] = r0, res[1] = r1, res[2] = r2;
+      } else {
+        vals[0][sg] = r0, vals[1][sg] = r1, vals[2][sg] = r2;
+      }
+    }
+    if (pass >= 0) {
+      double h = c->o->fd_step * fmax(1.0, fabs(x[pass]));
+      for (int k = 0; k < 3; k++) grad[(size_t)k * n + (size_t)pass] = (vals[k][0] - vals[k][1]) / (2 * h);
+    }
+  }
+}
+
+cf_status cf_path_quasistatic(const cf_problem *p, const cf_path_opts *o_in, int steps, cf_path *r, cf_diag *d)
+{
+  cf_path_opts oc;
+  const cf_path_opts *o = resolved(p, o_in, &oc);
+  memset(r, 0, sizeof *r);
+  memset(d, 0, sizeof *d);
+  int mk = o->modes_kappa, mt = o->modes_tau, D = mk + mt;
+  if (steps < 2 || steps > 100000 || mk < 1 || mt < 1 || D > 32) return CF_EINVAL;
+  r->modes_kappa = mk, r->modes_tau = mt, r->D = D, r->npts = 2;
+  r->pts = calloc(2 * (size_t)D, sizeof *r->pts);
+  if (!r->pts) return CF_ENOMEM;
+  cf_status st = endpoints(p, o, r, d);
+  if (st != CF_OK) return st;
+  double *x0 = r->pts, *x1 = r->pts + D;
+  if (!r->start_flat && (st = check_state(p, mk, mt, x0, "start", o, d)) != CF_OK) return st;
+  if ((st = check_state(p, mk, mt, x1, "end", o, d)) != CF_OK) return st;
+  qs_ctx c;
+  memset(&c, 0, sizeof c);
+  st = state_open(&c.st, p, mk, mt);
+  if (st != CF_OK) {
+    state_close(&c.st);
+    return st;
+  }
+  c.o = o;
+  c.D = D;
+  int ok0, ok1;
+  double c0 = progress_of(&c.st, o, x0, &ok0), c1 = progress_of(&c.st, o, x1, &ok1);
+  r->samples = calloc((size_t)steps + 1, sizeof *r->samples);
+  if (!r->samples || !ok0 || !ok1) {
+    state_close(&c.st);
+    if (!ok0 || !ok1) snprintf(d->msg, sizeof d->msg, "the progress coordinate is not defined at the start or end");
+    return r->samples ? CF_EINVAL : CF_ENOMEM;
+  }
+  r->nsamples = steps + 1;
+  r->verified = 1;
+  r->quasistatic = 1;
+  r->worst_margin_rulings = r->worst_margin_kappa = r->worst_margin_self = r->worst_margin_tiles = HUGE_VAL;
+  double x[64], lb[64], ub[64];
+  for (int k = 0; k < D; k++) {
+    double lo = fmin(x0[k], x1[k]), hi = fmax(x0[k], x1[k]), pad = fmax(fmax(hi - lo, 0.5 * fmax(fabs(lo), fabs(hi))), 0.5);
+    lb[k] = lo - pad, ub[k] = hi + pad;
+  }
+  int aok;
+  nlopt_algorithm alg = algorithm(o->algorithm, &aok);
+  if (!aok || !(alg == NLOPT_LD_SLSQP || alg == NLOPT_LN_COBYLA || alg == NLOPT_AUGLAG_EQ || alg == NLOPT_AUGLAG)) {
+    alg = NLOPT_LD_SLSQP; /* equality constraints: SLSQP, COBYLA or AUGLAG */
+  }
+  double t0 = now_s();
+  long evals = 0;
+  for (int k = 0; k <= steps; k++) {
+    double lam = (double)k / steps;
+    cf_path_sample *sm = &r->samples[k];
+    sm->u = lam;
+    c.target = c0 + (c1 - c0) * lam;
+    sm->t = c.target; /* the progress coordinate */
+    if (k == 0 || k == steps) {
+      memcpy(x, k == 0 ? x0 : x1, (size_t)D * sizeof *x);
+    } else {
+      /* warm start from the previous step; the first step (and a step after a failure) starts
+       * where the straight line from start to end reaches the target (bisection on the line) */
+      if (k == 1 || !r->verified) {
+        double lo = 0, hi = 1;
+        for (int it = 0; it < 60; it++) {
+          double mid = 0.5 * (lo + hi), xm[64];
+          for (int j = 0; j < D; j++) xm[j] = x0[j] + (x1[j] - x0[j]) * mid;
+          int okm;
+          double pm = progress_of(&c.st, o, xm, &okm);
+          if ((pm - c.target) * (c1 - c0) < 0) lo = mid;
+          else hi = mid;
+        }
+        for (int j = 0; j < D; j++) x[j] = x0[j] + (x1[j] - x0[j]) * 0.5 * (lo + hi);
+      }
+      nlopt_opt opt = nlopt_create(alg, (unsigned)D);
+      nlopt_opt local = NULL;
+      nlopt_set_lower_bounds(opt, lb);
+      nlopt_set_upper_bounds(opt, ub);
+      nlopt_set_min_objective(opt, qs_obj, &c);
+      nlopt_add_equality_constraint(opt, qs_eq, &c, 1e-10);
+      double tol3[3] = {1e-10, 1e-10, 1e-10};
+      nlopt_add_inequality_mconstraint(opt, 3, qs_ineq, &c, tol3);
+      if (alg == NLOPT_AUGLAG || alg == NLOPT_AUGLAG_EQ) {
+        local = nlopt_create(NLOPT_LD_MMA, (unsigned)D);
+        nlopt_set_xtol_rel(local, o->xtol_rel);
+        nlopt_set_local_optimizer(opt, local);
+      }
+      nlopt_set_xtol_rel(opt, o->xtol_rel);
+      nlopt_set_ftol_rel(opt, o->ftol_rel);
+      nlopt_set_maxeval(opt, o->maxeval);
+      double fv;
+      nlopt_result res = nlopt_optimize(opt, x, &fv);
+      evals += nlopt_get_numevals(opt);
+      if (res < 0 && res != NLOPT_ROUNDOFF_LIMITED) r->verified = 0;
+      nlopt_destroy(opt);
+      if (local) nlopt_destroy(local);
+    }
+    memcpy(sm->q, x, (size_t)D * sizeof *x);
+    cf_energy e;
+    cf_status es = state_energy(&c.st, x, &e);
+    int flat = k == 0 && r->start_flat;
+    sm->status = flat ? CF_OK : es;
+    sm->image = 1;
+    if (es == CF_OK) sm->E[0] = e.tile[0].energy, sm->E[1] = e.tile[1].energy, sm->E[2] = e.total;
+    sm->margin_rulings = fmin(e.tile[0].margin_rulings, e.tile[1].margin_rulings);
+    sm->margin_kappa = e.margin_kappa;
+    sm->margin_self = self_margin(&c.st);
+    sm->margin_tiles = es == CF_OK && !flat ? tile_margin(&c.st, TILE_NS, TILE_NV) : HUGE_VAL;
+    int okp;
+    double cp = progress_of(&c.st, o, x, &okp);
+    /* the independent check of every step: a fold, the margins, the progress reached */
+    if (!flat && (es != CF_OK || !(sm->margin_rulings >= o->margin_rulings - 1e-9) ||
+                  !(sm->margin_kappa > o->margin_kappa - 1e-12) || !(sm->margin_self >= o->self_gap) ||
+                  !(sm->margin_tiles > 0) || !(fabs(cp - c.target) <= 1e-6 * (1 + fabs(c1 - c0))))) {
+      if (r->verified) r->fail_u = lam, r->fail_status = es != CF_OK ? es : CF_ESTEP;
+      r->verified = 0;
+    }
+    if (!flat) {
+      r->worst_margin_rulings = fmin(r->worst_margin_rulings, sm->margin_rulings);
+      r->worst_margin_kappa = fmin(r->worst_margin_kappa, sm->margin_kappa);
+      r->worst_margin_self = fmin(r->worst_margin_self, sm->margin_self);
+      r->worst_margin_tiles = fmin(r->worst_margin_tiles, sm->margin_tiles);
+    }
+    r->peak = fmax(r->peak, sm->E[2]);
+  }
+  /* the force dE/dc by central differences along the steps (one-sided at the ends) */
+  for (int k = 0; k <= steps; k++) {
+    int a = k > 0 ? k - 1 : 0, b = k < steps ? k + 1 : steps;
+    double dc = r->samples[b].t - r->samples[a].t;
+    r->samples[k].force = dc != 0 ? (r->samples[b].E[2] - r->samples[a].E[2]) / dc : 0;
+  }
+  r->nlopt_evals = (int)evals;
+  r->energy_evals = c.st.evals;
+  r->seconds = now_s() - t0;
+  r->algorithm = alg == NLOPT_LD_SLSQP ? "LD_SLSQP" : o->algorithm;
+  r->progress_start = c0;
+  r->progress_end = c1;
+  state_close(&c.st);
   return CF_OK;
 }

@@ -35,6 +35,7 @@ const char *cf_status_name(cf_status status)
   case CF_EQUAD: return "quad";
   case CF_ENONFINITE: return "nonfinite";
   case CF_EIO: return "io";
+  case CF_ESTEP: return "step";
   }
   return "unknown";
 }

@@ -164,6 +164,37 @@ int main(void)
     cf_problem_clear(&h);
   }
 
+  /* quasi-static actuation by the fold angle c = pi - 2 asin(kappa0/kappa) to (2, 0): the
+   * least energy at each angle is tau = 0, kappa = 1/sin((pi - c)/2), the closed form */
+  {
+    cf_problem h;
+    cf_diag hd;
+    const char *qs[] = {"crease.folded.kappa=2", "crease.folded.tau=0"};
+    load(&h, qs, 2);
+    cf_path_opts_default(&o);
+    o.progress = CF_PROGRESS_FOLD_ANGLE;
+    o.progress_s = 0.7;
+    check_int(cf_path_quasistatic(&h, &o, 16, &r, &hd), CF_OK, "quasi-static actuation runs");
+    check_true(r.verified, "every actuation step reaches its angle under the constraints");
+    double worst = 0, fworst = 0;
+    for (long i = 1; i < r.nsamples; i++) {
+      double c = r.samples[i].t, k = 1 / sin((3.14159265358979323846 - c) / 2);
+      worst = fmax(worst, fabs(r.samples[i].E[2] - closed(k, 0)) / closed(k, 0));
+      if (i > 1 && i + 1 < r.nsamples) {
+        double c0 = r.samples[i - 1].t, c1 = r.samples[i + 1].t;
+        double k0 = 1 / sin((3.14159265358979323846 - c0) / 2), k1 = 1 / sin((3.14159265358979323846 - c1) / 2);
+        double f = (closed(k1, 0) - closed(k0, 0)) / (c1 - c0);
+        fworst = fmax(fworst, fabs(r.samples[i].force - f) / fabs(f));
+      }
+    }
+    printf("quasi-static: worst energy error %.3g, force error %.3g\n", worst, fworst);
+    /* the optimiser stops at xtol 1e-6 relative in the state */
+    check_abs(worst, 0, 1e-6, "each step's energy is the least at its angle (closed form, 1e-6)");
+    check_abs(fworst, 0, 1e-4, "the force dE/dc matches the closed form's differences (1e-4)");
+    cf_path_clear(&r);
+    cf_problem_clear(&h);
+  }
+
   /* an end state that is not a fold: reported, not optimised */
   const char *bad[] = {"crease.folded.kappa=1.2", "crease.folded.tau=1"};
   load(&p, bad, 2);

@@ -78,6 +78,11 @@ static const char *usage_path =
     "  --reference N     also solve on an N x N grid (two-parameter problems): minimax Dijkstra\n"
     "                    for the barrier, fast marching for the integral\n"
     "  --fixed           evaluate the file's motion from --t0 (default 0) to t\n"
+    "  --quasistatic N   quasi-static actuation in N steps of a progress coordinate: at each\n"
+    "                    step the energy is minimised with the coordinate fixed; writes the\n"
+    "                    energy and the force dE/dc against it\n"
+    "  --progress end-distance|fold-angle:S  the coordinate: the distance between the crease's\n"
+    "                    end points (default), or the fold angle pi - 2|gamma| at s = S\n"
     "  --frames N        shape frames of the motion (default 21; 0: none)\n"
     "  --t T, --set K=V  as for energy\n";
 static const char *usage_check =
@@ -91,7 +96,7 @@ typedef struct {
   int threads, resume, quiet;
   long chunk;
   cf_path_opts po;
-  int fixed, has_t0, frames, has_start_t;
+  int fixed, has_t0, frames, has_start_t, quasistatic;
   double t0, start_t;
   const char *sets[MAX_SETS];
   size_t nsets;
@@ -204,6 +209,17 @@ static int parse_args(int argc, char **argv, args *a, const char *usage)
         else return usage_error(usage, "--objective is barrier or integral, got \"%s\"", v);
       } else if (strcmp(o, "--algorithm") == 0) a->po.algorithm = v;
       else a->po.local_algorithm = v;
+    } else if (strcmp(o, "--quasistatic") == 0 && strcmp(a->cmd, "path") == 0) {
+      long v;
+      if (!more || !parse_long(argv[++i], &v) || v < 2 || v > 100000)
+        return usage_error(usage, "--quasistatic needs a number of steps in 2..100000, got \"%s\"", more ? argv[i] : "");
+      a->quasistatic = (int)v;
+    } else if (strcmp(o, "--progress") == 0 && strcmp(a->cmd, "path") == 0) {
+      const char *v = more ? argv[++i] : "";
+      if (strcmp(v, "end-distance") == 0) a->po.progress = CF_PROGRESS_END_DISTANCE;
+      else if (strncmp(v, "fold-angle:", 11) == 0 && parse_double(v + 11, &a->po.progress_s))
+        a->po.progress = CF_PROGRESS_FOLD_ANGLE;
+      else return usage_error(usage, "--progress is end-distance or fold-angle:S, got \"%s\"", v);
     } else if (strcmp(o, "--fixed") == 0 && strcmp(a->cmd, "path") == 0) {
       a->fixed = 1;
     } else if (strcmp(o, "--out") == 0 && (a->cmd[0] == 's' || strcmp(a->cmd, "path") == 0)) {
@@ -587,6 +603,13 @@ static int cmd_path(args *a, cf_problem *p)
     }
     int n = o->recheck > 1 ? 8 * o->recheck + 1 : 257;
     st = cf_path_fixed(p, t0, p->t, n, &r, &d);
+  } else if (a->quasistatic) {
+    if (o->progress == CF_PROGRESS_FOLD_ANGLE && !(o->progress_s >= p->crease.s1 && o->progress_s <= p->crease.s2)) {
+      fprintf(stderr, "curvefold: --progress fold-angle:%g is outside the crease [%g, %g]\n", o->progress_s,
+              p->crease.s1, p->crease.s2);
+      return EXIT_USAGE;
+    }
+    st = cf_path_quasistatic(p, o, a->quasistatic, &r, &d);
   } else {
     st = cf_path_optimize(p, o, &r, &d);
     if (st == CF_OK && o->reference_n > 0 && o->modes_kappa == 1 && o->modes_tau == 1) {
@@ -630,6 +653,11 @@ static int cmd_path(args *a, cf_problem *p)
   if (a->fixed)
     printf("fixed path: peak energy %.17g over %ld samples; verified %s -> %s/path.csv\n", r.peak, r.nsamples,
            r.verified ? "true" : "false", a->out);
+  else if (a->quasistatic)
+    printf("quasi-static actuation: %ld steps of the %s from %.6g to %.6g, peak energy %.17g, %d NLopt "
+           "evaluations, %.3g s; verified %s -> %s/path.csv, energy.png\n",
+           r.nsamples - 1, o->progress == CF_PROGRESS_FOLD_ANGLE ? "fold angle" : "end distance", r.progress_start,
+           r.progress_end, r.peak, r.nlopt_evals, r.seconds, r.verified ? "true" : "false", a->out);
   else {
     printf("%s path (%s, %s): objective %.17g, peak energy %.17g, integral %.17g\n",
            o->objective == CF_PATH_BARRIER ? "barrier" : "integral", r.algorithm, r.nlopt_message, r.objective_value,
