@@ -75,6 +75,8 @@ static const char *usage_path =
     "  --gap-self X      the folded crease keeps X from itself (default 1% of its length)\n"
     "  --gap-tiles X     the tiles keep X from each other away from the crease (an optimiser\n"
     "                    constraint; without it only the re-check, which refuses crossing tiles)\n"
+    "  --kappa-range A:B, --tau-range A:B  bounds on the states' first coefficients (the mean\n"
+    "                    kappa and tau; default: the end points' box widened)\n"
     "  --reference N     also solve on an N x N grid (two-parameter problems): minimax Dijkstra\n"
     "                    for the barrier, fast marching for the integral\n"
     "  --fixed           evaluate the file's motion from --t0 (default 0) to t\n"
@@ -209,6 +211,16 @@ static int parse_args(int argc, char **argv, args *a, const char *usage)
         else return usage_error(usage, "--objective is barrier or integral, got \"%s\"", v);
       } else if (strcmp(o, "--algorithm") == 0) a->po.algorithm = v;
       else a->po.local_algorithm = v;
+    } else if ((strcmp(o, "--kappa-range") == 0 || strcmp(o, "--tau-range") == 0) && strcmp(a->cmd, "path") == 0) {
+      const char *v = more ? argv[++i] : "";
+      char buf[128];
+      snprintf(buf, sizeof buf, "%s", v);
+      char *c = strchr(buf, ':');
+      double lo, hi;
+      if (!c || (*c = 0, !parse_double(buf, &lo)) || !parse_double(c + 1, &hi) || !(lo < hi))
+        return usage_error(usage, "%s needs A:B with A < B, got \"%s\"", o, v);
+      if (o[2] == 'k') a->po.kappa_lo = lo, a->po.kappa_hi = hi;
+      else a->po.tau_lo = lo, a->po.tau_hi = hi;
     } else if (strcmp(o, "--quasistatic") == 0 && strcmp(a->cmd, "path") == 0) {
       long v;
       if (!more || !parse_long(argv[++i], &v) || v < 2 || v > 100000)
