@@ -1147,28 +1147,6 @@ cf_status cf_path_state_problem(const cf_problem *p, const cf_path *r, double u,
 {
   cf_status st = cf_problem_clone(p, out);
   if (st != CF_OK) return st;
-  if (r->quasistatic) {
-    /* the steps' states, linearly between the nearest two */
-    double pos = u * (double)(r->nsamples - 1), q[64];
-    long a = (long)floor(pos), b = a + 1 < r->nsamples ? a + 1 : a;
-    if (a >= r->nsamples) a = b = r->nsamples - 1;
-    double f = pos - (double)a;
-    for (int k = 0; k < r->D; k++) q[k] = (1 - f) * r->samples[a].q[k] + f * r->samples[b].q[k];
-    cf_field *k1, *t1;
-    st = cf_field_legendre((size_t)r->modes_kappa, q, p->crease.s1, p->crease.s2, &k1);
-    if (st != CF_OK) return st;
-    st = cf_field_legendre((size_t)r->modes_tau, q + r->modes_kappa, p->crease.s1, p->crease.s2, &t1);
-    if (st != CF_OK) {
-      cf_field_free(k1);
-      return st;
-    }
-    cf_field_free(out->crease.kappa);
-    cf_field_free(out->crease.tau);
-    out->crease.kappa = k1;
-    out->crease.tau = t1;
-    *t = 0;
-    return CF_OK;
-  }
   if (r->fixed) {
     /* the problem's own motion: t runs over [t0, t1] with u */
     double t0 = r->samples[0].t, t1 = r->samples[r->nsamples - 1].t;
@@ -1176,7 +1154,16 @@ cf_status cf_path_state_problem(const cf_problem *p, const cf_path *r, double u,
     return CF_OK;
   }
   double q[64];
-  spline_eval(r->pts, r->npts, r->D, u * (r->npts - 1), q, NULL);
+  if (r->quasistatic) {
+    /* the steps' states, linearly between the nearest two */
+    double pos = u * (double)(r->nsamples - 1);
+    long a = (long)floor(pos), b = a + 1 < r->nsamples ? a + 1 : a;
+    if (a >= r->nsamples) a = b = r->nsamples - 1;
+    double f = pos - (double)a;
+    for (int k = 0; k < r->D; k++) q[k] = (1 - f) * r->samples[a].q[k] + f * r->samples[b].q[k];
+  } else {
+    spline_eval(r->pts, r->npts, r->D, u * (r->npts - 1), q, NULL);
+  }
   cf_field *k, *ta;
   st = cf_field_legendre((size_t)r->modes_kappa, q, p->crease.s1, p->crease.s2, &k);
   if (st != CF_OK) return st;
