@@ -10,7 +10,7 @@ BUILD    ?= build
 JOBS     ?= 2
 OUT      ?= out
 
-.PHONY: all setup build demo check bench check-sanitize check-valgrind fuzz clean
+.PHONY: all setup build demo check bench accuracy check-sanitize check-valgrind fuzz clean
 
 all: build
 
@@ -66,6 +66,10 @@ bench: build
 	$(BUILD)/bench/bench_scan problems
 	$(BUILD)/bench/bench_path
 	bench/bench_scan_mpi.sh $(BUILD)/curvefold problems
+
+# accuracy against speed for every method: out/accuracy/*.csv and *.png (docs/ACCURACY.md)
+accuracy: build
+	$(BUILD)/bench/bench_accuracy $(OUT)/accuracy
 
 # ASan + UBSan build of everything, all tests
 check-sanitize: setup

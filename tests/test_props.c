@@ -244,5 +244,34 @@ int main(void)
     const char *sets[2] = {"crease.folded.kappa=1 + t", "crease.folded.tau=0"};
     check_int(scene_energy(annulus, sets, 2, 0.0, &e0), CF_EFLAT, "t = 0 is the flat state, reported as such");
   }
+  /* stability: very large kappa and tau, and rulings about to cross (1 + q -> 0+, where the
+   * energy grows like -log(1 + q)): the closed form of THEORY.md 4 still holds */
+  {
+    const double ks[] = {50, 400}, taus[] = {20, 150};
+    for (int i = 0; i < 2; i++) {
+      snprintf(buf[0], sizeof buf[0], "crease.folded.kappa=%.17g", ks[i]);
+      snprintf(buf[1], sizeof buf[1], "crease.folded.tau=%.17g", taus[i]);
+      const char *sets[2] = {buf[0], buf[1]};
+      cf_status st = scene_energy(annulus, sets, 2, 0, &e0);
+      double k = ks[i], tau = taus[i], K = k * k + tau * tau - 1, c = 1.5707963267948966 / 24;
+      double want = c * K / 2 * log((2.25 * K - tau * tau) / (0.25 * K - tau * tau));
+      check_int(st, CF_OK, "a very large kappa and tau fold");
+      check_rel(e0.total, want, 1e-11, "very large kappa and tau: the closed form to 1e-11");
+    }
+    /* (1 + q)^2 = (0.25 K - tau^2)/(kappa^2 - 1) = eps: tau^2 = (0.25 - eps)(kappa^2 - 1)/0.75 */
+    for (double eps = 1e-2; eps >= 1e-10; eps *= 1e-2) {
+      double k = 2, tau2 = (0.25 - eps) * (k * k - 1) / 0.75, tau = sqrt(tau2);
+      snprintf(buf[0], sizeof buf[0], "crease.folded.tau=%.17g", tau);
+      const char *sets[2] = {"crease.folded.kappa=2", buf[0]};
+      cf_status st = scene_energy(annulus, sets, 2, 0, &e0);
+      double K = k * k + tau * tau - 1, c = 1.5707963267948966 / 24;
+      double want = c * K / 2 * (log((k * k - 1) / (0.25 * K - tau * tau)) + log((2.25 * K - tau * tau) / (k * k - 1)));
+      check_int(st, CF_OK, "a state whose rulings nearly cross still folds");
+      /* the closed form itself loses digits as 0.25 K - tau^2 cancels: 1e-16/(1 + q) */
+      check_rel(e0.total, want, 1e-14 / eps + 1e-12, "rulings about to cross: the closed form");
+      check_rel(e0.tile[0].margin_rulings, sqrt(eps), 1e-14 / eps + 1e-9,
+                "the margin 1 + q reports how close the rulings are to crossing");
+    }
+  }
   return check_summary();
 }
