@@ -38,6 +38,7 @@ struct cf_plan {
   int evals[2];
   double margin_rulings[2], margin_kappa; /* minima over the evaluated s */
   double refkey[8];   /* what the reference crease was built from (cf_plan_update) */
+  double last_vt[2];  /* the ruling lengths of the last evaluation */
 };
 
 /* The inputs of the reference crease; a constant kappa0 counts by value, an expression by
@@ -159,6 +160,7 @@ static cf_status eval_at(cf_plan *pl, unsigned mask, double s, double f[2], size
       return st;
     }
     if (piece) piece[side] = g.piece;
+    pl->last_vt[side] = g.vt;
     pl->evals[side]++;
   }
   return CF_OK;
@@ -477,6 +479,52 @@ static cf_status gauss_adaptive(cf_plan *pl, unsigned mask, double a, double b, 
   return CF_OK;
 }
 
+/* Tanh-sinh (double exponential) on [a, b] for the sides in mask: s = a + (b - a)/2 (1 + x),
+ * x = tanh(pi/2 sinh t), step h halved until two levels agree to rtol; the nodes crowd to the
+ * ends doubly exponentially, so a square-root end (vtilde -> 0 at a tile corner) keeps
+ * near-exponential convergence.  Points are placed by their distance to the nearer end, so
+ * none falls on the end itself. */
+static cf_status tanh_sinh(cf_plan *pl, unsigned mask, double a, double b, double res[2], double err[2])
+{
+  const cf_quad_opts *o = &pl->p->quad;
+  double half = 0.5 * (b - a), prev[2] = {0, 0}, sum[2] = {0, 0}, f[2] = {0, 0};
+  const double PI2 = 1.5707963267948966;
+  /* level 0: h = 1 over t in [-T, T]; each level adds the odd multiples of h/2 */
+  double h = 1.0, T = 3.5;
+  cf_status st = eval_at(pl, mask, a + half, f, NULL);
+  if (st != CF_OK) return st;
+  for (int k = 0; k < 2; k++) sum[k] = PI2 * f[k];
+  for (int level = 0; level < 12; level++) {
+    int step = level == 0 ? 1 : 2;
+    double hh = level == 0 ? h : h / 2;
+    for (int j = level == 0 ? 1 : 1; j * hh <= T; j += step) {
+      double t = j * hh, u = PI2 * sinh(t), w = PI2 * cosh(t) / (cosh(u) * cosh(u));
+      double d = (b - a) / (1 + exp(2 * u)); /* distance to the nearer end */
+      if (!(d > 0) || w < 1e-300) break;
+      for (int end = 0; end < 2; end++) {
+        st = eval_at(pl, mask, end ? b - d : a + d, f, NULL);
+        if (st != CF_OK) return st;
+        for (int k = 0; k < 2; k++) sum[k] += w * f[k];
+      }
+    }
+    if (level > 0) h /= 2;
+    double cur[2] = {half * h * sum[0], half * h * sum[1]};
+    int done = level >= 2;
+    for (int k = 0; k < 2; k++)
+      if ((mask & (1u << k)) && !(fabs(cur[k] - prev[k]) <= fmax(o->rtol * fabs(cur[k]), o->atol))) done = 0;
+    if (done || level == 11) {
+      for (int k = 0; k < 2; k++) {
+        res[k] += cur[k];
+        err[k] += fabs(cur[k] - prev[k]);
+      }
+      if (!done) pl->st = CF_EQUAD;
+      return CF_OK;
+    }
+    prev[0] = cur[0], prev[1] = cur[1];
+  }
+  return CF_OK;
+}
+
 static double gsl_cb(double s, void *data)
 {
   cf_plan *pl = data;
@@ -505,11 +553,22 @@ static cf_status integrate_open(cf_plan *pl, unsigned open, cf_energy *e)
   }
   /* the ends are outside every Gauss node: check that the fold exists there too (the kink
    * search samples them already) */
-  unsigned ends = open & ~((pl->multi[0] ? 1u : 0u) | (pl->multi[1] ? 2u : 0u));
-  if (ends) {
-    cf_status st = eval_at(pl, ends, c->s1, f, NULL);
-    if (st == CF_OK) st = eval_at(pl, ends, c->s2, f, NULL);
+  /* and a tile corner at an end (the boundary meets the crease: vtilde -> 0 like a square
+   * root) takes tanh-sinh on the end segment, which keeps its convergence there */
+  int corner_lo = 0, corner_hi = 0;
+  {
+    double vt0[2], vt1[2];
+    cf_status st = eval_at(pl, open, c->s1, f, NULL);
+    memcpy(vt0, pl->last_vt, sizeof vt0);
+    if (st == CF_OK) st = eval_at(pl, open, c->s2, f, NULL);
+    memcpy(vt1, pl->last_vt, sizeof vt1);
     if (st != CF_OK) return st;
+    double scale = c->s2 - c->s1;
+    for (int side = 0; side < 2; side++)
+      if (open & (1u << side)) {
+        corner_lo |= vt0[side] <= 1e-9 * scale;
+        corner_hi |= vt1[side] <= 1e-9 * scale;
+      }
   }
   size_t nb = 0;
   pl->brk[nb++] = c->s1;
@@ -528,6 +587,13 @@ static cf_status integrate_open(cf_plan *pl, unsigned open, cf_energy *e)
   int panels = 0;
   for (size_t i = 0; i + 1 < nb; i++) {
     double a = pl->brk[i], b = pl->brk[i + 1];
+    if ((i == 0 && corner_lo) || (i + 2 == nb && corner_hi)) {
+      cf_status st = tanh_sinh(pl, open, a, b, res, err);
+      if (st != CF_OK) return st;
+      panels++;
+      e->method = "tanh-sinh at a tile corner, gauss-legendre panels elsewhere";
+      continue;
+    }
     if (p->quad.method == CF_QUAD_GAUSS) {
       cf_status st = gauss_adaptive(pl, open, a, b, res, err, &panels);
       if (st != CF_OK) return st;
@@ -560,7 +626,8 @@ static cf_status integrate_open(cf_plan *pl, unsigned open, cf_energy *e)
       return CF_ENONFINITE;
     }
   }
-  e->method = p->quad.method == CF_QUAD_GAUSS ? "gauss-legendre panels" : "gsl qag (Gauss-Kronrod 21)";
+  if (!corner_lo && !corner_hi)
+    e->method = p->quad.method == CF_QUAD_GAUSS ? "gauss-legendre panels" : "gsl qag (Gauss-Kronrod 21)";
   return CF_OK;
 }
 

@@ -6,6 +6,8 @@
 #include "curvefold.h"
 #include "scene.h"
 
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_integration.h>
 #include <string.h>
 
 
@@ -26,6 +28,14 @@ static const char *annulus =
     "tiles:\n"
     "  left:  {boundary: {circle: {center: [0, 0], radius: 0.5}}}\n"
     "  right: {boundary: {circle: {center: [0, 0], radius: 1.5}}}\n";
+
+static cf_plan *corner_plan;
+static double corner_f(double s, void *data)
+{
+  (void)data;
+  double f, vt;
+  return cf_plan_integrand(corner_plan, CF_LEFT, s, 0, &f, &vt) == CF_OK ? f : 0.0;
+}
 
 static double f_line(double s) { return log(fmin(1.5, 1.6 / (cos(s) + sin(s)))); }
 
@@ -83,6 +93,29 @@ int main(void)
     check_rel(e.tile[1].energy, 3.0 / 24 * I, 1e-12,
               "circle + line boundary matches Simpson split at the analytic switch points");
     check_int((long)e.tile[1].nkinks, 2, "both switches between the circle and the line are found");
+  }
+  /* a tile corner: the inner boundary circle passes through the crease's end x0(pi/2) = (0, 1),
+   * so vtilde -> 0 like a square root there; tanh-sinh on the end segment against GSL's qags
+   * (which extrapolates endpoint singularities) at 2e-13 */
+  {
+    const char *sets[3] = {"crease.folded.tau=0.3", "tiles.left.boundary.circle.center=[0, 0.25]",
+                           "tiles.left.boundary.circle.radius=0.75"};
+    cf_problem p;
+    cf_diag d;
+    cf_problem_parse(annulus, strlen(annulus), "corner", sets, 3, &p, &d);
+    cf_plan_alloc(&p, &corner_plan);
+    cf_plan_energy(corner_plan, 0, &e);
+    check_int(e.status, CF_OK, "a tile with a corner on the crease folds");
+    check_true(strstr(e.method, "tanh-sinh") != NULL, "the corner is integrated by tanh-sinh");
+    gsl_set_error_handler_off();
+    gsl_integration_workspace *w = gsl_integration_workspace_alloc(1000);
+    gsl_function F = {corner_f, NULL};
+    double r, er;
+    gsl_integration_qags(&F, 0, 1.5707963267948966, 0, 2e-13, 1000, w, &r, &er);
+    gsl_integration_workspace_free(w);
+    check_rel(e.tile[0].energy, r / 24, 1e-12, "the corner tile's energy matches GSL qags to 1e-12");
+    cf_plan_free(corner_plan);
+    cf_problem_clear(&p);
   }
   return check_summary();
 }
