@@ -190,6 +190,11 @@ static void scene(FILE *f, const char *name, const char *text, double ref, int f
     t = timed(&p, secs / 4, &v);
     fprintf(f, "%s,gsl-qag,1e-%d,%.6g,%.6g\n", name, e, t, fabs(v - ref) / ref);
     cf_problem_clear(&p);
+    snprintf(tol, sizeof tol, "quadrature={method: cvodes, rtol: 1e-%d}", e);
+    load(text, sets, force_panels ? 3 : 1, &p);
+    t = timed(&p, secs / 8, &v);
+    fprintf(f, "%s,cvodes-quad,1e-%d,%.6g,%.6g\n", name, e, t, fabs(v - ref) / ref);
+    cf_problem_clear(&p);
   }
   /* the mesh baseline, refined until its error is below 1e-6, then the headline: the time the
    * mesh needs for 1e-6 (log-log interpolation between the bracketing meshes) over the default */
@@ -329,7 +334,7 @@ int main(int argc, char **argv)
     snprintf(csv, sizeof csv, "energy-%s.csv", names[i]);
     snprintf(png, sizeof png, "energy-%s.png", names[i]);
     snprintf(title, sizeof title, "energy of the %s scene: error against time per evaluation", names[i]);
-    chart(dir, csv, png, title, "auto gauss-fixed gauss-adaptive gsl-qag mesh");
+    chart(dir, csv, png, title, "auto gauss-fixed gauss-adaptive gsl-qag cvodes-quad mesh");
   }
   snprintf(path, sizeof path, "%s/frames.csv", dir);
   FILE *f = fopen(path, "w");

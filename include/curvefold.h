@@ -221,9 +221,10 @@ typedef struct {
   int h_given;            /* the file gave this tile a thickness (else material.thickness) */
 } cf_tile;
 
-typedef enum { CF_QUAD_GAUSS, CF_QUAD_ADAPTIVE } cf_quad_method;
+typedef enum { CF_QUAD_GAUSS, CF_QUAD_ADAPTIVE, CF_QUAD_CVODES } cf_quad_method;
 typedef struct {
-  cf_quad_method method;  /* Gauss-Legendre panels (default) or GSL adaptive (qag, 21 pts) */
+  cf_quad_method method;  /* Gauss-Legendre panels (default), GSL adaptive (qag, 21 pts), or a
+                           * CVODES quadrature (for comparisons) */
   int nodes;              /* Gauss-Legendre nodes per panel (default 16) */
   double rtol;            /* target relative error (default 1e-13) */
   double atol;            /* target absolute error (default 1e-300) */

@@ -599,6 +599,23 @@ static cf_status integrate_open(cf_plan *pl, unsigned open, cf_energy *e)
       if (st != CF_OK) return st;
       continue;
     }
+    if (p->quad.method == CF_QUAD_CVODES) {
+      for (int side = 0; side < 2; side++) {
+        if (!(open & (1u << side))) continue;
+        double r = 0;
+        long nst = 0;
+        pl->side = (cf_side)side;
+        cf_status cs = cf_cvodes_integrate(gsl_cb, pl, a, b, p->quad.rtol, p->quad.atol > 1e-250 ? p->quad.atol : 1e-30, &r, &nst);
+        if (pl->st != CF_OK && pl->st != CF_EQUAD) return pl->st;
+        if (cs != CF_OK) return cs;
+        e->tile[side].panels += (int)nst;
+        res[side] += r;
+        /* CVODES controls the local error; 100 rtol |I| bounds the global error on the scenes of
+         * docs/ACCURACY.md */
+        err[side] += 100 * p->quad.rtol * fabs(r);
+      }
+      continue;
+    }
     for (int side = 0; side < 2; side++) {
       if (!(open & (1u << side))) continue;
       double r = 0, ee = 0;
@@ -627,7 +644,9 @@ static cf_status integrate_open(cf_plan *pl, unsigned open, cf_energy *e)
     }
   }
   if (!corner_lo && !corner_hi)
-    e->method = p->quad.method == CF_QUAD_GAUSS ? "gauss-legendre panels" : "gsl qag (Gauss-Kronrod 21)";
+    e->method = p->quad.method == CF_QUAD_GAUSS      ? "gauss-legendre panels"
+                : p->quad.method == CF_QUAD_ADAPTIVE ? "gsl qag (Gauss-Kronrod 21)"
+                                                     : "cvodes quadrature";
   return CF_OK;
 }
 

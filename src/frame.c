@@ -341,3 +341,72 @@ void cf_frame_free(cf_frame *f)
   if (f->ctx) SUNContext_Free(&f->ctx);
   free(f);
 }
+
+/* ---------------------------------------------------------------- CVODES quadrature */
+/* int_a^b f(s) ds as a CVODES quadrature (Adams on a dummy state, the integral as a quadrature
+ * variable with error control): a method of the accuracy charts, not the default. */
+typedef struct {
+  double (*f)(double, void *);
+  void *data;
+} quad_ctx;
+
+static int dummy_rhs(sunrealtype s, N_Vector y, N_Vector dy, void *user)
+{
+  (void)s, (void)y, (void)user;
+  N_VConst(0.0, dy);
+  return 0;
+}
+
+static int quad_rhs(sunrealtype s, N_Vector y, N_Vector q, void *user)
+{
+  (void)y;
+  quad_ctx *c = user;
+  double v = c->f(s, c->data);
+  N_VGetArrayPointer(q)[0] = v;
+  return isfinite(v) ? 0 : -1;
+}
+
+cf_status cf_cvodes_integrate(double (*f)(double, void *), void *data, double a, double b, double rtol, double atol,
+                              double *result, long *steps)
+{
+  SUNContext ctx = NULL;
+  void *cv = NULL;
+  N_Vector y = NULL, q = NULL;
+  SUNNonlinearSolver nls = NULL;
+  cf_status st = CF_ENOMEM;
+  quad_ctx c = {f, data};
+  if (SUNContext_Create(NULL, &ctx) != 0) return CF_ENOMEM;
+  y = N_VNew_Serial(1, ctx);
+  q = N_VNew_Serial(1, ctx);
+  cv = CVodeCreate(CV_ADAMS, ctx);
+  if (!y || !q || !cv) goto out;
+  N_VConst(0.0, y);
+  N_VConst(0.0, q);
+  st = CF_ESOLVER;
+  if (CVodeInit(cv, dummy_rhs, a, y) != CV_SUCCESS) goto out;
+  nls = SUNNonlinSol_FixedPoint(y, 0, ctx);
+  if (!nls || CVodeSetNonlinearSolver(cv, nls) != CV_SUCCESS) goto out;
+  CVodeSetErrHandlerFn(cv, quiet, NULL);
+  CVodeSetUserData(cv, &c);
+  CVodeSStolerances(cv, rtol, atol);
+  if (CVodeQuadInit(cv, quad_rhs, q) != CV_SUCCESS) goto out;
+  CVodeQuadSStolerances(cv, rtol, atol);
+  CVodeSetQuadErrCon(cv, SUNTRUE);
+  CVodeSetMaxNumSteps(cv, 1000000);
+  CVodeSetStopTime(cv, b);
+  sunrealtype tret;
+  if (CVode(cv, b, y, &tret, CV_NORMAL) < 0) goto out;
+  if (CVodeGetQuad(cv, &tret, q) != CV_SUCCESS) goto out;
+  *result = N_VGetArrayPointer(q)[0];
+  long nst = 0;
+  CVodeGetNumSteps(cv, &nst);
+  if (steps) *steps = nst;
+  st = CF_OK;
+out:
+  if (cv) CVodeFree(&cv);
+  if (nls) SUNNonlinSolFree(nls);
+  if (y) N_VDestroy(y);
+  if (q) N_VDestroy(q);
+  if (ctx) SUNContext_Free(&ctx);
+  return st;
+}

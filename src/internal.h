@@ -25,6 +25,10 @@ cf_status cf_atomic_commit(FILE *f, char *tmpname, const char *path, int ok);
 /* fmt.c: exactly printf's "%.17g", faster; returns the length written (at most 25 + 1). */
 int cf_fmt17(double v, char *out);
 
+/* frame.c: int_a^b f as a CVODES quadrature. */
+cf_status cf_cvodes_integrate(double (*f)(double, void *), void *data, double a, double b, double rtol, double atol,
+                              double *result, long *steps);
+
 #define CF_PI 3.14159265358979323846
 
 static inline double cf_sq(double x) { return x * x; }

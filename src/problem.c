@@ -787,10 +787,11 @@ static cf_status build(ctx *c, node *root, cf_problem *p)
     if ((st = need_map(&wq, qn)) != CF_OK) return st;
     node *mn = get(qn, "method");
     if (mn) {
-      if (mn->kind != N_SCALAR || (strcmp(mn->text, "gauss") && strcmp(mn->text, "adaptive")))
-        return fail(c, mn, wq.path, CF_EINVAL, "quadrature method \"%s\"; expected gauss or adaptive",
+      if (mn->kind != N_SCALAR || (strcmp(mn->text, "gauss") && strcmp(mn->text, "adaptive") && strcmp(mn->text, "cvodes")))
+        return fail(c, mn, wq.path, CF_EINVAL, "quadrature method \"%s\"; expected gauss, adaptive or cvodes",
                     mn->kind == N_SCALAR ? mn->text : "(not a value)");
-      p->quad.method = strcmp(mn->text, "gauss") == 0 ? CF_QUAD_GAUSS : CF_QUAD_ADAPTIVE;
+      p->quad.method = strcmp(mn->text, "gauss") == 0 ? CF_QUAD_GAUSS
+                       : strcmp(mn->text, "adaptive") == 0 ? CF_QUAD_ADAPTIVE : CF_QUAD_CVODES;
     }
     double nodes = p->quad.nodes, mp = p->quad.max_panels, ks = p->quad.kink_samples;
     if ((st = opt_number(&wq, qn, "nodes", &nodes, 2, 64, 0)) != CF_OK) return st;

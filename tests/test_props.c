@@ -244,6 +244,21 @@ int main(void)
     const char *sets[2] = {"crease.folded.kappa=1 + t", "crease.folded.tau=0"};
     check_int(scene_energy(annulus, sets, 2, 0.0, &e0), CF_EFLAT, "t = 0 is the flat state, reported as such");
   }
+  /* the three quadratures agree on a smooth crease within their error estimates */
+  {
+    cf_energy g, q, cv;
+    scene_energy(wavy, NULL, 0, 0, &g);
+    const char *sq[] = {"quadrature={method: adaptive, rtol: 1e-12}"};
+    scene_energy(wavy, sq, 1, 0, &q);
+    const char *sc[] = {"quadrature={method: cvodes, rtol: 1e-10}"};
+    cf_status st = scene_energy(wavy, sc, 1, 0, &cv);
+    check_int(st, CF_OK, "the CVODES quadrature evaluates");
+    check_true(strcmp(cv.method, "cvodes quadrature") == 0, "the method is reported");
+    check_abs(q.total, g.total, q.abserr + g.abserr + 1e-15, "GSL qag agrees with Gauss-Legendre within their estimates");
+    check_abs(cv.total, g.total, cv.abserr, "the CVODES quadrature agrees with Gauss-Legendre within its estimate");
+    check_true(fabs(cv.total - g.total) > 0, "the CVODES quadrature is a different computation (its error is not zero)");
+  }
+
   /* stability: very large kappa and tau, and rulings about to cross (1 + q -> 0+, where the
    * energy grows like -log(1 + q)): the closed form of THEORY.md 4 still holds */
   {
