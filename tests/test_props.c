@@ -244,6 +244,35 @@ int main(void)
     const char *sets[2] = {"crease.folded.kappa=1 + t", "crease.folded.tau=0"};
     check_int(scene_energy(annulus, sets, 2, 0.0, &e0), CF_EFLAT, "t = 0 is the flat state, reported as such");
   }
+  /* an inflection of the folded crease with matching zeros (kappa, tau, kappa0 all vanish at
+   * s = 1/2; rho1 = tau/kappa and rho2 = gamma'/kappa stay bounded): the integrand is smooth
+   * through it (alpha = atan2(-cos g, -(rho1 + rho2)) is continuous), so the energy is additive
+   * over a split at the inflection; without matching zeros the fold does not exist near it */
+  {
+    static const char *infl =
+        "crease:\n"
+        "  s: [0, 1]\n"
+        "  reference: {kappa0: \"0.5*(s - 0.5)\", start: [0, 0], heading_deg: 0}\n"
+        "  folded: {kappa: \"s - 0.5\", tau: \"0.3*(s - 0.5)\"}\n"
+        "tiles:\n"
+        "  left:  {boundary: {constant: {length: 0.2}}}\n"
+        "  right: {boundary: {constant: {length: 0.2}}}\n";
+    cf_energy whole, lo, mid, hi;
+    check_int(scene_energy(infl, NULL, 0, 0, &whole), CF_OK, "a crease with a matching-zeros inflection folds");
+    /* constant ruling lengths: the energy does not depend on where the reference crease lies,
+     * so the pieces can start anywhere */
+    const char *a[] = {"crease.s=[0, 0.45]"}, *b[] = {"crease.s=[0.45, 0.55]"}, *c[] = {"crease.s=[0.55, 1]"};
+    scene_energy(infl, a, 1, 0, &lo);
+    scene_energy(infl, b, 1, 0, &mid);
+    scene_energy(infl, c, 1, 0, &hi);
+    check_rel(lo.total + mid.total + hi.total, whole.total, 1e-12, "the energy is additive across the inflection");
+    check_true(mid.status == CF_OK && mid.total > 0, "the piece containing the inflection has a finite energy");
+    const char *nomatch[] = {"crease.reference.kappa0=0.5*(s - 0.5) + 0.01"};
+    check_true(cf_status_is_domain(scene_energy(infl, nomatch, 1, 0, &lo)),
+               "an inflection without matching zeros is not a fold (a domain status, no energy)");
+    check_true(lo.total == 0, "and no energy is reported for it");
+  }
+
   /* the three quadratures agree on a smooth crease within their error estimates */
   {
     cf_energy g, q, cv;
