@@ -121,24 +121,36 @@ void cf_field_set_coefs(cf_field *f, const double *c)
   for (size_t k = 0; k < f->n; k++) f->v[k] = c[k];
 }
 
-/* P_k, P_k', P_k'' at x by the three-term recurrence */
+/* sum c_k P_k and its derivatives by the three-term recurrence; order 0 skips the derivative
+ * recurrences (the Magnus stepper and the projections need values only) */
 static void legendre(const cf_field *f, double s, int order, double d[3])
 {
   double h = 2.0 / (f->ls2 - f->ls1), x = (2 * s - f->ls1 - f->ls2) / (f->ls2 - f->ls1);
-  double p0 = 1, p1 = x, dp0 = 0, dp1 = 1, ddp0 = 0, ddp1 = 0;
-  double v = f->v[0], dv = 0, ddv = 0;
-  if (f->n > 1) v += f->v[1] * x, dv += f->v[1];
-  for (size_t k = 1; k + 1 < f->n; k++) {
-    double p2 = ((2.0 * (double)k + 1) * x * p1 - (double)k * p0) / ((double)k + 1);
-    double dp2 = dp0 + (2.0 * (double)k + 1) * p1;
-    double ddp2 = ddp0 + (2.0 * (double)k + 1) * dp1;
-    v += f->v[k + 1] * p2;
-    dv += f->v[k + 1] * dp2;
-    ddv += f->v[k + 1] * ddp2;
+  const double *c = f->v;
+  size_t n = f->n;
+  double p0 = 1, p1 = x, v = c[0] + (n > 1 ? c[1] * x : 0);
+  if (order == 0) {
+    for (size_t k = 1; k + 1 < n; k++) {
+      double p2 = ((2.0 * (double)k + 1) * x * p1 - (double)k * p0) / ((double)k + 1);
+      v += c[k + 1] * p2;
+      p0 = p1, p1 = p2;
+    }
+    d[0] = v;
+    return;
+  }
+  double dp0 = 0, dp1 = 1, ddp0 = 0, ddp1 = 0, dv = n > 1 ? c[1] : 0, ddv = 0;
+  for (size_t k = 1; k + 1 < n; k++) {
+    double tk = 2.0 * (double)k + 1;
+    double p2 = (tk * x * p1 - (double)k * p0) / ((double)k + 1);
+    double dp2 = dp0 + tk * p1;
+    double ddp2 = ddp0 + tk * dp1;
+    v += c[k + 1] * p2;
+    dv += c[k + 1] * dp2;
+    ddv += c[k + 1] * ddp2;
     p0 = p1, p1 = p2, dp0 = dp1, dp1 = dp2, ddp0 = ddp1, ddp1 = ddp2;
   }
   d[0] = v;
-  if (order >= 1) d[1] = dv * h;
+  d[1] = dv * h;
   if (order >= 2) d[2] = ddv * h * h;
 }
 

@@ -51,7 +51,8 @@ static double now_s(void)
 }
 
 /* ---------------------------------------------------------------- states */
-#define NSELF 96 /* crease samples for self-intersection (not a helix) */
+#define NSELF 48 /* crease samples for self-intersection (not a helix): overestimates the least
+                  * distance by at most len/(2 NSELF) */
 
 typedef struct {
   cf_problem q;     /* a copy whose kappa and tau are Legendre series */
@@ -156,13 +157,23 @@ static double self_margin(ctx_state *c)
     }
     return best;
   }
-  if (cf_frame_solve(c->frame, 0.0, NSELF, c->s, c->fp) != CF_OK) return -1.0;
-  double kmax = 0, d[3];
-  for (int i = 0; i < NSELF; i += 8) {
+  double kmax = 0, turn = 0, d[3], prev = 0;
+  for (int i = 0; i < NSELF; i++) {
     cf_field_eval(c->q.crease.kappa, c->s[i], 0, 0, d);
     kmax = fmax(kmax, fabs(d[0]));
+    if (i > 0) turn += 0.5 * (fabs(d[0]) + prev) * (c->s[i] - c->s[i - 1]);
+    prev = fabs(d[0]);
   }
   double ell = kmax > 0 ? 3.14159265358979323846 / kmax : HUGE_VAL, best = c->len;
+  /* a curve that turns by less than pi in all has chords of at least D cos(turn/2) for arcs of
+   * length D: when that bound is far above any gap (10 % of the length), it is the answer,
+   * without integrating the crease (the constraint is then inactive anyway) */
+  if (turn < 3.14159265358979323846 && ell < c->len) {
+    double bound = ell * cos(0.5 * turn);
+    if (bound > 0.1 * c->len) return fmin(bound, c->len);
+  }
+  if (ell >= c->len) return c->len;
+  if (cf_frame_solve(c->frame, 0.0, NSELF, c->s, c->fp) != CF_OK) return -1.0;
   for (int i = 0; i < NSELF; i++)
     for (int j = i + 1; j < NSELF; j++) {
       if (c->s[j] - c->s[i] <= ell) continue;
