@@ -5,7 +5,7 @@
 
 PACKAGES := cmake make pkg-config gcc libc6-dev libgsl-dev libsundials-dev libmatheval-dev \
             libyaml-dev libnlopt-dev gnuplot-nox valgrind clang libclang-rt-14-dev \
-            libopenmpi-dev openmpi-bin bc
+            libopenmpi-dev openmpi-bin libomp-dev bc python3
 BUILD    ?= build
 JOBS     ?= 2
 OUT      ?= out
