@@ -721,7 +721,7 @@ static cf_status run_opt(const cf_problem *p, const cf_path_opts *o, cf_path *r,
   }
   double fmin_v = 0, t0 = now_s();
   nlopt_result res = nlopt_optimize(opt, x, &fmin_v);
-  r->seconds = now_s() - t0;
+  r->seconds += now_s() - t0; /* over every refinement level */
   r->nlopt_result = (int)res;
   r->nlopt_message = result_name(res);
   r->nlopt_evals = nlopt_get_numevals(opt);
