@@ -237,7 +237,6 @@ int cf_triangles_intersect(const double *a0, const double *a1, const double *a2,
 int cf_mesh_tiles_intersect(const cf_mesh *m, double band_frac)
 {
   size_t jb = (size_t)ceil(band_frac * (double)m->nv);
-  size_t n = 0;
   int *ta = malloc(m->nt * sizeof *ta), *tb = malloc(m->nt * sizeof *tb), na = 0, nb = 0;
   double (*box)[6] = malloc(m->nt * sizeof *box);
   int hit = 0;
@@ -260,7 +259,6 @@ int cf_mesh_tiles_intersect(const cf_mesh *m, double band_frac)
       const double *p = box[ta[i]], *q = box[tb[j]];
       if (p[0] > q[3] || q[0] > p[3] || p[1] > q[4] || q[1] > p[4] || p[2] > q[5] || q[2] > p[5]) continue;
       const int *u = &m->tri[3 * ta[i]], *w = &m->tri[3 * tb[j]];
-      n++;
       hit = cf_triangles_intersect(&m->y[3 * u[0]], &m->y[3 * u[1]], &m->y[3 * u[2]], &m->y[3 * w[0]],
                                    &m->y[3 * w[1]], &m->y[3 * w[2]]);
     }
@@ -268,6 +266,5 @@ out:
   free(ta);
   free(tb);
   free(box);
-  (void)n;
   return hit;
 }

@@ -430,12 +430,11 @@ void cf_expr_eval(const cf_expr *e, double s, double t, int order, double d[3])
         fjet(F_LOG, a0, l);
         double l0 = v0[sp - 1], l1 = v1[sp - 1], l2 = v2[sp - 1];
         chain(l, &l0, &l1, &l2);
-        double m0 = b0 * l0, m1 = b1 * l0 + b0 * l1, m2 = b2 * l0 + 2 * b1 * l1 + b0 * l2;
+        double m1 = b1 * l0 + b0 * l1, m2 = b2 * l0 + 2 * b1 * l1 + b0 * l2; /* (b log a)', '' */
         double ex = pow(a0, b0);
         v0[sp - 1] = ex;
         v1[sp - 1] = ex * m1;
         v2[sp - 1] = ex * (m2 + m1 * m1);
-        (void)m0;
       }
       break;
     }

@@ -1060,8 +1060,6 @@ static cf_status graph_once(const cf_problem *p, const cf_path_opts *o, int n, c
      * it converges to the continuous optimum as the grid is refined, where a graph search
      * keeps the anisotropy of its stencil; the graph path above is kept as the picture */
     double wmet = sqrt(c.len), *T = cost;
-    char *state = (char *)prev; /* reused after the path is read below: read it first */
-    (void)state;
     int plen = 0;
     for (int v = s1; v >= 0; v = prev[v]) plen++;
     r->ref_path = malloc((size_t)plen * 2 * sizeof *r->ref_path);
