@@ -39,6 +39,7 @@ struct cf_plan {
   double margin_rulings[2], margin_kappa; /* minima over the evaluated s */
   double refkey[8];   /* what the reference crease was built from (cf_plan_update) */
   double last_vt[2];  /* the ruling lengths of the last evaluation */
+  double end_vt[2][2]; /* the ruling lengths at s1 and s2, per side */
 };
 
 /* The inputs of the reference crease; a constant kappa0 counts by value, an expression by
@@ -392,6 +393,7 @@ static cf_status find_kinks(cf_plan *pl, cf_side side)
     double s = i == K ? c->s2 : c->s1 + (c->s2 - c->s1) * i / K;
     cf_status st = eval_at(pl, mask, s, f, pc);
     if (st != CF_OK) return st;
+    if (i == 0 || i == K) pl->end_vt[i == K][side] = pl->last_vt[side]; /* for corner detection */
     if (i > 0 && pc[side] != prev && n < MAX_KINKS) {
       double a = sprev, b = s;
       for (int it = 0; it < 200 && b - a > 4e-16 * (fabs(a) + fabs(b)); it++) {
@@ -557,17 +559,22 @@ static cf_status integrate_open(cf_plan *pl, unsigned open, cf_energy *e)
    * root) takes tanh-sinh on the end segment, which keeps its convergence there */
   int corner_lo = 0, corner_hi = 0;
   {
-    double vt0[2], vt1[2];
-    cf_status st = eval_at(pl, open, c->s1, f, NULL);
-    memcpy(vt0, pl->last_vt, sizeof vt0);
-    if (st == CF_OK) st = eval_at(pl, open, c->s2, f, NULL);
-    memcpy(vt1, pl->last_vt, sizeof vt1);
-    if (st != CF_OK) return st;
+    /* the kink search has evaluated its sides at both ends already */
+    unsigned ends = open & ~((pl->multi[0] ? 1u : 0u) | (pl->multi[1] ? 2u : 0u));
+    if (ends) {
+      cf_status st = eval_at(pl, ends, c->s1, f, NULL);
+      for (int side = 0; side < 2; side++)
+        if (ends & (1u << side)) pl->end_vt[0][side] = pl->last_vt[side];
+      if (st == CF_OK) st = eval_at(pl, ends, c->s2, f, NULL);
+      for (int side = 0; side < 2; side++)
+        if (ends & (1u << side)) pl->end_vt[1][side] = pl->last_vt[side];
+      if (st != CF_OK) return st;
+    }
     double scale = c->s2 - c->s1;
     for (int side = 0; side < 2; side++)
       if (open & (1u << side)) {
-        corner_lo |= vt0[side] <= 1e-9 * scale;
-        corner_hi |= vt1[side] <= 1e-9 * scale;
+        corner_lo |= pl->end_vt[0][side] <= 1e-9 * scale;
+        corner_hi |= pl->end_vt[1][side] <= 1e-9 * scale;
       }
   }
   size_t nb = 0;

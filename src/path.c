@@ -1054,25 +1054,29 @@ static cf_status graph_once(const cf_problem *p, const cf_path_opts *o, int n, c
     st = CF_ENOPATH;
     goto out;
   }
+  /* the graph path (the picture and the optimiser's first guess) and the grid, for both
+   * objectives */
+  int plen = 0;
+  for (int v = s1; v >= 0; v = prev[v]) plen++;
+  r->ref_path = malloc((size_t)plen * 2 * sizeof *r->ref_path);
+  if (!r->ref_path) {
+    st = CF_ENOMEM;
+    goto out;
+  }
+  r->ref_n = plen;
+  int ii = plen - 1;
+  for (int v = s1; v >= 0; v = prev[v], ii--) {
+    r->ref_path[2 * ii] = a[0] + h[0] * (v % n);
+    r->ref_path[2 * ii + 1] = a[1] + h[1] * (v / n);
+  }
+  r->ref_grid = n;
+  r->ref_box[0] = a[0], r->ref_box[1] = a[0] + h[0] * (n - 1), r->ref_box[2] = a[1], r->ref_box[3] = a[1] + h[1] * (n - 1);
   r->reference = cost[s1];
   if (!barrier) {
     /* the value of the integral by fast marching (first-order upwind, |grad T| = E |.|_G):
      * it converges to the continuous optimum as the grid is refined, where a graph search
      * keeps the anisotropy of its stencil; the graph path above is kept as the picture */
     double wmet = sqrt(c.len), *T = cost;
-    int plen = 0;
-    for (int v = s1; v >= 0; v = prev[v]) plen++;
-    r->ref_path = malloc((size_t)plen * 2 * sizeof *r->ref_path);
-    if (!r->ref_path) {
-      st = CF_ENOMEM;
-      goto out;
-    }
-    r->ref_n = plen;
-    int ii = plen - 1;
-    for (int v = s1; v >= 0; v = prev[v], ii--) {
-      r->ref_path[2 * ii] = a[0] + h[0] * (v % n);
-      r->ref_path[2 * ii + 1] = a[1] + h[1] * (v / n);
-    }
     char *done = malloc((size_t)nn);
     if (!done) {
       st = CF_ENOMEM;
@@ -1120,26 +1124,9 @@ static cf_status graph_once(const cf_problem *p, const cf_path_opts *o, int n, c
     }
     free(done);
     r->reference = T[s1];
-    r->ref_grid = n;
-    r->ref_box[0] = a[0], r->ref_box[1] = a[0] + h[0] * (n - 1), r->ref_box[2] = a[1], r->ref_box[3] = a[1] + h[1] * (n - 1);
     st = isfinite(r->reference) ? CF_OK : CF_ENOPATH;
     goto out;
   }
-  int len = 0;
-  for (int v = s1; v >= 0; v = prev[v]) len++;
-  r->ref_path = malloc((size_t)len * 2 * sizeof *r->ref_path);
-  if (!r->ref_path) {
-    st = CF_ENOMEM;
-    goto out;
-  }
-  r->ref_n = len;
-  int i = len - 1;
-  for (int v = s1; v >= 0; v = prev[v], i--) {
-    r->ref_path[2 * i] = a[0] + h[0] * (v % n);
-    r->ref_path[2 * i + 1] = a[1] + h[1] * (v / n);
-  }
-  r->ref_grid = n;
-  r->ref_box[0] = a[0], r->ref_box[1] = a[0] + h[0] * (n - 1), r->ref_box[2] = a[1], r->ref_box[3] = a[1] + h[1] * (n - 1);
   st = CF_OK;
 out:
   free(E);
