@@ -97,8 +97,9 @@ static node *convert(ctx *c, yaml_document_t *doc, yaml_node_t *y, int depth, cf
     n->text = dup((const char *)y->data.scalar.value, y->data.scalar.length);
     if (!n->text) goto nomem;
     if (strlen(n->text) != y->data.scalar.length) {
-      node_free(n);
+      /* the message needs the node's position: report, then free */
       *st = fail(c, n, NULL, CF_EINVAL, "NUL byte in a value; expected text");
+      node_free(n);
       return NULL;
     }
     return n;

@@ -91,6 +91,8 @@ mk bad_nan.yaml '2' '.nan'
 expect 2 'bad_nan.yaml:7:[0-9]+: .*not finite' "NaN in the input is rejected" -- energy "$T/bad_nan.yaml"
 mk bad_nonfinite.yaml 'sqrt(-1 - s)' 0.5
 expect 2 'not finite .*s=' "an expression that evaluates to NaN is reported with s" -- energy "$T/bad_nonfinite.yaml"
+printf '%s\n' 'crease: {s: "a\0b"}' > "$T/nul.yaml" # the YAML escape \0: a NUL inside a value
+expect 2 'NUL byte in a value' "a NUL byte in a value is reported (a use-after-free found by the fuzzer)" -- energy "$T/nul.yaml"
 w bad_yaml.yaml 'crease: [1, 2
 tiles: {'
 expect 2 'bad_yaml.yaml:[0-9]+:[0-9]+: malformed YAML' "malformed YAML gives a position" -- energy "$T/bad_yaml.yaml"
