@@ -61,7 +61,7 @@ int cf_status_is_domain(cf_status status);
  * (cubic spline, natural ends).  A field is used by one thread at a time (it caches):
  * cf_field_clone gives another thread its own. */
 typedef struct cf_field cf_field;
-typedef enum { CF_FIELD_CONST, CF_FIELD_EXPR, CF_FIELD_TABLE, CF_FIELD_LEGENDRE } cf_field_kind;
+typedef enum { CF_FIELD_CONST, CF_FIELD_EXPR, CF_FIELD_TABLE, CF_FIELD_LEGENDRE, CF_FIELD_BERNSTEIN } cf_field_kind;
 
 cf_field *cf_field_const(double value);
 /* `vars` lists the allowed variable names, e.g. "st" for s and t, "s" for s only, "u".
@@ -75,6 +75,13 @@ cf_status cf_field_table(size_t n, const double *s, const double *values, cf_fie
  * the states of folding paths.  cf_field_set_coefs changes the coefficients in place. */
 cf_status cf_field_legendre(size_t n, const double *c, double s1, double s2, cf_field **out);
 void cf_field_set_coefs(cf_field *f, const double *c);
+/* A Bernstein series sum c_k B_k^{n-1}(x), x = (s - s1)/(s2 - s1), 1 <= n <= 64 terms (thickness
+ * profiles: min c <= f <= max c on [s1, s2]).  cf_field_set_coefs works on it too. */
+cf_status cf_field_bernstein(size_t n, const double *c, double s1, double s2, cf_field **out);
+/* The n Bernstein basis values B_k^{n-1}(x), k = 0..n-1, at x in [0, 1]. */
+void cf_bernstein_basis(size_t n, double x, double *B);
+/* The coefficients and interval of a Legendre or Bernstein field (their number; 0 for others). */
+size_t cf_field_coefs(const cf_field *f, const double **c, double *s1, double *s2);
 /* The first n Legendre coefficients of f(., t) on [s1, s2] (64-point Gauss projection) and the
  * largest deviation of the series from f at the nodes. */
 cf_status cf_field_project_legendre(const cf_field *f, double t, size_t n, double s1, double s2,
@@ -218,6 +225,8 @@ typedef struct {
   cf_boundary boundary;
   double thickness;       /* used when h is NULL */
   cf_field *h;            /* thickness profile h(s), constant along each ruling, or NULL */
+  cf_field *hx;           /* or a thickness field h(x, y) over the flat sheet (an expression in x
+                           * and y: cf_field_eval(hx, x, y, ...)), or NULL; at most one of h, hx */
   int h_given;            /* the file gave this tile a thickness (else material.thickness) */
 } cf_tile;
 
@@ -500,6 +509,7 @@ typedef struct {
   double *n;        /* 3 np: folded unit normal (the image of +z) */
   double *lambda;   /* np: curvature Lambda of the tile at the vertex */
   double *density;  /* np: energy density (Em h^3/24) Lambda^2 per unit reference area */
+  double *h;        /* np: thickness (at a crease vertex: the left tile's) */
   int *tri;         /* 3 nt */
   int *tri_tile;    /* nt: 0 left, 1 right */
   int valley;       /* the crease is a valley fold (else mountain), seen from +z */

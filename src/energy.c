@@ -40,6 +40,12 @@ struct cf_plan {
   double refkey[8];   /* what the reference crease was built from (cf_plan_update) */
   double last_vt[2];  /* the ruling lengths of the last evaluation */
   double end_vt[2][2]; /* the ruling lengths at s1 and s2, per side */
+  /* recording (cf_plan_record): unit thickness, every panel's nodes kept */
+  int rec;
+  cf_qnodes *recout;
+  cf_qnode cur[2];     /* the node of the last evaluation, per side */
+  cf_qnode pan[2][64]; /* the nodes of the current panel's n-point rule */
+  double hx_err;       /* sheet thickness: the largest relative error estimate of a ruling mean */
 };
 
 /* The inputs of the reference crease; a constant kappa0 counts by value, an expression by
@@ -86,6 +92,7 @@ typedef struct {
   double d;     /* the tile lies along d e_sigma */
   double vt;    /* ruling length */
   size_t piece; /* boundary piece hit (and root bracket for curves) */
+  double x0[2]; /* the crease point */
 } side_geom;
 
 static cf_status geom(const cf_plan *pl, cf_side side, const cf_crease_point *cp, const double x0[2],
@@ -99,6 +106,8 @@ static cf_status geom(const cf_plan *pl, cf_side side, const cf_crease_point *cp
   g->e[0] = ca * ct + sa * sn;
   g->e[1] = ca * sn - sa * ct;
   double w[2] = {g->d * g->e[0], g->d * g->e[1]};
+  g->x0[0] = x0[0];
+  g->x0[1] = x0[1];
   cf_status st = cf_boundary_hit_id(&p->tile[side].boundary, x0, w, &g->vt, &g->piece);
   /* a ruling that meets the envelope of the rulings (a + d b v = 0 at v > 0) before any
    * boundary: the rulings cross inside the tile, which is the cause to report */
@@ -106,21 +115,110 @@ static cf_status geom(const cf_plan *pl, cf_side side, const cf_crease_point *cp
   return st;
 }
 
-/* h^3 |n'|^2 L (T§3) */
-static cf_status value(const cf_plan *pl, cf_side side, double s, const side_geom *g, double *f)
+/* ---------------------------------------------------------------- sheet thickness */
+/* Along a ruling |a + d b v| = A + B v > 0 (A = |a|, B = sign(a) d b), and u(v) = (1/L) int_0^v
+ * dv'/(A + B v') maps [0, vt] onto [0, 1]: v(u) = (A/B) expm1(B u L), written with expm1(x)/x so
+ * that b -> 0 (v = u vt) stays exact.  In u the ruling's weight 1/|a + d b v| is uniform, so
+ * int_0^vt h^3 dv/|a + d b v| = L int_0^1 h(x(v(u)))^3 du: a smooth integrand (T§3: a thickness
+ * that varies along the ruling breaks the log form, and this is its numerical integral). */
+double cf_ruling_v(double A, double B, double L, double u)
+{
+  double x = B * u * L;
+  double r = fabs(x) < 1e-8 ? 1 + 0.5 * x : expm1(x) / x;
+  return A * u * L * r;
+}
+
+static double hx3(const cf_field *hx, const double x0[2], const double dir[2], double v, int *bad)
+{
+  double d[3];
+  cf_field_eval(hx, x0[0] + v * dir[0], x0[1] + v * dir[1], 0, d);
+  if (!(d[0] > 0) || !isfinite(d[0])) *bad = 1;
+  return d[0] * d[0] * d[0];
+}
+
+cf_status cf_ruling_mean_h3(const cf_field *hx, const double x0[2], const double dir[2], double A, double B,
+                            double L, double rtol, double *H, double *relerr)
+{
+  /* Gauss-Legendre 16 against 12 points on [0, 1], bisected (up to 64 pieces) until they agree */
+  static const double x16[8] = {0.0950125098376374, 0.2816035507792589, 0.4580167776572274, 0.6178762444026438,
+                                0.7554044083550030, 0.8656312023878318, 0.9445750230732326, 0.9894009349916499};
+  static const double w16[8] = {0.1894506104550685, 0.1826034150449236, 0.1691565193950025, 0.1495959888165767,
+                                0.1246289712555339, 0.0951585116824928, 0.0622535239386479, 0.0271524594117541};
+  static const double x12[6] = {0.1252334085114689, 0.3678314989981802, 0.5873179542866175,
+                                0.7699026741943047, 0.9041172563704749, 0.9815606342467192};
+  static const double w12[6] = {0.2491470458134028, 0.2334925365383548, 0.2031674267230659,
+                                0.1600783285433462, 0.1069393259953184, 0.0471753363865118};
+  double stack[64][2], sum = 0, err = 0;
+  int top = 0, bad = 0, pieces = 0;
+  stack[top][0] = 0;
+  stack[top][1] = 1;
+  top++;
+  while (top > 0) {
+    top--;
+    double lo = stack[top][0], hi = stack[top][1], m = 0.5 * (lo + hi), hl = 0.5 * (hi - lo), qn = 0, qm = 0;
+    for (int i = 0; i < 8; i++)
+      for (int sg = -1; sg <= 1; sg += 2)
+        qn += w16[i] * hx3(hx, x0, dir, cf_ruling_v(A, B, L, m + sg * hl * x16[i]), &bad);
+    for (int i = 0; i < 6; i++)
+      for (int sg = -1; sg <= 1; sg += 2)
+        qm += w12[i] * hx3(hx, x0, dir, cf_ruling_v(A, B, L, m + sg * hl * x12[i]), &bad);
+    if (bad) return CF_EINVAL;
+    qn *= hl;
+    qm *= hl;
+    double e = fabs(qn - qm);
+    if (e <= rtol * fabs(qn) || top + 2 > 64 || pieces + top + 2 > 64) {
+      sum += qn;
+      err += e;
+      pieces++;
+    } else {
+      stack[top][0] = m;
+      stack[top][1] = hi;
+      top++;
+      stack[top][0] = lo;
+      stack[top][1] = m;
+      top++;
+    }
+  }
+  *H = sum;
+  *relerr = sum > 0 ? err / sum : 0;
+  return isfinite(sum) ? CF_OK : CF_ENONFINITE;
+}
+
+/* h^3 |n'|^2 L (T§3); with a sheet thickness, |n'|^2 L times the mean of h^3 along the ruling in u */
+static cf_status value(cf_plan *pl, cf_side side, double s, const side_geom *g, double *f)
 {
   double L;
   cf_status st = cf_ruling_length_integral(g->r.a, g->r.b, g->d, 0.0, g->vt, &L);
   if (st != CF_OK) return st;
   const cf_tile *tl = &pl->p->tile[side];
-  double h = tl->thickness;
-  if (tl->h) {
+  double A = fabs(g->r.a), B = (g->r.a < 0 ? -1 : 1) * g->d * g->r.b;
+  double dir[2] = {g->d * g->e[0], g->d * g->e[1]};
+  double h3 = tl->thickness * tl->thickness * tl->thickness;
+  if (pl->rec) {
+    cf_qnode *q = &pl->cur[side];
+    q->s = s;
+    q->x0[0] = g->x0[0];
+    q->x0[1] = g->x0[1];
+    q->dir[0] = dir[0];
+    q->dir[1] = dir[1];
+    q->A = A;
+    q->B = B;
+    q->L = L;
+    q->vt = g->vt;
+    q->nprime2 = g->r.nprime2;
+    h3 = 1.0;
+  } else if (tl->h) {
     double hd[3];
     cf_field_eval(tl->h, s, pl->t, 0, hd);
-    h = hd[0];
-    if (!(h > 0)) return h <= 0 ? CF_EINVAL : CF_ENONFINITE;
+    if (!(hd[0] > 0)) return hd[0] <= 0 ? CF_EINVAL : CF_ENONFINITE;
+    h3 = hd[0] * hd[0] * hd[0];
+  } else if (tl->hx) {
+    double rel;
+    st = cf_ruling_mean_h3(tl->hx, g->x0, dir, A, B, L, 0.1 * pl->p->quad.rtol, &h3, &rel);
+    if (st != CF_OK) return st;
+    if (rel > pl->hx_err) pl->hx_err = rel;
   }
-  double val = h * h * h * g->r.nprime2 * L;
+  double val = h3 * g->r.nprime2 * L;
   if (!isfinite(val)) return CF_ENONFINITE;
   *f = val;
   return CF_OK;
@@ -207,7 +305,7 @@ static int integrand_is_constant(const cf_problem *p, cf_side side)
   const cf_crease *c = &p->crease;
   const cf_tile *tl = &p->tile[side];
   if (!field_const(c->kappa) || !field_const(c->tau) || !field_const(c->kappa0) ||
-      !field_const(c->gamma) || !field_const(tl->h) || tl->boundary.n != 1)
+      !field_const(c->gamma) || !field_const(tl->h) || tl->hx || tl->boundary.n != 1)
     return 0;
   if (c->gamma) return 0; /* kappa0 = kappa sin(gamma): the reference circle moves with t */
   const cf_piece *pc = &tl->boundary.pieces[0];
@@ -416,13 +514,45 @@ static cf_status find_kinks(cf_plan *pl, cf_side side)
 }
 
 /* ---------------------------------------------------------------- quadrature */
+static cf_status rec_push(cf_qnodes *r, const cf_qnode *q)
+{
+  if (r->n == r->cap) {
+    size_t cap = r->cap ? 2 * r->cap : 256;
+    cf_qnode *v = realloc(r->v, cap * sizeof *v);
+    if (!v) return CF_ENOMEM;
+    r->v = v;
+    r->cap = cap;
+  }
+  r->v[r->n++] = *q;
+  return CF_OK;
+}
+
+/* keep the last evaluation's node of every side in mask with weight w */
+static cf_status rec_mask(cf_plan *pl, unsigned mask, double w)
+{
+  for (int k = 0; k < 2; k++) {
+    if (!(mask & (1u << k))) continue;
+    cf_qnode q = pl->cur[k];
+    q.w = w;
+    cf_status st = rec_push(&pl->recout[k], &q);
+    if (st != CF_OK) return st;
+  }
+  return CF_OK;
+}
+
 static cf_status gl(cf_plan *pl, unsigned mask, double a, double b, int n, const double *x,
                     const double *w, double q[2])
 {
   double hl = 0.5 * (b - a), m = 0.5 * (a + b), sum[2] = {0, 0}, f[2] = {0, 0};
+  int keep = pl->rec && n == pl->n;
   for (int i = 0; i < n; i++) {
     cf_status st = eval_at(pl, mask, m + hl * x[i], f, NULL);
     if (st != CF_OK) return st;
+    if (keep)
+      for (int k = 0; k < 2; k++) {
+        pl->pan[k][i] = pl->cur[k];
+        pl->pan[k][i].w = hl * w[i];
+      }
     sum[0] += w[i] * f[0];
     sum[1] += w[i] * f[1];
   }
@@ -465,6 +595,14 @@ static cf_status gauss_adaptive(cf_plan *pl, unsigned mask, double a, double b, 
       for (int k = 0; k < 2; k++) {
         res[k] += qn[k];
         err[k] += e[k];
+        if (pl->rec && (mask & (1u << k))) {
+          /* qn came from the n-point rule, whose nodes gl() kept; the m-point call that followed
+           * does not overwrite them (it has fewer nodes and keep = 0) */
+          for (int i = 0; i < pl->n; i++) {
+            cf_status rs = rec_push(&pl->recout[k], &pl->pan[k][i]);
+            if (rs != CF_OK) return rs;
+          }
+        }
       }
       (*panels)++;
     } else {
@@ -493,8 +631,12 @@ static cf_status tanh_sinh(cf_plan *pl, unsigned mask, double a, double b, doubl
   const double PI2 = 1.5707963267948966;
   /* level 0: h = 1 over t in [-T, T]; each level adds the odd multiples of h/2 */
   double h = 1.0, T = 3.5;
+  size_t first[2] = {0, 0};
+  if (pl->rec)
+    for (int k = 0; k < 2; k++) first[k] = pl->recout[k].n;
   cf_status st = eval_at(pl, mask, a + half, f, NULL);
   if (st != CF_OK) return st;
+  if (pl->rec && (st = rec_mask(pl, mask, PI2)) != CF_OK) return st;
   for (int k = 0; k < 2; k++) sum[k] = PI2 * f[k];
   for (int level = 0; level < 12; level++) {
     int step = level == 0 ? 1 : 2;
@@ -506,6 +648,7 @@ static cf_status tanh_sinh(cf_plan *pl, unsigned mask, double a, double b, doubl
       for (int end = 0; end < 2; end++) {
         st = eval_at(pl, mask, end ? b - d : a + d, f, NULL);
         if (st != CF_OK) return st;
+        if (pl->rec && (st = rec_mask(pl, mask, w)) != CF_OK) return st;
         for (int k = 0; k < 2; k++) sum[k] += w * f[k];
       }
     }
@@ -518,6 +661,8 @@ static cf_status tanh_sinh(cf_plan *pl, unsigned mask, double a, double b, doubl
       for (int k = 0; k < 2; k++) {
         res[k] += cur[k];
         err[k] += fabs(cur[k] - prev[k]);
+        if (pl->rec && (mask & (1u << k)))
+          for (size_t i = first[k]; i < pl->recout[k].n; i++) pl->recout[k].v[i].w *= half * h;
       }
       if (!done) pl->st = CF_EQUAD;
       return CF_OK;
@@ -601,7 +746,7 @@ static cf_status integrate_open(cf_plan *pl, unsigned open, cf_energy *e)
       e->method = "tanh-sinh at a tile corner, gauss-legendre panels elsewhere";
       continue;
     }
-    if (p->quad.method == CF_QUAD_GAUSS) {
+    if (p->quad.method == CF_QUAD_GAUSS || pl->rec) {
       cf_status st = gauss_adaptive(pl, open, a, b, res, err, &panels);
       if (st != CF_OK) return st;
       continue;
@@ -643,7 +788,7 @@ static cf_status integrate_open(cf_plan *pl, unsigned open, cf_energy *e)
     cf_tile_energy *te = &e->tile[side];
     te->energy = scale * res[side];
     te->abserr = scale * err[side];
-    if (p->quad.method == CF_QUAD_GAUSS) te->panels = panels;
+    if (p->quad.method == CF_QUAD_GAUSS || pl->rec) te->panels = panels;
     te->nkinks = pl->nkinks[side];
     if (!isfinite(te->energy) || !isfinite(te->abserr)) {
       pl->fail_side = (cf_side)side;
@@ -673,6 +818,7 @@ cf_status cf_plan_energy(cf_plan *pl, double t, cf_energy *e)
   pl->fail_s = c->s1;
   pl->evals[0] = pl->evals[1] = 0;
   pl->margin_rulings[0] = pl->margin_rulings[1] = pl->margin_kappa = INFINITY;
+  pl->hx_err = 0;
   cf_status st = CF_OK;
   if (pl->ref_depends_on_t && t != pl->ref_t) {
     st = cf_refcrease_update(pl->ref, c, t);
@@ -683,7 +829,7 @@ cf_status cf_plan_energy(cf_plan *pl, double t, cf_energy *e)
     cf_tile_energy *te = &e->tile[side];
     te->side = (cf_side)side;
     te->surface = cf_side_surface(p->branch, (cf_side)side);
-    if (!pl->closed[side]) {
+    if (!pl->closed[side] || pl->rec) {
       open |= 1u << side;
       continue;
     }
@@ -709,10 +855,37 @@ cf_status cf_plan_energy(cf_plan *pl, double t, cf_energy *e)
     for (int side = 0; side < 2; side++) e->tile[side].energy = e->tile[side].abserr = 0; /* never half-valid */
     return st;
   }
+  for (int side = 0; side < 2; side++) /* a sheet thickness: its ruling means' error estimate */
+    if (p->tile[side].hx && !pl->rec) e->tile[side].abserr += pl->hx_err * e->tile[side].energy;
   e->total = e->tile[0].energy + e->tile[1].energy;
   e->abserr = e->tile[0].abserr + e->tile[1].abserr;
   e->status = CF_OK;
   return CF_OK;
+}
+
+cf_status cf_plan_record(cf_plan *pl, double t, int nodes, cf_qnodes rec[2], cf_energy *e)
+{
+  if (nodes < 2 || nodes > 64) return CF_EINVAL;
+  int n0 = pl->n, m0 = pl->m;
+  double *xn = pl->xn, *wn = pl->wn, *xm = pl->xm, *wm = pl->wm;
+  pl->n = nodes;
+  pl->m = (3 * nodes) / 4 > 1 ? (3 * nodes) / 4 : 1;
+  cf_status st = gl_table(pl->n, &pl->xn, &pl->wn);
+  if (st == CF_OK) st = gl_table(pl->m, &pl->xm, &pl->wm);
+  if (st == CF_OK) {
+    for (int k = 0; k < 2; k++) rec[k].n = 0;
+    pl->rec = 1;
+    pl->recout = rec;
+    st = cf_plan_energy(pl, t, e);
+    pl->rec = 0;
+    pl->recout = NULL;
+  }
+  free(pl->xn);
+  free(pl->wn);
+  free(pl->xm);
+  free(pl->wm);
+  pl->n = n0, pl->m = m0, pl->xn = xn, pl->wn = wn, pl->xm = xm, pl->wm = wm;
+  return st;
 }
 
 cf_status cf_plan_tile_point(cf_plan *pl, cf_side side, double s, double t, double vfrac,

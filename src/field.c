@@ -115,9 +115,66 @@ cf_status cf_field_legendre(size_t n, const double *c, double s1, double s2, cf_
   return CF_OK;
 }
 
+/* A Bernstein polynomial sum c_k B_k^{n-1}(x), x = (s - s1)/(s2 - s1): the thickness profiles of
+ * `curvefold design`.  Chosen over Legendre for them because min c_k <= h <= max c_k on [s1, s2]
+ * (the convex hull property): bounds on the coefficients are bounds on the thickness. */
+cf_status cf_field_bernstein(size_t n, const double *c, double s1, double s2, cf_field **out)
+{
+  if (n > 64) {
+    *out = NULL;
+    return CF_EINVAL;
+  }
+  cf_status st = cf_field_legendre(n, c, s1, s2, out);
+  if (st == CF_OK) (*out)->kind = CF_FIELD_BERNSTEIN;
+  return st;
+}
+
+void cf_bernstein_basis(size_t n, double x, double *B)
+{
+  /* B_k^{n-1}(x) by the triangle of de Casteljau (stable for x in [0, 1]) */
+  B[0] = 1.0;
+  double y = 1.0 - x;
+  for (size_t j = 1; j < n; j++) {
+    double saved = 0.0;
+    for (size_t k = 0; k < j; k++) {
+      double tmp = B[k];
+      B[k] = saved + y * tmp;
+      saved = x * tmp;
+    }
+    B[j] = saved;
+  }
+}
+
+/* value and derivatives by de Casteljau on the coefficients and their differences */
+static void bernstein(const cf_field *f, double s, int order, double d[3])
+{
+  size_t n = f->n;
+  double len = f->ls2 - f->ls1, x = (s - f->ls1) / len, y = 1.0 - x;
+  double w[64];
+  d[0] = d[1] = d[2] = 0.0;
+  if (n > 64) return; /* cf_field_bernstein refuses more */
+  for (int k = 0; k <= order && (size_t)k < n; k++) {
+    /* the k-th forward differences, scaled: d^k/ds^k = (n-1)...(n-k) / len^k * sum Delta^k c B^{n-1-k} */
+    size_t m = n - (size_t)k;
+    for (size_t i = 0; i < m; i++) {
+      double v = 0;
+      /* Delta^k c_i = sum_j (-1)^{k-j} C(k, j) c_{i+j} */
+      if (k == 0) v = f->v[i];
+      else if (k == 1) v = f->v[i + 1] - f->v[i];
+      else v = f->v[i + 2] - 2 * f->v[i + 1] + f->v[i];
+      w[i] = v;
+    }
+    for (size_t j = 1; j < m; j++)
+      for (size_t i = 0; i + j < m; i++) w[i] = y * w[i] + x * w[i + 1];
+    double scale = 1.0;
+    for (int j = 0; j < k; j++) scale *= (double)(n - 1 - (size_t)j) / len;
+    d[k] = scale * w[0];
+  }
+}
+
 void cf_field_set_coefs(cf_field *f, const double *c)
 {
-  if (f->kind != CF_FIELD_LEGENDRE) return;
+  if (f->kind != CF_FIELD_LEGENDRE && f->kind != CF_FIELD_BERNSTEIN) return;
   for (size_t k = 0; k < f->n; k++) f->v[k] = c[k];
 }
 
@@ -207,6 +264,9 @@ cf_field *cf_field_clone(const cf_field *f)
   case CF_FIELD_LEGENDRE:
     if (cf_field_legendre(f->n, f->v, f->ls1, f->ls2, &c) != CF_OK) return NULL;
     return c;
+  case CF_FIELD_BERNSTEIN:
+    if (cf_field_bernstein(f->n, f->v, f->ls1, f->ls2, &c) != CF_OK) return NULL;
+    return c;
   case CF_FIELD_CONST:
     return cf_field_const(f->value);
   case CF_FIELD_EXPR: {
@@ -242,6 +302,15 @@ void cf_field_free(cf_field *f)
 
 cf_field_kind cf_field_get_kind(const cf_field *f) { return f->kind; }
 
+size_t cf_field_coefs(const cf_field *f, const double **c, double *s1, double *s2)
+{
+  if (f->kind != CF_FIELD_LEGENDRE && f->kind != CF_FIELD_BERNSTEIN) return 0;
+  *c = f->v;
+  *s1 = f->ls1;
+  *s2 = f->ls2;
+  return f->n;
+}
+
 int cf_field_set_const(cf_field *f, double value)
 {
   if (f->kind != CF_FIELD_CONST) return 0;
@@ -256,6 +325,11 @@ int cf_field_is_const_in_s(const cf_field *f)
   if (f->kind == CF_FIELD_LEGENDRE) {
     for (size_t k = 1; k < f->n; k++)
       if (f->v[k] != 0) return 0;
+    return 1;
+  }
+  if (f->kind == CF_FIELD_BERNSTEIN) {
+    for (size_t k = 1; k < f->n; k++)
+      if (f->v[k] != f->v[0]) return 0;
     return 1;
   }
   return 0;
@@ -297,6 +371,7 @@ void cf_field_eval(const cf_field *f, double s, double t, int order, double d[3]
     cf_expr_eval(f->expr, s, t, order, d);
     return;
   case CF_FIELD_LEGENDRE: legendre(f, s, order, d); return;
+  case CF_FIELD_BERNSTEIN: bernstein(f, s, order, d); return;
   case CF_FIELD_TABLE: {
     /* Outside the table the spline is extended by its end tangent (GSL would refuse). */
     double lo = f->s[0], hi = f->s[f->n - 1];

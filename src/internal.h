@@ -17,6 +17,28 @@ void cf_expr_eval(const cf_expr *e, double s, double t, int order, double d[3]);
 cf_status cf_boundary_hit_id(const cf_boundary *b, const double x[2], const double w[2], double *v,
                              size_t *id);
 
+/* energy.c: the quadrature nodes of an energy, for thickness design (design.c).  At node i of a
+ * tile, E = (Em/24) sum_i w_i nprime2_i L_i H_i with H_i = h(s_i)^3 for a profile, or the mean of
+ * h^3 along the ruling x0 + v dir, v = cf_ruling_v(A, B, L, u), u in [0, 1], for a sheet field. */
+typedef struct {
+  double s, w;
+  double x0[2], dir[2]; /* the crease point and the tile's ruling direction d e */
+  double A, B, L, vt;   /* |a + d b v| = A + B v; L = int_0^vt dv/(A + B v) */
+  double nprime2;
+} cf_qnode;
+typedef struct {
+  cf_qnode *v;
+  size_t n, cap;
+} cf_qnodes;
+/* The energy at t with unit thickness on both tiles (into e), by adaptive Gauss-Legendre panels
+ * with `nodes` points (2..64; the exact constant-integrand path is not taken), keeping the nodes
+ * of every accepted panel and tanh-sinh segment in rec[side] (reused: rec[k].n is reset). */
+cf_status cf_plan_record(cf_plan *plan, double t, int nodes, cf_qnodes rec[2], cf_energy *e);
+double cf_ruling_v(double A, double B, double L, double u);
+/* L * (this H) = int_0^vt h(x0 + v dir)^3 dv / (A + B v): adaptive Gauss-Legendre in u */
+cf_status cf_ruling_mean_h3(const cf_field *hx, const double x0[2], const double dir[2], double A, double B,
+                            double L, double rtol, double *H, double *relerr);
+
 /* output.c: a temporary file next to `path`, renamed over it by commit when ok (else removed). */
 #include <stdio.h>
 FILE *cf_atomic_open(const char *path, char **tmpname);

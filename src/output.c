@@ -19,6 +19,7 @@ void cf_mesh_clear(cf_mesh *m)
   free(m->n);
   free(m->lambda);
   free(m->density);
+  free(m->h);
   free(m->tri);
   free(m->tri_tile);
   memset(m, 0, sizeof *m);
@@ -45,13 +46,14 @@ cf_status cf_mesh_build(cf_plan *plan, const cf_problem *p, double t, size_t ns,
   m->n = calloc(3 * m->np, sizeof *m->n);
   m->lambda = calloc(m->np, sizeof *m->lambda);
   m->density = calloc(m->np, sizeof *m->density);
+  m->h = calloc(m->np, sizeof *m->h);
   m->tri = calloc(3 * m->nt, sizeof *m->tri);
   m->tri_tile = calloc(m->nt, sizeof *m->tri_tile);
   double *s = calloc(ns + 1, sizeof *s);
   cf_frame_point *fr = calloc(ns + 1, sizeof *fr);
   cf_frame *frame = NULL;
   cf_status st = CF_ENOMEM;
-  if (!m->x || !m->y || !m->n || !m->lambda || !m->density || !m->tri || !m->tri_tile || !s || !fr)
+  if (!m->x || !m->y || !m->n || !m->lambda || !m->density || !m->h || !m->tri || !m->tri_tile || !s || !fr)
     goto out;
   for (size_t i = 0; i <= ns; i++) s[i] = i == ns ? c->s2 : c->s1 + (c->s2 - c->s1) * (double)i / (double)ns;
   if ((st = cf_frame_alloc(c, &p->frame, &frame)) != CF_OK) goto out;
@@ -93,6 +95,12 @@ cf_status cf_mesh_build(cf_plan *plan, const cf_problem *p, double t, size_t ns,
         if (j == 0 && i == ns / 2)
           for (int q = 0; q < 3; q++) nL[q] = tp.n[q];
         m->lambda[k] = sqrt(tp.lambda2);
+        if (p->tile[side].hx) {
+          double hd[3];
+          cf_field_eval(p->tile[side].hx, tp.x[0], tp.x[1], 0, hd);
+          h = hd[0];
+        }
+        m->h[k] = h;
         m->density[k] = p->modulus * h * h * h / 24.0 * tp.lambda2;
       }
     }
@@ -242,6 +250,7 @@ cf_status cf_write_vtp(const cf_mesh *m, int folded, const char *path)
   if (folded) vtk_array(&o, "normal", 3, m->n, m->np);
   vtk_array(&o, "curvature", 1, m->lambda, m->np);
   vtk_array(&o, "energy_density", 1, m->density, m->np);
+  if (m->h) vtk_array(&o, "thickness", 1, m->h, m->np);
   bp(&o, "      </PointData>\n      <CellData Scalars=\"tile\">\n");
   bp(&o, "        <DataArray type=\"Int32\" Name=\"tile\" format=\"ascii\">\n");
   for (size_t i = 0; i < m->nt; i++) bp(&o, " %d", m->tri_tile[i]);

@@ -28,7 +28,8 @@ void cf_problem_clear(cf_problem *p)
   for (int i = 0; i < 2; i++) {
     cf_boundary_clear(&p->tile[i].boundary);
     cf_field_free(p->tile[i].h);
-    p->tile[i].h = NULL;
+    cf_field_free(p->tile[i].hx);
+    p->tile[i].h = p->tile[i].hx = NULL;
   }
 }
 
@@ -46,7 +47,7 @@ cf_status cf_problem_clone(const cf_problem *src, cf_problem *dst)
   cf_crease *c = &dst->crease;
   c->kappa = c->tau = c->kappa0 = c->gamma = NULL;
   for (int i = 0; i < 2; i++) {
-    dst->tile[i].h = NULL;
+    dst->tile[i].h = dst->tile[i].hx = NULL;
     dst->tile[i].boundary.pieces = NULL;
     dst->tile[i].boundary.n = 0;
   }
@@ -54,7 +55,7 @@ cf_status cf_problem_clone(const cf_problem *src, cf_problem *dst)
            clone_field(src->crease.kappa0, &c->kappa0) && clone_field(src->crease.gamma, &c->gamma);
   for (int i = 0; i < 2 && ok; i++) {
     const cf_boundary *sb = &src->tile[i].boundary;
-    ok = clone_field(src->tile[i].h, &dst->tile[i].h);
+    ok = clone_field(src->tile[i].h, &dst->tile[i].h) && clone_field(src->tile[i].hx, &dst->tile[i].hx);
     if (!ok || sb->n == 0) continue;
     cf_piece *pc = calloc(sb->n, sizeof *pc);
     if (!pc) {
@@ -280,7 +281,8 @@ cf_status cf_param_set(cf_problem *p, const cf_param *prm, double v)
     return CF_OK;
   case P_TILE_THICKNESS:
     cf_field_free(p->tile[prm->side].h);
-    p->tile[prm->side].h = NULL;
+    cf_field_free(p->tile[prm->side].hx);
+    p->tile[prm->side].h = p->tile[prm->side].hx = NULL;
     p->tile[prm->side].thickness = v;
     p->tile[prm->side].h_given = 1;
     return CF_OK;

@@ -450,7 +450,7 @@ static cf_status field(const where *w, node *n, const char *vars, cf_field **out
     cf_status st = cf_field_expr(n->text, vars, out, err, sizeof err);
     if (st == CF_EEXPR)
       return fail(w->c, n, w->path, CF_EEXPR, "bad expression at \"%s\": %s; expected a number or "
-                  "an expression in %s", w->path, err, strcmp(vars, "st") == 0 ? "s and t" : vars);
+                  "an expression in %s", w->path, err, strcmp(vars, "st") == 0 ? "s and t" : strcmp(vars, "xy") == 0 ? "x and y" : vars);
     return st;
   }
   if (n->kind == N_MAP) {
@@ -619,7 +619,7 @@ static cf_status piece(const where *w, node *n, cf_boundary *b, int item)
   return CF_OK;
 }
 
-static cf_status tile(const where *w, node *n, cf_tile *t, double default_h)
+static cf_status tile(const where *w, node *n, cf_tile *t, double default_h, double s1, double s2)
 {
   cf_status st = need_map(w, n);
   if (st != CF_OK) return st;
@@ -645,6 +645,39 @@ static cf_status tile(const where *w, node *n, cf_tile *t, double default_h)
   if (hn) {
     where wh;
     sub(w, "thickness", &wh);
+    node *bn2 = hn->kind == N_MAP ? get(hn, "bernstein") : NULL, *sh = hn->kind == N_MAP ? get(hn, "sheet") : NULL;
+    if (bn2 || sh) {
+      if ((st = no_unknown(&wh, hn, bn2 ? "bernstein" : "sheet")) != CF_OK) return st;
+    }
+    if (bn2) {
+      /* {bernstein: [c0, ..., c_{n-1}]}: a profile over the crease's interval (what `design` writes) */
+      where wb2;
+      sub(&wh, "bernstein", &wb2);
+      double *c = NULL;
+      size_t k = 0;
+      if ((st = list_numbers(&wb2, bn2, &k, &c)) != CF_OK) return st;
+      for (size_t i = 0; i < k && st == CF_OK; i++)
+        if (!(c[i] > 0)) st = fail(w->c, bn2, wb2.path, CF_EINVAL, "%s coefficient %zu = %g; expected > 0 "
+                                   "(the thickness lies between its least and largest coefficient)", wb2.path, i, c[i]);
+      if (st == CF_OK && (k < 1 || k > 64))
+        st = fail(w->c, bn2, wb2.path, CF_EINVAL, "%zu coefficients; expected 1 to 64", k);
+      if (st == CF_OK) st = cf_field_bernstein(k, c, s1, s2, &t->h);
+      free(c);
+      return st != CF_OK ? st : no_unknown(w, n, "boundary, thickness");
+    }
+    if (sh) {
+      /* {sheet: "expression in x and y"}: a thickness over the flat sheet */
+      where ws2;
+      sub(&wh, "sheet", &ws2);
+      if (sh->kind != N_SCALAR) return fail(w->c, sh, ws2.path, CF_EINVAL, "wrong type at \"%s\"; expected a "
+                                            "number or an expression in x and y", ws2.path);
+      if ((st = field(&ws2, sh, "xy", &t->hx)) != CF_OK) return st;
+      return no_unknown(w, n, "boundary, thickness");
+    }
+    if (hn->kind == N_MAP && !get(hn, "table"))
+      return fail(w->c, hn, wh.path, CF_EINVAL, "\"%s\" is a mapping without table, bernstein or sheet; expected "
+                  "a number, an expression in s, {table: ...}, {bernstein: [c0, c1, ...]} or {sheet: \"expression in "
+                  "x and y\"}", wh.path);
     cf_field *h;
     if ((st = field(&wh, hn, "s", &h)) != CF_OK) return st;
     if (cf_field_get_kind(h) == CF_FIELD_CONST) {
@@ -766,7 +799,7 @@ static cf_status build(ctx *c, node *root, cf_problem *p)
     if ((st = req(&wt, tl, names[i], &tn2)) != CF_OK) return st;
     where wi;
     sub(&wt, names[i], &wi);
-    if ((st = tile(&wi, tn2, &p->tile[i], h)) != CF_OK) return st;
+    if ((st = tile(&wi, tn2, &p->tile[i], h, p->crease.s1, p->crease.s2)) != CF_OK) return st;
   }
   if ((st = no_unknown(&wt, tl, "left, right")) != CF_OK) return st;
 
