@@ -39,6 +39,27 @@ double cf_ruling_v(double A, double B, double L, double u);
 cf_status cf_ruling_mean_h3(const cf_field *hx, const double x0[2], const double dir[2], double A, double B,
                             double L, double rtol, double *H, double *relerr);
 
+/* path.c: one NLopt minimisation (the callbacks have NLopt's signatures).  Success codes are
+ * reported, not trusted: the caller re-checks the result. */
+typedef struct {
+  const char *algorithm; /* NLopt name: LD_MMA, LD_CCSAQ, LD_SLSQP, LN_COBYLA, AUGLAG (local MMA) */
+  unsigned n, m_ineq, m_eq;
+  const double *lb, *ub;
+  double (*objective)(unsigned n, const double *x, double *grad, void *data);
+  void (*ineq)(unsigned m, double *res, unsigned n, const double *x, double *grad, void *data); /* res <= 0 */
+  void (*eq)(unsigned m, double *res, unsigned n, const double *x, double *grad, void *data);   /* res = 0 */
+  void *data;
+  double ctol, xtol_rel, ftol_rel;
+  int maxeval;
+} cf_nlopt_problem;
+typedef struct {
+  int result, evals;
+  const char *message;
+} cf_nlopt_report;
+/* CF_EINVAL: unknown algorithm, or equality constraints for one that cannot take them. */
+cf_status cf_nlopt_minimize(const cf_nlopt_problem *q, double *x, double *fmin, cf_nlopt_report *rep);
+cf_status cf_gnuplot(const char *script);
+
 /* output.c: a temporary file next to `path`, renamed over it by commit when ok (else removed). */
 #include <stdio.h>
 FILE *cf_atomic_open(const char *path, char **tmpname);

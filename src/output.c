@@ -500,7 +500,7 @@ static int cmp_dbl(const void *a, const void *b)
   return (x > y) - (x < y);
 }
 
-static cf_status run_gnuplot(const char *script)
+cf_status cf_gnuplot(const char *script)
 {
   FILE *g = popen("gnuplot 2>/dev/null", "w");
   if (!g) return CF_EIO;
@@ -624,7 +624,7 @@ static cf_status plot_scan_files(const cf_scan *r, const char *dir, const char *
         n += snprintf(script + n, (size_t)(65536 - n), ", '%s' index %zu using 1:(0) with points pt 5 ps 0.8 lc rgb '%s' title '%s'",
                       msk, c, cause_color(c), cause_label(scan_causes[c]));
     snprintf(script + n, (size_t)(65536 - n), "\nset output\n");
-    return plot_commit(png, fin, run_gnuplot(script));
+    return plot_commit(png, fin, cf_gnuplot(script));
   }
   for (int e = 0; e < 3 && st == CF_OK; e++) {
     snprintf(png, dl, "%s/.%s.png.tmp", dir, names[e]);
@@ -665,7 +665,7 @@ static cf_status plot_scan_files(const cf_scan *r, const char *dir, const char *
         n += snprintf(script + n, (size_t)(65536 - n), ", NaN with boxes fs solid 1.0 lc rgb '%s' title '%s'",
                       cause_color(c), cause_label(scan_causes[c]));
     snprintf(script + n, (size_t)(65536 - n), "\nset output\n");
-    st = plot_commit(png, fin, run_gnuplot(script));
+    st = plot_commit(png, fin, cf_gnuplot(script));
   }
   return st;
 }
@@ -805,7 +805,7 @@ static cf_status path_energy_png(const cf_path *r, const char *dir)
                "'' using 1:4 with lines lw 3 lc rgb 'black' title 'E_total' noenhanced, "
                "'' using ($5 > 0.5 ? $1 : NaN):4 with points pt 7 ps 0.7 lc rgb 'red' title 'images'\nset output\n",
                png, r->fixed ? "fixed" : "optimised", dat);
-      st = plot_commit(png, fin, run_gnuplot(script));
+      st = plot_commit(png, fin, cf_gnuplot(script));
       unlink(dat);
     }
   }
@@ -885,7 +885,7 @@ static cf_status path_landscape_png(const cf_problem *p, const cf_path *r, const
                "'' index 0 with lines lw 3 lc rgb 'black' title 'path', "
                "'' index 1 with points pt 7 ps 1 lc rgb 'red' title 'images'\nset output\n",
                png, cbr, box[0], box[1], box[2], box[3], dat, pth);
-      st = plot_commit(png, fin, run_gnuplot(script));
+      st = plot_commit(png, fin, cf_gnuplot(script));
     }
     if (f) fclose(f);
     if (g) fclose(g);

@@ -609,6 +609,53 @@ static const char *result_name(nlopt_result r)
   }
 }
 
+/* The NLopt call of other modules (design.c): this file stays the only one that includes nlopt.h. */
+cf_status cf_nlopt_minimize(const cf_nlopt_problem *q, double *x, double *fmin, cf_nlopt_report *rep)
+{
+  int ok;
+  nlopt_algorithm alg = algorithm(q->algorithm, &ok);
+  rep->result = 0;
+  rep->message = "not run";
+  rep->evals = 0;
+  if (!ok) return CF_EINVAL;
+  if ((q->m_eq > 0 && alg != NLOPT_LD_SLSQP && alg != NLOPT_LN_COBYLA && alg != NLOPT_AUGLAG &&
+       alg != NLOPT_AUGLAG_EQ && alg != NLOPT_LD_AUGLAG && alg != NLOPT_LN_AUGLAG && alg != NLOPT_LD_AUGLAG_EQ &&
+       alg != NLOPT_LN_AUGLAG_EQ))
+    return CF_EINVAL;
+  nlopt_opt opt = nlopt_create(alg, q->n);
+  if (!opt) return CF_ENOMEM;
+  nlopt_set_lower_bounds(opt, q->lb);
+  nlopt_set_upper_bounds(opt, q->ub);
+  nlopt_set_min_objective(opt, q->objective, q->data);
+  double *tol = calloc((q->m_ineq > q->m_eq ? q->m_ineq : q->m_eq) + 1, sizeof *tol);
+  if (!tol) {
+    nlopt_destroy(opt);
+    return CF_ENOMEM;
+  }
+  for (unsigned i = 0; i < q->m_ineq; i++) tol[i] = q->ctol;
+  if (q->m_ineq) nlopt_add_inequality_mconstraint(opt, q->m_ineq, q->ineq, q->data, tol);
+  if (q->m_eq) nlopt_add_equality_mconstraint(opt, q->m_eq, q->eq, q->data, tol);
+  nlopt_set_xtol_rel(opt, q->xtol_rel);
+  nlopt_set_ftol_rel(opt, q->ftol_rel);
+  nlopt_set_maxeval(opt, q->maxeval);
+  if (alg == NLOPT_LD_MMA || alg == NLOPT_LD_CCSAQ) nlopt_set_param(opt, "dual_ftol_rel", 1e-8);
+  nlopt_opt local = NULL;
+  if (alg == NLOPT_AUGLAG || alg == NLOPT_AUGLAG_EQ) {
+    local = nlopt_create(NLOPT_LD_MMA, q->n);
+    nlopt_set_xtol_rel(local, q->xtol_rel);
+    nlopt_set_ftol_rel(local, q->ftol_rel);
+    nlopt_set_local_optimizer(opt, local);
+  }
+  nlopt_result res = nlopt_optimize(opt, x, fmin);
+  rep->result = (int)res;
+  rep->message = result_name(res);
+  rep->evals = nlopt_get_numevals(opt);
+  nlopt_destroy(opt);
+  if (local) nlopt_destroy(local);
+  free(tol);
+  return res == NLOPT_OUT_OF_MEMORY ? CF_ENOMEM : res == NLOPT_INVALID_ARGS ? CF_EINVAL : CF_OK;
+}
+
 /* One NLopt run from the path in r->pts with M samples per segment, then the dense re-check. */
 static cf_status run_opt(const cf_problem *p, const cf_path_opts *o, cf_path *r, int M, const double *x0,
                          const double *x1)

@@ -32,6 +32,7 @@ static const char *usage_main =
     "  check FILE    validate a problem file\n"
     "  scan FILE     energy landscape over one or more keys (CSV, JSON, PNG)\n"
     "  path FILE     minimum-energy folding path from the flat sheet to the file's state\n"
+    "  design FILE   choose the tiles' thickness so that the sheet prefers a folding\n"
     "\n"
     "Run 'curvefold COMMAND --help' for a command's options.\n"
     "exit codes: 0 ok, 1 internal/numerical failure, 2 bad usage or input, 3 not an isometric fold\n";
@@ -87,6 +88,34 @@ static const char *usage_path =
     "                    end points (default), or the fold angle pi - 2|gamma| at s = S\n"
     "  --frames N        shape frames of the motion (default 21; 0: none)\n"
     "  --t T, --set K=V  as for energy\n";
+static const char *usage_design =
+    "usage: curvefold design FILE --out DIR [options]\n"
+    "  Choose the thickness of the tiles (E ~ h^3 at every quadrature node, exact gradients, NLopt)\n"
+    "  and re-check the result with the engine.\n"
+    "  --model M          tile (one thickness per tile, default), profile[:N] (h(s), N Bernstein\n"
+    "                     coefficients per tile, default 4), sheet[:P] (h(x, y), degree P, default 2)\n"
+    "  --tiles T          left, right or both (default): the tiles designed; the others keep theirs\n"
+    "  --h-range A:B      thickness bounds (default 0.2 and 5 times material.thickness)\n"
+    "  --volume V         fix the volume int h dA of the designed tiles (default for the branch goal:\n"
+    "                     the file's); --volume-max V bounds it; --no-budget drops it\n"
+    "  --goal G           branch (default): the target branch cheaper than the other along the path;\n"
+    "                     stiffness: --target values; profile: E(t) close to --profile\n"
+    "  --target-branch B  A or B (default: the file's branch)\n"
+    "  --margin M         ratio (E_other/E_target, default) or difference (E_other - E_target)\n"
+    "  --path T0:T1:N     the path: the file's motion at T0 + (T1 - T0) k/N, k = 1..N (default 0:t:16)\n"
+    "  --target SPEC      stiffness target KIND[:TILE]@T=VALUE: KIND energy or slope (dE/dt),\n"
+    "                     TILE left, right or total (default); e.g. energy:left@1=0.2 (repeatable)\n"
+    "  --profile EXPR     the target energy profile E*(t) (an expression in t)\n"
+    "  --algorithm NAME   LD_SLSQP (default), LD_MMA, LD_CCSAQ\n"
+    "  --maxeval N        NLopt evaluation limit (default 2000)\n"
+    "  --goal-tol X       stiffness: largest relative miss of a target (default 1e-6)\n"
+    "  --nodes N          Gauss-Legendre nodes per panel of the recorded energies (default: by model)\n"
+    "  --t T              the design state (default: the file's t)\n"
+    "  --set KEY.PATH=VALUE, --set-file F (one KEY=VALUE per line, as written to DIR/overrides.txt)\n"
+    "  Outputs: design.json, design.csv, overrides.txt, thickness.png, thickness.vtp, energy.png\n"
+    "  Exit codes: 0 designed and verified; 1 the re-check failed; 2 bad input or a request that\n"
+    "  cannot be met on its face (budget vs bounds); 3 the goal is not reached, or a state is no fold\n";
+
 static const char *usage_check =
     "usage: curvefold check FILE [--set KEY.PATH=VALUE]...\n"
     "  validates FILE: keys, types, ranges, expressions; prints a summary\n";
@@ -98,6 +127,8 @@ typedef struct {
   int threads, resume, quiet;
   long chunk;
   cf_path_opts po;
+  cf_design_opts dopt;
+  char *setfile_buf;
   int fixed, has_t0, frames, has_start_t, quasistatic;
   double t0, start_t;
   const char *sets[MAX_SETS];
@@ -133,6 +164,172 @@ static int parse_long(const char *s, long *v)
   errno = 0;
   *v = strtol(s, &end, 10);
   return *s && !*end && !errno;
+}
+
+/* --set-file F: one KEY.PATH=VALUE per line (blank lines and # comments skipped), what `design`
+ * writes to overrides.txt */
+static int read_set_file(const char *path, args *a, const char *usage)
+{
+  FILE *f = fopen(path, "rb");
+  if (!f) {
+    fprintf(stderr, "curvefold: cannot read --set-file %s: %s\n", path, strerror(errno));
+    return EXIT_USAGE;
+  }
+  size_t cap = 4096, n = 0;
+  char *buf = malloc(cap);
+  int c;
+  while (buf && (c = fgetc(f)) != EOF) {
+    if (n + 2 > cap) {
+      char *nb = realloc(buf, cap *= 2);
+      if (!nb) {
+        free(buf);
+        buf = NULL;
+        break;
+      }
+      buf = nb;
+    }
+    buf[n++] = (char)c;
+  }
+  fclose(f);
+  if (!buf) return usage_error(usage, "out of memory reading %s", path);
+  buf[n] = 0;
+  free(a->setfile_buf); /* one --set-file at a time keeps its lines */
+  a->setfile_buf = buf;
+  int line = 0;
+  for (char *p = buf, *next; p && *p; p = next) {
+    line++;
+    next = strchr(p, '\n');
+    if (next) *next++ = 0;
+    size_t L = strlen(p);
+    while (L && (p[L - 1] == '\r' || p[L - 1] == ' ')) p[--L] = 0;
+    while (*p == ' ') p++;
+    if (!*p || *p == '#') continue;
+    if (!strchr(p, '=')) {
+      fprintf(stderr, "%s:%d: \"%s\" is not KEY.PATH=VALUE\n", path, line, p);
+      return EXIT_USAGE;
+    }
+    if (a->nsets == MAX_SETS) return usage_error(usage, "too many --set options (at most %s)", "256");
+    a->sets[a->nsets++] = p;
+  }
+  return -1;
+}
+
+static int parse_range(const char *v, double *lo, double *hi)
+{
+  char buf[128];
+  snprintf(buf, sizeof buf, "%s", v);
+  char *c = strchr(buf, ':');
+  return c && (*c = 0, parse_double(buf, lo)) && parse_double(c + 1, hi);
+}
+
+static int parse_design_option(int argc, char **argv, int *ip, args *a, const char *usage)
+{
+  int i = *ip;
+  const char *o = argv[i];
+  const char *v = i + 1 < argc ? argv[i + 1] : NULL;
+  cf_design_opts *d = &a->dopt;
+  if (strcmp(o, "--no-budget") == 0) {
+    d->budget = CF_BUDGET_NONE;
+    return -1;
+  }
+  if (!v) return usage_error(usage, "%s needs a value", o);
+  *ip = i + 1;
+  double x, y;
+  long n;
+  if (strcmp(o, "--model") == 0) {
+    const char *c = strchr(v, ':');
+    size_t L = c ? (size_t)(c - v) : strlen(v);
+    d->coefs = -1;
+    if (c && (!parse_long(c + 1, &n) || n < 0 || n > 64))
+      return usage_error(usage, "--model %s: the number after ':' must be an integer (profile 1..64, sheet 0..6)", v);
+    if (L == 4 && strncmp(v, "tile", 4) == 0 && !c) d->model = CF_HMODEL_TILE;
+    else if (L == 7 && strncmp(v, "profile", 7) == 0) d->model = CF_HMODEL_PROFILE, d->coefs = c ? (int)n : -1;
+    else if (L == 5 && strncmp(v, "sheet", 5) == 0) d->model = CF_HMODEL_SHEET, d->coefs = c ? (int)n : -1;
+    else return usage_error(usage, "--model is tile, profile[:N] or sheet[:P], got \"%s\"", v);
+  } else if (strcmp(o, "--tiles") == 0) {
+    if (strcmp(v, "left") == 0) d->tiles = 1;
+    else if (strcmp(v, "right") == 0) d->tiles = 2;
+    else if (strcmp(v, "both") == 0) d->tiles = 3;
+    else return usage_error(usage, "--tiles is left, right or both, got \"%s\"", v);
+  } else if (strcmp(o, "--h-range") == 0) {
+    if (!parse_range(v, &x, &y)) return usage_error(usage, "--h-range needs A:B, got \"%s\"", v);
+    d->h_min = x, d->h_max = y;
+  } else if (strcmp(o, "--volume") == 0 || strcmp(o, "--volume-max") == 0) {
+    if (!parse_double(v, &x)) return usage_error(usage, "%s needs a number, got \"%s\"", o, v);
+    d->volume = x;
+    d->budget = o[8] == '-' ? CF_BUDGET_MAX : CF_BUDGET_FIXED;
+  } else if (strcmp(o, "--goal") == 0) {
+    if (strcmp(v, "branch") == 0) d->goal = CF_GOAL_BRANCH;
+    else if (strcmp(v, "stiffness") == 0) d->goal = CF_GOAL_STIFFNESS;
+    else if (strcmp(v, "profile") == 0) d->goal = CF_GOAL_PROFILE;
+    else return usage_error(usage, "--goal is branch, stiffness or profile, got \"%s\"", v);
+  } else if (strcmp(o, "--target-branch") == 0) {
+    if (strcmp(v, "A") == 0) d->target = CF_BRANCH_A;
+    else if (strcmp(v, "B") == 0) d->target = CF_BRANCH_B;
+    else return usage_error(usage, "--target-branch is A or B, got \"%s\"", v);
+  } else if (strcmp(o, "--margin") == 0) {
+    if (strcmp(v, "ratio") == 0) d->difference = 0;
+    else if (strcmp(v, "difference") == 0) d->difference = 1;
+    else return usage_error(usage, "--margin is ratio or difference, got \"%s\"", v);
+  } else if (strcmp(o, "--path") == 0) {
+    char buf[128];
+    snprintf(buf, sizeof buf, "%s", v);
+    char *c1 = strchr(buf, ':'), *c2 = c1 ? strchr(c1 + 1, ':') : NULL;
+    if (!c2 || (*c1 = 0, *c2 = 0, !parse_double(buf, &x)) || !parse_double(c1 + 1, &y) || !parse_long(c2 + 1, &n) ||
+        n < 1 || n > 4096 || !(y != x))
+      return usage_error(usage, "--path needs T0:T1:N with T0 != T1 and N in 1..4096, got \"%s\"", v);
+    d->t0 = x, d->t1 = y, d->path_n = (int)n;
+  } else if (strcmp(o, "--target") == 0) {
+    if (d->ntargets == CF_DESIGN_MAX_TARGETS) return usage_error(usage, "at most %d targets", CF_DESIGN_MAX_TARGETS);
+    cf_design_target *T = &d->targets[d->ntargets];
+    char buf[160];
+    snprintf(buf, sizeof buf, "%s", v);
+    char *at = strchr(buf, '@'), *eq = at ? strchr(at, '=') : NULL;
+    if (!at || !eq) return usage_error(usage, "--target needs KIND[:TILE]@T=VALUE, got \"%s\"", v);
+    *at = 0;
+    *eq = 0;
+    char *col = strchr(buf, ':');
+    if (col) *col = 0;
+    T->tile = 2;
+    if (strcmp(buf, "energy") == 0) T->slope = 0;
+    else if (strcmp(buf, "slope") == 0) T->slope = 1;
+    else return usage_error(usage, "--target kind is energy or slope, got \"%s\"", buf);
+    if (col) {
+      if (strcmp(col + 1, "left") == 0) T->tile = 0;
+      else if (strcmp(col + 1, "right") == 0) T->tile = 1;
+      else if (strcmp(col + 1, "total") == 0) T->tile = 2;
+      else return usage_error(usage, "--target tile is left, right or total, got \"%s\"", col + 1);
+    }
+    if (!parse_double(at + 1, &T->t) || !parse_double(eq + 1, &T->value))
+      return usage_error(usage, "--target needs numbers in KIND[:TILE]@T=VALUE, got \"%s\"", v);
+    d->ntargets++;
+  } else if (strcmp(o, "--profile") == 0) {
+    d->profile = v;
+  } else if (strcmp(o, "--algorithm") == 0) {
+    d->algorithm = v;
+  } else if (strcmp(o, "--maxeval") == 0 || strcmp(o, "--nodes") == 0) {
+    long lo = 1, hi = o[2] == 'n' ? 64 : 100000000;
+    if (!parse_long(v, &n) || n < lo || n > hi || (o[2] == 'n' && n < 2))
+      return usage_error(usage, "%s needs an integer in %ld..%ld, got \"%s\"", o, o[2] == 'n' ? 2L : 1L, hi, v);
+    if (o[2] == 'n') d->nodes = (int)n;
+    else d->maxeval = (int)n;
+  } else if (strcmp(o, "--goal-tol") == 0) {
+    if (!parse_double(v, &x) || !(x > 0)) return usage_error(usage, "--goal-tol needs a number > 0, got \"%s\"", v);
+    d->goal_tol = x;
+  } else if (strcmp(o, "--t") == 0) {
+    if (!parse_double(v, &a->t)) return usage_error(usage, "--t needs a finite number, got \"%s\"", v);
+    a->has_t = 1;
+  } else if (strcmp(o, "--set") == 0) {
+    if (!strchr(v, '=')) return usage_error(usage, "--set needs KEY.PATH=VALUE, got \"%s\"", v);
+    if (a->nsets == MAX_SETS) return usage_error(usage, "too many --set options (at most %s)", "256");
+    a->sets[a->nsets++] = argv[i + 1];
+  } else if (strcmp(o, "--help") == 0) {
+    fputs(usage, stdout);
+    exit(EXIT_OK);
+  } else {
+    return usage_error(usage, "unknown option \"%s\"", o);
+  }
+  return -1;
 }
 
 static int parse_args(int argc, char **argv, args *a, const char *usage)
@@ -234,7 +431,14 @@ static int parse_args(int argc, char **argv, args *a, const char *usage)
       else return usage_error(usage, "--progress is end-distance or fold-angle:S, got \"%s\"", v);
     } else if (strcmp(o, "--fixed") == 0 && strcmp(a->cmd, "path") == 0) {
       a->fixed = 1;
-    } else if (strcmp(o, "--out") == 0 && (a->cmd[0] == 's' || strcmp(a->cmd, "path") == 0)) {
+    } else if (strcmp(o, "--set-file") == 0) {
+      if (!more) return usage_error(usage, "--set-file needs a file%s", "");
+      int rc = read_set_file(argv[++i], a, usage);
+      if (rc >= 0) return rc;
+    } else if (strcmp(a->cmd, "design") == 0 && strncmp(o, "--", 2) == 0 && strcmp(o, "--out") != 0) {
+      int rc = parse_design_option(argc, argv, &i, a, usage);
+      if (rc >= 0) return rc;
+    } else if (strcmp(o, "--out") == 0 && (a->cmd[0] == 's' || strcmp(a->cmd, "path") == 0 || strcmp(a->cmd, "design") == 0)) {
       if (!more) return usage_error(usage, "--out needs a folder%s", "");
       a->out = argv[++i];
     } else if ((strcmp(o, "--ns") == 0 || strcmp(o, "--nv") == 0) && strcmp(a->cmd, "shape") == 0) {
@@ -691,6 +895,60 @@ static int cmd_path(args *a, cf_problem *p)
   return rc;
 }
 
+static int cmd_design(args *a, cf_problem *p)
+{
+  if (!a->out) return usage_error(usage_design, "design needs --out DIR%s", "");
+  if (a->has_t) p->t = a->t;
+  cf_design r;
+  cf_diag d;
+  memset(&d, 0, sizeof d);
+  cf_status st = cf_design_run(p, &a->dopt, &r, &d);
+  if (st != CF_OK && st != CF_EDESIGN) {
+    cf_design_clear(&r);
+    fprintf(stderr, "%s: %s\n", a->file, d.msg[0] ? d.msg : cf_strerror(st));
+    return cf_status_is_domain(st) ? EXIT_DOMAIN : st == CF_EINVAL ? EXIT_USAGE : EXIT_INTERNAL;
+  }
+  if (mkdir_p(a->out) != 0) {
+    fprintf(stderr, "curvefold: cannot create the folder %s: %s\n", a->out, strerror(errno));
+    cf_design_clear(&r);
+    return EXIT_USAGE;
+  }
+  cf_status ws = cf_write_design_files(p, &r, &a->dopt, a->file, a->out, &d);
+  if (ws != CF_OK) {
+    fprintf(stderr, "curvefold: %s\n", d.msg[0] ? d.msg : cf_strerror(ws));
+    cf_design_clear(&r);
+    return EXIT_INTERNAL;
+  }
+  if (d.msg[0]) fprintf(stderr, "curvefold: warning: %s\n", d.msg);
+  const cf_design_opts *o = &a->dopt;
+  printf("%s design (%s model, %d coefficient%s per tile; %s, %s): ", r.goal_name, r.model_name, r.nb, r.nb == 1 ? "" : "s",
+         r.algorithm, r.nlopt_message);
+  if (o->goal == CF_GOAL_BRANCH)
+    printf("margin %s %.9g -> %.9g along %d states of branch %s\n", o->difference ? "E_other - E_target" : "E_other/E_target",
+           r.goal_before, r.goal_after, o->path_n, r.states[0].branch == CF_BRANCH_A ? "A" : "B");
+  else if (o->goal == CF_GOAL_STIFFNESS)
+    printf("worst target miss %.3g (relative), rms %.3g -> %.3g\n", r.worst_residual, r.goal_before, r.goal_after);
+  else
+    printf("rms misfit to E*(t) %.6g -> %.6g (relative)\n", r.goal_before, r.goal_after);
+  for (int k = 0; k < 2; k++)
+    if (r.designed[k]) printf("  %s tile: thickness in [%.9g, %.9g]: %s\n", cf_side_name((cf_side)k), r.h_lo[k], r.h_hi[k], r.set[k]);
+  printf("  volume %.9g -> %.9g%s; %d evaluations, %ld recorded nodes, %.3g s; model vs engine %.2g, gradient vs FD %.2g; "
+         "verified %s\n",
+         r.volume_before, r.volume_after, isnan(r.volume_target) ? "" : " (budget)", r.nlopt_evals, r.nodes, r.seconds,
+         r.model_error, r.gradient_error, r.verified ? "true" : "false");
+  printf("  -> %s/design.json, design.csv, overrides.txt, thickness.png, energy.png\n", a->out);
+  int rc = EXIT_OK;
+  if (!r.verified) {
+    fprintf(stderr, "%s: the design does not pass the re-check: %s (reported as failed)\n", a->file, r.why);
+    rc = EXIT_INTERNAL;
+  } else if (st == CF_EDESIGN) {
+    fprintf(stderr, "%s: %s\n", a->file, r.why);
+    rc = EXIT_DOMAIN;
+  }
+  cf_design_clear(&r);
+  return rc;
+}
+
 static int cmd_check(const args *a, const cf_problem *p)
 {
   const char *kind[4] = {"number", "expression", "table", "legendre series"};
@@ -721,21 +979,33 @@ int main(int argc, char **argv)
   memset(&a, 0, sizeof a);
   a.cmd = argv[1];
   cf_path_opts_default(&a.po);
+  cf_design_opts_default(&a.dopt);
   a.frames = 21;
   const char *usage = strcmp(a.cmd, "energy") == 0  ? usage_energy
                       : strcmp(a.cmd, "shape") == 0 ? usage_shape
                       : strcmp(a.cmd, "check") == 0 ? usage_check
                       : strcmp(a.cmd, "scan") == 0  ? usage_scan
                       : strcmp(a.cmd, "path") == 0  ? usage_path
+                      : strcmp(a.cmd, "design") == 0 ? usage_design
                                                     : NULL;
   if (!usage) return usage_error(usage_main, "unknown command \"%s\"", a.cmd);
   int rc = parse_args(argc, argv, &a, usage);
-  if (rc >= 0) return rc;
+  if (rc >= 0) {
+    free(a.setfile_buf);
+    return rc;
+  }
 
   cf_problem p;
   cf_diag d;
   cf_status st = cf_problem_load(a.file, a.sets, a.nsets, &p, &d);
+  free(a.setfile_buf); /* the overrides are applied */
+  a.setfile_buf = NULL;
   if (st != CF_OK) return report_input(&d, st);
+  if (strcmp(a.cmd, "design") == 0) {
+    rc = cmd_design(&a, &p);
+    cf_problem_clear(&p);
+    return rc;
+  }
   if (a.cmd[0] == 'c') {
     rc = cmd_check(&a, &p);
     cf_problem_clear(&p);
