@@ -21,7 +21,7 @@
 #include <unistd.h>
 
 #define NU 16 /* Gauss points along a ruling (sheet model) */
-#define NCHECK_U 5
+#define NCHECK_U 3
 
 static const double gu_x[NU] = {0.0052995325041750, 0.0277124884633837, 0.0671843988060841, 0.1222977958224985,
                                 0.1910618777986781, 0.2709916111713863, 0.3591982246103705, 0.4524937450811813,
@@ -950,8 +950,6 @@ cf_status cf_design_run(const cf_problem *p, const cf_design_opts *o, cf_design 
   double T1 = now();
   cf_nlopt_problem q = {0};
   q.algorithm = o->algorithm;
-  q.n = (unsigned)nvar;
-  q.m_ineq = n_goal_constraints(&D) + n_budget_ineq(&D) + n_bound_constraints(&D);
   q.m_eq = D.eq_budget ? 1 : 0;
   q.lb = lb;
   q.ub = ub;
@@ -965,39 +963,138 @@ cf_status cf_design_run(const cf_problem *p, const cf_design_opts *o, cf_design 
   q.maxeval = o->maxeval;
   double fbest = 0;
   cf_nlopt_report rep;
-  D.elim = -1;
-  double y[257], ly[257], uy[257];
-  if (D.budget == CF_BUDGET_FIXED && !D.eq_budget) {
-    double gv[257];
-    memset(gv, 0, sizeof gv);
-    (void)volume(&D, x, gv);
-    int e = 0;
-    for (int i = 1; i < D.nc; i++)
-      if (fabs(gv[i]) > fabs(gv[e])) e = i;
-    D.elim = e;
-    D.nfull = nvar;
-    memcpy(D.gvol, gv, sizeof gv);
-    D.lbe = lb[e];
-    D.ube = ub[e];
-    D.gbuf = malloc(sizeof(double) * (size_t)nvar * (q.m_ineq + 1));
-    if (!D.gbuf) st = CF_ENOMEM;
-    for (int i = 0, j = 0; i < nvar; i++) {
-      if (i == e) continue;
-      y[j] = x[i], ly[j] = lb[i], uy[j] = ub[i];
-      j++;
+  /* the sheet model's bounds hold at check points; after each solve a denser set (17 points on
+   * every ruling of a second rule) is tested and its violators join the check points */
+  pts dense[2] = {{0}, {0}};
+  if (D.model == CF_HMODEL_SHEET && st == CF_OK) {
+    cf_qnodes rc[2] = {{0}, {0}};
+    cf_energy b2, u2;
+    int n2 = nodes + 8 <= 64 ? nodes + 8 : nodes - 8;
+    st = record_state(p, ss[0].t, ss[0].branch, n2, rc, &b2, &u2);
+    for (int k = 0; k < 2 && st == CF_OK; k++) {
+      if (!D.designed[k]) continue;
+      pts *C = &dense[k];
+      C->np = rc[k].n * 17;
+      C->phi = malloc((C->np + 1) * (size_t)D.nb * sizeof *C->phi);
+      if (!C->phi) {
+        st = CF_ENOMEM;
+        break;
+      }
+      for (size_t i = 0; i < rc[k].n; i++)
+        for (int u = 0; u <= 16; u++) {
+          const cf_qnode *nd = &rc[k].v[i];
+          double v = cf_ruling_v(nd->A, nd->B, nd->L, u / 16.0);
+          double xx[2] = {nd->x0[0] + v * nd->dir[0], nd->x0[1] + v * nd->dir[1]};
+          basis(&D, k, nd->s, xx, C->phi + (i * 17 + (size_t)u) * (size_t)D.nb);
+        }
     }
-    q.n = (unsigned)(nvar - 1);
-    q.m_ineq += 2;
-    q.lb = ly;
-    q.ub = uy;
-    q.objective = objective_r;
-    q.ineq = ineq_r;
+    free(rc[0].v);
+    free(rc[1].v);
   }
-  if (st == CF_OK) st = cf_nlopt_minimize(&q, D.elim >= 0 ? y : x, &fbest, &rep);
-  if (D.elim >= 0) {
-    expand(&D, y);
-    memcpy(x, D.xfull, sizeof(double) * (size_t)nvar);
+  /* the gradients (objective and constraints) against central differences at the start */
+  if (st == CF_OK) {
+    unsigned mi = n_goal_constraints(&D) + n_budget_ineq(&D) + n_bound_constraints(&D);
+    double *J = malloc(sizeof(double) * (size_t)(mi + 1) * (size_t)nvar), *cp = malloc(sizeof(double) * (mi + 1)),
+           *cm = malloc(sizeof(double) * (mi + 1)), *c0 = malloc(sizeof(double) * (mi + 1));
+    double g[257], xp[257], worst = 0;
+    if (!J || !cp || !cm || !c0) st = CF_ENOMEM;
+    if (st == CF_OK) {
+      objective((unsigned)nvar, x, g, &D);
+      if (mi) ineq(mi, c0, (unsigned)nvar, x, J, &D);
+      for (int i = 0; i < nvar; i++) {
+        memcpy(xp, x, sizeof(double) * (size_t)nvar);
+        double hh = 1e-6 * fmax(fabs(x[i]), hmean);
+        xp[i] = x[i] + hh;
+        double fp = objective((unsigned)nvar, xp, NULL, &D);
+        if (mi) ineq(mi, cp, (unsigned)nvar, xp, NULL, &D);
+        xp[i] = x[i] - hh;
+        double fm = objective((unsigned)nvar, xp, NULL, &D);
+        if (mi) ineq(mi, cm, (unsigned)nvar, xp, NULL, &D);
+        double gm = 0;
+        for (int b = 0; b < nvar; b++) gm = fmax(gm, fabs(g[b]));
+        worst = fmax(worst, fabs((fp - fm) / (2 * hh) - g[i]) / fmax(gm, 1e-300));
+        for (unsigned r2 = 0; r2 < mi; r2++) {
+          double rm = 0;
+          for (int b = 0; b < nvar; b++) rm = fmax(rm, fabs(J[(size_t)r2 * (size_t)nvar + (size_t)b]));
+          if (rm > 0) worst = fmax(worst, fabs((cp[r2] - cm[r2]) / (2 * hh) - J[(size_t)r2 * (size_t)nvar + (size_t)i]) / rm);
+        }
+      }
+      r->gradient_error = worst;
+    }
+    free(J);
+    free(cp);
+    free(cm);
+    free(c0);
   }
+  D.elim = -1;
+  D.nfull = nvar;
+  double y[257], ly[257], uy[257];
+  for (int round = 0; round < 6 && st == CF_OK; round++) {
+    q.n = (unsigned)nvar;
+    q.m_ineq = n_goal_constraints(&D) + n_budget_ineq(&D) + n_bound_constraints(&D);
+    q.lb = lb;
+    q.ub = ub;
+    q.objective = objective;
+    q.ineq = ineq;
+    if (D.budget == CF_BUDGET_FIXED && !D.eq_budget) {
+      double gv[257];
+      memset(gv, 0, sizeof gv);
+      (void)volume(&D, x, gv);
+      int e = 0;
+      for (int i = 1; i < D.nc; i++)
+        if (fabs(gv[i]) > fabs(gv[e])) e = i;
+      D.elim = e;
+      memcpy(D.gvol, gv, sizeof gv);
+      D.lbe = lb[e];
+      D.ube = ub[e];
+      free(D.gbuf);
+      D.gbuf = malloc(sizeof(double) * (size_t)nvar * (q.m_ineq + 1));
+      if (!D.gbuf) {
+        st = CF_ENOMEM;
+        break;
+      }
+      for (int i = 0, j = 0; i < nvar; i++) {
+        if (i == e) continue;
+        y[j] = x[i], ly[j] = lb[i], uy[j] = ub[i];
+        j++;
+      }
+      q.n = (unsigned)(nvar - 1);
+      q.m_ineq += 2;
+      q.lb = ly;
+      q.ub = uy;
+      q.objective = objective_r;
+      q.ineq = ineq_r;
+    }
+    st = cf_nlopt_minimize(&q, D.elim >= 0 ? y : x, &fbest, &rep);
+    if (D.elim >= 0) {
+      expand(&D, y);
+      memcpy(x, D.xfull, sizeof(double) * (size_t)nvar);
+    }
+    if (st != CF_OK || D.model != CF_HMODEL_SHEET) break;
+    /* the dense test: violators (beyond 1e-12 h_max) become check points */
+    size_t added = 0;
+    for (int k = 0; k < 2 && st == CF_OK; k++) {
+      if (!D.designed[k]) continue;
+      pts *C = &D.C[k];
+      for (size_t pnt = 0; pnt < dense[k].np; pnt++) {
+        const double *phi = dense[k].phi + pnt * (size_t)D.nb;
+        double h = hval(phi, x + D.off[k], D.nb);
+        if (h >= D.h_min - 1e-12 * D.h_max && h <= D.h_max * (1 + 1e-12)) continue;
+        double *np2 = realloc(C->phi, (C->np + 1) * (size_t)D.nb * sizeof *np2);
+        if (!np2) {
+          st = CF_ENOMEM;
+          break;
+        }
+        C->phi = np2;
+        memcpy(C->phi + C->np * (size_t)D.nb, phi, sizeof(double) * (size_t)D.nb);
+        C->np++;
+        added++;
+      }
+    }
+    if (!added) break;
+    D.elim = -1;
+  }
+  for (int k = 0; k < 2; k++) pts_free(&dense[k]);
   r->seconds_optimize = now() - T1;
   r->nlopt_result = rep.result;
   r->nlopt_message = rep.message;
@@ -1008,22 +1105,6 @@ cf_status cf_design_run(const cf_problem *p, const cf_design_opts *o, cf_design 
     design_free(&D);
     BAD("algorithm \"%s\" is unknown or cannot take the fixed budget (an equality); expected LD_MMA, LD_CCSAQ or LD_SLSQP",
         o->algorithm);
-  }
-  /* the exact gradient against central differences at the optimum */
-  {
-    double g[257], xp[257], worst = 0, gmax = 0;
-    objective((unsigned)nvar, x, g, &D);
-    for (int i = 0; i < nvar; i++) gmax = fmax(gmax, fabs(g[i]));
-    for (int i = 0; i < nvar && st == CF_OK; i++) {
-      memcpy(xp, x, sizeof(double) * (size_t)nvar);
-      double hh = 1e-6 * fmax(fabs(x[i]), 1e-3);
-      xp[i] = x[i] + hh;
-      double fp = objective((unsigned)nvar, xp, NULL, &D);
-      xp[i] = x[i] - hh;
-      double fm = objective((unsigned)nvar, xp, NULL, &D);
-      worst = fmax(worst, fabs((fp - fm) / (2 * hh) - g[i]));
-    }
-    r->gradient_error = gmax > 0 ? worst / gmax : worst;
   }
   /* ---- the result */
   r->nb = D.nb;
