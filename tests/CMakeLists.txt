@@ -38,5 +38,6 @@ add_test(NAME test_scan_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_scan_cli.sh
 set_tests_properties(test_scan_cli PROPERTIES LABELS fast)
 cf_test(test_fmt)
 cf_test(test_collide)
+cf_test(test_design)
 target_compile_definitions(test_collide PRIVATE PROBLEMS="${PROJECT_SOURCE_DIR}/problems")
 cf_test(test_path SLOW) # seconds; under valgrind minutes: ASan covers it

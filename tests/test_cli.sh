@@ -105,7 +105,7 @@ expect 2 'missing key "right" in "tiles"' "a missing key is named" -- energy "$T
 expect 2 '^--set: unknown key "kapa" in "crease.folded"' "an override of an unknown key is rejected" -- energy "$A" --set crease.folded.kapa=2
 expect 2 'branch "C"; expected A or B' "a bad branch is rejected" -- energy "$A" --set branch=C
 expect 2 'arc-length interval.*expected s1 < s2' "a reversed interval in the file is rejected" -- energy "$A" --set 'crease.s=[1, 0]'
-expect 2 'thickness profile is <= 0' "a thickness profile that reaches 0 is rejected" -- energy "$A" --set 'tiles.left.thickness=0.5 - s'
+expect 2 'the thickness is <= 0 there' "a thickness profile that reaches 0 is rejected" -- energy "$A" --set 'tiles.left.thickness=0.5 - s'
 expect 2 'cannot open' "a missing file is reported" -- energy "$T/nonexistent.yaml"
 expect 2 'unknown command' "an unknown command is rejected" -- fold "$A"
 expect 2 'unknown option "--bogus"' "an unknown option is rejected" -- energy "$A" --bogus
@@ -133,6 +133,31 @@ expect 3 'end state.*rulings cross' "an infeasible end state exits 3" -- path "$
 expect 2 'unknown NLopt algorithm "LD_NOPE"' "an unknown algorithm exits 2" -- path "$A" --algorithm LD_NOPE --out "$T/bad"
 expect 2 '--objective is barrier or integral' "an unknown objective exits 2" -- path "$A" --objective fastest --out "$T/bad"
 ok "[ ! -e $T/bad ]" "failed paths write nothing"
+
+# design
+W=$PROBLEMS/two-branches.yaml
+expect 0 'margin E_other/E_target 0\.89.* -> 1\.0' "design prefers branch B along the path and reports the margin" -- design "$W" --target-branch B --path 0:1:8 --out "$T/des"
+ok "[ -s $T/des/design.json ] && [ -s $T/des/design.csv ] && [ -s $T/des/overrides.txt ] && [ -s $T/des/thickness.png ] && [ -s $T/des/energy.png ] && [ -s $T/des/thickness.vtp ]" \
+  "design writes design.json, design.csv, overrides.txt, thickness.png, energy.png, thickness.vtp"
+ok "$PY -c 'import json; d=json.load(open(\"$T/des/design.json\")); assert d[\"verified\"] is True and d[\"goal_after\"] > 1 > d[\"goal_before\"]; assert abs(d[\"volume_after\"]/d[\"volume_before\"]-1) < 1e-8'" \
+  "design.json: verified, margin above 1 (below before), the volume kept"
+eb=$($RUN "$CF" energy "$W" --set branch=B --set-file "$T/des/overrides.txt" --json)
+ea=$($RUN "$CF" energy "$W" --set branch=A --set-file "$T/des/overrides.txt" --json)
+ok "$PY -c 'import json,csv; b=json.loads(\"\"\"$eb\"\"\"); a=json.loads(\"\"\"$ea\"\"\"); r=[x for x in csv.DictReader(open(\"$T/des/design.csv\")) if x[\"role\"]==\"target\" and float(x[\"t\"])==1.0][0]; assert abs(b[\"total\"]-float(r[\"E_total_after\"])) <= 1e-15*b[\"total\"]; assert a[\"total\"] > b[\"total\"]'" \
+  "energy --set-file overrides.txt reproduces the designed energy bit for bit, and branch B is the cheaper"
+expect 0 'thickness in \[0\.2, ' "a Bernstein profile design keeps its bounds" -- design "$W" --target-branch B --model profile:6 --path 0:1:6 --out "$T/des2"
+expect 0 'worst target miss [0-9.e-]+' "a stiffness design with an energy target per tile" -- design "$A" --goal stiffness --target energy:left@1=0.5 --target energy:right@1=0.1 --out "$T/des3"
+expect 2 'below h_min x area' "a budget too small for h_min exits 2" -- design "$A" --goal stiffness --target energy@1=0.3 --volume 0.1 --out "$T/bad"
+expect 3 'target 1 .* is not reached' "an energy no thickness reaches exits 3" -- design "$A" --goal stiffness --target energy@1=1e6 --out "$T/des4"
+expect 3 'not cheaper than branch B' "a branch that no thickness can favour exits 3" -- design "$A" --path 0:1:4 --out "$T/des5"
+expect 2 '--model is tile, profile\[:N\] or sheet\[:P\]' "an unknown model exits 2" -- design "$A" --model foo --out "$T/bad"
+expect 2 '--target needs KIND' "a malformed target exits 2" -- design "$A" --goal stiffness --target energy1=2 --out "$T/bad"
+expect 2 'is unknown or cannot take' "an unknown algorithm exits 2" -- design "$W" --algorithm LD_NOPE --out "$T/bad"
+printf 'tiles.left.thickness\n' > "$T/bad.set"
+expect 2 'bad.set:1: .* is not KEY.PATH=VALUE' "a malformed --set-file line names the file and line" -- energy "$A" --set-file "$T/bad.set"
+expect 2 'bernstein coefficient 1 = -1; expected > 0' "a Bernstein coefficient <= 0 is refused" -- energy "$A" --set 'tiles.left.thickness={bernstein: [1, -1]}'
+expect 2 'the thickness is <= 0 there .*sheet field' "a sheet thickness <= 0 somewhere is refused with the s of the ruling" -- energy "$A" --set 'tiles.left.thickness={sheet: "x - 0.5"}'
+ok "[ ! -e $T/bad ]" "failed designs write nothing"
 
 printf '%d passed, %d failed\n' "$pass" "$fail"
 [ "$fail" -eq 0 ]

@@ -481,8 +481,9 @@ static int report_energy_failure(const char *file, const cf_energy *e)
     return EXIT_DOMAIN;
   }
   if (st == CF_EINVAL) {
-    fprintf(stderr, "%s: invalid value in the %s tile at s=%.17g: the thickness profile is <= 0; "
-            "expected h(s) > 0\n", file, cf_side_name(e->fail_side), e->fail_s);
+    fprintf(stderr, "%s: invalid value in the %s tile at s=%.17g: the thickness is <= 0 there (on the crease "
+            "or, for a sheet field, somewhere along the ruling from it); expected h > 0\n", file,
+            cf_side_name(e->fail_side), e->fail_s);
     return EXIT_USAGE;
   }
   if (st == CF_ENONFINITE) {
