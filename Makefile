@@ -65,6 +65,7 @@ bench: build
 	$(BUILD)/bench/bench_energy
 	$(BUILD)/bench/bench_scan problems
 	$(BUILD)/bench/bench_path
+	$(BUILD)/bench/bench_design
 	bench/bench_scan_mpi.sh $(BUILD)/curvefold problems
 
 # accuracy against speed for every method: out/accuracy/*.csv and *.png (docs/ACCURACY.md)

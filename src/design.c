@@ -1069,6 +1069,18 @@ cf_status cf_design_run(const cf_problem *p, const cf_design_opts *o, cf_design 
     if (D.elim >= 0) {
       expand(&D, y);
       memcpy(x, D.xfull, sizeof(double) * (size_t)nvar);
+      /* MMA and CCSAQ stop at ftol with the eliminated coefficient's bounds (inequalities to them)
+       * possibly missed by ~1e-5: clamp it and move the volume it leaves to the others, within
+       * their bounds (the budget is linear, so this is exact) */
+      int e = D.elim;
+      double xe = fmin(fmax(x[e], D.lbe), D.ube), need = D.gvol[e] * (x[e] - xe);
+      x[e] = xe;
+      for (int i = 0; i < D.nc && need != 0; i++) {
+        if (i == e || D.gvol[i] <= 0) continue;
+        double dx = need / D.gvol[i], xi = fmin(fmax(x[i] + dx, lb[i]), ub[i]);
+        need -= D.gvol[i] * (xi - x[i]);
+        x[i] = xi;
+      }
     }
     if (st != CF_OK || D.model != CF_HMODEL_SHEET) break;
     /* the dense test: violators (beyond 1e-12 h_max) become check points */
