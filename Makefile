@@ -57,6 +57,10 @@ demo: build
 	@echo "   checked against the fast-marching reference -> $(OUT)/path (landscape.png, motion.pvd)"
 	$(BUILD)/curvefold path problems/annulus.yaml --set crease.folded.tau=0.8 --objective integral \
 	  --reference 401 --out $(OUT)/path
+	@echo "== thickness design: make problems/two-branches.yaml (gamma' != 0) prefer its dearer branch B along the"
+	@echo "   folding, per tile and with an 8-term Bernstein profile h(s) -> $(OUT)/design, $(OUT)/design-profile"
+	$(BUILD)/curvefold design problems/two-branches.yaml --target-branch B --out $(OUT)/design
+	$(BUILD)/curvefold design problems/two-branches.yaml --target-branch B --model profile:8 --out $(OUT)/design-profile
 
 check: build
 	cd $(BUILD) && ctest --no-tests=error --output-on-failure -j$(JOBS)

@@ -1525,22 +1525,38 @@ static cf_status design_pictures(const cf_problem *p, const cf_problem *des, con
   char h2[512];
   snprintf(h2, sizeof h2, "set terminal pngcairo size 1000,600 font ',11'\nset output '%s'\nset datafile separator ','\n"
            "set key outside right\nset grid\nset xlabel 't'\nset ylabel 'energy (units of Em length^3)'\n", png);
+  /* one row per state of the path (state 0, the design state, is also the path's last): t, the
+   * target's total before and after, the competitor's (branch goal) */
+  snprintf(dat, dl, "%s/.energy.tmp", dir);
+  FILE *g = fopen(dat, "w");
+  if (!g) {
+    st = CF_EIO;
+    goto out;
+  }
+  for (int j = 1; j < r->nstates; j++) {
+    const cf_design_state *a = &r->states[j];
+    if (a->role != 0 && a->role != 3) continue;
+    const cf_design_state *b = j + 1 < r->nstates && r->states[j + 1].role == 1 ? &r->states[j + 1] : NULL;
+    fprintf(g, "%.12g %.12g %.12g %.12g %.12g\n", a->t, a->before[2], a->after[2], b ? b->before[2] : (double)NAN,
+            b ? b->after[2] : (double)NAN);
+  }
+  fclose(g);
   if (o->goal == CF_GOAL_BRANCH)
     snprintf(script, 8192,
-             "%sset title 'branch selection: the target branch and its competitor along the path' noenhanced\n"
-             "plot '%s' every ::1 using 1:(strcol(3) eq 'target' ? $6 : NaN) with lines dt 2 lw 2 lc rgb '#1f77b4' title 'target, before' noenhanced, "
-             "'' every ::1 using 1:(strcol(3) eq 'competitor' ? $6 : NaN) with lines dt 2 lw 2 lc rgb '#d62728' title 'competitor, before' noenhanced, "
-             "'' every ::1 using 1:(strcol(3) eq 'target' ? $9 : NaN) with linespoints pt 7 ps 0.6 lw 2 lc rgb '#1f77b4' title 'target, after' noenhanced, "
-             "'' every ::1 using 1:(strcol(3) eq 'competitor' ? $9 : NaN) with linespoints pt 7 ps 0.6 lw 2 lc rgb '#d62728' title 'competitor, after' noenhanced\n"
+             "%sset datafile separator whitespace\nset title 'branch selection: the target branch and its competitor along the path' noenhanced\n"
+             "plot '%s' using 1:2 with lines dt 2 lw 2 lc rgb '#1f77b4' title 'target, before' noenhanced, "
+             "'' using 1:4 with lines dt 2 lw 2 lc rgb '#d62728' title 'competitor, before' noenhanced, "
+             "'' using 1:3 with linespoints pt 7 ps 0.6 lw 2 lc rgb '#1f77b4' title 'target, after' noenhanced, "
+             "'' using 1:5 with linespoints pt 7 ps 0.6 lw 2 lc rgb '#d62728' title 'competitor, after' noenhanced\n"
              "set output\n",
-             h2, csv);
+             h2, dat);
   else if (o->goal == CF_GOAL_PROFILE)
     snprintf(script, 8192,
-             "%sset title 'landscape shaping: E(t) against the target E*(t) = %s' noenhanced\nt0 = 0\n"
-             "plot '%s' every ::1 using 1:(strcol(3) eq 'target' ? $6 : NaN) with lines dt 2 lw 2 title 'before' noenhanced, "
-             "'' every ::1 using 1:(strcol(3) eq 'target' ? $9 : NaN) with linespoints pt 7 ps 0.6 lw 2 title 'after' noenhanced\n"
+             "%sset datafile separator whitespace\nset title 'landscape shaping: E(t) against the target E*(t) = %s' noenhanced\n"
+             "plot '%s' using 1:2 with lines dt 2 lw 2 title 'before' noenhanced, "
+             "'' using 1:3 with linespoints pt 7 ps 0.6 lw 2 title 'after' noenhanced\n"
              "set output\n",
-             h2, o->profile, csv);
+             h2, o->profile, dat);
   else
     snprintf(script, 8192,
              "%sset title 'prescribed stiffness: the states of the targets' noenhanced\n"
@@ -1548,6 +1564,7 @@ static cf_status design_pictures(const cf_problem *p, const cf_problem *des, con
              "'' every ::1 using 1:9 with points pt 7 ps 1 title 'E_total after' noenhanced\nset output\n",
              h2, csv);
   st = cf_gnuplot(script);
+  unlink(dat);
   if (st == CF_OK && rename(png, fin) != 0) st = CF_EIO;
   if (st != CF_OK) unlink(png);
 out:
