@@ -960,7 +960,8 @@ static int cmd_check(const args *a, const cf_problem *p)
          kind[cf_field_get_kind(p->crease.tau)]);
   for (int i = 0; i < 2; i++)
     printf("  %s tile: %zu boundary piece(s), thickness %s\n", cf_side_name((cf_side)i),
-           p->tile[i].boundary.n, p->tile[i].h ? "profile h(s)" : "constant");
+           p->tile[i].boundary.n, p->tile[i].h ? (cf_field_get_kind(p->tile[i].h) == CF_FIELD_BERNSTEIN ? "profile h(s) (Bernstein)" : "profile h(s)")
+                                  : p->tile[i].hx ? "sheet field h(x, y)" : "constant");
   printf("  branch %c, modulus %.17g\n", p->branch == CF_BRANCH_A ? 'A' : 'B', p->modulus);
   return EXIT_OK;
 }
