@@ -334,6 +334,14 @@ cf_status cf_plan_update(cf_plan *plan);
  * (also returned) with the side and s where it happened. */
 cf_status cf_plan_energy(cf_plan *plan, double t, cf_energy *e);
 
+/* The energy at t (into e) and its exact gradient with respect to perturbations of the folded
+ * crease, kappa += c P_k(x) (gk, k < nk) and tau += c P_k(x) (gt, k < nt), P_k the Legendre
+ * polynomials on [s1, s2] (the states of folding paths): the integrand's partials in kappa,
+ * kappa', kappa'', tau, tau' by forward-mode differentiation, integrated on the engine's own
+ * panels (src/gradient.c).  CF_EINVAL in design mode (gamma given), for sheet thickness fields,
+ * or nk, nt > 64. */
+cf_status cf_plan_energy_gradient(cf_plan *plan, double t, size_t nk, size_t nt, double *gk, double *gt, cf_energy *e);
+
 /* The integrand h^3 |n'|^2 L at one s (without Em/24), with vtilde, for tests and outputs. */
 cf_status cf_plan_integrand(cf_plan *plan, cf_side side, double s, double t, double *f,
                             double *vt);

@@ -863,6 +863,8 @@ cf_status cf_plan_energy(cf_plan *pl, double t, cf_energy *e)
   return CF_OK;
 }
 
+const cf_problem *cf_plan_problem(const cf_plan *pl) { return pl->p; }
+
 cf_status cf_plan_record(cf_plan *pl, double t, int nodes, cf_qnodes rec[2], cf_energy *e)
 {
   if (nodes < 2 || nodes > 64) return CF_EINVAL;

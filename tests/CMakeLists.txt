@@ -39,5 +39,6 @@ set_tests_properties(test_scan_cli PROPERTIES LABELS fast)
 cf_test(test_fmt)
 cf_test(test_collide)
 cf_test(test_design)
+cf_test(test_gradient)
 target_compile_definitions(test_collide PRIVATE PROBLEMS="${PROJECT_SOURCE_DIR}/problems")
 cf_test(test_path SLOW) # seconds; under valgrind minutes: ASan covers it
