@@ -864,6 +864,7 @@ cf_status cf_plan_energy(cf_plan *pl, double t, cf_energy *e)
 }
 
 const cf_problem *cf_plan_problem(const cf_plan *pl) { return pl->p; }
+int cf_plan_closed(const cf_plan *pl, int side) { return pl->closed[side]; }
 
 cf_status cf_plan_record(cf_plan *pl, double t, int nodes, cf_qnodes rec[2], cf_energy *e)
 {

@@ -236,13 +236,41 @@ cf_status cf_plan_energy_gradient(cf_plan *plan, double t, size_t nk, size_t nt,
     if (p->tile[k].hx) return CF_EINVAL;
   cf_status st = cf_plan_energy(plan, t, e);
   if (st != CF_OK) return st;
-  cf_qnodes rec[2] = {{0}, {0}};
-  cf_energy unit;
-  st = cf_plan_record(plan, t, p->quad.nodes, rec, &unit);
   double len = p->crease.s2 - p->crease.s1, scale = p->modulus / 24.0;
   double P[64], dP[64], ddP[64];
   size_t nmax = nk > nt ? nk : nt;
+  int closed[2] = {cf_plan_closed(plan, 0), cf_plan_closed(plan, 1)};
   for (int side = 0; side < 2 && st == CF_OK; side++) {
+    if (!closed[side]) continue;
+    /* a constant integrand (the annulus): the partials are constant too, and the integrals of
+     * P_k, P_k', P_k'' over [s1, s2] are len delta_k0, P_k(1) - P_k(-1) = 1 - (-1)^k and
+     * (2/len)(P_k'(1) - P_k'(-1)) = (2/len) k(k+1)/2 (1 - (-1)^(k-1)) */
+    double sm = 0.5 * (p->crease.s1 + p->crease.s2);
+    cf_tile_point a, b;
+    st = cf_plan_tile_point(plan, (cf_side)side, sm, t, 0.0, NULL, &a);
+    if (st == CF_OK) st = cf_plan_tile_point(plan, (cf_side)side, sm, t, 1.0, NULL, &b);
+    if (st != CF_OK) break;
+    cf_qnode q;
+    memset(&q, 0, sizeof q);
+    q.s = sm;
+    q.x0[0] = a.x[0], q.x0[1] = a.x[1];
+    q.dir[0] = (b.x[0] - a.x[0]) / b.vt, q.dir[1] = (b.x[1] - a.x[1]) / b.vt;
+    double F, dF[NJ];
+    if ((st = node_jet(p, (cf_side)side, &q, t, &F, dF)) != CF_OK) break;
+    double h = p->tile[side].thickness, w = scale * h * h * h;
+    for (size_t k = 0; k < nmax; k++) {
+      double odd = (k % 2) ? 2.0 : 0.0, I0 = k == 0 ? len : 0.0, I1 = odd;
+      double I2 = k == 0 ? 0.0 : (2 / len) * 0.5 * (double)(k * (k + 1)) * ((k % 2) ? 0.0 : 2.0);
+      if (k < nk) gk[k] += w * (dF[0] * I0 + dF[1] * I1 + dF[2] * I2);
+      if (k < nt) gt[k] += w * (dF[3] * I0 + dF[4] * I1);
+    }
+  }
+  if (st != CF_OK || (closed[0] && closed[1])) return st;
+  cf_qnodes rec[2] = {{0}, {0}};
+  cf_energy unit;
+  st = cf_plan_record(plan, t, p->quad.nodes, rec, &unit);
+  for (int side = 0; side < 2 && st == CF_OK; side++) {
+    if (closed[side]) continue;
     for (size_t i = 0; i < rec[side].n && st == CF_OK; i++) {
       const cf_qnode *q = &rec[side].v[i];
       double F, dF[NJ];

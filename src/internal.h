@@ -36,6 +36,7 @@ typedef struct {
 cf_status cf_plan_record(cf_plan *plan, double t, int nodes, cf_qnodes rec[2], cf_energy *e);
 double cf_ruling_v(double A, double B, double L, double u);
 const cf_problem *cf_plan_problem(const cf_plan *plan);
+int cf_plan_closed(const cf_plan *plan, int side); /* the side's integrand is constant in s */
 /* L * (this H) = int_0^vt h(x0 + v dir)^3 dv / (A + B v): adaptive Gauss-Legendre in u */
 cf_status cf_ruling_mean_h3(const cf_field *hx, const double x0[2], const double dir[2], double A, double B,
                             double L, double rtol, double *H, double *relerr);

@@ -199,6 +199,29 @@ static cf_status state_energy(ctx_state *c, const double *x, cf_energy *e)
   return cf_plan_energy(c->plan, 0.0, e);
 }
 
+/* the energy and its exact gradient in the state (src/gradient.c); where the gradient is not
+ * defined by those formulas (design mode, sheet thickness fields) grad stays NULL-filled: the
+ * caller falls back to central differences */
+static cf_status state_energy_grad(ctx_state *c, const double *x, cf_energy *e, double *g, int *have)
+{
+  cf_field_set_coefs(c->q.crease.kappa, x);
+  cf_field_set_coefs(c->q.crease.tau, x + c->mk);
+  cf_status st = cf_plan_update(c->plan);
+  c->evals++;
+  *have = 0;
+  if (st != CF_OK) {
+    memset(e, 0, sizeof *e);
+    e->status = st;
+    return st;
+  }
+  st = cf_plan_energy_gradient(c->plan, 0.0, (size_t)c->mk, (size_t)c->mt, g, g + c->mk, e);
+  if (st == CF_OK) {
+    *have = 1;
+    return st;
+  }
+  return cf_plan_energy(c->plan, 0.0, e);
+}
+
 /* The state of the problem's own kappa(s, t), tau(s, t) at time t, in the basis. */
 static cf_status project_state(const cf_problem *p, double t, int mk, int mt, double *x, double *resid)
 {
@@ -297,7 +320,9 @@ static void unpack(opt_ctx *c, const double *x)
   memcpy(c->pts + c->D, x, (size_t)c->N * (size_t)c->D * sizeof *x);
 }
 
-/* energy and margins (with their q-gradients by central differences) at every sample */
+/* energy and margins at every sample, with their q-gradients: the energy's exact (src/gradient.c),
+ * the margins' by central differences (a minimum over s of 1 + q, of the kappa margin, the
+ * crease's least self-distance: piecewise smooth, documented in cf_path_opts) */
 static void sample_all(opt_ctx *c, int grad)
 {
   int D = c->D;
@@ -305,7 +330,9 @@ static void sample_all(opt_ctx *c, int grad)
   for (int j = 0; j < c->nsamp; j++) {
     spline_eval(c->pts, c->npts, D, c->su[j], q, NULL);
     cf_energy e;
-    cf_status st = state_energy(&c->st, q, &e);
+    double gex[64];
+    int have = 0;
+    cf_status st = grad ? state_energy_grad(&c->st, q, &e, gex, &have) : state_energy(&c->st, q, &e);
     c->status[j] = st;
     c->E[j] = st == CF_OK ? e.total : 0.0;
     double mr = fmin(e.tile[0].margin_rulings, e.tile[1].margin_rulings);
@@ -329,7 +356,7 @@ static void sample_all(opt_ctx *c, int grad)
         vals[sgn][3] = self_margin(&c->st);
         vals[sgn][4] = c->o->tile_gap >= 0 && s2 == CF_OK ? tile_margin(&c->st, TILE_NS, TILE_NV) : c->mt[j];
       }
-      c->gE[j * D + d] = (vals[0][0] - vals[1][0]) / (2 * h);
+      c->gE[j * D + d] = have ? gex[d] : (vals[0][0] - vals[1][0]) / (2 * h);
       c->gmr[j * D + d] = (vals[0][1] - vals[1][1]) / (2 * h);
       c->gmk[j * D + d] = (vals[0][2] - vals[1][2]) / (2 * h);
       c->gms[j * D + d] = (vals[0][3] - vals[1][3]) / (2 * h);

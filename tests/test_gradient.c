@@ -28,6 +28,11 @@ static void scene(const char *name, const char *text, const char *const *sets, s
   double ck[NK], ct[NT], rk, rt;
   cf_field_project_legendre(p.crease.kappa, p.t, NK, p.crease.s1, p.crease.s2, ck, &rk);
   cf_field_project_legendre(p.crease.tau, p.t, NT, p.crease.s1, p.crease.s2, ct, &rt);
+  /* a constant state stays one (the plan's exact constant-integrand path and its gradient) */
+  for (int k = 1; k < NK; k++)
+    if (fabs(ck[k]) < 1e-14) ck[k] = 0;
+  for (int k = 1; k < NT; k++)
+    if (fabs(ct[k]) < 1e-14) ct[k] = 0;
   cf_field *fk, *ft;
   cf_field_legendre(NK, ck, p.crease.s1, p.crease.s2, &fk);
   cf_field_legendre(NT, ct, p.crease.s1, p.crease.s2, &ft);
@@ -126,7 +131,7 @@ int main(void)
     cf_plan_free(pl);
     cf_problem_clear(&p);
   }
-  scene("annulus", annulus, NULL, 0);
+  scene("annulus (constant integrand: the exact path)", annulus, NULL, 0);
   const char *sb[] = {"branch=B"};
   scene("annulus, branch B", annulus, sb, 1);
   scene("wavy crease with a thickness profile", wavy, NULL, 0);
