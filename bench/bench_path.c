@@ -19,7 +19,8 @@ static const char *wavy =
     "         folded: {kappa: \"1.5 + 0.3*sin(2*s)\", tau: \"0.4*cos(s)\"}}\n"
     "tiles: {left: {boundary: {constant: {length: 0.3}}}, right: {boundary: {constant: {length: 0.25}}}}\n";
 
-static void run(const char *name, const char *text, cf_path_objective obj, const char *alg, int images, int modes)
+static void run_gap(const char *name, const char *text, cf_path_objective obj, const char *alg, int images, int modes,
+                    double gap)
 {
   cf_problem p;
   cf_diag d;
@@ -34,24 +35,38 @@ static void run(const char *name, const char *text, cf_path_objective obj, const
   o.images = images;
   o.modes_kappa = o.modes_tau = modes;
   o.maxtime = 120;
+  o.tile_gap = gap;
   cf_path r;
   cf_status st = cf_path_optimize(&p, &o, &r, &d);
   if (st != CF_OK) fprintf(stderr, "%s %s: %s\n", name, alg, d.msg);
-  printf("%-8s %-8s %-10s %3d %2d %6d %10ld %8.3f %.10g %s\n", name, obj == CF_PATH_BARRIER ? "barrier" : "integral",
+  printf("%-8s %-8s %-10s %3d %2d %6d %10ld %8.3f %.10g %s%s\n", name, obj == CF_PATH_BARRIER ? "barrier" : "integral",
          alg, images, modes, r.nlopt_evals, r.energy_evals + r.check_evals, r.seconds,
-         obj == CF_PATH_BARRIER ? r.peak : r.integral, r.verified ? "verified" : "NOT-verified");
+         obj == CF_PATH_BARRIER ? r.peak : r.integral, r.verified ? "verified" : "NOT-verified",
+         gap >= 0 ? " (tile-distance constraint)" : "");
   cf_path_clear(&r);
   cf_problem_clear(&p);
 }
 
-int main(void)
+static void run(const char *name, const char *text, cf_path_objective obj, const char *alg, int images, int modes)
+{
+  run_gap(name, text, obj, alg, images, modes, -1);
+}
+
+int main(int argc, char **argv)
 {
   gsl_set_error_handler_off();
   printf("# scene objective algorithm images modes nlopt_evals energy_evals seconds value verified\n");
+  int only_gap = argc > 1 && strcmp(argv[1], "gap") == 0; /* bench_path gap: the constraint cases only */
+  if (!only_gap) {
   const char *algs[] = {"LD_SLSQP", "LD_MMA", "LD_CCSAQ", "LN_COBYLA", "AUGLAG"};
   for (int k = 0; k < 5; k++) run("annulus", annulus, CF_PATH_INTEGRAL, algs[k], 32, 1);
   for (int k = 0; k < 2; k++) run("annulus", annulus, CF_PATH_BARRIER, algs[k], 32, 1);
   run("wavy", wavy, CF_PATH_INTEGRAL, "LD_SLSQP", 24, 8);
   run("wavy", wavy, CF_PATH_BARRIER, "LD_SLSQP", 24, 8);
+  }
+  /* the non-intersection constraint in the optimiser: the tiles keep 0.01 apart at every sample */
+  run_gap("annulus", annulus, CF_PATH_INTEGRAL, "LD_SLSQP", 32, 1, 0.01);
+  run_gap("wavy", wavy, CF_PATH_INTEGRAL, "LD_SLSQP", 24, 8, 0.01);
+  run_gap("wavy", wavy, CF_PATH_BARRIER, "LD_SLSQP", 24, 8, 0.01);
   return 0;
 }

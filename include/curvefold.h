@@ -36,6 +36,7 @@ extern "C" {
   X(CF_ESELF, 8, "the folded crease comes closer to itself than the allowed gap")            \
   X(CF_ETILES, 9, "the folded tiles cross or come closer than the allowed gap")              \
   X(CF_EDESIGN, 10, "no thickness within the bounds and the budget reaches the design goal")  \
+  X(CF_EANGLE, 11, "the fold angle exceeds its bound")                                       \
   X(CF_EINVAL, -1, "invalid argument")                                                      \
   X(CF_ENOMEM, -2, "out of memory")                                                         \
   X(CF_EEXPR, -3, "invalid expression")                                                     \
@@ -321,6 +322,8 @@ typedef struct {
   double fail_s;
   const char *method;     /* "constant integrand (exact)", "gauss-legendre panels", "gsl qag" */
   double margin_kappa;    /* min over the evaluated s of (|kappa| - |kappa0|)/|kappa| (<= 0: no fold) */
+  double margin_kappa_max;/* its max over the evaluated s: 1 - |sin gamma| there, so the largest fold
+                           * angle pi - 2|gamma| is pi - 2 asin(1 - margin_kappa_max) */
 } cf_energy;
 
 /* A plan owns everything one problem needs to be evaluated many times: quadrature tables,
@@ -441,6 +444,9 @@ typedef struct {
   double t_start, t_end;  /* t_end NaN: the problem's t */
   cf_progress progress;   /* quasi-static actuation */
   double progress_s;      /* the s of the fold angle */
+  double max_fold_angle;  /* a bound on the fold angle pi - 2|gamma(s)| at every s and sample, radians
+                           * (NaN: none); in the constraints it joins the kappa margin as
+                           * min(margin, margin_kappa + (1 - cos(A/2)) - margin_kappa_max) */
 } cf_path_opts;
 void cf_path_opts_default(cf_path_opts *o);
 

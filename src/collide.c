@@ -94,15 +94,11 @@ cf_status cf_mesh_tile_distance(const cf_mesh *m, double band_frac, double cap, 
 {
   *dist = cap;
   if (!(cap > 0)) return CF_EINVAL;
-  /* cells of about a triangle's size; a query looks R cells around its point, R cells >= cap */
-  double cell = 0;
-  for (size_t t = 0; t < m->nt; t++)
-    for (int e = 0; e < 3; e++) {
-      const double *a = &m->y[3 * m->tri[3 * t + e]], *b = &m->y[3 * m->tri[3 * t + (e + 1) % 3]];
-      cell = fmax(cell, fabs(a[0] - b[0]) + fabs(a[1] - b[1]) + fabs(a[2] - b[2]));
-    }
-  if (!(cell > 0) || cell > cap) cell = cap;
-  long R = (long)ceil(cap / cell);
+  /* cells of the size of the cap: every triangle within cap of a point overlaps one of the 27
+   * cells around the point's cell (smaller cells, R > 1 of them around, cost (2R + 1)^3 lookups
+   * per point and measured slower: the lookups, not the distance tests, dominated) */
+  double cell = cap;
+  long R = 1;
   size_t jb = (size_t)ceil(band_frac * (double)m->nv);
   /* the triangles of each tile away from the crease */
   cell_entry *cells = NULL;
@@ -179,10 +175,12 @@ cf_status cf_mesh_tile_distance(const cf_mesh *m, double band_frac, double cap, 
               if (stamp[t] == (long)k) continue;
               stamp[t] = (long)k;
               /* the distance to the box bounds the distance to the triangle from below */
+              /* (plain comparisons: fmax is a library call here, and this loop is the hot one) */
               double bd = 0;
               for (int i = 0; i < 3; i++) {
-                double g = fmax(fmax(tbox[t][i] - p[i], p[i] - tbox[t][3 + i]), 0.0);
-                bd += g * g;
+                double g1 = tbox[t][i] - p[i], g2 = p[i] - tbox[t][3 + i];
+                double g = g1 > g2 ? g1 : g2;
+                if (g > 0) bd += g * g;
               }
               if (bd >= *dist * *dist) continue;
               const int *v = &m->tri[3 * t];

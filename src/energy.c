@@ -37,6 +37,7 @@ struct cf_plan {
   double fail_s;
   int evals[2];
   double margin_rulings[2], margin_kappa; /* minima over the evaluated s */
+  double margin_kappa_max;                /* and the maximum of the kappa margin (the largest fold angle) */
   double refkey[8];   /* what the reference crease was built from (cf_plan_update) */
   double last_vt[2];  /* the ruling lengths of the last evaluation */
   double end_vt[2][2]; /* the ruling lengths at s1 and s2, per side */
@@ -235,6 +236,7 @@ static cf_status eval_at(cf_plan *pl, unsigned mask, double s, double f[2], size
     /* how far from |kappa0| = |kappa|, relative; negative when it cannot fold */
     double mk = (fabs(cp.kappa) - fabs(cp.kappa0)) / fabs(cp.kappa);
     if (mk < pl->margin_kappa) pl->margin_kappa = mk;
+    if (mk > pl->margin_kappa_max) pl->margin_kappa_max = mk;
   }
   if (st != CF_OK) {
     pl->fail_side = (mask & 1u) ? CF_LEFT : CF_RIGHT;
@@ -818,6 +820,7 @@ cf_status cf_plan_energy(cf_plan *pl, double t, cf_energy *e)
   pl->fail_s = c->s1;
   pl->evals[0] = pl->evals[1] = 0;
   pl->margin_rulings[0] = pl->margin_rulings[1] = pl->margin_kappa = INFINITY;
+  pl->margin_kappa_max = -INFINITY;
   pl->hx_err = 0;
   cf_status st = CF_OK;
   if (pl->ref_depends_on_t && t != pl->ref_t) {
@@ -848,6 +851,7 @@ cf_status cf_plan_energy(cf_plan *pl, double t, cf_energy *e)
     e->tile[side].margin_rulings = pl->margin_rulings[side];
   }
   e->margin_kappa = pl->margin_kappa;
+  e->margin_kappa_max = pl->margin_kappa_max;
   if (st != CF_OK) {
     e->status = st;
     e->fail_side = pl->fail_side;

@@ -26,6 +26,7 @@ void cf_path_opts_default(cf_path_opts *o)
   o->samples = 4;
   o->margin_rulings = 0.01;
   o->margin_kappa = 0.0;
+  o->max_fold_angle = NAN;
   o->algorithm = "LD_SLSQP";
   o->local_algorithm = "LD_MMA";
   o->xtol_rel = 1e-6;
@@ -100,13 +101,15 @@ static cf_status state_open(ctx_state *c, const cf_problem *p, int mk, int mt)
 #define TILE_NS 24
 #define TILE_NV 6
 #define TILE_BAND 0.1 /* rows nearer the crease than 10 % of the ruling are left out */
+#define TILE_FD_NEAR(c) (3 * (c)->o->tile_gap + 0.05 * (c)->st.len)
 
 /* The distance between the two tiles away from the crease on a TILE_NS x TILE_NV mesh, 0 when
  * they cross (the exact triangle test), capped at a quarter of the crease length; -1 when no
  * mesh can be built. */
-static double tile_margin(ctx_state *c, int ns, int nv)
+static double tile_margin_capped(ctx_state *c, int ns, int nv, int *capped)
 {
   cf_mesh m;
+  *capped = 0;
   cf_side fs;
   double fsv, d = -1;
   if (cf_mesh_build(c->plan, &c->q, 0.0, (size_t)ns, (size_t)nv, &m, &fs, &fsv) != CF_OK) return -1;
@@ -121,10 +124,18 @@ static double tile_margin(ctx_state *c, int ns, int nv)
   diam = sqrt(diam);
   /* the cap (and hash cell): distances beyond a few triangle sizes are "far"; every margin
    * the optimiser or the re-check compares is below it */
-  if (cf_mesh_tile_distance(&m, TILE_BAND, fmax(2 * diam, 0.02 * c->len), &d) != CF_OK) d = -1;
+  double cap = fmax(2 * diam, 0.02 * c->len);
+  if (cf_mesh_tile_distance(&m, TILE_BAND, cap, &d) != CF_OK) d = -1;
   else if (d <= diam && cf_mesh_tiles_intersect(&m, TILE_BAND)) d = 0;
+  else if (d >= cap) *capped = 1;
   cf_mesh_clear(&m);
   return d;
+}
+
+static double tile_margin(ctx_state *c, int ns, int nv)
+{
+  int capped;
+  return tile_margin_capped(c, ns, nv, &capped);
 }
 
 static void state_close(ctx_state *c)
@@ -197,6 +208,23 @@ static cf_status state_energy(ctx_state *c, const double *x, cf_energy *e)
     return st;
   }
   return cf_plan_energy(c->plan, 0.0, e);
+}
+
+/* the kappa margin the constraints see: with a fold-angle bound A, also the room left below it,
+ * (1 - cos(A/2)) - max_s (1 - |sin gamma|), shifted to the kappa margin's threshold */
+static double kappa_margin_eff(const cf_path_opts *o, const cf_energy *e)
+{
+  double mk = e->margin_kappa;
+  if (!isnan(o->max_fold_angle) && isfinite(e->margin_kappa_max))
+    mk = fmin(mk, o->margin_kappa + (1 - cos(0.5 * o->max_fold_angle)) - e->margin_kappa_max);
+  return mk;
+}
+
+/* the fold angle's bound holds (with a rounding's room) */
+static int angle_ok(const cf_path_opts *o, const cf_energy *e)
+{
+  return isnan(o->max_fold_angle) || !isfinite(e->margin_kappa_max) ||
+         e->margin_kappa_max <= 1 - cos(0.5 * o->max_fold_angle) + 1e-12;
 }
 
 /* the energy and its exact gradient in the state (src/gradient.c); where the gradient is not
@@ -337,10 +365,12 @@ static void sample_all(opt_ctx *c, int grad)
     c->E[j] = st == CF_OK ? e.total : 0.0;
     double mr = fmin(e.tile[0].margin_rulings, e.tile[1].margin_rulings);
     c->mr[j] = isfinite(mr) ? mr : (st == CF_OK ? 1.0 : -1.0);
-    c->mk[j] = isfinite(e.margin_kappa) ? e.margin_kappa : (st == CF_OK ? 1.0 : -1.0);
+    double mke = kappa_margin_eff(c->o, &e);
+    c->mk[j] = isfinite(mke) ? mke : (st == CF_OK ? 1.0 : -1.0);
     if (st == CF_EMISS) c->mr[j] = -1.0; /* no margin is defined; count it as violated */
     c->ms[j] = self_margin(&c->st);
-    c->mt[j] = c->o->tile_gap >= 0 && st == CF_OK ? tile_margin(&c->st, TILE_NS, TILE_NV) : 1.0;
+    int capped = 1;
+    c->mt[j] = c->o->tile_gap >= 0 && st == CF_OK ? tile_margin_capped(&c->st, TILE_NS, TILE_NV, &capped) : 1.0;
     if (!grad) continue;
     for (int d = 0; d < D; d++) {
       double h = c->o->fd_step * fmax(1.0, fabs(q[d])), vals[2][5];
@@ -352,9 +382,17 @@ static void sample_all(opt_ctx *c, int grad)
         double m2 = fmin(ep.tile[0].margin_rulings, ep.tile[1].margin_rulings);
         vals[sgn][0] = s2 == CF_OK ? ep.total : c->E[j];
         vals[sgn][1] = isfinite(m2) ? m2 : c->mr[j];
-        vals[sgn][2] = isfinite(ep.margin_kappa) ? ep.margin_kappa : c->mk[j];
+        double mkp = kappa_margin_eff(c->o, &ep);
+        vals[sgn][2] = isfinite(mkp) ? mkp : c->mk[j];
         vals[sgn][3] = self_margin(&c->st);
-        vals[sgn][4] = c->o->tile_gap >= 0 && s2 == CF_OK ? tile_margin(&c->st, TILE_NS, TILE_NV) : c->mt[j];
+        /* the tiles farther apart than the distance's cap: the capped value does not move under a
+         * perturbation of 1e-6, so its derivative is 0 without another mesh.  Farther than
+         * TILE_FD_NEAR (3 gaps + 5 % of the crease) the constraint is far from active and its
+         * gradient is taken as 0 too (two meshes per state coordinate saved); the re-check and
+         * its refinement guard the path between samples either way */
+        vals[sgn][4] = c->o->tile_gap >= 0 && s2 == CF_OK && !capped && c->mt[j] < TILE_FD_NEAR(c)
+                           ? tile_margin(&c->st, TILE_NS, TILE_NV)
+                           : c->mt[j];
       }
       c->gE[j * D + d] = have ? gex[d] : (vals[0][0] - vals[1][0]) / (2 * h);
       c->gmr[j * D + d] = (vals[0][1] - vals[1][1]) / (2 * h);
@@ -500,7 +538,8 @@ cf_status cf_path_check(const cf_problem *p, cf_path *r, const cf_path_opts *o_i
     if (!flat_start) {
       if (es != CF_OK || !(sm->margin_rulings >= o->margin_rulings - 1e-9) ||
           !(sm->margin_kappa > o->margin_kappa - 1e-12) || !(sm->margin_self >= o->self_gap) ||
-          (es == CF_OK && !(sm->margin_tiles > need))) {
+          (es == CF_OK && !(sm->margin_tiles > need)) || (es == CF_OK && !angle_ok(o, &e))) {
+        if (r->verified && es == CF_OK && !angle_ok(o, &e)) es = CF_EANGLE;
         if (r->verified && es == CF_OK && sm->margin_self < o->self_gap) es = CF_ESELF;
         if (r->verified && es == CF_OK && !(sm->margin_tiles > need)) es = CF_ETILES;
         if (r->verified) {
@@ -592,6 +631,11 @@ static cf_status check_state(const cf_problem *p, int mk, int mt, const double *
       snprintf(d->msg, sizeof d->msg, "the %s state violates the rulings margin (1 + q = %.3g < %.3g)", which, m,
                o->margin_rulings);
       return CF_ECROSS;
+    }
+    if (!angle_ok(o, &e)) {
+      snprintf(d->msg, sizeof d->msg, "the %s state folds to %.6g degrees somewhere on the crease, beyond the bound %.6g",
+               which, (CF_PI - 2 * asin(1 - e.margin_kappa_max)) * 180 / CF_PI, o->max_fold_angle * 180 / CF_PI);
+      return CF_EANGLE;
     }
     return CF_OK;
   }
@@ -1075,7 +1119,7 @@ static cf_status graph_once(const cf_problem *p, const cf_path_opts *o, int n, c
     cf_energy e;
     cf_status es = state_energy(&c, q, &e);
     double m = fmin(e.tile[0].margin_rulings, e.tile[1].margin_rulings);
-    ok[k] = es == CF_OK && m >= o->margin_rulings && e.margin_kappa > o->margin_kappa;
+    ok[k] = es == CF_OK && m >= o->margin_rulings && e.margin_kappa > o->margin_kappa && angle_ok(o, &e);
     if (ok[k] && o->self_gap > 0) ok[k] = self_margin(&c) >= o->self_gap;
     if (ok[k] && o->tile_gap >= 0 && !(k == s0 && start_flat)) ok[k] = tile_margin(&c, TILE_NS, TILE_NV) > o->tile_gap;
     E[k] = es == CF_OK ? e.total : 0;
@@ -1266,7 +1310,7 @@ cf_status cf_path_grid(const cf_problem *p, const cf_path_opts *o_in, const doub
       cf_energy e;
       cf_status es = state_energy(&c, q, &e);
       double m = fmin(e.tile[0].margin_rulings, e.tile[1].margin_rulings);
-      ok[i + n * j] = es == CF_OK && m >= o->margin_rulings && e.margin_kappa > o->margin_kappa;
+      ok[i + n * j] = es == CF_OK && m >= o->margin_rulings && e.margin_kappa > o->margin_kappa && angle_ok(o, &e);
       if (ok[i + n * j] == 0 && es == CF_OK) ok[i + n * j] = 2; /* a fold, but outside the margins */
       if (ok[i + n * j] == 1 && self_margin(&c) < o->self_gap) ok[i + n * j] = 3; /* the crease meets itself */
       if (ok[i + n * j] == 1 && o->tile_gap >= 0 && !(tile_margin(&c, TILE_NS, TILE_NV) > o->tile_gap))
@@ -1369,7 +1413,8 @@ static void qs_ineq(unsigned m, double *res, unsigned n, const double *x, double
       cf_status s = state_energy(&c->st, xp, &e);
       double mr = fmin(e.tile[0].margin_rulings, e.tile[1].margin_rulings);
       double r0 = c->o->margin_rulings + SLACK - (isfinite(mr) ? mr : (s == CF_OK ? 1 : -1));
-      double r1 = c->o->margin_kappa + SLACK * 1e-2 - (isfinite(e.margin_kappa) ? e.margin_kappa : -1);
+      double mke = kappa_margin_eff(c->o, &e);
+      double r1 = c->o->margin_kappa + SLACK * 1e-2 - (isfinite(mke) ? mke : -1);
       double r2 = c->o->self_gap + SLACK * c->st.len - self_margin(&c->st);
       if (pass < 0) {
         res[0] = r0, res[1] = r1, res[2] = r2;
@@ -1493,7 +1538,7 @@ cf_status cf_path_quasistatic(const cf_problem *p, const cf_path_opts *o_in, int
     int okp;
     double cp = progress_of(&c.st, o, x, &okp);
     /* the independent check of every step: a fold, the margins, the progress reached */
-    if (!flat && (es != CF_OK || !(sm->margin_rulings >= o->margin_rulings - 1e-9) ||
+    if (!flat && (es != CF_OK || !(sm->margin_rulings >= o->margin_rulings - 1e-9) || !angle_ok(o, &e) ||
                   !(sm->margin_kappa > o->margin_kappa - 1e-12) || !(sm->margin_self >= o->self_gap) ||
                   !(sm->margin_tiles > 0) || !(fabs(cp - c.target) <= 1e-6 * (1 + fabs(c1 - c0))))) {
       if (r->verified) r->fail_u = lam, r->fail_status = es != CF_OK ? es : CF_ESTEP;

@@ -131,6 +131,8 @@ assert worst < 1e-11, worst
 '" "the fixed motion 2 in path.csv matches the closed form at every t (1e-11)"
 expect 3 'end state.*rulings cross' "an infeasible end state exits 3" -- path "$A" --set crease.folded.kappa=1.2 --set crease.folded.tau=1 --out "$T/bad"
 expect 2 'unknown NLopt algorithm "LD_NOPE"' "an unknown algorithm exits 2" -- path "$A" --algorithm LD_NOPE --out "$T/bad"
+expect 3 'end state folds to 120 degrees .* beyond the bound 100' "an end state beyond --max-fold-angle exits 3" -- path "$A" --max-fold-angle 100 --out "$T/bad"
+expect 2 '--max-fold-angle needs degrees' "a fold-angle bound outside (0, 180] exits 2" -- path "$A" --max-fold-angle 200 --out "$T/bad"
 expect 2 '--objective is barrier or integral' "an unknown objective exits 2" -- path "$A" --objective fastest --out "$T/bad"
 ok "[ ! -e $T/bad ]" "failed paths write nothing"
 

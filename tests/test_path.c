@@ -94,6 +94,29 @@ int main(void)
   }
   cf_path_clear(&ref);
 
+  /* a fold-angle bound: just above the end's 120 degrees the path is verified and every re-check
+   * sample stays below it (the graph's states too); below 120 the end itself is refused */
+  {
+    cf_path_opts oa;
+    cf_path_opts_default(&oa);
+    oa.objective = CF_PATH_INTEGRAL;
+    oa.images = 8;
+    oa.max_fold_angle = 120.5 * 3.14159265358979323846 / 180;
+    check_int(cf_path_optimize(&p, &oa, &r, &d), CF_OK, "a path under a fold-angle bound of 120.5 degrees is optimised");
+    check_true(r.verified, "it passes the dense re-check");
+    double worst = 0;
+    for (long i = 1; i < r.nsamples; i++) {
+      double k = r.samples[i].q[0]; /* constant kappa: the fold angle is pi - 2 asin(kappa0/kappa) */
+      worst = fmax(worst, 180 - 2 * asin(1 / k) * 180 / 3.14159265358979323846);
+    }
+    check_true(worst <= 120.5 + 1e-9, "every re-check sample folds to at most 120.5 degrees");
+    cf_path_clear(&r);
+    oa.max_fold_angle = 110 * 3.14159265358979323846 / 180;
+    check_int(cf_path_optimize(&p, &oa, &r, &d), CF_EANGLE, "an end state beyond the fold-angle bound is refused (CF_EANGLE)");
+    check_true(strstr(d.msg, "beyond the bound") != NULL, "with a message naming the angle and the bound");
+    cf_path_clear(&r);
+  }
+
   /* the barrier: the peak of an energy rising toward the end is the end's energy */
   o.objective = CF_PATH_BARRIER;
   o.algorithm = "LD_SLSQP";

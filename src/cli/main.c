@@ -76,6 +76,7 @@ static const char *usage_path =
     "  --gap-self X      the folded crease keeps X from itself (default 1% of its length)\n"
     "  --gap-tiles X     the tiles keep X from each other away from the crease (an optimiser\n"
     "                    constraint; without it only the re-check, which refuses crossing tiles)\n"
+    "  --max-fold-angle DEG  the fold angle pi - 2|gamma(s)| stays below DEG at every s and sample\n"
     "  --kappa-range A:B, --tau-range A:B  bounds on the states' first coefficients (the mean\n"
     "                    kappa and tau; default: the end points' box widened)\n"
     "  --reference N     also solve on an N x N grid (two-parameter problems): minimax Dijkstra\n"
@@ -388,7 +389,8 @@ static int parse_args(int argc, char **argv, args *a, const char *usage)
       else a->po.seed = (unsigned long)v;
     } else if (strcmp(a->cmd, "path") == 0 && (strcmp(o, "--margin-rulings") == 0 || strcmp(o, "--margin-kappa") == 0 ||
                                                 strcmp(o, "--t0") == 0 || strcmp(o, "--start-t") == 0 ||
-                                                strcmp(o, "--gap-self") == 0 || strcmp(o, "--gap-tiles") == 0)) {
+                                                strcmp(o, "--gap-self") == 0 || strcmp(o, "--gap-tiles") == 0 ||
+                                                strcmp(o, "--max-fold-angle") == 0)) {
       double v;
       if (!more || !parse_double(argv[++i], &v))
         return usage_error(usage, "%s needs a finite number, got \"%s\"", o, more ? argv[i] : "");
@@ -397,6 +399,10 @@ static int parse_args(int argc, char **argv, args *a, const char *usage)
       else if (strcmp(o, "--t0") == 0) a->t0 = v, a->has_t0 = 1;
       else if (strcmp(o, "--gap-self") == 0) a->po.self_gap = v;
       else if (strcmp(o, "--gap-tiles") == 0) a->po.tile_gap = v;
+      else if (strcmp(o, "--max-fold-angle") == 0) {
+        if (!(v > 0 && v <= 180)) return usage_error(usage, "--max-fold-angle needs degrees in (0, 180], got %g", v);
+        a->po.max_fold_angle = v * 3.14159265358979323846 / 180;
+      }
       else a->start_t = v, a->has_start_t = 1;
     } else if (strcmp(a->cmd, "path") == 0 && (strcmp(o, "--objective") == 0 || strcmp(o, "--algorithm") == 0 ||
                                                 strcmp(o, "--local-algorithm") == 0)) {
