@@ -417,8 +417,8 @@ const char *cf_status_name(cf_status st);
  *             |dq|_G^2 = int_{s1}^{s2} (d kappa^2 + d tau^2) ds = sum_k (s2 - s1)/(2k + 1) dc_k^2;
  * subject at every sample (the Gauss nodes of every segment and the images) to
  *   1 + q >= margin_rulings on both tiles,  (|kappa| - |kappa0|)/|kappa| > margin_kappa.
- * Gradients: the energy and margins by central differences in the state (step fd_step,
- * relative), carried to the images through the spline weights exactly. */
+ * Gradients: the energy's exact (cf_plan_energy_gradient), the margins' by central differences in
+ * the state (step fd_step, relative), carried to the images through the spline weights exactly. */
 typedef enum { CF_PATH_BARRIER, CF_PATH_INTEGRAL } cf_path_objective;
 /* Progress coordinates of quasi-static actuation: the distance between the crease's end
  * points, or the fold angle pi - 2|gamma(s)| (the angle between the tiles' normals) at s. */

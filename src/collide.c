@@ -92,7 +92,14 @@ static uint64_t cell_key(long x, long y, long z)
 
 cf_status cf_mesh_tile_distance(const cf_mesh *m, double band_frac, double cap, double *dist)
 {
+  int vk, tv[3];
+  return cf_mesh_tile_distance_pair(m, band_frac, cap, dist, &vk, tv);
+}
+
+cf_status cf_mesh_tile_distance_pair(const cf_mesh *m, double band_frac, double cap, double *dist, int *vk, int tv[3])
+{
   *dist = cap;
+  *vk = -1;
   if (!(cap > 0)) return CF_EINVAL;
   /* cells of the size of the cap: every triangle within cap of a point overlaps one of the 27
    * cells around the point's cell (smaller cells, R > 1 of them around, cost (2R + 1)^3 lookups
@@ -185,7 +192,11 @@ cf_status cf_mesh_tile_distance(const cf_mesh *m, double band_frac, double cap, 
               if (bd >= *dist * *dist) continue;
               const int *v = &m->tri[3 * t];
               double d = point_triangle(p, &m->y[3 * v[0]], &m->y[3 * v[1]], &m->y[3 * v[2]]);
-              if (d < *dist) *dist = d;
+              if (d < *dist) {
+                *dist = d;
+                *vk = (int)k;
+                tv[0] = v[0], tv[1] = v[1], tv[2] = v[2];
+              }
             }
           }
     }

@@ -41,6 +41,10 @@ int cf_plan_closed(const cf_plan *plan, int side); /* the side's integrand is co
 cf_status cf_ruling_mean_h3(const cf_field *hx, const double x0[2], const double dir[2], double A, double B,
                             double L, double rtol, double *H, double *relerr);
 
+/* collide.c: cf_mesh_tile_distance with the closest pair: vertex vk and triangle tv (vk = -1 when
+ * nothing is closer than the cap) */
+cf_status cf_mesh_tile_distance_pair(const cf_mesh *m, double band_frac, double cap, double *dist, int *vk, int tv[3]);
+
 /* path.c: one NLopt minimisation (the callbacks have NLopt's signatures).  Success codes are
  * reported, not trusted: the caller re-checks the result. */
 typedef struct {

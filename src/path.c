@@ -64,6 +64,11 @@ typedef struct {
   int mk, mt, D;
   double len;       /* s2 - s1: the metric weight */
   long evals;
+  /* the tiles' closest pair on the last mesh (for the tile distance's derivative): mesh vertex
+   * indices of the point and the triangle, the mesh's ns and nv; pair < 0: none */
+  int pair, pv[4];
+  size_t pns, pnv;
+  cf_frame *pframe; /* the mesh's frame method, for the pair's positions */
 } ctx_state;
 
 static cf_status state_open(ctx_state *c, const cf_problem *p, int mk, int mt)
@@ -95,6 +100,9 @@ static cf_status state_open(ctx_state *c, const cf_problem *p, int mk, int mt)
   /* meshes of the states (the tiles' distance): Magnus frames, exact for helices */
   c->q.frame.method = CF_FRAME_MAGNUS;
   c->q.frame.magnus_h = c->len / 48;
+  c->pair = -1;
+  st2 = cf_frame_alloc(&c->q.crease, &c->q.frame, &c->pframe);
+  if (st2 != CF_OK) return st2;
   return cf_plan_alloc(&c->q, &c->plan);
 }
 
@@ -125,11 +133,64 @@ static double tile_margin_capped(ctx_state *c, int ns, int nv, int *capped)
   /* the cap (and hash cell): distances beyond a few triangle sizes are "far"; every margin
    * the optimiser or the re-check compares is below it */
   double cap = fmax(2 * diam, 0.02 * c->len);
-  if (cf_mesh_tile_distance(&m, TILE_BAND, cap, &d) != CF_OK) d = -1;
+  int vk, tv[3];
+  c->pair = -1;
+  if (cf_mesh_tile_distance_pair(&m, TILE_BAND, cap, &d, &vk, tv) != CF_OK) d = -1;
+  else if (vk >= 0) {
+    c->pair = 1;
+    c->pv[0] = vk, c->pv[1] = tv[0], c->pv[2] = tv[1], c->pv[3] = tv[2];
+    c->pns = m.ns, c->pnv = m.nv;
+  }
   else if (d <= diam && cf_mesh_tiles_intersect(&m, TILE_BAND)) d = 0;
   else if (d >= cap) *capped = 1;
   cf_mesh_clear(&m);
   return d;
+}
+
+/* the distance of the last mesh's closest pair (a vertex of one tile, a triangle of the other) in
+ * the current state: the four vertices rebuilt alone (same frame method as the mesh), so that
+ * the tile distance's derivative costs four tile points, not a mesh and a search; -1: none */
+static double pair_distance(ctx_state *c)
+{
+  if (c->pair < 0) return -1;
+  double sv[4], y[4][3];
+  int side[4];
+  double vf[4];
+  size_t ns = c->pns, nv = c->pnv;
+  const cf_crease *cr = &c->q.crease;
+  for (int k = 0; k < 4; k++) {
+    size_t v = (size_t)c->pv[k], i, j;
+    if (v <= ns) {
+      side[k] = 0, i = v, j = 0;
+    } else {
+      size_t r = v - (ns + 1);
+      side[k] = (int)(r / ((ns + 1) * nv));
+      size_t rem = r % ((ns + 1) * nv);
+      i = rem / nv, j = rem % nv + 1;
+    }
+    sv[k] = i == ns ? cr->s2 : cr->s1 + (cr->s2 - cr->s1) * (double)i / (double)ns;
+    vf[k] = (double)j / (double)nv;
+  }
+  /* frames at the sorted distinct s */
+  double ss[4];
+  int n = 0;
+  for (int k = 0; k < 4; k++) ss[n++] = sv[k];
+  for (int a = 1; a < n; a++)
+    for (int b = a; b > 0 && ss[b - 1] > ss[b]; b--) {
+      double t = ss[b];
+      ss[b] = ss[b - 1];
+      ss[b - 1] = t;
+    }
+  cf_frame_point fp[4];
+  if (cf_frame_solve(c->pframe, 0.0, 4, ss, fp) != CF_OK) return -1;
+  for (int k = 0; k < 4; k++) {
+    int f = 0;
+    while (f < 3 && ss[f] != sv[k]) f++;
+    cf_tile_point tp;
+    if (cf_plan_tile_point(c->plan, (cf_side)side[k], sv[k], 0.0, vf[k], &fp[f], &tp) != CF_OK) return -1;
+    memcpy(y[k], tp.y, sizeof tp.y);
+  }
+  return cf_point_triangle_distance(y[0], y[1], y[2], y[3]);
 }
 
 static double tile_margin(ctx_state *c, int ns, int nv)
@@ -142,6 +203,7 @@ static void state_close(ctx_state *c)
 {
   cf_plan_free(c->plan);
   cf_frame_free(c->frame);
+  cf_frame_free(c->pframe);
   cf_problem_clear(&c->q);
 }
 
@@ -372,6 +434,11 @@ static void sample_all(opt_ctx *c, int grad)
     int capped = 1;
     c->mt[j] = c->o->tile_gap >= 0 && st == CF_OK ? tile_margin_capped(&c->st, TILE_NS, TILE_NV, &capped) : 1.0;
     if (!grad) continue;
+    /* the tile distance's derivative from its closest pair (the pair found at q, rebuilt at q +- h);
+     * without a pair (crossing tiles: distance 0), whole meshes */
+    int use_pair = c->o->tile_gap >= 0 && st == CF_OK && !capped && c->mt[j] > 0 && c->st.pair >= 0;
+    int pair_saved = c->st.pair, pv_saved[4];
+    memcpy(pv_saved, c->st.pv, sizeof pv_saved);
     for (int d = 0; d < D; d++) {
       double h = c->o->fd_step * fmax(1.0, fabs(q[d])), vals[2][5];
       for (int sgn = 0; sgn < 2; sgn++) {
@@ -390,9 +457,16 @@ static void sample_all(opt_ctx *c, int grad)
          * TILE_FD_NEAR (3 gaps + 5 % of the crease) the constraint is far from active and its
          * gradient is taken as 0 too (two meshes per state coordinate saved); the re-check and
          * its refinement guard the path between samples either way */
-        vals[sgn][4] = c->o->tile_gap >= 0 && s2 == CF_OK && !capped && c->mt[j] < TILE_FD_NEAR(c)
-                           ? tile_margin(&c->st, TILE_NS, TILE_NV)
-                           : c->mt[j];
+        if (use_pair) {
+          c->st.pair = pair_saved;
+          memcpy(c->st.pv, pv_saved, sizeof pv_saved);
+          double dp = s2 == CF_OK ? pair_distance(&c->st) : -1;
+          vals[sgn][4] = dp >= 0 ? dp : c->mt[j];
+        } else {
+          vals[sgn][4] = c->o->tile_gap >= 0 && s2 == CF_OK && !capped && c->mt[j] < TILE_FD_NEAR(c)
+                             ? tile_margin(&c->st, TILE_NS, TILE_NV)
+                             : c->mt[j];
+        }
       }
       c->gE[j * D + d] = have ? gex[d] : (vals[0][0] - vals[1][0]) / (2 * h);
       c->gmr[j * D + d] = (vals[0][1] - vals[1][1]) / (2 * h);
