@@ -160,6 +160,8 @@ expect 2 'bad.set:1: .* is not KEY.PATH=VALUE' "a malformed --set-file line name
 expect 2 'bernstein coefficient 1 = -1; expected > 0' "a Bernstein coefficient <= 0 is refused" -- energy "$A" --set 'tiles.left.thickness={bernstein: [1, -1]}'
 expect 2 'the thickness is <= 0 there .*sheet field' "a sheet thickness <= 0 somewhere is refused with the s of the ruling" -- energy "$A" --set 'tiles.left.thickness={sheet: "x - 0.5"}'
 ok "[ ! -e $T/bad ]" "failed designs write nothing"
+expect 0 'thickness: left profile h\(s\), Bernstein; right sheet h\(x, y\), numerical' "energy names each tile's thickness model" -- energy "$A" --set 'tiles.left.thickness={bernstein: [1, 2]}' --set 'tiles.right.thickness={sheet: "1 + 0.1*x"}'
+expect 0 '"thickness":"constant"' "energy --json names the thickness model" -- energy "$A" --json
 expect 0 'right tile: .*thickness sheet field h\(x, y\)' "check names a sheet thickness field" -- check "$A" --set 'tiles.right.thickness={sheet: "1 + x"}'
 expect 0 'left tile: .*profile h\(s\) \(Bernstein\)' "check names a Bernstein profile" -- check "$A" --set-file "$T/des2/overrides.txt"
 
