@@ -687,6 +687,44 @@ cf_status cf_plot_scan(const cf_scan *r, const char *dir, const char *title);
 /* Write `len` bytes atomically (temporary file + rename). */
 cf_status cf_write_atomic(const char *path, const char *data, size_t len);
 
+/* ---------------------------------------------------------------- translation structures */
+/* The translation group's unit cell (Sec. 4.3, Algorithm 3; src/structure.c): two cylindrical
+ * tiles with constant rulings t1, t2 and planar normals n_s = cos phi_s u_s + sin phi_s (t_s x u_s);
+ * phi1(s) given, phi2 from the developability condition (n1 x n2).(n1' + n2') = 0, the crease
+ * y1' = n1 x n2/|n1 x n2|; outer creases y0 = y1 + v1 t1, y2 = y1 + v2 t2; generator g = (I | v2 t2 -
+ * v1 t1) on the folded structure and (I | v2 e2 - v1 e1) on the flat sheet. */
+typedef struct {
+  /* input */
+  double s1, s2;
+  double t1[3], u1[3], t2[3], u2[3];
+  cf_field *phi1;         /* phi1(s) (not owned) */
+  double phi2_start;      /* phi2(s1) */
+  double v1, v2;          /* ruling lengths: the cell's width on each side */
+  double y_start[3], x_start[2];
+  double modulus, thickness;
+  /* output of cf_tcell_build: a grid of n points in s */
+  size_t n;
+  double *s, *y1, *x1, *T, *phi2, *dphi; /* dphi: phi1', phi2' per point */
+  double t1n[3], t2n[3], e1[2], e2[2], psi2;
+  double g[3], gflat[2];  /* the generator's translation, folded and flat */
+  double developability;  /* spread of acos(T.t1) + acos(T.t2) over s (0: the flat tiles glue) */
+  double min_sin;         /* least sine between the crease and a ruling (transversality) */
+  double energy[2];       /* per tile, one cell */
+} cf_tcell;
+void cf_tcell_opts_default(cf_tcell *c);
+/* CF_EINVAL with msg for degenerate input (parallel normals, n1.t2 = 0, tangent rulings). */
+cf_status cf_tcell_build(cf_tcell *c, char *msg, size_t len);
+void cf_tcell_clear(cf_tcell *c);
+/* `copies` cells along the generator: folded and flat coordinates (ns must divide the grid's n - 1). */
+cf_status cf_tstructure_mesh(const cf_tcell *c, int copies, size_t ns, size_t nv, cf_mesh *m);
+typedef struct {
+  double position, flat_position; /* max mismatch of shared creases between neighbouring cells */
+  double isometry;                /* max relative difference of grid edge lengths, folded vs flat */
+  double developability;          /* as in cf_tcell */
+  double energy;                  /* copies x the cell's energy (isometries preserve it) */
+} cf_tcheck;
+cf_status cf_tstructure_check(const cf_tcell *c, int copies, cf_tcheck *r);
+
 #ifdef __cplusplus
 }
 #endif

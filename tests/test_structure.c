@@ -1,0 +1,136 @@
+/* Translation-group structures (Algorithm 3): the developability condition solved for phi2 makes
+ * the two flat tiles glue along one curve; every cell is isometric to its flat cell; neighbouring
+ * cells share their creases (folded and flat); the cylinder energy formula against an independent
+ * surface integral of the curvature squared (second fundamental form by finite differences,
+ * Richardson-extrapolated); degenerate cells refused; the assembled mesh's shared creases match. */
+#define _POSIX_C_SOURCE 200809L
+#include "check.h"
+#include "curvefold.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+static void point(const cf_tcell *c, size_t k, int tile, double w, double y[3])
+{
+  const double *t = tile ? c->t2n : c->t1n;
+  for (int i = 0; i < 3; i++) y[i] = c->y1[3 * k + i] + w * t[i];
+}
+
+/* int Lambda^2 dA of one tile: II and g by central differences of positions on the grid (step m
+ * grid points in s, the ruling in M intervals), midpoint rule */
+static double surface_integral(const cf_tcell *c, int tile, size_t m, int M)
+{
+  /* cells of m grid steps centred on a grid point, differences over half a cell */
+  size_t half = m / 2;
+  double L = tile ? c->v2 : c->v1, hs = c->s[half] - c->s[0], hw = L / M, sum = 0, cellw = c->s[m] - c->s[0];
+  for (size_t k = half; k + half < c->n; k += m) {
+    for (int j = 0; j < M; j++) {
+      double w = (j + 0.5) * hw, y[3][3][3];
+      for (int a = -1; a <= 1; a++)
+        for (int b = -1; b <= 1; b++) point(c, k + (size_t)((long)half * a), tile, w + b * 0.5 * hw, y[a + 1][b + 1]);
+      double ys[3], yw[3], yss[3], yww[3], ysw[3];
+      for (int i = 0; i < 3; i++) {
+        ys[i] = (y[2][1][i] - y[0][1][i]) / (2 * hs);
+        yw[i] = (y[1][2][i] - y[1][0][i]) / hw;
+        yss[i] = (y[2][1][i] - 2 * y[1][1][i] + y[0][1][i]) / (hs * hs);
+        yww[i] = (y[1][2][i] - 2 * y[1][1][i] + y[1][0][i]) / (0.25 * hw * hw);
+        ysw[i] = (y[2][2][i] - y[2][0][i] - y[0][2][i] + y[0][0][i]) / (2 * hs * hw);
+      }
+      double n[3] = {ys[1] * yw[2] - ys[2] * yw[1], ys[2] * yw[0] - ys[0] * yw[2], ys[0] * yw[1] - ys[1] * yw[0]};
+      double nn = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+      for (int i = 0; i < 3; i++) n[i] /= nn;
+      double E = 0, F = 0, G = 0, l = 0, mm = 0, nnn = 0;
+      for (int i = 0; i < 3; i++) {
+        E += ys[i] * ys[i], F += ys[i] * yw[i], G += yw[i] * yw[i];
+        l += yss[i] * n[i], mm += ysw[i] * n[i], nnn += yww[i] * n[i];
+      }
+      double det = E * G - F * F;
+      /* A = g^-1 II, Lambda^2 = tr(A^2) */
+      double a11 = (G * l - F * mm) / det, a12 = (G * mm - F * nnn) / det;
+      double a21 = (E * mm - F * l) / det, a22 = (E * nnn - F * mm) / det;
+      double lam2 = a11 * a11 + 2 * a12 * a21 + a22 * a22;
+      sum += lam2 * sqrt(det) * cellw * hw;
+    }
+  }
+  return c->modulus * c->thickness * c->thickness * c->thickness / 24.0 * sum;
+}
+
+int main(void)
+{
+  cf_field *phi;
+  char err[200];
+  cf_field_expr("0.6*s + 0.2*sin(2*s)", "st", &phi, err, sizeof err);
+  cf_tcell c;
+  cf_tcell_opts_default(&c);
+  c.s1 = 0, c.s2 = 1.5;
+  c.t2[0] = 0.5, c.t2[1] = 0, c.t2[2] = 1;
+  c.u2[0] = 0, c.u2[1] = 1, c.u2[2] = 0;
+  c.phi1 = phi;
+  c.phi2_start = 0.3;
+  c.v1 = 0.4, c.v2 = 0.3;
+  char msg[300];
+  cf_status st = cf_tcell_build(&c, msg, sizeof msg);
+  if (!check_int(st, CF_OK, "a translation cell is built")) {
+    printf("  %s\n", msg);
+    return check_summary();
+  }
+  printf("developability %.3g, min sin %.3g, energies %.12g %.12g\n", c.developability, c.min_sin, c.energy[0], c.energy[1]);
+  check_abs(c.developability, 0, 1e-10,
+            "phi2 from (n1 x n2).(n1' + n2') = 0 keeps acos(T.t1) + acos(T.t2) constant: the flat tiles glue (1e-10)");
+  cf_tcheck r;
+  check_int(cf_tstructure_check(&c, 4, &r), CF_OK, "the structure of 4 cells is checked");
+  check_abs(r.position, 0, 1e-12, "neighbouring cells share their crease in the folded structure (1e-12)");
+  check_abs(r.flat_position, 0, 1e-12, "and on the flat sheet (1e-12)");
+  check_abs(r.isometry, 0, 1e-8, "every cell is isometric to its flat cell: grid edges and diagonals (1e-8, the chords' O(h^2))");
+  check_rel(r.energy, 4 * (c.energy[0] + c.energy[1]), 1e-15, "the structure's energy is 4 cells'");
+  /* the energy formula against the surface integral: order 2 in the grid, Richardson to 1e-6 */
+  for (int tile = 0; tile < 2; tile++) {
+    double a = surface_integral(&c, tile, 32, 32), b = surface_integral(&c, tile, 16, 64);
+    double ex = (4 * b - a) / 3;
+    char what[160];
+    snprintf(what, sizeof what, "tile %d: (Em h^3/24) v int phi'^2/sin(beta) ds = int Lambda^2 dA of the surface (Richardson, 1e-6)", tile + 1);
+    printf("tile %d: formula %.12g, surface %.12g / %.12g, extrapolated %.12g\n", tile + 1, c.energy[tile], a, b, ex);
+    check_rel(ex, c.energy[tile], 1e-6, what);
+  }
+  /* the assembled mesh: the shared creases coincide vertex for vertex */
+  cf_mesh m;
+  check_int(cf_tstructure_mesh(&c, 3, 64, 8, &m), CF_OK, "a mesh of 3 cells is built");
+  double worst = 0;
+  size_t ns = 64, nv = 8, per = (ns + 1) * (1 + 2 * nv);
+  for (size_t i = 0; i <= ns; i++) {
+    size_t a = (ns + 1) + 1 * (ns + 1) * nv + i * nv + (nv - 1);       /* copy 0, tile 2, outer row */
+    size_t b = per + (ns + 1) + 0 * (ns + 1) * nv + i * nv + (nv - 1); /* copy 1, tile 1, outer row */
+    for (int k = 0; k < 3; k++) worst = fmax(worst, fabs(m.y[3 * a + k] - m.y[3 * b + k]));
+    for (int k = 0; k < 2; k++) worst = fmax(worst, fabs(m.x[2 * a + k] - m.x[2 * b + k]));
+  }
+  check_abs(worst, 0, 1e-12, "the mesh's shared crease vertices coincide, folded and flat (1e-12)");
+  char tmpl[] = "/tmp/cf-structure-XXXXXX";
+  char *dir = mkdtemp(tmpl);
+  if (dir) {
+    char path[256];
+    snprintf(path, sizeof path, "%s/structure.vtp", dir);
+    check_int(cf_write_vtp(&m, 1, path), CF_OK, "the folded structure is written as VTK");
+    unlink(path);
+    snprintf(path, sizeof path, "%s/structure.obj", dir);
+    check_int(cf_write_obj(&m, path), CF_OK, "and as OBJ");
+    unlink(path);
+    rmdir(dir);
+  }
+  cf_mesh_clear(&m);
+  cf_tcell_clear(&c);
+  /* degenerate cells */
+  cf_tcell_opts_default(&c);
+  c.phi1 = phi;
+  c.u2[0] = 0.4, c.u2[1] = 0, c.u2[2] = 1; /* u2 parallel to t2 */
+  check_int(cf_tcell_build(&c, msg, sizeof msg), CF_EINVAL, "a reference direction parallel to the ruling is refused");
+  cf_tcell_opts_default(&c);
+  c.phi1 = phi;
+  c.t2[0] = 0, c.t2[1] = 0, c.t2[2] = 1; /* t2 = t1, n1(0) = u1 = x: n1.t2 = 0 */
+  check_int(cf_tcell_build(&c, msg, sizeof msg), CF_EINVAL, "n1.t2 = 0 (phi2 undefined) is refused");
+  check_true(strstr(msg, "degenerates at s=") != NULL, "with the s where it happens");
+  cf_tcell_clear(&c);
+  cf_field_free(phi);
+  return check_summary();
+}
