@@ -254,6 +254,10 @@ typedef struct {
   double t;               /* default folding time */
   cf_quad_opts quad;
   cf_frame_opts frame;
+  /* a group-orbit structure instead of one crease (the file's `structure:`): its unit cell and
+   * copies along the generators; NULL for a single crease */
+  struct cf_tcell *structure;
+  int copies[2];
 } cf_problem;
 
 void cf_problem_init(cf_problem *p); /* zero fields, defaults for options */
@@ -650,6 +654,8 @@ typedef struct {
   int *tri;         /* 3 nt */
   int *tri_tile;    /* nt: 0 left, 1 right */
   int valley;       /* the crease is a valley fold (else mountain), seen from +z */
+  int ncopy[2];     /* a structure: copies of the cell's layout along its two generators (0: one cell);
+                     * copy (p, q) holds the vertices from (q ncopy[0] + p) (ns + 1)(1 + 2 nv) on */
 } cf_mesh;
 
 cf_status cf_mesh_build(cf_plan *plan, const cf_problem *p, double t, size_t ns, size_t nv,
@@ -693,11 +699,11 @@ cf_status cf_write_atomic(const char *path, const char *data, size_t len);
  * phi1(s) given, phi2 from the developability condition (n1 x n2).(n1' + n2') = 0, the crease
  * y1' = n1 x n2/|n1 x n2|; outer creases y0 = y1 + v1 t1, y2 = y1 + v2 t2; generator g = (I | v2 t2 -
  * v1 t1) on the folded structure and (I | v2 e2 - v1 e1) on the flat sheet. */
-typedef struct {
+typedef struct cf_tcell {
   /* input */
   double s1, s2;
   double t1[3], u1[3], t2[3], u2[3];
-  cf_field *phi1;         /* phi1(s) (not owned) */
+  cf_field *phi1;         /* phi1(s) (owned by the problem when read from a file) */
   double phi2_start;      /* phi2(s1) */
   double v1, v2;          /* ruling lengths: the cell's width on each side */
   double y_start[3], x_start[2];
@@ -715,8 +721,10 @@ void cf_tcell_opts_default(cf_tcell *c);
 /* CF_EINVAL with msg for degenerate input (parallel normals, n1.t2 = 0, tangent rulings). */
 cf_status cf_tcell_build(cf_tcell *c, char *msg, size_t len);
 void cf_tcell_clear(cf_tcell *c);
-/* `copies` cells along the generator: folded and flat coordinates (ns must divide the grid's n - 1). */
-cf_status cf_tstructure_mesh(const cf_tcell *c, int copies, size_t ns, size_t nv, cf_mesh *m);
+/* copies[0] cells along the generator g and copies[1] along the crease (the second generator,
+ * y1(s2) - y1(s1), whose straight ruling creases always match): folded and flat coordinates,
+ * curvature and energy density per vertex (ns must divide the grid's n - 1). */
+cf_status cf_tstructure_mesh(const cf_tcell *c, const int copies[2], size_t ns, size_t nv, cf_mesh *m);
 typedef struct {
   double position, flat_position; /* max mismatch of shared creases between neighbouring cells */
   double isometry;                /* max relative difference of grid edge lengths, folded vs flat */

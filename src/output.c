@@ -290,7 +290,7 @@ cf_status cf_write_fold(const cf_mesh *m, const char *path)
 {
   buf o = {0};
   size_t ns = m->ns, nv = m->nv;
-  size_t cap = ns + 2 * (ns * nv + (ns + 1) * nv + ns * nv);
+  size_t cap = (ns + 2 * (ns * nv + (ns + 1) * nv + ns * nv)) * (size_t)(m->ncopy[0] > 0 ? m->ncopy[0] * m->ncopy[1] : 1);
   int *ev = malloc(2 * cap * sizeof *ev);
   char *ea = malloc(cap);
   if (!ev || !ea) {
@@ -305,17 +305,30 @@ cf_status cf_write_fold(const cf_mesh *m, const char *path)
     ev[2 * ne + 1] = (int)(b);       \
     ea[ne++] = (c);                  \
   } while (0)
-  for (size_t i = 0; i < ns; i++) EDGE(vid(ns, nv, 0, i, 0), vid(ns, nv, 0, i + 1, 0), m->valley ? 'V' : 'M');
-  for (int side = 0; side < 2; side++) {
-    for (size_t i = 0; i < ns; i++)
-      for (size_t j = 1; j <= nv; j++)
-        EDGE(vid(ns, nv, side, i, j), vid(ns, nv, side, i + 1, j), j == nv ? 'B' : 'F');
-    for (size_t i = 0; i <= ns; i++)
-      for (size_t j = 0; j < nv; j++)
-        EDGE(vid(ns, nv, side, i, j), vid(ns, nv, side, i, j + 1), (i == 0 || i == ns) ? 'B' : 'F');
-    for (size_t i = 0; i < ns; i++)
-      for (size_t j = 0; j < nv; j++) EDGE(vid(ns, nv, side, i, j), vid(ns, nv, side, i + 1, j + 1), 'F');
-  }
+  /* a structure repeats the cell's layout; its shared creases (the cells' outer rows and end
+   * rulings inside the structure) are creases of unassigned sense ('U'), the outermost ones 'B' */
+  int c0 = m->ncopy[0] > 0 ? m->ncopy[0] : 1, c1 = m->ncopy[1] > 0 ? m->ncopy[1] : 1, structure = m->ncopy[0] > 0;
+  size_t per = (ns + 1) * (1 + 2 * nv);
+  for (int q = 0; q < c1; q++)
+    for (int p = 0; p < c0; p++) {
+      size_t base = per * (size_t)(q * c0 + p);
+      for (size_t i = 0; i < ns; i++)
+        EDGE(base + vid(ns, nv, 0, i, 0), base + vid(ns, nv, 0, i + 1, 0), structure ? 'U' : m->valley ? 'V' : 'M');
+      for (int side = 0; side < 2; side++) {
+        int outer_inside = structure && ((side == 1 && p < c0 - 1) || (side == 0 && p > 0));
+        for (size_t i = 0; i < ns; i++)
+          for (size_t j = 1; j <= nv; j++)
+            EDGE(base + vid(ns, nv, side, i, j), base + vid(ns, nv, side, i + 1, j), j == nv ? (outer_inside ? 'U' : 'B') : 'F');
+        for (size_t i = 0; i <= ns; i++) {
+          int end_inside = structure && ((i == 0 && q > 0) || (i == ns && q < c1 - 1));
+          for (size_t j = 0; j < nv; j++)
+            EDGE(base + vid(ns, nv, side, i, j), base + vid(ns, nv, side, i, j + 1),
+                 (i == 0 || i == ns) ? (end_inside ? 'U' : 'B') : 'F');
+        }
+        for (size_t i = 0; i < ns; i++)
+          for (size_t j = 0; j < nv; j++) EDGE(base + vid(ns, nv, side, i, j), base + vid(ns, nv, side, i + 1, j + 1), 'F');
+      }
+    }
 #undef EDGE
   bp(&o, "{\n  \"file_spec\": 1.1,\n  \"file_creator\": \"curvefold %s\",\n", CF_VERSION);
   bp(&o, "  \"file_classes\": [\"singleModel\"],\n  \"frame_title\": \"folded form\",\n");
@@ -358,12 +371,16 @@ cf_status cf_write_shape_png(const cf_mesh *m, const char *title, const char *pa
     if (fd >= 0) close(fd);
     goto out;
   }
-  /* one grid per tile (rows along the rulings, a blank line per s), tiles as data blocks */
-  size_t ns = m->ns, nv = m->nv;
-  for (int side = 0; side < 2; side++) {
+  /* one grid per tile (rows along the rulings, a blank line per s), tiles as data blocks; a
+   * structure's cells one after the other (block 2c + side) */
+  size_t ns = m->ns, nv = m->nv, per = (ns + 1) * (1 + 2 * nv);
+  int ncells = m->ncopy[0] > 0 ? m->ncopy[0] * m->ncopy[1] : 1;
+  for (int blk = 0; blk < 2 * ncells; blk++) {
+    int side = blk % 2;
+    size_t base = per * (size_t)(blk / 2);
     for (size_t i = 0; i <= ns; i++) {
       for (size_t j = 0; j <= nv; j++) {
-        size_t k = vid(ns, nv, side, i, j);
+        size_t k = base + vid(ns, nv, side, i, j);
         fprintf(f, "%.9g %.9g %.9g %.9g %.9g %.9g\n", m->x[2 * k], m->x[2 * k + 1], m->y[3 * k],
                 m->y[3 * k + 1], m->y[3 * k + 2], m->density[k]);
       }
@@ -389,12 +406,12 @@ cf_status cf_write_shape_png(const cf_mesh *m, const char *title, const char *pa
           "set cblabel 'energy density (Em h^3/24) Lambda^2'\n"
           "set title 'flat sheet (crease pattern)'\n"
           "set view map\nset size ratio -1\nunset key\nset xlabel 'x'\nset ylabel 'y'\n"
-          "splot '%s' index 0 using 1:2:(0):6 with pm3d, '' index 1 using 1:2:(0):6 with pm3d\n"
+          "splot for [b=0:%d] '%s' index b using 1:2:(0):6 with pm3d\n"
           "set title 'folded tiles'\nset view 60,30\nset size noratio\nset view equal xyz\n"
           "set xlabel 'X'\nset ylabel 'Y'\nset zlabel 'Z'\nset pm3d depthorder border lc rgb '#404040' lw 0.3\n"
-          "splot '%s' index 0 using 3:4:5:6 with pm3d, '' index 1 using 3:4:5:6 with pm3d\n"
+          "splot for [b=0:%d] '%s' index b using 3:4:5:6 with pm3d\n"
           "unset multiplot\nset output\n",
-          png, safe, dat, dat);
+          png, safe, 2 * ncells - 1, dat, 2 * ncells - 1, dat);
   int rc = pclose(g);
   if (rc == 0 && rename(png, path) == 0) st = CF_OK;
   else unlink(png);

@@ -31,6 +31,12 @@ void cf_problem_clear(cf_problem *p)
     cf_field_free(p->tile[i].hx);
     p->tile[i].h = p->tile[i].hx = NULL;
   }
+  if (p->structure) {
+    cf_field_free(p->structure->phi1);
+    cf_tcell_clear(p->structure);
+    free(p->structure);
+    p->structure = NULL;
+  }
 }
 
 static int clone_field(const cf_field *f, cf_field **out)
@@ -49,6 +55,7 @@ cf_status cf_problem_clone(const cf_problem *src, cf_problem *dst)
   for (int i = 0; i < 2; i++) {
     dst->tile[i].h = dst->tile[i].hx = NULL;
     dst->tile[i].boundary.pieces = NULL;
+    dst->structure = NULL;
     dst->tile[i].boundary.n = 0;
   }
   int ok = clone_field(src->crease.kappa, &c->kappa) && clone_field(src->crease.tau, &c->tau) &&
@@ -70,6 +77,18 @@ cf_status cf_problem_clone(const cf_problem *src, cf_problem *dst)
     dst->tile[i].boundary.n = sb->n;
     for (size_t k = 0; k < sb->n && ok; k++)
       ok = clone_field(sb->pieces[k].x, &pc[k].x) && clone_field(sb->pieces[k].y, &pc[k].y);
+  }
+  if (ok && src->structure) {
+    /* the cell's input (its grid is rebuilt by cf_tcell_build) */
+    dst->structure = malloc(sizeof *dst->structure);
+    ok = dst->structure != NULL;
+    if (ok) {
+      *dst->structure = *src->structure;
+      dst->structure->n = 0;
+      dst->structure->s = dst->structure->y1 = dst->structure->x1 = dst->structure->T = NULL;
+      dst->structure->phi2 = dst->structure->dphi = NULL;
+      ok = clone_field(src->structure->phi1, &dst->structure->phi1);
+    }
   }
   if (!ok) {
     cf_problem_clear(dst);

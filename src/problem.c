@@ -693,6 +693,90 @@ static cf_status tile(const where *w, node *n, cf_tile *t, double default_h, dou
   return no_unknown(w, n, "boundary, thickness");
 }
 
+/* structure: {group: translation, copies: [N1, N2], cell: {s, tile1: {...}, tile2: {...}, start}} */
+static cf_status structure(const where *w, node *n, cf_problem *p)
+{
+  cf_status st = need_map(w, n);
+  if (st != CF_OK) return st;
+  node *g, *cl;
+  if ((st = req(w, n, "group", &g)) != CF_OK || (st = req(w, n, "cell", &cl)) != CF_OK) return st;
+  where wg;
+  sub(w, "group", &wg);
+  if (g->kind != N_SCALAR || strcmp(g->text, "translation") != 0)
+    return fail(w->c, g, wg.path, CF_EINVAL, "unknown group \"%s\"; expected translation (helical, circle, conformal "
+                "groups and Miura vertices are not built yet)", g->kind == N_SCALAR ? g->text : "?");
+  p->copies[0] = 3, p->copies[1] = 1;
+  node *cp = get(n, "copies");
+  if (cp) {
+    where wc;
+    sub(w, "copies", &wc);
+    double v[2] = {1, 1};
+    if (cp->kind == N_SCALAR) st = number(&wc, cp, &v[0]);
+    else if (cp->kind == N_SEQ && (cp->n == 1 || cp->n == 2)) {
+      for (size_t i = 0; i < cp->n && st == CF_OK; i++) st = number(&wc, cp->vals[i], &v[i]);
+    } else st = fail(w->c, cp, wc.path, CF_EINVAL, "wrong type at \"%s\"; expected N or [N1, N2]", wc.path);
+    if (st != CF_OK) return st;
+    for (int i = 0; i < 2; i++)
+      if (!(v[i] >= 1 && v[i] <= 10000 && v[i] == floor(v[i])))
+        return fail(w->c, cp, wc.path, CF_EINVAL, "%s = %g; expected whole numbers of copies in 1..10000", wc.path, v[i]);
+    p->copies[0] = (int)v[0], p->copies[1] = (int)v[1];
+  }
+  if ((st = no_unknown(w, n, "group, copies, cell")) != CF_OK) return st;
+  where wcell;
+  sub(w, "cell", &wcell);
+  if ((st = need_map(&wcell, cl)) != CF_OK) return st;
+  cf_tcell *c = calloc(1, sizeof *c);
+  if (!c) return CF_ENOMEM;
+  cf_tcell_opts_default(c);
+  p->structure = c; /* freed by cf_problem_clear from here on */
+  c->modulus = p->modulus;
+  c->thickness = p->thickness;
+  node *sn;
+  if ((st = req(&wcell, cl, "s", &sn)) != CF_OK) return st;
+  double sv[2];
+  where ws;
+  sub(&wcell, "s", &ws);
+  if ((st = vec(&ws, sn, 2, sv)) != CF_OK) return st;
+  if (!(sv[0] < sv[1])) return fail(w->c, sn, ws.path, CF_EINVAL, "%s = [%g, %g]; expected s1 < s2", ws.path, sv[0], sv[1]);
+  c->s1 = sv[0], c->s2 = sv[1];
+  if ((st = opt_vec(&wcell, cl, "start", 3, c->y_start)) != CF_OK) return st;
+  for (int k = 0; k < 2; k++) {
+    const char *name = k ? "tile2" : "tile1";
+    node *tn;
+    if ((st = req(&wcell, cl, name, &tn)) != CF_OK) return st;
+    where wt;
+    sub(&wcell, name, &wt);
+    if ((st = need_map(&wt, tn)) != CF_OK) return st;
+    node *rn, *un, *ln;
+    if ((st = req(&wt, tn, "ruling", &rn)) != CF_OK || (st = req(&wt, tn, "reference", &un)) != CF_OK ||
+        (st = req(&wt, tn, "length", &ln)) != CF_OK)
+      return st;
+    where wr, wu, wl;
+    sub(&wt, "ruling", &wr);
+    sub(&wt, "reference", &wu);
+    sub(&wt, "length", &wl);
+    if ((st = vec(&wr, rn, 3, k ? c->t2 : c->t1)) != CF_OK || (st = vec(&wu, un, 3, k ? c->u2 : c->u1)) != CF_OK)
+      return st;
+    double L;
+    if ((st = number(&wl, ln, &L)) != CF_OK) return st;
+    if (!(L > 0)) return fail(w->c, ln, wl.path, CF_EINVAL, "%s = %g; expected a ruling length > 0", wl.path, L);
+    if (k) c->v2 = L;
+    else c->v1 = L;
+    if (k == 0) {
+      if ((st = req_field(&wt, tn, "angle", "st", &c->phi1)) != CF_OK) return st;
+      if ((st = no_unknown(&wt, tn, "ruling, reference, length, angle")) != CF_OK) return st;
+    } else {
+      node *an;
+      if ((st = req(&wt, tn, "angle_start", &an)) != CF_OK) return st;
+      where wa;
+      sub(&wt, "angle_start", &wa);
+      if ((st = number(&wa, an, &c->phi2_start)) != CF_OK) return st;
+      if ((st = no_unknown(&wt, tn, "ruling, reference, length, angle_start")) != CF_OK) return st;
+    }
+  }
+  return no_unknown(&wcell, cl, "s, start, tile1, tile2");
+}
+
 static cf_status build(ctx *c, node *root, cf_problem *p)
 {
   where w = {c, ""};
@@ -720,6 +804,16 @@ static cf_status build(ctx *c, node *root, cf_problem *p)
     if ((st = no_unknown(&wm, m, "modulus, young, poisson, thickness")) != CF_OK) return st;
   }
   p->thickness = h;
+  node *stn = get(root, "structure");
+  if (stn) {
+    if (get(root, "crease") || get(root, "tiles"))
+      return fail(c, stn, "structure", CF_EINVAL, "both structure and crease/tiles given; expected one: a structure "
+                  "builds its own creases and tiles");
+    where wsn;
+    sub(&w, "structure", &wsn);
+    if ((st = structure(&wsn, stn, p)) != CF_OK) return st;
+    return no_unknown(&w, root, "material, structure");
+  }
   node *cn;
   if ((st = req(&w, root, "crease", &cn)) != CF_OK) return st;
   where wc;

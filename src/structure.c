@@ -228,10 +228,15 @@ static void cell_point(const cf_tcell *c, size_t k, int tile, double v, double y
   for (int i = 0; i < 2; i++) x[i] = c->x1[2 * k + i] + v * L * e[i];
 }
 
-cf_status cf_tstructure_mesh(const cf_tcell *c, int copies, size_t ns, size_t nv, cf_mesh *m)
+cf_status cf_tstructure_mesh(const cf_tcell *c, const int cps[2], size_t ns, size_t nv, cf_mesh *m)
 {
   memset(m, 0, sizeof *m);
-  if (copies < 1 || ns < 1 || nv < 1 || c->n < 2 || (c->n - 1) % ns != 0) return CF_EINVAL;
+  if (cps[0] < 1 || cps[1] < 1 || ns < 1 || nv < 1 || c->n < 2 || (c->n - 1) % ns != 0) return CF_EINVAL;
+  int copies = cps[0] * cps[1];
+  m->ncopy[0] = cps[0], m->ncopy[1] = cps[1];
+  double g2[3], g2f[2];
+  for (int a = 0; a < 3; a++) g2[a] = c->y1[3 * (c->n - 1) + a] - c->y1[a];
+  for (int a = 0; a < 2; a++) g2f[a] = c->x1[2 * (c->n - 1) + a] - c->x1[a];
   size_t stride = (c->n - 1) / ns, per = (ns + 1) * (1 + 2 * nv), tper = 4 * ns * nv;
   m->ns = ns;
   m->nv = nv;
@@ -250,8 +255,10 @@ cf_status cf_tstructure_mesh(const cf_tcell *c, int copies, size_t ns, size_t nv
     return CF_ENOMEM;
   }
   size_t q = 0;
+  double scale = c->modulus * c->thickness * c->thickness * c->thickness / 24.0;
   for (int p = 0; p < copies; p++) {
     size_t base = per * (size_t)p;
+    int pa = p % cps[0], pb = p / cps[0];
     for (int tile = 0; tile < 2; tile++)
       for (size_t i = 0; i <= ns; i++)
         for (size_t j = 0; j <= nv; j++) {
@@ -259,9 +266,14 @@ cf_status cf_tstructure_mesh(const cf_tcell *c, int copies, size_t ns, size_t nv
           size_t k = base + (j == 0 ? i : (ns + 1) + (size_t)tile * (ns + 1) * nv + i * nv + (j - 1));
           double y[3], x[2];
           cell_point(c, i * stride, tile, (double)j / (double)nv, y, x);
-          for (int a = 0; a < 3; a++) m->y[3 * k + a] = y[a] + p * c->g[a];
-          for (int a = 0; a < 2; a++) m->x[2 * k + a] = x[a] + p * c->gflat[a];
+          for (int a = 0; a < 3; a++) m->y[3 * k + a] = y[a] + pa * c->g[a] + pb * g2[a];
+          for (int a = 0; a < 2; a++) m->x[2 * k + a] = x[a] + pa * c->gflat[a] + pb * g2f[a];
           m->h[k] = c->thickness;
+          /* Lambda = |phi'|/sin(beta) on the cylinder (at a crease vertex: tile 1's) */
+          const double *t = tile ? c->t2n : c->t1n;
+          double ct = dot(&c->T[3 * i * stride], t);
+          m->lambda[k] = fabs(c->dphi[2 * i * stride + tile]) / sqrt(fmax(1e-300, 1 - ct * ct));
+          m->density[k] = scale * m->lambda[k] * m->lambda[k];
         }
     for (int tile = 0; tile < 2; tile++)
       for (size_t i = 0; i < ns; i++)

@@ -165,5 +165,23 @@ expect 0 '"thickness":"constant"' "energy --json names the thickness model" -- e
 expect 0 'right tile: .*thickness sheet field h\(x, y\)' "check names a sheet thickness field" -- check "$A" --set 'tiles.right.thickness={sheet: "1 + x"}'
 expect 0 'left tile: .*profile h\(s\) \(Bernstein\)' "check names a Bernstein profile" -- check "$A" --set-file "$T/des2/overrides.txt"
 
+# structures (translation group)
+S=$PROBLEMS/translation.yaml
+expect 0 'translation group, 5 x 2 cells' "energy of a translation structure" -- energy "$S"
+expect 0 'checks: shared creases [0-9.e-]+ \(folded\)' "energy reports the structure's compatibility checks" -- energy "$S"
+out=$($RUN "$CF" energy "$S" --json)
+ok "printf '%s' '$out' | $PY -c 'import json,sys; d=json.load(sys.stdin); assert d[\"checks\"][\"crease_mismatch\"] < 1e-12 and d[\"checks\"][\"developability\"] < 1e-12 and d[\"checks\"][\"isometry\"] < 1e-8; assert abs(d[\"total\"] - 10*(d[\"cell\"][\"tile1\"]+d[\"cell\"][\"tile2\"])) <= 1e-15*d[\"total\"]'" \
+  "the structure's JSON: shared creases, developability and isometry within tolerance, total = 10 cells"
+expect 0 'wrote .*/shape.fold' "shape writes a translation structure" -- shape "$S" --out "$T/struct"
+ok "[ -s $T/struct/flat.vtp ] && [ -s $T/struct/folded.vtp ] && [ -s $T/struct/folded.obj ] && [ -s $T/struct/shape.png ]" \
+  "the structure's VTK, OBJ and picture are written"
+ok "$PY -c 'import json; d=json.load(open(\"$T/struct/shape.fold\")); a=d[\"edges_assignment\"]; assert a.count(\"U\") > 0 and a.count(\"B\") > 0 and len(d[\"vertices_coords\"]) == len(d[\"file_frames\"][0][\"vertices_coords\"])'" \
+  "the structure's FOLD file has creases (U) between cells and a boundary (B)"
+expect 0 'translation structure: 5 x 2 cells' "check summarises a structure" -- check "$S"
+expect 2 'unknown group "helical"' "an unbuilt group is refused with the line" -- energy "$S" --set structure.group=helical
+expect 2 'degenerates at s=' "a degenerate cell (n1.t2 = 0) is refused with its s" -- energy "$S" --set 'structure.cell.tile2.ruling=[0, 0, 1]'
+expect 2 'expected whole numbers of copies' "fractional copies are refused" -- energy "$S" --set 'structure.copies=[2.5, 1]'
+expect 2 'scan does not take structures yet' "scan refuses a structure" -- scan "$S" --x t=0:1:2 --out "$T/bad"
+
 printf '%d passed, %d failed\n' "$pass" "$fail"
 [ "$fail" -eq 0 ]

@@ -96,7 +96,7 @@ int main(void)
   }
   /* the assembled mesh: the shared creases coincide vertex for vertex */
   cf_mesh m;
-  check_int(cf_tstructure_mesh(&c, 3, 64, 8, &m), CF_OK, "a mesh of 3 cells is built");
+  check_int(cf_tstructure_mesh(&c, (const int[2]){3, 1}, 64, 8, &m), CF_OK, "a mesh of 3 cells is built");
   double worst = 0;
   size_t ns = 64, nv = 8, per = (ns + 1) * (1 + 2 * nv);
   for (size_t i = 0; i <= ns; i++) {

@@ -966,9 +966,99 @@ static int cmd_design(args *a, cf_problem *p)
   return rc;
 }
 
+/* ---------------------------------------------------------------- structures */
+/* energy, shape and check of a group-orbit structure (the file's `structure:`) */
+static int cmd_structure(const args *a, cf_problem *p)
+{
+  cf_tcell *c = p->structure;
+  char msg[400];
+  cf_status st = cf_tcell_build(c, msg, sizeof msg);
+  if (st != CF_OK) {
+    fprintf(stderr, "%s: structure.cell: %s\n", a->file, st == CF_EINVAL ? msg : cf_strerror(st));
+    return st == CF_EINVAL ? EXIT_USAGE : EXIT_INTERNAL;
+  }
+  int ncell = p->copies[0] * p->copies[1];
+  cf_tcheck r;
+  cf_tstructure_check(c, p->copies[0], &r);
+  r.energy = ncell * (c->energy[0] + c->energy[1]);
+  /* the cell must glue: the developability and isometry of its tiles, to the grid's accuracy */
+  if (!(r.developability <= 1e-9) || !(r.isometry <= 1e-7) || !(r.position <= 1e-9)) {
+    fprintf(stderr, "%s: the cell does not close: developability %.3g, isometry %.3g, crease mismatch %.3g; expected "
+            "<= 1e-9, 1e-7, 1e-9\n", a->file, r.developability, r.isometry, r.position);
+    return EXIT_DOMAIN;
+  }
+  if (a->cmd[0] == 'c') {
+    printf("%s: valid problem\n  translation structure: %d x %d cells, crease s in [%.17g, %.17g], rulings %.6g and %.6g long\n",
+           a->file, p->copies[0], p->copies[1], c->s1, c->s2, c->v1, c->v2);
+    return EXIT_OK;
+  }
+  if (a->cmd[0] == 'e') {
+    if (a->json)
+      printf("{\"structure\":\"translation\",\"copies\":[%d,%d],\"cell\":{\"tile1\":%.17g,\"tile2\":%.17g},"
+             "\"total\":%.17g,\"checks\":{\"crease_mismatch\":%.3g,\"flat_mismatch\":%.3g,\"isometry\":%.3g,"
+             "\"developability\":%.3g},\"method\":\"cylindrical tiles, exact 1-D integral (Simpson on the grid of the cell)\"}\n",
+             p->copies[0], p->copies[1], c->energy[0], c->energy[1], r.energy, r.position, r.flat_position, r.isometry,
+             r.developability);
+    else {
+      printf("structure: %s  translation group, %d x %d cells  method: cylindrical tiles, exact 1-D integral\n", a->file,
+             p->copies[0], p->copies[1]);
+      printf("cell: tile 1 energy %.17g, tile 2 energy %.17g\n", c->energy[0], c->energy[1]);
+      printf("total: %.17g  (%d cells)\n", r.energy, ncell);
+      printf("checks: shared creases %.2g (folded), %.2g (flat); isometry %.2g; developability %.2g\n", r.position,
+             r.flat_position, r.isometry, r.developability);
+    }
+    return EXIT_OK;
+  }
+  /* shape */
+  if (!a->out) return usage_error(usage_shape, "shape needs --out DIR%s", "");
+  size_t ns = (size_t)(a->ns ? a->ns : 64), nv = (size_t)(a->nv ? a->nv : 8);
+  if ((c->n - 1) % ns != 0) {
+    fprintf(stderr, "curvefold: --ns %zu must divide %zu for a structure\n", ns, c->n - 1);
+    return EXIT_USAGE;
+  }
+  cf_mesh m;
+  st = cf_tstructure_mesh(c, p->copies, ns, nv, &m);
+  if (st != CF_OK) {
+    fprintf(stderr, "%s: cannot build the structure: %s\n", a->file, cf_strerror(st));
+    return EXIT_INTERNAL;
+  }
+  if (mkdir_p(a->out) != 0) {
+    fprintf(stderr, "curvefold: cannot create the folder %s: %s\n", a->out, strerror(errno));
+    cf_mesh_clear(&m);
+    return EXIT_USAGE;
+  }
+  const char *names[5] = {"flat.vtp", "folded.vtp", "folded.obj", "shape.fold", "shape.png"};
+  int rc = EXIT_OK;
+  for (int i = 0; i < 5 && rc == EXIT_OK; i++) {
+    size_t len = strlen(a->out) + strlen(names[i]) + 2;
+    char *path = malloc(len), title[200];
+    if (!path) {
+      rc = EXIT_INTERNAL;
+      break;
+    }
+    snprintf(path, len, "%s/%s", a->out, names[i]);
+    snprintf(title, sizeof title, "%s  translation structure %d x %d  energy %.6g", a->file, p->copies[0], p->copies[1],
+             r.energy);
+    st = i == 0 ? cf_write_vtp(&m, 0, path)
+         : i == 1 ? cf_write_vtp(&m, 1, path)
+         : i == 2 ? cf_write_obj(&m, path)
+         : i == 3 ? cf_write_fold(&m, path)
+                  : cf_write_shape_png(&m, title, path);
+    if (st != CF_OK && i == 4) fprintf(stderr, "curvefold: warning: no picture %s (gnuplot missing or failed)\n", path);
+    else if (st != CF_OK) {
+      fprintf(stderr, "curvefold: cannot write %s: %s\n", path, cf_strerror(st));
+      rc = EXIT_INTERNAL;
+    } else printf("wrote %s\n", path);
+    free(path);
+  }
+  cf_mesh_clear(&m);
+  if (rc == EXIT_OK) printf("energy: total %.17g over %d cells\n", r.energy, ncell);
+  return rc;
+}
+
 static int cmd_check(const args *a, const cf_problem *p)
 {
-  const char *kind[4] = {"number", "expression", "table", "legendre series"};
+  const char *kind[5] = {"number", "expression", "table", "legendre series", "bernstein series"};
   printf("%s: valid problem\n", a->file);
   printf("  crease s in [%.17g, %.17g], %s mode\n", p->crease.s1, p->crease.s2,
          p->crease.gamma ? "design (gamma given)" : "folding (kappa0 given)");
@@ -1019,6 +1109,16 @@ int main(int argc, char **argv)
   free(a.setfile_buf); /* the overrides are applied */
   a.setfile_buf = NULL;
   if (st != CF_OK) return report_input(&d, st);
+  if (p.structure) {
+    if (a.cmd[0] != 'e' && a.cmd[0] != 'c' && strcmp(a.cmd, "shape") != 0) {
+      fprintf(stderr, "%s: %s does not take structures yet (energy, shape and check do)\n", a.file, a.cmd);
+      cf_problem_clear(&p);
+      return EXIT_USAGE;
+    }
+    rc = cmd_structure(&a, &p);
+    cf_problem_clear(&p);
+    return rc;
+  }
   if (strcmp(a.cmd, "design") == 0) {
     rc = cmd_design(&a, &p);
     cf_problem_clear(&p);
