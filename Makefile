@@ -61,6 +61,9 @@ demo: build
 	@echo "   folding, per tile and with an 8-term Bernstein profile h(s) -> $(OUT)/design, $(OUT)/design-profile"
 	$(BUILD)/curvefold design problems/two-branches.yaml --target-branch B --out $(OUT)/design
 	$(BUILD)/curvefold design problems/two-branches.yaml --target-branch B --model profile:8 --out $(OUT)/design-profile
+	@echo "== a periodic structure (translation group, Algorithm 3): 5 x 2 cells of two cylindrical tiles -> $(OUT)/structure"
+	$(BUILD)/curvefold energy problems/translation.yaml
+	$(BUILD)/curvefold shape problems/translation.yaml --out $(OUT)/structure
 
 check: build
 	cd $(BUILD) && ctest --no-tests=error --output-on-failure -j$(JOBS)
