@@ -699,7 +699,9 @@ cf_status cf_write_atomic(const char *path, const char *data, size_t len);
  * phi1(s) given, phi2 from the developability condition (n1 x n2).(n1' + n2') = 0, the crease
  * y1' = n1 x n2/|n1 x n2|; outer creases y0 = y1 + v1 t1, y2 = y1 + v2 t2; generator g = (I | v2 t2 -
  * v1 t1) on the folded structure and (I | v2 e2 - v1 e1) on the flat sheet. */
+typedef enum { CF_CELL_TRANSLATION = 0, CF_CELL_CIRCLE = 1 } cf_cell_kind;
 typedef struct cf_tcell {
+  cf_cell_kind kind;
   /* input */
   double s1, s2;
   double t1[3], u1[3], t2[3], u2[3];
@@ -708,11 +710,24 @@ typedef struct cf_tcell {
   double v1, v2;          /* ruling lengths: the cell's width on each side */
   double y_start[3], x_start[2];
   double modulus, thickness;
+  /* circle group (Sec. 4.2, Algorithm 2): the planar crease y1 = origin + X(s) p1 + Y(s) p2, tile 1's
+   * constant ruling t1 (tile 2's is t2 = -P1 t1, P1 = I - 2 b1 (x) b1), the group's order n_order;
+   * the outer creases cut the tiles with the planes through the origin + a t1 (normal b0) and + b t2
+   * (normal b2), b0 the binormal rotated by pi/n about e_R = t1 x t2/|t1 x t2|, b2 = -P1 b0 */
+  double origin[3], p1[3], p2[3];
+  cf_field *X, *Y;        /* (owned by the problem when read from a file) */
+  int order;
+  double a, b;
   /* output of cf_tcell_build: a grid of n points in s */
   size_t n;
-  double *s, *y1, *x1, *T, *phi2, *dphi; /* dphi: phi1', phi2' per point */
+  double *s, *y1, *x1, *T, *phi2, *dphi; /* dphi: phi1', phi2' per point (translation) */
+  double *vlen;           /* the two ruling lengths per point */
+  double *lam;            /* the two tiles' curvature Lambda per point */
+  cf_isometry gen;        /* the generator: copy p of the cell is gen^p(cell) */
+  double stack[3], stackflat[2]; /* the second generator: a translation along the straight end rulings */
+  double axis[3];         /* circle group: the rotation axis e_R */
   double t1n[3], t2n[3], e1[2], e2[2], psi2;
-  double g[3], gflat[2];  /* the generator's translation, folded and flat */
+  double g[3], gflat[2];  /* translation: gen's translation; the flat generator's translation (both kinds) */
   double developability;  /* spread of acos(T.t1) + acos(T.t2) over s (0: the flat tiles glue) */
   double min_sin;         /* least sine between the crease and a ruling (transversality) */
   double energy[2];       /* per tile, one cell */
@@ -730,6 +745,8 @@ typedef struct {
   double isometry;                /* max relative difference of grid edge lengths, folded vs flat */
   double developability;          /* as in cf_tcell */
   double energy;                  /* copies x the cell's energy (isometries preserve it) */
+  double stack_position;          /* the end rulings of cells stacked along the crease */
+  double closure;                 /* circle group: max |gen^n - I| */
 } cf_tcheck;
 cf_status cf_tstructure_check(const cf_tcell *c, int copies, cf_tcheck *r);
 

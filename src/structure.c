@@ -102,12 +102,17 @@ void cf_tcell_clear(cf_tcell *c)
   free(c->T);
   free(c->phi2);
   free(c->dphi);
-  c->s = c->y1 = c->x1 = c->T = c->phi2 = c->dphi = NULL;
+  free(c->vlen);
+  free(c->lam);
+  c->s = c->y1 = c->x1 = c->T = c->phi2 = c->dphi = c->vlen = c->lam = NULL;
   c->n = 0;
 }
 
+static cf_status circle_build(cf_tcell *c, char *msg, size_t len);
+
 cf_status cf_tcell_build(cf_tcell *c, char *msg, size_t len)
 {
+  if (c->kind == CF_CELL_CIRCLE) return circle_build(c, msg, len);
   tctx x;
   x.c = c;
   if (!c->phi1 || !(c->s1 < c->s2) || !(c->v1 > 0) || !(c->v2 > 0)) {
@@ -127,7 +132,9 @@ cf_status cf_tcell_build(cf_tcell *c, char *msg, size_t len)
   c->T = malloc(3 * np * sizeof *c->T);
   c->phi2 = malloc(np * sizeof *c->phi2);
   c->dphi = malloc(2 * np * sizeof *c->dphi);
-  if (!c->s || !c->y1 || !c->x1 || !c->T || !c->phi2 || !c->dphi) {
+  c->vlen = malloc(2 * np * sizeof *c->vlen);
+  c->lam = malloc(2 * np * sizeof *c->lam);
+  if (!c->s || !c->y1 || !c->x1 || !c->T || !c->phi2 || !c->dphi || !c->vlen || !c->lam) {
     cf_tcell_clear(c);
     return CF_ENOMEM;
   }
@@ -204,6 +211,17 @@ cf_status cf_tcell_build(cf_tcell *c, char *msg, size_t len)
   c->e2[0] = cos(c->psi2), c->e2[1] = sin(c->psi2);
   for (int i = 0; i < 3; i++) c->g[i] = c->v2 * x.t2[i] - c->v1 * x.t1[i];
   for (int i = 0; i < 2; i++) c->gflat[i] = c->v2 * c->e2[i] - c->v1 * c->e1[i];
+  cf_isometry_identity(&c->gen);
+  memcpy(c->gen.c, c->g, sizeof c->g);
+  for (int i = 0; i < 3; i++) c->stack[i] = c->y1[3 * (np - 1) + i] - c->y1[i];
+  for (int i = 0; i < 2; i++) c->stackflat[i] = c->x1[2 * (np - 1) + i] - c->x1[i];
+  for (size_t k = 0; k < np; k++) {
+    c->vlen[2 * k] = c->v1, c->vlen[2 * k + 1] = c->v2;
+    for (int tile = 0; tile < 2; tile++) {
+      double ct = dot(&c->T[3 * k], tile ? x.t2 : x.t1);
+      c->lam[2 * k + tile] = fabs(c->dphi[2 * k + tile]) / sqrt(fmax(1e-300, 1 - ct * ct));
+    }
+  }
   /* energies: (Em h^3/24) v int phi'^2/sin(beta) ds, composite Simpson on the grid (N even) */
   double scale = c->modulus * c->thickness * c->thickness * c->thickness / 24.0;
   for (int tile = 0; tile < 2; tile++) {
@@ -223,7 +241,7 @@ cf_status cf_tcell_build(cf_tcell *c, char *msg, size_t len)
 static void cell_point(const cf_tcell *c, size_t k, int tile, double v, double y[3], double x[2])
 {
   const double *t = tile ? c->t2n : c->t1n, *e = tile ? c->e2 : c->e1;
-  double L = tile ? c->v2 : c->v1;
+  double L = c->vlen[2 * k + tile];
   for (int i = 0; i < 3; i++) y[i] = c->y1[3 * k + i] + v * L * t[i];
   for (int i = 0; i < 2; i++) x[i] = c->x1[2 * k + i] + v * L * e[i];
 }
@@ -234,9 +252,7 @@ cf_status cf_tstructure_mesh(const cf_tcell *c, const int cps[2], size_t ns, siz
   if (cps[0] < 1 || cps[1] < 1 || ns < 1 || nv < 1 || c->n < 2 || (c->n - 1) % ns != 0) return CF_EINVAL;
   int copies = cps[0] * cps[1];
   m->ncopy[0] = cps[0], m->ncopy[1] = cps[1];
-  double g2[3], g2f[2];
-  for (int a = 0; a < 3; a++) g2[a] = c->y1[3 * (c->n - 1) + a] - c->y1[a];
-  for (int a = 0; a < 2; a++) g2f[a] = c->x1[2 * (c->n - 1) + a] - c->x1[a];
+  const double *g2 = c->stack, *g2f = c->stackflat;
   size_t stride = (c->n - 1) / ns, per = (ns + 1) * (1 + 2 * nv), tper = 4 * ns * nv;
   m->ns = ns;
   m->nv = nv;
@@ -259,6 +275,8 @@ cf_status cf_tstructure_mesh(const cf_tcell *c, const int cps[2], size_t ns, siz
   for (int p = 0; p < copies; p++) {
     size_t base = per * (size_t)p;
     int pa = p % cps[0], pb = p / cps[0];
+    cf_isometry gp;
+    cf_isometry_power(&c->gen, pa, &gp);
     for (int tile = 0; tile < 2; tile++)
       for (size_t i = 0; i <= ns; i++)
         for (size_t j = 0; j <= nv; j++) {
@@ -266,13 +284,13 @@ cf_status cf_tstructure_mesh(const cf_tcell *c, const int cps[2], size_t ns, siz
           size_t k = base + (j == 0 ? i : (ns + 1) + (size_t)tile * (ns + 1) * nv + i * nv + (j - 1));
           double y[3], x[2];
           cell_point(c, i * stride, tile, (double)j / (double)nv, y, x);
-          for (int a = 0; a < 3; a++) m->y[3 * k + a] = y[a] + pa * c->g[a] + pb * g2[a];
+          double gy[3];
+          cf_isometry_apply(&gp, y, gy);
+          for (int a = 0; a < 3; a++) m->y[3 * k + a] = gy[a] + pb * g2[a];
           for (int a = 0; a < 2; a++) m->x[2 * k + a] = x[a] + pa * c->gflat[a] + pb * g2f[a];
           m->h[k] = c->thickness;
-          /* Lambda = |phi'|/sin(beta) on the cylinder (at a crease vertex: tile 1's) */
-          const double *t = tile ? c->t2n : c->t1n;
-          double ct = dot(&c->T[3 * i * stride], t);
-          m->lambda[k] = fabs(c->dphi[2 * i * stride + tile]) / sqrt(fmax(1e-300, 1 - ct * ct));
+          /* the cylinder's curvature (at a crease vertex: tile 1's) */
+          m->lambda[k] = c->lam[2 * i * stride + tile];
           m->density[k] = scale * m->lambda[k] * m->lambda[k];
         }
     for (int tile = 0; tile < 2; tile++)
@@ -318,7 +336,9 @@ cf_status cf_tstructure_check(const cf_tcell *c, int copies, cf_tcheck *r)
     double ya[3], xa[2], yb[3], xb[2];
     cell_point(c, k, 1, 1.0, ya, xa);
     cell_point(c, k, 0, 1.0, yb, xb);
-    for (int i = 0; i < 3; i++) r->position = fmax(r->position, fabs(ya[i] - (yb[i] + c->g[i])));
+    double gyb[3];
+    cf_isometry_apply(&c->gen, yb, gyb);
+    for (int i = 0; i < 3; i++) r->position = fmax(r->position, fabs(ya[i] - gyb[i]));
     for (int i = 0; i < 2; i++) r->flat_position = fmax(r->flat_position, fabs(xa[i] - (xb[i] + c->gflat[i])));
   }
   /* isometry: the lengths of the grid's edges and diagonals, folded against flat (chords of a
@@ -339,5 +359,201 @@ cf_status cf_tstructure_check(const cf_tcell *c, int copies, cf_tcheck *r)
       }
   r->developability = c->developability;
   r->energy = copies * (c->energy[0] + c->energy[1]);
+  /* the straight end rulings of stacked cells: the ruling at s2 is the one at s1 moved by stack */
+  size_t e = c->n - 1;
+  for (int tile = 0; tile < 2; tile++)
+    for (int j = 0; j <= 8; j++) {
+      double ya[3], xa[2], yb[3], xb[2];
+      cell_point(c, e, tile, j / 8.0, ya, xa);
+      cell_point(c, 0, tile, j / 8.0, yb, xb);
+      for (int i = 0; i < 3; i++) r->stack_position = fmax(r->stack_position, fabs(ya[i] - yb[i] - c->stack[i]));
+      for (int i = 0; i < 2; i++) r->stack_position = fmax(r->stack_position, fabs(xa[i] - xb[i] - c->stackflat[i]));
+    }
+  /* a circle group closes: gen^n = I */
+  if (c->kind == CF_CELL_CIRCLE) {
+    cf_isometry gn, id;
+    cf_isometry_power(&c->gen, c->order, &gn);
+    cf_isometry_identity(&id);
+    r->closure = cf_isometry_distance(&gn, &id);
+  }
+  return CF_OK;
+}
+
+/* ---------------------------------------------------------------- circle groups (Algorithm 2) */
+static void rotate(const double e[3], double th, const double v[3], double out[3])
+{
+  double c = cos(th), s = sin(th), ev = dot(e, v), ex[3];
+  cross(e, v, ex);
+  for (int i = 0; i < 3; i++) out[i] = c * v[i] + s * ex[i] + (1 - c) * ev * e[i];
+}
+
+/* y1, y1', y1'' at s */
+static void curve_jet(const cf_tcell *c, const double p1[3], const double p2[3], double s, double y[3], double d1[3],
+                      double d2[3])
+{
+  double X[3], Y[3];
+  cf_field_eval(c->X, s, 0, 2, X);
+  cf_field_eval(c->Y, s, 0, 2, Y);
+  for (int i = 0; i < 3; i++) {
+    y[i] = c->origin[i] + X[0] * p1[i] + Y[0] * p2[i];
+    d1[i] = X[1] * p1[i] + Y[1] * p2[i];
+    d2[i] = X[2] * p1[i] + Y[2] * p2[i];
+  }
+}
+
+static cf_status circle_build(cf_tcell *c, char *msg, size_t len)
+{
+  if (!c->X || !c->Y || !(c->s1 < c->s2) || c->order < 2) {
+    if (msg) snprintf(msg, len, "a circle cell needs the crease X(s), Y(s), s1 < s2 and the group's order n >= 2");
+    return CF_EINVAL;
+  }
+  /* the plane's axes, the binormal b1, the rulings and the group's axis */
+  double p1[3], p2[3], b1[3], t1[3], t2[3], eR[3], b0[3], b2[3];
+  double n1 = norm(c->p1);
+  if (!(n1 > 0)) {
+    if (msg) snprintf(msg, len, "the crease plane's first axis is zero");
+    return CF_EINVAL;
+  }
+  for (int i = 0; i < 3; i++) p1[i] = c->p1[i] / n1;
+  double pp = dot(c->p2, p1);
+  for (int i = 0; i < 3; i++) p2[i] = c->p2[i] - pp * p1[i];
+  double n2 = norm(p2);
+  if (!(n2 > 1e-12)) {
+    if (msg) snprintf(msg, len, "the crease plane's axes are parallel; expected two directions spanning a plane");
+    return CF_EINVAL;
+  }
+  for (int i = 0; i < 3; i++) p2[i] /= n2;
+  cross(p1, p2, b1);
+  double nt = norm(c->t1);
+  if (!(nt > 0)) {
+    if (msg) snprintf(msg, len, "the ruling t1 is zero");
+    return CF_EINVAL;
+  }
+  for (int i = 0; i < 3; i++) t1[i] = c->t1[i] / nt;
+  double tb = dot(t1, b1);
+  for (int i = 0; i < 3; i++) t2[i] = 2 * tb * b1[i] - t1[i]; /* t2 = -P1 t1 */
+  cross(t1, t2, eR);
+  double ne = norm(eR);
+  if (!(ne > 1e-9) || !(fabs(tb) > 1e-9)) {
+    if (msg) snprintf(msg, len, "the ruling t1 lies in the crease's plane or along its normal (t1.b1 = %.3g); expected "
+                      "a ruling that leaves the plane at an angle", tb);
+    return CF_EINVAL;
+  }
+  for (int i = 0; i < 3; i++) eR[i] /= ne;
+  /* the cut planes: b0 = the binormal turned by pi/n about e_R, b2 = -P1 b0; then the rotation by
+   * -2 pi/n about e_R maps the tile-1 cut y0 onto the tile-2 cut y2 (checked below at every s) */
+  rotate(eR, CF_PI / c->order, b1, b0);
+  double bb = dot(b0, b1);
+  for (int i = 0; i < 3; i++) b2[i] = -(b0[i] - 2 * bb * b1[i]);
+  double tb0 = dot(t1, b0), tb2 = dot(t2, b2);
+  if (!(fabs(tb0) > 1e-9) || !(fabs(tb2) > 1e-9)) {
+    if (msg) snprintf(msg, len, "a ruling is parallel to its cut plane (t.b = %.3g, %.3g)", tb0, tb2);
+    return CF_EINVAL;
+  }
+  int N = NSTEP;
+  size_t np = (size_t)N + 1;
+  cf_tcell_clear(c);
+  c->s = malloc(np * sizeof *c->s);
+  c->y1 = malloc(3 * np * sizeof *c->y1);
+  c->x1 = malloc(2 * np * sizeof *c->x1);
+  c->T = malloc(3 * np * sizeof *c->T);
+  c->phi2 = calloc(np, sizeof *c->phi2);
+  c->dphi = calloc(2 * np, sizeof *c->dphi);
+  c->vlen = malloc(2 * np * sizeof *c->vlen);
+  c->lam = malloc(2 * np * sizeof *c->lam);
+  if (!c->s || !c->y1 || !c->x1 || !c->T || !c->phi2 || !c->dphi || !c->vlen || !c->lam) {
+    cf_tcell_clear(c);
+    return CF_ENOMEM;
+  }
+  c->n = np;
+  memcpy(c->t1n, t1, sizeof t1);
+  memcpy(c->t2n, t2, sizeof t2);
+  double h = (c->s2 - c->s1) / N, scale = c->modulus * c->thickness * c->thickness * c->thickness / 24.0;
+  double esum[2] = {0, 0}, dev = 0, minsin = INFINITY, x[2] = {c->x_start[0], c->x_start[1]};
+  double prev_speed = 0, prev_th = 0;
+  for (int k = 0; k <= N; k++) {
+    double s = k == N ? c->s2 : c->s1 + h * k, y[3], d1[3], d2[3];
+    curve_jet(c, p1, p2, s, y, d1, d2);
+    double sp = norm(d1);
+    if (!(sp > 1e-12) || !isfinite(sp)) {
+      if (msg) snprintf(msg, len, "the crease stops at s=%.17g (|y1'| = 0) or is not finite; expected a regular curve", s);
+      cf_tcell_clear(c);
+      return CF_EINVAL;
+    }
+    c->s[k] = s;
+    memcpy(&c->y1[3 * k], y, sizeof y);
+    for (int i = 0; i < 3; i++) c->T[3 * k + i] = d1[i] / sp;
+    double yo[3] = {y[0] - c->origin[0], y[1] - c->origin[1], y[2] - c->origin[2]};
+    c->vlen[2 * k] = c->a - dot(yo, b0) / tb0;
+    c->vlen[2 * k + 1] = c->b - dot(yo, b2) / tb2;
+    for (int tile = 0; tile < 2; tile++) {
+      if (!(c->vlen[2 * k + tile] > 0)) {
+        if (msg) snprintf(msg, len, "tile %d has no width at s=%.17g (its cut plane crosses the crease: v = %.3g); "
+                          "expected a larger offset %s", tile + 1, s, c->vlen[2 * k + tile], tile ? "b" : "a");
+        cf_tcell_clear(c);
+        return CF_EINVAL;
+      }
+      const double *t = tile ? t2 : t1;
+      double m[3], dm[3];
+      cross(d1, t, m);
+      cross(d2, t, dm);
+      double nm = norm(m), nn[3] = {m[0] / nm, m[1] / nm, m[2] / nm}, dn[3];
+      double pr = dot(dm, nn);
+      for (int i = 0; i < 3; i++) dn[i] = (dm[i] - pr * nn[i]) / nm;
+      double sb = nm / sp; /* |T x t| */
+      minsin = fmin(minsin, sb);
+      double lam = norm(dn) / (sp * sb);
+      c->lam[2 * k + tile] = lam;
+      double wk = (k == 0 || k == N) ? 1 : (k % 2 ? 4 : 2);
+      esum[tile] += wk * lam * lam * sp * sb * c->vlen[2 * k + tile];
+    }
+    double c1 = dot(&c->T[3 * k], t1), c2 = dot(&c->T[3 * k], t2);
+    double th = acos(fmax(-1.0, fmin(1.0, c1)));
+    dev = fmax(dev, fabs(th + acos(fmax(-1.0, fmin(1.0, c2))) - CF_PI));
+    /* the flat crease: x1' = |y1'| (cos theta0, sin theta0), Simpson on each step with the midpoint
+     * evaluated exactly */
+    if (k > 0) {
+      double ym[3], m1[3], m2[3];
+      curve_jet(c, p1, p2, s - 0.5 * h, ym, m1, m2);
+      double spm = norm(m1), thm = acos(fmax(-1.0, fmin(1.0, dot(m1, t1) / spm)));
+      double hh = s - c->s[k - 1];
+      x[0] += hh / 6 * (prev_speed * cos(prev_th) + 4 * spm * cos(thm) + sp * cos(th));
+      x[1] += hh / 6 * (prev_speed * sin(prev_th) + 4 * spm * sin(thm) + sp * sin(th));
+    }
+    c->x1[2 * k] = x[0], c->x1[2 * k + 1] = x[1];
+    prev_speed = sp, prev_th = th;
+  }
+  for (int tile = 0; tile < 2; tile++) c->energy[tile] = scale * esum[tile] * h / 3;
+  c->developability = dev;
+  c->min_sin = minsin;
+  c->psi2 = CF_PI;
+  if (!(minsin > 1e-6)) {
+    if (msg) snprintf(msg, len, "a ruling becomes tangent to the crease (sin = %.3g); expected transversal rulings", minsin);
+    cf_tcell_clear(c);
+    return CF_EINVAL;
+  }
+  c->e1[0] = 1, c->e1[1] = 0;
+  c->e2[0] = -1, c->e2[1] = 0;
+  /* the flat generator: the next cell's tile-1 edge is this cell's tile-2 edge (v1 + v2 is
+   * constant: the in-plane parts of b0/(t1.b0) and b2/(t2.b2) cancel) */
+  for (int i = 0; i < 2; i++) c->gflat[i] = c->vlen[1] * c->e2[i] - c->vlen[0] * c->e1[i];
+  /* the folded generator: R = rotation by -2 pi/n about e_R, c = y2(s1) - R y0(s1) */
+  double ex[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  for (int j = 0; j < 3; j++) {
+    double col[3];
+    rotate(eR, -2 * CF_PI / c->order, &ex[3 * j], col);
+    for (int i = 0; i < 3; i++) c->gen.Q[3 * i + j] = col[i];
+  }
+  double y0[3], y2[3], Ry0[3];
+  for (int i = 0; i < 3; i++) {
+    y0[i] = c->y1[i] + c->vlen[0] * t1[i];
+    y2[i] = c->y1[i] + c->vlen[1] * t2[i];
+  }
+  for (int i = 0; i < 3; i++) Ry0[i] = c->gen.Q[3 * i] * y0[0] + c->gen.Q[3 * i + 1] * y0[1] + c->gen.Q[3 * i + 2] * y0[2];
+  for (int i = 0; i < 3; i++) c->gen.c[i] = y2[i] - Ry0[i];
+  memcpy(c->g, c->gen.c, sizeof c->g);
+  for (int i = 0; i < 3; i++) c->stack[i] = c->y1[3 * (np - 1) + i] - c->y1[i];
+  for (int i = 0; i < 2; i++) c->stackflat[i] = c->x1[2 * (np - 1) + i] - c->x1[i];
+  memcpy(c->axis, eR, sizeof eR);
   return CF_OK;
 }

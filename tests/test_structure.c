@@ -12,10 +12,12 @@
 #include <string.h>
 #include <unistd.h>
 
-static void point(const cf_tcell *c, size_t k, int tile, double w, double y[3])
+/* the tile's point at grid index k and ruling fraction u (any parametrisation serves the
+ * second fundamental form below) */
+static void point(const cf_tcell *c, size_t k, int tile, double u, double y[3])
 {
   const double *t = tile ? c->t2n : c->t1n;
-  for (int i = 0; i < 3; i++) y[i] = c->y1[3 * k + i] + w * t[i];
+  for (int i = 0; i < 3; i++) y[i] = c->y1[3 * k + i] + u * c->vlen[2 * k + tile] * t[i];
 }
 
 /* int Lambda^2 dA of one tile: II and g by central differences of positions on the grid (step m
@@ -24,7 +26,7 @@ static double surface_integral(const cf_tcell *c, int tile, size_t m, int M)
 {
   /* cells of m grid steps centred on a grid point, differences over half a cell */
   size_t half = m / 2;
-  double L = tile ? c->v2 : c->v1, hs = c->s[half] - c->s[0], hw = L / M, sum = 0, cellw = c->s[m] - c->s[0];
+  double hs = c->s[half] - c->s[0], hw = 1.0 / M, sum = 0, cellw = c->s[m] - c->s[0];
   for (size_t k = half; k + half < c->n; k += m) {
     for (int j = 0; j < M; j++) {
       double w = (j + 0.5) * hw, y[3][3][3];
@@ -132,5 +134,55 @@ int main(void)
   check_true(strstr(msg, "degenerates at s=") != NULL, "with the s where it happens");
   cf_tcell_clear(&c);
   cf_field_free(phi);
+
+  /* a circle group (Algorithm 2): a sinusoidal planar crease (a buckle edge), 8 cells around the
+   * axis; stacked along it a period at a time */
+  {
+    cf_field *X, *Y;
+    cf_field_expr("0.1*sin(2*pi*s)", "st", &X, err, sizeof err);
+    cf_field_expr("s", "st", &Y, err, sizeof err);
+    cf_tcell q;
+    cf_tcell_opts_default(&q);
+    q.kind = CF_CELL_CIRCLE;
+    q.s1 = 0, q.s2 = 1;
+    q.p1[0] = 1, q.p1[1] = 0, q.p1[2] = 0;
+    q.p2[0] = 0, q.p2[1] = 0, q.p2[2] = 1;
+    q.t1[0] = cos(1.2), q.t1[1] = sin(1.2), q.t1[2] = 0;
+    q.X = X, q.Y = Y;
+    q.order = 8;
+    q.a = 0.3, q.b = 0.3;
+    st = cf_tcell_build(&q, msg, sizeof msg);
+    if (!check_int(st, CF_OK, "a circle-group cell is built")) printf("  %s\n", msg);
+    if (st == CF_OK) {
+      cf_tcheck rc;
+      cf_tstructure_check(&q, 8, &rc);
+      printf("circle: position %.3g flat %.3g isometry %.3g developability %.3g closure %.3g stack %.3g energies %.12g %.12g\n",
+             rc.position, rc.flat_position, rc.isometry, rc.developability, rc.closure, rc.stack_position, q.energy[0], q.energy[1]);
+      check_abs(rc.position, 0, 1e-12, "circle: the generator maps the cell's tile-1 edge onto its tile-2 edge at every s (1e-12)");
+      check_abs(rc.flat_position, 0, 1e-12, "circle: the flat cells tile by one translation (v1 + v2 constant, 1e-12)");
+      check_abs(rc.developability, 0, 1e-12, "circle: the flat tiles glue (acos(T.t1) + acos(T.t2) = pi, 1e-12)");
+      check_abs(rc.closure, 0, 1e-12, "circle: gen^8 = I, the structure closes around its axis (1e-12)");
+      check_abs(rc.stack_position, 0, 1e-12, "circle: a full period stacks along the axis (1e-12)");
+      /* chords of a grid step h across the curvature Lambda differ by (h Lambda)^2/24 relative: <= 6e-8 here */
+      check_abs(rc.isometry, 0, 1e-7, "circle: every cell is isometric to its flat cell (1e-7, the chords)");
+      double ax = fabs(q.axis[2]);
+      check_rel(ax, 1, 1e-12, "circle: the axis is t1 x t2, here z (1e-12)");
+      for (int tile = 0; tile < 2; tile++) {
+        double a = surface_integral(&q, tile, 32, 32), b = surface_integral(&q, tile, 16, 64);
+        double ex = (4 * b - a) / 3;
+        char what[160];
+        snprintf(what, sizeof what, "circle tile %d: the energy formula = int Lambda^2 dA of the surface (Richardson, 1e-6)", tile + 1);
+        printf("circle tile %d: formula %.12g, extrapolated %.12g\n", tile + 1, q.energy[tile], ex);
+        check_rel(ex, q.energy[tile], 1e-6, what);
+      }
+    }
+    cf_tcell_clear(&q);
+    q.a = 0.01;
+    check_int(cf_tcell_build(&q, msg, sizeof msg), CF_EINVAL, "circle: a cut plane that crosses the crease is refused");
+    check_true(strstr(msg, "no width at s=") != NULL, "with the s where the tile vanishes");
+    cf_tcell_clear(&q);
+    cf_field_free(X);
+    cf_field_free(Y);
+  }
   return check_summary();
 }
