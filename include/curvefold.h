@@ -749,6 +749,16 @@ typedef struct {
   double closure;                 /* circle group: max |gen^n - I| */
 } cf_tcheck;
 cf_status cf_tstructure_check(const cf_tcell *c, int copies, cf_tcheck *r);
+/* A circle structure as a buckled cylinder (paper Sec. 7): a full ring of n cells stacked `stacks`
+ * times along the axis.  The flat sheet rolled up is a cylinder of radius r = n |gflat|/(2 pi) and
+ * height L; buckled its height is H; the stored energy (exact, tile by tile) and the paper's
+ * mid-line estimate pi r Em h^3/12 int_0^H Lambda^2 dx. */
+typedef struct {
+  double radius, L, H, shortening; /* shortening = Delta L / L = 1 - H/L */
+  double energy, midline;
+  double off_axis;                 /* |stack's part across the axis| / |stack| (0 for a stackable cell) */
+} cf_buckling;
+cf_status cf_tcell_buckling(const cf_tcell *c, int stacks, cf_buckling *b);
 
 #ifdef __cplusplus
 }

@@ -33,6 +33,8 @@ void cf_problem_clear(cf_problem *p)
   }
   if (p->structure) {
     cf_field_free(p->structure->phi1);
+    cf_field_free(p->structure->X);
+    cf_field_free(p->structure->Y);
     cf_tcell_clear(p->structure);
     free(p->structure);
     p->structure = NULL;
@@ -87,7 +89,10 @@ cf_status cf_problem_clone(const cf_problem *src, cf_problem *dst)
       dst->structure->n = 0;
       dst->structure->s = dst->structure->y1 = dst->structure->x1 = dst->structure->T = NULL;
       dst->structure->phi2 = dst->structure->dphi = NULL;
-      ok = clone_field(src->structure->phi1, &dst->structure->phi1);
+      dst->structure->vlen = dst->structure->lam = NULL;
+      dst->structure->phi1 = dst->structure->X = dst->structure->Y = NULL;
+      ok = clone_field(src->structure->phi1, &dst->structure->phi1) && clone_field(src->structure->X, &dst->structure->X) &&
+           clone_field(src->structure->Y, &dst->structure->Y);
     }
   }
   if (!ok) {

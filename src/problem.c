@@ -702,9 +702,10 @@ static cf_status structure(const where *w, node *n, cf_problem *p)
   if ((st = req(w, n, "group", &g)) != CF_OK || (st = req(w, n, "cell", &cl)) != CF_OK) return st;
   where wg;
   sub(w, "group", &wg);
-  if (g->kind != N_SCALAR || strcmp(g->text, "translation") != 0)
-    return fail(w->c, g, wg.path, CF_EINVAL, "unknown group \"%s\"; expected translation (helical, circle, conformal "
-                "groups and Miura vertices are not built yet)", g->kind == N_SCALAR ? g->text : "?");
+  int circle = g->kind == N_SCALAR && strcmp(g->text, "circle") == 0;
+  if (g->kind != N_SCALAR || (strcmp(g->text, "translation") != 0 && !circle))
+    return fail(w->c, g, wg.path, CF_EINVAL, "unknown group \"%s\"; expected translation or circle (helical and "
+                "conformal groups and Miura vertices are not built yet)", g->kind == N_SCALAR ? g->text : "?");
   p->copies[0] = 3, p->copies[1] = 1;
   node *cp = get(n, "copies");
   if (cp) {
@@ -721,7 +722,21 @@ static cf_status structure(const where *w, node *n, cf_problem *p)
         return fail(w->c, cp, wc.path, CF_EINVAL, "%s = %g; expected whole numbers of copies in 1..10000", wc.path, v[i]);
     p->copies[0] = (int)v[0], p->copies[1] = (int)v[1];
   }
-  if ((st = no_unknown(w, n, "group, copies, cell")) != CF_OK) return st;
+  double order = 0;
+  if (circle) {
+    node *on;
+    if ((st = req(w, n, "order", &on)) != CF_OK) return st;
+    where wo;
+    sub(w, "order", &wo);
+    if ((st = number(&wo, on, &order)) != CF_OK) return st;
+    if (!(order >= 2 && order <= 10000 && order == floor(order)))
+      return fail(w->c, on, wo.path, CF_EINVAL, "%s = %g; expected a whole number of cells around, 2..10000", wo.path, order);
+    if (!cp) p->copies[0] = (int)order;
+    if (p->copies[0] > (int)order)
+      return fail(w->c, cp ? cp : on, w->path, CF_EINVAL, "%d copies around a circle group of order %d: the cells would "
+                  "overlap; expected at most %d", p->copies[0], (int)order, (int)order);
+  }
+  if ((st = no_unknown(w, n, circle ? "group, copies, order, cell" : "group, copies, cell")) != CF_OK) return st;
   where wcell;
   sub(w, "cell", &wcell);
   if ((st = need_map(&wcell, cl)) != CF_OK) return st;
@@ -731,6 +746,45 @@ static cf_status structure(const where *w, node *n, cf_problem *p)
   p->structure = c; /* freed by cf_problem_clear from here on */
   c->modulus = p->modulus;
   c->thickness = p->thickness;
+  if (circle) {
+    /* cell: {s, plane: {origin, axes: [p1, p2]}, crease: {x, y}, ruling, offsets: [a, b]} */
+    c->kind = CF_CELL_CIRCLE;
+    c->order = (int)order;
+    node *sn, *pl, *cr, *ru, *of;
+    double sv[2];
+    where ws, wp, wcr, wr, wof;
+    if ((st = req(&wcell, cl, "s", &sn)) != CF_OK) return st;
+    sub(&wcell, "s", &ws);
+    if ((st = vec(&ws, sn, 2, sv)) != CF_OK) return st;
+    if (!(sv[0] < sv[1])) return fail(w->c, sn, ws.path, CF_EINVAL, "%s = [%g, %g]; expected s1 < s2", ws.path, sv[0], sv[1]);
+    c->s1 = sv[0], c->s2 = sv[1];
+    if ((st = req(&wcell, cl, "plane", &pl)) != CF_OK || (st = req(&wcell, cl, "crease", &cr)) != CF_OK ||
+        (st = req(&wcell, cl, "ruling", &ru)) != CF_OK || (st = req(&wcell, cl, "offsets", &of)) != CF_OK)
+      return st;
+    sub(&wcell, "plane", &wp);
+    sub(&wcell, "crease", &wcr);
+    sub(&wcell, "ruling", &wr);
+    sub(&wcell, "offsets", &wof);
+    if ((st = need_map(&wp, pl)) != CF_OK) return st;
+    if ((st = opt_vec(&wp, pl, "origin", 3, c->origin)) != CF_OK) return st;
+    node *ax;
+    if ((st = req(&wp, pl, "axes", &ax)) != CF_OK) return st;
+    where wax;
+    sub(&wp, "axes", &wax);
+    if (ax->kind != N_SEQ || ax->n != 2)
+      return fail(w->c, ax, wax.path, CF_EINVAL, "wrong type at \"%s\"; expected two directions [[..], [..]]", wax.path);
+    if ((st = vec(&wax, ax->vals[0], 3, c->p1)) != CF_OK || (st = vec(&wax, ax->vals[1], 3, c->p2)) != CF_OK) return st;
+    if ((st = no_unknown(&wp, pl, "origin, axes")) != CF_OK) return st;
+    if ((st = need_map(&wcr, cr)) != CF_OK) return st;
+    if ((st = req_field(&wcr, cr, "x", "st", &c->X)) != CF_OK) return st;
+    if ((st = req_field(&wcr, cr, "y", "st", &c->Y)) != CF_OK) return st;
+    if ((st = no_unknown(&wcr, cr, "x, y")) != CF_OK) return st;
+    if ((st = vec(&wr, ru, 3, c->t1)) != CF_OK) return st;
+    double ab[2];
+    if ((st = vec(&wof, of, 2, ab)) != CF_OK) return st;
+    c->a = ab[0], c->b = ab[1];
+    return no_unknown(&wcell, cl, "s, plane, crease, ruling, offsets");
+  }
   node *sn;
   if ((st = req(&wcell, cl, "s", &sn)) != CF_OK) return st;
   double sv[2];

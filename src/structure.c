@@ -557,3 +557,34 @@ static cf_status circle_build(cf_tcell *c, char *msg, size_t len)
   memcpy(c->axis, eR, sizeof eR);
   return CF_OK;
 }
+
+cf_status cf_tcell_buckling(const cf_tcell *c, int stacks, cf_buckling *b)
+{
+  memset(b, 0, sizeof *b);
+  if (c->kind != CF_CELL_CIRCLE || stacks < 1 || c->n < 2) return CF_EINVAL;
+  double sa = dot(c->stack, c->axis), sp[3];
+  for (int i = 0; i < 3; i++) sp[i] = c->stack[i] - sa * c->axis[i];
+  b->off_axis = norm(sp) / fmax(norm(c->stack), 1e-300);
+  double gl = sqrt(c->gflat[0] * c->gflat[0] + c->gflat[1] * c->gflat[1]);
+  if (!(gl > 0)) return CF_EINVAL;
+  /* the flat sheet: the cells repeat along gflat (around the cylinder) and stackflat (along it) */
+  double cross2 = c->stackflat[0] * c->gflat[1] - c->stackflat[1] * c->gflat[0];
+  b->radius = c->order * gl / (2 * CF_PI);
+  b->L = stacks * fabs(cross2) / gl;
+  b->H = stacks * fabs(sa);
+  b->shortening = 1 - b->H / b->L;
+  b->energy = (double)c->order * stacks * (c->energy[0] + c->energy[1]);
+  /* the mid-line estimate (paper, Sec. 7): pi r Em h^3/12 int_0^H Lambda^2 dx, with Lambda the
+   * curvature halfway between two creases.  The rulings are perpendicular to the axis (e_R is
+   * t1 x t2), so that point lies on the ruling through the crease point at the same height: the
+   * tiles' Lambda^2 (their mean) against the crease's height, by the trapezoid rule */
+  double I = 0;
+  for (size_t k = 0; k + 1 < c->n; k++) {
+    double f0 = 0.5 * (c->lam[2 * k] * c->lam[2 * k] + c->lam[2 * k + 1] * c->lam[2 * k + 1]);
+    double f1 = 0.5 * (c->lam[2 * k + 2] * c->lam[2 * k + 2] + c->lam[2 * k + 3] * c->lam[2 * k + 3]);
+    double dx = dot(&c->y1[3 * (k + 1)], c->axis) - dot(&c->y1[3 * k], c->axis);
+    I += 0.5 * (f0 + f1) * fabs(dx);
+  }
+  b->midline = CF_PI * b->radius * c->modulus * c->thickness * c->thickness * c->thickness / 12.0 * stacks * I;
+  return CF_OK;
+}

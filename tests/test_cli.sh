@@ -181,6 +181,13 @@ expect 0 'translation structure: 5 x 2 cells' "check summarises a structure" -- 
 expect 2 'unknown group "helical"' "an unbuilt group is refused with the line" -- energy "$S" --set structure.group=helical
 expect 2 'degenerates at s=' "a degenerate cell (n1.t2 = 0) is refused with its s" -- energy "$S" --set 'structure.cell.tile2.ruling=[0, 0, 1]'
 expect 2 'expected whole numbers of copies' "fractional copies are refused" -- energy "$S" --set 'structure.copies=[2.5, 1]'
+C=$PROBLEMS/buckled-cylinder.yaml
+expect 0 'buckled cylinder: radius 0\.76394.*Delta L/L = 0\.0748.*mid-line estimate' "energy of a buckled cylinder reports the shortening and the mid-line estimate" -- energy "$C"
+expect 0 'closure g\^8 = I to' "the circle structure's closure is checked" -- energy "$C"
+expect 2 '9 copies around a circle group of order 8: the cells would overlap' "overlapping cells are refused" -- energy "$C" --set 'structure.copies=[9, 1]'
+expect 3 'end rulings do not match' "stacking a crease that is not periodic exits 3" -- energy "$C" --set 'structure.cell.crease.x=0.1*sin(2*pi*s) + 0.05*s'
+expect 2 'tile 1 has no width at s=' "a cut plane across the crease is refused with its s" -- energy "$C" --set 'structure.cell.offsets=[0.01, 0.3]'
+expect 0 'wrote .*shape.png' "shape writes a buckled cylinder" -- shape "$C" --out "$T/cyl"
 expect 2 'scan does not take structures yet' "scan refuses a structure" -- scan "$S" --x t=0:1:2 --out "$T/bad"
 
 printf '%d passed, %d failed\n' "$pass" "$fail"

@@ -176,7 +176,33 @@ int main(void)
         check_rel(ex, q.energy[tile], 1e-6, what);
       }
     }
+    /* as a buckled cylinder: small buckles store energy and shorten like the amplitude squared */
+    cf_buckling bk;
+    check_int(cf_tcell_buckling(&q, 3, &bk), CF_OK, "circle: the buckled-cylinder numbers are computed");
+    check_abs(bk.off_axis, 0, 1e-12, "circle: the crease's period runs along the axis (1e-12)");
+    check_rel(bk.H, 3.0, 1e-12, "circle: 3 stacked periods of height 1 (1e-12)");
+    check_rel(bk.energy, 8 * 3 * (q.energy[0] + q.energy[1]), 1e-15, "circle: the cylinder's energy is its 24 cells'");
+    double E1 = bk.energy, S1 = bk.shortening;
     cf_tcell_clear(&q);
+    cf_field_free(X);
+    double ratioE[2], ratioS[2];
+    for (int k = 0; k < 2; k++) {
+      double A = k ? 0.005 : 0.01;
+      char ex[64];
+      snprintf(ex, sizeof ex, "%.17g*sin(2*pi*s)", A);
+      cf_field_expr(ex, "st", &X, err, sizeof err);
+      q.X = X;
+      cf_tcell_build(&q, msg, sizeof msg);
+      cf_tcell_buckling(&q, 3, &bk);
+      ratioE[k] = bk.energy, ratioS[k] = bk.shortening;
+      cf_tcell_clear(&q);
+      cf_field_free(X);
+    }
+    check_rel(ratioE[0] / ratioE[1], 4, 5e-3, "circle: halving a small amplitude quarters the energy (5e-3: corrections O((2 pi A)^2) = 4e-3)");
+    check_rel(ratioS[0] / ratioS[1], 4, 5e-3, "circle: and quarters the shortening Delta L / L (5e-3)");
+    check_true(E1 > ratioE[0] && S1 > ratioS[0], "circle: a larger amplitude stores more energy and shortens more");
+    cf_field_expr("0.1*sin(2*pi*s)", "st", &X, err, sizeof err);
+    q.X = X;
     q.a = 0.01;
     check_int(cf_tcell_build(&q, msg, sizeof msg), CF_EINVAL, "circle: a cut plane that crosses the crease is refused");
     check_true(strstr(msg, "no width at s=") != NULL, "with the s where the tile vanishes");

@@ -977,35 +977,58 @@ static int cmd_structure(const args *a, cf_problem *p)
     fprintf(stderr, "%s: structure.cell: %s\n", a->file, st == CF_EINVAL ? msg : cf_strerror(st));
     return st == CF_EINVAL ? EXIT_USAGE : EXIT_INTERNAL;
   }
-  int ncell = p->copies[0] * p->copies[1];
+  int ncell = p->copies[0] * p->copies[1], circle = c->kind == CF_CELL_CIRCLE;
+  const char *gname = circle ? "circle" : "translation";
   cf_tcheck r;
   cf_tstructure_check(c, p->copies[0], &r);
   r.energy = ncell * (c->energy[0] + c->energy[1]);
   /* the cell must glue: the developability and isometry of its tiles, to the grid's accuracy */
-  if (!(r.developability <= 1e-9) || !(r.isometry <= 1e-7) || !(r.position <= 1e-9)) {
-    fprintf(stderr, "%s: the cell does not close: developability %.3g, isometry %.3g, crease mismatch %.3g; expected "
-            "<= 1e-9, 1e-7, 1e-9\n", a->file, r.developability, r.isometry, r.position);
+  if (!(r.developability <= 1e-9) || !(r.isometry <= 1e-7) || !(r.position <= 1e-9) || !(r.closure <= 1e-9)) {
+    fprintf(stderr, "%s: the cell does not close: developability %.3g, isometry %.3g, crease mismatch %.3g, closure %.3g; "
+            "expected <= 1e-9, 1e-7, 1e-9, 1e-9\n", a->file, r.developability, r.isometry, r.position, r.closure);
+    return EXIT_DOMAIN;
+  }
+  cf_buckling bk;
+  memset(&bk, 0, sizeof bk);
+  if (circle) cf_tcell_buckling(c, p->copies[1], &bk);
+  if (p->copies[1] > 1 && (!(r.stack_position <= 1e-9) || (circle && !(bk.off_axis <= 1e-9)))) {
+    fprintf(stderr, "%s: structure.copies = [%d, %d] stacks cells along the crease, but its end rulings do not match "
+            "(%.3g apart%s); expected a crease periodic over [s1, s2]%s\n", a->file, p->copies[0], p->copies[1],
+            r.stack_position, circle ? ", or the period leaves the axis" : "", circle ? " along the group's axis" : "");
     return EXIT_DOMAIN;
   }
   if (a->cmd[0] == 'c') {
-    printf("%s: valid problem\n  translation structure: %d x %d cells, crease s in [%.17g, %.17g], rulings %.6g and %.6g long\n",
-           a->file, p->copies[0], p->copies[1], c->s1, c->s2, c->v1, c->v2);
+    printf("%s: valid problem\n  %s structure: %d x %d cells, crease s in [%.17g, %.17g]\n", a->file, gname, p->copies[0],
+           p->copies[1], c->s1, c->s2);
     return EXIT_OK;
   }
   if (a->cmd[0] == 'e') {
-    if (a->json)
-      printf("{\"structure\":\"translation\",\"copies\":[%d,%d],\"cell\":{\"tile1\":%.17g,\"tile2\":%.17g},"
+    if (a->json) {
+      printf("{\"structure\":\"%s\",\"copies\":[%d,%d],\"cell\":{\"tile1\":%.17g,\"tile2\":%.17g},"
              "\"total\":%.17g,\"checks\":{\"crease_mismatch\":%.3g,\"flat_mismatch\":%.3g,\"isometry\":%.3g,"
-             "\"developability\":%.3g},\"method\":\"cylindrical tiles, exact 1-D integral (Simpson on the grid of the cell)\"}\n",
-             p->copies[0], p->copies[1], c->energy[0], c->energy[1], r.energy, r.position, r.flat_position, r.isometry,
-             r.developability);
-    else {
-      printf("structure: %s  translation group, %d x %d cells  method: cylindrical tiles, exact 1-D integral\n", a->file,
+             "\"developability\":%.3g,\"stack_mismatch\":%.3g,\"closure\":%.3g},"
+             "\"method\":\"cylindrical tiles, exact 1-D integral (Simpson on the grid of the cell)\"",
+             gname, p->copies[0], p->copies[1], c->energy[0], c->energy[1], r.energy, r.position, r.flat_position, r.isometry,
+             r.developability, r.stack_position, r.closure);
+      if (circle && p->copies[0] == c->order)
+        printf(",\"cylinder\":{\"radius\":%.17g,\"L\":%.17g,\"H\":%.17g,\"shortening\":%.17g,\"energy\":%.17g,"
+               "\"midline_estimate\":%.17g,\"difference\":%.17g}",
+               bk.radius, bk.L, bk.H, bk.shortening, bk.energy, bk.midline, (bk.midline - bk.energy) / bk.energy);
+      printf("}\n");
+    } else {
+      printf("structure: %s  %s group, %d x %d cells  method: cylindrical tiles, exact 1-D integral\n", a->file, gname,
              p->copies[0], p->copies[1]);
       printf("cell: tile 1 energy %.17g, tile 2 energy %.17g\n", c->energy[0], c->energy[1]);
       printf("total: %.17g  (%d cells)\n", r.energy, ncell);
-      printf("checks: shared creases %.2g (folded), %.2g (flat); isometry %.2g; developability %.2g\n", r.position,
+      printf("checks: shared creases %.2g (folded), %.2g (flat); isometry %.2g; developability %.2g", r.position,
              r.flat_position, r.isometry, r.developability);
+      if (circle) printf("; closure g^%d = I to %.2g", c->order, r.closure);
+      if (p->copies[1] > 1) printf("; stacked end rulings %.2g", r.stack_position);
+      printf("\n");
+      if (circle && p->copies[0] == c->order)
+        printf("buckled cylinder: radius %.9g, height %.9g -> %.9g (Delta L/L = %.9g); energy %.12g, mid-line estimate "
+               "pi r Em h^3/12 int Lambda^2 dx = %.12g (%+.3g%%)\n",
+               bk.radius, bk.L, bk.H, bk.shortening, bk.energy, bk.midline, 100 * (bk.midline - bk.energy) / bk.energy);
     }
     return EXIT_OK;
   }
@@ -1037,7 +1060,7 @@ static int cmd_structure(const args *a, cf_problem *p)
       break;
     }
     snprintf(path, len, "%s/%s", a->out, names[i]);
-    snprintf(title, sizeof title, "%s  translation structure %d x %d  energy %.6g", a->file, p->copies[0], p->copies[1],
+    snprintf(title, sizeof title, "%s  %s structure %d x %d  energy %.6g", a->file, gname, p->copies[0], p->copies[1],
              r.energy);
     st = i == 0 ? cf_write_vtp(&m, 0, path)
          : i == 1 ? cf_write_vtp(&m, 1, path)
