@@ -10,7 +10,7 @@ BUILD    ?= build
 JOBS     ?= 2
 OUT      ?= out
 
-.PHONY: all setup build demo check bench accuracy check-sanitize check-valgrind fuzz clean
+.PHONY: all setup build demo check bench accuracy buckling check-sanitize check-valgrind fuzz clean
 
 all: build
 
@@ -78,6 +78,11 @@ bench: build
 # accuracy against speed for every method: out/accuracy/*.csv and *.png (docs/ACCURACY.md)
 accuracy: build
 	$(BUILD)/bench/bench_accuracy $(OUT)/accuracy
+
+# the buckled cylinder's energy against shortening (paper Fig. "buckling"(c)): out/buckling/*.csv, *.png
+buckling: build
+	@mkdir -p $(OUT)
+	$(BUILD)/bench/buckling $(OUT)/buckling
 
 # ASan + UBSan build of everything, all tests
 check-sanitize: setup
