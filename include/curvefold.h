@@ -710,6 +710,7 @@ typedef struct cf_tcell {
   double v1, v2;          /* ruling lengths: the cell's width on each side */
   double y_start[3], x_start[2];
   double modulus, thickness;
+  double t;               /* the folding time at which the fields (phi1, X, Y) are evaluated (default 0) */
   /* circle group (Sec. 4.2, Algorithm 2): the planar crease y1 = origin + X(s) p1 + Y(s) p2, tile 1's
    * constant ruling t1 (tile 2's is t2 = -P1 t1, P1 = I - 2 b1 (x) b1), the group's order n_order;
    * the outer creases cut the tiles with the planes through the origin + a t1 (normal b0) and + b t2

@@ -866,7 +866,9 @@ static cf_status build(ctx *c, node *root, cf_problem *p)
     where wsn;
     sub(&w, "structure", &wsn);
     if ((st = structure(&wsn, stn, p)) != CF_OK) return st;
-    return no_unknown(&w, root, "material, structure");
+    if ((st = opt_number(&w, root, "t", &p->t, -1e300, 1e300, 0)) != CF_OK) return st;
+    p->structure->t = p->t;
+    return no_unknown(&w, root, "material, structure, t");
   }
   node *cn;
   if ((st = req(&w, root, "crease", &cn)) != CF_OK) return st;

@@ -150,6 +150,29 @@ static int mkdirs(const char *dir)
   return 0;
 }
 
+/* a structure's point: the cell rebuilt at the point's t, modulus and thickness; the tiles' energies
+ * summed over the cells (E_left: every cell's tile 1, E_right: tile 2); no margins, no error
+ * estimate (the cell's Simpson rule on 4096 steps is O(h^4)) */
+static cf_status structure_energy(cf_problem *q, cf_energy *e)
+{
+  memset(e, 0, sizeof *e);
+  cf_tcell *c = q->structure;
+  c->t = q->t;
+  c->modulus = q->modulus;
+  c->thickness = q->thickness;
+  e->tile[0].margin_rulings = e->tile[1].margin_rulings = e->margin_kappa = HUGE_VAL;
+  e->fail_s = NAN;
+  cf_status st = cf_tcell_build(c, NULL, 0);
+  e->status = st;
+  if (st != CF_OK) return st;
+  double n = (double)q->copies[0] * q->copies[1];
+  e->tile[0].energy = n * c->energy[0];
+  e->tile[1].energy = n * c->energy[1];
+  e->total = e->tile[0].energy + e->tile[1].energy;
+  e->method = "cylindrical tiles, exact 1-D integral";
+  return CF_OK;
+}
+
 static cf_status set_point(cf_problem *p, size_t naxes, const cf_axis *axes, long i)
 {
   for (size_t k = 0; k < naxes; k++) {
@@ -217,7 +240,7 @@ cf_status cf_scan_run(const cf_problem *p, size_t naxes, const cf_axis *axes, co
     cf_plan *plan = NULL;
     char *buf = NULL;
     cf_status st = cf_problem_clone(p, &q);
-    if (st == CF_OK) st = cf_plan_alloc(&q, &plan);
+    if (st == CF_OK && !q.structure) st = cf_plan_alloc(&q, &plan);
     if (st == CF_OK && !(buf = malloc((size_t)K * (LINE_MAX_LEN + 26 * naxes) + 2 * LINE_MAX_LEN))) st = CF_ENOMEM;
     if (st != CF_OK) {
 #ifdef _OPENMP
@@ -235,10 +258,15 @@ cf_status cf_scan_run(const cf_problem *p, size_t naxes, const cf_axis *axes, co
       char *w = buf + strlen(buf);
       for (long i = first; i < first + count; i++) {
         cf_energy e;
+        memset(&e, 0, sizeof e);
         cf_status ps = set_point(&q, naxes, axes, i);
-        if (ps == CF_OK) ps = cf_plan_update(plan);
-        if (ps == CF_OK) cf_plan_energy(plan, q.t, &e);
-        else {
+        if (ps == CF_OK && q.structure) {
+          structure_energy(&q, &e); /* fills e, a failure included */
+        } else if (ps == CF_OK) {
+          ps = cf_plan_update(plan);
+          if (ps == CF_OK) cf_plan_energy(plan, q.t, &e);
+        }
+        if (ps != CF_OK) {
           memset(&e, 0, sizeof e);
           e.status = ps;
           e.tile[0].margin_rulings = e.tile[1].margin_rulings = e.margin_kappa = HUGE_VAL;

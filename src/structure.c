@@ -80,7 +80,7 @@ static void normal(const double t[3], const double u[3], const double w[3], doub
 static cf_status rhs(const tctx *x, double s, const double *st, double *d, double *T_out, double *dphi1_out)
 {
   double f[3];
-  cf_field_eval(x->c->phi1, s, 0, 1, f);
+  cf_field_eval(x->c->phi1, s, x->c->t, 1, f);
   double n1[3], n2[3], m[3];
   normal(x->t1, x->u1, x->w1, f[0], n1);
   normal(x->t2, x->u2, x->w2, st[0], n2);
@@ -392,8 +392,8 @@ static void curve_jet(const cf_tcell *c, const double p1[3], const double p2[3],
                       double d2[3])
 {
   double X[3], Y[3];
-  cf_field_eval(c->X, s, 0, 2, X);
-  cf_field_eval(c->Y, s, 0, 2, Y);
+  cf_field_eval(c->X, s, c->t, 2, X);
+  cf_field_eval(c->Y, s, c->t, 2, Y);
   for (int i = 0; i < 3; i++) {
     y[i] = c->origin[i] + X[0] * p1[i] + Y[0] * p2[i];
     d1[i] = X[1] * p1[i] + Y[1] * p2[i];

@@ -188,7 +188,11 @@ expect 2 '9 copies around a circle group of order 8: the cells would overlap' "o
 expect 3 'end rulings do not match' "stacking a crease that is not periodic exits 3" -- energy "$C" --set 'structure.cell.crease.x=0.1*sin(2*pi*s) + 0.05*s'
 expect 2 'tile 1 has no width at s=' "a cut plane across the crease is refused with its s" -- energy "$C" --set 'structure.cell.offsets=[0.01, 0.3]'
 expect 0 'wrote .*shape.png' "shape writes a buckled cylinder" -- shape "$C" --out "$T/cyl"
-expect 2 'scan does not take structures yet' "scan refuses a structure" -- scan "$S" --x t=0:1:2 --out "$T/bad"
+expect 0 'scanned 3 points \(3 feasible\)' "scan sweeps a structure family over t" -- scan "$C" --set 'structure.cell.crease.x=0.1*t*sin(2*pi*s)' --set 'structure.cell.offsets=[1.3, 1.3]' --x t=0.5:1.5:3 --out "$T/sscan" --quiet
+et=$($RUN "$CF" energy "$C" --set 'structure.cell.crease.x=0.1*t*sin(2*pi*s)' --set 'structure.cell.offsets=[1.3, 1.3]' --t 1 | sed -n 's/^total: \([^ ]*\).*/\1/p')
+ok "[ -n '$et' ] && grep -q '^1,ok,.*,$et,0,' $T/sscan/scan.csv" "a structure's scan row equals energy --t at the same t, bit for bit"
+expect 2 'a structure scans t, material.modulus and material.thickness only' "a structure scan over another key exits 2" -- scan "$C" --x structure.order=4:8:2 --out "$T/bad"
+expect 2 'path does not take structures yet' "path refuses a structure" -- path "$S" --out "$T/bad"
 
 printf '%d passed, %d failed\n' "$pass" "$fail"
 [ "$fail" -eq 0 ]

@@ -1132,12 +1132,27 @@ int main(int argc, char **argv)
   free(a.setfile_buf); /* the overrides are applied */
   a.setfile_buf = NULL;
   if (st != CF_OK) return report_input(&d, st);
-  if (p.structure) {
+  if (p.structure && strcmp(a.cmd, "scan") == 0) {
+    /* a structure scans over t (its cell's fields may depend on it) and the material */
+    for (size_t k = 0; k < a.naxis; k++) {
+      const char *ax = a.axis[k];
+      size_t L = strcspn(ax, "=");
+      if (!((L == 1 && ax[0] == 't') || (L == 16 && strncmp(ax, "material.modulus", 16) == 0) ||
+            (L == 18 && strncmp(ax, "material.thickness", 18) == 0))) {
+        fprintf(stderr, "%s: a structure scans t, material.modulus and material.thickness only, not \"%.*s\"; expected one "
+                "of those (a cell field in s and t sweeps a family: crease.x = \"0.1*t*sin(2*pi*s)\")\n", a.file, (int)L, ax);
+        cf_problem_clear(&p);
+        return EXIT_USAGE;
+      }
+    }
+  } else if (p.structure) {
     if (a.cmd[0] != 'e' && a.cmd[0] != 'c' && strcmp(a.cmd, "shape") != 0) {
-      fprintf(stderr, "%s: %s does not take structures yet (energy, shape and check do)\n", a.file, a.cmd);
+      fprintf(stderr, "%s: %s does not take structures yet (energy, shape, check and scan do)\n", a.file, a.cmd);
       cf_problem_clear(&p);
       return EXIT_USAGE;
     }
+    if (a.has_t) p.structure->t = a.t;
+    else p.structure->t = p.t;
     rc = cmd_structure(&a, &p);
     cf_problem_clear(&p);
     return rc;
