@@ -699,7 +699,7 @@ cf_status cf_write_atomic(const char *path, const char *data, size_t len);
  * phi1(s) given, phi2 from the developability condition (n1 x n2).(n1' + n2') = 0, the crease
  * y1' = n1 x n2/|n1 x n2|; outer creases y0 = y1 + v1 t1, y2 = y1 + v2 t2; generator g = (I | v2 t2 -
  * v1 t1) on the folded structure and (I | v2 e2 - v1 e1) on the flat sheet. */
-typedef enum { CF_CELL_TRANSLATION = 0, CF_CELL_CIRCLE = 1 } cf_cell_kind;
+typedef enum { CF_CELL_TRANSLATION = 0, CF_CELL_CIRCLE = 1, CF_CELL_HELICAL = 2 } cf_cell_kind;
 typedef struct cf_tcell {
   cf_cell_kind kind;
   /* input */
@@ -719,6 +719,12 @@ typedef struct cf_tcell {
   cf_field *X, *Y;        /* (owned by the problem when read from a file) */
   int order;
   double a, b;
+  /* helical group (Sec. 4.1, Algorithm 1): the same planar crease and ruling t1, and the constant
+   * normal b0 of the cut plane through y1(s1) (tile 1; tile 2 is cut through y1(s2) by b2 = -P1 b0);
+   * close[0], close[1] = (p*, q*) != (0, 0): b0 is adjusted (Newton on its two angles) until
+   * p* theta1 + q* theta2 = 2 pi and p* tau1 + q* tau2 = 0 */
+  double b0[3];
+  int close[2];
   /* output of cf_tcell_build: a grid of n points in s */
   size_t n;
   double *s, *y1, *x1, *T, *phi2, *dphi; /* dphi: phi1', phi2' per point (translation) */
@@ -726,7 +732,11 @@ typedef struct cf_tcell {
   double *lam;            /* the two tiles' curvature Lambda per point */
   cf_isometry gen;        /* the generator: copy p of the cell is gen^p(cell) */
   double stack[3], stackflat[2]; /* the second generator: a translation along the straight end rulings */
-  double axis[3];         /* circle group: the rotation axis e_R */
+  double axis[3];         /* circle and helical groups: the rotation axis e_R */
+  cf_isometry gen2;       /* the second generator: copy (p, q) is gen^p gen2^q (cell) */
+  double theta[2], tau[2];/* helical: the generators' angles and pitches */
+  int pq[2];              /* helical: (p*, q*) that close the group, (0, 0) if none within |p|, |q| <= 50 */
+  double b0_used[3];      /* helical: the cut normal used (after the closing solve) */
   double t1n[3], t2n[3], e1[2], e2[2], psi2;
   double g[3], gflat[2];  /* translation: gen's translation; the flat generator's translation (both kinds) */
   double developability;  /* spread of acos(T.t1) + acos(T.t2) over s (0: the flat tiles glue) */

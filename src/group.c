@@ -7,6 +7,7 @@
 #include "internal.h"
 
 #include <math.h>
+#include <stdlib.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -162,23 +163,31 @@ cf_status cf_helical_discrete(const cf_isometry *g1, const cf_isometry *g2, int 
                       acos(fmin(1.0, dot)), zd);
     return CF_EINVAL;
   }
-  /* the smallest (p, q) with p theta1 + q theta2 = 2 pi (mod nothing) and p tau1 + q tau2 = 0:
-   * g1^p g2^q is then the identity (the rolled-up sheet closes without a seam) */
+  /* the smallest (p, q) with p theta1 + q theta2 in 2 pi Z \ {0} and p tau1 + q tau2 = 0: g1^p g2^q
+   * is then the identity (the rolled-up sheet closes without a seam).  The angles are defined
+   * modulo 2 pi, so the paper's "= 2 pi" is this up to the choice of theta1, theta2 */
   double best = INFINITY;
-  int bp = 0, bq = 0;
+  int bp = 0, bq = 0, found = 0, fp = 0, fq = 0;
   for (int p = -maxpq; p <= maxpq; p++)
     for (int q = -maxpq; q <= maxpq; q++) {
       if (p == 0 && q == 0) continue;
-      double rt = fabs(p * th1 + q * th2 - 2 * CF_PI), rs = fabs(p * ta1 + q * ta2);
+      double tot = p * th1 + q * th2, turns = round(tot / (2 * CF_PI));
+      if (turns == 0) continue; /* no turn about the axis: not a rolled-up closure */
+      double rt = fabs(tot - 2 * CF_PI * turns), rs = fabs(p * ta1 + q * ta2);
       double r = fmax(rt, rs / fmax(fabs(ta1) + fabs(ta2), 1e-300));
       if (r < best - 1e-15) best = r, bp = p, bq = q;
+      /* among the closing pairs the one of fewest copies (then p > 0) */
+      if (r <= tol && (!found || abs(p) + abs(q) < abs(fp) + abs(fq) ||
+                       (abs(p) + abs(q) == abs(fp) + abs(fq) && p > fp)))
+        found = 1, fp = p, fq = q;
     }
+  if (found) bp = fp, bq = fq;
   *p_out = bp;
   *q_out = bq;
   *resid = best;
-  if (!(best <= tol)) {
+  if (!found) {
     if (msg)
-      snprintf(msg, len, "the helical group is not discrete: no |p|, |q| <= %d with p theta1 + q theta2 = 2 pi and "
+      snprintf(msg, len, "the helical group is not discrete: no |p|, |q| <= %d with p theta1 + q theta2 in 2 pi Z and "
                "p tau1 + q tau2 = 0 (best p = %d, q = %d misses by %.3g); expected generators that close",
                maxpq, bp, bq, best);
     return CF_EINVAL;

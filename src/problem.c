@@ -703,9 +703,10 @@ static cf_status structure(const where *w, node *n, cf_problem *p)
   where wg;
   sub(w, "group", &wg);
   int circle = g->kind == N_SCALAR && strcmp(g->text, "circle") == 0;
-  if (g->kind != N_SCALAR || (strcmp(g->text, "translation") != 0 && !circle))
-    return fail(w->c, g, wg.path, CF_EINVAL, "unknown group \"%s\"; expected translation or circle (helical and "
-                "conformal groups and Miura vertices are not built yet)", g->kind == N_SCALAR ? g->text : "?");
+  int helical = g->kind == N_SCALAR && strcmp(g->text, "helical") == 0;
+  if (g->kind != N_SCALAR || (strcmp(g->text, "translation") != 0 && !circle && !helical))
+    return fail(w->c, g, wg.path, CF_EINVAL, "unknown group \"%s\"; expected translation, circle or helical "
+                "(conformal groups and Miura cells are not built yet)", g->kind == N_SCALAR ? g->text : "?");
   p->copies[0] = 3, p->copies[1] = 1;
   node *cp = get(n, "copies");
   if (cp) {
@@ -746,9 +747,10 @@ static cf_status structure(const where *w, node *n, cf_problem *p)
   p->structure = c; /* freed by cf_problem_clear from here on */
   c->modulus = p->modulus;
   c->thickness = p->thickness;
-  if (circle) {
-    /* cell: {s, plane: {origin, axes: [p1, p2]}, crease: {x, y}, ruling, offsets: [a, b]} */
-    c->kind = CF_CELL_CIRCLE;
+  if (circle || helical) {
+    /* cell: {s, plane: {origin, axes: [p1, p2]}, crease: {x, y}, ruling, offsets: [a, b]} (circle)
+     * or {..., ruling, cut: b0, close: [p*, q*]} (helical) */
+    c->kind = circle ? CF_CELL_CIRCLE : CF_CELL_HELICAL;
     c->order = (int)order;
     node *sn, *pl, *cr, *ru, *of;
     double sv[2];
@@ -759,12 +761,12 @@ static cf_status structure(const where *w, node *n, cf_problem *p)
     if (!(sv[0] < sv[1])) return fail(w->c, sn, ws.path, CF_EINVAL, "%s = [%g, %g]; expected s1 < s2", ws.path, sv[0], sv[1]);
     c->s1 = sv[0], c->s2 = sv[1];
     if ((st = req(&wcell, cl, "plane", &pl)) != CF_OK || (st = req(&wcell, cl, "crease", &cr)) != CF_OK ||
-        (st = req(&wcell, cl, "ruling", &ru)) != CF_OK || (st = req(&wcell, cl, "offsets", &of)) != CF_OK)
+        (st = req(&wcell, cl, "ruling", &ru)) != CF_OK || (st = req(&wcell, cl, circle ? "offsets" : "cut", &of)) != CF_OK)
       return st;
     sub(&wcell, "plane", &wp);
     sub(&wcell, "crease", &wcr);
     sub(&wcell, "ruling", &wr);
-    sub(&wcell, "offsets", &wof);
+    sub(&wcell, circle ? "offsets" : "cut", &wof);
     if ((st = need_map(&wp, pl)) != CF_OK) return st;
     if ((st = opt_vec(&wp, pl, "origin", 3, c->origin)) != CF_OK) return st;
     node *ax;
@@ -780,6 +782,22 @@ static cf_status structure(const where *w, node *n, cf_problem *p)
     if ((st = req_field(&wcr, cr, "y", "st", &c->Y)) != CF_OK) return st;
     if ((st = no_unknown(&wcr, cr, "x, y")) != CF_OK) return st;
     if ((st = vec(&wr, ru, 3, c->t1)) != CF_OK) return st;
+    if (helical) {
+      if ((st = vec(&wof, of, 3, c->b0)) != CF_OK) return st;
+      node *cn2 = get(cl, "close");
+      if (cn2) {
+        where wcl;
+        sub(&wcell, "close", &wcl);
+        double pq[2];
+        if ((st = vec(&wcl, cn2, 2, pq)) != CF_OK) return st;
+        if (pq[0] != floor(pq[0]) || pq[1] != floor(pq[1]) || (pq[0] == 0 && pq[1] == 0) || fabs(pq[0]) > 1000 ||
+            fabs(pq[1]) > 1000)
+          return fail(w->c, cn2, wcl.path, CF_EINVAL, "%s = [%g, %g]; expected whole numbers (p*, q*), not both 0, "
+                      "|p*|, |q*| <= 1000", wcl.path, pq[0], pq[1]);
+        c->close[0] = (int)pq[0], c->close[1] = (int)pq[1];
+      }
+      return no_unknown(&wcell, cl, "s, plane, crease, ruling, cut, close");
+    }
     double ab[2];
     if ((st = vec(&wof, of, 2, ab)) != CF_OK) return st;
     c->a = ab[0], c->b = ab[1];

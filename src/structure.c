@@ -109,10 +109,12 @@ void cf_tcell_clear(cf_tcell *c)
 }
 
 static cf_status circle_build(cf_tcell *c, char *msg, size_t len);
+static cf_status helical_build(cf_tcell *c, char *msg, size_t len);
 
 cf_status cf_tcell_build(cf_tcell *c, char *msg, size_t len)
 {
   if (c->kind == CF_CELL_CIRCLE) return circle_build(c, msg, len);
+  if (c->kind == CF_CELL_HELICAL) return helical_build(c, msg, len);
   tctx x;
   x.c = c;
   if (!c->phi1 || !(c->s1 < c->s2) || !(c->v1 > 0) || !(c->v2 > 0)) {
@@ -215,6 +217,8 @@ cf_status cf_tcell_build(cf_tcell *c, char *msg, size_t len)
   memcpy(c->gen.c, c->g, sizeof c->g);
   for (int i = 0; i < 3; i++) c->stack[i] = c->y1[3 * (np - 1) + i] - c->y1[i];
   for (int i = 0; i < 2; i++) c->stackflat[i] = c->x1[2 * (np - 1) + i] - c->x1[i];
+  cf_isometry_identity(&c->gen2);
+  memcpy(c->gen2.c, c->stack, sizeof c->stack);
   for (size_t k = 0; k < np; k++) {
     c->vlen[2 * k] = c->v1, c->vlen[2 * k + 1] = c->v2;
     for (int tile = 0; tile < 2; tile++) {
@@ -252,7 +256,7 @@ cf_status cf_tstructure_mesh(const cf_tcell *c, const int cps[2], size_t ns, siz
   if (cps[0] < 1 || cps[1] < 1 || ns < 1 || nv < 1 || c->n < 2 || (c->n - 1) % ns != 0) return CF_EINVAL;
   int copies = cps[0] * cps[1];
   m->ncopy[0] = cps[0], m->ncopy[1] = cps[1];
-  const double *g2 = c->stack, *g2f = c->stackflat;
+  const double *g2f = c->stackflat;
   size_t stride = (c->n - 1) / ns, per = (ns + 1) * (1 + 2 * nv), tper = 4 * ns * nv;
   m->ns = ns;
   m->nv = nv;
@@ -275,8 +279,10 @@ cf_status cf_tstructure_mesh(const cf_tcell *c, const int cps[2], size_t ns, siz
   for (int p = 0; p < copies; p++) {
     size_t base = per * (size_t)p;
     int pa = p % cps[0], pb = p / cps[0];
-    cf_isometry gp;
+    cf_isometry gp, gq;
     cf_isometry_power(&c->gen, pa, &gp);
+    cf_isometry_power(&c->gen2, pb, &gq);
+    cf_isometry_compose(&gp, &gq, &gp);
     for (int tile = 0; tile < 2; tile++)
       for (size_t i = 0; i <= ns; i++)
         for (size_t j = 0; j <= nv; j++) {
@@ -286,7 +292,7 @@ cf_status cf_tstructure_mesh(const cf_tcell *c, const int cps[2], size_t ns, siz
           cell_point(c, i * stride, tile, (double)j / (double)nv, y, x);
           double gy[3];
           cf_isometry_apply(&gp, y, gy);
-          for (int a = 0; a < 3; a++) m->y[3 * k + a] = gy[a] + pb * g2[a];
+          for (int a = 0; a < 3; a++) m->y[3 * k + a] = gy[a];
           for (int a = 0; a < 2; a++) m->x[2 * k + a] = x[a] + pa * c->gflat[a] + pb * g2f[a];
           m->h[k] = c->thickness;
           /* the cylinder's curvature (at a crease vertex: tile 1's) */
@@ -363,10 +369,18 @@ cf_status cf_tstructure_check(const cf_tcell *c, int copies, cf_tcheck *r)
   size_t e = c->n - 1;
   for (int tile = 0; tile < 2; tile++)
     for (int j = 0; j <= 8; j++) {
-      double ya[3], xa[2], yb[3], xb[2];
-      cell_point(c, e, tile, j / 8.0, ya, xa);
-      cell_point(c, 0, tile, j / 8.0, yb, xb);
-      for (int i = 0; i < 3; i++) r->stack_position = fmax(r->stack_position, fabs(ya[i] - yb[i] - c->stack[i]));
+      double ya[3], xa[2], yb[3], xb[2], gy[3];
+      if (c->kind == CF_CELL_HELICAL) {
+        /* the s1 edge (tile 2's ruling) onto the s2 edge (tile 1's), in reverse */
+        cell_point(c, e, 0, 1 - j / 8.0, ya, xa);
+        cell_point(c, 0, 1, 1 - (1 - j / 8.0), yb, xb);
+        if (tile) break;
+      } else {
+        cell_point(c, e, tile, j / 8.0, ya, xa);
+        cell_point(c, 0, tile, j / 8.0, yb, xb);
+      }
+      cf_isometry_apply(&c->gen2, yb, gy);
+      for (int i = 0; i < 3; i++) r->stack_position = fmax(r->stack_position, fabs(ya[i] - gy[i]));
       for (int i = 0; i < 2; i++) r->stack_position = fmax(r->stack_position, fabs(xa[i] - xb[i] - c->stackflat[i]));
     }
   /* a circle group closes: gen^n = I */
@@ -401,10 +415,73 @@ static void curve_jet(const cf_tcell *c, const double p1[3], const double p2[3],
   }
 }
 
+static cf_status helical_generators(cf_tcell *c, char *msg, size_t len);
+static cf_status circle_build(cf_tcell *c, char *msg, size_t len);
+
+/* the closing conditions of (p*, q*) for the cut normal at spherical angles (a[0], a[1]) */
+static cf_status close_residual(cf_tcell *c, const double a[2], double F[2], char *msg, size_t len)
+{
+  c->b0[0] = sin(a[0]) * cos(a[1]), c->b0[1] = sin(a[0]) * sin(a[1]), c->b0[2] = cos(a[0]);
+  cf_status st = circle_build(c, msg, len);
+  if (st != CF_OK) return st;
+  /* the angles count modulo 2 pi: the distance of p* theta1 + q* theta2 to the nearest nonzero
+   * multiple of 2 pi */
+  double tot = c->close[0] * c->theta[0] + c->close[1] * c->theta[1], turns = round(tot / (2 * CF_PI));
+  if (turns == 0) turns = tot >= 0 ? 1 : -1;
+  F[0] = tot - 2 * CF_PI * turns;
+  F[1] = c->close[0] * c->tau[0] + c->close[1] * c->tau[1];
+  return CF_OK;
+}
+
+/* a helical cell; with close = (p*, q*), Newton on the cut normal's two angles (central-difference
+ * Jacobian, step 1e-7) until the group closes to 1e-12 */
+static cf_status helical_build(cf_tcell *c, char *msg, size_t len)
+{
+  if (!c->close[0] && !c->close[1]) return circle_build(c, msg, len);
+  double nb = norm(c->b0);
+  if (!(nb > 0)) {
+    if (msg) snprintf(msg, len, "the cut normal b0 is zero");
+    return CF_EINVAL;
+  }
+  double a[2] = {acos(fmax(-1.0, fmin(1.0, c->b0[2] / nb))), atan2(c->b0[1], c->b0[0])}, F[2];
+  cf_status st = close_residual(c, a, F, msg, len);
+  for (int it = 0; it < 40 && st == CF_OK; it++) {
+    if (fabs(F[0]) + fabs(F[1]) < 1e-12) return CF_OK;
+    double J[2][2], h = 1e-7;
+    for (int k = 0; k < 2 && st == CF_OK; k++) {
+      double ap[2] = {a[0], a[1]}, am[2] = {a[0], a[1]}, Fp[2], Fm[2];
+      ap[k] += h, am[k] -= h;
+      st = close_residual(c, ap, Fp, msg, len);
+      if (st == CF_OK) st = close_residual(c, am, Fm, msg, len);
+      for (int i = 0; i < 2; i++) J[i][k] = (Fp[i] - Fm[i]) / (2 * h);
+    }
+    if (st != CF_OK) break;
+    double det = J[0][0] * J[1][1] - J[0][1] * J[1][0];
+    if (!(fabs(det) > 1e-300)) break;
+    double da0 = (J[1][1] * F[0] - J[0][1] * F[1]) / det, da1 = (-J[1][0] * F[0] + J[0][0] * F[1]) / det;
+    /* damped: at most 0.2 rad a step */
+    double sc = fmax(1.0, fmax(fabs(da0), fabs(da1)) / 0.2);
+    a[0] -= da0 / sc, a[1] -= da1 / sc;
+    st = close_residual(c, a, F, msg, len);
+  }
+  if (st == CF_OK && fabs(F[0]) + fabs(F[1]) < 1e-12) return CF_OK;
+  if (msg)
+    snprintf(msg, len, "no cut normal near the given b0 closes the helical group with (p*, q*) = (%d, %d)%s%.3g; expected "
+             "other (p*, q*) or another start b0", c->close[0], c->close[1], st == CF_OK ? ": the conditions miss by " : " (a cell "
+             "on the way degenerated) ", st == CF_OK ? fabs(F[0]) + fabs(F[1]) : 0.0);
+  cf_tcell_clear(c);
+  return CF_EINVAL;
+}
+
+/* circle and helical cells: a planar crease, the rulings t1 and t2 = -P1 t1, each tile cut by a
+ * plane (normal b0, b2 = -P1 b0) through o1, o2: circle, o = origin + a t1 / + b t2 and b0 from
+ * the order; helical, o = y1(s1) / y1(s2) (the tiles are triangle-like) and b0 given */
 static cf_status circle_build(cf_tcell *c, char *msg, size_t len)
 {
-  if (!c->X || !c->Y || !(c->s1 < c->s2) || c->order < 2) {
-    if (msg) snprintf(msg, len, "a circle cell needs the crease X(s), Y(s), s1 < s2 and the group's order n >= 2");
+  int helical = c->kind == CF_CELL_HELICAL;
+  if (!c->X || !c->Y || !(c->s1 < c->s2) || (!helical && c->order < 2)) {
+    if (msg) snprintf(msg, len, "a %s cell needs the crease X(s), Y(s), s1 < s2%s", helical ? "helical" : "circle",
+                      helical ? "" : " and the group's order n >= 2");
     return CF_EINVAL;
   }
   /* the plane's axes, the binormal b1, the rulings and the group's axis */
@@ -442,7 +519,25 @@ static cf_status circle_build(cf_tcell *c, char *msg, size_t len)
   for (int i = 0; i < 3; i++) eR[i] /= ne;
   /* the cut planes: b0 = the binormal turned by pi/n about e_R, b2 = -P1 b0; then the rotation by
    * -2 pi/n about e_R maps the tile-1 cut y0 onto the tile-2 cut y2 (checked below at every s) */
-  rotate(eR, CF_PI / c->order, b1, b0);
+  if (helical) {
+    double nb = norm(c->b0);
+    if (!(nb > 0)) {
+      if (msg) snprintf(msg, len, "the cut normal b0 is zero");
+      return CF_EINVAL;
+    }
+    for (int i = 0; i < 3; i++) b0[i] = c->b0[i] / nb;
+    /* the helical axis: e_R = b0 x b1 */
+    cross(b0, b1, eR);
+    double ne2 = norm(eR);
+    if (!(ne2 > 1e-9)) {
+      if (msg) snprintf(msg, len, "the cut normal b0 is along the crease's binormal: no helical axis (b0 x b1 = 0)");
+      return CF_EINVAL;
+    }
+    for (int i = 0; i < 3; i++) eR[i] /= ne2;
+  } else {
+    rotate(eR, CF_PI / c->order, b1, b0);
+  }
+  memcpy(c->b0_used, b0, sizeof b0);
   double bb = dot(b0, b1);
   for (int i = 0; i < 3; i++) b2[i] = -(b0[i] - 2 * bb * b1[i]);
   double tb0 = dot(t1, b0), tb2 = dot(t2, b2);
@@ -471,6 +566,16 @@ static cf_status circle_build(cf_tcell *c, char *msg, size_t len)
   double h = (c->s2 - c->s1) / N, scale = c->modulus * c->thickness * c->thickness * c->thickness / 24.0;
   double esum[2] = {0, 0}, dev = 0, minsin = INFINITY, x[2] = {c->x_start[0], c->x_start[1]};
   double prev_speed = 0, prev_th = 0;
+  /* the cut planes' points */
+  double o1[3], o2[3];
+  if (helical) {
+    double yy[3], d1[3], d2[3];
+    curve_jet(c, p1, p2, c->s1, o1, d1, d2);
+    curve_jet(c, p1, p2, c->s2, yy, d1, d2);
+    memcpy(o2, yy, sizeof yy);
+  } else {
+    for (int i = 0; i < 3; i++) o1[i] = c->origin[i] + c->a * t1[i], o2[i] = c->origin[i] + c->b * t2[i];
+  }
   for (int k = 0; k <= N; k++) {
     double s = k == N ? c->s2 : c->s1 + h * k, y[3], d1[3], d2[3];
     curve_jet(c, p1, p2, s, y, d1, d2);
@@ -483,13 +588,18 @@ static cf_status circle_build(cf_tcell *c, char *msg, size_t len)
     c->s[k] = s;
     memcpy(&c->y1[3 * k], y, sizeof y);
     for (int i = 0; i < 3; i++) c->T[3 * k + i] = d1[i] / sp;
-    double yo[3] = {y[0] - c->origin[0], y[1] - c->origin[1], y[2] - c->origin[2]};
-    c->vlen[2 * k] = c->a - dot(yo, b0) / tb0;
-    c->vlen[2 * k + 1] = c->b - dot(yo, b2) / tb2;
+    double y01[3] = {y[0] - o1[0], y[1] - o1[1], y[2] - o1[2]}, y02[3] = {y[0] - o2[0], y[1] - o2[1], y[2] - o2[2]};
+    c->vlen[2 * k] = -dot(y01, b0) / tb0;
+    c->vlen[2 * k + 1] = -dot(y02, b2) / tb2;
+    if (helical && k == 0) c->vlen[0] = 0;     /* the corners of the triangle-like tiles, exactly */
+    if (helical && k == N) c->vlen[2 * k + 1] = 0;
     for (int tile = 0; tile < 2; tile++) {
-      if (!(c->vlen[2 * k + tile] > 0)) {
+      int corner = helical && ((k == 0 && tile == 0) || (k == N && tile == 1));
+      if (!(c->vlen[2 * k + tile] > 0) && !corner) {
         if (msg) snprintf(msg, len, "tile %d has no width at s=%.17g (its cut plane crosses the crease: v = %.3g); "
-                          "expected a larger offset %s", tile + 1, s, c->vlen[2 * k + tile], tile ? "b" : "a");
+                          "expected %s", tile + 1, s, c->vlen[2 * k + tile],
+                          helical ? "a cut normal b0 whose planes through the crease's ends keep to one side of it"
+                                  : tile ? "a larger offset b" : "a larger offset a");
         cf_tcell_clear(c);
         return CF_EINVAL;
       }
@@ -537,6 +647,10 @@ static cf_status circle_build(cf_tcell *c, char *msg, size_t len)
   /* the flat generator: the next cell's tile-1 edge is this cell's tile-2 edge (v1 + v2 is
    * constant: the in-plane parts of b0/(t1.b0) and b2/(t2.b2) cancel) */
   for (int i = 0; i < 2; i++) c->gflat[i] = c->vlen[1] * c->e2[i] - c->vlen[0] * c->e1[i];
+  if (helical) {
+    memcpy(c->axis, eR, sizeof eR);
+    return helical_generators(c, msg, len);
+  }
   /* the folded generator: R = rotation by -2 pi/n about e_R, c = y2(s1) - R y0(s1) */
   double ex[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
   for (int j = 0; j < 3; j++) {
@@ -555,6 +669,8 @@ static cf_status circle_build(cf_tcell *c, char *msg, size_t len)
   for (int i = 0; i < 3; i++) c->stack[i] = c->y1[3 * (np - 1) + i] - c->y1[i];
   for (int i = 0; i < 2; i++) c->stackflat[i] = c->x1[2 * (np - 1) + i] - c->x1[i];
   memcpy(c->axis, eR, sizeof eR);
+  cf_isometry_identity(&c->gen2);
+  memcpy(c->gen2.c, c->stack, sizeof c->stack);
   return CF_OK;
 }
 
@@ -586,5 +702,96 @@ cf_status cf_tcell_buckling(const cf_tcell *c, int stacks, cf_buckling *b)
     I += 0.5 * (f0 + f1) * fabs(dx);
   }
   b->midline = CF_PI * b->radius * c->modulus * c->thickness * c->thickness * c->thickness / 12.0 * stacks * I;
+  return CF_OK;
+}
+
+/* ---------------------------------------------------------------- helical groups (Algorithm 1) */
+/* the rotation taking the right-handed frame of the triangle (a0, b0, c0) to that of (a2, b2, c2) */
+static int triangle_frame(const double a[3], const double b[3], const double c[3], double F[9])
+{
+  double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, d[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]}, w[3], v[3];
+  double nu = norm(u);
+  if (!(nu > 0)) return 0;
+  for (int i = 0; i < 3; i++) u[i] /= nu;
+  cross(u, d, w);
+  double nw = norm(w);
+  if (!(nw > 1e-12 * nu)) return 0;
+  for (int i = 0; i < 3; i++) w[i] /= nw;
+  cross(w, u, v);
+  for (int i = 0; i < 3; i++) F[3 * i] = u[i], F[3 * i + 1] = v[i], F[3 * i + 2] = w[i]; /* columns */
+  return 1;
+}
+
+static cf_status helical_generators(cf_tcell *c, char *msg, size_t len)
+{
+  size_t N = c->n - 1, idx[3] = {N / 4, N / 2, (3 * N) / 4};
+  double P0[3][3], P2[3][3];
+  for (int j = 0; j < 3; j++)
+    for (int i = 0; i < 3; i++) {
+      P0[j][i] = c->y1[3 * idx[j] + i] + c->vlen[2 * idx[j]] * c->t1n[i];
+      P2[j][i] = c->y1[3 * idx[j] + i] + c->vlen[2 * idx[j] + 1] * c->t2n[i];
+    }
+  double F0[9], F2[9];
+  if (!triangle_frame(P0[0], P0[1], P0[2], F0) || !triangle_frame(P2[0], P2[1], P2[2], F2)) {
+    if (msg) snprintf(msg, len, "the cell's outer creases are straight: no helical generator is determined");
+    cf_tcell_clear(c);
+    return CF_EINVAL;
+  }
+  /* g1 = (R | c): R = F2 F0^T maps the outer crease y0 onto y2 (checked at every s by the caller) */
+  cf_isometry g1;
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++) {
+      double s = 0;
+      for (int k = 0; k < 3; k++) s += F2[3 * i + k] * F0[3 * j + k];
+      g1.Q[3 * i + j] = s;
+    }
+  double Ry[3];
+  for (int i = 0; i < 3; i++) Ry[i] = g1.Q[3 * i] * P0[0][0] + g1.Q[3 * i + 1] * P0[0][1] + g1.Q[3 * i + 2] * P0[0][2];
+  for (int i = 0; i < 3; i++) g1.c[i] = P2[0][i] - Ry[i];
+  c->gen = g1;
+  double e[3], z[3], th1, ta1;
+  if (cf_screw_params(&g1, e, &th1, &ta1, z) != CF_OK) {
+    if (msg) snprintf(msg, len, "the outer creases are mirror images: no screw maps one onto the other");
+    cf_tcell_clear(c);
+    return CF_EINVAL;
+  }
+  /* the paper's axis b0 x b1 */
+  double ax = fabs(dot(e, c->axis));
+  if (!(fabs(ax - 1) < 1e-8)) {
+    if (msg) snprintf(msg, len, "the generator's axis leaves b0 x b1 by %.3g rad; the cell is not helical", acos(fmin(1.0, ax)));
+    cf_tcell_clear(c);
+    return CF_EINVAL;
+  }
+  memcpy(c->axis, e, sizeof e);
+  /* g2: the screw about the same axis taking y_b = y1(s1) to y_c = y0(s2) (the s1 edge onto the
+   * s2 edge); it must also take y_a = y2(s1) to y_d = y1(s2) (checked by the caller) */
+  double yb[3], yc[3], rb[3], rc[3];
+  for (int i = 0; i < 3; i++) {
+    yb[i] = c->y1[i];
+    yc[i] = c->y1[3 * N + i] + c->vlen[2 * N] * c->t1n[i];
+  }
+  double eb = dot(e, yb), ec = dot(e, yc);
+  for (int i = 0; i < 3; i++) rb[i] = yb[i] - z[i] - (eb - dot(e, z)) * e[i], rc[i] = yc[i] - z[i] - (ec - dot(e, z)) * e[i];
+  double nb = norm(rb), nc = norm(rc);
+  if (!(fabs(nb - nc) <= 1e-9 * fmax(nb, 1))) {
+    if (msg) snprintf(msg, len, "the cell's end rulings lie at different distances from the helical axis (%.6g, %.6g): "
+                      "no screw about it stacks the cells", nb, nc);
+    cf_tcell_clear(c);
+    return CF_EINVAL;
+  }
+  double cr[3];
+  cross(rb, rc, cr);
+  double th2 = atan2(dot(cr, e), dot(rb, rc)), ta2 = ec - eb;
+  cf_screw(e, th2, ta2, z, &c->gen2);
+  c->theta[0] = th1, c->tau[0] = ta1, c->theta[1] = th2, c->tau[1] = ta2;
+  double resid;
+  char m2[200];
+  c->pq[0] = c->pq[1] = 0;
+  int p = 0, q = 0;
+  if (cf_helical_discrete(&c->gen, &c->gen2, 50, 1e-9, &p, &q, &resid, m2, sizeof m2) == CF_OK) c->pq[0] = p, c->pq[1] = q;
+  memcpy(c->g, c->gen.c, sizeof c->g);
+  double l = c->vlen[2 * N];
+  for (int i = 0; i < 2; i++) c->stackflat[i] = c->x1[2 * N + i] - c->x1[i] + l * c->e1[i];
+  for (int i = 0; i < 3; i++) c->stack[i] = c->gen2.c[i];
   return CF_OK;
 }

@@ -178,7 +178,7 @@ ok "[ -s $T/struct/flat.vtp ] && [ -s $T/struct/folded.vtp ] && [ -s $T/struct/f
 ok "$PY -c 'import json; d=json.load(open(\"$T/struct/shape.fold\")); a=d[\"edges_assignment\"]; assert a.count(\"U\") > 0 and a.count(\"B\") > 0 and len(d[\"vertices_coords\"]) == len(d[\"file_frames\"][0][\"vertices_coords\"])'" \
   "the structure's FOLD file has creases (U) between cells and a boundary (B)"
 expect 0 'translation structure: 5 x 2 cells' "check summarises a structure" -- check "$S"
-expect 2 'unknown group "helical"' "an unbuilt group is refused with the line" -- energy "$S" --set structure.group=helical
+expect 2 'unknown group "conformal"; expected translation, circle or helical' "an unbuilt group is refused with the line" -- energy "$S" --set structure.group=conformal
 expect 2 'degenerates at s=' "a degenerate cell (n1.t2 = 0) is refused with its s" -- energy "$S" --set 'structure.cell.tile2.ruling=[0, 0, 1]'
 expect 2 'expected whole numbers of copies' "fractional copies are refused" -- energy "$S" --set 'structure.copies=[2.5, 1]'
 C=$PROBLEMS/buckled-cylinder.yaml
@@ -192,6 +192,15 @@ expect 0 'scanned 3 points \(3 feasible\)' "scan sweeps a structure family over 
 et=$($RUN "$CF" energy "$C" --set 'structure.cell.crease.x=0.1*t*sin(2*pi*s)' --set 'structure.cell.offsets=[1.3, 1.3]' --t 1 | sed -n 's/^total: \([^ ]*\).*/\1/p')
 ok "[ -n '$et' ] && grep -q '^1,ok,.*,$et,0,' $T/sscan/scan.csv" "a structure's scan row equals energy --t at the same t, bit for bit"
 expect 2 'a structure scans t, material.modulus and material.thickness only' "a structure scan over another key exits 2" -- scan "$C" --x structure.order=4:8:2 --out "$T/bad"
+Hx=$PROBLEMS/helical.yaml
+expect 0 'discrete: g1\^2 g2\^3 = I to' "a helical structure closed by (p*, q*) = (2, 3)" -- energy "$Hx"
+expect 0 'helical group: theta1 .* tau2' "energy reports the screws' angles and pitches" -- energy "$Hx"
+out=$($RUN "$CF" energy "$Hx" --json)
+ok "printf '%s' '$out' | $PY -c 'import json,sys; d=json.load(sys.stdin); assert d[\"helical\"][\"discrete\"]==[2,3]; assert d[\"checks\"][\"crease_mismatch\"] < 1e-12 and d[\"checks\"][\"stack_mismatch\"] < 1e-12'" \
+  "the helical JSON names the closing (p*, q*) and the checks"
+expect 2 'no cut normal near the given b0 closes the helical group with \(p\*, q\*\) = \(1, 0\)' "an unreachable closure exits 2" -- energy "$Hx" --set 'structure.cell.close=[1, 0]'
+expect 2 'expected whole numbers \(p\*, q\*\), not both 0' "a closure (0, 0) is refused" -- energy "$Hx" --set 'structure.cell.close=[0, 0]'
+expect 0 'wrote .*shape.fold' "shape writes a helical structure" -- shape "$Hx" --out "$T/helix"
 expect 2 'path does not take structures yet' "path refuses a structure" -- path "$S" --out "$T/bad"
 
 printf '%d passed, %d failed\n' "$pass" "$fail"

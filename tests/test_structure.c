@@ -210,5 +210,63 @@ int main(void)
     cf_field_free(X);
     cf_field_free(Y);
   }
+  /* a helical group (Algorithm 1): triangle-like tiles cut through the crease's ends; two screws
+   * about b0 x b1; closing (p*, q*) = (2, 3) by adjusting the cut normal */
+  {
+    cf_field *X, *Y;
+    cf_field_expr("0.15*sin(pi*s)", "st", &X, err, sizeof err);
+    cf_field_expr("s", "st", &Y, err, sizeof err);
+    cf_tcell q;
+    cf_tcell_opts_default(&q);
+    q.kind = CF_CELL_HELICAL;
+    q.s1 = 0, q.s2 = 1;
+    q.p1[0] = 1, q.p1[1] = 0, q.p1[2] = 0;
+    q.p2[0] = 0, q.p2[1] = 0, q.p2[2] = 1;
+    q.t1[0] = cos(1.2), q.t1[1] = sin(1.2), q.t1[2] = 0;
+    q.X = X, q.Y = Y;
+    q.b0[0] = 0.2, q.b0[1] = -0.5, q.b0[2] = 0.8;
+    st = cf_tcell_build(&q, msg, sizeof msg);
+    if (!check_int(st, CF_OK, "a helical cell is built")) printf("  %s\n", msg);
+    if (st == CF_OK) {
+      cf_tcheck rh;
+      cf_tstructure_check(&q, 3, &rh);
+      check_abs(rh.position, 0, 1e-12, "helical: the first screw maps the outer crease y0 onto y2 at every s (1e-12)");
+      check_abs(rh.stack_position, 0, 1e-12, "helical: the second screw maps the s1 edge onto the s2 edge (1e-12)");
+      check_abs(rh.flat_position, 0, 1e-12, "helical: the flat cells tile by translations (1e-12)");
+      check_abs(rh.isometry, 0, 1e-7, "helical: every cell is isometric to its flat cell (1e-7, the chords)");
+      cf_isometry ab, ba;
+      cf_isometry_compose(&q.gen, &q.gen2, &ab);
+      cf_isometry_compose(&q.gen2, &q.gen, &ba);
+      check_abs(cf_isometry_distance(&ab, &ba), 0, 1e-12, "helical: the two screws commute (one axis, 1e-12)");
+      check_true(q.pq[0] == 0 && q.pq[1] == 0, "helical: this cut normal gives an open (non-discrete) patch");
+      for (int tile = 0; tile < 2; tile++) {
+        double a = surface_integral(&q, tile, 32, 32), b = surface_integral(&q, tile, 16, 64), ex = (4 * b - a) / 3;
+        check_rel(ex, q.energy[tile], 1e-5, tile ? "helical tile 2: the energy formula = the surface integral (1e-5, a corner)"
+                                                 : "helical tile 1: the energy formula = the surface integral (1e-5, a corner)");
+      }
+    }
+    q.close[0] = 2, q.close[1] = 3;
+    st = cf_tcell_build(&q, msg, sizeof msg);
+    if (!check_int(st, CF_OK, "helical: a cut normal that closes (p*, q*) = (2, 3) is found")) printf("  %s\n", msg);
+    if (st == CF_OK) {
+      cf_isometry gp, gq, id;
+      cf_isometry_power(&q.gen, 2, &gp);
+      cf_isometry_power(&q.gen2, 3, &gq);
+      cf_isometry_compose(&gp, &gq, &gp);
+      cf_isometry_identity(&id);
+      check_abs(cf_isometry_distance(&gp, &id), 0, 1e-10, "helical: g1^2 g2^3 = I, the rolled-up sheet closes (1e-10)");
+      check_true(q.pq[0] == 2 && q.pq[1] == 3, "helical: and the discreteness search finds (2, 3)");
+      cf_tcheck rh;
+      cf_tstructure_check(&q, 2, &rh);
+      check_abs(rh.position + rh.stack_position, 0, 1e-12, "helical: the closed cell still matches at its creases (1e-12)");
+    }
+    q.close[0] = 1, q.close[1] = 0; /* one screw alone cannot close with a pitch */
+    st = cf_tcell_build(&q, msg, sizeof msg);
+    check_int(st, CF_EINVAL, "helical: an unreachable closure is refused");
+    check_true(strstr(msg, "no cut normal near") != NULL, "with a message naming (p*, q*)");
+    cf_tcell_clear(&q);
+    cf_field_free(X);
+    cf_field_free(Y);
+  }
   return check_summary();
 }

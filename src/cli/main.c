@@ -977,8 +977,8 @@ static int cmd_structure(const args *a, cf_problem *p)
     fprintf(stderr, "%s: structure.cell: %s\n", a->file, st == CF_EINVAL ? msg : cf_strerror(st));
     return st == CF_EINVAL ? EXIT_USAGE : EXIT_INTERNAL;
   }
-  int ncell = p->copies[0] * p->copies[1], circle = c->kind == CF_CELL_CIRCLE;
-  const char *gname = circle ? "circle" : "translation";
+  int ncell = p->copies[0] * p->copies[1], circle = c->kind == CF_CELL_CIRCLE, helical = c->kind == CF_CELL_HELICAL;
+  const char *gname = circle ? "circle" : helical ? "helical" : "translation";
   cf_tcheck r;
   cf_tstructure_check(c, p->copies[0], &r);
   r.energy = ncell * (c->energy[0] + c->energy[1]);
@@ -1004,7 +1004,12 @@ static int cmd_structure(const args *a, cf_problem *p)
   }
   if (a->cmd[0] == 'e') {
     if (a->json) {
-      printf("{\"structure\":\"%s\",\"copies\":[%d,%d],\"cell\":{\"tile1\":%.17g,\"tile2\":%.17g},"
+      if (helical)
+        printf("{\"helical\":{\"theta\":[%.17g,%.17g],\"tau\":[%.17g,%.17g],\"discrete\":[%d,%d],\"cut\":[%.17g,%.17g,%.17g]},",
+               c->theta[0], c->theta[1], c->tau[0], c->tau[1], c->pq[0], c->pq[1], c->b0_used[0], c->b0_used[1], c->b0_used[2]);
+      else
+        printf("{");
+      printf("\"structure\":\"%s\",\"copies\":[%d,%d],\"cell\":{\"tile1\":%.17g,\"tile2\":%.17g},"
              "\"total\":%.17g,\"checks\":{\"crease_mismatch\":%.3g,\"flat_mismatch\":%.3g,\"isometry\":%.3g,"
              "\"developability\":%.3g,\"stack_mismatch\":%.3g,\"closure\":%.3g},"
              "\"method\":\"cylindrical tiles, exact 1-D integral (Simpson on the grid of the cell)\"",
@@ -1025,6 +1030,22 @@ static int cmd_structure(const args *a, cf_problem *p)
       if (circle) printf("; closure g^%d = I to %.2g", c->order, r.closure);
       if (p->copies[1] > 1) printf("; stacked end rulings %.2g", r.stack_position);
       printf("\n");
+      if (helical) {
+        printf("helical group: theta1 %.12g, tau1 %.12g, theta2 %.12g, tau2 %.12g; cut normal b0 [%.12g, %.12g, %.12g]\n",
+               c->theta[0], c->tau[0], c->theta[1], c->tau[1], c->b0_used[0], c->b0_used[1], c->b0_used[2]);
+        if (c->pq[0] || c->pq[1]) {
+          cf_isometry gp, gq, id;
+          cf_isometry_power(&c->gen, c->pq[0], &gp);
+          cf_isometry_power(&c->gen2, c->pq[1], &gq);
+          cf_isometry_compose(&gp, &gq, &gp);
+          cf_isometry_identity(&id);
+          printf("discrete: g1^%d g2^%d = I to %.2g (the rolled-up sheet closes without a seam)\n", c->pq[0], c->pq[1],
+                 cf_isometry_distance(&gp, &id));
+        } else {
+          printf("not discrete for |p|, |q| <= 50: the copies form an open patch (structure.cell.close: [p*, q*] solves "
+                 "for a cut normal that closes it)\n");
+        }
+      }
       if (circle && p->copies[0] == c->order)
         printf("buckled cylinder: radius %.9g, height %.9g -> %.9g (Delta L/L = %.9g); energy %.12g, mid-line estimate "
                "pi r Em h^3/12 int Lambda^2 dx = %.12g (%+.3g%%)\n",
