@@ -519,14 +519,13 @@ static char *set_value(const design *D, const double *c, int k)
   return s;
 }
 
-static cf_status apply_tile(const design *D, const cf_design *r, int k, cf_tile *t, const cf_problem *p)
+static cf_status apply_tile(const cf_design *r, int k, cf_tile *t, const cf_problem *p)
 {
   cf_field_free(t->h);
   cf_field_free(t->hx);
   t->h = t->hx = NULL;
   t->h_given = 1;
   const double *c = r->coef[k];
-  (void)D;
   if (strcmp(r->model_name, "tile") == 0) {
     t->thickness = c[0];
     return CF_OK;
@@ -551,7 +550,7 @@ cf_status cf_design_apply(const cf_problem *p, const cf_design *r, cf_problem *o
   cf_status st = cf_problem_clone(p, out);
   if (st != CF_OK) return st;
   for (int k = 0; k < 2 && st == CF_OK; k++)
-    if (r->designed[k]) st = apply_tile(NULL, r, k, &out->tile[k], p);
+    if (r->designed[k]) st = apply_tile(r, k, &out->tile[k], p);
   if (st != CF_OK) cf_problem_clear(out);
   return st;
 }
@@ -701,6 +700,13 @@ cf_status cf_design_run(const cf_problem *p, const cf_design_opts *o, cf_design 
     if (d) snprintf(d->msg, sizeof d->msg, __VA_ARGS__);   \
     return CF_EINVAL;                                      \
   } while (0)
+  /* once the states and the design data exist (ss is declared below, NULL until then) */
+#define BAD_FREE(...)                                      \
+  do {                                                     \
+    free(ss);                                              \
+    design_free(&D);                                       \
+    BAD(__VA_ARGS__);                                      \
+  } while (0)
   if (o->model == CF_HMODEL_PROFILE && (D.nb < 1 || D.nb > 64)) BAD("%d profile coefficients; expected 1 to 64", D.nb);
   if (o->model == CF_HMODEL_SHEET && (P < 0 || P > 6)) BAD("sheet polynomial degree %d; expected 0 to 6", P);
   if (!(o->tiles & 3)) BAD("no tile to design; expected left, right or both");
@@ -764,17 +770,13 @@ cf_status cf_design_run(const cf_problem *p, const cf_design_opts *o, cf_design 
       D.estar2 += v[0] * v[0];
       if (!isfinite(v[0]) || v[0] < 0) {
         cf_field_free(estar);
-        free(ss);
-        design_free(&D);
-        BAD("target profile E*(t=%g) = %g; expected a finite energy >= 0", t, v[0]);
+        BAD_FREE("target profile E*(t=%g) = %g; expected a finite energy >= 0", t, v[0]);
       }
     }
   }
   cf_field_free(estar);
   if (o->goal == CF_GOAL_PROFILE && !(D.estar2 > 0)) {
-    free(ss);
-    design_free(&D);
-    BAD("the target profile is 0 along the whole path; expected some energy");
+    BAD_FREE("the target profile is 0 along the whole path; expected some energy");
   }
   for (int i = 0; i < o->ntargets && st == CF_OK && o->goal == CF_GOAL_STIFFNESS; i++) {
     const cf_design_target *T = &o->targets[i];
@@ -874,9 +876,7 @@ cf_status cf_design_run(const cf_problem *p, const cf_design_opts *o, cf_design 
   D.nc = (D.designed[0] + D.designed[1]) * D.nb;
   int nvar = D.nc + (o->goal == CF_GOAL_BRANCH);
   if (nvar > 256) {
-    free(ss);
-    design_free(&D);
-    BAD("%d design variables; expected at most 256", nvar);
+    BAD_FREE("%d design variables; expected at most 256", nvar);
   }
   /* ---- the budget and the start */
   D.V0 = isnan(o->volume) ? Vfile : o->volume;
@@ -885,21 +885,15 @@ cf_status cf_design_run(const cf_problem *p, const cf_design_opts *o, cf_design 
   double hmean = Vfile / Afile;
   if (D.budget != CF_BUDGET_NONE) {
     if (!(D.V0 > 0) || !isfinite(D.V0)) {
-      free(ss);
-      design_free(&D);
-      BAD("volume budget %g; expected > 0", D.V0);
+      BAD_FREE("volume budget %g; expected > 0", D.V0);
     }
     if (D.V0 < D.h_min * Afile * (1 - 1e-12)) {
-      free(ss);
-      design_free(&D);
-      BAD("the volume budget %.6g is below h_min x area = %.6g x %.6g = %.6g: no thickness >= h_min fits; expected a larger "
+      BAD_FREE("the volume budget %.6g is below h_min x area = %.6g x %.6g = %.6g: no thickness >= h_min fits; expected a larger "
           "budget or a smaller h_min",
           D.V0, D.h_min, Afile, D.h_min * Afile);
     }
     if (D.budget == CF_BUDGET_FIXED && D.V0 > D.h_max * Afile * (1 + 1e-12)) {
-      free(ss);
-      design_free(&D);
-      BAD("the volume budget %.6g is above h_max x area = %.6g x %.6g = %.6g: it cannot be used up; expected a smaller "
+      BAD_FREE("the volume budget %.6g is above h_max x area = %.6g x %.6g = %.6g: it cannot be used up; expected a smaller "
           "budget or a larger h_max",
           D.V0, D.h_max, Afile, D.h_max * Afile);
     }
@@ -928,11 +922,9 @@ cf_status cf_design_run(const cf_problem *p, const cf_design_opts *o, cf_design 
     for (int k = 0; k < npath; k++) {
       double ET = state_energy(&D, D.jt[k], 2, x, NULL, 0), EO = state_energy(&D, D.jo[k], 2, x, NULL, 0);
       if (!(ET > 0)) {
-        free(ss);
-        design_free(&D);
-        BAD("the target branch has no energy at t=%g; expected a folded state", r->states[D.jt[k]].t);
+        BAD_FREE("the target branch has no energy at t=%g; expected a folded state", r->states[D.jt[k]].t);
       }
-      D.scale[k] = o->difference ? ET : ET;
+      D.scale[k] = ET;
       double v = o->difference ? EO - ET : EO / ET;
       if (v < m) m = v;
     }
@@ -1113,9 +1105,7 @@ cf_status cf_design_run(const cf_problem *p, const cf_design_opts *o, cf_design 
   r->nlopt_evals = rep.evals;
   r->algorithm = o->algorithm;
   if (st == CF_EINVAL) {
-    free(ss);
-    design_free(&D);
-    BAD("algorithm \"%s\" is unknown or cannot take the fixed budget (an equality); expected LD_MMA, LD_CCSAQ or LD_SLSQP",
+    BAD_FREE("algorithm \"%s\" is unknown or cannot take the fixed budget (an equality); expected LD_MMA, LD_CCSAQ or LD_SLSQP",
         o->algorithm);
   }
   /* ---- the result */
@@ -1274,6 +1264,7 @@ cf_status cf_design_run(const cf_problem *p, const cf_design_opts *o, cf_design 
   design_free(&D);
   return result;
 #undef BAD
+#undef BAD_FREE
 }
 
 /* ---------------------------------------------------------------- outputs */
@@ -1298,6 +1289,13 @@ static void jnum(FILE *f, double v)
   }
   cf_fmt17(v, b);
   fputs(b, f);
+}
+
+/* ,\n  "key": number */
+static void jfield(FILE *f, const char *key, double v)
+{
+  fprintf(f, ",\n  \"%s\": ", key);
+  jnum(f, v);
 }
 
 static const char *role_name(int role)
@@ -1325,10 +1323,8 @@ static cf_status design_json(const cf_problem *p, const cf_design *r, const cf_d
     fprintf(f, ",\n  \"target_branch\": \"%s\",\n  \"margin\": \"%s\"", r->states[0].branch == CF_BRANCH_A ? "A" : "B",
             o->difference ? "E_other - E_target" : "E_other / E_target");
   }
-  fprintf(f, ",\n  \"goal_before\": ");
-  jnum(f, r->goal_before);
-  fprintf(f, ",\n  \"goal_after\": ");
-  jnum(f, r->goal_after);
+  jfield(f, "goal_before", r->goal_before);
+  jfield(f, "goal_after", r->goal_after);
   if (o->goal == CF_GOAL_STIFFNESS) {
     fprintf(f, ",\n  \"worst_residual\": ");
     jnum(f, r->worst_residual);
@@ -1386,10 +1382,8 @@ static cf_status design_json(const cf_problem *p, const cf_design *r, const cf_d
   jnum(f, isnan(o->h_max) ? 5 * p->thickness : o->h_max);
   fprintf(f, "],\n  \"volume_before\": ");
   jnum(f, r->volume_before);
-  fprintf(f, ",\n  \"volume_after\": ");
-  jnum(f, r->volume_after);
-  fprintf(f, ",\n  \"volume_budget\": ");
-  jnum(f, r->volume_target);
+  jfield(f, "volume_after", r->volume_after);
+  jfield(f, "volume_budget", r->volume_target);
   fprintf(f, ",\n  \"algorithm\": ");
   jstr(f, r->algorithm);
   fprintf(f, ",\n  \"nlopt_result\": %d,\n  \"nlopt_message\": ", r->nlopt_result);
@@ -1397,14 +1391,10 @@ static cf_status design_json(const cf_problem *p, const cf_design *r, const cf_d
   fprintf(f, ",\n  \"evaluations\": %d,\n  \"recorded_nodes\": %ld,\n  \"states\": %d,\n  \"model_error\": ", r->nlopt_evals,
           r->nodes, r->nstates);
   jnum(f, r->model_error);
-  fprintf(f, ",\n  \"gradient_check\": ");
-  jnum(f, r->gradient_error);
-  fprintf(f, ",\n  \"seconds\": ");
-  jnum(f, r->seconds);
-  fprintf(f, ",\n  \"seconds_record\": ");
-  jnum(f, r->seconds_record);
-  fprintf(f, ",\n  \"seconds_optimize\": ");
-  jnum(f, r->seconds_optimize);
+  jfield(f, "gradient_check", r->gradient_error);
+  jfield(f, "seconds", r->seconds);
+  jfield(f, "seconds_record", r->seconds_record);
+  jfield(f, "seconds_optimize", r->seconds_optimize);
   fprintf(f, ",\n  \"verified\": %s,\n  \"message\": ", r->verified ? "true" : "false");
   jstr(f, r->why);
   fprintf(f, "\n}\n");

@@ -66,6 +66,9 @@ typedef struct {
 cf_status cf_nlopt_minimize(const cf_nlopt_problem *q, double *x, double *fmin, cf_nlopt_report *rep);
 cf_status cf_gnuplot(const char *script);
 
+/* output.c: a zeroed mesh of `cells` copies of the (ns, nv) layout (CF_ENOMEM: nothing held) */
+cf_status cf_mesh_alloc(cf_mesh *m, size_t ns, size_t nv, size_t cells);
+
 /* output.c: a temporary file next to `path`, renamed over it by commit when ok (else removed). */
 #include <stdio.h>
 FILE *cf_atomic_open(const char *path, char **tmpname);

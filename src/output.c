@@ -25,6 +25,28 @@ void cf_mesh_clear(cf_mesh *m)
   memset(m, 0, sizeof *m);
 }
 
+cf_status cf_mesh_alloc(cf_mesh *m, size_t ns, size_t nv, size_t cells)
+{
+  memset(m, 0, sizeof *m);
+  m->ns = ns;
+  m->nv = nv;
+  m->np = (ns + 1) * (1 + 2 * nv) * cells;
+  m->nt = 2 * 2 * ns * nv * cells;
+  m->x = calloc(2 * m->np, sizeof *m->x);
+  m->y = calloc(3 * m->np, sizeof *m->y);
+  m->n = calloc(3 * m->np, sizeof *m->n);
+  m->lambda = calloc(m->np, sizeof *m->lambda);
+  m->density = calloc(m->np, sizeof *m->density);
+  m->h = calloc(m->np, sizeof *m->h);
+  m->tri = calloc(3 * m->nt, sizeof *m->tri);
+  m->tri_tile = calloc(m->nt, sizeof *m->tri_tile);
+  if (!m->x || !m->y || !m->n || !m->lambda || !m->density || !m->h || !m->tri || !m->tri_tile) {
+    cf_mesh_clear(m);
+    return CF_ENOMEM;
+  }
+  return CF_OK;
+}
+
 static size_t vid(size_t ns, size_t nv, int side, size_t i, size_t j)
 {
   if (j == 0) return i;
@@ -37,24 +59,13 @@ cf_status cf_mesh_build(cf_plan *plan, const cf_problem *p, double t, size_t ns,
   memset(m, 0, sizeof *m);
   if (ns < 1 || nv < 1 || ns > 100000 || nv > 100000) return CF_EINVAL;
   const cf_crease *c = &p->crease;
-  m->ns = ns;
-  m->nv = nv;
-  m->np = (ns + 1) * (1 + 2 * nv);
-  m->nt = 2 * 2 * ns * nv;
-  m->x = calloc(2 * m->np, sizeof *m->x);
-  m->y = calloc(3 * m->np, sizeof *m->y);
-  m->n = calloc(3 * m->np, sizeof *m->n);
-  m->lambda = calloc(m->np, sizeof *m->lambda);
-  m->density = calloc(m->np, sizeof *m->density);
-  m->h = calloc(m->np, sizeof *m->h);
-  m->tri = calloc(3 * m->nt, sizeof *m->tri);
-  m->tri_tile = calloc(m->nt, sizeof *m->tri_tile);
+  cf_status st = cf_mesh_alloc(m, ns, nv, 1);
+  if (st != CF_OK) return st;
   double *s = calloc(ns + 1, sizeof *s);
   cf_frame_point *fr = calloc(ns + 1, sizeof *fr);
   cf_frame *frame = NULL;
-  cf_status st = CF_ENOMEM;
-  if (!m->x || !m->y || !m->n || !m->lambda || !m->density || !m->h || !m->tri || !m->tri_tile || !s || !fr)
-    goto out;
+  st = CF_ENOMEM;
+  if (!s || !fr) goto out;
   for (size_t i = 0; i <= ns; i++) s[i] = i == ns ? c->s2 : c->s1 + (c->s2 - c->s1) * (double)i / (double)ns;
   if ((st = cf_frame_alloc(c, &p->frame, &frame)) != CF_OK) goto out;
   if ((st = cf_frame_solve(frame, t, ns + 1, s, fr)) != CF_OK) goto out;

@@ -257,8 +257,8 @@ static double self_margin(ctx_state *c)
   return best;
 }
 
-/* the energy and margins of a state */
-static cf_status state_energy(ctx_state *c, const double *x, cf_energy *e)
+/* the state x into the problem's Legendre fields and the plan (e gets the failure, if any) */
+static cf_status state_set(ctx_state *c, const double *x, cf_energy *e)
 {
   cf_field_set_coefs(c->q.crease.kappa, x);
   cf_field_set_coefs(c->q.crease.tau, x + c->mk);
@@ -267,9 +267,15 @@ static cf_status state_energy(ctx_state *c, const double *x, cf_energy *e)
   if (st != CF_OK) {
     memset(e, 0, sizeof *e);
     e->status = st;
-    return st;
   }
-  return cf_plan_energy(c->plan, 0.0, e);
+  return st;
+}
+
+/* the energy and margins of a state */
+static cf_status state_energy(ctx_state *c, const double *x, cf_energy *e)
+{
+  cf_status st = state_set(c, x, e);
+  return st != CF_OK ? st : cf_plan_energy(c->plan, 0.0, e);
 }
 
 /* the kappa margin the constraints see: with a fold-angle bound A, also the room left below it,
@@ -294,16 +300,9 @@ static int angle_ok(const cf_path_opts *o, const cf_energy *e)
  * caller falls back to central differences */
 static cf_status state_energy_grad(ctx_state *c, const double *x, cf_energy *e, double *g, int *have)
 {
-  cf_field_set_coefs(c->q.crease.kappa, x);
-  cf_field_set_coefs(c->q.crease.tau, x + c->mk);
-  cf_status st = cf_plan_update(c->plan);
-  c->evals++;
   *have = 0;
-  if (st != CF_OK) {
-    memset(e, 0, sizeof *e);
-    e->status = st;
-    return st;
-  }
+  cf_status st = state_set(c, x, e);
+  if (st != CF_OK) return st;
   st = cf_plan_energy_gradient(c->plan, 0.0, (size_t)c->mk, (size_t)c->mt, g, g + c->mk, e);
   if (st == CF_OK) {
     *have = 1;

@@ -111,6 +111,26 @@ void cf_tcell_clear(cf_tcell *c)
 static cf_status circle_build(cf_tcell *c, char *msg, size_t len);
 static cf_status helical_build(cf_tcell *c, char *msg, size_t len);
 
+/* the cell's grid of np points (what an earlier build left is freed first) */
+static cf_status grid_alloc(cf_tcell *c, size_t np)
+{
+  cf_tcell_clear(c);
+  c->s = malloc(np * sizeof *c->s);
+  c->y1 = malloc(3 * np * sizeof *c->y1);
+  c->x1 = malloc(2 * np * sizeof *c->x1);
+  c->T = malloc(3 * np * sizeof *c->T);
+  c->phi2 = calloc(np, sizeof *c->phi2);
+  c->dphi = calloc(2 * np, sizeof *c->dphi);
+  c->vlen = malloc(2 * np * sizeof *c->vlen);
+  c->lam = malloc(2 * np * sizeof *c->lam);
+  if (!c->s || !c->y1 || !c->x1 || !c->T || !c->phi2 || !c->dphi || !c->vlen || !c->lam) {
+    cf_tcell_clear(c);
+    return CF_ENOMEM;
+  }
+  c->n = np;
+  return CF_OK;
+}
+
 cf_status cf_tcell_build(cf_tcell *c, char *msg, size_t len)
 {
   if (c->kind == CF_CELL_CIRCLE) return circle_build(c, msg, len);
@@ -127,20 +147,8 @@ cf_status cf_tcell_build(cf_tcell *c, char *msg, size_t len)
   }
   int N = NSTEP;
   size_t np = (size_t)N + 1;
-  cf_tcell_clear(c);
-  c->s = malloc(np * sizeof *c->s);
-  c->y1 = malloc(3 * np * sizeof *c->y1);
-  c->x1 = malloc(2 * np * sizeof *c->x1);
-  c->T = malloc(3 * np * sizeof *c->T);
-  c->phi2 = malloc(np * sizeof *c->phi2);
-  c->dphi = malloc(2 * np * sizeof *c->dphi);
-  c->vlen = malloc(2 * np * sizeof *c->vlen);
-  c->lam = malloc(2 * np * sizeof *c->lam);
-  if (!c->s || !c->y1 || !c->x1 || !c->T || !c->phi2 || !c->dphi || !c->vlen || !c->lam) {
-    cf_tcell_clear(c);
-    return CF_ENOMEM;
-  }
-  c->n = np;
+  cf_status ga = grid_alloc(c, np);
+  if (ga != CF_OK) return ga;
   double h = (c->s2 - c->s1) / N, st[4] = {c->phi2_start, c->y_start[0], c->y_start[1], c->y_start[2]};
   for (int k = 0; k <= N; k++) {
     double s = k == N ? c->s2 : c->s1 + h * k, d[4], T[3], dp1;
@@ -255,25 +263,11 @@ cf_status cf_tstructure_mesh(const cf_tcell *c, const int cps[2], size_t ns, siz
   memset(m, 0, sizeof *m);
   if (cps[0] < 1 || cps[1] < 1 || ns < 1 || nv < 1 || c->n < 2 || (c->n - 1) % ns != 0) return CF_EINVAL;
   int copies = cps[0] * cps[1];
-  m->ncopy[0] = cps[0], m->ncopy[1] = cps[1];
   const double *g2f = c->stackflat;
-  size_t stride = (c->n - 1) / ns, per = (ns + 1) * (1 + 2 * nv), tper = 4 * ns * nv;
-  m->ns = ns;
-  m->nv = nv;
-  m->np = per * (size_t)copies;
-  m->nt = tper * (size_t)copies;
-  m->x = calloc(2 * m->np, sizeof *m->x);
-  m->y = calloc(3 * m->np, sizeof *m->y);
-  m->n = calloc(3 * m->np, sizeof *m->n);
-  m->lambda = calloc(m->np, sizeof *m->lambda);
-  m->density = calloc(m->np, sizeof *m->density);
-  m->h = calloc(m->np, sizeof *m->h);
-  m->tri = calloc(3 * m->nt, sizeof *m->tri);
-  m->tri_tile = calloc(m->nt, sizeof *m->tri_tile);
-  if (!m->x || !m->y || !m->n || !m->lambda || !m->density || !m->h || !m->tri || !m->tri_tile) {
-    cf_mesh_clear(m);
-    return CF_ENOMEM;
-  }
+  size_t stride = (c->n - 1) / ns, per = (ns + 1) * (1 + 2 * nv);
+  cf_status ma = cf_mesh_alloc(m, ns, nv, (size_t)copies);
+  if (ma != CF_OK) return ma;
+  m->ncopy[0] = cps[0], m->ncopy[1] = cps[1];
   size_t q = 0;
   double scale = c->modulus * c->thickness * c->thickness * c->thickness / 24.0;
   for (int p = 0; p < copies; p++) {
@@ -547,20 +541,8 @@ static cf_status circle_build(cf_tcell *c, char *msg, size_t len)
   }
   int N = NSTEP;
   size_t np = (size_t)N + 1;
-  cf_tcell_clear(c);
-  c->s = malloc(np * sizeof *c->s);
-  c->y1 = malloc(3 * np * sizeof *c->y1);
-  c->x1 = malloc(2 * np * sizeof *c->x1);
-  c->T = malloc(3 * np * sizeof *c->T);
-  c->phi2 = calloc(np, sizeof *c->phi2);
-  c->dphi = calloc(2 * np, sizeof *c->dphi);
-  c->vlen = malloc(2 * np * sizeof *c->vlen);
-  c->lam = malloc(2 * np * sizeof *c->lam);
-  if (!c->s || !c->y1 || !c->x1 || !c->T || !c->phi2 || !c->dphi || !c->vlen || !c->lam) {
-    cf_tcell_clear(c);
-    return CF_ENOMEM;
-  }
-  c->n = np;
+  cf_status ga = grid_alloc(c, np);
+  if (ga != CF_OK) return ga;
   memcpy(c->t1n, t1, sizeof t1);
   memcpy(c->t2n, t2, sizeof t2);
   double h = (c->s2 - c->s1) / N, scale = c->modulus * c->thickness * c->thickness * c->thickness / 24.0;
