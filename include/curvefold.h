@@ -628,6 +628,11 @@ cf_status cf_screw(const double e[3], double theta, double tau, const double z[3
 /* Its parameters back (theta in [0, pi], e oriented accordingly, z on the axis nearest the origin);
  * CF_EINVAL for a reflection (det Q = -1). */
 cf_status cf_screw_params(const cf_isometry *g, double e[3], double *theta, double *tau, double z[3]);
+/* A conformal map (eta R | t) (stored as a cf_isometry with Q = eta R, eta > 0, R in SO(3)):
+ * eta = det(Q)^(1/3), R's axis e and angle theta in [0, pi], the fixed point c = (I - Q)^-1 t, so
+ * that g = (eta R | (I - eta R) c) as in the paper.  CF_EINVAL when Q is not eta R or eta = 1.
+ * (cf_isometry_inverse is for isometries only; powers p >= 0 and products hold for these too.) */
+cf_status cf_conformal_params(const cf_isometry *g, double *eta, double e[3], double *theta, double c[3]);
 /* A helical group with generators g1, g2 (screws about one axis) is discrete when integers
  * (p*, q*) give p* theta1 + q* theta2 = 2 pi and p* tau1 + q* tau2 = 0 (paper, eq. glob_comp): then
  * g1^p* g2^q* = I and the rolled-up structure closes without a seam.  Searches |p|, |q| <= maxpq;
@@ -699,7 +704,7 @@ cf_status cf_write_atomic(const char *path, const char *data, size_t len);
  * phi1(s) given, phi2 from the developability condition (n1 x n2).(n1' + n2') = 0, the crease
  * y1' = n1 x n2/|n1 x n2|; outer creases y0 = y1 + v1 t1, y2 = y1 + v2 t2; generator g = (I | v2 t2 -
  * v1 t1) on the folded structure and (I | v2 e2 - v1 e1) on the flat sheet. */
-typedef enum { CF_CELL_TRANSLATION = 0, CF_CELL_CIRCLE = 1, CF_CELL_HELICAL = 2 } cf_cell_kind;
+typedef enum { CF_CELL_TRANSLATION = 0, CF_CELL_CIRCLE = 1, CF_CELL_HELICAL = 2, CF_CELL_CONFORMAL = 3 } cf_cell_kind;
 typedef struct cf_tcell {
   cf_cell_kind kind;
   /* input */
@@ -725,6 +730,15 @@ typedef struct cf_tcell {
    * p* theta1 + q* theta2 = 2 pi and p* tau1 + q* tau2 = 0 */
   double b0[3];
   int close[2];
+  /* conformal group (Sec. 4.5, Algorithm 5): tile 1 is the cone from `apex` over the planar crease
+   * y1, cut by the plane of normal b0 through apex + a (y1(s1) - apex) (the crease y0); tile 2 is
+   * its mirror image in the crease's plane, cut where the dilatation eta carries y0: the generator
+   * g = (eta P1 P0 | ...) maps y0 onto y2 and the flat generator is the homothety by eta about the
+   * flat cone's apex.  scaled = 1: copy p has thickness eta^p h (the elasticity scaling law: the
+   * same dilatation on the flat and the folded cell, energy eta^(3p) E); 0: the uniform sheet h
+   * (the bending energy is scale-invariant: every copy stores E) */
+  double apex[3], eta;
+  int scaled;
   /* output of cf_tcell_build: a grid of n points in s */
   size_t n;
   double *s, *y1, *x1, *T, *phi2, *dphi; /* dphi: phi1', phi2' per point (translation) */
@@ -742,6 +756,13 @@ typedef struct cf_tcell {
   double developability;  /* spread of acos(T.t1) + acos(T.t2) over s (0: the flat tiles glue) */
   double min_sin;         /* least sine between the crease and a ruling (transversality) */
   double energy[2];       /* per tile, one cell */
+  /* conformal cells: per point the tiles' rulings (folded, 2 x 3; flat, 2 x 2) and the signed
+   * distance (y1 - apex).t of the crease from each tile's apex along its ruling (NULL otherwise:
+   * cylindrical tiles, constant rulings) */
+  double *tdir, *edir, *rcone;
+  double fixed[3];        /* conformal: the accumulation point c of g (the flat one is the origin) */
+  double rmin[2];         /* conformal: the cell's least distance from the accumulation point, flat, folded */
+  double sector;          /* conformal: the flat cone's angle phi(s2) - phi(s1) */
 } cf_tcell;
 void cf_tcell_opts_default(cf_tcell *c);
 /* CF_EINVAL with msg for degenerate input (parallel normals, n1.t2 = 0, tangent rulings). */
@@ -760,6 +781,10 @@ typedef struct {
   double closure;                 /* circle group: max |gen^n - I| */
 } cf_tcheck;
 cf_status cf_tstructure_check(const cf_tcell *c, int copies, cf_tcheck *r);
+/* The structure's energy: copies[0] x copies[1] cells of the cell's energy (isometries preserve
+ * it); for a conformal cell the sum over the copies p = 0..copies[0]-1 of eta^(3p) E (scaled) or
+ * E (uniform).  tile[2] (may be NULL) gets the tiles' shares. */
+double cf_tstructure_energy(const cf_tcell *c, const int copies[2], double tile[2]);
 /* A circle structure as a buckled cylinder (paper Sec. 7): a full ring of n cells stacked `stacks`
  * times along the axis.  The flat sheet rolled up is a cylinder of radius r = n |gflat|/(2 pi) and
  * height L; buckled its height is H; the stored energy (exact, tile by tile) and the paper's

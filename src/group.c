@@ -141,6 +141,40 @@ cf_status cf_screw_params(const cf_isometry *g, double e[3], double *theta, doub
   return CF_OK;
 }
 
+cf_status cf_conformal_params(const cf_isometry *g, double *eta, double e[3], double *theta, double c[3])
+{
+  const double *Q = g->Q;
+  double det = Q[0] * (Q[4] * Q[8] - Q[5] * Q[7]) - Q[1] * (Q[3] * Q[8] - Q[5] * Q[6]) + Q[2] * (Q[3] * Q[7] - Q[4] * Q[6]);
+  if (!(det > 0)) return CF_EINVAL;
+  double et = cbrt(det);
+  cf_isometry r;
+  for (int i = 0; i < 9; i++) r.Q[i] = Q[i] / et;
+  /* R = Q/eta must be a rotation: R R^T = I to rounding */
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++) {
+      double s = 0;
+      for (int k = 0; k < 3; k++) s += r.Q[3 * i + k] * r.Q[3 * j + k];
+      if (!(fabs(s - (i == j)) < 1e-9)) return CF_EINVAL;
+    }
+  if (!(fabs(et - 1) > 1e-12)) return CF_EINVAL;
+  memset(r.c, 0, sizeof r.c);
+  double tau, z[3];
+  if (cf_screw_params(&r, e, theta, &tau, z) != CF_OK) return CF_EINVAL;
+  /* c = (I - Q)^-1 t by Cramer's rule: I - eta R has eigenvalues 1 - eta e^(i phi), none zero */
+  double A[9];
+  for (int i = 0; i < 9; i++) A[i] = (i % 4 == 0) - Q[i];
+  double dA = A[0] * (A[4] * A[8] - A[5] * A[7]) - A[1] * (A[3] * A[8] - A[5] * A[6]) + A[2] * (A[3] * A[7] - A[4] * A[6]);
+  if (!(fabs(dA) > 1e-300)) return CF_EINVAL;
+  for (int k = 0; k < 3; k++) {
+    double B[9];
+    memcpy(B, A, sizeof B);
+    for (int i = 0; i < 3; i++) B[3 * i + k] = g->c[i];
+    c[k] = (B[0] * (B[4] * B[8] - B[5] * B[7]) - B[1] * (B[3] * B[8] - B[5] * B[6]) + B[2] * (B[3] * B[7] - B[4] * B[6])) / dA;
+  }
+  *eta = et;
+  return CF_OK;
+}
+
 cf_status cf_helical_discrete(const cf_isometry *g1, const cf_isometry *g2, int maxpq, double tol, int *p_out, int *q_out,
                               double *resid, char *msg, size_t len)
 {

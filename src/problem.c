@@ -704,9 +704,10 @@ static cf_status structure(const where *w, node *n, cf_problem *p)
   sub(w, "group", &wg);
   int circle = g->kind == N_SCALAR && strcmp(g->text, "circle") == 0;
   int helical = g->kind == N_SCALAR && strcmp(g->text, "helical") == 0;
-  if (g->kind != N_SCALAR || (strcmp(g->text, "translation") != 0 && !circle && !helical))
-    return fail(w->c, g, wg.path, CF_EINVAL, "unknown group \"%s\"; expected translation, circle or helical "
-                "(conformal groups and Miura cells are not built yet)", g->kind == N_SCALAR ? g->text : "?");
+  int conformal = g->kind == N_SCALAR && strcmp(g->text, "conformal") == 0;
+  if (g->kind != N_SCALAR || (strcmp(g->text, "translation") != 0 && !circle && !helical && !conformal))
+    return fail(w->c, g, wg.path, CF_EINVAL, "unknown group \"%s\"; expected translation, circle, helical or conformal "
+                "(Miura cells are not built yet)", g->kind == N_SCALAR ? g->text : "?");
   p->copies[0] = 3, p->copies[1] = 1;
   node *cp = get(n, "copies");
   if (cp) {
@@ -737,7 +738,31 @@ static cf_status structure(const where *w, node *n, cf_problem *p)
       return fail(w->c, cp ? cp : on, w->path, CF_EINVAL, "%d copies around a circle group of order %d: the cells would "
                   "overlap; expected at most %d", p->copies[0], (int)order, (int)order);
   }
-  if ((st = no_unknown(w, n, circle ? "group, copies, order, cell" : "group, copies, cell")) != CF_OK) return st;
+  double eta = 0;
+  int scaled = 1;
+  if (conformal) {
+    if (p->copies[1] != 1)
+      return fail(w->c, cp, w->path, CF_EINVAL, "structure.copies = [%d, %d]: a conformal group has one generator; "
+                  "expected N or [N, 1]", p->copies[0], p->copies[1]);
+    node *en, *ct;
+    if ((st = req(w, n, "eta", &en)) != CF_OK) return st;
+    where we;
+    sub(w, "eta", &we);
+    if ((st = number(&we, en, &eta)) != CF_OK) return st;
+    if (!(eta > 0) || !(fabs(eta - 1) > 1e-9))
+      return fail(w->c, en, we.path, CF_EINVAL, "%s = %g; expected a dilatation eta > 0, eta != 1", we.path, eta);
+    if ((ct = get(n, "copy_thickness"))) {
+      where wt;
+      sub(w, "copy_thickness", &wt);
+      if (ct->kind != N_SCALAR || (strcmp(ct->text, "scaled") != 0 && strcmp(ct->text, "uniform") != 0))
+        return fail(w->c, ct, wt.path, CF_EINVAL, "%s = \"%s\"; expected scaled (copy p is eta^p thick: the elasticity "
+                    "scaling law) or uniform (one sheet)", wt.path, ct->kind == N_SCALAR ? ct->text : "?");
+      scaled = strcmp(ct->text, "scaled") == 0;
+    }
+  }
+  if ((st = no_unknown(w, n, circle ? "group, copies, order, cell" : conformal ? "group, copies, eta, copy_thickness, cell"
+                                                                            : "group, copies, cell")) != CF_OK)
+    return st;
   where wcell;
   sub(w, "cell", &wcell);
   if ((st = need_map(&wcell, cl)) != CF_OK) return st;
@@ -747,11 +772,13 @@ static cf_status structure(const where *w, node *n, cf_problem *p)
   p->structure = c; /* freed by cf_problem_clear from here on */
   c->modulus = p->modulus;
   c->thickness = p->thickness;
-  if (circle || helical) {
+  if (circle || helical || conformal) {
     /* cell: {s, plane: {origin, axes: [p1, p2]}, crease: {x, y}, ruling, offsets: [a, b]} (circle)
-     * or {..., ruling, cut: b0, close: [p*, q*]} (helical) */
-    c->kind = circle ? CF_CELL_CIRCLE : CF_CELL_HELICAL;
+     * or {..., ruling, cut: b0, close: [p*, q*]} (helical) or {..., apex, cut: {normal, at}} (conformal) */
+    c->kind = circle ? CF_CELL_CIRCLE : helical ? CF_CELL_HELICAL : CF_CELL_CONFORMAL;
     c->order = (int)order;
+    c->eta = eta;
+    c->scaled = scaled;
     node *sn, *pl, *cr, *ru, *of;
     double sv[2];
     where ws, wp, wcr, wr, wof;
@@ -761,11 +788,12 @@ static cf_status structure(const where *w, node *n, cf_problem *p)
     if (!(sv[0] < sv[1])) return fail(w->c, sn, ws.path, CF_EINVAL, "%s = [%g, %g]; expected s1 < s2", ws.path, sv[0], sv[1]);
     c->s1 = sv[0], c->s2 = sv[1];
     if ((st = req(&wcell, cl, "plane", &pl)) != CF_OK || (st = req(&wcell, cl, "crease", &cr)) != CF_OK ||
-        (st = req(&wcell, cl, "ruling", &ru)) != CF_OK || (st = req(&wcell, cl, circle ? "offsets" : "cut", &of)) != CF_OK)
+        (st = req(&wcell, cl, conformal ? "apex" : "ruling", &ru)) != CF_OK ||
+        (st = req(&wcell, cl, circle ? "offsets" : "cut", &of)) != CF_OK)
       return st;
     sub(&wcell, "plane", &wp);
     sub(&wcell, "crease", &wcr);
-    sub(&wcell, "ruling", &wr);
+    sub(&wcell, conformal ? "apex" : "ruling", &wr);
     sub(&wcell, circle ? "offsets" : "cut", &wof);
     if ((st = need_map(&wp, pl)) != CF_OK) return st;
     if ((st = opt_vec(&wp, pl, "origin", 3, c->origin)) != CF_OK) return st;
@@ -781,7 +809,22 @@ static cf_status structure(const where *w, node *n, cf_problem *p)
     if ((st = req_field(&wcr, cr, "x", "st", &c->X)) != CF_OK) return st;
     if ((st = req_field(&wcr, cr, "y", "st", &c->Y)) != CF_OK) return st;
     if ((st = no_unknown(&wcr, cr, "x, y")) != CF_OK) return st;
-    if ((st = vec(&wr, ru, 3, c->t1)) != CF_OK) return st;
+    if ((st = vec(&wr, ru, 3, conformal ? c->apex : c->t1)) != CF_OK) return st;
+    if (conformal) {
+      node *nn, *an;
+      if ((st = need_map(&wof, of)) != CF_OK || (st = req(&wof, of, "normal", &nn)) != CF_OK ||
+          (st = req(&wof, of, "at", &an)) != CF_OK)
+        return st;
+      where wn, wa;
+      sub(&wof, "normal", &wn);
+      sub(&wof, "at", &wa);
+      if ((st = vec(&wn, nn, 3, c->b0)) != CF_OK || (st = number(&wa, an, &c->a)) != CF_OK) return st;
+      if (!(c->a > 0) || !(fabs(c->a - 1) > 1e-9))
+        return fail(w->c, an, wa.path, CF_EINVAL, "%s = %g; expected the cut's place on the ruling from the apex (0) to the "
+                    "crease (1) or beyond: at > 0, at != 1", wa.path, c->a);
+      if ((st = no_unknown(&wof, of, "normal, at")) != CF_OK) return st;
+      return no_unknown(&wcell, cl, "s, plane, crease, apex, cut");
+    }
     if (helical) {
       if ((st = vec(&wof, of, 3, c->b0)) != CF_OK) return st;
       node *cn2 = get(cl, "close");

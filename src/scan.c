@@ -165,11 +165,12 @@ static cf_status structure_energy(cf_problem *q, cf_energy *e)
   cf_status st = cf_tcell_build(c, NULL, 0);
   e->status = st;
   if (st != CF_OK) return st;
-  double n = (double)q->copies[0] * q->copies[1];
-  e->tile[0].energy = n * c->energy[0];
-  e->tile[1].energy = n * c->energy[1];
+  double tile[2];
+  cf_tstructure_energy(c, q->copies, tile);
+  e->tile[0].energy = tile[0];
+  e->tile[1].energy = tile[1];
   e->total = e->tile[0].energy + e->tile[1].energy;
-  e->method = "cylindrical tiles, exact 1-D integral";
+  e->method = c->kind == CF_CELL_CONFORMAL ? "conical tiles, exact 1-D log-form integral" : "cylindrical tiles, exact 1-D integral";
   return CF_OK;
 }
 

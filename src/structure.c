@@ -104,12 +104,16 @@ void cf_tcell_clear(cf_tcell *c)
   free(c->dphi);
   free(c->vlen);
   free(c->lam);
-  c->s = c->y1 = c->x1 = c->T = c->phi2 = c->dphi = c->vlen = c->lam = NULL;
+  free(c->tdir);
+  free(c->edir);
+  free(c->rcone);
+  c->s = c->y1 = c->x1 = c->T = c->phi2 = c->dphi = c->vlen = c->lam = c->tdir = c->edir = c->rcone = NULL;
   c->n = 0;
 }
 
 static cf_status circle_build(cf_tcell *c, char *msg, size_t len);
 static cf_status helical_build(cf_tcell *c, char *msg, size_t len);
+static cf_status conformal_build(cf_tcell *c, char *msg, size_t len);
 
 /* the cell's grid of np points (what an earlier build left is freed first) */
 static cf_status grid_alloc(cf_tcell *c, size_t np)
@@ -123,6 +127,15 @@ static cf_status grid_alloc(cf_tcell *c, size_t np)
   c->dphi = calloc(2 * np, sizeof *c->dphi);
   c->vlen = malloc(2 * np * sizeof *c->vlen);
   c->lam = malloc(2 * np * sizeof *c->lam);
+  if (c->kind == CF_CELL_CONFORMAL) {
+    c->tdir = malloc(6 * np * sizeof *c->tdir);
+    c->edir = malloc(4 * np * sizeof *c->edir);
+    c->rcone = malloc(2 * np * sizeof *c->rcone);
+    if (!c->tdir || !c->edir || !c->rcone) {
+      cf_tcell_clear(c);
+      return CF_ENOMEM;
+    }
+  }
   if (!c->s || !c->y1 || !c->x1 || !c->T || !c->phi2 || !c->dphi || !c->vlen || !c->lam) {
     cf_tcell_clear(c);
     return CF_ENOMEM;
@@ -135,6 +148,7 @@ cf_status cf_tcell_build(cf_tcell *c, char *msg, size_t len)
 {
   if (c->kind == CF_CELL_CIRCLE) return circle_build(c, msg, len);
   if (c->kind == CF_CELL_HELICAL) return helical_build(c, msg, len);
+  if (c->kind == CF_CELL_CONFORMAL) return conformal_build(c, msg, len);
   tctx x;
   x.c = c;
   if (!c->phi1 || !(c->s1 < c->s2) || !(c->v1 > 0) || !(c->v2 > 0)) {
@@ -252,10 +266,56 @@ cf_status cf_tcell_build(cf_tcell *c, char *msg, size_t len)
 /* the cell's point at grid index k, ruling fraction v in [0, 1] of tile 0 or 1: folded y, flat x */
 static void cell_point(const cf_tcell *c, size_t k, int tile, double v, double y[3], double x[2])
 {
-  const double *t = tile ? c->t2n : c->t1n, *e = tile ? c->e2 : c->e1;
+  const double *t = c->tdir ? &c->tdir[6 * k + 3 * tile] : tile ? c->t2n : c->t1n;
+  const double *e = c->edir ? &c->edir[4 * k + 2 * tile] : tile ? c->e2 : c->e1;
   double L = c->vlen[2 * k + tile];
   for (int i = 0; i < 3; i++) y[i] = c->y1[3 * k + i] + v * L * t[i];
   for (int i = 0; i < 2; i++) x[i] = c->x1[2 * k + i] + v * L * e[i];
+}
+
+/* the tile's curvature at ruling fraction v: constant on a cylinder, ~ 1/distance from the apex
+ * on a cone */
+static double cell_lambda(const cf_tcell *c, size_t k, int tile, double v)
+{
+  double l = c->lam[2 * k + tile];
+  if (!c->rcone) return l;
+  double rc = c->rcone[2 * k + tile];
+  return l * fabs(rc) / fabs(rc + v * c->vlen[2 * k + tile]);
+}
+
+/* copy (pa, pb) of a flat cell point: translations, or for a conformal cell the homothety by
+ * eta^pa about the flat apex (the origin) */
+static void flat_copy(const cf_tcell *c, int pa, int pb, const double x[2], double out[2])
+{
+  if (c->kind == CF_CELL_CONFORMAL) {
+    double f = pow(c->eta, pa);
+    for (int i = 0; i < 2; i++) out[i] = f * x[i];
+    return;
+  }
+  for (int i = 0; i < 2; i++) out[i] = x[i] + pa * c->gflat[i] + pb * c->stackflat[i];
+}
+
+/* copy pa's thickness factor: eta^pa for a scaled conformal structure, else 1 */
+static double copy_hfac(const cf_tcell *c, int pa)
+{
+  return c->kind == CF_CELL_CONFORMAL && c->scaled ? pow(c->eta, pa) : 1.0;
+}
+
+double cf_tstructure_energy(const cf_tcell *c, const int copies[2], double tile[2])
+{
+  double f = 0;
+  if (c->kind == CF_CELL_CONFORMAL) {
+    /* the bending energy int Lambda^2 dA is invariant under the dilatation; the thickness h^3 is not */
+    for (int p = 0; p < copies[0]; p++) {
+      double hf = copy_hfac(c, p);
+      f += hf * hf * hf;
+    }
+    f *= copies[1];
+  } else {
+    f = (double)copies[0] * copies[1];
+  }
+  if (tile) tile[0] = f * c->energy[0], tile[1] = f * c->energy[1];
+  return f * (c->energy[0] + c->energy[1]);
 }
 
 cf_status cf_tstructure_mesh(const cf_tcell *c, const int cps[2], size_t ns, size_t nv, cf_mesh *m)
@@ -263,7 +323,6 @@ cf_status cf_tstructure_mesh(const cf_tcell *c, const int cps[2], size_t ns, siz
   memset(m, 0, sizeof *m);
   if (cps[0] < 1 || cps[1] < 1 || ns < 1 || nv < 1 || c->n < 2 || (c->n - 1) % ns != 0) return CF_EINVAL;
   int copies = cps[0] * cps[1];
-  const double *g2f = c->stackflat;
   size_t stride = (c->n - 1) / ns, per = (ns + 1) * (1 + 2 * nv);
   cf_status ma = cf_mesh_alloc(m, ns, nv, (size_t)copies);
   if (ma != CF_OK) return ma;
@@ -277,6 +336,8 @@ cf_status cf_tstructure_mesh(const cf_tcell *c, const int cps[2], size_t ns, siz
     cf_isometry_power(&c->gen, pa, &gp);
     cf_isometry_power(&c->gen2, pb, &gq);
     cf_isometry_compose(&gp, &gq, &gp);
+    /* a conformal copy: lengths times eta^pa, curvatures divided by it, thickness as the cell says */
+    double lf = c->kind == CF_CELL_CONFORMAL ? pow(c->eta, pa) : 1.0, hf = copy_hfac(c, pa);
     for (int tile = 0; tile < 2; tile++)
       for (size_t i = 0; i <= ns; i++)
         for (size_t j = 0; j <= nv; j++) {
@@ -287,11 +348,11 @@ cf_status cf_tstructure_mesh(const cf_tcell *c, const int cps[2], size_t ns, siz
           double gy[3];
           cf_isometry_apply(&gp, y, gy);
           for (int a = 0; a < 3; a++) m->y[3 * k + a] = gy[a];
-          for (int a = 0; a < 2; a++) m->x[2 * k + a] = x[a] + pa * c->gflat[a] + pb * g2f[a];
-          m->h[k] = c->thickness;
-          /* the cylinder's curvature (at a crease vertex: tile 1's) */
-          m->lambda[k] = c->lam[2 * i * stride + tile];
-          m->density[k] = scale * m->lambda[k] * m->lambda[k];
+          flat_copy(c, pa, pb, x, &m->x[2 * k]);
+          m->h[k] = c->thickness * hf;
+          /* the tile's curvature (at a crease vertex: tile 1's) */
+          m->lambda[k] = cell_lambda(c, i * stride, tile, (double)j / (double)nv) / lf;
+          m->density[k] = scale * hf * hf * hf * m->lambda[k] * m->lambda[k];
         }
     for (int tile = 0; tile < 2; tile++)
       for (size_t i = 0; i < ns; i++)
@@ -338,8 +399,10 @@ cf_status cf_tstructure_check(const cf_tcell *c, int copies, cf_tcheck *r)
     cell_point(c, k, 0, 1.0, yb, xb);
     double gyb[3];
     cf_isometry_apply(&c->gen, yb, gyb);
+    double gxb[2];
+    flat_copy(c, 1, 0, xb, gxb);
     for (int i = 0; i < 3; i++) r->position = fmax(r->position, fabs(ya[i] - gyb[i]));
-    for (int i = 0; i < 2; i++) r->flat_position = fmax(r->flat_position, fabs(xa[i] - (xb[i] + c->gflat[i])));
+    for (int i = 0; i < 2; i++) r->flat_position = fmax(r->flat_position, fabs(xa[i] - gxb[i]));
   }
   /* isometry: the lengths of the grid's edges and diagonals, folded against flat (chords of a
    * grid step h across a curvature Lambda differ by O(h^2 Lambda^2 / 24) relative: ~1e-9 here) */
@@ -358,12 +421,14 @@ cf_status cf_tstructure_check(const cf_tcell *c, int copies, cf_tcheck *r)
         }
       }
   r->developability = c->developability;
-  r->energy = copies * (c->energy[0] + c->energy[1]);
+  int cp2[2] = {copies, 1};
+  r->energy = cf_tstructure_energy(c, cp2, NULL);
   /* the straight end rulings of stacked cells: the ruling at s2 is the one at s1 moved by stack */
   size_t e = c->n - 1;
   for (int tile = 0; tile < 2; tile++)
     for (int j = 0; j <= 8; j++) {
       double ya[3], xa[2], yb[3], xb[2], gy[3];
+      if (c->kind == CF_CELL_CONFORMAL) break; /* one generator: nothing stacks */
       if (c->kind == CF_CELL_HELICAL) {
         /* the s1 edge (tile 2's ruling) onto the s2 edge (tile 1's), in reverse */
         cell_point(c, e, 0, 1 - j / 8.0, ya, xa);
@@ -467,19 +532,9 @@ static cf_status helical_build(cf_tcell *c, char *msg, size_t len)
   return CF_EINVAL;
 }
 
-/* circle and helical cells: a planar crease, the rulings t1 and t2 = -P1 t1, each tile cut by a
- * plane (normal b0, b2 = -P1 b0) through o1, o2: circle, o = origin + a t1 / + b t2 and b0 from
- * the order; helical, o = y1(s1) / y1(s2) (the tiles are triangle-like) and b0 given */
-static cf_status circle_build(cf_tcell *c, char *msg, size_t len)
+/* the crease plane's orthonormal axes p1, p2 (Gram-Schmidt on the given ones) and its normal b1 */
+static cf_status plane_axes(const cf_tcell *c, double p1[3], double p2[3], double b1[3], char *msg, size_t len)
 {
-  int helical = c->kind == CF_CELL_HELICAL;
-  if (!c->X || !c->Y || !(c->s1 < c->s2) || (!helical && c->order < 2)) {
-    if (msg) snprintf(msg, len, "a %s cell needs the crease X(s), Y(s), s1 < s2%s", helical ? "helical" : "circle",
-                      helical ? "" : " and the group's order n >= 2");
-    return CF_EINVAL;
-  }
-  /* the plane's axes, the binormal b1, the rulings and the group's axis */
-  double p1[3], p2[3], b1[3], t1[3], t2[3], eR[3], b0[3], b2[3];
   double n1 = norm(c->p1);
   if (!(n1 > 0)) {
     if (msg) snprintf(msg, len, "the crease plane's first axis is zero");
@@ -495,6 +550,23 @@ static cf_status circle_build(cf_tcell *c, char *msg, size_t len)
   }
   for (int i = 0; i < 3; i++) p2[i] /= n2;
   cross(p1, p2, b1);
+  return CF_OK;
+}
+
+/* circle and helical cells: a planar crease, the rulings t1 and t2 = -P1 t1, each tile cut by a
+ * plane (normal b0, b2 = -P1 b0) through o1, o2: circle, o = origin + a t1 / + b t2 and b0 from
+ * the order; helical, o = y1(s1) / y1(s2) (the tiles are triangle-like) and b0 given */
+static cf_status circle_build(cf_tcell *c, char *msg, size_t len)
+{
+  int helical = c->kind == CF_CELL_HELICAL;
+  if (!c->X || !c->Y || !(c->s1 < c->s2) || (!helical && c->order < 2)) {
+    if (msg) snprintf(msg, len, "a %s cell needs the crease X(s), Y(s), s1 < s2%s", helical ? "helical" : "circle",
+                      helical ? "" : " and the group's order n >= 2");
+    return CF_EINVAL;
+  }
+  /* the plane's axes, the binormal b1, the rulings and the group's axis */
+  double p1[3], p2[3], b1[3], t1[3], t2[3], eR[3], b0[3], b2[3];
+  if (plane_axes(c, p1, p2, b1, msg, len) != CF_OK) return CF_EINVAL;
   double nt = norm(c->t1);
   if (!(nt > 0)) {
     if (msg) snprintf(msg, len, "the ruling t1 is zero");
@@ -775,5 +847,181 @@ static cf_status helical_generators(cf_tcell *c, char *msg, size_t len)
   double l = c->vlen[2 * N];
   for (int i = 0; i < 2; i++) c->stackflat[i] = c->x1[2 * N + i] - c->x1[i] + l * c->e1[i];
   for (int i = 0; i < 3; i++) c->stack[i] = c->gen2.c[i];
+  return CF_OK;
+}
+
+/* ---------------------------------------------------------------- conformal groups (Algorithm 5) */
+/* The cell.  With D(s) = y1(s) - A (A the apex), tile 1 is the cone {A + r D(s)} between the crease
+ * (r = 1) and the cut y0 = A + r0(s) D(s), r0 = a (b0.D(s1))/(b0.D(s)) (the plane of normal b0
+ * through A + a D(s1)).  Tile 2 is its mirror image in the crease's plane (t2 = -P1 t1, the planar
+ * crease's rule), the cone from A' = Refl1(A) over y1, between r = 1 and r = eta r0: its outer
+ * crease is y2 = A' + eta P1 (y0 - A) = g(y0) with
+ *   g = A' + eta (Refl1 o Refl0 - A'),  linear part eta P1 P0 (P1 P0 a rotation),
+ * a similarity; on the flat sheet both tiles lie on one flat cone (the rulings of a planar crease
+ * are collinear across it) with apex at the origin, tile 1 on the radii [r0, 1] |D| and tile 2 on
+ * [1, eta r0] |D| along the angle phi(s) = int |D x D'|/|D|^2 ds, and the flat generator is the
+ * homothety by eta about the apex: copy p covers eta^p [r0, eta r0] |D| -- the copies tile the
+ * flat cone radially, and the accumulation point (the apex) is cut out.
+ *
+ * Energies, exactly: on the cone A + r D(s), Lambda = det(D, D', D'') |D|^3/(rho |D x D'|^3) at the
+ * distance rho from the apex, dA = (rho/|D|^2) |D x D'| d rho ds, so
+ *   int Lambda^2 dA = int F(s) log(rho_out/rho_in) ds,  F = det(D, D', D'')^2 |D|^4/|D x D'|^5:
+ * tile 1 int F |log r0| ds, tile 2 int F |log(eta r0)| ds (the same F: a mirror image), the cell
+ * |log eta| int F ds whatever the planes -- by the composite Simpson rule on the grid. */
+static cf_status conformal_build(cf_tcell *c, char *msg, size_t len)
+{
+  if (!c->X || !c->Y || !(c->s1 < c->s2)) {
+    if (msg) snprintf(msg, len, "a conformal cell needs the crease X(s), Y(s) and s1 < s2");
+    return CF_EINVAL;
+  }
+  if (!(c->eta > 0) || !(fabs(c->eta - 1) > 1e-9) || !isfinite(c->eta)) {
+    if (msg) snprintf(msg, len, "eta = %.17g; expected a dilatation eta > 0, eta != 1", c->eta);
+    return CF_EINVAL;
+  }
+  if (!(c->a > 0) || !(fabs(c->a - 1) > 1e-9) || !isfinite(c->a)) {
+    if (msg) snprintf(msg, len, "cut.at = %.17g; expected the cut's place on the ruling from the apex (0) to the crease (1): "
+                      "a > 0, a != 1", c->a);
+    return CF_EINVAL;
+  }
+  double p1[3], p2[3], b1[3], b0[3];
+  if (plane_axes(c, p1, p2, b1, msg, len) != CF_OK) return CF_EINVAL;
+  double nb = norm(c->b0);
+  if (!(nb > 0)) {
+    if (msg) snprintf(msg, len, "the cut normal b0 is zero");
+    return CF_EINVAL;
+  }
+  for (int i = 0; i < 3; i++) b0[i] = c->b0[i] / nb;
+  const double *A = c->apex;
+  double ha = dot(b1, A) - dot(b1, c->origin);
+  if (!(fabs(ha) > 1e-9)) {
+    if (msg) snprintf(msg, len, "the apex lies in the crease's plane: the cone is flat; expected an apex off the plane");
+    return CF_EINVAL;
+  }
+  double Ap[3];
+  for (int i = 0; i < 3; i++) Ap[i] = A[i] - 2 * ha * b1[i];
+  int N = NSTEP;
+  size_t np = (size_t)N + 1;
+  cf_status ga = grid_alloc(c, np);
+  if (ga != CF_OK) return ga;
+  double h = (c->s2 - c->s1) / N, scale = c->modulus * c->thickness * c->thickness * c->thickness / 24.0;
+  double y[3], d1[3], d2[3], D1[3];
+  curve_jet(c, p1, p2, c->s1, y, d1, d2);
+  for (int i = 0; i < 3; i++) D1[i] = y[i] - A[i];
+  double den1 = dot(b0, D1), inner = c->a < 1 ? 1 : -1; /* inner: tile 1 lies towards the apex */
+  if (!(fabs(den1) > 1e-12 * norm(D1))) {
+    if (msg) snprintf(msg, len, "the cut plane contains the apex's ruling at s=%.17g; expected a cut normal b0 across the cone", c->s1);
+    cf_tcell_clear(c);
+    return CF_EINVAL;
+  }
+  double q0[3]; /* a point of the cut plane */
+  for (int i = 0; i < 3; i++) q0[i] = A[i] + c->a * D1[i];
+  double esum[2] = {0, 0}, minsin = INFINITY, phi = 0, prev_w = 0, rmin = INFINITY;
+  for (int k = 0; k <= N; k++) {
+    double s = k == N ? c->s2 : c->s1 + h * k, D[3];
+    curve_jet(c, p1, p2, s, y, d1, d2);
+    for (int i = 0; i < 3; i++) D[i] = y[i] - A[i];
+    double sp = norm(d1), nD = norm(D), DxD1[3];
+    cross(D, d1, DxD1);
+    double w = norm(DxD1);
+    if (!(sp > 1e-12) || !isfinite(sp) || !(w > 1e-12 * sp * nD)) {
+      if (msg) snprintf(msg, len, "the crease %s at s=%.17g; expected a regular curve transversal to the cone's rulings",
+                        !(sp > 1e-12) || !isfinite(sp) ? "stops (|y1'| = 0) or is not finite" : "runs along a ruling to the apex", s);
+      cf_tcell_clear(c);
+      return CF_EINVAL;
+    }
+    double bd = dot(b0, D), r0 = c->a * den1 / bd;
+    if (!(bd * den1 > 0) || !((r0 - 1) * (c->a - 1) > 0) || !isfinite(r0)) {
+      if (msg) snprintf(msg, len, "the cut plane %s at s=%.17g (r0 = %.6g); expected a plane that keeps to one side of the "
+                        "crease, between it and %s", bd * den1 > 0 ? "crosses the crease" : "passes the apex", s, r0,
+                        c->a < 1 ? "the apex" : "infinity");
+      cf_tcell_clear(c);
+      return CF_EINVAL;
+    }
+    if (!((c->eta * r0 - 1) * (1 - r0) > 0)) {
+      if (msg) snprintf(msg, len, "eta = %.17g leaves no tile 2 at s=%.17g (eta r0 = %.6g); expected eta %s 1/r0 = %.9g at "
+                        "every s, so that each copy begins where the last ends", c->eta, s, c->eta * r0,
+                        r0 < 1 ? ">" : "<", 1 / r0);
+      cf_tcell_clear(c);
+      return CF_EINVAL;
+    }
+    c->s[k] = s;
+    memcpy(&c->y1[3 * k], y, sizeof y);
+    for (int i = 0; i < 3; i++) c->T[3 * k + i] = d1[i] / sp;
+    /* the rulings: tile 1 from the crease to y0 (along -inner D), tile 2 its mirror image */
+    double t1[3], PD[3], dd = dot(b1, D);
+    for (int i = 0; i < 3; i++) PD[i] = D[i] - 2 * dd * b1[i];
+    for (int i = 0; i < 3; i++) t1[i] = -inner * D[i] / nD, c->tdir[6 * k + 3 + i] = inner * PD[i] / nD;
+    memcpy(&c->tdir[6 * k], t1, sizeof t1);
+    c->vlen[2 * k] = fabs(r0 - 1) * nD;
+    c->vlen[2 * k + 1] = fabs(c->eta * r0 - 1) * nD;
+    c->rcone[2 * k] = -inner * nD;     /* (y1 - A).t1 */
+    c->rcone[2 * k + 1] = inner * nD;  /* (y1 - A').t2 */
+    minsin = fmin(minsin, w / (sp * nD));
+    double det = dot(DxD1, d2), F = det * det * nD * nD * nD * nD / (w * w * w * w * w);
+    c->lam[2 * k] = c->lam[2 * k + 1] = fabs(det) * nD * nD / (w * w * w);
+    double wk = (k == 0 || k == N) ? 1 : (k % 2 ? 4 : 2);
+    esum[0] += wk * F * fabs(log(r0));
+    esum[1] += wk * F * fabs(log(c->eta * r0));
+    rmin = fmin(rmin, (r0 < 1 ? r0 : c->eta * r0) * nD);
+    /* the flat angle phi = int |D x D'|/|D|^2 ds: Simpson on each step, its midpoint exact */
+    double wn = w / (nD * nD);
+    if (k > 0) {
+      double ym[3], m1[3], m2[3], Dm[3], Xm[3];
+      curve_jet(c, p1, p2, s - 0.5 * h, ym, m1, m2);
+      for (int i = 0; i < 3; i++) Dm[i] = ym[i] - A[i];
+      cross(Dm, m1, Xm);
+      phi += (s - c->s[k - 1]) / 6 * (prev_w + 4 * norm(Xm) / dot(Dm, Dm) + wn);
+    }
+    prev_w = wn;
+    double u[2] = {cos(phi), sin(phi)};
+    c->x1[2 * k] = nD * u[0], c->x1[2 * k + 1] = nD * u[1];
+    for (int i = 0; i < 2; i++) c->edir[4 * k + i] = -inner * u[i], c->edir[4 * k + 2 + i] = inner * u[i];
+  }
+  c->min_sin = minsin;
+  c->sector = phi;
+  c->rmin[0] = rmin;
+  c->psi2 = CF_PI;
+  for (int tile = 0; tile < 2; tile++) c->energy[tile] = scale * esum[tile] * h / 3;
+  if (!(fabs(phi) < 2 * CF_PI)) {
+    if (msg) snprintf(msg, len, "the flat cell wraps around the cone's apex (angle %.6g rad >= 2 pi): the sheet would overlap "
+                      "itself; expected a crease spanning less than a full turn of the flat cone", fabs(phi));
+    cf_tcell_clear(c);
+    return CF_EINVAL;
+  }
+  /* the generator g(y) = A' + eta (Refl1(Refl0(y)) - A'), by its action on 0 and the unit vectors */
+  double o0 = dot(b0, q0), o1 = dot(b1, c->origin);
+  double pts[4][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}}, img[4][3];
+  for (int j = 0; j < 4; j++) {
+    double z[3], zz[3];
+    double f0 = dot(b0, pts[j]) - o0;
+    for (int i = 0; i < 3; i++) z[i] = pts[j][i] - 2 * f0 * b0[i];
+    double f1 = dot(b1, z) - o1;
+    for (int i = 0; i < 3; i++) zz[i] = z[i] - 2 * f1 * b1[i];
+    for (int i = 0; i < 3; i++) img[j][i] = Ap[i] + c->eta * (zz[i] - Ap[i]);
+  }
+  for (int i = 0; i < 3; i++) {
+    c->gen.c[i] = img[0][i];
+    for (int j = 0; j < 3; j++) c->gen.Q[3 * i + j] = img[j + 1][i] - img[0][i];
+  }
+  memcpy(c->g, c->gen.c, sizeof c->g);
+  cf_isometry_identity(&c->gen2);
+  double eta_g;
+  if (cf_conformal_params(&c->gen, &eta_g, c->axis, &c->theta[0], c->fixed) != CF_OK) {
+    if (msg) snprintf(msg, len, "the generator is not a similarity (internal)");
+    cf_tcell_clear(c);
+    return CF_EINVAL;
+  }
+  /* the folded cell's least distance from the accumulation point, over its grid and rulings */
+  double rf = INFINITY;
+  for (size_t k = 0; k < np; k += 8)
+    for (int tile = 0; tile < 2; tile++)
+      for (int j = 0; j <= 8; j++) {
+        double yy[3], xx[2];
+        cell_point(c, k, tile, j / 8.0, yy, xx);
+        double d[3] = {yy[0] - c->fixed[0], yy[1] - c->fixed[1], yy[2] - c->fixed[2]};
+        rf = fmin(rf, norm(d));
+      }
+  c->rmin[1] = rf;
+  c->developability = 0; /* the flat angles: see cf_tstructure_check's isometry of the grid */
   return CF_OK;
 }

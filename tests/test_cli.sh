@@ -178,7 +178,7 @@ ok "[ -s $T/struct/flat.vtp ] && [ -s $T/struct/folded.vtp ] && [ -s $T/struct/f
 ok "$PY -c 'import json; d=json.load(open(\"$T/struct/shape.fold\")); a=d[\"edges_assignment\"]; assert a.count(\"U\") > 0 and a.count(\"B\") > 0 and len(d[\"vertices_coords\"]) == len(d[\"file_frames\"][0][\"vertices_coords\"])'" \
   "the structure's FOLD file has creases (U) between cells and a boundary (B)"
 expect 0 'translation structure: 5 x 2 cells' "check summarises a structure" -- check "$S"
-expect 2 'unknown group "conformal"; expected translation, circle or helical' "an unbuilt group is refused with the line" -- energy "$S" --set structure.group=conformal
+expect 2 'unknown group "miura"; expected translation, circle, helical or conformal' "an unknown group is refused with the line" -- energy "$S" --set structure.group=miura
 expect 2 'degenerates at s=' "a degenerate cell (n1.t2 = 0) is refused with its s" -- energy "$S" --set 'structure.cell.tile2.ruling=[0, 0, 1]'
 expect 2 'expected whole numbers of copies' "fractional copies are refused" -- energy "$S" --set 'structure.copies=[2.5, 1]'
 C=$PROBLEMS/buckled-cylinder.yaml
@@ -201,6 +201,22 @@ ok "printf '%s' '$out' | $PY -c 'import json,sys; d=json.load(sys.stdin); assert
 expect 2 'no cut normal near the given b0 closes the helical group with \(p\*, q\*\) = \(1, 0\)' "an unreachable closure exits 2" -- energy "$Hx" --set 'structure.cell.close=[1, 0]'
 expect 2 'expected whole numbers \(p\*, q\*\), not both 0' "a closure (0, 0) is refused" -- energy "$Hx" --set 'structure.cell.close=[0, 0]'
 expect 0 'wrote .*shape.fold' "shape writes a helical structure" -- shape "$Hx" --out "$T/helix"
+Cf=$PROBLEMS/conformal.yaml
+expect 0 'conformal group: eta 1\.6, rotation 0\.29' "energy of a conformal structure reports eta, the rotation and the accumulation point" -- energy "$Cf"
+expect 0 'cut-out around the accumulation point: radius 0\.64' "the conformal structure's cut-out is reported" -- energy "$Cf"
+out=$($RUN "$CF" energy "$Cf" --json)
+ok "printf '%s' '$out' | $PY -c 'import json,sys,math; d=json.load(sys.stdin); c=d[\"conformal\"]; E=d[\"cell\"][\"tile1\"]+d[\"cell\"][\"tile2\"]; assert abs(c[\"energy_scaled\"]-E*sum(1.6**(3*p) for p in range(6))) <= 1e-13*c[\"energy_scaled\"]; assert abs(c[\"energy_uniform\"]-6*E) <= 1e-13*c[\"energy_uniform\"]; assert d[\"total\"]==c[\"energy_scaled\"]; assert d[\"checks\"][\"crease_mismatch\"] < 1e-12 and d[\"checks\"][\"flat_mismatch\"] < 1e-12 and d[\"checks\"][\"isometry\"] < 1e-7; assert d[\"method\"].startswith(\"conical tiles\")'" \
+  "the conformal JSON: scaled copies store sum eta^(3p) E, uniform 6 E, the creases match"
+ut=$($RUN "$CF" energy "$Cf" --set structure.copy_thickness=uniform | sed -n 's/^total: \([^ ]*\).*/\1/p')
+ok "$PY -c 'import json; d=json.loads(\"\"\"$out\"\"\"); assert float(\"$ut\") == d[\"conformal\"][\"energy_uniform\"]'" "copy_thickness: uniform makes the uniform energy the total"
+expect 0 'wrote .*shape.fold' "shape writes a conformal structure" -- shape "$Cf" --out "$T/conf"
+ok "[ -s $T/conf/flat.vtp ] && [ -s $T/conf/folded.obj ] && [ -s $T/conf/shape.png ]" "the conformal structure's VTK, OBJ and picture are written"
+expect 2 'eta = 1\.2 leaves no tile 2 at s=.*expected eta > 1/r0' "an eta too small for tile 2 is refused with its s and the bound" -- energy "$Cf" --set structure.eta=1.2
+expect 2 'the cut plane crosses the crease at s=' "a conformal cut across the crease is refused with its s" -- energy "$Cf" --set 'structure.cell.cut.normal=[0.3, 0, 1]'
+expect 2 'a conformal group has one generator' "a second generator for a conformal group is refused" -- energy "$Cf" --set 'structure.copies=[3, 2]'
+expect 2 'expected scaled .* or uniform' "an unknown copy_thickness is refused" -- energy "$Cf" --set structure.copy_thickness=thin
+expect 2 'expected a dilatation eta > 0, eta != 1' "eta = 1 is refused" -- energy "$Cf" --set structure.eta=1
+expect 0 'scanned 3 points \(3 feasible\)' "scan sweeps a conformal structure over the thickness" -- scan "$Cf" --x material.thickness=0.01:0.03:3 --out "$T/cscan" --quiet
 expect 2 'path does not take structures yet' "path refuses a structure" -- path "$S" --out "$T/bad"
 
 printf '%d passed, %d failed\n' "$pass" "$fail"

@@ -16,7 +16,7 @@
  * second fundamental form below) */
 static void point(const cf_tcell *c, size_t k, int tile, double u, double y[3])
 {
-  const double *t = tile ? c->t2n : c->t1n;
+  const double *t = c->tdir ? &c->tdir[6 * k + 3 * tile] : tile ? c->t2n : c->t1n;
   for (int i = 0; i < 3; i++) y[i] = c->y1[3 * k + i] + u * c->vlen[2 * k + tile] * t[i];
 }
 
@@ -264,6 +264,143 @@ int main(void)
     st = cf_tcell_build(&q, msg, sizeof msg);
     check_int(st, CF_EINVAL, "helical: an unreachable closure is refused");
     check_true(strstr(msg, "no cut normal near") != NULL, "with a message naming (p*, q*)");
+    cf_tcell_clear(&q);
+    cf_field_free(X);
+    cf_field_free(Y);
+  }
+  /* a conformal group (Algorithm 5): conical tiles, the dilatation eta on the flat and the folded
+   * cell; the copies nest around the cut-out accumulation point */
+  {
+    cf_field *X, *Y;
+    cf_field_expr("s - 0.5", "st", &X, err, sizeof err);
+    cf_field_expr("0.2*sin(pi*s)", "st", &Y, err, sizeof err);
+    cf_tcell q;
+    cf_tcell_opts_default(&q);
+    q.kind = CF_CELL_CONFORMAL;
+    q.s1 = 0, q.s2 = 1;
+    q.p1[0] = 1, q.p2[1] = 1;
+    q.X = X, q.Y = Y;
+    q.apex[1] = -0.5, q.apex[2] = 0.6;
+    q.b0[0] = 0.15, q.b0[2] = 1;
+    q.a = 0.7;
+    q.eta = 1.6;
+    q.scaled = 1;
+    q.thickness = 0.01;
+    st = cf_tcell_build(&q, msg, sizeof msg);
+    if (!check_int(st, CF_OK, "a conformal cell is built")) printf("  %s\n", msg);
+    if (st == CF_OK) {
+      cf_tcheck rc;
+      cf_tstructure_check(&q, 4, &rc);
+      check_abs(rc.position, 0, 1e-12, "conformal: g maps the outer crease y0 onto y2 at every s (1e-12)");
+      check_abs(rc.flat_position, 0, 1e-12, "conformal: the flat homothety by eta maps x0 onto x2 (1e-12)");
+      check_abs(rc.isometry, 0, 1e-7, "conformal: each conical tile is isometric to its flat cell (1e-7, the chords)");
+      double eta, e[3], th, cfix[3];
+      check_int(cf_conformal_params(&q.gen, &eta, e, &th, cfix), CF_OK, "conformal: the generator is a similarity");
+      check_rel(eta, 1.6, 1e-13, "conformal: its dilatation is eta (1e-13)");
+      check_true(th > 0.1, "conformal: with a rotation (the cut plane is tilted against the crease's)");
+      /* the paper's g^p = (eta^p R_{p theta} | (I - eta^p R_{p theta}) c) */
+      cf_isometry g3, r3;
+      cf_isometry_power(&q.gen, 3, &g3);
+      cf_screw(e, 3 * th, 0, cfix, &r3); /* R_{3 theta} about the axis through c */
+      double dmax = 0;
+      for (int i = 0; i < 9; i++) dmax = fmax(dmax, fabs(g3.Q[i] - pow(eta, 3) * r3.Q[i]));
+      double gc[3];
+      cf_isometry_apply(&g3, cfix, gc);
+      for (int i = 0; i < 3; i++) dmax = fmax(dmax, fabs(gc[i] - cfix[i]));
+      check_abs(dmax, 0, 1e-12, "conformal: g^3 = (eta^3 R_{3 theta} | (I - eta^3 R_{3 theta}) c), c fixed (1e-12)");
+      /* the exact cell energy is |log eta| (Em h^3/24) int F ds whatever the planes: the two tiles'
+       * log factors |log r0| + |log(eta r0)| add to log eta; against the surface integral */
+      for (int tile = 0; tile < 2; tile++) {
+        double a = surface_integral(&q, tile, 32, 32), b = surface_integral(&q, tile, 16, 64), ex = (4 * b - a) / 3;
+        printf("conformal tile %d: formula %.12g, surface %.12g / %.12g, extrapolated %.12g\n", tile + 1, q.energy[tile], a, b, ex);
+        check_rel(ex, q.energy[tile], 1e-6, tile ? "conformal tile 2: the log-form energy = int Lambda^2 dA of the cone (Richardson, 1e-6)"
+                                                 : "conformal tile 1: the log-form energy = int Lambda^2 dA of the cone (Richardson, 1e-6)");
+      }
+      /* eta changes only tile 2's outer cut: the cell's energy grows like log eta */
+      double E16 = q.energy[0] + q.energy[1], E1t = q.energy[0];
+      q.eta = 2.0;
+      cf_tcell_build(&q, msg, sizeof msg);
+      check_rel(q.energy[0], E1t, 1e-15, "conformal: eta leaves tile 1 alone");
+      check_rel((q.energy[0] + q.energy[1]) / E16, log(2.0) / log(1.6), 1e-12,
+                "conformal: the cell's energy is proportional to log eta (1e-12)");
+      q.eta = 1.6;
+      cf_tcell_build(&q, msg, sizeof msg);
+      /* copies: scaled thickness eta^p h stores eta^(3p) E, a uniform sheet E each */
+      int cps[2] = {4, 1};
+      double Es = cf_tstructure_energy(&q, cps, NULL), want = 0;
+      for (int p = 0; p < 4; p++) want += pow(1.6, 3 * p) * E16;
+      check_rel(Es, want, 1e-14, "conformal: scaled copies store sum eta^(3p) E");
+      q.scaled = 0;
+      check_rel(cf_tstructure_energy(&q, cps, NULL), 4 * E16, 1e-14, "conformal: a uniform sheet's copies store E each");
+      /* the mesh: neighbouring copies share their crease (folded and flat), and its energy density
+       * integrated over the flat triangles is each copy's energy (the mesh's curvature and
+       * thickness scale with the copy) to the mesh's discretisation error */
+      for (int sc = 0; sc < 2; sc++) {
+        q.scaled = sc;
+        cf_mesh cm;
+        check_int(cf_tstructure_mesh(&q, cps, 256, 32, &cm), CF_OK, "conformal: the structure's mesh is built");
+        size_t cper = cm.np / 4;
+        double dpos = 0, dflat = 0, big = 0;
+        for (int p = 0; p + 1 < 4; p++)
+          for (size_t i = 0; i <= 256; i++) {
+            /* tile 2's outer edge in copy p, tile 1's outer edge in copy p + 1 */
+            size_t ka = cper * (size_t)p + 257 + 257 * 32 + i * 32 + 31, kb = cper * (size_t)(p + 1) + 257 + i * 32 + 31;
+            for (int a = 0; a < 3; a++) dpos = fmax(dpos, fabs(cm.y[3 * ka + a] - cm.y[3 * kb + a])), big = fmax(big, fabs(cm.y[3 * ka + a]));
+            for (int a = 0; a < 2; a++) dflat = fmax(dflat, fabs(cm.x[2 * ka + a] - cm.x[2 * kb + a]));
+          }
+        check_abs(dpos / big, 0, 1e-13, "conformal: the copies share their creases in the folded mesh (1e-13 relative)");
+        check_abs(dflat / big, 0, 1e-13, "conformal: and on the flat sheet");
+        double Em[4] = {0, 0, 0, 0};
+        for (size_t t = 0; t < cm.nt; t++) {
+          const int *v = &cm.tri[3 * t];
+          double ax = cm.x[2 * v[1]] - cm.x[2 * v[0]], ay = cm.x[2 * v[1] + 1] - cm.x[2 * v[0] + 1];
+          double bx = cm.x[2 * v[2]] - cm.x[2 * v[0]], by = cm.x[2 * v[2] + 1] - cm.x[2 * v[0] + 1];
+          double area = 0.5 * fabs(ax * by - ay * bx);
+          Em[(size_t)v[0] / cper] += area * (cm.density[v[0]] + cm.density[v[1]] + cm.density[v[2]]) / 3;
+        }
+        for (int p = 0; p < 4; p++) {
+          char what[200];
+          double f = sc ? pow(1.6, 3 * p) : 1;
+          snprintf(what, sizeof what, "conformal (%s): copy %d's mesh energy density integrates to %s (1e-3, the mesh)",
+                   sc ? "scaled" : "uniform", p, sc ? "eta^(3p) E" : "E");
+          check_rel(Em[p], f * E16, 1e-3, what);
+        }
+        cf_mesh_clear(&cm);
+      }
+      check_true(q.rmin[0] > 0 && q.rmin[1] > 0, "conformal: the accumulation point is cut out (a positive least distance)");
+      check_true(fabs(q.sector) > 0.5 && fabs(q.sector) < 2 * 3.141592653589793, "conformal: the flat cone's angle is below a turn");
+    }
+    q.eta = 1.2; /* below 1/r0: tile 2 would end before the crease */
+    check_int(cf_tcell_build(&q, msg, sizeof msg), CF_EINVAL, "conformal: an eta that leaves no room for tile 2 is refused");
+    check_true(strstr(msg, "eta = 1.2") != NULL && strstr(msg, "at s=") != NULL, "with eta, the s and the bound");
+    q.eta = 1.6;
+    q.b0[0] = 0.3;
+    check_int(cf_tcell_build(&q, msg, sizeof msg), CF_EINVAL, "conformal: a cut plane that crosses the crease is refused");
+    check_true(strstr(msg, "crosses the crease at s=") != NULL, "with the s where it crosses");
+    q.b0[0] = 0.15;
+    q.apex[2] = 0;
+    check_int(cf_tcell_build(&q, msg, sizeof msg), CF_EINVAL, "conformal: an apex in the crease's plane is refused");
+    q.apex[2] = 0.6;
+    q.eta = 1;
+    check_int(cf_tcell_build(&q, msg, sizeof msg), CF_EINVAL, "conformal: eta = 1 (no dilatation) is refused");
+    cf_tcell_clear(&q);
+    cf_field_free(X);
+    cf_field_free(Y);
+    /* a crease that winds the flat cone past a full turn overlaps itself */
+    cf_field_expr("0.6*cos(8*s)", "st", &X, err, sizeof err);
+    cf_field_expr("0.6*sin(8*s)", "st", &Y, err, sizeof err);
+    cf_tcell_opts_default(&q);
+    q.kind = CF_CELL_CONFORMAL;
+    q.s1 = 0, q.s2 = 1;
+    q.p1[0] = 1, q.p2[1] = 1;
+    q.X = X, q.Y = Y;
+    q.apex[2] = 0.3;
+    q.b0[2] = 1;
+    q.a = 0.5;
+    q.eta = 2.5;
+    st = cf_tcell_build(&q, msg, sizeof msg);
+    check_int(st, CF_EINVAL, "conformal: a flat cell that wraps past a full turn is refused (overlap)");
+    check_true(strstr(msg, "overlap") != NULL, "with a message saying it would overlap");
     cf_tcell_clear(&q);
     cf_field_free(X);
     cf_field_free(Y);

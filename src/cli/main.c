@@ -979,10 +979,26 @@ static int cmd_structure(const args *a, cf_problem *p)
     return st == CF_EINVAL ? EXIT_USAGE : EXIT_INTERNAL;
   }
   int ncell = p->copies[0] * p->copies[1], circle = c->kind == CF_CELL_CIRCLE, helical = c->kind == CF_CELL_HELICAL;
-  const char *gname = circle ? "circle" : helical ? "helical" : "translation";
+  int conformal = c->kind == CF_CELL_CONFORMAL;
+  const char *gname = circle ? "circle" : helical ? "helical" : conformal ? "conformal" : "translation";
+  const char *method = conformal ? "conical tiles, exact 1-D log-form integral (Simpson on the grid of the cell)"
+                                 : "cylindrical tiles, exact 1-D integral (Simpson on the grid of the cell)";
   cf_tcheck r;
   cf_tstructure_check(c, p->copies[0], &r);
-  r.energy = ncell * (c->energy[0] + c->energy[1]);
+  double etile[2];
+  r.energy = cf_tstructure_energy(c, p->copies, etile);
+  /* conformal: the copies' least distance from the accumulation point (the cut-out's radius) */
+  double shrink = conformal ? fmin(1.0, pow(c->eta, p->copies[0] - 1)) : 1;
+  double cut_flat = c->rmin[0] * shrink, cut_fold = c->rmin[1] * shrink;
+  double e_uniform = 0, e_scaled = 0;
+  if (conformal) {
+    int keep = c->scaled;
+    c->scaled = 0;
+    e_uniform = cf_tstructure_energy(c, p->copies, NULL);
+    c->scaled = 1;
+    e_scaled = cf_tstructure_energy(c, p->copies, NULL);
+    c->scaled = keep;
+  }
   /* the cell must glue: the developability and isometry of its tiles, to the grid's accuracy */
   if (!(r.developability <= 1e-9) || !(r.isometry <= 1e-7) || !(r.position <= 1e-9) || !(r.closure <= 1e-9)) {
     fprintf(stderr, "%s: the cell does not close: developability %.3g, isometry %.3g, crease mismatch %.3g, closure %.3g; "
@@ -1008,22 +1024,27 @@ static int cmd_structure(const args *a, cf_problem *p)
       if (helical)
         printf("{\"helical\":{\"theta\":[%.17g,%.17g],\"tau\":[%.17g,%.17g],\"discrete\":[%d,%d],\"cut\":[%.17g,%.17g,%.17g]},",
                c->theta[0], c->theta[1], c->tau[0], c->tau[1], c->pq[0], c->pq[1], c->b0_used[0], c->b0_used[1], c->b0_used[2]);
+      else if (conformal)
+        printf("{\"conformal\":{\"eta\":%.17g,\"axis\":[%.17g,%.17g,%.17g],\"theta\":%.17g,\"fixed_point\":[%.17g,%.17g,%.17g],"
+               "\"sector\":%.17g,\"cutout_flat\":%.17g,\"cutout_folded\":%.17g,\"copy_thickness\":\"%s\","
+               "\"energy_scaled\":%.17g,\"energy_uniform\":%.17g},",
+               c->eta, c->axis[0], c->axis[1], c->axis[2], c->theta[0], c->fixed[0], c->fixed[1], c->fixed[2], c->sector,
+               cut_flat, cut_fold, c->scaled ? "scaled" : "uniform", e_scaled, e_uniform);
       else
         printf("{");
       printf("\"structure\":\"%s\",\"copies\":[%d,%d],\"cell\":{\"tile1\":%.17g,\"tile2\":%.17g},"
-             "\"total\":%.17g,\"checks\":{\"crease_mismatch\":%.3g,\"flat_mismatch\":%.3g,\"isometry\":%.3g,"
-             "\"developability\":%.3g,\"stack_mismatch\":%.3g,\"closure\":%.3g},"
-             "\"method\":\"cylindrical tiles, exact 1-D integral (Simpson on the grid of the cell)\"",
-             gname, p->copies[0], p->copies[1], c->energy[0], c->energy[1], r.energy, r.position, r.flat_position, r.isometry,
-             r.developability, r.stack_position, r.closure);
+             "\"tiles\":[%.17g,%.17g],\"total\":%.17g,\"checks\":{\"crease_mismatch\":%.3g,\"flat_mismatch\":%.3g,"
+             "\"isometry\":%.3g,\"developability\":%.3g,\"stack_mismatch\":%.3g,\"closure\":%.3g},"
+             "\"method\":\"%s\"",
+             gname, p->copies[0], p->copies[1], c->energy[0], c->energy[1], etile[0], etile[1], r.energy, r.position,
+             r.flat_position, r.isometry, r.developability, r.stack_position, r.closure, method);
       if (circle && p->copies[0] == c->order)
         printf(",\"cylinder\":{\"radius\":%.17g,\"L\":%.17g,\"H\":%.17g,\"shortening\":%.17g,\"energy\":%.17g,"
                "\"midline_estimate\":%.17g,\"difference\":%.17g}",
                bk.radius, bk.L, bk.H, bk.shortening, bk.energy, bk.midline, (bk.midline - bk.energy) / bk.energy);
       printf("}\n");
     } else {
-      printf("structure: %s  %s group, %d x %d cells  method: cylindrical tiles, exact 1-D integral\n", a->file, gname,
-             p->copies[0], p->copies[1]);
+      printf("structure: %s  %s group, %d x %d cells  method: %s\n", a->file, gname, p->copies[0], p->copies[1], method);
       printf("cell: tile 1 energy %.17g, tile 2 energy %.17g\n", c->energy[0], c->energy[1]);
       printf("total: %.17g  (%d cells)\n", r.energy, ncell);
       printf("checks: shared creases %.2g (folded), %.2g (flat); isometry %.2g; developability %.2g", r.position,
@@ -1046,6 +1067,14 @@ static int cmd_structure(const args *a, cf_problem *p)
           printf("not discrete for |p|, |q| <= 50: the copies form an open patch (structure.cell.close: [p*, q*] solves "
                  "for a cut normal that closes it)\n");
         }
+      }
+      if (conformal) {
+        printf("conformal group: eta %.12g, rotation %.12g rad about [%.9g, %.9g, %.9g], accumulation point [%.9g, %.9g, %.9g]\n",
+               c->eta, c->theta[0], c->axis[0], c->axis[1], c->axis[2], c->fixed[0], c->fixed[1], c->fixed[2]);
+        printf("copies' thickness: %s; energy %.17g if scaled (eta^p h: copy p stores eta^(3p) E), %.17g if uniform "
+               "(every copy stores E)\n", c->scaled ? "scaled" : "uniform", e_scaled, e_uniform);
+        printf("cut-out around the accumulation point: radius %.9g (flat), %.9g (folded); flat cone angle %.9g rad\n",
+               cut_flat, cut_fold, c->sector);
       }
       if (circle && p->copies[0] == c->order)
         printf("buckled cylinder: radius %.9g, height %.9g -> %.9g (Delta L/L = %.9g); energy %.12g, mid-line estimate "
