@@ -793,8 +793,16 @@ typedef struct {
   double radius, L, H, shortening; /* shortening = Delta L / L = 1 - H/L */
   double energy, midline;
   double off_axis;                 /* |stack's part across the axis| / |stack| (0 for a stackable cell) */
+  double radius2, half_angle;      /* cones: the radius at the large end; the smooth cone's half angle */
 } cf_buckling;
 cf_status cf_tcell_buckling(const cf_tcell *c, int stacks, cf_buckling *b);
+/* A conformal structure with copies[1] cells around its axis making one full turn (the crease
+ * periodic around the axis, the cut plane parallel to the crease's) as a buckled cone: the flat
+ * sheet is an annular sector of angle Phi = copies[1] |sector| that rolls up into a cone of half
+ * angle asin(Phi/2 pi); L its axial length (the mean slant length x cos), H the buckled height
+ * (the axial distance between the sheet's first and last creases, mean over s), Delta L/L = 1 -
+ * H/L, the radii at both ends and the energy.  CF_EINVAL when the cells do not make a full ring. */
+cf_status cf_tcell_cone(const cf_tcell *c, const int copies[2], cf_buckling *b);
 
 #ifdef __cplusplus
 }

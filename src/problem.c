@@ -741,9 +741,6 @@ static cf_status structure(const where *w, node *n, cf_problem *p)
   double eta = 0;
   int scaled = 1;
   if (conformal) {
-    if (p->copies[1] != 1)
-      return fail(w->c, cp, w->path, CF_EINVAL, "structure.copies = [%d, %d]: a conformal group has one generator; "
-                  "expected N or [N, 1]", p->copies[0], p->copies[1]);
     node *en, *ct;
     if ((st = req(w, n, "eta", &en)) != CF_OK) return st;
     where we;

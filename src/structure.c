@@ -288,8 +288,10 @@ static double cell_lambda(const cf_tcell *c, size_t k, int tile, double v)
 static void flat_copy(const cf_tcell *c, int pa, int pb, const double x[2], double out[2])
 {
   if (c->kind == CF_CELL_CONFORMAL) {
-    double f = pow(c->eta, pa);
-    for (int i = 0; i < 2; i++) out[i] = f * x[i];
+    /* and the rotation by pb sectors about it (the cells around a cone) */
+    double f = pow(c->eta, pa), ca = cos(pb * c->sector), sa = sin(pb * c->sector);
+    out[0] = f * (ca * x[0] - sa * x[1]);
+    out[1] = f * (sa * x[0] + ca * x[1]);
     return;
   }
   for (int i = 0; i < 2; i++) out[i] = x[i] + pa * c->gflat[i] + pb * c->stackflat[i];
@@ -404,22 +406,28 @@ cf_status cf_tstructure_check(const cf_tcell *c, int copies, cf_tcheck *r)
     for (int i = 0; i < 3; i++) r->position = fmax(r->position, fabs(ya[i] - gyb[i]));
     for (int i = 0; i < 2; i++) r->flat_position = fmax(r->flat_position, fabs(xa[i] - gxb[i]));
   }
-  /* isometry: the lengths of the grid's edges and diagonals, folded against flat (chords of a
-   * grid step h across a curvature Lambda differ by O(h^2 Lambda^2 / 24) relative: ~1e-9 here) */
+  /* isometry: the lengths of the grid's chords, folded against flat.  A chord of a curve of
+   * curvature K over an arc h is h (1 - K^2 h^2/24 + O(h^4)), so the relative difference d(h) of a
+   * folded and a flat chord is C h^2 + O(h^4) even for an exact isometry (~1e-6 for tight waves):
+   * the check is Richardson's (4 d(h) - d(2h))/3 = O(h^4), d(h) the mean over the two halves of
+   * the chord of 2h centred on the same grid point -- along the crease and across the rulings */
   for (int tile = 0; tile < 2; tile++)
-    for (size_t k = 0; k + 1 < c->n; k++)
-      for (int j = 0; j < 8; j++) {
-        double y0[3], x0[2], y1[3], x1[2], y2[3], x2[2];
-        cell_point(c, k, tile, j / 8.0, y0, x0);
-        cell_point(c, k + 1, tile, j / 8.0, y1, x1);
-        cell_point(c, k + 1, tile, (j + 1) / 8.0, y2, x2);
-        for (int pass = 0; pass < 2; pass++) {
-          const double *ya = pass ? y2 : y1, *xa = pass ? x2 : x1;
-          double dy[3] = {ya[0] - y0[0], ya[1] - y0[1], ya[2] - y0[2]}, dx[2] = {xa[0] - x0[0], xa[1] - x0[1]};
-          double ly = norm(dy), lx = sqrt(dx[0] * dx[0] + dx[1] * dx[1]);
-          r->isometry = fmax(r->isometry, fabs(ly - lx) / ly);
+    for (size_t k = 1; k + 1 < c->n; k++)
+      for (int dj = 0; dj <= 1; dj++)
+        for (int j = dj; j <= 8 - dj; j++) {
+          double y[3][3], x[3][2];
+          for (int a = 0; a < 3; a++) cell_point(c, k + (size_t)a - 1, tile, (j + (a - 1) * dj) / 8.0, y[a], x[a]);
+          double d[3];
+          const int from[3] = {0, 1, 0}, to[3] = {1, 2, 2};
+          for (int q = 0; q < 3; q++) {
+            double dy[3], dx[2];
+            for (int i = 0; i < 3; i++) dy[i] = y[to[q]][i] - y[from[q]][i];
+            for (int i = 0; i < 2; i++) dx[i] = x[to[q]][i] - x[from[q]][i];
+            double ly = norm(dy), lx = sqrt(dx[0] * dx[0] + dx[1] * dx[1]);
+            d[q] = (ly - lx) / ly;
+          }
+          r->isometry = fmax(r->isometry, fabs((4 * 0.5 * (d[0] + d[1]) - d[2]) / 3));
         }
-      }
   r->developability = c->developability;
   int cp2[2] = {copies, 1};
   r->energy = cf_tstructure_energy(c, cp2, NULL);
@@ -428,7 +436,6 @@ cf_status cf_tstructure_check(const cf_tcell *c, int copies, cf_tcheck *r)
   for (int tile = 0; tile < 2; tile++)
     for (int j = 0; j <= 8; j++) {
       double ya[3], xa[2], yb[3], xb[2], gy[3];
-      if (c->kind == CF_CELL_CONFORMAL) break; /* one generator: nothing stacks */
       if (c->kind == CF_CELL_HELICAL) {
         /* the s1 edge (tile 2's ruling) onto the s2 edge (tile 1's), in reverse */
         cell_point(c, e, 0, 1 - j / 8.0, ya, xa);
@@ -439,8 +446,11 @@ cf_status cf_tstructure_check(const cf_tcell *c, int copies, cf_tcheck *r)
         cell_point(c, 0, tile, j / 8.0, yb, xb);
       }
       cf_isometry_apply(&c->gen2, yb, gy);
+      double gx[2];
+      if (c->kind == CF_CELL_CONFORMAL) flat_copy(c, 0, 1, xb, gx);
+      else gx[0] = xb[0] + c->stackflat[0], gx[1] = xb[1] + c->stackflat[1];
       for (int i = 0; i < 3; i++) r->stack_position = fmax(r->stack_position, fabs(ya[i] - gy[i]));
-      for (int i = 0; i < 2; i++) r->stack_position = fmax(r->stack_position, fabs(xa[i] - xb[i] - c->stackflat[i]));
+      for (int i = 0; i < 2; i++) r->stack_position = fmax(r->stack_position, fabs(xa[i] - gx[i]));
     }
   /* a circle group closes: gen^n = I */
   if (c->kind == CF_CELL_CIRCLE) {
@@ -891,6 +901,7 @@ static cf_status conformal_build(cf_tcell *c, char *msg, size_t len)
     return CF_EINVAL;
   }
   for (int i = 0; i < 3; i++) b0[i] = c->b0[i] / nb;
+  memcpy(c->b0_used, b0, sizeof b0);
   const double *A = c->apex;
   double ha = dot(b1, A) - dot(b1, c->origin);
   if (!(fabs(ha) > 1e-9)) {
@@ -1004,7 +1015,19 @@ static cf_status conformal_build(cf_tcell *c, char *msg, size_t len)
     for (int j = 0; j < 3; j++) c->gen.Q[3 * i + j] = img[j + 1][i] - img[0][i];
   }
   memcpy(c->g, c->gen.c, sizeof c->g);
-  cf_isometry_identity(&c->gen2);
+  /* the second generator: the rotation about the line through the apex along b1 (it holds A and
+   * A') taking y1(s1) to y1(s2); on the flat sheet the rotation by the sector about the apex.  The
+   * cells around it (copies[1] > 1) match at their end rulings when the crease is periodic around
+   * the axis and the cut plane parallel to the crease's (cf_tstructure_check measures it) */
+  {
+    double ra[3], rb[3], cr[3];
+    for (int i = 0; i < 3; i++) ra[i] = c->y1[i] - A[i], rb[i] = c->y1[3 * N + i] - A[i];
+    double ea = dot(ra, b1), eb = dot(rb, b1);
+    for (int i = 0; i < 3; i++) ra[i] -= ea * b1[i], rb[i] -= eb * b1[i];
+    cross(ra, rb, cr);
+    c->theta[1] = atan2(dot(cr, b1), dot(ra, rb));
+    cf_screw(b1, c->theta[1], 0, A, &c->gen2);
+  }
   double eta_g;
   if (cf_conformal_params(&c->gen, &eta_g, c->axis, &c->theta[0], c->fixed) != CF_OK) {
     if (msg) snprintf(msg, len, "the generator is not a similarity (internal)");
@@ -1023,5 +1046,40 @@ static cf_status conformal_build(cf_tcell *c, char *msg, size_t len)
       }
   c->rmin[1] = rf;
   c->developability = 0; /* the flat angles: see cf_tstructure_check's isometry of the grid */
+  return CF_OK;
+}
+
+cf_status cf_tcell_cone(const cf_tcell *c, const int copies[2], cf_buckling *b)
+{
+  memset(b, 0, sizeof *b);
+  if (c->kind != CF_CELL_CONFORMAL || copies[0] < 1 || copies[1] < 2 || c->n < 2) return CF_EINVAL;
+  /* a full ring: copies[1] rotations make one turn about the axis */
+  if (!(fabs(fabs(copies[1] * c->theta[1]) - 2 * CF_PI) < 1e-9)) return CF_EINVAL;
+  double Phi = copies[1] * fabs(c->sector);
+  if (!(Phi < 2 * CF_PI)) return CF_EINVAL;
+  double sa = Phi / (2 * CF_PI), ca = sqrt(1 - sa * sa);
+  b->half_angle = asin(sa);
+  cf_isometry gP;
+  cf_isometry_power(&c->gen, copies[0], &gP);
+  double p1[3], p2[3], b1[3];
+  if (plane_axes(c, p1, p2, b1, NULL, 0) != CF_OK) return CF_EINVAL;
+  double Lsum = 0, Hsum = 0, Rin = 0, Rout = 0, eP = pow(c->eta, copies[0]);
+  size_t N = c->n - 1;
+  for (size_t k = 0; k <= N; k++) {
+    double w = (k == 0 || k == N) ? 0.5 : 1, y0[3], x0[2], yP[3];
+    /* tile 1's outer edge: the inner (eta > 1) or outer (eta < 1) crease of the whole sheet */
+    cell_point(c, k, 0, 1.0, y0, x0);
+    cf_isometry_apply(&gP, y0, yP);
+    double r0 = sqrt(x0[0] * x0[0] + x0[1] * x0[1]);
+    Lsum += w * fabs(eP - 1) * r0;
+    Hsum += w * fabs(dot(yP, b1) - dot(y0, b1));
+    Rin += w * fmin(r0, eP * r0), Rout += w * fmax(r0, eP * r0);
+  }
+  b->L = Lsum / N * ca;           /* the smooth cone's axial length: slant x cos(half angle) */
+  b->H = Hsum / N;
+  b->shortening = 1 - b->H / b->L;
+  b->radius = Rin / N * sa, b->radius2 = Rout / N * sa;
+  b->energy = cf_tstructure_energy(c, copies, NULL);
+  b->off_axis = 1 - fabs(dot(b1, c->b0_used)); /* 0: the cut plane is parallel to the crease's */
   return CF_OK;
 }

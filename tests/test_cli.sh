@@ -213,10 +213,20 @@ expect 0 'wrote .*shape.fold' "shape writes a conformal structure" -- shape "$Cf
 ok "[ -s $T/conf/flat.vtp ] && [ -s $T/conf/folded.obj ] && [ -s $T/conf/shape.png ]" "the conformal structure's VTK, OBJ and picture are written"
 expect 2 'eta = 1\.2 leaves no tile 2 at s=.*expected eta > 1/r0' "an eta too small for tile 2 is refused with its s and the bound" -- energy "$Cf" --set structure.eta=1.2
 expect 2 'the cut plane crosses the crease at s=' "a conformal cut across the crease is refused with its s" -- energy "$Cf" --set 'structure.cell.cut.normal=[0.3, 0, 1]'
-expect 2 'a conformal group has one generator' "a second generator for a conformal group is refused" -- energy "$Cf" --set 'structure.copies=[3, 2]'
+expect 3 'places cells around the axis, but their end rulings do not match' "cells around the axis of a tilted cut exit 3 (their end rulings cannot match)" -- energy "$Cf" --set 'structure.copies=[3, 2]'
 expect 2 'expected scaled .* or uniform' "an unknown copy_thickness is refused" -- energy "$Cf" --set structure.copy_thickness=thin
 expect 2 'expected a dilatation eta > 0, eta != 1' "eta = 1 is refused" -- energy "$Cf" --set structure.eta=1
 expect 0 'scanned 3 points \(3 feasible\)' "scan sweeps a conformal structure over the thickness" -- scan "$Cf" --x material.thickness=0.01:0.03:3 --out "$T/cscan" --quiet
+Co=$PROBLEMS/buckled-cone.yaml
+expect 0 'around the axis: 8 cells of 0\.785398163397 rad, a full turn' "a cone's cells close around the axis" -- energy "$Co"
+expect 0 'buckled cone: radius 0\.8212.* -> 2\.3455.*Delta L/L = 0\.2771' "energy of a buckled cone reports its radii, heights and shortening" -- energy "$Co"
+out=$($RUN "$CF" energy "$Co" --json)
+ok "printf '%s' '$out' | $PY -c 'import json,sys; d=json.load(sys.stdin); c=d[\"cone\"]; assert abs(c[\"energy\"]-d[\"total\"]) <= 1e-15*d[\"total\"]; assert abs(d[\"total\"]-32*(d[\"cell\"][\"tile1\"]+d[\"cell\"][\"tile2\"])) <= 1e-14*d[\"total\"]; assert d[\"checks\"][\"stack_mismatch\"] < 1e-12 and 0 < c[\"shortening\"] < 1'" \
+  "the cone JSON: 32 cells of a uniform sheet, end rulings matched, 0 < Delta L/L < 1"
+expect 2 'places 9 cells of 0\.785398163 rad around the axis: more than a turn, the cells would overlap' "more cells than a turn around a cone are refused" -- energy "$Co" --set 'structure.copies=[4, 9]'
+expect 3 'places cells around the axis, but their end rulings do not match' "a crease that is not periodic around the axis exits 3" -- energy "$Co" --set 'structure.cell.crease.x=(1 + 0.02*sin(8*pi*s) + 0.01*s)*cos(pi*s/4)'
+expect 2 'the flat sheet would overlap itself' "a cone sheet whose waves add more than a turn of flat angle is refused" -- energy "$Co" --set 'structure.cell.apex=[0, 0, 0.35]' --set 'structure.cell.crease.x=(1 + 0.05*sin(8*pi*s))*cos(pi*s/4)' --set 'structure.cell.crease.y=(1 + 0.05*sin(8*pi*s))*sin(pi*s/4)'
+expect 0 'wrote .*shape.png' "shape writes a buckled cone" -- shape "$Co" --out "$T/cone"
 expect 2 'path does not take structures yet' "path refuses a structure" -- path "$S" --out "$T/bad"
 
 printf '%d passed, %d failed\n' "$pass" "$fail"

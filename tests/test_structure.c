@@ -405,5 +405,71 @@ int main(void)
     cf_field_free(X);
     cf_field_free(Y);
   }
+  /* cones (Sec. 7): a conformal cell periodic around the axis through the apex along the crease
+   * plane's normal, the cut plane parallel to it; 8 cells around make a full cone.  With a circular
+   * crease the tiles are frustums of right circular cones: closed forms for everything */
+  for (int wavy = 0; wavy < 2; wavy++) {
+    cf_field *X, *Y;
+    const double R = 1, Hh = 0.6;
+    cf_field_expr(wavy ? "(1 + 0.02*sin(8*pi*s))*cos(pi*s/4)" : "cos(pi*s/4)", "st", &X, err, sizeof err);
+    cf_field_expr(wavy ? "(1 + 0.02*sin(8*pi*s))*sin(pi*s/4)" : "sin(pi*s/4)", "st", &Y, err, sizeof err);
+    cf_tcell q;
+    cf_tcell_opts_default(&q);
+    q.kind = CF_CELL_CONFORMAL;
+    q.s1 = 0, q.s2 = 1;
+    q.p1[0] = 1, q.p2[1] = 1;
+    q.X = X, q.Y = Y;
+    q.apex[2] = Hh;
+    q.b0[2] = 1;
+    q.a = 0.8;
+    q.eta = 1.4;
+    q.thickness = 0.01;
+    st = cf_tcell_build(&q, msg, sizeof msg);
+    if (!check_int(st, CF_OK, "a cone cell (conformal, periodic around the axis) is built")) printf("  %s\n", msg);
+    if (st != CF_OK) continue;
+    cf_tcheck rc;
+    cf_tstructure_check(&q, 4, &rc);
+    check_abs(rc.stack_position, 0, 1e-12, wavy ? "wavy cone: the rotation about the axis maps the s1 edge onto the s2 edge (1e-12)"
+                                                 : "cone: the rotation about the axis maps the s1 edge onto the s2 edge (1e-12)");
+    check_abs(rc.position + rc.flat_position, 0, 1e-12, "cone: the dilatation maps y0 onto y2, flat and folded (1e-12)");
+    check_abs(rc.isometry, 0, 1e-9, "cone: every tile is isometric to its flat cell (1e-9, Richardson on the chords)");
+    cf_isometry g8, id;
+    cf_isometry_power(&q.gen2, 8, &g8);
+    cf_isometry_identity(&id);
+    check_abs(cf_isometry_distance(&g8, &id), 0, 1e-12, "cone: 8 rotations about the axis close, h^8 = I (1e-12)");
+    cf_isometry gh, hg;
+    cf_isometry_compose(&q.gen, &q.gen2, &gh);
+    cf_isometry_compose(&q.gen2, &q.gen, &hg);
+    check_abs(cf_isometry_distance(&gh, &hg), 0, 1e-12, "cone: the dilatation and the rotation commute (1e-12)");
+    int cps[2] = {4, 8};
+    cf_buckling b;
+    check_int(cf_tcell_cone(&q, cps, &b), CF_OK, "cone: the buckled-cone numbers are computed");
+    if (!wavy) {
+      double al = atan(R / Hh), sa = sin(al), k = (q.modulus * pow(q.thickness, 3) / 24) * (2 * 3.141592653589793 / 8) *
+                                                     cos(al) * cos(al) / sa;
+      check_rel(q.energy[0], k * fabs(log(0.8)), 1e-12, "cone: tile 1 = (Em h^3/24)(2 pi/8) cos^2(a)/sin(a) |log r0|, a circular frustum (1e-12)");
+      check_rel(q.energy[1], k * fabs(log(1.4 * 0.8)), 1e-12, "cone: tile 2 likewise with |log(eta r0)| (1e-12)");
+      check_rel(q.sector, 2 * 3.141592653589793 * sa / 8, 1e-12, "cone: the flat cell's angle is 2 pi sin(a)/8 (1e-12)");
+      check_rel(b.half_angle, al, 1e-12, "cone: the rolled-up sheet is the cone of half angle atan(R/H) (1e-12)");
+      /* the buckled height: g is the homothety about c on the axis, c = (eta (H - 2 z0) - H)/(1 - eta) */
+      double z0 = Hh * (1 - 0.8), cz = (1.4 * (Hh - 2 * z0) - Hh) / (1 - 1.4), Hb = (pow(1.4, 4) - 1) * fabs(z0 - cz);
+      double Ls = (pow(1.4, 4) - 1) * 0.8 * sqrt(R * R + Hh * Hh);
+      check_rel(b.H, Hb, 1e-12, "cone: the buckled height (eta^4 - 1)|z0 - c| (1e-12)");
+      check_rel(b.L, Ls * cos(al), 1e-12, "cone: the smooth cone's axial length: slant x cos(a) (1e-12)");
+      check_rel(q.fixed[2], cz, 1e-12, "cone: the accumulation point is the homothety's centre on the axis (1e-12)");
+    } else {
+      for (int tile = 0; tile < 2; tile++) {
+        double a = surface_integral(&q, tile, 32, 32), bb = surface_integral(&q, tile, 16, 64), ex = (4 * bb - a) / 3;
+        check_rel(ex, q.energy[tile], 1e-6, tile ? "wavy cone tile 2: the log-form energy = the surface integral (1e-6)"
+                                                 : "wavy cone tile 1: the log-form energy = the surface integral (1e-6)");
+      }
+      check_true(b.shortening > 0 && b.shortening < 1, "wavy cone: the buckled cone is shorter than the smooth one");
+    }
+    int bad[2] = {4, 7};
+    check_int(cf_tcell_cone(&q, bad, &b), CF_EINVAL, "cone: 7 cells of 2 pi/8 are no full ring (refused)");
+    cf_tcell_clear(&q);
+    cf_field_free(X);
+    cf_field_free(Y);
+  }
   return check_summary();
 }

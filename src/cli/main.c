@@ -14,6 +14,8 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+
+#define M_PI_CF 3.14159265358979323846
 #include <time.h>
 #include <unistd.h>
 
@@ -1008,12 +1010,32 @@ static int cmd_structure(const args *a, cf_problem *p)
   cf_buckling bk;
   memset(&bk, 0, sizeof bk);
   if (circle) cf_tcell_buckling(c, p->copies[1], &bk);
+  if (conformal && p->copies[1] > 1 && !(p->copies[1] * fabs(c->theta[1]) <= 2 * M_PI_CF + 1e-9)) {
+    fprintf(stderr, "%s: structure.copies = [%d, %d] places %d cells of %.9g rad around the axis: more than a turn, the cells "
+            "would overlap; expected at most %d\n", a->file, p->copies[0], p->copies[1], p->copies[1], fabs(c->theta[1]),
+            (int)floor(2 * M_PI_CF / fabs(c->theta[1]) + 1e-9));
+    return EXIT_USAGE;
+  }
+  if (conformal && !(p->copies[1] * fabs(c->sector) < 2 * M_PI_CF)) {
+    fprintf(stderr, "%s: structure.copies = [%d, %d]: the flat cells around the apex span %.9g rad, a full turn or more: the "
+            "flat sheet would overlap itself; expected fewer cells around or a crease with less developed angle (the "
+            "cone's waves add angle)\n", a->file, p->copies[0], p->copies[1], p->copies[1] * fabs(c->sector));
+    return EXIT_USAGE;
+  }
   if (p->copies[1] > 1 && (!(r.stack_position <= 1e-9) || (circle && !(bk.off_axis <= 1e-9)))) {
-    fprintf(stderr, "%s: structure.copies = [%d, %d] stacks cells along the crease, but its end rulings do not match "
-            "(%.3g apart%s); expected a crease periodic over [s1, s2]%s\n", a->file, p->copies[0], p->copies[1],
-            r.stack_position, circle ? ", or the period leaves the axis" : "", circle ? " along the group's axis" : "");
+    if (conformal)
+      fprintf(stderr, "%s: structure.copies = [%d, %d] places cells around the axis, but their end rulings do not match "
+              "(%.3g apart); expected a crease periodic around the axis through the apex along the crease plane's normal and "
+              "a cut plane parallel to the crease's (cut.normal along it)\n", a->file, p->copies[0], p->copies[1],
+              r.stack_position);
+    else
+      fprintf(stderr, "%s: structure.copies = [%d, %d] stacks cells along the crease, but its end rulings do not match "
+              "(%.3g apart%s); expected a crease periodic over [s1, s2]%s\n", a->file, p->copies[0], p->copies[1],
+              r.stack_position, circle ? ", or the period leaves the axis" : "", circle ? " along the group's axis" : "");
     return EXIT_DOMAIN;
   }
+  cf_buckling cone;
+  int is_cone = conformal && cf_tcell_cone(c, p->copies, &cone) == CF_OK;
   if (a->cmd[0] == 'c') {
     printf("%s: valid problem\n  %s structure: %d x %d cells, crease s in [%.17g, %.17g]\n", a->file, gname, p->copies[0],
            p->copies[1], c->s1, c->s2);
@@ -1024,13 +1046,17 @@ static int cmd_structure(const args *a, cf_problem *p)
       if (helical)
         printf("{\"helical\":{\"theta\":[%.17g,%.17g],\"tau\":[%.17g,%.17g],\"discrete\":[%d,%d],\"cut\":[%.17g,%.17g,%.17g]},",
                c->theta[0], c->theta[1], c->tau[0], c->tau[1], c->pq[0], c->pq[1], c->b0_used[0], c->b0_used[1], c->b0_used[2]);
-      else if (conformal)
+      else if (conformal) {
         printf("{\"conformal\":{\"eta\":%.17g,\"axis\":[%.17g,%.17g,%.17g],\"theta\":%.17g,\"fixed_point\":[%.17g,%.17g,%.17g],"
                "\"sector\":%.17g,\"cutout_flat\":%.17g,\"cutout_folded\":%.17g,\"copy_thickness\":\"%s\","
                "\"energy_scaled\":%.17g,\"energy_uniform\":%.17g},",
                c->eta, c->axis[0], c->axis[1], c->axis[2], c->theta[0], c->fixed[0], c->fixed[1], c->fixed[2], c->sector,
                cut_flat, cut_fold, c->scaled ? "scaled" : "uniform", e_scaled, e_uniform);
-      else
+      if (is_cone)
+        printf("\"cone\":{\"radius_small\":%.17g,\"radius_large\":%.17g,\"half_angle\":%.17g,\"L\":%.17g,\"H\":%.17g,"
+               "\"shortening\":%.17g,\"energy\":%.17g},",
+               cone.radius, cone.radius2, cone.half_angle, cone.L, cone.H, cone.shortening, cone.energy);
+      } else
         printf("{");
       printf("\"structure\":\"%s\",\"copies\":[%d,%d],\"cell\":{\"tile1\":%.17g,\"tile2\":%.17g},"
              "\"tiles\":[%.17g,%.17g],\"total\":%.17g,\"checks\":{\"crease_mismatch\":%.3g,\"flat_mismatch\":%.3g,"
@@ -1075,6 +1101,12 @@ static int cmd_structure(const args *a, cf_problem *p)
                "(every copy stores E)\n", c->scaled ? "scaled" : "uniform", e_scaled, e_uniform);
         printf("cut-out around the accumulation point: radius %.9g (flat), %.9g (folded); flat cone angle %.9g rad\n",
                cut_flat, cut_fold, c->sector);
+        if (p->copies[1] > 1) printf("around the axis: %d cells of %.12g rad%s\n", p->copies[1], c->theta[1],
+                                     is_cone ? ", a full turn" : "");
+        if (is_cone)
+          printf("buckled cone: radius %.9g -> %.9g, half angle %.9g rad, height %.9g -> %.9g (Delta L/L = %.9g%s); energy %.12g\n",
+                 cone.radius, cone.radius2, cone.half_angle, cone.L, cone.H, cone.shortening,
+                 cone.shortening < 0 ? ": taller than the smooth cone its sheet rolls into, not a compression" : "", cone.energy);
       }
       if (circle && p->copies[0] == c->order)
         printf("buckled cylinder: radius %.9g, height %.9g -> %.9g (Delta L/L = %.9g); energy %.12g, mid-line estimate "
