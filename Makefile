@@ -64,6 +64,9 @@ demo: build
 	@echo "== a periodic structure (translation group, Algorithm 3): 5 x 2 cells of two cylindrical tiles -> $(OUT)/structure"
 	$(BUILD)/curvefold energy problems/translation.yaml
 	$(BUILD)/curvefold shape problems/translation.yaml --out $(OUT)/structure
+	@echo "== a buckled cone (conformal group + 8 cells around, ring folds) -> $(OUT)/cone"
+	$(BUILD)/curvefold energy problems/buckled-cone.yaml
+	$(BUILD)/curvefold shape problems/buckled-cone.yaml --out $(OUT)/cone
 
 check: build
 	cd $(BUILD) && ctest --no-tests=error --output-on-failure -j$(JOBS)
