@@ -661,7 +661,18 @@ typedef struct {
   int valley;       /* the crease is a valley fold (else mountain), seen from +z */
   int ncopy[2];     /* a structure: copies of the cell's layout along its two generators (0: one cell);
                      * copy (p, q) holds the vertices from (q ncopy[0] + p) (ns + 1)(1 + 2 nv) on */
+  /* a block mesh (Miura vertices; nblock > 0, the layout above unused): block b is a grid of
+   * blk[3b+1] x blk[3b+2] vertices from blk[3b] on, row-major; tri_tile numbers the ntile tiles and
+   * tile_mv[a ntile + b] is the assignment ('M', 'V', 'U') of the crease between tiles a and b */
+  size_t nblock;
+  size_t *blk;
+  int ntile;
+  char *tile_mv;
 } cf_mesh;
+/* A block mesh's arrays (np vertices, nt triangles, nblock blocks), zeroed. */
+cf_status cf_mesh_alloc_blocks(cf_mesh *m, size_t np, size_t nt, size_t nblock);
+/* Unit vertex normals: the triangles' normals summed at their vertices. */
+void cf_mesh_normals(cf_mesh *m);
 
 cf_status cf_mesh_build(cf_plan *plan, const cf_problem *p, double t, size_t ns, size_t nv,
                         cf_mesh *m, cf_side *fail_side, double *fail_s);
@@ -803,6 +814,55 @@ cf_status cf_tcell_buckling(const cf_tcell *c, int stacks, cf_buckling *b);
  * (the axial distance between the sheet's first and last creases, mean over s), Delta L/L = 1 -
  * H/L, the radii at both ends and the energy.  CF_EINVAL when the cells do not make a full ring. */
 cf_status cf_tcell_cone(const cf_tcell *c, const int copies[2], cf_buckling *b);
+
+/* ---------------------------------------------------------------- curved Miura vertices */
+/* n curved creases meeting at a vertex (paper Sec. 5, Theorem 5.1; src/miura.c): tile A's folded
+ * shape is the generalised cylinder {c(u) + w e} over the planar directrix c(u) = origin + X(u) p1 +
+ * Y(u) p2 (e = p1 x p2), |w| <= b, u in [u1, u2]; the vertex V = c(uv).  Crease i is where the
+ * cylinder meets the plane through V of normal cos(angle_i) r + sin(angle_i) (axis x r) (all planes
+ * hold the line through V along axis; r = ref made perpendicular to it), on the side side_i = +1
+ * (u > uv) or -1 of V.  Each sector between two creases is reflected in the planes of the creases
+ * crossed from the bottom sector (which stays in place); the sheet closes around V exactly when
+ * the reflections' product is I (Theorem 5.1, n even), refused otherwise. */
+#define CF_MIURA_MAX 16
+typedef struct {
+  /* input */
+  double origin[3], p1[3], p2[3];
+  cf_field *X, *Y;                 /* the directrix (owned by the problem when read from a file) */
+  double u1, u2, uv, b;
+  double axis[3], ref[3];
+  int n;
+  double angle[CF_MIURA_MAX];      /* the planes' angles about the axis (outputs when use_dir) */
+  int side[CF_MIURA_MAX];
+  int use_dir;                     /* 1: the creases are given by dir, their direction at V on the flat
+                                    * sheet (rad from the directrix's direction towards e), which sets
+                                    * angle (the plane through the axis and that direction) and side */
+  double dir[CF_MIURA_MAX];
+  int adjust;                      /* with use_dir: this crease's dir (a guess) is set so that the sheet
+                                    * closes (Theorem 5.1), keeping its place among the others; -1 none */
+  double modulus, thickness, t;
+  /* output of cf_miura_build: a grid of np points in u (index kv at the vertex) */
+  size_t np, kv;
+  double *u, *sig, *c, *kap, *speed, *w; /* w: n per point, the creases' ruling coordinates */
+  int order[CF_MIURA_MAX];         /* the creases counterclockwise on the flat sheet, from the bottom */
+  cf_isometry M[CF_MIURA_MAX];     /* sector j (between creases order[j] and order[j+1]) folded */
+  double energy[CF_MIURA_MAX];     /* per sector */
+  double fold[CF_MIURA_MAX];       /* per crease: the fold angle at V (0: flat) */
+  int valley[CF_MIURA_MAX];        /* per crease: 1 valley, 0 mountain (seen from the sheet's +N side) */
+  double binormal[CF_MIURA_MAX][3];/* per crease: the folded crease plane's normal (its binormal) */
+  double closure;                  /* |product of the reflections - I| */
+  double vertex[3], e[3];
+} cf_miura;
+void cf_miura_opts_default(cf_miura *m);
+cf_status cf_miura_build(cf_miura *m, char *msg, size_t len);
+void cf_miura_clear(cf_miura *m);
+/* The ruling at grid point k among the sectors: [lo[j], hi[j]] inside sector j (lo = hi: none). */
+void cf_miura_intervals(const cf_miura *m, size_t k, double lo[], double hi[]);
+/* position: the creases as placed by both neighbouring sectors; isometry: chords folded against
+ * the flat sheet (sigma, w), Richardson as for the structures; closure; energy: the sum. */
+cf_status cf_miura_check(const cf_miura *m, cf_tcheck *r);
+/* ns (even) points along u (ns/2 on each side of V, grid points), nv across each sector. */
+cf_status cf_miura_mesh(const cf_miura *m, size_t ns, size_t nv, cf_mesh *out);
 
 #ifdef __cplusplus
 }

@@ -22,7 +22,49 @@ void cf_mesh_clear(cf_mesh *m)
   free(m->h);
   free(m->tri);
   free(m->tri_tile);
+  free(m->blk);
+  free(m->tile_mv);
   memset(m, 0, sizeof *m);
+}
+
+cf_status cf_mesh_alloc_blocks(cf_mesh *m, size_t np, size_t nt, size_t nblock)
+{
+  memset(m, 0, sizeof *m);
+  m->np = np;
+  m->nt = nt;
+  m->nblock = nblock;
+  m->x = calloc(2 * np, sizeof *m->x);
+  m->y = calloc(3 * np, sizeof *m->y);
+  m->n = calloc(3 * np, sizeof *m->n);
+  m->lambda = calloc(np, sizeof *m->lambda);
+  m->density = calloc(np, sizeof *m->density);
+  m->h = calloc(np, sizeof *m->h);
+  m->tri = calloc(3 * nt, sizeof *m->tri);
+  m->tri_tile = calloc(nt, sizeof *m->tri_tile);
+  m->blk = calloc(3 * nblock, sizeof *m->blk);
+  if (!m->x || !m->y || !m->n || !m->lambda || !m->density || !m->h || !m->tri || !m->tri_tile || !m->blk) {
+    cf_mesh_clear(m);
+    return CF_ENOMEM;
+  }
+  return CF_OK;
+}
+
+void cf_mesh_normals(cf_mesh *m)
+{
+  memset(m->n, 0, 3 * m->np * sizeof *m->n);
+  for (size_t t = 0; t < m->nt; t++) {
+    const int *v = &m->tri[3 * t];
+    double a[3], b[3];
+    for (int i = 0; i < 3; i++) a[i] = m->y[3 * v[1] + i] - m->y[3 * v[0] + i], b[i] = m->y[3 * v[2] + i] - m->y[3 * v[0] + i];
+    double nn[3] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+    for (int k = 0; k < 3; k++)
+      for (int i = 0; i < 3; i++) m->n[3 * v[k] + i] += nn[i];
+  }
+  for (size_t k = 0; k < m->np; k++) {
+    double nn = sqrt(m->n[3 * k] * m->n[3 * k] + m->n[3 * k + 1] * m->n[3 * k + 1] + m->n[3 * k + 2] * m->n[3 * k + 2]);
+    if (nn > 0)
+      for (int i = 0; i < 3; i++) m->n[3 * k + i] /= nn;
+  }
 }
 
 cf_status cf_mesh_alloc(cf_mesh *m, size_t ns, size_t nv, size_t cells)
@@ -297,8 +339,98 @@ cf_status cf_write_obj(const cf_mesh *m, const char *path)
 /* FOLD 1.1: the grid's edges with the crease as M or V, the outer rows and end rulings as B,
  * the other rulings and the diagonals as F; the folded form in the root frame, the crease
  * pattern in a second frame. */
+/* a block mesh: vertices merged where the flat sheet puts them at the same point (the blocks
+ * share their crease rows bit for bit), edges from the triangles: one triangle 'B', two of one
+ * tile 'F', of two tiles the mesh's assignment for that pair */
+static const cf_mesh *sort_mesh; /* qsort has no context argument in C17: this writer is not reentrant */
+static int cmp_xy(const void *pa, const void *pb)
+{
+  const cf_mesh *m = sort_mesh;
+  int a = *(const int *)pa, b = *(const int *)pb;
+  for (int i = 0; i < 2; i++) {
+    if (m->x[2 * a + i] < m->x[2 * b + i]) return -1;
+    if (m->x[2 * a + i] > m->x[2 * b + i]) return 1;
+  }
+  return (a > b) - (a < b);
+}
+typedef struct {
+  int a, b, t0, t1, count;
+} fedge;
+static int cmp_edge(const void *pa, const void *pb)
+{
+  const fedge *x = pa, *y = pb;
+  if (x->a != y->a) return (x->a > y->a) - (x->a < y->a);
+  return (x->b > y->b) - (x->b < y->b);
+}
+
+static cf_status write_fold_blocks(const cf_mesh *m, const char *path)
+{
+  size_t np = m->np, nt = m->nt;
+  int *idx = malloc(np * sizeof *idx), *rep = malloc(np * sizeof *rep), *newid = malloc(np * sizeof *newid);
+  fedge *E = malloc(3 * nt * sizeof *E);
+  if (!idx || !rep || !newid || !E) {
+    free(idx), free(rep), free(newid), free(E);
+    return CF_ENOMEM;
+  }
+  for (size_t i = 0; i < np; i++) idx[i] = (int)i;
+  sort_mesh = m;
+  qsort(idx, np, sizeof *idx, cmp_xy);
+  int nu = 0;
+  for (size_t i = 0; i < np; i++) {
+    int k = idx[i];
+    if (i > 0 && m->x[2 * k] == m->x[2 * idx[i - 1]] && m->x[2 * k + 1] == m->x[2 * idx[i - 1] + 1]) newid[k] = newid[idx[i - 1]];
+    else rep[nu] = k, newid[k] = nu++;
+  }
+  size_t ne = 0;
+  for (size_t t = 0; t < nt; t++)
+    for (int e = 0; e < 3; e++) {
+      int a = newid[m->tri[3 * t + e]], b = newid[m->tri[3 * t + (e + 1) % 3]];
+      if (a == b) continue; /* a collapsed triangle at the vertex */
+      E[ne].a = a < b ? a : b, E[ne].b = a < b ? b : a, E[ne].t0 = m->tri_tile[t], E[ne].t1 = -1, E[ne].count = 1;
+      ne++;
+    }
+  qsort(E, ne, sizeof *E, cmp_edge);
+  size_t nd = 0;
+  for (size_t i = 0; i < ne; i++) {
+    if (nd > 0 && E[nd - 1].a == E[i].a && E[nd - 1].b == E[i].b) {
+      E[nd - 1].count++;
+      if (E[i].t0 != E[nd - 1].t0) E[nd - 1].t1 = E[i].t0;
+    } else E[nd++] = E[i];
+  }
+  buf o = {0};
+  bp(&o, "{\n  \"file_spec\": 1.1,\n  \"file_creator\": \"curvefold %s\",\n", CF_VERSION);
+  bp(&o, "  \"file_classes\": [\"singleModel\"],\n  \"frame_title\": \"folded form\",\n");
+  bp(&o, "  \"frame_classes\": [\"foldedForm\"],\n  \"frame_attributes\": [\"3D\"],\n");
+  bp(&o, "  \"vertices_coords\": [");
+  for (int i = 0; i < nu; i++)
+    bp(&o, "%s[%.17g, %.17g, %.17g]", i ? ", " : "", m->y[3 * rep[i]], m->y[3 * rep[i] + 1], m->y[3 * rep[i] + 2]);
+  bp(&o, "],\n  \"faces_vertices\": [");
+  int first = 1;
+  for (size_t t = 0; t < nt; t++) {
+    int a = newid[m->tri[3 * t]], b = newid[m->tri[3 * t + 1]], c = newid[m->tri[3 * t + 2]];
+    if (a == b || b == c || a == c) continue;
+    bp(&o, "%s[%d, %d, %d]", first ? "" : ", ", a, b, c);
+    first = 0;
+  }
+  bp(&o, "],\n  \"edges_vertices\": [");
+  for (size_t e = 0; e < nd; e++) bp(&o, "%s[%d, %d]", e ? ", " : "", E[e].a, E[e].b);
+  bp(&o, "],\n  \"edges_assignment\": [");
+  for (size_t e = 0; e < nd; e++) {
+    char c = E[e].count == 1 ? 'B' : E[e].t1 < 0 ? 'F' : m->tile_mv ? m->tile_mv[E[e].t0 * m->ntile + E[e].t1] : 'U';
+    bp(&o, "%s\"%c\"", e ? ", " : "", c);
+  }
+  bp(&o, "],\n  \"file_frames\": [{\n    \"frame_title\": \"crease pattern\",\n");
+  bp(&o, "    \"frame_classes\": [\"creasePattern\"],\n    \"frame_attributes\": [\"2D\"],\n");
+  bp(&o, "    \"frame_inherit\": true,\n    \"frame_parent\": 0,\n    \"vertices_coords\": [");
+  for (int i = 0; i < nu; i++) bp(&o, "%s[%.17g, %.17g]", i ? ", " : "", m->x[2 * rep[i]], m->x[2 * rep[i] + 1]);
+  bp(&o, "]\n  }]\n}\n");
+  free(idx), free(rep), free(newid), free(E);
+  return finish(&o, path);
+}
+
 cf_status cf_write_fold(const cf_mesh *m, const char *path)
 {
+  if (m->nblock) return write_fold_blocks(m, path);
   buf o = {0};
   size_t ns = m->ns, nv = m->nv;
   size_t cap = (ns + 2 * (ns * nv + (ns + 1) * nv + ns * nv)) * (size_t)(m->ncopy[0] > 0 ? m->ncopy[0] * m->ncopy[1] : 1);
@@ -386,7 +518,20 @@ cf_status cf_write_shape_png(const cf_mesh *m, const char *title, const char *pa
    * structure's cells one after the other (block 2c + side) */
   size_t ns = m->ns, nv = m->nv, per = (ns + 1) * (1 + 2 * nv);
   int ncells = m->ncopy[0] > 0 ? m->ncopy[0] * m->ncopy[1] : 1;
-  for (int blk = 0; blk < 2 * ncells; blk++) {
+  /* a block mesh: its blocks as they are */
+  for (size_t b = 0; b < m->nblock; b++) {
+    for (size_t i = 0; i < m->blk[3 * b + 1]; i++) {
+      for (size_t j = 0; j < m->blk[3 * b + 2]; j++) {
+        size_t k = m->blk[3 * b] + i * m->blk[3 * b + 2] + j;
+        fprintf(f, "%.9g %.9g %.9g %.9g %.9g %.9g\n", m->x[2 * k], m->x[2 * k + 1], m->y[3 * k], m->y[3 * k + 1],
+                m->y[3 * k + 2], m->density[k]);
+      }
+      fprintf(f, "\n");
+    }
+    fprintf(f, "\n");
+  }
+  int nblocks = m->nblock ? (int)m->nblock : 2 * ncells;
+  for (int blk = 0; m->nblock == 0 && blk < 2 * ncells; blk++) {
     int side = blk % 2;
     size_t base = per * (size_t)(blk / 2);
     for (size_t i = 0; i <= ns; i++) {
@@ -422,7 +567,7 @@ cf_status cf_write_shape_png(const cf_mesh *m, const char *title, const char *pa
           "set xlabel 'X'\nset ylabel 'Y'\nset zlabel 'Z'\nset pm3d depthorder border lc rgb '#404040' lw 0.3\n"
           "splot for [b=0:%d] '%s' index b using 3:4:5:6 with pm3d\n"
           "unset multiplot\nset output\n",
-          png, safe, 2 * ncells - 1, dat, 2 * ncells - 1, dat);
+          png, safe, nblocks - 1, dat, nblocks - 1, dat);
   int rc = pclose(g);
   if (rc == 0 && rename(png, path) == 0) st = CF_OK;
   else unlink(png);

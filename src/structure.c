@@ -372,20 +372,7 @@ cf_status cf_tstructure_mesh(const cf_tcell *c, const int cps[2], size_t ns, siz
           m->tri_tile[q++] = tile;
         }
   }
-  /* normals from the triangles, averaged at the vertices (for the writers) */
-  for (size_t t = 0; t < m->nt; t++) {
-    const int *v = &m->tri[3 * t];
-    double a[3], b[3], nn[3];
-    for (int i = 0; i < 3; i++) a[i] = m->y[3 * v[1] + i] - m->y[3 * v[0] + i], b[i] = m->y[3 * v[2] + i] - m->y[3 * v[0] + i];
-    cross(a, b, nn);
-    for (int k = 0; k < 3; k++)
-      for (int i = 0; i < 3; i++) m->n[3 * v[k] + i] += nn[i];
-  }
-  for (size_t k = 0; k < m->np; k++) {
-    double nn = norm(&m->n[3 * k]);
-    if (nn > 0)
-      for (int i = 0; i < 3; i++) m->n[3 * k + i] /= nn;
-  }
+  cf_mesh_normals(m); /* for the writers */
   return CF_OK;
 }
 
