@@ -258,6 +258,8 @@ typedef struct {
    * copies along the generators; NULL for a single crease */
   struct cf_tcell *structure;
   int copies[2];
+  /* a curved Miura vertex instead (the file's `vertex:`; src/miura.c), or NULL */
+  struct cf_miura *vertex;
 } cf_problem;
 
 void cf_problem_init(cf_problem *p); /* zero fields, defaults for options */
@@ -825,7 +827,7 @@ cf_status cf_tcell_cone(const cf_tcell *c, const int copies[2], cf_buckling *b);
  * crossed from the bottom sector (which stays in place); the sheet closes around V exactly when
  * the reflections' product is I (Theorem 5.1, n even), refused otherwise. */
 #define CF_MIURA_MAX 16
-typedef struct {
+typedef struct cf_miura {
   /* input */
   double origin[3], p1[3], p2[3];
   cf_field *X, *Y;                 /* the directrix (owned by the problem when read from a file) */

@@ -39,6 +39,13 @@ void cf_problem_clear(cf_problem *p)
     free(p->structure);
     p->structure = NULL;
   }
+  if (p->vertex) {
+    cf_field_free(p->vertex->X);
+    cf_field_free(p->vertex->Y);
+    cf_miura_clear(p->vertex);
+    free(p->vertex);
+    p->vertex = NULL;
+  }
 }
 
 static int clone_field(const cf_field *f, cf_field **out)
@@ -58,6 +65,7 @@ cf_status cf_problem_clone(const cf_problem *src, cf_problem *dst)
     dst->tile[i].h = dst->tile[i].hx = NULL;
     dst->tile[i].boundary.pieces = NULL;
     dst->structure = NULL;
+    dst->vertex = NULL;
     dst->tile[i].boundary.n = 0;
   }
   int ok = clone_field(src->crease.kappa, &c->kappa) && clone_field(src->crease.tau, &c->tau) &&
@@ -90,9 +98,22 @@ cf_status cf_problem_clone(const cf_problem *src, cf_problem *dst)
       dst->structure->s = dst->structure->y1 = dst->structure->x1 = dst->structure->T = NULL;
       dst->structure->phi2 = dst->structure->dphi = NULL;
       dst->structure->vlen = dst->structure->lam = NULL;
+      dst->structure->tdir = dst->structure->edir = dst->structure->rcone = NULL;
       dst->structure->phi1 = dst->structure->X = dst->structure->Y = NULL;
       ok = clone_field(src->structure->phi1, &dst->structure->phi1) && clone_field(src->structure->X, &dst->structure->X) &&
            clone_field(src->structure->Y, &dst->structure->Y);
+    }
+  }
+  if (ok && src->vertex) {
+    /* the vertex's input (its grid is rebuilt by cf_miura_build) */
+    dst->vertex = malloc(sizeof *dst->vertex);
+    ok = dst->vertex != NULL;
+    if (ok) {
+      *dst->vertex = *src->vertex;
+      dst->vertex->np = 0;
+      dst->vertex->u = dst->vertex->sig = dst->vertex->c = dst->vertex->kap = dst->vertex->speed = dst->vertex->w = NULL;
+      dst->vertex->X = dst->vertex->Y = NULL;
+      ok = clone_field(src->vertex->X, &dst->vertex->X) && clone_field(src->vertex->Y, &dst->vertex->Y);
     }
   }
   if (!ok) {

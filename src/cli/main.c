@@ -969,6 +969,32 @@ static int cmd_design(args *a, cf_problem *p)
   return rc;
 }
 
+/* the five shape files of a mesh in dir: flat.vtp, folded.vtp, folded.obj, shape.fold, shape.png
+ * (the picture only warns when gnuplot fails) */
+static int write_shape_files(const char *dir, const cf_mesh *m, const char *title)
+{
+  const char *names[5] = {"flat.vtp", "folded.vtp", "folded.obj", "shape.fold", "shape.png"};
+  int rc = EXIT_OK;
+  for (int i = 0; i < 5 && rc == EXIT_OK; i++) {
+    size_t len = strlen(dir) + strlen(names[i]) + 2;
+    char *path = malloc(len);
+    if (!path) return EXIT_INTERNAL;
+    snprintf(path, len, "%s/%s", dir, names[i]);
+    cf_status st = i == 0 ? cf_write_vtp(m, 0, path)
+                   : i == 1 ? cf_write_vtp(m, 1, path)
+                   : i == 2 ? cf_write_obj(m, path)
+                   : i == 3 ? cf_write_fold(m, path)
+                            : cf_write_shape_png(m, title, path);
+    if (st != CF_OK && i == 4) fprintf(stderr, "curvefold: warning: no picture %s (gnuplot missing or failed)\n", path);
+    else if (st != CF_OK) {
+      fprintf(stderr, "curvefold: cannot write %s: %s\n", path, cf_strerror(st));
+      rc = EXIT_INTERNAL;
+    } else printf("wrote %s\n", path);
+    free(path);
+  }
+  return rc;
+}
+
 /* ---------------------------------------------------------------- structures */
 /* energy, shape and check of a group-orbit structure (the file's `structure:`) */
 static int cmd_structure(const args *a, cf_problem *p)
@@ -1133,32 +1159,93 @@ static int cmd_structure(const args *a, cf_problem *p)
     cf_mesh_clear(&m);
     return EXIT_USAGE;
   }
-  const char *names[5] = {"flat.vtp", "folded.vtp", "folded.obj", "shape.fold", "shape.png"};
-  int rc = EXIT_OK;
-  for (int i = 0; i < 5 && rc == EXIT_OK; i++) {
-    size_t len = strlen(a->out) + strlen(names[i]) + 2;
-    char *path = malloc(len), title[200];
-    if (!path) {
-      rc = EXIT_INTERNAL;
-      break;
-    }
-    snprintf(path, len, "%s/%s", a->out, names[i]);
-    snprintf(title, sizeof title, "%s  %s structure %d x %d  energy %.6g", a->file, gname, p->copies[0], p->copies[1],
-             r.energy);
-    st = i == 0 ? cf_write_vtp(&m, 0, path)
-         : i == 1 ? cf_write_vtp(&m, 1, path)
-         : i == 2 ? cf_write_obj(&m, path)
-         : i == 3 ? cf_write_fold(&m, path)
-                  : cf_write_shape_png(&m, title, path);
-    if (st != CF_OK && i == 4) fprintf(stderr, "curvefold: warning: no picture %s (gnuplot missing or failed)\n", path);
-    else if (st != CF_OK) {
-      fprintf(stderr, "curvefold: cannot write %s: %s\n", path, cf_strerror(st));
-      rc = EXIT_INTERNAL;
-    } else printf("wrote %s\n", path);
-    free(path);
-  }
+  char title[200];
+  snprintf(title, sizeof title, "%s  %s structure %d x %d  energy %.6g", a->file, gname, p->copies[0], p->copies[1], r.energy);
+  int rc = write_shape_files(a->out, &m, title);
   cf_mesh_clear(&m);
   if (rc == EXIT_OK) printf("energy: total %.17g over %d cells\n", r.energy, ncell);
+  return rc;
+}
+
+
+/* ---------------------------------------------------------------- Miura vertices */
+/* energy, shape and check of a curved Miura vertex (the file's `vertex:`) */
+static int cmd_vertex(const args *a, cf_problem *p)
+{
+  cf_miura *m = p->vertex;
+  char msg[500];
+  cf_status st = cf_miura_build(m, msg, sizeof msg);
+  if (st != CF_OK) {
+    fprintf(stderr, "%s: vertex: %s\n", a->file, st == CF_EINVAL ? msg : cf_strerror(st));
+    return st == CF_EINVAL ? EXIT_USAGE : EXIT_INTERNAL;
+  }
+  cf_tcheck r;
+  cf_miura_check(m, &r);
+  /* Theorem 5.1 on the folded creases' binormals, counterclockwise */
+  double b[CF_MIURA_MAX][3], thm = 0;
+  for (int k = 0; k < m->n; k++) memcpy(b[k], m->binormal[m->order[k]], sizeof b[k]);
+  cf_miura_vertex((size_t)m->n, (const double(*)[3])b, &thm, NULL, 0);
+  if (!(r.position <= 1e-9) || !(r.isometry <= 1e-7) || !(thm <= 1e-9)) {
+    fprintf(stderr, "%s: the vertex does not close: crease mismatch %.3g, isometry %.3g, P1...Pn - I %.3g; expected <= 1e-9, "
+            "1e-7, 1e-9\n", a->file, r.position, r.isometry, thm);
+    return EXIT_DOMAIN;
+  }
+  int nm = 0, nvl = 0;
+  for (int j = 0; j < m->n; j++) m->valley[j] ? nvl++ : nm++;
+  if (a->cmd[0] == 'c') {
+    printf("%s: valid problem\n  curved Miura vertex: %d creases, sheet s in [%.17g, %.17g], vertex at s = %.17g\n", a->file,
+           m->n, m->u1, m->u2, m->uv);
+    return EXIT_OK;
+  }
+  if (a->cmd[0] == 'e') {
+    if (a->json) {
+      printf("{\"vertex\":{\"creases\":[");
+      for (int j = 0; j < m->n; j++)
+        printf("%s{\"direction\":%.17g,\"side\":\"%s\",\"fold_angle\":%.17g,\"assignment\":\"%c\"}", j ? "," : "", m->dir[j],
+               m->side[j] > 0 ? "right" : "left", m->fold[j], m->valley[j] ? 'V' : 'M');
+      printf("],\"order\":[");
+      for (int k = 0; k < m->n; k++) printf("%s%d", k ? "," : "", m->order[k] + 1);
+      printf("],\"sectors\":[");
+      for (int k = 0; k < m->n; k++) printf("%s%.17g", k ? "," : "", m->energy[k]);
+      printf("],\"mountains\":%d,\"valleys\":%d},\"total\":%.17g,\"checks\":{\"crease_mismatch\":%.3g,\"isometry\":%.3g,"
+             "\"theorem_5_1\":%.3g},\"method\":\"cylindrical sectors, exact 1-D integral (Simpson on the grid)\"}\n",
+             nm, nvl, r.energy, r.position, r.isometry, thm);
+    } else {
+      printf("vertex: %s  curved Miura vertex, %d creases  method: cylindrical sectors, exact 1-D integral (Simpson on the grid)\n",
+             a->file, m->n);
+      for (int j = 0; j < m->n; j++)
+        printf("crease %d: direction %.12g rad (%s of the vertex)%s, fold angle %.9g deg, %s\n", j + 1, m->dir[j],
+               m->side[j] > 0 ? "right" : "left", j == m->adjust ? " (adjusted to close the sheet)" : "",
+               m->fold[j] * 180 / M_PI_CF, m->valley[j] ? "valley" : "mountain");
+      for (int k = 0; k < m->n; k++)
+        printf("sector %d (between creases %d and %d): energy %.17g\n", k + 1, m->order[k] + 1, m->order[(k + 1) % m->n] + 1,
+               m->energy[k]);
+      printf("total: %.17g\n", r.energy);
+      printf("checks: creases placed alike by both sectors %.2g; isometry %.2g; Theorem 5.1: P1...P%d = I to %.2g\n",
+             r.position, r.isometry, m->n, thm);
+      printf("mountains %d, valleys %d%s\n", nm, nvl,
+             m->n == 4 && nm != 1 && nvl != 1 ? " (a degree-4 vertex folds 3:1 when its tiles do not cross: these cross near it)" : "");
+    }
+    return EXIT_OK;
+  }
+  if (!a->out) return usage_error(usage_shape, "shape needs --out DIR%s", "");
+  size_t ns = (size_t)(a->ns ? a->ns : 64), nv = (size_t)(a->nv ? a->nv : 8);
+  cf_mesh me;
+  st = cf_miura_mesh(m, ns, nv, &me);
+  if (st != CF_OK) {
+    fprintf(stderr, "%s: cannot mesh the vertex (--ns %zu, --nv %zu): %s\n", a->file, ns, nv, cf_strerror(st));
+    return st == CF_EINVAL ? EXIT_USAGE : EXIT_INTERNAL;
+  }
+  if (mkdir_p(a->out) != 0) {
+    fprintf(stderr, "curvefold: cannot create the folder %s: %s\n", a->out, strerror(errno));
+    cf_mesh_clear(&me);
+    return EXIT_USAGE;
+  }
+  char title[200];
+  snprintf(title, sizeof title, "%s  curved Miura vertex, %d creases  energy %.6g", a->file, m->n, r.energy);
+  int rc = write_shape_files(a->out, &me, title);
+  cf_mesh_clear(&me);
+  if (rc == EXIT_OK) printf("energy: total %.17g over %d sectors\n", r.energy, m->n);
   return rc;
 }
 
@@ -1228,6 +1315,16 @@ int main(int argc, char **argv)
         return EXIT_USAGE;
       }
     }
+  } else if (p.vertex) {
+    if (strcmp(a.cmd, "energy") != 0 && strcmp(a.cmd, "shape") != 0 && strcmp(a.cmd, "check") != 0) {
+      fprintf(stderr, "%s: %s does not take Miura vertices (energy, shape and check do)\n", a.file, a.cmd);
+      rc = EXIT_USAGE;
+    } else {
+      p.vertex->t = a.has_t ? a.t : p.t;
+      rc = cmd_vertex(&a, &p);
+    }
+    cf_problem_clear(&p);
+    return rc;
   } else if (p.structure) {
     if (a.cmd[0] != 'e' && a.cmd[0] != 'c' && strcmp(a.cmd, "shape") != 0) {
       fprintf(stderr, "%s: %s does not take structures yet (energy, shape, check and scan do)\n", a.file, a.cmd);
