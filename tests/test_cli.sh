@@ -227,6 +227,23 @@ expect 2 'places 9 cells of 0\.785398163 rad around the axis: more than a turn, 
 expect 3 'places cells around the axis, but their end rulings do not match' "a crease that is not periodic around the axis exits 3" -- energy "$Co" --set 'structure.cell.crease.x=(1 + 0.02*sin(8*pi*s) + 0.01*s)*cos(pi*s/4)'
 expect 2 'the flat sheet would overlap itself' "a cone sheet whose waves add more than a turn of flat angle is refused" -- energy "$Co" --set 'structure.cell.apex=[0, 0, 0.35]' --set 'structure.cell.crease.x=(1 + 0.05*sin(8*pi*s))*cos(pi*s/4)' --set 'structure.cell.crease.y=(1 + 0.05*sin(8*pi*s))*sin(pi*s/4)'
 expect 0 'wrote .*shape.png' "shape writes a buckled cone" -- shape "$Co" --out "$T/cone"
+Mv=$PROBLEMS/miura-vertex.yaml
+expect 0 'crease 4: direction 3\.04159.* \(adjusted to close the sheet\)' "energy of a Miura vertex names the adjusted crease" -- energy "$Mv"
+expect 0 'Theorem 5\.1: P1\.\.\.P4 = I to' "the vertex's Theorem 5.1 residual is reported" -- energy "$Mv"
+expect 0 'mountains 1, valleys 3' "the vertex folds 3:1" -- energy "$Mv"
+out=$($RUN "$CF" energy "$Mv" --json)
+ok "printf '%s' '$out' | $PY -c 'import json,sys; d=json.load(sys.stdin); v=d[\"vertex\"]; assert v[\"mountains\"]==1 and v[\"valleys\"]==3; assert d[\"checks\"][\"theorem_5_1\"] < 1e-12 and d[\"checks\"][\"crease_mismatch\"] < 1e-12; assert abs(sum(v[\"sectors\"])-d[\"total\"]) <= 1e-15*d[\"total\"]'" \
+  "the vertex JSON: 1 mountain and 3 valleys, Theorem 5.1 to 1e-12, sectors adding to the total"
+expect 0 'wrote .*shape.fold' "shape writes a Miura vertex" -- shape "$Mv" --out "$T/miura"
+ok "$PY -c 'import json; d=json.load(open(\"$T/miura/shape.fold\")); a=d[\"edges_assignment\"]; assert a.count(\"M\")==32 and a.count(\"V\")==96 and a.count(\"B\")>0; n=len(d[\"vertices_coords\"]); assert all(0<=i<n for e in d[\"edges_vertices\"] for i in e)'" \
+  "the vertex's FOLD file: its creases as 32 mountain and 96 valley edges (64 steps), merged vertices"
+ok "[ -s $T/miura/flat.vtp ] && [ -s $T/miura/folded.obj ] && [ -s $T/miura/shape.png ]" "the vertex's VTK, OBJ and picture are written"
+expect 0 'curved Miura vertex: 4 creases' "check summarises a vertex" -- check "$Mv"
+expect 2 'does not close around the vertex.*Theorem 5\.1' "a vertex that does not close is refused with the angle it misses by" -- energy "$Mv" --set 'vertex.creases.3.adjust=false'
+expect 2 'expected a list of an even number of creases' "an odd number of creases is refused" -- energy "$Mv" --set 'vertex.creases=[{direction: -0.6}, {direction: 0.1}, {direction: 3}]'
+expect 2 'expected at most one crease with adjust: true' "two adjusted creases are refused" -- energy "$Mv" --set 'vertex.creases.0.adjust=true'
+expect 2 'leaves the sheet through its edge' "a crease leaving the sheet is refused with its u" -- energy "$Mv" --set vertex.sheet.width=0.05
+expect 2 'path does not take Miura vertices' "path refuses a vertex" -- path "$Mv" --out "$T/bad"
 expect 2 'path does not take structures yet' "path refuses a structure" -- path "$S" --out "$T/bad"
 
 printf '%d passed, %d failed\n' "$pass" "$fail"
