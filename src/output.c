@@ -339,18 +339,19 @@ cf_status cf_write_obj(const cf_mesh *m, const char *path)
 /* FOLD 1.1: the grid's edges with the crease as M or V, the outer rows and end rulings as B,
  * the other rulings and the diagonals as F; the folded form in the root frame, the crease
  * pattern in a second frame. */
-/* a block mesh: vertices merged where the flat sheet puts them at the same point (the blocks
- * share their crease rows bit for bit), edges from the triangles: one triangle 'B', two of one
- * tile 'F', of two tiles the mesh's assignment for that pair */
+/* Block meshes and structures: the vertices merged where the flat sheet puts them at the same
+ * point (within 1e-10 of the sheet's size: neighbouring cells compute their shared creases
+ * separately), the edges found from the triangles: one triangle 'B', two of one tile (of one cell,
+ * or of two stacked cells) 'F', else a crease whose sense comes from the folded geometry: with the edge a -> b directed so
+ * that triangle L lies to its left on the flat sheet and R to its right, and n_L, n_R their folded
+ * normals (the images of +z), the fold is a valley seen from +z when (n_R x n_L).(y_b - y_a) > 0. */
 static const cf_mesh *sort_mesh; /* qsort has no context argument in C17: this writer is not reentrant */
-static int cmp_xy(const void *pa, const void *pb)
+static int cmp_x(const void *pa, const void *pb)
 {
   const cf_mesh *m = sort_mesh;
   int a = *(const int *)pa, b = *(const int *)pb;
-  for (int i = 0; i < 2; i++) {
-    if (m->x[2 * a + i] < m->x[2 * b + i]) return -1;
-    if (m->x[2 * a + i] > m->x[2 * b + i]) return 1;
-  }
+  if (m->x[2 * a] != m->x[2 * b]) return m->x[2 * a] < m->x[2 * b] ? -1 : 1;
+  if (m->x[2 * a + 1] != m->x[2 * b + 1]) return m->x[2 * a + 1] < m->x[2 * b + 1] ? -1 : 1;
   return (a > b) - (a < b);
 }
 typedef struct {
@@ -363,7 +364,30 @@ static int cmp_edge(const void *pa, const void *pb)
   return (x->b > y->b) - (x->b < y->b);
 }
 
-static cf_status write_fold_blocks(const cf_mesh *m, const char *path)
+/* the triangle's group: a block mesh's tile; a structure's tile in its cell */
+static int tri_group(const cf_mesh *m, size_t t)
+{
+  if (m->nblock || m->ncopy[0] <= 0) return m->tri_tile[t];
+  size_t per = (m->ns + 1) * (1 + 2 * m->nv);
+  return 2 * (int)((size_t)m->tri[3 * t] / per) + m->tri_tile[t];
+}
+
+/* the folded normal of triangle t with its vertices taken counterclockwise on the flat sheet */
+static void flat_ccw_normal(const cf_mesh *m, size_t t, double nn[3])
+{
+  int v[3] = {m->tri[3 * t], m->tri[3 * t + 1], m->tri[3 * t + 2]};
+  double ar = (m->x[2 * v[1]] - m->x[2 * v[0]]) * (m->x[2 * v[2] + 1] - m->x[2 * v[0] + 1]) -
+              (m->x[2 * v[1] + 1] - m->x[2 * v[0] + 1]) * (m->x[2 * v[2]] - m->x[2 * v[0]]);
+  if (ar < 0) {
+    int tmp = v[1];
+    v[1] = v[2], v[2] = tmp;
+  }
+  double a[3], b[3];
+  for (int i = 0; i < 3; i++) a[i] = m->y[3 * v[1] + i] - m->y[3 * v[0] + i], b[i] = m->y[3 * v[2] + i] - m->y[3 * v[0] + i];
+  nn[0] = a[1] * b[2] - a[2] * b[1], nn[1] = a[2] * b[0] - a[0] * b[2], nn[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+static cf_status write_fold_generic(const cf_mesh *m, const char *path)
 {
   size_t np = m->np, nt = m->nt;
   int *idx = malloc(np * sizeof *idx), *rep = malloc(np * sizeof *rep), *newid = malloc(np * sizeof *newid);
@@ -372,21 +396,34 @@ static cf_status write_fold_blocks(const cf_mesh *m, const char *path)
     free(idx), free(rep), free(newid), free(E);
     return CF_ENOMEM;
   }
-  for (size_t i = 0; i < np; i++) idx[i] = (int)i;
+  double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
+  for (size_t i = 0; i < np; i++) {
+    idx[i] = (int)i;
+    for (int k = 0; k < 2; k++) lo[k] = fmin(lo[k], m->x[2 * i + k]), hi[k] = fmax(hi[k], m->x[2 * i + k]);
+  }
+  double tol = 1e-10 * fmax(fmax(hi[0] - lo[0], hi[1] - lo[1]), 1e-300);
   sort_mesh = m;
-  qsort(idx, np, sizeof *idx, cmp_xy);
+  qsort(idx, np, sizeof *idx, cmp_x);
   int nu = 0;
   for (size_t i = 0; i < np; i++) {
-    int k = idx[i];
-    if (i > 0 && m->x[2 * k] == m->x[2 * idx[i - 1]] && m->x[2 * k + 1] == m->x[2 * idx[i - 1] + 1]) newid[k] = newid[idx[i - 1]];
+    int k = idx[i], found = -1;
+    for (size_t q = i; q-- > 0;) {
+      int o = idx[q];
+      if (m->x[2 * k] - m->x[2 * o] > tol) break;
+      if (fabs(m->x[2 * k + 1] - m->x[2 * o + 1]) <= tol) {
+        found = newid[o];
+        break;
+      }
+    }
+    if (found >= 0) newid[k] = found;
     else rep[nu] = k, newid[k] = nu++;
   }
   size_t ne = 0;
   for (size_t t = 0; t < nt; t++)
     for (int e = 0; e < 3; e++) {
       int a = newid[m->tri[3 * t + e]], b = newid[m->tri[3 * t + (e + 1) % 3]];
-      if (a == b) continue; /* a collapsed triangle at the vertex */
-      E[ne].a = a < b ? a : b, E[ne].b = a < b ? b : a, E[ne].t0 = m->tri_tile[t], E[ne].t1 = -1, E[ne].count = 1;
+      if (a == b) continue; /* a collapsed triangle at a Miura vertex */
+      E[ne].a = a < b ? a : b, E[ne].b = a < b ? b : a, E[ne].t0 = (int)t, E[ne].t1 = -1, E[ne].count = 1;
       ne++;
     }
   qsort(E, ne, sizeof *E, cmp_edge);
@@ -394,7 +431,7 @@ static cf_status write_fold_blocks(const cf_mesh *m, const char *path)
   for (size_t i = 0; i < ne; i++) {
     if (nd > 0 && E[nd - 1].a == E[i].a && E[nd - 1].b == E[i].b) {
       E[nd - 1].count++;
-      if (E[i].t0 != E[nd - 1].t0) E[nd - 1].t1 = E[i].t0;
+      E[nd - 1].t1 = E[i].t0;
     } else E[nd++] = E[i];
   }
   buf o = {0};
@@ -416,7 +453,38 @@ static cf_status write_fold_blocks(const cf_mesh *m, const char *path)
   for (size_t e = 0; e < nd; e++) bp(&o, "%s[%d, %d]", e ? ", " : "", E[e].a, E[e].b);
   bp(&o, "],\n  \"edges_assignment\": [");
   for (size_t e = 0; e < nd; e++) {
-    char c = E[e].count == 1 ? 'B' : E[e].t1 < 0 ? 'F' : m->tile_mv ? m->tile_mv[E[e].t0 * m->ntile + E[e].t1] : 'U';
+    char c = 'B';
+    if (E[e].count >= 2) {
+      size_t t0 = (size_t)E[e].t0, t1 = (size_t)E[e].t1;
+      /* one tile of one cell, or the same tile of two cells (stacked cells continue a tile
+       * across their straight end rulings): no crease */
+      if (tri_group(m, t0) == tri_group(m, t1) || m->tri_tile[t0] == m->tri_tile[t1]) c = 'F';
+      else {
+        /* the representatives of the edge's ends; which triangle lies to the left of a -> b */
+        int ra = rep[E[e].a], rb = rep[E[e].b], third = -1;
+        for (int k = 0; k < 3; k++) {
+          int v = newid[m->tri[3 * t0 + k]];
+          if (v != E[e].a && v != E[e].b) third = rep[v];
+        }
+        double side = 0;
+        if (third >= 0)
+          side = (m->x[2 * rb] - m->x[2 * ra]) * (m->x[2 * third + 1] - m->x[2 * ra + 1]) -
+                 (m->x[2 * rb + 1] - m->x[2 * ra + 1]) * (m->x[2 * third] - m->x[2 * ra]);
+        double nl[3], nr[3];
+        flat_ccw_normal(m, side > 0 ? t0 : t1, nl);
+        flat_ccw_normal(m, side > 0 ? t1 : t0, nr);
+        double cr[3] = {nr[1] * nl[2] - nr[2] * nl[1], nr[2] * nl[0] - nr[0] * nl[2], nr[0] * nl[1] - nr[1] * nl[0]};
+        double d = 0;
+        for (int i = 0; i < 3; i++) d += cr[i] * (m->y[3 * rb + i] - m->y[3 * ra + i]);
+        double sc = sqrt(nl[0] * nl[0] + nl[1] * nl[1] + nl[2] * nl[2]) * sqrt(nr[0] * nr[0] + nr[1] * nr[1] + nr[2] * nr[2]);
+        /* a crease with no measurable angle is flat */
+        c = fabs(d) <= 1e-12 * sc * sqrt((m->y[3 * rb] - m->y[3 * ra]) * (m->y[3 * rb] - m->y[3 * ra]) +
+                                            (m->y[3 * rb + 1] - m->y[3 * ra + 1]) * (m->y[3 * rb + 1] - m->y[3 * ra + 1]) +
+                                            (m->y[3 * rb + 2] - m->y[3 * ra + 2]) * (m->y[3 * rb + 2] - m->y[3 * ra + 2]))
+                ? 'F'
+                : d > 0 ? 'V' : 'M';
+      }
+    }
     bp(&o, "%s\"%c\"", e ? ", " : "", c);
   }
   bp(&o, "],\n  \"file_frames\": [{\n    \"frame_title\": \"crease pattern\",\n");
@@ -430,7 +498,7 @@ static cf_status write_fold_blocks(const cf_mesh *m, const char *path)
 
 cf_status cf_write_fold(const cf_mesh *m, const char *path)
 {
-  if (m->nblock) return write_fold_blocks(m, path);
+  if (m->nblock || m->ncopy[0] > 0) return write_fold_generic(m, path);
   buf o = {0};
   size_t ns = m->ns, nv = m->nv;
   size_t cap = (ns + 2 * (ns * nv + (ns + 1) * nv + ns * nv)) * (size_t)(m->ncopy[0] > 0 ? m->ncopy[0] * m->ncopy[1] : 1);

@@ -175,8 +175,8 @@ ok "printf '%s' '$out' | $PY -c 'import json,sys; d=json.load(sys.stdin); assert
 expect 0 'wrote .*/shape.fold' "shape writes a translation structure" -- shape "$S" --out "$T/struct"
 ok "[ -s $T/struct/flat.vtp ] && [ -s $T/struct/folded.vtp ] && [ -s $T/struct/folded.obj ] && [ -s $T/struct/shape.png ]" \
   "the structure's VTK, OBJ and picture are written"
-ok "$PY -c 'import json; d=json.load(open(\"$T/struct/shape.fold\")); a=d[\"edges_assignment\"]; assert a.count(\"U\") > 0 and a.count(\"B\") > 0 and len(d[\"vertices_coords\"]) == len(d[\"file_frames\"][0][\"vertices_coords\"])'" \
-  "the structure's FOLD file has creases (U) between cells and a boundary (B)"
+ok "$PY -c 'import json; d=json.load(open(\"$T/struct/shape.fold\")); a=d[\"edges_assignment\"]; assert a.count(\"U\") == 0 and a.count(\"V\") == 640 and a.count(\"M\") == 512 and a.count(\"B\") > 0 and len(d[\"vertices_coords\"]) == len(d[\"file_frames\"][0][\"vertices_coords\"])'" \
+  "the structure's FOLD file: every cell's crease a valley (10 x 64 edges), the creases between cells mountains (4 x 2 x 64), merged vertices"
 expect 0 'translation structure: 5 x 2 cells' "check summarises a structure" -- check "$S"
 expect 2 'unknown group "miura"; expected translation, circle, helical or conformal' "an unknown group is refused with the line" -- energy "$S" --set structure.group=miura
 expect 2 'degenerates at s=' "a degenerate cell (n1.t2 = 0) is refused with its s" -- energy "$S" --set 'structure.cell.tile2.ruling=[0, 0, 1]'
@@ -188,6 +188,8 @@ expect 2 '9 copies around a circle group of order 8: the cells would overlap' "o
 expect 3 'end rulings do not match' "stacking a crease that is not periodic exits 3" -- energy "$C" --set 'structure.cell.crease.x=0.1*sin(2*pi*s) + 0.05*s'
 expect 2 'tile 1 has no width at s=' "a cut plane across the crease is refused with its s" -- energy "$C" --set 'structure.cell.offsets=[0.01, 0.3]'
 expect 0 'wrote .*shape.png' "shape writes a buckled cylinder" -- shape "$C" --out "$T/cyl"
+ok "$PY -c 'import json; d=json.load(open(\"$T/cyl/shape.fold\")); a=d[\"edges_assignment\"]; assert a.count(\"U\") == 0 and a.count(\"M\") == 24*64 and a.count(\"V\") == 7*3*64'" \
+  "the buckled cylinder's FOLD file: 24 cells' creases mountains, the 7 x 3 between them valleys (the ring's seam a boundary)"
 expect 0 'scanned 3 points \(3 feasible\)' "scan sweeps a structure family over t" -- scan "$C" --set 'structure.cell.crease.x=0.1*t*sin(2*pi*s)' --set 'structure.cell.offsets=[1.3, 1.3]' --x t=0.5:1.5:3 --out "$T/sscan" --quiet
 et=$($RUN "$CF" energy "$C" --set 'structure.cell.crease.x=0.1*t*sin(2*pi*s)' --set 'structure.cell.offsets=[1.3, 1.3]' --t 1 | sed -n 's/^total: \([^ ]*\).*/\1/p')
 ok "[ -n '$et' ] && grep -q '^1,ok,.*,$et,0,' $T/sscan/scan.csv" "a structure's scan row equals energy --t at the same t, bit for bit"
