@@ -1070,3 +1070,96 @@ cf_status cf_tcell_cone(const cf_tcell *c, const int copies[2], cf_buckling *b)
   b->off_axis = 1 - fabs(dot(b1, c->b0_used)); /* 0: the cut plane is parallel to the crease's */
   return CF_OK;
 }
+
+/* ---------------------------------------------------------------- overlap of the flat cells */
+/* The flat sheet must not overlap itself: on a mesh of the structure (64 steps along the crease,
+ * 4 across each tile), every triangle's centroid and vertices are tested against the triangles of
+ * the other cells and tiles (a uniform hash grid over the sheet), inside by more than 1e-9 of the
+ * triangle's size in barycentric terms.  Neighbours share only edges and pass. */
+static int in_tri(const double *x, const int *v, const double p[2], double margin)
+{
+  double ax = x[2 * v[0]], ay = x[2 * v[0] + 1], bx = x[2 * v[1]], by = x[2 * v[1] + 1], cx = x[2 * v[2]], cy = x[2 * v[2] + 1];
+  double d = (by - cy) * (ax - cx) + (cx - bx) * (ay - cy);
+  if (!(fabs(d) > 0)) return 0;
+  double l1 = ((by - cy) * (p[0] - cx) + (cx - bx) * (p[1] - cy)) / d;
+  double l2 = ((cy - ay) * (p[0] - cx) + (ax - cx) * (p[1] - cy)) / d;
+  double l3 = 1 - l1 - l2;
+  return l1 > margin && l2 > margin && l3 > margin;
+}
+
+cf_status cf_tstructure_overlap(const cf_tcell *c, const int copies[2], int *overlap, int cells[2], double where[2])
+{
+  *overlap = 0;
+  cf_mesh m;
+  size_t ns = 64;
+  while (ns > 1 && (c->n - 1) % ns) ns /= 2;
+  cf_status st = cf_tstructure_mesh(c, copies, ns, 4, &m);
+  if (st != CF_OK) return st;
+  size_t per = (ns + 1) * (1 + 2 * 4), nt = m.nt;
+  double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
+  for (size_t i = 0; i < m.np; i++)
+    for (int k = 0; k < 2; k++) lo[k] = fmin(lo[k], m.x[2 * i + k]), hi[k] = fmax(hi[k], m.x[2 * i + k]);
+  int G = (int)fmax(1.0, floor(sqrt((double)nt) / 2));
+  double w0 = fmax(hi[0] - lo[0], 1e-300) / G, w1 = fmax(hi[1] - lo[1], 1e-300) / G;
+  /* buckets: the triangles whose bounding boxes touch each grid square */
+  size_t *cnt = calloc((size_t)G * (size_t)G + 1, sizeof *cnt), total = 0;
+  if (!cnt) {
+    cf_mesh_clear(&m);
+    return CF_ENOMEM;
+  }
+  int (*box)[4] = malloc(nt * sizeof *box);
+  if (!box) {
+    free(cnt);
+    cf_mesh_clear(&m);
+    return CF_ENOMEM;
+  }
+  for (size_t t = 0; t < nt; t++) {
+    double b0 = INFINITY, b1 = INFINITY, b2 = -INFINITY, b3 = -INFINITY;
+    for (int k = 0; k < 3; k++) {
+      int v = m.tri[3 * t + k];
+      b0 = fmin(b0, m.x[2 * v]), b1 = fmin(b1, m.x[2 * v + 1]), b2 = fmax(b2, m.x[2 * v]), b3 = fmax(b3, m.x[2 * v + 1]);
+    }
+    box[t][0] = (int)fmin(G - 1, floor((b0 - lo[0]) / w0)), box[t][1] = (int)fmin(G - 1, floor((b1 - lo[1]) / w1));
+    box[t][2] = (int)fmin(G - 1, floor((b2 - lo[0]) / w0)), box[t][3] = (int)fmin(G - 1, floor((b3 - lo[1]) / w1));
+    for (int i = box[t][0]; i <= box[t][2]; i++)
+      for (int j = box[t][1]; j <= box[t][3]; j++) cnt[(size_t)i * (size_t)G + (size_t)j + 1]++, total++;
+  }
+  for (size_t q = 1; q <= (size_t)G * (size_t)G; q++) cnt[q] += cnt[q - 1];
+  size_t *fill = malloc(((size_t)G * (size_t)G + 1) * sizeof *fill), *items = malloc((total + 1) * sizeof *items);
+  if (!fill || !items) {
+    free(cnt), free(box), free(fill), free(items);
+    cf_mesh_clear(&m);
+    return CF_ENOMEM;
+  }
+  memcpy(fill, cnt, ((size_t)G * (size_t)G + 1) * sizeof *fill);
+  for (size_t t = 0; t < nt; t++)
+    for (int i = box[t][0]; i <= box[t][2]; i++)
+      for (int j = box[t][1]; j <= box[t][3]; j++) items[fill[(size_t)i * (size_t)G + (size_t)j]++] = t;
+  for (size_t t = 0; t < nt && !*overlap; t++) {
+    int ga = (int)((size_t)m.tri[3 * t] / per), ta = m.tri_tile[t];
+    for (int k = 0; k < 4 && !*overlap; k++) {
+      double p[2];
+      if (k < 3) p[0] = m.x[2 * m.tri[3 * t + k]], p[1] = m.x[2 * m.tri[3 * t + k] + 1];
+      else {
+        p[0] = p[1] = 0;
+        for (int a = 0; a < 3; a++) p[0] += m.x[2 * m.tri[3 * t + a]] / 3, p[1] += m.x[2 * m.tri[3 * t + a] + 1] / 3;
+      }
+      int i = (int)fmin(G - 1, fmax(0, floor((p[0] - lo[0]) / w0))), j = (int)fmin(G - 1, fmax(0, floor((p[1] - lo[1]) / w1)));
+      size_t q = (size_t)i * (size_t)G + (size_t)j;
+      for (size_t e = cnt[q]; e < cnt[q + 1]; e++) {
+        size_t u = items[e];
+        int gb = (int)((size_t)m.tri[3 * u] / per), tb = m.tri_tile[u];
+        if (ga == gb && ta == tb) continue;
+        if (in_tri(m.x, &m.tri[3 * u], p, 1e-9)) {
+          *overlap = 1;
+          cells[0] = ga, cells[1] = gb;
+          where[0] = p[0], where[1] = p[1];
+          break;
+        }
+      }
+    }
+  }
+  free(cnt), free(box), free(fill), free(items);
+  cf_mesh_clear(&m);
+  return CF_OK;
+}

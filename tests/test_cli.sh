@@ -203,6 +203,7 @@ ok "printf '%s' '$out' | $PY -c 'import json,sys; d=json.load(sys.stdin); assert
 expect 2 'no cut normal near the given b0 closes the helical group with \(p\*, q\*\) = \(1, 0\)' "an unreachable closure exits 2" -- energy "$Hx" --set 'structure.cell.close=[1, 0]'
 expect 2 'expected whole numbers \(p\*, q\*\), not both 0' "a closure (0, 0) is refused" -- energy "$Hx" --set 'structure.cell.close=[0, 0]'
 expect 0 'wrote .*shape.fold' "shape writes a helical structure" -- shape "$Hx" --out "$T/helix"
+expect 2 'overlaps itself: the group closes with g1\^2 g2\^3 = I, so cells \(p, q\) and \(p \+ 2, q \+ 3\) are the same cell' "copies of a closed helical group that would coincide are refused" -- energy "$Hx" --set 'structure.copies=[3, 4]'
 Cf=$PROBLEMS/conformal.yaml
 expect 0 'conformal group: eta 1\.6, rotation 0\.29' "energy of a conformal structure reports eta, the rotation and the accumulation point" -- energy "$Cf"
 expect 0 'cut-out around the accumulation point: radius 0\.64' "the conformal structure's cut-out is reported" -- energy "$Cf"

@@ -121,6 +121,20 @@ int main(void)
     rmdir(dir);
   }
   cf_mesh_clear(&m);
+  /* the flat cells do not overlap; a flat generator shortened to 0.6 of itself makes neighbours
+   * lie on each other, and the overlap test finds it */
+  {
+    int ov = 1, oc[2];
+    double ox[2];
+    const int cp3[2] = {3, 1};
+    check_int(cf_tstructure_overlap(&c, cp3, &ov, oc, ox), CF_OK, "the overlap test runs");
+    check_true(ov == 0, "a translation structure's flat cells do not overlap");
+    double keep[2] = {c.gflat[0], c.gflat[1]};
+    c.gflat[0] *= 0.6, c.gflat[1] *= 0.6;
+    cf_tstructure_overlap(&c, cp3, &ov, oc, ox);
+    check_true(ov == 1 && oc[0] != oc[1], "flat cells moved onto each other are found to overlap (two different cells)");
+    c.gflat[0] = keep[0], c.gflat[1] = keep[1];
+  }
   cf_tcell_clear(&c);
   /* degenerate cells */
   cf_tcell_opts_default(&c);

@@ -1060,6 +1060,28 @@ static int cmd_structure(const args *a, cf_problem *p)
               r.stack_position, circle ? ", or the period leaves the axis" : "", circle ? " along the group's axis" : "");
     return EXIT_DOMAIN;
   }
+  /* a closed helical group: cells (p, q) and (p + k p*, q + k q*) are the same cell in space */
+  if (helical && (c->pq[0] || c->pq[1])) {
+    for (int k = 1; k <= 10000; k++) {
+      long dp = (long)k * labs((long)c->pq[0]), dq = (long)k * labs((long)c->pq[1]);
+      if (dp >= p->copies[0] || dq >= p->copies[1]) break;
+      fprintf(stderr, "%s: structure.copies = [%d, %d] overlaps itself: the group closes with g1^%d g2^%d = I, so cells (p, q) "
+              "and (p + %ld, q + %ld) are the same cell; expected copies below [%d, %d] in one of the two directions\n",
+              a->file, p->copies[0], p->copies[1], c->pq[0], c->pq[1], (long)k * c->pq[0], (long)k * c->pq[1],
+              abs(c->pq[0]), abs(c->pq[1]));
+      return EXIT_USAGE;
+    }
+  }
+  {
+    int ov = 0, oc[2];
+    double ox[2];
+    if (cf_tstructure_overlap(c, p->copies, &ov, oc, ox) == CF_OK && ov) {
+      fprintf(stderr, "%s: the flat cells %d and %d overlap at (%.6g, %.6g) on the flat sheet: the sheet would lie on itself; "
+              "expected fewer copies or a cell that tiles the plane (shorter rulings, a gentler crease)\n", a->file, oc[0] + 1,
+              oc[1] + 1, ox[0], ox[1]);
+      return EXIT_USAGE;
+    }
+  }
   cf_buckling cone;
   int is_cone = conformal && cf_tcell_cone(c, p->copies, &cone) == CF_OK;
   if (a->cmd[0] == 'c') {
