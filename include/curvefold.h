@@ -853,6 +853,7 @@ typedef struct cf_miura {
   int order[CF_MIURA_MAX];         /* the creases counterclockwise on the flat sheet, from the bottom */
   cf_isometry M[CF_MIURA_MAX];     /* sector j (between creases order[j] and order[j+1]) folded */
   double energy[CF_MIURA_MAX];     /* per sector */
+  double side_energy[2];           /* the sheet left (u < uv) and right of the vertex's ruling */
   double fold[CF_MIURA_MAX];       /* per crease: the fold angle at V (0: flat) */
   int valley[CF_MIURA_MAX];        /* per crease: 1 valley, 0 mountain (seen from the sheet's +N side) */
   double binormal[CF_MIURA_MAX][3];/* per crease: the folded crease plane's normal (its binormal) */

@@ -366,13 +366,18 @@ cf_status cf_miura_build(cf_miura *m, char *msg, size_t len)
   /* energies: Simpson on each side */
   double scale = m->modulus * m->thickness * m->thickness * m->thickness / 24.0;
   for (int j = 0; j < n; j++) m->energy[j] = 0;
+  m->side_energy[0] = m->side_energy[1] = 0;
   for (int sd = 0; sd < 2; sd++) {
     size_t k0 = sd ? m->kv : 0, k1 = sd ? np - 1 : m->kv;
     double h = (m->u[k1] - m->u[k0]) / (double)(k1 - k0);
     for (size_t k = k0; k <= k1; k++) {
       double lo[CF_MIURA_MAX], hi[CF_MIURA_MAX], wk = (k == k0 || k == k1) ? 1 : ((k - k0) % 2 ? 4 : 2);
       cf_miura_intervals(m, k, lo, hi);
-      for (int j = 0; j < n; j++) m->energy[j] += scale * wk * h / 3 * m->kap[k] * m->kap[k] * m->speed[k] * (hi[j] - lo[j]);
+      for (int j = 0; j < n; j++) {
+        double de = scale * wk * h / 3 * m->kap[k] * m->kap[k] * m->speed[k] * (hi[j] - lo[j]);
+        m->energy[j] += de;
+        m->side_energy[sd] += de;
+      }
     }
   }
   /* the folds at V: the sectors' oriented normals det(R) R N, N = c'/|c'| x e; crease o_j between

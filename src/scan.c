@@ -174,6 +174,29 @@ static cf_status structure_energy(cf_problem *q, cf_energy *e)
   return CF_OK;
 }
 
+/* a Miura vertex's point: rebuilt at the point's t and material; E_left, E_right the sheet on
+ * either side of the vertex's ruling (all sectors' parts there), E_total the sectors' sum */
+static cf_status vertex_energy(cf_problem *q, cf_energy *e)
+{
+  memset(e, 0, sizeof *e);
+  cf_miura *m = q->vertex;
+  m->t = q->t;
+  m->modulus = q->modulus;
+  m->thickness = q->thickness;
+  e->tile[0].margin_rulings = e->tile[1].margin_rulings = e->margin_kappa = HUGE_VAL;
+  e->fail_s = NAN;
+  cf_status st = cf_miura_build(m, NULL, 0);
+  e->status = st;
+  if (st != CF_OK) return st;
+  e->tile[0].energy = m->side_energy[0];
+  e->tile[1].energy = m->side_energy[1];
+  /* the total as `energy` sums it (sector by sector): the same number bit for bit */
+  e->total = 0;
+  for (int j = 0; j < m->n; j++) e->total += m->energy[j];
+  e->method = "cylindrical sectors, exact 1-D integral";
+  return CF_OK;
+}
+
 static cf_status set_point(cf_problem *p, size_t naxes, const cf_axis *axes, long i)
 {
   for (size_t k = 0; k < naxes; k++) {
@@ -241,7 +264,7 @@ cf_status cf_scan_run(const cf_problem *p, size_t naxes, const cf_axis *axes, co
     cf_plan *plan = NULL;
     char *buf = NULL;
     cf_status st = cf_problem_clone(p, &q);
-    if (st == CF_OK && !q.structure) st = cf_plan_alloc(&q, &plan);
+    if (st == CF_OK && !q.structure && !q.vertex) st = cf_plan_alloc(&q, &plan);
     if (st == CF_OK && !(buf = malloc((size_t)K * (LINE_MAX_LEN + 26 * naxes) + 2 * LINE_MAX_LEN))) st = CF_ENOMEM;
     if (st != CF_OK) {
 #ifdef _OPENMP
@@ -261,7 +284,9 @@ cf_status cf_scan_run(const cf_problem *p, size_t naxes, const cf_axis *axes, co
         cf_energy e;
         memset(&e, 0, sizeof e);
         cf_status ps = set_point(&q, naxes, axes, i);
-        if (ps == CF_OK && q.structure) {
+        if (ps == CF_OK && q.vertex) {
+          vertex_energy(&q, &e); /* fills e, a failure included */
+        } else if (ps == CF_OK && q.structure) {
           structure_energy(&q, &e); /* fills e, a failure included */
         } else if (ps == CF_OK) {
           ps = cf_plan_update(plan);

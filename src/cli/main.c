@@ -27,7 +27,7 @@ static const char *usage_main =
     "\n"
     "Curved-tile origami: fold a flat sheet along a curved crease and compute the\n"
     "Kirchhoff bending energy of both tiles exactly; a file may also give a group-orbit\n"
-    "structure (helical, circle, translation) for energy, shape, check and scan.\n"
+    "structure (helical, circle, translation, conformal) or a curved Miura vertex for energy, shape, check and scan.\n"
     "\n"
     "commands:\n"
     "  energy FILE   print the energy of each tile and the total (or of a structure's cells)\n"
@@ -1324,22 +1324,23 @@ int main(int argc, char **argv)
   free(a.setfile_buf); /* the overrides are applied */
   a.setfile_buf = NULL;
   if (st != CF_OK) return report_input(&d, st);
-  if (p.structure && strcmp(a.cmd, "scan") == 0) {
-    /* a structure scans over t (its cell's fields may depend on it) and the material */
+  if ((p.structure || p.vertex) && strcmp(a.cmd, "scan") == 0) {
+    /* a structure or a vertex scans over t (its cell's fields may depend on it) and the material */
     for (size_t k = 0; k < a.naxis; k++) {
       const char *ax = a.axis[k];
       size_t L = strcspn(ax, "=");
       if (!((L == 1 && ax[0] == 't') || (L == 16 && strncmp(ax, "material.modulus", 16) == 0) ||
             (L == 18 && strncmp(ax, "material.thickness", 18) == 0))) {
-        fprintf(stderr, "%s: a structure scans t, material.modulus and material.thickness only, not \"%.*s\"; expected one "
-                "of those (a cell field in s and t sweeps a family: crease.x = \"0.1*t*sin(2*pi*s)\")\n", a.file, (int)L, ax);
+        fprintf(stderr, "%s: a %s scans t, material.modulus and material.thickness only, not \"%.*s\"; expected one "
+                "of those (a field in s and t sweeps a family: crease.x = \"0.1*t*sin(2*pi*s)\")\n", a.file,
+                p.vertex ? "vertex" : "structure", (int)L, ax);
         cf_problem_clear(&p);
         return EXIT_USAGE;
       }
     }
   } else if (p.vertex) {
     if (strcmp(a.cmd, "energy") != 0 && strcmp(a.cmd, "shape") != 0 && strcmp(a.cmd, "check") != 0) {
-      fprintf(stderr, "%s: %s does not take Miura vertices (energy, shape and check do)\n", a.file, a.cmd);
+      fprintf(stderr, "%s: %s does not take Miura vertices (energy, shape, check and scan do)\n", a.file, a.cmd);
       rc = EXIT_USAGE;
     } else {
       p.vertex->t = a.has_t ? a.t : p.t;
