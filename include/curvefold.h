@@ -728,6 +728,7 @@ typedef struct cf_tcell {
   double v1, v2;          /* ruling lengths: the cell's width on each side */
   double y_start[3], x_start[2];
   double modulus, thickness;
+  double htile[2];        /* the tiles' own thickness (cell.thickness; <= 0: thickness) */
   double t;               /* the folding time at which the fields (phi1, X, Y) are evaluated (default 0) */
   /* circle group (Sec. 4.2, Algorithm 2): the planar crease y1 = origin + X(s) p1 + Y(s) p2, tile 1's
    * constant ruling t1 (tile 2's is t2 = -P1 t1, P1 = I - 2 b1 (x) b1), the group's order n_order;
@@ -820,6 +821,34 @@ cf_status cf_tcell_buckling(const cf_tcell *c, int stacks, cf_buckling *b);
  * (the axial distance between the sheet's first and last creases, mean over s), Delta L/L = 1 -
  * H/L, the radii at both ends and the energy.  CF_EINVAL when the cells do not make a full ring. */
 cf_status cf_tcell_cone(const cf_tcell *c, const int copies[2], cf_buckling *b);
+
+/* Thickness design of a structure (src/tdesign.c): one thickness per tile of the unit cell (every
+ * copy; scaled conformal copies eta^p thicker), goals stiffness (o->targets; TILE left = the cell's
+ * tile 1, right = tile 2) or profile (E*(t) = o->profile at o->t0 + (t1 - t0) k/path_n), bounds
+ * o->h_min/h_max, budget none (default)/fixed/max on sum_k h_k (tile k's flat area over the
+ * structure); E is exactly linear in h_k^3, so the states are built once with unit thickness and
+ * the optimiser works on that model; the result is rebuilt by the engine (model vs engine <= 1e-9).
+ * CF_EINVAL with d->msg for a request that cannot be made (a branch goal, another model, no
+ * targets), CF_EDESIGN when a state does not build or the targets are not reached. */
+typedef struct {
+  double t;
+  int slope, tile;        /* energy or dE/dt; tile 0, 1 or 2 (total) */
+  double target, before, model, after;
+} cf_tdesign_row;
+typedef struct {
+  double h[2];            /* the designed thickness of tile 1 and tile 2 */
+  int nrows;
+  cf_tdesign_row *rows;
+  double goal_before, goal_after, worst; /* rms relative misfit before/after; the worst after */
+  double volume_before, volume_after, volume_target;
+  double model_error, gradient_error;
+  int verified, evals;
+  const char *algorithm, *nlopt_message;
+  char why[512];
+} cf_tdesign;
+cf_status cf_tdesign_run(const cf_problem *p, const cf_design_opts *o, cf_tdesign *r, cf_diag *d);
+void cf_tdesign_clear(cf_tdesign *r);
+cf_status cf_write_tdesign_files(const cf_tdesign *r, const cf_design_opts *o, const char *problem_file, const char *dir);
 
 /* ---------------------------------------------------------------- curved Miura vertices */
 /* n curved creases meeting at a vertex (paper Sec. 5, Theorem 5.1; src/miura.c): tile A's folded

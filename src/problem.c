@@ -861,6 +861,16 @@ static cf_status structure(const where *w, node *n, cf_problem *p)
   p->structure = c; /* freed by cf_problem_clear from here on */
   c->modulus = p->modulus;
   c->thickness = p->thickness;
+  node *thn = get(cl, "thickness");
+  if (thn) {
+    /* the tiles' own thickness: [h1, h2] */
+    where wth;
+    sub(&wcell, "thickness", &wth);
+    if ((st = vec(&wth, thn, 2, c->htile)) != CF_OK) return st;
+    if (!(c->htile[0] > 0) || !(c->htile[1] > 0))
+      return fail(w->c, thn, wth.path, CF_EINVAL, "%s = [%g, %g]; expected the two tiles' thickness > 0", wth.path,
+                  c->htile[0], c->htile[1]);
+  }
   if (circle || helical || conformal) {
     /* cell: {s, plane: {origin, axes: [p1, p2]}, crease: {x, y}, ruling, offsets: [a, b]} (circle)
      * or {..., ruling, cut: b0, close: [p*, q*]} (helical) or {..., apex, cut: {normal, at}} (conformal) */
@@ -912,7 +922,7 @@ static cf_status structure(const where *w, node *n, cf_problem *p)
         return fail(w->c, an, wa.path, CF_EINVAL, "%s = %g; expected the cut's place on the ruling from the apex (0) to the "
                     "crease (1) or beyond: at > 0, at != 1", wa.path, c->a);
       if ((st = no_unknown(&wof, of, "normal, at")) != CF_OK) return st;
-      return no_unknown(&wcell, cl, "s, plane, crease, apex, cut");
+      return no_unknown(&wcell, cl, "s, plane, crease, apex, cut, thickness");
     }
     if (helical) {
       if ((st = vec(&wof, of, 3, c->b0)) != CF_OK) return st;
@@ -928,12 +938,12 @@ static cf_status structure(const where *w, node *n, cf_problem *p)
                       "|p*|, |q*| <= 1000", wcl.path, pq[0], pq[1]);
         c->close[0] = (int)pq[0], c->close[1] = (int)pq[1];
       }
-      return no_unknown(&wcell, cl, "s, plane, crease, ruling, cut, close");
+      return no_unknown(&wcell, cl, "s, plane, crease, ruling, cut, close, thickness");
     }
     double ab[2];
     if ((st = vec(&wof, of, 2, ab)) != CF_OK) return st;
     c->a = ab[0], c->b = ab[1];
-    return no_unknown(&wcell, cl, "s, plane, crease, ruling, offsets");
+    return no_unknown(&wcell, cl, "s, plane, crease, ruling, offsets, thickness");
   }
   node *sn;
   if ((st = req(&wcell, cl, "s", &sn)) != CF_OK) return st;
@@ -978,7 +988,7 @@ static cf_status structure(const where *w, node *n, cf_problem *p)
       if ((st = no_unknown(&wt, tn, "ruling, reference, length, angle_start")) != CF_OK) return st;
     }
   }
-  return no_unknown(&wcell, cl, "s, start, tile1, tile2");
+  return no_unknown(&wcell, cl, "s, start, tile1, tile2, thickness");
 }
 
 static cf_status build(ctx *c, node *root, cf_problem *p)

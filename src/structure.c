@@ -35,6 +35,14 @@ static void cross(const double a[3], const double b[3], double c[3])
 static double dot(const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 static double norm(const double a[3]) { return sqrt(dot(a, a)); }
 
+/* tile k's thickness: its own (cell.thickness) or the material's */
+static double tile_h(const cf_tcell *c, int k) { return c->htile[k] > 0 ? c->htile[k] : c->thickness; }
+static double tile_scale(const cf_tcell *c, int k)
+{
+  double h = tile_h(c, k);
+  return c->modulus * h * h * h / 24.0;
+}
+
 void cf_tcell_opts_default(cf_tcell *c)
 {
   memset(c, 0, sizeof *c);
@@ -249,7 +257,6 @@ cf_status cf_tcell_build(cf_tcell *c, char *msg, size_t len)
     }
   }
   /* energies: (Em h^3/24) v int phi'^2/sin(beta) ds, composite Simpson on the grid (N even) */
-  double scale = c->modulus * c->thickness * c->thickness * c->thickness / 24.0;
   for (int tile = 0; tile < 2; tile++) {
     const double *t = tile ? x.t2 : x.t1;
     double sum = 0;
@@ -258,7 +265,7 @@ cf_status cf_tcell_build(cf_tcell *c, char *msg, size_t len)
       double wk = (k == 0 || k == np - 1) ? 1 : (k % 2 ? 4 : 2);
       sum += wk * dp * dp / sb;
     }
-    c->energy[tile] = scale * (tile ? c->v2 : c->v1) * sum * h / 3;
+    c->energy[tile] = tile_scale(c, tile) * (tile ? c->v2 : c->v1) * sum * h / 3;
   }
   return CF_OK;
 }
@@ -330,7 +337,6 @@ cf_status cf_tstructure_mesh(const cf_tcell *c, const int cps[2], size_t ns, siz
   if (ma != CF_OK) return ma;
   m->ncopy[0] = cps[0], m->ncopy[1] = cps[1];
   size_t q = 0;
-  double scale = c->modulus * c->thickness * c->thickness * c->thickness / 24.0;
   for (int p = 0; p < copies; p++) {
     size_t base = per * (size_t)p;
     int pa = p % cps[0], pb = p / cps[0];
@@ -351,10 +357,10 @@ cf_status cf_tstructure_mesh(const cf_tcell *c, const int cps[2], size_t ns, siz
           cf_isometry_apply(&gp, y, gy);
           for (int a = 0; a < 3; a++) m->y[3 * k + a] = gy[a];
           flat_copy(c, pa, pb, x, &m->x[2 * k]);
-          m->h[k] = c->thickness * hf;
+          m->h[k] = tile_h(c, tile) * hf;
           /* the tile's curvature (at a crease vertex: tile 1's) */
           m->lambda[k] = cell_lambda(c, i * stride, tile, (double)j / (double)nv) / lf;
-          m->density[k] = scale * hf * hf * hf * m->lambda[k] * m->lambda[k];
+          m->density[k] = tile_scale(c, tile) * hf * hf * hf * m->lambda[k] * m->lambda[k];
         }
     for (int tile = 0; tile < 2; tile++)
       for (size_t i = 0; i < ns; i++)
@@ -614,7 +620,7 @@ static cf_status circle_build(cf_tcell *c, char *msg, size_t len)
   if (ga != CF_OK) return ga;
   memcpy(c->t1n, t1, sizeof t1);
   memcpy(c->t2n, t2, sizeof t2);
-  double h = (c->s2 - c->s1) / N, scale = c->modulus * c->thickness * c->thickness * c->thickness / 24.0;
+  double h = (c->s2 - c->s1) / N;
   double esum[2] = {0, 0}, dev = 0, minsin = INFINITY, x[2] = {c->x_start[0], c->x_start[1]};
   double prev_speed = 0, prev_th = 0;
   /* the cut planes' points */
@@ -684,7 +690,7 @@ static cf_status circle_build(cf_tcell *c, char *msg, size_t len)
     c->x1[2 * k] = x[0], c->x1[2 * k + 1] = x[1];
     prev_speed = sp, prev_th = th;
   }
-  for (int tile = 0; tile < 2; tile++) c->energy[tile] = scale * esum[tile] * h / 3;
+  for (int tile = 0; tile < 2; tile++) c->energy[tile] = tile_scale(c, tile) * esum[tile] * h / 3;
   c->developability = dev;
   c->min_sin = minsin;
   c->psi2 = CF_PI;
@@ -744,11 +750,12 @@ cf_status cf_tcell_buckling(const cf_tcell *c, int stacks, cf_buckling *b)
   /* the mid-line estimate (paper, Sec. 7): pi r Em h^3/12 int_0^H Lambda^2 dx, with Lambda the
    * curvature halfway between two creases.  The rulings are perpendicular to the axis (e_R is
    * t1 x t2), so that point lies on the ruling through the crease point at the same height: the
-   * tiles' Lambda^2 (their mean) against the crease's height, by the trapezoid rule */
-  double I = 0;
+   * tiles' Lambda^2 (their mean; weighted by h^3 when the tiles differ) against the crease's
+   * height, by the trapezoid rule */
+  double I = 0, w0 = pow(tile_h(c, 0) / c->thickness, 3), w1 = pow(tile_h(c, 1) / c->thickness, 3);
   for (size_t k = 0; k + 1 < c->n; k++) {
-    double f0 = 0.5 * (c->lam[2 * k] * c->lam[2 * k] + c->lam[2 * k + 1] * c->lam[2 * k + 1]);
-    double f1 = 0.5 * (c->lam[2 * k + 2] * c->lam[2 * k + 2] + c->lam[2 * k + 3] * c->lam[2 * k + 3]);
+    double f0 = 0.5 * (w0 * c->lam[2 * k] * c->lam[2 * k] + w1 * c->lam[2 * k + 1] * c->lam[2 * k + 1]);
+    double f1 = 0.5 * (w0 * c->lam[2 * k + 2] * c->lam[2 * k + 2] + w1 * c->lam[2 * k + 3] * c->lam[2 * k + 3]);
     double dx = dot(&c->y1[3 * (k + 1)], c->axis) - dot(&c->y1[3 * k], c->axis);
     I += 0.5 * (f0 + f1) * fabs(dx);
   }
@@ -901,7 +908,7 @@ static cf_status conformal_build(cf_tcell *c, char *msg, size_t len)
   size_t np = (size_t)N + 1;
   cf_status ga = grid_alloc(c, np);
   if (ga != CF_OK) return ga;
-  double h = (c->s2 - c->s1) / N, scale = c->modulus * c->thickness * c->thickness * c->thickness / 24.0;
+  double h = (c->s2 - c->s1) / N;
   double y[3], d1[3], d2[3], D1[3];
   curve_jet(c, p1, p2, c->s1, y, d1, d2);
   for (int i = 0; i < 3; i++) D1[i] = y[i] - A[i];
@@ -979,7 +986,7 @@ static cf_status conformal_build(cf_tcell *c, char *msg, size_t len)
   c->sector = phi;
   c->rmin[0] = rmin;
   c->psi2 = CF_PI;
-  for (int tile = 0; tile < 2; tile++) c->energy[tile] = scale * esum[tile] * h / 3;
+  for (int tile = 0; tile < 2; tile++) c->energy[tile] = tile_scale(c, tile) * esum[tile] * h / 3;
   if (!(fabs(phi) < 2 * CF_PI)) {
     if (msg) snprintf(msg, len, "the flat cell wraps around the cone's apex (angle %.6g rad >= 2 pi): the sheet would overlap "
                       "itself; expected a crease spanning less than a full turn of the flat cone", fabs(phi));

@@ -45,3 +45,5 @@ cf_test(test_structure)
 cf_test(test_miura)
 target_compile_definitions(test_collide PRIVATE PROBLEMS="${PROJECT_SOURCE_DIR}/problems")
 cf_test(test_path SLOW) # seconds; under valgrind minutes: ASan covers it
+cf_test(test_tdesign)
+target_compile_definitions(test_tdesign PRIVATE CF_PROBLEMS_DIR="${PROJECT_SOURCE_DIR}/problems")

@@ -250,6 +250,15 @@ expect 2 'path does not take Miura vertices' "path refuses a vertex" -- path "$M
 expect 0 'scanned 5 points \(3 feasible\)' "scan sweeps a vertex over t (the sheet bending more), infeasible states recorded" -- scan "$Mv" --set 'vertex.sheet.directrix.y=0.3*t*(1 - cos(s))' --x t=0.5:1.5:5 --out "$T/vscan" --quiet
 ev=$($RUN "$CF" energy "$Mv" --set 'vertex.sheet.directrix.y=0.3*t*(1 - cos(s))' --t 0.75 | sed -n 's/^total: \([^ ]*\).*/\1/p')
 ok "[ -n '$ev' ] && grep -q '^0.75,ok,.*,$ev,0,' $T/vscan/scan.csv && grep -q '^1.5,invalid,' $T/vscan/scan.csv" "a vertex's scan row equals energy --t bit for bit; a crease leaving the sheet is an invalid row"
+expect 0 'gradient vs FD [0-9.e-]+; verified true' "design chooses a structure's tile thicknesses for energy targets" -- design "$S" --goal stiffness --target energy:left@0=1e-6 --target energy:right@0=2e-6 --out "$T/sdes"
+ok "[ -s $T/sdes/design.json ] && [ -s $T/sdes/design.csv ] && grep -q '^structure.cell.thickness=' $T/sdes/overrides.txt" "the structure design writes design.json, design.csv and overrides.txt"
+out=$($RUN "$CF" energy "$S" --set-file "$T/sdes/overrides.txt" --json)
+ok "printf '%s' '$out' | $PY -c 'import json,sys; d=json.load(sys.stdin); t=d[\"tiles\"]; assert abs(t[0]-1e-6) < 1e-15 and abs(t[1]-2e-6) < 1e-15'" "energy with the designed thickness meets both targets (1e-9 relative)"
+expect 0 'rms misfit to E\*\(t\) 1\.877 -> 0\.0877' "a structure's energy profile E*(t) over a family" -- design "$C" --set 'structure.cell.crease.x=0.1*t*sin(2*pi*s)' --set 'structure.cell.offsets=[1.3, 1.3]' --goal profile --profile '5e-6*t^2' --path 0.5:1.5:6 --out "$T/sdes2"
+ok "[ -s $T/sdes2/energy.png ]" "the profile design draws E(t) against the target"
+expect 2 'a structure has no branches' "the branch goal is refused for a structure" -- design "$S" --out "$T/bad"
+expect 3 'the targets are not reached' "a structure target beyond the thickness bounds exits 3" -- design "$S" --goal stiffness --target energy@0=1 --out "$T/sdes3"
+expect 2 'expected the two tiles. thickness > 0' "a non-positive cell thickness is refused" -- energy "$S" --set 'structure.cell.thickness=[0.02, 0]'
 expect 2 'path does not take structures yet' "path refuses a structure" -- path "$S" --out "$T/bad"
 
 printf '%d passed, %d failed\n' "$pass" "$fail"

@@ -915,6 +915,20 @@ static int cmd_path(args *a, cf_problem *p)
   return rc;
 }
 
+/* a design's exit: 1 when the re-check fails, 3 when the goal is not reached, else 0 */
+static int design_exit(const char *file, int verified, cf_status st, const char *why)
+{
+  if (!verified) {
+    fprintf(stderr, "%s: the design does not pass the re-check: %s (reported as failed)\n", file, why);
+    return EXIT_INTERNAL;
+  }
+  if (st == CF_EDESIGN) {
+    fprintf(stderr, "%s: %s\n", file, why);
+    return EXIT_DOMAIN;
+  }
+  return EXIT_OK;
+}
+
 static int cmd_design(args *a, cf_problem *p)
 {
   if (!a->out) return usage_error(usage_design, "design needs --out DIR%s", "");
@@ -957,15 +971,52 @@ static int cmd_design(args *a, cf_problem *p)
          r.volume_before, r.volume_after, isnan(r.volume_target) ? "" : " (budget)", r.nlopt_evals, r.nodes, r.seconds,
          r.model_error, r.gradient_error, r.verified ? "true" : "false");
   printf("  -> %s/design.json, design.csv, overrides.txt, thickness.png, energy.png\n", a->out);
-  int rc = EXIT_OK;
-  if (!r.verified) {
-    fprintf(stderr, "%s: the design does not pass the re-check: %s (reported as failed)\n", a->file, r.why);
-    rc = EXIT_INTERNAL;
-  } else if (st == CF_EDESIGN) {
-    fprintf(stderr, "%s: %s\n", a->file, r.why);
-    rc = EXIT_DOMAIN;
-  }
+  int rc = design_exit(a->file, r.verified, st, r.why);
   cf_design_clear(&r);
+  return rc;
+}
+
+
+/* design of a structure's tile thickness */
+static int cmd_tdesign(args *a, cf_problem *p)
+{
+  if (!a->out) return usage_error(usage_design, "design needs --out DIR%s", "");
+  if (a->has_t) p->t = a->t;
+  cf_tdesign r;
+  cf_diag d;
+  cf_status st = cf_tdesign_run(p, &a->dopt, &r, &d);
+  if (st != CF_OK && st != CF_EDESIGN) {
+    cf_tdesign_clear(&r);
+    fprintf(stderr, "%s: %s\n", a->file, d.msg[0] ? d.msg : cf_strerror(st));
+    return st == CF_EINVAL ? EXIT_USAGE : EXIT_INTERNAL;
+  }
+  if (st == CF_EDESIGN && r.nrows > 0 && d.msg[0]) {
+    fprintf(stderr, "%s: %s\n", a->file, d.msg);
+    cf_tdesign_clear(&r);
+    return EXIT_DOMAIN;
+  }
+  if (mkdir_p(a->out) != 0) {
+    fprintf(stderr, "curvefold: cannot create the folder %s: %s\n", a->out, strerror(errno));
+    cf_tdesign_clear(&r);
+    return EXIT_USAGE;
+  }
+  cf_status ws = cf_write_tdesign_files(&r, &a->dopt, a->file, a->out);
+  if (ws != CF_OK) {
+    fprintf(stderr, "curvefold: cannot write the design files in %s: %s\n", a->out, cf_strerror(ws));
+    cf_tdesign_clear(&r);
+    return EXIT_INTERNAL;
+  }
+  printf("%s design of the structure's tiles (%s, %s): ", a->dopt.goal == CF_GOAL_STIFFNESS ? "stiffness" : "profile",
+         r.algorithm, r.nlopt_message);
+  if (a->dopt.goal == CF_GOAL_STIFFNESS) printf("worst target miss %.3g (relative), rms %.3g -> %.3g\n", r.worst, r.goal_before, r.goal_after);
+  else printf("rms misfit to E*(t) %.6g -> %.6g (relative)\n", r.goal_before, r.goal_after);
+  printf("  tile 1 thickness %.12g, tile 2 thickness %.12g: structure.cell.thickness=[%.17g, %.17g]\n", r.h[0], r.h[1], r.h[0], r.h[1]);
+  printf("  volume %.9g -> %.9g%s; %d evaluations; model vs engine %.2g, gradient vs FD %.2g; verified %s\n", r.volume_before,
+         r.volume_after, isnan(r.volume_target) ? "" : " (budget)", r.evals, r.model_error, r.gradient_error,
+         r.verified ? "true" : "false");
+  printf("  -> %s/design.json, design.csv, overrides.txt%s\n", a->out, a->dopt.goal == CF_GOAL_PROFILE ? ", energy.png" : "");
+  int rc = design_exit(a->file, r.verified, st, r.why);
+  cf_tdesign_clear(&r);
   return rc;
 }
 
@@ -1348,9 +1399,13 @@ int main(int argc, char **argv)
     }
     cf_problem_clear(&p);
     return rc;
+  } else if (p.structure && strcmp(a.cmd, "design") == 0) {
+    rc = cmd_tdesign(&a, &p);
+    cf_problem_clear(&p);
+    return rc;
   } else if (p.structure) {
     if (a.cmd[0] != 'e' && a.cmd[0] != 'c' && strcmp(a.cmd, "shape") != 0) {
-      fprintf(stderr, "%s: %s does not take structures yet (energy, shape, check and scan do)\n", a.file, a.cmd);
+      fprintf(stderr, "%s: %s does not take structures yet (energy, shape, check, scan and design do)\n", a.file, a.cmd);
       cf_problem_clear(&p);
       return EXIT_USAGE;
     }
