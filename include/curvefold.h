@@ -770,6 +770,7 @@ typedef struct cf_tcell {
   double developability;  /* spread of acos(T.t1) + acos(T.t2) over s (0: the flat tiles glue) */
   double min_sin;         /* least sine between the crease and a ruling (transversality) */
   double energy[2];       /* per tile, one cell */
+  double energy_err[2];   /* their error estimate: Simpson on the grid against Simpson on every other point, /15 */
   /* conformal cells: per point the tiles' rulings (folded, 2 x 3; flat, 2 x 2) and the signed
    * distance (y1 - apex).t of the crease from each tile's apex along its ruling (NULL otherwise:
    * cylindrical tiles, constant rulings) */
@@ -803,6 +804,8 @@ cf_status cf_tstructure_overlap(const cf_tcell *c, const int copies[2], int *ove
  * it); for a conformal cell the sum over the copies p = 0..copies[0]-1 of eta^(3p) E (scaled) or
  * E (uniform).  tile[2] (may be NULL) gets the tiles' shares. */
 double cf_tstructure_energy(const cf_tcell *c, const int copies[2], double tile[2]);
+/* the error estimate of that total (the cell's energy_err over the copies) */
+double cf_tstructure_energy_err(const cf_tcell *c, const int copies[2]);
 /* A circle structure as a buckled cylinder (paper Sec. 7): a full ring of n cells stacked `stacks`
  * times along the axis.  The flat sheet rolled up is a cylinder of radius r = n |gflat|/(2 pi) and
  * height L; buckled its height is H; the stored energy (exact, tile by tile) and the paper's
@@ -883,6 +886,7 @@ typedef struct cf_miura {
   cf_isometry M[CF_MIURA_MAX];     /* sector j (between creases order[j] and order[j+1]) folded */
   double energy[CF_MIURA_MAX];     /* per sector */
   double side_energy[2];           /* the sheet left (u < uv) and right of the vertex's ruling */
+  double energy_err;               /* the total's error estimate (Simpson at h against 2h, /15) */
   double fold[CF_MIURA_MAX];       /* per crease: the fold angle at V (0: flat) */
   int valley[CF_MIURA_MAX];        /* per crease: 1 valley, 0 mountain (seen from the sheet's +N side) */
   double binormal[CF_MIURA_MAX][3];/* per crease: the folded crease plane's normal (its binormal) */

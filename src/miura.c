@@ -240,9 +240,10 @@ cf_status cf_miura_build(cf_miura *m, char *msg, size_t len)
     }
   }
   /* the grid: uv a node, an even number of steps on each side */
-  int NL = 2 * (int)lround(0.5 * NSTEP * (m->uv - m->u1) / (m->u2 - m->u1));
-  if (NL < 2) NL = 2;
-  if (NL > NSTEP - 2) NL = NSTEP - 2;
+  /* multiples of 4 on both sides: Simpson's rule there and on every other point (the error estimate) */
+  int NL = 4 * (int)lround(0.25 * NSTEP * (m->uv - m->u1) / (m->u2 - m->u1));
+  if (NL < 4) NL = 4;
+  if (NL > NSTEP - 4) NL = NSTEP - 4;
   int NR = NSTEP - NL;
   size_t np = (size_t)NSTEP + 1;
   cf_miura_clear(m);
@@ -367,18 +368,25 @@ cf_status cf_miura_build(cf_miura *m, char *msg, size_t len)
   double scale = m->modulus * m->thickness * m->thickness * m->thickness / 24.0;
   for (int j = 0; j < n; j++) m->energy[j] = 0;
   m->side_energy[0] = m->side_energy[1] = 0;
+  m->energy_err = 0;
   for (int sd = 0; sd < 2; sd++) {
     size_t k0 = sd ? m->kv : 0, k1 = sd ? np - 1 : m->kv;
-    double h = (m->u[k1] - m->u[k0]) / (double)(k1 - k0);
+    double h = (m->u[k1] - m->u[k0]) / (double)(k1 - k0), s1 = 0, s2 = 0;
+    int half_ok = (k1 - k0) % 4 == 0; /* Simpson on every other point needs an even count of double steps */
     for (size_t k = k0; k <= k1; k++) {
       double lo[CF_MIURA_MAX], hi[CF_MIURA_MAX], wk = (k == k0 || k == k1) ? 1 : ((k - k0) % 2 ? 4 : 2);
+      size_t jj = (k - k0) / 2;
+      double w2 = (k - k0) % 2 ? 0 : (jj == 0 || jj == (k1 - k0) / 2) ? 1 : (jj % 2 ? 4 : 2);
       cf_miura_intervals(m, k, lo, hi);
       for (int j = 0; j < n; j++) {
         double de = scale * wk * h / 3 * m->kap[k] * m->kap[k] * m->speed[k] * (hi[j] - lo[j]);
         m->energy[j] += de;
         m->side_energy[sd] += de;
+        double f = scale * m->kap[k] * m->kap[k] * m->speed[k] * (hi[j] - lo[j]);
+        s1 += wk * h / 3 * f, s2 += w2 * 2 * h / 3 * f;
       }
     }
+    if (half_ok) m->energy_err += fabs(s1 - s2) / 15;
   }
   /* the folds at V: the sectors' oriented normals det(R) R N, N = c'/|c'| x e; crease o_j between
    * sectors j-1 and j; valley (seen from +N) when (n_(j-1) x n_j).d > 0, d the folded crease leaving V */

@@ -151,8 +151,8 @@ static int mkdirs(const char *dir)
 }
 
 /* a structure's point: the cell rebuilt at the point's t, modulus and thickness; the tiles' energies
- * summed over the cells (E_left: every cell's tile 1, E_right: tile 2); no margins, no error
- * estimate (the cell's Simpson rule on 4096 steps is O(h^4)) */
+ * summed over the cells (E_left: every cell's tile 1, E_right: tile 2); no margins; the error
+ * estimate |S_h - S_2h|/15 of the cell's Simpson rule (4096 steps, O(h^4)) over the copies */
 static cf_status structure_energy(cf_problem *q, cf_energy *e)
 {
   memset(e, 0, sizeof *e);
@@ -170,6 +170,9 @@ static cf_status structure_energy(cf_problem *q, cf_energy *e)
   e->tile[0].energy = tile[0];
   e->tile[1].energy = tile[1];
   e->total = e->tile[0].energy + e->tile[1].energy;
+  /* the error estimate: the cell's Simpson rule against every other point, over the copies */
+  for (int k = 0; k < 2; k++) e->tile[k].abserr = c->energy[k] > 0 ? tile[k] / c->energy[k] * c->energy_err[k] : 0;
+  e->abserr = e->tile[0].abserr + e->tile[1].abserr;
   e->method = c->kind == CF_CELL_CONFORMAL ? "conical tiles, exact 1-D log-form integral" : "cylindrical tiles, exact 1-D integral";
   return CF_OK;
 }
@@ -193,6 +196,7 @@ static cf_status vertex_energy(cf_problem *q, cf_energy *e)
   /* the total as `energy` sums it (sector by sector): the same number bit for bit */
   e->total = 0;
   for (int j = 0; j < m->n; j++) e->total += m->energy[j];
+  e->abserr = m->energy_err;
   e->method = "cylindrical sectors, exact 1-D integral";
   return CF_OK;
 }

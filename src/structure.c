@@ -35,6 +35,15 @@ static void cross(const double a[3], const double b[3], double c[3])
 static double dot(const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 static double norm(const double a[3]) { return sqrt(dot(a, a)); }
 
+/* the weight of grid point k (of N steps, N divisible by 4) in Simpson's rule on every other
+ * point (step 2h): |S_h - S_2h|/15 estimates S_h's error (Richardson, O(h^4)) */
+static double simpson2_w(size_t k, size_t N)
+{
+  if (k % 2) return 0;
+  size_t j = k / 2;
+  return (j == 0 || j == N / 2) ? 1 : (j % 2 ? 4 : 2);
+}
+
 /* tile k's thickness: its own (cell.thickness) or the material's */
 static double tile_h(const cf_tcell *c, int k) { return c->htile[k] > 0 ? c->htile[k] : c->thickness; }
 static double tile_scale(const cf_tcell *c, int k)
@@ -259,13 +268,16 @@ cf_status cf_tcell_build(cf_tcell *c, char *msg, size_t len)
   /* energies: (Em h^3/24) v int phi'^2/sin(beta) ds, composite Simpson on the grid (N even) */
   for (int tile = 0; tile < 2; tile++) {
     const double *t = tile ? x.t2 : x.t1;
-    double sum = 0;
+    double sum = 0, sum2 = 0;
     for (size_t k = 0; k < np; k++) {
       double ct = dot(&c->T[3 * k], t), sb = sqrt(fmax(0.0, 1 - ct * ct)), dp = c->dphi[2 * k + tile];
       double wk = (k == 0 || k == np - 1) ? 1 : (k % 2 ? 4 : 2);
       sum += wk * dp * dp / sb;
+      sum2 += simpson2_w(k, np - 1) * dp * dp / sb;
     }
-    c->energy[tile] = tile_scale(c, tile) * (tile ? c->v2 : c->v1) * sum * h / 3;
+    double f = tile_scale(c, tile) * (tile ? c->v2 : c->v1);
+    c->energy[tile] = f * sum * h / 3;
+    c->energy_err[tile] = fabs(f * (sum * h / 3 - sum2 * 2 * h / 3)) / 15;
   }
   return CF_OK;
 }
@@ -308,6 +320,14 @@ static void flat_copy(const cf_tcell *c, int pa, int pb, const double x[2], doub
 static double copy_hfac(const cf_tcell *c, int pa)
 {
   return c->kind == CF_CELL_CONFORMAL && c->scaled ? pow(c->eta, pa) : 1.0;
+}
+
+double cf_tstructure_energy_err(const cf_tcell *c, const int copies[2])
+{
+  double tile[2];
+  cf_tstructure_energy(c, copies, tile);
+  double f = c->energy[0] + c->energy[1] > 0 ? (tile[0] + tile[1]) / (c->energy[0] + c->energy[1]) : 0;
+  return f * (c->energy_err[0] + c->energy_err[1]);
 }
 
 double cf_tstructure_energy(const cf_tcell *c, const int copies[2], double tile[2])
@@ -621,7 +641,7 @@ static cf_status circle_build(cf_tcell *c, char *msg, size_t len)
   memcpy(c->t1n, t1, sizeof t1);
   memcpy(c->t2n, t2, sizeof t2);
   double h = (c->s2 - c->s1) / N;
-  double esum[2] = {0, 0}, dev = 0, minsin = INFINITY, x[2] = {c->x_start[0], c->x_start[1]};
+  double esum[2] = {0, 0}, esum2[2] = {0, 0}, dev = 0, minsin = INFINITY, x[2] = {c->x_start[0], c->x_start[1]};
   double prev_speed = 0, prev_th = 0;
   /* the cut planes' points */
   double o1[3], o2[3];
@@ -673,6 +693,7 @@ static cf_status circle_build(cf_tcell *c, char *msg, size_t len)
       c->lam[2 * k + tile] = lam;
       double wk = (k == 0 || k == N) ? 1 : (k % 2 ? 4 : 2);
       esum[tile] += wk * lam * lam * sp * sb * c->vlen[2 * k + tile];
+      esum2[tile] += simpson2_w((size_t)k, (size_t)N) * lam * lam * sp * sb * c->vlen[2 * k + tile];
     }
     double c1 = dot(&c->T[3 * k], t1), c2 = dot(&c->T[3 * k], t2);
     double th = acos(fmax(-1.0, fmin(1.0, c1)));
@@ -690,7 +711,10 @@ static cf_status circle_build(cf_tcell *c, char *msg, size_t len)
     c->x1[2 * k] = x[0], c->x1[2 * k + 1] = x[1];
     prev_speed = sp, prev_th = th;
   }
-  for (int tile = 0; tile < 2; tile++) c->energy[tile] = tile_scale(c, tile) * esum[tile] * h / 3;
+  for (int tile = 0; tile < 2; tile++) {
+    c->energy[tile] = tile_scale(c, tile) * esum[tile] * h / 3;
+    c->energy_err[tile] = tile_scale(c, tile) * fabs(esum[tile] * h / 3 - esum2[tile] * 2 * h / 3) / 15;
+  }
   c->developability = dev;
   c->min_sin = minsin;
   c->psi2 = CF_PI;
@@ -920,7 +944,7 @@ static cf_status conformal_build(cf_tcell *c, char *msg, size_t len)
   }
   double q0[3]; /* a point of the cut plane */
   for (int i = 0; i < 3; i++) q0[i] = A[i] + c->a * D1[i];
-  double esum[2] = {0, 0}, minsin = INFINITY, phi = 0, prev_w = 0, rmin = INFINITY;
+  double esum[2] = {0, 0}, esum2[2] = {0, 0}, minsin = INFINITY, phi = 0, prev_w = 0, rmin = INFINITY;
   for (int k = 0; k <= N; k++) {
     double s = k == N ? c->s2 : c->s1 + h * k, D[3];
     curve_jet(c, p1, p2, s, y, d1, d2);
@@ -964,9 +988,11 @@ static cf_status conformal_build(cf_tcell *c, char *msg, size_t len)
     minsin = fmin(minsin, w / (sp * nD));
     double det = dot(DxD1, d2), F = det * det * nD * nD * nD * nD / (w * w * w * w * w);
     c->lam[2 * k] = c->lam[2 * k + 1] = fabs(det) * nD * nD / (w * w * w);
-    double wk = (k == 0 || k == N) ? 1 : (k % 2 ? 4 : 2);
+    double wk = (k == 0 || k == N) ? 1 : (k % 2 ? 4 : 2), w2 = simpson2_w((size_t)k, (size_t)N);
     esum[0] += wk * F * fabs(log(r0));
     esum[1] += wk * F * fabs(log(c->eta * r0));
+    esum2[0] += w2 * F * fabs(log(r0));
+    esum2[1] += w2 * F * fabs(log(c->eta * r0));
     rmin = fmin(rmin, (r0 < 1 ? r0 : c->eta * r0) * nD);
     /* the flat angle phi = int |D x D'|/|D|^2 ds: Simpson on each step, its midpoint exact */
     double wn = w / (nD * nD);
@@ -986,7 +1012,10 @@ static cf_status conformal_build(cf_tcell *c, char *msg, size_t len)
   c->sector = phi;
   c->rmin[0] = rmin;
   c->psi2 = CF_PI;
-  for (int tile = 0; tile < 2; tile++) c->energy[tile] = tile_scale(c, tile) * esum[tile] * h / 3;
+  for (int tile = 0; tile < 2; tile++) {
+    c->energy[tile] = tile_scale(c, tile) * esum[tile] * h / 3;
+    c->energy_err[tile] = tile_scale(c, tile) * fabs(esum[tile] * h / 3 - esum2[tile] * 2 * h / 3) / 15;
+  }
   if (!(fabs(phi) < 2 * CF_PI)) {
     if (msg) snprintf(msg, len, "the flat cell wraps around the cone's apex (angle %.6g rad >= 2 pi): the sheet would overlap "
                       "itself; expected a crease spanning less than a full turn of the flat cone", fabs(phi));

@@ -192,7 +192,7 @@ ok "$PY -c 'import json; d=json.load(open(\"$T/cyl/shape.fold\")); a=d[\"edges_a
   "the buckled cylinder's FOLD file: 24 cells' creases mountains, the 7 x 3 between them valleys (the ring's seam a boundary)"
 expect 0 'scanned 3 points \(3 feasible\)' "scan sweeps a structure family over t" -- scan "$C" --set 'structure.cell.crease.x=0.1*t*sin(2*pi*s)' --set 'structure.cell.offsets=[1.3, 1.3]' --x t=0.5:1.5:3 --out "$T/sscan" --quiet
 et=$($RUN "$CF" energy "$C" --set 'structure.cell.crease.x=0.1*t*sin(2*pi*s)' --set 'structure.cell.offsets=[1.3, 1.3]' --t 1 | sed -n 's/^total: \([^ ]*\).*/\1/p')
-ok "[ -n '$et' ] && grep -q '^1,ok,.*,$et,0,' $T/sscan/scan.csv" "a structure's scan row equals energy --t at the same t, bit for bit"
+ok "[ -n '$et' ] && grep -q '^1,ok,.*,$et,[0-9.e+-]*,' $T/sscan/scan.csv" "a structure's scan row equals energy --t at the same t, bit for bit"
 expect 2 'a structure scans t, material.modulus and material.thickness only' "a structure scan over another key exits 2" -- scan "$C" --x structure.order=4:8:2 --out "$T/bad"
 Hx=$PROBLEMS/helical.yaml
 expect 0 'discrete: g1\^2 g2\^3 = I to' "a helical structure closed by (p*, q*) = (2, 3)" -- energy "$Hx"
@@ -249,7 +249,7 @@ expect 2 'leaves the sheet through its edge' "a crease leaving the sheet is refu
 expect 2 'path does not take Miura vertices' "path refuses a vertex" -- path "$Mv" --out "$T/bad"
 expect 0 'scanned 5 points \(3 feasible\)' "scan sweeps a vertex over t (the sheet bending more), infeasible states recorded" -- scan "$Mv" --set 'vertex.sheet.directrix.y=0.3*t*(1 - cos(s))' --x t=0.5:1.5:5 --out "$T/vscan" --quiet
 ev=$($RUN "$CF" energy "$Mv" --set 'vertex.sheet.directrix.y=0.3*t*(1 - cos(s))' --t 0.75 | sed -n 's/^total: \([^ ]*\).*/\1/p')
-ok "[ -n '$ev' ] && grep -q '^0.75,ok,.*,$ev,0,' $T/vscan/scan.csv && grep -q '^1.5,invalid,' $T/vscan/scan.csv" "a vertex's scan row equals energy --t bit for bit; a crease leaving the sheet is an invalid row"
+ok "[ -n '$ev' ] && grep -q '^0.75,ok,.*,$ev,[0-9.e+-]*,' $T/vscan/scan.csv && grep -q '^1.5,invalid,' $T/vscan/scan.csv" "a vertex's scan row equals energy --t bit for bit; a crease leaving the sheet is an invalid row"
 expect 0 'gradient vs FD [0-9.e-]+; verified true' "design chooses a structure's tile thicknesses for energy targets" -- design "$S" --goal stiffness --target energy:left@0=1e-6 --target energy:right@0=2e-6 --out "$T/sdes"
 ok "[ -s $T/sdes/design.json ] && [ -s $T/sdes/design.csv ] && grep -q '^structure.cell.thickness=' $T/sdes/overrides.txt" "the structure design writes design.json, design.csv and overrides.txt"
 out=$($RUN "$CF" energy "$S" --set-file "$T/sdes/overrides.txt" --json)

@@ -87,6 +87,33 @@ int main(void)
   check_abs(r.flat_position, 0, 1e-12, "and on the flat sheet (1e-12)");
   check_abs(r.isometry, 0, 1e-8, "every cell is isometric to its flat cell: grid edges and diagonals (1e-8, the chords' O(h^2))");
   check_rel(r.energy, 4 * (c.energy[0] + c.energy[1]), 1e-15, "the structure's energy is 4 cells'");
+  /* the energy's error estimate |S_h - S_2h|/15: a fast-oscillating phi1 makes Simpson on 4096
+   * steps inexact; the same crease built as two halves (each on 4096 steps, 16x more accurate)
+   * is the reference, and the estimate must be that error within a factor 3 */
+  {
+    cf_field *fast;
+    cf_field_expr("0.6*s + 0.004*sin(900*s)", "st", &fast, err, sizeof err);
+    cf_tcell w;
+    cf_tcell_opts_default(&w);
+    w.s1 = 0, w.s2 = 1.5;
+    w.t2[0] = 0.5, w.t2[1] = 0, w.t2[2] = 1;
+    w.u2[0] = 0, w.u2[1] = 1, w.u2[2] = 0;
+    w.phi1 = fast;
+    w.phi2_start = 0.3;
+    w.v1 = 0.4, w.v2 = 0.3;
+    cf_tcell_build(&w, msg, sizeof msg);
+    double whole = w.energy[0], est = w.energy_err[0];
+    w.s2 = 0.75;
+    cf_tcell_build(&w, msg, sizeof msg);
+    double a = w.energy[0], p2 = w.phi2[w.n - 1];
+    w.s1 = 0.75, w.s2 = 1.5, w.phi2_start = p2;
+    cf_tcell_build(&w, msg, sizeof msg);
+    double ref = a + w.energy[0], tru = fabs(whole - ref);
+    printf("error estimate %.3g, true error %.3g (energy %.12g)\n", est, tru, whole);
+    check_true(tru > 0 && est > tru / 3 && est < 3 * tru, "the energy's error estimate is the true error within a factor 3");
+    cf_tcell_clear(&w);
+    cf_field_free(fast);
+  }
   /* the energy formula against the surface integral: order 2 in the grid, Richardson to 1e-6 */
   for (int tile = 0; tile < 2; tile++) {
     double a = surface_integral(&c, tile, 32, 32), b = surface_integral(&c, tile, 16, 64);

@@ -1158,10 +1158,11 @@ static int cmd_structure(const args *a, cf_problem *p)
       } else
         printf("{");
       printf("\"structure\":\"%s\",\"copies\":[%d,%d],\"cell\":{\"tile1\":%.17g,\"tile2\":%.17g},"
-             "\"tiles\":[%.17g,%.17g],\"total\":%.17g,\"checks\":{\"crease_mismatch\":%.3g,\"flat_mismatch\":%.3g,"
+             "\"tiles\":[%.17g,%.17g],\"total\":%.17g,\"abserr\":%.3g,\"checks\":{\"crease_mismatch\":%.3g,\"flat_mismatch\":%.3g,"
              "\"isometry\":%.3g,\"developability\":%.3g,\"stack_mismatch\":%.3g,\"closure\":%.3g},"
              "\"method\":\"%s\"",
-             gname, p->copies[0], p->copies[1], c->energy[0], c->energy[1], etile[0], etile[1], r.energy, r.position,
+             gname, p->copies[0], p->copies[1], c->energy[0], c->energy[1], etile[0], etile[1], r.energy,
+             cf_tstructure_energy_err(c, p->copies), r.position,
              r.flat_position, r.isometry, r.developability, r.stack_position, r.closure, method);
       if (circle && p->copies[0] == c->order)
         printf(",\"cylinder\":{\"radius\":%.17g,\"L\":%.17g,\"H\":%.17g,\"shortening\":%.17g,\"energy\":%.17g,"
@@ -1171,7 +1172,7 @@ static int cmd_structure(const args *a, cf_problem *p)
     } else {
       printf("structure: %s  %s group, %d x %d cells  method: %s\n", a->file, gname, p->copies[0], p->copies[1], method);
       printf("cell: tile 1 energy %.17g, tile 2 energy %.17g\n", c->energy[0], c->energy[1]);
-      printf("total: %.17g  (%d cells)\n", r.energy, ncell);
+      printf("total: %.17g  (%d cells; error estimate %.2g)\n", r.energy, ncell, cf_tstructure_energy_err(c, p->copies));
       printf("checks: shared creases %.2g (folded), %.2g (flat); isometry %.2g; developability %.2g", r.position,
              r.flat_position, r.isometry, r.developability);
       if (circle) printf("; closure g^%d = I to %.2g", c->order, r.closure);
@@ -1280,9 +1281,9 @@ static int cmd_vertex(const args *a, cf_problem *p)
       for (int k = 0; k < m->n; k++) printf("%s%d", k ? "," : "", m->order[k] + 1);
       printf("],\"sectors\":[");
       for (int k = 0; k < m->n; k++) printf("%s%.17g", k ? "," : "", m->energy[k]);
-      printf("],\"mountains\":%d,\"valleys\":%d},\"total\":%.17g,\"checks\":{\"crease_mismatch\":%.3g,\"isometry\":%.3g,"
+      printf("],\"mountains\":%d,\"valleys\":%d},\"total\":%.17g,\"abserr\":%.3g,\"checks\":{\"crease_mismatch\":%.3g,\"isometry\":%.3g,"
              "\"theorem_5_1\":%.3g},\"method\":\"cylindrical sectors, exact 1-D integral (Simpson on the grid)\"}\n",
-             nm, nvl, r.energy, r.position, r.isometry, thm);
+             nm, nvl, r.energy, m->energy_err, r.position, r.isometry, thm);
     } else {
       printf("vertex: %s  curved Miura vertex, %d creases  method: cylindrical sectors, exact 1-D integral (Simpson on the grid)\n",
              a->file, m->n);
@@ -1293,7 +1294,7 @@ static int cmd_vertex(const args *a, cf_problem *p)
       for (int k = 0; k < m->n; k++)
         printf("sector %d (between creases %d and %d): energy %.17g\n", k + 1, m->order[k] + 1, m->order[(k + 1) % m->n] + 1,
                m->energy[k]);
-      printf("total: %.17g\n", r.energy);
+      printf("total: %.17g  (error estimate %.2g)\n", r.energy, m->energy_err);
       printf("checks: creases placed alike by both sectors %.2g; isometry %.2g; Theorem 5.1: P1...P%d = I to %.2g\n",
              r.position, r.isometry, m->n, thm);
       printf("mountains %d, valleys %d%s\n", nm, nvl,
