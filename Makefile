@@ -67,6 +67,9 @@ demo: build
 	@echo "== a buckled cone (conformal group + 8 cells around, ring folds) -> $(OUT)/cone"
 	$(BUILD)/curvefold energy problems/buckled-cone.yaml
 	$(BUILD)/curvefold shape problems/buckled-cone.yaml --out $(OUT)/cone
+	@echo "== a curved Miura vertex (four planar creases, the fourth solved so that P1 P2 P3 P4 = I) -> $(OUT)/miura"
+	$(BUILD)/curvefold energy problems/miura-vertex.yaml
+	$(BUILD)/curvefold shape problems/miura-vertex.yaml --out $(OUT)/miura
 
 check: build
 	cd $(BUILD) && ctest --no-tests=error --output-on-failure -j$(JOBS)
@@ -76,6 +79,7 @@ bench: build
 	$(BUILD)/bench/bench_scan problems
 	$(BUILD)/bench/bench_path
 	$(BUILD)/bench/bench_design
+	$(BUILD)/bench/bench_structure problems
 	bench/bench_scan_mpi.sh $(BUILD)/curvefold problems
 
 # accuracy against speed for every method: out/accuracy/*.csv and *.png (docs/ACCURACY.md)

@@ -1,0 +1,83 @@
+/* Group-orbit structures and Miura vertices: the time to build one state (the cell or the vertex
+ * on its 4096-step grid, its energies and error estimate), the check, and the mesh.  One line per
+ * problem file:  file  kind  build_ms  check_ms  mesh_ms  energy  abserr
+ * Each timing is the median of `reps` runs.  Run: make bench DIR=problems (never a timed test). */
+#define _POSIX_C_SOURCE 200809L
+#include "curvefold.h"
+
+#include <gsl/gsl_errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+static double now(void)
+{
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static int cmp(const void *a, const void *b)
+{
+  double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
+
+#define REPS 21
+
+int main(int argc, char **argv)
+{
+  gsl_set_error_handler_off();
+  const char *dir = argc > 1 ? argv[1] : "problems";
+  const char *files[] = {"translation.yaml", "buckled-cylinder.yaml", "helical.yaml", "conformal.yaml", "buckled-cone.yaml",
+                         "miura-vertex.yaml"};
+  printf("# file kind build_ms check_ms mesh_ms energy abserr (median of %d)\n", REPS);
+  for (size_t f = 0; f < sizeof files / sizeof *files; f++) {
+    char path[512];
+    snprintf(path, sizeof path, "%s/%s", dir, files[f]);
+    cf_problem p;
+    cf_diag d;
+    if (cf_problem_load(path, NULL, 0, &p, &d) != CF_OK) {
+      fprintf(stderr, "bench_structure: %s: %s\n", path, d.msg);
+      return 1;
+    }
+    double tb[REPS], tc[REPS], tm[REPS], E = 0, err = 0;
+    const char *kind = p.vertex ? "vertex" : "structure";
+    for (int r = 0; r < REPS; r++) {
+      double t0 = now();
+      cf_status st = p.vertex ? cf_miura_build(p.vertex, NULL, 0) : cf_tcell_build(p.structure, NULL, 0);
+      double t1 = now();
+      if (st != CF_OK) {
+        fprintf(stderr, "bench_structure: %s does not build\n", path);
+        return 1;
+      }
+      cf_tcheck c;
+      cf_mesh m;
+      if (p.vertex) {
+        cf_miura_check(p.vertex, &c);
+        double t2 = now();
+        cf_miura_mesh(p.vertex, 64, 8, &m);
+        tm[r] = now() - t2;
+        tc[r] = t2 - t1;
+        E = c.energy, err = p.vertex->energy_err;
+      } else {
+        cf_tstructure_check(p.structure, p.copies[0], &c);
+        double t2 = now();
+        cf_tstructure_mesh(p.structure, p.copies, 64, 8, &m);
+        tm[r] = now() - t2;
+        tc[r] = t2 - t1;
+        E = cf_tstructure_energy(p.structure, p.copies, NULL), err = cf_tstructure_energy_err(p.structure, p.copies);
+      }
+      cf_mesh_clear(&m);
+      tb[r] = t1 - t0;
+    }
+    qsort(tb, REPS, sizeof *tb, cmp);
+    qsort(tc, REPS, sizeof *tc, cmp);
+    qsort(tm, REPS, sizeof *tm, cmp);
+    printf("%-22s %-9s %8.3f %8.3f %8.3f  %.12g  %.2g\n", files[f], kind, 1e3 * tb[REPS / 2], 1e3 * tc[REPS / 2],
+           1e3 * tm[REPS / 2], E, err);
+    cf_problem_clear(&p);
+  }
+  return 0;
+}
