@@ -797,8 +797,8 @@ typedef struct {
 } cf_tcheck;
 cf_status cf_tstructure_check(const cf_tcell *c, int copies, cf_tcheck *r);
 /* Whether the flat cells overlap (the sheet would lie on itself): a mesh's triangles' corners and
- * centroids against the other cells' and tiles' triangles; the first pair of cells (numbered
- * q copies[0] + p) and the point. */
+ * centroids against the other cells' and tiles' triangles, over the first min(copies, 16) cells
+ * along each generator; the first pair of cells (numbered q min(copies[0], 16) + p) and the point. */
 cf_status cf_tstructure_overlap(const cf_tcell *c, const int copies[2], int *overlap, int cells[2], double where[2]);
 /* The structure's energy: copies[0] x copies[1] cells of the cell's energy (isometries preserve
  * it); for a conformal cell the sum over the copies p = 0..copies[0]-1 of eta^(3p) E (scaled) or

@@ -1123,9 +1123,13 @@ static int in_tri(const double *x, const int *v, const double p[2], double margi
   return l1 > margin && l2 > margin && l3 > margin;
 }
 
-cf_status cf_tstructure_overlap(const cf_tcell *c, const int copies[2], int *overlap, int cells[2], double where[2])
+cf_status cf_tstructure_overlap(const cf_tcell *c, const int copies_in[2], int *overlap, int cells[2], double where[2])
 {
   *overlap = 0;
+  /* at most 16 x 16 cells: the flat copies repeat by translations (a homothety and a rotation for
+   * conformal cells, whose overlaps are caught by their bounds), so an overlap shows among the
+   * nearest cells already; the numbering below is of this window */
+  int copies[2] = {copies_in[0] < 16 ? copies_in[0] : 16, copies_in[1] < 16 ? copies_in[1] : 16};
   cf_mesh m;
   size_t ns = 64;
   while (ns > 1 && (c->n - 1) % ns) ns /= 2;

@@ -259,6 +259,7 @@ ok "[ -s $T/sdes2/energy.png ]" "the profile design draws E(t) against the targe
 expect 2 'a structure has no branches' "the branch goal is refused for a structure" -- design "$S" --out "$T/bad"
 expect 3 'the targets are not reached' "a structure target beyond the thickness bounds exits 3" -- design "$S" --goal stiffness --target energy@0=1 --out "$T/sdes3"
 expect 2 'expected the two tiles. thickness > 0' "a non-positive cell thickness is refused" -- energy "$S" --set 'structure.cell.thickness=[0.02, 0]'
+expect 2 'more than 2e7; expected fewer copies' "a structure mesh too large for memory is refused" -- shape "$S" --set 'structure.copies=[2000, 2000]' --out "$T/bad"
 expect 2 'path does not take structures yet' "path refuses a structure" -- path "$S" --out "$T/bad"
 
 printf '%d passed, %d failed\n' "$pass" "$fail"

@@ -1222,6 +1222,13 @@ static int cmd_structure(const args *a, cf_problem *p)
     fprintf(stderr, "curvefold: --ns %zu must divide %zu for a structure\n", ns, c->n - 1);
     return EXIT_USAGE;
   }
+  /* the mesh grows with the copies: refuse what would not fit comfortably (2e7 vertices, ~2 GB) */
+  double nvert = (double)(ns + 1) * (double)(1 + 2 * nv) * (double)p->copies[0] * (double)p->copies[1];
+  if (nvert > 2e7) {
+    fprintf(stderr, "%s: the mesh of %d x %d cells at --ns %zu --nv %zu has %.3g vertices, more than 2e7; expected fewer "
+            "copies or a coarser --ns/--nv\n", a->file, p->copies[0], p->copies[1], ns, nv, nvert);
+    return EXIT_USAGE;
+  }
   cf_mesh m;
   st = cf_tstructure_mesh(c, p->copies, ns, nv, &m);
   if (st != CF_OK) {
