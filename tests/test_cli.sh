@@ -247,6 +247,9 @@ expect 2 'expected a list of an even number of creases' "an odd number of crease
 expect 2 'expected at most one crease with adjust: true' "two adjusted creases are refused" -- energy "$Mv" --set 'vertex.creases.0.adjust=true'
 expect 2 'leaves the sheet through its edge' "a crease leaving the sheet is refused with its u" -- energy "$Mv" --set vertex.sheet.width=0.05
 expect 2 'path does not take Miura vertices' "path refuses a vertex" -- path "$Mv" --out "$T/bad"
+$RUN "$CF" scan "$Co" --x material.thickness=0.01:0.02:20 --threads 1 --out "$T/cth1" --quiet > /dev/null 2>&1
+$RUN "$CF" scan "$Co" --x material.thickness=0.01:0.02:20 --threads 2 --out "$T/cth2" --quiet > /dev/null 2>&1
+ok "[ -s $T/cth1/scan.csv ] && cmp -s $T/cth1/scan.csv $T/cth2/scan.csv" "a cone scan on 2 threads equals the one on 1 thread (each thread its own copy of the cell)"
 expect 0 'scanned 5 points \(3 feasible\)' "scan sweeps a vertex over t (the sheet bending more), infeasible states recorded" -- scan "$Mv" --set 'vertex.sheet.directrix.y=0.3*t*(1 - cos(s))' --x t=0.5:1.5:5 --out "$T/vscan" --quiet
 ev=$($RUN "$CF" energy "$Mv" --set 'vertex.sheet.directrix.y=0.3*t*(1 - cos(s))' --t 0.75 | sed -n 's/^total: \([^ ]*\).*/\1/p')
 ok "[ -n '$ev' ] && grep -q '^0.75,ok,.*,$ev,[0-9.e+-]*,' $T/vscan/scan.csv && grep -q '^1.5,invalid,' $T/vscan/scan.csv" "a vertex's scan row equals energy --t bit for bit; a crease leaving the sheet is an invalid row"
