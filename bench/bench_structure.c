@@ -57,7 +57,7 @@ int main(int argc, char **argv)
       if (p.vertex) {
         cf_miura_check(p.vertex, &c);
         double t2 = now();
-        cf_miura_mesh(p.vertex, 64, 8, &m);
+        cf_miura_mesh(p.vertex, 64, 8, p.vertex->copies, &m);
         tm[r] = now() - t2;
         tc[r] = t2 - t1;
         E = c.energy, err = p.vertex->energy_err;

@@ -664,12 +664,9 @@ typedef struct {
   int ncopy[2];     /* a structure: copies of the cell's layout along its two generators (0: one cell);
                      * copy (p, q) holds the vertices from (q ncopy[0] + p) (ns + 1)(1 + 2 nv) on */
   /* a block mesh (Miura vertices; nblock > 0, the layout above unused): block b is a grid of
-   * blk[3b+1] x blk[3b+2] vertices from blk[3b] on, row-major; tri_tile numbers the ntile tiles and
-   * tile_mv[a ntile + b] is the assignment ('M', 'V', 'U') of the crease between tiles a and b */
+   * blk[3b+1] x blk[3b+2] vertices from blk[3b] on, row-major; tri_tile numbers the tiles */
   size_t nblock;
   size_t *blk;
-  int ntile;
-  char *tile_mv;
 } cf_mesh;
 /* A block mesh's arrays (np vertices, nt triangles, nblock blocks), zeroed. */
 cf_status cf_mesh_alloc_blocks(cf_mesh *m, size_t np, size_t nt, size_t nblock);
@@ -878,6 +875,7 @@ typedef struct cf_miura {
   double dir[CF_MIURA_MAX];
   int adjust;                      /* with use_dir: this crease's dir (a guess) is set so that the sheet
                                     * closes (Theorem 5.1), keeping its place among the others; -1 none */
+  int copies;                      /* cells in the column along the rulings (default 1) */
   double modulus, thickness, t;
   /* output of cf_miura_build: a grid of np points in u (index kv at the vertex) */
   size_t np, kv;
@@ -892,6 +890,9 @@ typedef struct cf_miura {
   double binormal[CF_MIURA_MAX][3];/* per crease: the folded crease plane's normal (its binormal) */
   double closure;                  /* |product of the reflections - I| */
   double vertex[3], e[3];
+  int top;                         /* the sector holding the sheet's edge w = b */
+  cf_isometry gen;                 /* M_top (. + 2b e): copy p of the cell is gen^p(cell), a column
+                                    * along the rulings (a screw: the helical cell with n creases) */
 } cf_miura;
 void cf_miura_opts_default(cf_miura *m);
 cf_status cf_miura_build(cf_miura *m, char *msg, size_t len);
@@ -899,10 +900,12 @@ void cf_miura_clear(cf_miura *m);
 /* The ruling at grid point k among the sectors: [lo[j], hi[j]] inside sector j (lo = hi: none). */
 void cf_miura_intervals(const cf_miura *m, size_t k, double lo[], double hi[]);
 /* position: the creases as placed by both neighbouring sectors; isometry: chords folded against
- * the flat sheet (sigma, w), Richardson as for the structures; closure; energy: the sum. */
+ * the flat sheet (sigma, w), Richardson as for the structures; closure; energy: the sum over the
+ * sectors and copies; stack_position: gen's image of the edge w = -b against the edge w = b. */
 cf_status cf_miura_check(const cf_miura *m, cf_tcheck *r);
-/* ns (even) points along u (ns/2 on each side of V, grid points), nv across each sector. */
-cf_status cf_miura_mesh(const cf_miura *m, size_t ns, size_t nv, cf_mesh *out);
+/* ns (even) points along u (ns/2 on each side of V, grid points), nv across each sector; copies
+ * cells gen^p(cell), p = 0..copies-1 (flat: moved by 2b p along the rulings). */
+cf_status cf_miura_mesh(const cf_miura *m, size_t ns, size_t nv, int copies, cf_mesh *out);
 
 #ifdef __cplusplus
 }

@@ -42,6 +42,7 @@ void cf_miura_opts_default(cf_miura *m)
   m->u1 = -1, m->u2 = 1, m->uv = 0, m->b = 1;
   m->modulus = 1, m->thickness = 1;
   m->adjust = -1;
+  m->copies = 1;
 }
 
 void cf_miura_clear(cf_miura *m)
@@ -418,6 +419,18 @@ cf_status cf_miura_build(cf_miura *m, char *msg, size_t len)
   }
   memcpy(m->vertex, V, sizeof V);
   memcpy(m->e, e, sizeof e);
+  /* the column along the rulings (the helical cell with n creases: the flat cell, a rectangle,
+   * repeats by 2b along the rulings): the sheet's edge w = -b lies in the bottom sector (in place),
+   * its edge w = b in the top sector (the one counterclockwise after the highest crease on the
+   * right), and gen = M_top (. + 2b e) carries the first onto the second; across it the next
+   * cell's bottom sector continues the top sector smoothly (the same cylinder, the same map) */
+  int nright = 0;
+  for (int j = 0; j < n; j++) nright += m->side[j] > 0;
+  m->top = (nright - 1 + n) % n;
+  cf_isometry tr;
+  cf_isometry_identity(&tr);
+  for (int i = 0; i < 3; i++) tr.c[i] = 2 * m->b * e[i];
+  cf_isometry_compose(&m->M[m->top], &tr, &m->gen);
   return CF_OK;
 }
 
@@ -468,37 +481,47 @@ cf_status cf_miura_check(const cf_miura *m, cf_tcheck *r)
         }
   r->closure = m->closure;
   for (int j = 0; j < n; j++) r->energy += m->energy[j];
+  r->energy *= m->copies;
+  /* the column: the edge w = -b as placed by the sector holding it, moved by gen, against the edge
+   * w = b as placed by its sector (both must be the bottom and the top sector all along) */
+  for (size_t k = 0; k < m->np; k++) {
+    double lo[CF_MIURA_MAX], hi[CF_MIURA_MAX];
+    cf_miura_intervals(m, k, lo, hi);
+    int jb = -1, jt = -1;
+    for (int j = 0; j < n; j++) {
+      if (hi[j] > lo[j] && lo[j] == -m->b) jb = j;
+      if (hi[j] > lo[j] && hi[j] == m->b) jt = j;
+    }
+    if (jb < 0 || jt < 0) continue; /* at V the crease sectors have no width: top and bottom are there */
+    double yb[3], yt[3], g[3];
+    sector_point(m, jb, k, -m->b, yb);
+    sector_point(m, jt, k, m->b, yt);
+    cf_isometry_apply(&m->gen, yb, g);
+    for (int i = 0; i < 3; i++) r->stack_position = fmax(r->stack_position, fabs(g[i] - yt[i]));
+  }
   return CF_OK;
 }
 
-cf_status cf_miura_mesh(const cf_miura *m, size_t ns, size_t nv, cf_mesh *out)
+cf_status cf_miura_mesh(const cf_miura *m, size_t ns, size_t nv, int copies, cf_mesh *out)
 {
   memset(out, 0, sizeof *out);
   int n = m->n;
-  if (ns < 2 || nv < 1 || m->np < 3 || ns / 2 > m->kv || ns / 2 > m->np - 1 - m->kv) return CF_EINVAL;
+  if (ns < 2 || nv < 1 || copies < 1 || m->np < 3 || ns / 2 > m->kv || ns / 2 > m->np - 1 - m->kv) return CF_EINVAL;
   /* blocks: per side, one per interval of the ruling (the sides' creases + 1) */
   size_t half = ns / 2, NR = m->np - 1 - m->kv; /* columns: grid points, evenly spread on each side */
   int nb = 0, cnt[2] = {0, 0};
   for (int j = 0; j < n; j++) cnt[m->side[j] > 0]++;
   nb = cnt[0] + cnt[1] + 2;
-  size_t per = (half + 1) * (nv + 1), np = per * (size_t)nb, nt = 2 * half * nv * (size_t)nb;
-  cf_status st = cf_mesh_alloc_blocks(out, np, nt, (size_t)nb);
+  size_t per = (half + 1) * (nv + 1), np = per * (size_t)nb * (size_t)copies, nt = 2 * half * nv * (size_t)nb * (size_t)copies;
+  cf_status st = cf_mesh_alloc_blocks(out, np, nt, (size_t)nb * (size_t)copies);
   if (st != CF_OK) return st;
-  out->ntile = n;
-  out->tile_mv = malloc((size_t)n * (size_t)n);
-  if (!out->tile_mv) {
-    cf_mesh_clear(out);
-    return CF_ENOMEM;
-  }
-  memset(out->tile_mv, 'U', (size_t)n * (size_t)n);
-  for (int a = 0; a < n; a++) {
-    int j = m->order[a], before = (a - 1 + n) % n;
-    char c = m->valley[j] ? 'V' : 'M';
-    out->tile_mv[before * n + a] = out->tile_mv[a * n + before] = c;
-  }
   double scale = m->modulus * m->thickness * m->thickness * m->thickness / 24.0;
   size_t v = 0, t = 0;
   int b = 0;
+  /* copy p: the cell moved by gen^p (folded) and by p 2b along the rulings (flat) */
+  for (int p = 0; p < copies; p++) {
+  cf_isometry gp;
+  cf_isometry_power(&m->gen, p, &gp);
   for (int sd = 0; sd < 2; sd++) {
     size_t k0 = sd ? m->kv : 0, steps = sd ? NR : m->kv;
     for (int iv = 0; iv <= cnt[sd]; iv++, b++) {
@@ -528,8 +551,10 @@ cf_status cf_miura_mesh(const cf_miura *m, size_t ns, size_t nv, cf_mesh *out)
         if (k == m->kv && !(a1 > a0)) a0 = a1 = 0;
         for (size_t jj = 0; jj <= nv; jj++, v++) {
           double w = jj == nv ? a1 : a0 + (a1 - a0) * (double)jj / (double)nv; /* the crease row bit for bit */
-          sector_point(m, sec, k, w, &out->y[3 * v]);
-          out->x[2 * v] = m->sig[k], out->x[2 * v + 1] = w;
+          double y[3];
+          sector_point(m, sec, k, w, y);
+          cf_isometry_apply(&gp, y, &out->y[3 * v]);
+          out->x[2 * v] = m->sig[k], out->x[2 * v + 1] = w + 2 * m->b * p;
           out->lambda[v] = fabs(m->kap[k]);
           out->density[v] = scale * m->kap[k] * m->kap[k];
           out->h[v] = m->thickness;
@@ -545,6 +570,7 @@ cf_status cf_miura_mesh(const cf_miura *m, size_t ns, size_t nv, cf_mesh *out)
           out->tri_tile[t++] = sec;
         }
     }
+  }
   }
   cf_mesh_normals(out);
   return CF_OK;

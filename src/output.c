@@ -23,7 +23,6 @@ void cf_mesh_clear(cf_mesh *m)
   free(m->tri);
   free(m->tri_tile);
   free(m->blk);
-  free(m->tile_mv);
   memset(m, 0, sizeof *m);
 }
 

@@ -782,7 +782,17 @@ static cf_status vertex_section(const where *w, node *n, cf_problem *p)
   double ref[3] = {1, 0, 0};
   if (fabs(m->axis[0]) > 0.9 * al) ref[0] = 0, ref[1] = 1;
   memcpy(m->ref, ref, sizeof ref);
-  return no_unknown(w, n, "sheet, axis, creases");
+  node *cpn = get(n, "copies");
+  if (cpn) {
+    where wcp;
+    sub(w, "copies", &wcp);
+    double v;
+    if ((st = number(&wcp, cpn, &v)) != CF_OK) return st;
+    if (!(v >= 1 && v <= 10000 && v == floor(v)))
+      return fail(w->c, cpn, wcp.path, CF_EINVAL, "%s = %g; expected a whole number of cells 1..10000", wcp.path, v);
+    m->copies = (int)v;
+  }
+  return no_unknown(w, n, "sheet, axis, creases, copies");
 }
 
 /* structure: {group: translation, copies: [N1, N2], cell: {s, tile1: {...}, tile2: {...}, start}} */

@@ -191,12 +191,13 @@ static cf_status vertex_energy(cf_problem *q, cf_energy *e)
   cf_status st = cf_miura_build(m, NULL, 0);
   e->status = st;
   if (st != CF_OK) return st;
-  e->tile[0].energy = m->side_energy[0];
-  e->tile[1].energy = m->side_energy[1];
-  /* the total as `energy` sums it (sector by sector): the same number bit for bit */
+  e->tile[0].energy = m->copies * m->side_energy[0];
+  e->tile[1].energy = m->copies * m->side_energy[1];
+  /* the total as `energy` sums it (sector by sector, times the copies): the same number bit for bit */
   e->total = 0;
   for (int j = 0; j < m->n; j++) e->total += m->energy[j];
-  e->abserr = m->energy_err;
+  e->total *= m->copies;
+  e->abserr = m->copies * m->energy_err;
   e->method = "cylindrical sectors, exact 1-D integral";
   return CF_OK;
 }

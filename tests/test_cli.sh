@@ -247,6 +247,12 @@ expect 2 'expected a list of an even number of creases' "an odd number of crease
 expect 2 'expected at most one crease with adjust: true' "two adjusted creases are refused" -- energy "$Mv" --set 'vertex.creases.0.adjust=true'
 expect 2 'leaves the sheet through its edge' "a crease leaving the sheet is refused with its u" -- energy "$Mv" --set vertex.sheet.width=0.05
 expect 2 'path does not take Miura vertices' "path refuses a vertex" -- path "$Mv" --out "$T/bad"
+out=$($RUN "$CF" energy "$Mv" --set vertex.copies=6 --json)
+ok "printf '%s' '$out' | $PY -c 'import json,sys; d=json.load(sys.stdin); c=d[\"column\"]; assert c[\"copies\"]==6 and c[\"improper\"] is True and c[\"edge_mismatch\"] < 1e-12; assert abs(d[\"total\"]-6*sum(d[\"vertex\"][\"sectors\"])) <= 1e-14*d[\"total\"]'" \
+  "a column of 6 vertex cells: matched edges, an improper generator, 6 times the energy"
+expect 0 'wrote .*shape.fold' "shape writes a column of vertex cells" -- shape "$Mv" --set vertex.copies=3 --out "$T/mcol"
+ok "$PY -c 'import json; d=json.load(open(\"$T/mcol/shape.fold\")); a=d[\"edges_assignment\"]; assert a.count(\"M\")==32+96+32 and a.count(\"V\")==96+32+96'" "the column's FOLD file: the middle cell, a mirror image, folds 3 M 1 V where its neighbours fold 1 M 3 V; the edges between cells flat"
+expect 2 'expected a whole number of cells 1..10000' "fractional vertex copies are refused" -- energy "$Mv" --set vertex.copies=1.5
 $RUN "$CF" scan "$Co" --x material.thickness=0.01:0.02:20 --threads 1 --out "$T/cth1" --quiet > /dev/null 2>&1
 $RUN "$CF" scan "$Co" --x material.thickness=0.01:0.02:20 --threads 2 --out "$T/cth2" --quiet > /dev/null 2>&1
 ok "[ -s $T/cth1/scan.csv ] && cmp -s $T/cth1/scan.csv $T/cth2/scan.csv" "a cone scan on 2 threads equals the one on 1 thread (each thread its own copy of the cell)"

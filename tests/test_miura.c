@@ -94,7 +94,7 @@ int main(void)
     check_rel(r.energy, want, 1e-12, "the sectors' energies add up to the whole cylinder's closed form (1e-12)");
     /* each sector's exact energy against the mesh (the flat triangles' areas, O(h^2)) */
     cf_mesh me;
-    check_int(cf_miura_mesh(&m, 1024, 16, &me), CF_OK, "the vertex's mesh is built");
+    check_int(cf_miura_mesh(&m, 1024, 16, 1, &me), CF_OK, "the vertex's mesh is built");
     double E[CF_MIURA_MAX];
     mesh_energies(&me, E);
     for (int k = 0; k < 4; k++) {
@@ -120,6 +120,39 @@ int main(void)
     for (int j = 0; j < 4; j++) nv += m.valley[j];
     check_true(nv == 3 || nv == 1, "the vertex folds 3:1 (mountains : valleys), as a degree-4 vertex must");
     check_true(m.dir[3] > 3.0 && m.dir[3] < 3.1, "the adjusted crease kept its place, between its neighbours (near its guess)");
+  }
+  /* a column of cells along the rulings: gen = M_top (. + 2b e) carries the edge w = -b onto
+   * w = b; the mesh's copies share that edge; the energy is the copies' */
+  if (st == CF_OK) {
+    m.copies = 3;
+    cf_tcheck rc;
+    cf_miura_check(&m, &rc);
+    check_abs(rc.stack_position, 0, 1e-13, "column: gen maps the sheet's edge w = -b onto its edge w = b (1e-13)");
+    double Es = 0;
+    for (int k = 0; k < 4; k++) Es += m.energy[k];
+    check_rel(rc.energy, 3 * Es, 1e-15, "column: three cells store three times the cell's energy");
+    cf_mesh me;
+    check_int(cf_miura_mesh(&m, 64, 8, 3, &me), CF_OK, "column: the mesh of three cells is built");
+    /* every vertex of copy 1's bottom edge (flat w = 2b - b = b) coincides with copy 0's top edge */
+    double worst = 0, fl = 0;
+    int found = 0;
+    for (size_t i = 0; i < me.np; i++) {
+      if (me.x[2 * i + 1] != m.b) continue;
+      for (size_t j = 0; j < me.np; j++)
+        if (j != i && me.x[2 * j] == me.x[2 * i] && fabs(me.x[2 * j + 1] - m.b) < 1e-15) {
+          for (int a = 0; a < 3; a++) worst = fmax(worst, fabs(me.y[3 * i + a] - me.y[3 * j + a]));
+          found++;
+        }
+      fl = fmax(fl, 0);
+    }
+    check_true(found > 0, "column: the copies' shared edge is found in the mesh");
+    check_abs(worst, 0, 1e-12, "column: neighbouring copies meet at the shared edge (1e-12)");
+    double Q[9];
+    memcpy(Q, m.gen.Q, sizeof Q);
+    double det = Q[0] * (Q[4] * Q[8] - Q[5] * Q[7]) - Q[1] * (Q[3] * Q[8] - Q[5] * Q[6]) + Q[2] * (Q[3] * Q[7] - Q[4] * Q[6]);
+    check_rel(det, -1, 1e-12, "column: a 3:1 vertex's top sector is folded by an odd number of reflections (gen improper)");
+    cf_mesh_clear(&me);
+    m.copies = 1;
   }
   double adj = m.dir[3];
   release(&m);
@@ -147,7 +180,7 @@ int main(void)
       double arc = 2 * 2 * asin(0.5); /* the arc of radius 2 over x in [-1, 1] */
       check_rel(tot, k0 * 2 * 2 * arc, 1e-12, "circular cylinder: the total is (Em h^3/24)/R^2 x 2b x arc (1e-12)");
       cf_mesh me;
-      cf_miura_mesh(&m, 1024, 16, &me);
+      cf_miura_mesh(&m, 1024, 16, 1, &me);
       double A[CF_MIURA_MAX];
       for (size_t i = 0; i < me.np; i++) me.density[i] = 1; /* areas */
       mesh_energies(&me, A);

@@ -1271,11 +1271,29 @@ static int cmd_vertex(const args *a, cf_problem *p)
             "1e-7, 1e-9\n", a->file, r.position, r.isometry, thm);
     return EXIT_DOMAIN;
   }
+  if (m->copies > 1 && !(r.stack_position <= 1e-9)) {
+    fprintf(stderr, "%s: vertex.copies = %d stacks cells along the rulings, but the sheet's edges w = -b and w = b do not "
+            "match (%.3g apart): a crease reaches an edge; expected creases inside the sheet\n", a->file, m->copies,
+            r.stack_position);
+    return EXIT_DOMAIN;
+  }
+  /* gen is proper (a screw) when an even number of reflections folds the top sector, else improper
+   * (the cells alternate with their mirror images): then gen^2 is the screw of the column */
+  double sc_e[3] = {0, 0, 0}, sc_th = 0, sc_ta = 0, sc_z[3] = {0, 0, 0}, sc_r = 0;
+  const double *Q = m->gen.Q;
+  int improper = Q[0] * (Q[4] * Q[8] - Q[5] * Q[7]) - Q[1] * (Q[3] * Q[8] - Q[5] * Q[6]) + Q[2] * (Q[3] * Q[7] - Q[4] * Q[6]) < 0;
+  cf_isometry screw = m->gen;
+  if (improper) cf_isometry_compose(&m->gen, &m->gen, &screw);
+  if (m->copies > 1 && cf_screw_params(&screw, sc_e, &sc_th, &sc_ta, sc_z) == CF_OK) {
+    double d[3] = {m->vertex[0] - sc_z[0], m->vertex[1] - sc_z[1], m->vertex[2] - sc_z[2]};
+    double de = d[0] * sc_e[0] + d[1] * sc_e[1] + d[2] * sc_e[2];
+    sc_r = sqrt(fmax(0.0, d[0] * d[0] + d[1] * d[1] + d[2] * d[2] - de * de));
+  }
   int nm = 0, nvl = 0;
   for (int j = 0; j < m->n; j++) m->valley[j] ? nvl++ : nm++;
   if (a->cmd[0] == 'c') {
-    printf("%s: valid problem\n  curved Miura vertex: %d creases, sheet s in [%.17g, %.17g], vertex at s = %.17g\n", a->file,
-           m->n, m->u1, m->u2, m->uv);
+    printf("%s: valid problem\n  curved Miura vertex: %d creases, sheet s in [%.17g, %.17g], vertex at s = %.17g, %d cell%s\n",
+           a->file, m->n, m->u1, m->u2, m->uv, m->copies, m->copies == 1 ? "" : "s");
     return EXIT_OK;
   }
   if (a->cmd[0] == 'e') {
@@ -1288,9 +1306,14 @@ static int cmd_vertex(const args *a, cf_problem *p)
       for (int k = 0; k < m->n; k++) printf("%s%d", k ? "," : "", m->order[k] + 1);
       printf("],\"sectors\":[");
       for (int k = 0; k < m->n; k++) printf("%s%.17g", k ? "," : "", m->energy[k]);
-      printf("],\"mountains\":%d,\"valleys\":%d},\"total\":%.17g,\"abserr\":%.3g,\"checks\":{\"crease_mismatch\":%.3g,\"isometry\":%.3g,"
+      printf("],\"mountains\":%d,\"valleys\":%d},", nm, nvl);
+      if (m->copies > 1)
+        printf("\"column\":{\"copies\":%d,\"improper\":%s,\"theta\":%.17g,\"pitch\":%.17g,\"axis\":[%.17g,%.17g,%.17g],"
+               "\"radius\":%.17g,\"edge_mismatch\":%.3g},", m->copies, improper ? "true" : "false", sc_th, sc_ta, sc_e[0], sc_e[1],
+               sc_e[2], sc_r, r.stack_position);
+      printf("\"total\":%.17g,\"abserr\":%.3g,\"checks\":{\"crease_mismatch\":%.3g,\"isometry\":%.3g,"
              "\"theorem_5_1\":%.3g},\"method\":\"cylindrical sectors, exact 1-D integral (Simpson on the grid)\"}\n",
-             nm, nvl, r.energy, m->energy_err, r.position, r.isometry, thm);
+             r.energy, m->energy_err, r.position, r.isometry, thm);
     } else {
       printf("vertex: %s  curved Miura vertex, %d creases  method: cylindrical sectors, exact 1-D integral (Simpson on the grid)\n",
              a->file, m->n);
@@ -1301,7 +1324,13 @@ static int cmd_vertex(const args *a, cf_problem *p)
       for (int k = 0; k < m->n; k++)
         printf("sector %d (between creases %d and %d): energy %.17g\n", k + 1, m->order[k] + 1, m->order[(k + 1) % m->n] + 1,
                m->energy[k]);
-      printf("total: %.17g  (error estimate %.2g)\n", r.energy, m->energy_err);
+      printf("total: %.17g  (%d cell%s; error estimate %.2g)\n", r.energy, m->copies, m->copies == 1 ? "" : "s",
+             m->energy_err * m->copies);
+      if (m->copies > 1)
+        printf("column along the rulings: %d cells by gen = M_top (. + 2b e)%s; the screw %s turns %.12g rad and advances "
+               "%.12g along [%.9g, %.9g, %.9g], the vertex %.9g from its axis; edges w = -b, b matched to %.2g\n", m->copies,
+               improper ? ", improper (the cells alternate with their mirror images)" : "", improper ? "gen^2" : "gen", sc_th,
+               sc_ta, sc_e[0], sc_e[1], sc_e[2], sc_r, r.stack_position);
       printf("checks: creases placed alike by both sectors %.2g; isometry %.2g; Theorem 5.1: P1...P%d = I to %.2g\n",
              r.position, r.isometry, m->n, thm);
       printf("mountains %d, valleys %d%s\n", nm, nvl,
@@ -1311,8 +1340,14 @@ static int cmd_vertex(const args *a, cf_problem *p)
   }
   if (!a->out) return usage_error(usage_shape, "shape needs --out DIR%s", "");
   size_t ns = (size_t)(a->ns ? a->ns : 64), nv = (size_t)(a->nv ? a->nv : 8);
+  double nvert = (double)(ns / 2 + 1) * (double)(nv + 1) * (m->n + 2) * m->copies;
+  if (nvert > 2e7) {
+    fprintf(stderr, "%s: the mesh of %d cells at --ns %zu --nv %zu has %.3g vertices, more than 2e7; expected fewer copies or "
+            "a coarser --ns/--nv\n", a->file, m->copies, ns, nv, nvert);
+    return EXIT_USAGE;
+  }
   cf_mesh me;
-  st = cf_miura_mesh(m, ns, nv, &me);
+  st = cf_miura_mesh(m, ns, nv, m->copies, &me);
   if (st != CF_OK) {
     fprintf(stderr, "%s: cannot mesh the vertex (--ns %zu, --nv %zu): %s\n", a->file, ns, nv, cf_strerror(st));
     return st == CF_EINVAL ? EXIT_USAGE : EXIT_INTERNAL;
@@ -1326,7 +1361,7 @@ static int cmd_vertex(const args *a, cf_problem *p)
   snprintf(title, sizeof title, "%s  curved Miura vertex, %d creases  energy %.6g", a->file, m->n, r.energy);
   int rc = write_shape_files(a->out, &me, title);
   cf_mesh_clear(&me);
-  if (rc == EXIT_OK) printf("energy: total %.17g over %d sectors\n", r.energy, m->n);
+  if (rc == EXIT_OK) printf("energy: total %.17g over %d sectors x %d cells\n", r.energy, m->n, m->copies);
   return rc;
 }
 
