@@ -268,3 +268,38 @@ cf_status cf_miura_vertex(size_t n, const double (*b)[3], double *resid, char *m
   *resid = r;
   return CF_OK;
 }
+
+/* ---------------------------------------------------------------- plane helpers (structures, vertices) */
+cf_status cf_plane_axes(const double a1[3], const double a2[3], double p1[3], double p2[3], double n[3], const char *what,
+                        char *msg, size_t len)
+{
+  double n1 = sqrt(a1[0] * a1[0] + a1[1] * a1[1] + a1[2] * a1[2]);
+  if (!(n1 > 0)) {
+    if (msg) snprintf(msg, len, "the %s plane's first axis is zero", what);
+    return CF_EINVAL;
+  }
+  for (int i = 0; i < 3; i++) p1[i] = a1[i] / n1;
+  double pp = a2[0] * p1[0] + a2[1] * p1[1] + a2[2] * p1[2];
+  for (int i = 0; i < 3; i++) p2[i] = a2[i] - pp * p1[i];
+  double n2 = sqrt(p2[0] * p2[0] + p2[1] * p2[1] + p2[2] * p2[2]);
+  if (!(n2 > 1e-12)) {
+    if (msg) snprintf(msg, len, "the %s plane's axes are parallel; expected two directions spanning a plane", what);
+    return CF_EINVAL;
+  }
+  for (int i = 0; i < 3; i++) p2[i] /= n2;
+  n[0] = p1[1] * p2[2] - p1[2] * p2[1], n[1] = p1[2] * p2[0] - p1[0] * p2[2], n[2] = p1[0] * p2[1] - p1[1] * p2[0];
+  return CF_OK;
+}
+
+void cf_planar_jet(const cf_field *X, const cf_field *Y, const double origin[3], const double p1[3], const double p2[3],
+                   double s, double t, double y[3], double d1[3], double d2[3])
+{
+  double a[3], b[3];
+  cf_field_eval(X, s, t, 2, a);
+  cf_field_eval(Y, s, t, 2, b);
+  for (int i = 0; i < 3; i++) {
+    y[i] = origin[i] + a[0] * p1[i] + b[0] * p2[i];
+    d1[i] = a[1] * p1[i] + b[1] * p2[i];
+    d2[i] = a[2] * p1[i] + b[2] * p2[i];
+  }
+}

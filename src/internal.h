@@ -66,6 +66,14 @@ typedef struct {
 cf_status cf_nlopt_minimize(const cf_nlopt_problem *q, double *x, double *fmin, cf_nlopt_report *rep);
 cf_status cf_gnuplot(const char *script);
 
+/* group.c: a plane's orthonormal axes (Gram-Schmidt on a1, a2) and unit normal p1 x p2; CF_EINVAL
+ * with msg ("the WHAT plane's ...") for a zero or parallel pair.  A planar curve origin + X(s) p1 +
+ * Y(s) p2 and its first two derivatives at (s, t). */
+cf_status cf_plane_axes(const double a1[3], const double a2[3], double p1[3], double p2[3], double n[3], const char *what,
+                        char *msg, size_t len);
+void cf_planar_jet(const cf_field *X, const cf_field *Y, const double origin[3], const double p1[3], const double p2[3],
+                   double s, double t, double y[3], double d1[3], double d2[3]);
+
 /* output.c: a zeroed mesh of `cells` copies of the (ns, nv) layout (CF_ENOMEM: nothing held) */
 cf_status cf_mesh_alloc(cf_mesh *m, size_t ns, size_t nv, size_t cells);
 

@@ -76,14 +76,7 @@ static double det3(const double *Q)
 static void directrix(const cf_miura *m, const double p1[3], const double p2[3], double u, double c[3], double d1[3],
                       double d2[3])
 {
-  double X[3], Y[3];
-  cf_field_eval(m->X, u, m->t, 2, X);
-  cf_field_eval(m->Y, u, m->t, 2, Y);
-  for (int i = 0; i < 3; i++) {
-    c[i] = m->origin[i] + X[0] * p1[i] + Y[0] * p2[i];
-    d1[i] = X[1] * p1[i] + Y[1] * p2[i];
-    d2[i] = X[2] * p1[i] + Y[2] * p2[i];
-  }
+  cf_planar_jet(m->X, m->Y, m->origin, p1, p2, u, m->t, c, d1, d2);
 }
 
 /* the intervals of the ruling at grid point k among the sectors: bounds lo[j], hi[j] per sector
@@ -121,21 +114,7 @@ cf_status cf_miura_build(cf_miura *m, char *msg, size_t len)
   }
   /* the directrix's plane (orthonormal axes) and the rulings e */
   double p1[3], p2[3], e[3], l[3], r[3], lr[3];
-  double n1 = norm(m->p1);
-  if (!(n1 > 0)) {
-    if (msg) snprintf(msg, len, "the directrix plane's first axis is zero");
-    return CF_EINVAL;
-  }
-  for (int i = 0; i < 3; i++) p1[i] = m->p1[i] / n1;
-  double pp = dot(m->p2, p1);
-  for (int i = 0; i < 3; i++) p2[i] = m->p2[i] - pp * p1[i];
-  double n2 = norm(p2);
-  if (!(n2 > 1e-12)) {
-    if (msg) snprintf(msg, len, "the directrix plane's axes are parallel; expected two directions spanning a plane");
-    return CF_EINVAL;
-  }
-  for (int i = 0; i < 3; i++) p2[i] /= n2;
-  cross(p1, p2, e);
+  if (cf_plane_axes(m->p1, m->p2, p1, p2, e, "directrix", msg, len) != CF_OK) return CF_EINVAL;
   double nl = norm(m->axis);
   if (!(nl > 0)) {
     if (msg) snprintf(msg, len, "the crease planes' common line (axis) is zero");

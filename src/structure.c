@@ -487,14 +487,7 @@ static void rotate(const double e[3], double th, const double v[3], double out[3
 static void curve_jet(const cf_tcell *c, const double p1[3], const double p2[3], double s, double y[3], double d1[3],
                       double d2[3])
 {
-  double X[3], Y[3];
-  cf_field_eval(c->X, s, c->t, 2, X);
-  cf_field_eval(c->Y, s, c->t, 2, Y);
-  for (int i = 0; i < 3; i++) {
-    y[i] = c->origin[i] + X[0] * p1[i] + Y[0] * p2[i];
-    d1[i] = X[1] * p1[i] + Y[1] * p2[i];
-    d2[i] = X[2] * p1[i] + Y[2] * p2[i];
-  }
+  cf_planar_jet(c->X, c->Y, c->origin, p1, p2, s, c->t, y, d1, d2);
 }
 
 static cf_status helical_generators(cf_tcell *c, char *msg, size_t len);
@@ -558,22 +551,7 @@ static cf_status helical_build(cf_tcell *c, char *msg, size_t len)
 /* the crease plane's orthonormal axes p1, p2 (Gram-Schmidt on the given ones) and its normal b1 */
 static cf_status plane_axes(const cf_tcell *c, double p1[3], double p2[3], double b1[3], char *msg, size_t len)
 {
-  double n1 = norm(c->p1);
-  if (!(n1 > 0)) {
-    if (msg) snprintf(msg, len, "the crease plane's first axis is zero");
-    return CF_EINVAL;
-  }
-  for (int i = 0; i < 3; i++) p1[i] = c->p1[i] / n1;
-  double pp = dot(c->p2, p1);
-  for (int i = 0; i < 3; i++) p2[i] = c->p2[i] - pp * p1[i];
-  double n2 = norm(p2);
-  if (!(n2 > 1e-12)) {
-    if (msg) snprintf(msg, len, "the crease plane's axes are parallel; expected two directions spanning a plane");
-    return CF_EINVAL;
-  }
-  for (int i = 0; i < 3; i++) p2[i] /= n2;
-  cross(p1, p2, b1);
-  return CF_OK;
+  return cf_plane_axes(c->p1, c->p2, p1, p2, b1, "crease", msg, len);
 }
 
 /* circle and helical cells: a planar crease, the rulings t1 and t2 = -P1 t1, each tile cut by a
