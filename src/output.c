@@ -7,6 +7,7 @@
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -344,14 +345,12 @@ cf_status cf_write_obj(const cf_mesh *m, const char *path)
  * or of two stacked cells) 'F', else a crease whose sense comes from the folded geometry: with the edge a -> b directed so
  * that triangle L lies to its left on the flat sheet and R to its right, and n_L, n_R their folded
  * normals (the images of +z), the fold is a valley seen from +z when (n_R x n_L).(y_b - y_a) > 0. */
-static const cf_mesh *sort_mesh; /* qsort has no context argument in C17: this writer is not reentrant */
-static int cmp_x(const void *pa, const void *pb)
+/* a hash of the flat sheet's squares of side tol: each vertex looks for a representative within
+ * tol in the 3 x 3 squares around its own (linear time, whatever the layout) */
+static uint64_t sq_hash(long ix, long iy)
 {
-  const cf_mesh *m = sort_mesh;
-  int a = *(const int *)pa, b = *(const int *)pb;
-  if (m->x[2 * a] != m->x[2 * b]) return m->x[2 * a] < m->x[2 * b] ? -1 : 1;
-  if (m->x[2 * a + 1] != m->x[2 * b + 1]) return m->x[2 * a + 1] < m->x[2 * b + 1] ? -1 : 1;
-  return (a > b) - (a < b);
+  uint64_t h = (uint64_t)ix * 0x9E3779B97F4A7C15ull ^ ((uint64_t)iy + 0x632BE59BD9B4E019ull) * 0xBF58476D1CE4E5B9ull;
+  return h ^ (h >> 31);
 }
 typedef struct {
   int a, b, t0, t1, count;
@@ -389,34 +388,50 @@ static void flat_ccw_normal(const cf_mesh *m, size_t t, double nn[3])
 static cf_status write_fold_generic(const cf_mesh *m, const char *path)
 {
   size_t np = m->np, nt = m->nt;
-  int *idx = malloc(np * sizeof *idx), *rep = malloc(np * sizeof *rep), *newid = malloc(np * sizeof *newid);
+  int *rep = malloc(np * sizeof *rep), *newid = malloc(np * sizeof *newid);
   fedge *E = malloc(3 * nt * sizeof *E);
-  if (!idx || !rep || !newid || !E) {
-    free(idx), free(rep), free(newid), free(E);
+  if (!rep || !newid || !E) {
+    free(rep), free(newid), free(E);
     return CF_ENOMEM;
   }
   double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
   for (size_t i = 0; i < np; i++) {
-    idx[i] = (int)i;
     for (int k = 0; k < 2; k++) lo[k] = fmin(lo[k], m->x[2 * i + k]), hi[k] = fmax(hi[k], m->x[2 * i + k]);
   }
   double tol = 1e-10 * fmax(fmax(hi[0] - lo[0], hi[1] - lo[1]), 1e-300);
-  sort_mesh = m;
-  qsort(idx, np, sizeof *idx, cmp_x);
+  size_t cap = 1;
+  while (cap < 2 * np + 1) cap <<= 1;
+  int *slot = malloc(cap * sizeof *slot); /* representatives (vertex indices), -1 empty */
+  if (!slot) {
+    free(rep), free(newid), free(E);
+    return CF_ENOMEM;
+  }
+  for (size_t q = 0; q < cap; q++) slot[q] = -1;
   int nu = 0;
   for (size_t i = 0; i < np; i++) {
-    int k = idx[i], found = -1;
-    for (size_t q = i; q-- > 0;) {
-      int o = idx[q];
-      if (m->x[2 * k] - m->x[2 * o] > tol) break;
-      if (fabs(m->x[2 * k + 1] - m->x[2 * o + 1]) <= tol) {
-        found = newid[o];
-        break;
+    int k = (int)i, found = -1;
+    long ix = (long)floor((m->x[2 * i] - lo[0]) / tol), iy = (long)floor((m->x[2 * i + 1] - lo[1]) / tol);
+    for (long dx = -1; dx <= 1 && found < 0; dx++)
+      for (long dy = -1; dy <= 1 && found < 0; dy++) {
+        long jx = ix + dx, jy = iy + dy;
+        for (size_t q = sq_hash(jx, jy) & (cap - 1); slot[q] >= 0; q = (q + 1) & (cap - 1)) {
+          int o = slot[q];
+          long ox = (long)floor((m->x[2 * o] - lo[0]) / tol), oy = (long)floor((m->x[2 * o + 1] - lo[1]) / tol);
+          if (ox == jx && oy == jy && fabs(m->x[2 * o] - m->x[2 * i]) <= tol && fabs(m->x[2 * o + 1] - m->x[2 * i + 1]) <= tol) {
+            found = newid[o];
+            break;
+          }
+        }
       }
-    }
     if (found >= 0) newid[k] = found;
-    else rep[nu] = k, newid[k] = nu++;
+    else {
+      rep[nu] = k, newid[k] = nu++;
+      size_t q = sq_hash(ix, iy) & (cap - 1);
+      while (slot[q] >= 0) q = (q + 1) & (cap - 1);
+      slot[q] = k;
+    }
   }
+  free(slot);
   size_t ne = 0;
   for (size_t t = 0; t < nt; t++)
     for (int e = 0; e < 3; e++) {
@@ -491,7 +506,7 @@ static cf_status write_fold_generic(const cf_mesh *m, const char *path)
   bp(&o, "    \"frame_inherit\": true,\n    \"frame_parent\": 0,\n    \"vertices_coords\": [");
   for (int i = 0; i < nu; i++) bp(&o, "%s[%.17g, %.17g]", i ? ", " : "", m->x[2 * rep[i]], m->x[2 * rep[i] + 1]);
   bp(&o, "]\n  }]\n}\n");
-  free(idx), free(rep), free(newid), free(E);
+  free(rep), free(newid), free(E);
   return finish(&o, path);
 }
 
@@ -585,11 +600,16 @@ cf_status cf_write_shape_png(const cf_mesh *m, const char *title, const char *pa
    * structure's cells one after the other (block 2c + side) */
   size_t ns = m->ns, nv = m->nv, per = (ns + 1) * (1 + 2 * nv);
   int ncells = m->ncopy[0] > 0 ? m->ncopy[0] * m->ncopy[1] : 1;
+  /* a large mesh is drawn on every st-th row and column of its grids (the last always), so that
+   * gnuplot draws about 1.5e5 points: the picture is for looking, the files keep every vertex */
+  size_t sk = (size_t)ceil(sqrt((double)m->np / 1.5e5));
+  if (sk < 1) sk = 1;
   /* a block mesh: its blocks as they are */
   for (size_t b = 0; b < m->nblock; b++) {
-    for (size_t i = 0; i < m->blk[3 * b + 1]; i++) {
-      for (size_t j = 0; j < m->blk[3 * b + 2]; j++) {
-        size_t k = m->blk[3 * b] + i * m->blk[3 * b + 2] + j;
+    size_t ni = m->blk[3 * b + 1], nj = m->blk[3 * b + 2];
+    for (size_t i = 0; i < ni; i = (i + sk < ni || i + 1 == ni) ? i + sk : ni - 1) {
+      for (size_t j = 0; j < nj; j = (j + sk < nj || j + 1 == nj) ? j + sk : nj - 1) {
+        size_t k = m->blk[3 * b] + i * nj + j;
         fprintf(f, "%.9g %.9g %.9g %.9g %.9g %.9g\n", m->x[2 * k], m->x[2 * k + 1], m->y[3 * k], m->y[3 * k + 1],
                 m->y[3 * k + 2], m->density[k]);
       }
@@ -601,8 +621,8 @@ cf_status cf_write_shape_png(const cf_mesh *m, const char *title, const char *pa
   for (int blk = 0; m->nblock == 0 && blk < 2 * ncells; blk++) {
     int side = blk % 2;
     size_t base = per * (size_t)(blk / 2);
-    for (size_t i = 0; i <= ns; i++) {
-      for (size_t j = 0; j <= nv; j++) {
+    for (size_t i = 0; i <= ns; i = (i + sk <= ns || i == ns) ? i + sk : ns) {
+      for (size_t j = 0; j <= nv; j = (j + sk <= nv || j == nv) ? j + sk : nv) {
         size_t k = base + vid(ns, nv, side, i, j);
         fprintf(f, "%.9g %.9g %.9g %.9g %.9g %.9g\n", m->x[2 * k], m->x[2 * k + 1], m->y[3 * k],
                 m->y[3 * k + 1], m->y[3 * k + 2], m->density[k]);
