@@ -35,7 +35,8 @@ static const char *usage_main =
     "  check FILE    validate a problem file\n"
     "  scan FILE     energy landscape over one or more keys (CSV, JSON, PNG)\n"
     "  path FILE     minimum-energy folding path from the flat sheet to the file's state\n"
-    "  design FILE   choose the tiles' thickness so that the sheet prefers a folding\n"
+    "  design FILE   choose the tiles' thickness so that the sheet prefers a folding (or a\n"
+    "                structure meets energy targets)\n"
     "\n"
     "Run 'curvefold COMMAND --help' for a command's options.\n"
     "exit codes: 0 ok, 1 internal/numerical failure, 2 bad usage or input, 3 not an isometric fold\n";
@@ -117,6 +118,9 @@ static const char *usage_design =
     "  --t T              the design state (default: the file's t)\n"
     "  --set KEY.PATH=VALUE, --set-file F (one KEY=VALUE per line, as written to DIR/overrides.txt)\n"
     "  Outputs: design.json, design.csv, overrides.txt, thickness.png, thickness.vtp, energy.png\n"
+    "  A structure (structure: in FILE): one thickness per cell tile (structure.cell.thickness),\n"
+    "  goals stiffness and profile, TILE left/right = the cell's tile 1/2; outputs design.json,\n"
+    "  design.csv, overrides.txt (and energy.png for a profile)\n"
     "  Exit codes: 0 designed and verified; 1 the re-check failed; 2 bad input or a request that\n"
     "  cannot be met on its face (budget vs bounds); 3 the goal is not reached, or a state is no fold\n";
 
