@@ -491,11 +491,13 @@ static cf_status write_fold_generic(const cf_mesh *m, const char *path)
         double d = 0;
         for (int i = 0; i < 3; i++) d += cr[i] * (m->y[3 * rb + i] - m->y[3 * ra + i]);
         double sc = sqrt(nl[0] * nl[0] + nl[1] * nl[1] + nl[2] * nl[2]) * sqrt(nr[0] * nr[0] + nr[1] * nr[1] + nr[2] * nr[2]);
-        /* a crease with no measurable angle is flat */
+        /* a crease with no measurable angle: unfolded ('F') when the normals agree, folded flat
+         * ('U': its sense is the layers' order, which the normals do not tell) when they oppose */
+        double ndot = nl[0] * nr[0] + nl[1] * nr[1] + nl[2] * nr[2];
         c = fabs(d) <= 1e-12 * sc * sqrt((m->y[3 * rb] - m->y[3 * ra]) * (m->y[3 * rb] - m->y[3 * ra]) +
                                             (m->y[3 * rb + 1] - m->y[3 * ra + 1]) * (m->y[3 * rb + 1] - m->y[3 * ra + 1]) +
                                             (m->y[3 * rb + 2] - m->y[3 * ra + 2]) * (m->y[3 * rb + 2] - m->y[3 * ra + 2]))
-                ? 'F'
+                ? (ndot > 0 ? 'F' : 'U')
                 : d > 0 ? 'V' : 'M';
       }
     }

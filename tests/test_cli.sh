@@ -219,6 +219,7 @@ expect 2 'the cut plane crosses the crease at s=' "a conformal cut across the cr
 expect 3 'places cells around the axis, but their end rulings do not match' "cells around the axis of a tilted cut exit 3 (their end rulings cannot match)" -- energy "$Cf" --set 'structure.copies=[3, 2]'
 expect 2 'expected scaled .* or uniform' "an unknown copy_thickness is refused" -- energy "$Cf" --set structure.copy_thickness=thin
 expect 2 'expected a dilatation eta > 0, eta != 1' "eta = 1 is refused" -- energy "$Cf" --set structure.eta=1
+expect 2 'beyond what doubles hold' "conformal copies whose size would overflow are refused" -- energy "$Cf" --set 'structure.copies=[10000, 1]'
 expect 0 'scanned 3 points \(3 feasible\)' "scan sweeps a conformal structure over the thickness" -- scan "$Cf" --x material.thickness=0.01:0.03:3 --out "$T/cscan" --quiet
 Co=$PROBLEMS/buckled-cone.yaml
 expect 0 'around the axis: 8 cells of 0\.785398163397 rad, a full turn' "a cone's cells close around the axis" -- energy "$Co"
@@ -234,6 +235,7 @@ Mv=$PROBLEMS/miura-vertex.yaml
 expect 0 'crease 4: direction 3\.04159.* \(adjusted to close the sheet\)' "energy of a Miura vertex names the adjusted crease" -- energy "$Mv"
 expect 0 'Theorem 5\.1: P1\.\.\.P4 = I to' "the vertex's Theorem 5.1 residual is reported" -- energy "$Mv"
 expect 0 'mountains 1, valleys 3' "the vertex folds 3:1" -- energy "$Mv"
+expect 0 'folded flat 4 \(the sheet lies on itself' "an axis along the sheet's normal folds every crease flat, reported as such" -- energy "$Mv" --set 'vertex.axis=[0, 1, 0]'
 out=$($RUN "$CF" energy "$Mv" --json)
 ok "printf '%s' '$out' | $PY -c 'import json,sys; d=json.load(sys.stdin); v=d[\"vertex\"]; assert v[\"mountains\"]==1 and v[\"valleys\"]==3; assert d[\"checks\"][\"theorem_5_1\"] < 1e-12 and d[\"checks\"][\"crease_mismatch\"] < 1e-12; assert abs(sum(v[\"sectors\"])-d[\"total\"]) <= 1e-15*d[\"total\"]'" \
   "the vertex JSON: 1 mountain and 3 valleys, Theorem 5.1 to 1e-12, sectors adding to the total"

@@ -1097,6 +1097,12 @@ static int cmd_structure(const args *a, cf_problem *p)
             (int)floor(2 * M_PI_CF / fabs(c->theta[1]) + 1e-9));
     return EXIT_USAGE;
   }
+  if (conformal && !(fabs((p->copies[0] - 1) * log(c->eta)) <= 200)) {
+    fprintf(stderr, "%s: structure.copies = [%d, %d] with eta = %.9g: the last copy is eta^%d = e^%.4g times the cell, beyond "
+            "what doubles hold with the energies (e^200 at most); expected fewer copies or an eta nearer 1\n", a->file,
+            p->copies[0], p->copies[1], c->eta, p->copies[0] - 1, (p->copies[0] - 1) * log(c->eta));
+    return EXIT_USAGE;
+  }
   if (conformal && !(p->copies[1] * fabs(c->sector) < 2 * M_PI_CF)) {
     fprintf(stderr, "%s: structure.copies = [%d, %d]: the flat cells around the apex span %.9g rad, a full turn or more: the "
             "flat sheet would overlap itself; expected fewer cells around or a crease with less developed angle (the "
@@ -1293,8 +1299,13 @@ static int cmd_vertex(const args *a, cf_problem *p)
     double de = d[0] * sc_e[0] + d[1] * sc_e[1] + d[2] * sc_e[2];
     sc_r = sqrt(fmax(0.0, d[0] * d[0] + d[1] * d[1] + d[2] * d[2] - de * de));
   }
-  int nm = 0, nvl = 0;
-  for (int j = 0; j < m->n; j++) m->valley[j] ? nvl++ : nm++;
+  /* a fold of 180 degrees (folded flat): its sense is the layers' order, not told by the normals */
+  int nm = 0, nvl = 0, nflat = 0;
+  for (int j = 0; j < m->n; j++) {
+    if (m->fold[j] > M_PI_CF - 1e-9) nflat++;
+    else if (m->valley[j]) nvl++;
+    else nm++;
+  }
   if (a->cmd[0] == 'c') {
     printf("%s: valid problem\n  curved Miura vertex: %d creases, sheet s in [%.17g, %.17g], vertex at s = %.17g, %d cell%s\n",
            a->file, m->n, m->u1, m->u2, m->uv, m->copies, m->copies == 1 ? "" : "s");
@@ -1305,12 +1316,12 @@ static int cmd_vertex(const args *a, cf_problem *p)
       printf("{\"vertex\":{\"creases\":[");
       for (int j = 0; j < m->n; j++)
         printf("%s{\"direction\":%.17g,\"side\":\"%s\",\"fold_angle\":%.17g,\"assignment\":\"%c\"}", j ? "," : "", m->dir[j],
-               m->side[j] > 0 ? "right" : "left", m->fold[j], m->valley[j] ? 'V' : 'M');
+               m->side[j] > 0 ? "right" : "left", m->fold[j], m->fold[j] > M_PI_CF - 1e-9 ? 'U' : m->valley[j] ? 'V' : 'M');
       printf("],\"order\":[");
       for (int k = 0; k < m->n; k++) printf("%s%d", k ? "," : "", m->order[k] + 1);
       printf("],\"sectors\":[");
       for (int k = 0; k < m->n; k++) printf("%s%.17g", k ? "," : "", m->energy[k]);
-      printf("],\"mountains\":%d,\"valleys\":%d},", nm, nvl);
+      printf("],\"mountains\":%d,\"valleys\":%d,\"folded_flat\":%d},", nm, nvl, nflat);
       if (m->copies > 1)
         printf("\"column\":{\"copies\":%d,\"improper\":%s,\"theta\":%.17g,\"pitch\":%.17g,\"axis\":[%.17g,%.17g,%.17g],"
                "\"radius\":%.17g,\"edge_mismatch\":%.3g},", m->copies, improper ? "true" : "false", sc_th, sc_ta, sc_e[0], sc_e[1],
@@ -1324,7 +1335,8 @@ static int cmd_vertex(const args *a, cf_problem *p)
       for (int j = 0; j < m->n; j++)
         printf("crease %d: direction %.12g rad (%s of the vertex)%s, fold angle %.9g deg, %s\n", j + 1, m->dir[j],
                m->side[j] > 0 ? "right" : "left", j == m->adjust ? " (adjusted to close the sheet)" : "",
-               m->fold[j] * 180 / M_PI_CF, m->valley[j] ? "valley" : "mountain");
+               m->fold[j] * 180 / M_PI_CF,
+               m->fold[j] > M_PI_CF - 1e-9 ? "folded flat (its sense is the layers' order)" : m->valley[j] ? "valley" : "mountain");
       for (int k = 0; k < m->n; k++)
         printf("sector %d (between creases %d and %d): energy %.17g\n", k + 1, m->order[k] + 1, m->order[(k + 1) % m->n] + 1,
                m->energy[k]);
@@ -1337,8 +1349,11 @@ static int cmd_vertex(const args *a, cf_problem *p)
                sc_ta, sc_e[0], sc_e[1], sc_e[2], sc_r, r.stack_position);
       printf("checks: creases placed alike by both sectors %.2g; isometry %.2g; Theorem 5.1: P1...P%d = I to %.2g\n",
              r.position, r.isometry, m->n, thm);
-      printf("mountains %d, valleys %d%s\n", nm, nvl,
-             m->n == 4 && nm != 1 && nvl != 1 ? " (a degree-4 vertex folds 3:1 when its tiles do not cross: these cross near it)" : "");
+      printf("mountains %d, valleys %d", nm, nvl);
+      if (nflat) printf(", folded flat %d (the sheet lies on itself there; their sense is the layers' order)", nflat);
+      printf("\n");
+      if (!nflat && m->n == 4 && nm != 1 && nvl != 1)
+        printf("  (a degree-4 vertex folds 3:1 when its tiles do not cross: these cross near it)\n");
     }
     return EXIT_OK;
   }
