@@ -822,9 +822,10 @@ cf_status cf_tcell_buckling(const cf_tcell *c, int stacks, cf_buckling *b);
  * H/L, the radii at both ends and the energy.  CF_EINVAL when the cells do not make a full ring. */
 cf_status cf_tcell_cone(const cf_tcell *c, const int copies[2], cf_buckling *b);
 
-/* Thickness design of a structure (src/tdesign.c): one thickness per tile of the unit cell (every
- * copy; scaled conformal copies eta^p thicker), goals stiffness (o->targets; TILE left = the cell's
- * tile 1, right = tile 2) or profile (E*(t) = o->profile at o->t0 + (t1 - t0) k/path_n), bounds
+/* Thickness design of a structure or a Miura vertex (src/tdesign.c): one thickness per tile of the
+ * unit cell (every copy; scaled conformal copies eta^p thicker) or per sector of the vertex, goals
+ * stiffness (o->targets; TILE left = the cell's tile 1 / the sheet left of the vertex, right = tile
+ * 2 / right of it) or profile (E*(t) = o->profile at o->t0 + (t1 - t0) k/path_n), bounds
  * o->h_min/h_max, budget none (default)/fixed/max on sum_k h_k (tile k's flat area over the
  * structure); E is exactly linear in h_k^3, so the states are built once with unit thickness and
  * the optimiser works on that model; the result is rebuilt by the engine (model vs engine <= 1e-9).
@@ -836,7 +837,8 @@ typedef struct {
   double target, before, model, after;
 } cf_tdesign_row;
 typedef struct {
-  double h[2];            /* the designed thickness of tile 1 and tile 2 */
+  int K;                  /* designed tiles: a structure's 2 cell tiles, a vertex's n sectors */
+  double h[16];           /* their thickness (16 = CF_MIURA_MAX) */
   int nrows;
   cf_tdesign_row *rows;
   double goal_before, goal_after, worst; /* rms relative misfit before/after; the worst after */
@@ -848,7 +850,10 @@ typedef struct {
 } cf_tdesign;
 cf_status cf_tdesign_run(const cf_problem *p, const cf_design_opts *o, cf_tdesign *r, cf_diag *d);
 void cf_tdesign_clear(cf_tdesign *r);
-cf_status cf_write_tdesign_files(const cf_tdesign *r, const cf_design_opts *o, const char *problem_file, const char *dir);
+cf_status cf_write_tdesign_files(const cf_tdesign *r, const cf_design_opts *o, const char *problem_file, const char *dir,
+                                 int vertex);
+/* the designed thicknesses as "h1, h2, ..." */
+void cf_tdesign_list(const cf_tdesign *r, char *out, size_t len);
 
 /* ---------------------------------------------------------------- curved Miura vertices */
 /* n curved creases meeting at a vertex (paper Sec. 5, Theorem 5.1; src/miura.c): tile A's folded
@@ -876,6 +881,8 @@ typedef struct cf_miura {
   int adjust;                      /* with use_dir: this crease's dir (a guess) is set so that the sheet
                                     * closes (Theorem 5.1), keeping its place among the others; -1 none */
   int copies;                      /* cells in the column along the rulings (default 1) */
+  double hsec[CF_MIURA_MAX];       /* the sectors' own thickness (vertex.thickness, in the order of
+                                    * energy[]; <= 0: thickness) */
   double modulus, thickness, t;
   /* output of cf_miura_build: a grid of np points in u (index kv at the vertex) */
   size_t np, kv;
@@ -884,6 +891,7 @@ typedef struct cf_miura {
   cf_isometry M[CF_MIURA_MAX];     /* sector j (between creases order[j] and order[j+1]) folded */
   double energy[CF_MIURA_MAX];     /* per sector */
   double side_energy[2];           /* the sheet left (u < uv) and right of the vertex's ruling */
+  double sector_side[CF_MIURA_MAX][2]; /* each sector's share of those */
   double energy_err;               /* the total's error estimate (Simpson at h against 2h, /15) */
   double fold[CF_MIURA_MAX];       /* per crease: the fold angle at V (0: flat) */
   int valley[CF_MIURA_MAX];        /* per crease: 1 valley, 0 mountain (seen from the sheet's +N side) */

@@ -57,6 +57,14 @@ void cf_miura_clear(cf_miura *m)
   m->np = 0;
 }
 
+/* sector j's thickness: its own (vertex.thickness) or the material's; (Em h^3/24) */
+static double sector_h(const cf_miura *m, int j) { return m->hsec[j] > 0 ? m->hsec[j] : m->thickness; }
+static double sector_scale(const cf_miura *m, int j)
+{
+  double h = sector_h(m, j);
+  return m->modulus * h * h * h / 24.0;
+}
+
 /* the reflection in the plane through V with unit normal q, as (Q|c) */
 static void reflection(const double q[3], const double V[3], cf_isometry *g)
 {
@@ -345,8 +353,7 @@ cf_status cf_miura_build(cf_miura *m, char *msg, size_t len)
     return CF_EINVAL;
   }
   /* energies: Simpson on each side */
-  double scale = m->modulus * m->thickness * m->thickness * m->thickness / 24.0;
-  for (int j = 0; j < n; j++) m->energy[j] = 0;
+  for (int j = 0; j < n; j++) m->energy[j] = m->sector_side[j][0] = m->sector_side[j][1] = 0;
   m->side_energy[0] = m->side_energy[1] = 0;
   m->energy_err = 0;
   for (int sd = 0; sd < 2; sd++) {
@@ -359,10 +366,10 @@ cf_status cf_miura_build(cf_miura *m, char *msg, size_t len)
       double w2 = (k - k0) % 2 ? 0 : (jj == 0 || jj == (k1 - k0) / 2) ? 1 : (jj % 2 ? 4 : 2);
       cf_miura_intervals(m, k, lo, hi);
       for (int j = 0; j < n; j++) {
-        double de = scale * wk * h / 3 * m->kap[k] * m->kap[k] * m->speed[k] * (hi[j] - lo[j]);
+        double f = sector_scale(m, j) * m->kap[k] * m->kap[k] * m->speed[k] * (hi[j] - lo[j]), de = wk * h / 3 * f;
         m->energy[j] += de;
         m->side_energy[sd] += de;
-        double f = scale * m->kap[k] * m->kap[k] * m->speed[k] * (hi[j] - lo[j]);
+        m->sector_side[j][sd] += de;
         s1 += wk * h / 3 * f, s2 += w2 * 2 * h / 3 * f;
       }
     }
@@ -494,7 +501,6 @@ cf_status cf_miura_mesh(const cf_miura *m, size_t ns, size_t nv, int copies, cf_
   size_t per = (half + 1) * (nv + 1), np = per * (size_t)nb * (size_t)copies, nt = 2 * half * nv * (size_t)nb * (size_t)copies;
   cf_status st = cf_mesh_alloc_blocks(out, np, nt, (size_t)nb * (size_t)copies);
   if (st != CF_OK) return st;
-  double scale = m->modulus * m->thickness * m->thickness * m->thickness / 24.0;
   size_t v = 0, t = 0;
   int b = 0;
   /* copy p: the cell moved by gen^p (folded) and by p 2b along the rulings (flat) */
@@ -535,8 +541,8 @@ cf_status cf_miura_mesh(const cf_miura *m, size_t ns, size_t nv, int copies, cf_
           cf_isometry_apply(&gp, y, &out->y[3 * v]);
           out->x[2 * v] = m->sig[k], out->x[2 * v + 1] = w + 2 * m->b * p;
           out->lambda[v] = fabs(m->kap[k]);
-          out->density[v] = scale * m->kap[k] * m->kap[k];
-          out->h[v] = m->thickness;
+          out->density[v] = sector_scale(m, sec) * m->kap[k] * m->kap[k];
+          out->h[v] = sector_h(m, sec);
         }
       }
       for (size_t i = 0; i < half; i++)

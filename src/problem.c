@@ -782,6 +782,22 @@ static cf_status vertex_section(const where *w, node *n, cf_problem *p)
   double ref[3] = {1, 0, 0};
   if (fabs(m->axis[0]) > 0.9 * al) ref[0] = 0, ref[1] = 1;
   memcpy(m->ref, ref, sizeof ref);
+  node *thn = get(n, "thickness");
+  if (thn) {
+    /* the sectors' own thickness, one per sector in the order energy lists them */
+    where wth;
+    sub(w, "thickness", &wth);
+    if (thn->kind != N_SEQ || (int)thn->n != m->n)
+      return fail(w->c, thn, wth.path, CF_EINVAL, "%s: expected a list of %d thicknesses, one per sector", wth.path, m->n);
+    for (size_t i = 0; i < thn->n; i++) {
+      where wi;
+      char idx[24];
+      snprintf(idx, sizeof idx, "%zu", i);
+      sub(&wth, idx, &wi);
+      if ((st = number(&wi, thn->vals[i], &m->hsec[i])) != CF_OK) return st;
+      if (!(m->hsec[i] > 0)) return fail(w->c, thn->vals[i], wi.path, CF_EINVAL, "%s = %g; expected a thickness > 0", wi.path, m->hsec[i]);
+    }
+  }
   node *cpn = get(n, "copies");
   if (cpn) {
     where wcp;
@@ -792,7 +808,7 @@ static cf_status vertex_section(const where *w, node *n, cf_problem *p)
       return fail(w->c, cpn, wcp.path, CF_EINVAL, "%s = %g; expected a whole number of cells 1..10000", wcp.path, v);
     m->copies = (int)v;
   }
-  return no_unknown(w, n, "sheet, axis, creases, copies");
+  return no_unknown(w, n, "sheet, axis, creases, copies, thickness");
 }
 
 /* structure: {group: translation, copies: [N1, N2], cell: {s, tile1: {...}, tile2: {...}, start}} */

@@ -21,42 +21,47 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* K tiles: a structure's two cell tiles, or a vertex's n sectors */
+#define KMAX CF_MIURA_MAX
 typedef struct {
   int n;                /* rows: targets or profile points */
-  double *A;            /* n x 2: the row's unit energies (or slopes) per tile */
+  int K;
+  double *A;            /* n x K: the row's unit energies (or slopes) per tile */
   double *T;            /* n: the target values */
-  double V[2];          /* the tiles' areas over the structure */
-  int designed[2];
-  double fixed[2];      /* the thickness of tiles not designed */
+  double V[KMAX];       /* the tiles' areas over the structure */
+  int designed[KMAX];
+  double fixed[KMAX];   /* the thickness of tiles not designed */
   cf_budget budget;
   double volume;
 } tplan;
 
-static double model_row(const tplan *P, int i, const double h[2])
+static double model_row(const tplan *P, int i, const double *h)
 {
-  return h[0] * h[0] * h[0] * P->A[2 * i] + h[1] * h[1] * h[1] * P->A[2 * i + 1];
+  double m = 0;
+  for (int k = 0; k < P->K; k++) m += h[k] * h[k] * h[k] * P->A[P->K * i + k];
+  return m;
 }
 
 /* the variables x are the designed tiles' thicknesses in order */
-static void unpack(const tplan *P, const double *x, double h[2])
+static void unpack(const tplan *P, const double *x, double *h)
 {
   int q = 0;
-  for (int k = 0; k < 2; k++) h[k] = P->designed[k] ? x[q++] : P->fixed[k];
+  for (int k = 0; k < P->K; k++) h[k] = P->designed[k] ? x[q++] : P->fixed[k];
 }
 
 static double t_objective(unsigned n, const double *x, double *grad, void *data)
 {
   const tplan *P = data;
-  double h[2], f = 0, g[2] = {0, 0};
+  double h[KMAX], f = 0, g[KMAX] = {0};
   unpack(P, x, h);
   for (int i = 0; i < P->n; i++) {
     double r = (model_row(P, i, h) - P->T[i]) / P->T[i];
     f += r * r;
-    for (int k = 0; k < 2; k++) g[k] += 2 * r * 3 * h[k] * h[k] * P->A[2 * i + k] / P->T[i];
+    for (int k = 0; k < P->K; k++) g[k] += 2 * r * 3 * h[k] * h[k] * P->A[P->K * i + k] / P->T[i];
   }
   if (grad) {
     int q = 0;
-    for (int k = 0; k < 2; k++)
+    for (int k = 0; k < P->K; k++)
       if (P->designed[k]) grad[q++] = g[k];
   }
   (void)n;
@@ -68,10 +73,10 @@ static int gmax_ok(double gerr) { return gerr <= 1e-6; }
 
 static double t_volume(const tplan *P, const double *x, double *grad)
 {
-  double h[2], v = 0;
+  double h[KMAX], v = 0;
   unpack(P, x, h);
   int q = 0;
-  for (int k = 0; k < 2; k++) {
+  for (int k = 0; k < P->K; k++) {
     v += h[k] * P->V[k];
     if (grad && P->designed[k]) grad[q++] = P->V[k];
   }
@@ -112,32 +117,67 @@ static void cell_areas(const cf_tcell *c, double A[2])
   }
 }
 
-/* the structure's tile energies at t with the given thickness (the engine), copies summed */
-static cf_status engine(cf_problem *p, double t, const double h[2], double E[2])
+/* the tiles' energies at t with the given thickness (the engine), copies summed: E[sel][k] is
+ * tile k's part of the selection sel (0: a structure's tile 1 / the sheet left of a vertex; 1: tile
+ * 2 / right of it; 2: the total) */
+static cf_status engine(cf_problem *p, double t, const double *h, double E[3][KMAX])
 {
+  memset(E, 0, 3 * sizeof *E);
+  if (p->vertex) {
+    cf_miura *m = p->vertex;
+    m->t = t;
+    for (int k = 0; k < m->n; k++) m->hsec[k] = h[k];
+    cf_status st = cf_miura_build(m, NULL, 0);
+    if (st != CF_OK) return st;
+    for (int k = 0; k < m->n; k++) {
+      E[0][k] = m->copies * m->sector_side[k][0];
+      E[1][k] = m->copies * m->sector_side[k][1];
+      E[2][k] = m->copies * m->energy[k];
+    }
+    return CF_OK;
+  }
   cf_tcell *c = p->structure;
   c->t = t;
   c->htile[0] = h[0], c->htile[1] = h[1];
   cf_status st = cf_tcell_build(c, NULL, 0);
   if (st != CF_OK) return st;
-  cf_tstructure_energy(c, p->copies, E);
+  double Et[2];
+  cf_tstructure_energy(c, p->copies, Et);
+  E[0][0] = Et[0], E[1][1] = Et[1], E[2][0] = Et[0], E[2][1] = Et[1];
   return CF_OK;
 }
 
 /* unit energies, or their slope in t at t (4-point central difference, step 1e-3) */
-static cf_status unit_row(cf_problem *p, double t, int slope, double U[2])
+static cf_status unit_row(cf_problem *p, int K, double t, int slope, double U[3][KMAX])
 {
-  const double one[2] = {1, 1};
+  double one[KMAX];
+  for (int k = 0; k < KMAX; k++) one[k] = 1;
   if (!slope) return engine(p, t, one, U);
   const double d = 1e-3, w[4] = {1, -8, 8, -1}, off[4] = {-2, -1, 1, 2};
-  U[0] = U[1] = 0;
+  memset(U, 0, 3 * sizeof *U);
   for (int j = 0; j < 4; j++) {
-    double E[2];
+    double E[3][KMAX];
     cf_status st = engine(p, t + off[j] * d, one, E);
     if (st != CF_OK) return st;
-    for (int k = 0; k < 2; k++) U[k] += w[j] * E[k] / (12 * d);
+    for (int a = 0; a < 3; a++)
+      for (int k = 0; k < K; k++) U[a][k] += w[j] * E[a][k] / (12 * d);
   }
   return CF_OK;
+}
+
+/* a vertex's sectors' flat areas: int speed x width du on each side, Simpson */
+static void sector_areas(const cf_miura *m, double *A)
+{
+  for (int j = 0; j < m->n; j++) A[j] = 0;
+  for (int sd = 0; sd < 2; sd++) {
+    size_t k0 = sd ? m->kv : 0, k1 = sd ? m->np - 1 : m->kv;
+    double h = (m->u[k1] - m->u[k0]) / (double)(k1 - k0);
+    for (size_t k = k0; k <= k1; k++) {
+      double lo[KMAX], hi[KMAX], wk = (k == k0 || k == k1) ? 1 : ((k - k0) % 2 ? 4 : 2);
+      cf_miura_intervals(m, k, lo, hi);
+      for (int j = 0; j < m->n; j++) A[j] += wk * h / 3 * m->speed[k] * (hi[j] - lo[j]);
+    }
+  }
 }
 
 void cf_tdesign_clear(cf_tdesign *r)
@@ -150,14 +190,16 @@ cf_status cf_tdesign_run(const cf_problem *p0, const cf_design_opts *o, cf_tdesi
 {
   memset(r, 0, sizeof *r);
   memset(d, 0, sizeof *d);
-  if (!p0->structure) return CF_EINVAL;
+  if (!p0->structure && !p0->vertex) return CF_EINVAL;
+  const char *what = p0->vertex ? "a vertex" : "a structure";
   if (o->goal == CF_GOAL_BRANCH) {
-    snprintf(d->msg, sizeof d->msg, "a structure has no branches to choose between; expected --goal stiffness (with "
-             "--target) or --goal profile (with --profile)");
+    snprintf(d->msg, sizeof d->msg, "%s has no branches to choose between; expected --goal stiffness (with --target) or "
+             "--goal profile (with --profile)", what);
     return CF_EINVAL;
   }
   if (o->model != CF_HMODEL_TILE) {
-    snprintf(d->msg, sizeof d->msg, "a structure's thickness is designed per tile of its cell; expected --model tile");
+    snprintf(d->msg, sizeof d->msg, "%s's thickness is designed per %s; expected --model tile", what,
+             p0->vertex ? "sector" : "tile of its cell");
     return CF_EINVAL;
   }
   if (o->goal == CF_GOAL_STIFFNESS && o->ntargets == 0) {
@@ -172,18 +214,26 @@ cf_status cf_tdesign_run(const cf_problem *p0, const cf_design_opts *o, cf_tdesi
   cf_status st = cf_problem_clone(p0, &pp);
   if (st != CF_OK) return st;
   cf_problem *p = &pp;
-  cf_tcell *c = p->structure;
-  double h0[2] = {c->htile[0] > 0 ? c->htile[0] : c->thickness, c->htile[1] > 0 ? c->htile[1] : c->thickness};
+  tplan P;
+  memset(&P, 0, sizeof P);
+  double h0[KMAX];
+  if (p->vertex) {
+    P.K = p->vertex->n;
+    for (int k = 0; k < P.K; k++) h0[k] = p->vertex->hsec[k] > 0 ? p->vertex->hsec[k] : p->vertex->thickness, P.designed[k] = 1;
+  } else {
+    cf_tcell *c = p->structure;
+    P.K = 2;
+    for (int k = 0; k < 2; k++) h0[k] = c->htile[k] > 0 ? c->htile[k] : c->thickness;
+    P.designed[0] = (o->tiles & 1) != 0, P.designed[1] = (o->tiles & 2) != 0;
+  }
+  r->K = P.K;
+  for (int k = 0; k < P.K; k++) P.fixed[k] = h0[k];
   double hmin = isnan(o->h_min) ? 0.2 * p->thickness : o->h_min, hmax = isnan(o->h_max) ? 5 * p->thickness : o->h_max;
   if (!(hmin > 0) || !(hmin < hmax)) {
     snprintf(d->msg, sizeof d->msg, "--h-range %g:%g; expected 0 < h_min < h_max", hmin, hmax);
     cf_problem_clear(p);
     return CF_EINVAL;
   }
-  tplan P;
-  memset(&P, 0, sizeof P);
-  P.designed[0] = (o->tiles & 1) != 0, P.designed[1] = (o->tiles & 2) != 0;
-  P.fixed[0] = h0[0], P.fixed[1] = h0[1];
   /* the rows: targets, or the profile at the path's points */
   int n = o->goal == CF_GOAL_STIFFNESS ? o->ntargets : o->path_n;
   double t0 = o->t0, t1 = isnan(o->t1) ? p->t : o->t1;
@@ -202,7 +252,7 @@ cf_status cf_tdesign_run(const cf_problem *p0, const cf_design_opts *o, cf_tdesi
     }
   }
   P.n = n;
-  P.A = calloc(2 * (size_t)n, sizeof *P.A);
+  P.A = calloc((size_t)P.K * (size_t)n, sizeof *P.A);
   P.T = calloc((size_t)n, sizeof *P.T);
   r->rows = calloc((size_t)n, sizeof *r->rows);
   if (!P.A || !P.T || !r->rows) {
@@ -227,15 +277,15 @@ cf_status cf_tdesign_run(const cf_problem *p0, const cf_design_opts *o, cf_tdesi
       st = CF_EINVAL;
       break;
     }
-    double U[2];
-    st = unit_row(p, row->t, row->slope, U);
+    double U[3][KMAX];
+    st = unit_row(p, P.K, row->t, row->slope, U);
     if (st != CF_OK) {
-      snprintf(d->msg, sizeof d->msg, "the structure's cell does not build at t=%.17g (target %d): %s", row->t, i + 1,
-               cf_strerror(st));
+      snprintf(d->msg, sizeof d->msg, "%s does not build at t=%.17g (target %d): %s", p->vertex ? "the vertex" : "the structure's cell",
+               row->t, i + 1, cf_strerror(st));
       st = CF_EDESIGN;
       break;
     }
-    for (int k = 0; k < 2; k++) P.A[2 * i + k] = (row->tile == 2 || row->tile == k) ? U[k] : 0;
+    for (int k = 0; k < P.K; k++) P.A[P.K * i + k] = U[row->tile][k];
     P.T[i] = row->target;
     row->before = model_row(&P, i, h0);
   }
@@ -245,43 +295,50 @@ cf_status cf_tdesign_run(const cf_problem *p0, const cf_design_opts *o, cf_tdesi
     cf_problem_clear(p);
     return st;
   }
-  /* the tiles' areas over the structure (at the design state p->t): copies, scaled conformal
-   * copies eta^(2p) larger */
+  /* the tiles' areas (at the design state p->t): a structure's over its copies, scaled conformal
+   * copies eta^(2p) larger; a vertex's sectors times its cells */
   {
-    const double one[2] = {1, 1};
-    double E[2];
+    double one[KMAX], E[3][KMAX];
+    for (int k = 0; k < KMAX; k++) one[k] = 1;
     st = engine(p, p->t, one, E);
     if (st != CF_OK) {
-      snprintf(d->msg, sizeof d->msg, "the structure's cell does not build at the design state t=%.17g", p->t);
+      snprintf(d->msg, sizeof d->msg, "%s does not build at the design state t=%.17g", p->vertex ? "the vertex" : "the structure's cell",
+               p->t);
       free(P.A), free(P.T);
       cf_problem_clear(p);
       return CF_EDESIGN;
     }
-    double A[2], f = 0;
-    cell_areas(c, A);
-    for (int q = 0; q < p->copies[0]; q++) {
-      double lf = c->kind == CF_CELL_CONFORMAL ? pow(c->eta, q) : 1, hf = c->kind == CF_CELL_CONFORMAL && c->scaled ? lf : 1;
-      f += lf * lf * hf;
+    if (p->vertex) {
+      sector_areas(p->vertex, P.V);
+      for (int k = 0; k < P.K; k++) P.V[k] *= p->vertex->copies;
+    } else {
+      cf_tcell *c = p->structure;
+      double A[2], f = 0;
+      cell_areas(c, A);
+      for (int q = 0; q < p->copies[0]; q++) {
+        double lf = c->kind == CF_CELL_CONFORMAL ? pow(c->eta, q) : 1, hf = c->kind == CF_CELL_CONFORMAL && c->scaled ? lf : 1;
+        f += lf * lf * hf;
+      }
+      f *= p->copies[1];
+      P.V[0] = f * A[0], P.V[1] = f * A[1];
     }
-    f *= p->copies[1];
-    P.V[0] = f * A[0], P.V[1] = f * A[1];
   }
-  r->volume_before = h0[0] * P.V[0] + h0[1] * P.V[1];
+  r->volume_before = 0;
+  for (int k = 0; k < P.K; k++) r->volume_before += h0[k] * P.V[k];
   P.budget = o->budget == CF_BUDGET_DEFAULT ? CF_BUDGET_NONE : o->budget;
   P.volume = isnan(o->volume) ? r->volume_before : o->volume;
-  int nx = P.designed[0] + P.designed[1];
-  double x[2], lb[2], ub[2];
-  int q = 0;
-  for (int k = 0; k < 2; k++)
+  int nx = 0;
+  double x[KMAX], lb[KMAX], ub[KMAX];
+  for (int k = 0; k < P.K; k++)
     if (P.designed[k]) {
-      x[q] = fmin(hmax, fmax(hmin, h0[k]));
-      lb[q] = hmin, ub[q] = hmax;
-      q++;
+      x[nx] = fmin(hmax, fmax(hmin, h0[k]));
+      lb[nx] = hmin, ub[nx] = hmax;
+      nx++;
     }
   /* a budget the bounds cannot meet */
   if (P.budget != CF_BUDGET_NONE) {
     double vlo = 0, vhi = 0;
-    for (int k = 0; k < 2; k++) vlo += (P.designed[k] ? hmin : P.fixed[k]) * P.V[k], vhi += (P.designed[k] ? hmax : P.fixed[k]) * P.V[k];
+    for (int k = 0; k < P.K; k++) vlo += (P.designed[k] ? hmin : P.fixed[k]) * P.V[k], vhi += (P.designed[k] ? hmax : P.fixed[k]) * P.V[k];
     if (P.volume < vlo * (1 - 1e-12) || (P.budget == CF_BUDGET_FIXED && P.volume > vhi * (1 + 1e-12))) {
       snprintf(d->msg, sizeof d->msg, "the volume %.9g is %s (%.9g); expected a budget the bounds can meet", P.volume,
                P.volume < vlo ? "below h_min x area" : "above h_max x area", P.volume < vlo ? vlo : vhi);
@@ -307,7 +364,7 @@ cf_status cf_tdesign_run(const cf_problem *p0, const cf_design_opts *o, cf_tdesi
     np.m_ineq = 1;
     np.ineq = t_ineq;
   }
-  double fmin = 0, xstart_h[2];
+  double fmin = 0, xstart_h[KMAX];
   unpack(&P, x, xstart_h);
   cf_nlopt_report rep;
   st = cf_nlopt_minimize(&np, x, &fmin, &rep);
@@ -323,25 +380,26 @@ cf_status cf_tdesign_run(const cf_problem *p0, const cf_design_opts *o, cf_tdesi
   unpack(&P, x, r->h);
   r->volume_after = t_volume(&P, x, NULL);
   r->volume_target = P.budget == CF_BUDGET_NONE ? (double)NAN : P.volume;
-  /* the re-check: the engine at every row with the designed thickness; the gradient against
-   * central differences (step 1e-6 relative) */
+  /* the re-check: the engine at every row with the designed thickness */
   double err = 0, gerr = 0, rms0 = 0, rms1 = 0;
   r->worst = 0;
   for (int i = 0; i < n; i++) {
     cf_tdesign_row *row = &r->rows[i];
     row->model = model_row(&P, i, r->h);
-    double E[2];
+    double E[3][KMAX];
     if (row->slope) {
       const double dd = 1e-3, w[4] = {1, -8, 8, -1}, off[4] = {-2, -1, 1, 2};
-      E[0] = E[1] = 0;
+      memset(E, 0, sizeof E);
       for (int j = 0; j < 4 && st == CF_OK; j++) {
-        double Ej[2];
+        double Ej[3][KMAX];
         st = engine(p, row->t + off[j] * dd, r->h, Ej);
-        for (int k = 0; k < 2; k++) E[k] += w[j] * Ej[k] / (12 * dd);
+        for (int a = 0; a < 3; a++)
+          for (int k = 0; k < P.K; k++) E[a][k] += w[j] * Ej[a][k] / (12 * dd);
       }
     } else st = engine(p, row->t, r->h, E);
     if (st != CF_OK) break;
-    row->after = row->tile == 2 ? E[0] + E[1] : E[row->tile];
+    row->after = 0;
+    for (int k = 0; k < P.K; k++) row->after += E[row->tile][k];
     err = fmax(err, fabs(row->after - row->model) / fmax(fabs(row->model), 1e-300));
     double r0 = (row->before - row->target) / row->target, r1 = (row->after - row->target) / row->target;
     rms0 += r0 * r0, rms1 += r1 * r1;
@@ -353,20 +411,24 @@ cf_status cf_tdesign_run(const cf_problem *p0, const cf_design_opts *o, cf_tdesi
      * start (step 1e-6 h: the rows are cubics, so the differences are exact to rounding, ~1e-10);
      * the objective's gradient is assembled from these (a difference of the objective itself is
      * lost in rounding when the misfit is large) */
-    for (int i = 0; i < n; i++)
-      for (int k = 0; k < 2; k++) {
-        if (!P.designed[k]) continue;
-        double hp[2] = {xstart_h[0], xstart_h[1]}, hm[2] = {xstart_h[0], xstart_h[1]}, hh = 1e-6 * xstart_h[k];
+    for (int i = 0; i < n; i++) {
+      double sc = 0;
+      for (int k = 0; k < P.K; k++) sc = fmax(sc, fabs(3 * xstart_h[k] * xstart_h[k] * P.A[P.K * i + k]));
+      for (int k = 0; k < P.K; k++) {
+        if (!P.designed[k] || !(sc > 0)) continue;
+        double hp[KMAX], hm[KMAX], hh = 1e-6 * xstart_h[k];
+        memcpy(hp, xstart_h, sizeof hp);
+        memcpy(hm, xstart_h, sizeof hm);
         hp[k] += hh, hm[k] -= hh;
         double fd = (model_row(&P, i, hp) - model_row(&P, i, hm)) / (2 * hh);
-        double an = 3 * xstart_h[k] * xstart_h[k] * P.A[2 * i + k];
-        double sc = fmax(fabs(3 * xstart_h[0] * xstart_h[0] * P.A[2 * i]), fabs(3 * xstart_h[1] * xstart_h[1] * P.A[2 * i + 1]));
-        if (sc > 0) gerr = fmax(gerr, fabs(fd - an) / sc);
+        double an = 3 * xstart_h[k] * xstart_h[k] * P.A[P.K * i + k];
+        gerr = fmax(gerr, fabs(fd - an) / sc);
       }
+    }
   }
   r->model_error = err, r->gradient_error = gerr;
   r->verified = st == CF_OK && err <= (o->tol > 0 ? o->tol : 1e-9) && (nx == 0 || gmax_ok(gerr));
-  if (st != CF_OK) snprintf(r->why, sizeof r->why, "the designed structure does not build: %s", cf_strerror(st));
+  if (st != CF_OK) snprintf(r->why, sizeof r->why, "the design does not build: %s", cf_strerror(st));
   else if (!r->verified)
     snprintf(r->why, sizeof r->why, "model vs engine %.3g (tolerance 1e-9), gradient vs central differences %.3g", err, gerr);
   free(P.A), free(P.T);
@@ -374,7 +436,7 @@ cf_status cf_tdesign_run(const cf_problem *p0, const cf_design_opts *o, cf_tdesi
   double gt = o->goal_tol > 0 ? o->goal_tol : 1e-6;
   if (r->verified && o->goal == CF_GOAL_STIFFNESS && r->worst > gt) {
     snprintf(r->why, sizeof r->why, "the targets are not reached: the worst misses by %.3g (relative; --goal-tol %.3g); the "
-             "thickness bounds or the budget stop it at h = [%.9g, %.9g]", r->worst, gt, r->h[0], r->h[1]);
+             "thickness bounds or the budget stop it (thickness in [%.9g, %.9g])", r->worst, gt, hmin, hmax);
     return CF_EDESIGN;
   }
   return CF_OK;
@@ -382,25 +444,35 @@ cf_status cf_tdesign_run(const cf_problem *p0, const cf_design_opts *o, cf_tdesi
 
 /* design.json, design.csv, overrides.txt (the designed thickness as a --set line) and, for the
  * profile goal, energy.png (E(t) before and after against E*), all written atomically */
-cf_status cf_write_tdesign_files(const cf_tdesign *r, const cf_design_opts *o, const char *problem_file, const char *dir)
+void cf_tdesign_list(const cf_tdesign *r, char *out, size_t len)
+{
+  size_t L = 0;
+  out[0] = 0;
+  for (int k = 0; k < r->K && L + 30 < len; k++) L += (size_t)snprintf(out + L, len - L, "%s%.17g", k ? ", " : "", r->h[k]);
+}
+
+cf_status cf_write_tdesign_files(const cf_tdesign *r, const cf_design_opts *o, const char *problem_file, const char *dir,
+                                 int vertex)
 {
   size_t cap = 4096 + 256 * (size_t)r->nrows;
-  char *b = malloc(cap), path[4200];
+  char *b = malloc(cap), path[4200], hl[600];
   if (!b) return CF_ENOMEM;
+  cf_tdesign_list(r, hl, sizeof hl);
   const char *goal = o->goal == CF_GOAL_STIFFNESS ? "stiffness" : "profile";
   size_t L = (size_t)snprintf(b, cap,
-                              "{\"problem\":\"%s\",\"goal\":\"%s\",\"model\":\"tile (structure cell)\",\"thickness\":[%.17g,%.17g],"
+                              "{\"problem\":\"%s\",\"goal\":\"%s\",\"model\":\"tile\",\"thickness\":[%s],"
                               "\"goal_before\":%.17g,\"goal_after\":%.17g,\"worst_after\":%.17g,\"volume_before\":%.17g,"
                               "\"volume_after\":%.17g,\"model_vs_engine\":%.3g,\"gradient_vs_fd\":%.3g,\"verified\":%s,"
                               "\"algorithm\":\"%s\",\"evaluations\":%d,\"rows\":[",
-                              problem_file, goal, r->h[0], r->h[1], r->goal_before, r->goal_after, r->worst, r->volume_before,
+                              problem_file, goal, hl, r->goal_before, r->goal_after, r->worst, r->volume_before,
                               r->volume_after, r->model_error, r->gradient_error, r->verified ? "true" : "false", r->algorithm,
                               r->evals);
   for (int i = 0; i < r->nrows && L < cap; i++) {
     const cf_tdesign_row *w = &r->rows[i];
     L += (size_t)snprintf(b + L, cap - L, "%s{\"t\":%.17g,\"kind\":\"%s\",\"tile\":\"%s\",\"target\":%.17g,\"before\":%.17g,"
                           "\"model\":%.17g,\"after\":%.17g}", i ? "," : "", w->t, w->slope ? "slope" : "energy",
-                          w->tile == 2 ? "total" : w->tile ? "tile2" : "tile1", w->target, w->before, w->model, w->after);
+                          w->tile == 2 ? "total" : w->tile ? (vertex ? "right" : "tile2") : (vertex ? "left" : "tile1"), w->target,
+                          w->before, w->model, w->after);
   }
   if (L < cap) L += (size_t)snprintf(b + L, cap - L, "]}\n");
   snprintf(path, sizeof path, "%s/design.json", dir);
@@ -410,13 +482,14 @@ cf_status cf_write_tdesign_files(const cf_tdesign *r, const cf_design_opts *o, c
     for (int i = 0; i < r->nrows && L < cap; i++) {
       const cf_tdesign_row *w = &r->rows[i];
       L += (size_t)snprintf(b + L, cap - L, "%.17g,%s,%s,%.17g,%.17g,%.17g,%.17g\n", w->t, w->slope ? "slope" : "energy",
-                            w->tile == 2 ? "total" : w->tile ? "tile2" : "tile1", w->target, w->before, w->model, w->after);
+                            w->tile == 2 ? "total" : w->tile ? (vertex ? "right" : "tile2") : (vertex ? "left" : "tile1"),
+                            w->target, w->before, w->model, w->after);
     }
     snprintf(path, sizeof path, "%s/design.csv", dir);
     st = L < cap ? cf_write_atomic(path, b, L) : CF_ENOMEM;
   }
   if (st == CF_OK) {
-    L = (size_t)snprintf(b, cap, "structure.cell.thickness=[%.17g, %.17g]\n", r->h[0], r->h[1]);
+    L = (size_t)snprintf(b, cap, "%s=[%s]\n", vertex ? "vertex.thickness" : "structure.cell.thickness", hl);
     snprintf(path, sizeof path, "%s/overrides.txt", dir);
     st = cf_write_atomic(path, b, L);
   }

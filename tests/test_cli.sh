@@ -255,6 +255,10 @@ ok "printf '%s' '$out' | $PY -c 'import json,sys; d=json.load(sys.stdin); c=d[\"
 expect 0 'wrote .*shape.fold' "shape writes a column of vertex cells" -- shape "$Mv" --set vertex.copies=3 --out "$T/mcol"
 ok "$PY -c 'import json; d=json.load(open(\"$T/mcol/shape.fold\")); a=d[\"edges_assignment\"]; assert a.count(\"M\")==32+96+32 and a.count(\"V\")==96+32+96'" "the column's FOLD file: the middle cell, a mirror image, folds 3 M 1 V where its neighbours fold 1 M 3 V; the edges between cells flat"
 expect 2 'expected a whole number of cells 1..10000' "fractional vertex copies are refused" -- energy "$Mv" --set vertex.copies=1.5
+expect 0 'sectors. thickness: vertex.thickness=\[' "design chooses a vertex's sector thicknesses" -- design "$Mv" --goal stiffness --target energy:left@0=1e-8 --target energy:right@0=1e-8 --out "$T/vdes"
+out=$($RUN "$CF" energy "$Mv" --set-file "$T/vdes/overrides.txt" --json)
+ok "printf '%s' '$out' | $PY -c 'import json,sys; d=json.load(sys.stdin); assert abs(d[\"total\"]-2e-8) < 1e-20'" "energy with the designed sectors meets the targets' total"
+expect 2 'expected a list of 4 thicknesses, one per sector' "a sector thickness list of the wrong length is refused" -- energy "$Mv" --set 'vertex.thickness=[0.01, 0.02]'
 $RUN "$CF" scan "$Co" --x material.thickness=0.01:0.02:20 --threads 1 --out "$T/cth1" --quiet > /dev/null 2>&1
 $RUN "$CF" scan "$Co" --x material.thickness=0.01:0.02:20 --threads 2 --out "$T/cth2" --quiet > /dev/null 2>&1
 ok "[ -s $T/cth1/scan.csv ] && cmp -s $T/cth1/scan.csv $T/cth2/scan.csv" "a cone scan on 2 threads equals the one on 1 thread (each thread its own copy of the cell)"

@@ -144,5 +144,40 @@ int main(void)
   check_rel(r.h[1], p.thickness * cbrt(0.5), 1e-10, "conformal tile 2: h = h0 (1/2)^(1/3) (1e-10)");
   cf_tdesign_clear(&r);
   cf_problem_clear(&p);
+  /* a Miura vertex: one thickness per sector; targets on the sheet left and right of the vertex;
+   * the sectors' areas add to the flat rectangle's 2b x (the directrix's arc length) */
+  if (load("miura-vertex.yaml", NULL, 0, &p) != CF_OK) return 1;
+  cf_miura_build(p.vertex, NULL, 0);
+  double EL = p.vertex->side_energy[0], ER = p.vertex->side_energy[1];
+  cf_design_opts_default(&o);
+  o.goal = CF_GOAL_STIFFNESS;
+  o.ntargets = 2;
+  o.targets[0] = (cf_design_target){0, 0, 0, 2 * EL};
+  o.targets[1] = (cf_design_target){0, 1, 0, 1.5 * ER};
+  st = cf_tdesign_run(&p, &o, &r, &d);
+  check_int(st, CF_OK, "a vertex's sectors are designed for targets on either side of it");
+  check_true(r.K == 4 && r.verified, "four sectors designed, verified by the engine");
+  check_abs(r.worst, 0, 1e-10, "both targets met (1e-10)");
+  /* the arc length of y = 0.3 (1 - cos s) over [-1, 1], Simpson on 2e5 steps */
+  double arc = 0;
+  for (int k = 0; k <= 200000; k++) {
+    double u = -1 + 2.0 * k / 200000, y1 = 0.3 * sin(u);
+    arc += (k == 0 || k == 200000 ? 1 : (k % 2 ? 4 : 2)) * sqrt(1 + y1 * y1);
+  }
+  arc *= 2.0 / 200000 / 3;
+  check_rel(r.volume_before, p.thickness * 2 * 1.2 * arc, 1e-12, "the sectors' flat areas add to the rectangle 2b x arc (1e-12)");
+  cf_tdesign_clear(&r);
+  /* scaling every sector: the total 8 E is reached (not uniquely: verified and met) */
+  o.ntargets = 1;
+  o.targets[0] = (cf_design_target){0, 2, 0, 8 * (EL + ER)};
+  st = cf_tdesign_run(&p, &o, &r, &d);
+  check_int(st, CF_OK, "a vertex's total energy target");
+  check_abs(r.worst, 0, 1e-10, "met (1e-10)");
+  cf_tdesign_clear(&r);
+  cf_design_opts_default(&o);
+  check_int(cf_tdesign_run(&p, &o, &r, &d), CF_EINVAL, "the branch goal is refused for a vertex");
+  check_true(strstr(d.msg, "a vertex has no branches") != NULL, "naming the vertex");
+  cf_tdesign_clear(&r);
+  cf_problem_clear(&p);
   return check_summary();
 }

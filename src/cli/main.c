@@ -1004,17 +1004,20 @@ static int cmd_tdesign(args *a, cf_problem *p)
     cf_tdesign_clear(&r);
     return EXIT_USAGE;
   }
-  cf_status ws = cf_write_tdesign_files(&r, &a->dopt, a->file, a->out);
+  cf_status ws = cf_write_tdesign_files(&r, &a->dopt, a->file, a->out, p->vertex != NULL);
   if (ws != CF_OK) {
     fprintf(stderr, "curvefold: cannot write the design files in %s: %s\n", a->out, cf_strerror(ws));
     cf_tdesign_clear(&r);
     return EXIT_INTERNAL;
   }
-  printf("%s design of the structure's tiles (%s, %s): ", a->dopt.goal == CF_GOAL_STIFFNESS ? "stiffness" : "profile",
-         r.algorithm, r.nlopt_message);
+  printf("%s design of the %s (%s, %s): ", a->dopt.goal == CF_GOAL_STIFFNESS ? "stiffness" : "profile",
+         p->vertex ? "vertex's sectors" : "structure's tiles", r.algorithm, r.nlopt_message);
   if (a->dopt.goal == CF_GOAL_STIFFNESS) printf("worst target miss %.3g (relative), rms %.3g -> %.3g\n", r.worst, r.goal_before, r.goal_after);
   else printf("rms misfit to E*(t) %.6g -> %.6g (relative)\n", r.goal_before, r.goal_after);
-  printf("  tile 1 thickness %.12g, tile 2 thickness %.12g: structure.cell.thickness=[%.17g, %.17g]\n", r.h[0], r.h[1], r.h[0], r.h[1]);
+  char hl[600];
+  cf_tdesign_list(&r, hl, sizeof hl);
+  if (p->vertex) printf("  sectors' thickness: vertex.thickness=[%s]\n", hl);
+  else printf("  tile 1 thickness %.12g, tile 2 thickness %.12g: structure.cell.thickness=[%s]\n", r.h[0], r.h[1], hl);
   printf("  volume %.9g -> %.9g%s; %d evaluations; model vs engine %.2g, gradient vs FD %.2g; verified %s\n", r.volume_before,
          r.volume_after, isnan(r.volume_target) ? "" : " (budget)", r.evals, r.model_error, r.gradient_error,
          r.verified ? "true" : "false");
@@ -1452,8 +1455,10 @@ int main(int argc, char **argv)
       }
     }
   } else if (p.vertex) {
-    if (strcmp(a.cmd, "energy") != 0 && strcmp(a.cmd, "shape") != 0 && strcmp(a.cmd, "check") != 0) {
-      fprintf(stderr, "%s: %s does not take Miura vertices (energy, shape, check and scan do)\n", a.file, a.cmd);
+    if (strcmp(a.cmd, "design") == 0) {
+      rc = cmd_tdesign(&a, &p);
+    } else if (strcmp(a.cmd, "energy") != 0 && strcmp(a.cmd, "shape") != 0 && strcmp(a.cmd, "check") != 0) {
+      fprintf(stderr, "%s: %s does not take Miura vertices (energy, shape, check, scan and design do)\n", a.file, a.cmd);
       rc = EXIT_USAGE;
     } else {
       p.vertex->t = a.has_t ? a.t : p.t;
