@@ -801,6 +801,9 @@ cf_status cf_tstructure_overlap(const cf_tcell *c, const int copies[2], int *ove
  * it); for a conformal cell the sum over the copies p = 0..copies[0]-1 of eta^(3p) E (scaled) or
  * E (uniform).  tile[2] (may be NULL) gets the tiles' shares. */
 double cf_tstructure_energy(const cf_tcell *c, const int copies[2], double tile[2]);
+/* the copies' factor f of that total, E = f (cell's E): copies[0] x copies[1], or for a conformal
+ * cell sum_p eta^(3p) (scaled; scaled < 0: as the cell says) or copies[0] (uniform), x copies[1] */
+double cf_tstructure_factor(const cf_tcell *c, const int copies[2], int scaled);
 /* the error estimate of that total (the cell's energy_err over the copies) */
 double cf_tstructure_energy_err(const cf_tcell *c, const int copies[2]);
 /* A circle structure as a buckled cylinder (paper Sec. 7): a full ring of n cells stacked `stacks`
@@ -911,6 +914,8 @@ void cf_miura_intervals(const cf_miura *m, size_t k, double lo[], double hi[]);
  * the flat sheet (sigma, w), Richardson as for the structures; closure; energy: the sum over the
  * sectors and copies; stack_position: gen's image of the edge w = -b against the edge w = b. */
 cf_status cf_miura_check(const cf_miura *m, cf_tcheck *r);
+/* the sectors' energies summed, times the copies (the total that energy, check and scan report) */
+double cf_miura_energy(const cf_miura *m);
 /* ns (even) points along u (ns/2 on each side of V, grid points), nv across each sector; copies
  * cells gen^p(cell), p = 0..copies-1 (flat: moved by 2b p along the rulings). */
 cf_status cf_miura_mesh(const cf_miura *m, size_t ns, size_t nv, int copies, cf_mesh *out);

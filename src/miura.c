@@ -428,6 +428,13 @@ static void sector_point(const cf_miura *m, int j, size_t k, double w, double y[
   cf_isometry_apply(&m->M[j], p, y);
 }
 
+double cf_miura_energy(const cf_miura *m)
+{
+  double E = 0;
+  for (int j = 0; j < m->n; j++) E += m->energy[j];
+  return E * m->copies;
+}
+
 cf_status cf_miura_check(const cf_miura *m, cf_tcheck *r)
 {
   memset(r, 0, sizeof *r);
@@ -466,8 +473,7 @@ cf_status cf_miura_check(const cf_miura *m, cf_tcheck *r)
           r->isometry = fmax(r->isometry, fabs((4 * 0.5 * (d[0] + d[1]) - d[2]) / 3));
         }
   r->closure = m->closure;
-  for (int j = 0; j < n; j++) r->energy += m->energy[j];
-  r->energy *= m->copies;
+  r->energy = cf_miura_energy(m);
   /* the column: the edge w = -b as placed by the sector holding it, moved by gen, against the edge
    * w = b as placed by its sector (both must be the bottom and the top sector all along) */
   for (size_t k = 0; k < m->np; k++) {
@@ -498,33 +504,28 @@ cf_status cf_miura_mesh(const cf_miura *m, size_t ns, size_t nv, int copies, cf_
   int nb = 0, cnt[2] = {0, 0};
   for (int j = 0; j < n; j++) cnt[m->side[j] > 0]++;
   nb = cnt[0] + cnt[1] + 2;
-  size_t per = (half + 1) * (nv + 1), np = per * (size_t)nb * (size_t)copies, nt = 2 * half * nv * (size_t)nb * (size_t)copies;
-  cf_status st = cf_mesh_alloc_blocks(out, np, nt, (size_t)nb * (size_t)copies);
+  size_t per = (half + 1) * (nv + 1), np1 = per * (size_t)nb, nt1 = 2 * half * nv * (size_t)nb;
+  cf_status st = cf_mesh_alloc_blocks(out, np1 * (size_t)copies, nt1 * (size_t)copies, (size_t)nb * (size_t)copies);
   if (st != CF_OK) return st;
   size_t v = 0, t = 0;
   int b = 0;
-  /* copy p: the cell moved by gen^p (folded) and by p 2b along the rulings (flat) */
-  for (int p = 0; p < copies; p++) {
-  cf_isometry gp;
-  cf_isometry_power(&m->gen, p, &gp);
+  /* the cell (copy 0) */
   for (int sd = 0; sd < 2; sd++) {
     size_t k0 = sd ? m->kv : 0, steps = sd ? NR : m->kv;
+    /* the sectors on this side, from the bottom, as they stand on the ruling next to V (the
+     * intervals keep their sectors along the side) */
+    double lo[CF_MIURA_MAX], hi[CF_MIURA_MAX];
+    cf_miura_intervals(m, sd ? m->kv + 1 : m->kv - 1, lo, hi);
+    int secs[CF_MIURA_MAX + 2], ns2 = 0;
+    for (int j = 0; j < n; j++)
+      if (hi[j] > lo[j]) secs[ns2++] = j;
+    for (int a = 1; a < ns2; a++)
+      for (int c2 = a; c2 > 0 && lo[secs[c2]] < lo[secs[c2 - 1]]; c2--) {
+        int tmp = secs[c2];
+        secs[c2] = secs[c2 - 1];
+        secs[c2 - 1] = tmp;
+      }
     for (int iv = 0; iv <= cnt[sd]; iv++, b++) {
-      /* which sector this interval belongs to: the one with the iv-th interval on this side, found
-       * at the ruling next to V (the intervals keep their sectors along the side) */
-      size_t kt = sd ? m->kv + 1 : m->kv - 1;
-      double lo[CF_MIURA_MAX], hi[CF_MIURA_MAX];
-      cf_miura_intervals(m, kt, lo, hi);
-      /* sort the sectors present on this ruling by their lower bound */
-      int secs[CF_MIURA_MAX + 2], ns2 = 0;
-      for (int j = 0; j < n; j++)
-        if (hi[j] > lo[j]) secs[ns2++] = j;
-      for (int a = 1; a < ns2; a++)
-        for (int c2 = a; c2 > 0 && lo[secs[c2]] < lo[secs[c2 - 1]]; c2--) {
-          int tmp = secs[c2];
-          secs[c2] = secs[c2 - 1];
-          secs[c2 - 1] = tmp;
-        }
       int sec = iv < ns2 ? secs[iv] : secs[ns2 - 1];
       out->blk[3 * b] = v, out->blk[3 * b + 1] = half + 1, out->blk[3 * b + 2] = nv + 1;
       size_t base = v;
@@ -536,10 +537,8 @@ cf_status cf_miura_mesh(const cf_miura *m, size_t ns, size_t nv, int copies, cf_
         if (k == m->kv && !(a1 > a0)) a0 = a1 = 0;
         for (size_t jj = 0; jj <= nv; jj++, v++) {
           double w = jj == nv ? a1 : a0 + (a1 - a0) * (double)jj / (double)nv; /* the crease row bit for bit */
-          double y[3];
-          sector_point(m, sec, k, w, y);
-          cf_isometry_apply(&gp, y, &out->y[3 * v]);
-          out->x[2 * v] = m->sig[k], out->x[2 * v + 1] = w + 2 * m->b * p;
+          sector_point(m, sec, k, w, &out->y[3 * v]);
+          out->x[2 * v] = m->sig[k], out->x[2 * v + 1] = w;
           out->lambda[v] = fabs(m->kap[k]);
           out->density[v] = sector_scale(m, sec) * m->kap[k] * m->kap[k];
           out->h[v] = sector_h(m, sec);
@@ -556,6 +555,24 @@ cf_status cf_miura_mesh(const cf_miura *m, size_t ns, size_t nv, int copies, cf_
         }
     }
   }
+  /* copy p: the cell moved by gen^p (folded) and by p 2b along the rulings (flat) */
+  for (int p = 1; p < copies; p++) {
+    cf_isometry gp;
+    cf_isometry_power(&m->gen, p, &gp);
+    size_t ov = np1 * (size_t)p, ot = nt1 * (size_t)p;
+    for (size_t k = 0; k < np1; k++) {
+      cf_isometry_apply(&gp, &out->y[3 * k], &out->y[3 * (ov + k)]);
+      out->x[2 * (ov + k)] = out->x[2 * k], out->x[2 * (ov + k) + 1] = out->x[2 * k + 1] + 2 * m->b * p;
+      out->lambda[ov + k] = out->lambda[k], out->density[ov + k] = out->density[k], out->h[ov + k] = out->h[k];
+    }
+    for (size_t q = 0; q < nt1; q++) {
+      for (int a = 0; a < 3; a++) out->tri[3 * (ot + q) + a] = out->tri[3 * q + a] + (int)ov;
+      out->tri_tile[ot + q] = out->tri_tile[q];
+    }
+    for (int bb = 0; bb < nb; bb++) {
+      size_t d = (size_t)(nb * p + bb);
+      out->blk[3 * d] = out->blk[3 * bb] + ov, out->blk[3 * d + 1] = out->blk[3 * bb + 1], out->blk[3 * d + 2] = out->blk[3 * bb + 2];
+    }
   }
   cf_mesh_normals(out);
   return CF_OK;

@@ -339,6 +339,43 @@ cf_status cf_write_obj(const cf_mesh *m, const char *path)
 /* FOLD 1.1: the grid's edges with the crease as M or V, the outer rows and end rulings as B,
  * the other rulings and the diagonals as F; the folded form in the root frame, the crease
  * pattern in a second frame. */
+/* FOLD 1.1 text: the folded form (vertices rep[0..nu-1] of the mesh, or all when rep is NULL;
+ * faces through newid, collapsed ones left out), the edges and their assignments, the crease
+ * pattern as a second frame */
+static void fold_json(buf *o, const cf_mesh *m, int nu, const int *rep, const int *newid, size_t ne, const int *ev,
+                      const char *ea)
+{
+  bp(o, "{\n  \"file_spec\": 1.1,\n  \"file_creator\": \"curvefold %s\",\n", CF_VERSION);
+  bp(o, "  \"file_classes\": [\"singleModel\"],\n  \"frame_title\": \"folded form\",\n");
+  bp(o, "  \"frame_classes\": [\"foldedForm\"],\n  \"frame_attributes\": [\"3D\"],\n");
+  bp(o, "  \"vertices_coords\": [");
+  for (int i = 0; i < nu; i++) {
+    int k = rep ? rep[i] : i;
+    bp(o, "%s[%.17g, %.17g, %.17g]", i ? ", " : "", m->y[3 * k], m->y[3 * k + 1], m->y[3 * k + 2]);
+  }
+  bp(o, "],\n  \"faces_vertices\": [");
+  int first = 1;
+  for (size_t t = 0; t < m->nt; t++) {
+    int a = m->tri[3 * t], b = m->tri[3 * t + 1], c = m->tri[3 * t + 2];
+    if (newid) a = newid[a], b = newid[b], c = newid[c];
+    if (a == b || b == c || a == c) continue;
+    bp(o, "%s[%d, %d, %d]", first ? "" : ", ", a, b, c);
+    first = 0;
+  }
+  bp(o, "],\n  \"edges_vertices\": [");
+  for (size_t e = 0; e < ne; e++) bp(o, "%s[%d, %d]", e ? ", " : "", ev[2 * e], ev[2 * e + 1]);
+  bp(o, "],\n  \"edges_assignment\": [");
+  for (size_t e = 0; e < ne; e++) bp(o, "%s\"%c\"", e ? ", " : "", ea[e]);
+  bp(o, "],\n  \"file_frames\": [{\n    \"frame_title\": \"crease pattern\",\n");
+  bp(o, "    \"frame_classes\": [\"creasePattern\"],\n    \"frame_attributes\": [\"2D\"],\n");
+  bp(o, "    \"frame_inherit\": true,\n    \"frame_parent\": 0,\n    \"vertices_coords\": [");
+  for (int i = 0; i < nu; i++) {
+    int k = rep ? rep[i] : i;
+    bp(o, "%s[%.17g, %.17g]", i ? ", " : "", m->x[2 * k], m->x[2 * k + 1]);
+  }
+  bp(o, "]\n  }]\n}\n");
+}
+
 /* Block meshes and structures: the vertices merged where the flat sheet puts them at the same
  * point (within 1e-10 of the sheet's size: neighbouring cells compute their shared creases
  * separately), the edges found from the triangles: one triangle 'B', two of one tile (of one cell,
@@ -383,6 +420,46 @@ static void flat_ccw_normal(const cf_mesh *m, size_t t, double nn[3])
   double a[3], b[3];
   for (int i = 0; i < 3; i++) a[i] = m->y[3 * v[1] + i] - m->y[3 * v[0] + i], b[i] = m->y[3 * v[2] + i] - m->y[3 * v[0] + i];
   nn[0] = a[1] * b[2] - a[2] * b[1], nn[1] = a[2] * b[0] - a[0] * b[2], nn[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+/* an edge of two or more triangles: 'F' within a tile, else the crease's sense from the geometry */
+static char crease_assignment(const cf_mesh *m, const fedge *E, const int *rep, const int *newid)
+{
+  char c = 'B';
+  if (E->count >= 2) {
+    size_t t0 = (size_t)E->t0, t1 = (size_t)E->t1;
+    /* one tile of one cell, or the same tile of two cells (stacked cells continue a tile
+     * across their straight end rulings): no crease */
+    if (tri_group(m, t0) == tri_group(m, t1) || m->tri_tile[t0] == m->tri_tile[t1]) c = 'F';
+    else {
+      /* the representatives of the edge's ends; which triangle lies to the left of a -> b */
+      int ra = rep[E->a], rb = rep[E->b], third = -1;
+      for (int k = 0; k < 3; k++) {
+        int v = newid[m->tri[3 * t0 + k]];
+        if (v != E->a && v != E->b) third = rep[v];
+      }
+      double side = 0;
+      if (third >= 0)
+        side = (m->x[2 * rb] - m->x[2 * ra]) * (m->x[2 * third + 1] - m->x[2 * ra + 1]) -
+               (m->x[2 * rb + 1] - m->x[2 * ra + 1]) * (m->x[2 * third] - m->x[2 * ra]);
+      double nl[3], nr[3];
+      flat_ccw_normal(m, side > 0 ? t0 : t1, nl);
+      flat_ccw_normal(m, side > 0 ? t1 : t0, nr);
+      double cr[3] = {nr[1] * nl[2] - nr[2] * nl[1], nr[2] * nl[0] - nr[0] * nl[2], nr[0] * nl[1] - nr[1] * nl[0]};
+      double d = 0;
+      for (int i = 0; i < 3; i++) d += cr[i] * (m->y[3 * rb + i] - m->y[3 * ra + i]);
+      double sc = sqrt(nl[0] * nl[0] + nl[1] * nl[1] + nl[2] * nl[2]) * sqrt(nr[0] * nr[0] + nr[1] * nr[1] + nr[2] * nr[2]);
+      /* a crease with no measurable angle: unfolded ('F') when the normals agree, folded flat
+       * ('U': its sense is the layers' order, which the normals do not tell) when they oppose */
+      double ndot = nl[0] * nr[0] + nl[1] * nr[1] + nl[2] * nr[2];
+      c = fabs(d) <= 1e-12 * sc * sqrt((m->y[3 * rb] - m->y[3 * ra]) * (m->y[3 * rb] - m->y[3 * ra]) +
+                                          (m->y[3 * rb + 1] - m->y[3 * ra + 1]) * (m->y[3 * rb + 1] - m->y[3 * ra + 1]) +
+                                          (m->y[3 * rb + 2] - m->y[3 * ra + 2]) * (m->y[3 * rb + 2] - m->y[3 * ra + 2]))
+              ? (ndot > 0 ? 'F' : 'U')
+              : d > 0 ? 'V' : 'M';
+    }
+  }
+  return c;
 }
 
 static cf_status write_fold_generic(const cf_mesh *m, const char *path)
@@ -448,67 +525,19 @@ static cf_status write_fold_generic(const cf_mesh *m, const char *path)
       E[nd - 1].t1 = E[i].t0;
     } else E[nd++] = E[i];
   }
-  buf o = {0};
-  bp(&o, "{\n  \"file_spec\": 1.1,\n  \"file_creator\": \"curvefold %s\",\n", CF_VERSION);
-  bp(&o, "  \"file_classes\": [\"singleModel\"],\n  \"frame_title\": \"folded form\",\n");
-  bp(&o, "  \"frame_classes\": [\"foldedForm\"],\n  \"frame_attributes\": [\"3D\"],\n");
-  bp(&o, "  \"vertices_coords\": [");
-  for (int i = 0; i < nu; i++)
-    bp(&o, "%s[%.17g, %.17g, %.17g]", i ? ", " : "", m->y[3 * rep[i]], m->y[3 * rep[i] + 1], m->y[3 * rep[i] + 2]);
-  bp(&o, "],\n  \"faces_vertices\": [");
-  int first = 1;
-  for (size_t t = 0; t < nt; t++) {
-    int a = newid[m->tri[3 * t]], b = newid[m->tri[3 * t + 1]], c = newid[m->tri[3 * t + 2]];
-    if (a == b || b == c || a == c) continue;
-    bp(&o, "%s[%d, %d, %d]", first ? "" : ", ", a, b, c);
-    first = 0;
+  int *ev = malloc(2 * (nd + 1) * sizeof *ev);
+  char *ea = malloc(nd + 1);
+  if (!ev || !ea) {
+    free(ev), free(ea), free(rep), free(newid), free(E);
+    return CF_ENOMEM;
   }
-  bp(&o, "],\n  \"edges_vertices\": [");
-  for (size_t e = 0; e < nd; e++) bp(&o, "%s[%d, %d]", e ? ", " : "", E[e].a, E[e].b);
-  bp(&o, "],\n  \"edges_assignment\": [");
   for (size_t e = 0; e < nd; e++) {
-    char c = 'B';
-    if (E[e].count >= 2) {
-      size_t t0 = (size_t)E[e].t0, t1 = (size_t)E[e].t1;
-      /* one tile of one cell, or the same tile of two cells (stacked cells continue a tile
-       * across their straight end rulings): no crease */
-      if (tri_group(m, t0) == tri_group(m, t1) || m->tri_tile[t0] == m->tri_tile[t1]) c = 'F';
-      else {
-        /* the representatives of the edge's ends; which triangle lies to the left of a -> b */
-        int ra = rep[E[e].a], rb = rep[E[e].b], third = -1;
-        for (int k = 0; k < 3; k++) {
-          int v = newid[m->tri[3 * t0 + k]];
-          if (v != E[e].a && v != E[e].b) third = rep[v];
-        }
-        double side = 0;
-        if (third >= 0)
-          side = (m->x[2 * rb] - m->x[2 * ra]) * (m->x[2 * third + 1] - m->x[2 * ra + 1]) -
-                 (m->x[2 * rb + 1] - m->x[2 * ra + 1]) * (m->x[2 * third] - m->x[2 * ra]);
-        double nl[3], nr[3];
-        flat_ccw_normal(m, side > 0 ? t0 : t1, nl);
-        flat_ccw_normal(m, side > 0 ? t1 : t0, nr);
-        double cr[3] = {nr[1] * nl[2] - nr[2] * nl[1], nr[2] * nl[0] - nr[0] * nl[2], nr[0] * nl[1] - nr[1] * nl[0]};
-        double d = 0;
-        for (int i = 0; i < 3; i++) d += cr[i] * (m->y[3 * rb + i] - m->y[3 * ra + i]);
-        double sc = sqrt(nl[0] * nl[0] + nl[1] * nl[1] + nl[2] * nl[2]) * sqrt(nr[0] * nr[0] + nr[1] * nr[1] + nr[2] * nr[2]);
-        /* a crease with no measurable angle: unfolded ('F') when the normals agree, folded flat
-         * ('U': its sense is the layers' order, which the normals do not tell) when they oppose */
-        double ndot = nl[0] * nr[0] + nl[1] * nr[1] + nl[2] * nr[2];
-        c = fabs(d) <= 1e-12 * sc * sqrt((m->y[3 * rb] - m->y[3 * ra]) * (m->y[3 * rb] - m->y[3 * ra]) +
-                                            (m->y[3 * rb + 1] - m->y[3 * ra + 1]) * (m->y[3 * rb + 1] - m->y[3 * ra + 1]) +
-                                            (m->y[3 * rb + 2] - m->y[3 * ra + 2]) * (m->y[3 * rb + 2] - m->y[3 * ra + 2]))
-                ? (ndot > 0 ? 'F' : 'U')
-                : d > 0 ? 'V' : 'M';
-      }
-    }
-    bp(&o, "%s\"%c\"", e ? ", " : "", c);
+    ev[2 * e] = E[e].a, ev[2 * e + 1] = E[e].b;
+    ea[e] = crease_assignment(m, &E[e], rep, newid);
   }
-  bp(&o, "],\n  \"file_frames\": [{\n    \"frame_title\": \"crease pattern\",\n");
-  bp(&o, "    \"frame_classes\": [\"creasePattern\"],\n    \"frame_attributes\": [\"2D\"],\n");
-  bp(&o, "    \"frame_inherit\": true,\n    \"frame_parent\": 0,\n    \"vertices_coords\": [");
-  for (int i = 0; i < nu; i++) bp(&o, "%s[%.17g, %.17g]", i ? ", " : "", m->x[2 * rep[i]], m->x[2 * rep[i] + 1]);
-  bp(&o, "]\n  }]\n}\n");
-  free(rep), free(newid), free(E);
+  buf o = {0};
+  fold_json(&o, m, nu, rep, newid, nd, ev, ea);
+  free(ev), free(ea), free(rep), free(newid), free(E);
   return finish(&o, path);
 }
 
@@ -557,24 +586,7 @@ cf_status cf_write_fold(const cf_mesh *m, const char *path)
       }
     }
 #undef EDGE
-  bp(&o, "{\n  \"file_spec\": 1.1,\n  \"file_creator\": \"curvefold %s\",\n", CF_VERSION);
-  bp(&o, "  \"file_classes\": [\"singleModel\"],\n  \"frame_title\": \"folded form\",\n");
-  bp(&o, "  \"frame_classes\": [\"foldedForm\"],\n  \"frame_attributes\": [\"3D\"],\n");
-  bp(&o, "  \"vertices_coords\": [");
-  for (size_t i = 0; i < m->np; i++)
-    bp(&o, "%s[%.17g, %.17g, %.17g]", i ? ", " : "", m->y[3 * i], m->y[3 * i + 1], m->y[3 * i + 2]);
-  bp(&o, "],\n  \"faces_vertices\": [");
-  for (size_t t = 0; t < m->nt; t++)
-    bp(&o, "%s[%d, %d, %d]", t ? ", " : "", m->tri[3 * t], m->tri[3 * t + 1], m->tri[3 * t + 2]);
-  bp(&o, "],\n  \"edges_vertices\": [");
-  for (size_t e = 0; e < ne; e++) bp(&o, "%s[%d, %d]", e ? ", " : "", ev[2 * e], ev[2 * e + 1]);
-  bp(&o, "],\n  \"edges_assignment\": [");
-  for (size_t e = 0; e < ne; e++) bp(&o, "%s\"%c\"", e ? ", " : "", ea[e]);
-  bp(&o, "],\n  \"file_frames\": [{\n    \"frame_title\": \"crease pattern\",\n");
-  bp(&o, "    \"frame_classes\": [\"creasePattern\"],\n    \"frame_attributes\": [\"2D\"],\n");
-  bp(&o, "    \"frame_inherit\": true,\n    \"frame_parent\": 0,\n    \"vertices_coords\": [");
-  for (size_t i = 0; i < m->np; i++) bp(&o, "%s[%.17g, %.17g]", i ? ", " : "", m->x[2 * i], m->x[2 * i + 1]);
-  bp(&o, "]\n  }]\n}\n");
+  fold_json(&o, m, (int)m->np, NULL, NULL, ne, ev, ea);
   free(ev);
   free(ea);
   return finish(&o, path);

@@ -150,18 +150,25 @@ static int mkdirs(const char *dir)
   return 0;
 }
 
+/* an energy record without margins (structures, vertices, failed points): the margins infinite,
+ * no failing s */
+static void no_margins(cf_energy *e)
+{
+  memset(e, 0, sizeof *e);
+  e->tile[0].margin_rulings = e->tile[1].margin_rulings = e->margin_kappa = HUGE_VAL;
+  e->fail_s = NAN;
+}
+
 /* a structure's point: the cell rebuilt at the point's t, modulus and thickness; the tiles' energies
  * summed over the cells (E_left: every cell's tile 1, E_right: tile 2); no margins; the error
  * estimate |S_h - S_2h|/15 of the cell's Simpson rule (4096 steps, O(h^4)) over the copies */
 static cf_status structure_energy(cf_problem *q, cf_energy *e)
 {
-  memset(e, 0, sizeof *e);
+  no_margins(e);
   cf_tcell *c = q->structure;
   c->t = q->t;
   c->modulus = q->modulus;
   c->thickness = q->thickness;
-  e->tile[0].margin_rulings = e->tile[1].margin_rulings = e->margin_kappa = HUGE_VAL;
-  e->fail_s = NAN;
   cf_status st = cf_tcell_build(c, NULL, 0);
   e->status = st;
   if (st != CF_OK) return st;
@@ -171,7 +178,8 @@ static cf_status structure_energy(cf_problem *q, cf_energy *e)
   e->tile[1].energy = tile[1];
   e->total = e->tile[0].energy + e->tile[1].energy;
   /* the error estimate: the cell's Simpson rule against every other point, over the copies */
-  for (int k = 0; k < 2; k++) e->tile[k].abserr = c->energy[k] > 0 ? tile[k] / c->energy[k] * c->energy_err[k] : 0;
+  double f = cf_tstructure_factor(c, q->copies, -1);
+  for (int k = 0; k < 2; k++) e->tile[k].abserr = f * c->energy_err[k];
   e->abserr = e->tile[0].abserr + e->tile[1].abserr;
   e->method = c->kind == CF_CELL_CONFORMAL ? "conical tiles, exact 1-D log-form integral" : "cylindrical tiles, exact 1-D integral";
   return CF_OK;
@@ -181,22 +189,17 @@ static cf_status structure_energy(cf_problem *q, cf_energy *e)
  * either side of the vertex's ruling (all sectors' parts there), E_total the sectors' sum */
 static cf_status vertex_energy(cf_problem *q, cf_energy *e)
 {
-  memset(e, 0, sizeof *e);
+  no_margins(e);
   cf_miura *m = q->vertex;
   m->t = q->t;
   m->modulus = q->modulus;
   m->thickness = q->thickness;
-  e->tile[0].margin_rulings = e->tile[1].margin_rulings = e->margin_kappa = HUGE_VAL;
-  e->fail_s = NAN;
   cf_status st = cf_miura_build(m, NULL, 0);
   e->status = st;
   if (st != CF_OK) return st;
   e->tile[0].energy = m->copies * m->side_energy[0];
   e->tile[1].energy = m->copies * m->side_energy[1];
-  /* the total as `energy` sums it (sector by sector, times the copies): the same number bit for bit */
-  e->total = 0;
-  for (int j = 0; j < m->n; j++) e->total += m->energy[j];
-  e->total *= m->copies;
+  e->total = cf_miura_energy(m); /* as `energy` reports it: the same number bit for bit */
   e->abserr = m->copies * m->energy_err;
   e->method = "cylindrical sectors, exact 1-D integral";
   return CF_OK;
@@ -298,10 +301,8 @@ cf_status cf_scan_run(const cf_problem *p, size_t naxes, const cf_axis *axes, co
           if (ps == CF_OK) cf_plan_energy(plan, q.t, &e);
         }
         if (ps != CF_OK) {
-          memset(&e, 0, sizeof e);
+          no_margins(&e);
           e.status = ps;
-          e.tile[0].margin_rulings = e.tile[1].margin_rulings = e.margin_kappa = HUGE_VAL;
-          e.fail_s = NAN;
         }
         long rest = i;
         for (size_t k = 0; k < naxes; k++) {

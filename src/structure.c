@@ -322,27 +322,26 @@ static double copy_hfac(const cf_tcell *c, int pa)
   return c->kind == CF_CELL_CONFORMAL && c->scaled ? pow(c->eta, pa) : 1.0;
 }
 
+double cf_tstructure_factor(const cf_tcell *c, const int copies[2], int scaled)
+{
+  if (c->kind != CF_CELL_CONFORMAL) return (double)copies[0] * copies[1];
+  /* the bending energy int Lambda^2 dA is invariant under the dilatation; the thickness h^3 is not */
+  double f = 0;
+  for (int p = 0; p < copies[0]; p++) {
+    double hf = (scaled < 0 ? c->scaled : scaled) ? pow(c->eta, p) : 1.0;
+    f += hf * hf * hf;
+  }
+  return f * copies[1];
+}
+
 double cf_tstructure_energy_err(const cf_tcell *c, const int copies[2])
 {
-  double tile[2];
-  cf_tstructure_energy(c, copies, tile);
-  double f = c->energy[0] + c->energy[1] > 0 ? (tile[0] + tile[1]) / (c->energy[0] + c->energy[1]) : 0;
-  return f * (c->energy_err[0] + c->energy_err[1]);
+  return cf_tstructure_factor(c, copies, -1) * (c->energy_err[0] + c->energy_err[1]);
 }
 
 double cf_tstructure_energy(const cf_tcell *c, const int copies[2], double tile[2])
 {
-  double f = 0;
-  if (c->kind == CF_CELL_CONFORMAL) {
-    /* the bending energy int Lambda^2 dA is invariant under the dilatation; the thickness h^3 is not */
-    for (int p = 0; p < copies[0]; p++) {
-      double hf = copy_hfac(c, p);
-      f += hf * hf * hf;
-    }
-    f *= copies[1];
-  } else {
-    f = (double)copies[0] * copies[1];
-  }
+  double f = cf_tstructure_factor(c, copies, -1);
   if (tile) tile[0] = f * c->energy[0], tile[1] = f * c->energy[1];
   return f * (c->energy[0] + c->energy[1]);
 }

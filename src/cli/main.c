@@ -1027,6 +1027,15 @@ static int cmd_tdesign(args *a, cf_problem *p)
   return rc;
 }
 
+/* shape's meshes grow with the copies: refuse what would not fit comfortably (2e7 vertices, ~2 GB) */
+static int mesh_too_large(const char *file, const char *cells, size_t ns, size_t nv, double nvert)
+{
+  if (nvert <= 2e7) return 0;
+  fprintf(stderr, "%s: the mesh of %s at --ns %zu --nv %zu has %.3g vertices, more than 2e7; expected fewer copies or a "
+          "coarser --ns/--nv\n", file, cells, ns, nv, nvert);
+  return 1;
+}
+
 /* the five shape files of a mesh in dir: flat.vtp, folded.vtp, folded.obj, shape.fold, shape.png
  * (the picture only warns when gnuplot fails) */
 static int write_shape_files(const char *dir, const cf_mesh *m, const char *title)
@@ -1078,12 +1087,8 @@ static int cmd_structure(const args *a, cf_problem *p)
   double cut_flat = c->rmin[0] * shrink, cut_fold = c->rmin[1] * shrink;
   double e_uniform = 0, e_scaled = 0;
   if (conformal) {
-    int keep = c->scaled;
-    c->scaled = 0;
-    e_uniform = cf_tstructure_energy(c, p->copies, NULL);
-    c->scaled = 1;
-    e_scaled = cf_tstructure_energy(c, p->copies, NULL);
-    c->scaled = keep;
+    e_uniform = cf_tstructure_factor(c, p->copies, 0) * (c->energy[0] + c->energy[1]);
+    e_scaled = cf_tstructure_factor(c, p->copies, 1) * (c->energy[0] + c->energy[1]);
   }
   /* the cell must glue: the developability and isometry of its tiles, to the grid's accuracy */
   if (!(r.developability <= 1e-9) || !(r.isometry <= 1e-7) || !(r.position <= 1e-9) || !(r.closure <= 1e-9)) {
@@ -1235,13 +1240,10 @@ static int cmd_structure(const args *a, cf_problem *p)
     fprintf(stderr, "curvefold: --ns %zu must divide %zu for a structure\n", ns, c->n - 1);
     return EXIT_USAGE;
   }
-  /* the mesh grows with the copies: refuse what would not fit comfortably (2e7 vertices, ~2 GB) */
-  double nvert = (double)(ns + 1) * (double)(1 + 2 * nv) * (double)p->copies[0] * (double)p->copies[1];
-  if (nvert > 2e7) {
-    fprintf(stderr, "%s: the mesh of %d x %d cells at --ns %zu --nv %zu has %.3g vertices, more than 2e7; expected fewer "
-            "copies or a coarser --ns/--nv\n", a->file, p->copies[0], p->copies[1], ns, nv, nvert);
+  char cells[64];
+  snprintf(cells, sizeof cells, "%d x %d cells", p->copies[0], p->copies[1]);
+  if (mesh_too_large(a->file, cells, ns, nv, (double)(ns + 1) * (double)(1 + 2 * nv) * p->copies[0] * (double)p->copies[1]))
     return EXIT_USAGE;
-  }
   cf_mesh m;
   st = cf_tstructure_mesh(c, p->copies, ns, nv, &m);
   if (st != CF_OK) {
@@ -1362,12 +1364,10 @@ static int cmd_vertex(const args *a, cf_problem *p)
   }
   if (!a->out) return usage_error(usage_shape, "shape needs --out DIR%s", "");
   size_t ns = (size_t)(a->ns ? a->ns : 64), nv = (size_t)(a->nv ? a->nv : 8);
-  double nvert = (double)(ns / 2 + 1) * (double)(nv + 1) * (m->n + 2) * m->copies;
-  if (nvert > 2e7) {
-    fprintf(stderr, "%s: the mesh of %d cells at --ns %zu --nv %zu has %.3g vertices, more than 2e7; expected fewer copies or "
-            "a coarser --ns/--nv\n", a->file, m->copies, ns, nv, nvert);
+  char cells[64];
+  snprintf(cells, sizeof cells, "%d cells", m->copies);
+  if (mesh_too_large(a->file, cells, ns, nv, (double)(ns / 2 + 1) * (double)(nv + 1) * (m->n + 2) * m->copies))
     return EXIT_USAGE;
-  }
   cf_mesh me;
   st = cf_miura_mesh(m, ns, nv, m->copies, &me);
   if (st != CF_OK) {
