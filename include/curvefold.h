@@ -37,6 +37,7 @@ extern "C" {
   X(CF_ETILES, 9, "the folded tiles cross or come closer than the allowed gap")              \
   X(CF_EDESIGN, 10, "no thickness within the bounds and the budget reaches the design goal")  \
   X(CF_EANGLE, 11, "the fold angle exceeds its bound")                                       \
+  X(CF_ECLOSE, 12, "the cells do not close: creases mismatch, a tile is not isometric or the group does not close") \
   X(CF_EINVAL, -1, "invalid argument")                                                      \
   X(CF_ENOMEM, -2, "out of memory")                                                         \
   X(CF_EEXPR, -3, "invalid expression")                                                     \
@@ -806,6 +807,13 @@ double cf_tstructure_energy(const cf_tcell *c, const int copies[2], double tile[
 double cf_tstructure_factor(const cf_tcell *c, const int copies[2], int scaled);
 /* the error estimate of that total (the cell's energy_err over the copies) */
 double cf_tstructure_energy_err(const cf_tcell *c, const int copies[2]);
+/* Whether a built cell makes a valid structure of copies[0] x copies[1] cells (what energy, shape,
+ * check and path demand): the cell glues (developability, crease mismatch, closure <= 1e-9,
+ * isometry <= 1e-7), stacked cells match, a closed helical group or a ring of conformal cells
+ * does not place a cell twice, conformal copies stay within doubles, the flat cells do not lie on
+ * each other.  CF_ECLOSE (the cell does not close or stacked cells do not match) or CF_EINVAL (the
+ * copies overlap) with msg; r (may be NULL) gets the checks. */
+cf_status cf_tstructure_validate(const cf_tcell *c, const int copies[2], cf_tcheck *r, char *msg, size_t len);
 /* A circle structure as a buckled cylinder (paper Sec. 7): a full ring of n cells stacked `stacks`
  * times along the axis.  The flat sheet rolled up is a cylinder of radius r = n |gflat|/(2 pi) and
  * height L; buckled its height is H; the stored energy (exact, tile by tile) and the paper's
@@ -914,6 +922,11 @@ void cf_miura_intervals(const cf_miura *m, size_t k, double lo[], double hi[]);
  * the flat sheet (sigma, w), Richardson as for the structures; closure; energy: the sum over the
  * sectors and copies; stack_position: gen's image of the edge w = -b against the edge w = b. */
 cf_status cf_miura_check(const cf_miura *m, cf_tcheck *r);
+/* Whether a built vertex is valid (what energy, shape, check and path demand): creases placed alike
+ * by both sectors (<= 1e-9), isometric (<= 1e-7), P1 ... Pn = I (<= 1e-9), stacked cells' edges
+ * matching.  CF_ECLOSE with msg otherwise; r (may be NULL) gets the checks, *thm (may be NULL)
+ * |P1 ... Pn - I| on the folded binormals. */
+cf_status cf_miura_validate(const cf_miura *m, cf_tcheck *r, double *thm, char *msg, size_t len);
 /* the sectors' energies summed, times the copies (the total that energy, check and scan report) */
 double cf_miura_energy(const cf_miura *m);
 /* ns (even) points along u (ns/2 on each side of V, grid points), nv across each sector; copies

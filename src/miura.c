@@ -577,3 +577,27 @@ cf_status cf_miura_mesh(const cf_miura *m, size_t ns, size_t nv, int copies, cf_
   cf_mesh_normals(out);
   return CF_OK;
 }
+
+/* ---------------------------------------------------------------- validity */
+cf_status cf_miura_validate(const cf_miura *m, cf_tcheck *r_out, double *thm, char *msg, size_t len)
+{
+  cf_tcheck rr, *r = r_out ? r_out : &rr;
+  cf_miura_check(m, r);
+  /* Theorem 5.1 on the folded creases' binormals, counterclockwise */
+  double b[CF_MIURA_MAX][3], th = 0;
+  for (int k = 0; k < m->n; k++) memcpy(b[k], m->binormal[m->order[k]], sizeof b[k]);
+  cf_miura_vertex((size_t)m->n, (const double(*)[3])b, &th, NULL, 0);
+  if (thm) *thm = th;
+  if (!(r->position <= 1e-9) || !(r->isometry <= 1e-7) || !(th <= 1e-9)) {
+    snprintf(msg, len, "the vertex does not close: crease mismatch %.3g, isometry %.3g, P1...Pn - I %.3g; expected <= 1e-9, "
+            "1e-7, 1e-9", r->position, r->isometry, th);
+    return CF_ECLOSE;
+  }
+  if (m->copies > 1 && !(r->stack_position <= 1e-9)) {
+    snprintf(msg, len, "vertex.copies = %d stacks cells along the rulings, but the sheet's edges w = -b and w = b do not "
+            "match (%.3g apart): a crease reaches an edge; expected creases inside the sheet", m->copies,
+            r->stack_position);
+    return CF_ECLOSE;
+  }
+  return CF_OK;
+}

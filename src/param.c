@@ -126,8 +126,15 @@ cf_status cf_problem_clone(const cf_problem *src, cf_problem *dst)
 /* ---------------------------------------------------------------- numeric keys */
 enum {
   P_T, P_MODULUS, P_YOUNG, P_POISSON, P_THICKNESS, P_TILE_THICKNESS, P_KAPPA, P_TAU, P_KAPPA0,
-  P_GAMMA, P_S, P_START, P_HEADING, P_HEADING_DEG, P_YSTART, P_PIECE
+  P_GAMMA, P_S, P_START, P_HEADING, P_HEADING_DEG, P_YSTART, P_PIECE, P_CELL, P_VERTEX
 };
+/* the numeric keys of a structure's cell (P_CELL) and of a Miura vertex (P_VERTEX): member, with
+ * index the vector component (or the list entry) */
+enum {
+  C_S, C_THICKNESS, C_ETA, C_CUT_AT, C_CUT_NORMAL, C_CUT, C_APEX, C_RULING, C_OFFSETS, C_ORIGIN, C_AXIS1, C_AXIS2,
+  C_START, C_T1, C_T2, C_U1, C_U2, C_V1, C_V2, C_PHI2, C_PHI1
+};
+enum { V_S, V_AT, V_WIDTH, V_ORIGIN, V_AXIS1, V_AXIS2, V_AXIS, V_DIRECTION, V_THICKNESS };
 enum { M_CENTER, M_RADIUS, M_POINT, M_DIRECTION, M_LENGTH, M_POINTS, M_U, M_SAMPLES };
 
 static cf_status bad(cf_diag *d, const char *path, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
@@ -154,6 +161,83 @@ static int index_of(const char *tok, int n)
   long v = strtol(tok, &end, 10);
   if (*end || v < 0 || v >= n) return -1;
   return (int)v;
+}
+
+/* tok[k..] names a vector of n components: its component index (tok[k + 1]) */
+static int component(char **tok, int nt, int k, int n)
+{
+  return nt == k + 2 ? index_of(tok[k + 1], n) : -1;
+}
+
+#define CELL_KEYS "structure.cell.s.0/1, structure.cell.thickness.0/1, and per group: translation " \
+  "structure.cell.start.i, tile1/tile2.ruling.i, .reference.i, .length, tile1.angle, tile2.angle_start; " \
+  "circle, helical and conformal structure.cell.plane.origin.i, plane.axes.j.i; circle structure.cell.ruling.i, " \
+  "offsets.0/1; helical structure.cell.ruling.i, cut.i; conformal structure.eta, structure.cell.apex.i, " \
+  "cut.normal.i, cut.at"
+
+/* structure.* keys: the cell's numbers as the file spells them (vectors component by component,
+ * raw: cf_tcell_build normalises them) */
+static cf_status cell_key(const cf_tcell *c, const char *path, char **tok, int nt, cf_param *out, cf_diag *d)
+{
+#define IS(i, w) (nt > (i) && strcmp(tok[i], (w)) == 0)
+  int tr = c->kind == CF_CELL_TRANSLATION, ci = c->kind == CF_CELL_CIRCLE, he = c->kind == CF_CELL_HELICAL;
+  int co = c->kind == CF_CELL_CONFORMAL, m = -1, ix = 0;
+  out->kind = P_CELL;
+  if (IS(1, "eta") && nt == 2 && co) m = C_ETA;
+  else if (IS(1, "cell") && nt >= 3) {
+    if (IS(2, "s") && (ix = component(tok, nt, 2, 2)) >= 0) m = C_S;
+    else if (IS(2, "thickness") && (ix = component(tok, nt, 2, 2)) >= 0) m = C_THICKNESS;
+    else if (tr && IS(2, "start") && (ix = component(tok, nt, 2, 3)) >= 0) m = C_START;
+    else if (tr && (IS(2, "tile1") || IS(2, "tile2")) && nt >= 4) {
+      int two = IS(2, "tile2");
+      if (IS(3, "ruling") && (ix = component(tok, nt, 3, 3)) >= 0) m = two ? C_T2 : C_T1;
+      else if (IS(3, "reference") && (ix = component(tok, nt, 3, 3)) >= 0) m = two ? C_U2 : C_U1;
+      else if (IS(3, "length") && nt == 4) m = two ? C_V2 : C_V1;
+      else if (two && IS(3, "angle_start") && nt == 4) m = C_PHI2;
+      else if (!two && IS(3, "angle") && nt == 4) m = C_PHI1;
+    } else if (!tr && IS(2, "plane") && IS(3, "origin") && (ix = component(tok, nt, 3, 3)) >= 0) m = C_ORIGIN;
+    else if (!tr && IS(2, "plane") && IS(3, "axes") && nt == 6 && index_of(tok[4], 2) >= 0 && (ix = index_of(tok[5], 3)) >= 0)
+      m = index_of(tok[4], 2) ? C_AXIS2 : C_AXIS1;
+    else if ((ci || he) && IS(2, "ruling") && (ix = component(tok, nt, 2, 3)) >= 0) m = C_RULING;
+    else if (ci && IS(2, "offsets") && (ix = component(tok, nt, 2, 2)) >= 0) m = C_OFFSETS;
+    else if (he && IS(2, "cut") && (ix = component(tok, nt, 2, 3)) >= 0) m = C_CUT;
+    else if (co && IS(2, "apex") && (ix = component(tok, nt, 2, 3)) >= 0) m = C_APEX;
+    else if (co && IS(2, "cut") && IS(3, "normal") && (ix = component(tok, nt, 3, 3)) >= 0) m = C_CUT_NORMAL;
+    else if (co && IS(2, "cut") && IS(3, "at") && nt == 4) m = C_CUT_AT;
+  }
+  if (m < 0)
+    return bad(d, path, "\"%s\" is not a numeric key of this structure%s; expected t, material.* or one of " CELL_KEYS,
+               path, "");
+  out->member = m;
+  out->index = ix;
+  return CF_OK;
+#undef IS
+}
+
+/* vertex.* keys */
+static cf_status vertex_key(const cf_miura *mv, const char *path, char **tok, int nt, cf_param *out, cf_diag *d)
+{
+#define IS(i, w) (nt > (i) && strcmp(tok[i], (w)) == 0)
+  int m = -1, ix = 0;
+  out->kind = P_VERTEX;
+  if (IS(1, "sheet") && IS(2, "s") && (ix = component(tok, nt, 2, 2)) >= 0) m = V_S;
+  else if (IS(1, "sheet") && IS(2, "at") && nt == 3) m = V_AT;
+  else if (IS(1, "sheet") && IS(2, "width") && nt == 3) m = V_WIDTH;
+  else if (IS(1, "sheet") && IS(2, "plane") && IS(3, "origin") && (ix = component(tok, nt, 3, 3)) >= 0) m = V_ORIGIN;
+  else if (IS(1, "sheet") && IS(2, "plane") && IS(3, "axes") && nt == 6 && index_of(tok[4], 2) >= 0 &&
+           (ix = index_of(tok[5], 3)) >= 0)
+    m = index_of(tok[4], 2) ? V_AXIS2 : V_AXIS1;
+  else if (IS(1, "axis") && (ix = component(tok, nt, 1, 3)) >= 0) m = V_AXIS;
+  else if (IS(1, "creases") && nt == 4 && (ix = index_of(tok[2], mv->n)) >= 0 && IS(3, "direction")) m = V_DIRECTION;
+  else if (IS(1, "thickness") && (ix = component(tok, nt, 1, mv->n)) >= 0) m = V_THICKNESS;
+  if (m < 0)
+    return bad(d, path, "\"%s\" is not a numeric key of this vertex%s; expected t, material.*, vertex.sheet.s.0/1, "
+               "vertex.sheet.at, vertex.sheet.width, vertex.sheet.plane.origin.i, vertex.sheet.plane.axes.j.i, "
+               "vertex.axis.i, vertex.creases.k.direction or vertex.thickness.k", path, "");
+  out->member = m;
+  out->index = ix;
+  return CF_OK;
+#undef IS
 }
 
 cf_status cf_param_resolve(const cf_problem *p, const char *path, cf_param *out, cf_diag *d)
@@ -276,6 +360,8 @@ cf_status cf_param_resolve(const cf_problem *p, const char *path, cf_param *out,
       return bad(d, path, UNKNOWN, path, "");
     return CF_OK;
   }
+  if (IS(0, "structure") && p->structure) return cell_key(p->structure, path, tok, nt, out, d);
+  if (IS(0, "vertex") && p->vertex) return vertex_key(p->vertex, path, tok, nt, out, d);
   if (IS(0, "t") || IS(0, "quadrature") || IS(0, "frame"))
     return bad(d, path, "\"%s\" cannot be an axis%s; expected t, material.*, crease.* or tiles.*", path, "");
   return bad(d, path, UNKNOWN, path, "");
@@ -295,6 +381,12 @@ cf_status cf_param_check(const cf_param *prm, double v, char *msg, size_t len)
     why = "must be > 0";
   else if (prm->kind == P_PIECE && prm->member == M_SAMPLES && !(v >= 2 && v <= 100000 && v == floor(v)))
     why = "must be an integer in 2..100000";
+  else if (prm->kind == P_CELL && (prm->member == C_THICKNESS || prm->member == C_V1 || prm->member == C_V2) && !(v > 0))
+    why = "must be > 0";
+  else if (prm->kind == P_CELL && (prm->member == C_ETA || prm->member == C_CUT_AT) && !(v > 0 && fabs(v - 1) > 1e-9))
+    why = "must be > 0 and != 1";
+  else if (prm->kind == P_VERTEX && (prm->member == V_WIDTH || prm->member == V_THICKNESS) && !(v > 0))
+    why = "must be > 0";
   if (!why) return CF_OK;
   if (msg) snprintf(msg, len, "%s = %.17g %s", prm->path, v, why);
   return CF_EINVAL;
@@ -308,6 +400,74 @@ static cf_status set_field(cf_field **f, double v)
   cf_field_free(*f);
   *f = n;
   return CF_OK;
+}
+
+static cf_status set_cell(cf_tcell *c, const cf_param *prm, double v)
+{
+  int i = prm->index;
+  switch (prm->member) {
+  case C_S:
+    if (i == 0) c->s1 = v;
+    else c->s2 = v;
+    return c->s1 < c->s2 ? CF_OK : CF_EINVAL;
+  case C_THICKNESS:
+    /* a cell without its own thickness gets the sheet's in the other tile */
+    if (!(c->htile[1 - i] > 0)) c->htile[1 - i] = c->thickness;
+    c->htile[i] = v;
+    return CF_OK;
+  case C_ETA: c->eta = v; return CF_OK;
+  case C_CUT_AT: c->a = v; return CF_OK;
+  case C_CUT_NORMAL: case C_CUT: c->b0[i] = v; return CF_OK;
+  case C_APEX: c->apex[i] = v; return CF_OK;
+  case C_RULING: case C_T1: c->t1[i] = v; return CF_OK;
+  case C_T2: c->t2[i] = v; return CF_OK;
+  case C_U1: c->u1[i] = v; return CF_OK;
+  case C_U2: c->u2[i] = v; return CF_OK;
+  case C_OFFSETS:
+    if (i == 0) c->a = v;
+    else c->b = v;
+    return CF_OK;
+  case C_ORIGIN: c->origin[i] = v; return CF_OK;
+  case C_AXIS1: c->p1[i] = v; return CF_OK;
+  case C_AXIS2: c->p2[i] = v; return CF_OK;
+  case C_START: c->y_start[i] = v; return CF_OK;
+  case C_V1: c->v1 = v; return CF_OK;
+  case C_V2: c->v2 = v; return CF_OK;
+  case C_PHI2: c->phi2_start = v; return CF_OK;
+  case C_PHI1: return set_field(&c->phi1, v);
+  }
+  return CF_EINVAL;
+}
+
+static cf_status set_vertex(cf_miura *m, const cf_param *prm, double v)
+{
+  int i = prm->index;
+  switch (prm->member) {
+  case V_S:
+    if (i == 0) m->u1 = v;
+    else m->u2 = v;
+    return m->u1 < m->uv && m->uv < m->u2 ? CF_OK : CF_EINVAL;
+  case V_AT: m->uv = v; return m->u1 < v && v < m->u2 ? CF_OK : CF_EINVAL;
+  case V_WIDTH: m->b = v; return CF_OK;
+  case V_ORIGIN: m->origin[i] = v; return CF_OK;
+  case V_AXIS1: m->p1[i] = v; return CF_OK;
+  case V_AXIS2: m->p2[i] = v; return CF_OK;
+  case V_AXIS: {
+    /* the planes' angle reference, as the file reader chose it: any direction across the axis */
+    m->axis[i] = v;
+    double al = sqrt(m->axis[0] * m->axis[0] + m->axis[1] * m->axis[1] + m->axis[2] * m->axis[2]);
+    m->ref[0] = 1, m->ref[1] = 0, m->ref[2] = 0;
+    if (fabs(m->axis[0]) > 0.9 * al) m->ref[0] = 0, m->ref[1] = 1;
+    return al > 0 ? CF_OK : CF_EINVAL;
+  }
+  case V_DIRECTION: m->dir[i] = v; return CF_OK;
+  case V_THICKNESS:
+    for (int k = 0; k < m->n; k++)
+      if (!(m->hsec[k] > 0)) m->hsec[k] = m->thickness;
+    m->hsec[i] = v;
+    return CF_OK;
+  }
+  return CF_EINVAL;
 }
 
 cf_status cf_param_set(cf_problem *p, const cf_param *prm, double v)
@@ -372,6 +532,8 @@ cf_status cf_param_set(cf_problem *p, const cf_param *prm, double v)
     }
     return CF_EINVAL;
   }
+  case P_CELL: return p->structure ? set_cell(p->structure, prm, v) : CF_EINVAL;
+  case P_VERTEX: return p->vertex ? set_vertex(p->vertex, prm, v) : CF_EINVAL;
   }
   return CF_EINVAL;
 }

@@ -173,10 +173,9 @@ static cf_status structure_energy(cf_problem *q, cf_energy *e)
   e->status = st;
   if (st != CF_OK) return st;
   double tile[2];
-  cf_tstructure_energy(c, q->copies, tile);
+  e->total = cf_tstructure_energy(c, q->copies, tile); /* as `energy` reports it, bit for bit */
   e->tile[0].energy = tile[0];
   e->tile[1].energy = tile[1];
-  e->total = e->tile[0].energy + e->tile[1].energy;
   /* the error estimate: the cell's Simpson rule against every other point, over the copies */
   double f = cf_tstructure_factor(c, q->copies, -1);
   for (int k = 0; k < 2; k++) e->tile[k].abserr = f * c->energy_err[k];

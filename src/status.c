@@ -30,6 +30,7 @@ const char *cf_status_name(cf_status status)
   case CF_ETILES: return "tiles";
   case CF_EDESIGN: return "design";
   case CF_EANGLE: return "angle";
+  case CF_ECLOSE: return "close";
   case CF_EINVAL: return "invalid";
   case CF_ENOMEM: return "nomem";
   case CF_EEXPR: return "expr";

@@ -1180,3 +1180,71 @@ cf_status cf_tstructure_overlap(const cf_tcell *c, const int copies_in[2], int *
   cf_mesh_clear(&m);
   return CF_OK;
 }
+
+/* ---------------------------------------------------------------- validity */
+cf_status cf_tstructure_validate(const cf_tcell *c, const int copies[2], cf_tcheck *r_out, char *msg, size_t len)
+{
+  cf_tcheck rr, *r = r_out ? r_out : &rr;
+  int circle = c->kind == CF_CELL_CIRCLE, helical = c->kind == CF_CELL_HELICAL, conformal = c->kind == CF_CELL_CONFORMAL;
+  cf_tstructure_check(c, copies[0], r);
+  /* the cell must glue: the developability and isometry of its tiles, to the grid's accuracy */
+  if (!(r->developability <= 1e-9) || !(r->isometry <= 1e-7) || !(r->position <= 1e-9) || !(r->closure <= 1e-9)) {
+    snprintf(msg, len, "the cell does not close: developability %.3g, isometry %.3g, crease mismatch %.3g, closure %.3g; "
+            "expected <= 1e-9, 1e-7, 1e-9, 1e-9", r->developability, r->isometry, r->position, r->closure);
+    return CF_ECLOSE;
+  }
+  cf_buckling bk;
+  memset(&bk, 0, sizeof bk);
+  if (circle) cf_tcell_buckling(c, copies[1], &bk);
+  if (conformal && copies[1] > 1 && !(copies[1] * fabs(c->theta[1]) <= 2 * CF_PI + 1e-9)) {
+    snprintf(msg, len, "structure.copies = [%d, %d] places %d cells of %.9g rad around the axis: more than a turn, the cells "
+            "would overlap; expected at most %d", copies[0], copies[1], copies[1], fabs(c->theta[1]),
+            (int)floor(2 * CF_PI / fabs(c->theta[1]) + 1e-9));
+    return CF_EINVAL;
+  }
+  if (conformal && !(fabs((copies[0] - 1) * log(c->eta)) <= 200)) {
+    snprintf(msg, len, "structure.copies = [%d, %d] with eta = %.9g: the last copy is eta^%d = e^%.4g times the cell, beyond "
+            "what doubles hold with the energies (e^200 at most); expected fewer copies or an eta nearer 1", copies[0], copies[1], c->eta, copies[0] - 1, (copies[0] - 1) * log(c->eta));
+    return CF_EINVAL;
+  }
+  if (conformal && !(copies[1] * fabs(c->sector) < 2 * CF_PI)) {
+    snprintf(msg, len, "structure.copies = [%d, %d]: the flat cells around the apex span %.9g rad, a full turn or more: the "
+            "flat sheet would overlap itself; expected fewer cells around or a crease with less developed angle (the "
+            "cone's waves add angle)", copies[0], copies[1], copies[1] * fabs(c->sector));
+    return CF_EINVAL;
+  }
+  if (copies[1] > 1 && (!(r->stack_position <= 1e-9) || (circle && !(bk.off_axis <= 1e-9)))) {
+    if (conformal)
+      snprintf(msg, len, "structure.copies = [%d, %d] places cells around the axis, but their end rulings do not match "
+              "(%.3g apart); expected a crease periodic around the axis through the apex along the crease plane's normal and "
+              "a cut plane parallel to the crease's (cut.normal along it)", copies[0], copies[1],
+              r->stack_position);
+    else
+      snprintf(msg, len, "structure.copies = [%d, %d] stacks cells along the crease, but its end rulings do not match "
+              "(%.3g apart%s); expected a crease periodic over [s1, s2]%s", copies[0], copies[1],
+              r->stack_position, circle ? ", or the period leaves the axis" : "", circle ? " along the group's axis" : "");
+    return CF_ECLOSE;
+  }
+  /* a closed helical group: cells (p, q) and (p + k p*, q + k q*) are the same cell in space */
+  if (helical && (c->pq[0] || c->pq[1])) {
+    for (int k = 1; k <= 10000; k++) {
+      long dp = (long)k * labs((long)c->pq[0]), dq = (long)k * labs((long)c->pq[1]);
+      if (dp >= copies[0] || dq >= copies[1]) break;
+      snprintf(msg, len, "structure.copies = [%d, %d] overlaps itself: the group closes with g1^%d g2^%d = I, so cells (p, q) "
+              "and (p + %ld, q + %ld) are the same cell; expected copies below [%d, %d] in one of the two directions", copies[0], copies[1], c->pq[0], c->pq[1], (long)k * c->pq[0], (long)k * c->pq[1],
+              abs(c->pq[0]), abs(c->pq[1]));
+      return CF_EINVAL;
+    }
+  }
+  {
+    int ov = 0, oc[2];
+    double ox[2];
+    if (cf_tstructure_overlap(c, copies, &ov, oc, ox) == CF_OK && ov) {
+      snprintf(msg, len, "the flat cells %d and %d overlap at (%.6g, %.6g) on the flat sheet: the sheet would lie on itself; "
+              "expected fewer copies or a cell that tiles the plane (shorter rulings, a gentler crease)", oc[0] + 1,
+              oc[1] + 1, ox[0], ox[1]);
+      return CF_EINVAL;
+    }
+  }
+  return CF_OK;
+}

@@ -193,7 +193,10 @@ ok "$PY -c 'import json; d=json.load(open(\"$T/cyl/shape.fold\")); a=d[\"edges_a
 expect 0 'scanned 3 points \(3 feasible\)' "scan sweeps a structure family over t" -- scan "$C" --set 'structure.cell.crease.x=0.1*t*sin(2*pi*s)' --set 'structure.cell.offsets=[1.3, 1.3]' --x t=0.5:1.5:3 --out "$T/sscan" --quiet
 et=$($RUN "$CF" energy "$C" --set 'structure.cell.crease.x=0.1*t*sin(2*pi*s)' --set 'structure.cell.offsets=[1.3, 1.3]' --t 1 | sed -n 's/^total: \([^ ]*\).*/\1/p')
 ok "[ -n '$et' ] && grep -q '^1,ok,.*,$et,[0-9.e+-]*,' $T/sscan/scan.csv" "a structure's scan row equals energy --t at the same t, bit for bit"
-expect 2 'a structure scans t, material.modulus and material.thickness only' "a structure scan over another key exits 2" -- scan "$C" --x structure.order=4:8:2 --out "$T/bad"
+expect 2 '"structure.order" is not a numeric key of this structure; expected t, material' "a structure scan over a key that is not a number of the cell exits 2, naming the keys" -- scan "$C" --x structure.order=4:8:2 --out "$T/bad"
+expect 0 'scanned 3 points \(3 feasible\)' "scan sweeps a structure over a number of its cell (the circle group's offsets)" -- scan "$C" --x structure.cell.offsets.0=0.2:0.4:3 --out "$T/soff" --quiet
+eo=$($RUN "$CF" energy "$C" --set 'structure.cell.offsets=[0.4, 0.3]' | sed -n 's/^total: \([^ ]*\).*/\1/p')
+ok "[ -n '$eo' ] && grep -q '^0.40000000000000002,ok,.*,$eo,' $T/soff/scan.csv" "a scan row over structure.cell.offsets.0 equals energy with that offset, bit for bit"
 Hx=$PROBLEMS/helical.yaml
 expect 0 'discrete: g1\^2 g2\^3 = I to' "a helical structure closed by (p*, q*) = (2, 3)" -- energy "$Hx"
 expect 0 'helical group: theta1 .* tau2' "energy reports the screws' angles and pitches" -- energy "$Hx"
@@ -248,7 +251,10 @@ expect 2 'does not close around the vertex.*Theorem 5\.1' "a vertex that does no
 expect 2 'expected a list of an even number of creases' "an odd number of creases is refused" -- energy "$Mv" --set 'vertex.creases=[{direction: -0.6}, {direction: 0.1}, {direction: 3}]'
 expect 2 'expected at most one crease with adjust: true' "two adjusted creases are refused" -- energy "$Mv" --set 'vertex.creases.0.adjust=true'
 expect 2 'leaves the sheet through its edge' "a crease leaving the sheet is refused with its u" -- energy "$Mv" --set vertex.sheet.width=0.05
-expect 2 'path does not take Miura vertices' "path refuses a vertex" -- path "$Mv" --out "$T/bad"
+expect 0 'scanned 3 points' "scan sweeps a vertex over a crease's direction" -- scan "$Mv" --x vertex.creases.1.direction=0:0.2:3 --out "$T/vscan" --quiet
+ev=$($RUN "$CF" energy "$Mv" --set vertex.creases.1.direction=0.2 | sed -n 's/^total: \([^ ]*\).*/\1/p')
+ok "[ -n '$ev' ] && grep -q '^0.20000000000000001,ok,.*,$ev,' $T/vscan/scan.csv" "a vertex scan row over a crease direction equals energy with that direction, bit for bit"
+expect 2 '"vertex.creases.7.direction" is not a numeric key of this vertex' "a vertex key beyond its creases is refused" -- scan "$Mv" --x vertex.creases.7.direction=0:1:2 --out "$T/bad"
 out=$($RUN "$CF" energy "$Mv" --set vertex.copies=6 --json)
 ok "printf '%s' '$out' | $PY -c 'import json,sys; d=json.load(sys.stdin); c=d[\"column\"]; assert c[\"copies\"]==6 and c[\"improper\"] is True and c[\"edge_mismatch\"] < 1e-12; assert abs(d[\"total\"]-6*sum(d[\"vertex\"][\"sectors\"])) <= 1e-14*d[\"total\"]'" \
   "a column of 6 vertex cells: matched edges, an improper generator, 6 times the energy"

@@ -1079,7 +1079,11 @@ static int cmd_structure(const args *a, cf_problem *p)
   const char *method = conformal ? "conical tiles, exact 1-D log-form integral (Simpson on the grid of the cell)"
                                  : "cylindrical tiles, exact 1-D integral (Simpson on the grid of the cell)";
   cf_tcheck r;
-  cf_tstructure_check(c, p->copies[0], &r);
+  st = cf_tstructure_validate(c, p->copies, &r, msg, sizeof msg);
+  if (st != CF_OK) {
+    fprintf(stderr, "%s: %s\n", a->file, msg);
+    return st == CF_EINVAL ? EXIT_USAGE : EXIT_DOMAIN;
+  }
   double etile[2];
   r.energy = cf_tstructure_energy(c, p->copies, etile);
   /* conformal: the copies' least distance from the accumulation point (the cut-out's radius) */
@@ -1090,67 +1094,9 @@ static int cmd_structure(const args *a, cf_problem *p)
     e_uniform = cf_tstructure_factor(c, p->copies, 0) * (c->energy[0] + c->energy[1]);
     e_scaled = cf_tstructure_factor(c, p->copies, 1) * (c->energy[0] + c->energy[1]);
   }
-  /* the cell must glue: the developability and isometry of its tiles, to the grid's accuracy */
-  if (!(r.developability <= 1e-9) || !(r.isometry <= 1e-7) || !(r.position <= 1e-9) || !(r.closure <= 1e-9)) {
-    fprintf(stderr, "%s: the cell does not close: developability %.3g, isometry %.3g, crease mismatch %.3g, closure %.3g; "
-            "expected <= 1e-9, 1e-7, 1e-9, 1e-9\n", a->file, r.developability, r.isometry, r.position, r.closure);
-    return EXIT_DOMAIN;
-  }
   cf_buckling bk;
   memset(&bk, 0, sizeof bk);
   if (circle) cf_tcell_buckling(c, p->copies[1], &bk);
-  if (conformal && p->copies[1] > 1 && !(p->copies[1] * fabs(c->theta[1]) <= 2 * M_PI_CF + 1e-9)) {
-    fprintf(stderr, "%s: structure.copies = [%d, %d] places %d cells of %.9g rad around the axis: more than a turn, the cells "
-            "would overlap; expected at most %d\n", a->file, p->copies[0], p->copies[1], p->copies[1], fabs(c->theta[1]),
-            (int)floor(2 * M_PI_CF / fabs(c->theta[1]) + 1e-9));
-    return EXIT_USAGE;
-  }
-  if (conformal && !(fabs((p->copies[0] - 1) * log(c->eta)) <= 200)) {
-    fprintf(stderr, "%s: structure.copies = [%d, %d] with eta = %.9g: the last copy is eta^%d = e^%.4g times the cell, beyond "
-            "what doubles hold with the energies (e^200 at most); expected fewer copies or an eta nearer 1\n", a->file,
-            p->copies[0], p->copies[1], c->eta, p->copies[0] - 1, (p->copies[0] - 1) * log(c->eta));
-    return EXIT_USAGE;
-  }
-  if (conformal && !(p->copies[1] * fabs(c->sector) < 2 * M_PI_CF)) {
-    fprintf(stderr, "%s: structure.copies = [%d, %d]: the flat cells around the apex span %.9g rad, a full turn or more: the "
-            "flat sheet would overlap itself; expected fewer cells around or a crease with less developed angle (the "
-            "cone's waves add angle)\n", a->file, p->copies[0], p->copies[1], p->copies[1] * fabs(c->sector));
-    return EXIT_USAGE;
-  }
-  if (p->copies[1] > 1 && (!(r.stack_position <= 1e-9) || (circle && !(bk.off_axis <= 1e-9)))) {
-    if (conformal)
-      fprintf(stderr, "%s: structure.copies = [%d, %d] places cells around the axis, but their end rulings do not match "
-              "(%.3g apart); expected a crease periodic around the axis through the apex along the crease plane's normal and "
-              "a cut plane parallel to the crease's (cut.normal along it)\n", a->file, p->copies[0], p->copies[1],
-              r.stack_position);
-    else
-      fprintf(stderr, "%s: structure.copies = [%d, %d] stacks cells along the crease, but its end rulings do not match "
-              "(%.3g apart%s); expected a crease periodic over [s1, s2]%s\n", a->file, p->copies[0], p->copies[1],
-              r.stack_position, circle ? ", or the period leaves the axis" : "", circle ? " along the group's axis" : "");
-    return EXIT_DOMAIN;
-  }
-  /* a closed helical group: cells (p, q) and (p + k p*, q + k q*) are the same cell in space */
-  if (helical && (c->pq[0] || c->pq[1])) {
-    for (int k = 1; k <= 10000; k++) {
-      long dp = (long)k * labs((long)c->pq[0]), dq = (long)k * labs((long)c->pq[1]);
-      if (dp >= p->copies[0] || dq >= p->copies[1]) break;
-      fprintf(stderr, "%s: structure.copies = [%d, %d] overlaps itself: the group closes with g1^%d g2^%d = I, so cells (p, q) "
-              "and (p + %ld, q + %ld) are the same cell; expected copies below [%d, %d] in one of the two directions\n",
-              a->file, p->copies[0], p->copies[1], c->pq[0], c->pq[1], (long)k * c->pq[0], (long)k * c->pq[1],
-              abs(c->pq[0]), abs(c->pq[1]));
-      return EXIT_USAGE;
-    }
-  }
-  {
-    int ov = 0, oc[2];
-    double ox[2];
-    if (cf_tstructure_overlap(c, p->copies, &ov, oc, ox) == CF_OK && ov) {
-      fprintf(stderr, "%s: the flat cells %d and %d overlap at (%.6g, %.6g) on the flat sheet: the sheet would lie on itself; "
-              "expected fewer copies or a cell that tiles the plane (shorter rulings, a gentler crease)\n", a->file, oc[0] + 1,
-              oc[1] + 1, ox[0], ox[1]);
-      return EXIT_USAGE;
-    }
-  }
   cf_buckling cone;
   int is_cone = conformal && cf_tcell_cone(c, p->copies, &cone) == CF_OK;
   if (a->cmd[0] == 'c') {
@@ -1276,20 +1222,10 @@ static int cmd_vertex(const args *a, cf_problem *p)
     return st == CF_EINVAL ? EXIT_USAGE : EXIT_INTERNAL;
   }
   cf_tcheck r;
-  cf_miura_check(m, &r);
-  /* Theorem 5.1 on the folded creases' binormals, counterclockwise */
-  double b[CF_MIURA_MAX][3], thm = 0;
-  for (int k = 0; k < m->n; k++) memcpy(b[k], m->binormal[m->order[k]], sizeof b[k]);
-  cf_miura_vertex((size_t)m->n, (const double(*)[3])b, &thm, NULL, 0);
-  if (!(r.position <= 1e-9) || !(r.isometry <= 1e-7) || !(thm <= 1e-9)) {
-    fprintf(stderr, "%s: the vertex does not close: crease mismatch %.3g, isometry %.3g, P1...Pn - I %.3g; expected <= 1e-9, "
-            "1e-7, 1e-9\n", a->file, r.position, r.isometry, thm);
-    return EXIT_DOMAIN;
-  }
-  if (m->copies > 1 && !(r.stack_position <= 1e-9)) {
-    fprintf(stderr, "%s: vertex.copies = %d stacks cells along the rulings, but the sheet's edges w = -b and w = b do not "
-            "match (%.3g apart): a crease reaches an edge; expected creases inside the sheet\n", a->file, m->copies,
-            r.stack_position);
+  double thm = 0;
+  st = cf_miura_validate(m, &r, &thm, msg, sizeof msg);
+  if (st != CF_OK) {
+    fprintf(stderr, "%s: %s\n", a->file, msg);
     return EXIT_DOMAIN;
   }
   /* gen is proper (a screw) when an even number of reflections folds the top sector, else improper
@@ -1441,19 +1377,7 @@ int main(int argc, char **argv)
   a.setfile_buf = NULL;
   if (st != CF_OK) return report_input(&d, st);
   if ((p.structure || p.vertex) && strcmp(a.cmd, "scan") == 0) {
-    /* a structure or a vertex scans over t (its cell's fields may depend on it) and the material */
-    for (size_t k = 0; k < a.naxis; k++) {
-      const char *ax = a.axis[k];
-      size_t L = strcspn(ax, "=");
-      if (!((L == 1 && ax[0] == 't') || (L == 16 && strncmp(ax, "material.modulus", 16) == 0) ||
-            (L == 18 && strncmp(ax, "material.thickness", 18) == 0))) {
-        fprintf(stderr, "%s: a %s scans t, material.modulus and material.thickness only, not \"%.*s\"; expected one "
-                "of those (a field in s and t sweeps a family: crease.x = \"0.1*t*sin(2*pi*s)\")\n", a.file,
-                p.vertex ? "vertex" : "structure", (int)L, ax);
-        cf_problem_clear(&p);
-        return EXIT_USAGE;
-      }
-    }
+    /* a structure or a vertex scans over t, the material and its cell's numeric keys (cf_param_resolve) */
   } else if (p.vertex) {
     if (strcmp(a.cmd, "design") == 0) {
       rc = cmd_tdesign(&a, &p);
