@@ -103,4 +103,20 @@ static inline void cf_copy_str(char *dst, size_t cap, const char *src)
   dst[n] = 0;
 }
 
+/* ---------------------------------------------------------------- grid searches (grid.c) */
+/* States on an nx x ny grid (node i + nx j), energies E and feasibility ok; H the steps in the
+ * metric's units (an edge (di, dj) has length |(H0 di, H1 dj)|). */
+typedef struct {
+  int nx, ny;
+  double H[2];
+  const double *E;
+  const int *ok;
+  int barrier;
+} cf_grid;
+/* From node s0 to s1 through feasible nodes: *value the barrier's minimax (Dijkstra, 16
+ * neighbours) or the integral's fast-marching value; *nodes (malloc'd, may be NULL) the Dijkstra
+ * node path, start first; T (nn, may be NULL) the fast-marching arrival times (HUGE_VAL where
+ * unreached).  CF_ENOPATH when s1 cannot be reached. */
+cf_status cf_grid_search(const cf_grid *g, int s0, int s1, double *value, int **nodes, int *nnodes, double *T);
+
 #endif

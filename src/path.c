@@ -1096,44 +1096,7 @@ cf_status cf_path_fixed(const cf_problem *p, double t0, double t1, int n, cf_pat
   return CF_OK;
 }
 
-/* ---------------------------------------------------------------- graph search */
-typedef struct {
-  double key;
-  int node;
-} heap_item;
-
-static void heap_push(heap_item *h, int *n, heap_item it)
-{
-  int i = (*n)++;
-  h[i] = it;
-  while (i > 0) {
-    int p = (i - 1) / 2;
-    if (h[p].key <= h[i].key) break;
-    heap_item t = h[p];
-    h[p] = h[i];
-    h[i] = t;
-    i = p;
-  }
-}
-
-static heap_item heap_pop(heap_item *h, int *n)
-{
-  heap_item top = h[0];
-  h[0] = h[--(*n)];
-  int i = 0;
-  for (;;) {
-    int l = 2 * i + 1, rr = l + 1, m = i;
-    if (l < *n && h[l].key < h[m].key) m = l;
-    if (rr < *n && h[rr].key < h[m].key) m = rr;
-    if (m == i) break;
-    heap_item t = h[m];
-    h[m] = h[i];
-    h[i] = t;
-    i = m;
-  }
-  return top;
-}
-
+/* ---------------------------------------------------------------- graph search (grid.c) */
 static cf_status graph_once(const cf_problem *p, const cf_path_opts *o, int n, cf_path *r, cf_diag *d)
 {
   memset(r, 0, sizeof *r);
@@ -1178,12 +1141,11 @@ static cf_status graph_once(const cf_problem *p, const cf_path_opts *o, int n, c
     return CF_EINVAL;
   }
   long nn = (long)n * n;
-  double *E = malloc((size_t)nn * sizeof *E), *cost = malloc((size_t)nn * sizeof *cost);
-  int *ok = malloc((size_t)nn * sizeof *ok), *prev = malloc((size_t)nn * sizeof *prev);
-  heap_item *heap = malloc((size_t)nn * 16 * sizeof *heap);
+  double *E = malloc((size_t)nn * sizeof *E);
+  int *ok = malloc((size_t)nn * sizeof *ok), *nodes = NULL, plen = 0;
   ctx_state c;
   st = state_open(&c, p, 1, 1);
-  if (!E || !cost || !ok || !prev || !heap || st != CF_OK) {
+  if (!E || !ok || st != CF_OK) {
     st = st != CF_OK ? st : CF_ENOMEM;
     goto out;
   }
@@ -1196,8 +1158,6 @@ static cf_status graph_once(const cf_problem *p, const cf_path_opts *o, int n, c
     if (ok[k] && o->self_gap > 0) ok[k] = self_margin(&c) >= o->self_gap;
     if (ok[k] && o->tile_gap >= 0 && !(k == s0 && start_flat)) ok[k] = tile_margin(&c, TILE_NS, TILE_NV) > o->tile_gap;
     E[k] = es == CF_OK ? e.total : 0;
-    cost[k] = HUGE_VAL;
-    prev[k] = -1;
   }
   if (start_flat) ok[s0] = 1, E[s0] = 0;
   if (!ok[s0] || !ok[s1]) {
@@ -1205,126 +1165,32 @@ static cf_status graph_once(const cf_problem *p, const cf_path_opts *o, int n, c
     st = CF_EINVAL;
     goto out;
   }
-  /* 16-neighbour stencil: the integral's metric length is then within 3% of Euclidean in
-   * every direction (8 neighbours: 8%) */
-  static const int nb[16][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}, {1, 1}, {1, -1}, {-1, 1}, {-1, -1},
-                                {2, 1}, {2, -1}, {-2, 1}, {-2, -1}, {1, 2}, {1, -2}, {-1, 2}, {-1, -2}};
-  int barrier = o->objective == CF_PATH_BARRIER, hn = 0;
-  cost[s0] = barrier ? E[s0] : 0;
-  heap_push(heap, &hn, (heap_item){cost[s0], s0});
-  while (hn > 0) {
-    heap_item it = heap_pop(heap, &hn);
-    int u = it.node;
-    if (it.key > cost[u]) continue;
-    if (u == s1) break;
-    int ux = u % n, uy = u / n;
-    for (int k = 0; k < 16; k++) {
-      int vx = ux + nb[k][0], vy = uy + nb[k][1];
-      if (vx < 0 || vy < 0 || vx >= n || vy >= n) continue;
-      int v = vx + n * vy;
-      if (!ok[v]) continue;
-      /* knight moves pass between two nodes: both must be feasible */
-      if (k >= 8) {
-        int mx = ux + nb[k][0] / 2, my = uy + nb[k][1] / 2;
-        int m1 = (abs(nb[k][0]) == 2 ? ux + nb[k][0] / 2 : ux) + n * (abs(nb[k][1]) == 2 ? uy + nb[k][1] / 2 : uy);
-        int m2 = (abs(nb[k][0]) == 2 ? mx : vx) + n * (abs(nb[k][1]) == 2 ? my : vy);
-        if (!ok[m1] || !ok[m2]) continue;
-      }
-      double dq[2] = {nb[k][0] * h[0], nb[k][1] * h[1]};
-      double len = metric_norm(&c, dq, NULL);
-      double nc = barrier ? fmax(cost[u], E[v]) : cost[u] + 0.5 * (E[u] + E[v]) * len;
-      if (nc < cost[v]) {
-        cost[v] = nc;
-        prev[v] = u;
-        if (hn < nn * 16) heap_push(heap, &hn, (heap_item){nc, v});
-      }
-    }
-  }
-  if (!isfinite(cost[s1])) {
-    snprintf(d->msg, sizeof d->msg, "no feasible path from the start to the end on the reference grid");
-    st = CF_ENOPATH;
-    goto out;
-  }
+  /* the metric is the L2 norm over the crease, sqrt(len) |dq| for one mode each */
+  double wmet = sqrt(c.len), value;
+  cf_grid g = {n, n, {wmet * h[0], wmet * h[1]}, E, ok, o->objective == CF_PATH_BARRIER};
+  st = cf_grid_search(&g, s0, s1, &value, &nodes, &plen, NULL);
+  if (st == CF_ENOPATH) snprintf(d->msg, sizeof d->msg, "no feasible path from the start to the end on the reference grid");
+  if (st != CF_OK) goto out;
   /* the graph path (the picture and the optimiser's first guess) and the grid, for both
    * objectives */
-  int plen = 0;
-  for (int v = s1; v >= 0; v = prev[v]) plen++;
   r->ref_path = malloc((size_t)plen * 2 * sizeof *r->ref_path);
   if (!r->ref_path) {
     st = CF_ENOMEM;
     goto out;
   }
   r->ref_n = plen;
-  int ii = plen - 1;
-  for (int v = s1; v >= 0; v = prev[v], ii--) {
-    r->ref_path[2 * ii] = a[0] + h[0] * (v % n);
-    r->ref_path[2 * ii + 1] = a[1] + h[1] * (v / n);
+  for (int ii = 0; ii < plen; ii++) {
+    r->ref_path[2 * ii] = a[0] + h[0] * (nodes[ii] % n);
+    r->ref_path[2 * ii + 1] = a[1] + h[1] * (nodes[ii] / n);
   }
   r->ref_grid = n;
   r->ref_box[0] = a[0], r->ref_box[1] = a[0] + h[0] * (n - 1), r->ref_box[2] = a[1], r->ref_box[3] = a[1] + h[1] * (n - 1);
-  r->reference = cost[s1];
-  if (!barrier) {
-    /* the value of the integral by fast marching (first-order upwind, |grad T| = E |.|_G):
-     * it converges to the continuous optimum as the grid is refined, where a graph search
-     * keeps the anisotropy of its stencil; the graph path above is kept as the picture */
-    double wmet = sqrt(c.len), *T = cost;
-    char *done = malloc((size_t)nn);
-    if (!done) {
-      st = CF_ENOMEM;
-      goto out;
-    }
-    for (long k = 0; k < nn; k++) T[k] = HUGE_VAL, done[k] = 0;
-    T[s0] = 0;
-    hn = 0;
-    heap_push(heap, &hn, (heap_item){0, s0});
-    while (hn > 0) {
-      heap_item it = heap_pop(heap, &hn);
-      int u = it.node;
-      if (done[u] || it.key > T[u]) continue;
-      done[u] = 1;
-      if (u == s1) break;
-      int ux = u % n, uy = u / n;
-      static const int nb4[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
-      for (int k = 0; k < 4; k++) {
-        int vx = ux + nb4[k][0], vy = uy + nb4[k][1];
-        if (vx < 0 || vy < 0 || vx >= n || vy >= n) continue;
-        int v = vx + n * vy;
-        if (!ok[v] || done[v]) continue;
-        double ta = HUGE_VAL, tb = HUGE_VAL;
-        if (vx > 0 && done[v - 1]) ta = fmin(ta, T[v - 1]);
-        if (vx < n - 1 && done[v + 1]) ta = fmin(ta, T[v + 1]);
-        if (vy > 0 && done[v - n]) tb = fmin(tb, T[v - n]);
-        if (vy < n - 1 && done[v + n]) tb = fmin(tb, T[v + n]);
-        double f = E[v] * wmet, tv;
-        if (isfinite(ta) && isfinite(tb)) {
-          /* ((T - ta)/hx)^2 + ((T - tb)/hy)^2 = f^2 */
-          double A = 1 / (h[0] * h[0]) + 1 / (h[1] * h[1]);
-          double B = -2 * (ta / (h[0] * h[0]) + tb / (h[1] * h[1]));
-          double C = ta * ta / (h[0] * h[0]) + tb * tb / (h[1] * h[1]) - f * f;
-          double disc = B * B - 4 * A * C;
-          tv = disc >= 0 ? (-B + sqrt(disc)) / (2 * A) : HUGE_VAL;
-          if (!(tv >= fmax(ta, tb))) tv = fmin(ta + f * h[0], tb + f * h[1]);
-        } else {
-          tv = fmin(isfinite(ta) ? ta + f * h[0] : HUGE_VAL, isfinite(tb) ? tb + f * h[1] : HUGE_VAL);
-        }
-        if (tv < T[v]) {
-          T[v] = tv;
-          if (hn < nn * 16) heap_push(heap, &hn, (heap_item){tv, v});
-        }
-      }
-    }
-    free(done);
-    r->reference = T[s1];
-    st = isfinite(r->reference) ? CF_OK : CF_ENOPATH;
-    goto out;
-  }
+  r->reference = value;
   st = CF_OK;
 out:
   free(E);
-  free(cost);
   free(ok);
-  free(prev);
-  free(heap);
+  free(nodes);
   state_close(&c);
   return st;
 }
