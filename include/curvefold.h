@@ -310,6 +310,9 @@ cf_status cf_param_check(const cf_param *prm, double v, char *msg, size_t len);
 /* Set the key in p (p may be a clone of the problem it was resolved on).  "t" is not a
  * problem value: it sets p->t. */
 cf_status cf_param_set(cf_problem *p, const cf_param *prm, double v);
+/* Its value in p: t, the material and the numbers of a structure or vertex (CF_EINVAL for a single
+ * crease's field and boundary keys, and for a cell's angle that is an expression). */
+cf_status cf_param_get(const cf_problem *p, const cf_param *prm, double *v);
 
 /* ---------------------------------------------------------------- plans and energies */
 typedef struct {
@@ -520,6 +523,70 @@ cf_status cf_path_grid(const cf_problem *p, const cf_path_opts *o, const double 
  * parameters: the path on the energy map), motion.pvd with frames/frame-NNNN.vtp and .obj. */
 cf_status cf_write_path_files(const cf_problem *p, const cf_path *r, const cf_path_opts *o, const char *problem_file,
                               const char *dir, int frames, cf_diag *d);
+
+/* ---------------------------------------------------------------- paths of structures and vertices */
+/* A folding path of a group-orbit structure or a Miura vertex through the states of one or two
+ * of its numeric keys (cf_param: t, material.*, structure.cell.*, vertex.*), from `from` to `to`
+ * (src/kpath.c).  A state is feasible when its cell builds and passes the checks of `energy`
+ * (cf_scene_energy).  One key: the states on the segment (the only path).  Two keys: every state
+ * of a grid over the box [lo, hi] (nodes per axis o->grid, laid so that the start and the end are
+ * nodes an even number of steps apart), the least barrier (minimax Dijkstra) or the least
+ * integral of E |dq| (fast marching, Richardson against the grid of every other node: the
+ * reference and its error); the integral's path descends the arrival times from the end (the
+ * Dijkstra node path when that fails).  Every path is re-checked by the engine at o->recheck
+ * states per grid step: the path's value is the trapezoid sum over them (barrier: their max),
+ * verified when all are feasible.  The metric |dq|^2 = sum (dq_k / scale_k)^2. */
+typedef struct {
+  cf_path_objective objective;
+  int grid;               /* nodes per axis (two keys; default 41) or states on the segment (one key; default 201) */
+  int recheck;            /* re-check states per grid step (default 4) */
+  double scale[2];        /* the metric's units per key (default 1) */
+  int threads;            /* OpenMP threads for the grid (0: all) */
+} cf_kpath_opts;
+void cf_kpath_opts_default(cf_kpath_opts *o);
+typedef struct {
+  double u, q[2], E[3];   /* progress 0..1 (metric length), the keys' values, left/right/total */
+  int status;
+} cf_kpath_sample;
+typedef struct {
+  int D;
+  cf_param prm[2];
+  double from[2], to[2];
+  /* the grid (two keys): nx x ny states at a + h (i, j), E (0 where infeasible), status */
+  int nx, ny;
+  double a[2], h[2];
+  double *E;
+  int *status;
+  int feasible;           /* feasible grid states */
+  /* the path: npts x D points from the start to the end, and its re-check */
+  int npts;
+  double *pts;
+  int *graph;             /* the Dijkstra node path (ngraph nodes) */
+  int ngraph;
+  cf_kpath_sample *samples;
+  long nsamples;
+  double value, peak, length; /* the objective by the engine along the path; the highest energy; the metric length */
+  double reference, reference_err; /* the grid's value (integral: extrapolated) and its error estimate */
+  const char *method;     /* "segment", "minimax Dijkstra", "fast marching, descent of the arrival times", ... */
+  int verified;
+  double fail_u;          /* the first infeasible re-check state (when not verified) */
+  int fail_status;
+  char fail_why[300];
+  long evals;
+  double seconds;
+} cf_kpath;
+/* CF_EINVAL with d->msg for a request that cannot be made (no structure or vertex, keys that are
+ * not numbers of it, a start or end outside the box); CF_ENOPATH with d->msg (the state that
+ * fails and why) when the start or the end is infeasible or no feasible path joins them. */
+cf_status cf_kpath_run(const cf_problem *p, int D, const char *const keys[], const double lo[], const double hi[],
+                       const double from[], const double to[], const cf_kpath_opts *o, cf_kpath *r, cf_diag *d);
+void cf_kpath_clear(cf_kpath *r);
+/* A copy of p in the path's state at progress u (between the re-check states: linear). */
+cf_status cf_kpath_state(const cf_problem *p, const cf_kpath *r, double u, cf_problem *out);
+/* Outputs: path.csv, path.json, energy.png, landscape.png (two keys: the path on the energy map;
+ * one key: the energy against the key), motion.pvd with frames/frame-NNNN.vtp and .obj. */
+cf_status cf_write_kpath_files(const cf_problem *p, const cf_kpath *r, const cf_kpath_opts *o, const char *problem_file,
+                               const char *dir, int frames, cf_diag *d);
 
 /* ---------------------------------------------------------------- thickness design */
 /* Choose the tiles' thickness so that the sheet prefers a folding (T§3: E is linear in h^3 at

@@ -119,4 +119,9 @@ typedef struct {
  * unreached).  CF_ENOPATH when s1 cannot be reached. */
 cf_status cf_grid_search(const cf_grid *g, int s0, int s1, double *value, int **nodes, int *nnodes, double *T);
 
+/* A structure's or a vertex's state (scan.c): q's cell rebuilt at q's t and material, validated as
+ * energy validates it, its energies into e (E_left/E_right: tile 1/2 over the cells, or the sheet
+ * left/right of the vertex); the failure's status in e->status and returned, its reason in msg. */
+cf_status cf_scene_energy(cf_problem *q, cf_energy *e, char *msg, size_t len);
+
 #endif

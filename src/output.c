@@ -1251,3 +1251,238 @@ cf_status cf_write_path_files(const cf_problem *p, const cf_path *r, const cf_pa
   }
   return CF_OK;
 }
+
+/* ---------------------------------------------------------------- paths of structures and vertices */
+static cf_status kpath_csv(const cf_kpath *r, const char *path)
+{
+  buf o = {0};
+  bp(&o, "u");
+  for (int k = 0; k < r->D; k++) bp(&o, ",%s", r->prm[k].path);
+  bp(&o, ",status,E_left,E_right,E_total\n");
+  char num[32];
+  for (long i = 0; i < r->nsamples; i++) {
+    const cf_kpath_sample *s = &r->samples[i];
+    cf_fmt17(s->u, num);
+    bp(&o, "%s", num);
+    for (int k = 0; k < r->D; k++) {
+      cf_fmt17(s->q[k], num);
+      bp(&o, ",%s", num);
+    }
+    bp(&o, ",%s", cf_status_name((cf_status)s->status));
+    for (int k = 0; k < 3; k++) {
+      if (s->status == CF_OK) {
+        cf_fmt17(s->E[k], num);
+        bp(&o, ",%s", num);
+      } else bp(&o, ",");
+    }
+    bp(&o, "\n");
+  }
+  return finish(&o, path);
+}
+
+static void json_num(buf *o, double v)
+{
+  if (isfinite(v)) bp(o, "%.17g", v);
+  else bp(o, "null");
+}
+
+static cf_status kpath_json(const cf_kpath *r, const cf_kpath_opts *opt, const char *problem_file, const char *path)
+{
+  buf o = {0};
+  bp(&o, "{\n  \"version\": \"%s\",\n  \"problem\": \"", CF_VERSION);
+  for (const char *c = problem_file; *c; c++) bp(&o, *c == '"' || *c == '\\' ? "\\%c" : "%c", *c);
+  bp(&o, "\",\n  \"keys\": [");
+  for (int k = 0; k < r->D; k++) bp(&o, "%s\"%s\"", k ? ", " : "", r->prm[k].path);
+  bp(&o, "],\n  \"from\": [");
+  for (int k = 0; k < r->D; k++) bp(&o, "%s%.17g", k ? ", " : "", r->from[k]);
+  bp(&o, "],\n  \"to\": [");
+  for (int k = 0; k < r->D; k++) bp(&o, "%s%.17g", k ? ", " : "", r->to[k]);
+  bp(&o, "],\n  \"scale\": [");
+  for (int k = 0; k < r->D; k++) bp(&o, "%s%.17g", k ? ", " : "", opt->scale[k]);
+  bp(&o, "],\n  \"objective\": \"%s\",\n  \"method\": \"%s\",\n  \"value\": ",
+     opt->objective == CF_PATH_BARRIER ? "barrier" : "integral", r->method ? r->method : "");
+  json_num(&o, r->value);
+  bp(&o, ",\n  \"reference\": ");
+  json_num(&o, r->reference);
+  bp(&o, ",\n  \"reference_err\": ");
+  json_num(&o, r->reference_err);
+  bp(&o, ",\n  \"peak\": ");
+  json_num(&o, r->peak);
+  bp(&o, ",\n  \"length\": ");
+  json_num(&o, r->length);
+  bp(&o, ",\n  \"verified\": %s,\n  \"samples\": %ld,\n  \"states\": %ld", r->verified ? "true" : "false", r->nsamples,
+     r->evals);
+  if (r->D == 2)
+    bp(&o, ",\n  \"grid\": {\"nodes\": [%d, %d], \"start\": [%.17g, %.17g], \"step\": [%.17g, %.17g], \"feasible\": %d}", r->nx,
+       r->ny, r->a[0], r->a[1], r->h[0], r->h[1], r->feasible);
+  if (!r->verified) {
+    bp(&o, ",\n  \"failure\": {\"u\": ");
+    json_num(&o, r->fail_u);
+    bp(&o, ", \"status\": \"%s\", \"why\": \"", cf_status_name((cf_status)r->fail_status));
+    for (const char *c = r->fail_why; *c; c++) bp(&o, *c == '"' || *c == '\\' ? "\\%c" : "%c", *c);
+    bp(&o, "\"}");
+  }
+  bp(&o, "\n}\n");
+  return finish(&o, path);
+}
+
+static cf_status kpath_pictures(const cf_kpath *r, const char *dir)
+{
+  size_t dl = strlen(dir) + 64;
+  char *dat = malloc(dl), *pth = malloc(dl), *png = malloc(dl), *fin = malloc(dl), *script = malloc(8192);
+  cf_status st = CF_ENOMEM;
+  if (!dat || !pth || !png || !fin || !script) goto out;
+  snprintf(dat, dl, "%s/.kpath-energy.tmp", dir);
+  FILE *f = fopen(dat, "w");
+  st = CF_EIO;
+  if (!f) goto out;
+  for (long i = 0; i < r->nsamples; i++) {
+    const cf_kpath_sample *s = &r->samples[i];
+    fprintf(f, "%.9g %.9g", s->u, s->q[0]);
+    if (s->status == CF_OK) fprintf(f, " %.9g %.9g %.9g\n", s->E[0], s->E[1], s->E[2]);
+    else fprintf(f, " NaN NaN NaN\n");
+  }
+  fclose(f);
+  snprintf(png, dl, "%s/.energy.png.tmp", dir);
+  snprintf(fin, dl, "%s/energy.png", dir);
+  snprintf(script, 8192,
+           "set terminal pngcairo size 1000,600 font ',11'\nset output '%s'\n"
+           "set title 'energy along the path (%s)' noenhanced\nset xlabel 'progress u (metric length)'\n"
+           "set ylabel 'energy (units of Em length^3)'\nset grid\nset key outside right\n"
+           "plot '%s' using 1:3 with lines lw 2 title 'E_left' noenhanced, '' using 1:4 with lines lw 2 title 'E_right' noenhanced, "
+           "'' using 1:5 with lines lw 3 lc rgb 'black' title 'E_total' noenhanced\nset output\n",
+           png, r->method ? r->method : "", dat);
+  st = plot_commit(png, fin, cf_gnuplot(script));
+  snprintf(png, dl, "%s/.landscape.png.tmp", dir);
+  snprintf(fin, dl, "%s/landscape.png", dir);
+  if (st == CF_OK && r->D == 1) {
+    snprintf(script, 8192,
+             "set terminal pngcairo size 1000,600 font ',11'\nset output '%s'\n"
+             "set title 'energy over %s' noenhanced\nset xlabel '%s' noenhanced\n"
+             "set ylabel 'E_total' noenhanced\nset grid\nset key outside right\n"
+             "plot '%s' using 2:5 with linespoints lw 2 pt 7 ps 0.4 lc rgb 'black' title 'E_total' noenhanced\nset output\n",
+             png, r->prm[0].path, r->prm[0].path, dat);
+    st = plot_commit(png, fin, cf_gnuplot(script));
+  } else if (st == CF_OK && r->D == 2 && r->E) {
+    char *grd = malloc(dl);
+    snprintf(pth, dl, "%s/.kpath-path.tmp", dir);
+    FILE *g = fopen(pth, "w");
+    f = grd ? (snprintf(grd, dl, "%s/.kpath-grid.tmp", dir), fopen(grd, "w")) : NULL;
+    st = CF_EIO;
+    if (f && g) {
+      for (int j = 0; j < r->ny; j++) {
+        for (int i = 0; i < r->nx; i++) {
+          long k = i + (long)r->nx * j;
+          fprintf(f, "%.9g %.9g ", r->a[0] + r->h[0] * i, r->a[1] + r->h[1] * j);
+          if (r->status[k] == CF_OK) fprintf(f, "%.9g 0 0 0 0\n", r->E[k]);
+          else fprintf(f, "NaN 140 140 140 255\n");
+        }
+        fprintf(f, "\n");
+      }
+      for (long i = 0; i < r->nsamples; i++) fprintf(g, "%.9g %.9g\n", r->samples[i].q[0], r->samples[i].q[1]);
+      fprintf(g, "\n\n");
+      for (int i = 0; i < r->ngraph; i++)
+        fprintf(g, "%.9g %.9g\n", r->a[0] + r->h[0] * (r->graph[i] % r->nx), r->a[1] + r->h[1] * (r->graph[i] / r->nx));
+      if (r->ngraph == 0) fprintf(g, "NaN NaN\n");
+      fprintf(g, "\n\n%.9g %.9g\n%.9g %.9g\n", r->from[0], r->from[1], r->to[0], r->to[1]);
+      fclose(f);
+      fclose(g);
+      f = g = NULL;
+      double x0 = r->a[0] - 0.5 * r->h[0], x1 = r->a[0] + r->h[0] * (r->nx - 0.5);
+      double y0 = r->a[1] - 0.5 * r->h[1], y1 = r->a[1] + r->h[1] * (r->ny - 0.5);
+      snprintf(script, 8192,
+               "set terminal pngcairo size 1000,800 font ',11'\nset output '%s'\n"
+               "set title 'the path on the energy map (grey: no valid structure)' noenhanced\n"
+               "set xlabel '%s' noenhanced\nset ylabel '%s' noenhanced\nset cblabel 'E_total' noenhanced\n"
+               "set palette defined (0 '#2c3e91', 0.35 '#3f9fb5', 0.65 '#f7f7b0', 1 '#b2182b')\n"
+               "set xrange [%.9g:%.9g]\nset yrange [%.9g:%.9g]\nset key outside bottom center horizontal\n"
+               "plot '%s' using 1:2:3 with image notitle, '' using 1:2:4:5:6:7 with rgbalpha notitle, "
+               "'%s' index 1 with lines lw 1.5 dt 2 lc rgb 'white' title 'graph path', "
+               "'' index 0 with lines lw 3 lc rgb 'black' title 'path', "
+               "'' index 2 with points pt 7 ps 1.5 lc rgb 'red' title 'start, end'\nset output\n",
+               png, r->prm[0].path, r->prm[1].path, x0, x1, y0, y1, grd, pth);
+      st = plot_commit(png, fin, cf_gnuplot(script));
+    }
+    if (f) fclose(f);
+    if (g) fclose(g);
+    if (grd) unlink(grd);
+    unlink(pth);
+    free(grd);
+  }
+  unlink(dat);
+out:
+  free(dat);
+  free(pth);
+  free(png);
+  free(fin);
+  free(script);
+  return st;
+}
+
+/* the motion: frames states evenly spaced in u, each the structure's or vertex's folded mesh */
+static cf_status kpath_frames(const cf_problem *p, const cf_kpath *r, const char *dir, int frames, cf_diag *d)
+{
+  size_t dl = strlen(dir) + 64;
+  char *fdir = malloc(dl), *name = malloc(dl);
+  cf_status st = CF_ENOMEM;
+  if (!fdir || !name) goto done;
+  snprintf(fdir, dl, "%s/frames", dir);
+  if (mkdir(fdir, 0777) != 0 && errno != EEXIST) {
+    st = CF_EIO;
+    goto done;
+  }
+  buf pvd = {0};
+  bp(&pvd, "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n  <Collection>\n");
+  st = CF_OK;
+  for (int k = 0; k < frames && st == CF_OK; k++) {
+    double u = frames > 1 ? (double)k / (frames - 1) : 1.0;
+    cf_problem q;
+    st = cf_kpath_state(p, r, u, &q);
+    if (st != CF_OK) break;
+    cf_energy e;
+    char why[300];
+    cf_mesh m;
+    st = cf_scene_energy(&q, &e, why, sizeof why);
+    /* a frame a coarser mesh than shape's: 32 steps along the crease, 4 across each tile */
+    if (st == CF_OK && q.structure) st = cf_tstructure_mesh(q.structure, q.copies, 32, 4, &m);
+    else if (st == CF_OK) st = cf_miura_mesh(q.vertex, 32, 4, q.vertex->copies, &m);
+    else if (d) snprintf(d->msg, sizeof d->msg, "frame %d (u = %.3g) is not a valid state: %.200s", k, u, why);
+    if (st == CF_OK) {
+      snprintf(name, dl, "%s/frame-%04d.vtp", fdir, k);
+      st = cf_write_vtp(&m, 1, name);
+      snprintf(name, dl, "%s/frame-%04d.obj", fdir, k);
+      if (st == CF_OK) st = cf_write_obj(&m, name);
+      bp(&pvd, "    <DataSet timestep=\"%.9g\" group=\"\" part=\"0\" file=\"frames/frame-%04d.vtp\"/>\n", u, k);
+      cf_mesh_clear(&m);
+    }
+    cf_problem_clear(&q);
+  }
+  bp(&pvd, "  </Collection>\n</VTKFile>\n");
+  snprintf(name, dl, "%s/motion.pvd", dir);
+  if (st == CF_OK) st = finish(&pvd, name);
+  else free(pvd.b);
+done:
+  free(fdir);
+  free(name);
+  return st;
+}
+
+cf_status cf_write_kpath_files(const cf_problem *p, const cf_kpath *r, const cf_kpath_opts *o, const char *problem_file,
+                               const char *dir, int frames, cf_diag *d)
+{
+  size_t dl = strlen(dir) + 32;
+  char *path = malloc(dl);
+  if (!path) return CF_ENOMEM;
+  snprintf(path, dl, "%s/path.csv", dir);
+  cf_status st = kpath_csv(r, path);
+  snprintf(path, dl, "%s/path.json", dir);
+  if (st == CF_OK) st = kpath_json(r, o, problem_file, path);
+  free(path);
+  if (st != CF_OK) {
+    if (d) snprintf(d->msg, sizeof d->msg, "cannot write path.csv or path.json in %s", dir);
+    return st;
+  }
+  if (kpath_pictures(r, dir) != CF_OK && d) snprintf(d->msg, sizeof d->msg, "no energy.png or landscape.png (gnuplot failed)");
+  if (frames > 0 && r->verified) return kpath_frames(p, r, dir, frames, d);
+  return CF_OK;
+}

@@ -537,3 +537,65 @@ cf_status cf_param_set(cf_problem *p, const cf_param *prm, double v)
   }
   return CF_EINVAL;
 }
+
+/* the key's value in p (the start of a path over it) */
+cf_status cf_param_get(const cf_problem *p, const cf_param *prm, double *v)
+{
+  int i = prm->index;
+  double d3[3];
+  switch (prm->kind) {
+  case P_T: *v = p->t; return CF_OK;
+  case P_MODULUS: *v = p->modulus; return CF_OK;
+  case P_YOUNG: *v = p->young; return CF_OK;
+  case P_POISSON: *v = p->poisson; return CF_OK;
+  case P_THICKNESS: *v = p->thickness; return CF_OK;
+  case P_CELL: {
+    const cf_tcell *c = p->structure;
+    if (!c) return CF_EINVAL;
+    switch (prm->member) {
+    case C_S: *v = i ? c->s2 : c->s1; return CF_OK;
+    case C_THICKNESS: *v = c->htile[i] > 0 ? c->htile[i] : c->thickness; return CF_OK;
+    case C_ETA: *v = c->eta; return CF_OK;
+    case C_CUT_AT: *v = c->a; return CF_OK;
+    case C_CUT_NORMAL: case C_CUT: *v = c->b0[i]; return CF_OK;
+    case C_APEX: *v = c->apex[i]; return CF_OK;
+    case C_RULING: case C_T1: *v = c->t1[i]; return CF_OK;
+    case C_T2: *v = c->t2[i]; return CF_OK;
+    case C_U1: *v = c->u1[i]; return CF_OK;
+    case C_U2: *v = c->u2[i]; return CF_OK;
+    case C_OFFSETS: *v = i ? c->b : c->a; return CF_OK;
+    case C_ORIGIN: *v = c->origin[i]; return CF_OK;
+    case C_AXIS1: *v = c->p1[i]; return CF_OK;
+    case C_AXIS2: *v = c->p2[i]; return CF_OK;
+    case C_START: *v = c->y_start[i]; return CF_OK;
+    case C_V1: *v = c->v1; return CF_OK;
+    case C_V2: *v = c->v2; return CF_OK;
+    case C_PHI2: *v = c->phi2_start; return CF_OK;
+    case C_PHI1:
+      /* an angle that is a number in the file */
+      if (!c->phi1 || cf_field_get_kind(c->phi1) != CF_FIELD_CONST) return CF_EINVAL;
+      cf_field_eval(c->phi1, 0, 0, 0, d3);
+      *v = d3[0];
+      return CF_OK;
+    }
+    return CF_EINVAL;
+  }
+  case P_VERTEX: {
+    const cf_miura *m = p->vertex;
+    if (!m) return CF_EINVAL;
+    switch (prm->member) {
+    case V_S: *v = i ? m->u2 : m->u1; return CF_OK;
+    case V_AT: *v = m->uv; return CF_OK;
+    case V_WIDTH: *v = m->b; return CF_OK;
+    case V_ORIGIN: *v = m->origin[i]; return CF_OK;
+    case V_AXIS1: *v = m->p1[i]; return CF_OK;
+    case V_AXIS2: *v = m->p2[i]; return CF_OK;
+    case V_AXIS: *v = m->axis[i]; return CF_OK;
+    case V_DIRECTION: *v = m->dir[i]; return CF_OK;
+    case V_THICKNESS: *v = m->hsec[i] > 0 ? m->hsec[i] : m->thickness; return CF_OK;
+    }
+    return CF_EINVAL;
+  }
+  }
+  return CF_EINVAL; /* a key of a single crease's fields or boundary: give the start explicitly */
+}

@@ -159,17 +159,19 @@ static void no_margins(cf_energy *e)
   e->fail_s = NAN;
 }
 
-/* a structure's point: the cell rebuilt at the point's t, modulus and thickness; the tiles' energies
- * summed over the cells (E_left: every cell's tile 1, E_right: tile 2); no margins; the error
- * estimate |S_h - S_2h|/15 of the cell's Simpson rule (4096 steps, O(h^4)) over the copies */
-static cf_status structure_energy(cf_problem *q, cf_energy *e)
+/* a structure's point: the cell rebuilt at the point's t, modulus and thickness and validated as
+ * energy validates it (cf_tstructure_validate); the tiles' energies summed over the cells (E_left:
+ * every cell's tile 1, E_right: tile 2); no margins; the error estimate |S_h - S_2h|/15 of the
+ * cell's Simpson rule (4096 steps, O(h^4)) over the copies */
+static cf_status structure_energy(cf_problem *q, cf_energy *e, char *msg, size_t len)
 {
   no_margins(e);
   cf_tcell *c = q->structure;
   c->t = q->t;
   c->modulus = q->modulus;
   c->thickness = q->thickness;
-  cf_status st = cf_tcell_build(c, NULL, 0);
+  cf_status st = cf_tcell_build(c, msg, len);
+  if (st == CF_OK) st = cf_tstructure_validate(c, q->copies, NULL, msg, len);
   e->status = st;
   if (st != CF_OK) return st;
   double tile[2];
@@ -184,16 +186,18 @@ static cf_status structure_energy(cf_problem *q, cf_energy *e)
   return CF_OK;
 }
 
-/* a Miura vertex's point: rebuilt at the point's t and material; E_left, E_right the sheet on
- * either side of the vertex's ruling (all sectors' parts there), E_total the sectors' sum */
-static cf_status vertex_energy(cf_problem *q, cf_energy *e)
+/* a Miura vertex's point: rebuilt at the point's t and material and validated (cf_miura_validate);
+ * E_left, E_right the sheet on either side of the vertex's ruling (all sectors' parts there),
+ * E_total the sectors' sum */
+static cf_status vertex_energy(cf_problem *q, cf_energy *e, char *msg, size_t len)
 {
   no_margins(e);
   cf_miura *m = q->vertex;
   m->t = q->t;
   m->modulus = q->modulus;
   m->thickness = q->thickness;
-  cf_status st = cf_miura_build(m, NULL, 0);
+  cf_status st = cf_miura_build(m, msg, len);
+  if (st == CF_OK) st = cf_miura_validate(m, NULL, NULL, msg, len);
   e->status = st;
   if (st != CF_OK) return st;
   e->tile[0].energy = m->copies * m->side_energy[0];
@@ -202,6 +206,14 @@ static cf_status vertex_energy(cf_problem *q, cf_energy *e)
   e->abserr = m->copies * m->energy_err;
   e->method = "cylindrical sectors, exact 1-D integral";
   return CF_OK;
+}
+
+cf_status cf_scene_energy(cf_problem *q, cf_energy *e, char *msg, size_t len)
+{
+  if (msg && len) msg[0] = 0;
+  if (q->vertex) return vertex_energy(q, e, msg, len);
+  if (q->structure) return structure_energy(q, e, msg, len);
+  return CF_EINVAL;
 }
 
 static cf_status set_point(cf_problem *p, size_t naxes, const cf_axis *axes, long i)
@@ -291,10 +303,8 @@ cf_status cf_scan_run(const cf_problem *p, size_t naxes, const cf_axis *axes, co
         cf_energy e;
         memset(&e, 0, sizeof e);
         cf_status ps = set_point(&q, naxes, axes, i);
-        if (ps == CF_OK && q.vertex) {
-          vertex_energy(&q, &e); /* fills e, a failure included */
-        } else if (ps == CF_OK && q.structure) {
-          structure_energy(&q, &e); /* fills e, a failure included */
+        if (ps == CF_OK && (q.vertex || q.structure)) {
+          cf_scene_energy(&q, &e, NULL, 0); /* fills e, a failure included */
         } else if (ps == CF_OK) {
           ps = cf_plan_update(plan);
           if (ps == CF_OK) cf_plan_energy(plan, q.t, &e);

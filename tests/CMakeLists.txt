@@ -47,3 +47,5 @@ target_compile_definitions(test_collide PRIVATE PROBLEMS="${PROJECT_SOURCE_DIR}/
 cf_test(test_path SLOW) # seconds; under valgrind minutes: ASan covers it
 cf_test(test_tdesign)
 target_compile_definitions(test_tdesign PRIVATE CF_PROBLEMS_DIR="${PROJECT_SOURCE_DIR}/problems")
+cf_test(test_kpath SLOW) # seconds of vertex states; under valgrind minutes: ASan covers it
+target_compile_definitions(test_kpath PRIVATE CF_PROBLEMS_DIR="${PROJECT_SOURCE_DIR}/problems")

@@ -255,6 +255,9 @@ expect 0 'scanned 3 points' "scan sweeps a vertex over a crease's direction" -- 
 ev=$($RUN "$CF" energy "$Mv" --set vertex.creases.1.direction=0.2 | sed -n 's/^total: \([^ ]*\).*/\1/p')
 ok "[ -n '$ev' ] && grep -q '^0.20000000000000001,ok,.*,$ev,' $T/vscan/scan.csv" "a vertex scan row over a crease direction equals energy with that direction, bit for bit"
 expect 2 '"vertex.creases.7.direction" is not a numeric key of this vertex' "a vertex key beyond its creases is refused" -- scan "$Mv" --x vertex.creases.7.direction=0:1:2 --out "$T/bad"
+expect 3 'no feasible path: the state vertex.sheet.width = .* leaves the sheet' "a vertex path through invalid states exits 3 naming the state" -- path "$Mv" --key vertex.sheet.width=0.6 --out "$T/bad"
+expect 0 'integral path of the vertex over vertex.creases.1.direction and vertex.sheet.width .*polished' "a vertex path over two keys is polished" -- path "$Mv" --key vertex.creases.1.direction=-0.45:0.45:-0.5:0.5 --key vertex.sheet.width=1.5:1.5:1.2:1.6 --objective integral --grid 11 --frames 2 --out "$T/kvert"
+ok "[ -s $T/kvert/frames/frame-0001.obj ] && grep -q 'frames/frame-0001.vtp' $T/kvert/motion.pvd" "the vertex's motion frames"
 out=$($RUN "$CF" energy "$Mv" --set vertex.copies=6 --json)
 ok "printf '%s' '$out' | $PY -c 'import json,sys; d=json.load(sys.stdin); c=d[\"column\"]; assert c[\"copies\"]==6 and c[\"improper\"] is True and c[\"edge_mismatch\"] < 1e-12; assert abs(d[\"total\"]-6*sum(d[\"vertex\"][\"sectors\"])) <= 1e-14*d[\"total\"]'" \
   "a column of 6 vertex cells: matched edges, an improper generator, 6 times the energy"
@@ -281,7 +284,17 @@ expect 2 'a structure has no branches' "the branch goal is refused for a structu
 expect 3 'the targets are not reached' "a structure target beyond the thickness bounds exits 3" -- design "$S" --goal stiffness --target energy@0=1 --out "$T/sdes3"
 expect 2 'expected the two tiles. thickness > 0' "a non-positive cell thickness is refused" -- energy "$S" --set 'structure.cell.thickness=[0.02, 0]'
 expect 2 'more than 2e7; expected fewer copies' "a structure mesh too large for memory is refused" -- shape "$S" --set 'structure.copies=[2000, 2000]' --out "$T/bad"
-expect 2 'path does not take structures yet' "path refuses a structure" -- path "$S" --out "$T/bad"
+expect 2 'a path of a structure runs over its numeric keys: give --key' "path on a structure needs its keys" -- path "$S" --out "$T/bad"
+expect 0 'integral path of the structure over structure.cell.tile1.length .*segment' "path moves a structure along one key (a segment)" -- path "$S" --key structure.cell.tile1.length=0.8 --objective integral --frames 3 --out "$T/kseg"
+ok "$PY -c 'import json; d=json.load(open(\"$T/kseg/path.json\")); assert d[\"verified\"] and d[\"keys\"]==[\"structure.cell.tile1.length\"] and d[\"from\"]==[0.5] and d[\"to\"]==[0.8]; assert abs(d[\"value\"]-d[\"reference\"]) <= 1e-12*d[\"value\"]'" \
+  "path.json: the key, the file's value as the start, verified; tile 1's energy is linear in its length, so the trapezoid is exact"
+ok "[ -s $T/kseg/path.csv ] && head -1 $T/kseg/path.csv | grep -q '^u,structure.cell.tile1.length,status,E_left,E_right,E_total$' && [ -s $T/kseg/motion.pvd ] && [ -s $T/kseg/frames/frame-0002.vtp ]" \
+  "the segment's path.csv columns and the motion's frames"
+expect 0 'grid [0-9]+ x [0-9]+ \([0-9]+ valid states\), reference' "path searches a structure over two keys" -- path "$S" --key structure.cell.tile1.length=0.5:0.8:0.4:0.9 --key structure.cell.tile2.angle_start=0.8:0.6:0.5:0.9 --objective integral --grid 9 --frames 0 --out "$T/kgrid"
+ok "[ -s $T/kgrid/landscape.png ] && [ -s $T/kgrid/energy.png ]" "the landscape and energy pictures of a structure's path"
+expect 2 'the start and the end are equal; expected the box' "two keys need a box when one does not move" -- path "$S" --key structure.cell.tile1.length=0.8 --key structure.cell.tile2.angle_start=0.8 --out "$T/bad"
+expect 2 'is not a numeric key of this structure' "path refuses a key the structure does not have" -- path "$S" --key structure.cell.apex.0=1 --out "$T/bad"
+expect 2 '\-\-key is for structures and vertices' "--key on a single crease is refused" -- path "$A" --key t=1 --out "$T/bad"
 
 printf '%d passed, %d failed\n' "$pass" "$fail"
 [ "$fail" -eq 0 ]

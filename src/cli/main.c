@@ -92,7 +92,14 @@ static const char *usage_path =
     "  --progress end-distance|fold-angle:S  the coordinate: the distance between the crease's\n"
     "                    end points (default), or the fold angle pi - 2|gamma| at s = S\n"
     "  --frames N        shape frames of the motion (default 21; 0: none)\n"
-    "  --t T, --set K=V  as for energy\n";
+    "  --t T, --set K=V  as for energy\n"
+    "  structures and vertices: the path through the states of one or two numeric keys\n"
+    "  --key KEY=TO | KEY=FROM:TO | KEY=FROM:TO:LO:HI  a key (t, material.*, structure.cell.*,\n"
+    "                    vertex.*), from the file's value or FROM to TO; with two keys LO:HI is\n"
+    "                    the box searched (default: the start and end and half their distance)\n"
+    "  --grid N          nodes per axis (two keys, default 41) or states (one key, default 201)\n"
+    "  --recheck N       engine states per grid step along the path found (default 4)\n"
+    "  --scale S1[,S2]   the metric |dq|^2 = sum (dq_k/S_k)^2 (default 1: the keys' units)\n";
 static const char *usage_design =
     "usage: curvefold design FILE --out DIR [options]\n"
     "  Choose the thickness of the tiles (E ~ h^3 at every quadrature node, exact gradients, NLopt)\n"
@@ -144,6 +151,9 @@ typedef struct {
   int json, has_t;
   double t;
   long ns, nv;
+  const char *key[2];     /* path over a structure's or vertex's numeric keys */
+  int nkey, grid, recheck;
+  double scale[2];
 } args;
 
 static int usage_error(const char *usage, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
@@ -431,6 +441,27 @@ static int parse_args(int argc, char **argv, args *a, const char *usage)
         return usage_error(usage, "%s needs A:B with A < B, got \"%s\"", o, v);
       if (o[2] == 'k') a->po.kappa_lo = lo, a->po.kappa_hi = hi;
       else a->po.tau_lo = lo, a->po.tau_hi = hi;
+    } else if (strcmp(o, "--key") == 0 && strcmp(a->cmd, "path") == 0) {
+      if (!more || !strchr(argv[i + 1], '='))
+        return usage_error(usage, "--key needs KEY=TO, KEY=FROM:TO or KEY=FROM:TO:LO:HI, got \"%s\"", more ? argv[i + 1] : "");
+      if (a->nkey == 2) return usage_error(usage, "at most two --key options%s", "");
+      a->key[a->nkey++] = argv[++i];
+    } else if ((strcmp(o, "--grid") == 0 || strcmp(o, "--recheck") == 0) && strcmp(a->cmd, "path") == 0) {
+      long v;
+      if (!more || !parse_long(argv[++i], &v) || v < (o[2] == 'g' ? 5 : 1) || v > (o[2] == 'g' ? 2001 : 64))
+        return usage_error(usage, "%s needs an integer in %s, got \"%s\"", o, o[2] == 'g' ? "5..2001" : "1..64",
+                           more ? argv[i] : "");
+      if (o[2] == 'g') a->grid = (int)v;
+      else a->recheck = (int)v;
+    } else if (strcmp(o, "--scale") == 0 && strcmp(a->cmd, "path") == 0) {
+      const char *v = more ? argv[++i] : "";
+      char b2[128];
+      snprintf(b2, sizeof b2, "%s", v);
+      char *c = strchr(b2, ',');
+      if (c) *c = 0;
+      if (!parse_double(b2, &a->scale[0]) || !(a->scale[0] > 0) || (c && (!parse_double(c + 1, &a->scale[1]) || !(a->scale[1] > 0))))
+        return usage_error(usage, "--scale needs S1 or S1,S2 > 0, got \"%s\"", v);
+      if (!c) a->scale[1] = 1;
     } else if (strcmp(o, "--quasistatic") == 0 && strcmp(a->cmd, "path") == 0) {
       long v;
       if (!more || !parse_long(argv[++i], &v) || v < 2 || v > 100000)
@@ -1210,6 +1241,108 @@ static int cmd_structure(const args *a, cf_problem *p)
 }
 
 
+/* ---------------------------------------------------------------- paths over keys */
+/* path on a structure or a vertex: one or two numeric keys (--key KEY=TO | FROM:TO | FROM:TO:LO:HI) */
+static int cmd_kpath(const args *a, cf_problem *p)
+{
+  if (!a->out) return usage_error(usage_path, "path needs --out DIR%s", "");
+  if (a->nkey == 0)
+    return usage_error(usage_path, "a path of a %s runs over its numeric keys: give --key KEY=FROM:TO (one or two)%s",
+                       p->vertex ? "vertex" : "structure", "");
+  if (a->has_t) p->t = a->t;
+  const char *keys[2];
+  char names[2][160];
+  double from[2], to[2], lo[2], hi[2];
+  for (int k = 0; k < a->nkey; k++) {
+    const char *spec = a->key[k], *eq = strchr(spec, '=');
+    size_t L = (size_t)(eq - spec);
+    if (L == 0 || L >= sizeof names[k]) return usage_error(usage_path, "--key \"%s\": no key before '='", spec);
+    memcpy(names[k], spec, L);
+    names[k][L] = 0;
+    keys[k] = names[k];
+    double v[4];
+    int nv = 0;
+    char b2[256];
+    snprintf(b2, sizeof b2, "%s", eq + 1);
+    for (char *tok = b2, *nx; tok && nv < 5; tok = nx) {
+      nx = strchr(tok, ':');
+      if (nx) *nx++ = 0;
+      if (nv == 4 || !parse_double(tok, &v[nv])) nv = 5;
+      else nv++;
+    }
+    if (nv != 1 && nv != 2 && nv != 4)
+      return usage_error(usage_path, "--key \"%s\": expected KEY=TO, KEY=FROM:TO or KEY=FROM:TO:LO:HI (numbers)", spec);
+    cf_param prm;
+    cf_diag d;
+    if (cf_param_resolve(p, names[k], &prm, &d) != CF_OK) {
+      fprintf(stderr, "%s: --key %s: %s\n", a->file, names[k], d.msg);
+      return EXIT_USAGE;
+    }
+    if (nv == 1) {
+      if (cf_param_get(p, &prm, &from[k]) != CF_OK) {
+        fprintf(stderr, "%s: --key %s: the file's value is not a number; expected KEY=FROM:TO\n", a->file, names[k]);
+        return EXIT_USAGE;
+      }
+      to[k] = v[0];
+    } else from[k] = v[0], to[k] = v[1];
+    /* the box: given, or the start and end with half their distance around them */
+    double span = fabs(to[k] - from[k]);
+    lo[k] = nv == 4 ? v[2] : fmin(from[k], to[k]) - 0.5 * span;
+    hi[k] = nv == 4 ? v[3] : fmax(from[k], to[k]) + 0.5 * span;
+    if (a->nkey == 2 && nv != 4 && span == 0) {
+      fprintf(stderr, "%s: --key %s: the start and the end are equal; expected the box to search, KEY=FROM:TO:LO:HI\n",
+              a->file, names[k]);
+      return EXIT_USAGE;
+    }
+  }
+  cf_kpath_opts o;
+  cf_kpath_opts_default(&o);
+  o.objective = a->po.objective;
+  if (a->grid) o.grid = a->grid;
+  if (a->recheck) o.recheck = a->recheck;
+  o.scale[0] = a->scale[0], o.scale[1] = a->scale[1];
+  cf_kpath r;
+  cf_diag d;
+  cf_status st = cf_kpath_run(p, a->nkey, keys, lo, hi, from, to, &o, &r, &d);
+  if (st != CF_OK) {
+    fprintf(stderr, "%s: %s\n", a->file, d.msg[0] ? d.msg : cf_strerror(st));
+    cf_kpath_clear(&r);
+    return st == CF_EINVAL ? EXIT_USAGE : cf_status_is_domain(st) ? EXIT_DOMAIN : EXIT_INTERNAL;
+  }
+  if (mkdir_p(a->out) != 0) {
+    fprintf(stderr, "curvefold: cannot create the folder %s: %s\n", a->out, strerror(errno));
+    cf_kpath_clear(&r);
+    return EXIT_USAGE;
+  }
+  memset(&d, 0, sizeof d);
+  st = cf_write_kpath_files(p, &r, &o, a->file, a->out, a->frames, &d);
+  if (st != CF_OK) {
+    fprintf(stderr, "curvefold: %s\n", d.msg[0] ? d.msg : cf_strerror(st));
+    cf_kpath_clear(&r);
+    return EXIT_INTERNAL;
+  }
+  if (d.msg[0]) fprintf(stderr, "curvefold: warning: %s\n", d.msg);
+  int barrier = o.objective == CF_PATH_BARRIER;
+  printf("%s path of the %s over %s%s%s (%s): %s %.17g, peak energy %.17g, length %.9g\n", barrier ? "barrier" : "integral",
+         p->vertex ? "vertex" : "structure", keys[0], a->nkey == 2 ? " and " : "", a->nkey == 2 ? keys[1] : "", r.method,
+         barrier ? "peak" : "integral", r.value, r.peak, r.length);
+  if (r.D == 2)
+    printf("  grid %d x %d (%d valid states), reference %.17g (grid error %.2g); the path is %+.3g%% from it\n", r.nx, r.ny,
+           r.feasible, r.reference, r.reference_err, 100 * (r.value - r.reference) / r.reference);
+  else
+    printf("  %ld states on the segment; extrapolated %.17g (error estimate %.2g)\n", r.nsamples, r.reference,
+           r.reference_err);
+  printf("  %ld states re-checked, %ld in all, %.3g s; verified %s\n  -> %s/path.csv, path.json, energy.png, "
+         "landscape.png%s\n", r.nsamples, r.evals, r.seconds, r.verified ? "true" : "false", a->out,
+         a->frames > 0 && r.verified ? ", motion.pvd" : "");
+  int rc = r.verified ? EXIT_OK : EXIT_INTERNAL;
+  if (!r.verified)
+    fprintf(stderr, "%s: the path does not pass the re-check: at u=%.6g %s (reported as failed)\n", a->file, r.fail_u,
+            r.fail_why);
+  cf_kpath_clear(&r);
+  return rc;
+}
+
 /* ---------------------------------------------------------------- Miura vertices */
 /* energy, shape and check of a curved Miura vertex (the file's `vertex:`) */
 static int cmd_vertex(const args *a, cf_problem *p)
@@ -1356,6 +1489,7 @@ int main(int argc, char **argv)
   cf_path_opts_default(&a.po);
   cf_design_opts_default(&a.dopt);
   a.frames = 21;
+  a.scale[0] = a.scale[1] = 1;
   const char *usage = strcmp(a.cmd, "energy") == 0  ? usage_energy
                       : strcmp(a.cmd, "shape") == 0 ? usage_shape
                       : strcmp(a.cmd, "check") == 0 ? usage_check
@@ -1376,13 +1510,24 @@ int main(int argc, char **argv)
   free(a.setfile_buf); /* the overrides are applied */
   a.setfile_buf = NULL;
   if (st != CF_OK) return report_input(&d, st);
+  if ((p.structure || p.vertex) && strcmp(a.cmd, "path") == 0) {
+    rc = cmd_kpath(&a, &p);
+    cf_problem_clear(&p);
+    return rc;
+  }
+  if (a.nkey > 0 && strcmp(a.cmd, "path") == 0) {
+    fprintf(stderr, "%s: --key is for structures and vertices; a single crease's path optimises its kappa and tau "
+            "(path without --key)\n", a.file);
+    cf_problem_clear(&p);
+    return EXIT_USAGE;
+  }
   if ((p.structure || p.vertex) && strcmp(a.cmd, "scan") == 0) {
     /* a structure or a vertex scans over t, the material and its cell's numeric keys (cf_param_resolve) */
   } else if (p.vertex) {
     if (strcmp(a.cmd, "design") == 0) {
       rc = cmd_tdesign(&a, &p);
     } else if (strcmp(a.cmd, "energy") != 0 && strcmp(a.cmd, "shape") != 0 && strcmp(a.cmd, "check") != 0) {
-      fprintf(stderr, "%s: %s does not take Miura vertices (energy, shape, check, scan and design do)\n", a.file, a.cmd);
+      fprintf(stderr, "%s: %s does not take Miura vertices (energy, shape, check, scan, path and design do)\n", a.file, a.cmd);
       rc = EXIT_USAGE;
     } else {
       p.vertex->t = a.has_t ? a.t : p.t;
@@ -1396,7 +1541,7 @@ int main(int argc, char **argv)
     return rc;
   } else if (p.structure) {
     if (a.cmd[0] != 'e' && a.cmd[0] != 'c' && strcmp(a.cmd, "shape") != 0) {
-      fprintf(stderr, "%s: %s does not take structures yet (energy, shape, check, scan and design do)\n", a.file, a.cmd);
+      fprintf(stderr, "%s: %s does not take structures yet (energy, shape, check, scan, path and design do)\n", a.file, a.cmd);
       cf_problem_clear(&p);
       return EXIT_USAGE;
     }

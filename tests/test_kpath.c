@@ -1,0 +1,235 @@
+/* Paths of structures and vertices over their numeric keys (src/kpath.c, src/grid.c), against
+ * closed forms.  The curved Miura vertex (problems/miura-vertex.yaml) stores E = C b: its sectors'
+ * energies add to the whole cylinder's, 2 b (Em h^3/24) int kappa^2 ds over the directrix (computed
+ * here by Simpson, independently of the engine), whatever the creases' directions.  So:
+ *   - over the half-width b alone the path integral is C (b1^2 - b0^2)/2;
+ *   - over (a crease's direction d, b) the least integral of C b |dq| joins two states of equal b
+ *     by a catenary b = c cosh((d - x0)/c) (the metric b |dq| is the hanging chain's);
+ *   - where the catenary would dip below the least valid b* (a crease reaches the sheet's edge),
+ *     the least valid path is catenary arcs tangent to b = b*, joined along it.
+ * The grid searches alone: fast marching around a disc against the tangent-arc length, the
+ * minimax barrier at a saddle (to the stencil's O(h^2)). */
+#include "check.h"
+#include "curvefold.h"
+#include "internal.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const double PI = 3.141592653589793;
+
+static int load(const char *name, cf_problem *p)
+{
+  char path[1024];
+  snprintf(path, sizeof path, "%s/%s", CF_PROBLEMS_DIR, name);
+  cf_diag d;
+  cf_status st = cf_problem_load(path, NULL, 0, p, &d);
+  if (st != CF_OK) printf("cannot load %s: %s\n", path, d.msg);
+  return st == CF_OK;
+}
+
+/* C = 2 (Em h^3 / 24) int kappa^2 ds for the directrix (s, 0.3 (1 - cos s)), s in [-1, 1]:
+ * Simpson on 2e5 steps (error ~1e-20 relative: the integrand is smooth) */
+static double cylinder_C(double Em, double h)
+{
+  int n = 200000;
+  double sum = 0;
+  for (int i = 0; i <= n; i++) {
+    double u = -1 + 2.0 * i / n, yp = 0.3 * sin(u), ypp = 0.3 * cos(u);
+    double f = ypp * ypp / pow(1 + yp * yp, 3) * sqrt(1 + yp * yp);
+    sum += (i == 0 || i == n ? 1 : i % 2 ? 4 : 2) * f;
+  }
+  return 2 * Em * h * h * h / 24 * sum * (2.0 / n) / 3;
+}
+
+/* the least b at which the vertex is valid (bisection on the engine's validity, to 1e-12) */
+static double least_width(const cf_problem *p)
+{
+  cf_problem q;
+  cf_problem_clone(p, &q);
+  cf_param prm;
+  cf_param_resolve(&q, "vertex.sheet.width", &prm, NULL);
+  double lo = 1.0, hi = 1.2;
+  for (int it = 0; it < 45; it++) {
+    double mid = 0.5 * (lo + hi);
+    cf_energy e;
+    cf_param_set(&q, &prm, mid);
+    if (cf_scene_energy(&q, &e, NULL, 0) == CF_OK) hi = mid;
+    else lo = mid;
+  }
+  cf_problem_clear(&q);
+  return hi;
+}
+
+/* the catenary through (+-D/2, b0) with its vertex between: c cosh(D/(2c)) = b0 (the shallow root) */
+static double catenary_c(double b0, double D)
+{
+  double c = b0;
+  for (int i = 0; i < 200; i++) c = b0 / cosh(D / (2 * c));
+  return c;
+}
+
+/* int b ds along the catenary b = c cosh(x/c) from its vertex over a distance X in d */
+static double catenary_int(double c, double X)
+{
+  double T = X / c;
+  return c * c / 2 * (T + sinh(2 * T) / 2);
+}
+
+static void grid_searches(void)
+{
+  /* fast marching on E = 1 around a disc of radius R: the shortest way from (-a, 0) to (a, 0) is
+   * two tangents and an arc, 2 sqrt(a^2 - R^2) + R (pi - 2 acos(R/a)) */
+  enum { N = 401 };
+  double *E = malloc(N * N * sizeof *E), R = 0.3, A = 0.8, h = 2.0 / (N - 1);
+  int *ok = malloc(N * N * sizeof *ok);
+  for (int j = 0; j < N; j++)
+    for (int i = 0; i < N; i++) {
+      double x = -1 + h * i, y = -1 + h * j;
+      E[i + N * j] = 1;
+      ok[i + N * j] = hypot(x, y) > R;
+    }
+  int s0 = (int)lround((1 - A) / h) + N * (N / 2), s1 = (int)lround((1 + A) / h) + N * (N / 2), *nodes = NULL, nn = 0;
+  double v, want = 2 * sqrt(A * A - R * R) + R * (PI - 2 * acos(R / A));
+  cf_grid g = {N, N, {h, h}, E, ok, 0};
+  check_int(cf_grid_search(&g, s0, s1, &v, &nodes, &nn, NULL), CF_OK, "fast marching finds a way around a disc");
+  /* first-order upwind: error O(h) with a constant of order 1 near the disc (measured 0.8%) */
+  check_rel(v, want, 0.015, "fast marching around a disc: the tangent-and-arc length to 1.5% on 401 x 401");
+  int through = 0;
+  for (int k = 0; k < nn; k++) through |= !ok[nodes[k]];
+  check_true(nn > 2 && nodes[0] == s0 && nodes[nn - 1] == s1 && !through, "the graph path runs from the start to the end through valid nodes");
+  free(nodes);
+  /* the barrier: E = (x^2 - 1)^2 + y^2 + 0.5 x^2 y^2 between the wells (-1, 0), (1, 0): the least
+   * peak is the saddle's E(0, 0) = 1 (a node), exactly */
+  for (int j = 0; j < N; j++)
+    for (int i = 0; i < N; i++) {
+      double x = -1.5 + 3.0 * i / (N - 1), y = -1.5 + 3.0 * j / (N - 1);
+      E[i + N * j] = (x * x - 1) * (x * x - 1) + y * y + 0.5 * x * x * y * y;
+      ok[i + N * j] = 1;
+    }
+  cf_grid gb = {N, N, {3.0 / (N - 1), 3.0 / (N - 1)}, E, ok, 1};
+  s0 = (N - 1) / 6 + N * (N / 2), s1 = 5 * (N - 1) / 6 + N * (N / 2);
+  check_int(cf_grid_search(&gb, s0, s1, &v, NULL, NULL, NULL), CF_OK, "the minimax search joins two wells");
+  /* the 16-neighbour stencil's knight moves step over the node at x = 0 from x = -h, where E = 1 -
+   * 2 h^2 + O(h^4): the barrier's grid error is O(h^2), h = 0.0075 (measured 5.6e-5) */
+  check_rel(v, 1.0, 3 * (3.0 / (N - 1)) * (3.0 / (N - 1)), "the least barrier between two wells is the saddle's energy to 3 h^2");
+  check_true(v <= 1.0, "the grid's barrier does not exceed the saddle's (it passes the saddle's row of nodes)");
+  /* a wall across the grid: no path */
+  for (int j = 0; j < N; j++) ok[N / 2 + N * j] = 0;
+  check_int(cf_grid_search(&gb, s0, s1, &v, NULL, NULL, NULL), CF_ENOPATH, "a wall of invalid states leaves no path");
+  free(E);
+  free(ok);
+}
+
+int main(void)
+{
+  grid_searches();
+  cf_problem p;
+  if (!load("miura-vertex.yaml", &p)) return 1;
+  double C = cylinder_C(1.0, 0.01);
+  cf_kpath_opts o;
+  cf_kpath_opts_default(&o);
+  o.objective = CF_PATH_INTEGRAL;
+  cf_kpath r;
+  cf_diag d;
+
+  /* one key: b from 1.2 to 1.6, E = C b linear, so the trapezoid is exact: rounding only */
+  {
+    const char *keys[1] = {"vertex.sheet.width"};
+    double from[1] = {1.2}, to[1] = {1.6};
+    cf_status st = cf_kpath_run(&p, 1, keys, NULL, NULL, from, to, &o, &r, &d);
+    if (!check_int(st, CF_OK, "a vertex's path over its half-width runs")) printf("  %s\n", d.msg);
+    check_rel(r.value, C * (1.6 * 1.6 - 1.2 * 1.2) / 2, 1e-10, "the segment's integral is C (b1^2 - b0^2)/2 (E = C b: the cylinder's closed form)");
+    check_rel(r.peak, C * 1.6, 1e-10, "its peak energy is the end's, C b1");
+    check_true(r.verified && r.nsamples == 201 && r.reference_err < 1e-12 * r.value, "all 201 states valid; the Richardson estimate of a linear integrand vanishes");
+    cf_kpath_clear(&r);
+    o.objective = CF_PATH_BARRIER;
+    st = cf_kpath_run(&p, 1, keys, NULL, NULL, to, from, &o, &r, &d);
+    check_rel(r.value, C * 1.6, 1e-10, "the barrier of the segment run backwards is the start's energy");
+    cf_kpath_clear(&r);
+    o.objective = CF_PATH_INTEGRAL;
+    double low[1] = {1.0};
+    st = cf_kpath_run(&p, 1, keys, NULL, NULL, from, low, &o, &r, &d);
+    check_int(st, CF_ENOPATH, "a segment through invalid states (a crease leaving the sheet) has no path");
+    check_true(strstr(d.msg, "vertex.sheet.width = ") && strstr(d.msg, "leaves the sheet"), "the message names the state and why it fails");
+    cf_kpath_clear(&r);
+  }
+
+  /* two keys: (crease 2's direction, b) from (-0.45, 1.5) to (0.45, 1.5): the catenary */
+  const char *keys[2] = {"vertex.creases.1.direction", "vertex.sheet.width"};
+  {
+    double from[2] = {-0.45, 1.5}, to[2] = {0.45, 1.5}, lo[2] = {-0.5, 1.2}, hi[2] = {0.5, 1.6};
+    o.grid = 21;
+    cf_status st = cf_kpath_run(&p, 2, keys, lo, hi, from, to, &o, &r, &d);
+    if (!check_int(st, CF_OK, "a vertex's path over a crease direction and the half-width runs")) printf("  %s\n", d.msg);
+    double c = catenary_c(1.5, 0.9), want = C * 2 * catenary_int(c, 0.45), straight = C * 1.5 * 0.9;
+    /* the polished polyline of 24 images on an exact (linear) interpolant: its chord error is
+     * O((L/25)^2 kappa) ~ 1e-4 of the length; measured 3e-5 */
+    check_rel(r.value, want, 2e-4, "the least integral path is the catenary c cosh(d/c): its integral to 2e-4");
+    check_true(r.value >= want * (1 - 1e-9), "no path beats the catenary (the engine's value is an upper bound)");
+    check_true(r.value < straight * 0.99, "the path sags below the straight line, 1.6% lower");
+    check_true(r.verified && strstr(r.method, "polished") != NULL, "the polished path passes the engine's re-check");
+    /* fast marching's first-order error: the estimate from the grid of every other node bounds it */
+    check_true(fabs(r.reference - want) <= 3 * r.reference_err, "the grid reference is within 3x its error estimate of the catenary");
+    double bmin = 10;
+    for (long k = 0; k < r.nsamples; k++) bmin = fmin(bmin, r.samples[k].q[1]);
+    check_rel(bmin, c, 2e-3, "the path's lowest half-width is the catenary's vertex c");
+    cf_kpath_clear(&r);
+  }
+
+  /* the same ends at b = 1.2: the catenary would dip below b* (crease 1 reaches the edge), so the
+   * path follows b* between two tangent arcs; the grid keeps it in cells with valid corners, so
+   * its floor lies within two steps above b* */
+  {
+    double bs = least_width(&p);
+    double from[2] = {-0.45, 1.2}, to[2] = {0.45, 1.2}, lo[2] = {-0.5, 1.0}, hi[2] = {0.5, 1.3};
+    o.grid = 41;
+    cf_status st = cf_kpath_run(&p, 2, keys, lo, hi, from, to, &o, &r, &d);
+    if (!check_int(st, CF_OK, "a path along the edge of the valid states runs")) printf("  %s\n", d.msg);
+    check_true(catenary_c(1.2, 0.9) < bs, "the free catenary would leave the valid states (the test's premise)");
+    double step = r.h[1], best[2];
+    for (int k = 0; k < 2; k++) {
+      double f = bs + 2 * step * k, X = f * acosh(1.2 / f);
+      best[k] = C * (2 * catenary_int(f, X) + f * (0.9 - 2 * X));
+    }
+    check_true(r.verified, "every re-checked state of the path is a valid vertex");
+    check_true(r.value >= best[0] * (1 - 1e-9) && r.value <= best[1] * (1 + 1e-4),
+               "its integral lies between the constrained optima with the floor at b* and at b* + 2 steps");
+    double bmin = 10;
+    for (long k = 0; k < r.nsamples; k++) bmin = fmin(bmin, r.samples[k].q[1]);
+    check_true(bmin >= bs && bmin <= bs + 2 * step, "the path runs along the edge b* of the valid states, within two grid steps");
+    check_true(r.value < C * 1.2 * 0.9, "and below the straight line");
+    cf_kpath_clear(&r);
+  }
+
+  /* bad requests */
+  {
+    double from[2] = {-0.45, 1.5}, to[2] = {0.45, 1.5}, lo[2] = {-0.5, 1.2}, hi[2] = {0.5, 1.6};
+    const char *bad[2] = {"vertex.creases.1.direction", "vertex.order"};
+    check_int(cf_kpath_run(&p, 2, bad, lo, hi, from, to, &o, &r, &d), CF_EINVAL, "a key that is not a number of the vertex is refused");
+    check_true(strstr(d.msg, "vertex.order") != NULL, "the message names the key");
+    cf_kpath_clear(&r);
+    double out_of_box[2] = {-0.7, 1.5};
+    check_int(cf_kpath_run(&p, 2, keys, lo, hi, out_of_box, to, &o, &r, &d), CF_EINVAL, "a start outside the box is refused");
+    cf_kpath_clear(&r);
+    double low[2] = {-0.45, 1.0}, lo2[2] = {-0.5, 0.9};
+    check_int(cf_kpath_run(&p, 2, keys, lo2, hi, low, to, &o, &r, &d), CF_ENOPATH, "an invalid start state leaves no path");
+    check_true(strstr(d.msg, "start state") != NULL && strstr(d.msg, "leaves the sheet") != NULL, "the message says the start is invalid and why");
+    cf_kpath_clear(&r);
+    const char *same[2] = {"vertex.sheet.width", "vertex.sheet.width"};
+    check_int(cf_kpath_run(&p, 2, same, lo, hi, from, to, &o, &r, &d), CF_EINVAL, "the same key twice is refused");
+    cf_kpath_clear(&r);
+  }
+  cf_problem_clear(&p);
+
+  cf_problem a;
+  if (load("annulus.yaml", &a)) {
+    const char *k1[1] = {"t"};
+    double f1[1] = {0}, t1[1] = {1};
+    check_int(cf_kpath_run(&a, 1, k1, NULL, NULL, f1, t1, &o, &r, &d), CF_EINVAL, "a single crease is refused (its path is path.c's)");
+    cf_kpath_clear(&r);
+    cf_problem_clear(&a);
+  }
+  return check_summary();
+}
