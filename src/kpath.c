@@ -502,7 +502,7 @@ static cf_status fail_end(const cf_problem *p, cf_kpath *r, const double *x, con
   char nm[400], why[300];
   name_state(r, x, nm, sizeof nm);
   why_not(p, r, x, why, sizeof why);
-  dmsg(d, "the %s state (%s) is not a valid structure: %s", which, nm, why);
+  dmsg(d, "the %s state (%s) is not valid: %s", which, nm, why);
   return CF_ENOPATH;
 }
 
@@ -525,7 +525,7 @@ static cf_status run_segment(const cf_problem *p, const cf_kpath_opts *o, cf_kpa
         name_state(r, r->samples[j].q, nm, sizeof nm);
         break;
       }
-    dmsg(d, "no feasible path: the state %s on the segment is not a valid structure: %s", nm,
+    dmsg(d, "no feasible path: the state %s on the segment is not valid: %s", nm,
              r->fail_why);
     return CF_ENOPATH;
   }

@@ -1347,7 +1347,7 @@ static cf_status kpath_pictures(const cf_kpath *r, const char *dir)
   snprintf(fin, dl, "%s/energy.png", dir);
   snprintf(script, 8192,
            "set terminal pngcairo size 1000,600 font ',11'\nset output '%s'\n"
-           "set title 'energy along the path (%s)' noenhanced\nset xlabel 'progress u (metric length)'\n"
+           "set title 'energy along the path (%s)' noenhanced\nset xlabel 'progress u (metric length)'\nset format y '%%.3g'\n"
            "set ylabel 'energy (units of Em length^3)'\nset grid\nset key outside right\n"
            "plot '%s' using 1:3 with lines lw 2 title 'E_left' noenhanced, '' using 1:4 with lines lw 2 title 'E_right' noenhanced, "
            "'' using 1:5 with lines lw 3 lc rgb 'black' title 'E_total' noenhanced\nset output\n",
@@ -1359,7 +1359,7 @@ static cf_status kpath_pictures(const cf_kpath *r, const char *dir)
     snprintf(script, 8192,
              "set terminal pngcairo size 1000,600 font ',11'\nset output '%s'\n"
              "set title 'energy over %s' noenhanced\nset xlabel '%s' noenhanced\n"
-             "set ylabel 'E_total' noenhanced\nset grid\nset key outside right\n"
+             "set ylabel 'E_total' noenhanced\nset format y '%%.3g'\nset grid\nset key outside right\n"
              "plot '%s' using 2:5 with linespoints lw 2 pt 7 ps 0.4 lc rgb 'black' title 'E_total' noenhanced\nset output\n",
              png, r->prm[0].path, r->prm[0].path, dat);
     st = plot_commit(png, fin, cf_gnuplot(script));
@@ -1392,7 +1392,7 @@ static cf_status kpath_pictures(const cf_kpath *r, const char *dir)
       double y0 = r->a[1] - 0.5 * r->h[1], y1 = r->a[1] + r->h[1] * (r->ny - 0.5);
       snprintf(script, 8192,
                "set terminal pngcairo size 1000,800 font ',11'\nset output '%s'\n"
-               "set title 'the path on the energy map (grey: no valid structure)' noenhanced\n"
+               "set title 'the path on the energy map (grey: no valid state)' noenhanced\nset format cb '%%.3g'\n"
                "set xlabel '%s' noenhanced\nset ylabel '%s' noenhanced\nset cblabel 'E_total' noenhanced\n"
                "set palette defined (0 '#2c3e91', 0.35 '#3f9fb5', 0.65 '#f7f7b0', 1 '#b2182b')\n"
                "set xrange [%.9g:%.9g]\nset yrange [%.9g:%.9g]\nset key outside bottom center horizontal\n"
