@@ -70,6 +70,10 @@ demo: build
 	@echo "== a curved Miura vertex (four planar creases, the fourth solved so that P1 P2 P3 P4 = I) -> $(OUT)/miura"
 	$(BUILD)/curvefold energy problems/miura-vertex.yaml
 	$(BUILD)/curvefold shape problems/miura-vertex.yaml --out $(OUT)/miura
+	@echo "== the vertex's least-energy path over a crease direction and the sheet's half-width, along the edge"
+	@echo "   of the valid states -> $(OUT)/vpath (landscape.png, motion.pvd)"
+	$(BUILD)/curvefold path problems/miura-vertex.yaml --key vertex.creases.1.direction=-0.45:0.45:-0.5:0.5 \
+	  --key vertex.sheet.width=1.2:1.2:1.0:1.3 --objective integral --out $(OUT)/vpath
 
 check: build
 	cd $(BUILD) && ctest --no-tests=error --output-on-failure -j$(JOBS)

@@ -1,7 +1,8 @@
 /* Group-orbit structures and Miura vertices: the time to build one state (the cell or the vertex
  * on its 4096-step grid, its energies and error estimate), the check, and the mesh.  One line per
  * problem file:  file  kind  build_ms  check_ms  mesh_ms  energy  abserr
- * Each timing is the median of `reps` runs.  Run: make bench DIR=problems (never a timed test). */
+ * Each timing is the median of `reps` runs.  Then paths over two keys of the Miura vertex (grid
+ * 21 and 41, one and two threads): seconds, states computed, states per second.  Run: make bench DIR=problems (never a timed test). */
 #define _POSIX_C_SOURCE 200809L
 #include "curvefold.h"
 
@@ -77,6 +78,40 @@ int main(int argc, char **argv)
     qsort(tm, REPS, sizeof *tm, cmp);
     printf("%-22s %-9s %8.3f %8.3f %8.3f  %.12g  %.2g\n", files[f], kind, 1e3 * tb[REPS / 2], 1e3 * tc[REPS / 2],
            1e3 * tm[REPS / 2], E, err);
+    cf_problem_clear(&p);
+  }
+  /* paths over keys (src/kpath.c): every grid node is a full state (build, checks, energy), so the
+   * time is states x the state's cost / threads; one line per grid and thread count */
+  printf("# path file grid threads seconds states states_per_s value\n");
+  {
+    char path[1024];
+    snprintf(path, sizeof path, "%s/miura-vertex.yaml", dir);
+    cf_problem p;
+    cf_diag d;
+    if (cf_problem_load(path, NULL, 0, &p, &d) != CF_OK) {
+      fprintf(stderr, "bench_structure: %s: %s\n", path, d.msg);
+      return 1;
+    }
+    const char *keys[2] = {"vertex.creases.1.direction", "vertex.sheet.width"};
+    double from[2] = {-0.45, 1.5}, to[2] = {0.45, 1.5}, lo[2] = {-0.5, 1.2}, hi[2] = {0.5, 1.6};
+    int grids[2] = {21, 41};
+    for (int g = 0; g < 2; g++)
+      for (int th = 1; th <= 2; th++) {
+        cf_kpath_opts o;
+        cf_kpath_opts_default(&o);
+        o.objective = CF_PATH_INTEGRAL;
+        o.grid = grids[g];
+        o.threads = th;
+        cf_kpath r;
+        double t0 = now();
+        cf_status st = cf_kpath_run(&p, 2, keys, lo, hi, from, to, &o, &r, &d);
+        double t = now() - t0;
+        if (st == CF_OK)
+          printf("path  miura-vertex.yaml %4d %d %8.3f %6ld %8.0f  %.12g\n", grids[g], th, t, r.evals, r.evals / t, r.value);
+        else
+          fprintf(stderr, "bench_structure: path: %s\n", d.msg);
+        cf_kpath_clear(&r);
+      }
     cf_problem_clear(&p);
   }
   return 0;
