@@ -69,6 +69,19 @@ typedef enum { CF_FIELD_CONST, CF_FIELD_EXPR, CF_FIELD_TABLE, CF_FIELD_LEGENDRE,
 cf_field *cf_field_const(double value);
 /* `vars` lists the allowed variable names, e.g. "st" for s and t, "s" for s only, "u".
  * On failure *out is NULL and `err` (if not NULL) holds a message of at most errlen bytes. */
+/* Named parameters of a problem file (`parameters: {amp: 0.1}`): every expression of the file may
+ * use them; scans and paths set them as the keys parameters.NAME. */
+#define CF_MAX_PARAMETERS 32
+typedef struct {
+  int n;
+  char name[CF_MAX_PARAMETERS][32];
+  double value[CF_MAX_PARAMETERS];
+} cf_parameters;
+/* An expression that may use the parameters prm (NULL: none). */
+cf_status cf_field_expr_with(const char *text, const char *vars, const cf_parameters *prm, cf_field **out, char *err,
+                             size_t errlen);
+/* Set parameter `name` in an expression field; 1 when the field uses it (0 for other fields). */
+int cf_field_set_parameter(cf_field *f, const char *name, double v);
 cf_status cf_field_expr(const char *text, const char *vars, cf_field **out, char *err,
                         size_t errlen);
 /* n >= 2 strictly increasing abscissae (n >= 3 gives a cubic spline, n = 2 a line). */
@@ -261,6 +274,7 @@ typedef struct {
   int copies[2];
   /* a curved Miura vertex instead (the file's `vertex:`; src/miura.c), or NULL */
   struct cf_miura *vertex;
+  cf_parameters params;   /* the file's named parameters (`parameters:`), used by its expressions */
 } cf_problem;
 
 void cf_problem_init(cf_problem *p); /* zero fields, defaults for options */

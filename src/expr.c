@@ -20,7 +20,7 @@
 #include <string.h>
 
 /* ---------------------------------------------------------------- the tape */
-enum { OP_CONST, OP_VAR0, OP_VAR1, OP_ADD, OP_SUB, OP_MUL, OP_DIV, OP_POW, OP_NEG, OP_FUNC };
+enum { OP_CONST, OP_VAR0, OP_VAR1, OP_PARAM, OP_ADD, OP_SUB, OP_MUL, OP_DIV, OP_POW, OP_NEG, OP_FUNC };
 enum {
   F_EXP, F_LOG, F_SQRT, F_SIN, F_COS, F_TAN, F_COT, F_SEC, F_CSC, F_ASIN, F_ACOS, F_ATAN, F_ACOT,
   F_ASEC, F_ACSC, F_SINH, F_COSH, F_TANH, F_COTH, F_SECH, F_CSCH, F_ASINH, F_ACOSH, F_ATANH,
@@ -47,6 +47,7 @@ typedef struct {
 struct cf_expr {
   char *text;
   char vars[8];
+  cf_parameters used;  /* the named parameters the tape reads (OP_PARAM c = index), with their values */
   ins *tape;
   int n, cap, depth, maxdepth;
   int uses[2];   /* the tape reads variable 0 (s or u) / variable 1 (t) */
@@ -63,6 +64,7 @@ struct cf_expr {
 
 typedef struct {
   const char *s, *vars;
+  const cf_parameters *prm; /* the names the expression may use, or NULL */
   size_t i;
   int nest;
   char *err;
@@ -115,7 +117,7 @@ static void emit(rec *r, int op, int fn, double c)
   e->tape[e->n].fn = fn;
   e->tape[e->n].c = c;
   e->n++;
-  if (op == OP_CONST || op == OP_VAR0 || op == OP_VAR1) e->depth++;
+  if (op == OP_CONST || op == OP_VAR0 || op == OP_VAR1 || op == OP_PARAM) e->depth++;
   else if (op >= OP_ADD && op <= OP_POW) e->depth--;
   if (e->depth > e->maxdepth) e->maxdepth = e->depth;
   if (op == OP_VAR0) e->uses[0] = 1;
@@ -222,6 +224,22 @@ static void r_primary(rec *r)
       emit(r, s[i] == r->vars[0] ? OP_VAR0 : OP_VAR1, 0, 0);
       return;
     }
+    for (int pk = 0; r->prm && pk < r->prm->n; pk++)
+      if (strlen(r->prm->name[pk]) == n && strncmp(r->prm->name[pk], s + i, n) == 0) {
+        /* a named parameter: a slot of this expression, set by cf_expr_set_param */
+        cf_parameters *u = &r->e->used;
+        int slot = -1;
+        for (int um = 0; um < u->n; um++)
+          if (strcmp(u->name[um], r->prm->name[pk]) == 0) slot = um;
+        if (slot < 0) {
+          slot = u->n++;
+          strcpy(u->name[slot], r->prm->name[pk]);
+          u->value[slot] = r->prm->value[pk];
+        }
+        r->i = j;
+        emit(r, OP_PARAM, 0, (double)slot);
+        return;
+      }
     char what[160], vl[24];
     size_t q = 0;
     for (const char *v = r->vars; *v && q + 3 < sizeof vl; v++) {
@@ -229,8 +247,8 @@ static void r_primary(rec *r)
       vl[q++] = *v;
     }
     vl[q] = 0;
-    snprintf(what, sizeof what, "unknown variable \"%.*s\" (allowed: %s; constants like pi; functions like sin)",
-             (int)(n < 40 ? n : 40), s + i, vl);
+    snprintf(what, sizeof what, "unknown variable \"%.*s\" (allowed: %s%s; constants like pi; functions like sin)",
+             (int)(n < 40 ? n : 40), s + i, vl, r->prm && r->prm->n ? " and the file's parameters" : "");
     rec_fail(r, what);
     return;
   }
@@ -287,9 +305,9 @@ static void r_expr(rec *r)
   r->nest--;
 }
 
-static cf_status compile(cf_expr *e, char *err, size_t errlen)
+static cf_status compile(cf_expr *e, const cf_parameters *prm, char *err, size_t errlen)
 {
-  rec r = {e->text, e->vars, 0, 0, err, errlen, 0, e};
+  rec r = {e->text, e->vars, prm, 0, 0, err, errlen, 0, e};
   r_expr(&r);
   skip(&r);
   if (!r.bad && e->text[r.i]) rec_fail(&r, "unexpected text after the expression");
@@ -378,6 +396,7 @@ void cf_expr_eval(const cf_expr *e, double s, double t, int order, double d[3])
       case OP_CONST: v0[sp++] = in->c; break;
       case OP_VAR0: v0[sp++] = s; break;
       case OP_VAR1: v0[sp++] = t; break;
+      case OP_PARAM: v0[sp++] = e->used.value[(int)in->c]; break;
       case OP_ADD: sp--; v0[sp - 1] += v0[sp]; break;
       case OP_SUB: sp--; v0[sp - 1] -= v0[sp]; break;
       case OP_MUL: sp--; v0[sp - 1] *= v0[sp]; break;
@@ -396,6 +415,7 @@ void cf_expr_eval(const cf_expr *e, double s, double t, int order, double d[3])
     case OP_CONST: v0[sp] = in->c, v1[sp] = 0, v2[sp] = 0, sp++; break;
     case OP_VAR0: v0[sp] = s, v1[sp] = 1, v2[sp] = 0, sp++; break;
     case OP_VAR1: v0[sp] = t, v1[sp] = 0, v2[sp] = 0, sp++; break;
+    case OP_PARAM: v0[sp] = e->used.value[(int)in->c], v1[sp] = 0, v2[sp] = 0, sp++; break;
     case OP_ADD: sp--; v0[sp - 1] += v0[sp], v1[sp - 1] += v1[sp], v2[sp - 1] += v2[sp]; break;
     case OP_SUB: sp--; v0[sp - 1] -= v0[sp], v1[sp - 1] -= v1[sp], v2[sp - 1] -= v2[sp]; break;
     case OP_MUL: {
@@ -455,6 +475,12 @@ void cf_expr_eval(const cf_expr *e, double s, double t, int order, double d[3])
 /* ---------------------------------------------------------------- objects */
 cf_status cf_expr_alloc(const char *text, const char *vars, cf_expr **out, char *err, size_t errlen)
 {
+  return cf_expr_alloc_with(text, vars, NULL, out, err, errlen);
+}
+
+cf_status cf_expr_alloc_with(const char *text, const char *vars, const cf_parameters *prm, cf_expr **out, char *err,
+                             size_t errlen)
+{
   *out = NULL;
   if (!text || !vars || strlen(vars) == 0 || strlen(vars) > 2) return CF_EINVAL;
   size_t tl = strlen(text);
@@ -473,7 +499,7 @@ cf_status cf_expr_alloc(const char *text, const char *vars, cf_expr **out, char 
   memcpy(e->text, text, tl);
   e->text[tl] = 0;
   strcpy(e->vars, vars);
-  cf_status st = compile(e, err, errlen);
+  cf_status st = compile(e, prm, err, errlen);
   if (st != CF_OK) {
     cf_expr_free(e);
     return st;
@@ -485,7 +511,9 @@ cf_status cf_expr_alloc(const char *text, const char *vars, cf_expr **out, char 
 cf_expr *cf_expr_clone(const cf_expr *e)
 {
   cf_expr *c = NULL;
-  if (cf_expr_alloc(e->text, e->vars, &c, NULL, 0) != CF_OK) return NULL;
+  /* recompiled with the parameters' current values: the same tape */
+  cf_parameters u = e->used;
+  if (cf_expr_alloc_with(e->text, e->vars, &u, &c, NULL, 0) != CF_OK) return NULL;
   return c;
 }
 
@@ -503,4 +531,20 @@ int cf_expr_uses(const cf_expr *e, char var)
   if (var == e->vars[0]) return e->uses[0];
   if (e->vars[1] && var == e->vars[1]) return e->uses[1];
   return 0;
+}
+
+int cf_expr_set_param(cf_expr *e, const char *name, double v)
+{
+  for (int m = 0; m < e->used.n; m++)
+    if (strcmp(e->used.name[m], name) == 0) {
+      e->used.value[m] = v;
+      return 1;
+    }
+  return 0;
+}
+
+int cf_expr_reserved(const char *name)
+{
+  size_t n = strlen(name);
+  return find(functions, name, n) >= 0 || find(constants, name, n) >= 0;
 }

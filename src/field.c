@@ -35,9 +35,20 @@ cf_field *cf_field_const(double value)
 cf_status cf_field_expr(const char *text, const char *vars, cf_field **out, char *err,
                         size_t errlen)
 {
+  return cf_field_expr_with(text, vars, NULL, out, err, errlen);
+}
+
+int cf_field_set_parameter(cf_field *f, const char *name, double v)
+{
+  return f && f->kind == CF_FIELD_EXPR && cf_expr_set_param(f->expr, name, v);
+}
+
+cf_status cf_field_expr_with(const char *text, const char *vars, const cf_parameters *prm, cf_field **out, char *err,
+                             size_t errlen)
+{
   *out = NULL;
   cf_expr *e;
-  cf_status st = cf_expr_alloc(text, vars, &e, err, errlen);
+  cf_status st = cf_expr_alloc_with(text, vars, prm, &e, err, errlen);
   if (st != CF_OK) return st;
   cf_field *f = calloc(1, sizeof *f);
   if (!f) {

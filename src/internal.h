@@ -8,6 +8,13 @@
 typedef struct cf_expr cf_expr;
 cf_status cf_expr_alloc(const char *text, const char *vars, cf_expr **out, char *err,
                         size_t errlen);
+/* with named parameters (prm, may be NULL): a name of prm in the text reads its slot */
+cf_status cf_expr_alloc_with(const char *text, const char *vars, const cf_parameters *prm, cf_expr **out, char *err,
+                             size_t errlen);
+/* set the parameter's slot (1 when the expression uses it) */
+int cf_expr_set_param(cf_expr *e, const char *name, double v);
+/* a function's or a constant's name */
+int cf_expr_reserved(const char *name);
 cf_expr *cf_expr_clone(const cf_expr *e);
 void cf_expr_free(cf_expr *e);
 int cf_expr_uses(const cf_expr *e, char var);

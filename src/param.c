@@ -126,7 +126,7 @@ cf_status cf_problem_clone(const cf_problem *src, cf_problem *dst)
 /* ---------------------------------------------------------------- numeric keys */
 enum {
   P_T, P_MODULUS, P_YOUNG, P_POISSON, P_THICKNESS, P_TILE_THICKNESS, P_KAPPA, P_TAU, P_KAPPA0,
-  P_GAMMA, P_S, P_START, P_HEADING, P_HEADING_DEG, P_YSTART, P_PIECE, P_CELL, P_VERTEX
+  P_GAMMA, P_S, P_START, P_HEADING, P_HEADING_DEG, P_YSTART, P_PIECE, P_CELL, P_VERTEX, P_NAMED
 };
 /* the numeric keys of a structure's cell (P_CELL) and of a Miura vertex (P_VERTEX): member, with
  * index the vector component (or the list entry) */
@@ -360,6 +360,15 @@ cf_status cf_param_resolve(const cf_problem *p, const char *path, cf_param *out,
       return bad(d, path, UNKNOWN, path, "");
     return CF_OK;
   }
+  if (IS(0, "parameters") && nt == 2) {
+    for (int k = 0; k < p->params.n; k++)
+      if (strcmp(p->params.name[k], tok[1]) == 0) {
+        out->kind = P_NAMED;
+        out->index = k;
+        return CF_OK;
+      }
+    return bad(d, path, "\"%s\": the file has no parameter \"%s\"; expected one of its parameters: section", path, tok[1]);
+  }
   if (IS(0, "structure") && p->structure) return cell_key(p->structure, path, tok, nt, out, d);
   if (IS(0, "vertex") && p->vertex) return vertex_key(p->vertex, path, tok, nt, out, d);
   if (IS(0, "t") || IS(0, "quadrature") || IS(0, "frame"))
@@ -470,6 +479,33 @@ static cf_status set_vertex(cf_miura *m, const cf_param *prm, double v)
   return CF_EINVAL;
 }
 
+/* a named parameter: its value, in every field of the problem that uses it */
+static cf_status set_named(cf_problem *p, int k, double v)
+{
+  const char *name = p->params.name[k];
+  p->params.value[k] = v;
+  cf_field *fs[8] = {p->crease.kappa, p->crease.tau, p->crease.kappa0, p->crease.gamma,
+                     p->tile[0].h, p->tile[0].hx, p->tile[1].h, p->tile[1].hx};
+  for (int i = 0; i < 8; i++) cf_field_set_parameter(fs[i], name, v);
+  for (int side = 0; side < 2; side++) {
+    cf_boundary *b = &p->tile[side].boundary;
+    for (size_t i = 0; i < b->n; i++) {
+      cf_field_set_parameter(b->pieces[i].x, name, v);
+      cf_field_set_parameter(b->pieces[i].y, name, v);
+    }
+  }
+  if (p->structure) {
+    cf_field_set_parameter(p->structure->phi1, name, v);
+    cf_field_set_parameter(p->structure->X, name, v);
+    cf_field_set_parameter(p->structure->Y, name, v);
+  }
+  if (p->vertex) {
+    cf_field_set_parameter(p->vertex->X, name, v);
+    cf_field_set_parameter(p->vertex->Y, name, v);
+  }
+  return CF_OK;
+}
+
 cf_status cf_param_set(cf_problem *p, const cf_param *prm, double v)
 {
   if (cf_param_check(prm, v, NULL, 0) != CF_OK) return CF_EINVAL;
@@ -532,6 +568,7 @@ cf_status cf_param_set(cf_problem *p, const cf_param *prm, double v)
     }
     return CF_EINVAL;
   }
+  case P_NAMED: return set_named(p, prm->index, v);
   case P_CELL: return p->structure ? set_cell(p->structure, prm, v) : CF_EINVAL;
   case P_VERTEX: return p->vertex ? set_vertex(p->vertex, prm, v) : CF_EINVAL;
   }
@@ -549,6 +586,7 @@ cf_status cf_param_get(const cf_problem *p, const cf_param *prm, double *v)
   case P_YOUNG: *v = p->young; return CF_OK;
   case P_POISSON: *v = p->poisson; return CF_OK;
   case P_THICKNESS: *v = p->thickness; return CF_OK;
+  case P_NAMED: *v = p->params.value[prm->index]; return CF_OK;
   case P_CELL: {
     const cf_tcell *c = p->structure;
     if (!c) return CF_EINVAL;

@@ -9,6 +9,7 @@
 #include "internal.h"
 
 #include <errno.h>
+#include <ctype.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -36,6 +37,7 @@ typedef struct {
   cf_diag *d;
   const char *file;
   size_t count;
+  const cf_parameters *prm; /* the file's named parameters, once read */
 } ctx;
 
 static void node_free(node *n)
@@ -213,7 +215,7 @@ static cf_status apply_set(ctx *c, node *root, const char *set)
   if (plen >= sizeof path) return fail(c, &cli, NULL, CF_EINVAL, "override key path too long");
   memcpy(path, set, plen);
   path[plen] = 0;
-  ctx vc = {c->d, "--set", 0};
+  ctx vc = {c->d, "--set", 0, NULL};
   cf_status st = CF_OK;
   node *val = parse_yaml(&vc, eq + 1, strlen(eq + 1), &st);
   if (!val) {
@@ -447,7 +449,7 @@ static cf_status field(const where *w, node *n, const char *vars, cf_field **out
       return *out ? CF_OK : CF_ENOMEM;
     }
     char err[300];
-    cf_status st = cf_field_expr(n->text, vars, out, err, sizeof err);
+    cf_status st = cf_field_expr_with(n->text, vars, w->c->prm, out, err, sizeof err);
     if (st == CF_EEXPR)
       return fail(w->c, n, w->path, CF_EEXPR, "bad expression at \"%s\": %s; expected a number or "
                   "an expression in %s", w->path, err, strcmp(vars, "st") == 0 ? "s and t" : strcmp(vars, "xy") == 0 ? "x and y" : vars);
@@ -1017,11 +1019,46 @@ static cf_status structure(const where *w, node *n, cf_problem *p)
   return no_unknown(&wcell, cl, "s, start, tile1, tile2, thickness");
 }
 
+/* parameters: {name: number, ...}: names every expression of the file may use (identifiers, not
+ * a variable s, t, u, x, y, a function or a constant) */
+static cf_status parameters(const where *w, node *n, cf_parameters *prm)
+{
+  cf_status st = need_map(w, n);
+  if (st != CF_OK) return st;
+  if (n->n > CF_MAX_PARAMETERS)
+    return fail(w->c, n, w->path, CF_EINVAL, "%s has %zu parameters; expected at most %d", w->path, n->n, CF_MAX_PARAMETERS);
+  for (size_t i = 0; i < n->n; i++) {
+    const char *name = n->keys[i];
+    where wk;
+    sub(w, name, &wk);
+    size_t L = strlen(name);
+    int ok = L > 0 && L < sizeof prm->name[0] && (isalpha((unsigned char)name[0]) || name[0] == '_');
+    for (size_t k = 0; ok && k < L; k++) ok = isalnum((unsigned char)name[k]) || name[k] == '_';
+    if (!ok)
+      return fail(w->c, n->vals[i], wk.path, CF_EINVAL, "parameter name \"%s\"; expected an identifier (letters, digits, "
+                  "_; not starting with a digit; at most %zu characters)", name, sizeof prm->name[0] - 1);
+    if ((L == 1 && strchr("stuxy", name[0])) || cf_expr_reserved(name))
+      return fail(w->c, n->vals[i], wk.path, CF_EINVAL, "parameter name \"%s\" is taken by %s; expected another name", name,
+                  L == 1 ? "a variable of the expressions (s, t, u, x, y)" : "a function or constant of the expressions");
+    if ((st = number(&wk, n->vals[i], &prm->value[prm->n])) != CF_OK) return st;
+    strcpy(prm->name[prm->n], name);
+    prm->n++;
+  }
+  return CF_OK;
+}
+
 static cf_status build(ctx *c, node *root, cf_problem *p)
 {
   where w = {c, ""};
   cf_status st = need_map(&w, root);
   if (st != CF_OK) return st;
+  node *prn = get(root, "parameters");
+  if (prn) {
+    where wp;
+    sub(&w, "parameters", &wp);
+    if ((st = parameters(&wp, prn, &p->params)) != CF_OK) return st;
+  }
+  c->prm = &p->params;
   double h = 1.0;
   node *m = get(root, "material");
   if (m) {
@@ -1054,7 +1091,7 @@ static cf_status build(ctx *c, node *root, cf_problem *p)
     if ((st = vertex_section(&wvn, vn, p)) != CF_OK) return st;
     if ((st = opt_number(&w, root, "t", &p->t, -1e300, 1e300, 0)) != CF_OK) return st;
     p->vertex->t = p->t;
-    return no_unknown(&w, root, "material, vertex, t");
+    return no_unknown(&w, root, "parameters, material, vertex, t");
   }
   node *stn = get(root, "structure");
   if (stn) {
@@ -1066,7 +1103,7 @@ static cf_status build(ctx *c, node *root, cf_problem *p)
     if ((st = structure(&wsn, stn, p)) != CF_OK) return st;
     if ((st = opt_number(&w, root, "t", &p->t, -1e300, 1e300, 0)) != CF_OK) return st;
     p->structure->t = p->t;
-    return no_unknown(&w, root, "material, structure, t");
+    return no_unknown(&w, root, "parameters, material, structure, t");
   }
   node *cn;
   if ((st = req(&w, root, "crease", &cn)) != CF_OK) return st;
@@ -1214,7 +1251,7 @@ static cf_status build(ctx *c, node *root, cf_problem *p)
       return fail(c, mn, wq.path, CF_EINVAL, "frame method helix needs constant kappa and tau; "
                   "expected auto, cvodes or magnus for this crease");
   }
-  return no_unknown(&w, root, "material, crease, tiles, branch, t, quadrature, frame");
+  return no_unknown(&w, root, "parameters, material, crease, tiles, branch, t, quadrature, frame");
 }
 
 cf_status cf_problem_parse(const char *text, size_t len, const char *name, const char *const *sets,
@@ -1222,7 +1259,7 @@ cf_status cf_problem_parse(const char *text, size_t len, const char *name, const
 {
   if (d) memset(d, 0, sizeof *d);
   cf_problem_init(p);
-  ctx c = {d, name ? name : "(input)", 0};
+  ctx c = {d, name ? name : "(input)", 0, NULL};
   cf_status st = CF_OK;
   node *root = parse_yaml(&c, text, len, &st);
   if (!root) return st;

@@ -509,9 +509,22 @@ static cf_status close_residual(cf_tcell *c, const double a[2], double F[2], cha
 
 /* a helical cell; with close = (p*, q*), Newton on the cut normal's two angles (central-difference
  * Jacobian, step 1e-7) until the group closes to 1e-12 */
+static cf_status helical_solve(cf_tcell *c, char *msg, size_t len);
+
+/* the input b0 is the solve's start and stays the input (the solution is b0_used), so that every
+ * build of the same input gives the same bits, whatever was built before (scans, paths) */
 static cf_status helical_build(cf_tcell *c, char *msg, size_t len)
 {
   if (!c->close[0] && !c->close[1]) return circle_build(c, msg, len);
+  double b0[3];
+  memcpy(b0, c->b0, sizeof b0);
+  cf_status st = helical_solve(c, msg, len);
+  memcpy(c->b0, b0, sizeof b0);
+  return st;
+}
+
+static cf_status helical_solve(cf_tcell *c, char *msg, size_t len)
+{
   double nb = norm(c->b0);
   if (!(nb > 0)) {
     if (msg) snprintf(msg, len, "the cut normal b0 is zero");

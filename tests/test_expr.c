@@ -122,6 +122,33 @@ int main(void)
     snprintf(what, sizeof what, "\"%s\": the message says \"%s\" (got \"%s\")", bad[k].text, bad[k].msg, err);
     check_true(strstr(err, bad[k].msg) != NULL, what);
   }
+  /* named parameters: read from the expression's slots, set in place, kept by clones; the jet of
+   * amp*sin(w*s) + amp^2*t against its closed form (1e-15 relative: a few roundings) */
+  {
+    cf_parameters prm = {2, {"amp", "w"}, {0.3, 2.0}};
+    char perr[256] = "";
+    cf_expr *pe = NULL;
+    check_int(cf_expr_alloc_with("amp*sin(w*s) + amp^2*t", "st", &prm, &pe, perr, sizeof perr), CF_OK,
+              "an expression with two named parameters compiles");
+    if (pe) {
+      double jd[3], s0 = 0.7, t0 = 0.4;
+      cf_expr_eval(pe, s0, t0, 2, jd);
+      check_rel(jd[0], 0.3 * sin(2 * s0) + 0.09 * t0, 1e-15, "a parameter's value is read: f");
+      check_rel(jd[1], 0.6 * cos(2 * s0), 1e-15, "and the s-derivative treats it as a constant: f'");
+      check_rel(jd[2], -1.2 * sin(2 * s0), 1e-15, "f''");
+      check_true(cf_expr_set_param(pe, "amp", 0.5) && !cf_expr_set_param(pe, "beta", 1), "set_param reports whether the expression uses the name");
+      cf_expr *pc = cf_expr_clone(pe);
+      cf_expr_eval(pe, s0, t0, 0, jd);
+      check_rel(jd[0], 0.5 * sin(2 * s0) + 0.25 * t0, 1e-15, "a set parameter changes the value in place");
+      double dc[3];
+      if (pc) cf_expr_eval(pc, s0, t0, 0, dc);
+      check_true(pc && dc[0] == jd[0], "a clone keeps the parameters' current values, bit for bit");
+      cf_expr_free(pc);
+      cf_expr_free(pe);
+    }
+    check_int(cf_expr_alloc_with("amp*s", "st", NULL, &pe, perr, sizeof perr), CF_EEXPR, "without parameters a name is unknown");
+    check_true(cf_expr_reserved("sin") && cf_expr_reserved("pi") && !cf_expr_reserved("amp"), "function and constant names are reserved");
+  }
   char deep[400];
   memset(deep, '(', 300);
   strcpy(deep + 300, "s");

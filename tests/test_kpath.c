@@ -223,6 +223,42 @@ int main(void)
   }
   cf_problem_clear(&p);
 
+  /* the same state gives the same bits whatever was built before: a helical cell's closing solve
+   * starts from the file's cut normal, not from the last solution; a path's value does not depend
+   * on the threads */
+  cf_problem hp;
+  if (load("helical.yaml", &hp)) {
+    cf_param amp;
+    cf_param_resolve(&hp, "parameters.amp", &amp, NULL);
+    cf_problem q1, q2;
+    cf_problem_clone(&hp, &q1);
+    cf_problem_clone(&hp, &q2);
+    cf_energy e1, e2;
+    cf_param_set(&q1, &amp, 0.2);
+    cf_scene_energy(&q1, &e1, NULL, 0);
+    cf_param_set(&q2, &amp, 0.1);
+    cf_scene_energy(&q2, &e2, NULL, 0);
+    cf_param_set(&q2, &amp, 0.2);
+    cf_scene_energy(&q2, &e2, NULL, 0);
+    check_true(e1.status == CF_OK && e1.total == e2.total, "a helical state rebuilt after another gives a fresh build's bits");
+    const char *k1[1] = {"parameters.amp"};
+    double f1[1] = {0.15}, t1[1] = {0.25};
+    cf_kpath r1, r2;
+    o.grid = 21;
+    o.threads = 1;
+    cf_status s1 = cf_kpath_run(&hp, 1, k1, NULL, NULL, f1, t1, &o, &r1, &d);
+    o.threads = 2;
+    cf_status s2 = cf_kpath_run(&hp, 1, k1, NULL, NULL, f1, t1, &o, &r2, &d);
+    check_true(s1 == CF_OK && s2 == CF_OK && r1.value == r2.value && r1.peak == r2.peak,
+               "a path over a named parameter has the same bits on one and two threads");
+    cf_kpath_clear(&r1);
+    cf_kpath_clear(&r2);
+    o.threads = 0;
+    cf_problem_clear(&q1);
+    cf_problem_clear(&q2);
+    cf_problem_clear(&hp);
+  }
+
   cf_problem a;
   if (load("annulus.yaml", &a)) {
     const char *k1[1] = {"t"};
