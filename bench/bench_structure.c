@@ -1,6 +1,7 @@
 /* Group-orbit structures and Miura vertices: the time to build one state (the cell or the vertex
  * on its 4096-step grid, its energies and error estimate), the check, and the mesh.  One line per
- * problem file:  file  kind  build_ms  check_ms  mesh_ms  energy  abserr
+ * problem file:  file  kind  build_ms  check_ms  mesh_ms  validate_ms  energy  abserr (validate: all of
+ * energy's checks, the flat overlaps and the crossings in space)
  * Each timing is the median of `reps` runs.  Then paths over two keys of the Miura vertex (grid
  * 21 and 41, one and two threads): seconds, states computed, states per second.  Run: make bench DIR=problems (never a timed test). */
 #define _POSIX_C_SOURCE 200809L
@@ -33,7 +34,7 @@ int main(int argc, char **argv)
   const char *dir = argc > 1 ? argv[1] : "problems";
   const char *files[] = {"translation.yaml", "buckled-cylinder.yaml", "helical.yaml", "conformal.yaml", "buckled-cone.yaml",
                          "miura-vertex.yaml"};
-  printf("# file kind build_ms check_ms mesh_ms energy abserr (median of %d)\n", REPS);
+  printf("# file kind build_ms check_ms mesh_ms validate_ms energy abserr (median of %d)\n", REPS);
   for (size_t f = 0; f < sizeof files / sizeof *files; f++) {
     char path[512];
     snprintf(path, sizeof path, "%s/%s", dir, files[f]);
@@ -43,7 +44,7 @@ int main(int argc, char **argv)
       fprintf(stderr, "bench_structure: %s: %s\n", path, d.msg);
       return 1;
     }
-    double tb[REPS], tc[REPS], tm[REPS], E = 0, err = 0;
+    double tb[REPS], tc[REPS], tm[REPS], tv[REPS], E = 0, err = 0;
     const char *kind = p.vertex ? "vertex" : "structure";
     for (int r = 0; r < REPS; r++) {
       double t0 = now();
@@ -72,12 +73,18 @@ int main(int argc, char **argv)
       }
       cf_mesh_clear(&m);
       tb[r] = t1 - t0;
+      /* energy's whole validation: the checks, the flat overlaps, the crossings in space */
+      double t3 = now();
+      if (p.vertex) cf_miura_validate(p.vertex, &c, NULL, NULL, 0);
+      else cf_tstructure_validate(p.structure, p.copies, &c, NULL, 0);
+      tv[r] = now() - t3;
     }
+    qsort(tv, REPS, sizeof *tv, cmp);
     qsort(tb, REPS, sizeof *tb, cmp);
     qsort(tc, REPS, sizeof *tc, cmp);
     qsort(tm, REPS, sizeof *tm, cmp);
-    printf("%-22s %-9s %8.3f %8.3f %8.3f  %.12g  %.2g\n", files[f], kind, 1e3 * tb[REPS / 2], 1e3 * tc[REPS / 2],
-           1e3 * tm[REPS / 2], E, err);
+    printf("%-22s %-9s %8.3f %8.3f %8.3f %8.3f  %.12g  %.2g\n", files[f], kind, 1e3 * tb[REPS / 2], 1e3 * tc[REPS / 2],
+           1e3 * tm[REPS / 2], 1e3 * tv[REPS / 2], E, err);
     cf_problem_clear(&p);
   }
   /* paths over keys (src/kpath.c): every grid node is a full state (build, checks, energy), so the

@@ -767,6 +767,14 @@ cf_status cf_mesh_tile_distance(const cf_mesh *m, double band_frac, double cap, 
 int cf_triangles_intersect(const double *a0, const double *a1, const double *a2, const double *b0, const double *b1,
                            const double *b2);
 int cf_mesh_tiles_intersect(const cf_mesh *m, double band_frac);
+/* Whether a folded mesh of several pieces crosses itself: a triangle of one piece through a
+ * triangle of another (patch[t]: triangle t's piece: a cell's tile, a vertex's sector), pairs that
+ * share a vertex position within tol x the mesh's size skipped (neighbours along creases and at
+ * vertices meet there), and pairs whose flat triangles lie within near x their longest flat edge
+ * (at a sharp fold the chords of two tiles cross next to a curved crease where the surfaces do
+ * not); a 3-D hash of the triangles' boxes.  hit, the first pair's pieces and a point of it. */
+cf_status cf_mesh_self_cross(const cf_mesh *m, const int *patch, double tol, double near, int *hit, int pair[2],
+                             double where[3]);
 double cf_point_triangle_distance(const double p[3], const double a[3], const double b[3], const double c[3]);
 
 /* Writers.  Each writes to a temporary file in the same directory and renames it over
@@ -892,9 +900,14 @@ double cf_tstructure_energy_err(const cf_tcell *c, const int copies[2]);
  * check and path demand): the cell glues (developability, crease mismatch, closure <= 1e-9,
  * isometry <= 1e-7), stacked cells match, a closed helical group or a ring of conformal cells
  * does not place a cell twice, conformal copies stay within doubles, the flat cells do not lie on
- * each other.  CF_ECLOSE (the cell does not close or stacked cells do not match) or CF_EINVAL (the
- * copies overlap) with msg; r (may be NULL) gets the checks. */
+ * each other, the folded cells do not cross in space.  CF_ECLOSE (the cell does not close or
+ * stacked cells do not match), CF_EINVAL (the copies overlap) or CF_ETILES (the folded cells cross)
+ * with msg; r (may be NULL) gets the checks. */
 cf_status cf_tstructure_validate(const cf_tcell *c, const int copies[2], cf_tcheck *r, char *msg, size_t len);
+/* Whether the folded cells cross each other in space (part of the validation: CF_ETILES): a
+ * mesh of the first min(copies, 64) cells along each generator, 32 x 4 per tile (coarser for many
+ * cells), every pair of triangles of different cells or tiles that do not meet at a crease. */
+cf_status cf_tstructure_cross(const cf_tcell *c, const int copies[2], int *hit, int cells[2], double where[3]);
 /* A circle structure as a buckled cylinder (paper Sec. 7): a full ring of n cells stacked `stacks`
  * times along the axis.  The flat sheet rolled up is a cylinder of radius r = n |gflat|/(2 pi) and
  * height L; buckled its height is H; the stored energy (exact, tile by tile) and the paper's
@@ -1005,9 +1018,13 @@ void cf_miura_intervals(const cf_miura *m, size_t k, double lo[], double hi[]);
 cf_status cf_miura_check(const cf_miura *m, cf_tcheck *r);
 /* Whether a built vertex is valid (what energy, shape, check and path demand): creases placed alike
  * by both sectors (<= 1e-9), isometric (<= 1e-7), P1 ... Pn = I (<= 1e-9), stacked cells' edges
- * matching.  CF_ECLOSE with msg otherwise; r (may be NULL) gets the checks, *thm (may be NULL)
+ * matching, sectors not crossing in space.  CF_ECLOSE (CF_ETILES: the sectors cross) with msg
+ * otherwise; r (may be NULL) gets the checks, *thm (may be NULL)
  * |P1 ... Pn - I| on the folded binormals. */
 cf_status cf_miura_validate(const cf_miura *m, cf_tcheck *r, double *thm, char *msg, size_t len);
+/* Whether the folded sectors cross each other (part of the validation: CF_ETILES): a 32 x 4 block
+ * mesh of the column's first min(copies, 64) cells. */
+cf_status cf_miura_cross(const cf_miura *m, int *hit, double where[3]);
 /* the sectors' energies summed, times the copies (the total that energy, check and scan report) */
 double cf_miura_energy(const cf_miura *m);
 /* ns (even) points along u (ns/2 on each side of V, grid points), nv across each sector; copies

@@ -217,7 +217,20 @@ static int segment_triangle(const double *p, const double *q, const double *a, c
   h[1] = d[2] * e2[0] - d[0] * e2[2];
   h[2] = d[0] * e2[1] - d[1] * e2[0];
   double det = e1[0] * h[0] + e1[1] * h[1] + e1[2] * h[2];
-  if (fabs(det) < 1e-300) return 0; /* parallel: a coplanar touch is not a crossing */
+  /* a touch is not a crossing: the segment must pass from one side of the triangle's plane to the
+   * other, each end at least 2% of the triangle's edge off it.  A segment lying in the plane (two
+   * tiles meeting along a straight piece of crease) has det ~ rounding and u, v, t are then noise
+   * (-0.0 passed every test); the layers of a curved sheet folded flat lie on each other, and their
+   * chords, a sagitta L^2 kappa/8 off the surface, cross each other there (2% of L: kappa L < 0.16,
+   * triangles spanning less than 9 degrees of the tiles' curvature) */
+  double nrm[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+  double nn = sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]), L = sqrt(e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2]);
+  if (!(nn > 0)) return 0; /* a degenerate triangle */
+  double dp = ((p[0] - a[0]) * nrm[0] + (p[1] - a[1]) * nrm[1] + (p[2] - a[2]) * nrm[2]) / nn;
+  double dq = ((q[0] - a[0]) * nrm[0] + (q[1] - a[1]) * nrm[1] + (q[2] - a[2]) * nrm[2]) / nn;
+  double eps = 0.02 * L;
+  if (!((dp > eps && dq < -eps) || (dp < -eps && dq > eps))) return 0;
+  if (fabs(det) < 1e-300) return 0;
   double inv = 1 / det;
   for (int i = 0; i < 3; i++) s[i] = p[i] - a[i];
   double u = inv * (s[0] * h[0] + s[1] * h[1] + s[2] * h[2]);
@@ -276,4 +289,125 @@ out:
   free(tb);
   free(box);
   return hit;
+}
+
+/* ---------------------------------------------------------------- a structure crossing itself */
+/* The folded tiles meet only along their creases, but their triangles are chords: at a sharp fold
+ * two tiles' triangles within a step or two of a curved crease can cross where the surfaces do not
+ * (measured on the buckled cylinder: 13 such pairs at 64 x 2, 638 at 8 x 16, none at 16 x 1).  A
+ * sheet passes through itself only where parts far apart on the flat sheet meet in space, so pairs
+ * whose flat triangles lie within `near` of their longest flat edges are not tested. */
+static int share_vertex(const cf_mesh *m, const int *a, const int *b, double tol2)
+{
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++) {
+      if (a[i] == b[j]) return 1;
+      const double *p = &m->y[3 * a[i]], *q = &m->y[3 * b[j]];
+      double dx = p[0] - q[0], dy = p[1] - q[1], dz = p[2] - q[2];
+      if (dx * dx + dy * dy + dz * dz <= tol2) return 1;
+    }
+  return 0;
+}
+
+static double flat_gap(const double *a, const double *b)
+{
+  double g = 0;
+  for (int i = 0; i < 2; i++) {
+    double d = fmax(a[i] - b[2 + i], b[i] - a[2 + i]);
+    if (d > 0) g += d * d;
+  }
+  return sqrt(g);
+}
+
+cf_status cf_mesh_self_cross(const cf_mesh *m, const int *patch, double tol, double near, int *hit, int pair[2], double where[3])
+{
+  *hit = 0;
+  if (m->nt == 0) return CF_OK;
+  /* cells of about two triangles' size: a triangle sits in a few cells, a cell holds a few
+   * triangles; each pair is tested in the first cell both touch (the lowest key) only */
+  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY}, diag = 0;
+  double (*tbox)[6] = malloc(m->nt * sizeof *tbox), (*fbox)[5] = malloc(m->nt * sizeof *fbox);
+  if (!tbox || !fbox) {
+    free(tbox);
+    free(fbox);
+    return CF_ENOMEM;
+  }
+  for (size_t t = 0; t < m->nt; t++) {
+    const int *v = &m->tri[3 * t];
+    /* the flat box and the longest flat edge */
+    fbox[t][4] = 0;
+    for (int i = 0; i < 2; i++) {
+      fbox[t][i] = fmin(fmin(m->x[2 * v[0] + i], m->x[2 * v[1] + i]), m->x[2 * v[2] + i]);
+      fbox[t][2 + i] = fmax(fmax(m->x[2 * v[0] + i], m->x[2 * v[1] + i]), m->x[2 * v[2] + i]);
+    }
+    for (int e = 0; e < 3; e++) {
+      const double *p = &m->x[2 * v[e]], *q = &m->x[2 * v[(e + 1) % 3]];
+      fbox[t][4] = fmax(fbox[t][4], hypot(p[0] - q[0], p[1] - q[1]));
+    }
+    double d2 = 0;
+    for (int i = 0; i < 3; i++) {
+      tbox[t][i] = fmin(fmin(m->y[3 * v[0] + i], m->y[3 * v[1] + i]), m->y[3 * v[2] + i]);
+      tbox[t][3 + i] = fmax(fmax(m->y[3 * v[0] + i], m->y[3 * v[1] + i]), m->y[3 * v[2] + i]);
+      lo[i] = fmin(lo[i], tbox[t][i]), hi[i] = fmax(hi[i], tbox[t][3 + i]);
+      d2 += (tbox[t][3 + i] - tbox[t][i]) * (tbox[t][3 + i] - tbox[t][i]);
+    }
+    diag += sqrt(d2);
+  }
+  double size = fmax(fmax(hi[0] - lo[0], hi[1] - lo[1]), hi[2] - lo[2]);
+  double cell = fmax(2 * diag / (double)m->nt, size / 1e6), tol2 = tol * size * tol * size;
+  cell_entry *cells = NULL;
+  size_t ncells = 0, capc = 0;
+  cf_status st = CF_OK;
+  for (size_t t = 0; t < m->nt; t++) {
+    long l[3], h[3];
+    for (int i = 0; i < 3; i++) l[i] = (long)floor((tbox[t][i] - lo[i]) / cell), h[i] = (long)floor((tbox[t][3 + i] - lo[i]) / cell);
+    for (long x = l[0]; x <= h[0]; x++)
+      for (long y = l[1]; y <= h[1]; y++)
+        for (long z = l[2]; z <= h[2]; z++) {
+          if (ncells == capc) {
+            size_t nc = capc ? 2 * capc : 4096;
+            cell_entry *ne = realloc(cells, nc * sizeof *ne);
+            if (!ne) {
+              st = CF_ENOMEM;
+              goto out;
+            }
+            cells = ne;
+            capc = nc;
+          }
+          cells[ncells].key = cell_key(x, y, z);
+          cells[ncells].tri = (int)t;
+          ncells++;
+        }
+  }
+  qsort(cells, ncells, sizeof *cells, cmp_entry);
+  for (size_t a = 0; a < ncells && !*hit;) {
+    size_t b = a;
+    while (b < ncells && cells[b].key == cells[a].key) b++;
+    for (size_t i = a; i < b && !*hit; i++)
+      for (size_t j = i + 1; j < b && !*hit; j++) {
+        int t = cells[i].tri, u = cells[j].tri;
+        if (patch[t] == patch[u]) continue;
+        const double *p = tbox[t], *q = tbox[u];
+        if (p[0] > q[3] || q[0] > p[3] || p[1] > q[4] || q[1] > p[4] || p[2] > q[5] || q[2] > p[5]) continue;
+        /* the pair's first common cell only: the lowest cell of the boxes' intersection */
+        long cx = (long)floor((fmax(p[0], q[0]) - lo[0]) / cell), cy = (long)floor((fmax(p[1], q[1]) - lo[1]) / cell);
+        long cz = (long)floor((fmax(p[2], q[2]) - lo[2]) / cell);
+        if (cell_key(cx, cy, cz) != cells[a].key) continue;
+        const int *va = &m->tri[3 * t], *vb = &m->tri[3 * u];
+        if (share_vertex(m, va, vb, tol2)) continue; /* neighbours along a crease or at a vertex */
+              if (flat_gap(fbox[t], fbox[u]) < near * fmax(fbox[t][4], fbox[u][4])) continue; /* neighbours on the sheet */
+        if (cf_triangles_intersect(&m->y[3 * va[0]], &m->y[3 * va[1]], &m->y[3 * va[2]], &m->y[3 * vb[0]], &m->y[3 * vb[1]],
+                                   &m->y[3 * vb[2]])) {
+          *hit = 1;
+          pair[0] = patch[t], pair[1] = patch[u];
+          for (int k = 0; k < 3; k++) where[k] = (m->y[3 * va[0] + k] + m->y[3 * va[1] + k] + m->y[3 * va[2] + k]) / 3;
+        }
+      }
+    a = b;
+  }
+out:
+  free(cells);
+  free(tbox);
+  free(fbox);
+  return st;
 }

@@ -578,6 +578,36 @@ cf_status cf_miura_mesh(const cf_miura *m, size_t ns, size_t nv, int copies, cf_
   return CF_OK;
 }
 
+/* the folded sectors crossing each other: a 32 x 4 block mesh of the column, triangles of
+ * different blocks tested, neighbours along creases and at the vertex skipped */
+cf_status cf_miura_cross(const cf_miura *m, int *hit, double where[3])
+{
+  *hit = 0;
+  cf_mesh me;
+  int copies = m->copies < 64 ? m->copies : 64;
+  cf_status st = cf_miura_mesh(m, 32, 4, copies, &me);
+  if (st != CF_OK) return st;
+  int *patch = malloc((me.nt + 1) * sizeof *patch);
+  if (!patch) {
+    cf_mesh_clear(&me);
+    return CF_ENOMEM;
+  }
+  for (size_t t = 0; t < me.nt; t++) {
+    size_t v = (size_t)me.tri[3 * t], lo = 0, hi = me.nblock; /* the block holding v: blk[3b] <= v */
+    while (hi - lo > 1) {
+      size_t mid = (lo + hi) / 2;
+      if (me.blk[3 * mid] <= v) lo = mid;
+      else hi = mid;
+    }
+    patch[t] = (int)lo;
+  }
+  int pair[2];
+  st = cf_mesh_self_cross(&me, patch, 1e-9, 1, hit, pair, where);
+  free(patch);
+  cf_mesh_clear(&me);
+  return st;
+}
+
 /* ---------------------------------------------------------------- validity */
 cf_status cf_miura_validate(const cf_miura *m, cf_tcheck *r_out, double *thm, char *msg, size_t len)
 {
@@ -598,6 +628,13 @@ cf_status cf_miura_validate(const cf_miura *m, cf_tcheck *r_out, double *thm, ch
             "match (%.3g apart): a crease reaches an edge; expected creases inside the sheet", m->copies,
             r->stack_position);
     return CF_ECLOSE;
+  }
+  int hit = 0;
+  double hx[3];
+  if (cf_miura_cross(m, &hit, hx) == CF_OK && hit) {
+    snprintf(msg, len, "the folded sectors cross each other near (%.6g, %.6g, %.6g): the sheet would pass through itself "
+             "(a degree-4 vertex folds 3:1 when it does not); expected other crease directions or axis", hx[0], hx[1], hx[2]);
+    return CF_ETILES;
   }
   return CF_OK;
 }

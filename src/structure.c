@@ -1121,7 +1121,7 @@ cf_status cf_tstructure_overlap(const cf_tcell *c, const int copies_in[2], int *
    * nearest cells already; the numbering below is of this window */
   int copies[2] = {copies_in[0] < 16 ? copies_in[0] : 16, copies_in[1] < 16 ? copies_in[1] : 16};
   cf_mesh m;
-  size_t ns = 64;
+  size_t ns = 32; /* as the crossing test: a triangle spans 1/32 of the crease */
   while (ns > 1 && (c->n - 1) % ns) ns /= 2;
   cf_status st = cf_tstructure_mesh(c, copies, ns, 4, &m);
   if (st != CF_OK) return st;
@@ -1129,7 +1129,7 @@ cf_status cf_tstructure_overlap(const cf_tcell *c, const int copies_in[2], int *
   double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
   for (size_t i = 0; i < m.np; i++)
     for (int k = 0; k < 2; k++) lo[k] = fmin(lo[k], m.x[2 * i + k]), hi[k] = fmax(hi[k], m.x[2 * i + k]);
-  int G = (int)fmax(1.0, floor(sqrt((double)nt) / 2));
+  int G = (int)fmax(1.0, floor(1.5 * sqrt((double)nt))); /* a few triangles per square (sqrt(nt)/2 left ~100 per square on cones: their sheet fills little of its box) */
   double w0 = fmax(hi[0] - lo[0], 1e-300) / G, w1 = fmax(hi[1] - lo[1], 1e-300) / G;
   /* buckets: the triangles whose bounding boxes touch each grid square */
   size_t *cnt = calloc((size_t)G * (size_t)G + 1, sizeof *cnt), total = 0;
@@ -1165,8 +1165,24 @@ cf_status cf_tstructure_overlap(const cf_tcell *c, const int copies_in[2], int *
   for (size_t t = 0; t < nt; t++)
     for (int i = box[t][0]; i <= box[t][2]; i++)
       for (int j = box[t][1]; j <= box[t][3]; j++) items[fill[(size_t)i * (size_t)G + (size_t)j]++] = t;
+  /* per triangle its piece (cell x 2 + tile) and flat box: the bucket scan below is the hot loop */
+  int *piece = malloc(nt * sizeof *piece);
+  double (*fb)[4] = malloc(nt * sizeof *fb);
+  if (!piece || !fb) {
+    free(cnt), free(box), free(fill), free(items), free(piece), free(fb);
+    cf_mesh_clear(&m);
+    return CF_ENOMEM;
+  }
+  for (size_t t = 0; t < nt; t++) {
+    const int *v = &m.tri[3 * t];
+    piece[t] = 2 * (int)((size_t)v[0] / per) + m.tri_tile[t];
+    for (int k = 0; k < 2; k++) {
+      fb[t][k] = fmin(fmin(m.x[2 * v[0] + k], m.x[2 * v[1] + k]), m.x[2 * v[2] + k]);
+      fb[t][2 + k] = fmax(fmax(m.x[2 * v[0] + k], m.x[2 * v[1] + k]), m.x[2 * v[2] + k]);
+    }
+  }
   for (size_t t = 0; t < nt && !*overlap; t++) {
-    int ga = (int)((size_t)m.tri[3 * t] / per), ta = m.tri_tile[t];
+    int ga = (int)((size_t)m.tri[3 * t] / per);
     for (int k = 0; k < 4 && !*overlap; k++) {
       double p[2];
       if (k < 3) p[0] = m.x[2 * m.tri[3 * t + k]], p[1] = m.x[2 * m.tri[3 * t + k] + 1];
@@ -1178,20 +1194,49 @@ cf_status cf_tstructure_overlap(const cf_tcell *c, const int copies_in[2], int *
       size_t q = (size_t)i * (size_t)G + (size_t)j;
       for (size_t e = cnt[q]; e < cnt[q + 1]; e++) {
         size_t u = items[e];
-        int gb = (int)((size_t)m.tri[3 * u] / per), tb = m.tri_tile[u];
-        if (ga == gb && ta == tb) continue;
+        if (piece[u] == piece[t]) continue;
+        if (p[0] < fb[u][0] || p[0] > fb[u][2] || p[1] < fb[u][1] || p[1] > fb[u][3]) continue;
         if (in_tri(m.x, &m.tri[3 * u], p, 1e-9)) {
           *overlap = 1;
-          cells[0] = ga, cells[1] = gb;
+          cells[0] = ga, cells[1] = piece[u] / 2;
           where[0] = p[0], where[1] = p[1];
           break;
         }
       }
     }
   }
-  free(cnt), free(box), free(fill), free(items);
+  free(cnt), free(box), free(fill), free(items), free(piece), free(fb);
   cf_mesh_clear(&m);
   return CF_OK;
+}
+
+/* the folded cells crossing each other in space: a mesh of the first min(copies, 64) cells along
+ * each generator (32 x 4 per tile, coarser for many cells: at most ~1e6 vertices) whose triangles
+ * of different cells or tiles are tested for crossings, neighbours along shared creases skipped */
+cf_status cf_tstructure_cross(const cf_tcell *c, const int copies_in[2], int *hit, int cells[2], double where[3])
+{
+  *hit = 0;
+  int copies[2] = {copies_in[0] < 64 ? copies_in[0] : 64, copies_in[1] < 64 ? copies_in[1] : 64};
+  size_t ns = 32, nv = 4;
+  double ncell = (double)copies[0] * copies[1];
+  while (ns > 4 && ncell * (ns + 1) * (1 + 2 * nv) > 1e6) ns /= 2, nv = nv > 1 ? nv / 2 : 1;
+  while (ns > 1 && (c->n - 1) % ns) ns /= 2;
+  cf_mesh m;
+  cf_status st = cf_tstructure_mesh(c, copies, ns, nv, &m);
+  if (st != CF_OK) return st;
+  size_t per = (ns + 1) * (1 + 2 * nv);
+  int *patch = malloc((m.nt + 1) * sizeof *patch);
+  if (!patch) {
+    cf_mesh_clear(&m);
+    return CF_ENOMEM;
+  }
+  for (size_t t = 0; t < m.nt; t++) patch[t] = 2 * (int)((size_t)m.tri[3 * t] / per) + m.tri_tile[t];
+  int pair[2] = {0, 0};
+  st = cf_mesh_self_cross(&m, patch, 1e-9, 1, hit, pair, where);
+  cells[0] = pair[0] / 2, cells[1] = pair[1] / 2;
+  free(patch);
+  cf_mesh_clear(&m);
+  return st;
 }
 
 /* ---------------------------------------------------------------- validity */
@@ -1257,6 +1302,15 @@ cf_status cf_tstructure_validate(const cf_tcell *c, const int copies[2], cf_tche
               "expected fewer copies or a cell that tiles the plane (shorter rulings, a gentler crease)", oc[0] + 1,
               oc[1] + 1, ox[0], ox[1]);
       return CF_EINVAL;
+    }
+  }
+  {
+    int hit = 0, hc[2];
+    double hx[3];
+    if (cf_tstructure_cross(c, copies, &hit, hc, hx) == CF_OK && hit) {
+      snprintf(msg, len, "the folded cells %d and %d cross each other near (%.6g, %.6g, %.6g): the structure would pass "
+               "through itself; expected fewer copies or a gentler fold", hc[0] + 1, hc[1] + 1, hx[0], hx[1], hx[2]);
+      return CF_ETILES;
     }
   }
   return CF_OK;

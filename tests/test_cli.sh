@@ -198,15 +198,17 @@ expect 0 'scanned 3 points \(3 feasible\)' "scan sweeps a structure over a numbe
 eo=$($RUN "$CF" energy "$C" --set 'structure.cell.offsets=[0.4, 0.3]' | sed -n 's/^total: \([^ ]*\).*/\1/p')
 ok "[ -n '$eo' ] && grep -q '^0.40000000000000002,ok,.*,$eo,' $T/soff/scan.csv" "a scan row over structure.cell.offsets.0 equals energy with that offset, bit for bit"
 Hx=$PROBLEMS/helical.yaml
-expect 0 'scanned 3 points \(3 feasible\)' "scan sweeps a named parameter inside a cell's expression" -- scan "$Hx" --x parameters.amp=0.1:0.2:3 --out "$T/pscan" --quiet
-ep=$($RUN "$CF" energy "$Hx" --set parameters.amp=0.2 | sed -n 's/^total: \([^ ]*\).*/\1/p')
-e0=$($RUN "$CF" energy "$Hx" --set 'structure.cell.crease.x=0.2*sin(pi*s)' | sed -n 's/^total: \([^ ]*\).*/\1/p')
-ok "[ -n '$ep' ] && [ '$ep' = '$e0' ] && grep -q '^0.20000000000000001,ok,.*,$ep,' $T/pscan/scan.csv" "a parameter set by --set, by a scan and written as a number in the expression give the same energy, bit for bit"
+expect 0 'scanned 3 points \(3 feasible\)' "scan sweeps a named parameter inside a cell's expression" -- scan "$Hx" --x parameters.amp=0.1:0.18:3 --out "$T/pscan" --quiet
+ep=$($RUN "$CF" energy "$Hx" --set parameters.amp=0.18 | sed -n 's/^total: \([^ ]*\).*/\1/p')
+e0=$($RUN "$CF" energy "$Hx" --set 'structure.cell.crease.x=0.18*sin(pi*s)' | sed -n 's/^total: \([^ ]*\).*/\1/p')
+ok "[ -n '$ep' ] && [ '$ep' = '$e0' ] && grep -q '^0.17999999999999999,ok,.*,$ep,' $T/pscan/scan.csv" "a parameter set by --set, by a scan and written as a number in the expression give the same energy, bit for bit"
 expect 2 'parameter name "s" is taken by a variable' "a parameter named like a variable is refused" -- energy "$Hx" --set parameters.s=1
 expect 2 'parameter name "cos" is taken by a function or constant' "a parameter named like a function is refused" -- energy "$Hx" --set 'parameters={cos: 1}'
 expect 2 'the file has no parameter "ampl"' "scanning a parameter the file does not have is refused" -- scan "$Hx" --x parameters.ampl=0:1:2 --out "$T/bad"
 expect 2 'unknown variable "ampl" \(allowed: s, t and the file.s parameters' "an expression naming a parameter the file does not have is refused" -- energy "$Hx" --set 'structure.cell.crease.x=ampl*s'
-expect 0 'integral path of the structure over parameters.amp' "path runs a structure along a named parameter" -- path "$Hx" --key parameters.amp=0.2 --objective integral --frames 0 --out "$T/ppath"
+expect 0 'integral path of the structure over parameters.amp' "path runs a structure along a named parameter" -- path "$Hx" --key parameters.amp=0.18 --objective integral --frames 0 --out "$T/ppath"
+expect 3 'the folded cells 1 and 2 cross each other near' "a Kresling crease of larger amplitude passes through its neighbour cell in space: exit 3" -- check "$Hx" --set parameters.amp=0.25
+expect 3 'no feasible path: the state parameters.amp = .* cross each other' "a path into the crossing states has none, naming the first" -- path "$Hx" --key parameters.amp=0.25 --out "$T/bad"
 expect 0 'discrete: g1\^2 g2\^3 = I to' "a helical structure closed by (p*, q*) = (2, 3)" -- energy "$Hx"
 expect 0 'helical group: theta1 .* tau2' "energy reports the screws' angles and pitches" -- energy "$Hx"
 out=$($RUN "$CF" energy "$Hx" --json)

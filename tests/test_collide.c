@@ -101,5 +101,49 @@ int main(void)
   cf_mesh_clear(&m);
   cf_plan_free(plan);
   cf_problem_clear(&p);
+  /* a structure crossing itself (cf_mesh_self_cross, the test every structure's validation runs) */
+  {
+    /* two tiles meeting along a straight piece of a crease (an inflection of the buckled
+     * cylinder's crease): a segment in the other triangle's plane is a touch, not a crossing; the
+     * old absolute det test reported it (u, v, t came out -0.0) */
+    double A[3][3] = {{1.2246467991473533e-17, 0, 0.5}, {-0.0098017140329560593, 0, 0.515625},
+                      {0.043611235648506864, 0.13738620516572631, 0.515625}};
+    double B[3][3] = {{0.0098017140329560836, 0, 0.484375}, {-0.054353663171501018, 0.13980586289508393, 0.5},
+                      {-0.04361123564850683, 0.13738620516572628, 0.484375}};
+    check_int(cf_triangles_intersect(A[0], A[1], A[2], B[0], B[1], B[2]), 0,
+              "triangles touching along the line of a straight crease piece do not cross");
+    cf_problem q;
+    cf_diag dq;
+    if (cf_problem_load(PROBLEMS "/buckled-cylinder.yaml", NULL, 0, &q, &dq) == CF_OK) {
+      cf_tcell *c = q.structure;
+      char msg[300];
+      cf_tcell_build(c, msg, sizeof msg);
+      int hit = 1, cells[2];
+      double where[3];
+      check_int(cf_tstructure_cross(c, q.copies, &hit, cells, where), CF_OK, "the buckled cylinder's crossing test runs");
+      check_int(hit, 0, "the buckled cylinder's 24 cells do not cross each other in space");
+      cf_mesh sm;
+      size_t ns = 32, nv = 4, per = (ns + 1) * (1 + 2 * nv);
+      if (cf_tstructure_mesh(c, q.copies, ns, nv, &sm) == CF_OK) {
+        int *patch = malloc(sm.nt * sizeof *patch), pair[2] = {-1, -1};
+        for (size_t t = 0; t < sm.nt; t++) patch[t] = 2 * (int)((size_t)sm.tri[3 * t] / per) + sm.tri_tile[t];
+        cf_mesh_self_cross(&sm, patch, 1e-9, 1, &hit, pair, where);
+        check_int(hit, 0, "its mesh does not cross itself");
+        /* cell 1 moved a third of the way onto cell 0 passes through it */
+        double c0[3] = {0, 0, 0}, c1[3] = {0, 0, 0};
+        for (size_t v = 0; v < per; v++)
+          for (int k = 0; k < 3; k++) c0[k] += sm.y[3 * v + k] / per, c1[k] += sm.y[3 * (per + v) + k] / per;
+        for (size_t v = per; v < 2 * per; v++)
+          for (int k = 0; k < 3; k++) sm.y[3 * v + k] -= (c1[k] - c0[k]) / 3;
+        cf_mesh_self_cross(&sm, patch, 1e-9, 1, &hit, pair, where);
+        if (!check_true(hit && (pair[0] / 2 == 1 || pair[1] / 2 == 1) && pair[0] / 2 != pair[1] / 2,
+                        "a cell moved a third of the way onto its neighbour is found crossing another cell"))
+          printf("  hit %d, cells %d and %d\n", hit, pair[0] / 2, pair[1] / 2);
+        free(patch);
+        cf_mesh_clear(&sm);
+      }
+      cf_problem_clear(&q);
+    }
+  }
   return check_summary();
 }

@@ -234,15 +234,15 @@ int main(void)
     cf_problem_clone(&hp, &q1);
     cf_problem_clone(&hp, &q2);
     cf_energy e1, e2;
-    cf_param_set(&q1, &amp, 0.2);
+    cf_param_set(&q1, &amp, 0.18);
     cf_scene_energy(&q1, &e1, NULL, 0);
     cf_param_set(&q2, &amp, 0.1);
     cf_scene_energy(&q2, &e2, NULL, 0);
-    cf_param_set(&q2, &amp, 0.2);
+    cf_param_set(&q2, &amp, 0.18);
     cf_scene_energy(&q2, &e2, NULL, 0);
     check_true(e1.status == CF_OK && e1.total == e2.total, "a helical state rebuilt after another gives a fresh build's bits");
     const char *k1[1] = {"parameters.amp"};
-    double f1[1] = {0.15}, t1[1] = {0.25};
+    double f1[1] = {0.15}, t1[1] = {0.18};
     cf_kpath r1, r2;
     o.grid = 21;
     o.threads = 1;
@@ -254,6 +254,12 @@ int main(void)
     cf_kpath_clear(&r1);
     cf_kpath_clear(&r2);
     o.threads = 0;
+    /* beyond amp ~ 0.19 tile 2 of a cell passes through its neighbour's (a crossing curve whose
+     * triangle pairs double with the mesh: 19, 48, 102, 202 from 32 to 256 steps): no path */
+    double t2[1] = {0.25};
+    check_int(cf_kpath_run(&hp, 1, k1, NULL, NULL, f1, t2, &o, &r1, &d), CF_ENOPATH, "a path into states whose cells cross in space has none");
+    check_true(strstr(d.msg, "cross each other") != NULL, "the message says the cells cross");
+    cf_kpath_clear(&r1);
     cf_problem_clear(&q1);
     cf_problem_clear(&q2);
     cf_problem_clear(&hp);
