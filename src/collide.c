@@ -90,6 +90,31 @@ static uint64_t cell_key(long x, long y, long z)
   return ((uint64_t)(x & 0x1fffff) << 42) | ((uint64_t)(y & 0x1fffff) << 21) | (uint64_t)(z & 0x1fffff);
 }
 
+/* a growing list of (cell, triangle) entries: triangle t in every cell of the box l..h */
+typedef struct {
+  cell_entry *e;
+  size_t n, cap;
+} cell_list;
+
+static cf_status cells_add(cell_list *c, const long l[3], const long h[3], int t)
+{
+  for (long x = l[0]; x <= h[0]; x++)
+    for (long y = l[1]; y <= h[1]; y++)
+      for (long z = l[2]; z <= h[2]; z++) {
+        if (c->n == c->cap) {
+          size_t nc = c->cap ? 2 * c->cap : 4096;
+          cell_entry *ne = realloc(c->e, nc * sizeof *ne);
+          if (!ne) return CF_ENOMEM;
+          c->e = ne;
+          c->cap = nc;
+        }
+        c->e[c->n].key = cell_key(x, y, z);
+        c->e[c->n].tri = t;
+        c->n++;
+      }
+  return CF_OK;
+}
+
 cf_status cf_mesh_tile_distance(const cf_mesh *m, double band_frac, double cap, double *dist)
 {
   int vk, tv[3];
@@ -142,23 +167,10 @@ cf_status cf_mesh_tile_distance_pair(const cf_mesh *m, double band_frac, double 
       }
       long l[3], h[3];
       for (int i = 0; i < 3; i++) l[i] = (long)floor(lo[i] / cell), h[i] = (long)floor(hi[i] / cell);
-      for (long x = l[0]; x <= h[0]; x++)
-        for (long y = l[1]; y <= h[1]; y++)
-          for (long z = l[2]; z <= h[2]; z++) {
-            if (ncells == capc) {
-              size_t nc = capc ? 2 * capc : 4096;
-              cell_entry *ne = realloc(cells, nc * sizeof *ne);
-              if (!ne) {
-                st = CF_ENOMEM;
-                goto out;
-              }
-              cells = ne;
-              capc = nc;
-            }
-            cells[ncells].key = cell_key(x, y, z);
-            cells[ncells].tri = (int)t;
-            ncells++;
-          }
+      cell_list cl = {cells, ncells, capc};
+      st = cells_add(&cl, l, h, (int)t);
+      cells = cl.e, ncells = cl.n, capc = cl.cap;
+      if (st != CF_OK) goto out;
     }
     qsort(cells, ncells, sizeof *cells, cmp_entry);
     /* the vertices of the other tile, away from the crease */
@@ -361,23 +373,10 @@ cf_status cf_mesh_self_cross(const cf_mesh *m, const int *patch, double tol, dou
   for (size_t t = 0; t < m->nt; t++) {
     long l[3], h[3];
     for (int i = 0; i < 3; i++) l[i] = (long)floor((tbox[t][i] - lo[i]) / cell), h[i] = (long)floor((tbox[t][3 + i] - lo[i]) / cell);
-    for (long x = l[0]; x <= h[0]; x++)
-      for (long y = l[1]; y <= h[1]; y++)
-        for (long z = l[2]; z <= h[2]; z++) {
-          if (ncells == capc) {
-            size_t nc = capc ? 2 * capc : 4096;
-            cell_entry *ne = realloc(cells, nc * sizeof *ne);
-            if (!ne) {
-              st = CF_ENOMEM;
-              goto out;
-            }
-            cells = ne;
-            capc = nc;
-          }
-          cells[ncells].key = cell_key(x, y, z);
-          cells[ncells].tri = (int)t;
-          ncells++;
-        }
+    cell_list cl = {cells, ncells, capc};
+    st = cells_add(&cl, l, h, (int)t);
+    cells = cl.e, ncells = cl.n, capc = cl.cap;
+    if (st != CF_OK) goto out;
   }
   qsort(cells, ncells, sizeof *cells, cmp_entry);
   for (size_t a = 0; a < ncells && !*hit;) {
