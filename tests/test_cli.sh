@@ -206,9 +206,9 @@ expect 2 'parameter name "s" is taken by a variable' "a parameter named like a v
 expect 2 'parameter name "cos" is taken by a function or constant' "a parameter named like a function is refused" -- energy "$Hx" --set 'parameters={cos: 1}'
 expect 2 'the file has no parameter "ampl"' "scanning a parameter the file does not have is refused" -- scan "$Hx" --x parameters.ampl=0:1:2 --out "$T/bad"
 expect 2 'unknown variable "ampl" \(allowed: s, t and the file.s parameters' "an expression naming a parameter the file does not have is refused" -- energy "$Hx" --set 'structure.cell.crease.x=ampl*s'
-expect 0 'integral path of the structure over parameters.amp' "path runs a structure along a named parameter" -- path "$Hx" --key parameters.amp=0.18 --objective integral --frames 0 --out "$T/ppath"
+expect 0 'integral path of the structure over parameters.amp' "path runs a structure along a named parameter" -- path "$Hx" --key parameters.amp=0.18 --objective integral --grid 11 --frames 0 --out "$T/ppath"
 expect 3 'the folded cells 1 and 2 cross each other near' "a Kresling crease of larger amplitude passes through its neighbour cell in space: exit 3" -- check "$Hx" --set parameters.amp=0.25
-expect 3 'no feasible path: the state parameters.amp = .* cross each other' "a path into the crossing states has none, naming the first" -- path "$Hx" --key parameters.amp=0.25 --out "$T/bad"
+expect 3 'no feasible path: the state parameters.amp = .* cross each other' "a path into the crossing states has none, naming the first" -- path "$Hx" --key parameters.amp=0.25 --grid 11 --out "$T/bad"
 expect 0 'discrete: g1\^2 g2\^3 = I to' "a helical structure closed by (p*, q*) = (2, 3)" -- energy "$Hx"
 expect 0 'helical group: theta1 .* tau2' "energy reports the screws' angles and pitches" -- energy "$Hx"
 out=$($RUN "$CF" energy "$Hx" --json)
@@ -296,12 +296,12 @@ expect 3 'the targets are not reached' "a structure target beyond the thickness 
 expect 2 'expected the two tiles. thickness > 0' "a non-positive cell thickness is refused" -- energy "$S" --set 'structure.cell.thickness=[0.02, 0]'
 expect 2 'more than 2e7; expected fewer copies' "a structure mesh too large for memory is refused" -- shape "$S" --set 'structure.copies=[2000, 2000]' --out "$T/bad"
 expect 2 'a path of a structure runs over its numeric keys: give --key' "path on a structure needs its keys" -- path "$S" --out "$T/bad"
-expect 0 'integral path of the structure over structure.cell.tile1.length .*segment' "path moves a structure along one key (a segment)" -- path "$S" --key structure.cell.tile1.length=0.8 --objective integral --frames 3 --out "$T/kseg"
+expect 0 'integral path of the structure over structure.cell.tile1.length .*segment' "path moves a structure along one key (a segment)" -- path "$S" --key structure.cell.tile1.length=0.8 --objective integral --grid 21 --frames 3 --out "$T/kseg"
 ok "$PY -c 'import json; d=json.load(open(\"$T/kseg/path.json\")); assert d[\"verified\"] and d[\"keys\"]==[\"structure.cell.tile1.length\"] and d[\"from\"]==[0.5] and d[\"to\"]==[0.8]; assert abs(d[\"value\"]-d[\"reference\"]) <= 1e-12*d[\"value\"]'" \
   "path.json: the key, the file's value as the start, verified; tile 1's energy is linear in its length, so the trapezoid is exact"
 ok "[ -s $T/kseg/path.csv ] && head -1 $T/kseg/path.csv | grep -q '^u,structure.cell.tile1.length,status,E_left,E_right,E_total$' && [ -s $T/kseg/motion.pvd ] && [ -s $T/kseg/frames/frame-0002.vtp ]" \
   "the segment's path.csv columns and the motion's frames"
-expect 0 'grid [0-9]+ x [0-9]+ \([0-9]+ valid states\), reference' "path searches a structure over two keys" -- path "$S" --key structure.cell.tile1.length=0.5:0.8:0.4:0.9 --key structure.cell.tile2.angle_start=0.8:0.6:0.5:0.9 --objective integral --grid 9 --frames 0 --out "$T/kgrid"
+expect 0 'grid [0-9]+ x [0-9]+ \([0-9]+ valid states\), reference' "path searches a structure over two keys" -- path "$S" --key structure.cell.tile1.length=0.5:0.8:0.4:0.9 --key structure.cell.tile2.angle_start=0.8:0.6:0.5:0.9 --objective integral --grid 7 --frames 0 --out "$T/kgrid"
 ok "[ -s $T/kgrid/landscape.png ] && [ -s $T/kgrid/energy.png ]" "the landscape and energy pictures of a structure's path"
 expect 2 'the start and the end are equal; expected the box' "two keys need a box when one does not move" -- path "$S" --key structure.cell.tile1.length=0.8 --key structure.cell.tile2.angle_start=0.8 --out "$T/bad"
 expect 2 'is not a numeric key of this structure' "path refuses a key the structure does not have" -- path "$S" --key structure.cell.apex.0=1 --out "$T/bad"
