@@ -27,14 +27,15 @@ static const char *usage_main =
     "\n"
     "Curved-tile origami: fold a flat sheet along a curved crease and compute the\n"
     "Kirchhoff bending energy of both tiles exactly; a file may also give a group-orbit\n"
-    "structure (helical, circle, translation, conformal) or a curved Miura vertex for energy, shape, check and scan.\n"
+    "structure (helical, circle, translation, conformal) or a curved Miura vertex for every command.\n"
     "\n"
     "commands:\n"
     "  energy FILE   print the energy of each tile and the total (or of a structure's cells)\n"
     "  shape FILE    write the flat sheet and folded tiles (VTK .vtp, OBJ, FOLD)\n"
     "  check FILE    validate a problem file\n"
     "  scan FILE     energy landscape over one or more keys (CSV, JSON, PNG)\n"
-    "  path FILE     minimum-energy folding path from the flat sheet to the file's state\n"
+    "  path FILE     minimum-energy folding path from the flat sheet to the file's state (a\n"
+    "                structure or vertex: through the states of one or two of its keys)\n"
     "  design FILE   choose the tiles' thickness so that the sheet prefers a folding (or a\n"
     "                structure meets energy targets)\n"
     "\n"
@@ -1541,7 +1542,7 @@ int main(int argc, char **argv)
     return rc;
   } else if (p.structure) {
     if (a.cmd[0] != 'e' && a.cmd[0] != 'c' && strcmp(a.cmd, "shape") != 0) {
-      fprintf(stderr, "%s: %s does not take structures yet (energy, shape, check, scan, path and design do)\n", a.file, a.cmd);
+      fprintf(stderr, "%s: %s does not take structures (energy, shape, check, scan, path and design do)\n", a.file, a.cmd);
       cf_problem_clear(&p);
       return EXIT_USAGE;
     }
