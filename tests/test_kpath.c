@@ -122,9 +122,78 @@ static void grid_searches(void)
   free(ok);
 }
 
+/* every numeric key of a structure or vertex file: get returns what the file says, setting it moves
+ * the energy (or makes the state invalid), and setting it back restores the energy bit for bit */
+static void keys_of(const char *file, const char *const *keys, const double *want)
+{
+  cf_problem p;
+  if (!load(file, &p)) return;
+  cf_problem q;
+  cf_problem_clone(&p, &q);
+  cf_energy e0, e1, e2;
+  cf_scene_energy(&q, &e0, NULL, 0);
+  for (int k = 0; keys[k]; k++) {
+    char what[300];
+    cf_param prm;
+    cf_diag d;
+    cf_status st = cf_param_resolve(&q, keys[k], &prm, &d);
+    snprintf(what, sizeof what, "%s: the key %s resolves", file, keys[k]);
+    if (!check_int(st, CF_OK, what)) {
+      printf("  %s\n", d.msg);
+      continue;
+    }
+    double v;
+    cf_param_get(&q, &prm, &v);
+    snprintf(what, sizeof what, "%s: %s reads the file's value %g", file, keys[k], want[k]);
+    check_true(v == want[k], what);
+    cf_param_set(&q, &prm, v + 0.01 * (fabs(v) > 0 ? fabs(v) : 1));
+    cf_status s1 = cf_scene_energy(&q, &e1, NULL, 0);
+    cf_param_set(&q, &prm, v);
+    cf_scene_energy(&q, &e2, NULL, 0);
+    snprintf(what, sizeof what, "%s: moving %s moves the energy (or leaves no valid state), and moving it back restores it bit for bit",
+             file, keys[k]);
+    check_true((s1 != CF_OK || e1.total != e0.total) && e2.status == CF_OK && e2.total == e0.total, what);
+  }
+  cf_problem_clear(&q);
+  cf_problem_clear(&p);
+}
+
 int main(void)
 {
   grid_searches();
+  {
+    const char *tk[] = {"structure.cell.s.1", "structure.cell.tile1.length", "structure.cell.tile2.length",
+                        "structure.cell.tile2.angle_start", "structure.cell.tile1.ruling.0", "structure.cell.tile2.reference.2",
+                        "structure.cell.thickness.0", NULL};
+    const double tv[] = {1.5, 0.5, 0.4, 0.8, 0, 0, 0.02};
+    keys_of("translation.yaml", tk, tv);
+    const char *ck[] = {"structure.cell.offsets.0", "structure.cell.offsets.1", "structure.cell.ruling.0", NULL};
+    const double cv[] = {0.3, 0.3, 0.36235775447667357};
+    keys_of("buckled-cylinder.yaml", ck, cv);
+    const char *hk[] = {"parameters.amp", "structure.cell.cut.0", "structure.cell.s.1", NULL};
+    const double hv[] = {0.15, 0.2, 1};
+    keys_of("helical.yaml", hk, hv);
+    const char *ok[] = {"structure.eta", "structure.cell.apex.1", "structure.cell.s.1", NULL};
+    const double ov[] = {1.6, -0.5, 1};
+    keys_of("conformal.yaml", ok, ov);
+    /* a conformal cell spans one dilatation eta from its cut y0 to g(y0) along every ruling, so its
+     * energy |log eta| int F ds does not depend on where the cut is: moving cut.at leaves it to
+     * rounding (the log-form integrand is the same; the grid's rho_out/rho_in = eta exactly) */
+    cf_problem cp;
+    if (load("conformal.yaml", &cp)) {
+      cf_param at;
+      cf_param_resolve(&cp, "structure.cell.cut.at", &at, NULL);
+      cf_energy a0, a1;
+      cf_scene_energy(&cp, &a0, NULL, 0);
+      cf_param_set(&cp, &at, 0.75);
+      cf_scene_energy(&cp, &a1, NULL, 0);
+      check_rel(a1.total, a0.total, 1e-12, "a conformal cell's energy does not depend on where its cut is (cut.at 0.7 -> 0.75)");
+      cf_problem_clear(&cp);
+    }
+    const char *vk[] = {"vertex.sheet.width", "vertex.axis.1", "vertex.creases.0.direction", "vertex.sheet.at", NULL};
+    const double vv[] = {1.2, -0.3, -0.6, 0};
+    keys_of("miura-vertex.yaml", vk, vv);
+  }
   cf_problem p;
   if (!load("miura-vertex.yaml", &p)) return 1;
   double C = cylinder_C(1.0, 0.01);
