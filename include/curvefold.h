@@ -1025,6 +1025,8 @@ cf_status cf_miura_validate(const cf_miura *m, cf_tcheck *r, double *thm, char *
 /* Whether the folded sectors cross each other (part of the validation: CF_ETILES): a 32 x 4 block
  * mesh of the column's first min(copies, 64) cells. */
 cf_status cf_miura_cross(const cf_miura *m, int *hit, double where[3]);
+/* The block of each triangle of a block mesh (its pieces for cf_mesh_self_cross). */
+void cf_mesh_block_patches(const cf_mesh *m, int *patch);
 /* the sectors' energies summed, times the copies (the total that energy, check and scan report) */
 double cf_miura_energy(const cf_miura *m);
 /* ns (even) points along u (ns/2 on each side of V, grid points), nv across each sector; copies

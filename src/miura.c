@@ -578,6 +578,19 @@ cf_status cf_miura_mesh(const cf_miura *m, size_t ns, size_t nv, int copies, cf_
   return CF_OK;
 }
 
+void cf_mesh_block_patches(const cf_mesh *me, int *patch)
+{
+  for (size_t t = 0; t < me->nt; t++) {
+    size_t v = (size_t)me->tri[3 * t], lo = 0, hi = me->nblock; /* the block holding v: blk[3b] <= v */
+    while (hi - lo > 1) {
+      size_t mid = (lo + hi) / 2;
+      if (me->blk[3 * mid] <= v) lo = mid;
+      else hi = mid;
+    }
+    patch[t] = (int)lo;
+  }
+}
+
 /* the folded sectors crossing each other: a 32 x 4 block mesh of the column, triangles of
  * different blocks tested, neighbours along creases and at the vertex skipped */
 cf_status cf_miura_cross(const cf_miura *m, int *hit, double where[3])
@@ -592,15 +605,7 @@ cf_status cf_miura_cross(const cf_miura *m, int *hit, double where[3])
     cf_mesh_clear(&me);
     return CF_ENOMEM;
   }
-  for (size_t t = 0; t < me.nt; t++) {
-    size_t v = (size_t)me.tri[3 * t], lo = 0, hi = me.nblock; /* the block holding v: blk[3b] <= v */
-    while (hi - lo > 1) {
-      size_t mid = (lo + hi) / 2;
-      if (me.blk[3 * mid] <= v) lo = mid;
-      else hi = mid;
-    }
-    patch[t] = (int)lo;
-  }
+  cf_mesh_block_patches(&me, patch);
   int pair[2];
   st = cf_mesh_self_cross(&me, patch, 1e-9, 1, hit, pair, where);
   free(patch);

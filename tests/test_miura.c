@@ -211,5 +211,48 @@ int main(void)
   check_int(cf_miura_build(&m, msg, sizeof msg), CF_EINVAL, "a crease that leaves the sheet through its edge is refused");
   check_true(strstr(msg, "leaves the sheet") != NULL && strstr(msg, "at u=") != NULL, "with the u where it leaves");
   release(&m);
+  /* the crossing test on a vertex: its sectors do not cross; a sector's block moved centroid
+   * onto another's is found crossing it (cf_mesh_block_patches names each triangle's block) */
+  {
+    cf_miura mc;
+    setup(&mc, "0.3*(1 - cos(s))", 0.3, dir, 3);
+    if (cf_miura_build(&mc, msg, sizeof msg) == CF_OK) {
+      int hit = 1;
+      double where[3];
+      check_int(cf_miura_cross(&mc, &hit, where), CF_OK, "the vertex's crossing test runs");
+      check_int(hit, 0, "the 3:1 vertex's sectors do not cross in space");
+      cf_mesh me;
+      if (cf_miura_mesh(&mc, 32, 4, 1, &me) == CF_OK) {
+        int *patch = malloc(me.nt * sizeof *patch), pair[2] = {-1, -1}, okp = 1;
+        cf_mesh_block_patches(&me, patch);
+        for (size_t t = 0; t < me.nt; t++)
+          for (int k = 0; k < 3; k++) {
+            size_t v = (size_t)me.tri[3 * t + k], b0 = me.blk[3 * (size_t)patch[t]];
+            okp &= v >= b0 && v < b0 + me.blk[3 * (size_t)patch[t] + 1] * me.blk[3 * (size_t)patch[t] + 2];
+          }
+        check_true(okp, "every triangle's block holds its three vertices");
+        cf_mesh_self_cross(&me, patch, 1e-9, 1, &hit, pair, where);
+        check_int(hit, 0, "the vertex's mesh does not cross itself");
+        /* the largest block moved onto the next one, centroid on centroid */
+        size_t big = 0;
+        for (size_t b = 1; b < me.nblock; b++)
+          if (me.blk[3 * b + 1] * me.blk[3 * b + 2] > me.blk[3 * big + 1] * me.blk[3 * big + 2]) big = b;
+        size_t other = big + 1 < me.nblock ? big + 1 : big - 1;
+        double c0[3] = {0, 0, 0}, c1[3] = {0, 0, 0};
+        size_t n0 = me.blk[3 * big + 1] * me.blk[3 * big + 2], n1 = me.blk[3 * other + 1] * me.blk[3 * other + 2];
+        for (size_t v = 0; v < n0; v++)
+          for (int k = 0; k < 3; k++) c0[k] += me.y[3 * (me.blk[3 * big] + v) + k] / n0;
+        for (size_t v = 0; v < n1; v++)
+          for (int k = 0; k < 3; k++) c1[k] += me.y[3 * (me.blk[3 * other] + v) + k] / n1;
+        for (size_t v = 0; v < n0; v++)
+          for (int k = 0; k < 3; k++) me.y[3 * (me.blk[3 * big] + v) + k] += c1[k] - c0[k];
+        cf_mesh_self_cross(&me, patch, 1e-9, 1, &hit, pair, where);
+        check_true(hit && (pair[0] == (int)big || pair[1] == (int)big), "a sector's block moved onto another (centroid on centroid, folded at another angle) is found crossing");
+        free(patch);
+        cf_mesh_clear(&me);
+      }
+    }
+    release(&mc);
+  }
   return check_summary();
 }
