@@ -3,6 +3,8 @@
 # the crease's ends with normal b0 (tile 1) and b2 = -P1 b0 (tile 2). Two screws about the axis
 # b0 x b1 place the copies; close: [2, 3] adjusts b0 (from the given start) until g1^2 g2^3 = I,
 # so the sheet rolls up without a seam.
+# `amp` is a named parameter: the crease's amplitude, a key of scans and paths (parameters.amp).
+parameters: {amp: 0.15}
 material: {modulus: 1.0, thickness: 0.01}
 structure:
   group: helical
@@ -10,7 +12,7 @@ structure:
   cell:
     s: [0, 1]
     plane: {origin: [0, 0, 0], axes: [[1, 0, 0], [0, 0, 1]]}
-    crease: {x: "0.15*sin(pi*s)", y: "s"}
+    crease: {x: "amp*sin(pi*s)", y: "s"}
     ruling: [0.36235775447667357, 0.93203908596722629, 0]
     cut: [0.2, -0.5, 0.8]
     close: [2, 3]
