@@ -1176,7 +1176,11 @@ static cf_status path_landscape_png(const cf_problem *p, const cf_path *r, const
   return st;
 }
 
-static cf_status path_frames(const cf_problem *p, const cf_path *r, const char *dir, int frames, cf_diag *d)
+/* motion.pvd and frames/frame-NNNN.vtp, .obj: `frames` states evenly spaced in progress u, each
+ * folded mesh built by mesh(data, k, u, &m, d) (a failure stops the motion with its status) */
+typedef cf_status (*frame_mesh_fn)(const void *data, int k, double u, cf_mesh *m, cf_diag *d);
+
+static cf_status write_motion(const char *dir, int frames, frame_mesh_fn mesh, const void *data, cf_diag *d)
 {
   size_t dl = strlen(dir) + 64;
   char *fdir = malloc(dl), *name = malloc(dl);
@@ -1192,30 +1196,15 @@ static cf_status path_frames(const cf_problem *p, const cf_path *r, const char *
   st = CF_OK;
   for (int k = 0; k < frames && st == CF_OK; k++) {
     double u = frames > 1 ? (double)k / (frames - 1) : 1.0;
-    /* the flat sheet has no rulings: its frame is drawn a hair after the start */
-    double uu = fmin(fmax(u, 1e-4), 1.0), t;
-    cf_problem q;
-    st = cf_path_state_problem(p, r, uu, &q, &t);
-    if (st != CF_OK) break;
-    cf_plan *plan = NULL;
     cf_mesh m;
-    cf_side fs = CF_LEFT;
-    double fsv = 0;
-    st = cf_plan_alloc(&q, &plan);
-    if (st == CF_OK) st = cf_mesh_build(plan, &q, t, 48, 12, &m, &fs, &fsv);
-    if (st == CF_OK) {
-      snprintf(name, dl, "%s/frame-%04d.vtp", fdir, k);
-      st = cf_write_vtp(&m, 1, name);
-      snprintf(name, dl, "%s/frame-%04d.obj", fdir, k);
-      if (st == CF_OK) st = cf_write_obj(&m, name);
-      bp(&pvd, "    <DataSet timestep=\"%.9g\" group=\"\" part=\"0\" file=\"frames/frame-%04d.vtp\"/>\n", u, k);
-      cf_mesh_clear(&m);
-    } else if (d) {
-      snprintf(d->msg, sizeof d->msg, "frame %d (u = %.3g): %s in the %s tile at s=%.17g", k, u, cf_strerror(st),
-               cf_side_name(fs), fsv);
-    }
-    cf_plan_free(plan);
-    cf_problem_clear(&q);
+    st = mesh(data, k, u, &m, d);
+    if (st != CF_OK) break;
+    snprintf(name, dl, "%s/frame-%04d.vtp", fdir, k);
+    st = cf_write_vtp(&m, 1, name);
+    snprintf(name, dl, "%s/frame-%04d.obj", fdir, k);
+    if (st == CF_OK) st = cf_write_obj(&m, name);
+    bp(&pvd, "    <DataSet timestep=\"%.9g\" group=\"\" part=\"0\" file=\"frames/frame-%04d.vtp\"/>\n", u, k);
+    cf_mesh_clear(&m);
   }
   bp(&pvd, "  </Collection>\n</VTKFile>\n");
   snprintf(name, dl, "%s/motion.pvd", dir);
@@ -1224,6 +1213,33 @@ static cf_status path_frames(const cf_problem *p, const cf_path *r, const char *
 done:
   free(fdir);
   free(name);
+  return st;
+}
+
+typedef struct {
+  const cf_problem *p;
+  const cf_path *r;
+} path_frame_data;
+
+/* a single crease's frame: the path's state at u, meshed 48 x 12 */
+static cf_status path_frame(const void *data, int k, double u, cf_mesh *m, cf_diag *d)
+{
+  const path_frame_data *fd = data;
+  /* the flat sheet has no rulings: its frame is drawn a hair after the start */
+  double uu = fmin(fmax(u, 1e-4), 1.0), t;
+  cf_problem q;
+  cf_status st = cf_path_state_problem(fd->p, fd->r, uu, &q, &t);
+  if (st != CF_OK) return st;
+  cf_plan *plan = NULL;
+  cf_side fs = CF_LEFT;
+  double fsv = 0;
+  st = cf_plan_alloc(&q, &plan);
+  if (st == CF_OK) st = cf_mesh_build(plan, &q, t, 48, 12, m, &fs, &fsv);
+  if (st != CF_OK && d)
+    snprintf(d->msg, sizeof d->msg, "frame %d (u = %.3g): %s in the %s tile at s=%.17g", k, u, cf_strerror(st),
+             cf_side_name(fs), fsv);
+  cf_plan_free(plan);
+  cf_problem_clear(&q);
   return st;
 }
 
@@ -1246,7 +1262,8 @@ cf_status cf_write_path_files(const cf_problem *p, const cf_path *r, const cf_pa
   if (!r->fixed && !r->quasistatic && r->D == 2 && path_landscape_png(p, r, o, dir) != CF_OK && d)
     snprintf(d->msg, sizeof d->msg, "no landscape.png (gnuplot failed)");
   if (frames > 0) {
-    st = path_frames(p, r, dir, frames, d);
+    path_frame_data fd = {p, r};
+    st = write_motion(dir, frames, path_frame, &fd, d);
     if (st != CF_OK) return st;
   }
   return CF_OK;
@@ -1419,51 +1436,26 @@ out:
   return st;
 }
 
-/* the motion: frames states evenly spaced in u, each the structure's or vertex's folded mesh */
-static cf_status kpath_frames(const cf_problem *p, const cf_kpath *r, const char *dir, int frames, cf_diag *d)
+typedef struct {
+  const cf_problem *p;
+  const cf_kpath *r;
+} kpath_frame_data;
+
+/* a structure's or vertex's frame: the path's state at u, meshed coarser than shape's (32 steps
+ * along the crease, 4 across each tile) */
+static cf_status kpath_frame(const void *data, int k, double u, cf_mesh *m, cf_diag *d)
 {
-  size_t dl = strlen(dir) + 64;
-  char *fdir = malloc(dl), *name = malloc(dl);
-  cf_status st = CF_ENOMEM;
-  if (!fdir || !name) goto done;
-  snprintf(fdir, dl, "%s/frames", dir);
-  if (mkdir(fdir, 0777) != 0 && errno != EEXIST) {
-    st = CF_EIO;
-    goto done;
-  }
-  buf pvd = {0};
-  bp(&pvd, "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n  <Collection>\n");
-  st = CF_OK;
-  for (int k = 0; k < frames && st == CF_OK; k++) {
-    double u = frames > 1 ? (double)k / (frames - 1) : 1.0;
-    cf_problem q;
-    st = cf_kpath_state(p, r, u, &q);
-    if (st != CF_OK) break;
-    cf_energy e;
-    char why[300];
-    cf_mesh m;
-    st = cf_scene_energy(&q, &e, why, sizeof why);
-    /* a frame a coarser mesh than shape's: 32 steps along the crease, 4 across each tile */
-    if (st == CF_OK && q.structure) st = cf_tstructure_mesh(q.structure, q.copies, 32, 4, &m);
-    else if (st == CF_OK) st = cf_miura_mesh(q.vertex, 32, 4, q.vertex->copies, &m);
-    else if (d) snprintf(d->msg, sizeof d->msg, "frame %d (u = %.3g) is not a valid state: %.200s", k, u, why);
-    if (st == CF_OK) {
-      snprintf(name, dl, "%s/frame-%04d.vtp", fdir, k);
-      st = cf_write_vtp(&m, 1, name);
-      snprintf(name, dl, "%s/frame-%04d.obj", fdir, k);
-      if (st == CF_OK) st = cf_write_obj(&m, name);
-      bp(&pvd, "    <DataSet timestep=\"%.9g\" group=\"\" part=\"0\" file=\"frames/frame-%04d.vtp\"/>\n", u, k);
-      cf_mesh_clear(&m);
-    }
-    cf_problem_clear(&q);
-  }
-  bp(&pvd, "  </Collection>\n</VTKFile>\n");
-  snprintf(name, dl, "%s/motion.pvd", dir);
-  if (st == CF_OK) st = finish(&pvd, name);
-  else free(pvd.b);
-done:
-  free(fdir);
-  free(name);
+  const kpath_frame_data *fd = data;
+  cf_problem q;
+  cf_status st = cf_kpath_state(fd->p, fd->r, u, &q);
+  if (st != CF_OK) return st;
+  cf_energy e;
+  char why[300];
+  st = cf_scene_energy(&q, &e, why, sizeof why);
+  if (st == CF_OK && q.structure) st = cf_tstructure_mesh(q.structure, q.copies, 32, 4, m);
+  else if (st == CF_OK) st = cf_miura_mesh(q.vertex, 32, 4, q.vertex->copies, m);
+  else if (d) snprintf(d->msg, sizeof d->msg, "frame %d (u = %.3g) is not a valid state: %.200s", k, u, why);
+  cf_problem_clear(&q);
   return st;
 }
 
@@ -1483,6 +1475,7 @@ cf_status cf_write_kpath_files(const cf_problem *p, const cf_kpath *r, const cf_
     return st;
   }
   if (kpath_pictures(r, dir) != CF_OK && d) snprintf(d->msg, sizeof d->msg, "no energy.png or landscape.png (gnuplot failed)");
-  if (frames > 0 && r->verified) return kpath_frames(p, r, dir, frames, d);
+  kpath_frame_data fd = {p, r};
+  if (frames > 0 && r->verified) return write_motion(dir, frames, kpath_frame, &fd, d);
   return CF_OK;
 }
