@@ -79,15 +79,37 @@ typedef struct {
   int tri;
 } cell_entry;
 
-static int cmp_entry(const void *a, const void *b)
-{
-  uint64_t x = ((const cell_entry *)a)->key, y = ((const cell_entry *)b)->key;
-  return (x > y) - (x < y);
-}
-
 static uint64_t cell_key(long x, long y, long z)
 {
   return ((uint64_t)(x & 0x1fffff) << 42) | ((uint64_t)(y & 0x1fffff) << 21) | (uint64_t)(z & 0x1fffff);
+}
+
+/* the entries sorted by key: LSD radix on the 63-bit keys, 16 bits a pass (qsort's comparator
+ * calls were a quarter of the crossing test on a cone of 32 cells); CF_ENOMEM without its buffer */
+static cf_status sort_entries(cell_entry *e, size_t n)
+{
+  cell_entry *tmp = malloc((n + 1) * sizeof *tmp);
+  size_t *cnt = malloc(65537 * sizeof *cnt);
+  if (!tmp || !cnt) {
+    free(tmp);
+    free(cnt);
+    return CF_ENOMEM;
+  }
+  cell_entry *src = e, *dst = tmp;
+  for (int pass = 0; pass < 4; pass++) {
+    int sh = 16 * pass;
+    memset(cnt, 0, 65537 * sizeof *cnt);
+    for (size_t i = 0; i < n; i++) cnt[((src[i].key >> sh) & 0xffff) + 1]++;
+    for (size_t b = 1; b <= 65536; b++) cnt[b] += cnt[b - 1];
+    for (size_t i = 0; i < n; i++) dst[cnt[(src[i].key >> sh) & 0xffff]++] = src[i];
+    cell_entry *t = src;
+    src = dst;
+    dst = t;
+  }
+  /* four passes: the sorted entries are back in e */
+  free(tmp);
+  free(cnt);
+  return CF_OK;
 }
 
 /* a growing list of (cell, triangle) entries: triangle t in every cell of the box l..h */
@@ -172,7 +194,7 @@ cf_status cf_mesh_tile_distance_pair(const cf_mesh *m, double band_frac, double 
       cells = cl.e, ncells = cl.n, capc = cl.cap;
       if (st != CF_OK) goto out;
     }
-    qsort(cells, ncells, sizeof *cells, cmp_entry);
+    if ((st = sort_entries(cells, ncells)) != CF_OK) goto out;
     /* the vertices of the other tile, away from the crease */
     for (size_t k = m->ns + 1; k < m->np; k++) {
       int side = (int)((k - (m->ns + 1)) / ((m->ns + 1) * m->nv));
@@ -378,7 +400,7 @@ cf_status cf_mesh_self_cross(const cf_mesh *m, const int *patch, double tol, dou
     cells = cl.e, ncells = cl.n, capc = cl.cap;
     if (st != CF_OK) goto out;
   }
-  qsort(cells, ncells, sizeof *cells, cmp_entry);
+  if ((st = sort_entries(cells, ncells)) != CF_OK) goto out;
   for (size_t a = 0; a < ncells && !*hit;) {
     size_t b = a;
     while (b < ncells && cells[b].key == cells[a].key) b++;
