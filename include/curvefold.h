@@ -121,8 +121,10 @@ void cf_field_eval(const cf_field *f, double s, double t, int order, double d[3]
 /* A crease: its arc-length interval, the folded curvature and torsion (T§1), and either the
  * reference curvature kappa0(s) (folding mode) or gamma(s) (design mode, T§2: the reference
  * crease is derived, kappa0 = kappa sin gamma).  The crease owns its fields. */
+/* the longest crease (s2 - s1): the reference crease is tabulated on panels of 1/8 */
+#define CF_CREASE_MAX_LENGTH 1e4
 typedef struct {
-  double s1, s2;            /* s1 < s2 */
+  double s1, s2;            /* s1 < s2, s2 - s1 <= CF_CREASE_MAX_LENGTH */
   cf_field *kappa, *tau;    /* folded crease, functions of s and t */
   cf_field *kappa0;         /* reference curvature (folding mode), or NULL */
   cf_field *gamma;          /* design mode, or NULL */

@@ -184,6 +184,8 @@ static cf_status ref_build(cf_refcrease *r, const cf_crease *c, double t)
   }
   r->closed = 0;
   double len = c->s2 - c->s1;
+  /* a length a file cannot give (crease.s is refused beyond it) may still come from a scan axis */
+  if (!(len > 0 && len <= CF_CREASE_MAX_LENGTH)) return CF_EINVAL;
   size_t np = (size_t)ceil(len / 0.125);
   if (np < 4) np = 4;
   if (np != r->np) {

@@ -1119,6 +1119,9 @@ static cf_status build(ctx *c, node *root, cf_problem *p)
   if ((st = vec(&wsv, sn, 2, sv)) != CF_OK) return st;
   if (!(sv[0] < sv[1]))
     return fail(c, sn, wsv.path, CF_EINVAL, "arc-length interval [%g, %g]; expected s1 < s2", sv[0], sv[1]);
+  if (!(sv[1] - sv[0] <= CF_CREASE_MAX_LENGTH))
+    return fail(c, sn, wsv.path, CF_EINVAL, "arc-length interval [%g, %g] is %g long; expected at most %g (the reference "
+                "crease is tabulated on panels of 1/8)", sv[0], sv[1], sv[1] - sv[0], CF_CREASE_MAX_LENGTH);
   cr->s1 = sv[0];
   cr->s2 = sv[1];
   node *rn, *fn;

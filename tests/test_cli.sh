@@ -138,6 +138,8 @@ ok "[ ! -e $T/bad ]" "failed paths write nothing"
 
 # design
 W=$PROBLEMS/two-branches.yaml
+expect 2 'is 1e\+70 long; expected at most 10000' "a crease longer than the reference table allows is refused (the fuzzer found its overflow)" -- energy "$PROBLEMS/wavy.yaml" --set 'crease.s=[0, 1e70]'
+expect 0 'scanned 2 points \(1 feasible\)' "a scan axis running the crease beyond that length marks the state invalid, no overflow" -- scan "$PROBLEMS/wavy.yaml" --x crease.s.1=1:1e70:2 --out "$T/longs" --quiet
 expect 0 'margin E_other/E_target 0\.89.* -> 1\.0' "design prefers branch B along the path and reports the margin" -- design "$W" --target-branch B --path 0:1:8 --out "$T/des"
 ok "[ -s $T/des/design.json ] && [ -s $T/des/design.csv ] && [ -s $T/des/overrides.txt ] && [ -s $T/des/thickness.png ] && [ -s $T/des/energy.png ] && [ -s $T/des/thickness.vtp ]" \
   "design writes design.json, design.csv, overrides.txt, thickness.png, energy.png, thickness.vtp"
