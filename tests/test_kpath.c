@@ -245,6 +245,16 @@ int main(void)
     for (long k = 0; k < r.nsamples; k++) bmin = fmin(bmin, r.samples[k].q[1]);
     check_rel(bmin, c, 2e-3, "the path's lowest half-width is the catenary's vertex c");
     cf_kpath_clear(&r);
+    /* the barrier between the same ends: no path stays below the ends' energy C b0, and the
+     * minimax path never rises above it (the graph path, re-checked between the nodes) */
+    o.objective = CF_PATH_BARRIER;
+    st = cf_kpath_run(&p, 2, keys, lo, hi, from, to, &o, &r, &d);
+    check_int(st, CF_OK, "the least-barrier path over two keys runs");
+    check_rel(r.value, C * 1.5, 1e-10, "its barrier is the ends' energy C b0 (the re-checked peak)");
+    check_rel(r.reference, C * 1.5, 1e-10, "and so is the grid's minimax");
+    check_true(r.verified && strstr(r.method, "minimax") != NULL, "the minimax node path passes the re-check");
+    cf_kpath_clear(&r);
+    o.objective = CF_PATH_INTEGRAL;
   }
 
   /* the same ends at b = 1.2: the catenary would dip below b* (crease 1 reaches the edge), so the
