@@ -415,8 +415,9 @@ cf_status cf_mesh_self_cross(const cf_mesh *m, const int *patch, double tol, dou
         long cz = (long)floor((fmax(p[2], q[2]) - lo[2]) / cell);
         if (cell_key(cx, cy, cz) != cells[a].key) continue;
         const int *va = &m->tri[3 * t], *vb = &m->tri[3 * u];
-        if (share_vertex(m, va, vb, tol2)) continue; /* neighbours along a crease or at a vertex */
-              if (flat_gap(fbox[t], fbox[u]) < near * fmax(fbox[t][4], fbox[u][4])) continue; /* neighbours on the sheet */
+        /* the cheaper skip first: neighbours on the sheet, then along a crease or at a vertex */
+        if (flat_gap(fbox[t], fbox[u]) < near * fmax(fbox[t][4], fbox[u][4])) continue;
+        if (share_vertex(m, va, vb, tol2)) continue;
         if (cf_triangles_intersect(&m->y[3 * va[0]], &m->y[3 * va[1]], &m->y[3 * va[2]], &m->y[3 * vb[0]], &m->y[3 * vb[1]],
                                    &m->y[3 * vb[2]])) {
           *hit = 1;

@@ -17,7 +17,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 #include <unistd.h>
 
 #define NU 16 /* Gauss points along a ruling (sheet model) */
@@ -52,13 +51,6 @@ void cf_design_opts_default(cf_design_opts *o)
   o->goal_tol = 1e-6;
   o->maxeval = 2000;
   o->tol = 1e-9;
-}
-
-static double now(void)
-{
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
 /* points of one (state, tile): energy weights W (with Em/24) or volume weights, basis rows phi */
@@ -687,7 +679,7 @@ cf_status cf_design_run(const cf_problem *p, const cf_design_opts *o, cf_design 
 {
   memset(r, 0, sizeof *r);
   if (d) d->msg[0] = 0;
-  double T0 = now();
+  double T0 = cf_now_s();
   design D;
   memset(&D, 0, sizeof D);
   D.p = p;
@@ -937,9 +929,9 @@ cf_status cf_design_run(const cf_problem *p, const cf_design_opts *o, cf_design 
     lb[D.nc] = o->difference ? -HUGE_VAL : 0;
     ub[D.nc] = HUGE_VAL;
   }
-  r->seconds_record = now() - T0;
+  r->seconds_record = cf_now_s() - T0;
   /* ---- optimise */
-  double T1 = now();
+  double T1 = cf_now_s();
   cf_nlopt_problem q = {0};
   q.algorithm = o->algorithm;
   q.m_eq = D.eq_budget ? 1 : 0;
@@ -1099,7 +1091,7 @@ cf_status cf_design_run(const cf_problem *p, const cf_design_opts *o, cf_design 
     D.elim = -1;
   }
   for (int k = 0; k < 2; k++) pts_free(&dense[k]);
-  r->seconds_optimize = now() - T1;
+  r->seconds_optimize = cf_now_s() - T1;
   r->nlopt_result = rep.result;
   r->nlopt_message = rep.message;
   r->nlopt_evals = rep.evals;
@@ -1231,7 +1223,7 @@ cf_status cf_design_run(const cf_problem *p, const cf_design_opts *o, cf_design 
     r->worst_residual = w1;
   }
   r->nstates = nss;
-  r->seconds = now() - T0;
+  r->seconds = cf_now_s() - T0;
   cf_status result = st; /* not verified: CF_OK with r->verified = 0 and r->why */
   if (st == CF_OK && r->verified) {
     /* the goal itself */

@@ -72,6 +72,8 @@ typedef struct {
 /* CF_EINVAL: unknown algorithm, or equality constraints for one that cannot take them. */
 cf_status cf_nlopt_minimize(const cf_nlopt_problem *q, double *x, double *fmin, cf_nlopt_report *rep);
 cf_status cf_gnuplot(const char *script);
+/* path.c: seconds on the monotonic clock, for the timings reports print */
+double cf_now_s(void);
 
 /* group.c: a plane's orthonormal axes (Gram-Schmidt on a1, a2) and unit normal p1 x p2; CF_EINVAL
  * with msg ("the WHAT plane's ...") for a zero or parallel pair.  A planar curve origin + X(s) p1 +

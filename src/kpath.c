@@ -19,7 +19,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 #ifdef _OPENMP
 #include <omp.h>
 #endif
@@ -50,13 +49,6 @@ static void dmsg(cf_diag *d, const char *fmt, ...)
   va_start(ap, fmt);
   vsnprintf(d->msg, sizeof d->msg, fmt, ap); /* long key paths and reasons are cut at the message's end */
   va_end(ap);
-}
-
-static double now_s(void)
-{
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
 /* the state x (D values) of q: its energies into e, the failure's reason into why */
@@ -637,12 +629,11 @@ static cf_status run_grid(const cf_problem *p, const double lo[], const double h
   double *ip = NULL, *pp = NULL;
   int nip = 0, npp = 0, descended = !barrier && descend(T, nx, ny, H, s0, s1, &ip, &nip);
   int polished = descended && polish(r, ok, H, ip, nip, &pp, &npp);
-  cf_kpath best;
+  cf_kpath best; /* the lowest verified path so far: its arrays moved out of r (best.pts != NULL) */
   memset(&best, 0, sizeof best);
-  int have_best = 0;
   for (int attempt = 0; attempt < 3; attempt++) {
     if ((attempt == 0 && !polished) || (attempt == 1 && !descended)) continue;
-    if (attempt == 2 && have_best) break; /* the graph path only when nothing better passed */
+    if (attempt == 2 && best.pts) break; /* the graph path only when nothing better passed */
     int np = attempt == 0 ? npp : attempt == 1 ? nip : r->ngraph;
     free(r->pts);
     r->pts = malloc((size_t)np * 2 * sizeof *r->pts);
@@ -678,17 +669,16 @@ static cf_status run_grid(const cf_problem *p, const double lo[], const double h
                 : barrier      ? "minimax Dijkstra (16 neighbours)"
                                : "Dijkstra on 16 neighbours (the descent failed its re-check)";
     if (!r->verified) continue;
-    if (!have_best || r->value < best.value) {
-      /* keep this path: swap its arrays into best */
+    if (!best.pts || r->value < best.value) {
+      /* keep this path: move its arrays into best */
       free(best.pts);
       free(best.samples);
       best.pts = r->pts, best.npts = r->npts, best.samples = r->samples, best.nsamples = r->nsamples;
       best.value = r->value, best.peak = r->peak, best.length = r->length, best.method = r->method;
       r->pts = NULL, r->samples = NULL;
-      have_best = 1;
     }
   }
-  if (have_best) {
+  if (best.pts) {
     free(r->pts);
     free(r->samples);
     r->pts = best.pts, r->npts = best.npts, r->samples = best.samples, r->nsamples = best.nsamples;
@@ -719,7 +709,7 @@ cf_status cf_kpath_run(const cf_problem *p, int D, const char *const keys[], con
   if (!d) d = &dd;
   memset(d, 0, sizeof *d);
   memset(r, 0, sizeof *r);
-  double t0 = now_s();
+  double t0 = cf_now_s();
   if (!p->structure && !p->vertex) {
     dmsg(d, "a path over keys is for structures and vertices (a single crease's path optimises "
              "its kappa and tau: path without --key)");
@@ -762,7 +752,7 @@ cf_status cf_kpath_run(const cf_problem *p, int D, const char *const keys[], con
     return CF_EINVAL;
   }
   cf_status st = D == 1 ? run_segment(p, o, r, d) : run_grid(p, lo, hi, o, r, d);
-  r->seconds = now_s() - t0;
+  r->seconds = cf_now_s() - t0;
   return st;
 }
 

@@ -44,7 +44,8 @@ void cf_path_opts_default(cf_path_opts *o)
   o->kappa_lo = o->kappa_hi = o->tau_lo = o->tau_hi = NAN; /* derived from the end points */
 }
 
-static double now_s(void)
+/* seconds on the monotonic clock (for the reports' timings; internal.h) */
+double cf_now_s(void)
 {
   struct timespec ts;
   clock_gettime(CLOCK_MONOTONIC, &ts);
@@ -910,9 +911,9 @@ static cf_status run_opt(const cf_problem *p, const cf_path_opts *o, cf_path *r,
     nlopt_set_maxeval(local, o->maxeval / 4 + 1);
     nlopt_set_local_optimizer(opt, local);
   }
-  double fmin_v = 0, t0 = now_s();
+  double fmin_v = 0, t0 = cf_now_s();
   nlopt_result res = nlopt_optimize(opt, x, &fmin_v);
-  r->seconds += now_s() - t0; /* over every refinement level */
+  r->seconds += cf_now_s() - t0; /* over every refinement level */
   r->nlopt_result = (int)res;
   r->nlopt_message = result_name(res);
   r->nlopt_evals = nlopt_get_numevals(opt);
@@ -1415,7 +1416,7 @@ cf_status cf_path_quasistatic(const cf_problem *p, const cf_path_opts *o_in, int
   if (!aok || !(alg == NLOPT_LD_SLSQP || alg == NLOPT_LN_COBYLA || alg == NLOPT_AUGLAG_EQ || alg == NLOPT_AUGLAG)) {
     alg = NLOPT_LD_SLSQP; /* equality constraints: SLSQP, COBYLA or AUGLAG */
   }
-  double t0 = now_s();
+  double t0 = cf_now_s();
   long evals = 0;
   for (int k = 0; k <= steps; k++) {
     double lam = (double)k / steps;
@@ -1499,7 +1500,7 @@ cf_status cf_path_quasistatic(const cf_problem *p, const cf_path_opts *o_in, int
   }
   r->nlopt_evals = (int)evals;
   r->energy_evals = c.st.evals;
-  r->seconds = now_s() - t0;
+  r->seconds = cf_now_s() - t0;
   r->algorithm = alg == NLOPT_LD_SLSQP ? "LD_SLSQP" : o->algorithm;
   r->progress_start = c0;
   r->progress_end = c1;
