@@ -306,6 +306,8 @@ ok "[ -s $T/kseg/path.csv ] && head -1 $T/kseg/path.csv | grep -q '^u,structure.
 expect 0 'grid [0-9]+ x [0-9]+ \([0-9]+ valid states\), reference' "path searches a structure over two keys" -- path "$S" --key structure.cell.tile1.length=0.5:0.8:0.4:0.9 --key structure.cell.tile2.angle_start=0.8:0.6:0.5:0.9 --objective integral --grid 7 --frames 0 --out "$T/kgrid"
 ok "[ -s $T/kgrid/landscape.png ] && [ -s $T/kgrid/energy.png ]" "the landscape and energy pictures of a structure's path"
 expect 2 'the start and the end are equal; expected the box' "two keys need a box when one does not move" -- path "$S" --key structure.cell.tile1.length=0.8 --key structure.cell.tile2.angle_start=0.8 --out "$T/bad"
+expect 2 '\-\-grid needs an integer in 5\.\.2001' "path refuses a grid too coarse to search" -- path "$S" --key structure.cell.tile1.length=0.8 --grid 3 --out "$T/bad"
+expect 2 '\-\-scale needs S1 or S1,S2 > 0' "path refuses a metric scale that is not positive" -- path "$S" --key structure.cell.tile1.length=0.8 --scale 0 --out "$T/bad"
 expect 2 'is not a numeric key of this structure' "path refuses a key the structure does not have" -- path "$S" --key structure.cell.apex.0=1 --out "$T/bad"
 expect 2 '\-\-key is for structures and vertices' "--key on a single crease is refused" -- path "$A" --key t=1 --out "$T/bad"
 
