@@ -806,7 +806,10 @@ cf_status cf_write_atomic(const char *path, const char *data, size_t len);
  * phi1(s) given, phi2 from the developability condition (n1 x n2).(n1' + n2') = 0, the crease
  * y1' = n1 x n2/|n1 x n2|; outer creases y0 = y1 + v1 t1, y2 = y1 + v2 t2; generator g = (I | v2 t2 -
  * v1 t1) on the folded structure and (I | v2 e2 - v1 e1) on the flat sheet. */
-typedef enum { CF_CELL_TRANSLATION = 0, CF_CELL_CIRCLE = 1, CF_CELL_HELICAL = 2, CF_CELL_CONFORMAL = 3 } cf_cell_kind;
+typedef enum {
+  CF_CELL_TRANSLATION = 0, CF_CELL_CIRCLE = 1, CF_CELL_HELICAL = 2, CF_CELL_CONFORMAL = 3,
+  CF_CELL_ROTATION = 4 /* circle groups on the sheet and on the folded state (Sec. 4.4, Algorithm 4) */
+} cf_cell_kind;
 typedef struct cf_tcell {
   cf_cell_kind kind;
   /* input */
@@ -842,6 +845,14 @@ typedef struct cf_tcell {
    * (the bending energy is scale-invariant: every copy stores E) */
   double apex[3], eta;
   int scaled;
+  /* circle groups on both the sheet and the folded state (Sec. 4.4, Algorithm 4; kind ROTATION): the
+   * flat crease x1(s) = (X(s), Y(s)) on the sheet around the common centre (the origin), tile k's
+   * straight rulings leaving it into the tile at the constant angle rulings[k] (rad, on the sheet:
+   * cylindrical tiles), the cell spans sheet_angle (<= 0: 2 pi/order, a full disc) and the folded
+   * cells turn by 2 pi/order about the axis; branch_unfolded = 1 takes the root of the folding
+   * condition continuous with the flat sheet (0: the folded one) */
+  double sheet_angle, rulings[2];
+  int branch_unfolded;
   /* output of cf_tcell_build: a grid of n points in s */
   size_t n;
   double *s, *y1, *x1, *T, *phi2, *dphi; /* dphi: phi1', phi2' per point (translation) */
@@ -867,6 +878,8 @@ typedef struct cf_tcell {
   double fixed[3];        /* conformal: the accumulation point c of g (the flat one is the origin) */
   double rmin[2];         /* conformal: the cell's least distance from the accumulation point, flat, folded */
   double sector;          /* conformal: the flat cone's angle phi(s2) - phi(s1) */
+  double rot[2];          /* rotation: the cell's angle on the sheet and folded (theta1, theta2) */
+  double alpha, beta;     /* rotation: the angle from tile 2's ruling to tile 1's folded and on the sheet */
 } cf_tcell;
 void cf_tcell_opts_default(cf_tcell *c);
 /* CF_EINVAL with msg for degenerate input (parallel normals, n1.t2 = 0, tangent rulings). */
@@ -927,6 +940,9 @@ cf_status cf_tcell_buckling(const cf_tcell *c, int stacks, cf_buckling *b);
  * angle asin(Phi/2 pi); L its axial length (the mean slant length x cos), H the buckled height
  * (the axial distance between the sheet's first and last creases, mean over s), Delta L/L = 1 -
  * H/L, the radii at both ends and the energy.  CF_EINVAL when the cells do not make a full ring. */
+/* A rotation structure (kind ROTATION) with its full ring of `order` cells on a sector of the sheet
+ * (order x sheet_angle < 2 pi) is a buckled cone too: the half angle asin(Phi/2 pi), L = the crease's
+ * radial extent on the sheet x cos, H = the folded crease's rise along the axis (copies [order, 1]). */
 cf_status cf_tcell_cone(const cf_tcell *c, const int copies[2], cf_buckling *b);
 
 /* Thickness design of a structure or a Miura vertex (src/tdesign.c): one thickness per tile of the

@@ -825,9 +825,10 @@ static cf_status structure(const where *w, node *n, cf_problem *p)
   int circle = g->kind == N_SCALAR && strcmp(g->text, "circle") == 0;
   int helical = g->kind == N_SCALAR && strcmp(g->text, "helical") == 0;
   int conformal = g->kind == N_SCALAR && strcmp(g->text, "conformal") == 0;
-  if (g->kind != N_SCALAR || (strcmp(g->text, "translation") != 0 && !circle && !helical && !conformal))
-    return fail(w->c, g, wg.path, CF_EINVAL, "unknown group \"%s\"; expected translation, circle, helical or conformal "
-                "(Miura cells are not built yet)", g->kind == N_SCALAR ? g->text : "?");
+  int rotation = g->kind == N_SCALAR && strcmp(g->text, "rotation") == 0;
+  if (g->kind != N_SCALAR || (strcmp(g->text, "translation") != 0 && !circle && !helical && !conformal && !rotation))
+    return fail(w->c, g, wg.path, CF_EINVAL, "unknown group \"%s\"; expected translation, circle, helical, conformal or "
+                "rotation (a curved Miura vertex is a vertex: section)", g->kind == N_SCALAR ? g->text : "?");
   p->copies[0] = 3, p->copies[1] = 1;
   node *cp = get(n, "copies");
   if (cp) {
@@ -845,7 +846,7 @@ static cf_status structure(const where *w, node *n, cf_problem *p)
     p->copies[0] = (int)v[0], p->copies[1] = (int)v[1];
   }
   double order = 0;
-  if (circle) {
+  if (circle || rotation) {
     node *on;
     if ((st = req(w, n, "order", &on)) != CF_OK) return st;
     where wo;
@@ -877,7 +878,10 @@ static cf_status structure(const where *w, node *n, cf_problem *p)
       scaled = strcmp(ct->text, "scaled") == 0;
     }
   }
-  if ((st = no_unknown(w, n, circle ? "group, copies, order, cell" : conformal ? "group, copies, eta, copy_thickness, cell"
+  if (rotation && p->copies[1] != 1)
+    return fail(w->c, cp, w->path, CF_EINVAL, "structure.copies = [%d, %d]: a rotation group repeats its cell around the "
+                "centre only; expected N or [N, 1]", p->copies[0], p->copies[1]);
+  if ((st = no_unknown(w, n, circle || rotation ? "group, copies, order, cell" : conformal ? "group, copies, eta, copy_thickness, cell"
                                                                             : "group, copies, cell")) != CF_OK)
     return st;
   where wcell;
@@ -898,6 +902,45 @@ static cf_status structure(const where *w, node *n, cf_problem *p)
     if (!(c->htile[0] > 0) || !(c->htile[1] > 0))
       return fail(w->c, thn, wth.path, CF_EINVAL, "%s = [%g, %g]; expected the two tiles' thickness > 0", wth.path,
                   c->htile[0], c->htile[1]);
+  }
+  if (rotation) {
+    /* cell: {s, crease: {x, y} (on the sheet, around the centre), rulings: [r1, r2], sheet_angle, branch} */
+    c->kind = CF_CELL_ROTATION;
+    c->order = (int)order;
+    node *sn, *cr, *ru, *an, *bn;
+    double sv[2];
+    where ws, wcr, wr;
+    if ((st = req(&wcell, cl, "s", &sn)) != CF_OK || (st = req(&wcell, cl, "crease", &cr)) != CF_OK ||
+        (st = req(&wcell, cl, "rulings", &ru)) != CF_OK)
+      return st;
+    sub(&wcell, "s", &ws);
+    sub(&wcell, "crease", &wcr);
+    sub(&wcell, "rulings", &wr);
+    if ((st = vec(&ws, sn, 2, sv)) != CF_OK) return st;
+    if (!(sv[0] < sv[1])) return fail(w->c, sn, ws.path, CF_EINVAL, "%s = [%g, %g]; expected s1 < s2", ws.path, sv[0], sv[1]);
+    c->s1 = sv[0], c->s2 = sv[1];
+    if ((st = need_map(&wcr, cr)) != CF_OK) return st;
+    if ((st = req_field(&wcr, cr, "x", "st", &c->X)) != CF_OK) return st;
+    if ((st = req_field(&wcr, cr, "y", "st", &c->Y)) != CF_OK) return st;
+    if ((st = no_unknown(&wcr, cr, "x, y")) != CF_OK) return st;
+    if ((st = vec(&wr, ru, 2, c->rulings)) != CF_OK) return st;
+    if ((an = get(cl, "sheet_angle"))) {
+      where wa;
+      sub(&wcell, "sheet_angle", &wa);
+      if ((st = number(&wa, an, &c->sheet_angle)) != CF_OK) return st;
+      if (!(c->sheet_angle > 0 && c->sheet_angle < 2 * CF_PI))
+        return fail(w->c, an, wa.path, CF_EINVAL, "%s = %g; expected the cell's angle on the sheet in (0, 2 pi) (default "
+                    "2 pi/order: a full disc)", wa.path, c->sheet_angle);
+    }
+    if ((bn = get(cl, "branch"))) {
+      where wb;
+      sub(&wcell, "branch", &wb);
+      if (bn->kind != N_SCALAR || (strcmp(bn->text, "folded") != 0 && strcmp(bn->text, "unfolded") != 0))
+        return fail(w->c, bn, wb.path, CF_EINVAL, "%s = \"%s\"; expected folded (default) or unfolded (the root of the "
+                    "folding condition continuous with the flat sheet)", wb.path, bn->kind == N_SCALAR ? bn->text : "?");
+      c->branch_unfolded = strcmp(bn->text, "unfolded") == 0;
+    }
+    return no_unknown(&wcell, cl, "s, crease, rulings, sheet_angle, branch, thickness");
   }
   if (circle || helical || conformal) {
     /* cell: {s, plane: {origin, axes: [p1, p2]}, crease: {x, y}, ruling, offsets: [a, b]} (circle)

@@ -131,6 +131,7 @@ void cf_tcell_clear(cf_tcell *c)
 static cf_status circle_build(cf_tcell *c, char *msg, size_t len);
 static cf_status helical_build(cf_tcell *c, char *msg, size_t len);
 static cf_status conformal_build(cf_tcell *c, char *msg, size_t len);
+static cf_status rotation_build(cf_tcell *c, char *msg, size_t len);
 
 /* the cell's grid of np points (what an earlier build left is freed first) */
 static cf_status grid_alloc(cf_tcell *c, size_t np)
@@ -166,6 +167,7 @@ cf_status cf_tcell_build(cf_tcell *c, char *msg, size_t len)
   if (c->kind == CF_CELL_CIRCLE) return circle_build(c, msg, len);
   if (c->kind == CF_CELL_HELICAL) return helical_build(c, msg, len);
   if (c->kind == CF_CELL_CONFORMAL) return conformal_build(c, msg, len);
+  if (c->kind == CF_CELL_ROTATION) return rotation_build(c, msg, len);
   tctx x;
   x.c = c;
   if (!c->phi1 || !(c->s1 < c->s2) || !(c->v1 > 0) || !(c->v2 > 0)) {
@@ -311,6 +313,13 @@ static void flat_copy(const cf_tcell *c, int pa, int pb, const double x[2], doub
     double f = pow(c->eta, pa), ca = cos(pb * c->sector), sa = sin(pb * c->sector);
     out[0] = f * (ca * x[0] - sa * x[1]);
     out[1] = f * (sa * x[0] + ca * x[1]);
+    return;
+  }
+  if (c->kind == CF_CELL_ROTATION) {
+    /* the sheet's rotation by pa cells about the centre */
+    double ca = cos(pa * c->rot[0]), sa = sin(pa * c->rot[0]);
+    out[0] = ca * x[0] - sa * x[1];
+    out[1] = sa * x[0] + ca * x[1];
     return;
   }
   for (int i = 0; i < 2; i++) out[i] = x[i] + pa * c->gflat[i] + pb * c->stackflat[i];
@@ -465,7 +474,7 @@ cf_status cf_tstructure_check(const cf_tcell *c, int copies, cf_tcheck *r)
       for (int i = 0; i < 2; i++) r->stack_position = fmax(r->stack_position, fabs(xa[i] - gx[i]));
     }
   /* a circle group closes: gen^n = I */
-  if (c->kind == CF_CELL_CIRCLE) {
+  if (c->kind == CF_CELL_CIRCLE || c->kind == CF_CELL_ROTATION) {
     cf_isometry gn, id;
     cf_isometry_power(&c->gen, c->order, &gn);
     cf_isometry_identity(&id);
@@ -1065,6 +1074,23 @@ static cf_status conformal_build(cf_tcell *c, char *msg, size_t len)
 cf_status cf_tcell_cone(const cf_tcell *c, const int copies[2], cf_buckling *b)
 {
   memset(b, 0, sizeof *b);
+  if (c->kind == CF_CELL_ROTATION) {
+    /* a full ring of order cells whose sheet is a sector (Phi < 2 pi): the smooth cone it rolls into
+     * has the half angle asin(Phi/2 pi); the crease's ends at distances rho1, rho2 from the centre
+     * lie there at the axial distances rho cos(half angle); folded they rise by z(s2) - z(s1) */
+    if (copies[0] != c->order || copies[1] != 1 || c->n < 2) return CF_EINVAL;
+    double Phi = c->order * c->rot[0];
+    if (!(Phi < 2 * CF_PI - 1e-9)) return CF_EINVAL;
+    double sa = Phi / (2 * CF_PI), ca = sqrt(1 - sa * sa), r1 = hypot(c->x1[0], c->x1[1]);
+    double r2 = hypot(c->x1[2 * (c->n - 1)], c->x1[2 * (c->n - 1) + 1]);
+    b->half_angle = asin(sa);
+    b->L = fabs(r2 - r1) * ca;
+    b->H = fabs(c->y1[3 * (c->n - 1) + 2] - c->y1[2]);
+    b->shortening = 1 - b->H / b->L;
+    b->radius = fmin(r1, r2) * sa, b->radius2 = fmax(r1, r2) * sa;
+    b->energy = cf_tstructure_energy(c, copies, NULL);
+    return CF_OK;
+  }
   if (c->kind != CF_CELL_CONFORMAL || copies[0] < 1 || copies[1] < 2 || c->n < 2) return CF_EINVAL;
   /* a full ring: copies[1] rotations make one turn about the axis */
   if (!(fabs(fabs(copies[1] * c->theta[1]) - 2 * CF_PI) < 1e-9)) return CF_EINVAL;
@@ -1239,6 +1265,230 @@ cf_status cf_tstructure_cross(const cf_tcell *c, const int copies_in[2], int *hi
   return st;
 }
 
+/* ---------------------------------------------------------------- circle groups on both states (Algorithm 4) */
+/* The cell (paper Sec. 4.4): tile 1 between the creases y0 and y1, tile 2 between y1 and y2, every
+ * crease leaving the common centre, y0 = R2^T y2 on the folded state and x0 = R1^T x2 on the sheet,
+ * the rulings joining the points of equal s of neighbouring creases (they form loops around the
+ * centre).  Paper's Algorithm 4 takes the normals n1(s), n2(s) as input and leaves the conditions
+ * that make its ruled tiles developable and isometric to a sheet (n1'.(y0 - y1) = 0, the
+ * developability condition at both creases, and a sheet that is itself a circle-group orbit) to the
+ * user; they form a DAE that is singular at the centre.  Here they are solved in closed form for
+ * cylindrical tiles (planar normals, Corollary "cylindrical normal"):
+ *
+ * On the sheet tile 1's rulings have the constant direction ea (from x0 to x1) and tile 2's eb (from
+ * x1 to x2); the loop through x1(s) closes when (R1 - I) x1 = mu_B eb + mu_A R1 ea, which gives the
+ * two ruling lengths mu = P x1 (P linear).  Folded, tile k's rulings are the constant a_k; a loop
+ * whose rulings keep their lengths closes when (R2 - I) y1 = mu_B a2 + mu_A R2 a1.  Its part along
+ * the axis e is mu_B a2.e + mu_A a1.e = 0 for every s only if both rulings are perpendicular to the
+ * axis (otherwise mu_A/mu_B is constant and the flat crease a straight line through the centre), so
+ * the loops are horizontal and y1 = (L x1, z(s)) with L = K2 [a2 | R2 a1] P, K2 = (R2 - I)^-1 on the
+ * plane.  A tile {y1 + v a} over {x1 + v e} is isometric to it when |y1'| = |x1'| and y1'.a = x1'.e:
+ * the first gives the rise z' = sqrt(|x1'|^2 - |L x1'|^2), the second holds for every crease exactly
+ * when L^T a2 = eb and L^T a1 = ea.  With a1 = R_alpha a2 and ea = R_beta eb these four equations
+ * reduce to one (K(theta) = -I/2 - cot(theta/2) J/2):
+ *
+ *     sin(theta2/2 + alpha) / sin(theta2/2) = sin(theta1/2 + beta) / sin(theta1/2),
+ *
+ * two roots alpha for given sheet (theta1, beta) and turn theta2 = 2 pi/order: the one continuous
+ * with the flat sheet (alpha = beta when theta1 = theta2: L a rotation, z' = 0) and the folded one.
+ * The flat crease x1(s) is then free (inside the wedge where both mu > 0 and L shortens x1'): the
+ * folded crease is a space curve, generally not planar.  The residuals of L^T a2 = eb, L^T a1 = ea
+ * are the cell's `developability` (~1e-16); the isometry is checked on the built tiles as for every
+ * cell.  Energy: a cylinder's curvature across its rulings is constant along a ruling,
+ * Lambda = det(y1', y1'', a)/|y1' x a|^3, over the flat area |x1' x e| mu ds:
+ * E = (Em h^3/24) int Lambda^2 |x1' x e| mu ds, composite Simpson on the grid (z by Simpson with the
+ * midpoint rise exact; y1'' uses z'' = (x1'.x1'' - L x1'.L x1'')/z'). */
+static double cross2(const double a[2], const double b[2]) { return a[0] * b[1] - a[1] * b[0]; }
+static void mat2_apply(const double A[4], const double v[2], double out[2])
+{
+  double r0 = A[0] * v[0] + A[1] * v[1], r1 = A[2] * v[0] + A[3] * v[1];
+  out[0] = r0, out[1] = r1;
+}
+
+/* the flat crease's jet at s: x, x', x'' (2-D) */
+static void flat_jet(const cf_tcell *c, double s, double x[2], double d1[2], double d2[2])
+{
+  static const double o[3] = {0, 0, 0}, p1[3] = {1, 0, 0}, p2[3] = {0, 1, 0};
+  double y[3], a[3], b[3];
+  cf_planar_jet(c->X, c->Y, o, p1, p2, s, c->t, y, a, b);
+  x[0] = y[0], x[1] = y[1], d1[0] = a[0], d1[1] = a[1], d2[0] = b[0], d2[1] = b[1];
+}
+
+static cf_status rotation_build(cf_tcell *c, char *msg, size_t len)
+{
+  if (!c->X || !c->Y || !(c->s1 < c->s2) || c->order < 2) {
+    if (msg) snprintf(msg, len, "a rotation cell needs the flat crease x(s), y(s), s1 < s2 and an order >= 2");
+    return CF_EINVAL;
+  }
+  double th2 = 2 * CF_PI / c->order, th1 = c->sheet_angle > 0 ? c->sheet_angle : th2;
+  if (!(th1 < 2 * CF_PI) || !isfinite(th1)) {
+    if (msg) snprintf(msg, len, "structure.cell.sheet_angle = %.9g; expected a cell's angle on the sheet in (0, 2 pi)", th1);
+    return CF_EINVAL;
+  }
+  double d1[2] = {cos(c->rulings[0]), sin(c->rulings[0])}, d2[2] = {cos(c->rulings[1]), sin(c->rulings[1])};
+  double ea[2] = {-d1[0], -d1[1]}, eb[2] = {d2[0], d2[1]};
+  double beta = atan2(cross2(eb, ea), eb[0] * ea[0] + eb[1] * ea[1]);
+  double kk = sin(th2 / 2) * sin(th1 / 2 + beta) / sin(th1 / 2);
+  if (!(fabs(kk) <= 1)) {
+    if (msg) snprintf(msg, len, "no folded state turns this cell by 2 pi/%d: sin(theta2/2) sin(theta1/2 + beta)/sin(theta1/2) "
+                      "= %.9g is beyond [-1, 1] (theta1 = %.9g rad on the sheet, beta = %.9g rad from tile 2's ruling to tile "
+                      "1's); expected other rulings or a larger order", c->order, kk, th1, beta);
+    return CF_EINVAL;
+  }
+  double ra = asin(kk) - th2 / 2, rb = CF_PI - asin(kk) - th2 / 2;
+  int unf_is_a = cos(th1 / 2 + beta) >= 0;
+  double alpha = (c->branch_unfolded ? unf_is_a : !unf_is_a) ? ra : rb;
+  double a2[2] = {1, 0}, a1[2] = {cos(alpha), sin(alpha)};
+  /* P: x -> mu = (mu_A, mu_B) with (R1 - I) x = mu_B eb + mu_A R1 ea */
+  double c1 = cos(th1), s1 = sin(th1), c2 = cos(th2), s2 = sin(th2);
+  double R1ea[2] = {c1 * ea[0] - s1 * ea[1], s1 * ea[0] + c1 * ea[1]};
+  double M[4] = {R1ea[0], eb[0], R1ea[1], eb[1]}, dM = M[0] * M[3] - M[1] * M[2];
+  if (!(fabs(dM) > 1e-9)) {
+    if (msg) snprintf(msg, len, "tile 1's rulings turned by the cell's angle are parallel to tile 2's: the loops of rulings "
+                      "cannot close; expected other structure.cell.rulings");
+    return CF_EINVAL;
+  }
+  double Mi[4] = {M[3] / dM, -M[1] / dM, -M[2] / dM, M[0] / dM}, RI[4] = {c1 - 1, -s1, s1, c1 - 1}, P[4];
+  for (int i = 0; i < 2; i++)
+    for (int j = 0; j < 2; j++) P[2 * i + j] = Mi[2 * i] * RI[j] + Mi[2 * i + 1] * RI[2 + j];
+  /* Q: mu -> y = (R2 - I)^-1 (mu_B a2 + mu_A R2 a1); L = Q P */
+  double R2a1[2] = {c2 * a1[0] - s2 * a1[1], s2 * a1[0] + c2 * a1[1]}, ct = cos(th2 / 2) / sin(th2 / 2);
+  double K[4] = {-0.5, 0.5 * ct, -0.5 * ct, -0.5}, A[4] = {R2a1[0], a2[0], R2a1[1], a2[1]}, Q[4], L[4];
+  for (int i = 0; i < 2; i++)
+    for (int j = 0; j < 2; j++) Q[2 * i + j] = K[2 * i] * A[j] + K[2 * i + 1] * A[2 + j];
+  for (int i = 0; i < 2; i++)
+    for (int j = 0; j < 2; j++) L[2 * i + j] = Q[2 * i] * P[j] + Q[2 * i + 1] * P[2 + j];
+  /* the isometry conditions L^T a2 = eb, L^T a1 = ea (the folding condition's residual) */
+  double dev = 0;
+  for (int j = 0; j < 2; j++) {
+    dev = fmax(dev, fabs(L[j] * a2[0] + L[2 + j] * a2[1] - eb[j]));
+    dev = fmax(dev, fabs(L[j] * a1[0] + L[2 + j] * a1[1] - ea[j]));
+  }
+  int N = NSTEP;
+  size_t np = (size_t)N + 1;
+  cf_status ga = grid_alloc(c, np);
+  if (ga != CF_OK) return ga;
+  double h = (c->s2 - c->s1) / N, minsin = INFINITY;
+  double *rise = malloc(np * sizeof *rise);
+  if (!rise) {
+    cf_tcell_clear(c);
+    return CF_ENOMEM;
+  }
+  const double *rul[2] = {a1, a2}, *fe[2] = {d1, d2};
+  size_t nflat = 0, kflat = 0;
+  for (size_t k = 0; k < np; k++) {
+    double s = k == np - 1 ? c->s2 : c->s1 + h * (double)k, x[2], xd[2], xdd[2], mu[2], y[2], yd[2];
+    flat_jet(c, s, x, xd, xdd);
+    mat2_apply(P, x, mu);
+    mat2_apply(L, x, y);
+    mat2_apply(L, xd, yd);
+    double sp2 = xd[0] * xd[0] + xd[1] * xd[1], w = sp2 - yd[0] * yd[0] - yd[1] * yd[1];
+    const char *bad = NULL;
+    if (!isfinite(w) || !isfinite(x[0]) || !isfinite(x[1]) || !(sp2 > 1e-24)) bad = "stop";
+    else if (!(mu[0] > 0) || !(mu[1] > 0)) bad = "wedge";
+    else if (!(w > -1e-12 * sp2)) bad = "long";
+    if (bad) {
+      int t = mu[0] > 0 ? 1 : 0;
+      if (msg && bad[0] == 's')
+        snprintf(msg, len, "the flat crease stops or is not finite at s=%.17g; expected a regular curve", s);
+      else if (msg && bad[0] == 'w')
+        snprintf(msg, len, "at s=%.17g tile %d's ruling has length %.3g: the flat crease leaves the wedge that the two tiles' "
+                 "rulings fill around the centre; expected a crease between the directions (R1 - I)^-1 eb and (R1 - I)^-1 R1 "
+                 "ea, away from the centre (s1 > 0 leaves a hole there)", s, t + 1, mu[t]);
+      else if (msg)
+        snprintf(msg, len, "no folded state at s=%.17g: the folded crease would be longer than the flat one (|L x'|/|x'| = "
+                 "%.9g > 1); expected a crease whose direction the fold shortens (the other structure.cell.branch, or "
+                 "rulings more across the crease)", s, sqrt((sp2 - w) / sp2));
+      free(rise);
+      cf_tcell_clear(c);
+      return CF_EINVAL;
+    }
+    if (w <= 1e-12 * sp2 && nflat++ == 0) kflat = k;
+    rise[k] = sqrt(fmax(0.0, w));
+    for (int t = 0; t < 2; t++) minsin = fmin(minsin, fabs(cross2(xd, fe[t])) / sqrt(sp2));
+    c->s[k] = s;
+    c->x1[2 * k] = x[0], c->x1[2 * k + 1] = x[1];
+    c->vlen[2 * k] = mu[0], c->vlen[2 * k + 1] = mu[1];
+    c->y1[3 * k] = y[0], c->y1[3 * k + 1] = y[1];
+  }
+  /* the fold rises all along (z' > 0) or not at all (the flat sheet: L a rotation) */
+  int flat = nflat == np;
+  if (nflat > 0 && !flat) {
+    if (msg) snprintf(msg, len, "the folded crease stops rising at s=%.17g (z' = 0 inside the fold: a kink); expected a crease "
+                      "whose direction the fold shortens all along", c->s[kflat]);
+    free(rise);
+    cf_tcell_clear(c);
+    return CF_EINVAL;
+  }
+  if (!(minsin > 1e-6)) {
+    if (msg) snprintf(msg, len, "a ruling becomes tangent to the flat crease (sin = %.3g); expected transversal rulings", minsin);
+    free(rise);
+    cf_tcell_clear(c);
+    return CF_EINVAL;
+  }
+  if (flat)
+    for (size_t k = 0; k < np; k++) rise[k] = 0;
+  /* the curvatures: y' = (L x', z'), y'' = (L x'', z'') */
+  for (size_t k = 0; k < np; k++) {
+    double x[2], xd[2], xdd[2], yd[2], ydd[2];
+    flat_jet(c, c->s[k], x, xd, xdd);
+    mat2_apply(L, xd, yd);
+    mat2_apply(L, xdd, ydd);
+    double zp = rise[k], zpp = zp > 0 ? (xd[0] * xdd[0] + xd[1] * xdd[1] - yd[0] * ydd[0] - yd[1] * ydd[1]) / zp : 0;
+    double Y1[3] = {yd[0], yd[1], zp}, Y2[3] = {ydd[0], ydd[1], zpp};
+    double ny = norm(Y1);
+    for (int i = 0; i < 3; i++) c->T[3 * k + i] = Y1[i] / ny;
+    for (int t = 0; t < 2; t++) {
+      double a3[3] = {rul[t][0], rul[t][1], 0}, cr[3], cr2[3];
+      cross(Y1, a3, cr);
+      cross(Y2, a3, cr2);
+      double q = norm(cr);
+      c->lam[2 * k + t] = fabs(dot(Y1, cr2)) / (q * q * q); /* |det(y', y'', a)| = |y'.(y'' x a)| */
+    }
+  }
+  /* z: Simpson on each step with the midpoint rise exact */
+  c->y1[2] = 0;
+  for (size_t k = 1; k < np; k++) {
+    double x[2], xd[2], xdd[2], yd[2];
+    flat_jet(c, 0.5 * (c->s[k - 1] + c->s[k]), x, xd, xdd);
+    mat2_apply(L, xd, yd);
+    double zm = flat ? 0 : sqrt(fmax(0.0, xd[0] * xd[0] + xd[1] * xd[1] - yd[0] * yd[0] - yd[1] * yd[1]));
+    c->y1[3 * k + 2] = c->y1[3 * (k - 1) + 2] + (c->s[k] - c->s[k - 1]) / 6 * (rise[k - 1] + 4 * zm + rise[k]);
+  }
+  free(rise);
+  c->developability = dev;
+  c->min_sin = minsin;
+  c->rot[0] = th1, c->rot[1] = th2;
+  c->alpha = alpha, c->beta = beta;
+  c->t1n[0] = -a1[0], c->t1n[1] = -a1[1], c->t1n[2] = 0;
+  c->t2n[0] = a2[0], c->t2n[1] = a2[1], c->t2n[2] = 0;
+  memcpy(c->e1, d1, sizeof d1);
+  memcpy(c->e2, d2, sizeof d2);
+  c->axis[0] = c->axis[1] = 0, c->axis[2] = 1;
+  cf_isometry_identity(&c->gen);
+  c->gen.Q[0] = c2, c->gen.Q[1] = -s2, c->gen.Q[3] = s2, c->gen.Q[4] = c2;
+  cf_isometry_identity(&c->gen2);
+  memset(c->stack, 0, sizeof c->stack);
+  memset(c->stackflat, 0, sizeof c->stackflat);
+  memset(c->g, 0, sizeof c->g);
+  memset(c->gflat, 0, sizeof c->gflat);
+  for (int tile = 0; tile < 2; tile++) {
+    double sum = 0, sum2 = 0;
+    for (size_t k = 0; k < np; k++) {
+      double x[2], xd[2], xdd[2];
+      flat_jet(c, c->s[k], x, xd, xdd);
+      double lam = c->lam[2 * k + tile], f = lam * lam * fabs(cross2(xd, fe[tile])) * c->vlen[2 * k + tile];
+      double wk = (k == 0 || k == np - 1) ? 1 : (k % 2 ? 4 : 2);
+      sum += wk * f;
+      sum2 += simpson2_w(k, np - 1) * f;
+    }
+    double f = tile_scale(c, tile);
+    c->energy[tile] = f * sum * h / 3;
+    c->energy_err[tile] = fabs(f * (sum * h / 3 - sum2 * 2 * h / 3)) / 15;
+  }
+  return CF_OK;
+}
+
 /* ---------------------------------------------------------------- validity */
 cf_status cf_tstructure_validate(const cf_tcell *c, const int copies[2], cf_tcheck *r_out, char *msg, size_t len)
 {
@@ -1254,6 +1504,17 @@ cf_status cf_tstructure_validate(const cf_tcell *c, const int copies[2], cf_tche
   cf_buckling bk;
   memset(&bk, 0, sizeof bk);
   if (circle) cf_tcell_buckling(c, copies[1], &bk);
+  if (c->kind == CF_CELL_ROTATION && (copies[1] != 1 || copies[0] > c->order)) {
+    snprintf(msg, len, "structure.copies = [%d, %d] for a rotation group of order %d: the cells repeat around the centre "
+             "only; expected [N, 1] with N <= %d", copies[0], copies[1], c->order, c->order);
+    return CF_EINVAL;
+  }
+  if (c->kind == CF_CELL_ROTATION && !(copies[0] * c->rot[0] <= 2 * CF_PI + 1e-9)) {
+    snprintf(msg, len, "structure.copies = %d cells of %.9g rad on the sheet span %.9g rad, more than a turn: the flat sheet "
+             "would lie on itself; expected at most %d cells or a smaller sheet_angle", copies[0], c->rot[0],
+             copies[0] * c->rot[0], (int)floor(2 * CF_PI / c->rot[0] + 1e-9));
+    return CF_EINVAL;
+  }
   if (conformal && copies[1] > 1 && !(copies[1] * fabs(c->theta[1]) <= 2 * CF_PI + 1e-9)) {
     snprintf(msg, len, "structure.copies = [%d, %d] places %d cells of %.9g rad around the axis: more than a turn, the cells "
             "would overlap; expected at most %d", copies[0], copies[1], copies[1], fabs(c->theta[1]),

@@ -1106,8 +1106,8 @@ static int cmd_structure(const args *a, cf_problem *p)
     return st == CF_EINVAL ? EXIT_USAGE : EXIT_INTERNAL;
   }
   int ncell = p->copies[0] * p->copies[1], circle = c->kind == CF_CELL_CIRCLE, helical = c->kind == CF_CELL_HELICAL;
-  int conformal = c->kind == CF_CELL_CONFORMAL;
-  const char *gname = circle ? "circle" : helical ? "helical" : conformal ? "conformal" : "translation";
+  int conformal = c->kind == CF_CELL_CONFORMAL, rotation = c->kind == CF_CELL_ROTATION;
+  const char *gname = circle ? "circle" : helical ? "helical" : conformal ? "conformal" : rotation ? "rotation" : "translation";
   const char *method = conformal ? "conical tiles, exact 1-D log-form integral (Simpson on the grid of the cell)"
                                  : "cylindrical tiles, exact 1-D integral (Simpson on the grid of the cell)";
   cf_tcheck r;
@@ -1130,7 +1130,13 @@ static int cmd_structure(const args *a, cf_problem *p)
   memset(&bk, 0, sizeof bk);
   if (circle) cf_tcell_buckling(c, p->copies[1], &bk);
   cf_buckling cone;
-  int is_cone = conformal && cf_tcell_cone(c, p->copies, &cone) == CF_OK;
+  int is_cone = (conformal || rotation) && cf_tcell_cone(c, p->copies, &cone) == CF_OK;
+  /* rotation: the folded crease's rise along the axis and its largest distance from it */
+  double rise = 0, reach = 0;
+  if (rotation) {
+    rise = c->y1[3 * (c->n - 1) + 2] - c->y1[2];
+    for (size_t k = 0; k < c->n; k++) reach = fmax(reach, hypot(c->y1[3 * k], c->y1[3 * k + 1]));
+  }
   if (a->cmd[0] == 'c') {
     printf("%s: valid problem\n  %s structure: %d x %d cells, crease s in [%.17g, %.17g]\n", a->file, gname, p->copies[0],
            p->copies[1], c->s1, c->s2);
@@ -1141,7 +1147,15 @@ static int cmd_structure(const args *a, cf_problem *p)
       if (helical)
         printf("{\"helical\":{\"theta\":[%.17g,%.17g],\"tau\":[%.17g,%.17g],\"discrete\":[%d,%d],\"cut\":[%.17g,%.17g,%.17g]},",
                c->theta[0], c->theta[1], c->tau[0], c->tau[1], c->pq[0], c->pq[1], c->b0_used[0], c->b0_used[1], c->b0_used[2]);
-      else if (conformal) {
+      else if (rotation) {
+        printf("{\"rotation\":{\"order\":%d,\"sheet_angle\":%.17g,\"turn\":%.17g,\"beta\":%.17g,\"alpha\":%.17g,"
+               "\"branch\":\"%s\",\"rise\":%.17g,\"reach\":%.17g},",
+               c->order, c->rot[0], c->rot[1], c->beta, c->alpha, c->branch_unfolded ? "unfolded" : "folded", rise, reach);
+        if (is_cone)
+          printf("\"cone\":{\"radius_small\":%.17g,\"radius_large\":%.17g,\"half_angle\":%.17g,\"L\":%.17g,\"H\":%.17g,"
+                 "\"shortening\":%.17g,\"energy\":%.17g},",
+                 cone.radius, cone.radius2, cone.half_angle, cone.L, cone.H, cone.shortening, cone.energy);
+      } else if (conformal) {
         printf("{\"conformal\":{\"eta\":%.17g,\"axis\":[%.17g,%.17g,%.17g],\"theta\":%.17g,\"fixed_point\":[%.17g,%.17g,%.17g],"
                "\"sector\":%.17g,\"cutout_flat\":%.17g,\"cutout_folded\":%.17g,\"copy_thickness\":\"%s\","
                "\"energy_scaled\":%.17g,\"energy_uniform\":%.17g},",
@@ -1171,7 +1185,7 @@ static int cmd_structure(const args *a, cf_problem *p)
       printf("total: %.17g  (%d cells; error estimate %.2g)\n", r.energy, ncell, cf_tstructure_energy_err(c, p->copies));
       printf("checks: shared creases %.2g (folded), %.2g (flat); isometry %.2g; developability %.2g", r.position,
              r.flat_position, r.isometry, r.developability);
-      if (circle) printf("; closure g^%d = I to %.2g", c->order, r.closure);
+      if (circle || rotation) printf("; closure g^%d = I to %.2g", c->order, r.closure);
       if (p->copies[1] > 1) printf("; stacked end rulings %.2g", r.stack_position);
       printf("\n");
       if (helical) {
@@ -1189,6 +1203,16 @@ static int cmd_structure(const args *a, cf_problem *p)
           printf("not discrete for |p|, |q| <= 50: the copies form an open patch (structure.cell.close: [p*, q*] solves "
                  "for a cut normal that closes it)\n");
         }
+      }
+      if (rotation) {
+        printf("rotation groups: the cell spans %.12g rad on the sheet and turns by %.12g rad folded (order %d); the "
+               "rulings' angle %.12g rad on the sheet, %.12g rad folded (%s root)\n", c->rot[0], c->rot[1], c->order,
+               c->beta, c->alpha, c->branch_unfolded ? "unfolded" : "folded");
+        printf("folded crease: rises %.9g along the axis, reaches %.9g from it\n", rise, reach);
+        if (is_cone)
+          printf("buckled cone: radius %.9g -> %.9g, half angle %.9g rad, height %.9g -> %.9g (Delta L/L = %.9g%s); energy %.12g\n",
+                 cone.radius, cone.radius2, cone.half_angle, cone.L, cone.H, cone.shortening,
+                 cone.shortening < 0 ? ": taller than the smooth cone its sheet rolls into, not a compression" : "", cone.energy);
       }
       if (conformal) {
         printf("conformal group: eta %.12g, rotation %.12g rad about [%.9g, %.9g, %.9g], accumulation point [%.9g, %.9g, %.9g]\n",
