@@ -454,7 +454,7 @@ cf_status cf_tstructure_check(const cf_tcell *c, int copies, cf_tcheck *r)
   r->energy = cf_tstructure_energy(c, cp2, NULL);
   /* the straight end rulings of stacked cells: the ruling at s2 is the one at s1 moved by stack */
   size_t e = c->n - 1;
-  for (int tile = 0; tile < 2; tile++)
+  for (int tile = 0; tile < 2 && c->kind != CF_CELL_ROTATION; tile++) /* rotation: no stacking */
     for (int j = 0; j <= 8; j++) {
       double ya[3], xa[2], yb[3], xb[2], gy[3];
       if (c->kind == CF_CELL_HELICAL) {
@@ -1071,18 +1071,36 @@ static cf_status conformal_build(cf_tcell *c, char *msg, size_t len)
   return CF_OK;
 }
 
+/* a rotation cell's loop of rulings at grid point k on the sheet (x0 -> x1 -> x2, one cell of it): its
+ * mean distance from the centre by arc length (midpoint rule on 256 pieces per ruling) */
+static double loop_radius(const cf_tcell *c, size_t k)
+{
+  double sum = 0, lsum = 0;
+  for (int tile = 0; tile < 2; tile++) {
+    double l = c->vlen[2 * k + tile];
+    for (int j = 0; j < 256; j++) {
+      double y[3], x[2];
+      cell_point(c, k, tile, (j + 0.5) / 256, y, x);
+      sum += hypot(x[0], x[1]) * l / 256;
+    }
+    lsum += l;
+  }
+  return sum / lsum;
+}
+
 cf_status cf_tcell_cone(const cf_tcell *c, const int copies[2], cf_buckling *b)
 {
   memset(b, 0, sizeof *b);
   if (c->kind == CF_CELL_ROTATION) {
     /* a full ring of order cells whose sheet is a sector (Phi < 2 pi): the smooth cone it rolls into
-     * has the half angle asin(Phi/2 pi); the crease's ends at distances rho1, rho2 from the centre
-     * lie there at the axial distances rho cos(half angle); folded they rise by z(s2) - z(s1) */
+     * has the half angle asin(Phi/2 pi); a point at the distance rho from the centre lies there at
+     * the axial distance rho cos(half angle), so the sheet's inner and outer loops of rulings (mean
+     * distances rho1, rho2) lie (rho2 - rho1) cos apart; folded the loops are horizontal and rise by
+     * z(s2) - z(s1) */
     if (copies[0] != c->order || copies[1] != 1 || c->n < 2) return CF_EINVAL;
     double Phi = c->order * c->rot[0];
     if (!(Phi < 2 * CF_PI - 1e-9)) return CF_EINVAL;
-    double sa = Phi / (2 * CF_PI), ca = sqrt(1 - sa * sa), r1 = hypot(c->x1[0], c->x1[1]);
-    double r2 = hypot(c->x1[2 * (c->n - 1)], c->x1[2 * (c->n - 1) + 1]);
+    double sa = Phi / (2 * CF_PI), ca = sqrt(1 - sa * sa), r1 = loop_radius(c, 0), r2 = loop_radius(c, c->n - 1);
     b->half_angle = asin(sa);
     b->L = fabs(r2 - r1) * ca;
     b->H = fabs(c->y1[3 * (c->n - 1) + 2] - c->y1[2]);

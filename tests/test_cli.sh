@@ -180,7 +180,7 @@ ok "[ -s $T/struct/flat.vtp ] && [ -s $T/struct/folded.vtp ] && [ -s $T/struct/f
 ok "$PY -c 'import json; d=json.load(open(\"$T/struct/shape.fold\")); a=d[\"edges_assignment\"]; assert a.count(\"U\") == 0 and a.count(\"V\") == 640 and a.count(\"M\") == 512 and a.count(\"B\") > 0 and len(d[\"vertices_coords\"]) == len(d[\"file_frames\"][0][\"vertices_coords\"])'" \
   "the structure's FOLD file: every cell's crease a valley (10 x 64 edges), the creases between cells mountains (4 x 2 x 64), merged vertices"
 expect 0 'translation structure: 5 x 2 cells' "check summarises a structure" -- check "$S"
-expect 2 'unknown group "miura"; expected translation, circle, helical or conformal' "an unknown group is refused with the line" -- energy "$S" --set structure.group=miura
+expect 2 'unknown group "miura"; expected translation, circle, helical, conformal or rotation' "an unknown group is refused with the line" -- energy "$S" --set structure.group=miura
 expect 2 'degenerates at s=' "a degenerate cell (n1.t2 = 0) is refused with its s" -- energy "$S" --set 'structure.cell.tile2.ruling=[0, 0, 1]'
 expect 2 'expected whole numbers of copies' "fractional copies are refused" -- energy "$S" --set 'structure.copies=[2.5, 1]'
 C=$PROBLEMS/buckled-cylinder.yaml
@@ -237,6 +237,26 @@ expect 2 'expected scaled .* or uniform' "an unknown copy_thickness is refused" 
 expect 2 'expected a dilatation eta > 0, eta != 1' "eta = 1 is refused" -- energy "$Cf" --set structure.eta=1
 expect 2 'beyond what doubles hold' "conformal copies whose size would overflow are refused" -- energy "$Cf" --set 'structure.copies=[10000, 1]'
 expect 0 'scanned 3 points \(3 feasible\)' "scan sweeps a conformal structure over the thickness" -- scan "$Cf" --x material.thickness=0.01:0.03:3 --out "$T/cscan" --quiet
+# circle groups on the sheet and on the folded state (Algorithm 4)
+Ro=$PROBLEMS/rotation.yaml
+expect 0 'rotation groups: the cell spans 1\.0471975512 rad on the sheet and turns by 1\.0471975512 rad folded \(order 6\)' "energy of a rotation structure reports both turns" -- energy "$Ro"
+expect 0 'closure g\^6 = I' "and the ring's closure" -- energy "$Ro"
+out=$($RUN "$CF" energy "$Ro" --json)
+ok "printf '%s' '$out' | $PY -c 'import json,sys,math; d=json.load(sys.stdin); r=d[\"rotation\"]; assert d[\"structure\"]==\"rotation\" and d[\"copies\"]==[6,1]; assert abs(r[\"alpha\"]-(math.pi-2*math.pi/6-r[\"beta\"]))<1e-12; assert abs(d[\"total\"]-6*(d[\"cell\"][\"tile1\"]+d[\"cell\"][\"tile2\"]))<=1e-15*d[\"total\"]; c=d[\"checks\"]; assert c[\"crease_mismatch\"]<1e-12 and c[\"flat_mismatch\"]<1e-12 and c[\"isometry\"]<1e-9 and c[\"developability\"]<1e-14 and c[\"closure\"]<1e-12 and c[\"stack_mismatch\"]==0; assert r[\"rise\"]>0.5'" \
+  "the rotation JSON: the folded root on a disc, six cells' energy, every check"
+expect 0 'wrote .*shape.fold' "shape writes a rotation structure" -- shape "$Ro" --out "$T/rot"
+ok "[ -s $T/rot/flat.vtp ] && [ -s $T/rot/folded.obj ] && [ -s $T/rot/shape.png ]" "the rotation structure's VTK, OBJ and picture are written"
+expect 0 'total: 0  ' "the unfolded root of a disc is the flat sheet: no energy" -- energy "$Ro" --set structure.cell.branch=unfolded
+expect 0 'buckled cone: .*half angle 1\.01598' "a sector of the sheet closed into a ring is reported as a buckled cone" -- energy "$Ro" --set structure.order=8 --set structure.cell.sheet_angle=0.66758844 --set 'structure.cell.rulings=[-1.3708, 1.3708]' --set parameters.amp=0.03
+expect 2 'at s=0\.2.*ruling has length' "a crease leaving the rulings' wedge is refused with its s" -- energy "$Ro" --set 'structure.cell.crease.y=s - 0.5'
+expect 2 'no folded state at s=' "a crease the fold would lengthen is refused with its s" -- energy "$Ro" --set 'structure.cell.rulings=[-0.970796, 0.970796]' --set parameters.amp=0
+expect 2 'a rotation group repeats its cell around the centre only' "stacked copies of a rotation cell are refused" -- energy "$Ro" --set 'structure.copies=[6, 2]'
+expect 2 'expected folded \(default\) or unfolded' "an unknown branch is refused" -- energy "$Ro" --set structure.cell.branch=up
+expect 2 'sheet_angle = 7; expected the cell.s angle on the sheet in \(0, 2 pi\)' "a sheet angle beyond a turn is refused" -- energy "$Ro" --set structure.cell.sheet_angle=7
+out=$($RUN "$CF" scan "$Ro" --x parameters.amp=0.05:0.05:1 --out "$T/rscan" --quiet 2>&1)
+row=$(sed -n 2p "$T/rscan/scan.csv" | cut -d, -f5)
+out=$($RUN "$CF" energy "$Ro" --json)
+ok "printf '%s' '$out' | $PY -c 'import json,sys; assert json.load(sys.stdin)[\"total\"] == float(\"$row\")'" "a scan row of a rotation structure equals its energy, bit for bit"
 Co=$PROBLEMS/buckled-cone.yaml
 expect 0 'around the axis: 8 cells of 0\.785398163397 rad, a full turn' "a cone's cells close around the axis" -- energy "$Co"
 expect 0 'buckled cone: radius 0\.8212.* -> 2\.3455.*Delta L/L = 0\.2771' "energy of a buckled cone reports its radii, heights and shortening" -- energy "$Co"

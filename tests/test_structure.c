@@ -512,5 +512,147 @@ int main(void)
     cf_field_free(X);
     cf_field_free(Y);
   }
+  /* circle groups on the sheet and on the folded state (Algorithm 4): six cells of a disc, a wavy
+   * flat crease, cylindrical tiles whose rulings meet on the next crease (loops around the centre) */
+  {
+    cf_field *X, *Y;
+    cf_field_expr("s", "st", &X, err, sizeof err);
+    cf_field_expr("0.05*sin(4*pi*s)", "st", &Y, err, sizeof err);
+    cf_tcell q;
+    cf_tcell_opts_default(&q);
+    q.kind = CF_CELL_ROTATION;
+    q.s1 = 0.2, q.s2 = 1;
+    q.X = X, q.Y = Y;
+    q.order = 6;
+    q.rulings[0] = -1.320796, q.rulings[1] = 1.320796;
+    q.thickness = 0.01;
+    st = cf_tcell_build(&q, msg, sizeof msg);
+    if (!check_int(st, CF_OK, "rotation: a disc's cell is built")) printf("  %s\n", msg);
+    if (st == CF_OK) {
+      cf_tcheck rc;
+      cf_tstructure_check(&q, 6, &rc);
+      printf("rotation: position %.3g flat %.3g isometry %.3g developability %.3g closure %.3g alpha %.12g energies %.12g %.12g\n",
+             rc.position, rc.flat_position, rc.isometry, rc.developability, rc.closure, q.alpha, q.energy[0], q.energy[1]);
+      check_abs(rc.developability, 0, 1e-14, "rotation: the folding root solves L^T a2 = eb and L^T a1 = ea (1e-14)");
+      check_rel(q.alpha, 3.141592653589793 - 2 * 3.141592653589793 / 6 - q.beta, 1e-12,
+                "rotation: on a full disc the folded root is alpha = pi - 2 pi/n - beta (1e-12)");
+      check_abs(rc.position, 0, 1e-12, "rotation: the turn by 2 pi/6 maps tile 1's outer crease onto tile 2's (1e-12)");
+      check_abs(rc.flat_position, 0, 1e-12, "rotation: and on the sheet the turn by the cell's angle does (1e-12)");
+      check_abs(rc.closure, 0, 1e-12, "rotation: g^6 = I, the ring closes (1e-12)");
+      /* the chords of the tiles (along the crease and across the rulings), folded against flat: the
+       * Richardson-cancelled difference is O(h^4), ~1e-12 for these curvatures */
+      check_abs(rc.isometry, 0, 1e-9, "rotation: every tile is isometric to its piece of the sheet (chords, 1e-9)");
+      for (int tile = 0; tile < 2; tile++) {
+        double a = surface_integral(&q, tile, 32, 32), b = surface_integral(&q, tile, 16, 64);
+        double ex = (4 * b - a) / 3;
+        char what[160];
+        snprintf(what, sizeof what, "rotation tile %d: the energy formula = int Lambda^2 dA of the built surface (finite "
+                 "differences, Richardson, 1e-6)", tile + 1);
+        printf("rotation tile %d: formula %.12g, extrapolated %.12g\n", tile + 1, q.energy[tile], ex);
+        check_rel(ex, q.energy[tile], 1e-6, what);
+      }
+      int cps[2] = {6, 1};
+      check_int(cf_tstructure_validate(&q, cps, NULL, msg, sizeof msg), CF_OK, "rotation: the six cells make a valid disc");
+      int cps2[2] = {6, 2};
+      check_int(cf_tstructure_validate(&q, cps2, NULL, msg, sizeof msg), CF_EINVAL, "rotation: copies [6, 2] are refused");
+      check_true(strstr(msg, "around the centre only") != NULL, "with what a rotation group repeats");
+      cf_buckling b;
+      check_int(cf_tcell_cone(&q, cps, &b), CF_EINVAL, "rotation: a full disc is no cone");
+    }
+    /* the unfolded root of a disc is the flat sheet itself */
+    q.branch_unfolded = 1;
+    st = cf_tcell_build(&q, msg, sizeof msg);
+    if (!check_int(st, CF_OK, "rotation: the unfolded root builds")) printf("  %s\n", msg);
+    if (st == CF_OK) {
+      double zmax = 0, dr = 0;
+      for (size_t k = 0; k < q.n; k++) {
+        zmax = fmax(zmax, fabs(q.y1[3 * k + 2]));
+        dr = fmax(dr, fabs(hypot(q.y1[3 * k], q.y1[3 * k + 1]) - hypot(q.x1[2 * k], q.x1[2 * k + 1])));
+      }
+      check_abs(zmax, 0, 1e-15, "rotation: the unfolded root of a disc stays in its plane");
+      check_abs(dr, 0, 1e-12, "rotation: and keeps the crease's distances from the centre (a rigid turn, 1e-12)");
+      check_abs(q.energy[0] + q.energy[1], 0, 1e-30, "rotation: the flat sheet stores no energy");
+    }
+    q.branch_unfolded = 0;
+    cf_tcell_clear(&q);
+    cf_field_free(X);
+    cf_field_free(Y);
+    /* a straight flat crease: plane tiles (no energy), the folded crease a straight line as long as the flat one */
+    cf_field_expr("s", "st", &X, err, sizeof err);
+    cf_field_expr("0.1*s", "st", &Y, err, sizeof err);
+    q.X = X, q.Y = Y;
+    st = cf_tcell_build(&q, msg, sizeof msg);
+    if (!check_int(st, CF_OK, "rotation: a straight crease builds")) printf("  %s\n", msg);
+    if (st == CF_OK) {
+      size_t e = q.n - 1;
+      double dy = sqrt(pow(q.y1[3 * e] - q.y1[0], 2) + pow(q.y1[3 * e + 1] - q.y1[1], 2) + pow(q.y1[3 * e + 2] - q.y1[2], 2));
+      double dx = hypot(q.x1[2 * e] - q.x1[0], q.x1[2 * e + 1] - q.x1[1]);
+      check_rel(dy, dx, 1e-12, "rotation: a straight crease folds into a straight crease of its length (1e-12)");
+      check_abs(q.energy[0] + q.energy[1], 0, 1e-25, "rotation: its plane tiles store no energy (a polyhedral fold)");
+      check_true(q.y1[3 * e + 2] > 0.1, "rotation: and it rises out of the sheet's plane");
+    }
+    cf_tcell_clear(&q);
+    /* a sector of the sheet closed into a ring: a cone (8 cells of 0.85 x 2 pi/8) */
+    cf_field_free(Y);
+    cf_field_expr("0.03*sin(4*pi*s)", "st", &Y, err, sizeof err);
+    q.Y = Y;
+    q.order = 8;
+    q.sheet_angle = 0.85 * 2 * 3.141592653589793 / 8;
+    q.rulings[0] = -1.3708, q.rulings[1] = 1.3708;
+    for (int br = 0; br < 2; br++) {
+      q.branch_unfolded = br;
+      st = cf_tcell_build(&q, msg, sizeof msg);
+      if (!check_int(st, CF_OK, br ? "rotation cone: the unfolded root builds" : "rotation cone: the folded root builds"))
+        printf("  %s\n", msg);
+      if (st != CF_OK) continue;
+      cf_tcheck rc;
+      cf_tstructure_check(&q, 8, &rc);
+      check_abs(rc.developability, 0, 1e-14, "rotation cone: the root solves the folding condition (1e-14)");
+      check_abs(rc.position + rc.flat_position + rc.closure, 0, 1e-12, "rotation cone: the cells share their creases, the ring closes (1e-12)");
+      check_abs(rc.isometry, 0, 1e-9, "rotation cone: every tile is isometric to the sheet (1e-9)");
+      double k2 = sin(3.141592653589793 / 8) * sin(q.rot[0] / 2 + q.beta) / sin(q.rot[0] / 2);
+      check_rel(sin(3.141592653589793 / 8 + q.alpha), k2, 1e-12, "rotation cone: sin(theta2/2 + alpha) = sin(theta2/2) sin(theta1/2 + beta)/sin(theta1/2) (1e-12)");
+      for (int tile = 0; tile < 2; tile++) {
+        double a = surface_integral(&q, tile, 32, 32), b = surface_integral(&q, tile, 16, 64);
+        check_rel((4 * b - a) / 3, q.energy[tile], 1e-6, "rotation cone: the energy formula = the surface integral (1e-6)");
+      }
+      int cps[2] = {8, 1};
+      cf_buckling b;
+      check_int(cf_tcell_cone(&q, cps, &b), CF_OK, "rotation cone: the buckled-cone numbers are computed");
+      check_rel(b.half_angle, asin(0.85), 1e-12, "rotation cone: the sheet rolls into the cone of half angle asin(0.85) (1e-12)");
+      check_rel(b.H, q.y1[3 * (q.n - 1) + 2] - q.y1[2], 1e-15, "rotation cone: its buckled height is the crease's rise");
+      int c9[2] = {9, 1};
+      check_int(cf_tstructure_validate(&q, c9, NULL, msg, sizeof msg), CF_EINVAL, "rotation cone: 9 copies of an order-8 ring are refused");
+    }
+    q.branch_unfolded = 0;
+    cf_tcell_clear(&q);
+    /* bad cells: each refused with what is wrong and where */
+    q.sheet_angle = 0;
+    q.order = 6;
+    q.rulings[0] = -1.320796, q.rulings[1] = 1.320796;
+    cf_field_free(Y);
+    cf_field_expr("s - 0.5", "st", &Y, err, sizeof err); /* leaves the wedge: y = x - 0.5 crosses the lower edge */
+    q.Y = Y;
+    check_int(cf_tcell_build(&q, msg, sizeof msg), CF_EINVAL, "rotation: a crease leaving the rulings' wedge is refused");
+    check_true(strstr(msg, "at s=") != NULL && strstr(msg, "ruling has length") != NULL, "with the s and the tile whose ruling vanishes");
+    cf_field_free(Y);
+    /* rulings 1.2 rad apart (beta): the folded root's L lengthens directions inside the wedge (by up
+     * to 1.31 along its middle), so a crease along the middle has no folded state */
+    cf_field_expr("0", "st", &Y, err, sizeof err);
+    q.Y = Y;
+    q.rulings[0] = -0.970796, q.rulings[1] = 0.970796;
+    check_int(cf_tcell_build(&q, msg, sizeof msg), CF_EINVAL, "rotation: a crease the fold would lengthen is refused");
+    check_true(strstr(msg, "no folded state at s=") != NULL && strstr(msg, "> 1") != NULL, "with the s and the stretch |L x'|/|x'|");
+    printf("  (%s)\n", msg);
+    /* a narrow sheet cell cannot turn by as much as 2 pi/6 */
+    q.sheet_angle = 0.2;
+    check_int(cf_tcell_build(&q, msg, sizeof msg), CF_EINVAL, "rotation: a cell whose loops cannot turn by 2 pi/6 is refused");
+    check_true(strstr(msg, "beyond [-1, 1]") != NULL, "with the folding condition's value");
+    printf("  (%s)\n", msg);
+    q.sheet_angle = 0;
+    cf_tcell_clear(&q);
+    cf_field_free(X);
+    cf_field_free(Y);
+  }
   return check_summary();
 }
