@@ -849,9 +849,15 @@ typedef struct cf_tcell {
    * flat crease x1(s) = (X(s), Y(s)) on the sheet around the common centre (the origin), tile k's
    * straight rulings leaving it into the tile at the constant angle rulings[k] (rad, on the sheet:
    * cylindrical tiles), the cell spans sheet_angle (<= 0: 2 pi/order, a full disc) and the folded
-   * cells turn by 2 pi/order about the axis; branch_unfolded = 1 takes the root of the folding
-   * condition continuous with the flat sheet (0: the folded one) */
-  double sheet_angle, rulings[2];
+   * cells turn by `turn` about the axis (<= 0: 2 pi/order, a ring that closes; given, the cells
+   * make an open fan that folds as the turn grows from sheet_angle, and order may be 0);
+   * branch_unfolded = 1 takes the root of the folding condition continuous with the flat sheet
+   * (0: the folded one); use_alpha = 1: the folded rulings' angle alpha_in is given instead (from
+   * tile 2's ruling to tile 1's; beta on the sheet, so alpha_in = beta is the flat fan) and the turn
+   * follows, tan(theta2/2) = sin(alpha)/(K - cos(alpha)), K = sin(theta1/2 + beta)/sin(theta1/2):
+   * the fan's folding motion, one state per alpha, through both roots */
+  double sheet_angle, rulings[2], turn, alpha_in;
+  int use_alpha;
   int branch_unfolded;
   /* output of cf_tcell_build: a grid of n points in s */
   size_t n;

@@ -132,7 +132,7 @@ enum {
  * index the vector component (or the list entry) */
 enum {
   C_S, C_THICKNESS, C_ETA, C_CUT_AT, C_CUT_NORMAL, C_CUT, C_APEX, C_RULING, C_OFFSETS, C_ORIGIN, C_AXIS1, C_AXIS2,
-  C_START, C_T1, C_T2, C_U1, C_U2, C_V1, C_V2, C_PHI2, C_PHI1, C_RULINGS, C_SHEET_ANGLE
+  C_START, C_T1, C_T2, C_U1, C_U2, C_V1, C_V2, C_PHI2, C_PHI1, C_RULINGS, C_SHEET_ANGLE, C_TURN, C_ALPHA
 };
 enum { V_S, V_AT, V_WIDTH, V_ORIGIN, V_AXIS1, V_AXIS2, V_AXIS, V_DIRECTION, V_THICKNESS };
 enum { M_CENTER, M_RADIUS, M_POINT, M_DIRECTION, M_LENGTH, M_POINTS, M_U, M_SAMPLES };
@@ -173,7 +173,7 @@ static int component(char **tok, int nt, int k, int n)
   "structure.cell.start.i, tile1/tile2.ruling.i, .reference.i, .length, tile1.angle, tile2.angle_start; " \
   "circle, helical and conformal structure.cell.plane.origin.i, plane.axes.j.i; circle structure.cell.ruling.i, " \
   "offsets.0/1; helical structure.cell.ruling.i, cut.i; conformal structure.eta, structure.cell.apex.i, " \
-  "cut.normal.i, cut.at; rotation structure.cell.rulings.0/1, sheet_angle"
+  "cut.normal.i, cut.at; rotation structure.cell.rulings.0/1, sheet_angle, structure.turn or structure.alpha (an open fan)"
 
 /* structure.* keys: the cell's numbers as the file spells them (vectors component by component,
  * raw: cf_tcell_build normalises them) */
@@ -184,6 +184,8 @@ static cf_status cell_key(const cf_tcell *c, const char *path, char **tok, int n
   int co = c->kind == CF_CELL_CONFORMAL, ro = c->kind == CF_CELL_ROTATION, m = -1, ix = 0;
   out->kind = P_CELL;
   if (IS(1, "eta") && nt == 2 && co) m = C_ETA;
+  else if (IS(1, "turn") && nt == 2 && ro && c->turn > 0) m = C_TURN;
+  else if (IS(1, "alpha") && nt == 2 && ro && c->use_alpha) m = C_ALPHA;
   else if (IS(1, "cell") && nt >= 3) {
     if (IS(2, "s") && (ix = component(tok, nt, 2, 2)) >= 0) m = C_S;
     else if (IS(2, "thickness") && (ix = component(tok, nt, 2, 2)) >= 0) m = C_THICKNESS;
@@ -396,7 +398,7 @@ cf_status cf_param_check(const cf_param *prm, double v, char *msg, size_t len)
     why = "must be > 0";
   else if (prm->kind == P_CELL && (prm->member == C_ETA || prm->member == C_CUT_AT) && !(v > 0 && fabs(v - 1) > 1e-9))
     why = "must be > 0 and != 1";
-  else if (prm->kind == P_CELL && prm->member == C_SHEET_ANGLE && !(v > 0 && v < 2 * CF_PI))
+  else if (prm->kind == P_CELL && (prm->member == C_SHEET_ANGLE || prm->member == C_TURN) && !(v > 0 && v < 2 * CF_PI))
     why = "must be in (0, 2 pi)";
   else if (prm->kind == P_VERTEX && (prm->member == V_WIDTH || prm->member == V_THICKNESS) && !(v > 0))
     why = "must be > 0";
@@ -450,6 +452,8 @@ static cf_status set_cell(cf_tcell *c, const cf_param *prm, double v)
   case C_PHI1: return set_field(&c->phi1, v);
   case C_RULINGS: c->rulings[i] = v; return CF_OK;
   case C_SHEET_ANGLE: c->sheet_angle = v; return CF_OK;
+  case C_TURN: c->turn = v; return CF_OK;
+  case C_ALPHA: c->alpha_in = v; return CF_OK;
   }
   return CF_EINVAL;
 }
@@ -616,7 +620,9 @@ cf_status cf_param_get(const cf_problem *p, const cf_param *prm, double *v)
     case C_V2: *v = c->v2; return CF_OK;
     case C_PHI2: *v = c->phi2_start; return CF_OK;
     case C_RULINGS: *v = c->rulings[i]; return CF_OK;
-    case C_SHEET_ANGLE: *v = c->sheet_angle > 0 ? c->sheet_angle : 2 * CF_PI / c->order; return CF_OK;
+    case C_SHEET_ANGLE: *v = c->sheet_angle > 0 ? c->sheet_angle : c->turn > 0 ? c->turn : 2 * CF_PI / c->order; return CF_OK;
+    case C_TURN: *v = c->turn; return CF_OK;
+    case C_ALPHA: *v = c->alpha_in; return CF_OK;
     case C_PHI1:
       /* an angle that is a number in the file */
       if (!c->phi1 || cf_field_get_kind(c->phi1) != CF_FIELD_CONST) return CF_EINVAL;

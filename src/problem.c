@@ -846,7 +846,26 @@ static cf_status structure(const where *w, node *n, cf_problem *p)
     p->copies[0] = (int)v[0], p->copies[1] = (int)v[1];
   }
   double order = 0;
-  if (circle || rotation) {
+  double turn = 0, alpha = 0;
+  node *tn0 = rotation ? get(n, "turn") : NULL, *al = rotation ? get(n, "alpha") : NULL;
+  if (al) {
+    where wa;
+    sub(w, "alpha", &wa);
+    if ((st = number(&wa, al, &alpha)) != CF_OK) return st;
+    if (tn0) return fail(w->c, al, w->path, CF_EINVAL, "structure.turn and structure.alpha both set the folded turn; expected one");
+    if (!cp) return fail(w->c, al, w->path, CF_EINVAL, "structure.alpha makes an open fan of cells; expected structure.copies too");
+    tn0 = al; /* an open fan: no order */
+  } else if (tn0) {
+    where wt;
+    sub(w, "turn", &wt);
+    if ((st = number(&wt, tn0, &turn)) != CF_OK) return st;
+    if (!(turn > 0 && turn < 2 * CF_PI))
+      return fail(w->c, tn0, wt.path, CF_EINVAL, "%s = %g; expected the folded cells' turn about the axis in (0, 2 pi)",
+                  wt.path, turn);
+    if (!cp) return fail(w->c, tn0, w->path, CF_EINVAL, "structure.turn makes an open fan of cells; expected structure.copies "
+                         "too");
+  }
+  if (circle || (rotation && !tn0)) {
     node *on;
     if ((st = req(w, n, "order", &on)) != CF_OK) return st;
     where wo;
@@ -881,7 +900,10 @@ static cf_status structure(const where *w, node *n, cf_problem *p)
   if (rotation && p->copies[1] != 1)
     return fail(w->c, cp, w->path, CF_EINVAL, "structure.copies = [%d, %d]: a rotation group repeats its cell around the "
                 "centre only; expected N or [N, 1]", p->copies[0], p->copies[1]);
-  if ((st = no_unknown(w, n, circle || rotation ? "group, copies, order, cell" : conformal ? "group, copies, eta, copy_thickness, cell"
+  if (rotation && tn0 && get(n, "order"))
+    return fail(w->c, tn0, w->path, CF_EINVAL, "structure.%s and structure.order both set the folded turn; expected one",
+                al ? "alpha" : "turn");
+  if ((st = no_unknown(w, n, rotation ? "group, copies, order, turn, alpha, cell" : circle ? "group, copies, order, cell" : conformal ? "group, copies, eta, copy_thickness, cell"
                                                                             : "group, copies, cell")) != CF_OK)
     return st;
   where wcell;
@@ -907,6 +929,9 @@ static cf_status structure(const where *w, node *n, cf_problem *p)
     /* cell: {s, crease: {x, y} (on the sheet, around the centre), rulings: [r1, r2], sheet_angle, branch} */
     c->kind = CF_CELL_ROTATION;
     c->order = (int)order;
+    c->turn = turn;
+    c->use_alpha = al != NULL;
+    c->alpha_in = alpha;
     node *sn, *cr, *ru, *an, *bn;
     double sv[2];
     where ws, wcr, wr;
@@ -940,6 +965,9 @@ static cf_status structure(const where *w, node *n, cf_problem *p)
                     "folding condition continuous with the flat sheet)", wb.path, bn->kind == N_SCALAR ? bn->text : "?");
       c->branch_unfolded = strcmp(bn->text, "unfolded") == 0;
     }
+    if ((c->turn > 0 || c->use_alpha) && !(c->sheet_angle > 0))
+      return fail(w->c, cl, wcell.path, CF_EINVAL, "structure.%s makes an open fan of cells; expected its cells' angle on "
+                  "the sheet too (structure.cell.sheet_angle)", c->use_alpha ? "alpha" : "turn");
     return no_unknown(&wcell, cl, "s, crease, rulings, sheet_angle, branch, thickness");
   }
   if (circle || helical || conformal) {

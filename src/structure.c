@@ -474,7 +474,7 @@ cf_status cf_tstructure_check(const cf_tcell *c, int copies, cf_tcheck *r)
       for (int i = 0; i < 2; i++) r->stack_position = fmax(r->stack_position, fabs(xa[i] - gx[i]));
     }
   /* a circle group closes: gen^n = I */
-  if (c->kind == CF_CELL_CIRCLE || c->kind == CF_CELL_ROTATION) {
+  if (c->kind == CF_CELL_CIRCLE || (c->kind == CF_CELL_ROTATION && c->order >= 2 && !(c->turn > 0) && !c->use_alpha)) {
     cf_isometry gn, id;
     cf_isometry_power(&c->gen, c->order, &gn);
     cf_isometry_identity(&id);
@@ -1097,7 +1097,7 @@ cf_status cf_tcell_cone(const cf_tcell *c, const int copies[2], cf_buckling *b)
      * the axial distance rho cos(half angle), so the sheet's inner and outer loops of rulings (mean
      * distances rho1, rho2) lie (rho2 - rho1) cos apart; folded the loops are horizontal and rise by
      * z(s2) - z(s1) */
-    if (copies[0] != c->order || copies[1] != 1 || c->n < 2) return CF_EINVAL;
+    if (!(fabs(copies[0] * c->rot[1] - 2 * CF_PI) < 1e-9) || copies[1] != 1 || c->n < 2) return CF_EINVAL;
     double Phi = c->order * c->rot[0];
     if (!(Phi < 2 * CF_PI - 1e-9)) return CF_EINVAL;
     double sa = Phi / (2 * CF_PI), ca = sqrt(1 - sa * sa), r1 = loop_radius(c, 0), r2 = loop_radius(c, c->n - 1);
@@ -1334,28 +1334,45 @@ static void flat_jet(const cf_tcell *c, double s, double x[2], double d1[2], dou
 
 static cf_status rotation_build(cf_tcell *c, char *msg, size_t len)
 {
-  if (!c->X || !c->Y || !(c->s1 < c->s2) || c->order < 2) {
-    if (msg) snprintf(msg, len, "a rotation cell needs the flat crease x(s), y(s), s1 < s2 and an order >= 2");
-    return CF_EINVAL;
-  }
-  double th2 = 2 * CF_PI / c->order, th1 = c->sheet_angle > 0 ? c->sheet_angle : th2;
-  if (!(th1 < 2 * CF_PI) || !isfinite(th1)) {
-    if (msg) snprintf(msg, len, "structure.cell.sheet_angle = %.9g; expected a cell's angle on the sheet in (0, 2 pi)", th1);
+  if (!c->X || !c->Y || !(c->s1 < c->s2) || (c->order < 2 && !(c->turn > 0) && !c->use_alpha) ||
+      ((c->turn > 0 || c->use_alpha) && !(c->sheet_angle > 0))) {
+    if (msg) snprintf(msg, len, "a rotation cell needs the flat crease x(s), y(s), s1 < s2 and an order >= 2, or a turn or "
+                      "the folded rulings' angle alpha with the cell's angle on the sheet");
     return CF_EINVAL;
   }
   double d1[2] = {cos(c->rulings[0]), sin(c->rulings[0])}, d2[2] = {cos(c->rulings[1]), sin(c->rulings[1])};
   double ea[2] = {-d1[0], -d1[1]}, eb[2] = {d2[0], d2[1]};
   double beta = atan2(cross2(eb, ea), eb[0] * ea[0] + eb[1] * ea[1]);
+  double th2 = c->turn > 0 ? c->turn : 2 * CF_PI / c->order, th1 = c->sheet_angle > 0 ? c->sheet_angle : th2;
+  if (!(th1 < 2 * CF_PI) || !isfinite(th1)) {
+    if (msg) snprintf(msg, len, "structure.cell.sheet_angle = %.9g; expected a cell's angle on the sheet in (0, 2 pi)", th1);
+    return CF_EINVAL;
+  }
+  if (c->use_alpha) {
+    /* the turn of the folded rulings' angle: cot(theta2/2) sin(alpha) = K - cos(alpha) */
+    double K = sin(th1 / 2 + beta) / sin(th1 / 2), a = c->alpha_in;
+    th2 = 2 * atan2(sin(a), K - cos(a));
+    if (!(th2 > 1e-12)) {
+      if (msg) snprintf(msg, len, "structure.alpha = %.9g rad turns the cells by %.9g rad (beta = %.9g on the sheet): not a "
+                        "positive turn; expected alpha between beta and the fold that closes the loops", a, th2, beta);
+      return CF_EINVAL;
+    }
+  }
+  if (!(th2 < 2 * CF_PI)) {
+    if (msg) snprintf(msg, len, "structure.turn = %.9g; expected the folded cells' turn in (0, 2 pi)", th2);
+    return CF_EINVAL;
+  }
   double kk = sin(th2 / 2) * sin(th1 / 2 + beta) / sin(th1 / 2);
   if (!(fabs(kk) <= 1)) {
-    if (msg) snprintf(msg, len, "no folded state turns this cell by 2 pi/%d: sin(theta2/2) sin(theta1/2 + beta)/sin(theta1/2) "
+    if (msg) snprintf(msg, len, "no folded state turns this cell by %.9g rad: sin(theta2/2) sin(theta1/2 + beta)/sin(theta1/2) "
                       "= %.9g is beyond [-1, 1] (theta1 = %.9g rad on the sheet, beta = %.9g rad from tile 2's ruling to tile "
-                      "1's); expected other rulings or a larger order", c->order, kk, th1, beta);
+                      "1's); expected other rulings or a smaller turn (a larger order)", th2, kk, th1, beta);
     return CF_EINVAL;
   }
   double ra = asin(kk) - th2 / 2, rb = CF_PI - asin(kk) - th2 / 2;
   int unf_is_a = cos(th1 / 2 + beta) >= 0;
   double alpha = (c->branch_unfolded ? unf_is_a : !unf_is_a) ? ra : rb;
+  if (c->use_alpha) alpha = c->alpha_in; /* one of the two roots by construction */
   double a2[2] = {1, 0}, a1[2] = {cos(alpha), sin(alpha)};
   /* P: x -> mu = (mu_A, mu_B) with (R1 - I) x = mu_B eb + mu_A R1 ea */
   double c1 = cos(th1), s1 = sin(th1), c2 = cos(th2), s2 = sin(th2);
@@ -1522,9 +1539,14 @@ cf_status cf_tstructure_validate(const cf_tcell *c, const int copies[2], cf_tche
   cf_buckling bk;
   memset(&bk, 0, sizeof bk);
   if (circle) cf_tcell_buckling(c, copies[1], &bk);
-  if (c->kind == CF_CELL_ROTATION && (copies[1] != 1 || copies[0] > c->order)) {
-    snprintf(msg, len, "structure.copies = [%d, %d] for a rotation group of order %d: the cells repeat around the centre "
-             "only; expected [N, 1] with N <= %d", copies[0], copies[1], c->order, c->order);
+  if (c->kind == CF_CELL_ROTATION && copies[1] != 1) {
+    snprintf(msg, len, "structure.copies = [%d, %d]: a rotation group repeats its cell around the centre only; expected "
+             "[N, 1]", copies[0], copies[1]);
+    return CF_EINVAL;
+  }
+  if (c->kind == CF_CELL_ROTATION && !(copies[0] * c->rot[1] <= 2 * CF_PI + 1e-9)) {
+    snprintf(msg, len, "structure.copies = %d cells turning by %.9g rad: more than a turn about the axis, the cells would "
+             "overlap; expected at most %d", copies[0], c->rot[1], (int)floor(2 * CF_PI / c->rot[1] + 1e-9));
     return CF_EINVAL;
   }
   if (c->kind == CF_CELL_ROTATION && !(copies[0] * c->rot[0] <= 2 * CF_PI + 1e-9)) {

@@ -250,6 +250,14 @@ expect 0 'total: 0  ' "the unfolded root of a disc is the flat sheet: no energy"
 expect 0 'buckled cone: .*half angle 1\.01598' "a sector of the sheet closed into a ring is reported as a buckled cone" -- energy "$Ro" --set structure.order=8 --set structure.cell.sheet_angle=0.66758844 --set 'structure.cell.rulings=[-1.3708, 1.3708]' --set parameters.amp=0.03
 expect 0 'buckled cone: radius 0\.17836.*half angle 1\.01598.*Delta L/L = -0\.0613' "problems/rotation-cone.yaml: a sector closed into a ring is a cone taller than the smooth one" -- energy "$PROBLEMS/rotation-cone.yaml"
 expect 0 'tile 1 thickness 0\.00692144711.*tile 2 thickness 0\.0085777124' "design on a rotation structure: h = h0 (T/E)^(1/3) per tile (E of the six cells' tile 1: 3.0158e-6)" -- design "$Ro" --goal stiffness --target energy:left@0=1e-6 --target energy:right@0=2e-6 --out "$T/rdes"
+Fan=$PROBLEMS/rotation-fan.yaml
+expect 0 'turns by 0\.942748336.* rad folded \(an open fan\).*1\.2 rad folded \(given\)' "an open fan's turn follows from the folded rulings' angle alpha" -- energy "$Fan"
+expect 0 'verified true' "path folds the fan over structure.alpha" -- path "$Fan" --key structure.alpha=0.55:1.8 --out "$T/fan"
+ok "[ -s $T/fan/path.csv ] && [ -s $T/fan/motion.pvd ] && $PY -c 'import csv; r=list(csv.DictReader(open(\"$T/fan/path.csv\"))); e=[float(x[\"E_total\"]) for x in r]; assert len(e)==201 and all(b>a for a,b in zip(e,e[1:]))'" "the fan's energy rises all along its folding (201 states)"
+expect 2 'structure.turn and structure.alpha both set the folded turn' "turn and alpha together are refused" -- energy "$Fan" --set structure.turn=0.9
+grep -v sheet_angle "$Fan" > "$T/fan-nosheet.yaml"
+expect 2 'rotation-fan-nosheet|fan-nosheet.yaml:.*expected its cells. angle on the sheet too' "a fan without its sheet angle is refused with the file" -- energy "$T/fan-nosheet.yaml"
+expect 2 'not a positive turn' "an alpha that turns the cells backwards is refused" -- energy "$Fan" --set structure.alpha=-0.5
 expect 2 'at s=0\.2.*ruling has length' "a crease leaving the rulings' wedge is refused with its s" -- energy "$Ro" --set 'structure.cell.crease.y=s - 0.5'
 expect 2 'no folded state at s=' "a crease the fold would lengthen is refused with its s" -- energy "$Ro" --set 'structure.cell.rulings=[-0.970796, 0.970796]' --set parameters.amp=0
 expect 2 'a rotation group repeats its cell around the centre only' "stacked copies of a rotation cell are refused" -- energy "$Ro" --set 'structure.copies=[6, 2]'

@@ -626,6 +626,54 @@ int main(void)
     }
     q.branch_unfolded = 0;
     cf_tcell_clear(&q);
+    /* an open fan (5 cells of 0.7 rad on the sheet): a given turn has two roots alpha; given alpha,
+     * the turn follows from tan(theta2/2) = sin(alpha)/(K - cos(alpha)) and the same state is built */
+    cf_field_free(Y);
+    cf_field_expr("0.05*sin(4*pi*s)", "st", &Y, err, sizeof err);
+    q.Y = Y;
+    q.order = 0, q.turn = 0.85, q.sheet_angle = 0.7;
+    q.rulings[0] = -1.320796, q.rulings[1] = 1.320796;
+    for (int br = 0; br < 2; br++) {
+      q.branch_unfolded = br, q.use_alpha = 0;
+      st = cf_tcell_build(&q, msg, sizeof msg);
+      if (!check_int(st, CF_OK, "fan: a turn of 0.85 rad builds on both roots")) printf("  %s\n", msg);
+      if (st != CF_OK) continue;
+      double al = q.alpha, e0 = q.energy[0], e1 = q.energy[1];
+      cf_tcheck rc;
+      cf_tstructure_check(&q, 5, &rc);
+      check_abs(rc.position + rc.flat_position, 0, 1e-12, "fan: the cells share their creases (1e-12)");
+      check_abs(rc.closure, 0, 0, "fan: an open fan has no closure to check");
+      q.use_alpha = 1, q.alpha_in = al;
+      st = cf_tcell_build(&q, msg, sizeof msg);
+      if (!check_int(st, CF_OK, "fan: the root's alpha builds")) printf("  %s\n", msg);
+      check_rel(q.rot[1], 0.85, 1e-12, "fan: alpha gives back the turn 0.85 (1e-12)");
+      check_rel(q.energy[0] + q.energy[1], e0 + e1, 1e-9, "fan: and the same energy (1e-9)");
+      int cps[2] = {5, 1};
+      check_int(cf_tstructure_validate(&q, cps, NULL, msg, sizeof msg), CF_OK, "fan: five cells make a valid fan");
+      int c9[2] = {9, 1};
+      check_int(cf_tstructure_validate(&q, c9, NULL, msg, sizeof msg), CF_EINVAL, "fan: nine cells of 0.85 rad (beyond a turn) are refused");
+    }
+    /* alpha = beta is the flat fan; alpha a little larger folds it: |L x'|^2 = |x'|^2 (1 - O(d)),
+     * d = alpha - beta, so the rise z' ~ sqrt(d), the tiles' curvature Lambda ~ z'' ~ sqrt(d) and the
+     * energy ~ d (not d^2: an inextensible fold lifts the sheet by sqrt(d)) */
+    q.use_alpha = 1, q.branch_unfolded = 0;
+    double bet = -1;
+    cf_tcell_build(&q, msg, sizeof msg);
+    bet = q.beta;
+    q.alpha_in = bet;
+    st = cf_tcell_build(&q, msg, sizeof msg);
+    check_int(st, CF_OK, "fan: alpha = beta builds");
+    check_rel(q.rot[1], 0.7, 1e-12, "fan: alpha = beta turns the cells as on the sheet (1e-12)");
+    check_abs(q.energy[0] + q.energy[1], 0, 1e-25, "fan: and stores no energy (the flat fan)");
+    double ef[2];
+    for (int k = 0; k < 2; k++) {
+      q.alpha_in = bet + (k ? 0.005 : 0.01);
+      cf_tcell_build(&q, msg, sizeof msg);
+      ef[k] = q.energy[0] + q.energy[1];
+    }
+    check_rel(ef[0] / ef[1], 2, 0.02, "fan: halving a small fold halves the energy (2%: the next order, measured 0.6%)");
+    cf_tcell_clear(&q);
+    q.use_alpha = 0, q.turn = 0;
     /* bad cells: each refused with what is wrong and where */
     q.sheet_angle = 0;
     q.order = 6;

@@ -1150,7 +1150,7 @@ static int cmd_structure(const args *a, cf_problem *p)
       else if (rotation) {
         printf("{\"rotation\":{\"order\":%d,\"sheet_angle\":%.17g,\"turn\":%.17g,\"beta\":%.17g,\"alpha\":%.17g,"
                "\"branch\":\"%s\",\"rise\":%.17g,\"reach\":%.17g},",
-               c->order, c->rot[0], c->rot[1], c->beta, c->alpha, c->branch_unfolded ? "unfolded" : "folded", rise, reach);
+               c->order, c->rot[0], c->rot[1], c->beta, c->alpha, c->use_alpha ? "alpha" : c->branch_unfolded ? "unfolded" : "folded", rise, reach);
         if (is_cone)
           printf("\"cone\":{\"radius_small\":%.17g,\"radius_large\":%.17g,\"half_angle\":%.17g,\"L\":%.17g,\"H\":%.17g,"
                  "\"shortening\":%.17g,\"energy\":%.17g},",
@@ -1185,7 +1185,7 @@ static int cmd_structure(const args *a, cf_problem *p)
       printf("total: %.17g  (%d cells; error estimate %.2g)\n", r.energy, ncell, cf_tstructure_energy_err(c, p->copies));
       printf("checks: shared creases %.2g (folded), %.2g (flat); isometry %.2g; developability %.2g", r.position,
              r.flat_position, r.isometry, r.developability);
-      if (circle || rotation) printf("; closure g^%d = I to %.2g", c->order, r.closure);
+      if (circle || (rotation && !(c->turn > 0) && !c->use_alpha)) printf("; closure g^%d = I to %.2g", c->order, r.closure);
       if (p->copies[1] > 1) printf("; stacked end rulings %.2g", r.stack_position);
       printf("\n");
       if (helical) {
@@ -1205,9 +1205,12 @@ static int cmd_structure(const args *a, cf_problem *p)
         }
       }
       if (rotation) {
-        printf("rotation groups: the cell spans %.12g rad on the sheet and turns by %.12g rad folded (order %d); the "
-               "rulings' angle %.12g rad on the sheet, %.12g rad folded (%s root)\n", c->rot[0], c->rot[1], c->order,
-               c->beta, c->alpha, c->branch_unfolded ? "unfolded" : "folded");
+        char ord[48];
+        if (c->turn > 0 || c->use_alpha) snprintf(ord, sizeof ord, "an open fan");
+        else snprintf(ord, sizeof ord, "order %d", c->order);
+        printf("rotation groups: the cell spans %.12g rad on the sheet and turns by %.12g rad folded (%s); the "
+               "rulings' angle %.12g rad on the sheet, %.12g rad folded (%s)\n", c->rot[0], c->rot[1], ord,
+               c->beta, c->alpha, c->use_alpha ? "given" : c->branch_unfolded ? "unfolded root" : "folded root");
         printf("folded crease: rises %.9g along the axis, reaches %.9g from it\n", rise, reach);
         if (is_cone)
           printf("buckled cone: radius %.9g -> %.9g, half angle %.9g rad, height %.9g -> %.9g (Delta L/L = %.9g%s); energy %.12g\n",
