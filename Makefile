@@ -74,6 +74,11 @@ demo: build
 	@echo "   of the valid states -> $(OUT)/vpath (landscape.png, motion.pvd)"
 	$(BUILD)/curvefold path problems/miura-vertex.yaml --key vertex.creases.1.direction=-0.45:0.45:-0.5:0.5 \
 	  --key vertex.sheet.width=1.2:1.2:1.0:1.3 --objective integral --out $(OUT)/vpath
+	@echo "== circle groups on the sheet and on the folded state (Algorithm 4): a pleated disc of six cells,"
+	@echo "   and an open fan folding from flat over the rulings' folded angle -> $(OUT)/rotation, $(OUT)/fan"
+	$(BUILD)/curvefold energy problems/rotation.yaml
+	$(BUILD)/curvefold shape problems/rotation.yaml --out $(OUT)/rotation
+	$(BUILD)/curvefold path problems/rotation-fan.yaml --key structure.alpha=0.55:1.8 --out $(OUT)/fan
 
 check: build
 	cd $(BUILD) && ctest --no-tests=error --output-on-failure -j$(JOBS)
