@@ -431,13 +431,28 @@ cf_status cf_tstructure_check(const cf_tcell *c, int copies, cf_tcheck *r)
    * curvature K over an arc h is h (1 - K^2 h^2/24 + O(h^4)), so the relative difference d(h) of a
    * folded and a flat chord is C h^2 + O(h^4) even for an exact isometry (~1e-6 for tight waves):
    * the check is Richardson's (4 d(h) - d(2h))/3 = O(h^4), d(h) the mean over the two halves of
-   * the chord of 2h centred on the same grid point -- along the crease and across the rulings */
-  for (int tile = 0; tile < 2; tile++)
-    for (size_t k = 1; k + 1 < c->n; k++)
+   * the chord of 2h centred on the same grid point -- along the crease and diagonally across it */
+  /* the points of rulings k - 1, k, k + 1 at the fractions j/8 roll through a window of three rows
+   * (each point computed once, not once per chord: the check was most of a validation) */
+  for (int tile = 0; tile < 2; tile++) {
+    double wy[3][9][3], wx[3][9][2];
+    for (int a = 0; a < 2 && c->n > 2; a++)
+      for (int j = 0; j <= 8; j++) cell_point(c, (size_t)a, tile, j / 8.0, wy[a + 1][j], wx[a + 1][j]);
+    for (size_t k = 1; k + 1 < c->n; k++) {
+      memmove(wy[0], wy[1], sizeof wy[0] * 2);
+      memmove(wx[0], wx[1], sizeof wx[0] * 2);
+      for (int j = 0; j <= 8; j++) cell_point(c, k + 1, tile, j / 8.0, wy[2][j], wx[2][j]);
       for (int dj = 0; dj <= 1; dj++)
         for (int j = dj; j <= 8 - dj; j++) {
           double y[3][3], x[3][2];
-          for (int a = 0; a < 3; a++) cell_point(c, k + (size_t)a - 1, tile, (j + (a - 1) * dj) / 8.0, y[a], x[a]);
+          for (int a = 0; a < 3; a++) {
+            /* along the crease: rows k - 1, k, k + 1 at j; diagonally: those rows at j - 1, j, j + 1 (a
+             * chord along a ruling would be straight on both sides: no test; a diagonal one tests the
+             * metric's cross term y1'.t = x1'.e too) */
+            int row = a, col = dj ? j + a - 1 : j;
+            memcpy(y[a], wy[row][col], sizeof y[a]);
+            memcpy(x[a], wx[row][col], sizeof x[a]);
+          }
           double d[3];
           const int from[3] = {0, 1, 0}, to[3] = {1, 2, 2};
           for (int q = 0; q < 3; q++) {
@@ -449,6 +464,8 @@ cf_status cf_tstructure_check(const cf_tcell *c, int copies, cf_tcheck *r)
           }
           r->isometry = fmax(r->isometry, fabs((4 * 0.5 * (d[0] + d[1]) - d[2]) / 3));
         }
+    }
+  }
   r->developability = c->developability;
   int cp2[2] = {copies, 1};
   r->energy = cf_tstructure_energy(c, cp2, NULL);
