@@ -541,7 +541,7 @@ cf_status cf_write_path_files(const cf_problem *p, const cf_path *r, const cf_pa
                               const char *dir, int frames, cf_diag *d);
 
 /* ---------------------------------------------------------------- paths of structures and vertices */
-/* A folding path of a group-orbit structure or a Miura vertex through the states of one or two
+/* A folding path of a group-orbit structure or a Miura vertex through the states of one to six
  * of its numeric keys (cf_param: t, material.*, structure.cell.*, vertex.*), from `from` to `to`
  * (src/kpath.c).  A state is feasible when its cell builds and passes the checks of `energy`
  * (cf_scene_energy).  One key: the states on the segment (the only path).  Two keys: every state
@@ -551,23 +551,31 @@ cf_status cf_write_path_files(const cf_problem *p, const cf_path *r, const cf_pa
  * reference and its error); the integral's path descends the arrival times from the end (the
  * Dijkstra node path when that fails).  Every path is re-checked by the engine at o->recheck
  * states per grid step: the path's value is the trapezoid sum over them (barrier: their max),
- * verified when all are feasible.  The metric |dq|^2 = sum (dq_k / scale_k)^2. */
+ * verified when all are feasible.  The metric |dq|^2 = sum (dq_k / scale_k)^2.  Three keys or
+ * more: the string method (o->grid nodes from the straight line between the ends, which must be
+ * valid; lo, hi may be NULL or infinite: no box): the integral by L-BFGS on the nodes with the
+ * gradient of the trapezoid sum by central differences of the exact energies, re-spaced at equal
+ * length between rounds; the barrier by the minimum-energy-path string (the nodes move against
+ * the energy's gradient across the path, re-spaced every step). */
+#define CF_KPATH_MAX 6     /* keys of a path: 1 (the segment), 2 (a grid), 3..6 (the string method) */
 typedef struct {
   cf_path_objective objective;
-  int grid;               /* nodes per axis (two keys; default 41) or states on the segment (one key; default 201) */
+  int grid;               /* nodes per axis (two keys; default 41), states on the segment (one key; default
+                           * 201) or nodes on the string (three keys or more; default 17) */
   int recheck;            /* re-check states per grid step (default 4) */
-  double scale[2];        /* the metric's units per key (default 1) */
+  double scale[CF_KPATH_MAX]; /* the metric's units per key (default 1) */
+  int iterations;         /* the string method's most optimiser evaluations (default 400) */
   int threads;            /* OpenMP threads for the grid (0: all) */
 } cf_kpath_opts;
 void cf_kpath_opts_default(cf_kpath_opts *o);
 typedef struct {
-  double u, q[2], E[3];   /* progress 0..1 (metric length), the keys' values, left/right/total */
+  double u, q[CF_KPATH_MAX], E[3]; /* progress 0..1 (metric length), the keys' values, left/right/total */
   int status;
 } cf_kpath_sample;
 typedef struct {
   int D;
-  cf_param prm[2];
-  double from[2], to[2];
+  cf_param prm[CF_KPATH_MAX];
+  double from[CF_KPATH_MAX], to[CF_KPATH_MAX];
   /* the grid (two keys): nx x ny states at a + h (i, j), E (0 where infeasible), status */
   int nx, ny;
   double a[2], h[2];

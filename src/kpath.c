@@ -29,7 +29,8 @@ void cf_kpath_opts_default(cf_kpath_opts *o)
   o->objective = CF_PATH_BARRIER;
   o->grid = 0; /* 41 nodes per axis, 201 states on a segment */
   o->recheck = 4;
-  o->scale[0] = o->scale[1] = 1;
+  for (int k = 0; k < CF_KPATH_MAX; k++) o->scale[k] = 1;
+  o->iterations = 400;
 }
 
 void cf_kpath_clear(cf_kpath *r)
@@ -127,8 +128,9 @@ static void why_not(const cf_problem *p, const cf_kpath *r, const double *x, cha
 
 static void name_state(const cf_kpath *r, const double *x, char *out, size_t len)
 {
-  if (r->D == 1) snprintf(out, len, "%s = %.17g", r->prm[0].path, x[0]);
-  else snprintf(out, len, "%s = %.17g, %s = %.17g", r->prm[0].path, x[0], r->prm[1].path, x[1]);
+  out[0] = 0;
+  for (int k = 0; k < r->D; k++)
+    snprintf(out + strlen(out), len - strlen(out), "%s%s = %.17g", k ? ", " : "", r->prm[k].path, x[k]);
 }
 
 static double metric(const cf_kpath_opts *o, const double *dq, int D)
@@ -152,7 +154,7 @@ static cf_status recheck(const cf_problem *p, const cf_kpath_opts *o, cf_kpath *
   if (!cum || !X || !E3 || !status || !r->samples) goto out;
   cum[0] = 0;
   for (int i = 1; i < r->npts; i++) {
-    double dq[2] = {0, 0};
+    double dq[CF_KPATH_MAX] = {0};
     for (int k = 0; k < D; k++) dq[k] = r->pts[i * D + k] - r->pts[(i - 1) * D + k];
     cum[i] = cum[i - 1] + metric(o, dq, D);
   }
@@ -699,6 +701,308 @@ out:
   return st;
 }
 
+/* ---------------------------------------------------------------- three keys or more: the string method */
+/* M nodes q_0 .. q_(M-1) (the ends fixed) in the metric's coordinates u_k = q_k/scale_k.  The
+ * integral J = sum_i (E_i + E_(i+1))/2 |u_(i+1) - u_i| (the trapezoid over the nodes) is minimised
+ * by L-BFGS over the interior nodes: dJ/du_i = grad E_i (l_(i-1) + l_i)/2 + (E_(i-1) + E_i)/2 t_(i-1)
+ * - (E_i + E_(i+1))/2 t_i (t the unit chords), grad E by central differences of the exact energies
+ * (step 1e-5 of the metric's unit: truncation ~1e-10, rounding ~1e-11 of E); an invalid state makes
+ * J infinite, so the line search backs off it.  Between rounds the nodes are re-spaced at equal
+ * length (J is nearly invariant under sliding them along the path, a flat direction).  The barrier
+ * (least peak) is the minimum-energy path: the nodes move against the part of grad E across the
+ * path by at most a tenth of a segment, re-spaced every step, the step halved when a node would be
+ * invalid.  The best valid nodes are kept and re-checked by the engine like every path. */
+typedef struct {
+  const cf_problem *p;
+  const cf_kpath_opts *o;
+  cf_kpath *r;
+  int M, D;
+  double *Q, *E3, *X;     /* nodes (M x D, key units), their energies (M x 3), scratch states */
+  int *status;
+  double best, *bestx;    /* the lowest J of valid nodes and its interior nodes (u) */
+  double fs;              /* the optimiser sees J fs (fs = 1/J of the straight line: values and gradients of
+                           * order 1, which L-BFGS's first step and tolerances assume) */
+  int calls;
+  cf_status err;
+} string_ctx;
+
+static double sc_of(const string_ctx *c, int k) { return c->o->scale[k]; }
+
+/* the nodes' states and, with G, the energies' central differences: E (M), G (M x D, metric units) */
+static cf_status string_eval(string_ctx *c, const double *Q, double *E, double *G, int *allok)
+{
+  int M = c->M, D = c->D;
+  long n = M + (G ? 2L * D * (M - 2) : 0);
+  const double h = 1e-5;
+  for (int i = 0; i < M; i++) memcpy(&c->X[(size_t)i * D], &Q[(size_t)i * D], (size_t)D * sizeof *Q);
+  long at = M;
+  if (G)
+    for (int i = 1; i < M - 1; i++)
+      for (int k = 0; k < D; k++)
+        for (int sg = -1; sg <= 1; sg += 2, at++) {
+          memcpy(&c->X[(size_t)at * D], &Q[(size_t)i * D], (size_t)D * sizeof *Q);
+          c->X[(size_t)at * D + k] += sg * h * sc_of(c, k);
+        }
+  cf_status st = states(c->p, c->r, n, c->X, c->E3, c->status, c->o->threads);
+  c->r->evals += n;
+  if (st != CF_OK) return st;
+  *allok = 1;
+  for (int i = 0; i < M; i++) {
+    E[i] = c->E3[3 * i + 2];
+    if (c->status[i] != CF_OK) *allok = 0;
+  }
+  if (G) {
+    at = M;
+    for (int k = 0; k < D; k++) G[k] = G[(size_t)(M - 1) * D + k] = 0;
+    for (int i = 1; i < M - 1; i++)
+      for (int k = 0; k < D; k++, at += 2) {
+        int okm = c->status[at] == CF_OK, okp = c->status[at + 1] == CF_OK;
+        double em = c->E3[3 * at + 2], ep = c->E3[3 * (at + 1) + 2], g = 0;
+        if (okm && okp) g = (ep - em) / (2 * h);
+        else if (okp && c->status[i] == CF_OK) g = (ep - E[i]) / h;
+        else if (okm && c->status[i] == CF_OK) g = (E[i] - em) / h;
+        G[(size_t)i * D + k] = g;
+      }
+  }
+  return CF_OK;
+}
+
+/* the interior nodes x (metric units) into Q (key units), the ends from r */
+static void string_nodes(const string_ctx *c, const double *x, double *Q)
+{
+  int M = c->M, D = c->D;
+  for (int k = 0; k < D; k++) Q[k] = c->r->from[k], Q[(size_t)(M - 1) * D + k] = c->r->to[k];
+  for (int i = 1; i < M - 1; i++)
+    for (int k = 0; k < D; k++) Q[(size_t)i * D + k] = x[(size_t)(i - 1) * D + k] * sc_of(c, k);
+}
+
+static double seglen(const string_ctx *c, const double *Q, int i, double t[])
+{
+  double l = 0;
+  for (int k = 0; k < c->D; k++) {
+    t[k] = (Q[(size_t)(i + 1) * c->D + k] - Q[(size_t)i * c->D + k]) / sc_of(c, k);
+    l += t[k] * t[k];
+  }
+  l = sqrt(l);
+  for (int k = 0; k < c->D; k++) t[k] = l > 0 ? t[k] / l : 0;
+  return l;
+}
+
+static double string_J(unsigned n, const double *x, double *grad, void *data)
+{
+  string_ctx *c = data;
+  int M = c->M, D = c->D, ok = 0;
+  (void)n;
+  double *E = malloc((size_t)M * sizeof *E), *G = grad ? malloc((size_t)M * D * sizeof *G) : NULL;
+  if (!E || (grad && !G)) {
+    free(E), free(G);
+    c->err = CF_ENOMEM;
+    return HUGE_VAL;
+  }
+  string_nodes(c, x, c->Q);
+  cf_status st = string_eval(c, c->Q, E, G, &ok);
+  c->calls++;
+  double J = 0;
+  if (st != CF_OK) c->err = st;
+  if (st != CF_OK || !ok) J = HUGE_VAL;
+  else {
+    double tprev[CF_KPATH_MAX], t[CF_KPATH_MAX], lprev = 0;
+    for (int i = 0; i < M - 1; i++) J += 0.5 * (E[i] + E[i + 1]) * seglen(c, c->Q, i, t);
+    if (grad) {
+      lprev = seglen(c, c->Q, 0, tprev);
+      for (int i = 1; i < M - 1; i++) {
+        double l = seglen(c, c->Q, i, t);
+        for (int k = 0; k < D; k++)
+          grad[(size_t)(i - 1) * D + k] = G[(size_t)i * D + k] * 0.5 * (lprev + l) + 0.5 * (E[i - 1] + E[i]) * tprev[k] -
+                                          0.5 * (E[i] + E[i + 1]) * t[k];
+        memcpy(tprev, t, sizeof t);
+        lprev = l;
+      }
+    }
+    if (J < c->best) {
+      c->best = J;
+      memcpy(c->bestx, x, (size_t)(M - 2) * D * sizeof *x);
+    }
+  }
+  if (grad && !(J < HUGE_VAL))
+    for (unsigned i = 0; i < n; i++) grad[i] = 0;
+  else if (grad)
+    for (unsigned i = 0; i < n; i++) grad[i] *= c->fs;
+  free(E), free(G);
+  return J < HUGE_VAL ? J * c->fs : J;
+}
+
+/* re-space the nodes Q (M x D) at equal metric length along their polyline */
+static void respace(const string_ctx *c, double *Q)
+{
+  int M = c->M, D = c->D;
+  double *cum = malloc((size_t)M * sizeof *cum), *R = malloc((size_t)M * D * sizeof *R), t[CF_KPATH_MAX];
+  if (!cum || !R) {
+    free(cum), free(R);
+    return;
+  }
+  cum[0] = 0;
+  for (int i = 0; i + 1 < M; i++) cum[i + 1] = cum[i] + seglen(c, Q, i, t);
+  memcpy(R, Q, (size_t)M * D * sizeof *R);
+  int seg = 0;
+  for (int i = 1; i < M - 1; i++) {
+    double s = cum[M - 1] * i / (M - 1);
+    while (seg < M - 2 && cum[seg + 1] < s) seg++;
+    double w = cum[seg + 1] > cum[seg] ? (s - cum[seg]) / (cum[seg + 1] - cum[seg]) : 0;
+    for (int k = 0; k < D; k++) R[(size_t)i * D + k] = (1 - w) * Q[(size_t)seg * D + k] + w * Q[(size_t)(seg + 1) * D + k];
+  }
+  memcpy(Q, R, (size_t)M * D * sizeof *R);
+  free(cum), free(R);
+}
+
+static cf_status run_string(const cf_problem *p, const double lo[], const double hi[], const cf_kpath_opts *o, cf_kpath *r,
+                            cf_diag *d)
+{
+  int D = r->D, M = o->grid > 2 ? o->grid : 17, nx;
+  if (M < 5) M = 5;
+  nx = (M - 2) * D;
+  string_ctx c = {p, o, r, M, D, NULL, NULL, NULL, NULL, HUGE_VAL, NULL, 1, 0, CF_OK};
+  long nmax = M + 2L * D * (M - 2);
+  c.Q = malloc((size_t)M * D * sizeof *c.Q);
+  c.E3 = malloc((size_t)nmax * 3 * sizeof *c.E3);
+  c.X = malloc((size_t)nmax * D * sizeof *c.X);
+  c.status = malloc((size_t)nmax * sizeof *c.status);
+  c.bestx = malloc((size_t)nx * sizeof *c.bestx);
+  double *x = malloc((size_t)nx * sizeof *x), *lb = malloc((size_t)nx * sizeof *lb), *ub = malloc((size_t)nx * sizeof *ub);
+  double *E = malloc((size_t)M * sizeof *E), *G = malloc((size_t)M * D * sizeof *G), *Qn = malloc((size_t)M * D * sizeof *Qn);
+  cf_status st = CF_ENOMEM;
+  if (!c.Q || !c.E3 || !c.X || !c.status || !c.bestx || !x || !lb || !ub || !E || !G || !Qn) goto out;
+  /* the straight line, which must be valid */
+  for (int i = 0; i < M; i++)
+    for (int k = 0; k < D; k++) c.Q[(size_t)i * D + k] = r->from[k] + (r->to[k] - r->from[k]) * i / (M - 1);
+  int ok = 0;
+  if ((st = string_eval(&c, c.Q, E, NULL, &ok)) != CF_OK) goto out;
+  if (!ok) {
+    for (int i = 0; i < M; i++)
+      if (c.status[i] != CF_OK) {
+        char nm[600] = "", why[300];
+        for (int k = 0; k < D; k++)
+          snprintf(nm + strlen(nm), sizeof nm - strlen(nm), "%s%s = %.17g", k ? ", " : "", r->prm[k].path, c.Q[(size_t)i * D + k]);
+        why_not(p, r, &c.Q[(size_t)i * D], why, sizeof why);
+        dmsg(d, "the string method starts from the straight line between the ends, and its state %s is not valid: %s; "
+                "expected ends joined by valid states", nm, why);
+        st = CF_ENOPATH;
+        goto out;
+      }
+  }
+  for (int i = 1; i < M - 1; i++)
+    for (int k = 0; k < D; k++) {
+      x[(size_t)(i - 1) * D + k] = c.Q[(size_t)i * D + k] / o->scale[k];
+      lb[(size_t)(i - 1) * D + k] = lo && isfinite(lo[k]) ? lo[k] / o->scale[k] : -HUGE_VAL;
+      ub[(size_t)(i - 1) * D + k] = hi && isfinite(hi[k]) ? hi[k] / o->scale[k] : HUGE_VAL;
+    }
+  int budget = o->iterations > 0 ? o->iterations : 400;
+  {
+    double J0 = 0, t0[CF_KPATH_MAX];
+    for (int i = 0; i < M - 1; i++) J0 += 0.5 * (E[i] + E[i + 1]) * seglen(&c, c.Q, i, t0);
+    c.fs = J0 > 0 ? 1 / J0 : 1;
+  }
+  if (o->objective == CF_PATH_INTEGRAL) {
+    memcpy(c.bestx, x, (size_t)nx * sizeof *x);
+    for (int round = 0; round < 4 && c.calls < budget; round++) {
+      double before = c.best, fmin = 0;
+      cf_nlopt_problem q = {"LD_LBFGS", (unsigned)nx, 0, 0, lb, ub, string_J, NULL, NULL, &c, 0, 1e-9, 1e-10,
+                            budget - c.calls};
+      cf_nlopt_report rep;
+      memcpy(x, c.bestx, (size_t)nx * sizeof *x);
+      if (cf_nlopt_minimize(&q, x, &fmin, &rep) != CF_OK && c.err == CF_OK) break;
+      if (c.err != CF_OK) {
+        st = c.err;
+        goto out;
+      }
+      /* re-space the best nodes; keep them if they stay valid and no dearer than 1e-9 */
+      string_nodes(&c, c.bestx, Qn);
+      respace(&c, Qn);
+      if (string_eval(&c, Qn, E, NULL, &ok) == CF_OK && ok) {
+        double J = 0, t[CF_KPATH_MAX];
+        for (int i = 0; i < M - 1; i++) J += 0.5 * (E[i] + E[i + 1]) * seglen(&c, Qn, i, t);
+        if (J <= c.best * (1 + 1e-9)) {
+          c.best = J;
+          for (int i = 1; i < M - 1; i++)
+            for (int k = 0; k < D; k++) c.bestx[(size_t)(i - 1) * D + k] = Qn[(size_t)i * D + k] / o->scale[k];
+        }
+      }
+      if (round > 0 && !(c.best < before * (1 - 1e-9))) break;
+    }
+    string_nodes(&c, c.bestx, c.Q);
+    r->method = "string method: L-BFGS on the nodes, gradients by central differences of exact energies";
+  } else {
+    /* the minimum-energy path */
+    double rho = 0.1, t[CF_KPATH_MAX];
+    for (int it = 0; it < budget / 4 && rho > 1e-3; it++) {
+      if ((st = string_eval(&c, c.Q, E, G, &ok)) != CF_OK) goto out;
+      double L = 0, gmax = 0, emax = 0;
+      for (int i = 0; i < M - 1; i++) L += seglen(&c, c.Q, i, t);
+      for (int i = 0; i < M; i++) emax = fmax(emax, E[i]);
+      for (int i = 1; i < M - 1; i++) {
+        double tau[CF_KPATH_MAX], nt = 0, gt = 0;
+        for (int k = 0; k < D; k++) {
+          tau[k] = (c.Q[(size_t)(i + 1) * D + k] - c.Q[(size_t)(i - 1) * D + k]) / o->scale[k];
+          nt += tau[k] * tau[k];
+        }
+        nt = sqrt(nt);
+        for (int k = 0; k < D; k++) tau[k] /= nt, gt += G[(size_t)i * D + k] * tau[k];
+        double g2 = 0;
+        for (int k = 0; k < D; k++) {
+          G[(size_t)i * D + k] -= gt * tau[k];
+          g2 += G[(size_t)i * D + k] * G[(size_t)i * D + k];
+        }
+        gmax = fmax(gmax, sqrt(g2));
+      }
+      if (!(gmax * L / (M - 1) > 1e-9 * fmax(emax, 1e-300))) break;
+      int moved = 0;
+      while (rho > 1e-3 && !moved) {
+        double a = rho * (L / (M - 1)) / gmax;
+        memcpy(Qn, c.Q, (size_t)M * D * sizeof *Qn);
+        for (int i = 1; i < M - 1; i++)
+          for (int k = 0; k < D; k++) {
+            double v = Qn[(size_t)i * D + k] / o->scale[k] - a * G[(size_t)i * D + k];
+            v = fmin(fmax(v, lb[(size_t)(i - 1) * D + k]), ub[(size_t)(i - 1) * D + k]);
+            Qn[(size_t)i * D + k] = v * o->scale[k];
+          }
+        respace(&c, Qn);
+        double *En = malloc((size_t)M * sizeof *En);
+        if (!En) {
+          st = CF_ENOMEM;
+          goto out;
+        }
+        st = string_eval(&c, Qn, En, NULL, &ok);
+        free(En);
+        if (st != CF_OK) goto out;
+        if (ok) memcpy(c.Q, Qn, (size_t)M * D * sizeof *Qn), moved = 1;
+        else rho *= 0.5;
+      }
+    }
+    r->method = "string method: the minimum-energy path, gradients by central differences of exact energies";
+  }
+  r->npts = M;
+  free(r->pts);
+  r->pts = malloc((size_t)M * D * sizeof *r->pts);
+  if (!r->pts) {
+    st = CF_ENOMEM;
+    goto out;
+  }
+  memcpy(r->pts, c.Q, (size_t)M * D * sizeof *c.Q);
+  /* the nodes' own value (trapezoid, or their peak) as the reference */
+  if ((st = string_eval(&c, c.Q, E, NULL, &ok)) != CF_OK) goto out;
+  double J = 0, pk = 0, t[CF_KPATH_MAX];
+  for (int i = 0; i < M - 1; i++) J += 0.5 * (E[i] + E[i + 1]) * seglen(&c, c.Q, i, t);
+  for (int i = 0; i < M; i++) pk = fmax(pk, E[i]);
+  st = recheck(p, o, r, (long)(M - 1) * (o->recheck > 0 ? o->recheck : 4) + 1);
+  if (st != CF_OK) goto out;
+  r->reference = o->objective == CF_PATH_BARRIER ? pk : J;
+  r->reference_err = fabs(r->value - r->reference);
+out:
+  free(c.Q), free(c.E3), free(c.X), free(c.status), free(c.bestx);
+  free(x), free(lb), free(ub), free(E), free(G), free(Qn);
+  return st;
+}
+
 cf_status cf_kpath_run(const cf_problem *p, int D, const char *const keys[], const double lo[], const double hi[],
                        const double from[], const double to[], const cf_kpath_opts *o_in, cf_kpath *r, cf_diag *d)
 {
@@ -715,8 +1019,8 @@ cf_status cf_kpath_run(const cf_problem *p, int D, const char *const keys[], con
              "its kappa and tau: path without --key)");
     return CF_EINVAL;
   }
-  if (D < 1 || D > 2) {
-    dmsg(d, "%d keys; expected one or two", D);
+  if (D < 1 || D > CF_KPATH_MAX) {
+    dmsg(d, "%d keys; expected 1 to %d", D, CF_KPATH_MAX);
     return CF_EINVAL;
   }
   r->D = D;
@@ -733,25 +1037,34 @@ cf_status cf_kpath_run(const cf_problem *p, int D, const char *const keys[], con
       dmsg(d, "%s: the start or the end is not a number", keys[k]);
       return CF_EINVAL;
     }
+    if (D >= 3 && lo && hi && !(lo[k] <= fmin(from[k], to[k]) && fmax(from[k], to[k]) <= hi[k])) {
+      dmsg(d, "%s: the start %.17g and the end %.17g must lie in the box [%.17g, %.17g]", keys[k], from[k], to[k], lo[k],
+           hi[k]);
+      return CF_EINVAL;
+    }
     if (D == 2 && !(lo[k] < hi[k] && lo[k] <= fmin(from[k], to[k]) && fmax(from[k], to[k]) <= hi[k])) {
       dmsg(d, "%s: the start %.17g and the end %.17g must lie in the box [%.17g, %.17g] (lo < hi)",
                keys[k], from[k], to[k], lo[k], hi[k]);
       return CF_EINVAL;
     }
   }
-  if (D == 2 && strcmp(r->prm[0].path, r->prm[1].path) == 0) {
-    dmsg(d, "the key %s is given twice; expected two different keys", keys[0]);
-    return CF_EINVAL;
-  }
+  for (int a = 0; a < D; a++)
+    for (int b = a + 1; b < D; b++)
+      if (strcmp(r->prm[a].path, r->prm[b].path) == 0) {
+        dmsg(d, "the key %s is given twice; expected different keys", keys[a]);
+        return CF_EINVAL;
+      }
   if (D == 1 && from[0] == to[0]) {
     dmsg(d, "%s: the start and the end are the same state", keys[0]);
     return CF_EINVAL;
   }
-  if (D == 2 && from[0] == to[0] && from[1] == to[1]) {
+  int same = D >= 2;
+  for (int k = 0; k < D; k++) same &= from[k] == to[k];
+  if (same) {
     dmsg(d, "the start and the end are the same state");
     return CF_EINVAL;
   }
-  cf_status st = D == 1 ? run_segment(p, o, r, d) : run_grid(p, lo, hi, o, r, d);
+  cf_status st = D == 1 ? run_segment(p, o, r, d) : D == 2 ? run_grid(p, lo, hi, o, r, d) : run_string(p, lo, hi, o, r, d);
   r->seconds = cf_now_s() - t0;
   return st;
 }

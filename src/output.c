@@ -1380,6 +1380,31 @@ static cf_status kpath_pictures(const cf_kpath *r, const char *dir)
              "plot '%s' using 2:5 with linespoints lw 2 pt 7 ps 0.4 lc rgb 'black' title 'E_total' noenhanced\nset output\n",
              png, r->prm[0].path, r->prm[0].path, dat);
     st = plot_commit(png, fin, cf_gnuplot(script));
+  } else if (st == CF_OK && r->D >= 3) {
+    /* three keys or more: each key (in the metric's units, from its start) against the progress */
+    snprintf(pth, dl, "%s/.kpath-keys.tmp", dir);
+    FILE *g = fopen(pth, "w");
+    st = CF_EIO;
+    if (g) {
+      for (long i = 0; i < r->nsamples; i++) {
+        fprintf(g, "%.9g", r->samples[i].u);
+        for (int k = 0; k < r->D; k++) fprintf(g, " %.9g", r->samples[i].q[k]);
+        fprintf(g, "\n");
+      }
+      fclose(g);
+      int w = snprintf(script, 8192,
+                       "set terminal pngcairo size 1000,600 font ',11'\nset output '%s'\n"
+                       "set title 'the keys along the path' noenhanced\nset xlabel 'progress u (metric length)'\n"
+                       "set ylabel 'key value' noenhanced\nset grid\nset key outside right\nplot ", png);
+      for (int k = 0; k < r->D && w > 0 && w < 8000; k++)
+        w += snprintf(script + w, 8192 - (size_t)w, "%s'%s' using 1:%d with lines lw 2 title '%s' noenhanced", k ? ", " : "",
+                      pth, k + 2, r->prm[k].path);
+      if (w > 0 && w < 8100) {
+        snprintf(script + w, 8192 - (size_t)w, "\nset output\n");
+        st = plot_commit(png, fin, cf_gnuplot(script));
+      }
+      remove(pth);
+    }
   } else if (st == CF_OK && r->D == 2 && r->E) {
     char *grd = malloc(dl);
     snprintf(pth, dl, "%s/.kpath-path.tmp", dir);

@@ -94,13 +94,15 @@ static const char *usage_path =
     "                    end points (default), or the fold angle pi - 2|gamma| at s = S\n"
     "  --frames N        shape frames of the motion (default 21; 0: none)\n"
     "  --t T, --set K=V  as for energy\n"
-    "  structures and vertices: the path through the states of one or two numeric keys\n"
-    "  --key KEY=TO | KEY=FROM:TO | KEY=FROM:TO:LO:HI  a key (t, material.*, structure.cell.*,\n"
+    "  structures and vertices: the path through the states of one to six numeric keys\n"
+    "  --key KEY=TO | KEY=FROM:TO | KEY=FROM:TO:LO:HI  a key (t, material.*, structure.*,\n"
     "                    vertex.*), from the file's value or FROM to TO; with two keys LO:HI is\n"
-    "                    the box searched (default: the start and end and half their distance)\n"
-    "  --grid N          nodes per axis (two keys, default 41) or states (one key, default 201)\n"
+    "                    the box searched (default: the start and end and half their distance);\n"
+    "                    with three or more (the string method) a bound (default: none)\n"
+    "  --grid N          nodes per axis (two keys, default 41), states (one key, default 201) or\n"
+    "                    nodes on the string (three keys or more, default 17)\n"
     "  --recheck N       engine states per grid step along the path found (default 4)\n"
-    "  --scale S1[,S2]   the metric |dq|^2 = sum (dq_k/S_k)^2 (default 1: the keys' units)\n";
+    "  --scale S1[,S2,...]  the metric |dq|^2 = sum (dq_k/S_k)^2 (default 1: the keys' units)\n";
 static const char *usage_design =
     "usage: curvefold design FILE --out DIR [options]\n"
     "  Choose the thickness of the tiles (E ~ h^3 at every quadrature node, exact gradients, NLopt)\n"
@@ -152,9 +154,9 @@ typedef struct {
   int json, has_t;
   double t;
   long ns, nv;
-  const char *key[2];     /* path over a structure's or vertex's numeric keys */
+  const char *key[CF_KPATH_MAX]; /* path over a structure's or vertex's numeric keys */
   int nkey, grid, recheck;
-  double scale[2];
+  double scale[CF_KPATH_MAX];
 } args;
 
 static int usage_error(const char *usage, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
@@ -445,7 +447,7 @@ static int parse_args(int argc, char **argv, args *a, const char *usage)
     } else if (strcmp(o, "--key") == 0 && strcmp(a->cmd, "path") == 0) {
       if (!more || !strchr(argv[i + 1], '='))
         return usage_error(usage, "--key needs KEY=TO, KEY=FROM:TO or KEY=FROM:TO:LO:HI, got \"%s\"", more ? argv[i + 1] : "");
-      if (a->nkey == 2) return usage_error(usage, "at most two --key options%s", "");
+      if (a->nkey == CF_KPATH_MAX) return usage_error(usage, "at most %d --key options", CF_KPATH_MAX);
       a->key[a->nkey++] = argv[++i];
     } else if ((strcmp(o, "--grid") == 0 || strcmp(o, "--recheck") == 0) && strcmp(a->cmd, "path") == 0) {
       long v;
@@ -456,13 +458,17 @@ static int parse_args(int argc, char **argv, args *a, const char *usage)
       else a->recheck = (int)v;
     } else if (strcmp(o, "--scale") == 0 && strcmp(a->cmd, "path") == 0) {
       const char *v = more ? argv[++i] : "";
-      char b2[128];
+      char b2[256];
       snprintf(b2, sizeof b2, "%s", v);
-      char *c = strchr(b2, ',');
-      if (c) *c = 0;
-      if (!parse_double(b2, &a->scale[0]) || !(a->scale[0] > 0) || (c && (!parse_double(c + 1, &a->scale[1]) || !(a->scale[1] > 0))))
-        return usage_error(usage, "--scale needs S1 or S1,S2 > 0, got \"%s\"", v);
-      if (!c) a->scale[1] = 1;
+      int ns = 0, bad = 0;
+      for (char *tok = b2, *nx; tok; tok = nx) {
+        nx = strchr(tok, ',');
+        if (nx) *nx++ = 0;
+        if (ns == CF_KPATH_MAX || !parse_double(tok, &a->scale[ns]) || !(a->scale[ns] > 0)) bad = 1;
+        else ns++;
+      }
+      if (bad) return usage_error(usage, "--scale needs S1[,S2,...] > 0 (at most one per key), got \"%s\"", v);
+      for (int k = ns; k < CF_KPATH_MAX; k++) a->scale[k] = 1;
     } else if (strcmp(o, "--quasistatic") == 0 && strcmp(a->cmd, "path") == 0) {
       long v;
       if (!more || !parse_long(argv[++i], &v) || v < 2 || v > 100000)
@@ -1275,12 +1281,12 @@ static int cmd_kpath(const args *a, cf_problem *p)
 {
   if (!a->out) return usage_error(usage_path, "path needs --out DIR%s", "");
   if (a->nkey == 0)
-    return usage_error(usage_path, "a path of a %s runs over its numeric keys: give --key KEY=FROM:TO (one or two)%s",
+    return usage_error(usage_path, "a path of a %s runs over its numeric keys: give --key KEY=FROM:TO (one to six)%s",
                        p->vertex ? "vertex" : "structure", "");
   if (a->has_t) p->t = a->t;
-  const char *keys[2];
-  char names[2][160];
-  double from[2], to[2], lo[2], hi[2];
+  const char *keys[CF_KPATH_MAX];
+  char names[CF_KPATH_MAX][160];
+  double from[CF_KPATH_MAX], to[CF_KPATH_MAX], lo[CF_KPATH_MAX], hi[CF_KPATH_MAX];
   for (int k = 0; k < a->nkey; k++) {
     const char *spec = a->key[k], *eq = strchr(spec, '=');
     size_t L = (size_t)(eq - spec);
@@ -1317,6 +1323,7 @@ static int cmd_kpath(const args *a, cf_problem *p)
     double span = fabs(to[k] - from[k]);
     lo[k] = nv == 4 ? v[2] : fmin(from[k], to[k]) - 0.5 * span;
     hi[k] = nv == 4 ? v[3] : fmax(from[k], to[k]) + 0.5 * span;
+    if (a->nkey >= 3 && nv != 4) lo[k] = -INFINITY, hi[k] = INFINITY; /* the string: no box unless given */
     if (a->nkey == 2 && nv != 4 && span == 0) {
       fprintf(stderr, "%s: --key %s: the start and the end are equal; expected the box to search, KEY=FROM:TO:LO:HI\n",
               a->file, names[k]);
@@ -1328,7 +1335,7 @@ static int cmd_kpath(const args *a, cf_problem *p)
   o.objective = a->po.objective;
   if (a->grid) o.grid = a->grid;
   if (a->recheck) o.recheck = a->recheck;
-  o.scale[0] = a->scale[0], o.scale[1] = a->scale[1];
+  for (int k = 0; k < CF_KPATH_MAX; k++) o.scale[k] = a->scale[k];
   cf_kpath r;
   cf_diag d;
   cf_status st = cf_kpath_run(p, a->nkey, keys, lo, hi, from, to, &o, &r, &d);
@@ -1351,12 +1358,17 @@ static int cmd_kpath(const args *a, cf_problem *p)
   }
   if (d.msg[0]) fprintf(stderr, "curvefold: warning: %s\n", d.msg);
   int barrier = o.objective == CF_PATH_BARRIER;
-  printf("%s path of the %s over %s%s%s (%s): %s %.17g, peak energy %.17g, length %.9g\n", barrier ? "barrier" : "integral",
-         p->vertex ? "vertex" : "structure", keys[0], a->nkey == 2 ? " and " : "", a->nkey == 2 ? keys[1] : "", r.method,
-         barrier ? "peak" : "integral", r.value, r.peak, r.length);
+  char over[1200] = "";
+  for (int k = 0; k < a->nkey; k++)
+    snprintf(over + strlen(over), sizeof over - strlen(over), "%s%s", k == 0 ? "" : k == a->nkey - 1 ? " and " : ", ", keys[k]);
+  printf("%s path of the %s over %s (%s): %s %.17g, peak energy %.17g, length %.9g\n", barrier ? "barrier" : "integral",
+         p->vertex ? "vertex" : "structure", over, r.method, barrier ? "peak" : "integral", r.value, r.peak, r.length);
   if (r.D == 2)
     printf("  grid %d x %d (%d valid states), reference %.17g (grid error %.2g); the path is %+.3g%% from it\n", r.nx, r.ny,
            r.feasible, r.reference, r.reference_err, 100 * (r.value - r.reference) / r.reference);
+  else if (r.D >= 3)
+    printf("  string of %d nodes; the nodes' own value %.17g (%+.2g from the re-check)\n", r.npts, r.reference,
+           r.value - r.reference);
   else
     printf("  %ld states on the segment; extrapolated %.17g (error estimate %.2g)\n", r.nsamples, r.reference,
            r.reference_err);
@@ -1517,7 +1529,7 @@ int main(int argc, char **argv)
   cf_path_opts_default(&a.po);
   cf_design_opts_default(&a.dopt);
   a.frames = 21;
-  a.scale[0] = a.scale[1] = 1;
+  for (int k = 0; k < CF_KPATH_MAX; k++) a.scale[k] = 1;
   const char *usage = strcmp(a.cmd, "energy") == 0  ? usage_energy
                       : strcmp(a.cmd, "shape") == 0 ? usage_shape
                       : strcmp(a.cmd, "check") == 0 ? usage_check
