@@ -299,6 +299,10 @@ ev=$($RUN "$CF" energy "$Mv" --set vertex.creases.1.direction=0.2 | sed -n 's/^t
 ok "[ -n '$ev' ] && grep -q '^0.20000000000000001,ok,.*,$ev,' $T/vscan/scan.csv" "a vertex scan row over a crease direction equals energy with that direction, bit for bit"
 expect 2 '"vertex.creases.7.direction" is not a numeric key of this vertex' "a vertex key beyond its creases is refused" -- scan "$Mv" --x vertex.creases.7.direction=0:1:2 --out "$T/bad"
 expect 3 'no feasible path: the state vertex.sheet.width = .* leaves the sheet' "a vertex path through invalid states exits 3 naming the state" -- path "$Mv" --key vertex.sheet.width=0.6 --out "$T/bad"
+expect 0 'integral path of the vertex over vertex.creases.0.direction, vertex.creases.1.direction and vertex.sheet.width \(string method' "a vertex path over three keys runs the string method" -- path "$Mv" --key vertex.creases.0.direction=-0.6:-0.7 --key vertex.creases.1.direction=-0.45:0.45 --key vertex.sheet.width=1.5:1.5 --objective integral --grid 5 --frames 2 --scale 1,1,2 --out "$T/k3"
+ok "[ -s $T/k3/landscape.png ] && [ -s $T/k3/energy.png ] && [ -s $T/k3/motion.pvd ] && $PY -c 'import json; d=json.load(open(\"$T/k3/path.json\")); assert d[\"keys\"][2]==\"vertex.sheet.width\" and d[\"scale\"]==[1,1,2] and d[\"verified\"] and d[\"value\"] < 1.4177e-08'" "the three-key path's outputs: the keys along the path, the energy, the motion; below the straight line"
+expect 2 'at most 6 --key options' "seven keys are refused" -- path "$Mv" --key t=1 --key t=1 --key t=1 --key t=1 --key t=1 --key t=1 --key t=1 --out "$T/k7"
+expect 2 '--scale needs S1\[,S2,...\] > 0' "a non-positive scale among several is refused" -- path "$Mv" --key vertex.sheet.width=1.4 --scale 1,0,2 --out "$T/k8"
 expect 0 'integral path of the vertex over vertex.creases.1.direction and vertex.sheet.width .*polished' "a vertex path over two keys is polished" -- path "$Mv" --key vertex.creases.1.direction=-0.45:0.45:-0.5:0.5 --key vertex.sheet.width=1.5:1.5:1.2:1.6 --objective integral --grid 11 --frames 2 --out "$T/kvert"
 ok "[ -s $T/kvert/frames/frame-0001.obj ] && grep -q 'frames/frame-0001.vtp' $T/kvert/motion.pvd" "the vertex's motion frames"
 out=$($RUN "$CF" energy "$Mv" --set vertex.copies=6 --json)
@@ -337,7 +341,7 @@ expect 0 'grid [0-9]+ x [0-9]+ \([0-9]+ valid states\), reference' "path searche
 ok "[ -s $T/kgrid/landscape.png ] && [ -s $T/kgrid/energy.png ]" "the landscape and energy pictures of a structure's path"
 expect 2 'the start and the end are equal; expected the box' "two keys need a box when one does not move" -- path "$S" --key structure.cell.tile1.length=0.8 --key structure.cell.tile2.angle_start=0.8 --out "$T/bad"
 expect 2 '\-\-grid needs an integer in 5\.\.2001' "path refuses a grid too coarse to search" -- path "$S" --key structure.cell.tile1.length=0.8 --grid 3 --out "$T/bad"
-expect 2 '\-\-scale needs S1 or S1,S2 > 0' "path refuses a metric scale that is not positive" -- path "$S" --key structure.cell.tile1.length=0.8 --scale 0 --out "$T/bad"
+expect 2 '\-\-scale needs S1\[,S2,...\] > 0' "path refuses a metric scale that is not positive" -- path "$S" --key structure.cell.tile1.length=0.8 --scale 0 --out "$T/bad"
 expect 2 'is not a numeric key of this structure' "path refuses a key the structure does not have" -- path "$S" --key structure.cell.apex.0=1 --out "$T/bad"
 expect 2 '\-\-key is for structures and vertices' "--key on a single crease is refused" -- path "$A" --key t=1 --out "$T/bad"
 

@@ -282,6 +282,67 @@ int main(void)
     cf_kpath_clear(&r);
   }
 
+  /* three keys (two crease directions and b; E = C b whatever the directions): the least integral
+   * is the catenary in the vertical plane through the ends, over the directions' distance D */
+  {
+    const char *k3[3] = {"vertex.creases.0.direction", "vertex.creases.1.direction", "vertex.sheet.width"};
+    double from[3] = {-0.6, -0.45, 1.5}, to[3] = {-0.7, 0.45, 1.5};
+    double Dd = hypot(0.1, 0.9), c = catenary_c(1.5, Dd), want = C * 2 * catenary_int(c, Dd / 2);
+    o.grid = 9;
+    o.objective = CF_PATH_INTEGRAL;
+    cf_status st = cf_kpath_run(&p, 3, k3, NULL, NULL, from, to, &o, &r, &d);
+    if (!check_int(st, CF_OK, "a vertex's path over three keys runs (the string method)")) printf("  %s\n", d.msg);
+    printf("three keys: integral %.12g, catenary %.12g (%.2g), %ld states, %.3g s\n", r.value, want, r.value / want - 1,
+           r.evals, r.seconds);
+    /* a polyline of 8 segments along a curve of relative sag ~5%: its integral exceeds the curve's
+     * by O((L/8)^2 kappa^2) ~ 3e-4 (measured 2.6e-4; 7e-5 with 16 segments) */
+    check_rel(r.value, want, 5e-4, "the string's integral over three keys is the catenary's over their distance (5e-4, 8 segments)");
+    check_true(r.value >= want * (1 - 1e-9), "and no lower: the engine's value of a polyline bounds the catenary from above");
+    check_true(r.value < C * 1.5 * Dd * 0.99, "1.6% below the straight line");
+    check_true(r.verified && strstr(r.method, "string") != NULL, "the string passes the engine's re-check");
+    /* the catenary hangs in the vertical plane: the directions move along the straight line between the ends */
+    double off = 0, bmin = 10;
+    for (long k = 0; k < r.nsamples; k++) {
+      double a = r.samples[k].q[0] + 0.6, b = r.samples[k].q[1] + 0.45;
+      off = fmax(off, fabs(a * 0.9 - b * (-0.1)) / Dd);
+      bmin = fmin(bmin, r.samples[k].q[2]);
+    }
+    check_abs(off, 0, 1e-3 * Dd, "the path's directions stay on the line between the ends (1e-3 of D)");
+    check_rel(bmin, c, 5e-3, "its lowest half-width is the catenary's vertex c (5e-3)");
+    cf_kpath_clear(&r);
+    /* the barrier: the minimum-energy string only descends, so its peak is the ends' energy */
+    o.objective = CF_PATH_BARRIER;
+    st = cf_kpath_run(&p, 3, k3, NULL, NULL, from, to, &o, &r, &d);
+    check_int(st, CF_OK, "the least-barrier path over three keys runs");
+    check_rel(r.value, C * 1.5, 1e-10, "its barrier is the ends' energy C b0");
+    check_true(r.verified && strstr(r.method, "minimum-energy") != NULL, "the minimum-energy string passes the re-check");
+    cf_kpath_clear(&r);
+    /* a bound keeps the string inside it: the catenary cut off at b >= 1.45 */
+    double lo3[3] = {-1, -1, 1.45}, hi3[3] = {1, 1, 2};
+    o.objective = CF_PATH_INTEGRAL;
+    st = cf_kpath_run(&p, 3, k3, lo3, hi3, from, to, &o, &r, &d);
+    check_int(st, CF_OK, "a bounded string runs");
+    bmin = 10;
+    for (long k = 0; k < r.nsamples; k++) bmin = fmin(bmin, r.samples[k].q[2]);
+    check_true(bmin >= 1.45 - 1e-12 && r.value > want, "it keeps b >= 1.45 and costs more than the free catenary");
+    cf_kpath_clear(&r);
+    /* the straight line through invalid states (b = 1.0: a crease leaves the sheet) */
+    double low3[3] = {-0.6, -0.45, 1.0}, hi4[3] = {-0.7, 0.45, 1.0};
+    st = cf_kpath_run(&p, 3, k3, NULL, NULL, low3, hi4, &o, &r, &d);
+    check_int(st, CF_ENOPATH, "a string whose straight start is invalid has no path");
+    check_true(strstr(d.msg, "straight line") != NULL && strstr(d.msg, "leaves the sheet") != NULL, "the message names the state and why");
+    cf_kpath_clear(&r);
+    const char *dup[3] = {"vertex.sheet.width", "vertex.creases.0.direction", "vertex.sheet.width"};
+    check_int(cf_kpath_run(&p, 3, dup, NULL, NULL, from, to, &o, &r, &d), CF_EINVAL, "a key twice among three is refused");
+    cf_kpath_clear(&r);
+    const char *seven[7] = {"t", "t", "t", "t", "t", "t", "t"};
+    double f7[7] = {0}, t7[7] = {1, 1, 1, 1, 1, 1, 1};
+    check_int(cf_kpath_run(&p, 7, seven, NULL, NULL, f7, t7, &o, &r, &d), CF_EINVAL, "seven keys are refused");
+    check_true(strstr(d.msg, "expected 1 to 6") != NULL, "with how many are allowed");
+    cf_kpath_clear(&r);
+    o.grid = 0;
+  }
+
   /* bad requests */
   {
     double from[2] = {-0.45, 1.5}, to[2] = {0.45, 1.5}, lo[2] = {-0.5, 1.2}, hi[2] = {0.5, 1.6};
