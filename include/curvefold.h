@@ -866,6 +866,8 @@ typedef struct cf_tcell {
    * the fan's folding motion, one state per alpha, through both roots */
   double sheet_angle, rulings[2], turn, alpha_in;
   int use_alpha;
+  int rings;              /* rotation (output): x1(s2) = eta x1(s1), so rings of cells stack (copies[1] > 1)
+                           * by the homothety eta (gen2; fixed: its centre on the axis) */
   int branch_unfolded;
   /* output of cf_tcell_build: a grid of n points in s */
   size_t n;

@@ -880,6 +880,19 @@ static cf_status structure(const where *w, node *n, cf_problem *p)
   }
   double eta = 0;
   int scaled = 1;
+  if (rotation) {
+    /* rings of a rotation cell: one sheet by default (every ring stores the same energy) */
+    node *ct = get(n, "copy_thickness");
+    scaled = 0;
+    if (ct) {
+      where wt;
+      sub(w, "copy_thickness", &wt);
+      if (ct->kind != N_SCALAR || (strcmp(ct->text, "scaled") != 0 && strcmp(ct->text, "uniform") != 0))
+        return fail(w->c, ct, wt.path, CF_EINVAL, "%s = \"%s\"; expected uniform (default: one sheet) or scaled (ring q is "
+                    "eta^q thick)", wt.path, ct->kind == N_SCALAR ? ct->text : "?");
+      scaled = strcmp(ct->text, "scaled") == 0;
+    }
+  }
   if (conformal) {
     node *en, *ct;
     if ((st = req(w, n, "eta", &en)) != CF_OK) return st;
@@ -897,13 +910,10 @@ static cf_status structure(const where *w, node *n, cf_problem *p)
       scaled = strcmp(ct->text, "scaled") == 0;
     }
   }
-  if (rotation && p->copies[1] != 1)
-    return fail(w->c, cp, w->path, CF_EINVAL, "structure.copies = [%d, %d]: a rotation group repeats its cell around the "
-                "centre only; expected N or [N, 1]", p->copies[0], p->copies[1]);
   if (rotation && tn0 && get(n, "order"))
     return fail(w->c, tn0, w->path, CF_EINVAL, "structure.%s and structure.order both set the folded turn; expected one",
                 al ? "alpha" : "turn");
-  if ((st = no_unknown(w, n, rotation ? "group, copies, order, turn, alpha, cell" : circle ? "group, copies, order, cell" : conformal ? "group, copies, eta, copy_thickness, cell"
+  if ((st = no_unknown(w, n, rotation ? "group, copies, order, turn, alpha, copy_thickness, cell" : circle ? "group, copies, order, cell" : conformal ? "group, copies, eta, copy_thickness, cell"
                                                                             : "group, copies, cell")) != CF_OK)
     return st;
   where wcell;
@@ -929,6 +939,7 @@ static cf_status structure(const where *w, node *n, cf_problem *p)
     /* cell: {s, crease: {x, y} (on the sheet, around the centre), rulings: [r1, r2], sheet_angle, branch} */
     c->kind = CF_CELL_ROTATION;
     c->order = (int)order;
+    c->scaled = scaled;
     c->turn = turn;
     c->use_alpha = al != NULL;
     c->alpha_in = alpha;

@@ -316,23 +316,38 @@ static void flat_copy(const cf_tcell *c, int pa, int pb, const double x[2], doub
     return;
   }
   if (c->kind == CF_CELL_ROTATION) {
-    /* the sheet's rotation by pa cells about the centre */
-    double ca = cos(pa * c->rot[0]), sa = sin(pa * c->rot[0]);
-    out[0] = ca * x[0] - sa * x[1];
-    out[1] = sa * x[0] + ca * x[1];
+    /* the sheet's rotation by pa cells about the centre, and ring pb: the homothety eta^pb about it */
+    double f = pb ? pow(c->eta, pb) : 1.0, ca = cos(pa * c->rot[0]), sa = sin(pa * c->rot[0]);
+    out[0] = f * (ca * x[0] - sa * x[1]);
+    out[1] = f * (sa * x[0] + ca * x[1]);
     return;
   }
   for (int i = 0; i < 2; i++) out[i] = x[i] + pa * c->gflat[i] + pb * c->stackflat[i];
 }
 
-/* copy pa's thickness factor: eta^pa for a scaled conformal structure, else 1 */
-static double copy_hfac(const cf_tcell *c, int pa)
+/* the dilatation's power of copy (pa, pb): pa for a conformal cell, the ring pb of a rotation cell */
+static int dil_power(const cf_tcell *c, int pa, int pb)
 {
-  return c->kind == CF_CELL_CONFORMAL && c->scaled ? pow(c->eta, pa) : 1.0;
+  return c->kind == CF_CELL_CONFORMAL ? pa : c->kind == CF_CELL_ROTATION ? pb : 0;
+}
+
+/* copy (pa, pb)'s thickness factor: eta^power for scaled copies, else 1 */
+static double copy_hfac(const cf_tcell *c, int pa, int pb)
+{
+  int q = dil_power(c, pa, pb);
+  return q && c->scaled ? pow(c->eta, q) : 1.0;
 }
 
 double cf_tstructure_factor(const cf_tcell *c, const int copies[2], int scaled)
 {
+  if (c->kind == CF_CELL_ROTATION && copies[1] > 1) {
+    double f = 0;
+    for (int q = 0; q < copies[1]; q++) {
+      double hf = (scaled < 0 ? c->scaled : scaled) ? pow(c->eta, q) : 1.0;
+      f += hf * hf * hf;
+    }
+    return f * copies[0];
+  }
   if (c->kind != CF_CELL_CONFORMAL) return (double)copies[0] * copies[1];
   /* the bending energy int Lambda^2 dA is invariant under the dilatation; the thickness h^3 is not */
   double f = 0;
@@ -373,7 +388,8 @@ cf_status cf_tstructure_mesh(const cf_tcell *c, const int cps[2], size_t ns, siz
     cf_isometry_power(&c->gen2, pb, &gq);
     cf_isometry_compose(&gp, &gq, &gp);
     /* a conformal copy: lengths times eta^pa, curvatures divided by it, thickness as the cell says */
-    double lf = c->kind == CF_CELL_CONFORMAL ? pow(c->eta, pa) : 1.0, hf = copy_hfac(c, pa);
+    int dq = dil_power(c, pa, pb);
+    double lf = dq ? pow(c->eta, dq) : 1.0, hf = copy_hfac(c, pa, pb);
     for (int tile = 0; tile < 2; tile++)
       for (size_t i = 0; i <= ns; i++)
         for (size_t j = 0; j <= nv; j++) {
@@ -471,7 +487,7 @@ cf_status cf_tstructure_check(const cf_tcell *c, int copies, cf_tcheck *r)
   r->energy = cf_tstructure_energy(c, cp2, NULL);
   /* the straight end rulings of stacked cells: the ruling at s2 is the one at s1 moved by stack */
   size_t e = c->n - 1;
-  for (int tile = 0; tile < 2 && c->kind != CF_CELL_ROTATION; tile++) /* rotation: no stacking */
+  for (int tile = 0; tile < 2 && (c->kind != CF_CELL_ROTATION || c->rings); tile++) /* rotation: rings only */
     for (int j = 0; j <= 8; j++) {
       double ya[3], xa[2], yb[3], xb[2], gy[3];
       if (c->kind == CF_CELL_HELICAL) {
@@ -485,7 +501,7 @@ cf_status cf_tstructure_check(const cf_tcell *c, int copies, cf_tcheck *r)
       }
       cf_isometry_apply(&c->gen2, yb, gy);
       double gx[2];
-      if (c->kind == CF_CELL_CONFORMAL) flat_copy(c, 0, 1, xb, gx);
+      if (c->kind == CF_CELL_CONFORMAL || c->kind == CF_CELL_ROTATION) flat_copy(c, 0, 1, xb, gx);
       else gx[0] = xb[0] + c->stackflat[0], gx[1] = xb[1] + c->stackflat[1];
       for (int i = 0; i < 3; i++) r->stack_position = fmax(r->stack_position, fabs(ya[i] - gy[i]));
       for (int i = 0; i < 2; i++) r->stack_position = fmax(r->stack_position, fabs(xa[i] - gx[i]));
@@ -1114,13 +1130,16 @@ cf_status cf_tcell_cone(const cf_tcell *c, const int copies[2], cf_buckling *b)
      * the axial distance rho cos(half angle), so the sheet's inner and outer loops of rulings (mean
      * distances rho1, rho2) lie (rho2 - rho1) cos apart; folded the loops are horizontal and rise by
      * z(s2) - z(s1) */
-    if (!(fabs(copies[0] * c->rot[1] - 2 * CF_PI) < 1e-9) || copies[1] != 1 || c->n < 2) return CF_EINVAL;
-    double Phi = c->order * c->rot[0];
+    if (!(fabs(copies[0] * c->rot[1] - 2 * CF_PI) < 1e-9) || (copies[1] != 1 && !c->rings) || c->n < 2) return CF_EINVAL;
+    double Phi = copies[0] * c->rot[0];
     if (!(Phi < 2 * CF_PI - 1e-9)) return CF_EINVAL;
-    double sa = Phi / (2 * CF_PI), ca = sqrt(1 - sa * sa), r1 = loop_radius(c, 0), r2 = loop_radius(c, c->n - 1);
+    /* Q rings: the outer loop of the last, eta^(Q-1) times the first's, at the height zc + eta^(Q-1) (z(s2) - zc) */
+    double eQ = copies[1] > 1 ? pow(c->eta, copies[1] - 1) : 1.0, z2 = c->y1[3 * (c->n - 1) + 2];
+    double sa = Phi / (2 * CF_PI), ca = sqrt(1 - sa * sa), r1 = loop_radius(c, 0), r2 = eQ * loop_radius(c, c->n - 1);
+    if (copies[1] > 1) z2 = c->fixed[2] + eQ * (z2 - c->fixed[2]);
     b->half_angle = asin(sa);
     b->L = fabs(r2 - r1) * ca;
-    b->H = fabs(c->y1[3 * (c->n - 1) + 2] - c->y1[2]);
+    b->H = fabs(z2 - c->y1[2]);
     b->shortening = 1 - b->H / b->L;
     b->radius = fmin(r1, r2) * sa, b->radius2 = fmax(r1, r2) * sa;
     b->energy = cf_tstructure_energy(c, copies, NULL);
@@ -1520,6 +1539,25 @@ static cf_status rotation_build(cf_tcell *c, char *msg, size_t len)
   cf_isometry_identity(&c->gen);
   c->gen.Q[0] = c2, c->gen.Q[1] = -s2, c->gen.Q[3] = s2, c->gen.Q[4] = c2;
   cf_isometry_identity(&c->gen2);
+  /* rings: when the crease ends in the direction it starts, x1(s2) = eta x1(s1), the loops of
+   * rulings at s1 and s2 are similar (mu is linear in x1), on the sheet and folded (y = (L x1, z));
+   * the homothety by eta about the centre and, folded, about the point (0, 0, zc) of the axis,
+   * zc = (z(s2) - eta z(s1))/(1 - eta), carry the inner loop onto the outer: ring q + 1 starts
+   * where ring q ends, the two meeting along that loop of straight rulings (a straight crease) */
+  {
+    size_t e = np - 1;
+    double a0 = hypot(c->x1[0], c->x1[1]), a1e = hypot(c->x1[2 * e], c->x1[2 * e + 1]);
+    double cr = c->x1[0] * c->x1[2 * e + 1] - c->x1[1] * c->x1[2 * e], dt = c->x1[0] * c->x1[2 * e] + c->x1[1] * c->x1[2 * e + 1];
+    c->rings = 0;
+    c->eta = a0 > 0 ? a1e / a0 : 0;
+    if (a0 > 0 && fabs(cr) <= 1e-12 * a0 * a1e && dt > 0 && fabs(c->eta - 1) > 1e-9) {
+      double zc = (c->y1[3 * e + 2] - c->eta * c->y1[2]) / (1 - c->eta);
+      c->rings = 1;
+      for (int i = 0; i < 3; i++) c->gen2.Q[4 * i] = c->eta;
+      c->gen2.c[2] = (1 - c->eta) * zc;
+      c->fixed[0] = c->fixed[1] = 0, c->fixed[2] = zc;
+    }
+  }
   memset(c->stack, 0, sizeof c->stack);
   memset(c->stackflat, 0, sizeof c->stackflat);
   memset(c->g, 0, sizeof c->g);
@@ -1556,9 +1594,16 @@ cf_status cf_tstructure_validate(const cf_tcell *c, const int copies[2], cf_tche
   cf_buckling bk;
   memset(&bk, 0, sizeof bk);
   if (circle) cf_tcell_buckling(c, copies[1], &bk);
-  if (c->kind == CF_CELL_ROTATION && copies[1] != 1) {
-    snprintf(msg, len, "structure.copies = [%d, %d]: a rotation group repeats its cell around the centre only; expected "
-             "[N, 1]", copies[0], copies[1]);
+  if (c->kind == CF_CELL_ROTATION && copies[1] > 1 && !c->rings) {
+    snprintf(msg, len, "structure.copies = [%d, %d]: rings of rotation cells stack only when the flat crease ends in the "
+             "direction it starts, x1(s2) = eta x1(s1) (eta != 1); this one starts at (%.9g, %.9g) and ends at (%.9g, %.9g); "
+             "expected [N, 1] or such a crease", copies[0], copies[1], c->x1[0], c->x1[1], c->x1[2 * (c->n - 1)],
+             c->x1[2 * (c->n - 1) + 1]);
+    return CF_EINVAL;
+  }
+  if (c->kind == CF_CELL_ROTATION && copies[1] > 1 && !(fabs((copies[1] - 1) * log(c->eta)) <= 200)) {
+    snprintf(msg, len, "structure.copies = [%d, %d] with eta = %.9g: the last ring is eta^%d = e^%.4g times the first, beyond "
+             "what doubles hold; expected fewer rings", copies[0], copies[1], c->eta, copies[1] - 1, (copies[1] - 1) * log(c->eta));
     return CF_EINVAL;
   }
   if (c->kind == CF_CELL_ROTATION && !(copies[0] * c->rot[1] <= 2 * CF_PI + 1e-9)) {

@@ -315,11 +315,14 @@ cf_status cf_tdesign_run(const cf_problem *p0, const cf_design_opts *o, cf_tdesi
       cf_tcell *c = p->structure;
       double A[2], f = 0;
       cell_areas(c, A);
-      for (int q = 0; q < p->copies[0]; q++) {
-        double lf = c->kind == CF_CELL_CONFORMAL ? pow(c->eta, q) : 1, hf = c->kind == CF_CELL_CONFORMAL && c->scaled ? lf : 1;
+      /* the dilatation runs along copies[0] (conformal) or copies[1] (the rings of a rotation cell) */
+      int rot = c->kind == CF_CELL_ROTATION && c->rings, nq = rot ? p->copies[1] : p->copies[0];
+      for (int q = 0; q < nq; q++) {
+        int dil = c->kind == CF_CELL_CONFORMAL || rot;
+        double lf = dil ? pow(c->eta, q) : 1, hf = dil && c->scaled ? lf : 1;
         f += lf * lf * hf;
       }
-      f *= p->copies[1];
+      f *= rot ? p->copies[0] : p->copies[1];
       P.V[0] = f * A[0], P.V[1] = f * A[1];
     }
   }

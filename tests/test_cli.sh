@@ -250,6 +250,14 @@ expect 0 'total: 0  ' "the unfolded root of a disc is the flat sheet: no energy"
 expect 0 'buckled cone: .*half angle 1\.01598' "a sector of the sheet closed into a ring is reported as a buckled cone" -- energy "$Ro" --set structure.order=8 --set structure.cell.sheet_angle=0.66758844 --set 'structure.cell.rulings=[-1.3708, 1.3708]' --set parameters.amp=0.03
 expect 0 'buckled cone: radius 0\.17836.*half angle 1\.01598.*Delta L/L = -0\.0613' "problems/rotation-cone.yaml: a sector closed into a ring is a cone taller than the smooth one" -- energy "$PROBLEMS/rotation-cone.yaml"
 expect 0 'tile 1 thickness 0\.00692144711.*tile 2 thickness 0\.0085777124' "design on a rotation structure: h = h0 (T/E)^(1/3) per tile (E of the six cells' tile 1: 3.0158e-6)" -- design "$Ro" --goal stiffness --target energy:left@0=1e-6 --target energy:right@0=2e-6 --out "$T/rdes"
+Rr=$PROBLEMS/rotation-rings.yaml
+expect 0 'rings: 4, each eta = 1\.25 times the last' "a rotation cell whose crease ends in its starting direction stacks rings" -- energy "$Rr"
+out=$($RUN "$CF" energy "$Rr" --json)
+ok "printf '%s' '$out' | $PY -c 'import json,sys; d=json.load(sys.stdin); r=d[\"rotation\"]; assert r[\"rings\"]==4 and abs(r[\"eta\"]-1.25)<1e-14 and r[\"copy_thickness\"]==\"uniform\"; assert abs(d[\"total\"]-32*(d[\"cell\"][\"tile1\"]+d[\"cell\"][\"tile2\"]))<=1e-15*d[\"total\"]; assert d[\"checks\"][\"stack_mismatch\"]<1e-12; assert d[\"cone\"][\"H\"]>0'" \
+  "the rings' JSON: 32 cells of one sheet, the rings' loops matched"
+out2=$($RUN "$CF" energy "$Rr" --json --set structure.copy_thickness=scaled)
+ok "printf '%s' '$out2' | $PY -c 'import json,sys; d=json.load(sys.stdin); E=d[\"cell\"][\"tile1\"]+d[\"cell\"][\"tile2\"]; assert abs(d[\"total\"]-8*E*sum(1.25**(3*q) for q in range(4)))<=1e-14*d[\"total\"]'" "scaled rings store eta^(3q) times the cell"
+expect 0 'wrote .*shape.fold' "shape writes the rings" -- shape "$Rr" --out "$T/rings"
 Fan=$PROBLEMS/rotation-fan.yaml
 expect 0 'turns by 0\.942748336.* rad folded \(an open fan\).*1\.2 rad folded \(given\)' "an open fan's turn follows from the folded rulings' angle alpha" -- energy "$Fan"
 expect 0 'verified true' "path folds the fan over structure.alpha" -- path "$Fan" --key structure.alpha=0.55:1.8 --out "$T/fan"
@@ -260,7 +268,7 @@ expect 2 'rotation-fan-nosheet|fan-nosheet.yaml:.*expected its cells. angle on t
 expect 2 'not a positive turn' "an alpha that turns the cells backwards is refused" -- energy "$Fan" --set structure.alpha=-0.5
 expect 2 'at s=0\.2.*ruling has length' "a crease leaving the rulings' wedge is refused with its s" -- energy "$Ro" --set 'structure.cell.crease.y=s - 0.5'
 expect 2 'no folded state at s=' "a crease the fold would lengthen is refused with its s" -- energy "$Ro" --set 'structure.cell.rulings=[-0.970796, 0.970796]' --set parameters.amp=0
-expect 2 'a rotation group repeats its cell around the centre only' "stacked copies of a rotation cell are refused" -- energy "$Ro" --set 'structure.copies=[6, 2]'
+expect 2 'rings of rotation cells stack only when the flat crease ends in the direction it starts' "rings of a crease that turns are refused" -- energy "$Ro" --set 'structure.copies=[6, 2]'
 expect 2 'expected folded \(default\) or unfolded' "an unknown branch is refused" -- energy "$Ro" --set structure.cell.branch=up
 expect 2 'sheet_angle = 7; expected the cell.s angle on the sheet in \(0, 2 pi\)' "a sheet angle beyond a turn is refused" -- energy "$Ro" --set structure.cell.sheet_angle=7
 out=$($RUN "$CF" scan "$Ro" --x parameters.amp=0.05:0.05:1 --out "$T/rscan" --quiet 2>&1)

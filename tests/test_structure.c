@@ -554,8 +554,8 @@ int main(void)
       int cps[2] = {6, 1};
       check_int(cf_tstructure_validate(&q, cps, NULL, msg, sizeof msg), CF_OK, "rotation: the six cells make a valid disc");
       int cps2[2] = {6, 2};
-      check_int(cf_tstructure_validate(&q, cps2, NULL, msg, sizeof msg), CF_EINVAL, "rotation: copies [6, 2] are refused");
-      check_true(strstr(msg, "around the centre only") != NULL, "with what a rotation group repeats");
+      check_int(cf_tstructure_validate(&q, cps2, NULL, msg, sizeof msg), CF_EINVAL, "rotation: copies [6, 2] of a crease that does not end in its starting direction are refused");
+      check_true(strstr(msg, "x1(s2) = eta x1(s1)") != NULL, "with what rings need");
       cf_buckling b;
       check_int(cf_tcell_cone(&q, cps, &b), CF_EINVAL, "rotation: a full disc is no cone");
     }
@@ -626,6 +626,65 @@ int main(void)
     }
     q.branch_unfolded = 0;
     cf_tcell_clear(&q);
+    /* rings: a crease that ends in the direction it starts (x1(1) = 1.25 x1(0.8)) stacks rings of
+     * cells by the homothety 1.25 about the centre (folded: about a point of the axis); the rings
+     * meet along loops of straight rulings */
+    cf_field_free(Y);
+    cf_field_expr("0.02*sin(5*pi*(s - 0.8))", "st", &Y, err, sizeof err);
+    q.Y = Y;
+    q.s1 = 0.8, q.s2 = 1;
+    q.rulings[0] = -1.420796, q.rulings[1] = 1.420796;
+    q.branch_unfolded = 0;
+    st = cf_tcell_build(&q, msg, sizeof msg);
+    if (!check_int(st, CF_OK, "rings: the cell builds")) printf("  %s\n", msg);
+    if (st == CF_OK) {
+      check_true(q.rings == 1, "rings: the crease ending in its starting direction makes the cell stackable");
+      check_rel(q.eta, 1.25, 1e-14, "rings: eta = |x1(s2)|/|x1(s1)| = 1.25");
+      cf_tcheck rc;
+      cf_tstructure_check(&q, 8, &rc);
+      check_abs(rc.stack_position, 0, 1e-12, "rings: the homothety maps each ring's inner loop onto the last's outer loop, folded and flat (1e-12)");
+      int cps[2] = {8, 4};
+      check_int(cf_tstructure_validate(&q, cps, NULL, msg, sizeof msg), CF_OK, "rings: 8 x 4 cells make a valid cone");
+      double E1 = q.energy[0] + q.energy[1];
+      check_rel(cf_tstructure_energy(&q, cps, NULL), 32 * E1, 1e-15, "rings: one sheet, every ring stores the cell's energy x 8 (the bending energy is scale-invariant)");
+      q.scaled = 1;
+      check_rel(cf_tstructure_energy(&q, cps, NULL), 8 * E1 * (1 + pow(1.25, 3) + pow(1.25, 6) + pow(1.25, 9)), 1e-14,
+                "rings: scaled copies (ring q eta^q thick) store eta^(3q) times");
+      q.scaled = 0;
+      /* the mesh: the rings' energy density integrates to the structure's energy (the mesh's
+       * midpoint rule on 64 x 8 per tile: O(h^2), 1e-3) */
+      cf_mesh rm;
+      if (check_int(cf_tstructure_mesh(&q, cps, 64, 8, &rm), CF_OK, "rings: the mesh of 32 cells is built")) {
+        double sum = 0;
+        for (size_t t = 0; t < rm.nt; t++) {
+          const int *v = &rm.tri[3 * t];
+          double ax = rm.x[2 * v[1]] - rm.x[2 * v[0]], ay = rm.x[2 * v[1] + 1] - rm.x[2 * v[0] + 1];
+          double bx = rm.x[2 * v[2]] - rm.x[2 * v[0]], by = rm.x[2 * v[2] + 1] - rm.x[2 * v[0] + 1];
+          sum += 0.5 * fabs(ax * by - ay * bx) * (rm.density[v[0]] + rm.density[v[1]] + rm.density[v[2]]) / 3;
+        }
+        check_rel(sum, 32 * E1, 1e-3, "rings: the mesh's energy density integrates to the energy (1e-3, the mesh)");
+        cf_mesh_clear(&rm);
+      }
+      cf_buckling b;
+      check_int(cf_tcell_cone(&q, cps, &b), CF_OK, "rings: the buckled-cone numbers are computed");
+      double zc = q.fixed[2], z2 = q.y1[3 * (q.n - 1) + 2];
+      check_rel(b.H, zc + pow(1.25, 3) * (z2 - zc), 1e-12, "rings: the height is the last ring's outer loop, zc + eta^3 (z(s2) - zc)");
+      int c5[2] = {9, 2};
+      check_int(cf_tstructure_validate(&q, c5, NULL, msg, sizeof msg), CF_EINVAL, "rings: 9 cells around an order-8 ring are refused");
+    }
+    /* a crease that turns (y(s2) != 0) does not stack */
+    cf_field_free(Y);
+    cf_field_expr("0.02*sin(2.5*pi*(s - 0.8))", "st", &Y, err, sizeof err);
+    q.Y = Y;
+    st = cf_tcell_build(&q, msg, sizeof msg);
+    if (st == CF_OK) {
+      int cps[2] = {8, 2};
+      check_true(q.rings == 0, "rings: a crease ending off its starting direction is not stackable");
+      check_int(cf_tstructure_validate(&q, cps, NULL, msg, sizeof msg), CF_EINVAL, "rings: its rings are refused");
+      check_true(strstr(msg, "x1(s2) = eta x1(s1)") != NULL, "with the condition and the crease's ends");
+    }
+    cf_tcell_clear(&q);
+    q.s1 = 0.2, q.s2 = 1;
     /* an open fan (5 cells of 0.7 rad on the sheet): a given turn has two roots alpha; given alpha,
      * the turn follows from tan(theta2/2) = sin(alpha)/(K - cos(alpha)) and the same state is built */
     cf_field_free(Y);

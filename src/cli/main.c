@@ -1155,8 +1155,9 @@ static int cmd_structure(const args *a, cf_problem *p)
                c->theta[0], c->theta[1], c->tau[0], c->tau[1], c->pq[0], c->pq[1], c->b0_used[0], c->b0_used[1], c->b0_used[2]);
       else if (rotation) {
         printf("{\"rotation\":{\"order\":%d,\"sheet_angle\":%.17g,\"turn\":%.17g,\"beta\":%.17g,\"alpha\":%.17g,"
-               "\"branch\":\"%s\",\"rise\":%.17g,\"reach\":%.17g},",
-               c->order, c->rot[0], c->rot[1], c->beta, c->alpha, c->use_alpha ? "alpha" : c->branch_unfolded ? "unfolded" : "folded", rise, reach);
+               "\"branch\":\"%s\",\"rise\":%.17g,\"reach\":%.17g,\"rings\":%d,\"eta\":%.17g,\"copy_thickness\":\"%s\"},",
+               c->order, c->rot[0], c->rot[1], c->beta, c->alpha, c->use_alpha ? "alpha" : c->branch_unfolded ? "unfolded" : "folded", rise, reach,
+               p->copies[1], c->rings ? c->eta : 0, c->scaled ? "scaled" : "uniform");
         if (is_cone)
           printf("\"cone\":{\"radius_small\":%.17g,\"radius_large\":%.17g,\"half_angle\":%.17g,\"L\":%.17g,\"H\":%.17g,"
                  "\"shortening\":%.17g,\"energy\":%.17g},",
@@ -1218,6 +1219,10 @@ static int cmd_structure(const args *a, cf_problem *p)
                "rulings' angle %.12g rad on the sheet, %.12g rad folded (%s)\n", c->rot[0], c->rot[1], ord,
                c->beta, c->alpha, c->use_alpha ? "given" : c->branch_unfolded ? "unfolded root" : "folded root");
         printf("folded crease: rises %.9g along the axis, reaches %.9g from it\n", rise, reach);
+        if (p->copies[1] > 1)
+          printf("rings: %d, each eta = %.12g times the last (the homothety about the centre; folded about [0, 0, %.9g]), "
+                 "meeting along loops of straight rulings; copies' thickness %s\n", p->copies[1], c->eta, c->fixed[2],
+                 c->scaled ? "scaled (ring q eta^q h: eta^(3q) E)" : "uniform (one sheet: every ring stores E)");
         if (is_cone)
           printf("buckled cone: radius %.9g -> %.9g, half angle %.9g rad, height %.9g -> %.9g (Delta L/L = %.9g%s); energy %.12g\n",
                  cone.radius, cone.radius2, cone.half_angle, cone.L, cone.H, cone.shortening,
