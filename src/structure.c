@@ -1261,10 +1261,26 @@ cf_status cf_tstructure_overlap(const cf_tcell *c, const int copies_in[2], int *
       fb[t][2 + k] = fmax(fmax(m.x[2 * v[0] + k], m.x[2 * v[1] + k]), m.x[2 * v[2] + k]);
     }
   }
+  /* a vertex off the crease belongs to one piece, so every triangle around it tests it against the
+   * same triangles: once is enough (the first test is the one that would report); a crease vertex
+   * belongs to both tiles of its cell and is tested from each (the other tile's triangles) */
+  unsigned char *seen = calloc(m.np + 1, 1);
+  if (!seen) {
+    free(cnt), free(box), free(fill), free(items), free(piece), free(fb);
+    cf_mesh_clear(&m);
+    return CF_ENOMEM;
+  }
   for (size_t t = 0; t < nt && !*overlap; t++) {
     int ga = (int)((size_t)m.tri[3 * t] / per);
     for (int k = 0; k < 4 && !*overlap; k++) {
       double p[2];
+      if (k < 3) {
+        size_t v = (size_t)m.tri[3 * t + k];
+        if (v % per >= ns + 1) {
+          if (seen[v]) continue;
+          seen[v] = 1;
+        }
+      }
       if (k < 3) p[0] = m.x[2 * m.tri[3 * t + k]], p[1] = m.x[2 * m.tri[3 * t + k] + 1];
       else {
         p[0] = p[1] = 0;
@@ -1285,7 +1301,7 @@ cf_status cf_tstructure_overlap(const cf_tcell *c, const int copies_in[2], int *
       }
     }
   }
-  free(cnt), free(box), free(fill), free(items), free(piece), free(fb);
+  free(cnt), free(box), free(fill), free(items), free(piece), free(fb), free(seen);
   cf_mesh_clear(&m);
   return CF_OK;
 }
