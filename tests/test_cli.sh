@@ -260,8 +260,12 @@ ok "printf '%s' '$out2' | $PY -c 'import json,sys; d=json.load(sys.stdin); E=d[\
 expect 0 'wrote .*shape.fold' "shape writes the rings" -- shape "$Rr" --out "$T/rings"
 Fan=$PROBLEMS/rotation-fan.yaml
 expect 0 'turns by 0\.942748336.* rad folded \(an open fan\).*1\.2 rad folded \(given\)' "an open fan's turn follows from the folded rulings' angle alpha" -- energy "$Fan"
+# the fan's and the three-key paths compute hundreds of states (minutes under valgrind, where the
+# same code runs in test_kpath's string and segment cases under ASan): natively only
+if [ -z "${CF_VALGRIND:-}" ]; then
 expect 0 'verified true' "path folds the fan over structure.alpha" -- path "$Fan" --key structure.alpha=0.55:1.8 --out "$T/fan"
 ok "[ -s $T/fan/path.csv ] && [ -s $T/fan/motion.pvd ] && $PY -c 'import csv; r=list(csv.DictReader(open(\"$T/fan/path.csv\"))); e=[float(x[\"E_total\"]) for x in r]; assert len(e)==201 and all(b>a for a,b in zip(e,e[1:]))'" "the fan's energy rises all along its folding (201 states)"
+fi
 expect 2 'structure.turn and structure.alpha both set the folded turn' "turn and alpha together are refused" -- energy "$Fan" --set structure.turn=0.9
 grep -v sheet_angle "$Fan" > "$T/fan-nosheet.yaml"
 expect 2 'rotation-fan-nosheet|fan-nosheet.yaml:.*expected its cells. angle on the sheet too' "a fan without its sheet angle is refused with the file" -- energy "$T/fan-nosheet.yaml"
@@ -307,8 +311,10 @@ ev=$($RUN "$CF" energy "$Mv" --set vertex.creases.1.direction=0.2 | sed -n 's/^t
 ok "[ -n '$ev' ] && grep -q '^0.20000000000000001,ok,.*,$ev,' $T/vscan/scan.csv" "a vertex scan row over a crease direction equals energy with that direction, bit for bit"
 expect 2 '"vertex.creases.7.direction" is not a numeric key of this vertex' "a vertex key beyond its creases is refused" -- scan "$Mv" --x vertex.creases.7.direction=0:1:2 --out "$T/bad"
 expect 3 'no feasible path: the state vertex.sheet.width = .* leaves the sheet' "a vertex path through invalid states exits 3 naming the state" -- path "$Mv" --key vertex.sheet.width=0.6 --out "$T/bad"
+if [ -z "${CF_VALGRIND:-}" ]; then
 expect 0 'integral path of the vertex over vertex.creases.0.direction, vertex.creases.1.direction and vertex.sheet.width \(string method' "a vertex path over three keys runs the string method" -- path "$Mv" --key vertex.creases.0.direction=-0.6:-0.7 --key vertex.creases.1.direction=-0.45:0.45 --key vertex.sheet.width=1.5:1.5 --objective integral --grid 5 --frames 2 --scale 1,1,2 --out "$T/k3"
 ok "[ -s $T/k3/landscape.png ] && [ -s $T/k3/energy.png ] && [ -s $T/k3/motion.pvd ] && $PY -c 'import json; d=json.load(open(\"$T/k3/path.json\")); assert d[\"keys\"][2]==\"vertex.sheet.width\" and d[\"scale\"]==[1,1,2] and d[\"verified\"] and d[\"value\"] < 1.4177e-08'" "the three-key path's outputs: the keys along the path, the energy, the motion; below the straight line"
+fi
 expect 2 'at most 6 --key options' "seven keys are refused" -- path "$Mv" --key t=1 --key t=1 --key t=1 --key t=1 --key t=1 --key t=1 --key t=1 --out "$T/k7"
 expect 2 '--scale needs S1\[,S2,...\] > 0' "a non-positive scale among several is refused" -- path "$Mv" --key vertex.sheet.width=1.4 --scale 1,0,2 --out "$T/k8"
 expect 0 'integral path of the vertex over vertex.creases.1.direction and vertex.sheet.width .*polished' "a vertex path over two keys is polished" -- path "$Mv" --key vertex.creases.1.direction=-0.45:0.45:-0.5:0.5 --key vertex.sheet.width=1.5:1.5:1.2:1.6 --objective integral --grid 11 --frames 2 --out "$T/kvert"
