@@ -1415,7 +1415,8 @@ static cf_status rotation_build(cf_tcell *c, char *msg, size_t len)
     return CF_EINVAL;
   }
   double kk = sin(th2 / 2) * sin(th1 / 2 + beta) / sin(th1 / 2);
-  if (!(fabs(kk) <= 1)) {
+  /* (a given alpha is a root by construction: at the largest turn kk may round past 1) */
+  if (!c->use_alpha && !(fabs(kk) <= 1)) {
     if (msg) snprintf(msg, len, "no folded state turns this cell by %.9g rad: sin(theta2/2) sin(theta1/2 + beta)/sin(theta1/2) "
                       "= %.9g is beyond [-1, 1] (theta1 = %.9g rad on the sheet, beta = %.9g rad from tile 2's ruling to tile "
                       "1's); expected other rulings or a smaller turn (a larger order)", th2, kk, th1, beta);

@@ -731,6 +731,15 @@ int main(void)
       ef[k] = q.energy[0] + q.energy[1];
     }
     check_rel(ef[0] / ef[1], 2, 0.02, "fan: halving a small fold halves the energy (2%: the next order, measured 0.6%)");
+    /* the largest turn, where the two roots of a turn meet: cos(alpha) = 1/K, sin(theta2/2) =
+     * sin(theta1/2)/sin(theta1/2 + beta) */
+    {
+      double K = sin(0.35 + bet) / sin(0.35);
+      q.alpha_in = acos(1 / K);
+      st = cf_tcell_build(&q, msg, sizeof msg);
+      if (!check_int(st, CF_OK, "fan: the fold at its largest turn builds (the roots meet)")) printf("  %s\n", msg);
+      check_rel(q.rot[1], 2 * asin(sin(0.35) / sin(0.35 + bet)), 1e-12, "fan: its turn is 2 asin(sin(theta1/2)/sin(theta1/2 + beta)) (1e-12)");
+    }
     cf_tcell_clear(&q);
     q.use_alpha = 0, q.turn = 0;
     /* bad cells: each refused with what is wrong and where */
