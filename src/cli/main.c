@@ -27,7 +27,8 @@ static const char *usage_main =
     "\n"
     "Curved-tile origami: fold a flat sheet along a curved crease and compute the\n"
     "Kirchhoff bending energy of both tiles exactly; a file may also give a group-orbit\n"
-    "structure (helical, circle, translation, conformal) or a curved Miura vertex for every command.\n"
+    "structure (helical, circle, translation, conformal, rotation) or a curved Miura vertex for every\n"
+    "command.\n"
     "\n"
     "commands:\n"
     "  energy FILE   print the energy of each tile and the total (or of a structure's cells)\n"
@@ -35,7 +36,7 @@ static const char *usage_main =
     "  check FILE    validate a problem file\n"
     "  scan FILE     energy landscape over one or more keys (CSV, JSON, PNG)\n"
     "  path FILE     minimum-energy folding path from the flat sheet to the file's state (a\n"
-    "                structure or vertex: through the states of one or two of its keys)\n"
+    "                structure or vertex: through the states of one to six of its keys)\n"
     "  design FILE   choose the tiles' thickness so that the sheet prefers a folding (or a\n"
     "                structure meets energy targets)\n"
     "\n"
@@ -1281,7 +1282,7 @@ static int cmd_structure(const args *a, cf_problem *p)
 
 
 /* ---------------------------------------------------------------- paths over keys */
-/* path on a structure or a vertex: one or two numeric keys (--key KEY=TO | FROM:TO | FROM:TO:LO:HI) */
+/* path on a structure or a vertex: one to six numeric keys (--key KEY=TO | FROM:TO | FROM:TO:LO:HI) */
 static int cmd_kpath(const args *a, cf_problem *p)
 {
   if (!a->out) return usage_error(usage_path, "path needs --out DIR%s", "");
