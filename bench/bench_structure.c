@@ -119,6 +119,27 @@ int main(int argc, char **argv)
           fprintf(stderr, "bench_structure: path: %s\n", d.msg);
         cf_kpath_clear(&r);
       }
+    /* three keys: the string method (9 and 17 nodes, two threads); value against the catenary */
+    const char *k3[3] = {"vertex.creases.0.direction", "vertex.creases.1.direction", "vertex.sheet.width"};
+    double f3[3] = {-0.6, -0.45, 1.5}, t3[3] = {-0.7, 0.45, 1.5};
+    int nodes[2] = {9, 17};
+    printf("# string file nodes threads seconds states states_per_s value\n");
+    for (int g = 0; g < 2; g++) {
+      cf_kpath_opts o;
+      cf_kpath_opts_default(&o);
+      o.objective = CF_PATH_INTEGRAL;
+      o.grid = nodes[g];
+      o.threads = 2;
+      cf_kpath r;
+      double t0 = now();
+      cf_status st = cf_kpath_run(&p, 3, k3, NULL, NULL, f3, t3, &o, &r, &d);
+      double t = now() - t0;
+      if (st == CF_OK)
+        printf("string miura-vertex.yaml %4d %d %8.3f %6ld %8.0f  %.12g\n", nodes[g], 2, t, r.evals, r.evals / t, r.value);
+      else
+        fprintf(stderr, "bench_structure: string: %s\n", d.msg);
+      cf_kpath_clear(&r);
+    }
     cf_problem_clear(&p);
   }
   return 0;
