@@ -332,6 +332,21 @@ int main(void)
     check_int(st, CF_ENOPATH, "a string whose straight start is invalid has no path");
     check_true(strstr(d.msg, "straight line") != NULL && strstr(d.msg, "leaves the sheet") != NULL, "the message names the state and why");
     cf_kpath_clear(&r);
+    /* one thread and two give the same string, bit for bit (every state is computed alone from the
+     * same inputs; the optimiser is serial) */
+    {
+      double v[2] = {0, 0}, p0[2][5 * 3];
+      for (int th = 1; th <= 2; th++) {
+        cf_kpath_opts ot = o;
+        ot.grid = 5, ot.threads = th, ot.objective = CF_PATH_INTEGRAL;
+        st = cf_kpath_run(&p, 3, k3, NULL, NULL, from, to, &ot, &r, &d);
+        v[th - 1] = st == CF_OK ? r.value : -1;
+        for (int i = 0; i < 15; i++) p0[th - 1][i] = st == CF_OK && r.npts == 5 ? r.pts[i] : -1;
+        cf_kpath_clear(&r);
+      }
+      check_true(v[0] == v[1] && v[0] > 0 && memcmp(p0[0], p0[1], sizeof p0[0]) == 0,
+                 "the string over three keys is the same for one and two threads, bit for bit");
+    }
     const char *dup[3] = {"vertex.sheet.width", "vertex.creases.0.direction", "vertex.sheet.width"};
     check_int(cf_kpath_run(&p, 3, dup, NULL, NULL, from, to, &o, &r, &d), CF_EINVAL, "a key twice among three is refused");
     cf_kpath_clear(&r);
