@@ -718,6 +718,7 @@ typedef struct {
   cf_kpath *r;
   int M, D;
   double *Q, *E3, *X;     /* nodes (M x D, key units), their energies (M x 3), scratch states */
+  double *Eb, *Gb;        /* the objective's scratch: the nodes' energies (M) and gradients (M x D) */
   int *status;
   double best, *bestx;    /* the lowest J of valid nodes and its interior nodes (u) */
   double fs;              /* the optimiser sees J fs (fs = 1/J of the straight line: values and gradients of
@@ -793,12 +794,7 @@ static double string_J(unsigned n, const double *x, double *grad, void *data)
   string_ctx *c = data;
   int M = c->M, D = c->D, ok = 0;
   (void)n;
-  double *E = malloc((size_t)M * sizeof *E), *G = grad ? malloc((size_t)M * D * sizeof *G) : NULL;
-  if (!E || (grad && !G)) {
-    free(E), free(G);
-    c->err = CF_ENOMEM;
-    return HUGE_VAL;
-  }
+  double *E = c->Eb, *G = grad ? c->Gb : NULL;
   string_nodes(c, x, c->Q);
   cf_status st = string_eval(c, c->Q, E, G, &ok);
   c->calls++;
@@ -828,7 +824,6 @@ static double string_J(unsigned n, const double *x, double *grad, void *data)
     for (unsigned i = 0; i < n; i++) grad[i] = 0;
   else if (grad)
     for (unsigned i = 0; i < n; i++) grad[i] *= c->fs;
-  free(E), free(G);
   return J < HUGE_VAL ? J * c->fs : J;
 }
 
@@ -861,17 +856,19 @@ static cf_status run_string(const cf_problem *p, const double lo[], const double
   int D = r->D, M = o->grid > 2 ? o->grid : 17, nx;
   if (M < 5) M = 5;
   nx = (M - 2) * D;
-  string_ctx c = {p, o, r, M, D, NULL, NULL, NULL, NULL, HUGE_VAL, NULL, 1, 0, CF_OK};
+  string_ctx c = {p, o, r, M, D, NULL, NULL, NULL, NULL, NULL, NULL, HUGE_VAL, NULL, 1, 0, CF_OK};
   long nmax = M + 2L * D * (M - 2);
   c.Q = malloc((size_t)M * D * sizeof *c.Q);
   c.E3 = malloc((size_t)nmax * 3 * sizeof *c.E3);
   c.X = malloc((size_t)nmax * D * sizeof *c.X);
   c.status = malloc((size_t)nmax * sizeof *c.status);
   c.bestx = malloc((size_t)nx * sizeof *c.bestx);
+  c.Eb = malloc((size_t)M * sizeof *c.Eb);
+  c.Gb = malloc((size_t)M * D * sizeof *c.Gb);
   double *x = malloc((size_t)nx * sizeof *x), *lb = malloc((size_t)nx * sizeof *lb), *ub = malloc((size_t)nx * sizeof *ub);
   double *E = malloc((size_t)M * sizeof *E), *G = malloc((size_t)M * D * sizeof *G), *Qn = malloc((size_t)M * D * sizeof *Qn);
   cf_status st = CF_ENOMEM;
-  if (!c.Q || !c.E3 || !c.X || !c.status || !c.bestx || !x || !lb || !ub || !E || !G || !Qn) goto out;
+  if (!c.Q || !c.E3 || !c.X || !c.status || !c.bestx || !c.Eb || !c.Gb || !x || !lb || !ub || !E || !G || !Qn) goto out;
   /* the straight line, which must be valid */
   for (int i = 0; i < M; i++)
     for (int k = 0; k < D; k++) c.Q[(size_t)i * D + k] = r->from[k] + (r->to[k] - r->from[k]) * i / (M - 1);
@@ -966,14 +963,8 @@ static cf_status run_string(const cf_problem *p, const double lo[], const double
             Qn[(size_t)i * D + k] = v * o->scale[k];
           }
         respace(&c, Qn);
-        double *En = malloc((size_t)M * sizeof *En);
-        if (!En) {
-          st = CF_ENOMEM;
-          goto out;
-        }
-        st = string_eval(&c, Qn, En, NULL, &ok);
-        free(En);
-        if (st != CF_OK) goto out;
+        /* (E is recomputed with the gradients at the top of the next step) */
+        if ((st = string_eval(&c, Qn, E, NULL, &ok)) != CF_OK) goto out;
         if (ok) memcpy(c.Q, Qn, (size_t)M * D * sizeof *Qn), moved = 1;
         else rho *= 0.5;
       }
@@ -998,7 +989,7 @@ static cf_status run_string(const cf_problem *p, const double lo[], const double
   r->reference = o->objective == CF_PATH_BARRIER ? pk : J;
   r->reference_err = fabs(r->value - r->reference);
 out:
-  free(c.Q), free(c.E3), free(c.X), free(c.status), free(c.bestx);
+  free(c.Q), free(c.E3), free(c.X), free(c.status), free(c.bestx), free(c.Eb), free(c.Gb);
   free(x), free(lb), free(ub), free(E), free(G), free(Qn);
   return st;
 }

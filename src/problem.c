@@ -880,33 +880,27 @@ static cf_status structure(const where *w, node *n, cf_problem *p)
   }
   double eta = 0;
   int scaled = 1;
-  if (rotation) {
-    /* rings of a rotation cell: one sheet by default (every ring stores the same energy) */
-    node *ct = get(n, "copy_thickness");
-    scaled = 0;
-    if (ct) {
-      where wt;
-      sub(w, "copy_thickness", &wt);
-      if (ct->kind != N_SCALAR || (strcmp(ct->text, "scaled") != 0 && strcmp(ct->text, "uniform") != 0))
-        return fail(w->c, ct, wt.path, CF_EINVAL, "%s = \"%s\"; expected uniform (default: one sheet) or scaled (ring q is "
-                    "eta^q thick)", wt.path, ct->kind == N_SCALAR ? ct->text : "?");
-      scaled = strcmp(ct->text, "scaled") == 0;
-    }
-  }
   if (conformal) {
-    node *en, *ct;
+    node *en;
     if ((st = req(w, n, "eta", &en)) != CF_OK) return st;
     where we;
     sub(w, "eta", &we);
     if ((st = number(&we, en, &eta)) != CF_OK) return st;
     if (!(eta > 0) || !(fabs(eta - 1) > 1e-9))
       return fail(w->c, en, we.path, CF_EINVAL, "%s = %g; expected a dilatation eta > 0, eta != 1", we.path, eta);
-    if ((ct = get(n, "copy_thickness"))) {
+  }
+  if (conformal || rotation) {
+    /* the dilated copies' thickness: conformal copies default to the scaling law, a rotation cell's
+     * rings to one sheet (every ring stores the same energy) */
+    node *ct = get(n, "copy_thickness");
+    scaled = conformal;
+    if (ct) {
       where wt;
       sub(w, "copy_thickness", &wt);
       if (ct->kind != N_SCALAR || (strcmp(ct->text, "scaled") != 0 && strcmp(ct->text, "uniform") != 0))
-        return fail(w->c, ct, wt.path, CF_EINVAL, "%s = \"%s\"; expected scaled (copy p is eta^p thick: the elasticity "
-                    "scaling law) or uniform (one sheet)", wt.path, ct->kind == N_SCALAR ? ct->text : "?");
+        return fail(w->c, ct, wt.path, CF_EINVAL, "%s = \"%s\"; expected scaled (copy q is eta^q thick: the elasticity "
+                    "scaling law) or uniform (one sheet); default %s", wt.path, ct->kind == N_SCALAR ? ct->text : "?",
+                    conformal ? "scaled" : "uniform");
       scaled = strcmp(ct->text, "scaled") == 0;
     }
   }

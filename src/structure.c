@@ -1457,7 +1457,8 @@ static cf_status rotation_build(cf_tcell *c, char *msg, size_t len)
   cf_status ga = grid_alloc(c, np);
   if (ga != CF_OK) return ga;
   double h = (c->s2 - c->s1) / N, minsin = INFINITY;
-  double *rise = malloc(np * sizeof *rise);
+  /* per point the rise z' and the flat crease's x', x'' (the jets are evaluated once per point) */
+  double *rise = malloc(5 * np * sizeof *rise), *jet = rise + np;
   if (!rise) {
     cf_tcell_clear(c);
     return CF_ENOMEM;
@@ -1493,6 +1494,7 @@ static cf_status rotation_build(cf_tcell *c, char *msg, size_t len)
     }
     if (w <= 1e-12 * sp2 && nflat++ == 0) kflat = k;
     rise[k] = sqrt(fmax(0.0, w));
+    jet[4 * k] = xd[0], jet[4 * k + 1] = xd[1], jet[4 * k + 2] = xdd[0], jet[4 * k + 3] = xdd[1];
     for (int t = 0; t < 2; t++) minsin = fmin(minsin, fabs(cross2(xd, fe[t])) / sqrt(sp2));
     c->s[k] = s;
     c->x1[2 * k] = x[0], c->x1[2 * k + 1] = x[1];
@@ -1518,8 +1520,8 @@ static cf_status rotation_build(cf_tcell *c, char *msg, size_t len)
     for (size_t k = 0; k < np; k++) rise[k] = 0;
   /* the curvatures: y' = (L x', z'), y'' = (L x'', z'') */
   for (size_t k = 0; k < np; k++) {
-    double x[2], xd[2], xdd[2], yd[2], ydd[2];
-    flat_jet(c, c->s[k], x, xd, xdd);
+    const double *xd = &jet[4 * k], *xdd = &jet[4 * k + 2];
+    double yd[2], ydd[2];
     mat2_apply(L, xd, yd);
     mat2_apply(L, xdd, ydd);
     double zp = rise[k], zpp = zp > 0 ? (xd[0] * xdd[0] + xd[1] * xdd[1] - yd[0] * ydd[0] - yd[1] * ydd[1]) / zp : 0;
@@ -1543,7 +1545,6 @@ static cf_status rotation_build(cf_tcell *c, char *msg, size_t len)
     double zm = flat ? 0 : sqrt(fmax(0.0, xd[0] * xd[0] + xd[1] * xd[1] - yd[0] * yd[0] - yd[1] * yd[1]));
     c->y1[3 * k + 2] = c->y1[3 * (k - 1) + 2] + (c->s[k] - c->s[k - 1]) / 6 * (rise[k - 1] + 4 * zm + rise[k]);
   }
-  free(rise);
   c->developability = dev;
   c->min_sin = minsin;
   c->rot[0] = th1, c->rot[1] = th2;
@@ -1582,9 +1583,7 @@ static cf_status rotation_build(cf_tcell *c, char *msg, size_t len)
   for (int tile = 0; tile < 2; tile++) {
     double sum = 0, sum2 = 0;
     for (size_t k = 0; k < np; k++) {
-      double x[2], xd[2], xdd[2];
-      flat_jet(c, c->s[k], x, xd, xdd);
-      double lam = c->lam[2 * k + tile], f = lam * lam * fabs(cross2(xd, fe[tile])) * c->vlen[2 * k + tile];
+      double lam = c->lam[2 * k + tile], f = lam * lam * fabs(cross2(&jet[4 * k], fe[tile])) * c->vlen[2 * k + tile];
       double wk = (k == 0 || k == np - 1) ? 1 : (k % 2 ? 4 : 2);
       sum += wk * f;
       sum2 += simpson2_w(k, np - 1) * f;
@@ -1593,6 +1592,7 @@ static cf_status rotation_build(cf_tcell *c, char *msg, size_t len)
     c->energy[tile] = f * sum * h / 3;
     c->energy_err[tile] = fabs(f * (sum * h / 3 - sum2 * 2 * h / 3)) / 15;
   }
+  free(rise);
   return CF_OK;
 }
 

@@ -270,6 +270,10 @@ expect 2 'structure.turn and structure.alpha both set the folded turn' "turn and
 grep -v sheet_angle "$Fan" > "$T/fan-nosheet.yaml"
 expect 2 'rotation-fan-nosheet|fan-nosheet.yaml:.*expected its cells. angle on the sheet too' "a fan without its sheet angle is refused with the file" -- energy "$T/fan-nosheet.yaml"
 expect 2 'not a positive turn' "an alpha that turns the cells backwards is refused" -- energy "$Fan" --set structure.alpha=-0.5
+expect 2 'structure.alpha and structure.order both set the folded turn' "alpha and order together are refused" -- energy "$Fan" --set structure.order=6
+grep -v copies "$Fan" > "$T/fan-nocopies.yaml"
+expect 2 'structure.alpha makes an open fan of cells; expected structure.copies too' "a fan without its number of cells is refused" -- energy "$T/fan-nocopies.yaml"
+expect 2 'copy_thickness = "thin"; expected scaled .* or uniform \(one sheet\); default uniform' "an unknown copy_thickness of rotation rings is refused with its default" -- energy "$Rr" --set structure.copy_thickness=thin
 expect 2 'at s=0\.2.*ruling has length' "a crease leaving the rulings' wedge is refused with its s" -- energy "$Ro" --set 'structure.cell.crease.y=s - 0.5'
 expect 2 'no folded state at s=' "a crease the fold would lengthen is refused with its s" -- energy "$Ro" --set 'structure.cell.rulings=[-0.970796, 0.970796]' --set parameters.amp=0
 expect 2 'rings of rotation cells stack only when the flat crease ends in the direction it starts' "rings of a crease that turns are refused" -- energy "$Ro" --set 'structure.copies=[6, 2]'

@@ -59,6 +59,14 @@ static double surface_integral(const cf_tcell *c, int tile, size_t m, int M)
   return c->modulus * c->thickness * c->thickness * c->thickness / 24.0 * sum;
 }
 
+/* int Lambda^2 dA of a tile by the surface integral on two meshes, Richardson-extrapolated: the
+ * independent reference of every cell's energy formula */
+static double surface_energy(const cf_tcell *c, int tile)
+{
+  double a = surface_integral(c, tile, 32, 32), b = surface_integral(c, tile, 16, 64);
+  return (4 * b - a) / 3;
+}
+
 int main(void)
 {
   cf_field *phi;
@@ -209,8 +217,7 @@ int main(void)
       double ax = fabs(q.axis[2]);
       check_rel(ax, 1, 1e-12, "circle: the axis is t1 x t2, here z (1e-12)");
       for (int tile = 0; tile < 2; tile++) {
-        double a = surface_integral(&q, tile, 32, 32), b = surface_integral(&q, tile, 16, 64);
-        double ex = (4 * b - a) / 3;
+        double ex = surface_energy(&q, tile);
         char what[160];
         snprintf(what, sizeof what, "circle tile %d: the energy formula = int Lambda^2 dA of the surface (Richardson, 1e-6)", tile + 1);
         printf("circle tile %d: formula %.12g, extrapolated %.12g\n", tile + 1, q.energy[tile], ex);
@@ -281,7 +288,7 @@ int main(void)
       check_abs(cf_isometry_distance(&ab, &ba), 0, 1e-12, "helical: the two screws commute (one axis, 1e-12)");
       check_true(q.pq[0] == 0 && q.pq[1] == 0, "helical: this cut normal gives an open (non-discrete) patch");
       for (int tile = 0; tile < 2; tile++) {
-        double a = surface_integral(&q, tile, 32, 32), b = surface_integral(&q, tile, 16, 64), ex = (4 * b - a) / 3;
+        double ex = surface_energy(&q, tile);
         check_rel(ex, q.energy[tile], 1e-5, tile ? "helical tile 2: the energy formula = the surface integral (1e-5, a corner)"
                                                  : "helical tile 1: the energy formula = the surface integral (1e-5, a corner)");
       }
@@ -500,7 +507,7 @@ int main(void)
       check_rel(q.fixed[2], cz, 1e-12, "cone: the accumulation point is the homothety's centre on the axis (1e-12)");
     } else {
       for (int tile = 0; tile < 2; tile++) {
-        double a = surface_integral(&q, tile, 32, 32), bb = surface_integral(&q, tile, 16, 64), ex = (4 * bb - a) / 3;
+        double ex = surface_energy(&q, tile);
         check_rel(ex, q.energy[tile], 1e-6, tile ? "wavy cone tile 2: the log-form energy = the surface integral (1e-6)"
                                                  : "wavy cone tile 1: the log-form energy = the surface integral (1e-6)");
       }
@@ -543,8 +550,7 @@ int main(void)
        * Richardson-cancelled difference is O(h^4), ~1e-12 for these curvatures */
       check_abs(rc.isometry, 0, 1e-9, "rotation: every tile is isometric to its piece of the sheet (chords, 1e-9)");
       for (int tile = 0; tile < 2; tile++) {
-        double a = surface_integral(&q, tile, 32, 32), b = surface_integral(&q, tile, 16, 64);
-        double ex = (4 * b - a) / 3;
+        double ex = surface_energy(&q, tile);
         char what[160];
         snprintf(what, sizeof what, "rotation tile %d: the energy formula = int Lambda^2 dA of the built surface (finite "
                  "differences, Richardson, 1e-6)", tile + 1);
@@ -613,8 +619,7 @@ int main(void)
       double k2 = sin(3.141592653589793 / 8) * sin(q.rot[0] / 2 + q.beta) / sin(q.rot[0] / 2);
       check_rel(sin(3.141592653589793 / 8 + q.alpha), k2, 1e-12, "rotation cone: sin(theta2/2 + alpha) = sin(theta2/2) sin(theta1/2 + beta)/sin(theta1/2) (1e-12)");
       for (int tile = 0; tile < 2; tile++) {
-        double a = surface_integral(&q, tile, 32, 32), b = surface_integral(&q, tile, 16, 64);
-        check_rel((4 * b - a) / 3, q.energy[tile], 1e-6, "rotation cone: the energy formula = the surface integral (1e-6)");
+        check_rel(surface_energy(&q, tile), q.energy[tile], 1e-6, "rotation cone: the energy formula = the surface integral (1e-6)");
       }
       int cps[2] = {8, 1};
       cf_buckling b;
