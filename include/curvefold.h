@@ -1040,6 +1040,26 @@ typedef struct cf_miura {
   int top;                         /* the sector holding the sheet's edge w = b */
   cf_isometry gen;                 /* M_top (. + 2b e): copy p of the cell is gen^p(cell), a column
                                     * along the rulings (a screw: the helical cell with n creases) */
+  /* ruling loops (loops = 1; paper Sec. 5, Algorithm 6; src/loops.c): the rulings of the n tiles
+   * meet at the creases and close into loops around the vertex, the creases are space curves and
+   * the tiles general developables.  Tile j lies between creases j and j+1 (mod n) with normal N_j
+   * (the image of the sheet's +z); crease k is y_k' = c_k T_k, T_k = +-(N_(k-1) x N_k)/|..|, and
+   * N_j' = beta_j N_j x r_j (r_j the unit ruling from crease j to j+1) with beta_0 = bend(s) and
+   * beta_k = rho_k beta_(k-1), rho_k = -(T_k.(N_(k-1) x r_(k-1)))/(T_k.(N_k x r_k)) (the
+   * developability of crease k); crease 0 is developable when the loop condition G = rho_0 ...
+   * rho_(n-1) = 1 holds (measured: closure).  Input: the flat sector angles (sector[n-1] = 2 pi -
+   * the rest), the tangent cone's fold angles at creases 1..n-3 (lfold), its branch (+1/-1), the
+   * speeds c_0 .. c_(n-1) (fields of s), the bending and the length: s in [0, length]. */
+  int loops;
+  double sector[CF_MIURA_MAX], lfold[CF_MIURA_MAX];
+  int lbranch;
+  cf_field *speedf[CF_MIURA_MAX], *bend; /* (owned by the problem when read from a file) */
+  double length;
+  /* output (np grid points, u = s): per point the creases y (3n), normals N (3n), flat creases x
+   * (2n) and their directions th (n), speeds c (n), beta (n), G; ldev: the largest difference of
+   * a crease's geodesic curvature seen from its two tiles (x length) */
+  double *ly, *lN, *lx, *lth, *lc, *lbeta, *lG;
+  double ldev;
 } cf_miura;
 void cf_miura_opts_default(cf_miura *m);
 cf_status cf_miura_build(cf_miura *m, char *msg, size_t len);

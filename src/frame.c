@@ -410,3 +410,59 @@ out:
   if (ctx) SUNContext_Free(&ctx);
   return st;
 }
+
+/* ---------------------------------------------------------------- CVODES on a system */
+/* y' = f(s, y) from s0 through the points s[] (loops.c: a vertex's creases and normals together). */
+typedef struct {
+  int (*f)(double, const double *, double *, void *);
+  void *data;
+} sys_ctx;
+
+static int sys_rhs(sunrealtype s, N_Vector y, N_Vector dy, void *user)
+{
+  sys_ctx *c = user;
+  return c->f(s, N_VGetArrayPointer(y), N_VGetArrayPointer(dy), c->data) ? -1 : 0;
+}
+
+cf_status cf_cvodes_system(int (*f)(double, const double *, double *, void *), void *data, int dim, double s0,
+                           const double *y0, size_t n, const double *s, double rtol, double atol, double *out,
+                           double *fail_s)
+{
+  SUNContext ctx = NULL;
+  void *cv = NULL;
+  N_Vector y = NULL;
+  SUNNonlinearSolver nls = NULL;
+  cf_status st = CF_ENOMEM;
+  sys_ctx c = {f, data};
+  *fail_s = s0;
+  if (SUNContext_Create(NULL, &ctx) != 0) return CF_ENOMEM;
+  y = N_VNew_Serial(dim, ctx);
+  cv = CVodeCreate(CV_ADAMS, ctx);
+  if (!y || !cv) goto out;
+  memcpy(N_VGetArrayPointer(y), y0, (size_t)dim * sizeof *y0);
+  st = CF_ESOLVER;
+  if (CVodeInit(cv, sys_rhs, s0, y) != CV_SUCCESS) goto out;
+  nls = SUNNonlinSol_FixedPoint(y, 0, ctx);
+  if (!nls || CVodeSetNonlinearSolver(cv, nls) != CV_SUCCESS) goto out;
+  CVodeSetErrHandlerFn(cv, quiet, NULL);
+  CVodeSetUserData(cv, &c);
+  if (CVodeSStolerances(cv, rtol, atol) != CV_SUCCESS) goto out;
+  CVodeSetMaxNumSteps(cv, 200000);
+  CVodeSetStopTime(cv, s[n - 1]);
+  for (size_t i = 0; i < n; i++) {
+    sunrealtype tret = s0;
+    if (CVode(cv, s[i], y, &tret, CV_NORMAL) < 0) {
+      *fail_s = tret;
+      goto out;
+    }
+    memcpy(out + i * (size_t)dim, N_VGetArrayPointer(y), (size_t)dim * sizeof *out);
+    *fail_s = s[i];
+  }
+  st = CF_OK;
+out:
+  if (cv) CVodeFree(&cv);
+  if (nls) SUNNonlinSolFree(nls);
+  if (y) N_VDestroy(y);
+  if (ctx) SUNContext_Free(&ctx);
+  return st;
+}

@@ -97,6 +97,12 @@ int cf_fmt17(double v, char *out);
 /* frame.c: int_a^b f as a CVODES quadrature. */
 cf_status cf_cvodes_integrate(double (*f)(double, void *), void *data, double a, double b, double rtol, double atol,
                               double *result, long *steps);
+/* frame.c: y' = f(s, y) (dim components; f returns nonzero to stop) from s0 through the increasing
+ * points s[0..n-1] > s0, the states into out (n x dim); CVODES Adams with rtol, atol.  CF_ESOLVER
+ * when it stops, *fail_s where. */
+cf_status cf_cvodes_system(int (*f)(double, const double *, double *, void *), void *data, int dim, double s0,
+                           const double *y0, size_t n, const double *s, double rtol, double atol, double *out,
+                           double *fail_s);
 
 #define CF_PI 3.14159265358979323846
 
@@ -132,5 +138,13 @@ cf_status cf_grid_search(const cf_grid *g, int s0, int s1, double *value, int **
  * energy validates it, its energies into e (E_left/E_right: tile 1/2 over the cells, or the sheet
  * left/right of the vertex); the failure's status in e->status and returned, its reason in msg. */
 cf_status cf_scene_energy(cf_problem *q, cf_energy *e, char *msg, size_t len);
+
+/* loops.c: curved Miura vertices with ruling loops (cf_miura with loops = 1; miura.c dispatches) */
+cf_status cf_loops_build(cf_miura *m, char *msg, size_t len);
+void cf_loops_clear(cf_miura *m);
+cf_status cf_loops_check(const cf_miura *m, cf_tcheck *r, double *thm);
+cf_status cf_loops_mesh(const cf_miura *m, size_t ns, size_t nv, cf_mesh *out);
+cf_status cf_loops_validate(const cf_miura *m, cf_tcheck *r, double *thm, char *msg, size_t len);
+void cf_loops_areas(const cf_miura *m, double *A);
 
 #endif

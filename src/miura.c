@@ -54,7 +54,7 @@ void cf_miura_clear(cf_miura *m)
   free(m->speed);
   free(m->w);
   m->u = m->sig = m->c = m->kap = m->speed = m->w = NULL;
-  m->np = 0;
+  m->np = 0;  cf_loops_clear(m);
 }
 
 /* sector j's thickness: its own (vertex.thickness) or the material's; (Em h^3/24) */
@@ -110,6 +110,7 @@ void cf_miura_intervals(const cf_miura *m, size_t k, double lo[], double hi[])
 
 cf_status cf_miura_build(cf_miura *m, char *msg, size_t len)
 {
+  if (m->loops) return cf_loops_build(m, msg, len);
   int n = m->n;
   if (n < 2 || n > CF_MIURA_MAX || n % 2) {
     if (msg) snprintf(msg, len, "%d creases at a vertex; expected an even number 2..%d (Theorem 5.1: P1 ... Pn = I "
@@ -437,6 +438,7 @@ double cf_miura_energy(const cf_miura *m)
 
 cf_status cf_miura_check(const cf_miura *m, cf_tcheck *r)
 {
+  if (m->loops) return cf_loops_check(m, r, NULL);
   memset(r, 0, sizeof *r);
   if (m->np < 3) return CF_EINVAL;
   int n = m->n;
@@ -496,6 +498,7 @@ cf_status cf_miura_check(const cf_miura *m, cf_tcheck *r)
 
 cf_status cf_miura_mesh(const cf_miura *m, size_t ns, size_t nv, int copies, cf_mesh *out)
 {
+  if (m->loops) return copies == 1 ? cf_loops_mesh(m, ns, nv, out) : CF_EINVAL;
   memset(out, 0, sizeof *out);
   int n = m->n;
   if (ns < 2 || nv < 1 || copies < 1 || m->np < 3 || ns / 2 > m->kv || ns / 2 > m->np - 1 - m->kv) return CF_EINVAL;
@@ -617,6 +620,7 @@ cf_status cf_miura_cross(const cf_miura *m, int *hit, double where[3])
 cf_status cf_miura_validate(const cf_miura *m, cf_tcheck *r_out, double *thm, char *msg, size_t len)
 {
   cf_tcheck rr, *r = r_out ? r_out : &rr;
+  if (m->loops) return cf_loops_validate(m, r, thm, msg, len);
   cf_miura_check(m, r);
   /* Theorem 5.1 on the folded creases' binormals, counterclockwise */
   double b[CF_MIURA_MAX][3], th = 0;

@@ -696,7 +696,59 @@ static cf_status tile(const where *w, node *n, cf_tile *t, double default_h, dou
 }
 
 
-/* vertex: {sheet: {plane, directrix: {x, y}, s: [u1, u2], at: uv, width: b}, axis, creases: [{direction, adjust}]} */
+/* vertex.loops: {sectors: [a1, a2, a3], fold, branch, speeds: [c1, c2, c3, c4], bending, length}: four
+ * creases whose rulings close into loops (src/loops.c) */
+static cf_status loops_section(const where *w, node *n, cf_miura *m)
+{
+  cf_status st = need_map(w, n);
+  if (st != CF_OK) return st;
+  m->loops = 1;
+  m->n = 4;
+  node *sn, *fn, *bn, *cn, *ln, *gn;
+  if ((st = req(w, n, "sectors", &sn)) != CF_OK || (st = req(w, n, "fold", &fn)) != CF_OK ||
+      (st = req(w, n, "speeds", &cn)) != CF_OK || (st = req(w, n, "bending", &gn)) != CF_OK ||
+      (st = req(w, n, "length", &ln)) != CF_OK)
+    return st;
+  where ws, wf, wc, wl, wg;
+  sub(w, "sectors", &ws);
+  sub(w, "fold", &wf);
+  sub(w, "speeds", &wc);
+  sub(w, "length", &wl);
+  sub(w, "bending", &wg);
+  if (sn->kind != N_SEQ || sn->n != 3)
+    return fail(w->c, sn, ws.path, CF_EINVAL, "wrong type at \"%s\"; expected a list of 3 flat sector angles (rad; "
+                "the fourth is 2 pi minus their sum)", ws.path);
+  if ((st = vec(&ws, sn, 3, m->sector)) != CF_OK) return st;
+  if ((st = number(&wf, fn, &m->lfold[1])) != CF_OK) return st;
+  if ((st = number(&wl, ln, &m->length)) != CF_OK) return st;
+  if (!(m->length > 0)) return fail(w->c, ln, wl.path, CF_EINVAL, "%s = %g; expected a length > 0", wl.path, m->length);
+  m->lbranch = 1;
+  if ((bn = get(n, "branch"))) {
+    where wb;
+    sub(w, "branch", &wb);
+    double b;
+    if ((st = number(&wb, bn, &b)) != CF_OK) return st;
+    if (b != 1 && b != -1)
+      return fail(w->c, bn, wb.path, CF_EINVAL, "%s = %g; expected 1 or -1 (the two sides on which crease 4 closes "
+                  "the tangent cone)", wb.path, b);
+    m->lbranch = (int)b;
+  }
+  if (cn->kind != N_SEQ || cn->n != 4)
+    return fail(w->c, cn, wc.path, CF_EINVAL, "wrong type at \"%s\"; expected a list of 4 speeds, one per crease "
+                "(numbers or expressions in s and t)", wc.path);
+  for (int k = 0; k < 4; k++) {
+    where wi;
+    char idx[8];
+    snprintf(idx, sizeof idx, "%d", k);
+    sub(&wc, idx, &wi);
+    if ((st = field(&wi, cn->vals[k], "st", &m->speedf[k])) != CF_OK) return st;
+  }
+  if ((st = field(&wg, gn, "st", &m->bend)) != CF_OK) return st;
+  return no_unknown(w, n, "sectors, fold, branch, speeds, bending, length");
+}
+
+/* vertex: {sheet: {plane, directrix: {x, y}, s: [u1, u2], at: uv, width: b}, axis, creases: [{direction, adjust}]}
+ * or {loops: {...}} */
 static cf_status vertex_section(const where *w, node *n, cf_problem *p)
 {
   cf_status st = need_map(w, n);
@@ -707,83 +759,89 @@ static cf_status vertex_section(const where *w, node *n, cf_problem *p)
   p->vertex = m; /* freed by cf_problem_clear from here on */
   m->modulus = p->modulus;
   m->thickness = p->thickness;
-  node *sh, *ax, *cr;
-  if ((st = req(w, n, "sheet", &sh)) != CF_OK || (st = req(w, n, "axis", &ax)) != CF_OK ||
-      (st = req(w, n, "creases", &cr)) != CF_OK)
-    return st;
-  where ws, wa, wc;
-  sub(w, "sheet", &ws);
-  sub(w, "axis", &wa);
-  sub(w, "creases", &wc);
-  if ((st = need_map(&ws, sh)) != CF_OK) return st;
-  node *pl, *dn, *sn, *an, *bn;
-  if ((st = req(&ws, sh, "plane", &pl)) != CF_OK || (st = req(&ws, sh, "directrix", &dn)) != CF_OK ||
-      (st = req(&ws, sh, "s", &sn)) != CF_OK || (st = req(&ws, sh, "at", &an)) != CF_OK ||
-      (st = req(&ws, sh, "width", &bn)) != CF_OK)
-    return st;
-  where wp, wd, wsn, wat, wb;
-  sub(&ws, "plane", &wp);
-  sub(&ws, "directrix", &wd);
-  sub(&ws, "s", &wsn);
-  sub(&ws, "at", &wat);
-  sub(&ws, "width", &wb);
-  if ((st = need_map(&wp, pl)) != CF_OK) return st;
-  if ((st = opt_vec(&wp, pl, "origin", 3, m->origin)) != CF_OK) return st;
-  node *axn;
-  if ((st = req(&wp, pl, "axes", &axn)) != CF_OK) return st;
-  where wax;
-  sub(&wp, "axes", &wax);
-  if (axn->kind != N_SEQ || axn->n != 2)
-    return fail(w->c, axn, wax.path, CF_EINVAL, "wrong type at \"%s\"; expected two directions [[..], [..]]", wax.path);
-  if ((st = vec(&wax, axn->vals[0], 3, m->p1)) != CF_OK || (st = vec(&wax, axn->vals[1], 3, m->p2)) != CF_OK) return st;
-  if ((st = no_unknown(&wp, pl, "origin, axes")) != CF_OK) return st;
-  if ((st = need_map(&wd, dn)) != CF_OK) return st;
-  if ((st = req_field(&wd, dn, "x", "st", &m->X)) != CF_OK || (st = req_field(&wd, dn, "y", "st", &m->Y)) != CF_OK) return st;
-  if ((st = no_unknown(&wd, dn, "x, y")) != CF_OK) return st;
-  double sv[2];
-  if ((st = vec(&wsn, sn, 2, sv)) != CF_OK) return st;
-  if ((st = number(&wat, an, &m->uv)) != CF_OK || (st = number(&wb, bn, &m->b)) != CF_OK) return st;
-  if (!(sv[0] < m->uv && m->uv < sv[1]))
-    return fail(w->c, an, wat.path, CF_EINVAL, "%s = %g with s = [%g, %g]; expected the vertex inside the sheet, s1 < at < s2",
-                wat.path, m->uv, sv[0], sv[1]);
-  if (!(m->b > 0)) return fail(w->c, bn, wb.path, CF_EINVAL, "%s = %g; expected a half-width > 0", wb.path, m->b);
-  m->u1 = sv[0], m->u2 = sv[1];
-  if ((st = no_unknown(&ws, sh, "plane, directrix, s, at, width")) != CF_OK) return st;
-  if ((st = vec(&wa, ax, 3, m->axis)) != CF_OK) return st;
-  if (cr->kind != N_SEQ || cr->n < 2 || cr->n > CF_MIURA_MAX || cr->n % 2)
-    return fail(w->c, cr, wc.path, CF_EINVAL, "%s has %zu creases; expected a list of an even number of creases, 2..%d "
-                "(Theorem 5.1: P1 ... Pn = I holds only for even n)", wc.path, cr->kind == N_SEQ ? cr->n : 0, CF_MIURA_MAX);
-  m->n = (int)cr->n;
-  m->use_dir = 1;
-  for (size_t i = 0; i < cr->n; i++) {
-    where wi, wdi;
-    char idx[24];
-    snprintf(idx, sizeof idx, "%zu", i);
-    sub(&wc, idx, &wi);
-    node *ci = cr->vals[i], *dd, *adj;
-    if ((st = need_map(&wi, ci)) != CF_OK || (st = req(&wi, ci, "direction", &dd)) != CF_OK) return st;
-    sub(&wi, "direction", &wdi);
-    if ((st = number(&wdi, dd, &m->dir[i])) != CF_OK) return st;
-    if ((adj = get(ci, "adjust"))) {
-      where wad;
-      sub(&wi, "adjust", &wad);
-      if (adj->kind != N_SCALAR || (strcmp(adj->text, "true") != 0 && strcmp(adj->text, "false") != 0))
-        return fail(w->c, adj, wad.path, CF_EINVAL, "%s: expected true or false", wad.path);
-      if (strcmp(adj->text, "true") == 0) {
-        if (m->adjust >= 0)
-          return fail(w->c, adj, wad.path, CF_EINVAL, "%s: crease %d is adjusted already; expected at most one crease with "
-                      "adjust: true (one condition, Theorem 5.1, fixes one direction)", wad.path, m->adjust + 1);
-        m->adjust = (int)i;
+  node *lp = get(n, "loops"), *sh, *ax, *cr;
+  if (lp) {
+    where wl;
+    sub(w, "loops", &wl);
+    if ((st = loops_section(&wl, lp, m)) != CF_OK) return st;
+  } else {
+    if ((st = req(w, n, "sheet", &sh)) != CF_OK || (st = req(w, n, "axis", &ax)) != CF_OK ||
+        (st = req(w, n, "creases", &cr)) != CF_OK)
+      return st;
+    where ws, wa, wc;
+    sub(w, "sheet", &ws);
+    sub(w, "axis", &wa);
+    sub(w, "creases", &wc);
+    if ((st = need_map(&ws, sh)) != CF_OK) return st;
+    node *pl, *dn, *sn, *an, *bn;
+    if ((st = req(&ws, sh, "plane", &pl)) != CF_OK || (st = req(&ws, sh, "directrix", &dn)) != CF_OK ||
+        (st = req(&ws, sh, "s", &sn)) != CF_OK || (st = req(&ws, sh, "at", &an)) != CF_OK ||
+        (st = req(&ws, sh, "width", &bn)) != CF_OK)
+      return st;
+    where wp, wd, wsn, wat, wb;
+    sub(&ws, "plane", &wp);
+    sub(&ws, "directrix", &wd);
+    sub(&ws, "s", &wsn);
+    sub(&ws, "at", &wat);
+    sub(&ws, "width", &wb);
+    if ((st = need_map(&wp, pl)) != CF_OK) return st;
+    if ((st = opt_vec(&wp, pl, "origin", 3, m->origin)) != CF_OK) return st;
+    node *axn;
+    if ((st = req(&wp, pl, "axes", &axn)) != CF_OK) return st;
+    where wax;
+    sub(&wp, "axes", &wax);
+    if (axn->kind != N_SEQ || axn->n != 2)
+      return fail(w->c, axn, wax.path, CF_EINVAL, "wrong type at \"%s\"; expected two directions [[..], [..]]", wax.path);
+    if ((st = vec(&wax, axn->vals[0], 3, m->p1)) != CF_OK || (st = vec(&wax, axn->vals[1], 3, m->p2)) != CF_OK) return st;
+    if ((st = no_unknown(&wp, pl, "origin, axes")) != CF_OK) return st;
+    if ((st = need_map(&wd, dn)) != CF_OK) return st;
+    if ((st = req_field(&wd, dn, "x", "st", &m->X)) != CF_OK || (st = req_field(&wd, dn, "y", "st", &m->Y)) != CF_OK) return st;
+    if ((st = no_unknown(&wd, dn, "x, y")) != CF_OK) return st;
+    double sv[2];
+    if ((st = vec(&wsn, sn, 2, sv)) != CF_OK) return st;
+    if ((st = number(&wat, an, &m->uv)) != CF_OK || (st = number(&wb, bn, &m->b)) != CF_OK) return st;
+    if (!(sv[0] < m->uv && m->uv < sv[1]))
+      return fail(w->c, an, wat.path, CF_EINVAL, "%s = %g with s = [%g, %g]; expected the vertex inside the sheet, s1 < at < s2",
+                  wat.path, m->uv, sv[0], sv[1]);
+    if (!(m->b > 0)) return fail(w->c, bn, wb.path, CF_EINVAL, "%s = %g; expected a half-width > 0", wb.path, m->b);
+    m->u1 = sv[0], m->u2 = sv[1];
+    if ((st = no_unknown(&ws, sh, "plane, directrix, s, at, width")) != CF_OK) return st;
+    if ((st = vec(&wa, ax, 3, m->axis)) != CF_OK) return st;
+    if (cr->kind != N_SEQ || cr->n < 2 || cr->n > CF_MIURA_MAX || cr->n % 2)
+      return fail(w->c, cr, wc.path, CF_EINVAL, "%s has %zu creases; expected a list of an even number of creases, 2..%d "
+                  "(Theorem 5.1: P1 ... Pn = I holds only for even n)", wc.path, cr->kind == N_SEQ ? cr->n : 0, CF_MIURA_MAX);
+    m->n = (int)cr->n;
+    m->use_dir = 1;
+    for (size_t i = 0; i < cr->n; i++) {
+      where wi, wdi;
+      char idx[24];
+      snprintf(idx, sizeof idx, "%zu", i);
+      sub(&wc, idx, &wi);
+      node *ci = cr->vals[i], *dd, *adj;
+      if ((st = need_map(&wi, ci)) != CF_OK || (st = req(&wi, ci, "direction", &dd)) != CF_OK) return st;
+      sub(&wi, "direction", &wdi);
+      if ((st = number(&wdi, dd, &m->dir[i])) != CF_OK) return st;
+      if ((adj = get(ci, "adjust"))) {
+        where wad;
+        sub(&wi, "adjust", &wad);
+        if (adj->kind != N_SCALAR || (strcmp(adj->text, "true") != 0 && strcmp(adj->text, "false") != 0))
+          return fail(w->c, adj, wad.path, CF_EINVAL, "%s: expected true or false", wad.path);
+        if (strcmp(adj->text, "true") == 0) {
+          if (m->adjust >= 0)
+            return fail(w->c, adj, wad.path, CF_EINVAL, "%s: crease %d is adjusted already; expected at most one crease with "
+                        "adjust: true (one condition, Theorem 5.1, fixes one direction)", wad.path, m->adjust + 1);
+          m->adjust = (int)i;
+        }
       }
+      if ((st = no_unknown(&wi, ci, "direction, adjust")) != CF_OK) return st;
     }
-    if ((st = no_unknown(&wi, ci, "direction, adjust")) != CF_OK) return st;
+    /* the planes' angle reference: any direction across the axis */
+    double al = sqrt(m->axis[0] * m->axis[0] + m->axis[1] * m->axis[1] + m->axis[2] * m->axis[2]);
+    if (!(al > 0)) return fail(w->c, ax, wa.path, CF_EINVAL, "%s is zero; expected the crease planes' common line", wa.path);
+    double ref[3] = {1, 0, 0};
+    if (fabs(m->axis[0]) > 0.9 * al) ref[0] = 0, ref[1] = 1;
+    memcpy(m->ref, ref, sizeof ref);
   }
-  /* the planes' angle reference: any direction across the axis */
-  double al = sqrt(m->axis[0] * m->axis[0] + m->axis[1] * m->axis[1] + m->axis[2] * m->axis[2]);
-  if (!(al > 0)) return fail(w->c, ax, wa.path, CF_EINVAL, "%s is zero; expected the crease planes' common line", wa.path);
-  double ref[3] = {1, 0, 0};
-  if (fabs(m->axis[0]) > 0.9 * al) ref[0] = 0, ref[1] = 1;
-  memcpy(m->ref, ref, sizeof ref);
   node *thn = get(n, "thickness");
   if (thn) {
     /* the sectors' own thickness, one per sector in the order energy lists them */
@@ -800,7 +858,7 @@ static cf_status vertex_section(const where *w, node *n, cf_problem *p)
       if (!(m->hsec[i] > 0)) return fail(w->c, thn->vals[i], wi.path, CF_EINVAL, "%s = %g; expected a thickness > 0", wi.path, m->hsec[i]);
     }
   }
-  node *cpn = get(n, "copies");
+  node *cpn = m->loops ? NULL : get(n, "copies");
   if (cpn) {
     where wcp;
     sub(w, "copies", &wcp);
@@ -810,7 +868,7 @@ static cf_status vertex_section(const where *w, node *n, cf_problem *p)
       return fail(w->c, cpn, wcp.path, CF_EINVAL, "%s = %g; expected a whole number of cells 1..10000", wcp.path, v);
     m->copies = (int)v;
   }
-  return no_unknown(w, n, "sheet, axis, creases, copies, thickness");
+  return no_unknown(w, n, m->loops ? "loops, thickness" : "sheet, axis, creases, copies, thickness");
 }
 
 /* structure: {group: translation, copies: [N1, N2], cell: {s, tile1: {...}, tile2: {...}, start}} */

@@ -204,7 +204,7 @@ static cf_status vertex_energy(cf_problem *q, cf_energy *e, char *msg, size_t le
   e->tile[1].energy = m->copies * m->side_energy[1];
   e->total = cf_miura_energy(m); /* as `energy` reports it: the same number bit for bit */
   e->abserr = m->copies * m->energy_err;
-  e->method = "cylindrical sectors, exact 1-D integral";
+  e->method = m->loops ? "ruling loops, exact log-form 1-D integral" : "cylindrical sectors, exact 1-D integral";
   return CF_OK;
 }
 

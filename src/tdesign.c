@@ -168,6 +168,10 @@ static cf_status unit_row(cf_problem *p, int K, double t, int slope, double U[3]
 /* a vertex's sectors' flat areas: int speed x width du on each side, Simpson */
 static void sector_areas(const cf_miura *m, double *A)
 {
+  if (m->loops) {
+    cf_loops_areas(m, A);
+    return;
+  }
   for (int j = 0; j < m->n; j++) A[j] = 0;
   for (int sd = 0; sd < 2; sd++) {
     size_t k0 = sd ? m->kv : 0, k1 = sd ? m->np - 1 : m->kv;

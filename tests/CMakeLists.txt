@@ -49,3 +49,4 @@ cf_test(test_tdesign)
 target_compile_definitions(test_tdesign PRIVATE CF_PROBLEMS_DIR="${PROJECT_SOURCE_DIR}/problems")
 cf_test(test_kpath SLOW) # seconds of vertex states; under valgrind minutes: ASan covers it
 target_compile_definitions(test_kpath PRIVATE CF_PROBLEMS_DIR="${PROJECT_SOURCE_DIR}/problems")
+cf_test(test_loops)

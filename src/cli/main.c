@@ -1390,6 +1390,43 @@ static int cmd_kpath(const args *a, cf_problem *p)
 }
 
 /* ---------------------------------------------------------------- Miura vertices */
+/* check and energy of a vertex whose rulings close into loops (vertex.loops) */
+static int vertex_loops_report(const args *a, const cf_miura *m, const cf_tcheck *r, double thm)
+{
+  int nm = 0, nvl = 0;
+  for (int j = 0; j < m->n; j++) nvl += m->valley[j], nm += !m->valley[j];
+  const char *method = "ruling loops, exact log-form 1-D integral (CVODES quadrature)";
+  if (a->cmd[0] == 'c') {
+    printf("%s: valid problem\n  curved Miura vertex with ruling loops: %d creases, s in [0, %.17g]\n", a->file, m->n,
+           m->length);
+    return EXIT_OK;
+  }
+  if (a->json) {
+    printf("{\"vertex\":{\"loops\":true,\"creases\":[");
+    for (int j = 0; j < m->n; j++)
+      printf("%s{\"direction\":%.17g,\"fold_angle\":%.17g,\"assignment\":\"%c\",\"speed_end\":%.17g}", j ? "," : "",
+             m->dir[j], m->fold[j], m->valley[j] ? 'V' : 'M', m->lc[(m->np - 1) * (size_t)m->n + (size_t)j]);
+    printf("],\"tiles\":[");
+    for (int k = 0; k < m->n; k++) printf("%s%.17g", k ? "," : "", m->energy[k]);
+    printf("],\"mountains\":%d,\"valleys\":%d},\"total\":%.17g,\"abserr\":%.3g,\"checks\":{\"loop_condition\":%.3g,"
+           "\"developability\":%.3g,\"isometry\":%.3g,\"theorem_5_1\":%.3g},\"method\":\"%s\"}\n", nm, nvl, r->energy,
+           m->energy_err, r->closure, r->developability, r->isometry, thm, method);
+    return EXIT_OK;
+  }
+  printf("vertex: %s  curved Miura vertex with ruling loops, %d creases  method: %s\n", a->file, m->n, method);
+  for (int j = 0; j < m->n; j++)
+    printf("crease %d: leaves the vertex at %.12g rad on the sheet, fold angle %.9g deg there, %s; speed %.9g at s = %.9g\n",
+           j + 1, m->dir[j], m->fold[j] * 180 / M_PI_CF, m->valley[j] ? "valley" : "mountain",
+           m->lc[(m->np - 1) * (size_t)m->n + (size_t)j], m->length);
+  for (int k = 0; k < m->n; k++)
+    printf("tile %d (between creases %d and %d): energy %.17g\n", k + 1, k + 1, (k + 1) % m->n + 1, m->energy[k]);
+  printf("total: %.17g  (error estimate %.2g)\n", r->energy, m->energy_err);
+  printf("checks: loop condition |G - 1| %.2g; creases' geodesic curvature from both tiles %.2g; isometry %.2g; "
+         "Theorem 5.1: P1...P%d = I to %.2g\n", r->closure, r->developability, r->isometry, m->n, thm);
+  printf("mountains %d, valleys %d\n", nm, nvl);
+  return EXIT_OK;
+}
+
 /* energy, shape and check of a curved Miura vertex (the file's `vertex:`) */
 static int cmd_vertex(const args *a, cf_problem *p)
 {
@@ -1407,6 +1444,7 @@ static int cmd_vertex(const args *a, cf_problem *p)
     fprintf(stderr, "%s: %s\n", a->file, msg);
     return EXIT_DOMAIN;
   }
+  if (m->loops && a->cmd[0] != 's') return vertex_loops_report(a, m, &r, thm);
   /* gen is proper (a screw) when an even number of reflections folds the top sector, else improper
    * (the cells alternate with their mirror images): then gen^2 is the screw of the column */
   double sc_e[3] = {0, 0, 0}, sc_th = 0, sc_ta = 0, sc_z[3] = {0, 0, 0}, sc_r = 0;
@@ -1495,7 +1533,8 @@ static int cmd_vertex(const args *a, cf_problem *p)
     return EXIT_USAGE;
   }
   char title[200];
-  snprintf(title, sizeof title, "%s  curved Miura vertex, %d creases  energy %.6g", a->file, m->n, r.energy);
+  snprintf(title, sizeof title, "%s  curved Miura vertex%s, %d creases  energy %.6g", a->file,
+           m->loops ? " with ruling loops" : "", m->n, r.energy);
   int rc = write_shape_files(a->out, &me, title);
   cf_mesh_clear(&me);
   if (rc == EXIT_OK) printf("energy: total %.17g over %d sectors x %d cells\n", r.energy, m->n, m->copies);
