@@ -1056,8 +1056,8 @@ typedef struct cf_miura {
   cf_field *speedf[CF_MIURA_MAX], *bend; /* (owned by the problem when read from a file) */
   double length;
   /* output (np grid points, u = s): per point the creases y (3n), normals N (3n), flat creases x
-   * (2n) and their directions th (n), speeds c (n), beta (n), G; ldev: the largest difference of
-   * a crease's geodesic curvature seen from its two tiles (x length) */
+   * (2n) and their directions th (n), speeds c (n), beta (n), G; ldev: the largest relative misfit
+   * of the developability condition T_k.(N_(k-1)' + N_k') / (|N_(k-1)'| + |N_k'|) */
   double *ly, *lN, *lx, *lth, *lc, *lbeta, *lG;
   double ldev;
 } cf_miura;

@@ -425,8 +425,8 @@ static int sys_rhs(sunrealtype s, N_Vector y, N_Vector dy, void *user)
 }
 
 cf_status cf_cvodes_system(int (*f)(double, const double *, double *, void *), void *data, int dim, double s0,
-                           const double *y0, size_t n, const double *s, double rtol, double atol, double *out,
-                           double *fail_s)
+                           const double *y0, size_t n, const double *s, double rtol, double atol, long max_steps,
+                           double *out, double *fail_s)
 {
   SUNContext ctx = NULL;
   void *cv = NULL;
@@ -447,12 +447,14 @@ cf_status cf_cvodes_system(int (*f)(double, const double *, double *, void *), v
   CVodeSetErrHandlerFn(cv, quiet, NULL);
   CVodeSetUserData(cv, &c);
   if (CVodeSStolerances(cv, rtol, atol) != CV_SUCCESS) goto out;
-  CVodeSetMaxNumSteps(cv, 200000);
+  CVodeSetMaxNumSteps(cv, max_steps);
   CVodeSetStopTime(cv, s[n - 1]);
   for (size_t i = 0; i < n; i++) {
     sunrealtype tret = s0;
     if (CVode(cv, s[i], y, &tret, CV_NORMAL) < 0) {
+      /* where it stopped, and the state there (after the last point's slot, for a diagnosis) */
       *fail_s = tret;
+      memcpy(out + i * (size_t)dim, N_VGetArrayPointer(y), (size_t)dim * sizeof *out);
       goto out;
     }
     memcpy(out + i * (size_t)dim, N_VGetArrayPointer(y), (size_t)dim * sizeof *out);

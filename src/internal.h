@@ -98,11 +98,12 @@ int cf_fmt17(double v, char *out);
 cf_status cf_cvodes_integrate(double (*f)(double, void *), void *data, double a, double b, double rtol, double atol,
                               double *result, long *steps);
 /* frame.c: y' = f(s, y) (dim components; f returns nonzero to stop) from s0 through the increasing
- * points s[0..n-1] > s0, the states into out (n x dim); CVODES Adams with rtol, atol.  CF_ESOLVER
- * when it stops, *fail_s where. */
+ * points s[0..n-1] > s0, the states into out (n x dim); CVODES Adams with rtol, atol and at most
+ * max_steps steps.  CF_ESOLVER when it stops: *fail_s where, and the state there in the slot of
+ * the point it did not reach. */
 cf_status cf_cvodes_system(int (*f)(double, const double *, double *, void *), void *data, int dim, double s0,
-                           const double *y0, size_t n, const double *s, double rtol, double atol, double *out,
-                           double *fail_s);
+                           const double *y0, size_t n, const double *s, double rtol, double atol, long max_steps,
+                           double *out, double *fail_s);
 
 #define CF_PI 3.14159265358979323846
 

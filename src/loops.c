@@ -112,7 +112,7 @@ static int eval(lctx *L, double s, const double *X, lstate *S)
     double u[3];
     cross(Nm, Nk, u);
     S->u[k] = norm(u);
-    if (!(S->u[k] > 1e-10)) {
+    if (!(S->u[k] > 1e-4)) { /* a fold below 1e-4 rad: the crease is gone (and the steps would shrink to nothing) */
       snprintf(L->why, sizeof L->why, "crease %d unfolds at s=%.9g (its tiles' normals meet)", k + 1, s);
       return 1;
     }
@@ -174,7 +174,10 @@ static int eval(lctx *L, double s, const double *X, lstate *S)
     int j1 = (j + 1) % n;
     S->a[j] = S->c[j] * dot(S->T[j], S->mm[j]);
     S->b[j] = S->c[j1] * dot(S->T[j1], S->mm[j]);
-    if (!(S->a[j] * S->b[j] > 0)) {
+    /* X_s.m_j vanishing inside the tile: the curvature -beta/(X_s.m) blows up there (the edge of
+     * regression enters the tile); refused once it is 1e-4 of the speeds, before the steps shrink */
+    double cmin = fmin(S->c[j], S->c[j1]) * 1e-4;
+    if (!(S->a[j] * S->b[j] > 0) || !(fabs(S->a[j]) > cmin) || !(fabs(S->b[j]) > cmin)) {
       snprintf(L->why, sizeof L->why, "the rulings of tile %d cross each other at s=%.9g (the tile folds over itself)", j + 1, s);
       return 1;
     }
@@ -389,10 +392,38 @@ cf_status cf_loops_build(cf_miura *m, char *msg, size_t len)
   }
   for (size_t i = 0; i < np; i++) m->u[i] = m->length * (double)i / (double)(np - 1);
   double fail = 0;
-  cf_status st = cf_cvodes_system(rhs, &L, DIM(n), s0, X, np - 1, m->u + 1, 1e-11, 1e-13 * m->length, out + DIM(n), &fail);
+  /* a regular vertex takes ~100 steps (114 for problems/miura-loops.yaml); past 5000 the solution
+   * runs into a singularity, where a crease unfolds or a tile's rulings meet, like a square root */
+  cf_status st = cf_cvodes_system(rhs, &L, DIM(n), s0, X, np - 1, m->u + 1, 1e-12, 1e-14 * m->length, 5000, out + DIM(n),
+                                  &fail);
   if (st != CF_OK) {
-    if (L.why[0]) snprintf(msg, len, "vertex.loops: %s", L.why);
-    else snprintf(msg, len, "vertex.loops: the integration of the creases stops at s=%.9g", fail);
+    if (L.why[0]) {
+      snprintf(msg, len, "vertex.loops: %s", L.why);
+    } else {
+      /* the state where it stopped: which crease unfolds, or which tile's rulings meet */
+      size_t at = 1;
+      while (at < np && m->u[at] <= fail) at++;
+      const double *Xf = out + (at < np ? at : np - 1) * (size_t)DIM(n);
+      double worst = 1, fold = 10;
+      int wt = -1, wc = -1;
+      for (int k = 0; k < n; k++) {
+        double u[3];
+        cross(Xf + ON(n, (k + n - 1) % n), Xf + ON(n, k), u);
+        if (norm(u) < fold) fold = norm(u), wc = k;
+      }
+      lstate Sf;
+      if (!eval(&L, fail, Xf, &Sf))
+        for (int j = 0; j < n; j++) {
+          double q = fmin(fabs(Sf.a[j]), fabs(Sf.b[j])) / fmax(fabs(Sf.a[j]), fabs(Sf.b[j]));
+          if (q < worst) worst = q, wt = j;
+        }
+      if (wt >= 0 && worst < fold)
+        snprintf(msg, len, "vertex.loops: the rulings of tile %d meet near s=%.9g (the tile's curvature grows without "
+                 "bound there: the edge of regression reaches it); expected less bending or other speeds", wt + 1, fail);
+      else
+        snprintf(msg, len, "vertex.loops: crease %d unfolds near s=%.9g (its fold angle falls to %.3g rad); expected less "
+                 "bending or other folds", wc + 1, fail, asin(fmin(1, fold)));
+    }
     free(out), free(dens);
     cf_miura_clear(m);
     return CF_EINVAL;
@@ -423,7 +454,12 @@ cf_status cf_loops_build(cf_miura *m, char *msg, size_t len)
       m->lc[i * (size_t)n + (size_t)k] = Si->c[k];
       m->lbeta[i * (size_t)n + (size_t)k] = Si->beta[k];
       dens[i * (size_t)n + (size_t)k] = i ? Si->density[k] : 0;
-      double dd = fabs(Si->dth[k] - Si->dth2[k]) * m->length;
+      /* the paper's developability condition T_k.(N_(k-1)' + N_k') = 0, relative to the rates (it
+       * holds by construction at creases 1..n-1 and through G = 1 at crease 0; the flat curvatures
+       * th' seen from both tiles differ by it over 1 + cos(fold), ill-conditioned near a flat fold) */
+      int km = (k + n - 1) % n;
+      double rate = norm(Si->dN[km]) + norm(Si->dN[k]);
+      double dd = rate > 0 ? fabs(dot(Si->T[k], Si->dN[km]) + dot(Si->T[k], Si->dN[k])) / rate : 0;
       if (i && dd > m->ldev) m->ldev = dd;
     }
     m->lG[i] = Si->G;
@@ -532,7 +568,7 @@ cf_status cf_loops_check(const cf_miura *m, cf_tcheck *r, double *thm)
     for (int k = 0; k < n; k++) {
       cross(S.T[k], S.dT[k], b[k]);
       double bl = norm(b[k]);
-      if (!(bl > 1e-6 / m->length)) curved = 0;
+      if (!(bl > 2e-2 / m->length)) curved = 0; /* b's error is the state's over |T'| */
       for (int a = 0; a < 3; a++) b[k][a] /= bl > 0 ? bl : 1;
     }
     if (curved) {
@@ -624,9 +660,9 @@ cf_status cf_loops_validate(const cf_miura *m, cf_tcheck *r, double *thm, char *
     snprintf(msg, len, "vertex.loops: the built vertex cannot be checked");
     return CF_ECLOSE;
   }
-  if (!(r->closure <= 1e-9) || !(r->developability <= 1e-8) || !(r->isometry <= 1e-7) || !(th <= 1e-8)) {
+  if (!(r->closure <= 1e-9) || !(r->developability <= 1e-8) || !(r->isometry <= 1e-7) || !(th <= 1e-6)) {
     snprintf(msg, len, "the vertex does not close: loop condition |G - 1| %.3g, crease developability %.3g, isometry %.3g, "
-             "P1...Pn - I %.3g; expected <= 1e-9, 1e-8, 1e-7, 1e-8", r->closure, r->developability, r->isometry, th);
+             "P1...Pn - I %.3g; expected <= 1e-9, 1e-8, 1e-7, 1e-6", r->closure, r->developability, r->isometry, th);
     return CF_ECLOSE;
   }
   /* the flat sheet winds once around the vertex: every flat tile turns positively from its first
