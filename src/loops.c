@@ -85,6 +85,7 @@ typedef struct {
   int n;
   double sig[LMAX];
   double fail_s;
+  cf_status code; /* why eval stopped: CF_EFLAT (a crease unfolds), CF_ECROSS (rulings meet), CF_EINVAL */
   char why[240];
 } lctx;
 
@@ -114,6 +115,7 @@ static int eval(lctx *L, double s, const double *X, lstate *S)
     S->u[k] = norm(u);
     if (!(S->u[k] > 1e-4)) { /* a fold below 1e-4 rad: the crease is gone (and the steps would shrink to nothing) */
       snprintf(L->why, sizeof L->why, "crease %d unfolds at s=%.9g (its tiles' normals meet)", k + 1, s);
+      L->code = CF_EFLAT;
       return 1;
     }
     for (int i = 0; i < 3; i++) S->T[k][i] = L->sig[k] * u[i] / S->u[k];
@@ -124,6 +126,7 @@ static int eval(lctx *L, double s, const double *X, lstate *S)
     S->e[j] = norm(e);
     if (!(S->e[j] > 0)) {
       snprintf(L->why, sizeof L->why, "the ruling of tile %d has no length at s=%.9g", j + 1, s);
+      L->code = CF_EINVAL;
       return 1;
     }
     for (int i = 0; i < 3; i++) S->r[j][i] = e[i] / S->e[j];
@@ -136,6 +139,7 @@ static int eval(lctx *L, double s, const double *X, lstate *S)
     S->den[k] = dot(S->T[k], S->mm[k]);
     if (!(fabs(S->den[k]) > 1e-9) || !(fabs(S->num[k]) > 1e-9)) {
       snprintf(L->why, sizeof L->why, "a ruling runs along crease %d at s=%.9g (the loop is not transversal)", k + 1, s);
+      L->code = CF_EINVAL;
       return 1;
     }
     S->rho[k] = -S->num[k] / S->den[k];
@@ -144,6 +148,7 @@ static int eval(lctx *L, double s, const double *X, lstate *S)
   S->lam = field0(m->bend, s, m->t, 0);
   if (!isfinite(S->lam)) {
     snprintf(L->why, sizeof L->why, "vertex.loops.bending is not finite at s=%.9g", s);
+    L->code = CF_EINVAL;
     return 1;
   }
   S->beta[0] = S->lam;
@@ -167,6 +172,7 @@ static int eval(lctx *L, double s, const double *X, lstate *S)
     S->c[k] = field0(m->speedf[k], s, m->t, 0);
     if (!(S->c[k] > 0) || !isfinite(S->c[k])) {
       snprintf(L->why, sizeof L->why, "vertex.loops.speeds.%d = %.9g at s=%.9g; expected a speed > 0", k, S->c[k], s);
+      L->code = CF_EINVAL;
       return 1;
     }
   }
@@ -178,7 +184,9 @@ static int eval(lctx *L, double s, const double *X, lstate *S)
      * regression enters the tile); refused once it is 1e-4 of the speeds, before the steps shrink */
     double cmin = fmin(S->c[j], S->c[j1]) * 1e-4;
     if (!(S->a[j] * S->b[j] > 0) || !(fabs(S->a[j]) > cmin) || !(fabs(S->b[j]) > cmin)) {
-      snprintf(L->why, sizeof L->why, "the rulings of tile %d cross each other at s=%.9g (the tile folds over itself)", j + 1, s);
+      snprintf(L->why, sizeof L->why, "the rulings of tile %d meet at s=%.9g (the tile's curvature grows without bound "
+               "there: the edge of regression reaches it); expected less bending or other speeds", j + 1, s);
+      L->code = CF_ECROSS;
       return 1;
     }
     double a = fabs(S->a[j]), b = fabs(S->b[j]);
@@ -370,7 +378,7 @@ cf_status cf_loops_build(cf_miura *m, char *msg, size_t len)
   taylor(&L, (const double(*)[3])T, (const double(*)[3])N, &S0, dc, s0, X);
   if (eval(&L, s0, X, &S)) {
     snprintf(msg, len, "vertex.loops: next to the vertex: %s", L.why);
-    return CF_EINVAL;
+    return L.code;
   }
   for (int j = 0; j < n; j++) X[OE(n, j)] = 0.5 * s0 * S.density[j];
   /* the grid */
@@ -397,6 +405,7 @@ cf_status cf_loops_build(cf_miura *m, char *msg, size_t len)
   cf_status st = cf_cvodes_system(rhs, &L, DIM(n), s0, X, np - 1, m->u + 1, 1e-12, 1e-14 * m->length, 5000, out + DIM(n),
                                   &fail);
   if (st != CF_OK) {
+    cf_status code = L.code;
     if (L.why[0]) {
       snprintf(msg, len, "vertex.loops: %s", L.why);
     } else {
@@ -417,7 +426,8 @@ cf_status cf_loops_build(cf_miura *m, char *msg, size_t len)
           double q = fmin(fabs(Sf.a[j]), fabs(Sf.b[j])) / fmax(fabs(Sf.a[j]), fabs(Sf.b[j]));
           if (q < worst) worst = q, wt = j;
         }
-      if (wt >= 0 && worst < fold)
+      code = wt >= 0 && worst < fold ? CF_ECROSS : CF_EFLAT;
+      if (code == CF_ECROSS)
         snprintf(msg, len, "vertex.loops: the rulings of tile %d meet near s=%.9g (the tile's curvature grows without "
                  "bound there: the edge of regression reaches it); expected less bending or other speeds", wt + 1, fail);
       else
@@ -426,7 +436,7 @@ cf_status cf_loops_build(cf_miura *m, char *msg, size_t len)
     }
     free(out), free(dens);
     cf_miura_clear(m);
-    return CF_EINVAL;
+    return code;
   }
   /* the vertex itself: the cone */
   double th0 = 0;
@@ -444,7 +454,7 @@ cf_status cf_loops_build(cf_miura *m, char *msg, size_t len)
       snprintf(msg, len, "vertex.loops: %s", L.why);
       free(out), free(dens);
       cf_miura_clear(m);
-      return CF_EINVAL;
+      return L.code;
     }
     for (int k = 0; k < n; k++) {
       memcpy(m->ly + (i * (size_t)n + (size_t)k) * 3, Xi + OY(k), 3 * sizeof(double));
@@ -592,7 +602,8 @@ cf_status cf_loops_mesh(const cf_miura *m, size_t ns, size_t nv, cf_mesh *out)
   int n = m->n;
   if (ns < 2 || nv < 1 || m->np < 3 || ns > m->np - 1) return CF_EINVAL;
   size_t per = (ns + 1) * (nv + 1);
-  cf_status st = cf_mesh_alloc_blocks(out, per * (size_t)n, 2 * ns * nv * (size_t)n, (size_t)n);
+  /* the first strip is a fan from the vertex (its row of points all sit there): nv triangles */
+  cf_status st = cf_mesh_alloc_blocks(out, per * (size_t)n, (2 * ns - 1) * nv * (size_t)n, (size_t)n);
   if (st != CF_OK) return st;
   lctx L;
   context(m, &L);
@@ -627,6 +638,7 @@ cf_status cf_loops_mesh(const cf_miura *m, size_t ns, size_t nv, cf_mesh *out)
         int tri1[3] = {q00, q10, q10 + 1}, tri2[3] = {q00, q10 + 1, q00 + 1};
         memcpy(&out->tri[3 * t], tri1, sizeof tri1);
         out->tri_tile[t++] = j;
+        if (r == 0) continue;
         memcpy(&out->tri[3 * t], tri2, sizeof tri2);
         out->tri_tile[t++] = j;
       }

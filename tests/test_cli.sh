@@ -333,6 +333,36 @@ expect 0 'sectors. thickness: vertex.thickness=\[' "design chooses a vertex's se
 out=$($RUN "$CF" energy "$Mv" --set-file "$T/vdes/overrides.txt" --json)
 ok "printf '%s' '$out' | $PY -c 'import json,sys; d=json.load(sys.stdin); assert abs(d[\"total\"]-2e-8) < 1e-20'" "energy with the designed sectors meets the targets' total"
 expect 2 'expected a list of 4 thicknesses, one per sector' "a sector thickness list of the wrong length is refused" -- energy "$Mv" --set 'vertex.thickness=[0.01, 0.02]'
+# a curved Miura vertex whose rulings close into loops (vertex.loops: Algorithm 6)
+Ml=$PROBLEMS/miura-loops.yaml
+expect 0 'curved Miura vertex with ruling loops: 4 creases, s in \[0, 1\]' "check summarises a vertex with ruling loops" -- check "$Ml"
+expect 0 'mountains 3, valleys 1' "the loop vertex's tangent cone folds 3:1" -- energy "$Ml"
+expect 0 'loop condition \|G - 1\| .*Theorem 5\.1: P1\.\.\.P4 = I to' "energy reports the loop vertex's checks" -- energy "$Ml"
+out=$($RUN "$CF" energy "$Ml" --json)
+ok "printf '%s' '$out' | $PY -c 'import json,sys; d=json.load(sys.stdin); v=d[\"vertex\"]; c=d[\"checks\"]; assert v[\"loops\"] is True and v[\"mountains\"]==3 and v[\"valleys\"]==1; assert c[\"loop_condition\"] < 1e-9 and c[\"developability\"] < 1e-9 and c[\"isometry\"] < 1e-9 and c[\"theorem_5_1\"] < 1e-8; assert abs(sum(v[\"tiles\"])-d[\"total\"]) <= 1e-15*d[\"total\"]; assert abs(v[\"creases\"][1][\"fold_angle\"]-0.8) < 1e-12'" \
+  "the loop vertex JSON: 3:1, the loop condition, developability and isometry to 1e-9, Theorem 5.1 to 1e-8, tiles adding to the total, the given fold"
+expect 0 'wrote .*shape.fold' "shape writes a vertex with ruling loops" -- shape "$Ml" --out "$T/mloops"
+ok "$PY -c 'import json; d=json.load(open(\"$T/mloops/shape.fold\")); a=d[\"edges_assignment\"]; assert a.count(\"M\")==3*64 and a.count(\"V\")==64 and a.count(\"U\")==0; n=len(d[\"vertices_coords\"]); assert all(0<=i<n for e in d[\"edges_vertices\"] for i in e)'" \
+  "the loop vertex's FOLD file: three mountain creases and one valley of 64 edges each, no degenerate edge at the vertex"
+ok "[ -s $T/mloops/flat.vtp ] && [ -s $T/mloops/folded.obj ] && [ -s $T/mloops/shape.png ]" "the loop vertex's VTK, OBJ and picture are written"
+expect 0 'scanned 3 points \(3 feasible\)' "scan sweeps a loop vertex over its fold" -- scan "$Ml" --x vertex.loops.fold=0.6:0.8:3 --out "$T/lscan" --quiet
+ev=$($RUN "$CF" energy "$Ml" --set vertex.loops.fold=0.7 | sed -n 's/^total: \([^ ]*\).*/\1/p')
+ok "[ -n '$ev' ] && grep -q '^0.69999999999999996,ok,.*,$ev,' $T/lscan/scan.csv" "a loop vertex scan row equals energy at that fold, bit for bit"
+expect 0 'scanned 2 points \(2 feasible\)' "scan sweeps a loop vertex over its bending (a number in the file replaces the expression)" -- scan "$Ml" --x vertex.loops.bending=0.1:0.2:2 --out "$T/lscan2" --quiet
+expect 0 'barrier path of the vertex over vertex.loops.fold' "path follows a loop vertex over its fold" -- path "$Ml" --key vertex.loops.fold=0.6:0.8 --out "$T/lpath"
+ok "$PY -c 'import json; d=json.load(open(\"$T/lpath/path.json\")); assert d[\"verified\"]' && [ -s $T/lpath/motion.pvd ]" "the loop vertex's path is re-checked and its motion written"
+expect 0 'sectors. thickness: vertex.thickness=\[' "design chooses a loop vertex's tile thicknesses" -- design "$Ml" --goal stiffness --target energy:left@0=1e-7 --target energy:right@0=1e-7 --out "$T/ldes"
+out=$($RUN "$CF" energy "$Ml" --set-file "$T/ldes/overrides.txt" --json)
+ok "printf '%s' '$out' | $PY -c 'import json,sys; d=json.load(sys.stdin); assert abs(d[\"total\"]-2e-7) < 1e-18'" "energy with the designed tiles meets the targets' total"
+expect 3 'crease 1 unfolds .*s=0\.08' "too much bending exits 3 naming the crease and the s where it unfolds" -- energy "$Ml" --set vertex.loops.bending=6
+expect 3 'no feasible path: the state vertex.loops.fold = .* crease 1 unfolds' "a loop vertex path through a state that unfolds exits 3 naming it" -- path "$Ml" --key vertex.loops.fold=0.8:1.2 --out "$T/bad"
+expect 2 'expected a list of 4 speeds, one per crease' "three speeds are refused" -- energy "$Ml" --set 'vertex.loops.speeds=[1, 1, 1]'
+expect 2 'vertex.loops.branch = 2; expected 1 or -1' "a branch other than 1 or -1 is refused" -- energy "$Ml" --set vertex.loops.branch=2
+expect 2 'vertex.loops.sectors.1 = 3.5; expected an angle in \(0, pi\)' "a sector wider than pi is refused" -- energy "$Ml" --set vertex.loops.sectors.1=3.5
+expect 2 'no tangent cone with these folds' "a fold the tangent cone cannot make is refused" -- energy "$Ml" --set 'vertex.loops.sectors=[1.5, 1.5, 0.4]' --set vertex.loops.fold=2.5
+expect 2 'vertex.loops.speeds.2 = .* at s=0\.5.*expected a speed > 0' "a speed that vanishes along s is refused with the s" -- energy "$Ml" --set 'vertex.loops.speeds.2=0.5 - s'
+expect 2 'unknown key "copies" in "vertex"; expected one of: loops, thickness' "copies are refused on a loop vertex" -- energy "$Ml" --set vertex.copies=2
+expect 2 '"vertex.creases.0.direction" is not a numeric key of this vertex; expected .*vertex.loops.fold' "a reflection vertex's key on a loop vertex is refused, listing the loop keys" -- scan "$Ml" --x vertex.creases.0.direction=0:1:2 --out "$T/bad"
 $RUN "$CF" scan "$Co" --x material.thickness=0.01:0.02:20 --threads 1 --out "$T/cth1" --quiet > /dev/null 2>&1
 $RUN "$CF" scan "$Co" --x material.thickness=0.01:0.02:20 --threads 2 --out "$T/cth2" --quiet > /dev/null 2>&1
 ok "[ -s $T/cth1/scan.csv ] && cmp -s $T/cth1/scan.csv $T/cth2/scan.csv" "a cone scan on 2 threads equals the one on 1 thread (each thread its own copy of the cell)"

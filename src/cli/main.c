@@ -1434,8 +1434,9 @@ static int cmd_vertex(const args *a, cf_problem *p)
   char msg[500];
   cf_status st = cf_miura_build(m, msg, sizeof msg);
   if (st != CF_OK) {
-    fprintf(stderr, "%s: vertex: %s\n", a->file, st == CF_EINVAL ? msg : cf_strerror(st));
-    return st == CF_EINVAL ? EXIT_USAGE : EXIT_INTERNAL;
+    /* a vertex with loops fails along s (a crease unfolds, a tile's rulings meet): exit 3 */
+    fprintf(stderr, "%s: vertex: %s\n", a->file, st == CF_EINVAL || (st > 0 && msg[0]) ? msg : cf_strerror(st));
+    return st == CF_EINVAL ? EXIT_USAGE : st > 0 ? EXIT_DOMAIN : EXIT_INTERNAL;
   }
   cf_tcheck r;
   double thm = 0;
