@@ -74,6 +74,12 @@ demo: build
 	@echo "   of the valid states -> $(OUT)/vpath (landscape.png, motion.pvd)"
 	$(BUILD)/curvefold path problems/miura-vertex.yaml --key vertex.creases.1.direction=-0.45:0.45:-0.5:0.5 \
 	  --key vertex.sheet.width=1.2:1.2:1.0:1.3 --objective integral --out $(OUT)/vpath
+	@echo "== a curved Miura vertex whose rulings close into loops (Algorithm 6): four space-curve creases"
+	@echo "   from a straight-crease tangent cone, tiles bending as general developables -> $(OUT)/loops,"
+	@echo "   and its folding over the cone's fold angle -> $(OUT)/lpath"
+	$(BUILD)/curvefold energy problems/miura-loops.yaml
+	$(BUILD)/curvefold shape problems/miura-loops.yaml --out $(OUT)/loops
+	$(BUILD)/curvefold path problems/miura-loops.yaml --key vertex.loops.fold=0.5:0.9 --out $(OUT)/lpath
 	@echo "== circle groups on the sheet and on the folded state (Algorithm 4): a pleated disc of six cells,"
 	@echo "   and an open fan folding from flat over the rulings' folded angle -> $(OUT)/rotation, $(OUT)/fan"
 	$(BUILD)/curvefold energy problems/rotation.yaml

@@ -114,7 +114,11 @@ static int eval(lctx *L, double s, const double *X, lstate *S)
     cross(Nm, Nk, u);
     S->u[k] = norm(u);
     if (!(S->u[k] > 1e-4)) { /* a fold below 1e-4 rad: the crease is gone (and the steps would shrink to nothing) */
-      snprintf(L->why, sizeof L->why, "crease %d unfolds at s=%.9g (its tiles' normals meet)", k + 1, s);
+      if (dot(Nm, Nk) > 0)
+        snprintf(L->why, sizeof L->why, "crease %d unfolds at s=%.9g (its fold angle falls to 0)", k + 1, s);
+      else
+        snprintf(L->why, sizeof L->why, "crease %d folds flat at s=%.9g (its fold angle reaches 180 degrees: the tiles "
+                 "lie on each other)", k + 1, s);
       L->code = CF_EFLAT;
       return 1;
     }
@@ -335,8 +339,8 @@ cf_status cf_loops_build(cf_miura *m, char *msg, size_t len)
              "(the sectors make 2 pi)", sum, m->sector[n - 1]);
     return CF_EINVAL;
   }
-  if (!(m->length > 0)) {
-    snprintf(msg, len, "vertex.loops.length = %.9g; expected > 0", m->length);
+  if (!(m->length > 0) || !isfinite(m->length)) {
+    snprintf(msg, len, "vertex.loops.length = %.9g; expected a finite length > 0", m->length);
     return CF_EINVAL;
   }
   if (m->copies != 1) {
@@ -414,11 +418,11 @@ cf_status cf_loops_build(cf_miura *m, char *msg, size_t len)
       while (at < np && m->u[at] <= fail) at++;
       const double *Xf = out + (at < np ? at : np - 1) * (size_t)DIM(n);
       double worst = 1, fold = 10;
-      int wt = -1, wc = -1;
+      int wt = -1, wc = -1, flat = 0;
       for (int k = 0; k < n; k++) {
         double u[3];
         cross(Xf + ON(n, (k + n - 1) % n), Xf + ON(n, k), u);
-        if (norm(u) < fold) fold = norm(u), wc = k;
+        if (norm(u) < fold) fold = norm(u), wc = k, flat = dot(Xf + ON(n, (k + n - 1) % n), Xf + ON(n, k)) < 0;
       }
       lstate Sf;
       if (!eval(&L, fail, Xf, &Sf))
@@ -431,8 +435,9 @@ cf_status cf_loops_build(cf_miura *m, char *msg, size_t len)
         snprintf(msg, len, "vertex.loops: the rulings of tile %d meet near s=%.9g (the tile's curvature grows without "
                  "bound there: the edge of regression reaches it); expected less bending or other speeds", wt + 1, fail);
       else
-        snprintf(msg, len, "vertex.loops: crease %d unfolds near s=%.9g (its fold angle falls to %.3g rad); expected less "
-                 "bending or other folds", wc + 1, fail, asin(fmin(1, fold)));
+        snprintf(msg, len, "vertex.loops: crease %d %s near s=%.9g (its fold angle %s %.3g rad); expected less bending or "
+                 "other folds", wc + 1, flat ? "folds flat" : "unfolds", fail, flat ? "comes within" : "falls to",
+                 asin(fmin(1, fold)));
     }
     free(out), free(dens);
     cf_miura_clear(m);

@@ -354,8 +354,8 @@ ok "$PY -c 'import json; d=json.load(open(\"$T/lpath/path.json\")); assert d[\"v
 expect 0 'sectors. thickness: vertex.thickness=\[' "design chooses a loop vertex's tile thicknesses" -- design "$Ml" --goal stiffness --target energy:left@0=1e-7 --target energy:right@0=1e-7 --out "$T/ldes"
 out=$($RUN "$CF" energy "$Ml" --set-file "$T/ldes/overrides.txt" --json)
 ok "printf '%s' '$out' | $PY -c 'import json,sys; d=json.load(sys.stdin); assert abs(d[\"total\"]-2e-7) < 1e-18'" "energy with the designed tiles meets the targets' total"
-expect 3 'crease 1 unfolds .*s=0\.08' "too much bending exits 3 naming the crease and the s where it unfolds" -- energy "$Ml" --set vertex.loops.bending=6
-expect 3 'no feasible path: the state vertex.loops.fold = .* crease 1 unfolds' "a loop vertex path through a state that unfolds exits 3 naming it" -- path "$Ml" --key vertex.loops.fold=0.8:1.2 --out "$T/bad"
+expect 3 'crease 1 folds flat at s=0\.08' "too much bending exits 3 naming the crease and the s where it folds flat" -- energy "$Ml" --set vertex.loops.bending=6
+expect 3 'no feasible path: the state vertex.loops.fold = .* crease 1 folds flat' "a loop vertex path through a state that unfolds exits 3 naming it" -- path "$Ml" --key vertex.loops.fold=0.8:1.2 --out "$T/bad"
 expect 2 'expected a list of 4 speeds, one per crease' "three speeds are refused" -- energy "$Ml" --set 'vertex.loops.speeds=[1, 1, 1]'
 expect 2 'vertex.loops.branch = 2; expected 1 or -1' "a branch other than 1 or -1 is refused" -- energy "$Ml" --set vertex.loops.branch=2
 expect 2 'vertex.loops.sectors.1 = 3.5; expected an angle in \(0, pi\)' "a sector wider than pi is refused" -- energy "$Ml" --set vertex.loops.sectors.1=3.5

@@ -1421,7 +1421,7 @@ static int vertex_loops_report(const args *a, const cf_miura *m, const cf_tcheck
   for (int k = 0; k < m->n; k++)
     printf("tile %d (between creases %d and %d): energy %.17g\n", k + 1, k + 1, (k + 1) % m->n + 1, m->energy[k]);
   printf("total: %.17g  (error estimate %.2g)\n", r->energy, m->energy_err);
-  printf("checks: loop condition |G - 1| %.2g; creases' geodesic curvature from both tiles %.2g; isometry %.2g; "
+  printf("checks: loop condition |G - 1| %.2g; developability at the creases (relative) %.2g; isometry %.2g; "
          "Theorem 5.1: P1...P%d = I to %.2g\n", r->closure, r->developability, r->isometry, m->n, thm);
   printf("mountains %d, valleys %d\n", nm, nvl);
   return EXIT_OK;
