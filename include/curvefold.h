@@ -1055,10 +1055,16 @@ typedef struct cf_miura {
   int lbranch;
   cf_field *speedf[CF_MIURA_MAX], *bend; /* (owned by the problem when read from a file) */
   double length;
+  /* lsheet = 1: a given flat sheet folds.  flatk[k](sigma) is flat crease k's curvature against its
+   * arc length (> 0 turning counterclockwise); the bending and the speeds are solved so that the
+   * folded creases develop onto these curves (th_k' = c_k flatk[k](sigma_k), c_0 = 1: s is crease
+   * 0's arc length), and the fold angle moves the one sheet */
+  int lsheet;
+  cf_field *flatk[CF_MIURA_MAX];
   /* output (np grid points, u = s): per point the creases y (3n), normals N (3n), flat creases x
    * (2n) and their directions th (n), speeds c (n), beta (n), G; ldev: the largest relative misfit
    * of the developability condition T_k.(N_(k-1)' + N_k') / (|N_(k-1)'| + |N_k'|) */
-  double *ly, *lN, *lx, *lth, *lc, *lbeta, *lG;
+  double *ly, *lN, *lx, *lth, *lc, *lbeta, *lG, *lsig; /* lsig: the creases' arc lengths (n per point) */
   double ldev;
 } cf_miura;
 void cf_miura_opts_default(cf_miura *m);

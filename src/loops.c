@@ -72,13 +72,14 @@ static double loglen(double a, double b)
   return fabs(d) < 1e-300 ? 1 / a : log1p(d) / (b - a);
 }
 
-/* the state vector: y (3n), N (3n), flat x (2n), th (n), energy (n) */
+/* the state vector: y (3n), N (3n), flat x (2n), th (n), energy (n), arc length (n) */
 #define OY(k) (3 * (k))
 #define ON(n, j) (3 * (n) + 3 * (j))
 #define OX(n, k) (6 * (n) + 2 * (k))
 #define OT(n, k) (8 * (n) + (k))
 #define OE(n, j) (9 * (n) + (j))
-#define DIM(n) (10 * (n))
+#define OS(n, k) (10 * (n) + (k)) /* the creases' arc lengths */
+#define DIM(n) (11 * (n))
 
 typedef struct {
   const cf_miura *m;
@@ -101,6 +102,50 @@ static double field0(const cf_field *f, double s, double t, int order)
   double d[3] = {0, 0, 0};
   cf_field_eval(f, s, t, order, d);
   return d[order];
+}
+
+static int tile_rates(lctx *L, double s, lstate *S);
+
+/* A given flat sheet (lsheet): the rates above were taken with beta_0 = 1, and everything is linear
+ * in it, so th_k' = beta_0 g_k.  The flat creases' curvatures fix beta_0 = khat_0(s)/g_0 (c_0 = 1)
+ * and the speeds c_k = beta_0 g_k/khat_k(sigma_k): the folded creases develop onto the given ones. */
+static int sheet_rates(lctx *L, double s, const double *X, lstate *S)
+{
+  const cf_miura *m = L->m;
+  int n = L->n;
+  double kh[LMAX] = {0};
+  for (int k = 0; k < n; k++) {
+    double sig = X[OS(n, k)];
+    kh[k] = field0(m->flatk[k], sig, m->t, 0);
+    if (!(fabs(kh[k]) > 1e-12) || !isfinite(kh[k])) {
+      snprintf(L->why, sizeof L->why, "vertex.loops.flat.%d = %.9g at arc length %.9g (s=%.9g); expected a curvature "
+               "!= 0 (a straight piece of a flat crease leaves its speed undetermined)", k, kh[k], sig, s);
+      L->code = CF_EINVAL;
+      return 1;
+    }
+  }
+  if (!(fabs(S->dth[0]) > 1e-300)) {
+    snprintf(L->why, sizeof L->why, "crease 1 cannot curve at s=%.9g (its tiles do not bend it)", s);
+    L->code = CF_EINVAL;
+    return 1;
+  }
+  double lam = kh[0] / S->dth[0];
+  S->lam = lam;
+  for (int k = 0; k < n; k++) {
+    S->beta[k] *= lam, S->dth[k] *= lam, S->dth2[k] *= lam;
+    for (int i = 0; i < 3; i++) S->dN[k][i] *= lam, S->dT[k][i] *= lam;
+  }
+  S->c[0] = 1;
+  for (int k = 1; k < n; k++) {
+    S->c[k] = S->dth[k] / kh[k];
+    if (!(S->c[k] > 0) || !isfinite(S->c[k])) {
+      snprintf(L->why, sizeof L->why, "the sheet cannot fold so at s=%.9g: crease %d would have to run backwards (its "
+               "flat curvature %.6g has the other sign than the fold gives it)", s, k + 1, kh[k]);
+      L->code = CF_ECROSS;
+      return 1;
+    }
+  }
+  return tile_rates(L, s, S);
 }
 
 /* everything at the state X (s > 0; at s = 0 the cone at unit scale): 0, or 1 with L->why set */
@@ -149,7 +194,7 @@ static int eval(lctx *L, double s, const double *X, lstate *S)
     S->rho[k] = -S->num[k] / S->den[k];
     S->G *= S->rho[k];
   }
-  S->lam = field0(m->bend, s, m->t, 0);
+  S->lam = m->lsheet ? 1 : field0(m->bend, s, m->t, 0);
   if (!isfinite(S->lam)) {
     snprintf(L->why, sizeof L->why, "vertex.loops.bending is not finite at s=%.9g", s);
     L->code = CF_EINVAL;
@@ -172,6 +217,7 @@ static int eval(lctx *L, double s, const double *X, lstate *S)
     cross(X + ON(n, km), S->T[k], nt);
     S->dth2[k] = dot(S->dT[k], nt);
   }
+  if (m->lsheet) return sheet_rates(L, s, X, S);
   for (int k = 0; k < n; k++) {
     S->c[k] = field0(m->speedf[k], s, m->t, 0);
     if (!(S->c[k] > 0) || !isfinite(S->c[k])) {
@@ -180,6 +226,13 @@ static int eval(lctx *L, double s, const double *X, lstate *S)
       return 1;
     }
   }
+  return tile_rates(L, s, S);
+}
+
+/* the tiles' X_s.m at both creases and the energy densities, once the speeds are known */
+static int tile_rates(lctx *L, double s, lstate *S)
+{
+  int n = L->n;
   for (int j = 0; j < n; j++) {
     int j1 = (j + 1) % n;
     S->a[j] = S->c[j] * dot(S->T[j], S->mm[j]);
@@ -213,6 +266,7 @@ static int rhs(double s, const double *X, double *dX, void *data)
     double th = X[OT(n, k)];
     dX[OX(n, k)] = S.c[k] * cos(th), dX[OX(n, k) + 1] = S.c[k] * sin(th);
     dX[OT(n, k)] = S.dth[k];
+    dX[OS(n, k)] = S.c[k];
     dX[OE(n, k)] = S.density[k];
   }
   return 0;
@@ -292,14 +346,15 @@ static void taylor(const lctx *L, const double T[][3], const double N[][3], cons
     X[OX(n, k) + 1] = s0 * c * st + 0.5 * s0 * s0 * (dc[k] * st + c * S0->dth[k] * ct);
     X[OT(n, k)] = th0 + s0 * S0->dth[k];
     X[OE(n, k)] = 0;
+    X[OS(n, k)] = s0 * c + 0.5 * s0 * s0 * dc[k];
     th0 += m->sector[k];
   }
 }
 
 void cf_loops_clear(cf_miura *m)
 {
-  free(m->ly), free(m->lN), free(m->lx), free(m->lth), free(m->lc), free(m->lbeta), free(m->lG);
-  m->ly = m->lN = m->lx = m->lth = m->lc = m->lbeta = m->lG = NULL;
+  free(m->ly), free(m->lN), free(m->lx), free(m->lth), free(m->lc), free(m->lbeta), free(m->lG), free(m->lsig);
+  m->ly = m->lN = m->lx = m->lth = m->lc = m->lbeta = m->lG = m->lsig = NULL;
 }
 
 cf_status cf_loops_build(cf_miura *m, char *msg, size_t len)
@@ -316,15 +371,15 @@ cf_status cf_loops_build(cf_miura *m, char *msg, size_t len)
              "the loop condition fixes a speed, which is not built)", n);
     return CF_EINVAL;
   }
-  if (!m->bend) {
+  for (int k = 0; k < n; k++)
+    if (m->lsheet ? !m->flatk[k] : !m->speedf[k]) {
+      snprintf(msg, len, "vertex.loops.%s has no entry %d; expected %d", m->lsheet ? "flat" : "speeds", k, n);
+      return CF_EINVAL;
+    }
+  if (!m->lsheet && !m->bend) {
     snprintf(msg, len, "vertex.loops.bending is missing");
     return CF_EINVAL;
   }
-  for (int k = 0; k < n - 1; k++)
-    if (!m->speedf[k]) {
-      snprintf(msg, len, "vertex.loops.speeds has no speed %d; expected %d speeds", k, n - 1);
-      return CF_EINVAL;
-    }
   double sum = 0;
   for (int k = 0; k < n - 1; k++) {
     if (!(m->sector[k] > 0 && m->sector[k] < CF_PI)) {
@@ -368,14 +423,84 @@ cf_status cf_loops_build(cf_miura *m, char *msg, size_t len)
   double X[DIM(LMAX)], Xc[DIM(LMAX)], dc[LMAX];
   lstate S0, S;
   memset(Xc, 0, sizeof Xc);
+  double c0[LMAX];
   for (int k = 0; k < n; k++) {
-    double c = field0(m->speedf[k], 0, m->t, 0);
-    dc[k] = field0(m->speedf[k], 0, m->t, 1);
-    for (int i = 0; i < 3; i++) Xc[OY(k) + i] = c * T[k][i];
+    c0[k] = m->lsheet ? 1 : field0(m->speedf[k], 0, m->t, 0);
+    dc[k] = m->lsheet ? 0 : field0(m->speedf[k], 0, m->t, 1);
     memcpy(Xc + ON(n, k), N[k], sizeof N[k]);
   }
+  /* a given sheet: the speeds at the vertex are those of the loop they give (the cone's rates
+   * depend on the loop's shape): a fixed point c = F(c) in c_1 .. c_(n-1) (c_0 = 1), found by Newton
+   * with a finite-difference Jacobian (plain iteration cycles: F is nearly an involution) */
+  int conv = !m->lsheet;
+  for (int k = 0; k < n; k++)
+    for (int i = 0; i < 3; i++) Xc[OY(k) + i] = c0[k] * T[k][i];
   if (eval(&L, 0, Xc, &S0)) {
     snprintf(msg, len, "vertex.loops: at the vertex: %s", L.why);
+    return L.code;
+  }
+  for (int it = 0; m->lsheet && it < 50 && !conv; it++) {
+    double F0[LMAX], J[LMAX][LMAX], r[LMAX];
+    int q = n - 1;
+    for (int k = 1; k < n; k++) F0[k] = S0.c[k] - c0[k];
+    double d = 0;
+    for (int k = 1; k < n; k++) d = fmax(d, fabs(F0[k]) / c0[k]);
+    if (d <= 1e-14) {
+      conv = 1;
+      break;
+    }
+    for (int a = 1; a < n; a++) {
+      double h = 1e-7 * c0[a], cs = c0[a];
+      c0[a] = cs + h;
+      for (int i = 0; i < 3; i++) Xc[OY(a) + i] = c0[a] * T[a][i];
+      lstate Sh;
+      int bad = eval(&L, 0, Xc, &Sh);
+      c0[a] = cs;
+      for (int i = 0; i < 3; i++) Xc[OY(a) + i] = c0[a] * T[a][i];
+      if (bad) break;
+      for (int k = 1; k < n; k++) J[k - 1][a - 1] = (Sh.c[k] - c0[k] - (k == a ? h : 0) - F0[k]) / h;
+    }
+    /* solve J dc = -F0 (Gauss with partial pivoting on the q x q system) */
+    for (int k = 0; k < q; k++) r[k] = -F0[k + 1];
+    int singular = 0;
+    for (int col = 0; col < q && !singular; col++) {
+      int piv = col;
+      for (int row = col + 1; row < q; row++)
+        if (fabs(J[row][col]) > fabs(J[piv][col])) piv = row;
+      if (!(fabs(J[piv][col]) > 1e-300)) singular = 1;
+      if (singular) break;
+      for (int k = 0; k < q; k++) {
+        double t = J[col][k];
+        J[col][k] = J[piv][k], J[piv][k] = t;
+      }
+      double t = r[col];
+      r[col] = r[piv], r[piv] = t;
+      for (int row = col + 1; row < q; row++) {
+        double f = J[row][col] / J[col][col];
+        for (int k = col; k < q; k++) J[row][k] -= f * J[col][k];
+        r[row] -= f * r[col];
+      }
+    }
+    if (singular) break;
+    for (int row = q - 1; row >= 0; row--) {
+      for (int k = row + 1; k < q; k++) r[row] -= J[row][k] * r[k];
+      r[row] /= J[row][row];
+    }
+    /* a step that keeps every speed positive (halved until it does) */
+    double step = 1;
+    for (int k = 0; k < q; k++)
+      while (c0[k + 1] + step * r[k] <= 0.1 * c0[k + 1] && step > 1e-6) step /= 2;
+    for (int k = 0; k < q; k++) c0[k + 1] += step * r[k];
+    for (int k = 0; k < n; k++)
+      for (int i = 0; i < 3; i++) Xc[OY(k) + i] = c0[k] * T[k][i];
+    if (eval(&L, 0, Xc, &S0)) {
+      snprintf(msg, len, "vertex.loops: at the vertex: %s", L.why);
+      return L.code;
+    }
+  }
+  if (!conv) {
+    snprintf(msg, len, "vertex.loops: no loop at the vertex gives its own speeds for this sheet (the fixed point does not "
+             "converge); expected other flat curvatures or folds");
     return CF_EINVAL;
   }
   double s0 = 1e-7 * m->length;
@@ -396,8 +521,9 @@ cf_status cf_loops_build(cf_miura *m, char *msg, size_t len)
   m->lc = malloc(np * (size_t)n * sizeof *m->lc);
   m->lbeta = malloc(np * (size_t)n * sizeof *m->lbeta);
   m->lG = malloc(np * sizeof *m->lG);
+  m->lsig = malloc(np * (size_t)n * sizeof *m->lsig);
   double *out = malloc(np * (size_t)DIM(n) * sizeof *out), *dens = malloc(np * (size_t)n * sizeof *dens);
-  if (!m->u || !m->ly || !m->lN || !m->lx || !m->lth || !m->lc || !m->lbeta || !m->lG || !out || !dens) {
+  if (!m->u || !m->ly || !m->lN || !m->lx || !m->lth || !m->lc || !m->lbeta || !m->lG || !m->lsig || !out || !dens) {
     free(out), free(dens);
     cf_miura_clear(m);
     return CF_ENOMEM;
@@ -466,6 +592,7 @@ cf_status cf_loops_build(cf_miura *m, char *msg, size_t len)
       memcpy(m->lN + (i * (size_t)n + (size_t)k) * 3, Xi + ON(n, k), 3 * sizeof(double));
       memcpy(m->lx + (i * (size_t)n + (size_t)k) * 2, Xi + OX(n, k), 2 * sizeof(double));
       m->lth[i * (size_t)n + (size_t)k] = Xi[OT(n, k)];
+      m->lsig[i * (size_t)n + (size_t)k] = Xi[OS(n, k)];
       m->lc[i * (size_t)n + (size_t)k] = Si->c[k];
       m->lbeta[i * (size_t)n + (size_t)k] = Si->beta[k];
       dens[i * (size_t)n + (size_t)k] = i ? Si->density[k] : 0;
@@ -531,6 +658,7 @@ static int point(const cf_miura *m, lctx *L, size_t i, lstate *S)
   for (int k = 0; k < n; k++) {
     memcpy(X + OY(k), m->ly + (i * (size_t)n + (size_t)k) * 3, 3 * sizeof(double));
     memcpy(X + ON(n, k), m->lN + (i * (size_t)n + (size_t)k) * 3, 3 * sizeof(double));
+    X[OS(n, k)] = m->lsig[i * (size_t)n + (size_t)k];
     /* at the vertex the loop has no size: its shape is the cone's at unit scale */
     if (i == 0)
       for (int a = 0; a < 3; a++) X[OY(k) + a] = 0;

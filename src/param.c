@@ -42,7 +42,7 @@ void cf_problem_clear(cf_problem *p)
   if (p->vertex) {
     cf_field_free(p->vertex->X);
     cf_field_free(p->vertex->Y);
-    for (int k = 0; k < CF_MIURA_MAX; k++) cf_field_free(p->vertex->speedf[k]);
+    for (int k = 0; k < CF_MIURA_MAX; k++) cf_field_free(p->vertex->speedf[k]), cf_field_free(p->vertex->flatk[k]);
     cf_field_free(p->vertex->bend);
     cf_miura_clear(p->vertex);
     free(p->vertex);
@@ -115,12 +115,14 @@ cf_status cf_problem_clone(const cf_problem *src, cf_problem *dst)
       dst->vertex->np = 0;
       dst->vertex->u = dst->vertex->sig = dst->vertex->c = dst->vertex->kap = dst->vertex->speed = dst->vertex->w = NULL;
       dst->vertex->ly = dst->vertex->lN = dst->vertex->lx = dst->vertex->lth = dst->vertex->lc = NULL;
-      dst->vertex->lbeta = dst->vertex->lG = NULL;
+      dst->vertex->lbeta = dst->vertex->lG = dst->vertex->lsig = NULL;
       dst->vertex->X = dst->vertex->Y = dst->vertex->bend = NULL;
-      for (int k = 0; k < CF_MIURA_MAX; k++) dst->vertex->speedf[k] = NULL;
+      for (int k = 0; k < CF_MIURA_MAX; k++) dst->vertex->speedf[k] = dst->vertex->flatk[k] = NULL;
       ok = clone_field(src->vertex->X, &dst->vertex->X) && clone_field(src->vertex->Y, &dst->vertex->Y) &&
            clone_field(src->vertex->bend, &dst->vertex->bend);
-      for (int k = 0; ok && k < CF_MIURA_MAX; k++) ok = clone_field(src->vertex->speedf[k], &dst->vertex->speedf[k]);
+      for (int k = 0; ok && k < CF_MIURA_MAX; k++)
+        ok = clone_field(src->vertex->speedf[k], &dst->vertex->speedf[k]) &&
+             clone_field(src->vertex->flatk[k], &dst->vertex->flatk[k]);
     }
   }
   if (!ok) {
@@ -142,7 +144,7 @@ enum {
   C_START, C_T1, C_T2, C_U1, C_U2, C_V1, C_V2, C_PHI2, C_PHI1, C_RULINGS, C_SHEET_ANGLE, C_TURN, C_ALPHA
 };
 enum { V_S, V_AT, V_WIDTH, V_ORIGIN, V_AXIS1, V_AXIS2, V_AXIS, V_DIRECTION, V_THICKNESS, V_LSECTOR, V_LFOLD, V_LLENGTH, V_LBEND,
-       V_LSPEED };
+       V_LSPEED, V_LFLAT };
 enum { M_CENTER, M_RADIUS, M_POINT, M_DIRECTION, M_LENGTH, M_POINTS, M_U, M_SAMPLES };
 
 static cf_status bad(cf_diag *d, const char *path, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
@@ -237,13 +239,14 @@ static cf_status vertex_key(const cf_miura *mv, const char *path, char **tok, in
     if (IS(1, "loops") && IS(2, "sectors") && (ix = component(tok, nt, 2, 3)) >= 0) m = V_LSECTOR;
     else if (IS(1, "loops") && IS(2, "fold") && nt == 3) m = V_LFOLD;
     else if (IS(1, "loops") && IS(2, "length") && nt == 3) m = V_LLENGTH;
-    else if (IS(1, "loops") && IS(2, "bending") && nt == 3) m = V_LBEND;
-    else if (IS(1, "loops") && IS(2, "speeds") && (ix = component(tok, nt, 2, 4)) >= 0) m = V_LSPEED;
+    else if (IS(1, "loops") && IS(2, "bending") && nt == 3 && !mv->lsheet) m = V_LBEND;
+    else if (IS(1, "loops") && IS(2, "speeds") && !mv->lsheet && (ix = component(tok, nt, 2, 4)) >= 0) m = V_LSPEED;
+    else if (IS(1, "loops") && IS(2, "flat") && mv->lsheet && (ix = component(tok, nt, 2, 4)) >= 0) m = V_LFLAT;
     else if (IS(1, "thickness") && (ix = component(tok, nt, 1, mv->n)) >= 0) m = V_THICKNESS;
     if (m < 0)
       return bad(d, path, "\"%s\" is not a numeric key of this vertex%s; expected t, material.*, vertex.loops.sectors.i "
-                 "(i = 0..2), vertex.loops.fold, vertex.loops.length, vertex.loops.bending, vertex.loops.speeds.k (k = 0..3), "
-                 "vertex.thickness.k or parameters.NAME", path, "");
+                 "(i = 0..2), vertex.loops.fold, vertex.loops.length, %s, vertex.thickness.k or parameters.NAME", path, "",
+                 mv->lsheet ? "vertex.loops.flat.k (k = 0..3)" : "vertex.loops.bending, vertex.loops.speeds.k (k = 0..3)");
     out->member = m;
     out->index = ix;
     return CF_OK;
@@ -510,6 +513,7 @@ static cf_status set_vertex(cf_miura *m, const cf_param *prm, double v)
   case V_LLENGTH: m->length = v; return CF_OK;
   case V_LBEND: return set_field(&m->bend, v);
   case V_LSPEED: return set_field(&m->speedf[i], v);
+  case V_LFLAT: return set_field(&m->flatk[i], v);
   case V_THICKNESS:
     for (int k = 0; k < m->n; k++)
       if (!(m->hsec[k] > 0)) m->hsec[k] = m->thickness;
@@ -543,7 +547,8 @@ static cf_status set_named(cf_problem *p, int k, double v)
     cf_field_set_parameter(p->vertex->X, name, v);
     cf_field_set_parameter(p->vertex->Y, name, v);
     cf_field_set_parameter(p->vertex->bend, name, v);
-    for (int q = 0; q < CF_MIURA_MAX; q++) cf_field_set_parameter(p->vertex->speedf[q], name, v);
+    for (int q = 0; q < CF_MIURA_MAX; q++)
+      cf_field_set_parameter(p->vertex->speedf[q], name, v), cf_field_set_parameter(p->vertex->flatk[q], name, v);
   }
   return CF_OK;
 }
@@ -681,9 +686,10 @@ cf_status cf_param_get(const cf_problem *p, const cf_param *prm, double *v)
     case V_LFOLD: *v = m->lfold[1]; return CF_OK;
     case V_LLENGTH: *v = m->length; return CF_OK;
     case V_LBEND:
-    case V_LSPEED: {
+    case V_LSPEED:
+    case V_LFLAT: {
       /* a number in the file (an expression has no single value) */
-      const cf_field *f = prm->member == V_LBEND ? m->bend : m->speedf[i];
+      const cf_field *f = prm->member == V_LBEND ? m->bend : prm->member == V_LSPEED ? m->speedf[i] : m->flatk[i];
       if (!f || cf_field_get_kind(f) != CF_FIELD_CONST) return CF_EINVAL;
       double dv[3] = {0, 0, 0};
       cf_field_eval(f, 0, 0, 0, dv);

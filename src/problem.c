@@ -704,11 +704,21 @@ static cf_status loops_section(const where *w, node *n, cf_miura *m)
   if (st != CF_OK) return st;
   m->loops = 1;
   m->n = 4;
-  node *sn, *fn, *bn, *cn, *ln, *gn;
+  node *sn, *fn, *bn, *cn = NULL, *ln, *gn = NULL, *kn = get(n, "flat");
   if ((st = req(w, n, "sectors", &sn)) != CF_OK || (st = req(w, n, "fold", &fn)) != CF_OK ||
-      (st = req(w, n, "speeds", &cn)) != CF_OK || (st = req(w, n, "bending", &gn)) != CF_OK ||
       (st = req(w, n, "length", &ln)) != CF_OK)
     return st;
+  if (kn) {
+    /* a given flat sheet folds: the speeds and the bending follow */
+    node *x = get(n, "speeds") ? get(n, "speeds") : get(n, "bending");
+    if (x)
+      return fail(w->c, x, w->path, CF_EINVAL, "%s gives flat together with %s; expected either flat (a given sheet "
+                  "that folds) or speeds and bending (a vertex designed by them)", w->path,
+                  get(n, "speeds") ? "speeds" : "bending");
+    m->lsheet = 1;
+  } else if ((st = req(w, n, "speeds", &cn)) != CF_OK || (st = req(w, n, "bending", &gn)) != CF_OK) {
+    return st;
+  }
   where ws, wf, wc, wl, wg;
   sub(w, "sectors", &ws);
   sub(w, "fold", &wf);
@@ -732,6 +742,21 @@ static cf_status loops_section(const where *w, node *n, cf_miura *m)
       return fail(w->c, bn, wb.path, CF_EINVAL, "%s = %g; expected 1 or -1 (the two sides on which crease 4 closes "
                   "the tangent cone)", wb.path, b);
     m->lbranch = (int)b;
+  }
+  if (kn) {
+    where wk;
+    sub(w, "flat", &wk);
+    if (kn->kind != N_SEQ || kn->n != 4)
+      return fail(w->c, kn, wk.path, CF_EINVAL, "wrong type at \"%s\"; expected a list of 4 flat curvatures, one per "
+                  "crease (numbers or expressions in s, the crease's arc length, and t)", wk.path);
+    for (int k = 0; k < 4; k++) {
+      where wi;
+      char idx[8];
+      snprintf(idx, sizeof idx, "%d", k);
+      sub(&wk, idx, &wi);
+      if ((st = field(&wi, kn->vals[k], "st", &m->flatk[k])) != CF_OK) return st;
+    }
+    return no_unknown(w, n, "sectors, fold, branch, flat, length");
   }
   if (cn->kind != N_SEQ || cn->n != 4)
     return fail(w->c, cn, wc.path, CF_EINVAL, "wrong type at \"%s\"; expected a list of 4 speeds, one per crease "
