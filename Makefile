@@ -80,6 +80,9 @@ demo: build
 	$(BUILD)/curvefold energy problems/miura-loops.yaml
 	$(BUILD)/curvefold shape problems/miura-loops.yaml --out $(OUT)/loops
 	$(BUILD)/curvefold path problems/miura-loops.yaml --key vertex.loops.fold=0.5:0.9 --out $(OUT)/lpath
+	@echo "== a given flat sheet of four circular-arc creases folding over its fold angle, the energy it stores"
+	@echo "   along the motion -> $(OUT)/sheet (energy.png, motion.pvd)"
+	$(BUILD)/curvefold path problems/miura-sheet.yaml --key vertex.loops.fold=0.05:0.7 --out $(OUT)/sheet
 	@echo "== circle groups on the sheet and on the folded state (Algorithm 4): a pleated disc of six cells,"
 	@echo "   and an open fan folding from flat over the rulings' folded angle -> $(OUT)/rotation, $(OUT)/fan"
 	$(BUILD)/curvefold energy problems/rotation.yaml

@@ -363,6 +363,18 @@ expect 2 'no tangent cone with these folds' "a fold the tangent cone cannot make
 expect 2 'vertex.loops.speeds.2 = .* at s=0\.5.*expected a speed > 0' "a speed that vanishes along s is refused with the s" -- energy "$Ml" --set 'vertex.loops.speeds.2=0.5 - s'
 expect 2 'unknown key "copies" in "vertex"; expected one of: loops, thickness' "copies are refused on a loop vertex" -- energy "$Ml" --set vertex.copies=2
 expect 2 '"vertex.creases.0.direction" is not a numeric key of this vertex; expected .*vertex.loops.fold' "a reflection vertex's key on a loop vertex is refused, listing the loop keys" -- scan "$Ml" --x vertex.creases.0.direction=0:1:2 --out "$T/bad"
+# a given flat sheet with ruling loops folding (vertex.loops.flat)
+Mf=$PROBLEMS/miura-sheet.yaml
+expect 0 'curved Miura vertex with ruling loops \(a given flat sheet folding\)' "energy names a given flat sheet folding" -- energy "$Mf"
+out=$($RUN "$CF" energy "$Mf" --json)
+ok "printf '%s' '$out' | $PY -c 'import json,sys; d=json.load(sys.stdin); v=d[\"vertex\"]; c=d[\"checks\"]; assert v[\"given\"]==\"flat sheet\" and v[\"creases\"][0][\"speed_end\"]==1; assert c[\"loop_condition\"] < 1e-9 and c[\"isometry\"] < 1e-9'" \
+  "the sheet's JSON: crease 1 at speed 1, the loop condition and the isometry to 1e-9"
+expect 0 'barrier path of the vertex over vertex.loops.fold' "path folds the given sheet over its fold angle" -- path "$Mf" --key vertex.loops.fold=0.05:0.7 --out "$T/sheet"
+ok "$PY -c 'import csv; r=list(csv.DictReader(open(\"$T/sheet/path.csv\"))); E=[float(x[\"E_total\"]) for x in r]; assert all(e>0 for e in E) and all(b>a for a,b in zip(E,E[1:]))'" "the sheet's energy grows along its folding"
+expect 2 'gives flat together with speeds; expected either flat' "flat together with speeds is refused" -- energy "$Mf" --set 'vertex.loops.speeds=[1, 1, 1, 1]'
+expect 2 'expected a list of 4 flat curvatures' "three flat curvatures are refused" -- energy "$Mf" --set 'vertex.loops.flat=[0.1, 0.6, 0.15]'
+expect 3 'the sheet cannot fold so at s=0: crease 2 would have to run backwards' "a flat crease curving against the fold exits 3 naming it" -- energy "$Mf" --set vertex.loops.flat.1=-0.6
+expect 2 '"vertex.loops.bending" is not a numeric key of this vertex; expected .*vertex.loops.flat.k' "a designed vertex's key on a given sheet is refused" -- scan "$Mf" --x vertex.loops.bending=0:1:2 --out "$T/bad"
 $RUN "$CF" scan "$Co" --x material.thickness=0.01:0.02:20 --threads 1 --out "$T/cth1" --quiet > /dev/null 2>&1
 $RUN "$CF" scan "$Co" --x material.thickness=0.01:0.02:20 --threads 2 --out "$T/cth2" --quiet > /dev/null 2>&1
 ok "[ -s $T/cth1/scan.csv ] && cmp -s $T/cth1/scan.csv $T/cth2/scan.csv" "a cone scan on 2 threads equals the one on 1 thread (each thread its own copy of the cell)"

@@ -32,9 +32,25 @@ static void setup(cf_miura *m, int n, const char *bend, double fold, int branch)
   m->thickness = 0.01;
 }
 
+/* a given flat sheet: four circular arcs of curvature K[k] from the vertex */
+static const double K[4] = {0.1, 0.6, 0.15, -0.6};
+static void setup_sheet(cf_miura *m, double fold)
+{
+  cf_miura_opts_default(m);
+  m->loops = 1, m->lsheet = 1;
+  m->n = 4;
+  m->sector[0] = 1.0, m->sector[1] = 1.7, m->sector[2] = 1.5;
+  m->lfold[1] = fold;
+  m->lbranch = 1;
+  for (int k = 0; k < 4; k++) m->flatk[k] = cf_field_const(K[k]);
+  m->length = 1;
+  m->thickness = 0.01;
+}
+
 static void release(cf_miura *m)
 {
   cf_miura_clear(m);
+  for (int k = 0; k < CF_MIURA_MAX; k++) cf_field_free(m->flatk[k]), m->flatk[k] = NULL;
   for (int k = 0; k < CF_MIURA_MAX; k++) cf_field_free(m->speedf[k]), m->speedf[k] = NULL;
   cf_field_free(m->bend);
   m->bend = NULL;
@@ -213,6 +229,54 @@ int main(void)
   }
   release(&m);
 
+  /* a given flat sheet folding: its creases stay the given arcs whatever the fold */
+  double Es[3], folds[3] = {0.3, 0.5, 0.6};
+  for (int q = 0; q < 3; q++) {
+    setup_sheet(&m, folds[q]);
+    st = cf_miura_build(&m, msg, sizeof msg);
+    if (st == CF_OK) st = cf_miura_validate(&m, &r, &thm, msg, sizeof msg);
+    char label[200];
+    snprintf(label, sizeof label, "a given flat sheet of four circular arcs folds to fold angle %.1f and validates", folds[q]);
+    if (!check_int(st, CF_OK, label)) printf("  %s\n", msg);
+    Es[q] = st == CF_OK ? cf_miura_energy(&m) : -1;
+    if (st != CF_OK) {
+      release(&m);
+      continue;
+    }
+    /* the flat creases against the arcs in closed form: x(sigma) = R(th0) (sin(K sigma)/K, (1 - cos(K sigma))/K) */
+    double worst = 0, th0 = 0, cworst = 0;
+    for (int k = 0; k < 4; k++) {
+      for (size_t i = 0; i < m.np; i++) {
+        double sg = m.lsig[i * 4 + (size_t)k], a = sin(K[k] * sg) / K[k], b = (1 - cos(K[k] * sg)) / K[k];
+        double x = cos(th0) * a - sin(th0) * b, y = sin(th0) * a + cos(th0) * b;
+        const double *xf = m.lx + (i * 4 + (size_t)k) * 2;
+        worst = fmax(worst, hypot(xf[0] - x, xf[1] - y));
+        if (k == 0) cworst = fmax(cworst, fabs(m.lc[i * 4] - 1) + fabs(sg - m.u[i]));
+      }
+      th0 += m.sector[k];
+    }
+    snprintf(label, sizeof label, "fold %.1f: the flat creases are the given circular arcs at their arc lengths (1e-9)", folds[q]);
+    check_abs(worst, 0, 1e-9, label);
+    if (q == 1) {
+      check_abs(cworst, 0, 1e-12, "crease 1 runs at speed 1: s is its arc length");
+      check_abs(r.closure, 0, 1e-9, "the folded sheet: the loop condition (1e-9)");
+      check_abs(r.isometry, 0, 1e-9, "the folded sheet: isometric to the flat one (1e-9)");
+      check_abs(thm, 0, 1e-9, "the folded sheet: Theorem 5.1 (1e-9)");
+      check_rel(m.energy[3], fd_energy(&m, 3), 1e-4, "the folded sheet: tile 4's energy against the finite differences (1e-4)");
+    }
+    release(&m);
+  }
+  check_true(Es[0] > 0 && Es[0] < Es[1] && Es[1] < Es[2], "the sheet stores more energy the more it is folded");
+  setup_sheet(&m, 0.02);
+  cf_miura_build(&m, msg, sizeof msg);
+  double Ef1 = cf_miura_energy(&m);
+  release(&m);
+  setup_sheet(&m, 0.04);
+  cf_miura_build(&m, msg, sizeof msg);
+  double Ef2 = cf_miura_energy(&m);
+  release(&m);
+  check_rel(Ef2 / Ef1, 4, 2e-2, "near flat the sheet's energy grows as the fold squared (2%)");
+
   /* bad vertices */
   setup(&m, 4, "0.3", 0.8, 1);
   m.n = 5;
@@ -236,5 +300,15 @@ int main(void)
   refused(&m, "a crease whose speed turns negative", "vertex.loops.speeds.2");
   setup(&m, 4, "6", 0.8, 1);
   refused(&m, "bending that folds a tile over itself or the sheet onto itself", "at s=");
+  setup_sheet(&m, 0.5);
+  cf_field_free(m.flatk[1]);
+  m.flatk[1] = cf_field_const(-0.6);
+  refused(&m, "a flat crease curving against the fold", "crease 2 would have to run backwards");
+  setup_sheet(&m, 0.5);
+  cf_field_free(m.flatk[2]);
+  m.flatk[2] = cf_field_const(0);
+  refused(&m, "a straight flat crease (its speed is not determined)", "vertex.loops.flat.2 = 0");
+  setup_sheet(&m, 0.9);
+  refused(&m, "a sheet folded until a crease lies flat", "folds flat");
   return check_summary();
 }

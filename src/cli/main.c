@@ -1402,7 +1402,7 @@ static int vertex_loops_report(const args *a, const cf_miura *m, const cf_tcheck
     return EXIT_OK;
   }
   if (a->json) {
-    printf("{\"vertex\":{\"loops\":true,\"creases\":[");
+    printf("{\"vertex\":{\"loops\":true,\"given\":\"%s\",\"creases\":[", m->lsheet ? "flat sheet" : "speeds and bending");
     for (int j = 0; j < m->n; j++)
       printf("%s{\"direction\":%.17g,\"fold_angle\":%.17g,\"assignment\":\"%c\",\"speed_end\":%.17g}", j ? "," : "",
              m->dir[j], m->fold[j], m->valley[j] ? 'V' : 'M', m->lc[(m->np - 1) * (size_t)m->n + (size_t)j]);
@@ -1413,7 +1413,8 @@ static int vertex_loops_report(const args *a, const cf_miura *m, const cf_tcheck
            m->energy_err, r->closure, r->developability, r->isometry, thm, method);
     return EXIT_OK;
   }
-  printf("vertex: %s  curved Miura vertex with ruling loops, %d creases  method: %s\n", a->file, m->n, method);
+  printf("vertex: %s  curved Miura vertex with ruling loops%s, %d creases  method: %s\n", a->file,
+         m->lsheet ? " (a given flat sheet folding)" : "", m->n, method);
   for (int j = 0; j < m->n; j++)
     printf("crease %d: leaves the vertex at %.12g rad on the sheet, fold angle %.9g deg there, %s; speed %.9g at s = %.9g\n",
            j + 1, m->dir[j], m->fold[j] * 180 / M_PI_CF, m->valley[j] ? "valley" : "mountain",
