@@ -1061,6 +1061,7 @@ typedef struct cf_miura {
    * 0's arc length), and the fold angle moves the one sheet */
   int lsheet;
   cf_field *flatk[CF_MIURA_MAX];
+  cf_field *foldf;                 /* the fold as an expression in t (NULL: lfold[1]); owned by the problem */
   /* output (np grid points, u = s): per point the creases y (3n), normals N (3n), flat creases x
    * (2n) and their directions th (n), speeds c (n), beta (n), G; ldev: the largest relative misfit
    * of the developability condition T_k.(N_(k-1)' + N_k') / (|N_(k-1)'| + |N_k'|) */

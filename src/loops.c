@@ -402,6 +402,14 @@ cf_status cf_loops_build(cf_miura *m, char *msg, size_t len)
     snprintf(msg, len, "vertex.copies = %d with loops; expected one cell (a vertex with loops does not stack)", m->copies);
     return CF_EINVAL;
   }
+  if (m->foldf) {
+    /* the fold as the folding time's function: t moves the vertex */
+    m->lfold[1] = field0(m->foldf, m->t, 0, 0); /* its one variable, t, is the first argument */
+    if (!isfinite(m->lfold[1])) {
+      snprintf(msg, len, "vertex.loops.fold is not finite at t=%.9g", m->t);
+      return CF_EINVAL;
+    }
+  }
   double T[LMAX][3], N[LMAX][3];
   if (cone(m, T, N, msg, len)) return CF_EINVAL;
   lctx L;

@@ -44,6 +44,7 @@ void cf_problem_clear(cf_problem *p)
     cf_field_free(p->vertex->Y);
     for (int k = 0; k < CF_MIURA_MAX; k++) cf_field_free(p->vertex->speedf[k]), cf_field_free(p->vertex->flatk[k]);
     cf_field_free(p->vertex->bend);
+    cf_field_free(p->vertex->foldf);
     cf_miura_clear(p->vertex);
     free(p->vertex);
     p->vertex = NULL;
@@ -116,10 +117,10 @@ cf_status cf_problem_clone(const cf_problem *src, cf_problem *dst)
       dst->vertex->u = dst->vertex->sig = dst->vertex->c = dst->vertex->kap = dst->vertex->speed = dst->vertex->w = NULL;
       dst->vertex->ly = dst->vertex->lN = dst->vertex->lx = dst->vertex->lth = dst->vertex->lc = NULL;
       dst->vertex->lbeta = dst->vertex->lG = dst->vertex->lsig = NULL;
-      dst->vertex->X = dst->vertex->Y = dst->vertex->bend = NULL;
+      dst->vertex->X = dst->vertex->Y = dst->vertex->bend = dst->vertex->foldf = NULL;
       for (int k = 0; k < CF_MIURA_MAX; k++) dst->vertex->speedf[k] = dst->vertex->flatk[k] = NULL;
       ok = clone_field(src->vertex->X, &dst->vertex->X) && clone_field(src->vertex->Y, &dst->vertex->Y) &&
-           clone_field(src->vertex->bend, &dst->vertex->bend);
+           clone_field(src->vertex->bend, &dst->vertex->bend) && clone_field(src->vertex->foldf, &dst->vertex->foldf);
       for (int k = 0; ok && k < CF_MIURA_MAX; k++)
         ok = clone_field(src->vertex->speedf[k], &dst->vertex->speedf[k]) &&
              clone_field(src->vertex->flatk[k], &dst->vertex->flatk[k]);
@@ -509,7 +510,12 @@ static cf_status set_vertex(cf_miura *m, const cf_param *prm, double v)
   }
   case V_DIRECTION: m->dir[i] = v; return CF_OK;
   case V_LSECTOR: m->sector[i] = v; return CF_OK;
-  case V_LFOLD: m->lfold[1] = v; return CF_OK;
+  case V_LFOLD:
+    /* a number replaces an expression in t */
+    cf_field_free(m->foldf);
+    m->foldf = NULL;
+    m->lfold[1] = v;
+    return CF_OK;
   case V_LLENGTH: m->length = v; return CF_OK;
   case V_LBEND: return set_field(&m->bend, v);
   case V_LSPEED: return set_field(&m->speedf[i], v);
@@ -547,6 +553,7 @@ static cf_status set_named(cf_problem *p, int k, double v)
     cf_field_set_parameter(p->vertex->X, name, v);
     cf_field_set_parameter(p->vertex->Y, name, v);
     cf_field_set_parameter(p->vertex->bend, name, v);
+    cf_field_set_parameter(p->vertex->foldf, name, v);
     for (int q = 0; q < CF_MIURA_MAX; q++)
       cf_field_set_parameter(p->vertex->speedf[q], name, v), cf_field_set_parameter(p->vertex->flatk[q], name, v);
   }
@@ -683,7 +690,10 @@ cf_status cf_param_get(const cf_problem *p, const cf_param *prm, double *v)
     case V_DIRECTION: *v = m->dir[i]; return CF_OK;
     case V_THICKNESS: *v = m->hsec[i] > 0 ? m->hsec[i] : m->thickness; return CF_OK;
     case V_LSECTOR: *v = m->sector[i]; return CF_OK;
-    case V_LFOLD: *v = m->lfold[1]; return CF_OK;
+    case V_LFOLD:
+      if (m->foldf) return CF_EINVAL; /* an expression in t has no single value */
+      *v = m->lfold[1];
+      return CF_OK;
     case V_LLENGTH: *v = m->length; return CF_OK;
     case V_LBEND:
     case V_LSPEED:

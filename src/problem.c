@@ -729,7 +729,15 @@ static cf_status loops_section(const where *w, node *n, cf_miura *m)
     return fail(w->c, sn, ws.path, CF_EINVAL, "wrong type at \"%s\"; expected a list of 3 flat sector angles (rad; "
                 "the fourth is 2 pi minus their sum)", ws.path);
   if ((st = vec(&ws, sn, 3, m->sector)) != CF_OK) return st;
-  if ((st = number(&wf, fn, &m->lfold[1])) != CF_OK) return st;
+  /* the fold: a number, or an expression in t (the folding time moves the vertex) */
+  if ((st = field(&wf, fn, "t", &m->foldf)) != CF_OK) return st;
+  if (cf_field_get_kind(m->foldf) == CF_FIELD_CONST) {
+    double d[3] = {0, 0, 0};
+    cf_field_eval(m->foldf, 0, 0, 0, d);
+    m->lfold[1] = d[0];
+    cf_field_free(m->foldf);
+    m->foldf = NULL;
+  }
   if ((st = number(&wl, ln, &m->length)) != CF_OK) return st;
   if (!(m->length > 0)) return fail(w->c, ln, wl.path, CF_EINVAL, "%s = %g; expected a length > 0", wl.path, m->length);
   m->lbranch = 1;

@@ -508,12 +508,12 @@ cf_status cf_write_tdesign_files(const cf_tdesign *r, const cf_design_opts *o, c
     if (script) {
       snprintf(script, 8192 + 2 * sizeof csv,
                "set terminal pngcairo size 900,560 font ',11'\nset output '%s'\nset datafile separator ','\n"
-               "set title 'structure thickness design: E(t) against the target profile'\nset xlabel 't'\n"
+               "set title '%s thickness design: E(t) against the target profile'\nset xlabel 't'\n"
                "set ylabel 'energy'\nset grid\nset key left top\n"
                "plot '%s' every ::1 using 1:4 with points pt 6 ps 1.5 title 'target E*(t)', "
                "'' every ::1 using 1:5 with linespoints pt 7 title 'before', "
                "'' every ::1 using 1:7 with linespoints pt 5 title 'after (engine)'\nset output\n",
-               png, csv);
+               png, vertex ? "vertex" : "structure", csv);
       if (cf_gnuplot(script) == CF_OK) rename(png, fin);
       else unlink(png);
       free(script);

@@ -371,6 +371,14 @@ ok "printf '%s' '$out' | $PY -c 'import json,sys; d=json.load(sys.stdin); v=d[\"
   "the sheet's JSON: crease 1 at speed 1, the loop condition and the isometry to 1e-9"
 expect 0 'barrier path of the vertex over vertex.loops.fold' "path folds the given sheet over its fold angle" -- path "$Mf" --key vertex.loops.fold=0.05:0.7 --out "$T/sheet"
 ok "$PY -c 'import csv; r=list(csv.DictReader(open(\"$T/sheet/path.csv\"))); E=[float(x[\"E_total\"]) for x in r]; assert all(e>0 for e in E) and all(b>a for a,b in zip(E,E[1:]))'" "the sheet's energy grows along its folding"
+e1=$($RUN "$CF" energy "$Mf" --set 'vertex.loops.fold=0.7*t' --t 0.5 | sed -n 's/^total: \([^ ]*\).*/\1/p')
+e2=$($RUN "$CF" energy "$Mf" --set vertex.loops.fold=0.35 | sed -n 's/^total: \([^ ]*\).*/\1/p')
+ok "[ -n '$e1' ] && [ '$e1' = '$e2' ]" "a fold given as an expression in t folds the sheet at that t (bit for bit the fold's number)"
+expect 0 'scanned 4 points \(4 feasible\)' "scan over t folds the sheet when its fold is an expression in t" -- scan "$Mf" --set 'vertex.loops.fold=0.7*t' --x t=0.25:1:4 --out "$T/tsheet" --quiet
+ok "grep -q '^0.5,ok,.*,$e1,' $T/tsheet/scan.csv" "the scan's row at t = 0.5 equals energy there, bit for bit"
+expect 0 'profile design of the vertex.s sectors' "design fits the sheet's energy along its folding to a profile by the tiles' thicknesses" -- design "$Mf" --set 'vertex.loops.fold=0.7*t' --t 1 --goal profile --profile '2e-7*t^2' --path 0.1:1:8 --out "$T/sdes"
+ok "$PY -c 'import json; d=json.load(open(\"$T/sdes/design.json\")); assert d[\"verified\"]' && [ -s $T/sdes/energy.png ]" "the sheet's profile design is re-checked by the engine, its picture written"
+expect 2 'bad expression at "vertex.loops.fold".*expected a number or an expression in t' "a fold in s is refused" -- energy "$Mf" --set 'vertex.loops.fold=0.7*s'
 expect 2 'gives flat together with speeds; expected either flat' "flat together with speeds is refused" -- energy "$Mf" --set 'vertex.loops.speeds=[1, 1, 1, 1]'
 expect 2 'expected a list of 4 flat curvatures' "three flat curvatures are refused" -- energy "$Mf" --set 'vertex.loops.flat=[0.1, 0.6, 0.15]'
 expect 3 'the sheet cannot fold so at s=0: crease 2 would have to run backwards' "a flat crease curving against the fold exits 3 naming it" -- energy "$Mf" --set vertex.loops.flat.1=-0.6
