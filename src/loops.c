@@ -34,7 +34,13 @@
  *
  * The flat sheet is integrated beside it, from the creases' geodesic curvature seen from tile k:
  * x_k' = c_k (cos th_k, sin th_k), th_k' = T_k'.(N_k x T_k), th_k(0) = the sector angles' sums; the
- * check compares the tiles' first fundamental forms on both (an independent test of the isometry). */
+ * check compares the tiles' first fundamental forms on both (an independent test of the isometry).
+ *
+ * A given flat sheet (lsheet).  Everything above is linear in the bending, so th_k' = beta_0 g_k
+ * with g_k the rates at beta_0 = 1.  Given the flat creases' curvatures k_k(sigma) against their arc
+ * lengths sigma_k (integrated with the state), beta_0 = k_0(s)/g_0 with c_0 = 1 and c_k = beta_0
+ * g_k/k_k(sigma_k): the folded creases develop onto the given curves, and the fold of the tangent
+ * cone moves this one sheet (its folding motion; the rulings move across it as it folds). */
 #include "internal.h"
 
 #include <math.h>
@@ -92,7 +98,7 @@ typedef struct {
 
 typedef struct {
   double T[LMAX][3], r[LMAX][3], mm[LMAX][3], dN[LMAX][3], dT[LMAX][3], u[LMAX];
-  double e[LMAX], rho[LMAX], beta[LMAX], c[LMAX], a[LMAX], b[LMAX], dth[LMAX], dth2[LMAX];
+  double e[LMAX], rho[LMAX], beta[LMAX], c[LMAX], a[LMAX], b[LMAX], dth[LMAX];
   double num[LMAX], den[LMAX];
   double G, lam, density[LMAX];
 } lstate;
@@ -132,7 +138,7 @@ static int sheet_rates(lctx *L, double s, const double *X, lstate *S)
   double lam = kh[0] / S->dth[0];
   S->lam = lam;
   for (int k = 0; k < n; k++) {
-    S->beta[k] *= lam, S->dth[k] *= lam, S->dth2[k] *= lam;
+    S->beta[k] *= lam, S->dth[k] *= lam;
     for (int i = 0; i < 3; i++) S->dN[k][i] *= lam, S->dT[k][i] *= lam;
   }
   S->c[0] = 1;
@@ -214,8 +220,6 @@ static int eval(lctx *L, double s, const double *X, lstate *S)
     double nt[3];
     cross(X + ON(n, k), S->T[k], nt);
     S->dth[k] = dot(S->dT[k], nt);
-    cross(X + ON(n, km), S->T[k], nt);
-    S->dth2[k] = dot(S->dT[k], nt);
   }
   if (m->lsheet) return sheet_rates(L, s, X, S);
   for (int k = 0; k < n; k++) {
