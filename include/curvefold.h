@@ -1066,6 +1066,7 @@ typedef struct cf_miura {
    * (2n) and their directions th (n), speeds c (n), beta (n), G; ldev: the largest relative misfit
    * of the developability condition T_k.(N_(k-1)' + N_k') / (|N_(k-1)'| + |N_k'|) */
   double *ly, *lN, *lx, *lth, *lc, *lbeta, *lG, *lsig; /* lsig: the creases' arc lengths (n per point) */
+  double *lkap;                    /* the flat creases' curvature th_k'/c_k (n per point): the sheet to cut */
   double ldev;
 } cf_miura;
 void cf_miura_opts_default(cf_miura *m);

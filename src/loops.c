@@ -358,7 +358,8 @@ static void taylor(const lctx *L, const double T[][3], const double N[][3], cons
 void cf_loops_clear(cf_miura *m)
 {
   free(m->ly), free(m->lN), free(m->lx), free(m->lth), free(m->lc), free(m->lbeta), free(m->lG), free(m->lsig);
-  m->ly = m->lN = m->lx = m->lth = m->lc = m->lbeta = m->lG = m->lsig = NULL;
+  free(m->lkap);
+  m->ly = m->lN = m->lx = m->lth = m->lc = m->lbeta = m->lG = m->lsig = m->lkap = NULL;
 }
 
 cf_status cf_loops_build(cf_miura *m, char *msg, size_t len)
@@ -534,8 +535,9 @@ cf_status cf_loops_build(cf_miura *m, char *msg, size_t len)
   m->lbeta = malloc(np * (size_t)n * sizeof *m->lbeta);
   m->lG = malloc(np * sizeof *m->lG);
   m->lsig = malloc(np * (size_t)n * sizeof *m->lsig);
+  m->lkap = malloc(np * (size_t)n * sizeof *m->lkap);
   double *out = malloc(np * (size_t)DIM(n) * sizeof *out), *dens = malloc(np * (size_t)n * sizeof *dens);
-  if (!m->u || !m->ly || !m->lN || !m->lx || !m->lth || !m->lc || !m->lbeta || !m->lG || !m->lsig || !out || !dens) {
+  if (!m->u || !m->ly || !m->lN || !m->lx || !m->lth || !m->lc || !m->lbeta || !m->lG || !m->lsig || !m->lkap || !out || !dens) {
     free(out), free(dens);
     cf_miura_clear(m);
     return CF_ENOMEM;
@@ -605,6 +607,7 @@ cf_status cf_loops_build(cf_miura *m, char *msg, size_t len)
       memcpy(m->lx + (i * (size_t)n + (size_t)k) * 2, Xi + OX(n, k), 2 * sizeof(double));
       m->lth[i * (size_t)n + (size_t)k] = Xi[OT(n, k)];
       m->lsig[i * (size_t)n + (size_t)k] = Xi[OS(n, k)];
+      m->lkap[i * (size_t)n + (size_t)k] = Si->dth[k] / Si->c[k];
       m->lc[i * (size_t)n + (size_t)k] = Si->c[k];
       m->lbeta[i * (size_t)n + (size_t)k] = Si->beta[k];
       dens[i * (size_t)n + (size_t)k] = i ? Si->density[k] : 0;

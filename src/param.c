@@ -116,7 +116,7 @@ cf_status cf_problem_clone(const cf_problem *src, cf_problem *dst)
       dst->vertex->np = 0;
       dst->vertex->u = dst->vertex->sig = dst->vertex->c = dst->vertex->kap = dst->vertex->speed = dst->vertex->w = NULL;
       dst->vertex->ly = dst->vertex->lN = dst->vertex->lx = dst->vertex->lth = dst->vertex->lc = NULL;
-      dst->vertex->lbeta = dst->vertex->lG = dst->vertex->lsig = NULL;
+      dst->vertex->lbeta = dst->vertex->lG = dst->vertex->lsig = dst->vertex->lkap = NULL;
       dst->vertex->X = dst->vertex->Y = dst->vertex->bend = dst->vertex->foldf = NULL;
       for (int k = 0; k < CF_MIURA_MAX; k++) dst->vertex->speedf[k] = dst->vertex->flatk[k] = NULL;
       ok = clone_field(src->vertex->X, &dst->vertex->X) && clone_field(src->vertex->Y, &dst->vertex->Y) &&

@@ -194,6 +194,32 @@ int main(void)
     cf_mesh_clear(&me);
   }
   double E1 = cf_miura_energy(&m);
+  /* the sheet this vertex is cut from (its flat creases' curvature against arc length, as splines),
+   * folded by the given-sheet construction to the same fold: the same vertex */
+  {
+    cf_miura q;
+    setup_sheet(&q, 0.8);
+    for (int k = 0; k < 4; k++) {
+      double sg[513], kv[513];
+      for (size_t i = 0; i < m.np && i < 513; i++) sg[i] = m.lsig[i * 4 + (size_t)k], kv[i] = m.lkap[i * 4 + (size_t)k];
+      cf_field_free(q.flatk[k]);
+      q.flatk[k] = NULL;
+      cf_field_table(m.np, sg, kv, &q.flatk[k], msg, sizeof msg);
+    }
+    q.sector[0] = m.sector[0], q.sector[1] = m.sector[1], q.sector[2] = m.sector[2];
+    q.length = m.lsig[(m.np - 1) * 4];
+    st = cf_miura_build(&q, msg, sizeof msg);
+    if (!check_int(st, CF_OK, "the designed vertex's own flat sheet, given as four curvature tables, folds")) printf("  %s\n", msg);
+    if (st == CF_OK) {
+      printf("  the sheet of the designed vertex folded: E %.15g against %.15g\n", cf_miura_energy(&q), E1);
+      check_rel(cf_miura_energy(&q), E1, 1e-7, "folded to the same fold it is the designed vertex: the same energy (1e-7, "
+                "the tables' cubic splines)");
+      double dc = 0;
+      for (int k = 0; k < 4; k++) dc = fmax(dc, fabs(q.lc[(q.np - 1) * 4 + (size_t)k] - m.lc[(m.np - 1) * 4 + (size_t)k]));
+      check_abs(dc, 0, 1e-6, "and the same speeds, which the given-sheet construction solves for (1e-6)");
+    }
+    release(&q);
+  }
   release(&m);
 
   /* the energy is quadratic in a small bending (the shape barely changes) */
