@@ -307,8 +307,9 @@ static int cone(const cf_miura *m, double T[][3], double N[][3], char *msg, size
   for (int i = 0; i < 3; i++) w[i] = p * a[i] + q * b[i];
   double r2 = 1 - dot(w, w);
   if (r2 < -1e-12) {
-    snprintf(msg, len, "vertex.loops.folds: no tangent cone with these folds: crease %d cannot make its sector angles "
-             "with creases %d and 1 (they are %.6g rad apart); expected smaller folds", n, n - 1, acos(fmax(-1, fmin(1, g))));
+    snprintf(msg, len, "vertex.loops.fold: no tangent cone with this fold: crease %d cannot make its sector angles "
+             "with creases %d and 1 (they are %.6g rad apart); expected a smaller fold or other sectors", n, n - 1,
+             acos(fmax(-1, fmin(1, g))));
     return 1;
   }
   cross(a, b, axb);
@@ -462,17 +463,19 @@ cf_status cf_loops_build(cf_miura *m, char *msg, size_t len)
       conv = 1;
       break;
     }
-    for (int a = 1; a < n; a++) {
+    int bad = 0;
+    for (int a = 1; a < n && !bad; a++) {
       double h = 1e-7 * c0[a], cs = c0[a];
       c0[a] = cs + h;
       for (int i = 0; i < 3; i++) Xc[OY(a) + i] = c0[a] * T[a][i];
       lstate Sh;
-      int bad = eval(&L, 0, Xc, &Sh);
+      bad = eval(&L, 0, Xc, &Sh);
       c0[a] = cs;
       for (int i = 0; i < 3; i++) Xc[OY(a) + i] = c0[a] * T[a][i];
-      if (bad) break;
-      for (int k = 1; k < n; k++) J[k - 1][a - 1] = (Sh.c[k] - c0[k] - (k == a ? h : 0) - F0[k]) / h;
+      if (!bad)
+        for (int k = 1; k < n; k++) J[k - 1][a - 1] = (Sh.c[k] - c0[k] - (k == a ? h : 0) - F0[k]) / h;
     }
+    if (bad) break; /* a neighbouring loop does not evaluate: no Newton step */
     /* solve J dc = -F0 (Gauss with partial pivoting on the q x q system) */
     for (int k = 0; k < q; k++) r[k] = -F0[k + 1];
     int singular = 0;

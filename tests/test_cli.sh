@@ -359,7 +359,7 @@ expect 3 'no feasible path: the state vertex.loops.fold = .* crease 1 folds flat
 expect 2 'expected a list of 4 speeds, one per crease' "three speeds are refused" -- energy "$Ml" --set 'vertex.loops.speeds=[1, 1, 1]'
 expect 2 'vertex.loops.branch = 2; expected 1 or -1' "a branch other than 1 or -1 is refused" -- energy "$Ml" --set vertex.loops.branch=2
 expect 2 'vertex.loops.sectors.1 = 3.5; expected an angle in \(0, pi\)' "a sector wider than pi is refused" -- energy "$Ml" --set vertex.loops.sectors.1=3.5
-expect 2 'no tangent cone with these folds' "a fold the tangent cone cannot make is refused" -- energy "$Ml" --set 'vertex.loops.sectors=[1.5, 1.5, 0.4]' --set vertex.loops.fold=2.5
+expect 2 'vertex.loops.fold: no tangent cone with this fold' "a fold the tangent cone cannot make is refused" -- energy "$Ml" --set 'vertex.loops.sectors=[1.5, 1.5, 0.4]' --set vertex.loops.fold=2.5
 expect 2 'vertex.loops.speeds.2 = .* at s=0\.5.*expected a speed > 0' "a speed that vanishes along s is refused with the s" -- energy "$Ml" --set 'vertex.loops.speeds.2=0.5 - s'
 expect 2 'unknown key "copies" in "vertex"; expected one of: loops, thickness' "copies are refused on a loop vertex" -- energy "$Ml" --set vertex.copies=2
 expect 2 '"vertex.creases.0.direction" is not a numeric key of this vertex; expected .*vertex.loops.fold' "a reflection vertex's key on a loop vertex is refused, listing the loop keys" -- scan "$Ml" --x vertex.creases.0.direction=0:1:2 --out "$T/bad"
