@@ -553,7 +553,9 @@ cf_status cf_loops_build(cf_miura *m, char *msg, size_t len)
                                   &fail);
   if (st != CF_OK) {
     cf_status code = L.code;
-    if (L.why[0]) {
+    /* a failed evaluation where the integration stopped tells why (an earlier one was a trial step
+     * CVODES recovered from) */
+    if (L.why[0] && fabs(L.fail_s - fail) <= 1e-2 * m->length) {
       snprintf(msg, len, "vertex.loops: %s", L.why);
     } else {
       /* the state where it stopped: which crease unfolds, or which tile's rulings meet */
