@@ -146,7 +146,8 @@ static int sheet_rates(lctx *L, double s, const double *X, lstate *S)
     S->c[k] = S->dth[k] / kh[k];
     if (!(S->c[k] > 0) || !isfinite(S->c[k])) {
       snprintf(L->why, sizeof L->why, "the sheet cannot fold so at s=%.9g: crease %d would have to run backwards (its "
-               "flat curvature %.6g has the other sign than the fold gives it)", s, k + 1, kh[k]);
+               "flat curvature %.6g has the other sign than the fold gives it: with crease 1's it must be %s)", s, k + 1,
+               kh[k], S->dth[k] > 0 ? "positive" : "negative");
       L->code = CF_ECROSS;
       return 1;
     }
