@@ -367,8 +367,8 @@ expect 2 '"vertex.creases.0.direction" is not a numeric key of this vertex; expe
 Mf=$PROBLEMS/miura-sheet.yaml
 expect 0 'curved Miura vertex with ruling loops \(a given flat sheet folding\)' "energy names a given flat sheet folding" -- energy "$Mf"
 out=$($RUN "$CF" energy "$Mf" --json)
-ok "printf '%s' '$out' | $PY -c 'import json,sys; d=json.load(sys.stdin); v=d[\"vertex\"]; c=d[\"checks\"]; assert v[\"given\"]==\"flat sheet\" and v[\"creases\"][0][\"speed_end\"]==1; assert c[\"loop_condition\"] < 1e-9 and c[\"isometry\"] < 1e-9'" \
-  "the sheet's JSON: crease 1 at speed 1, the loop condition and the isometry to 1e-9"
+ok "printf '%s' '$out' | $PY -c 'import json,sys; d=json.load(sys.stdin); v=d[\"vertex\"]; c=d[\"checks\"]; assert v[\"given\"]==\"flat sheet\" and v[\"creases\"][0][\"speed_end\"]==1; assert all(abs(k-0.6)<1e-12 for k in v[\"creases\"][1][\"flat_curvature\"]); assert c[\"loop_condition\"] < 1e-9 and c[\"isometry\"] < 1e-9'" \
+  "the sheet's JSON: crease 1 at speed 1, crease 2 curving 0.6 on the sheet at both ends as given, the loop condition and the isometry to 1e-9"
 expect 0 'barrier path of the vertex over vertex.loops.fold' "path folds the given sheet over its fold angle" -- path "$Mf" --key vertex.loops.fold=0.05:0.7 --out "$T/sheet"
 ok "$PY -c 'import csv; r=list(csv.DictReader(open(\"$T/sheet/path.csv\"))); E=[float(x[\"E_total\"]) for x in r]; assert all(e>0 for e in E) and all(b>a for a,b in zip(E,E[1:]))'" "the sheet's energy grows along its folding"
 e1=$($RUN "$CF" energy "$Mf" --set 'vertex.loops.fold=0.7*t' --t 0.5 | sed -n 's/^total: \([^ ]*\).*/\1/p')

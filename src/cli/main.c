@@ -1405,8 +1405,10 @@ static int vertex_loops_report(const args *a, const cf_miura *m, const cf_tcheck
   if (a->json) {
     printf("{\"vertex\":{\"loops\":true,\"given\":\"%s\",\"creases\":[", m->lsheet ? "flat sheet" : "speeds and bending");
     for (int j = 0; j < m->n; j++)
-      printf("%s{\"direction\":%.17g,\"fold_angle\":%.17g,\"assignment\":\"%c\",\"speed_end\":%.17g}", j ? "," : "",
-             m->dir[j], m->fold[j], m->valley[j] ? 'V' : 'M', m->lc[(m->np - 1) * (size_t)m->n + (size_t)j]);
+      printf("%s{\"direction\":%.17g,\"fold_angle\":%.17g,\"assignment\":\"%c\",\"speed_end\":%.17g,"
+             "\"flat_curvature\":[%.17g,%.17g],\"flat_length\":%.17g}", j ? "," : "", m->dir[j], m->fold[j],
+             m->valley[j] ? 'V' : 'M', m->lc[(m->np - 1) * (size_t)m->n + (size_t)j], m->lkap[j],
+             m->lkap[(m->np - 1) * (size_t)m->n + (size_t)j], m->lsig[(m->np - 1) * (size_t)m->n + (size_t)j]);
     printf("],\"tiles\":[");
     for (int k = 0; k < m->n; k++) printf("%s%.17g", k ? "," : "", m->energy[k]);
     printf("],\"mountains\":%d,\"valleys\":%d},\"total\":%.17g,\"abserr\":%.3g,\"checks\":{\"loop_condition\":%.3g,"
@@ -1417,9 +1419,10 @@ static int vertex_loops_report(const args *a, const cf_miura *m, const cf_tcheck
   printf("vertex: %s  curved Miura vertex with ruling loops%s, %d creases  method: %s\n", a->file,
          m->lsheet ? " (a given flat sheet folding)" : "", m->n, method);
   for (int j = 0; j < m->n; j++)
-    printf("crease %d: leaves the vertex at %.12g rad on the sheet, fold angle %.9g deg there, %s; speed %.9g at s = %.9g\n",
-           j + 1, m->dir[j], m->fold[j] * 180 / M_PI_CF, m->valley[j] ? "valley" : "mountain",
-           m->lc[(m->np - 1) * (size_t)m->n + (size_t)j], m->length);
+    printf("crease %d: leaves the vertex at %.12g rad on the sheet, fold angle %.9g deg there, %s; speed %.9g at s = %.9g; "
+           "on the sheet %.9g long, curvature %.9g to %.9g\n", j + 1, m->dir[j], m->fold[j] * 180 / M_PI_CF,
+           m->valley[j] ? "valley" : "mountain", m->lc[(m->np - 1) * (size_t)m->n + (size_t)j], m->length,
+           m->lsig[(m->np - 1) * (size_t)m->n + (size_t)j], m->lkap[j], m->lkap[(m->np - 1) * (size_t)m->n + (size_t)j]);
   for (int k = 0; k < m->n; k++)
     printf("tile %d (between creases %d and %d): energy %.17g\n", k + 1, k + 1, (k + 1) % m->n + 1, m->energy[k]);
   printf("total: %.17g  (error estimate %.2g)\n", r->energy, m->energy_err);
