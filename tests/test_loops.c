@@ -293,6 +293,29 @@ int main(void)
     release(&m);
   }
   check_true(Es[0] > 0 && Es[0] < Es[1] && Es[1] < Es[2], "the sheet stores more energy the more it is folded");
+  /* a flat crease whose curvature varies along it (a clothoid piece: k = 0.6 + 0.3 sigma) */
+  setup_sheet(&m, 0.5);
+  cf_field_free(m.flatk[1]);
+  cf_field_expr("0.6 + 0.3*s", "st", &m.flatk[1], msg, sizeof msg);
+  st = cf_miura_build(&m, msg, sizeof msg);
+  if (st == CF_OK) st = cf_miura_validate(&m, &r, &thm, msg, sizeof msg);
+  if (!check_int(st, CF_OK, "a sheet with a clothoid crease folds and validates")) printf("  %s\n", msg);
+  if (st == CF_OK) {
+    /* the crease on the sheet against th(sigma) = th0 + 0.6 sigma + 0.15 sigma^2 integrated by Simpson (2000 steps) */
+    double worst = 0, th0 = m.sector[0];
+    for (size_t i = 0; i < m.np; i += 8) {
+      double sg = m.lsig[i * 4 + 1], x = 0, y = 0;
+      int N2 = 2000;
+      for (int q = 0; q <= N2; q++) {
+        double u = sg * q / N2, th = th0 + 0.6 * u + 0.15 * u * u, w = (q == 0 || q == N2 ? 1 : q % 2 ? 4 : 2) * sg / N2 / 3;
+        x += w * cos(th), y += w * sin(th);
+      }
+      const double *xf = m.lx + (i * 4 + 1) * 2;
+      worst = fmax(worst, hypot(xf[0] - x, xf[1] - y));
+    }
+    check_abs(worst, 0, 1e-9, "the clothoid crease on the folded sheet's development is the given one (1e-9)");
+  }
+  release(&m);
   setup_sheet(&m, 0.02);
   cf_miura_build(&m, msg, sizeof msg);
   double Ef1 = cf_miura_energy(&m);
