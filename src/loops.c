@@ -16,11 +16,12 @@
  * fix the other tiles' rates; crease 0 is developable when the loop condition G = rho_0 rho_1 ...
  * rho_(n-1) = 1 holds.  For a convex loop every rho_k < 0, so G = 1 needs n even (Theorem 5.1's
  * even n).  On the tangent cone G = 1 for any loop (the law of sines in the triangles vertex, x_k,
- * x_(k+1): a Ceva identity), and the flow keeps it: with all n speeds given, |G - 1| stays at
- * rounding (1e-10 over the runs of test_loops; we have no proof, so every build measures it and
- * the validation demands <= 1e-9, with crease 0's two curvatures and Theorem 5.1 checked apart).
- * So the free data are the n speeds (one of them a choice of parameter) and the bending: n
- * functions of s, beside the tangent cone.
+ * x_(k+1): a Ceva identity).  On four creases the flow keeps it: with all four speeds given,
+ * |G - 1| stays at rounding (1e-11 over the runs of test_loops; its first-order term vanishes
+ * identically; we have no proof, so every build measures it and the validation demands <= 1e-9,
+ * with the developability at crease 0 and Theorem 5.1 checked apart).  So the free data are the
+ * four speeds (one of them a choice of parameter) and the bending, beside the tangent cone.  On
+ * six creases G - 1 grows at first order, and no single speed removes that term: n = 4 only.
  *
  * Start.  At s = 0 the creases leave the vertex along the tangent cone: a degree-n vertex of
  * straight creases with the flat sector angles and n - 3 fold angles (the last crease solved on two
