@@ -342,6 +342,23 @@ void cf_frame_free(cf_frame *f)
   free(f);
 }
 
+/* An Adams integrator on y from s0 with the fixed-point solver, SUNDIALS' messages silenced (the
+ * status says it all): the set-up of the two one-shot integrations below. */
+static cf_status adams_open(SUNContext ctx, CVRhsFn f, double s0, N_Vector y, void *user, double rtol, double atol,
+                            long max_steps, void **cv, SUNNonlinearSolver *nls)
+{
+  *cv = CVodeCreate(CV_ADAMS, ctx);
+  if (!*cv) return CF_ENOMEM;
+  if (CVodeInit(*cv, f, s0, y) != CV_SUCCESS) return CF_ESOLVER;
+  *nls = SUNNonlinSol_FixedPoint(y, 0, ctx);
+  if (!*nls || CVodeSetNonlinearSolver(*cv, *nls) != CV_SUCCESS) return CF_ESOLVER;
+  CVodeSetErrHandlerFn(*cv, quiet, NULL);
+  CVodeSetUserData(*cv, user);
+  if (CVodeSStolerances(*cv, rtol, atol) != CV_SUCCESS) return CF_ESOLVER;
+  CVodeSetMaxNumSteps(*cv, max_steps);
+  return CF_OK;
+}
+
 /* ---------------------------------------------------------------- CVODES quadrature */
 /* int_a^b f(s) ds as a CVODES quadrature (Adams on a dummy state, the integral as a quadrature
  * variable with error control): a method of the accuracy charts, not the default. */
@@ -378,21 +395,14 @@ cf_status cf_cvodes_integrate(double (*f)(double, void *), void *data, double a,
   if (SUNContext_Create(NULL, &ctx) != 0) return CF_ENOMEM;
   y = N_VNew_Serial(1, ctx);
   q = N_VNew_Serial(1, ctx);
-  cv = CVodeCreate(CV_ADAMS, ctx);
-  if (!y || !q || !cv) goto out;
+  if (!y || !q) goto out;
   N_VConst(0.0, y);
   N_VConst(0.0, q);
+  if ((st = adams_open(ctx, dummy_rhs, a, y, &c, rtol, atol, 1000000, &cv, &nls)) != CF_OK) goto out;
   st = CF_ESOLVER;
-  if (CVodeInit(cv, dummy_rhs, a, y) != CV_SUCCESS) goto out;
-  nls = SUNNonlinSol_FixedPoint(y, 0, ctx);
-  if (!nls || CVodeSetNonlinearSolver(cv, nls) != CV_SUCCESS) goto out;
-  CVodeSetErrHandlerFn(cv, quiet, NULL);
-  CVodeSetUserData(cv, &c);
-  CVodeSStolerances(cv, rtol, atol);
   if (CVodeQuadInit(cv, quad_rhs, q) != CV_SUCCESS) goto out;
   CVodeQuadSStolerances(cv, rtol, atol);
   CVodeSetQuadErrCon(cv, SUNTRUE);
-  CVodeSetMaxNumSteps(cv, 1000000);
   CVodeSetStopTime(cv, b);
   sunrealtype tret;
   if (CVode(cv, b, y, &tret, CV_NORMAL) < 0) goto out;
@@ -437,17 +447,10 @@ cf_status cf_cvodes_system(int (*f)(double, const double *, double *, void *), v
   *fail_s = s0;
   if (SUNContext_Create(NULL, &ctx) != 0) return CF_ENOMEM;
   y = N_VNew_Serial(dim, ctx);
-  cv = CVodeCreate(CV_ADAMS, ctx);
-  if (!y || !cv) goto out;
+  if (!y) goto out;
   memcpy(N_VGetArrayPointer(y), y0, (size_t)dim * sizeof *y0);
+  if ((st = adams_open(ctx, sys_rhs, s0, y, &c, rtol, atol, max_steps, &cv, &nls)) != CF_OK) goto out;
   st = CF_ESOLVER;
-  if (CVodeInit(cv, sys_rhs, s0, y) != CV_SUCCESS) goto out;
-  nls = SUNNonlinSol_FixedPoint(y, 0, ctx);
-  if (!nls || CVodeSetNonlinearSolver(cv, nls) != CV_SUCCESS) goto out;
-  CVodeSetErrHandlerFn(cv, quiet, NULL);
-  CVodeSetUserData(cv, &c);
-  if (CVodeSStolerances(cv, rtol, atol) != CV_SUCCESS) goto out;
-  CVodeSetMaxNumSteps(cv, max_steps);
   CVodeSetStopTime(cv, s[n - 1]);
   for (size_t i = 0; i < n; i++) {
     sunrealtype tret = s0;

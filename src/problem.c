@@ -696,6 +696,23 @@ static cf_status tile(const where *w, node *n, cf_tile *t, double default_h, dou
 }
 
 
+/* {origin: [..], axes: [[..], [..]]}: a plane through origin spanned by two directions (a vertex's
+ * sheet, a structure's crease plane) */
+static cf_status plane(const where *wp, node *pl, double origin[3], double p1[3], double p2[3])
+{
+  cf_status st;
+  if ((st = need_map(wp, pl)) != CF_OK) return st;
+  if ((st = opt_vec(wp, pl, "origin", 3, origin)) != CF_OK) return st;
+  node *axn;
+  if ((st = req(wp, pl, "axes", &axn)) != CF_OK) return st;
+  where wax;
+  sub(wp, "axes", &wax);
+  if (axn->kind != N_SEQ || axn->n != 2)
+    return fail(wp->c, axn, wax.path, CF_EINVAL, "wrong type at \"%s\"; expected two directions [[..], [..]]", wax.path);
+  if ((st = vec(&wax, axn->vals[0], 3, p1)) != CF_OK || (st = vec(&wax, axn->vals[1], 3, p2)) != CF_OK) return st;
+  return no_unknown(wp, pl, "origin, axes");
+}
+
 /* vertex.loops: {sectors: [a1, a2, a3], fold, branch, speeds: [c1, c2, c3, c4], bending, length}: four
  * creases whose rulings close into loops (src/loops.c) */
 static cf_status loops_section(const where *w, node *n, cf_miura *m)
@@ -817,16 +834,7 @@ static cf_status vertex_section(const where *w, node *n, cf_problem *p)
     sub(&ws, "s", &wsn);
     sub(&ws, "at", &wat);
     sub(&ws, "width", &wb);
-    if ((st = need_map(&wp, pl)) != CF_OK) return st;
-    if ((st = opt_vec(&wp, pl, "origin", 3, m->origin)) != CF_OK) return st;
-    node *axn;
-    if ((st = req(&wp, pl, "axes", &axn)) != CF_OK) return st;
-    where wax;
-    sub(&wp, "axes", &wax);
-    if (axn->kind != N_SEQ || axn->n != 2)
-      return fail(w->c, axn, wax.path, CF_EINVAL, "wrong type at \"%s\"; expected two directions [[..], [..]]", wax.path);
-    if ((st = vec(&wax, axn->vals[0], 3, m->p1)) != CF_OK || (st = vec(&wax, axn->vals[1], 3, m->p2)) != CF_OK) return st;
-    if ((st = no_unknown(&wp, pl, "origin, axes")) != CF_OK) return st;
+    if ((st = plane(&wp, pl, m->origin, m->p1, m->p2)) != CF_OK) return st;
     if ((st = need_map(&wd, dn)) != CF_OK) return st;
     if ((st = req_field(&wd, dn, "x", "st", &m->X)) != CF_OK || (st = req_field(&wd, dn, "y", "st", &m->Y)) != CF_OK) return st;
     if ((st = no_unknown(&wd, dn, "x, y")) != CF_OK) return st;
@@ -1089,16 +1097,7 @@ static cf_status structure(const where *w, node *n, cf_problem *p)
     sub(&wcell, "crease", &wcr);
     sub(&wcell, conformal ? "apex" : "ruling", &wr);
     sub(&wcell, circle ? "offsets" : "cut", &wof);
-    if ((st = need_map(&wp, pl)) != CF_OK) return st;
-    if ((st = opt_vec(&wp, pl, "origin", 3, c->origin)) != CF_OK) return st;
-    node *ax;
-    if ((st = req(&wp, pl, "axes", &ax)) != CF_OK) return st;
-    where wax;
-    sub(&wp, "axes", &wax);
-    if (ax->kind != N_SEQ || ax->n != 2)
-      return fail(w->c, ax, wax.path, CF_EINVAL, "wrong type at \"%s\"; expected two directions [[..], [..]]", wax.path);
-    if ((st = vec(&wax, ax->vals[0], 3, c->p1)) != CF_OK || (st = vec(&wax, ax->vals[1], 3, c->p2)) != CF_OK) return st;
-    if ((st = no_unknown(&wp, pl, "origin, axes")) != CF_OK) return st;
+    if ((st = plane(&wp, pl, c->origin, c->p1, c->p2)) != CF_OK) return st;
     if ((st = need_map(&wcr, cr)) != CF_OK) return st;
     if ((st = req_field(&wcr, cr, "x", "st", &c->X)) != CF_OK) return st;
     if ((st = req_field(&wcr, cr, "y", "st", &c->Y)) != CF_OK) return st;
