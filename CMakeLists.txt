@@ -42,7 +42,7 @@ endif()
 
 add_library(curvefold
   src/status.c src/expr.c src/field.c src/crease.c src/frame.c src/tile.c src/energy.c
-  src/problem.c src/param.c src/scan.c src/path.c src/design.c src/gradient.c src/group.c src/structure.c src/miura.c src/loops.c src/tdesign.c src/collide.c src/fmt.c src/output.c src/grid.c src/kpath.c)
+  src/problem.c src/param.c src/scan.c src/path.c src/design.c src/gradient.c src/group.c src/structure.c src/miura.c src/loops.c src/lcell.c src/tdesign.c src/collide.c src/fmt.c src/output.c src/grid.c src/kpath.c)
 target_include_directories(curvefold PUBLIC include PRIVATE src)
 target_compile_definitions(curvefold PRIVATE CF_VERSION_STRING="${PROJECT_VERSION}")
 target_link_libraries(curvefold PRIVATE GSL::gsl SUNDIALS::cvodes_shared NLopt::nlopt

@@ -1068,6 +1068,32 @@ typedef struct cf_miura {
   double *ly, *lN, *lx, *lth, *lc, *lbeta, *lG, *lsig; /* lsig: the creases' arc lengths (n per point) */
   double *lkap;                    /* the flat creases' curvature th_k'/c_k (n per point): the sheet to cut */
   double ldev;
+  /* The vertex as the unit cell of a doubly periodic sheet (lcell = 1; vertex.loops.cell;
+   * src/lcell.c; paper Sec. 5, Fig. 4fold_helical: the translation group on the flat cells, a
+   * helical group on the folded ones).  On the flat sheet the outer loop (s = length) x_0 x_1 x_2
+   * x_3 must be a parallelogram (the speeds lfit[0], lfit[1] are scaled until it is): t_A = x_3 -
+   * x_0 and t_B = x_1 - x_0 tile the plane.  Folded, the screws g_A (y_0 -> y_3, y_1 -> y_2) and g_B
+   * (y_0 -> y_1, y_3 -> y_2) about one axis place copy (p, q) as g_A^p g_B^q (cell); the cells meet
+   * along the outer rulings, straight creases of constant fold (ledge; 0: smooth).  The outer
+   * loop has equal opposite sides (the tiles are isometric), so a half-turn about the line through
+   * its diagonals' midpoints swaps y_0, y_2 and y_1, y_3; the axes that serve cross that line at
+   * right angles, one for each angle laxis about it (measured from the edge y_0 y_3's direction). */
+  int lcell;
+  int lcopies[2];                  /* cells along g_A and g_B (>= 1) */
+  int lfit[2];                     /* the speeds scaled to make the loop a parallelogram; -1 -1: none */
+  double laxis;                    /* (output when lsmooth) */
+  int lsmooth;                     /* 1: laxis such that the cells meet smoothly across y_3 y_2 (ledge[0] = 0) */
+  double lscale[CF_MIURA_MAX];     /* output: the speeds' factors (1 unless fitted) */
+  double lpar;                     /* output: |x_0 + x_2 - x_1 - x_3| / the loop's perimeter */
+  double lgmap;                    /* output: the generators' misfit on the corners and g_A g_B - g_B g_A,
+                                    * relative to the loop's size */
+  cf_isometry lgen[2];             /* output: g_A, g_B */
+  double ltrans[2][2];             /* output: t_A, t_B on the flat sheet */
+  double ltheta[2], ltau[2];       /* output: the screws' angles (about laxe) and advances */
+  double laxe[3], lpoint[3], lradius; /* output: the axis's direction, a point of it, the corners' radius */
+  double ledge[2];                 /* output: the fold across y_3 y_2 (tile 3 against g_A's tile 1) and
+                                    * across y_1 y_2 (tile 2 against g_B's tile 4), rad, 0: smooth */
+  int lpq[2];                      /* output: (p*, q*) with g_A^p* g_B^q* = I when the group closes; 0 0: open */
 } cf_miura;
 void cf_miura_opts_default(cf_miura *m);
 cf_status cf_miura_build(cf_miura *m, char *msg, size_t len);

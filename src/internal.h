@@ -147,5 +147,12 @@ cf_status cf_loops_check(const cf_miura *m, cf_tcheck *r, double *thm);
 cf_status cf_loops_mesh(const cf_miura *m, size_t ns, size_t nv, cf_mesh *out);
 cf_status cf_loops_validate(const cf_miura *m, cf_tcheck *r, double *thm, char *msg, size_t len);
 void cf_loops_areas(const cf_miura *m, double *A);
+/* one build of the vertex (cf_loops_build fits a cell's speeds around it) */
+cf_status cf_loops_build_one(cf_miura *m, char *msg, size_t len);
+
+/* lcell.c: a loops vertex as the unit cell of a doubly periodic sheet (lcell = 1) */
+cf_status cf_lcell_build(cf_miura *m, char *msg, size_t len);
+cf_status cf_lcell_mesh(const cf_miura *m, size_t ns, size_t nv, const int copies[2], cf_mesh *out);
+cf_status cf_lcell_validate(const cf_miura *m, char *msg, size_t len);
 
 #endif

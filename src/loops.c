@@ -225,7 +225,7 @@ static int eval(lctx *L, double s, const double *X, lstate *S)
   }
   if (m->lsheet) return sheet_rates(L, s, X, S);
   for (int k = 0; k < n; k++) {
-    S->c[k] = field0(m->speedf[k], s, m->t, 0);
+    S->c[k] = m->lscale[k] * field0(m->speedf[k], s, m->t, 0);
     if (!(S->c[k] > 0) || !isfinite(S->c[k])) {
       snprintf(L->why, sizeof L->why, "vertex.loops.speeds.%d = %.9g at s=%.9g; expected a speed > 0", k, S->c[k], s);
       L->code = CF_EINVAL;
@@ -367,6 +367,12 @@ void cf_loops_clear(cf_miura *m)
 
 cf_status cf_loops_build(cf_miura *m, char *msg, size_t len)
 {
+  if (m->lcell) return cf_lcell_build(m, msg, len);
+  return cf_loops_build_one(m, msg, len);
+}
+
+cf_status cf_loops_build_one(cf_miura *m, char *msg, size_t len)
+{
   char dummy[8];
   if (!msg || !len) msg = dummy, len = sizeof dummy;
   msg[0] = 0;
@@ -441,8 +447,8 @@ cf_status cf_loops_build(cf_miura *m, char *msg, size_t len)
   memset(Xc, 0, sizeof Xc);
   double c0[LMAX];
   for (int k = 0; k < n; k++) {
-    c0[k] = m->lsheet ? 1 : field0(m->speedf[k], 0, m->t, 0);
-    dc[k] = m->lsheet ? 0 : field0(m->speedf[k], 0, m->t, 1);
+    c0[k] = m->lsheet ? 1 : m->lscale[k] * field0(m->speedf[k], 0, m->t, 0);
+    dc[k] = m->lsheet ? 0 : m->lscale[k] * field0(m->speedf[k], 0, m->t, 1);
     memcpy(Xc + ON(n, k), N[k], sizeof N[k]);
   }
   /* a given sheet: the speeds at the vertex are those of the loop they give (the cone's rates
@@ -853,6 +859,7 @@ cf_status cf_loops_validate(const cf_miura *m, cf_tcheck *r, double *thm, char *
       return CF_EINVAL;
     }
   }
+  if (m->lcell && (st = cf_lcell_validate(m, msg, len)) != CF_OK) return st;
   int hit = 0;
   double hx[3];
   if (cf_miura_cross(m, &hit, hx) == CF_OK && hit) {

@@ -43,6 +43,9 @@ void cf_miura_opts_default(cf_miura *m)
   m->modulus = 1, m->thickness = 1;
   m->adjust = -1;
   m->copies = 1;
+  m->lcopies[0] = m->lcopies[1] = 1;
+  m->lfit[0] = m->lfit[1] = -1;
+  for (int k = 0; k < CF_MIURA_MAX; k++) m->lscale[k] = 1;
 }
 
 void cf_miura_clear(cf_miura *m)
@@ -433,7 +436,7 @@ double cf_miura_energy(const cf_miura *m)
 {
   double E = 0;
   for (int j = 0; j < m->n; j++) E += m->energy[j];
-  return E * m->copies;
+  return E * m->copies * (m->loops && m->lcell ? (double)m->lcopies[0] * m->lcopies[1] : 1);
 }
 
 cf_status cf_miura_check(const cf_miura *m, cf_tcheck *r)
@@ -498,7 +501,8 @@ cf_status cf_miura_check(const cf_miura *m, cf_tcheck *r)
 
 cf_status cf_miura_mesh(const cf_miura *m, size_t ns, size_t nv, int copies, cf_mesh *out)
 {
-  if (m->loops) return copies == 1 ? cf_loops_mesh(m, ns, nv, out) : CF_EINVAL;
+  /* a loops cell: its own copies (lcopies) */
+  if (m->loops) return m->lcell ? cf_lcell_mesh(m, ns, nv, m->lcopies, out) : copies == 1 ? cf_loops_mesh(m, ns, nv, out) : CF_EINVAL;
   memset(out, 0, sizeof *out);
   int n = m->n;
   if (ns < 2 || nv < 1 || copies < 1 || m->np < 3 || ns / 2 > m->kv || ns / 2 > m->np - 1 - m->kv) return CF_EINVAL;
@@ -601,7 +605,9 @@ cf_status cf_miura_cross(const cf_miura *m, int *hit, double where[3])
   *hit = 0;
   cf_mesh me;
   int copies = m->copies < 64 ? m->copies : 64;
-  cf_status st = cf_miura_mesh(m, 32, 4, copies, &me);
+  /* a loops cell: its first 8 x 8 copies (a closing group has at most p* x q* distinct ones) */
+  int lc[2] = {m->lcopies[0] < 8 ? m->lcopies[0] : 8, m->lcopies[1] < 8 ? m->lcopies[1] : 8};
+  cf_status st = m->loops && m->lcell ? cf_lcell_mesh(m, 32, 4, lc, &me) : cf_miura_mesh(m, 32, 4, copies, &me);
   if (st != CF_OK) return st;
   int *patch = malloc((me.nt + 1) * sizeof *patch);
   if (!patch) {

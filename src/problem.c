@@ -713,6 +713,47 @@ static cf_status plane(const where *wp, node *pl, double origin[3], double p1[3]
   return no_unknown(wp, pl, "origin, axes");
 }
 
+/* vertex.loops.cell: {copies: [m, n], fit: [i, j], axis}: the vertex as the unit cell of a doubly
+ * periodic sheet (src/lcell.c) */
+static cf_status loops_cell(const where *w, node *ce, cf_miura *m)
+{
+  where wc, wcp, wf, wa;
+  sub(w, "cell", &wc);
+  cf_status st = need_map(&wc, ce);
+  if (st != CF_OK) return st;
+  node *cp, *fn = get(ce, "fit"), *an = get(ce, "axis");
+  if ((st = req(&wc, ce, "copies", &cp)) != CF_OK) return st;
+  sub(&wc, "copies", &wcp);
+  double v[2];
+  if (cp->kind != N_SEQ || cp->n != 2)
+    return fail(w->c, cp, wcp.path, CF_EINVAL, "wrong type at \"%s\"; expected [m, n]: the cells along the two generators",
+                wcp.path);
+  if ((st = vec(&wcp, cp, 2, v)) != CF_OK) return st;
+  for (int i = 0; i < 2; i++)
+    if (!(v[i] >= 1 && v[i] <= 1000 && v[i] == floor(v[i])))
+      return fail(w->c, cp->vals[i], wcp.path, CF_EINVAL, "%s.%d = %g; expected a whole number of cells 1..1000", wcp.path, i, v[i]);
+  m->lcopies[0] = (int)v[0], m->lcopies[1] = (int)v[1];
+  if (fn) {
+    sub(&wc, "fit", &wf);
+    if (fn->kind != N_SEQ || fn->n != 2)
+      return fail(w->c, fn, wf.path, CF_EINVAL, "wrong type at \"%s\"; expected [i, j]: two speeds (entries 0..3 of "
+                  "speeds) to scale until the outer loop is a parallelogram", wf.path);
+    if ((st = vec(&wf, fn, 2, v)) != CF_OK) return st;
+    for (int i = 0; i < 2; i++)
+      if (!(v[i] >= 0 && v[i] <= 3 && v[i] == floor(v[i])) || (i == 1 && v[1] == v[0]))
+        return fail(w->c, fn->vals[i], wf.path, CF_EINVAL, "%s.%d = %g; expected two different speeds among 0..3", wf.path, i,
+                    v[i]);
+    m->lfit[0] = (int)v[0], m->lfit[1] = (int)v[1];
+  }
+  if (an) {
+    sub(&wc, "axis", &wa);
+    if (an->kind == N_SCALAR && strcmp(an->text, "smooth") == 0) m->lsmooth = 1;
+    else if ((st = number(&wa, an, &m->laxis)) != CF_OK) return st;
+  }
+  m->lcell = 1;
+  return no_unknown(&wc, ce, "copies, fit, axis");
+}
+
 /* vertex.loops: {sectors: [a1, a2, a3], fold, branch, speeds: [c1, c2, c3, c4], bending, length}: four
  * creases whose rulings close into loops (src/loops.c) */
 static cf_status loops_section(const where *w, node *n, cf_miura *m)
@@ -781,6 +822,9 @@ static cf_status loops_section(const where *w, node *n, cf_miura *m)
       sub(&wk, idx, &wi);
       if ((st = field(&wi, kn->vals[k], "st", &m->flatk[k])) != CF_OK) return st;
     }
+    if (get(n, "cell"))
+      return fail(w->c, get(n, "cell"), w->path, CF_EINVAL, "%s gives cell together with flat; expected a cell of a vertex "
+                  "designed by speeds and bending (a given sheet's loops move across it as it folds: no fixed cell)", w->path);
     return no_unknown(w, n, "sectors, fold, branch, flat, length");
   }
   if (cn->kind != N_SEQ || cn->n != 4)
@@ -794,7 +838,9 @@ static cf_status loops_section(const where *w, node *n, cf_miura *m)
     if ((st = field(&wi, cn->vals[k], "st", &m->speedf[k])) != CF_OK) return st;
   }
   if ((st = field(&wg, gn, "st", &m->bend)) != CF_OK) return st;
-  return no_unknown(w, n, "sectors, fold, branch, speeds, bending, length");
+  node *ce = get(n, "cell");
+  if (ce && (st = loops_cell(w, ce, m)) != CF_OK) return st;
+  return no_unknown(w, n, "sectors, fold, branch, speeds, bending, length, cell");
 }
 
 /* vertex: {sheet: {plane, directrix: {x, y}, s: [u1, u2], at: uv, width: b}, axis, creases: [{direction, adjust}]}

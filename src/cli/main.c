@@ -1411,9 +1411,21 @@ static int vertex_loops_report(const args *a, const cf_miura *m, const cf_tcheck
              m->lkap[(m->np - 1) * (size_t)m->n + (size_t)j], m->lsig[(m->np - 1) * (size_t)m->n + (size_t)j]);
     printf("],\"tiles\":[");
     for (int k = 0; k < m->n; k++) printf("%s%.17g", k ? "," : "", m->energy[k]);
-    printf("],\"mountains\":%d,\"valleys\":%d},\"total\":%.17g,\"abserr\":%.3g,\"checks\":{\"loop_condition\":%.3g,"
-           "\"developability\":%.3g,\"isometry\":%.3g,\"theorem_5_1\":%.3g},\"method\":\"%s\"}\n", nm, nvl, r->energy,
-           m->energy_err, r->closure, r->developability, r->isometry, thm, method);
+    printf("],\"mountains\":%d,\"valleys\":%d},", nm, nvl);
+    if (m->lcell) {
+      printf("\"cell\":{\"copies\":[%d,%d],\"speed_factors\":[", m->lcopies[0], m->lcopies[1]);
+      for (int k = 0; k < m->n; k++) printf("%s%.17g", k ? "," : "", m->lscale[k]);
+      printf("],\"translations\":[[%.17g,%.17g],[%.17g,%.17g]],\"axis\":[%.17g,%.17g,%.17g],\"axis_point\":[%.17g,%.17g,%.17g],"
+             "\"radius\":%.17g,\"theta\":[%.17g,%.17g],\"pitch\":[%.17g,%.17g],\"side_folds\":[%.17g,%.17g],"
+             "\"closes\":%s,\"pq\":[%d,%d],\"parallelogram\":%.3g,\"generators\":%.3g},", m->ltrans[0][0], m->ltrans[0][1],
+             m->ltrans[1][0], m->ltrans[1][1], m->laxe[0], m->laxe[1], m->laxe[2], m->lpoint[0], m->lpoint[1], m->lpoint[2],
+             m->lradius, m->ltheta[0], m->ltheta[1], m->ltau[0], m->ltau[1], m->ledge[0], m->ledge[1],
+             m->lpq[0] || m->lpq[1] ? "true" : "false", m->lpq[0], m->lpq[1], m->lpar, m->lgmap);
+    }
+    printf("\"total\":%.17g,\"abserr\":%.3g,\"checks\":{\"loop_condition\":%.3g,"
+           "\"developability\":%.3g,\"isometry\":%.3g,\"theorem_5_1\":%.3g},\"method\":\"%s\"}\n", r->energy,
+           m->energy_err * (m->lcell ? m->lcopies[0] * m->lcopies[1] : 1), r->closure, r->developability, r->isometry, thm,
+           method);
     return EXIT_OK;
   }
   printf("vertex: %s  curved Miura vertex with ruling loops%s, %d creases  method: %s\n", a->file,
@@ -1425,7 +1437,26 @@ static int vertex_loops_report(const args *a, const cf_miura *m, const cf_tcheck
            m->lsig[(m->np - 1) * (size_t)m->n + (size_t)j], m->lkap[j], m->lkap[(m->np - 1) * (size_t)m->n + (size_t)j]);
   for (int k = 0; k < m->n; k++)
     printf("tile %d (between creases %d and %d): energy %.17g\n", k + 1, k + 1, (k + 1) % m->n + 1, m->energy[k]);
-  printf("total: %.17g  (error estimate %.2g)\n", r->energy, m->energy_err);
+  if (m->lcell) {
+    int nc = m->lcopies[0] * m->lcopies[1];
+    printf("total: %.17g  (%d cells x %.17g; error estimate %.2g)\n", r->energy, nc, r->energy / nc, m->energy_err * nc);
+    printf("cell: the outer loop is a parallelogram to %.2g on the sheet", m->lpar);
+    if (m->lfit[0] >= 0)
+      printf(" (speeds %d and %d scaled by %.12g and %.12g)", m->lfit[0], m->lfit[1], m->lscale[m->lfit[0]], m->lscale[m->lfit[1]]);
+    printf("; translations t_A = (%.9g, %.9g), t_B = (%.9g, %.9g)\n", m->ltrans[0][0], m->ltrans[0][1], m->ltrans[1][0],
+           m->ltrans[1][1]);
+    printf("cell: %d x %d copies g_A^p g_B^q; screws about the axis [%.9g, %.9g, %.9g] through (%.9g, %.9g, %.9g), the corners "
+           "%.9g from it: g_A turns %.12g rad and advances %.12g, g_B turns %.12g rad and advances %.12g; they place the "
+           "corners to %.2g\n", m->lcopies[0], m->lcopies[1], m->laxe[0], m->laxe[1], m->laxe[2], m->lpoint[0], m->lpoint[1],
+           m->lpoint[2], m->lradius, m->ltheta[0], m->ltau[0], m->ltheta[1], m->ltau[1], m->lgmap);
+    printf("cell: the cells meet along straight creases: fold %.9g deg across the side of creases 4 and 3 (g_A), %.9g deg "
+           "across the side of creases 2 and 3 (g_B)\n", m->ledge[0] * 180 / M_PI_CF, m->ledge[1] * 180 / M_PI_CF);
+    if (m->lpq[0] || m->lpq[1])
+      printf("cell: the group closes: g_A^%d g_B^%d = I (the sheet rolls up without a seam)\n", m->lpq[0], m->lpq[1]);
+    else
+      printf("cell: the group does not close for |p*|, |q*| <= 50 (an open helical sheet)\n");
+  } else
+    printf("total: %.17g  (error estimate %.2g)\n", r->energy, m->energy_err);
   printf("checks: loop condition |G - 1| %.2g; developability at the creases (relative) %.2g; isometry %.2g; "
          "Theorem 5.1: P1...P%d = I to %.2g\n", r->closure, r->developability, r->isometry, m->n, thm);
   printf("mountains %d, valleys %d\n", nm, nvl);

@@ -1,0 +1,408 @@
+/* A curved Miura vertex with ruling loops as the unit cell of a doubly periodic sheet (paper Sec. 5,
+ * Fig. 4fold_helical: "we apply the translation group to the reference unit cell and the helical
+ * group to the deformed unit cell"; the details are not given there, so this is our construction).
+ *
+ * The cell is the vertex of src/loops.c up to its outer loop s = length: on the flat sheet the
+ * quadrilateral x_0 x_1 x_2 x_3 of the creases' ends (0-based here; creases 1..4 to the user), the
+ * tiles' outer rulings its sides.  The cells tile the plane by translations exactly when it is a
+ * parallelogram, x_0 + x_2 = x_1 + x_3 (two equations); two speeds (lfit) are scaled by Newton
+ * until it is.  Then t_A = x_3 - x_0 takes the side x_0 x_1 onto x_3 x_2 and t_B = x_1 - x_0 takes
+ * x_0 x_3 onto x_1 x_2.
+ *
+ * Folded, the screws must do the same to the corners y_k: g_A y_0 = y_3, g_A y_1 = y_2, g_B y_0 =
+ * y_1, g_B y_3 = y_2, and commute (one axis), so that copy (p, q) = g_A^p g_B^q (cell) is an orbit
+ * of the group.  The tiles are isometric and their rulings straight, so the folded loop has equal
+ * opposite sides; such a skew quadrilateral has a half-turn H (about the line h through the
+ * midpoints of its diagonals, perpendicular to both) swapping y_0, y_2 and y_1, y_3.  A screw
+ * about an axis d that meets h at right angles satisfies H g H = g^-1; with the corners y_0 and y_1
+ * at one distance from d (so all four are, by H), the screw taking y_0 to y_3 takes y_1 = H y_3 to
+ * H g^-1 y_3... = y_2, and likewise for g_B.  The distance condition is linear in the axis's place
+ * on h: for the direction d (at the angle laxis about h from the side y_0 y_3) the point is
+ *   P = M + alpha u,  alpha = (|y_0 - M|^2 - |y_1 - M|^2 - ((y_0 - M).d)^2 + ((y_1 - M).d)^2) / (2 u.(y_0 - y_1)),
+ * M the loop's centre on h, u along h.  So the structures of a cell are one family, the angle
+ * laxis; u.(y_0 - y_1) = 0 (the corners at one height along h: a flat loop) leaves no axis.  Every
+ * relation is checked on the built generators (lgmap).
+ *
+ * The cells meet along the outer rulings: straight creases, each of one fold angle all along
+ * (the tiles' tangent planes are constant on their rulings), reported in ledge (0: smooth).  At a
+ * corner eight tiles of four cells meet; they close there because the group places them. */
+#include "internal.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static void cross(const double a[3], const double b[3], double c[3])
+{
+  double r[3] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+  memcpy(c, r, sizeof r);
+}
+static double dot(const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+static double norm(const double a[3]) { return sqrt(dot(a, a)); }
+static double dist3(const double a[3], const double b[3])
+{
+  double d[3] = {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
+  return norm(d);
+}
+
+/* the outer loop: flat corners x, folded corners y, the tiles' normals N at s = length */
+static void corners(const cf_miura *m, double x[4][2], double y[4][3], double N[4][3])
+{
+  size_t i = m->np - 1;
+  for (int k = 0; k < 4; k++) {
+    memcpy(x[k], m->lx + (i * 4 + (size_t)k) * 2, 2 * sizeof(double));
+    memcpy(y[k], m->ly + (i * 4 + (size_t)k) * 3, 3 * sizeof(double));
+    memcpy(N[k], m->lN + (i * 4 + (size_t)k) * 3, 3 * sizeof(double));
+  }
+}
+
+static double perimeter(double x[4][2])
+{
+  double P = 0;
+  for (int k = 0; k < 4; k++) P += hypot(x[(k + 1) % 4][0] - x[k][0], x[(k + 1) % 4][1] - x[k][1]);
+  return P;
+}
+
+/* the parallelogram misfit (x_0 + x_2 - x_1 - x_3) / perimeter */
+static void misfit(const cf_miura *m, double F[2])
+{
+  double x[4][2], y[4][3], N[4][3];
+  corners(m, x, y, N);
+  double P = perimeter(x);
+  for (int a = 0; a < 2; a++) F[a] = (x[0][a] + x[2][a] - x[1][a] - x[3][a]) / P;
+}
+
+/* Newton on the two speeds' factors until the flat outer loop is a parallelogram (the Jacobian by
+ * forward differences; steps halved while the misfit does not fall) */
+static cf_status fit(cf_miura *m, char *msg, size_t len)
+{
+  int a0 = m->lfit[0], a1 = m->lfit[1];
+  double F[2], best = INFINITY;
+  cf_status st = cf_loops_build_one(m, msg, len);
+  if (st != CF_OK) return st;
+  misfit(m, F);
+  best = hypot(F[0], F[1]);
+  for (int it = 0; it < 40 && best > 1e-13; it++) {
+    double J[2][2], l0 = m->lscale[a0], l1 = m->lscale[a1];
+    for (int c = 0; c < 2; c++) {
+      int a = c ? a1 : a0;
+      double keep = m->lscale[a], h = 1e-6 * keep, Fh[2];
+      char why[400];
+      m->lscale[a] = keep + h;
+      st = cf_loops_build_one(m, why, sizeof why);
+      m->lscale[a] = keep;
+      if (st != CF_OK) {
+        snprintf(msg, len, "vertex.loops.cell.fit: with speed %d scaled by %.9g: %s", a, keep + h, why);
+        return st;
+      }
+      misfit(m, Fh);
+      J[0][c] = (Fh[0] - F[0]) / h, J[1][c] = (Fh[1] - F[1]) / h;
+    }
+    double det = J[0][0] * J[1][1] - J[0][1] * J[1][0];
+    double sc = fmax(fabs(J[0][0]) + fabs(J[0][1]), fabs(J[1][0]) + fabs(J[1][1]));
+    if (!(fabs(det) > 1e-10 * sc * sc)) {
+      cf_loops_build_one(m, NULL, 0);
+      snprintf(msg, len, "vertex.loops.cell.fit: speeds %d and %d move the loop's corners alike (the Jacobian is singular); "
+               "expected two speeds whose scaling moves the corners apart, e.g. of neighbouring creases", a0, a1);
+      return CF_EINVAL;
+    }
+    double d0 = -(J[1][1] * F[0] - J[0][1] * F[1]) / det, d1 = -(-J[1][0] * F[0] + J[0][0] * F[1]) / det;
+    double lam = 1, now = INFINITY;
+    for (int half = 0; half < 12; half++, lam /= 2) {
+      m->lscale[a0] = l0 + lam * d0, m->lscale[a1] = l1 + lam * d1;
+      if (!(m->lscale[a0] > 0) || !(m->lscale[a1] > 0)) continue;
+      if (cf_loops_build_one(m, NULL, 0) != CF_OK) continue;
+      misfit(m, F);
+      now = hypot(F[0], F[1]);
+      if (now < best) break;
+    }
+    if (!(now < best)) {
+      m->lscale[a0] = l0, m->lscale[a1] = l1;
+      cf_loops_build_one(m, NULL, 0);
+      break;
+    }
+    best = now;
+  }
+  if (!(best <= 1e-11)) {
+    snprintf(msg, len, "vertex.loops.cell.fit: scaling speeds %d and %d leaves the outer loop %.3g from a parallelogram "
+             "(relative to its perimeter; factors %.9g, %.9g); expected other speeds to fit, or a vertex nearer to one",
+             a0, a1, best, m->lscale[a0], m->lscale[a1]);
+    return CF_EINVAL;
+  }
+  return cf_loops_build_one(m, msg, len);
+}
+
+/* the screw about (d, P) taking a to b: its angle about d and advance along it */
+static void screw_to(const double d[3], const double P[3], const double a[3], const double b[3], double *theta, double *tau)
+{
+  double ra[3], rb[3], c[3];
+  for (int i = 0; i < 3; i++) ra[i] = a[i] - P[i], rb[i] = b[i] - P[i];
+  double ka = dot(ra, d), kb = dot(rb, d);
+  for (int i = 0; i < 3; i++) ra[i] -= ka * d[i], rb[i] -= kb * d[i];
+  cross(ra, rb, c);
+  *theta = atan2(dot(c, d), dot(ra, rb));
+  *tau = kb - ka;
+}
+
+/* the signed angle from normal a to normal b about the unit edge e */
+static double edge_fold(const double a[3], const double b[3], const double e[3])
+{
+  double c[3];
+  cross(a, b, c);
+  return atan2(dot(c, e), dot(a, b));
+}
+
+static cf_status generators(cf_miura *m, char *msg, size_t len)
+{
+  char dummy[8];
+  if (!msg || !len) msg = dummy, len = sizeof dummy;
+  double x[4][2], y[4][3], N[4][3];
+  corners(m, x, y, N);
+  double P = perimeter(x), F[2];
+  misfit(m, F);
+  m->lpar = hypot(F[0], F[1]);
+  for (int a = 0; a < 2; a++) m->ltrans[0][a] = x[3][a] - x[0][a], m->ltrans[1][a] = x[1][a] - x[0][a];
+  /* the half-turn line h: perpendicular to both diagonals, through their midpoints */
+  double d02[3], d13[3], u[3], M[3];
+  for (int i = 0; i < 3; i++)
+    d02[i] = y[2][i] - y[0][i], d13[i] = y[3][i] - y[1][i], M[i] = (y[0][i] + y[1][i] + y[2][i] + y[3][i]) / 4;
+  cross(d02, d13, u);
+  double nu = norm(u);
+  if (!(nu > 1e-12 * P * P)) {
+    snprintf(msg, len, "vertex.loops.cell: the folded outer loop's diagonals are parallel (the cell is degenerate); "
+             "expected a vertex that is folded");
+    return CF_EINVAL;
+  }
+  for (int i = 0; i < 3; i++) u[i] /= nu;
+  /* the axis's direction: at laxis about h from the side y_0 y_3 (made perpendicular to h) */
+  double a[3], w[3], d[3];
+  double ka = 0;
+  for (int i = 0; i < 3; i++) a[i] = y[3][i] - y[0][i];
+  ka = dot(a, u);
+  for (int i = 0; i < 3; i++) a[i] -= ka * u[i];
+  double na = norm(a);
+  if (!(na > 1e-9 * P)) {
+    snprintf(msg, len, "vertex.loops.cell: the side from crease 1's end to crease 4's runs along the loop's half-turn line; "
+             "no axis angle can be measured from it");
+    return CF_EINVAL;
+  }
+  for (int i = 0; i < 3; i++) a[i] /= na;
+  cross(u, a, w);
+  for (int i = 0; i < 3; i++) d[i] = cos(m->laxis) * a[i] + sin(m->laxis) * w[i];
+  double r0[3], r1[3];
+  for (int i = 0; i < 3; i++) r0[i] = y[0][i] - M[i], r1[i] = y[1][i] - M[i];
+  double den = 2 * (dot(u, r0) - dot(u, r1));
+  double num = dot(r0, r0) - dot(r1, r1) - dot(r0, d) * dot(r0, d) + dot(r1, d) * dot(r1, d);
+  if (!(fabs(den) > 1e-9 * P)) {
+    snprintf(msg, len, "vertex.loops.cell: the folded outer loop is flat (its corners lie at one height along its half-turn "
+             "line, %.3g apart): the cells tile a plane, no screw axis exists; expected a folded loop", fabs(den) / 2);
+    return CF_EINVAL;
+  }
+  double alpha = num / den, Pt[3];
+  for (int i = 0; i < 3; i++) Pt[i] = M[i] + alpha * u[i];
+  memcpy(m->laxe, d, sizeof d);
+  memcpy(m->lpoint, Pt, sizeof Pt);
+  screw_to(d, Pt, y[0], y[3], &m->ltheta[0], &m->ltau[0]);
+  screw_to(d, Pt, y[0], y[1], &m->ltheta[1], &m->ltau[1]);
+  {
+    double r[3];
+    for (int i = 0; i < 3; i++) r[i] = y[0][i] - Pt[i];
+    double k = dot(r, d);
+    for (int i = 0; i < 3; i++) r[i] -= k * d[i];
+    m->lradius = norm(r);
+  }
+  if (!isfinite(m->lradius) || cf_screw(d, m->ltheta[0], m->ltau[0], Pt, &m->lgen[0]) != CF_OK ||
+      cf_screw(d, m->ltheta[1], m->ltau[1], Pt, &m->lgen[1]) != CF_OK) {
+    snprintf(msg, len, "vertex.loops.cell: no screw axis at angle %.9g (the axis is not finite)", m->laxis);
+    return CF_EINVAL;
+  }
+  /* the checks: all four corner maps and the commutator */
+  double g[3], res = 0;
+  const int from[4] = {0, 1, 0, 3}, to[4] = {3, 2, 1, 2};
+  for (int c = 0; c < 4; c++) {
+    cf_isometry_apply(&m->lgen[c / 2], y[from[c]], g);
+    res = fmax(res, dist3(g, y[to[c]]) / P);
+  }
+  cf_isometry ab, ba;
+  cf_isometry_compose(&m->lgen[0], &m->lgen[1], &ab);
+  cf_isometry_compose(&m->lgen[1], &m->lgen[0], &ba);
+  for (int i = 0; i < 9; i++) res = fmax(res, fabs(ab.Q[i] - ba.Q[i]));
+  for (int i = 0; i < 3; i++) res = fmax(res, fabs(ab.c[i] - ba.c[i]) / P);
+  m->lgmap = res;
+  /* the folds across the cells' sides: tile 2 (0-based) at y_3 y_2 against g_A's tile 0, tile 1 at
+   * y_1 y_2 against g_B's tile 3 */
+  double RN[3], e[3];
+  cf_isometry rot = m->lgen[0];
+  memset(rot.c, 0, sizeof rot.c);
+  cf_isometry_apply(&rot, N[0], RN);
+  for (int i = 0; i < 3; i++) e[i] = y[2][i] - y[3][i];
+  double ne = norm(e);
+  for (int i = 0; i < 3; i++) e[i] /= ne;
+  m->ledge[0] = edge_fold(N[2], RN, e);
+  rot = m->lgen[1];
+  memset(rot.c, 0, sizeof rot.c);
+  cf_isometry_apply(&rot, N[3], RN);
+  for (int i = 0; i < 3; i++) e[i] = y[2][i] - y[1][i];
+  ne = norm(e);
+  for (int i = 0; i < 3; i++) e[i] /= ne;
+  m->ledge[1] = edge_fold(N[1], RN, e);
+  /* a closing group: g_A^p* g_B^q* = I */
+  int p = 0, q = 0;
+  double resid;
+  char m2[200];
+  m->lpq[0] = m->lpq[1] = 0;
+  if (cf_helical_discrete(&m->lgen[0], &m->lgen[1], 50, 1e-9, &p, &q, &resid, m2, sizeof m2) == CF_OK) m->lpq[0] = p, m->lpq[1] = q;
+  return CF_OK;
+}
+
+/* axis: smooth.  The angle whose cells meet smoothly across the sides y_3 y_2 (ledge[0] = 0): 64
+ * samples of [0, pi) (the angles phi and phi + pi give one axis), each sign change of ledge[0]
+ * between folds below pi/2 (not its wrap at +-pi) bisected to 1e-15; of the roots, the one with
+ * the least fold across the other sides.  (Measured: on the cells we tried that fold vanishes at
+ * the same angle, to 1e-9: the sheet is smooth but for the curved creases.) */
+static cf_status smooth_axis(cf_miura *m, char *msg, size_t len)
+{
+  enum { NS = 64 };
+  double f[NS + 1], best = INFINITY, phi = (double)NAN;
+  int ok[NS + 1];
+  for (int i = 0; i <= NS; i++) {
+    m->laxis = CF_PI * i / NS;
+    ok[i] = generators(m, NULL, 0) == CF_OK;
+    f[i] = ok[i] ? m->ledge[0] : (double)NAN;
+  }
+  for (int i = 0; i < NS; i++) {
+    if (!ok[i] || !ok[i + 1] || !(fabs(f[i]) < CF_PI / 2) || !(fabs(f[i + 1]) < CF_PI / 2) || (f[i] > 0) == (f[i + 1] > 0))
+      continue;
+    double lo = CF_PI * i / NS, hi = CF_PI * (i + 1) / NS, flo = f[i];
+    for (int it = 0; it < 60 && hi - lo > 1e-15; it++) {
+      m->laxis = (lo + hi) / 2;
+      if (generators(m, NULL, 0) != CF_OK) break;
+      if ((m->ledge[0] > 0) == (flo > 0)) lo = m->laxis, flo = m->ledge[0];
+      else hi = m->laxis;
+    }
+    m->laxis = (lo + hi) / 2;
+    if (generators(m, NULL, 0) == CF_OK && fabs(m->ledge[1]) < best) best = fabs(m->ledge[1]), phi = m->laxis;
+  }
+  if (!isfinite(phi)) {
+    snprintf(msg, len, "vertex.loops.cell.axis: smooth: no axis angle makes the cells meet smoothly across the side of "
+             "creases 4 and 3; expected an angle (rad) instead");
+    return CF_EINVAL;
+  }
+  m->laxis = phi;
+  return generators(m, msg, len);
+}
+
+cf_status cf_lcell_build(cf_miura *m, char *msg, size_t len)
+{
+  char dummy[8];
+  if (!msg || !len) msg = dummy, len = sizeof dummy;
+  msg[0] = 0;
+  if (m->lsheet) {
+    cf_miura_clear(m);
+    snprintf(msg, len, "vertex.loops.cell needs a vertex designed by its speeds and bending; a given flat sheet's loops "
+             "move across it as it folds, so its outer loop is no fixed cell");
+    return CF_EINVAL;
+  }
+  if (m->lcopies[0] < 1 || m->lcopies[1] < 1) {
+    cf_miura_clear(m);
+    snprintf(msg, len, "vertex.loops.cell.copies = [%d, %d]; expected at least one cell along each generator", m->lcopies[0],
+             m->lcopies[1]);
+    return CF_EINVAL;
+  }
+  if (!isfinite(m->laxis)) {
+    cf_miura_clear(m);
+    snprintf(msg, len, "vertex.loops.cell.axis is not finite; expected an angle (rad)");
+    return CF_EINVAL;
+  }
+  int nfit = (m->lfit[0] >= 0) + (m->lfit[1] >= 0);
+  if (nfit == 1 || (nfit == 2 && (m->lfit[0] > 3 || m->lfit[1] > 3 || m->lfit[0] == m->lfit[1]))) {
+    cf_miura_clear(m);
+    snprintf(msg, len, "vertex.loops.cell.fit = [%d, %d]; expected two different speeds among 0..3 (the entries of "
+             "vertex.loops.speeds) to scale", m->lfit[0], m->lfit[1]);
+    return CF_EINVAL;
+  }
+  for (int k = 0; k < CF_MIURA_MAX; k++) m->lscale[k] = 1; /* every build fits afresh: equal inputs, equal cells */
+  cf_status st = nfit ? fit(m, msg, len) : cf_loops_build_one(m, msg, len);
+  if (st != CF_OK) return st;
+  st = m->lsmooth ? smooth_axis(m, msg, len) : generators(m, msg, len);
+  if (st != CF_OK) cf_miura_clear(m);
+  return st;
+}
+
+cf_status cf_lcell_validate(const cf_miura *m, char *msg, size_t len)
+{
+  if (!(m->lpar <= 1e-9)) {
+    snprintf(msg, len, "vertex.loops.cell: the flat outer loop is %.3g from a parallelogram (relative to its perimeter), so "
+             "its translations do not tile the sheet; expected <= 1e-9 (give vertex.loops.cell.fit: two speeds to scale)",
+             m->lpar);
+    return CF_EINVAL;
+  }
+  if (!(m->lgmap <= 1e-9)) {
+    snprintf(msg, len, "vertex.loops.cell: the screws place the corners %.3g off (or do not commute; relative); expected "
+             "<= 1e-9", m->lgmap);
+    return CF_ECLOSE;
+  }
+  /* a closing group places cell (p, q) and (p + k p*, q + k q*) at one place */
+  if (m->lpq[0] || m->lpq[1]) {
+    for (int k = 1; k < 1000; k++) {
+      long dp = labs((long)k * m->lpq[0]), dq = labs((long)k * m->lpq[1]);
+      if (dp >= m->lcopies[0] && m->lpq[0]) break;
+      if (dq >= m->lcopies[1] && m->lpq[1]) break;
+      if (dp < m->lcopies[0] && dq < m->lcopies[1]) {
+        snprintf(msg, len, "vertex.loops.cell.copies = [%d, %d] places a cell twice: the group closes, g_A^%d g_B^%d = I; "
+                 "expected fewer copies (less than |p*| = %d along g_A or |q*| = %d along g_B)", m->lcopies[0],
+                 m->lcopies[1], m->lpq[0], m->lpq[1], abs(m->lpq[0]), abs(m->lpq[1]));
+        return CF_EINVAL;
+      }
+    }
+  }
+  return CF_OK;
+}
+
+/* the cell's mesh (cf_loops_mesh), then copy (p, q): g_A^p g_B^q on the folded, + p t_A + q t_B on
+ * the flat sheet, copy index q copies[0] + p */
+cf_status cf_lcell_mesh(const cf_miura *m, size_t ns, size_t nv, const int copies[2], cf_mesh *out)
+{
+  memset(out, 0, sizeof *out);
+  if (copies[0] < 1 || copies[1] < 1) return CF_EINVAL;
+  cf_mesh cell;
+  cf_status st = cf_loops_mesh(m, ns, nv, &cell);
+  if (st != CF_OK) return st;
+  size_t nc = (size_t)copies[0] * (size_t)copies[1], np1 = cell.np, nt1 = cell.nt, nb = cell.nblock;
+  st = cf_mesh_alloc_blocks(out, np1 * nc, nt1 * nc, nb * nc);
+  if (st != CF_OK) {
+    cf_mesh_clear(&cell);
+    return st;
+  }
+  cf_isometry gq;
+  cf_isometry_identity(&gq);
+  for (int q = 0; q < copies[1]; q++) {
+    cf_isometry g = gq;
+    for (int p = 0; p < copies[0]; p++) {
+      size_t c = (size_t)q * (size_t)copies[0] + (size_t)p, ov = np1 * c, ot = nt1 * c;
+      for (size_t k = 0; k < np1; k++) {
+        cf_isometry_apply(&g, &cell.y[3 * k], &out->y[3 * (ov + k)]);
+        for (int a = 0; a < 2; a++) out->x[2 * (ov + k) + a] = cell.x[2 * k + a] + p * m->ltrans[0][a] + q * m->ltrans[1][a];
+        out->lambda[ov + k] = cell.lambda[k], out->density[ov + k] = cell.density[k], out->h[ov + k] = cell.h[k];
+      }
+      for (size_t t = 0; t < nt1; t++) {
+        for (int a = 0; a < 3; a++) out->tri[3 * (ot + t) + a] = cell.tri[3 * t + a] + (int)ov;
+        out->tri_tile[ot + t] = cell.tri_tile[t];
+      }
+      for (size_t b = 0; b < nb; b++) {
+        size_t d = nb * c + b;
+        out->blk[3 * d] = cell.blk[3 * b] + ov, out->blk[3 * d + 1] = cell.blk[3 * b + 1], out->blk[3 * d + 2] = cell.blk[3 * b + 2];
+      }
+      cf_isometry next;
+      cf_isometry_compose(&m->lgen[0], &g, &next);
+      g = next;
+    }
+    cf_isometry next;
+    cf_isometry_compose(&m->lgen[1], &gq, &next);
+    gq = next;
+  }
+  cf_mesh_clear(&cell);
+  cf_mesh_normals(out);
+  return CF_OK;
+}
