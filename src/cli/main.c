@@ -1400,6 +1400,9 @@ static int vertex_loops_report(const args *a, const cf_miura *m, const cf_tcheck
   if (a->cmd[0] == 'c') {
     printf("%s: valid problem\n  curved Miura vertex with ruling loops: %d creases, s in [0, %.17g]\n", a->file, m->n,
            m->length);
+    if (m->lcell)
+      printf("  the unit cell of a doubly periodic sheet: %d x %d cells, screws g_A (turn %.9g rad) and g_B (turn %.9g rad)\n",
+             m->lcopies[0], m->lcopies[1], m->ltheta[0], m->ltheta[1]);
     return EXIT_OK;
   }
   if (a->json) {
@@ -1449,8 +1452,12 @@ static int vertex_loops_report(const args *a, const cf_miura *m, const cf_tcheck
            "%.9g from it: g_A turns %.12g rad and advances %.12g, g_B turns %.12g rad and advances %.12g; they place the "
            "corners to %.2g\n", m->lcopies[0], m->lcopies[1], m->laxe[0], m->laxe[1], m->laxe[2], m->lpoint[0], m->lpoint[1],
            m->lpoint[2], m->lradius, m->ltheta[0], m->ltau[0], m->ltheta[1], m->ltau[1], m->lgmap);
-    printf("cell: the cells meet along straight creases: fold %.9g deg across the side of creases 4 and 3 (g_A), %.9g deg "
-           "across the side of creases 2 and 3 (g_B)\n", m->ledge[0] * 180 / M_PI_CF, m->ledge[1] * 180 / M_PI_CF);
+    /* 1e-9 rad: the folds are computed from normals good to ~1e-11 (the loop condition's misfit) */
+    int smooth = fabs(m->ledge[0]) < 1e-9 && fabs(m->ledge[1]) < 1e-9;
+    printf("cell: the cells meet %s: fold %.9g deg across the side of creases 4 and 3 (g_A), %.9g deg across the side of "
+           "creases 2 and 3 (g_B)%s\n", smooth ? "smoothly" : "along straight creases", m->ledge[0] * 180 / M_PI_CF,
+           m->ledge[1] * 180 / M_PI_CF, m->lsmooth ? " (axis: smooth)" : "");
+    printf("cell: the axis's angle about the loop's half-turn line %.15g rad\n", m->laxis);
     if (m->lpq[0] || m->lpq[1])
       printf("cell: the group closes: g_A^%d g_B^%d = I (the sheet rolls up without a seam)\n", m->lpq[0], m->lpq[1]);
     else
@@ -1555,8 +1562,9 @@ static int cmd_vertex(const args *a, cf_problem *p)
   if (!a->out) return usage_error(usage_shape, "shape needs --out DIR%s", "");
   size_t ns = (size_t)(a->ns ? a->ns : 64), nv = (size_t)(a->nv ? a->nv : 8);
   char cells[64];
-  snprintf(cells, sizeof cells, "%d cells", m->copies);
-  if (mesh_too_large(a->file, cells, ns, nv, (double)(ns / 2 + 1) * (double)(nv + 1) * (m->n + 2) * m->copies))
+  int ncell = m->copies * (m->loops && m->lcell ? m->lcopies[0] * m->lcopies[1] : 1);
+  snprintf(cells, sizeof cells, "%d cells", ncell);
+  if (mesh_too_large(a->file, cells, ns, nv, (double)(ns / 2 + 1) * (double)(nv + 1) * (m->n + 2) * ncell))
     return EXIT_USAGE;
   cf_mesh me;
   st = cf_miura_mesh(m, ns, nv, m->copies, &me);
@@ -1570,11 +1578,11 @@ static int cmd_vertex(const args *a, cf_problem *p)
     return EXIT_USAGE;
   }
   char title[200];
-  snprintf(title, sizeof title, "%s  curved Miura vertex%s, %d creases  energy %.6g", a->file,
-           m->loops ? " with ruling loops" : "", m->n, r.energy);
+  snprintf(title, sizeof title, "%s  curved Miura vertex%s, %d creases%s%s  energy %.6g", a->file,
+           m->loops ? " with ruling loops" : "", m->n, ncell > 1 ? ", " : "", ncell > 1 ? cells : "", r.energy);
   int rc = write_shape_files(a->out, &me, title);
   cf_mesh_clear(&me);
-  if (rc == EXIT_OK) printf("energy: total %.17g over %d sectors x %d cells\n", r.energy, m->n, m->copies);
+  if (rc == EXIT_OK) printf("energy: total %.17g over %d sectors x %d cells\n", r.energy, m->n, ncell);
   return rc;
 }
 
