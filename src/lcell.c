@@ -79,6 +79,7 @@ static cf_status fit(cf_miura *m, char *msg, size_t len)
 {
   int a0 = m->lfit[0], a1 = m->lfit[1];
   double F[2], best = INFINITY;
+  int stall = 0;
   cf_status st = cf_loops_build_one(m, msg, len);
   if (st != CF_OK) return st;
   misfit(m, F);
@@ -122,7 +123,10 @@ static cf_status fit(cf_miura *m, char *msg, size_t len)
       cf_loops_build_one(m, NULL, 0);
       break;
     }
+    /* a step that barely helps (the root lies where the vertex fails): give up after three */
+    stall = now > 0.5 * best ? stall + 1 : 0;
     best = now;
+    if (stall >= 3) break;
   }
   if (!(best <= 1e-11)) {
     snprintf(msg, len, "vertex.loops.cell.fit: scaling speeds %d and %d leaves the outer loop %.3g from a parallelogram "

@@ -50,3 +50,5 @@ target_compile_definitions(test_tdesign PRIVATE CF_PROBLEMS_DIR="${PROJECT_SOURC
 cf_test(test_kpath SLOW) # seconds of vertex states; under valgrind minutes: ASan covers it
 target_compile_definitions(test_kpath PRIVATE CF_PROBLEMS_DIR="${PROJECT_SOURCE_DIR}/problems")
 cf_test(test_loops)
+cf_test(test_lcell)
+target_compile_definitions(test_lcell PRIVATE PROBLEMS="${PROJECT_SOURCE_DIR}/problems")

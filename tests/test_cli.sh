@@ -383,6 +383,24 @@ expect 2 'gives flat together with speeds; expected either flat' "flat together 
 expect 2 'expected a list of 4 flat curvatures' "three flat curvatures are refused" -- energy "$Mf" --set 'vertex.loops.flat=[0.1, 0.6, 0.15]'
 expect 3 'the sheet cannot fold so at s=0: crease 2 would have to run backwards' "a flat crease curving against the fold exits 3 naming it" -- energy "$Mf" --set vertex.loops.flat.1=-0.6
 expect 2 '"vertex.loops.bending" is not a numeric key of this vertex; expected .*vertex.loops.flat.k' "a designed vertex's key on a given sheet is refused" -- scan "$Mf" --x vertex.loops.bending=0:1:2 --out "$T/bad"
+# a loop vertex as the unit cell of a doubly periodic sheet (vertex.loops.cell)
+Mc=$PROBLEMS/miura-cell.yaml
+expect 0 'the unit cell of a doubly periodic sheet: 4 x 3 cells' "check summarises a loop cell" -- check "$Mc"
+expect 0 'cell: the cells meet smoothly: fold' "energy of the cell structure: axis smooth joins the cells without a fold" -- energy "$Mc"
+expect 0 'total: .*\(12 cells x ' "the structure's total is 12 cells' energy" -- energy "$Mc"
+out=$($RUN "$CF" energy "$Mc" --json)
+ok "printf '%s' '$out' | $PY -c 'import json,sys; d=json.load(sys.stdin); c=d[\"cell\"]; assert c[\"copies\"]==[4,3]; assert c[\"parallelogram\"] < 1e-12 and c[\"generators\"] < 1e-12; assert max(abs(f) for f in c[\"side_folds\"]) < 1e-9; assert c[\"speed_factors\"][0]==1 and c[\"speed_factors\"][2]!=1; assert abs(d[\"total\"]-12*sum(d[\"vertex\"][\"tiles\"])) <= 1e-15*d[\"total\"]'" \
+  "the cell's JSON: copies, a parallelogram, screws placing the corners, smooth sides, fitted speeds, 12 cells' energy"
+expect 0 'along straight creases: fold -?[1-9]' "an axis angle other than smooth folds the cells across their sides" -- energy "$Mc" --set vertex.loops.cell.axis=2.5
+expect 0 'wrote .*shape.fold' "shape writes the cell structure" -- shape "$Mc" --out "$T/mcell" --ns 16 --nv 2
+ok "[ \$(grep -c '^v ' $T/mcell/folded.obj) -eq $(( 12 * 4 * 17 * 3 )) ]" "the OBJ holds 12 cells of 4 tiles"
+expect 3 'the folded tiles cross each other' "cells that cross each other are refused (exit 3)" -- energy "$Mc" --set vertex.loops.cell.axis=0
+expect 3 'from a parallelogram' "a cell without fit whose loop is no parallelogram is refused (exit 3)" -- energy "$Mc" --set 'vertex.loops.cell={copies: [2, 2]}'
+expect 2 'vertex.loops.cell.fit.1 = 2; expected two different speeds' "fitting one speed twice is refused" -- energy "$Mc" --set 'vertex.loops.cell.fit=[2, 2]'
+expect 2 'vertex.loops.cell.copies.0 = 0; expected a whole number of cells' "zero copies are refused" -- energy "$Mc" --set 'vertex.loops.cell.copies=[0, 3]'
+expect 2 '"foo" at "vertex.loops.cell.axis" is not a number' "an axis that is neither smooth nor a number is refused" -- energy "$Mc" --set vertex.loops.cell.axis=foo
+expect 2 'gives cell together with flat' "a given flat sheet cannot be a cell" -- energy "$Mf" --set 'vertex.loops.cell={copies: [2, 2]}'
+expect 2 'scaling speeds 2 and 3 leaves the outer loop 0\.0[0-9]* from a parallelogram' "speeds that cannot fit the loop (the vertex folds flat before) are refused naming them" -- energy "$Ml" --set 'vertex.loops.cell={copies: [2, 2], fit: [2, 3]}'
 $RUN "$CF" scan "$Co" --x material.thickness=0.01:0.02:20 --threads 1 --out "$T/cth1" --quiet > /dev/null 2>&1
 $RUN "$CF" scan "$Co" --x material.thickness=0.01:0.02:20 --threads 2 --out "$T/cth2" --quiet > /dev/null 2>&1
 ok "[ -s $T/cth1/scan.csv ] && cmp -s $T/cth1/scan.csv $T/cth2/scan.csv" "a cone scan on 2 threads equals the one on 1 thread (each thread its own copy of the cell)"

@@ -1,0 +1,220 @@
+/* A loops vertex as the unit cell of a doubly periodic sheet (src/lcell.c): the fitted flat outer
+ * loop is a parallelogram, the cells fill its translations' lattice exactly (their flat area is the
+ * parallelogram's), the screws take every side of the folded cell onto the opposite side (checked
+ * on the meshed copies, point by point), all four corners lie at one distance from every axis of
+ * the family, the reported folds across the sides agree with the meshed copies' normals, axis:
+ * smooth makes both sides smooth, the energy is the cells' sum, and bad cells are refused. */
+#include "check.h"
+#include "curvefold.h"
+#include "internal.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#ifndef PROBLEMS
+#define PROBLEMS "problems"
+#endif
+
+static double dist3(const double *a, const double *b)
+{
+  return sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
+}
+
+/* the largest gap between row r of block b1 and row r2 of block b2 reversed (folded and flat) */
+static void side_gap(const cf_mesh *me, size_t b1, size_t b2, double *gy, double *gx)
+{
+  size_t rows = me->blk[3 * b1 + 1], cols = me->blk[3 * b1 + 2];
+  size_t o1 = me->blk[3 * b1] + (rows - 1) * cols, o2 = me->blk[3 * b2] + (rows - 1) * cols;
+  *gy = *gx = 0;
+  for (size_t q = 0; q < cols; q++) {
+    size_t i = o1 + q, j = o2 + (cols - 1 - q);
+    *gy = fmax(*gy, dist3(&me->y[3 * i], &me->y[3 * j]));
+    *gx = fmax(*gx, hypot(me->x[2 * i] - me->x[2 * j], me->x[2 * i + 1] - me->x[2 * j + 1]));
+  }
+}
+
+/* the unit normal of the triangle next to the outer row of block b, at column q */
+static void edge_normal(const cf_mesh *me, size_t b, size_t q, double nrm[3])
+{
+  size_t rows = me->blk[3 * b + 1], cols = me->blk[3 * b + 2], o = me->blk[3 * b];
+  const double *p0 = &me->y[3 * (o + (rows - 1) * cols + q)], *p1 = &me->y[3 * (o + (rows - 1) * cols + q + 1)];
+  const double *p2 = &me->y[3 * (o + (rows - 2) * cols + q)];
+  double a[3] = {p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]}, c[3] = {p2[0] - p0[0], p2[1] - p0[1], p2[2] - p0[2]};
+  nrm[0] = a[1] * c[2] - a[2] * c[1], nrm[1] = a[2] * c[0] - a[0] * c[2], nrm[2] = a[0] * c[1] - a[1] * c[0];
+  double l = sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]);
+  for (int i = 0; i < 3; i++) nrm[i] /= l;
+}
+
+static double angle(const double a[3], const double b[3])
+{
+  double c = a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+  return acos(fmax(-1.0, fmin(1.0, c)));
+}
+
+int main(void)
+{
+  cf_problem p;
+  cf_diag d;
+  memset(&d, 0, sizeof d);
+  if (cf_problem_load(PROBLEMS "/miura-cell.yaml", NULL, 0, &p, &d) != CF_OK) {
+    printf("FAIL: problems/miura-cell.yaml loads: %s\n", d.msg);
+    return 1;
+  }
+  cf_miura *m = p.vertex;
+  char msg[500];
+  cf_status st = cf_miura_build(m, msg, sizeof msg);
+  check_true(st == CF_OK, "the cell of miura-cell.yaml builds");
+  if (st != CF_OK) {
+    printf("  %s\n", msg);
+    return 1;
+  }
+  cf_tcheck r;
+  double thm;
+  st = cf_miura_validate(m, &r, &thm, msg, sizeof msg);
+  check_true(st == CF_OK, "the 4 x 3 structure is valid (parallelogram, screws, no cell twice, no crossing)");
+  if (st != CF_OK) printf("  %s\n", msg);
+
+  /* the flat outer loop, from the mesh's last rows: x_0 + x_2 = x_1 + x_3 (Newton stops at 1e-13
+   * relative; 1e-11 leaves the CVODES state's own error room) */
+  check_abs(m->lpar, 0, 1e-12, "the fitted flat outer loop is a parallelogram to 1e-12 (relative to its perimeter)");
+  check_true(m->lscale[2] != 1 && m->lscale[3] != 1 && m->lscale[0] == 1 && m->lscale[1] == 1,
+             "only the speeds named by fit (2 and 3) are scaled");
+
+  /* the cells fill the lattice: the flat tiles' areas (Simpson on 513 points, error ~h^4) sum to
+   * |t_A x t_B| */
+  double A[CF_MIURA_MAX], area = 0;
+  cf_loops_areas(m, A);
+  for (int j = 0; j < 4; j++) area += A[j];
+  double par = fabs(m->ltrans[0][0] * m->ltrans[1][1] - m->ltrans[0][1] * m->ltrans[1][0]);
+  check_rel(area, par, 1e-9, "the cell's flat area equals the parallelogram |t_A x t_B| of its translations to 1e-9");
+
+  /* the copies' sides match point by point (an independent test of the generators on the mesh) */
+  int two[2] = {2, 2};
+  cf_mesh me;
+  st = cf_lcell_mesh(m, 64, 8, two, &me);
+  check_true(st == CF_OK && me.nblock == 16, "2 x 2 copies mesh into 16 blocks (4 tiles per cell)");
+  double gy, gx;
+  /* cell (0, 0) tile 3's outer row against cell (1, 0) = g_A (cell)'s tile 1, reversed */
+  side_gap(&me, 2, 4 * 1 + 0, &gy, &gx);
+  check_abs(gy, 0, 1e-12, "g_A puts tile 1's outer ruling onto tile 3's (folded, to 1e-12)");
+  check_abs(gx, 0, 1e-12, "t_A puts them together on the flat sheet (to 1e-12)");
+  /* cell (0, 0) tile 2's outer row against cell (0, 1) = g_B (cell)'s tile 4 */
+  side_gap(&me, 1, 4 * 2 + 3, &gy, &gx);
+  check_abs(gy, 0, 1e-12, "g_B puts tile 4's outer ruling onto tile 2's (folded, to 1e-12)");
+  check_abs(gx, 0, 1e-12, "t_B puts them together on the flat sheet (to 1e-12)");
+  /* the four cells at the corner y_2 of cell (0, 0) meet at one point */
+  {
+    size_t c00 = me.blk[3 * 1] + 64 * 9 + 8, c10 = me.blk[3 * 4] + 64 * 9 + 8, c01 = me.blk[3 * 11] + 64 * 9 + 0,
+           c11 = me.blk[3 * 12] + 64 * 9 + 0;
+    double g = fmax(dist3(&me.y[3 * c00], &me.y[3 * c10]), fmax(dist3(&me.y[3 * c00], &me.y[3 * c01]), dist3(&me.y[3 * c00], &me.y[3 * c11])));
+    check_abs(g, 0, 1e-12, "the four cells meet at one corner (crease 3's end of cell (0, 0) = crease 1's of cell (1, 1))");
+  }
+  /* smooth across the sides: the triangles next to the side on both cells have one normal but for
+   * the surface's own turn over half a strip on each side (<= max |beta| ds, ds = length/64) */
+  double n1[3], n2[3], bmax = 0;
+  for (int j = 0; j < 4; j++) bmax = fmax(bmax, fabs(m->lbeta[(m->np - 1) * 4 + (size_t)j]));
+  double turn = bmax * m->length / 64;
+  printf("  the strips' turn: %.3g rad\n", turn);
+  edge_normal(&me, 2, 3, n1);
+  edge_normal(&me, 4, 8 - 4, n2);
+  check_abs(angle(n1, n2), 0, turn, "axis: smooth: the meshed copies' normals agree across g_A's side to the strip's turn");
+  edge_normal(&me, 1, 3, n1);
+  edge_normal(&me, 11, 8 - 4, n2);
+  check_abs(angle(n1, n2), 0, turn, "axis: smooth: and across g_B's side");
+  cf_mesh_clear(&me);
+  /* 1e-9 rad: the smooth angle is bisected to 1e-15; the folds come from normals good to the
+   * loop condition's 1e-11 */
+  check_abs(m->ledge[0], 0, 1e-9, "axis: smooth: no fold across the side of creases 4 and 3");
+  check_abs(m->ledge[1], 0, 1e-9, "axis: smooth: and none across the side of creases 2 and 3 (measured, not imposed)");
+
+  /* the energy: 12 cells of one cell's, and that cell is the vertex built alone with the speeds fitted */
+  double Ecell = 0;
+  for (int j = 0; j < 4; j++) Ecell += m->energy[j];
+  check_rel(cf_miura_energy(m), 12 * Ecell, 1e-15, "the structure's energy is 4 x 3 cells' energy");
+  {
+    cf_miura alone = *m;
+    alone.lcell = 0;
+    alone.ly = alone.lN = alone.lx = alone.lth = alone.lc = alone.lbeta = alone.lG = alone.lsig = alone.lkap = NULL;
+    alone.u = alone.sig = alone.c = alone.kap = alone.speed = alone.w = NULL;
+    alone.np = 0;
+    st = cf_miura_build(&alone, msg, sizeof msg);
+    double Ea = 0;
+    for (int j = 0; j < 4; j++) Ea += alone.energy[j];
+    check_true(st == CF_OK, "the vertex alone with the fitted speeds builds");
+    check_rel(Ea, Ecell, 1e-14, "the cell's energy is the lone vertex's with its fitted speeds");
+    cf_miura_clear(&alone);
+  }
+
+  /* the family of axes: every angle gives screws that place the corners (to 1e-12 relative) and
+   * the corners at one distance from the axis (computed here from the axis alone) */
+  int fam = 1;
+  double worst = 0, wr = 0;
+  m->lsmooth = 0;
+  for (int i = 0; i < 8; i++) {
+    m->laxis = 0.4 * i;
+    if (cf_miura_build(m, msg, sizeof msg) != CF_OK) {
+      fam = 0;
+      printf("  axis %g: %s\n", m->laxis, msg);
+      continue;
+    }
+    worst = fmax(worst, m->lgmap);
+    double rr[4];
+    for (int k = 0; k < 4; k++) {
+      const double *y = m->ly + ((m->np - 1) * 4 + (size_t)k) * 3;
+      double v[3] = {y[0] - m->lpoint[0], y[1] - m->lpoint[1], y[2] - m->lpoint[2]};
+      double t = v[0] * m->laxe[0] + v[1] * m->laxe[1] + v[2] * m->laxe[2];
+      rr[k] = sqrt(fmax(0.0, v[0] * v[0] + v[1] * v[1] + v[2] * v[2] - t * t));
+    }
+    for (int k = 1; k < 4; k++) wr = fmax(wr, fabs(rr[k] - rr[0]) / rr[0]);
+  }
+  check_true(fam, "eight axis angles 0..2.8 all build");
+  check_abs(worst, 0, 1e-12, "every axis of the family places the four corners and commutes (relative, 1e-12)");
+  check_abs(wr, 0, 1e-12, "every axis of the family holds the four corners at one distance (relative, 1e-12)");
+
+  /* a fold across the sides (axis 2.5, not smooth) reported as the meshed copies show it: the
+   * angle between the triangles next to the side, to the strip's turn */
+  m->laxis = 2.5;
+  m->lcopies[0] = m->lcopies[1] = 1;
+  st = cf_miura_build(m, msg, sizeof msg);
+  check_true(st == CF_OK && fabs(m->ledge[0]) > 0.1, "axis 2.5 folds the cells across their sides (> 0.1 rad)");
+  if (st == CF_OK && cf_lcell_mesh(m, 64, 8, two, &me) == CF_OK) {
+    edge_normal(&me, 2, 3, n1);
+    edge_normal(&me, 4, 8 - 4, n2);
+    check_abs(angle(n1, n2), fabs(m->ledge[0]), turn, "the fold across g_A's side is the meshed copies' angle there");
+    edge_normal(&me, 1, 3, n1);
+    edge_normal(&me, 11, 8 - 4, n2);
+    check_abs(angle(n1, n2), fabs(m->ledge[1]), turn, "the fold across g_B's side is the meshed copies' angle there");
+    cf_mesh_clear(&me);
+  }
+
+  /* bad cells */
+  m->lfit[0] = m->lfit[1] = 2;
+  st = cf_miura_build(m, msg, sizeof msg);
+  check_true(st == CF_EINVAL && strstr(msg, "two different speeds"), "fitting one speed twice is refused");
+  m->lfit[0] = m->lfit[1] = -1;
+  st = cf_miura_build(m, msg, sizeof msg);
+  check_true(st == CF_OK, "without fit the vertex builds as given");
+  st = cf_miura_validate(m, &r, &thm, msg, sizeof msg);
+  check_true(st != CF_OK && strstr(msg, "from a parallelogram"), "without fit its loop is no parallelogram, and the cell is refused");
+  m->lfit[0] = 2, m->lfit[1] = 3;
+  m->laxis = 0.0;
+  m->lcopies[0] = m->lcopies[1] = 3;
+  m->lsmooth = 0;
+  m->lfold[1] = 0.6;
+  cf_field_free(m->bend);
+  cf_field_expr("0.2", "st", &m->bend, msg, sizeof msg);
+  st = cf_miura_build(m, msg, sizeof msg);
+  check_true(st == CF_OK, "a more folded cell builds at axis 0");
+  st = cf_miura_validate(m, &r, &thm, msg, sizeof msg);
+  check_true(st == CF_ETILES && strstr(msg, "cross"), "its 3 x 3 copies at axis 0 cross each other and are refused");
+  m->lsheet = 1;
+  st = cf_miura_build(m, msg, sizeof msg);
+  check_true(st == CF_EINVAL && strstr(msg, "designed by its speeds"), "a given flat sheet cannot be a cell");
+  m->lsheet = 0;
+
+  cf_problem_clear(&p);
+  printf("%d passed, %d failed\n", check_passed, check_failed);
+  return check_failed ? 1 : 0;
+}
