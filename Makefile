@@ -83,6 +83,10 @@ demo: build
 	@echo "== a given flat sheet of four circular-arc creases folding over its fold angle, the energy it stores"
 	@echo "   along the motion -> $(OUT)/sheet (energy.png, motion.pvd)"
 	$(BUILD)/curvefold path problems/miura-sheet.yaml --key vertex.loops.fold=0.05:0.7 --out $(OUT)/sheet
+	@echo "== that vertex as the unit cell of a doubly periodic sheet: the flat cells tile by translations, two"
+	@echo "   commuting screws roll the folded ones up, smooth across the cells' sides -> $(OUT)/cell"
+	$(BUILD)/curvefold energy problems/miura-cell.yaml
+	$(BUILD)/curvefold shape problems/miura-cell.yaml --out $(OUT)/cell
 	@echo "== circle groups on the sheet and on the folded state (Algorithm 4): a pleated disc of six cells,"
 	@echo "   and an open fan folding from flat over the rulings' folded angle -> $(OUT)/rotation, $(OUT)/fan"
 	$(BUILD)/curvefold energy problems/rotation.yaml
