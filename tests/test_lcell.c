@@ -98,10 +98,12 @@ int main(void)
   double gy, gx;
   /* cell (0, 0) tile 3's outer row against cell (1, 0) = g_A (cell)'s tile 1, reversed */
   side_gap(&me, 2, 4 * 1 + 0, &gy, &gx);
+  printf("  g_A side gap: folded %.3g, flat %.3g\n", gy, gx);
   check_abs(gy, 0, 1e-12, "g_A puts tile 1's outer ruling onto tile 3's (folded, to 1e-12)");
   check_abs(gx, 0, 1e-12, "t_A puts them together on the flat sheet (to 1e-12)");
   /* cell (0, 0) tile 2's outer row against cell (0, 1) = g_B (cell)'s tile 4 */
   side_gap(&me, 1, 4 * 2 + 3, &gy, &gx);
+  printf("  g_B side gap: folded %.3g, flat %.3g\n", gy, gx);
   check_abs(gy, 0, 1e-12, "g_B puts tile 4's outer ruling onto tile 2's (folded, to 1e-12)");
   check_abs(gx, 0, 1e-12, "t_B puts them together on the flat sheet (to 1e-12)");
   /* the four cells at the corner y_2 of cell (0, 0) meet at one point */
@@ -169,6 +171,7 @@ int main(void)
     }
     for (int k = 1; k < 4; k++) wr = fmax(wr, fabs(rr[k] - rr[0]) / rr[0]);
   }
+  printf("  axis family: corner maps %.3g, radii %.3g; flat area vs parallelogram %.3g\n", worst, wr, fabs(area - par) / par);
   check_true(fam, "eight axis angles 0..2.8 all build");
   check_abs(worst, 0, 1e-12, "every axis of the family places the four corners and commutes (relative, 1e-12)");
   check_abs(wr, 0, 1e-12, "every axis of the family holds the four corners at one distance (relative, 1e-12)");
@@ -182,6 +185,7 @@ int main(void)
   if (st == CF_OK && cf_lcell_mesh(m, 64, 8, two, &me) == CF_OK) {
     edge_normal(&me, 2, 3, n1);
     edge_normal(&me, 4, 8 - 4, n2);
+    printf("  side fold g_A %.6g rad, mesh %.6g\n", fabs(m->ledge[0]), angle(n1, n2));
     check_abs(angle(n1, n2), fabs(m->ledge[0]), turn, "the fold across g_A's side is the meshed copies' angle there");
     edge_normal(&me, 1, 3, n1);
     edge_normal(&me, 11, 8 - 4, n2);
