@@ -145,7 +145,7 @@ enum {
   C_START, C_T1, C_T2, C_U1, C_U2, C_V1, C_V2, C_PHI2, C_PHI1, C_RULINGS, C_SHEET_ANGLE, C_TURN, C_ALPHA
 };
 enum { V_S, V_AT, V_WIDTH, V_ORIGIN, V_AXIS1, V_AXIS2, V_AXIS, V_DIRECTION, V_THICKNESS, V_LSECTOR, V_LFOLD, V_LLENGTH, V_LBEND,
-       V_LSPEED, V_LFLAT };
+       V_LSPEED, V_LFLAT, V_LAXIS };
 enum { M_CENTER, M_RADIUS, M_POINT, M_DIRECTION, M_LENGTH, M_POINTS, M_U, M_SAMPLES };
 
 static cf_status bad(cf_diag *d, const char *path, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
@@ -243,11 +243,13 @@ static cf_status vertex_key(const cf_miura *mv, const char *path, char **tok, in
     else if (IS(1, "loops") && IS(2, "bending") && nt == 3 && !mv->lsheet) m = V_LBEND;
     else if (IS(1, "loops") && IS(2, "speeds") && !mv->lsheet && (ix = component(tok, nt, 2, 4)) >= 0) m = V_LSPEED;
     else if (IS(1, "loops") && IS(2, "flat") && mv->lsheet && (ix = component(tok, nt, 2, 4)) >= 0) m = V_LFLAT;
+    else if (IS(1, "loops") && IS(2, "cell") && IS(3, "axis") && nt == 4 && mv->lcell) m = V_LAXIS;
     else if (IS(1, "thickness") && (ix = component(tok, nt, 1, mv->n)) >= 0) m = V_THICKNESS;
     if (m < 0)
       return bad(d, path, "\"%s\" is not a numeric key of this vertex%s; expected t, material.*, vertex.loops.sectors.i "
-                 "(i = 0..2), vertex.loops.fold, vertex.loops.length, %s, vertex.thickness.k or parameters.NAME", path, "",
-                 mv->lsheet ? "vertex.loops.flat.k (k = 0..3)" : "vertex.loops.bending, vertex.loops.speeds.k (k = 0..3)");
+                 "(i = 0..2), vertex.loops.fold, vertex.loops.length, %s%s, vertex.thickness.k or parameters.NAME", path, "",
+                 mv->lsheet ? "vertex.loops.flat.k (k = 0..3)" : "vertex.loops.bending, vertex.loops.speeds.k (k = 0..3)",
+                 mv->lcell ? ", vertex.loops.cell.axis" : "");
     out->member = m;
     out->index = ix;
     return CF_OK;
@@ -520,6 +522,10 @@ static cf_status set_vertex(cf_miura *m, const cf_param *prm, double v)
   case V_LBEND: return set_field(&m->bend, v);
   case V_LSPEED: return set_field(&m->speedf[i], v);
   case V_LFLAT: return set_field(&m->flatk[i], v);
+  case V_LAXIS: /* a number replaces smooth */
+    m->lsmooth = 0;
+    m->laxis = v;
+    return CF_OK;
   case V_THICKNESS:
     for (int k = 0; k < m->n; k++)
       if (!(m->hsec[k] > 0)) m->hsec[k] = m->thickness;
@@ -695,6 +701,7 @@ cf_status cf_param_get(const cf_problem *p, const cf_param *prm, double *v)
       *v = m->lfold[1];
       return CF_OK;
     case V_LLENGTH: *v = m->length; return CF_OK;
+    case V_LAXIS: *v = m->laxis; return CF_OK; /* smooth: the angle found by the last build */
     case V_LBEND:
     case V_LSPEED:
     case V_LFLAT: {

@@ -200,10 +200,12 @@ static cf_status vertex_energy(cf_problem *q, cf_energy *e, char *msg, size_t le
   if (st == CF_OK) st = cf_miura_validate(m, NULL, NULL, msg, len);
   e->status = st;
   if (st != CF_OK) return st;
-  e->tile[0].energy = m->copies * m->side_energy[0];
-  e->tile[1].energy = m->copies * m->side_energy[1];
+  /* the cells: a column's copies, or a loop cell's lcopies */
+  double cells = m->copies * (m->loops && m->lcell ? (double)m->lcopies[0] * m->lcopies[1] : 1);
+  e->tile[0].energy = cells * m->side_energy[0];
+  e->tile[1].energy = cells * m->side_energy[1];
   e->total = cf_miura_energy(m); /* as `energy` reports it: the same number bit for bit */
-  e->abserr = m->copies * m->energy_err;
+  e->abserr = cells * m->energy_err;
   e->method = m->loops ? "ruling loops, exact log-form 1-D integral" : "cylindrical sectors, exact 1-D integral";
   return CF_OK;
 }

@@ -395,6 +395,9 @@ expect 0 'along straight creases: fold -?[1-9]' "an axis angle other than smooth
 expect 0 'wrote .*shape.fold' "shape writes the cell structure" -- shape "$Mc" --out "$T/mcell" --ns 16 --nv 2
 ok "[ \$(grep -c '^v ' $T/mcell/folded.obj) -eq $(( 12 * 4 * 17 * 3 )) ]" "the OBJ holds 12 cells of 4 tiles"
 expect 3 'the folded tiles cross each other' "cells that cross each other are refused (exit 3)" -- energy "$Mc" --set vertex.loops.cell.axis=0
+expect 0 'scanned 5 points \(4 feasible\)' "scan sweeps the cell's axis angle: the energy stays, the copies cross at 2.9" -- scan "$Mc" --x vertex.loops.cell.axis=2.5:2.9:5 --out "$T/cscan" --quiet
+ok "grep -q '^2.5,ok,' $T/cscan/scan.csv && grep -q '^2.8999999999999999,tiles,' $T/cscan/scan.csv && $PY -c 'import csv; r=[x for x in csv.DictReader(open(\"$T/cscan/scan.csv\")) if x[\"status\"]==\"ok\"]; assert all(abs(float(x[\"E_left\"])+float(x[\"E_right\"])-float(x[\"E_total\"]))<=1e-15*float(x[\"E_total\"]) for x in r)'" \
+  "the axis scan's rows: sides summing to the total (12 cells each), the crossing state recorded"
 expect 3 'from a parallelogram' "a cell without fit whose loop is no parallelogram is refused (exit 3)" -- energy "$Mc" --set 'vertex.loops.cell={copies: [2, 2]}'
 expect 2 'vertex.loops.cell.fit.1 = 2; expected two different speeds' "fitting one speed twice is refused" -- energy "$Mc" --set 'vertex.loops.cell.fit=[2, 2]'
 expect 2 'vertex.loops.cell.copies.0 = 0; expected a whole number of cells' "zero copies are refused" -- energy "$Mc" --set 'vertex.loops.cell.copies=[0, 3]'
