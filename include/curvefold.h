@@ -1117,6 +1117,8 @@ cf_status cf_miura_cross(const cf_miura *m, int *hit, double where[3]);
 void cf_mesh_block_patches(const cf_mesh *m, int *patch);
 /* the sectors' energies summed, times the copies (the total that energy, check and scan report) */
 double cf_miura_energy(const cf_miura *m);
+/* the cells that total counts: the column's copies, or a loop cell's lcopies[0] x lcopies[1] */
+double cf_miura_cells(const cf_miura *m);
 /* ns (even) points along u (ns/2 on each side of V, grid points), nv across each sector; copies
  * cells gen^p(cell), p = 0..copies-1 (flat: moved by 2b p along the rulings). */
 cf_status cf_miura_mesh(const cf_miura *m, size_t ns, size_t nv, int copies, cf_mesh *out);

@@ -436,7 +436,12 @@ double cf_miura_energy(const cf_miura *m)
 {
   double E = 0;
   for (int j = 0; j < m->n; j++) E += m->energy[j];
-  return E * m->copies * (m->loops && m->lcell ? (double)m->lcopies[0] * m->lcopies[1] : 1);
+  return E * cf_miura_cells(m);
+}
+
+double cf_miura_cells(const cf_miura *m)
+{
+  return m->copies * (m->loops && m->lcell ? (double)m->lcopies[0] * m->lcopies[1] : 1);
 }
 
 cf_status cf_miura_check(const cf_miura *m, cf_tcheck *r)

@@ -201,7 +201,7 @@ static cf_status vertex_energy(cf_problem *q, cf_energy *e, char *msg, size_t le
   e->status = st;
   if (st != CF_OK) return st;
   /* the cells: a column's copies, or a loop cell's lcopies */
-  double cells = m->copies * (m->loops && m->lcell ? (double)m->lcopies[0] * m->lcopies[1] : 1);
+  double cells = cf_miura_cells(m);
   e->tile[0].energy = cells * m->side_energy[0];
   e->tile[1].energy = cells * m->side_energy[1];
   e->total = cf_miura_energy(m); /* as `energy` reports it: the same number bit for bit */

@@ -130,9 +130,9 @@ static cf_status engine(cf_problem *p, double t, const double *h, double E[3][KM
     cf_status st = cf_miura_build(m, NULL, 0);
     if (st != CF_OK) return st;
     for (int k = 0; k < m->n; k++) {
-      E[0][k] = m->copies * m->sector_side[k][0];
-      E[1][k] = m->copies * m->sector_side[k][1];
-      E[2][k] = m->copies * m->energy[k];
+      E[0][k] = cf_miura_cells(m) * m->sector_side[k][0];
+      E[1][k] = cf_miura_cells(m) * m->sector_side[k][1];
+      E[2][k] = cf_miura_cells(m) * m->energy[k];
     }
     return CF_OK;
   }
@@ -314,7 +314,7 @@ cf_status cf_tdesign_run(const cf_problem *p0, const cf_design_opts *o, cf_tdesi
     }
     if (p->vertex) {
       sector_areas(p->vertex, P.V);
-      for (int k = 0; k < P.K; k++) P.V[k] *= p->vertex->copies;
+      for (int k = 0; k < P.K; k++) P.V[k] *= cf_miura_cells(p->vertex);
     } else {
       cf_tcell *c = p->structure;
       double A[2], f = 0;

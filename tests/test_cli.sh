@@ -395,6 +395,9 @@ expect 0 'along straight creases: fold -?[1-9]' "an axis angle other than smooth
 expect 0 'wrote .*shape.fold' "shape writes the cell structure" -- shape "$Mc" --out "$T/mcell" --ns 16 --nv 2
 ok "[ \$(grep -c '^v ' $T/mcell/folded.obj) -eq $(( 12 * 4 * 17 * 3 )) ]" "the OBJ holds 12 cells of 4 tiles"
 expect 3 'the folded tiles cross each other' "cells that cross each other are refused (exit 3)" -- energy "$Mc" --set vertex.loops.cell.axis=0
+expect 0 'volume 0\.19492' "design of the cell structure's thicknesses counts its 12 cells (the volume of 12 parallelograms x 0.01)" -- design "$Mc" --goal stiffness --target energy@0=4e-7 --out "$T/cdes"
+ev=$($RUN "$CF" energy "$Mc" --set-file "$T/cdes/overrides.txt" --json | $PY -c 'import json,sys; print(json.load(sys.stdin)["total"])')
+ok "$PY -c 'assert abs($ev - 4e-7) <= 1e-6*4e-7'" "the designed cell structure stores the target total 4e-7 (goal-tol 1e-6)"
 expect 0 'scanned 5 points \(4 feasible\)' "scan sweeps the cell's axis angle: the energy stays, the copies cross at 2.9" -- scan "$Mc" --x vertex.loops.cell.axis=2.5:2.9:5 --out "$T/cscan" --quiet
 ok "grep -q '^2.5,ok,' $T/cscan/scan.csv && grep -q '^2.8999999999999999,tiles,' $T/cscan/scan.csv && $PY -c 'import csv; r=[x for x in csv.DictReader(open(\"$T/cscan/scan.csv\")) if x[\"status\"]==\"ok\"]; assert all(abs(float(x[\"E_left\"])+float(x[\"E_right\"])-float(x[\"E_total\"]))<=1e-15*float(x[\"E_total\"]) for x in r)'" \
   "the axis scan's rows: sides summing to the total (12 cells each), the crossing state recorded"
