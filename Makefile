@@ -87,6 +87,9 @@ demo: build
 	@echo "   commuting screws roll the folded ones up, smooth across the cells' sides -> $(OUT)/cell"
 	$(BUILD)/curvefold energy problems/miura-cell.yaml
 	$(BUILD)/curvefold shape problems/miura-cell.yaml --out $(OUT)/cell
+	@echo "== the cell rolled up into a closed tube (close: g_A = g_B^2, by the fold and the bending) -> $(OUT)/tube"
+	$(BUILD)/curvefold energy problems/miura-tube.yaml
+	$(BUILD)/curvefold shape problems/miura-tube.yaml --out $(OUT)/tube
 	@echo "== circle groups on the sheet and on the folded state (Algorithm 4): a pleated disc of six cells,"
 	@echo "   and an open fan folding from flat over the rulings' folded angle -> $(OUT)/rotation, $(OUT)/fan"
 	$(BUILD)/curvefold energy problems/rotation.yaml

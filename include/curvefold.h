@@ -1094,7 +1094,20 @@ typedef struct cf_miura {
   double ledge[2];                 /* output: the fold across y_3 y_2 (tile 3 against g_A's tile 1) and
                                     * across y_1 y_2 (tile 2 against g_B's tile 4), rad, 0: smooth */
   int lpq[2];                      /* output: (p*, q*) with g_A^p* g_B^q* = I when the group closes; 0 0: open */
+  /* lclose = 1: two of the cell's quantities (lvary: CF_LVARY_*) are adjusted by Newton until
+   * g_A^p g_B^q = I for lcpq = (p, q): p theta_A + q theta_B = 2 pi k (k != 0, the nearest at the
+   * start) and p tau_A + q tau_B = 0 -- the sheet rolls up into a closed tube */
+  int lclose, lcpq[2], lvary[2];
+  double lbscale;                  /* the bending's factor (1; a vary quantity) */
+  double lvary_from[2], lvary_to[2]; /* the varied quantities as given (kept at the first build) and solved */
+  int lvary_init;
+  double lclosure;                 /* output: |g_A^p g_B^q - I| (relative) */
 } cf_miura;
+/* the quantities a closing cell may vary */
+enum { CF_LVARY_FOLD = 1, CF_LVARY_BENDING, CF_LVARY_LENGTH, CF_LVARY_AXIS, CF_LVARY_SECTOR0, CF_LVARY_SECTOR1,
+       CF_LVARY_SECTOR2 };
+/* its name in vertex.loops.cell.vary (fold, bending, length, axis, sectors.0 .. sectors.2); NULL: none */
+const char *cf_lvary_name(int code);
 void cf_miura_opts_default(cf_miura *m);
 cf_status cf_miura_build(cf_miura *m, char *msg, size_t len);
 void cf_miura_clear(cf_miura *m);

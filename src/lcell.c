@@ -297,6 +297,131 @@ static cf_status smooth_axis(cf_miura *m, char *msg, size_t len)
   return generators(m, msg, len);
 }
 
+const char *cf_lvary_name(int code)
+{
+  static const char *names[] = {NULL, "fold", "bending", "length", "axis", "sectors.0", "sectors.1", "sectors.2"};
+  return code >= 1 && code <= CF_LVARY_SECTOR2 ? names[code] : NULL;
+}
+
+static double *vary_slot(cf_miura *m, int code)
+{
+  switch (code) {
+  case CF_LVARY_FOLD: return &m->lfold[1];
+  case CF_LVARY_BENDING: return &m->lbscale;
+  case CF_LVARY_LENGTH: return &m->length;
+  case CF_LVARY_AXIS: return &m->laxis;
+  case CF_LVARY_SECTOR0: return &m->sector[0];
+  case CF_LVARY_SECTOR1: return &m->sector[1];
+  default: return &m->sector[2];
+  }
+}
+
+/* one cell: the fit, then the axis */
+static cf_status cell_once(cf_miura *m, char *msg, size_t len)
+{
+  /* the fit starts from the last factors (near, when the closure's Newton calls); a failed fit
+   * puts them back, so that the next call starts from factors that served */
+  double keep[CF_MIURA_MAX];
+  memcpy(keep, m->lscale, sizeof keep);
+  int nfit = m->lfit[0] >= 0;
+  cf_status st = nfit ? fit(m, msg, len) : cf_loops_build_one(m, msg, len);
+  if (st == CF_OK) st = m->lsmooth ? smooth_axis(m, msg, len) : generators(m, msg, len);
+  if (st != CF_OK) memcpy(m->lscale, keep, sizeof keep);
+  return st;
+}
+
+/* the closure's residual: (p theta_A + q theta_B - 2 pi k)/(2 pi), (p tau_A + q tau_B)/perimeter */
+static void closure_residual(const cf_miura *m, int k, double R[2])
+{
+  double x[4][2], y[4][3], N[4][3];
+  corners(m, x, y, N);
+  int p = m->lcpq[0], q = m->lcpq[1];
+  R[0] = (p * m->ltheta[0] + q * m->ltheta[1] - 2 * CF_PI * k) / (2 * CF_PI);
+  R[1] = (p * m->ltau[0] + q * m->ltau[1]) / perimeter(x);
+}
+
+/* Newton on the two varied quantities (forward differences, halved steps) until the group closes */
+static cf_status close_cell(cf_miura *m, char *msg, size_t len)
+{
+  double *v0 = vary_slot(m, m->lvary[0]), *v1 = vary_slot(m, m->lvary[1]);
+  cf_status st = cell_once(m, msg, len);
+  if (st != CF_OK) return st;
+  double turn = (m->lcpq[0] * m->ltheta[0] + m->lcpq[1] * m->ltheta[1]) / (2 * CF_PI);
+  int k = (int)lround(turn);
+  if (k == 0) k = turn >= 0 ? 1 : -1;
+  double R[2], best;
+  int stall = 0;
+  closure_residual(m, k, R);
+  best = hypot(R[0], R[1]);
+  for (int it = 0; it < 40 && best > 1e-12; it++) {
+    double J[2][2], a0 = *v0, a1 = *v1;
+    for (int c = 0; c < 2; c++) {
+      double *v = c ? v1 : v0, keep = *v, h = 1e-6 * fmax(1.0, fabs(keep)), Rh[2];
+      char why[400];
+      *v = keep + h;
+      st = cell_once(m, why, sizeof why);
+      *v = keep;
+      if (st != CF_OK) {
+        snprintf(msg, len, "vertex.loops.cell.close: with %s = %.9g: %s", cf_lvary_name(m->lvary[c]), keep + h, why);
+        return st;
+      }
+      closure_residual(m, k, Rh);
+      J[0][c] = (Rh[0] - R[0]) / h, J[1][c] = (Rh[1] - R[1]) / h;
+    }
+    double det = J[0][0] * J[1][1] - J[0][1] * J[1][0];
+    double sc = fmax(fabs(J[0][0]) + fabs(J[0][1]), fabs(J[1][0]) + fabs(J[1][1]));
+    if (!(fabs(det) > 1e-10 * sc * sc)) {
+      snprintf(msg, len, "vertex.loops.cell.close: %s and %s change the screws alike (the Jacobian is singular); expected two "
+               "other quantities to vary", cf_lvary_name(m->lvary[0]), cf_lvary_name(m->lvary[1]));
+      return CF_EINVAL;
+    }
+    double d0 = -(J[1][1] * R[0] - J[0][1] * R[1]) / det, d1 = -(-J[1][0] * R[0] + J[0][0] * R[1]) / det;
+    double lam = 1, now = INFINITY;
+    for (int half = 0; half < 12; half++, lam /= 2) {
+      *v0 = a0 + lam * d0, *v1 = a1 + lam * d1;
+      if (cell_once(m, NULL, 0) != CF_OK) continue;
+      closure_residual(m, k, R);
+      now = hypot(R[0], R[1]);
+      if (now < best) break;
+    }
+    if (!(now < best)) {
+      *v0 = a0, *v1 = a1;
+      break;
+    }
+    /* steps that barely help (the root lies where the vertex fails): give up after three */
+    stall = now > 0.5 * best ? stall + 1 : 0;
+    best = now;
+    if (stall >= 3) break;
+  }
+  st = cell_once(m, msg, len);
+  if (st != CF_OK) return st;
+  closure_residual(m, k, R);
+  best = hypot(R[0], R[1]);
+  m->lvary_to[0] = *v0, m->lvary_to[1] = *v1;
+  if (!(best <= 1e-10)) {
+    snprintf(msg, len, "vertex.loops.cell.close: varying %s (%.9g -> %.9g) and %s (%.9g -> %.9g) leaves g_A^%d g_B^%d %.3g "
+             "from I (turn %d x 2 pi); expected other quantities to vary, or other (p*, q*)", cf_lvary_name(m->lvary[0]),
+             m->lvary_from[0], *v0, cf_lvary_name(m->lvary[1]), m->lvary_from[1], *v1, m->lcpq[0], m->lcpq[1], best, k);
+    return CF_EINVAL;
+  }
+  return CF_OK;
+}
+
+/* |g_A^p g_B^q - I|, the translation relative to the loop's perimeter */
+static double closure_misfit(const cf_miura *m)
+{
+  double x[4][2], y[4][3], N[4][3];
+  corners(m, x, y, N);
+  cf_isometry a, b, g;
+  cf_isometry_power(&m->lgen[0], m->lcpq[0], &a);
+  cf_isometry_power(&m->lgen[1], m->lcpq[1], &b);
+  cf_isometry_compose(&a, &b, &g);
+  double r = 0, P = perimeter(x);
+  for (int i = 0; i < 9; i++) r = fmax(r, fabs(g.Q[i] - (i % 4 == 0)));
+  for (int i = 0; i < 3; i++) r = fmax(r, fabs(g.c[i]) / P);
+  return r;
+}
+
 cf_status cf_lcell_build(cf_miura *m, char *msg, size_t len)
 {
   char dummy[8];
@@ -326,10 +451,28 @@ cf_status cf_lcell_build(cf_miura *m, char *msg, size_t len)
              "vertex.loops.speeds) to scale", m->lfit[0], m->lfit[1]);
     return CF_EINVAL;
   }
+  if (m->lclose) {
+    if ((m->lcpq[0] == 0 && m->lcpq[1] == 0) || !cf_lvary_name(m->lvary[0]) || !cf_lvary_name(m->lvary[1]) ||
+        m->lvary[0] == m->lvary[1] || (m->lsmooth && (m->lvary[0] == CF_LVARY_AXIS || m->lvary[1] == CF_LVARY_AXIS)) ||
+        (m->foldf && (m->lvary[0] == CF_LVARY_FOLD || m->lvary[1] == CF_LVARY_FOLD))) {
+      cf_miura_clear(m);
+      snprintf(msg, len, "vertex.loops.cell.close = [%d, %d] with vary: expected (p*, q*) != (0, 0) and two different "
+               "quantities among fold (a number), bending, length, axis (not with axis: smooth), sectors.0..2",
+               m->lcpq[0], m->lcpq[1]);
+      return CF_EINVAL;
+    }
+  }
   for (int k = 0; k < CF_MIURA_MAX; k++) m->lscale[k] = 1; /* every build fits afresh: equal inputs, equal cells */
-  cf_status st = nfit ? fit(m, msg, len) : cf_loops_build_one(m, msg, len);
-  if (st != CF_OK) return st;
-  st = m->lsmooth ? smooth_axis(m, msg, len) : generators(m, msg, len);
+  /* a closing cell starts every build from the given quantities (kept in lvary_from at the first
+   * build); the solved ones stay in their places, so that check and mesh see the built state */
+  if (m->lclose) {
+    if (!m->lvary_init)
+      for (int c = 0; c < 2; c++) m->lvary_from[c] = *vary_slot(m, m->lvary[c]);
+    m->lvary_init = 1;
+    for (int c = 0; c < 2; c++) *vary_slot(m, m->lvary[c]) = m->lvary_from[c];
+  }
+  cf_status st = m->lclose ? close_cell(m, msg, len) : cell_once(m, msg, len);
+  if (m->lclose) m->lclosure = st == CF_OK ? closure_misfit(m) : (double)INFINITY;
   if (st != CF_OK) cf_miura_clear(m);
   return st;
 }
@@ -347,19 +490,18 @@ cf_status cf_lcell_validate(const cf_miura *m, char *msg, size_t len)
              "<= 1e-9", m->lgmap);
     return CF_ECLOSE;
   }
-  /* a closing group places cell (p, q) and (p + k p*, q + k q*) at one place */
-  if (m->lpq[0] || m->lpq[1]) {
-    for (int k = 1; k < 1000; k++) {
-      long dp = labs((long)k * m->lpq[0]), dq = labs((long)k * m->lpq[1]);
-      if (dp >= m->lcopies[0] && m->lpq[0]) break;
-      if (dq >= m->lcopies[1] && m->lpq[1]) break;
-      if (dp < m->lcopies[0] && dq < m->lcopies[1]) {
-        snprintf(msg, len, "vertex.loops.cell.copies = [%d, %d] places a cell twice: the group closes, g_A^%d g_B^%d = I; "
-                 "expected fewer copies (less than |p*| = %d along g_A or |q*| = %d along g_B)", m->lcopies[0],
-                 m->lcopies[1], m->lpq[0], m->lpq[1], abs(m->lpq[0]), abs(m->lpq[1]));
-        return CF_EINVAL;
-      }
-    }
+  if (m->lclose && !(m->lclosure <= 1e-9)) {
+    snprintf(msg, len, "vertex.loops.cell.close: g_A^%d g_B^%d is %.3g from I; expected <= 1e-9", m->lcpq[0], m->lcpq[1],
+             m->lclosure);
+    return CF_ECLOSE;
+  }
+  /* a closing group places cell (p, q) and (p + k p*, q + k q*) at one place: the copies' box
+   * holds such a pair exactly when k = 1 fits, |p*| < copies[0] and |q*| < copies[1] */
+  if ((m->lpq[0] || m->lpq[1]) && abs(m->lpq[0]) < m->lcopies[0] && abs(m->lpq[1]) < m->lcopies[1]) {
+    snprintf(msg, len, "vertex.loops.cell.copies = [%d, %d] places a cell twice: the group closes, g_A^%d g_B^%d = I; "
+             "expected at most |p*| = %d cells along g_A or at most |q*| = %d along g_B", m->lcopies[0], m->lcopies[1],
+             m->lpq[0], m->lpq[1], abs(m->lpq[0]), abs(m->lpq[1]));
+    return CF_EINVAL;
   }
   return CF_OK;
 }

@@ -202,7 +202,7 @@ static int eval(lctx *L, double s, const double *X, lstate *S)
     S->rho[k] = -S->num[k] / S->den[k];
     S->G *= S->rho[k];
   }
-  S->lam = m->lsheet ? 1 : field0(m->bend, s, m->t, 0);
+  S->lam = m->lsheet ? 1 : m->lbscale * field0(m->bend, s, m->t, 0);
   if (!isfinite(S->lam)) {
     snprintf(L->why, sizeof L->why, "vertex.loops.bending is not finite at s=%.9g", s);
     L->code = CF_EINVAL;

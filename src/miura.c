@@ -46,6 +46,7 @@ void cf_miura_opts_default(cf_miura *m)
   m->lcopies[0] = m->lcopies[1] = 1;
   m->lfit[0] = m->lfit[1] = -1;
   for (int k = 0; k < CF_MIURA_MAX; k++) m->lscale[k] = 1;
+  m->lbscale = 1;
 }
 
 void cf_miura_clear(cf_miura *m)

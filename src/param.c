@@ -245,6 +245,16 @@ static cf_status vertex_key(const cf_miura *mv, const char *path, char **tok, in
     else if (IS(1, "loops") && IS(2, "flat") && mv->lsheet && (ix = component(tok, nt, 2, 4)) >= 0) m = V_LFLAT;
     else if (IS(1, "loops") && IS(2, "cell") && IS(3, "axis") && nt == 4 && mv->lcell) m = V_LAXIS;
     else if (IS(1, "thickness") && (ix = component(tok, nt, 1, mv->n)) >= 0) m = V_THICKNESS;
+    /* a closing cell solves its varied quantities: they are no keys to set */
+    if (mv->lcell && mv->lclose)
+      for (int c = 0; c < 2; c++) {
+        int v = mv->lvary[c];
+        if ((v == CF_LVARY_FOLD && m == V_LFOLD) || (v == CF_LVARY_BENDING && m == V_LBEND) ||
+            (v == CF_LVARY_LENGTH && m == V_LLENGTH) || (v == CF_LVARY_AXIS && m == V_LAXIS) ||
+            (v >= CF_LVARY_SECTOR0 && m == V_LSECTOR && ix == v - CF_LVARY_SECTOR0))
+          return bad(d, path, "\"%s\" is solved by vertex.loops.cell.close (vary: %s); expected another key, or a cell "
+                     "that varies other quantities", path, cf_lvary_name(v));
+      }
     if (m < 0)
       return bad(d, path, "\"%s\" is not a numeric key of this vertex%s; expected t, material.*, vertex.loops.sectors.i "
                  "(i = 0..2), vertex.loops.fold, vertex.loops.length, %s%s, vertex.thickness.k or parameters.NAME", path, "",

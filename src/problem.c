@@ -750,8 +750,42 @@ static cf_status loops_cell(const where *w, node *ce, cf_miura *m)
     if (an->kind == N_SCALAR && strcmp(an->text, "smooth") == 0) m->lsmooth = 1;
     else if ((st = number(&wa, an, &m->laxis)) != CF_OK) return st;
   }
+  node *cl = get(ce, "close"), *vy = get(ce, "vary");
+  if (cl || vy) {
+    where wcl, wv;
+    sub(&wc, "close", &wcl);
+    sub(&wc, "vary", &wv);
+    if (!cl || !vy)
+      return fail(w->c, cl ? cl : vy, cl ? wcl.path : wv.path, CF_EINVAL, "%s gives %s without %s; expected both: close: "
+                  "[p*, q*] and vary: two quantities adjusted until g_A^p* g_B^q* = I", wc.path, cl ? "close" : "vary",
+                  cl ? "vary" : "close");
+    if (cl->kind != N_SEQ || cl->n != 2)
+      return fail(w->c, cl, wcl.path, CF_EINVAL, "wrong type at \"%s\"; expected [p*, q*]: two integers, not both 0", wcl.path);
+    if ((st = vec(&wcl, cl, 2, v)) != CF_OK) return st;
+    for (int i = 0; i < 2; i++)
+      if (!(fabs(v[i]) <= 1000 && v[i] == floor(v[i])) || (i == 1 && v[0] == 0 && v[1] == 0))
+        return fail(w->c, cl->vals[i], wcl.path, CF_EINVAL, "%s.%d = %g; expected integers p*, q* in -1000..1000, not both 0",
+                    wcl.path, i, v[i]);
+    m->lcpq[0] = (int)v[0], m->lcpq[1] = (int)v[1];
+    if (vy->kind != N_SEQ || vy->n != 2)
+      return fail(w->c, vy, wv.path, CF_EINVAL, "wrong type at \"%s\"; expected two of fold, bending, length, axis, "
+                  "sectors.0, sectors.1, sectors.2", wv.path);
+    for (int i = 0; i < 2; i++) {
+      node *e = vy->vals[i];
+      int code = 0;
+      for (int c = 1; cf_lvary_name(c); c++)
+        if (e->kind == N_SCALAR && strcmp(e->text, cf_lvary_name(c)) == 0) code = c;
+      if (!code || (i == 1 && code == m->lvary[0]) || (code == CF_LVARY_AXIS && m->lsmooth) ||
+          (code == CF_LVARY_FOLD && m->foldf))
+        return fail(w->c, e, wv.path, CF_EINVAL, "%s.%d = \"%s\"; expected two different quantities among fold (a number), "
+                    "bending, length, axis (not with axis: smooth), sectors.0, sectors.1, sectors.2", wv.path, i,
+                    e->kind == N_SCALAR ? e->text : "?");
+      m->lvary[i] = code;
+    }
+    m->lclose = 1;
+  }
   m->lcell = 1;
-  return no_unknown(&wc, ce, "copies, fit, axis");
+  return no_unknown(&wc, ce, "copies, fit, axis, close, vary");
 }
 
 /* vertex.loops: {sectors: [a1, a2, a3], fold, branch, speeds: [c1, c2, c3, c4], bending, length}: four

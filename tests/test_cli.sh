@@ -406,6 +406,17 @@ expect 2 'vertex.loops.cell.fit.1 = 2; expected two different speeds' "fitting o
 expect 2 'vertex.loops.cell.copies.0 = 0; expected a whole number of cells' "zero copies are refused" -- energy "$Mc" --set 'vertex.loops.cell.copies=[0, 3]'
 expect 2 '"foo" at "vertex.loops.cell.axis" is not a number' "an axis that is neither smooth nor a number is refused" -- energy "$Mc" --set vertex.loops.cell.axis=foo
 expect 2 'gives cell together with flat' "a given flat sheet cannot be a cell" -- energy "$Mf" --set 'vertex.loops.cell={copies: [2, 2]}'
+Mt=$PROBLEMS/miura-tube.yaml
+expect 0 'cell: closed by varying fold 0\.3 -> 0\.575318.* g_A\^1 g_B\^-2 = I to' "close rolls the cell up into a tube, naming what it varied" -- energy "$Mt"
+out=$($RUN "$CF" energy "$Mt" --json)
+ok "printf '%s' '$out' | $PY -c 'import json,sys; d=json.load(sys.stdin); c=d[\"cell\"]; k=c[\"close\"]; assert k[\"pq\"]==[1,-2] and k[\"vary\"]==[\"fold\",\"bending\"] and k[\"from\"]==[0.3,1] and k[\"misfit\"] < 1e-10; assert c[\"closes\"] is True; assert c[\"copies\"]==[1,16]'" \
+  "the tube's JSON: the closing pair, what was varied from what to what, the closure's misfit"
+expect 3 'copies = \[2, 3\] places a cell twice: the group closes, g_A\^1 g_B\^-2 = I; expected at most' "copies beyond the closed group's period are refused" -- energy "$Mt" --set 'vertex.loops.cell.copies=[2, 3]'
+expect 2 '"vertex.loops.fold" is solved by vertex.loops.cell.close \(vary: fold\)' "a varied quantity is no scan key" -- scan "$Mt" --x vertex.loops.fold=0.3:0.4:2 --out "$T/bad"
+expect 2 'gives close without vary' "close without vary is refused" -- energy "$Mc" --set 'vertex.loops.cell.close=[1, -2]'
+expect 2 'vary.1 = "axis"; expected two different quantities' "varying the axis of a smooth cell is refused" -- energy "$Mt" --set 'vertex.loops.cell.vary=[fold, axis]'
+expect 2 'vary.0 = "twist"; expected two different quantities' "an unknown quantity to vary is refused" -- energy "$Mt" --set 'vertex.loops.cell.vary=[twist, fold]'
+expect 2 'close.1 = 0; expected integers p\*, q\*' "a closing pair (0, 0) is refused" -- energy "$Mt" --set 'vertex.loops.cell.close=[0, 0]'
 expect 2 'scaling speeds 2 and 3 leaves the outer loop 0\.0[0-9]* from a parallelogram' "speeds that cannot fit the loop (the vertex folds flat before) are refused naming them" -- energy "$Ml" --set 'vertex.loops.cell={copies: [2, 2], fit: [2, 3]}'
 $RUN "$CF" scan "$Co" --x material.thickness=0.01:0.02:20 --threads 1 --out "$T/cth1" --quiet > /dev/null 2>&1
 $RUN "$CF" scan "$Co" --x material.thickness=0.01:0.02:20 --threads 2 --out "$T/cth2" --quiet > /dev/null 2>&1

@@ -219,6 +219,62 @@ int main(void)
   m->lsheet = 0;
 
   cf_problem_clear(&p);
+
+  /* a closing cell (problems/miura-tube.yaml): close varies the fold and the bending's factor until
+   * g_A^1 g_B^-2 = I */
+  if (cf_problem_load(PROBLEMS "/miura-tube.yaml", NULL, 0, &p, &d) != CF_OK) {
+    printf("FAIL: problems/miura-tube.yaml loads: %s\n", d.msg);
+    return 1;
+  }
+  m = p.vertex;
+  st = cf_miura_build(m, msg, sizeof msg);
+  check_true(st == CF_OK, "the closing cell of miura-tube.yaml builds");
+  if (st != CF_OK) {
+    printf("  %s\n", msg);
+    return 1;
+  }
+  st = cf_miura_validate(m, &r, &thm, msg, sizeof msg);
+  check_true(st == CF_OK, "its strip of 16 cells is valid");
+  {
+    /* g_A g_B^-2 computed here (Newton stops at 1e-10 on the angles and advances) */
+    cf_isometry b2, g;
+    cf_isometry_power(&m->lgen[1], -2, &b2);
+    cf_isometry_compose(&m->lgen[0], &b2, &g);
+    double e = 0;
+    for (int i = 0; i < 9; i++) e = fmax(e, fabs(g.Q[i] - (i % 4 == 0)));
+    for (int i = 0; i < 3; i++) e = fmax(e, fabs(g.c[i]));
+    printf("  closure g_A g_B^-2 - I: %.3g (reported %.3g)\n", e, m->lclosure);
+    check_abs(e, 0, 1e-10, "g_A g_B^-2 = I to 1e-10: the group closes");
+    check_true(m->lpq[0] * -2 == m->lpq[1] * 1, "the discreteness search finds the same closing pair (a multiple of (1, -2))");
+  }
+  check_true(m->lvary_from[0] == 0.3 && m->lvary_from[1] == 1 && fabs(m->lfold[1] - 0.3) > 1e-3 && m->lbscale != 1,
+             "the varied fold and bending factor are solved; the given ones are kept as the start");
+  /* the mesh: cell 2 of a strip (g_B^2) is g_A's cell, so its tile 1 meets cell 0's tile 3 */
+  int strip[2] = {1, 3};
+  st = cf_lcell_mesh(m, 64, 8, strip, &me);
+  if (st == CF_OK) {
+    side_gap(&me, 2, 4 * 2 + 0, &gy, &gx);
+    printf("  the tube's seam: folded %.3g\n", gy);
+    check_abs(gy, 0, 1e-10, "the strip closes on itself: cell g_B^2 puts its tile 1's outer ruling onto cell 0's tile 3's");
+    check_true(gx > 0.1, "(on the flat sheet they are a lattice vector apart: the closure is the folding's)");
+    cf_mesh_clear(&me);
+  }
+  double E1 = cf_miura_energy(m);
+  st = cf_miura_build(m, msg, sizeof msg);
+  check_true(st == CF_OK && cf_miura_energy(m) == E1, "a rebuild starts from the given fold and bending: the same energy bit for bit");
+  check_rel(E1, 16 * (m->energy[0] + m->energy[1] + m->energy[2] + m->energy[3]), 1e-15, "the strip's energy is 16 cells'");
+  m->lcopies[0] = 2, m->lcopies[1] = 3;
+  st = cf_miura_build(m, msg, sizeof msg);
+  if (st == CF_OK) st = cf_miura_validate(m, &r, &thm, msg, sizeof msg);
+  check_true(st == CF_EINVAL && strstr(msg, "places a cell twice"), "copies [2, 3] of the closed group place a cell twice and are refused");
+  m->lcopies[0] = 1, m->lcopies[1] = 16;
+  m->lvary[1] = CF_LVARY_AXIS;
+  st = cf_miura_build(m, msg, sizeof msg);
+  check_true(st == CF_EINVAL && strstr(msg, "not with axis: smooth"), "varying the axis of a smooth cell is refused");
+  m->lvary[1] = CF_LVARY_FOLD;
+  st = cf_miura_build(m, msg, sizeof msg);
+  check_true(st == CF_EINVAL && strstr(msg, "two different"), "varying the fold twice is refused");
+  cf_problem_clear(&p);
   printf("%d passed, %d failed\n", check_passed, check_failed);
   return check_failed ? 1 : 0;
 }

@@ -1420,10 +1420,15 @@ static int vertex_loops_report(const args *a, const cf_miura *m, const cf_tcheck
       for (int k = 0; k < m->n; k++) printf("%s%.17g", k ? "," : "", m->lscale[k]);
       printf("],\"translations\":[[%.17g,%.17g],[%.17g,%.17g]],\"axis\":[%.17g,%.17g,%.17g],\"axis_point\":[%.17g,%.17g,%.17g],"
              "\"radius\":%.17g,\"theta\":[%.17g,%.17g],\"pitch\":[%.17g,%.17g],\"side_folds\":[%.17g,%.17g],"
-             "\"closes\":%s,\"pq\":[%d,%d],\"parallelogram\":%.3g,\"generators\":%.3g},", m->ltrans[0][0], m->ltrans[0][1],
+             "\"closes\":%s,\"pq\":[%d,%d],\"parallelogram\":%.3g,\"generators\":%.3g,", m->ltrans[0][0], m->ltrans[0][1],
              m->ltrans[1][0], m->ltrans[1][1], m->laxe[0], m->laxe[1], m->laxe[2], m->lpoint[0], m->lpoint[1], m->lpoint[2],
              m->lradius, m->ltheta[0], m->ltheta[1], m->ltau[0], m->ltau[1], m->ledge[0], m->ledge[1],
              m->lpq[0] || m->lpq[1] ? "true" : "false", m->lpq[0], m->lpq[1], m->lpar, m->lgmap);
+      if (m->lclose)
+        printf("\"close\":{\"pq\":[%d,%d],\"vary\":[\"%s\",\"%s\"],\"from\":[%.17g,%.17g],\"to\":[%.17g,%.17g],"
+               "\"misfit\":%.3g},", m->lcpq[0], m->lcpq[1], cf_lvary_name(m->lvary[0]), cf_lvary_name(m->lvary[1]),
+               m->lvary_from[0], m->lvary_from[1], m->lvary_to[0], m->lvary_to[1], m->lclosure);
+      printf("\"axis_angle\":%.17g},", m->laxis);
     }
     printf("\"total\":%.17g,\"abserr\":%.3g,\"checks\":{\"loop_condition\":%.3g,"
            "\"developability\":%.3g,\"isometry\":%.3g,\"theorem_5_1\":%.3g},\"method\":\"%s\"}\n", r->energy,
@@ -1458,6 +1463,11 @@ static int vertex_loops_report(const args *a, const cf_miura *m, const cf_tcheck
            "creases 2 and 3 (g_B)%s\n", smooth ? "smoothly" : "along straight creases", m->ledge[0] * 180 / M_PI_CF,
            m->ledge[1] * 180 / M_PI_CF, m->lsmooth ? " (axis: smooth)" : "");
     printf("cell: the axis's angle about the loop's half-turn line %.15g rad\n", m->laxis);
+    if (m->lclose)
+      printf("cell: closed by varying %s %.12g -> %.12g and %s %.12g -> %.12g%s: g_A^%d g_B^%d = I to %.2g\n",
+             cf_lvary_name(m->lvary[0]), m->lvary_from[0], m->lvary_to[0], cf_lvary_name(m->lvary[1]), m->lvary_from[1],
+             m->lvary_to[1], m->lvary[0] == CF_LVARY_BENDING || m->lvary[1] == CF_LVARY_BENDING ? " (bending: its factor)" : "",
+             m->lcpq[0], m->lcpq[1], m->lclosure);
     if (m->lpq[0] || m->lpq[1])
       printf("cell: the group closes: g_A^%d g_B^%d = I (the sheet rolls up without a seam)\n", m->lpq[0], m->lpq[1]);
     else
