@@ -131,6 +131,41 @@ int main(void)
   check_abs(m->ledge[0], 0, 1e-9, "axis: smooth: no fold across the side of creases 4 and 3");
   check_abs(m->ledge[1], 0, 1e-9, "axis: smooth: and none across the side of creases 2 and 3 (measured, not imposed)");
 
+  /* smooth across g_A's sides makes g_B's smooth too: measured, not imposed, on three more cells
+   * (other sectors, folds of both signs, bending varying along s) */
+  {
+    const struct {
+      double sec[3], fold;
+      const char *bend, *speed[4];
+    } cells[3] = {{{1.2, 1.5, 1.4}, 0.4, "0.15", {"1", "1", "1", "1"}},
+                  {{1.3, 1.3, 1.3}, 0.5, "0.1 + 0.1*s", {"1", "1", "1", "1"}},
+                  {{1.0, 1.7, 1.5}, 0.3, "-0.1", {"1", "1", "0.815", "0.566"}}};
+    cf_miura c2 = *m;
+    c2.ly = c2.lN = c2.lx = c2.lth = c2.lc = c2.lbeta = c2.lG = c2.lsig = c2.lkap = NULL;
+    c2.u = c2.sig = c2.c = c2.kap = c2.speed = c2.w = NULL;
+    c2.np = 0;
+    double worst_b = 0;
+    int built = 1;
+    for (int i = 0; i < 3; i++) {
+      cf_field *own[5];
+      memcpy(c2.sector, cells[i].sec, sizeof cells[i].sec);
+      c2.lfold[1] = cells[i].fold;
+      cf_field_expr(cells[i].bend, "st", &own[4], msg, sizeof msg);
+      c2.bend = own[4];
+      for (int k = 0; k < 4; k++) cf_field_expr(cells[i].speed[k], "st", &own[k], msg, sizeof msg), c2.speedf[k] = own[k];
+      if (cf_miura_build(&c2, msg, sizeof msg) != CF_OK || !(fabs(c2.ledge[0]) <= 1e-9)) {
+        built = 0;
+        printf("  cell %d: %s (fold across g_A %.3g)\n", i, msg, c2.ledge[0]);
+      } else
+        worst_b = fmax(worst_b, fabs(c2.ledge[1]));
+      cf_miura_clear(&c2);
+      for (int k = 0; k < 5; k++) cf_field_free(own[k]);
+    }
+    printf("  smooth on g_B's sides of three more cells: %.3g rad\n", worst_b);
+    check_true(built, "three more cells build with axis: smooth, no fold across g_A's sides");
+    check_abs(worst_b, 0, 1e-9, "and on each, none across g_B's sides either (1e-9 rad)");
+  }
+
   /* the energy: 12 cells of one cell's, and that cell is the vertex built alone with the speeds fitted */
   double Ecell = 0;
   for (int j = 0; j < 4; j++) Ecell += m->energy[j];
