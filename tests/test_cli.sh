@@ -357,6 +357,8 @@ ok "printf '%s' '$out' | $PY -c 'import json,sys; d=json.load(sys.stdin); assert
 expect 3 'crease 1 folds flat at s=0\.08' "too much bending exits 3 naming the crease and the s where it folds flat" -- energy "$Ml" --set vertex.loops.bending=6
 expect 3 'no feasible path: the state vertex.loops.fold = .* crease 1 folds flat' "a loop vertex path through a state that unfolds exits 3 naming it" -- path "$Ml" --key vertex.loops.fold=0.8:1.2 --out "$T/bad"
 expect 2 'expected a list of 4 speeds, one per crease' "three speeds are refused" -- energy "$Ml" --set 'vertex.loops.speeds=[1, 1, 1]'
+expect 3 'the rulings of tile 4 meet at s=0\.00399' "a tile whose rulings meet (its edge of regression reached) exits 3 naming the tile and the s" -- energy "$Ml" --set 'vertex.loops.sectors=[1.29, 1.23, 1.61]' --set vertex.loops.fold=0.0896 --set vertex.loops.branch=-1 --set vertex.loops.bending=-2.74681 --set 'vertex.loops.speeds=[1, 1, 1, 1]'
+expect 3 'at the vertex: crease 1 unfolds at s=0' "a tangent cone with a crease all but unfolded exits 3 naming the crease" -- energy "$Ml" --set 'vertex.loops.sectors=[1.57954, 1.43417, 1.52023]' --set vertex.loops.fold=0.000325663 --set vertex.loops.branch=-1
 expect 2 'vertex.loops.branch = 2; expected 1 or -1' "a branch other than 1 or -1 is refused" -- energy "$Ml" --set vertex.loops.branch=2
 expect 2 'vertex.loops.sectors.1 = 3.5; expected an angle in \(0, pi\)' "a sector wider than pi is refused" -- energy "$Ml" --set vertex.loops.sectors.1=3.5
 expect 2 'vertex.loops.fold: no tangent cone with this fold' "a fold the tangent cone cannot make is refused" -- energy "$Ml" --set 'vertex.loops.sectors=[1.5, 1.5, 0.4]' --set vertex.loops.fold=2.5
