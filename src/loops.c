@@ -248,7 +248,8 @@ static int tile_rates(lctx *L, double s, lstate *S)
     double cmin = fmin(S->c[j], S->c[j1]) * 1e-4;
     if (!(S->a[j] * S->b[j] > 0) || !(fabs(S->a[j]) > cmin) || !(fabs(S->b[j]) > cmin)) {
       snprintf(L->why, sizeof L->why, "the rulings of tile %d meet at s=%.9g (the tile's curvature grows without bound "
-               "there: the edge of regression reaches it); expected less bending or other speeds", j + 1, s);
+               "there: the edge of regression reaches it); expected %s", j + 1, s,
+               L->m->lsheet ? "other flat curvatures or a smaller fold" : "less bending or other speeds");
       L->code = CF_ECROSS;
       return 1;
     }
@@ -586,11 +587,12 @@ cf_status cf_loops_build_one(cf_miura *m, char *msg, size_t len)
       code = wt >= 0 && worst < fold ? CF_ECROSS : CF_EFLAT;
       if (code == CF_ECROSS)
         snprintf(msg, len, "vertex.loops: the rulings of tile %d meet near s=%.9g (the tile's curvature grows without "
-                 "bound there: the edge of regression reaches it); expected less bending or other speeds", wt + 1, fail);
+                 "bound there: the edge of regression reaches it); expected %s", wt + 1, fail,
+                 m->lsheet ? "other flat curvatures or a smaller fold" : "less bending or other speeds");
       else
-        snprintf(msg, len, "vertex.loops: crease %d %s near s=%.9g (its fold angle %s %.3g rad); expected less bending or "
-                 "other folds", wc + 1, flat ? "folds flat" : "unfolds", fail, flat ? "comes within" : "falls to",
-                 asin(fmin(1, fold)));
+        snprintf(msg, len, "vertex.loops: crease %d %s near s=%.9g (its fold angle %s %.3g rad); expected %s", wc + 1,
+                 flat ? "folds flat" : "unfolds", fail, flat ? "comes within" : "falls to", asin(fmin(1, fold)),
+                 m->lsheet ? "other flat curvatures or folds" : "less bending or other folds");
     }
     free(out), free(dens);
     cf_miura_clear(m);
@@ -848,7 +850,8 @@ cf_status cf_loops_validate(const cf_miura *m, cf_tcheck *r, double *thm, char *
       double cr = a[0] * b[1] - a[1] * b[0], dt = a[0] * b[0] + a[1] * b[1];
       if (!(cr > 0)) {
         snprintf(msg, len, "the flat sheet lies on itself at s=%.9g: tile %d turns backwards around the vertex there "
-                 "(the creases curve too much); expected less bending", m->u[i], j + 1);
+                 "(the creases curve too much); expected %s", m->u[i], j + 1,
+                 m->lsheet ? "flat creases that curve less" : "less bending");
         return CF_EINVAL;
       }
       turn += atan2(cr, dt);

@@ -384,6 +384,8 @@ expect 2 'bad expression at "vertex.loops.fold".*expected a number or an express
 expect 2 'gives flat together with speeds; expected either flat' "flat together with speeds is refused" -- energy "$Mf" --set 'vertex.loops.speeds=[1, 1, 1, 1]'
 expect 2 'expected a list of 4 flat curvatures' "three flat curvatures are refused" -- energy "$Mf" --set 'vertex.loops.flat=[0.1, 0.6, 0.15]'
 expect 3 'the sheet cannot fold so at s=0: crease 2 would have to run backwards' "a flat crease curving against the fold exits 3 naming it" -- energy "$Mf" --set vertex.loops.flat.1=-0.6
+expect 3 'the rulings of tile 1 meet near s=0\.6886.*expected other flat curvatures or a smaller fold' "a given sheet whose tile's rulings meet exits 3 naming the tile and the s where CVODES stopped" -- energy "$Mf" --set 'vertex.loops.sectors=[1.46, 0.739, 1.77]' --set vertex.loops.fold=-0.243 --set vertex.loops.branch=-1 --set 'vertex.loops.flat=[0.539, 1.24, 0.0981, -0.72]'
+expect 3 'crease 1 folds flat near s=0\.0912.*expected other flat curvatures or folds' "a given sheet whose crease folds flat exits 3 naming the crease and the s" -- energy "$Mf" --set 'vertex.loops.sectors=[1.18, 1.13, 1.51]' --set vertex.loops.fold=-1.08 --set vertex.loops.branch=-1 --set 'vertex.loops.flat=[0.823, 1.82, 0.521, -0.975]'
 expect 2 '"vertex.loops.bending" is not a numeric key of this vertex; expected .*vertex.loops.flat.k' "a designed vertex's key on a given sheet is refused" -- scan "$Mf" --x vertex.loops.bending=0:1:2 --out "$T/bad"
 # a loop vertex as the unit cell of a doubly periodic sheet (vertex.loops.cell)
 Mc=$PROBLEMS/miura-cell.yaml
