@@ -1094,6 +1094,8 @@ typedef struct cf_miura {
   double ledge[2];                 /* output: the fold across y_3 y_2 (tile 3 against g_A's tile 1) and
                                     * across y_1 y_2 (tile 2 against g_B's tile 4), rad, 0: smooth */
   int lpq[2];                      /* output: (p*, q*) with g_A^p* g_B^q* = I when the group closes; 0 0: open */
+  double lcorner;                  /* output: with smooth sides, |P1 P2 P3 P4 - I| of the four creases meeting
+                                    * at a corner (Theorem 5.1 there); -1: the sides fold (not a Miura vertex) */
   /* lclose = 1: two of the cell's quantities (lvary: CF_LVARY_*) are adjusted by Newton until
    * g_A^p g_B^q = I for lcpq = (p, q): p theta_A + q theta_B = 2 pi k (k != 0, the nearest at the
    * start) and p tau_A + q tau_B = 0 -- the sheet rolls up into a closed tube */

@@ -251,6 +251,37 @@ static cf_status generators(cf_miura *m, char *msg, size_t len)
   ne = norm(e);
   for (int i = 0; i < 3; i++) e[i] /= ne;
   m->ledge[1] = edge_fold(N[1], RN, e);
+  /* the corners: with smooth sides four curved creases meet there (crease 3's end of this cell,
+   * crease 2's of g_A's, crease 4's of g_B's, crease 1's of g_A g_B's, at y_2), a Miura vertex of
+   * the assembled sheet: Theorem 5.1 on their binormals at s = length, in their order around it
+   * on the flat sheet (each a reflection, so the sign of b does not matter) */
+  m->lcorner = -1;
+  if (fabs(m->ledge[0]) < 1e-9 && fabs(m->ledge[1]) < 1e-9) {
+    cf_isometry ab2;
+    cf_isometry_compose(&m->lgen[0], &m->lgen[1], &ab2);
+    const cf_isometry *g4[4] = {NULL, &m->lgen[0], &m->lgen[1], &ab2};
+    const int crease[4] = {2, 1, 3, 0};
+    double ang[4], b[4][3], bs[4][3];
+    int idx[4] = {0, 1, 2, 3};
+    for (int c = 0; c < 4; c++) {
+      double th = m->lth[(m->np - 1) * 4 + (size_t)crease[c]];
+      ang[c] = atan2(-sin(th), -cos(th)); /* the crease leaving the corner on the flat sheet */
+      if (!g4[c]) memcpy(b[c], m->binormal[crease[c]], sizeof b[c]);
+      else {
+        cf_isometry rc = *g4[c];
+        memset(rc.c, 0, sizeof rc.c);
+        cf_isometry_apply(&rc, m->binormal[crease[c]], b[c]);
+      }
+    }
+    for (int a2 = 1; a2 < 4; a2++)
+      for (int c = a2; c > 0 && ang[idx[c]] < ang[idx[c - 1]]; c--) {
+        int t = idx[c];
+        idx[c] = idx[c - 1], idx[c - 1] = t;
+      }
+    for (int c = 0; c < 4; c++) memcpy(bs[c], b[idx[c]], sizeof bs[c]);
+    double resid;
+    if (cf_miura_vertex(4, (const double(*)[3])bs, &resid, NULL, 0) == CF_OK) m->lcorner = resid;
+  }
   /* a closing group: g_A^p* g_B^q* = I */
   int p = 0, q = 0;
   double resid;
@@ -488,6 +519,11 @@ cf_status cf_lcell_validate(const cf_miura *m, char *msg, size_t len)
   if (!(m->lgmap <= 1e-9)) {
     snprintf(msg, len, "vertex.loops.cell: the screws place the corners %.3g off (or do not commute; relative); expected "
              "<= 1e-9", m->lgmap);
+    return CF_ECLOSE;
+  }
+  if (m->lcorner >= 0 && !(m->lcorner <= 1e-6)) {
+    snprintf(msg, len, "vertex.loops.cell: at the cells' corners the four curved creases do not close: P1 P2 P3 P4 - I is "
+             "%.3g; expected <= 1e-6 (Theorem 5.1, as at the vertex)", m->lcorner);
     return CF_ECLOSE;
   }
   if (m->lclose && !(m->lclosure <= 1e-9)) {

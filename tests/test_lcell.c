@@ -53,6 +53,38 @@ static double angle(const double a[3], const double b[3])
   return acos(fmax(-1.0, fmin(1.0, c)));
 }
 
+/* Theorem 5.1 at a corner, from the cell's outputs: crease 3's end of cell (0, 0), crease 2's of
+ * g_A's, crease 4's of g_B's and crease 1's of g_A g_B's meet at y_2; their binormals turned by the
+ * cells' rotations, in their order around the corner on the flat sheet */
+static double corner_residual(const cf_miura *m)
+{
+  cf_isometry R[4];
+  cf_isometry_identity(&R[0]);
+  R[1] = m->lgen[0], R[2] = m->lgen[1];
+  cf_isometry_compose(&m->lgen[0], &m->lgen[1], &R[3]);
+  const int cr[4] = {2, 1, 3, 0};
+  double b[4][3], ang[4], bo[4][3];
+  for (int c = 0; c < 4; c++) {
+    double th = m->lth[(m->np - 1) * 4 + (size_t)cr[c]];
+    ang[c] = atan2(-sin(th), -cos(th));
+    for (int i = 0; i < 3; i++) {
+      b[c][i] = 0;
+      for (int k = 0; k < 3; k++) b[c][i] += R[c].Q[3 * i + k] * m->binormal[cr[c]][k];
+    }
+  }
+  int used[4] = {0, 0, 0, 0};
+  for (int c = 0; c < 4; c++) { /* by angle: a selection sort */
+    int best = -1;
+    for (int k = 0; k < 4; k++)
+      if (!used[k] && (best < 0 || ang[k] < ang[best])) best = k;
+    used[best] = 1;
+    memcpy(bo[c], b[best], sizeof bo[c]);
+  }
+  double res = INFINITY;
+  cf_miura_vertex(4, (const double(*)[3])bo, &res, NULL, 0);
+  return res;
+}
+
 int main(void)
 {
   cf_problem p;
@@ -130,6 +162,12 @@ int main(void)
    * loop condition's 1e-11 */
   check_abs(m->ledge[0], 0, 1e-9, "axis: smooth: no fold across the side of creases 4 and 3");
   check_abs(m->ledge[1], 0, 1e-9, "axis: smooth: and none across the side of creases 2 and 3 (measured, not imposed)");
+
+  /* the corners: four curved creases close there when the sides are smooth */
+  double cres = corner_residual(m);
+  printf("  corner: Theorem 5.1 %.3g (reported %.3g)\n", cres, m->lcorner);
+  check_abs(cres, 0, 1e-10, "at the cells' corners the four curved creases close: P1 P2 P3 P4 = I (Theorem 5.1, 1e-10)");
+  check_abs(m->lcorner, cres, 1e-12, "the library reports the same corner residual");
 
   /* smooth across g_A's sides makes g_B's smooth too: measured, not imposed, on three more cells
    * (other sectors, folds of both signs, bending varying along s) */
@@ -226,6 +264,12 @@ int main(void)
     edge_normal(&me, 11, 8 - 4, n2);
     check_abs(angle(n1, n2), fabs(m->ledge[1]), turn, "the fold across g_B's side is the meshed copies' angle there");
     cf_mesh_clear(&me);
+  }
+  if (st == CF_OK) {
+    double c25 = corner_residual(m);
+    printf("  corner at axis 2.5: %.3g\n", c25);
+    check_true(c25 > 1e-3 && m->lcorner < 0, "with folded sides the four curved creases alone do not close at the corners "
+               "(the check has teeth), and the library does not call the corners Miura vertices");
   }
 
   /* bad cells */

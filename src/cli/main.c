@@ -1428,7 +1428,7 @@ static int vertex_loops_report(const args *a, const cf_miura *m, const cf_tcheck
         printf("\"close\":{\"pq\":[%d,%d],\"vary\":[\"%s\",\"%s\"],\"from\":[%.17g,%.17g],\"to\":[%.17g,%.17g],"
                "\"misfit\":%.3g},", m->lcpq[0], m->lcpq[1], cf_lvary_name(m->lvary[0]), cf_lvary_name(m->lvary[1]),
                m->lvary_from[0], m->lvary_from[1], m->lvary_to[0], m->lvary_to[1], m->lclosure);
-      printf("\"axis_angle\":%.17g},", m->laxis);
+      printf("\"axis_angle\":%.17g,\"corner_theorem_5_1\":%.3g},", m->laxis, m->lcorner);
     }
     printf("\"total\":%.17g,\"abserr\":%.3g,\"checks\":{\"loop_condition\":%.3g,"
            "\"developability\":%.3g,\"isometry\":%.3g,\"theorem_5_1\":%.3g},\"method\":\"%s\"}\n", r->energy,
@@ -1463,6 +1463,9 @@ static int vertex_loops_report(const args *a, const cf_miura *m, const cf_tcheck
            "creases 2 and 3 (g_B)%s\n", smooth ? "smoothly" : "along straight creases", m->ledge[0] * 180 / M_PI_CF,
            m->ledge[1] * 180 / M_PI_CF, m->lsmooth ? " (axis: smooth)" : "");
     printf("cell: the axis's angle about the loop's half-turn line %.15g rad\n", m->laxis);
+    if (m->lcorner >= 0)
+      printf("cell: at the corners four curved creases meet (one of each cell there): Theorem 5.1, P1 P2 P3 P4 = I to %.2g\n",
+             m->lcorner);
     if (m->lclose)
       printf("cell: closed by varying %s %.12g -> %.12g and %s %.12g -> %.12g%s: g_A^%d g_B^%d = I to %.2g\n",
              cf_lvary_name(m->lvary[0]), m->lvary_from[0], m->lvary_to[0], cf_lvary_name(m->lvary[1]), m->lvary_from[1],
