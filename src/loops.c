@@ -866,8 +866,13 @@ cf_status cf_loops_validate(const cf_miura *m, cf_tcheck *r, double *thm, char *
   int hit = 0;
   double hx[3];
   if (cf_miura_cross(m, &hit, hx) == CF_OK && hit) {
-    snprintf(msg, len, "the folded tiles cross each other near (%.6g, %.6g, %.6g): the sheet would pass through itself; "
-             "expected other folds, branch or bending", hx[0], hx[1], hx[2]);
+    if (m->lcell)
+      snprintf(msg, len, "the folded tiles cross each other near (%.6g, %.6g, %.6g): the sheet of %d x %d cells would pass "
+               "through itself; expected fewer copies, another vertex.loops.cell.axis, or other folds or bending", hx[0],
+               hx[1], hx[2], m->lcopies[0], m->lcopies[1]);
+    else
+      snprintf(msg, len, "the folded tiles cross each other near (%.6g, %.6g, %.6g): the sheet would pass through itself; "
+               "expected other folds, branch or bending", hx[0], hx[1], hx[2]);
     return CF_ETILES;
   }
   return CF_OK;
