@@ -759,6 +759,10 @@ typedef struct {
    * blk[3b+1] x blk[3b+2] vertices from blk[3b] on, row-major; tri_tile numbers the tiles */
   size_t nblock;
   size_t *blk;
+  /* a block mesh of cells meeting smoothly along their sides (a loop cell with axis: smooth): the
+   * triangles of cell c are c cell_tris .. (c + 1) cell_tris - 1, and an edge between two cells is
+   * no crease ('F' in FOLD, whatever the chords' angle); 0: unknown */
+  size_t cell_tris;
 } cf_mesh;
 /* A block mesh's arrays (np vertices, nt triangles, nblock blocks), zeroed. */
 cf_status cf_mesh_alloc_blocks(cf_mesh *m, size_t np, size_t nt, size_t nblock);

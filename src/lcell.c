@@ -586,5 +586,8 @@ cf_status cf_lcell_mesh(const cf_miura *m, size_t ns, size_t nv, const int copie
   }
   cf_mesh_clear(&cell);
   cf_mesh_normals(out);
+  /* 1e-9 rad: as the report calls the sides smooth; the chords next to a side still meet at the
+   * strips' own turn, which is no crease */
+  if (fabs(m->ledge[0]) < 1e-9 && fabs(m->ledge[1]) < 1e-9) out->cell_tris = nt1;
   return CF_OK;
 }

@@ -431,6 +431,7 @@ static char crease_assignment(const cf_mesh *m, const fedge *E, const int *rep, 
     /* one tile of one cell, or the same tile of two cells (stacked cells continue a tile
      * across their straight end rulings): no crease */
     if (tri_group(m, t0) == tri_group(m, t1) || m->tri_tile[t0] == m->tri_tile[t1]) c = 'F';
+    else if (m->cell_tris && t0 / m->cell_tris != t1 / m->cell_tris) c = 'F'; /* smooth cells' sides */
     else {
       /* the representatives of the edge's ends; which triangle lies to the left of a -> b */
       int ra = rep[E->a], rb = rep[E->b], third = -1;

@@ -398,6 +398,11 @@ ok "printf '%s' '$out' | $PY -c 'import json,sys; d=json.load(sys.stdin); c=d[\"
 expect 0 'along straight creases: fold -?[1-9]' "an axis angle other than smooth folds the cells across their sides" -- energy "$Mc" --set vertex.loops.cell.axis=2.5
 expect 0 'wrote .*shape.fold' "shape writes the cell structure" -- shape "$Mc" --out "$T/mcell" --ns 16 --nv 2
 ok "[ \$(grep -c '^v ' $T/mcell/folded.obj) -eq $(( 12 * 4 * 17 * 3 )) ]" "the OBJ holds 12 cells of 4 tiles"
+ok "$PY -c 'import json; d=json.load(open(\"$T/mcell/shape.fold\")); a=d[\"edges_assignment\"]; assert a.count(\"M\")==12*3*16 and a.count(\"V\")==12*16 and a.count(\"U\")==0, (a.count(\"M\"), a.count(\"V\"))'" \
+  "the cells' FOLD: 3 mountains and 1 valley per cell, the smooth sides no creases"
+expect 0 'wrote .*shape.fold' "shape writes cells that fold across their sides" -- shape "$Mc" --set vertex.loops.cell.axis=2.5 --set 'vertex.loops.cell.copies=[2, 2]' --out "$T/mcell2" --ns 16 --nv 2
+ok "$PY -c 'import json; d=json.load(open(\"$T/mcell2/shape.fold\")); a=d[\"edges_assignment\"]; assert a.count(\"M\")+a.count(\"V\")==4*4*16+4*2, (a.count(\"M\"), a.count(\"V\"))'" \
+  "folded sides are creases in the FOLD file (4 inner sides of 2 edges besides the curved creases)"
 expect 3 'the folded tiles cross each other near .*: the sheet of 4 x 3 cells would pass through itself; expected fewer copies, another vertex.loops.cell.axis' "cells that cross each other are refused (exit 3)" -- energy "$Mc" --set vertex.loops.cell.axis=0
 expect 0 'volume 0\.19492' "design of the cell structure's thicknesses counts its 12 cells (the volume of 12 parallelograms x 0.01)" -- design "$Mc" --goal stiffness --target energy@0=4e-7 --out "$T/cdes"
 ev=$($RUN "$CF" energy "$Mc" --set-file "$T/cdes/overrides.txt" --json | $PY -c 'import json,sys; print(json.load(sys.stdin)["total"])')
