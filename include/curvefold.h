@@ -1084,7 +1084,8 @@ typedef struct cf_miura {
    * right angles, one for each angle laxis about it (measured from the edge y_0 y_3's direction). */
   int lcell;
   int lcopies[2];                  /* cells along g_A and g_B (>= 1) */
-  int lfit[2];                     /* the speeds scaled to make the loop a parallelogram; -1 -1: none */
+  int lfit[3];                     /* the speeds scaled to make the loop a parallelogram (two) or a rectangle
+                                    * (three); -1: none */
   double laxis;                    /* (output when lsmooth) */
   int lsmooth;                     /* 1: laxis such that the cells meet smoothly across y_3 y_2 (ledge[0] = 0) */
   double lscale[CF_MIURA_MAX];     /* output: the speeds' factors (1 unless fitted) */
@@ -1108,6 +1109,7 @@ typedef struct cf_miura {
   double lvary_from[2], lvary_to[2]; /* the varied quantities as given (kept at the first build) and solved */
   int lvary_init;
   double lclosure;                 /* output: |g_A^p g_B^q - I| (relative) */
+  int lclose_k;                    /* (the closure's turn k, fixed at a build's start) */
 } cf_miura;
 /* the quantities a closing cell may vary */
 enum { CF_LVARY_FOLD = 1, CF_LVARY_BENDING, CF_LVARY_LENGTH, CF_LVARY_AXIS, CF_LVARY_SECTOR0, CF_LVARY_SECTOR1,

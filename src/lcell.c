@@ -73,68 +73,142 @@ static void misfit(const cf_miura *m, double F[2])
   for (int a = 0; a < 2; a++) F[a] = (x[0][a] + x[2][a] - x[1][a] - x[3][a]) / P;
 }
 
-/* Newton on the two speeds' factors until the flat outer loop is a parallelogram (the Jacobian by
- * forward differences; steps halved while the misfit does not fall) */
-static cf_status fit(cf_miura *m, char *msg, size_t len)
+/* Newton on K <= 3 unknowns (slots), each residual f(m, R) a full build: the Jacobian by forward
+ * differences (step 1e-6 max(1, |x|)), Gaussian elimination with partial pivoting, steps halved
+ * (12 times at most) while the residual's norm does not fall, and three steps in a row that do not
+ * halve it end the search (the root lies where the vertex fails).  *best: the norm reached; the
+ * slots hold the best point, built.  CF_EINVAL with why (naming the slot) for a singular Jacobian
+ * or a failed difference step. */
+typedef cf_status (*resid_fn)(cf_miura *m, double *R, char *msg, size_t len);
+static cf_status newton(cf_miura *m, int K, double *slot[], resid_fn f, double tol, double *best, int *singular, int *failed,
+                        char *msg, size_t len)
 {
-  int a0 = m->lfit[0], a1 = m->lfit[1];
-  double F[2], best = INFINITY;
+  double R[3], x0[3];
   int stall = 0;
-  cf_status st = cf_loops_build_one(m, msg, len);
+  *singular = *failed = -1;
+  cf_status st = f(m, R, msg, len);
   if (st != CF_OK) return st;
-  misfit(m, F);
-  best = hypot(F[0], F[1]);
-  for (int it = 0; it < 40 && best > 1e-13; it++) {
-    double J[2][2], l0 = m->lscale[a0], l1 = m->lscale[a1];
-    for (int c = 0; c < 2; c++) {
-      int a = c ? a1 : a0;
-      double keep = m->lscale[a], h = 1e-6 * keep, Fh[2];
-      char why[400];
-      m->lscale[a] = keep + h;
-      st = cf_loops_build_one(m, why, sizeof why);
-      m->lscale[a] = keep;
+  double nb = 0;
+  for (int k = 0; k < K; k++) nb += R[k] * R[k];
+  *best = sqrt(nb);
+  for (int it = 0; it < 40 && *best > tol; it++) {
+    double J[3][4];
+    for (int c = 0; c < K; c++) x0[c] = *slot[c];
+    for (int c = 0; c < K; c++) {
+      double keep = *slot[c], h = 1e-6 * fmax(1.0, fabs(keep)), Rh[3];
+      *slot[c] = keep + h;
+      st = f(m, Rh, msg, len);
+      *slot[c] = keep;
       if (st != CF_OK) {
-        snprintf(msg, len, "vertex.loops.cell.fit: with speed %d scaled by %.9g: %s", a, keep + h, why);
+        *failed = c;
         return st;
       }
-      misfit(m, Fh);
-      J[0][c] = (Fh[0] - F[0]) / h, J[1][c] = (Fh[1] - F[1]) / h;
+      for (int k = 0; k < K; k++) J[k][c] = (Rh[k] - R[k]) / h;
     }
-    double det = J[0][0] * J[1][1] - J[0][1] * J[1][0];
-    double sc = fmax(fabs(J[0][0]) + fabs(J[0][1]), fabs(J[1][0]) + fabs(J[1][1]));
-    if (!(fabs(det) > 1e-10 * sc * sc)) {
-      cf_loops_build_one(m, NULL, 0);
-      snprintf(msg, len, "vertex.loops.cell.fit: speeds %d and %d move the loop's corners alike (the Jacobian is singular); "
-               "expected two speeds whose scaling moves the corners apart, e.g. of neighbouring creases", a0, a1);
-      return CF_EINVAL;
+    for (int k = 0; k < K; k++) J[k][K] = -R[k];
+    /* elimination with partial pivoting; singular when a pivot falls below 1e-10 of the row sums */
+    double sc = 0;
+    for (int k = 0; k < K; k++) {
+      double rs = 0;
+      for (int c = 0; c < K; c++) rs += fabs(J[k][c]);
+      sc = fmax(sc, rs);
     }
-    double d0 = -(J[1][1] * F[0] - J[0][1] * F[1]) / det, d1 = -(-J[1][0] * F[0] + J[0][0] * F[1]) / det;
+    for (int c = 0; c < K; c++) {
+      int pr = c;
+      for (int k = c + 1; k < K; k++)
+        if (fabs(J[k][c]) > fabs(J[pr][c])) pr = k;
+      if (!(fabs(J[pr][c]) > 1e-10 * sc)) {
+        *singular = c;
+        f(m, R, NULL, 0); /* the slots' point, built again */
+        return CF_EINVAL;
+      }
+      for (int q = 0; q <= K; q++) {
+        double t = J[c][q];
+        J[c][q] = J[pr][q], J[pr][q] = t;
+      }
+      for (int k = c + 1; k < K; k++) {
+        double fk = J[k][c] / J[c][c];
+        for (int q = c; q <= K; q++) J[k][q] -= fk * J[c][q];
+      }
+    }
+    double dx[3];
+    for (int c = K - 1; c >= 0; c--) {
+      double v = J[c][K];
+      for (int q = c + 1; q < K; q++) v -= J[c][q] * dx[q];
+      dx[c] = v / J[c][c];
+    }
     double lam = 1, now = INFINITY;
     for (int half = 0; half < 12; half++, lam /= 2) {
-      m->lscale[a0] = l0 + lam * d0, m->lscale[a1] = l1 + lam * d1;
-      if (!(m->lscale[a0] > 0) || !(m->lscale[a1] > 0)) continue;
-      if (cf_loops_build_one(m, NULL, 0) != CF_OK) continue;
-      misfit(m, F);
-      now = hypot(F[0], F[1]);
-      if (now < best) break;
+      for (int c = 0; c < K; c++) *slot[c] = x0[c] + lam * dx[c];
+      if (f(m, R, NULL, 0) != CF_OK) continue;
+      double nr = 0;
+      for (int k = 0; k < K; k++) nr += R[k] * R[k];
+      now = sqrt(nr);
+      if (now < *best) break;
     }
-    if (!(now < best)) {
-      m->lscale[a0] = l0, m->lscale[a1] = l1;
-      cf_loops_build_one(m, NULL, 0);
+    if (!(now < *best)) {
+      for (int c = 0; c < K; c++) *slot[c] = x0[c];
       break;
     }
-    /* a step that barely helps (the root lies where the vertex fails): give up after three */
-    stall = now > 0.5 * best ? stall + 1 : 0;
-    best = now;
+    stall = now > 0.5 * *best ? stall + 1 : 0;
+    *best = now;
     if (stall >= 3) break;
   }
-  if (!(best <= 1e-11)) {
-    snprintf(msg, len, "vertex.loops.cell.fit: scaling speeds %d and %d leaves the outer loop %.3g from a parallelogram "
-             "(relative to its perimeter; factors %.9g, %.9g); expected other speeds to fit, or a vertex nearer to one",
-             a0, a1, best, m->lscale[a0], m->lscale[a1]);
+  return f(m, R, msg, len);
+}
+
+/* the fit's residual: the parallelogram misfit, and for a rectangle the cosine of its angle */
+static cf_status fit_resid(cf_miura *m, double *R, char *msg, size_t len)
+{
+  for (int k = 0; k < 3; k++)
+    if (m->lfit[k] >= 0 && !(m->lscale[m->lfit[k]] > 0)) {
+      if (msg) snprintf(msg, len, "speed %d's factor %.9g is not positive", m->lfit[k], m->lscale[m->lfit[k]]);
+      return CF_EINVAL;
+    }
+  cf_status st = cf_loops_build_one(m, msg, len);
+  if (st != CF_OK) return st;
+  misfit(m, R);
+  if (m->lfit[2] >= 0) {
+    double x[4][2], y[4][3], N[4][3];
+    corners(m, x, y, N);
+    double a[2] = {x[3][0] - x[0][0], x[3][1] - x[0][1]}, b[2] = {x[1][0] - x[0][0], x[1][1] - x[0][1]};
+    R[2] = (a[0] * b[0] + a[1] * b[1]) / (hypot(a[0], a[1]) * hypot(b[0], b[1]));
+  }
+  return CF_OK;
+}
+
+/* the speeds' factors until the flat outer loop is a parallelogram (two speeds) or a rectangle
+ * (three) */
+static cf_status fit(cf_miura *m, char *msg, size_t len)
+{
+  int K = m->lfit[2] >= 0 ? 3 : 2, sing, failed;
+  double *slot[3], best;
+  for (int c = 0; c < K; c++) slot[c] = &m->lscale[m->lfit[c]];
+  char why[400];
+  cf_status st = newton(m, K, slot, fit_resid, 1e-13, &best, &sing, &failed, why, sizeof why);
+  char names[40];
+  if (K == 3) snprintf(names, sizeof names, "%d, %d and %d", m->lfit[0], m->lfit[1], m->lfit[2]);
+  else snprintf(names, sizeof names, "%d and %d", m->lfit[0], m->lfit[1]);
+  if (sing >= 0) {
+    snprintf(msg, len, "vertex.loops.cell.fit: speeds %s move the loop's corners alike (the Jacobian is singular); expected "
+             "speeds whose scaling moves the corners apart, e.g. of neighbouring creases", names);
     return CF_EINVAL;
   }
-  return cf_loops_build_one(m, msg, len);
+  if (failed >= 0) {
+    snprintf(msg, len, "vertex.loops.cell.fit: with speed %d scaled: %s", m->lfit[failed], why);
+    return st;
+  }
+  if (st != CF_OK) {
+    snprintf(msg, len, "%s", why);
+    return st;
+  }
+  if (!(best <= 1e-11)) {
+    snprintf(msg, len, "vertex.loops.cell.fit: scaling speeds %s leaves the outer loop %.3g from a %s (relative; factors "
+             "%.9g, %.9g%s); expected other speeds to fit, or a vertex nearer to one", names, best,
+             K == 3 ? "rectangle" : "parallelogram", *slot[0], *slot[1], K == 3 ? ", ..." : "");
+    return CF_EINVAL;
+  }
+  return CF_OK;
 }
 
 /* the screw about (d, P) taking a to b: its angle about d and advance along it */
@@ -371,68 +445,48 @@ static void closure_residual(const cf_miura *m, int k, double R[2])
   R[1] = (p * m->ltau[0] + q * m->ltau[1]) / perimeter(x);
 }
 
-/* Newton on the two varied quantities (forward differences, halved steps) until the group closes */
+/* the closure's residual after a cell build, for the turn k = lclose_k */
+static cf_status close_resid(cf_miura *m, double *R, char *msg, size_t len)
+{
+  cf_status st = cell_once(m, msg, len);
+  if (st != CF_OK) return st;
+  closure_residual(m, m->lclose_k, R);
+  return CF_OK;
+}
+
+/* Newton on the two varied quantities until the group closes (to 1e-12; accepted at 1e-10) */
 static cf_status close_cell(cf_miura *m, char *msg, size_t len)
 {
-  double *v0 = vary_slot(m, m->lvary[0]), *v1 = vary_slot(m, m->lvary[1]);
+  double *slot[2] = {vary_slot(m, m->lvary[0]), vary_slot(m, m->lvary[1])};
   cf_status st = cell_once(m, msg, len);
   if (st != CF_OK) return st;
   double turn = (m->lcpq[0] * m->ltheta[0] + m->lcpq[1] * m->ltheta[1]) / (2 * CF_PI);
   int k = (int)lround(turn);
   if (k == 0) k = turn >= 0 ? 1 : -1;
-  double R[2], best;
-  int stall = 0;
-  closure_residual(m, k, R);
-  best = hypot(R[0], R[1]);
-  for (int it = 0; it < 40 && best > 1e-12; it++) {
-    double J[2][2], a0 = *v0, a1 = *v1;
-    for (int c = 0; c < 2; c++) {
-      double *v = c ? v1 : v0, keep = *v, h = 1e-6 * fmax(1.0, fabs(keep)), Rh[2];
-      char why[400];
-      *v = keep + h;
-      st = cell_once(m, why, sizeof why);
-      *v = keep;
-      if (st != CF_OK) {
-        snprintf(msg, len, "vertex.loops.cell.close: with %s = %.9g: %s", cf_lvary_name(m->lvary[c]), keep + h, why);
-        return st;
-      }
-      closure_residual(m, k, Rh);
-      J[0][c] = (Rh[0] - R[0]) / h, J[1][c] = (Rh[1] - R[1]) / h;
-    }
-    double det = J[0][0] * J[1][1] - J[0][1] * J[1][0];
-    double sc = fmax(fabs(J[0][0]) + fabs(J[0][1]), fabs(J[1][0]) + fabs(J[1][1]));
-    if (!(fabs(det) > 1e-10 * sc * sc)) {
-      snprintf(msg, len, "vertex.loops.cell.close: %s and %s change the screws alike (the Jacobian is singular); expected two "
-               "other quantities to vary", cf_lvary_name(m->lvary[0]), cf_lvary_name(m->lvary[1]));
-      return CF_EINVAL;
-    }
-    double d0 = -(J[1][1] * R[0] - J[0][1] * R[1]) / det, d1 = -(-J[1][0] * R[0] + J[0][0] * R[1]) / det;
-    double lam = 1, now = INFINITY;
-    for (int half = 0; half < 12; half++, lam /= 2) {
-      *v0 = a0 + lam * d0, *v1 = a1 + lam * d1;
-      if (cell_once(m, NULL, 0) != CF_OK) continue;
-      closure_residual(m, k, R);
-      now = hypot(R[0], R[1]);
-      if (now < best) break;
-    }
-    if (!(now < best)) {
-      *v0 = a0, *v1 = a1;
-      break;
-    }
-    /* steps that barely help (the root lies where the vertex fails): give up after three */
-    stall = now > 0.5 * best ? stall + 1 : 0;
-    best = now;
-    if (stall >= 3) break;
+  m->lclose_k = k;
+  double best;
+  int sing, failed;
+  char why[400];
+  st = newton(m, 2, slot, close_resid, 1e-12, &best, &sing, &failed, why, sizeof why);
+  m->lvary_to[0] = *slot[0], m->lvary_to[1] = *slot[1];
+  if (sing >= 0) {
+    snprintf(msg, len, "vertex.loops.cell.close: %s and %s change the screws alike (the Jacobian is singular); expected two "
+             "other quantities to vary", cf_lvary_name(m->lvary[0]), cf_lvary_name(m->lvary[1]));
+    return CF_EINVAL;
   }
-  st = cell_once(m, msg, len);
-  if (st != CF_OK) return st;
-  closure_residual(m, k, R);
-  best = hypot(R[0], R[1]);
-  m->lvary_to[0] = *v0, m->lvary_to[1] = *v1;
+  if (failed >= 0) {
+    snprintf(msg, len, "vertex.loops.cell.close: with %s = %.9g: %s", cf_lvary_name(m->lvary[failed]), *slot[failed], why);
+    return st;
+  }
+  if (st != CF_OK) {
+    snprintf(msg, len, "%s", why);
+    return st;
+  }
   if (!(best <= 1e-10)) {
     snprintf(msg, len, "vertex.loops.cell.close: varying %s (%.9g -> %.9g) and %s (%.9g -> %.9g) leaves g_A^%d g_B^%d %.3g "
              "from I (turn %d x 2 pi); expected other quantities to vary, or other (p*, q*)", cf_lvary_name(m->lvary[0]),
-             m->lvary_from[0], *v0, cf_lvary_name(m->lvary[1]), m->lvary_from[1], *v1, m->lcpq[0], m->lcpq[1], best, k);
+             m->lvary_from[0], *slot[0], cf_lvary_name(m->lvary[1]), m->lvary_from[1], *slot[1], m->lcpq[0], m->lcpq[1],
+             best, k);
     return CF_EINVAL;
   }
   return CF_OK;
@@ -475,11 +529,16 @@ cf_status cf_lcell_build(cf_miura *m, char *msg, size_t len)
     snprintf(msg, len, "vertex.loops.cell.axis is not finite; expected an angle (rad)");
     return CF_EINVAL;
   }
-  int nfit = (m->lfit[0] >= 0) + (m->lfit[1] >= 0);
-  if (nfit == 1 || (nfit == 2 && (m->lfit[0] > 3 || m->lfit[1] > 3 || m->lfit[0] == m->lfit[1]))) {
+  int nfit = (m->lfit[0] >= 0) + (m->lfit[1] >= 0) + (m->lfit[2] >= 0), badfit = nfit == 1 || (m->lfit[2] >= 0 && nfit < 3);
+  for (int a = 0; a < 3; a++) {
+    if (m->lfit[a] > 3) badfit = 1;
+    for (int b = a + 1; b < 3; b++)
+      if (m->lfit[a] >= 0 && m->lfit[a] == m->lfit[b]) badfit = 1;
+  }
+  if (badfit) {
     cf_miura_clear(m);
-    snprintf(msg, len, "vertex.loops.cell.fit = [%d, %d]; expected two different speeds among 0..3 (the entries of "
-             "vertex.loops.speeds) to scale", m->lfit[0], m->lfit[1]);
+    snprintf(msg, len, "vertex.loops.cell.fit = [%d, %d%s]; expected two different speeds among 0..3 (the entries of "
+             "vertex.loops.speeds) to scale, or three for a rectangle", m->lfit[0], m->lfit[1], m->lfit[2] >= 0 ? ", ..." : "");
     return CF_EINVAL;
   }
   if (m->lclose) {

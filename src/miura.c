@@ -44,7 +44,7 @@ void cf_miura_opts_default(cf_miura *m)
   m->adjust = -1;
   m->copies = 1;
   m->lcopies[0] = m->lcopies[1] = 1;
-  m->lfit[0] = m->lfit[1] = -1;
+  m->lfit[0] = m->lfit[1] = m->lfit[2] = -1;
   for (int k = 0; k < CF_MIURA_MAX; k++) m->lscale[k] = 1;
   m->lbscale = 1;
 }

@@ -735,15 +735,19 @@ static cf_status loops_cell(const where *w, node *ce, cf_miura *m)
   m->lcopies[0] = (int)v[0], m->lcopies[1] = (int)v[1];
   if (fn) {
     sub(&wc, "fit", &wf);
-    if (fn->kind != N_SEQ || fn->n != 2)
+    if (fn->kind != N_SEQ || (fn->n != 2 && fn->n != 3))
       return fail(w->c, fn, wf.path, CF_EINVAL, "wrong type at \"%s\"; expected [i, j]: two speeds (entries 0..3 of "
-                  "speeds) to scale until the outer loop is a parallelogram", wf.path);
-    if ((st = vec(&wf, fn, 2, v)) != CF_OK) return st;
-    for (int i = 0; i < 2; i++)
-      if (!(v[i] >= 0 && v[i] <= 3 && v[i] == floor(v[i])) || (i == 1 && v[1] == v[0]))
-        return fail(w->c, fn->vals[i], wf.path, CF_EINVAL, "%s.%d = %g; expected two different speeds among 0..3", wf.path, i,
-                    v[i]);
-    m->lfit[0] = (int)v[0], m->lfit[1] = (int)v[1];
+                  "speeds) to scale until the outer loop is a parallelogram, or [i, j, k] for a rectangle", wf.path);
+    double v3[3];
+    if ((st = vec(&wf, fn, fn->n, v3)) != CF_OK) return st;
+    for (size_t i = 0; i < fn->n; i++) {
+      int dup = 0;
+      for (size_t q = 0; q < i; q++) dup |= v3[q] == v3[i];
+      if (!(v3[i] >= 0 && v3[i] <= 3 && v3[i] == floor(v3[i])) || dup)
+        return fail(w->c, fn->vals[i], wf.path, CF_EINVAL, "%s.%zu = %g; expected different speeds among 0..3", wf.path, i,
+                    v3[i]);
+      m->lfit[i] = (int)v3[i];
+    }
   }
   if (an) {
     sub(&wc, "axis", &wa);

@@ -411,7 +411,8 @@ expect 0 'scanned 5 points \(4 feasible\)' "scan sweeps the cell's axis angle: t
 ok "grep -q '^2.5,ok,' $T/cscan/scan.csv && grep -q '^2.8999999999999999,tiles,' $T/cscan/scan.csv && $PY -c 'import csv; r=[x for x in csv.DictReader(open(\"$T/cscan/scan.csv\")) if x[\"status\"]==\"ok\"]; assert all(abs(float(x[\"E_left\"])+float(x[\"E_right\"])-float(x[\"E_total\"]))<=1e-15*float(x[\"E_total\"]) for x in r)'" \
   "the axis scan's rows: sides summing to the total (12 cells each), the crossing state recorded"
 expect 3 'from a parallelogram' "a cell without fit whose loop is no parallelogram is refused (exit 3)" -- energy "$Mc" --set 'vertex.loops.cell={copies: [2, 2]}'
-expect 2 'vertex.loops.cell.fit.1 = 2; expected two different speeds' "fitting one speed twice is refused" -- energy "$Mc" --set 'vertex.loops.cell.fit=[2, 2]'
+expect 2 'vertex.loops.cell.fit.1 = 2; expected different speeds among 0..3' "fitting one speed twice is refused" -- energy "$Mc" --set 'vertex.loops.cell.fit=[2, 2]'
+expect 0 'a rectangle \(speeds 1, 2 and 3 scaled by' "three fitted speeds make the flat cell a rectangle (the paper's reference cell)" -- energy "$Mc" --set 'vertex.loops.cell.fit=[1, 2, 3]'
 expect 2 'vertex.loops.cell.copies.0 = 0; expected a whole number of cells' "zero copies are refused" -- energy "$Mc" --set 'vertex.loops.cell.copies=[0, 3]'
 expect 2 '"foo" at "vertex.loops.cell.axis" is not a number' "an axis that is neither smooth nor a number is refused" -- energy "$Mc" --set vertex.loops.cell.axis=foo
 expect 2 'gives cell together with flat' "a given flat sheet cannot be a cell" -- energy "$Mf" --set 'vertex.loops.cell={copies: [2, 2]}'

@@ -272,6 +272,21 @@ int main(void)
                "(the check has teeth), and the library does not call the corners Miura vertices");
   }
 
+  /* a rectangle: three speeds fitted (the paper's reference cell is a rectangle) */
+  m->laxis = 0, m->lsmooth = 1, m->lfit[2] = 1;
+  st = cf_miura_build(m, msg, sizeof msg);
+  check_true(st == CF_OK, "fit [2, 3, 1] builds a rectangular cell");
+  if (st == CF_OK) {
+    double ca = (m->ltrans[0][0] * m->ltrans[1][0] + m->ltrans[0][1] * m->ltrans[1][1]) /
+                (hypot(m->ltrans[0][0], m->ltrans[0][1]) * hypot(m->ltrans[1][0], m->ltrans[1][1]));
+    printf("  rectangle: cos of the corner angle %.3g, parallelogram %.3g, sides %.3g %.3g rad\n", ca, m->lpar, m->ledge[0],
+           m->ledge[1]);
+    check_abs(ca, 0, 1e-12, "its translations are perpendicular to 1e-12 (cosine)");
+    check_abs(m->lpar, 0, 1e-12, "and it is a parallelogram to 1e-12");
+    check_abs(fabs(m->ledge[0]) + fabs(m->ledge[1]), 0, 1e-9, "axis: smooth joins the rectangular cells smoothly too");
+  }
+  m->lfit[2] = -1, m->lsmooth = 0;
+
   /* bad cells */
   m->lfit[0] = m->lfit[1] = 2;
   st = cf_miura_build(m, msg, sizeof msg);

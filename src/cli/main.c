@@ -1449,7 +1449,10 @@ static int vertex_loops_report(const args *a, const cf_miura *m, const cf_tcheck
     int nc = m->lcopies[0] * m->lcopies[1];
     printf("total: %.17g  (%d cells x %.17g; error estimate %.2g)\n", r->energy, nc, r->energy / nc, m->energy_err * nc);
     printf("cell: the outer loop is a parallelogram to %.2g on the sheet", m->lpar);
-    if (m->lfit[0] >= 0)
+    if (m->lfit[2] >= 0)
+      printf(", a rectangle (speeds %d, %d and %d scaled by %.12g, %.12g and %.12g)", m->lfit[0], m->lfit[1], m->lfit[2],
+             m->lscale[m->lfit[0]], m->lscale[m->lfit[1]], m->lscale[m->lfit[2]]);
+    else if (m->lfit[0] >= 0)
       printf(" (speeds %d and %d scaled by %.12g and %.12g)", m->lfit[0], m->lfit[1], m->lscale[m->lfit[0]], m->lscale[m->lfit[1]]);
     printf("; translations t_A = (%.9g, %.9g), t_B = (%.9g, %.9g)\n", m->ltrans[0][0], m->ltrans[0][1], m->ltrans[1][0],
            m->ltrans[1][1]);
