@@ -45,6 +45,7 @@ expect 0 'usage: curvefold energy' "energy --help" -- energy --help
 expect 0 'usage: curvefold shape' "shape --help" -- shape --help
 expect 0 'usage: curvefold check' "check --help" -- check --help
 expect 0 'commands:' "--help" -- --help
+expect 0 'doubly periodic sheet rolled up by a helical group: vertex.loops.cell' "--help names the loop cell" -- --help
 
 # shapes: four files, each well formed
 expect 0 'wrote .*shape.fold' "shape writes its files" -- shape "$A" --set crease.folded.tau=0.4 --out "$T/shape" --ns 16 --nv 4
