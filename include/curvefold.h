@@ -1087,7 +1087,8 @@ typedef struct cf_miura {
   int lfit[3];                     /* the speeds scaled to make the loop a parallelogram (two) or a rectangle
                                     * (three); -1: none */
   double laxis;                    /* (output when lsmooth) */
-  int lsmooth;                     /* 1: laxis such that the cells meet smoothly across y_3 y_2 (ledge[0] = 0) */
+  int lsmooth;                     /* 1: laxis such that the cells meet smoothly across their sides (the
+                                    * axis normal to the plane of the four binormals at s = length) */
   double lscale[CF_MIURA_MAX];     /* output: the speeds' factors (1 unless fitted) */
   double lpar;                     /* output: |x_0 + x_2 - x_1 - x_3| / the loop's perimeter */
   double lgmap;                    /* output: the generators' misfit on the corners and g_A g_B - g_B g_A,

@@ -25,7 +25,9 @@
  *
  * The cells meet along the outer rulings: straight creases, each of one fold angle all along
  * (the tiles' tangent planes are constant on their rulings), reported in ledge (0: smooth).  At a
- * corner eight tiles of four cells meet; they close there because the group places them. */
+ * corner eight tiles of four cells meet; they close there because the group places them.  One
+ * axis makes every side smooth (smooth_axis: the normal of the plane of the four binormals at
+ * s = length); then the corners are Miura vertices of four curved creases, Theorem 5.1 checked. */
 #include "internal.h"
 
 #include <math.h>
@@ -231,18 +233,15 @@ static double edge_fold(const double a[3], const double b[3], const double e[3])
   return atan2(dot(c, e), dot(a, b));
 }
 
-static cf_status generators(cf_miura *m, char *msg, size_t len)
+/* the folded outer loop's half-turn line h (unit u, through the centre M) and the frame a, w = u x
+ * a across it (a: the side y_0 y_3 made perpendicular to h), from which the axis's angle counts */
+static cf_status half_turn_frame(const cf_miura *m, double u[3], double M[3], double a[3], double w[3], char *msg, size_t len)
 {
-  char dummy[8];
-  if (!msg || !len) msg = dummy, len = sizeof dummy;
   double x[4][2], y[4][3], N[4][3];
   corners(m, x, y, N);
-  double P = perimeter(x), F[2];
-  misfit(m, F);
-  m->lpar = hypot(F[0], F[1]);
-  for (int a = 0; a < 2; a++) m->ltrans[0][a] = x[3][a] - x[0][a], m->ltrans[1][a] = x[1][a] - x[0][a];
-  /* the half-turn line h: perpendicular to both diagonals, through their midpoints */
-  double d02[3], d13[3], u[3], M[3];
+  double P = perimeter(x);
+  /* h: perpendicular to both diagonals, through their midpoints */
+  double d02[3], d13[3];
   for (int i = 0; i < 3; i++)
     d02[i] = y[2][i] - y[0][i], d13[i] = y[3][i] - y[1][i], M[i] = (y[0][i] + y[1][i] + y[2][i] + y[3][i]) / 4;
   cross(d02, d13, u);
@@ -253,11 +252,8 @@ static cf_status generators(cf_miura *m, char *msg, size_t len)
     return CF_EINVAL;
   }
   for (int i = 0; i < 3; i++) u[i] /= nu;
-  /* the axis's direction: at laxis about h from the side y_0 y_3 (made perpendicular to h) */
-  double a[3], w[3], d[3];
-  double ka = 0;
   for (int i = 0; i < 3; i++) a[i] = y[3][i] - y[0][i];
-  ka = dot(a, u);
+  double ka = dot(a, u);
   for (int i = 0; i < 3; i++) a[i] -= ka * u[i];
   double na = norm(a);
   if (!(na > 1e-9 * P)) {
@@ -267,6 +263,22 @@ static cf_status generators(cf_miura *m, char *msg, size_t len)
   }
   for (int i = 0; i < 3; i++) a[i] /= na;
   cross(u, a, w);
+  return CF_OK;
+}
+
+static cf_status generators(cf_miura *m, char *msg, size_t len)
+{
+  char dummy[8];
+  if (!msg || !len) msg = dummy, len = sizeof dummy;
+  double x[4][2], y[4][3], N[4][3];
+  corners(m, x, y, N);
+  double P = perimeter(x), F[2];
+  misfit(m, F);
+  m->lpar = hypot(F[0], F[1]);
+  for (int a = 0; a < 2; a++) m->ltrans[0][a] = x[3][a] - x[0][a], m->ltrans[1][a] = x[1][a] - x[0][a];
+  double u[3], M[3], a[3], w[3], d[3];
+  cf_status hs = half_turn_frame(m, u, M, a, w, msg, len);
+  if (hs != CF_OK) return hs;
   for (int i = 0; i < 3; i++) d[i] = cos(m->laxis) * a[i] + sin(m->laxis) * w[i];
   double r0[3], r1[3];
   for (int i = 0; i < 3; i++) r0[i] = y[0][i] - M[i], r1[i] = y[1][i] - M[i];
@@ -370,7 +382,41 @@ static cf_status generators(cf_miura *m, char *msg, size_t len)
  * between folds below pi/2 (not its wrap at +-pi) bisected to 1e-15; of the roots, the one with
  * the least fold across the other sides.  (Measured: on the cells we tried that fold vanishes at
  * the same angle, to 1e-9: the sheet is smooth but for the curved creases.) */
+static cf_status smooth_axis_search(cf_miura *m, char *msg, size_t len);
+
+/* axis: smooth in closed form.  Theorem 5.1 on four creases, P_0 P_3 P_2 P_1 = I, is P_0 P_3 = P_1 P_2:
+ * two rotations about b_0 x b_3 and b_1 x b_2, so the four binormals at s = length lie in one plane,
+ * of normal e, and every P_i P_j turns about e.  Across a side the cells' deformation gradients
+ * are F_2 = R_A F_0 (smooth across g_A's side), i.e. R_A = P_2 P_1 (F_2 = P_2 P_1 F_0): the axis is
+ * e.  Then R_B turns about e too, and across g_B's side the fold S_B = P_1 P_0 R_B^-1 (F_1 = P_1 P_0
+ * F_3 by Theorem 5.1) turns about e and about the side's ruling at once: S_B = I, that side is
+ * smooth as well.  So the smooth axis is e, and both sides are smooth (measured: 1e-13 rad).  When
+ * the binormals are not defined (a crease straight at its end) or e does not cross h at right
+ * angles (not a cell of this family), the angle is searched for instead. */
 static cf_status smooth_axis(cf_miura *m, char *msg, size_t len)
+{
+  double e[3] = {0, 0, 0}, best = 0;
+  for (int i = 0; i < 4; i++)
+    for (int j = i + 1; j < 4; j++) {
+      double c[3];
+      cross(m->binormal[i], m->binormal[j], c);
+      if (norm(c) > best) best = norm(c), memcpy(e, c, sizeof c);
+    }
+  double u[3], M[3], a[3], w[3];
+  if (best > 1e-6 && half_turn_frame(m, u, M, a, w, NULL, 0) == CF_OK) {
+    for (int i = 0; i < 3; i++) e[i] /= best;
+    if (fabs(dot(e, u)) < 1e-8) {
+      m->laxis = atan2(dot(e, w), dot(e, a));
+      if (m->laxis < 0) m->laxis += CF_PI; /* e and -e: one axis; the angle in [0, pi) as the search gives it */
+      if (m->laxis >= CF_PI) m->laxis -= CF_PI;
+      cf_status st = generators(m, msg, len);
+      if (st == CF_OK && fabs(m->ledge[0]) < 1e-9) return CF_OK;
+    }
+  }
+  return smooth_axis_search(m, msg, len);
+}
+
+static cf_status smooth_axis_search(cf_miura *m, char *msg, size_t len)
 {
   enum { NS = 64 };
   double f[NS + 1], best = INFINITY, phi = (double)NAN;

@@ -158,6 +158,17 @@ int main(void)
   edge_normal(&me, 11, 8 - 4, n2);
   check_abs(angle(n1, n2), 0, turn, "axis: smooth: and across g_B's side");
   cf_mesh_clear(&me);
+  /* the smooth axis in closed form: the normal of the plane of the four binormals at s = length
+   * (Theorem 5.1 on four creases puts them in one plane) */
+  {
+    double worst = 0;
+    for (int k = 0; k < 4; k++) {
+      const double *b = m->binormal[k];
+      worst = fmax(worst, fabs(b[0] * m->laxe[0] + b[1] * m->laxe[1] + b[2] * m->laxe[2]));
+    }
+    printf("  smooth axis against the four binormals: %.3g\n", worst);
+    check_abs(worst, 0, 1e-9, "the smooth axis is perpendicular to all four binormals at the outer loop (1e-9)");
+  }
   /* 1e-9 rad: the smooth angle is bisected to 1e-15; the folds come from normals good to the
    * loop condition's 1e-11 */
   check_abs(m->ledge[0], 0, 1e-9, "axis: smooth: no fold across the side of creases 4 and 3");
@@ -202,6 +213,22 @@ int main(void)
     printf("  smooth on g_B's sides of three more cells: %.3g rad\n", worst_b);
     check_true(built, "three more cells build with axis: smooth, no fold across g_A's sides");
     check_abs(worst_b, 0, 1e-9, "and on each, none across g_B's sides either (1e-9 rad)");
+  }
+
+  /* creases straight at their ends (bending 0.1 (1 - s)): no binormals there, the angle is searched */
+  {
+    cf_miura c3 = *m;
+    c3.ly = c3.lN = c3.lx = c3.lth = c3.lc = c3.lbeta = c3.lG = c3.lsig = c3.lkap = NULL;
+    c3.u = c3.sig = c3.c = c3.kap = c3.speed = c3.w = NULL;
+    c3.np = 0;
+    cf_field *bend;
+    cf_field_expr("0.1*(1 - s)", "st", &bend, msg, sizeof msg);
+    c3.bend = bend;
+    st = cf_miura_build(&c3, msg, sizeof msg);
+    check_true(st == CF_OK && fabs(c3.ledge[0]) < 1e-9 && fabs(c3.ledge[1]) < 1e-9 && c3.lcorner < 0,
+               "with creases straight at their ends the searched smooth axis joins both sides smoothly (no corner check)");
+    cf_miura_clear(&c3);
+    cf_field_free(bend);
   }
 
   /* the energy: 12 cells of one cell's, and that cell is the vertex built alone with the speeds fitted */
