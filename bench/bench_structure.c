@@ -33,7 +33,7 @@ int main(int argc, char **argv)
   gsl_set_error_handler_off();
   const char *dir = argc > 1 ? argv[1] : "problems";
   const char *files[] = {"translation.yaml", "buckled-cylinder.yaml", "helical.yaml", "conformal.yaml", "buckled-cone.yaml", "rotation.yaml", "rotation-cone.yaml", "rotation-rings.yaml",
-                         "miura-vertex.yaml", "miura-loops.yaml", "miura-sheet.yaml", "miura-cell.yaml"};
+                         "miura-vertex.yaml", "miura-loops.yaml", "miura-sheet.yaml", "miura-cell.yaml", "miura-tube.yaml"};
   printf("# file kind build_ms check_ms mesh_ms validate_ms energy abserr (median of %d)\n", REPS);
   for (size_t f = 0; f < sizeof files / sizeof *files; f++) {
     char path[512];
