@@ -225,12 +225,26 @@ static void screw_to(const double d[3], const double P[3], const double a[3], co
   *tau = kb - ka;
 }
 
-/* the signed angle from normal a to normal b about the unit edge e */
-static double edge_fold(const double a[3], const double b[3], const double e[3])
+/* v turned by g's rotation (its linear part: normals and binormals) */
+static void turned(const cf_isometry *g, const double v[3], double out[3])
 {
-  double c[3];
-  cross(a, b, c);
-  return atan2(dot(c, e), dot(a, b));
+  cf_isometry r = *g;
+  memset(r.c, 0, sizeof r.c);
+  cf_isometry_apply(&r, v, out);
+}
+
+/* the fold across a cell's side from corner ya to yb: the signed angle from this cell's tile normal
+ * Nin to the neighbour's, g's turn of the opposite tile's normal Nout, about the side */
+static double side_fold(const cf_isometry *g, const double Nin[3], const double Nout[3], const double ya[3],
+                        const double yb[3])
+{
+  double RN[3], e[3], c[3];
+  turned(g, Nout, RN);
+  for (int i = 0; i < 3; i++) e[i] = yb[i] - ya[i];
+  double ne = norm(e);
+  for (int i = 0; i < 3; i++) e[i] /= ne;
+  cross(Nin, RN, c);
+  return atan2(dot(c, e), dot(Nin, RN));
 }
 
 /* the folded outer loop's half-turn line h (unit u, through the centre M) and the frame a, w = u x
@@ -322,21 +336,15 @@ static cf_status generators(cf_miura *m, char *msg, size_t len)
   m->lgmap = res;
   /* the folds across the cells' sides: tile 2 (0-based) at y_3 y_2 against g_A's tile 0, tile 1 at
    * y_1 y_2 against g_B's tile 3 */
-  double RN[3], e[3];
-  cf_isometry rot = m->lgen[0];
-  memset(rot.c, 0, sizeof rot.c);
-  cf_isometry_apply(&rot, N[0], RN);
-  for (int i = 0; i < 3; i++) e[i] = y[2][i] - y[3][i];
-  double ne = norm(e);
-  for (int i = 0; i < 3; i++) e[i] /= ne;
-  m->ledge[0] = edge_fold(N[2], RN, e);
-  rot = m->lgen[1];
-  memset(rot.c, 0, sizeof rot.c);
-  cf_isometry_apply(&rot, N[3], RN);
-  for (int i = 0; i < 3; i++) e[i] = y[2][i] - y[1][i];
-  ne = norm(e);
-  for (int i = 0; i < 3; i++) e[i] /= ne;
-  m->ledge[1] = edge_fold(N[1], RN, e);
+  m->ledge[0] = side_fold(&m->lgen[0], N[2], N[0], y[3], y[2]);
+  m->ledge[1] = side_fold(&m->lgen[1], N[1], N[3], y[1], y[2]);
+  return CF_OK;
+}
+
+/* once a cell is built (not at each Newton or search step): Theorem 5.1 at its corners, and
+ * whether the group closes */
+static void cell_finish(cf_miura *m)
+{
   /* the corners: with smooth sides four curved creases meet there (crease 3's end of this cell,
    * crease 2's of g_A's, crease 4's of g_B's, crease 1's of g_A g_B's, at y_2), a Miura vertex of
    * the assembled sheet: Theorem 5.1 on their binormals at s = length, in their order around it
@@ -353,11 +361,7 @@ static cf_status generators(cf_miura *m, char *msg, size_t len)
       double th = m->lth[(m->np - 1) * 4 + (size_t)crease[c]];
       ang[c] = atan2(-sin(th), -cos(th)); /* the crease leaving the corner on the flat sheet */
       if (!g4[c]) memcpy(b[c], m->binormal[crease[c]], sizeof b[c]);
-      else {
-        cf_isometry rc = *g4[c];
-        memset(rc.c, 0, sizeof rc.c);
-        cf_isometry_apply(&rc, m->binormal[crease[c]], b[c]);
-      }
+      else turned(g4[c], m->binormal[crease[c]], b[c]);
     }
     for (int a2 = 1; a2 < 4; a2++)
       for (int c = a2; c > 0 && ang[idx[c]] < ang[idx[c - 1]]; c--) {
@@ -374,15 +378,43 @@ static cf_status generators(cf_miura *m, char *msg, size_t len)
   char m2[200];
   m->lpq[0] = m->lpq[1] = 0;
   if (cf_helical_discrete(&m->lgen[0], &m->lgen[1], 50, 1e-9, &p, &q, &resid, m2, sizeof m2) == CF_OK) m->lpq[0] = p, m->lpq[1] = q;
-  return CF_OK;
 }
 
-/* axis: smooth.  The angle whose cells meet smoothly across the sides y_3 y_2 (ledge[0] = 0): 64
- * samples of [0, pi) (the angles phi and phi + pi give one axis), each sign change of ledge[0]
- * between folds below pi/2 (not its wrap at +-pi) bisected to 1e-15; of the roots, the one with
- * the least fold across the other sides.  (Measured: on the cells we tried that fold vanishes at
- * the same angle, to 1e-9: the sheet is smooth but for the curved creases.) */
-static cf_status smooth_axis_search(cf_miura *m, char *msg, size_t len);
+/* axis: smooth where the binormals fail (a crease straight at its end): 64 samples of [0, pi) (the
+ * angles phi and phi + pi give one axis), each sign change of ledge[0] between folds below pi/2
+ * (not its wrap at +-pi) bisected to 1e-15; of the roots, the one with the least fold across the
+ * other sides */
+static cf_status smooth_axis_search(cf_miura *m, char *msg, size_t len)
+{
+  enum { NS = 64 };
+  double f[NS + 1], best = INFINITY, phi = (double)NAN;
+  int ok[NS + 1];
+  for (int i = 0; i <= NS; i++) {
+    m->laxis = CF_PI * i / NS;
+    ok[i] = generators(m, NULL, 0) == CF_OK;
+    f[i] = ok[i] ? m->ledge[0] : (double)NAN;
+  }
+  for (int i = 0; i < NS; i++) {
+    if (!ok[i] || !ok[i + 1] || !(fabs(f[i]) < CF_PI / 2) || !(fabs(f[i + 1]) < CF_PI / 2) || (f[i] > 0) == (f[i + 1] > 0))
+      continue;
+    double lo = CF_PI * i / NS, hi = CF_PI * (i + 1) / NS, flo = f[i];
+    for (int it = 0; it < 60 && hi - lo > 1e-15; it++) {
+      m->laxis = (lo + hi) / 2;
+      if (generators(m, NULL, 0) != CF_OK) break;
+      if ((m->ledge[0] > 0) == (flo > 0)) lo = m->laxis, flo = m->ledge[0];
+      else hi = m->laxis;
+    }
+    m->laxis = (lo + hi) / 2;
+    if (generators(m, NULL, 0) == CF_OK && fabs(m->ledge[1]) < best) best = fabs(m->ledge[1]), phi = m->laxis;
+  }
+  if (!isfinite(phi)) {
+    snprintf(msg, len, "vertex.loops.cell.axis: smooth: no axis angle makes the cells meet smoothly across the side of "
+             "creases 4 and 3; expected an angle (rad) instead");
+    return CF_EINVAL;
+  }
+  m->laxis = phi;
+  return generators(m, msg, len);
+}
 
 /* axis: smooth in closed form.  Theorem 5.1 on four creases, P_0 P_3 P_2 P_1 = I, is P_0 P_3 = P_1 P_2:
  * two rotations about b_0 x b_3 and b_1 x b_2, so the four binormals at s = length lie in one plane,
@@ -416,37 +448,6 @@ static cf_status smooth_axis(cf_miura *m, char *msg, size_t len)
   return smooth_axis_search(m, msg, len);
 }
 
-static cf_status smooth_axis_search(cf_miura *m, char *msg, size_t len)
-{
-  enum { NS = 64 };
-  double f[NS + 1], best = INFINITY, phi = (double)NAN;
-  int ok[NS + 1];
-  for (int i = 0; i <= NS; i++) {
-    m->laxis = CF_PI * i / NS;
-    ok[i] = generators(m, NULL, 0) == CF_OK;
-    f[i] = ok[i] ? m->ledge[0] : (double)NAN;
-  }
-  for (int i = 0; i < NS; i++) {
-    if (!ok[i] || !ok[i + 1] || !(fabs(f[i]) < CF_PI / 2) || !(fabs(f[i + 1]) < CF_PI / 2) || (f[i] > 0) == (f[i + 1] > 0))
-      continue;
-    double lo = CF_PI * i / NS, hi = CF_PI * (i + 1) / NS, flo = f[i];
-    for (int it = 0; it < 60 && hi - lo > 1e-15; it++) {
-      m->laxis = (lo + hi) / 2;
-      if (generators(m, NULL, 0) != CF_OK) break;
-      if ((m->ledge[0] > 0) == (flo > 0)) lo = m->laxis, flo = m->ledge[0];
-      else hi = m->laxis;
-    }
-    m->laxis = (lo + hi) / 2;
-    if (generators(m, NULL, 0) == CF_OK && fabs(m->ledge[1]) < best) best = fabs(m->ledge[1]), phi = m->laxis;
-  }
-  if (!isfinite(phi)) {
-    snprintf(msg, len, "vertex.loops.cell.axis: smooth: no axis angle makes the cells meet smoothly across the side of "
-             "creases 4 and 3; expected an angle (rad) instead");
-    return CF_EINVAL;
-  }
-  m->laxis = phi;
-  return generators(m, msg, len);
-}
 
 const char *cf_lvary_name(int code)
 {
@@ -609,6 +610,7 @@ cf_status cf_lcell_build(cf_miura *m, char *msg, size_t len)
   }
   cf_status st = m->lclose ? close_cell(m, msg, len) : cell_once(m, msg, len);
   if (m->lclose) m->lclosure = st == CF_OK ? closure_misfit(m) : (double)INFINITY;
+  if (st == CF_OK) cell_finish(m);
   if (st != CF_OK) cf_miura_clear(m);
   return st;
 }

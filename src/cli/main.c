@@ -1433,7 +1433,7 @@ static int vertex_loops_report(const args *a, const cf_miura *m, const cf_tcheck
     }
     printf("\"total\":%.17g,\"abserr\":%.3g,\"checks\":{\"loop_condition\":%.3g,"
            "\"developability\":%.3g,\"isometry\":%.3g,\"theorem_5_1\":%.3g},\"method\":\"%s\"}\n", r->energy,
-           m->energy_err * (m->lcell ? m->lcopies[0] * m->lcopies[1] : 1), r->closure, r->developability, r->isometry, thm,
+           m->energy_err * cf_miura_cells(m), r->closure, r->developability, r->isometry, thm,
            method);
     return EXIT_OK;
   }
@@ -1447,7 +1447,7 @@ static int vertex_loops_report(const args *a, const cf_miura *m, const cf_tcheck
   for (int k = 0; k < m->n; k++)
     printf("tile %d (between creases %d and %d): energy %.17g\n", k + 1, k + 1, (k + 1) % m->n + 1, m->energy[k]);
   if (m->lcell) {
-    int nc = m->lcopies[0] * m->lcopies[1];
+    int nc = (int)cf_miura_cells(m);
     printf("total: %.17g  (%d cells x %.17g; error estimate %.2g)\n", r->energy, nc, r->energy / nc, m->energy_err * nc);
     printf("cell: the outer loop is a parallelogram to %.2g on the sheet", m->lpar);
     if (m->lfit[2] >= 0)
@@ -1579,7 +1579,7 @@ static int cmd_vertex(const args *a, cf_problem *p)
   if (!a->out) return usage_error(usage_shape, "shape needs --out DIR%s", "");
   size_t ns = (size_t)(a->ns ? a->ns : 64), nv = (size_t)(a->nv ? a->nv : 8);
   char cells[64];
-  int ncell = m->copies * (m->loops && m->lcell ? m->lcopies[0] * m->lcopies[1] : 1);
+  int ncell = (int)cf_miura_cells(m);
   snprintf(cells, sizeof cells, "%d cells", ncell);
   if (mesh_too_large(a->file, cells, ns, nv, (double)(ns / 2 + 1) * (double)(nv + 1) * (m->n + 2) * ncell))
     return EXIT_USAGE;
