@@ -17,7 +17,6 @@ find_package(PkgConfig REQUIRED)
 find_package(GSL 2.7 REQUIRED)
 find_package(SUNDIALS 6.4 CONFIG REQUIRED COMPONENTS cvodes)
 find_package(NLopt 2.7 CONFIG REQUIRED)
-pkg_check_modules(MATHEVAL REQUIRED IMPORTED_TARGET libmatheval)
 pkg_check_modules(YAML REQUIRED IMPORTED_TARGET yaml-0.1)
 find_package(Threads REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS C)
@@ -40,9 +39,23 @@ if(CF_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-add_library(curvefold
-  src/status.c src/expr.c src/field.c src/crease.c src/frame.c src/tile.c src/energy.c
-  src/problem.c src/param.c src/scan.c src/path.c src/design.c src/gradient.c src/group.c src/structure.c src/miura.c src/loops.c src/lcell.c src/tdesign.c src/collide.c src/fmt.c src/output.c src/grid.c src/kpath.c)
+# The library's layers, bottom to top: each folder calls only the folders above it in this list
+# (tests/check_layers.py, run by make check, derives the calls from the objects and enforces it).
+set(CF_LAYERS base core orbit scene solve app io)
+set(CF_SRC_base  src/base/status.c src/base/fmt.c src/base/clock.c src/base/atomic.c)
+set(CF_SRC_core  src/core/expr.c src/core/field.c src/core/crease.c src/core/frame.c src/core/tile.c
+                 src/core/energy.c src/core/gradient.c src/core/mesh.c src/core/collide.c)
+set(CF_SRC_orbit src/orbit/group.c src/orbit/structure.c src/orbit/miura.c src/orbit/loops.c src/orbit/lcell.c
+                 src/orbit/vertex.c)
+set(CF_SRC_scene src/scene/problem.c src/scene/param.c src/scene/scene.c)
+set(CF_SRC_solve src/solve/nlopt.c src/solve/grid.c)
+set(CF_SRC_app   src/app/scan.c src/app/path.c src/app/kpath.c src/app/design.c src/app/tdesign.c)
+set(CF_SRC_io    src/io/output.c src/io/design_out.c src/io/plot.c)
+set(CF_SOURCES)
+foreach(l ${CF_LAYERS})
+  list(APPEND CF_SOURCES ${CF_SRC_${l}})
+endforeach()
+add_library(curvefold ${CF_SOURCES})
 target_include_directories(curvefold PUBLIC include PRIVATE src)
 target_compile_definitions(curvefold PRIVATE CF_VERSION_STRING="${PROJECT_VERSION}")
 target_link_libraries(curvefold PRIVATE GSL::gsl SUNDIALS::cvodes_shared NLopt::nlopt

@@ -14,6 +14,8 @@ endfunction()
 
 cf_test(test_annulus)
 cf_test(test_expr)
+# libmatheval is the independent oracle of this test only; the library does not link it
+pkg_check_modules(MATHEVAL REQUIRED IMPORTED_TARGET libmatheval)
 target_link_libraries(test_expr PRIVATE PkgConfig::MATHEVAL)
 cf_test(test_surface)
 cf_test(test_frames)

@@ -2,7 +2,7 @@
  * evaluator and its symbolic derivatives (an independent implementation), at many points;
  * parse errors with their columns; thread copies. */
 #include "check.h"
-#include "internal.h"
+#include "core/core.h"
 
 #include <matheval.h>
 #include <stdlib.h>

@@ -1,7 +1,7 @@
 /* cf_fmt17 writes exactly what printf("%.17g") writes: 10^6 random bit patterns, 10^6 values
  * in the ranges energies take, powers of ten and their neighbours, halfway cases. */
 #include "check.h"
-#include "internal.h"
+#include "base/base.h"
 
 #include <float.h>
 #include <stdint.h>

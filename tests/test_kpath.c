@@ -11,7 +11,7 @@
  * minimax barrier at a saddle (to the stencil's O(h^2)). */
 #include "check.h"
 #include "curvefold.h"
-#include "internal.h"
+#include "app/app.h"
 
 #include <stdio.h>
 #include <stdlib.h>

@@ -6,7 +6,7 @@
  * smooth makes both sides smooth, the energy is the cells' sum, and bad cells are refused. */
 #include "check.h"
 #include "curvefold.h"
-#include "internal.h"
+#include "app/app.h"
 
 #include <math.h>
 #include <stdio.h>

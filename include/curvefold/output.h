@@ -1,0 +1,52 @@
+/* curvefold/output.h: writers (VTK, OBJ, FOLD, JSON) and pictures.  Layer: io (src/io); part of curvefold.h. */
+#ifndef CURVEFOLD_OUTPUT_H
+#define CURVEFOLD_OUTPUT_H
+
+#include <stddef.h>
+#include "design.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Writers.  Each writes to a temporary file in the same directory and renames it over
+ * `path` only when complete: a failed write never leaves a partial file. */
+cf_status cf_write_vtp(const cf_mesh *m, int folded, const char *path);
+cf_status cf_write_obj(const cf_mesh *m, const char *path);
+cf_status cf_write_fold(const cf_mesh *m, const char *path);
+/* A PNG picture through gnuplot: the flat sheet and the folded tiles, coloured by the
+ * energy density.  CF_EIO when gnuplot is missing or fails (nothing is left behind). */
+cf_status cf_write_shape_png(const cf_mesh *m, const char *title, const char *path);
+/* DIR/scan.json: what was scanned (problem, overrides, axes, t, version), the columns of
+ * scan.csv, counts per status and the lowest total energy; no times or thread counts, so
+ * that equal scans give equal files. */
+cf_status cf_write_scan_json(const cf_scan *r, const char *problem, const char *const *sets,
+                             size_t nsets, double t, const char *path);
+/* Pictures of a scan through gnuplot: 1 axis: DIR/scan.png (energies against the axis, the
+ * infeasible points marked by cause); 2 axes: DIR/total.png, left.png, right.png (heat maps
+ * with contour lines and a colour bar, the infeasible region masked and labelled by cause).
+ * More axes: no pictures (CF_OK).  CF_EIO when gnuplot fails. */
+cf_status cf_plot_scan(const cf_scan *r, const char *dir, const char *title);
+
+/* DIR/design.json, design.csv, overrides.txt (lines KEY=VALUE for --set-file), thickness.vtp
+ * (the flat sheet with the thickness), thickness.png (before and after), energy.png. */
+cf_status cf_write_design_files(const cf_problem *p, const cf_design *r, const cf_design_opts *o,
+                                const char *problem_file, const char *dir, cf_diag *d);
+/* The files of a structure's or vertex's thickness design (design.json, design.csv, energy.png). */
+cf_status cf_write_tdesign_files(const cf_tdesign *r, const cf_design_opts *o, const char *problem_file, const char *dir,
+                                 int vertex);
+
+/* Outputs: path.csv, path.json, energy.png (energy against progress), landscape.png (two
+ * parameters: the path on the energy map), motion.pvd with frames/frame-NNNN.vtp and .obj. */
+cf_status cf_write_path_files(const cf_problem *p, const cf_path *r, const cf_path_opts *o, const char *problem_file,
+                              const char *dir, int frames, cf_diag *d);
+
+/* Outputs: path.csv, path.json, energy.png, landscape.png (two keys: the path on the energy map;
+ * one key: the energy against the key), motion.pvd with frames/frame-NNNN.vtp and .obj. */
+cf_status cf_write_kpath_files(const cf_problem *p, const cf_kpath *r, const cf_kpath_opts *o, const char *problem_file,
+                               const char *dir, int frames, cf_diag *d);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

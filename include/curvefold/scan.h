@@ -1,0 +1,61 @@
+/* curvefold/scan.h: scans of energy landscapes.  Layer: app (src/app); part of curvefold.h. */
+#ifndef CURVEFOLD_SCAN_H
+#define CURVEFOLD_SCAN_H
+
+#include <stddef.h>
+#include "problem_file.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ---------------------------------------------------------------- scans */
+/* An axis: a numeric key (cf_param) taking n values a + (b - a) i/(n - 1), the last exactly b. */
+typedef struct {
+  cf_param param;
+  double a, b;
+  long n;
+} cf_axis;
+#define CF_SCAN_MAX_AXES 6
+
+typedef struct {
+  int threads;            /* OpenMP threads (0: the OpenMP default) */
+  long chunk;             /* points per chunk file (0: chosen from the grid) */
+  int resume;             /* keep the finished chunks of an interrupted scan */
+  int rank, size;         /* this process computes the chunks c with c % size == rank */
+  const char *signature;  /* identifies the scan (problem and axes); checked on resume */
+  /* called from one thread now and then with the points done so far by this process */
+  void (*progress)(void *data, long done, long total);
+  void *progress_data;
+} cf_scan_opts;
+void cf_scan_opts_default(cf_scan_opts *o);
+
+/* The result of a scan, point i = i0 + n0 (i1 + n1 (i2 + ...)): first axis fastest. */
+typedef struct {
+  size_t naxes;
+  cf_axis axes[CF_SCAN_MAX_AXES];
+  long npoints;
+  double *x;              /* npoints x naxes axis values */
+  int *status;            /* cf_status per point */
+  double *energy;         /* npoints x 3: left, right, total (0 where status != CF_OK) */
+  double *abserr;         /* npoints */
+  double *margin;         /* npoints x 3: 1 + q left, right, (|kappa| - |kappa0|)/|kappa| */
+  double *fail_s;         /* npoints: where it failed */
+} cf_scan;
+
+/* The value of axis k at index i. */
+double cf_axis_value(const cf_axis *ax, long i);
+/* Compute this process's chunks of the grid into DIR/chunks/ (each chunk file written
+ * atomically; with resume, existing chunks of the same signature are kept). */
+cf_status cf_scan_run(const cf_problem *p, size_t naxes, const cf_axis *axes, const cf_scan_opts *o,
+                      const char *dir, cf_diag *d);
+/* Read every chunk back (all ranks' chunks must exist) into r, and write DIR/scan.csv
+ * atomically.  CF_EIO with d->msg when a chunk is missing or belongs to another scan. */
+cf_status cf_scan_collect(size_t naxes, const cf_axis *axes, const cf_scan_opts *o, const char *dir,
+                          cf_scan *r, cf_diag *d);
+void cf_scan_clear(cf_scan *r);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

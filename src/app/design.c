@@ -1,0 +1,1260 @@
+/* Thickness design (`curvefold design`): choose the tiles' thickness so that the sheet prefers the
+ * folding the designer wants.
+ *
+ * Plan, then execute.  The energy of a tile is (Em/24) int h^3 |n'|^2 L ds (T§3), linear in h^3
+ * at every quadrature node.  So every state the goal needs (the path's samples in each branch,
+ * the targets' times) is integrated once, with unit thickness, by the engine's own adaptive
+ * panels (cf_plan_record), and its nodes are kept: E = sum_p W_p (phi_p . c)^3 with phi_p the
+ * thickness basis at the node (1; the Bernstein basis at s; monomials at the node's point on the
+ * flat sheet, with the ruling integral on 16 Gauss points in the log-uniform variable u).  A
+ * design evaluation is then a sum over nodes, and its gradient 3 W_p (phi_p . c)^2 phi_p is exact.
+ * The result is re-checked by the engine itself on the designed problem (its adaptive quadrature,
+ * not the recorded nodes), the budget by a second recording with a different rule. */
+#define _POSIX_C_SOURCE 200809L
+#include "app/app.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#define NU 16 /* Gauss points along a ruling (sheet model) */
+#define NCHECK_U 3
+
+static const double gu_x[NU] = {0.0052995325041750, 0.0277124884633837, 0.0671843988060841, 0.1222977958224985,
+                                0.1910618777986781, 0.2709916111713863, 0.3591982246103705, 0.4524937450811813,
+                                0.5475062549188188, 0.6408017753896295, 0.7290083888286137, 0.8089381222013219,
+                                0.8777022041775016, 0.9328156011939159, 0.9722875115366163, 0.9947004674958250};
+static const double gu_w[NU] = {0.0135762297058770, 0.0311267619693240, 0.0475792558412464, 0.0623144856277669,
+                                0.0747979944082884, 0.0845782596975013, 0.0913017075224618, 0.0947253052275342,
+                                0.0947253052275342, 0.0913017075224618, 0.0845782596975013, 0.0747979944082884,
+                                0.0623144856277669, 0.0475792558412464, 0.0311267619693240, 0.0135762297058770};
+
+void cf_design_opts_default(cf_design_opts *o)
+{
+  memset(o, 0, sizeof *o);
+  o->model = CF_HMODEL_TILE;
+  o->coefs = -1;
+  o->tiles = 3;
+  o->h_min = o->h_max = NAN;
+  o->budget = CF_BUDGET_DEFAULT;
+  o->volume = NAN;
+  o->goal = CF_GOAL_BRANCH;
+  o->target = -1;
+  o->t0 = 0;
+  o->t1 = NAN;
+  o->path_n = 16;
+  o->algorithm = "LD_SLSQP";
+  o->xtol_rel = 1e-12;
+  o->ftol_rel = 1e-14;
+  o->goal_tol = 1e-6;
+  o->maxeval = 2000;
+  o->tol = 1e-9;
+}
+
+/* points of one (state, tile): energy weights W (with Em/24) or volume weights, basis rows phi */
+typedef struct {
+  size_t np;
+  double *W, *phi;
+} pts;
+
+typedef struct {
+  const cf_problem *p;
+  const cf_design_opts *o;
+  cf_hmodel model;
+  int nb, designed[2], off[2], nc; /* nc: design coefficients (without z) */
+  double box[2][4];
+  int ns;                          /* states */
+  pts (*E)[2];                     /* per state and tile */
+  double (*fixed)[2];              /* engine energies of the undesigned tiles */
+  pts V[2], C[2];                  /* volume weights and bound check points (sheet), state at t1 */
+  /* goal data */
+  int npath, *jt, *jo;             /* branch: the target/competitor state of each path sample */
+  double *scale;                   /* per constraint normalisation */
+  int *jtarget;                    /* stiffness: first state of target i (4 for slopes) */
+  double delta[CF_DESIGN_MAX_TARGETS];
+  double *estar;                   /* profile: E*(t_k) */
+  double estar2;
+  double V0;
+  int budget, eq_budget;
+  /* a fixed budget for MMA and CCSAQ (no equality constraints; a pair of opposite inequalities
+   * leaves them no interior, and they stop off the budget): the volume is linear, so one
+   * coefficient is eliminated, x_e = (V0 - sum_{b != e} g_b x_b)/g_e, and its bounds become two
+   * inequalities.  elim < 0: not used. */
+  int elim, nfull;
+  double gvol[257], lbe, ube;
+  double xfull[257], gfull[257];
+  double *gbuf;
+  long evals;
+  double h_min, h_max;
+} design;
+
+static void pts_free(pts *q)
+{
+  free(q->W);
+  free(q->phi);
+  q->W = q->phi = NULL;
+  q->np = 0;
+}
+
+static void basis(const design *D, int k, double s, const double x[2], double *phi)
+{
+  const cf_crease *c = &D->p->crease;
+  if (D->model == CF_HMODEL_TILE) {
+    phi[0] = 1;
+  } else if (D->model == CF_HMODEL_PROFILE) {
+    double u = (s - c->s1) / (c->s2 - c->s1);
+    cf_bernstein_basis((size_t)D->nb, u < 0 ? 0 : u > 1 ? 1 : u, phi);
+  } else {
+    double X = (x[0] - D->box[k][0]) / D->box[k][1], Y = (x[1] - D->box[k][2]) / D->box[k][3];
+    int P = D->o->coefs, b = 0;
+    for (int deg = 0; deg <= P; deg++)
+      for (int j = 0; j <= deg; j++) phi[b++] = pow(X, deg - j) * pow(Y, j);
+  }
+}
+
+/* the points of recorded nodes: energy (vol = 0) or volume (vol = 1) weights; the sheet model
+ * spreads each node over NU points along its ruling */
+static cf_status make_pts(const design *D, int k, const cf_qnodes *q, int vol, pts *out)
+{
+  int per = D->model == CF_HMODEL_SHEET ? NU : 1;
+  size_t np = q->n * (size_t)per;
+  out->np = np;
+  out->W = malloc((np ? np : 1) * sizeof *out->W);
+  out->phi = malloc((np ? np : 1) * (size_t)D->nb * sizeof *out->phi);
+  if (!out->W || !out->phi) return CF_ENOMEM;
+  double scale = vol ? 1.0 : D->p->modulus / 24.0;
+  size_t m = 0;
+  for (size_t i = 0; i < q->n; i++) {
+    const cf_qnode *n = &q->v[i];
+    for (int j = 0; j < per; j++, m++) {
+      double x[2] = {n->x0[0], n->x0[1]}, w;
+      if (per == 1) {
+        /* h constant along the ruling: int_0^vt h^3 dv/(A + Bv) = h^3 L; area int (A + Bv) dv */
+        w = vol ? n->w * (n->A * n->vt + 0.5 * n->B * n->vt * n->vt) : n->w * n->nprime2 * n->L;
+      } else {
+        double v = cf_ruling_v(n->A, n->B, n->L, gu_x[j]);
+        x[0] += v * n->dir[0];
+        x[1] += v * n->dir[1];
+        /* dv = L (A + B v) du: energy L du per unit h^3, area L (A + B v)^2 du */
+        double J = n->A + n->B * v;
+        w = vol ? n->w * n->L * gu_w[j] * J * J : n->w * n->nprime2 * n->L * gu_w[j];
+      }
+      out->W[m] = scale * w;
+      basis(D, k, n->s, x, out->phi + m * (size_t)D->nb);
+    }
+  }
+  return CF_OK;
+}
+
+static double hval(const double *phi, const double *c, int nb)
+{
+  double h = 0;
+  for (int b = 0; b < nb; b++) h += phi[b] * c[b];
+  return h;
+}
+
+/* sum_p W_p h_p^3 and (added to g) its gradient */
+static double pts_energy(const pts *q, const double *c, int nb, double *g)
+{
+  double E = 0;
+  for (size_t p = 0; p < q->np; p++) {
+    const double *phi = q->phi + p * (size_t)nb;
+    double h = hval(phi, c, nb), w = q->W[p];
+    E += w * h * h * h;
+    if (g) {
+      double f = 3 * w * h * h;
+      for (int b = 0; b < nb; b++) g[b] += f * phi[b];
+    }
+  }
+  return E;
+}
+
+static double pts_linear(const pts *q, const double *c, int nb, double *g)
+{
+  double V = 0;
+  for (size_t p = 0; p < q->np; p++) {
+    const double *phi = q->phi + p * (size_t)nb;
+    V += q->W[p] * hval(phi, c, nb);
+    if (g)
+      for (int b = 0; b < nb; b++) g[b] += q->W[p] * phi[b];
+  }
+  return V;
+}
+
+/* energy of tile k (0, 1) or the total (2) in state j; g (length nvar) gets the gradient */
+static double state_energy(const design *D, int j, int tile, const double *x, double *g, double gs)
+{
+  double E = 0;
+  for (int k = 0; k < 2; k++) {
+    if (tile != 2 && tile != k) continue;
+    if (!D->designed[k]) {
+      E += D->fixed[j][k];
+      continue;
+    }
+    double tmp[128];
+    double *gg = g ? tmp : NULL;
+    if (gg) memset(tmp, 0, sizeof(double) * (size_t)D->nb);
+    E += pts_energy(&D->E[j][k], x + D->off[k], D->nb, gg);
+    if (g)
+      for (int b = 0; b < D->nb; b++) g[D->off[k] + b] += gs * tmp[b];
+  }
+  return E;
+}
+
+static double volume(const design *D, const double *x, double *g)
+{
+  double V = 0;
+  for (int k = 0; k < 2; k++) {
+    if (!D->designed[k]) continue;
+    double tmp[128];
+    memset(tmp, 0, sizeof tmp);
+    V += pts_linear(&D->V[k], x + D->off[k], D->nb, g ? tmp : NULL);
+    if (g)
+      for (int b = 0; b < D->nb; b++) g[D->off[k] + b] = tmp[b];
+  }
+  return V;
+}
+
+/* stiffness: the measured quantity of target i and its gradient */
+static double target_value(const design *D, int i, const double *x, double *g)
+{
+  const cf_design_target *T = &D->o->targets[i];
+  int j = D->jtarget[i];
+  if (!T->slope) return state_energy(D, j, T->tile, x, g, 1.0);
+  /* states j..j+3: t - 2d, t - d, t + d, t + 2d; (8 (E+ - E-) - (E2+ - E2-)) / (12 d) */
+  double d = D->delta[i], c1 = 8.0 / (12 * d), c2 = 1.0 / (12 * d);
+  return c1 * (state_energy(D, j + 2, T->tile, x, g, c1) - state_energy(D, j + 1, T->tile, x, g, -c1)) -
+         c2 * (state_energy(D, j + 3, T->tile, x, g, c2) - state_energy(D, j, T->tile, x, g, -c2));
+}
+
+static double objective(unsigned n, const double *x, double *grad, void *data)
+{
+  design *D = data;
+  D->evals++;
+  if (grad) memset(grad, 0, n * sizeof *grad);
+  switch (D->o->goal) {
+  case CF_GOAL_BRANCH:
+    if (grad) grad[D->nc] = -1.0;
+    return -x[D->nc];
+  case CF_GOAL_STIFFNESS: {
+    double f = 0, g[256];
+    for (int i = 0; i < D->o->ntargets; i++) {
+      const cf_design_target *T = &D->o->targets[i];
+      memset(g, 0, sizeof(double) * n);
+      double r = (target_value(D, i, x, grad ? g : NULL) - T->value) / fabs(T->value);
+      f += r * r;
+      if (grad)
+        for (unsigned b = 0; b < n; b++) grad[b] += 2 * r * g[b] / fabs(T->value);
+    }
+    return f;
+  }
+  case CF_GOAL_PROFILE: {
+    double f = 0, g[256];
+    for (int k = 0; k < D->npath; k++) {
+      memset(g, 0, sizeof(double) * n);
+      double r = state_energy(D, D->jt[k], 2, x, grad ? g : NULL, 1.0) - D->estar[k];
+      f += r * r / D->estar2;
+      if (grad)
+        for (unsigned b = 0; b < n; b++) grad[b] += 2 * r * g[b] / D->estar2;
+    }
+    return f;
+  }
+  }
+  return 0;
+}
+
+static unsigned n_goal_constraints(const design *D) { return D->o->goal == CF_GOAL_BRANCH ? (unsigned)D->npath : 0; }
+static unsigned n_budget_ineq(const design *D)
+{
+  return D->budget == CF_BUDGET_MAX ? 1u : 0u;
+}
+static unsigned n_bound_constraints(const design *D)
+{
+  if (D->model != CF_HMODEL_SHEET) return 0;
+  unsigned m = 0;
+  for (int k = 0; k < 2; k++)
+    if (D->designed[k]) m += 2 * (unsigned)D->C[k].np;
+  return m;
+}
+
+/* the fixed budget as two inequalities for the methods without equality constraints (MMA,
+ * CCSAQ): |V - V0| <= 1e-10 V0, well inside the re-check's 1e-8 */
+#define BUDGET_SLACK 1e-10
+
+static void ineq(unsigned m, double *res, unsigned n, const double *x, double *grad, void *data)
+{
+  design *D = data;
+  if (grad) memset(grad, 0, (size_t)m * n * sizeof *grad);
+  unsigned r = 0;
+  if (D->o->goal == CF_GOAL_BRANCH) {
+    double z = x[D->nc];
+    for (int k = 0; k < D->npath; k++, r++) {
+      double *g = grad ? grad + (size_t)r * n : NULL;
+      double S = D->scale[k];
+      if (!D->o->difference) {
+        /* (z E_T - E_O) / E_T(c0) <= 0 */
+        double ET = state_energy(D, D->jt[k], 2, x, g, z / S);
+        double EO = state_energy(D, D->jo[k], 2, x, g, -1.0 / S);
+        res[r] = (z * ET - EO) / S;
+        if (g) g[D->nc] = ET / S;
+      } else {
+        double ET = state_energy(D, D->jt[k], 2, x, g, 1.0 / S);
+        double EO = state_energy(D, D->jo[k], 2, x, g, -1.0 / S);
+        res[r] = (z - (EO - ET)) / S;
+        if (g) g[D->nc] = 1.0 / S;
+      }
+    }
+  }
+  unsigned nbud = n_budget_ineq(D);
+  if (nbud) {
+    double gv[256];
+    double V = volume(D, x, grad ? gv : NULL);
+    if (D->budget == CF_BUDGET_MAX) {
+      res[r] = (V - D->V0) / D->V0;
+      if (grad)
+        for (int b = 0; b < D->nc; b++) grad[(size_t)r * n + (size_t)b] = gv[b] / D->V0;
+      r++;
+    } else {
+      res[r] = (V - D->V0) / D->V0 - BUDGET_SLACK;
+      res[r + 1] = (D->V0 - V) / D->V0 - BUDGET_SLACK;
+      if (grad)
+        for (int b = 0; b < D->nc; b++) {
+          grad[(size_t)r * n + (size_t)b] = gv[b] / D->V0;
+          grad[(size_t)(r + 1) * n + (size_t)b] = -gv[b] / D->V0;
+        }
+      r += 2;
+    }
+  }
+  if (D->model == CF_HMODEL_SHEET) {
+    for (int k = 0; k < 2; k++) {
+      if (!D->designed[k]) continue;
+      const double *c = x + D->off[k];
+      for (size_t p = 0; p < D->C[k].np; p++) {
+        const double *phi = D->C[k].phi + p * (size_t)D->nb;
+        double h = hval(phi, c, D->nb);
+        res[r] = (D->h_min - h) / D->h_max;
+        res[r + 1] = (h - D->h_max) / D->h_max;
+        if (grad)
+          for (int b = 0; b < D->nb; b++) {
+            grad[(size_t)r * n + (size_t)(D->off[k] + b)] = -phi[b] / D->h_max;
+            grad[(size_t)(r + 1) * n + (size_t)(D->off[k] + b)] = phi[b] / D->h_max;
+          }
+        r += 2;
+      }
+    }
+  }
+  (void)m;
+}
+
+static void eqc(unsigned m, double *res, unsigned n, const double *x, double *grad, void *data)
+{
+  design *D = data;
+  double gv[256];
+  double V = volume(D, x, grad ? gv : NULL);
+  res[0] = (V - D->V0) / D->V0;
+  if (grad) {
+    memset(grad, 0, (size_t)m * n * sizeof *grad);
+    for (int b = 0; b < D->nc; b++) grad[b] = gv[b] / D->V0;
+  }
+}
+
+/* the full variables from the reduced ones (fixed budget, coefficient elim eliminated) */
+static void expand(design *D, const double *y)
+{
+  int e = D->elim;
+  double v = D->V0;
+  for (int i = 0, j = 0; i < D->nfull; i++) {
+    if (i == e) continue;
+    D->xfull[i] = y[j++];
+    if (i < D->nc) v -= D->gvol[i] * D->xfull[i];
+  }
+  D->xfull[e] = v / D->gvol[e];
+}
+
+/* d/dy_j of a function with full gradient gx */
+static void reduce_grad(const design *D, const double *gx, double *gy)
+{
+  int e = D->elim;
+  for (int i = 0, j = 0; i < D->nfull; i++) {
+    if (i == e) continue;
+    gy[j++] = gx[i] - (i < D->nc ? gx[e] * D->gvol[i] / D->gvol[e] : 0.0);
+  }
+}
+
+static double objective_r(unsigned n, const double *y, double *grad, void *data)
+{
+  design *D = data;
+  expand(D, y);
+  double f = objective((unsigned)D->nfull, D->xfull, grad ? D->gfull : NULL, D);
+  if (grad) reduce_grad(D, D->gfull, grad);
+  (void)n;
+  return f;
+}
+
+static void ineq_r(unsigned m, double *res, unsigned n, const double *y, double *grad, void *data)
+{
+  design *D = data;
+  expand(D, y);
+  unsigned m0 = m - 2, nf = (unsigned)D->nfull;
+  if (m0) ineq(m0, res, nf, D->xfull, grad ? D->gbuf : NULL, D);
+  if (grad)
+    for (unsigned r = 0; r < m0; r++) reduce_grad(D, D->gbuf + (size_t)r * nf, grad + (size_t)r * n);
+  /* the bounds of the eliminated coefficient */
+  int e = D->elim;
+  double s = D->h_max;
+  res[m0] = (D->lbe - D->xfull[e]) / s;
+  res[m0 + 1] = (D->xfull[e] - D->ube) / s;
+  if (grad) {
+    double ge[257], gy[257];
+    memset(ge, 0, sizeof(double) * nf);
+    ge[e] = 1.0;
+    reduce_grad(D, ge, gy);
+    for (unsigned j = 0; j < n; j++) {
+      grad[(size_t)m0 * n + j] = -gy[j] / s;
+      grad[(size_t)(m0 + 1) * n + j] = gy[j] / s;
+    }
+  }
+}
+
+/* ---------------------------------------------------------------- states */
+typedef struct {
+  double t;
+  cf_branch branch;
+  int role;
+} state_spec;
+
+static cf_status add_state(state_spec **v, int *n, int *cap, double t, cf_branch b, int role)
+{
+  if (*n == *cap) {
+    int nc = *cap ? 2 * *cap : 32;
+    state_spec *w = realloc(*v, (size_t)nc * sizeof *w);
+    if (!w) return CF_ENOMEM;
+    *v = w;
+    *cap = nc;
+  }
+  (*v)[*n] = (state_spec){t, b, role};
+  (*n)++;
+  return CF_OK;
+}
+
+static const char *branch_name(cf_branch b) { return b == CF_BRANCH_A ? "A" : "B"; }
+
+static cf_status fold_error(cf_diag *d, const char *what, double t, cf_branch b, const cf_energy *e, cf_status st)
+{
+  if (d)
+    snprintf(d->msg, sizeof d->msg, "%s at t=%.17g (branch %s) is not a fold: %s, in the %s tile at s=%.17g", what, t,
+             branch_name(b), cf_strerror(st), cf_side_name(e->fail_side), e->fail_s);
+  return st;
+}
+
+/* the design model's name and the sizes of the bases */
+static int model_coefs(const cf_design_opts *o)
+{
+  if (o->model == CF_HMODEL_TILE) return 1;
+  if (o->model == CF_HMODEL_PROFILE) return o->coefs < 0 ? 4 : o->coefs;
+  int P = o->coefs < 0 ? 2 : o->coefs;
+  return (P + 1) * (P + 2) / 2;
+}
+
+void cf_design_clear(cf_design *r)
+{
+  for (int k = 0; k < 2; k++) {
+    free(r->coef[k]);
+    free(r->set[k]);
+  }
+  free(r->states);
+  memset(r, 0, sizeof *r);
+}
+
+/* the --set value of the designed thickness of tile k */
+static char *set_value(const design *D, const double *c, int k)
+{
+  size_t cap = 64 + 40 * (size_t)D->nb * (D->model == CF_HMODEL_SHEET ? 4 : 1);
+  char *s = malloc(cap), num[32];
+  if (!s) return NULL;
+  size_t n = 0;
+  if (D->model == CF_HMODEL_TILE) {
+    cf_fmt17(c[0], num);
+    n += (size_t)snprintf(s + n, cap - n, "%s", num);
+  } else if (D->model == CF_HMODEL_PROFILE) {
+    n += (size_t)snprintf(s + n, cap - n, "{bernstein: [");
+    for (int b = 0; b < D->nb; b++) {
+      cf_fmt17(c[b], num);
+      n += (size_t)snprintf(s + n, cap - n, "%s%s", b ? ", " : "", num);
+    }
+    n += (size_t)snprintf(s + n, cap - n, "]}");
+  } else {
+    char X[96], Y[96], a[32], b2[32];
+    cf_fmt17(D->box[k][0], a);
+    cf_fmt17(D->box[k][1], b2);
+    snprintf(X, sizeof X, "((x-(%s))/%s)", a, b2);
+    cf_fmt17(D->box[k][2], a);
+    cf_fmt17(D->box[k][3], b2);
+    snprintf(Y, sizeof Y, "((y-(%s))/%s)", a, b2);
+    n += (size_t)snprintf(s + n, cap - n, "{sheet: \"");
+    int P = D->o->coefs < 0 ? 2 : D->o->coefs, b = 0;
+    for (int deg = 0; deg <= P; deg++)
+      for (int j = 0; j <= deg; j++, b++) {
+        cf_fmt17(c[b], num);
+        n += (size_t)snprintf(s + n, cap - n, "%s(%s)", b ? " + " : "", num);
+        if (deg - j > 0) n += (size_t)snprintf(s + n, cap - n, "*%s^%d", X, deg - j);
+        if (j > 0) n += (size_t)snprintf(s + n, cap - n, "*%s^%d", Y, j);
+      }
+    n += (size_t)snprintf(s + n, cap - n, "\"}");
+  }
+  if (n >= cap) {
+    free(s);
+    return NULL;
+  }
+  return s;
+}
+
+static cf_status apply_tile(const cf_design *r, int k, cf_tile *t, const cf_problem *p)
+{
+  cf_field_free(t->h);
+  cf_field_free(t->hx);
+  t->h = t->hx = NULL;
+  t->h_given = 1;
+  const double *c = r->coef[k];
+  if (strcmp(r->model_name, "tile") == 0) {
+    t->thickness = c[0];
+    return CF_OK;
+  }
+  if (strncmp(r->model_name, "profile", 7) == 0)
+    return cf_field_bernstein((size_t)r->nb, c, p->crease.s1, p->crease.s2, &t->h);
+  /* sheet: the expression of set[k] without its {sheet: "..."} wrapper */
+  const char *q = strchr(r->set[k], '"');
+  if (!q) return CF_EINVAL;
+  size_t len = strlen(q + 1);
+  char *e = malloc(len);
+  if (!e) return CF_ENOMEM;
+  memcpy(e, q + 1, len - 2); /* drop the closing "} */
+  e[len - 2] = 0;
+  cf_status st = cf_field_expr(e, "xy", &t->hx, NULL, 0);
+  free(e);
+  return st;
+}
+
+cf_status cf_design_apply(const cf_problem *p, const cf_design *r, cf_problem *out)
+{
+  cf_status st = cf_problem_clone(p, out);
+  if (st != CF_OK) return st;
+  for (int k = 0; k < 2 && st == CF_OK; k++)
+    if (r->designed[k]) st = apply_tile(r, k, &out->tile[k], p);
+  if (st != CF_OK) cf_problem_clear(out);
+  return st;
+}
+
+/* one state: the engine on a copy of p in that branch, and its recorded nodes */
+static cf_status record_state(const cf_problem *p, double t, cf_branch b, int nodes, cf_qnodes rec[2],
+                              cf_energy *before, cf_energy *unit)
+{
+  cf_problem q;
+  cf_status st = cf_problem_clone(p, &q);
+  if (st != CF_OK) return st;
+  q.branch = b;
+  q.t = t;
+  cf_plan *pl = NULL;
+  st = cf_plan_alloc(&q, &pl);
+  if (st == CF_OK) st = cf_plan_energy(pl, t, before);
+  if (st == CF_OK) st = cf_plan_record(pl, t, nodes, rec, unit);
+  if (st != CF_OK && st != before->status) *before = *unit;
+  cf_plan_free(pl);
+  cf_problem_clear(&q);
+  return st;
+}
+
+static cf_status engine_energy(const cf_problem *p, double t, cf_branch b, cf_energy *e)
+{
+  cf_problem q;
+  cf_status st = cf_problem_clone(p, &q);
+  if (st != CF_OK) return st;
+  q.branch = b;
+  q.t = t;
+  cf_plan *pl = NULL;
+  st = cf_plan_alloc(&q, &pl);
+  if (st == CF_OK) st = cf_plan_energy(pl, t, e);
+  cf_plan_free(pl);
+  cf_problem_clear(&q);
+  return st;
+}
+
+/* the thickness of the file's tile k at a recorded node point (for its volume) */
+static double file_h(const cf_problem *p, int k, double s, const double x[2])
+{
+  const cf_tile *t = &p->tile[k];
+  double d[3];
+  if (t->h) {
+    cf_field_eval(t->h, s, p->t, 0, d);
+    return d[0];
+  }
+  if (t->hx) {
+    cf_field_eval(t->hx, x[0], x[1], 0, d);
+    return d[0];
+  }
+  return t->thickness;
+}
+
+/* volume of the file's thickness and area of tile k from recorded nodes (NU points per ruling) */
+static void file_volume(const cf_problem *p, int k, const cf_qnodes *q, double *V, double *A)
+{
+  *V = *A = 0;
+  for (size_t i = 0; i < q->n; i++) {
+    const cf_qnode *n = &q->v[i];
+    for (int j = 0; j < NU; j++) {
+      double v = cf_ruling_v(n->A, n->B, n->L, gu_x[j]), J = n->A + n->B * v;
+      double x[2] = {n->x0[0] + v * n->dir[0], n->x0[1] + v * n->dir[1]};
+      double w = n->w * n->L * gu_w[j] * J * J;
+      *A += w;
+      *V += w * file_h(p, k, n->s, x);
+    }
+  }
+}
+
+static void design_free(design *D)
+{
+  if (D->E)
+    for (int j = 0; j < D->ns; j++)
+      for (int k = 0; k < 2; k++) pts_free(&D->E[j][k]);
+  for (int k = 0; k < 2; k++) {
+    pts_free(&D->V[k]);
+    pts_free(&D->C[k]);
+  }
+  free(D->E);
+  free(D->fixed);
+  free(D->jt);
+  free(D->jo);
+  free(D->scale);
+  free(D->jtarget);
+  free(D->estar);
+  free(D->gbuf);
+}
+
+static double goal_from(const cf_design_opts *o, const design *D, const double (*E)[3], const double *tv, double *worst)
+{
+  /* branch: min ratio (or difference) over the path; stiffness: rms relative residual (worst in
+   * *worst); profile: rms of (E - E*) relative to the rms of E* */
+  *worst = 0;
+  if (o->goal == CF_GOAL_BRANCH) {
+    double m = INFINITY;
+    for (int k = 0; k < D->npath; k++) {
+      double ET = E[D->jt[k]][2], EO = E[D->jo[k]][2];
+      double v = o->difference ? EO - ET : EO / ET;
+      if (v < m) m = v;
+    }
+    return m;
+  }
+  if (o->goal == CF_GOAL_STIFFNESS) {
+    double f = 0;
+    for (int i = 0; i < o->ntargets; i++) {
+      double r = fabs(tv[i] - o->targets[i].value) / fabs(o->targets[i].value);
+      f += r * r;
+      if (r > *worst) *worst = r;
+    }
+    return sqrt(f / o->ntargets);
+  }
+  double f = 0;
+  for (int k = 0; k < D->npath; k++) f += cf_sq(E[D->jt[k]][2] - D->estar[k]);
+  return sqrt(f / D->estar2);
+}
+
+/* the targets' values from the energies of every state (engine or model) */
+static void targets_from(const cf_design_opts *o, const design *D, const double (*E)[3], double *tv)
+{
+  for (int i = 0; i < o->ntargets; i++) {
+    const cf_design_target *T = &o->targets[i];
+    int j = D->jtarget[i];
+    if (!T->slope) {
+      tv[i] = E[j][T->tile];
+    } else {
+      double d = D->delta[i];
+      tv[i] = (8 * (E[j + 2][T->tile] - E[j + 1][T->tile]) - (E[j + 3][T->tile] - E[j][T->tile])) / (12 * d);
+    }
+  }
+}
+
+cf_status cf_design_run(const cf_problem *p, const cf_design_opts *o, cf_design *r, cf_diag *d)
+{
+  memset(r, 0, sizeof *r);
+  if (d) d->msg[0] = 0;
+  double T0 = cf_now_s();
+  design D;
+  memset(&D, 0, sizeof D);
+  D.p = p;
+  D.o = o;
+  D.model = o->model;
+  D.nb = model_coefs(o);
+  int P = o->coefs < 0 ? 2 : o->coefs;
+#define BAD(...)                                           \
+  do {                                                     \
+    if (d) snprintf(d->msg, sizeof d->msg, __VA_ARGS__);   \
+    return CF_EINVAL;                                      \
+  } while (0)
+  /* once the states and the design data exist (ss is declared below, NULL until then) */
+#define BAD_FREE(...)                                      \
+  do {                                                     \
+    free(ss);                                              \
+    design_free(&D);                                       \
+    BAD(__VA_ARGS__);                                      \
+  } while (0)
+  if (o->model == CF_HMODEL_PROFILE && (D.nb < 1 || D.nb > 64)) BAD("%d profile coefficients; expected 1 to 64", D.nb);
+  if (o->model == CF_HMODEL_SHEET && (P < 0 || P > 6)) BAD("sheet polynomial degree %d; expected 0 to 6", P);
+  if (!(o->tiles & 3)) BAD("no tile to design; expected left, right or both");
+  double h0 = p->thickness;
+  D.h_min = isnan(o->h_min) ? 0.2 * h0 : o->h_min;
+  D.h_max = isnan(o->h_max) ? 5 * h0 : o->h_max;
+  if (!(D.h_min > 0) || !(D.h_max >= D.h_min) || !isfinite(D.h_max))
+    BAD("thickness bounds [%g, %g]; expected 0 < h_min <= h_max", D.h_min, D.h_max);
+  double t1 = isnan(o->t1) ? p->t : o->t1;
+  if (!isfinite(o->t0) || !isfinite(t1) || o->path_n < 1 || o->path_n > 4096)
+    BAD("path t0=%g t1=%g with %d samples; expected finite times and 1 to 4096 samples", o->t0, t1, o->path_n);
+  int target = o->target < 0 ? (int)p->branch : o->target;
+  cf_branch tb = (cf_branch)target, ob = target == CF_BRANCH_A ? CF_BRANCH_B : CF_BRANCH_A;
+  if (o->goal == CF_GOAL_STIFFNESS) {
+    if (o->ntargets < 1) BAD("the stiffness goal has no targets; expected at least one --target");
+    for (int i = 0; i < o->ntargets; i++)
+      if (!isfinite(o->targets[i].value) || !isfinite(o->targets[i].t) ||
+          (!o->targets[i].slope && !(o->targets[i].value > 0)) || o->targets[i].value == 0)
+        BAD("target %d: %s = %g at t=%g; expected a finite %s", i + 1, o->targets[i].slope ? "slope" : "energy",
+            o->targets[i].value, o->targets[i].t, o->targets[i].slope ? "nonzero slope" : "energy > 0 (energies are never negative)");
+  }
+  cf_field *estar = NULL;
+  if (o->goal == CF_GOAL_PROFILE) {
+    if (!o->profile) BAD("the profile goal has no target profile; expected --profile EXPR (an expression in t)");
+    char err[256];
+    if (cf_field_expr(o->profile, "t", &estar, err, sizeof err) != CF_OK)
+      BAD("bad target profile \"%s\": %s; expected an expression in t", o->profile, err);
+  }
+  D.budget = o->budget == CF_BUDGET_DEFAULT ? (o->goal == CF_GOAL_BRANCH ? CF_BUDGET_FIXED : CF_BUDGET_NONE) : (int)o->budget;
+  int alg_eq = strcmp(o->algorithm, "LD_SLSQP") == 0 || strcmp(o->algorithm, "LN_COBYLA") == 0 ||
+               strncmp(o->algorithm, "AUGLAG", 6) == 0;
+  D.eq_budget = D.budget == CF_BUDGET_FIXED && alg_eq;
+  for (int k = 0; k < 2; k++) D.designed[k] = (o->tiles >> k) & 1;
+
+  /* ---- the states */
+  state_spec *ss = NULL;
+  int nss = 0, cap = 0;
+  cf_status st = CF_OK;
+  int npath = o->goal == CF_GOAL_STIFFNESS ? 0 : o->path_n;
+  D.npath = npath;
+  D.jt = calloc((size_t)npath + 1, sizeof *D.jt);
+  D.jo = calloc((size_t)npath + 1, sizeof *D.jo);
+  D.scale = calloc((size_t)npath + 1, sizeof *D.scale);
+  D.jtarget = calloc((size_t)o->ntargets + 1, sizeof *D.jtarget);
+  D.estar = calloc((size_t)npath + 1, sizeof *D.estar);
+  if (!D.jt || !D.jo || !D.scale || !D.jtarget || !D.estar) st = CF_ENOMEM;
+  /* state 0: the volume state (t1, target branch) */
+  if (st == CF_OK) st = add_state(&ss, &nss, &cap, t1, tb, 0);
+  for (int k = 0; k < npath && st == CF_OK; k++) {
+    double t = o->t0 + (t1 - o->t0) * (k + 1) / npath;
+    D.jt[k] = nss;
+    st = add_state(&ss, &nss, &cap, t, tb, 0);
+    if (st == CF_OK && o->goal == CF_GOAL_BRANCH) {
+      D.jo[k] = nss;
+      st = add_state(&ss, &nss, &cap, t, ob, 1);
+    }
+    if (estar) {
+      double v[3];
+      cf_field_eval(estar, t, t, 0, v);
+      D.estar[k] = v[0];
+      D.estar2 += v[0] * v[0];
+      if (!isfinite(v[0]) || v[0] < 0) {
+        cf_field_free(estar);
+        BAD_FREE("target profile E*(t=%g) = %g; expected a finite energy >= 0", t, v[0]);
+      }
+    }
+  }
+  cf_field_free(estar);
+  if (o->goal == CF_GOAL_PROFILE && !(D.estar2 > 0)) {
+    BAD_FREE("the target profile is 0 along the whole path; expected some energy");
+  }
+  for (int i = 0; i < o->ntargets && st == CF_OK && o->goal == CF_GOAL_STIFFNESS; i++) {
+    const cf_design_target *T = &o->targets[i];
+    D.jtarget[i] = nss;
+    if (!T->slope) {
+      st = add_state(&ss, &nss, &cap, T->t, tb, 3);
+    } else {
+      double dl = 1e-3 * fmax(1.0, fabs(T->t));
+      D.delta[i] = dl;
+      for (int q = 0; q < 4 && st == CF_OK; q++)
+        st = add_state(&ss, &nss, &cap, T->t + (q == 0 ? -2 : q == 1 ? -1 : q == 2 ? 1 : 2) * dl, tb, 2);
+    }
+  }
+  D.ns = nss;
+  if (st == CF_OK) {
+    D.E = calloc((size_t)nss, sizeof *D.E);
+    D.fixed = calloc((size_t)nss, sizeof *D.fixed);
+    r->states = calloc((size_t)nss, sizeof *r->states);
+    if (!D.E || !D.fixed || !r->states) st = CF_ENOMEM;
+  }
+  int nodes = o->nodes > 0 ? o->nodes : p->quad.nodes;
+  if (o->nodes <= 0 && o->model == CF_HMODEL_PROFILE) nodes = (int)fmin(64, fmax(nodes, (3 * (D.nb - 1) + 2) / 2 + 8));
+  if (o->nodes <= 0 && o->model == CF_HMODEL_SHEET) nodes = (int)fmin(64, nodes + 3 * P);
+  cf_qnodes rec[2] = {{0}, {0}};
+  double Vfile = 0, Afile = 0;
+  /* ---- record (first pass over the states: the sheet model needs the tiles' boxes) */
+  for (int j = 0; j < nss && st == CF_OK; j++) {
+    cf_energy before, unit;
+    st = record_state(p, ss[j].t, ss[j].branch, nodes, rec, &before, &unit);
+    if (st != CF_OK) {
+      fold_error(d, j == 0 ? "the design state" : ss[j].role == 1 ? "the competing branch" : "a state of the path",
+                 ss[j].t, ss[j].branch, &before, st);
+      break;
+    }
+    cf_design_state *rs = &r->states[j];
+    rs->t = ss[j].t;
+    rs->branch = ss[j].branch;
+    rs->role = ss[j].role;
+    for (int k = 0; k < 2; k++) rs->before[k] = before.tile[k].energy;
+    rs->before[2] = before.total;
+    for (int k = 0; k < 2; k++) D.fixed[j][k] = before.tile[k].energy;
+    if (j == 0) {
+      for (int k = 0; k < 2; k++) {
+        if (!D.designed[k]) continue;
+        double V, A;
+        file_volume(p, k, &rec[k], &V, &A);
+        Vfile += V;
+        Afile += A;
+        /* the tile's box on the flat sheet: crease points and ruling ends */
+        double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
+        for (size_t i = 0; i < rec[k].n; i++) {
+          const cf_qnode *n = &rec[k].v[i];
+          for (int e = 0; e < 2; e++) {
+            double x = n->x0[0] + e * n->vt * n->dir[0], y = n->x0[1] + e * n->vt * n->dir[1];
+            lo[0] = fmin(lo[0], x), hi[0] = fmax(hi[0], x);
+            lo[1] = fmin(lo[1], y), hi[1] = fmax(hi[1], y);
+          }
+        }
+        for (int a = 0; a < 2; a++) {
+          D.box[k][2 * a] = 0.5 * (lo[a] + hi[a]);
+          D.box[k][2 * a + 1] = fmax(0.5 * (hi[a] - lo[a]), 1e-12);
+        }
+        if ((st = make_pts(&D, k, &rec[k], 1, &D.V[k])) != CF_OK) break;
+        if (D.model == CF_HMODEL_SHEET) {
+          /* bound check points: every node's ruling at u = 0, 1/4, ..., 1 */
+          pts *C = &D.C[k];
+          C->np = rec[k].n * NCHECK_U;
+          C->W = calloc(C->np + 1, sizeof *C->W);
+          C->phi = malloc((C->np + 1) * (size_t)D.nb * sizeof *C->phi);
+          if (!C->W || !C->phi) {
+            st = CF_ENOMEM;
+            break;
+          }
+          for (size_t i = 0; i < rec[k].n; i++)
+            for (int u = 0; u < NCHECK_U; u++) {
+              const cf_qnode *n = &rec[k].v[i];
+              double v = cf_ruling_v(n->A, n->B, n->L, (double)u / (NCHECK_U - 1));
+              double x[2] = {n->x0[0] + v * n->dir[0], n->x0[1] + v * n->dir[1]};
+              basis(&D, k, n->s, x, C->phi + (i * NCHECK_U + (size_t)u) * (size_t)D.nb);
+            }
+        }
+      }
+    }
+    for (int k = 0; k < 2 && st == CF_OK; k++)
+      if (D.designed[k]) st = make_pts(&D, k, &rec[k], 0, &D.E[j][k]);
+    r->nodes += (long)(rec[0].n + rec[1].n);
+  }
+  free(rec[0].v);
+  free(rec[1].v);
+  if (st != CF_OK) {
+    free(ss);
+    design_free(&D);
+    return st;
+  }
+  D.off[0] = 0;
+  D.off[1] = D.designed[0] ? D.nb : 0;
+  D.nc = (D.designed[0] + D.designed[1]) * D.nb;
+  int nvar = D.nc + (o->goal == CF_GOAL_BRANCH);
+  if (nvar > 256) {
+    BAD_FREE("%d design variables; expected at most 256", nvar);
+  }
+  /* ---- the budget and the start */
+  D.V0 = isnan(o->volume) ? Vfile : o->volume;
+  r->volume_before = Vfile;
+  r->volume_target = D.budget == CF_BUDGET_NONE ? (double)NAN : D.V0;
+  double hmean = Vfile / Afile;
+  if (D.budget != CF_BUDGET_NONE) {
+    if (!(D.V0 > 0) || !isfinite(D.V0)) {
+      BAD_FREE("volume budget %g; expected > 0", D.V0);
+    }
+    if (D.V0 < D.h_min * Afile * (1 - 1e-12)) {
+      BAD_FREE("the volume budget %.6g is below h_min x area = %.6g x %.6g = %.6g: no thickness >= h_min fits; expected a larger "
+          "budget or a smaller h_min",
+          D.V0, D.h_min, Afile, D.h_min * Afile);
+    }
+    if (D.budget == CF_BUDGET_FIXED && D.V0 > D.h_max * Afile * (1 + 1e-12)) {
+      BAD_FREE("the volume budget %.6g is above h_max x area = %.6g x %.6g = %.6g: it cannot be used up; expected a smaller "
+          "budget or a larger h_max",
+          D.V0, D.h_max, Afile, D.h_max * Afile);
+    }
+    if (D.budget == CF_BUDGET_FIXED || D.V0 < Vfile) hmean = D.V0 / Afile;
+  }
+  hmean = fmin(fmax(hmean, D.h_min), D.h_max);
+  double x[257], lb[257], ub[257];
+  for (int k = 0; k < 2; k++) {
+    if (!D.designed[k]) continue;
+    for (int b = 0; b < D.nb; b++) {
+      int i = D.off[k] + b;
+      if (D.model == CF_HMODEL_SHEET) {
+        x[i] = b == 0 ? hmean : 0;
+        lb[i] = b == 0 ? D.h_min : -(D.h_max - D.h_min);
+        ub[i] = b == 0 ? D.h_max : D.h_max - D.h_min;
+      } else {
+        x[i] = hmean;
+        lb[i] = D.h_min;
+        ub[i] = D.h_max;
+      }
+    }
+  }
+  if (o->goal == CF_GOAL_BRANCH) {
+    /* z starts at the margin of the uniform start, a feasible point */
+    double m = INFINITY;
+    for (int k = 0; k < npath; k++) {
+      double ET = state_energy(&D, D.jt[k], 2, x, NULL, 0), EO = state_energy(&D, D.jo[k], 2, x, NULL, 0);
+      if (!(ET > 0)) {
+        BAD_FREE("the target branch has no energy at t=%g; expected a folded state", r->states[D.jt[k]].t);
+      }
+      D.scale[k] = ET;
+      double v = o->difference ? EO - ET : EO / ET;
+      if (v < m) m = v;
+    }
+    if (o->difference) {
+      double S = 0;
+      for (int k = 0; k < npath; k++) S = fmax(S, D.scale[k]);
+      for (int k = 0; k < npath; k++) D.scale[k] = S;
+    }
+    x[D.nc] = m;
+    lb[D.nc] = o->difference ? -HUGE_VAL : 0;
+    ub[D.nc] = HUGE_VAL;
+  }
+  r->seconds_record = cf_now_s() - T0;
+  /* ---- optimise */
+  double T1 = cf_now_s();
+  cf_nlopt_problem q = {0};
+  q.algorithm = o->algorithm;
+  q.m_eq = D.eq_budget ? 1 : 0;
+  q.lb = lb;
+  q.ub = ub;
+  q.objective = objective;
+  q.ineq = ineq;
+  q.eq = eqc;
+  q.data = &D;
+  q.ctol = 1e-12;
+  q.xtol_rel = o->xtol_rel;
+  q.ftol_rel = o->ftol_rel;
+  q.maxeval = o->maxeval;
+  double fbest = 0;
+  cf_nlopt_report rep;
+  /* the sheet model's bounds hold at check points; after each solve a denser set (17 points on
+   * every ruling of a second rule) is tested and its violators join the check points */
+  pts dense[2] = {{0}, {0}};
+  if (D.model == CF_HMODEL_SHEET && st == CF_OK) {
+    cf_qnodes rc[2] = {{0}, {0}};
+    cf_energy b2, u2;
+    int n2 = nodes + 8 <= 64 ? nodes + 8 : nodes - 8;
+    st = record_state(p, ss[0].t, ss[0].branch, n2, rc, &b2, &u2);
+    for (int k = 0; k < 2 && st == CF_OK; k++) {
+      if (!D.designed[k]) continue;
+      pts *C = &dense[k];
+      C->np = rc[k].n * 17;
+      C->phi = malloc((C->np + 1) * (size_t)D.nb * sizeof *C->phi);
+      if (!C->phi) {
+        st = CF_ENOMEM;
+        break;
+      }
+      for (size_t i = 0; i < rc[k].n; i++)
+        for (int u = 0; u <= 16; u++) {
+          const cf_qnode *nd = &rc[k].v[i];
+          double v = cf_ruling_v(nd->A, nd->B, nd->L, u / 16.0);
+          double xx[2] = {nd->x0[0] + v * nd->dir[0], nd->x0[1] + v * nd->dir[1]};
+          basis(&D, k, nd->s, xx, C->phi + (i * 17 + (size_t)u) * (size_t)D.nb);
+        }
+    }
+    free(rc[0].v);
+    free(rc[1].v);
+  }
+  /* the gradients (objective and constraints) against central differences at the start */
+  if (st == CF_OK) {
+    unsigned mi = n_goal_constraints(&D) + n_budget_ineq(&D) + n_bound_constraints(&D);
+    double *J = malloc(sizeof(double) * (size_t)(mi + 1) * (size_t)nvar), *cp = malloc(sizeof(double) * (mi + 1)),
+           *cm = malloc(sizeof(double) * (mi + 1)), *c0 = malloc(sizeof(double) * (mi + 1));
+    double g[257], xp[257], worst = 0;
+    if (!J || !cp || !cm || !c0) st = CF_ENOMEM;
+    if (st == CF_OK) {
+      objective((unsigned)nvar, x, g, &D);
+      if (mi) ineq(mi, c0, (unsigned)nvar, x, J, &D);
+      for (int i = 0; i < nvar; i++) {
+        memcpy(xp, x, sizeof(double) * (size_t)nvar);
+        double hh = 1e-6 * fmax(fabs(x[i]), hmean);
+        xp[i] = x[i] + hh;
+        double fp = objective((unsigned)nvar, xp, NULL, &D);
+        if (mi) ineq(mi, cp, (unsigned)nvar, xp, NULL, &D);
+        xp[i] = x[i] - hh;
+        double fm = objective((unsigned)nvar, xp, NULL, &D);
+        if (mi) ineq(mi, cm, (unsigned)nvar, xp, NULL, &D);
+        double gm = 0;
+        for (int b = 0; b < nvar; b++) gm = fmax(gm, fabs(g[b]));
+        worst = fmax(worst, fabs((fp - fm) / (2 * hh) - g[i]) / fmax(gm, 1e-300));
+        for (unsigned r2 = 0; r2 < mi; r2++) {
+          double rm = 0;
+          for (int b = 0; b < nvar; b++) rm = fmax(rm, fabs(J[(size_t)r2 * (size_t)nvar + (size_t)b]));
+          if (rm > 0) worst = fmax(worst, fabs((cp[r2] - cm[r2]) / (2 * hh) - J[(size_t)r2 * (size_t)nvar + (size_t)i]) / rm);
+        }
+      }
+      r->gradient_error = worst;
+    }
+    free(J);
+    free(cp);
+    free(cm);
+    free(c0);
+  }
+  D.elim = -1;
+  D.nfull = nvar;
+  double y[257], ly[257], uy[257];
+  for (int round = 0; round < 6 && st == CF_OK; round++) {
+    q.n = (unsigned)nvar;
+    q.m_ineq = n_goal_constraints(&D) + n_budget_ineq(&D) + n_bound_constraints(&D);
+    q.lb = lb;
+    q.ub = ub;
+    q.objective = objective;
+    q.ineq = ineq;
+    if (D.budget == CF_BUDGET_FIXED && !D.eq_budget) {
+      double gv[257];
+      memset(gv, 0, sizeof gv);
+      (void)volume(&D, x, gv);
+      int e = 0;
+      for (int i = 1; i < D.nc; i++)
+        if (fabs(gv[i]) > fabs(gv[e])) e = i;
+      D.elim = e;
+      memcpy(D.gvol, gv, sizeof gv);
+      D.lbe = lb[e];
+      D.ube = ub[e];
+      free(D.gbuf);
+      D.gbuf = malloc(sizeof(double) * (size_t)nvar * (q.m_ineq + 1));
+      if (!D.gbuf) {
+        st = CF_ENOMEM;
+        break;
+      }
+      for (int i = 0, j = 0; i < nvar; i++) {
+        if (i == e) continue;
+        y[j] = x[i], ly[j] = lb[i], uy[j] = ub[i];
+        j++;
+      }
+      q.n = (unsigned)(nvar - 1);
+      q.m_ineq += 2;
+      q.lb = ly;
+      q.ub = uy;
+      q.objective = objective_r;
+      q.ineq = ineq_r;
+    }
+    st = cf_nlopt_minimize(&q, D.elim >= 0 ? y : x, &fbest, &rep);
+    if (D.elim >= 0) {
+      expand(&D, y);
+      memcpy(x, D.xfull, sizeof(double) * (size_t)nvar);
+      /* MMA and CCSAQ stop at ftol with the eliminated coefficient's bounds (inequalities to them)
+       * possibly missed by ~1e-5: clamp it and move the volume it leaves to the others, within
+       * their bounds (the budget is linear, so this is exact) */
+      int e = D.elim;
+      double xe = fmin(fmax(x[e], D.lbe), D.ube), need = D.gvol[e] * (x[e] - xe);
+      x[e] = xe;
+      for (int i = 0; i < D.nc && need != 0; i++) {
+        if (i == e || D.gvol[i] <= 0) continue;
+        double dx = need / D.gvol[i], xi = fmin(fmax(x[i] + dx, lb[i]), ub[i]);
+        need -= D.gvol[i] * (xi - x[i]);
+        x[i] = xi;
+      }
+    }
+    if (st != CF_OK || D.model != CF_HMODEL_SHEET) break;
+    /* the dense test: violators (beyond 1e-12 h_max) become check points */
+    size_t added = 0;
+    for (int k = 0; k < 2 && st == CF_OK; k++) {
+      if (!D.designed[k]) continue;
+      pts *C = &D.C[k];
+      for (size_t pnt = 0; pnt < dense[k].np; pnt++) {
+        const double *phi = dense[k].phi + pnt * (size_t)D.nb;
+        double h = hval(phi, x + D.off[k], D.nb);
+        if (h >= D.h_min - 1e-12 * D.h_max && h <= D.h_max * (1 + 1e-12)) continue;
+        double *np2 = realloc(C->phi, (C->np + 1) * (size_t)D.nb * sizeof *np2);
+        if (!np2) {
+          st = CF_ENOMEM;
+          break;
+        }
+        C->phi = np2;
+        memcpy(C->phi + C->np * (size_t)D.nb, phi, sizeof(double) * (size_t)D.nb);
+        C->np++;
+        added++;
+      }
+    }
+    if (!added) break;
+    D.elim = -1;
+  }
+  for (int k = 0; k < 2; k++) pts_free(&dense[k]);
+  r->seconds_optimize = cf_now_s() - T1;
+  r->nlopt_result = rep.result;
+  r->nlopt_message = rep.message;
+  r->nlopt_evals = rep.evals;
+  r->algorithm = o->algorithm;
+  if (st == CF_EINVAL) {
+    BAD_FREE("algorithm \"%s\" is unknown or cannot take the fixed budget (an equality); expected LD_MMA, LD_CCSAQ or LD_SLSQP",
+        o->algorithm);
+  }
+  /* ---- the result */
+  r->nb = D.nb;
+  r->model_name = o->model == CF_HMODEL_TILE ? "tile" : o->model == CF_HMODEL_PROFILE ? "profile" : "sheet";
+  r->goal_name = o->goal == CF_GOAL_BRANCH ? "branch" : o->goal == CF_GOAL_STIFFNESS ? "stiffness" : "profile";
+  for (int k = 0; k < 2 && st == CF_OK; k++) {
+    r->designed[k] = D.designed[k];
+    memcpy(r->box[k], D.box[k], sizeof D.box[k]);
+    if (!D.designed[k]) continue;
+    r->coef[k] = malloc(sizeof(double) * (size_t)D.nb);
+    if (!r->coef[k]) st = CF_ENOMEM;
+    else memcpy(r->coef[k], x + D.off[k], sizeof(double) * (size_t)D.nb);
+    if (st == CF_OK && !(r->set[k] = set_value(&D, r->coef[k], k))) st = CF_ENOMEM;
+  }
+  /* ---- the re-check: the engine on the designed problem */
+  cf_problem des;
+  int have_des = 0;
+  if (st == CF_OK && (st = cf_design_apply(p, r, &des)) == CF_OK) have_des = 1;
+  double (*Ea)[3] = calloc((size_t)nss + 1, sizeof *Ea), (*Em)[3] = calloc((size_t)nss + 1, sizeof *Em);
+  double (*Eb)[3] = calloc((size_t)nss + 1, sizeof *Eb);
+  if (!Ea || !Em || !Eb) st = CF_ENOMEM;
+  r->verified = st == CF_OK;
+  r->model_error = 0;
+  for (int j = 0; j < nss && st == CF_OK; j++) {
+    cf_energy e;
+    cf_status es = engine_energy(&des, ss[j].t, ss[j].branch, &e);
+    cf_design_state *rs = &r->states[j];
+    for (int k = 0; k < 2; k++) {
+      rs->model[k] = state_energy(&D, j, k, x, NULL, 0);
+      rs->after[k] = e.tile[k].energy;
+      Ea[j][k] = rs->after[k];
+      Em[j][k] = rs->model[k];
+      Eb[j][k] = rs->before[k];
+    }
+    rs->model[2] = rs->model[0] + rs->model[1];
+    rs->after[2] = e.total;
+    Ea[j][2] = rs->after[2];
+    Em[j][2] = rs->model[2];
+    Eb[j][2] = rs->before[2];
+    if (es != CF_OK) {
+      r->verified = 0;
+      snprintf(r->why, sizeof r->why, "the designed sheet at t=%.17g (branch %s) fails in the engine: %s at s=%.17g",
+               ss[j].t, branch_name(ss[j].branch), cf_strerror(es), e.fail_s);
+      break;
+    }
+    for (int k = 0; k < 3; k++) {
+      double rel = fabs(rs->after[k] - rs->model[k]) / fmax(fabs(rs->after[k]), 1e-300);
+      if (rs->after[k] == 0 && rs->model[k] == 0) rel = 0;
+      r->model_error = fmax(r->model_error, rel);
+    }
+  }
+  if (st == CF_OK && r->verified && r->model_error > o->tol) {
+    r->verified = 0;
+    snprintf(r->why, sizeof r->why, "the design model and the engine differ by %.3g (relative) > %.3g; expected "
+             "more recording nodes (--nodes)", r->model_error, o->tol);
+  }
+  /* bounds, densely, and the budget by an independent rule */
+  if (st == CF_OK) {
+    cf_qnodes rc[2] = {{0}, {0}};
+    cf_energy b2, u2;
+    int n2 = nodes + 8 <= 64 ? nodes + 8 : nodes - 8;
+    cf_status rs2 = record_state(&des, ss[0].t, ss[0].branch, n2, rc, &b2, &u2);
+    double Va = 0;
+    for (int k = 0; k < 2 && rs2 == CF_OK; k++) {
+      if (!D.designed[k]) continue;
+      r->h_lo[k] = INFINITY;
+      r->h_hi[k] = -INFINITY;
+      for (size_t i = 0; i < rc[k].n; i++) {
+        const cf_qnode *n = &rc[k].v[i];
+        for (int j = 0; j < NU; j++) {
+          double v = cf_ruling_v(n->A, n->B, n->L, gu_x[j]), J = n->A + n->B * v;
+          double xx[2] = {n->x0[0] + v * n->dir[0], n->x0[1] + v * n->dir[1]};
+          double h = file_h(&des, k, n->s, xx);
+          Va += n->w * n->L * gu_w[j] * J * J * h;
+        }
+        for (int j = 0; j <= 16; j++) {
+          double v = cf_ruling_v(n->A, n->B, n->L, j / 16.0);
+          double xx[2] = {n->x0[0] + v * n->dir[0], n->x0[1] + v * n->dir[1]};
+          double h = file_h(&des, k, n->s, xx);
+          r->h_lo[k] = fmin(r->h_lo[k], h);
+          r->h_hi[k] = fmax(r->h_hi[k], h);
+        }
+      }
+      /* a profile's Bernstein coefficients bound it everywhere (the convex hull property) */
+      if (D.model != CF_HMODEL_SHEET)
+        for (int b = 0; b < D.nb; b++) {
+          r->h_lo[k] = fmin(r->h_lo[k], r->coef[k][b]);
+          r->h_hi[k] = fmax(r->h_hi[k], r->coef[k][b]);
+        }
+    }
+    free(rc[0].v);
+    free(rc[1].v);
+    r->volume_after = Va;
+    if (rs2 != CF_OK && r->verified) {
+      r->verified = 0;
+      snprintf(r->why, sizeof r->why, "the designed sheet's volume could not be measured: %s", cf_strerror(rs2));
+    }
+    double slack = 1e-9 * D.h_max;
+    for (int k = 0; k < 2 && r->verified; k++)
+      if (D.designed[k] && (r->h_lo[k] < D.h_min - slack || r->h_hi[k] > D.h_max + slack)) {
+        r->verified = 0;
+        snprintf(r->why, sizeof r->why, "the %s tile's thickness spans [%.9g, %.9g], outside the bounds [%g, %g]",
+                 cf_side_name((cf_side)k), r->h_lo[k], r->h_hi[k], D.h_min, D.h_max);
+      }
+    if (r->verified && D.budget == CF_BUDGET_FIXED && fabs(Va - D.V0) > 1e-8 * D.V0) {
+      r->verified = 0;
+      snprintf(r->why, sizeof r->why, "the volume %.12g misses the fixed budget %.12g", Va, D.V0);
+    }
+    if (r->verified && D.budget == CF_BUDGET_MAX && Va > D.V0 * (1 + 1e-8)) {
+      r->verified = 0;
+      snprintf(r->why, sizeof r->why, "the volume %.12g exceeds the budget %.12g", Va, D.V0);
+    }
+  }
+  if (st == CF_OK) {
+    double w0, w1, wm;
+    targets_from(o, &D, (const double(*)[3])Eb, r->target_before);
+    targets_from(o, &D, (const double(*)[3])Ea, r->target_after);
+    targets_from(o, &D, (const double(*)[3])Em, r->target_model);
+    r->goal_before = goal_from(o, &D, (const double(*)[3])Eb, r->target_before, &w0);
+    r->goal_after = goal_from(o, &D, (const double(*)[3])Ea, r->target_after, &w1);
+    (void)goal_from(o, &D, (const double(*)[3])Em, r->target_model, &wm);
+    r->worst_residual = w1;
+  }
+  r->nstates = nss;
+  r->seconds = cf_now_s() - T0;
+  cf_status result = st; /* not verified: CF_OK with r->verified = 0 and r->why */
+  if (st == CF_OK && r->verified) {
+    /* the goal itself */
+    if (o->goal == CF_GOAL_BRANCH && !(o->difference ? r->goal_after > 0 : r->goal_after > 1)) {
+      snprintf(r->why, sizeof r->why, "the target branch %s is not cheaper than branch %s along the path: the best margin is %.9g (%s), "
+               "expected %s", branch_name(tb), branch_name(ob), r->goal_after, o->difference ? "E_other - E_target" : "E_other/E_target",
+               o->difference ? "> 0" : "> 1");
+      result = CF_EDESIGN;
+    }
+    if (o->goal == CF_GOAL_STIFFNESS && r->worst_residual > o->goal_tol) {
+      int iw = 0;
+      double w = 0;
+      for (int i = 0; i < o->ntargets; i++) {
+        double rr = fabs(r->target_after[i] - o->targets[i].value) / fabs(o->targets[i].value);
+        if (rr > w) w = rr, iw = i;
+      }
+      const cf_design_target *T = &o->targets[iw];
+      snprintf(r->why, sizeof r->why, "target %d (%s of the %s at t=%g = %.9g) is not reached within %g: the best is %.9g "
+               "(thickness in [%g, %g]%s)", iw + 1, T->slope ? "slope" : "energy", T->tile == 2 ? "sheet" : T->tile ? "right tile" : "left tile",
+               T->t, T->value, o->goal_tol, r->target_after[iw], D.h_min, D.h_max,
+               D.budget == CF_BUDGET_NONE ? "" : D.budget == CF_BUDGET_FIXED ? ", volume fixed" : ", volume bounded");
+      result = CF_EDESIGN;
+    }
+  }
+  if (have_des) cf_problem_clear(&des);
+  free(Ea);
+  free(Em);
+  free(Eb);
+  free(ss);
+  design_free(&D);
+  return result;
+#undef BAD
+#undef BAD_FREE
+}

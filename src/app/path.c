@@ -1,0 +1,1423 @@
+/* Minimum-energy folding paths (paper Sec. 6.2): a path of folded-crease states from a start
+ * (the flat sheet by default) to an end state, through images joined by a Catmull-Rom spline
+ * in the state space; each state is the Legendre coefficients of kappa(s) and tau(s).  NLopt
+ * minimises the barrier (epigraph form) or the energy integrated along the path, under the
+ * constraints that every sample of the path (images and points inside every segment) is an
+ * isometric fold with margins; every result is re-checked on a dense sampling.  A graph
+ * search on a grid is the exact reference for two-parameter problems.  The only file that
+ * touches NLopt. */
+#define _POSIX_C_SOURCE 200809L
+#include "app/app.h"
+
+#include <gsl/gsl_integration.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+void cf_path_opts_default(cf_path_opts *o)
+{
+  memset(o, 0, sizeof *o);
+  o->objective = CF_PATH_BARRIER;
+  o->images = 16;
+  o->modes_kappa = o->modes_tau = 1;
+  o->samples = 4;
+  o->margin_rulings = 0.01;
+  o->margin_kappa = 0.0;
+  o->max_fold_angle = NAN;
+  o->algorithm = "LD_SLSQP";
+  o->local_algorithm = "LD_MMA";
+  o->xtol_rel = 1e-6;
+  o->ftol_rel = 1e-10;
+  o->maxeval = 2000;
+  o->maxtime = 60;
+  o->seed = 1;
+  o->recheck = 32;
+  o->fd_step = 1e-6;
+  o->reference_n = 0;
+  o->t_end = NAN;
+  o->self_gap = -1; /* negative: 1 % of the crease length */
+  o->tile_gap = -1;  /* negative: not an optimiser constraint (the re-check still requires that
+                      * the tiles do not cross) */
+  o->kappa_lo = o->kappa_hi = o->tau_lo = o->tau_hi = NAN; /* derived from the end points */
+}
+
+/* ---------------------------------------------------------------- states */
+#define NSELF 48 /* crease samples for self-intersection (not a helix): overestimates the least
+                  * distance by at most len/(2 NSELF) */
+
+typedef struct {
+  cf_problem q;     /* a copy whose kappa and tau are Legendre series */
+  cf_plan *plan;
+  cf_frame *frame;  /* Magnus, fixed step: the crease for the self-intersection margin */
+  double s[NSELF];
+  cf_frame_point fp[NSELF];
+  int mk, mt, D;
+  double len;       /* s2 - s1: the metric weight */
+  long evals;
+  /* the tiles' closest pair on the last mesh (for the tile distance's derivative): mesh vertex
+   * indices of the point and the triangle, the mesh's ns and nv; pair < 0: none */
+  int pair, pv[4];
+  size_t pns, pnv;
+  cf_frame *pframe; /* the mesh's frame method, for the pair's positions */
+} ctx_state;
+
+static cf_status state_open(ctx_state *c, const cf_problem *p, int mk, int mt)
+{
+  memset(c, 0, sizeof *c);
+  cf_status st = cf_problem_clone(p, &c->q);
+  if (st != CF_OK) return st;
+  c->mk = mk;
+  c->mt = mt;
+  c->D = mk + mt;
+  c->len = p->crease.s2 - p->crease.s1;
+  double z[64] = {0};
+  cf_field *k, *t;
+  if (cf_field_legendre((size_t)mk, z, p->crease.s1, p->crease.s2, &k) != CF_OK ||
+      cf_field_legendre((size_t)mt, z, p->crease.s1, p->crease.s2, &t) != CF_OK)
+    return CF_ENOMEM;
+  cf_field_free(c->q.crease.kappa);
+  cf_field_free(c->q.crease.tau);
+  c->q.crease.kappa = k;
+  c->q.crease.tau = t;
+  cf_frame_opts fo;
+  cf_frame_opts_default(&fo);
+  fo.method = CF_FRAME_MAGNUS;
+  fo.magnus_h = c->len / NSELF;
+  for (int i = 0; i < NSELF; i++) c->s[i] = p->crease.s1 + c->len * i / (NSELF - 1.0);
+  c->s[NSELF - 1] = p->crease.s2;
+  cf_status st2 = cf_frame_alloc(&c->q.crease, &fo, &c->frame);
+  if (st2 != CF_OK) return st2;
+  /* meshes of the states (the tiles' distance): Magnus frames, exact for helices */
+  c->q.frame.method = CF_FRAME_MAGNUS;
+  c->q.frame.magnus_h = c->len / 48;
+  c->pair = -1;
+  st2 = cf_frame_alloc(&c->q.crease, &c->q.frame, &c->pframe);
+  if (st2 != CF_OK) return st2;
+  return cf_plan_alloc(&c->q, &c->plan);
+}
+
+#define TILE_NS 24
+#define TILE_NV 6
+#define TILE_BAND 0.1 /* rows nearer the crease than 10 % of the ruling are left out */
+#define TILE_FD_NEAR(c) (3 * (c)->o->tile_gap + 0.05 * (c)->st.len)
+
+/* The distance between the two tiles away from the crease on a TILE_NS x TILE_NV mesh, 0 when
+ * they cross (the exact triangle test), capped at a quarter of the crease length; -1 when no
+ * mesh can be built. */
+static double tile_margin_capped(ctx_state *c, int ns, int nv, int *capped)
+{
+  cf_mesh m;
+  *capped = 0;
+  cf_side fs;
+  double fsv, d = -1;
+  if (cf_mesh_build(c->plan, &c->q, 0.0, (size_t)ns, (size_t)nv, &m, &fs, &fsv) != CF_OK) return -1;
+  /* if two triangles cross at X, a vertex of one is within its diameter of the other: the
+   * exact (all-pairs) test is needed only when the distance is below the largest diameter */
+  double diam = 0;
+  for (size_t t = 0; t < m.nt; t++)
+    for (int e = 0; e < 3; e++) {
+      const double *a = &m.y[3 * m.tri[3 * t + e]], *b = &m.y[3 * m.tri[3 * t + (e + 1) % 3]];
+      diam = fmax(diam, (a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
+    }
+  diam = sqrt(diam);
+  /* the cap (and hash cell): distances beyond a few triangle sizes are "far"; every margin
+   * the optimiser or the re-check compares is below it */
+  double cap = fmax(2 * diam, 0.02 * c->len);
+  int vk, tv[3];
+  c->pair = -1;
+  if (cf_mesh_tile_distance_pair(&m, TILE_BAND, cap, &d, &vk, tv) != CF_OK) d = -1;
+  else if (vk >= 0) {
+    c->pair = 1;
+    c->pv[0] = vk, c->pv[1] = tv[0], c->pv[2] = tv[1], c->pv[3] = tv[2];
+    c->pns = m.ns, c->pnv = m.nv;
+  }
+  else if (d <= diam && cf_mesh_tiles_intersect(&m, TILE_BAND)) d = 0;
+  else if (d >= cap) *capped = 1;
+  cf_mesh_clear(&m);
+  return d;
+}
+
+/* the distance of the last mesh's closest pair (a vertex of one tile, a triangle of the other) in
+ * the current state: the four vertices rebuilt alone (same frame method as the mesh), so that
+ * the tile distance's derivative costs four tile points, not a mesh and a search; -1: none */
+static double pair_distance(ctx_state *c)
+{
+  if (c->pair < 0) return -1;
+  double sv[4], y[4][3];
+  int side[4];
+  double vf[4];
+  size_t ns = c->pns, nv = c->pnv;
+  const cf_crease *cr = &c->q.crease;
+  for (int k = 0; k < 4; k++) {
+    size_t v = (size_t)c->pv[k], i, j;
+    if (v <= ns) {
+      side[k] = 0, i = v, j = 0;
+    } else {
+      size_t r = v - (ns + 1);
+      side[k] = (int)(r / ((ns + 1) * nv));
+      size_t rem = r % ((ns + 1) * nv);
+      i = rem / nv, j = rem % nv + 1;
+    }
+    sv[k] = i == ns ? cr->s2 : cr->s1 + (cr->s2 - cr->s1) * (double)i / (double)ns;
+    vf[k] = (double)j / (double)nv;
+  }
+  /* frames at the sorted distinct s */
+  double ss[4];
+  int n = 0;
+  for (int k = 0; k < 4; k++) ss[n++] = sv[k];
+  for (int a = 1; a < n; a++)
+    for (int b = a; b > 0 && ss[b - 1] > ss[b]; b--) {
+      double t = ss[b];
+      ss[b] = ss[b - 1];
+      ss[b - 1] = t;
+    }
+  cf_frame_point fp[4];
+  if (cf_frame_solve(c->pframe, 0.0, 4, ss, fp) != CF_OK) return -1;
+  for (int k = 0; k < 4; k++) {
+    int f = 0;
+    while (f < 3 && ss[f] != sv[k]) f++;
+    cf_tile_point tp;
+    if (cf_plan_tile_point(c->plan, (cf_side)side[k], sv[k], 0.0, vf[k], &fp[f], &tp) != CF_OK) return -1;
+    memcpy(y[k], tp.y, sizeof tp.y);
+  }
+  return cf_point_triangle_distance(y[0], y[1], y[2], y[3]);
+}
+
+static double tile_margin(ctx_state *c, int ns, int nv)
+{
+  int capped;
+  return tile_margin_capped(c, ns, nv, &capped);
+}
+
+static void state_close(ctx_state *c)
+{
+  cf_plan_free(c->plan);
+  cf_frame_free(c->frame);
+  cf_frame_free(c->pframe);
+  cf_problem_clear(&c->q);
+}
+
+/* The crease's distance to itself: the least distance between two of NSELF points whose arc
+ * separation exceeds half a turn (pi/max|kappa|), where a curve can come back to itself;
+ * the crease length if no two points are that far apart.  (Sampling overestimates the least
+ * distance by at most half the spacing, len/(2 NSELF).) */
+static double self_margin(ctx_state *c)
+{
+  if (cf_field_is_const_in_s(c->q.crease.kappa) && cf_field_is_const_in_s(c->q.crease.tau)) {
+    /* a helix: the distance depends on the arc separation D only,
+     * |y(s + D) - y(s)|^2 = (tau D/w)^2 + (2 kappa/w^2 sin(w D/2))^2 */
+    double k[3], t[3];
+    cf_field_eval(c->q.crease.kappa, c->s[0], 0, 0, k);
+    cf_field_eval(c->q.crease.tau, c->s[0], 0, 0, t);
+    double w = hypot(k[0], t[0]), ell = fabs(k[0]) > 0 ? 3.14159265358979323846 / fabs(k[0]) : HUGE_VAL;
+    if (!(w > 0) || ell >= c->len) return c->len;
+    double best = c->len;
+    enum { NH = 512 };
+    for (int i = 0; i <= NH; i++) {
+      double D = ell + (c->len - ell) * i / (double)NH;
+      double a = t[0] * D / w, b = 2 * k[0] / (w * w) * sin(w * D / 2);
+      best = fmin(best, sqrt(a * a + b * b));
+    }
+    return best;
+  }
+  double kmax = 0, turn = 0, d[3], prev = 0;
+  for (int i = 0; i < NSELF; i++) {
+    cf_field_eval(c->q.crease.kappa, c->s[i], 0, 0, d);
+    kmax = fmax(kmax, fabs(d[0]));
+    if (i > 0) turn += 0.5 * (fabs(d[0]) + prev) * (c->s[i] - c->s[i - 1]);
+    prev = fabs(d[0]);
+  }
+  double ell = kmax > 0 ? 3.14159265358979323846 / kmax : HUGE_VAL, best = c->len;
+  /* a curve that turns by less than pi in all has chords of at least D cos(turn/2) for arcs of
+   * length D: when that bound is far above any gap (10 % of the length), it is the answer,
+   * without integrating the crease (the constraint is then inactive anyway) */
+  if (turn < 3.14159265358979323846 && ell < c->len) {
+    double bound = ell * cos(0.5 * turn);
+    if (bound > 0.1 * c->len) return fmin(bound, c->len);
+  }
+  if (ell >= c->len) return c->len;
+  if (cf_frame_solve(c->frame, 0.0, NSELF, c->s, c->fp) != CF_OK) return -1.0;
+  for (int i = 0; i < NSELF; i++)
+    for (int j = i + 1; j < NSELF; j++) {
+      if (c->s[j] - c->s[i] <= ell) continue;
+      double dx = c->fp[i].y[0] - c->fp[j].y[0], dy = c->fp[i].y[1] - c->fp[j].y[1], dz = c->fp[i].y[2] - c->fp[j].y[2];
+      double dd = dx * dx + dy * dy + dz * dz;
+      if (dd < best * best) best = sqrt(dd);
+    }
+  return best;
+}
+
+/* the state x into the problem's Legendre fields and the plan (e gets the failure, if any) */
+static cf_status state_set(ctx_state *c, const double *x, cf_energy *e)
+{
+  cf_field_set_coefs(c->q.crease.kappa, x);
+  cf_field_set_coefs(c->q.crease.tau, x + c->mk);
+  cf_status st = cf_plan_update(c->plan);
+  c->evals++;
+  if (st != CF_OK) {
+    memset(e, 0, sizeof *e);
+    e->status = st;
+  }
+  return st;
+}
+
+/* the energy and margins of a state */
+static cf_status state_energy(ctx_state *c, const double *x, cf_energy *e)
+{
+  cf_status st = state_set(c, x, e);
+  return st != CF_OK ? st : cf_plan_energy(c->plan, 0.0, e);
+}
+
+/* the kappa margin the constraints see: with a fold-angle bound A, also the room left below it,
+ * (1 - cos(A/2)) - max_s (1 - |sin gamma|), shifted to the kappa margin's threshold */
+static double kappa_margin_eff(const cf_path_opts *o, const cf_energy *e)
+{
+  double mk = e->margin_kappa;
+  if (!isnan(o->max_fold_angle) && isfinite(e->margin_kappa_max))
+    mk = fmin(mk, o->margin_kappa + (1 - cos(0.5 * o->max_fold_angle)) - e->margin_kappa_max);
+  return mk;
+}
+
+/* the fold angle's bound holds (with a rounding's room) */
+static int angle_ok(const cf_path_opts *o, const cf_energy *e)
+{
+  return isnan(o->max_fold_angle) || !isfinite(e->margin_kappa_max) ||
+         e->margin_kappa_max <= 1 - cos(0.5 * o->max_fold_angle) + 1e-12;
+}
+
+/* the energy and its exact gradient in the state (src/gradient.c); where the gradient is not
+ * defined by those formulas (design mode, sheet thickness fields) grad stays NULL-filled: the
+ * caller falls back to central differences */
+static cf_status state_energy_grad(ctx_state *c, const double *x, cf_energy *e, double *g, int *have)
+{
+  *have = 0;
+  cf_status st = state_set(c, x, e);
+  if (st != CF_OK) return st;
+  st = cf_plan_energy_gradient(c->plan, 0.0, (size_t)c->mk, (size_t)c->mt, g, g + c->mk, e);
+  if (st == CF_OK) {
+    *have = 1;
+    return st;
+  }
+  return cf_plan_energy(c->plan, 0.0, e);
+}
+
+/* The state of the problem's own kappa(s, t), tau(s, t) at time t, in the basis. */
+static cf_status project_state(const cf_problem *p, double t, int mk, int mt, double *x, double *resid)
+{
+  double r1 = 0, r2 = 0;
+  cf_status st = cf_field_project_legendre(p->crease.kappa, t, (size_t)mk, p->crease.s1, p->crease.s2, x, &r1);
+  if (st == CF_OK)
+    st = cf_field_project_legendre(p->crease.tau, t, (size_t)mt, p->crease.s1, p->crease.s2, x + mk, &r2);
+  *resid = fmax(r1, r2);
+  return st;
+}
+
+/* ---------------------------------------------------------------- the spline */
+/* q(u) = sum_m w_m q_{i+m} on segment i = floor(u) of the n points q_0..q_{n-1}, Catmull-Rom
+ * with end points reflected (q_{-1} = 2 q_0 - q_1).  idx/w/dw: up to 4 points and the weights of
+ * q and of dq/du. */
+static int spline_weights(double u, int n, int idx[4], double w[4], double dw[4])
+{
+  int i = (int)floor(u);
+  if (i > n - 2) i = n - 2;
+  if (i < 0) i = 0;
+  double t = u - i, t2 = t * t, t3 = t2 * t;
+  double cw[4] = {0.5 * (-t + 2 * t2 - t3), 0.5 * (2 - 5 * t2 + 3 * t3), 0.5 * (t + 4 * t2 - 3 * t3), 0.5 * (-t2 + t3)};
+  double cd[4] = {0.5 * (-1 + 4 * t - 3 * t2), 0.5 * (-10 * t + 9 * t2), 0.5 * (1 + 8 * t - 9 * t2), 0.5 * (-2 * t + 3 * t2)};
+  int k = 0;
+  double W[64] = {0}, DW[64] = {0};
+  int lo = i - 1 < 0 ? 0 : i - 1, hi = i + 2 > n - 1 ? n - 1 : i + 2;
+  for (int m = 0; m < 4; m++) {
+    int j = i - 1 + m;
+    if (j < 0) { /* 2 q_0 - q_1 */
+      W[0 - lo] += 2 * cw[m], DW[0 - lo] += 2 * cd[m];
+      W[1 - lo] -= cw[m], DW[1 - lo] -= cd[m];
+    } else if (j > n - 1) { /* 2 q_{n-1} - q_{n-2} */
+      W[n - 1 - lo] += 2 * cw[m], DW[n - 1 - lo] += 2 * cd[m];
+      W[n - 2 - lo] -= cw[m], DW[n - 2 - lo] -= cd[m];
+    } else {
+      W[j - lo] += cw[m], DW[j - lo] += cd[m];
+    }
+  }
+  for (int j = lo; j <= hi; j++) {
+    idx[k] = j;
+    w[k] = W[j - lo];
+    dw[k] = DW[j - lo];
+    k++;
+  }
+  return k;
+}
+
+static void spline_eval(const double *pts, int n, int D, double u, double *q, double *dq)
+{
+  int idx[4];
+  double w[4], dw[4];
+  int k = spline_weights(u, n, idx, w, dw);
+  for (int d = 0; d < D; d++) {
+    q[d] = 0;
+    if (dq) dq[d] = 0;
+    for (int m = 0; m < k; m++) {
+      q[d] += w[m] * pts[idx[m] * D + d];
+      if (dq) dq[d] += dw[m] * pts[idx[m] * D + d];
+    }
+  }
+}
+
+/* |dq|_G: the L2 norm over the crease of (d kappa, d tau), sum c_k^2 (s2-s1)/(2k+1) */
+static double metric_norm(const ctx_state *c, const double *dq, double *g)
+{
+  double n2 = 0;
+  for (int d = 0; d < c->D; d++) {
+    int k = d < c->mk ? d : d - c->mk;
+    double wk = c->len / (2.0 * k + 1);
+    n2 += wk * dq[d] * dq[d];
+    if (g) g[d] = wk * dq[d];
+  }
+  double n = sqrt(n2);
+  if (g)
+    for (int d = 0; d < c->D; d++) g[d] = n > 0 ? g[d] / n : 0;
+  return n;
+}
+
+/* ---------------------------------------------------------------- the optimisation problem */
+typedef struct {
+  ctx_state st;
+  const cf_path_opts *o;
+  int N, D, npts;        /* interior images, state size, points (N + 2) */
+  double *pts;           /* (N + 2) x D: start, images, end */
+  int nsamp;             /* samples per segment (Gauss nodes), all segments */
+  double *su, *sw;       /* sample positions u and quadrature weights (in u) */
+  double *E, *gE;        /* per sample: energy, its gradient in q */
+  double *mr, *mk, *gmr, *gmk, *ms, *gms, *mt, *gmt;
+  int *status;
+  int barrier;
+  cf_status fatal;
+} opt_ctx;
+
+static void unpack(opt_ctx *c, const double *x)
+{
+  memcpy(c->pts + c->D, x, (size_t)c->N * (size_t)c->D * sizeof *x);
+}
+
+/* energy and margins at every sample, with their q-gradients: the energy's exact (src/gradient.c),
+ * the margins' by central differences (a minimum over s of 1 + q, of the kappa margin, the
+ * crease's least self-distance: piecewise smooth, documented in cf_path_opts) */
+static void sample_all(opt_ctx *c, int grad)
+{
+  int D = c->D;
+  double q[64], qp[64];
+  for (int j = 0; j < c->nsamp; j++) {
+    spline_eval(c->pts, c->npts, D, c->su[j], q, NULL);
+    cf_energy e;
+    double gex[64];
+    int have = 0;
+    cf_status st = grad ? state_energy_grad(&c->st, q, &e, gex, &have) : state_energy(&c->st, q, &e);
+    c->status[j] = st;
+    c->E[j] = st == CF_OK ? e.total : 0.0;
+    double mr = fmin(e.tile[0].margin_rulings, e.tile[1].margin_rulings);
+    c->mr[j] = isfinite(mr) ? mr : (st == CF_OK ? 1.0 : -1.0);
+    double mke = kappa_margin_eff(c->o, &e);
+    c->mk[j] = isfinite(mke) ? mke : (st == CF_OK ? 1.0 : -1.0);
+    if (st == CF_EMISS) c->mr[j] = -1.0; /* no margin is defined; count it as violated */
+    c->ms[j] = self_margin(&c->st);
+    int capped = 1;
+    c->mt[j] = c->o->tile_gap >= 0 && st == CF_OK ? tile_margin_capped(&c->st, TILE_NS, TILE_NV, &capped) : 1.0;
+    if (!grad) continue;
+    /* the tile distance's derivative from its closest pair (the pair found at q, rebuilt at q +- h);
+     * without a pair (crossing tiles: distance 0), whole meshes */
+    int use_pair = c->o->tile_gap >= 0 && st == CF_OK && !capped && c->mt[j] > 0 && c->st.pair >= 0;
+    int pair_saved = c->st.pair, pv_saved[4];
+    memcpy(pv_saved, c->st.pv, sizeof pv_saved);
+    for (int d = 0; d < D; d++) {
+      double h = c->o->fd_step * fmax(1.0, fabs(q[d])), vals[2][5];
+      for (int sgn = 0; sgn < 2; sgn++) {
+        memcpy(qp, q, (size_t)D * sizeof *q);
+        qp[d] += sgn ? -h : h;
+        cf_energy ep;
+        cf_status s2 = state_energy(&c->st, qp, &ep);
+        double m2 = fmin(ep.tile[0].margin_rulings, ep.tile[1].margin_rulings);
+        vals[sgn][0] = s2 == CF_OK ? ep.total : c->E[j];
+        vals[sgn][1] = isfinite(m2) ? m2 : c->mr[j];
+        double mkp = kappa_margin_eff(c->o, &ep);
+        vals[sgn][2] = isfinite(mkp) ? mkp : c->mk[j];
+        vals[sgn][3] = self_margin(&c->st);
+        /* the tiles farther apart than the distance's cap: the capped value does not move under a
+         * perturbation of 1e-6, so its derivative is 0 without another mesh.  Farther than
+         * TILE_FD_NEAR (3 gaps + 5 % of the crease) the constraint is far from active and its
+         * gradient is taken as 0 too (two meshes per state coordinate saved); the re-check and
+         * its refinement guard the path between samples either way */
+        if (use_pair) {
+          c->st.pair = pair_saved;
+          memcpy(c->st.pv, pv_saved, sizeof pv_saved);
+          double dp = s2 == CF_OK ? pair_distance(&c->st) : -1;
+          vals[sgn][4] = dp >= 0 ? dp : c->mt[j];
+        } else {
+          vals[sgn][4] = c->o->tile_gap >= 0 && s2 == CF_OK && !capped && c->mt[j] < TILE_FD_NEAR(c)
+                             ? tile_margin(&c->st, TILE_NS, TILE_NV)
+                             : c->mt[j];
+        }
+      }
+      c->gE[j * D + d] = have ? gex[d] : (vals[0][0] - vals[1][0]) / (2 * h);
+      c->gmr[j * D + d] = (vals[0][1] - vals[1][1]) / (2 * h);
+      c->gmk[j * D + d] = (vals[0][2] - vals[1][2]) / (2 * h);
+      c->gms[j * D + d] = (vals[0][3] - vals[1][3]) / (2 * h);
+      c->gmt[j * D + d] = (vals[0][4] - vals[1][4]) / (2 * h);
+    }
+  }
+}
+
+/* the derivative of q(u) with respect to image k (an interior point k + 1), and of q'(u) */
+static double weight_of(double u, int npts, int point, double *dweight)
+{
+  int idx[4];
+  double w[4], dw[4];
+  int k = spline_weights(u, npts, idx, w, dw);
+  *dweight = 0;
+  for (int m = 0; m < k; m++)
+    if (idx[m] == point) {
+      *dweight = dw[m];
+      return w[m];
+    }
+  return 0;
+}
+
+static double objective(unsigned n, const double *x, double *grad, void *data)
+{
+  opt_ctx *c = data;
+  int D = c->D, nv = c->N * D;
+  if (c->barrier) {
+    if (grad) {
+      memset(grad, 0, n * sizeof *grad);
+      grad[nv] = 1.0;
+    }
+    return x[nv];
+  }
+  unpack(c, x);
+  sample_all(c, grad != NULL);
+  double J = 0, q[64], dq[64], gn[64];
+  if (grad) memset(grad, 0, n * sizeof *grad);
+  for (int j = 0; j < c->nsamp; j++) {
+    spline_eval(c->pts, c->npts, D, c->su[j], q, dq);
+    double len = metric_norm(&c->st, dq, gn);
+    J += c->sw[j] * c->E[j] * len;
+    if (!grad) continue;
+    for (int im = 0; im < c->N; im++) {
+      double dwt, wt = weight_of(c->su[j], c->npts, im + 1, &dwt);
+      if (wt == 0 && dwt == 0) continue;
+      for (int d = 0; d < D; d++)
+        grad[im * D + d] += c->sw[j] * (c->gE[j * D + d] * wt * len + c->E[j] * gn[d] * dwt);
+    }
+  }
+  return J;
+}
+
+#define SLACK 1e-3
+
+/* constraints per sample: rulings margin, kappa margin, and (barrier) E - z <= 0 */
+static void constraints(unsigned m, double *res, unsigned n, const double *x, double *grad, void *data)
+{
+  opt_ctx *c = data;
+  int D = c->D, per = c->barrier ? 5 : 4;
+  unpack(c, x);
+  sample_all(c, grad != NULL);
+  if (grad) memset(grad, 0, (size_t)m * n * sizeof *grad);
+  for (int j = 0; j < c->nsamp; j++) {
+    /* a little slack inside the optimiser: between the samples a path that touches a
+     * constraint at the samples can cross it by O(h^2); the re-check uses the exact margins */
+    res[per * j] = c->o->margin_rulings + SLACK - c->mr[j];
+    res[per * j + 1] = c->o->margin_kappa + SLACK * 1e-2 - c->mk[j];
+    res[per * j + 2] = c->o->self_gap + SLACK * c->st.len - c->ms[j];
+    res[per * j + 3] = c->o->tile_gap >= 0 ? c->o->tile_gap + SLACK * c->st.len - c->mt[j] : -1.0;
+    if (c->barrier) res[per * j + 4] = c->E[j] - x[c->N * D];
+    if (!grad) continue;
+    for (int im = 0; im < c->N; im++) {
+      double dwt, wt = weight_of(c->su[j], c->npts, im + 1, &dwt);
+      if (wt == 0) continue;
+      for (int d = 0; d < D; d++) {
+        grad[(size_t)(per * j) * n + (size_t)(im * D + d)] = -c->gmr[j * D + d] * wt;
+        grad[(size_t)(per * j + 1) * n + (size_t)(im * D + d)] = -c->gmk[j * D + d] * wt;
+        grad[(size_t)(per * j + 2) * n + (size_t)(im * D + d)] = -c->gms[j * D + d] * wt;
+        if (c->o->tile_gap >= 0) grad[(size_t)(per * j + 3) * n + (size_t)(im * D + d)] = -c->gmt[j * D + d] * wt;
+        if (c->barrier) grad[(size_t)(per * j + 4) * n + (size_t)(im * D + d)] = c->gE[j * D + d] * wt;
+      }
+    }
+    if (c->barrier) grad[(size_t)(per * j + 4) * n + (size_t)(c->N * D)] = -1.0;
+  }
+}
+
+/* ---------------------------------------------------------------- checking a path */
+/* the options with their derived defaults filled in */
+static const cf_path_opts *resolved(const cf_problem *p, const cf_path_opts *o, cf_path_opts *copy)
+{
+  *copy = *o;
+  if (copy->self_gap < 0) copy->self_gap = 0.01 * (p->crease.s2 - p->crease.s1);
+  return copy;
+}
+
+cf_status cf_path_check(const cf_problem *p, cf_path *r, const cf_path_opts *o_in)
+{
+  cf_path_opts oc;
+  const cf_path_opts *o = resolved(p, o_in, &oc);
+  ctx_state c;
+  cf_status st = state_open(&c, p, r->modes_kappa, r->modes_tau);
+  if (st != CF_OK) {
+    state_close(&c);
+    return st;
+  }
+  int D = r->D, M = o->recheck > 1 ? o->recheck : 32, segs = r->npts - 1;
+  long ns = (long)segs * M + 1;
+  free(r->samples);
+  r->samples = calloc((size_t)ns, sizeof *r->samples);
+  if (!r->samples) {
+    state_close(&c);
+    return CF_ENOMEM;
+  }
+  r->nsamples = ns;
+  r->verified = 1;
+  r->peak = 0;
+  r->integral = 0;
+  r->worst_margin_rulings = r->worst_margin_kappa = r->worst_margin_self = r->worst_margin_tiles = HUGE_VAL;
+  double prevE = 0, prevlen = 0;
+  for (long k = 0; k < ns; k++) {
+    cf_path_sample *sm = &r->samples[k];
+    double u = (double)k / (double)M, q[64], dq[64];
+    spline_eval(r->pts, r->npts, D, u, q, dq);
+    sm->u = u / (double)segs;
+    memcpy(sm->q, q, (size_t)D * sizeof *q);
+    cf_energy e;
+    cf_status es = state_energy(&c, q, &e);
+    /* the start may be the flat sheet: no energy, no rulings, a fold only in the limit */
+    int flat_start = k == 0 && r->start_flat;
+    sm->status = flat_start ? CF_OK : es;
+    sm->image = k % M == 0;
+    if (es == CF_OK) {
+      sm->E[0] = e.tile[0].energy, sm->E[1] = e.tile[1].energy, sm->E[2] = e.total;
+    }
+    sm->margin_rulings = fmin(e.tile[0].margin_rulings, e.tile[1].margin_rulings);
+    sm->margin_kappa = e.margin_kappa;
+    sm->margin_self = self_margin(&c);
+    sm->margin_tiles = es == CF_OK && !flat_start ? tile_margin(&c, TILE_NS, TILE_NV) : HUGE_VAL;
+    double need = o->tile_gap >= 0 ? o->tile_gap : 0; /* crossing tiles never pass */
+    if (!flat_start) {
+      if (es != CF_OK || !(sm->margin_rulings >= o->margin_rulings - 1e-9) ||
+          !(sm->margin_kappa > o->margin_kappa - 1e-12) || !(sm->margin_self >= o->self_gap) ||
+          (es == CF_OK && !(sm->margin_tiles > need)) || (es == CF_OK && !angle_ok(o, &e))) {
+        if (r->verified && es == CF_OK && !angle_ok(o, &e)) es = CF_EANGLE;
+        if (r->verified && es == CF_OK && sm->margin_self < o->self_gap) es = CF_ESELF;
+        if (r->verified && es == CF_OK && !(sm->margin_tiles > need)) es = CF_ETILES;
+        if (r->verified) {
+          r->fail_u = sm->u;
+          r->fail_status = es;
+        }
+        r->verified = 0;
+      }
+      r->worst_margin_rulings = fmin(r->worst_margin_rulings, sm->margin_rulings);
+      r->worst_margin_kappa = fmin(r->worst_margin_kappa, sm->margin_kappa);
+      r->worst_margin_self = fmin(r->worst_margin_self, sm->margin_self);
+      r->worst_margin_tiles = fmin(r->worst_margin_tiles, sm->margin_tiles);
+    }
+    r->peak = fmax(r->peak, sm->E[2]);
+    double len = metric_norm(&c, dq, NULL);
+    if (k > 0) r->integral += 0.5 * (prevE * prevlen + sm->E[2] * len) / M; /* trapezoid in u */
+    prevE = sm->E[2];
+    prevlen = len;
+  }
+  r->check_evals = c.evals;
+  state_close(&c);
+  return CF_OK;
+}
+
+/* ---------------------------------------------------------------- set-up */
+static cf_status endpoints(const cf_problem *p, const cf_path_opts *o, cf_path *r, cf_diag *d)
+{
+  int mk = o->modes_kappa, mt = o->modes_tau, D = mk + mt;
+  double tend = isfinite(o->t_end) ? o->t_end : p->t, resid;
+  double *x0 = r->pts, *x1 = r->pts + (size_t)(r->npts - 1) * (size_t)D;
+  cf_status st = project_state(p, tend, mk, mt, x1, &resid);
+  if (st != CF_OK) return st;
+  /* the end is the projection of the file's state on the basis: close enough, or refused */
+  r->end_deviation = resid;
+  if (resid > 1e-3) {
+    snprintf(d->msg, sizeof d->msg, "the end state's kappa and tau are not represented by %d and %d Legendre "
+             "coefficients (deviation %.3g > 1e-3); expected more modes (--modes-kappa, --modes-tau)", mk, mt, resid);
+    return CF_EINVAL;
+  }
+  if (o->start_t_given) {
+    st = project_state(p, o->t_start, mk, mt, x0, &resid);
+    if (st != CF_OK) return st;
+  } else {
+    /* the flat sheet: kappa = kappa0(s), tau = 0 */
+    if (!p->crease.kappa0) {
+      snprintf(d->msg, sizeof d->msg, "design mode has no flat start (kappa0 depends on the fold); expected --start-t");
+      return CF_EINVAL;
+    }
+    double r1 = 0;
+    st = cf_field_project_legendre(p->crease.kappa0, 0, (size_t)mk, p->crease.s1, p->crease.s2, x0, &r1);
+    if (st != CF_OK) return st;
+    for (int k = 0; k < mt; k++) x0[mk + k] = 0;
+    resid = r1;
+    r->start_flat = 1;
+  }
+  r->start_deviation = resid;
+  if (resid > 1e-3) {
+    snprintf(d->msg, sizeof d->msg, "the start state is not represented by %d and %d Legendre coefficients "
+             "(deviation %.3g > 1e-3); expected more modes", mk, mt, resid);
+    return CF_EINVAL;
+  }
+  return CF_OK;
+}
+
+static cf_status check_state(const cf_problem *p, int mk, int mt, const double *x, const char *which,
+                             const cf_path_opts *o, cf_diag *d)
+{
+  ctx_state c;
+  cf_status st = state_open(&c, p, mk, mt);
+  cf_energy e;
+  memset(&e, 0, sizeof e);
+  double ms = 1;
+  if (st == CF_OK) st = state_energy(&c, x, &e);
+  double mtl = 1;
+  if (st == CF_OK) ms = self_margin(&c);
+  if (st == CF_OK && o->tile_gap >= 0) mtl = tile_margin(&c, 2 * TILE_NS, 2 * TILE_NV);
+  state_close(&c);
+  if (st == CF_OK && o->tile_gap >= 0 && !(mtl > o->tile_gap)) {
+    snprintf(d->msg, sizeof d->msg, "the %s state's tiles come within %.3g of each other (gap %.3g)", which, mtl, o->tile_gap);
+    return CF_ETILES;
+  }
+  if (st == CF_OK && ms < o->self_gap) {
+    snprintf(d->msg, sizeof d->msg, "the %s state's crease comes within %.3g of itself (gap %.3g)", which, ms, o->self_gap);
+    return CF_ESELF;
+  }
+  if (st == CF_OK) {
+    double m = fmin(e.tile[0].margin_rulings, e.tile[1].margin_rulings);
+    if (m < o->margin_rulings) {
+      snprintf(d->msg, sizeof d->msg, "the %s state violates the rulings margin (1 + q = %.3g < %.3g)", which, m,
+               o->margin_rulings);
+      return CF_ECROSS;
+    }
+    if (!angle_ok(o, &e)) {
+      snprintf(d->msg, sizeof d->msg, "the %s state folds to %.6g degrees somewhere on the crease, beyond the bound %.6g",
+               which, (CF_PI - 2 * asin(1 - e.margin_kappa_max)) * 180 / CF_PI, o->max_fold_angle * 180 / CF_PI);
+      return CF_EANGLE;
+    }
+    return CF_OK;
+  }
+  snprintf(d->msg, sizeof d->msg, "the %s state is not an isometric fold: %s, in the %s tile at s=%.17g", which,
+           cf_strerror(st), cf_side_name(e.fail_side), e.fail_s);
+  return st;
+}
+
+void cf_path_clear(cf_path *r)
+{
+  free(r->pts);
+  free(r->samples);
+  free(r->ref_path);
+  memset(r, 0, sizeof *r);
+}
+
+/* One NLopt run from the path in r->pts with M samples per segment, then the dense re-check. */
+static cf_status run_opt(const cf_problem *p, const cf_path_opts *o, cf_path *r, int M, const double *x0,
+                         const double *x1)
+{
+  int mk = o->modes_kappa, mt = o->modes_tau, D = mk + mt, N = o->images;
+  cf_status st;
+  opt_ctx c;
+  memset(&c, 0, sizeof c);
+  st = state_open(&c.st, p, mk, mt);
+  if (st != CF_OK) {
+    state_close(&c.st);
+    return st;
+  }
+  c.o = o;
+  c.N = N;
+  c.D = D;
+  c.npts = r->npts;
+  c.pts = r->pts;
+  c.barrier = o->objective == CF_PATH_BARRIER;
+  /* samples: Gauss-Legendre nodes inside each segment (quadrature of the integral, and
+   * constraints between images), plus the images themselves */
+  int segs = N + 1;
+  gsl_integration_glfixed_table *tb = gsl_integration_glfixed_table_alloc((size_t)M);
+  c.nsamp = segs * M + N;
+  c.su = malloc((size_t)c.nsamp * sizeof *c.su);
+  c.sw = malloc((size_t)c.nsamp * sizeof *c.sw);
+  c.E = malloc((size_t)c.nsamp * sizeof *c.E);
+  c.mr = malloc((size_t)c.nsamp * sizeof *c.mr);
+  c.mk = malloc((size_t)c.nsamp * sizeof *c.mk);
+  c.gE = malloc((size_t)c.nsamp * (size_t)D * sizeof *c.gE);
+  c.gmr = malloc((size_t)c.nsamp * (size_t)D * sizeof *c.gmr);
+  c.gmk = malloc((size_t)c.nsamp * (size_t)D * sizeof *c.gmk);
+  c.ms = malloc((size_t)c.nsamp * sizeof *c.ms);
+  c.gms = malloc((size_t)c.nsamp * (size_t)D * sizeof *c.gms);
+  c.mt = malloc((size_t)c.nsamp * sizeof *c.mt);
+  c.gmt = malloc((size_t)c.nsamp * (size_t)D * sizeof *c.gmt);
+  c.status = malloc((size_t)c.nsamp * sizeof *c.status);
+  int nv = N * D + (c.barrier ? 1 : 0), per = c.barrier ? 5 : 4;
+  double *x = malloc((size_t)nv * sizeof *x), *lb = malloc((size_t)nv * sizeof *lb), *ub = malloc((size_t)nv * sizeof *ub);
+  double *tol = malloc((size_t)c.nsamp * (size_t)per * sizeof *tol);
+  if (!tb || !c.su || !c.sw || !c.E || !c.mr || !c.mk || !c.gE || !c.gmr || !c.gmk || !c.ms || !c.gms || !c.mt || !c.gmt || !c.status || !x || !lb || !ub || !tol) {
+    st = CF_ENOMEM;
+    goto out;
+  }
+  int j = 0;
+  for (int sg = 0; sg < segs; sg++) {
+    for (int m = 0; m < M; m++) {
+      double xi, wi;
+      gsl_integration_glfixed_point(0, 1, (size_t)m, &xi, &wi, tb);
+      c.su[j] = sg + xi;
+      c.sw[j] = wi;
+      j++;
+    }
+    if (sg + 1 <= N) {
+      c.su[j] = sg + 1;
+      c.sw[j] = 0; /* an image: a constraint sample only */
+      j++;
+    }
+  }
+  memcpy(x, r->pts + D, (size_t)N * (size_t)D * sizeof *x);
+  /* bounds: the box of the end points, widened by their spread, by half their size, and by
+   * at least 0.5 */
+  for (int k = 0; k < D; k++) {
+    double lo = fmin(x0[k], x1[k]), hi = fmax(x0[k], x1[k]), pad = fmax(fmax(hi - lo, 0.5 * fmax(fabs(lo), fabs(hi))), 0.5);
+    double L = lo - pad, U = hi + pad;
+    if (k == 0 && isfinite(o->kappa_lo)) L = o->kappa_lo;
+    if (k == 0 && isfinite(o->kappa_hi)) U = o->kappa_hi;
+    if (k == mk && isfinite(o->tau_lo)) L = o->tau_lo;
+    if (k == mk && isfinite(o->tau_hi)) U = o->tau_hi;
+    for (int i = 0; i < N; i++) {
+      lb[i * D + k] = L;
+      ub[i * D + k] = U;
+      x[i * D + k] = fmin(fmax(x[i * D + k], L), U);
+    }
+  }
+  if (c.barrier) {
+    x[N * D] = r->peak > 0 ? r->peak * 1.01 : 1.0; /* the re-checked peak of the current path */
+    lb[N * D] = 0;
+    ub[N * D] = HUGE_VAL;
+    if (!cf_nlopt_unboxed(o->algorithm)) ub[N * D] = 10 * (r->peak + 1); /* global algorithms need a finite box */
+  }
+  cf_nlopt_problem q = {0};
+  q.algorithm = o->algorithm;
+  q.local_algorithm = o->local_algorithm;
+  q.n = (unsigned)nv;
+  q.m_ineq = (unsigned)(c.nsamp * per);
+  q.lb = lb;
+  q.ub = ub;
+  q.objective = objective;
+  q.ineq = constraints;
+  q.data = &c;
+  q.ctol = 1e-10;
+  q.xtol_rel = o->xtol_rel;
+  q.ftol_rel = o->ftol_rel;
+  q.maxeval = o->maxeval;
+  q.maxtime = o->maxtime;
+  q.local_maxeval = o->maxeval / 4 + 1;
+  q.seeded = 1;
+  q.seed = o->seed;
+  cf_nlopt_report rep;
+  double fmin_v = 0, t0 = cf_now_s();
+  st = cf_nlopt_minimize(&q, x, &fmin_v, &rep);
+  r->seconds += cf_now_s() - t0; /* over every refinement level */
+  if (!rep.ran) goto out;
+  int res = rep.result;
+  r->nlopt_result = res;
+  r->nlopt_message = rep.message;
+  r->nlopt_evals = rep.evals;
+  r->objective_value = fmin_v;
+  if (res < 0 && res != CF_NLOPT_ROUNDOFF_LIMITED && res != CF_NLOPT_FORCED_STOP) r->verified = 0;
+  unpack(&c, x);
+  r->energy_evals = c.st.evals;
+  /* independent dense re-check: NLopt 2.7.1 can report success with violated constraints */
+  st = cf_path_check(p, r, o);
+  if (st == CF_OK && res < 0 && res != CF_NLOPT_ROUNDOFF_LIMITED) r->verified = 0;
+  r->algorithm = o->algorithm;
+out:
+  if (tb) gsl_integration_glfixed_table_free(tb);
+  free(c.su);
+  free(c.sw);
+  free(c.E);
+  free(c.mr);
+  free(c.mk);
+  free(c.gE);
+  free(c.gmr);
+  free(c.gmk);
+  free(c.ms);
+  free(c.gms);
+  free(c.mt);
+  free(c.gmt);
+  free(c.status);
+  free(x);
+  free(lb);
+  free(ub);
+  free(tol);
+  state_close(&c.st);
+  return st;
+}
+
+cf_status cf_path_optimize(const cf_problem *p, const cf_path_opts *o_in, cf_path *r, cf_diag *d)
+{
+  cf_path_opts ocopy;
+  const cf_path_opts *o = resolved(p, o_in, &ocopy);
+  memset(r, 0, sizeof *r);
+  memset(d, 0, sizeof *d);
+  int mk = o->modes_kappa, mt = o->modes_tau, D = mk + mt, N = o->images;
+  if (mk < 1 || mt < 1 || D > 32 || N < 1 || N > 1000 || o->samples < 1 || o->samples > 64) {
+    snprintf(d->msg, sizeof d->msg, "modes must be 1..16 each, images 1..1000, samples 1..64");
+    return CF_EINVAL;
+  }
+  int aok = cf_nlopt_known(o->algorithm), lok = cf_nlopt_known(o->local_algorithm ? o->local_algorithm : "LD_MMA");
+  if (!aok || !lok) {
+    snprintf(d->msg, sizeof d->msg, "unknown NLopt algorithm \"%s\"; expected a name such as LD_SLSQP, LD_CCSAQ, "
+             "LD_MMA, LN_COBYLA, AUGLAG, GN_ISRES, G_MLSL_LDS", aok ? o->local_algorithm : o->algorithm);
+    return CF_EINVAL;
+  }
+  r->modes_kappa = mk;
+  r->modes_tau = mt;
+  r->D = D;
+  r->images = N;
+  r->npts = N + 2;
+  r->pts = calloc((size_t)r->npts * (size_t)D, sizeof *r->pts);
+  if (!r->pts) return CF_ENOMEM;
+  cf_status st = endpoints(p, o, r, d);
+  if (st != CF_OK) return st;
+  double *x0 = r->pts, *x1 = r->pts + (size_t)(r->npts - 1) * (size_t)D;
+  if (!r->start_flat && (st = check_state(p, mk, mt, x0, "start", o, d)) != CF_OK) return st;
+  if ((st = check_state(p, mk, mt, x1, "end", o, d)) != CF_OK) return st;
+  /* the first guess: the straight path, or the graph-search path when that is infeasible */
+  for (int i = 1; i <= N; i++)
+    for (int k = 0; k < D; k++) r->pts[i * D + k] = x0[k] + (x1[k] - x0[k]) * i / (N + 1.0);
+  cf_path_opts oc = *o;
+  st = cf_path_check(p, r, &oc);
+  if (st != CF_OK) return st;
+  r->initial = "straight";
+  if (!r->verified && D == 2) {
+    cf_path g;
+    cf_diag gd;
+    cf_path_opts go = *o;
+    if (go.reference_n < 21) go.reference_n = 101;
+    if (cf_path_graph(p, &go, &g, &gd) == CF_OK && g.ref_n > 1) {
+      for (int i = 1; i <= N; i++) {
+        double pos = (double)i / (N + 1.0) * (double)(g.ref_n - 1);
+        int a = (int)floor(pos), b = a + 1 < g.ref_n ? a + 1 : a;
+        double f = pos - a;
+        for (int k = 0; k < D; k++) r->pts[i * D + k] = (1 - f) * g.ref_path[2 * a + k] + f * g.ref_path[2 * b + k];
+      }
+      r->initial = "graph search";
+    }
+    cf_path_clear(&g);
+  }
+
+  /* corner cutting: where the dense re-check finds a violation between the samples, the
+   * samples per segment are doubled and the optimisation resumes from the path it found */
+  int M = o->samples;
+  for (int level = 0; level < 4; level++, M *= 2) {
+    st = run_opt(p, o, r, M, x0, x1);
+    if (st != CF_OK || r->verified || M * 2 > 256) break;
+  }
+  r->samples_used = M;
+  return st;
+}
+
+static cf_status graph_once(const cf_problem *p, const cf_path_opts *o, int n, cf_path *r, cf_diag *d);
+
+/* The reference on n x n and on a grid of half the resolution: the barrier is the finer
+ * value, the integral (first order in h) its Richardson extrapolation 2 T_n - T_{n/2}; the
+ * difference of the two grids is the reference's error estimate. */
+cf_status cf_path_graph(const cf_problem *p, const cf_path_opts *o_in, cf_path *r, cf_diag *d)
+{
+  cf_path_opts ocopy;
+  const cf_path_opts *o = resolved(p, o_in, &ocopy);
+  memset(r, 0, sizeof *r);
+  memset(d, 0, sizeof *d);
+  if (o->modes_kappa != 1 || o->modes_tau != 1) {
+    snprintf(d->msg, sizeof d->msg, "the graph-search reference needs a two-parameter problem (one mode each)");
+    return CF_EINVAL;
+  }
+  int n = o->reference_n > 2 ? o->reference_n : 201;
+  if (n % 2 == 0) n++;
+  cf_path coarse;
+  cf_status st = graph_once(p, o, (n + 1) / 2, &coarse, d);
+  if (st != CF_OK) return st;
+  st = graph_once(p, o, n, r, d);
+  if (st == CF_OK) {
+    double fine = r->reference, c = coarse.reference;
+    r->reference_err = fabs(fine - c);
+    if (o->objective == CF_PATH_INTEGRAL) r->reference = 2 * fine - c;
+    r->reference_fine = fine;
+  }
+  cf_path_clear(&coarse);
+  return st;
+}
+
+/* ---------------------------------------------------------------- fixed paths */
+cf_status cf_path_fixed(const cf_problem *p, double t0, double t1, int n, cf_path *r, cf_diag *d)
+{
+  memset(r, 0, sizeof *r);
+  memset(d, 0, sizeof *d);
+  if (n < 2 || !(t1 > t0)) return CF_EINVAL;
+  cf_problem q;
+  cf_status st = cf_problem_clone(p, &q);
+  if (st != CF_OK) return st;
+  cf_plan *plan;
+  st = cf_plan_alloc(&q, &plan);
+  if (st != CF_OK) {
+    cf_problem_clear(&q);
+    return st;
+  }
+  r->samples = calloc((size_t)n, sizeof *r->samples);
+  if (!r->samples) {
+    cf_plan_free(plan);
+    cf_problem_clear(&q);
+    return CF_ENOMEM;
+  }
+  r->nsamples = n;
+  r->fixed = 1;
+  r->verified = 1;
+  r->worst_margin_rulings = r->worst_margin_kappa = HUGE_VAL;
+  for (int k = 0; k < n; k++) {
+    cf_path_sample *sm = &r->samples[k];
+    double t = k == n - 1 ? t1 : t0 + (t1 - t0) * k / (n - 1.0);
+    sm->u = (t - t0) / (t1 - t0);
+    sm->t = t;
+    sm->image = 1;
+    cf_energy e;
+    cf_plan_energy(plan, t, &e);
+    sm->status = e.status;
+    if (e.status == CF_OK) sm->E[0] = e.tile[0].energy, sm->E[1] = e.tile[1].energy, sm->E[2] = e.total;
+    else if (e.status == CF_EFLAT && (k == 0 || k == n - 1)) sm->status = CF_OK; /* the flat end of a motion */
+    else {
+      if (r->verified) r->fail_u = sm->u, r->fail_status = e.status;
+      r->verified = 0;
+    }
+    sm->margin_rulings = fmin(e.tile[0].margin_rulings, e.tile[1].margin_rulings);
+    sm->margin_kappa = e.margin_kappa;
+    r->peak = fmax(r->peak, sm->E[2]);
+  }
+  cf_plan_free(plan);
+  cf_problem_clear(&q);
+  r->algorithm = "fixed (the problem's kappa(s,t), tau(s,t))";
+  return CF_OK;
+}
+
+/* ---------------------------------------------------------------- graph search (grid.c) */
+static cf_status graph_once(const cf_problem *p, const cf_path_opts *o, int n, cf_path *r, cf_diag *d)
+{
+  memset(r, 0, sizeof *r);
+  cf_path ends;
+  memset(&ends, 0, sizeof ends);
+  ends.npts = 2;
+  ends.D = 2;
+  ends.pts = calloc(4, sizeof *ends.pts);
+  if (!ends.pts) return CF_ENOMEM;
+  cf_status st = endpoints(p, o, &ends, d);
+  if (st != CF_OK) {
+    cf_path_clear(&ends);
+    return st;
+  }
+  double a[2], b[2];
+  for (int k = 0; k < 2; k++) {
+    double lo = fmin(ends.pts[k], ends.pts[2 + k]), hi = fmax(ends.pts[k], ends.pts[2 + k]), pad = fmax(fmax(hi - lo, 0.5 * fmax(fabs(lo), fabs(hi))), 0.5);
+    a[k] = lo - pad;
+    b[k] = hi + pad;
+  }
+  if (isfinite(o->kappa_lo)) a[0] = o->kappa_lo;
+  if (isfinite(o->kappa_hi)) b[0] = o->kappa_hi;
+  if (isfinite(o->tau_lo)) a[1] = o->tau_lo;
+  if (isfinite(o->tau_hi)) b[1] = o->tau_hi;
+  /* the grid passes through the start and the end exactly: a whole number of steps between
+   * them in each coordinate, and the box shifted onto the start */
+  double h[2] = {(b[0] - a[0]) / (n - 1), (b[1] - a[1]) / (n - 1)};
+  for (int k = 0; k < 2; k++) {
+    double span = ends.pts[2 + k] - ends.pts[k];
+    if (fabs(span) > 0) {
+      double m = fmax(1.0, round(fabs(span) / h[k]));
+      h[k] = fabs(span) / m;
+    }
+    a[k] = ends.pts[k] - h[k] * round((ends.pts[k] - a[k]) / h[k]);
+  }
+  int s0 = (int)lround((ends.pts[0] - a[0]) / h[0]) + n * (int)lround((ends.pts[1] - a[1]) / h[1]);
+  int s1 = (int)lround((ends.pts[2] - a[0]) / h[0]) + n * (int)lround((ends.pts[3] - a[1]) / h[1]);
+  int start_flat = ends.start_flat;
+  cf_path_clear(&ends);
+  if (s0 < 0 || s0 >= n * n || s1 < 0 || s1 >= n * n) {
+    snprintf(d->msg, sizeof d->msg, "the start or end lies outside the reference grid");
+    return CF_EINVAL;
+  }
+  long nn = (long)n * n;
+  double *E = malloc((size_t)nn * sizeof *E);
+  int *ok = malloc((size_t)nn * sizeof *ok), *nodes = NULL, plen = 0;
+  ctx_state c;
+  st = state_open(&c, p, 1, 1);
+  if (!E || !ok || st != CF_OK) {
+    st = st != CF_OK ? st : CF_ENOMEM;
+    goto out;
+  }
+  for (long k = 0; k < nn; k++) {
+    double q[2] = {a[0] + h[0] * (double)(k % n), a[1] + h[1] * (double)(k / n)};
+    cf_energy e;
+    cf_status es = state_energy(&c, q, &e);
+    double m = fmin(e.tile[0].margin_rulings, e.tile[1].margin_rulings);
+    ok[k] = es == CF_OK && m >= o->margin_rulings && e.margin_kappa > o->margin_kappa && angle_ok(o, &e);
+    if (ok[k] && o->self_gap > 0) ok[k] = self_margin(&c) >= o->self_gap;
+    if (ok[k] && o->tile_gap >= 0 && !(k == s0 && start_flat)) ok[k] = tile_margin(&c, TILE_NS, TILE_NV) > o->tile_gap;
+    E[k] = es == CF_OK ? e.total : 0;
+  }
+  if (start_flat) ok[s0] = 1, E[s0] = 0;
+  if (!ok[s0] || !ok[s1]) {
+    snprintf(d->msg, sizeof d->msg, "the start or end node of the reference grid is not feasible");
+    st = CF_EINVAL;
+    goto out;
+  }
+  /* the metric is the L2 norm over the crease, sqrt(len) |dq| for one mode each */
+  double wmet = sqrt(c.len), value;
+  cf_grid g = {n, n, {wmet * h[0], wmet * h[1]}, E, ok, o->objective == CF_PATH_BARRIER};
+  st = cf_grid_search(&g, s0, s1, &value, &nodes, &plen, NULL);
+  if (st == CF_ENOPATH) snprintf(d->msg, sizeof d->msg, "no feasible path from the start to the end on the reference grid");
+  if (st != CF_OK) goto out;
+  /* the graph path (the picture and the optimiser's first guess) and the grid, for both
+   * objectives */
+  r->ref_path = malloc((size_t)plen * 2 * sizeof *r->ref_path);
+  if (!r->ref_path) {
+    st = CF_ENOMEM;
+    goto out;
+  }
+  r->ref_n = plen;
+  for (int ii = 0; ii < plen; ii++) {
+    r->ref_path[2 * ii] = a[0] + h[0] * (nodes[ii] % n);
+    r->ref_path[2 * ii + 1] = a[1] + h[1] * (nodes[ii] / n);
+  }
+  r->ref_grid = n;
+  r->ref_box[0] = a[0], r->ref_box[1] = a[0] + h[0] * (n - 1), r->ref_box[2] = a[1], r->ref_box[3] = a[1] + h[1] * (n - 1);
+  r->reference = value;
+  st = CF_OK;
+out:
+  free(E);
+  free(ok);
+  free(nodes);
+  state_close(&c);
+  return st;
+}
+
+/* ---------------------------------------------------------------- states as problems */
+cf_status cf_path_state_problem(const cf_problem *p, const cf_path *r, double u, cf_problem *out, double *t)
+{
+  cf_status st = cf_problem_clone(p, out);
+  if (st != CF_OK) return st;
+  if (r->fixed) {
+    /* the problem's own motion: t runs over [t0, t1] with u */
+    double t0 = r->samples[0].t, t1 = r->samples[r->nsamples - 1].t;
+    *t = t0 + (t1 - t0) * u;
+    return CF_OK;
+  }
+  double q[64];
+  if (r->quasistatic) {
+    /* the steps' states, linearly between the nearest two */
+    double pos = u * (double)(r->nsamples - 1);
+    long a = (long)floor(pos), b = a + 1 < r->nsamples ? a + 1 : a;
+    if (a >= r->nsamples) a = b = r->nsamples - 1;
+    double f = pos - (double)a;
+    for (int k = 0; k < r->D; k++) q[k] = (1 - f) * r->samples[a].q[k] + f * r->samples[b].q[k];
+  } else {
+    spline_eval(r->pts, r->npts, r->D, u * (r->npts - 1), q, NULL);
+  }
+  cf_field *k, *ta;
+  st = cf_field_legendre((size_t)r->modes_kappa, q, p->crease.s1, p->crease.s2, &k);
+  if (st != CF_OK) return st;
+  st = cf_field_legendre((size_t)r->modes_tau, q + r->modes_kappa, p->crease.s1, p->crease.s2, &ta);
+  if (st != CF_OK) {
+    cf_field_free(k);
+    return st;
+  }
+  cf_field_free(out->crease.kappa);
+  cf_field_free(out->crease.tau);
+  out->crease.kappa = k;
+  out->crease.tau = ta;
+  *t = 0;
+  return CF_OK;
+}
+
+cf_status cf_path_grid(const cf_problem *p, const cf_path_opts *o_in, const double box[4], int n, double *E, int *ok)
+{
+  cf_path_opts oc;
+  const cf_path_opts *o = resolved(p, o_in, &oc);
+  ctx_state c;
+  cf_status st = state_open(&c, p, 1, 1);
+  if (st != CF_OK) {
+    state_close(&c);
+    return st;
+  }
+  for (int j = 0; j < n; j++)
+    for (int i = 0; i < n; i++) {
+      double q[2] = {box[0] + (box[1] - box[0]) * i / (n - 1.0), box[2] + (box[3] - box[2]) * j / (n - 1.0)};
+      cf_energy e;
+      cf_status es = state_energy(&c, q, &e);
+      double m = fmin(e.tile[0].margin_rulings, e.tile[1].margin_rulings);
+      ok[i + n * j] = es == CF_OK && m >= o->margin_rulings && e.margin_kappa > o->margin_kappa && angle_ok(o, &e);
+      if (ok[i + n * j] == 0 && es == CF_OK) ok[i + n * j] = 2; /* a fold, but outside the margins */
+      if (ok[i + n * j] == 1 && self_margin(&c) < o->self_gap) ok[i + n * j] = 3; /* the crease meets itself */
+      if (ok[i + n * j] == 1 && o->tile_gap >= 0 && !(tile_margin(&c, TILE_NS, TILE_NV) > o->tile_gap))
+        ok[i + n * j] = 4; /* the tiles meet */
+      E[i + n * j] = es == CF_OK ? e.total : 0;
+    }
+  state_close(&c);
+  return CF_OK;
+}
+
+/* ---------------------------------------------------------------- quasi-static actuation */
+/* the progress coordinate of a state */
+static double progress_of(ctx_state *c, const cf_path_opts *o, const double *q, int *ok)
+{
+  *ok = 1;
+  if (o->progress == CF_PROGRESS_FOLD_ANGLE) {
+    /* the angle between the tiles' normals at s: n1.n2 = sin^2 g - cos^2 g, so pi - 2|gamma| */
+    cf_field_set_coefs(c->q.crease.kappa, q);
+    cf_field_set_coefs(c->q.crease.tau, q + c->mk);
+    cf_crease_point cp;
+    cf_status st = cf_crease_eval(&c->q.crease, o->progress_s, 0, &cp);
+    if (st == CF_EFLAT) return 0;
+    if (st != CF_OK) {
+      *ok = 0;
+      return 0;
+    }
+    return 3.14159265358979323846 - 2 * fabs(cp.gamma);
+  }
+  /* the distance between the crease's end points */
+  cf_field_set_coefs(c->q.crease.kappa, q);
+  cf_field_set_coefs(c->q.crease.tau, q + c->mk);
+  if (cf_frame_solve(c->frame, 0.0, NSELF, c->s, c->fp) != CF_OK) {
+    *ok = 0;
+    return 0;
+  }
+  const double *a = c->fp[0].y, *b = c->fp[NSELF - 1].y;
+  return sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
+}
+
+typedef struct {
+  ctx_state st;
+  const cf_path_opts *o;
+  int D;
+  double target;
+} qs_ctx;
+
+static double qs_obj(unsigned n, const double *x, double *grad, void *data)
+{
+  qs_ctx *c = data;
+  cf_energy e;
+  cf_status s = state_energy(&c->st, x, &e);
+  double E = s == CF_OK ? e.total : 1e3;
+  if (grad) {
+    double xp[64];
+    for (unsigned d = 0; d < n; d++) {
+      double h = c->o->fd_step * fmax(1.0, fabs(x[d])), v[2];
+      for (int sg = 0; sg < 2; sg++) {
+        memcpy(xp, x, n * sizeof *x);
+        xp[d] += sg ? -h : h;
+        cf_energy ep;
+        v[sg] = state_energy(&c->st, xp, &ep) == CF_OK ? ep.total : E;
+      }
+      grad[d] = (v[0] - v[1]) / (2 * h);
+    }
+  }
+  return E;
+}
+
+static double qs_eq(unsigned n, const double *x, double *grad, void *data)
+{
+  qs_ctx *c = data;
+  int ok;
+  double v = progress_of(&c->st, c->o, x, &ok) - c->target;
+  if (grad) {
+    double xp[64];
+    for (unsigned d = 0; d < n; d++) {
+      double h = c->o->fd_step * fmax(1.0, fabs(x[d])), w[2];
+      for (int sg = 0; sg < 2; sg++) {
+        memcpy(xp, x, n * sizeof *x);
+        xp[d] += sg ? -h : h;
+        w[sg] = progress_of(&c->st, c->o, xp, &ok);
+      }
+      grad[d] = (w[0] - w[1]) / (2 * h);
+    }
+  }
+  return v;
+}
+
+/* the progress constraint in the driver's vector form (m = 1) */
+static void qs_eq_m(unsigned m, double *res, unsigned n, const double *x, double *grad, void *data)
+{
+  (void)m;
+  res[0] = qs_eq(n, x, grad, data);
+}
+
+static void qs_ineq(unsigned m, double *res, unsigned n, const double *x, double *grad, void *data)
+{
+  qs_ctx *c = data;
+  (void)m;
+  double xp[64], vals[3][2];
+  for (int pass = -1; pass < (grad ? (int)n : 0); pass++) {
+    for (int sg = 0; sg < (pass < 0 ? 1 : 2); sg++) {
+      memcpy(xp, x, n * sizeof *x);
+      double h = pass >= 0 ? c->o->fd_step * fmax(1.0, fabs(x[pass])) : 0;
+      if (pass >= 0) xp[pass] += sg ? -h : h;
+      cf_energy e;
+      cf_status s = state_energy(&c->st, xp, &e);
+      double mr = fmin(e.tile[0].margin_rulings, e.tile[1].margin_rulings);
+      double r0 = c->o->margin_rulings + SLACK - (isfinite(mr) ? mr : (s == CF_OK ? 1 : -1));
+      double mke = kappa_margin_eff(c->o, &e);
+      double r1 = c->o->margin_kappa + SLACK * 1e-2 - (isfinite(mke) ? mke : -1);
+      double r2 = c->o->self_gap + SLACK * c->st.len - self_margin(&c->st);
+      if (pass < 0) {
+        res[0] = r0, res[1] = r1, res[2] = r2;
+      } else {
+        vals[0][sg] = r0, vals[1][sg] = r1, vals[2][sg] = r2;
+      }
+    }
+    if (pass >= 0) {
+      double h = c->o->fd_step * fmax(1.0, fabs(x[pass]));
+      for (int k = 0; k < 3; k++) grad[(size_t)k * n + (size_t)pass] = (vals[k][0] - vals[k][1]) / (2 * h);
+    }
+  }
+}
+
+cf_status cf_path_quasistatic(const cf_problem *p, const cf_path_opts *o_in, int steps, cf_path *r, cf_diag *d)
+{
+  cf_path_opts oc;
+  const cf_path_opts *o = resolved(p, o_in, &oc);
+  memset(r, 0, sizeof *r);
+  memset(d, 0, sizeof *d);
+  int mk = o->modes_kappa, mt = o->modes_tau, D = mk + mt;
+  if (steps < 2 || steps > 100000 || mk < 1 || mt < 1 || D > 32) return CF_EINVAL;
+  r->modes_kappa = mk, r->modes_tau = mt, r->D = D, r->npts = 2;
+  r->pts = calloc(2 * (size_t)D, sizeof *r->pts);
+  if (!r->pts) return CF_ENOMEM;
+  cf_status st = endpoints(p, o, r, d);
+  if (st != CF_OK) return st;
+  double *x0 = r->pts, *x1 = r->pts + D;
+  if (!r->start_flat && (st = check_state(p, mk, mt, x0, "start", o, d)) != CF_OK) return st;
+  if ((st = check_state(p, mk, mt, x1, "end", o, d)) != CF_OK) return st;
+  qs_ctx c;
+  memset(&c, 0, sizeof c);
+  st = state_open(&c.st, p, mk, mt);
+  if (st != CF_OK) {
+    state_close(&c.st);
+    return st;
+  }
+  c.o = o;
+  c.D = D;
+  int ok0, ok1;
+  double c0 = progress_of(&c.st, o, x0, &ok0), c1 = progress_of(&c.st, o, x1, &ok1);
+  r->samples = calloc((size_t)steps + 1, sizeof *r->samples);
+  if (!r->samples || !ok0 || !ok1) {
+    state_close(&c.st);
+    if (!ok0 || !ok1) snprintf(d->msg, sizeof d->msg, "the progress coordinate is not defined at the start or end");
+    return r->samples ? CF_EINVAL : CF_ENOMEM;
+  }
+  r->nsamples = steps + 1;
+  r->verified = 1;
+  r->quasistatic = 1;
+  r->worst_margin_rulings = r->worst_margin_kappa = r->worst_margin_self = r->worst_margin_tiles = HUGE_VAL;
+  double x[64], lb[64], ub[64];
+  for (int k = 0; k < D; k++) {
+    double lo = fmin(x0[k], x1[k]), hi = fmax(x0[k], x1[k]), pad = fmax(fmax(hi - lo, 0.5 * fmax(fabs(lo), fabs(hi))), 0.5);
+    lb[k] = lo - pad, ub[k] = hi + pad;
+  }
+  const char *alg = o->algorithm;
+  if (!cf_nlopt_known(alg) || !(cf_nlopt_same(alg, "LD_SLSQP") || cf_nlopt_same(alg, "LN_COBYLA") ||
+                                cf_nlopt_same(alg, "AUGLAG_EQ") || cf_nlopt_same(alg, "AUGLAG"))) {
+    alg = "LD_SLSQP"; /* equality constraints: SLSQP, COBYLA or AUGLAG */
+  }
+  double t0 = cf_now_s();
+  long evals = 0;
+  for (int k = 0; k <= steps; k++) {
+    double lam = (double)k / steps;
+    cf_path_sample *sm = &r->samples[k];
+    sm->u = lam;
+    c.target = c0 + (c1 - c0) * lam;
+    sm->t = c.target; /* the progress coordinate */
+    if (k == 0 || k == steps) {
+      memcpy(x, k == 0 ? x0 : x1, (size_t)D * sizeof *x);
+    } else {
+      /* warm start from the previous step; the first step (and a step after a failure) starts
+       * where the straight line from start to end reaches the target (bisection on the line) */
+      if (k == 1 || !r->verified) {
+        double lo = 0, hi = 1;
+        for (int it = 0; it < 60; it++) {
+          double mid = 0.5 * (lo + hi), xm[64];
+          for (int j = 0; j < D; j++) xm[j] = x0[j] + (x1[j] - x0[j]) * mid;
+          int okm;
+          double pm = progress_of(&c.st, o, xm, &okm);
+          if ((pm - c.target) * (c1 - c0) < 0) lo = mid;
+          else hi = mid;
+        }
+        for (int j = 0; j < D; j++) x[j] = x0[j] + (x1[j] - x0[j]) * 0.5 * (lo + hi);
+      }
+      cf_nlopt_problem q = {0};
+      q.algorithm = alg;
+      q.n = (unsigned)D;
+      q.m_ineq = 3;
+      q.m_eq = 1;
+      q.lb = lb;
+      q.ub = ub;
+      q.objective = qs_obj;
+      q.ineq = qs_ineq;
+      q.eq = qs_eq_m;
+      q.data = &c;
+      q.ctol = 1e-10;
+      q.xtol_rel = o->xtol_rel;
+      q.ftol_rel = o->ftol_rel;
+      q.maxeval = o->maxeval;
+      q.local_ftol_rel = -1; /* the local MMA of AUGLAG stops on xtol only */
+      cf_nlopt_report rep;
+      double fv;
+      cf_status qs = cf_nlopt_minimize(&q, x, &fv, &rep);
+      evals += rep.evals;
+      if (!rep.ran) {
+        state_close(&c.st);
+        return qs;
+      }
+      if (rep.result < 0 && rep.result != CF_NLOPT_ROUNDOFF_LIMITED) r->verified = 0;
+    }
+    memcpy(sm->q, x, (size_t)D * sizeof *x);
+    cf_energy e;
+    cf_status es = state_energy(&c.st, x, &e);
+    int flat = k == 0 && r->start_flat;
+    sm->status = flat ? CF_OK : es;
+    sm->image = 1;
+    if (es == CF_OK) sm->E[0] = e.tile[0].energy, sm->E[1] = e.tile[1].energy, sm->E[2] = e.total;
+    sm->margin_rulings = fmin(e.tile[0].margin_rulings, e.tile[1].margin_rulings);
+    sm->margin_kappa = e.margin_kappa;
+    sm->margin_self = self_margin(&c.st);
+    sm->margin_tiles = es == CF_OK && !flat ? tile_margin(&c.st, TILE_NS, TILE_NV) : HUGE_VAL;
+    int okp;
+    double cp = progress_of(&c.st, o, x, &okp);
+    /* the independent check of every step: a fold, the margins, the progress reached */
+    if (!flat && (es != CF_OK || !(sm->margin_rulings >= o->margin_rulings - 1e-9) || !angle_ok(o, &e) ||
+                  !(sm->margin_kappa > o->margin_kappa - 1e-12) || !(sm->margin_self >= o->self_gap) ||
+                  !(sm->margin_tiles > 0) || !(fabs(cp - c.target) <= 1e-6 * (1 + fabs(c1 - c0))))) {
+      if (r->verified) r->fail_u = lam, r->fail_status = es != CF_OK ? es : CF_ESTEP;
+      r->verified = 0;
+    }
+    if (!flat) {
+      r->worst_margin_rulings = fmin(r->worst_margin_rulings, sm->margin_rulings);
+      r->worst_margin_kappa = fmin(r->worst_margin_kappa, sm->margin_kappa);
+      r->worst_margin_self = fmin(r->worst_margin_self, sm->margin_self);
+      r->worst_margin_tiles = fmin(r->worst_margin_tiles, sm->margin_tiles);
+    }
+    r->peak = fmax(r->peak, sm->E[2]);
+  }
+  /* the force dE/dc by central differences along the steps (one-sided at the ends) */
+  for (int k = 0; k <= steps; k++) {
+    int a = k > 0 ? k - 1 : 0, b = k < steps ? k + 1 : steps;
+    double dc = r->samples[b].t - r->samples[a].t;
+    r->samples[k].force = dc != 0 ? (r->samples[b].E[2] - r->samples[a].E[2]) / dc : 0;
+  }
+  r->nlopt_evals = (int)evals;
+  r->energy_evals = c.st.evals;
+  r->seconds = cf_now_s() - t0;
+  r->algorithm = alg;
+  r->progress_start = c0;
+  r->progress_end = c1;
+  state_close(&c.st);
+  return CF_OK;
+}

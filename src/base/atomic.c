@@ -1,0 +1,53 @@
+/* Atomic files: written to a temporary file next to the target and renamed over it only when
+ * everything was written, so that a failure or a kill never leaves a half-written output. */
+#define _POSIX_C_SOURCE 200809L
+#include "base/base.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+cf_status cf_write_atomic(const char *path, const char *data, size_t len)
+{
+  char *tmp;
+  FILE *f = cf_atomic_open(path, &tmp);
+  if (!f) return CF_EIO;
+  return cf_atomic_commit(f, tmp, path, fwrite(data, 1, len, f) == len);
+}
+
+FILE *cf_atomic_open(const char *path, char **tmpname)
+{
+  size_t pl = strlen(path);
+  char *tmp = malloc(pl + 16);
+  if (!tmp) return NULL;
+  snprintf(tmp, pl + 16, "%s.tmpXXXXXX", path);
+  int fd = mkstemp(tmp);
+  if (fd < 0) {
+    free(tmp);
+    return NULL;
+  }
+  mode_t um = umask(0);
+  umask(um);
+  fchmod(fd, 0666 & ~um);
+  FILE *f = fdopen(fd, "wb");
+  if (!f) {
+    close(fd);
+    unlink(tmp);
+    free(tmp);
+    return NULL;
+  }
+  *tmpname = tmp;
+  return f;
+}
+
+cf_status cf_atomic_commit(FILE *f, char *tmpname, const char *path, int ok)
+{
+  ok = ok && !ferror(f) && fflush(f) == 0 && fsync(fileno(f)) == 0;
+  ok = (fclose(f) == 0) && ok;
+  if (ok) ok = rename(tmpname, path) == 0;
+  if (!ok) unlink(tmpname);
+  free(tmpname);
+  return ok ? CF_OK : CF_EIO;
+}

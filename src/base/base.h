@@ -1,0 +1,34 @@
+/* src/base: the base layer: status, number formatting, clocks, atomic files, small helpers.  Internal to the library (not installed); a module includes the header of its
+ * own layer, which includes those of the layers below. */
+#ifndef CF_BASE_INTERNAL_H
+#define CF_BASE_INTERNAL_H
+
+#include "curvefold/status.h"
+#include "curvefold/atomic.h"
+#include <stdio.h>
+#include <string.h>
+
+/* atomic.c: a temporary file next to `path`, renamed over it by commit when ok (else removed). */
+FILE *cf_atomic_open(const char *path, char **tmpname);
+cf_status cf_atomic_commit(FILE *f, char *tmpname, const char *path, int ok);
+
+/* fmt.c: exactly printf's "%.17g", faster; returns the length written (at most 25 + 1). */
+int cf_fmt17(double v, char *out);
+
+/* clock.c: seconds on the monotonic clock, for the timings reports print */
+double cf_now_s(void);
+
+#define CF_PI 3.14159265358979323846
+
+static inline double cf_sq(double x) { return x * x; }
+
+/* Copy a string, cut to the buffer (messages and labels only). */
+static inline void cf_copy_str(char *dst, size_t cap, const char *src)
+{
+  size_t n = strlen(src);
+  if (n >= cap) n = cap - 1;
+  memcpy(dst, src, n);
+  dst[n] = 0;
+}
+
+#endif

@@ -1,0 +1,435 @@
+/* The distance between the two folded tiles away from their shared crease: on the meshes of
+ * cf_mesh_build, the least distance from a vertex of one tile to a triangle of the other
+ * (exact point-triangle distances), found through a spatial hash of the triangles (cells of
+ * a triangle's size, sorted keys).  Rows of
+ * the mesh nearer the crease than band_frac of the ruling length are left out: there the
+ * tiles meet by construction. */
+#include "core/core.h"
+
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* closest point of triangle abc to p (Ericson, Real-Time Collision Detection, 5.1.5) */
+static double point_triangle(const double *p, const double *a, const double *b, const double *c)
+{
+  double ab[3], ac[3], ap[3], q[3];
+  for (int i = 0; i < 3; i++) ab[i] = b[i] - a[i], ac[i] = c[i] - a[i], ap[i] = p[i] - a[i];
+#define DOT(u, v) ((u)[0] * (v)[0] + (u)[1] * (v)[1] + (u)[2] * (v)[2])
+  double d1 = DOT(ab, ap), d2 = DOT(ac, ap);
+  if (d1 <= 0 && d2 <= 0) {
+    memcpy(q, a, sizeof q);
+    goto done;
+  }
+  double bp[3] = {p[0] - b[0], p[1] - b[1], p[2] - b[2]};
+  double d3 = DOT(ab, bp), d4 = DOT(ac, bp);
+  if (d3 >= 0 && d4 <= d3) {
+    memcpy(q, b, sizeof q);
+    goto done;
+  }
+  double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) {
+    double v = d1 / (d1 - d3);
+    for (int i = 0; i < 3; i++) q[i] = a[i] + v * ab[i];
+    goto done;
+  }
+  double cp[3] = {p[0] - c[0], p[1] - c[1], p[2] - c[2]};
+  double d5 = DOT(ab, cp), d6 = DOT(ac, cp);
+  if (d6 >= 0 && d5 <= d6) {
+    memcpy(q, c, sizeof q);
+    goto done;
+  }
+  double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) {
+    double w = d2 / (d2 - d6);
+    for (int i = 0; i < 3; i++) q[i] = a[i] + w * ac[i];
+    goto done;
+  }
+  double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
+    double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+    for (int i = 0; i < 3; i++) q[i] = b[i] + w * (c[i] - b[i]);
+    goto done;
+  }
+  {
+    double den = 1 / (va + vb + vc), v = vb * den, w = vc * den;
+    for (int i = 0; i < 3; i++) q[i] = a[i] + ab[i] * v + ac[i] * w;
+  }
+done:;
+  double d[3] = {p[0] - q[0], p[1] - q[1], p[2] - q[2]};
+  return sqrt(DOT(d, d));
+#undef DOT
+}
+
+double cf_point_triangle_distance(const double p[3], const double a[3], const double b[3], const double c[3])
+{
+  return point_triangle(p, a, b, c);
+}
+
+/* the row j (distance index along the ruling) of a mesh vertex */
+static size_t row(const cf_mesh *m, size_t k)
+{
+  if (k <= m->ns) return 0;
+  return (k - (m->ns + 1)) % m->nv + 1;
+}
+
+typedef struct {
+  uint64_t key;
+  int tri;
+} cell_entry;
+
+static uint64_t cell_key(long x, long y, long z)
+{
+  return ((uint64_t)(x & 0x1fffff) << 42) | ((uint64_t)(y & 0x1fffff) << 21) | (uint64_t)(z & 0x1fffff);
+}
+
+/* the entries sorted by key: LSD radix on the 63-bit keys, 16 bits a pass (qsort's comparator
+ * calls were a quarter of the crossing test on a cone of 32 cells); CF_ENOMEM without its buffer */
+static cf_status sort_entries(cell_entry *e, size_t n)
+{
+  cell_entry *tmp = malloc((n + 1) * sizeof *tmp);
+  size_t *cnt = malloc(65537 * sizeof *cnt);
+  if (!tmp || !cnt) {
+    free(tmp);
+    free(cnt);
+    return CF_ENOMEM;
+  }
+  cell_entry *src = e, *dst = tmp;
+  for (int pass = 0; pass < 4; pass++) {
+    int sh = 16 * pass;
+    memset(cnt, 0, 65537 * sizeof *cnt);
+    for (size_t i = 0; i < n; i++) cnt[((src[i].key >> sh) & 0xffff) + 1]++;
+    for (size_t b = 1; b <= 65536; b++) cnt[b] += cnt[b - 1];
+    for (size_t i = 0; i < n; i++) dst[cnt[(src[i].key >> sh) & 0xffff]++] = src[i];
+    cell_entry *t = src;
+    src = dst;
+    dst = t;
+  }
+  /* four passes: the sorted entries are back in e */
+  free(tmp);
+  free(cnt);
+  return CF_OK;
+}
+
+/* a growing list of (cell, triangle) entries: triangle t in every cell of the box l..h */
+typedef struct {
+  cell_entry *e;
+  size_t n, cap;
+} cell_list;
+
+static cf_status cells_add(cell_list *c, const long l[3], const long h[3], int t)
+{
+  for (long x = l[0]; x <= h[0]; x++)
+    for (long y = l[1]; y <= h[1]; y++)
+      for (long z = l[2]; z <= h[2]; z++) {
+        if (c->n == c->cap) {
+          size_t nc = c->cap ? 2 * c->cap : 4096;
+          cell_entry *ne = realloc(c->e, nc * sizeof *ne);
+          if (!ne) return CF_ENOMEM;
+          c->e = ne;
+          c->cap = nc;
+        }
+        c->e[c->n].key = cell_key(x, y, z);
+        c->e[c->n].tri = t;
+        c->n++;
+      }
+  return CF_OK;
+}
+
+cf_status cf_mesh_tile_distance(const cf_mesh *m, double band_frac, double cap, double *dist)
+{
+  int vk, tv[3];
+  return cf_mesh_tile_distance_pair(m, band_frac, cap, dist, &vk, tv);
+}
+
+cf_status cf_mesh_tile_distance_pair(const cf_mesh *m, double band_frac, double cap, double *dist, int *vk, int tv[3])
+{
+  *dist = cap;
+  *vk = -1;
+  if (!(cap > 0)) return CF_EINVAL;
+  /* cells of the size of the cap: every triangle within cap of a point overlaps one of the 27
+   * cells around the point's cell (smaller cells, R > 1 of them around, cost (2R + 1)^3 lookups
+   * per point and measured slower: the lookups, not the distance tests, dominated) */
+  double cell = cap;
+  long R = 1;
+  size_t jb = (size_t)ceil(band_frac * (double)m->nv);
+  /* the triangles of each tile away from the crease */
+  cell_entry *cells = NULL;
+  size_t ncells = 0, capc = 0;
+  cf_status st = CF_OK;
+  /* per triangle: its box, and the last query that tested it (a triangle sits in several cells) */
+  double (*tbox)[6] = malloc(m->nt * sizeof *tbox);
+  long *stamp = malloc(m->nt * sizeof *stamp);
+  if (!tbox || !stamp) {
+    free(tbox);
+    free(stamp);
+    return CF_ENOMEM;
+  }
+  for (size_t t = 0; t < m->nt; t++) {
+    stamp[t] = -1;
+    const int *v = &m->tri[3 * t];
+    for (int i = 0; i < 3; i++) {
+      tbox[t][i] = fmin(fmin(m->y[3 * v[0] + i], m->y[3 * v[1] + i]), m->y[3 * v[2] + i]);
+      tbox[t][3 + i] = fmax(fmax(m->y[3 * v[0] + i], m->y[3 * v[1] + i]), m->y[3 * v[2] + i]);
+    }
+  }
+  for (int target = 0; target < 2 && st == CF_OK; target++) {
+    ncells = 0;
+    for (size_t t = 0; t < m->nt; t++) {
+      if (m->tri_tile[t] != target) continue;
+      const int *v = &m->tri[3 * t];
+      if (row(m, (size_t)v[0]) < jb || row(m, (size_t)v[1]) < jb || row(m, (size_t)v[2]) < jb) continue;
+      /* a triangle goes into the cells its box overlaps; a query looks at the cells within R of
+       * its point, which hold every triangle within R cell sizes (>= cap) */
+      double lo[3], hi[3];
+      for (int i = 0; i < 3; i++) {
+        lo[i] = fmin(fmin(m->y[3 * v[0] + i], m->y[3 * v[1] + i]), m->y[3 * v[2] + i]);
+        hi[i] = fmax(fmax(m->y[3 * v[0] + i], m->y[3 * v[1] + i]), m->y[3 * v[2] + i]);
+      }
+      long l[3], h[3];
+      for (int i = 0; i < 3; i++) l[i] = (long)floor(lo[i] / cell), h[i] = (long)floor(hi[i] / cell);
+      cell_list cl = {cells, ncells, capc};
+      st = cells_add(&cl, l, h, (int)t);
+      cells = cl.e, ncells = cl.n, capc = cl.cap;
+      if (st != CF_OK) goto out;
+    }
+    if ((st = sort_entries(cells, ncells)) != CF_OK) goto out;
+    /* the vertices of the other tile, away from the crease */
+    for (size_t k = m->ns + 1; k < m->np; k++) {
+      int side = (int)((k - (m->ns + 1)) / ((m->ns + 1) * m->nv));
+      if (side == target || row(m, k) < jb) continue;
+      const double *p = &m->y[3 * k];
+      long cx = (long)floor(p[0] / cell), cy = (long)floor(p[1] / cell), cz = (long)floor(p[2] / cell);
+      for (long dx = -R; dx <= R; dx++)
+        for (long dy = -R; dy <= R; dy++)
+          for (long dz = -R; dz <= R; dz++) {
+            uint64_t key = cell_key(cx + dx, cy + dy, cz + dz);
+            size_t lo = 0, hi = ncells;
+            while (lo < hi) {
+              size_t mid = (lo + hi) / 2;
+              if (cells[mid].key < key) lo = mid + 1;
+              else hi = mid;
+            }
+            for (size_t e = lo; e < ncells && cells[e].key == key; e++) {
+              int t = cells[e].tri;
+              if (stamp[t] == (long)k) continue;
+              stamp[t] = (long)k;
+              /* the distance to the box bounds the distance to the triangle from below */
+              /* (plain comparisons: fmax is a library call here, and this loop is the hot one) */
+              double bd = 0;
+              for (int i = 0; i < 3; i++) {
+                double g1 = tbox[t][i] - p[i], g2 = p[i] - tbox[t][3 + i];
+                double g = g1 > g2 ? g1 : g2;
+                if (g > 0) bd += g * g;
+              }
+              if (bd >= *dist * *dist) continue;
+              const int *v = &m->tri[3 * t];
+              double d = point_triangle(p, &m->y[3 * v[0]], &m->y[3 * v[1]], &m->y[3 * v[2]]);
+              if (d < *dist) {
+                *dist = d;
+                *vk = (int)k;
+                tv[0] = v[0], tv[1] = v[1], tv[2] = v[2];
+              }
+            }
+          }
+    }
+  }
+out:
+  free(cells);
+  free(tbox);
+  free(stamp);
+  return st;
+}
+
+/* segment pq against triangle abc (Moller-Trumbore on the segment's parameter in [0, 1]) */
+static int segment_triangle(const double *p, const double *q, const double *a, const double *b, const double *c)
+{
+  double d[3], e1[3], e2[3], h[3], s[3], qq[3];
+  for (int i = 0; i < 3; i++) d[i] = q[i] - p[i], e1[i] = b[i] - a[i], e2[i] = c[i] - a[i];
+  h[0] = d[1] * e2[2] - d[2] * e2[1];
+  h[1] = d[2] * e2[0] - d[0] * e2[2];
+  h[2] = d[0] * e2[1] - d[1] * e2[0];
+  double det = e1[0] * h[0] + e1[1] * h[1] + e1[2] * h[2];
+  /* a touch is not a crossing: the segment must pass from one side of the triangle's plane to the
+   * other, each end at least 2% of the triangle's edge off it.  A segment lying in the plane (two
+   * tiles meeting along a straight piece of crease) has det ~ rounding and u, v, t are then noise
+   * (-0.0 passed every test); the layers of a curved sheet folded flat lie on each other, and their
+   * chords, a sagitta L^2 kappa/8 off the surface, cross each other there (2% of L: kappa L < 0.16,
+   * triangles spanning less than 9 degrees of the tiles' curvature) */
+  double nrm[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+  double nn = sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]), L = sqrt(e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2]);
+  if (!(nn > 0)) return 0; /* a degenerate triangle */
+  double dp = ((p[0] - a[0]) * nrm[0] + (p[1] - a[1]) * nrm[1] + (p[2] - a[2]) * nrm[2]) / nn;
+  double dq = ((q[0] - a[0]) * nrm[0] + (q[1] - a[1]) * nrm[1] + (q[2] - a[2]) * nrm[2]) / nn;
+  double eps = 0.02 * L;
+  if (!((dp > eps && dq < -eps) || (dp < -eps && dq > eps))) return 0;
+  if (fabs(det) < 1e-300) return 0;
+  double inv = 1 / det;
+  for (int i = 0; i < 3; i++) s[i] = p[i] - a[i];
+  double u = inv * (s[0] * h[0] + s[1] * h[1] + s[2] * h[2]);
+  if (u < 0 || u > 1) return 0;
+  qq[0] = s[1] * e1[2] - s[2] * e1[1];
+  qq[1] = s[2] * e1[0] - s[0] * e1[2];
+  qq[2] = s[0] * e1[1] - s[1] * e1[0];
+  double v = inv * (d[0] * qq[0] + d[1] * qq[1] + d[2] * qq[2]);
+  if (v < 0 || u + v > 1) return 0;
+  double t = inv * (e2[0] * qq[0] + e2[1] * qq[1] + e2[2] * qq[2]);
+  return t >= 0 && t <= 1;
+}
+
+int cf_triangles_intersect(const double *a0, const double *a1, const double *a2, const double *b0, const double *b1,
+                           const double *b2)
+{
+  const double *A[3] = {a0, a1, a2}, *B[3] = {b0, b1, b2};
+  for (int i = 0; i < 3; i++) {
+    if (segment_triangle(A[i], A[(i + 1) % 3], b0, b1, b2)) return 1;
+    if (segment_triangle(B[i], B[(i + 1) % 3], a0, a1, a2)) return 1;
+  }
+  return 0;
+}
+
+/* every pair of triangles of the two tiles away from the crease whose boxes overlap */
+int cf_mesh_tiles_intersect(const cf_mesh *m, double band_frac)
+{
+  size_t jb = (size_t)ceil(band_frac * (double)m->nv);
+  int *ta = malloc(m->nt * sizeof *ta), *tb = malloc(m->nt * sizeof *tb), na = 0, nb = 0;
+  double (*box)[6] = malloc(m->nt * sizeof *box);
+  int hit = 0;
+  if (!ta || !tb || !box) {
+    hit = -1;
+    goto out;
+  }
+  for (size_t t = 0; t < m->nt; t++) {
+    const int *v = &m->tri[3 * t];
+    if (row(m, (size_t)v[0]) < jb || row(m, (size_t)v[1]) < jb || row(m, (size_t)v[2]) < jb) continue;
+    for (int i = 0; i < 3; i++) {
+      box[t][i] = fmin(fmin(m->y[3 * v[0] + i], m->y[3 * v[1] + i]), m->y[3 * v[2] + i]);
+      box[t][3 + i] = fmax(fmax(m->y[3 * v[0] + i], m->y[3 * v[1] + i]), m->y[3 * v[2] + i]);
+    }
+    if (m->tri_tile[t] == 0) ta[na++] = (int)t;
+    else tb[nb++] = (int)t;
+  }
+  for (int i = 0; i < na && !hit; i++)
+    for (int j = 0; j < nb && !hit; j++) {
+      const double *p = box[ta[i]], *q = box[tb[j]];
+      if (p[0] > q[3] || q[0] > p[3] || p[1] > q[4] || q[1] > p[4] || p[2] > q[5] || q[2] > p[5]) continue;
+      const int *u = &m->tri[3 * ta[i]], *w = &m->tri[3 * tb[j]];
+      hit = cf_triangles_intersect(&m->y[3 * u[0]], &m->y[3 * u[1]], &m->y[3 * u[2]], &m->y[3 * w[0]],
+                                   &m->y[3 * w[1]], &m->y[3 * w[2]]);
+    }
+out:
+  free(ta);
+  free(tb);
+  free(box);
+  return hit;
+}
+
+/* ---------------------------------------------------------------- a structure crossing itself */
+/* The folded tiles meet only along their creases, but their triangles are chords: at a sharp fold
+ * two tiles' triangles within a step or two of a curved crease can cross where the surfaces do not
+ * (measured on the buckled cylinder: 13 such pairs at 64 x 2, 638 at 8 x 16, none at 16 x 1).  A
+ * sheet passes through itself only where parts far apart on the flat sheet meet in space, so pairs
+ * whose flat triangles lie within `near` of their longest flat edges are not tested. */
+static int share_vertex(const cf_mesh *m, const int *a, const int *b, double tol2)
+{
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++) {
+      if (a[i] == b[j]) return 1;
+      const double *p = &m->y[3 * a[i]], *q = &m->y[3 * b[j]];
+      double dx = p[0] - q[0], dy = p[1] - q[1], dz = p[2] - q[2];
+      if (dx * dx + dy * dy + dz * dz <= tol2) return 1;
+    }
+  return 0;
+}
+
+static double flat_gap(const double *a, const double *b)
+{
+  double g = 0;
+  for (int i = 0; i < 2; i++) {
+    double d = fmax(a[i] - b[2 + i], b[i] - a[2 + i]);
+    if (d > 0) g += d * d;
+  }
+  return sqrt(g);
+}
+
+cf_status cf_mesh_self_cross(const cf_mesh *m, const int *patch, double tol, double near, int *hit, int pair[2], double where[3])
+{
+  *hit = 0;
+  if (m->nt == 0) return CF_OK;
+  /* cells of about two triangles' size: a triangle sits in a few cells, a cell holds a few
+   * triangles; each pair is tested in the first cell both touch (the lowest key) only */
+  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY}, diag = 0;
+  double (*tbox)[6] = malloc(m->nt * sizeof *tbox), (*fbox)[5] = malloc(m->nt * sizeof *fbox);
+  if (!tbox || !fbox) {
+    free(tbox);
+    free(fbox);
+    return CF_ENOMEM;
+  }
+  for (size_t t = 0; t < m->nt; t++) {
+    const int *v = &m->tri[3 * t];
+    /* the flat box and the longest flat edge */
+    fbox[t][4] = 0;
+    for (int i = 0; i < 2; i++) {
+      fbox[t][i] = fmin(fmin(m->x[2 * v[0] + i], m->x[2 * v[1] + i]), m->x[2 * v[2] + i]);
+      fbox[t][2 + i] = fmax(fmax(m->x[2 * v[0] + i], m->x[2 * v[1] + i]), m->x[2 * v[2] + i]);
+    }
+    for (int e = 0; e < 3; e++) {
+      const double *p = &m->x[2 * v[e]], *q = &m->x[2 * v[(e + 1) % 3]];
+      fbox[t][4] = fmax(fbox[t][4], hypot(p[0] - q[0], p[1] - q[1]));
+    }
+    double d2 = 0;
+    for (int i = 0; i < 3; i++) {
+      tbox[t][i] = fmin(fmin(m->y[3 * v[0] + i], m->y[3 * v[1] + i]), m->y[3 * v[2] + i]);
+      tbox[t][3 + i] = fmax(fmax(m->y[3 * v[0] + i], m->y[3 * v[1] + i]), m->y[3 * v[2] + i]);
+      lo[i] = fmin(lo[i], tbox[t][i]), hi[i] = fmax(hi[i], tbox[t][3 + i]);
+      d2 += (tbox[t][3 + i] - tbox[t][i]) * (tbox[t][3 + i] - tbox[t][i]);
+    }
+    diag += sqrt(d2);
+  }
+  double size = fmax(fmax(hi[0] - lo[0], hi[1] - lo[1]), hi[2] - lo[2]);
+  double cell = fmax(2 * diag / (double)m->nt, size / 1e6), tol2 = tol * size * tol * size;
+  cell_entry *cells = NULL;
+  size_t ncells = 0, capc = 0;
+  cf_status st = CF_OK;
+  for (size_t t = 0; t < m->nt; t++) {
+    long l[3], h[3];
+    for (int i = 0; i < 3; i++) l[i] = (long)floor((tbox[t][i] - lo[i]) / cell), h[i] = (long)floor((tbox[t][3 + i] - lo[i]) / cell);
+    cell_list cl = {cells, ncells, capc};
+    st = cells_add(&cl, l, h, (int)t);
+    cells = cl.e, ncells = cl.n, capc = cl.cap;
+    if (st != CF_OK) goto out;
+  }
+  if ((st = sort_entries(cells, ncells)) != CF_OK) goto out;
+  for (size_t a = 0; a < ncells && !*hit;) {
+    size_t b = a;
+    while (b < ncells && cells[b].key == cells[a].key) b++;
+    for (size_t i = a; i < b && !*hit; i++)
+      for (size_t j = i + 1; j < b && !*hit; j++) {
+        int t = cells[i].tri, u = cells[j].tri;
+        if (patch[t] == patch[u]) continue;
+        const double *p = tbox[t], *q = tbox[u];
+        if (p[0] > q[3] || q[0] > p[3] || p[1] > q[4] || q[1] > p[4] || p[2] > q[5] || q[2] > p[5]) continue;
+        /* the pair's first common cell only: the lowest cell of the boxes' intersection */
+        long cx = (long)floor((fmax(p[0], q[0]) - lo[0]) / cell), cy = (long)floor((fmax(p[1], q[1]) - lo[1]) / cell);
+        long cz = (long)floor((fmax(p[2], q[2]) - lo[2]) / cell);
+        if (cell_key(cx, cy, cz) != cells[a].key) continue;
+        const int *va = &m->tri[3 * t], *vb = &m->tri[3 * u];
+        /* the cheaper skip first: neighbours on the sheet, then along a crease or at a vertex */
+        if (flat_gap(fbox[t], fbox[u]) < near * fmax(fbox[t][4], fbox[u][4])) continue;
+        if (share_vertex(m, va, vb, tol2)) continue;
+        if (cf_triangles_intersect(&m->y[3 * va[0]], &m->y[3 * va[1]], &m->y[3 * va[2]], &m->y[3 * vb[0]], &m->y[3 * vb[1]],
+                                   &m->y[3 * vb[2]])) {
+          *hit = 1;
+          pair[0] = patch[t], pair[1] = patch[u];
+          for (int k = 0; k < 3; k++) where[k] = (m->y[3 * va[0] + k] + m->y[3 * va[1] + k] + m->y[3 * va[2] + k]) / 3;
+        }
+      }
+    a = b;
+  }
+out:
+  free(cells);
+  free(tbox);
+  free(fbox);
+  return st;
+}

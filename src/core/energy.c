@@ -1,0 +1,927 @@
+/* Plans and tile energies (T§3, paper Sec. 6): E = (Em/24) int h^3 |n'|^2 L ds per tile, by
+ * Gauss-Legendre panels (adaptive bisection, split at the s where a ruling switches boundary
+ * pieces) or GSL's adaptive qag; a constant integrand (constant kappa, tau, kappa0 and a
+ * boundary concentric with the crease, like the annulus) is integrated exactly from one
+ * evaluation: model no more than the scene needs. */
+#include "core/core.h"
+
+#include <gsl/gsl_integration.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define MAX_KINKS 256
+#define BISECT_STACK 64
+
+struct cf_plan {
+  const cf_problem *p;
+  cf_refcrease *ref;
+  int ref_depends_on_t;
+  double ref_t;
+  int n, m; /* Gauss-Legendre orders: value and (coarser) error estimate */
+  double *xn, *wn, *xm, *wm;
+  gsl_integration_workspace *ws;
+  int closed[2];      /* constant integrand */
+  int multi[2];       /* more than one piece, or pieces whose hit can switch: find kinks */
+  double kinks[2][MAX_KINKS];
+  size_t nkinks[2];
+  /* interior table knots of the fields (per side: h differs), sorted: fixed breakpoints */
+  size_t nknots[2];
+  double *knots[2];
+  double *brk;        /* breakpoints of the integral: knots and kinks of both tiles merged */
+  /* context of the current evaluation (the GSL callback has only a void pointer) */
+  double t;
+  cf_side side;
+  cf_status st;
+  cf_side fail_side;
+  double fail_s;
+  int evals[2];
+  double margin_rulings[2], margin_kappa; /* minima over the evaluated s */
+  double margin_kappa_max;                /* and the maximum of the kappa margin (the largest fold angle) */
+  double refkey[8];   /* what the reference crease was built from (cf_plan_update) */
+  double last_vt[2];  /* the ruling lengths of the last evaluation */
+  double end_vt[2][2]; /* the ruling lengths at s1 and s2, per side */
+  /* recording (cf_plan_record): unit thickness, every panel's nodes kept */
+  int rec;
+  cf_qnodes *recout;
+  cf_qnode cur[2];     /* the node of the last evaluation, per side */
+  cf_qnode pan[2][64]; /* the nodes of the current panel's n-point rule */
+  double hx_err;       /* sheet thickness: the largest relative error estimate of a ruling mean */
+};
+
+/* The inputs of the reference crease; a constant kappa0 counts by value, an expression by
+ * identity (a scan replaces it by a constant when it is an axis). */
+static void ref_key(const cf_problem *p, double k[8])
+{
+  const cf_crease *c = &p->crease;
+  double d[3] = {0, 0, 0};
+  const cf_field *f = c->kappa0 ? c->kappa0 : c->gamma;
+  if (cf_field_get_kind(f) == CF_FIELD_CONST) cf_field_eval(f, c->s1, 0, 0, d);
+  else memcpy(&d[0], &f, sizeof f < sizeof d[0] ? sizeof f : sizeof d[0]);
+  k[0] = c->s1, k[1] = c->s2, k[2] = c->start[0], k[3] = c->start[1], k[4] = c->heading, k[5] = d[0];
+  k[6] = c->gamma ? 1 : 0, k[7] = (double)cf_field_get_kind(f);
+}
+
+void cf_quad_opts_default(cf_quad_opts *o)
+{
+  o->method = CF_QUAD_GAUSS;
+  o->nodes = 16;
+  o->rtol = 1e-10;
+  o->atol = 1e-300;
+  o->max_panels = 4096;
+  o->kink_samples = 64;
+}
+
+int cf_side_surface(cf_branch branch, cf_side side)
+{
+  return (branch == CF_BRANCH_A) == (side == CF_LEFT) ? 1 : 2;
+}
+
+double cf_side_direction(cf_branch branch, cf_side side)
+{
+  (void)side;
+  return branch == CF_BRANCH_A ? 1.0 : -1.0;
+}
+
+const char *cf_side_name(cf_side side) { return side == CF_LEFT ? "left" : "right"; }
+
+/* ---------------------------------------------------------------- the integrand */
+/* The geometry of one side's ruling at a crease point (T§2). */
+typedef struct {
+  cf_ruling r;
+  double e[2];  /* reference ruling e_sigma */
+  double d;     /* the tile lies along d e_sigma */
+  double vt;    /* ruling length */
+  size_t piece; /* boundary piece hit (and root bracket for curves) */
+  double x0[2]; /* the crease point */
+} side_geom;
+
+static cf_status geom(const cf_plan *pl, cf_side side, const cf_crease_point *cp, const double x0[2],
+                      double th, side_geom *g)
+{
+  const cf_problem *p = pl->p;
+  g->d = cf_side_direction(p->branch, side);
+  cf_ruling_eval(cp, cf_side_surface(p->branch, side), &g->r);
+  double ct = cos(th), sn = sin(th), ca = cos(g->r.alpha), sa = sin(g->r.alpha);
+  /* e = cos(a) x0' - sin(a) p0 with x0' = (cos th, sin th), p0 = (-sin th, cos th) */
+  g->e[0] = ca * ct + sa * sn;
+  g->e[1] = ca * sn - sa * ct;
+  double w[2] = {g->d * g->e[0], g->d * g->e[1]};
+  g->x0[0] = x0[0];
+  g->x0[1] = x0[1];
+  cf_status st = cf_boundary_hit_id(&p->tile[side].boundary, x0, w, &g->vt, &g->piece);
+  /* a ruling that meets the envelope of the rulings (a + d b v = 0 at v > 0) before any
+   * boundary: the rulings cross inside the tile, which is the cause to report */
+  if (st == CF_EMISS && g->r.b != 0.0 && -g->r.a / (g->d * g->r.b) > 0) st = CF_ECROSS;
+  return st;
+}
+
+/* ---------------------------------------------------------------- sheet thickness */
+/* Along a ruling |a + d b v| = A + B v > 0 (A = |a|, B = sign(a) d b), and u(v) = (1/L) int_0^v
+ * dv'/(A + B v') maps [0, vt] onto [0, 1]: v(u) = (A/B) expm1(B u L), written with expm1(x)/x so
+ * that b -> 0 (v = u vt) stays exact.  In u the ruling's weight 1/|a + d b v| is uniform, so
+ * int_0^vt h^3 dv/|a + d b v| = L int_0^1 h(x(v(u)))^3 du: a smooth integrand (T§3: a thickness
+ * that varies along the ruling breaks the log form, and this is its numerical integral). */
+double cf_ruling_v(double A, double B, double L, double u)
+{
+  double x = B * u * L;
+  double r = fabs(x) < 1e-8 ? 1 + 0.5 * x : expm1(x) / x;
+  return A * u * L * r;
+}
+
+static double hx3(const cf_field *hx, const double x0[2], const double dir[2], double v, int *bad)
+{
+  double d[3];
+  cf_field_eval(hx, x0[0] + v * dir[0], x0[1] + v * dir[1], 0, d);
+  if (!(d[0] > 0) || !isfinite(d[0])) *bad = 1;
+  return d[0] * d[0] * d[0];
+}
+
+cf_status cf_ruling_mean_h3(const cf_field *hx, const double x0[2], const double dir[2], double A, double B,
+                            double L, double rtol, double *H, double *relerr)
+{
+  /* Gauss-Legendre 16 against 12 points on [0, 1], bisected (up to 64 pieces) until they agree */
+  static const double x16[8] = {0.0950125098376374, 0.2816035507792589, 0.4580167776572274, 0.6178762444026438,
+                                0.7554044083550030, 0.8656312023878318, 0.9445750230732326, 0.9894009349916499};
+  static const double w16[8] = {0.1894506104550685, 0.1826034150449236, 0.1691565193950025, 0.1495959888165767,
+                                0.1246289712555339, 0.0951585116824928, 0.0622535239386479, 0.0271524594117541};
+  static const double x12[6] = {0.1252334085114689, 0.3678314989981802, 0.5873179542866175,
+                                0.7699026741943047, 0.9041172563704749, 0.9815606342467192};
+  static const double w12[6] = {0.2491470458134028, 0.2334925365383548, 0.2031674267230659,
+                                0.1600783285433462, 0.1069393259953184, 0.0471753363865118};
+  double stack[64][2], sum = 0, err = 0;
+  int top = 0, bad = 0, pieces = 0;
+  stack[top][0] = 0;
+  stack[top][1] = 1;
+  top++;
+  while (top > 0) {
+    top--;
+    double lo = stack[top][0], hi = stack[top][1], m = 0.5 * (lo + hi), hl = 0.5 * (hi - lo), qn = 0, qm = 0;
+    for (int i = 0; i < 8; i++)
+      for (int sg = -1; sg <= 1; sg += 2)
+        qn += w16[i] * hx3(hx, x0, dir, cf_ruling_v(A, B, L, m + sg * hl * x16[i]), &bad);
+    for (int i = 0; i < 6; i++)
+      for (int sg = -1; sg <= 1; sg += 2)
+        qm += w12[i] * hx3(hx, x0, dir, cf_ruling_v(A, B, L, m + sg * hl * x12[i]), &bad);
+    if (bad) return CF_EINVAL;
+    qn *= hl;
+    qm *= hl;
+    double e = fabs(qn - qm);
+    if (e <= rtol * fabs(qn) || top + 2 > 64 || pieces + top + 2 > 64) {
+      sum += qn;
+      err += e;
+      pieces++;
+    } else {
+      stack[top][0] = m;
+      stack[top][1] = hi;
+      top++;
+      stack[top][0] = lo;
+      stack[top][1] = m;
+      top++;
+    }
+  }
+  *H = sum;
+  *relerr = sum > 0 ? err / sum : 0;
+  return isfinite(sum) ? CF_OK : CF_ENONFINITE;
+}
+
+/* h^3 |n'|^2 L (T§3); with a sheet thickness, |n'|^2 L times the mean of h^3 along the ruling in u */
+static cf_status value(cf_plan *pl, cf_side side, double s, const side_geom *g, double *f)
+{
+  double L;
+  cf_status st = cf_ruling_length_integral(g->r.a, g->r.b, g->d, 0.0, g->vt, &L);
+  if (st != CF_OK) return st;
+  const cf_tile *tl = &pl->p->tile[side];
+  double A = fabs(g->r.a), B = (g->r.a < 0 ? -1 : 1) * g->d * g->r.b;
+  double dir[2] = {g->d * g->e[0], g->d * g->e[1]};
+  double h3 = tl->thickness * tl->thickness * tl->thickness;
+  if (pl->rec) {
+    cf_qnode *q = &pl->cur[side];
+    q->s = s;
+    q->x0[0] = g->x0[0];
+    q->x0[1] = g->x0[1];
+    q->dir[0] = dir[0];
+    q->dir[1] = dir[1];
+    q->A = A;
+    q->B = B;
+    q->L = L;
+    q->vt = g->vt;
+    q->nprime2 = g->r.nprime2;
+    h3 = 1.0;
+  } else if (tl->h) {
+    double hd[3];
+    cf_field_eval(tl->h, s, pl->t, 0, hd);
+    if (!(hd[0] > 0)) return hd[0] <= 0 ? CF_EINVAL : CF_ENONFINITE;
+    h3 = hd[0] * hd[0] * hd[0];
+  } else if (tl->hx) {
+    double rel;
+    st = cf_ruling_mean_h3(tl->hx, g->x0, dir, A, B, L, 0.1 * pl->p->quad.rtol, &h3, &rel);
+    if (st != CF_OK) return st;
+    if (rel > pl->hx_err) pl->hx_err = rel;
+  }
+  double val = h3 * g->r.nprime2 * L;
+  if (!isfinite(val)) return CF_ENONFINITE;
+  *f = val;
+  return CF_OK;
+}
+
+/* The integrands of the sides in `mask` (bit 0 left, bit 1 right) at s: the crease
+ * kinematics and the reference crease are evaluated once for both tiles.  On failure the
+ * side and s are kept in the plan. */
+static cf_status eval_at(cf_plan *pl, unsigned mask, double s, double f[2], size_t piece[2])
+{
+  cf_crease_point cp;
+  cf_status st = cf_crease_eval(&pl->p->crease, s, pl->t, &cp);
+  if (st == CF_OK || st == CF_EKAPPA || st == CF_EFLAT) {
+    /* how far from |kappa0| = |kappa|, relative; negative when it cannot fold */
+    double mk = (fabs(cp.kappa) - fabs(cp.kappa0)) / fabs(cp.kappa);
+    if (mk < pl->margin_kappa) pl->margin_kappa = mk;
+    if (mk > pl->margin_kappa_max) pl->margin_kappa_max = mk;
+  }
+  if (st != CF_OK) {
+    pl->fail_side = (mask & 1u) ? CF_LEFT : CF_RIGHT;
+    pl->fail_s = s;
+    return st;
+  }
+  double x0[2], th;
+  cf_refcrease_eval(pl->ref, s, x0, &th);
+  for (int side = 0; side < 2; side++) {
+    if (!(mask & (1u << side))) continue;
+    side_geom g;
+    st = geom(pl, (cf_side)side, &cp, x0, th, &g);
+    if (st == CF_OK || st == CF_ECROSS) {
+      /* 1 + q = J(vtilde)/J(0) at the ruling's end (or where it meets the envelope) */
+      double opq = g.r.a != 0 ? (st == CF_OK ? (g.r.a + g.d * g.r.b * g.vt) / g.r.a : 0.0) : 0.0;
+      if (opq < pl->margin_rulings[side]) pl->margin_rulings[side] = opq;
+    }
+    if (st == CF_OK) st = value(pl, (cf_side)side, s, &g, &f[side]);
+    if (st != CF_OK) {
+      pl->fail_side = (cf_side)side;
+      pl->fail_s = s;
+      return st;
+    }
+    if (piece) piece[side] = g.piece;
+    pl->last_vt[side] = g.vt;
+    pl->evals[side]++;
+  }
+  return CF_OK;
+}
+
+/* One side at one (s, t), outside an energy evaluation: the reference crease follows t (design
+ * mode), then the crease point and the side's ruling geometry. */
+static cf_status single(cf_plan *pl, cf_side side, double s, double t, cf_crease_point *cp,
+                        double x0[2], side_geom *g)
+{
+  if (pl->ref_depends_on_t && t != pl->ref_t) {
+    cf_status st = cf_refcrease_update(pl->ref, &pl->p->crease, t);
+    if (st != CF_OK) return st;
+    pl->ref_t = t;
+  }
+  pl->t = t;
+  cf_status st = cf_crease_eval(&pl->p->crease, s, t, cp);
+  if (st != CF_OK) return st;
+  double th;
+  cf_refcrease_eval(pl->ref, s, x0, &th);
+  return geom(pl, side, cp, x0, th, g);
+}
+
+cf_status cf_plan_integrand(cf_plan *plan, cf_side side, double s, double t, double *f, double *vt)
+{
+  cf_crease_point cp;
+  double x0[2];
+  side_geom g;
+  cf_status st = single(plan, side, s, t, &cp, x0, &g);
+  if (st == CF_OK) st = value(plan, side, s, &g, f);
+  if (st == CF_OK && vt) *vt = g.vt;
+  return st;
+}
+
+/* ---------------------------------------------------------------- planning */
+static int field_const(const cf_field *f) { return !f || cf_field_is_const_in_s(f); }
+
+/* Constant kappa, tau, kappa0 (or gamma), thickness, and a boundary that keeps vtilde
+ * constant: one circle concentric with the circular crease, a line parallel to a straight
+ * crease, or a constant length.  Then the integrand does not depend on s. */
+static int integrand_is_constant(const cf_problem *p, cf_side side)
+{
+  const cf_crease *c = &p->crease;
+  const cf_tile *tl = &p->tile[side];
+  if (!field_const(c->kappa) || !field_const(c->tau) || !field_const(c->kappa0) ||
+      !field_const(c->gamma) || !field_const(tl->h) || tl->hx || tl->boundary.n != 1)
+    return 0;
+  if (c->gamma) return 0; /* kappa0 = kappa sin(gamma): the reference circle moves with t */
+  const cf_piece *pc = &tl->boundary.pieces[0];
+  if (pc->kind == CF_PIECE_CONSTANT) return 1;
+  double k0[3];
+  cf_field_eval(c->kappa0, c->s1, 0, 0, k0);
+  double px = -sin(c->heading), py = cos(c->heading);
+  if (pc->kind == CF_PIECE_CIRCLE && k0[0] != 0.0) {
+    double cx = c->start[0] + px / k0[0], cy = c->start[1] + py / k0[0];
+    return hypot(pc->c[0] - cx, pc->c[1] - cy) <= 1e-14 * (1 + 1 / fabs(k0[0]));
+  }
+  if (pc->kind == CF_PIECE_LINE && k0[0] == 0.0) {
+    double cr = pc->q[0] * sin(c->heading) - pc->q[1] * cos(c->heading);
+    return fabs(cr) <= 1e-15 * hypot(pc->q[0], pc->q[1]);
+  }
+  return 0;
+}
+
+static int needs_kinks(const cf_problem *p, cf_side side)
+{
+  const cf_boundary *b = &p->tile[side].boundary;
+  if (b->n > 1) return 1;
+  return b->n == 1 && b->pieces[0].kind == CF_PIECE_CURVE;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+  double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
+
+static int has_tables(const cf_problem *p, cf_side side)
+{
+  const cf_field *f[5] = {p->crease.kappa, p->crease.tau, p->crease.kappa0, p->crease.gamma,
+                          p->tile[side].h};
+  for (int i = 0; i < 5; i++)
+    if (f[i] && cf_field_get_kind(f[i]) == CF_FIELD_TABLE) return 1;
+  return 0;
+}
+
+static cf_status collect_knots(const cf_problem *p, cf_side side, double **out, size_t *n)
+{
+  const cf_field *f[5] = {p->crease.kappa, p->crease.tau, p->crease.kappa0, p->crease.gamma,
+                          p->tile[side].h};
+  size_t total = 0;
+  for (int i = 0; i < 5; i++) {
+    const double *k;
+    if (f[i]) total += cf_field_knots(f[i], &k);
+  }
+  *n = 0;
+  *out = malloc((total ? total : 1) * sizeof **out);
+  if (!*out) return CF_ENOMEM;
+  for (int i = 0; i < 5; i++) {
+    const double *k;
+    size_t m = f[i] ? cf_field_knots(f[i], &k) : 0;
+    for (size_t j = 0; j < m; j++)
+      if (k[j] > p->crease.s1 && k[j] < p->crease.s2) (*out)[(*n)++] = k[j];
+  }
+  qsort(*out, *n, sizeof **out, cmp_double);
+  size_t u = 0;
+  for (size_t j = 0; j < *n; j++)
+    if (u == 0 || (*out)[j] != (*out)[u - 1]) (*out)[u++] = (*out)[j];
+  *n = u;
+  return CF_OK;
+}
+
+static cf_status gl_table(int n, double **x, double **w)
+{
+  gsl_integration_glfixed_table *tb = gsl_integration_glfixed_table_alloc((size_t)n);
+  *x = malloc((size_t)n * sizeof **x);
+  *w = malloc((size_t)n * sizeof **w);
+  if (!tb || !*x || !*w) {
+    if (tb) gsl_integration_glfixed_table_free(tb);
+    return CF_ENOMEM;
+  }
+  for (int i = 0; i < n; i++) gsl_integration_glfixed_point(-1, 1, (size_t)i, &(*x)[i], &(*w)[i], tb);
+  gsl_integration_glfixed_table_free(tb);
+  return CF_OK;
+}
+
+cf_status cf_plan_alloc(const cf_problem *p, cf_plan **out)
+{
+  *out = NULL;
+  const cf_quad_opts *q = &p->quad;
+  if (!(p->crease.s1 < p->crease.s2) || !p->crease.kappa || !p->crease.tau ||
+      (!p->crease.kappa0) == (!p->crease.gamma) || q->nodes < 2 || q->nodes > 64 ||
+      !(q->rtol > 0) || !(q->atol > 0) || q->max_panels < 1 || q->kink_samples < 2 ||
+      q->kink_samples > MAX_KINKS || !(p->modulus > 0) || !isfinite(p->modulus))
+    return CF_EINVAL;
+  for (int i = 0; i < 2; i++)
+    if (p->tile[i].boundary.n == 0 || (!p->tile[i].h && !(p->tile[i].thickness > 0)))
+      return CF_EINVAL;
+  cf_plan *pl = calloc(1, sizeof *pl);
+  if (!pl) return CF_ENOMEM;
+  pl->p = p;
+  pl->n = q->nodes;
+  pl->m = (3 * q->nodes) / 4 > 1 ? (3 * q->nodes) / 4 : 1;
+  cf_status st = gl_table(pl->n, &pl->xn, &pl->wn);
+  if (st == CF_OK) st = gl_table(pl->m, &pl->xm, &pl->wm);
+  if (st == CF_OK && q->method == CF_QUAD_ADAPTIVE) {
+    pl->ws = gsl_integration_workspace_alloc((size_t)q->max_panels);
+    if (!pl->ws) st = CF_ENOMEM;
+  }
+  /* in design mode kappa0 = kappa sin(gamma) moves with t when kappa does */
+  pl->ref_depends_on_t = p->crease.gamma != NULL;
+  pl->ref_t = p->t;
+  if (st == CF_OK) st = cf_refcrease_alloc(&p->crease, p->t, &pl->ref);
+  ref_key(p, pl->refkey);
+  if (st != CF_OK) {
+    cf_plan_free(pl);
+    return st;
+  }
+  for (int i = 0; i < 2 && st == CF_OK; i++) {
+    pl->closed[i] = integrand_is_constant(p, (cf_side)i);
+    pl->multi[i] = needs_kinks(p, (cf_side)i);
+    st = collect_knots(p, (cf_side)i, &pl->knots[i], &pl->nknots[i]);
+  }
+  if (st == CF_OK) {
+    pl->brk = malloc((pl->nknots[0] + pl->nknots[1] + 2 * MAX_KINKS + 2) * sizeof *pl->brk);
+    if (!pl->brk) st = CF_ENOMEM;
+  }
+  if (st != CF_OK) {
+    cf_plan_free(pl);
+    return st;
+  }
+  *out = pl;
+  return CF_OK;
+}
+
+cf_status cf_plan_update(cf_plan *pl)
+{
+  const cf_problem *p = pl->p;
+  if (!(p->crease.s1 < p->crease.s2)) return CF_EINVAL;
+  double key[8];
+  ref_key(p, key);
+  cf_status st = CF_OK;
+  if (memcmp(key, pl->refkey, sizeof key) != 0 || (pl->ref_depends_on_t && p->t != pl->ref_t)) {
+    st = cf_refcrease_update(pl->ref, &p->crease, p->t);
+    if (st != CF_OK) return st;
+    memcpy(pl->refkey, key, sizeof key);
+    pl->ref_t = p->t;
+  }
+  for (int i = 0; i < 2; i++) {
+    pl->closed[i] = integrand_is_constant(p, (cf_side)i);
+    pl->multi[i] = needs_kinks(p, (cf_side)i);
+    if (pl->nknots[i] == 0 && !has_tables(p, (cf_side)i)) continue; /* nothing to re-collect */
+    free(pl->knots[i]);
+    pl->knots[i] = NULL;
+    st = collect_knots(p, (cf_side)i, &pl->knots[i], &pl->nknots[i]);
+    if (st != CF_OK) return st;
+  }
+  double *nb = realloc(pl->brk, (pl->nknots[0] + pl->nknots[1] + 2 * MAX_KINKS + 2) * sizeof *nb);
+  if (!nb) return CF_ENOMEM;
+  pl->brk = nb;
+  return CF_OK;
+}
+
+void cf_plan_free(cf_plan *pl)
+{
+  if (!pl) return;
+  free(pl->xn);
+  free(pl->wn);
+  free(pl->xm);
+  free(pl->wm);
+  if (pl->ws) gsl_integration_workspace_free(pl->ws);
+  cf_refcrease_free(pl->ref);
+  free(pl->knots[0]);
+  free(pl->knots[1]);
+  free(pl->brk);
+  free(pl);
+}
+
+/* ---------------------------------------------------------------- kinks */
+/* Sample s, and where the hit piece changes, bisect to the switch point. */
+static cf_status find_kinks(cf_plan *pl, cf_side side)
+{
+  const cf_crease *c = &pl->p->crease;
+  int K = pl->p->quad.kink_samples;
+  unsigned mask = 1u << side;
+  size_t n = 0, prev = 0, pc[2];
+  double sprev = c->s1, f[2];
+  for (int i = 0; i <= K; i++) {
+    double s = i == K ? c->s2 : c->s1 + (c->s2 - c->s1) * i / K;
+    cf_status st = eval_at(pl, mask, s, f, pc);
+    if (st != CF_OK) return st;
+    if (i == 0 || i == K) pl->end_vt[i == K][side] = pl->last_vt[side]; /* for corner detection */
+    if (i > 0 && pc[side] != prev && n < MAX_KINKS) {
+      double a = sprev, b = s;
+      for (int it = 0; it < 200 && b - a > 4e-16 * (fabs(a) + fabs(b)); it++) {
+        double mid = 0.5 * (a + b);
+        size_t pm[2];
+        st = eval_at(pl, mask, mid, f, pm);
+        if (st != CF_OK) return st;
+        if (pm[side] == prev)
+          a = mid;
+        else
+          b = mid;
+      }
+      pl->kinks[side][n++] = 0.5 * (a + b);
+    }
+    prev = pc[side];
+    sprev = s;
+  }
+  pl->nkinks[side] = n;
+  return CF_OK;
+}
+
+/* ---------------------------------------------------------------- quadrature */
+static cf_status rec_push(cf_qnodes *r, const cf_qnode *q)
+{
+  if (r->n == r->cap) {
+    size_t cap = r->cap ? 2 * r->cap : 256;
+    cf_qnode *v = realloc(r->v, cap * sizeof *v);
+    if (!v) return CF_ENOMEM;
+    r->v = v;
+    r->cap = cap;
+  }
+  r->v[r->n++] = *q;
+  return CF_OK;
+}
+
+/* keep the last evaluation's node of every side in mask with weight w */
+static cf_status rec_mask(cf_plan *pl, unsigned mask, double w)
+{
+  for (int k = 0; k < 2; k++) {
+    if (!(mask & (1u << k))) continue;
+    cf_qnode q = pl->cur[k];
+    q.w = w;
+    cf_status st = rec_push(&pl->recout[k], &q);
+    if (st != CF_OK) return st;
+  }
+  return CF_OK;
+}
+
+static cf_status gl(cf_plan *pl, unsigned mask, double a, double b, int n, const double *x,
+                    const double *w, double q[2])
+{
+  double hl = 0.5 * (b - a), m = 0.5 * (a + b), sum[2] = {0, 0}, f[2] = {0, 0};
+  int keep = pl->rec && n == pl->n;
+  for (int i = 0; i < n; i++) {
+    cf_status st = eval_at(pl, mask, m + hl * x[i], f, NULL);
+    if (st != CF_OK) return st;
+    if (keep)
+      for (int k = 0; k < 2; k++) {
+        pl->pan[k][i] = pl->cur[k];
+        pl->pan[k][i].w = hl * w[i];
+      }
+    sum[0] += w[i] * f[0];
+    sum[1] += w[i] * f[1];
+  }
+  q[0] = hl * sum[0];
+  q[1] = hl * sum[1];
+  return CF_OK;
+}
+
+/* Adaptive Gauss-Legendre panels on [a, b] for the sides in mask: accept a panel when the n-
+ * and 3n/4-point rules agree to rtol (relative to the panel) or atol for every side; else
+ * bisect.  The reported error is the sum of |Q_n - Q_m|, an upper estimate: for analytic
+ * integrands Q_n converges geometrically, so its error is far below that of Q_m. */
+static cf_status gauss_adaptive(cf_plan *pl, unsigned mask, double a, double b, double res[2],
+                                double err[2], int *panels)
+{
+  const cf_quad_opts *o = &pl->p->quad;
+  double stack[BISECT_STACK][2];
+  int top = 0;
+  stack[top][0] = a;
+  stack[top][1] = b;
+  top++;
+  while (top > 0) {
+    top--;
+    double lo = stack[top][0], hi = stack[top][1], qn[2], qm[2], e[2] = {0, 0};
+    cf_status st = gl(pl, mask, lo, hi, pl->n, pl->xn, pl->wn, qn);
+    if (st == CF_OK) st = gl(pl, mask, lo, hi, pl->m, pl->xm, pl->wm, qm);
+    if (st != CF_OK) return st;
+    int accept = 1;
+    for (int k = 0; k < 2; k++) {
+      if (!(mask & (1u << k))) continue;
+      e[k] = fabs(qn[k] - qm[k]);
+      if (e[k] > fmax(o->rtol * fabs(qn[k]), o->atol * (hi - lo) / (b - a))) accept = 0;
+    }
+    if (!accept && (top + 2 > BISECT_STACK || *panels + 2 > o->max_panels ||
+                    hi - lo < 1e-12 * (fabs(lo) + fabs(hi) + 1))) {
+      accept = 1; /* cannot split further: keep the value, report the error honestly */
+      pl->st = CF_EQUAD;
+    }
+    if (accept) {
+      for (int k = 0; k < 2; k++) {
+        res[k] += qn[k];
+        err[k] += e[k];
+        if (pl->rec && (mask & (1u << k))) {
+          /* qn came from the n-point rule, whose nodes gl() kept; the m-point call that followed
+           * does not overwrite them (it has fewer nodes and keep = 0) */
+          for (int i = 0; i < pl->n; i++) {
+            cf_status rs = rec_push(&pl->recout[k], &pl->pan[k][i]);
+            if (rs != CF_OK) return rs;
+          }
+        }
+      }
+      (*panels)++;
+    } else {
+      double mid = 0.5 * (lo + hi);
+      /* push the right half first so panels are summed left to right (deterministic) */
+      stack[top][0] = mid;
+      stack[top][1] = hi;
+      top++;
+      stack[top][0] = lo;
+      stack[top][1] = mid;
+      top++;
+    }
+  }
+  return CF_OK;
+}
+
+/* Tanh-sinh (double exponential) on [a, b] for the sides in mask: s = a + (b - a)/2 (1 + x),
+ * x = tanh(pi/2 sinh t), step h halved until two levels agree to rtol; the nodes crowd to the
+ * ends doubly exponentially, so a square-root end (vtilde -> 0 at a tile corner) keeps
+ * near-exponential convergence.  Points are placed by their distance to the nearer end, so
+ * none falls on the end itself. */
+static cf_status tanh_sinh(cf_plan *pl, unsigned mask, double a, double b, double res[2], double err[2])
+{
+  const cf_quad_opts *o = &pl->p->quad;
+  double half = 0.5 * (b - a), prev[2] = {0, 0}, sum[2] = {0, 0}, f[2] = {0, 0};
+  const double PI2 = 1.5707963267948966;
+  /* level 0: h = 1 over t in [-T, T]; each level adds the odd multiples of h/2 */
+  double h = 1.0, T = 3.5;
+  size_t first[2] = {0, 0};
+  if (pl->rec)
+    for (int k = 0; k < 2; k++) first[k] = pl->recout[k].n;
+  cf_status st = eval_at(pl, mask, a + half, f, NULL);
+  if (st != CF_OK) return st;
+  if (pl->rec && (st = rec_mask(pl, mask, PI2)) != CF_OK) return st;
+  for (int k = 0; k < 2; k++) sum[k] = PI2 * f[k];
+  for (int level = 0; level < 12; level++) {
+    int step = level == 0 ? 1 : 2;
+    double hh = level == 0 ? h : h / 2;
+    for (int j = level == 0 ? 1 : 1; j * hh <= T; j += step) {
+      double t = j * hh, u = PI2 * sinh(t), w = PI2 * cosh(t) / (cosh(u) * cosh(u));
+      double d = (b - a) / (1 + exp(2 * u)); /* distance to the nearer end */
+      if (!(d > 0) || w < 1e-300) break;
+      for (int end = 0; end < 2; end++) {
+        st = eval_at(pl, mask, end ? b - d : a + d, f, NULL);
+        if (st != CF_OK) return st;
+        if (pl->rec && (st = rec_mask(pl, mask, w)) != CF_OK) return st;
+        for (int k = 0; k < 2; k++) sum[k] += w * f[k];
+      }
+    }
+    if (level > 0) h /= 2;
+    double cur[2] = {half * h * sum[0], half * h * sum[1]};
+    int done = level >= 2;
+    for (int k = 0; k < 2; k++)
+      if ((mask & (1u << k)) && !(fabs(cur[k] - prev[k]) <= fmax(o->rtol * fabs(cur[k]), o->atol))) done = 0;
+    if (done || level == 11) {
+      for (int k = 0; k < 2; k++) {
+        res[k] += cur[k];
+        err[k] += fabs(cur[k] - prev[k]);
+        if (pl->rec && (mask & (1u << k)))
+          for (size_t i = first[k]; i < pl->recout[k].n; i++) pl->recout[k].v[i].w *= half * h;
+      }
+      if (!done) pl->st = CF_EQUAD;
+      return CF_OK;
+    }
+    prev[0] = cur[0], prev[1] = cur[1];
+  }
+  return CF_OK;
+}
+
+static double gsl_cb(double s, void *data)
+{
+  cf_plan *pl = data;
+  if (pl->st != CF_OK) return 0.0;
+  double f[2] = {0, 0};
+  cf_status st = eval_at(pl, 1u << pl->side, s, f, NULL);
+  if (st != CF_OK) {
+    pl->st = st;
+    return 0.0;
+  }
+  return f[pl->side];
+}
+
+/* The integrals of the open (non-constant) sides over [s1, s2], split at every kink and knot. */
+static cf_status integrate_open(cf_plan *pl, unsigned open, cf_energy *e)
+{
+  const cf_problem *p = pl->p;
+  const cf_crease *c = &p->crease;
+  double f[2];
+  for (int side = 0; side < 2; side++) {
+    pl->nkinks[side] = 0;
+    if ((open & (1u << side)) && pl->multi[side]) {
+      cf_status st = find_kinks(pl, (cf_side)side);
+      if (st != CF_OK) return st;
+    }
+  }
+  /* the ends are outside every Gauss node: check that the fold exists there too (the kink
+   * search samples them already) */
+  /* and a tile corner at an end (the boundary meets the crease: vtilde -> 0 like a square
+   * root) takes tanh-sinh on the end segment, which keeps its convergence there */
+  int corner_lo = 0, corner_hi = 0;
+  {
+    /* the kink search has evaluated its sides at both ends already */
+    unsigned ends = open & ~((pl->multi[0] ? 1u : 0u) | (pl->multi[1] ? 2u : 0u));
+    if (ends) {
+      cf_status st = eval_at(pl, ends, c->s1, f, NULL);
+      for (int side = 0; side < 2; side++)
+        if (ends & (1u << side)) pl->end_vt[0][side] = pl->last_vt[side];
+      if (st == CF_OK) st = eval_at(pl, ends, c->s2, f, NULL);
+      for (int side = 0; side < 2; side++)
+        if (ends & (1u << side)) pl->end_vt[1][side] = pl->last_vt[side];
+      if (st != CF_OK) return st;
+    }
+    double scale = c->s2 - c->s1;
+    for (int side = 0; side < 2; side++)
+      if (open & (1u << side)) {
+        corner_lo |= pl->end_vt[0][side] <= 1e-9 * scale;
+        corner_hi |= pl->end_vt[1][side] <= 1e-9 * scale;
+      }
+  }
+  size_t nb = 0;
+  pl->brk[nb++] = c->s1;
+  pl->brk[nb++] = c->s2;
+  for (int side = 0; side < 2; side++) {
+    if (!(open & (1u << side))) continue;
+    for (size_t i = 0; i < pl->nkinks[side]; i++) pl->brk[nb++] = pl->kinks[side][i];
+    for (size_t i = 0; i < pl->nknots[side]; i++) pl->brk[nb++] = pl->knots[side][i];
+  }
+  qsort(pl->brk, nb, sizeof *pl->brk, cmp_double);
+  size_t u = 0;
+  for (size_t i = 0; i < nb; i++)
+    if (u == 0 || pl->brk[i] > pl->brk[u - 1]) pl->brk[u++] = pl->brk[i];
+  nb = u;
+  double res[2] = {0, 0}, err[2] = {0, 0};
+  int panels = 0;
+  for (size_t i = 0; i + 1 < nb; i++) {
+    double a = pl->brk[i], b = pl->brk[i + 1];
+    if ((i == 0 && corner_lo) || (i + 2 == nb && corner_hi)) {
+      cf_status st = tanh_sinh(pl, open, a, b, res, err);
+      if (st != CF_OK) return st;
+      panels++;
+      e->method = "tanh-sinh at a tile corner, gauss-legendre panels elsewhere";
+      continue;
+    }
+    if (p->quad.method == CF_QUAD_GAUSS || pl->rec) {
+      cf_status st = gauss_adaptive(pl, open, a, b, res, err, &panels);
+      if (st != CF_OK) return st;
+      continue;
+    }
+    if (p->quad.method == CF_QUAD_CVODES) {
+      for (int side = 0; side < 2; side++) {
+        if (!(open & (1u << side))) continue;
+        double r = 0;
+        long nst = 0;
+        pl->side = (cf_side)side;
+        cf_status cs = cf_cvodes_integrate(gsl_cb, pl, a, b, p->quad.rtol, p->quad.atol > 1e-250 ? p->quad.atol : 1e-30, &r, &nst);
+        if (pl->st != CF_OK && pl->st != CF_EQUAD) return pl->st;
+        if (cs != CF_OK) return cs;
+        e->tile[side].panels += (int)nst;
+        res[side] += r;
+        /* CVODES controls the local error; 100 rtol |I| bounds the global error on the scenes of
+         * docs/ACCURACY.md */
+        err[side] += 100 * p->quad.rtol * fabs(r);
+      }
+      continue;
+    }
+    for (int side = 0; side < 2; side++) {
+      if (!(open & (1u << side))) continue;
+      double r = 0, ee = 0;
+      gsl_function F = {gsl_cb, pl};
+      pl->side = (cf_side)side;
+      int gs = gsl_integration_qag(&F, a, b, p->quad.atol, p->quad.rtol, (size_t)p->quad.max_panels,
+                                   GSL_INTEG_GAUSS21, pl->ws, &r, &ee);
+      if (pl->st != CF_OK && pl->st != CF_EQUAD) return pl->st;
+      if (gs != 0) pl->st = CF_EQUAD;
+      e->tile[side].panels += (int)pl->ws->size;
+      res[side] += r;
+      err[side] += ee;
+    }
+  }
+  double scale = p->modulus / 24.0;
+  for (int side = 0; side < 2; side++) {
+    if (!(open & (1u << side))) continue;
+    cf_tile_energy *te = &e->tile[side];
+    te->energy = scale * res[side];
+    te->abserr = scale * err[side];
+    if (p->quad.method == CF_QUAD_GAUSS || pl->rec) te->panels = panels;
+    te->nkinks = pl->nkinks[side];
+    if (!isfinite(te->energy) || !isfinite(te->abserr)) {
+      pl->fail_side = (cf_side)side;
+      return CF_ENONFINITE;
+    }
+  }
+  if (!corner_lo && !corner_hi)
+    e->method = p->quad.method == CF_QUAD_GAUSS      ? "gauss-legendre panels"
+                : p->quad.method == CF_QUAD_ADAPTIVE ? "gsl qag (Gauss-Kronrod 21)"
+                                                     : "cvodes quadrature";
+  return CF_OK;
+}
+
+cf_status cf_plan_energy(cf_plan *pl, double t, cf_energy *e)
+{
+  memset(e, 0, sizeof *e);
+  e->method = "none";
+  const cf_problem *p = pl->p;
+  const cf_crease *c = &p->crease;
+  if (!isfinite(t)) {
+    e->status = CF_EINVAL;
+    return e->status;
+  }
+  pl->t = t;
+  pl->st = CF_OK;
+  pl->fail_side = CF_LEFT;
+  pl->fail_s = c->s1;
+  pl->evals[0] = pl->evals[1] = 0;
+  pl->margin_rulings[0] = pl->margin_rulings[1] = pl->margin_kappa = INFINITY;
+  pl->margin_kappa_max = -INFINITY;
+  pl->hx_err = 0;
+  cf_status st = CF_OK;
+  if (pl->ref_depends_on_t && t != pl->ref_t) {
+    st = cf_refcrease_update(pl->ref, c, t);
+    if (st == CF_OK) pl->ref_t = t;
+  }
+  unsigned open = 0;
+  for (int side = 0; side < 2 && st == CF_OK; side++) {
+    cf_tile_energy *te = &e->tile[side];
+    te->side = (cf_side)side;
+    te->surface = cf_side_surface(p->branch, (cf_side)side);
+    if (!pl->closed[side] || pl->rec) {
+      open |= 1u << side;
+      continue;
+    }
+    double f[2], len = c->s2 - c->s1;
+    st = eval_at(pl, 1u << side, c->s1 + 0.5 * len, f, NULL);
+    if (st != CF_OK) break;
+    te->energy = p->modulus / 24.0 * f[side] * len;
+    te->abserr = 8 * 2.220446049250313e-16 * te->energy; /* rounding of a few operations */
+    te->panels = 1;
+    e->method = "constant integrand (exact)";
+  }
+  if (st == CF_OK && open) st = integrate_open(pl, open, e);
+  if (st == CF_OK && pl->st != CF_OK) st = pl->st; /* CF_EQUAD: a panel missed its tolerance */
+  for (int side = 0; side < 2; side++) {
+    e->tile[side].evals = pl->evals[side];
+    e->tile[side].margin_rulings = pl->margin_rulings[side];
+  }
+  e->margin_kappa = pl->margin_kappa;
+  e->margin_kappa_max = pl->margin_kappa_max;
+  if (st != CF_OK) {
+    e->status = st;
+    e->fail_side = pl->fail_side;
+    e->fail_s = pl->fail_s;
+    for (int side = 0; side < 2; side++) e->tile[side].energy = e->tile[side].abserr = 0; /* never half-valid */
+    return st;
+  }
+  for (int side = 0; side < 2; side++) /* a sheet thickness: its ruling means' error estimate */
+    if (p->tile[side].hx && !pl->rec) e->tile[side].abserr += pl->hx_err * e->tile[side].energy;
+  e->total = e->tile[0].energy + e->tile[1].energy;
+  e->abserr = e->tile[0].abserr + e->tile[1].abserr;
+  e->status = CF_OK;
+  return CF_OK;
+}
+
+const cf_problem *cf_plan_problem(const cf_plan *pl) { return pl->p; }
+int cf_plan_closed(const cf_plan *pl, int side) { return pl->closed[side]; }
+
+cf_status cf_plan_record(cf_plan *pl, double t, int nodes, cf_qnodes rec[2], cf_energy *e)
+{
+  if (nodes < 2 || nodes > 64) return CF_EINVAL;
+  int n0 = pl->n, m0 = pl->m;
+  double *xn = pl->xn, *wn = pl->wn, *xm = pl->xm, *wm = pl->wm;
+  pl->n = nodes;
+  pl->m = (3 * nodes) / 4 > 1 ? (3 * nodes) / 4 : 1;
+  cf_status st = gl_table(pl->n, &pl->xn, &pl->wn);
+  if (st == CF_OK) st = gl_table(pl->m, &pl->xm, &pl->wm);
+  if (st == CF_OK) {
+    for (int k = 0; k < 2; k++) rec[k].n = 0;
+    pl->rec = 1;
+    pl->recout = rec;
+    st = cf_plan_energy(pl, t, e);
+    pl->rec = 0;
+    pl->recout = NULL;
+  }
+  free(pl->xn);
+  free(pl->wn);
+  free(pl->xm);
+  free(pl->wm);
+  pl->n = n0, pl->m = m0, pl->xn = xn, pl->wn = wn, pl->xm = xm, pl->wm = wm;
+  return st;
+}
+
+cf_status cf_plan_tile_point(cf_plan *pl, cf_side side, double s, double t, double vfrac,
+                             const cf_frame_point *fr, cf_tile_point *out)
+{
+  cf_crease_point cp;
+  double x0[2];
+  side_geom g;
+  cf_status st = single(pl, side, s, t, &cp, x0, &g);
+  if (st != CF_OK) return st;
+  const cf_ruling *r = &g.r;
+  double d = g.d, v = vfrac * g.vt;
+  double J = r->a + d * r->b * v;
+  if (J == 0.0 || (r->a + d * r->b * g.vt) * r->a <= 0) return r->a == 0 ? CF_ETANGENT : CF_ECROSS;
+  out->vt = g.vt;
+  out->x[0] = x0[0] + v * d * g.e[0];
+  out->x[1] = x0[1] + v * d * g.e[1];
+  out->lambda2 = r->nprime2 / (J * J);
+  if (fr) {
+    int surface = cf_side_surface(pl->p->branch, side);
+    double cg = cp.cg, sg = cp.sg, ca = cos(r->alpha), sa = sin(r->alpha);
+    double sgn = surface == 1 ? 1.0 : -1.0;
+    for (int i = 0; i < 3; i++) {
+      double n = sgn * cg * fr->p[i] + sg * fr->b[i];
+      double nxT = sg * fr->p[i] - sgn * cg * fr->b[i]; /* n x T */
+      double tv = ca * fr->T[i] - sa * nxT;
+      out->n[i] = n;
+      out->y[i] = fr->y[i] + v * d * tv;
+    }
+  }
+  return CF_OK;
+}

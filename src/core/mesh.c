@@ -1,0 +1,175 @@
+/* Meshes of the folded tiles: allocation, normals, and the mesh of a single crease's two tiles
+ * (reference and folded positions of every vertex). */
+#include "core/core.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+void cf_mesh_clear(cf_mesh *m)
+{
+  free(m->x);
+  free(m->y);
+  free(m->n);
+  free(m->lambda);
+  free(m->density);
+  free(m->h);
+  free(m->tri);
+  free(m->tri_tile);
+  free(m->blk);
+  memset(m, 0, sizeof *m);
+}
+
+cf_status cf_mesh_alloc_blocks(cf_mesh *m, size_t np, size_t nt, size_t nblock)
+{
+  memset(m, 0, sizeof *m);
+  m->np = np;
+  m->nt = nt;
+  m->nblock = nblock;
+  m->x = calloc(2 * np, sizeof *m->x);
+  m->y = calloc(3 * np, sizeof *m->y);
+  m->n = calloc(3 * np, sizeof *m->n);
+  m->lambda = calloc(np, sizeof *m->lambda);
+  m->density = calloc(np, sizeof *m->density);
+  m->h = calloc(np, sizeof *m->h);
+  m->tri = calloc(3 * nt, sizeof *m->tri);
+  m->tri_tile = calloc(nt, sizeof *m->tri_tile);
+  m->blk = calloc(3 * nblock, sizeof *m->blk);
+  if (!m->x || !m->y || !m->n || !m->lambda || !m->density || !m->h || !m->tri || !m->tri_tile || !m->blk) {
+    cf_mesh_clear(m);
+    return CF_ENOMEM;
+  }
+  return CF_OK;
+}
+
+void cf_mesh_normals(cf_mesh *m)
+{
+  memset(m->n, 0, 3 * m->np * sizeof *m->n);
+  for (size_t t = 0; t < m->nt; t++) {
+    const int *v = &m->tri[3 * t];
+    double a[3], b[3];
+    for (int i = 0; i < 3; i++) a[i] = m->y[3 * v[1] + i] - m->y[3 * v[0] + i], b[i] = m->y[3 * v[2] + i] - m->y[3 * v[0] + i];
+    double nn[3] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+    for (int k = 0; k < 3; k++)
+      for (int i = 0; i < 3; i++) m->n[3 * v[k] + i] += nn[i];
+  }
+  for (size_t k = 0; k < m->np; k++) {
+    double nn = sqrt(m->n[3 * k] * m->n[3 * k] + m->n[3 * k + 1] * m->n[3 * k + 1] + m->n[3 * k + 2] * m->n[3 * k + 2]);
+    if (nn > 0)
+      for (int i = 0; i < 3; i++) m->n[3 * k + i] /= nn;
+  }
+}
+
+cf_status cf_mesh_alloc(cf_mesh *m, size_t ns, size_t nv, size_t cells)
+{
+  memset(m, 0, sizeof *m);
+  m->ns = ns;
+  m->nv = nv;
+  m->np = (ns + 1) * (1 + 2 * nv) * cells;
+  m->nt = 2 * 2 * ns * nv * cells;
+  m->x = calloc(2 * m->np, sizeof *m->x);
+  m->y = calloc(3 * m->np, sizeof *m->y);
+  m->n = calloc(3 * m->np, sizeof *m->n);
+  m->lambda = calloc(m->np, sizeof *m->lambda);
+  m->density = calloc(m->np, sizeof *m->density);
+  m->h = calloc(m->np, sizeof *m->h);
+  m->tri = calloc(3 * m->nt, sizeof *m->tri);
+  m->tri_tile = calloc(m->nt, sizeof *m->tri_tile);
+  if (!m->x || !m->y || !m->n || !m->lambda || !m->density || !m->h || !m->tri || !m->tri_tile) {
+    cf_mesh_clear(m);
+    return CF_ENOMEM;
+  }
+  return CF_OK;
+}
+
+cf_status cf_mesh_build(cf_plan *plan, const cf_problem *p, double t, size_t ns, size_t nv,
+                        cf_mesh *m, cf_side *fail_side, double *fail_s)
+{
+  memset(m, 0, sizeof *m);
+  if (ns < 1 || nv < 1 || ns > 100000 || nv > 100000) return CF_EINVAL;
+  const cf_crease *c = &p->crease;
+  cf_status st = cf_mesh_alloc(m, ns, nv, 1);
+  if (st != CF_OK) return st;
+  double *s = calloc(ns + 1, sizeof *s);
+  cf_frame_point *fr = calloc(ns + 1, sizeof *fr);
+  cf_frame *frame = NULL;
+  st = CF_ENOMEM;
+  if (!s || !fr) goto out;
+  for (size_t i = 0; i <= ns; i++) s[i] = i == ns ? c->s2 : c->s1 + (c->s2 - c->s1) * (double)i / (double)ns;
+  if ((st = cf_frame_alloc(c, &p->frame, &frame)) != CF_OK) goto out;
+  if ((st = cf_frame_solve(frame, t, ns + 1, s, fr)) != CF_OK) goto out;
+  double nL[3] = {0}, tR[3] = {0};
+  for (int side = 0; side < 2; side++) {
+    for (size_t i = 0; i <= ns; i++) {
+      double h = p->tile[side].thickness;
+      if (p->tile[side].h) {
+        double hd[3];
+        cf_field_eval(p->tile[side].h, s[i], t, 0, hd);
+        h = hd[0];
+      }
+      for (size_t j = 0; j <= nv; j++) {
+        cf_tile_point tp;
+        st = cf_plan_tile_point(plan, (cf_side)side, s[i], t, (double)j / (double)nv, &fr[i], &tp);
+        if (st != CF_OK) {
+          if (fail_side) *fail_side = (cf_side)side;
+          if (fail_s) *fail_s = s[i];
+          goto out;
+        }
+        size_t k = cf_mesh_vid(ns, nv, side, i, j);
+        if (j == 0 && side == 1) {
+          /* the crease vertex is shared: keep the left tile's normal there */
+          if (i == ns / 2 && nv >= 1) {
+            cf_tile_point t1;
+            st = cf_plan_tile_point(plan, CF_RIGHT, s[i], t, 1.0, &fr[i], &t1);
+            if (st != CF_OK) goto out;
+            for (int q = 0; q < 3; q++) tR[q] = t1.y[q] - tp.y[q];
+          }
+          continue;
+        }
+        m->x[2 * k] = tp.x[0];
+        m->x[2 * k + 1] = tp.x[1];
+        for (int q = 0; q < 3; q++) {
+          m->y[3 * k + q] = tp.y[q];
+          m->n[3 * k + q] = tp.n[q];
+        }
+        if (j == 0 && i == ns / 2)
+          for (int q = 0; q < 3; q++) nL[q] = tp.n[q];
+        m->lambda[k] = sqrt(tp.lambda2);
+        if (p->tile[side].hx) {
+          double hd[3];
+          cf_field_eval(p->tile[side].hx, tp.x[0], tp.x[1], 0, hd);
+          h = hd[0];
+        }
+        m->h[k] = h;
+        m->density[k] = p->modulus * h * h * h / 24.0 * tp.lambda2;
+      }
+    }
+  }
+  /* valley when the right tile rises to the front (+z image) side of the left tile */
+  m->valley = nL[0] * tR[0] + nL[1] * tR[1] + nL[2] * tR[2] > 0;
+  size_t q = 0;
+  for (int side = 0; side < 2; side++)
+    for (size_t i = 0; i < ns; i++)
+      for (size_t j = 0; j < nv; j++) {
+        int a = (int)cf_mesh_vid(ns, nv, side, i, j), b = (int)cf_mesh_vid(ns, nv, side, i + 1, j);
+        int cc = (int)cf_mesh_vid(ns, nv, side, i + 1, j + 1), d = (int)cf_mesh_vid(ns, nv, side, i, j + 1);
+        /* counter-clockwise in the reference plane: the left tile lies at +v to the left */
+        int ccw = (side == 0);
+        int t1[3] = {a, b, cc}, t2[3] = {a, cc, d};
+        if (!ccw) {
+          t1[1] = cc, t1[2] = b;
+          t2[1] = d, t2[2] = cc;
+        }
+        memcpy(&m->tri[3 * q], t1, sizeof t1);
+        m->tri_tile[q++] = side;
+        memcpy(&m->tri[3 * q], t2, sizeof t2);
+        m->tri_tile[q++] = side;
+      }
+  st = CF_OK;
+out:
+  cf_frame_free(frame);
+  free(s);
+  free(fr);
+  if (st != CF_OK) cf_mesh_clear(m);
+  return st;
+}

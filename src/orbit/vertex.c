@@ -1,0 +1,86 @@
+/* The vertex interface: one entry for every kind of curved Miura vertex, so that the kinds do not
+ * call each other.  A vertex is planar (src/orbit/miura.c: planar creases by reflections), a ruling
+ * loop vertex (src/orbit/loops.c, Algorithm 6) or a loop vertex as the unit cell of a doubly
+ * periodic sheet (src/orbit/lcell.c, built on loops.c).  This file dispatches on the kind and
+ * composes what all kinds share: the crossing test of the folded sheet. */
+#include "orbit/orbit.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+cf_status cf_miura_build(cf_miura *m, char *msg, size_t len)
+{
+  if (m->loops) return m->lcell ? cf_lcell_build(m, msg, len) : cf_loops_build(m, msg, len);
+  return cf_planar_build(m, msg, len);
+}
+
+cf_status cf_miura_check(const cf_miura *m, cf_tcheck *r)
+{
+  if (m->loops) return cf_loops_check(m, r, NULL);
+  return cf_planar_check(m, r);
+}
+
+cf_status cf_miura_mesh(const cf_miura *m, size_t ns, size_t nv, int copies, cf_mesh *out)
+{
+  /* a loops cell: its own copies (lcopies) */
+  if (m->loops) return m->lcell ? cf_lcell_mesh(m, ns, nv, m->lcopies, out) : copies == 1 ? cf_loops_mesh(m, ns, nv, out) : CF_EINVAL;
+  return cf_planar_mesh(m, ns, nv, copies, out);
+}
+
+/* the folded sectors crossing each other: a 32 x 4 block mesh of the column, triangles of
+ * different blocks tested, neighbours along creases and at the vertex skipped */
+cf_status cf_miura_cross(const cf_miura *m, int *hit, double where[3])
+{
+  *hit = 0;
+  cf_mesh me;
+  int copies = m->copies < 64 ? m->copies : 64;
+  /* a loops cell: its first 8 x 8 copies (a closing group has at most p* x q* distinct ones) */
+  int lc[2] = {m->lcopies[0] < 8 ? m->lcopies[0] : 8, m->lcopies[1] < 8 ? m->lcopies[1] : 8};
+  cf_status st = m->loops && m->lcell ? cf_lcell_mesh(m, 32, 4, lc, &me) : cf_miura_mesh(m, 32, 4, copies, &me);
+  if (st != CF_OK) return st;
+  int *patch = malloc((me.nt + 1) * sizeof *patch);
+  if (!patch) {
+    cf_mesh_clear(&me);
+    return CF_ENOMEM;
+  }
+  cf_mesh_block_patches(&me, patch);
+  int pair[2];
+  st = cf_mesh_self_cross(&me, patch, 1e-9, 1, hit, pair, where);
+  free(patch);
+  cf_mesh_clear(&me);
+  return st;
+}
+
+cf_status cf_miura_validate(const cf_miura *m, cf_tcheck *r_out, double *thm, char *msg, size_t len)
+{
+  cf_tcheck rr, *r = r_out ? r_out : &rr;
+  cf_status st;
+  if (m->loops) {
+    st = cf_loops_validate(m, r, thm, msg, len);
+    if (st == CF_OK && m->lcell) st = cf_lcell_validate(m, msg, len);
+    if (st != CF_OK) return st;
+    int hit = 0;
+    double hx[3];
+    if (cf_miura_cross(m, &hit, hx) == CF_OK && hit) {
+      if (m->lcell)
+        snprintf(msg, len, "the folded tiles cross each other near (%.6g, %.6g, %.6g): the sheet of %d x %d cells would pass "
+                 "through itself; expected fewer copies, another vertex.loops.cell.axis, or other folds or bending", hx[0],
+                 hx[1], hx[2], m->lcopies[0], m->lcopies[1]);
+      else
+        snprintf(msg, len, "the folded tiles cross each other near (%.6g, %.6g, %.6g): the sheet would pass through itself; "
+                 "expected other folds, branch or bending", hx[0], hx[1], hx[2]);
+      return CF_ETILES;
+    }
+    return CF_OK;
+  }
+  if ((st = cf_planar_validate(m, r, thm, msg, len)) != CF_OK) return st;
+  int hit = 0;
+  double hx[3];
+  if (cf_miura_cross(m, &hit, hx) == CF_OK && hit) {
+    snprintf(msg, len, "the folded sectors cross each other near (%.6g, %.6g, %.6g): the sheet would pass through itself "
+             "(a degree-4 vertex folds 3:1 when it does not); expected other crease directions or axis", hx[0], hx[1], hx[2]);
+    return CF_ETILES;
+  }
+  return CF_OK;
+}

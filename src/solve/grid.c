@@ -1,0 +1,183 @@
+/* Least-energy paths on a grid of states (the references of folding paths, path.c, and the paths
+ * of structures and vertices over their numeric keys, kpath.c): a minimax Dijkstra for the
+ * barrier, a Dijkstra with trapezoid edge costs for the integral's node path, and fast marching
+ * (first-order upwind, |grad T| = E) for the integral's value and its arrival times, which
+ * converge to the continuous optimum as the grid is refined where a graph search keeps the
+ * anisotropy of its stencil. */
+#include "solve/solve.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+typedef struct {
+  double key;
+  int node;
+} heap_item;
+
+static void heap_push(heap_item *h, long *n, heap_item it)
+{
+  long i = (*n)++;
+  h[i] = it;
+  while (i > 0) {
+    long p = (i - 1) / 2;
+    if (h[p].key <= h[i].key) break;
+    heap_item t = h[p];
+    h[p] = h[i];
+    h[i] = t;
+    i = p;
+  }
+}
+
+static heap_item heap_pop(heap_item *h, long *n)
+{
+  heap_item top = h[0];
+  h[0] = h[--(*n)];
+  long i = 0;
+  for (;;) {
+    long l = 2 * i + 1, rr = l + 1, m = i;
+    if (l < *n && h[l].key < h[m].key) m = l;
+    if (rr < *n && h[rr].key < h[m].key) m = rr;
+    if (m == i) break;
+    heap_item t = h[m];
+    h[m] = h[i];
+    h[i] = t;
+    i = m;
+  }
+  return top;
+}
+
+/* fast marching from s0 until s1 is accepted: T (nn) the arrival times, HUGE_VAL unreached */
+static void march(const cf_grid *g, int s0, int s1, double *T, heap_item *heap, long cap)
+{
+  int nx = g->nx, ny = g->ny;
+  long nn = (long)nx * ny, hn = 0;
+  char *done = calloc((size_t)nn, 1);
+  for (long k = 0; k < nn; k++) T[k] = HUGE_VAL;
+  if (!done) return;
+  const double hx = g->H[0], hy = g->H[1];
+  T[s0] = 0;
+  heap_push(heap, &hn, (heap_item){0, s0});
+  while (hn > 0) {
+    heap_item it = heap_pop(heap, &hn);
+    int u = it.node;
+    if (done[u] || it.key > T[u]) continue;
+    done[u] = 1;
+    if (u == s1) break;
+    int ux = u % nx, uy = u / nx;
+    static const int nb4[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+    for (int k = 0; k < 4; k++) {
+      int vx = ux + nb4[k][0], vy = uy + nb4[k][1];
+      if (vx < 0 || vy < 0 || vx >= nx || vy >= ny) continue;
+      int v = vx + nx * vy;
+      if (!g->ok[v] || done[v]) continue;
+      double ta = HUGE_VAL, tb = HUGE_VAL;
+      if (vx > 0 && done[v - 1]) ta = fmin(ta, T[v - 1]);
+      if (vx < nx - 1 && done[v + 1]) ta = fmin(ta, T[v + 1]);
+      if (vy > 0 && done[v - nx]) tb = fmin(tb, T[v - nx]);
+      if (vy < ny - 1 && done[v + nx]) tb = fmin(tb, T[v + nx]);
+      double f = g->E[v], tv;
+      if (ny == 1) {
+        tv = ta + f * hx; /* one dimension: the trapezoid would be second order, this is the march */
+      } else if (isfinite(ta) && isfinite(tb)) {
+        /* ((T - ta)/hx)^2 + ((T - tb)/hy)^2 = f^2 */
+        double A = 1 / (hx * hx) + 1 / (hy * hy);
+        double B = -2 * (ta / (hx * hx) + tb / (hy * hy));
+        double C = ta * ta / (hx * hx) + tb * tb / (hy * hy) - f * f;
+        double disc = B * B - 4 * A * C;
+        tv = disc >= 0 ? (-B + sqrt(disc)) / (2 * A) : HUGE_VAL;
+        if (!(tv >= fmax(ta, tb))) tv = fmin(ta + f * hx, tb + f * hy);
+      } else {
+        tv = fmin(isfinite(ta) ? ta + f * hx : HUGE_VAL, isfinite(tb) ? tb + f * hy : HUGE_VAL);
+      }
+      if (tv < T[v]) {
+        T[v] = tv;
+        if (hn < cap) heap_push(heap, &hn, (heap_item){tv, v});
+      }
+    }
+  }
+  free(done);
+}
+
+cf_status cf_grid_search(const cf_grid *g, int s0, int s1, double *value, int **nodes, int *nnodes, double *T)
+{
+  int nx = g->nx, ny = g->ny;
+  long nn = (long)nx * ny, cap = nn * 16, hn = 0;
+  *value = HUGE_VAL;
+  if (nodes) *nodes = NULL;
+  if (nnodes) *nnodes = 0;
+  if (nx < 1 || ny < 1 || s0 < 0 || s1 < 0 || s0 >= nn || s1 >= nn) return CF_EINVAL;
+  if (!g->ok[s0] || !g->ok[s1]) return CF_ENOPATH;
+  double *cost = malloc((size_t)nn * sizeof *cost);
+  int *prev = malloc((size_t)nn * sizeof *prev);
+  heap_item *heap = malloc((size_t)cap * sizeof *heap);
+  cf_status st = CF_OK;
+  if (!cost || !prev || !heap) {
+    st = CF_ENOMEM;
+    goto out;
+  }
+  for (long k = 0; k < nn; k++) cost[k] = HUGE_VAL, prev[k] = -1;
+  /* 16-neighbour stencil: the integral's metric length is then within 3% of Euclidean in every
+   * direction (8 neighbours: 8%) */
+  static const int nb[16][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}, {1, 1}, {1, -1}, {-1, 1}, {-1, -1},
+                                {2, 1}, {2, -1}, {-2, 1}, {-2, -1}, {1, 2}, {1, -2}, {-1, 2}, {-1, -2}};
+  int barrier = g->barrier;
+  cost[s0] = barrier ? g->E[s0] : 0;
+  heap_push(heap, &hn, (heap_item){cost[s0], s0});
+  while (hn > 0) {
+    heap_item it = heap_pop(heap, &hn);
+    int u = it.node;
+    if (it.key > cost[u]) continue;
+    if (u == s1) break;
+    int ux = u % nx, uy = u / nx;
+    for (int k = 0; k < 16; k++) {
+      int vx = ux + nb[k][0], vy = uy + nb[k][1];
+      if (vx < 0 || vy < 0 || vx >= nx || vy >= ny) continue;
+      int v = vx + nx * vy;
+      if (!g->ok[v]) continue;
+      /* knight moves pass between two nodes: both must be feasible */
+      if (k >= 8) {
+        int mx = ux + nb[k][0] / 2, my = uy + nb[k][1] / 2;
+        int m1 = (abs(nb[k][0]) == 2 ? ux + nb[k][0] / 2 : ux) + nx * (abs(nb[k][1]) == 2 ? uy + nb[k][1] / 2 : uy);
+        int m2 = (abs(nb[k][0]) == 2 ? mx : vx) + nx * (abs(nb[k][1]) == 2 ? my : vy);
+        if (!g->ok[m1] || !g->ok[m2]) continue;
+      }
+      double len = hypot(nb[k][0] * g->H[0], nb[k][1] * g->H[1]);
+      double nc = barrier ? fmax(cost[u], g->E[v]) : cost[u] + 0.5 * (g->E[u] + g->E[v]) * len;
+      if (nc < cost[v]) {
+        cost[v] = nc;
+        prev[v] = u;
+        if (hn < cap) heap_push(heap, &hn, (heap_item){nc, v});
+      }
+    }
+  }
+  if (!isfinite(cost[s1])) {
+    st = CF_ENOPATH;
+    goto out;
+  }
+  if (nodes) {
+    int plen = 0;
+    for (int v = s1; v >= 0; v = prev[v]) plen++;
+    int *pn = malloc((size_t)plen * sizeof *pn);
+    if (!pn) {
+      st = CF_ENOMEM;
+      goto out;
+    }
+    int ii = plen - 1;
+    for (int v = s1; v >= 0; v = prev[v], ii--) pn[ii] = v;
+    *nodes = pn;
+    *nnodes = plen;
+  }
+  *value = cost[s1];
+  if (!barrier || T) {
+    double *Tm = T ? T : cost;
+    march(g, s0, s1, Tm, heap, cap);
+    if (!barrier) *value = Tm[s1];
+    if (!isfinite(Tm[s1])) st = CF_ENOPATH;
+  }
+out:
+  free(cost);
+  free(prev);
+  free(heap);
+  return st;
+}

@@ -1,0 +1,61 @@
+/* src/solve: the solve layer: the one NLopt driver and the grid searches.  Internal to the library (not installed); a module includes the header of its
+ * own layer, which includes those of the layers below. */
+#ifndef CF_SOLVE_INTERNAL_H
+#define CF_SOLVE_INTERNAL_H
+
+#include "base/base.h"
+
+/* nlopt.c: one NLopt minimisation (the callbacks have NLopt's signatures).  Success codes are
+ * reported, not trusted: the caller re-checks the result. */
+typedef struct {
+  const char *algorithm; /* NLopt name: LD_MMA, LD_CCSAQ, LD_SLSQP, LN_COBYLA, AUGLAG (local MMA) */
+  unsigned n, m_ineq, m_eq;
+  const double *lb, *ub;
+  double (*objective)(unsigned n, const double *x, double *grad, void *data);
+  void (*ineq)(unsigned m, double *res, unsigned n, const double *x, double *grad, void *data); /* res <= 0 */
+  void (*eq)(unsigned m, double *res, unsigned n, const double *x, double *grad, void *data);   /* res = 0 */
+  void *data;
+  double ctol, xtol_rel, ftol_rel; /* ctol: every constraint's tolerance */
+  int maxeval;
+  double maxtime;                   /* seconds; 0: no limit */
+  /* the local optimiser of AUGLAG and MLSL: its name (NULL: LD_MMA), its tolerances (0: the main
+   * one's, negative: NLopt's default) and evaluations (0: no limit) */
+  const char *local_algorithm;
+  double local_xtol_rel, local_ftol_rel;
+  int local_maxeval;
+  int seeded;                       /* nlopt_srand(seed) first (the stochastic algorithms) */
+  unsigned long seed;
+} cf_nlopt_problem;
+typedef struct {
+  int result, evals;
+  const char *message;
+  int ran; /* NLopt ran (result and evals are its); 0: refused or out of memory before it */
+} cf_nlopt_report;
+/* CF_EINVAL: unknown algorithm, or equality constraints for one that cannot take them. */
+cf_status cf_nlopt_minimize(const cf_nlopt_problem *q, double *x, double *fmin, cf_nlopt_report *rep);
+/* NLopt's result codes that the callers test (nlopt.h stays in nlopt.c) */
+#define CF_NLOPT_ROUNDOFF_LIMITED (-4)
+#define CF_NLOPT_FORCED_STOP (-5)
+/* a name NLopt knows; one that takes equality constraints; one that needs no finite box (local
+ * and augmented-Lagrangian algorithms); two names of one algorithm */
+int cf_nlopt_known(const char *name);
+int cf_nlopt_takes_equality(const char *name);
+int cf_nlopt_unboxed(const char *name);
+int cf_nlopt_same(const char *a, const char *b);
+/* ---------------------------------------------------------------- grid searches (grid.c) */
+/* States on an nx x ny grid (node i + nx j), energies E and feasibility ok; H the steps in the
+ * metric's units (an edge (di, dj) has length |(H0 di, H1 dj)|). */
+typedef struct {
+  int nx, ny;
+  double H[2];
+  const double *E;
+  const int *ok;
+  int barrier;
+} cf_grid;
+/* From node s0 to s1 through feasible nodes: *value the barrier's minimax (Dijkstra, 16
+ * neighbours) or the integral's fast-marching value; *nodes (malloc'd, may be NULL) the Dijkstra
+ * node path, start first; T (nn, may be NULL) the fast-marching arrival times (HUGE_VAL where
+ * unreached).  CF_ENOPATH when s1 cannot be reached. */
+cf_status cf_grid_search(const cf_grid *g, int s0, int s1, double *value, int **nodes, int *nnodes, double *T);
+
+#endif
