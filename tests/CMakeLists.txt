@@ -54,3 +54,9 @@ target_compile_definitions(test_kpath PRIVATE CF_PROBLEMS_DIR="${PROJECT_SOURCE_
 cf_test(test_loops)
 cf_test(test_lcell)
 target_compile_definitions(test_lcell PRIVATE PROBLEMS="${PROJECT_SOURCE_DIR}/problems")
+
+# the module graph: no upward call or include, no cycle (tests/check_layers.py), and the check
+# itself fails on each kind of violation
+add_test(NAME test_check_layers COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_check_layers.sh ${PROJECT_SOURCE_DIR}
+         ${PROJECT_BINARY_DIR})
+set_tests_properties(test_check_layers PROPERTIES LABELS fast)

@@ -14,9 +14,10 @@ found whatever the includes say.  The includes are checked too:
 - a public header's layer is the layer named in its first line ("Layer: L"), and every function
   it declares is defined in a module of that layer (so the header's claim cannot drift).
 
-usage: check_layers.py SOURCE_DIR BUILD_DIR [--extra LAYER/NAME=OBJECT ...]
-  --extra adds an object as if it were the module src/LAYER/NAME.c (the self-test uses it to show
-  that an upward call and a cycle fail).  Exit 0: the graph is layered; 1: violations (listed);
+usage: check_layers.py SOURCE_DIR BUILD_DIR [--extra LAYER/NAME=OBJECT ...] [--extra-source LAYER/NAME.c=FILE ...]
+  --extra adds an object as if it were the module src/LAYER/NAME.c, --extra-source a source file as
+  if it were src/LAYER/NAME.c (tests/test_check_layers.sh uses them to show that an upward call, a
+  cycle and an upward include fail).  Exit 0: the graph is layered; 1: violations (listed);
   2: usage or a missing object.
 """
 import os, re, subprocess, sys
@@ -91,12 +92,12 @@ def main(argv):
     global SRC
     src, build = argv[1], argv[2]
     SRC = src
-    extra = {}
+    extra, extra_src = {}, {}
     i = 3
     while i < len(argv):
-        if argv[i] == '--extra' and i + 1 < len(argv) and '=' in argv[i + 1]:
+        if argv[i] in ('--extra', '--extra-source') and i + 1 < len(argv) and '=' in argv[i + 1]:
             k, v = argv[i + 1].split('=', 1)
-            extra[k] = v
+            (extra if argv[i] == '--extra' else extra_src)[k] = v
             i += 2
         else:
             print('check_layers: unknown argument %s' % argv[i])
@@ -153,34 +154,37 @@ def main(argv):
             elif o.split('/')[0] != m.group(1):
                 bad.append('include/curvefold/%s (layer %s) declares %s, defined in %s' % (h, m.group(1), f, o))
     # includes of the sources
+    sources = []
     for d, _, files in os.walk(os.path.join(src, 'src')):
         for f in sorted(files):
-            if not (f.endswith('.c') or f.endswith('.h')):
+            if f.endswith('.c') or f.endswith('.h'):
+                sources.append((os.path.join(d, f), os.path.relpath(os.path.join(d, f), os.path.join(src, 'src'))))
+    for rel, path in sorted(extra_src.items()):
+        sources.append((path, rel))
+    for path, rel in sources:
+        d = os.path.dirname(os.path.join(src, 'src', rel))
+        layer = rel.split('/')[0]
+        if layer not in rank:
+            bad.append('src/%s: not in a layer folder' % rel)
+            continue
+        for n, line in enumerate(open(path), 1):
+            m = re.match(r'\s*#\s*include\s+"([^"]+)"', line)
+            if not m:
                 continue
-            path = os.path.join(d, f)
-            rel = os.path.relpath(path, os.path.join(src, 'src'))
-            layer = rel.split('/')[0]
-            if layer not in rank:
-                bad.append('src/%s: not in a layer folder' % rel)
+            h = m.group(1)
+            if h in hlayer:
+                hl = hlayer[h]
+            elif '/' in h and h.split('/')[0] in rank:
+                hl = h.split('/')[0]
+            elif os.path.exists(os.path.join(d, h)):
+                hl = layer
+            elif h == 'curvefold.h':
+                hl = 'cli'  # the umbrella: every layer, for users and the CLI
+            else:
+                bad.append('src/%s:%d: includes "%s", which is no header of a layer' % (rel, n, h))
                 continue
-            for n, line in enumerate(open(path), 1):
-                m = re.match(r'\s*#\s*include\s+"([^"]+)"', line)
-                if not m:
-                    continue
-                h = m.group(1)
-                if h in hlayer:
-                    hl = hlayer[h]
-                elif '/' in h and h.split('/')[0] in rank:
-                    hl = h.split('/')[0]
-                elif os.path.exists(os.path.join(d, h)):
-                    hl = layer
-                elif h == 'curvefold.h':
-                    hl = 'cli'  # the umbrella: every layer, for users and the CLI
-                else:
-                    bad.append('src/%s:%d: includes "%s", which is no header of a layer' % (rel, n, h))
-                    continue
-                if rank[hl] > rank[layer]:
-                    bad.append('src/%s:%d: upward include of "%s" (layer %s) from layer %s' % (rel, n, h, hl, layer))
+            if rank[hl] > rank[layer]:
+                bad.append('src/%s:%d: upward include of "%s" (layer %s) from layer %s' % (rel, n, h, hl, layer))
     nmods = len(uses)
     nedges = sum(len(v) for v in edges.values())
     if bad:
