@@ -11,18 +11,6 @@
 
 
 /* ---------------------------------------------------------------- outputs */
-static void jstr(FILE *f, const char *s)
-{
-  fputc('"', f);
-  for (; s && *s; s++) {
-    unsigned char c = (unsigned char)*s;
-    if (c == '"' || c == '\\') fprintf(f, "\\%c", c);
-    else if (c < 0x20) fprintf(f, "\\u%04x", c);
-    else fputc(c, f);
-  }
-  fputc('"', f);
-}
-
 static void jnum(FILE *f, double v)
 {
   char b[32];
@@ -53,15 +41,15 @@ static cf_status design_json(const cf_problem *p, const cf_design *r, const cf_d
   FILE *f = cf_atomic_open(path, &tmp);
   if (!f) return CF_EIO;
   fprintf(f, "{\n  \"problem\": ");
-  jstr(f, problem_file);
+  cf_json_str(f, problem_file);
   fprintf(f, ",\n  \"version\": \"%s\",\n  \"model\": ", CF_VERSION);
-  jstr(f, r->model_name);
+  cf_json_str(f, r->model_name);
   fprintf(f, ",\n  \"model_description\": ");
-  jstr(f, strcmp(r->model_name, "tile") == 0      ? "one thickness per tile (the log form exact)"
+  cf_json_str(f, strcmp(r->model_name, "tile") == 0      ? "one thickness per tile (the log form exact)"
           : strcmp(r->model_name, "profile") == 0 ? "h(s): a Bernstein polynomial on the crease, constant along each ruling (the log form exact)"
                                                   : "h(x, y): a polynomial over the flat sheet (the ruling integral numerical)");
   fprintf(f, ",\n  \"coefficients_per_tile\": %d,\n  \"goal\": ", r->nb);
-  jstr(f, r->goal_name);
+  cf_json_str(f, r->goal_name);
   if (o->goal == CF_GOAL_BRANCH) {
     fprintf(f, ",\n  \"target_branch\": \"%s\",\n  \"margin\": \"%s\"", r->states[0].branch == CF_BRANCH_A ? "A" : "B",
             o->difference ? "E_other - E_target" : "E_other / E_target");
@@ -91,7 +79,7 @@ static cf_status design_json(const cf_problem *p, const cf_design *r, const cf_d
   }
   if (o->goal == CF_GOAL_PROFILE) {
     fprintf(f, ",\n  \"profile\": ");
-    jstr(f, o->profile);
+    cf_json_str(f, o->profile);
   }
   fprintf(f, ",\n  \"tiles\": [");
   int first = 1;
@@ -116,7 +104,7 @@ static cf_status design_json(const cf_problem *p, const cf_design *r, const cf_d
       fprintf(f, "]");
     }
     fprintf(f, ", \"set\": ");
-    jstr(f, r->set[k]);
+    cf_json_str(f, r->set[k]);
     fprintf(f, "}");
   }
   fprintf(f, "\n  ],\n  \"bounds\": [");
@@ -128,9 +116,9 @@ static cf_status design_json(const cf_problem *p, const cf_design *r, const cf_d
   jfield(f, "volume_after", r->volume_after);
   jfield(f, "volume_budget", r->volume_target);
   fprintf(f, ",\n  \"algorithm\": ");
-  jstr(f, r->algorithm);
+  cf_json_str(f, r->algorithm);
   fprintf(f, ",\n  \"nlopt_result\": %d,\n  \"nlopt_message\": ", r->nlopt_result);
-  jstr(f, r->nlopt_message);
+  cf_json_str(f, r->nlopt_message);
   fprintf(f, ",\n  \"evaluations\": %d,\n  \"recorded_nodes\": %ld,\n  \"states\": %d,\n  \"model_error\": ", r->nlopt_evals,
           r->nodes, r->nstates);
   jnum(f, r->model_error);
@@ -139,7 +127,7 @@ static cf_status design_json(const cf_problem *p, const cf_design *r, const cf_d
   jfield(f, "seconds_record", r->seconds_record);
   jfield(f, "seconds_optimize", r->seconds_optimize);
   fprintf(f, ",\n  \"verified\": %s,\n  \"message\": ", r->verified ? "true" : "false");
-  jstr(f, r->why);
+  cf_json_str(f, r->why);
   fprintf(f, "\n}\n");
   return cf_atomic_commit(f, tmp, path, !ferror(f));
 }

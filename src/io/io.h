@@ -6,6 +6,23 @@
 #include "app/app.h"
 #include "curvefold/output.h"
 
+/* text.c: a growable text buffer (bad: out of memory or a format error; cf_bp then does nothing) */
+typedef struct {
+  char *b;
+  size_t n, cap;
+  int bad;
+} cf_buf;
+void cf_bp(cf_buf *o, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+/* write the buffer atomically to path and free it (CF_ENOMEM when it went bad) */
+cf_status cf_buf_finish(cf_buf *o, const char *path);
+/* a JSON string ("" for NULL), escaped */
+void cf_json_str(FILE *f, const char *s);
+/* gnuplot wrote `tmp`: rename it to `final` when st is CF_OK, else remove it (CF_EIO) */
+cf_status cf_plot_commit(const char *tmp, const char *final, cf_status st);
+
+/* ascending doubles, for qsort */
+int cf_cmp_double(const void *a, const void *b);
+
 /* plot.c: run a gnuplot script (CF_EIO when gnuplot is missing or fails) */
 cf_status cf_gnuplot(const char *script);
 

@@ -1,0 +1,422 @@
+/* Meshes as files: VTK XML PolyData (ParaView), OBJ (Blender), FOLD (origami tools: crease
+ * pattern and folded form) and a PNG picture through gnuplot, all written atomically. */
+#define _POSIX_C_SOURCE 200809L
+#include "io/io.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+static void vtk_array(cf_buf *o, const char *name, int comps, const double *v, size_t n)
+{
+  cf_bp(o, "        <DataArray type=\"Float64\" Name=\"%s\" NumberOfComponents=\"%d\" format=\"ascii\">\n",
+     name, comps);
+  for (size_t i = 0; i < n; i++) {
+    cf_bp(o, "         ");
+    for (int c = 0; c < comps; c++) cf_bp(o, " %.17g", v[(size_t)comps * i + (size_t)c]);
+    cf_bp(o, "\n");
+  }
+  cf_bp(o, "        </DataArray>\n");
+}
+
+cf_status cf_write_vtp(const cf_mesh *m, int folded, const char *path)
+{
+  cf_buf o = {0};
+  double *ref = malloc(3 * m->np * sizeof *ref);
+  if (!ref) return CF_ENOMEM;
+  for (size_t i = 0; i < m->np; i++) {
+    ref[3 * i] = m->x[2 * i];
+    ref[3 * i + 1] = m->x[2 * i + 1];
+    ref[3 * i + 2] = 0;
+  }
+  cf_bp(&o, "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n");
+  cf_bp(&o, "  <PolyData>\n    <Piece NumberOfPoints=\"%zu\" NumberOfPolys=\"%zu\">\n", m->np, m->nt);
+  cf_bp(&o, "      <Points>\n");
+  vtk_array(&o, "Points", 3, folded ? m->y : ref, m->np);
+  cf_bp(&o, "      </Points>\n      <PointData Scalars=\"energy_density\" Normals=\"normal\">\n");
+  vtk_array(&o, "reference", 3, ref, m->np);
+  if (folded) vtk_array(&o, "normal", 3, m->n, m->np);
+  vtk_array(&o, "curvature", 1, m->lambda, m->np);
+  vtk_array(&o, "energy_density", 1, m->density, m->np);
+  if (m->h) vtk_array(&o, "thickness", 1, m->h, m->np);
+  cf_bp(&o, "      </PointData>\n      <CellData Scalars=\"tile\">\n");
+  cf_bp(&o, "        <DataArray type=\"Int32\" Name=\"tile\" format=\"ascii\">\n");
+  for (size_t i = 0; i < m->nt; i++) cf_bp(&o, " %d", m->tri_tile[i]);
+  cf_bp(&o, "\n        </DataArray>\n      </CellData>\n      <Polys>\n");
+  cf_bp(&o, "        <DataArray type=\"Int32\" Name=\"connectivity\" format=\"ascii\">\n");
+  for (size_t i = 0; i < m->nt; i++) cf_bp(&o, " %d %d %d\n", m->tri[3 * i], m->tri[3 * i + 1], m->tri[3 * i + 2]);
+  cf_bp(&o, "        </DataArray>\n        <DataArray type=\"Int32\" Name=\"offsets\" format=\"ascii\">\n");
+  for (size_t i = 0; i < m->nt; i++) cf_bp(&o, " %zu", 3 * (i + 1));
+  cf_bp(&o, "\n        </DataArray>\n      </Polys>\n    </Piece>\n  </PolyData>\n</VTKFile>\n");
+  free(ref);
+  return cf_buf_finish(&o, path);
+}
+
+cf_status cf_write_obj(const cf_mesh *m, const char *path)
+{
+  cf_buf o = {0};
+  cf_bp(&o, "# curvefold %s: folded tiles (g left, g right); vt = reference (flat sheet) coordinates\n",
+     CF_VERSION);
+  for (size_t i = 0; i < m->np; i++) cf_bp(&o, "v %.17g %.17g %.17g\n", m->y[3 * i], m->y[3 * i + 1], m->y[3 * i + 2]);
+  for (size_t i = 0; i < m->np; i++) cf_bp(&o, "vt %.17g %.17g\n", m->x[2 * i], m->x[2 * i + 1]);
+  for (size_t i = 0; i < m->np; i++) cf_bp(&o, "vn %.17g %.17g %.17g\n", m->n[3 * i], m->n[3 * i + 1], m->n[3 * i + 2]);
+  for (int side = 0; side < 2; side++) {
+    cf_bp(&o, "g %s\n", side == 0 ? "left" : "right");
+    for (size_t i = 0; i < m->nt; i++) {
+      if (m->tri_tile[i] != side) continue;
+      int a = m->tri[3 * i] + 1, b = m->tri[3 * i + 1] + 1, c = m->tri[3 * i + 2] + 1;
+      cf_bp(&o, "f %d/%d/%d %d/%d/%d %d/%d/%d\n", a, a, a, b, b, b, c, c, c);
+    }
+  }
+  return cf_buf_finish(&o, path);
+}
+
+/* FOLD 1.1: the grid's edges with the crease as M or V, the outer rows and end rulings as B,
+ * the other rulings and the diagonals as F; the folded form in the root frame, the crease
+ * pattern in a second frame. */
+/* FOLD 1.1 text: the folded form (vertices rep[0..nu-1] of the mesh, or all when rep is NULL;
+ * faces through newid, collapsed ones left out), the edges and their assignments, the crease
+ * pattern as a second frame */
+static void fold_json(cf_buf *o, const cf_mesh *m, int nu, const int *rep, const int *newid, size_t ne, const int *ev,
+                      const char *ea)
+{
+  cf_bp(o, "{\n  \"file_spec\": 1.1,\n  \"file_creator\": \"curvefold %s\",\n", CF_VERSION);
+  cf_bp(o, "  \"file_classes\": [\"singleModel\"],\n  \"frame_title\": \"folded form\",\n");
+  cf_bp(o, "  \"frame_classes\": [\"foldedForm\"],\n  \"frame_attributes\": [\"3D\"],\n");
+  cf_bp(o, "  \"vertices_coords\": [");
+  for (int i = 0; i < nu; i++) {
+    int k = rep ? rep[i] : i;
+    cf_bp(o, "%s[%.17g, %.17g, %.17g]", i ? ", " : "", m->y[3 * k], m->y[3 * k + 1], m->y[3 * k + 2]);
+  }
+  cf_bp(o, "],\n  \"faces_vertices\": [");
+  int first = 1;
+  for (size_t t = 0; t < m->nt; t++) {
+    int a = m->tri[3 * t], b = m->tri[3 * t + 1], c = m->tri[3 * t + 2];
+    if (newid) a = newid[a], b = newid[b], c = newid[c];
+    if (a == b || b == c || a == c) continue;
+    cf_bp(o, "%s[%d, %d, %d]", first ? "" : ", ", a, b, c);
+    first = 0;
+  }
+  cf_bp(o, "],\n  \"edges_vertices\": [");
+  for (size_t e = 0; e < ne; e++) cf_bp(o, "%s[%d, %d]", e ? ", " : "", ev[2 * e], ev[2 * e + 1]);
+  cf_bp(o, "],\n  \"edges_assignment\": [");
+  for (size_t e = 0; e < ne; e++) cf_bp(o, "%s\"%c\"", e ? ", " : "", ea[e]);
+  cf_bp(o, "],\n  \"file_frames\": [{\n    \"frame_title\": \"crease pattern\",\n");
+  cf_bp(o, "    \"frame_classes\": [\"creasePattern\"],\n    \"frame_attributes\": [\"2D\"],\n");
+  cf_bp(o, "    \"frame_inherit\": true,\n    \"frame_parent\": 0,\n    \"vertices_coords\": [");
+  for (int i = 0; i < nu; i++) {
+    int k = rep ? rep[i] : i;
+    cf_bp(o, "%s[%.17g, %.17g]", i ? ", " : "", m->x[2 * k], m->x[2 * k + 1]);
+  }
+  cf_bp(o, "]\n  }]\n}\n");
+}
+
+/* Block meshes and structures: the vertices merged where the flat sheet puts them at the same
+ * point (within 1e-10 of the sheet's size: neighbouring cells compute their shared creases
+ * separately), the edges found from the triangles: one triangle 'B', two of one tile (of one cell,
+ * or of two stacked cells) 'F', else a crease whose sense comes from the folded geometry: with the edge a -> b directed so
+ * that triangle L lies to its left on the flat sheet and R to its right, and n_L, n_R their folded
+ * normals (the images of +z), the fold is a valley seen from +z when (n_R x n_L).(y_b - y_a) > 0. */
+/* a hash of the flat sheet's squares of side tol: each vertex looks for a representative within
+ * tol in the 3 x 3 squares around its own (linear time, whatever the layout) */
+static uint64_t sq_hash(long ix, long iy)
+{
+  uint64_t h = (uint64_t)ix * 0x9E3779B97F4A7C15ull ^ ((uint64_t)iy + 0x632BE59BD9B4E019ull) * 0xBF58476D1CE4E5B9ull;
+  return h ^ (h >> 31);
+}
+typedef struct {
+  int a, b, t0, t1, count;
+} fedge;
+static int cmp_edge(const void *pa, const void *pb)
+{
+  const fedge *x = pa, *y = pb;
+  if (x->a != y->a) return (x->a > y->a) - (x->a < y->a);
+  return (x->b > y->b) - (x->b < y->b);
+}
+
+/* the triangle's group: a block mesh's tile; a structure's tile in its cell */
+static int tri_group(const cf_mesh *m, size_t t)
+{
+  if (m->nblock || m->ncopy[0] <= 0) return m->tri_tile[t];
+  size_t per = (m->ns + 1) * (1 + 2 * m->nv);
+  return 2 * (int)((size_t)m->tri[3 * t] / per) + m->tri_tile[t];
+}
+
+/* the folded normal of triangle t with its vertices taken counterclockwise on the flat sheet */
+static void flat_ccw_normal(const cf_mesh *m, size_t t, double nn[3])
+{
+  int v[3] = {m->tri[3 * t], m->tri[3 * t + 1], m->tri[3 * t + 2]};
+  double ar = (m->x[2 * v[1]] - m->x[2 * v[0]]) * (m->x[2 * v[2] + 1] - m->x[2 * v[0] + 1]) -
+              (m->x[2 * v[1] + 1] - m->x[2 * v[0] + 1]) * (m->x[2 * v[2]] - m->x[2 * v[0]]);
+  if (ar < 0) {
+    int tmp = v[1];
+    v[1] = v[2], v[2] = tmp;
+  }
+  double a[3], b[3];
+  for (int i = 0; i < 3; i++) a[i] = m->y[3 * v[1] + i] - m->y[3 * v[0] + i], b[i] = m->y[3 * v[2] + i] - m->y[3 * v[0] + i];
+  nn[0] = a[1] * b[2] - a[2] * b[1], nn[1] = a[2] * b[0] - a[0] * b[2], nn[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+/* an edge of two or more triangles: 'F' within a tile, else the crease's sense from the geometry */
+static char crease_assignment(const cf_mesh *m, const fedge *E, const int *rep, const int *newid)
+{
+  char c = 'B';
+  if (E->count >= 2) {
+    size_t t0 = (size_t)E->t0, t1 = (size_t)E->t1;
+    /* one tile of one cell, or the same tile of two cells (stacked cells continue a tile
+     * across their straight end rulings): no crease */
+    if (tri_group(m, t0) == tri_group(m, t1) || m->tri_tile[t0] == m->tri_tile[t1]) c = 'F';
+    else if (m->cell_tris && t0 / m->cell_tris != t1 / m->cell_tris) c = 'F'; /* smooth cells' sides */
+    else {
+      /* the representatives of the edge's ends; which triangle lies to the left of a -> b */
+      int ra = rep[E->a], rb = rep[E->b], third = -1;
+      for (int k = 0; k < 3; k++) {
+        int v = newid[m->tri[3 * t0 + k]];
+        if (v != E->a && v != E->b) third = rep[v];
+      }
+      double side = 0;
+      if (third >= 0)
+        side = (m->x[2 * rb] - m->x[2 * ra]) * (m->x[2 * third + 1] - m->x[2 * ra + 1]) -
+               (m->x[2 * rb + 1] - m->x[2 * ra + 1]) * (m->x[2 * third] - m->x[2 * ra]);
+      double nl[3], nr[3];
+      flat_ccw_normal(m, side > 0 ? t0 : t1, nl);
+      flat_ccw_normal(m, side > 0 ? t1 : t0, nr);
+      double cr[3] = {nr[1] * nl[2] - nr[2] * nl[1], nr[2] * nl[0] - nr[0] * nl[2], nr[0] * nl[1] - nr[1] * nl[0]};
+      double d = 0;
+      for (int i = 0; i < 3; i++) d += cr[i] * (m->y[3 * rb + i] - m->y[3 * ra + i]);
+      double sc = sqrt(nl[0] * nl[0] + nl[1] * nl[1] + nl[2] * nl[2]) * sqrt(nr[0] * nr[0] + nr[1] * nr[1] + nr[2] * nr[2]);
+      /* a crease with no measurable angle: unfolded ('F') when the normals agree, folded flat
+       * ('U': its sense is the layers' order, which the normals do not tell) when they oppose */
+      double ndot = nl[0] * nr[0] + nl[1] * nr[1] + nl[2] * nr[2];
+      c = fabs(d) <= 1e-12 * sc * sqrt((m->y[3 * rb] - m->y[3 * ra]) * (m->y[3 * rb] - m->y[3 * ra]) +
+                                          (m->y[3 * rb + 1] - m->y[3 * ra + 1]) * (m->y[3 * rb + 1] - m->y[3 * ra + 1]) +
+                                          (m->y[3 * rb + 2] - m->y[3 * ra + 2]) * (m->y[3 * rb + 2] - m->y[3 * ra + 2]))
+              ? (ndot > 0 ? 'F' : 'U')
+              : d > 0 ? 'V' : 'M';
+    }
+  }
+  return c;
+}
+
+static cf_status write_fold_generic(const cf_mesh *m, const char *path)
+{
+  size_t np = m->np, nt = m->nt;
+  int *rep = malloc(np * sizeof *rep), *newid = malloc(np * sizeof *newid);
+  fedge *E = malloc(3 * nt * sizeof *E);
+  if (!rep || !newid || !E) {
+    free(rep), free(newid), free(E);
+    return CF_ENOMEM;
+  }
+  double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
+  for (size_t i = 0; i < np; i++) {
+    for (int k = 0; k < 2; k++) lo[k] = fmin(lo[k], m->x[2 * i + k]), hi[k] = fmax(hi[k], m->x[2 * i + k]);
+  }
+  double tol = 1e-10 * fmax(fmax(hi[0] - lo[0], hi[1] - lo[1]), 1e-300);
+  size_t cap = 1;
+  while (cap < 2 * np + 1) cap <<= 1;
+  int *slot = malloc(cap * sizeof *slot); /* representatives (vertex indices), -1 empty */
+  if (!slot) {
+    free(rep), free(newid), free(E);
+    return CF_ENOMEM;
+  }
+  for (size_t q = 0; q < cap; q++) slot[q] = -1;
+  int nu = 0;
+  for (size_t i = 0; i < np; i++) {
+    int k = (int)i, found = -1;
+    long ix = (long)floor((m->x[2 * i] - lo[0]) / tol), iy = (long)floor((m->x[2 * i + 1] - lo[1]) / tol);
+    for (long dx = -1; dx <= 1 && found < 0; dx++)
+      for (long dy = -1; dy <= 1 && found < 0; dy++) {
+        long jx = ix + dx, jy = iy + dy;
+        for (size_t q = sq_hash(jx, jy) & (cap - 1); slot[q] >= 0; q = (q + 1) & (cap - 1)) {
+          int o = slot[q];
+          long ox = (long)floor((m->x[2 * o] - lo[0]) / tol), oy = (long)floor((m->x[2 * o + 1] - lo[1]) / tol);
+          if (ox == jx && oy == jy && fabs(m->x[2 * o] - m->x[2 * i]) <= tol && fabs(m->x[2 * o + 1] - m->x[2 * i + 1]) <= tol) {
+            found = newid[o];
+            break;
+          }
+        }
+      }
+    if (found >= 0) newid[k] = found;
+    else {
+      rep[nu] = k, newid[k] = nu++;
+      size_t q = sq_hash(ix, iy) & (cap - 1);
+      while (slot[q] >= 0) q = (q + 1) & (cap - 1);
+      slot[q] = k;
+    }
+  }
+  free(slot);
+  size_t ne = 0;
+  for (size_t t = 0; t < nt; t++)
+    for (int e = 0; e < 3; e++) {
+      int a = newid[m->tri[3 * t + e]], b = newid[m->tri[3 * t + (e + 1) % 3]];
+      if (a == b) continue; /* a collapsed triangle at a Miura vertex */
+      E[ne].a = a < b ? a : b, E[ne].b = a < b ? b : a, E[ne].t0 = (int)t, E[ne].t1 = -1, E[ne].count = 1;
+      ne++;
+    }
+  qsort(E, ne, sizeof *E, cmp_edge);
+  size_t nd = 0;
+  for (size_t i = 0; i < ne; i++) {
+    if (nd > 0 && E[nd - 1].a == E[i].a && E[nd - 1].b == E[i].b) {
+      E[nd - 1].count++;
+      E[nd - 1].t1 = E[i].t0;
+    } else E[nd++] = E[i];
+  }
+  int *ev = malloc(2 * (nd + 1) * sizeof *ev);
+  char *ea = malloc(nd + 1);
+  if (!ev || !ea) {
+    free(ev), free(ea), free(rep), free(newid), free(E);
+    return CF_ENOMEM;
+  }
+  for (size_t e = 0; e < nd; e++) {
+    ev[2 * e] = E[e].a, ev[2 * e + 1] = E[e].b;
+    ea[e] = crease_assignment(m, &E[e], rep, newid);
+  }
+  cf_buf o = {0};
+  fold_json(&o, m, nu, rep, newid, nd, ev, ea);
+  free(ev), free(ea), free(rep), free(newid), free(E);
+  return cf_buf_finish(&o, path);
+}
+
+cf_status cf_write_fold(const cf_mesh *m, const char *path)
+{
+  if (m->nblock || m->ncopy[0] > 0) return write_fold_generic(m, path);
+  cf_buf o = {0};
+  size_t ns = m->ns, nv = m->nv;
+  size_t cap = (ns + 2 * (ns * nv + (ns + 1) * nv + ns * nv)) * (size_t)(m->ncopy[0] > 0 ? m->ncopy[0] * m->ncopy[1] : 1);
+  int *ev = malloc(2 * cap * sizeof *ev);
+  char *ea = malloc(cap);
+  if (!ev || !ea) {
+    free(ev);
+    free(ea);
+    return CF_ENOMEM;
+  }
+  size_t ne = 0;
+#define EDGE(a, b, c)                \
+  do {                               \
+    ev[2 * ne] = (int)(a);           \
+    ev[2 * ne + 1] = (int)(b);       \
+    ea[ne++] = (c);                  \
+  } while (0)
+  /* a structure repeats the cell's layout; its shared creases (the cells' outer rows and end
+   * rulings inside the structure) are creases of unassigned sense ('U'), the outermost ones 'B' */
+  int c0 = m->ncopy[0] > 0 ? m->ncopy[0] : 1, c1 = m->ncopy[1] > 0 ? m->ncopy[1] : 1, structure = m->ncopy[0] > 0;
+  size_t per = (ns + 1) * (1 + 2 * nv);
+  for (int q = 0; q < c1; q++)
+    for (int p = 0; p < c0; p++) {
+      size_t base = per * (size_t)(q * c0 + p);
+      for (size_t i = 0; i < ns; i++)
+        EDGE(base + cf_mesh_vid(ns, nv, 0, i, 0), base + cf_mesh_vid(ns, nv, 0, i + 1, 0), structure ? 'U' : m->valley ? 'V' : 'M');
+      for (int side = 0; side < 2; side++) {
+        int outer_inside = structure && ((side == 1 && p < c0 - 1) || (side == 0 && p > 0));
+        for (size_t i = 0; i < ns; i++)
+          for (size_t j = 1; j <= nv; j++)
+            EDGE(base + cf_mesh_vid(ns, nv, side, i, j), base + cf_mesh_vid(ns, nv, side, i + 1, j), j == nv ? (outer_inside ? 'U' : 'B') : 'F');
+        for (size_t i = 0; i <= ns; i++) {
+          int end_inside = structure && ((i == 0 && q > 0) || (i == ns && q < c1 - 1));
+          for (size_t j = 0; j < nv; j++)
+            EDGE(base + cf_mesh_vid(ns, nv, side, i, j), base + cf_mesh_vid(ns, nv, side, i, j + 1),
+                 (i == 0 || i == ns) ? (end_inside ? 'U' : 'B') : 'F');
+        }
+        for (size_t i = 0; i < ns; i++)
+          for (size_t j = 0; j < nv; j++) EDGE(base + cf_mesh_vid(ns, nv, side, i, j), base + cf_mesh_vid(ns, nv, side, i + 1, j + 1), 'F');
+      }
+    }
+#undef EDGE
+  fold_json(&o, m, (int)m->np, NULL, NULL, ne, ev, ea);
+  free(ev);
+  free(ea);
+  return cf_buf_finish(&o, path);
+}
+
+/* ---------------------------------------------------------------- pictures */
+cf_status cf_write_shape_png(const cf_mesh *m, const char *title, const char *path)
+{
+  size_t pl = strlen(path);
+  char *dat = malloc(pl + 16), *png = malloc(pl + 16);
+  if (!dat || !png) {
+    free(dat);
+    free(png);
+    return CF_ENOMEM;
+  }
+  snprintf(dat, pl + 16, "%s.tmpXXXXXX", path);
+  int fd = mkstemp(dat);
+  cf_status st = CF_EIO;
+  FILE *f = fd >= 0 ? fdopen(fd, "w") : NULL;
+  if (!f) {
+    if (fd >= 0) close(fd);
+    goto out;
+  }
+  /* one grid per tile (rows along the rulings, a blank line per s), tiles as data blocks; a
+   * structure's cells one after the other (block 2c + side) */
+  size_t ns = m->ns, nv = m->nv, per = (ns + 1) * (1 + 2 * nv);
+  int ncells = m->ncopy[0] > 0 ? m->ncopy[0] * m->ncopy[1] : 1;
+  /* a large mesh is drawn on every st-th row and column of its grids (the last always), so that
+   * gnuplot draws about 1.5e5 points: the picture is for looking, the files keep every vertex */
+  size_t sk = (size_t)ceil(sqrt((double)m->np / 1.5e5));
+  if (sk < 1) sk = 1;
+  /* a block mesh: its blocks as they are */
+  for (size_t b = 0; b < m->nblock; b++) {
+    size_t ni = m->blk[3 * b + 1], nj = m->blk[3 * b + 2];
+    for (size_t i = 0; i < ni; i = (i + sk < ni || i + 1 == ni) ? i + sk : ni - 1) {
+      for (size_t j = 0; j < nj; j = (j + sk < nj || j + 1 == nj) ? j + sk : nj - 1) {
+        size_t k = m->blk[3 * b] + i * nj + j;
+        fprintf(f, "%.9g %.9g %.9g %.9g %.9g %.9g\n", m->x[2 * k], m->x[2 * k + 1], m->y[3 * k], m->y[3 * k + 1],
+                m->y[3 * k + 2], m->density[k]);
+      }
+      fprintf(f, "\n");
+    }
+    fprintf(f, "\n");
+  }
+  int nblocks = m->nblock ? (int)m->nblock : 2 * ncells;
+  for (int blk = 0; m->nblock == 0 && blk < 2 * ncells; blk++) {
+    int side = blk % 2;
+    size_t base = per * (size_t)(blk / 2);
+    for (size_t i = 0; i <= ns; i = (i + sk <= ns || i == ns) ? i + sk : ns) {
+      for (size_t j = 0; j <= nv; j = (j + sk <= nv || j == nv) ? j + sk : nv) {
+        size_t k = base + cf_mesh_vid(ns, nv, side, i, j);
+        fprintf(f, "%.9g %.9g %.9g %.9g %.9g %.9g\n", m->x[2 * k], m->x[2 * k + 1], m->y[3 * k],
+                m->y[3 * k + 1], m->y[3 * k + 2], m->density[k]);
+      }
+      fprintf(f, "\n");
+    }
+    fprintf(f, "\n");
+  }
+  if (fclose(f) != 0) goto out;
+  snprintf(png, pl + 16, "%s.tmp.png", path);
+  FILE *g = popen("gnuplot 2>/dev/null", "w");
+  if (!g) goto out;
+  /* the title is printed, not interpreted: quotes and backslashes are dropped */
+  char safe[200];
+  size_t q = 0;
+  for (const char *c = title ? title : ""; *c && q + 1 < sizeof safe; c++)
+    if (*c != '"' && *c != '\\' && *c != '\n') safe[q++] = *c;
+  safe[q] = 0;
+  fprintf(g,
+          "set terminal pngcairo size 1400,640 font ',11'\n"
+          "set output '%s'\n"
+          "set multiplot layout 1,2 title \"%s\"\n"
+          "set palette defined (0 '#2c3e91', 0.5 '#f7f7b0', 1 '#b2182b')\n"
+          "set cblabel 'energy density (Em h^3/24) Lambda^2'\n"
+          "set title 'flat sheet (crease pattern)'\n"
+          "set view map\nset size ratio -1\nunset key\nset xlabel 'x'\nset ylabel 'y'\n"
+          "splot for [b=0:%d] '%s' index b using 1:2:(0):6 with pm3d\n"
+          "set title 'folded tiles'\nset view 60,30\nset size noratio\nset view equal xyz\n"
+          "set xlabel 'X'\nset ylabel 'Y'\nset zlabel 'Z'\nset pm3d depthorder border lc rgb '#404040' lw 0.3\n"
+          "splot for [b=0:%d] '%s' index b using 3:4:5:6 with pm3d\n"
+          "unset multiplot\nset output\n",
+          png, safe, nblocks - 1, dat, nblocks - 1, dat);
+  int rc = pclose(g);
+  if (rc == 0 && rename(png, path) == 0) st = CF_OK;
+  else unlink(png);
+out:
+  unlink(dat);
+  free(dat);
+  free(png);
+  return st;
+}

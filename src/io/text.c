@@ -1,0 +1,71 @@
+/* Helpers of the writers: a growable text buffer written atomically, JSON strings, and the
+ * commit of a picture that gnuplot wrote under a temporary name. */
+#include "io/io.h"
+
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <unistd.h>
+
+void cf_bp(cf_buf *o, const char *fmt, ...)
+{
+  if (o->bad) return;
+  for (;;) {
+    va_list ap;
+    va_start(ap, fmt);
+    int k = vsnprintf(o->b ? o->b + o->n : NULL, o->b ? o->cap - o->n : 0, fmt, ap);
+    va_end(ap);
+    if (k < 0) {
+      o->bad = 1;
+      return;
+    }
+    if (o->b && o->n + (size_t)k < o->cap) {
+      o->n += (size_t)k;
+      return;
+    }
+    size_t nc = o->cap ? o->cap * 2 : 65536;
+    while (nc < o->n + (size_t)k + 1) nc *= 2;
+    char *nb = realloc(o->b, nc);
+    if (!nb) {
+      o->bad = 1;
+      return;
+    }
+    o->b = nb;
+    o->cap = nc;
+  }
+}
+
+cf_status cf_buf_finish(cf_buf *o, const char *path)
+{
+  cf_status st = o->bad ? CF_ENOMEM : cf_write_atomic(path, o->b, o->n);
+  free(o->b);
+  return st;
+}
+/* ---------------------------------------------------------------- scans */
+void cf_json_str(FILE *f, const char *s)
+{
+  fputc('"', f);
+  for (; s && *s; s++) {
+    unsigned char c = (unsigned char)*s;
+    if (c == '"' || c == '\\') fprintf(f, "\\%c", c);
+    else if (c < 0x20) fprintf(f, "\\u%04x", c);
+    else fputc(c, f);
+  }
+  fputc('"', f);
+}
+
+
+/* gnuplot writes to a temporary name that is renamed when it succeeded */
+cf_status cf_plot_commit(const char *tmp, const char *final, cf_status st)
+{
+  if (st == CF_OK && rename(tmp, final) == 0) return CF_OK;
+  unlink(tmp);
+  return CF_EIO;
+}
+
+/* ascending doubles, for qsort */
+int cf_cmp_double(const void *a, const void *b)
+{
+  double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
