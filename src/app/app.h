@@ -1,5 +1,6 @@
-/* src/app: the application layer: scans, crease paths, structure and vertex paths, design.  Internal to the library (not installed); a module includes the header of its
- * own layer, which includes those of the layers below. */
+/* src/app: the application layer: scans, crease paths, structure and vertex paths, design.
+ * Internal to the library (not installed); a module includes the header of its own layer, which
+ * includes those of the layers below. */
 #ifndef CF_APP_INTERNAL_H
 #define CF_APP_INTERNAL_H
 

@@ -1,11 +1,13 @@
-/* src/base: the base layer: status, number formatting, clocks, atomic files, small helpers.  Internal to the library (not installed); a module includes the header of its
- * own layer, which includes those of the layers below. */
+/* src/base: the base layer: status, number formatting, clocks, atomic files, small helpers.
+ * Internal to the library (not installed); a module includes the header of its own layer, which
+ * includes those of the layers below. */
 #ifndef CF_BASE_INTERNAL_H
 #define CF_BASE_INTERNAL_H
 
 #include "curvefold/status.h"
 #include "curvefold/atomic.h"
 #include <stdio.h>
+#include <math.h>
 #include <string.h>
 
 /* atomic.c: a temporary file next to `path`, renamed over it by commit when ok (else removed). */
@@ -17,6 +19,16 @@ int cf_fmt17(double v, char *out);
 
 /* clock.c: seconds on the monotonic clock, for the timings reports print */
 double cf_now_s(void);
+
+/* 3-vectors: the one definition of the products (the orbit layer's geometry) */
+static inline double cf_dot3(const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+static inline double cf_norm3(const double a[3]) { return sqrt(cf_dot3(a, a)); }
+/* c = a x b (c may alias a or b) */
+static inline void cf_cross3(const double a[3], const double b[3], double c[3])
+{
+  double r[3] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+  memcpy(c, r, sizeof r);
+}
 
 #define CF_PI 3.14159265358979323846
 

@@ -1,5 +1,6 @@
-/* src/core: the core layer: expressions, fields, crease kinematics, frames, tiles, energy, gradients, meshes, collisions.  Internal to the library (not installed); a module includes the header of its
- * own layer, which includes those of the layers below. */
+/* src/core: the core layer: expressions, fields, crease kinematics, frames, tiles, energy,
+ * gradients, meshes, collisions. Internal to the library (not installed); a module includes the
+ * header of its own layer, which includes those of the layers below. */
 #ifndef CF_CORE_INTERNAL_H
 #define CF_CORE_INTERNAL_H
 

@@ -1,5 +1,6 @@
-/* src/io: the output layer: VTK, OBJ, FOLD, CSV and JSON writers, pictures through gnuplot.  Internal to the library (not installed); a module includes the header of its
- * own layer, which includes those of the layers below. */
+/* src/io: the output layer: VTK, OBJ, FOLD, CSV and JSON writers, pictures through gnuplot.
+ * Internal to the library (not installed); a module includes the header of its own layer, which
+ * includes those of the layers below. */
 #ifndef CF_IO_INTERNAL_H
 #define CF_IO_INTERNAL_H
 

@@ -35,17 +35,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-static void cross(const double a[3], const double b[3], double c[3])
-{
-  double r[3] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-  memcpy(c, r, sizeof r);
-}
-static double dot(const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-static double norm(const double a[3]) { return sqrt(dot(a, a)); }
 static double dist3(const double a[3], const double b[3])
 {
   double d[3] = {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
-  return norm(d);
+  return cf_norm3(d);
 }
 
 /* the outer loop: flat corners x, folded corners y, the tiles' normals N at s = length */
@@ -218,10 +211,10 @@ static void screw_to(const double d[3], const double P[3], const double a[3], co
 {
   double ra[3], rb[3], c[3];
   for (int i = 0; i < 3; i++) ra[i] = a[i] - P[i], rb[i] = b[i] - P[i];
-  double ka = dot(ra, d), kb = dot(rb, d);
+  double ka = cf_dot3(ra, d), kb = cf_dot3(rb, d);
   for (int i = 0; i < 3; i++) ra[i] -= ka * d[i], rb[i] -= kb * d[i];
-  cross(ra, rb, c);
-  *theta = atan2(dot(c, d), dot(ra, rb));
+  cf_cross3(ra, rb, c);
+  *theta = atan2(cf_dot3(c, d), cf_dot3(ra, rb));
   *tau = kb - ka;
 }
 
@@ -241,10 +234,10 @@ static double side_fold(const cf_isometry *g, const double Nin[3], const double 
   double RN[3], e[3], c[3];
   turned(g, Nout, RN);
   for (int i = 0; i < 3; i++) e[i] = yb[i] - ya[i];
-  double ne = norm(e);
+  double ne = cf_norm3(e);
   for (int i = 0; i < 3; i++) e[i] /= ne;
-  cross(Nin, RN, c);
-  return atan2(dot(c, e), dot(Nin, RN));
+  cf_cross3(Nin, RN, c);
+  return atan2(cf_dot3(c, e), cf_dot3(Nin, RN));
 }
 
 /* the folded outer loop's half-turn line h (unit u, through the centre M) and the frame a, w = u x
@@ -258,8 +251,8 @@ static cf_status half_turn_frame(const cf_miura *m, double u[3], double M[3], do
   double d02[3], d13[3];
   for (int i = 0; i < 3; i++)
     d02[i] = y[2][i] - y[0][i], d13[i] = y[3][i] - y[1][i], M[i] = (y[0][i] + y[1][i] + y[2][i] + y[3][i]) / 4;
-  cross(d02, d13, u);
-  double nu = norm(u);
+  cf_cross3(d02, d13, u);
+  double nu = cf_norm3(u);
   if (!(nu > 1e-12 * P * P)) {
     snprintf(msg, len, "vertex.loops.cell: the folded outer loop's diagonals are parallel (the cell is degenerate); "
              "expected a vertex that is folded");
@@ -267,16 +260,16 @@ static cf_status half_turn_frame(const cf_miura *m, double u[3], double M[3], do
   }
   for (int i = 0; i < 3; i++) u[i] /= nu;
   for (int i = 0; i < 3; i++) a[i] = y[3][i] - y[0][i];
-  double ka = dot(a, u);
+  double ka = cf_dot3(a, u);
   for (int i = 0; i < 3; i++) a[i] -= ka * u[i];
-  double na = norm(a);
+  double na = cf_norm3(a);
   if (!(na > 1e-9 * P)) {
     snprintf(msg, len, "vertex.loops.cell: the side from crease 1's end to crease 4's runs along the loop's half-turn line; "
              "no axis angle can be measured from it");
     return CF_EINVAL;
   }
   for (int i = 0; i < 3; i++) a[i] /= na;
-  cross(u, a, w);
+  cf_cross3(u, a, w);
   return CF_OK;
 }
 
@@ -296,8 +289,8 @@ static cf_status generators(cf_miura *m, char *msg, size_t len)
   for (int i = 0; i < 3; i++) d[i] = cos(m->laxis) * a[i] + sin(m->laxis) * w[i];
   double r0[3], r1[3];
   for (int i = 0; i < 3; i++) r0[i] = y[0][i] - M[i], r1[i] = y[1][i] - M[i];
-  double den = 2 * (dot(u, r0) - dot(u, r1));
-  double num = dot(r0, r0) - dot(r1, r1) - dot(r0, d) * dot(r0, d) + dot(r1, d) * dot(r1, d);
+  double den = 2 * (cf_dot3(u, r0) - cf_dot3(u, r1));
+  double num = cf_dot3(r0, r0) - cf_dot3(r1, r1) - cf_dot3(r0, d) * cf_dot3(r0, d) + cf_dot3(r1, d) * cf_dot3(r1, d);
   if (!(fabs(den) > 1e-9 * P)) {
     snprintf(msg, len, "vertex.loops.cell: the folded outer loop is flat (its corners lie at one height along its half-turn "
              "line, %.3g apart): the cells tile a plane, no screw axis exists; expected a folded loop", fabs(den) / 2);
@@ -312,9 +305,9 @@ static cf_status generators(cf_miura *m, char *msg, size_t len)
   {
     double r[3];
     for (int i = 0; i < 3; i++) r[i] = y[0][i] - Pt[i];
-    double k = dot(r, d);
+    double k = cf_dot3(r, d);
     for (int i = 0; i < 3; i++) r[i] -= k * d[i];
-    m->lradius = norm(r);
+    m->lradius = cf_norm3(r);
   }
   if (!isfinite(m->lradius) || cf_screw(d, m->ltheta[0], m->ltau[0], Pt, &m->lgen[0]) != CF_OK ||
       cf_screw(d, m->ltheta[1], m->ltau[1], Pt, &m->lgen[1]) != CF_OK) {
@@ -431,14 +424,14 @@ static cf_status smooth_axis(cf_miura *m, char *msg, size_t len)
   for (int i = 0; i < 4; i++)
     for (int j = i + 1; j < 4; j++) {
       double c[3];
-      cross(m->binormal[i], m->binormal[j], c);
-      if (norm(c) > best) best = norm(c), memcpy(e, c, sizeof c);
+      cf_cross3(m->binormal[i], m->binormal[j], c);
+      if (cf_norm3(c) > best) best = cf_norm3(c), memcpy(e, c, sizeof c);
     }
   double u[3], M[3], a[3], w[3];
   if (best > 1e-6 && half_turn_frame(m, u, M, a, w, NULL, 0) == CF_OK) {
     for (int i = 0; i < 3; i++) e[i] /= best;
-    if (fabs(dot(e, u)) < 1e-8) {
-      m->laxis = atan2(dot(e, w), dot(e, a));
+    if (fabs(cf_dot3(e, u)) < 1e-8) {
+      m->laxis = atan2(cf_dot3(e, w), cf_dot3(e, a));
       if (m->laxis < 0) m->laxis += CF_PI; /* e and -e: one axis; the angle in [0, pi) as the search gives it */
       if (m->laxis >= CF_PI) m->laxis -= CF_PI;
       cf_status st = generators(m, msg, len);

@@ -52,24 +52,17 @@
 #define LMAX CF_MIURA_MAX
 #define LNP 513 /* grid points in s */
 
-static void cross(const double a[3], const double b[3], double c[3])
-{
-  double r[3] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-  memcpy(c, r, sizeof r);
-}
-static double dot(const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-static double norm(const double a[3]) { return sqrt(dot(a, a)); }
 /* (I - u u) a / d */
 static void perp(const double u[3], const double a[3], double d, double o[3])
 {
-  double k = dot(u, a);
+  double k = cf_dot3(u, a);
   for (int i = 0; i < 3; i++) o[i] = (a[i] - k * u[i]) / d;
 }
 /* Rodrigues: a rotated by angle about the unit axis u */
 static void rotate(const double u[3], double angle, const double a[3], double o[3])
 {
-  double ua[3], c = cos(angle), s = sin(angle), k = dot(u, a);
-  cross(u, a, ua);
+  double ua[3], c = cos(angle), s = sin(angle), k = cf_dot3(u, a);
+  cf_cross3(u, a, ua);
   for (int i = 0; i < 3; i++) o[i] = c * a[i] + s * ua[i] + (1 - c) * k * u[i];
 }
 /* int_0^1 dv / ((1 - v) a + v b), a, b > 0 */
@@ -164,10 +157,10 @@ static int eval(lctx *L, double s, const double *X, lstate *S)
   for (int k = 0; k < n; k++) {
     const double *Nm = X + ON(n, (k + n - 1) % n), *Nk = X + ON(n, k);
     double u[3];
-    cross(Nm, Nk, u);
-    S->u[k] = norm(u);
+    cf_cross3(Nm, Nk, u);
+    S->u[k] = cf_norm3(u);
     if (!(S->u[k] > 1e-4)) { /* a fold below 1e-4 rad: the crease is gone (and the steps would shrink to nothing) */
-      if (dot(Nm, Nk) > 0)
+      if (cf_dot3(Nm, Nk) > 0)
         snprintf(L->why, sizeof L->why, "crease %d unfolds at s=%.9g (its fold angle falls to 0)", k + 1, s);
       else
         snprintf(L->why, sizeof L->why, "crease %d folds flat at s=%.9g (its fold angle reaches 180 degrees: the tiles "
@@ -180,20 +173,20 @@ static int eval(lctx *L, double s, const double *X, lstate *S)
   for (int j = 0; j < n; j++) {
     const double *y0 = X + OY(j), *y1 = X + OY((j + 1) % n);
     double e[3] = {y1[0] - y0[0], y1[1] - y0[1], y1[2] - y0[2]};
-    S->e[j] = norm(e);
+    S->e[j] = cf_norm3(e);
     if (!(S->e[j] > 0)) {
       snprintf(L->why, sizeof L->why, "the ruling of tile %d has no length at s=%.9g", j + 1, s);
       L->code = CF_EINVAL;
       return 1;
     }
     for (int i = 0; i < 3; i++) S->r[j][i] = e[i] / S->e[j];
-    cross(X + ON(n, j), S->r[j], S->mm[j]);
+    cf_cross3(X + ON(n, j), S->r[j], S->mm[j]);
   }
   S->G = 1;
   for (int k = 0; k < n; k++) {
     int km = (k + n - 1) % n;
-    S->num[k] = dot(S->T[k], S->mm[km]);
-    S->den[k] = dot(S->T[k], S->mm[k]);
+    S->num[k] = cf_dot3(S->T[k], S->mm[km]);
+    S->den[k] = cf_dot3(S->T[k], S->mm[k]);
     if (!(fabs(S->den[k]) > 1e-9) || !(fabs(S->num[k]) > 1e-9)) {
       snprintf(L->why, sizeof L->why, "a ruling runs along crease %d at s=%.9g (the loop is not transversal)", k + 1, s);
       L->code = CF_EINVAL;
@@ -215,13 +208,13 @@ static int eval(lctx *L, double s, const double *X, lstate *S)
   for (int k = 0; k < n; k++) {
     int km = (k + n - 1) % n;
     double a1[3], a2[3], up[3];
-    cross(S->dN[km], X + ON(n, k), a1);
-    cross(X + ON(n, km), S->dN[k], a2);
+    cf_cross3(S->dN[km], X + ON(n, k), a1);
+    cf_cross3(X + ON(n, km), S->dN[k], a2);
     for (int i = 0; i < 3; i++) up[i] = L->sig[k] * (a1[i] + a2[i]);
     perp(S->T[k], up, S->u[k], S->dT[k]);
     double nt[3];
-    cross(X + ON(n, k), S->T[k], nt);
-    S->dth[k] = dot(S->dT[k], nt);
+    cf_cross3(X + ON(n, k), S->T[k], nt);
+    S->dth[k] = cf_dot3(S->dT[k], nt);
   }
   if (m->lsheet) return sheet_rates(L, s, X, S);
   for (int k = 0; k < n; k++) {
@@ -241,8 +234,8 @@ static int tile_rates(lctx *L, double s, lstate *S)
   int n = L->n;
   for (int j = 0; j < n; j++) {
     int j1 = (j + 1) % n;
-    S->a[j] = S->c[j] * dot(S->T[j], S->mm[j]);
-    S->b[j] = S->c[j1] * dot(S->T[j1], S->mm[j]);
+    S->a[j] = S->c[j] * cf_dot3(S->T[j], S->mm[j]);
+    S->b[j] = S->c[j1] * cf_dot3(S->T[j1], S->mm[j]);
     /* X_s.m_j vanishing inside the tile: the curvature -beta/(X_s.m) blows up there (the edge of
      * regression enters the tile); refused once it is 1e-4 of the speeds, before the steps shrink */
     double cmin = fmin(S->c[j], S->c[j1]) * 1e-4;
@@ -296,32 +289,32 @@ static int cone(const cf_miura *m, double T[][3], double N[][3], char *msg, size
   T[0][0] = 1, N[0][2] = 1;
   for (int k = 0; k + 1 <= n - 2; k++) {
     double nt[3];
-    cross(N[k], T[k], nt);
+    cf_cross3(N[k], T[k], nt);
     for (int i = 0; i < 3; i++) T[k + 1][i] = cos(m->sector[k]) * T[k][i] + sin(m->sector[k]) * nt[i];
     if (k + 1 <= n - 3) rotate(T[k + 1], m->lfold[k + 1], N[k], N[k + 1]);
   }
   const double *a = T[n - 2], *b = T[0];
-  double g = dot(a, b), ca = cos(m->sector[n - 2]), cb = cos(m->sector[n - 1]), det = 1 - g * g;
+  double g = cf_dot3(a, b), ca = cos(m->sector[n - 2]), cb = cos(m->sector[n - 1]), det = 1 - g * g;
   if (!(det > 1e-12)) {
     snprintf(msg, len, "vertex.loops: creases %d and 1 of the tangent cone are parallel; expected other folds", n - 1);
     return 1;
   }
   double p = (ca - g * cb) / det, q = (cb - g * ca) / det, w[3], axb[3];
   for (int i = 0; i < 3; i++) w[i] = p * a[i] + q * b[i];
-  double r2 = 1 - dot(w, w);
+  double r2 = 1 - cf_dot3(w, w);
   if (r2 < -1e-12) {
     snprintf(msg, len, "vertex.loops.fold: no tangent cone with this fold: crease %d cannot make its sector angles "
              "with creases %d and 1 (they are %.6g rad apart); expected a smaller fold or other sectors", n, n - 1,
              acos(fmax(-1, fmin(1, g))));
     return 1;
   }
-  cross(a, b, axb);
-  double an = norm(axb), rr = sqrt(fmax(0, r2)) * (m->lbranch < 0 ? -1 : 1);
+  cf_cross3(a, b, axb);
+  double an = cf_norm3(axb), rr = sqrt(fmax(0, r2)) * (m->lbranch < 0 ? -1 : 1);
   for (int i = 0; i < 3; i++) T[n - 1][i] = w[i] + rr * axb[i] / an;
   double t1[3], t2[3];
-  cross(T[n - 2], T[n - 1], t1);
-  cross(T[n - 1], T[0], t2);
-  double l1 = norm(t1), l2 = norm(t2);
+  cf_cross3(T[n - 2], T[n - 1], t1);
+  cf_cross3(T[n - 1], T[0], t2);
+  double l1 = cf_norm3(t1), l2 = cf_norm3(t2);
   for (int i = 0; i < 3; i++) N[n - 2][i] = t1[i] / l1, N[n - 1][i] = t2[i] / l2;
   return 0;
 }
@@ -330,8 +323,8 @@ static int cone(const cf_miura *m, double T[][3], double N[][3], char *msg, size
 static double fold_angle(const double Nm[3], const double Nk[3], const double T[3])
 {
   double u[3];
-  cross(Nm, Nk, u);
-  return atan2(dot(u, T), dot(Nm, Nk));
+  cf_cross3(Nm, Nk, u);
+  return atan2(cf_dot3(u, T), cf_dot3(Nm, Nk));
 }
 
 /* the Taylor state at s0 from the cone (S0: the cone's rates, its speeds in S0->c) */
@@ -347,7 +340,7 @@ static void taylor(const lctx *L, const double T[][3], const double N[][3], cons
       X[OY(k) + i] = s0 * c * T[k][i] + 0.5 * s0 * s0 * (dc[k] * T[k][i] + c * S0->dT[k][i]);
       X[ON(n, k) + i] = N[k][i] + s0 * S0->dN[k][i];
     }
-    double l = norm(X + ON(n, k));
+    double l = cf_norm3(X + ON(n, k));
     for (int i = 0; i < 3; i++) X[ON(n, k) + i] /= l;
     double ct = cos(th0), st = sin(th0);
     X[OX(n, k)] = s0 * c * ct + 0.5 * s0 * s0 * (dc[k] * ct - c * S0->dth[k] * st);
@@ -420,13 +413,13 @@ cf_status cf_loops_build(cf_miura *m, char *msg, size_t len)
   L.m = m, L.n = n;
   for (int k = 0; k < n; k++) {
     double u[3];
-    cross(N[(k + n - 1) % n], N[k], u);
-    if (!(norm(u) > 1e-6)) {
+    cf_cross3(N[(k + n - 1) % n], N[k], u);
+    if (!(cf_norm3(u) > 1e-6)) {
       snprintf(msg, len, "vertex.loops: crease %d is not folded in the tangent cone (its tiles are coplanar); expected "
                "every crease folded", k + 1);
       return CF_EINVAL;
     }
-    L.sig[k] = dot(u, T[k]) > 0 ? 1 : -1;
+    L.sig[k] = cf_dot3(u, T[k]) > 0 ? 1 : -1;
     m->fold[k] = fold_angle(N[(k + n - 1) % n], N[k], T[k]);
   }
   /* the cone's rates at unit scale (y_k = c_k(0) T_k: the loop's shape at the vertex), then the
@@ -563,8 +556,8 @@ cf_status cf_loops_build(cf_miura *m, char *msg, size_t len)
       int wt = -1, wc = -1, flat = 0;
       for (int k = 0; k < n; k++) {
         double u[3];
-        cross(Xf + ON(n, (k + n - 1) % n), Xf + ON(n, k), u);
-        if (norm(u) < fold) fold = norm(u), wc = k, flat = dot(Xf + ON(n, (k + n - 1) % n), Xf + ON(n, k)) < 0;
+        cf_cross3(Xf + ON(n, (k + n - 1) % n), Xf + ON(n, k), u);
+        if (cf_norm3(u) < fold) fold = cf_norm3(u), wc = k, flat = cf_dot3(Xf + ON(n, (k + n - 1) % n), Xf + ON(n, k)) < 0;
       }
       lstate Sf;
       if (!eval(&L, fail, Xf, &Sf))
@@ -618,8 +611,8 @@ cf_status cf_loops_build(cf_miura *m, char *msg, size_t len)
        * holds by construction at creases 1..n-1 and through G = 1 at crease 0; the flat curvatures
        * th' seen from both tiles differ by it over 1 + cos(fold), ill-conditioned near a flat fold) */
       int km = (k + n - 1) % n;
-      double rate = norm(Si->dN[km]) + norm(Si->dN[k]);
-      double dd = rate > 0 ? fabs(dot(Si->T[k], Si->dN[km]) + dot(Si->T[k], Si->dN[k])) / rate : 0;
+      double rate = cf_norm3(Si->dN[km]) + cf_norm3(Si->dN[k]);
+      double dd = rate > 0 ? fabs(cf_dot3(Si->T[k], Si->dN[km]) + cf_dot3(Si->T[k], Si->dN[k])) / rate : 0;
       if (i && dd > m->ldev) m->ldev = dd;
     }
     m->lG[i] = Si->G;
@@ -644,8 +637,8 @@ cf_status cf_loops_build(cf_miura *m, char *msg, size_t len)
     m->fold[j] = fabs(m->fold[j]);
     /* the crease's binormal at the far end (where it curves) */
     double b[3];
-    cross(S.T[j], S.dT[j], b);
-    double bl = norm(b);
+    cf_cross3(S.T[j], S.dT[j], b);
+    double bl = cf_norm3(b);
     for (int i = 0; i < 3; i++) m->binormal[j][i] = bl > 0 ? b[i] / bl : 0;
   }
   memset(m->vertex, 0, sizeof m->vertex);
@@ -663,8 +656,8 @@ static void context(const cf_miura *m, lctx *L)
   cone(m, T, N, msg, sizeof msg);
   for (int k = 0; k < m->n; k++) {
     double u[3];
-    cross(N[(k + m->n - 1) % m->n], N[k], u);
-    L->sig[k] = dot(u, T[k]) > 0 ? 1 : -1;
+    cf_cross3(N[(k + m->n - 1) % m->n], N[k], u);
+    L->sig[k] = cf_dot3(u, T[k]) > 0 ? 1 : -1;
   }
 }
 
@@ -716,7 +709,7 @@ cf_status cf_loops_check(const cf_miura *m, cf_tcheck *r, double *thm)
         for (int a = 0; a < 3; a++) Xs[a] = (1 - v) * S.c[j] * S.T[j][a] + v * S.c[j1] * S.T[j1][a];
         xs[0] = (1 - v) * S.c[j] * cos(t0) + v * S.c[j1] * cos(t1);
         xs[1] = (1 - v) * S.c[j] * sin(t0) + v * S.c[j1] * sin(t1);
-        double E3 = dot(Xs, Xs), F3 = dot(Xs, Xv), G3 = dot(Xv, Xv);
+        double E3 = cf_dot3(Xs, Xs), F3 = cf_dot3(Xs, Xv), G3 = cf_dot3(Xv, Xv);
         double E2 = xs[0] * xs[0] + xs[1] * xs[1], F2 = xs[0] * xv[0] + xs[1] * xv[1], G2 = xv[0] * xv[0] + xv[1] * xv[1];
         double sc = E3 + G3 / (m->u[i] * m->u[i]);
         double d = fmax(fabs(E3 - E2), fmax(fabs(F3 - F2) / m->u[i], fabs(G3 - G2) / (m->u[i] * m->u[i]))) / sc;
@@ -727,8 +720,8 @@ cf_status cf_loops_check(const cf_miura *m, cf_tcheck *r, double *thm)
     double b[LMAX][3];
     int curved = 1;
     for (int k = 0; k < n; k++) {
-      cross(S.T[k], S.dT[k], b[k]);
-      double bl = norm(b[k]);
+      cf_cross3(S.T[k], S.dT[k], b[k]);
+      double bl = cf_norm3(b[k]);
       if (!(bl > 2e-2 / m->length)) curved = 0; /* b's error is the state's over |T'| */
       for (int a = 0; a < 3; a++) b[k][a] /= bl > 0 ? bl : 1;
     }

@@ -27,13 +27,6 @@
 
 #define NSTEP 4096
 
-static void cross(const double a[3], const double b[3], double c[3])
-{
-  double r[3] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-  memcpy(c, r, sizeof r);
-}
-static double dot(const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-static double norm(const double a[3]) { return sqrt(dot(a, a)); }
 
 void cf_miura_opts_default(cf_miura *m)
 {
@@ -76,7 +69,7 @@ static double sector_scale(const cf_miura *m, int j)
 /* the reflection in the plane through V with unit normal q, as (Q|c) */
 static void reflection(const double q[3], const double V[3], cf_isometry *g)
 {
-  double qv = dot(q, V);
+  double qv = cf_dot3(q, V);
   for (int i = 0; i < 3; i++) {
     for (int j = 0; j < 3; j++) g->Q[3 * i + j] = (i == j) - 2 * q[i] * q[j];
     g->c[i] = 2 * qv * q[i];
@@ -131,32 +124,32 @@ cf_status cf_planar_build(cf_miura *m, char *msg, size_t len)
   /* the directrix's plane (orthonormal axes) and the rulings e */
   double p1[3], p2[3], e[3], l[3], r[3], lr[3];
   if (cf_plane_axes(m->p1, m->p2, p1, p2, e, "directrix", msg, len) != CF_OK) return CF_EINVAL;
-  double nl = norm(m->axis);
+  double nl = cf_norm3(m->axis);
   if (!(nl > 0)) {
     if (msg) snprintf(msg, len, "the crease planes' common line (axis) is zero");
     return CF_EINVAL;
   }
   for (int i = 0; i < 3; i++) l[i] = m->axis[i] / nl;
-  double rl = dot(m->ref, l);
+  double rl = cf_dot3(m->ref, l);
   for (int i = 0; i < 3; i++) r[i] = m->ref[i] - rl * l[i];
-  double nr = norm(r);
+  double nr = cf_norm3(r);
   if (!(nr > 1e-12)) {
     if (msg) snprintf(msg, len, "the angle reference is zero or along the axis; expected a direction across it");
     return CF_EINVAL;
   }
   for (int i = 0; i < 3; i++) r[i] /= nr;
-  cross(l, r, lr);
+  cf_cross3(l, r, lr);
   double V[3], dV[3], ddV[3];
   directrix(m, p1, p2, m->uv, V, dV, ddV);
   double q[CF_MIURA_MAX][3], T[3], N[3];
-  double nd = norm(dV);
+  double nd = cf_norm3(dV);
   if (!(nd > 1e-12)) {
     if (msg) snprintf(msg, len, "the directrix stops at the vertex u=%.17g (|c'| = 0)", m->uv);
     return CF_EINVAL;
   }
   for (int i = 0; i < 3; i++) T[i] = dV[i] / nd;
-  cross(T, e, N);
-  if (!(fabs(dot(l, N)) > 1e-9)) {
+  cf_cross3(T, e, N);
+  if (!(fabs(cf_dot3(l, N)) > 1e-9)) {
     if (msg) snprintf(msg, len, "the axis lies in the sheet's tangent plane at the vertex: every crease plane would be that "
                       "plane (no fold); expected an axis that leaves the sheet");
     return CF_EINVAL;
@@ -168,13 +161,13 @@ cf_status cf_planar_build(cf_miura *m, char *msg, size_t len)
       if (!m->use_dir) break;
       double d[3], qq[3];
       for (int i = 0; i < 3; i++) d[i] = cos(m->dir[j]) * T[i] + sin(m->dir[j]) * e[i];
-      cross(l, d, qq);
-      double nq = norm(qq);
+      cf_cross3(l, d, qq);
+      double nq = cf_norm3(qq);
       if (!(nq > 1e-9)) {
         if (msg) snprintf(msg, len, "crease %d leaves the vertex along the axis: its plane is not determined", j + 1);
         return CF_EINVAL;
       }
-      m->angle[j] = atan2(dot(qq, lr), dot(qq, r));
+      m->angle[j] = atan2(cf_dot3(qq, lr), cf_dot3(qq, r));
       double cd = cos(m->dir[j]);
       if (!(fabs(cd) > 1e-9)) {
         if (msg) snprintf(msg, len, "crease %d leaves the vertex along the ruling (direction %.9g rad); expected a crease "
@@ -207,8 +200,8 @@ cf_status cf_planar_build(cf_miura *m, char *msg, size_t len)
     }
     double as = -(pos % 2 ? -1 : 1) * S, qs[3], dl[3];
     for (int i = 0; i < 3; i++) qs[i] = cos(as) * r[i] + sin(as) * lr[i];
-    cross(qs, N, dl);
-    double th1 = atan2(dot(dl, e), dot(dl, T)), th2 = atan2(-dot(dl, e), -dot(dl, T)), g = m->dir[m->adjust];
+    cf_cross3(qs, N, dl);
+    double th1 = atan2(cf_dot3(dl, e), cf_dot3(dl, T)), th2 = atan2(-cf_dot3(dl, e), -cf_dot3(dl, T)), g = m->dir[m->adjust];
     double d1 = fabs(remainder(th1 - g, 2 * CF_PI)), d2 = fabs(remainder(th2 - g, 2 * CF_PI));
     double newdir = d1 < d2 ? th1 : th2;
     /* the same place in the order: between its neighbours' directions */
@@ -225,7 +218,7 @@ cf_status cf_planar_build(cf_miura *m, char *msg, size_t len)
   }
   for (int j = 0; j < n; j++) {
     for (int i = 0; i < 3; i++) q[j][i] = cos(m->angle[j]) * r[i] + sin(m->angle[j]) * lr[i];
-    if (!(fabs(dot(q[j], e)) > 1e-9)) {
+    if (!(fabs(cf_dot3(q[j], e)) > 1e-9)) {
       if (msg) snprintf(msg, len, "crease %d's plane holds the rulings (its normal is across e); expected a plane that "
                         "cuts the rulings", j + 1);
       return CF_EINVAL;
@@ -259,20 +252,20 @@ cf_status cf_planar_build(cf_miura *m, char *msg, size_t len)
     double u = k == NL ? m->uv : k < NL ? m->u1 + (m->uv - m->u1) * k / NL : (k == NSTEP ? m->u2 : m->uv + (m->u2 - m->uv) * (k - NL) / NR);
     double c[3], d1[3], d2[3], x[3];
     directrix(m, p1, p2, u, c, d1, d2);
-    double sp = norm(d1);
+    double sp = cf_norm3(d1);
     if (!(sp > 1e-12) || !isfinite(sp)) {
       if (msg) snprintf(msg, len, "the directrix stops at u=%.17g (|c'| = 0) or is not finite; expected a regular curve", u);
       cf_miura_clear(m);
       return CF_EINVAL;
     }
-    cross(d1, d2, x);
+    cf_cross3(d1, d2, x);
     m->u[k] = u;
     memcpy(&m->c[3 * k], c, sizeof c);
     m->speed[k] = sp;
-    m->kap[k] = dot(x, e) / (sp * sp * sp);
+    m->kap[k] = cf_dot3(x, e) / (sp * sp * sp);
     for (int j = 0; j < n; j++) {
       double dv[3] = {V[0] - c[0], V[1] - c[1], V[2] - c[2]};
-      m->w[(size_t)n * k + j] = dot(q[j], dv) / dot(q[j], e);
+      m->w[(size_t)n * k + j] = cf_dot3(q[j], dv) / cf_dot3(q[j], e);
     }
   }
   /* sigma: the arc length from V, Simpson on each step with the midpoint speed exact */
@@ -281,12 +274,12 @@ cf_status cf_planar_build(cf_miura *m, char *msg, size_t len)
     for (int k = NL + dir; k >= 0 && k <= NSTEP; k += dir) {
       double um = 0.5 * (m->u[k] + m->u[k - dir]), c[3], d1[3], d2[3];
       directrix(m, p1, p2, um, c, d1, d2);
-      m->sig[k] = m->sig[k - dir] + (m->u[k] - m->u[k - dir]) / 6 * (m->speed[k - dir] + 4 * norm(d1) + m->speed[k]);
+      m->sig[k] = m->sig[k - dir] + (m->u[k] - m->u[k - dir]) / 6 * (m->speed[k - dir] + 4 * cf_norm3(d1) + m->speed[k]);
     }
   /* the counterclockwise order: the right creases upwards by their slope dw/dsigma at V, then the
    * left ones downwards (their slope seen going left) */
   double slope[CF_MIURA_MAX];
-  for (int j = 0; j < n; j++) slope[j] = -dot(q[j], dV) / (dot(q[j], e) * norm(dV));
+  for (int j = 0; j < n; j++) slope[j] = -cf_dot3(q[j], dV) / (cf_dot3(q[j], e) * cf_norm3(dV));
   int cnt = 0;
   for (int pass = 0; pass < 2; pass++) {
     int sd = pass ? -1 : 1, start = cnt;
@@ -395,16 +388,16 @@ cf_status cf_planar_build(cf_miura *m, char *msg, size_t len)
     double sa = det3(m->M[before].Q) < 0 ? -1 : 1, sb = det3(m->M[a].Q) < 0 ? -1 : 1;
     for (int i = 0; i < 3; i++) na[i] *= sa, nb[i] *= sb;
     /* the crease's tangent at V on its side: c' + w_j' e, w_j' = -q.c'/(q.e) */
-    double wd = -dot(q[j], dV) / dot(q[j], e);
+    double wd = -cf_dot3(q[j], dV) / cf_dot3(q[j], e);
     for (int i = 0; i < 3; i++) dd[i] = m->side[j] * (dV[i] + wd * e[i]);
     for (int i = 0; i < 3; i++) {
       d[i] = 0;
       for (int k = 0; k < 3; k++) d[i] += m->M[a].Q[3 * i + k] * dd[k];
     }
     double cr[3];
-    cross(na, nb, cr);
-    m->fold[j] = atan2(norm(cr), dot(na, nb));
-    m->valley[j] = dot(cr, d) > 0;
+    cf_cross3(na, nb, cr);
+    m->fold[j] = atan2(cf_norm3(cr), cf_dot3(na, nb));
+    m->valley[j] = cf_dot3(cr, d) > 0;
     /* the folded plane's normal: the crease's binormal */
     for (int i = 0; i < 3; i++) {
       m->binormal[j][i] = 0;
@@ -480,7 +473,7 @@ cf_status cf_planar_check(const cf_miura *m, cf_tcheck *r)
           for (int q = 0; q < 3; q++) {
             double dy[3] = {y[to[q]][0] - y[from[q]][0], y[to[q]][1] - y[from[q]][1], y[to[q]][2] - y[from[q]][2]};
             double dx[2] = {x[to[q]][0] - x[from[q]][0], x[to[q]][1] - x[from[q]][1]};
-            double ly = norm(dy), lx = sqrt(dx[0] * dx[0] + dx[1] * dx[1]);
+            double ly = cf_norm3(dy), lx = sqrt(dx[0] * dx[0] + dx[1] * dx[1]);
             d[q] = (ly - lx) / ly;
           }
           r->isometry = fmax(r->isometry, fabs((4 * 0.5 * (d[0] + d[1]) - d[2]) / 3));

@@ -1,5 +1,6 @@
-/* src/orbit: the orbit layer: groups, structures, curved Miura vertices, ruling loops, loop cells.  Internal to the library (not installed); a module includes the header of its
- * own layer, which includes those of the layers below. */
+/* src/orbit: the orbit layer: groups, structures, curved Miura vertices, ruling loops, loop cells.
+ * Internal to the library (not installed); a module includes the header of its own layer, which
+ * includes those of the layers below. */
 #ifndef CF_ORBIT_INTERNAL_H
 #define CF_ORBIT_INTERNAL_H
 

@@ -27,13 +27,6 @@
 
 #define NSTEP 4096
 
-static void cross(const double a[3], const double b[3], double c[3])
-{
-  double r[3] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-  memcpy(c, r, sizeof r);
-}
-static double dot(const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-static double norm(const double a[3]) { return sqrt(dot(a, a)); }
 
 /* the weight of grid point k (of N steps, N divisible by 4) in Simpson's rule on every other
  * point (step 2h): |S_h - S_2h|/15 estimates S_h's error (Richardson, O(h^4)) */
@@ -69,15 +62,15 @@ void cf_tcell_opts_default(cf_tcell *c)
 /* unit t and u orthogonalised against it */
 static cf_status frame(const double t_in[3], const double u_in[3], double t[3], double u[3], double w[3])
 {
-  double nt = norm(t_in);
+  double nt = cf_norm3(t_in);
   if (!(nt > 0)) return CF_EINVAL;
   for (int i = 0; i < 3; i++) t[i] = t_in[i] / nt;
-  double ut = dot(u_in, t);
+  double ut = cf_dot3(u_in, t);
   for (int i = 0; i < 3; i++) u[i] = u_in[i] - ut * t[i];
-  double nu = norm(u);
+  double nu = cf_norm3(u);
   if (!(nu > 1e-12)) return CF_EINVAL;
   for (int i = 0; i < 3; i++) u[i] /= nu;
-  cross(t, u, w);
+  cf_cross3(t, u, w);
   return CF_OK;
 }
 
@@ -101,10 +94,10 @@ static cf_status rhs(const tctx *x, double s, const double *st, double *d, doubl
   double n1[3], n2[3], m[3];
   normal(x->t1, x->u1, x->w1, f[0], n1);
   normal(x->t2, x->u2, x->w2, st[0], n2);
-  cross(n1, n2, m);
-  double nm = norm(m), a = dot(n1, x->t2);
+  cf_cross3(n1, n2, m);
+  double nm = cf_norm3(m), a = cf_dot3(n1, x->t2);
   if (!(nm > 1e-12) || !(fabs(a) > 1e-12) || !isfinite(f[1])) return CF_EINVAL;
-  d[0] = f[1] * dot(n2, x->t1) / a;
+  d[0] = f[1] * cf_dot3(n2, x->t1) / a;
   for (int i = 0; i < 3; i++) d[1 + i] = m[i] / nm;
   if (T_out) memcpy(T_out, d + 1, 3 * sizeof *d);
   if (dphi1_out) *dphi1_out = f[1];
@@ -218,7 +211,7 @@ cf_status cf_tcell_build(cf_tcell *c, char *msg, size_t len)
   /* the flat cell: theta0 = acos(T.t1); the glue condition acos(T.t1) + acos(T.t2) = const */
   double lo = INFINITY, hi = -INFINITY, minsin = INFINITY;
   for (size_t k = 0; k < np; k++) {
-    double c1 = dot(&c->T[3 * k], x.t1), c2 = dot(&c->T[3 * k], x.t2);
+    double c1 = cf_dot3(&c->T[3 * k], x.t1), c2 = cf_dot3(&c->T[3 * k], x.t2);
     double a = acos(fmax(-1.0, fmin(1.0, c1))) + acos(fmax(-1.0, fmin(1.0, c2)));
     lo = fmin(lo, a), hi = fmax(hi, a);
     minsin = fmin(minsin, fmin(sqrt(fmax(0.0, 1 - c1 * c1)), sqrt(fmax(0.0, 1 - c2 * c2))));
@@ -235,13 +228,13 @@ cf_status cf_tcell_build(cf_tcell *c, char *msg, size_t len)
    * Simpson pairs (O(h^4)) */
   c->x1[0] = c->x_start[0], c->x1[1] = c->x_start[1];
   for (size_t k = 1; k < np; k++) {
-    double th0 = acos(fmax(-1.0, fmin(1.0, dot(&c->T[3 * (k - 1)], x.t1))));
-    double th1 = acos(fmax(-1.0, fmin(1.0, dot(&c->T[3 * k], x.t1))));
+    double th0 = acos(fmax(-1.0, fmin(1.0, cf_dot3(&c->T[3 * (k - 1)], x.t1))));
+    double th1 = acos(fmax(-1.0, fmin(1.0, cf_dot3(&c->T[3 * k], x.t1))));
     /* the midpoint angle from a cubic through the neighbours where they exist */
     double thm = 0.5 * (th0 + th1);
     if (k >= 2 && k + 1 < np) {
-      double tm1 = acos(fmax(-1.0, fmin(1.0, dot(&c->T[3 * (k - 2)], x.t1))));
-      double tp1 = acos(fmax(-1.0, fmin(1.0, dot(&c->T[3 * (k + 1)], x.t1))));
+      double tm1 = acos(fmax(-1.0, fmin(1.0, cf_dot3(&c->T[3 * (k - 2)], x.t1))));
+      double tp1 = acos(fmax(-1.0, fmin(1.0, cf_dot3(&c->T[3 * (k + 1)], x.t1))));
       thm = (-tm1 + 9 * th0 + 9 * th1 - tp1) / 16;
     }
     double hh = c->s[k] - c->s[k - 1];
@@ -263,7 +256,7 @@ cf_status cf_tcell_build(cf_tcell *c, char *msg, size_t len)
   for (size_t k = 0; k < np; k++) {
     c->vlen[2 * k] = c->v1, c->vlen[2 * k + 1] = c->v2;
     for (int tile = 0; tile < 2; tile++) {
-      double ct = dot(&c->T[3 * k], tile ? x.t2 : x.t1);
+      double ct = cf_dot3(&c->T[3 * k], tile ? x.t2 : x.t1);
       c->lam[2 * k + tile] = fabs(c->dphi[2 * k + tile]) / sqrt(fmax(1e-300, 1 - ct * ct));
     }
   }
@@ -272,7 +265,7 @@ cf_status cf_tcell_build(cf_tcell *c, char *msg, size_t len)
     const double *t = tile ? x.t2 : x.t1;
     double sum = 0, sum2 = 0;
     for (size_t k = 0; k < np; k++) {
-      double ct = dot(&c->T[3 * k], t), sb = sqrt(fmax(0.0, 1 - ct * ct)), dp = c->dphi[2 * k + tile];
+      double ct = cf_dot3(&c->T[3 * k], t), sb = sqrt(fmax(0.0, 1 - ct * ct)), dp = c->dphi[2 * k + tile];
       double wk = (k == 0 || k == np - 1) ? 1 : (k % 2 ? 4 : 2);
       sum += wk * dp * dp / sb;
       sum2 += simpson2_w(k, np - 1) * dp * dp / sb;
@@ -475,7 +468,7 @@ cf_status cf_tstructure_check(const cf_tcell *c, int copies, cf_tcheck *r)
             double dy[3], dx[2];
             for (int i = 0; i < 3; i++) dy[i] = y[to[q]][i] - y[from[q]][i];
             for (int i = 0; i < 2; i++) dx[i] = x[to[q]][i] - x[from[q]][i];
-            double ly = norm(dy), lx = sqrt(dx[0] * dx[0] + dx[1] * dx[1]);
+            double ly = cf_norm3(dy), lx = sqrt(dx[0] * dx[0] + dx[1] * dx[1]);
             d[q] = (ly - lx) / ly;
           }
           r->isometry = fmax(r->isometry, fabs((4 * 0.5 * (d[0] + d[1]) - d[2]) / 3));
@@ -519,8 +512,8 @@ cf_status cf_tstructure_check(const cf_tcell *c, int copies, cf_tcheck *r)
 /* ---------------------------------------------------------------- circle groups (Algorithm 2) */
 static void rotate(const double e[3], double th, const double v[3], double out[3])
 {
-  double c = cos(th), s = sin(th), ev = dot(e, v), ex[3];
-  cross(e, v, ex);
+  double c = cos(th), s = sin(th), ev = cf_dot3(e, v), ex[3];
+  cf_cross3(e, v, ex);
   for (int i = 0; i < 3; i++) out[i] = c * v[i] + s * ex[i] + (1 - c) * ev * e[i];
 }
 
@@ -567,7 +560,7 @@ static cf_status helical_build(cf_tcell *c, char *msg, size_t len)
 
 static cf_status helical_solve(cf_tcell *c, char *msg, size_t len)
 {
-  double nb = norm(c->b0);
+  double nb = cf_norm3(c->b0);
   if (!(nb > 0)) {
     if (msg) snprintf(msg, len, "the cut normal b0 is zero");
     return CF_EINVAL;
@@ -622,16 +615,16 @@ static cf_status circle_build(cf_tcell *c, char *msg, size_t len)
   /* the plane's axes, the binormal b1, the rulings and the group's axis */
   double p1[3], p2[3], b1[3], t1[3], t2[3], eR[3], b0[3], b2[3];
   if (plane_axes(c, p1, p2, b1, msg, len) != CF_OK) return CF_EINVAL;
-  double nt = norm(c->t1);
+  double nt = cf_norm3(c->t1);
   if (!(nt > 0)) {
     if (msg) snprintf(msg, len, "the ruling t1 is zero");
     return CF_EINVAL;
   }
   for (int i = 0; i < 3; i++) t1[i] = c->t1[i] / nt;
-  double tb = dot(t1, b1);
+  double tb = cf_dot3(t1, b1);
   for (int i = 0; i < 3; i++) t2[i] = 2 * tb * b1[i] - t1[i]; /* t2 = -P1 t1 */
-  cross(t1, t2, eR);
-  double ne = norm(eR);
+  cf_cross3(t1, t2, eR);
+  double ne = cf_norm3(eR);
   if (!(ne > 1e-9) || !(fabs(tb) > 1e-9)) {
     if (msg) snprintf(msg, len, "the ruling t1 lies in the crease's plane or along its normal (t1.b1 = %.3g); expected "
                       "a ruling that leaves the plane at an angle", tb);
@@ -641,15 +634,15 @@ static cf_status circle_build(cf_tcell *c, char *msg, size_t len)
   /* the cut planes: b0 = the binormal turned by pi/n about e_R, b2 = -P1 b0; then the rotation by
    * -2 pi/n about e_R maps the tile-1 cut y0 onto the tile-2 cut y2 (checked below at every s) */
   if (helical) {
-    double nb = norm(c->b0);
+    double nb = cf_norm3(c->b0);
     if (!(nb > 0)) {
       if (msg) snprintf(msg, len, "the cut normal b0 is zero");
       return CF_EINVAL;
     }
     for (int i = 0; i < 3; i++) b0[i] = c->b0[i] / nb;
     /* the helical axis: e_R = b0 x b1 */
-    cross(b0, b1, eR);
-    double ne2 = norm(eR);
+    cf_cross3(b0, b1, eR);
+    double ne2 = cf_norm3(eR);
     if (!(ne2 > 1e-9)) {
       if (msg) snprintf(msg, len, "the cut normal b0 is along the crease's binormal: no helical axis (b0 x b1 = 0)");
       return CF_EINVAL;
@@ -659,9 +652,9 @@ static cf_status circle_build(cf_tcell *c, char *msg, size_t len)
     rotate(eR, CF_PI / c->order, b1, b0);
   }
   memcpy(c->b0_used, b0, sizeof b0);
-  double bb = dot(b0, b1);
+  double bb = cf_dot3(b0, b1);
   for (int i = 0; i < 3; i++) b2[i] = -(b0[i] - 2 * bb * b1[i]);
-  double tb0 = dot(t1, b0), tb2 = dot(t2, b2);
+  double tb0 = cf_dot3(t1, b0), tb2 = cf_dot3(t2, b2);
   if (!(fabs(tb0) > 1e-9) || !(fabs(tb2) > 1e-9)) {
     if (msg) snprintf(msg, len, "a ruling is parallel to its cut plane (t.b = %.3g, %.3g)", tb0, tb2);
     return CF_EINVAL;
@@ -688,7 +681,7 @@ static cf_status circle_build(cf_tcell *c, char *msg, size_t len)
   for (int k = 0; k <= N; k++) {
     double s = k == N ? c->s2 : c->s1 + h * k, y[3], d1[3], d2[3];
     curve_jet(c, p1, p2, s, y, d1, d2);
-    double sp = norm(d1);
+    double sp = cf_norm3(d1);
     if (!(sp > 1e-12) || !isfinite(sp)) {
       if (msg) snprintf(msg, len, "the crease stops at s=%.17g (|y1'| = 0) or is not finite; expected a regular curve", s);
       cf_tcell_clear(c);
@@ -698,8 +691,8 @@ static cf_status circle_build(cf_tcell *c, char *msg, size_t len)
     memcpy(&c->y1[3 * k], y, sizeof y);
     for (int i = 0; i < 3; i++) c->T[3 * k + i] = d1[i] / sp;
     double y01[3] = {y[0] - o1[0], y[1] - o1[1], y[2] - o1[2]}, y02[3] = {y[0] - o2[0], y[1] - o2[1], y[2] - o2[2]};
-    c->vlen[2 * k] = -dot(y01, b0) / tb0;
-    c->vlen[2 * k + 1] = -dot(y02, b2) / tb2;
+    c->vlen[2 * k] = -cf_dot3(y01, b0) / tb0;
+    c->vlen[2 * k + 1] = -cf_dot3(y02, b2) / tb2;
     if (helical && k == 0) c->vlen[0] = 0;     /* the corners of the triangle-like tiles, exactly */
     if (helical && k == N) c->vlen[2 * k + 1] = 0;
     for (int tile = 0; tile < 2; tile++) {
@@ -714,20 +707,20 @@ static cf_status circle_build(cf_tcell *c, char *msg, size_t len)
       }
       const double *t = tile ? t2 : t1;
       double m[3], dm[3];
-      cross(d1, t, m);
-      cross(d2, t, dm);
-      double nm = norm(m), nn[3] = {m[0] / nm, m[1] / nm, m[2] / nm}, dn[3];
-      double pr = dot(dm, nn);
+      cf_cross3(d1, t, m);
+      cf_cross3(d2, t, dm);
+      double nm = cf_norm3(m), nn[3] = {m[0] / nm, m[1] / nm, m[2] / nm}, dn[3];
+      double pr = cf_dot3(dm, nn);
       for (int i = 0; i < 3; i++) dn[i] = (dm[i] - pr * nn[i]) / nm;
       double sb = nm / sp; /* |T x t| */
       minsin = fmin(minsin, sb);
-      double lam = norm(dn) / (sp * sb);
+      double lam = cf_norm3(dn) / (sp * sb);
       c->lam[2 * k + tile] = lam;
       double wk = (k == 0 || k == N) ? 1 : (k % 2 ? 4 : 2);
       esum[tile] += wk * lam * lam * sp * sb * c->vlen[2 * k + tile];
       esum2[tile] += simpson2_w((size_t)k, (size_t)N) * lam * lam * sp * sb * c->vlen[2 * k + tile];
     }
-    double c1 = dot(&c->T[3 * k], t1), c2 = dot(&c->T[3 * k], t2);
+    double c1 = cf_dot3(&c->T[3 * k], t1), c2 = cf_dot3(&c->T[3 * k], t2);
     double th = acos(fmax(-1.0, fmin(1.0, c1)));
     dev = fmax(dev, fabs(th + acos(fmax(-1.0, fmin(1.0, c2))) - CF_PI));
     /* the flat crease: x1' = |y1'| (cos theta0, sin theta0), Simpson on each step with the midpoint
@@ -735,7 +728,7 @@ static cf_status circle_build(cf_tcell *c, char *msg, size_t len)
     if (k > 0) {
       double ym[3], m1[3], m2[3];
       curve_jet(c, p1, p2, s - 0.5 * h, ym, m1, m2);
-      double spm = norm(m1), thm = acos(fmax(-1.0, fmin(1.0, dot(m1, t1) / spm)));
+      double spm = cf_norm3(m1), thm = acos(fmax(-1.0, fmin(1.0, cf_dot3(m1, t1) / spm)));
       double hh = s - c->s[k - 1];
       x[0] += hh / 6 * (prev_speed * cos(prev_th) + 4 * spm * cos(thm) + sp * cos(th));
       x[1] += hh / 6 * (prev_speed * sin(prev_th) + 4 * spm * sin(thm) + sp * sin(th));
@@ -791,9 +784,9 @@ cf_status cf_tcell_buckling(const cf_tcell *c, int stacks, cf_buckling *b)
 {
   memset(b, 0, sizeof *b);
   if (c->kind != CF_CELL_CIRCLE || stacks < 1 || c->n < 2) return CF_EINVAL;
-  double sa = dot(c->stack, c->axis), sp[3];
+  double sa = cf_dot3(c->stack, c->axis), sp[3];
   for (int i = 0; i < 3; i++) sp[i] = c->stack[i] - sa * c->axis[i];
-  b->off_axis = norm(sp) / fmax(norm(c->stack), 1e-300);
+  b->off_axis = cf_norm3(sp) / fmax(cf_norm3(c->stack), 1e-300);
   double gl = sqrt(c->gflat[0] * c->gflat[0] + c->gflat[1] * c->gflat[1]);
   if (!(gl > 0)) return CF_EINVAL;
   /* the flat sheet: the cells repeat along gflat (around the cylinder) and stackflat (along it) */
@@ -812,7 +805,7 @@ cf_status cf_tcell_buckling(const cf_tcell *c, int stacks, cf_buckling *b)
   for (size_t k = 0; k + 1 < c->n; k++) {
     double f0 = 0.5 * (w0 * c->lam[2 * k] * c->lam[2 * k] + w1 * c->lam[2 * k + 1] * c->lam[2 * k + 1]);
     double f1 = 0.5 * (w0 * c->lam[2 * k + 2] * c->lam[2 * k + 2] + w1 * c->lam[2 * k + 3] * c->lam[2 * k + 3]);
-    double dx = dot(&c->y1[3 * (k + 1)], c->axis) - dot(&c->y1[3 * k], c->axis);
+    double dx = cf_dot3(&c->y1[3 * (k + 1)], c->axis) - cf_dot3(&c->y1[3 * k], c->axis);
     I += 0.5 * (f0 + f1) * fabs(dx);
   }
   b->midline = CF_PI * b->radius * c->modulus * c->thickness * c->thickness * c->thickness / 12.0 * stacks * I;
@@ -824,14 +817,14 @@ cf_status cf_tcell_buckling(const cf_tcell *c, int stacks, cf_buckling *b)
 static int triangle_frame(const double a[3], const double b[3], const double c[3], double F[9])
 {
   double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, d[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]}, w[3], v[3];
-  double nu = norm(u);
+  double nu = cf_norm3(u);
   if (!(nu > 0)) return 0;
   for (int i = 0; i < 3; i++) u[i] /= nu;
-  cross(u, d, w);
-  double nw = norm(w);
+  cf_cross3(u, d, w);
+  double nw = cf_norm3(w);
   if (!(nw > 1e-12 * nu)) return 0;
   for (int i = 0; i < 3; i++) w[i] /= nw;
-  cross(w, u, v);
+  cf_cross3(w, u, v);
   for (int i = 0; i < 3; i++) F[3 * i] = u[i], F[3 * i + 1] = v[i], F[3 * i + 2] = w[i]; /* columns */
   return 1;
 }
@@ -870,7 +863,7 @@ static cf_status helical_generators(cf_tcell *c, char *msg, size_t len)
     return CF_EINVAL;
   }
   /* the paper's axis b0 x b1 */
-  double ax = fabs(dot(e, c->axis));
+  double ax = fabs(cf_dot3(e, c->axis));
   if (!(fabs(ax - 1) < 1e-8)) {
     if (msg) snprintf(msg, len, "the generator's axis leaves b0 x b1 by %.3g rad; the cell is not helical", acos(fmin(1.0, ax)));
     cf_tcell_clear(c);
@@ -884,9 +877,9 @@ static cf_status helical_generators(cf_tcell *c, char *msg, size_t len)
     yb[i] = c->y1[i];
     yc[i] = c->y1[3 * N + i] + c->vlen[2 * N] * c->t1n[i];
   }
-  double eb = dot(e, yb), ec = dot(e, yc);
-  for (int i = 0; i < 3; i++) rb[i] = yb[i] - z[i] - (eb - dot(e, z)) * e[i], rc[i] = yc[i] - z[i] - (ec - dot(e, z)) * e[i];
-  double nb = norm(rb), nc = norm(rc);
+  double eb = cf_dot3(e, yb), ec = cf_dot3(e, yc);
+  for (int i = 0; i < 3; i++) rb[i] = yb[i] - z[i] - (eb - cf_dot3(e, z)) * e[i], rc[i] = yc[i] - z[i] - (ec - cf_dot3(e, z)) * e[i];
+  double nb = cf_norm3(rb), nc = cf_norm3(rc);
   if (!(fabs(nb - nc) <= 1e-9 * fmax(nb, 1))) {
     if (msg) snprintf(msg, len, "the cell's end rulings lie at different distances from the helical axis (%.6g, %.6g): "
                       "no screw about it stacks the cells", nb, nc);
@@ -894,8 +887,8 @@ static cf_status helical_generators(cf_tcell *c, char *msg, size_t len)
     return CF_EINVAL;
   }
   double cr[3];
-  cross(rb, rc, cr);
-  double th2 = atan2(dot(cr, e), dot(rb, rc)), ta2 = ec - eb;
+  cf_cross3(rb, rc, cr);
+  double th2 = atan2(cf_dot3(cr, e), cf_dot3(rb, rc)), ta2 = ec - eb;
   cf_screw(e, th2, ta2, z, &c->gen2);
   c->theta[0] = th1, c->tau[0] = ta1, c->theta[1] = th2, c->tau[1] = ta2;
   double resid;
@@ -945,7 +938,7 @@ static cf_status conformal_build(cf_tcell *c, char *msg, size_t len)
   }
   double p1[3], p2[3], b1[3], b0[3];
   if (plane_axes(c, p1, p2, b1, msg, len) != CF_OK) return CF_EINVAL;
-  double nb = norm(c->b0);
+  double nb = cf_norm3(c->b0);
   if (!(nb > 0)) {
     if (msg) snprintf(msg, len, "the cut normal b0 is zero");
     return CF_EINVAL;
@@ -953,7 +946,7 @@ static cf_status conformal_build(cf_tcell *c, char *msg, size_t len)
   for (int i = 0; i < 3; i++) b0[i] = c->b0[i] / nb;
   memcpy(c->b0_used, b0, sizeof b0);
   const double *A = c->apex;
-  double ha = dot(b1, A) - dot(b1, c->origin);
+  double ha = cf_dot3(b1, A) - cf_dot3(b1, c->origin);
   if (!(fabs(ha) > 1e-9)) {
     if (msg) snprintf(msg, len, "the apex lies in the crease's plane: the cone is flat; expected an apex off the plane");
     return CF_EINVAL;
@@ -968,8 +961,8 @@ static cf_status conformal_build(cf_tcell *c, char *msg, size_t len)
   double y[3], d1[3], d2[3], D1[3];
   curve_jet(c, p1, p2, c->s1, y, d1, d2);
   for (int i = 0; i < 3; i++) D1[i] = y[i] - A[i];
-  double den1 = dot(b0, D1), inner = c->a < 1 ? 1 : -1; /* inner: tile 1 lies towards the apex */
-  if (!(fabs(den1) > 1e-12 * norm(D1))) {
+  double den1 = cf_dot3(b0, D1), inner = c->a < 1 ? 1 : -1; /* inner: tile 1 lies towards the apex */
+  if (!(fabs(den1) > 1e-12 * cf_norm3(D1))) {
     if (msg) snprintf(msg, len, "the cut plane contains the apex's ruling at s=%.17g; expected a cut normal b0 across the cone", c->s1);
     cf_tcell_clear(c);
     return CF_EINVAL;
@@ -981,16 +974,16 @@ static cf_status conformal_build(cf_tcell *c, char *msg, size_t len)
     double s = k == N ? c->s2 : c->s1 + h * k, D[3];
     curve_jet(c, p1, p2, s, y, d1, d2);
     for (int i = 0; i < 3; i++) D[i] = y[i] - A[i];
-    double sp = norm(d1), nD = norm(D), DxD1[3];
-    cross(D, d1, DxD1);
-    double w = norm(DxD1);
+    double sp = cf_norm3(d1), nD = cf_norm3(D), DxD1[3];
+    cf_cross3(D, d1, DxD1);
+    double w = cf_norm3(DxD1);
     if (!(sp > 1e-12) || !isfinite(sp) || !(w > 1e-12 * sp * nD)) {
       if (msg) snprintf(msg, len, "the crease %s at s=%.17g; expected a regular curve transversal to the cone's rulings",
                         !(sp > 1e-12) || !isfinite(sp) ? "stops (|y1'| = 0) or is not finite" : "runs along a ruling to the apex", s);
       cf_tcell_clear(c);
       return CF_EINVAL;
     }
-    double bd = dot(b0, D), r0 = c->a * den1 / bd;
+    double bd = cf_dot3(b0, D), r0 = c->a * den1 / bd;
     if (!(bd * den1 > 0) || !((r0 - 1) * (c->a - 1) > 0) || !isfinite(r0)) {
       if (msg) snprintf(msg, len, "the cut plane %s at s=%.17g (r0 = %.6g); expected a plane that keeps to one side of the "
                         "crease, between it and %s", bd * den1 > 0 ? "crosses the crease" : "passes the apex", s, r0,
@@ -1009,7 +1002,7 @@ static cf_status conformal_build(cf_tcell *c, char *msg, size_t len)
     memcpy(&c->y1[3 * k], y, sizeof y);
     for (int i = 0; i < 3; i++) c->T[3 * k + i] = d1[i] / sp;
     /* the rulings: tile 1 from the crease to y0 (along -inner D), tile 2 its mirror image */
-    double t1[3], PD[3], dd = dot(b1, D);
+    double t1[3], PD[3], dd = cf_dot3(b1, D);
     for (int i = 0; i < 3; i++) PD[i] = D[i] - 2 * dd * b1[i];
     for (int i = 0; i < 3; i++) t1[i] = -inner * D[i] / nD, c->tdir[6 * k + 3 + i] = inner * PD[i] / nD;
     memcpy(&c->tdir[6 * k], t1, sizeof t1);
@@ -1018,7 +1011,7 @@ static cf_status conformal_build(cf_tcell *c, char *msg, size_t len)
     c->rcone[2 * k] = -inner * nD;     /* (y1 - A).t1 */
     c->rcone[2 * k + 1] = inner * nD;  /* (y1 - A').t2 */
     minsin = fmin(minsin, w / (sp * nD));
-    double det = dot(DxD1, d2), F = det * det * nD * nD * nD * nD / (w * w * w * w * w);
+    double det = cf_dot3(DxD1, d2), F = det * det * nD * nD * nD * nD / (w * w * w * w * w);
     c->lam[2 * k] = c->lam[2 * k + 1] = fabs(det) * nD * nD / (w * w * w);
     double wk = (k == 0 || k == N) ? 1 : (k % 2 ? 4 : 2), w2 = simpson2_w((size_t)k, (size_t)N);
     esum[0] += wk * F * fabs(log(r0));
@@ -1032,8 +1025,8 @@ static cf_status conformal_build(cf_tcell *c, char *msg, size_t len)
       double ym[3], m1[3], m2[3], Dm[3], Xm[3];
       curve_jet(c, p1, p2, s - 0.5 * h, ym, m1, m2);
       for (int i = 0; i < 3; i++) Dm[i] = ym[i] - A[i];
-      cross(Dm, m1, Xm);
-      phi += (s - c->s[k - 1]) / 6 * (prev_w + 4 * norm(Xm) / dot(Dm, Dm) + wn);
+      cf_cross3(Dm, m1, Xm);
+      phi += (s - c->s[k - 1]) / 6 * (prev_w + 4 * cf_norm3(Xm) / cf_dot3(Dm, Dm) + wn);
     }
     prev_w = wn;
     double u[2] = {cos(phi), sin(phi)};
@@ -1055,13 +1048,13 @@ static cf_status conformal_build(cf_tcell *c, char *msg, size_t len)
     return CF_EINVAL;
   }
   /* the generator g(y) = A' + eta (Refl1(Refl0(y)) - A'), by its action on 0 and the unit vectors */
-  double o0 = dot(b0, q0), o1 = dot(b1, c->origin);
+  double o0 = cf_dot3(b0, q0), o1 = cf_dot3(b1, c->origin);
   double pts[4][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}}, img[4][3];
   for (int j = 0; j < 4; j++) {
     double z[3], zz[3];
-    double f0 = dot(b0, pts[j]) - o0;
+    double f0 = cf_dot3(b0, pts[j]) - o0;
     for (int i = 0; i < 3; i++) z[i] = pts[j][i] - 2 * f0 * b0[i];
-    double f1 = dot(b1, z) - o1;
+    double f1 = cf_dot3(b1, z) - o1;
     for (int i = 0; i < 3; i++) zz[i] = z[i] - 2 * f1 * b1[i];
     for (int i = 0; i < 3; i++) img[j][i] = Ap[i] + c->eta * (zz[i] - Ap[i]);
   }
@@ -1077,10 +1070,10 @@ static cf_status conformal_build(cf_tcell *c, char *msg, size_t len)
   {
     double ra[3], rb[3], cr[3];
     for (int i = 0; i < 3; i++) ra[i] = c->y1[i] - A[i], rb[i] = c->y1[3 * N + i] - A[i];
-    double ea = dot(ra, b1), eb = dot(rb, b1);
+    double ea = cf_dot3(ra, b1), eb = cf_dot3(rb, b1);
     for (int i = 0; i < 3; i++) ra[i] -= ea * b1[i], rb[i] -= eb * b1[i];
-    cross(ra, rb, cr);
-    c->theta[1] = atan2(dot(cr, b1), dot(ra, rb));
+    cf_cross3(ra, rb, cr);
+    c->theta[1] = atan2(cf_dot3(cr, b1), cf_dot3(ra, rb));
     cf_screw(b1, c->theta[1], 0, A, &c->gen2);
   }
   double eta_g;
@@ -1097,7 +1090,7 @@ static cf_status conformal_build(cf_tcell *c, char *msg, size_t len)
         double yy[3], xx[2];
         cell_point(c, k, tile, j / 8.0, yy, xx);
         double d[3] = {yy[0] - c->fixed[0], yy[1] - c->fixed[1], yy[2] - c->fixed[2]};
-        rf = fmin(rf, norm(d));
+        rf = fmin(rf, cf_norm3(d));
       }
   c->rmin[1] = rf;
   c->developability = 0; /* the flat angles: see cf_tstructure_check's isometry of the grid */
@@ -1165,7 +1158,7 @@ cf_status cf_tcell_cone(const cf_tcell *c, const int copies[2], cf_buckling *b)
     cf_isometry_apply(&gP, y0, yP);
     double r0 = sqrt(x0[0] * x0[0] + x0[1] * x0[1]);
     Lsum += w * fabs(eP - 1) * r0;
-    Hsum += w * fabs(dot(yP, b1) - dot(y0, b1));
+    Hsum += w * fabs(cf_dot3(yP, b1) - cf_dot3(y0, b1));
     Rin += w * fmin(r0, eP * r0), Rout += w * fmax(r0, eP * r0);
   }
   b->L = Lsum / N * ca;           /* the smooth cone's axial length: slant x cos(half angle) */
@@ -1173,7 +1166,7 @@ cf_status cf_tcell_cone(const cf_tcell *c, const int copies[2], cf_buckling *b)
   b->shortening = 1 - b->H / b->L;
   b->radius = Rin / N * sa, b->radius2 = Rout / N * sa;
   b->energy = cf_tstructure_energy(c, copies, NULL);
-  b->off_axis = 1 - fabs(dot(b1, c->b0_used)); /* 0: the cut plane is parallel to the crease's */
+  b->off_axis = 1 - fabs(cf_dot3(b1, c->b0_used)); /* 0: the cut plane is parallel to the crease's */
   return CF_OK;
 }
 
@@ -1526,14 +1519,14 @@ static cf_status rotation_build(cf_tcell *c, char *msg, size_t len)
     mat2_apply(L, xdd, ydd);
     double zp = rise[k], zpp = zp > 0 ? (xd[0] * xdd[0] + xd[1] * xdd[1] - yd[0] * ydd[0] - yd[1] * ydd[1]) / zp : 0;
     double Y1[3] = {yd[0], yd[1], zp}, Y2[3] = {ydd[0], ydd[1], zpp};
-    double ny = norm(Y1);
+    double ny = cf_norm3(Y1);
     for (int i = 0; i < 3; i++) c->T[3 * k + i] = Y1[i] / ny;
     for (int t = 0; t < 2; t++) {
       double a3[3] = {rul[t][0], rul[t][1], 0}, cr[3], cr2[3];
-      cross(Y1, a3, cr);
-      cross(Y2, a3, cr2);
-      double q = norm(cr);
-      c->lam[2 * k + t] = fabs(dot(Y1, cr2)) / (q * q * q); /* |det(y', y'', a)| = |y'.(y'' x a)| */
+      cf_cross3(Y1, a3, cr);
+      cf_cross3(Y2, a3, cr2);
+      double q = cf_norm3(cr);
+      c->lam[2 * k + t] = fabs(cf_dot3(Y1, cr2)) / (q * q * q); /* |det(y', y'', a)| = |y'.(y'' x a)| */
     }
   }
   /* z: Simpson on each step with the midpoint rise exact */

@@ -1,5 +1,6 @@
-/* src/scene: the scene layer: problem files, keys, one energy for every kind of scene.  Internal to the library (not installed); a module includes the header of its
- * own layer, which includes those of the layers below. */
+/* src/scene: the scene layer: problem files, keys, one energy for every kind of scene. Internal to
+ * the library (not installed); a module includes the header of its own layer, which includes those
+ * of the layers below. */
 #ifndef CF_SCENE_INTERNAL_H
 #define CF_SCENE_INTERNAL_H
 

@@ -1,5 +1,6 @@
-/* src/solve: the solve layer: the one NLopt driver and the grid searches.  Internal to the library (not installed); a module includes the header of its
- * own layer, which includes those of the layers below. */
+/* src/solve: the solve layer: the one NLopt driver and the grid searches. Internal to the library
+ * (not installed); a module includes the header of its own layer, which includes those of the
+ * layers below. */
 #ifndef CF_SOLVE_INTERNAL_H
 #define CF_SOLVE_INTERNAL_H
 
