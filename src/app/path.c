@@ -798,24 +798,11 @@ static cf_status run_opt(const cf_problem *p, const cf_path_opts *o, cf_path *r,
     ub[N * D] = HUGE_VAL;
     if (!cf_nlopt_unboxed(o->algorithm)) ub[N * D] = 10 * (r->peak + 1); /* global algorithms need a finite box */
   }
-  cf_nlopt_problem q = {0};
-  q.algorithm = o->algorithm;
-  q.local_algorithm = o->local_algorithm;
-  q.n = (unsigned)nv;
-  q.m_ineq = (unsigned)(c.nsamp * per);
-  q.lb = lb;
-  q.ub = ub;
-  q.objective = objective;
-  q.ineq = constraints;
-  q.data = &c;
-  q.ctol = 1e-10;
-  q.xtol_rel = o->xtol_rel;
-  q.ftol_rel = o->ftol_rel;
-  q.maxeval = o->maxeval;
-  q.maxtime = o->maxtime;
-  q.local_maxeval = o->maxeval / 4 + 1;
-  q.seeded = 1;
-  q.seed = o->seed;
+  cf_nlopt_problem q = {.algorithm = o->algorithm, .local_algorithm = o->local_algorithm, .n = (unsigned)nv,
+                        .m_ineq = (unsigned)(c.nsamp * per), .lb = lb, .ub = ub, .objective = objective,
+                        .ineq = constraints, .data = &c, .ctol = 1e-10, .xtol_rel = o->xtol_rel,
+                        .ftol_rel = o->ftol_rel, .maxeval = o->maxeval, .maxtime = o->maxtime,
+                        .local_maxeval = o->maxeval / 4 + 1, .seeded = 1, .seed = o->seed};
   cf_nlopt_report rep;
   double fmin_v = 0, t0 = cf_now_s();
   st = cf_nlopt_minimize(&q, x, &fmin_v, &rep);
@@ -1352,22 +1339,11 @@ cf_status cf_path_quasistatic(const cf_problem *p, const cf_path_opts *o_in, int
         }
         for (int j = 0; j < D; j++) x[j] = x0[j] + (x1[j] - x0[j]) * 0.5 * (lo + hi);
       }
-      cf_nlopt_problem q = {0};
-      q.algorithm = alg;
-      q.n = (unsigned)D;
-      q.m_ineq = 3;
-      q.m_eq = 1;
-      q.lb = lb;
-      q.ub = ub;
-      q.objective = qs_obj;
-      q.ineq = qs_ineq;
-      q.eq = qs_eq_m;
-      q.data = &c;
-      q.ctol = 1e-10;
-      q.xtol_rel = o->xtol_rel;
-      q.ftol_rel = o->ftol_rel;
-      q.maxeval = o->maxeval;
-      q.local_ftol_rel = -1; /* the local MMA of AUGLAG stops on xtol only */
+      /* the local MMA of AUGLAG stops on xtol only (local_ftol_rel < 0) */
+      cf_nlopt_problem q = {.algorithm = alg, .n = (unsigned)D, .m_ineq = 3, .m_eq = 1, .lb = lb, .ub = ub,
+                            .objective = qs_obj, .ineq = qs_ineq, .eq = qs_eq_m, .data = &c, .ctol = 1e-10,
+                            .xtol_rel = o->xtol_rel, .ftol_rel = o->ftol_rel, .maxeval = o->maxeval,
+                            .local_ftol_rel = -1};
       cf_nlopt_report rep;
       double fv;
       cf_status qs = cf_nlopt_minimize(&q, x, &fv, &rep);
