@@ -1,7 +1,7 @@
 /* Accuracy against speed for every method, on three scenes, and the folded frame: writes
  * DIR/energy-<scene>.csv and DIR/frames.csv (method, parameter, seconds per evaluation,
  * relative error) and the charts DIR/energy-<scene>.png, DIR/frames.png through gnuplot.
- * Scenes: the annulus (closed form, THEORY.md 4), a smooth crease given by expressions in s
+ * Scenes: the annulus (closed form, docs/THEORY.md 4), a smooth crease given by expressions in s
  * (reference: Gauss-Legendre n = 32 at rtol 1e-15, converged to rounding), and a boundary with
  * two switch points (reference: Simpson's rule with 2 x 10^4 intervals per piece, split at the
  * analytic switch points).  The mesh baseline computes the energy the way a mesh user would:

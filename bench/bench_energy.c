@@ -71,7 +71,7 @@ int main(int argc, char **argv)
   gsl_set_error_handler_off();
   double secs = argc > 1 ? atof(argv[1]) : 0.3;
   printf("# problem  method  evals seconds us_per_eval value rel_err\n");
-  /* annulus at t = 1: kappa = 2, tau = 0.3, closed form THEORY.md section 4 */
+  /* annulus at t = 1: kappa = 2, tau = 0.3, closed form docs/THEORY.md section 4 */
   double k = 2, tau = 0.3, K = k * k + tau * tau - 1;
   double ref = 3.14159265358979323846 / 48 * K / 2 * log((2.25 * K - tau * tau) / (0.25 * K - tau * tau));
   run("annulus", "auto (constant integrand)", annulus, NULL, 0, 1.0, ref, secs);

@@ -1,4 +1,4 @@
-/* The annulus closed form (THEORY.md section 4, paper eq. Eeff): each tile's energy, both
+/* The annulus closed form (docs/THEORY.md section 4, paper eq. Eeff): each tile's energy, both
  * branches, several kappa, tau and radii, through each integration path (the exact
  * constant-integrand path, Gauss-Legendre panels, GSL adaptive), to 1e-11 relative. */
 #include "check.h"
@@ -105,7 +105,7 @@ int main(void)
   check_rel(e.total, 3.14159265358979323846 / 48 * 1.5 * log(9.0), RTOL_CLOSED,
             "total = (pi Em h^3/48) E_eff with E_eff = 1.5 log 9 (paper, Sec. 6.2)");
 
-  /* rulings cross exactly when r2^2 K <= tau^2 (THEORY.md section 4) */
+  /* rulings cross exactly when r2^2 K <= tau^2 (docs/THEORY.md section 4) */
   run("1.2", "1", 1.5, 0.5, "A", "gauss", 1, 1, &e);
   check_int(e.status, CF_ECROSS, "kappa=1.2, tau=1: rulings cross inside the left tile");
   check_int(e.fail_side, CF_LEFT, "the crossing is reported in the left tile");

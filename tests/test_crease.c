@@ -1,4 +1,4 @@
-/* Crease kinematics (THEORY.md section 2) against finite differences, and the reference
+/* Crease kinematics (docs/THEORY.md section 2) against finite differences, and the reference
  * crease x0(s) (theta0 = heading + int kappa0) against closed forms and GSL quadrature. */
 #include "check.h"
 #include "curvefold.h"

@@ -1,4 +1,4 @@
-/* Frames of the folded crease (THEORY.md section 1): the closed-form helix against CVODES and
+/* Frames of the folded crease (docs/THEORY.md section 1): the closed-form helix against CVODES and
  * the Magnus stepper at their tolerances, the Magnus stepper's 4th order, and the drift of
  * orthonormality over a long crease. */
 #include "check.h"

@@ -47,14 +47,9 @@ static void setup_sheet(cf_miura *m, double fold)
   m->thickness = 0.01;
 }
 
-static void release(cf_miura *m)
-{
-  cf_miura_clear(m);
-  for (int k = 0; k < CF_MIURA_MAX; k++) cf_field_free(m->flatk[k]), m->flatk[k] = NULL;
-  for (int k = 0; k < CF_MIURA_MAX; k++) cf_field_free(m->speedf[k]), m->speedf[k] = NULL;
-  cf_field_free(m->bend);
-  m->bend = NULL;
-}
+/* the vertex owns its speeds, flat curvatures and bending: cf_miura_destroy frees them (a leak
+ * fails under valgrind) */
+static void release(cf_miura *m) { cf_miura_destroy(m); }
 
 static const double *Y(const cf_miura *m, size_t i, int k) { return m->ly + (i * (size_t)m->n + (size_t)k) * 3; }
 static const double *NN(const cf_miura *m, size_t i, int k) { return m->lN + (i * (size_t)m->n + (size_t)k) * 3; }

@@ -28,12 +28,8 @@ static void setup(cf_miura *m, const char *y, double tilt, const double dir[4], 
   m->thickness = 0.01;
 }
 
-static void release(cf_miura *m)
-{
-  cf_miura_clear(m);
-  cf_field_free(m->X);
-  cf_field_free(m->Y);
-}
+/* the vertex owns its directrix fields: cf_miura_destroy frees them (a leak fails under valgrind) */
+static void release(cf_miura *m) { cf_miura_destroy(m); }
 
 /* the energy of each sector from the mesh: the flat triangles' areas times the mean density */
 static void mesh_energies(const cf_mesh *me, double E[])

@@ -289,7 +289,7 @@ int main(void)
   }
 
   /* stability: very large kappa and tau, and rulings about to cross (1 + q -> 0+, where the
-   * energy grows like -log(1 + q)): the closed form of THEORY.md 4 still holds */
+   * energy grows like -log(1 + q)): the closed form of docs/THEORY.md 4 still holds */
   {
     const double ks[] = {50, 400}, taus[] = {20, 150};
     for (int i = 0; i < 2; i++) {

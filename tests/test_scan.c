@@ -1,4 +1,4 @@
-/* Scans: the annulus grid against the closed form (THEORY.md section 4), the same bits for 1
+/* Scans: the annulus grid against the closed form (docs/THEORY.md section 4), the same bits for 1
  * and 2 threads and for 2 processes splitting the chunks, resuming after lost chunks, and
  * axes over boundary keys. */
 #define _POSIX_C_SOURCE 200809L

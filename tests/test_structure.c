@@ -254,9 +254,7 @@ int main(void)
     q.a = 0.01;
     check_int(cf_tcell_build(&q, msg, sizeof msg), CF_EINVAL, "circle: a cut plane that crosses the crease is refused");
     check_true(strstr(msg, "no width at s=") != NULL, "with the s where the tile vanishes");
-    cf_tcell_clear(&q);
-    cf_field_free(X);
-    cf_field_free(Y);
+    cf_tcell_destroy(&q); /* frees X and Y: a leak here fails under valgrind and ASan */
   }
   /* a helical group (Algorithm 1): triangle-like tiles cut through the crease's ends; two screws
    * about b0 x b1; closing (p*, q*) = (2, 3) by adjusting the cut normal */

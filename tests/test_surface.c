@@ -1,7 +1,7 @@
 /* An independent check of the built surface: sample the folded tiles y(s, u) (u = v/vtilde)
  * on a grid, differentiate numerically, and show
  *   (a) isometry: the metric of the folded surface equals that of the flat sheet;
- *   (b) the normals: the normal from the numerical tangents equals n_sigma of THEORY.md;
+ *   (b) the normals: the normal from the numerical tangents equals n_sigma of docs/THEORY.md;
  *   (c) energy: (Em h^3/24) int Lambda^2 dA, with Lambda^2 from the numerical second
  *       fundamental form, converges at second order to the log-form energy of the library;
  * on creases whose kappa and tau vary with s (gamma' != 0), both branches, and with negative

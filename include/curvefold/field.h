@@ -11,7 +11,7 @@ extern "C" {
 
 /* ---------------------------------------------------------------- fields */
 /* A scalar function f(s, t) with its first two s-derivatives: a number, an expression in
- * s and t (libmatheval, derivatives taken symbolically), or a table of samples in s
+ * s and t (our own parser; derivatives in forward mode, src/core/expr.c), or a table of samples in s
  * (cubic spline, natural ends).  A field is used by one thread at a time (it caches):
  * cf_field_clone gives another thread its own. */
 typedef struct cf_field cf_field;

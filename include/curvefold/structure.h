@@ -24,7 +24,7 @@ typedef struct cf_tcell {
   /* input */
   double s1, s2;
   double t1[3], u1[3], t2[3], u2[3];
-  cf_field *phi1;         /* phi1(s) (owned by the problem when read from a file) */
+  cf_field *phi1;         /* phi1(s) (owned by the cell: cf_tcell_destroy) */
   double phi2_start;      /* phi2(s1) */
   double v1, v2;          /* ruling lengths: the cell's width on each side */
   double y_start[3], x_start[2];
@@ -36,7 +36,7 @@ typedef struct cf_tcell {
    * the outer creases cut the tiles with the planes through the origin + a t1 (normal b0) and + b t2
    * (normal b2), b0 the binormal rotated by pi/n about e_R = t1 x t2/|t1 x t2|, b2 = -P1 b0 */
   double origin[3], p1[3], p2[3];
-  cf_field *X, *Y;        /* (owned by the problem when read from a file) */
+  cf_field *X, *Y;        /* (owned by the cell: cf_tcell_destroy) */
   int order;
   double a, b;
   /* helical group (Sec. 4.1, Algorithm 1): the same planar crease and ruling t1, and the constant
@@ -101,7 +101,11 @@ typedef struct cf_tcell {
 void cf_tcell_opts_default(cf_tcell *c);
 /* CF_EINVAL with msg for degenerate input (parallel normals, n1.t2 = 0, tangent rulings). */
 cf_status cf_tcell_build(cf_tcell *c, char *msg, size_t len);
+/* Ownership (one rule, wherever the cell came from): the cell owns its input fields (phi1, X, Y)
+ * and what a build computes.  cf_tcell_clear frees what a build computed (a rebuild calls it; the
+ * inputs stay); cf_tcell_destroy frees the inputs too.  The struct itself is the caller's. */
 void cf_tcell_clear(cf_tcell *c);
+void cf_tcell_destroy(cf_tcell *c);
 /* copies[0] cells along the generator g and copies[1] along the crease (the second generator,
  * y1(s2) - y1(s1), whose straight ruling creases always match): folded and flat coordinates,
  * curvature and energy density per vertex (ns must divide the grid's n - 1). */

@@ -22,7 +22,7 @@ extern "C" {
 typedef struct cf_miura {
   /* input */
   double origin[3], p1[3], p2[3];
-  cf_field *X, *Y;                 /* the directrix (owned by the problem when read from a file) */
+  cf_field *X, *Y;                 /* the directrix (owned by the vertex: cf_miura_destroy) */
   double u1, u2, uv, b;
   double axis[3], ref[3];
   int n;
@@ -68,7 +68,7 @@ typedef struct cf_miura {
   int loops;
   double sector[CF_MIURA_MAX], lfold[CF_MIURA_MAX];
   int lbranch;
-  cf_field *speedf[CF_MIURA_MAX], *bend; /* (owned by the problem when read from a file) */
+  cf_field *speedf[CF_MIURA_MAX], *bend; /* (owned by the vertex: cf_miura_destroy) */
   double length;
   /* lsheet = 1: a given flat sheet folds.  flatk[k](sigma) is flat crease k's curvature against its
    * arc length (> 0 turning counterclockwise); the bending and the speeds are solved so that the
@@ -76,7 +76,7 @@ typedef struct cf_miura {
    * 0's arc length), and the fold angle moves the one sheet */
   int lsheet;
   cf_field *flatk[CF_MIURA_MAX];
-  cf_field *foldf;                 /* the fold as an expression in t (NULL: lfold[1]); owned by the problem */
+  cf_field *foldf;                 /* the fold as an expression in t (NULL: lfold[1]); owned by the vertex */
   /* output (np grid points, u = s): per point the creases y (3n), normals N (3n), flat creases x
    * (2n) and their directions th (n), speeds c (n), beta (n), G; ldev: the largest relative misfit
    * of the developability condition T_k.(N_(k-1)' + N_k') / (|N_(k-1)'| + |N_k'|) */
@@ -130,7 +130,12 @@ enum { CF_LVARY_FOLD = 1, CF_LVARY_BENDING, CF_LVARY_LENGTH, CF_LVARY_AXIS, CF_L
 const char *cf_lvary_name(int code);
 void cf_miura_opts_default(cf_miura *m);
 cf_status cf_miura_build(cf_miura *m, char *msg, size_t len);
+/* Ownership (one rule, wherever the vertex came from): the vertex owns its input fields (X, Y,
+ * speedf, flatk, bend, foldf) and what a build computes.  cf_miura_clear frees what a build
+ * computed (a rebuild calls it; the inputs stay); cf_miura_destroy frees the inputs too.  The
+ * struct itself is the caller's. */
 void cf_miura_clear(cf_miura *m);
+void cf_miura_destroy(cf_miura *m);
 /* The ruling at grid point k among the sectors: [lo[j], hi[j]] inside sector j (lo = hi: none). */
 void cf_miura_intervals(const cf_miura *m, size_t k, double lo[], double hi[]);
 /* position: the creases as placed by both neighbouring sectors; isometry: chords folded against

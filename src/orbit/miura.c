@@ -58,6 +58,22 @@ void cf_miura_clear(cf_miura *m)
   m->ly = m->lN = m->lx = m->lth = m->lc = m->lbeta = m->lG = m->lsig = m->lkap = NULL;
 }
 
+void cf_miura_destroy(cf_miura *m)
+{
+  cf_field_free(m->X);
+  cf_field_free(m->Y);
+  m->X = m->Y = NULL;
+  for (int k = 0; k < CF_MIURA_MAX; k++) {
+    cf_field_free(m->speedf[k]);
+    cf_field_free(m->flatk[k]);
+    m->speedf[k] = m->flatk[k] = NULL;
+  }
+  cf_field_free(m->bend);
+  cf_field_free(m->foldf);
+  m->bend = m->foldf = NULL;
+  cf_miura_clear(m);
+}
+
 /* sector j's thickness: its own (vertex.thickness) or the material's; (Em h^3/24) */
 static double sector_h(const cf_miura *m, int j) { return m->hsec[j] > 0 ? m->hsec[j] : m->thickness; }
 static double sector_scale(const cf_miura *m, int j)

@@ -121,6 +121,15 @@ void cf_tcell_clear(cf_tcell *c)
   c->n = 0;
 }
 
+void cf_tcell_destroy(cf_tcell *c)
+{
+  cf_field_free(c->phi1);
+  cf_field_free(c->X);
+  cf_field_free(c->Y);
+  c->phi1 = c->X = c->Y = NULL;
+  cf_tcell_clear(c);
+}
+
 static cf_status circle_build(cf_tcell *c, char *msg, size_t len);
 static cf_status helical_build(cf_tcell *c, char *msg, size_t len);
 static cf_status conformal_build(cf_tcell *c, char *msg, size_t len);

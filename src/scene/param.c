@@ -32,20 +32,12 @@ void cf_problem_clear(cf_problem *p)
     p->tile[i].h = p->tile[i].hx = NULL;
   }
   if (p->structure) {
-    cf_field_free(p->structure->phi1);
-    cf_field_free(p->structure->X);
-    cf_field_free(p->structure->Y);
-    cf_tcell_clear(p->structure);
+    cf_tcell_destroy(p->structure);
     free(p->structure);
     p->structure = NULL;
   }
   if (p->vertex) {
-    cf_field_free(p->vertex->X);
-    cf_field_free(p->vertex->Y);
-    for (int k = 0; k < CF_MIURA_MAX; k++) cf_field_free(p->vertex->speedf[k]), cf_field_free(p->vertex->flatk[k]);
-    cf_field_free(p->vertex->bend);
-    cf_field_free(p->vertex->foldf);
-    cf_miura_clear(p->vertex);
+    cf_miura_destroy(p->vertex);
     free(p->vertex);
     p->vertex = NULL;
   }
