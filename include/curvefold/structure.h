@@ -167,6 +167,12 @@ cf_status cf_tcell_buckling(const cf_tcell *c, int stacks, cf_buckling *b);
 cf_status cf_tcell_cone(const cf_tcell *c, const int copies[2], cf_buckling *b);
 
 
+/* The cut-out around a conformal structure's accumulation point: the copies' least distance from
+ * it, flat and folded (the cell's rmin, shrunk by eta^(copies[0] - 1) for a conformal structure) */
+void cf_tstructure_cutout(const cf_tcell *c, const int copies[2], double *flat, double *folded);
+/* A built rotation cell's folded crease: its rise along the axis and its largest distance from it */
+void cf_tcell_rise_reach(const cf_tcell *c, double *rise, double *reach);
+
 #ifdef __cplusplus
 }
 #endif

@@ -161,6 +161,16 @@ double cf_miura_cells(const cf_miura *m);
  * cells gen^p(cell), p = 0..copies-1 (flat: moved by 2b p along the rulings). */
 cf_status cf_miura_mesh(const cf_miura *m, size_t ns, size_t nv, int copies, cf_mesh *out);
 
+/* The screw of a planar vertex's column: gen is proper (a screw) when an even number of
+ * reflections folds the top sector, else improper (the cells alternate with their mirror images)
+ * and gen^2 is the column's screw.  With copies > 1: its axis e through point, turn theta, advance
+ * pitch, and the vertex's distance from the axis (radius); zeros otherwise. */
+typedef struct {
+  int improper;
+  double axis[3], point[3], theta, pitch, radius;
+} cf_miura_screw;
+void cf_miura_column_screw(const cf_miura *m, cf_miura_screw *s);
+
 #ifdef __cplusplus
 }
 #endif

@@ -1127,9 +1127,8 @@ static int cmd_structure(const args *a, cf_problem *p)
   }
   double etile[2];
   r.energy = cf_tstructure_energy(c, p->copies, etile);
-  /* conformal: the copies' least distance from the accumulation point (the cut-out's radius) */
-  double shrink = conformal ? fmin(1.0, pow(c->eta, p->copies[0] - 1)) : 1;
-  double cut_flat = c->rmin[0] * shrink, cut_fold = c->rmin[1] * shrink;
+  double cut_flat, cut_fold;
+  cf_tstructure_cutout(c, p->copies, &cut_flat, &cut_fold);
   double e_uniform = 0, e_scaled = 0;
   if (conformal) {
     e_uniform = cf_tstructure_factor(c, p->copies, 0) * (c->energy[0] + c->energy[1]);
@@ -1140,12 +1139,8 @@ static int cmd_structure(const args *a, cf_problem *p)
   if (circle) cf_tcell_buckling(c, p->copies[1], &bk);
   cf_buckling cone;
   int is_cone = (conformal || rotation) && cf_tcell_cone(c, p->copies, &cone) == CF_OK;
-  /* rotation: the folded crease's rise along the axis and its largest distance from it */
   double rise = 0, reach = 0;
-  if (rotation) {
-    rise = c->y1[3 * (c->n - 1) + 2] - c->y1[2];
-    for (size_t k = 0; k < c->n; k++) reach = fmax(reach, hypot(c->y1[3 * k], c->y1[3 * k + 1]));
-  }
+  if (rotation) cf_tcell_rise_reach(c, &rise, &reach);
   if (a->cmd[0] == 'c') {
     printf("%s: valid problem\n  %s structure: %d x %d cells, crease s in [%.17g, %.17g]\n", a->file, gname, p->copies[0],
            p->copies[1], c->s1, c->s2);
@@ -1506,18 +1501,10 @@ static int cmd_vertex(const args *a, cf_problem *p)
     return EXIT_DOMAIN;
   }
   if (m->loops && a->cmd[0] != 's') return vertex_loops_report(a, m, &r, thm);
-  /* gen is proper (a screw) when an even number of reflections folds the top sector, else improper
-   * (the cells alternate with their mirror images): then gen^2 is the screw of the column */
-  double sc_e[3] = {0, 0, 0}, sc_th = 0, sc_ta = 0, sc_z[3] = {0, 0, 0}, sc_r = 0;
-  const double *Q = m->gen.Q;
-  int improper = Q[0] * (Q[4] * Q[8] - Q[5] * Q[7]) - Q[1] * (Q[3] * Q[8] - Q[5] * Q[6]) + Q[2] * (Q[3] * Q[7] - Q[4] * Q[6]) < 0;
-  cf_isometry screw = m->gen;
-  if (improper) cf_isometry_compose(&m->gen, &m->gen, &screw);
-  if (m->copies > 1 && cf_screw_params(&screw, sc_e, &sc_th, &sc_ta, sc_z) == CF_OK) {
-    double d[3] = {m->vertex[0] - sc_z[0], m->vertex[1] - sc_z[1], m->vertex[2] - sc_z[2]};
-    double de = d[0] * sc_e[0] + d[1] * sc_e[1] + d[2] * sc_e[2];
-    sc_r = sqrt(fmax(0.0, d[0] * d[0] + d[1] * d[1] + d[2] * d[2] - de * de));
-  }
+  cf_miura_screw col;
+  cf_miura_column_screw(m, &col);
+  int improper = col.improper;
+  double *sc_e = col.axis, sc_th = col.theta, sc_ta = col.pitch, sc_r = col.radius;
   /* a fold of 180 degrees (folded flat): its sense is the layers' order, not told by the normals */
   int nm = 0, nvl = 0, nflat = 0;
   for (int j = 0; j < m->n; j++) {

@@ -636,3 +636,17 @@ cf_status cf_planar_validate(const cf_miura *m, cf_tcheck *r, double *thm, char 
   }
   return CF_OK;
 }
+
+void cf_miura_column_screw(const cf_miura *m, cf_miura_screw *s)
+{
+  memset(s, 0, sizeof *s);
+  const double *Q = m->gen.Q;
+  s->improper = Q[0] * (Q[4] * Q[8] - Q[5] * Q[7]) - Q[1] * (Q[3] * Q[8] - Q[5] * Q[6]) + Q[2] * (Q[3] * Q[7] - Q[4] * Q[6]) < 0;
+  cf_isometry screw = m->gen;
+  if (s->improper) cf_isometry_compose(&m->gen, &m->gen, &screw);
+  if (m->copies > 1 && cf_screw_params(&screw, s->axis, &s->theta, &s->pitch, s->point) == CF_OK) {
+    double d[3] = {m->vertex[0] - s->point[0], m->vertex[1] - s->point[1], m->vertex[2] - s->point[2]};
+    double de = d[0] * s->axis[0] + d[1] * s->axis[1] + d[2] * s->axis[2];
+    s->radius = sqrt(fmax(0.0, d[0] * d[0] + d[1] * d[1] + d[2] * d[2] - de * de));
+  }
+}

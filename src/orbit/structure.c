@@ -1697,3 +1697,18 @@ cf_status cf_tstructure_validate(const cf_tcell *c, const int copies[2], cf_tche
   }
   return CF_OK;
 }
+
+void cf_tstructure_cutout(const cf_tcell *c, const int copies[2], double *flat, double *folded)
+{
+  /* conformal: the copies shrink by eta per cell towards the accumulation point */
+  double shrink = c->kind == CF_CELL_CONFORMAL ? fmin(1.0, pow(c->eta, copies[0] - 1)) : 1;
+  *flat = c->rmin[0] * shrink;
+  *folded = c->rmin[1] * shrink;
+}
+
+void cf_tcell_rise_reach(const cf_tcell *c, double *rise, double *reach)
+{
+  *rise = c->y1[3 * (c->n - 1) + 2] - c->y1[2];
+  *reach = 0;
+  for (size_t k = 0; k < c->n; k++) *reach = fmax(*reach, hypot(c->y1[3 * k], c->y1[3 * k + 1]));
+}
