@@ -1606,6 +1606,79 @@ static int cmd_check(const args *a, const cf_problem *p)
   return EXIT_OK;
 }
 
+/* ---------------------------------------------------------------- dispatch */
+/* Every command takes every kind of scene: a single crease, a group-orbit structure, a curved
+ * Miura vertex.  One row per command: its usage and its handler for each kind. */
+typedef struct {
+  args *a;
+  cf_problem *p;
+  int *argc;
+  char ***argv;
+} run_ctx;
+typedef int (*run_fn)(run_ctx *r);
+
+/* a single crease's energy and shape need a plan */
+static int run_with_plan(run_ctx *r, int (*cmd)(const args *, cf_problem *, cf_plan *))
+{
+  cf_plan *plan = NULL;
+  cf_status st = cf_plan_alloc(r->p, &plan);
+  if (st != CF_OK) {
+    fprintf(stderr, "%s: cannot plan the problem: %s\n", r->a->file, cf_strerror(st));
+    return st == CF_EINVAL ? EXIT_USAGE : EXIT_INTERNAL;
+  }
+  int rc = cmd(r->a, r->p, plan);
+  cf_plan_free(plan);
+  return rc;
+}
+static int run_energy(run_ctx *r) { return run_with_plan(r, cmd_energy); }
+static int run_shape(run_ctx *r) { return run_with_plan(r, cmd_shape); }
+static int run_check(run_ctx *r) { return cmd_check(r->a, r->p); }
+static int run_design(run_ctx *r) { return cmd_design(r->a, r->p); }
+static int run_path(run_ctx *r)
+{
+  if (r->a->nkey > 0) {
+    fprintf(stderr, "%s: --key is for structures and vertices; a single crease's path optimises its kappa and tau "
+            "(path without --key)\n", r->a->file);
+    return EXIT_USAGE;
+  }
+  return cmd_path(r->a, r->p);
+}
+/* a structure or a vertex scans over t, the material and its cell's numeric keys (cf_param_resolve) */
+static int run_scan(run_ctx *r)
+{
+  int rank, size;
+  cf_mpi_start(r->argc, r->argv, &rank, &size);
+  int rc = cmd_scan(r->a, r->p, rank, size);
+  cf_mpi_stop();
+  return rc;
+}
+static int run_kpath(run_ctx *r) { return cmd_kpath(r->a, r->p); }
+static int run_tdesign(run_ctx *r) { return cmd_tdesign(r->a, r->p); }
+/* energy, shape and check of a structure or a vertex, at --t or the file's t */
+static int run_structure(run_ctx *r)
+{
+  r->p->structure->t = r->a->has_t ? r->a->t : r->p->t;
+  return cmd_structure(r->a, r->p);
+}
+static int run_vertex(run_ctx *r)
+{
+  r->p->vertex->t = r->a->has_t ? r->a->t : r->p->t;
+  return cmd_vertex(r->a, r->p);
+}
+
+static const struct {
+  const char *name;
+  const char **usage;
+  run_fn crease, structure, vertex;
+} commands[] = {
+    {"energy", &usage_energy, run_energy, run_structure, run_vertex},
+    {"shape", &usage_shape, run_shape, run_structure, run_vertex},
+    {"check", &usage_check, run_check, run_structure, run_vertex},
+    {"scan", &usage_scan, run_scan, run_scan, run_scan},
+    {"path", &usage_path, run_path, run_kpath, run_kpath},
+    {"design", &usage_design, run_design, run_tdesign, run_tdesign},
+};
+
 int main(int argc, char **argv)
 {
   gsl_set_error_handler_off();
@@ -1624,15 +1697,10 @@ int main(int argc, char **argv)
   cf_design_opts_default(&a.dopt);
   a.frames = 21;
   for (int k = 0; k < CF_KPATH_MAX; k++) a.scale[k] = 1;
-  const char *usage = strcmp(a.cmd, "energy") == 0  ? usage_energy
-                      : strcmp(a.cmd, "shape") == 0 ? usage_shape
-                      : strcmp(a.cmd, "check") == 0 ? usage_check
-                      : strcmp(a.cmd, "scan") == 0  ? usage_scan
-                      : strcmp(a.cmd, "path") == 0  ? usage_path
-                      : strcmp(a.cmd, "design") == 0 ? usage_design
-                                                    : NULL;
-  if (!usage) return usage_error(usage_main, "unknown command \"%s\"", a.cmd);
-  int rc = parse_args(argc, argv, &a, usage);
+  size_t c = 0, ncmd = sizeof commands / sizeof commands[0];
+  while (c < ncmd && strcmp(a.cmd, commands[c].name) != 0) c++;
+  if (c == ncmd) return usage_error(usage_main, "unknown command \"%s\"", a.cmd);
+  int rc = parse_args(argc, argv, &a, *commands[c].usage);
   if (rc >= 0) {
     free(a.setfile_buf);
     return rc;
@@ -1644,79 +1712,8 @@ int main(int argc, char **argv)
   free(a.setfile_buf); /* the overrides are applied */
   a.setfile_buf = NULL;
   if (st != CF_OK) return report_input(&d, st);
-  if ((p.structure || p.vertex) && strcmp(a.cmd, "path") == 0) {
-    rc = cmd_kpath(&a, &p);
-    cf_problem_clear(&p);
-    return rc;
-  }
-  if (a.nkey > 0 && strcmp(a.cmd, "path") == 0) {
-    fprintf(stderr, "%s: --key is for structures and vertices; a single crease's path optimises its kappa and tau "
-            "(path without --key)\n", a.file);
-    cf_problem_clear(&p);
-    return EXIT_USAGE;
-  }
-  if ((p.structure || p.vertex) && strcmp(a.cmd, "scan") == 0) {
-    /* a structure or a vertex scans over t, the material and its cell's numeric keys (cf_param_resolve) */
-  } else if (p.vertex) {
-    if (strcmp(a.cmd, "design") == 0) {
-      rc = cmd_tdesign(&a, &p);
-    } else if (strcmp(a.cmd, "energy") != 0 && strcmp(a.cmd, "shape") != 0 && strcmp(a.cmd, "check") != 0) {
-      fprintf(stderr, "%s: %s does not take Miura vertices (energy, shape, check, scan, path and design do)\n", a.file, a.cmd);
-      rc = EXIT_USAGE;
-    } else {
-      p.vertex->t = a.has_t ? a.t : p.t;
-      rc = cmd_vertex(&a, &p);
-    }
-    cf_problem_clear(&p);
-    return rc;
-  } else if (p.structure && strcmp(a.cmd, "design") == 0) {
-    rc = cmd_tdesign(&a, &p);
-    cf_problem_clear(&p);
-    return rc;
-  } else if (p.structure) {
-    if (a.cmd[0] != 'e' && a.cmd[0] != 'c' && strcmp(a.cmd, "shape") != 0) {
-      fprintf(stderr, "%s: %s does not take structures (energy, shape, check, scan, path and design do)\n", a.file, a.cmd);
-      cf_problem_clear(&p);
-      return EXIT_USAGE;
-    }
-    if (a.has_t) p.structure->t = a.t;
-    else p.structure->t = p.t;
-    rc = cmd_structure(&a, &p);
-    cf_problem_clear(&p);
-    return rc;
-  }
-  if (strcmp(a.cmd, "design") == 0) {
-    rc = cmd_design(&a, &p);
-    cf_problem_clear(&p);
-    return rc;
-  }
-  if (a.cmd[0] == 'c') {
-    rc = cmd_check(&a, &p);
-    cf_problem_clear(&p);
-    return rc;
-  }
-  if (strcmp(a.cmd, "path") == 0) {
-    rc = cmd_path(&a, &p);
-    cf_problem_clear(&p);
-    return rc;
-  }
-  if (strcmp(a.cmd, "scan") == 0) {
-    int rank, size;
-    cf_mpi_start(&argc, &argv, &rank, &size);
-    rc = cmd_scan(&a, &p, rank, size);
-    cf_problem_clear(&p);
-    cf_mpi_stop();
-    return rc;
-  }
-  cf_plan *plan = NULL;
-  st = cf_plan_alloc(&p, &plan);
-  if (st != CF_OK) {
-    fprintf(stderr, "%s: cannot plan the problem: %s\n", a.file, cf_strerror(st));
-    cf_problem_clear(&p);
-    return st == CF_EINVAL ? EXIT_USAGE : EXIT_INTERNAL;
-  }
-  rc = a.cmd[0] == 'e' ? cmd_energy(&a, &p, plan) : cmd_shape(&a, &p, plan);
-  cf_plan_free(plan);
+  run_ctx r = {&a, &p, &argc, &argv};
+  rc = (p.vertex ? commands[c].vertex : p.structure ? commands[c].structure : commands[c].crease)(&r);
   cf_problem_clear(&p);
   return rc;
 }
