@@ -60,3 +60,7 @@ target_compile_definitions(test_lcell PRIVATE PROBLEMS="${PROJECT_SOURCE_DIR}/pr
 add_test(NAME test_check_layers COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_check_layers.sh ${PROJECT_SOURCE_DIR}
          ${PROJECT_BINARY_DIR})
 set_tests_properties(test_check_layers PROPERTIES LABELS fast)
+# the docs: every link resolves, every page is reachable from the README, nothing points outside
+# the repository (tests/check_docs.py), and the check fails on each of those
+add_test(NAME test_check_docs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_check_docs.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(test_check_docs PROPERTIES LABELS fast)
