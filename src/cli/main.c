@@ -21,6 +21,14 @@
 
 enum { EXIT_OK = 0, EXIT_INTERNAL = 1, EXIT_USAGE = 2, EXIT_DOMAIN = 3 };
 #define MAX_SETS 256
+#define MAX_SET_FILES 16
+/* caps that protect the machine (docs/LIMITS.md): checked before any work */
+#define CF_CLI_MAX_THREADS 1024L /* OpenMP threads of a scan */
+#define CF_CLI_MAX_FRAMES 2000L  /* frames of a path's motion: a VTK file each */
+#define CF_CLI_MAX_MESH 1000000L /* --ns x --nv of a shape: 2 x 10^6 vertices, about 400 MB of files */
+/* a --set-file holds at most MAX_SETS lines of overrides: 1 MiB is far more than they need, and
+ * a device or a huge file given by mistake is refused before it fills the memory */
+#define MAX_SET_FILE_BYTES (1L << 20)
 
 static const char *usage_main =
     "usage: curvefold COMMAND FILE [options]\n"
@@ -149,7 +157,8 @@ typedef struct {
   long chunk;
   cf_path_opts po;
   cf_design_opts dopt;
-  char *setfile_buf;
+  char *setfile_buf[MAX_SET_FILES]; /* every --set-file's text: its overrides point into it */
+  int nsetfiles;
   int fixed, has_t0, frames, has_start_t, quasistatic;
   double t0, start_t;
   const char *sets[MAX_SETS];
@@ -192,17 +201,37 @@ static int parse_long(const char *s, long *v)
 
 /* --set-file F: one KEY.PATH=VALUE per line (blank lines and # comments skipped), what `design`
  * writes to overrides.txt */
+static void free_set_files(args *a)
+{
+  for (int k = 0; k < a->nsetfiles; k++) free(a->setfile_buf[k]);
+  a->nsetfiles = 0;
+}
+
 static int read_set_file(const char *path, args *a, const char *usage)
 {
+  if (a->nsetfiles == MAX_SET_FILES) return usage_error(usage, "too many --set-file options (at most %d)", MAX_SET_FILES);
   FILE *f = fopen(path, "rb");
   if (!f) {
     fprintf(stderr, "curvefold: cannot read --set-file %s: %s\n", path, strerror(errno));
     return EXIT_USAGE;
   }
+  struct stat sb;
+  if (fstat(fileno(f), &sb) != 0 || S_ISDIR(sb.st_mode)) {
+    fclose(f);
+    fprintf(stderr, "curvefold: --set-file %s is a folder; expected a file of KEY.PATH=VALUE lines\n", path);
+    return EXIT_USAGE;
+  }
   size_t cap = 4096, n = 0;
   char *buf = malloc(cap);
-  int c;
+  int c, nul = 0;
   while (buf && (c = fgetc(f)) != EOF) {
+    if (n >= (size_t)MAX_SET_FILE_BYTES) {
+      fclose(f);
+      free(buf);
+      fprintf(stderr, "curvefold: --set-file %s is larger than 1 MiB; expected at most %d lines KEY.PATH=VALUE\n", path,
+              MAX_SETS);
+      return EXIT_USAGE;
+    }
     if (n + 2 > cap) {
       char *nb = realloc(buf, cap *= 2);
       if (!nb) {
@@ -212,13 +241,24 @@ static int read_set_file(const char *path, args *a, const char *usage)
       }
       buf = nb;
     }
+    if (c == 0 && !nul) nul = (int)n + 1;
     buf[n++] = (char)c;
   }
+  int rerr = ferror(f);
   fclose(f);
   if (!buf) return usage_error(usage, "out of memory reading %s", path);
+  if (rerr) {
+    free(buf);
+    fprintf(stderr, "curvefold: cannot read --set-file %s\n", path);
+    return EXIT_USAGE;
+  }
+  if (nul) {
+    free(buf);
+    fprintf(stderr, "curvefold: --set-file %s has a NUL byte at byte %d; expected text lines KEY.PATH=VALUE\n", path, nul);
+    return EXIT_USAGE;
+  }
   buf[n] = 0;
-  free(a->setfile_buf); /* one --set-file at a time keeps its lines */
-  a->setfile_buf = buf;
+  a->setfile_buf[a->nsetfiles++] = buf; /* kept to the end: the overrides point into it */
   int line = 0;
   for (char *p = buf, *next; p && *p; p = next) {
     line++;
@@ -383,9 +423,10 @@ static int parse_args(int argc, char **argv, args *a, const char *usage)
         return usage_error(usage, "--y needs --x before it%s", "");
       a->axis[a->naxis++] = argv[++i];
     } else if ((strcmp(o, "--threads") == 0 || strcmp(o, "--chunk") == 0) && strcmp(a->cmd, "scan") == 0) {
-      long v;
-      if (!more || !parse_long(argv[++i], &v) || v < 1 || v > 100000000)
-        return usage_error(usage, "%s needs a positive integer, got \"%s\"", o, more ? argv[i] : "");
+      long v, hi = o[2] == 't' ? CF_CLI_MAX_THREADS : 100000000;
+      if (!more || !parse_long(argv[++i], &v) || v < 1 || v > hi)
+        return usage_error(usage, "%s needs an integer in 1..%ld, got \"%s\"%s", o, hi, more ? argv[i] : "",
+                           o[2] == 't' ? " (a thread per core is fastest)" : "");
       if (o[2] == 't') a->threads = (int)v;
       else a->chunk = v;
     } else if (strcmp(o, "--resume") == 0 && strcmp(a->cmd, "scan") == 0) {
@@ -399,9 +440,17 @@ static int parse_args(int argc, char **argv, args *a, const char *usage)
       long v;
       long lo = strcmp(o, "--frames") == 0 || strcmp(o, "--reference") == 0 || strcmp(o, "--seed") == 0 ? 0 : 1;
       long hi = strcmp(o, "--modes-kappa") == 0 || strcmp(o, "--modes-tau") == 0 ? 16
-                : strcmp(o, "--samples") == 0 ? 64 : strcmp(o, "--reference") == 0 ? 4001 : 100000000;
+                : strcmp(o, "--samples") == 0                                       ? 64
+                : strcmp(o, "--reference") == 0                                     ? 4001
+                : strcmp(o, "--images") == 0                                        ? 1000 /* the library's cap */
+                : strcmp(o, "--frames") == 0                                        ? CF_CLI_MAX_FRAMES
+                                                                                    : 100000000;
       if (!more || !parse_long(argv[++i], &v) || v < lo || v > hi)
         return usage_error(usage, "%s needs an integer in %ld..%ld, got \"%s\"", o, lo, hi, more ? argv[i] : "");
+      /* a reference grid coarser than 21 x 21 cannot resolve a path: 0 (none) or 21..4001 */
+      if (strcmp(o, "--reference") == 0 && v > 0 && v < 21)
+        return usage_error(usage, "--reference needs 0 (no reference) or a grid of 21..4001 points per axis, got \"%s\"",
+                           argv[i]);
       if (strcmp(o, "--images") == 0) a->po.images = (int)v;
       else if (strcmp(o, "--modes-kappa") == 0) a->po.modes_kappa = (int)v;
       else if (strcmp(o, "--modes-tau") == 0) a->po.modes_tau = (int)v;
@@ -495,10 +544,19 @@ static int parse_args(int argc, char **argv, args *a, const char *usage)
     } else if (strcmp(o, "--out") == 0 && (a->cmd[0] == 's' || strcmp(a->cmd, "path") == 0 || strcmp(a->cmd, "design") == 0)) {
       if (!more) return usage_error(usage, "--out needs a folder%s", "");
       a->out = argv[++i];
+      /* an unset shell variable gives "": that would write into the root folder */
+      if (a->out[0] == 0) return usage_error(usage, "--out is empty; expected a folder name%s", "");
+      for (const char *c = a->out; *c; c++)
+        if ((unsigned char)*c < 0x20 || *c == 0x7f)
+          return usage_error(usage, "--out has a control character (byte 0x%02x at position %d); expected a folder name "
+                             "without newlines or other control characters", (unsigned)(unsigned char)*c, (int)(c - a->out) + 1);
     } else if ((strcmp(o, "--ns") == 0 || strcmp(o, "--nv") == 0) && strcmp(a->cmd, "shape") == 0) {
       long *dst = o[3] == 's' ? &a->ns : &a->nv;
       if (!more || !parse_long(argv[++i], dst) || *dst < 1 || *dst > 10000)
         return usage_error(usage, "--ns/--nv need an integer in 1..10000, got \"%s\"", more ? argv[i] : "");
+      if (a->ns > 0 && a->nv > 0 && a->ns * a->nv > CF_CLI_MAX_MESH)
+        return usage_error(usage, "--ns %ld --nv %ld is a mesh of %ld cells per tile, more than %ld (about 200 bytes "
+                           "each in every file); expected fewer divisions", a->ns, a->nv, a->ns * a->nv, (long)CF_CLI_MAX_MESH);
     } else if (o[0] == '-' && o[1] != 0) {
       return usage_error(usage, "unknown option \"%s\"", o);
     } else if (!a->file) {
@@ -1702,15 +1760,14 @@ int main(int argc, char **argv)
   if (c == ncmd) return usage_error(usage_main, "unknown command \"%s\"", a.cmd);
   int rc = parse_args(argc, argv, &a, *commands[c].usage);
   if (rc >= 0) {
-    free(a.setfile_buf);
+    free_set_files(&a);
     return rc;
   }
 
   cf_problem p;
   cf_diag d;
   cf_status st = cf_problem_load(a.file, a.sets, a.nsets, &p, &d);
-  free(a.setfile_buf); /* the overrides are applied */
-  a.setfile_buf = NULL;
+  free_set_files(&a); /* the overrides are applied */
   if (st != CF_OK) return report_input(&d, st);
   run_ctx r = {&a, &p, &argc, &argv};
   rc = (p.vertex ? commands[c].vertex : p.structure ? commands[c].structure : commands[c].crease)(&r);

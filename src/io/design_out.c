@@ -170,6 +170,7 @@ static cf_status design_overrides(const cf_design *r, const char *path)
 static cf_status design_pictures(const cf_problem *p, const cf_problem *des, const cf_design *r, const cf_design_opts *o,
                                  const char *dir)
 {
+  cf_gpq gq = {0}; /* the scripts' quoted paths and texts */
   size_t dl = strlen(dir) + 64;
   char *dat = malloc(dl), *png = malloc(dl), *fin = malloc(dl), *csv = malloc(dl), *vtp = malloc(dl);
   char *script = malloc(8192);
@@ -225,14 +226,15 @@ static cf_status design_pictures(const cf_problem *p, const cf_problem *des, con
     hhi = 1.05 * hhi + 1e-300;
   }
   snprintf(script, 8192,
-           "set terminal pngcairo size 1400,640 font ',11'\nset output '%s'\n"
+           "set terminal pngcairo size 1400,640 font ',11'\nset output %s\n"
            "set multiplot layout 1,2 title 'thickness over the flat sheet (%s model)' noenhanced\n"
            "set palette defined (0 '#f7fbff', 0.5 '#6baed6', 1 '#08306b')\nset cbrange [%.9g:%.9g]\nset cblabel 'h'\n"
            "set view map\nset size ratio -1\nunset key\nset xlabel 'x'\nset ylabel 'y'\n"
-           "set title 'before (the file)'\nsplot '%s' index 0 using 1:2:(0):3 with pm3d, '' index 1 using 1:2:(0):3 with pm3d\n"
-           "set title 'after (designed)'\nsplot '%s' index 2 using 1:2:(0):3 with pm3d, '' index 3 using 1:2:(0):3 with pm3d\n"
+           "set title 'before (the file)'\nsplot %s index 0 using 1:2:(0):3 with pm3d, '' index 1 using 1:2:(0):3 with pm3d\n"
+           "set title 'after (designed)'\nsplot %s index 2 using 1:2:(0):3 with pm3d, '' index 3 using 1:2:(0):3 with pm3d\n"
            "unset multiplot\nset output\n",
-           png, r->model_name, hlo, hhi, dat, dat);
+           cf_gpq_str(&gq, png), r->model_name, hlo, hhi, cf_gpq_str(&gq, dat), cf_gpq_str(&gq, dat));
+  cf_gpq_free(&gq);
   st = cf_gnuplot(script);
   unlink(dat);
   if (st == CF_OK && rename(png, fin) != 0) st = CF_EIO;
@@ -243,15 +245,21 @@ static cf_status design_pictures(const cf_problem *p, const cf_problem *des, con
   /* energies: design.csv columns t(1) branch(2) role(3) before(4-6) after(7-9) model(10) */
   snprintf(png, dl, "%s/.energy.png.tmp", dir);
   snprintf(fin, dl, "%s/energy.png", dir);
-  char h2[512];
-  snprintf(h2, sizeof h2, "set terminal pngcairo size 1000,600 font ',11'\nset output '%s'\nset datafile separator ','\n"
-           "set key outside right\nset grid\nset xlabel 't'\nset ylabel 'energy (units of Em length^3)'\n", png);
+  char *h2 = malloc(2 * dl + 512);
+  if (!h2) {
+    st = CF_ENOMEM;
+    goto out;
+  }
+  snprintf(h2, 2 * dl + 512, "set terminal pngcairo size 1000,600 font ',11'\nset output %s\nset datafile separator ','\n"
+           "set key outside right\nset grid\nset xlabel 't'\nset ylabel 'energy (units of Em length^3)'\n",
+           cf_gpq_str(&gq, png));
   /* one row per state of the path (state 0, the design state, is also the path's last): t, the
    * target's total before and after, the competitor's (branch goal) */
   snprintf(dat, dl, "%s/.energy.tmp", dir);
   FILE *g = fopen(dat, "w");
   if (!g) {
     st = CF_EIO;
+    free(h2);
     goto out;
   }
   for (int j = 1; j < r->nstates; j++) {
@@ -265,30 +273,37 @@ static cf_status design_pictures(const cf_problem *p, const cf_problem *des, con
   if (o->goal == CF_GOAL_BRANCH)
     snprintf(script, 8192,
              "%sset datafile separator whitespace\nset title 'branch selection: the target branch and its competitor along the path' noenhanced\n"
-             "plot '%s' using 1:2 with lines dt 2 lw 2 lc rgb '#1f77b4' title 'target, before' noenhanced, "
+             "plot %s using 1:2 with lines dt 2 lw 2 lc rgb '#1f77b4' title 'target, before' noenhanced, "
              "'' using 1:4 with lines dt 2 lw 2 lc rgb '#d62728' title 'competitor, before' noenhanced, "
              "'' using 1:3 with linespoints pt 7 ps 0.6 lw 2 lc rgb '#1f77b4' title 'target, after' noenhanced, "
              "'' using 1:5 with linespoints pt 7 ps 0.6 lw 2 lc rgb '#d62728' title 'competitor, after' noenhanced\n"
              "set output\n",
-             h2, dat);
-  else if (o->goal == CF_GOAL_PROFILE)
+             h2, cf_gpq_str(&gq, dat));
+  else if (o->goal == CF_GOAL_PROFILE) {
+    /* the profile is the user's expression: quoted as data */
+    char *ttl = malloc(strlen(o->profile ? o->profile : "") + 64);
+    if (ttl) sprintf(ttl, "landscape shaping: E(t) against the target E*(t) = %s", o->profile ? o->profile : "");
     snprintf(script, 8192,
-             "%sset datafile separator whitespace\nset title 'landscape shaping: E(t) against the target E*(t) = %s' noenhanced\n"
-             "plot '%s' using 1:2 with lines dt 2 lw 2 title 'before' noenhanced, "
+             "%sset datafile separator whitespace\nset title %s noenhanced\n"
+             "plot %s using 1:2 with lines dt 2 lw 2 title 'before' noenhanced, "
              "'' using 1:3 with linespoints pt 7 ps 0.6 lw 2 title 'after' noenhanced\n"
              "set output\n",
-             h2, o->profile, dat);
-  else
+             h2, cf_gpq_str(&gq, ttl ? ttl : ""), cf_gpq_str(&gq, dat));
+    free(ttl);
+  } else
     snprintf(script, 8192,
              "%sset title 'prescribed stiffness: the states of the targets' noenhanced\n"
-             "plot '%s' every ::1 using 1:6 with points pt 6 ps 1.2 title 'E_total before' noenhanced, "
+             "plot %s every ::1 using 1:6 with points pt 6 ps 1.2 title 'E_total before' noenhanced, "
              "'' every ::1 using 1:9 with points pt 7 ps 1 title 'E_total after' noenhanced\nset output\n",
-             h2, csv);
+             h2, cf_gpq_str(&gq, csv));
+  free(h2);
+  cf_gpq_free(&gq);
   st = cf_gnuplot(script);
   unlink(dat);
   if (st == CF_OK && rename(png, fin) != 0) st = CF_EIO;
   if (st != CF_OK) unlink(png);
 out:
+  cf_gpq_free(&gq);
   free(dat);
   free(png);
   free(fin);
@@ -327,6 +342,7 @@ cf_status cf_write_design_files(const cf_problem *p, const cf_design *r, const c
 cf_status cf_write_tdesign_files(const cf_tdesign *r, const cf_design_opts *o, const char *problem_file, const char *dir,
                                  int vertex)
 {
+  cf_gpq gq = {0}; /* the script's quoted paths */
   size_t cap = 4096 + 256 * (size_t)r->nrows;
   char *b = malloc(cap), path[4200], hl[600];
   if (!b) return CF_ENOMEM;
@@ -373,13 +389,14 @@ cf_status cf_write_tdesign_files(const cf_tdesign *r, const cf_design_opts *o, c
     snprintf(png, sizeof png, "%s/energy.png.tmp.png", dir);
     if (script) {
       snprintf(script, 8192 + 2 * sizeof csv,
-               "set terminal pngcairo size 900,560 font ',11'\nset output '%s'\nset datafile separator ','\n"
+               "set terminal pngcairo size 900,560 font ',11'\nset output %s\nset datafile separator ','\n"
                "set title '%s thickness design: E(t) against the target profile'\nset xlabel 't'\n"
                "set ylabel 'energy'\nset grid\nset key left top\n"
-               "plot '%s' every ::1 using 1:4 with points pt 6 ps 1.5 title 'target E*(t)', "
+               "plot %s every ::1 using 1:4 with points pt 6 ps 1.5 title 'target E*(t)', "
                "'' every ::1 using 1:5 with linespoints pt 7 title 'before', "
                "'' every ::1 using 1:7 with linespoints pt 5 title 'after (engine)'\nset output\n",
-               png, vertex ? "vertex" : "structure", csv);
+               cf_gpq_str(&gq, png), vertex ? "vertex" : "structure", cf_gpq_str(&gq, csv));
+      cf_gpq_free(&gq);
       if (cf_gnuplot(script) == CF_OK) rename(png, fin);
       else unlink(png);
       free(script);

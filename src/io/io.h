@@ -21,6 +21,17 @@ void cf_json_str(FILE *f, const char *s);
 /* gnuplot wrote `tmp`: rename it to `final` when st is CF_OK, else remove it (CF_EIO) */
 cf_status cf_plot_commit(const char *tmp, const char *final, cf_status st);
 
+/* Strings and paths for gnuplot scripts, quoted so that gnuplot takes them literally (never as
+ * commands): every cf_gpq_str of one script is kept in q until cf_gpq_free.  Out of memory: "''"
+ * and q->bad set (the plot then fails on the empty name). */
+#define CF_GPQ_MAX 32
+typedef struct {
+  char *s[CF_GPQ_MAX];
+  int n, bad;
+} cf_gpq;
+const char *cf_gpq_str(cf_gpq *q, const char *s);
+void cf_gpq_free(cf_gpq *q);
+
 /* ascending doubles, for qsort */
 int cf_cmp_double(const void *a, const void *b);
 

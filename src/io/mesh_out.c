@@ -389,31 +389,35 @@ cf_status cf_write_shape_png(const cf_mesh *m, const char *title, const char *pa
   }
   if (fclose(f) != 0) goto out;
   snprintf(png, pl + 16, "%s.tmp.png", path);
-  FILE *g = popen("gnuplot 2>/dev/null", "w");
-  if (!g) goto out;
   /* the title is printed, not interpreted: quotes and backslashes are dropped */
   char safe[200];
   size_t q = 0;
   for (const char *c = title ? title : ""; *c && q + 1 < sizeof safe; c++)
     if (*c != '"' && *c != '\\' && *c != '\n') safe[q++] = *c;
   safe[q] = 0;
-  fprintf(g,
-          "set terminal pngcairo size 1400,640 font ',11'\n"
-          "set output '%s'\n"
-          "set multiplot layout 1,2 title \"%s\"\n"
-          "set palette defined (0 '#2c3e91', 0.5 '#f7f7b0', 1 '#b2182b')\n"
-          "set cblabel 'energy density (Em h^3/24) Lambda^2'\n"
-          "set title 'flat sheet (crease pattern)'\n"
-          "set view map\nset size ratio -1\nunset key\nset xlabel 'x'\nset ylabel 'y'\n"
-          "splot for [b=0:%d] '%s' index b using 1:2:(0):6 with pm3d\n"
-          "set title 'folded tiles'\nset view 60,30\nset size noratio\nset view equal xyz\n"
-          "set xlabel 'X'\nset ylabel 'Y'\nset zlabel 'Z'\nset pm3d depthorder border lc rgb '#404040' lw 0.3\n"
-          "splot for [b=0:%d] '%s' index b using 3:4:5:6 with pm3d\n"
-          "unset multiplot\nset output\n",
-          png, safe, nblocks - 1, dat, nblocks - 1, dat);
-  int rc = pclose(g);
-  if (rc == 0 && rename(png, path) == 0) st = CF_OK;
-  else unlink(png);
+  cf_gpq gq = {0};
+  const char *qpng = cf_gpq_str(&gq, png), *qsafe = cf_gpq_str(&gq, safe), *qdat = cf_gpq_str(&gq, dat);
+  size_t cap = strlen(qpng) + strlen(qsafe) + 2 * strlen(qdat) + 2048;
+  char *script = malloc(cap);
+  if (script) {
+    snprintf(script, cap,
+             "set terminal pngcairo size 1400,640 font ',11'\n"
+             "set output %s\n"
+             "set multiplot layout 1,2 title %s\n"
+             "set palette defined (0 '#2c3e91', 0.5 '#f7f7b0', 1 '#b2182b')\n"
+             "set cblabel 'energy density (Em h^3/24) Lambda^2'\n"
+             "set title 'flat sheet (crease pattern)'\n"
+             "set view map\nset size ratio -1\nunset key\nset xlabel 'x'\nset ylabel 'y'\n"
+             "splot for [b=0:%d] %s index b using 1:2:(0):6 with pm3d\n"
+             "set title 'folded tiles'\nset view 60,30\nset size noratio\nset view equal xyz\n"
+             "set xlabel 'X'\nset ylabel 'Y'\nset zlabel 'Z'\nset pm3d depthorder border lc rgb '#404040' lw 0.3\n"
+             "splot for [b=0:%d] %s index b using 3:4:5:6 with pm3d\n"
+             "unset multiplot\nset output\n",
+             qpng, qsafe, nblocks - 1, qdat, nblocks - 1, qdat);
+    st = cf_plot_commit(png, path, cf_gnuplot(script));
+    free(script);
+  }
+  cf_gpq_free(&gq);
 out:
   unlink(dat);
   free(dat);

@@ -113,6 +113,7 @@ static cf_status path_json(const cf_path *r, const cf_path_opts *o, const char *
 
 static cf_status path_energy_png(const cf_path *r, const char *dir)
 {
+  cf_gpq gq = {0}; /* the script's quoted paths and names */
   size_t dl = strlen(dir) + 64;
   char *dat = malloc(dl), *png = malloc(dl), *fin = malloc(dl), *script = malloc(4096);
   cf_status st = CF_ENOMEM;
@@ -132,22 +133,23 @@ static cf_status path_energy_png(const cf_path *r, const char *dir)
       fclose(f);
       if (r->quasistatic)
         snprintf(script, 4096,
-                 "set terminal pngcairo size 1000,600 font ',11'\nset output '%s'\n"
+                 "set terminal pngcairo size 1000,600 font ',11'\nset output %s\n"
                  "set title 'quasi-static actuation' noenhanced\nset xlabel 'progress coordinate c'\n"
                  "set ylabel 'energy (units of Em length^3)'\nset y2label 'force dE/dc'\nset y2tics\nset ytics nomirror\n"
                  "set grid\nset key outside right\n"
-                 "plot '%s' using 1:4 with linespoints lw 2 pt 7 ps 0.5 lc rgb 'black' title 'E_total' noenhanced, "
+                 "plot %s using 1:4 with linespoints lw 2 pt 7 ps 0.5 lc rgb 'black' title 'E_total' noenhanced, "
                  "'' using 1:6 axes x1y2 with lines lw 2 lc rgb 'red' title 'dE/dc' noenhanced\nset output\n",
-                 png, dat);
+                 cf_gpq_str(&gq, png), cf_gpq_str(&gq, dat));
       else
       snprintf(script, 4096,
-               "set terminal pngcairo size 1000,600 font ',11'\nset output '%s'\n"
+               "set terminal pngcairo size 1000,600 font ',11'\nset output %s\n"
                "set title 'energy along the %s path' noenhanced\nset xlabel 'progress u'\n"
                "set ylabel 'energy (units of Em length^3)'\nset grid\nset key outside right\n"
-               "plot '%s' using 1:2 with lines lw 2 title 'E_left' noenhanced, '' using 1:3 with lines lw 2 title 'E_right' noenhanced, "
+               "plot %s using 1:2 with lines lw 2 title 'E_left' noenhanced, '' using 1:3 with lines lw 2 title 'E_right' noenhanced, "
                "'' using 1:4 with lines lw 3 lc rgb 'black' title 'E_total' noenhanced, "
                "'' using ($5 > 0.5 ? $1 : NaN):4 with points pt 7 ps 0.7 lc rgb 'red' title 'images'\nset output\n",
-               png, r->fixed ? "fixed" : "optimised", dat);
+               cf_gpq_str(&gq, png), r->fixed ? "fixed" : "optimised", cf_gpq_str(&gq, dat));
+      cf_gpq_free(&gq);
       st = cf_plot_commit(png, fin, cf_gnuplot(script));
       unlink(dat);
     }
@@ -161,6 +163,7 @@ static cf_status path_energy_png(const cf_path *r, const char *dir)
 
 static cf_status path_landscape_png(const cf_problem *p, const cf_path *r, const cf_path_opts *o, const char *dir)
 {
+  cf_gpq gq = {0}; /* the script's quoted paths and names */
   double box[4];
   if (r->ref_grid > 0) memcpy(box, r->ref_box, sizeof box);
   else {
@@ -218,16 +221,17 @@ static cf_status path_landscape_png(const cf_problem *p, const cf_path *r, const
       char cbr[64] = "";
       if (top > 0) snprintf(cbr, sizeof cbr, "set cbrange [0:%.6g]\n", top);
       snprintf(script, 8192,
-               "set terminal pngcairo size 1000,800 font ',11'\nset output '%s'\n"
+               "set terminal pngcairo size 1000,800 font ',11'\nset output %s\n"
                "set title 'the path on the energy landscape (grey: not a fold; light grey: outside the margins; purple: the crease meets itself; orange: the tiles meet)' noenhanced\n"
                "set xlabel 'kappa' noenhanced\nset ylabel 'tau' noenhanced\nset cblabel 'E_total' noenhanced\n%s"
                "set palette defined (0 '#2c3e91', 0.35 '#3f9fb5', 0.65 '#f7f7b0', 1 '#b2182b')\n"
                "set xrange [%.9g:%.9g]\nset yrange [%.9g:%.9g]\nset key outside bottom center horizontal\n"
-               "plot '%s' using 1:2:3 with image notitle, '' using 1:2:4:5:6:7 with rgbalpha notitle, "
-               "'%s' index 2 with lines lw 1.5 dt 2 lc rgb 'white' title 'graph-search reference', "
+               "plot %s using 1:2:3 with image notitle, '' using 1:2:4:5:6:7 with rgbalpha notitle, "
+               "%s index 2 with lines lw 1.5 dt 2 lc rgb 'white' title 'graph-search reference', "
                "'' index 0 with lines lw 3 lc rgb 'black' title 'path', "
                "'' index 1 with points pt 7 ps 1 lc rgb 'red' title 'images'\nset output\n",
-               png, cbr, box[0], box[1], box[2], box[3], dat, pth);
+               cf_gpq_str(&gq, png), cbr, box[0], box[1], box[2], box[3], cf_gpq_str(&gq, dat), cf_gpq_str(&gq, pth));
+      cf_gpq_free(&gq);
       st = cf_plot_commit(png, fin, cf_gnuplot(script));
     }
     if (f) fclose(f);
@@ -414,6 +418,7 @@ static cf_status kpath_json(const cf_kpath *r, const cf_kpath_opts *opt, const c
 
 static cf_status kpath_pictures(const cf_kpath *r, const char *dir)
 {
+  cf_gpq gq = {0}; /* the script's quoted paths and names */
   size_t dl = strlen(dir) + 64;
   char *dat = malloc(dl), *pth = malloc(dl), *png = malloc(dl), *fin = malloc(dl), *script = malloc(8192);
   cf_status st = CF_ENOMEM;
@@ -432,22 +437,26 @@ static cf_status kpath_pictures(const cf_kpath *r, const char *dir)
   snprintf(png, dl, "%s/.energy.png.tmp", dir);
   snprintf(fin, dl, "%s/energy.png", dir);
   snprintf(script, 8192,
-           "set terminal pngcairo size 1000,600 font ',11'\nset output '%s'\n"
+           "set terminal pngcairo size 1000,600 font ',11'\nset output %s\n"
            "set title 'energy along the path (%s)' noenhanced\nset xlabel 'progress u (metric length)'\nset format y '%%.3g'\n"
            "set ylabel 'energy (units of Em length^3)'\nset grid\nset key outside right\n"
-           "plot '%s' using 1:3 with lines lw 2 title 'E_left' noenhanced, '' using 1:4 with lines lw 2 title 'E_right' noenhanced, "
+           "plot %s using 1:3 with lines lw 2 title 'E_left' noenhanced, '' using 1:4 with lines lw 2 title 'E_right' noenhanced, "
            "'' using 1:5 with lines lw 3 lc rgb 'black' title 'E_total' noenhanced\nset output\n",
-           png, r->method ? r->method : "", dat);
+           cf_gpq_str(&gq, png), r->method ? r->method : "", cf_gpq_str(&gq, dat));
+  cf_gpq_free(&gq);
   st = cf_plot_commit(png, fin, cf_gnuplot(script));
   snprintf(png, dl, "%s/.landscape.png.tmp", dir);
   snprintf(fin, dl, "%s/landscape.png", dir);
   if (st == CF_OK && r->D == 1) {
+    char ttl[200];
+    snprintf(ttl, sizeof ttl, "energy over %s", r->prm[0].path);
     snprintf(script, 8192,
-             "set terminal pngcairo size 1000,600 font ',11'\nset output '%s'\n"
-             "set title 'energy over %s' noenhanced\nset xlabel '%s' noenhanced\n"
+             "set terminal pngcairo size 1000,600 font ',11'\nset output %s\n"
+             "set title %s noenhanced\nset xlabel %s noenhanced\n"
              "set ylabel 'E_total' noenhanced\nset format y '%%.3g'\nset grid\nset key outside right\n"
-             "plot '%s' using 2:5 with linespoints lw 2 pt 7 ps 0.4 lc rgb 'black' title 'E_total' noenhanced\nset output\n",
-             png, r->prm[0].path, r->prm[0].path, dat);
+             "plot %s using 2:5 with linespoints lw 2 pt 7 ps 0.4 lc rgb 'black' title 'E_total' noenhanced\nset output\n",
+             cf_gpq_str(&gq, png), cf_gpq_str(&gq, ttl), cf_gpq_str(&gq, r->prm[0].path), cf_gpq_str(&gq, dat));
+    cf_gpq_free(&gq);
     st = cf_plot_commit(png, fin, cf_gnuplot(script));
   } else if (st == CF_OK && r->D >= 3) {
     /* three keys or more: each key (in the metric's units, from its start) against the progress */
@@ -462,12 +471,14 @@ static cf_status kpath_pictures(const cf_kpath *r, const char *dir)
       }
       fclose(g);
       int w = snprintf(script, 8192,
-                       "set terminal pngcairo size 1000,600 font ',11'\nset output '%s'\n"
+                       "set terminal pngcairo size 1000,600 font ',11'\nset output %s\n"
                        "set title 'the keys along the path' noenhanced\nset xlabel 'progress u (metric length)'\n"
-                       "set ylabel 'key value' noenhanced\nset grid\nset key outside right\nplot ", png);
+                       "set ylabel 'key value' noenhanced\nset grid\nset key outside right\nplot ", cf_gpq_str(&gq, png));
+      const char *qpth = cf_gpq_str(&gq, pth);
       for (int k = 0; k < r->D && w > 0 && w < 8000; k++)
-        w += snprintf(script + w, 8192 - (size_t)w, "%s'%s' using 1:%d with lines lw 2 title '%s' noenhanced", k ? ", " : "",
-                      pth, k + 2, r->prm[k].path);
+        w += snprintf(script + w, 8192 - (size_t)w, "%s%s using 1:%d with lines lw 2 title %s noenhanced", k ? ", " : "",
+                      qpth, k + 2, cf_gpq_str(&gq, r->prm[k].path));
+      cf_gpq_free(&gq);
       if (w > 0 && w < 8100) {
         snprintf(script + w, 8192 - (size_t)w, "\nset output\n");
         st = cf_plot_commit(png, fin, cf_gnuplot(script));
@@ -502,16 +513,18 @@ static cf_status kpath_pictures(const cf_kpath *r, const char *dir)
       double x0 = r->a[0] - 0.5 * r->h[0], x1 = r->a[0] + r->h[0] * (r->nx - 0.5);
       double y0 = r->a[1] - 0.5 * r->h[1], y1 = r->a[1] + r->h[1] * (r->ny - 0.5);
       snprintf(script, 8192,
-               "set terminal pngcairo size 1000,800 font ',11'\nset output '%s'\n"
+               "set terminal pngcairo size 1000,800 font ',11'\nset output %s\n"
                "set title 'the path on the energy map (grey: no valid state)' noenhanced\nset format cb '%%.3g'\n"
-               "set xlabel '%s' noenhanced\nset ylabel '%s' noenhanced\nset cblabel 'E_total' noenhanced\n"
+               "set xlabel %s noenhanced\nset ylabel %s noenhanced\nset cblabel 'E_total' noenhanced\n"
                "set palette defined (0 '#2c3e91', 0.35 '#3f9fb5', 0.65 '#f7f7b0', 1 '#b2182b')\n"
                "set xrange [%.9g:%.9g]\nset yrange [%.9g:%.9g]\nset key outside bottom center horizontal\n"
-               "plot '%s' using 1:2:3 with image notitle, '' using 1:2:4:5:6:7 with rgbalpha notitle, "
-               "'%s' index 1 with lines lw 1.5 dt 2 lc rgb 'white' title 'graph path', "
+               "plot %s using 1:2:3 with image notitle, '' using 1:2:4:5:6:7 with rgbalpha notitle, "
+               "%s index 1 with lines lw 1.5 dt 2 lc rgb 'white' title 'graph path', "
                "'' index 0 with lines lw 3 lc rgb 'black' title 'path', "
                "'' index 2 with points pt 7 ps 1.5 lc rgb 'red' title 'start, end'\nset output\n",
-               png, r->prm[0].path, r->prm[1].path, x0, x1, y0, y1, grd, pth);
+               cf_gpq_str(&gq, png), cf_gpq_str(&gq, r->prm[0].path), cf_gpq_str(&gq, r->prm[1].path), x0, x1, y0, y1,
+               cf_gpq_str(&gq, grd), cf_gpq_str(&gq, pth));
+      cf_gpq_free(&gq);
       st = cf_plot_commit(png, fin, cf_gnuplot(script));
     }
     if (f) fclose(f);
@@ -522,6 +535,7 @@ static cf_status kpath_pictures(const cf_kpath *r, const char *dir)
   }
   unlink(dat);
 out:
+  cf_gpq_free(&gq);
   free(dat);
   free(pth);
   free(png);

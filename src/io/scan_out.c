@@ -185,18 +185,21 @@ static cf_status plot_scan_files(const cf_scan *r, const char *dir, const char *
   if (!ay) {
     snprintf(png, dl, "%s/.scan.png.tmp", dir);
     snprintf(fin, dl, "%s/scan.png", dir);
+    cf_gpq gq = {0};
     int n = snprintf(script, 65536,
-                     "set terminal pngcairo size 1000,640 font ',11'\nset output '%s'\n"
-                     "set title \"%s\" noenhanced\nset xlabel '%s' noenhanced\n"
+                     "set terminal pngcairo size 1000,640 font ',11'\nset output %s\n"
+                     "set title %s noenhanced\nset xlabel %s noenhanced\n"
                      "set ylabel 'energy (units of Em length^3)'\nset key outside right\nset grid\n"
-                     "plot '%s' using 1:3 with lines lw 2 title 'E_left' noenhanced, '' using 1:4 with lines lw 2 title 'E_right' noenhanced, "
+                     "plot %s using 1:3 with lines lw 2 title 'E_left' noenhanced, '' using 1:4 with lines lw 2 title 'E_right' noenhanced, "
                      "'' using 1:5 with lines lw 3 lc rgb 'black' title 'E_total' noenhanced",
-                     png, safe, ax->param.path, dat);
+                     cf_gpq_str(&gq, png), cf_gpq_str(&gq, safe), cf_gpq_str(&gq, ax->param.path), cf_gpq_str(&gq, dat));
+    const char *qmsk = cf_gpq_str(&gq, msk);
     for (size_t c = 0; c < NCAUSES; c++)
       if (present[c])
-        n += snprintf(script + n, (size_t)(65536 - n), ", '%s' index %zu using 1:(0) with points pt 5 ps 0.8 lc rgb '%s' title '%s'",
-                      msk, c, cause_color(c), cause_label(scan_causes[c]));
+        n += snprintf(script + n, (size_t)(65536 - n), ", %s index %zu using 1:(0) with points pt 5 ps 0.8 lc rgb '%s' title '%s'",
+                      qmsk, c, cause_color(c), cause_label(scan_causes[c]));
     snprintf(script + n, (size_t)(65536 - n), "\nset output\n");
+    cf_gpq_free(&gq);
     return cf_plot_commit(png, fin, cf_gnuplot(script));
   }
   for (int e = 0; e < 3 && st == CF_OK; e++) {
@@ -219,20 +222,26 @@ static cf_status plot_scan_files(const cf_scan *r, const char *dir, const char *
       snprintf(cbr, sizeof cbr, "set cbrange [0:%.6g]\n", top);
       snprintf(lev, sizeof lev, "set cntrparam levels incremental %.6g, %.6g, %.6g", top / 10, top / 10, top);
     }
+    char ttl[260];
+    snprintf(ttl, sizeof ttl, "%s: %s", safe, labels[e]);
+    cf_gpq gq = {0};
+    const char *qcnt = cf_gpq_str(&gq, cnt), *qdat = cf_gpq_str(&gq, dat);
     int n = snprintf(script, 65536,
                      "set terminal pngcairo size 1000,800 font ',11'\n"
-                     "set contour base\n%s\nunset surface\nset table '%s'\n"
-                     "splot '%s' using 1:2:%d with lines\nunset table\nunset contour\nset surface\n"
-                     "set output '%s'\nset title \"%s: %s\" noenhanced\n"
-                     "set xlabel '%s' noenhanced\nset ylabel '%s' noenhanced\n"
+                     "set contour base\n%s\nunset surface\nset table %s\n"
+                     "splot %s using 1:2:%d with lines\nunset table\nunset contour\nset surface\n"
+                     "set output %s\nset title %s noenhanced\n"
+                     "set xlabel %s noenhanced\nset ylabel %s noenhanced\n"
                      "set cblabel '%s (units of Em length^3)' noenhanced\n%s"
                      "set palette defined (0 '#2c3e91', 0.35 '#3f9fb5', 0.65 '#f7f7b0', 1 '#b2182b')\n"
                      "set xrange [%.9g:%.9g]\nset yrange [%.9g:%.9g]\nset key outside bottom center horizontal\n"
-                     "plot '%s' using 1:2:%d with image notitle, '' using 1:2:6:7:8:9 with rgbalpha notitle, "
-                     "'%s' with lines lc rgb 'black' lw 0.8 notitle",
-                     lev, cnt, dat, 3 + e, png, safe, labels[e], ax->param.path, ay->param.path, labels[e], cbr,
-                     fmin(ax->a, ax->b) - dx / 2, fmax(ax->a, ax->b) + dx / 2, fmin(ay->a, ay->b) - dy / 2,
-                     fmax(ay->a, ay->b) + dy / 2, dat, 3 + e, cnt);
+                     "plot %s using 1:2:%d with image notitle, '' using 1:2:6:7:8:9 with rgbalpha notitle, "
+                     "%s with lines lc rgb 'black' lw 0.8 notitle",
+                     lev, qcnt, qdat, 3 + e, cf_gpq_str(&gq, png), cf_gpq_str(&gq, ttl), cf_gpq_str(&gq, ax->param.path),
+                     cf_gpq_str(&gq, ay->param.path), labels[e], cbr, fmin(ax->a, ax->b) - dx / 2,
+                     fmax(ax->a, ax->b) + dx / 2, fmin(ay->a, ay->b) - dy / 2, fmax(ay->a, ay->b) + dy / 2, qdat, 3 + e,
+                     qcnt);
+    cf_gpq_free(&gq);
     for (size_t c = 0; c < NCAUSES; c++)
       if (present[c])
         n += snprintf(script + n, (size_t)(65536 - n), ", NaN with boxes fs solid 1.0 lc rgb '%s' title '%s'",

@@ -69,3 +69,34 @@ int cf_cmp_double(const void *a, const void *b)
   double x = *(const double *)a, y = *(const double *)b;
   return (x > y) - (x < y);
 }
+
+/* A gnuplot single-quoted string is taken literally: no backslash escapes, no macro (@name) or
+ * backquote substitution (checked with gnuplot 5.4 in tests/test_cli.sh); only a quote is
+ * written twice.  A control character would end the command: it becomes '?', so that the name no
+ * longer names the file and the plot fails, instead of the rest of the name running as commands. */
+const char *cf_gpq_str(cf_gpq *q, const char *s)
+{
+  if (!s) s = "";
+  size_t n = strlen(s), k = 0;
+  char *o = q->n < CF_GPQ_MAX ? malloc(2 * n + 3) : NULL;
+  if (!o) {
+    q->bad = 1;
+    return "''";
+  }
+  o[k++] = '\'';
+  for (; *s; s++) {
+    unsigned char c = (unsigned char)*s;
+    if (c == '\'') o[k++] = '\'';
+    o[k++] = c < 0x20 || c == 0x7f ? '?' : (char)c;
+  }
+  o[k++] = '\'';
+  o[k] = 0;
+  q->s[q->n++] = o;
+  return o;
+}
+
+void cf_gpq_free(cf_gpq *q)
+{
+  for (int i = 0; i < q->n; i++) free(q->s[i]);
+  q->n = 0;
+}

@@ -83,8 +83,12 @@ static cf_status fail(ctx *c, const node *n, const char *key, cf_status st, cons
 static node *convert(ctx *c, yaml_document_t *doc, yaml_node_t *y, int depth, cf_status *st)
 {
   if (++c->count > MAX_NODES || depth > MAX_DEPTH) {
-    *st = fail(c, NULL, NULL, CF_EINVAL, "document too large or too deeply nested; expected a "
-                                         "problem file of at most %d levels", MAX_DEPTH);
+    node where = {.line = (int)y->start_mark.line + 1, .col = (int)y->start_mark.column + 1};
+    if (depth > MAX_DEPTH)
+      *st = fail(c, &where, NULL, CF_EINVAL, "too deeply nested; expected a problem file of at most %d levels", MAX_DEPTH);
+    else
+      *st = fail(c, &where, NULL, CF_EINVAL, "too many values (more than %d, counting what aliases repeat); expected "
+                 "a smaller file (a long table can be given as an expression)", MAX_NODES);
     return NULL;
   }
   node *n = calloc(1, sizeof *n);
@@ -167,8 +171,52 @@ nomem:
   return NULL;
 }
 
+/* A first pass over libyaml's events, before it builds the document: the nesting depth and the
+ * number of values are refused as soon as they pass their bounds (libyaml would otherwise build
+ * a document of any depth first: 10^5 levels took most of a minute), and a second document is
+ * refused instead of being ignored.  0 when the text passes (or is malformed: the second pass
+ * reports that, with its position). */
+static int prescan(ctx *c, const char *text, size_t len, cf_status *st)
+{
+  yaml_parser_t parser;
+  if (!yaml_parser_initialize(&parser)) {
+    *st = CF_ENOMEM;
+    return -1;
+  }
+  yaml_parser_set_input_string(&parser, (const unsigned char *)text, len);
+  int depth = 0, docs = 0, rc = 0;
+  long values = 0;
+  for (;;) {
+    yaml_event_t ev;
+    if (!yaml_parser_parse(&parser, &ev)) break; /* malformed: the loader says where */
+    yaml_event_type_t ty = ev.type;
+    node where = {.line = (int)ev.start_mark.line + 1, .col = (int)ev.start_mark.column + 1};
+    if (ty == YAML_MAPPING_START_EVENT || ty == YAML_SEQUENCE_START_EVENT) depth++;
+    if (ty == YAML_MAPPING_END_EVENT || ty == YAML_SEQUENCE_END_EVENT) depth--;
+    if (ty == YAML_MAPPING_START_EVENT || ty == YAML_SEQUENCE_START_EVENT || ty == YAML_SCALAR_EVENT ||
+        ty == YAML_ALIAS_EVENT)
+      values++;
+    if (ty == YAML_DOCUMENT_START_EVENT && ++docs > 1) {
+      *st = fail(c, &where, NULL, CF_EINVAL, "a second YAML document (after ---); expected one problem per file");
+      rc = -1;
+    } else if (depth > MAX_DEPTH) {
+      *st = fail(c, &where, NULL, CF_EINVAL, "too deeply nested; expected a problem file of at most %d levels", MAX_DEPTH);
+      rc = -1;
+    } else if (values > MAX_NODES) {
+      *st = fail(c, &where, NULL, CF_EINVAL, "too many values (more than %d); expected a smaller file (a long table can "
+                 "be given as an expression)", MAX_NODES);
+      rc = -1;
+    }
+    yaml_event_delete(&ev);
+    if (rc || ty == YAML_STREAM_END_EVENT) break;
+  }
+  yaml_parser_delete(&parser);
+  return rc;
+}
+
 static node *parse_yaml(ctx *c, const char *text, size_t len, cf_status *st)
 {
+  if (prescan(c, text, len, st) != 0) return NULL;
   yaml_parser_t parser;
   yaml_document_t doc;
   if (!yaml_parser_initialize(&parser)) {
