@@ -1,0 +1,204 @@
+#!/bin/bash
+# Hostile and careless input: each case asserts the exit code, the message's key words, and that
+# nothing outside the case's --out folder changed (the sandbox is listed before and after; every
+# injection string tries to create a file named PWNED*, which must never appear).
+# usage: test_hostile.sh CURVEFOLD PROBLEMS_DIR
+set -u
+CF=$1
+PROBLEMS=$2
+RUN=""
+if [ -n "${CF_VALGRIND:-}" ]; then
+  RUN="valgrind -q --error-exitcode=99 --leak-check=full --show-possibly-lost=no --errors-for-leak-kinds=definite,indirect --suppressions=$(dirname "$0")/valgrind.supp"
+fi
+PY=/usr/bin/python3
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+SB=$T/sandbox
+mkdir -p "$SB"
+cd "$SB" || exit 1
+pass=0
+fail=0
+A=$PROBLEMS/annulus.yaml
+S=$PROBLEMS/translation.yaml
+V=$PROBLEMS/miura-vertex.yaml
+
+listing() { (cd "$SB" && find . -mindepth 1 | sort); }
+
+# hcase CODE PATTERN OUT DESCRIPTION -- ARGS...: exit code, message (stdout+stderr) matching PATTERN,
+# and every new or removed entry of the sandbox inside OUT (a path relative to the sandbox; - for none)
+hcase() {
+  local code=$1 pat=$2 out=$3 what=$4
+  shift 5
+  local changed rc msg bad=""
+  listing > "$T/before"
+  msg=$(timeout 120 $RUN "$CF" "$@" 2>&1)
+  rc=$?
+  listing > "$T/after"
+  changed=$(diff "$T/before" "$T/after" | sed -n 's/^[<>] //p')
+  if [ -n "$changed" ]; then
+    if [ "$out" = "-" ]; then bad="changed: $changed"
+    else
+      while IFS= read -r e; do
+        case "$e" in "./$out" | "./$out/"*) ;; *) bad="changed outside $out: $e" ;; esac
+      done <<< "$changed"
+    fi
+  fi
+  if [ -n "$(find "$T" / -maxdepth 1 -name 'PWNED*' 2>/dev/null)" ]; then bad="an injected command ran"; fi
+  if [ "$rc" -eq "$code" ] && printf '%s' "$msg" | grep -qiE -- "$pat" && [ -z "$bad" ]; then
+    pass=$((pass + 1))
+  else
+    fail=$((fail + 1))
+    printf 'FAIL: %s (exit %s, want %s; %s; output: %s)\n' "$what" "$rc" "$code" "$bad" "$(printf '%s' "$msg" | head -c 400)"
+  fi
+  rm -f "$SB"/PWNED* /PWNED* 2>/dev/null
+}
+
+# ---------------------------------------------------------------- no shell through names
+inj1="o/s';system('touch PWNED1');print '"
+inj2="o/b\`touch PWNED2\`q"
+inj3='o/d"; system("touch PWNED3"); print "'
+inj4="o/@x'; x='system(\"touch PWNED4\")"
+for s in "$inj1" "$inj2" "$inj3" "$inj4"; do
+  hcase 0 'wrote .*shape.png' o "shape: an --out with gnuplot code runs nothing ($s)" -- shape "$A" --ns 8 --nv 2 --out "$s"
+  rm -rf "$SB/o"
+  hcase 0 'scan\.png|->' o "1-D scan: an --out with gnuplot code runs nothing ($s)" -- scan "$A" --x t=0:1:5 --quiet --out "$s"
+  rm -rf "$SB/o"
+  hcase 0 'total\.png|->' o "2-D scan: an --out with gnuplot code runs nothing ($s)" -- scan "$A" --x crease.folded.kappa=1:2:6 --y crease.folded.tau=-1:1:6 --quiet --out "$s"
+  rm -rf "$SB/o"
+  hcase 0 'landscape\.png' o "path: an --out with gnuplot code runs nothing ($s)" -- path "$A" --set crease.folded.tau=0.8 --images 4 --frames 2 --out "$s"
+  rm -rf "$SB/o"
+done
+hcase 0 'design\.json' o "design: an --out with gnuplot code runs nothing" -- design "$PROBLEMS/two-branches.yaml" --target-branch B --out "$inj1"
+rm -rf "$SB/o"
+hcase 0 'path\.json' o "a structure's path: an --out with gnuplot code runs nothing" -- path "$S" --key structure.cell.tile1.length=0.8 --grid 11 --frames 2 --out "$inj1"
+rm -rf "$SB/o"
+hcase 0 'wrote .*shape.png' "it's" "a folder named with a quote still gets its picture" -- shape "$A" --ns 8 --nv 2 --out "it's"
+if [ -s "$SB/it's/shape.png" ]; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL: shape.png in a folder named with a quote"; fi
+rm -rf "$SB/it's"
+nl=$(printf 'o/a\nsystem("touch PWNED5")')
+hcase 2 'control character' - "--out with a newline is refused (shape)" -- shape "$A" --out "$nl"
+hcase 2 'control character' - "--out with a newline is refused (scan)" -- scan "$A" --x t=0:1:3 --out "$nl"
+hcase 2 'control character' - "--out with a newline is refused (path)" -- path "$A" --out "$nl"
+hcase 2 'control character' - "--out with a tab is refused" -- shape "$A" --out "$(printf 'a\tb')"
+hcase 2 '\-\-out is empty' - "an empty --out is refused (shape), nothing written to /" -- shape "$A" --out ""
+hcase 2 '\-\-out is empty' - "an empty --out is refused (scan)" -- scan "$A" --x t=0:1:3 --out ""
+hcase 2 '\-\-out is empty' - "an empty --out is refused (path)" -- path "$A" --out ""
+hcase 2 '\-\-out is empty' - "an empty --out is refused (design)" -- design "$A" --out ""
+if [ -e /scan.csv ] || [ -e /scan.json ] || [ -e /flat.vtp ]; then fail=$((fail + 1)); echo "FAIL: files were written into /"; else pass=$((pass + 1)); fi
+
+# ---------------------------------------------------------------- --set-file
+printf 'crease.folded.tau=0.3\n' > "$T/f1.txt"
+printf '# a comment\ncrease.folded.kappa=1.8\n' > "$T/f2.txt"
+want=$("$CF" energy "$A" --set crease.folded.tau=0.3 --set crease.folded.kappa=1.8 2>&1 | grep -o 'total [0-9.e-]*')
+hcase 0 "$want" - "two --set-file options both apply (no use of a freed buffer)" -- energy "$A" --set-file "$T/f1.txt" --set-file "$T/f2.txt"
+hcase 0 "$want" - "--set-file then --set" -- energy "$A" --set-file "$T/f1.txt" --set crease.folded.kappa=1.8
+hcase 2 'is a folder' - "--set-file of a folder is refused" -- energy "$A" --set-file "$T"
+hcase 2 'cannot read --set-file' - "--set-file of a missing file" -- energy "$A" --set-file "$T/nope.txt"
+hcase 2 'larger than 1 MiB|NUL byte' - "--set-file /dev/zero is refused before it fills the memory" -- energy "$A" --set-file /dev/zero
+hcase 2 'larger than 1 MiB|NUL byte' - "--set-file /dev/urandom is refused" -- energy "$A" --set-file /dev/urandom
+printf 'crease.folded.tau=0.3\0x\n' > "$T/nul.txt"
+hcase 2 'NUL byte at byte 22' - "--set-file with a NUL byte names where" -- energy "$A" --set-file "$T/nul.txt"
+printf 'crease.folded.tau\n' > "$T/noeq.txt"
+hcase 2 'noeq.txt:1: .* is not KEY.PATH=VALUE' - "--set-file: a line without = names file and line" -- energy "$A" --set-file "$T/noeq.txt"
+printf 'crease.folded.nope=1\n' > "$T/badkey.txt"
+hcase 2 'unknown key "nope"' - "--set-file: an unknown key" -- energy "$A" --set-file "$T/badkey.txt"
+for k in $(seq 1 17); do printf 'crease.folded.tau=0.%d\n' "$k" > "$T/s$k.txt"; done
+args=(); for k in $(seq 1 17); do args+=(--set-file "$T/s$k.txt"); done
+hcase 2 'too many --set-file' - "more than 16 --set-file options are refused" -- energy "$A" "${args[@]}"
+
+# ---------------------------------------------------------------- sizes the user can ask for
+for v in 0 -1 1025 70000 100000000 abc 1e3 ""; do
+  hcase 2 '\-\-threads needs an integer in 1\.\.1024' - "--threads $v is refused" -- scan "$A" --x t=0:1:3 --threads "$v" --out sc
+done
+for v in 2001 100000000 -1; do
+  hcase 2 '\-\-frames needs an integer in 0\.\.2000' - "--frames $v is refused" -- path "$A" --frames "$v" --out pa
+done
+for v in 0 1001 100000000; do
+  hcase 2 '\-\-images needs an integer in 1\.\.1000' - "--images $v is refused" -- path "$A" --images "$v" --out pa
+done
+for v in 1 2 20; do
+  hcase 2 '\-\-reference needs 0 \(no reference\) or a grid of 21\.\.4001' - "--reference $v is refused" -- path "$A" --reference "$v" --out pa
+done
+hcase 2 '\-\-reference needs an integer in 0\.\.4001' - "--reference 4002 is refused" -- path "$A" --reference 4002 --out pa
+hcase 2 'mesh of 100000000 cells per tile' - "shape --ns 10000 --nv 10000 is refused before any work" -- shape "$A" --ns 10000 --nv 10000 --out sh
+hcase 2 'mesh of 2000000 cells' - "shape --ns 2000 --nv 1000 is refused" -- shape "$A" --ns 2000 --nv 1000 --out sh
+for v in 0 10001 -5 x; do
+  hcase 2 '\-\-ns/\-\-nv need an integer in 1\.\.10000' - "shape --ns $v is refused" -- shape "$A" --ns "$v" --out sh
+done
+for v in 0 65 x; do
+  hcase 2 '\-\-samples needs an integer in 1\.\.64' - "path --samples $v is refused" -- path "$A" --samples "$v" --out pa
+done
+for v in 0 17; do
+  hcase 2 '\-\-modes-kappa needs an integer in 1\.\.16' - "path --modes-kappa $v is refused" -- path "$A" --modes-kappa "$v" --out pa
+done
+hcase 2 '\-\-grid needs an integer in 5\.\.2001' - "a structure path's --grid 2002 is refused" -- path "$S" --key structure.cell.tile1.length=0.8 --grid 2002 --out pa
+
+# ---------------------------------------------------------------- problem files
+$PY - "$T" <<'PYEOF'
+import sys, os
+T = sys.argv[1]
+open(T + '/deep.yaml', 'w').write('crease: ' + '[' * 100000 + ']' * 100000 + '\n')
+open(T + '/deepmap.yaml', 'w').write('crease:' + ''.join('\n' + '  ' * (k + 1) + 'a%d:' % k for k in range(200)) + ' 1\n')
+open(T + '/wide.yaml', 'w').write('crease: [' + ', '.join(['1'] * 200001) + ']\n')
+open(T + '/bomb.yaml', 'w').write('a: &a [1,1,1,1,1,1,1,1,1,1]\nb: &b [*a,*a,*a,*a,*a,*a,*a,*a,*a,*a]\nc: &c [*b,*b,*b,*b,*b,*b,*b,*b,*b,*b]\n'
+                                 'd: &d [*c,*c,*c,*c,*c,*c,*c,*c,*c,*c]\ne: &e [*d,*d,*d,*d,*d,*d,*d,*d,*d,*d]\nf: [*e,*e,*e,*e,*e,*e,*e,*e,*e,*e]\n')
+PYEOF
+ANN=$(cat "$A")
+printf '%s\n---\ncrease: 1\n' "$ANN" > "$T/two.yaml"
+printf '' > "$T/empty.yaml"
+printf '# only a comment\n' > "$T/comment.yaml"
+printf '42\n' > "$T/scalar.yaml"
+printf -- '- a\n- b\n' > "$T/list.yaml"
+printf 'crease: [\n' > "$T/open.yaml"
+printf '\xff\xfe\x00garbage\n' > "$T/binary.yaml"
+printf 'crease:\n\tfolded: 1\n' > "$T/tab.yaml"
+printf 'foo: 1\n' > "$T/unknown.yaml"
+printf '%s\n' "$ANN" | sed 's/kappa: .*/kappa: "2 *"/' > "$T/badexpr.yaml"
+hcase 2 'too deeply nested' - "10^5 levels of nesting are refused while parsing" -- energy "$T/deep.yaml"
+hcase 2 'too deeply nested' - "200 levels of nested mappings are refused" -- energy "$T/deepmap.yaml"
+hcase 2 'too many values \(more than 100000\)' - "a list of 200001 values is refused as too large, not as too deep" -- energy "$T/wide.yaml"
+hcase 2 'too many values' - "an alias bomb is refused" -- energy "$T/bomb.yaml"
+hcase 2 'two.yaml:[0-9]+:1: a second YAML document' - "a second YAML document is refused, with its line" -- energy "$T/two.yaml"
+hcase 2 'empty document' - "an empty file" -- energy "$T/empty.yaml"
+hcase 2 'empty document' - "a file of comments" -- energy "$T/comment.yaml"
+hcase 2 'a plain value; expected a mapping' - "a scalar document" -- energy "$T/scalar.yaml"
+hcase 2 'a list; expected a mapping' - "a list document" -- energy "$T/list.yaml"
+hcase 2 'open.yaml:2:1: malformed YAML' - "an unclosed bracket names line and column" -- energy "$T/open.yaml"
+hcase 2 'expected a mapping|malformed' - "binary garbage" -- energy "$T/binary.yaml"
+hcase 2 'tab.yaml:2:1: malformed YAML' - "a tab in the indentation" -- energy "$T/tab.yaml"
+hcase 2 'missing key "crease"' - "a file without a crease" -- energy "$T/unknown.yaml"
+hcase 2 'cannot open: No such file' - "a missing file" -- energy "$T/missing.yaml"
+hcase 2 'cannot read the file' - "a folder as the problem file" -- energy "$T"
+hcase 2 'badexpr.yaml:[0-9]+:[0-9]+: ' - "a bad expression names file, line and column" -- energy "$T/badexpr.yaml"
+for cmd in energy shape check scan path design; do
+  hcase 2 'missing the problem FILE|needs --out|usage' - "$cmd without a file" -- "$cmd"
+done
+
+# ---------------------------------------------------------------- command lines
+hcase 2 'unknown command "bogus"' - "an unknown command" -- bogus "$A"
+hcase 2 'usage: curvefold COMMAND' - "no command" --
+hcase 2 'unknown option "--bogus"' - "an unknown option" -- energy "$A" --bogus
+for v in "" abc nan inf -inf 1e400 0x; do
+  hcase 2 '\-\-t needs a finite number' - "--t \"$v\" is refused" -- energy "$A" --t "$v"
+done
+hcase 2 '\-\-set needs KEY.PATH=VALUE' - "--set without =" -- energy "$A" --set foo
+hcase 2 'unknown key "foo"' - "--set of an unknown key" -- energy "$A" --set foo.bar=1
+hcase 2 'malformed value "\[1,"' - "--set with an unbalanced list" -- energy "$A" --set 'crease.folded.kappa=[1,'
+hcase 2 'is not finite' - "--set of nan" -- energy "$A" --set crease.folded.kappa=nan
+hcase 2 'is not finite|expected a finite number' - "--set of inf" -- energy "$A" --set crease.folded.kappa=inf
+hcase 2 'axis "t=0:1:0": N must be an integer >= 1' - "a scan axis of 0 points" -- scan "$A" --x t=0:1:0 --out sc
+hcase 2 'unknown key "nokey"' - "a scan over an unknown key" -- scan "$A" --x nokey=0:1:3 --out sc
+hcase 2 'is not A:B:N' - "a scan axis without N" -- scan "$A" --x t=0:1 --out sc
+hcase 2 '\-\-objective is barrier or integral' - "an unknown objective" -- path "$A" --objective nope --out pa
+hcase 2 'unknown NLopt algorithm' - "an unknown algorithm" -- path "$A" --algorithm NOPE --out pa
+hcase 2 '\-\-target-branch is A or B' - "an unknown branch" -- design "$A" --target-branch C --out de
+hcase 2 'needs --out' - "shape without --out" -- shape "$A"
+hcase 2 'needs --out' - "scan without --out" -- scan "$A" --x t=0:1:3
+
+# ---------------------------------------------------------------- outputs over files
+printf 'x' > "$SB/afile"
+hcase 2 'cannot create the folder afile: Not a directory' afile "shape into a path that is a file fails and leaves the file" -- shape "$A" --out afile
+if [ "$(cat "$SB/afile")" = "x" ]; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL: the file given as --out was changed"; fi
+
+printf '%d passed, %d failed\n' "$pass" "$fail"
+[ "$fail" -eq 0 ]
