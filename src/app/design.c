@@ -675,459 +675,587 @@ static void targets_from(const cf_design_opts *o, const design *D, const double 
   }
 }
 
-cf_status cf_design_run(const cf_problem *p, const cf_design_opts *o, cf_design *r, cf_diag *d)
-{
-  memset(r, 0, sizeof *r);
-  if (d) d->msg[0] = 0;
-  double T0 = cf_now_s();
+/* ---------------------------------------------------------------- the run */
+/* What the phases of cf_design_run hand on to each other: the model D (what the optimiser's
+ * callbacks see) and the driver's plan, start and report. */
+typedef struct {
   design D;
-  memset(&D, 0, sizeof D);
-  D.p = p;
-  D.o = o;
-  D.model = o->model;
-  D.nb = model_coefs(o);
-  int P = o->coefs < 0 ? 2 : o->coefs;
-#define BAD(...)                                           \
-  do {                                                     \
-    if (d) snprintf(d->msg, sizeof d->msg, __VA_ARGS__);   \
-    return CF_EINVAL;                                      \
+  cf_design *r;
+  cf_diag *d;
+  double T0;                       /* the run's start (its timings) */
+  int P;                           /* sheet: the polynomial degree */
+  double t1;                       /* the path's end, the volume state's time */
+  cf_branch tb, ob;                /* the target branch and the other */
+  cf_field *estar;                 /* profile goal: E*(t) */
+  state_spec *ss;                  /* the states; ss[0] is the volume state */
+  int nss, nodes, nvar;            /* nodes: per panel of the recording; nvar: nc and z */
+  double Vfile, Afile, hmean;      /* the file's volume and area of the designed tiles; the start's h */
+  double x[257], lb[257], ub[257]; /* the variables (the start, then the optimum) and their bounds */
+} run;
+
+static void run_free(run *R)
+{
+  cf_field_free(R->estar);
+  free(R->ss);
+  design_free(&R->D);
+}
+
+/* the request's fault into d, and CF_EINVAL out of the phase that found it */
+#define BAD(d, ...)                                          \
+  do {                                                       \
+    if (d) snprintf((d)->msg, sizeof (d)->msg, __VA_ARGS__); \
+    return CF_EINVAL;                                        \
   } while (0)
-  /* once the states and the design data exist (ss is declared below, NULL until then) */
-#define BAD_FREE(...)                                      \
-  do {                                                     \
-    free(ss);                                              \
-    design_free(&D);                                       \
-    BAD(__VA_ARGS__);                                      \
-  } while (0)
-  if (o->model == CF_HMODEL_PROFILE && (D.nb < 1 || D.nb > 64)) BAD("%d profile coefficients; expected 1 to 64", D.nb);
-  if (o->model == CF_HMODEL_SHEET && (P < 0 || P > 6)) BAD("sheet polynomial degree %d; expected 0 to 6", P);
-  if (!(o->tiles & 3)) BAD("no tile to design; expected left, right or both");
+
+/* the request on its face (the basis, the tiles, the thickness bounds, the path) and the model's
+ * settings that follow from it into D */
+static cf_status check_request(run *R, const cf_problem *p, const cf_design_opts *o)
+{
+  design *D = &R->D;
+  cf_diag *d = R->d;
+  D->p = p;
+  D->o = o;
+  D->model = o->model;
+  D->nb = model_coefs(o);
+  R->P = o->coefs < 0 ? 2 : o->coefs;
+  if (o->model == CF_HMODEL_PROFILE && (D->nb < 1 || D->nb > 64)) BAD(d, "%d profile coefficients; expected 1 to 64", D->nb);
+  if (o->model == CF_HMODEL_SHEET && (R->P < 0 || R->P > 6)) BAD(d, "sheet polynomial degree %d; expected 0 to 6", R->P);
+  if (!(o->tiles & 3)) BAD(d, "no tile to design; expected left, right or both");
+  for (int k = 0; k < 2; k++) D->designed[k] = (o->tiles >> k) & 1;
   double h0 = p->thickness;
-  D.h_min = isnan(o->h_min) ? 0.2 * h0 : o->h_min;
-  D.h_max = isnan(o->h_max) ? 5 * h0 : o->h_max;
-  if (!(D.h_min > 0) || !(D.h_max >= D.h_min) || !isfinite(D.h_max))
-    BAD("thickness bounds [%g, %g]; expected 0 < h_min <= h_max", D.h_min, D.h_max);
-  double t1 = isnan(o->t1) ? p->t : o->t1;
-  if (!isfinite(o->t0) || !isfinite(t1) || o->path_n < 1 || o->path_n > 4096)
-    BAD("path t0=%g t1=%g with %d samples; expected finite times and 1 to 4096 samples", o->t0, t1, o->path_n);
+  D->h_min = isnan(o->h_min) ? 0.2 * h0 : o->h_min;
+  D->h_max = isnan(o->h_max) ? 5 * h0 : o->h_max;
+  if (!(D->h_min > 0) || !(D->h_max >= D->h_min) || !isfinite(D->h_max))
+    BAD(d, "thickness bounds [%g, %g]; expected 0 < h_min <= h_max", D->h_min, D->h_max);
+  R->t1 = isnan(o->t1) ? p->t : o->t1;
+  if (!isfinite(o->t0) || !isfinite(R->t1) || o->path_n < 1 || o->path_n > 4096)
+    BAD(d, "path t0=%g t1=%g with %d samples; expected finite times and 1 to 4096 samples", o->t0, R->t1, o->path_n);
   int target = o->target < 0 ? (int)p->branch : o->target;
-  cf_branch tb = (cf_branch)target, ob = target == CF_BRANCH_A ? CF_BRANCH_B : CF_BRANCH_A;
+  R->tb = (cf_branch)target, R->ob = target == CF_BRANCH_A ? CF_BRANCH_B : CF_BRANCH_A;
+  return CF_OK;
+}
+
+/* the goal on its face (the stiffness targets, the profile's expression into R->estar) and the
+ * budget it implies: fixed for the branch goal, none for the others, unless asked; an equality
+ * only for the algorithms that take one */
+static cf_status check_goal(run *R)
+{
+  design *D = &R->D;
+  const cf_design_opts *o = D->o;
+  cf_diag *d = R->d;
   if (o->goal == CF_GOAL_STIFFNESS) {
-    if (o->ntargets < 1) BAD("the stiffness goal has no targets; expected at least one --target");
+    if (o->ntargets < 1) BAD(d, "the stiffness goal has no targets; expected at least one --target");
     for (int i = 0; i < o->ntargets; i++)
       if (!isfinite(o->targets[i].value) || !isfinite(o->targets[i].t) ||
           (!o->targets[i].slope && !(o->targets[i].value > 0)) || o->targets[i].value == 0)
-        BAD("target %d: %s = %g at t=%g; expected a finite %s", i + 1, o->targets[i].slope ? "slope" : "energy",
+        BAD(d, "target %d: %s = %g at t=%g; expected a finite %s", i + 1, o->targets[i].slope ? "slope" : "energy",
             o->targets[i].value, o->targets[i].t, o->targets[i].slope ? "nonzero slope" : "energy > 0 (energies are never negative)");
   }
-  cf_field *estar = NULL;
   if (o->goal == CF_GOAL_PROFILE) {
-    if (!o->profile) BAD("the profile goal has no target profile; expected --profile EXPR (an expression in t)");
+    if (!o->profile) BAD(d, "the profile goal has no target profile; expected --profile EXPR (an expression in t)");
     char err[256];
-    if (cf_field_expr(o->profile, "t", &estar, err, sizeof err) != CF_OK)
-      BAD("bad target profile \"%s\": %s; expected an expression in t", o->profile, err);
+    if (cf_field_expr(o->profile, "t", &R->estar, err, sizeof err) != CF_OK)
+      BAD(d, "bad target profile \"%s\": %s; expected an expression in t", o->profile, err);
   }
-  D.budget = o->budget == CF_BUDGET_DEFAULT ? (o->goal == CF_GOAL_BRANCH ? CF_BUDGET_FIXED : CF_BUDGET_NONE) : (int)o->budget;
+  D->budget = o->budget == CF_BUDGET_DEFAULT ? (o->goal == CF_GOAL_BRANCH ? CF_BUDGET_FIXED : CF_BUDGET_NONE) : (int)o->budget;
   int alg_eq = strcmp(o->algorithm, "LD_SLSQP") == 0 || strcmp(o->algorithm, "LN_COBYLA") == 0 ||
                strncmp(o->algorithm, "AUGLAG", 6) == 0;
-  D.eq_budget = D.budget == CF_BUDGET_FIXED && alg_eq;
-  for (int k = 0; k < 2; k++) D.designed[k] = (o->tiles >> k) & 1;
+  D->eq_budget = D->budget == CF_BUDGET_FIXED && alg_eq;
+  return CF_OK;
+}
 
-  /* ---- the states */
-  state_spec *ss = NULL;
-  int nss = 0, cap = 0;
+/* the states the goal needs, in order: the volume state (t1, target branch), each path sample in
+ * the target branch (and, for the branch goal, the competing one) with E* there for the profile
+ * goal, then each stiffness target's time (four around it for a slope) */
+static cf_status plan_states(run *R)
+{
+  design *D = &R->D;
+  const cf_design_opts *o = D->o;
+  int cap = 0;
   cf_status st = CF_OK;
   int npath = o->goal == CF_GOAL_STIFFNESS ? 0 : o->path_n;
-  D.npath = npath;
-  D.jt = calloc((size_t)npath + 1, sizeof *D.jt);
-  D.jo = calloc((size_t)npath + 1, sizeof *D.jo);
-  D.scale = calloc((size_t)npath + 1, sizeof *D.scale);
-  D.jtarget = calloc((size_t)o->ntargets + 1, sizeof *D.jtarget);
-  D.estar = calloc((size_t)npath + 1, sizeof *D.estar);
-  if (!D.jt || !D.jo || !D.scale || !D.jtarget || !D.estar) st = CF_ENOMEM;
-  /* state 0: the volume state (t1, target branch) */
-  if (st == CF_OK) st = add_state(&ss, &nss, &cap, t1, tb, 0);
+  D->npath = npath;
+  D->jt = calloc((size_t)npath + 1, sizeof *D->jt);
+  D->jo = calloc((size_t)npath + 1, sizeof *D->jo);
+  D->scale = calloc((size_t)npath + 1, sizeof *D->scale);
+  D->jtarget = calloc((size_t)o->ntargets + 1, sizeof *D->jtarget);
+  D->estar = calloc((size_t)npath + 1, sizeof *D->estar);
+  if (!D->jt || !D->jo || !D->scale || !D->jtarget || !D->estar) st = CF_ENOMEM;
+  if (st == CF_OK) st = add_state(&R->ss, &R->nss, &cap, R->t1, R->tb, 0);
   for (int k = 0; k < npath && st == CF_OK; k++) {
-    double t = o->t0 + (t1 - o->t0) * (k + 1) / npath;
-    D.jt[k] = nss;
-    st = add_state(&ss, &nss, &cap, t, tb, 0);
+    double t = o->t0 + (R->t1 - o->t0) * (k + 1) / npath;
+    D->jt[k] = R->nss;
+    st = add_state(&R->ss, &R->nss, &cap, t, R->tb, 0);
     if (st == CF_OK && o->goal == CF_GOAL_BRANCH) {
-      D.jo[k] = nss;
-      st = add_state(&ss, &nss, &cap, t, ob, 1);
+      D->jo[k] = R->nss;
+      st = add_state(&R->ss, &R->nss, &cap, t, R->ob, 1);
     }
-    if (estar) {
+    if (R->estar) {
       double v[3];
-      cf_field_eval(estar, t, t, 0, v);
-      D.estar[k] = v[0];
-      D.estar2 += v[0] * v[0];
-      if (!isfinite(v[0]) || v[0] < 0) {
-        cf_field_free(estar);
-        BAD_FREE("target profile E*(t=%g) = %g; expected a finite energy >= 0", t, v[0]);
-      }
+      cf_field_eval(R->estar, t, t, 0, v);
+      D->estar[k] = v[0];
+      D->estar2 += v[0] * v[0];
+      if (!isfinite(v[0]) || v[0] < 0) BAD(R->d, "target profile E*(t=%g) = %g; expected a finite energy >= 0", t, v[0]);
     }
   }
-  cf_field_free(estar);
-  if (o->goal == CF_GOAL_PROFILE && !(D.estar2 > 0)) {
-    BAD_FREE("the target profile is 0 along the whole path; expected some energy");
-  }
+  if (o->goal == CF_GOAL_PROFILE && !(D->estar2 > 0)) BAD(R->d, "the target profile is 0 along the whole path; expected some energy");
   for (int i = 0; i < o->ntargets && st == CF_OK && o->goal == CF_GOAL_STIFFNESS; i++) {
     const cf_design_target *T = &o->targets[i];
-    D.jtarget[i] = nss;
+    D->jtarget[i] = R->nss;
     if (!T->slope) {
-      st = add_state(&ss, &nss, &cap, T->t, tb, 3);
+      st = add_state(&R->ss, &R->nss, &cap, T->t, R->tb, 3);
     } else {
       double dl = 1e-3 * fmax(1.0, fabs(T->t));
-      D.delta[i] = dl;
+      D->delta[i] = dl;
       for (int q = 0; q < 4 && st == CF_OK; q++)
-        st = add_state(&ss, &nss, &cap, T->t + (q == 0 ? -2 : q == 1 ? -1 : q == 2 ? 1 : 2) * dl, tb, 2);
+        st = add_state(&R->ss, &R->nss, &cap, T->t + (q == 0 ? -2 : q == 1 ? -1 : q == 2 ? 1 : 2) * dl, R->tb, 2);
     }
   }
-  D.ns = nss;
-  if (st == CF_OK) {
-    D.E = calloc((size_t)nss, sizeof *D.E);
-    D.fixed = calloc((size_t)nss, sizeof *D.fixed);
-    r->states = calloc((size_t)nss, sizeof *r->states);
-    if (!D.E || !D.fixed || !r->states) st = CF_ENOMEM;
+  return st;
+}
+
+/* room for each state: its recorded weights and fixed energies in D, its report in r */
+static cf_status alloc_states(run *R)
+{
+  design *D = &R->D;
+  D->ns = R->nss;
+  D->E = calloc((size_t)R->nss, sizeof *D->E);
+  D->fixed = calloc((size_t)R->nss, sizeof *D->fixed);
+  R->r->states = calloc((size_t)R->nss, sizeof *R->r->states);
+  return !D->E || !D->fixed || !R->r->states ? CF_ENOMEM : CF_OK;
+}
+
+/* tile k's box on the flat sheet (its crease points and ruling ends), the sheet basis's centre
+ * and half-widths */
+static void tile_box(design *D, int k, const cf_qnodes *q)
+{
+  double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
+  for (size_t i = 0; i < q->n; i++) {
+    const cf_qnode *n = &q->v[i];
+    for (int e = 0; e < 2; e++) {
+      double x = n->x0[0] + e * n->vt * n->dir[0], y = n->x0[1] + e * n->vt * n->dir[1];
+      lo[0] = fmin(lo[0], x), hi[0] = fmax(hi[0], x);
+      lo[1] = fmin(lo[1], y), hi[1] = fmax(hi[1], y);
+    }
   }
-  int nodes = o->nodes > 0 ? o->nodes : p->quad.nodes;
-  if (o->nodes <= 0 && o->model == CF_HMODEL_PROFILE) nodes = (int)fmin(64, fmax(nodes, (3 * (D.nb - 1) + 2) / 2 + 8));
-  if (o->nodes <= 0 && o->model == CF_HMODEL_SHEET) nodes = (int)fmin(64, nodes + 3 * P);
+  for (int a = 0; a < 2; a++) {
+    D->box[k][2 * a] = 0.5 * (lo[a] + hi[a]);
+    D->box[k][2 * a + 1] = fmax(0.5 * (hi[a] - lo[a]), 1e-12);
+  }
+}
+
+/* the sheet model's bound check points of tile k: every node's ruling at NCHECK_U evenly spaced u
+ * from 0 to 1 */
+static cf_status check_points(design *D, int k, const cf_qnodes *q)
+{
+  pts *C = &D->C[k];
+  C->np = q->n * NCHECK_U;
+  C->W = calloc(C->np + 1, sizeof *C->W);
+  C->phi = malloc((C->np + 1) * (size_t)D->nb * sizeof *C->phi);
+  if (!C->W || !C->phi) return CF_ENOMEM;
+  for (size_t i = 0; i < q->n; i++)
+    for (int u = 0; u < NCHECK_U; u++) {
+      const cf_qnode *n = &q->v[i];
+      double v = cf_ruling_v(n->A, n->B, n->L, (double)u / (NCHECK_U - 1));
+      double x[2] = {n->x0[0] + v * n->dir[0], n->x0[1] + v * n->dir[1]};
+      basis(D, k, n->s, x, C->phi + (i * NCHECK_U + (size_t)u) * (size_t)D->nb);
+    }
+  return CF_OK;
+}
+
+/* what the volume state's nodes give each designed tile: the file's volume and area, the tile's
+ * box (before any basis row: the sheet basis needs it), the volume weights and the sheet model's
+ * bound check points */
+static cf_status volume_state(run *R, const cf_qnodes rec[2])
+{
+  design *D = &R->D;
+  for (int k = 0; k < 2; k++) {
+    if (!D->designed[k]) continue;
+    double V, A;
+    file_volume(D->p, k, &rec[k], &V, &A);
+    R->Vfile += V;
+    R->Afile += A;
+    tile_box(D, k, &rec[k]);
+    cf_status st = make_pts(D, k, &rec[k], 1, &D->V[k]);
+    if (st == CF_OK && D->model == CF_HMODEL_SHEET) st = check_points(D, k, &rec[k]);
+    if (st != CF_OK) return st;
+  }
+  return CF_OK;
+}
+
+/* every state recorded once with unit thickness: its engine energies (the file's, "before"; the
+ * undesigned tiles' fixed ones) and its nodes' energy weights */
+static cf_status record_states(run *R)
+{
+  design *D = &R->D;
+  const cf_design_opts *o = D->o;
+  cf_design *r = R->r;
+  R->nodes = o->nodes > 0 ? o->nodes : D->p->quad.nodes;
+  if (o->nodes <= 0 && o->model == CF_HMODEL_PROFILE) R->nodes = (int)fmin(64, fmax(R->nodes, (3 * (D->nb - 1) + 2) / 2 + 8));
+  if (o->nodes <= 0 && o->model == CF_HMODEL_SHEET) R->nodes = (int)fmin(64, R->nodes + 3 * R->P);
   cf_qnodes rec[2] = {{0}, {0}};
-  double Vfile = 0, Afile = 0;
-  /* ---- record (first pass over the states: the sheet model needs the tiles' boxes) */
-  for (int j = 0; j < nss && st == CF_OK; j++) {
+  cf_status st = CF_OK;
+  for (int j = 0; j < R->nss && st == CF_OK; j++) {
+    const state_spec *s = &R->ss[j];
     cf_energy before, unit;
-    st = record_state(p, ss[j].t, ss[j].branch, nodes, rec, &before, &unit);
+    st = record_state(D->p, s->t, s->branch, R->nodes, rec, &before, &unit);
     if (st != CF_OK) {
-      fold_error(d, j == 0 ? "the design state" : ss[j].role == 1 ? "the competing branch" : "a state of the path",
-                 ss[j].t, ss[j].branch, &before, st);
+      fold_error(R->d, j == 0 ? "the design state" : s->role == 1 ? "the competing branch" : "a state of the path", s->t,
+                 s->branch, &before, st);
       break;
     }
     cf_design_state *rs = &r->states[j];
-    rs->t = ss[j].t;
-    rs->branch = ss[j].branch;
-    rs->role = ss[j].role;
+    rs->t = s->t;
+    rs->branch = s->branch;
+    rs->role = s->role;
     for (int k = 0; k < 2; k++) rs->before[k] = before.tile[k].energy;
     rs->before[2] = before.total;
-    for (int k = 0; k < 2; k++) D.fixed[j][k] = before.tile[k].energy;
-    if (j == 0) {
-      for (int k = 0; k < 2; k++) {
-        if (!D.designed[k]) continue;
-        double V, A;
-        file_volume(p, k, &rec[k], &V, &A);
-        Vfile += V;
-        Afile += A;
-        /* the tile's box on the flat sheet: crease points and ruling ends */
-        double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
-        for (size_t i = 0; i < rec[k].n; i++) {
-          const cf_qnode *n = &rec[k].v[i];
-          for (int e = 0; e < 2; e++) {
-            double x = n->x0[0] + e * n->vt * n->dir[0], y = n->x0[1] + e * n->vt * n->dir[1];
-            lo[0] = fmin(lo[0], x), hi[0] = fmax(hi[0], x);
-            lo[1] = fmin(lo[1], y), hi[1] = fmax(hi[1], y);
-          }
-        }
-        for (int a = 0; a < 2; a++) {
-          D.box[k][2 * a] = 0.5 * (lo[a] + hi[a]);
-          D.box[k][2 * a + 1] = fmax(0.5 * (hi[a] - lo[a]), 1e-12);
-        }
-        if ((st = make_pts(&D, k, &rec[k], 1, &D.V[k])) != CF_OK) break;
-        if (D.model == CF_HMODEL_SHEET) {
-          /* bound check points: every node's ruling at u = 0, 1/4, ..., 1 */
-          pts *C = &D.C[k];
-          C->np = rec[k].n * NCHECK_U;
-          C->W = calloc(C->np + 1, sizeof *C->W);
-          C->phi = malloc((C->np + 1) * (size_t)D.nb * sizeof *C->phi);
-          if (!C->W || !C->phi) {
-            st = CF_ENOMEM;
-            break;
-          }
-          for (size_t i = 0; i < rec[k].n; i++)
-            for (int u = 0; u < NCHECK_U; u++) {
-              const cf_qnode *n = &rec[k].v[i];
-              double v = cf_ruling_v(n->A, n->B, n->L, (double)u / (NCHECK_U - 1));
-              double x[2] = {n->x0[0] + v * n->dir[0], n->x0[1] + v * n->dir[1]};
-              basis(&D, k, n->s, x, C->phi + (i * NCHECK_U + (size_t)u) * (size_t)D.nb);
-            }
-        }
-      }
-    }
+    for (int k = 0; k < 2; k++) D->fixed[j][k] = before.tile[k].energy;
+    if (j == 0) st = volume_state(R, rec);
     for (int k = 0; k < 2 && st == CF_OK; k++)
-      if (D.designed[k]) st = make_pts(&D, k, &rec[k], 0, &D.E[j][k]);
+      if (D->designed[k]) st = make_pts(D, k, &rec[k], 0, &D->E[j][k]);
     r->nodes += (long)(rec[0].n + rec[1].n);
   }
   free(rec[0].v);
   free(rec[1].v);
-  if (st != CF_OK) {
-    free(ss);
-    design_free(&D);
-    return st;
-  }
-  D.off[0] = 0;
-  D.off[1] = D.designed[0] ? D.nb : 0;
-  D.nc = (D.designed[0] + D.designed[1]) * D.nb;
-  int nvar = D.nc + (o->goal == CF_GOAL_BRANCH);
-  if (nvar > 256) {
-    BAD_FREE("%d design variables; expected at most 256", nvar);
-  }
-  /* ---- the budget and the start */
-  D.V0 = isnan(o->volume) ? Vfile : o->volume;
+  return st;
+}
+
+/* the design variables: each designed tile's coefficients, then (branch goal) the margin z */
+static cf_status count_variables(run *R)
+{
+  design *D = &R->D;
+  D->off[0] = 0;
+  D->off[1] = D->designed[0] ? D->nb : 0;
+  D->nc = (D->designed[0] + D->designed[1]) * D->nb;
+  R->nvar = D->nc + (D->o->goal == CF_GOAL_BRANCH);
+  if (R->nvar > 256) BAD(R->d, "%d design variables; expected at most 256", R->nvar);
+  return CF_OK;
+}
+
+/* the budget V0 (the file's volume unless given) against what the bounds can hold, and the
+ * start's thickness: the file's mean, or the budget's when it is fixed or below the file's */
+static cf_status set_budget(run *R)
+{
+  design *D = &R->D;
+  const cf_design_opts *o = D->o;
+  cf_design *r = R->r;
+  double Vfile = R->Vfile, Afile = R->Afile;
+  D->V0 = isnan(o->volume) ? Vfile : o->volume;
   r->volume_before = Vfile;
-  r->volume_target = D.budget == CF_BUDGET_NONE ? (double)NAN : D.V0;
-  double hmean = Vfile / Afile;
-  if (D.budget != CF_BUDGET_NONE) {
-    if (!(D.V0 > 0) || !isfinite(D.V0)) {
-      BAD_FREE("volume budget %g; expected > 0", D.V0);
-    }
-    if (D.V0 < D.h_min * Afile * (1 - 1e-12)) {
-      BAD_FREE("the volume budget %.6g is below h_min x area = %.6g x %.6g = %.6g: no thickness >= h_min fits; expected a larger "
+  r->volume_target = D->budget == CF_BUDGET_NONE ? (double)NAN : D->V0;
+  R->hmean = Vfile / Afile;
+  if (D->budget != CF_BUDGET_NONE) {
+    if (!(D->V0 > 0) || !isfinite(D->V0)) BAD(R->d, "volume budget %g; expected > 0", D->V0);
+    if (D->V0 < D->h_min * Afile * (1 - 1e-12))
+      BAD(R->d, "the volume budget %.6g is below h_min x area = %.6g x %.6g = %.6g: no thickness >= h_min fits; expected a larger "
           "budget or a smaller h_min",
-          D.V0, D.h_min, Afile, D.h_min * Afile);
-    }
-    if (D.budget == CF_BUDGET_FIXED && D.V0 > D.h_max * Afile * (1 + 1e-12)) {
-      BAD_FREE("the volume budget %.6g is above h_max x area = %.6g x %.6g = %.6g: it cannot be used up; expected a smaller "
+          D->V0, D->h_min, Afile, D->h_min * Afile);
+    if (D->budget == CF_BUDGET_FIXED && D->V0 > D->h_max * Afile * (1 + 1e-12))
+      BAD(R->d, "the volume budget %.6g is above h_max x area = %.6g x %.6g = %.6g: it cannot be used up; expected a smaller "
           "budget or a larger h_max",
-          D.V0, D.h_max, Afile, D.h_max * Afile);
-    }
-    if (D.budget == CF_BUDGET_FIXED || D.V0 < Vfile) hmean = D.V0 / Afile;
+          D->V0, D->h_max, Afile, D->h_max * Afile);
+    if (D->budget == CF_BUDGET_FIXED || D->V0 < Vfile) R->hmean = D->V0 / Afile;
   }
-  hmean = fmin(fmax(hmean, D.h_min), D.h_max);
-  double x[257], lb[257], ub[257];
+  R->hmean = fmin(fmax(R->hmean, D->h_min), D->h_max);
+  return CF_OK;
+}
+
+/* branch goal: z starts at the margin of the uniform start, a feasible point; each constraint is
+ * scaled by the target branch's energy there (the difference: by the largest of them) */
+static cf_status branch_start(run *R)
+{
+  design *D = &R->D;
+  const cf_design_opts *o = D->o;
+  double m = INFINITY;
+  for (int k = 0; k < D->npath; k++) {
+    double ET = state_energy(D, D->jt[k], 2, R->x, NULL, 0), EO = state_energy(D, D->jo[k], 2, R->x, NULL, 0);
+    if (!(ET > 0)) BAD(R->d, "the target branch has no energy at t=%g; expected a folded state", R->r->states[D->jt[k]].t);
+    D->scale[k] = ET;
+    double v = o->difference ? EO - ET : EO / ET;
+    if (v < m) m = v;
+  }
+  if (o->difference) {
+    double S = 0;
+    for (int k = 0; k < D->npath; k++) S = fmax(S, D->scale[k]);
+    for (int k = 0; k < D->npath; k++) D->scale[k] = S;
+  }
+  R->x[D->nc] = m;
+  R->lb[D->nc] = o->difference ? -HUGE_VAL : 0;
+  R->ub[D->nc] = HUGE_VAL;
+  return CF_OK;
+}
+
+/* the start: a uniform thickness hmean (a sheet: its constant term, the others 0) and the bounds
+ * (a sheet's higher terms within the bounds' span) */
+static cf_status set_start(run *R)
+{
+  design *D = &R->D;
   for (int k = 0; k < 2; k++) {
-    if (!D.designed[k]) continue;
-    for (int b = 0; b < D.nb; b++) {
-      int i = D.off[k] + b;
-      if (D.model == CF_HMODEL_SHEET) {
-        x[i] = b == 0 ? hmean : 0;
-        lb[i] = b == 0 ? D.h_min : -(D.h_max - D.h_min);
-        ub[i] = b == 0 ? D.h_max : D.h_max - D.h_min;
+    if (!D->designed[k]) continue;
+    for (int b = 0; b < D->nb; b++) {
+      int i = D->off[k] + b;
+      if (D->model == CF_HMODEL_SHEET) {
+        R->x[i] = b == 0 ? R->hmean : 0;
+        R->lb[i] = b == 0 ? D->h_min : -(D->h_max - D->h_min);
+        R->ub[i] = b == 0 ? D->h_max : D->h_max - D->h_min;
       } else {
-        x[i] = hmean;
-        lb[i] = D.h_min;
-        ub[i] = D.h_max;
+        R->x[i] = R->hmean;
+        R->lb[i] = D->h_min;
+        R->ub[i] = D->h_max;
       }
     }
   }
-  if (o->goal == CF_GOAL_BRANCH) {
-    /* z starts at the margin of the uniform start, a feasible point */
-    double m = INFINITY;
-    for (int k = 0; k < npath; k++) {
-      double ET = state_energy(&D, D.jt[k], 2, x, NULL, 0), EO = state_energy(&D, D.jo[k], 2, x, NULL, 0);
-      if (!(ET > 0)) {
-        BAD_FREE("the target branch has no energy at t=%g; expected a folded state", r->states[D.jt[k]].t);
+  return D->o->goal == CF_GOAL_BRANCH ? branch_start(R) : CF_OK;
+}
+
+/* the volume state recorded again with another rule (8 nodes more, or fewer near the cap of 64):
+ * the dense checks do not reuse the model's own nodes */
+static cf_status second_rule(const cf_problem *p, const run *R, cf_qnodes rc[2])
+{
+  cf_energy b2, u2;
+  int n2 = R->nodes + 8 <= 64 ? R->nodes + 8 : R->nodes - 8;
+  return record_state(p, R->ss[0].t, R->ss[0].branch, n2, rc, &b2, &u2);
+}
+
+/* the sheet model's bounds hold at check points; after each solve a denser set (17 points on
+ * every ruling of a second rule) is tested and its violators join the check points */
+static cf_status dense_points(run *R, pts dense[2])
+{
+  design *D = &R->D;
+  if (D->model != CF_HMODEL_SHEET) return CF_OK;
+  cf_qnodes rc[2] = {{0}, {0}};
+  cf_status st = second_rule(D->p, R, rc);
+  for (int k = 0; k < 2 && st == CF_OK; k++) {
+    if (!D->designed[k]) continue;
+    pts *C = &dense[k];
+    C->np = rc[k].n * 17;
+    C->phi = malloc((C->np + 1) * (size_t)D->nb * sizeof *C->phi);
+    if (!C->phi) {
+      st = CF_ENOMEM;
+      break;
+    }
+    for (size_t i = 0; i < rc[k].n; i++)
+      for (int u = 0; u <= 16; u++) {
+        const cf_qnode *nd = &rc[k].v[i];
+        double v = cf_ruling_v(nd->A, nd->B, nd->L, u / 16.0);
+        double xx[2] = {nd->x0[0] + v * nd->dir[0], nd->x0[1] + v * nd->dir[1]};
+        basis(D, k, nd->s, xx, C->phi + (i * 17 + (size_t)u) * (size_t)D->nb);
       }
-      D.scale[k] = ET;
-      double v = o->difference ? EO - ET : EO / ET;
-      if (v < m) m = v;
-    }
-    if (o->difference) {
-      double S = 0;
-      for (int k = 0; k < npath; k++) S = fmax(S, D.scale[k]);
-      for (int k = 0; k < npath; k++) D.scale[k] = S;
-    }
-    x[D.nc] = m;
-    lb[D.nc] = o->difference ? -HUGE_VAL : 0;
-    ub[D.nc] = HUGE_VAL;
   }
-  r->seconds_record = cf_now_s() - T0;
-  /* ---- optimise */
-  double T1 = cf_now_s();
-  cf_nlopt_problem q = {0};
-  q.algorithm = o->algorithm;
-  q.m_eq = D.eq_budget ? 1 : 0;
-  q.lb = lb;
-  q.ub = ub;
-  q.objective = objective;
-  q.ineq = ineq;
-  q.eq = eqc;
-  q.data = &D;
-  q.ctol = 1e-12;
-  q.xtol_rel = o->xtol_rel;
-  q.ftol_rel = o->ftol_rel;
-  q.maxeval = o->maxeval;
-  double fbest = 0;
-  cf_nlopt_report rep;
-  /* the sheet model's bounds hold at check points; after each solve a denser set (17 points on
-   * every ruling of a second rule) is tested and its violators join the check points */
-  pts dense[2] = {{0}, {0}};
-  if (D.model == CF_HMODEL_SHEET && st == CF_OK) {
-    cf_qnodes rc[2] = {{0}, {0}};
-    cf_energy b2, u2;
-    int n2 = nodes + 8 <= 64 ? nodes + 8 : nodes - 8;
-    st = record_state(p, ss[0].t, ss[0].branch, n2, rc, &b2, &u2);
-    for (int k = 0; k < 2 && st == CF_OK; k++) {
-      if (!D.designed[k]) continue;
-      pts *C = &dense[k];
-      C->np = rc[k].n * 17;
-      C->phi = malloc((C->np + 1) * (size_t)D.nb * sizeof *C->phi);
-      if (!C->phi) {
-        st = CF_ENOMEM;
-        break;
-      }
-      for (size_t i = 0; i < rc[k].n; i++)
-        for (int u = 0; u <= 16; u++) {
-          const cf_qnode *nd = &rc[k].v[i];
-          double v = cf_ruling_v(nd->A, nd->B, nd->L, u / 16.0);
-          double xx[2] = {nd->x0[0] + v * nd->dir[0], nd->x0[1] + v * nd->dir[1]};
-          basis(&D, k, nd->s, xx, C->phi + (i * 17 + (size_t)u) * (size_t)D.nb);
-        }
-    }
-    free(rc[0].v);
-    free(rc[1].v);
-  }
-  /* the gradients (objective and constraints) against central differences at the start */
+  free(rc[0].v);
+  free(rc[1].v);
+  return st;
+}
+
+/* the gradients (objective and constraints) against central differences at the start, the worst
+ * relative to the largest of its row into r->gradient_error */
+static cf_status check_gradients(run *R)
+{
+  design *D = &R->D;
+  int nvar = R->nvar;
+  const double *x = R->x;
+  unsigned mi = n_goal_constraints(D) + n_budget_ineq(D) + n_bound_constraints(D);
+  double *J = malloc(sizeof(double) * (size_t)(mi + 1) * (size_t)nvar), *cp = malloc(sizeof(double) * (mi + 1)),
+         *cm = malloc(sizeof(double) * (mi + 1)), *c0 = malloc(sizeof(double) * (mi + 1));
+  double g[257], xp[257], worst = 0;
+  cf_status st = CF_OK;
+  if (!J || !cp || !cm || !c0) st = CF_ENOMEM;
   if (st == CF_OK) {
-    unsigned mi = n_goal_constraints(&D) + n_budget_ineq(&D) + n_bound_constraints(&D);
-    double *J = malloc(sizeof(double) * (size_t)(mi + 1) * (size_t)nvar), *cp = malloc(sizeof(double) * (mi + 1)),
-           *cm = malloc(sizeof(double) * (mi + 1)), *c0 = malloc(sizeof(double) * (mi + 1));
-    double g[257], xp[257], worst = 0;
-    if (!J || !cp || !cm || !c0) st = CF_ENOMEM;
-    if (st == CF_OK) {
-      objective((unsigned)nvar, x, g, &D);
-      if (mi) ineq(mi, c0, (unsigned)nvar, x, J, &D);
-      for (int i = 0; i < nvar; i++) {
-        memcpy(xp, x, sizeof(double) * (size_t)nvar);
-        double hh = 1e-6 * fmax(fabs(x[i]), hmean);
-        xp[i] = x[i] + hh;
-        double fp = objective((unsigned)nvar, xp, NULL, &D);
-        if (mi) ineq(mi, cp, (unsigned)nvar, xp, NULL, &D);
-        xp[i] = x[i] - hh;
-        double fm = objective((unsigned)nvar, xp, NULL, &D);
-        if (mi) ineq(mi, cm, (unsigned)nvar, xp, NULL, &D);
-        double gm = 0;
-        for (int b = 0; b < nvar; b++) gm = fmax(gm, fabs(g[b]));
-        worst = fmax(worst, fabs((fp - fm) / (2 * hh) - g[i]) / fmax(gm, 1e-300));
-        for (unsigned r2 = 0; r2 < mi; r2++) {
-          double rm = 0;
-          for (int b = 0; b < nvar; b++) rm = fmax(rm, fabs(J[(size_t)r2 * (size_t)nvar + (size_t)b]));
-          if (rm > 0) worst = fmax(worst, fabs((cp[r2] - cm[r2]) / (2 * hh) - J[(size_t)r2 * (size_t)nvar + (size_t)i]) / rm);
-        }
+    objective((unsigned)nvar, x, g, D);
+    if (mi) ineq(mi, c0, (unsigned)nvar, x, J, D);
+    for (int i = 0; i < nvar; i++) {
+      memcpy(xp, x, sizeof(double) * (size_t)nvar);
+      double hh = 1e-6 * fmax(fabs(x[i]), R->hmean);
+      xp[i] = x[i] + hh;
+      double fp = objective((unsigned)nvar, xp, NULL, D);
+      if (mi) ineq(mi, cp, (unsigned)nvar, xp, NULL, D);
+      xp[i] = x[i] - hh;
+      double fm = objective((unsigned)nvar, xp, NULL, D);
+      if (mi) ineq(mi, cm, (unsigned)nvar, xp, NULL, D);
+      double gm = 0;
+      for (int b = 0; b < nvar; b++) gm = fmax(gm, fabs(g[b]));
+      worst = fmax(worst, fabs((fp - fm) / (2 * hh) - g[i]) / fmax(gm, 1e-300));
+      for (unsigned r2 = 0; r2 < mi; r2++) {
+        double rm = 0;
+        for (int b = 0; b < nvar; b++) rm = fmax(rm, fabs(J[(size_t)r2 * (size_t)nvar + (size_t)b]));
+        if (rm > 0) worst = fmax(worst, fabs((cp[r2] - cm[r2]) / (2 * hh) - J[(size_t)r2 * (size_t)nvar + (size_t)i]) / rm);
       }
-      r->gradient_error = worst;
     }
-    free(J);
-    free(cp);
-    free(cm);
-    free(c0);
+    R->r->gradient_error = worst;
   }
-  D.elim = -1;
-  D.nfull = nvar;
-  double y[257], ly[257], uy[257];
+  free(J);
+  free(cp);
+  free(cm);
+  free(c0);
+  return st;
+}
+
+/* a fixed budget for MMA and CCSAQ: the coefficient of the largest volume weight is eliminated
+ * (see design.elim); q becomes the reduced problem, y, ly, uy its start and bounds */
+static cf_status eliminate(run *R, cf_nlopt_problem *q, double *y, double *ly, double *uy)
+{
+  design *D = &R->D;
+  double gv[257];
+  memset(gv, 0, sizeof gv);
+  (void)volume(D, R->x, gv);
+  int e = 0;
+  for (int i = 1; i < D->nc; i++)
+    if (fabs(gv[i]) > fabs(gv[e])) e = i;
+  D->elim = e;
+  memcpy(D->gvol, gv, sizeof gv);
+  D->lbe = R->lb[e];
+  D->ube = R->ub[e];
+  free(D->gbuf);
+  D->gbuf = malloc(sizeof(double) * (size_t)R->nvar * (q->m_ineq + 1));
+  if (!D->gbuf) return CF_ENOMEM;
+  for (int i = 0, j = 0; i < R->nvar; i++) {
+    if (i == e) continue;
+    y[j] = R->x[i], ly[j] = R->lb[i], uy[j] = R->ub[i];
+    j++;
+  }
+  q->n = (unsigned)(R->nvar - 1);
+  q->m_ineq += 2;
+  q->lb = ly;
+  q->ub = uy;
+  q->objective = objective_r;
+  q->ineq = ineq_r;
+  return CF_OK;
+}
+
+/* the full variables after a reduced solve.  MMA and CCSAQ stop at ftol with the eliminated
+ * coefficient's bounds (inequalities to them) possibly missed by ~1e-5: clamp it and move the
+ * volume it leaves to the others, within their bounds (the budget is linear, so this is exact) */
+static void restore_eliminated(run *R, const double *y)
+{
+  design *D = &R->D;
+  double *x = R->x;
+  expand(D, y);
+  memcpy(x, D->xfull, sizeof(double) * (size_t)R->nvar);
+  int e = D->elim;
+  double xe = fmin(fmax(x[e], D->lbe), D->ube), need = D->gvol[e] * (x[e] - xe);
+  x[e] = xe;
+  for (int i = 0; i < D->nc && need != 0; i++) {
+    if (i == e || D->gvol[i] <= 0) continue;
+    double dx = need / D->gvol[i], xi = fmin(fmax(x[i] + dx, R->lb[i]), R->ub[i]);
+    need -= D->gvol[i] * (xi - x[i]);
+    x[i] = xi;
+  }
+}
+
+/* the dense test: the points that violate the bounds (beyond 1e-12 h_max) become check points;
+ * their number into *added */
+static cf_status add_violators(run *R, const pts dense[2], size_t *added)
+{
+  design *D = &R->D;
+  for (int k = 0; k < 2; k++) {
+    if (!D->designed[k]) continue;
+    pts *C = &D->C[k];
+    for (size_t pnt = 0; pnt < dense[k].np; pnt++) {
+      const double *phi = dense[k].phi + pnt * (size_t)D->nb;
+      double h = hval(phi, R->x + D->off[k], D->nb);
+      if (h >= D->h_min - 1e-12 * D->h_max && h <= D->h_max * (1 + 1e-12)) continue;
+      double *np2 = realloc(C->phi, (C->np + 1) * (size_t)D->nb * sizeof *np2);
+      if (!np2) return CF_ENOMEM;
+      C->phi = np2;
+      memcpy(C->phi + C->np * (size_t)D->nb, phi, sizeof(double) * (size_t)D->nb);
+      C->np++;
+      (*added)++;
+    }
+  }
+  return CF_OK;
+}
+
+/* NLopt from the start in R->x, the optimum back into it: in rounds for the sheet model (at most
+ * 6), each solving again with the dense test's violators as check points, until none is left */
+static cf_status optimise(run *R, const pts dense[2], cf_nlopt_report *rep)
+{
+  design *D = &R->D;
+  const cf_design_opts *o = D->o;
+  cf_nlopt_problem q = {.algorithm = o->algorithm, .m_eq = D->eq_budget ? 1 : 0, .eq = eqc, .data = D, .ctol = 1e-12,
+                        .xtol_rel = o->xtol_rel, .ftol_rel = o->ftol_rel, .maxeval = o->maxeval};
+  double fbest = 0, y[257], ly[257], uy[257];
+  cf_status st = CF_OK;
+  D->elim = -1;
+  D->nfull = R->nvar;
   for (int round = 0; round < 6 && st == CF_OK; round++) {
-    q.n = (unsigned)nvar;
-    q.m_ineq = n_goal_constraints(&D) + n_budget_ineq(&D) + n_bound_constraints(&D);
-    q.lb = lb;
-    q.ub = ub;
+    q.n = (unsigned)R->nvar;
+    q.m_ineq = n_goal_constraints(D) + n_budget_ineq(D) + n_bound_constraints(D);
+    q.lb = R->lb;
+    q.ub = R->ub;
     q.objective = objective;
     q.ineq = ineq;
-    if (D.budget == CF_BUDGET_FIXED && !D.eq_budget) {
-      double gv[257];
-      memset(gv, 0, sizeof gv);
-      (void)volume(&D, x, gv);
-      int e = 0;
-      for (int i = 1; i < D.nc; i++)
-        if (fabs(gv[i]) > fabs(gv[e])) e = i;
-      D.elim = e;
-      memcpy(D.gvol, gv, sizeof gv);
-      D.lbe = lb[e];
-      D.ube = ub[e];
-      free(D.gbuf);
-      D.gbuf = malloc(sizeof(double) * (size_t)nvar * (q.m_ineq + 1));
-      if (!D.gbuf) {
-        st = CF_ENOMEM;
-        break;
-      }
-      for (int i = 0, j = 0; i < nvar; i++) {
-        if (i == e) continue;
-        y[j] = x[i], ly[j] = lb[i], uy[j] = ub[i];
-        j++;
-      }
-      q.n = (unsigned)(nvar - 1);
-      q.m_ineq += 2;
-      q.lb = ly;
-      q.ub = uy;
-      q.objective = objective_r;
-      q.ineq = ineq_r;
-    }
-    st = cf_nlopt_minimize(&q, D.elim >= 0 ? y : x, &fbest, &rep);
-    if (D.elim >= 0) {
-      expand(&D, y);
-      memcpy(x, D.xfull, sizeof(double) * (size_t)nvar);
-      /* MMA and CCSAQ stop at ftol with the eliminated coefficient's bounds (inequalities to them)
-       * possibly missed by ~1e-5: clamp it and move the volume it leaves to the others, within
-       * their bounds (the budget is linear, so this is exact) */
-      int e = D.elim;
-      double xe = fmin(fmax(x[e], D.lbe), D.ube), need = D.gvol[e] * (x[e] - xe);
-      x[e] = xe;
-      for (int i = 0; i < D.nc && need != 0; i++) {
-        if (i == e || D.gvol[i] <= 0) continue;
-        double dx = need / D.gvol[i], xi = fmin(fmax(x[i] + dx, lb[i]), ub[i]);
-        need -= D.gvol[i] * (xi - x[i]);
-        x[i] = xi;
-      }
-    }
-    if (st != CF_OK || D.model != CF_HMODEL_SHEET) break;
-    /* the dense test: violators (beyond 1e-12 h_max) become check points */
+    if (D->budget == CF_BUDGET_FIXED && !D->eq_budget && (st = eliminate(R, &q, y, ly, uy)) != CF_OK) break;
+    st = cf_nlopt_minimize(&q, D->elim >= 0 ? y : R->x, &fbest, rep);
+    if (D->elim >= 0) restore_eliminated(R, y);
+    if (st != CF_OK || D->model != CF_HMODEL_SHEET) break;
     size_t added = 0;
-    for (int k = 0; k < 2 && st == CF_OK; k++) {
-      if (!D.designed[k]) continue;
-      pts *C = &D.C[k];
-      for (size_t pnt = 0; pnt < dense[k].np; pnt++) {
-        const double *phi = dense[k].phi + pnt * (size_t)D.nb;
-        double h = hval(phi, x + D.off[k], D.nb);
-        if (h >= D.h_min - 1e-12 * D.h_max && h <= D.h_max * (1 + 1e-12)) continue;
-        double *np2 = realloc(C->phi, (C->np + 1) * (size_t)D.nb * sizeof *np2);
-        if (!np2) {
-          st = CF_ENOMEM;
-          break;
-        }
-        C->phi = np2;
-        memcpy(C->phi + C->np * (size_t)D.nb, phi, sizeof(double) * (size_t)D.nb);
-        C->np++;
-        added++;
-      }
-    }
+    st = add_violators(R, dense, &added);
     if (!added) break;
-    D.elim = -1;
+    D->elim = -1;
   }
+  return st;
+}
+
+/* the optimisation phase: the dense points, the gradient check, the solve; NLopt's report into r.
+ * CF_EINVAL (with d) for an algorithm that is unknown or cannot take the budget */
+static cf_status solve(run *R)
+{
+  cf_design *r = R->r;
+  double T1 = cf_now_s();
+  pts dense[2] = {{0}, {0}};
+  cf_nlopt_report rep;
+  cf_status st = dense_points(R, dense);
+  if (st == CF_OK) st = check_gradients(R);
+  if (st == CF_OK) st = optimise(R, dense, &rep);
   for (int k = 0; k < 2; k++) pts_free(&dense[k]);
   r->seconds_optimize = cf_now_s() - T1;
   r->nlopt_result = rep.result;
   r->nlopt_message = rep.message;
   r->nlopt_evals = rep.evals;
-  r->algorithm = o->algorithm;
-  if (st == CF_EINVAL) {
-    BAD_FREE("algorithm \"%s\" is unknown or cannot take the fixed budget (an equality); expected LD_MMA, LD_CCSAQ or LD_SLSQP",
-        o->algorithm);
-  }
-  /* ---- the result */
-  r->nb = D.nb;
+  r->algorithm = R->D.o->algorithm;
+  if (st == CF_EINVAL)
+    BAD(R->d, "algorithm \"%s\" is unknown or cannot take the fixed budget (an equality); expected LD_MMA, LD_CCSAQ or LD_SLSQP",
+        R->D.o->algorithm);
+  return st;
+}
+
+/* the design into r: the names, the coefficients and their --set values (the names even when the
+ * solve failed) */
+static cf_status fill_result(run *R, cf_status st)
+{
+  const design *D = &R->D;
+  const cf_design_opts *o = D->o;
+  cf_design *r = R->r;
+  r->nb = D->nb;
   r->model_name = o->model == CF_HMODEL_TILE ? "tile" : o->model == CF_HMODEL_PROFILE ? "profile" : "sheet";
   r->goal_name = o->goal == CF_GOAL_BRANCH ? "branch" : o->goal == CF_GOAL_STIFFNESS ? "stiffness" : "profile";
   for (int k = 0; k < 2 && st == CF_OK; k++) {
-    r->designed[k] = D.designed[k];
-    memcpy(r->box[k], D.box[k], sizeof D.box[k]);
-    if (!D.designed[k]) continue;
-    r->coef[k] = malloc(sizeof(double) * (size_t)D.nb);
+    r->designed[k] = D->designed[k];
+    memcpy(r->box[k], D->box[k], sizeof D->box[k]);
+    if (!D->designed[k]) continue;
+    r->coef[k] = malloc(sizeof(double) * (size_t)D->nb);
     if (!r->coef[k]) st = CF_ENOMEM;
-    else memcpy(r->coef[k], x + D.off[k], sizeof(double) * (size_t)D.nb);
-    if (st == CF_OK && !(r->set[k] = set_value(&D, r->coef[k], k))) st = CF_ENOMEM;
+    else memcpy(r->coef[k], R->x + D->off[k], sizeof(double) * (size_t)D->nb);
+    if (st == CF_OK && !(r->set[k] = set_value(D, r->coef[k], k))) st = CF_ENOMEM;
   }
-  /* ---- the re-check: the engine on the designed problem */
-  cf_problem des;
-  int have_des = 0;
-  if (st == CF_OK && (st = cf_design_apply(p, r, &des)) == CF_OK) have_des = 1;
-  double (*Ea)[3] = calloc((size_t)nss + 1, sizeof *Ea), (*Em)[3] = calloc((size_t)nss + 1, sizeof *Em);
-  double (*Eb)[3] = calloc((size_t)nss + 1, sizeof *Eb);
-  if (!Ea || !Em || !Eb) st = CF_ENOMEM;
-  r->verified = st == CF_OK;
-  r->model_error = 0;
-  for (int j = 0; j < nss && st == CF_OK; j++) {
+  return st;
+}
+
+/* the re-check of every state: the engine on the designed problem des against the model, their
+ * energies (and the file's) into Ea, Em, Eb; not verified if the engine fails or they differ by
+ * more than tol */
+static void recheck_states(run *R, const cf_problem *des, double (*Ea)[3], double (*Em)[3], double (*Eb)[3])
+{
+  const design *D = &R->D;
+  cf_design *r = R->r;
+  for (int j = 0; j < R->nss; j++) {
+    const state_spec *s = &R->ss[j];
     cf_energy e;
-    cf_status es = engine_energy(&des, ss[j].t, ss[j].branch, &e);
+    cf_status es = engine_energy(des, s->t, s->branch, &e);
     cf_design_state *rs = &r->states[j];
     for (int k = 0; k < 2; k++) {
-      rs->model[k] = state_energy(&D, j, k, x, NULL, 0);
+      rs->model[k] = state_energy(D, j, k, R->x, NULL, 0);
       rs->after[k] = e.tile[k].energy;
       Ea[j][k] = rs->after[k];
       Em[j][k] = rs->model[k];
@@ -1141,7 +1269,7 @@ cf_status cf_design_run(const cf_problem *p, const cf_design_opts *o, cf_design 
     if (es != CF_OK) {
       r->verified = 0;
       snprintf(r->why, sizeof r->why, "the designed sheet at t=%.17g (branch %s) fails in the engine: %s at s=%.17g",
-               ss[j].t, branch_name(ss[j].branch), cf_strerror(es), e.fail_s);
+               s->t, branch_name(s->branch), cf_strerror(es), e.fail_s);
       break;
     }
     for (int k = 0; k < 3; k++) {
@@ -1150,111 +1278,182 @@ cf_status cf_design_run(const cf_problem *p, const cf_design_opts *o, cf_design 
       r->model_error = fmax(r->model_error, rel);
     }
   }
-  if (st == CF_OK && r->verified && r->model_error > o->tol) {
+  if (r->verified && r->model_error > D->o->tol) {
     r->verified = 0;
     snprintf(r->why, sizeof r->why, "the design model and the engine differ by %.3g (relative) > %.3g; expected "
-             "more recording nodes (--nodes)", r->model_error, o->tol);
+             "more recording nodes (--nodes)", r->model_error, D->o->tol);
   }
-  /* bounds, densely, and the budget by an independent rule */
-  if (st == CF_OK) {
-    cf_qnodes rc[2] = {{0}, {0}};
-    cf_energy b2, u2;
-    int n2 = nodes + 8 <= 64 ? nodes + 8 : nodes - 8;
-    cf_status rs2 = record_state(&des, ss[0].t, ss[0].branch, n2, rc, &b2, &u2);
-    double Va = 0;
-    for (int k = 0; k < 2 && rs2 == CF_OK; k++) {
-      if (!D.designed[k]) continue;
-      r->h_lo[k] = INFINITY;
-      r->h_hi[k] = -INFINITY;
-      for (size_t i = 0; i < rc[k].n; i++) {
-        const cf_qnode *n = &rc[k].v[i];
-        for (int j = 0; j < NU; j++) {
-          double v = cf_ruling_v(n->A, n->B, n->L, gu_x[j]), J = n->A + n->B * v;
-          double xx[2] = {n->x0[0] + v * n->dir[0], n->x0[1] + v * n->dir[1]};
-          double h = file_h(&des, k, n->s, xx);
-          Va += n->w * n->L * gu_w[j] * J * J * h;
-        }
-        for (int j = 0; j <= 16; j++) {
-          double v = cf_ruling_v(n->A, n->B, n->L, j / 16.0);
-          double xx[2] = {n->x0[0] + v * n->dir[0], n->x0[1] + v * n->dir[1]};
-          double h = file_h(&des, k, n->s, xx);
-          r->h_lo[k] = fmin(r->h_lo[k], h);
-          r->h_hi[k] = fmax(r->h_hi[k], h);
-        }
+}
+
+/* the designed thickness, as the engine's problem des has it, at a second rule's nodes: the
+ * volume into *Va (NU points per ruling), the range into r->h_lo, h_hi (17 points per ruling; a
+ * profile's Bernstein coefficients bound it everywhere, the convex hull property) */
+static cf_status measure_design(run *R, const cf_problem *des, double *Va)
+{
+  const design *D = &R->D;
+  cf_design *r = R->r;
+  cf_qnodes rc[2] = {{0}, {0}};
+  cf_status st = second_rule(des, R, rc);
+  *Va = 0;
+  for (int k = 0; k < 2 && st == CF_OK; k++) {
+    if (!D->designed[k]) continue;
+    r->h_lo[k] = INFINITY;
+    r->h_hi[k] = -INFINITY;
+    for (size_t i = 0; i < rc[k].n; i++) {
+      const cf_qnode *n = &rc[k].v[i];
+      for (int j = 0; j < NU; j++) {
+        double v = cf_ruling_v(n->A, n->B, n->L, gu_x[j]), J = n->A + n->B * v;
+        double xx[2] = {n->x0[0] + v * n->dir[0], n->x0[1] + v * n->dir[1]};
+        double h = file_h(des, k, n->s, xx);
+        *Va += n->w * n->L * gu_w[j] * J * J * h;
       }
-      /* a profile's Bernstein coefficients bound it everywhere (the convex hull property) */
-      if (D.model != CF_HMODEL_SHEET)
-        for (int b = 0; b < D.nb; b++) {
-          r->h_lo[k] = fmin(r->h_lo[k], r->coef[k][b]);
-          r->h_hi[k] = fmax(r->h_hi[k], r->coef[k][b]);
-        }
-    }
-    free(rc[0].v);
-    free(rc[1].v);
-    r->volume_after = Va;
-    if (rs2 != CF_OK && r->verified) {
-      r->verified = 0;
-      snprintf(r->why, sizeof r->why, "the designed sheet's volume could not be measured: %s", cf_strerror(rs2));
-    }
-    double slack = 1e-9 * D.h_max;
-    for (int k = 0; k < 2 && r->verified; k++)
-      if (D.designed[k] && (r->h_lo[k] < D.h_min - slack || r->h_hi[k] > D.h_max + slack)) {
-        r->verified = 0;
-        snprintf(r->why, sizeof r->why, "the %s tile's thickness spans [%.9g, %.9g], outside the bounds [%g, %g]",
-                 cf_side_name((cf_side)k), r->h_lo[k], r->h_hi[k], D.h_min, D.h_max);
+      for (int j = 0; j <= 16; j++) {
+        double v = cf_ruling_v(n->A, n->B, n->L, j / 16.0);
+        double xx[2] = {n->x0[0] + v * n->dir[0], n->x0[1] + v * n->dir[1]};
+        double h = file_h(des, k, n->s, xx);
+        r->h_lo[k] = fmin(r->h_lo[k], h);
+        r->h_hi[k] = fmax(r->h_hi[k], h);
       }
-    if (r->verified && D.budget == CF_BUDGET_FIXED && fabs(Va - D.V0) > 1e-8 * D.V0) {
-      r->verified = 0;
-      snprintf(r->why, sizeof r->why, "the volume %.12g misses the fixed budget %.12g", Va, D.V0);
     }
-    if (r->verified && D.budget == CF_BUDGET_MAX && Va > D.V0 * (1 + 1e-8)) {
-      r->verified = 0;
-      snprintf(r->why, sizeof r->why, "the volume %.12g exceeds the budget %.12g", Va, D.V0);
-    }
-  }
-  if (st == CF_OK) {
-    double w0, w1, wm;
-    targets_from(o, &D, (const double(*)[3])Eb, r->target_before);
-    targets_from(o, &D, (const double(*)[3])Ea, r->target_after);
-    targets_from(o, &D, (const double(*)[3])Em, r->target_model);
-    r->goal_before = goal_from(o, &D, (const double(*)[3])Eb, r->target_before, &w0);
-    r->goal_after = goal_from(o, &D, (const double(*)[3])Ea, r->target_after, &w1);
-    (void)goal_from(o, &D, (const double(*)[3])Em, r->target_model, &wm);
-    r->worst_residual = w1;
-  }
-  r->nstates = nss;
-  r->seconds = cf_now_s() - T0;
-  cf_status result = st; /* not verified: CF_OK with r->verified = 0 and r->why */
-  if (st == CF_OK && r->verified) {
-    /* the goal itself */
-    if (o->goal == CF_GOAL_BRANCH && !(o->difference ? r->goal_after > 0 : r->goal_after > 1)) {
-      snprintf(r->why, sizeof r->why, "the target branch %s is not cheaper than branch %s along the path: the best margin is %.9g (%s), "
-               "expected %s", branch_name(tb), branch_name(ob), r->goal_after, o->difference ? "E_other - E_target" : "E_other/E_target",
-               o->difference ? "> 0" : "> 1");
-      result = CF_EDESIGN;
-    }
-    if (o->goal == CF_GOAL_STIFFNESS && r->worst_residual > o->goal_tol) {
-      int iw = 0;
-      double w = 0;
-      for (int i = 0; i < o->ntargets; i++) {
-        double rr = fabs(r->target_after[i] - o->targets[i].value) / fabs(o->targets[i].value);
-        if (rr > w) w = rr, iw = i;
+    if (D->model != CF_HMODEL_SHEET)
+      for (int b = 0; b < D->nb; b++) {
+        r->h_lo[k] = fmin(r->h_lo[k], r->coef[k][b]);
+        r->h_hi[k] = fmax(r->h_hi[k], r->coef[k][b]);
       }
-      const cf_design_target *T = &o->targets[iw];
-      snprintf(r->why, sizeof r->why, "target %d (%s of the %s at t=%g = %.9g) is not reached within %g: the best is %.9g "
-               "(thickness in [%g, %g]%s)", iw + 1, T->slope ? "slope" : "energy", T->tile == 2 ? "sheet" : T->tile ? "right tile" : "left tile",
-               T->t, T->value, o->goal_tol, r->target_after[iw], D.h_min, D.h_max,
-               D.budget == CF_BUDGET_NONE ? "" : D.budget == CF_BUDGET_FIXED ? ", volume fixed" : ", volume bounded");
-      result = CF_EDESIGN;
-    }
   }
+  free(rc[0].v);
+  free(rc[1].v);
+  return st;
+}
+
+/* the re-check of the bounds, densely, and of the budget by an independent rule */
+static void recheck_volume(run *R, const cf_problem *des)
+{
+  const design *D = &R->D;
+  cf_design *r = R->r;
+  double Va;
+  cf_status rs2 = measure_design(R, des, &Va);
+  r->volume_after = Va;
+  if (rs2 != CF_OK && r->verified) {
+    r->verified = 0;
+    snprintf(r->why, sizeof r->why, "the designed sheet's volume could not be measured: %s", cf_strerror(rs2));
+  }
+  double slack = 1e-9 * D->h_max;
+  for (int k = 0; k < 2 && r->verified; k++)
+    if (D->designed[k] && (r->h_lo[k] < D->h_min - slack || r->h_hi[k] > D->h_max + slack)) {
+      r->verified = 0;
+      snprintf(r->why, sizeof r->why, "the %s tile's thickness spans [%.9g, %.9g], outside the bounds [%g, %g]",
+               cf_side_name((cf_side)k), r->h_lo[k], r->h_hi[k], D->h_min, D->h_max);
+    }
+  if (r->verified && D->budget == CF_BUDGET_FIXED && fabs(Va - D->V0) > 1e-8 * D->V0) {
+    r->verified = 0;
+    snprintf(r->why, sizeof r->why, "the volume %.12g misses the fixed budget %.12g", Va, D->V0);
+  }
+  if (r->verified && D->budget == CF_BUDGET_MAX && Va > D->V0 * (1 + 1e-8)) {
+    r->verified = 0;
+    snprintf(r->why, sizeof r->why, "the volume %.12g exceeds the budget %.12g", Va, D->V0);
+  }
+}
+
+/* the targets and the goal before (the file), after (the engine) and in the model */
+static void goal_values(run *R, const double (*Ea)[3], const double (*Em)[3], const double (*Eb)[3])
+{
+  const design *D = &R->D;
+  const cf_design_opts *o = D->o;
+  cf_design *r = R->r;
+  double w0, w1, wm;
+  targets_from(o, D, Eb, r->target_before);
+  targets_from(o, D, Ea, r->target_after);
+  targets_from(o, D, Em, r->target_model);
+  r->goal_before = goal_from(o, D, Eb, r->target_before, &w0);
+  r->goal_after = goal_from(o, D, Ea, r->target_after, &w1);
+  (void)goal_from(o, D, Em, r->target_model, &wm);
+  r->worst_residual = w1;
+}
+
+/* the goal itself, of a verified design: CF_EDESIGN with r->why when the target branch is not
+ * the cheaper along the path, or a stiffness target is missed */
+static cf_status judge_goal(const run *R)
+{
+  const design *D = &R->D;
+  const cf_design_opts *o = D->o;
+  cf_design *r = R->r;
+  if (o->goal == CF_GOAL_BRANCH && !(o->difference ? r->goal_after > 0 : r->goal_after > 1)) {
+    snprintf(r->why, sizeof r->why, "the target branch %s is not cheaper than branch %s along the path: the best margin is %.9g (%s), "
+             "expected %s", branch_name(R->tb), branch_name(R->ob), r->goal_after, o->difference ? "E_other - E_target" : "E_other/E_target",
+             o->difference ? "> 0" : "> 1");
+    return CF_EDESIGN;
+  }
+  if (o->goal == CF_GOAL_STIFFNESS && r->worst_residual > o->goal_tol) {
+    int iw = 0;
+    double w = 0;
+    for (int i = 0; i < o->ntargets; i++) {
+      double rr = fabs(r->target_after[i] - o->targets[i].value) / fabs(o->targets[i].value);
+      if (rr > w) w = rr, iw = i;
+    }
+    const cf_design_target *T = &o->targets[iw];
+    snprintf(r->why, sizeof r->why, "target %d (%s of the %s at t=%g = %.9g) is not reached within %g: the best is %.9g "
+             "(thickness in [%g, %g]%s)", iw + 1, T->slope ? "slope" : "energy", T->tile == 2 ? "sheet" : T->tile ? "right tile" : "left tile",
+             T->t, T->value, o->goal_tol, r->target_after[iw], D->h_min, D->h_max,
+             D->budget == CF_BUDGET_NONE ? "" : D->budget == CF_BUDGET_FIXED ? ", volume fixed" : ", volume bounded");
+    return CF_EDESIGN;
+  }
+  return CF_OK;
+}
+
+/* after the solve (st its status): the result, re-checked by the engine on the designed problem,
+ * its goal judged.  Not verified: CF_OK with r->verified = 0 and r->why */
+static cf_status report(run *R, cf_status st)
+{
+  cf_design *r = R->r;
+  st = fill_result(R, st);
+  cf_problem des;
+  int have_des = 0;
+  if (st == CF_OK && (st = cf_design_apply(R->D.p, r, &des)) == CF_OK) have_des = 1;
+  double (*Ea)[3] = calloc((size_t)R->nss + 1, sizeof *Ea), (*Em)[3] = calloc((size_t)R->nss + 1, sizeof *Em);
+  double (*Eb)[3] = calloc((size_t)R->nss + 1, sizeof *Eb);
+  if (!Ea || !Em || !Eb) st = CF_ENOMEM;
+  r->verified = st == CF_OK;
+  r->model_error = 0;
+  if (st == CF_OK) recheck_states(R, &des, Ea, Em, Eb);
+  if (st == CF_OK) recheck_volume(R, &des);
+  if (st == CF_OK) goal_values(R, (const double(*)[3])Ea, (const double(*)[3])Em, (const double(*)[3])Eb);
+  r->nstates = R->nss;
+  r->seconds = cf_now_s() - R->T0;
+  cf_status result = st;
+  if (st == CF_OK && r->verified) result = judge_goal(R);
   if (have_des) cf_problem_clear(&des);
   free(Ea);
   free(Em);
   free(Eb);
-  free(ss);
-  design_free(&D);
   return result;
+}
+
 #undef BAD
-#undef BAD_FREE
+
+cf_status cf_design_run(const cf_problem *p, const cf_design_opts *o, cf_design *r, cf_diag *d)
+{
+  memset(r, 0, sizeof *r);
+  if (d) d->msg[0] = 0;
+  run R;
+  memset(&R, 0, sizeof R);
+  R.r = r;
+  R.d = d;
+  R.T0 = cf_now_s();
+  cf_status st = check_request(&R, p, o);
+  if (st == CF_OK) st = check_goal(&R);
+  if (st == CF_OK) st = plan_states(&R);
+  if (st == CF_OK) st = alloc_states(&R);
+  if (st == CF_OK) st = record_states(&R);
+  if (st == CF_OK) st = count_variables(&R);
+  if (st == CF_OK) st = set_budget(&R);
+  if (st == CF_OK) st = set_start(&R);
+  if (st == CF_OK) {
+    r->seconds_record = cf_now_s() - R.T0;
+    st = solve(&R);
+    /* a failed solve is still reported (not verified); only a refused algorithm stops here */
+    if (st != CF_EINVAL) st = report(&R, st);
+  }
+  run_free(&R);
+  return st;
 }
