@@ -64,3 +64,9 @@ set_tests_properties(test_check_layers PROPERTIES LABELS fast)
 # the repository (tests/check_docs.py), and the check fails on each of those
 add_test(NAME test_check_docs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_check_docs.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(test_check_docs PROPERTIES LABELS fast)
+# hostile and careless input through the CLI (tests/test_hostile.sh): exit codes, messages, and
+# nothing outside --out changed; also under ASan (make check-sanitize); not under valgrind (its
+# hundred runs of the CLI would take minutes there: ASan covers them)
+add_test(NAME test_hostile COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_hostile.sh $<TARGET_FILE:curvefold_cli>
+         ${PROJECT_SOURCE_DIR}/problems)
+set_tests_properties(test_hostile PROPERTIES LABELS hostile)

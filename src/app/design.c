@@ -1204,7 +1204,7 @@ static cf_status solve(run *R)
   cf_design *r = R->r;
   double T1 = cf_now_s();
   pts dense[2] = {{0}, {0}};
-  cf_nlopt_report rep;
+  cf_nlopt_report rep = {0};
   cf_status st = dense_points(R, dense);
   if (st == CF_OK) st = check_gradients(R);
   if (st == CF_OK) st = optimise(R, dense, &rep);

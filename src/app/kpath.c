@@ -444,7 +444,7 @@ static int polish(const cf_kpath *r, const int *ok, const double H[2], const dou
                         .ub = ub, .objective = polish_obj, .ineq = polish_cons, .data = &c, .ctol = 1e-9,
                         .xtol_rel = 1e-10, .ftol_rel = 1e-12, .maxeval = 3000};
   double fmin;
-  cf_nlopt_report rep;
+  cf_nlopt_report rep = {0};
   /* NLopt's codes are not trusted: the engine's re-check decides (maxeval and roundoff stops
    * keep the iterate, which is still a valid start-to-end polyline) */
   if (cf_nlopt_minimize(&q, x, &fmin, &rep) != CF_OK || !(rep.result > 0 || rep.result == -4)) goto out;
@@ -906,7 +906,7 @@ static cf_status run_string(const cf_problem *p, const double lo[], const double
       double before = c.best, fmin = 0;
       cf_nlopt_problem q = {.algorithm = "LD_LBFGS", .n = (unsigned)nx, .lb = lb, .ub = ub, .objective = string_J,
                             .data = &c, .xtol_rel = 1e-9, .ftol_rel = 1e-10, .maxeval = budget - c.calls};
-      cf_nlopt_report rep;
+      cf_nlopt_report rep = {0};
       memcpy(x, c.bestx, (size_t)nx * sizeof *x);
       if (cf_nlopt_minimize(&q, x, &fmin, &rep) != CF_OK && c.err == CF_OK) break;
       if (c.err != CF_OK) {

@@ -803,7 +803,7 @@ static cf_status run_opt(const cf_problem *p, const cf_path_opts *o, cf_path *r,
                         .ineq = constraints, .data = &c, .ctol = 1e-10, .xtol_rel = o->xtol_rel,
                         .ftol_rel = o->ftol_rel, .maxeval = o->maxeval, .maxtime = o->maxtime,
                         .local_maxeval = o->maxeval / 4 + 1, .seeded = 1, .seed = o->seed};
-  cf_nlopt_report rep;
+  cf_nlopt_report rep = {0};
   double fmin_v = 0, t0 = cf_now_s();
   st = cf_nlopt_minimize(&q, x, &fmin_v, &rep);
   r->seconds += cf_now_s() - t0; /* over every refinement level */
@@ -1344,7 +1344,7 @@ cf_status cf_path_quasistatic(const cf_problem *p, const cf_path_opts *o_in, int
                             .objective = qs_obj, .ineq = qs_ineq, .eq = qs_eq_m, .data = &c, .ctol = 1e-10,
                             .xtol_rel = o->xtol_rel, .ftol_rel = o->ftol_rel, .maxeval = o->maxeval,
                             .local_ftol_rel = -1};
-      cf_nlopt_report rep;
+      cf_nlopt_report rep = {0};
       double fv;
       cf_status qs = cf_nlopt_minimize(&q, x, &fv, &rep);
       evals += rep.evals;

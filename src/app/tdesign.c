@@ -416,7 +416,7 @@ static cf_status t_optimise(trun *R)
   }
   double fbest = 0;
   unpack(P, R->x, R->xstart_h);
-  cf_nlopt_report rep;
+  cf_nlopt_report rep = {0};
   if (cf_nlopt_minimize(&np, R->x, &fbest, &rep) != CF_OK) {
     snprintf(R->d->msg, sizeof R->d->msg, "the algorithm %s is unknown or cannot take this problem's constraints", np.algorithm);
     return CF_EINVAL;
