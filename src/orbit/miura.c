@@ -125,7 +125,17 @@ void cf_miura_intervals(const cf_miura *m, size_t k, double lo[], double hi[])
   }
 }
 
-cf_status cf_planar_build(cf_miura *m, char *msg, size_t len)
+/* the frame a planar build works in: the directrix's plane axes p1, p2 and the rulings e; the
+ * crease planes' common line l, the angle reference r across it and l x r; at the vertex V, c'(uv)
+ * (dV), the unit tangent T and the sheet's normal N = T x e; the crease planes' unit normals q */
+typedef struct {
+  double p1[3], p2[3], e[3], l[3], r[3], lr[3];
+  double V[3], dV[3], ddV[3], T[3], N[3];
+  double q[CF_MIURA_MAX][3];
+} pframe;
+
+/* the vertex's own numbers: an even number of creases, a directrix on u1 < uv < u2, a half-width */
+static cf_status planar_inputs(const cf_miura *m, char *msg, size_t len)
 {
   int n = m->n;
   if (n < 2 || n > CF_MIURA_MAX || n % 2) {
@@ -137,104 +147,146 @@ cf_status cf_planar_build(cf_miura *m, char *msg, size_t len)
     if (msg) snprintf(msg, len, "a Miura vertex needs the directrix X(u), Y(u), u1 < uv < u2 and a half-width b > 0");
     return CF_EINVAL;
   }
-  /* the directrix's plane (orthonormal axes) and the rulings e */
-  double p1[3], p2[3], e[3], l[3], r[3], lr[3];
-  if (cf_plane_axes(m->p1, m->p2, p1, p2, e, "directrix", msg, len) != CF_OK) return CF_EINVAL;
+  return CF_OK;
+}
+
+/* the directrix's plane (orthonormal axes) and the rulings e; the axis l and the reference r made
+ * orthonormal to it, and l x r */
+static cf_status axis_frame(const cf_miura *m, pframe *f, char *msg, size_t len)
+{
+  if (cf_plane_axes(m->p1, m->p2, f->p1, f->p2, f->e, "directrix", msg, len) != CF_OK) return CF_EINVAL;
   double nl = cf_norm3(m->axis);
   if (!(nl > 0)) {
     if (msg) snprintf(msg, len, "the crease planes' common line (axis) is zero");
     return CF_EINVAL;
   }
-  for (int i = 0; i < 3; i++) l[i] = m->axis[i] / nl;
-  double rl = cf_dot3(m->ref, l);
-  for (int i = 0; i < 3; i++) r[i] = m->ref[i] - rl * l[i];
-  double nr = cf_norm3(r);
+  for (int i = 0; i < 3; i++) f->l[i] = m->axis[i] / nl;
+  double rl = cf_dot3(m->ref, f->l);
+  for (int i = 0; i < 3; i++) f->r[i] = m->ref[i] - rl * f->l[i];
+  double nr = cf_norm3(f->r);
   if (!(nr > 1e-12)) {
     if (msg) snprintf(msg, len, "the angle reference is zero or along the axis; expected a direction across it");
     return CF_EINVAL;
   }
-  for (int i = 0; i < 3; i++) r[i] /= nr;
-  cf_cross3(l, r, lr);
-  double V[3], dV[3], ddV[3];
-  directrix(m, p1, p2, m->uv, V, dV, ddV);
-  double q[CF_MIURA_MAX][3], T[3], N[3];
-  double nd = cf_norm3(dV);
+  for (int i = 0; i < 3; i++) f->r[i] /= nr;
+  cf_cross3(f->l, f->r, f->lr);
+  return CF_OK;
+}
+
+/* the vertex V = c(uv), the tangent T and the normal N there; the axis must leave the sheet */
+static cf_status vertex_frame(const cf_miura *m, pframe *f, char *msg, size_t len)
+{
+  directrix(m, f->p1, f->p2, m->uv, f->V, f->dV, f->ddV);
+  double nd = cf_norm3(f->dV);
   if (!(nd > 1e-12)) {
     if (msg) snprintf(msg, len, "the directrix stops at the vertex u=%.17g (|c'| = 0)", m->uv);
     return CF_EINVAL;
   }
-  for (int i = 0; i < 3; i++) T[i] = dV[i] / nd;
-  cf_cross3(T, e, N);
-  if (!(fabs(cf_dot3(l, N)) > 1e-9)) {
+  for (int i = 0; i < 3; i++) f->T[i] = f->dV[i] / nd;
+  cf_cross3(f->T, f->e, f->N);
+  if (!(fabs(cf_dot3(f->l, f->N)) > 1e-9)) {
     if (msg) snprintf(msg, len, "the axis lies in the sheet's tangent plane at the vertex: every crease plane would be that "
                       "plane (no fold); expected an axis that leaves the sheet");
     return CF_EINVAL;
   }
-  /* a crease given by its direction at V on the flat sheet: d = cos(dir) T + sin(dir) e; its plane
-   * holds the axis and d, q = l x d, at the angle atan2(q.(l x r), q.r) about the axis */
-  for (int pass = 0; pass < 2; pass++) {
-    for (int j = 0; j < n; j++) {
-      if (!m->use_dir) break;
-      double d[3], qq[3];
-      for (int i = 0; i < 3; i++) d[i] = cos(m->dir[j]) * T[i] + sin(m->dir[j]) * e[i];
-      cf_cross3(l, d, qq);
-      double nq = cf_norm3(qq);
-      if (!(nq > 1e-9)) {
-        if (msg) snprintf(msg, len, "crease %d leaves the vertex along the axis: its plane is not determined", j + 1);
-        return CF_EINVAL;
-      }
-      m->angle[j] = atan2(cf_dot3(qq, lr), cf_dot3(qq, r));
-      double cd = cos(m->dir[j]);
-      if (!(fabs(cd) > 1e-9)) {
-        if (msg) snprintf(msg, len, "crease %d leaves the vertex along the ruling (direction %.9g rad); expected a crease "
-                          "across the rulings", j + 1, m->dir[j]);
-        return CF_EINVAL;
-      }
-      m->side[j] = cd > 0 ? 1 : -1;
-    }
-    if (pass == 1 || m->adjust < 0 || !m->use_dir) break;
-    /* the adjusted crease: its place in the counterclockwise order as its guess gives it, then the
-     * plane angle that closes the sheet, and that plane's line in the tangent plane (the half
-     * nearest the guess) */
-    int ord[CF_MIURA_MAX], pos = -1, cnt = 0;
-    double key[CF_MIURA_MAX];
-    for (int j = 0; j < n; j++) {
-      double th = atan2(sin(m->dir[j]), cos(m->dir[j])); /* (-pi, pi]; counterclockwise from -pi/2 */
-      key[j] = th < -CF_PI / 2 ? th + 2 * CF_PI : th;
-    }
-    for (int j = 0; j < n; j++) ord[cnt++] = j;
-    for (int a = 1; a < n; a++)
-      for (int c2 = a; c2 > 0 && key[ord[c2]] < key[ord[c2 - 1]]; c2--) {
-        int tmp = ord[c2];
-        ord[c2] = ord[c2 - 1];
-        ord[c2 - 1] = tmp;
-      }
-    double S = 0;
-    for (int a = 0; a < n; a++) {
-      if (ord[a] == m->adjust) pos = a;
-      else S += (a % 2 ? -1 : 1) * m->angle[ord[a]];
-    }
-    double as = -(pos % 2 ? -1 : 1) * S, qs[3], dl[3];
-    for (int i = 0; i < 3; i++) qs[i] = cos(as) * r[i] + sin(as) * lr[i];
-    cf_cross3(qs, N, dl);
-    double th1 = atan2(cf_dot3(dl, e), cf_dot3(dl, T)), th2 = atan2(-cf_dot3(dl, e), -cf_dot3(dl, T)), g = m->dir[m->adjust];
-    double d1 = fabs(remainder(th1 - g, 2 * CF_PI)), d2 = fabs(remainder(th2 - g, 2 * CF_PI));
-    double newdir = d1 < d2 ? th1 : th2;
-    /* the same place in the order: between its neighbours' directions */
-    double kn = atan2(sin(newdir), cos(newdir));
-    kn = kn < -CF_PI / 2 ? kn + 2 * CF_PI : kn;
-    double lo = pos > 0 ? key[ord[pos - 1]] : -CF_PI / 2, hi = pos + 1 < n ? key[ord[pos + 1]] : 1.5 * CF_PI;
-    if (!(kn > lo && kn < hi)) {
-      if (msg) snprintf(msg, len, "no direction of crease %d between its neighbours closes the sheet around the vertex "
-                        "(Theorem 5.1 asks for %.9g rad on the flat sheet); expected another guess or other creases",
-                        m->adjust + 1, newdir);
+  return CF_OK;
+}
+
+/* a crease given by its direction at V on the flat sheet: d = cos(dir) T + sin(dir) e; its plane
+ * holds the axis and d, q = l x d, at the angle atan2(q.(l x r), q.r) about the axis */
+static cf_status dir_angles(cf_miura *m, const pframe *f, char *msg, size_t len)
+{
+  for (int j = 0; j < m->n; j++) {
+    double d[3], qq[3];
+    for (int i = 0; i < 3; i++) d[i] = cos(m->dir[j]) * f->T[i] + sin(m->dir[j]) * f->e[i];
+    cf_cross3(f->l, d, qq);
+    double nq = cf_norm3(qq);
+    if (!(nq > 1e-9)) {
+      if (msg) snprintf(msg, len, "crease %d leaves the vertex along the axis: its plane is not determined", j + 1);
       return CF_EINVAL;
     }
-    m->dir[m->adjust] = newdir;
+    m->angle[j] = atan2(cf_dot3(qq, f->lr), cf_dot3(qq, f->r));
+    double cd = cos(m->dir[j]);
+    if (!(fabs(cd) > 1e-9)) {
+      if (msg) snprintf(msg, len, "crease %d leaves the vertex along the ruling (direction %.9g rad); expected a crease "
+                        "across the rulings", j + 1, m->dir[j]);
+      return CF_EINVAL;
+    }
+    m->side[j] = cd > 0 ? 1 : -1;
   }
+  return CF_OK;
+}
+
+/* the creases' counterclockwise order by their guessed directions: key[j] in [-pi/2, 3 pi/2), ord
+ * the creases by ascending key (insertion sort) */
+static void dir_order(const cf_miura *m, double key[], int ord[])
+{
+  int n = m->n, cnt = 0;
   for (int j = 0; j < n; j++) {
-    for (int i = 0; i < 3; i++) q[j][i] = cos(m->angle[j]) * r[i] + sin(m->angle[j]) * lr[i];
-    if (!(fabs(cf_dot3(q[j], e)) > 1e-9)) {
+    double th = atan2(sin(m->dir[j]), cos(m->dir[j])); /* (-pi, pi]; counterclockwise from -pi/2 */
+    key[j] = th < -CF_PI / 2 ? th + 2 * CF_PI : th;
+  }
+  for (int j = 0; j < n; j++) ord[cnt++] = j;
+  for (int a = 1; a < n; a++)
+    for (int c2 = a; c2 > 0 && key[ord[c2]] < key[ord[c2 - 1]]; c2--) {
+      int tmp = ord[c2];
+      ord[c2] = ord[c2 - 1];
+      ord[c2 - 1] = tmp;
+    }
+}
+
+/* the adjusted crease: its place in the counterclockwise order as its guess gives it, then the
+ * plane angle that closes the sheet, and that plane's line in the tangent plane (the half nearest
+ * the guess), which must keep that place */
+static cf_status adjust_crease(cf_miura *m, const pframe *f, char *msg, size_t len)
+{
+  int n = m->n, ord[CF_MIURA_MAX], pos = -1;
+  double key[CF_MIURA_MAX];
+  dir_order(m, key, ord);
+  double S = 0;
+  for (int a = 0; a < n; a++) {
+    if (ord[a] == m->adjust) pos = a;
+    else S += (a % 2 ? -1 : 1) * m->angle[ord[a]];
+  }
+  double as = -(pos % 2 ? -1 : 1) * S, qs[3], dl[3];
+  for (int i = 0; i < 3; i++) qs[i] = cos(as) * f->r[i] + sin(as) * f->lr[i];
+  cf_cross3(qs, f->N, dl);
+  double th1 = atan2(cf_dot3(dl, f->e), cf_dot3(dl, f->T)), th2 = atan2(-cf_dot3(dl, f->e), -cf_dot3(dl, f->T));
+  double g = m->dir[m->adjust];
+  double d1 = fabs(remainder(th1 - g, 2 * CF_PI)), d2 = fabs(remainder(th2 - g, 2 * CF_PI));
+  double newdir = d1 < d2 ? th1 : th2;
+  /* the same place in the order: between its neighbours' directions */
+  double kn = atan2(sin(newdir), cos(newdir));
+  kn = kn < -CF_PI / 2 ? kn + 2 * CF_PI : kn;
+  double lo = pos > 0 ? key[ord[pos - 1]] : -CF_PI / 2, hi = pos + 1 < n ? key[ord[pos + 1]] : 1.5 * CF_PI;
+  if (!(kn > lo && kn < hi)) {
+    if (msg) snprintf(msg, len, "no direction of crease %d between its neighbours closes the sheet around the vertex "
+                      "(Theorem 5.1 asks for %.9g rad on the flat sheet); expected another guess or other creases",
+                      m->adjust + 1, newdir);
+    return CF_EINVAL;
+  }
+  m->dir[m->adjust] = newdir;
+  return CF_OK;
+}
+
+/* creases given by their directions: their plane angles and sides, once more after the adjusted
+ * crease (if any) takes the direction that closes the sheet */
+static cf_status crease_dirs(cf_miura *m, const pframe *f, char *msg, size_t len)
+{
+  if (!m->use_dir) return CF_OK;
+  cf_status st = dir_angles(m, f, msg, len);
+  if (st != CF_OK || m->adjust < 0) return st;
+  if ((st = adjust_crease(m, f, msg, len)) != CF_OK) return st;
+  return dir_angles(m, f, msg, len);
+}
+
+/* the crease planes' normals q_j = cos(a_j) r + sin(a_j) (l x r); each plane cuts the rulings and
+ * each crease lies on one side of V */
+static cf_status crease_normals(const cf_miura *m, pframe *f, char *msg, size_t len)
+{
+  for (int j = 0; j < m->n; j++) {
+    for (int i = 0; i < 3; i++) f->q[j][i] = cos(m->angle[j]) * f->r[i] + sin(m->angle[j]) * f->lr[i];
+    if (!(fabs(cf_dot3(f->q[j], f->e)) > 1e-9)) {
       if (msg) snprintf(msg, len, "crease %d's plane holds the rulings (its normal is across e); expected a plane that "
                         "cuts the rulings", j + 1);
       return CF_EINVAL;
@@ -244,13 +296,13 @@ cf_status cf_planar_build(cf_miura *m, char *msg, size_t len)
       return CF_EINVAL;
     }
   }
-  /* the grid: uv a node, an even number of steps on each side */
-  /* multiples of 4 on both sides: Simpson's rule there and on every other point (the error estimate) */
-  int NL = 4 * (int)lround(0.25 * NSTEP * (m->uv - m->u1) / (m->u2 - m->u1));
-  if (NL < 4) NL = 4;
-  if (NL > NSTEP - 4) NL = NSTEP - 4;
-  int NR = NSTEP - NL;
-  size_t np = (size_t)NSTEP + 1;
+  return CF_OK;
+}
+
+/* the grid's arrays for np points (m's old ones released) */
+static cf_status alloc_grid(cf_miura *m, size_t np)
+{
+  int n = m->n;
   cf_miura_clear(m);
   m->u = malloc(np * sizeof *m->u);
   m->sig = malloc(np * sizeof *m->sig);
@@ -258,44 +310,65 @@ cf_status cf_planar_build(cf_miura *m, char *msg, size_t len)
   m->kap = malloc(np * sizeof *m->kap);
   m->speed = malloc(np * sizeof *m->speed);
   m->w = malloc((size_t)n * np * sizeof *m->w);
-  if (!m->u || !m->sig || !m->c || !m->kap || !m->speed || !m->w) {
-    cf_miura_clear(m);
-    return CF_ENOMEM;
-  }
+  if (!m->u || !m->sig || !m->c || !m->kap || !m->speed || !m->w) return CF_ENOMEM;
   m->np = np;
+  return CF_OK;
+}
+
+/* the grid: uv a node, an even number of steps on each side (multiples of 4 on both sides:
+ * Simpson's rule there and on every other point, the error estimate); at every point the
+ * directrix, its speed, its curvature about e and the creases' w */
+static cf_status sample_grid(cf_miura *m, const pframe *f, char *msg, size_t len)
+{
+  int n = m->n;
+  int NL = 4 * (int)lround(0.25 * NSTEP * (m->uv - m->u1) / (m->u2 - m->u1));
+  if (NL < 4) NL = 4;
+  if (NL > NSTEP - 4) NL = NSTEP - 4;
+  int NR = NSTEP - NL;
+  if (alloc_grid(m, (size_t)NSTEP + 1) != CF_OK) return CF_ENOMEM;
   m->kv = (size_t)NL;
   for (int k = 0; k <= NSTEP; k++) {
     double u = k == NL ? m->uv : k < NL ? m->u1 + (m->uv - m->u1) * k / NL : (k == NSTEP ? m->u2 : m->uv + (m->u2 - m->uv) * (k - NL) / NR);
     double c[3], d1[3], d2[3], x[3];
-    directrix(m, p1, p2, u, c, d1, d2);
+    directrix(m, f->p1, f->p2, u, c, d1, d2);
     double sp = cf_norm3(d1);
     if (!(sp > 1e-12) || !isfinite(sp)) {
       if (msg) snprintf(msg, len, "the directrix stops at u=%.17g (|c'| = 0) or is not finite; expected a regular curve", u);
-      cf_miura_clear(m);
       return CF_EINVAL;
     }
     cf_cross3(d1, d2, x);
     m->u[k] = u;
     memcpy(&m->c[3 * k], c, sizeof c);
     m->speed[k] = sp;
-    m->kap[k] = cf_dot3(x, e) / (sp * sp * sp);
+    m->kap[k] = cf_dot3(x, f->e) / (sp * sp * sp);
     for (int j = 0; j < n; j++) {
-      double dv[3] = {V[0] - c[0], V[1] - c[1], V[2] - c[2]};
-      m->w[(size_t)n * k + j] = cf_dot3(q[j], dv) / cf_dot3(q[j], e);
+      double dv[3] = {f->V[0] - c[0], f->V[1] - c[1], f->V[2] - c[2]};
+      m->w[(size_t)n * k + j] = cf_dot3(f->q[j], dv) / cf_dot3(f->q[j], f->e);
     }
   }
-  /* sigma: the arc length from V, Simpson on each step with the midpoint speed exact */
+  return CF_OK;
+}
+
+/* sigma: the arc length from V, Simpson on each step with the midpoint speed exact */
+static void arc_length(cf_miura *m, const pframe *f)
+{
+  size_t NL = m->kv;
   m->sig[NL] = 0;
   for (int dir = -1; dir <= 1; dir += 2)
-    for (int k = NL + dir; k >= 0 && k <= NSTEP; k += dir) {
+    for (int k = (int)NL + dir; k >= 0 && k <= NSTEP; k += dir) {
       double um = 0.5 * (m->u[k] + m->u[k - dir]), c[3], d1[3], d2[3];
-      directrix(m, p1, p2, um, c, d1, d2);
+      directrix(m, f->p1, f->p2, um, c, d1, d2);
       m->sig[k] = m->sig[k - dir] + (m->u[k] - m->u[k - dir]) / 6 * (m->speed[k - dir] + 4 * cf_norm3(d1) + m->speed[k]);
     }
-  /* the counterclockwise order: the right creases upwards by their slope dw/dsigma at V, then the
-   * left ones downwards (their slope seen going left) */
+}
+
+/* the counterclockwise order: the right creases upwards by their slope dw/dsigma at V, then the
+ * left ones downwards (their slope seen going left); distinct tangents at V */
+static cf_status crease_order(cf_miura *m, const pframe *f, char *msg, size_t len)
+{
+  int n = m->n;
   double slope[CF_MIURA_MAX];
-  for (int j = 0; j < n; j++) slope[j] = -cf_dot3(q[j], dV) / (cf_dot3(q[j], e) * cf_norm3(dV));
+  for (int j = 0; j < n; j++) slope[j] = -cf_dot3(f->q[j], f->dV) / (cf_dot3(f->q[j], f->e) * cf_norm3(f->dV));
   int cnt = 0;
   for (int pass = 0; pass < 2; pass++) {
     int sd = pass ? -1 : 1, start = cnt;
@@ -311,17 +384,21 @@ cf_status cf_planar_build(cf_miura *m, char *msg, size_t len)
           m->order[b2 - 1] = tmp;
         }
       }
-    (void)start;
   }
-  /* distinct tangents at V, and the order kept at every ruling: creases meet only at V */
   for (int a = 0; a + 1 < n; a++)
     if (m->side[m->order[a]] == m->side[m->order[a + 1]] && !(fabs(slope[m->order[a]] - slope[m->order[a + 1]]) > 1e-9)) {
       if (msg) snprintf(msg, len, "creases %d and %d leave the vertex along the same tangent; expected distinct directions",
                         m->order[a] + 1, m->order[a + 1] + 1);
-      cf_miura_clear(m);
       return CF_EINVAL;
     }
-  for (size_t k = 0; k < np; k++) {
+  return CF_OK;
+}
+
+/* the order kept at every ruling, inside the sheet: creases meet only at V */
+static cf_status creases_apart(const cf_miura *m, char *msg, size_t len)
+{
+  int n = m->n;
+  for (size_t k = 0; k < m->np; k++) {
     if (k == m->kv) continue;
     int right = k > m->kv;
     double prev = -INFINITY;
@@ -332,25 +409,30 @@ cf_status cf_planar_build(cf_miura *m, char *msg, size_t len)
       if (!(fabs(w) < m->b)) {
         if (msg) snprintf(msg, len, "crease %d leaves the sheet through its edge |w| = b = %.9g at u=%.17g (w = %.9g); expected "
                           "a larger half-width b or a shorter directrix interval", j + 1, m->b, m->u[k], w);
-        cf_miura_clear(m);
         return CF_EINVAL;
       }
       double key = right ? w : -w;
       if (!(key > prev)) {
         if (msg) snprintf(msg, len, "creases cross at u=%.17g (crease %d); expected creases that meet only at the vertex",
                           m->u[k], j + 1);
-        cf_miura_clear(m);
         return CF_EINVAL;
       }
       prev = key;
     }
   }
-  /* the sectors' maps and the closure (Theorem 5.1) */
+  return CF_OK;
+}
+
+/* the sectors' maps M_j (products of the creases' reflections in order) and the closure
+ * (Theorem 5.1: the product of all n is I) */
+static cf_status sector_maps(cf_miura *m, const pframe *f, char *msg, size_t len)
+{
+  int n = m->n;
   cf_isometry acc;
   cf_isometry_identity(&acc);
   for (int a = 0; a < n; a++) {
     cf_isometry R;
-    reflection(q[m->order[a]], V, &R);
+    reflection(f->q[m->order[a]], f->V, &R);
     cf_isometry_compose(&acc, &R, &acc);
     if (a < n - 1) m->M[a] = acc;
   }
@@ -366,10 +448,17 @@ cf_status cf_planar_build(cf_miura *m, char *msg, size_t len)
                       "differs from I by %.3g (Theorem 5.1: P1 ... Pn = I); counterclockwise the creases' alternating angle sum "
                       "a_o1 - a_o2 + ... is %.9g rad mod pi, expected 0: e.g. crease %d's angle %.17g", m->closure, red,
                       m->order[n - 1] + 1, m->angle[m->order[n - 1]] + red);
-    cf_miura_clear(m);
     return CF_EINVAL;
   }
-  /* energies: Simpson on each side */
+  return CF_OK;
+}
+
+/* energies: Simpson on each side, per sector and per side, and the error estimate from Simpson on
+ * every other point */
+static void sector_energies(cf_miura *m)
+{
+  int n = m->n;
+  size_t np = m->np;
   for (int j = 0; j < n; j++) m->energy[j] = m->sector_side[j][0] = m->sector_side[j][1] = 0;
   m->side_energy[0] = m->side_energy[1] = 0;
   m->energy_err = 0;
@@ -392,20 +481,26 @@ cf_status cf_planar_build(cf_miura *m, char *msg, size_t len)
     }
     if (half_ok) m->energy_err += fabs(s1 - s2) / 15;
   }
-  /* the folds at V: the sectors' oriented normals det(R) R N, N = c'/|c'| x e; crease o_j between
-   * sectors j-1 and j; valley (seen from +N) when (n_(j-1) x n_j).d > 0, d the folded crease leaving V */
+}
+
+/* the folds at V: the sectors' oriented normals det(R) R N, N = c'/|c'| x e; crease o_j between
+ * sectors j-1 and j; valley (seen from +N) when (n_(j-1) x n_j).d > 0, d the folded crease leaving
+ * V; and the folded crease's binormal (its plane's normal) */
+static void crease_folds(cf_miura *m, const pframe *f)
+{
+  int n = m->n;
   for (int a = 0; a < n; a++) {
     int j = m->order[a], before = (a - 1 + n) % n;
     double na[3], nb[3], d[3], dd[3];
     for (int i = 0; i < 3; i++) {
       na[i] = nb[i] = 0;
-      for (int k = 0; k < 3; k++) na[i] += m->M[before].Q[3 * i + k] * N[k], nb[i] += m->M[a].Q[3 * i + k] * N[k];
+      for (int k = 0; k < 3; k++) na[i] += m->M[before].Q[3 * i + k] * f->N[k], nb[i] += m->M[a].Q[3 * i + k] * f->N[k];
     }
     double sa = det3(m->M[before].Q) < 0 ? -1 : 1, sb = det3(m->M[a].Q) < 0 ? -1 : 1;
     for (int i = 0; i < 3; i++) na[i] *= sa, nb[i] *= sb;
     /* the crease's tangent at V on its side: c' + w_j' e, w_j' = -q.c'/(q.e) */
-    double wd = -cf_dot3(q[j], dV) / cf_dot3(q[j], e);
-    for (int i = 0; i < 3; i++) dd[i] = m->side[j] * (dV[i] + wd * e[i]);
+    double wd = -cf_dot3(f->q[j], f->dV) / cf_dot3(f->q[j], f->e);
+    for (int i = 0; i < 3; i++) dd[i] = m->side[j] * (f->dV[i] + wd * f->e[i]);
     for (int i = 0; i < 3; i++) {
       d[i] = 0;
       for (int k = 0; k < 3; k++) d[i] += m->M[a].Q[3 * i + k] * dd[k];
@@ -414,26 +509,52 @@ cf_status cf_planar_build(cf_miura *m, char *msg, size_t len)
     cf_cross3(na, nb, cr);
     m->fold[j] = atan2(cf_norm3(cr), cf_dot3(na, nb));
     m->valley[j] = cf_dot3(cr, d) > 0;
-    /* the folded plane's normal: the crease's binormal */
     for (int i = 0; i < 3; i++) {
       m->binormal[j][i] = 0;
-      for (int k = 0; k < 3; k++) m->binormal[j][i] += m->M[a].Q[3 * i + k] * q[j][k];
+      for (int k = 0; k < 3; k++) m->binormal[j][i] += m->M[a].Q[3 * i + k] * f->q[j][k];
     }
   }
-  memcpy(m->vertex, V, sizeof V);
-  memcpy(m->e, e, sizeof e);
-  /* the column along the rulings (the helical cell with n creases: the flat cell, a rectangle,
-   * repeats by 2b along the rulings): the sheet's edge w = -b lies in the bottom sector (in place),
-   * its edge w = b in the top sector (the one counterclockwise after the highest crease on the
-   * right), and gen = M_top (. + 2b e) carries the first onto the second; across it the next
-   * cell's bottom sector continues the top sector smoothly (the same cylinder, the same map) */
-  int nright = 0;
+}
+
+/* the column along the rulings (the helical cell with n creases: the flat cell, a rectangle,
+ * repeats by 2b along the rulings): the sheet's edge w = -b lies in the bottom sector (in place),
+ * its edge w = b in the top sector (the one counterclockwise after the highest crease on the
+ * right), and gen = M_top (. + 2b e) carries the first onto the second; across it the next
+ * cell's bottom sector continues the top sector smoothly (the same cylinder, the same map) */
+static void column(cf_miura *m, const double e[3])
+{
+  int n = m->n, nright = 0;
   for (int j = 0; j < n; j++) nright += m->side[j] > 0;
   m->top = (nright - 1 + n) % n;
   cf_isometry tr;
   cf_isometry_identity(&tr);
   for (int i = 0; i < 3; i++) tr.c[i] = 2 * m->b * e[i];
   cf_isometry_compose(&m->M[m->top], &tr, &m->gen);
+}
+
+cf_status cf_planar_build(cf_miura *m, char *msg, size_t len)
+{
+  pframe f;
+  cf_status st;
+  if ((st = planar_inputs(m, msg, len)) != CF_OK || (st = axis_frame(m, &f, msg, len)) != CF_OK ||
+      (st = vertex_frame(m, &f, msg, len)) != CF_OK || (st = crease_dirs(m, &f, msg, len)) != CF_OK ||
+      (st = crease_normals(m, &f, msg, len)) != CF_OK)
+    return st;
+  /* from the grid on, a failure releases it */
+  if ((st = sample_grid(m, &f, msg, len)) == CF_OK) {
+    arc_length(m, &f);
+    if ((st = crease_order(m, &f, msg, len)) == CF_OK && (st = creases_apart(m, msg, len)) == CF_OK)
+      st = sector_maps(m, &f, msg, len);
+  }
+  if (st != CF_OK) {
+    cf_miura_clear(m);
+    return st;
+  }
+  sector_energies(m);
+  crease_folds(m, &f);
+  memcpy(m->vertex, f.V, sizeof f.V);
+  memcpy(m->e, f.e, sizeof f.e);
+  column(m, f.e);
   return CF_OK;
 }
 
