@@ -352,13 +352,19 @@ static void taylor(const lctx *L, const double T[][3], const double N[][3], cons
   }
 }
 
-/* one vertex (a loop cell fits its speeds around this, src/orbit/lcell.c) */
-cf_status cf_loops_build(cf_miura *m, char *msg, size_t len)
+/* a build's working state: the context, the tangent cone (T, N), the rates at the vertex (S0) and
+ * at the last point evaluated (S), the integrated states (out, DIM(n) a grid point) and the energy
+ * densities (dens, n a grid point) */
+typedef struct {
+  lctx L;
+  double T[LMAX][3], N[LMAX][3];
+  lstate S0, S;
+  double *out, *dens;
+} lbuild;
+
+/* the data a vertex with loops needs: four creases, their speeds (or flat curvatures), the bending */
+static cf_status loops_inputs(const cf_miura *m, char *msg, size_t len)
 {
-  char dummy[8];
-  if (!msg || !len) msg = dummy, len = sizeof dummy;
-  msg[0] = 0;
-  cf_miura_clear(m);
   int n = m->n;
   if (n != 4) {
     /* n odd: the loop cannot close (every rho_k < 0); n >= 6: the flow does not keep G = 1 (|G - 1|
@@ -376,6 +382,13 @@ cf_status cf_loops_build(cf_miura *m, char *msg, size_t len)
     snprintf(msg, len, "vertex.loops.bending is missing");
     return CF_EINVAL;
   }
+  return CF_OK;
+}
+
+/* the flat sector angles: n - 1 given in (0, pi), the last the rest of 2 pi, also in (0, pi) */
+static cf_status loops_sectors(cf_miura *m, char *msg, size_t len)
+{
+  int n = m->n;
   double sum = 0;
   for (int k = 0; k < n - 1; k++) {
     if (!(m->sector[k] > 0 && m->sector[k] < CF_PI)) {
@@ -390,6 +403,13 @@ cf_status cf_loops_build(cf_miura *m, char *msg, size_t len)
              "(the sectors make 2 pi)", sum, m->sector[n - 1]);
     return CF_EINVAL;
   }
+  return CF_OK;
+}
+
+/* the creases' length, one cell, and the fold now (as the folding time's function: t moves the
+ * vertex) */
+static cf_status loops_extent(cf_miura *m, char *msg, size_t len)
+{
   if (!(m->length > 0) || !isfinite(m->length)) {
     snprintf(msg, len, "vertex.loops.length = %.9g; expected a finite length > 0", m->length);
     return CF_EINVAL;
@@ -399,124 +419,173 @@ cf_status cf_loops_build(cf_miura *m, char *msg, size_t len)
     return CF_EINVAL;
   }
   if (m->foldf) {
-    /* the fold as the folding time's function: t moves the vertex */
     m->lfold[1] = field0(m->foldf, m->t, 0, 0); /* its one variable, t, is the first argument */
     if (!isfinite(m->lfold[1])) {
       snprintf(msg, len, "vertex.loops.fold is not finite at t=%.9g", m->t);
       return CF_EINVAL;
     }
   }
-  double T[LMAX][3], N[LMAX][3];
-  if (cone(m, T, N, msg, len)) return CF_EINVAL;
-  lctx L;
-  memset(&L, 0, sizeof L);
-  L.m = m, L.n = n;
+  return CF_OK;
+}
+
+/* the tangent cone, the creases' signs sig_k in it (every crease folded) and their fold angles */
+static cf_status cone_folds(cf_miura *m, lbuild *B, char *msg, size_t len)
+{
+  int n = m->n;
+  if (cone(m, B->T, B->N, msg, len)) return CF_EINVAL;
+  memset(&B->L, 0, sizeof B->L);
+  B->L.m = m, B->L.n = n;
   for (int k = 0; k < n; k++) {
     double u[3];
-    cf_cross3(N[(k + n - 1) % n], N[k], u);
+    cf_cross3(B->N[(k + n - 1) % n], B->N[k], u);
     if (!(cf_norm3(u) > 1e-6)) {
       snprintf(msg, len, "vertex.loops: crease %d is not folded in the tangent cone (its tiles are coplanar); expected "
                "every crease folded", k + 1);
       return CF_EINVAL;
     }
-    L.sig[k] = cf_dot3(u, T[k]) > 0 ? 1 : -1;
-    m->fold[k] = fold_angle(N[(k + n - 1) % n], N[k], T[k]);
+    B->L.sig[k] = cf_dot3(u, B->T[k]) > 0 ? 1 : -1;
+    m->fold[k] = fold_angle(B->N[(k + n - 1) % n], B->N[k], B->T[k]);
   }
-  /* the cone's rates at unit scale (y_k = c_k(0) T_k: the loop's shape at the vertex), then the
-   * second-order Taylor state at s0 */
-  double X[DIM(LMAX)], Xc[DIM(LMAX)], dc[LMAX];
-  lstate S0, S;
+  return CF_OK;
+}
+
+/* the loop at unit scale, y_k = c_k T_k, into the state Xc */
+static void loop_at(int n, const double T[][3], const double c[], double *Xc)
+{
+  for (int k = 0; k < n; k++)
+    for (int i = 0; i < 3; i++) Xc[OY(k) + i] = c[k] * T[k][i];
+}
+
+/* the cone's rates for the loop in Xc into S0 */
+static cf_status vertex_rates(lctx *L, const double *Xc, lstate *S0, char *msg, size_t len)
+{
+  if (eval(L, 0, Xc, S0)) {
+    snprintf(msg, len, "vertex.loops: at the vertex: %s", L->why);
+    return L->code;
+  }
+  return CF_OK;
+}
+
+/* the Jacobian of F(c) - c in c_1 .. c_(n-1) by forward differences (steps 1e-7 c_a) about the
+ * loop c0 (in Xc, F0 its residual); nonzero when a neighbouring loop does not evaluate */
+static int speed_jacobian(lbuild *B, double c0[], double *Xc, const double F0[], double J[][LMAX])
+{
+  int n = B->L.n, bad = 0;
+  for (int a = 1; a < n && !bad; a++) {
+    double h = 1e-7 * c0[a], cs = c0[a];
+    c0[a] = cs + h;
+    for (int i = 0; i < 3; i++) Xc[OY(a) + i] = c0[a] * B->T[a][i];
+    lstate Sh;
+    bad = eval(&B->L, 0, Xc, &Sh);
+    c0[a] = cs;
+    for (int i = 0; i < 3; i++) Xc[OY(a) + i] = c0[a] * B->T[a][i];
+    if (!bad)
+      for (int k = 1; k < n; k++) J[k - 1][a - 1] = (Sh.c[k] - c0[k] - (k == a ? h : 0) - F0[k]) / h;
+  }
+  return bad;
+}
+
+/* solve J x = r, the solution into r (Gauss with partial pivoting on the q x q system); nonzero
+ * when J is singular */
+static int gauss(int q, double J[][LMAX], double r[])
+{
+  for (int col = 0; col < q; col++) {
+    int piv = col;
+    for (int row = col + 1; row < q; row++)
+      if (fabs(J[row][col]) > fabs(J[piv][col])) piv = row;
+    if (!(fabs(J[piv][col]) > 1e-300)) return 1;
+    for (int k = 0; k < q; k++) {
+      double t = J[col][k];
+      J[col][k] = J[piv][k], J[piv][k] = t;
+    }
+    double t = r[col];
+    r[col] = r[piv], r[piv] = t;
+    for (int row = col + 1; row < q; row++) {
+      double f = J[row][col] / J[col][col];
+      for (int k = col; k < q; k++) J[row][k] -= f * J[col][k];
+      r[row] -= f * r[col];
+    }
+  }
+  for (int row = q - 1; row >= 0; row--) {
+    for (int k = row + 1; k < q; k++) r[row] -= J[row][k] * r[k];
+    r[row] /= J[row][row];
+  }
+  return 0;
+}
+
+/* the Newton step r on c_1 .. c_(n-1), shortened to keep every speed positive (halved until it does) */
+static void speed_step(int n, double c0[], const double r[])
+{
+  int q = n - 1;
+  double step = 1;
+  for (int k = 0; k < q; k++)
+    while (c0[k + 1] + step * r[k] <= 0.1 * c0[k + 1] && step > 1e-6) step /= 2;
+  for (int k = 0; k < q; k++) c0[k + 1] += step * r[k];
+}
+
+/* a given sheet: the speeds at the vertex are those of the loop they give (the cone's rates
+ * depend on the loop's shape): a fixed point c = F(c) in c_1 .. c_(n-1) (c_0 = 1), found by Newton
+ * with a finite-difference Jacobian (plain iteration cycles: F is nearly an involution); the loop
+ * c0 in Xc, its rates in B->S0 */
+static cf_status sheet_speeds(lbuild *B, double c0[], double *Xc, char *msg, size_t len)
+{
+  int n = B->L.n, q = n - 1;
+  for (int it = 0; it < 50; it++) {
+    double F0[LMAX], J[LMAX][LMAX], r[LMAX];
+    for (int k = 1; k < n; k++) F0[k] = B->S0.c[k] - c0[k];
+    double d = 0;
+    for (int k = 1; k < n; k++) d = fmax(d, fabs(F0[k]) / c0[k]);
+    if (d <= 1e-14) return CF_OK;
+    if (speed_jacobian(B, c0, Xc, F0, J)) break; /* a neighbouring loop does not evaluate: no Newton step */
+    /* solve J dc = -F0 */
+    for (int k = 0; k < q; k++) r[k] = -F0[k + 1];
+    if (gauss(q, J, r)) break;
+    speed_step(n, c0, r);
+    loop_at(n, (const double(*)[3])B->T, c0, Xc);
+    cf_status st = vertex_rates(&B->L, Xc, &B->S0, msg, len);
+    if (st != CF_OK) return st;
+  }
+  snprintf(msg, len, "vertex.loops: no loop at the vertex gives its own speeds for this sheet (the fixed point does not "
+           "converge); expected other flat curvatures or folds");
+  return CF_EINVAL;
+}
+
+/* the cone's rates at unit scale (y_k = c_k(0) T_k: the loop's shape at the vertex) into B->S0,
+ * for the speeds given or those a given sheet's loop gives itself; dc the speeds' rates at 0 */
+static cf_status vertex_speeds(const cf_miura *m, lbuild *B, double dc[], char *msg, size_t len)
+{
+  int n = m->n;
+  double Xc[DIM(LMAX)], c0[LMAX];
   memset(Xc, 0, sizeof Xc);
-  double c0[LMAX];
   for (int k = 0; k < n; k++) {
     c0[k] = m->lsheet ? 1 : m->lscale[k] * field0(m->speedf[k], 0, m->t, 0);
     dc[k] = m->lsheet ? 0 : m->lscale[k] * field0(m->speedf[k], 0, m->t, 1);
-    memcpy(Xc + ON(n, k), N[k], sizeof N[k]);
+    memcpy(Xc + ON(n, k), B->N[k], sizeof B->N[k]);
   }
-  /* a given sheet: the speeds at the vertex are those of the loop they give (the cone's rates
-   * depend on the loop's shape): a fixed point c = F(c) in c_1 .. c_(n-1) (c_0 = 1), found by Newton
-   * with a finite-difference Jacobian (plain iteration cycles: F is nearly an involution) */
-  int conv = !m->lsheet;
-  for (int k = 0; k < n; k++)
-    for (int i = 0; i < 3; i++) Xc[OY(k) + i] = c0[k] * T[k][i];
-  if (eval(&L, 0, Xc, &S0)) {
-    snprintf(msg, len, "vertex.loops: at the vertex: %s", L.why);
-    return L.code;
+  loop_at(n, (const double(*)[3])B->T, c0, Xc);
+  cf_status st = vertex_rates(&B->L, Xc, &B->S0, msg, len);
+  if (st != CF_OK || !m->lsheet) return st;
+  return sheet_speeds(B, c0, Xc, msg, len);
+}
+
+/* the second-order Taylor state X at s0 from the cone, its rates in B->S, and the energies from the
+ * vertex to s0 */
+static cf_status start_state(lbuild *B, const double dc[], double s0, double *X, char *msg, size_t len)
+{
+  int n = B->L.n;
+  taylor(&B->L, (const double(*)[3])B->T, (const double(*)[3])B->N, &B->S0, dc, s0, X);
+  if (eval(&B->L, s0, X, &B->S)) {
+    snprintf(msg, len, "vertex.loops: next to the vertex: %s", B->L.why);
+    return B->L.code;
   }
-  for (int it = 0; m->lsheet && it < 50 && !conv; it++) {
-    double F0[LMAX], J[LMAX][LMAX], r[LMAX];
-    int q = n - 1;
-    for (int k = 1; k < n; k++) F0[k] = S0.c[k] - c0[k];
-    double d = 0;
-    for (int k = 1; k < n; k++) d = fmax(d, fabs(F0[k]) / c0[k]);
-    if (d <= 1e-14) {
-      conv = 1;
-      break;
-    }
-    int bad = 0;
-    for (int a = 1; a < n && !bad; a++) {
-      double h = 1e-7 * c0[a], cs = c0[a];
-      c0[a] = cs + h;
-      for (int i = 0; i < 3; i++) Xc[OY(a) + i] = c0[a] * T[a][i];
-      lstate Sh;
-      bad = eval(&L, 0, Xc, &Sh);
-      c0[a] = cs;
-      for (int i = 0; i < 3; i++) Xc[OY(a) + i] = c0[a] * T[a][i];
-      if (!bad)
-        for (int k = 1; k < n; k++) J[k - 1][a - 1] = (Sh.c[k] - c0[k] - (k == a ? h : 0) - F0[k]) / h;
-    }
-    if (bad) break; /* a neighbouring loop does not evaluate: no Newton step */
-    /* solve J dc = -F0 (Gauss with partial pivoting on the q x q system) */
-    for (int k = 0; k < q; k++) r[k] = -F0[k + 1];
-    int singular = 0;
-    for (int col = 0; col < q && !singular; col++) {
-      int piv = col;
-      for (int row = col + 1; row < q; row++)
-        if (fabs(J[row][col]) > fabs(J[piv][col])) piv = row;
-      if (!(fabs(J[piv][col]) > 1e-300)) singular = 1;
-      if (singular) break;
-      for (int k = 0; k < q; k++) {
-        double t = J[col][k];
-        J[col][k] = J[piv][k], J[piv][k] = t;
-      }
-      double t = r[col];
-      r[col] = r[piv], r[piv] = t;
-      for (int row = col + 1; row < q; row++) {
-        double f = J[row][col] / J[col][col];
-        for (int k = col; k < q; k++) J[row][k] -= f * J[col][k];
-        r[row] -= f * r[col];
-      }
-    }
-    if (singular) break;
-    for (int row = q - 1; row >= 0; row--) {
-      for (int k = row + 1; k < q; k++) r[row] -= J[row][k] * r[k];
-      r[row] /= J[row][row];
-    }
-    /* a step that keeps every speed positive (halved until it does) */
-    double step = 1;
-    for (int k = 0; k < q; k++)
-      while (c0[k + 1] + step * r[k] <= 0.1 * c0[k + 1] && step > 1e-6) step /= 2;
-    for (int k = 0; k < q; k++) c0[k + 1] += step * r[k];
-    for (int k = 0; k < n; k++)
-      for (int i = 0; i < 3; i++) Xc[OY(k) + i] = c0[k] * T[k][i];
-    if (eval(&L, 0, Xc, &S0)) {
-      snprintf(msg, len, "vertex.loops: at the vertex: %s", L.why);
-      return L.code;
-    }
-  }
-  if (!conv) {
-    snprintf(msg, len, "vertex.loops: no loop at the vertex gives its own speeds for this sheet (the fixed point does not "
-             "converge); expected other flat curvatures or folds");
-    return CF_EINVAL;
-  }
-  double s0 = 1e-7 * m->length;
-  taylor(&L, (const double(*)[3])T, (const double(*)[3])N, &S0, dc, s0, X);
-  if (eval(&L, s0, X, &S)) {
-    snprintf(msg, len, "vertex.loops: next to the vertex: %s", L.why);
-    return L.code;
-  }
-  for (int j = 0; j < n; j++) X[OE(n, j)] = 0.5 * s0 * S.density[j];
-  /* the grid */
+  for (int j = 0; j < n; j++) X[OE(n, j)] = 0.5 * s0 * B->S.density[j];
+  return CF_OK;
+}
+
+/* the grid (LNP points on [0, length]) and its arrays: m's, and B's states and densities */
+static cf_status loops_grid(cf_miura *m, lbuild *B)
+{
+  int n = m->n;
   size_t np = LNP;
   m->np = np, m->kv = 0;
   m->u = malloc(np * sizeof *m->u);
@@ -529,121 +598,205 @@ cf_status cf_loops_build(cf_miura *m, char *msg, size_t len)
   m->lG = malloc(np * sizeof *m->lG);
   m->lsig = malloc(np * (size_t)n * sizeof *m->lsig);
   m->lkap = malloc(np * (size_t)n * sizeof *m->lkap);
-  double *out = malloc(np * (size_t)DIM(n) * sizeof *out), *dens = malloc(np * (size_t)n * sizeof *dens);
-  if (!m->u || !m->ly || !m->lN || !m->lx || !m->lth || !m->lc || !m->lbeta || !m->lG || !m->lsig || !m->lkap || !out || !dens) {
-    free(out), free(dens);
-    cf_miura_clear(m);
+  B->out = malloc(np * (size_t)DIM(n) * sizeof *B->out), B->dens = malloc(np * (size_t)n * sizeof *B->dens);
+  if (!m->u || !m->ly || !m->lN || !m->lx || !m->lth || !m->lc || !m->lbeta || !m->lG || !m->lsig || !m->lkap || !B->out ||
+      !B->dens)
     return CF_ENOMEM;
-  }
   for (size_t i = 0; i < np; i++) m->u[i] = m->length * (double)i / (double)(np - 1);
+  return CF_OK;
+}
+
+/* in the state Xf, the crease nearest to flat (|N_(k-1) x N_k| least, that into *fold) and whether
+ * it folds flat rather than unfolds */
+static int weakest_crease(int n, const double *Xf, double *fold, int *flat)
+{
+  int wc = -1;
+  *fold = 10, *flat = 0;
+  for (int k = 0; k < n; k++) {
+    double u[3];
+    cf_cross3(Xf + ON(n, (k + n - 1) % n), Xf + ON(n, k), u);
+    if (cf_norm3(u) < *fold) *fold = cf_norm3(u), wc = k, *flat = cf_dot3(Xf + ON(n, (k + n - 1) % n), Xf + ON(n, k)) < 0;
+  }
+  return wc;
+}
+
+/* in the state Xf at s, the tile whose rulings come nearest to meeting (the least ratio of |a_j|
+ * and |b_j|, below 1, into *worst), or -1 (also when the state does not evaluate) */
+static int weakest_tile(lctx *L, double s, const double *Xf, double *worst)
+{
+  lstate Sf;
+  int wt = -1;
+  *worst = 1;
+  if (!eval(L, s, Xf, &Sf))
+    for (int j = 0; j < L->n; j++) {
+      double q = fmin(fabs(Sf.a[j]), fabs(Sf.b[j])) / fmax(fabs(Sf.a[j]), fabs(Sf.b[j]));
+      if (q < *worst) *worst = q, wt = j;
+    }
+  return wt;
+}
+
+/* why the integration stopped at s = fail: a failed evaluation there tells why (an earlier one was
+ * a trial step CVODES recovered from); else the state where it stopped: which crease unfolds, or
+ * which tile's rulings meet */
+static cf_status stop_reason(const cf_miura *m, lbuild *B, double fail, char *msg, size_t len)
+{
+  int n = m->n;
+  size_t np = m->np;
+  if (B->L.why[0] && fabs(B->L.fail_s - fail) <= 1e-2 * m->length) {
+    snprintf(msg, len, "vertex.loops: %s", B->L.why);
+    return B->L.code;
+  }
+  size_t at = 1;
+  while (at < np && m->u[at] <= fail) at++;
+  const double *Xf = B->out + (at < np ? at : np - 1) * (size_t)DIM(n);
+  double worst, fold;
+  int flat, wc = weakest_crease(n, Xf, &fold, &flat);
+  int wt = weakest_tile(&B->L, fail, Xf, &worst);
+  cf_status code = wt >= 0 && worst < fold ? CF_ECROSS : CF_EFLAT;
+  if (code == CF_ECROSS)
+    snprintf(msg, len, "vertex.loops: the rulings of tile %d meet near s=%.9g (the tile's curvature grows without "
+             "bound there: the edge of regression reaches it); expected %s", wt + 1, fail,
+             m->lsheet ? "other flat curvatures or a smaller fold" : "less bending or other speeds");
+  else
+    snprintf(msg, len, "vertex.loops: crease %d %s near s=%.9g (its fold angle %s %.3g rad); expected %s", wc + 1,
+             flat ? "folds flat" : "unfolds", fail, flat ? "comes within" : "falls to", asin(fmin(1, fold)),
+             m->lsheet ? "other flat curvatures or folds" : "less bending or other folds");
+  return code;
+}
+
+/* the integration from X at s0 over the grid (CVODES) into B->out; where it stops, why */
+static cf_status integrate(const cf_miura *m, lbuild *B, double s0, const double *X, char *msg, size_t len)
+{
+  int n = m->n;
   double fail = 0;
   /* a regular vertex takes ~100 steps (114 for problems/miura-loops.yaml); past 5000 the solution
    * runs into a singularity, where a crease unfolds or a tile's rulings meet, like a square root */
-  cf_status st = cf_cvodes_system(rhs, &L, DIM(n), s0, X, np - 1, m->u + 1, 1e-12, 1e-14 * m->length, 5000, out + DIM(n),
-                                  &fail);
-  if (st != CF_OK) {
-    cf_status code = L.code;
-    /* a failed evaluation where the integration stopped tells why (an earlier one was a trial step
-     * CVODES recovered from) */
-    if (L.why[0] && fabs(L.fail_s - fail) <= 1e-2 * m->length) {
-      snprintf(msg, len, "vertex.loops: %s", L.why);
-    } else {
-      /* the state where it stopped: which crease unfolds, or which tile's rulings meet */
-      size_t at = 1;
-      while (at < np && m->u[at] <= fail) at++;
-      const double *Xf = out + (at < np ? at : np - 1) * (size_t)DIM(n);
-      double worst = 1, fold = 10;
-      int wt = -1, wc = -1, flat = 0;
-      for (int k = 0; k < n; k++) {
-        double u[3];
-        cf_cross3(Xf + ON(n, (k + n - 1) % n), Xf + ON(n, k), u);
-        if (cf_norm3(u) < fold) fold = cf_norm3(u), wc = k, flat = cf_dot3(Xf + ON(n, (k + n - 1) % n), Xf + ON(n, k)) < 0;
-      }
-      lstate Sf;
-      if (!eval(&L, fail, Xf, &Sf))
-        for (int j = 0; j < n; j++) {
-          double q = fmin(fabs(Sf.a[j]), fabs(Sf.b[j])) / fmax(fabs(Sf.a[j]), fabs(Sf.b[j]));
-          if (q < worst) worst = q, wt = j;
-        }
-      code = wt >= 0 && worst < fold ? CF_ECROSS : CF_EFLAT;
-      if (code == CF_ECROSS)
-        snprintf(msg, len, "vertex.loops: the rulings of tile %d meet near s=%.9g (the tile's curvature grows without "
-                 "bound there: the edge of regression reaches it); expected %s", wt + 1, fail,
-                 m->lsheet ? "other flat curvatures or a smaller fold" : "less bending or other speeds");
-      else
-        snprintf(msg, len, "vertex.loops: crease %d %s near s=%.9g (its fold angle %s %.3g rad); expected %s", wc + 1,
-                 flat ? "folds flat" : "unfolds", fail, flat ? "comes within" : "falls to", asin(fmin(1, fold)),
-                 m->lsheet ? "other flat curvatures or folds" : "less bending or other folds");
-    }
-    free(out), free(dens);
-    cf_miura_clear(m);
-    return code;
-  }
-  /* the vertex itself: the cone */
+  cf_status st = cf_cvodes_system(rhs, &B->L, DIM(n), s0, X, m->np - 1, m->u + 1, 1e-12, 1e-14 * m->length, 5000,
+                                  B->out + DIM(n), &fail);
+  return st != CF_OK ? stop_reason(m, B, fail, msg, len) : CF_OK;
+}
+
+/* the vertex itself, grid point 0: the cone */
+static void cone_row(const cf_miura *m, lbuild *B)
+{
+  int n = m->n;
   double th0 = 0;
-  memset(out, 0, sizeof(double) * (size_t)DIM(n));
+  memset(B->out, 0, sizeof(double) * (size_t)DIM(n));
   for (int k = 0; k < n; k++) {
-    memcpy(out + ON(n, k), N[k], sizeof N[k]);
-    out[OT(n, k)] = th0;
+    memcpy(B->out + ON(n, k), B->N[k], sizeof B->N[k]);
+    B->out[OT(n, k)] = th0;
     th0 += m->sector[k];
   }
-  m->closure = 0, m->ldev = 0;
-  for (size_t i = 0; i < np; i++) {
-    const double *Xi = out + i * (size_t)DIM(n);
-    lstate *Si = i ? &S : &S0;
-    if (i && eval(&L, m->u[i], Xi, &S)) {
-      snprintf(msg, len, "vertex.loops: %s", L.why);
-      free(out), free(dens);
-      cf_miura_clear(m);
-      return L.code;
-    }
-    for (int k = 0; k < n; k++) {
-      memcpy(m->ly + (i * (size_t)n + (size_t)k) * 3, Xi + OY(k), 3 * sizeof(double));
-      memcpy(m->lN + (i * (size_t)n + (size_t)k) * 3, Xi + ON(n, k), 3 * sizeof(double));
-      memcpy(m->lx + (i * (size_t)n + (size_t)k) * 2, Xi + OX(n, k), 2 * sizeof(double));
-      m->lth[i * (size_t)n + (size_t)k] = Xi[OT(n, k)];
-      m->lsig[i * (size_t)n + (size_t)k] = Xi[OS(n, k)];
-      m->lkap[i * (size_t)n + (size_t)k] = Si->dth[k] / Si->c[k];
-      m->lc[i * (size_t)n + (size_t)k] = Si->c[k];
-      m->lbeta[i * (size_t)n + (size_t)k] = Si->beta[k];
-      dens[i * (size_t)n + (size_t)k] = i ? Si->density[k] : 0;
-      /* the paper's developability condition T_k.(N_(k-1)' + N_k') = 0, relative to the rates (it
-       * holds by construction at creases 1..n-1 and through G = 1 at crease 0; the flat curvatures
-       * th' seen from both tiles differ by it over 1 + cos(fold), ill-conditioned near a flat fold) */
-      int km = (k + n - 1) % n;
-      double rate = cf_norm3(Si->dN[km]) + cf_norm3(Si->dN[k]);
-      double dd = rate > 0 ? fabs(cf_dot3(Si->T[k], Si->dN[km]) + cf_dot3(Si->T[k], Si->dN[k])) / rate : 0;
-      if (i && dd > m->ldev) m->ldev = dd;
-    }
-    m->lG[i] = Si->G;
-    if (fabs(Si->G - 1) > m->closure) m->closure = fabs(Si->G - 1);
+}
+
+/* grid point i's state Xi and rates Si into m's arrays (and the density into dens); the largest
+ * developability defect and |G - 1| so far */
+static void store_point(cf_miura *m, double *dens, size_t i, const double *Xi, const lstate *Si)
+{
+  int n = m->n;
+  for (int k = 0; k < n; k++) {
+    memcpy(m->ly + (i * (size_t)n + (size_t)k) * 3, Xi + OY(k), 3 * sizeof(double));
+    memcpy(m->lN + (i * (size_t)n + (size_t)k) * 3, Xi + ON(n, k), 3 * sizeof(double));
+    memcpy(m->lx + (i * (size_t)n + (size_t)k) * 2, Xi + OX(n, k), 2 * sizeof(double));
+    m->lth[i * (size_t)n + (size_t)k] = Xi[OT(n, k)];
+    m->lsig[i * (size_t)n + (size_t)k] = Xi[OS(n, k)];
+    m->lkap[i * (size_t)n + (size_t)k] = Si->dth[k] / Si->c[k];
+    m->lc[i * (size_t)n + (size_t)k] = Si->c[k];
+    m->lbeta[i * (size_t)n + (size_t)k] = Si->beta[k];
+    dens[i * (size_t)n + (size_t)k] = i ? Si->density[k] : 0;
+    /* the paper's developability condition T_k.(N_(k-1)' + N_k') = 0, relative to the rates (it
+     * holds by construction at creases 1..n-1 and through G = 1 at crease 0; the flat curvatures
+     * th' seen from both tiles differ by it over 1 + cos(fold), ill-conditioned near a flat fold) */
+    int km = (k + n - 1) % n;
+    double rate = cf_norm3(Si->dN[km]) + cf_norm3(Si->dN[k]);
+    double dd = rate > 0 ? fabs(cf_dot3(Si->T[k], Si->dN[km]) + cf_dot3(Si->T[k], Si->dN[k])) / rate : 0;
+    if (i && dd > m->ldev) m->ldev = dd;
   }
-  /* energies: the quadrature components, and Simpson on the grid for the error estimate */
-  const double *Xe = out + (np - 1) * (size_t)DIM(n);
+  m->lG[i] = Si->G;
+  if (fabs(Si->G - 1) > m->closure) m->closure = fabs(Si->G - 1);
+}
+
+/* every grid point's state and rates into m (the vertex's rates are the cone's, B->S0); B->S ends
+ * as the last point's */
+static cf_status store_grid(cf_miura *m, lbuild *B, char *msg, size_t len)
+{
+  int n = m->n;
+  m->closure = 0, m->ldev = 0;
+  for (size_t i = 0; i < m->np; i++) {
+    const double *Xi = B->out + i * (size_t)DIM(n);
+    if (i && eval(&B->L, m->u[i], Xi, &B->S)) {
+      snprintf(msg, len, "vertex.loops: %s", B->L.why);
+      return B->L.code;
+    }
+    store_point(m, B->dens, i, Xi, i ? &B->S : &B->S0);
+  }
+  return CF_OK;
+}
+
+/* energies: the quadrature components, and Simpson on the grid for the error estimate; tile j on
+ * side j % 2 */
+static void loops_energies(cf_miura *m, const lbuild *B)
+{
+  int n = m->n;
+  size_t np = m->np;
+  const double *Xe = B->out + (np - 1) * (size_t)DIM(n);
   m->energy_err = 0;
   m->side_energy[0] = m->side_energy[1] = 0;
   double hgrid = m->length / (double)(np - 1);
   for (int j = 0; j < n; j++) {
     double sc = sec_scale(m, j), simp = 0;
-    for (size_t i = 0; i < np; i++) simp += dens[i * (size_t)n + (size_t)j] * (i == 0 || i == np - 1 ? 1 : i % 2 ? 4 : 2);
+    for (size_t i = 0; i < np; i++) simp += B->dens[i * (size_t)n + (size_t)j] * (i == 0 || i == np - 1 ? 1 : i % 2 ? 4 : 2);
     simp *= hgrid / 3;
     m->energy[j] = sc * Xe[OE(n, j)];
     m->energy_err += sc * fabs(simp - Xe[OE(n, j)]);
     m->sector_side[j][0] = m->sector_side[j][1] = 0;
     m->sector_side[j][j % 2] = m->energy[j];
     m->side_energy[j % 2] += m->energy[j];
-    m->order[j] = j, m->side[j] = 1, m->dir[j] = out[OT(n, j)];
+  }
+}
+
+/* the creases as a vertex reports them: in order, one side, their directions on the sheet at the
+ * vertex, valley and fold, and the binormal at the far end (where it curves) */
+static void crease_outputs(cf_miura *m, const lbuild *B)
+{
+  int n = m->n;
+  for (int j = 0; j < n; j++) {
+    m->order[j] = j, m->side[j] = 1, m->dir[j] = B->out[OT(n, j)];
     m->valley[j] = m->fold[j] > 0;
     m->fold[j] = fabs(m->fold[j]);
-    /* the crease's binormal at the far end (where it curves) */
     double b[3];
-    cf_cross3(S.T[j], S.dT[j], b);
+    cf_cross3(B->S.T[j], B->S.dT[j], b);
     double bl = cf_norm3(b);
     for (int i = 0; i < 3; i++) m->binormal[j][i] = bl > 0 ? b[i] / bl : 0;
   }
-  memset(m->vertex, 0, sizeof m->vertex);
-  free(out), free(dens);
-  return CF_OK;
+}
+
+/* one vertex (a loop cell fits its speeds around this, src/orbit/lcell.c) */
+cf_status cf_loops_build(cf_miura *m, char *msg, size_t len)
+{
+  char dummy[8];
+  if (!msg || !len) msg = dummy, len = sizeof dummy;
+  msg[0] = 0;
+  cf_miura_clear(m);
+  lbuild B;
+  double X[DIM(LMAX)], dc[LMAX], s0 = 1e-7 * m->length; /* the integration's start */
+  cf_status st;
+  if ((st = loops_inputs(m, msg, len)) != CF_OK || (st = loops_sectors(m, msg, len)) != CF_OK ||
+      (st = loops_extent(m, msg, len)) != CF_OK || (st = cone_folds(m, &B, msg, len)) != CF_OK ||
+      (st = vertex_speeds(m, &B, dc, msg, len)) != CF_OK || (st = start_state(&B, dc, s0, X, msg, len)) != CF_OK)
+    return st;
+  /* from the grid on, a failure releases it */
+  if ((st = loops_grid(m, &B)) == CF_OK && (st = integrate(m, &B, s0, X, msg, len)) == CF_OK) {
+    cone_row(m, &B);
+    st = store_grid(m, &B, msg, len);
+  }
+  if (st == CF_OK) {
+    loops_energies(m, &B);
+    crease_outputs(m, &B);
+    memset(m->vertex, 0, sizeof m->vertex);
+  } else cf_miura_clear(m);
+  free(B.out), free(B.dens);
+  return st;
 }
 
 /* the context of a built vertex (the cone's signs), and its state at grid point i */
