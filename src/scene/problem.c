@@ -465,6 +465,15 @@ static cf_status req(const where *w, node *map, const char *key, node **out)
   return CF_OK;
 }
 
+/* a required number: map's key into v, its node and path into *out and *wk (for messages) */
+static cf_status req_number(const where *w, node *map, const char *key, node **out, where *wk, double *v)
+{
+  cf_status st = req(w, map, key, out);
+  if (st != CF_OK) return st;
+  sub(w, key, wk);
+  return number(wk, *out, v);
+}
+
 static cf_status list_numbers(const where *w, node *n, size_t *k, double **out)
 {
   if (n->kind != N_SEQ || n->n < 1)
@@ -1044,6 +1053,369 @@ static cf_status vertex_section(const where *w, node *n, cf_problem *p)
   return no_unknown(w, n, m->loops ? "loops, thickness" : "sheet, axis, creases, copies, thickness");
 }
 
+/* structure: the group's kind and what the group's keys set, for the cell */
+typedef struct {
+  int circle, helical, conformal, rotation;
+  node *cp;  /* structure.copies, or NULL */
+  node *tn0; /* the folded turn's node (structure.turn, or structure.alpha: an open fan), or NULL */
+  node *al;  /* structure.alpha, or NULL */
+  double order, turn, alpha, eta;
+  int scaled; /* the copies' thickness by the scaling law (else one sheet) */
+} sgroup;
+
+/* structure.group: translation, circle, helical, conformal or rotation */
+static cf_status group_kind(const where *w, node *g, sgroup *sg)
+{
+  where wg;
+  sub(w, "group", &wg);
+  sg->circle = g->kind == N_SCALAR && strcmp(g->text, "circle") == 0;
+  sg->helical = g->kind == N_SCALAR && strcmp(g->text, "helical") == 0;
+  sg->conformal = g->kind == N_SCALAR && strcmp(g->text, "conformal") == 0;
+  sg->rotation = g->kind == N_SCALAR && strcmp(g->text, "rotation") == 0;
+  if (g->kind != N_SCALAR ||
+      (strcmp(g->text, "translation") != 0 && !sg->circle && !sg->helical && !sg->conformal && !sg->rotation))
+    return fail(w->c, g, wg.path, CF_EINVAL, "unknown group \"%s\"; expected translation, circle, helical, conformal or "
+                "rotation (a curved Miura vertex is a vertex: section)", g->kind == N_SCALAR ? g->text : "?");
+  return CF_OK;
+}
+
+/* structure.copies: N or [N1, N2], whole numbers in 1..10000 (default [3, 1]) */
+static cf_status structure_copies(const where *w, node *n, cf_problem *p, sgroup *sg)
+{
+  cf_status st = CF_OK;
+  p->copies[0] = 3, p->copies[1] = 1;
+  node *cp = sg->cp = get(n, "copies");
+  if (!cp) return CF_OK;
+  where wc;
+  sub(w, "copies", &wc);
+  double v[2] = {1, 1};
+  if (cp->kind == N_SCALAR) st = number(&wc, cp, &v[0]);
+  else if (cp->kind == N_SEQ && (cp->n == 1 || cp->n == 2)) {
+    for (size_t i = 0; i < cp->n && st == CF_OK; i++) st = number(&wc, cp->vals[i], &v[i]);
+  } else st = fail(w->c, cp, wc.path, CF_EINVAL, "wrong type at \"%s\"; expected N or [N1, N2]", wc.path);
+  if (st != CF_OK) return st;
+  for (int i = 0; i < 2; i++)
+    if (!(v[i] >= 1 && v[i] <= 10000 && v[i] == floor(v[i])))
+      return fail(w->c, cp, wc.path, CF_EINVAL, "%s = %g; expected whole numbers of copies in 1..10000", wc.path, v[i]);
+  p->copies[0] = (int)v[0], p->copies[1] = (int)v[1];
+  return CF_OK;
+}
+
+/* a rotation's folded turn: structure.turn in (0, 2 pi), or structure.alpha (an open fan: no
+ * order); either one, and with structure.copies */
+static cf_status folded_turn(const where *w, node *n, sgroup *sg)
+{
+  cf_status st;
+  sg->tn0 = sg->rotation ? get(n, "turn") : NULL, sg->al = sg->rotation ? get(n, "alpha") : NULL;
+  if (sg->al) {
+    where wa;
+    sub(w, "alpha", &wa);
+    if ((st = number(&wa, sg->al, &sg->alpha)) != CF_OK) return st;
+    if (sg->tn0)
+      return fail(w->c, sg->al, w->path, CF_EINVAL, "structure.turn and structure.alpha both set the folded turn; expected one");
+    if (!sg->cp)
+      return fail(w->c, sg->al, w->path, CF_EINVAL, "structure.alpha makes an open fan of cells; expected structure.copies too");
+    sg->tn0 = sg->al; /* an open fan: no order */
+  } else if (sg->tn0) {
+    where wt;
+    sub(w, "turn", &wt);
+    if ((st = number(&wt, sg->tn0, &sg->turn)) != CF_OK) return st;
+    if (!(sg->turn > 0 && sg->turn < 2 * CF_PI))
+      return fail(w->c, sg->tn0, wt.path, CF_EINVAL, "%s = %g; expected the folded cells' turn about the axis in (0, 2 pi)",
+                  wt.path, sg->turn);
+    if (!sg->cp)
+      return fail(w->c, sg->tn0, w->path, CF_EINVAL, "structure.turn makes an open fan of cells; expected structure.copies "
+                  "too");
+  }
+  return CF_OK;
+}
+
+/* structure.order (a circle group, a rotation without a turn): the cells around, 2..10000; the
+ * copies default to it and do not exceed it */
+static cf_status circle_order(const where *w, node *n, cf_problem *p, sgroup *sg)
+{
+  if (!(sg->circle || (sg->rotation && !sg->tn0))) return CF_OK;
+  cf_status st;
+  node *on;
+  where wo;
+  if ((st = req_number(w, n, "order", &on, &wo, &sg->order)) != CF_OK) return st;
+  if (!(sg->order >= 2 && sg->order <= 10000 && sg->order == floor(sg->order)))
+    return fail(w->c, on, wo.path, CF_EINVAL, "%s = %g; expected a whole number of cells around, 2..10000", wo.path,
+                sg->order);
+  if (!sg->cp) p->copies[0] = (int)sg->order;
+  if (p->copies[0] > (int)sg->order)
+    return fail(w->c, sg->cp ? sg->cp : on, w->path, CF_EINVAL, "%d copies around a circle group of order %d: the cells "
+                "would overlap; expected at most %d", p->copies[0], (int)sg->order, (int)sg->order);
+  return CF_OK;
+}
+
+/* structure.eta (a conformal group): the dilatation, > 0 and != 1 */
+static cf_status dilatation(const where *w, node *n, sgroup *sg)
+{
+  if (!sg->conformal) return CF_OK;
+  cf_status st;
+  node *en;
+  where we;
+  if ((st = req_number(w, n, "eta", &en, &we, &sg->eta)) != CF_OK) return st;
+  if (!(sg->eta > 0) || !(fabs(sg->eta - 1) > 1e-9))
+    return fail(w->c, en, we.path, CF_EINVAL, "%s = %g; expected a dilatation eta > 0, eta != 1", we.path, sg->eta);
+  return CF_OK;
+}
+
+/* structure.copy_thickness (conformal, rotation): the dilated copies' thickness, scaled or uniform;
+ * conformal copies default to the scaling law, a rotation cell's rings to one sheet (every ring
+ * stores the same energy) */
+static cf_status copy_thickness(const where *w, node *n, sgroup *sg)
+{
+  if (!(sg->conformal || sg->rotation)) return CF_OK;
+  node *ct = get(n, "copy_thickness");
+  sg->scaled = sg->conformal;
+  if (!ct) return CF_OK;
+  where wt;
+  sub(w, "copy_thickness", &wt);
+  if (ct->kind != N_SCALAR || (strcmp(ct->text, "scaled") != 0 && strcmp(ct->text, "uniform") != 0))
+    return fail(w->c, ct, wt.path, CF_EINVAL, "%s = \"%s\"; expected scaled (copy q is eta^q thick: the elasticity "
+                "scaling law) or uniform (one sheet); default %s", wt.path, ct->kind == N_SCALAR ? ct->text : "?",
+                sg->conformal ? "scaled" : "uniform");
+  sg->scaled = strcmp(ct->text, "scaled") == 0;
+  return CF_OK;
+}
+
+/* the folded turn set once, and no key the group does not take */
+static cf_status group_keys(const where *w, node *n, const sgroup *sg)
+{
+  if (sg->rotation && sg->tn0 && get(n, "order"))
+    return fail(w->c, sg->tn0, w->path, CF_EINVAL, "structure.%s and structure.order both set the folded turn; expected one",
+                sg->al ? "alpha" : "turn");
+  return no_unknown(w, n, sg->rotation ? "group, copies, order, turn, alpha, copy_thickness, cell"
+                          : sg->circle  ? "group, copies, order, cell"
+                          : sg->conformal ? "group, copies, eta, copy_thickness, cell"
+                                          : "group, copies, cell");
+}
+
+/* structure.cell, a mapping: the cell (p's from here on) with the material and the tiles' own
+ * thickness [h1, h2] */
+static cf_status new_cell(const where *wcell, node *cl, cf_problem *p, cf_tcell **out)
+{
+  cf_status st;
+  if ((st = need_map(wcell, cl)) != CF_OK) return st;
+  cf_tcell *c = calloc(1, sizeof *c);
+  if (!c) return CF_ENOMEM;
+  cf_tcell_opts_default(c);
+  p->structure = c; /* freed by cf_problem_clear from here on */
+  *out = c;
+  c->modulus = p->modulus;
+  c->thickness = p->thickness;
+  node *thn = get(cl, "thickness");
+  if (thn) {
+    where wth;
+    sub(wcell, "thickness", &wth);
+    if ((st = vec(&wth, thn, 2, c->htile)) != CF_OK) return st;
+    if (!(c->htile[0] > 0) || !(c->htile[1] > 0))
+      return fail(wcell->c, thn, wth.path, CF_EINVAL, "%s = [%g, %g]; expected the two tiles' thickness > 0", wth.path,
+                  c->htile[0], c->htile[1]);
+  }
+  return CF_OK;
+}
+
+/* the cell's s (the node sn): [s1, s2], s1 < s2 */
+static cf_status cell_span(const where *wcell, node *sn, cf_tcell *c)
+{
+  cf_status st;
+  double sv[2];
+  where ws;
+  sub(wcell, "s", &ws);
+  if ((st = vec(&ws, sn, 2, sv)) != CF_OK) return st;
+  if (!(sv[0] < sv[1])) return fail(wcell->c, sn, ws.path, CF_EINVAL, "%s = [%g, %g]; expected s1 < s2", ws.path, sv[0], sv[1]);
+  c->s1 = sv[0], c->s2 = sv[1];
+  return CF_OK;
+}
+
+/* the cell's crease (the node cr): {x, y}, functions of s and t */
+static cf_status cell_crease(const where *wcell, node *cr, cf_tcell *c)
+{
+  cf_status st;
+  where wcr;
+  sub(wcell, "crease", &wcr);
+  if ((st = need_map(&wcr, cr)) != CF_OK) return st;
+  if ((st = req_field(&wcr, cr, "x", "st", &c->X)) != CF_OK) return st;
+  if ((st = req_field(&wcr, cr, "y", "st", &c->Y)) != CF_OK) return st;
+  return no_unknown(&wcr, cr, "x, y");
+}
+
+/* a rotation cell's sheet_angle, in (0, 2 pi), and branch: folded (default) or unfolded */
+static cf_status rotation_options(const where *wcell, node *cl, cf_tcell *c)
+{
+  cf_status st;
+  node *an, *bn;
+  if ((an = get(cl, "sheet_angle"))) {
+    where wa;
+    sub(wcell, "sheet_angle", &wa);
+    if ((st = number(&wa, an, &c->sheet_angle)) != CF_OK) return st;
+    if (!(c->sheet_angle > 0 && c->sheet_angle < 2 * CF_PI))
+      return fail(wcell->c, an, wa.path, CF_EINVAL, "%s = %g; expected the cell's angle on the sheet in (0, 2 pi) (default "
+                  "2 pi/order: a full disc)", wa.path, c->sheet_angle);
+  }
+  if ((bn = get(cl, "branch"))) {
+    where wb;
+    sub(wcell, "branch", &wb);
+    if (bn->kind != N_SCALAR || (strcmp(bn->text, "folded") != 0 && strcmp(bn->text, "unfolded") != 0))
+      return fail(wcell->c, bn, wb.path, CF_EINVAL, "%s = \"%s\"; expected folded (default) or unfolded (the root of the "
+                  "folding condition continuous with the flat sheet)", wb.path, bn->kind == N_SCALAR ? bn->text : "?");
+    c->branch_unfolded = strcmp(bn->text, "unfolded") == 0;
+  }
+  return CF_OK;
+}
+
+/* a rotation cell: {s, crease: {x, y} (on the sheet, around the centre), rulings: [r1, r2],
+ * sheet_angle, branch}; an open fan needs its cells' angle on the sheet */
+static cf_status rotation_cell(const where *wcell, node *cl, const sgroup *sg, cf_tcell *c)
+{
+  c->kind = CF_CELL_ROTATION;
+  c->order = (int)sg->order;
+  c->scaled = sg->scaled;
+  c->turn = sg->turn;
+  c->use_alpha = sg->al != NULL;
+  c->alpha_in = sg->alpha;
+  cf_status st;
+  node *sn, *cr, *ru;
+  if ((st = req(wcell, cl, "s", &sn)) != CF_OK || (st = req(wcell, cl, "crease", &cr)) != CF_OK ||
+      (st = req(wcell, cl, "rulings", &ru)) != CF_OK)
+    return st;
+  where wr;
+  sub(wcell, "rulings", &wr);
+  if ((st = cell_span(wcell, sn, c)) != CF_OK || (st = cell_crease(wcell, cr, c)) != CF_OK ||
+      (st = vec(&wr, ru, 2, c->rulings)) != CF_OK || (st = rotation_options(wcell, cl, c)) != CF_OK)
+    return st;
+  if ((c->turn > 0 || c->use_alpha) && !(c->sheet_angle > 0))
+    return fail(wcell->c, cl, wcell->path, CF_EINVAL, "structure.%s makes an open fan of cells; expected its cells' angle on "
+                "the sheet too (structure.cell.sheet_angle)", c->use_alpha ? "alpha" : "turn");
+  return no_unknown(wcell, cl, "s, crease, rulings, sheet_angle, branch, thickness");
+}
+
+/* a conformal cell's cut (the node of): {normal, at}, the plane's normal and its place on the
+ * ruling from the apex (0) to the crease (1) or beyond */
+static cf_status conformal_cut(const where *wcell, node *cl, node *of, cf_tcell *c)
+{
+  cf_status st;
+  node *nn, *an;
+  where wof;
+  sub(wcell, "cut", &wof);
+  if ((st = need_map(&wof, of)) != CF_OK || (st = req(&wof, of, "normal", &nn)) != CF_OK ||
+      (st = req(&wof, of, "at", &an)) != CF_OK)
+    return st;
+  where wn, wa;
+  sub(&wof, "normal", &wn);
+  sub(&wof, "at", &wa);
+  if ((st = vec(&wn, nn, 3, c->b0)) != CF_OK || (st = number(&wa, an, &c->a)) != CF_OK) return st;
+  if (!(c->a > 0) || !(fabs(c->a - 1) > 1e-9))
+    return fail(wcell->c, an, wa.path, CF_EINVAL, "%s = %g; expected the cut's place on the ruling from the apex (0) to the "
+                "crease (1) or beyond: at > 0, at != 1", wa.path, c->a);
+  if ((st = no_unknown(&wof, of, "normal, at")) != CF_OK) return st;
+  return no_unknown(wcell, cl, "s, plane, crease, apex, cut, thickness");
+}
+
+/* a helical cell's cut b0 (the node of) and its closing [p*, q*] (whole numbers, not both 0) */
+static cf_status helical_cut(const where *wcell, node *cl, node *of, cf_tcell *c)
+{
+  cf_status st;
+  where wof;
+  sub(wcell, "cut", &wof);
+  if ((st = vec(&wof, of, 3, c->b0)) != CF_OK) return st;
+  node *cn2 = get(cl, "close");
+  if (cn2) {
+    where wcl;
+    sub(wcell, "close", &wcl);
+    double pq[2];
+    if ((st = vec(&wcl, cn2, 2, pq)) != CF_OK) return st;
+    if (pq[0] != floor(pq[0]) || pq[1] != floor(pq[1]) || (pq[0] == 0 && pq[1] == 0) || fabs(pq[0]) > 1000 ||
+        fabs(pq[1]) > 1000)
+      return fail(wcell->c, cn2, wcl.path, CF_EINVAL, "%s = [%g, %g]; expected whole numbers (p*, q*), not both 0, "
+                  "|p*|, |q*| <= 1000", wcl.path, pq[0], pq[1]);
+    c->close[0] = (int)pq[0], c->close[1] = (int)pq[1];
+  }
+  return no_unknown(wcell, cl, "s, plane, crease, ruling, cut, close, thickness");
+}
+
+/* a circle, helical or conformal cell: {s, plane: {origin, axes: [p1, p2]}, crease: {x, y},
+ * ruling, offsets: [a, b]} (circle) or {..., ruling, cut: b0, close: [p*, q*]} (helical) or
+ * {..., apex, cut: {normal, at}} (conformal) */
+static cf_status curve_cell(const where *wcell, node *cl, const sgroup *sg, cf_tcell *c)
+{
+  c->kind = sg->circle ? CF_CELL_CIRCLE : sg->helical ? CF_CELL_HELICAL : CF_CELL_CONFORMAL;
+  c->order = (int)sg->order;
+  c->eta = sg->eta;
+  c->scaled = sg->scaled;
+  cf_status st;
+  node *sn, *pl, *cr, *ru, *of;
+  if ((st = req(wcell, cl, "s", &sn)) != CF_OK || (st = cell_span(wcell, sn, c)) != CF_OK) return st;
+  if ((st = req(wcell, cl, "plane", &pl)) != CF_OK || (st = req(wcell, cl, "crease", &cr)) != CF_OK ||
+      (st = req(wcell, cl, sg->conformal ? "apex" : "ruling", &ru)) != CF_OK ||
+      (st = req(wcell, cl, sg->circle ? "offsets" : "cut", &of)) != CF_OK)
+    return st;
+  where wp, wr;
+  sub(wcell, "plane", &wp);
+  sub(wcell, sg->conformal ? "apex" : "ruling", &wr);
+  if ((st = plane(&wp, pl, c->origin, c->p1, c->p2)) != CF_OK || (st = cell_crease(wcell, cr, c)) != CF_OK ||
+      (st = vec(&wr, ru, 3, sg->conformal ? c->apex : c->t1)) != CF_OK)
+    return st;
+  if (sg->conformal) return conformal_cut(wcell, cl, of, c);
+  if (sg->helical) return helical_cut(wcell, cl, of, c);
+  where wof;
+  sub(wcell, "offsets", &wof);
+  double ab[2];
+  if ((st = vec(&wof, of, 2, ab)) != CF_OK) return st;
+  c->a = ab[0], c->b = ab[1];
+  return no_unknown(wcell, cl, "s, plane, crease, ruling, offsets, thickness");
+}
+
+/* a translation cell's tile k: tile1 {ruling, reference, length, angle: phi1(s, t)} or tile2
+ * {ruling, reference, length, angle_start} */
+static cf_status translation_tile(const where *wcell, node *cl, int k, cf_tcell *c)
+{
+  const char *name = k ? "tile2" : "tile1";
+  cf_status st;
+  node *tn;
+  if ((st = req(wcell, cl, name, &tn)) != CF_OK) return st;
+  where wt;
+  sub(wcell, name, &wt);
+  if ((st = need_map(&wt, tn)) != CF_OK) return st;
+  node *rn, *un, *ln;
+  if ((st = req(&wt, tn, "ruling", &rn)) != CF_OK || (st = req(&wt, tn, "reference", &un)) != CF_OK ||
+      (st = req(&wt, tn, "length", &ln)) != CF_OK)
+    return st;
+  where wr, wu, wl;
+  sub(&wt, "ruling", &wr);
+  sub(&wt, "reference", &wu);
+  sub(&wt, "length", &wl);
+  if ((st = vec(&wr, rn, 3, k ? c->t2 : c->t1)) != CF_OK || (st = vec(&wu, un, 3, k ? c->u2 : c->u1)) != CF_OK) return st;
+  double L;
+  if ((st = number(&wl, ln, &L)) != CF_OK) return st;
+  if (!(L > 0)) return fail(wcell->c, ln, wl.path, CF_EINVAL, "%s = %g; expected a ruling length > 0", wl.path, L);
+  if (k) c->v2 = L;
+  else c->v1 = L;
+  if (k == 0) {
+    if ((st = req_field(&wt, tn, "angle", "st", &c->phi1)) != CF_OK) return st;
+    return no_unknown(&wt, tn, "ruling, reference, length, angle");
+  }
+  node *an;
+  where wa;
+  if ((st = req_number(&wt, tn, "angle_start", &an, &wa, &c->phi2_start)) != CF_OK) return st;
+  return no_unknown(&wt, tn, "ruling, reference, length, angle_start");
+}
+
+/* a translation cell: {s, start, tile1, tile2} */
+static cf_status translation_cell(const where *wcell, node *cl, cf_tcell *c)
+{
+  cf_status st;
+  node *sn;
+  if ((st = req(wcell, cl, "s", &sn)) != CF_OK || (st = cell_span(wcell, sn, c)) != CF_OK) return st;
+  if ((st = opt_vec(wcell, cl, "start", 3, c->y_start)) != CF_OK) return st;
+  for (int k = 0; k < 2; k++)
+    if ((st = translation_tile(wcell, cl, k, c)) != CF_OK) return st;
+  return no_unknown(wcell, cl, "s, start, tile1, tile2, thickness");
+}
+
 /* structure: {group: translation, copies: [N1, N2], cell: {s, tile1: {...}, tile2: {...}, start}} */
 static cf_status structure(const where *w, node *n, cf_problem *p)
 {
@@ -1051,270 +1423,19 @@ static cf_status structure(const where *w, node *n, cf_problem *p)
   if (st != CF_OK) return st;
   node *g, *cl;
   if ((st = req(w, n, "group", &g)) != CF_OK || (st = req(w, n, "cell", &cl)) != CF_OK) return st;
-  where wg;
-  sub(w, "group", &wg);
-  int circle = g->kind == N_SCALAR && strcmp(g->text, "circle") == 0;
-  int helical = g->kind == N_SCALAR && strcmp(g->text, "helical") == 0;
-  int conformal = g->kind == N_SCALAR && strcmp(g->text, "conformal") == 0;
-  int rotation = g->kind == N_SCALAR && strcmp(g->text, "rotation") == 0;
-  if (g->kind != N_SCALAR || (strcmp(g->text, "translation") != 0 && !circle && !helical && !conformal && !rotation))
-    return fail(w->c, g, wg.path, CF_EINVAL, "unknown group \"%s\"; expected translation, circle, helical, conformal or "
-                "rotation (a curved Miura vertex is a vertex: section)", g->kind == N_SCALAR ? g->text : "?");
-  p->copies[0] = 3, p->copies[1] = 1;
-  node *cp = get(n, "copies");
-  if (cp) {
-    where wc;
-    sub(w, "copies", &wc);
-    double v[2] = {1, 1};
-    if (cp->kind == N_SCALAR) st = number(&wc, cp, &v[0]);
-    else if (cp->kind == N_SEQ && (cp->n == 1 || cp->n == 2)) {
-      for (size_t i = 0; i < cp->n && st == CF_OK; i++) st = number(&wc, cp->vals[i], &v[i]);
-    } else st = fail(w->c, cp, wc.path, CF_EINVAL, "wrong type at \"%s\"; expected N or [N1, N2]", wc.path);
-    if (st != CF_OK) return st;
-    for (int i = 0; i < 2; i++)
-      if (!(v[i] >= 1 && v[i] <= 10000 && v[i] == floor(v[i])))
-        return fail(w->c, cp, wc.path, CF_EINVAL, "%s = %g; expected whole numbers of copies in 1..10000", wc.path, v[i]);
-    p->copies[0] = (int)v[0], p->copies[1] = (int)v[1];
-  }
-  double order = 0;
-  double turn = 0, alpha = 0;
-  node *tn0 = rotation ? get(n, "turn") : NULL, *al = rotation ? get(n, "alpha") : NULL;
-  if (al) {
-    where wa;
-    sub(w, "alpha", &wa);
-    if ((st = number(&wa, al, &alpha)) != CF_OK) return st;
-    if (tn0) return fail(w->c, al, w->path, CF_EINVAL, "structure.turn and structure.alpha both set the folded turn; expected one");
-    if (!cp) return fail(w->c, al, w->path, CF_EINVAL, "structure.alpha makes an open fan of cells; expected structure.copies too");
-    tn0 = al; /* an open fan: no order */
-  } else if (tn0) {
-    where wt;
-    sub(w, "turn", &wt);
-    if ((st = number(&wt, tn0, &turn)) != CF_OK) return st;
-    if (!(turn > 0 && turn < 2 * CF_PI))
-      return fail(w->c, tn0, wt.path, CF_EINVAL, "%s = %g; expected the folded cells' turn about the axis in (0, 2 pi)",
-                  wt.path, turn);
-    if (!cp) return fail(w->c, tn0, w->path, CF_EINVAL, "structure.turn makes an open fan of cells; expected structure.copies "
-                         "too");
-  }
-  if (circle || (rotation && !tn0)) {
-    node *on;
-    if ((st = req(w, n, "order", &on)) != CF_OK) return st;
-    where wo;
-    sub(w, "order", &wo);
-    if ((st = number(&wo, on, &order)) != CF_OK) return st;
-    if (!(order >= 2 && order <= 10000 && order == floor(order)))
-      return fail(w->c, on, wo.path, CF_EINVAL, "%s = %g; expected a whole number of cells around, 2..10000", wo.path, order);
-    if (!cp) p->copies[0] = (int)order;
-    if (p->copies[0] > (int)order)
-      return fail(w->c, cp ? cp : on, w->path, CF_EINVAL, "%d copies around a circle group of order %d: the cells would "
-                  "overlap; expected at most %d", p->copies[0], (int)order, (int)order);
-  }
-  double eta = 0;
-  int scaled = 1;
-  if (conformal) {
-    node *en;
-    if ((st = req(w, n, "eta", &en)) != CF_OK) return st;
-    where we;
-    sub(w, "eta", &we);
-    if ((st = number(&we, en, &eta)) != CF_OK) return st;
-    if (!(eta > 0) || !(fabs(eta - 1) > 1e-9))
-      return fail(w->c, en, we.path, CF_EINVAL, "%s = %g; expected a dilatation eta > 0, eta != 1", we.path, eta);
-  }
-  if (conformal || rotation) {
-    /* the dilated copies' thickness: conformal copies default to the scaling law, a rotation cell's
-     * rings to one sheet (every ring stores the same energy) */
-    node *ct = get(n, "copy_thickness");
-    scaled = conformal;
-    if (ct) {
-      where wt;
-      sub(w, "copy_thickness", &wt);
-      if (ct->kind != N_SCALAR || (strcmp(ct->text, "scaled") != 0 && strcmp(ct->text, "uniform") != 0))
-        return fail(w->c, ct, wt.path, CF_EINVAL, "%s = \"%s\"; expected scaled (copy q is eta^q thick: the elasticity "
-                    "scaling law) or uniform (one sheet); default %s", wt.path, ct->kind == N_SCALAR ? ct->text : "?",
-                    conformal ? "scaled" : "uniform");
-      scaled = strcmp(ct->text, "scaled") == 0;
-    }
-  }
-  if (rotation && tn0 && get(n, "order"))
-    return fail(w->c, tn0, w->path, CF_EINVAL, "structure.%s and structure.order both set the folded turn; expected one",
-                al ? "alpha" : "turn");
-  if ((st = no_unknown(w, n, rotation ? "group, copies, order, turn, alpha, copy_thickness, cell" : circle ? "group, copies, order, cell" : conformal ? "group, copies, eta, copy_thickness, cell"
-                                                                            : "group, copies, cell")) != CF_OK)
+  sgroup sg = {.scaled = 1};
+  if ((st = group_kind(w, g, &sg)) != CF_OK || (st = structure_copies(w, n, p, &sg)) != CF_OK ||
+      (st = folded_turn(w, n, &sg)) != CF_OK || (st = circle_order(w, n, p, &sg)) != CF_OK ||
+      (st = dilatation(w, n, &sg)) != CF_OK || (st = copy_thickness(w, n, &sg)) != CF_OK ||
+      (st = group_keys(w, n, &sg)) != CF_OK)
     return st;
   where wcell;
   sub(w, "cell", &wcell);
-  if ((st = need_map(&wcell, cl)) != CF_OK) return st;
-  cf_tcell *c = calloc(1, sizeof *c);
-  if (!c) return CF_ENOMEM;
-  cf_tcell_opts_default(c);
-  p->structure = c; /* freed by cf_problem_clear from here on */
-  c->modulus = p->modulus;
-  c->thickness = p->thickness;
-  node *thn = get(cl, "thickness");
-  if (thn) {
-    /* the tiles' own thickness: [h1, h2] */
-    where wth;
-    sub(&wcell, "thickness", &wth);
-    if ((st = vec(&wth, thn, 2, c->htile)) != CF_OK) return st;
-    if (!(c->htile[0] > 0) || !(c->htile[1] > 0))
-      return fail(w->c, thn, wth.path, CF_EINVAL, "%s = [%g, %g]; expected the two tiles' thickness > 0", wth.path,
-                  c->htile[0], c->htile[1]);
-  }
-  if (rotation) {
-    /* cell: {s, crease: {x, y} (on the sheet, around the centre), rulings: [r1, r2], sheet_angle, branch} */
-    c->kind = CF_CELL_ROTATION;
-    c->order = (int)order;
-    c->scaled = scaled;
-    c->turn = turn;
-    c->use_alpha = al != NULL;
-    c->alpha_in = alpha;
-    node *sn, *cr, *ru, *an, *bn;
-    double sv[2];
-    where ws, wcr, wr;
-    if ((st = req(&wcell, cl, "s", &sn)) != CF_OK || (st = req(&wcell, cl, "crease", &cr)) != CF_OK ||
-        (st = req(&wcell, cl, "rulings", &ru)) != CF_OK)
-      return st;
-    sub(&wcell, "s", &ws);
-    sub(&wcell, "crease", &wcr);
-    sub(&wcell, "rulings", &wr);
-    if ((st = vec(&ws, sn, 2, sv)) != CF_OK) return st;
-    if (!(sv[0] < sv[1])) return fail(w->c, sn, ws.path, CF_EINVAL, "%s = [%g, %g]; expected s1 < s2", ws.path, sv[0], sv[1]);
-    c->s1 = sv[0], c->s2 = sv[1];
-    if ((st = need_map(&wcr, cr)) != CF_OK) return st;
-    if ((st = req_field(&wcr, cr, "x", "st", &c->X)) != CF_OK) return st;
-    if ((st = req_field(&wcr, cr, "y", "st", &c->Y)) != CF_OK) return st;
-    if ((st = no_unknown(&wcr, cr, "x, y")) != CF_OK) return st;
-    if ((st = vec(&wr, ru, 2, c->rulings)) != CF_OK) return st;
-    if ((an = get(cl, "sheet_angle"))) {
-      where wa;
-      sub(&wcell, "sheet_angle", &wa);
-      if ((st = number(&wa, an, &c->sheet_angle)) != CF_OK) return st;
-      if (!(c->sheet_angle > 0 && c->sheet_angle < 2 * CF_PI))
-        return fail(w->c, an, wa.path, CF_EINVAL, "%s = %g; expected the cell's angle on the sheet in (0, 2 pi) (default "
-                    "2 pi/order: a full disc)", wa.path, c->sheet_angle);
-    }
-    if ((bn = get(cl, "branch"))) {
-      where wb;
-      sub(&wcell, "branch", &wb);
-      if (bn->kind != N_SCALAR || (strcmp(bn->text, "folded") != 0 && strcmp(bn->text, "unfolded") != 0))
-        return fail(w->c, bn, wb.path, CF_EINVAL, "%s = \"%s\"; expected folded (default) or unfolded (the root of the "
-                    "folding condition continuous with the flat sheet)", wb.path, bn->kind == N_SCALAR ? bn->text : "?");
-      c->branch_unfolded = strcmp(bn->text, "unfolded") == 0;
-    }
-    if ((c->turn > 0 || c->use_alpha) && !(c->sheet_angle > 0))
-      return fail(w->c, cl, wcell.path, CF_EINVAL, "structure.%s makes an open fan of cells; expected its cells' angle on "
-                  "the sheet too (structure.cell.sheet_angle)", c->use_alpha ? "alpha" : "turn");
-    return no_unknown(&wcell, cl, "s, crease, rulings, sheet_angle, branch, thickness");
-  }
-  if (circle || helical || conformal) {
-    /* cell: {s, plane: {origin, axes: [p1, p2]}, crease: {x, y}, ruling, offsets: [a, b]} (circle)
-     * or {..., ruling, cut: b0, close: [p*, q*]} (helical) or {..., apex, cut: {normal, at}} (conformal) */
-    c->kind = circle ? CF_CELL_CIRCLE : helical ? CF_CELL_HELICAL : CF_CELL_CONFORMAL;
-    c->order = (int)order;
-    c->eta = eta;
-    c->scaled = scaled;
-    node *sn, *pl, *cr, *ru, *of;
-    double sv[2];
-    where ws, wp, wcr, wr, wof;
-    if ((st = req(&wcell, cl, "s", &sn)) != CF_OK) return st;
-    sub(&wcell, "s", &ws);
-    if ((st = vec(&ws, sn, 2, sv)) != CF_OK) return st;
-    if (!(sv[0] < sv[1])) return fail(w->c, sn, ws.path, CF_EINVAL, "%s = [%g, %g]; expected s1 < s2", ws.path, sv[0], sv[1]);
-    c->s1 = sv[0], c->s2 = sv[1];
-    if ((st = req(&wcell, cl, "plane", &pl)) != CF_OK || (st = req(&wcell, cl, "crease", &cr)) != CF_OK ||
-        (st = req(&wcell, cl, conformal ? "apex" : "ruling", &ru)) != CF_OK ||
-        (st = req(&wcell, cl, circle ? "offsets" : "cut", &of)) != CF_OK)
-      return st;
-    sub(&wcell, "plane", &wp);
-    sub(&wcell, "crease", &wcr);
-    sub(&wcell, conformal ? "apex" : "ruling", &wr);
-    sub(&wcell, circle ? "offsets" : "cut", &wof);
-    if ((st = plane(&wp, pl, c->origin, c->p1, c->p2)) != CF_OK) return st;
-    if ((st = need_map(&wcr, cr)) != CF_OK) return st;
-    if ((st = req_field(&wcr, cr, "x", "st", &c->X)) != CF_OK) return st;
-    if ((st = req_field(&wcr, cr, "y", "st", &c->Y)) != CF_OK) return st;
-    if ((st = no_unknown(&wcr, cr, "x, y")) != CF_OK) return st;
-    if ((st = vec(&wr, ru, 3, conformal ? c->apex : c->t1)) != CF_OK) return st;
-    if (conformal) {
-      node *nn, *an;
-      if ((st = need_map(&wof, of)) != CF_OK || (st = req(&wof, of, "normal", &nn)) != CF_OK ||
-          (st = req(&wof, of, "at", &an)) != CF_OK)
-        return st;
-      where wn, wa;
-      sub(&wof, "normal", &wn);
-      sub(&wof, "at", &wa);
-      if ((st = vec(&wn, nn, 3, c->b0)) != CF_OK || (st = number(&wa, an, &c->a)) != CF_OK) return st;
-      if (!(c->a > 0) || !(fabs(c->a - 1) > 1e-9))
-        return fail(w->c, an, wa.path, CF_EINVAL, "%s = %g; expected the cut's place on the ruling from the apex (0) to the "
-                    "crease (1) or beyond: at > 0, at != 1", wa.path, c->a);
-      if ((st = no_unknown(&wof, of, "normal, at")) != CF_OK) return st;
-      return no_unknown(&wcell, cl, "s, plane, crease, apex, cut, thickness");
-    }
-    if (helical) {
-      if ((st = vec(&wof, of, 3, c->b0)) != CF_OK) return st;
-      node *cn2 = get(cl, "close");
-      if (cn2) {
-        where wcl;
-        sub(&wcell, "close", &wcl);
-        double pq[2];
-        if ((st = vec(&wcl, cn2, 2, pq)) != CF_OK) return st;
-        if (pq[0] != floor(pq[0]) || pq[1] != floor(pq[1]) || (pq[0] == 0 && pq[1] == 0) || fabs(pq[0]) > 1000 ||
-            fabs(pq[1]) > 1000)
-          return fail(w->c, cn2, wcl.path, CF_EINVAL, "%s = [%g, %g]; expected whole numbers (p*, q*), not both 0, "
-                      "|p*|, |q*| <= 1000", wcl.path, pq[0], pq[1]);
-        c->close[0] = (int)pq[0], c->close[1] = (int)pq[1];
-      }
-      return no_unknown(&wcell, cl, "s, plane, crease, ruling, cut, close, thickness");
-    }
-    double ab[2];
-    if ((st = vec(&wof, of, 2, ab)) != CF_OK) return st;
-    c->a = ab[0], c->b = ab[1];
-    return no_unknown(&wcell, cl, "s, plane, crease, ruling, offsets, thickness");
-  }
-  node *sn;
-  if ((st = req(&wcell, cl, "s", &sn)) != CF_OK) return st;
-  double sv[2];
-  where ws;
-  sub(&wcell, "s", &ws);
-  if ((st = vec(&ws, sn, 2, sv)) != CF_OK) return st;
-  if (!(sv[0] < sv[1])) return fail(w->c, sn, ws.path, CF_EINVAL, "%s = [%g, %g]; expected s1 < s2", ws.path, sv[0], sv[1]);
-  c->s1 = sv[0], c->s2 = sv[1];
-  if ((st = opt_vec(&wcell, cl, "start", 3, c->y_start)) != CF_OK) return st;
-  for (int k = 0; k < 2; k++) {
-    const char *name = k ? "tile2" : "tile1";
-    node *tn;
-    if ((st = req(&wcell, cl, name, &tn)) != CF_OK) return st;
-    where wt;
-    sub(&wcell, name, &wt);
-    if ((st = need_map(&wt, tn)) != CF_OK) return st;
-    node *rn, *un, *ln;
-    if ((st = req(&wt, tn, "ruling", &rn)) != CF_OK || (st = req(&wt, tn, "reference", &un)) != CF_OK ||
-        (st = req(&wt, tn, "length", &ln)) != CF_OK)
-      return st;
-    where wr, wu, wl;
-    sub(&wt, "ruling", &wr);
-    sub(&wt, "reference", &wu);
-    sub(&wt, "length", &wl);
-    if ((st = vec(&wr, rn, 3, k ? c->t2 : c->t1)) != CF_OK || (st = vec(&wu, un, 3, k ? c->u2 : c->u1)) != CF_OK)
-      return st;
-    double L;
-    if ((st = number(&wl, ln, &L)) != CF_OK) return st;
-    if (!(L > 0)) return fail(w->c, ln, wl.path, CF_EINVAL, "%s = %g; expected a ruling length > 0", wl.path, L);
-    if (k) c->v2 = L;
-    else c->v1 = L;
-    if (k == 0) {
-      if ((st = req_field(&wt, tn, "angle", "st", &c->phi1)) != CF_OK) return st;
-      if ((st = no_unknown(&wt, tn, "ruling, reference, length, angle")) != CF_OK) return st;
-    } else {
-      node *an;
-      if ((st = req(&wt, tn, "angle_start", &an)) != CF_OK) return st;
-      where wa;
-      sub(&wt, "angle_start", &wa);
-      if ((st = number(&wa, an, &c->phi2_start)) != CF_OK) return st;
-      if ((st = no_unknown(&wt, tn, "ruling, reference, length, angle_start")) != CF_OK) return st;
-    }
-  }
-  return no_unknown(&wcell, cl, "s, start, tile1, tile2, thickness");
+  cf_tcell *c;
+  if ((st = new_cell(&wcell, cl, p, &c)) != CF_OK) return st;
+  if (sg.rotation) return rotation_cell(&wcell, cl, &sg, c);
+  if (sg.circle || sg.helical || sg.conformal) return curve_cell(&wcell, cl, &sg, c);
+  return translation_cell(&wcell, cl, c);
 }
 
 /* parameters: {name: number, ...}: names every expression of the file may use (identifiers, not
