@@ -18,6 +18,7 @@ find_package(GSL 2.7 REQUIRED)
 find_package(SUNDIALS 6.4 CONFIG REQUIRED COMPONENTS cvodes)
 find_package(NLopt 2.7 CONFIG REQUIRED)
 pkg_check_modules(YAML REQUIRED IMPORTED_TARGET yaml-0.1)
+find_package(ZLIB REQUIRED) # CRC-32 of scan chunks
 find_package(Threads REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS C)
 find_package(MPI COMPONENTS C) # optional: curvefold scan across processes
@@ -59,7 +60,7 @@ add_library(curvefold ${CF_SOURCES})
 target_include_directories(curvefold PUBLIC include PRIVATE src)
 target_compile_definitions(curvefold PRIVATE CF_VERSION_STRING="${PROJECT_VERSION}")
 target_link_libraries(curvefold PRIVATE GSL::gsl SUNDIALS::cvodes_shared NLopt::nlopt
-  PkgConfig::YAML Threads::Threads OpenMP::OpenMP_C PUBLIC m)
+  PkgConfig::YAML ZLIB::ZLIB Threads::Threads OpenMP::OpenMP_C PUBLIC m)
 
 add_executable(curvefold_cli src/cli/main.c src/cli/mpi.c)
 set_target_properties(curvefold_cli PROPERTIES OUTPUT_NAME curvefold)

@@ -4,7 +4,7 @@
 # Other targets: setup build bench check-sanitize check-valgrind fuzz clean
 
 PACKAGES := cmake make pkg-config gcc libc6-dev libgsl-dev libsundials-dev libmatheval-dev \
-            libyaml-dev libnlopt-dev gnuplot-nox valgrind clang libclang-rt-14-dev \
+            libyaml-dev zlib1g-dev libnlopt-dev gnuplot-nox valgrind clang libclang-rt-14-dev \
             libopenmpi-dev openmpi-bin libomp-dev bc python3
 BUILD    ?= build
 JOBS     ?= 2

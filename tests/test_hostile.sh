@@ -195,6 +195,54 @@ hcase 2 '\-\-target-branch is A or B' - "an unknown branch" -- design "$A" --tar
 hcase 2 'needs --out' - "shape without --out" -- shape "$A"
 hcase 2 'needs --out' - "scan without --out" -- scan "$A" --x t=0:1:3
 
+# ---------------------------------------------------------------- stored work: resume, lock, temporaries
+SC=(scan "$A" --x crease.folded.kappa=1:2:20 --y crease.folded.tau=-1:1:20 --chunk 100 --quiet)
+fresh_scan() { rm -rf "$SB/st"; "$CF" "${SC[@]}" --out st > /dev/null 2>&1; }
+# damage DESCRIPTION PATTERN PYTHON: damage chunk 1 with PYTHON (lines in L, the file's lines), resume
+damage() {
+  fresh_scan
+  $PY - "$SB/st/chunks/chunk-0000001.csv" <<PYEOF
+import sys
+p = sys.argv[1]
+L = open(p, 'rb').read().split(b'\n')
+$3
+open(p, 'wb').write(b'\n'.join(L))
+PYEOF
+  hcase 2 "chunk .*chunk-0000001.csv of another scan or damaged: .*($2)" st "--resume refuses a chunk with $1" -- "${SC[@]}" --resume --out st
+}
+damage "a changed digit" "its footer is not" "i = next(k for k in range(1, len(L)) if b',ok,' in L[k]); j = L[i].index(b',ok,') + 6; L[i] = L[i][:j] + (b'1' if L[i][j:j + 1] != b'1' else b'2') + L[i][j + 1:]"
+damage "a changed axis value" "row 2 \(point 101\) does not begin with the point's axis values" "L[2] = b'9' + L[2][1:]"
+damage "a row hello,world" "row 5 \(point 104\) does not begin" "L[5] = b'hello,world'"
+damage "a changed status" "its footer is not" "i = next(k for k in range(1, len(L)) if b',ok,' in L[k]); L[i] = L[i].replace(b',ok,', b',kappa,', 1)"
+damage "two rows swapped" "row 3 \(point 102\) does not begin" "L[3], L[4] = L[4], L[3]"
+damage "a NUL row" "NUL byte" "L[6] = b'\x00' * 20"
+damage "its last rows cut off" "cut short|has 60 rows; expected 100|footer" "del L[61:]"
+damage "another scan's header" "its header is not this scan" "L[0] = L[0].replace(b' 2 ', b' 2 0', 1)"
+damage "an unknown status" "row [0-9]+ \\(point [0-9]+\\) has no known status" "i = next(k for k in range(1, len(L)) if b',ok,' in L[k]); L[i] = L[i].replace(b',ok,', b',nope,', 1)"
+fresh_scan
+hcase 0 'scanned 400 points' st "--resume of an intact scan passes" -- "${SC[@]}" --resume --out st
+ok_same=$(cd "$SB/st" && md5sum scan.csv | cut -c1-32)
+touch "$SB/st/chunks/chunk-0000002.csv.tmpAbC123" "$SB/st/scan.csv.tmpXyZ789" "$SB/st/.total.png.tmp"
+hcase 0 'scanned 400 points' st "a resume after a kill removes the temporaries it left" -- "${SC[@]}" --resume --out st
+if [ -z "$(find "$SB/st" -name '*.tmp*')" ]; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL: temporaries survive a --resume: $(find "$SB/st" -name '*.tmp*')"; fi
+if [ "$(cd "$SB/st" && md5sum scan.csv | cut -c1-32)" = "$ok_same" ]; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL: the resumed scan.csv differs"; fi
+# a second scan into a locked folder fails at once
+if command -v flock > /dev/null; then
+  fresh_scan
+  flock "$SB/st/.curvefold.lock" sleep 5 &
+  holder=$!
+  sleep 0.5
+  hcase 2 'another scan is writing into this folder' st "a second scan into a folder in use fails at once" -- "${SC[@]}" --out st
+  kill $holder 2> /dev/null
+  wait $holder 2> /dev/null
+fi
+# a killed rerun into a finished scan's folder leaves no old scan.csv beside the new chunks
+fresh_scan
+( timeout -s KILL 1 "$CF" scan "$A" --x crease.folded.kappa=1:2:700 --y crease.folded.tau=-1:1:700 --threads 1 --quiet --out st ) > /dev/null 2>&1
+if [ ! -e "$SB/st/scan.csv" ] && [ ! -e "$SB/st/scan.json" ]; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL: a killed rerun left the old scan.csv/scan.json"; fi
+hcase 2 'chunk .* is incomplete or damaged|another scan or damaged' st "resuming the killed rerun with other axes is refused" -- "${SC[@]}" --resume --out st
+rm -rf "$SB/st"
+
 # ---------------------------------------------------------------- outputs over files
 printf 'x' > "$SB/afile"
 hcase 2 'cannot create the folder afile: Not a directory' afile "shape into a path that is a file fails and leaves the file" -- shape "$A" --out afile

@@ -144,7 +144,7 @@ int main(void)
   struct stat before, after;
   stat(path2, &before);
   check_int(cf_scan_collect(2, ax, &o, d2, &r2, &d), CF_EIO, "a scan with missing chunks is not collected");
-  check_true(strstr(d.msg, "missing or incomplete") != NULL, "the message names the missing chunk");
+  check_true(strstr(d.msg, "is incomplete or damaged (missing)") != NULL, "the message names the missing chunk");
   o.resume = 1;
   check_int(cf_scan_run(&p, 2, ax, &o, d2, &d), CF_OK, "the scan resumes");
   stat(path2, &after);
@@ -166,7 +166,7 @@ int main(void)
   check_int(cf_scan_collect(2, ax, &o, d2, &r2, &d), CF_EIO, "a truncated chunk is detected");
   o.signature = "another scan";
   check_int(cf_scan_run(&p, 2, ax, &o, d2, &d), CF_EINVAL, "resuming with another scan's chunks is refused");
-  check_true(strstr(d.msg, "belongs to another scan") != NULL, "the message says the chunk is another scan's");
+  check_true(strstr(d.msg, "of another scan or damaged: its header is not this scan") != NULL, "the message says the chunk is another scan's");
 
   /* a boundary key and t as axes */
   cf_axis bx[2];

@@ -92,7 +92,7 @@ ok "cmp -s $T/full/scan.csv $T/killed/scan.csv && cmp -s $T/full/scan.json $T/ki
 ok "[ -z \"\$(ls $T/killed | grep tmp)\" ]" "no temporary files are left after resuming"
 out=$("$CF" scan "$W" --x crease.folded.tau=-0.3:0.4:60 --y t=0.5:1:50 --threads 1 --chunk 100 --quiet --out "$T/killed" --resume 2>&1)
 rc=$?
-ok "[ $rc -eq 2 ] && printf '%s' \"\$out\" | grep -q 'belongs to another scan'" "resuming a different scan into the folder is refused (exit $rc)"
+ok "[ $rc -eq 2 ] && printf '%s' \"\$out\" | grep -q 'of another scan or damaged: its header is not this scan'" "resuming a different scan into the folder is refused (exit $rc)"
 
 printf '%d passed, %d failed\n' "$pass" "$fail"
 [ "$fail" -eq 0 ]

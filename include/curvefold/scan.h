@@ -55,6 +55,12 @@ cf_status cf_scan_collect(size_t naxes, const cf_axis *axes, const cf_scan_opts 
                           cf_scan *r, cf_diag *d);
 void cf_scan_clear(cf_scan *r);
 
+/* A scan's lock on its folder (DIR/.curvefold.lock, flock): a second scan into the same folder
+ * gets CF_EINVAL with d saying so, at once.  Hold it from before cf_scan_run to after
+ * cf_scan_collect and the writers (under MPI: rank 0); the kernel drops it if the process dies. */
+cf_status cf_scan_lock(const char *dir, int *fd, cf_diag *d);
+void cf_scan_unlock(int fd);
+
 #ifdef __cplusplus
 }
 #endif

@@ -9,12 +9,15 @@
 
 #include <dirent.h>
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <sys/file.h>
 #include <unistd.h>
+#include <zlib.h>
 #ifdef _OPENMP
 #include <omp.h>
 #endif
@@ -105,31 +108,211 @@ static void format_row(char *buf, const cf_energy *e)
   *p = 0;
 }
 
-/* The header line of a chunk: what scan it belongs to and which points it holds. */
+/* The header line of a chunk: what scan it belongs to (the signature of its problem, overrides,
+ * axes and t) and which points it holds.  Version 2 chunks end with "# end COUNT CRC": the CRC-32
+ * (zlib) of every byte before that line, so that a changed digit, row or byte is found. */
 static void chunk_header(char *buf, size_t len, unsigned long long sig, long c, long first, long count)
 {
-  snprintf(buf, len, "# curvefold-chunk 1 %016llx %ld %ld %ld\n", sig, c, first, count);
+  snprintf(buf, len, "# curvefold-chunk 2 %016llx %ld %ld %ld\n", sig, c, first, count);
 }
 
-/* 1: a complete chunk of this scan; 0: absent; -1: present but of another scan or damaged */
-static int chunk_ok(const char *path, unsigned long long sig, long c, long first, long count)
+static unsigned long chunk_crc(const char *b, size_t n)
 {
-  FILE *f = fopen(path, "r");
-  if (!f) return 0;
-  char line[ROW_MAX_LEN], want[ROW_MAX_LEN];
-  chunk_header(want, sizeof want, sig, c, first, count);
-  int ok = fgets(line, sizeof line, f) && strcmp(line, want) == 0;
-  long rows = 0;
-  char last[ROW_MAX_LEN] = "";
-  while (ok && fgets(line, sizeof line, f)) {
-    if (line[0] == '#') strcpy(last, line);
-    else rows++;
+  unsigned long crc = crc32(0L, Z_NULL, 0);
+  while (n > 0) { /* zlib takes lengths as uInt */
+    uInt k = n > (1u << 30) ? (1u << 30) : (uInt)n;
+    crc = crc32(crc, (const Bytef *)b, k);
+    b += k;
+    n -= k;
   }
-  char end[64];
-  snprintf(end, sizeof end, "# end %ld\n", count);
-  ok = ok && rows == count && strcmp(last, end) == 0;
+  return crc;
+}
+
+/* the axis values of point i as its row begins: "v0,v1,...," (the writer's own formatting) */
+static size_t axis_prefix(size_t naxes, const cf_axis *axes, long i, char *out)
+{
+  char *w = out;
+  for (size_t k = 0; k < naxes; k++) {
+    w += cf_fmt17(cf_axis_value(&axes[k], i % axes[k].n), w);
+    *w++ = ',';
+    i /= axes[k].n;
+  }
+  *w = 0;
+  return (size_t)(w - out);
+}
+
+static int status_from_name(const char *s, size_t n, cf_status *out);
+
+/* Read and verify a chunk: 1 complete and intact (its text in *text, malloc'd, when text is not
+ * NULL); 0 absent; -1 present but of another scan or damaged, with why ("row R: ...").  Checked:
+ * the header (scan, chunk, points), no NUL byte, every row ends in a newline, begins with its
+ * point's axis values (rows in order, values unchanged) and has a known status, COUNT rows, and the
+ * footer's CRC-32 over everything before it. */
+static int chunk_read(const char *path, unsigned long long sig, long c, long first, long count, size_t naxes,
+                      const cf_axis *axes, char **text, char *why, size_t wl)
+{
+  if (text) *text = NULL;
+  FILE *f = fopen(path, "rb");
+  if (!f) return 0;
+  size_t cap = (size_t)count * ROW_MAX_LEN + 2 * ROW_MAX_LEN, n = 0;
+  char *b = malloc(cap + 1);
+  if (!b) {
+    fclose(f);
+    snprintf(why, wl, "out of memory reading it");
+    return -1;
+  }
+  n = fread(b, 1, cap + 1, f);
+  int err = ferror(f);
   fclose(f);
-  return ok ? 1 : -1;
+  int ok = -1;
+  char want[ROW_MAX_LEN];
+  chunk_header(want, sizeof want, sig, c, first, count);
+  size_t hl = strlen(want);
+  if (err) snprintf(why, wl, "cannot read it");
+  else if (n > cap) snprintf(why, wl, "it is larger than %ld rows can be", count);
+  else if (memchr(b, 0, n)) snprintf(why, wl, "it has a NUL byte at byte %zu", (size_t)((char *)memchr(b, 0, n) - b) + 1);
+  else if (n < hl || memcmp(b, want, hl) != 0)
+    snprintf(why, wl, "its header is not this scan's (another problem, overrides, axes or chunk size, or damaged)");
+  else {
+    b[n] = 0;
+    const char *q = b + hl;
+    long rows = 0;
+    char pre[ROW_MAX_LEN];
+    ok = 1;
+    while (ok == 1 && *q && *q != '#') {
+      const char *e = strchr(q, '\n');
+      size_t pl = axis_prefix(naxes, axes, first + rows, pre);
+      const char *st = q + pl, *comma = e ? memchr(st, ',', (size_t)(e - st)) : NULL;
+      if (!e) snprintf(why, wl, "row %ld (point %ld) is cut short (no newline)", rows + 1, first + rows), ok = -1;
+      else if (rows == count) snprintf(why, wl, "it has more than its %ld rows", count), ok = -1;
+      else if ((size_t)(e - q) < pl || memcmp(q, pre, pl) != 0)
+        snprintf(why, wl, "row %ld (point %ld) does not begin with the point's axis values %s (rows changed or out of "
+                 "order)", rows + 1, first + rows, pre), ok = -1;
+      else if (!comma || !status_from_name(st, (size_t)(comma - st), NULL))
+        snprintf(why, wl, "row %ld (point %ld) has no known status", rows + 1, first + rows), ok = -1;
+      else q = e + 1, rows++;
+    }
+    char end[96];
+    if (ok == 1) {
+      snprintf(end, sizeof end, "# end %ld %08lx\n", count, chunk_crc(b, (size_t)(q - b)));
+      if (rows != count) snprintf(why, wl, "it has %ld rows; expected %ld", rows, count), ok = -1;
+      else if (strcmp(q, end) != 0)
+        snprintf(why, wl, "its footer is not \"# end %ld\" with the CRC-32 of its rows (a changed byte, or cut short)",
+                 count), ok = -1;
+    }
+  }
+  if (ok == 1 && text) *text = b;
+  else free(b);
+  return ok;
+}
+
+/* the status of a row's name (1), or 0 for no known name */
+static int status_from_name(const char *s, size_t n, cf_status *out)
+{
+  /* every code of the one list (a partial list here once read "tiles" rows as io) */
+  static const cf_status all[] = {
+#define CF_X(name, code, msg) name,
+      CF_STATUS_LIST(CF_X)
+#undef CF_X
+  };
+  for (size_t i = 0; i < sizeof all / sizeof all[0]; i++) {
+    const char *nm = cf_status_name(all[i]);
+    if (strlen(nm) == n && strncmp(nm, s, n) == 0) {
+      if (out) *out = all[i];
+      return 1;
+    }
+  }
+  return 0;
+}
+
+/* DIR/.curvefold.lock, held (flock) while a scan writes into DIR: a second scan into the same
+ * folder fails at once.  The kernel drops the lock when the holder dies, so a killed scan never
+ * leaves the folder locked. */
+cf_status cf_scan_lock(const char *dir, int *fd, cf_diag *d)
+{
+  *fd = -1;
+  size_t n = strlen(dir) + 32;
+  char *path = malloc(n);
+  if (!path) return CF_ENOMEM;
+  snprintf(path, n, "%s/.curvefold.lock", dir);
+  int f = open(path, O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+  if (f < 0) {
+    if (d) {
+      memset(d, 0, sizeof *d);
+      cf_copy_str(d->file, sizeof d->file, path);
+      snprintf(d->msg, sizeof d->msg, "cannot create the scan's lock file: %s", strerror(errno));
+    }
+    free(path);
+    return CF_EIO;
+  }
+  if (flock(f, LOCK_EX | LOCK_NB) != 0) {
+    if (d) {
+      memset(d, 0, sizeof *d);
+      cf_copy_str(d->file, sizeof d->file, dir);
+      snprintf(d->msg, sizeof d->msg, "another scan is writing into this folder (its lock %s is held); expected one scan "
+               "per folder: wait for it, or choose another --out", path);
+    }
+    close(f);
+    free(path);
+    return CF_EINVAL;
+  }
+  free(path);
+  *fd = f;
+  return CF_OK;
+}
+
+void cf_scan_unlock(int fd)
+{
+  if (fd >= 0) close(fd); /* closing drops the flock; the empty lock file stays, harmless */
+}
+
+/* what a killed run can leave: temporary files of the atomic writer (NAME.tmpXXXXXX) and of the
+ * pictures (.NAME.tmp) */
+static int is_temporary(const char *name)
+{
+  const char *t = strstr(name, ".tmp");
+  if (!t) return 0;
+  if (strncmp(name, "chunk-", 6) == 0 || strncmp(name, "scan.", 5) == 0) return 1;
+  return name[0] == '.' && strcmp(t, ".tmp") == 0;
+}
+
+static void remove_temporaries(const char *dir)
+{
+  DIR *dh = opendir(dir);
+  if (!dh) return;
+  size_t dl = strlen(dir);
+  struct dirent *e;
+  while ((e = readdir(dh)) != NULL) {
+    if (!is_temporary(e->d_name)) continue;
+    size_t n = dl + strlen(e->d_name) + 2;
+    char *p = malloc(n);
+    if (!p) break;
+    snprintf(p, n, "%s/%s", dir, e->d_name);
+    unlink(p);
+    free(p);
+  }
+  closedir(dh);
+}
+
+/* Before a run: the results of an earlier scan in DIR go (a killed rerun must not leave them next to
+ * the new chunks, looking complete), and so do temporaries a killed run left.  The chunks' own
+ * temporaries only when this is the only process: with several, another may be writing one. */
+static void clear_stale(const char *dir, int only_process)
+{
+  static const char *old[] = {"scan.csv", "scan.json", "scan.png", "total.png", "left.png", "right.png"};
+  size_t n = strlen(dir) + 32;
+  char *p = malloc(n);
+  if (!p) return;
+  for (size_t k = 0; k < sizeof old / sizeof old[0]; k++) {
+    snprintf(p, n, "%s/%s", dir, old[k]);
+    unlink(p);
+  }
+  remove_temporaries(dir);
+  if (only_process) {
+    snprintf(p, n, "%s/chunks", dir);
+    remove_temporaries(p);
+  }
+  free(p);
 }
 
 static int mkdirs(const char *dir)
@@ -189,12 +372,14 @@ cf_status cf_scan_run(const cf_problem *p, size_t naxes, const cf_axis *axes, co
   for (long c = o->rank; c < nchunks; c += o->size) {
     long first = c * K, count = first + K <= N ? K : N - first;
     chunk_path(dir, c, path, sizeof path);
-    int ok = o->resume ? chunk_ok(path, sig, c, first, count) : 0;
+    char why[1024] = "";
+    int ok = o->resume ? chunk_read(path, sig, c, first, count, naxes, axes, NULL, why, sizeof why) : 0;
     if (ok < 0) {
       free(todo);
-      char msg[4400];
-      snprintf(msg, sizeof msg, "%s belongs to another scan or is damaged; expected the same "
-               "problem and axes as the interrupted scan (or run without --resume)", path);
+      char msg[5400];
+      snprintf(msg, sizeof msg, "chunk %s of another scan or damaged: %s; expected the chunks of the interrupted scan "
+               "(the same problem, overrides and axes): remove the chunk to recompute it, or run without --resume",
+               path, why);
       diag(d, dir, msg);
       return CF_EINVAL;
     }
@@ -205,6 +390,8 @@ cf_status cf_scan_run(const cf_problem *p, size_t naxes, const cf_axis *axes, co
     if (!o->resume) unlink(path); /* a new scan: an old chunk must never be mixed in */
     todo[ntodo++] = c;
   }
+  /* the chunks passed (nothing was written yet): now the earlier results go */
+  if (o->rank == 0) clear_stale(dir, o->size == 1);
   long done = done0, mine = 0;
   for (long c = o->rank; c < nchunks; c += o->size) mine += (c * K + K <= N) ? K : N - c * K;
   cf_status result = CF_OK;
@@ -256,7 +443,7 @@ cf_status cf_scan_run(const cf_problem *p, size_t naxes, const cf_axis *axes, co
         format_row(w, &e);
         w += strlen(w);
       }
-      w += sprintf(w, "# end %ld\n", count);
+      w += sprintf(w, "# end %ld %08lx\n", count, chunk_crc(buf, (size_t)(w - buf)));
       char cpath[4200];
       chunk_path(dir, c, cpath, sizeof cpath);
       cf_status ws = cf_write_atomic(cpath, buf, (size_t)(w - buf));
@@ -307,18 +494,6 @@ static double field_value(const char **p)
   return v;
 }
 
-static int status_from_name(const char *s, size_t n)
-{
-  static const cf_status all[] = {CF_OK, CF_EKAPPA, CF_EFLAT, CF_ECROSS, CF_EMISS, CF_ETANGENT,
-                                  CF_EINFLECT, CF_EINVAL, CF_ENOMEM, CF_EEXPR, CF_ESOLVER,
-                                  CF_EQUAD, CF_ENONFINITE, CF_EIO};
-  for (size_t i = 0; i < sizeof all / sizeof all[0]; i++) {
-    const char *nm = cf_status_name(all[i]);
-    if (strlen(nm) == n && strncmp(nm, s, n) == 0) return all[i];
-  }
-  return CF_EIO;
-}
-
 cf_status cf_scan_collect(size_t naxes, const cf_axis *axes, const cf_scan_opts *o, const char *dir,
                           cf_scan *r, cf_diag *d)
 {
@@ -355,10 +530,11 @@ cf_status cf_scan_collect(size_t naxes, const cf_axis *axes, const cf_scan_opts 
   for (long c = 0; c < nchunks && st == CF_OK; c++) {
     long first = c * K, count = first + K <= N ? K : N - first;
     chunk_path(dir, c, path, sizeof path);
-    if (chunk_ok(path, sig, c, first, count) != 1) {
-      char msg[4400];
-      snprintf(msg, sizeof msg, "chunk %s is missing or incomplete; expected every chunk of the scan "
-               "(rerun with --resume to finish it)", path);
+    char why[1024] = "missing";
+    if (chunk_read(path, sig, c, first, count, naxes, axes, NULL, why, sizeof why) != 1) {
+      char msg[5400];
+      snprintf(msg, sizeof msg, "chunk %s is incomplete or damaged (%s); expected every chunk of the scan "
+               "(rerun with --resume to finish it)", path, why);
       diag(d, dir, msg);
       st = CF_EIO;
       break;
@@ -382,7 +558,8 @@ cf_status cf_scan_collect(size_t naxes, const cf_axis *axes, const cf_scan_opts 
         q = q ? q + 1 : line + ll;
       }
       const char *comma = strchr(q, ',');
-      r->status[i] = comma ? status_from_name(q, (size_t)(comma - q)) : CF_EIO;
+      cf_status rs = CF_EIO;
+      r->status[i] = comma && status_from_name(q, (size_t)(comma - q), &rs) ? rs : CF_EIO;
       q = comma ? comma + 1 : line + ll;
       double v[8];
       for (int k = 0; k < 8; k++) {
@@ -402,6 +579,10 @@ cf_status cf_scan_collect(size_t naxes, const cf_axis *axes, const cf_scan_opts 
   if (st == CF_OK && cs != CF_OK) {
     diag(d, path, "cannot write the scan's CSV");
     st = cs;
+  }
+  if (st == CF_OK) { /* every process is done: what a killed run left among the chunks goes */
+    snprintf(path, sizeof path, "%s/chunks", dir);
+    remove_temporaries(path);
   }
   if (st != CF_OK) cf_scan_clear(r);
   return st;

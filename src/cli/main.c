@@ -837,6 +837,9 @@ static unsigned long long file_hash(const char *path)
   return h;
 }
 
+static int scan_locked(const args *a, cf_problem *p, cf_axis *axes, const cf_scan_opts *o_in, int rank, int size,
+                       progress *ppr);
+
 static int cmd_scan(const args *a, cf_problem *p, int rank, int size)
 {
   if (!a->out) return usage_error(usage_scan, "scan needs --out DIR%s", "");
@@ -880,6 +883,37 @@ static int cmd_scan(const args *a, cf_problem *p, int rank, int size)
   o.progress = show_progress;
   o.progress_data = &pr;
   cf_diag d;
+  /* one scan per folder: rank 0 holds the folder's lock until the last file is written; every
+   * process learns whether it got it before any writes a chunk */
+  int lock = -1, lcode = EXIT_OK;
+  if (rank == 0) {
+    if (mkdir_p(a->out) != 0) {
+      fprintf(stderr, "curvefold: cannot create the folder %s: %s\n", a->out, strerror(errno));
+      lcode = EXIT_USAGE;
+    } else {
+      cf_status ls = cf_scan_lock(a->out, &lock, &d);
+      if (ls != CF_OK) {
+        fprintf(stderr, "curvefold: scan refused: %s: %s\n", d.file, d.msg);
+        lcode = ls == CF_EINVAL ? EXIT_USAGE : EXIT_INTERNAL;
+      }
+    }
+  }
+  lcode = cf_mpi_worst(lcode);
+  if (lcode != EXIT_OK) {
+    cf_scan_unlock(lock);
+    return lcode;
+  }
+  int rc = scan_locked(a, p, axes, &o, rank, size, &pr);
+  cf_scan_unlock(lock);
+  return rc;
+}
+
+/* the scan itself, its folder locked */
+static int scan_locked(const args *a, cf_problem *p, cf_axis *axes, const cf_scan_opts *o_in, int rank, int size,
+                       progress *ppr)
+{
+  cf_scan_opts o = *o_in;
+  cf_diag d;
   cf_status st = cf_scan_run(p, a->naxis, axes, &o, a->out, &d);
   int code = st == CF_OK ? EXIT_OK : st == CF_EINVAL ? EXIT_USAGE : EXIT_INTERNAL;
   if (st != CF_OK) fprintf(stderr, "curvefold: scan failed: %s: %s\n", d.file[0] ? d.file : a->out, d.msg[0] ? d.msg : cf_strerror(st));
@@ -913,7 +947,7 @@ static int cmd_scan(const args *a, cf_problem *p, int rank, int size)
       if (best < 0 || r.energy[3 * i + 2] < r.energy[3 * best + 2]) best = i;
     }
   printf("scanned %ld points (%ld feasible) in %.3g s on %d process(es) -> %s/scan.csv\n", r.npoints, ok,
-         now_s() - pr.start, size, a->out);
+         now_s() - ppr->start, size, a->out);
   if (best >= 0) {
     printf("lowest E_total %.17g at", r.energy[3 * best + 2]);
     for (size_t k = 0; k < r.naxes; k++) printf(" %s=%.17g", r.axes[k].param.path, r.x[(size_t)best * r.naxes + k]);
