@@ -1,7 +1,7 @@
 # The paper's worked example (Sec. 6.2, docs/THEORY.md section 4): a quarter annulus folded along
 # the unit circle.  Closed form: total = (pi Em h^3 / 48) * E_eff with
 # E_eff = K/2 log((r1^2 K - tau^2)/(r2^2 K - tau^2)), K = kappa^2 + tau^2 - 1.
-# At t = 1 (kappa = 2, tau = 0): E_eff = 1.5 log 9, total = 0.21571298... (Em = h = 1).
+# At t = 1 (kappa = 2, tau = 0): E_eff = 1.5 log 9, total = 0.21571201... (Em = h = 1).
 material: {modulus: 1.0, thickness: 1.0}
 crease:
   s: [0, 1.5707963267948966]

@@ -238,10 +238,30 @@ if command -v flock > /dev/null; then
 fi
 # a killed rerun into a finished scan's folder leaves no old scan.csv beside the new chunks
 fresh_scan
-( timeout -s KILL 1 "$CF" scan "$A" --x crease.folded.kappa=1:2:700 --y crease.folded.tau=-1:1:700 --threads 1 --quiet --out st ) > /dev/null 2>&1
+{ timeout -s KILL 1 "$CF" scan "$A" --x crease.folded.kappa=1:2:700 --y crease.folded.tau=-1:1:700 --threads 1 --quiet --out st > /dev/null 2>&1; } 2> /dev/null
 if [ ! -e "$SB/st/scan.csv" ] && [ ! -e "$SB/st/scan.json" ]; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL: a killed rerun left the old scan.csv/scan.json"; fi
 hcase 2 'chunk .* is incomplete or damaged|another scan or damaged' st "resuming the killed rerun with other axes is refused" -- "${SC[@]}" --resume --out st
 rm -rf "$SB/st"
+
+# ---------------------------------------------------------------- a full disk
+if [ "$(id -u)" -eq 0 ] && mkdir -p "$T/full" && mount -t tmpfs -o size=200k tmpfs "$T/full" 2> /dev/null; then
+  hcase 1 'cannot write .*/full/p/.* \(input/output error\)' - "a path on a full disk names the file it could not write" -- path "$A" --set crease.folded.tau=0.8 --out "$T/full/p"
+  if [ -z "$(find "$T/full" -type f -size 0)" ] && [ -z "$(find "$T/full" -name '*.tmp*')" ]; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL: a full disk left empty or temporary files: $(find "$T/full" -type f -size 0 -o -name '*.tmp*')"; fi
+  umount "$T/full"
+else
+  echo "note: not root or no tmpfs: the full-disk cases are not run"
+fi
+
+# ---------------------------------------------------------------- a scan row is what energy says
+hcase 0 'scanned 3 points \(1 feasible\)' sl "a scanned crease length beyond 10000 is an invalid row, as energy refuses it" -- scan "$A" --x crease.s.1=1:30000:3 --quiet --out sl
+if grep -q '^15000.5,invalid,' "$SB/sl/scan.csv"; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL: the long crease's row is not invalid"; fi
+rm -rf "$SB/sl"
+hcase 2 'interval \[0, 15000.5\] is 15000.5 long; expected at most 10000' - "energy refuses the same length" -- energy "$A" --set 'crease.s=[0, 15000.5]'
+hcase 2 'empty expression' - "an expression of spaces is refused as empty, not read as 0" -- energy "$A" --set 'crease.folded.kappa="   "'
+hcase 2 'empty expression' - "an empty expression is refused" -- energy "$A" --set 'crease.folded.kappa=""'
+hcase 3 'not an isometric fold: flat state' - "gamma = pi/2 is no fold (exit 3), not an internal failure" -- energy "$PROBLEMS/two-branches.yaml" --set 'crease.reference={gamma: "pi/2"}'
+hcase 2 'target 1: energy = -1 at t=0; expected a finite energy > 0' - "a structure design refuses a negative energy target, as a crease design does" -- design "$S" --goal stiffness --target energy@0=-1 --out de
+hcase 2 'target 1: energy = -1 at t=1; expected a finite energy > 0' - "a crease design refuses a negative energy target" -- design "$A" --goal stiffness --target energy@1=-1 --out de
 
 # ---------------------------------------------------------------- outputs over files
 printf 'x' > "$SB/afile"

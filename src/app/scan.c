@@ -376,7 +376,7 @@ cf_status cf_scan_run(const cf_problem *p, size_t naxes, const cf_axis *axes, co
     int ok = o->resume ? chunk_read(path, sig, c, first, count, naxes, axes, NULL, why, sizeof why) : 0;
     if (ok < 0) {
       free(todo);
-      char msg[5400];
+      char msg[5600];
       snprintf(msg, sizeof msg, "chunk %s of another scan or damaged: %s; expected the chunks of the interrupted scan "
                "(the same problem, overrides and axes): remove the chunk to recompute it, or run without --resume",
                path, why);
@@ -532,7 +532,7 @@ cf_status cf_scan_collect(size_t naxes, const cf_axis *axes, const cf_scan_opts 
     chunk_path(dir, c, path, sizeof path);
     char why[1024] = "missing";
     if (chunk_read(path, sig, c, first, count, naxes, axes, NULL, why, sizeof why) != 1) {
-      char msg[5400];
+      char msg[5600];
       snprintf(msg, sizeof msg, "chunk %s is incomplete or damaged (%s); expected every chunk of the scan "
                "(rerun with --resume to finish it)", path, why);
       diag(d, dir, msg);

@@ -282,6 +282,11 @@ static cf_status t_row(trun *R, int i, const cf_field *prof, double t0, double t
     cf_field_eval(prof, row->t, 0, 0, v);
     row->target = v[0];
   }
+  if (!row->slope && !(row->target > 0 && isfinite(row->target))) { /* as the crease's design refuses it */
+    snprintf(d->msg, sizeof d->msg, "target %d: energy = %g at t=%g; expected a finite energy > 0 (energies are never "
+             "negative)", i + 1, row->target, row->t);
+    return CF_EINVAL;
+  }
   if (!(row->target != 0) || !isfinite(row->target)) {
     snprintf(d->msg, sizeof d->msg, "target %d at t=%.17g is %g; expected a finite nonzero value (the misfit is relative)",
              i + 1, row->t, row->target);

@@ -70,7 +70,7 @@ static const char *usage_scan =
     "                    values from A to B; the first axis varies fastest; at most 6 axes\n"
     "  --out DIR         scan.csv, scan.json, pictures (1 axis: scan.png; 2 axes: total.png,\n"
     "                    left.png, right.png), chunks/ (the pieces of an unfinished scan)\n"
-    "  --threads N       OpenMP threads (default: all cores); under mpirun each process runs N\n"
+    "  --threads N       OpenMP threads, at most 1024 (default: all cores); under mpirun each runs N\n"
     "  --resume          finish an interrupted scan, keeping its finished chunks\n"
     "  --chunk N         points per chunk file (default: about 1/64 of the grid)\n"
     "  --quiet           no progress bar (it is shown only when stderr is a terminal)\n";
@@ -80,7 +80,7 @@ static const char *usage_path =
     "  its t (or --t T), or with --fixed the file's own motion kappa(s,t), tau(s,t)\n"
     "  --objective barrier|integral  the peak energy (default) or the energy integrated along\n"
     "                    the path's length\n"
-    "  --images N        interior images (default 16)\n"
+    "  --images N        interior images (default 16, at most 1000)\n"
     "  --modes-kappa M, --modes-tau M  Legendre coefficients of kappa(s), tau(s) (default 1)\n"
     "  --samples N       samples per segment for the objective and constraints (default 4;\n"
     "                    doubled while the dense re-check finds a violation)\n"
@@ -103,7 +103,7 @@ static const char *usage_path =
     "                    energy and the force dE/dc against it\n"
     "  --progress end-distance|fold-angle:S  the coordinate: the distance between the crease's\n"
     "                    end points (default), or the fold angle pi - 2|gamma| at s = S\n"
-    "  --frames N        shape frames of the motion (default 21; 0: none)\n"
+    "  --frames N        shape frames of the motion (default 21, at most 2000; 0: none)\n"
     "  --t T, --set K=V  as for energy\n"
     "  structures and vertices: the path through the states of one to six numeric keys\n"
     "  --key KEY=TO | KEY=FROM:TO | KEY=FROM:TO:LO:HI  a key (t, material.*, structure.*,\n"
@@ -1714,6 +1714,10 @@ static int run_with_plan(run_ctx *r, int (*cmd)(const args *, cf_problem *, cf_p
 {
   cf_plan *plan = NULL;
   cf_status st = cf_plan_alloc(r->p, &plan);
+  if (st != CF_OK && cf_status_is_domain(st)) { /* e.g. gamma = pi/2: the state is no fold (exit 3) */
+    fprintf(stderr, "%s: not an isometric fold: %s (found while planning the crease)\n", r->a->file, cf_strerror(st));
+    return EXIT_DOMAIN;
+  }
   if (st != CF_OK) {
     fprintf(stderr, "%s: cannot plan the problem: %s\n", r->a->file, cf_strerror(st));
     return st == CF_EINVAL ? EXIT_USAGE : EXIT_INTERNAL;

@@ -235,13 +235,9 @@ static cf_status design_pictures(const cf_problem *p, const cf_problem *des, con
            "unset multiplot\nset output\n",
            cf_gpq_str(&gq, png), r->model_name, hlo, hhi, cf_gpq_str(&gq, dat), cf_gpq_str(&gq, dat));
   cf_gpq_free(&gq);
-  st = cf_gnuplot(script);
+  st = cf_plot_commit(png, fin, cf_gnuplot(script));
   unlink(dat);
-  if (st == CF_OK && rename(png, fin) != 0) st = CF_EIO;
-  if (st != CF_OK) {
-    unlink(png);
-    goto out;
-  }
+  if (st != CF_OK) goto out;
   /* energies: design.csv columns t(1) branch(2) role(3) before(4-6) after(7-9) model(10) */
   snprintf(png, dl, "%s/.energy.png.tmp", dir);
   snprintf(fin, dl, "%s/energy.png", dir);
@@ -298,10 +294,8 @@ static cf_status design_pictures(const cf_problem *p, const cf_problem *des, con
              h2, cf_gpq_str(&gq, csv));
   free(h2);
   cf_gpq_free(&gq);
-  st = cf_gnuplot(script);
+  st = cf_plot_commit(png, fin, cf_gnuplot(script));
   unlink(dat);
-  if (st == CF_OK && rename(png, fin) != 0) st = CF_EIO;
-  if (st != CF_OK) unlink(png);
 out:
   cf_gpq_free(&gq);
   free(dat);
@@ -397,8 +391,7 @@ cf_status cf_write_tdesign_files(const cf_tdesign *r, const cf_design_opts *o, c
                "'' every ::1 using 1:7 with linespoints pt 5 title 'after (engine)'\nset output\n",
                cf_gpq_str(&gq, png), vertex ? "vertex" : "structure", cf_gpq_str(&gq, csv));
       cf_gpq_free(&gq);
-      if (cf_gnuplot(script) == CF_OK) rename(png, fin);
-      else unlink(png);
+      (void)cf_plot_commit(png, fin, cf_gnuplot(script)); /* a picture that fails is only missing */
       free(script);
     }
   }

@@ -261,6 +261,7 @@ static cf_status write_motion(const char *dir, int frames, frame_mesh_fn mesh, c
   if (!fdir || !name) goto done;
   snprintf(fdir, dl, "%s/frames", dir);
   if (mkdir(fdir, 0777) != 0 && errno != EEXIST) {
+    if (d) snprintf(d->msg, sizeof d->msg, "cannot create the folder %s: %s", fdir, strerror(errno));
     st = CF_EIO;
     goto done;
   }
@@ -274,15 +275,22 @@ static cf_status write_motion(const char *dir, int frames, frame_mesh_fn mesh, c
     if (st != CF_OK) break;
     snprintf(name, dl, "%s/frame-%04d.vtp", fdir, k);
     st = cf_write_vtp(&m, 1, name);
-    snprintf(name, dl, "%s/frame-%04d.obj", fdir, k);
-    if (st == CF_OK) st = cf_write_obj(&m, name);
+    if (st == CF_OK) {
+      snprintf(name, dl, "%s/frame-%04d.obj", fdir, k);
+      st = cf_write_obj(&m, name);
+    }
+    if (st != CF_OK && d) snprintf(d->msg, sizeof d->msg, "cannot write %s (%s)", name, cf_strerror(st));
     cf_bp(&pvd, "    <DataSet timestep=\"%.9g\" group=\"\" part=\"0\" file=\"frames/frame-%04d.vtp\"/>\n", u, k);
     cf_mesh_clear(&m);
   }
   cf_bp(&pvd, "  </Collection>\n</VTKFile>\n");
   snprintf(name, dl, "%s/motion.pvd", dir);
-  if (st == CF_OK) st = cf_buf_finish(&pvd, name);
-  else free(pvd.b);
+  if (st == CF_OK) {
+    st = cf_buf_finish(&pvd, name);
+    if (st != CF_OK && d) snprintf(d->msg, sizeof d->msg, "cannot write %s (%s)", name, cf_strerror(st));
+  } else {
+    free(pvd.b);
+  }
 done:
   free(fdir);
   free(name);
@@ -324,13 +332,16 @@ cf_status cf_write_path_files(const cf_problem *p, const cf_path *r, const cf_pa
   if (!path) return CF_ENOMEM;
   snprintf(path, dl, "%s/path.csv", dir);
   cf_status st = path_csv(r, path);
-  snprintf(path, dl, "%s/path.json", dir);
-  if (st == CF_OK) st = path_json(r, o, problem_file, path);
-  free(path);
-  if (st != CF_OK) {
-    if (d) snprintf(d->msg, sizeof d->msg, "cannot write path.csv or path.json in %s", dir);
+  if (st == CF_OK) {
+    snprintf(path, dl, "%s/path.json", dir);
+    st = path_json(r, o, problem_file, path);
+  }
+  if (st != CF_OK) { /* the file that failed, and why (a full disk: input/output error) */
+    if (d) snprintf(d->msg, sizeof d->msg, "cannot write %s (%s)", path, cf_strerror(st));
+    free(path);
     return st;
   }
+  free(path);
   if (path_energy_png(r, dir) != CF_OK && d) snprintf(d->msg, sizeof d->msg, "no energy.png (gnuplot failed)");
   if (!r->fixed && !r->quasistatic && r->D == 2 && path_landscape_png(p, r, o, dir) != CF_OK && d)
     snprintf(d->msg, sizeof d->msg, "no landscape.png (gnuplot failed)");
@@ -575,13 +586,16 @@ cf_status cf_write_kpath_files(const cf_problem *p, const cf_kpath *r, const cf_
   if (!path) return CF_ENOMEM;
   snprintf(path, dl, "%s/path.csv", dir);
   cf_status st = kpath_csv(r, path);
-  snprintf(path, dl, "%s/path.json", dir);
-  if (st == CF_OK) st = kpath_json(r, o, problem_file, path);
-  free(path);
-  if (st != CF_OK) {
-    if (d) snprintf(d->msg, sizeof d->msg, "cannot write path.csv or path.json in %s", dir);
+  if (st == CF_OK) {
+    snprintf(path, dl, "%s/path.json", dir);
+    st = kpath_json(r, o, problem_file, path);
+  }
+  if (st != CF_OK) { /* the file that failed, and why (a full disk: input/output error) */
+    if (d) snprintf(d->msg, sizeof d->msg, "cannot write %s (%s)", path, cf_strerror(st));
+    free(path);
     return st;
   }
+  free(path);
   if (kpath_pictures(r, dir) != CF_OK && d) snprintf(d->msg, sizeof d->msg, "no energy.png or landscape.png (gnuplot failed)");
   kpath_frame_data fd = {p, r};
   if (frames > 0 && r->verified) return write_motion(dir, frames, kpath_frame, &fd, d);

@@ -58,7 +58,17 @@ void cf_json_str(FILE *f, const char *s)
 /* gnuplot writes to a temporary name that is renamed when it succeeded */
 cf_status cf_plot_commit(const char *tmp, const char *final, cf_status st)
 {
-  if (st == CF_OK && rename(tmp, final) == 0) return CF_OK;
+  /* gnuplot can exit 0 with an empty or cut picture (a full disk): only a whole PNG is kept */
+  static const unsigned char sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  static const unsigned char iend[8] = {'I', 'E', 'N', 'D', 0xae, 0x42, 0x60, 0x82};
+  if (st == CF_OK) {
+    unsigned char head[8], tail[8];
+    FILE *f = fopen(tmp, "rb");
+    int whole = f && fread(head, 1, 8, f) == 8 && memcmp(head, sig, 8) == 0 && fseek(f, -8, SEEK_END) == 0 &&
+                fread(tail, 1, 8, f) == 8 && memcmp(tail, iend, 8) == 0;
+    if (f) fclose(f);
+    if (whole && rename(tmp, final) == 0) return CF_OK;
+  }
   unlink(tmp);
   return CF_EIO;
 }

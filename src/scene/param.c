@@ -596,7 +596,8 @@ cf_status cf_param_set(cf_problem *p, const cf_param *prm, double v)
   case P_S:
     if (prm->index == 0) c->s1 = v;
     else c->s2 = v;
-    return c->s1 < c->s2 ? CF_OK : CF_EINVAL;
+    /* the limit of a file's crease.s (problem.c), so that a scan row is what energy says */
+    return c->s1 < c->s2 && c->s2 - c->s1 <= CF_CREASE_MAX_LENGTH ? CF_OK : CF_EINVAL;
   case P_START: c->start[prm->index] = v; return CF_OK;
   case P_HEADING: c->heading = v; return CF_OK;
   case P_HEADING_DEG: c->heading = v * CF_PI / 180.0; return CF_OK;

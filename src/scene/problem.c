@@ -399,8 +399,9 @@ static int parse_number(const char *s, double *v)
   char *end;
   errno = 0;
   *v = strtod(s, &end);
+  if (end == s) return 0; /* no number at all (a text of spaces read as 0 once) */
   while (*end == ' ') end++;
-  return *end == 0 && end != s;
+  return *end == 0;
 }
 
 static cf_status number(const where *w, node *n, double *v)
