@@ -126,16 +126,18 @@ check-sanitize: setup
 check-valgrind: build
 	cd $(BUILD) && CF_VALGRIND=1 ctest --no-tests=error --output-on-failure -L fast -j$(JOBS)
 
-# libFuzzer on the problem-file reader and the expression reader, FUZZ_SECONDS each
+# libFuzzer on the problem-file reader, the expression reader and the command line, FUZZ_SECONDS each
 FUZZ_SECONDS ?= 60
 fuzz: setup
 	CC=clang cmake -S . -B $(BUILD)-fuzz -DCMAKE_BUILD_TYPE=Debug -DCF_FUZZ=ON
-	cmake --build $(BUILD)-fuzz -j$(JOBS) --target fuzz_problem fuzz_expr
-	@mkdir -p $(BUILD)-fuzz/corpus-problem $(BUILD)-fuzz/corpus-expr
+	cmake --build $(BUILD)-fuzz -j$(JOBS) --target fuzz_problem fuzz_expr fuzz_cli
+	@mkdir -p $(BUILD)-fuzz/corpus-problem $(BUILD)-fuzz/corpus-expr $(BUILD)-fuzz/corpus-cli
 	$(BUILD)-fuzz/tests/fuzz_problem -max_total_time=$(FUZZ_SECONDS) -timeout=10 -rss_limit_mb=2048 \
 	  $(BUILD)-fuzz/corpus-problem tests/fuzz/seeds-problem
 	$(BUILD)-fuzz/tests/fuzz_expr -max_total_time=$(FUZZ_SECONDS) -timeout=10 -rss_limit_mb=2048 \
 	  $(BUILD)-fuzz/corpus-expr tests/fuzz/seeds-expr
+	$(BUILD)-fuzz/tests/fuzz_cli -max_total_time=$(FUZZ_SECONDS) -timeout=10 -rss_limit_mb=2048 \
+	  $(BUILD)-fuzz/corpus-cli tests/fuzz/seeds-cli
 
 clean:
 	rm -rf $(BUILD) $(BUILD)-asan $(BUILD)-fuzz $(OUT)

@@ -1775,9 +1775,10 @@ static const struct {
     {"design", &usage_design, run_design, run_tdesign, run_tdesign},
 };
 
-int main(int argc, char **argv)
+/* The command line read into a (its command's row in *cmd): -1 to go on, else the exit code (the
+ * help, the version, a usage error).  Shared by main and the fuzz target's cf_cli_parse. */
+static int read_command_line(int argc, char **argv, args *a, size_t *cmd)
 {
-  gsl_set_error_handler_off();
   if (argc < 2 || strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0) {
     fputs(usage_main, argc < 2 ? stderr : stdout);
     return argc < 2 ? EXIT_USAGE : EXIT_OK;
@@ -1786,22 +1787,40 @@ int main(int argc, char **argv)
     printf("curvefold %s (scan across processes: %s)\n", CF_VERSION, cf_mpi_available() ? "mpi" : "no mpi");
     return EXIT_OK;
   }
-  args a;
-  memset(&a, 0, sizeof a);
-  a.cmd = argv[1];
-  cf_path_opts_default(&a.po);
-  cf_design_opts_default(&a.dopt);
-  a.frames = 21;
-  for (int k = 0; k < CF_KPATH_MAX; k++) a.scale[k] = 1;
+  memset(a, 0, sizeof *a);
+  a->cmd = argv[1];
+  cf_path_opts_default(&a->po);
+  cf_design_opts_default(&a->dopt);
+  a->frames = 21;
+  for (int k = 0; k < CF_KPATH_MAX; k++) a->scale[k] = 1;
   size_t c = 0, ncmd = sizeof commands / sizeof commands[0];
-  while (c < ncmd && strcmp(a.cmd, commands[c].name) != 0) c++;
-  if (c == ncmd) return usage_error(usage_main, "unknown command \"%s\"", a.cmd);
-  int rc = parse_args(argc, argv, &a, *commands[c].usage);
-  if (rc >= 0) {
-    free_set_files(&a);
-    return rc;
-  }
+  while (c < ncmd && strcmp(a->cmd, commands[c].name) != 0) c++;
+  if (c == ncmd) return usage_error(usage_main, "unknown command \"%s\"", a->cmd);
+  *cmd = c;
+  int rc = parse_args(argc, argv, a, *commands[c].usage);
+  if (rc >= 0) free_set_files(a);
+  return rc;
+}
 
+#ifdef CF_CLI_FUZZ
+/* tests/fuzz/fuzz_cli.c: the command line alone (no problem is read, nothing is written) */
+int cf_cli_parse(int argc, char **argv);
+int cf_cli_parse(int argc, char **argv)
+{
+  args a;
+  size_t c;
+  int rc = read_command_line(argc, argv, &a, &c);
+  if (rc < 0) free_set_files(&a);
+  return rc < 0 ? EXIT_OK : rc;
+}
+#else
+int main(int argc, char **argv)
+{
+  gsl_set_error_handler_off();
+  args a;
+  size_t c = 0;
+  int rc = read_command_line(argc, argv, &a, &c);
+  if (rc >= 0) return rc;
   cf_problem p;
   cf_diag d;
   cf_status st = cf_problem_load(a.file, a.sets, a.nsets, &p, &d);
@@ -1812,3 +1831,4 @@ int main(int argc, char **argv)
   cf_problem_clear(&p);
   return rc;
 }
+#endif
