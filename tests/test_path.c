@@ -127,6 +127,9 @@ int main(void)
   check_true(r.verified, "the barrier path passes the dense re-check");
   check_rel(r.peak, ref.reference, REF_TOL, "the barrier is within 0.5% of the reference");
   check_true(r.objective_value >= r.peak - 1e-9, "the epigraph variable bounds the re-checked peak");
+  /* a sound barrier: bounded below by the end states' energies, so it reaches the end's energy
+   * exactly here (before, it stopped 1 % above it, where its first guess started) */
+  check_rel(r.objective_value, closed(2, 0.8), 1e-9, "the barrier's value is the end's energy (1e-9)");
   cf_path_clear(&r);
   cf_path_clear(&ref);
 

@@ -530,7 +530,9 @@ static void constraints(unsigned m, double *res, unsigned n, const double *x, do
     res[per * j + 1] = c->o->margin_kappa + SLACK * 1e-2 - c->mk[j];
     res[per * j + 2] = c->o->self_gap + SLACK * c->st.len - c->ms[j];
     res[per * j + 3] = c->o->tile_gap >= 0 ? c->o->tile_gap + SLACK * c->st.len - c->mt[j] : -1.0;
-    if (c->barrier) res[per * j + 4] = c->E[j] - x[c->N * D];
+    /* a sample that is no fold never lowers the barrier: its constraint is violated, whatever the
+     * epigraph variable (its energy 0 would otherwise let the peak fall through an obstacle) */
+    if (c->barrier) res[per * j + 4] = c->status[j] == CF_OK ? c->E[j] - x[c->N * D] : 1.0;
     if (!grad) continue;
     for (int im = 0; im < c->N; im++) {
       double dwt, wt = weight_of(c->su[j], c->npts, im + 1, &dwt);
@@ -540,10 +542,10 @@ static void constraints(unsigned m, double *res, unsigned n, const double *x, do
         grad[(size_t)(per * j + 1) * n + (size_t)(im * D + d)] = -c->gmk[j * D + d] * wt;
         grad[(size_t)(per * j + 2) * n + (size_t)(im * D + d)] = -c->gms[j * D + d] * wt;
         if (c->o->tile_gap >= 0) grad[(size_t)(per * j + 3) * n + (size_t)(im * D + d)] = -c->gmt[j * D + d] * wt;
-        if (c->barrier) grad[(size_t)(per * j + 4) * n + (size_t)(im * D + d)] = c->gE[j * D + d] * wt;
+        if (c->barrier && c->status[j] == CF_OK) grad[(size_t)(per * j + 4) * n + (size_t)(im * D + d)] = c->gE[j * D + d] * wt;
       }
     }
-    if (c->barrier) grad[(size_t)(per * j + 4) * n + (size_t)(c->N * D)] = -1.0;
+    if (c->barrier && c->status[j] == CF_OK) grad[(size_t)(per * j + 4) * n + (size_t)(c->N * D)] = -1.0;
   }
 }
 
@@ -794,7 +796,15 @@ static cf_status run_opt(const cf_problem *p, const cf_path_opts *o, cf_path *r,
   }
   if (c.barrier) {
     x[N * D] = r->peak > 0 ? r->peak * 1.01 : 1.0; /* the re-checked peak of the current path */
-    lb[N * D] = 0;
+    /* a sound barrier: the peak of any path is at least the end states' energies (they are fixed),
+     * so the epigraph variable never goes below them */
+    double ends = 0;
+    for (int k = 0; k < 2; k++) {
+      cf_energy e;
+      if (!(k == 0 && r->start_flat) && state_energy(&c.st, k ? x1 : x0, &e) == CF_OK) ends = fmax(ends, e.total);
+    }
+    lb[N * D] = ends;
+    x[N * D] = fmax(x[N * D], ends);
     ub[N * D] = HUGE_VAL;
     if (!cf_nlopt_unboxed(o->algorithm)) ub[N * D] = 10 * (r->peak + 1); /* global algorithms need a finite box */
   }
@@ -818,6 +828,8 @@ static cf_status run_opt(const cf_problem *p, const cf_path_opts *o, cf_path *r,
   r->energy_evals = c.st.evals;
   /* independent dense re-check: NLopt 2.7.1 can report success with violated constraints */
   st = cf_path_check(p, r, o);
+  /* the barrier's value is the path's peak: never below the largest energy the re-check found */
+  if (st == CF_OK && c.barrier && r->objective_value < r->peak) r->objective_value = r->peak;
   if (st == CF_OK && res < 0 && res != CF_NLOPT_ROUNDOFF_LIMITED) r->verified = 0;
   r->algorithm = o->algorithm;
 out:
