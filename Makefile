@@ -136,7 +136,7 @@ fuzz: setup
 	  $(BUILD)-fuzz/corpus-problem tests/fuzz/seeds-problem
 	$(BUILD)-fuzz/tests/fuzz_expr -max_total_time=$(FUZZ_SECONDS) -timeout=10 -rss_limit_mb=2048 \
 	  $(BUILD)-fuzz/corpus-expr tests/fuzz/seeds-expr
-	$(BUILD)-fuzz/tests/fuzz_cli -max_total_time=$(FUZZ_SECONDS) -timeout=10 -rss_limit_mb=2048 \
+	$(BUILD)-fuzz/tests/fuzz_cli -max_total_time=$(FUZZ_SECONDS) -timeout=10 -rss_limit_mb=2048 -close_fd_mask=3 \
 	  $(BUILD)-fuzz/corpus-cli tests/fuzz/seeds-cli
 
 clean:

@@ -389,7 +389,7 @@ static int parse_design_option(int argc, char **argv, int *ip, args *a, const ch
     a->sets[a->nsets++] = argv[i + 1];
   } else if (strcmp(o, "--help") == 0) {
     fputs(usage, stdout);
-    exit(EXIT_OK);
+    return EXIT_OK; /* no exit(): the caller frees what the arguments read */
   } else {
     return usage_error(usage, "unknown option \"%s\"", o);
   }
@@ -403,7 +403,7 @@ static int parse_args(int argc, char **argv, args *a, const char *usage)
     int more = i + 1 < argc;
     if (strcmp(o, "--help") == 0 || strcmp(o, "-h") == 0) {
       fputs(usage, stdout);
-      exit(EXIT_OK);
+      return EXIT_OK; /* no exit(): the caller frees what the arguments read (found by fuzz_cli) */
     } else if (strcmp(o, "--json") == 0 && a->cmd[0] == 'e') {
       a->json = 1;
     } else if (strcmp(o, "--t") == 0 && strcmp(a->cmd, "check") != 0) {

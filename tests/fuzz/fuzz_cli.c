@@ -3,7 +3,7 @@
  * options, --set and --set-file, the caps): no crash, hang or leak.  No problem file is read and
  * nothing is written (cf_cli_parse stops after the arguments).  Inputs naming /dev, /proc or /sys
  * are skipped: --set-file /dev/stdin would wait for input, which is the terminal's behaviour, not a
- * bug. */
+ * bug.  Run with -close_fd_mask=3 (make fuzz): the usage texts of a million runs are not the point. */
 #include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -11,16 +11,7 @@
 #include <string.h>
 
 int cf_cli_parse(int argc, char **argv);
-int LLVMFuzzerInitialize(int *argc, char ***argv);
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
-
-int LLVMFuzzerInitialize(int *argc, char ***argv)
-{
-  (void)argc, (void)argv;
-  /* the usage texts of a million runs are not the point */
-  if (!freopen("/dev/null", "w", stdout) || !freopen("/dev/null", "w", stderr)) return 0;
-  return 0;
-}
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
