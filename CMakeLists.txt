@@ -56,11 +56,47 @@ set(CF_SOURCES)
 foreach(l ${CF_LAYERS})
   list(APPEND CF_SOURCES ${CF_SRC_${l}})
 endforeach()
-add_library(curvefold ${CF_SOURCES})
-target_include_directories(curvefold PUBLIC include PRIVATE src)
-target_compile_definitions(curvefold PRIVATE CF_VERSION_STRING="${PROJECT_VERSION}")
-target_link_libraries(curvefold PRIVATE GSL::gsl SUNDIALS::cvodes_shared NLopt::nlopt
-  PkgConfig::YAML ZLIB::ZLIB Threads::Threads OpenMP::OpenMP_C PUBLIC m)
+# The sources are compiled once (position independent) for both libraries: the static one (the
+# CLI, tests and benchmarks link it: they may use internal functions) and the shared one (SONAME
+# libcurvefold.so.0; it exports only the functions the public headers declare).
+add_library(curvefold_objects OBJECT ${CF_SOURCES})
+set_target_properties(curvefold_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(curvefold_objects PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> PRIVATE src)
+target_compile_definitions(curvefold_objects PRIVATE CF_VERSION_STRING="${PROJECT_VERSION}")
+set(CF_DEPS GSL::gsl SUNDIALS::cvodes_shared NLopt::nlopt PkgConfig::YAML ZLIB::ZLIB Threads::Threads OpenMP::OpenMP_C)
+target_link_libraries(curvefold_objects PRIVATE ${CF_DEPS})
+
+add_library(curvefold STATIC $<TARGET_OBJECTS:curvefold_objects>)
+target_include_directories(curvefold PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                                            $<INSTALL_INTERFACE:include>)
+target_link_libraries(curvefold PRIVATE ${CF_DEPS} PUBLIC m)
+set_target_properties(curvefold PROPERTIES EXPORT_NAME curvefold_static)
+
+# the exported symbols: every cf_ function the public headers declare (a linker version script
+# made from the headers, so that it cannot drift from them; tests/test_install.sh checks the .so)
+file(GLOB CF_PUBLIC_HEADERS ${PROJECT_SOURCE_DIR}/include/curvefold/*.h)
+set(CF_EXPORTS "")
+foreach(h ${CF_PUBLIC_HEADERS})
+  file(READ ${h} txt)
+  string(REGEX MATCHALL "\n[A-Za-z][A-Za-z0-9_ *]*[ *]cf_[A-Za-z0-9_]+ *[(]" decls "${txt}")
+  foreach(dcl ${decls})
+    string(REGEX REPLACE ".*[ *](cf_[A-Za-z0-9_]+) *[(]$" "\\1" name "${dcl}")
+    list(APPEND CF_EXPORTS ${name})
+  endforeach()
+endforeach()
+list(REMOVE_DUPLICATES CF_EXPORTS)
+list(SORT CF_EXPORTS)
+string(JOIN ";\n    " CF_EXPORT_LINES ${CF_EXPORTS})
+file(WRITE ${PROJECT_BINARY_DIR}/curvefold.map "CURVEFOLD_0 {\n  global:\n    ${CF_EXPORT_LINES};\n  local: *;\n};\n")
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CF_PUBLIC_HEADERS})
+
+add_library(curvefold_shared SHARED $<TARGET_OBJECTS:curvefold_objects>)
+target_include_directories(curvefold_shared PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                                                   $<INSTALL_INTERFACE:include>)
+target_link_libraries(curvefold_shared PRIVATE ${CF_DEPS} PUBLIC m)
+target_link_options(curvefold_shared PRIVATE -Wl,--version-script=${PROJECT_BINARY_DIR}/curvefold.map -Wl,--no-undefined)
+set_target_properties(curvefold_shared PROPERTIES OUTPUT_NAME curvefold VERSION ${PROJECT_VERSION} SOVERSION 0
+                                                  EXPORT_NAME curvefold LINK_DEPENDS ${PROJECT_BINARY_DIR}/curvefold.map)
 
 add_executable(curvefold_cli src/cli/main.c src/cli/mpi.c)
 set_target_properties(curvefold_cli PROPERTIES OUTPUT_NAME curvefold)
@@ -69,6 +105,29 @@ if(MPI_C_FOUND AND NOT CF_NO_MPI)
   target_link_libraries(curvefold_cli PRIVATE MPI::MPI_C)
   target_compile_definitions(curvefold_cli PRIVATE CF_HAVE_MPI=1)
 endif()
+
+# ---------------------------------------------------------------- install
+# make install / cmake --install: both libraries, the headers, the CLI and its man page,
+# curvefold.pc and the CMake package curvefold (targets curvefold::curvefold, the shared library,
+# and curvefold::curvefold_static, which brings its dependencies through find_dependency)
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS curvefold curvefold_shared EXPORT curvefoldTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS curvefold_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES include/curvefold.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/curvefold DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES docs/curvefold.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+file(RELATIVE_PATH CF_PC_TO_PREFIX ${CMAKE_INSTALL_FULL_LIBDIR}/pkgconfig ${CMAKE_INSTALL_PREFIX})
+configure_file(cmake/curvefold.pc.in ${PROJECT_BINARY_DIR}/curvefold.pc @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/curvefold.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+install(EXPORT curvefoldTargets NAMESPACE curvefold:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/curvefold)
+configure_package_config_file(cmake/curvefoldConfig.cmake.in ${PROJECT_BINARY_DIR}/curvefoldConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/curvefold)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/curvefoldConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/curvefoldConfig.cmake ${PROJECT_BINARY_DIR}/curvefoldConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/curvefold)
 
 enable_testing()
 add_subdirectory(tests)

@@ -1,7 +1,7 @@
 # curvefold: the two commands of the README, and the set-up they share.
 #   make demo   install what is missing, build, run the main job on problems/annulus.yaml
 #   make check  install what is missing, build, run the whole test suite (ctest)
-# Other targets: setup build bench check-sanitize check-valgrind fuzz clean
+# Other targets: setup build install bench check-sanitize check-valgrind fuzz clean
 
 PACKAGES := cmake make pkg-config gcc libc6-dev libgsl-dev libsundials-dev libmatheval-dev \
             libyaml-dev zlib1g-dev libnlopt-dev gnuplot-nox valgrind clang libclang-rt-14-dev \
@@ -9,8 +9,9 @@ PACKAGES := cmake make pkg-config gcc libc6-dev libgsl-dev libsundials-dev libma
 BUILD    ?= build
 JOBS     ?= 2
 OUT      ?= out
+PREFIX   ?= /usr/local
 
-.PHONY: all setup build demo check bench accuracy buckling check-sanitize check-valgrind fuzz clean
+.PHONY: all setup build install demo check bench accuracy buckling check-sanitize check-valgrind fuzz clean
 
 all: build
 
@@ -33,6 +34,10 @@ $(BUILD)/CMakeCache.txt:
 
 build: setup $(BUILD)/CMakeCache.txt
 	cmake --build $(BUILD) -j$(JOBS)
+
+# the libraries (shared and static), headers, CLI, man page, curvefold.pc and the CMake package
+install: build
+	cmake --install $(BUILD) --prefix $(PREFIX)
 
 demo: build
 	@mkdir -p $(OUT)

@@ -74,3 +74,10 @@ set_tests_properties(test_check_docs PROPERTIES LABELS fast)
 add_test(NAME test_hostile COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_hostile.sh $<TARGET_FILE:curvefold_cli>
          ${PROJECT_SOURCE_DIR}/problems)
 set_tests_properties(test_hostile PROPERTIES LABELS hostile)
+# the installed tree as users meet it: the example built through pkg-config and find_package,
+# shared and static (tests/test_install.sh)
+# (not in the sanitizer build: its libraries need the sanitizers' runtime in every program)
+if(NOT CF_SANITIZE AND NOT CF_FUZZ)
+  add_test(NAME test_install COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_install.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+  set_tests_properties(test_install PROPERTIES LABELS install)
+endif()

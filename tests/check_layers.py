@@ -33,7 +33,7 @@ def layers_of(src):
 
 def objects(build):
     out = {}
-    for top in ('CMakeFiles/curvefold.dir/src', 'CMakeFiles/curvefold_cli.dir/src'):
+    for top in ('CMakeFiles/curvefold_objects.dir/src', 'CMakeFiles/curvefold_cli.dir/src'):
         root = os.path.join(build, top)
         for d, _, files in os.walk(root):
             for f in files:
