@@ -51,7 +51,8 @@ set(CF_SRC_orbit src/orbit/group.c src/orbit/structure.c src/orbit/miura.c src/o
 set(CF_SRC_scene src/scene/problem.c src/scene/param.c src/scene/scene.c)
 set(CF_SRC_solve src/solve/nlopt.c src/solve/grid.c)
 set(CF_SRC_app   src/app/scan.c src/app/path.c src/app/kpath.c src/app/design.c src/app/tdesign.c)
-set(CF_SRC_io    src/io/text.c src/io/plot.c src/io/mesh_out.c src/io/scan_out.c src/io/path_out.c src/io/design_out.c)
+set(CF_SRC_io    src/io/text.c src/io/plot.c src/io/mesh_out.c src/io/scan_out.c src/io/path_out.c src/io/design_out.c
+                 src/io/energy_out.c)
 set(CF_SOURCES)
 foreach(l ${CF_LAYERS})
   list(APPEND CF_SOURCES ${CF_SRC_${l}})

@@ -46,6 +46,12 @@ cf_status cf_write_path_files(const cf_problem *p, const cf_path *r, const cf_pa
 cf_status cf_write_kpath_files(const cf_problem *p, const cf_kpath *r, const cf_kpath_opts *o, const char *problem_file,
                                const char *dir, int frames, cf_diag *d);
 
+/* A single crease's energy e at t as the JSON object of `curvefold energy --json` (one line, no
+ * newline) into buf; CF_EINVAL when cap is too small.  The thickness model of a tile as it names
+ * it ("constant", "profile h(s)", ...). */
+cf_status cf_energy_json(const cf_problem *p, const cf_energy *e, double t, char *buf, size_t cap);
+const char *cf_tile_thickness_model(const cf_tile *t);
+
 #ifdef __cplusplus
 }
 #endif

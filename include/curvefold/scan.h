@@ -61,6 +61,14 @@ void cf_scan_clear(cf_scan *r);
 cf_status cf_scan_lock(const char *dir, int *fd, cf_diag *d);
 void cf_scan_unlock(int fd);
 
+/* The grid of the axes in memory, for a host program (no chunks, no files): N = the product of the
+ * axes' n points, the first axis fastest (scan.csv's order), each as cf_scan_run computes it (the
+ * same bits).  Caller-owned arrays: E (3 N: left, right, total; NaN where no fold), abserr (N),
+ * margin (3 N: rulings left, right, kappa; inf where not defined), fail_s (N; NaN where a fold),
+ * status (N).  threads <= 0: all cores. */
+cf_status cf_scan_grid(const cf_problem *p, size_t naxes, const cf_axis *axes, int threads, double *E, double *abserr,
+                       double *margin, double *fail_s, int *status);
+
 #ifdef __cplusplus
 }
 #endif

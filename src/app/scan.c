@@ -344,6 +344,24 @@ static cf_status set_point(cf_problem *p, size_t naxes, const cf_axis *axes, lon
   return CF_OK;
 }
 
+/* Point i of the grid in q (a thread's own copy of the problem, with its plan for a single
+ * crease): the energy as `energy` computes it, a failure's status in e->status */
+static void point_energy(cf_problem *q, cf_plan *plan, size_t naxes, const cf_axis *axes, long i, cf_energy *e)
+{
+  memset(e, 0, sizeof *e);
+  cf_status ps = set_point(q, naxes, axes, i);
+  if (ps == CF_OK && (q->vertex || q->structure)) {
+    cf_scene_energy(q, e, NULL, 0); /* fills e, a failure included */
+  } else if (ps == CF_OK) {
+    ps = cf_plan_update(plan);
+    if (ps == CF_OK) cf_plan_energy(plan, q->t, e);
+  }
+  if (ps != CF_OK) {
+    cf_energy_no_margins(e);
+    e->status = ps;
+  }
+}
+
 static void diag(cf_diag *d, const char *file, const char *msg)
 {
   if (!d) return;
@@ -422,18 +440,7 @@ cf_status cf_scan_run(const cf_problem *p, size_t naxes, const cf_axis *axes, co
       char *w = buf + strlen(buf);
       for (long i = first; i < first + count; i++) {
         cf_energy e;
-        memset(&e, 0, sizeof e);
-        cf_status ps = set_point(&q, naxes, axes, i);
-        if (ps == CF_OK && (q.vertex || q.structure)) {
-          cf_scene_energy(&q, &e, NULL, 0); /* fills e, a failure included */
-        } else if (ps == CF_OK) {
-          ps = cf_plan_update(plan);
-          if (ps == CF_OK) cf_plan_energy(plan, q.t, &e);
-        }
-        if (ps != CF_OK) {
-          cf_energy_no_margins(&e);
-          e.status = ps;
-        }
+        point_energy(&q, plan, naxes, axes, i, &e);
         long rest = i;
         for (size_t k = 0; k < naxes; k++) {
           w += cf_fmt17(cf_axis_value(&axes[k], rest % axes[k].n), w);
@@ -586,4 +593,55 @@ cf_status cf_scan_collect(size_t naxes, const cf_axis *axes, const cf_scan_opts 
   }
   if (st != CF_OK) cf_scan_clear(r);
   return st;
+}
+
+/* The grid in memory (for a host program: no chunks, no files), every point computed as
+ * cf_scan_run computes it, so that the values are the bits scan.csv holds. */
+cf_status cf_scan_grid(const cf_problem *p, size_t naxes, const cf_axis *axes, int threads, double *E, double *abserr,
+                       double *margin, double *fail_s, int *status)
+{
+  if (naxes < 1 || naxes > CF_SCAN_MAX_AXES) return CF_EINVAL;
+  for (size_t k = 0; k < naxes; k++)
+    if (axes[k].n < 1) return CF_EINVAL;
+  long N = total_points(naxes, axes);
+  cf_status result = CF_OK;
+#ifdef _OPENMP
+  int nth = threads > 0 ? threads : omp_get_max_threads();
+#pragma omp parallel num_threads(nth)
+#else
+  (void)threads;
+#endif
+  {
+    cf_problem q;
+    cf_plan *plan = NULL;
+    cf_status st = cf_problem_clone(p, &q);
+    if (st == CF_OK && !q.structure && !q.vertex) st = cf_plan_alloc(&q, &plan);
+    if (st != CF_OK) {
+#ifdef _OPENMP
+#pragma omp critical
+#endif
+      if (result == CF_OK) result = st;
+    }
+#ifdef _OPENMP
+#pragma omp for schedule(dynamic, 256)
+#endif
+    for (long i = 0; i < N; i++) {
+      if (st != CF_OK) continue;
+      cf_energy e;
+      point_energy(&q, plan, naxes, axes, i, &e);
+      status[i] = e.status;
+      int ok = e.status == CF_OK;
+      E[3 * i] = ok ? e.tile[0].energy : (double)NAN;
+      E[3 * i + 1] = ok ? e.tile[1].energy : (double)NAN;
+      E[3 * i + 2] = ok ? e.total : (double)NAN;
+      abserr[i] = ok ? e.abserr : (double)NAN;
+      margin[3 * i] = e.tile[0].margin_rulings;
+      margin[3 * i + 1] = e.tile[1].margin_rulings;
+      margin[3 * i + 2] = e.margin_kappa;
+      fail_s[i] = ok ? (double)NAN : e.fail_s;
+    }
+    cf_plan_free(plan);
+    if (st == CF_OK || plan) cf_problem_clear(&q);
+  }
+  return result;
 }

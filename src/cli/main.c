@@ -609,14 +609,6 @@ static int report_energy_failure(const char *file, const cf_energy *e)
   return EXIT_INTERNAL;
 }
 
-/* the thickness model of a tile, as energy reports it (the log form is exact for the first three) */
-static const char *thickness_model(const cf_tile *t)
-{
-  if (t->hx) return "sheet h(x, y), numerical along the rulings";
-  if (t->h) return cf_field_get_kind(t->h) == CF_FIELD_BERNSTEIN ? "profile h(s), Bernstein" : "profile h(s)";
-  return "constant";
-}
-
 static int cmd_energy(const args *a, cf_problem *p, cf_plan *plan)
 {
   double t = a->has_t ? a->t : p->t;
@@ -624,15 +616,9 @@ static int cmd_energy(const args *a, cf_problem *p, cf_plan *plan)
   cf_plan_energy(plan, t, &e);
   if (e.status != CF_OK) return report_energy_failure(a->file, &e);
   if (a->json) {
-    printf("{\"tiles\":[");
-    for (int i = 0; i < 2; i++)
-      printf("%s{\"side\":\"%s\",\"surface\":%d,\"energy\":%.17g,\"abserr\":%.3g,\"panels\":%d,"
-             "\"evals\":%d,\"kinks\":%zu,\"thickness\":\"%s\"}",
-             i ? "," : "", cf_side_name(e.tile[i].side), e.tile[i].surface, e.tile[i].energy,
-             e.tile[i].abserr, e.tile[i].panels, e.tile[i].evals, e.tile[i].nkinks, thickness_model(&p->tile[i]));
-    printf("],\"total\":%.17g,\"abserr\":%.3g,\"feasible\":true,\"t\":%.17g,\"branch\":\"%c\","
-           "\"method\":\"%s\"}\n",
-           e.total, e.abserr, t, p->branch == CF_BRANCH_A ? 'A' : 'B', e.method);
+    char json[2048];
+    if (cf_energy_json(p, &e, t, json, sizeof json) != CF_OK) return EXIT_INTERNAL;
+    printf("%s\n", json);
   } else {
     printf("problem: %s  t = %.17g  branch %c  method: %s\n", a->file, t,
            p->branch == CF_BRANCH_A ? 'A' : 'B', e.method);
@@ -641,7 +627,7 @@ static int cmd_energy(const args *a, cf_problem *p, cf_plan *plan)
              e.tile[i].surface, e.tile[i].energy, e.tile[i].abserr);
     printf("total: %.17g  +- %.2g\n", e.total, e.abserr);
     if (p->tile[0].h || p->tile[0].hx || p->tile[1].h || p->tile[1].hx)
-      printf("thickness: left %s; right %s\n", thickness_model(&p->tile[0]), thickness_model(&p->tile[1]));
+      printf("thickness: left %s; right %s\n", cf_tile_thickness_model(&p->tile[0]), cf_tile_thickness_model(&p->tile[1]));
   }
   return EXIT_OK;
 }
