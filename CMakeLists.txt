@@ -42,7 +42,7 @@ endif()
 
 # The library's layers, bottom to top: each folder calls only the folders above it in this list
 # (tests/check_layers.py, run by make check, derives the calls from the objects and enforces it).
-set(CF_LAYERS base core orbit scene solve app io)
+set(CF_LAYERS base core orbit scene solve app io embed)
 set(CF_SRC_base  src/base/status.c src/base/fmt.c src/base/clock.c src/base/atomic.c)
 set(CF_SRC_core  src/core/expr.c src/core/field.c src/core/crease.c src/core/frame.c src/core/tile.c
                  src/core/energy.c src/core/gradient.c src/core/mesh.c src/core/collide.c)
@@ -53,6 +53,7 @@ set(CF_SRC_solve src/solve/nlopt.c src/solve/grid.c)
 set(CF_SRC_app   src/app/scan.c src/app/path.c src/app/kpath.c src/app/design.c src/app/tdesign.c)
 set(CF_SRC_io    src/io/text.c src/io/plot.c src/io/mesh_out.c src/io/scan_out.c src/io/path_out.c src/io/design_out.c
                  src/io/energy_out.c)
+set(CF_SRC_embed src/embed/embed.c)
 set(CF_SOURCES)
 foreach(l ${CF_LAYERS})
   list(APPEND CF_SOURCES ${CF_SRC_${l}})

@@ -1,17 +1,17 @@
 # curvefold: the two commands of the README, and the set-up they share.
 #   make demo   install what is missing, build, run the main job on problems/annulus.yaml
 #   make check  install what is missing, build, run the whole test suite (ctest)
-# Other targets: setup build install bench check-sanitize check-valgrind fuzz clean
+# Other targets: setup build install python bench check-sanitize check-valgrind fuzz clean
 
 PACKAGES := cmake make pkg-config gcc libc6-dev libgsl-dev libsundials-dev libmatheval-dev \
             libyaml-dev zlib1g-dev libnlopt-dev gnuplot-nox valgrind clang libclang-rt-14-dev \
-            libopenmpi-dev openmpi-bin libomp-dev bc python3
+            libopenmpi-dev openmpi-bin libomp-dev bc python3 python3-numpy python3-pytest
 BUILD    ?= build
 JOBS     ?= 2
 OUT      ?= out
 PREFIX   ?= /usr/local
 
-.PHONY: all setup build install demo check bench accuracy buckling check-sanitize check-valgrind fuzz clean
+.PHONY: all setup build install python demo check bench accuracy buckling check-sanitize check-valgrind fuzz clean
 
 all: build
 
@@ -38,6 +38,14 @@ build: setup $(BUILD)/CMakeCache.txt
 # the libraries (shared and static), headers, CLI, man page, curvefold.pc and the CMake package
 install: build
 	cmake --install $(BUILD) --prefix $(PREFIX)
+
+# the Python package for the system python3 (import curvefold), with the shared library inside it
+PYDIR ?= $(shell /usr/bin/python3 -c "import site; print(site.getsitepackages()[0])")
+python: build
+	@mkdir -p $(PYDIR)/curvefold
+	cp python/curvefold/__init__.py $(PYDIR)/curvefold/
+	cp $(BUILD)/libcurvefold.so.0 $(PYDIR)/curvefold/
+	@echo "installed the curvefold package in $(PYDIR)/curvefold"
 
 demo: build
 	@mkdir -p $(OUT)

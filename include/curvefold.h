@@ -13,6 +13,7 @@
  *   solve  the one NLopt driver, searches on grids of states           (internal)
  *   app    scans, folding paths, paths over keys, thickness design     scan.h path.h kpath.h design.h
  *   io     VTK, OBJ, FOLD, CSV and JSON writers, pictures              output.h
+ *   embed  handles and plain arrays for host programs and bindings     embed.h
  *   cli    the curvefold command (src/cli)
  *
  * Conventions and formulas: docs/THEORY.md (cited as T§n); the library's use: docs/API.md.
@@ -50,6 +51,7 @@
 #include "curvefold/kpath.h"
 #include "curvefold/design.h"
 #include "curvefold/output.h"
+#include "curvefold/embed.h"
 
 
 #endif

@@ -1,0 +1,226 @@
+"""curvefold for Python: curved-tile origami on NumPy.
+
+    import curvefold as cf
+    p = cf.Problem("problems/annulus.yaml", set={"crease.folded.tau": 0.5})  # or text="..."
+    e = p.energy(t=1.0)     # the same dict as `curvefold energy --json`
+    g = p.scan({"crease.folded.kappa": (1.05, 3.0, 400), "crease.folded.tau": (-0.3, 0.3, 200)})
+    g["E_total"].shape      # (400, 200): the same bits as `curvefold scan`; g["axes"] holds the axes
+    m = p.shape(t=1.0)      # {"vertices": (n, 3), "flat": (n, 2), "normals": (n, 3), "faces": (m, 3), "tile": (m,)}
+
+The binding is ctypes over the shared library's embedding API (include/curvefold/embed.h):
+opaque handles and arrays NumPy owns, no struct layouts copied here.  ctypes releases the GIL
+during every call, so other Python threads run while a scan computes.  Errors raise subclasses
+of curvefold.Error with the CLI's exit code and message (file, line and column for input).
+
+The library is found as $CURVEFOLD_LIB, else libcurvefold.so.0 next to this file (an installed
+package, `make python`), else the system's (ldconfig)."""
+
+import ctypes
+import ctypes.util
+import json
+import os
+
+import numpy as np
+
+__all__ = ["Problem", "Error", "InputError", "NotAFoldError", "InternalError", "library"]
+__version__ = "0.1.0"
+
+
+class Error(Exception):
+    """A curvefold failure: .exit_code is what the CLI would exit with, .status the library's code."""
+
+    exit_code = 1
+
+    def __init__(self, message, status):
+        super().__init__(message)
+        self.status = status
+
+
+class InternalError(Error):
+    """Exit code 1: an internal or numerical failure."""
+
+    exit_code = 1
+
+
+class InputError(Error):
+    """Exit code 2: bad usage or invalid input (the message says what and where)."""
+
+    exit_code = 2
+
+
+class NotAFoldError(Error):
+    """Exit code 3: the requested state is not an isometric fold (the message says why and at which s)."""
+
+    exit_code = 3
+
+
+def _load():
+    here = os.path.dirname(os.path.abspath(__file__))
+    for cand in (os.environ.get("CURVEFOLD_LIB"), os.path.join(here, "libcurvefold.so.0"),
+                 ctypes.util.find_library("curvefold")):
+        if cand and (os.path.sep not in cand or os.path.exists(cand)):
+            try:
+                return ctypes.CDLL(cand)
+            except OSError:
+                continue
+    raise ImportError("curvefold: libcurvefold.so.0 not found; set CURVEFOLD_LIB or run `make python`")
+
+
+library = _load()
+_c = library
+_dp = np.ctypeslib.ndpointer(dtype=np.float64, flags="C_CONTIGUOUS")
+_ip = np.ctypeslib.ndpointer(dtype=np.intc, flags="C_CONTIGUOUS")
+_c.cf_embed_open.argtypes = [ctypes.c_char_p, ctypes.c_char_p, ctypes.c_size_t, ctypes.POINTER(ctypes.c_char_p),
+                             ctypes.c_size_t, ctypes.POINTER(ctypes.c_void_p), ctypes.c_char_p, ctypes.c_size_t]
+_c.cf_embed_open.restype = ctypes.c_int
+_c.cf_embed_close.argtypes = [ctypes.c_void_p]
+_c.cf_embed_close.restype = None
+_c.cf_embed_kind.argtypes = [ctypes.c_void_p]
+_c.cf_embed_kind.restype = ctypes.c_int
+_c.cf_embed_exit_code.argtypes = [ctypes.c_int]
+_c.cf_embed_exit_code.restype = ctypes.c_int
+_c.cf_embed_energy_json.argtypes = [ctypes.c_void_p, ctypes.c_int, ctypes.c_double, ctypes.c_char_p, ctypes.c_size_t,
+                                    ctypes.c_char_p, ctypes.c_size_t]
+_c.cf_embed_energy_json.restype = ctypes.c_int
+_c.cf_embed_scan.argtypes = [ctypes.c_void_p, ctypes.c_size_t, ctypes.POINTER(ctypes.c_char_p), _dp, _dp,
+                             np.ctypeslib.ndpointer(dtype=np.int_, flags="C_CONTIGUOUS"), ctypes.c_int,
+                             _dp, _dp, _dp, _dp, _ip, ctypes.c_char_p, ctypes.c_size_t]
+_c.cf_embed_scan.restype = ctypes.c_int
+_c.cf_embed_shape.argtypes = [ctypes.c_void_p, ctypes.c_int, ctypes.c_double, ctypes.c_long, ctypes.c_long,
+                              ctypes.POINTER(ctypes.c_long), ctypes.POINTER(ctypes.c_long), ctypes.c_char_p,
+                              ctypes.c_size_t]
+_c.cf_embed_shape.restype = ctypes.c_int
+_c.cf_embed_shape_copy.argtypes = [ctypes.c_void_p, _dp, _dp, _dp, _ip, _ip]
+_c.cf_embed_shape_copy.restype = None
+_c.cf_status_name.argtypes = [ctypes.c_int]
+_c.cf_status_name.restype = ctypes.c_char_p
+
+_MSG = 4096
+
+
+def _raise(st, msg):
+    code = _c.cf_embed_exit_code(st)
+    text = msg.value.decode("utf-8", "replace") or "curvefold: status %d" % st
+    raise {1: InternalError, 2: InputError, 3: NotAFoldError}.get(code, Error)(text, st)
+
+
+def _value(v):
+    """a Python value as --set takes it (numbers exactly, strings quoted as YAML)"""
+    if isinstance(v, bool):
+        raise TypeError("curvefold: a boolean is not a value of a problem file")
+    if isinstance(v, (int, float, np.floating, np.integer)):
+        return repr(float(v))
+    if isinstance(v, (list, tuple)):
+        return "[" + ", ".join(_value(x) for x in v) + "]"
+    return json.dumps(str(v))  # a YAML double-quoted string
+
+
+class Problem:
+    """A problem file (path) or YAML text (text=...), with overrides set={"key.path": value}."""
+
+    def __init__(self, path=None, set=None, text=None):
+        if (path is None) == (text is None):
+            raise TypeError("curvefold.Problem: give a file path or text=, not both")
+        sets = ["%s=%s" % (k, _value(v)) for k, v in (set or {}).items()]
+        arr = (ctypes.c_char_p * max(1, len(sets)))(*[s.encode() for s in sets])
+        h = ctypes.c_void_p()
+        msg = ctypes.create_string_buffer(_MSG)
+        name = os.fspath(path).encode() if path is not None else b"<text>"
+        data = text.encode() if text is not None else None
+        st = _c.cf_embed_open(name, data, len(data) if data else 0, arr, len(sets), ctypes.byref(h), msg, _MSG)
+        if st != 0:
+            _raise(st, msg)
+        self._h = h
+        self.kind = ("crease", "structure", "vertex")[_c.cf_embed_kind(h)]
+
+    def close(self):
+        if getattr(self, "_h", None):
+            _c.cf_embed_close(self._h)
+            self._h = None
+
+    def __del__(self):
+        self.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    def energy(self, t=None):
+        """The energy at t (None: the file's t) as the dict `curvefold energy --json` prints."""
+        buf = ctypes.create_string_buffer(8192)
+        msg = ctypes.create_string_buffer(_MSG)
+        st = _c.cf_embed_energy_json(self._h, t is not None, float(t) if t is not None else 0.0, buf, 8192, msg, _MSG)
+        if st != 0:
+            _raise(st, msg)
+        return json.loads(buf.value.decode())
+
+    def scan(self, axes, threads=0):
+        """The energy over a grid: axes {"key": (a, b, n), ...} in order (the first varies fastest in
+        scan.csv).  Arrays of shape (n1, n2, ...): E_left, E_right, E_total, abserr (NaN where no
+        fold), margin_rulings_left, margin_rulings_right, margin_kappa, fail_s, and status (names as
+        in scan.csv); "axes" maps each key to its values."""
+        keys = list(axes)
+        if not 1 <= len(keys) <= 6:
+            raise InputError("curvefold: a scan takes 1 to 6 axes", -1)
+        a = np.array([float(axes[k][0]) for k in keys])
+        b = np.array([float(axes[k][1]) for k in keys])
+        n = np.array([int(axes[k][2]) for k in keys], dtype=np.int_)
+        N = int(np.prod(n))
+        E = np.empty(3 * N)
+        abserr = np.empty(N)
+        margin = np.empty(3 * N)
+        fail_s = np.empty(N)
+        status = np.empty(N, dtype=np.intc)
+        karr = (ctypes.c_char_p * len(keys))(*[k.encode() for k in keys])
+        msg = ctypes.create_string_buffer(_MSG)
+        st = _c.cf_embed_scan(self._h, len(keys), karr, a, b, n, int(threads), E, abserr, margin, fail_s, status, msg,
+                              _MSG)
+        if st != 0:
+            _raise(st, msg)
+        shape = tuple(int(x) for x in n)
+
+        def grid(v):  # point i = i1 + n1 (i2 + n2 (...)): Fortran order of the axes
+            return v.reshape(shape, order="F")
+
+        names = {}
+        out = {"E_left": grid(E[0::3]), "E_right": grid(E[1::3]), "E_total": grid(E[2::3]), "abserr": grid(abserr),
+               "margin_rulings_left": grid(margin[0::3]), "margin_rulings_right": grid(margin[1::3]),
+               "margin_kappa": grid(margin[2::3]), "fail_s": grid(fail_s)}
+        codes = np.unique(status)
+        for c in codes:
+            names[int(c)] = _c.cf_status_name(int(c)).decode()
+        out["status"] = grid(np.array([names[int(c)] for c in status], dtype=object))
+        out["status_code"] = grid(status)
+        out["axes"] = {k: _axis(a[i], b[i], int(n[i])) for i, k in enumerate(keys)}
+        return out
+
+    def shape(self, t=None, ns=64, nv=16):
+        """The folded tiles at t as arrays: vertices (n, 3), flat (n, 2), normals (n, 3), faces (m, 3)
+        and tile (m,: 0 left, 1 right): the mesh `curvefold shape` writes."""
+        np_ = ctypes.c_long()
+        nt = ctypes.c_long()
+        msg = ctypes.create_string_buffer(_MSG)
+        st = _c.cf_embed_shape(self._h, t is not None, float(t) if t is not None else 0.0, int(ns), int(nv),
+                               ctypes.byref(np_), ctypes.byref(nt), msg, _MSG)
+        if st != 0:
+            _raise(st, msg)
+        flat = np.empty(2 * np_.value)
+        folded = np.empty(3 * np_.value)
+        normal = np.empty(3 * np_.value)
+        faces = np.empty(3 * nt.value, dtype=np.intc)
+        tile = np.empty(nt.value, dtype=np.intc)
+        _c.cf_embed_shape_copy(self._h, flat, folded, normal, faces, tile)
+        return {"vertices": folded.reshape(-1, 3), "flat": flat.reshape(-1, 2), "normals": normal.reshape(-1, 3),
+                "faces": faces.reshape(-1, 3), "tile": tile}
+
+
+def _axis(a, b, n):
+    """the values of an axis exactly as the library's cf_axis_value gives them"""
+    if n <= 1:
+        return np.array([a])
+    i = np.arange(n, dtype=np.float64)
+    v = a + (b - a) * (i / (n - 1))
+    v[-1] = b
+    return v

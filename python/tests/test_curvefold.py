@@ -1,0 +1,117 @@
+"""The Python package against the curvefold command: the same values bit for bit.
+Run by tests/test_python.sh (make check) with CURVEFOLD_CLI, CURVEFOLD_LIB and PROBLEMS set."""
+import csv
+import json
+import os
+import subprocess
+import threading
+import time
+import xml.etree.ElementTree as ET
+
+import numpy as np
+import pytest
+
+import curvefold as cf
+
+CLI = os.environ["CURVEFOLD_CLI"]
+PROBLEMS = os.environ["PROBLEMS"]
+A = os.path.join(PROBLEMS, "annulus.yaml")
+W = os.path.join(PROBLEMS, "wavy.yaml")
+
+
+def cli(*args):
+    r = subprocess.run([CLI, *args], capture_output=True, text=True)
+    return r.returncode, r.stdout, r.stderr
+
+
+@pytest.mark.parametrize("path,sets,t", [(A, {}, None), (A, {"crease.folded.tau": 0.5}, 1.0), (W, {}, None),
+                                         (os.path.join(PROBLEMS, "two-branches.yaml"), {}, 0.7)])
+def test_energy_is_the_cli_json_bit_for_bit(path, sets, t):
+    args = ["energy", path, "--json"] + sum((["--set", "%s=%r" % (k, v)] for k, v in sets.items()), [])
+    if t is not None:
+        args += ["--t", repr(t)]
+    rc, out, err = cli(*args)
+    assert rc == 0, err
+    assert cf.Problem(path, set=sets).energy(t=t) == json.loads(out)
+
+
+def test_energy_from_yaml_text_equals_the_file():
+    text = open(A).read()
+    assert cf.Problem(text=text).energy(t=0.8)["total"] == cf.Problem(A).energy(t=0.8)["total"]
+
+
+def test_scan_arrays_are_the_cli_scan_bit_for_bit(tmp_path):
+    axes = {"crease.folded.kappa": (1.0, 2.5, 31), "crease.folded.tau": (-1.0, 1.0, 17)}
+    rc, out, err = cli("scan", A, "--x", "crease.folded.kappa=1:2.5:31", "--y", "crease.folded.tau=-1:1:17",
+                       "--quiet", "--out", str(tmp_path / "s"))
+    assert rc == 0, err
+    g = cf.Problem(A).scan(axes, threads=2)
+    assert g["E_total"].shape == (31, 17)
+    rows = list(csv.DictReader(open(tmp_path / "s" / "scan.csv")))
+    assert len(rows) == 31 * 17
+    nbad = 0
+    for i, row in enumerate(rows):
+        ix, iy = i % 31, i // 31  # the first axis varies fastest
+        assert float(row["crease.folded.kappa"]) == g["axes"]["crease.folded.kappa"][ix]
+        assert float(row["crease.folded.tau"]) == g["axes"]["crease.folded.tau"][iy]
+        assert row["status"] == g["status"][ix, iy]
+        for k in ("E_left", "E_right", "E_total", "abserr"):
+            if row[k] == "":
+                assert np.isnan(g[k][ix, iy])
+                nbad += 1
+            else:
+                assert float(row[k]) == g[k][ix, iy], (k, i)
+    assert 0 < nbad < 4 * len(rows)  # the grid crosses the infeasible region: both kinds are compared
+
+
+def test_shape_is_the_cli_mesh_bit_for_bit(tmp_path):
+    rc, out, err = cli("shape", A, "--set", "crease.folded.tau=0.4", "--ns", "16", "--nv", "4", "--out",
+                       str(tmp_path / "sh"))
+    assert rc == 0, err
+    m = cf.Problem(A, set={"crease.folded.tau": 0.4}).shape(ns=16, nv=4)
+    piece = ET.parse(tmp_path / "sh" / "folded.vtp").getroot().find("PolyData/Piece")
+    pts = np.array([float(v) for v in piece.find("Points/DataArray").text.split()]).reshape(-1, 3)
+    assert pts.shape == m["vertices"].shape == (17 * 9, 3)
+    assert np.array_equal(pts, m["vertices"])
+    assert m["faces"].shape == (2 * 2 * 16 * 4, 3) and m["faces"].max() < len(pts)
+    assert set(np.unique(m["tile"])) == {0, 1}
+    assert np.allclose(np.linalg.norm(m["normals"], axis=1), 1.0, atol=1e-12)
+
+
+def test_errors_carry_the_cli_exit_code_and_message():
+    with pytest.raises(cf.InputError) as e:
+        cf.Problem(A, set={"crease.folded.nope": 1})
+    assert e.value.exit_code == 2 and 'unknown key "nope"' in str(e.value)
+    with pytest.raises(cf.InputError) as e:
+        cf.Problem(text="crease: [\n")
+    assert "<text>:2:1: malformed YAML" in str(e.value)
+    with pytest.raises(cf.NotAFoldError) as e:
+        cf.Problem(A, set={"crease.folded.kappa": 0.5}).energy(t=1)
+    rc, out, err = cli("energy", A, "--set", "crease.folded.kappa=0.5", "--t", "1")
+    assert e.value.exit_code == rc == 3 and str(e.value) == err.strip()
+    with pytest.raises(cf.InputError):
+        cf.Problem(A).scan({"nokey": (0, 1, 3)})
+    with pytest.raises(cf.InputError):
+        cf.Problem(A).shape(ns=20000, nv=20000)
+
+
+def test_a_scan_releases_the_gil():
+    p = cf.Problem(A)
+    ticks = []
+    done = threading.Event()
+
+    def tick():
+        while not done.is_set():
+            ticks.append(time.monotonic())
+            time.sleep(0.002)
+
+    th = threading.Thread(target=tick)
+    th.start()
+    t0 = time.monotonic()
+    p.scan({"crease.folded.kappa": (1.0, 3.0, 300), "crease.folded.tau": (-1.0, 1.0, 300)}, threads=1)
+    t1 = time.monotonic()
+    done.set()
+    th.join()
+    during = [x for x in ticks if t0 < x < t1]
+    # the other thread ran while the scan computed (held, the GIL would give it no tick at all)
+    assert t1 - t0 < 0.05 or len(during) >= 5, (t1 - t0, len(during))

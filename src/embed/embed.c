@@ -1,0 +1,191 @@
+/* The embedding API (include/curvefold/embed.h): what a host program or a binding needs without
+ * struct layouts.  Messages are the CLI's, so that a binding reports what the command would. */
+#include "embed/embed.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+struct cf_embed {
+  cf_problem p;
+  cf_plan *plan; /* a single crease's, made when first needed */
+  cf_mesh mesh;
+  int has_mesh;
+  char name[256];
+};
+
+int cf_embed_exit_code(cf_status st)
+{
+  if (st == CF_OK) return 0;
+  if (cf_status_is_domain(st)) return 3;
+  return st == CF_EINVAL || st == CF_EEXPR ? 2 : 1;
+}
+
+static void say(char *msg, size_t len, const char *fmt, const char *a, const char *b) __attribute__((format(printf, 3, 0)));
+/* the two strings a and b in fmt ("%s: %s" and the like) */
+static void say(char *msg, size_t len, const char *fmt, const char *a, const char *b)
+{
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wformat-nonliteral"
+  if (msg && len) snprintf(msg, len, fmt, a, b);
+#pragma GCC diagnostic pop
+}
+
+cf_status cf_embed_open(const char *file, const char *text, size_t len, const char *const *sets, size_t nsets,
+                        cf_embed **out, char *msg, size_t msglen)
+{
+  *out = NULL;
+  if (msg && msglen) msg[0] = 0;
+  cf_embed *h = calloc(1, sizeof *h);
+  if (!h) return CF_ENOMEM;
+  cf_copy_str(h->name, sizeof h->name, file ? file : "<text>");
+  cf_diag d;
+  cf_status st = text ? cf_problem_parse(text, len, h->name, sets, nsets, &h->p, &d)
+                      : cf_problem_load(file, sets, nsets, &h->p, &d);
+  if (st != CF_OK) {
+    /* as the CLI reports an input error */
+    if (msg && msglen) {
+      if (d.line > 0) snprintf(msg, msglen, "%s:%d:%d: %s", d.file, d.line, d.col, d.msg);
+      else snprintf(msg, msglen, "%s: %s", d.file[0] ? d.file : h->name, d.msg[0] ? d.msg : cf_strerror(st));
+    }
+    free(h);
+    return st;
+  }
+  *out = h;
+  return CF_OK;
+}
+
+void cf_embed_close(cf_embed *h)
+{
+  if (!h) return;
+  if (h->has_mesh) cf_mesh_clear(&h->mesh);
+  cf_plan_free(h->plan);
+  cf_problem_clear(&h->p);
+  free(h);
+}
+
+int cf_embed_kind(const cf_embed *h) { return h->p.vertex ? 2 : h->p.structure ? 1 : 0; }
+
+/* a single crease's plan (made once); structures and vertices have none */
+static cf_status need_plan(cf_embed *h, char *msg, size_t msglen)
+{
+  if (h->p.structure || h->p.vertex) {
+    say(msg, msglen, "%s: %s", h->name, "this binding computes a single crease's energy and shape (structures and "
+                                         "vertices: use scan, or the curvefold command)");
+    return CF_EINVAL;
+  }
+  if (h->plan) return CF_OK;
+  cf_status st = cf_plan_alloc(&h->p, &h->plan);
+  if (st != CF_OK && msg && msglen)
+    snprintf(msg, msglen, "%s: %s: %s", h->name, cf_status_is_domain(st) ? "not an isometric fold" : "cannot plan the problem",
+             cf_strerror(st));
+  return st;
+}
+
+/* the message of a failed energy, as the CLI's report_energy_failure */
+static void energy_failure(const cf_embed *h, const cf_energy *e, char *msg, size_t msglen)
+{
+  if (!msg || !msglen) return;
+  cf_status st = e->status;
+  if (cf_status_is_domain(st))
+    snprintf(msg, msglen, "%s: not an isometric fold: %s, in the %s tile at s=%.17g", h->name, cf_strerror(st),
+             cf_side_name(e->fail_side), e->fail_s);
+  else
+    snprintf(msg, msglen, "%s: %s, in the %s tile at s=%.17g", h->name, cf_strerror(st), cf_side_name(e->fail_side),
+             e->fail_s);
+}
+
+cf_status cf_embed_energy_json(cf_embed *h, int has_t, double t, char *json, size_t cap, char *msg, size_t msglen)
+{
+  cf_status st = need_plan(h, msg, msglen);
+  if (st != CF_OK) return st;
+  if (!has_t) t = h->p.t;
+  if (!isfinite(t)) {
+    say(msg, msglen, "%s: %s", h->name, "t is not finite; expected a finite folding time");
+    return CF_EINVAL;
+  }
+  cf_energy e;
+  cf_plan_energy(h->plan, t, &e);
+  if (e.status != CF_OK) {
+    energy_failure(h, &e, msg, msglen);
+    return e.status;
+  }
+  return cf_energy_json(&h->p, &e, t, json, cap);
+}
+
+cf_status cf_embed_scan(cf_embed *h, size_t naxes, const char *const *keys, const double *a, const double *b,
+                        const long *n, int threads, double *E, double *abserr, double *margin, double *fail_s,
+                        int *status, char *msg, size_t msglen)
+{
+  if (naxes < 1 || naxes > CF_SCAN_MAX_AXES) {
+    say(msg, msglen, "%s: %s", h->name, "a scan needs 1 to 6 axes");
+    return CF_EINVAL;
+  }
+  cf_axis ax[CF_SCAN_MAX_AXES];
+  double npts = 1;
+  for (size_t k = 0; k < naxes; k++) {
+    cf_diag d;
+    if (!(isfinite(a[k]) && isfinite(b[k]) && n[k] >= 1 && (n[k] == 1 || a[k] <= b[k]))) {
+      say(msg, msglen, "axis %s: %s", keys[k], "expected finite A <= B and N >= 1");
+      return CF_EINVAL;
+    }
+    ax[k].a = a[k], ax[k].b = b[k], ax[k].n = n[k];
+    if (cf_param_resolve(&h->p, keys[k], &ax[k].param, &d) != CF_OK) {
+      say(msg, msglen, "axis %s: %s", keys[k], d.msg);
+      return CF_EINVAL;
+    }
+    for (long i = 0; i < n[k]; i++) {
+      char why[300];
+      if (cf_param_check(&ax[k].param, cf_axis_value(&ax[k], i), why, sizeof why) != CF_OK) {
+        say(msg, msglen, "axis %s: %s", keys[k], why);
+        return CF_EINVAL;
+      }
+    }
+    npts *= (double)n[k];
+  }
+  if (npts > 5e7) {
+    say(msg, msglen, "%s: %s", h->name, "more points than a scan holds (5e7)");
+    return CF_EINVAL;
+  }
+  cf_status st = cf_scan_grid(&h->p, naxes, ax, threads, E, abserr, margin, fail_s, status);
+  if (st != CF_OK) say(msg, msglen, "%s: the scan failed: %s", h->name, cf_strerror(st));
+  return st;
+}
+
+cf_status cf_embed_shape(cf_embed *h, int has_t, double t, long ns, long nv, long *np, long *nt, char *msg,
+                         size_t msglen)
+{
+  *np = *nt = 0;
+  cf_status st = need_plan(h, msg, msglen);
+  if (st != CF_OK) return st;
+  if (!(ns >= 1 && ns <= 10000 && nv >= 1 && nv <= 10000 && ns * nv <= 1000000)) {
+    say(msg, msglen, "%s: %s", h->name, "ns and nv must be in 1..10000 with ns x nv <= 10^6");
+    return CF_EINVAL;
+  }
+  if (h->has_mesh) cf_mesh_clear(&h->mesh), h->has_mesh = 0;
+  cf_side fs;
+  double fail_s;
+  st = cf_mesh_build(h->plan, &h->p, has_t ? t : h->p.t, (size_t)ns, (size_t)nv, &h->mesh, &fs, &fail_s);
+  if (st != CF_OK) {
+    if (msg && msglen)
+      snprintf(msg, msglen, "%s: %s%s, in the %s tile at s=%.17g", h->name, cf_status_is_domain(st) ? "not an isometric fold: " : "",
+               cf_strerror(st), cf_side_name(fs), fail_s);
+    return st;
+  }
+  h->has_mesh = 1;
+  *np = (long)h->mesh.np;
+  *nt = (long)h->mesh.nt;
+  return CF_OK;
+}
+
+void cf_embed_shape_copy(const cf_embed *h, double *flat, double *folded, double *normal, int *faces, int *tile)
+{
+  if (!h->has_mesh) return;
+  const cf_mesh *m = &h->mesh;
+  if (flat) memcpy(flat, m->x, 2 * m->np * sizeof *flat);
+  if (folded) memcpy(folded, m->y, 3 * m->np * sizeof *folded);
+  if (normal) memcpy(normal, m->n, 3 * m->np * sizeof *normal);
+  if (faces) memcpy(faces, m->tri, 3 * m->nt * sizeof *faces);
+  if (tile) memcpy(tile, m->tri_tile, m->nt * sizeof *tile);
+}

@@ -1,0 +1,16 @@
+#!/bin/sh
+# The Python package (python/curvefold) with pytest: values bit for bit those of the CLI.
+# usage: test_python.sh SOURCE_DIR BUILD_DIR CURVEFOLD_CLI
+set -eu
+S=$1; B=$2
+export CURVEFOLD_CLI=$3 CURVEFOLD_LIB=$B/libcurvefold.so.0 PROBLEMS=$S/problems PYTHONPATH=$S/python
+cd "$B"
+/usr/bin/python3 -m pytest -q -p no:cacheprovider "$S/python/tests"
+# make python into a temporary site folder: a fresh python3 imports it with nothing set
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+make -s -C "$S" python BUILD="$B" PYDIR="$T" > /dev/null
+out=$(env -u CURVEFOLD_LIB PYTHONPATH="$T" /usr/bin/python3 -c "import curvefold as cf; print(cf.library._name, cf.Problem('$S/problems/annulus.yaml').energy(t=1)['total'])")
+echo "$out"
+case "$out" in "$T/curvefold/libcurvefold.so.0 0.2157120184514502") echo "ok: make python installs a package a fresh python3 imports" ;;
+  *) echo "FAIL: the installed package: $out"; exit 1 ;; esac
