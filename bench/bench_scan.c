@@ -2,7 +2,8 @@
  * given by expressions in s (200 x 200), on 1 and 2 threads.  One line per case:
  *   scene grid threads run_s collect_s points_per_s points_per_s_per_core
  * "run" computes every point and writes the chunk files; "collect" merges them into
- * scan.csv.  Run: make bench (never a timed test). */
+ * scan.csv.  "grid" is cf_scan_grid: the same points into arrays in memory (what the Python
+ * package calls; bench/bench_python.py times it from Python).  Run: make bench (never a timed test). */
 #define _POSIX_C_SOURCE 200809L
 #include "curvefold.h"
 
@@ -55,6 +56,32 @@ static void run(const char *scene, const char *file, const char *k1, double a1, 
   if (system(cmd) != 0) fprintf(stderr, "cannot remove %s\n", dir);
 }
 
+/* the in-memory scan of the same grid: compute only */
+static void run_grid(const char *file, long n, int threads)
+{
+  cf_problem p;
+  cf_diag d;
+  if (cf_problem_load(file, NULL, 0, &p, &d) != CF_OK) return;
+  cf_axis ax[2];
+  cf_param_resolve(&p, "crease.folded.kappa", &ax[0].param, &d);
+  cf_param_resolve(&p, "crease.folded.tau", &ax[1].param, &d);
+  ax[0].a = 1, ax[0].b = 2, ax[0].n = n;
+  ax[1].a = -1, ax[1].b = 1, ax[1].n = n;
+  size_t N = (size_t)(n * n);
+  double *E = malloc(3 * N * sizeof *E), *ae = malloc(N * sizeof *ae), *mg = malloc(3 * N * sizeof *mg),
+         *fs = malloc(N * sizeof *fs);
+  int *st = malloc(N * sizeof *st);
+  if (E && ae && mg && fs && st) {
+    double t0 = now();
+    cf_scan_grid(&p, 2, ax, threads, E, ae, mg, fs, st);
+    double t1 = now();
+    printf("%-8s %ldx%ld %d %8.3f %8s %12.4g %12.4g   (cf_scan_grid, in memory)\n", "annulus", n, n, threads, t1 - t0,
+           "-", (double)N / (t1 - t0), (double)N / (t1 - t0) / threads);
+  }
+  free(E), free(ae), free(mg), free(fs), free(st);
+  cf_problem_clear(&p);
+}
+
 int main(int argc, char **argv)
 {
   gsl_set_error_handler_off();
@@ -65,6 +92,7 @@ int main(int argc, char **argv)
   printf("# scene grid threads run_s collect_s points_per_s points_per_s_per_core\n");
   for (int th = 1; th <= 2; th++)
     run("annulus", annulus, "crease.folded.kappa", 1, 2, "crease.folded.tau", -1, 1, 1000, th);
+  for (int th = 1; th <= 2; th++) run_grid(annulus, 1000, th);
   for (int th = 1; th <= 2; th++)
     run("wavy", wavy, "crease.folded.tau", -0.5, 0.5, "t", 0.5, 1, 200, th);
   return 0;

@@ -184,14 +184,12 @@ class Problem:
         def grid(v):  # point i = i1 + n1 (i2 + n2 (...)): Fortran order of the axes
             return v.reshape(shape, order="F")
 
-        names = {}
         out = {"E_left": grid(E[0::3]), "E_right": grid(E[1::3]), "E_total": grid(E[2::3]), "abserr": grid(abserr),
                "margin_rulings_left": grid(margin[0::3]), "margin_rulings_right": grid(margin[1::3]),
                "margin_kappa": grid(margin[2::3]), "fail_s": grid(fail_s)}
-        codes = np.unique(status)
-        for c in codes:
-            names[int(c)] = _c.cf_status_name(int(c)).decode()
-        out["status"] = grid(np.array([names[int(c)] for c in status], dtype=object))
+        lo = int(status.min())  # the names by a table over the codes present: no loop over points
+        lut = np.array([_c.cf_status_name(c).decode() for c in range(lo, int(status.max()) + 1)], dtype=object)
+        out["status"] = grid(lut[status - lo])
         out["status_code"] = grid(status)
         out["axes"] = {k: _axis(a[i], b[i], int(n[i])) for i, k in enumerate(keys)}
         return out
