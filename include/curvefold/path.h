@@ -112,6 +112,12 @@ cf_status cf_path_state_problem(const cf_problem *p, const cf_path *r, double u,
  * feasible, 0 not a fold, 2 a fold outside the margins, 3 the crease meets itself. */
 cf_status cf_path_grid(const cf_problem *p, const cf_path_opts *o, const double box[4], int n, double *E, int *ok);
 
+/* cf_path_optimize, and with o->reference_n > 0 on a two-parameter problem the graph-search
+ * reference merged into r (what `path --reference N` reports); a reference that cannot be computed
+ * leaves warn (wlen bytes) saying why and the path as it is. */
+cf_status cf_path_optimize_ref(const cf_problem *p, const cf_path_opts *o, cf_path *r, cf_diag *d, char *warn,
+                               size_t wlen);
+
 #ifdef __cplusplus
 }
 #endif

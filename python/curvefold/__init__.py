@@ -6,6 +6,7 @@
     g = p.scan({"crease.folded.kappa": (1.05, 3.0, 400), "crease.folded.tau": (-0.3, 0.3, 200)})
     g["E_total"].shape      # (400, 200): the same bits as `curvefold scan`; g["axes"] holds the axes
     m = p.shape(t=1.0)      # {"vertices": (n, 3), "flat": (n, 2), "normals": (n, 3), "faces": (m, 3), "tile": (m,)}
+    r = p.path(objective="integral")   # path.json as a dict; r["arrays"]: path.csv's columns
 
 The binding is ctypes over the shared library's embedding API (include/curvefold/embed.h):
 opaque handles and arrays NumPy owns, no struct layouts copied here.  ctypes releases the GIL
@@ -92,6 +93,10 @@ _c.cf_embed_shape.argtypes = [ctypes.c_void_p, ctypes.c_int, ctypes.c_double, ct
 _c.cf_embed_shape.restype = ctypes.c_int
 _c.cf_embed_shape_copy.argtypes = [ctypes.c_void_p, _dp, _dp, _dp, _ip, _ip]
 _c.cf_embed_shape_copy.restype = None
+_c.cf_embed_path.argtypes = [ctypes.c_void_p, ctypes.c_int, ctypes.c_double, ctypes.c_double, ctypes.c_int, ctypes.c_int,
+                             ctypes.c_int, ctypes.c_int, ctypes.c_int, ctypes.c_int, ctypes.c_char_p, ctypes.c_char_p,
+                             ctypes.c_size_t]
+_c.cf_embed_path.restype = ctypes.c_int
 _c.cf_status_name.argtypes = [ctypes.c_int]
 _c.cf_status_name.restype = ctypes.c_char_p
 
@@ -212,6 +217,41 @@ class Problem:
         _c.cf_embed_shape_copy(self._h, flat, folded, normal, faces, tile)
         return {"vertices": folded.reshape(-1, 3), "flat": flat.reshape(-1, 2), "normals": normal.reshape(-1, 3),
                 "faces": faces.reshape(-1, 3), "tile": tile}
+
+
+def _path(self, out=None, objective="barrier", t=None, start_t=None, images=16, modes_kappa=1, modes_tau=1,
+          reference=0, frames=0):
+    """The least-energy folding path, as `curvefold path --out OUT` computes and writes it (OUT:
+    a temporary folder when None): path.json as a dict, with "arrays" (the re-checked samples of
+    path.csv as NumPy arrays by column) and "out" (the folder, when given)."""
+    import tempfile
+    if objective not in ("barrier", "integral"):
+        raise InputError("curvefold: objective is barrier or integral, got %r" % (objective,), -1)
+    tmp = None
+    if out is None:
+        tmp = tempfile.TemporaryDirectory(prefix="curvefold-path-")
+        out = tmp.name
+    os.makedirs(out, exist_ok=True)
+    msg = ctypes.create_string_buffer(_MSG)
+    try:
+        st = _c.cf_embed_path(self._h, t is not None, float(t) if t is not None else 0.0,
+                              float(start_t) if start_t is not None else -1.0, objective == "integral", int(images),
+                              int(modes_kappa), int(modes_tau), int(reference), int(frames), os.fspath(out).encode(),
+                              msg, _MSG)
+        if st != 0:
+            _raise(st, msg)
+        r = json.load(open(os.path.join(out, "path.json")))
+        cols = np.genfromtxt(os.path.join(out, "path.csv"), delimiter=",", names=True, dtype=None, encoding="utf-8")
+        r["arrays"] = {name: np.asarray(cols[name]) for name in cols.dtype.names}
+        if tmp is None:
+            r["out"] = os.fspath(out)
+        return r
+    finally:
+        if tmp is not None:
+            tmp.cleanup()
+
+
+Problem.path = _path
 
 
 def _axis(a, b, n):

@@ -115,3 +115,19 @@ def test_a_scan_releases_the_gil():
     during = [x for x in ticks if t0 < x < t1]
     # the other thread ran while the scan computed (held, the GIL would give it no tick at all)
     assert t1 - t0 < 0.05 or len(during) >= 5, (t1 - t0, len(during))
+
+
+def test_path_is_the_cli_path(tmp_path):
+    rc, out, err = cli("path", A, "--set", "crease.folded.tau=0.8", "--objective", "integral", "--frames", "0", "--out",
+                       str(tmp_path / "cli"))
+    assert rc == 0, err
+    want = json.load(open(tmp_path / "cli" / "path.json"))
+    r = cf.Problem(A, set={"crease.folded.tau": 0.8}).path(objective="integral")
+    assert r["verified"] is True
+    for k in ("objective_value", "peak_energy", "integral", "images", "samples", "worst_margin_rulings",
+              "worst_margin_kappa", "worst_margin_self", "initial_path", "algorithm"):
+        assert r[k] == want[k], k
+    assert r["evaluations"]["nlopt"] == want["evaluations"]["nlopt"]
+    assert r["arrays"]["E_total"].shape == (want["samples"],)
+    with pytest.raises(cf.InputError):
+        cf.Problem(A).path(objective="fastest")

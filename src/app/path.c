@@ -1409,3 +1409,26 @@ cf_status cf_path_quasistatic(const cf_problem *p, const cf_path_opts *o_in, int
   state_close(&c.st);
   return CF_OK;
 }
+
+cf_status cf_path_optimize_ref(const cf_problem *p, const cf_path_opts *o, cf_path *r, cf_diag *d, char *warn,
+                               size_t wlen)
+{
+  if (warn && wlen) warn[0] = 0;
+  cf_status st = cf_path_optimize(p, o, r, d);
+  if (st != CF_OK || !(o->reference_n > 0 && o->modes_kappa == 1 && o->modes_tau == 1)) return st;
+  cf_path g;
+  cf_diag gd;
+  if (cf_path_graph(p, o, &g, &gd) == CF_OK) {
+    r->reference = g.reference;
+    r->reference_err = g.reference_err;
+    r->ref_grid = g.ref_grid;
+    memcpy(r->ref_box, g.ref_box, sizeof r->ref_box);
+    r->ref_path = g.ref_path;
+    r->ref_n = g.ref_n;
+    g.ref_path = NULL;
+  } else if (warn && wlen) {
+    cf_copy_str(warn, wlen, gd.msg);
+  }
+  cf_path_clear(&g);
+  return CF_OK;
+}

@@ -970,23 +970,9 @@ static int cmd_path(args *a, cf_problem *p)
     }
     st = cf_path_quasistatic(p, o, a->quasistatic, &r, &d);
   } else {
-    st = cf_path_optimize(p, o, &r, &d);
-    if (st == CF_OK && o->reference_n > 0 && o->modes_kappa == 1 && o->modes_tau == 1) {
-      cf_path g;
-      cf_diag gd;
-      if (cf_path_graph(p, o, &g, &gd) == CF_OK) {
-        r.reference = g.reference;
-        r.reference_err = g.reference_err;
-        r.ref_grid = g.ref_grid;
-        memcpy(r.ref_box, g.ref_box, sizeof r.ref_box);
-        r.ref_path = g.ref_path;
-        r.ref_n = g.ref_n;
-        g.ref_path = NULL;
-      } else {
-        fprintf(stderr, "curvefold: warning: no reference: %s\n", gd.msg);
-      }
-      cf_path_clear(&g);
-    }
+    char warn[600];
+    st = cf_path_optimize_ref(p, o, &r, &d, warn, sizeof warn);
+    if (warn[0]) fprintf(stderr, "curvefold: warning: no reference: %s\n", warn);
   }
   if (st != CF_OK) {
     cf_path_clear(&r);

@@ -189,3 +189,48 @@ void cf_embed_shape_copy(const cf_embed *h, double *flat, double *folded, double
   if (faces) memcpy(faces, m->tri, 3 * m->nt * sizeof *faces);
   if (tile) memcpy(tile, m->tri_tile, m->nt * sizeof *tile);
 }
+
+cf_status cf_embed_path(cf_embed *h, int has_t, double t, double start_t, int objective, int images, int modes_kappa,
+                        int modes_tau, int reference, int frames, const char *dir, char *msg, size_t msglen)
+{
+  if (h->p.structure || h->p.vertex) {
+    say(msg, msglen, "%s: %s", h->name, "this binding computes a single crease's path (structures and vertices: "
+                                         "curvefold path --key)");
+    return CF_EINVAL;
+  }
+  if (!(images >= 1 && images <= 1000 && modes_kappa >= 1 && modes_kappa <= 16 && modes_tau >= 1 && modes_tau <= 16 &&
+        (reference == 0 || (reference >= 21 && reference <= 4001)) && frames >= 0 && frames <= 2000 && dir && dir[0])) {
+    say(msg, msglen, "%s: %s", h->name, "images 1..1000, modes 1..16 each, reference 0 or 21..4001, frames 0..2000 "
+                                         "and an output folder are expected");
+    return CF_EINVAL;
+  }
+  cf_problem q;
+  cf_status st = cf_problem_clone(&h->p, &q);
+  if (st != CF_OK) return st;
+  if (has_t) q.t = t;
+  cf_path_opts o;
+  cf_path_opts_default(&o);
+  o.objective = objective ? CF_PATH_INTEGRAL : CF_PATH_BARRIER;
+  o.images = images, o.modes_kappa = modes_kappa, o.modes_tau = modes_tau, o.reference_n = reference;
+  if (start_t >= 0) o.start_t_given = 1, o.t_start = start_t;
+  cf_path r;
+  cf_diag d;
+  memset(&d, 0, sizeof d);
+  char warn[600];
+  st = cf_path_optimize_ref(&q, &o, &r, &d, warn, sizeof warn);
+  if (st == CF_OK) {
+    st = cf_write_path_files(&q, &r, &o, h->name, dir, frames, &d);
+    if (st != CF_OK && msg && msglen) snprintf(msg, msglen, "%s", d.msg[0] ? d.msg : cf_strerror(st));
+  } else if (msg && msglen) {
+    snprintf(msg, msglen, "%s: %s", h->name, d.msg[0] ? d.msg : cf_strerror(st));
+  }
+  if (st == CF_OK && !r.verified) { /* as the CLI: exit 1, its files written */
+    if (msg && msglen)
+      snprintf(msg, msglen, "%s: the path does not pass the dense re-check: %s at u=%.6g (reported as failed)", h->name,
+               cf_strerror((cf_status)r.fail_status), r.fail_u);
+    st = CF_ESOLVER;
+  }
+  cf_path_clear(&r);
+  cf_problem_clear(&q);
+  return st;
+}
