@@ -344,6 +344,31 @@ static cf_status set_point(cf_problem *p, size_t naxes, const cf_axis *axes, lon
   return CF_OK;
 }
 
+/* A thread's own copy of the problem, and a single crease's plan on it */
+static cf_status thread_copy(const cf_problem *p, cf_problem *q, cf_plan **plan)
+{
+  *plan = NULL;
+  cf_status st = cf_problem_clone(p, q);
+  if (st == CF_OK && !q->structure && !q->vertex) st = cf_plan_alloc(q, plan);
+  return st;
+}
+
+static void thread_release(cf_problem *q, cf_plan *plan, cf_status st)
+{
+  cf_plan_free(plan);
+  if (st == CF_OK || plan) cf_problem_clear(q);
+}
+
+/* the first failure of any thread */
+static void keep_first(cf_status *result, cf_status st)
+{
+  if (st == CF_OK) return;
+#ifdef _OPENMP
+#pragma omp critical(cf_scan_result)
+#endif
+  if (*result == CF_OK) *result = st;
+}
+
 /* Point i of the grid in q (a thread's own copy of the problem, with its plan for a single
  * crease): the energy as `energy` computes it, a failure's status in e->status */
 static void point_energy(cf_problem *q, cf_plan *plan, size_t naxes, const cf_axis *axes, long i, cf_energy *e)
@@ -419,17 +444,11 @@ cf_status cf_scan_run(const cf_problem *p, size_t naxes, const cf_axis *axes, co
 #endif
   {
     cf_problem q;
-    cf_plan *plan = NULL;
+    cf_plan *plan;
     char *buf = NULL;
-    cf_status st = cf_problem_clone(p, &q);
-    if (st == CF_OK && !q.structure && !q.vertex) st = cf_plan_alloc(&q, &plan);
+    cf_status st = thread_copy(p, &q, &plan);
     if (st == CF_OK && !(buf = malloc((size_t)K * (LINE_MAX_LEN + 26 * naxes) + 2 * LINE_MAX_LEN))) st = CF_ENOMEM;
-    if (st != CF_OK) {
-#ifdef _OPENMP
-#pragma omp critical
-#endif
-      if (result == CF_OK) result = st;
-    }
+    keep_first(&result, st);
 #ifdef _OPENMP
 #pragma omp for schedule(dynamic, 1)
 #endif
@@ -459,12 +478,7 @@ cf_status cf_scan_run(const cf_problem *p, size_t naxes, const cf_axis *axes, co
 #pragma omp atomic capture
 #endif
       now = done += count;
-      if (ws != CF_OK) {
-#ifdef _OPENMP
-#pragma omp critical
-#endif
-        if (result == CF_OK) result = ws;
-      }
+      keep_first(&result, ws);
 #ifdef _OPENMP
       if (omp_get_thread_num() == 0 && o->progress) o->progress(o->progress_data, now, mine);
 #else
@@ -472,8 +486,7 @@ cf_status cf_scan_run(const cf_problem *p, size_t naxes, const cf_axis *axes, co
 #endif
     }
     free(buf);
-    cf_plan_free(plan);
-    if (st == CF_OK || plan) cf_problem_clear(&q);
+    thread_release(&q, plan, st);
   }
   if (o->progress) o->progress(o->progress_data, done, mine);
   free(todo);
@@ -613,15 +626,9 @@ cf_status cf_scan_grid(const cf_problem *p, size_t naxes, const cf_axis *axes, i
 #endif
   {
     cf_problem q;
-    cf_plan *plan = NULL;
-    cf_status st = cf_problem_clone(p, &q);
-    if (st == CF_OK && !q.structure && !q.vertex) st = cf_plan_alloc(&q, &plan);
-    if (st != CF_OK) {
-#ifdef _OPENMP
-#pragma omp critical
-#endif
-      if (result == CF_OK) result = st;
-    }
+    cf_plan *plan;
+    cf_status st = thread_copy(p, &q, &plan);
+    keep_first(&result, st);
 #ifdef _OPENMP
 #pragma omp for schedule(dynamic, 256)
 #endif
@@ -640,8 +647,7 @@ cf_status cf_scan_grid(const cf_problem *p, size_t naxes, const cf_axis *axes, i
       margin[3 * i + 2] = e.margin_kappa;
       fail_s[i] = ok ? (double)NAN : e.fail_s;
     }
-    cf_plan_free(plan);
-    if (st == CF_OK || plan) cf_problem_clear(&q);
+    thread_release(&q, plan, st);
   }
   return result;
 }

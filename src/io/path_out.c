@@ -324,24 +324,43 @@ static cf_status path_frame(const void *data, int k, double u, cf_mesh *m, cf_di
   return st;
 }
 
-cf_status cf_write_path_files(const cf_problem *p, const cf_path *r, const cf_path_opts *o, const char *problem_file,
-                              const char *dir, int frames, cf_diag *d)
+/* path.csv and path.json of a path (csv, json: their writers over data), the one that fails named
+ * in d with why (a full disk: input/output error) */
+static cf_status write_tables(const char *dir, cf_status (*csv)(const void *, const char *),
+                              cf_status (*json)(const void *, const char *), const void *data, cf_diag *d)
 {
   size_t dl = strlen(dir) + 32;
   char *path = malloc(dl);
   if (!path) return CF_ENOMEM;
   snprintf(path, dl, "%s/path.csv", dir);
-  cf_status st = path_csv(r, path);
+  cf_status st = csv(data, path);
   if (st == CF_OK) {
     snprintf(path, dl, "%s/path.json", dir);
-    st = path_json(r, o, problem_file, path);
+    st = json(data, path);
   }
-  if (st != CF_OK) { /* the file that failed, and why (a full disk: input/output error) */
-    if (d) snprintf(d->msg, sizeof d->msg, "cannot write %s (%s)", path, cf_strerror(st));
-    free(path);
-    return st;
-  }
+  if (st != CF_OK && d) snprintf(d->msg, sizeof d->msg, "cannot write %s (%s)", path, cf_strerror(st));
   free(path);
+  return st;
+}
+
+typedef struct {
+  const cf_path *r;
+  const cf_path_opts *o;
+  const char *problem_file;
+} path_tables;
+static cf_status path_tables_csv(const void *t, const char *f) { return path_csv(((const path_tables *)t)->r, f); }
+static cf_status path_tables_json(const void *t, const char *f)
+{
+  const path_tables *x = t;
+  return path_json(x->r, x->o, x->problem_file, f);
+}
+
+cf_status cf_write_path_files(const cf_problem *p, const cf_path *r, const cf_path_opts *o, const char *problem_file,
+                              const char *dir, int frames, cf_diag *d)
+{
+  path_tables tb = {r, o, problem_file};
+  cf_status st = write_tables(dir, path_tables_csv, path_tables_json, &tb, d);
+  if (st != CF_OK) return st;
   if (path_energy_png(r, dir) != CF_OK && d) snprintf(d->msg, sizeof d->msg, "no energy.png (gnuplot failed)");
   if (!r->fixed && !r->quasistatic && r->D == 2 && path_landscape_png(p, r, o, dir) != CF_OK && d)
     snprintf(d->msg, sizeof d->msg, "no landscape.png (gnuplot failed)");
@@ -578,24 +597,24 @@ static cf_status kpath_frame(const void *data, int k, double u, cf_mesh *m, cf_d
   return st;
 }
 
+typedef struct {
+  const cf_kpath *r;
+  const cf_kpath_opts *o;
+  const char *problem_file;
+} kpath_tables;
+static cf_status kpath_tables_csv(const void *t, const char *f) { return kpath_csv(((const kpath_tables *)t)->r, f); }
+static cf_status kpath_tables_json(const void *t, const char *f)
+{
+  const kpath_tables *x = t;
+  return kpath_json(x->r, x->o, x->problem_file, f);
+}
+
 cf_status cf_write_kpath_files(const cf_problem *p, const cf_kpath *r, const cf_kpath_opts *o, const char *problem_file,
                                const char *dir, int frames, cf_diag *d)
 {
-  size_t dl = strlen(dir) + 32;
-  char *path = malloc(dl);
-  if (!path) return CF_ENOMEM;
-  snprintf(path, dl, "%s/path.csv", dir);
-  cf_status st = kpath_csv(r, path);
-  if (st == CF_OK) {
-    snprintf(path, dl, "%s/path.json", dir);
-    st = kpath_json(r, o, problem_file, path);
-  }
-  if (st != CF_OK) { /* the file that failed, and why (a full disk: input/output error) */
-    if (d) snprintf(d->msg, sizeof d->msg, "cannot write %s (%s)", path, cf_strerror(st));
-    free(path);
-    return st;
-  }
-  free(path);
+  kpath_tables tb = {r, o, problem_file};
+  cf_status st = write_tables(dir, kpath_tables_csv, kpath_tables_json, &tb, d);
+  if (st != CF_OK) return st;
   if (kpath_pictures(r, dir) != CF_OK && d) snprintf(d->msg, sizeof d->msg, "no energy.png or landscape.png (gnuplot failed)");
   kpath_frame_data fd = {p, r};
   if (frames > 0 && r->verified) return write_motion(dir, frames, kpath_frame, &fd, d);
