@@ -263,6 +263,48 @@ hcase 3 'not an isometric fold: flat state' - "gamma = pi/2 is no fold (exit 3),
 hcase 2 'target 1: energy = -1 at t=0; expected a finite energy > 0' - "a structure design refuses a negative energy target, as a crease design does" -- design "$S" --goal stiffness --target energy@0=-1 --out de
 hcase 2 'target 1: energy = -1 at t=1; expected a finite energy > 0' - "a crease design refuses a negative energy target" -- design "$A" --goal stiffness --target energy@1=-1 --out de
 
+# ---------------------------------------------------------------- names gnuplot once misread (quotes doubled)
+for s in "o/a''b" "'x" "o/''''" "o/x'''y" "o/@\`q\`"; do
+  hcase 0 'wrote .*shape.png' "${s%%/*}" "shape: a folder named $s gets its picture and nothing outside it" -- shape "$A" --ns 8 --nv 2 --out "$s"
+  if [ -s "$SB/$s/shape.png" ]; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL: no shape.png in $s"; fi
+  hcase 0 'scan.csv' "${s%%/*}" "scan: a folder named $s, nothing outside it" -- scan "$A" --x t=0.5:1.5:3 --quiet --out "$s"
+  rm -rf "$SB/${s%%/*}"
+done
+long=$($PY -c "print('/'.join([\"x'x'x'x'x'x'x'x'x'x'x'x'x'x'x'x'x'x'x'x'x'x'x'x'x\"] * 50))")
+printf 'keep' > "$SB/data.csv"
+hcase 0 'path.csv' "x'x'x'x'x'x'x'x'x'x'x'x'x'x'x'x'x'x'x'x'x'x'x'x'x" "a 2.5 kB folder name of quotes cuts no script (no file outside --out is touched)" -- path "$A" --set crease.folded.tau=0.8 --images 4 --frames 0 --out "$long"
+if [ "$(cat "$SB/data.csv")" = keep ]; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL: data.csv was changed"; fi
+rm -rf "$SB/x'x'x'x'x'x'x'x'x'x'x'x'x'x'x'x'x'x'x'x'x'x'x'x'x" "$SB/data.csv"
+# overrides from --set-file live as long as the scan needs them (its identity, scan.json)
+printf 'material.modulus=2\nmaterial.thickness=1\n' > "$T/sets.txt"
+hcase 0 'scanned 3 points' sf "a scan with --set-file" -- scan "$A" --set-file "$T/sets.txt" --x t=0.5:1.5:3 --quiet --out sf
+if grep -q '"overrides": \["material.modulus=2", "material.thickness=1"\]' "$SB/sf/scan.json"; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL: scan.json overrides: $(grep overrides "$SB/sf/scan.json")"; fi
+hcase 0 'scanned 3 points' sf "--resume of a scan with --set-file is its own scan" -- scan "$A" --set-file "$T/sets.txt" --x t=0.5:1.5:3 --quiet --out sf --resume
+rm -rf "$SB/sf"
+# a row longer than a row can be, with a valid CRC: refused, never read past the grid
+"$CF" scan "$A" --x t=0.5:1.5:5 --chunk 2 --quiet --out lr > /dev/null 2>&1
+$PY - "$SB/lr/chunks/chunk-0000002.csv" <<'PYEOF'
+import sys, zlib
+p = sys.argv[1]
+head = open(p, 'rb').read().split(b'\n')[0] + b'\n'
+body = head + b'1.5,ok,' + b'1' * 1100 + b'\n'
+open(p, 'wb').write(body + b'# end 1 %08x\n' % zlib.crc32(body))
+PYEOF
+hcase 2 'row 1 \(point 4\) is longer than a row can be' lr "a chunk row longer than a row, with its CRC, is refused" -- scan "$A" --x t=0.5:1.5:5 --chunk 2 --quiet --out lr --resume
+$PY - "$SB/lr/chunks/chunk-0000002.csv" <<'PYEOF'
+import sys, zlib
+p = sys.argv[1]
+head = open(p, 'rb').read().split(b'\n')[0] + b'\n'
+body = head + b'1\n'
+open(p, 'wb').write(body + b'# end 1 %08x\n' % zlib.crc32(body))
+PYEOF
+hcase 2 'row 1 \(point 4\) does not begin' lr "a chunk row shorter than its axis values is refused" -- scan "$A" --x t=0.5:1.5:5 --chunk 2 --quiet --out lr --resume
+rm -rf "$SB/lr"
+mkdir -p "$SB/mixed"; printf 'x' > "$SB/mixed/scan.tmpl"; printf 'x' > "$SB/mixed/left.png"; printf 'x' > "$SB/mixed/.notes.tmp"
+hcase 0 'scanned 3 points' mixed "a scan into a folder of other files leaves them alone" -- scan "$A" --x t=0.5:1.5:3 --quiet --out mixed
+if [ -e "$SB/mixed/scan.tmpl" ] && [ -e "$SB/mixed/left.png" ] && [ -e "$SB/mixed/.notes.tmp" ]; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL: a scan removed a user's file"; fi
+rm -rf "$SB/mixed"
+
 # ---------------------------------------------------------------- outputs over files
 printf 'x' > "$SB/afile"
 hcase 2 'cannot create the folder afile: Not a directory' afile "shape into a path that is a file fails and leaves the file" -- shape "$A" --out afile

@@ -20,6 +20,7 @@ import ctypes
 import ctypes.util
 import json
 import os
+import threading
 
 import numpy as np
 
@@ -84,7 +85,7 @@ _c.cf_embed_energy_json.argtypes = [ctypes.c_void_p, ctypes.c_int, ctypes.c_doub
                                     ctypes.c_char_p, ctypes.c_size_t]
 _c.cf_embed_energy_json.restype = ctypes.c_int
 _c.cf_embed_scan.argtypes = [ctypes.c_void_p, ctypes.c_size_t, ctypes.POINTER(ctypes.c_char_p), _dp, _dp,
-                             np.ctypeslib.ndpointer(dtype=np.int_, flags="C_CONTIGUOUS"), ctypes.c_int,
+                             np.ctypeslib.ndpointer(dtype=np.dtype(ctypes.c_long), flags="C_CONTIGUOUS"), ctypes.c_int,
                              _dp, _dp, _dp, _dp, _ip, ctypes.c_char_p, ctypes.c_size_t]
 _c.cf_embed_scan.restype = ctypes.c_int
 _c.cf_embed_shape.argtypes = [ctypes.c_void_p, ctypes.c_int, ctypes.c_double, ctypes.c_long, ctypes.c_long,
@@ -136,12 +137,19 @@ class Problem:
         if st != 0:
             _raise(st, msg)
         self._h = h
+        self._lock = threading.Lock()  # a handle is used by one thread at a time (embed.h)
         self.kind = ("crease", "structure", "vertex")[_c.cf_embed_kind(h)]
+
+    def _handle(self):
+        if not getattr(self, "_h", None):
+            raise InputError("curvefold: this Problem is closed", -1)
+        return self._h
 
     def close(self):
         if getattr(self, "_h", None):
-            _c.cf_embed_close(self._h)
-            self._h = None
+            with self._lock:
+                _c.cf_embed_close(self._h)
+                self._h = None
 
     def __del__(self):
         self.close()
@@ -156,7 +164,9 @@ class Problem:
         """The energy at t (None: the file's t) as the dict `curvefold energy --json` prints."""
         buf = ctypes.create_string_buffer(8192)
         msg = ctypes.create_string_buffer(_MSG)
-        st = _c.cf_embed_energy_json(self._h, t is not None, float(t) if t is not None else 0.0, buf, 8192, msg, _MSG)
+        with self._lock:
+            st = _c.cf_embed_energy_json(self._handle(), t is not None, float(t) if t is not None else 0.0, buf, 8192,
+                                         msg, _MSG)
         if st != 0:
             _raise(st, msg)
         return json.loads(buf.value.decode())
@@ -171,7 +181,7 @@ class Problem:
             raise InputError("curvefold: a scan takes 1 to 6 axes", -1)
         a = np.array([float(axes[k][0]) for k in keys])
         b = np.array([float(axes[k][1]) for k in keys])
-        n = np.array([int(axes[k][2]) for k in keys], dtype=np.int_)
+        n = np.array([int(axes[k][2]) for k in keys], dtype=np.dtype(ctypes.c_long))
         N = int(np.prod(n))
         E = np.empty(3 * N)
         abserr = np.empty(N)
@@ -180,8 +190,9 @@ class Problem:
         status = np.empty(N, dtype=np.intc)
         karr = (ctypes.c_char_p * len(keys))(*[k.encode() for k in keys])
         msg = ctypes.create_string_buffer(_MSG)
-        st = _c.cf_embed_scan(self._h, len(keys), karr, a, b, n, int(threads), E, abserr, margin, fail_s, status, msg,
-                              _MSG)
+        with self._lock:
+            st = _c.cf_embed_scan(self._handle(), len(keys), karr, a, b, n, int(threads), E, abserr, margin, fail_s,
+                                  status, msg, _MSG)
         if st != 0:
             _raise(st, msg)
         shape = tuple(int(x) for x in n)
@@ -205,16 +216,18 @@ class Problem:
         np_ = ctypes.c_long()
         nt = ctypes.c_long()
         msg = ctypes.create_string_buffer(_MSG)
-        st = _c.cf_embed_shape(self._h, t is not None, float(t) if t is not None else 0.0, int(ns), int(nv),
-                               ctypes.byref(np_), ctypes.byref(nt), msg, _MSG)
-        if st != 0:
-            _raise(st, msg)
-        flat = np.empty(2 * np_.value)
-        folded = np.empty(3 * np_.value)
-        normal = np.empty(3 * np_.value)
-        faces = np.empty(3 * nt.value, dtype=np.intc)
-        tile = np.empty(nt.value, dtype=np.intc)
-        _c.cf_embed_shape_copy(self._h, flat, folded, normal, faces, tile)
+        with self._lock:
+            h = self._handle()
+            st = _c.cf_embed_shape(h, t is not None, float(t) if t is not None else 0.0, int(ns), int(nv),
+                                   ctypes.byref(np_), ctypes.byref(nt), msg, _MSG)
+            if st != 0:
+                _raise(st, msg)
+            flat = np.empty(2 * np_.value)
+            folded = np.empty(3 * np_.value)
+            normal = np.empty(3 * np_.value)
+            faces = np.empty(3 * nt.value, dtype=np.intc)
+            tile = np.empty(nt.value, dtype=np.intc)
+            _c.cf_embed_shape_copy(h, flat, folded, normal, faces, tile)
         return {"vertices": folded.reshape(-1, 3), "flat": flat.reshape(-1, 2), "normals": normal.reshape(-1, 3),
                 "faces": faces.reshape(-1, 3), "tile": tile}
 
@@ -234,7 +247,8 @@ def _path(self, out=None, objective="barrier", t=None, start_t=None, images=16, 
     os.makedirs(out, exist_ok=True)
     msg = ctypes.create_string_buffer(_MSG)
     try:
-        st = _c.cf_embed_path(self._h, t is not None, float(t) if t is not None else 0.0,
+        with self._lock:
+            st = _c.cf_embed_path(self._handle(), t is not None, float(t) if t is not None else 0.0,
                               float(start_t) if start_t is not None else -1.0, objective == "integral", int(images),
                               int(modes_kappa), int(modes_tau), int(reference), int(frames), os.fspath(out).encode(),
                               msg, _MSG)

@@ -131,3 +131,18 @@ def test_path_is_the_cli_path(tmp_path):
     assert r["arrays"]["E_total"].shape == (want["samples"],)
     with pytest.raises(cf.InputError):
         cf.Problem(A).path(objective="fastest")
+
+
+def test_a_closed_problem_and_states_that_do_not_fold_raise():
+    p = cf.Problem(A)
+    p.close()
+    with pytest.raises(cf.Error):
+        p.energy()
+    rc, out, err = cli("shape", A, "--t", "1e300", "--out", "/tmp/curvefold-never-written")
+    with pytest.raises(cf.NotAFoldError) as e:
+        cf.Problem(A).shape(t=1e300)  # as shape --t 1e300: no mesh of a state that does not fold
+    assert rc == e.value.exit_code == 3
+    with pytest.raises(cf.InputError):
+        cf.Problem(A).shape(t=float("nan"))
+    with pytest.raises(cf.InputError):
+        cf.Problem(A).scan({"t": (0, 1, 10 ** 9)})

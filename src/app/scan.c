@@ -182,15 +182,19 @@ static int chunk_read(const char *path, unsigned long long sig, long c, long fir
     while (ok == 1 && *q && *q != '#') {
       const char *e = strchr(q, '\n');
       size_t pl = axis_prefix(naxes, axes, first + rows, pre);
-      const char *st = q + pl, *comma = e ? memchr(st, ',', (size_t)(e - st)) : NULL;
       if (!e) snprintf(why, wl, "row %ld (point %ld) is cut short (no newline)", rows + 1, first + rows), ok = -1;
       else if (rows == count) snprintf(why, wl, "it has more than its %ld rows", count), ok = -1;
+      else if ((size_t)(e - q) + 1 >= ROW_MAX_LEN) /* the merge reads rows of at most this */
+        snprintf(why, wl, "row %ld (point %ld) is longer than a row can be", rows + 1, first + rows), ok = -1;
       else if ((size_t)(e - q) < pl || memcmp(q, pre, pl) != 0)
         snprintf(why, wl, "row %ld (point %ld) does not begin with the point's axis values %s (rows changed or out of "
                  "order)", rows + 1, first + rows, pre), ok = -1;
-      else if (!comma || !status_from_name(st, (size_t)(comma - st), NULL))
-        snprintf(why, wl, "row %ld (point %ld) has no known status", rows + 1, first + rows), ok = -1;
-      else q = e + 1, rows++;
+      else {
+        const char *st = q + pl, *comma = memchr(st, ',', (size_t)(e - st)); /* st <= e: the row holds the prefix */
+        if (!comma || !status_from_name(st, (size_t)(comma - st), NULL))
+          snprintf(why, wl, "row %ld (point %ld) has no known status", rows + 1, first + rows), ok = -1;
+        else q = e + 1, rows++;
+      }
     }
     char end[96];
     if (ok == 1) {
@@ -235,7 +239,7 @@ cf_status cf_scan_lock(const char *dir, int *fd, cf_diag *d)
   char *path = malloc(n);
   if (!path) return CF_ENOMEM;
   snprintf(path, n, "%s/.curvefold.lock", dir);
-  int f = open(path, O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+  int f = open(path, O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0666);
   if (f < 0) {
     if (d) {
       memset(d, 0, sizeof *d);
@@ -266,24 +270,37 @@ void cf_scan_unlock(int fd)
   if (fd >= 0) close(fd); /* closing drops the flock; the empty lock file stays, harmless */
 }
 
-/* what a killed run can leave: temporary files of the atomic writer (NAME.tmpXXXXXX) and of the
- * pictures (.NAME.tmp) */
-static int is_temporary(const char *name)
+/* what a killed run can leave, by exact name (never a user's file): the atomic writer's
+ * NAME.tmpXXXXXX of scan.csv, scan.json and the chunks (in chunks/: chunk-NNNNNNN.csv.tmpXXXXXX), and
+ * the pictures' .NAME.tmp */
+static int is_temporary(const char *name, int in_chunks)
 {
-  const char *t = strstr(name, ".tmp");
-  if (!t) return 0;
-  if (strncmp(name, "chunk-", 6) == 0 || strncmp(name, "scan.", 5) == 0) return 1;
-  return name[0] == '.' && strcmp(t, ".tmp") == 0;
+  static const char *atomic[] = {"scan.csv.tmp", "scan.json.tmp"};
+  static const char *plot[] = {".scan.png.tmp",  ".total.png.tmp", ".left.png.tmp",     ".right.png.tmp",
+                               ".plot-grid.tmp", ".plot-mask.tmp", ".plot-contours.tmp"};
+  size_t n = strlen(name);
+  if (in_chunks) { /* chunk-%07ld.csv.tmpXXXXXX */
+    const char *dot = strstr(name, ".csv.tmp");
+    if (strncmp(name, "chunk-", 6) != 0 || !dot || strlen(dot) != 8 + 6) return 0;
+    for (const char *c = name + 6; c < dot; c++)
+      if (*c < '0' || *c > '9') return 0;
+    return 1;
+  }
+  for (size_t k = 0; k < sizeof atomic / sizeof atomic[0]; k++)
+    if (n == strlen(atomic[k]) + 6 && strncmp(name, atomic[k], strlen(atomic[k])) == 0) return 1;
+  for (size_t k = 0; k < sizeof plot / sizeof plot[0]; k++)
+    if (strcmp(name, plot[k]) == 0) return 1;
+  return 0;
 }
 
-static void remove_temporaries(const char *dir)
+static void remove_temporaries(const char *dir, int in_chunks)
 {
   DIR *dh = opendir(dir);
   if (!dh) return;
   size_t dl = strlen(dir);
   struct dirent *e;
   while ((e = readdir(dh)) != NULL) {
-    if (!is_temporary(e->d_name)) continue;
+    if (!is_temporary(e->d_name, in_chunks)) continue;
     size_t n = dl + strlen(e->d_name) + 2;
     char *p = malloc(n);
     if (!p) break;
@@ -295,22 +312,26 @@ static void remove_temporaries(const char *dir)
 }
 
 /* Before a run: the results of an earlier scan in DIR go (a killed rerun must not leave them next to
- * the new chunks, looking complete), and so do temporaries a killed run left.  The chunks' own
- * temporaries only when this is the only process: with several, another may be writing one. */
+ * the new chunks, looking complete), when DIR holds one (its scan.json: a folder of other files keeps
+ * its left.png), and so do temporaries a killed run left.  The chunks' own temporaries only when this
+ * is the only process: with several, another may be writing one. */
 static void clear_stale(const char *dir, int only_process)
 {
-  static const char *old[] = {"scan.csv", "scan.json", "scan.png", "total.png", "left.png", "right.png"};
+  static const char *old[] = {"scan.csv", "scan.png", "total.png", "left.png", "right.png", "scan.json"};
   size_t n = strlen(dir) + 32;
   char *p = malloc(n);
   if (!p) return;
-  for (size_t k = 0; k < sizeof old / sizeof old[0]; k++) {
-    snprintf(p, n, "%s/%s", dir, old[k]);
-    unlink(p);
-  }
-  remove_temporaries(dir);
+  snprintf(p, n, "%s/scan.json", dir);
+  struct stat sb;
+  if (stat(p, &sb) == 0)
+    for (size_t k = 0; k < sizeof old / sizeof old[0]; k++) { /* scan.json last: a kill here repeats this */
+      snprintf(p, n, "%s/%s", dir, old[k]);
+      unlink(p);
+    }
+  remove_temporaries(dir, 0);
   if (only_process) {
     snprintf(p, n, "%s/chunks", dir);
-    remove_temporaries(p);
+    remove_temporaries(p, 1);
   }
   free(p);
 }
@@ -349,14 +370,20 @@ static cf_status thread_copy(const cf_problem *p, cf_problem *q, cf_plan **plan)
 {
   *plan = NULL;
   cf_status st = cf_problem_clone(p, q);
-  if (st == CF_OK && !q->structure && !q->vertex) st = cf_plan_alloc(q, plan);
+  if (st != CF_OK) return st; /* the clone cleans up after itself */
+  if (!q->structure && !q->vertex && (st = cf_plan_alloc(q, plan)) != CF_OK) {
+    cf_problem_clear(q);
+    *plan = NULL;
+  }
   return st;
 }
 
-static void thread_release(cf_problem *q, cf_plan *plan, cf_status st)
+/* what thread_copy made (copied: its status) */
+static void thread_release(cf_problem *q, cf_plan *plan, cf_status copied)
 {
+  if (copied != CF_OK) return;
   cf_plan_free(plan);
-  if (st == CF_OK || plan) cf_problem_clear(q);
+  cf_problem_clear(q);
 }
 
 /* the first failure of any thread */
@@ -446,8 +473,10 @@ cf_status cf_scan_run(const cf_problem *p, size_t naxes, const cf_axis *axes, co
     cf_problem q;
     cf_plan *plan;
     char *buf = NULL;
-    cf_status st = thread_copy(p, &q, &plan);
-    if (st == CF_OK && !(buf = malloc((size_t)K * (LINE_MAX_LEN + 26 * naxes) + 2 * LINE_MAX_LEN))) st = CF_ENOMEM;
+    cf_status copied = thread_copy(p, &q, &plan), st = copied;
+    /* a chunk's rows (never more than the grid's points, whatever --chunk says) */
+    if (st == CF_OK && !(buf = malloc((size_t)(K < N ? K : N) * (LINE_MAX_LEN + 26 * naxes) + 2 * LINE_MAX_LEN)))
+      st = CF_ENOMEM;
     keep_first(&result, st);
 #ifdef _OPENMP
 #pragma omp for schedule(dynamic, 1)
@@ -486,7 +515,7 @@ cf_status cf_scan_run(const cf_problem *p, size_t naxes, const cf_axis *axes, co
 #endif
     }
     free(buf);
-    thread_release(&q, plan, st);
+    thread_release(&q, plan, copied);
   }
   if (o->progress) o->progress(o->progress_data, done, mine);
   free(todo);
@@ -534,7 +563,7 @@ cf_status cf_scan_collect(size_t naxes, const cf_axis *axes, const cf_scan_opts 
     return CF_ENOMEM;
   }
   /* the CSV, streamed to a temporary file: a header, then every row with its axis values */
-  char path[4200], line[ROW_MAX_LEN], *tmp = NULL;
+  char path[4200], *tmp = NULL;
   snprintf(path, sizeof path, "%s/scan.csv", dir);
   FILE *csv = cf_atomic_open(path, &tmp);
   if (!csv) {
@@ -550,8 +579,8 @@ cf_status cf_scan_collect(size_t naxes, const cf_axis *axes, const cf_scan_opts 
   for (long c = 0; c < nchunks && st == CF_OK; c++) {
     long first = c * K, count = first + K <= N ? K : N - first;
     chunk_path(dir, c, path, sizeof path);
-    char why[1024] = "missing";
-    if (chunk_read(path, sig, c, first, count, naxes, axes, NULL, why, sizeof why) != 1) {
+    char why[1024] = "missing", *text = NULL;
+    if (chunk_read(path, sig, c, first, count, naxes, axes, &text, why, sizeof why) != 1) {
       char msg[5600];
       snprintf(msg, sizeof msg, "chunk %s is incomplete or damaged (%s); expected every chunk of the scan "
                "(rerun with --resume to finish it)", path, why);
@@ -559,28 +588,26 @@ cf_status cf_scan_collect(size_t naxes, const cf_axis *axes, const cf_scan_opts 
       st = CF_EIO;
       break;
     }
-    FILE *f = fopen(path, "r");
-    if (!f) {
-      st = CF_EIO;
-      break;
-    }
+    /* the rows chunk_read verified, from its own copy (no second read of the file that could differ):
+     * exactly count rows, each shorter than ROW_MAX_LEN */
     long i = first;
-    while (fgets(line, sizeof line, f)) {
-      if (line[0] == '#') continue;
-      size_t ll = strlen(line);
+    for (char *line = strchr(text, '\n') + 1; i < first + count && *line && *line != '#'; i++) {
+      char *eol = strchr(line, '\n');
+      size_t ll = (size_t)(eol - line) + 1;
       fwrite(line, 1, ll, csv); /* the row as the thread wrote it: the same bits, no reformatting */
+      *eol = 0;
       long rest = i;
       const char *q = line;
       for (size_t k = 0; k < naxes; k++) {
         r->x[(size_t)i * naxes + k] = cf_axis_value(&axes[k], rest % axes[k].n);
         rest /= axes[k].n;
         q = strchr(q, ',');
-        q = q ? q + 1 : line + ll;
+        q = q ? q + 1 : eol;
       }
       const char *comma = strchr(q, ',');
       cf_status rs = CF_EIO;
       r->status[i] = comma && status_from_name(q, (size_t)(comma - q), &rs) ? rs : CF_EIO;
-      q = comma ? comma + 1 : line + ll;
+      q = comma ? comma + 1 : eol;
       double v[8];
       for (int k = 0; k < 8; k++) {
         v[k] = field_value(&q);
@@ -590,9 +617,9 @@ cf_status cf_scan_collect(size_t naxes, const cf_axis *axes, const cf_scan_opts 
       r->abserr[i] = isfinite(v[3]) ? v[3] : 0.0;
       for (int k = 0; k < 3; k++) r->margin[3 * i + k] = isfinite(v[4 + k]) ? v[4 + k] : HUGE_VAL;
       r->fail_s[i] = v[7];
-      i++;
+      line = eol + 1;
     }
-    fclose(f);
+    free(text);
   }
   snprintf(path, sizeof path, "%s/scan.csv", dir);
   cf_status cs = cf_atomic_commit(csv, tmp, path, st == CF_OK);
@@ -602,7 +629,7 @@ cf_status cf_scan_collect(size_t naxes, const cf_axis *axes, const cf_scan_opts 
   }
   if (st == CF_OK) { /* every process is done: what a killed run left among the chunks goes */
     snprintf(path, sizeof path, "%s/chunks", dir);
-    remove_temporaries(path);
+    remove_temporaries(path, 1);
   }
   if (st != CF_OK) cf_scan_clear(r);
   return st;

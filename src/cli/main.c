@@ -900,6 +900,7 @@ static int scan_locked(const args *a, cf_problem *p, cf_axis *axes, const cf_sca
 {
   cf_scan_opts o = *o_in;
   cf_diag d;
+  memset(&d, 0, sizeof d);
   cf_status st = cf_scan_run(p, a->naxis, axes, &o, a->out, &d);
   int code = st == CF_OK ? EXIT_OK : st == CF_EINVAL ? EXIT_USAGE : EXIT_INTERNAL;
   if (st != CF_OK) fprintf(stderr, "curvefold: scan failed: %s: %s\n", d.file[0] ? d.file : a->out, d.msg[0] ? d.msg : cf_strerror(st));
@@ -1796,11 +1797,14 @@ int main(int argc, char **argv)
   cf_problem p;
   cf_diag d;
   cf_status st = cf_problem_load(a.file, a.sets, a.nsets, &p, &d);
-  free_set_files(&a); /* the overrides are applied */
-  if (st != CF_OK) return report_input(&d, st);
+  if (st != CF_OK) {
+    free_set_files(&a);
+    return report_input(&d, st);
+  }
   run_ctx r = {&a, &p, &argc, &argv};
   rc = (p.vertex ? commands[c].vertex : p.structure ? commands[c].structure : commands[c].crease)(&r);
   cf_problem_clear(&p);
+  free_set_files(&a); /* a.sets point into them until here: a scan's identity and scan.json name them */
   return rc;
 }
 #endif

@@ -122,12 +122,22 @@ cf_status cf_embed_scan(cf_embed *h, size_t naxes, const char *const *keys, cons
     say(msg, msglen, "%s: %s", h->name, "a scan needs 1 to 6 axes");
     return CF_EINVAL;
   }
+  if (threads > 1024) { /* the CLI's cap (docs/LIMITS.md) */
+    say(msg, msglen, "%s: %s", h->name, "threads must be at most 1024 (0: all cores)");
+    return CF_EINVAL;
+  }
+  double total = 1;
+  for (size_t k = 0; k < naxes; k++) total *= n[k] >= 1 ? (double)n[k] : 1.0;
+  if (total > 5e7) { /* before any point is checked */
+    say(msg, msglen, "%s: %s", h->name, "more points than a scan holds (5e7)");
+    return CF_EINVAL;
+  }
   cf_axis ax[CF_SCAN_MAX_AXES];
   double npts = 1;
   for (size_t k = 0; k < naxes; k++) {
     cf_diag d;
-    if (!(isfinite(a[k]) && isfinite(b[k]) && n[k] >= 1 && (n[k] == 1 || a[k] <= b[k]))) {
-      say(msg, msglen, "axis %s: %s", keys[k], "expected finite A <= B and N >= 1");
+    if (!(isfinite(a[k]) && isfinite(b[k]) && n[k] >= 1 && n[k] <= 100000000 && (n[k] == 1 || a[k] <= b[k]))) {
+      say(msg, msglen, "axis %s: %s", keys[k], "expected finite A <= B and N in 1..10^8");
       return CF_EINVAL;
     }
     ax[k].a = a[k], ax[k].b = b[k], ax[k].n = n[k];
@@ -164,9 +174,21 @@ cf_status cf_embed_shape(cf_embed *h, int has_t, double t, long ns, long nv, lon
     return CF_EINVAL;
   }
   if (h->has_mesh) cf_mesh_clear(&h->mesh), h->has_mesh = 0;
-  cf_side fs;
-  double fail_s;
-  st = cf_mesh_build(h->plan, &h->p, has_t ? t : h->p.t, (size_t)ns, (size_t)nv, &h->mesh, &fs, &fail_s);
+  if (!has_t) t = h->p.t;
+  if (!isfinite(t)) {
+    say(msg, msglen, "%s: %s", h->name, "t is not finite; expected a finite folding time");
+    return CF_EINVAL;
+  }
+  /* as `shape` does: the state must fold (its energy first), else no mesh */
+  cf_energy e;
+  cf_plan_energy(h->plan, t, &e);
+  if (e.status != CF_OK) {
+    energy_failure(h, &e, msg, msglen);
+    return e.status;
+  }
+  cf_side fs = CF_LEFT;
+  double fail_s = NAN;
+  st = cf_mesh_build(h->plan, &h->p, t, (size_t)ns, (size_t)nv, &h->mesh, &fs, &fail_s);
   if (st != CF_OK) {
     if (msg && msglen)
       snprintf(msg, msglen, "%s: %s%s, in the %s tile at s=%.17g", h->name, cf_status_is_domain(st) ? "not an isometric fold: " : "",

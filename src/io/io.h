@@ -22,8 +22,9 @@ void cf_json_str(FILE *f, const char *s);
 cf_status cf_plot_commit(const char *tmp, const char *final, cf_status st);
 
 /* Strings and paths for gnuplot scripts, quoted so that gnuplot takes them literally (never as
- * commands): every cf_gpq_str of one script is kept in q until cf_gpq_free.  Out of memory: "''"
- * and q->bad set (the plot then fails on the empty name). */
+ * commands; text.c says how): every cf_gpq_str of one script is kept in q until cf_gpq_free.  Out
+ * of memory or longer than 1024 bytes quoted: "" and q->bad set (the plot then fails on the empty
+ * name). */
 #define CF_GPQ_MAX 32
 typedef struct {
   char *s[CF_GPQ_MAX];

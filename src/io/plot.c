@@ -6,7 +6,9 @@
 
 cf_status cf_gnuplot(const char *script)
 {
-  FILE *g = popen("gnuplot 2>/dev/null", "w");
+  /* gnuplot writes its pictures to the files its script names: its stdout and stderr are never the
+   * user's (a failed "set output" would otherwise send a PNG to the terminal) */
+  FILE *g = popen("gnuplot >/dev/null 2>&1", "w");
   if (!g) return CF_EIO;
   fputs(script, g);
   return pclose(g) == 0 ? CF_OK : CF_EIO;

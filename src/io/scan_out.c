@@ -194,12 +194,13 @@ static cf_status plot_scan_files(const cf_scan *r, const char *dir, const char *
                      "'' using 1:5 with lines lw 3 lc rgb 'black' title 'E_total' noenhanced",
                      cf_gpq_str(&gq, png), cf_gpq_str(&gq, safe), cf_gpq_str(&gq, ax->param.path), cf_gpq_str(&gq, dat));
     const char *qmsk = cf_gpq_str(&gq, msk);
-    for (size_t c = 0; c < NCAUSES; c++)
+    for (size_t c = 0; c < NCAUSES && n < 65000; c++)
       if (present[c])
         n += snprintf(script + n, (size_t)(65536 - n), ", %s index %zu using 1:(0) with points pt 5 ps 0.8 lc rgb '%s' title '%s'",
                       qmsk, c, cause_color(c), cause_label(scan_causes[c]));
-    snprintf(script + n, (size_t)(65536 - n), "\nset output\n");
     cf_gpq_free(&gq);
+    if (n >= 65000) return CF_EIO; /* a cut script is never run */
+    snprintf(script + n, (size_t)(65536 - n), "\nset output\n");
     return cf_plot_commit(png, fin, cf_gnuplot(script));
   }
   for (int e = 0; e < 3 && st == CF_OK; e++) {
@@ -242,10 +243,11 @@ static cf_status plot_scan_files(const cf_scan *r, const char *dir, const char *
                      fmax(ax->a, ax->b) + dx / 2, fmin(ay->a, ay->b) - dy / 2, fmax(ay->a, ay->b) + dy / 2, qdat, 3 + e,
                      qcnt);
     cf_gpq_free(&gq);
-    for (size_t c = 0; c < NCAUSES; c++)
+    for (size_t c = 0; c < NCAUSES && n < 65000; c++)
       if (present[c])
         n += snprintf(script + n, (size_t)(65536 - n), ", NaN with boxes fs solid 1.0 lc rgb '%s' title '%s'",
                       cause_color(c), cause_label(scan_causes[c]));
+    if (n >= 65000) return CF_EIO; /* a cut script is never run */
     snprintf(script + n, (size_t)(65536 - n), "\nset output\n");
     st = cf_plot_commit(png, fin, cf_gnuplot(script));
   }

@@ -80,26 +80,37 @@ int cf_cmp_double(const void *a, const void *b)
   return (x > y) - (x < y);
 }
 
-/* A gnuplot single-quoted string is taken literally: no backslash escapes, no macro (@name) or
- * backquote substitution (checked with gnuplot 5.4 in tests/test_cli.sh); only a quote is
- * written twice.  A control character would end the command: it becomes '?', so that the name no
- * longer names the file and the plot fails, instead of the rest of the name running as commands. */
+/* A string for a gnuplot script, as a double-quoted string in which every byte but letters, digits
+ * and "/._-" is an octal escape \ooo.  gnuplot decodes the escapes after it has read the
+ * command, so a quote, a backquote (command substitution), an @ (macro), a newline or a semicolon
+ * in a name is only a character of it (checked with gnuplot 5.4: tests/test_hostile.sh runs the
+ * injections).  Single quotes with a doubled quote are not enough: gnuplot 5.4 reads  and a
+ * leading '' as several tokens.  A string quoted longer than CF_GPQ_LEN gives "" and sets q->bad:
+ * the plot then fails on the empty name, and no script buffer is ever cut inside a name. */
+#define CF_GPQ_LEN 1024
+static int gp_plain(unsigned char c)
+{
+  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '/' || c == '.' || c == '_' ||
+         c == '-';
+}
+
 const char *cf_gpq_str(cf_gpq *q, const char *s)
 {
   if (!s) s = "";
-  size_t n = strlen(s), k = 0;
-  char *o = q->n < CF_GPQ_MAX ? malloc(2 * n + 3) : NULL;
+  size_t need = 3, k = 0;
+  for (const char *c = s; *c; c++) need += gp_plain((unsigned char)*c) ? 1 : 4;
+  char *o = q->n < CF_GPQ_MAX && need <= CF_GPQ_LEN ? malloc(need) : NULL;
   if (!o) {
     q->bad = 1;
-    return "''";
+    return "\"\"";
   }
-  o[k++] = '\'';
+  o[k++] = '"';
   for (; *s; s++) {
     unsigned char c = (unsigned char)*s;
-    if (c == '\'') o[k++] = '\'';
-    o[k++] = c < 0x20 || c == 0x7f ? '?' : (char)c;
+    if (gp_plain(c)) o[k++] = (char)c;
+    else k += (size_t)sprintf(o + k, "\\%03o", c);
   }
-  o[k++] = '\'';
+  o[k++] = '"';
   o[k] = 0;
   q->s[q->n++] = o;
   return o;
