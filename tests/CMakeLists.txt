@@ -85,3 +85,5 @@ if(NOT CF_SANITIZE AND NOT CF_FUZZ)
   add_test(NAME test_install COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_install.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
   set_tests_properties(test_install PROPERTIES LABELS install)
 endif()
+# strings reach gnuplot as data (cf_gpq_str): printed back byte for byte, no injection runs
+cf_test(test_gnuplot)

@@ -98,17 +98,25 @@ const char *cf_gpq_str(cf_gpq *q, const char *s)
 {
   if (!s) s = "";
   size_t need = 3, k = 0;
-  for (const char *c = s; *c; c++) need += gp_plain((unsigned char)*c) ? 1 : 4;
+  int esc = 0; /* gnuplot reads more than three octal digits: a digit after an escape is escaped too */
+  for (const char *c = s; *c; c++) {
+    int plain = gp_plain((unsigned char)*c) && !(esc && *c >= '0' && *c <= '9');
+    need += plain ? 1 : 4;
+    esc = !plain;
+  }
   char *o = q->n < CF_GPQ_MAX && need <= CF_GPQ_LEN ? malloc(need) : NULL;
   if (!o) {
     q->bad = 1;
     return "\"\"";
   }
   o[k++] = '"';
+  esc = 0;
   for (; *s; s++) {
     unsigned char c = (unsigned char)*s;
-    if (gp_plain(c)) o[k++] = (char)c;
+    int plain = gp_plain(c) && !(esc && c >= '0' && c <= '9');
+    if (plain) o[k++] = (char)c;
     else k += (size_t)sprintf(o + k, "\\%03o", c);
+    esc = !plain;
   }
   o[k++] = '"';
   o[k] = 0;
