@@ -10,6 +10,10 @@ if [ -n "${CF_VALGRIND:-}" ]; then
   # make check-valgrind: every CLI run under valgrind; an error or leak changes the exit code
   RUN="valgrind -q --error-exitcode=99 --leak-check=full --show-possibly-lost=no --errors-for-leak-kinds=definite,indirect --suppressions=$(dirname "$0")/valgrind.supp"
 fi
+# under valgrind the heavy commands (path, design, scan: thousands of energies each, minutes under
+# valgrind) run natively: the ASan stage (make check-sanitize) runs every one of them instrumented,
+# so the valgrind stage stays a fast subset (energy, shape, check and the messages)
+RUNH=""
 PY=/usr/bin/python3
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
@@ -21,7 +25,9 @@ expect() {
   local code=$1 pat=$2 what=$3
   shift 4
   local out rc
-  out=$($RUN "$CF" "$@" 2>&1)
+  local run=$RUN
+  case "$1" in path | design | scan) run=$RUNH ;; esac
+  out=$($run "$CF" "$@" 2>&1)
   rc=$?
   if [ "$rc" -eq "$code" ] && printf '%s' "$out" | grep -qE -- "$pat"; then
     pass=$((pass + 1))
@@ -280,7 +286,7 @@ expect 2 'no folded state at s=' "a crease the fold would lengthen is refused wi
 expect 2 'rings of rotation cells stack only when the flat crease ends in the direction it starts' "rings of a crease that turns are refused" -- energy "$Ro" --set 'structure.copies=[6, 2]'
 expect 2 'expected folded \(default\) or unfolded' "an unknown branch is refused" -- energy "$Ro" --set structure.cell.branch=up
 expect 2 'sheet_angle = 7; expected the cell.s angle on the sheet in \(0, 2 pi\)' "a sheet angle beyond a turn is refused" -- energy "$Ro" --set structure.cell.sheet_angle=7
-out=$($RUN "$CF" scan "$Ro" --x parameters.amp=0.05:0.05:1 --out "$T/rscan" --quiet 2>&1)
+out=$($RUNH "$CF" scan "$Ro" --x parameters.amp=0.05:0.05:1 --out "$T/rscan" --quiet 2>&1)
 row=$(sed -n 2p "$T/rscan/scan.csv" | cut -d, -f5)
 out=$($RUN "$CF" energy "$Ro" --json)
 ok "printf '%s' '$out' | $PY -c 'import json,sys; assert json.load(sys.stdin)[\"total\"] == float(\"$row\")'" "a scan row of a rotation structure equals its energy, bit for bit"
@@ -429,8 +435,8 @@ expect 2 'vary.1 = "axis"; expected two different quantities' "varying the axis 
 expect 2 'vary.0 = "twist"; expected two different quantities' "an unknown quantity to vary is refused" -- energy "$Mt" --set 'vertex.loops.cell.vary=[twist, fold]'
 expect 2 'close.1 = 0; expected integers p\*, q\*' "a closing pair (0, 0) is refused" -- energy "$Mt" --set 'vertex.loops.cell.close=[0, 0]'
 expect 2 'scaling speeds 2 and 3 leaves the outer loop 0\.0[0-9]* from a parallelogram' "speeds that cannot fit the loop (the vertex folds flat before) are refused naming them" -- energy "$Ml" --set 'vertex.loops.cell={copies: [2, 2], fit: [2, 3]}'
-$RUN "$CF" scan "$Co" --x material.thickness=0.01:0.02:20 --threads 1 --out "$T/cth1" --quiet > /dev/null 2>&1
-$RUN "$CF" scan "$Co" --x material.thickness=0.01:0.02:20 --threads 2 --out "$T/cth2" --quiet > /dev/null 2>&1
+$RUNH "$CF" scan "$Co" --x material.thickness=0.01:0.02:20 --threads 1 --out "$T/cth1" --quiet > /dev/null 2>&1
+$RUNH "$CF" scan "$Co" --x material.thickness=0.01:0.02:20 --threads 2 --out "$T/cth2" --quiet > /dev/null 2>&1
 ok "[ -s $T/cth1/scan.csv ] && cmp -s $T/cth1/scan.csv $T/cth2/scan.csv" "a cone scan on 2 threads equals the one on 1 thread (each thread its own copy of the cell)"
 expect 0 'scanned 5 points \(3 feasible\)' "scan sweeps a vertex over t (the sheet bending more), infeasible states recorded" -- scan "$Mv" --set 'vertex.sheet.directrix.y=0.3*t*(1 - cos(s))' --x t=0.5:1.5:5 --out "$T/vscan" --quiet
 ev=$($RUN "$CF" energy "$Mv" --set 'vertex.sheet.directrix.y=0.3*t*(1 - cos(s))' --t 0.75 | sed -n 's/^total: \([^ ]*\).*/\1/p')
