@@ -239,6 +239,9 @@ fi
 # a killed rerun into a finished scan's folder leaves no old scan.csv beside the new chunks
 fresh_scan
 { timeout -s KILL 1 "$CF" scan "$A" --x crease.folded.kappa=1:2:700 --y crease.folded.tau=-1:1:700 --threads 1 --quiet --out st > /dev/null 2>&1; } 2> /dev/null
+# timeout -s KILL kills itself too, so the killed scan may still be exiting (an ASan process unmaps
+# terabytes of shadow first): its lock goes when it is gone; wait for that, as a user's next run would
+if command -v flock > /dev/null; then flock -w 20 "$SB/st/.curvefold.lock" true; else sleep 2; fi
 if [ ! -e "$SB/st/scan.csv" ] && [ ! -e "$SB/st/scan.json" ]; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL: a killed rerun left the old scan.csv/scan.json"; fi
 hcase 2 'chunk .* is incomplete or damaged|another scan or damaged' st "resuming the killed rerun with other axes is refused" -- "${SC[@]}" --resume --out st
 rm -rf "$SB/st"
