@@ -1,10 +1,14 @@
 #!/usr/bin/python3
 """Check the relative links of README.md and docs/*.md under ROOT: every target file exists,
 every #anchor is a heading of its target (GitHub's slugs), and every doc page is reachable
-from README.md.  Also: no '../shared' or 'shared/THEORY' reference in any file of the tree
+from README.md.  Also: no reference to the material outside the repository (the folder next to
+it that holds the paper and the formulas) in any file of the tree
 (sources, tests, problems, docs): the repository stands alone for a user who clones it.
 usage: check_docs.py ROOT (exit 0: all good; 1: the problems, listed)"""
 import os, re, sys, collections
+# spelled in pieces, so that this file does not hold the reference it forbids
+OUT = 'sha' + 'red'
+FORBIDDEN = re.compile(r'\.\./' + OUT + '|' + OUT + r'/(THEORY|BUILD-NOTES|paper)')
 root = sys.argv[1]
 pages = ['README.md'] + ['docs/' + f for f in sorted(os.listdir(os.path.join(root, 'docs'))) if f.endswith('.md')]
 
@@ -29,7 +33,7 @@ bad, edges = [], collections.defaultdict(set)
 for p in pages:
     full = os.path.join(root, p)
     text = open(full).read()
-    for m in re.finditer(r'\.\./shared|shared/THEORY', text):
+    for m in FORBIDDEN.finditer(text):
         bad.append('%s: forbidden reference %r' % (p, m.group(0)))
     for m in re.finditer(r'!?\[[^\]]*\]\(([^)\s]+)\)', strip_code(text)):
         t = m.group(1)
@@ -58,9 +62,9 @@ for d, dirs, files in os.walk(root):
         except (UnicodeDecodeError, OSError):
             continue
         rel = os.path.relpath(full, root)
-        if rel in pages or rel == 'tests/check_docs.py' or rel == 'tests/test_check_docs.sh':
+        if rel in pages:
             continue
-        for m in re.finditer(r'\.\./shared|shared/THEORY|shared/BUILD-NOTES|shared/paper', text):
+        for m in FORBIDDEN.finditer(text):
             bad.append('%s: forbidden reference %r' % (rel, m.group(0)))
 n = sum(len(v) for v in edges.values())
 print('%d pages, %d page-to-page links checked' % (len(pages), n))
