@@ -12,6 +12,9 @@ extern "C" {
 /* ---------------------------------------------------------------- meshes and outputs */
 /* A triangulated mesh of both tiles: vertex 0..ns on the crease (shared by the tiles), then
  * each tile's rows v = vt j/nv, j = 1..nv.  Reference and folded coordinates per vertex. */
+/* the largest single-crease mesh asked for: ns x nv cells per tile (2 x 10^6 vertices, about
+ * 400 MB of files) */
+#define CF_MESH_MAX_CELLS 1000000L
 typedef struct {
   size_t np, nt, ns, nv;
   double *x;        /* 2 np: reference (flat sheet) coordinates */

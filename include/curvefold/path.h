@@ -25,6 +25,10 @@ typedef enum { CF_PATH_BARRIER, CF_PATH_INTEGRAL } cf_path_objective;
 /* Progress coordinates of quasi-static actuation: the distance between the crease's end
  * points, or the fold angle pi - 2|gamma(s)| (the angle between the tiles' normals) at s. */
 typedef enum { CF_PROGRESS_END_DISTANCE, CF_PROGRESS_FOLD_ANGLE } cf_progress;
+/* the caps of a path: interior images (the optimiser's variables), and frames of its motion (a VTK
+ * and an OBJ file each) */
+#define CF_PATH_MAX_IMAGES 1000
+#define CF_PATH_MAX_FRAMES 2000
 typedef struct {
   cf_path_objective objective;
   int images, modes_kappa, modes_tau, samples;

@@ -17,6 +17,9 @@ typedef struct {
   long n;
 } cf_axis;
 #define CF_SCAN_MAX_AXES 6
+/* the caps of a scan (docs/LIMITS.md): OpenMP threads, and points (rows of about 200 bytes each) */
+#define CF_SCAN_MAX_THREADS 1024
+#define CF_SCAN_MAX_POINTS 50000000L
 
 typedef struct {
   int threads;            /* OpenMP threads (0: the OpenMP default) */

@@ -862,7 +862,7 @@ cf_status cf_path_optimize(const cf_problem *p, const cf_path_opts *o_in, cf_pat
   memset(r, 0, sizeof *r);
   memset(d, 0, sizeof *d);
   int mk = o->modes_kappa, mt = o->modes_tau, D = mk + mt, N = o->images;
-  if (mk < 1 || mt < 1 || D > 32 || N < 1 || N > 1000 || o->samples < 1 || o->samples > 64) {
+  if (mk < 1 || mt < 1 || D > 32 || N < 1 || N > CF_PATH_MAX_IMAGES || o->samples < 1 || o->samples > 64) {
     snprintf(d->msg, sizeof d->msg, "modes must be 1..16 each, images 1..1000, samples 1..64");
     return CF_EINVAL;
   }

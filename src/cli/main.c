@@ -22,10 +22,6 @@
 enum { EXIT_OK = 0, EXIT_INTERNAL = 1, EXIT_USAGE = 2, EXIT_DOMAIN = 3 };
 #define MAX_SETS 256
 #define MAX_SET_FILES 16
-/* caps that protect the machine (docs/LIMITS.md): checked before any work */
-#define CF_CLI_MAX_THREADS 1024L /* OpenMP threads of a scan */
-#define CF_CLI_MAX_FRAMES 2000L  /* frames of a path's motion: a VTK file each */
-#define CF_CLI_MAX_MESH 1000000L /* --ns x --nv of a shape: 2 x 10^6 vertices, about 400 MB of files */
 /* a --set-file holds at most MAX_SETS lines of overrides: 1 MiB is far more than they need, and
  * a device or a huge file given by mistake is refused before it fills the memory */
 #define MAX_SET_FILE_BYTES (1L << 20)
@@ -423,7 +419,7 @@ static int parse_args(int argc, char **argv, args *a, const char *usage)
         return usage_error(usage, "--y needs --x before it%s", "");
       a->axis[a->naxis++] = argv[++i];
     } else if ((strcmp(o, "--threads") == 0 || strcmp(o, "--chunk") == 0) && strcmp(a->cmd, "scan") == 0) {
-      long v, hi = o[2] == 't' ? CF_CLI_MAX_THREADS : 100000000;
+      long v, hi = o[2] == 't' ? (long)CF_SCAN_MAX_THREADS : 100000000;
       if (!more || !parse_long(argv[++i], &v) || v < 1 || v > hi)
         return usage_error(usage, "%s needs an integer in 1..%ld, got \"%s\"%s", o, hi, more ? argv[i] : "",
                            o[2] == 't' ? " (a thread per core is fastest)" : "");
@@ -442,8 +438,8 @@ static int parse_args(int argc, char **argv, args *a, const char *usage)
       long hi = strcmp(o, "--modes-kappa") == 0 || strcmp(o, "--modes-tau") == 0 ? 16
                 : strcmp(o, "--samples") == 0                                       ? 64
                 : strcmp(o, "--reference") == 0                                     ? 4001
-                : strcmp(o, "--images") == 0                                        ? 1000 /* the library's cap */
-                : strcmp(o, "--frames") == 0                                        ? CF_CLI_MAX_FRAMES
+                : strcmp(o, "--images") == 0                                        ? (long)CF_PATH_MAX_IMAGES
+                : strcmp(o, "--frames") == 0                                        ? (long)CF_PATH_MAX_FRAMES
                                                                                     : 100000000;
       if (!more || !parse_long(argv[++i], &v) || v < lo || v > hi)
         return usage_error(usage, "%s needs an integer in %ld..%ld, got \"%s\"", o, lo, hi, more ? argv[i] : "");
@@ -554,9 +550,9 @@ static int parse_args(int argc, char **argv, args *a, const char *usage)
       long *dst = o[3] == 's' ? &a->ns : &a->nv;
       if (!more || !parse_long(argv[++i], dst) || *dst < 1 || *dst > 10000)
         return usage_error(usage, "--ns/--nv need an integer in 1..10000, got \"%s\"", more ? argv[i] : "");
-      if (a->ns > 0 && a->nv > 0 && a->ns * a->nv > CF_CLI_MAX_MESH)
+      if (a->ns > 0 && a->nv > 0 && a->ns * a->nv > CF_MESH_MAX_CELLS)
         return usage_error(usage, "--ns %ld --nv %ld is a mesh of %ld cells per tile, more than %ld (about 200 bytes "
-                           "each in every file); expected fewer divisions", a->ns, a->nv, a->ns * a->nv, (long)CF_CLI_MAX_MESH);
+                           "each in every file); expected fewer divisions", a->ns, a->nv, a->ns * a->nv, CF_MESH_MAX_CELLS);
     } else if (o[0] == '-' && o[1] != 0) {
       return usage_error(usage, "unknown option \"%s\"", o);
     } else if (!a->file) {
@@ -846,7 +842,7 @@ static int cmd_scan(const args *a, cf_problem *p, int rank, int size)
       }
     npts *= (double)axes[k].n;
   }
-  if (npts > 5e7) {
+  if (npts > (double)CF_SCAN_MAX_POINTS) {
     if (rank == 0) fprintf(stderr, "curvefold: %.0f points is more than a scan holds (5e7)\n", npts);
     return EXIT_USAGE;
   }

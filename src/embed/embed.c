@@ -96,22 +96,27 @@ static void energy_failure(const cf_embed *h, const cf_energy *e, char *msg, siz
              e->fail_s);
 }
 
-cf_status cf_embed_energy_json(cf_embed *h, int has_t, double t, char *json, size_t cap, char *msg, size_t msglen)
+/* a single crease's energy at t (has_t = 0: the file's t, into *t), with the CLI's message when the
+ * plan or the state fails */
+static cf_status folded_energy(cf_embed *h, int has_t, double *t, cf_energy *e, char *msg, size_t msglen)
 {
   cf_status st = need_plan(h, msg, msglen);
   if (st != CF_OK) return st;
-  if (!has_t) t = h->p.t;
-  if (!isfinite(t)) {
+  if (!has_t) *t = h->p.t;
+  if (!isfinite(*t)) {
     say(msg, msglen, "%s: %s", h->name, "t is not finite; expected a finite folding time");
     return CF_EINVAL;
   }
+  cf_plan_energy(h->plan, *t, e);
+  if (e->status != CF_OK) energy_failure(h, e, msg, msglen);
+  return e->status;
+}
+
+cf_status cf_embed_energy_json(cf_embed *h, int has_t, double t, char *json, size_t cap, char *msg, size_t msglen)
+{
   cf_energy e;
-  cf_plan_energy(h->plan, t, &e);
-  if (e.status != CF_OK) {
-    energy_failure(h, &e, msg, msglen);
-    return e.status;
-  }
-  return cf_energy_json(&h->p, &e, t, json, cap);
+  cf_status st = folded_energy(h, has_t, &t, &e, msg, msglen);
+  return st != CF_OK ? st : cf_energy_json(&h->p, &e, t, json, cap);
 }
 
 cf_status cf_embed_scan(cf_embed *h, size_t naxes, const char *const *keys, const double *a, const double *b,
@@ -122,18 +127,17 @@ cf_status cf_embed_scan(cf_embed *h, size_t naxes, const char *const *keys, cons
     say(msg, msglen, "%s: %s", h->name, "a scan needs 1 to 6 axes");
     return CF_EINVAL;
   }
-  if (threads > 1024) { /* the CLI's cap (docs/LIMITS.md) */
+  if (threads > CF_SCAN_MAX_THREADS) {
     say(msg, msglen, "%s: %s", h->name, "threads must be at most 1024 (0: all cores)");
     return CF_EINVAL;
   }
   double total = 1;
   for (size_t k = 0; k < naxes; k++) total *= n[k] >= 1 ? (double)n[k] : 1.0;
-  if (total > 5e7) { /* before any point is checked */
+  if (total > (double)CF_SCAN_MAX_POINTS) { /* before any point is checked */
     say(msg, msglen, "%s: %s", h->name, "more points than a scan holds (5e7)");
     return CF_EINVAL;
   }
   cf_axis ax[CF_SCAN_MAX_AXES];
-  double npts = 1;
   for (size_t k = 0; k < naxes; k++) {
     cf_diag d;
     if (!(isfinite(a[k]) && isfinite(b[k]) && n[k] >= 1 && n[k] <= 100000000 && (n[k] == 1 || a[k] <= b[k]))) {
@@ -152,11 +156,6 @@ cf_status cf_embed_scan(cf_embed *h, size_t naxes, const char *const *keys, cons
         return CF_EINVAL;
       }
     }
-    npts *= (double)n[k];
-  }
-  if (npts > 5e7) {
-    say(msg, msglen, "%s: %s", h->name, "more points than a scan holds (5e7)");
-    return CF_EINVAL;
   }
   cf_status st = cf_scan_grid(&h->p, naxes, ax, threads, E, abserr, margin, fail_s, status);
   if (st != CF_OK) say(msg, msglen, "%s: the scan failed: %s", h->name, cf_strerror(st));
@@ -167,25 +166,15 @@ cf_status cf_embed_shape(cf_embed *h, int has_t, double t, long ns, long nv, lon
                          size_t msglen)
 {
   *np = *nt = 0;
-  cf_status st = need_plan(h, msg, msglen);
-  if (st != CF_OK) return st;
-  if (!(ns >= 1 && ns <= 10000 && nv >= 1 && nv <= 10000 && ns * nv <= 1000000)) {
+  if (!(ns >= 1 && ns <= 10000 && nv >= 1 && nv <= 10000 && ns * nv <= CF_MESH_MAX_CELLS)) {
     say(msg, msglen, "%s: %s", h->name, "ns and nv must be in 1..10000 with ns x nv <= 10^6");
     return CF_EINVAL;
   }
   if (h->has_mesh) cf_mesh_clear(&h->mesh), h->has_mesh = 0;
-  if (!has_t) t = h->p.t;
-  if (!isfinite(t)) {
-    say(msg, msglen, "%s: %s", h->name, "t is not finite; expected a finite folding time");
-    return CF_EINVAL;
-  }
   /* as `shape` does: the state must fold (its energy first), else no mesh */
   cf_energy e;
-  cf_plan_energy(h->plan, t, &e);
-  if (e.status != CF_OK) {
-    energy_failure(h, &e, msg, msglen);
-    return e.status;
-  }
+  cf_status st = folded_energy(h, has_t, &t, &e, msg, msglen);
+  if (st != CF_OK) return st;
   cf_side fs = CF_LEFT;
   double fail_s = NAN;
   st = cf_mesh_build(h->plan, &h->p, t, (size_t)ns, (size_t)nv, &h->mesh, &fs, &fail_s);
@@ -220,8 +209,9 @@ cf_status cf_embed_path(cf_embed *h, int has_t, double t, double start_t, int ob
                                          "curvefold path --key)");
     return CF_EINVAL;
   }
-  if (!(images >= 1 && images <= 1000 && modes_kappa >= 1 && modes_kappa <= 16 && modes_tau >= 1 && modes_tau <= 16 &&
-        (reference == 0 || (reference >= 21 && reference <= 4001)) && frames >= 0 && frames <= 2000 && dir && dir[0])) {
+  if (!(images >= 1 && images <= CF_PATH_MAX_IMAGES && modes_kappa >= 1 && modes_kappa <= 16 && modes_tau >= 1 &&
+        modes_tau <= 16 && (reference == 0 || (reference >= 21 && reference <= 4001)) && frames >= 0 &&
+        frames <= CF_PATH_MAX_FRAMES && dir && dir[0])) {
     say(msg, msglen, "%s: %s", h->name, "images 1..1000, modes 1..16 each, reference 0 or 21..4001, frames 0..2000 "
                                          "and an output folder are expected");
     return CF_EINVAL;
