@@ -83,6 +83,7 @@ typedef struct {
   const char *algorithm, *initial, *nlopt_message;
   int nlopt_result, nlopt_evals;
   long energy_evals, check_evals;
+  long check_refined;     /* states the re-check's segment test added between its samples */
   double objective_value, seconds;
   int samples_used;       /* samples per segment after refinement */
   /* the graph-search reference */

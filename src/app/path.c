@@ -44,8 +44,8 @@ void cf_path_opts_default(cf_path_opts *o)
 }
 
 /* ---------------------------------------------------------------- states */
-#define NSELF 48 /* crease samples for self-intersection (not a helix): overestimates the least
-                  * distance by at most len/(2 NSELF) */
+#define NSELF 48 /* crease samples for self-intersection (not a helix); each close pair is then
+                  * refined by Gauss-Newton (refine_pair) */
 
 typedef struct {
   cf_problem q;     /* a copy whose kappa and tau are Legendre series */
@@ -84,7 +84,7 @@ static cf_status state_open(ctx_state *c, const cf_problem *p, int mk, int mt)
   cf_frame_opts fo;
   cf_frame_opts_default(&fo);
   fo.method = CF_FRAME_MAGNUS;
-  fo.magnus_h = c->len / NSELF;
+  fo.magnus_h = c->len / (4 * NSELF); /* the self-distance's points: O(h^4) error far below any gap */
   for (int i = 0; i < NSELF; i++) c->s[i] = p->crease.s1 + c->len * i / (NSELF - 1.0);
   c->s[NSELF - 1] = p->crease.s2;
   cf_status st2 = cf_frame_alloc(&c->q.crease, &fo, &c->frame);
@@ -199,26 +199,91 @@ static void state_close(ctx_state *c)
   cf_problem_clear(&c->q);
 }
 
-/* The crease's distance to itself: the least distance between two of NSELF points whose arc
- * separation exceeds half a turn (pi/max|kappa|), where a curve can come back to itself;
- * the crease length if no two points are that far apart.  (Sampling overestimates the least
- * distance by at most half the spacing, len/(2 NSELF).) */
+/* The helix's chord |y(s + D) - y(s)| for arc separation D */
+static double helix_chord(double k, double t, double w, double D)
+{
+  double a = t * D / w, b = 2 * k / (w * w) * sin(w * D / 2);
+  return sqrt(a * a + b * b);
+}
+
+/* the least of f over [lo, hi] near a sampled minimum: golden-section search (f smooth there) */
+static double golden_min(double k, double t, double w, double lo, double hi)
+{
+  const double g = 0.38196601125010515;
+  double a = lo, b = hi, x1 = a + g * (b - a), x2 = b - g * (b - a);
+  double f1 = helix_chord(k, t, w, x1), f2 = helix_chord(k, t, w, x2);
+  for (int it = 0; it < 80 && b - a > 1e-15 * (1 + fabs(b)); it++) {
+    if (f1 < f2) {
+      b = x2, x2 = x1, f2 = f1;
+      x1 = a + g * (b - a);
+      f1 = helix_chord(k, t, w, x1);
+    } else {
+      a = x1, x1 = x2, f1 = f2;
+      x2 = b - g * (b - a);
+      f2 = helix_chord(k, t, w, x2);
+    }
+  }
+  return fmin(fmin(f1, f2), fmin(helix_chord(k, t, w, lo), helix_chord(k, t, w, hi)));
+}
+
+/* Refine a sampled close pair (a, b) of the crease (b - a >= ell) by damped Gauss-Newton on
+ * |y(a) - y(b)|^2: the linearisation y(a + da) - y(b + db) = r + T_a da - T_b db, steps at most
+ * a sample spacing, a and b kept in [s1, s2] with b - a >= ell.  Returns the least distance seen
+ * (never above the sampled one, so refinement can only tighten the margin). */
+static double refine_pair(ctx_state *c, double a, double b, double ell, double d0)
+{
+  double best = d0, h = c->len / (NSELF - 1.0), s1 = c->s[0], s2 = c->s[NSELF - 1];
+  for (int it = 0; it < 8; it++) {
+    double ss[2] = {a, b};
+    cf_frame_point fp[2];
+    if (cf_frame_solve(c->frame, 0.0, 2, ss, fp) != CF_OK) break;
+    double r[3] = {fp[0].y[0] - fp[1].y[0], fp[0].y[1] - fp[1].y[1], fp[0].y[2] - fp[1].y[2]};
+    double d = cf_norm3(r);
+    best = fmin(best, d);
+    /* normal equations of min |r + T_a da - T_b db|^2, damped (parallel tangents: the distance is
+     * stationary along the common direction, and the damping keeps the step there small) */
+    double ct = cf_dot3(fp[0].T, fp[1].T), ga = cf_dot3(fp[0].T, r), gb = -cf_dot3(fp[1].T, r), mu = 1e-3;
+    double A = 1 + mu, B = -ct, det = A * A - B * B;
+    if (!(fabs(det) > 1e-300)) break;
+    double da = -(A * ga - B * gb) / det, db = -(A * gb - B * ga) / det;
+    double step = hypot(da, db);
+    if (step > h) da *= h / step, db *= h / step;
+    double na = fmin(fmax(a + da, s1), s2), nb = fmin(fmax(b + db, s1), s2);
+    if (nb - na < ell) { /* on the constraint b - a = ell: move the pair together */
+      double mid = 0.5 * (na + nb);
+      na = fmax(s1, mid - 0.5 * ell), nb = fmin(s2, na + ell);
+      na = nb - ell;
+    }
+    if (fabs(na - a) + fabs(nb - b) < 1e-13 * c->len) break;
+    a = na, b = nb;
+  }
+  return best;
+}
+
+/* The crease's distance to itself: the least distance between two of its points whose arc
+ * separation exceeds half a turn (pi/max|kappa|), where a curve can come back to itself; the
+ * crease length if no two points are that far apart.
+ *  - a helix: the chord depends on the arc separation D only, |y(s + D) - y(s)|^2 =
+ *    (tau D/w)^2 + (2 kappa/w^2 sin(w D/2))^2 with w = sqrt(kappa^2 + tau^2), minimised over
+ *    D in [pi/|kappa|, len] exactly (512 samples, then golden section at every sampled local
+ *    minimum: near tau = 0 the least distance is ~2 pi |tau|/w^2, far below a sample spacing);
+ *  - otherwise NSELF Magnus-integrated points (step len/(4 NSELF)), every sampled local minimum
+ *    over the pairs within a spacing of the least one refined by Gauss-Newton in (a, b). */
 static double self_margin(ctx_state *c)
 {
   if (cf_field_is_const_in_s(c->q.crease.kappa) && cf_field_is_const_in_s(c->q.crease.tau)) {
-    /* a helix: the distance depends on the arc separation D only,
-     * |y(s + D) - y(s)|^2 = (tau D/w)^2 + (2 kappa/w^2 sin(w D/2))^2 */
     double k[3], t[3];
     cf_field_eval(c->q.crease.kappa, c->s[0], 0, 0, k);
     cf_field_eval(c->q.crease.tau, c->s[0], 0, 0, t);
-    double w = hypot(k[0], t[0]), ell = fabs(k[0]) > 0 ? 3.14159265358979323846 / fabs(k[0]) : HUGE_VAL;
+    double w = hypot(k[0], t[0]), ell = fabs(k[0]) > 0 ? CF_PI / fabs(k[0]) : HUGE_VAL;
     if (!(w > 0) || ell >= c->len) return c->len;
-    double best = c->len;
     enum { NH = 512 };
+    double f[NH + 1], best = c->len, dD = (c->len - ell) / NH;
+    for (int i = 0; i <= NH; i++) f[i] = helix_chord(k[0], t[0], w, ell + dD * i);
     for (int i = 0; i <= NH; i++) {
-      double D = ell + (c->len - ell) * i / (double)NH;
-      double a = t[0] * D / w, b = 2 * k[0] / (w * w) * sin(w * D / 2);
-      best = fmin(best, sqrt(a * a + b * b));
+      best = fmin(best, f[i]);
+      if ((i == 0 || f[i] <= f[i - 1]) && (i == NH || f[i] <= f[i + 1]))
+        best = fmin(best, golden_min(k[0], t[0], w, ell + dD * (i > 0 ? i - 1 : 0), ell + dD * (i < NH ? i + 1 : NH)));
     }
     return best;
   }
@@ -229,22 +294,41 @@ static double self_margin(ctx_state *c)
     if (i > 0) turn += 0.5 * (fabs(d[0]) + prev) * (c->s[i] - c->s[i - 1]);
     prev = fabs(d[0]);
   }
-  double ell = kmax > 0 ? 3.14159265358979323846 / kmax : HUGE_VAL, best = c->len;
+  double ell = kmax > 0 ? CF_PI / kmax : HUGE_VAL, best = c->len;
   /* a curve that turns by less than pi in all has chords of at least D cos(turn/2) for arcs of
    * length D: when that bound is far above any gap (10 % of the length), it is the answer,
    * without integrating the crease (the constraint is then inactive anyway) */
-  if (turn < 3.14159265358979323846 && ell < c->len) {
+  if (turn < CF_PI && ell < c->len) {
     double bound = ell * cos(0.5 * turn);
     if (bound > 0.1 * c->len) return fmin(bound, c->len);
   }
   if (ell >= c->len) return c->len;
   if (cf_frame_solve(c->frame, 0.0, NSELF, c->s, c->fp) != CF_OK) return -1.0;
+  static const int di[8] = {-1, -1, -1, 0, 0, 1, 1, 1}, dj[8] = {-1, 0, 1, -1, 1, -1, 0, 1};
+  double dist[NSELF][NSELF];
   for (int i = 0; i < NSELF; i++)
-    for (int j = i + 1; j < NSELF; j++) {
-      if (c->s[j] - c->s[i] <= ell) continue;
-      double dx = c->fp[i].y[0] - c->fp[j].y[0], dy = c->fp[i].y[1] - c->fp[j].y[1], dz = c->fp[i].y[2] - c->fp[j].y[2];
-      double dd = dx * dx + dy * dy + dz * dz;
-      if (dd < best * best) best = sqrt(dd);
+    for (int j = 0; j < NSELF; j++) {
+      dist[i][j] = HUGE_VAL;
+      if (j <= i || c->s[j] - c->s[i] <= ell) continue;
+      double dx[3] = {c->fp[i].y[0] - c->fp[j].y[0], c->fp[i].y[1] - c->fp[j].y[1], c->fp[i].y[2] - c->fp[j].y[2]};
+      dist[i][j] = cf_norm3(dx);
+      best = fmin(best, dist[i][j]);
+    }
+  /* the sampled minimum overestimates by up to a spacing: refine every local minimum within a
+   * spacing of it (at most 8, the closest first found) */
+  double h = c->len / (NSELF - 1.0), sampled = best;
+  int refined = 0;
+  for (int i = 0; i < NSELF && refined < 8; i++)
+    for (int j = i + 1; j < NSELF && refined < 8; j++) {
+      if (!(dist[i][j] <= sampled + h)) continue;
+      int localmin = 1;
+      for (int n = 0; n < 8 && localmin; n++) {
+        int a = i + di[n], b = j + dj[n];
+        if (a >= 0 && b >= 0 && a < NSELF && b < NSELF && dist[a][b] < dist[i][j]) localmin = 0;
+      }
+      if (!localmin) continue;
+      best = fmin(best, refine_pair(c, c->s[i], c->s[j], ell, dist[i][j]));
+      refined++;
     }
   return best;
 }
@@ -558,6 +642,150 @@ static const cf_path_opts *resolved(const cf_problem *p, const cf_path_opts *o, 
   return copy;
 }
 
+/* ---------------------------------------------------------------- the segment test */
+/* A state's distances to its constraints, v > 0 feasible: the rulings margin, the kappa margin,
+ * the crease's and the tiles' distances (the tiles must not cross, and keep tile_gap when it is
+ * set), the room below the fold-angle bound.  Not a fold: every v = -1. */
+enum { NV = 5 };
+typedef struct {
+  double v[NV], E;
+  double self, tiles; /* the two distances themselves */
+  int status;
+} probe;
+
+static void probe_state(ctx_state *c, const cf_path_opts *o, const double *q, int flat, probe *pr, cf_energy *eout)
+{
+  cf_energy e;
+  cf_status es = state_energy(c, q, &e);
+  if (eout) *eout = e;
+  pr->self = pr->tiles = HUGE_VAL;
+  pr->status = flat ? CF_OK : es;
+  pr->E = es == CF_OK ? e.total : 0.0;
+  if (flat) {
+    for (int i = 0; i < NV; i++) pr->v[i] = 1.0;
+    return;
+  }
+  if (es != CF_OK) {
+    for (int i = 0; i < NV; i++) pr->v[i] = -1.0;
+    return;
+  }
+  double mr = fmin(e.tile[0].margin_rulings, e.tile[1].margin_rulings), mk = e.margin_kappa;
+  pr->v[0] = isfinite(mr) ? mr - (o->margin_rulings - 1e-9) : 1.0;
+  pr->v[1] = isfinite(mk) ? mk - (o->margin_kappa - 1e-12) : 1.0;
+  pr->v[4] = isnan(o->max_fold_angle) || !isfinite(e.margin_kappa_max)
+                 ? 1.0
+                 : (1 - cos(0.5 * o->max_fold_angle)) + 1e-12 - e.margin_kappa_max;
+  pr->self = self_margin(c);
+  pr->v[2] = pr->self - o->self_gap;
+  if (o->self_gap <= 0 && pr->v[2] <= 1e-12 * c->len) pr->v[2] = -1e-300; /* touching itself */
+  double need = o->tile_gap >= 0 ? o->tile_gap : 0;
+  pr->tiles = tile_margin(c, TILE_NS, TILE_NV);
+  pr->v[3] = pr->tiles - need;
+  if (need == 0 && pr->v[3] == 0) pr->v[3] = -1e-300; /* crossing tiles */
+}
+
+/* the kind of a violated constraint, as a status */
+static cf_status probe_failure(const probe *pr)
+{
+  if (pr->status != CF_OK) return pr->status;
+  if (pr->v[0] <= 0) return CF_ECROSS;
+  if (pr->v[1] <= 0) return CF_EKAPPA;
+  if (pr->v[4] < 0) return CF_EANGLE;
+  if (pr->v[2] < 0) return CF_ESELF;
+  return CF_ETILES;
+}
+
+static int probe_ok(const probe *pr)
+{
+  return pr->status == CF_OK && pr->v[0] >= 0 && pr->v[1] > 0 && pr->v[2] >= 0 && pr->v[3] > 0 && pr->v[4] >= 0;
+}
+
+#define SEG_DEPTH 10   /* a re-check interval is halved at most 10 times (1/1024 of it) */
+#define SEG_SAFETY 2.0 /* the slopes seen, doubled: the Lipschitz estimate of each distance */
+
+typedef struct {
+  ctx_state *c;
+  const cf_path_opts *o;
+  const cf_path *r;
+  long added;         /* states the test evaluated between the samples */
+  int failed;
+  double fail_u;      /* in [0, 1] */
+  cf_status fail_status;
+  double peak;        /* the largest energy seen */
+} segtest;
+
+static void probe_at(segtest *t, double u, probe *pr)
+{
+  double q[64];
+  spline_eval(t->r->pts, t->r->npts, t->r->D, u, q, NULL);
+  probe_state(t->c, t->o, q, 0, pr, NULL);
+  t->added++;
+  if (pr->status == CF_OK) t->peak = fmax(t->peak, pr->E);
+}
+
+/* Conservative advancement between two re-check samples: with L the Lipschitz estimate of a
+ * distance v along u, v >= (v_a + v_b - L h)/2 on [a, b]; an interval whose bound is not positive
+ * for some distance is halved (the slopes seen on the halves join L) until it is, or a state
+ * violates a constraint, or SEG_DEPTH is reached. */
+static void seg_interval(segtest *t, double a, double b, const probe *pa, const probe *pb, double L[NV], int depth)
+{
+  if (t->failed) return;
+  double h = b - a;
+  int clear = 1;
+  for (int i = 0; i < NV; i++)
+    if (0.5 * (pa->v[i] + pb->v[i] - L[i] * h) <= 0) clear = 0;
+  if (clear || depth >= SEG_DEPTH) return;
+  probe pm;
+  probe_at(t, 0.5 * (a + b), &pm);
+  if (!probe_ok(&pm)) {
+    t->failed = 1;
+    t->fail_u = 0.5 * (a + b) / (double)(t->r->npts - 1);
+    t->fail_status = probe_failure(&pm);
+    return;
+  }
+  double Ll[NV], Lr[NV];
+  for (int i = 0; i < NV; i++) {
+    Ll[i] = fmax(L[i], SEG_SAFETY * fabs(pm.v[i] - pa->v[i]) / (0.5 * h));
+    Lr[i] = fmax(L[i], SEG_SAFETY * fabs(pb->v[i] - pm.v[i]) / (0.5 * h));
+  }
+  seg_interval(t, a, 0.5 * (a + b), pa, &pm, Ll, depth + 1);
+  seg_interval(t, 0.5 * (a + b), b, &pm, pb, Lr, depth + 1);
+}
+
+/* the largest energy between samples k - 1 and k + 1 around the sampled peak k: golden section */
+static void refine_peak(segtest *t, double a, double b)
+{
+  const double g = 0.38196601125010515;
+  probe p1, p2;
+  double x1 = a + g * (b - a), x2 = b - g * (b - a);
+  probe_at(t, x1, &p1);
+  probe_at(t, x2, &p2);
+  for (int it = 0; it < 24; it++) {
+    if (p1.E > p2.E) {
+      b = x2, x2 = x1, p2 = p1;
+      x1 = a + g * (b - a);
+      probe_at(t, x1, &p1);
+    } else {
+      a = x1, x1 = x2, p1 = p2;
+      x2 = b - g * (b - a);
+      probe_at(t, x2, &p2);
+    }
+  }
+}
+
+/* The composite rule of a segment's M + 1 equally spaced values (spacing 1/M): Simpson where M is
+ * even, Simpson and the 3/8 rule on the last three intervals where it is odd, the trapezoid for
+ * M = 1; fourth order in 1/M for the smooth integrand of a segment (the spline is a cubic there). */
+static double segment_rule(const double *f, int M)
+{
+  double h = 1.0 / M, s = 0;
+  if (M == 1) return 0.5 * h * (f[0] + f[1]);
+  int simp = M % 2 == 0 ? M : M - 3;
+  for (int i = 0; i + 2 <= simp; i += 2) s += h / 3 * (f[i] + 4 * f[i + 1] + f[i + 2]);
+  if (simp < M) s += 3 * h / 8 * (f[simp] + 3 * f[simp + 1] + 3 * f[simp + 2] + f[simp + 3]);
+  return s;
+}
+
 cf_status cf_path_check(const cf_problem *p, cf_path *r, const cf_path_opts *o_in)
 {
   cf_path_opts oc;
@@ -572,7 +800,11 @@ cf_status cf_path_check(const cf_problem *p, cf_path *r, const cf_path_opts *o_i
   long ns = (long)segs * M + 1;
   free(r->samples);
   r->samples = calloc((size_t)ns, sizeof *r->samples);
-  if (!r->samples) {
+  probe *pr = calloc((size_t)ns, sizeof *pr);
+  double *f = calloc((size_t)ns, sizeof *f);
+  if (!r->samples || !pr || !f) {
+    free(pr);
+    free(f);
     state_close(&c);
     return CF_ENOMEM;
   }
@@ -581,7 +813,7 @@ cf_status cf_path_check(const cf_problem *p, cf_path *r, const cf_path_opts *o_i
   r->peak = 0;
   r->integral = 0;
   r->worst_margin_rulings = r->worst_margin_kappa = r->worst_margin_self = r->worst_margin_tiles = HUGE_VAL;
-  double prevE = 0, prevlen = 0;
+  long kpeak = 0;
   for (long k = 0; k < ns; k++) {
     cf_path_sample *sm = &r->samples[k];
     double u = (double)k / (double)M, q[64], dq[64];
@@ -589,29 +821,23 @@ cf_status cf_path_check(const cf_problem *p, cf_path *r, const cf_path_opts *o_i
     sm->u = u / (double)segs;
     memcpy(sm->q, q, (size_t)D * sizeof *q);
     cf_energy e;
-    cf_status es = state_energy(&c, q, &e);
     /* the start may be the flat sheet: no energy, no rulings, a fold only in the limit */
     int flat_start = k == 0 && r->start_flat;
-    sm->status = flat_start ? CF_OK : es;
+    probe_state(&c, o, q, flat_start, &pr[k], &e);
+    sm->status = pr[k].status;
     sm->image = k % M == 0;
-    if (es == CF_OK) {
+    if (e.status == CF_OK) {
       sm->E[0] = e.tile[0].energy, sm->E[1] = e.tile[1].energy, sm->E[2] = e.total;
     }
     sm->margin_rulings = fmin(e.tile[0].margin_rulings, e.tile[1].margin_rulings);
     sm->margin_kappa = e.margin_kappa;
-    sm->margin_self = self_margin(&c);
-    sm->margin_tiles = es == CF_OK && !flat_start ? tile_margin(&c, TILE_NS, TILE_NV) : HUGE_VAL;
-    double need = o->tile_gap >= 0 ? o->tile_gap : 0; /* crossing tiles never pass */
+    sm->margin_self = pr[k].self;
+    sm->margin_tiles = pr[k].tiles;
     if (!flat_start) {
-      if (es != CF_OK || !(sm->margin_rulings >= o->margin_rulings - 1e-9) ||
-          !(sm->margin_kappa > o->margin_kappa - 1e-12) || !(sm->margin_self >= o->self_gap) ||
-          (es == CF_OK && !(sm->margin_tiles > need)) || (es == CF_OK && !angle_ok(o, &e))) {
-        if (r->verified && es == CF_OK && !angle_ok(o, &e)) es = CF_EANGLE;
-        if (r->verified && es == CF_OK && sm->margin_self < o->self_gap) es = CF_ESELF;
-        if (r->verified && es == CF_OK && !(sm->margin_tiles > need)) es = CF_ETILES;
+      if (!probe_ok(&pr[k])) {
         if (r->verified) {
           r->fail_u = sm->u;
-          r->fail_status = es;
+          r->fail_status = probe_failure(&pr[k]);
         }
         r->verified = 0;
       }
@@ -620,12 +846,35 @@ cf_status cf_path_check(const cf_problem *p, cf_path *r, const cf_path_opts *o_i
       r->worst_margin_self = fmin(r->worst_margin_self, sm->margin_self);
       r->worst_margin_tiles = fmin(r->worst_margin_tiles, sm->margin_tiles);
     }
-    r->peak = fmax(r->peak, sm->E[2]);
-    double len = metric_norm(&c, dq, NULL);
-    if (k > 0) r->integral += 0.5 * (prevE * prevlen + sm->E[2] * len) / M; /* trapezoid in u */
-    prevE = sm->E[2];
-    prevlen = len;
+    if (sm->E[2] > r->peak) r->peak = sm->E[2], kpeak = k;
+    f[k] = sm->E[2] * metric_norm(&c, dq, NULL);
   }
+  /* the integral in u, segment by segment (the spline's derivative is continuous, its second is
+   * not: one rule per segment) */
+  for (int sg = 0; sg < segs; sg++) r->integral += segment_rule(f + (long)sg * M, M);
+  /* between the samples: conservative advancement on every interval, then the peak refined */
+  segtest t = {.c = &c, .o = o, .r = r, .peak = r->peak};
+  for (long k = 0; r->verified && k + 1 < ns; k++) {
+    double L[NV];
+    for (int i = 0; i < NV; i++) {
+      double s = 0;
+      for (long j = k - 1; j <= k + 1; j++)
+        if (j >= 0 && j + 1 < ns && !(j == 0 && r->start_flat)) s = fmax(s, fabs(pr[j + 1].v[i] - pr[j].v[i]) * M);
+      L[i] = SEG_SAFETY * s;
+    }
+    if (k == 0 && r->start_flat) continue; /* the flat limit: no margins to interpolate from */
+    seg_interval(&t, (double)k / M, (double)(k + 1) / M, &pr[k], &pr[k + 1], L, 0);
+  }
+  if (t.failed && r->verified) {
+    r->verified = 0;
+    r->fail_u = t.fail_u;
+    r->fail_status = t.fail_status;
+  }
+  if (kpeak > 0 && kpeak + 1 < ns) refine_peak(&t, (double)(kpeak - 1) / M, (double)(kpeak + 1) / M);
+  r->peak = fmax(r->peak, t.peak);
+  r->check_refined = t.added;
+  free(pr);
+  free(f);
   r->check_evals = c.evals;
   state_close(&c);
   return CF_OK;

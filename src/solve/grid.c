@@ -99,10 +99,55 @@ static void march(const cf_grid *g, int s0, int s1, double *T, heap_item *heap, 
   free(done);
 }
 
+/* Dijkstra from s0 until s1 is settled over the nodes that are ok and (emax finite) have E <= emax:
+ * minimax (barrier) or trapezoid edge costs (the integral) */
+static void dijkstra(const cf_grid *g, int s0, int s1, int barrier, double emax, double *cost, int *prev,
+                     heap_item *heap, long cap)
+{
+  int nx = g->nx, ny = g->ny;
+  long nn = (long)nx * ny, hn = 0;
+  for (long k = 0; k < nn; k++) cost[k] = HUGE_VAL, prev[k] = -1;
+  /* 16-neighbour stencil: the integral's metric length is then within 3% of Euclidean in every
+   * direction (8 neighbours: 8%) */
+  static const int nb[16][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}, {1, 1}, {1, -1}, {-1, 1}, {-1, -1},
+                                {2, 1}, {2, -1}, {-2, 1}, {-2, -1}, {1, 2}, {1, -2}, {-1, 2}, {-1, -2}};
+#define USABLE(v) (g->ok[v] && !(g->E[v] > emax))
+  cost[s0] = barrier ? g->E[s0] : 0;
+  heap_push(heap, &hn, (heap_item){cost[s0], s0});
+  while (hn > 0) {
+    heap_item it = heap_pop(heap, &hn);
+    int u = it.node;
+    if (it.key > cost[u]) continue;
+    if (u == s1) break;
+    int ux = u % nx, uy = u / nx;
+    for (int k = 0; k < 16; k++) {
+      int vx = ux + nb[k][0], vy = uy + nb[k][1];
+      if (vx < 0 || vy < 0 || vx >= nx || vy >= ny) continue;
+      int v = vx + nx * vy;
+      if (!USABLE(v)) continue;
+      /* knight moves pass between two nodes: both must be feasible */
+      if (k >= 8) {
+        int mx = ux + nb[k][0] / 2, my = uy + nb[k][1] / 2;
+        int m1 = (abs(nb[k][0]) == 2 ? ux + nb[k][0] / 2 : ux) + nx * (abs(nb[k][1]) == 2 ? uy + nb[k][1] / 2 : uy);
+        int m2 = (abs(nb[k][0]) == 2 ? mx : vx) + nx * (abs(nb[k][1]) == 2 ? my : vy);
+        if (!USABLE(m1) || !USABLE(m2)) continue;
+      }
+      double len = hypot(nb[k][0] * g->H[0], nb[k][1] * g->H[1]);
+      double nc = barrier ? fmax(cost[u], g->E[v]) : cost[u] + 0.5 * (g->E[u] + g->E[v]) * len;
+      if (nc < cost[v]) {
+        cost[v] = nc;
+        prev[v] = u;
+        if (hn < cap) heap_push(heap, &hn, (heap_item){nc, v});
+      }
+    }
+  }
+#undef USABLE
+}
+
 cf_status cf_grid_search(const cf_grid *g, int s0, int s1, double *value, int **nodes, int *nnodes, double *T)
 {
   int nx = g->nx, ny = g->ny;
-  long nn = (long)nx * ny, cap = nn * 16, hn = 0;
+  long nn = (long)nx * ny, cap = nn * 16;
   *value = HUGE_VAL;
   if (nodes) *nodes = NULL;
   if (nnodes) *nnodes = 0;
@@ -116,45 +161,17 @@ cf_status cf_grid_search(const cf_grid *g, int s0, int s1, double *value, int **
     st = CF_ENOMEM;
     goto out;
   }
-  for (long k = 0; k < nn; k++) cost[k] = HUGE_VAL, prev[k] = -1;
-  /* 16-neighbour stencil: the integral's metric length is then within 3% of Euclidean in every
-   * direction (8 neighbours: 8%) */
-  static const int nb[16][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}, {1, 1}, {1, -1}, {-1, 1}, {-1, -1},
-                                {2, 1}, {2, -1}, {-2, 1}, {-2, -1}, {1, 2}, {1, -2}, {-1, 2}, {-1, -2}};
   int barrier = g->barrier;
-  cost[s0] = barrier ? g->E[s0] : 0;
-  heap_push(heap, &hn, (heap_item){cost[s0], s0});
-  while (hn > 0) {
-    heap_item it = heap_pop(heap, &hn);
-    int u = it.node;
-    if (it.key > cost[u]) continue;
-    if (u == s1) break;
-    int ux = u % nx, uy = u / nx;
-    for (int k = 0; k < 16; k++) {
-      int vx = ux + nb[k][0], vy = uy + nb[k][1];
-      if (vx < 0 || vy < 0 || vx >= nx || vy >= ny) continue;
-      int v = vx + nx * vy;
-      if (!g->ok[v]) continue;
-      /* knight moves pass between two nodes: both must be feasible */
-      if (k >= 8) {
-        int mx = ux + nb[k][0] / 2, my = uy + nb[k][1] / 2;
-        int m1 = (abs(nb[k][0]) == 2 ? ux + nb[k][0] / 2 : ux) + nx * (abs(nb[k][1]) == 2 ? uy + nb[k][1] / 2 : uy);
-        int m2 = (abs(nb[k][0]) == 2 ? mx : vx) + nx * (abs(nb[k][1]) == 2 ? my : vy);
-        if (!g->ok[m1] || !g->ok[m2]) continue;
-      }
-      double len = hypot(nb[k][0] * g->H[0], nb[k][1] * g->H[1]);
-      double nc = barrier ? fmax(cost[u], g->E[v]) : cost[u] + 0.5 * (g->E[u] + g->E[v]) * len;
-      if (nc < cost[v]) {
-        cost[v] = nc;
-        prev[v] = u;
-        if (hn < cap) heap_push(heap, &hn, (heap_item){nc, v});
-      }
-    }
-  }
+  dijkstra(g, s0, s1, barrier, HUGE_VAL, cost, prev, heap, cap);
   if (!isfinite(cost[s1])) {
     st = CF_ENOPATH;
     goto out;
   }
+  *value = cost[s1];
+  /* the barrier's value fixes the peak, not the path: of the many paths below it, the node path is
+   * the one of least integral inside the sublevel set {E <= value} (a short path, the same for
+   * every grid that resolves the set: the optimiser's start, which a wandering minimax path is not) */
+  if (barrier && nodes) dijkstra(g, s0, s1, 0, *value, cost, prev, heap, cap);
   if (nodes) {
     int plen = 0;
     for (int v = s1; v >= 0; v = prev[v]) plen++;
@@ -168,7 +185,6 @@ cf_status cf_grid_search(const cf_grid *g, int s0, int s1, double *value, int **
     *nodes = pn;
     *nnodes = plen;
   }
-  *value = cost[s1];
   if (!barrier || T) {
     double *Tm = T ? T : cost;
     march(g, s0, s1, Tm, heap, cap);
