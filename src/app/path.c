@@ -44,8 +44,8 @@ void cf_path_opts_default(cf_path_opts *o)
 }
 
 /* ---------------------------------------------------------------- states */
-#define NSELF 48 /* crease samples for self-intersection (not a helix); each close pair is then
-                  * refined by Gauss-Newton (refine_pair) */
+#define NSELF 193 /* crease points for self-intersection (not a helix), one Magnus pass; each close
+                   * pair is then refined by Gauss-Newton on their Hermite interpolant (refine_pair) */
 
 typedef struct {
   cf_problem q;     /* a copy whose kappa and tau are Legendre series */
@@ -84,7 +84,7 @@ static cf_status state_open(ctx_state *c, const cf_problem *p, int mk, int mt)
   cf_frame_opts fo;
   cf_frame_opts_default(&fo);
   fo.method = CF_FRAME_MAGNUS;
-  fo.magnus_h = c->len / (4 * NSELF); /* the self-distance's points: O(h^4) error far below any gap */
+  fo.magnus_h = c->len / (NSELF - 1); /* a step per point: O(h^4) error far below any gap */
   for (int i = 0; i < NSELF; i++) c->s[i] = p->crease.s1 + c->len * i / (NSELF - 1.0);
   c->s[NSELF - 1] = p->crease.s2;
   cf_status st2 = cf_frame_alloc(&c->q.crease, &fo, &c->frame);
@@ -212,7 +212,7 @@ static double golden_min(double k, double t, double w, double lo, double hi)
   const double g = 0.38196601125010515;
   double a = lo, b = hi, x1 = a + g * (b - a), x2 = b - g * (b - a);
   double f1 = helix_chord(k, t, w, x1), f2 = helix_chord(k, t, w, x2);
-  for (int it = 0; it < 80 && b - a > 1e-15 * (1 + fabs(b)); it++) {
+  for (int it = 0; it < 64 && b - a > 1e-15 * (1 + fabs(b)); it++) {
     if (f1 < f2) {
       b = x2, x2 = x1, f2 = f1;
       x1 = a + g * (b - a);
@@ -226,32 +226,50 @@ static double golden_min(double k, double t, double w, double lo, double hi)
   return fmin(fmin(f1, f2), fmin(helix_chord(k, t, w, lo), helix_chord(k, t, w, hi)));
 }
 
+/* The crease's position and tangent at s by cubic Hermite interpolation of the NSELF frame points
+ * (values and tangents at both ends of the interval): error <= h^4 max|y^(4)|/384 ~ h^4 kappa^3/384,
+ * below 1e-6 of the length for kappa len up to ~30 */
+static void crease_at(const ctx_state *c, double s, double y[3], double T[3])
+{
+  double h = c->len / (NSELF - 1.0);
+  int i = (int)floor((s - c->s[0]) / h);
+  if (i < 0) i = 0;
+  if (i > NSELF - 2) i = NSELF - 2;
+  double t = (s - c->s[i]) / h, t2 = t * t, t3 = t2 * t;
+  double h00 = 2 * t3 - 3 * t2 + 1, h10 = t3 - 2 * t2 + t, h01 = -2 * t3 + 3 * t2, h11 = t3 - t2;
+  double d00 = (6 * t2 - 6 * t) / h, d10 = 3 * t2 - 4 * t + 1, d01 = (-6 * t2 + 6 * t) / h, d11 = 3 * t2 - 2 * t;
+  const cf_frame_point *A = &c->fp[i], *B = &c->fp[i + 1];
+  for (int k = 0; k < 3; k++) {
+    y[k] = h00 * A->y[k] + h10 * h * A->T[k] + h01 * B->y[k] + h11 * h * B->T[k];
+    T[k] = d00 * A->y[k] + d10 * A->T[k] + d01 * B->y[k] + d11 * B->T[k];
+  }
+}
+
 /* Refine a sampled close pair (a, b) of the crease (b - a >= ell) by damped Gauss-Newton on
  * |y(a) - y(b)|^2: the linearisation y(a + da) - y(b + db) = r + T_a da - T_b db, steps at most
  * a sample spacing, a and b kept in [s1, s2] with b - a >= ell.  Returns the least distance seen
  * (never above the sampled one, so refinement can only tighten the margin). */
-static double refine_pair(ctx_state *c, double a, double b, double ell, double d0)
+static double refine_pair(const ctx_state *c, double a, double b, double ell, double d0)
 {
   double best = d0, h = c->len / (NSELF - 1.0), s1 = c->s[0], s2 = c->s[NSELF - 1];
-  for (int it = 0; it < 8; it++) {
-    double ss[2] = {a, b};
-    cf_frame_point fp[2];
-    if (cf_frame_solve(c->frame, 0.0, 2, ss, fp) != CF_OK) break;
-    double r[3] = {fp[0].y[0] - fp[1].y[0], fp[0].y[1] - fp[1].y[1], fp[0].y[2] - fp[1].y[2]};
-    double d = cf_norm3(r);
-    best = fmin(best, d);
+  for (int it = 0; it < 12; it++) {
+    double ya[3], yb[3], Ta[3], Tb[3];
+    crease_at(c, a, ya, Ta);
+    crease_at(c, b, yb, Tb);
+    double r[3] = {ya[0] - yb[0], ya[1] - yb[1], ya[2] - yb[2]};
+    best = fmin(best, cf_norm3(r));
     /* normal equations of min |r + T_a da - T_b db|^2, damped (parallel tangents: the distance is
      * stationary along the common direction, and the damping keeps the step there small) */
-    double ct = cf_dot3(fp[0].T, fp[1].T), ga = cf_dot3(fp[0].T, r), gb = -cf_dot3(fp[1].T, r), mu = 1e-3;
-    double A = 1 + mu, B = -ct, det = A * A - B * B;
+    double ct = cf_dot3(Ta, Tb), ga = cf_dot3(Ta, r), gb = -cf_dot3(Tb, r), mu = 1e-3;
+    double A = cf_dot3(Ta, Ta) + mu, Bm = -ct, C = cf_dot3(Tb, Tb) + mu, det = A * C - Bm * Bm;
     if (!(fabs(det) > 1e-300)) break;
-    double da = -(A * ga - B * gb) / det, db = -(A * gb - B * ga) / det;
+    double da = -(C * ga - Bm * gb) / det, db = -(A * gb - Bm * ga) / det;
     double step = hypot(da, db);
     if (step > h) da *= h / step, db *= h / step;
     double na = fmin(fmax(a + da, s1), s2), nb = fmin(fmax(b + db, s1), s2);
     if (nb - na < ell) { /* on the constraint b - a = ell: move the pair together */
       double mid = 0.5 * (na + nb);
-      na = fmax(s1, mid - 0.5 * ell), nb = fmin(s2, na + ell);
+      nb = fmin(s2, fmax(s1, mid - 0.5 * ell) + ell);
       na = nb - ell;
     }
     if (fabs(na - a) + fabs(nb - b) < 1e-13 * c->len) break;
@@ -267,8 +285,9 @@ static double refine_pair(ctx_state *c, double a, double b, double ell, double d
  *    (tau D/w)^2 + (2 kappa/w^2 sin(w D/2))^2 with w = sqrt(kappa^2 + tau^2), minimised over
  *    D in [pi/|kappa|, len] exactly (512 samples, then golden section at every sampled local
  *    minimum: near tau = 0 the least distance is ~2 pi |tau|/w^2, far below a sample spacing);
- *  - otherwise NSELF Magnus-integrated points (step len/(4 NSELF)), every sampled local minimum
- *    over the pairs within a spacing of the least one refined by Gauss-Newton in (a, b). */
+ *  - otherwise NSELF Magnus-integrated points (step len/(NSELF - 1)), every sampled local minimum
+ *    within a spacing of the least refined by Gauss-Newton in (a, b) on the points' Hermite
+ *    interpolant. */
 static double self_margin(ctx_state *c)
 {
   if (cf_field_is_const_in_s(c->q.crease.kappa) && cf_field_is_const_in_s(c->q.crease.tau)) {
@@ -277,13 +296,22 @@ static double self_margin(ctx_state *c)
     cf_field_eval(c->q.crease.tau, c->s[0], 0, 0, t);
     double w = hypot(k[0], t[0]), ell = fabs(k[0]) > 0 ? CF_PI / fabs(k[0]) : HUGE_VAL;
     if (!(w > 0) || ell >= c->len) return c->len;
-    enum { NH = 512 };
-    double f[NH + 1], best = c->len, dD = (c->len - ell) / NH;
-    for (int i = 0; i <= NH; i++) f[i] = helix_chord(k[0], t[0], w, ell + dD * i);
-    for (int i = 0; i <= NH; i++) {
-      best = fmin(best, f[i]);
-      if ((i == 0 || f[i] <= f[i - 1]) && (i == NH || f[i] <= f[i + 1]))
-        best = fmin(best, golden_min(k[0], t[0], w, ell + dD * (i > 0 ? i - 1 : 0), ell + dD * (i < NH ? i + 1 : NH)));
+    /* the chord's square is a^2 D^2 + b^2 sin^2(w D/2), an increasing parabola plus a wave: its
+     * interior minima lie in [2 pi n/w - pi/w, 2 pi n/w] (n >= 1), one in each, after at most one
+     * maximum; 16 samples of each such window, golden section around the least */
+    double best = fmin(helix_chord(k[0], t[0], w, ell), helix_chord(k[0], t[0], w, c->len));
+    for (int n = 1; 2 * CF_PI * n / w - CF_PI / w < c->len; n++) {
+      double lo = fmax(ell, 2 * CF_PI * n / w - CF_PI / w), hi = fmin(c->len, 2 * CF_PI * n / w);
+      if (!(hi > lo)) continue;
+      enum { NW = 16 };
+      int ib = 0;
+      double fb = HUGE_VAL;
+      for (int i = 0; i <= NW; i++) {
+        double fi = helix_chord(k[0], t[0], w, lo + (hi - lo) * i / NW);
+        if (fi < fb) fb = fi, ib = i;
+      }
+      double a = lo + (hi - lo) * (ib > 0 ? ib - 1 : 0) / NW, b = lo + (hi - lo) * (ib < NW ? ib + 1 : NW) / NW;
+      best = fmin(best, fmin(fb, golden_min(k[0], t[0], w, a, b)));
     }
     return best;
   }
@@ -304,32 +332,40 @@ static double self_margin(ctx_state *c)
   }
   if (ell >= c->len) return c->len;
   if (cf_frame_solve(c->frame, 0.0, NSELF, c->s, c->fp) != CF_OK) return -1.0;
-  static const int di[8] = {-1, -1, -1, 0, 0, 1, 1, 1}, dj[8] = {-1, 0, 1, -1, 1, -1, 0, 1};
-  double dist[NSELF][NSELF];
-  for (int i = 0; i < NSELF; i++)
-    for (int j = 0; j < NSELF; j++) {
-      dist[i][j] = HUGE_VAL;
-      if (j <= i || c->s[j] - c->s[i] <= ell) continue;
-      double dx[3] = {c->fp[i].y[0] - c->fp[j].y[0], c->fp[i].y[1] - c->fp[j].y[1], c->fp[i].y[2] - c->fp[j].y[2]};
-      dist[i][j] = cf_norm3(dx);
-      best = fmin(best, dist[i][j]);
-    }
-  /* the sampled minimum overestimates by up to a spacing: refine every local minimum within a
-   * spacing of it (at most 8, the closest first found) */
-  double h = c->len / (NSELF - 1.0), sampled = best;
-  int refined = 0;
-  for (int i = 0; i < NSELF && refined < 8; i++)
-    for (int j = i + 1; j < NSELF && refined < 8; j++) {
-      if (!(dist[i][j] <= sampled + h)) continue;
-      int localmin = 1;
-      for (int n = 0; n < 8 && localmin; n++) {
-        int a = i + di[n], b = j + dj[n];
-        if (a >= 0 && b >= 0 && a < NSELF && b < NSELF && dist[a][b] < dist[i][j]) localmin = 0;
+  /* for each i, the j > i (beyond half a turn) where the distance has a local minimum in j; those
+   * within a spacing of the least (the samples overestimate by up to one) refined, 16 at most */
+  double h = c->len / (NSELF - 1.0), sampled, best2 = best * best;
+  int ci[16], cj[16], nc = 0;
+  double cd[16];
+  for (int i = 0; i < NSELF; i++) {
+    double dprev = HUGE_VAL, dcur = HUGE_VAL;
+    for (int j = i + 1; j <= NSELF; j++) {
+      double dn = HUGE_VAL;
+      if (j < NSELF && c->s[j] - c->s[i] > ell) {
+        double dx = c->fp[i].y[0] - c->fp[j].y[0], dy = c->fp[i].y[1] - c->fp[j].y[1], dz = c->fp[i].y[2] - c->fp[j].y[2];
+        dn = dx * dx + dy * dy + dz * dz; /* squared until a candidate is kept */
+        best2 = fmin(best2, dn);
       }
-      if (!localmin) continue;
-      best = fmin(best, refine_pair(c, c->s[i], c->s[j], ell, dist[i][j]));
-      refined++;
+      /* j - 1 is a local minimum in j */
+      if (j - 1 > i && isfinite(dcur) && dcur <= dprev && dcur <= dn) {
+        int slot = nc < 16 ? nc++ : -1;
+        if (slot < 0) { /* replace the farthest candidate */
+          slot = 0;
+          for (int k = 1; k < 16; k++)
+            if (cd[k] > cd[slot]) slot = k;
+          if (!(dcur < cd[slot])) slot = -1;
+        }
+        if (slot >= 0) ci[slot] = i, cj[slot] = j - 1, cd[slot] = dcur;
+      }
+      dprev = dcur;
+      dcur = dn;
     }
+  }
+  best = sampled = sqrt(best2);
+  for (int k = 0; k < nc; k++) {
+    cd[k] = sqrt(cd[k]);
+    if (cd[k] <= sampled + h) best = fmin(best, refine_pair(c, c->s[ci[k]], c->s[cj[k]], ell, cd[k]));
+  }
   return best;
 }
 
@@ -478,11 +514,28 @@ typedef struct {
   int *status;
   int barrier;
   cf_status fatal;
+  double *xlast;         /* the x of the last sampling (objective and constraints share it) */
+  int have_last, last_grad;
 } opt_ctx;
 
 static void unpack(opt_ctx *c, const double *x)
 {
   memcpy(c->pts + c->D, x, (size_t)c->N * (size_t)c->D * sizeof *x);
+}
+
+static void sample_all(opt_ctx *c, int grad);
+
+/* the samples at x: NLopt asks for the objective and the constraints at the same x one after the
+ * other, and the integral's objective needs the same samples as the constraints */
+static void sample_at(opt_ctx *c, const double *x, int grad)
+{
+  size_t nx = (size_t)c->N * (size_t)c->D;
+  if (c->have_last && (c->last_grad || !grad) && memcmp(c->xlast, x, nx * sizeof *x) == 0) return;
+  unpack(c, x);
+  sample_all(c, grad);
+  memcpy(c->xlast, x, nx * sizeof *x);
+  c->have_last = 1;
+  c->last_grad = grad;
 }
 
 /* energy and margins at every sample, with their q-gradients: the energy's exact (src/gradient.c),
@@ -578,8 +631,7 @@ static double objective(unsigned n, const double *x, double *grad, void *data)
     }
     return x[nv];
   }
-  unpack(c, x);
-  sample_all(c, grad != NULL);
+  sample_at(c, x, grad != NULL);
   double J = 0, q[64], dq[64], gn[64];
   if (grad) memset(grad, 0, n * sizeof *grad);
   for (int j = 0; j < c->nsamp; j++) {
@@ -604,8 +656,7 @@ static void constraints(unsigned m, double *res, unsigned n, const double *x, do
 {
   opt_ctx *c = data;
   int D = c->D, per = c->barrier ? 5 : 4;
-  unpack(c, x);
-  sample_all(c, grad != NULL);
+  sample_at(c, x, grad != NULL);
   if (grad) memset(grad, 0, (size_t)m * n * sizeof *grad);
   for (int j = 0; j < c->nsamp; j++) {
     /* a little slack inside the optimiser: between the samples a path that touches a
@@ -653,7 +704,10 @@ typedef struct {
   int status;
 } probe;
 
-static void probe_state(ctx_state *c, const cf_path_opts *o, const double *q, int flat, probe *pr, cf_energy *eout)
+/* want[2], want[3]: compute the crease's and the tiles' distances (else v[2], v[3] stay for the
+ * caller to fill) */
+static void probe_state_some(ctx_state *c, const cf_path_opts *o, const double *q, int flat, probe *pr,
+                             cf_energy *eout, const int want[NV])
 {
   cf_energy e;
   cf_status es = state_energy(c, q, &e);
@@ -675,13 +729,23 @@ static void probe_state(ctx_state *c, const cf_path_opts *o, const double *q, in
   pr->v[4] = isnan(o->max_fold_angle) || !isfinite(e.margin_kappa_max)
                  ? 1.0
                  : (1 - cos(0.5 * o->max_fold_angle)) + 1e-12 - e.margin_kappa_max;
-  pr->self = self_margin(c);
-  pr->v[2] = pr->self - o->self_gap;
-  if (o->self_gap <= 0 && pr->v[2] <= 1e-12 * c->len) pr->v[2] = -1e-300; /* touching itself */
+  if (want[2]) {
+    pr->self = self_margin(c);
+    pr->v[2] = pr->self - o->self_gap;
+    if (o->self_gap <= 0 && pr->v[2] <= 1e-12 * c->len) pr->v[2] = -1e-300; /* touching itself */
+  }
   double need = o->tile_gap >= 0 ? o->tile_gap : 0;
-  pr->tiles = tile_margin(c, TILE_NS, TILE_NV);
-  pr->v[3] = pr->tiles - need;
-  if (need == 0 && pr->v[3] == 0) pr->v[3] = -1e-300; /* crossing tiles */
+  if (want[3]) {
+    pr->tiles = tile_margin(c, TILE_NS, TILE_NV);
+    pr->v[3] = pr->tiles - need;
+    if (need == 0 && pr->v[3] == 0) pr->v[3] = -1e-300; /* crossing tiles */
+  }
+}
+
+static void probe_state(ctx_state *c, const cf_path_opts *o, const double *q, int flat, probe *pr, cf_energy *eout)
+{
+  static const int all[NV] = {1, 1, 1, 1, 1};
+  probe_state_some(c, o, q, flat, pr, eout, all);
 }
 
 /* the kind of a violated constraint, as a status */
@@ -714,11 +778,11 @@ typedef struct {
   double peak;        /* the largest energy seen */
 } segtest;
 
-static void probe_at(segtest *t, double u, probe *pr)
+static void probe_at(segtest *t, double u, probe *pr, const int want[NV])
 {
   double q[64];
   spline_eval(t->r->pts, t->r->npts, t->r->D, u, q, NULL);
-  probe_state(t->c, t->o, q, 0, pr, NULL);
+  probe_state_some(t->c, t->o, q, 0, pr, NULL, want);
   t->added++;
   if (pr->status == CF_OK) t->peak = fmax(t->peak, pr->E);
 }
@@ -730,13 +794,20 @@ static void probe_at(segtest *t, double u, probe *pr)
 static void seg_interval(segtest *t, double a, double b, const probe *pa, const probe *pb, double L[NV], int depth)
 {
   if (t->failed) return;
-  double h = b - a;
-  int clear = 1;
-  for (int i = 0; i < NV; i++)
-    if (0.5 * (pa->v[i] + pb->v[i] - L[i] * h) <= 0) clear = 0;
+  double h = b - a, bound[NV];
+  int clear = 1, want[NV];
+  for (int i = 0; i < NV; i++) {
+    bound[i] = 0.5 * (pa->v[i] + pb->v[i] - L[i] * h);
+    want[i] = !(bound[i] > 0);
+    if (want[i]) clear = 0;
+  }
   if (clear || depth >= SEG_DEPTH) return;
+  /* the distances whose bound holds on [a, b] are not computed at the middle: their bound stands
+   * in for them (the costly ones: the crease's, and the tiles' mesh) */
   probe pm;
-  probe_at(t, 0.5 * (a + b), &pm);
+  want[0] = want[1] = want[4] = 1; /* from the energy, at no extra cost */
+  for (int i = 2; i <= 3; i++) pm.v[i] = bound[i];
+  probe_at(t, 0.5 * (a + b), &pm, want);
   if (!probe_ok(&pm)) {
     t->failed = 1;
     t->fail_u = 0.5 * (a + b) / (double)(t->r->npts - 1);
@@ -757,18 +828,19 @@ static void refine_peak(segtest *t, double a, double b)
 {
   const double g = 0.38196601125010515;
   probe p1, p2;
+  static const int energy_only[NV] = {1, 1, 0, 0, 1};
   double x1 = a + g * (b - a), x2 = b - g * (b - a);
-  probe_at(t, x1, &p1);
-  probe_at(t, x2, &p2);
+  probe_at(t, x1, &p1, energy_only);
+  probe_at(t, x2, &p2, energy_only);
   for (int it = 0; it < 24; it++) {
     if (p1.E > p2.E) {
       b = x2, x2 = x1, p2 = p1;
       x1 = a + g * (b - a);
-      probe_at(t, x1, &p1);
+      probe_at(t, x1, &p1, energy_only);
     } else {
       a = x1, x1 = x2, p1 = p2;
       x2 = b - g * (b - a);
-      probe_at(t, x2, &p2);
+      probe_at(t, x2, &p2, energy_only);
     }
   }
 }
@@ -1005,10 +1077,11 @@ static cf_status run_opt(const cf_problem *p, const cf_path_opts *o, cf_path *r,
   c.mt = malloc((size_t)c.nsamp * sizeof *c.mt);
   c.gmt = malloc((size_t)c.nsamp * (size_t)D * sizeof *c.gmt);
   c.status = malloc((size_t)c.nsamp * sizeof *c.status);
+  c.xlast = malloc((size_t)N * (size_t)D * sizeof *c.xlast);
   int nv = N * D + (c.barrier ? 1 : 0), per = c.barrier ? 5 : 4;
   double *x = malloc((size_t)nv * sizeof *x), *lb = malloc((size_t)nv * sizeof *lb), *ub = malloc((size_t)nv * sizeof *ub);
   double *tol = malloc((size_t)c.nsamp * (size_t)per * sizeof *tol);
-  if (!tb || !c.su || !c.sw || !c.E || !c.mr || !c.mk || !c.gE || !c.gmr || !c.gmk || !c.ms || !c.gms || !c.mt || !c.gmt || !c.status || !x || !lb || !ub || !tol) {
+  if (!tb || !c.su || !c.sw || !c.E || !c.mr || !c.mk || !c.gE || !c.gmr || !c.gmk || !c.ms || !c.gms || !c.mt || !c.gmt || !c.status || !c.xlast || !x || !lb || !ub || !tol) {
     st = CF_ENOMEM;
     goto out;
   }
@@ -1096,6 +1169,7 @@ out:
   free(c.mt);
   free(c.gmt);
   free(c.status);
+  free(c.xlast);
   free(x);
   free(lb);
   free(ub);
