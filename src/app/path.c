@@ -251,8 +251,8 @@ static void crease_at(const ctx_state *c, double s, double y[3], double T[3])
  * (never above the sampled one, so refinement can only tighten the margin). */
 static double refine_pair(const ctx_state *c, double a, double b, double ell, double d0)
 {
-  double best = d0, h = c->len / (NSELF - 1.0), s1 = c->s[0], s2 = c->s[NSELF - 1];
-  for (int it = 0; it < 12; it++) {
+  double best = d0, h = 4 * c->len / (NSELF - 1.0), s1 = c->s[0], s2 = c->s[NSELF - 1];
+  for (int it = 0; it < 16; it++) {
     double ya[3], yb[3], Ta[3], Tb[3];
     crease_at(c, a, ya, Ta);
     crease_at(c, b, yb, Tb);
@@ -333,21 +333,24 @@ static double self_margin(ctx_state *c)
   if (ell >= c->len) return c->len;
   if (cf_frame_solve(c->frame, 0.0, NSELF, c->s, c->fp) != CF_OK) return -1.0;
   /* for each i, the j > i (beyond half a turn) where the distance has a local minimum in j; those
-   * within a spacing of the least (the samples overestimate by up to one) refined, 16 at most */
-  double h = c->len / (NSELF - 1.0), sampled, best2 = best * best;
+   * within a search spacing of the least (the samples overestimate by up to one) refined, 16 at
+   * most */
+  /* the search runs over every SELF_STRIDE-th point (spacing H); the refinement on all of them */
+  enum { SELF_STRIDE = 4 };
+  double H = SELF_STRIDE * c->len / (NSELF - 1.0), sampled, best2 = best * best;
   int ci[16], cj[16], nc = 0;
   double cd[16];
-  for (int i = 0; i < NSELF; i++) {
+  for (int i = 0; i < NSELF; i += SELF_STRIDE) {
     double dprev = HUGE_VAL, dcur = HUGE_VAL;
-    for (int j = i + 1; j <= NSELF; j++) {
+    for (int j = i + SELF_STRIDE; j <= NSELF - 1 + SELF_STRIDE; j += SELF_STRIDE) {
       double dn = HUGE_VAL;
       if (j < NSELF && c->s[j] - c->s[i] > ell) {
         double dx = c->fp[i].y[0] - c->fp[j].y[0], dy = c->fp[i].y[1] - c->fp[j].y[1], dz = c->fp[i].y[2] - c->fp[j].y[2];
         dn = dx * dx + dy * dy + dz * dz; /* squared until a candidate is kept */
         best2 = fmin(best2, dn);
       }
-      /* j - 1 is a local minimum in j */
-      if (j - 1 > i && isfinite(dcur) && dcur <= dprev && dcur <= dn) {
+      /* j - STRIDE is a local minimum in j */
+      if (j - SELF_STRIDE > i && isfinite(dcur) && dcur <= dprev && dcur <= dn) {
         int slot = nc < 16 ? nc++ : -1;
         if (slot < 0) { /* replace the farthest candidate */
           slot = 0;
@@ -355,7 +358,7 @@ static double self_margin(ctx_state *c)
             if (cd[k] > cd[slot]) slot = k;
           if (!(dcur < cd[slot])) slot = -1;
         }
-        if (slot >= 0) ci[slot] = i, cj[slot] = j - 1, cd[slot] = dcur;
+        if (slot >= 0) ci[slot] = i, cj[slot] = j - SELF_STRIDE, cd[slot] = dcur;
       }
       dprev = dcur;
       dcur = dn;
@@ -364,7 +367,7 @@ static double self_margin(ctx_state *c)
   best = sampled = sqrt(best2);
   for (int k = 0; k < nc; k++) {
     cd[k] = sqrt(cd[k]);
-    if (cd[k] <= sampled + h) best = fmin(best, refine_pair(c, c->s[ci[k]], c->s[cj[k]], ell, cd[k]));
+    if (cd[k] <= sampled + H) best = fmin(best, refine_pair(c, c->s[ci[k]], c->s[cj[k]], ell, cd[k]));
   }
   return best;
 }
@@ -516,7 +519,14 @@ typedef struct {
   cf_status fatal;
   double *xlast;         /* the x of the last sampling (objective and constraints share it) */
   int have_last, last_grad;
+  /* the segment minima (dips) of each margin kind between the samples: per segment and kind, the
+   * least value found, where, and its q-gradient there */
+  int M;                 /* Gauss nodes per segment */
+  double end_m[2][4];    /* the fixed ends' margins (the flat start's: none, +inf) */
+  double *dip_v, *dip_u, *dip_g;
+  int dips;              /* the dips are constraints (after a re-check found a violation between samples) */
 } opt_ctx;
+enum { NDIP = 4 };
 
 static void unpack(opt_ctx *c, const double *x)
 {
@@ -524,6 +534,7 @@ static void unpack(opt_ctx *c, const double *x)
 }
 
 static void sample_all(opt_ctx *c, int grad);
+static void sample_dips(opt_ctx *c, int grad);
 
 /* the samples at x: NLopt asks for the objective and the constraints at the same x one after the
  * other, and the integral's objective needs the same samples as the constraints */
@@ -533,6 +544,7 @@ static void sample_at(opt_ctx *c, const double *x, int grad)
   if (c->have_last && (c->last_grad || !grad) && memcmp(c->xlast, x, nx * sizeof *x) == 0) return;
   unpack(c, x);
   sample_all(c, grad);
+  if (c->dips) sample_dips(c, grad);
   memcpy(c->xlast, x, nx * sizeof *x);
   c->have_last = 1;
   c->last_grad = grad;
@@ -603,6 +615,123 @@ static void sample_all(opt_ctx *c, int grad)
       c->gmt[j * D + d] = (vals[0][4] - vals[1][4]) / (2 * h);
     }
   }
+}
+
+/* one margin of a state: 0 rulings, 1 kappa (with the fold-angle bound), 2 the crease's distance,
+ * 3 the tiles' */
+static double margin_kind(opt_ctx *c, const double *q, int kind)
+{
+  cf_energy e;
+  if (kind == 2) {
+    cf_status st = state_set(&c->st, q, &e);
+    return st == CF_OK ? self_margin(&c->st) : -1.0;
+  }
+  cf_status st = state_energy(&c->st, q, &e);
+  if (kind == 0) {
+    double m = fmin(e.tile[0].margin_rulings, e.tile[1].margin_rulings);
+    return isfinite(m) ? m : (st == CF_OK ? 1.0 : -1.0);
+  }
+  if (kind == 1) {
+    double m = kappa_margin_eff(c->o, &e);
+    return isfinite(m) ? m : (st == CF_OK ? 1.0 : -1.0);
+  }
+  return st == CF_OK ? tile_margin(&c->st, TILE_NS, TILE_NV) : -1.0;
+}
+
+static double margin_at_u(opt_ctx *c, double u, int kind)
+{
+  double q[64];
+  spline_eval(c->pts, c->npts, c->D, u, q, NULL);
+  return margin_kind(c, q, kind);
+}
+
+/* The dips: on each segment and for each margin kind near its bound (within a quarter of the
+ * bound's scale at a sample), the least value between the samples, by successive parabolas through
+ * the least sample and its neighbours (to 1e-9 in u, at most 12 steps: a dip that moves with x must
+ * not jump, or SLSQP's line search stalls), and its q-gradient there by central
+ * differences.  As constraints they hold the path off an obstacle thinner than the sample spacing
+ * (the re-check's segment test would find it afterwards; this keeps the optimiser from stepping
+ * over it).  Far from the bound the dip is the least sample itself, with its gradient. */
+static void sample_dips(opt_ctx *c, int grad)
+{
+  int D = c->D, M = c->M, segs = c->N + 1;
+  double scale[NDIP] = {1.0, 1.0, c->st.len, c->st.len};
+  for (int sg = 0; sg < segs; sg++)
+    for (int kind = 0; kind < NDIP; kind++) {
+      long slot = (long)sg * NDIP + kind;
+      double *gq = c->dip_g + slot * D;
+      if (kind == 3 && c->o->tile_gap < 0) {
+        c->dip_v[slot] = 1.0, c->dip_u[slot] = sg + 0.5;
+        memset(gq, 0, (size_t)D * sizeof *gq);
+        continue;
+      }
+      /* the segment's values: its left end (an image or the start), M nodes, its right end */
+      double uu[260] = {0}, vv[260] = {0}; /* M <= 256 (optimize_from) */
+      int js[260], n = 0;
+      int j0 = sg * (M + 1);
+      for (int k = -1; k <= M; k++) {
+        int j = j0 + k;
+        double u, v;
+        if (k == -1 && sg == 0) {
+          u = 0, v = c->end_m[0][kind], j = -1;
+        } else if (k == M && sg == segs - 1) {
+          u = segs, v = c->end_m[1][kind], j = -1;
+        } else {
+          const double *arr = kind == 0 ? c->mr : kind == 1 ? c->mk : kind == 2 ? c->ms : c->mt;
+          u = c->su[j], v = arr[j];
+        }
+        uu[n] = u, vv[n] = v, js[n] = j, n++;
+      }
+      int b = 0;
+      for (int i = 1; i < n; i++)
+        if (vv[i] < vv[b]) b = i;
+      double bound = kind == 0 ? c->o->margin_rulings : kind == 1 ? c->o->margin_kappa
+                   : kind == 2 ? c->o->self_gap : c->o->tile_gap;
+      int near = vv[b] - bound < 0.25 * scale[kind] && b > 0 && b < n - 1 && js[b] >= 0;
+      double ub = uu[b], vb = vv[b];
+      if (near) {
+        double a = uu[b - 1], fa = vv[b - 1], cc = uu[b + 1], fc = vv[b + 1];
+        for (int it = 0; it < 12 && cc - a > 1e-9; it++) {
+          double den = (ub - a) * (vb - fc) - (ub - cc) * (vb - fa);
+          double x;
+          if (fabs(den) > 1e-300)
+            x = ub - 0.5 * ((ub - a) * (ub - a) * (vb - fc) - (ub - cc) * (ub - cc) * (vb - fa)) / den;
+          else
+            x = 0.5 * (a + cc);
+          if (!(x > a && x < cc) || fabs(x - ub) < 1e-9) x = (ub - a > cc - ub) ? 0.5 * (a + ub) : 0.5 * (ub + cc);
+          double fx = margin_at_u(c, x, kind);
+          if (fx < vb) {
+            if (x < ub) cc = ub, fc = vb;
+            else a = ub, fa = vb;
+            ub = x, vb = fx;
+          } else {
+            if (x < ub) a = x, fa = fx;
+            else cc = x, fc = fx;
+          }
+        }
+      }
+      c->dip_v[slot] = vb;
+      c->dip_u[slot] = ub;
+      if (!grad) continue;
+      if (!near || ub == uu[b]) {
+        /* the sample itself: its gradient (the ends have none: fixed) */
+        const double *garr = kind == 0 ? c->gmr : kind == 1 ? c->gmk : kind == 2 ? c->gms : c->gmt;
+        if (js[b] >= 0) memcpy(gq, garr + (long)js[b] * D, (size_t)D * sizeof *gq);
+        else memset(gq, 0, (size_t)D * sizeof *gq);
+        continue;
+      }
+      double q[64], qp[64];
+      spline_eval(c->pts, c->npts, D, ub, q, NULL);
+      for (int d = 0; d < D; d++) {
+        double h = c->o->fd_step * fmax(1.0, fabs(q[d]));
+        memcpy(qp, q, (size_t)D * sizeof *q);
+        qp[d] = q[d] + h;
+        double fp = margin_kind(c, qp, kind);
+        qp[d] = q[d] - h;
+        double fm = margin_kind(c, qp, kind);
+        gq[d] = (fp - fm) / (2 * h);
+      }
+    }
 }
 
 /* the derivative of q(u) with respect to image k (an interior point k + 1), and of q'(u) */
@@ -682,6 +811,23 @@ static void constraints(unsigned m, double *res, unsigned n, const double *x, do
     }
     if (c->barrier && c->status[j] == CF_OK) grad[(size_t)(per * j + 4) * n + (size_t)(c->N * D)] = -1.0;
   }
+  /* the dips between the samples, with the same slack */
+  double thr[NDIP] = {c->o->margin_rulings + SLACK, c->o->margin_kappa + SLACK * 1e-2, c->o->self_gap + SLACK * c->st.len,
+                      c->o->tile_gap + SLACK * c->st.len};
+  size_t base = (size_t)per * (size_t)c->nsamp;
+  for (int sg = 0; sg <= c->N; sg++)
+    for (int kind = 0; kind < NDIP; kind++) {
+      size_t row = base + (size_t)sg * NDIP + (size_t)kind;
+      long slot = (long)sg * NDIP + kind;
+      int off = !c->dips || (kind == 3 && c->o->tile_gap < 0);
+      res[row] = off ? -1.0 : thr[kind] - c->dip_v[slot];
+      if (!grad || off) continue;
+      for (int im = 0; im < c->N; im++) {
+        double dwt, wt = weight_of(c->dip_u[slot], c->npts, im + 1, &dwt);
+        if (wt == 0) continue;
+        for (int d = 0; d < D; d++) grad[row * n + (size_t)(im * D + d)] = -c->dip_g[slot * D + d] * wt;
+      }
+    }
 }
 
 /* ---------------------------------------------------------------- checking a path */
@@ -770,7 +916,10 @@ static int probe_ok(const probe *pr)
 typedef struct {
   ctx_state *c;
   const cf_path_opts *o;
-  const cf_path *r;
+  const cf_path *r;   /* the spline of r's points, u in [0, npts - 1]; or, with qa set, the line */
+  const double *qa, *qb; /* from qa (u = 0) to qb (u = 1) */
+  int D;
+  int max_depth;      /* 0: SEG_DEPTH */
   long added;         /* states the test evaluated between the samples */
   int failed;
   double fail_u;      /* in [0, 1] */
@@ -781,7 +930,10 @@ typedef struct {
 static void probe_at(segtest *t, double u, probe *pr, const int want[NV])
 {
   double q[64];
-  spline_eval(t->r->pts, t->r->npts, t->r->D, u, q, NULL);
+  if (t->qa)
+    for (int d = 0; d < t->D; d++) q[d] = t->qa[d] + u * (t->qb[d] - t->qa[d]);
+  else
+    spline_eval(t->r->pts, t->r->npts, t->r->D, u, q, NULL);
   probe_state_some(t->c, t->o, q, 0, pr, NULL, want);
   t->added++;
   if (pr->status == CF_OK) t->peak = fmax(t->peak, pr->E);
@@ -801,7 +953,7 @@ static void seg_interval(segtest *t, double a, double b, const probe *pa, const 
     want[i] = !(bound[i] > 0);
     if (want[i]) clear = 0;
   }
-  if (clear || depth >= SEG_DEPTH) return;
+  if (clear || depth >= (t->max_depth ? t->max_depth : SEG_DEPTH)) return;
   /* the distances whose bound holds on [a, b] are not computed at the middle: their bound stands
    * in for them (the costly ones: the crease's, and the tiles' mesh) */
   probe pm;
@@ -810,7 +962,7 @@ static void seg_interval(segtest *t, double a, double b, const probe *pa, const 
   probe_at(t, 0.5 * (a + b), &pm, want);
   if (!probe_ok(&pm)) {
     t->failed = 1;
-    t->fail_u = 0.5 * (a + b) / (double)(t->r->npts - 1);
+    t->fail_u = t->qa ? 0.5 * (a + b) : 0.5 * (a + b) / (double)(t->r->npts - 1);
     t->fail_status = probe_failure(&pm);
     return;
   }
@@ -1040,8 +1192,20 @@ void cf_path_clear(cf_path *r)
   memset(r, 0, sizeof *r);
 }
 
+/* The box of state coordinate k: the end points' box widened by their spread, by half their size,
+ * and by at least 0.5; --kappa-range and --tau-range for the first coefficients */
+static void state_bounds(const cf_path_opts *o, const double *x0, const double *x1, int k, double *L, double *U)
+{
+  double lo = fmin(x0[k], x1[k]), hi = fmax(x0[k], x1[k]), pad = fmax(fmax(hi - lo, 0.5 * fmax(fabs(lo), fabs(hi))), 0.5);
+  *L = lo - pad, *U = hi + pad;
+  if (k == 0 && isfinite(o->kappa_lo)) *L = o->kappa_lo;
+  if (k == 0 && isfinite(o->kappa_hi)) *U = o->kappa_hi;
+  if (k == o->modes_kappa && isfinite(o->tau_lo)) *L = o->tau_lo;
+  if (k == o->modes_kappa && isfinite(o->tau_hi)) *U = o->tau_hi;
+}
+
 /* One NLopt run from the path in r->pts with M samples per segment, then the dense re-check. */
-static cf_status run_opt(const cf_problem *p, const cf_path_opts *o, cf_path *r, int M, const double *x0,
+static cf_status run_opt(const cf_problem *p, const cf_path_opts *o, cf_path *r, int M, int dips, const double *x0,
                          const double *x1)
 {
   int mk = o->modes_kappa, mt = o->modes_tau, D = mk + mt, N = o->images;
@@ -1078,10 +1242,15 @@ static cf_status run_opt(const cf_problem *p, const cf_path_opts *o, cf_path *r,
   c.gmt = malloc((size_t)c.nsamp * (size_t)D * sizeof *c.gmt);
   c.status = malloc((size_t)c.nsamp * sizeof *c.status);
   c.xlast = malloc((size_t)N * (size_t)D * sizeof *c.xlast);
+  c.M = M;
+  c.dips = dips;
+  c.dip_v = malloc((size_t)(N + 1) * NDIP * sizeof *c.dip_v);
+  c.dip_u = malloc((size_t)(N + 1) * NDIP * sizeof *c.dip_u);
+  c.dip_g = malloc((size_t)(N + 1) * NDIP * (size_t)D * sizeof *c.dip_g);
   int nv = N * D + (c.barrier ? 1 : 0), per = c.barrier ? 5 : 4;
   double *x = malloc((size_t)nv * sizeof *x), *lb = malloc((size_t)nv * sizeof *lb), *ub = malloc((size_t)nv * sizeof *ub);
   double *tol = malloc((size_t)c.nsamp * (size_t)per * sizeof *tol);
-  if (!tb || !c.su || !c.sw || !c.E || !c.mr || !c.mk || !c.gE || !c.gmr || !c.gmk || !c.ms || !c.gms || !c.mt || !c.gmt || !c.status || !c.xlast || !x || !lb || !ub || !tol) {
+  if (!tb || !c.su || !c.sw || !c.E || !c.mr || !c.mk || !c.gE || !c.gmr || !c.gmk || !c.ms || !c.gms || !c.mt || !c.gmt || !c.status || !c.xlast || !c.dip_v || !c.dip_u || !c.dip_g || !x || !lb || !ub || !tol) {
     st = CF_ENOMEM;
     goto out;
   }
@@ -1101,15 +1270,15 @@ static cf_status run_opt(const cf_problem *p, const cf_path_opts *o, cf_path *r,
     }
   }
   memcpy(x, r->pts + D, (size_t)N * (size_t)D * sizeof *x);
+  for (int k = 0; k < 2; k++)
+    for (int kind = 0; kind < NDIP; kind++)
+      c.end_m[k][kind] = (k == 0 && r->start_flat) || (kind == 3 && o->tile_gap < 0) ? HUGE_VAL
+                                                                                      : margin_kind(&c, k ? x1 : x0, kind);
   /* bounds: the box of the end points, widened by their spread, by half their size, and by
    * at least 0.5 */
   for (int k = 0; k < D; k++) {
-    double lo = fmin(x0[k], x1[k]), hi = fmax(x0[k], x1[k]), pad = fmax(fmax(hi - lo, 0.5 * fmax(fabs(lo), fabs(hi))), 0.5);
-    double L = lo - pad, U = hi + pad;
-    if (k == 0 && isfinite(o->kappa_lo)) L = o->kappa_lo;
-    if (k == 0 && isfinite(o->kappa_hi)) U = o->kappa_hi;
-    if (k == mk && isfinite(o->tau_lo)) L = o->tau_lo;
-    if (k == mk && isfinite(o->tau_hi)) U = o->tau_hi;
+    double L, U;
+    state_bounds(o, x0, x1, k, &L, &U);
     for (int i = 0; i < N; i++) {
       lb[i * D + k] = L;
       ub[i * D + k] = U;
@@ -1131,7 +1300,7 @@ static cf_status run_opt(const cf_problem *p, const cf_path_opts *o, cf_path *r,
     if (!cf_nlopt_unboxed(o->algorithm)) ub[N * D] = 10 * (r->peak + 1); /* global algorithms need a finite box */
   }
   cf_nlopt_problem q = {.algorithm = o->algorithm, .local_algorithm = o->local_algorithm, .n = (unsigned)nv,
-                        .m_ineq = (unsigned)(c.nsamp * per), .lb = lb, .ub = ub, .objective = objective,
+                        .m_ineq = (unsigned)(c.nsamp * per + (N + 1) * NDIP), .lb = lb, .ub = ub, .objective = objective,
                         .ineq = constraints, .data = &c, .ctol = 1e-10, .xtol_rel = o->xtol_rel,
                         .ftol_rel = o->ftol_rel, .maxeval = o->maxeval, .maxtime = o->maxtime,
                         .local_maxeval = o->maxeval / 4 + 1, .seeded = 1, .seed = o->seed};
@@ -1170,12 +1339,195 @@ out:
   free(c.gmt);
   free(c.status);
   free(c.xlast);
+  free(c.dip_v);
+  free(c.dip_u);
+  free(c.dip_g);
   free(x);
   free(lb);
   free(ub);
   free(tol);
   state_close(&c.st);
   return st;
+}
+
+
+/* ---------------------------------------------------------------- the global phase: a roadmap */
+/* With more than two parameters no grid covers the state space: when the straight path is not
+ * feasible the first guesses come from a sampled roadmap (solve/roadmap.c).  Its nodes are the
+ * start, the end, feasible states on the straight path and feasible states drawn uniformly from
+ * the optimiser's box; each is joined to its RM_K nearest in the metric; an edge is a straight
+ * segment in the state space, accepted when the segment test (conservative advancement, as in the
+ * re-check) finds no violation along it, costed by its peak and its Simpson integral. */
+#define RM_K 10
+#define RM_DEPTH 6 /* an edge's quarter is halved at most 6 times */
+
+typedef struct {
+  ctx_state *c;
+  const cf_path_opts *o;
+  int D;
+  double *q;   /* n x D states */
+  probe *pr;   /* their probes */
+  double w[64]; /* the metric's weights (s2 - s1)/(2k + 1) */
+} rm_ctx;
+
+/* a probe without the tiles' mesh unless the tiles' gap is a constraint (the re-check guards them) */
+static void rm_probe(rm_ctx *m, const double *q, int flat, probe *pr)
+{
+  int want[NV] = {1, 1, 1, m->o->tile_gap >= 0, 1};
+  pr->v[3] = 1.0;
+  probe_state_some(m->c, m->o, q, flat, pr, NULL, want);
+}
+
+static double rm_dist(const rm_ctx *m, const double *a, const double *b)
+{
+  double s = 0;
+  for (int k = 0; k < m->D; k++) s += m->w[k] * cf_sq(a[k] - b[k]);
+  return sqrt(s);
+}
+
+static int rm_edge(void *data, int a, int b, double *peak, double *integral)
+{
+  rm_ctx *m = data;
+  int D = m->D;
+  const double *qa = m->q + (long)a * D, *qb = m->q + (long)b * D;
+  probe p[5];
+  p[0] = m->pr[a];
+  p[4] = m->pr[b];
+  for (int i = 1; i <= 3; i++) {
+    double q[64];
+    for (int k = 0; k < D; k++) q[k] = qa[k] + 0.25 * i * (qb[k] - qa[k]);
+    rm_probe(m, q, 0, &p[i]);
+    if (!probe_ok(&p[i])) return 0;
+  }
+  segtest t = {.c = m->c, .o = m->o, .qa = qa, .qb = qb, .D = D, .max_depth = RM_DEPTH};
+  double L[NV] = {0};
+  for (int i = 0; i < 4; i++)
+    for (int v = 0; v < NV; v++) L[v] = fmax(L[v], SEG_SAFETY * 4 * fabs(p[i + 1].v[v] - p[i].v[v]));
+  for (int i = 0; i < 4 && !t.failed; i++) seg_interval(&t, 0.25 * i, 0.25 * (i + 1), &p[i], &p[i + 1], L, 0);
+  if (t.failed) return 0;
+  double pk = t.peak;
+  for (int i = 0; i < 5; i++) pk = fmax(pk, p[i].E);
+  *peak = pk;
+  *integral = rm_dist(m, qa, qb) / 12.0 * (p[0].E + 4 * p[1].E + 2 * p[2].E + 4 * p[3].E + p[4].E);
+  return 1;
+}
+
+/* the node path as the N interior images, equally spaced in the metric along it */
+static void rm_images(const rm_ctx *m, const int *nodes, int len, int N, double *pts)
+{
+  int D = m->D;
+  double total = 0, acc = 0;
+  for (int i = 0; i + 1 < len; i++) total += rm_dist(m, m->q + (long)nodes[i] * D, m->q + (long)nodes[i + 1] * D);
+  int seg = 0;
+  for (int im = 1; im <= N; im++) {
+    double target = total * im / (N + 1.0);
+    for (;;) {
+      double l = rm_dist(m, m->q + (long)nodes[seg] * D, m->q + (long)nodes[seg + 1] * D);
+      if (acc + l >= target || seg + 2 >= len) {
+        double f = l > 0 ? fmin(1.0, fmax(0.0, (target - acc) / l)) : 0;
+        for (int k = 0; k < D; k++)
+          pts[im * D + k] = (1 - f) * m->q[(long)nodes[seg] * D + k] + f * m->q[(long)nodes[seg + 1] * D + k];
+        break;
+      }
+      acc += l;
+      seg++;
+    }
+  }
+}
+
+/* Up to two first guesses (ncand set): the roadmap's best path, and the best that avoids its
+ * interior nodes (another way around an obstacle, or another route of the same class), each as
+ * the N interior images into cand[c] (npts x D, ends included). */
+static cf_status roadmap_starts(const cf_problem *p, const cf_path_opts *o, const cf_path *r, double *cand[2],
+                                int *ncand, cf_diag *d)
+{
+  int D = r->D, N = r->images;
+  const double *x0 = r->pts, *x1 = r->pts + (size_t)(r->npts - 1) * (size_t)D;
+  *ncand = 0;
+  ctx_state c;
+  cf_status st = state_open(&c, p, r->modes_kappa, r->modes_tau);
+  int want = D * 150 < 300 ? 300 : (D * 150 > 1500 ? 1500 : D * 150), n = 0;
+  rm_ctx m = {.c = &c, .o = o, .D = D};
+  m.q = malloc((size_t)want * (size_t)D * sizeof *m.q);
+  m.pr = malloc((size_t)want * sizeof *m.pr);
+  double *x = malloc((size_t)want * (size_t)D * sizeof *x);
+  unsigned char *banned = calloc((size_t)want, 1);
+  int *nodes = NULL, len = 0;
+  cf_roadmap_plan *pl = NULL;
+  if (st == CF_OK && (!m.q || !m.pr || !x || !banned)) st = CF_ENOMEM;
+  if (st != CF_OK) goto out;
+  for (int k = 0; k < D; k++) m.w[k] = c.len / (2.0 * (k < r->modes_kappa ? k : k - r->modes_kappa) + 1);
+  /* the ends (nodes 0 and 1), the straight path's feasible states, then uniform draws in the box */
+  memcpy(m.q, x0, (size_t)D * sizeof *x0);
+  rm_probe(&m, x0, r->start_flat, &m.pr[0]);
+  memcpy(m.q + D, x1, (size_t)D * sizeof *x1);
+  rm_probe(&m, x1, 0, &m.pr[1]);
+  n = 2;
+  double lo[64], hi[64];
+  for (int k = 0; k < D; k++) state_bounds(o, x0, x1, k, &lo[k], &hi[k]);
+  unsigned long long rs = 0x9E3779B97F4A7C15ull ^ (unsigned long long)o->seed;
+  for (long tries = 0; n < want && tries < 20L * want; tries++) {
+    double *q = m.q + (long)n * D;
+    if (tries < 2 * N) {
+      for (int k = 0; k < D; k++) q[k] = x0[k] + (x1[k] - x0[k]) * (tries + 1.0) / (2 * N + 1.0);
+    } else {
+      for (int k = 0; k < D; k++) {
+        rs ^= rs << 13, rs ^= rs >> 7, rs ^= rs << 17; /* xorshift64 */
+        q[k] = lo[k] + (hi[k] - lo[k]) * (double)(rs >> 11) / 9007199254740992.0;
+      }
+    }
+    rm_probe(&m, q, 0, &m.pr[n]);
+    if (probe_ok(&m.pr[n])) n++;
+  }
+  for (long i = 0; i < (long)n * D; i++) x[i] = m.q[i] * sqrt(m.w[i % D]);
+  cf_roadmap g = {.n = n, .D = D, .k = RM_K, .x = x, .edge = rm_edge, .data = &m,
+                  .barrier = o->objective == CF_PATH_BARRIER, .E0 = m.pr[0].E};
+  st = cf_roadmap_plan_alloc(&g, &pl);
+  if (st != CF_OK) goto out;
+  for (int pass = 0; pass < 2; pass++) {
+    double value;
+    free(nodes);
+    nodes = NULL;
+    if (cf_roadmap_search(&g, pl, 0, 1, pass ? banned : NULL, &value, &nodes, &len) != CF_OK) break;
+    memcpy(cand[*ncand], r->pts, (size_t)r->npts * (size_t)D * sizeof *r->pts);
+    rm_images(&m, nodes, len, N, cand[*ncand]);
+    (*ncand)++;
+    for (int i = 1; i + 1 < len; i++) banned[nodes[i]] = 1;
+  }
+  if (*ncand == 0) snprintf(d->msg, sizeof d->msg, "no feasible path on a roadmap of %d states", n);
+out:
+  cf_roadmap_plan_free(pl);
+  free(nodes);
+  free(banned);
+  free(x);
+  free(m.q);
+  free(m.pr);
+  state_close(&c);
+  return st;
+}
+
+/* the corner cutting: where the dense re-check finds a violation between the samples, the
+ * samples per segment are doubled and the optimisation resumes from the path it found */
+static cf_status optimize_from(const cf_problem *p, const cf_path_opts *o, cf_path *r, const double *x0,
+                               const double *x1)
+{
+  int M = o->samples;
+  cf_status st = CF_OK;
+  for (int level = 0; level < 4; level++, M *= 2) {
+    /* from the second level on the dips between samples are constraints too */
+    st = run_opt(p, o, r, M, level > 0, x0, x1);
+    if (st != CF_OK || r->verified || M * 2 > 256) break;
+  }
+  r->samples_used = M;
+  return st;
+}
+
+/* the better of two optimised paths: verified first, then the objective's value */
+static int better(const cf_path *a, const cf_path *b, cf_path_objective obj)
+{
+  if (a->verified != b->verified) return a->verified > b->verified;
+  double va = obj == CF_PATH_BARRIER ? a->peak : a->integral, vb = obj == CF_PATH_BARRIER ? b->peak : b->integral;
+  return va < vb;
 }
 
 cf_status cf_path_optimize(const cf_problem *p, const cf_path_opts *o_in, cf_path *r, cf_diag *d)
@@ -1231,15 +1583,58 @@ cf_status cf_path_optimize(const cf_problem *p, const cf_path_opts *o_in, cf_pat
     cf_path_clear(&g);
   }
 
-  /* corner cutting: where the dense re-check finds a violation between the samples, the
-   * samples per segment are doubled and the optimisation resumes from the path it found */
-  int M = o->samples;
-  for (int level = 0; level < 4; level++, M *= 2) {
-    st = run_opt(p, o, r, M, x0, x1);
-    if (st != CF_OK || r->verified || M * 2 > 256) break;
+  if (!r->verified && D > 2) {
+    double *cand[2];
+    size_t sz = (size_t)r->npts * (size_t)D;
+    cand[0] = malloc(2 * sz * sizeof *cand[0]);
+    if (!cand[0]) return CF_ENOMEM;
+    cand[1] = cand[0] + sz;
+    int nc = 0;
+    cf_diag rd;
+    memset(&rd, 0, sizeof rd);
+    st = roadmap_starts(p, o, r, cand, &nc, &rd);
+    if (st != CF_OK || nc == 0) {
+      free(cand[0]);
+      if (st != CF_OK) return st;
+      /* no way on the roadmap: the optimiser starts from the straight path */
+      return optimize_from(p, o, r, x0, x1);
+    }
+    /* every candidate optimised; the best verified kept */
+    cf_path best;
+    memset(&best, 0, sizeof best);
+    double seconds = 0;
+    for (int k = 0; k < nc && st == CF_OK; k++) {
+      cf_path t = *r;
+      t.samples = NULL;
+      t.ref_path = NULL;
+      t.pts = malloc(sz * sizeof *t.pts);
+      if (!t.pts) {
+        st = CF_ENOMEM;
+        break;
+      }
+      memcpy(t.pts, cand[k], sz * sizeof *t.pts);
+      t.initial = k == 0 ? "roadmap" : "roadmap (second route)";
+      st = cf_path_check(p, &t, o);
+      if (st == CF_OK) st = optimize_from(p, o, &t, t.pts, t.pts + sz - D);
+      seconds += t.seconds;
+      if (st == CF_OK && (k == 0 || better(&t, &best, o->objective))) {
+        cf_path_clear(&best);
+        best = t;
+      } else {
+        cf_path_clear(&t);
+      }
+    }
+    free(cand[0]);
+    if (st != CF_OK) {
+      cf_path_clear(&best);
+      return st;
+    }
+    cf_path_clear(r);
+    *r = best;
+    r->seconds = seconds;
+    return CF_OK;
   }
-  r->samples_used = M;
-  return st;
+  return optimize_from(p, o, r, x0, x1);
 }
 
 static cf_status graph_once(const cf_problem *p, const cf_path_opts *o, int n, cf_path *r, cf_diag *d);

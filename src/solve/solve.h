@@ -1,4 +1,4 @@
-/* src/solve: the solve layer: the one NLopt driver and the grid searches. Internal to the library
+/* src/solve: the solve layer: the one NLopt driver, the grid searches and sampled roadmaps. Internal to the library
  * (not installed); a module includes the header of its own layer, which includes those of the
  * layers below. */
 #ifndef CF_SOLVE_INTERNAL_H
@@ -58,5 +58,29 @@ typedef struct {
  * node path, start first; T (nn, may be NULL) the fast-marching arrival times (HUGE_VAL where
  * unreached).  CF_ENOPATH when s1 cannot be reached. */
 cf_status cf_grid_search(const cf_grid *g, int s0, int s1, double *value, int **nodes, int *nnodes, double *T);
+
+/* ---------------------------------------------------------------- sampled roadmaps (roadmap.c) */
+/* n nodes x (n x D, the metric's coordinates: Euclidean distance is the metric's), each joined to
+ * its k nearest; edge(data, a, b, &peak, &integral) checks the straight edge a-b (1 feasible, 0
+ * not) and gives its largest energy and its energy integral; E0 the start node's energy. */
+typedef struct {
+  int n, D, k;
+  const double *x;
+  int (*edge)(void *data, int a, int b, double *peak, double *integral);
+  void *data;
+  int barrier;
+  double E0;
+} cf_roadmap;
+typedef struct cf_roadmap_plan cf_roadmap_plan;
+/* the neighbour lists (symmetric k-nearest, brute force O(n^2 D)) and the edge cache */
+cf_status cf_roadmap_plan_alloc(const cf_roadmap *g, cf_roadmap_plan **out);
+void cf_roadmap_plan_free(cf_roadmap_plan *pl);
+/* From node s0 to s1 avoiding the banned nodes (may be NULL): *value the barrier's minimax or the
+ * integral's least sum; *nodes (malloc'd) the node path, start first (the barrier's: the
+ * least-integral path below its value).  CF_ENOPATH when s1 cannot be reached.  Edges are
+ * evaluated when first reached and cached in the plan for later searches. */
+cf_status cf_roadmap_search(const cf_roadmap *g, cf_roadmap_plan *pl, int s0, int s1, const unsigned char *banned,
+                            double *value, int **nodes, int *nnodes);
+long cf_roadmap_edges_evaluated(const cf_roadmap_plan *pl);
 
 #endif
