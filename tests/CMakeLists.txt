@@ -13,6 +13,8 @@ function(cf_test name)
 endfunction()
 
 cf_test(test_annulus)
+# the obstacle suite of folding paths (its fast cases; `test_obstacles all` and bench_obstacles: all)
+cf_test(test_obstacles SLOW)
 cf_test(test_expr)
 # libmatheval is the independent oracle of this test only; the library does not link it
 pkg_check_modules(MATHEVAL REQUIRED IMPORTED_TARGET libmatheval)

@@ -92,7 +92,7 @@ static void grid_searches(void)
     }
   int s0 = (int)lround((1 - A) / h) + N * (N / 2), s1 = (int)lround((1 + A) / h) + N * (N / 2), *nodes = NULL, nn = 0;
   double v, want = 2 * sqrt(A * A - R * R) + R * (PI - 2 * acos(R / A));
-  cf_grid g = {N, N, {h, h}, E, ok, 0};
+  cf_grid g = {N, N, {h, h}, E, ok, 0, NULL, NULL};
   check_int(cf_grid_search(&g, s0, s1, &v, &nodes, &nn, NULL), CF_OK, "fast marching finds a way around a disc");
   /* first-order upwind: error O(h) with a constant of order 1 near the disc (measured 0.8%) */
   check_rel(v, want, 0.015, "fast marching around a disc: the tangent-and-arc length to 1.5% on 401 x 401");
@@ -108,7 +108,7 @@ static void grid_searches(void)
       E[i + N * j] = (x * x - 1) * (x * x - 1) + y * y + 0.5 * x * x * y * y;
       ok[i + N * j] = 1;
     }
-  cf_grid gb = {N, N, {3.0 / (N - 1), 3.0 / (N - 1)}, E, ok, 1};
+  cf_grid gb = {N, N, {3.0 / (N - 1), 3.0 / (N - 1)}, E, ok, 1, NULL, NULL};
   s0 = (N - 1) / 6 + N * (N / 2), s1 = 5 * (N - 1) / 6 + N * (N / 2);
   check_int(cf_grid_search(&gb, s0, s1, &v, NULL, NULL, NULL), CF_OK, "the minimax search joins two wells");
   /* the 16-neighbour stencil's knight moves step over the node at x = 0 from x = -h, where E = 1 -

@@ -589,7 +589,7 @@ static cf_status run_grid(const cf_problem *p, const double lo[], const double h
   }
   double H[2] = {r->h[0] / o->scale[0], r->h[1] / o->scale[1]}, value;
   int barrier = o->objective == CF_PATH_BARRIER;
-  cf_grid g = {nx, ny, {H[0], H[1]}, r->E, ok, barrier};
+  cf_grid g = {nx, ny, {H[0], H[1]}, r->E, ok, barrier, NULL, NULL};
   st = cf_grid_search(&g, s0, s1, &value, &nodes, &nnodes, barrier ? NULL : T);
   if (st == CF_ENOPATH) {
     char a[400], b[400];
@@ -618,7 +618,7 @@ static cf_status run_grid(const cf_problem *p, const double lo[], const double h
       okc[I + cx * J] = ok[f];
     }
   double vc;
-  cf_grid gc = {cx, cy, {2 * H[0], 2 * H[1]}, Ec, okc, barrier};
+  cf_grid gc = {cx, cy, {2 * H[0], 2 * H[1]}, Ec, okc, barrier, NULL, NULL};
   int cs0 = (i0 - ox) / 2 + cx * ((j0 - oy) / 2), cs1 = (i1 - ox) / 2 + cx * ((j1 - oy) / 2);
   if (cf_grid_search(&gc, cs0, cs1, &vc, NULL, NULL, NULL) == CF_OK) {
     r->reference = barrier ? value : 2 * value - vc;

@@ -44,7 +44,7 @@ void cf_path_opts_default(cf_path_opts *o)
 }
 
 /* ---------------------------------------------------------------- states */
-#define NSELF 193 /* crease points for self-intersection (not a helix), one Magnus pass; each close
+#define NSELF 97 /* crease points for self-intersection (not a helix), one Magnus pass; each close
                    * pair is then refined by Gauss-Newton on their Hermite interpolant (refine_pair) */
 
 typedef struct {
@@ -1719,6 +1719,41 @@ cf_status cf_path_fixed(const cf_problem *p, double t0, double t1, int n, cf_pat
 }
 
 /* ---------------------------------------------------------------- graph search (grid.c) */
+/* The grid's edges are checked along their length by the segment test (as the re-check's and the
+ * roadmap's): a node's distances and their largest change to a 4-neighbour give the Lipschitz
+ * estimate; an edge is evaluated between its nodes only where that bound does not hold. */
+typedef struct {
+  ctx_state *c;
+  const cf_path_opts *o;
+  int n, s0, start_flat;
+  double a[2], h[2];
+  probe *pr;
+  double *slope;      /* nn x NV */
+  signed char *cache; /* nn x 25: the edge to (dx, dy) in [-2, 2]^2; 0 unknown, 1 feasible, -1 not */
+} gr_ctx;
+
+static int gr_edge_ok(void *data, int u, int v)
+{
+  gr_ctx *g = data;
+  int n = g->n, dx = v % n - u % n, dy = v / n - u / n;
+  if (abs(dx) > 2 || abs(dy) > 2) return 1;
+  long cu = (long)u * 25 + (dx + 2) * 5 + (dy + 2), cv = (long)v * 25 + (-dx + 2) * 5 + (-dy + 2);
+  if (g->cache[cu]) return g->cache[cu] > 0;
+  int ok = 1;
+  if (!(g->start_flat && (u == g->s0 || v == g->s0))) { /* the flat start: a limit, no distances */
+    double qa[2] = {g->a[0] + g->h[0] * (u % n), g->a[1] + g->h[1] * (u / n)};
+    double qb[2] = {g->a[0] + g->h[0] * (v % n), g->a[1] + g->h[1] * (v / n)};
+    double L[NV];
+    for (int i = 0; i < NV; i++)
+      L[i] = SEG_SAFETY * fmax(g->slope[(long)u * NV + i], g->slope[(long)v * NV + i]) * (abs(dx) + abs(dy));
+    segtest t = {.c = g->c, .o = g->o, .qa = qa, .qb = qb, .D = 2, .max_depth = 8};
+    seg_interval(&t, 0, 1, &g->pr[u], &g->pr[v], L, 0);
+    ok = !t.failed;
+  }
+  g->cache[cu] = g->cache[cv] = ok ? 1 : -1;
+  return ok;
+}
+
 static cf_status graph_once(const cf_problem *p, const cf_path_opts *o, int n, cf_path *r, cf_diag *d)
 {
   memset(r, 0, sizeof *r);
@@ -1763,6 +1798,8 @@ static cf_status graph_once(const cf_problem *p, const cf_path_opts *o, int n, c
     return CF_EINVAL;
   }
   long nn = (long)n * n;
+  gr_ctx gr;
+  memset(&gr, 0, sizeof gr);
   double *E = malloc((size_t)nn * sizeof *E);
   int *ok = malloc((size_t)nn * sizeof *ok), *nodes = NULL, plen = 0;
   ctx_state c;
@@ -1771,17 +1808,38 @@ static cf_status graph_once(const cf_problem *p, const cf_path_opts *o, int n, c
     st = st != CF_OK ? st : CF_ENOMEM;
     goto out;
   }
+  gr.pr = malloc((size_t)nn * sizeof *gr.pr);
+  gr.slope = calloc((size_t)nn * NV, sizeof *gr.slope);
+  gr.cache = calloc((size_t)nn * 25, 1);
+  if (!gr.pr || !gr.slope || !gr.cache) {
+    st = CF_ENOMEM;
+    goto out;
+  }
+  gr.c = &c, gr.o = o, gr.n = n;
+  memcpy(gr.a, a, sizeof a);
+  memcpy(gr.h, h, sizeof h);
   for (long k = 0; k < nn; k++) {
     double q[2] = {a[0] + h[0] * (double)(k % n), a[1] + h[1] * (double)(k / n)};
-    cf_energy e;
-    cf_status es = state_energy(&c, q, &e);
-    double m = fmin(e.tile[0].margin_rulings, e.tile[1].margin_rulings);
-    ok[k] = es == CF_OK && m >= o->margin_rulings && e.margin_kappa > o->margin_kappa && angle_ok(o, &e);
-    if (ok[k] && o->self_gap > 0) ok[k] = self_margin(&c) >= o->self_gap;
-    if (ok[k] && o->tile_gap >= 0 && !(k == s0 && start_flat)) ok[k] = tile_margin(&c, TILE_NS, TILE_NV) > o->tile_gap;
-    E[k] = es == CF_OK ? e.total : 0;
+    int want[NV] = {1, 1, 1, o->tile_gap >= 0, 1};
+    gr.pr[k].v[3] = 1.0;
+    probe_state_some(&c, o, q, start_flat && k == s0, &gr.pr[k], NULL, want);
+    ok[k] = probe_ok(&gr.pr[k]);
+    E[k] = gr.pr[k].E;
   }
-  if (start_flat) ok[s0] = 1, E[s0] = 0;
+  /* each node's largest change of each distance to a 4-neighbour: the slope per grid step that the
+   * edges' Lipschitz estimates start from */
+  for (long k = 0; k < nn; k++) {
+    int kx = (int)(k % n), ky = (int)(k / n);
+    const int dd[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+    for (int m = 0; m < 4; m++) {
+      int x2 = kx + dd[m][0], y2 = ky + dd[m][1];
+      if (x2 < 0 || y2 < 0 || x2 >= n || y2 >= n) continue;
+      long k2 = x2 + (long)n * y2;
+      if (!ok[k2] || !ok[k] || (start_flat && (k == s0 || k2 == s0))) continue;
+      for (int i = 0; i < NV; i++) gr.slope[k * NV + i] = fmax(gr.slope[k * NV + i], fabs(gr.pr[k2].v[i] - gr.pr[k].v[i]));
+    }
+  }
+  gr.s0 = s0, gr.start_flat = start_flat;
   if (!ok[s0] || !ok[s1]) {
     snprintf(d->msg, sizeof d->msg, "the start or end node of the reference grid is not feasible");
     st = CF_EINVAL;
@@ -1789,7 +1847,7 @@ static cf_status graph_once(const cf_problem *p, const cf_path_opts *o, int n, c
   }
   /* the metric is the L2 norm over the crease, sqrt(len) |dq| for one mode each */
   double wmet = sqrt(c.len), value;
-  cf_grid g = {n, n, {wmet * h[0], wmet * h[1]}, E, ok, o->objective == CF_PATH_BARRIER};
+  cf_grid g = {n, n, {wmet * h[0], wmet * h[1]}, E, ok, o->objective == CF_PATH_BARRIER, gr_edge_ok, &gr};
   st = cf_grid_search(&g, s0, s1, &value, &nodes, &plen, NULL);
   if (st == CF_ENOPATH) snprintf(d->msg, sizeof d->msg, "no feasible path from the start to the end on the reference grid");
   if (st != CF_OK) goto out;
@@ -1813,6 +1871,9 @@ out:
   free(E);
   free(ok);
   free(nodes);
+  free(gr.pr);
+  free(gr.slope);
+  free(gr.cache);
   state_close(&c);
   return st;
 }

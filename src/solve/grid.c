@@ -72,10 +72,13 @@ static void march(const cf_grid *g, int s0, int s1, double *T, heap_item *heap, 
       int v = vx + nx * vy;
       if (!g->ok[v] || done[v]) continue;
       double ta = HUGE_VAL, tb = HUGE_VAL;
-      if (vx > 0 && done[v - 1]) ta = fmin(ta, T[v - 1]);
-      if (vx < nx - 1 && done[v + 1]) ta = fmin(ta, T[v + 1]);
-      if (vy > 0 && done[v - nx]) tb = fmin(tb, T[v - nx]);
-      if (vy < ny - 1 && done[v + nx]) tb = fmin(tb, T[v + nx]);
+      /* upwind neighbours joined to v by a feasible edge */
+#define JOINED(w) (done[w] && (!g->edge_ok || g->edge_ok(g->edge_data, w, v)))
+      if (vx > 0 && JOINED(v - 1)) ta = fmin(ta, T[v - 1]);
+      if (vx < nx - 1 && JOINED(v + 1)) ta = fmin(ta, T[v + 1]);
+      if (vy > 0 && JOINED(v - nx)) tb = fmin(tb, T[v - nx]);
+      if (vy < ny - 1 && JOINED(v + nx)) tb = fmin(tb, T[v + nx]);
+#undef JOINED
       double f = g->E[v], tv;
       if (ny == 1) {
         tv = ta + f * hx; /* one dimension: the trapezoid would be second order, this is the march */
@@ -132,6 +135,7 @@ static void dijkstra(const cf_grid *g, int s0, int s1, int barrier, double emax,
         int m2 = (abs(nb[k][0]) == 2 ? mx : vx) + nx * (abs(nb[k][1]) == 2 ? my : vy);
         if (!USABLE(m1) || !USABLE(m2)) continue;
       }
+      if (g->edge_ok && !g->edge_ok(g->edge_data, u, v)) continue;
       double len = hypot(nb[k][0] * g->H[0], nb[k][1] * g->H[1]);
       double nc = barrier ? fmax(cost[u], g->E[v]) : cost[u] + 0.5 * (g->E[u] + g->E[v]) * len;
       if (nc < cost[v]) {

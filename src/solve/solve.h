@@ -52,6 +52,10 @@ typedef struct {
   const double *E;
   const int *ok;
   int barrier;
+  /* optional (NULL: every edge between feasible nodes is feasible): the straight edge u-v is
+   * feasible along its length */
+  int (*edge_ok)(void *data, int u, int v);
+  void *edge_data;
 } cf_grid;
 /* From node s0 to s1 through feasible nodes: *value the barrier's minimax (Dijkstra, 16
  * neighbours) or the integral's fast-marching value; *nodes (malloc'd, may be NULL) the Dijkstra
