@@ -117,6 +117,7 @@ bench: build
 	$(BUILD)/bench/bench_scan problems
 	PYTHONPATH=python CURVEFOLD_LIB=$(BUILD)/libcurvefold.so.0 /usr/bin/python3 bench/bench_python.py problems
 	$(BUILD)/bench/bench_path
+	$(BUILD)/bench/bench_obstacles 801 problems
 	$(BUILD)/bench/bench_design
 	$(BUILD)/bench/bench_structure problems
 	bench/bench_scan_mpi.sh $(BUILD)/curvefold problems

@@ -15,6 +15,10 @@ endfunction()
 cf_test(test_annulus)
 # the obstacle suite of folding paths (its fast cases; `test_obstacles all` and bench_obstacles: all)
 cf_test(test_obstacles SLOW)
+if(CF_SANITIZE)
+  # instrumented builds run the first case only, on a coarser reference grid
+  target_compile_definitions(test_obstacles PRIVATE CF_OBSTACLES_QUICK)
+endif()
 cf_test(test_expr)
 # libmatheval is the independent oracle of this test only; the library does not link it
 pkg_check_modules(MATHEVAL REQUIRED IMPORTED_TARGET libmatheval)

@@ -13,6 +13,7 @@
 #define CF_TEST_OBSTACLES_H
 
 #include "curvefold.h"
+#include "base/base.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -99,6 +100,35 @@ static int obstacle_reference(const obstacle_case *c, cf_path_objective obj, int
   *ref = g.reference;
   *err = g.reference_err;
   cf_path_clear(&g);
+  cf_problem_clear(&p);
+  return st == CF_OK ? 0 : -1;
+}
+
+/* The structure case: the curved Miura vertex (problems/miura-vertex.yaml) from crease 1's
+ * direction -0.45 to 0.45 with the sheet's half-width 1.2 at both ends, over the box direction
+ * [-0.5, 0.5] x width [1.0, 1.3]: at small widths and some directions the sheet's edge cuts a
+ * crease (no valid vertex), and the path must keep clear of that region.  Its reference is the
+ * path module's own grid search (minimax Dijkstra; fast marching, extrapolated), independent of the
+ * NLopt polish of the integral's path. */
+static int obstacle_structure(const char *problems_dir, cf_path_objective obj, cf_kpath *r, double *secs)
+{
+  char path[4096];
+  snprintf(path, sizeof path, "%s/miura-vertex.yaml", problems_dir);
+  cf_problem p;
+  cf_diag d;
+  if (cf_problem_load(path, NULL, 0, &p, &d) != CF_OK) {
+    printf("%s\n", d.msg);
+    return -1;
+  }
+  const char *keys[2] = {"vertex.creases.1.direction", "vertex.sheet.width"};
+  double lo[2] = {-0.5, 1.0}, hi[2] = {0.5, 1.3}, from[2] = {-0.45, 1.2}, to[2] = {0.45, 1.2};
+  cf_kpath_opts o;
+  cf_kpath_opts_default(&o);
+  o.objective = obj;
+  double t0 = cf_now_s();
+  cf_status st = cf_kpath_run(&p, 2, keys, lo, hi, from, to, &o, r, &d);
+  *secs = cf_now_s() - t0;
+  if (st != CF_OK) printf("miura-vertex: %s\n", d.msg);
   cf_problem_clear(&p);
   return st == CF_OK ? 0 : -1;
 }

@@ -7,10 +7,10 @@
  *    and the denser re-check finds no higher peak (to 1e-6 relative);
  *  - the value is within 0.5 % of the reference plus the reference's own error estimate (a
  *    three-parameter case: at most its two-parameter reference, an upper bound, plus 0.5 %).
- * `test_obstacles all` runs every case (slow). */
+ * `test_obstacles all [PROBLEMS_DIR]` runs every case (slow), with the structure case (the curved
+ * Miura vertex over a crease's direction and the sheet's width, against its grid reference). */
 #include "check.h"
 #include "obstacles.h"
-#include "base/base.h"
 
 #include <gsl/gsl_errno.h>
 #include <stdlib.h>
@@ -94,11 +94,36 @@ static void run_case(const obstacle_case *c, cf_path_objective obj, int refn)
 int main(int argc, char **argv)
 {
   gsl_set_error_handler_off();
-  int all = argc > 1 && strcmp(argv[1], "all") == 0;
-  for (size_t k = 0; k < N_OBSTACLE_CASES; k++) {
+  int all = argc > 1 && strcmp(argv[1], "all") == 0, refn = 401;
+  size_t ncases = N_OBSTACLE_CASES;
+#ifdef CF_OBSTACLES_QUICK
+  ncases = 1, refn = 201; /* the sanitizer build: the instrumented code, not the suite */
+#endif
+  for (size_t k = 0; k < ncases; k++) {
     if (!all && !obstacle_cases[k].fast) continue;
-    run_case(&obstacle_cases[k], CF_PATH_BARRIER, 401);
-    run_case(&obstacle_cases[k], CF_PATH_INTEGRAL, 401);
+    run_case(&obstacle_cases[k], CF_PATH_BARRIER, refn);
+    run_case(&obstacle_cases[k], CF_PATH_INTEGRAL, refn);
+  }
+  /* the structure case (slow: with `all`) */
+  for (int ob = 0; all && ob < 2; ob++) {
+    cf_kpath r;
+    double secs = 0;
+    memset(&r, 0, sizeof r);
+    const char *on = ob ? "integral" : "barrier";
+    char what[512];
+    int ok = obstacle_structure(argc > 2 ? argv[2] : "problems", ob ? CF_PATH_INTEGRAL : CF_PATH_BARRIER, &r, &secs) == 0;
+    snprintf(what, sizeof what, "miura-vertex %s: a verified path", on);
+    check_true(ok && r.verified, what);
+    snprintf(what, sizeof what, "miura-vertex %s: the grid has an infeasible region (%d of %d states valid)", on,
+             r.feasible, r.nx * r.ny);
+    check_true(ok && r.feasible < r.nx * r.ny, what);
+    snprintf(what, sizeof what, "miura-vertex %s: within 0.5%% of the grid's reference %.6g (its error %.2g)", on,
+             r.reference, r.reference_err);
+    check_true(ok && fabs(r.value - r.reference) <= 0.005 * r.reference + r.reference_err, what);
+    printf("%-12s %-8s value %.10g  reference %.10g (error %.2g)  %+.3f%%  %s  %.2f s\n", "miura-vertex", on, r.value,
+           r.reference, r.reference_err, 100 * (r.value - r.reference) / r.reference, r.verified ? "verified" : "NOT verified",
+           secs);
+    cf_kpath_clear(&r);
   }
   return check_summary();
 }

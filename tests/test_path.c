@@ -5,6 +5,8 @@
 #include "check.h"
 #include "curvefold.h"
 
+#include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -187,6 +189,43 @@ int main(void)
     check_true(r.integral >= ref.reference - ref.reference_err, "around the obstacle: not below the reference by more than its grid error");
     cf_path_clear(&ref);
     cf_path_clear(&r);
+    /* the crease's self-distance near tau = 0, where the helix's turns are 2 pi |tau|/w^2 apart:
+     * the re-check's margin_self against the chord's minimum found here independently (Newton on
+     * d/dD of (tau D/w)^2 + (2 kappa/w^2 sin(w D/2))^2 from one turn, D = 2 pi/w), for the helix
+     * (one coefficient each) and through the general pair search (kappa with a second Legendre
+     * coefficient of 1e-12, so that the crease is not recognised as a helix).  Tolerances: 1e-9
+     * relative for the closed form (the golden section converges to 1e-15 in D), 1e-6 of the
+     * length absolute for the pair search (the Magnus points' error, O(h^4)) */
+    for (int general = 0; general < 2; general++)
+      for (int it = 0; it < 3; it++) {
+        double tau = it == 0 ? 1e-6 : it == 1 ? 1e-3 : 0.05, k = 5, w = hypot(k, tau), D = 2 * 3.14159265358979323846 / w;
+        for (int n = 0; n < 50; n++) { /* Newton on g'(D) = 0, g = a^2 D^2 + b^2 sin^2(w D/2) */
+          double a = tau / w, b = 2 * k / (w * w);
+          double g1 = 2 * a * a * D + b * b * w / 2 * sin(w * D), g2 = 2 * a * a + b * b * w * w / 2 * cos(w * D);
+          D -= g1 / g2;
+        }
+        double want = hypot(tau * D / w, 2 * k / (w * w) * sin(w * D / 2));
+        cf_path sp;
+        memset(&sp, 0, sizeof sp);
+        sp.modes_kappa = general ? 2 : 1;
+        sp.modes_tau = 1;
+        sp.D = sp.modes_kappa + 1;
+        sp.npts = 2;
+        double st2[6] = {k, 1e-12, tau, k, 1e-12, tau}, st1[4] = {k, tau, k, tau};
+        sp.pts = malloc(sizeof st2);
+        memcpy(sp.pts, general ? st2 : st1, general ? sizeof st2 : sizeof st1);
+        cf_path_opts so;
+        cf_path_opts_default(&so);
+        so.self_gap = 0;
+        so.recheck = 2;
+        cf_path_check(&h, &sp, &so);
+        char what[200];
+        snprintf(what, sizeof what, "the crease's self-distance at kappa 5, tau %g equals the helix's closed form (%s)", tau,
+                 general ? "the general pair search" : "the helix");
+        if (general) check_abs(sp.samples[0].margin_self, want, 1e-6 * 1.5707963267948966, what);
+        else check_rel(sp.samples[0].margin_self, want, 1e-9, what);
+        cf_path_clear(&sp);
+      }
     cf_problem_clear(&h);
   }
 

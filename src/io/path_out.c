@@ -86,8 +86,8 @@ static cf_status path_json(const cf_path *r, const cf_path_opts *o, const char *
             r->images, r->modes_kappa, r->modes_tau, r->samples_used);
     fprintf(f, "  \"margin_rulings\": %.17g,\n  \"margin_kappa\": %.17g,\n", o->margin_rulings, o->margin_kappa);
     fprintf(f, "  \"projection_deviation\": {\"start\": %.3g, \"end\": %.3g},\n", r->start_deviation, r->end_deviation);
-    fprintf(f, "  \"evaluations\": {\"nlopt\": %d, \"energy\": %ld, \"recheck\": %ld},\n", r->nlopt_evals,
-            r->energy_evals, r->check_evals);
+    fprintf(f, "  \"evaluations\": {\"nlopt\": %d, \"energy\": %ld, \"recheck\": %ld, \"segment_test\": %ld},\n",
+            r->nlopt_evals, r->energy_evals, r->check_evals, r->check_refined);
     fprintf(f, "  \"seconds\": %.6g,\n", r->seconds);
   } else {
     fprintf(f, "  \"algorithm\": ");
