@@ -19,6 +19,7 @@ static int cmp(const void *a, const void *b)
 int main(int argc, char **argv)
 {
   gsl_set_error_handler_off();
+  setvbuf(stdout, NULL, _IOLBF, 0); /* a line per case as it ends */
   int refn = argc > 1 ? atoi(argv[1]) : 801;
   printf("# case objective value reference ref_error rel_diff verified median_seconds first_guess\n");
   for (size_t k = 0; k < N_OBSTACLE_CASES; k++) {

@@ -7,8 +7,9 @@
  *    and the denser re-check finds no higher peak (to 1e-6 relative);
  *  - the value is within 0.5 % of the reference plus the reference's own error estimate (a
  *    three-parameter case: at most its two-parameter reference, an upper bound, plus 0.5 %).
- * `test_obstacles all [PROBLEMS_DIR]` runs every case (slow), with the structure case (the curved
- * Miura vertex over a crease's direction and the sheet's width, against its grid reference). */
+ * `test_obstacles all [PROBLEMS_DIR [CASE]]` runs every case (slow), with the structure case (the
+ * curved Miura vertex over a crease's direction and the sheet's width, against its grid
+ * reference), or the one named CASE. */
 #include "check.h"
 #include "obstacles.h"
 
@@ -94,6 +95,7 @@ static void run_case(const obstacle_case *c, cf_path_objective obj, int refn)
 int main(int argc, char **argv)
 {
   gsl_set_error_handler_off();
+  setvbuf(stdout, NULL, _IOLBF, 0); /* a line per case as it ends */
   int all = argc > 1 && strcmp(argv[1], "all") == 0, refn = 401;
   size_t ncases = N_OBSTACLE_CASES;
 #ifdef CF_OBSTACLES_QUICK
@@ -101,11 +103,12 @@ int main(int argc, char **argv)
 #endif
   for (size_t k = 0; k < ncases; k++) {
     if (!all && !obstacle_cases[k].fast) continue;
+    if (argc > 3 && strcmp(argv[3], obstacle_cases[k].name) != 0) continue; /* all PROBLEMS NAME: one case */
     run_case(&obstacle_cases[k], CF_PATH_BARRIER, refn);
     run_case(&obstacle_cases[k], CF_PATH_INTEGRAL, refn);
   }
   /* the structure case (slow: with `all`) */
-  for (int ob = 0; all && ob < 2; ob++) {
+  for (int ob = 0; all && argc <= 3 && ob < 2; ob++) {
     cf_kpath r;
     double secs = 0;
     memset(&r, 0, sizeof r);

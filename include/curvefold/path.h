@@ -18,7 +18,14 @@ extern "C" {
  *   integral: min sum_j w_j E(q(u_j)) |q'(u_j)|_G, Gauss-Legendre nodes in every segment,
  *             |dq|_G^2 = int_{s1}^{s2} (d kappa^2 + d tau^2) ds = sum_k (s2 - s1)/(2k + 1) dc_k^2;
  * subject at every sample (the Gauss nodes of every segment and the images) to
- *   1 + q >= margin_rulings on both tiles,  (|kappa| - |kappa0|)/|kappa| > margin_kappa.
+ *   1 + q >= margin_rulings on both tiles,  (|kappa| - |kappa0|)/|kappa| > margin_kappa,
+ *   the crease's self-distance >= self_gap, (tile_gap >= 0) the tiles' distance >= tile_gap,
+ * and, once a re-check has found a violation between samples, to the same bounds on each margin's
+ * least value on each segment (its dip).  A barrier sample that is no fold violates its constraint
+ * whatever z; z >= the end states' energies.  When the straight path is infeasible the first guess
+ * is a graph search (two parameters) or a sampled roadmap's two best routes (more; the better
+ * verified result is kept).  Every result is re-checked at `recheck` samples per segment with
+ * conservative advancement between them (cf_path_check).
  * Gradients: the energy's exact (cf_plan_energy_gradient), the margins' by central differences in
  * the state (step fd_step, relative), carried to the images through the spline weights exactly. */
 typedef enum { CF_PATH_BARRIER, CF_PATH_INTEGRAL } cf_path_objective;
@@ -96,7 +103,9 @@ typedef struct {
 } cf_path;
 
 cf_status cf_path_optimize(const cf_problem *p, const cf_path_opts *o, cf_path *r, cf_diag *d);
-/* Re-check r->pts densely (o->recheck samples per segment) into r->samples. */
+/* Re-check r->pts densely (o->recheck samples per segment) into r->samples: every interval between
+ * two samples tested by conservative advancement (a Lipschitz bound from the slopes seen, halved up
+ * to 10 times), the peak refined by golden section, the integral by Simpson's rule per segment. */
 cf_status cf_path_check(const cf_problem *p, cf_path *r, const cf_path_opts *o);
 /* The problem's own motion kappa(s, t), tau(s, t) for t in [t0, t1] at n samples. */
 cf_status cf_path_fixed(const cf_problem *p, double t0, double t1, int n, cf_path *r, cf_diag *d);

@@ -9,6 +9,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include "app/app.h"
 
+#include <gsl/gsl_errno.h>
 #include <gsl/gsl_integration.h>
 #include <math.h>
 #include <stdio.h>
@@ -1010,6 +1011,23 @@ static double segment_rule(const double *f, int M)
   return s;
 }
 
+/* E(q(u)) |q'(u)|_G on segment sg, u in [0, 1] (0 where the state is no fold) */
+typedef struct {
+  ctx_state *c;
+  const cf_path *r;
+  int sg;
+} integrand_ctx;
+
+static double integrand_u(double u, void *data)
+{
+  integrand_ctx *ic = data;
+  double q[64], dq[64];
+  spline_eval(ic->r->pts, ic->r->npts, ic->r->D, ic->sg + u, q, dq);
+  cf_energy e;
+  if (state_energy(ic->c, q, &e) != CF_OK) return 0.0;
+  return e.total * metric_norm(ic->c, dq, NULL);
+}
+
 cf_status cf_path_check(const cf_problem *p, cf_path *r, const cf_path_opts *o_in)
 {
   cf_path_opts oc;
@@ -1074,8 +1092,31 @@ cf_status cf_path_check(const cf_problem *p, cf_path *r, const cf_path_opts *o_i
     f[k] = sm->E[2] * metric_norm(&c, dq, NULL);
   }
   /* the integral in u, segment by segment (the spline's derivative is continuous, its second is
-   * not: one rule per segment) */
-  for (int sg = 0; sg < segs; sg++) r->integral += segment_rule(f + (long)sg * M, M);
+   * not: one rule per segment); where the rule on every other sample disagrees by more than 1e-9
+   * (a cusp of the path: |q'| = 0, a kink of |q'|), the segment is integrated adaptively instead
+   * (Gauss-Kronrod 21, 1e-10 relative) */
+  gsl_integration_workspace *ws = NULL;
+  for (int sg = 0; sg < segs; sg++) {
+    const double *fs = f + (long)sg * M;
+    double S = segment_rule(fs, M);
+    if (M >= 4 && M % 2 == 0) {
+      double half[129];
+      int Mh = M / 2;
+      if (Mh <= 128) {
+        for (int i = 0; i <= Mh; i++) half[i] = fs[2 * i];
+        double S2 = segment_rule(half, Mh);
+        if (fabs(S - S2) > 1e-9 * fabs(S) + 1e-300) {
+          if (!ws) ws = gsl_integration_workspace_alloc(64);
+          integrand_ctx ic = {&c, r, sg};
+          gsl_function F = {integrand_u, &ic};
+          double val, err;
+          if (ws && gsl_integration_qag(&F, 0, 1, 0, 1e-10, 64, GSL_INTEG_GAUSS21, ws, &val, &err) == GSL_SUCCESS) S = val;
+        }
+      }
+    }
+    r->integral += S;
+  }
+  if (ws) gsl_integration_workspace_free(ws);
   /* between the samples: conservative advancement on every interval, then the peak refined */
   segtest t = {.c = &c, .o = o, .r = r, .peak = r->peak};
   for (long k = 0; r->verified && k + 1 < ns; k++) {
@@ -1513,12 +1554,39 @@ static cf_status optimize_from(const cf_problem *p, const cf_path_opts *o, cf_pa
 {
   int M = o->samples;
   cf_status st = CF_OK;
+  size_t sz = (size_t)r->npts * (size_t)r->D;
+  double *first = malloc(sz * sizeof *first); /* the first guess, feasible or not */
+  if (!first) return CF_ENOMEM;
+  memcpy(first, r->pts, sz * sizeof *first);
   for (int level = 0; level < 4; level++, M *= 2) {
     /* from the second level on the dips between samples are constraints too */
     st = run_opt(p, o, r, M, level > 0, x0, x1);
     if (st != CF_OK || r->verified || M * 2 > 256) break;
   }
   r->samples_used = M;
+  if (st == CF_OK && !r->verified) {
+    /* the rounds may have cut through an obstacle: once more from the first guess, with the dips
+     * from the start (its class), kept if it verifies */
+    cf_path t = *r;
+    t.samples = NULL;
+    t.ref_path = NULL;
+    t.pts = first;
+    first = NULL;
+    int M2 = 2 * o->samples > 64 ? 64 : 2 * o->samples;
+    st = run_opt(p, o, &t, M2, 1, x0, x1);
+    if (st == CF_OK && t.verified) {
+      t.samples_used = M2; /* t.seconds: r's and its own (run_opt adds to the copy) */
+      t.ref_path = r->ref_path;
+      r->ref_path = NULL;
+      cf_path_clear(r);
+      *r = t;
+    } else {
+      r->seconds = t.seconds;
+      free(t.pts);
+      free(t.samples);
+    }
+  }
+  free(first);
   return st;
 }
 
