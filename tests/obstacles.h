@@ -30,23 +30,25 @@ typedef struct {
   int modes_kappa, modes_tau;
   double box[4];         /* the reference grid's box (kappa, tau) and the optimiser's bounds */
   int fast;              /* in make check */
+  int ref_max;           /* the reference grid's most nodes per axis (0: no limit): the tiles' case
+                          * builds a mesh per node */
 } obstacle_case;
 
 static const obstacle_case obstacle_cases[] = {
     {"slit-4.5", "the crease's self-contact slit, kappa 4.5, tiles 0.5..1.5, branch A",
-     4.5, 0.6, 0.5, 1.5, "A", -1, -1, 0, 1, 1, {3.4, 5.0, -0.75, 0.75}, 1},
+     4.5, 0.6, 0.5, 1.5, "A", -1, -1, 0, 1, 1, {3.4, 5.0, -0.75, 0.75}, 1, 0},
     {"slit-6-B", "the slit at kappa 6, tiles 0.8..1.2, branch B", 6.0, 0.6, 0.8, 1.2, "B", -1, -1, 0, 1, 1,
-     {3.4, 6.5, -0.75, 0.75}, 1},
+     {3.4, 6.5, -0.75, 0.75}, 1, 0},
     {"slit-thin", "a thin slit (gap 0.2 % of the length), kappa 5, tiles 0.2..1.1", 5.0, 0.5, 0.2, 1.1, "A", 0.00314,
-     -1, 0, 1, 1, {3.4, 5.5, -0.6, 0.6}, 0},
+     -1, 0, 1, 1, {3.4, 5.5, -0.6, 0.6}, 0, 0},
     {"tiles", "the slit with the tiles' gap 0.02 a constraint, tiles 0.7..1.3 (the tiles meet beyond kappa ~ 5)",
-     4.6, 0.6, 0.7, 1.3, "A", -1, 0.02, 0, 1, 1, {3.4, 5.0, -0.75, 0.75}, 0},
+     4.6, 0.6, 0.7, 1.3, "A", -1, 0.02, 0, 1, 1, {3.4, 5.0, -0.75, 0.75}, 0, 201},
     {"wall", "the slit inside a wall of the fold angle (at most 155 degrees: kappa <= 4.62)", 4.5, 0.6, 0.5, 1.5,
-     "A", -1, -1, 155, 1, 1, {3.4, 4.7, -0.75, 0.75}, 1},
+     "A", -1, -1, 155, 1, 1, {3.4, 4.7, -0.75, 0.75}, 1, 0},
     {"rulings", "no slit (kappa 2.5): the integral's path bends towards low kappa into the region where rulings cross",
-     2.5, 1.2, 0.5, 1.5, "A", -1, -1, 0, 1, 1, {1.0, 3.0, -1.4, 1.4}, 1},
+     2.5, 1.2, 0.5, 1.5, "A", -1, -1, 0, 1, 1, {1.0, 3.0, -1.4, 1.4}, 1, 0},
     {"slit-3p", "the slit with three parameters (kappa's first two Legendre coefficients and tau's mean)", 4.5, 0.6,
-     0.5, 1.5, "A", -1, -1, 0, 2, 1, {3.4, 5.0, -0.75, 0.75}, 0},
+     0.5, 1.5, "A", -1, -1, 0, 2, 1, {3.4, 5.0, -0.75, 0.75}, 0, 0},
 };
 #define N_OBSTACLE_CASES (sizeof obstacle_cases / sizeof obstacle_cases[0])
 
@@ -92,7 +94,7 @@ static int obstacle_reference(const obstacle_case *c, cf_path_objective obj, int
   cf_path_opts o;
   obstacle_opts(c, obj, &o);
   o.modes_kappa = o.modes_tau = 1;
-  o.reference_n = n;
+  o.reference_n = c->ref_max > 0 && n > c->ref_max ? c->ref_max : n;
   cf_path g;
   cf_diag d;
   cf_status st = cf_path_graph(&p, &o, &g, &d);

@@ -76,6 +76,7 @@ static void run_case(const obstacle_case *c, cf_path_objective obj, int refn)
   if (obstacle_reference(c, obj, refn, &ref, &err) == 0) {
     double rel = (value - ref) / ref;
     int three = c->modes_kappa + c->modes_tau > 2;
+    if (c->ref_max > 0 && refn > c->ref_max) refn = c->ref_max;
     snprintf(what, sizeof what, "%s %s: within 0.5%% of the reference %.6g (grid %d, its error %.2g)%s", c->name, on,
              ref, refn, err, three ? ", at most the two-parameter reference" : "");
     if (three)

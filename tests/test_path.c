@@ -194,8 +194,8 @@ int main(void)
      * d/dD of (tau D/w)^2 + (2 kappa/w^2 sin(w D/2))^2 from one turn, D = 2 pi/w), for the helix
      * (one coefficient each) and through the general pair search (kappa with a second Legendre
      * coefficient of 1e-12, so that the crease is not recognised as a helix).  Tolerances: 1e-9
-     * relative for the closed form (the golden section converges to 1e-15 in D), 1e-6 of the
-     * length absolute for the pair search (the Magnus points' error, O(h^4)) */
+     * relative for the closed form (the golden section converges to 1e-15 in D), 1e-8 relative
+     * for the pair search (the Magnus points' error, O(h^4): 2.4e-10 measured) */
     for (int general = 0; general < 2; general++)
       for (int it = 0; it < 3; it++) {
         double tau = it == 0 ? 1e-6 : it == 1 ? 1e-3 : 0.05, k = 5, w = hypot(k, tau), D = 2 * 3.14159265358979323846 / w;
@@ -222,10 +222,31 @@ int main(void)
         char what[200];
         snprintf(what, sizeof what, "the crease's self-distance at kappa 5, tau %g equals the helix's closed form (%s)", tau,
                  general ? "the general pair search" : "the helix");
-        if (general) check_abs(sp.samples[0].margin_self, want, 1e-6 * 1.5707963267948966, what);
+        if (general) check_rel(sp.samples[0].margin_self, want, 1e-8, what);
         else check_rel(sp.samples[0].margin_self, want, 1e-9, what);
         cf_path_clear(&sp);
       }
+    /* a crossing thinner than any sample: with no gap (--gap-self 0) the straight path from
+     * (5, 0.5) to (5, -0.47) meets the set where the crease touches itself only at tau = 0, a V of
+     * the distance that no sample lands on; the segment test must still refuse it */
+    for (int gi = 0; gi < 2; gi++) {
+      cf_path sp;
+      memset(&sp, 0, sizeof sp);
+      sp.modes_kappa = sp.modes_tau = 1;
+      sp.D = 2;
+      sp.npts = 2;
+      double pts2[4] = {5, 0.5, 5, -0.47};
+      sp.pts = malloc(sizeof pts2);
+      memcpy(sp.pts, pts2, sizeof pts2);
+      cf_path_opts so;
+      cf_path_opts_default(&so);
+      so.self_gap = gi ? 1e-6 : 0;
+      cf_path_check(&h, &sp, &so);
+      check_true(!sp.verified && sp.fail_status == CF_ESELF && fabs(sp.fail_u - 0.5 / 0.97) < 0.01,
+                 gi ? "a straight path through tau = 0 at kappa 5 fails the segment test with a gap of 1e-6, near tau = 0"
+                    : "a straight path through tau = 0 at kappa 5 fails the segment test with no gap, near tau = 0");
+      cf_path_clear(&sp);
+    }
     cf_problem_clear(&h);
   }
 

@@ -301,6 +301,7 @@ static double self_margin(ctx_state *c)
      * interior minima lie in [2 pi n/w - pi/w, 2 pi n/w] (n >= 1), one in each, after at most one
      * maximum; 16 samples of each such window, golden section around the least */
     double best = fmin(helix_chord(k[0], t[0], w, ell), helix_chord(k[0], t[0], w, c->len));
+    if (!isfinite(w) || c->len * w / (2 * CF_PI) > 1e4) return 0.0; /* 10^4 turns: the crease is a coil */
     for (int n = 1; 2 * CF_PI * n / w - CF_PI / w < c->len; n++) {
       double lo = fmax(ell, 2 * CF_PI * n / w - CF_PI / w), hi = fmin(c->len, 2 * CF_PI * n / w);
       if (!(hi > lo)) continue;
@@ -954,7 +955,21 @@ static void seg_interval(segtest *t, double a, double b, const probe *pa, const 
     want[i] = !(bound[i] > 0);
     if (want[i]) clear = 0;
   }
-  if (clear || depth >= (t->max_depth ? t->max_depth : SEG_DEPTH)) return;
+  if (clear) return;
+  if (depth >= (t->max_depth ? t->max_depth : SEG_DEPTH)) {
+    /* not proved clear at the finest interval: a crossing whose bottom no probe lands on (the
+     * distances are unsigned: a crease passing through itself is a V touching 0) counts as one */
+    t->failed = 1;
+    t->fail_u = t->qa ? 0.5 * (a + b) : 0.5 * (a + b) / (double)(t->r->npts - 1);
+    t->fail_status = CF_ESELF;
+    for (int i = 0; i < NV; i++)
+      if (!(bound[i] > 0)) {
+        static const cf_status kinds[NV] = {CF_ECROSS, CF_EKAPPA, CF_ESELF, CF_ETILES, CF_EANGLE};
+        t->fail_status = kinds[i];
+        break;
+      }
+    return;
+  }
   /* the distances whose bound holds on [a, b] are not computed at the middle: their bound stands
    * in for them (the costly ones: the crease's, and the tiles' mesh) */
   probe pm;
@@ -1039,6 +1054,10 @@ cf_status cf_path_check(const cf_problem *p, cf_path *r, const cf_path_opts *o_i
     return st;
   }
   int D = r->D, M = o->recheck > 1 ? o->recheck : 32, segs = r->npts - 1;
+  if (D < 2 || D > 32 || r->modes_kappa + r->modes_tau != D || segs < 1 || !r->pts) {
+    state_close(&c);
+    return CF_EINVAL;
+  }
   long ns = (long)segs * M + 1;
   free(r->samples);
   r->samples = calloc((size_t)ns, sizeof *r->samples);
@@ -1135,9 +1154,9 @@ cf_status cf_path_check(const cf_problem *p, cf_path *r, const cf_path_opts *o_i
     r->fail_u = t.fail_u;
     r->fail_status = t.fail_status;
   }
+  r->check_refined = t.added; /* the segment test's states (not the peak's) */
   if (kpeak > 0 && kpeak + 1 < ns) refine_peak(&t, (double)(kpeak - 1) / M, (double)(kpeak + 1) / M);
   r->peak = fmax(r->peak, t.peak);
-  r->check_refined = t.added;
   free(pr);
   free(f);
   r->check_evals = c.evals;
@@ -1534,6 +1553,7 @@ static cf_status roadmap_starts(const cf_problem *p, const cf_path_opts *o, cons
     rm_images(&m, nodes, len, N, cand[*ncand]);
     (*ncand)++;
     for (int i = 1; i + 1 < len; i++) banned[nodes[i]] = 1;
+    if (len <= 2) break; /* the direct edge: nothing to avoid */
   }
   if (*ncand == 0) snprintf(d->msg, sizeof d->msg, "no feasible path on a roadmap of %d states", n);
 out:
@@ -1561,9 +1581,9 @@ static cf_status optimize_from(const cf_problem *p, const cf_path_opts *o, cf_pa
   for (int level = 0; level < 4; level++, M *= 2) {
     /* from the second level on the dips between samples are constraints too */
     st = run_opt(p, o, r, M, level > 0, x0, x1);
+    r->samples_used = M;
     if (st != CF_OK || r->verified || M * 2 > 256) break;
   }
-  r->samples_used = M;
   if (st == CF_OK && !r->verified) {
     /* the rounds may have cut through an obstacle: once more from the first guess, with the dips
      * from the start (its class), kept if it verifies */
@@ -1573,8 +1593,11 @@ static cf_status optimize_from(const cf_problem *p, const cf_path_opts *o, cf_pa
     t.pts = first;
     first = NULL;
     int M2 = 2 * o->samples > 64 ? 64 : 2 * o->samples;
-    st = run_opt(p, o, &t, M2, 1, x0, x1);
-    if (st == CF_OK && t.verified) {
+    /* its own status: a failure here leaves r's (unverified) result standing */
+    cf_status s2 = cf_path_check(p, &t, o);
+    if (s2 == CF_OK) s2 = run_opt(p, o, &t, M2, 1, x0, x1);
+    if (s2 == CF_ENOMEM) st = s2;
+    if (s2 == CF_OK && t.verified) {
       t.samples_used = M2; /* t.seconds: r's and its own (run_opt adds to the copy) */
       t.ref_path = r->ref_path;
       r->ref_path = NULL;
@@ -1582,6 +1605,8 @@ static cf_status optimize_from(const cf_problem *p, const cf_path_opts *o, cf_pa
       *r = t;
     } else {
       r->seconds = t.seconds;
+      r->nlopt_evals += t.nlopt_evals;
+      r->energy_evals += t.energy_evals;
       free(t.pts);
       free(t.samples);
     }
@@ -1671,6 +1696,7 @@ cf_status cf_path_optimize(const cf_problem *p, const cf_path_opts *o_in, cf_pat
     cf_path best;
     memset(&best, 0, sizeof best);
     double seconds = 0;
+    int have = 0;
     for (int k = 0; k < nc && st == CF_OK; k++) {
       cf_path t = *r;
       t.samples = NULL;
@@ -1685,17 +1711,19 @@ cf_status cf_path_optimize(const cf_problem *p, const cf_path_opts *o_in, cf_pat
       st = cf_path_check(p, &t, o);
       if (st == CF_OK) st = optimize_from(p, o, &t, t.pts, t.pts + sz - D);
       seconds += t.seconds;
-      if (st == CF_OK && (k == 0 || better(&t, &best, o->objective))) {
+      if (st == CF_OK && (!have || better(&t, &best, o->objective))) {
         cf_path_clear(&best);
         best = t;
+        have = 1;
       } else {
         cf_path_clear(&t);
       }
+      if (st != CF_OK && st != CF_ENOMEM && have) st = CF_OK; /* the first candidate's result stands */
     }
     free(cand[0]);
-    if (st != CF_OK) {
+    if (st != CF_OK || !have) {
       cf_path_clear(&best);
-      return st;
+      return st != CF_OK ? st : CF_ENOMEM;
     }
     cf_path_clear(r);
     *r = best;
@@ -1903,7 +1931,9 @@ static cf_status graph_once(const cf_problem *p, const cf_path_opts *o, int n, c
       int x2 = kx + dd[m][0], y2 = ky + dd[m][1];
       if (x2 < 0 || y2 < 0 || x2 >= n || y2 >= n) continue;
       long k2 = x2 + (long)n * y2;
-      if (!ok[k2] || !ok[k] || (start_flat && (k == s0 || k2 == s0))) continue;
+      /* every neighbour, feasible or not (no fold: v = -1): next to an obstacle the steepest
+       * direction is the one into it */
+      if (start_flat && (k == s0 || k2 == s0)) continue;
       for (int i = 0; i < NV; i++) gr.slope[k * NV + i] = fmax(gr.slope[k * NV + i], fabs(gr.pr[k2].v[i] - gr.pr[k].v[i]));
     }
   }

@@ -82,10 +82,12 @@ cf_status cf_roadmap_plan_alloc(const cf_roadmap *g, cf_roadmap_plan **out)
   double *bd = malloc((size_t)k * sizeof *bd);
   int *bi = malloc((size_t)k * sizeof *bi);
   int *cnt = calloc((size_t)n, sizeof *cnt);
-  if (!pl->nb || !pl->known || !pl->peak || !pl->sum || !bd || !bi || !cnt) {
+  int *own = malloc((size_t)n * (size_t)k * sizeof *own);
+  if (!pl->nb || !pl->known || !pl->peak || !pl->sum || !bd || !bi || !cnt || !own) {
     free(bd);
     free(bi);
     free(cnt);
+    free(own);
     cf_roadmap_plan_free(pl);
     return CF_ENOMEM;
   }
@@ -105,15 +107,23 @@ cf_status cf_roadmap_plan_alloc(const cf_roadmap *g, cf_roadmap_plan **out)
         if (d2 < bd[w]) bd[w] = d2, bi[w] = b;
       }
     }
-    for (int j = 0; j < m; j++) {
-      int b = bi[j];
-      if (slot_of(pl, a, b) < 0 && cnt[a] < pl->k) pl->nb[(long)a * pl->k + cnt[a]++] = b;
-      if (slot_of(pl, b, a) < 0 && cnt[b] < pl->k) pl->nb[(long)b * pl->k + cnt[b]++] = a;
-    }
+    for (int j = 0; j < m; j++) own[(long)a * k + j] = bi[j];
+    for (int j = m; j < k; j++) own[(long)a * k + j] = -1;
   }
+  /* every node's own nearest first, then the back-links while there is room (a back-link that finds
+   * no room leaves the edge one way: still a straight segment, searched from one end) */
+  for (int a = 0; a < n; a++)
+    for (int j = 0; j < k; j++)
+      if (own[(long)a * k + j] >= 0) pl->nb[(long)a * pl->k + cnt[a]++] = own[(long)a * k + j];
+  for (int a = 0; a < n; a++)
+    for (int j = 0; j < k; j++) {
+      int b = own[(long)a * k + j];
+      if (b >= 0 && slot_of(pl, b, a) < 0 && cnt[b] < pl->k) pl->nb[(long)b * pl->k + cnt[b]++] = a;
+    }
   free(bd);
   free(bi);
   free(cnt);
+  free(own);
   *out = pl;
   return CF_OK;
 }
