@@ -5,7 +5,7 @@
 
 PACKAGES := cmake make pkg-config gcc libc6-dev libgsl-dev libsundials-dev libmatheval-dev \
             libyaml-dev zlib1g-dev libnlopt-dev gnuplot-nox valgrind clang libclang-rt-14-dev \
-            libopenmpi-dev openmpi-bin libomp-dev bc python3 python3-numpy python3-pytest
+            libopenmpi-dev openmpi-bin libomp-dev bc python3 python3-numpy python3-pytest python3-vtk9 nodejs
 BUILD    ?= build
 JOBS     ?= 2
 OUT      ?= out
@@ -27,6 +27,12 @@ setup:
 	    echo "setup: missing packages; run as root:"; \
 	    echo "  apt-get update && apt-get install -y --no-install-recommends$$missing"; exit 1; \
 	  fi; \
+	fi
+	@# the fold npm package (the FOLD format's reference library): the hand-off tests read every
+	@# shape.fold with it (tests/check_fold.js)
+	@if [ ! -f .deps/node_modules/fold/package.json ]; then \
+	  echo "setup: installing the fold npm package into .deps/"; \
+	  npm install --prefix .deps --no-audit --no-fund --no-save --loglevel=error fold@0.12.0 || exit 1; \
 	fi
 
 $(BUILD)/CMakeCache.txt:

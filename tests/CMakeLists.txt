@@ -77,6 +77,14 @@ set_tests_properties(test_check_docs PROPERTIES LABELS fast)
 # hostile and careless input through the CLI (tests/test_hostile.sh): exit codes, messages, and
 # nothing outside --out changed; also under ASan (make check-sanitize); not under valgrind (its
 # hundred runs of the CLI would take minutes there: ASan covers them)
+# the 3-D hand-offs read by VTK (python3-vtk9: VTP and OBJ) and the fold npm package (make setup);
+# a test of the files, not of memory (test_cli writes them under the sanitizers)
+if(NOT CF_SANITIZE AND NOT CF_FUZZ)
+  add_test(NAME test_handoffs COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_handoffs.py
+           $<TARGET_FILE:curvefold_cli> ${PROJECT_SOURCE_DIR}/problems)
+  set_tests_properties(test_handoffs PROPERTIES LABELS handoffs
+                       ENVIRONMENT "NODE_PATH=${PROJECT_SOURCE_DIR}/.deps/node_modules")
+endif()
 add_test(NAME test_hostile COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_hostile.sh $<TARGET_FILE:curvefold_cli>
          ${PROJECT_SOURCE_DIR}/problems)
 set_tests_properties(test_hostile PROPERTIES LABELS hostile)

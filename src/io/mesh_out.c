@@ -25,6 +25,18 @@ static void vtk_array(cf_buf *o, const char *name, int comps, const double *v, s
   cf_bp(o, "        </DataArray>\n");
 }
 
+/* a triangle of no area on the folded form (where the flat sheet collapses a row onto a vertex,
+ * at a Miura vertex): left out of every file, it has no normal and no use to a renderer */
+static int tri_degenerate(const cf_mesh *m, size_t t)
+{
+  const double *a = &m->y[3 * m->tri[3 * t]], *b = &m->y[3 * m->tri[3 * t + 1]], *c = &m->y[3 * m->tri[3 * t + 2]];
+  double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+  double w[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+  double area2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
+  double scale = (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]) * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+  return !(area2 > 1e-24 * scale) || scale == 0;
+}
+
 cf_status cf_write_vtp(const cf_mesh *m, int folded, const char *path)
 {
   cf_buf o = {0};
@@ -36,7 +48,9 @@ cf_status cf_write_vtp(const cf_mesh *m, int folded, const char *path)
     ref[3 * i + 2] = 0;
   }
   cf_bp(&o, "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n");
-  cf_bp(&o, "  <PolyData>\n    <Piece NumberOfPoints=\"%zu\" NumberOfPolys=\"%zu\">\n", m->np, m->nt);
+  size_t nkeep = 0;
+  for (size_t i = 0; i < m->nt; i++) nkeep += !tri_degenerate(m, i);
+  cf_bp(&o, "  <PolyData>\n    <Piece NumberOfPoints=\"%zu\" NumberOfPolys=\"%zu\">\n", m->np, nkeep);
   cf_bp(&o, "      <Points>\n");
   vtk_array(&o, "Points", 3, folded ? m->y : ref, m->np);
   cf_bp(&o, "      </Points>\n      <PointData Scalars=\"energy_density\" Normals=\"normal\">\n");
@@ -47,59 +61,132 @@ cf_status cf_write_vtp(const cf_mesh *m, int folded, const char *path)
   if (m->h) vtk_array(&o, "thickness", 1, m->h, m->np);
   cf_bp(&o, "      </PointData>\n      <CellData Scalars=\"tile\">\n");
   cf_bp(&o, "        <DataArray type=\"Int32\" Name=\"tile\" format=\"ascii\">\n");
-  for (size_t i = 0; i < m->nt; i++) cf_bp(&o, " %d", m->tri_tile[i]);
+  for (size_t i = 0; i < m->nt; i++)
+    if (!tri_degenerate(m, i)) cf_bp(&o, " %d", m->tri_tile[i]);
   cf_bp(&o, "\n        </DataArray>\n      </CellData>\n      <Polys>\n");
   cf_bp(&o, "        <DataArray type=\"Int32\" Name=\"connectivity\" format=\"ascii\">\n");
-  for (size_t i = 0; i < m->nt; i++) cf_bp(&o, " %d %d %d\n", m->tri[3 * i], m->tri[3 * i + 1], m->tri[3 * i + 2]);
+  for (size_t i = 0; i < m->nt; i++)
+    if (!tri_degenerate(m, i)) cf_bp(&o, " %d %d %d\n", m->tri[3 * i], m->tri[3 * i + 1], m->tri[3 * i + 2]);
   cf_bp(&o, "        </DataArray>\n        <DataArray type=\"Int32\" Name=\"offsets\" format=\"ascii\">\n");
-  for (size_t i = 0; i < m->nt; i++) cf_bp(&o, " %zu", 3 * (i + 1));
+  for (size_t i = 0; i < nkeep; i++) cf_bp(&o, " %zu", 3 * (i + 1));
   cf_bp(&o, "\n        </DataArray>\n      </Polys>\n    </Piece>\n  </PolyData>\n</VTKFile>\n");
   free(ref);
   return cf_buf_finish(&o, path);
 }
 
+/* the unit normal of triangle t on the folded form, its area twice (the weight) */
+static double tri_normal(const cf_mesh *m, size_t t, double n[3])
+{
+  const double *a = &m->y[3 * m->tri[3 * t]], *b = &m->y[3 * m->tri[3 * t + 1]], *c = &m->y[3 * m->tri[3 * t + 2]];
+  double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+  n[0] = u[1] * v[2] - u[2] * v[1], n[1] = u[2] * v[0] - u[0] * v[2], n[2] = u[0] * v[1] - u[1] * v[0];
+  double l = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+  if (l > 0) n[0] /= l, n[1] /= l, n[2] /= l;
+  return l;
+}
+
+/* OBJ: every triangle of positive area, grouped by tile ("left", "right" for a crease; "tile_K"
+ * for the tiles of vertices, loops and cells); vt the flat sheet's coordinates; a normal per face
+ * corner, the area-weighted mean over the triangles of the same tile at that vertex (a vertex on a
+ * crease belongs to the tiles on both sides, each with its own normal, so that smooth shading
+ * does not bend across the crease), every face wound counterclockwise on the flat sheet so that
+ * its normal is the image of +z, as the mesh's normals. */
 cf_status cf_write_obj(const cf_mesh *m, const char *path)
 {
+  size_t np = m->np, nt = m->nt;
+  /* vertex -> triangles (CSR) */
+  size_t *start = calloc(np + 1, sizeof *start), *list = malloc((3 * nt + 1) * sizeof *list), *fill = calloc(np + 1, sizeof *fill);
+  double *fn = malloc((3 * nt + 1) * sizeof *fn), *fa = malloc((nt + 1) * sizeof *fa);
+  if (!start || !list || !fill || !fn || !fa) {
+    free(start), free(list), free(fill), free(fn), free(fa);
+    return CF_ENOMEM;
+  }
+  int maxtile = 0;
+  for (size_t t = 0; t < nt; t++) {
+    fa[t] = tri_degenerate(m, t) ? 0 : tri_normal(m, t, &fn[3 * t]);
+    /* the image of +z: the normal of the triangle taken counterclockwise on the flat sheet (an
+     * isometry keeps the orientation); a triangle clockwise there is written b, a, c */
+    const int *v = &m->tri[3 * t];
+    double ar = (m->x[2 * v[1]] - m->x[2 * v[0]]) * (m->x[2 * v[2] + 1] - m->x[2 * v[0] + 1]) -
+                (m->x[2 * v[1] + 1] - m->x[2 * v[0] + 1]) * (m->x[2 * v[2]] - m->x[2 * v[0]]);
+    if (fa[t] > 0 && ar < 0) {
+      for (int k = 0; k < 3; k++) fn[3 * t + k] = -fn[3 * t + k];
+      fa[t] = -fa[t];
+    }
+    if (m->tri_tile[t] > maxtile) maxtile = m->tri_tile[t];
+    for (int k = 0; k < 3; k++) start[m->tri[3 * t + k] + 1]++;
+  }
+  for (size_t i = 0; i < np; i++) start[i + 1] += start[i];
+  for (size_t t = 0; t < nt; t++)
+    for (int k = 0; k < 3; k++) {
+      size_t v = (size_t)m->tri[3 * t + k];
+      list[start[v] + fill[v]++] = t;
+    }
   cf_buf o = {0};
-  cf_bp(&o, "# curvefold %s: folded tiles (g left, g right); vt = reference (flat sheet) coordinates\n",
-     CF_VERSION);
-  for (size_t i = 0; i < m->np; i++) cf_bp(&o, "v %.17g %.17g %.17g\n", m->y[3 * i], m->y[3 * i + 1], m->y[3 * i + 2]);
-  for (size_t i = 0; i < m->np; i++) cf_bp(&o, "vt %.17g %.17g\n", m->x[2 * i], m->x[2 * i + 1]);
-  for (size_t i = 0; i < m->np; i++) cf_bp(&o, "vn %.17g %.17g %.17g\n", m->n[3 * i], m->n[3 * i + 1], m->n[3 * i + 2]);
-  for (int side = 0; side < 2; side++) {
-    cf_bp(&o, "g %s\n", side == 0 ? "left" : "right");
-    for (size_t i = 0; i < m->nt; i++) {
-      if (m->tri_tile[i] != side) continue;
-      int a = m->tri[3 * i] + 1, b = m->tri[3 * i + 1] + 1, c = m->tri[3 * i + 2] + 1;
-      cf_bp(&o, "f %d/%d/%d %d/%d/%d %d/%d/%d\n", a, a, a, b, b, b, c, c, c);
+  int crease = !m->nblock && m->ncopy[0] <= 0;
+  cf_bp(&o, "# curvefold %s: folded tiles (g per tile); vt = reference (flat sheet) coordinates; vn per face corner\n",
+        CF_VERSION);
+  for (size_t i = 0; i < np; i++) cf_bp(&o, "v %.17g %.17g %.17g\n", m->y[3 * i], m->y[3 * i + 1], m->y[3 * i + 2]);
+  for (size_t i = 0; i < np; i++) cf_bp(&o, "vt %.17g %.17g\n", m->x[2 * i], m->x[2 * i + 1]);
+  long nvn = 0;
+  for (int tile = 0; tile <= maxtile; tile++) {
+    int any = 0;
+    for (size_t t = 0; t < nt && !any; t++) any = m->tri_tile[t] == tile && fa[t] != 0;
+    if (!any) continue;
+    if (crease && tile <= 1) cf_bp(&o, "g %s\n", tile == 0 ? "left" : "right");
+    else cf_bp(&o, "g tile_%d\n", tile);
+    for (size_t t = 0; t < nt; t++) {
+      if (m->tri_tile[t] != tile || fa[t] == 0) continue;
+      long id[3];
+      for (int k = 0; k < 3; k++) {
+        size_t v = (size_t)m->tri[3 * t + k];
+        double n[3] = {0, 0, 0};
+        for (size_t q = start[v]; q < start[v + 1]; q++) {
+          size_t u = list[q];
+          if (m->tri_tile[u] != tile || fa[u] == 0) continue;
+          for (int c = 0; c < 3; c++) n[c] += fabs(fa[u]) * fn[3 * u + c];
+        }
+        double l = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+        if (!(l > 0)) l = 1, n[0] = fn[3 * t], n[1] = fn[3 * t + 1], n[2] = fn[3 * t + 2];
+        cf_bp(&o, "vn %.17g %.17g %.17g\n", n[0] / l, n[1] / l, n[2] / l);
+        id[k] = ++nvn;
+      }
+      int a = m->tri[3 * t] + 1, b = m->tri[3 * t + 1] + 1, c = m->tri[3 * t + 2] + 1;
+      if (fa[t] > 0) cf_bp(&o, "f %d/%d/%ld %d/%d/%ld %d/%d/%ld\n", a, a, id[0], b, b, id[1], c, c, id[2]);
+      else cf_bp(&o, "f %d/%d/%ld %d/%d/%ld %d/%d/%ld\n", b, b, id[1], a, a, id[0], c, c, id[2]);
     }
   }
+  free(start), free(list), free(fill), free(fn), free(fa);
   return cf_buf_finish(&o, path);
 }
 
-/* FOLD 1.1: the grid's edges with the crease as M or V, the outer rows and end rulings as B,
- * the other rulings and the diagonals as F; the folded form in the root frame, the crease
- * pattern in a second frame. */
-/* FOLD 1.1 text: the folded form (vertices rep[0..nu-1] of the mesh, or all when rep is NULL;
- * faces through newid, collapsed ones left out), the edges and their assignments, the crease
- * pattern as a second frame */
+/* FOLD 1.1 as origami tools read it: the root frame is the flat crease pattern (2-D coordinates,
+ * every face counterclockwise on it, edges with their assignments and fold angles: positive for
+ * a valley, negative for a mountain, in degrees, 0 for the others), the folded form a child frame
+ * (frame 1, "foldedForm", inheriting the topology, 3-D coordinates).  Vertices rep[0..nu-1] of the
+ * mesh; faces through newid, collapsed or degenerate ones left out. */
 static void fold_json(cf_buf *o, const cf_mesh *m, int nu, const int *rep, const int *newid, size_t ne, const int *ev,
-                      const char *ea)
+                      const char *ea, const double *angle)
 {
   cf_bp(o, "{\n  \"file_spec\": 1.1,\n  \"file_creator\": \"curvefold %s\",\n", CF_VERSION);
-  cf_bp(o, "  \"file_classes\": [\"singleModel\"],\n  \"frame_title\": \"folded form\",\n");
-  cf_bp(o, "  \"frame_classes\": [\"foldedForm\"],\n  \"frame_attributes\": [\"3D\"],\n");
+  cf_bp(o, "  \"file_classes\": [\"singleModel\"],\n  \"frame_title\": \"crease pattern\",\n");
+  cf_bp(o, "  \"frame_classes\": [\"creasePattern\"],\n  \"frame_attributes\": [\"2D\"],\n");
   cf_bp(o, "  \"vertices_coords\": [");
   for (int i = 0; i < nu; i++) {
-    int k = rep ? rep[i] : i;
-    cf_bp(o, "%s[%.17g, %.17g, %.17g]", i ? ", " : "", m->y[3 * k], m->y[3 * k + 1], m->y[3 * k + 2]);
+    int k = rep[i];
+    cf_bp(o, "%s[%.17g, %.17g]", i ? ", " : "", m->x[2 * k], m->x[2 * k + 1]);
   }
   cf_bp(o, "],\n  \"faces_vertices\": [");
   int first = 1;
   for (size_t t = 0; t < m->nt; t++) {
-    int a = m->tri[3 * t], b = m->tri[3 * t + 1], c = m->tri[3 * t + 2];
-    if (newid) a = newid[a], b = newid[b], c = newid[c];
-    if (a == b || b == c || a == c) continue;
+    int a = newid[m->tri[3 * t]], b = newid[m->tri[3 * t + 1]], c = newid[m->tri[3 * t + 2]];
+    if (a == b || b == c || a == c || tri_degenerate(m, t)) continue;
+    const double *pa = &m->x[2 * rep[a]], *pb = &m->x[2 * rep[b]], *pc = &m->x[2 * rep[c]];
+    double ar = (pb[0] - pa[0]) * (pc[1] - pa[1]) - (pb[1] - pa[1]) * (pc[0] - pa[0]);
+    if (ar < 0) {
+      int tmp = b;
+      b = c, c = tmp;
+    }
     cf_bp(o, "%s[%d, %d, %d]", first ? "" : ", ", a, b, c);
     first = 0;
   }
@@ -107,12 +194,14 @@ static void fold_json(cf_buf *o, const cf_mesh *m, int nu, const int *rep, const
   for (size_t e = 0; e < ne; e++) cf_bp(o, "%s[%d, %d]", e ? ", " : "", ev[2 * e], ev[2 * e + 1]);
   cf_bp(o, "],\n  \"edges_assignment\": [");
   for (size_t e = 0; e < ne; e++) cf_bp(o, "%s\"%c\"", e ? ", " : "", ea[e]);
-  cf_bp(o, "],\n  \"file_frames\": [{\n    \"frame_title\": \"crease pattern\",\n");
-  cf_bp(o, "    \"frame_classes\": [\"creasePattern\"],\n    \"frame_attributes\": [\"2D\"],\n");
+  cf_bp(o, "],\n  \"edges_foldAngle\": [");
+  for (size_t e = 0; e < ne; e++) cf_bp(o, "%s%.10g", e ? ", " : "", angle[e]);
+  cf_bp(o, "],\n  \"file_frames\": [{\n    \"frame_title\": \"folded form\",\n");
+  cf_bp(o, "    \"frame_classes\": [\"foldedForm\"],\n    \"frame_attributes\": [\"3D\"],\n");
   cf_bp(o, "    \"frame_inherit\": true,\n    \"frame_parent\": 0,\n    \"vertices_coords\": [");
   for (int i = 0; i < nu; i++) {
-    int k = rep ? rep[i] : i;
-    cf_bp(o, "%s[%.17g, %.17g]", i ? ", " : "", m->x[2 * k], m->x[2 * k + 1]);
+    int k = rep[i];
+    cf_bp(o, "%s[%.17g, %.17g, %.17g]", i ? ", " : "", m->y[3 * k], m->y[3 * k + 1], m->y[3 * k + 2]);
   }
   cf_bp(o, "]\n  }]\n}\n");
 }
@@ -164,9 +253,10 @@ static void flat_ccw_normal(const cf_mesh *m, size_t t, double nn[3])
 }
 
 /* an edge of two or more triangles: 'F' within a tile, else the crease's sense from the geometry */
-static char crease_assignment(const cf_mesh *m, const fedge *E, const int *rep, const int *newid)
+static char crease_assignment(const cf_mesh *m, const fedge *E, const int *rep, const int *newid, double *angle)
 {
   char c = 'B';
+  *angle = 0;
   if (E->count >= 2) {
     size_t t0 = (size_t)E->t0, t1 = (size_t)E->t1;
     /* one tile of one cell, or the same tile of two cells (stacked cells continue a tile
@@ -199,6 +289,12 @@ static char crease_assignment(const cf_mesh *m, const fedge *E, const int *rep, 
                                           (m->y[3 * rb + 2] - m->y[3 * ra + 2]) * (m->y[3 * rb + 2] - m->y[3 * ra + 2]))
               ? (ndot > 0 ? 'F' : 'U')
               : d > 0 ? 'V' : 'M';
+      /* the fold angle: the angle between the two faces' normals, signed by the sense */
+      if (c == 'V' || c == 'M') {
+        double crn = sqrt(cr[0] * cr[0] + cr[1] * cr[1] + cr[2] * cr[2]);
+        double ang = atan2(crn, ndot) * 180 / CF_PI;
+        *angle = c == 'V' ? ang : -ang;
+      }
     }
   }
   return c;
@@ -269,69 +365,24 @@ static cf_status write_fold_generic(const cf_mesh *m, const char *path)
   }
   int *ev = malloc(2 * (nd + 1) * sizeof *ev);
   char *ea = malloc(nd + 1);
-  if (!ev || !ea) {
-    free(ev), free(ea), free(rep), free(newid), free(E);
+  double *ang = malloc((nd + 1) * sizeof *ang);
+  if (!ev || !ea || !ang) {
+    free(ev), free(ea), free(ang), free(rep), free(newid), free(E);
     return CF_ENOMEM;
   }
   for (size_t e = 0; e < nd; e++) {
     ev[2 * e] = E[e].a, ev[2 * e + 1] = E[e].b;
-    ea[e] = crease_assignment(m, &E[e], rep, newid);
+    ea[e] = crease_assignment(m, &E[e], rep, newid, &ang[e]);
   }
   cf_buf o = {0};
-  fold_json(&o, m, nu, rep, newid, nd, ev, ea);
-  free(ev), free(ea), free(rep), free(newid), free(E);
+  fold_json(&o, m, nu, rep, newid, nd, ev, ea, ang);
+  free(ev), free(ea), free(ang), free(rep), free(newid), free(E);
   return cf_buf_finish(&o, path);
 }
 
 cf_status cf_write_fold(const cf_mesh *m, const char *path)
 {
-  if (m->nblock || m->ncopy[0] > 0) return write_fold_generic(m, path);
-  cf_buf o = {0};
-  size_t ns = m->ns, nv = m->nv;
-  size_t cap = (ns + 2 * (ns * nv + (ns + 1) * nv + ns * nv)) * (size_t)(m->ncopy[0] > 0 ? m->ncopy[0] * m->ncopy[1] : 1);
-  int *ev = malloc(2 * cap * sizeof *ev);
-  char *ea = malloc(cap);
-  if (!ev || !ea) {
-    free(ev);
-    free(ea);
-    return CF_ENOMEM;
-  }
-  size_t ne = 0;
-#define EDGE(a, b, c)                \
-  do {                               \
-    ev[2 * ne] = (int)(a);           \
-    ev[2 * ne + 1] = (int)(b);       \
-    ea[ne++] = (c);                  \
-  } while (0)
-  /* a structure repeats the cell's layout; its shared creases (the cells' outer rows and end
-   * rulings inside the structure) are creases of unassigned sense ('U'), the outermost ones 'B' */
-  int c0 = m->ncopy[0] > 0 ? m->ncopy[0] : 1, c1 = m->ncopy[1] > 0 ? m->ncopy[1] : 1, structure = m->ncopy[0] > 0;
-  size_t per = (ns + 1) * (1 + 2 * nv);
-  for (int q = 0; q < c1; q++)
-    for (int p = 0; p < c0; p++) {
-      size_t base = per * (size_t)(q * c0 + p);
-      for (size_t i = 0; i < ns; i++)
-        EDGE(base + cf_mesh_vid(ns, nv, 0, i, 0), base + cf_mesh_vid(ns, nv, 0, i + 1, 0), structure ? 'U' : m->valley ? 'V' : 'M');
-      for (int side = 0; side < 2; side++) {
-        int outer_inside = structure && ((side == 1 && p < c0 - 1) || (side == 0 && p > 0));
-        for (size_t i = 0; i < ns; i++)
-          for (size_t j = 1; j <= nv; j++)
-            EDGE(base + cf_mesh_vid(ns, nv, side, i, j), base + cf_mesh_vid(ns, nv, side, i + 1, j), j == nv ? (outer_inside ? 'U' : 'B') : 'F');
-        for (size_t i = 0; i <= ns; i++) {
-          int end_inside = structure && ((i == 0 && q > 0) || (i == ns && q < c1 - 1));
-          for (size_t j = 0; j < nv; j++)
-            EDGE(base + cf_mesh_vid(ns, nv, side, i, j), base + cf_mesh_vid(ns, nv, side, i, j + 1),
-                 (i == 0 || i == ns) ? (end_inside ? 'U' : 'B') : 'F');
-        }
-        for (size_t i = 0; i < ns; i++)
-          for (size_t j = 0; j < nv; j++) EDGE(base + cf_mesh_vid(ns, nv, side, i, j), base + cf_mesh_vid(ns, nv, side, i + 1, j + 1), 'F');
-      }
-    }
-#undef EDGE
-  fold_json(&o, m, (int)m->np, NULL, NULL, ne, ev, ea);
-  free(ev);
-  free(ea);
-  return cf_buf_finish(&o, path);
+  return write_fold_generic(m, path);
 }
 
 /* ---------------------------------------------------------------- pictures */

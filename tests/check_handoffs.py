@@ -1,0 +1,132 @@
+#!/usr/bin/env python3
+"""The 3-D hand-offs opened by the readers users open them in: for every problem of problems/,
+`curvefold shape` into a temporary folder, then
+  - VTK (python3-vtk9's vtkXMLPolyDataReader) reads folded.vtp and flat.vtp;
+  - VTK's vtkOBJReader reads folded.obj: as many faces as folded.vtp has polygons (no tile
+    dropped), every face of positive area (relative 1e-12), and every face-corner normal on the
+    side of its face's normal (dot > 0: smooth shading does not bend across a crease);
+  - shape.fold as JSON: the root frame is the flat crease pattern (2-D), every face
+    counterclockwise on it, the folded form a child frame (3-D, foldedForm, parent 0), and every
+    M/V edge's fold angle has the sign of its assignment (valley positive) and is nonzero, others 0;
+  - the fold npm package (tests/check_fold.js, NODE_PATH) reads it: faces counterclockwise by its
+    geometry, its filters' mountain and valley edges, neighbours sorted on the crease pattern, an
+    ORIPA export with a line per edge.
+Usage: check_handoffs.py CURVEFOLD PROBLEMS_DIR [NAMES...].  Exit 1 on the first kind of failure,
+with every failure listed."""
+import json, math, os, subprocess, sys, tempfile
+
+import vtk
+
+cli, pdir = sys.argv[1], sys.argv[2]
+names = sys.argv[3:] or sorted(f for f in os.listdir(pdir) if f.endswith('.yaml'))
+fails = []
+
+
+def fail(msg):
+    fails.append(msg)
+    print('FAIL: ' + msg)
+
+
+def read_vtp(path):
+    r = vtk.vtkXMLPolyDataReader()
+    r.SetFileName(path)
+    r.Update()
+    if r.GetErrorCode() != 0:
+        return None
+    return r.GetOutput()
+
+
+def cross(u, v):
+    return (u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0])
+
+
+def sub(a, b):
+    return (a[0] - b[0], a[1] - b[1], a[2] - b[2])
+
+
+for name in names:
+    with tempfile.TemporaryDirectory() as out:
+        p = subprocess.run([cli, 'shape', os.path.join(pdir, name), '--out', out], capture_output=True, text=True)
+        if p.returncode != 0:
+            fail('%s: shape exits %d: %s' % (name, p.returncode, p.stderr.strip()))
+            continue
+        folded = read_vtp(os.path.join(out, 'folded.vtp'))
+        flat = read_vtp(os.path.join(out, 'flat.vtp'))
+        if folded is None or flat is None or folded.GetNumberOfPolys() == 0:
+            fail('%s: VTK cannot read folded.vtp / flat.vtp' % name)
+            continue
+        npoly = folded.GetNumberOfPolys()
+        # OBJ through VTK's reader (faces, normals)
+        r = vtk.vtkOBJReader()
+        r.SetFileName(os.path.join(out, 'folded.obj'))
+        r.Update()
+        obj = r.GetOutput()
+        nface = obj.GetNumberOfPolys()
+        if nface != npoly:
+            fail('%s: folded.obj has %d faces, folded.vtp %d polygons' % (name, nface, npoly))
+        normals = obj.GetPointData().GetNormals()
+        pts = obj.GetPoints()
+        cells = obj.GetPolys()
+        cells.InitTraversal()
+        ids = vtk.vtkIdList()
+        bad_area = bad_normal = 0
+        while cells.GetNextCell(ids):
+            v = [pts.GetPoint(ids.GetId(k)) for k in range(3)]
+            e1, e2 = sub(v[1], v[0]), sub(v[2], v[0])
+            c = cross(e1, e2)
+            area2 = math.sqrt(sum(x * x for x in c))
+            scale = math.sqrt(sum(x * x for x in e1)) * math.sqrt(sum(x * x for x in e2))
+            if not area2 > 1e-12 * scale:
+                bad_area += 1
+                continue
+            if normals is None:
+                continue
+            for k in range(3):
+                n = normals.GetTuple3(ids.GetId(k))
+                if sum(n[i] * c[i] for i in range(3)) <= 0:
+                    bad_normal += 1
+        if normals is None:
+            fail('%s: folded.obj has no normals' % name)
+        if bad_area:
+            fail('%s: folded.obj has %d faces of no area' % (name, bad_area))
+        if bad_normal:
+            fail('%s: folded.obj has %d face-corner normals against their face' % (name, bad_normal))
+        # FOLD
+        with open(os.path.join(out, 'shape.fold')) as f:
+            fold = json.load(f)
+        vc = fold.get('vertices_coords', [])
+        if 'creasePattern' not in fold.get('frame_classes', []) or any(len(x) != 2 for x in vc):
+            fail('%s: the FOLD root frame is not the 2-D crease pattern' % name)
+            continue
+        cw = 0
+        for face in fold['faces_vertices']:
+            a, b, c = (vc[i] for i in face)
+            if (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]) <= 0:
+                cw += 1
+        if cw:
+            fail('%s: %d FOLD faces not counterclockwise on the crease pattern' % (name, cw))
+        fr = fold.get('file_frames', [])
+        if len(fr) != 1 or 'foldedForm' not in fr[0].get('frame_classes', []) or fr[0].get('frame_parent') != 0 \
+                or not fr[0].get('frame_inherit') or len(fr[0]['vertices_coords']) != len(vc) \
+                or any(len(x) != 3 for x in fr[0]['vertices_coords']):
+            fail('%s: the FOLD folded form is not a 3-D child frame of the crease pattern' % name)
+        ea, fa = fold['edges_assignment'], fold.get('edges_foldAngle')
+        if fa is None or len(fa) != len(ea):
+            fail('%s: no edges_foldAngle for every edge' % name)
+            continue
+        wrong = sum(1 for s, x in zip(ea, fa) if (s == 'V' and not x > 0) or (s == 'M' and not x < 0)
+                    or (s not in 'MV' and x != 0))
+        if wrong:
+            fail('%s: %d fold angles whose sign disagrees with their assignment' % (name, wrong))
+        # the fold npm package (NODE_PATH: the set-up's node_modules)
+        if os.environ.get('NODE_PATH'):
+            q = subprocess.run(['node', os.path.join(os.path.dirname(os.path.abspath(__file__)), 'check_fold.js'),
+                                os.path.join(out, 'shape.fold')], capture_output=True, text=True)
+            if q.returncode != 0:
+                fail('%s: the fold package: %s' % (name, (q.stdout + q.stderr).strip()))
+        else:
+            fail('NODE_PATH is not set: the fold npm package is not found')
+        print('%-22s %6d faces (OBJ = VTK), FOLD %d vertices, %d edges (%d M, %d V)' %
+              (name, npoly, len(vc), len(ea), ea.count('M'), ea.count('V')))
+print('%d problems, %d failures' % (len(names), len(fails)))
+sys.exit(1 if fails else 0)
