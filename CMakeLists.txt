@@ -18,7 +18,7 @@ find_package(GSL 2.7 REQUIRED)
 find_package(SUNDIALS 6.4 CONFIG REQUIRED COMPONENTS cvodes)
 find_package(NLopt 2.7 CONFIG REQUIRED)
 pkg_check_modules(YAML REQUIRED IMPORTED_TARGET yaml-0.1)
-find_package(ZLIB REQUIRED) # CRC-32 of scan chunks
+find_package(ZLIB REQUIRED) # CRC-32 of scan chunks, compressed binary VTK (src/base/zip.c)
 find_package(Threads REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS C)
 find_package(MPI COMPONENTS C) # optional: curvefold scan across processes
@@ -43,7 +43,7 @@ endif()
 # The library's layers, bottom to top: each folder calls only the folders above it in this list
 # (tests/check_layers.py, run by make check, derives the calls from the objects and enforces it).
 set(CF_LAYERS base core orbit scene solve app io embed)
-set(CF_SRC_base  src/base/status.c src/base/fmt.c src/base/clock.c src/base/atomic.c)
+set(CF_SRC_base  src/base/status.c src/base/fmt.c src/base/clock.c src/base/atomic.c src/base/zip.c)
 set(CF_SRC_core  src/core/expr.c src/core/field.c src/core/crease.c src/core/frame.c src/core/tile.c
                  src/core/energy.c src/core/gradient.c src/core/mesh.c src/core/collide.c)
 set(CF_SRC_orbit src/orbit/group.c src/orbit/structure.c src/orbit/miura.c src/orbit/loops.c src/orbit/lcell.c

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """The 3-D hand-offs opened by the readers users open them in: for every problem of problems/,
 `curvefold shape` into a temporary folder, then
-  - VTK (python3-vtk9's vtkXMLPolyDataReader) reads folded.vtp and flat.vtp;
+  - VTK (python3-vtk9's vtkXMLPolyDataReader) reads folded.vtp and flat.vtp (binary, zlib), whose
+    points and point data equal those of `shape --ascii` bit for bit, at least 3x smaller;
   - VTK's vtkOBJReader reads folded.obj: as many faces as folded.vtp has polygons (no tile
     dropped), every face of positive area (relative 1e-12), and every face-corner normal on the
     side of its face's normal (dot > 0: smooth shading does not bend across a crease);
@@ -16,6 +17,7 @@ with every failure listed."""
 import json, math, os, subprocess, sys, tempfile
 
 import vtk
+from vtk.util.numpy_support import vtk_to_numpy as v2n
 
 cli, pdir = sys.argv[1], sys.argv[2]
 names = sys.argv[3:] or sorted(f for f in os.listdir(pdir) if f.endswith('.yaml'))
@@ -56,6 +58,25 @@ for name in names:
             fail('%s: VTK cannot read folded.vtp / flat.vtp' % name)
             continue
         npoly = folded.GetNumberOfPolys()
+        # the binary VTK against the ASCII one (--ascii): the same values, bit for bit, 3x smaller
+        with tempfile.TemporaryDirectory() as out2:
+            q = subprocess.run([cli, 'shape', os.path.join(pdir, name), '--ascii', '--out', out2],
+                               capture_output=True, text=True)
+            text = read_vtp(os.path.join(out2, 'folded.vtp')) if q.returncode == 0 else None
+            if text is None:
+                fail('%s: shape --ascii: VTK cannot read its folded.vtp' % name)
+            else:
+                same = v2n(text.GetPoints().GetData()).tobytes() == v2n(folded.GetPoints().GetData()).tobytes()
+                pd, pt = folded.GetPointData(), text.GetPointData()
+                for k in range(pt.GetNumberOfArrays()):
+                    a = pt.GetArray(k)
+                    b = pd.GetArray(a.GetName())
+                    same = same and b is not None and v2n(a).tobytes() == v2n(b).tobytes()
+                if not same:
+                    fail('%s: the binary folded.vtp differs from the ASCII one' % name)
+                ratio = os.path.getsize(os.path.join(out2, 'folded.vtp')) / os.path.getsize(os.path.join(out, 'folded.vtp'))
+                if ratio < 3:
+                    fail('%s: the binary folded.vtp is only %.2fx smaller than the ASCII one' % (name, ratio))
         # OBJ through VTK's reader (faces, normals)
         r = vtk.vtkOBJReader()
         r.SetFileName(os.path.join(out, 'folded.obj'))

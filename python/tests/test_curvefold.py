@@ -70,7 +70,13 @@ def test_shape_is_the_cli_mesh_bit_for_bit(tmp_path):
     assert rc == 0, err
     m = cf.Problem(A, set={"crease.folded.tau": 0.4}).shape(ns=16, nv=4)
     piece = ET.parse(tmp_path / "sh" / "folded.vtp").getroot().find("PolyData/Piece")
-    pts = np.array([float(v) for v in piece.find("Points/DataArray").text.split()]).reshape(-1, 3)
+    assert piece.get("NumberOfPoints") == str(17 * 9)
+    import vtk  # python3-vtk9, installed by the set-up: the binary file as ParaView reads it
+    from vtk.util.numpy_support import vtk_to_numpy
+    r = vtk.vtkXMLPolyDataReader()
+    r.SetFileName(str(tmp_path / "sh" / "folded.vtp"))
+    r.Update()
+    pts = vtk_to_numpy(r.GetOutput().GetPoints().GetData())
     assert pts.shape == m["vertices"].shape == (17 * 9, 3)
     assert np.array_equal(pts, m["vertices"])
     assert m["faces"].shape == (2 * 2 * 16 * 4, 3) and m["faces"].max() < len(pts)

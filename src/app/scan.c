@@ -17,7 +17,6 @@
 #include <sys/stat.h>
 #include <sys/file.h>
 #include <unistd.h>
-#include <zlib.h>
 #ifdef _OPENMP
 #include <omp.h>
 #endif
@@ -118,14 +117,7 @@ static void chunk_header(char *buf, size_t len, unsigned long long sig, long c, 
 
 static unsigned long chunk_crc(const char *b, size_t n)
 {
-  unsigned long crc = crc32(0L, Z_NULL, 0);
-  while (n > 0) { /* zlib takes lengths as uInt */
-    uInt k = n > (1u << 30) ? (1u << 30) : (uInt)n;
-    crc = crc32(crc, (const Bytef *)b, k);
-    b += k;
-    n -= k;
-  }
-  return crc;
+  return cf_crc32(cf_crc32_start(), b, n);
 }
 
 /* the axis values of point i as its row begins: "v0,v1,...," (the writer's own formatting) */

@@ -17,6 +17,12 @@ cf_status cf_atomic_commit(FILE *f, char *tmpname, const char *path, int ok);
 /* fmt.c: exactly printf's "%.17g", faster; returns the length written (at most 25 + 1). */
 int cf_fmt17(double v, char *out);
 
+/* zip.c (the one file that includes zlib): a CRC-32 continued over n bytes (start from
+ * cf_crc32_start()), and one zlib stream of n bytes (malloc'd into *out) */
+unsigned long cf_crc32_start(void);
+unsigned long cf_crc32(unsigned long crc, const void *data, size_t n);
+cf_status cf_deflate(const void *in, size_t n, unsigned char **out, size_t *outn);
+
 /* clock.c: seconds on the monotonic clock, for the timings reports print */
 double cf_now_s(void);
 

@@ -55,9 +55,10 @@ static const char *usage_energy =
     "  --set K=V      override a value of the file, e.g. --set crease.folded.kappa=2\n"
     "  --json         print one JSON object instead of text\n";
 static const char *usage_shape =
-    "usage: curvefold shape FILE [--t T] [--set KEY.PATH=VALUE]... --out DIR [--ns N] [--nv N]\n"
+    "usage: curvefold shape FILE [--t T] [--set KEY.PATH=VALUE]... --out DIR [--ns N] [--nv N] [--ascii]\n"
     "  --out DIR      output folder (created if missing): flat.vtp folded.vtp folded.obj shape.fold\n"
     "  --ns N, --nv N mesh divisions along the crease (default 64) and along rulings (default 16)\n"
+    "  --ascii        the VTK files as text (default: binary, zlib-compressed; the same values)\n"
     "  --t T, --set   as for energy\n";
 static const char *usage_scan =
     "usage: curvefold scan FILE --x KEY=A:B:N [--y KEY=A:B:N] [--axis KEY=A:B:N]... --out DIR\n"
@@ -162,6 +163,7 @@ typedef struct {
   int json, has_t;
   double t;
   long ns, nv;
+  int ascii; /* shape: the VTK files as text */
   const char *key[CF_KPATH_MAX]; /* path over a structure's or vertex's numeric keys */
   int nkey, grid, recheck;
   double scale[CF_KPATH_MAX];
@@ -546,6 +548,8 @@ static int parse_args(int argc, char **argv, args *a, const char *usage)
         if ((unsigned char)*c < 0x20 || *c == 0x7f)
           return usage_error(usage, "--out has a control character (byte 0x%02x at position %d); expected a folder name "
                              "without newlines or other control characters", (unsigned)(unsigned char)*c, (int)(c - a->out) + 1);
+    } else if (strcmp(o, "--ascii") == 0 && strcmp(a->cmd, "shape") == 0) {
+      a->ascii = 1;
     } else if ((strcmp(o, "--ns") == 0 || strcmp(o, "--nv") == 0) && strcmp(a->cmd, "shape") == 0) {
       long *dst = o[3] == 's' ? &a->ns : &a->nv;
       if (!more || !parse_long(argv[++i], dst) || *dst < 1 || *dst > 10000)
@@ -691,8 +695,8 @@ static int cmd_shape(const args *a, cf_problem *p, cf_plan *plan)
       break;
     }
     snprintf(path, len, "%s/%s", a->out, names[i]);
-    st = i == 0 ? cf_write_vtp(&m, 0, path)
-                : i == 1 ? cf_write_vtp(&m, 1, path) : i == 2 ? cf_write_obj(&m, path) : cf_write_fold(&m, path);
+    st = i == 0 ? cf_write_vtp_format(&m, 0, a->ascii, path)
+                : i == 1 ? cf_write_vtp_format(&m, 1, a->ascii, path) : i == 2 ? cf_write_obj(&m, path) : cf_write_fold(&m, path);
     if (st != CF_OK) {
       fprintf(stderr, "curvefold: cannot write %s: %s\n", path, cf_strerror(st));
       rc = EXIT_INTERNAL;
@@ -1140,7 +1144,7 @@ static int mesh_too_large(const char *file, const char *cells, size_t ns, size_t
 
 /* the five shape files of a mesh in dir: flat.vtp, folded.vtp, folded.obj, shape.fold, shape.png
  * (the picture only warns when gnuplot fails) */
-static int write_shape_files(const char *dir, const cf_mesh *m, const char *title)
+static int write_shape_files(const char *dir, const cf_mesh *m, const char *title, int ascii)
 {
   const char *names[5] = {"flat.vtp", "folded.vtp", "folded.obj", "shape.fold", "shape.png"};
   int rc = EXIT_OK;
@@ -1149,8 +1153,8 @@ static int write_shape_files(const char *dir, const cf_mesh *m, const char *titl
     char *path = malloc(len);
     if (!path) return EXIT_INTERNAL;
     snprintf(path, len, "%s/%s", dir, names[i]);
-    cf_status st = i == 0 ? cf_write_vtp(m, 0, path)
-                   : i == 1 ? cf_write_vtp(m, 1, path)
+    cf_status st = i == 0 ? cf_write_vtp_format(m, 0, ascii, path)
+                   : i == 1 ? cf_write_vtp_format(m, 1, ascii, path)
                    : i == 2 ? cf_write_obj(m, path)
                    : i == 3 ? cf_write_fold(m, path)
                             : cf_write_shape_png(m, title, path);
@@ -1332,7 +1336,7 @@ static int cmd_structure(const args *a, cf_problem *p)
   }
   char title[200];
   snprintf(title, sizeof title, "%s  %s structure %d x %d  energy %.6g", a->file, gname, p->copies[0], p->copies[1], r.energy);
-  int rc = write_shape_files(a->out, &m, title);
+  int rc = write_shape_files(a->out, &m, title, a->ascii);
   cf_mesh_clear(&m);
   if (rc == EXIT_OK) printf("energy: total %.17g over %d cells\n", r.energy, ncell);
   return rc;
@@ -1645,7 +1649,7 @@ static int cmd_vertex(const args *a, cf_problem *p)
   char title[200];
   snprintf(title, sizeof title, "%s  curved Miura vertex%s, %d creases%s%s  energy %.6g", a->file,
            m->loops ? " with ruling loops" : "", m->n, ncell > 1 ? ", " : "", ncell > 1 ? cells : "", r.energy);
-  int rc = write_shape_files(a->out, &me, title);
+  int rc = write_shape_files(a->out, &me, title, a->ascii);
   cf_mesh_clear(&me);
   if (rc == EXIT_OK) printf("energy: total %.17g over %d sectors x %d cells\n", r.energy, m->n, ncell);
   return rc;

@@ -13,14 +13,89 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-static void vtk_array(cf_buf *o, const char *name, int comps, const double *v, size_t n)
+/* A DataArray, ASCII (%.17g) or binary: VTK's inline "binary" format with the zlib compressor and
+ * UInt64 headers, i.e. base64 of the header [blocks, block size, last block's size (0: full),
+ * each block's compressed size] followed by base64 of the compressed blocks (32 KiB each).  The
+ * values are the same bits either way; binary files are 4-10x smaller. */
+typedef struct {
+  int ascii;
+} vtk_fmt;
+
+static void b64(cf_buf *o, const unsigned char *d, size_t n)
 {
-  cf_bp(o, "        <DataArray type=\"Float64\" Name=\"%s\" NumberOfComponents=\"%d\" format=\"ascii\">\n",
-     name, comps);
-  for (size_t i = 0; i < n; i++) {
-    cf_bp(o, "         ");
-    for (int c = 0; c < comps; c++) cf_bp(o, " %.17g", v[(size_t)comps * i + (size_t)c]);
-    cf_bp(o, "\n");
+  static const char tab[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  char line[4 * 1024 + 8];
+  size_t k = 0;
+  for (size_t i = 0; i < n; i += 3) {
+    unsigned v = (unsigned)d[i] << 16 | (i + 1 < n ? (unsigned)d[i + 1] << 8 : 0) | (i + 2 < n ? d[i + 2] : 0);
+    line[k++] = tab[v >> 18 & 63];
+    line[k++] = tab[v >> 12 & 63];
+    line[k++] = i + 1 < n ? tab[v >> 6 & 63] : '=';
+    line[k++] = i + 2 < n ? tab[v & 63] : '=';
+    if (k >= 4 * 1024) {
+      line[k] = 0;
+      cf_bp(o, "%s", line);
+      k = 0;
+    }
+  }
+  line[k] = 0;
+  cf_bp(o, "%s", line);
+}
+
+static void vtk_data(cf_buf *o, const vtk_fmt *f, const char *type, const char *name, int comps, const void *data,
+                     size_t count, size_t elem)
+{
+  cf_bp(o, "        <DataArray type=\"%s\" Name=\"%s\" NumberOfComponents=\"%d\" format=\"%s\">\n", type, name, comps,
+        f->ascii ? "ascii" : "binary");
+  if (f->ascii) {
+    for (size_t i = 0; i < count; i++) {
+      cf_bp(o, "         ");
+      for (int c = 0; c < comps; c++) {
+        size_t k = (size_t)comps * i + (size_t)c;
+        if (elem == sizeof(double)) cf_bp(o, " %.17g", ((const double *)data)[k]);
+        else cf_bp(o, " %d", ((const int32_t *)data)[k]);
+      }
+      cf_bp(o, "\n");
+    }
+  } else {
+    const size_t bs = 32768;
+    size_t bytes = count * (size_t)comps * elem, nb = (bytes + bs - 1) / bs;
+    uint64_t *hdr = malloc((3 + nb) * sizeof *hdr);
+    unsigned char *all = NULL;
+    size_t alln = 0;
+    if (!hdr) {
+      o->bad = 1;
+      return;
+    }
+    hdr[0] = nb, hdr[1] = bs, hdr[2] = bytes % bs;
+    for (size_t i = 0; i < nb && !o->bad; i++) {
+      size_t n = i + 1 < nb || bytes % bs == 0 ? bs : bytes % bs;
+      unsigned char *z;
+      size_t zn;
+      if (cf_deflate((const unsigned char *)data + i * bs, n, &z, &zn) != CF_OK) {
+        o->bad = 1;
+        break;
+      }
+      unsigned char *na = realloc(all, alln + zn);
+      if (!na) {
+        free(z);
+        o->bad = 1;
+        break;
+      }
+      all = na;
+      memcpy(all + alln, z, zn);
+      alln += zn;
+      hdr[3 + i] = zn;
+      free(z);
+    }
+    if (!o->bad) {
+      cf_bp(o, "         ");
+      b64(o, (const unsigned char *)hdr, (3 + nb) * sizeof *hdr);
+      b64(o, all, alln);
+      cf_bp(o, "\n");
+    }
+    free(hdr);
+    free(all);
   }
   cf_bp(o, "        </DataArray>\n");
 }
@@ -37,41 +112,56 @@ static int tri_degenerate(const cf_mesh *m, size_t t)
   return !(area2 > 1e-24 * scale) || scale == 0;
 }
 
-cf_status cf_write_vtp(const cf_mesh *m, int folded, const char *path)
+cf_status cf_write_vtp_format(const cf_mesh *m, int folded, int ascii, const char *path)
 {
   cf_buf o = {0};
-  double *ref = malloc(3 * m->np * sizeof *ref);
-  if (!ref) return CF_ENOMEM;
+  vtk_fmt f = {ascii};
+  size_t nkeep = 0;
+  for (size_t i = 0; i < m->nt; i++) nkeep += !tri_degenerate(m, i);
+  double *ref = malloc(3 * m->np * sizeof *ref + 1);
+  int32_t *tile = malloc(nkeep * sizeof *tile + 1), *conn = malloc(3 * nkeep * sizeof *conn + 1),
+          *off = malloc(nkeep * sizeof *off + 1);
+  if (!ref || !tile || !conn || !off) {
+    free(ref), free(tile), free(conn), free(off);
+    return CF_ENOMEM;
+  }
   for (size_t i = 0; i < m->np; i++) {
     ref[3 * i] = m->x[2 * i];
     ref[3 * i + 1] = m->x[2 * i + 1];
     ref[3 * i + 2] = 0;
   }
-  cf_bp(&o, "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n");
-  size_t nkeep = 0;
-  for (size_t i = 0; i < m->nt; i++) nkeep += !tri_degenerate(m, i);
+  size_t k = 0;
+  for (size_t i = 0; i < m->nt; i++) {
+    if (tri_degenerate(m, i)) continue;
+    tile[k] = m->tri_tile[i];
+    for (int c = 0; c < 3; c++) conn[3 * k + c] = m->tri[3 * i + c];
+    off[k] = (int32_t)(3 * (k + 1));
+    k++;
+  }
+  cf_bp(&o, "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\"%s>\n",
+        ascii ? "" : " header_type=\"UInt64\" compressor=\"vtkZLibDataCompressor\"");
   cf_bp(&o, "  <PolyData>\n    <Piece NumberOfPoints=\"%zu\" NumberOfPolys=\"%zu\">\n", m->np, nkeep);
   cf_bp(&o, "      <Points>\n");
-  vtk_array(&o, "Points", 3, folded ? m->y : ref, m->np);
-  cf_bp(&o, "      </Points>\n      <PointData Scalars=\"energy_density\" Normals=\"normal\">\n");
-  vtk_array(&o, "reference", 3, ref, m->np);
-  if (folded) vtk_array(&o, "normal", 3, m->n, m->np);
-  vtk_array(&o, "curvature", 1, m->lambda, m->np);
-  vtk_array(&o, "energy_density", 1, m->density, m->np);
-  if (m->h) vtk_array(&o, "thickness", 1, m->h, m->np);
+  vtk_data(&o, &f, "Float64", "Points", 3, folded ? m->y : ref, m->np, sizeof(double));
+  cf_bp(&o, "      </Points>\n      <PointData Scalars=\"energy_density\"%s>\n", folded ? " Normals=\"normal\"" : "");
+  vtk_data(&o, &f, "Float64", "reference", 3, ref, m->np, sizeof(double));
+  if (folded) vtk_data(&o, &f, "Float64", "normal", 3, m->n, m->np, sizeof(double));
+  vtk_data(&o, &f, "Float64", "curvature", 1, m->lambda, m->np, sizeof(double));
+  vtk_data(&o, &f, "Float64", "energy_density", 1, m->density, m->np, sizeof(double));
+  if (m->h) vtk_data(&o, &f, "Float64", "thickness", 1, m->h, m->np, sizeof(double));
   cf_bp(&o, "      </PointData>\n      <CellData Scalars=\"tile\">\n");
-  cf_bp(&o, "        <DataArray type=\"Int32\" Name=\"tile\" format=\"ascii\">\n");
-  for (size_t i = 0; i < m->nt; i++)
-    if (!tri_degenerate(m, i)) cf_bp(&o, " %d", m->tri_tile[i]);
-  cf_bp(&o, "\n        </DataArray>\n      </CellData>\n      <Polys>\n");
-  cf_bp(&o, "        <DataArray type=\"Int32\" Name=\"connectivity\" format=\"ascii\">\n");
-  for (size_t i = 0; i < m->nt; i++)
-    if (!tri_degenerate(m, i)) cf_bp(&o, " %d %d %d\n", m->tri[3 * i], m->tri[3 * i + 1], m->tri[3 * i + 2]);
-  cf_bp(&o, "        </DataArray>\n        <DataArray type=\"Int32\" Name=\"offsets\" format=\"ascii\">\n");
-  for (size_t i = 0; i < nkeep; i++) cf_bp(&o, " %zu", 3 * (i + 1));
-  cf_bp(&o, "\n        </DataArray>\n      </Polys>\n    </Piece>\n  </PolyData>\n</VTKFile>\n");
-  free(ref);
+  vtk_data(&o, &f, "Int32", "tile", 1, tile, nkeep, sizeof(int32_t));
+  cf_bp(&o, "      </CellData>\n      <Polys>\n");
+  vtk_data(&o, &f, "Int32", "connectivity", 1, conn, 3 * nkeep, sizeof(int32_t));
+  vtk_data(&o, &f, "Int32", "offsets", 1, off, nkeep, sizeof(int32_t));
+  cf_bp(&o, "      </Polys>\n    </Piece>\n  </PolyData>\n</VTKFile>\n");
+  free(ref), free(tile), free(conn), free(off);
   return cf_buf_finish(&o, path);
+}
+
+cf_status cf_write_vtp(const cf_mesh *m, int folded, const char *path)
+{
+  return cf_write_vtp_format(m, folded, 0, path);
 }
 
 /* the unit normal of triangle t on the folded form, its area twice (the weight) */
