@@ -9,12 +9,15 @@
   - shape.fold as JSON: the root frame is the flat crease pattern (2-D), every face
     counterclockwise on it, the folded form a child frame (3-D, foldedForm, parent 0), and every
     M/V edge's fold angle has the sign of its assignment (valley positive) and is nonzero, others 0;
+  - pattern.svg (the cutting pattern) parses as XML, and its cut, mountain and valley lines are the
+    FOLD file's B, M and V edges at 100 mm per unit length;
   - the fold npm package (tests/check_fold.js, NODE_PATH) reads it: faces counterclockwise by its
     geometry, its filters' mountain and valley edges, neighbours sorted on the crease pattern, an
     ORIPA export with a line per edge.
 Usage: check_handoffs.py CURVEFOLD PROBLEMS_DIR [NAMES...].  Exit 1 on the first kind of failure,
 with every failure listed."""
 import json, math, os, subprocess, sys, tempfile
+import xml.etree.ElementTree as ET
 
 import vtk
 from vtk.util.numpy_support import vtk_to_numpy as v2n
@@ -139,6 +142,22 @@ for name in names:
                     or (s not in 'MV' and x != 0))
         if wrong:
             fail('%s: %d fold angles whose sign disagrees with their assignment' % (name, wrong))
+        # the cutting pattern: an XML parser reads it; its cut, mountain and valley lines are FOLD's
+        # B, M and V edges, at 100 mm per unit length (the default), y up, 5 mm margins
+        svg = ET.parse(os.path.join(out, 'pattern.svg')).getroot()
+        ns = '{http://www.w3.org/2000/svg}'
+        lo = [min(v[k] for v in vc) for k in range(2)]
+        hi = [max(v[k] for v in vc) for k in range(2)]
+        # the writer's own arithmetic and its 4 decimals (printf and Python round alike)
+        to = lambda v: ('%.4f' % ((v[0] - lo[0]) * 100 + 5), '%.4f' % ((hi[1] - v[1]) * 100 + 5))
+        for gid, letter in (('cut', 'B'), ('mountain', 'M'), ('valley', 'V')):
+            g = svg.find('%sg[@id="%s"]' % (ns, gid))
+            got = sorted(tuple(sorted([(l.get('x1'), l.get('y1')), (l.get('x2'), l.get('y2'))]))
+                         for l in (g.findall(ns + 'line') if g is not None else []))
+            want = sorted(tuple(sorted([to(vc[a]), to(vc[b])]))
+                          for (a, b), s in zip(fold['edges_vertices'], fold['edges_assignment']) if s == letter)
+            if got != want:
+                fail('%s: pattern.svg\'s %s lines (%d) are not the FOLD %s edges (%d)' % (name, gid, len(got), letter, len(want)))
         # the fold npm package (NODE_PATH: the set-up's node_modules)
         if os.environ.get('NODE_PATH'):
             q = subprocess.run(['node', os.path.join(os.path.dirname(os.path.abspath(__file__)), 'check_fold.js'),

@@ -12,6 +12,8 @@ extern "C" {
 /* Writers.  Each writes to a temporary file in the same directory and renames it over
  * `path` only when complete: a failed write never leaves a partial file. */
 cf_status cf_write_vtp(const cf_mesh *m, int folded, const char *path);
+/* the cutting pattern (SVG in millimetres, mm_per_unit > 0): cut lines, mountain and valley creases */
+cf_status cf_write_svg(const cf_mesh *m, double mm_per_unit, const char *path);
 /* the same in VTK's ASCII format (ascii != 0; cf_write_vtp: binary, zlib-compressed) */
 cf_status cf_write_vtp_format(const cf_mesh *m, int folded, int ascii, const char *path);
 cf_status cf_write_obj(const cf_mesh *m, const char *path);

@@ -55,10 +55,11 @@ static const char *usage_energy =
     "  --set K=V      override a value of the file, e.g. --set crease.folded.kappa=2\n"
     "  --json         print one JSON object instead of text\n";
 static const char *usage_shape =
-    "usage: curvefold shape FILE [--t T] [--set KEY.PATH=VALUE]... --out DIR [--ns N] [--nv N] [--ascii]\n"
+    "usage: curvefold shape FILE [--t T] [--set KEY.PATH=VALUE]... --out DIR [--ns N] [--nv N] [--ascii] [--svg-scale MM]\n"
     "  --out DIR      output folder (created if missing): flat.vtp folded.vtp folded.obj shape.fold\n"
     "  --ns N, --nv N mesh divisions along the crease (default 64) and along rulings (default 16)\n"
     "  --ascii        the VTK files as text (default: binary, zlib-compressed; the same values)\n"
+    "  --svg-scale MM pattern.svg, the cutting pattern, at MM millimetres per unit length (default 100)\n"
     "  --t T, --set   as for energy\n";
 static const char *usage_scan =
     "usage: curvefold scan FILE --x KEY=A:B:N [--y KEY=A:B:N] [--axis KEY=A:B:N]... --out DIR\n"
@@ -163,7 +164,8 @@ typedef struct {
   int json, has_t;
   double t;
   long ns, nv;
-  int ascii; /* shape: the VTK files as text */
+  int ascii;     /* shape: the VTK files as text */
+  double svg_mm; /* shape: the cutting pattern's millimetres per unit length (0: 100) */
   const char *key[CF_KPATH_MAX]; /* path over a structure's or vertex's numeric keys */
   int nkey, grid, recheck;
   double scale[CF_KPATH_MAX];
@@ -550,6 +552,9 @@ static int parse_args(int argc, char **argv, args *a, const char *usage)
                              "without newlines or other control characters", (unsigned)(unsigned char)*c, (int)(c - a->out) + 1);
     } else if (strcmp(o, "--ascii") == 0 && strcmp(a->cmd, "shape") == 0) {
       a->ascii = 1;
+    } else if (strcmp(o, "--svg-scale") == 0 && strcmp(a->cmd, "shape") == 0) {
+      if (!more || !parse_double(argv[++i], &a->svg_mm) || !(a->svg_mm > 0) || a->svg_mm > 1e6)
+        return usage_error(usage, "--svg-scale needs millimetres per unit length in (0, 1e6], got \"%s\"", more ? argv[i] : "");
     } else if ((strcmp(o, "--ns") == 0 || strcmp(o, "--nv") == 0) && strcmp(a->cmd, "shape") == 0) {
       long *dst = o[3] == 's' ? &a->ns : &a->nv;
       if (!more || !parse_long(argv[++i], dst) || *dst < 1 || *dst > 10000)
@@ -685,9 +690,9 @@ static int cmd_shape(const args *a, cf_problem *p, cf_plan *plan)
     fprintf(stderr, "%s: cannot build the folded shape: %s\n", a->file, cf_strerror(st));
     return EXIT_INTERNAL;
   }
-  const char *names[4] = {"flat.vtp", "folded.vtp", "folded.obj", "shape.fold"};
+  const char *names[5] = {"flat.vtp", "folded.vtp", "folded.obj", "shape.fold", "pattern.svg"};
   int rc = EXIT_OK;
-  for (int i = 0; i < 4 && rc == EXIT_OK; i++) {
+  for (int i = 0; i < 5 && rc == EXIT_OK; i++) {
     size_t len = strlen(a->out) + strlen(names[i]) + 2;
     char *path = malloc(len);
     if (!path) {
@@ -695,8 +700,11 @@ static int cmd_shape(const args *a, cf_problem *p, cf_plan *plan)
       break;
     }
     snprintf(path, len, "%s/%s", a->out, names[i]);
-    st = i == 0 ? cf_write_vtp_format(&m, 0, a->ascii, path)
-                : i == 1 ? cf_write_vtp_format(&m, 1, a->ascii, path) : i == 2 ? cf_write_obj(&m, path) : cf_write_fold(&m, path);
+    st = i == 0   ? cf_write_vtp_format(&m, 0, a->ascii, path)
+         : i == 1 ? cf_write_vtp_format(&m, 1, a->ascii, path)
+         : i == 2 ? cf_write_obj(&m, path)
+         : i == 3 ? cf_write_fold(&m, path)
+                  : cf_write_svg(&m, a->svg_mm > 0 ? a->svg_mm : 100, path);
     if (st != CF_OK) {
       fprintf(stderr, "curvefold: cannot write %s: %s\n", path, cf_strerror(st));
       rc = EXIT_INTERNAL;
@@ -1144,11 +1152,11 @@ static int mesh_too_large(const char *file, const char *cells, size_t ns, size_t
 
 /* the five shape files of a mesh in dir: flat.vtp, folded.vtp, folded.obj, shape.fold, shape.png
  * (the picture only warns when gnuplot fails) */
-static int write_shape_files(const char *dir, const cf_mesh *m, const char *title, int ascii)
+static int write_shape_files(const char *dir, const cf_mesh *m, const char *title, int ascii, double svg_mm)
 {
-  const char *names[5] = {"flat.vtp", "folded.vtp", "folded.obj", "shape.fold", "shape.png"};
+  const char *names[6] = {"flat.vtp", "folded.vtp", "folded.obj", "shape.fold", "pattern.svg", "shape.png"};
   int rc = EXIT_OK;
-  for (int i = 0; i < 5 && rc == EXIT_OK; i++) {
+  for (int i = 0; i < 6 && rc == EXIT_OK; i++) {
     size_t len = strlen(dir) + strlen(names[i]) + 2;
     char *path = malloc(len);
     if (!path) return EXIT_INTERNAL;
@@ -1157,6 +1165,7 @@ static int write_shape_files(const char *dir, const cf_mesh *m, const char *titl
                    : i == 1 ? cf_write_vtp_format(m, 1, ascii, path)
                    : i == 2 ? cf_write_obj(m, path)
                    : i == 3 ? cf_write_fold(m, path)
+                   : i == 4 ? cf_write_svg(m, svg_mm > 0 ? svg_mm : 100, path)
                             : cf_write_shape_png(m, title, path);
     if (st != CF_OK && i == 4) fprintf(stderr, "curvefold: warning: no picture %s (gnuplot missing or failed)\n", path);
     else if (st != CF_OK) {
@@ -1336,7 +1345,7 @@ static int cmd_structure(const args *a, cf_problem *p)
   }
   char title[200];
   snprintf(title, sizeof title, "%s  %s structure %d x %d  energy %.6g", a->file, gname, p->copies[0], p->copies[1], r.energy);
-  int rc = write_shape_files(a->out, &m, title, a->ascii);
+  int rc = write_shape_files(a->out, &m, title, a->ascii, a->svg_mm);
   cf_mesh_clear(&m);
   if (rc == EXIT_OK) printf("energy: total %.17g over %d cells\n", r.energy, ncell);
   return rc;
@@ -1649,7 +1658,7 @@ static int cmd_vertex(const args *a, cf_problem *p)
   char title[200];
   snprintf(title, sizeof title, "%s  curved Miura vertex%s, %d creases%s%s  energy %.6g", a->file,
            m->loops ? " with ruling loops" : "", m->n, ncell > 1 ? ", " : "", ncell > 1 ? cells : "", r.energy);
-  int rc = write_shape_files(a->out, &me, title, a->ascii);
+  int rc = write_shape_files(a->out, &me, title, a->ascii, a->svg_mm);
   cf_mesh_clear(&me);
   if (rc == EXIT_OK) printf("energy: total %.17g over %d sectors x %d cells\n", r.energy, m->n, ncell);
   return rc;

@@ -390,7 +390,12 @@ static char crease_assignment(const cf_mesh *m, const fedge *E, const int *rep, 
   return c;
 }
 
-static cf_status write_fold_generic(const cf_mesh *m, const char *path)
+static void svg_pattern(cf_buf *o, const cf_mesh *m, int nu, const int *rep, size_t ne, const int *ev, const char *ea,
+                        double mm);
+
+/* The edges of the mesh on the flat sheet (vertices merged, assignments, fold angles), then the
+ * FOLD file, or (svg_mm > 0) the cutting pattern at svg_mm millimetres per unit length */
+static cf_status write_fold_generic(const cf_mesh *m, const char *path, double svg_mm)
 {
   size_t np = m->np, nt = m->nt;
   int *rep = malloc(np * sizeof *rep), *newid = malloc(np * sizeof *newid);
@@ -465,14 +470,57 @@ static cf_status write_fold_generic(const cf_mesh *m, const char *path)
     ea[e] = crease_assignment(m, &E[e], rep, newid, &ang[e]);
   }
   cf_buf o = {0};
-  fold_json(&o, m, nu, rep, newid, nd, ev, ea, ang);
+  if (svg_mm > 0) svg_pattern(&o, m, nu, rep, nd, ev, ea, svg_mm);
+  else fold_json(&o, m, nu, rep, newid, nd, ev, ea, ang);
   free(ev), free(ea), free(ang), free(rep), free(newid), free(E);
   return cf_buf_finish(&o, path);
 }
 
 cf_status cf_write_fold(const cf_mesh *m, const char *path)
 {
-  return write_fold_generic(m, path);
+  return write_fold_generic(m, path, 0);
+}
+
+/* The cutting pattern as SVG in millimetres (mm per unit length of the sheet, y up as on the sheet):
+ * the outer boundary (FOLD's B edges) as cut lines, black; mountain creases red, dash-dot; valley
+ * creases blue, dashed; creases of no sense (U: folded flat) green; each group an id a cutter's
+ * software can select ("cut", "mountain", "valley", "unassigned").  Rulings and mesh diagonals (F)
+ * are not drawn: the tiles bend freely between the creases. */
+static void svg_pattern(cf_buf *o, const cf_mesh *m, int nu, const int *rep, size_t ne, const int *ev, const char *ea,
+                        double mm)
+{
+  double lo[2] = {HUGE_VAL, HUGE_VAL}, hi[2] = {-HUGE_VAL, -HUGE_VAL}, pad = 5;
+  for (int i = 0; i < nu; i++)
+    for (int k = 0; k < 2; k++) lo[k] = fmin(lo[k], m->x[2 * rep[i] + k]), hi[k] = fmax(hi[k], m->x[2 * rep[i] + k]);
+  double W = (hi[0] - lo[0]) * mm + 2 * pad, H = (hi[1] - lo[1]) * mm + 2 * pad;
+  cf_bp(o, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+  cf_bp(o, "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%.6fmm\" height=\"%.6fmm\" viewBox=\"0 0 %.6f %.6f\">\n", W, H,
+        W, H);
+  cf_bp(o, "  <title>curvefold %s: cutting pattern, %.6g mm per unit length</title>\n", CF_VERSION, mm);
+  static const struct {
+    char a;
+    const char *id, *style;
+  } groups[4] = {{'B', "cut", "stroke=\"#000000\" stroke-width=\"0.1\""},
+                 {'M', "mountain", "stroke=\"#e00000\" stroke-width=\"0.2\" stroke-dasharray=\"3 1 0.5 1\""},
+                 {'V', "valley", "stroke=\"#0000e0\" stroke-width=\"0.2\" stroke-dasharray=\"2 1\""},
+                 {'U', "unassigned", "stroke=\"#00a000\" stroke-width=\"0.2\""}};
+  for (int g = 0; g < 4; g++) {
+    cf_bp(o, "  <g id=\"%s\" fill=\"none\" stroke-linecap=\"round\" %s>\n", groups[g].id, groups[g].style);
+    for (size_t e = 0; e < ne; e++) {
+      if (ea[e] != groups[g].a) continue;
+      const double *p = &m->x[2 * rep[ev[2 * e]]], *q = &m->x[2 * rep[ev[2 * e + 1]]];
+      cf_bp(o, "    <line x1=\"%.4f\" y1=\"%.4f\" x2=\"%.4f\" y2=\"%.4f\"/>\n", (p[0] - lo[0]) * mm + pad,
+            (hi[1] - p[1]) * mm + pad, (q[0] - lo[0]) * mm + pad, (hi[1] - q[1]) * mm + pad);
+    }
+    cf_bp(o, "  </g>\n");
+  }
+  cf_bp(o, "</svg>\n");
+}
+
+cf_status cf_write_svg(const cf_mesh *m, double mm_per_unit, const char *path)
+{
+  if (!(mm_per_unit > 0) || !isfinite(mm_per_unit)) return CF_EINVAL;
+  return write_fold_generic(m, path, mm_per_unit);
 }
 
 /* ---------------------------------------------------------------- pictures */
