@@ -171,6 +171,15 @@ expect 2 'the thickness is <= 0 there .*sheet field' "a sheet thickness <= 0 som
 ok "[ ! -e $T/bad ]" "failed designs write nothing"
 expect 0 'thickness: left profile h\(s\), Bernstein; right sheet h\(x, y\), numerical' "energy names each tile's thickness model" -- energy "$A" --set 'tiles.left.thickness={bernstein: [1, 2]}' --set 'tiles.right.thickness={sheet: "1 + 0.1*x"}'
 expect 0 '"thickness":"constant"' "energy --json names the thickness model" -- energy "$A" --json
+# --json failures: one JSON object on stdout (stderr keeps the sentence), with the exit code and where
+export JOUT
+JOUT=$($RUN "$CF" energy "$A" --set crease.folded.tau=-5 --json 2>/dev/null); jrc=$?
+ok "[ $jrc -eq 3 ] && $PY -c 'import json,os; d=json.loads(os.environ[\"JOUT\"]); e=d[\"error\"]; assert d[\"schema_version\"]==1 and e[\"exit\"]==3 and e[\"code\"]==\"cross\" and e[\"side\"]==\"left\" and 0<e[\"s\"]<2'" "energy --json of a state that is no fold prints the error as JSON (exit 3, the tile and the s)"
+printf 'crease: [1,\n' > "$T/badj.yaml"
+JOUT=$($RUN "$CF" check "$T/badj.yaml" --json 2>/dev/null); jrc=$?
+ok "[ $jrc -eq 2 ] && $PY -c 'import json,os; e=json.loads(os.environ[\"JOUT\"])[\"error\"]; assert e[\"exit\"]==2 and e[\"line\"]==2 and e[\"column\"]==1 and e[\"file\"].endswith(\"badj.yaml\")'" "check --json of malformed YAML prints the error as JSON with its line and column"
+JOUT=$($RUN "$CF" check "$A" --json); jrc=$?
+ok "[ $jrc -eq 0 ] && $PY -c 'import json,os; d=json.loads(os.environ[\"JOUT\"]); assert d[\"valid\"] and d[\"kind\"]==\"crease\" and len(d[\"tiles\"])==2'" "check --json prints the summary as one JSON object"
 expect 0 'right tile: .*thickness sheet field h\(x, y\)' "check names a sheet thickness field" -- check "$A" --set 'tiles.right.thickness={sheet: "1 + x"}'
 expect 0 'left tile: .*profile h\(s\) \(Bernstein\)' "check names a Bernstein profile" -- check "$A" --set-file "$T/des2/overrides.txt"
 

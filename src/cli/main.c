@@ -20,6 +20,7 @@
 #include <unistd.h>
 
 enum { EXIT_OK = 0, EXIT_INTERNAL = 1, EXIT_USAGE = 2, EXIT_DOMAIN = 3 };
+static int json_errors; /* --json: failures also as JSON on stdout (json_error) */
 #define MAX_SETS 256
 #define MAX_SET_FILES 16
 /* a --set-file holds at most MAX_SETS lines of overrides: 1 MiB is far more than they need, and
@@ -53,7 +54,7 @@ static const char *usage_energy =
     "usage: curvefold energy FILE [--t T] [--set KEY.PATH=VALUE]... [--json]\n"
     "  --t T          folding time (default: the file's t, else 0)\n"
     "  --set K=V      override a value of the file, e.g. --set crease.folded.kappa=2\n"
-    "  --json         print one JSON object instead of text\n";
+    "  --json         print one JSON object instead of text (a failure: {\"schema_version\":1,\"error\":{...}})\n";
 static const char *usage_shape =
     "usage: curvefold shape FILE [--t T] [--set KEY.PATH=VALUE]... --out DIR [--ns N] [--nv N] [--ascii] [--svg-scale MM]\n"
     "  --out DIR      output folder (created if missing): flat.vtp folded.vtp folded.obj shape.fold\n"
@@ -144,8 +145,9 @@ static const char *usage_design =
     "  cannot be met on its face (budget vs bounds); 3 the goal is not reached, or a state is no fold\n";
 
 static const char *usage_check =
-    "usage: curvefold check FILE [--set KEY.PATH=VALUE]...\n"
-    "  validates FILE: keys, types, ranges, expressions; prints a summary\n";
+    "usage: curvefold check FILE [--set KEY.PATH=VALUE]... [--json]\n"
+    "  validates FILE: keys, types, ranges, expressions; prints a summary\n"
+    "  --json         the summary, or the error, as one JSON object on stdout\n";
 
 typedef struct {
   const char *cmd, *file, *out;
@@ -404,8 +406,9 @@ static int parse_args(int argc, char **argv, args *a, const char *usage)
     if (strcmp(o, "--help") == 0 || strcmp(o, "-h") == 0) {
       fputs(usage, stdout);
       return EXIT_OK; /* no exit(): the caller frees what the arguments read (found by fuzz_cli) */
-    } else if (strcmp(o, "--json") == 0 && a->cmd[0] == 'e') {
+    } else if (strcmp(o, "--json") == 0 && (a->cmd[0] == 'e' || strcmp(a->cmd, "check") == 0)) {
       a->json = 1;
+      json_errors = 1;
     } else if (strcmp(o, "--t") == 0 && strcmp(a->cmd, "check") != 0) {
       if (!more || !parse_double(argv[++i], &a->t))
         return usage_error(usage, "--t needs a finite number, got \"%s\"", more ? argv[i] : "");
@@ -574,12 +577,48 @@ static int parse_args(int argc, char **argv, args *a, const char *usage)
   return -1;
 }
 
+/* --json (energy, check): failures are also one JSON object on stdout, for the scripts that read
+ * it: {"schema_version": 1, "error": {"code", "exit", "message", "file", "line", "column", "key",
+ * "side", "s"}} (line, column 0 where unknown; side and s where a fold fails) */
+static void json_str(const char *s)
+{
+  putchar('"');
+  for (const unsigned char *c = (const unsigned char *)s; *c; c++) {
+    if (*c == '"' || *c == '\\') printf("\\%c", *c);
+    else if (*c < 0x20 || *c == 0x7f) printf("\\u%04x", *c);
+    else putchar(*c);
+  }
+  putchar('"');
+}
+
+static void json_error(cf_status code, int exit_code, const char *message, const char *file, int line, int col,
+                       const char *key, const char *side, double s)
+{
+  if (!json_errors) return;
+  printf("{\"schema_version\":1,\"error\":{\"code\":");
+  json_str(cf_status_name(code));
+  printf(",\"exit\":%d,\"message\":", exit_code);
+  json_str(message);
+  printf(",\"file\":");
+  json_str(file ? file : "");
+  printf(",\"line\":%d,\"column\":%d,\"key\":", line, col);
+  json_str(key ? key : "");
+  if (side) {
+    printf(",\"side\":");
+    json_str(side);
+    printf(",\"s\":%.17g", s);
+  }
+  printf("}}\n");
+}
+
 static int report_input(const cf_diag *d, cf_status st)
 {
   if (st == CF_ENOMEM) {
     fprintf(stderr, "curvefold: out of memory\n");
+    json_error(st, EXIT_INTERNAL, "out of memory", d->file, 0, 0, NULL, NULL, 0);
     return EXIT_INTERNAL;
   }
+  json_error(st, EXIT_USAGE, d->msg, d->file, d->line, d->col, d->key, NULL, 0);
   if (d->line > 0)
     fprintf(stderr, "%s:%d:%d: %s", d->file, d->line, d->col, d->msg);
   else
@@ -589,7 +628,17 @@ static int report_input(const cf_diag *d, cf_status st)
   return EXIT_USAGE;
 }
 
+static int report_energy_failure_text(const char *file, const cf_energy *e);
 static int report_energy_failure(const char *file, const cf_energy *e)
+{
+  int rc = report_energy_failure_text(file, e);
+  char msg[256];
+  snprintf(msg, sizeof msg, "%s", cf_strerror(e->status));
+  json_error(e->status, rc, msg, file, 0, 0, NULL, cf_side_name(e->fail_side), e->fail_s);
+  return rc;
+}
+
+static int report_energy_failure_text(const char *file, const cf_energy *e)
 {
   cf_status st = e->status;
   if (cf_status_is_domain(st)) {
@@ -1216,6 +1265,14 @@ static int cmd_structure(const args *a, cf_problem *p)
   double rise = 0, reach = 0;
   if (rotation) cf_tcell_rise_reach(c, &rise, &reach);
   if (a->cmd[0] == 'c') {
+    if (a->json) {
+      printf("{\"schema_version\":1,\"file\":");
+      json_str(a->file);
+      printf(",\"valid\":true,\"kind\":\"structure\",\"group\":");
+      json_str(gname);
+      printf(",\"copies\":[%d,%d],\"s\":[%.17g,%.17g]}\n", p->copies[0], p->copies[1], c->s1, c->s2);
+      return EXIT_OK;
+    }
     printf("%s: valid problem\n  %s structure: %d x %d cells, crease s in [%.17g, %.17g]\n", a->file, gname, p->copies[0],
            p->copies[1], c->s1, c->s2);
     return EXIT_OK;
@@ -1467,6 +1524,13 @@ static int vertex_loops_report(const args *a, const cf_miura *m, const cf_tcheck
   int nm = 0, nvl = 0;
   for (int j = 0; j < m->n; j++) nvl += m->valley[j], nm += !m->valley[j];
   const char *method = "ruling loops, exact log-form 1-D integral (CVODES quadrature)";
+  if (a->cmd[0] == 'c' && a->json) {
+    printf("{\"schema_version\":1,\"file\":");
+    json_str(a->file);
+    printf(",\"valid\":true,\"kind\":\"vertex\",\"loops\":true,\"creases\":%d,\"s\":[0,%.17g],\"cell\":%s}\n", m->n,
+           m->length, m->lcell ? "true" : "false");
+    return EXIT_OK;
+  }
   if (a->cmd[0] == 'c') {
     printf("%s: valid problem\n  curved Miura vertex with ruling loops: %d creases, s in [0, %.17g]\n", a->file, m->n,
            m->length);
@@ -1586,6 +1650,13 @@ static int cmd_vertex(const args *a, cf_problem *p)
     else if (m->valley[j]) nvl++;
     else nm++;
   }
+  if (a->cmd[0] == 'c' && a->json) {
+    printf("{\"schema_version\":1,\"file\":");
+    json_str(a->file);
+    printf(",\"valid\":true,\"kind\":\"vertex\",\"loops\":false,\"creases\":%d,\"s\":[%.17g,%.17g],\"vertex_s\":%.17g,"
+           "\"cells\":%d}\n", m->n, m->u1, m->u2, m->uv, m->copies);
+    return EXIT_OK;
+  }
   if (a->cmd[0] == 'c') {
     printf("%s: valid problem\n  curved Miura vertex: %d creases, sheet s in [%.17g, %.17g], vertex at s = %.17g, %d cell%s\n",
            a->file, m->n, m->u1, m->u2, m->uv, m->copies, m->copies == 1 ? "" : "s");
@@ -1667,6 +1738,18 @@ static int cmd_vertex(const args *a, cf_problem *p)
 static int cmd_check(const args *a, const cf_problem *p)
 {
   const char *kind[5] = {"number", "expression", "table", "legendre series", "bernstein series"};
+  if (a->json) {
+    printf("{\"schema_version\":1,\"file\":");
+    json_str(a->file);
+    printf(",\"valid\":true,\"kind\":\"crease\",\"s\":[%.17g,%.17g],\"mode\":\"%s\",\"kappa\":\"%s\",\"tau\":\"%s\",\"tiles\":[",
+           p->crease.s1, p->crease.s2, p->crease.gamma ? "design" : "folding", kind[cf_field_get_kind(p->crease.kappa)],
+           kind[cf_field_get_kind(p->crease.tau)]);
+    for (int i = 0; i < 2; i++)
+      printf("%s{\"side\":\"%s\",\"boundary_pieces\":%zu,\"thickness\":\"%s\"}", i ? "," : "", cf_side_name((cf_side)i),
+             p->tile[i].boundary.n, p->tile[i].h ? "profile" : p->tile[i].hx ? "sheet field" : "constant");
+    printf("],\"branch\":\"%c\",\"modulus\":%.17g}\n", p->branch == CF_BRANCH_A ? 'A' : 'B', p->modulus);
+    return EXIT_OK;
+  }
   printf("%s: valid problem\n", a->file);
   printf("  crease s in [%.17g, %.17g], %s mode\n", p->crease.s1, p->crease.s2,
          p->crease.gamma ? "design (gamma given)" : "folding (kappa0 given)");
@@ -1698,10 +1781,12 @@ static int run_with_plan(run_ctx *r, int (*cmd)(const args *, cf_problem *, cf_p
   cf_status st = cf_plan_alloc(r->p, &plan);
   if (st != CF_OK && cf_status_is_domain(st)) { /* e.g. gamma = pi/2: the state is no fold (exit 3) */
     fprintf(stderr, "%s: not an isometric fold: %s (found while planning the crease)\n", r->a->file, cf_strerror(st));
+    json_error(st, EXIT_DOMAIN, cf_strerror(st), r->a->file, 0, 0, NULL, NULL, 0);
     return EXIT_DOMAIN;
   }
   if (st != CF_OK) {
     fprintf(stderr, "%s: cannot plan the problem: %s\n", r->a->file, cf_strerror(st));
+    json_error(st, st == CF_EINVAL ? EXIT_USAGE : EXIT_INTERNAL, cf_strerror(st), r->a->file, 0, 0, NULL, NULL, 0);
     return st == CF_EINVAL ? EXIT_USAGE : EXIT_INTERNAL;
   }
   int rc = cmd(r->a, r->p, plan);
