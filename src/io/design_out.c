@@ -40,7 +40,7 @@ static cf_status design_json(const cf_problem *p, const cf_design *r, const cf_d
   char *tmp;
   FILE *f = cf_atomic_open(path, &tmp);
   if (!f) return CF_EIO;
-  fprintf(f, "{\n  \"problem\": ");
+  fprintf(f, "{\n  \"schema_version\": 1,\n  \"problem\": ");
   cf_json_str(f, problem_file);
   fprintf(f, ",\n  \"version\": \"%s\",\n  \"model\": ", CF_VERSION);
   cf_json_str(f, r->model_name);
@@ -343,7 +343,7 @@ cf_status cf_write_tdesign_files(const cf_tdesign *r, const cf_design_opts *o, c
   cf_tdesign_list(r, hl, sizeof hl);
   const char *goal = o->goal == CF_GOAL_STIFFNESS ? "stiffness" : "profile";
   size_t L = (size_t)snprintf(b, cap,
-                              "{\"problem\":\"%s\",\"goal\":\"%s\",\"model\":\"tile\",\"thickness\":[%s],"
+                              "{\"schema_version\":1,\"problem\":\"%s\",\"goal\":\"%s\",\"model\":\"tile\",\"thickness\":[%s],"
                               "\"goal_before\":%.17g,\"goal_after\":%.17g,\"worst_after\":%.17g,\"volume_before\":%.17g,"
                               "\"volume_after\":%.17g,\"model_vs_engine\":%.3g,\"gradient_vs_fd\":%.3g,\"verified\":%s,"
                               "\"algorithm\":\"%s\",\"evaluations\":%d,\"rows\":[",

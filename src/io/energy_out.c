@@ -15,7 +15,7 @@ const char *cf_tile_thickness_model(const cf_tile *t)
 cf_status cf_energy_json(const cf_problem *p, const cf_energy *e, double t, char *buf, size_t cap)
 {
   cf_buf o = {0};
-  cf_bp(&o, "{\"tiles\":[");
+  cf_bp(&o, "{\"schema_version\":1,\"tiles\":[");
   for (int i = 0; i < 2; i++)
     cf_bp(&o, "%s{\"side\":\"%s\",\"surface\":%d,\"energy\":%.17g,\"abserr\":%.3g,\"panels\":%d,"
           "\"evals\":%d,\"kinks\":%zu,\"thickness\":\"%s\"}",

@@ -61,7 +61,7 @@ static cf_status path_json(const cf_path *r, const cf_path_opts *o, const char *
   char *tmp;
   FILE *f = cf_atomic_open(path, &tmp);
   if (!f) return CF_EIO;
-  fprintf(f, "{\n  \"curvefold\": \"%s\",\n  \"problem\": ", CF_VERSION);
+  fprintf(f, "{\n  \"schema_version\": 1,\n  \"curvefold\": \"%s\",\n  \"problem\": ", CF_VERSION);
   cf_json_str(f, problem ? problem : "");
   fprintf(f, ",\n  \"kind\": \"%s\",\n", r->fixed ? "fixed" : r->quasistatic ? "quasi-static" : "optimised");
   if (r->quasistatic) {
@@ -409,7 +409,7 @@ static void json_num(cf_buf *o, double v)
 static cf_status kpath_json(const cf_kpath *r, const cf_kpath_opts *opt, const char *problem_file, const char *path)
 {
   cf_buf o = {0};
-  cf_bp(&o, "{\n  \"version\": \"%s\",\n  \"problem\": \"", CF_VERSION);
+  cf_bp(&o, "{\n  \"schema_version\": 1,\n  \"version\": \"%s\",\n  \"problem\": \"", CF_VERSION);
   for (const char *c = problem_file; *c; c++) cf_bp(&o, *c == '"' || *c == '\\' ? "\\%c" : "%c", *c);
   cf_bp(&o, "\",\n  \"keys\": [");
   for (int k = 0; k < r->D; k++) cf_bp(&o, "%s\"%s\"", k ? ", " : "", r->prm[k].path);

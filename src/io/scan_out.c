@@ -23,7 +23,7 @@ cf_status cf_write_scan_json(const cf_scan *r, const char *problem, const char *
   char *tmp;
   FILE *f = cf_atomic_open(path, &tmp);
   if (!f) return CF_EIO;
-  fprintf(f, "{\n  \"curvefold\": \"%s\",\n  \"problem\": ", CF_VERSION);
+  fprintf(f, "{\n  \"schema_version\": 1,\n  \"curvefold\": \"%s\",\n  \"problem\": ", CF_VERSION);
   cf_json_str(f, problem ? problem : "");
   fprintf(f, ",\n  \"overrides\": [");
   for (size_t i = 0; i < nsets; i++) {
