@@ -36,7 +36,9 @@ if(CF_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(CF_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  # -O1: the sanitizers' recommended level (a Debug -O0 build ran the path tests 7x slower than -O2:
+  # 13 minutes of CI); the checks are the same, the frames stay (-fno-omit-frame-pointer)
+  add_compile_options(-O1 -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

@@ -16,7 +16,8 @@ cf_test(test_annulus)
 # the obstacle suite of folding paths (its fast cases; `test_obstacles all` and bench_obstacles: all)
 cf_test(test_obstacles SLOW)
 if(CF_SANITIZE)
-  # instrumented builds run the first case only, on a coarser reference grid
+  # instrumented builds run the first case only, on a coarser reference grid (test_path runs the
+  # same code under the sanitizers: the suite's other cases add only time)
   target_compile_definitions(test_obstacles PRIVATE CF_OBSTACLES_QUICK)
 endif()
 cf_test(test_expr)

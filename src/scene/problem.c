@@ -913,7 +913,7 @@ static cf_status loops_section(const where *w, node *n, cf_miura *m)
                   "crease (numbers or expressions in s, the crease's arc length, and t)", wk.path);
     for (int k = 0; k < 4; k++) {
       where wi;
-      char idx[8];
+      char idx[12];
       snprintf(idx, sizeof idx, "%d", k);
       sub(&wk, idx, &wi);
       if ((st = field(&wi, kn->vals[k], "st", &m->flatk[k])) != CF_OK) return st;
@@ -928,7 +928,7 @@ static cf_status loops_section(const where *w, node *n, cf_miura *m)
                 "(numbers or expressions in s and t)", wc.path);
   for (int k = 0; k < 4; k++) {
     where wi;
-    char idx[8];
+    char idx[12];
     snprintf(idx, sizeof idx, "%d", k);
     sub(&wc, idx, &wi);
     if ((st = field(&wi, cn->vals[k], "st", &m->speedf[k])) != CF_OK) return st;
