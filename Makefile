@@ -76,6 +76,10 @@ demo: build
 	@echo "   checked against the fast-marching reference -> $(OUT)/path (landscape.png, motion.pvd)"
 	$(BUILD)/curvefold path problems/annulus.yaml --set crease.folded.tau=0.8 --objective integral \
 	  --reference 401 --out $(OUT)/path
+	@echo "== a path around an obstacle: the helix's crease would pass through itself near tau = 0, so the"
+	@echo "   path from (4.5, 0.6) to (4.5, -0.6) goes around the slit's tip -> $(OUT)/obstacle (landscape.png)"
+	$(BUILD)/curvefold path problems/helix-obstacle.yaml --start-t 0 --objective integral \
+	  --kappa-range 3.4:5 --tau-range -0.75:0.75 --reference 401 --out $(OUT)/obstacle
 	@echo "== thickness design: make problems/two-branches.yaml (gamma' != 0) prefer its dearer branch B along the"
 	@echo "   folding, per tile and with an 8-term Bernstein profile h(s) -> $(OUT)/design, $(OUT)/design-profile"
 	$(BUILD)/curvefold design problems/two-branches.yaml --target-branch B --out $(OUT)/design
