@@ -10,45 +10,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-typedef struct {
-  double key;
-  int node;
-} heap_item;
-
-static void heap_push(heap_item *h, long *n, heap_item it)
-{
-  long i = (*n)++;
-  h[i] = it;
-  while (i > 0) {
-    long p = (i - 1) / 2;
-    if (h[p].key <= h[i].key) break;
-    heap_item t = h[p];
-    h[p] = h[i];
-    h[i] = t;
-    i = p;
-  }
-}
-
-static heap_item heap_pop(heap_item *h, long *n)
-{
-  heap_item top = h[0];
-  h[0] = h[--(*n)];
-  long i = 0;
-  for (;;) {
-    long l = 2 * i + 1, rr = l + 1, m = i;
-    if (l < *n && h[l].key < h[m].key) m = l;
-    if (rr < *n && h[rr].key < h[m].key) m = rr;
-    if (m == i) break;
-    heap_item t = h[m];
-    h[m] = h[i];
-    h[i] = t;
-    i = m;
-  }
-  return top;
-}
-
 /* fast marching from s0 until s1 is accepted: T (nn) the arrival times, HUGE_VAL unreached */
-static void march(const cf_grid *g, int s0, int s1, double *T, heap_item *heap, long cap)
+static void march(const cf_grid *g, int s0, int s1, double *T, cf_heap_item *heap, long cap)
 {
   int nx = g->nx, ny = g->ny;
   long nn = (long)nx * ny, hn = 0;
@@ -57,9 +20,9 @@ static void march(const cf_grid *g, int s0, int s1, double *T, heap_item *heap, 
   if (!done) return;
   const double hx = g->H[0], hy = g->H[1];
   T[s0] = 0;
-  heap_push(heap, &hn, (heap_item){0, s0});
+  cf_heap_push(heap, &hn, (cf_heap_item){0, s0});
   while (hn > 0) {
-    heap_item it = heap_pop(heap, &hn);
+    cf_heap_item it = cf_heap_pop(heap, &hn);
     int u = it.node;
     if (done[u] || it.key > T[u]) continue;
     done[u] = 1;
@@ -95,7 +58,7 @@ static void march(const cf_grid *g, int s0, int s1, double *T, heap_item *heap, 
       }
       if (tv < T[v]) {
         T[v] = tv;
-        if (hn < cap) heap_push(heap, &hn, (heap_item){tv, v});
+        if (hn < cap) cf_heap_push(heap, &hn, (cf_heap_item){tv, v});
       }
     }
   }
@@ -105,7 +68,7 @@ static void march(const cf_grid *g, int s0, int s1, double *T, heap_item *heap, 
 /* Dijkstra from s0 until s1 is settled over the nodes that are ok and (emax finite) have E <= emax:
  * minimax (barrier) or trapezoid edge costs (the integral) */
 static void dijkstra(const cf_grid *g, int s0, int s1, int barrier, double emax, double *cost, int *prev,
-                     heap_item *heap, long cap)
+                     cf_heap_item *heap, long cap)
 {
   int nx = g->nx, ny = g->ny;
   long nn = (long)nx * ny, hn = 0;
@@ -116,9 +79,9 @@ static void dijkstra(const cf_grid *g, int s0, int s1, int barrier, double emax,
                                 {2, 1}, {2, -1}, {-2, 1}, {-2, -1}, {1, 2}, {1, -2}, {-1, 2}, {-1, -2}};
 #define USABLE(v) (g->ok[v] && !(g->E[v] > emax))
   cost[s0] = barrier ? g->E[s0] : 0;
-  heap_push(heap, &hn, (heap_item){cost[s0], s0});
+  cf_heap_push(heap, &hn, (cf_heap_item){cost[s0], s0});
   while (hn > 0) {
-    heap_item it = heap_pop(heap, &hn);
+    cf_heap_item it = cf_heap_pop(heap, &hn);
     int u = it.node;
     if (it.key > cost[u]) continue;
     if (u == s1) break;
@@ -141,7 +104,7 @@ static void dijkstra(const cf_grid *g, int s0, int s1, int barrier, double emax,
       if (nc < cost[v]) {
         cost[v] = nc;
         prev[v] = u;
-        if (hn < cap) heap_push(heap, &hn, (heap_item){nc, v});
+        if (hn < cap) cf_heap_push(heap, &hn, (cf_heap_item){nc, v});
       }
     }
   }
@@ -159,7 +122,7 @@ cf_status cf_grid_search(const cf_grid *g, int s0, int s1, double *value, int **
   if (!g->ok[s0] || !g->ok[s1]) return CF_ENOPATH;
   double *cost = malloc((size_t)nn * sizeof *cost);
   int *prev = malloc((size_t)nn * sizeof *prev);
-  heap_item *heap = malloc((size_t)cap * sizeof *heap);
+  cf_heap_item *heap = malloc((size_t)cap * sizeof *heap);
   cf_status st = CF_OK;
   if (!cost || !prev || !heap) {
     st = CF_ENOMEM;
@@ -176,19 +139,7 @@ cf_status cf_grid_search(const cf_grid *g, int s0, int s1, double *value, int **
    * the one of least integral inside the sublevel set {E <= value} (a short path, the same for
    * every grid that resolves the set: the optimiser's start, which a wandering minimax path is not) */
   if (barrier && nodes) dijkstra(g, s0, s1, 0, *value, cost, prev, heap, cap);
-  if (nodes) {
-    int plen = 0;
-    for (int v = s1; v >= 0; v = prev[v]) plen++;
-    int *pn = malloc((size_t)plen * sizeof *pn);
-    if (!pn) {
-      st = CF_ENOMEM;
-      goto out;
-    }
-    int ii = plen - 1;
-    for (int v = s1; v >= 0; v = prev[v], ii--) pn[ii] = v;
-    *nodes = pn;
-    *nnodes = plen;
-  }
+  if (nodes && (st = cf_prev_path(prev, s1, nodes, nnodes)) != CF_OK) goto out;
   if (!barrier || T) {
     double *Tm = T ? T : cost;
     march(g, s0, s1, Tm, heap, cap);

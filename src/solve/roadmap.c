@@ -10,43 +10,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-typedef struct {
-  double key;
-  int node;
-} rm_item;
-
-static void rm_push(rm_item *h, long *n, rm_item it)
-{
-  long i = (*n)++;
-  h[i] = it;
-  while (i > 0) {
-    long p = (i - 1) / 2;
-    if (h[p].key <= h[i].key) break;
-    rm_item t = h[p];
-    h[p] = h[i];
-    h[i] = t;
-    i = p;
-  }
-}
-
-static rm_item rm_pop(rm_item *h, long *n)
-{
-  rm_item top = h[0];
-  h[0] = h[--(*n)];
-  long i = 0;
-  for (;;) {
-    long l = 2 * i + 1, r = l + 1, m = i;
-    if (l < *n && h[l].key < h[m].key) m = l;
-    if (r < *n && h[r].key < h[m].key) m = r;
-    if (m == i) break;
-    rm_item t = h[m];
-    h[m] = h[i];
-    h[i] = t;
-    i = m;
-  }
-  return top;
-}
-
 struct cf_roadmap_plan {
   int n, k;
   int *nb;            /* n x k neighbour indices (-1: none) */
@@ -168,15 +131,15 @@ static int edge(const cf_roadmap *g, cf_roadmap_plan *pl, int a, int j, double *
 /* Dijkstra: barrier (minimax of the edges' peaks) or the sum of the edges' integrals over edges
  * whose peak is at most emax; banned nodes (may be NULL) are not entered */
 static void search(const cf_roadmap *g, cf_roadmap_plan *pl, int s0, int s1, int barrier, double emax,
-                   const unsigned char *banned, double *cost, int *prev, rm_item *heap, long cap)
+                   const unsigned char *banned, double *cost, int *prev, cf_heap_item *heap, long cap)
 {
   int n = pl->n;
   long hn = 0;
   for (int i = 0; i < n; i++) cost[i] = HUGE_VAL, prev[i] = -1;
   cost[s0] = barrier ? g->E0 : 0;
-  rm_push(heap, &hn, (rm_item){cost[s0], s0});
+  cf_heap_push(heap, &hn, (cf_heap_item){cost[s0], s0});
   while (hn > 0) {
-    rm_item it = rm_pop(heap, &hn);
+    cf_heap_item it = cf_heap_pop(heap, &hn);
     int u = it.node;
     if (it.key > cost[u]) continue;
     if (u == s1) break;
@@ -189,7 +152,7 @@ static void search(const cf_roadmap *g, cf_roadmap_plan *pl, int s0, int s1, int
       if (nc < cost[v]) {
         cost[v] = nc;
         prev[v] = u;
-        if (hn < cap) rm_push(heap, &hn, (rm_item){nc, v});
+        if (hn < cap) cf_heap_push(heap, &hn, (cf_heap_item){nc, v});
       }
     }
   }
@@ -205,7 +168,7 @@ cf_status cf_roadmap_search(const cf_roadmap *g, cf_roadmap_plan *pl, int s0, in
   *nnodes = 0;
   double *cost = malloc((size_t)n * sizeof *cost);
   int *prev = malloc((size_t)n * sizeof *prev);
-  rm_item *heap = malloc((size_t)cap * sizeof *heap);
+  cf_heap_item *heap = malloc((size_t)cap * sizeof *heap);
   cf_status st = CF_OK;
   if (!cost || !prev || !heap) {
     st = CF_ENOMEM;
@@ -218,17 +181,7 @@ cf_status cf_roadmap_search(const cf_roadmap *g, cf_roadmap_plan *pl, int s0, in
   }
   *value = cost[s1];
   if (g->barrier) search(g, pl, s0, s1, 0, *value, banned, cost, prev, heap, cap);
-  int len = 0;
-  for (int v = s1; v >= 0; v = prev[v]) len++;
-  int *pn = malloc((size_t)len * sizeof *pn);
-  if (!pn) {
-    st = CF_ENOMEM;
-    goto out;
-  }
-  int i = len - 1;
-  for (int v = s1; v >= 0; v = prev[v], i--) pn[i] = v;
-  *nodes = pn;
-  *nnodes = len;
+  st = cf_prev_path(prev, s1, nodes, nnodes);
 out:
   free(cost);
   free(prev);

@@ -5,6 +5,7 @@
 #define CF_SOLVE_INTERNAL_H
 
 #include "base/base.h"
+#include <stdlib.h>
 
 /* nlopt.c: one NLopt minimisation (the callbacks have NLopt's signatures).  Success codes are
  * reported, not trusted: the caller re-checks the result. */
@@ -43,6 +44,59 @@ int cf_nlopt_known(const char *name);
 int cf_nlopt_takes_equality(const char *name);
 int cf_nlopt_unboxed(const char *name);
 int cf_nlopt_same(const char *a, const char *b);
+/* ---------------------------------------------------------------- the searches' shared parts */
+/* a binary min-heap of (key, node), for the Dijkstra and fast-marching searches (grid.c, roadmap.c) */
+typedef struct {
+  double key;
+  int node;
+} cf_heap_item;
+
+static inline void cf_heap_push(cf_heap_item *h, long *n, cf_heap_item it)
+{
+  long i = (*n)++;
+  h[i] = it;
+  while (i > 0) {
+    long p = (i - 1) / 2;
+    if (h[p].key <= h[i].key) break;
+    cf_heap_item t = h[p];
+    h[p] = h[i];
+    h[i] = t;
+    i = p;
+  }
+}
+
+static inline cf_heap_item cf_heap_pop(cf_heap_item *h, long *n)
+{
+  cf_heap_item top = h[0];
+  h[0] = h[--(*n)];
+  long i = 0;
+  for (;;) {
+    long l = 2 * i + 1, r = l + 1, m = i;
+    if (l < *n && h[l].key < h[m].key) m = l;
+    if (r < *n && h[r].key < h[m].key) m = r;
+    if (m == i) break;
+    cf_heap_item t = h[m];
+    h[m] = h[i];
+    h[i] = t;
+    i = m;
+  }
+  return top;
+}
+
+/* the node path that ends at s1 through prev[] (-1: the start), start first, malloc'd */
+static inline cf_status cf_prev_path(const int *prev, int s1, int **nodes, int *nnodes)
+{
+  int len = 0;
+  for (int v = s1; v >= 0; v = prev[v]) len++;
+  int *pn = malloc((size_t)len * sizeof *pn);
+  if (!pn) return CF_ENOMEM;
+  int i = len - 1;
+  for (int v = s1; v >= 0; v = prev[v], i--) pn[i] = v;
+  *nodes = pn;
+  *nnodes = len;
+  return CF_OK;
+}
+
 /* ---------------------------------------------------------------- grid searches (grid.c) */
 /* States on an nx x ny grid (node i + nx j), energies E and feasibility ok; H the steps in the
  * metric's units (an edge (di, dj) has length |(H0 di, H1 dj)|). */
