@@ -196,33 +196,41 @@ hcase 2 'needs --out' - "shape without --out" -- shape "$A"
 hcase 2 'needs --out' - "scan without --out" -- scan "$A" --x t=0:1:3
 
 # ---------------------------------------------------------------- stored work: resume, lock, temporaries
-SC=(scan "$A" --x crease.folded.kappa=1:2:20 --y crease.folded.tau=-1:1:20 --chunk 100 --quiet)
+SC=(scan "$A" --x crease.folded.kappa=1:2:20 --y crease.folded.tau=-1:1:20 --chunk 100 --quiet --keep-chunks)
 fresh_scan() { rm -rf "$SB/st"; "$CF" "${SC[@]}" --out st > /dev/null 2>&1; }
-# damage DESCRIPTION PATTERN PYTHON: damage chunk 1 with PYTHON (lines in L, the file's lines), resume
+# damage DESCRIPTION PATTERN PYTHON: damage chunk 1 (a binary chunk of 100 points: b, its bytes;
+# H = 56 header bytes, S = 400 status bytes, then 8 doubles per point, a 24-byte footer; crc(b)
+# re-signs b as the writer would), then resume
 damage() {
   fresh_scan
-  $PY - "$SB/st/chunks/chunk-0000001.csv" <<PYEOF
-import sys
+  $PY - "$SB/st/chunks/chunk-0000001.bin" "$SB/st/chunks/chunk-0000002.bin" <<PYEOF
+import sys, struct, zlib
 p = sys.argv[1]
-L = open(p, 'rb').read().split(b'\n')
+b = bytearray(open(p, 'rb').read())
+other = open(sys.argv[2], 'rb').read()
+H, S = 56, 400
+def crc(b):
+    b[-24 + 16:-24 + 20] = struct.pack('<I', zlib.crc32(bytes(b[:-24])))
+    return b
 $3
-open(p, 'wb').write(b'\n'.join(L))
+open(p, 'wb').write(bytes(b))
 PYEOF
-  hcase 2 "chunk .*chunk-0000001.csv of another scan or damaged: .*($2)" st "--resume refuses a chunk with $1" -- "${SC[@]}" --resume --out st
+  hcase 2 "chunk .*chunk-0000001.bin of another scan or damaged: .*($2)" st "--resume refuses a chunk with $1" -- "${SC[@]}" --resume --out st
 }
-damage "a changed digit" "its footer is not" "i = next(k for k in range(1, len(L)) if b',ok,' in L[k]); j = L[i].index(b',ok,') + 6; L[i] = L[i][:j] + (b'1' if L[i][j:j + 1] != b'1' else b'2') + L[i][j + 1:]"
-damage "a changed axis value" "row 2 \(point 101\) does not begin with the point's axis values" "L[2] = b'9' + L[2][1:]"
-damage "a row hello,world" "row 5 \(point 104\) does not begin" "L[5] = b'hello,world'"
-damage "a changed status" "its footer is not" "i = next(k for k in range(1, len(L)) if b',ok,' in L[k]); L[i] = L[i].replace(b',ok,', b',kappa,', 1)"
-damage "two rows swapped" "row 3 \(point 102\) does not begin" "L[3], L[4] = L[4], L[3]"
-damage "a NUL row" "NUL byte" "L[6] = b'\x00' * 20"
-damage "its last rows cut off" "cut short|has 60 rows; expected 100|footer" "del L[61:]"
-damage "another scan's header" "its header is not this scan" "L[0] = L[0].replace(b' 2 ', b' 2 0', 1)"
-damage "an unknown status" "row [0-9]+ \\(point [0-9]+\\) has no known status" "i = next(k for k in range(1, len(L)) if b',ok,' in L[k]); L[i] = L[i].replace(b',ok,', b',nope,', 1)"
+damage "a changed energy byte" "its footer is not the CRC-32" "b[H + S + 8 * 150] ^= 1"
+damage "a changed status" "its footer is not the CRC-32" "b[H + 4 * 7] ^= 1"
+damage "an unknown status, re-signed" "point 107 has no known status \(77\)" "b[H + 4 * 7:H + 4 * 8] = struct.pack('<i', 77); b = crc(b)"
+damage "its last bytes cut off" "it has [0-9]+ bytes; expected 6880 for 100 points" "b = b[:5000]"
+damage "bytes appended" "it has 6881 bytes; expected 6880" "b += b'x'"
+damage "another scan's header" "its header is not this scan" "b[16] ^= 1; b = crc(b)"
+damage "the next chunk's bytes" "its header is not this scan" "b = bytearray(other)"
+damage "text in it" "it is not a curvefold chunk of format 3" "b = bytearray(b'status,E_left\n' * 500)"
+damage "zeros of the right size" "it is not a curvefold chunk of format 3" "b = bytearray(len(b))"
+damage "the footer's count changed, re-signed" "its footer is not the CRC-32" "b[-16:-8] = struct.pack('<q', 99)"
 fresh_scan
 hcase 0 'scanned 400 points' st "--resume of an intact scan passes" -- "${SC[@]}" --resume --out st
 ok_same=$(cd "$SB/st" && md5sum scan.csv | cut -c1-32)
-touch "$SB/st/chunks/chunk-0000002.csv.tmpAbC123" "$SB/st/scan.csv.tmpXyZ789" "$SB/st/.total.png.tmp"
+touch "$SB/st/chunks/chunk-0000002.bin.tmpAbC123" "$SB/st/scan.csv.tmpXyZ789" "$SB/st/scan.nc.tmpQwE456" "$SB/st/.total.png.tmp" "$SB/st/.plot-rgb-left.tmp"
 hcase 0 'scanned 400 points' st "a resume after a kill removes the temporaries it left" -- "${SC[@]}" --resume --out st
 if [ -z "$(find "$SB/st" -name '*.tmp*')" ]; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL: temporaries survive a --resume: $(find "$SB/st" -name '*.tmp*')"; fi
 if [ "$(cd "$SB/st" && md5sum scan.csv | cut -c1-32)" = "$ok_same" ]; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL: the resumed scan.csv differs"; fi
@@ -238,11 +246,11 @@ if command -v flock > /dev/null; then
 fi
 # a killed rerun into a finished scan's folder leaves no old scan.csv beside the new chunks
 fresh_scan
-{ timeout -s KILL 1 "$CF" scan "$A" --x crease.folded.kappa=1:2:700 --y crease.folded.tau=-1:1:700 --threads 1 --quiet --out st > /dev/null 2>&1; } 2> /dev/null
+{ timeout -s KILL 1 "$CF" scan "$A" --x crease.folded.kappa=1:2:3000 --y crease.folded.tau=-1:1:3000 --threads 1 --quiet --out st > /dev/null 2>&1; } 2> /dev/null
 # timeout -s KILL kills itself too, so the killed scan may still be exiting (an ASan process unmaps
 # terabytes of shadow first): its lock goes when it is gone; wait for that, as a user's next run would
 if command -v flock > /dev/null; then flock -w 20 "$SB/st/.curvefold.lock" true; else sleep 2; fi
-if [ ! -e "$SB/st/scan.csv" ] && [ ! -e "$SB/st/scan.json" ]; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL: a killed rerun left the old scan.csv/scan.json"; fi
+if [ ! -e "$SB/st/scan.csv" ] && [ ! -e "$SB/st/scan.json" ] && [ ! -e "$SB/st/scan.nc" ]; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL: a killed rerun left the old scan.csv/scan.json/scan.nc"; fi
 hcase 2 'chunk .* is incomplete or damaged|another scan or damaged' st "resuming the killed rerun with other axes is refused" -- "${SC[@]}" --resume --out st
 rm -rf "$SB/st"
 
@@ -284,24 +292,18 @@ hcase 0 'scanned 3 points' sf "a scan with --set-file" -- scan "$A" --set-file "
 if grep -q '"overrides": \["material.modulus=2", "material.thickness=1"\]' "$SB/sf/scan.json"; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL: scan.json overrides: $(grep overrides "$SB/sf/scan.json")"; fi
 hcase 0 'scanned 3 points' sf "--resume of a scan with --set-file is its own scan" -- scan "$A" --set-file "$T/sets.txt" --x t=0.5:1.5:3 --quiet --out sf --resume
 rm -rf "$SB/sf"
-# a row longer than a row can be, with a valid CRC: refused, never read past the grid
-"$CF" scan "$A" --x t=0.5:1.5:5 --chunk 2 --quiet --out lr > /dev/null 2>&1
-$PY - "$SB/lr/chunks/chunk-0000002.csv" <<'PYEOF'
-import sys, zlib
+# a chunk that claims other points, with a valid CRC: refused by its header, never read past the grid
+"$CF" scan "$A" --x t=0.5:1.5:5 --chunk 2 --quiet --keep-chunks --out lr > /dev/null 2>&1
+$PY - "$SB/lr/chunks/chunk-0000002.bin" <<'PYEOF'
+import sys, struct, zlib
 p = sys.argv[1]
-head = open(p, 'rb').read().split(b'\n')[0] + b'\n'
-body = head + b'1.5,ok,' + b'1' * 1100 + b'\n'
-open(p, 'wb').write(body + b'# end 1 %08x\n' % zlib.crc32(body))
+b = bytearray(open(p, 'rb').read())
+# chunk 2 holds point 4 only; claim 1000 points of it, with bytes and a CRC to match
+b = b[:40] + struct.pack('<q', 1000) + b[48:56] + bytes(4000) + bytes(64 * 1000)
+b += b'CFEND\0\0\0' + struct.pack('<q', 1000) + struct.pack('<I', zlib.crc32(bytes(b))) + bytes(4)
+open(p, 'wb').write(bytes(b))
 PYEOF
-hcase 2 'row 1 \(point 4\) is longer than a row can be' lr "a chunk row longer than a row, with its CRC, is refused" -- scan "$A" --x t=0.5:1.5:5 --chunk 2 --quiet --out lr --resume
-$PY - "$SB/lr/chunks/chunk-0000002.csv" <<'PYEOF'
-import sys, zlib
-p = sys.argv[1]
-head = open(p, 'rb').read().split(b'\n')[0] + b'\n'
-body = head + b'1\n'
-open(p, 'wb').write(body + b'# end 1 %08x\n' % zlib.crc32(body))
-PYEOF
-hcase 2 'row 1 \(point 4\) does not begin' lr "a chunk row shorter than its axis values is refused" -- scan "$A" --x t=0.5:1.5:5 --chunk 2 --quiet --out lr --resume
+hcase 2 'chunk-0000002.bin of another scan or damaged: its header is not this scan' lr "a chunk that claims 1000 points of a 5-point scan, with its CRC, is refused" -- scan "$A" --x t=0.5:1.5:5 --chunk 2 --quiet --out lr --resume
 rm -rf "$SB/lr"
 mkdir -p "$SB/mixed"; printf 'x' > "$SB/mixed/scan.tmpl"; printf 'x' > "$SB/mixed/left.png"; printf 'x' > "$SB/mixed/.notes.tmp"
 hcase 0 'scanned 3 points' mixed "a scan into a folder of other files leaves them alone" -- scan "$A" --x t=0.5:1.5:3 --quiet --out mixed

@@ -74,6 +74,8 @@ int main(void)
   check_int(cf_scan_run(&p, 2, ax, &o, d1, &d), CF_OK, "a 2-D scan runs on one thread");
   cf_scan r;
   check_int(cf_scan_collect(2, ax, &o, d1, &r, &d), CF_OK, "the chunks are collected");
+  snprintf(path, sizeof path, "%s/scan.csv", d1);
+  check_int(cf_write_scan_csv(&r, path, 1), CF_OK, "scan.csv is written from the collected scan");
   long ok = 0, cross = 0, flat = 0;
   double worst = 0;
   for (long i = 0; i < r.npoints; i++) {
@@ -118,7 +120,8 @@ int main(void)
   cf_scan_collect(2, ax, &o, d2, &r2, &d);
   snprintf(path, sizeof path, "%s/scan.csv", d1);
   snprintf(path2, sizeof path2, "%s/scan.csv", d2);
-  check_true(same_file(path, path2), "1 and 2 threads write identical CSV files");
+  cf_write_scan_csv(&r2, path2, 2);
+  check_true(same_file(path, path2), "1 and 2 threads write identical CSV files (rows formatted on 1 and 2 threads)");
   check_true(memcmp(r.energy, r2.energy, (size_t)r.npoints * 3 * sizeof(double)) == 0,
              "1 and 2 threads give the same bits");
   cf_scan_clear(&r2);
@@ -132,15 +135,16 @@ int main(void)
   o.rank = 0;
   cf_scan_collect(2, ax, &o, d3, &r2, &d);
   snprintf(path2, sizeof path2, "%s/scan.csv", d3);
+  cf_write_scan_csv(&r2, path2, 2);
   check_true(same_file(path, path2), "two processes sharing the chunks write the identical CSV");
   cf_scan_clear(&r2);
 
   /* lose two chunks: collect refuses, resume recomputes just those, the result is identical */
-  snprintf(path2, sizeof path2, "%s/chunks/chunk-0000003.csv", d2);
+  snprintf(path2, sizeof path2, "%s/chunks/chunk-0000003.bin", d2);
   unlink(path2);
-  snprintf(path2, sizeof path2, "%s/chunks/chunk-0000010.csv", d2);
+  snprintf(path2, sizeof path2, "%s/chunks/chunk-0000010.bin", d2);
   unlink(path2);
-  snprintf(path2, sizeof path2, "%s/chunks/chunk-0000000.csv", d2);
+  snprintf(path2, sizeof path2, "%s/chunks/chunk-0000000.bin", d2);
   struct stat before, after;
   stat(path2, &before);
   check_int(cf_scan_collect(2, ax, &o, d2, &r2, &d), CF_EIO, "a scan with missing chunks is not collected");
@@ -152,10 +156,11 @@ int main(void)
              "resuming keeps a finished chunk untouched");
   check_int(cf_scan_collect(2, ax, &o, d2, &r2, &d), CF_OK, "the resumed scan is collected");
   snprintf(path2, sizeof path2, "%s/scan.csv", d2);
+  cf_write_scan_csv(&r2, path2, 2);
   check_true(same_file(path, path2), "the resumed scan equals the uninterrupted one");
   cf_scan_clear(&r2);
   /* a damaged chunk (a truncated file that still has the right header) is never taken */
-  snprintf(path2, sizeof path2, "%s/chunks/chunk-0000001.csv", d2);
+  snprintf(path2, sizeof path2, "%s/chunks/chunk-0000001.bin", d2);
   FILE *f = fopen(path2, "r+b");
   if (f) {
     fseek(f, 0, SEEK_END);
@@ -164,6 +169,9 @@ int main(void)
     truncate(path2, n / 2);
   }
   check_int(cf_scan_collect(2, ax, &o, d2, &r2, &d), CF_EIO, "a truncated chunk is detected");
+  check_true(strstr(d.msg, "chunk-0000001.bin is incomplete or damaged (it has ") != NULL &&
+                 strstr(d.msg, "bytes; expected") != NULL,
+             "the message names the chunk and its size against the expected size");
   o.signature = "another scan";
   check_int(cf_scan_run(&p, 2, ax, &o, d2, &d), CF_EINVAL, "resuming with another scan's chunks is refused");
   check_true(strstr(d.msg, "of another scan or damaged: its header is not this scan") != NULL, "the message says the chunk is another scan's");
@@ -201,6 +209,37 @@ int main(void)
             "an index out of range is refused");
   cf_param_resolve(&p, "tiles.left.boundary.circle.radius", &prm, &d);
   check_int(cf_param_check(&prm, -1, NULL, 0), CF_EINVAL, "a negative radius is refused before any work");
+
+  /* the in-memory grid (the Python package's scan) holds the chunks' bits, NaN for NaN */
+  {
+    size_t N = (size_t)r.npoints;
+    double *E = malloc(3 * N * sizeof *E), *ae = malloc(N * sizeof *ae), *mg = malloc(3 * N * sizeof *mg),
+           *fs = malloc(N * sizeof *fs);
+    int *stt = malloc(N * sizeof *stt);
+    check_int(cf_scan_grid(&p, 2, ax, 2, E, ae, mg, fs, stt), CF_OK, "the grid is computed in memory");
+    check_true(memcmp(E, r.energy, 3 * N * sizeof *E) == 0 && memcmp(ae, r.abserr, N * sizeof *ae) == 0 &&
+                   memcmp(mg, r.margin, 3 * N * sizeof *mg) == 0 && memcmp(fs, r.fail_s, N * sizeof *fs) == 0 &&
+                   memcmp(stt, r.status, N * sizeof *stt) == 0,
+               "cf_scan_grid gives the same bytes as the collected chunks, every column");
+    free(E), free(ae), free(mg), free(fs), free(stt);
+  }
+  /* a finished scan's chunks go, and chunks/ with them; a user's file there stays */
+  o.signature = "test";
+  o.chunk = 37;
+  cf_scan_remove_chunks(2, ax, &o, d1);
+  snprintf(path, sizeof path, "%s/chunks", d1);
+  struct stat cs;
+  check_true(stat(path, &cs) != 0, "removing a finished scan's chunks removes chunks/");
+  cf_scan_opts o3 = o;
+  o3.size = 1, o3.rank = 0, o3.resume = 0, o3.threads = 1;
+  cf_scan_run(&p, 2, ax, &o3, d1, &d);
+  snprintf(path, sizeof path, "%s/chunks/notes.txt", d1);
+  FILE *nf = fopen(path, "w");
+  if (nf) fputs("mine\n", nf), fclose(nf);
+  cf_scan_remove_chunks(2, ax, &o3, d1);
+  check_true(stat(path, &cs) == 0, "a user's file in chunks/ stays (and so does the folder)");
+  snprintf(path, sizeof path, "%s/chunks/chunk-0000000.bin", d1);
+  check_true(stat(path, &cs) != 0, "while the chunks go");
 
   cf_scan_clear(&r);
   cf_problem_clear(&p);

@@ -1,7 +1,9 @@
 #!/bin/bash
 # curvefold scan end to end: every grid value equals the single-point energy bit for bit,
 # bad axes fail before any work, threads and MPI ranks give identical files, a scan killed
-# with SIGKILL and resumed equals an uninterrupted one, and the pictures are written.
+# with SIGKILL and resumed equals an uninterrupted one, and the pictures are written; scan.nc
+# opens in xarray and VTK with scan.csv's values bit for bit (tests/check_netcdf.py), scan.csv is
+# written by default up to 100000 points and on --csv, chunks/ goes after a finished scan.
 # usage: test_scan_cli.sh CURVEFOLD PROBLEMS_DIR
 set -u
 CF=$1
@@ -21,7 +23,8 @@ A=$PROBLEMS/annulus.yaml
 
 # every grid value is the single-point energy, bit for bit (%.17g round-trips doubles)
 $RUN "$CF" scan "$W" --x crease.folded.tau=-0.4:0.4:5 --y t=0.5:1:3 --out "$T/w" --quiet > /dev/null
-ok "[ -s $T/w/scan.csv ] && [ -s $T/w/scan.json ]" "a 2-D scan writes scan.csv and scan.json"
+ok "[ -s $T/w/scan.csv ] && [ -s $T/w/scan.json ] && [ -s $T/w/scan.nc ]" "a 2-D scan writes scan.nc, scan.csv and scan.json"
+ok "[ ! -e $T/w/chunks ]" "a finished scan removes its chunks"
 ok "[ -s $T/w/total.png ] && [ -s $T/w/left.png ] && [ -s $T/w/right.png ]" "a 2-D scan draws total, left and right maps"
 rows=$(tail -n +2 "$T/w/scan.csv" | awk 'NR % 4 == 1')
 n=0
@@ -55,19 +58,32 @@ bad 'needs at least one axis' "a scan without axes is refused"
 # 1 and 2 threads: identical files
 $RUN "$CF" scan "$A" --x crease.folded.kappa=1:2:40 --y crease.folded.tau=-1:1:30 --threads 1 --out "$T/t1" --quiet > /dev/null
 $RUN "$CF" scan "$A" --x crease.folded.kappa=1:2:40 --y crease.folded.tau=-1:1:30 --threads 2 --out "$T/t2" --quiet > /dev/null
-ok "cmp -s $T/t1/scan.csv $T/t2/scan.csv && cmp -s $T/t1/scan.json $T/t2/scan.json" "1 and 2 threads write identical scan.csv and scan.json"
+ok "cmp -s $T/t1/scan.csv $T/t2/scan.csv && cmp -s $T/t1/scan.json $T/t2/scan.json && cmp -s $T/t1/scan.nc $T/t2/scan.nc" "1 and 2 threads write identical scan.csv, scan.json and scan.nc"
 ok "$PY -c 'import json; d=json.load(open(\"$T/t1/scan.json\")); assert d[\"points\"]==1200; assert d[\"axes\"][0][\"key\"]==\"crease.folded.kappa\"; assert d[\"status_counts\"][\"ok\"]>0 and d[\"status_counts\"][\"cross\"]>0 and d[\"status_counts\"][\"flat\"]==30'" \
   "scan.json records the grid, the axes and the counts per status"
 
 # 1-D scan: a line plot
 $RUN "$CF" scan "$A" --x t=0:1:21 --out "$T/line" --quiet > /dev/null
 ok "[ -s $T/line/scan.png ] && [ \$(wc -l < $T/line/scan.csv) -eq 22 ]" "a 1-D scan writes 21 rows and scan.png"
+# scan.nc in xarray and VTK: scan.csv's values, bit for bit (2-D, 1-D, an expression crease)
+if [ -z "${CF_VALGRIND:-}" ]; then
+  out=$($PY "$(dirname "$0")/check_netcdf.py" "$T/t1" "$T/line" "$T/w" 2>&1)
+  ok "[ \$? -eq 0 ]" "scan.nc opens in xarray and VTK with scan.csv's values: $out"
+fi
+# scan.csv: by default up to 100000 points; --no-csv, --csv, --no-plots, --keep-chunks
+$RUN "$CF" scan "$A" --x t=0:2:100001 --out "$T/big" --quiet --no-plots > /dev/null
+ok "[ -s $T/big/scan.nc ] && [ ! -e $T/big/scan.csv ] && [ ! -e $T/big/scan.png ]" "a scan of 100001 points writes scan.nc, no scan.csv; --no-plots no picture"
+ok "$PY -c 'import json; d=json.load(open(\"$T/big/scan.json\")); assert d[\"files\"]==[\"scan.nc\"], d[\"files\"]'" "scan.json lists the files written"
+$RUN "$CF" scan "$A" --x t=0:1:21 --out "$T/nocsv" --quiet --no-csv --keep-chunks > /dev/null
+ok "[ -s $T/nocsv/scan.nc ] && [ ! -e $T/nocsv/scan.csv ] && [ -s $T/nocsv/scan.png ] && [ -s $T/nocsv/chunks/chunk-0000000.bin ]" "--no-csv writes no scan.csv; --keep-chunks keeps chunks/"
+$RUN "$CF" scan "$A" --x t=0:1:21 --out "$T/nocsv" --quiet --csv --resume > /dev/null
+ok "cmp -s $T/line/scan.csv $T/nocsv/scan.csv && cmp -s $T/line/scan.nc $T/nocsv/scan.nc" "--resume of a finished scan kept by --keep-chunks writes the same scan.csv (on --csv) and scan.nc"
 
 # MPI: 1 and 2 ranks give identical files (when built with MPI and not under valgrind)
 if [ -z "${CF_VALGRIND:-}" ] && "$CF" --version | grep -q '(scan across processes: mpi)' && command -v mpirun > /dev/null; then
   mpirun --allow-run-as-root --oversubscribe -np 2 "$CF" scan "$A" --x crease.folded.kappa=1:2:40 --y crease.folded.tau=-1:1:30 --threads 1 --out "$T/mpi" --quiet > "$T/mpi.log" 2>&1
   ok "grep -q 'on 2 process' $T/mpi.log" "mpirun -np 2 runs the scan on 2 processes ($(tail -c 300 $T/mpi.log))"
-  ok "cmp -s $T/t1/scan.csv $T/mpi/scan.csv && cmp -s $T/t1/scan.json $T/mpi/scan.json" "1 and 2 MPI ranks write identical files"
+  ok "cmp -s $T/t1/scan.csv $T/mpi/scan.csv && cmp -s $T/t1/scan.json $T/mpi/scan.json && cmp -s $T/t1/scan.nc $T/mpi/scan.nc" "1 and 2 MPI ranks write identical files (scan.nc too)"
 else
   echo "note: MPI part skipped (no MPI build, no mpirun, or under valgrind)"
 fi
@@ -78,17 +94,17 @@ args=(scan "$W" --x crease.folded.tau=-0.4:0.4:60 --y t=0.5:1:50 --threads 1 --c
 $RUN "$CF" "${args[@]}" --out "$T/killed" > /dev/null &
 pid=$!
 for i in $(seq 1 600); do
-  c=$(ls "$T/killed/chunks" 2> /dev/null | grep -c '^chunk-.*\.csv$')
+  c=$(ls "$T/killed/chunks" 2> /dev/null | grep -c '^chunk-.*\.bin$')
   [ "$c" -ge 4 ] && break
   sleep 0.05
 done
 kill -9 $pid 2> /dev/null
 wait $pid 2> /dev/null
-ok "[ ! -e $T/killed/scan.csv ]" "a killed scan leaves no scan.csv that looks complete"
-kept=$(ls "$T/killed/chunks" | grep -c '^chunk-.*\.csv$')
+ok "[ ! -e $T/killed/scan.csv ] && [ ! -e $T/killed/scan.nc ]" "a killed scan leaves no scan.csv or scan.nc that looks complete"
+kept=$(ls "$T/killed/chunks" | grep -c '^chunk-.*\.bin$')
 ok "[ $kept -ge 1 ] && [ $kept -lt 30 ]" "the killed scan left some finished chunks ($kept of 30)"
-$RUN "$CF" "${args[@]}" --out "$T/killed" --resume > /dev/null
-ok "cmp -s $T/full/scan.csv $T/killed/scan.csv && cmp -s $T/full/scan.json $T/killed/scan.json" "the resumed scan equals the uninterrupted one"
+$RUN "$CF" "${args[@]}" --out "$T/killed" --resume --keep-chunks > /dev/null
+ok "cmp -s $T/full/scan.csv $T/killed/scan.csv && cmp -s $T/full/scan.json $T/killed/scan.json && cmp -s $T/full/scan.nc $T/killed/scan.nc" "the resumed scan equals the uninterrupted one (scan.csv, scan.json, scan.nc)"
 ok "[ -z \"\$(ls $T/killed | grep tmp)\" ]" "no temporary files are left after resuming"
 out=$("$CF" scan "$W" --x crease.folded.tau=-0.3:0.4:60 --y t=0.5:1:50 --threads 1 --chunk 100 --quiet --out "$T/killed" --resume 2>&1)
 rc=$?

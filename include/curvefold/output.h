@@ -22,15 +22,33 @@ cf_status cf_write_fold(const cf_mesh *m, const char *path);
  * energy density.  CF_EIO when gnuplot is missing or fails (nothing is left behind). */
 cf_status cf_write_shape_png(const cf_mesh *m, const char *title, const char *path);
 /* DIR/scan.json: what was scanned (problem, overrides, axes, t, version), the columns of
- * scan.csv, counts per status and the lowest total energy; no times or thread counts, so
- * that equal scans give equal files. */
+ * scan.csv (and of scan.nc), counts per status, the lowest total energy and the files (scan.csv
+ * when csv, the pictures when pictures); no times or thread counts, so that equal scans give equal files. */
 cf_status cf_write_scan_json(const cf_scan *r, const char *problem, const char *const *sets,
-                             size_t nsets, double t, const char *path);
+                             size_t nsets, double t, int csv, int pictures, const char *path);
+/* DIR/scan.csv from a collected scan: one row per point (axis values, status name, E_left,
+ * E_right, E_total, abserr, margins, fail_s as %.17g, empty where not finite), rows formatted on
+ * `threads` threads (0: all cores), written in order and atomically. */
+cf_status cf_write_scan_csv(const cf_scan *r, const char *path, int threads);
+/* DIR/scan.nc (NetCDF-4, written atomically): a dimension and a coordinate variable per axis named
+ * by its key (the first axis is the last dimension), E_left, E_right, E_total, abserr, the margins
+ * and fail_s as doubles (NaN where absent), status as bytes with CF flag_values/flag_meanings, the
+ * problem (its path and, when not NULL, its text), overrides, t and version as attributes.  On
+ * failure, why (when not NULL) says NetCDF's reason. */
+cf_status cf_write_scan_nc(const cf_scan *r, const char *problem, const char *problem_text, const char *const *sets,
+                           size_t nsets, double t, const char *path, char *why, size_t wl);
 /* Pictures of a scan through gnuplot: 1 axis: DIR/scan.png (energies against the axis, the
  * infeasible points marked by cause); 2 axes: DIR/total.png, left.png, right.png (heat maps
  * with contour lines and a colour bar, the infeasible region masked and labelled by cause).
  * More axes: no pictures (CF_OK).  CF_EIO when gnuplot fails. */
 cf_status cf_plot_scan(const cf_scan *r, const char *dir, const char *title);
+/* The same in two steps, so that the pictures are drawn while the caller writes the other files:
+ * start writes gnuplot's inputs and starts it (*job NULL for more than 2 axes), finish waits for
+ * it and keeps the whole pictures (its status is cf_plot_scan's).  Every started job must be
+ * finished; r may be freed in between. */
+typedef struct cf_plot_job cf_plot_job;
+cf_status cf_plot_scan_start(const cf_scan *r, const char *dir, const char *title, cf_plot_job **job);
+cf_status cf_plot_scan_finish(cf_plot_job *job);
 
 /* DIR/design.json, design.csv, overrides.txt (lines KEY=VALUE for --set-file), thickness.vtp
  * (the flat sheet with the thickness), thickness.png (before and after), energy.png. */

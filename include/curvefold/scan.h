@@ -17,7 +17,8 @@ typedef struct {
   long n;
 } cf_axis;
 #define CF_SCAN_MAX_AXES 6
-/* the caps of a scan (docs/LIMITS.md): OpenMP threads, and points (rows of about 200 bytes each) */
+/* the caps of a scan (docs/LIMITS.md): OpenMP threads, and points (72 bytes each in memory and in
+ * the chunks, 80 in scan.nc, about 150 as a scan.csv row) */
 #define CF_SCAN_MAX_THREADS 1024
 #define CF_SCAN_MAX_POINTS 50000000L
 
@@ -40,22 +41,28 @@ typedef struct {
   long npoints;
   double *x;              /* npoints x naxes axis values */
   int *status;            /* cf_status per point */
-  double *energy;         /* npoints x 3: left, right, total (0 where status != CF_OK) */
-  double *abserr;         /* npoints */
-  double *margin;         /* npoints x 3: 1 + q left, right, (|kappa| - |kappa0|)/|kappa| */
-  double *fail_s;         /* npoints: where it failed */
+  double *energy;         /* npoints x 3: left, right, total (NaN where status != CF_OK) */
+  double *abserr;         /* npoints (NaN where status != CF_OK) */
+  double *margin;         /* npoints x 3: 1 + q left, right, (|kappa| - |kappa0|)/|kappa| (inf or NaN:
+                             not defined) */
+  double *fail_s;         /* npoints: where it failed (NaN where a fold, or no s) */
 } cf_scan;
 
 /* The value of axis k at index i. */
 double cf_axis_value(const cf_axis *ax, long i);
-/* Compute this process's chunks of the grid into DIR/chunks/ (each chunk file written
- * atomically; with resume, existing chunks of the same signature are kept). */
+/* Compute this process's chunks of the grid into DIR/chunks/ (binary files chunk-NNNNNNN.bin, each
+ * written atomically, with its scan's identity and a CRC-32; with resume, intact chunks of the same
+ * signature are kept). */
 cf_status cf_scan_run(const cf_problem *p, size_t naxes, const cf_axis *axes, const cf_scan_opts *o,
                       const char *dir, cf_diag *d);
-/* Read every chunk back (all ranks' chunks must exist) into r, and write DIR/scan.csv
- * atomically.  CF_EIO with d->msg when a chunk is missing or belongs to another scan. */
+/* Read every chunk back (all ranks' chunks must exist) into r: a copy, no parsing, o->threads
+ * chunks at a time.  CF_EIO with d->msg when a chunk is missing, damaged or another scan's.  The
+ * files (cf_write_scan_nc, cf_write_scan_csv, ...) are written from r. */
 cf_status cf_scan_collect(size_t naxes, const cf_axis *axes, const cf_scan_opts *o, const char *dir,
                           cf_scan *r, cf_diag *d);
+/* Remove the scan's chunk files (and chunks/ when it is then empty): after its outputs are
+ * written, unless the user keeps them (curvefold scan --keep-chunks). */
+void cf_scan_remove_chunks(size_t naxes, const cf_axis *axes, const cf_scan_opts *o, const char *dir);
 void cf_scan_clear(cf_scan *r);
 
 /* A scan's lock on its folder (DIR/.curvefold.lock, flock): a second scan into the same folder

@@ -16,13 +16,11 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <sys/file.h>
+#include <stdint.h>
 #include <unistd.h>
 #ifdef _OPENMP
 #include <omp.h>
 #endif
-
-#define LINE_MAX_LEN 256 /* a row without its axis values */
-#define ROW_MAX_LEN (LINE_MAX_LEN + 26 * CF_SCAN_MAX_AXES)
 
 void cf_scan_opts_default(cf_scan_opts *o)
 {
@@ -66,159 +64,127 @@ static long chunk_size(const cf_scan_opts *o, long n)
 
 static void chunk_path(const char *dir, long c, char *out, size_t len)
 {
-  snprintf(out, len, "%s/chunks/chunk-%07ld.csv", dir, c);
+  snprintf(out, len, "%s/chunks/chunk-%07ld.bin", dir, c);
 }
 
-static void put_num(char **p, double v)
+/* ---------------------------------------------------------------- binary chunks
+ * A chunk (format 3) holds the points first .. first + count - 1 as the arrays of cf_scan hold
+ * them, so that merging is a copy, never a parse:
+ *   header  56 bytes: "CFCHUNK\0", u32 format 3, u32 columns 9, u64 the scan's signature hash,
+ *                     i64 chunk index, i64 first point, i64 count (host byte order), 8 zero bytes
+ *   status  count int32 (cf_status), zero-padded to a multiple of 8 bytes
+ *   E       3 count doubles (left, right, total per point; NaN where no fold)
+ *   abserr  count doubles, margin 3 count doubles, fail_s count doubles
+ *   footer  24 bytes: "CFEND\0\0\0", i64 count, u32 CRC-32 (zlib) of every byte before it, 4 zero bytes
+ * Its size is fixed by count, its identity by the header, its bytes by the CRC, and every status
+ * must be a known code: a chunk of another scan, cut short, grown or changed is never taken.
+ * (Format 2 was text: formatting and parsing it back cost 20x the energies of an annulus scan.) */
+#define CHUNK_FORMAT 3
+#define CHUNK_HEAD 56
+#define CHUNK_FOOT 24
+static const char chunk_magic[8] = {'C', 'F', 'C', 'H', 'U', 'N', 'K', 0};
+static const char chunk_end[8] = {'C', 'F', 'E', 'N', 'D', 0, 0, 0};
+
+static size_t status_bytes(long count) { return ((size_t)count * 4 + 7) / 8 * 8; }
+static size_t chunk_bytes(long count) { return CHUNK_HEAD + status_bytes(count) + 64 * (size_t)count + CHUNK_FOOT; }
+
+/* the arrays of a chunk's buffer (8-byte aligned: malloc'd, a header of 56 bytes, padded status) */
+typedef struct {
+  int32_t *status;
+  double *E, *abserr, *margin, *fail_s;
+} chunk_cols;
+
+static chunk_cols chunk_columns(unsigned char *b, long count)
 {
-  if (isfinite(v)) *p += cf_fmt17(v, *p);
+  chunk_cols c;
+  c.status = (int32_t *)(void *)(b + CHUNK_HEAD);
+  c.E = (double *)(void *)(b + CHUNK_HEAD + status_bytes(count));
+  c.abserr = c.E + 3 * count;
+  c.margin = c.abserr + count;
+  c.fail_s = c.margin + 3 * count;
+  return c;
 }
 
-/* One point as a CSV row (without the axis values). */
-static void format_row(char *buf, const cf_energy *e)
+static void chunk_header(unsigned char *b, unsigned long long sig, long c, long first, long count)
 {
-  char *p = buf;
-  const char *nm = cf_status_name(e->status);
-  size_t nl = strlen(nm);
-  memcpy(p, nm, nl);
-  p += nl;
-  *p++ = ',';
-  if (e->status == CF_OK) {
-    put_num(&p, e->tile[0].energy);
-    *p++ = ',';
-    put_num(&p, e->tile[1].energy);
-    *p++ = ',';
-    put_num(&p, e->total);
-    *p++ = ',';
-    put_num(&p, e->abserr);
-  } else {
-    memcpy(p, ",,,", 3);
-    p += 3;
+  uint32_t fmt = CHUNK_FORMAT, cols = 9;
+  int64_t v[3] = {c, first, count};
+  uint64_t s = sig, zero = 0;
+  memcpy(b, chunk_magic, 8);
+  memcpy(b + 8, &fmt, 4);
+  memcpy(b + 12, &cols, 4);
+  memcpy(b + 16, &s, 8);
+  memcpy(b + 24, v, 24);
+  memcpy(b + 48, &zero, 8);
+}
+
+/* the footer after n bytes (the CRC over them) */
+static void chunk_footer(unsigned char *b, size_t n, long count)
+{
+  int64_t cn = count;
+  uint32_t crc = (uint32_t)cf_crc32(cf_crc32_start(), b, n), zero = 0;
+  memcpy(b + n, chunk_end, 8);
+  memcpy(b + n + 8, &cn, 8);
+  memcpy(b + n + 16, &crc, 4);
+  memcpy(b + n + 20, &zero, 4);
+}
+
+static int known_status(int32_t s)
+{
+  switch (s) {
+#define CF_X(name, code, msg) case code:
+    CF_STATUS_LIST(CF_X)
+#undef CF_X
+    return 1;
+  default: return 0;
   }
-  *p++ = ',';
-  put_num(&p, e->tile[0].margin_rulings);
-  *p++ = ',';
-  put_num(&p, e->tile[1].margin_rulings);
-  *p++ = ',';
-  put_num(&p, e->margin_kappa);
-  *p++ = ',';
-  if (e->status != CF_OK) put_num(&p, e->fail_s);
-  *p++ = '\n';
-  *p = 0;
 }
 
-/* The header line of a chunk: what scan it belongs to (the signature of its problem, overrides,
- * axes and t) and which points it holds.  Version 2 chunks end with "# end COUNT CRC": the CRC-32
- * (zlib) of every byte before that line, so that a changed digit, row or byte is found. */
-static void chunk_header(char *buf, size_t len, unsigned long long sig, long c, long first, long count)
+/* Read and verify a chunk: 1 complete and intact (its bytes in *data, malloc'd, when data is not
+ * NULL); 0 absent; -1 present but of another scan or damaged, with why. */
+static int chunk_read(const char *path, unsigned long long sig, long c, long first, long count, unsigned char **data,
+                      char *why, size_t wl)
 {
-  snprintf(buf, len, "# curvefold-chunk 2 %016llx %ld %ld %ld\n", sig, c, first, count);
-}
-
-static unsigned long chunk_crc(const char *b, size_t n)
-{
-  return cf_crc32(cf_crc32_start(), b, n);
-}
-
-/* the axis values of point i as its row begins: "v0,v1,...," (the writer's own formatting) */
-static size_t axis_prefix(size_t naxes, const cf_axis *axes, long i, char *out)
-{
-  char *w = out;
-  for (size_t k = 0; k < naxes; k++) {
-    w += cf_fmt17(cf_axis_value(&axes[k], i % axes[k].n), w);
-    *w++ = ',';
-    i /= axes[k].n;
-  }
-  *w = 0;
-  return (size_t)(w - out);
-}
-
-static int status_from_name(const char *s, size_t n, cf_status *out);
-
-/* Read and verify a chunk: 1 complete and intact (its text in *text, malloc'd, when text is not
- * NULL); 0 absent; -1 present but of another scan or damaged, with why ("row R: ...").  Checked:
- * the header (scan, chunk, points), no NUL byte, every row ends in a newline, begins with its
- * point's axis values (rows in order, values unchanged) and has a known status, COUNT rows, and the
- * footer's CRC-32 over everything before it. */
-static int chunk_read(const char *path, unsigned long long sig, long c, long first, long count, size_t naxes,
-                      const cf_axis *axes, char **text, char *why, size_t wl)
-{
-  if (text) *text = NULL;
+  if (data) *data = NULL;
   FILE *f = fopen(path, "rb");
   if (!f) return 0;
-  size_t cap = (size_t)count * ROW_MAX_LEN + 2 * ROW_MAX_LEN, n = 0;
-  char *b = malloc(cap + 1);
+  size_t want = chunk_bytes(count), n;
+  unsigned char *b = malloc(want + 1);
   if (!b) {
     fclose(f);
     snprintf(why, wl, "out of memory reading it");
     return -1;
   }
-  n = fread(b, 1, cap + 1, f);
+  n = fread(b, 1, want + 1, f);
   int err = ferror(f);
   fclose(f);
+  unsigned char head[CHUNK_HEAD];
+  chunk_header(head, sig, c, first, count);
   int ok = -1;
-  char want[ROW_MAX_LEN];
-  chunk_header(want, sizeof want, sig, c, first, count);
-  size_t hl = strlen(want);
   if (err) snprintf(why, wl, "cannot read it");
-  else if (n > cap) snprintf(why, wl, "it is larger than %ld rows can be", count);
-  else if (memchr(b, 0, n)) snprintf(why, wl, "it has a NUL byte at byte %zu", (size_t)((char *)memchr(b, 0, n) - b) + 1);
-  else if (n < hl || memcmp(b, want, hl) != 0)
+  else if (n < CHUNK_HEAD || memcmp(b, head, 8) != 0 || memcmp(b + 8, head + 8, 4) != 0)
+    snprintf(why, wl, "it is not a curvefold chunk of format %d", CHUNK_FORMAT);
+  else if (memcmp(b, head, CHUNK_HEAD) != 0)
     snprintf(why, wl, "its header is not this scan's (another problem, overrides, axes or chunk size, or damaged)");
+  else if (n != want)
+    snprintf(why, wl, "it has %zu bytes; expected %zu for %ld points (cut short or grown)", n, want, count);
   else {
-    b[n] = 0;
-    const char *q = b + hl;
-    long rows = 0;
-    char pre[ROW_MAX_LEN];
-    ok = 1;
-    while (ok == 1 && *q && *q != '#') {
-      const char *e = strchr(q, '\n');
-      size_t pl = axis_prefix(naxes, axes, first + rows, pre);
-      if (!e) snprintf(why, wl, "row %ld (point %ld) is cut short (no newline)", rows + 1, first + rows), ok = -1;
-      else if (rows == count) snprintf(why, wl, "it has more than its %ld rows", count), ok = -1;
-      else if ((size_t)(e - q) + 1 >= ROW_MAX_LEN) /* the merge reads rows of at most this */
-        snprintf(why, wl, "row %ld (point %ld) is longer than a row can be", rows + 1, first + rows), ok = -1;
-      else if ((size_t)(e - q) < pl || memcmp(q, pre, pl) != 0)
-        snprintf(why, wl, "row %ld (point %ld) does not begin with the point's axis values %s (rows changed or out of "
-                 "order)", rows + 1, first + rows, pre), ok = -1;
-      else {
-        const char *st = q + pl, *comma = memchr(st, ',', (size_t)(e - st)); /* st <= e: the row holds the prefix */
-        if (!comma || !status_from_name(st, (size_t)(comma - st), NULL))
-          snprintf(why, wl, "row %ld (point %ld) has no known status", rows + 1, first + rows), ok = -1;
-        else q = e + 1, rows++;
-      }
-    }
-    char end[96];
-    if (ok == 1) {
-      snprintf(end, sizeof end, "# end %ld %08lx\n", count, chunk_crc(b, (size_t)(q - b)));
-      if (rows != count) snprintf(why, wl, "it has %ld rows; expected %ld", rows, count), ok = -1;
-      else if (strcmp(q, end) != 0)
-        snprintf(why, wl, "its footer is not \"# end %ld\" with the CRC-32 of its rows (a changed byte, or cut short)",
-                 count), ok = -1;
+    unsigned char foot[CHUNK_FOOT];
+    memcpy(foot, b + want - CHUNK_FOOT, CHUNK_FOOT);
+    chunk_footer(b, want - CHUNK_FOOT, count);
+    if (memcmp(foot, b + want - CHUNK_FOOT, CHUNK_FOOT) != 0)
+      snprintf(why, wl, "its footer is not the CRC-32 of its %ld points (a changed byte)", count);
+    else {
+      chunk_cols cc = chunk_columns(b, count);
+      ok = 1;
+      for (long i = 0; i < count && ok == 1; i++)
+        if (!known_status(cc.status[i]))
+          snprintf(why, wl, "point %ld has no known status (%ld)", first + i, (long)cc.status[i]), ok = -1;
     }
   }
-  if (ok == 1 && text) *text = b;
+  if (ok == 1 && data) *data = b;
   else free(b);
   return ok;
-}
-
-/* the status of a row's name (1), or 0 for no known name */
-static int status_from_name(const char *s, size_t n, cf_status *out)
-{
-  /* every code of the one list (a partial list here once read "tiles" rows as io) */
-  static const cf_status all[] = {
-#define CF_X(name, code, msg) name,
-      CF_STATUS_LIST(CF_X)
-#undef CF_X
-  };
-  for (size_t i = 0; i < sizeof all / sizeof all[0]; i++) {
-    const char *nm = cf_status_name(all[i]);
-    if (strlen(nm) == n && strncmp(nm, s, n) == 0) {
-      if (out) *out = all[i];
-      return 1;
-    }
-  }
-  return 0;
 }
 
 /* DIR/.curvefold.lock, held (flock) while a scan writes into DIR: a second scan into the same
@@ -263,16 +229,18 @@ void cf_scan_unlock(int fd)
 }
 
 /* what a killed run can leave, by exact name (never a user's file): the atomic writer's
- * NAME.tmpXXXXXX of scan.csv, scan.json and the chunks (in chunks/: chunk-NNNNNNN.csv.tmpXXXXXX), and
+ * NAME.tmpXXXXXX of scan.csv, scan.json, scan.nc and the chunks (in chunks/: chunk-NNNNNNN.bin.tmpXXXXXX), and
  * the pictures' .NAME.tmp */
 static int is_temporary(const char *name, int in_chunks)
 {
-  static const char *atomic[] = {"scan.csv.tmp", "scan.json.tmp"};
+  static const char *atomic[] = {"scan.csv.tmp", "scan.json.tmp", "scan.nc.tmp"};
   static const char *plot[] = {".scan.png.tmp",  ".total.png.tmp", ".left.png.tmp",     ".right.png.tmp",
-                               ".plot-grid.tmp", ".plot-mask.tmp", ".plot-contours.tmp"};
+                               ".plot-grid.tmp", ".plot-mask.tmp", ".plot-contours.tmp",
+                               ".plot-contours-left.tmp", ".plot-contours-right.tmp", ".plot-contours-total.tmp",
+                               ".plot-rgb-left.tmp", ".plot-rgb-right.tmp", ".plot-rgb-total.tmp"};
   size_t n = strlen(name);
-  if (in_chunks) { /* chunk-%07ld.csv.tmpXXXXXX */
-    const char *dot = strstr(name, ".csv.tmp");
+  if (in_chunks) { /* chunk-%07ld.bin.tmpXXXXXX */
+    const char *dot = strstr(name, ".bin.tmp");
     if (strncmp(name, "chunk-", 6) != 0 || !dot || strlen(dot) != 8 + 6) return 0;
     for (const char *c = name + 6; c < dot; c++)
       if (*c < '0' || *c > '9') return 0;
@@ -309,7 +277,7 @@ static void remove_temporaries(const char *dir, int in_chunks)
  * is the only process: with several, another may be writing one. */
 static void clear_stale(const char *dir, int only_process)
 {
-  static const char *old[] = {"scan.csv", "scan.png", "total.png", "left.png", "right.png", "scan.json"};
+  static const char *old[] = {"scan.csv", "scan.nc", "scan.png", "total.png", "left.png", "right.png", "scan.json"};
   size_t n = strlen(dir) + 32;
   char *p = malloc(n);
   if (!p) return;
@@ -414,6 +382,22 @@ static void diag(cf_diag *d, const char *file, const char *msg)
   cf_copy_str(d->msg, sizeof d->msg, msg);
 }
 
+/* A point's values as cf_scan and the chunks hold them (j: its index in the arrays) */
+static void store_point(const cf_energy *e, long j, int32_t *status, double *E, double *abserr, double *margin,
+                        double *fail_s)
+{
+  int ok = e->status == CF_OK;
+  status[j] = e->status;
+  E[3 * j] = ok ? e->tile[0].energy : (double)NAN;
+  E[3 * j + 1] = ok ? e->tile[1].energy : (double)NAN;
+  E[3 * j + 2] = ok ? e->total : (double)NAN;
+  abserr[j] = ok ? e->abserr : (double)NAN;
+  margin[3 * j] = e->tile[0].margin_rulings;
+  margin[3 * j + 1] = e->tile[1].margin_rulings;
+  margin[3 * j + 2] = e->margin_kappa;
+  fail_s[j] = ok ? (double)NAN : e->fail_s;
+}
+
 cf_status cf_scan_run(const cf_problem *p, size_t naxes, const cf_axis *axes, const cf_scan_opts *o,
                       const char *dir, cf_diag *d)
 {
@@ -435,7 +419,7 @@ cf_status cf_scan_run(const cf_problem *p, size_t naxes, const cf_axis *axes, co
     long first = c * K, count = first + K <= N ? K : N - first;
     chunk_path(dir, c, path, sizeof path);
     char why[1024] = "";
-    int ok = o->resume ? chunk_read(path, sig, c, first, count, naxes, axes, NULL, why, sizeof why) : 0;
+    int ok = o->resume ? chunk_read(path, sig, c, first, count, NULL, why, sizeof why) : 0;
     if (ok < 0) {
       free(todo);
       char msg[5600];
@@ -464,11 +448,10 @@ cf_status cf_scan_run(const cf_problem *p, size_t naxes, const cf_axis *axes, co
   {
     cf_problem q;
     cf_plan *plan;
-    char *buf = NULL;
+    unsigned char *buf = NULL;
     cf_status copied = thread_copy(p, &q, &plan), st = copied;
-    /* a chunk's rows (never more than the grid's points, whatever --chunk says) */
-    if (st == CF_OK && !(buf = malloc((size_t)(K < N ? K : N) * (LINE_MAX_LEN + 26 * naxes) + 2 * LINE_MAX_LEN)))
-      st = CF_ENOMEM;
+    /* a chunk (never more than the grid's points, whatever --chunk says) */
+    if (st == CF_OK && !(buf = malloc(chunk_bytes(K < N ? K : N)))) st = CF_ENOMEM;
     keep_first(&result, st);
 #ifdef _OPENMP
 #pragma omp for schedule(dynamic, 1)
@@ -476,24 +459,19 @@ cf_status cf_scan_run(const cf_problem *p, size_t naxes, const cf_axis *axes, co
     for (long j = 0; j < ntodo; j++) {
       if (st != CF_OK) continue;
       long c = todo[j], first = c * K, count = first + K <= N ? K : N - first;
-      chunk_header(buf, LINE_MAX_LEN, sig, c, first, count);
-      char *w = buf + strlen(buf);
-      for (long i = first; i < first + count; i++) {
+      memset(buf, 0, chunk_bytes(count)); /* the status padding too: the same bytes every time */
+      chunk_header(buf, sig, c, first, count);
+      chunk_cols cc = chunk_columns(buf, count);
+      for (long i = 0; i < count; i++) {
         cf_energy e;
-        point_energy(&q, plan, naxes, axes, i, &e);
-        long rest = i;
-        for (size_t k = 0; k < naxes; k++) {
-          w += cf_fmt17(cf_axis_value(&axes[k], rest % axes[k].n), w);
-          *w++ = ',';
-          rest /= axes[k].n;
-        }
-        format_row(w, &e);
-        w += strlen(w);
+        point_energy(&q, plan, naxes, axes, first + i, &e);
+        store_point(&e, i, cc.status, cc.E, cc.abserr, cc.margin, cc.fail_s);
       }
-      w += sprintf(w, "# end %ld %08lx\n", count, chunk_crc(buf, (size_t)(w - buf)));
+      size_t n = chunk_bytes(count) - CHUNK_FOOT;
+      chunk_footer(buf, n, count);
       char cpath[4200];
       chunk_path(dir, c, cpath, sizeof cpath);
-      cf_status ws = cf_write_atomic(cpath, buf, (size_t)(w - buf));
+      cf_status ws = cf_write_atomic_unsynced(cpath, (const char *)buf, n + CHUNK_FOOT);
       long now;
 #ifdef _OPENMP
 #pragma omp atomic capture
@@ -526,19 +504,11 @@ void cf_scan_clear(cf_scan *r)
   memset(r, 0, sizeof *r);
 }
 
-static double field_value(const char **p)
-{
-  if (**p == ',' || **p == '\n' || **p == 0) return NAN;
-  char *end;
-  double v = strtod(*p, &end);
-  *p = end;
-  return v;
-}
-
 cf_status cf_scan_collect(size_t naxes, const cf_axis *axes, const cf_scan_opts *o, const char *dir,
                           cf_scan *r, cf_diag *d)
 {
   memset(r, 0, sizeof *r);
+  if (naxes < 1 || naxes > CF_SCAN_MAX_AXES) return CF_EINVAL;
   long N = total_points(naxes, axes), K = chunk_size(o, N), nchunks = (N + K - 1) / K;
   unsigned long long sig = fnv1a(o->signature ? o->signature : "");
   r->naxes = naxes;
@@ -546,89 +516,87 @@ cf_status cf_scan_collect(size_t naxes, const cf_axis *axes, const cf_scan_opts 
   r->npoints = N;
   r->x = malloc((size_t)N * naxes * sizeof *r->x);
   r->status = malloc((size_t)N * sizeof *r->status);
-  r->energy = calloc((size_t)N * 3, sizeof *r->energy);
-  r->abserr = calloc((size_t)N, sizeof *r->abserr);
+  r->energy = malloc((size_t)N * 3 * sizeof *r->energy);
+  r->abserr = malloc((size_t)N * sizeof *r->abserr);
   r->margin = malloc((size_t)N * 3 * sizeof *r->margin);
   r->fail_s = malloc((size_t)N * sizeof *r->fail_s);
   if (!r->x || !r->status || !r->energy || !r->abserr || !r->margin || !r->fail_s) {
     cf_scan_clear(r);
     return CF_ENOMEM;
   }
-  /* the CSV, streamed to a temporary file: a header, then every row with its axis values */
-  char path[4200], *tmp = NULL;
-  snprintf(path, sizeof path, "%s/scan.csv", dir);
-  FILE *csv = cf_atomic_open(path, &tmp);
-  if (!csv) {
-    diag(d, path, "cannot create the scan's CSV");
-    cf_scan_clear(r);
-    return CF_EIO;
-  }
-  setvbuf(csv, NULL, _IOFBF, 1 << 20);
-  for (size_t k = 0; k < naxes; k++) fprintf(csv, "%s,", axes[k].param.path);
-  fprintf(csv, "status,E_left,E_right,E_total,abserr,margin_rulings_left,"
-               "margin_rulings_right,margin_kappa,fail_s\n");
-  cf_status st = CF_OK;
-  for (long c = 0; c < nchunks && st == CF_OK; c++) {
+  /* every chunk read, verified and copied in place (chunks are independent: in parallel); the
+   * first bad chunk by index is the one reported, whatever the threads' order */
+  long bad = nchunks;
+  char why_bad[1024] = "";
+  int threads = o->threads > 0 ? o->threads : 0;
+#ifdef _OPENMP
+  if (threads == 0) threads = omp_get_max_threads();
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+#else
+  (void)threads;
+#endif
+  for (long c = 0; c < nchunks; c++) {
     long first = c * K, count = first + K <= N ? K : N - first;
+    char path[4200], why[1024] = "missing";
+    unsigned char *b = NULL;
     chunk_path(dir, c, path, sizeof path);
-    char why[1024] = "missing", *text = NULL;
-    if (chunk_read(path, sig, c, first, count, naxes, axes, &text, why, sizeof why) != 1) {
-      char msg[5600];
-      snprintf(msg, sizeof msg, "chunk %s is incomplete or damaged (%s); expected every chunk of the scan "
-               "(rerun with --resume to finish it)", path, why);
-      diag(d, dir, msg);
-      st = CF_EIO;
-      break;
+    if (chunk_read(path, sig, c, first, count, &b, why, sizeof why) != 1) {
+#ifdef _OPENMP
+#pragma omp critical(cf_scan_collect_bad)
+#endif
+      if (c < bad) {
+        bad = c;
+        cf_copy_str(why_bad, sizeof why_bad, why);
+      }
+      continue;
     }
-    /* the rows chunk_read verified, from its own copy (no second read of the file that could differ):
-     * exactly count rows, each shorter than ROW_MAX_LEN */
-    long i = first;
-    for (char *line = strchr(text, '\n') + 1; i < first + count && *line && *line != '#'; i++) {
-      char *eol = strchr(line, '\n');
-      size_t ll = (size_t)(eol - line) + 1;
-      fwrite(line, 1, ll, csv); /* the row as the thread wrote it: the same bits, no reformatting */
-      *eol = 0;
+    chunk_cols cc = chunk_columns(b, count);
+    for (long i = 0; i < count; i++) r->status[first + i] = cc.status[i];
+    memcpy(r->energy + 3 * first, cc.E, 3 * (size_t)count * sizeof(double));
+    memcpy(r->abserr + first, cc.abserr, (size_t)count * sizeof(double));
+    memcpy(r->margin + 3 * first, cc.margin, 3 * (size_t)count * sizeof(double));
+    memcpy(r->fail_s + first, cc.fail_s, (size_t)count * sizeof(double));
+    for (long i = first; i < first + count; i++) {
       long rest = i;
-      const char *q = line;
       for (size_t k = 0; k < naxes; k++) {
         r->x[(size_t)i * naxes + k] = cf_axis_value(&axes[k], rest % axes[k].n);
         rest /= axes[k].n;
-        q = strchr(q, ',');
-        q = q ? q + 1 : eol;
       }
-      const char *comma = strchr(q, ',');
-      cf_status rs = CF_EIO;
-      r->status[i] = comma && status_from_name(q, (size_t)(comma - q), &rs) ? rs : CF_EIO;
-      q = comma ? comma + 1 : eol;
-      double v[8];
-      for (int k = 0; k < 8; k++) {
-        v[k] = field_value(&q);
-        if (*q == ',') q++;
-      }
-      for (int k = 0; k < 3; k++) r->energy[3 * i + k] = isfinite(v[k]) ? v[k] : 0.0;
-      r->abserr[i] = isfinite(v[3]) ? v[3] : 0.0;
-      for (int k = 0; k < 3; k++) r->margin[3 * i + k] = isfinite(v[4 + k]) ? v[4 + k] : HUGE_VAL;
-      r->fail_s[i] = v[7];
-      line = eol + 1;
     }
-    free(text);
+    free(b);
   }
-  snprintf(path, sizeof path, "%s/scan.csv", dir);
-  cf_status cs = cf_atomic_commit(csv, tmp, path, st == CF_OK);
-  if (st == CF_OK && cs != CF_OK) {
-    diag(d, path, "cannot write the scan's CSV");
-    st = cs;
+  if (bad < nchunks) {
+    char path[4200], msg[5600];
+    chunk_path(dir, bad, path, sizeof path);
+    snprintf(msg, sizeof msg, "chunk %s is incomplete or damaged (%s); expected every chunk of the scan "
+             "(rerun with --resume to finish it)", path, why_bad);
+    diag(d, dir, msg);
+    cf_scan_clear(r);
+    return CF_EIO;
   }
-  if (st == CF_OK) { /* every process is done: what a killed run left among the chunks goes */
-    snprintf(path, sizeof path, "%s/chunks", dir);
-    remove_temporaries(path, 1);
+  /* every process is done: what a killed run left among the chunks goes */
+  char path[4200];
+  snprintf(path, sizeof path, "%s/chunks", dir);
+  remove_temporaries(path, 1);
+  return CF_OK;
+}
+
+void cf_scan_remove_chunks(size_t naxes, const cf_axis *axes, const cf_scan_opts *o, const char *dir)
+{
+  if (naxes < 1 || naxes > CF_SCAN_MAX_AXES) return;
+  long N = total_points(naxes, axes), K = chunk_size(o, N), nchunks = (N + K - 1) / K;
+  char path[4200];
+  for (long c = 0; c < nchunks; c++) {
+    chunk_path(dir, c, path, sizeof path);
+    unlink(path);
   }
-  if (st != CF_OK) cf_scan_clear(r);
-  return st;
+  snprintf(path, sizeof path, "%s/chunks", dir);
+  remove_temporaries(path, 1);
+  rmdir(path); /* only when empty: a user's file there stays, and so does the folder */
 }
 
 /* The grid in memory (for a host program: no chunks, no files), every point computed as
- * cf_scan_run computes it, so that the values are the bits scan.csv holds. */
+ * cf_scan_run computes it, so that the values are the bits the chunks, scan.nc and scan.csv hold. */
 cf_status cf_scan_grid(const cf_problem *p, size_t naxes, const cf_axis *axes, int threads, double *E, double *abserr,
                        double *margin, double *fail_s, int *status)
 {
@@ -655,16 +623,7 @@ cf_status cf_scan_grid(const cf_problem *p, size_t naxes, const cf_axis *axes, i
       if (st != CF_OK) continue;
       cf_energy e;
       point_energy(&q, plan, naxes, axes, i, &e);
-      status[i] = e.status;
-      int ok = e.status == CF_OK;
-      E[3 * i] = ok ? e.tile[0].energy : (double)NAN;
-      E[3 * i + 1] = ok ? e.tile[1].energy : (double)NAN;
-      E[3 * i + 2] = ok ? e.total : (double)NAN;
-      abserr[i] = ok ? e.abserr : (double)NAN;
-      margin[3 * i] = e.tile[0].margin_rulings;
-      margin[3 * i + 1] = e.tile[1].margin_rulings;
-      margin[3 * i + 2] = e.margin_kappa;
-      fail_s[i] = ok ? (double)NAN : e.fail_s;
+      store_point(&e, i, (int32_t *)status, E, abserr, margin, fail_s);
     }
     thread_release(&q, plan, st);
   }

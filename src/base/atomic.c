@@ -42,12 +42,29 @@ FILE *cf_atomic_open(const char *path, char **tmpname)
   return f;
 }
 
-cf_status cf_atomic_commit(FILE *f, char *tmpname, const char *path, int ok)
+static cf_status commit(FILE *f, char *tmpname, const char *path, int ok, int sync)
 {
-  ok = ok && !ferror(f) && fflush(f) == 0 && fsync(fileno(f)) == 0;
+  ok = ok && !ferror(f) && fflush(f) == 0 && (!sync || fsync(fileno(f)) == 0);
   ok = (fclose(f) == 0) && ok;
   if (ok) ok = rename(tmpname, path) == 0;
   if (!ok) unlink(tmpname);
   free(tmpname);
   return ok ? CF_OK : CF_EIO;
+}
+
+cf_status cf_atomic_commit(FILE *f, char *tmpname, const char *path, int ok)
+{
+  return commit(f, tmpname, path, ok, 1);
+}
+
+/* Without the fsync (64 fsyncs cost a 10^6-point scan 0.2-0.3 s, more than writing the chunks):
+ * for files whose reader checks them whole, as scan chunks are (size, identity, CRC-32).  The
+ * rename is still atomic for a killed process; after a power loss such a file may be found
+ * damaged, never taken as good. */
+cf_status cf_write_atomic_unsynced(const char *path, const char *data, size_t len)
+{
+  char *tmp;
+  FILE *f = cf_atomic_open(path, &tmp);
+  if (!f) return CF_EIO;
+  return commit(f, tmp, path, fwrite(data, 1, len, f) == len, 0);
 }

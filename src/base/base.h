@@ -13,6 +13,8 @@
 /* atomic.c: a temporary file next to `path`, renamed over it by commit when ok (else removed). */
 FILE *cf_atomic_open(const char *path, char **tmpname);
 cf_status cf_atomic_commit(FILE *f, char *tmpname, const char *path, int ok);
+/* cf_write_atomic without the fsync, for files their reader verifies whole (atomic.c says when) */
+cf_status cf_write_atomic_unsynced(const char *path, const char *data, size_t len);
 
 /* fmt.c: exactly printf's "%.17g", faster; returns the length written (at most 25 + 1). */
 int cf_fmt17(double v, char *out);

@@ -65,10 +65,15 @@ static const char *usage_shape =
 static const char *usage_scan =
     "usage: curvefold scan FILE --x KEY=A:B:N [--y KEY=A:B:N] [--axis KEY=A:B:N]... --out DIR\n"
     "                      [--t T] [--set KEY.PATH=VALUE]... [--threads N] [--resume] [--quiet]\n"
+    "                      [--csv | --no-csv] [--no-plots] [--keep-chunks]\n"
     "  --x, --y, --axis  an axis: a numeric key of the file (or t, the folding time) taking N\n"
     "                    values from A to B; the first axis varies fastest; at most 6 axes\n"
-    "  --out DIR         scan.csv, scan.json, pictures (1 axis: scan.png; 2 axes: total.png,\n"
-    "                    left.png, right.png), chunks/ (the pieces of an unfinished scan)\n"
+    "  --out DIR         scan.nc (NetCDF-4), scan.json, scan.csv (up to 100000 points), pictures\n"
+    "                    (1 axis: scan.png; 2 axes: total.png, left.png, right.png), chunks/ (the\n"
+    "                    pieces of an unfinished scan, removed when it is done)\n"
+    "  --csv, --no-csv   scan.csv whatever the grid's size, or none\n"
+    "  --no-plots        no pictures\n"
+    "  --keep-chunks     keep chunks/ after the scan (to --resume it later with more output)\n"
     "  --threads N       OpenMP threads, at most 1024 (default: all cores); under mpirun each runs N\n"
     "  --resume          finish an interrupted scan, keeping its finished chunks\n"
     "  --chunk N         points per chunk file (default: about 1/64 of the grid)\n"
@@ -154,6 +159,7 @@ typedef struct {
   const char *axis[CF_SCAN_MAX_AXES + 1];
   size_t naxis;
   int threads, resume, quiet;
+  int csv, no_plots, keep_chunks; /* scan: csv 1 --csv, -1 --no-csv, 0 by the grid's size */
   long chunk;
   cf_path_opts po;
   cf_design_opts dopt;
@@ -436,6 +442,12 @@ static int parse_args(int argc, char **argv, args *a, const char *usage)
       a->resume = 1;
     } else if (strcmp(o, "--quiet") == 0 && strcmp(a->cmd, "scan") == 0) {
       a->quiet = 1;
+    } else if ((strcmp(o, "--csv") == 0 || strcmp(o, "--no-csv") == 0) && strcmp(a->cmd, "scan") == 0) {
+      a->csv = o[2] == 'c' ? 1 : -1;
+    } else if (strcmp(o, "--no-plots") == 0 && strcmp(a->cmd, "scan") == 0) {
+      a->no_plots = 1;
+    } else if (strcmp(o, "--keep-chunks") == 0 && strcmp(a->cmd, "scan") == 0) {
+      a->keep_chunks = 1;
     } else if (strcmp(a->cmd, "path") == 0 && (strcmp(o, "--images") == 0 || strcmp(o, "--modes-kappa") == 0 ||
                                                 strcmp(o, "--modes-tau") == 0 || strcmp(o, "--samples") == 0 ||
                                                 strcmp(o, "--maxeval") == 0 || strcmp(o, "--reference") == 0 ||
@@ -951,6 +963,37 @@ static int cmd_scan(const args *a, cf_problem *p, int rank, int size)
   return rc;
 }
 
+/* After the points: the phase the scan is in, on the progress line (a terminal only) */
+static void show_phase(const progress *pr, const char *what)
+{
+  if (getenv("CF_PHASES")) fprintf(stderr, "%s at %.3f\n", what, now_s() - pr->start);
+  if (!pr->tty) return;
+  fprintf(stderr, "\rscan: %s (%.1f s)\033[K", what, now_s() - pr->start);
+  fflush(stderr);
+}
+
+/* the problem file's text for scan.nc (NULL when unreadable or larger than 1 MB) */
+static char *problem_text(const char *path)
+{
+  FILE *f = fopen(path, "rb");
+  if (!f) return NULL;
+  size_t cap = 1 << 20;
+  char *b = malloc(cap + 1);
+  size_t n = b ? fread(b, 1, cap + 1, f) : 0;
+  fclose(f);
+  if (!b || n > cap || memchr(b, 0, n)) {
+    free(b);
+    return NULL;
+  }
+  b[n] = 0;
+  return b;
+}
+
+/* scan.csv by default up to this many points (about 15 MB): a file a spreadsheet or an editor
+ * opens; beyond it, formatting the text costs more than the energies, and scan.nc holds the same
+ * values (--csv writes it anyway) */
+#define CSV_DEFAULT_MAX 100000L
+
 /* the scan itself, its folder locked */
 static int scan_locked(const args *a, cf_problem *p, cf_axis *axes, const cf_scan_opts *o_in, int rank, int size,
                        progress *ppr)
@@ -964,34 +1007,72 @@ static int scan_locked(const args *a, cf_problem *p, cf_axis *axes, const cf_sca
   code = cf_mpi_worst(code); /* every process has written its chunks */
   if (code != EXIT_OK || rank != 0) return code;
   cf_scan r;
+  show_phase(ppr, "merging the chunks");
   st = cf_scan_collect(a->naxis, axes, &o, a->out, &r, &d);
   if (st != CF_OK) {
+    if (ppr->tty) fprintf(stderr, "\n");
     fprintf(stderr, "curvefold: %s: %s\n", d.file, d.msg);
     return EXIT_INTERNAL;
   }
-  char path[4200];
-  snprintf(path, sizeof path, "%s/scan.json", a->out);
-  st = cf_write_scan_json(&r, a->file, a->sets, a->nsets, p->t, path);
-  if (st != CF_OK) {
-    fprintf(stderr, "curvefold: cannot write %s\n", path);
-    cf_scan_clear(&r);
-    return EXIT_INTERNAL;
-  }
+  char path[4200], files[200] = "scan.nc, scan.json";
+  /* the pictures first: gnuplot draws them while scan.nc and scan.csv are written */
   char title[300];
   int t_axis = 0;
   for (size_t k = 0; k < a->naxis; k++) t_axis |= strcmp(axes[k].param.path, "t") == 0;
   if (t_axis) snprintf(title, sizeof title, "%s", a->file);
   else snprintf(title, sizeof title, "%s  (t = %g)", a->file, p->t);
-  if (cf_plot_scan(&r, a->out, title) != CF_OK)
-    fprintf(stderr, "curvefold: warning: no pictures (gnuplot missing or failed)\n");
+  cf_plot_job *pj = NULL;
+  cf_status ps = CF_OK;
+  if (!a->no_plots && r.naxes <= 2) {
+    show_phase(ppr, "drawing the pictures");
+    ps = cf_plot_scan_start(&r, a->out, title, &pj);
+  }
+  snprintf(path, sizeof path, "%s/scan.nc", a->out);
+  show_phase(ppr, "writing scan.nc");
+  char *text = problem_text(a->file), why[300];
+  st = cf_write_scan_nc(&r, a->file, text, a->sets, a->nsets, p->t, path, why, sizeof why);
+  free(text);
+  int csv = a->csv > 0 || (a->csv == 0 && r.npoints <= CSV_DEFAULT_MAX);
+  if (st == CF_OK && csv) {
+    show_phase(ppr, "writing scan.csv");
+    snprintf(path, sizeof path, "%s/scan.csv", a->out);
+    why[0] = 0;
+    st = cf_write_scan_csv(&r, path, o.threads);
+    strcat(files, ", scan.csv");
+  }
+  int pictures = 0;
+  if (pj || ps != CF_OK) {
+    show_phase(ppr, "finishing the pictures");
+    if (ps == CF_OK) ps = cf_plot_scan_finish(pj);
+    if (ps != CF_OK) {
+      if (ppr->tty) fprintf(stderr, "\n");
+      fprintf(stderr, "curvefold: warning: no pictures (gnuplot missing or failed)\n");
+    } else {
+      strcat(files, r.naxes == 1 ? ", scan.png" : ", total.png, left.png, right.png");
+      pictures = 1;
+    }
+  }
+  if (st == CF_OK) { /* scan.json last: its presence says the scan's files are complete */
+    snprintf(path, sizeof path, "%s/scan.json", a->out);
+    why[0] = 0;
+    st = cf_write_scan_json(&r, a->file, a->sets, a->nsets, p->t, csv, pictures, path);
+  }
+  if (st != CF_OK) {
+    if (ppr->tty) fprintf(stderr, "\n");
+    fprintf(stderr, "curvefold: cannot write %s%s%s\n", path, why[0] ? ": " : "", why);
+    cf_scan_clear(&r);
+    return EXIT_INTERNAL;
+  }
+  if (!a->keep_chunks) cf_scan_remove_chunks(a->naxis, axes, &o, a->out);
+  if (ppr->tty) fprintf(stderr, "\rscan: done (%.1f s)\033[K\n", now_s() - ppr->start);
   long ok = 0, best = -1;
   for (long i = 0; i < r.npoints; i++)
     if (r.status[i] == CF_OK) {
       ok++;
       if (best < 0 || r.energy[3 * i + 2] < r.energy[3 * best + 2]) best = i;
     }
-  printf("scanned %ld points (%ld feasible) in %.3g s on %d process(es) -> %s/scan.csv\n", r.npoints, ok,
-         now_s() - ppr->start, size, a->out);
+  printf("scanned %ld points (%ld feasible) in %.3g s on %d process(es) -> %s/ (%s)\n", r.npoints, ok,
+         now_s() - ppr->start, size, a->out, files);
   if (best >= 0) {
     printf("lowest E_total %.17g at", r.energy[3 * best + 2]);
     for (size_t k = 0; k < r.naxes; k++) printf(" %s=%.17g", r.axes[k].param.path, r.x[(size_t)best * r.naxes + k]);

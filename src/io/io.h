@@ -36,7 +36,10 @@ void cf_gpq_free(cf_gpq *q);
 /* ascending doubles, for qsort */
 int cf_cmp_double(const void *a, const void *b);
 
-/* plot.c: run a gnuplot script (CF_EIO when gnuplot is missing or fails) */
+/* plot.c: run a gnuplot script (CF_EIO when gnuplot is missing or fails); or start one (NULL when
+ * it cannot) and wait for it later, so that several draw at once */
 cf_status cf_gnuplot(const char *script);
+FILE *cf_gnuplot_start(const char *script);
+cf_status cf_gnuplot_wait(FILE *g);
 
 #endif
