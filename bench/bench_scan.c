@@ -1,9 +1,17 @@
-/* Scan throughput: points per second per core for the annulus (1000 x 1000) and a crease
- * given by expressions in s (200 x 200), on 1 and 2 threads.  One line per case:
- *   scene grid threads run_s collect_s points_per_s points_per_s_per_core
- * "run" computes every point and writes the chunk files; "collect" merges them into
- * scan.csv.  "grid" is cf_scan_grid: the same points into arrays in memory (what the Python
- * package calls; bench/bench_python.py times it from Python).  Run: make bench (never a timed test). */
+/* Scan throughput, what a scan costs beyond its energies.  Run: make bench (never a timed test).
+ *
+ * 1. The annulus, 1000 x 1000 over (kappa, tau), on 1 and 2 threads: the phases of `curvefold scan`
+ *    with its default outputs, in the CLI's order (points into binary chunks; the merge; the
+ *    pictures started; scan.nc written while gnuplot draws; scan.json; the pictures finished; the
+ *    chunks removed), against the same grid's energies computed into memory (cf_scan_grid, what
+ *    the Python package calls) in the same run.  One line per thread count:
+ *      annulus 1000x1000 THREADS grid_s run_s merge_s nc_s pictures_wait_s total_s total/grid csv_s
+ *    (csv_s: scan.csv written from the same arrays, --csv, not part of the default outputs)
+ * 2. problems/wavy.yaml (an expression crease with a piecewise boundary), 200 x 200 over the folded
+ *    crease's tau and t: the scan (cf_scan_run, chunks included) against the sum of its energy
+ *    evaluations alone (each point's plan prepared untimed, then cf_plan_energy timed):
+ *      wavy 200x200 THREADS scan_us_per_point energy_us_per_point ratio
+ * Medians of 3 repetitions. */
 #define _POSIX_C_SOURCE 200809L
 #include "curvefold.h"
 
@@ -20,8 +28,40 @@ static double now(void)
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-static void run(const char *scene, const char *file, const char *k1, double a1, double b1, const char *k2,
-                double a2, double b2, long n, int threads)
+static int cmp(const void *a, const void *b)
+{
+  double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
+
+#define REPS 3
+static double median(double *v)
+{
+  qsort(v, REPS, sizeof *v, cmp);
+  return v[REPS / 2];
+}
+
+static void rmrf(const char *dir)
+{
+  char cmd[256];
+  snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
+  if (system(cmd) != 0) fprintf(stderr, "cannot remove %s\n", dir);
+}
+
+static int axes2(cf_problem *p, cf_axis *ax, const char *k1, double a1, double b1, const char *k2, double a2, double b2,
+                 long n)
+{
+  cf_diag d;
+  if (cf_param_resolve(p, k1, &ax[0].param, &d) != CF_OK || cf_param_resolve(p, k2, &ax[1].param, &d) != CF_OK) {
+    fprintf(stderr, "bench_scan: %s\n", d.msg);
+    return 0;
+  }
+  ax[0].a = a1, ax[0].b = b1, ax[0].n = n;
+  ax[1].a = a2, ax[1].b = b2, ax[1].n = n;
+  return 1;
+}
+
+static void annulus(const char *file, int threads)
 {
   cf_problem p;
   cf_diag d;
@@ -30,55 +70,100 @@ static void run(const char *scene, const char *file, const char *k1, double a1, 
     return;
   }
   cf_axis ax[2];
-  cf_param_resolve(&p, k1, &ax[0].param, &d);
-  cf_param_resolve(&p, k2, &ax[1].param, &d);
-  ax[0].a = a1, ax[0].b = b1, ax[0].n = n;
-  ax[1].a = a2, ax[1].b = b2, ax[1].n = n;
-  cf_scan_opts o;
-  cf_scan_opts_default(&o);
-  o.threads = threads;
-  o.signature = scene;
-  char dir[] = "/tmp/cf-bench-scan-XXXXXX";
-  if (!mkdtemp(dir)) return;
-  double t0 = now();
-  cf_scan_run(&p, 2, ax, &o, dir, &d);
-  double t1 = now();
-  cf_scan r;
-  cf_scan_collect(2, ax, &o, dir, &r, &d);
-  double t2 = now();
-  double pts = (double)n * (double)n;
-  printf("%-8s %ldx%ld %d %8.3f %8.3f %12.4g %12.4g\n", scene, n, n, threads, t1 - t0, t2 - t1, pts / (t1 - t0),
-         pts / (t1 - t0) / threads);
-  cf_scan_clear(&r);
-  cf_problem_clear(&p);
-  char cmd[128];
-  snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
-  if (system(cmd) != 0) fprintf(stderr, "cannot remove %s\n", dir);
-}
-
-/* the in-memory scan of the same grid: compute only */
-static void run_grid(const char *file, long n, int threads)
-{
-  cf_problem p;
-  cf_diag d;
-  if (cf_problem_load(file, NULL, 0, &p, &d) != CF_OK) return;
-  cf_axis ax[2];
-  cf_param_resolve(&p, "crease.folded.kappa", &ax[0].param, &d);
-  cf_param_resolve(&p, "crease.folded.tau", &ax[1].param, &d);
-  ax[0].a = 1, ax[0].b = 2, ax[0].n = n;
-  ax[1].a = -1, ax[1].b = 1, ax[1].n = n;
+  long n = 1000;
+  if (!axes2(&p, ax, "crease.folded.kappa", 1, 2, "crease.folded.tau", -1, 1, n)) return;
   size_t N = (size_t)(n * n);
   double *E = malloc(3 * N * sizeof *E), *ae = malloc(N * sizeof *ae), *mg = malloc(3 * N * sizeof *mg),
          *fs = malloc(N * sizeof *fs);
-  int *st = malloc(N * sizeof *st);
-  if (E && ae && mg && fs && st) {
+  int *stt = malloc(N * sizeof *stt);
+  double tg[REPS], tr[REPS], tm[REPS], tn[REPS], tp[REPS], tt[REPS], tc[REPS];
+  for (int rep = 0; rep < REPS && E && ae && mg && fs && stt; rep++) {
     double t0 = now();
-    cf_scan_grid(&p, 2, ax, threads, E, ae, mg, fs, st);
-    double t1 = now();
-    printf("%-8s %ldx%ld %d %8.3f %8s %12.4g %12.4g   (cf_scan_grid, in memory)\n", "annulus", n, n, threads, t1 - t0,
-           "-", (double)N / (t1 - t0), (double)N / (t1 - t0) / threads);
+    cf_scan_grid(&p, 2, ax, threads, E, ae, mg, fs, stt);
+    tg[rep] = now() - t0;
+    cf_scan_opts o;
+    cf_scan_opts_default(&o);
+    o.threads = threads;
+    o.signature = "bench annulus";
+    char dir[] = "/tmp/cf-bench-scan-XXXXXX", path[256];
+    if (!mkdtemp(dir)) return;
+    double a = now();
+    cf_scan_run(&p, 2, ax, &o, dir, &d);
+    double b = now();
+    cf_scan r;
+    cf_scan_collect(2, ax, &o, dir, &r, &d);
+    double c = now();
+    cf_plot_job *job = NULL;
+    cf_plot_scan_start(&r, dir, "bench", &job);
+    double c2 = now();
+    snprintf(path, sizeof path, "%s/scan.nc", dir);
+    cf_write_scan_nc(&r, file, NULL, NULL, 0, p.t, path, NULL, 0);
+    snprintf(path, sizeof path, "%s/scan.json", dir);
+    cf_write_scan_json(&r, file, NULL, 0, p.t, 0, 1, path);
+    double e = now();
+    if (cf_plot_scan_finish(job) != CF_OK) fprintf(stderr, "bench_scan: no pictures (gnuplot?)\n");
+    double f = now();
+    cf_scan_remove_chunks(2, ax, &o, dir);
+    double g = now();
+    snprintf(path, sizeof path, "%s/scan.csv", dir);
+    cf_write_scan_csv(&r, path, threads);
+    tc[rep] = now() - g;
+    tr[rep] = b - a, tm[rep] = c - b, tn[rep] = e - c2, tp[rep] = f - e, tt[rep] = g - a;
+    cf_scan_clear(&r);
+    rmrf(dir);
   }
-  free(E), free(ae), free(mg), free(fs), free(st);
+  double mg_ = median(tg), mt = median(tt);
+  printf("annulus  1000x1000 %d %8.3f %8.3f %8.3f %8.3f %8.3f %8.3f %8.2f %8.3f\n", threads, mg_, median(tr), median(tm),
+         median(tn), median(tp), mt, mt / mg_, median(tc));
+  free(E), free(ae), free(mg), free(fs), free(stt);
+  cf_problem_clear(&p);
+}
+
+static void wavy(const char *file, int threads)
+{
+  cf_problem p;
+  cf_diag d;
+  if (cf_problem_load(file, NULL, 0, &p, &d) != CF_OK) {
+    fprintf(stderr, "%s: %s\n", file, d.msg);
+    return;
+  }
+  cf_axis ax[2];
+  long n = 200;
+  if (!axes2(&p, ax, "crease.folded.tau", -0.5, 0.5, "t", 0.5, 1, n)) return;
+  double ts[REPS], te[REPS];
+  long N = n * n;
+  for (int rep = 0; rep < REPS; rep++) {
+    cf_scan_opts o;
+    cf_scan_opts_default(&o);
+    o.threads = threads;
+    o.signature = "bench wavy";
+    char dir[] = "/tmp/cf-bench-scan-XXXXXX";
+    if (!mkdtemp(dir)) return;
+    double a = now();
+    cf_scan_run(&p, 2, ax, &o, dir, &d);
+    ts[rep] = now() - a;
+    rmrf(dir);
+    /* the energies alone: one thread's, so divided by the threads for the same measure */
+    cf_problem q;
+    cf_plan *pl = NULL;
+    if (cf_problem_clone(&p, &q) != CF_OK || cf_plan_alloc(&q, &pl) != CF_OK) return;
+    double sum = 0;
+    for (long i = 0; i < N; i++) {
+      cf_param_set(&q, &ax[0].param, cf_axis_value(&ax[0], i % n));
+      cf_param_set(&q, &ax[1].param, cf_axis_value(&ax[1], i / n));
+      if (cf_plan_update(pl) != CF_OK) continue;
+      cf_energy e;
+      double t0 = now();
+      cf_plan_energy(pl, q.t, &e);
+      sum += now() - t0;
+    }
+    te[rep] = sum / threads;
+    cf_plan_free(pl);
+    cf_problem_clear(&q);
+  }
+  double s = median(ts), e = median(te);
+  printf("wavy     200x200   %d %10.2f %10.2f %8.2f\n", threads, 1e6 * s / (double)N * threads, 1e6 * e / (double)N * threads,
+         s / e);
   cf_problem_clear(&p);
 }
 
@@ -86,14 +171,12 @@ int main(int argc, char **argv)
 {
   gsl_set_error_handler_off();
   const char *dir = argc > 1 ? argv[1] : "problems";
-  char annulus[512], wavy[512];
-  snprintf(annulus, sizeof annulus, "%s/annulus.yaml", dir);
-  snprintf(wavy, sizeof wavy, "%s/wavy.yaml", dir);
-  printf("# scene grid threads run_s collect_s points_per_s points_per_s_per_core\n");
-  for (int th = 1; th <= 2; th++)
-    run("annulus", annulus, "crease.folded.kappa", 1, 2, "crease.folded.tau", -1, 1, 1000, th);
-  for (int th = 1; th <= 2; th++) run_grid(annulus, 1000, th);
-  for (int th = 1; th <= 2; th++)
-    run("wavy", wavy, "crease.folded.tau", -0.5, 0.5, "t", 0.5, 1, 200, th);
+  char a[512], w[512];
+  snprintf(a, sizeof a, "%s/annulus.yaml", dir);
+  snprintf(w, sizeof w, "%s/wavy.yaml", dir);
+  printf("# scene grid threads grid_s run_s merge_s nc_s pictures_wait_s total_s total/grid csv_s (median of %d)\n", REPS);
+  for (int th = 1; th <= 2; th++) annulus(a, th);
+  printf("# scene grid threads scan_us_per_point_core energy_us_per_point_core scan/energy (median of %d)\n", REPS);
+  for (int th = 1; th <= 2; th++) wavy(w, th);
   return 0;
 }

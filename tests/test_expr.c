@@ -1,12 +1,38 @@
 /* Expressions: every value and both s-derivatives of the tape against libmatheval's
  * evaluator and its symbolic derivatives (an independent implementation), at many points;
- * parse errors with their columns; thread copies. */
+ * parse errors with their columns; thread copies.  The piecewise functions beyond libmatheval
+ * (min, max, comparisons, if, smoothstep) against the same function written in C and their
+ * derivatives against central differences; an energy of a crease written with max against the
+ * same crease written with abs. */
 #include "check.h"
 #include "core/core.h"
 
+#include "curvefold.h"
+
+#include <math.h>
 #include <matheval.h>
 #include <stdlib.h>
 #include <string.h>
+
+/* the piecewise functions, written out in C: the references of their tapes */
+static double ref_piece(int k, double s, double t)
+{
+  double u;
+  switch (k) {
+  case 0: return fmax(s, 0.2) + fmin(s * s, 0.5);
+  case 1: return s < 0.3 ? s * s : 0.09 + 0.6 * (s - 0.3);
+  case 2: u = (s + 0.5) / 1.5; u = u < 0 ? 0 : u > 1 ? 1 : u; return u * u * (3 - 2 * u);
+  case 3: return 1 + 2 * (s >= 0.1) - (s != 0.25) + (s <= t) * s;
+  case 4: return pow(fmax(s, 0), 3) * t;
+  case 5: u = (s - t) / (s * s + 1 - t); u = u < 0 ? 0 : u > 1 ? 1 : u; return u * u * (3 - 2 * u);
+  case 6: return s > 0.5 ? (s == 0.6 ? 7 : sin(s)) : (s < -0.5 ? cos(s) : exp(s));
+  }
+  return NAN;
+}
+static const char *pieces[] = {"max(s, 0.2) + min(s^2, 0.5)", "if(s < 0.3, s^2, 0.09 + 0.6*(s - 0.3))",
+                               "smoothstep(-0.5, 1, s)", "1 + 2*(s >= 0.1) - (s != 0.25) + (s <= t)*s",
+                               "max(s, 0)^3*t", "smoothstep(t, s^2 + 1, s)",
+                               "if(s > 0.5, if(s == 0.6, 7, sin(s)), if(s < -0.5, cos(s), exp(s)))", NULL};
 
 /* libmatheval's unsimplified symbolic derivatives round differently from forward-mode
  * jets; both are exact up to a few hundred ulps of the terms involved */
@@ -148,6 +174,109 @@ int main(void)
     }
     check_int(cf_expr_alloc_with("amp*s", "st", NULL, &pe, perr, sizeof perr), CF_EEXPR, "without parameters a name is unknown");
     check_true(cf_expr_reserved("sin") && cf_expr_reserved("pi") && !cf_expr_reserved("amp"), "function and constant names are reserved");
+  }
+  /* the piecewise functions: values against C at 401 points of [-1, 1] (the same operations: 1e-15),
+   * and where the point is 1e-3 from every switch, the jet against central differences of the values
+   * with h = 1e-5 (truncation h^2 f(3)/6 ~ 1e-10 plus rounding 1e-16/h: 1e-8 for f'; truncation
+   * h^2 f(4)/12 plus rounding 1e-16/h^2 ~ 1e-6: 1e-5 for f''); t = 0.35 */
+  {
+    const double sw[] = {0.2, -0.7071067811865476, 0.7071067811865476, 0.3, -0.5, 1, 0.1, 0.25, 0.35, 0,
+                         -0.6513878188659973, 0.5, 0.6, -0.5};
+    for (int k = 0; pieces[k]; k++) {
+      cf_expr *pe = NULL;
+      char perr[256] = "";
+      char what[300];
+      snprintf(what, sizeof what, "\"%s\" compiles", pieces[k]);
+      if (!check_int(cf_expr_alloc(pieces[k], "st", &pe, perr, sizeof perr), CF_OK, what)) {
+        printf("  %s\n", perr);
+        continue;
+      }
+      double worst = 0, worst1 = 0, worst2 = 0, t0 = 0.35, h = 1e-5;
+      int compared = 0;
+      for (int i = 0; i <= 400; i++) {
+        double s0 = -1 + i / 200.0, dj[3], d0[3];
+        cf_expr_eval(pe, s0, t0, 2, dj);
+        cf_expr_eval(pe, s0, t0, 0, d0);
+        double want = ref_piece(k, s0, t0);
+        worst = fmax(worst, fabs(dj[0] - want) / fmax(1, fabs(want)));
+        worst = fmax(worst, fabs(d0[0] - dj[0]));
+        int near = 0;
+        for (size_t q = 0; q < sizeof sw / sizeof sw[0]; q++) near |= fabs(s0 - sw[q]) < 1e-3;
+        if (near) continue;
+        double fp[3], fm[3];
+        cf_expr_eval(pe, s0 + h, t0, 0, fp);
+        cf_expr_eval(pe, s0 - h, t0, 0, fm);
+        worst1 = fmax(worst1, fabs(dj[1] - (fp[0] - fm[0]) / (2 * h)));
+        worst2 = fmax(worst2, fabs(dj[2] - (fp[0] - 2 * dj[0] + fm[0]) / (h * h)));
+        compared++;
+      }
+      snprintf(what, sizeof what, "\"%s\" equals the same function in C at 401 points (1e-15)", pieces[k]);
+      check_abs(worst, 0, 1e-15, what);
+      snprintf(what, sizeof what, "\"%s\": f' against central differences (1e-8, %d points)", pieces[k], compared);
+      check_abs(worst1, 0, 1e-8, what);
+      snprintf(what, sizeof what, "\"%s\": f'' against central differences (1e-5)", pieces[k]);
+      check_abs(worst2, 0, 1e-5, what);
+      cf_expr_free(pe);
+    }
+    /* NaN in, NaN out: a NaN condition picks no branch, min/max and comparisons do not hide it */
+    const char *nans[] = {"min(s, sqrt(-1))", "max(sqrt(-1), s)", "if(sqrt(-1), 1, 2)", "sqrt(-1) < 1",
+                          "smoothstep(0, 1, sqrt(-1))", "smoothstep(1, 1, s)", "smoothstep(2, 1, s)", NULL};
+    for (int k = 0; nans[k]; k++) {
+      cf_expr *pe = NULL;
+      double dn[3] = {0, 0, 0};
+      if (cf_expr_alloc(nans[k], "st", &pe, NULL, 0) == CF_OK) cf_expr_eval(pe, 0.5, 0, 2, dn);
+      char what[200];
+      snprintf(what, sizeof what, "\"%s\" is NaN (a bad argument is never a number)", nans[k]);
+      check_true(pe && isnan(dn[0]), what);
+      cf_expr_free(pe);
+    }
+    const struct {
+      const char *text, *msg;
+    } wrong[] = {{"min(s)", "min takes 2 arguments"},
+                 {"max(s, 1, 2)", "max takes 2 arguments"},
+                 {"if(s < 1, 2)", "if takes 3 arguments"},
+                 {"smoothstep(0, 1)", "smoothstep takes 3 arguments"},
+                 {"sin(s, 2)", "a function of one argument given more"},
+                 {"s < t < 1", "one comparison at a time"},
+                 {"min s", "expected '(' after a function name"},
+                 {"s = 1", "unexpected text after the expression"}};
+    for (size_t k = 0; k < sizeof wrong / sizeof wrong[0]; k++) {
+      cf_expr *pe = NULL;
+      char perr[256] = "", what[300];
+      cf_status st = cf_expr_alloc(wrong[k].text, "st", &pe, perr, sizeof perr);
+      snprintf(what, sizeof what, "\"%s\" is refused saying \"%s\" (got \"%s\")", wrong[k].text, wrong[k].msg, perr);
+      check_true(st == CF_EEXPR && strstr(perr, wrong[k].msg) != NULL, what);
+      cf_expr_free(pe);
+    }
+    check_true(cf_expr_reserved("min") && cf_expr_reserved("smoothstep") && cf_expr_reserved("if"),
+               "the piecewise functions' names are reserved");
+  }
+  /* end to end: a crease whose curvature switches on with max() folds to the energy of the same crease
+   * written with abs (the same function: equal to the quadrature's rounding, 1e-13) */
+  {
+    const char *forms[2] = {"1.2 + 0.5*max(sin(3*s), 0)", "1.2 + 0.25*(sin(3*s) + abs(sin(3*s)))"};
+    double E[2] = {0, 0};
+    for (int k = 0; k < 2; k++) {
+      char text[600];
+      snprintf(text, sizeof text,
+               "crease:\n  s: [0, 2]\n  reference: {kappa0: 0.6, start: [0, 0], heading_deg: 0}\n"
+               "  folded: {kappa: \"%s\", tau: 0.2}\n"
+               "tiles:\n  left: {boundary: {constant: {length: 0.1}}}\n  right: {boundary: {constant: {length: 0.1}}}\n",
+               forms[k]);
+      cf_problem p;
+      cf_diag dg;
+      cf_plan *pl = NULL;
+      cf_energy en;
+      en.status = CF_EINVAL;
+      if (cf_problem_parse(text, strlen(text), "max", NULL, 0, &p, &dg) == CF_OK) {
+        if (cf_plan_alloc(&p, &pl) == CF_OK && cf_plan_update(pl) == CF_OK) cf_plan_energy(pl, p.t, &en);
+        cf_plan_free(pl);
+        cf_problem_clear(&p);
+      }
+      check_int(en.status, CF_OK, forms[k]);
+      E[k] = en.total;
+    }
+    check_rel(E[0], E[1], 1e-13, "a crease written with max folds to the energy of the same crease written with abs");
   }
   char deep[400];
   memset(deep, '(', 300);

@@ -17,8 +17,8 @@ typedef struct {
   long n;
 } cf_axis;
 #define CF_SCAN_MAX_AXES 6
-/* the caps of a scan (docs/LIMITS.md): OpenMP threads, and points (72 bytes each in memory and in
- * the chunks, 80 in scan.nc, about 150 as a scan.csv row) */
+/* the caps of a scan (docs/LIMITS.md): OpenMP threads, and points (68 bytes each in the chunks, 68 +
+ * 8 per axis in memory, 65 in scan.nc, about 150 as a scan.csv row) */
 #define CF_SCAN_MAX_THREADS 1024
 #define CF_SCAN_MAX_POINTS 50000000L
 

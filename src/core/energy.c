@@ -228,6 +228,7 @@ static cf_status value(cf_plan *pl, cf_side side, double s, const side_geom *g, 
 /* The integrands of the sides in `mask` (bit 0 left, bit 1 right) at s: the crease
  * kinematics and the reference crease are evaluated once for both tiles.  On failure the
  * side and s are kept in the plan. */
+/* f NULL: the geometry only (the hit pieces, the margins), not the integrand */
 static cf_status eval_at(cf_plan *pl, unsigned mask, double s, double f[2], size_t piece[2])
 {
   cf_crease_point cp;
@@ -254,7 +255,7 @@ static cf_status eval_at(cf_plan *pl, unsigned mask, double s, double f[2], size
       double opq = g.r.a != 0 ? (st == CF_OK ? (g.r.a + g.d * g.r.b * g.vt) / g.r.a : 0.0) : 0.0;
       if (opq < pl->margin_rulings[side]) pl->margin_rulings[side] = opq;
     }
-    if (st == CF_OK) st = value(pl, (cf_side)side, s, &g, &f[side]);
+    if (st == CF_OK && f) st = value(pl, (cf_side)side, s, &g, &f[side]);
     if (st != CF_OK) {
       pl->fail_side = (cf_side)side;
       pl->fail_s = s;
@@ -481,7 +482,11 @@ void cf_plan_free(cf_plan *pl)
 }
 
 /* ---------------------------------------------------------------- kinks */
-/* Sample s, and where the hit piece changes, bisect to the switch point. */
+/* Sample s, and where the hit piece changes, bisect to the switch point.  The bisection needs the
+ * hit piece only (no integrand: half of an evaluation's cost), and stops at 1e-10 of the crease's
+ * length: the integrand is continuous across a switch point with a jump in its slope, so a panel
+ * end off the switch by d costs O(jump d^2), 1e-20 of the energy -- below rounding -- where
+ * bisecting on to 4e-16 took twice the steps (the kink scene spent two thirds of its time here). */
 static cf_status find_kinks(cf_plan *pl, cf_side side)
 {
   const cf_crease *c = &pl->p->crease;
@@ -495,11 +500,11 @@ static cf_status find_kinks(cf_plan *pl, cf_side side)
     if (st != CF_OK) return st;
     if (i == 0 || i == K) pl->end_vt[i == K][side] = pl->last_vt[side]; /* for corner detection */
     if (i > 0 && pc[side] != prev && n < MAX_KINKS) {
-      double a = sprev, b = s;
-      for (int it = 0; it < 200 && b - a > 4e-16 * (fabs(a) + fabs(b)); it++) {
+      double a = sprev, b = s, tol = 1e-10 * (c->s2 - c->s1);
+      for (int it = 0; it < 200 && b - a > tol; it++) {
         double mid = 0.5 * (a + b);
         size_t pm[2];
-        st = eval_at(pl, mask, mid, f, pm);
+        st = eval_at(pl, mask, mid, NULL, pm);
         if (st != CF_OK) return st;
         if (pm[side] == prev)
           a = mid;

@@ -20,7 +20,15 @@
 #include <string.h>
 
 /* ---------------------------------------------------------------- the tape */
-enum { OP_CONST, OP_VAR0, OP_VAR1, OP_PARAM, OP_ADD, OP_SUB, OP_MUL, OP_DIV, OP_POW, OP_NEG, OP_FUNC };
+enum { OP_CONST, OP_VAR0, OP_VAR1, OP_PARAM, OP_ADD, OP_SUB, OP_MUL, OP_DIV, OP_POW, OP_NEG, OP_FUNC,
+       OP_MIN, OP_MAX, OP_CMP, OP_IF, OP_SMOOTH };
+/* the comparisons (OP_CMP's fn): 1 where true, 0 where false, NaN where an operand is NaN */
+enum { C_LT, C_LE, C_GT, C_GE, C_EQ, C_NE };
+/* beyond libmatheval's grammar: functions of several arguments (piecewise definitions: a straight
+ * stretch of a crease, a thickness that changes at a point), in the tape as OP_MIN .. OP_SMOOTH */
+static const char *const multi[] = {"min", "max", "if", "smoothstep", NULL};
+static const int multi_op[] = {OP_MIN, OP_MAX, OP_IF, OP_SMOOTH};
+static const int multi_arity[] = {2, 2, 3, 3};
 enum {
   F_EXP, F_LOG, F_SQRT, F_SIN, F_COS, F_TAN, F_COT, F_SEC, F_CSC, F_ASIN, F_ACOS, F_ATAN, F_ACOT,
   F_ASEC, F_ACSC, F_SINH, F_COSH, F_TANH, F_COTH, F_SECH, F_CSCH, F_ASINH, F_ACOSH, F_ATANH,
@@ -118,7 +126,8 @@ static void emit(rec *r, int op, int fn, double c)
   e->tape[e->n].c = c;
   e->n++;
   if (op == OP_CONST || op == OP_VAR0 || op == OP_VAR1 || op == OP_PARAM) e->depth++;
-  else if (op >= OP_ADD && op <= OP_POW) e->depth--;
+  else if ((op >= OP_ADD && op <= OP_POW) || op == OP_MIN || op == OP_MAX || op == OP_CMP) e->depth--;
+  else if (op == OP_IF || op == OP_SMOOTH) e->depth -= 2;
   if (e->depth > e->maxdepth) e->maxdepth = e->depth;
   if (op == OP_VAR0) e->uses[0] = 1;
   if (op == OP_VAR1) e->uses[1] = 1;
@@ -137,6 +146,7 @@ static int find(const char *const *list, const char *w, size_t n)
 }
 
 static void r_expr(rec *r);
+static void r_cmp(rec *r);
 static void r_unary(rec *r);
 
 static void r_primary(rec *r)
@@ -146,7 +156,7 @@ static void r_primary(rec *r)
   size_t i = r->i;
   if (s[i] == '(') {
     r->i++;
-    r_expr(r);
+    r_cmp(r);
     skip(r);
     if (r->bad) return;
     if (s[r->i] != ')') {
@@ -200,6 +210,39 @@ static void r_primary(rec *r)
   if (isalpha((unsigned char)s[i]) || s[i] == '_') {
     size_t n = j - i, m = j;
     while (s[m] == ' ' || s[m] == '\t') m++;
+    int mf = find(multi, s + i, n);
+    if (mf >= 0) { /* name '(' cmp (',' cmp)* ')' with exactly its arity */
+      if (s[m] != '(') {
+        r->i = m;
+        rec_fail(r, "expected '(' after a function name");
+        return;
+      }
+      r->i = m + 1;
+      for (int a = 0; a < multi_arity[mf] && !r->bad; a++) {
+        if (a > 0) {
+          skip(r);
+          if (s[r->i] != ',') {
+            char what[96];
+            snprintf(what, sizeof what, "expected ',': %s takes %d arguments", multi[mf], multi_arity[mf]);
+            rec_fail(r, what);
+            return;
+          }
+          r->i++;
+        }
+        r_cmp(r);
+      }
+      skip(r);
+      if (r->bad) return;
+      if (s[r->i] != ')') {
+        char what[96];
+        snprintf(what, sizeof what, "expected ')': %s takes %d arguments", multi[mf], multi_arity[mf]);
+        rec_fail(r, what);
+        return;
+      }
+      r->i++;
+      emit(r, multi_op[mf], 0, 0);
+      return;
+    }
     int fn = find(functions, s + i, n);
     if (fn >= 0) {
       if (s[m] != '(') {
@@ -208,11 +251,11 @@ static void r_primary(rec *r)
         return;
       }
       r->i = m + 1;
-      r_expr(r);
+      r_cmp(r);
       skip(r);
       if (r->bad) return;
       if (s[r->i] != ')') {
-        rec_fail(r, "expected ')' closing the function argument");
+        rec_fail(r, s[r->i] == ',' ? "a function of one argument given more" : "expected ')' closing the function argument");
         return;
       }
       r->i++;
@@ -305,10 +348,35 @@ static void r_expr(rec *r)
   r->nest--;
 }
 
+/* cmp := expr (('<' | '<=' | '>' | '>=' | '==' | '!=') expr)?  (one comparison: a < b < c is refused,
+ * as its meaning differs between languages) */
+static void r_cmp(rec *r)
+{
+  r_expr(r);
+  skip(r);
+  if (r->bad) return;
+  const char *c = r->s + r->i;
+  int op = -1, len = 1;
+  if (c[0] == '<') op = c[1] == '=' ? (len = 2, C_LE) : C_LT;
+  else if (c[0] == '>') op = c[1] == '=' ? (len = 2, C_GE) : C_GT;
+  else if (c[0] == '=' && c[1] == '=') op = C_EQ, len = 2;
+  else if (c[0] == '!' && c[1] == '=') op = C_NE, len = 2;
+  if (op < 0) return;
+  r->i += (size_t)len;
+  r_expr(r);
+  skip(r);
+  if (!r->bad && (r->s[r->i] == '<' || r->s[r->i] == '>' || (r->s[r->i] == '=' && r->s[r->i + 1] == '=') ||
+                  (r->s[r->i] == '!' && r->s[r->i + 1] == '='))) {
+    rec_fail(r, "one comparison at a time (write if(a < b, if(b < c, 1, 0), 0) for a < b < c)");
+    return;
+  }
+  emit(r, OP_CMP, op, 0);
+}
+
 static cf_status compile(cf_expr *e, const cf_parameters *prm, char *err, size_t errlen)
 {
   rec r = {e->text, e->vars, prm, 0, 0, err, errlen, 0, e};
-  r_expr(&r);
+  r_cmp(&r);
   skip(&r);
   if (!r.bad && e->text[r.i]) rec_fail(&r, "unexpected text after the expression");
   if (r.bad) return CF_EEXPR;
@@ -385,6 +453,52 @@ static void chain(const double f[3], double *u0, double *u1, double *u2)
   *u2 = (a1 != 0 ? f[2] * a1 * a1 : 0.0) + (a2 != 0 ? f[1] * a2 : 0.0);
 }
 
+/* The piecewise operations on the jets of their arguments (argument a: v0[a], v1[a], v2[a]); the
+ * result's jet in [0].  min and max take the jet of the argument they pick (at a tie the first);
+ * a comparison is 0 or 1 with zero derivatives; if(c, a, b) the jet of a where c != 0, else of b;
+ * smoothstep(a, b, x) = u^2 (3 - 2 u), u = (x - a)/(b - a) clamped to [0, 1] (C^1: 0 below a, 1
+ * above b), NaN unless a < b.  A NaN argument gives NaN (a NaN condition picks no branch). */
+static void piecewise(int op, int fn, double *v0, double *v1, double *v2)
+{
+  int pick = 0;
+  switch (op) {
+  case OP_MIN:
+  case OP_MAX:
+    if (isnan(v0[0]) || isnan(v0[1])) break;
+    pick = op == OP_MIN ? (v0[1] < v0[0]) : (v0[1] > v0[0]);
+    v0[0] = v0[pick], v1[0] = v1[pick], v2[0] = v2[pick];
+    return;
+  case OP_CMP: {
+    double a = v0[0], b = v0[1];
+    if (isnan(a) || isnan(b)) break;
+    int r = fn == C_LT ? a < b : fn == C_LE ? a <= b : fn == C_GT ? a > b : fn == C_GE ? a >= b : fn == C_EQ ? a == b : a != b;
+    v0[0] = r, v1[0] = v2[0] = 0;
+    return;
+  }
+  case OP_IF:
+    if (isnan(v0[0])) break;
+    pick = v0[0] != 0 ? 1 : 2;
+    v0[0] = v0[pick], v1[0] = v1[pick], v2[0] = v2[pick];
+    return;
+  case OP_SMOOTH: {
+    double a0 = v0[0], a1 = v1[0], a2 = v2[0], b0 = v0[1], b1 = v1[1], b2 = v2[1];
+    if (!(a0 < b0) || isnan(v0[2])) break;
+    /* u = (x - a)/(b - a) by the quotient rule on the jets */
+    double n0 = v0[2] - a0, n1 = v1[2] - a1, n2 = v2[2] - a2, d0 = b0 - a0, d1 = b1 - a1, d2 = b2 - a2;
+    double u0 = n0 / d0, u1 = (n1 - u0 * d1) / d0, u2 = (n2 - 2 * u1 * d1 - u0 * d2) / d0;
+    if (u0 <= 0 || u0 >= 1) {
+      v0[0] = u0 <= 0 ? 0 : 1, v1[0] = v2[0] = 0;
+      return;
+    }
+    double f[3] = {u0 * u0 * (3 - 2 * u0), 6 * u0 * (1 - u0), 6 - 12 * u0};
+    chain(f, &u0, &u1, &u2);
+    v0[0] = u0, v1[0] = u1, v2[0] = u2;
+    return;
+  }
+  }
+  v0[0] = v1[0] = v2[0] = NAN;
+}
+
 void cf_expr_eval(const cf_expr *e, double s, double t, int order, double d[3])
 {
   double *v0 = e->stack, *v1 = v0 + e->maxdepth, *v2 = v1 + e->maxdepth;
@@ -404,6 +518,15 @@ void cf_expr_eval(const cf_expr *e, double s, double t, int order, double d[3])
       case OP_POW: sp--; v0[sp - 1] = pow(v0[sp - 1], v0[sp]); break;
       case OP_NEG: v0[sp - 1] = -v0[sp - 1]; break;
       case OP_FUNC: v0[sp - 1] = fval(in->fn, v0[sp - 1]); break;
+      default: { /* the piecewise operations: their jets' values */
+        double j0[3], j1[3], j2[3];
+        int na = in->op == OP_IF || in->op == OP_SMOOTH ? 3 : 2;
+        sp -= na - 1;
+        for (int a = 0; a < na; a++) j0[a] = v0[sp - 1 + a], j1[a] = j2[a] = 0;
+        piecewise(in->op, in->fn, j0, j1, j2);
+        v0[sp - 1] = j0[0];
+        break;
+      }
       }
     }
     d[0] = v0[0];
@@ -463,6 +586,12 @@ void cf_expr_eval(const cf_expr *e, double s, double t, int order, double d[3])
       double f[3];
       fjet(in->fn, v0[sp - 1], f);
       chain(f, &v0[sp - 1], &v1[sp - 1], &v2[sp - 1]);
+      break;
+    }
+    default: {
+      int na = in->op == OP_IF || in->op == OP_SMOOTH ? 3 : 2;
+      sp -= na - 1;
+      piecewise(in->op, in->fn, &v0[sp - 1], &v1[sp - 1], &v2[sp - 1]);
       break;
     }
     }
@@ -546,5 +675,5 @@ int cf_expr_set_param(cf_expr *e, const char *name, double v)
 int cf_expr_reserved(const char *name)
 {
   size_t n = strlen(name);
-  return find(functions, name, n) >= 0 || find(constants, name, n) >= 0;
+  return find(functions, name, n) >= 0 || find(multi, name, n) >= 0 || find(constants, name, n) >= 0;
 }
