@@ -2,7 +2,10 @@
 """The 3-D hand-offs opened by the readers users open them in: for every problem of problems/,
 `curvefold shape` into a temporary folder, then
   - VTK (python3-vtk9's vtkXMLPolyDataReader) reads folded.vtp and flat.vtp (binary, zlib), whose
-    points and point data equal those of `shape --ascii` bit for bit, at least 3x smaller;
+    points and point data equal those of `shape --ascii` bit for bit, at least 3x smaller; every
+    polygon's points are its own tile's (point_tile = its tile: each tile has its own copies of the
+    crease vertices, at the same positions bit for bit), and every corner's point normal lies on
+    the side of its polygon's normal (dot > 0, the shading of each tile up to the crease);
   - VTK's vtkOBJReader reads folded.obj: as many faces as folded.vtp has polygons (no tile
     dropped), every face of positive area (relative 1e-12), and every face-corner normal on the
     side of its face's normal (dot > 0: smooth shading does not bend across a crease);
@@ -19,6 +22,7 @@ with every failure listed."""
 import json, math, os, subprocess, sys, tempfile
 import xml.etree.ElementTree as ET
 
+import numpy as np
 import vtk
 from vtk.util.numpy_support import vtk_to_numpy as v2n
 
@@ -61,6 +65,31 @@ for name in names:
             fail('%s: VTK cannot read folded.vtp / flat.vtp' % name)
             continue
         npoly = folded.GetNumberOfPolys()
+        # each tile's own points: point_tile, normals on the side of their polygons
+        P = v2n(folded.GetPoints().GetData())
+        PN = v2n(folded.GetPointData().GetArray('normal'))
+        PT = folded.GetPointData().GetArray('point_tile')
+        CT = v2n(folded.GetCellData().GetArray('tile'))
+        conn = v2n(folded.GetPolys().GetConnectivityArray()).reshape(-1, 3)
+        if PT is None:
+            fail('%s: folded.vtp has no point_tile array' % name)
+        else:
+            PT = v2n(PT)
+            wrong_tile = int((PT[conn] != CT[:, None]).sum())
+            if wrong_tile:
+                fail('%s: %d polygon corners use a point of another tile (a shared crease vertex)' % (name, wrong_tile))
+        fn = np.cross(P[conn[:, 1]] - P[conn[:, 0]], P[conn[:, 2]] - P[conn[:, 0]])
+        against = int((np.einsum('ij,ikj->ik', fn, PN[conn]) <= 0).sum())
+        if against:
+            fail('%s: %d polygon corners of folded.vtp have a point normal against their polygon' % (name, against))
+        # the copies of a crease vertex sit where the vertex does, bit for bit
+        _, inv = np.unique(P, axis=0, return_inverse=True)
+        tiles_at = {}
+        for k, t in zip(inv.reshape(-1), PT if PT is not None else np.zeros(len(P), int)):
+            tiles_at.setdefault(int(k), set()).add(int(t))
+        shared = sum(1 for t in tiles_at.values() if len(t) > 1)
+        if name in ('annulus.yaml', 'wavy.yaml', 'translation.yaml') and shared == 0:
+            fail('%s: no crease point has a copy for each tile' % name)
         # the binary VTK against the ASCII one (--ascii): the same values, bit for bit, 3x smaller
         with tempfile.TemporaryDirectory() as out2:
             q = subprocess.run([cli, 'shape', os.path.join(pdir, name), '--ascii', '--out', out2],
@@ -168,5 +197,19 @@ for name in names:
             fail('NODE_PATH is not set: the fold npm package is not found')
         print('%-22s %6d faces (OBJ = VTK), FOLD %d vertices, %d edges (%d M, %d V)' %
               (name, npoly, len(vc), len(ea), ea.count('M'), ea.count('V')))
+# tiles of different thickness: each keeps its own up to the crease (no false gradient across it)
+if 'annulus.yaml' in names:
+    with tempfile.TemporaryDirectory() as out:
+        p = subprocess.run([cli, 'shape', os.path.join(pdir, 'annulus.yaml'), '--set', 'tiles.left.thickness=0.01',
+                            '--set', 'tiles.right.thickness=0.02', '--out', out], capture_output=True, text=True)
+        d = read_vtp(os.path.join(out, 'folded.vtp')) if p.returncode == 0 else None
+        if d is None:
+            fail('annulus.yaml with two thicknesses: no folded.vtp (%s)' % p.stderr.strip())
+        else:
+            H = v2n(d.GetPointData().GetArray('thickness'))
+            PT = v2n(d.GetPointData().GetArray('point_tile'))
+            if set(H[PT == 0].tolist()) != {0.01} or set(H[PT == 1].tolist()) != {0.02}:
+                fail('annulus.yaml with thicknesses 0.01 | 0.02: the tiles\' points hold %s | %s' %
+                     (sorted(set(H[PT == 0].tolist())), sorted(set(H[PT == 1].tolist()))))
 print('%d problems, %d failures' % (len(names), len(fails)))
 sys.exit(1 if fails else 0)

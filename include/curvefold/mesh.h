@@ -22,7 +22,7 @@ typedef struct {
   double *n;        /* 3 np: folded unit normal (the image of +z) */
   double *lambda;   /* np: curvature Lambda of the tile at the vertex */
   double *density;  /* np: energy density (Em h^3/24) Lambda^2 per unit reference area */
-  double *h;        /* np: thickness (at a crease vertex: the left tile's) */
+  double *h;        /* np: thickness (at a crease vertex: the left tile's; the right tile's in twin) */
   int *tri;         /* 3 nt */
   int *tri_tile;    /* nt: 0 left, 1 right */
   int valley;       /* the crease is a valley fold (else mountain), seen from +z */
@@ -36,11 +36,21 @@ typedef struct {
    * triangles of cell c are c cell_tris .. (c + 1) cell_tris - 1, and an edge between two cells is
    * no crease ('F' in FOLD, whatever the chords' angle); 0: unknown */
   size_t cell_tris;
+  /* a layout mesh (nblock 0): the right tile's own values at each cell's crease vertices, where the
+   * arrays above hold the left tile's: 6 per crease vertex (cell c, point i at [6 (c (ns + 1) + i)]):
+   * normal (3), lambda, density, h.  The VTK writer gives each tile its own copy of the crease
+   * vertices with them (the same positions), so that normals, energies and thicknesses are each
+   * tile's on both sides of a crease.  NULL: no such values (the copies repeat the left tile's). */
+  double *twin;
 } cf_mesh;
 /* A block mesh's arrays (np vertices, nt triangles, nblock blocks), zeroed. */
 cf_status cf_mesh_alloc_blocks(cf_mesh *m, size_t np, size_t nt, size_t nblock);
-/* Unit vertex normals: the triangles' normals summed at their vertices. */
+/* Unit vertex normals: the triangles' normals summed at their vertices (at a crease vertex of a
+ * mesh with twin values, each tile's own triangles: the left tile's in n, the right's in twin). */
 void cf_mesh_normals(cf_mesh *m);
+/* Where vertex v's twin values are (index c of twin[6 c]), or (size_t)-1: not a crease vertex of a
+ * layout mesh with twin values. */
+size_t cf_mesh_twin_index(const cf_mesh *m, size_t v);
 
 cf_status cf_mesh_build(cf_plan *plan, const cf_problem *p, double t, size_t ns, size_t nv,
                         cf_mesh *m, cf_side *fail_side, double *fail_s);

@@ -17,6 +17,7 @@ void cf_mesh_clear(cf_mesh *m)
   free(m->tri);
   free(m->tri_tile);
   free(m->blk);
+  free(m->twin);
   memset(m, 0, sizeof *m);
 }
 
@@ -42,22 +43,39 @@ cf_status cf_mesh_alloc_blocks(cf_mesh *m, size_t np, size_t nt, size_t nblock)
   return CF_OK;
 }
 
+size_t cf_mesh_twin_index(const cf_mesh *m, size_t v)
+{
+  if (!m->twin || m->nblock) return (size_t)-1;
+  size_t per = (m->ns + 1) * (1 + 2 * m->nv), i = v % per;
+  return i <= m->ns ? (v / per) * (m->ns + 1) + i : (size_t)-1;
+}
+
+static void unit3(double *n)
+{
+  double nn = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+  if (nn > 0)
+    for (int i = 0; i < 3; i++) n[i] /= nn;
+}
+
 void cf_mesh_normals(cf_mesh *m)
 {
   memset(m->n, 0, 3 * m->np * sizeof *m->n);
+  size_t nc = m->twin ? m->np / ((m->ns + 1) * (1 + 2 * m->nv)) * (m->ns + 1) : 0;
+  for (size_t c = 0; c < nc; c++) memset(&m->twin[6 * c], 0, 3 * sizeof *m->twin);
   for (size_t t = 0; t < m->nt; t++) {
     const int *v = &m->tri[3 * t];
     double a[3], b[3];
     for (int i = 0; i < 3; i++) a[i] = m->y[3 * v[1] + i] - m->y[3 * v[0] + i], b[i] = m->y[3 * v[2] + i] - m->y[3 * v[0] + i];
     double nn[3] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-    for (int k = 0; k < 3; k++)
-      for (int i = 0; i < 3; i++) m->n[3 * v[k] + i] += nn[i];
+    for (int k = 0; k < 3; k++) {
+      /* at a crease vertex the right tile's triangles make its own normal */
+      size_t tw = m->tri_tile[t] == 1 ? cf_mesh_twin_index(m, (size_t)v[k]) : (size_t)-1;
+      double *dst = tw != (size_t)-1 ? &m->twin[6 * tw] : &m->n[3 * v[k]];
+      for (int i = 0; i < 3; i++) dst[i] += nn[i];
+    }
   }
-  for (size_t k = 0; k < m->np; k++) {
-    double nn = sqrt(m->n[3 * k] * m->n[3 * k] + m->n[3 * k + 1] * m->n[3 * k + 1] + m->n[3 * k + 2] * m->n[3 * k + 2]);
-    if (nn > 0)
-      for (int i = 0; i < 3; i++) m->n[3 * k + i] /= nn;
-  }
+  for (size_t k = 0; k < m->np; k++) unit3(&m->n[3 * k]);
+  for (size_t c = 0; c < nc; c++) unit3(&m->twin[6 * c]);
 }
 
 cf_status cf_mesh_alloc(cf_mesh *m, size_t ns, size_t nv, size_t cells)
@@ -75,7 +93,8 @@ cf_status cf_mesh_alloc(cf_mesh *m, size_t ns, size_t nv, size_t cells)
   m->h = calloc(m->np, sizeof *m->h);
   m->tri = calloc(3 * m->nt, sizeof *m->tri);
   m->tri_tile = calloc(m->nt, sizeof *m->tri_tile);
-  if (!m->x || !m->y || !m->n || !m->lambda || !m->density || !m->h || !m->tri || !m->tri_tile) {
+  m->twin = calloc(6 * (ns + 1) * cells, sizeof *m->twin);
+  if (!m->x || !m->y || !m->n || !m->lambda || !m->density || !m->h || !m->tri || !m->tri_tile || !m->twin) {
     cf_mesh_clear(m);
     return CF_ENOMEM;
   }
@@ -117,7 +136,19 @@ cf_status cf_mesh_build(cf_plan *plan, const cf_problem *p, double t, size_t ns,
         }
         size_t k = cf_mesh_vid(ns, nv, side, i, j);
         if (j == 0 && side == 1) {
-          /* the crease vertex is shared: keep the left tile's normal there */
+          /* the crease vertex is shared: the left tile's values in the arrays, the right tile's in
+           * twin (its normal, curvature, energy density and thickness there) */
+          double *tw = &m->twin[6 * i];
+          for (int q = 0; q < 3; q++) tw[q] = tp.n[q];
+          tw[3] = sqrt(tp.lambda2);
+          double hh = h;
+          if (p->tile[side].hx) {
+            double hd[3];
+            cf_field_eval(p->tile[side].hx, tp.x[0], tp.x[1], 0, hd);
+            hh = hd[0];
+          }
+          tw[5] = hh;
+          tw[4] = p->modulus * hh * hh * hh / 24.0 * tp.lambda2;
           if (i == ns / 2 && nv >= 1) {
             cf_tile_point t1;
             st = cf_plan_tile_point(plan, CF_RIGHT, s[i], t, 1.0, &fr[i], &t1);

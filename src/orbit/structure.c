@@ -395,7 +395,13 @@ cf_status cf_tstructure_mesh(const cf_tcell *c, const int cps[2], size_t ns, siz
     for (int tile = 0; tile < 2; tile++)
       for (size_t i = 0; i <= ns; i++)
         for (size_t j = 0; j <= nv; j++) {
-          if (j == 0 && tile == 1) continue;
+          if (j == 0 && tile == 1) { /* the crease vertex: tile 2's own values in twin */
+            double *tw = &m->twin[6 * ((size_t)p * (ns + 1) + i)];
+            tw[5] = tile_h(c, 1) * hf;
+            tw[3] = cell_lambda(c, i * stride, 1, 0.0) / lf;
+            tw[4] = tile_scale(c, 1) * hf * hf * hf * tw[3] * tw[3];
+            continue;
+          }
           size_t k = base + (j == 0 ? i : (ns + 1) + (size_t)tile * (ns + 1) * nv + i * nv + (j - 1));
           double y[3], x[2];
           cell_point(c, i * stride, tile, (double)j / (double)nv, y, x);
