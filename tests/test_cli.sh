@@ -56,8 +56,8 @@ expect 0 'doubly periodic sheet rolled up by a helical group: vertex.loops.cell'
 # shapes: four files, each well formed
 expect 0 'wrote .*shape.fold' "shape writes its files" -- shape "$A" --set crease.folded.tau=0.4 --out "$T/shape" --ns 16 --nv 4
 ok "[ -s $T/shape/flat.vtp ] && [ -s $T/shape/folded.vtp ] && [ -s $T/shape/folded.obj ] && [ -s $T/shape/shape.fold ]" "all four shape files exist"
-ok "$PY -c 'import xml.etree.ElementTree as E; r=E.parse(\"$T/shape/folded.vtp\").getroot(); p=r.find(\"PolyData/Piece\"); assert p.get(\"NumberOfPoints\")==\"$(( 17 * 9 ))\"; names=[a.get(\"Name\") for a in p.iter(\"DataArray\")]; assert {\"reference\",\"normal\",\"curvature\",\"energy_density\"} <= set(names)'" \
-  "folded.vtp is VTK PolyData with reference, normal, curvature and energy density"
+ok "$PY -c 'import xml.etree.ElementTree as E; r=E.parse(\"$T/shape/folded.vtp\").getroot(); p=r.find(\"PolyData/Piece\"); assert p.get(\"NumberOfPoints\")==\"$(( 17 * 9 + 17 ))\"; names=[a.get(\"Name\") for a in p.iter(\"DataArray\")]; assert {\"reference\",\"normal\",\"curvature\",\"energy_density\",\"point_tile\"} <= set(names)'" \
+  "folded.vtp is VTK PolyData with reference, normal, curvature, energy density and point_tile (17 x 9 points and the right tile's 17 crease copies)"
 ok "$PY -c 'import json; d=json.load(open(\"$T/shape/shape.fold\")); a=d[\"edges_assignment\"]; assert a.count(\"V\")+a.count(\"M\")==16; assert \"B\" in a; assert len(d[\"vertices_coords\"][0])==2; assert len(d[\"file_frames\"][0][\"vertices_coords\"][0])==3; assert \"creasePattern\" in d[\"frame_classes\"]; assert max(max(f) for f in d[\"faces_vertices\"]) < len(d[\"vertices_coords\"])'" \
   "shape.fold has the crease as M/V edges, the 2-D crease pattern as its root and the 3-D folded form as frame 1"
 ok "[ \$(grep -c '^v ' $T/shape/folded.obj) -eq $(( 17 * 9 )) ] && [ \$(grep -c '^f ' $T/shape/folded.obj) -eq $(( 2 * 2 * 16 * 4 )) ]" "folded.obj has every vertex and triangle"

@@ -48,6 +48,13 @@ cf_status cf_mesh_alloc_blocks(cf_mesh *m, size_t np, size_t nt, size_t nblock);
 /* Unit vertex normals: the triangles' normals summed at their vertices (at a crease vertex of a
  * mesh with twin values, each tile's own triangles: the left tile's in n, the right's in twin). */
 void cf_mesh_normals(cf_mesh *m);
+/* The mesh with each tile's own copy of the crease vertices (what the VTK files hold): the
+ * vertices of m, then for each crease vertex its copy for the right tile, with the twin values
+ * (positions bit for bit the same), the right tile's triangles using the copies.  A mesh without
+ * twin values is copied as it is.  point_tile (when not NULL): malloc'd, per vertex of out the
+ * tile whose values it carries (-1: shared by tiles, in a mesh without copies).  out is a plain
+ * vertex list (not a layout mesh: no twin, no blocks). */
+cf_status cf_mesh_split_tiles(const cf_mesh *m, cf_mesh *out, int *point_tile[]);
 /* Where vertex v's twin values are (index c of twin[6 c]), or (size_t)-1: not a crease vertex of a
  * layout mesh with twin values. */
 size_t cf_mesh_twin_index(const cf_mesh *m, size_t v);

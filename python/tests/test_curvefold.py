@@ -70,15 +70,18 @@ def test_shape_is_the_cli_mesh_bit_for_bit(tmp_path):
     assert rc == 0, err
     m = cf.Problem(A, set={"crease.folded.tau": 0.4}).shape(ns=16, nv=4)
     piece = ET.parse(tmp_path / "sh" / "folded.vtp").getroot().find("PolyData/Piece")
-    assert piece.get("NumberOfPoints") == str(17 * 9)
+    assert piece.get("NumberOfPoints") == str(17 * 9 + 17)  # the right tile's copies of the 17 crease points
     import vtk  # python3-vtk9, installed by the set-up: the binary file as ParaView reads it
     from vtk.util.numpy_support import vtk_to_numpy
     r = vtk.vtkXMLPolyDataReader()
     r.SetFileName(str(tmp_path / "sh" / "folded.vtp"))
     r.Update()
     pts = vtk_to_numpy(r.GetOutput().GetPoints().GetData())
-    assert pts.shape == m["vertices"].shape == (17 * 9, 3)
+    assert pts.shape == m["vertices"].shape == (17 * 9 + 17, 3)
     assert np.array_equal(pts, m["vertices"])
+    vn = vtk_to_numpy(r.GetOutput().GetPointData().GetArray("normal"))
+    assert np.array_equal(vn, m["normals"])  # each tile's own normal at the crease, as in the VTK file
+    assert np.array_equal(pts[17 * 9:], pts[:17])  # the copies sit on the crease points, bit for bit
     assert m["faces"].shape == (2 * 2 * 16 * 4, 3) and m["faces"].max() < len(pts)
     assert set(np.unique(m["tile"])) == {0, 1}
     assert np.allclose(np.linalg.norm(m["normals"], axis=1), 1.0, atol=1e-12)

@@ -78,6 +78,58 @@ void cf_mesh_normals(cf_mesh *m)
   for (size_t c = 0; c < nc; c++) unit3(&m->twin[6 * c]);
 }
 
+cf_status cf_mesh_split_tiles(const cf_mesh *m, cf_mesh *out, int *point_tile_out[])
+{
+  memset(out, 0, sizeof *out);
+  if (point_tile_out) *point_tile_out = NULL;
+  size_t per = (m->ns + 1) * (1 + 2 * m->nv);
+  size_t ntw = m->twin && !m->nblock && per ? m->np / per * (m->ns + 1) : 0, np = m->np + ntw;
+  out->np = np, out->nt = m->nt, out->ns = m->ns, out->nv = m->nv, out->valley = m->valley;
+  out->x = malloc(2 * np * sizeof *out->x + 1);
+  out->y = malloc(3 * np * sizeof *out->y + 1);
+  out->n = malloc(3 * np * sizeof *out->n + 1);
+  out->lambda = malloc(np * sizeof *out->lambda + 1);
+  out->density = malloc(np * sizeof *out->density + 1);
+  out->h = m->h ? malloc(np * sizeof *out->h + 1) : NULL;
+  out->tri = malloc(3 * m->nt * sizeof *out->tri + 1);
+  out->tri_tile = malloc(m->nt * sizeof *out->tri_tile + 1);
+  int *pt = malloc(np * sizeof *pt + 1);
+  if (!out->x || !out->y || !out->n || !out->lambda || !out->density || (m->h && !out->h) || !out->tri ||
+      !out->tri_tile || !pt) {
+    free(pt);
+    cf_mesh_clear(out);
+    return CF_ENOMEM;
+  }
+  memcpy(out->x, m->x, 2 * m->np * sizeof *out->x);
+  memcpy(out->y, m->y, 3 * m->np * sizeof *out->y);
+  memcpy(out->n, m->n, 3 * m->np * sizeof *out->n);
+  memcpy(out->lambda, m->lambda, m->np * sizeof *out->lambda);
+  memcpy(out->density, m->density, m->np * sizeof *out->density);
+  if (m->h) memcpy(out->h, m->h, m->np * sizeof *out->h);
+  memcpy(out->tri_tile, m->tri_tile, m->nt * sizeof *out->tri_tile);
+  for (size_t c = 0; c < ntw; c++) {
+    /* copy c is crease point c % (ns + 1) of cell c / (ns + 1) (the layout: each cell's crease row first) */
+    size_t i = m->np + c, v = (c / (m->ns + 1)) * per + c % (m->ns + 1);
+    for (int q = 0; q < 2; q++) out->x[2 * i + q] = m->x[2 * v + q];
+    for (int q = 0; q < 3; q++) out->y[3 * i + q] = m->y[3 * v + q], out->n[3 * i + q] = m->twin[6 * c + q];
+    out->lambda[i] = m->twin[6 * c + 3], out->density[i] = m->twin[6 * c + 4];
+    if (out->h) out->h[i] = m->twin[6 * c + 5];
+  }
+  for (size_t i = 0; i < np; i++) pt[i] = -2;
+  for (size_t t = 0; t < m->nt; t++)
+    for (int k = 0; k < 3; k++) {
+      size_t v = (size_t)m->tri[3 * t + k], tw = m->tri_tile[t] == 1 ? cf_mesh_twin_index(m, v) : (size_t)-1;
+      if (tw != (size_t)-1 && tw < ntw) v = m->np + tw;
+      out->tri[3 * t + k] = (int)v;
+      pt[v] = pt[v] == -2 || pt[v] == m->tri_tile[t] ? m->tri_tile[t] : -1;
+    }
+  for (size_t i = 0; i < np; i++)
+    if (pt[i] == -2) pt[i] = 0; /* in no triangle */
+  if (point_tile_out) *point_tile_out = pt;
+  else free(pt);
+  return CF_OK;
+}
+
 cf_status cf_mesh_alloc(cf_mesh *m, size_t ns, size_t nv, size_t cells)
 {
   memset(m, 0, sizeof *m);

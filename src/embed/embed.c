@@ -177,7 +177,12 @@ cf_status cf_embed_shape(cf_embed *h, int has_t, double t, long ns, long nv, lon
   if (st != CF_OK) return st;
   cf_side fs = CF_LEFT;
   double fail_s = NAN;
-  st = cf_mesh_build(h->plan, &h->p, t, (size_t)ns, (size_t)nv, &h->mesh, &fs, &fail_s);
+  cf_mesh built;
+  st = cf_mesh_build(h->plan, &h->p, t, (size_t)ns, (size_t)nv, &built, &fs, &fail_s);
+  if (st == CF_OK) { /* the mesh of the VTK files: each tile its own copies of the crease vertices */
+    st = cf_mesh_split_tiles(&built, &h->mesh, NULL);
+    cf_mesh_clear(&built);
+  }
   if (st != CF_OK) {
     if (msg && msglen)
       snprintf(msg, msglen, "%s: %s%s, in the %s tile at s=%.17g", h->name, cf_status_is_domain(st) ? "not an isometric fold: " : "",

@@ -112,75 +112,62 @@ static int tri_degenerate(const cf_mesh *m, size_t t)
   return !(area2 > 1e-24 * scale) || scale == 0;
 }
 
-/* VTK PolyData.  At a crease each tile has its own copy of the crease vertices (the same position,
- * bit for bit): the right tile's triangles use copies np.. np + ntw - 1 that carry its own normal,
- * curvature, energy density and thickness (cf_mesh twin), so that a renderer's shading and colours
- * are each tile's up to the crease on both sides; a point array "point_tile" says whose a point is
- * (-1: a vertex the tiles share, in a mesh without per-tile copies). */
-cf_status cf_write_vtp_format(const cf_mesh *m, int folded, int ascii, const char *path)
+/* VTK PolyData.  At a crease each tile has its own copy of the crease vertices
+ * (cf_mesh_split_tiles: the same positions bit for bit, each with its tile's normal, curvature,
+ * energy density and thickness), so that a renderer's shading and colours are each tile's up to
+ * the crease on both sides; "point_tile" says whose values a point carries. */
+cf_status cf_write_vtp_format(const cf_mesh *m_in, int folded, int ascii, const char *path)
 {
+  cf_mesh sm, *m = &sm;
+  int *ptile = NULL;
+  cf_status st = cf_mesh_split_tiles(m_in, &sm, &ptile);
+  if (st != CF_OK) return st;
   cf_buf o = {0};
   vtk_fmt f = {ascii};
   size_t nkeep = 0;
   for (size_t i = 0; i < m->nt; i++) nkeep += !tri_degenerate(m, i);
-  size_t ntw = m->twin && !m->nblock ? m->np / ((m->ns + 1) * (1 + 2 * m->nv)) * (m->ns + 1) : 0, np = m->np + ntw;
-  double *ref = malloc(3 * np * sizeof *ref + 1), *pos = malloc(3 * np * sizeof *pos + 1),
-         *nor = malloc(3 * np * sizeof *nor + 1), *lam = malloc(np * sizeof *lam + 1), *den = malloc(np * sizeof *den + 1),
-         *hh = malloc(np * sizeof *hh + 1);
+  double *ref = malloc(3 * m->np * sizeof *ref + 1);
   int32_t *tile = malloc(nkeep * sizeof *tile + 1), *conn = malloc(3 * nkeep * sizeof *conn + 1),
-          *off = malloc(nkeep * sizeof *off + 1), *ptile = malloc(np * sizeof *ptile + 1);
-  if (!ref || !pos || !nor || !lam || !den || !hh || !tile || !conn || !off || !ptile) {
-    free(ref), free(pos), free(nor), free(lam), free(den), free(hh), free(tile), free(conn), free(off), free(ptile);
+          *off = malloc(nkeep * sizeof *off + 1), *pt32 = malloc(m->np * sizeof *pt32 + 1);
+  if (!ref || !tile || !conn || !off || !pt32) {
+    free(ref), free(tile), free(conn), free(off), free(pt32), free(ptile);
+    cf_mesh_clear(&sm);
     return CF_ENOMEM;
   }
   for (size_t i = 0; i < m->np; i++) {
     ref[3 * i] = m->x[2 * i];
     ref[3 * i + 1] = m->x[2 * i + 1];
     ref[3 * i + 2] = 0;
-    for (int c = 0; c < 3; c++) pos[3 * i + c] = m->y[3 * i + c], nor[3 * i + c] = m->n[3 * i + c];
-    lam[i] = m->lambda[i], den[i] = m->density[i], hh[i] = m->h ? m->h[i] : 0;
+    pt32[i] = ptile[i];
   }
-  for (size_t i = 0; i < np; i++) ptile[i] = -2; /* set below from the triangles */
   size_t k = 0;
   for (size_t i = 0; i < m->nt; i++) {
     if (tri_degenerate(m, i)) continue;
     tile[k] = m->tri_tile[i];
-    for (int c = 0; c < 3; c++) {
-      size_t v = (size_t)m->tri[3 * i + c], tw = m->tri_tile[i] == 1 ? cf_mesh_twin_index(m, v) : (size_t)-1;
-      if (tw != (size_t)-1 && tw < ntw) v = m->np + tw;
-      conn[3 * k + c] = (int32_t)v;
-      ptile[v] = ptile[v] == -2 || ptile[v] == m->tri_tile[i] ? m->tri_tile[i] : -1;
-    }
+    for (int c = 0; c < 3; c++) conn[3 * k + c] = m->tri[3 * i + c];
     off[k] = (int32_t)(3 * (k + 1));
     k++;
   }
-  for (size_t c = 0; c < ntw; c++) {
-    /* the vertex it copies: crease point c % (ns + 1) of cell c / (ns + 1) (layout: crease row first) */
-    size_t i = m->np + c, v = (c / (m->ns + 1)) * ((m->ns + 1) * (1 + 2 * m->nv)) + c % (m->ns + 1);
-    for (int q = 0; q < 3; q++) ref[3 * i + q] = ref[3 * v + q], pos[3 * i + q] = m->y[3 * v + q], nor[3 * i + q] = m->twin[6 * c + q];
-    lam[i] = m->twin[6 * c + 3], den[i] = m->twin[6 * c + 4], hh[i] = m->twin[6 * c + 5];
-  }
-  for (size_t i = 0; i < np; i++)
-    if (ptile[i] == -2) ptile[i] = 0; /* in no triangle */
   cf_bp(&o, "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\"%s>\n",
         ascii ? "" : " header_type=\"UInt64\" compressor=\"vtkZLibDataCompressor\"");
-  cf_bp(&o, "  <PolyData>\n    <Piece NumberOfPoints=\"%zu\" NumberOfPolys=\"%zu\">\n", np, nkeep);
+  cf_bp(&o, "  <PolyData>\n    <Piece NumberOfPoints=\"%zu\" NumberOfPolys=\"%zu\">\n", m->np, nkeep);
   cf_bp(&o, "      <Points>\n");
-  vtk_data(&o, &f, "Float64", "Points", 3, folded ? pos : ref, np, sizeof(double));
+  vtk_data(&o, &f, "Float64", "Points", 3, folded ? m->y : ref, m->np, sizeof(double));
   cf_bp(&o, "      </Points>\n      <PointData Scalars=\"energy_density\"%s>\n", folded ? " Normals=\"normal\"" : "");
-  vtk_data(&o, &f, "Float64", "reference", 3, ref, np, sizeof(double));
-  if (folded) vtk_data(&o, &f, "Float64", "normal", 3, nor, np, sizeof(double));
-  vtk_data(&o, &f, "Float64", "curvature", 1, lam, np, sizeof(double));
-  vtk_data(&o, &f, "Float64", "energy_density", 1, den, np, sizeof(double));
-  if (m->h) vtk_data(&o, &f, "Float64", "thickness", 1, hh, np, sizeof(double));
-  vtk_data(&o, &f, "Int32", "point_tile", 1, ptile, np, sizeof(int32_t));
+  vtk_data(&o, &f, "Float64", "reference", 3, ref, m->np, sizeof(double));
+  if (folded) vtk_data(&o, &f, "Float64", "normal", 3, m->n, m->np, sizeof(double));
+  vtk_data(&o, &f, "Float64", "curvature", 1, m->lambda, m->np, sizeof(double));
+  vtk_data(&o, &f, "Float64", "energy_density", 1, m->density, m->np, sizeof(double));
+  if (m->h) vtk_data(&o, &f, "Float64", "thickness", 1, m->h, m->np, sizeof(double));
+  vtk_data(&o, &f, "Int32", "point_tile", 1, pt32, m->np, sizeof(int32_t));
   cf_bp(&o, "      </PointData>\n      <CellData Scalars=\"tile\">\n");
   vtk_data(&o, &f, "Int32", "tile", 1, tile, nkeep, sizeof(int32_t));
   cf_bp(&o, "      </CellData>\n      <Polys>\n");
   vtk_data(&o, &f, "Int32", "connectivity", 1, conn, 3 * nkeep, sizeof(int32_t));
   vtk_data(&o, &f, "Int32", "offsets", 1, off, nkeep, sizeof(int32_t));
   cf_bp(&o, "      </Polys>\n    </Piece>\n  </PolyData>\n</VTKFile>\n");
-  free(ref), free(pos), free(nor), free(lam), free(den), free(hh), free(tile), free(conn), free(off), free(ptile);
+  free(ref), free(tile), free(conn), free(off), free(pt32), free(ptile);
+  cf_mesh_clear(&sm);
   return cf_buf_finish(&o, path);
 }
 
