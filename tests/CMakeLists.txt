@@ -85,6 +85,10 @@ if(NOT CF_SANITIZE AND NOT CF_FUZZ)
            $<TARGET_FILE:curvefold_cli> ${PROJECT_SOURCE_DIR}/problems)
   set_tests_properties(test_handoffs PROPERTIES LABELS handoffs
                        ENVIRONMENT "NODE_PATH=${PROJECT_SOURCE_DIR}/.deps/node_modules")
+  # every kind of JSON against docs/schema/curvefold.schema.json (python3-jsonschema, make setup)
+  add_test(NAME test_schema COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_schema.py
+           $<TARGET_FILE:curvefold_cli> ${PROJECT_SOURCE_DIR}/problems ${PROJECT_SOURCE_DIR}/docs/schema/curvefold.schema.json)
+  set_tests_properties(test_schema PROPERTIES LABELS handoffs)
 endif()
 add_test(NAME test_hostile COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_hostile.sh $<TARGET_FILE:curvefold_cli>
          ${PROJECT_SOURCE_DIR}/problems)

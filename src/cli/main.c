@@ -1316,7 +1316,9 @@ static int cmd_structure(const args *a, cf_problem *p)
   cf_status st = cf_tcell_build(c, msg, sizeof msg);
   if (st != CF_OK) {
     fprintf(stderr, "%s: structure.cell: %s\n", a->file, st == CF_EINVAL ? msg : cf_strerror(st));
-    return st == CF_EINVAL ? EXIT_USAGE : EXIT_INTERNAL;
+    int rc = st == CF_EINVAL ? EXIT_USAGE : EXIT_INTERNAL;
+    json_error(st, rc, st == CF_EINVAL ? msg : cf_strerror(st), a->file, 0, 0, "structure.cell", NULL, 0);
+    return rc;
   }
   int ncell = p->copies[0] * p->copies[1], circle = c->kind == CF_CELL_CIRCLE, helical = c->kind == CF_CELL_HELICAL;
   int conformal = c->kind == CF_CELL_CONFORMAL, rotation = c->kind == CF_CELL_ROTATION;
@@ -1327,7 +1329,9 @@ static int cmd_structure(const args *a, cf_problem *p)
   st = cf_tstructure_validate(c, p->copies, &r, msg, sizeof msg);
   if (st != CF_OK) {
     fprintf(stderr, "%s: %s\n", a->file, msg);
-    return st == CF_EINVAL ? EXIT_USAGE : EXIT_DOMAIN;
+    int rc = st == CF_EINVAL ? EXIT_USAGE : EXIT_DOMAIN;
+    json_error(st, rc, msg, a->file, 0, 0, "structure", NULL, 0);
+    return rc;
   }
   double etile[2];
   r.energy = cf_tstructure_energy(c, p->copies, etile);
@@ -1384,11 +1388,14 @@ static int cmd_structure(const args *a, cf_problem *p)
                cone.radius, cone.radius2, cone.half_angle, cone.L, cone.H, cone.shortening, cone.energy);
       } else
         printf("{");
-      printf("\"structure\":\"%s\",\"copies\":[%d,%d],\"cell\":{\"tile1\":%.17g,\"tile2\":%.17g},"
-             "\"tiles\":[%.17g,%.17g],\"total\":%.17g,\"abserr\":%.3g,\"checks\":{\"crease_mismatch\":%.3g,\"flat_mismatch\":%.3g,"
+      /* tiles as objects, as a crease's (schema 1: "tiles" was a list of numbers before the schema) */
+      printf("\"schema_version\":1,\"structure\":\"%s\",\"copies\":[%d,%d],\"cell\":{\"tile1\":%.17g,\"tile2\":%.17g},"
+             "\"tiles\":[{\"tile\":1,\"energy\":%.17g,\"cell_energy\":%.17g},{\"tile\":2,\"energy\":%.17g,\"cell_energy\":%.17g}],"
+             "\"total\":%.17g,\"abserr\":%.3g,\"checks\":{\"crease_mismatch\":%.3g,\"flat_mismatch\":%.3g,"
              "\"isometry\":%.3g,\"developability\":%.3g,\"stack_mismatch\":%.3g,\"closure\":%.3g},"
              "\"method\":\"%s\"",
-             gname, p->copies[0], p->copies[1], c->energy[0], c->energy[1], etile[0], etile[1], r.energy,
+             gname, p->copies[0], p->copies[1], c->energy[0], c->energy[1], etile[0], c->energy[0], etile[1], c->energy[1],
+             r.energy,
              cf_tstructure_energy_err(c, p->copies), r.position,
              r.flat_position, r.isometry, r.developability, r.stack_position, r.closure, method);
       if (circle && p->copies[0] == c->order)
@@ -1621,7 +1628,7 @@ static int vertex_loops_report(const args *a, const cf_miura *m, const cf_tcheck
     return EXIT_OK;
   }
   if (a->json) {
-    printf("{\"vertex\":{\"loops\":true,\"given\":\"%s\",\"creases\":[", m->lsheet ? "flat sheet" : "speeds and bending");
+    printf("{\"schema_version\":1,\"vertex\":{\"loops\":true,\"given\":\"%s\",\"creases\":[", m->lsheet ? "flat sheet" : "speeds and bending");
     for (int j = 0; j < m->n; j++)
       printf("%s{\"direction\":%.17g,\"fold_angle\":%.17g,\"assignment\":\"%c\",\"speed_end\":%.17g,"
              "\"flat_curvature\":[%.17g,%.17g],\"flat_length\":%.17g}", j ? "," : "", m->dir[j], m->fold[j],
@@ -1629,7 +1636,12 @@ static int vertex_loops_report(const args *a, const cf_miura *m, const cf_tcheck
              m->lkap[(m->np - 1) * (size_t)m->n + (size_t)j], m->lsig[(m->np - 1) * (size_t)m->n + (size_t)j]);
     printf("],\"tiles\":[");
     for (int k = 0; k < m->n; k++) printf("%s%.17g", k ? "," : "", m->energy[k]);
-    printf("],\"mountains\":%d,\"valleys\":%d},", nm, nvl);
+    printf("],\"mountains\":%d,\"valleys\":%d},\"tiles\":[", nm, nvl);
+    /* each tile over every cell (the total's sum); the cell's own in vertex.tiles */
+    for (int k = 0; k < m->n; k++)
+      printf("%s{\"tile\":%d,\"energy\":%.17g,\"cell_energy\":%.17g}", k ? "," : "", k + 1, m->energy[k] * cf_miura_cells(m),
+             m->energy[k]);
+    printf("],");
     if (m->lcell) {
       printf("\"cell\":{\"copies\":[%d,%d],\"speed_factors\":[", m->lcopies[0], m->lcopies[1]);
       for (int k = 0; k < m->n; k++) printf("%s%.17g", k ? "," : "", m->lscale[k]);
@@ -1710,13 +1722,16 @@ static int cmd_vertex(const args *a, cf_problem *p)
   if (st != CF_OK) {
     /* a vertex with loops fails along s (a crease unfolds, a tile's rulings meet): exit 3 */
     fprintf(stderr, "%s: vertex: %s\n", a->file, st == CF_EINVAL || (st > 0 && msg[0]) ? msg : cf_strerror(st));
-    return st == CF_EINVAL ? EXIT_USAGE : st > 0 ? EXIT_DOMAIN : EXIT_INTERNAL;
+    int rc = st == CF_EINVAL ? EXIT_USAGE : st > 0 ? EXIT_DOMAIN : EXIT_INTERNAL;
+    json_error(st, rc, st == CF_EINVAL || (st > 0 && msg[0]) ? msg : cf_strerror(st), a->file, 0, 0, "vertex", NULL, 0);
+    return rc;
   }
   cf_tcheck r;
   double thm = 0;
   st = cf_miura_validate(m, &r, &thm, msg, sizeof msg);
   if (st != CF_OK) {
     fprintf(stderr, "%s: %s\n", a->file, msg);
+    json_error(st, EXIT_DOMAIN, msg, a->file, 0, 0, "vertex", NULL, 0);
     return EXIT_DOMAIN;
   }
   if (m->loops && a->cmd[0] != 's') return vertex_loops_report(a, m, &r, thm);
@@ -1745,7 +1760,7 @@ static int cmd_vertex(const args *a, cf_problem *p)
   }
   if (a->cmd[0] == 'e') {
     if (a->json) {
-      printf("{\"vertex\":{\"creases\":[");
+      printf("{\"schema_version\":1,\"vertex\":{\"creases\":[");
       for (int j = 0; j < m->n; j++)
         printf("%s{\"direction\":%.17g,\"side\":\"%s\",\"fold_angle\":%.17g,\"assignment\":\"%c\"}", j ? "," : "", m->dir[j],
                m->side[j] > 0 ? "right" : "left", m->fold[j], m->fold[j] > M_PI_CF - 1e-9 ? 'U' : m->valley[j] ? 'V' : 'M');
@@ -1753,7 +1768,12 @@ static int cmd_vertex(const args *a, cf_problem *p)
       for (int k = 0; k < m->n; k++) printf("%s%d", k ? "," : "", m->order[k] + 1);
       printf("],\"sectors\":[");
       for (int k = 0; k < m->n; k++) printf("%s%.17g", k ? "," : "", m->energy[k]);
-      printf("],\"mountains\":%d,\"valleys\":%d,\"folded_flat\":%d},", nm, nvl, nflat);
+      printf("],\"mountains\":%d,\"valleys\":%d,\"folded_flat\":%d},\"tiles\":[", nm, nvl, nflat);
+      /* the sectors as tiles, objects as a crease's and a structure's */
+      for (int k = 0; k < m->n; k++)
+        printf("%s{\"tile\":%d,\"energy\":%.17g,\"creases\":[%d,%d]}", k ? "," : "", k + 1, m->energy[k] * cf_miura_cells(m),
+               m->order[k] + 1, m->order[(k + 1) % m->n] + 1);
+      printf("],");
       if (m->copies > 1)
         printf("\"column\":{\"copies\":%d,\"improper\":%s,\"theta\":%.17g,\"pitch\":%.17g,\"axis\":[%.17g,%.17g,%.17g],"
                "\"radius\":%.17g,\"edge_mismatch\":%.3g},", m->copies, improper ? "true" : "false", sc_th, sc_ta, sc_e[0], sc_e[1],

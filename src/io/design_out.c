@@ -40,7 +40,7 @@ static cf_status design_json(const cf_problem *p, const cf_design *r, const cf_d
   char *tmp;
   FILE *f = cf_atomic_open(path, &tmp);
   if (!f) return CF_EIO;
-  fprintf(f, "{\n  \"schema_version\": 1,\n  \"problem\": ");
+  fprintf(f, "{\n  \"schema_version\": 1,\n  \"curvefold\": \"%s\",\n  \"problem\": ", CF_VERSION);
   cf_json_str(f, problem_file);
   fprintf(f, ",\n  \"version\": \"%s\",\n  \"model\": ", CF_VERSION);
   cf_json_str(f, r->model_name);
@@ -337,17 +337,21 @@ cf_status cf_write_tdesign_files(const cf_tdesign *r, const cf_design_opts *o, c
                                  int vertex)
 {
   cf_gpq gq = {0}; /* the script's quoted paths */
-  size_t cap = 4096 + 256 * (size_t)r->nrows;
+  char *qproblem = cf_json_quote(problem_file); /* a file name is any bytes: escaped, as JSON wants */
+  size_t cap = 4096 + (qproblem ? strlen(qproblem) : 0) + 256 * (size_t)r->nrows;
   char *b = malloc(cap), path[4200], hl[600];
-  if (!b) return CF_ENOMEM;
+  if (!b || !qproblem) {
+    free(b), free(qproblem);
+    return CF_ENOMEM;
+  }
   cf_tdesign_list(r, hl, sizeof hl);
   const char *goal = o->goal == CF_GOAL_STIFFNESS ? "stiffness" : "profile";
   size_t L = (size_t)snprintf(b, cap,
-                              "{\"schema_version\":1,\"problem\":\"%s\",\"goal\":\"%s\",\"model\":\"tile\",\"thickness\":[%s],"
+                              "{\"schema_version\":1,\"curvefold\":\"" CF_VERSION "\",\"problem\":%s,\"goal\":\"%s\",\"model\":\"tile\",\"thickness\":[%s],"
                               "\"goal_before\":%.17g,\"goal_after\":%.17g,\"worst_after\":%.17g,\"volume_before\":%.17g,"
                               "\"volume_after\":%.17g,\"model_vs_engine\":%.3g,\"gradient_vs_fd\":%.3g,\"verified\":%s,"
                               "\"algorithm\":\"%s\",\"evaluations\":%d,\"rows\":[",
-                              problem_file, goal, hl, r->goal_before, r->goal_after, r->worst, r->volume_before,
+                              qproblem, goal, hl, r->goal_before, r->goal_after, r->worst, r->volume_before,
                               r->volume_after, r->model_error, r->gradient_error, r->verified ? "true" : "false", r->algorithm,
                               r->evals);
   for (int i = 0; i < r->nrows && L < cap; i++) {
@@ -396,5 +400,6 @@ cf_status cf_write_tdesign_files(const cf_tdesign *r, const cf_design_opts *o, c
     }
   }
   free(b);
+  free(qproblem);
   return st;
 }

@@ -409,9 +409,14 @@ static void json_num(cf_buf *o, double v)
 static cf_status kpath_json(const cf_kpath *r, const cf_kpath_opts *opt, const char *problem_file, const char *path)
 {
   cf_buf o = {0};
-  cf_bp(&o, "{\n  \"schema_version\": 1,\n  \"version\": \"%s\",\n  \"problem\": \"", CF_VERSION);
-  for (const char *c = problem_file; *c; c++) cf_bp(&o, *c == '"' || *c == '\\' ? "\\%c" : "%c", *c);
-  cf_bp(&o, "\",\n  \"keys\": [");
+  /* the names of a crease's path.json ("curvefold", "kind", "objective_value", "peak_energy"), and
+   * "version", "value", "peak" as this file had them before (schema 1 keeps both) */
+  char *qp = cf_json_quote(problem_file);
+  cf_bp(&o, "{\n  \"schema_version\": 1,\n  \"curvefold\": \"%s\",\n  \"version\": \"%s\",\n  \"kind\": \"keys\",\n  \"problem\": %s",
+        CF_VERSION, CF_VERSION, qp ? qp : "\"\"");
+  if (!qp) o.bad = 1;
+  free(qp);
+  cf_bp(&o, ",\n  \"keys\": [");
   for (int k = 0; k < r->D; k++) cf_bp(&o, "%s\"%s\"", k ? ", " : "", r->prm[k].path);
   cf_bp(&o, "],\n  \"from\": [");
   for (int k = 0; k < r->D; k++) cf_bp(&o, "%s%.17g", k ? ", " : "", r->from[k]);
@@ -422,6 +427,10 @@ static cf_status kpath_json(const cf_kpath *r, const cf_kpath_opts *opt, const c
   cf_bp(&o, "],\n  \"objective\": \"%s\",\n  \"method\": \"%s\",\n  \"value\": ",
      opt->objective == CF_PATH_BARRIER ? "barrier" : "integral", r->method ? r->method : "");
   json_num(&o, r->value);
+  cf_bp(&o, ",\n  \"objective_value\": ");
+  json_num(&o, r->value);
+  cf_bp(&o, ",\n  \"peak_energy\": ");
+  json_num(&o, r->peak);
   cf_bp(&o, ",\n  \"reference\": ");
   json_num(&o, r->reference);
   cf_bp(&o, ",\n  \"reference_err\": ");
@@ -438,9 +447,10 @@ static cf_status kpath_json(const cf_kpath *r, const cf_kpath_opts *opt, const c
   if (!r->verified) {
     cf_bp(&o, ",\n  \"failure\": {\"u\": ");
     json_num(&o, r->fail_u);
-    cf_bp(&o, ", \"status\": \"%s\", \"why\": \"", cf_status_name((cf_status)r->fail_status));
-    for (const char *c = r->fail_why; *c; c++) cf_bp(&o, *c == '"' || *c == '\\' ? "\\%c" : "%c", *c);
-    cf_bp(&o, "\"}");
+    char *qw = cf_json_quote(r->fail_why);
+    cf_bp(&o, ", \"status\": \"%s\", \"why\": %s}", cf_status_name((cf_status)r->fail_status), qw ? qw : "\"\"");
+    if (!qw) o.bad = 1;
+    free(qw);
   }
   cf_bp(&o, "\n}\n");
   return cf_buf_finish(&o, path);

@@ -42,6 +42,23 @@ cf_status cf_buf_finish(cf_buf *o, const char *path)
   return st;
 }
 /* ---------------------------------------------------------------- scans */
+char *cf_json_quote(const char *s)
+{
+  size_t n = s ? strlen(s) : 0;
+  char *q = malloc(6 * n + 3), *w = q;
+  if (!q) return NULL;
+  *w++ = '"';
+  for (; s && *s; s++) {
+    unsigned char c = (unsigned char)*s;
+    if (c == '"' || c == '\\') *w++ = '\\', *w++ = (char)c;
+    else if (c < 0x20 || c == 0x7f) w += sprintf(w, "\\u%04x", c);
+    else *w++ = (char)c;
+  }
+  *w++ = '"';
+  *w = 0;
+  return q;
+}
+
 void cf_json_str(FILE *f, const char *s)
 {
   fputc('"', f);
