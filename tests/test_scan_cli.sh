@@ -70,6 +70,10 @@ if [ -z "${CF_VALGRIND:-}" ]; then
   out=$($PY "$(dirname "$0")/check_netcdf.py" "$T/t1" "$T/line" "$T/w" 2>&1)
   ok "[ \$? -eq 0 ]" "scan.nc opens in xarray and VTK with scan.csv's values: $out"
 fi
+# a 2-D scan where nothing folds still gets its maps, without a warning (it once said "gnuplot
+# missing or failed": the contours of an empty map failed)
+out=$($RUN "$CF" scan "$A" --x crease.folded.kappa=0.2:0.9:12 --y crease.folded.tau=-1:1:8 --out "$T/nofold" --quiet 2>&1)
+ok "[ -s $T/nofold/total.png ] && [ -s $T/nofold/left.png ] && ! printf '%s' \"\$out\" | grep -q warning" "a 2-D scan with no feasible point draws its maps without a warning"
 # scan.csv: by default up to 100000 points; --no-csv, --csv, --no-plots, --keep-chunks
 $RUN "$CF" scan "$A" --x t=0:2:100001 --out "$T/big" --quiet --no-plots > /dev/null
 ok "[ -s $T/big/scan.nc ] && [ ! -e $T/big/scan.csv ] && [ ! -e $T/big/scan.png ]" "a scan of 100001 points writes scan.nc, no scan.csv; --no-plots no picture"

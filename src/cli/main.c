@@ -1016,11 +1016,15 @@ static int scan_locked(const args *a, cf_problem *p, cf_axis *axes, const cf_sca
   }
   char path[4200], files[200] = "scan.nc, scan.json";
   /* the pictures first: gnuplot draws them while scan.nc and scan.csv are written */
+  /* the title says which motion: the file's own over t (with the overrides that change it), or the
+   * state at the file's t with the axes' keys varied */
   char title[300];
   int t_axis = 0;
   for (size_t k = 0; k < a->naxis; k++) t_axis |= strcmp(axes[k].param.path, "t") == 0;
-  if (t_axis) snprintf(title, sizeof title, "%s", a->file);
-  else snprintf(title, sizeof title, "%s  (t = %g)", a->file, p->t);
+  int tl = t_axis ? snprintf(title, sizeof title, "%s: the motion it defines, over t", a->file)
+                  : snprintf(title, sizeof title, "%s  (t = %g)", a->file, p->t);
+  for (size_t i = 0; i < a->nsets && tl > 0 && (size_t)tl < sizeof title; i++)
+    tl += snprintf(title + tl, sizeof title - (size_t)tl, "%s%s", i ? ", " : "; --set ", a->sets[i]);
   cf_plot_job *pj = NULL;
   cf_status ps = CF_OK;
   if (!a->no_plots && r.naxes <= 2) {

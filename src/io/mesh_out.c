@@ -596,6 +596,23 @@ cf_status cf_write_shape_png(const cf_mesh *m, const char *title, const char *pa
   for (const char *c = title ? title : ""; *c && q + 1 < sizeof safe; c++)
     if (*c != '"' && *c != '\\' && *c != '\n') safe[q++] = *c;
   safe[q] = 0;
+  /* the folded view's tics: about four per axis at a round step (gnuplot's own choice crowded a
+   * short axis seen at an angle with overlapping labels) */
+  char tics[200];
+  {
+    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY}, step[3];
+    for (size_t k = 0; k < m->np; k++)
+      for (int a = 0; a < 3; a++) lo[a] = fmin(lo[a], m->y[3 * k + a]), hi[a] = fmax(hi[a], m->y[3 * k + a]);
+    for (int a = 0; a < 3; a++) {
+      double r = hi[a] - lo[a];
+      if (!(r > 0) || !isfinite(r)) r = 1;
+      double raw = r / 3, p = pow(10, floor(log10(raw))), mant = raw / p;
+      step[a] = (mant <= 1 ? 1 : mant <= 2 ? 2 : mant <= 5 ? 5 : 10) * p;
+    }
+    /* Y's labels begin a quarter step in: its first sat on X's last, in the corner they share */
+    double y0 = ceil((lo[1] + 0.25 * step[1]) / step[1]) * step[1];
+    snprintf(tics, sizeof tics, "set xtics %.3g\nset ytics %.6g, %.3g\nset ztics %.3g\n", step[0], y0, step[1], step[2]);
+  }
   cf_gpq gq = {0};
   const char *qpng = cf_gpq_str(&gq, png), *qsafe = cf_gpq_str(&gq, safe), *qdat = cf_gpq_str(&gq, dat);
   size_t cap = strlen(qpng) + strlen(qsafe) + 2 * strlen(qdat) + 2048;
@@ -610,11 +627,11 @@ cf_status cf_write_shape_png(const cf_mesh *m, const char *title, const char *pa
              "set title 'flat sheet (crease pattern)'\n"
              "set view map\nset size ratio -1\nunset key\nset xlabel 'x'\nset ylabel 'y'\n"
              "splot for [b=0:%d] %s index b using 1:2:(0):6 with pm3d\n"
-             "set title 'folded tiles'\nset view 60,30\nset size noratio\nset view equal xyz\n"
+             "set title 'folded tiles'\nset view 60,30\nset size noratio\nset view equal xyz\n%s"
              "set xlabel 'X'\nset ylabel 'Y'\nset zlabel 'Z'\nset pm3d depthorder border lc rgb '#404040' lw 0.3\n"
              "splot for [b=0:%d] %s index b using 3:4:5:6 with pm3d\n"
              "unset multiplot\nset output\n",
-             qpng, qsafe, nblocks - 1, qdat, nblocks - 1, qdat);
+             qpng, qsafe, nblocks - 1, qdat, tics, nblocks - 1, qdat);
     st = cf_plot_commit(png, path, cf_gnuplot(script));
     free(script);
   }

@@ -222,12 +222,16 @@ static cf_status path_landscape_png(const cf_problem *p, const cf_path *r, const
       if (top > 0) snprintf(cbr, sizeof cbr, "set cbrange [0:%.6g]\n", top);
       snprintf(script, 8192,
                "set terminal pngcairo size 1000,800 font ',11'\nset output %s\n"
-               "set title 'the path on the energy landscape (grey: not a fold; light grey: outside the margins; purple: the crease meets itself; orange: the tiles meet)' noenhanced\n"
-               "set xlabel 'kappa' noenhanced\nset ylabel 'tau' noenhanced\nset cblabel 'E_total' noenhanced\n%s"
+               /* two lines: one did not fit the picture's width */
+               "set title \"the path on the energy landscape\\ngrey: not a fold; light grey: outside the margins; "
+               "purple: the crease meets itself; orange: the tiles meet\" noenhanced\n"
+               "set xlabel 'kappa (1/length)' noenhanced\nset ylabel 'tau (1/length)' noenhanced\n"
+               "set cblabel 'E_total (units of Em length^3)' noenhanced\n%s"
                "set palette defined (0 '#2c3e91', 0.35 '#3f9fb5', 0.65 '#f7f7b0', 1 '#b2182b')\n"
                "set xrange [%.9g:%.9g]\nset yrange [%.9g:%.9g]\nset key outside bottom center horizontal\n"
                "plot %s using 1:2:3 with image notitle, '' using 1:2:4:5:6:7 with rgbalpha notitle, "
-               "%s index 2 with lines lw 1.5 dt 2 lc rgb 'white' title 'graph-search reference', "
+               /* green, not white: white vanished in the legend, on the white page */
+               "%s index 2 with lines lw 2 dt 2 lc rgb '#00b000' title 'graph-search reference', "
                "'' index 0 with lines lw 3 lc rgb 'black' title 'path', "
                "'' index 1 with points pt 7 ps 1 lc rgb 'red' title 'images'\nset output\n",
                cf_gpq_str(&gq, png), cbr, box[0], box[1], box[2], box[3], cf_gpq_str(&gq, dat), cf_gpq_str(&gq, pth));
@@ -555,11 +559,11 @@ static cf_status kpath_pictures(const cf_kpath *r, const char *dir)
       snprintf(script, 8192,
                "set terminal pngcairo size 1000,800 font ',11'\nset output %s\n"
                "set title 'the path on the energy map (grey: no valid state)' noenhanced\nset format cb '%%.3g'\n"
-               "set xlabel %s noenhanced\nset ylabel %s noenhanced\nset cblabel 'E_total' noenhanced\n"
+               "set xlabel %s noenhanced\nset ylabel %s noenhanced\nset cblabel 'E_total (units of Em length^3)' noenhanced\n"
                "set palette defined (0 '#2c3e91', 0.35 '#3f9fb5', 0.65 '#f7f7b0', 1 '#b2182b')\n"
                "set xrange [%.9g:%.9g]\nset yrange [%.9g:%.9g]\nset key outside bottom center horizontal\n"
                "plot %s using 1:2:3 with image notitle, '' using 1:2:4:5:6:7 with rgbalpha notitle, "
-               "%s index 1 with lines lw 1.5 dt 2 lc rgb 'white' title 'graph path', "
+               "%s index 1 with lines lw 2 dt 2 lc rgb '#00b000' title 'graph path', "
                "'' index 0 with lines lw 3 lc rgb 'black' title 'path', "
                "'' index 2 with points pt 7 ps 1.5 lc rgb 'red' title 'start, end'\nset output\n",
                cf_gpq_str(&gq, png), cf_gpq_str(&gq, r->prm[0].path), cf_gpq_str(&gq, r->prm[1].path), x0, x1, y0, y1,
