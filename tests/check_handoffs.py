@@ -14,6 +14,8 @@
     M/V edge's fold angle has the sign of its assignment (valley positive) and is nonzero, others 0;
   - pattern.svg (the cutting pattern) parses as XML, and its cut, mountain and valley lines are the
     FOLD file's B, M and V edges at 100 mm per unit length;
+  - a folding motion (path --frames 5): motion.pvd parses, its 5 data sets in increasing time, each
+    read by VTK;
   - the fold npm package (tests/check_fold.js, NODE_PATH) reads it: faces counterclockwise by its
     geometry, its filters' mountain and valley edges, neighbours sorted on the crease pattern, an
     ORIPA export with a line per edge.
@@ -197,6 +199,26 @@ for name in names:
             fail('NODE_PATH is not set: the fold npm package is not found')
         print('%-22s %6d faces (OBJ = VTK), FOLD %d vertices, %d edges (%d M, %d V)' %
               (name, npoly, len(vc), len(ea), ea.count('M'), ea.count('V')))
+# a folding motion (path --frames): motion.pvd is a VTK collection whose every data set VTK reads, in
+# increasing time, each with each tile's own crease points (ParaView opens the .pvd itself; VTK's
+# Python has no collection reader, so its XML is read here and each frame with VTK's reader)
+if 'annulus.yaml' in names:
+    with tempfile.TemporaryDirectory() as out:
+        p = subprocess.run([cli, 'path', os.path.join(pdir, 'annulus.yaml'), '--fixed', '--frames', '5', '--out', out],
+                           capture_output=True, text=True)
+        try:
+            col = ET.parse(os.path.join(out, 'motion.pvd')).getroot()
+            sets = col.findall('Collection/DataSet')
+        except (OSError, ET.ParseError) as e:
+            sets = []
+            fail('annulus.yaml path --frames 5: motion.pvd does not parse (%s; %s)' % (e, p.stderr.strip()))
+        times = [float(d.get('timestep')) for d in sets]
+        if len(sets) != 5 or times != sorted(times) or len(set(times)) != 5:
+            fail('annulus.yaml: motion.pvd has %d data sets at %s; expected 5 in increasing time' % (len(sets), times))
+        for d in sets:
+            frame = read_vtp(os.path.join(out, d.get('file')))
+            if frame is None or frame.GetNumberOfPolys() == 0 or frame.GetPointData().GetArray('point_tile') is None:
+                fail('annulus.yaml: the motion frame %s does not read as VTK PolyData with point_tile' % d.get('file'))
 # tiles of different thickness: each keeps its own up to the crease (no false gradient across it)
 if 'annulus.yaml' in names:
     with tempfile.TemporaryDirectory() as out:
