@@ -53,7 +53,7 @@ set(CF_SRC_orbit src/orbit/group.c src/orbit/structure.c src/orbit/miura.c src/o
                  src/orbit/vertex.c)
 set(CF_SRC_scene src/scene/problem.c src/scene/param.c src/scene/scene.c)
 set(CF_SRC_solve src/solve/nlopt.c src/solve/grid.c src/solve/roadmap.c)
-set(CF_SRC_app   src/app/scan.c src/app/path.c src/app/kpath.c src/app/design.c src/app/tdesign.c)
+set(CF_SRC_app   src/app/scan.c src/app/path.c src/app/kpath.c src/app/design.c src/app/design_opts.c src/app/tdesign.c)
 set(CF_SRC_io    src/io/text.c src/io/plot.c src/io/mesh_out.c src/io/scan_out.c src/io/path_out.c src/io/design_out.c
                  src/io/energy_out.c src/io/netcdf_out.c)
 set(CF_SRC_embed src/embed/embed.c)

@@ -127,6 +127,14 @@ void cf_tdesign_clear(cf_tdesign *r);
 /* the designed thicknesses as "h1, h2, ..." */
 void cf_tdesign_list(const cf_tdesign *r, char *out, size_t len);
 
+/* A design option by its CLI name without the dashes ("model", "target-branch", "h-range", "target"
+ * (repeatable), ..., as `curvefold design --help` lists them) and its value as text ("profile:8",
+ * "B", "0.5:2", "energy:left@1=0.5"; NULL for "no-budget"): CF_EINVAL with msg saying what is wrong.
+ * The strings of "profile" and "algorithm" are kept, not copied: they must outlive o.
+ * cf_design_opt_known: 0 not a design option, 1 one without a value (no-budget), 2 one with. */
+cf_status cf_design_opts_set(cf_design_opts *o, const char *name, const char *value, char *msg, size_t msglen);
+int cf_design_opt_known(const char *name);
+
 #ifdef __cplusplus
 }
 #endif

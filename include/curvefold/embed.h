@@ -52,6 +52,16 @@ void cf_embed_shape_copy(const cf_embed *h, double *flat, double *folded, double
 cf_status cf_embed_path(cf_embed *h, int has_t, double t, double start_t, int objective, int images, int modes_kappa,
                         int modes_tau, int reference, int frames, const char *dir, char *msg, size_t msglen);
 
+/* A thickness design, as `curvefold design --out dir` computes and writes it (design.json,
+ * design.csv, overrides.txt, the pictures): for a single crease its models, for a structure or a
+ * vertex its tiles.  The options by their CLI names without dashes (names[k], values[k]: "model" =
+ * "profile:8", "target-branch" = "B", "target" = "energy:left@1=0.5" (repeatable), "no-budget" =
+ * NULL; cf_design_opts_set), t the design state (has_t = 0: the file's).  CF_EDESIGN (exit 3) when
+ * the goal is not reached and CF_ESOLVER when the design fails its re-check, both with the files
+ * written; other failures write nothing. */
+cf_status cf_embed_design(cf_embed *h, size_t nopt, const char *const *names, const char *const *values, int has_t,
+                          double t, const char *dir, char *msg, size_t msglen);
+
 #ifdef __cplusplus
 }
 #endif

@@ -98,6 +98,10 @@ _c.cf_embed_path.argtypes = [ctypes.c_void_p, ctypes.c_int, ctypes.c_double, cty
                              ctypes.c_int, ctypes.c_int, ctypes.c_int, ctypes.c_int, ctypes.c_char_p, ctypes.c_char_p,
                              ctypes.c_size_t]
 _c.cf_embed_path.restype = ctypes.c_int
+_c.cf_embed_design.argtypes = [ctypes.c_void_p, ctypes.c_size_t, ctypes.POINTER(ctypes.c_char_p),
+                               ctypes.POINTER(ctypes.c_char_p), ctypes.c_int, ctypes.c_double, ctypes.c_char_p,
+                               ctypes.c_char_p, ctypes.c_size_t]
+_c.cf_embed_design.restype = ctypes.c_int
 _c.cf_status_name.argtypes = [ctypes.c_int]
 _c.cf_status_name.restype = ctypes.c_char_p
 
@@ -266,6 +270,67 @@ def _path(self, out=None, objective="barrier", t=None, start_t=None, images=16, 
 
 
 Problem.path = _path
+
+
+def _option_text(name, v):
+    """a design option's value as the CLI takes it: numbers exactly, (a, b) as A:B, (t0, t1, n) as T0:T1:N"""
+    if isinstance(v, bool):
+        raise InputError("curvefold: design option %s takes a value, not %r" % (name, v), -1)
+    if isinstance(v, (tuple, list)) and all(isinstance(x, (int, float, np.floating, np.integer)) for x in v):
+        return ":".join(repr(int(x)) if (name == "path" and i == 2) else repr(float(x)) for i, x in enumerate(v))
+    if isinstance(v, (int, float, np.floating, np.integer)):
+        return repr(int(v)) if name in ("maxeval", "nodes") else repr(float(v))
+    return str(v)
+
+
+def _design(self, out=None, t=None, **options):
+    """A thickness design, as `curvefold design --out OUT` computes and writes it (OUT: a temporary
+    folder when None).  The options are the CLI's with '_' for '-': model="profile:8",
+    target_branch="B", goal="stiffness", target="energy:left@1=0.5" (or a list of them),
+    h_range=(0.5, 2), volume=V, volume_max=V, no_budget=True, path=(t0, t1, n), margin="difference",
+    tiles="left", profile="0.1*t^2", algorithm="LD_MMA", maxeval=N, nodes=N, goal_tol=X.
+    Returns design.json as a dict, with "arrays" (design.csv by column, NumPy arrays) and "out"
+    (the folder, when given).  A goal not reached raises NotAFoldError (exit 3), a design that
+    fails its re-check InternalError, as the CLI exits; their files are written to OUT."""
+    import tempfile
+    names, values = [], []
+    for key, v in options.items():
+        name = key.replace("_", "-")
+        if name == "no-budget":
+            if v:
+                names.append(name)
+                values.append(None)
+            continue
+        for x in (v if name == "target" and isinstance(v, (list, tuple)) and v and isinstance(v[0], str) else [v]):
+            names.append(name)
+            values.append(_option_text(name, x).encode())
+    tmp = None
+    if out is None:
+        tmp = tempfile.TemporaryDirectory(prefix="curvefold-design-")
+        out = tmp.name
+    os.makedirs(out, exist_ok=True)
+    msg = ctypes.create_string_buffer(_MSG)
+    n = len(names)
+    karr = (ctypes.c_char_p * max(1, n))(*[k.encode() for k in names])
+    varr = (ctypes.c_char_p * max(1, n))(*values)
+    try:
+        with self._lock:
+            st = _c.cf_embed_design(self._handle(), n, karr, varr, t is not None, float(t) if t is not None else 0.0,
+                                    os.fspath(out).encode(), msg, _MSG)
+        if st != 0:
+            _raise(st, msg)
+        r = json.load(open(os.path.join(out, "design.json")))
+        cols = np.genfromtxt(os.path.join(out, "design.csv"), delimiter=",", names=True, dtype=None, encoding="utf-8")
+        r["arrays"] = {name: np.asarray(cols[name]) for name in cols.dtype.names}
+        if tmp is None:
+            r["out"] = os.fspath(out)
+        return r
+    finally:
+        if tmp is not None:
+            tmp.cleanup()
+
+
+Problem.design = _design
 
 
 def _axis(a, b, n):

@@ -142,6 +142,37 @@ def test_path_is_the_cli_path(tmp_path):
         cf.Problem(A).path(objective="fastest")
 
 
+def test_design_is_the_cli_design_with_the_same_options_by_name(tmp_path):
+    two = os.path.join(os.path.dirname(A), "two-branches.yaml")
+    rc, out, err = cli("design", two, "--target-branch", "B", "--model", "profile:8", "--out", str(tmp_path / "cli"))
+    assert rc == 0, err
+    want = json.load(open(tmp_path / "cli" / "design.json"))
+    r = cf.Problem(two).design(target_branch="B", model="profile:8", out=str(tmp_path / "py"))
+    for k in ("goal", "model", "goal_before", "goal_after", "tiles", "volume_after", "evaluations", "verified"):
+        assert r[k] == want[k], k  # the same numbers, bit for bit (json reads %.17g back exactly)
+    assert (tmp_path / "py" / "overrides.txt").read_text() == (tmp_path / "cli" / "overrides.txt").read_text()
+    assert r["arrays"]["t"].shape[0] > 0
+    # a structure's tiles, with two targets as a list
+    rot = os.path.join(os.path.dirname(A), "rotation.yaml")
+    rc, out, err = cli("design", rot, "--goal", "stiffness", "--target", "energy:left@0=1e-6", "--target",
+                       "energy:right@0=2e-6", "--out", str(tmp_path / "cli2"))
+    assert rc == 0, err
+    want = json.load(open(tmp_path / "cli2" / "design.json"))
+    r = cf.Problem(rot).design(goal="stiffness", target=["energy:left@0=1e-6", "energy:right@0=2e-6"])
+    assert r["thickness"] == want["thickness"] and r["verified"] is True
+    # the CLI's messages and exit codes
+    with pytest.raises(cf.InputError) as e:
+        cf.Problem(two).design(model="nope")
+    assert e.value.exit_code == 2 and '--model is tile, profile[:N] or sheet[:P], got "nope"' in str(e.value)
+    with pytest.raises(cf.InputError) as e:
+        cf.Problem(two).design(colour="red")
+    assert 'unknown design option "colour"' in str(e.value)
+    rc, out, err = cli("design", A, "--goal", "stiffness", "--target", "energy@1=1e6", "--out", str(tmp_path / "bad"))
+    with pytest.raises(cf.NotAFoldError) as e:
+        cf.Problem(A).design(goal="stiffness", target="energy@1=1e6")
+    assert rc == e.value.exit_code == 3 and str(e.value) == err.strip()
+
+
 def test_a_closed_problem_and_states_that_do_not_fold_raise():
     p = cf.Problem(A)
     p.close()

@@ -286,109 +286,24 @@ static int read_set_file(const char *path, args *a, const char *usage)
   return -1;
 }
 
-static int parse_range(const char *v, double *lo, double *hi)
-{
-  char buf[128];
-  snprintf(buf, sizeof buf, "%s", v);
-  char *c = strchr(buf, ':');
-  return c && (*c = 0, parse_double(buf, lo)) && parse_double(c + 1, hi);
-}
-
 static int parse_design_option(int argc, char **argv, int *ip, args *a, const char *usage)
 {
   int i = *ip;
   const char *o = argv[i];
   const char *v = i + 1 < argc ? argv[i + 1] : NULL;
-  cf_design_opts *d = &a->dopt;
-  if (strcmp(o, "--no-budget") == 0) {
-    d->budget = CF_BUDGET_NONE;
+  int known = cf_design_opt_known(o + 2);
+  if (known == 1) {
+    cf_design_opts_set(&a->dopt, o + 2, NULL, NULL, 0);
     return -1;
   }
   if (!v) return usage_error(usage, "%s needs a value", o);
   *ip = i + 1;
-  double x, y;
-  long n;
-  if (strcmp(o, "--model") == 0) {
-    const char *c = strchr(v, ':');
-    size_t L = c ? (size_t)(c - v) : strlen(v);
-    d->coefs = -1;
-    if (c && (!parse_long(c + 1, &n) || n < 0 || n > 64))
-      return usage_error(usage, "--model %s: the number after ':' must be an integer (profile 1..64, sheet 0..6)", v);
-    if (L == 4 && strncmp(v, "tile", 4) == 0 && !c) d->model = CF_HMODEL_TILE;
-    else if (L == 7 && strncmp(v, "profile", 7) == 0) d->model = CF_HMODEL_PROFILE, d->coefs = c ? (int)n : -1;
-    else if (L == 5 && strncmp(v, "sheet", 5) == 0) d->model = CF_HMODEL_SHEET, d->coefs = c ? (int)n : -1;
-    else return usage_error(usage, "--model is tile, profile[:N] or sheet[:P], got \"%s\"", v);
-  } else if (strcmp(o, "--tiles") == 0) {
-    if (strcmp(v, "left") == 0) d->tiles = 1;
-    else if (strcmp(v, "right") == 0) d->tiles = 2;
-    else if (strcmp(v, "both") == 0) d->tiles = 3;
-    else return usage_error(usage, "--tiles is left, right or both, got \"%s\"", v);
-  } else if (strcmp(o, "--h-range") == 0) {
-    if (!parse_range(v, &x, &y)) return usage_error(usage, "--h-range needs A:B, got \"%s\"", v);
-    d->h_min = x, d->h_max = y;
-  } else if (strcmp(o, "--volume") == 0 || strcmp(o, "--volume-max") == 0) {
-    if (!parse_double(v, &x)) return usage_error(usage, "%s needs a number, got \"%s\"", o, v);
-    d->volume = x;
-    d->budget = o[8] == '-' ? CF_BUDGET_MAX : CF_BUDGET_FIXED;
-  } else if (strcmp(o, "--goal") == 0) {
-    if (strcmp(v, "branch") == 0) d->goal = CF_GOAL_BRANCH;
-    else if (strcmp(v, "stiffness") == 0) d->goal = CF_GOAL_STIFFNESS;
-    else if (strcmp(v, "profile") == 0) d->goal = CF_GOAL_PROFILE;
-    else return usage_error(usage, "--goal is branch, stiffness or profile, got \"%s\"", v);
-  } else if (strcmp(o, "--target-branch") == 0) {
-    if (strcmp(v, "A") == 0) d->target = CF_BRANCH_A;
-    else if (strcmp(v, "B") == 0) d->target = CF_BRANCH_B;
-    else return usage_error(usage, "--target-branch is A or B, got \"%s\"", v);
-  } else if (strcmp(o, "--margin") == 0) {
-    if (strcmp(v, "ratio") == 0) d->difference = 0;
-    else if (strcmp(v, "difference") == 0) d->difference = 1;
-    else return usage_error(usage, "--margin is ratio or difference, got \"%s\"", v);
-  } else if (strcmp(o, "--path") == 0) {
-    char buf[128];
-    snprintf(buf, sizeof buf, "%s", v);
-    char *c1 = strchr(buf, ':'), *c2 = c1 ? strchr(c1 + 1, ':') : NULL;
-    if (!c2 || (*c1 = 0, *c2 = 0, !parse_double(buf, &x)) || !parse_double(c1 + 1, &y) || !parse_long(c2 + 1, &n) ||
-        n < 1 || n > 4096 || !(y != x))
-      return usage_error(usage, "--path needs T0:T1:N with T0 != T1 and N in 1..4096, got \"%s\"", v);
-    d->t0 = x, d->t1 = y, d->path_n = (int)n;
-  } else if (strcmp(o, "--target") == 0) {
-    if (d->ntargets == CF_DESIGN_MAX_TARGETS) return usage_error(usage, "at most %d targets", CF_DESIGN_MAX_TARGETS);
-    cf_design_target *T = &d->targets[d->ntargets];
-    char buf[160];
-    snprintf(buf, sizeof buf, "%s", v);
-    char *at = strchr(buf, '@'), *eq = at ? strchr(at, '=') : NULL;
-    if (!at || !eq) return usage_error(usage, "--target needs KIND[:TILE]@T=VALUE, got \"%s\"", v);
-    *at = 0;
-    *eq = 0;
-    char *col = strchr(buf, ':');
-    if (col) *col = 0;
-    T->tile = 2;
-    if (strcmp(buf, "energy") == 0) T->slope = 0;
-    else if (strcmp(buf, "slope") == 0) T->slope = 1;
-    else return usage_error(usage, "--target kind is energy or slope, got \"%s\"", buf);
-    if (col) {
-      if (strcmp(col + 1, "left") == 0) T->tile = 0;
-      else if (strcmp(col + 1, "right") == 0) T->tile = 1;
-      else if (strcmp(col + 1, "total") == 0) T->tile = 2;
-      else return usage_error(usage, "--target tile is left, right or total, got \"%s\"", col + 1);
-    }
-    if (!parse_double(at + 1, &T->t) || !parse_double(eq + 1, &T->value))
-      return usage_error(usage, "--target needs numbers in KIND[:TILE]@T=VALUE, got \"%s\"", v);
-    d->ntargets++;
-  } else if (strcmp(o, "--profile") == 0) {
-    d->profile = v;
-  } else if (strcmp(o, "--algorithm") == 0) {
-    d->algorithm = v;
-  } else if (strcmp(o, "--maxeval") == 0 || strcmp(o, "--nodes") == 0) {
-    long lo = 1, hi = o[2] == 'n' ? 64 : 100000000;
-    if (!parse_long(v, &n) || n < lo || n > hi || (o[2] == 'n' && n < 2))
-      return usage_error(usage, "%s needs an integer in %ld..%ld, got \"%s\"", o, o[2] == 'n' ? 2L : 1L, hi, v);
-    if (o[2] == 'n') d->nodes = (int)n;
-    else d->maxeval = (int)n;
-  } else if (strcmp(o, "--goal-tol") == 0) {
-    if (!parse_double(v, &x) || !(x > 0)) return usage_error(usage, "--goal-tol needs a number > 0, got \"%s\"", v);
-    d->goal_tol = x;
-  } else if (strcmp(o, "--t") == 0) {
+  if (known) { /* the library's parser: the same names and messages for a binding (cf_embed_design) */
+    char msg[400];
+    if (cf_design_opts_set(&a->dopt, o + 2, v, msg, sizeof msg) != CF_OK) return usage_error(usage, "%s", msg);
+    return -1;
+  }
+  if (strcmp(o, "--t") == 0) {
     if (!parse_double(v, &a->t)) return usage_error(usage, "--t needs a finite number, got \"%s\"", v);
     a->has_t = 1;
   } else if (strcmp(o, "--set") == 0) {

@@ -2,8 +2,10 @@
  * struct layouts.  Messages are the CLI's, so that a binding reports what the command would. */
 #include "embed/embed.h"
 
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
+#include <sys/stat.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -248,6 +250,75 @@ cf_status cf_embed_path(cf_embed *h, int has_t, double t, double start_t, int ob
     st = CF_ESOLVER;
   }
   cf_path_clear(&r);
+  cf_problem_clear(&q);
+  return st;
+}
+
+/* the design's end as the CLI's (design_exit): not verified is a failure with its files written,
+ * a goal not reached is "no fold" (exit 3) with its files written */
+static cf_status design_end(const cf_embed *h, int verified, cf_status st, const char *why, char *msg, size_t msglen)
+{
+  if (!verified) {
+    if (msg && msglen) snprintf(msg, msglen, "%s: the design does not pass the re-check: %s (reported as failed)", h->name, why);
+    return CF_ESOLVER;
+  }
+  if (st == CF_EDESIGN && msg && msglen) snprintf(msg, msglen, "%s: %s", h->name, why);
+  return st;
+}
+
+cf_status cf_embed_design(cf_embed *h, size_t nopt, const char *const *names, const char *const *values, int has_t,
+                          double t, const char *dir, char *msg, size_t msglen)
+{
+  if (msg && msglen) msg[0] = 0;
+  if (!dir || !dir[0]) {
+    say(msg, msglen, "%s: %s", h->name, "design needs an output folder");
+    return CF_EINVAL;
+  }
+  cf_design_opts o;
+  cf_design_opts_default(&o);
+  for (size_t k = 0; k < nopt; k++) { /* the values live as long as this call: the options' strings with them */
+    char why[400];
+    if (cf_design_opts_set(&o, names[k], values[k], why, sizeof why) != CF_OK) {
+      say(msg, msglen, "%s: %s", h->name, why);
+      return CF_EINVAL;
+    }
+  }
+  if (mkdir(dir, 0777) != 0 && errno != EEXIST) {
+    say(msg, msglen, "%s: cannot create the folder %s", h->name, dir);
+    return CF_EIO;
+  }
+  cf_problem q;
+  cf_status st = cf_problem_clone(&h->p, &q);
+  if (st != CF_OK) return st;
+  if (has_t) q.t = t;
+  cf_diag d;
+  memset(&d, 0, sizeof d);
+  if (q.structure || q.vertex) { /* a structure's or a vertex's tiles, as `design` does */
+    cf_tdesign r;
+    st = cf_tdesign_run(&q, &o, &r, &d);
+    if ((st != CF_OK && st != CF_EDESIGN) || (st == CF_EDESIGN && r.nrows > 0 && d.msg[0])) {
+      say(msg, msglen, "%s: %s", h->name, d.msg[0] ? d.msg : cf_strerror(st));
+    } else if (cf_write_tdesign_files(&r, &o, h->name, dir, q.vertex != NULL) != CF_OK) {
+      say(msg, msglen, "%s: cannot write the design files in %s", h->name, dir);
+      st = CF_EIO;
+    } else
+      st = design_end(h, r.verified, st, r.why, msg, msglen);
+    cf_tdesign_clear(&r);
+  } else {
+    cf_design r;
+    st = cf_design_run(&q, &o, &r, &d);
+    if (st != CF_OK && st != CF_EDESIGN) {
+      say(msg, msglen, "%s: %s", h->name, d.msg[0] ? d.msg : cf_strerror(st));
+    } else {
+      cf_status ws = cf_write_design_files(&q, &r, &o, h->name, dir, &d);
+      if (ws != CF_OK) {
+        say(msg, msglen, "%s: %s", h->name, d.msg[0] ? d.msg : cf_strerror(ws));
+        st = ws;
+      } else
+        st = design_end(h, r.verified, st, r.why, msg, msglen);
+    }
+    cf_design_clear(&r);
+  }
   cf_problem_clear(&q);
   return st;
 }
