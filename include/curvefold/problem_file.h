@@ -54,6 +54,10 @@ cf_status cf_param_set(cf_problem *p, const cf_param *prm, double v);
  * crease's field and boundary keys, and for a cell's angle that is an expression). */
 cf_status cf_param_get(const cf_problem *p, const cf_param *prm, double *v);
 
+/* The method a structure's or a vertex's energy names ("cylindrical tiles, exact 1-D integral
+ * (Simpson on the grid of the cell)", ...; "" for a single crease, whose plan names its own). */
+const char *cf_scene_method(const cf_problem *p);
+
 #ifdef __cplusplus
 }
 #endif

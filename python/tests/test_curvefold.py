@@ -142,6 +142,28 @@ def test_path_is_the_cli_path(tmp_path):
         cf.Problem(A).path(objective="fastest")
 
 
+def test_structure_and_vertex_energies_are_the_cli_numbers():
+    for f, t in (("translation.yaml", 0.5), ("rotation-cone.yaml", None), ("conformal.yaml", None),
+                 ("helical.yaml", None), ("miura-vertex.yaml", 0.5), ("miura-loops.yaml", None), ("miura-cell.yaml", None)):
+        path = os.path.join(os.path.dirname(A), f)
+        rc, out, err = cli("energy", path, "--json", *(["--t", repr(t)] if t is not None else []))
+        assert rc == 0, err
+        want = json.loads(out)
+        e = cf.Problem(path).energy(t=t)
+        assert e["schema_version"] == 1 and e["total"] == want["total"] and e["abserr"] == want["abserr"], f
+        assert [x["energy"] for x in e["tiles"]] == [x["energy"] for x in want["tiles"]], f
+        assert e["method"] == want["method"], f
+        if "structure" in want:
+            assert e["structure"] == want["structure"] and e["checks"] == want["checks"] and e["tiles"] == want["tiles"], f
+        else:
+            assert [c["fold_angle"] for c in e["vertex"]["creases"]] == [c["fold_angle"] for c in want["vertex"]["creases"]]
+    tr = os.path.join(os.path.dirname(A), "translation.yaml")
+    rc, out, err = cli("energy", tr, "--set", "structure.cell.s=[0, 1e9]")
+    with pytest.raises(cf.NotAFoldError) as e:
+        cf.Problem(tr, set={"structure.cell.s": [0, 1e9]}).energy()
+    assert rc == e.value.exit_code == 3 and str(e.value) == err.strip()
+
+
 def test_design_is_the_cli_design_with_the_same_options_by_name(tmp_path):
     two = os.path.join(os.path.dirname(A), "two-branches.yaml")
     rc, out, err = cli("design", two, "--target-branch", "B", "--model", "profile:8", "--out", str(tmp_path / "cli"))

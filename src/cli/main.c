@@ -1242,8 +1242,7 @@ static int cmd_structure(const args *a, cf_problem *p)
   int ncell = p->copies[0] * p->copies[1], circle = c->kind == CF_CELL_CIRCLE, helical = c->kind == CF_CELL_HELICAL;
   int conformal = c->kind == CF_CELL_CONFORMAL, rotation = c->kind == CF_CELL_ROTATION;
   const char *gname = circle ? "circle" : helical ? "helical" : conformal ? "conformal" : rotation ? "rotation" : "translation";
-  const char *method = conformal ? "conical tiles, exact 1-D log-form integral (Simpson on the grid of the cell)"
-                                 : "cylindrical tiles, exact 1-D integral (Simpson on the grid of the cell)";
+  const char *method = cf_scene_method(p); /* the library's words: the binding says the same */
   cf_tcheck r;
   st = cf_tstructure_validate(c, p->copies, &r, msg, sizeof msg);
   if (st != CF_OK) {
@@ -1530,7 +1529,7 @@ static int vertex_loops_report(const args *a, const cf_miura *m, const cf_tcheck
 {
   int nm = 0, nvl = 0;
   for (int j = 0; j < m->n; j++) nvl += m->valley[j], nm += !m->valley[j];
-  const char *method = "ruling loops, exact log-form 1-D integral (CVODES quadrature)";
+  const char *method = "ruling loops, exact log-form 1-D integral (CVODES quadrature)"; /* = cf_scene_method */
   if (a->cmd[0] == 'c' && a->json) {
     printf("{\"schema_version\":1,\"file\":");
     json_str(a->file);

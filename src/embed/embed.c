@@ -114,8 +114,75 @@ static cf_status folded_energy(cf_embed *h, int has_t, double *t, cf_energy *e, 
   return e->status;
 }
 
+/* A structure's or a vertex's energy --json: its common part (the CLI's numbers, bit for bit: the
+ * same build, validation and sums; tests/test_python.sh compares them), without the kinds' own
+ * objects (rotation, cone, cylinder, column, cell), which stay the CLI's */
+static cf_status scene_energy_json(cf_embed *h, int has_t, double t, char *json, size_t cap, char *msg, size_t msglen)
+{
+  cf_problem q;
+  cf_status st = cf_problem_clone(&h->p, &q);
+  if (st != CF_OK) return st;
+  char why[500] = "";
+  cf_tcheck r;
+  double thm = 0;
+  int n = -1;
+  if (q.structure) {
+    cf_tcell *c = q.structure;
+    c->t = has_t ? t : q.t;
+    st = cf_tcell_build(c, why, sizeof why);
+    if (st == CF_OK) st = cf_tstructure_validate(c, q.copies, &r, why, sizeof why);
+    if (st == CF_OK) {
+      double et[2], E = cf_tstructure_energy(c, q.copies, et);
+      static const char *groups[] = {"translation", "circle", "helical", "conformal", "rotation"};
+      int kind = c->kind == CF_CELL_CIRCLE ? 1 : c->kind == CF_CELL_HELICAL ? 2 : c->kind == CF_CELL_CONFORMAL ? 3
+                 : c->kind == CF_CELL_ROTATION ? 4 : 0;
+      n = snprintf(json, cap,
+                   "{\"schema_version\":1,\"structure\":\"%s\",\"copies\":[%d,%d],\"cell\":{\"tile1\":%.17g,\"tile2\":%.17g},"
+                   "\"tiles\":[{\"tile\":1,\"energy\":%.17g,\"cell_energy\":%.17g},{\"tile\":2,\"energy\":%.17g,\"cell_energy\":%.17g}],"
+                   "\"total\":%.17g,\"abserr\":%.3g,\"checks\":{\"crease_mismatch\":%.3g,\"flat_mismatch\":%.3g,"
+                   "\"isometry\":%.3g,\"developability\":%.3g,\"stack_mismatch\":%.3g,\"closure\":%.3g},\"method\":\"%s\"}",
+                   groups[kind], q.copies[0], q.copies[1], c->energy[0], c->energy[1], et[0], c->energy[0], et[1],
+                   c->energy[1], E, cf_tstructure_energy_err(c, q.copies), r.position, r.flat_position, r.isometry,
+                   r.developability, r.stack_position, r.closure, cf_scene_method(&q));
+    }
+  } else {
+    cf_miura *m = q.vertex;
+    m->t = has_t ? t : q.t;
+    st = cf_miura_build(m, why, sizeof why);
+    if (st == CF_OK) st = cf_miura_validate(m, &r, &thm, why, sizeof why);
+    if (st == CF_OK) {
+      double cells = cf_miura_cells(m);
+      size_t w = (size_t)snprintf(json, cap, "{\"schema_version\":1,\"vertex\":{\"loops\":%s,\"creases\":[",
+                                  m->loops ? "true" : "false");
+      int nm = 0, nvl = 0;
+      for (int j = 0; j < m->n && w < cap; j++) {
+        char as = m->fold[j] > 3.14159265358979323846 - 1e-9 && !m->loops ? 'U' : m->valley[j] ? 'V' : 'M';
+        nvl += as == 'V', nm += as == 'M';
+        w += (size_t)snprintf(json + w, cap - w, "%s{\"direction\":%.17g,\"fold_angle\":%.17g,\"assignment\":\"%c\"}",
+                              j ? "," : "", m->dir[j], m->fold[j], as);
+      }
+      if (w < cap) w += (size_t)snprintf(json + w, cap - w, "],\"mountains\":%d,\"valleys\":%d},\"tiles\":[", nm, nvl);
+      for (int k = 0; k < m->n && w < cap; k++)
+        w += (size_t)snprintf(json + w, cap - w, "%s{\"tile\":%d,\"energy\":%.17g}", k ? "," : "", k + 1,
+                              m->energy[k] * cells);
+      if (w < cap)
+        w += (size_t)snprintf(json + w, cap - w,
+                              "],\"total\":%.17g,\"abserr\":%.3g,\"checks\":{\"isometry\":%.3g,\"theorem_5_1\":%.3g},"
+                              "\"method\":\"%s\"}",
+                              cf_miura_energy(m), m->loops ? m->energy_err * cells : m->energy_err, r.isometry, thm,
+                              cf_scene_method(&q));
+      n = (int)w;
+    }
+  }
+  if (st != CF_OK) say(msg, msglen, "%s: %s", h->name, why[0] ? why : cf_strerror(st));
+  else if (n < 0 || (size_t)n >= cap) st = CF_ENOMEM;
+  cf_problem_clear(&q);
+  return st;
+}
+
 cf_status cf_embed_energy_json(cf_embed *h, int has_t, double t, char *json, size_t cap, char *msg, size_t msglen)
 {
+  if (h->p.structure || h->p.vertex) return scene_energy_json(h, has_t, t, json, cap, msg, msglen);
   cf_energy e;
   cf_status st = folded_energy(h, has_t, &t, &e, msg, msglen);
   return st != CF_OK ? st : cf_energy_json(&h->p, &e, t, json, cap);

@@ -72,3 +72,13 @@ cf_status cf_scene_energy(cf_problem *q, cf_energy *e, char *msg, size_t len)
   if (q->structure) return structure_energy(q, e, msg, len);
   return CF_EINVAL;
 }
+
+const char *cf_scene_method(const cf_problem *q)
+{
+  if (q->vertex) return q->vertex->loops ? "ruling loops, exact log-form 1-D integral (CVODES quadrature)"
+                                         : "cylindrical sectors, exact 1-D integral (Simpson on the grid)";
+  if (q->structure) return q->structure->kind == CF_CELL_CONFORMAL
+                               ? "conical tiles, exact 1-D log-form integral (Simpson on the grid of the cell)"
+                               : "cylindrical tiles, exact 1-D integral (Simpson on the grid of the cell)";
+  return "";
+}
