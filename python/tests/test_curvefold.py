@@ -157,6 +157,10 @@ def test_structure_and_vertex_energies_are_the_cli_numbers():
             assert e["structure"] == want["structure"] and e["checks"] == want["checks"] and e["tiles"] == want["tiles"], f
         else:
             assert [c["fold_angle"] for c in e["vertex"]["creases"]] == [c["fold_angle"] for c in want["vertex"]["creases"]]
+        import jsonschema  # python3-jsonschema (make setup): the binding's JSON is of the documented kinds
+        schema = json.load(open(os.path.join(os.path.dirname(A), "..", "docs", "schema", "curvefold.schema.json")))
+        kind = "energy_structure" if "structure" in want else "energy_vertex"
+        jsonschema.Draft202012Validator({"$defs": schema["$defs"], "$ref": "#/$defs/" + kind}).validate(e)
     tr = os.path.join(os.path.dirname(A), "translation.yaml")
     rc, out, err = cli("energy", tr, "--set", "structure.cell.s=[0, 1e9]")
     with pytest.raises(cf.NotAFoldError) as e:
