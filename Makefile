@@ -5,7 +5,7 @@
 
 PACKAGES := cmake make pkg-config gcc libc6-dev libgsl-dev libsundials-dev libmatheval-dev \
             libyaml-dev zlib1g-dev libnlopt-dev libnetcdf-dev gnuplot-nox valgrind clang libclang-rt-14-dev \
-            libopenmpi-dev openmpi-bin libomp-dev bc python3 python3-numpy python3-pytest python3-vtk9 python3-xarray python3-netcdf4 python3-jsonschema nodejs
+            libopenmpi-dev openmpi-bin libomp-dev bc python3 python3-numpy python3-pytest python3-vtk9 python3-xarray python3-netcdf4 python3-jsonschema python3-matplotlib nodejs
 BUILD    ?= build
 JOBS     ?= 2
 OUT      ?= out

@@ -14,3 +14,7 @@ out=$(env -u CURVEFOLD_LIB PYTHONPATH="$T" /usr/bin/python3 -c "import curvefold
 echo "$out"
 case "$out" in "$T/curvefold/libcurvefold.so.0 0.2157120184514502") echo "ok: make python installs a package a fresh python3 imports" ;;
   *) echo "FAIL: the installed package: $out"; exit 1 ;; esac
+# examples/notebook.py as a script: the landscape, a path on it (its states' energies checked
+# against the engine's inside), the folded shape; two pictures
+MPLBACKEND=Agg /usr/bin/python3 "$S/examples/notebook.py" "$T/nb" > "$T/nb.log" 2>&1 || { cat "$T/nb.log"; echo "FAIL: examples/notebook.py"; exit 1; }
+if [ -s "$T/nb/landscape.png" ] && [ -s "$T/nb/shape.png" ]; then echo "ok: examples/notebook.py draws the landscape, the path and the shape"; else echo "FAIL: examples/notebook.py wrote no pictures"; exit 1; fi
