@@ -1,7 +1,7 @@
 # curvefold: the two commands of the README, and the set-up they share.
 #   make demo   install what is missing, build, run the main job on problems/annulus.yaml
 #   make check  install what is missing, build, run the whole test suite (ctest)
-# Other targets: setup build install python bench check-sanitize check-valgrind fuzz clean
+# Other targets: setup build install python bench accuracy buckling gallery check-sanitize check-valgrind fuzz clean
 
 PACKAGES := cmake make pkg-config gcc libc6-dev libgsl-dev libsundials-dev libmatheval-dev \
             libyaml-dev zlib1g-dev libnlopt-dev libnetcdf-dev gnuplot-nox valgrind clang libclang-rt-14-dev \
@@ -11,7 +11,7 @@ JOBS     ?= 2
 OUT      ?= out
 PREFIX   ?= /usr/local
 
-.PHONY: all setup build install python demo check bench accuracy buckling check-sanitize check-valgrind fuzz clean
+.PHONY: all setup build install python demo check bench accuracy buckling gallery check-sanitize check-valgrind fuzz clean
 
 all: build
 
@@ -140,6 +140,10 @@ accuracy: build
 buckling: build
 	@mkdir -p $(OUT)
 	$(BUILD)/bench/buckling $(OUT)/buckling
+
+# the paper's figures that curvefold makes, from problems/, into docs/gallery/ (PNG and its page)
+gallery: build
+	/usr/bin/python3 examples/gallery.py $(BUILD)/curvefold problems docs/gallery
 
 # ASan + UBSan build of everything, all tests
 check-sanitize: setup
