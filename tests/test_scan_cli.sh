@@ -70,6 +70,10 @@ if [ -z "${CF_VALGRIND:-}" ]; then
   out=$($PY "$(dirname "$0")/check_netcdf.py" "$T/t1" "$T/line" "$T/w" 2>&1)
   ok "[ \$? -eq 0 ]" "scan.nc opens in xarray and VTK with scan.csv's values: $out"
 fi
+# the text chunks an older curvefold left (format 2, chunk-NNNNNNN.csv) go with the scan's own
+mkdir -p "$T/old/chunks" && printf 'x' > "$T/old/chunks/chunk-0000000.csv"
+$RUN "$CF" scan "$A" --x t=0:1:5 --out "$T/old" --quiet > /dev/null
+ok "[ -s $T/old/scan.nc ] && [ ! -e $T/old/chunks ]" "a scan into a folder with old text chunks removes them with its own"
 # a 2-D scan where nothing folds still gets its maps, without a warning (it once said "gnuplot
 # missing or failed": the contours of an empty map failed)
 out=$($RUN "$CF" scan "$A" --x crease.folded.kappa=0.2:0.9:12 --y crease.folded.tau=-1:1:8 --out "$T/nofold" --quiet 2>&1)

@@ -589,6 +589,9 @@ void cf_scan_remove_chunks(size_t naxes, const cf_axis *axes, const cf_scan_opts
   for (long c = 0; c < nchunks; c++) {
     chunk_path(dir, c, path, sizeof path);
     unlink(path);
+    /* and a text chunk of the same index that an older curvefold (format 2) left: never read now */
+    snprintf(path, sizeof path, "%s/chunks/chunk-%07ld.csv", dir, c);
+    unlink(path);
   }
   snprintf(path, sizeof path, "%s/chunks", dir);
   remove_temporaries(path, 1);
