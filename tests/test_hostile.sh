@@ -254,6 +254,48 @@ if [ ! -e "$SB/st/scan.csv" ] && [ ! -e "$SB/st/scan.json" ] && [ ! -e "$SB/st/s
 hcase 2 'chunk .* is incomplete or damaged|another scan or damaged' st "resuming the killed rerun with other axes is refused" -- "${SC[@]}" --resume --out st
 rm -rf "$SB/st"
 
+# ---------------------------------------------------------------- a scan's identity, whole (found by review)
+# an identity longer than 8 kB (a long --set) once was cut, and --resume took another scan's chunks
+L=$($PY -c "print('0' + '+0' * 4200)")
+"$CF" scan "$A" --set "crease.folded.tau=$L" --x crease.folded.kappa=1:2:30 --chunk 10 --no-plots --keep-chunks --quiet --out lid > /dev/null 2>&1
+rm -f "$SB/lid/scan.json"
+hcase 2 'another scan or damaged: its header is not this scan' lid "--resume with other axes after a long --set is refused (the identity is whole)" -- scan "$A" --set "crease.folded.tau=$L" --x crease.folded.kappa=3:4:30 --chunk 10 --no-plots --quiet --resume --out lid
+rm -rf "$SB/lid"
+# the problem is read once: from a pipe, the scan's identity and scan.nc hold the bytes it parsed
+"$CF" scan <(cat "$A") --x crease.folded.kappa=1:2:30 --chunk 10 --no-plots --keep-chunks --quiet --out pipe > /dev/null 2>&1
+rm -f "$SB/pipe/scan.json"
+hcase 2 'another scan or damaged' pipe "--resume from a pipe with other file contents is refused" -- scan <(sed 's/thickness: 1.0/thickness: 2.0/' "$A") --x crease.folded.kappa=1:2:30 --chunk 10 --no-plots --quiet --resume --out pipe
+rm -rf "$SB/pipe"
+if command -v mkfifo > /dev/null; then
+  mkfifo "$T/p.fifo"
+  (cat "$A" > "$T/p.fifo" &)
+  hcase 0 'scanned 5 points' ff "a scan of a problem from a FIFO reads it once and does not hang" -- scan "$T/p.fifo" --x crease.folded.kappa=1:2:5 --no-plots --quiet --out ff
+  rm -rf "$SB/ff" "$T/p.fifo"
+  # a chunk that is a FIFO is refused at once, not read forever
+  "$CF" scan "$A" --x crease.folded.kappa=1:2:30 --chunk 10 --no-plots --keep-chunks --quiet --out cf > /dev/null 2>&1
+  rm -f "$SB/cf/scan.json" "$SB/cf/chunks/chunk-0000001.bin"
+  mkfifo "$SB/cf/chunks/chunk-0000001.bin"
+  hcase 2 'chunk-0000001.bin of another scan or damaged: it is not a regular file' cf "--resume refuses a chunk that is a FIFO at once" -- scan "$A" --x crease.folded.kappa=1:2:30 --chunk 10 --no-plots --quiet --resume --out cf
+  rm -rf "$SB/cf"
+fi
+# a text chunk of an older curvefold is named on --resume, not silently recomputed
+mkdir -p "$SB/oldc/chunks" && printf '# curvefold-chunk 2\n' > "$SB/oldc/chunks/chunk-0000000.csv"
+hcase 2 'chunk-0000000.csv of another scan or damaged: it is a text chunk of an older curvefold' oldc "--resume names an older curvefold's text chunk" -- scan "$A" --x t=0:1:5 --quiet --resume --out oldc
+rm -rf "$SB/oldc"
+# a chunk that cannot be written is named
+mkdir -p "$SB/cw/chunks/chunk-0000000.bin/x"
+hcase 1 'cannot write the chunk file .*chunk-0000000.bin' cw "a chunk that cannot be written is named" -- scan "$A" --x t=0:1:5 --quiet --out cw
+rm -rf "$SB/cw"
+# a picture's temporary name taken by a folder: the scan ends with a warning, nothing else touched
+mkdir -p "$SB/pz/.plot-rgb-right.tmp"
+hcase 0 'scanned 121 points' pz "a scan whose picture temporary is taken by a folder still finishes" -- scan "$A" --x crease.folded.kappa=1:2:11 --y crease.folded.tau=-1:1:11 --threads 1 --quiet --out pz
+rm -rf "$SB/pz"
+# a file name that is not UTF-8: the JSON still parses
+cp "$A" "$SB/bad$(printf '\377').yaml"
+out=$("$CF" energy "$SB/bad$(printf '\377').yaml" --json --set crease.folded.kappa=0.1 2> /dev/null)
+if printf '%s' "$out" | $PY -c 'import json,sys; d=json.load(sys.stdin); assert d["error"]["file"].endswith("bad\u00ff.yaml")'; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL: a non-UTF-8 file name breaks the JSON error: $out"; fi
+rm -f "$SB/bad$(printf '\377').yaml"
+
 # ---------------------------------------------------------------- a full disk
 if [ "$(id -u)" -eq 0 ] && mkdir -p "$T/full" && mount -t tmpfs -o size=200k tmpfs "$T/full" 2> /dev/null; then
   hcase 1 'cannot write .*/full/p/.* \(input/output error\)' - "a path on a full disk names the file it could not write" -- path "$A" --set crease.folded.tau=0.8 --out "$T/full/p"

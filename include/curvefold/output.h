@@ -74,6 +74,11 @@ cf_status cf_write_kpath_files(const cf_problem *p, const cf_kpath *r, const cf_
 cf_status cf_energy_json(const cf_problem *p, const cf_energy *e, double t, char *buf, size_t cap);
 const char *cf_tile_thickness_model(const cf_tile *t);
 
+/* A JSON string literal of s (with its quotes; "" for NULL), malloc'd (NULL: out of memory): quotes,
+ * backslashes and control characters escaped, and every byte that is not valid UTF-8 written as
+ * \u00XX (a file name is any bytes; the JSON must parse).  Every JSON curvefold writes uses it. */
+char *cf_json_quote(const char *s);
+
 #ifdef __cplusplus
 }
 #endif

@@ -32,6 +32,10 @@ typedef struct {
  * CF_EIO). */
 cf_status cf_problem_load(const char *path, const char *const *sets, size_t nsets,
                           cf_problem *p, cf_diag *d);
+/* The bytes of a problem file (malloc'd into *text, NUL-terminated, *len of them; at most 64 MiB),
+ * read once: a caller that also hashes or stores them (a scan's identity, scan.nc) uses the bytes it
+ * parses with cf_problem_parse, never a second read (a pipe or a FIFO reads once). */
+cf_status cf_problem_read(const char *path, char **text, size_t *len, cf_diag *d);
 cf_status cf_problem_parse(const char *text, size_t len, const char *name,
                            const char *const *sets, size_t nsets, cf_problem *p, cf_diag *d);
 

@@ -276,10 +276,14 @@ def _option_text(name, v):
     """a design option's value as the CLI takes it: numbers exactly, (a, b) as A:B, (t0, t1, n) as T0:T1:N"""
     if isinstance(v, bool):
         raise InputError("curvefold: design option %s takes a value, not %r" % (name, v), -1)
+    def count(x):  # a count must be a whole number: 1.5 is refused, not cut to 1
+        if float(x) != int(float(x)):
+            raise InputError("curvefold: design option %s needs a whole number, got %r" % (name, x), -1)
+        return repr(int(float(x)))
     if isinstance(v, (tuple, list)) and all(isinstance(x, (int, float, np.floating, np.integer)) for x in v):
-        return ":".join(repr(int(x)) if (name == "path" and i == 2) else repr(float(x)) for i, x in enumerate(v))
+        return ":".join(count(x) if (name == "path" and i == 2) else repr(float(x)) for i, x in enumerate(v))
     if isinstance(v, (int, float, np.floating, np.integer)):
-        return repr(int(v)) if name in ("maxeval", "nodes") else repr(float(v))
+        return count(v) if name in ("maxeval", "nodes") else repr(float(v))
     return str(v)
 
 

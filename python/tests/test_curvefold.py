@@ -190,6 +190,8 @@ def test_design_is_the_cli_design_with_the_same_options_by_name(tmp_path):
     with pytest.raises(cf.InputError) as e:
         cf.Problem(two).design(model="nope")
     assert e.value.exit_code == 2 and '--model is tile, profile[:N] or sheet[:P], got "nope"' in str(e.value)
+    with pytest.raises(cf.InputError):
+        cf.Problem(two).design(maxeval=1.5)  # a count is whole, never cut
     with pytest.raises(cf.InputError) as e:
         cf.Problem(two).design(colour="red")
     assert 'unknown design option "colour"' in str(e.value)

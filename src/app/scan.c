@@ -53,6 +53,14 @@ static long total_points(size_t naxes, const cf_axis *axes)
   return n;
 }
 
+/* the grid within the cap (CF_SCAN_MAX_POINTS), checked in doubles: the product in longs can wrap */
+static int points_ok(size_t naxes, const cf_axis *axes)
+{
+  double n = 1;
+  for (size_t k = 0; k < naxes; k++) n *= (double)axes[k].n;
+  return n <= (double)CF_SCAN_MAX_POINTS;
+}
+
 static long chunk_size(const cf_scan_opts *o, long n)
 {
   if (o->chunk > 0) return o->chunk;
@@ -146,8 +154,26 @@ static int chunk_read(const char *path, unsigned long long sig, long c, long fir
                       char *why, size_t wl)
 {
   if (data) *data = NULL;
-  FILE *f = fopen(path, "rb");
-  if (!f) return 0;
+  /* a regular file only: a FIFO would block the read forever, a device or a directory is no chunk
+   * (O_NONBLOCK for the open itself; a symlink is followed to what it names) */
+  int fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) {
+    if (errno == ENOENT) return 0;
+    snprintf(why, wl, "cannot open it: %s", strerror(errno));
+    return -1;
+  }
+  struct stat sb;
+  if (fstat(fd, &sb) != 0 || !S_ISREG(sb.st_mode)) {
+    close(fd);
+    snprintf(why, wl, "it is not a regular file");
+    return -1;
+  }
+  FILE *f = fdopen(fd, "rb");
+  if (!f) {
+    close(fd);
+    snprintf(why, wl, "cannot read it");
+    return -1;
+  }
   size_t want = chunk_bytes(count), n;
   unsigned char *b = malloc(want + 1);
   if (!b) {
@@ -405,6 +431,10 @@ cf_status cf_scan_run(const cf_problem *p, size_t naxes, const cf_axis *axes, co
     return CF_EINVAL;
   for (size_t k = 0; k < naxes; k++)
     if (axes[k].n < 1) return CF_EINVAL;
+  if (!points_ok(naxes, axes)) {
+    diag(d, dir, "more points than a scan holds (5e7)");
+    return CF_EINVAL;
+  }
   if (mkdirs(dir) != 0) {
     diag(d, dir, "cannot create the output folder and its chunks/ folder");
     return CF_EIO;
@@ -420,6 +450,16 @@ cf_status cf_scan_run(const cf_problem *p, size_t naxes, const cf_axis *axes, co
     chunk_path(dir, c, path, sizeof path);
     char why[1024] = "";
     int ok = o->resume ? chunk_read(path, sig, c, first, count, NULL, why, sizeof why) : 0;
+    if (ok == 0 && o->resume) { /* no binary chunk: a text chunk of an older curvefold is named, not ignored */
+      char old[4200];
+      struct stat sb;
+      snprintf(old, sizeof old, "%s/chunks/chunk-%07ld.csv", dir, c);
+      if (stat(old, &sb) == 0) {
+        snprintf(why, sizeof why, "it is a text chunk of an older curvefold (format 2), which this one does not read");
+        snprintf(path, sizeof path, "%s", old);
+        ok = -1;
+      }
+    }
     if (ok < 0) {
       free(todo);
       char msg[5600];
@@ -441,6 +481,7 @@ cf_status cf_scan_run(const cf_problem *p, size_t naxes, const cf_axis *axes, co
   long done = done0, mine = 0;
   for (long c = o->rank; c < nchunks; c += o->size) mine += (c * K + K <= N) ? K : N - c * K;
   cf_status result = CF_OK;
+  char failed[4200] = ""; /* the first chunk that could not be written */
 #ifdef _OPENMP
   int nth = o->threads > 0 ? o->threads : omp_get_max_threads();
 #pragma omp parallel num_threads(nth)
@@ -472,6 +513,12 @@ cf_status cf_scan_run(const cf_problem *p, size_t naxes, const cf_axis *axes, co
       char cpath[4200];
       chunk_path(dir, c, cpath, sizeof cpath);
       cf_status ws = cf_write_atomic_unsynced(cpath, (const char *)buf, n + CHUNK_FOOT);
+      if (ws != CF_OK) {
+#ifdef _OPENMP
+#pragma omp critical(cf_scan_failed_chunk)
+#endif
+        if (!failed[0]) cf_copy_str(failed, sizeof failed, cpath);
+      }
       long now;
 #ifdef _OPENMP
 #pragma omp atomic capture
@@ -489,7 +536,12 @@ cf_status cf_scan_run(const cf_problem *p, size_t naxes, const cf_axis *axes, co
   }
   if (o->progress) o->progress(o->progress_data, done, mine);
   free(todo);
-  if (result == CF_EIO) diag(d, dir, "cannot write a chunk file");
+  if (result == CF_EIO) {
+    char msg[4400];
+    snprintf(msg, sizeof msg, "cannot write the chunk file %s (a full disk, or the name taken by a folder)",
+             failed[0] ? failed : "(unknown)");
+    diag(d, failed[0] ? failed : dir, msg);
+  }
   return result;
 }
 
@@ -508,7 +560,7 @@ cf_status cf_scan_collect(size_t naxes, const cf_axis *axes, const cf_scan_opts 
                           cf_scan *r, cf_diag *d)
 {
   memset(r, 0, sizeof *r);
-  if (naxes < 1 || naxes > CF_SCAN_MAX_AXES) return CF_EINVAL;
+  if (naxes < 1 || naxes > CF_SCAN_MAX_AXES || !points_ok(naxes, axes)) return CF_EINVAL;
   long N = total_points(naxes, axes), K = chunk_size(o, N), nchunks = (N + K - 1) / K;
   unsigned long long sig = fnv1a(o->signature ? o->signature : "");
   r->naxes = naxes;
@@ -603,7 +655,7 @@ void cf_scan_remove_chunks(size_t naxes, const cf_axis *axes, const cf_scan_opts
 cf_status cf_scan_grid(const cf_problem *p, size_t naxes, const cf_axis *axes, int threads, double *E, double *abserr,
                        double *margin, double *fail_s, int *status)
 {
-  if (naxes < 1 || naxes > CF_SCAN_MAX_AXES) return CF_EINVAL;
+  if (naxes < 1 || naxes > CF_SCAN_MAX_AXES || !points_ok(naxes, axes)) return CF_EINVAL;
   for (size_t k = 0; k < naxes; k++)
     if (axes[k].n < 1) return CF_EINVAL;
   long N = total_points(naxes, axes);

@@ -160,6 +160,8 @@ typedef struct {
   size_t naxis;
   int threads, resume, quiet;
   int csv, no_plots, keep_chunks; /* scan: csv 1 --csv, -1 --no-csv, 0 by the grid's size */
+  const char *text;                /* the problem file's bytes, read once (main): parsed, hashed, stored */
+  size_t textlen;
   long chunk;
   cf_path_opts po;
   cf_design_opts dopt;
@@ -509,13 +511,9 @@ static int parse_args(int argc, char **argv, args *a, const char *usage)
  * "side", "s"}} (line, column 0 where unknown; side and s where a fold fails) */
 static void json_str(const char *s)
 {
-  putchar('"');
-  for (const unsigned char *c = (const unsigned char *)s; *c; c++) {
-    if (*c == '"' || *c == '\\') printf("\\%c", *c);
-    else if (*c < 0x20 || *c == 0x7f) printf("\\u%04x", *c);
-    else putchar(*c);
-  }
-  putchar('"');
+  char *q = cf_json_quote(s); /* the library's escaping: the same in every JSON */
+  fputs(q ? q : "\"\"", stdout);
+  free(q);
 }
 
 static void json_error(cf_status code, int exit_code, const char *message, const char *file, int line, int col,
@@ -793,17 +791,13 @@ static int parse_axis(const char *spec, const cf_problem *p, cf_axis *ax, char *
   return 1;
 }
 
-static unsigned long long file_hash(const char *path)
+static unsigned long long bytes_hash(const char *b, size_t n)
 {
   unsigned long long h = 1469598103934665603ULL;
-  FILE *f = fopen(path, "rb");
-  if (!f) return 0;
-  int c;
-  while ((c = fgetc(f)) != EOF) {
-    h ^= (unsigned char)c;
+  for (size_t i = 0; i < n; i++) {
+    h ^= (unsigned char)b[i];
     h *= 1099511628211ULL;
   }
-  fclose(f);
   return h;
 }
 
@@ -834,13 +828,24 @@ static int cmd_scan(const args *a, cf_problem *p, int rank, int size)
     if (rank == 0) fprintf(stderr, "curvefold: %.0f points is more than a scan holds (5e7)\n", npts);
     return EXIT_USAGE;
   }
-  /* the scan's identity: the problem file's bytes, the overrides, the axes, t */
-  char sig[8192];
-  int n = snprintf(sig, sizeof sig, "%s|%016llx|t=%.17g", a->file, file_hash(a->file), p->t);
-  for (size_t i = 0; i < a->nsets && n < (int)sizeof sig; i++) n += snprintf(sig + n, sizeof sig - (size_t)n, "|set %s", a->sets[i]);
-  for (size_t k = 0; k < a->naxis && n < (int)sizeof sig; k++)
-    n += snprintf(sig + n, sizeof sig - (size_t)n, "|axis %s %.17g %.17g %ld", axes[k].param.path, axes[k].a,
-                  axes[k].b, axes[k].n);
+  /* the scan's identity: the version, the problem file's bytes (those parsed, never a second read:
+   * a pipe reads once), the overrides, the axes, t -- whole, however long (a cut identity once let
+   * --resume take another scan's chunks) */
+  size_t cap = strlen(a->file) + 128 + 64 * (a->naxis + 1);
+  for (size_t i = 0; i < a->nsets; i++) cap += strlen(a->sets[i]) + 8;
+  for (size_t k = 0; k < a->naxis; k++) cap += strlen(axes[k].param.path);
+  char *sig = malloc(cap);
+  if (!sig) return EXIT_INTERNAL;
+  size_t n = (size_t)snprintf(sig, cap, "%s|%s|%016llx|t=%.17g", CF_VERSION, a->file, bytes_hash(a->text, a->textlen),
+                              p->t);
+  for (size_t i = 0; i < a->nsets && n < cap; i++) n += (size_t)snprintf(sig + n, cap - n, "|set %s", a->sets[i]);
+  for (size_t k = 0; k < a->naxis && n < cap; k++)
+    n += (size_t)snprintf(sig + n, cap - n, "|axis %s %.17g %.17g %ld", axes[k].param.path, axes[k].a, axes[k].b,
+                          axes[k].n);
+  if (n >= cap) { /* cannot happen: cap counts every part */
+    free(sig);
+    return EXIT_INTERNAL;
+  }
   cf_scan_opts o;
   cf_scan_opts_default(&o);
   o.threads = a->threads;
@@ -871,10 +876,12 @@ static int cmd_scan(const args *a, cf_problem *p, int rank, int size)
   lcode = cf_mpi_worst(lcode);
   if (lcode != EXIT_OK) {
     cf_scan_unlock(lock);
+    free(sig);
     return lcode;
   }
   int rc = scan_locked(a, p, axes, &o, rank, size, &pr);
   cf_scan_unlock(lock);
+  free(sig);
   return rc;
 }
 
@@ -885,23 +892,6 @@ static void show_phase(const progress *pr, const char *what)
   if (!pr->tty) return;
   fprintf(stderr, "\rscan: %s (%.1f s)\033[K", what, now_s() - pr->start);
   fflush(stderr);
-}
-
-/* the problem file's text for scan.nc (NULL when unreadable or larger than 1 MB) */
-static char *problem_text(const char *path)
-{
-  FILE *f = fopen(path, "rb");
-  if (!f) return NULL;
-  size_t cap = 1 << 20;
-  char *b = malloc(cap + 1);
-  size_t n = b ? fread(b, 1, cap + 1, f) : 0;
-  fclose(f);
-  if (!b || n > cap || memchr(b, 0, n)) {
-    free(b);
-    return NULL;
-  }
-  b[n] = 0;
-  return b;
 }
 
 /* scan.csv by default up to this many points (about 15 MB): a file a spreadsheet or an editor
@@ -948,9 +938,10 @@ static int scan_locked(const args *a, cf_problem *p, cf_axis *axes, const cf_sca
   }
   snprintf(path, sizeof path, "%s/scan.nc", a->out);
   show_phase(ppr, "writing scan.nc");
-  char *text = problem_text(a->file), why[300];
+  /* the problem's text as parsed, when it is text (no NUL byte) and at most 1 MB: an attribute */
+  const char *text = a->text && a->textlen <= (1u << 20) && !memchr(a->text, 0, a->textlen) ? a->text : NULL;
+  char why[300];
   st = cf_write_scan_nc(&r, a->file, text, a->sets, a->nsets, p->t, path, why, sizeof why);
-  free(text);
   int csv = a->csv > 0 || (a->csv == 0 && r.npoints <= CSV_DEFAULT_MAX);
   if (st == CF_OK && csv) {
     show_phase(ppr, "writing scan.csv");
@@ -1909,14 +1900,23 @@ int main(int argc, char **argv)
   if (rc >= 0) return rc;
   cf_problem p;
   cf_diag d;
-  cf_status st = cf_problem_load(a.file, a.sets, a.nsets, &p, &d);
+  char *text = NULL;
+  size_t len = 0;
+  cf_status st = cf_problem_read(a.file, &text, &len, &d);
+  if (st == CF_OK) {
+    cf_problem_init(&p);
+    st = cf_problem_parse(text, len, a.file, a.sets, a.nsets, &p, &d);
+  }
   if (st != CF_OK) {
+    free(text);
     free_set_files(&a);
     return report_input(&d, st);
   }
+  a.text = text, a.textlen = len;
   run_ctx r = {&a, &p, &argc, &argv};
   rc = (p.vertex ? commands[c].vertex : p.structure ? commands[c].structure : commands[c].crease)(&r);
   cf_problem_clear(&p);
+  free(text);
   free_set_files(&a); /* a.sets point into them until here: a scan's identity and scan.json name them */
   return rc;
 }

@@ -482,11 +482,10 @@ void cf_plan_free(cf_plan *pl)
 }
 
 /* ---------------------------------------------------------------- kinks */
-/* Sample s, and where the hit piece changes, bisect to the switch point.  The bisection needs the
- * hit piece only (no integrand: half of an evaluation's cost), and stops at 1e-10 of the crease's
- * length: the integrand is continuous across a switch point with a jump in its slope, so a panel
- * end off the switch by d costs O(jump d^2), 1e-20 of the energy -- below rounding -- where
- * bisecting on to 4e-16 took twice the steps (the kink scene spent two thirds of its time here). */
+/* Sample s, and where the hit piece changes, bisect to the switch point, to rounding (a switch
+ * where the ruling's length jumps -- a boundary that is not convex -- puts a jump in the
+ * integrand, whose panel end must be exact; where it is continuous, 1e-10 would do).  The
+ * bisection needs the hit piece only, not the integrand: half of an evaluation's cost. */
 static cf_status find_kinks(cf_plan *pl, cf_side side)
 {
   const cf_crease *c = &pl->p->crease;
@@ -500,8 +499,8 @@ static cf_status find_kinks(cf_plan *pl, cf_side side)
     if (st != CF_OK) return st;
     if (i == 0 || i == K) pl->end_vt[i == K][side] = pl->last_vt[side]; /* for corner detection */
     if (i > 0 && pc[side] != prev && n < MAX_KINKS) {
-      double a = sprev, b = s, tol = 1e-10 * (c->s2 - c->s1);
-      for (int it = 0; it < 200 && b - a > tol; it++) {
+      double a = sprev, b = s;
+      for (int it = 0; it < 200 && b - a > 4e-16 * (fabs(a) + fabs(b)); it++) {
         double mid = 0.5 * (a + b);
         size_t pm[2];
         st = eval_at(pl, mask, mid, NULL, pm);

@@ -16,10 +16,8 @@ typedef struct {
 void cf_bp(cf_buf *o, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 /* write the buffer atomically to path and free it (CF_ENOMEM when it went bad) */
 cf_status cf_buf_finish(cf_buf *o, const char *path);
-/* a JSON string ("" for NULL), escaped; cf_json_quote: the same as a malloc'd string (NULL: out of
- * memory) */
+/* a JSON string ("" for NULL), escaped (cf_json_quote, output.h) */
 void cf_json_str(FILE *f, const char *s);
-char *cf_json_quote(const char *s);
 /* gnuplot wrote `tmp`: rename it to `final` when st is CF_OK, else remove it (CF_EIO) */
 cf_status cf_plot_commit(const char *tmp, const char *final, cf_status st);
 

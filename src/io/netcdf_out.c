@@ -15,24 +15,30 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-/* the units of an axis key, where the key says them (NULL: none known) */
+/* the units of an axis key, where the key says them (NULL: none known): its last name that is not
+ * an index (center.0, s.1 and polyline.points.1.0 take the units of center, s and points) */
 static const char *key_units(const char *key)
 {
-  const char *last = strrchr(key, '.');
-  last = last ? last + 1 : key;
-  /* a vector's component (center.0, s.1): the units of the vector */
   char name[64] = "";
-  if (*last >= '0' && *last <= '9' && last > key + 1) {
-    const char *e = last - 1, *b = e;
+  const char *end = key + strlen(key);
+  while (end > key) {
+    const char *b = end;
     while (b > key && b[-1] != '.') b--;
-    size_t n = (size_t)(e - b);
-    if (n < sizeof name) memcpy(name, b, n), name[n] = 0;
-  } else cf_copy_str(name, sizeof name, last);
+    int index = b < end;
+    for (const char *c = b; c < end; c++) index = index && *c >= '0' && *c <= '9';
+    if (!index) {
+      size_t n = (size_t)(end - b);
+      if (n < sizeof name) memcpy(name, b, n), name[n] = 0;
+      break;
+    }
+    end = b > key ? b - 1 : key;
+  }
   static const struct {
     const char *name, *units;
   } table[] = {{"kappa", "1/length"},   {"kappa0", "1/length"}, {"tau", "1/length"},     {"t", "1"},
                {"thickness", "length"}, {"radius", "length"},   {"length", "length"},    {"s", "length"},
                {"center", "length"},    {"start", "length"},    {"point", "length"},     {"gap", "length"},
+               {"points", "length"},
                {"modulus", "modulus"},  {"heading_deg", "degree"}, {"angle", "radian"}, {"angle_start", "radian"}};
   for (size_t k = 0; k < sizeof table / sizeof table[0]; k++)
     if (strcmp(name, table[k].name) == 0) return table[k].units;

@@ -259,11 +259,13 @@ cf_status cf_plot_scan_start(const cf_scan *r, const char *dir, const char *titl
   plot_bufs *b = &j->b;
   b->dl = strlen(dir) + 64;
   b->naxes = (int)r->naxes;
-  b->dat = malloc(3 * b->dl);
-  b->msk = malloc(b->dl);
-  for (int e = 0; e < 3; e++) b->cnt[e] = malloc(b->dl);
-  b->png = malloc(3 * b->dl);
-  b->fin = malloc(3 * b->dl);
+  /* zeroed: a name not yet set is "", never garbage, when a drawing stops early and finish removes
+   * what it made (unlink of "" fails harmlessly) */
+  b->dat = calloc(3, b->dl);
+  b->msk = calloc(1, b->dl);
+  for (int e = 0; e < 3; e++) b->cnt[e] = calloc(1, b->dl);
+  b->png = calloc(3, b->dl);
+  b->fin = calloc(3, b->dl);
   b->script = malloc(3 * 65536);
   if (!(b->dat && b->msk && b->cnt[0] && b->cnt[1] && b->cnt[2] && b->png && b->fin && b->script)) {
     plot_bufs_free(b);

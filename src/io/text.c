@@ -42,17 +42,39 @@ cf_status cf_buf_finish(cf_buf *o, const char *path)
   return st;
 }
 /* ---------------------------------------------------------------- scans */
+/* the length of the valid UTF-8 sequence at s (1..4; 0: not one: a stray continuation byte, a
+ * truncated or overlong sequence, a surrogate, beyond U+10FFFF) */
+static size_t utf8_len(const unsigned char *s)
+{
+  unsigned c = s[0];
+  size_t n = c < 0x80 ? 1 : (c >> 5) == 6 ? 2 : (c >> 4) == 14 ? 3 : (c >> 3) == 30 ? 4 : 0;
+  if (n <= 1) return n;
+  unsigned long cp = c & (0x7fu >> n);
+  for (size_t k = 1; k < n; k++) {
+    if ((s[k] & 0xc0) != 0x80) return 0;
+    cp = cp << 6 | (s[k] & 0x3f);
+  }
+  static const unsigned long least[5] = {0, 0, 0x80, 0x800, 0x10000};
+  if (cp < least[n] || cp > 0x10ffff || (cp >= 0xd800 && cp <= 0xdfff)) return 0;
+  return n;
+}
+
 char *cf_json_quote(const char *s)
 {
   size_t n = s ? strlen(s) : 0;
   char *q = malloc(6 * n + 3), *w = q;
   if (!q) return NULL;
   *w++ = '"';
-  for (; s && *s; s++) {
-    unsigned char c = (unsigned char)*s;
-    if (c == '"' || c == '\\') *w++ = '\\', *w++ = (char)c;
-    else if (c < 0x20 || c == 0x7f) w += sprintf(w, "\\u%04x", c);
-    else *w++ = (char)c;
+  const unsigned char *c = (const unsigned char *)(s ? s : "");
+  while (*c) {
+    size_t u = utf8_len(c);
+    if (*c == '"' || *c == '\\') *w++ = '\\', *w++ = (char)*c++;
+    else if (*c < 0x20 || *c == 0x7f) w += sprintf(w, "\\u%04x", *c++);
+    else if (u == 0) w += sprintf(w, "\\u%04x", *c++); /* a byte that is no UTF-8: as the code point of its value */
+    else {
+      memcpy(w, c, u);
+      w += u, c += u;
+    }
   }
   *w++ = '"';
   *w = 0;
@@ -61,14 +83,9 @@ char *cf_json_quote(const char *s)
 
 void cf_json_str(FILE *f, const char *s)
 {
-  fputc('"', f);
-  for (; s && *s; s++) {
-    unsigned char c = (unsigned char)*s;
-    if (c == '"' || c == '\\') fprintf(f, "\\%c", c);
-    else if (c < 0x20) fprintf(f, "\\u%04x", c);
-    else fputc(c, f);
-  }
-  fputc('"', f);
+  char *q = cf_json_quote(s);
+  fputs(q ? q : "\"\"", f);
+  free(q);
 }
 
 

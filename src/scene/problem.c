@@ -1693,11 +1693,11 @@ cf_status cf_problem_parse(const char *text, size_t len, const char *name, const
   return st;
 }
 
-cf_status cf_problem_load(const char *path, const char *const *sets, size_t nsets, cf_problem *p,
-                          cf_diag *d)
+cf_status cf_problem_read(const char *path, char **text, size_t *len_out, cf_diag *d)
 {
   if (d) memset(d, 0, sizeof *d);
-  cf_problem_init(p);
+  *text = NULL;
+  *len_out = 0;
   FILE *f = fopen(path, "rb");
   if (!f) {
     if (d) {
@@ -1708,14 +1708,14 @@ cf_status cf_problem_load(const char *path, const char *const *sets, size_t nset
     return CF_EIO;
   }
   size_t cap = 4096, len = 0;
-  char *buf = malloc(cap);
+  char *buf = malloc(cap + 1);
   while (buf) {
     size_t r = fread(buf + len, 1, cap - len, f);
     len += r;
     if (r == 0) break;
     if (len == cap) {
       if (cap > (64u << 20)) break; /* 64 MiB: not a problem file */
-      char *nb = realloc(buf, cap * 2);
+      char *nb = realloc(buf, cap * 2 + 1);
       if (!nb) {
         free(buf);
         buf = NULL;
@@ -1736,6 +1736,20 @@ cf_status cf_problem_load(const char *path, const char *const *sets, size_t nset
     }
     return CF_EIO;
   }
+  buf[len] = 0;
+  *text = buf;
+  *len_out = len;
+  return CF_OK;
+}
+
+cf_status cf_problem_load(const char *path, const char *const *sets, size_t nsets, cf_problem *p,
+                          cf_diag *d)
+{
+  cf_problem_init(p);
+  char *buf;
+  size_t len;
+  cf_status rs = cf_problem_read(path, &buf, &len, d);
+  if (rs != CF_OK) return rs;
   cf_status st = cf_problem_parse(buf, len, path, sets, nsets, p, d);
   free(buf);
   return st;
