@@ -888,7 +888,6 @@ static int cmd_scan(const args *a, cf_problem *p, int rank, int size)
 /* After the points: the phase the scan is in, on the progress line (a terminal only) */
 static void show_phase(const progress *pr, const char *what)
 {
-  if (getenv("CF_PHASES")) fprintf(stderr, "%s at %.3f\n", what, now_s() - pr->start);
   if (!pr->tty) return;
   fprintf(stderr, "\rscan: %s (%.1f s)\033[K", what, now_s() - pr->start);
   fflush(stderr);

@@ -9,6 +9,7 @@
 #include <fcntl.h>
 #include <math.h>
 #include <netcdf.h>
+#include <netcdf_mem.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -180,38 +181,22 @@ cf_status cf_write_scan_nc(const cf_scan *r, const char *problem, const char *pr
       nc_name(r->axes[j].param.path, b, sizeof b);
       if (strcmp(a, b) == 0) return CF_EINVAL;
     }
-  /* written under a temporary name beside the target, renamed over it when complete */
-  size_t pl = strlen(path);
-  char *tmp = malloc(pl + 16);
-  if (!tmp) return CF_ENOMEM;
-  snprintf(tmp, pl + 16, "%s.tmpXXXXXX", path);
-  int fd = mkstemp(tmp);
-  if (fd < 0) {
-    if (why) snprintf(why, wl, "cannot create a temporary file beside it");
-    free(tmp);
-    return CF_EIO;
-  }
-  mode_t um = umask(0);
-  umask(um);
-  fchmod(fd, 0666 & ~um);
-  close(fd);
-  int nc, e = nc_create(tmp, NC_NETCDF4 | NC_CLOBBER, &nc);
+  /* built in memory (netCDF's in-memory file, HDF5's core driver), then written by the project's
+   * atomic writer (temporary file, fsync, rename): a failed write (a full disk, a file-size limit)
+   * is the writer's plain error, never an HDF5 file half-written on disk (HDF5 crashed at exit after
+   * one: found by review) */
+  int nc, e = nc_create_mem("scan.nc", NC_NETCDF4 | NC_CLOBBER, (size_t)(r->npoints > 0 ? r->npoints : 1) * 72 + 65536,
+                            &nc);
+  NC_memio mem = {0, NULL, 0};
   if (e == NC_NOERR) {
     e = nc_fill(nc, r, problem, problem_text, sets, nsets, t);
-    int ce = nc_close(nc);
-    if (e == NC_NOERR) e = ce;
+    if (e == NC_NOERR) e = nc_close_memio(nc, &mem);
+    else nc_abort(nc);
   }
   const char *fail = e != NC_NOERR ? nc_strerror(e) : NULL;
-  if (!fail) { /* on disk before the rename, as the other atomic files */
-    int f = open(tmp, O_RDONLY);
-    if (f < 0 || fsync(f) != 0) fail = "cannot flush it to disk";
-    if (f >= 0) close(f);
-  }
-  if (!fail && rename(tmp, path) != 0) fail = "cannot rename the temporary file over it";
-  if (fail) {
-    if (why) snprintf(why, wl, "%s", fail);
-    unlink(tmp);
-  }
-  free(tmp);
+  cf_status ws = CF_OK;
+  if (!fail && (ws = cf_write_atomic(path, mem.memory, mem.size)) != CF_OK) fail = "cannot write it (a full disk?)";
+  free(mem.memory);
+  if (fail && why) snprintf(why, wl, "%s", fail);
   return !fail ? CF_OK : e == NC_ENOMEM ? CF_ENOMEM : CF_EIO;
 }
