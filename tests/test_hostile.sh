@@ -246,7 +246,7 @@ if command -v flock > /dev/null; then
 fi
 # a killed rerun into a finished scan's folder leaves no old scan.csv beside the new chunks
 fresh_scan
-{ timeout -s KILL 1 "$CF" scan "$A" --x crease.folded.kappa=1:2:3000 --y crease.folded.tau=-1:1:3000 --threads 1 --quiet --out st > /dev/null 2>&1; } 2> /dev/null
+{ timeout -s KILL 1 "$CF" scan "$A" --x crease.folded.kappa=1:2:3000 --y crease.folded.tau=-1:1:3000 --threads 1 --chunk 2000 --quiet --out st > /dev/null 2>&1; } 2> /dev/null
 # timeout -s KILL kills itself too, so the killed scan may still be exiting (an ASan process unmaps
 # terabytes of shadow first): its lock goes when it is gone; wait for that, as a user's next run would
 if command -v flock > /dev/null; then flock -w 20 "$SB/st/.curvefold.lock" true; else sleep 2; fi
