@@ -296,9 +296,10 @@ out=$("$CF" energy "$SB/bad$(printf '\377').yaml" --json --set crease.folded.kap
 if printf '%s' "$out" | $PY -c 'import json,sys; d=json.load(sys.stdin); assert d["error"]["file"].endswith("bad\u00ff.yaml")'; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL: a non-UTF-8 file name breaks the JSON error: $out"; fi
 rm -f "$SB/bad$(printf '\377').yaml"
 
-# a file-size limit while scan.nc is written: exit 1 naming it, no temporary left (HDF5 once crashed at exit)
-out=$( (trap '' XFSZ; ulimit -f 200; "$CF" scan "$A" --x crease.folded.kappa=1:2:20000 --no-plots --no-csv --quiet --out "$SB/fsz") 2>&1); rc=$?
-if [ $rc -eq 1 ] && printf '%s' "$out" | grep -q 'cannot write .*scan.nc' && [ -z "$(find "$SB/fsz" -name '*.tmp*')" ] && [ ! -e "$SB/fsz/scan.nc" ]; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL: a file-size limit on scan.nc: exit $rc: $out"; fi
+# a file-size limit while scan.nc is written: exit 1 naming it, no temporary left (HDF5 once crashed at
+# exit), and no picture of the failed scan left behind
+out=$( (trap '' XFSZ; ulimit -f 200; "$CF" scan "$A" --x crease.folded.kappa=1:2:20000 --no-csv --quiet --out "$SB/fsz") 2>&1); rc=$?
+if [ $rc -eq 1 ] && printf '%s' "$out" | grep -q 'cannot write .*scan.nc' && [ -z "$(find "$SB/fsz" -name '*.tmp*')" ] && [ ! -e "$SB/fsz/scan.nc" ] && [ ! -e "$SB/fsz/scan.png" ]; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL: a file-size limit on scan.nc: exit $rc: $out"; fi
 rm -rf "$SB/fsz"
 
 # ---------------------------------------------------------------- a full disk

@@ -969,6 +969,14 @@ static int scan_locked(const args *a, cf_problem *p, cf_axis *axes, const cf_sca
   if (st != CF_OK) {
     if (ppr->tty) fprintf(stderr, "\n");
     fprintf(stderr, "curvefold: cannot write %s%s%s\n", path, why[0] ? ": " : "", why);
+    /* the pictures of a scan that failed go too: no scan.json, so a later run would not know them
+     * for this folder's old results and they would sit beside its files (found by review) */
+    static const char *pics[] = {"scan.png", "total.png", "left.png", "right.png"};
+    for (size_t k = 0; pictures && k < sizeof pics / sizeof pics[0]; k++) {
+      char pp[4200];
+      snprintf(pp, sizeof pp, "%s/%s", a->out, pics[k]);
+      unlink(pp);
+    }
     cf_scan_clear(&r);
     return EXIT_INTERNAL;
   }
