@@ -56,6 +56,7 @@ cf_test(test_gradient)
 cf_test(test_group)
 cf_test(test_structure)
 cf_test(test_miura)
+cf_test(test_validate)
 target_compile_definitions(test_collide PRIVATE PROBLEMS="${PROJECT_SOURCE_DIR}/problems")
 cf_test(test_path SLOW) # seconds; under valgrind minutes: ASan covers it
 cf_test(test_tdesign)

@@ -6,6 +6,7 @@
  * tiles meet by construction. */
 #include "core/core.h"
 
+#include <float.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -353,7 +354,9 @@ static double flat_gap(const double *a, const double *b)
   return sqrt(g);
 }
 
-cf_status cf_mesh_self_cross(const cf_mesh *m, const int *patch, double tol, double near, int *hit, int pair[2], double where[3])
+/* the crossing test as it was (a hash of cells; the reference of tests/test_validate.c) */
+cf_status cf_mesh_self_cross_reference(const cf_mesh *m, const int *patch, double tol, double near, int *hit, int pair[2],
+                                       double where[3])
 {
   *hit = 0;
   if (m->nt == 0) return CF_OK;
@@ -431,5 +434,374 @@ out:
   free(cells);
   free(tbox);
   free(fbox);
+  return st;
+}
+
+/* ---------------------------------------------------------------- bounding-volume hierarchy */
+void cf_bvh_clear(cf_bvh *b)
+{
+  free(b->box); /* the one block */
+  memset(b, 0, sizeof *b);
+}
+
+typedef struct {
+  cf_bvh *b;
+  const double *box;  /* the items' boxes */
+  const int *patch;
+  const int *runs;    /* the positions in order where a patch's run starts, ascending, then n */
+  int nruns, leaf;
+  float (*cen)[3], (*cen2)[3]; /* per position in order: the item's box centre (a heuristic only) */
+  int *order2;                 /* room for a partition */
+} bvh_ctx;
+
+/* node id over items lo..hi-1: the parent of l and r, their boxes merged (the node array does not
+ * move: it is allocated for every node beforehand) */
+static int bvh_join(cf_bvh *b, int id, int l, int r, int lo, int hi)
+{
+  int d = b->dim;
+  cf_bvh_node *nd = &b->node[id];
+  double *bx = &b->box[2 * d * (size_t)id];
+  nd->left = l, nd->right = r, nd->first = lo, nd->count = hi - lo;
+  nd->patch = b->node[l].patch == b->node[r].patch ? b->node[l].patch : -1;
+  const double *bl = &b->box[2 * d * (size_t)l], *br = &b->box[2 * d * (size_t)r];
+  for (int i = 0; i < d; i++) {
+    bx[i] = bl[i] < br[i] ? bl[i] : br[i];
+    bx[d + i] = bl[d + i] > br[d + i] ? bl[d + i] : br[d + i];
+  }
+  return id;
+}
+
+static int bvh_node(bvh_ctx *x, int lo, int hi, const float *bl_in, const float *bh_in)
+{
+  cf_bvh *b = x->b;
+  int d = b->dim, id = b->nnode++;
+  cf_bvh_node *nd = &b->node[id];
+  double *bx = &b->box[2 * d * (size_t)id];
+  int p0 = x->patch[b->order[lo]], p1 = x->patch[b->order[hi - 1]];
+  if (p0 == p1 && hi - lo <= x->leaf) {
+    nd->left = nd->right = -1, nd->first = lo, nd->count = hi - lo, nd->patch = p0;
+    for (int i = 0; i < d; i++) bx[i] = INFINITY, bx[d + i] = -INFINITY;
+    for (int q = lo; q < hi; q++) {
+      const double *ib = &x->box[2 * d * (size_t)b->order[q]];
+      for (int i = 0; i < d; i++) {
+        if (ib[i] < bx[i]) bx[i] = ib[i];
+        if (ib[d + i] > bx[d + i]) bx[d + i] = ib[d + i];
+      }
+    }
+    return id;
+  }
+  int mid = lo + (hi - lo) / 2;
+  if (p0 == p1 && hi - lo > 8 * x->leaf) {
+    /* one patch, many items: split at the middle of the centres along their widest spread, the
+     * items keeping their order on each side (a mesh's neighbours: small ranges are halved) */
+    float cl[3] = {INFINITY, INFINITY, INFINITY}, ch[3] = {-INFINITY, -INFINITY, -INFINITY};
+    int dd = d < 3 ? d : 3;
+    if (bl_in) /* the parent's bounds, cut (a k-d split: no pass over the items) */
+      memcpy(cl, bl_in, sizeof cl), memcpy(ch, bh_in, sizeof ch);
+    else
+      for (int q = lo; q < hi; q++)
+        for (int i = 0; i < dd; i++) {
+          float cc = x->cen[q][i];
+          cl[i] = cc < cl[i] ? cc : cl[i], ch[i] = cc > ch[i] ? cc : ch[i];
+        }
+    int ax = 0;
+    for (int i = 1; i < dd; i++)
+      if (ch[i] - cl[i] > ch[ax] - cl[ax]) ax = i;
+    float cut = 0.5f * (cl[ax] + ch[ax]);
+    int nl = 0, nrr = 0;
+    for (int q = lo; q < hi; q++)
+      if (x->cen[q][ax] < cut) {
+        b->order[lo + nl] = b->order[q];
+        memcpy(x->cen[lo + nl], x->cen[q], sizeof x->cen[q]);
+        nl++;
+      } else {
+        x->order2[nrr] = b->order[q];
+        memcpy(x->cen2[nrr], x->cen[q], sizeof x->cen[q]);
+        nrr++;
+      }
+    memcpy(&b->order[lo + nl], x->order2, (size_t)nrr * sizeof *x->order2);
+    memcpy(x->cen[lo + nl], x->cen2, (size_t)nrr * sizeof *x->cen2);
+    if (nl > 0 && nrr > 0) {
+      mid = lo + nl;
+      float lh[3], rl[3];
+      memcpy(lh, ch, sizeof lh), memcpy(rl, cl, sizeof rl);
+      lh[ax] = cut, rl[ax] = cut;
+      int l = bvh_node(x, lo, mid, cl, lh), r = bvh_node(x, mid, hi, rl, ch);
+      return bvh_join(b, id, l, r, lo, hi);
+    }
+  }
+  if (p0 != p1) {
+    /* split at the start of a patch's run nearest the middle: the nodes below are of one patch
+     * soon, and a pair within one patch is never tested */
+    int a = 0, c = x->nruns;
+    while (a < c) {
+      int m = (a + c) / 2;
+      if (x->runs[m] < mid) a = m + 1;
+      else c = m;
+    }
+    int best = -1;
+    if (a < x->nruns && x->runs[a] > lo && x->runs[a] < hi) best = x->runs[a];
+    if (a > 0 && x->runs[a - 1] > lo && x->runs[a - 1] < hi && (best < 0 || mid - x->runs[a - 1] < best - mid))
+      best = x->runs[a - 1];
+    if (best > 0) mid = best;
+  }
+  int l = bvh_node(x, lo, mid, NULL, NULL), r = bvh_node(x, mid, hi, NULL, NULL);
+  return bvh_join(b, id, l, r, lo, hi);
+}
+
+static int cmp_patch_item(const void *a, const void *b)
+{
+  const int *p = a, *q = b;
+  if (p[0] != q[0]) return p[0] < q[0] ? -1 : 1;
+  return (p[1] > q[1]) - (p[1] < q[1]);
+}
+
+cf_status cf_bvh_build(cf_bvh *b, int n, int dim, const double *box, const int *patch, int leaf)
+{
+  memset(b, 0, sizeof *b);
+  if (n < 1 || dim < 1 || leaf < 1) return CF_EINVAL;
+  b->dim = dim;
+  /* the items by patch, each patch's in their order (the meshes' patches come sorted already) */
+  int sorted = 1, nr = 0;
+  for (int i = 1; i < n && sorted; i++) sorted = patch[i - 1] <= patch[i], nr += patch[i - 1] != patch[i];
+  int (*pi)[2] = NULL;
+  if (!sorted) {
+    if (!(pi = malloc((size_t)n * sizeof *pi))) return CF_ENOMEM;
+    for (int i = 0; i < n; i++) pi[i][0] = patch[i], pi[i][1] = i;
+    qsort(pi, (size_t)n, sizeof *pi, cmp_patch_item);
+    nr = 0;
+    for (int i = 1; i < n; i++) nr += pi[i - 1][0] != pi[i][0];
+  }
+  /* at most n leaves, 2 n - 1 nodes (the pages of the nodes not built are not touched).  One block
+   * (node boxes, nodes, order, run starts, centres): a validation's allocations stay few */
+  size_t nnode = 2 * (size_t)n;
+  char *mem = malloc(nnode * 2 * (size_t)dim * sizeof(double) + nnode * sizeof(cf_bvh_node) + ((size_t)n + (size_t)nr + 1) * sizeof(int) +
+                     (size_t)n * (6 * sizeof(float) + sizeof(int)));
+  if (!mem) {
+    free(pi);
+    return CF_ENOMEM;
+  }
+  b->box = (double *)mem;
+  b->node = (cf_bvh_node *)(mem + nnode * 2 * (size_t)dim * sizeof(double));
+  b->order = (int *)(b->node + nnode);
+  int *runs = b->order + n;
+  if (sorted)
+    for (int i = 0; i < n; i++) b->order[i] = i;
+  else
+    for (int i = 0; i < n; i++) b->order[i] = pi[i][1];
+  free(pi);
+  int q = 0;
+  for (int i = 1; i < n; i++)
+    if (patch[b->order[i]] != patch[b->order[i - 1]]) runs[q++] = i;
+  runs[nr] = n;
+  /* per position: the item's box centre (x 2, as floats: a heuristic only), and room to partition */
+  float (*cen)[3] = (float (*)[3])(runs + nr + 1), (*cen2)[3] = cen + n;
+  int *order2 = (int *)(cen2 + n);
+  for (int i = 0; i < n; i++) {
+    const double *ib = &box[2 * (size_t)dim * (size_t)b->order[i]];
+    for (int a = 0; a < 3; a++) {
+      double cc = a < dim ? ib[a] + ib[dim + a] : 0.0; /* as a float within its range (a heuristic) */
+      const double big = (double)FLT_MAX;
+      cen[i][a] = cc < big ? (cc > -big ? (float)cc : -FLT_MAX) : cc == cc ? FLT_MAX : 0.0f;
+    }
+  }
+  bvh_ctx x = {b, box, patch, runs, nr, leaf, cen, cen2, order2};
+  bvh_node(&x, 0, n, NULL, NULL);
+  return CF_OK;
+}
+
+/* ---------------------------------------------------------------- a structure crossing itself, fast */
+/* The same test as cf_mesh_self_cross_reference, pair for pair: every pair of triangles of different
+ * patches whose boxes overlap (closed comparisons) gets the same skips and the same crossing test;
+ * the pairs are found through a hierarchy of boxes over each patch's triangles in their order (no
+ * pair within one patch is visited) instead of the hash of cells.  The reference reports the
+ * crossing pair of its first cell in key order (the lowest cell of the pair's common boxes, in its
+ * grid of cells), lowest triangles first: of all crossing pairs this one reports the same, by that
+ * key and the triangles' numbers.  Non-finite coordinates take the reference. */
+static inline int box3_apart(const double *p, const double *q)
+{
+  /* all six comparisons, no branches (the outcome is hard to predict) */
+  return (p[0] > q[3]) | (q[0] > p[3]) | (p[1] > q[4]) | (q[1] > p[4]) | (p[2] > q[5]) | (q[2] > p[5]);
+}
+
+/* flat_gap without the library's fmax (the same value for finite boxes) */
+static inline double flat_gap_fast(const double *a, const double *b)
+{
+  double g = 0;
+  for (int i = 0; i < 2; i++) {
+    double d1 = a[i] - b[2 + i], d2 = b[i] - a[2 + i], d = d1 > d2 ? d1 : d2;
+    if (d > 0) g += d * d;
+  }
+  return sqrt(g);
+}
+
+/* Room for a test's buffers: a block of `bytes` taken and given back at once.  glibc serves a block
+ * above its mmap threshold by mmap and raises the threshold (and the heap's trim threshold, to twice
+ * it) when such a block is freed; after the first call the test's own buffers then come from the
+ * heap and stay mapped between calls, instead of being mapped, faulted in page by page and unmapped
+ * on every call (measured: 40% of a crossing test of 32 cells in the kernel).  Elsewhere harmless. */
+void cf_heap_reserve(size_t bytes)
+{
+  if (bytes > (size_t)32 << 20) bytes = (size_t)32 << 20; /* glibc's highest threshold: above it, no use */
+  void *volatile p = malloc(bytes);
+  free(p);
+}
+
+/* the three flat corners at one point (every edge of length 0) */
+static inline int flat_degenerate(const cf_mesh *m, const int *v)
+{
+  const double *a = &m->x[2 * v[0]], *b = &m->x[2 * v[1]], *c = &m->x[2 * v[2]];
+  return a[0] == b[0] && a[1] == b[1] && a[0] == c[0] && a[1] == c[1];
+}
+
+/* the reference's fbox[t][4]: its longest flat edge */
+static double longest_flat_edge(const cf_mesh *m, const int *v)
+{
+  double e = 0;
+  for (int k = 0; k < 3; k++) {
+    const double *p = &m->x[2 * v[k]], *q = &m->x[2 * v[(k + 1) % 3]];
+    e = fmax(e, hypot(p[0] - q[0], p[1] - q[1]));
+  }
+  return e;
+}
+
+cf_status cf_mesh_self_cross(const cf_mesh *m, const int *patch, double tol, double near, int *hit, int pair[2], double where[3])
+{
+  *hit = 0;
+  if (m->nt == 0) return CF_OK;
+  if (m->nt > (size_t)(INT32_MAX / 4)) return cf_mesh_self_cross_reference(m, patch, tol, near, hit, pair, where);
+  int nt = (int)m->nt;
+  cf_heap_reserve((size_t)nt * 512);
+  /* the triangles' boxes, folded (lo, hi: 6) and flat (lo, hi, the longest flat edge: 5) as the
+   * reference computes them; the sum of the folded boxes' diagonals in the same order */
+  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY}, diag = 0;
+  double (*tbox)[6] = malloc((size_t)nt * (2 * sizeof *tbox + 5 * sizeof(double)) + (size_t)nt * sizeof(int)), (*fbox)[5], (*lbox)[6];
+  if (!tbox) return CF_ENOMEM;
+  /* one block: the boxes by triangle, the folded boxes and patches again in the hierarchy's order */
+  lbox = tbox + nt;
+  fbox = (double (*)[5])(lbox + nt);
+  int *lpatch = (int *)(fbox + nt);
+  int finite = 1;
+  for (int t = 0; t < nt && finite; t++) {
+    const int *v = &m->tri[3 * t];
+    const double *x0 = &m->x[2 * v[0]], *x1 = &m->x[2 * v[1]], *x2 = &m->x[2 * v[2]];
+    const double *y0 = &m->y[3 * v[0]], *y1 = &m->y[3 * v[1]], *y2 = &m->y[3 * v[2]];
+    for (int i = 0; i < 2; i++) finite &= isfinite(x0[i]) && isfinite(x1[i]) && isfinite(x2[i]);
+    for (int i = 0; i < 3; i++) finite &= isfinite(y0[i]) && isfinite(y1[i]) && isfinite(y2[i]);
+    if (!finite) break;
+    for (int i = 0; i < 2; i++) {
+      double a = x0[i] < x1[i] ? x0[i] : x1[i], b = x0[i] > x1[i] ? x0[i] : x1[i];
+      fbox[t][i] = a < x2[i] ? a : x2[i];
+      fbox[t][2 + i] = b > x2[i] ? b : x2[i];
+    }
+    fbox[t][4] = -1; /* the longest flat edge: when a pair needs it */
+    double d2 = 0;
+    for (int i = 0; i < 3; i++) {
+      double a = y0[i] < y1[i] ? y0[i] : y1[i], b = y0[i] > y1[i] ? y0[i] : y1[i];
+      tbox[t][i] = a < y2[i] ? a : y2[i];
+      tbox[t][3 + i] = b > y2[i] ? b : y2[i];
+      lo[i] = tbox[t][i] < lo[i] ? tbox[t][i] : lo[i], hi[i] = tbox[t][3 + i] > hi[i] ? tbox[t][3 + i] : hi[i];
+      d2 += (tbox[t][3 + i] - tbox[t][i]) * (tbox[t][3 + i] - tbox[t][i]);
+    }
+    diag += sqrt(d2);
+  }
+  double size = fmax(fmax(hi[0] - lo[0], hi[1] - lo[1]), hi[2] - lo[2]);
+  double cell = fmax(2 * diag / (double)nt, size / 1e6), tol2 = tol * size * tol * size;
+  if (!finite || !(cell > 0) || !isfinite(cell) || !isfinite(tol2)) {
+    free(tbox);
+    return cf_mesh_self_cross_reference(m, patch, tol, near, hit, pair, where);
+  }
+  cf_bvh b;
+  cf_status st = cf_bvh_build(&b, nt, 3, &tbox[0][0], patch, 4);
+  if (st != CF_OK) {
+    free(tbox);
+    return st;
+  }
+  for (int q = 0; q < nt; q++) memcpy(lbox[q], tbox[b.order[q]], sizeof lbox[q]), lpatch[q] = patch[b.order[q]];
+  /* node pairs to visit (depth first) */
+  size_t cap = 1024, top = 0;
+  int (*stack)[2] = malloc(cap * sizeof *stack);
+  if (!stack) {
+    cf_bvh_clear(&b);
+    free(tbox);
+    return CF_ENOMEM;
+  }
+  int found = 0, bt = 0, bu = 0;
+  uint64_t bkey = 0;
+  stack[top][0] = 0, stack[top][1] = 0, top++;
+  while (top > 0) {
+    top--;
+    int a = stack[top][0], c = stack[top][1];
+    const cf_bvh_node *na = &b.node[a], *nc = &b.node[c];
+    if (top + 3 > cap) {
+      size_t nc2 = 2 * cap;
+      int (*ns)[2] = realloc(stack, nc2 * sizeof *ns);
+      if (!ns) {
+        st = CF_ENOMEM;
+        break;
+      }
+      stack = ns, cap = nc2, na = &b.node[a], nc = &b.node[c];
+    }
+    if (a == c) {
+      if (na->patch >= 0 || na->left < 0) continue; /* one patch: no pair to test */
+      stack[top][0] = na->left, stack[top][1] = na->left, top++;
+      stack[top][0] = na->right, stack[top][1] = na->right, top++;
+      stack[top][0] = na->left, stack[top][1] = na->right, top++;
+      continue;
+    }
+    if (na->patch >= 0 && na->patch == nc->patch) continue;
+    if (box3_apart(&b.box[6 * (size_t)a], &b.box[6 * (size_t)c])) continue;
+    if (na->left >= 0 && (nc->left < 0 || na->count >= nc->count)) {
+      stack[top][0] = na->left, stack[top][1] = c, top++;
+      stack[top][0] = na->right, stack[top][1] = c, top++;
+      continue;
+    }
+    if (nc->left >= 0) {
+      stack[top][0] = a, stack[top][1] = nc->left, top++;
+      stack[top][0] = a, stack[top][1] = nc->right, top++;
+      continue;
+    }
+    /* two leaves */
+    for (int i = na->first; i < na->first + na->count; i++) {
+      for (int j = nc->first; j < nc->first + nc->count; j++) {
+        if (lpatch[i] == lpatch[j]) continue;
+        const double *p = lbox[i], *q = lbox[j];
+        if (box3_apart(p, q)) continue;
+        int t0 = b.order[i], u0 = b.order[j];
+        int t = t0 < u0 ? t0 : u0, u = t0 < u0 ? u0 : t0;
+        const int *va = &m->tri[3 * t], *vb = &m->tri[3 * u];
+        double gap = flat_gap_fast(fbox[t], fbox[u]);
+        if (gap == 0 && near >= 1) {
+          /* 0 < near max(e_t, e_u) exactly when a flat edge of either has a length (hypot > 0) */
+          if (!flat_degenerate(m, va) || !flat_degenerate(m, vb)) continue;
+        } else {
+          if (fbox[t][4] < 0) fbox[t][4] = longest_flat_edge(m, va);
+          if (fbox[u][4] < 0) fbox[u][4] = longest_flat_edge(m, vb);
+          if (gap < near * (fbox[t][4] > fbox[u][4] ? fbox[t][4] : fbox[u][4])) continue;
+        }
+        /* the reference's cell of this pair: its key orders the crossings */
+        long cx = (long)floor((fmax(p[0], q[0]) - lo[0]) / cell), cy = (long)floor((fmax(p[1], q[1]) - lo[1]) / cell);
+        long cz = (long)floor((fmax(p[2], q[2]) - lo[2]) / cell);
+        if (found) {
+          uint64_t key = cell_key(cx, cy, cz);
+          if (key > bkey || (key == bkey && (t > bt || (t == bt && u > bu)))) continue;
+        }
+        if (share_vertex(m, va, vb, tol2)) continue;
+        if (cf_triangles_intersect(&m->y[3 * va[0]], &m->y[3 * va[1]], &m->y[3 * va[2]], &m->y[3 * vb[0]], &m->y[3 * vb[1]],
+                                   &m->y[3 * vb[2]])) {
+          found = 1, bt = t, bu = u, bkey = cell_key(cx, cy, cz);
+        }
+      }
+    }
+  }
+  if (st == CF_OK && found) {
+    *hit = 1;
+    pair[0] = patch[bt], pair[1] = patch[bu];
+    const int *va = &m->tri[3 * bt];
+    for (int k = 0; k < 3; k++) where[k] = (m->y[3 * va[0] + k] + m->y[3 * va[1] + k] + m->y[3 * va[2] + k]) / 3;
+  }
+  free(stack);
+  cf_bvh_clear(&b);
+  free(tbox);
   return st;
 }

@@ -61,6 +61,30 @@ cf_status cf_ruling_mean_h3(const cf_field *hx, const double x0[2], const double
  * nothing is closer than the cap) */
 cf_status cf_mesh_tile_distance_pair(const cf_mesh *m, double band_frac, double cap, double *dist, int *vk, int tv[3]);
 
+/* collide.c: cf_mesh_self_cross as it was, through a hash of cells (the reference of
+ * tests/test_validate.c: cf_mesh_self_cross reports the same crossing, or none) */
+cf_status cf_mesh_self_cross_reference(const cf_mesh *m, const int *patch, double tol, double near, int *hit, int pair[2],
+                                       double where[3]);
+/* collide.c: room for a test's buffers of about `bytes` (a block taken and freed: with glibc the
+ * buffers then stay mapped from one call to the next) */
+void cf_heap_reserve(size_t bytes);
+/* collide.c: a bounding-volume hierarchy over n items with boxes box[2 dim i ..] (lo[dim], then
+ * hi[dim]) and patches: the items by patch (stable), each node's items order[first .. first + count
+ * - 1], their box (box[2 dim node ..], as the items'), and their patch when they share one (else
+ * -1); a leaf (left = right = -1) holds at most `leaf` items of one patch; node 0 is the root.
+ * Built in O(n log n) from the items' order (a mesh's triangles come in rows: neighbours). */
+typedef struct {
+  int left, right, first, count, patch;
+} cf_bvh_node;
+typedef struct {
+  cf_bvh_node *node;
+  double *box;
+  int *order;
+  int nnode, dim;
+} cf_bvh;
+cf_status cf_bvh_build(cf_bvh *b, int n, int dim, const double *box, const int *patch, int leaf);
+void cf_bvh_clear(cf_bvh *b);
+
 /* mesh.c: a zeroed mesh of `cells` copies of the (ns, nv) layout (CF_ENOMEM: nothing held) */
 cf_status cf_mesh_alloc(cf_mesh *m, size_t ns, size_t nv, size_t cells);
 

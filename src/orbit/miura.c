@@ -578,7 +578,92 @@ double cf_miura_cells(const cf_miura *m)
   return m->copies * (m->loops && m->lcell ? (double)m->lcopies[0] * m->lcopies[1] : 1);
 }
 
+/* sector_point with cf_isometry_apply's arithmetic in line (the same values bit for bit) */
+static inline void sector_point_fast(const cf_miura *m, int j, size_t k, double w, double y[3])
+{
+  const cf_isometry *g = &m->M[j];
+  double p[3];
+  for (int i = 0; i < 3; i++) p[i] = m->c[3 * k + i] + w * m->e[i];
+  for (int i = 0; i < 3; i++) y[i] = g->Q[3 * i] * p[0] + g->Q[3 * i + 1] * p[1] + g->Q[3 * i + 2] * p[2] + g->c[i];
+}
+
+/* fmax(a, v) for a running maximum a that is never NaN (a NaN v leaves a, as fmax does) */
+static inline double run_max(double a, double v) { return v > a ? v : a; }
+
 cf_status cf_planar_check(const cf_miura *m, cf_tcheck *r)
+{
+  memset(r, 0, sizeof *r);
+  if (m->np < 3) return CF_EINVAL;
+  int n = m->n;
+  /* the creases: both sectors place them at the same points */
+  double pos = 0;
+  for (size_t k = 0; k < m->np; k++)
+    for (int a = 0; a < n; a++) {
+      int j = m->order[a], before = (a - 1 + n) % n;
+      if ((m->side[j] > 0) != (k >= m->kv)) continue;
+      double w = m->w[(size_t)n * k + (size_t)j], ya[3], yb[3];
+      sector_point_fast(m, before, k, w, ya);
+      sector_point_fast(m, a, k, w, yb);
+      for (int i = 0; i < 3; i++) pos = run_max(pos, fabs(ya[i] - yb[i]));
+    }
+  r->position = pos;
+  /* isometry: chords along the directrix and across, folded against the flat (sigma, w), with the
+   * chords' own O(h^2) curvature error cancelled by Richardson (as for the structures).  The points
+   * of the three rows k - 1, k, k + 1 at the columns w = b (c/4 - 1), c = 0..8, are computed once
+   * (not once per chord), the chords a row at a time (cf_chord_row: the same values), and since
+   * |x|/3 rounds monotonically the maximum of |x| is divided by 3 once */
+  enum { RW = CF_CHORD_RW };
+  double iso = 0;
+  for (int j = 0; j < n; j++)
+    for (size_t k = 1; k + 1 < m->np; k += 7) {
+      double Y[3][3 * RW], X[3][2 * RW];
+      for (int a = 0; a < 3; a++) {
+        for (int c = 0; c <= 8; c++) {
+          double w = m->b * (c / 4.0 - 1), y[3];
+          sector_point_fast(m, j, k + (size_t)a - 1, w, y);
+          for (int i = 0; i < 3; i++) Y[a][RW * i + c] = y[i];
+          X[a][c] = m->sig[k + (size_t)a - 1], X[a][RW + c] = w;
+        }
+        for (int c = 9; c < RW; c++) {
+          for (int i = 0; i < 3; i++) Y[a][RW * i + c] = Y[a][RW * i + 8];
+          for (int i = 0; i < 2; i++) X[a][RW * i + c] = X[a][RW * i + 8];
+        }
+      }
+      double h0[RW], h1[RW], a2[RW], e0[RW], e1[RW], e2[RW];
+      cf_chord_row(Y[0], Y[1], X[0], X[1], 0, 8, h0); /* along: (k - 1, c) -> (k, c) */
+      cf_chord_row(Y[1], Y[2], X[1], X[2], 0, 8, h1); /* (k, c) -> (k + 1, c) */
+      cf_chord_row(Y[0], Y[2], X[0], X[2], 0, 8, a2); /* (k - 1, c) -> (k + 1, c) */
+      cf_chord_row(Y[0], Y[1], X[0], X[1], 1, 8, e0); /* diagonal: (k - 1, c) -> (k, c + 1) */
+      cf_chord_row(Y[1], Y[2], X[1], X[2], 1, 8, e1); /* (k, c) -> (k + 1, c + 1) */
+      cf_chord_row(Y[0], Y[2], X[0], X[2], 2, 8, e2); /* (k - 1, c) -> (k + 1, c + 2) */
+      for (int jj = 1; jj < 8; jj++) iso = run_max(iso, fabs(4 * 0.5 * (h0[jj] + h1[jj]) - a2[jj]));
+      for (int jj = 1; jj < 8; jj++) iso = run_max(iso, fabs(4 * 0.5 * (e0[jj - 1] + e1[jj]) - e2[jj - 1]));
+    }
+  r->isometry = iso / 3;
+  r->closure = m->closure;
+  r->energy = cf_miura_energy(m);
+  /* the column: the edge w = -b as placed by the sector holding it, moved by gen, against the edge
+   * w = b as placed by its sector (both must be the bottom and the top sector all along) */
+  for (size_t k = 0; k < m->np; k++) {
+    double lo[CF_MIURA_MAX], hi[CF_MIURA_MAX];
+    cf_miura_intervals(m, k, lo, hi);
+    int jb = -1, jt = -1;
+    for (int j = 0; j < n; j++) {
+      if (hi[j] > lo[j] && lo[j] == -m->b) jb = j;
+      if (hi[j] > lo[j] && hi[j] == m->b) jt = j;
+    }
+    if (jb < 0 || jt < 0) continue; /* at V the crease sectors have no width: top and bottom are there */
+    double yb[3], yt[3], g[3];
+    sector_point(m, jb, k, -m->b, yb);
+    sector_point(m, jt, k, m->b, yt);
+    cf_isometry_apply(&m->gen, yb, g);
+    for (int i = 0; i < 3; i++) r->stack_position = fmax(r->stack_position, fabs(g[i] - yt[i]));
+  }
+  return CF_OK;
+}
+
+/* the check as it was (the reference of tests/test_validate.c: the same values bit for bit) */
+cf_status cf_planar_check_reference(const cf_miura *m, cf_tcheck *r)
 {
   memset(r, 0, sizeof *r);
   if (m->np < 3) return CF_EINVAL;
@@ -736,9 +821,10 @@ void cf_mesh_block_patches(const cf_mesh *me, int *patch)
 
 /* ---------------------------------------------------------------- validity */
 /* the planar vertex's closure and stacking (its crossing: cf_miura_validate) */
-cf_status cf_planar_validate(const cf_miura *m, cf_tcheck *r, double *thm, char *msg, size_t len)
+static cf_status planar_validate(const cf_miura *m, cf_tcheck *r, double *thm, char *msg, size_t len, int reference)
 {
-  cf_planar_check(m, r);
+  if (reference) cf_planar_check_reference(m, r);
+  else cf_planar_check(m, r);
   /* Theorem 5.1 on the folded creases' binormals, counterclockwise */
   double b[CF_MIURA_MAX][3], th = 0;
   for (int k = 0; k < m->n; k++) memcpy(b[k], m->binormal[m->order[k]], sizeof b[k]);
@@ -756,6 +842,16 @@ cf_status cf_planar_validate(const cf_miura *m, cf_tcheck *r, double *thm, char 
     return CF_ECLOSE;
   }
   return CF_OK;
+}
+
+cf_status cf_planar_validate(const cf_miura *m, cf_tcheck *r, double *thm, char *msg, size_t len)
+{
+  return planar_validate(m, r, thm, msg, len, 0);
+}
+
+cf_status cf_planar_validate_reference(const cf_miura *m, cf_tcheck *r, double *thm, char *msg, size_t len)
+{
+  return planar_validate(m, r, thm, msg, len, 1);
 }
 
 void cf_miura_column_screw(const cf_miura *m, cf_miura_screw *s)

@@ -22,8 +22,10 @@ void cf_planar_jet(const cf_field *X, const cf_field *Y, const double origin[3],
  * miura.c: planar creases by reflections; also the data every kind shares (cf_miura_clear, ...) */
 cf_status cf_planar_build(cf_miura *m, char *msg, size_t len);
 cf_status cf_planar_check(const cf_miura *m, cf_tcheck *r);
+cf_status cf_planar_check_reference(const cf_miura *m, cf_tcheck *r); /* as it was (tests/test_validate.c) */
 cf_status cf_planar_mesh(const cf_miura *m, size_t ns, size_t nv, int copies, cf_mesh *out);
 cf_status cf_planar_validate(const cf_miura *m, cf_tcheck *r, double *thm, char *msg, size_t len);
+cf_status cf_planar_validate_reference(const cf_miura *m, cf_tcheck *r, double *thm, char *msg, size_t len);
 /* loops.c: curved Miura vertices with ruling loops (cf_miura with loops = 1): one vertex, and its
  * validation without the crossing test */
 cf_status cf_loops_build(cf_miura *m, char *msg, size_t len);
@@ -36,5 +38,21 @@ void cf_loops_areas(const cf_miura *m, double *A);
 cf_status cf_lcell_build(cf_miura *m, char *msg, size_t len);
 cf_status cf_lcell_mesh(const cf_miura *m, size_t ns, size_t nv, const int copies[2], cf_mesh *out);
 cf_status cf_lcell_validate(const cf_miura *m, char *msg, size_t len);
+
+/* structure.c: the isometry checks' chords, d = (|dy| - |dx|)/|dy| from row 0's column j to row 1's
+ * column j + off into out[j], j = 0..n-1 (n a multiple of 4, j + off < CF_CHORD_RW), rows of
+ * points stored by coordinate (Y[CF_CHORD_RW a + j], a = 0..2; X likewise, a = 0..1): the values of
+ * the plain formula bit for bit (vectors of IEEE operations; AVX where the processor has it) */
+#define CF_CHORD_RW 12
+void cf_chord_row(const double *Y0, const double *Y1, const double *X0, const double *X1, int off, int n, double *out);
+
+/* structure.c: the validation's parts as they were before they were made fast (the reference of
+ * tests/test_validate.c, which compares verdicts, messages and checks with them) */
+cf_status cf_tstructure_check_reference(const cf_tcell *c, int copies, cf_tcheck *r);
+cf_status cf_tstructure_overlap_reference(const cf_tcell *c, const int copies[2], int *overlap, int cells[2], double where[2]);
+cf_status cf_tstructure_cross_reference(const cf_tcell *c, const int copies[2], int *hit, int cells[2], double where[3]);
+cf_status cf_tstructure_validate_reference(const cf_tcell *c, const int copies[2], cf_tcheck *r, char *msg, size_t len);
+/* vertex.c: cf_miura_validate as it was (the planar check; the crossing test's hash of cells) */
+cf_status cf_miura_validate_reference(const cf_miura *m, cf_tcheck *r, double *thm, char *msg, size_t len);
 
 #endif

@@ -22,8 +22,12 @@
 #include "orbit/orbit.h"
 
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #define NSTEP 4096
 
@@ -434,7 +438,228 @@ cf_status cf_tstructure_mesh(const cf_tcell *c, const int cps[2], size_t ns, siz
   return CF_OK;
 }
 
+/* a flat copy's map (flat_copy with its powers and angles computed once: the same values bit for bit) */
+typedef struct {
+  int kind; /* 0 translation, 1 a similarity about the flat apex */
+  double f, ca, sa, ta[2], tb[2];
+} flat_map;
+
+static void flat_map_init(const cf_tcell *c, int pa, int pb, flat_map *fm)
+{
+  memset(fm, 0, sizeof *fm);
+  if (c->kind == CF_CELL_CONFORMAL) {
+    fm->kind = 1;
+    fm->f = pow(c->eta, pa), fm->ca = cos(pb * c->sector), fm->sa = sin(pb * c->sector);
+    return;
+  }
+  if (c->kind == CF_CELL_ROTATION) {
+    fm->kind = 1;
+    fm->f = pb ? pow(c->eta, pb) : 1.0, fm->ca = cos(pa * c->rot[0]), fm->sa = sin(pa * c->rot[0]);
+    return;
+  }
+  for (int i = 0; i < 2; i++) fm->ta[i] = pa * c->gflat[i], fm->tb[i] = pb * c->stackflat[i];
+}
+
+static inline void flat_map_apply(const flat_map *fm, const double x[2], double out[2])
+{
+  if (fm->kind) {
+    double o0 = fm->f * (fm->ca * x[0] - fm->sa * x[1]), o1 = fm->f * (fm->sa * x[0] + fm->ca * x[1]);
+    out[0] = o0, out[1] = o1;
+    return;
+  }
+  for (int i = 0; i < 2; i++) out[i] = x[i] + fm->ta[i] + fm->tb[i];
+}
+
+/* fmax(m, v) for a running maximum m that is never NaN: a NaN v leaves m (as fmax does) */
+static inline double run_max(double m, double v) { return v > m ? v : m; }
+
+/* a chord's relative length difference, folded y0 -> y1 against flat x0 -> x1 (the check's d) */
+static inline double chord_d(const double *y0, const double *y1, const double *x0, const double *x1)
+{
+  double dy[3] = {y1[0] - y0[0], y1[1] - y0[1], y1[2] - y0[2]}, dx[2] = {x1[0] - x0[0], x1[1] - x0[1]};
+  double ly = cf_norm3(dy), lx = sqrt(dx[0] * dx[0] + dx[1] * dx[1]);
+  return (ly - lx) / ly;
+}
+
+/* ruling k's points at the fractions j/8 of the tile, coordinates apart: Y[12 a + j], X[12 a + j],
+ * columns 9..11 copies of column 8 (so that the chords below run over whole vectors of columns) */
+#define RW CF_CHORD_RW
+static void load_row(const cf_tcell *c, size_t k, int tile, double *Y, double *X)
+{
+  /* cell_point's arithmetic, unrolled over the fractions v = j/8 */
+  const double *t = c->tdir ? &c->tdir[6 * k + 3 * tile] : tile ? c->t2n : c->t1n;
+  const double *e = c->edir ? &c->edir[4 * k + 2 * tile] : tile ? c->e2 : c->e1;
+  double L = c->vlen[2 * k + tile], vL[9];
+  /* j/8 exactly (a power of two): v L as cell_point forms it */
+  static const double v8[9] = {0.0, 0.125, 0.25, 0.375, 0.5, 0.625, 0.75, 0.875, 1.0};
+  for (int j = 0; j <= 8; j++) vL[j] = v8[j] * L;
+  for (int a = 0; a < 3; a++) {
+    double y0 = c->y1[3 * k + a], ta = t[a];
+    for (int j = 0; j <= 8; j++) Y[RW * a + j] = y0 + vL[j] * ta;
+    for (int j = 9; j < RW; j++) Y[RW * a + j] = Y[RW * a + 8];
+  }
+  for (int a = 0; a < 2; a++) {
+    double x0 = c->x1[2 * k + a], ea = e[a];
+    for (int j = 0; j <= 8; j++) X[RW * a + j] = x0 + vL[j] * ea;
+    for (int j = 9; j < RW; j++) X[RW * a + j] = X[RW * a + 8];
+  }
+}
+
+/* chord_d from row 0's column j to row 1's column j + off into out[j], j = 0..n-1 (n <= RW - off,
+ * a multiple of 4; the values past the chords used are of copied columns and unused).  sqrt, the
+ * division and the sums are IEEE operations, exact in each lane of a vector: the same values bit
+ * for bit in each of the three versions (AVX, SSE2, plain) */
+#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
+#include <immintrin.h>
+#define CF_HAVE_AVX_PATH 1
+__attribute__((target("avx"))) static void chords_avx(const double *Y0, const double *Y1, const double *X0,
+                                                      const double *X1, int off, int n, double *out)
+{
+  for (int j = 0; j < n; j += 4) {
+    __m256d dy0 = _mm256_sub_pd(_mm256_loadu_pd(&Y1[j + off]), _mm256_loadu_pd(&Y0[j]));
+    __m256d dy1 = _mm256_sub_pd(_mm256_loadu_pd(&Y1[RW + j + off]), _mm256_loadu_pd(&Y0[RW + j]));
+    __m256d dy2 = _mm256_sub_pd(_mm256_loadu_pd(&Y1[2 * RW + j + off]), _mm256_loadu_pd(&Y0[2 * RW + j]));
+    __m256d dx0 = _mm256_sub_pd(_mm256_loadu_pd(&X1[j + off]), _mm256_loadu_pd(&X0[j]));
+    __m256d dx1 = _mm256_sub_pd(_mm256_loadu_pd(&X1[RW + j + off]), _mm256_loadu_pd(&X0[RW + j]));
+    __m256d qy = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dy0, dy0), _mm256_mul_pd(dy1, dy1)), _mm256_mul_pd(dy2, dy2));
+    __m256d qx = _mm256_add_pd(_mm256_mul_pd(dx0, dx0), _mm256_mul_pd(dx1, dx1));
+    __m256d ly = _mm256_sqrt_pd(qy), lx = _mm256_sqrt_pd(qx);
+    _mm256_storeu_pd(&out[j], _mm256_div_pd(_mm256_sub_pd(ly, lx), ly));
+  }
+}
+#endif
+
+static void chords_plain(const double *Y0, const double *Y1, const double *X0, const double *X1, int off, int n, double *out)
+{
+#if defined(__SSE2__)
+  for (int j = 0; j < n; j += 2) {
+    __m128d dy0 = _mm_sub_pd(_mm_loadu_pd(&Y1[j + off]), _mm_loadu_pd(&Y0[j]));
+    __m128d dy1 = _mm_sub_pd(_mm_loadu_pd(&Y1[RW + j + off]), _mm_loadu_pd(&Y0[RW + j]));
+    __m128d dy2 = _mm_sub_pd(_mm_loadu_pd(&Y1[2 * RW + j + off]), _mm_loadu_pd(&Y0[2 * RW + j]));
+    __m128d dx0 = _mm_sub_pd(_mm_loadu_pd(&X1[j + off]), _mm_loadu_pd(&X0[j]));
+    __m128d dx1 = _mm_sub_pd(_mm_loadu_pd(&X1[RW + j + off]), _mm_loadu_pd(&X0[RW + j]));
+    __m128d qy = _mm_add_pd(_mm_add_pd(_mm_mul_pd(dy0, dy0), _mm_mul_pd(dy1, dy1)), _mm_mul_pd(dy2, dy2));
+    __m128d qx = _mm_add_pd(_mm_mul_pd(dx0, dx0), _mm_mul_pd(dx1, dx1));
+    __m128d ly = _mm_sqrt_pd(qy), lx = _mm_sqrt_pd(qx);
+    _mm_storeu_pd(&out[j], _mm_div_pd(_mm_sub_pd(ly, lx), ly));
+  }
+#else
+  for (int j = 0; j < n; j++) {
+    double y0[3] = {Y0[j], Y0[RW + j], Y0[2 * RW + j]}, y1[3] = {Y1[j + off], Y1[RW + j + off], Y1[2 * RW + j + off]};
+    double x0[2] = {X0[j], X0[RW + j]}, x1[2] = {X1[j + off], X1[RW + j + off]};
+    out[j] = chord_d(y0, y1, x0, x1);
+  }
+#endif
+}
+
+void cf_chord_row(const double *Y0, const double *Y1, const double *X0, const double *X1, int off, int n, double *out)
+{
+#if defined(CF_HAVE_AVX_PATH)
+  if (__builtin_cpu_supports("avx")) {
+    chords_avx(Y0, Y1, X0, X1, off, n, out);
+    return;
+  }
+#endif
+  chords_plain(Y0, Y1, X0, X1, off, n, out);
+}
+
 cf_status cf_tstructure_check(const cf_tcell *c, int copies, cf_tcheck *r)
+{
+  memset(r, 0, sizeof *r);
+  if (copies < 1 || c->n < 2) return CF_EINVAL;
+  /* the shared crease: tile 2's outer edge of copy p against tile 1's outer edge of copy p + 1,
+   * in the folded structure and on the flat sheet; and the normals on both sides of it */
+  flat_map f10;
+  flat_map_init(c, 1, 0, &f10);
+  double pos = 0, fpos = 0;
+  for (size_t k = 0; k < c->n; k++) {
+    double ya[3], xa[2], yb[3], xb[2];
+    cell_point(c, k, 1, 1.0, ya, xa);
+    cell_point(c, k, 0, 1.0, yb, xb);
+    double gyb[3];
+    cf_isometry_apply(&c->gen, yb, gyb);
+    double gxb[2];
+    flat_map_apply(&f10, xb, gxb);
+    for (int i = 0; i < 3; i++) pos = run_max(pos, fabs(ya[i] - gyb[i]));
+    for (int i = 0; i < 2; i++) fpos = run_max(fpos, fabs(xa[i] - gxb[i]));
+  }
+  r->position = pos, r->flat_position = fpos;
+  /* isometry: the lengths of the grid's chords, folded against flat.  A chord of a curve of
+   * curvature K over an arc h is h (1 - K^2 h^2/24 + O(h^4)), so the relative difference d(h) of a
+   * folded and a flat chord is C h^2 + O(h^4) even for an exact isometry (~1e-6 for tight waves):
+   * the check is Richardson's (4 d(h) - d(2h))/3 = O(h^4), d(h) the mean over the two halves of
+   * the chord of 2h centred on the same grid point -- along the crease and diagonally across it.
+   * The points of rulings k - 1, k, k + 1 at the fractions j/8 roll through a window of three rows,
+   * and each chord of one step is computed once (it serves the grid points at both its ends): the
+   * same chords, the same arithmetic, so the same maximum bit for bit; |x|/3 rounds monotonically,
+   * so the maximum of |x| is divided by 3 once */
+  double iso = 0;
+  void (*chords)(const double *, const double *, const double *, const double *, int, int, double *) = chords_plain;
+#if defined(CF_HAVE_AVX_PATH)
+  if (__builtin_cpu_supports("avx")) chords = chords_avx;
+#endif
+  for (int tile = 0; tile < 2 && c->n > 2; tile++) {
+    /* three rows (a ring buffer: slots r0, r1, r2 hold rulings k - 1, k, k + 1) */
+    double Y[3][3 * RW], X[3][2 * RW];
+    double ha[2][RW], hd[2][RW], a2[RW], d2[RW]; /* one step along (j -> j), diagonal (j -> j + 1); two steps */
+    for (int a = 0; a < 2; a++) load_row(c, (size_t)a, tile, Y[a + 1], X[a + 1]);
+    chords(Y[1], Y[2], X[1], X[2], 0, 12, ha[1]);
+    chords(Y[1], Y[2], X[1], X[2], 1, 8, hd[1]);
+    int r0 = 0, r1 = 1, r2 = 2; /* rulings -1 (none), 0, 1 */
+    for (size_t k = 1; k + 1 < c->n; k++) {
+      int rt = r0;
+      r0 = r1, r1 = r2, r2 = rt;
+      load_row(c, k + 1, tile, Y[r2], X[r2]);
+      memcpy(ha[0], ha[1], sizeof ha[0]);
+      memcpy(hd[0], hd[1], sizeof hd[0]);
+      chords(Y[r1], Y[r2], X[r1], X[r2], 0, 12, ha[1]);
+      chords(Y[r1], Y[r2], X[r1], X[r2], 1, 8, hd[1]);
+      chords(Y[r0], Y[r2], X[r0], X[r2], 0, 12, a2);
+      chords(Y[r0], Y[r2], X[r0], X[r2], 2, 8, d2);
+      /* along the crease: rows k - 1, k, k + 1 at j; diagonally: those rows at j - 1, j, j + 1 (a
+       * chord along a ruling would be straight on both sides: no test; a diagonal one tests the
+       * metric's cross term y1'.t = x1'.e too) */
+      for (int j = 0; j <= 8; j++) iso = run_max(iso, fabs(4 * 0.5 * (ha[0][j] + ha[1][j]) - a2[j]));
+      for (int j = 1; j <= 7; j++) iso = run_max(iso, fabs(4 * 0.5 * (hd[0][j - 1] + hd[1][j]) - d2[j - 1]));
+    }
+  }
+  r->isometry = iso / 3;
+  r->developability = c->developability;
+  int cp2[2] = {copies, 1};
+  r->energy = cf_tstructure_energy(c, cp2, NULL);
+  /* the straight end rulings of stacked cells: the ruling at s2 is the one at s1 moved by stack */
+  size_t e = c->n - 1;
+  for (int tile = 0; tile < 2 && (c->kind != CF_CELL_ROTATION || c->rings); tile++) /* rotation: rings only */
+    for (int j = 0; j <= 8; j++) {
+      double ya[3], xa[2], yb[3], xb[2], gy[3];
+      if (c->kind == CF_CELL_HELICAL) {
+        /* the s1 edge (tile 2's ruling) onto the s2 edge (tile 1's), in reverse */
+        cell_point(c, e, 0, 1 - j / 8.0, ya, xa);
+        cell_point(c, 0, 1, 1 - (1 - j / 8.0), yb, xb);
+        if (tile) break;
+      } else {
+        cell_point(c, e, tile, j / 8.0, ya, xa);
+        cell_point(c, 0, tile, j / 8.0, yb, xb);
+      }
+      cf_isometry_apply(&c->gen2, yb, gy);
+      double gx[2];
+      if (c->kind == CF_CELL_CONFORMAL || c->kind == CF_CELL_ROTATION) flat_copy(c, 0, 1, xb, gx);
+      else gx[0] = xb[0] + c->stackflat[0], gx[1] = xb[1] + c->stackflat[1];
+      for (int i = 0; i < 3; i++) r->stack_position = fmax(r->stack_position, fabs(ya[i] - gy[i]));
+      for (int i = 0; i < 2; i++) r->stack_position = fmax(r->stack_position, fabs(xa[i] - gx[i]));
+    }
+  /* a circle group closes: gen^n = I */
+  if (c->kind == CF_CELL_CIRCLE || (c->kind == CF_CELL_ROTATION && c->order >= 2 && !(c->turn > 0) && !c->use_alpha)) {
+    cf_isometry gn, id;
+    cf_isometry_power(&c->gen, c->order, &gn);
+    cf_isometry_identity(&id);
+    r->closure = cf_isometry_distance(&gn, &id);
+  }
+  return CF_OK;
+}
+
+/* the check as it was (the reference of tests/test_validate.c: the same values bit for bit) */
+cf_status cf_tstructure_check_reference(const cf_tcell *c, int copies, cf_tcheck *r)
 {
   memset(r, 0, sizeof *r);
   if (copies < 1 || c->n < 2) return CF_EINVAL;
@@ -1201,7 +1426,7 @@ static int in_tri(const double *x, const int *v, const double p[2], double margi
   return l1 > margin && l2 > margin && l3 > margin;
 }
 
-cf_status cf_tstructure_overlap(const cf_tcell *c, const int copies_in[2], int *overlap, int cells[2], double where[2])
+cf_status cf_tstructure_overlap_reference(const cf_tcell *c, const int copies_in[2], int *overlap, int cells[2], double where[2])
 {
   *overlap = 0;
   /* at most 16 x 16 cells: the flat copies repeat by translations (a homothety and a rotation for
@@ -1317,7 +1542,7 @@ cf_status cf_tstructure_overlap(const cf_tcell *c, const int copies_in[2], int *
 /* the folded cells crossing each other in space: a mesh of the first min(copies, 64) cells along
  * each generator (32 x 4 per tile, coarser for many cells: at most ~1e6 vertices) whose triangles
  * of different cells or tiles are tested for crossings, neighbours along shared creases skipped */
-cf_status cf_tstructure_cross(const cf_tcell *c, const int copies_in[2], int *hit, int cells[2], double where[3])
+cf_status cf_tstructure_cross_reference(const cf_tcell *c, const int copies_in[2], int *hit, int cells[2], double where[3])
 {
   *hit = 0;
   int copies[2] = {copies_in[0] < 64 ? copies_in[0] : 64, copies_in[1] < 64 ? copies_in[1] : 64};
@@ -1336,11 +1561,345 @@ cf_status cf_tstructure_cross(const cf_tcell *c, const int copies_in[2], int *hi
   }
   for (size_t t = 0; t < m.nt; t++) patch[t] = 2 * (int)((size_t)m.tri[3 * t] / per) + m.tri_tile[t];
   int pair[2] = {0, 0};
-  st = cf_mesh_self_cross(&m, patch, 1e-9, 1, hit, pair, where);
+  st = cf_mesh_self_cross_reference(&m, patch, 1e-9, 1, hit, pair, where);
   cells[0] = pair[0] / 2, cells[1] = pair[1] / 2;
   free(patch);
   cf_mesh_clear(&m);
   return st;
+}
+
+/* ---------------------------------------------------------------- the same tests, fast */
+/* The validation's meshes hold only what the tests read (flat and folded positions, triangles and
+ * their tiles), with cf_tstructure_mesh's values bit for bit: each cell point once, then each copy's
+ * isometry and flat map (computed once per copy, as flat_copy computes them).  One block: free(m->x). */
+static void vmesh_free(cf_mesh *m)
+{
+  free(m->x);
+  memset(m, 0, sizeof *m);
+}
+
+static cf_status vmesh_build(const cf_tcell *c, const int cps[2], size_t ns, size_t nv, cf_mesh *m)
+{
+  memset(m, 0, sizeof *m);
+  if (cps[0] < 1 || cps[1] < 1 || ns < 1 || nv < 1 || c->n < 2 || (c->n - 1) % ns != 0) return CF_EINVAL;
+  size_t copies = (size_t)cps[0] * (size_t)cps[1], stride = (c->n - 1) / ns, per = (ns + 1) * (1 + 2 * nv);
+  size_t np = per * copies, nt = 2 * 2 * ns * nv * copies;
+  if (nt > (size_t)INT32_MAX / 4 || np > (size_t)INT32_MAX) return CF_ENOMEM;
+  /* x, y; the cell's own points (y, x per vertex of copy 0's layout); tri, tri_tile */
+  char *mem = malloc(np * 5 * sizeof(double) + per * 5 * sizeof(double) + nt * 4 * sizeof(int));
+  if (!mem) return CF_ENOMEM;
+  m->x = (double *)mem;
+  m->y = m->x + 2 * np;
+  double *cy = m->y + 3 * np, *cx = cy + 3 * per;
+  m->tri = (int *)(cx + 2 * per);
+  m->tri_tile = m->tri + 3 * nt;
+  m->np = np, m->nt = nt, m->ns = ns, m->nv = nv;
+  m->ncopy[0] = cps[0], m->ncopy[1] = cps[1];
+  for (int tile = 0; tile < 2; tile++)
+    for (size_t i = 0; i <= ns; i++)
+      for (size_t j = 0; j <= nv; j++) {
+        if (j == 0 && tile == 1) continue;
+        size_t k = j == 0 ? i : (ns + 1) + (size_t)tile * (ns + 1) * nv + i * nv + (j - 1);
+        cell_point(c, i * stride, tile, (double)j / (double)nv, &cy[3 * k], &cx[2 * k]);
+      }
+  size_t q = 0;
+  for (size_t p = 0; p < copies; p++) {
+    size_t base = per * p;
+    int pa = (int)(p % (size_t)cps[0]), pb = (int)(p / (size_t)cps[0]);
+    cf_isometry gp, gq;
+    cf_isometry_power(&c->gen, pa, &gp);
+    cf_isometry_power(&c->gen2, pb, &gq);
+    cf_isometry_compose(&gp, &gq, &gp);
+    flat_map fm;
+    flat_map_init(c, pa, pb, &fm);
+    for (size_t k = 0; k < per; k++) {
+      cf_isometry_apply(&gp, &cy[3 * k], &m->y[3 * (base + k)]);
+      flat_map_apply(&fm, &cx[2 * k], &m->x[2 * (base + k)]);
+    }
+    for (int tile = 0; tile < 2; tile++)
+      for (size_t i = 0; i < ns; i++)
+        for (size_t j = 0; j < nv; j++) {
+          size_t v[4];
+          size_t jj[2] = {j, j + 1}, ii[2] = {i, i + 1};
+          for (int a = 0; a < 4; a++) {
+            size_t I = ii[a == 1 || a == 2], J = jj[a >= 2];
+            v[a] = base + (J == 0 ? I : (ns + 1) + (size_t)tile * (ns + 1) * nv + I * nv + (J - 1));
+          }
+          int *t1 = &m->tri[3 * q];
+          t1[0] = (int)v[0], t1[1] = (int)v[1], t1[2] = (int)v[2];
+          m->tri_tile[q++] = tile;
+          int *t2 = &m->tri[3 * q];
+          t2[0] = (int)v[0], t2[1] = (int)v[2], t2[2] = (int)v[3];
+          m->tri_tile[q++] = tile;
+        }
+  }
+  return CF_OK;
+}
+
+/* the overlap's mesh (cf_tstructure_overlap_reference): min(copies, 16), 32 steps (fewer when the
+ * grid does not divide), 4 across */
+static void overlap_layout(const cf_tcell *c, const int copies_in[2], int copies[2], size_t *ns, size_t *nv)
+{
+  copies[0] = copies_in[0] < 16 ? copies_in[0] : 16, copies[1] = copies_in[1] < 16 ? copies_in[1] : 16;
+  *ns = 32, *nv = 4;
+  while (*ns > 1 && (c->n - 1) % *ns) *ns /= 2;
+}
+
+/* the crossing's mesh (cf_tstructure_cross_reference): min(copies, 64), coarser for many cells */
+static void cross_layout(const cf_tcell *c, const int copies_in[2], int copies[2], size_t *ns_out, size_t *nv_out)
+{
+  copies[0] = copies_in[0] < 64 ? copies_in[0] : 64, copies[1] = copies_in[1] < 64 ? copies_in[1] : 64;
+  size_t ns = 32, nv = 4;
+  double ncell = (double)copies[0] * copies[1];
+  while (ns > 4 && ncell * (ns + 1) * (1 + 2 * nv) > 1e6) ns /= 2, nv = nv > 1 ? nv / 2 : 1;
+  while (ns > 1 && (c->n - 1) % ns) ns /= 2;
+  *ns_out = ns, *nv_out = nv;
+}
+
+/* The overlap test of cf_tstructure_overlap_reference on its mesh m, query for query: each
+ * triangle's centroid and its corners (a corner off the crease from the first triangle holding it
+ * only, a crease corner from each) against the triangles of the other pieces (cell x 2 + tile) whose
+ * flat boxes hold the point, inside by 1e-9 (in_tri).  The reference's bucket grid holds every
+ * triangle whose box holds the point, so its first overlap is the least (triangle, corner, other
+ * triangle) of all overlaps: found here through a hierarchy of boxes (each triangle's box with its
+ * centroid) over each piece, no pair within one piece visited.  CF_ENONFINITE for coordinates that
+ * are not finite (the caller takes the reference). */
+/* in_tri's arithmetic, l2 and l3 only when l1 passes (the same verdict: all three must pass) */
+static inline int in_tri_fast(const double *x, const int *v, const double p[2], double margin)
+{
+  double ax = x[2 * v[0]], ay = x[2 * v[0] + 1], bx = x[2 * v[1]], by = x[2 * v[1] + 1], cx = x[2 * v[2]], cy = x[2 * v[2] + 1];
+  double d = (by - cy) * (ax - cx) + (cx - bx) * (ay - cy);
+  if (!(fabs(d) > 0)) return 0;
+  double l1 = ((by - cy) * (p[0] - cx) + (cx - bx) * (p[1] - cy)) / d;
+  if (!(l1 > margin)) return 0;
+  double l2 = ((cy - ay) * (p[0] - cx) + (ax - cx) * (p[1] - cy)) / d;
+  double l3 = 1 - l1 - l2;
+  return l2 > margin && l3 > margin;
+}
+
+static cf_status overlap_mesh(const cf_mesh *m, size_t ns, size_t per, int *overlap, int cells[2], double where[2])
+{
+  *overlap = 0;
+  int nt = (int)m->nt;
+  for (size_t i = 0; i < 2 * m->np; i++)
+    if (!isfinite(m->x[i])) return CF_ENONFINITE;
+  if (nt < 1) return CF_OK;
+  cf_heap_reserve((size_t)nt * 512);
+  /* per triangle: its query box (the flat box with the centroid) and piece; the first triangle of
+   * each vertex */
+  char *mem = malloc((size_t)nt * (4 * sizeof(double) + sizeof(int)) + m->np * sizeof(int));
+  if (!mem) return CF_ENOMEM;
+  double (*qb)[4] = (double (*)[4])mem;
+  int *piece = (int *)(qb + nt), *first = piece + nt;
+  for (int t = 0; t < nt; t++) {
+    const int *v = &m->tri[3 * t];
+    piece[t] = 2 * (int)((size_t)v[0] / per) + m->tri_tile[t];
+    double c0 = 0, c1 = 0;
+    for (int a = 0; a < 3; a++) c0 += m->x[2 * v[a]] / 3, c1 += m->x[2 * v[a] + 1] / 3;
+    for (int k = 0; k < 2; k++) {
+      double a = m->x[2 * v[0] + k], b = m->x[2 * v[1] + k], cc = m->x[2 * v[2] + k], qc = k ? c1 : c0;
+      double lo = a < b ? a : b, hi = a > b ? a : b;
+      lo = lo < cc ? lo : cc, hi = hi > cc ? hi : cc;
+      qb[t][k] = lo < qc ? lo : qc, qb[t][2 + k] = hi > qc ? hi : qc;
+    }
+  }
+  cf_bvh b;
+  cf_status st = cf_bvh_build(&b, nt, 2, &qb[0][0], piece, 4);
+  if (st != CF_OK) {
+    free(mem);
+    return st;
+  }
+  /* in the hierarchy's order (position q holds triangle b.order[q]): the flat box, the query box,
+   * the points tested from the triangle (vertex k or the centroid, k = 3) packed, and the piece */
+  typedef struct {
+    double fb[4], qb[4], pt[4][2];
+    int t, piece, np;
+    unsigned char k[4];
+  } qtri;
+  qtri *Q = malloc((size_t)nt * sizeof *Q);
+  if (!Q) {
+    cf_bvh_clear(&b);
+    free(mem);
+    return CF_ENOMEM;
+  }
+  for (size_t v = 0; v < m->np; v++) first[v] = -1;
+  for (int t = 0; t < nt; t++) {
+    const int *v = &m->tri[3 * t];
+    for (int k = 0; k < 3; k++)
+      if ((size_t)v[k] % per >= ns + 1 && first[v[k]] < 0) first[v[k]] = t;
+  }
+  for (int q = 0; q < nt; q++) {
+    int t = b.order[q];
+    const int *v = &m->tri[3 * t];
+    qtri *e = &Q[q];
+    e->t = t, e->piece = piece[t], e->np = 0;
+    memcpy(e->qb, qb[t], sizeof e->qb);
+    for (int k = 0; k < 2; k++) {
+      double a = m->x[2 * v[0] + k], bb = m->x[2 * v[1] + k], cc = m->x[2 * v[2] + k];
+      double lo = a < bb ? a : bb, hi = a > bb ? a : bb;
+      e->fb[k] = lo < cc ? lo : cc, e->fb[2 + k] = hi > cc ? hi : cc;
+    }
+    /* a vertex off the crease from the first triangle holding it (its other triangles are of the
+     * same piece: the same tests), a crease vertex from each; the centroid as the reference sums it */
+    for (int k = 0; k < 3; k++)
+      if ((size_t)v[k] % per < ns + 1 || first[v[k]] == t) {
+        e->k[e->np] = (unsigned char)k;
+        e->pt[e->np][0] = m->x[2 * v[k]], e->pt[e->np][1] = m->x[2 * v[k] + 1];
+        e->np++;
+      }
+    double c0 = 0, c1 = 0;
+    for (int a = 0; a < 3; a++) c0 += m->x[2 * v[a]] / 3, c1 += m->x[2 * v[a] + 1] / 3;
+    e->k[e->np] = 3, e->pt[e->np][0] = c0, e->pt[e->np][1] = c1, e->np++;
+  }
+  free(mem);
+  size_t cap = 1024, top = 0;
+  int (*stack)[2] = malloc(cap * sizeof *stack);
+  if (!stack) {
+    cf_bvh_clear(&b);
+    free(Q);
+    return CF_ENOMEM;
+  }
+  int found = 0, bt = 0, bk = 0, bu = 0;
+  double bp[2] = {0, 0};
+  stack[top][0] = 0, stack[top][1] = 0, top++;
+  while (top > 0) {
+    top--;
+    int a = stack[top][0], cc = stack[top][1];
+    if (top + 3 > cap) {
+      int (*ns2)[2] = realloc(stack, 2 * cap * sizeof *ns2);
+      if (!ns2) {
+        st = CF_ENOMEM;
+        break;
+      }
+      stack = ns2, cap *= 2;
+    }
+    const cf_bvh_node *na = &b.node[a], *nc = &b.node[cc];
+    if (a == cc) {
+      if (na->patch >= 0 || na->left < 0) continue;
+      stack[top][0] = na->left, stack[top][1] = na->left, top++;
+      stack[top][0] = na->right, stack[top][1] = na->right, top++;
+      stack[top][0] = na->left, stack[top][1] = na->right, top++;
+      continue;
+    }
+    if (na->patch >= 0 && na->patch == nc->patch) continue;
+    const double *ba = &b.box[4 * (size_t)a], *bc = &b.box[4 * (size_t)cc];
+    if ((ba[0] > bc[2]) | (bc[0] > ba[2]) | (ba[1] > bc[3]) | (bc[1] > ba[3])) continue;
+    if (na->left >= 0 && (nc->left < 0 || na->count >= nc->count)) {
+      stack[top][0] = na->left, stack[top][1] = cc, top++;
+      stack[top][0] = na->right, stack[top][1] = cc, top++;
+      continue;
+    }
+    if (nc->left >= 0) {
+      stack[top][0] = a, stack[top][1] = nc->left, top++;
+      stack[top][0] = a, stack[top][1] = nc->right, top++;
+      continue;
+    }
+    /* two leaves: the points of each against the triangles of the other */
+    for (int i = na->first; i < na->first + na->count; i++)
+      for (int j = nc->first; j < nc->first + nc->count; j++)
+        for (int dir = 0; dir < 2; dir++) {
+          const qtri *et = &Q[dir ? j : i], *eu = &Q[dir ? i : j];
+          if (et->piece == eu->piece) continue;
+          int t = et->t, u = eu->t;
+          if (found && t > bt) continue;
+          /* t's points all lie in its query box: none in u's box when the boxes are apart */
+          const double *fu = eu->fb, *qt = et->qb;
+          if ((qt[0] > fu[2]) | (fu[0] > qt[2]) | (qt[1] > fu[3]) | (fu[1] > qt[3])) continue;
+          for (int e = 0; e < et->np; e++) {
+            const double *pt = et->pt[e];
+            if (pt[0] < fu[0] || pt[0] > fu[2] || pt[1] < fu[1] || pt[1] > fu[3]) continue;
+            int k = et->k[e];
+            if (found && (t == bt && (k > bk || (k == bk && u > bu)))) continue;
+            if (in_tri_fast(m->x, &m->tri[3 * u], pt, 1e-9)) {
+              found = 1, bt = t, bk = k, bu = u, bp[0] = pt[0], bp[1] = pt[1];
+              break;
+            }
+          }
+        }
+  }
+  if (st == CF_OK && found) {
+    *overlap = 1;
+    cells[0] = (int)((size_t)m->tri[3 * bt] / per), cells[1] = (2 * (int)((size_t)m->tri[3 * bu] / per) + m->tri_tile[bu]) / 2;
+    where[0] = bp[0], where[1] = bp[1];
+  }
+  free(stack);
+  cf_bvh_clear(&b);
+  free(Q);
+  return st;
+}
+
+cf_status cf_tstructure_overlap(const cf_tcell *c, const int copies_in[2], int *overlap, int cells[2], double where[2])
+{
+  *overlap = 0;
+  int copies[2];
+  size_t ns, nv;
+  overlap_layout(c, copies_in, copies, &ns, &nv);
+  cf_mesh m;
+  cf_status st = vmesh_build(c, copies, ns, nv, &m);
+  if (st != CF_OK) return st;
+  st = overlap_mesh(&m, ns, (ns + 1) * (1 + 2 * nv), overlap, cells, where);
+  vmesh_free(&m);
+  if (st == CF_ENONFINITE) return cf_tstructure_overlap_reference(c, copies_in, overlap, cells, where);
+  return st;
+}
+
+/* the crossing test on its mesh (cf_mesh_self_cross: the reference's pairs and report) */
+static cf_status cross_mesh(const cf_mesh *m, size_t per, int *hit, int cells[2], double where[3])
+{
+  int *patch = malloc((m->nt + 1) * sizeof *patch);
+  if (!patch) return CF_ENOMEM;
+  for (size_t t = 0; t < m->nt; t++) patch[t] = 2 * (int)((size_t)m->tri[3 * t] / per) + m->tri_tile[t];
+  int pair[2] = {0, 0};
+  cf_status st = cf_mesh_self_cross(m, patch, 1e-9, 1, hit, pair, where);
+  cells[0] = pair[0] / 2, cells[1] = pair[1] / 2;
+  free(patch);
+  return st;
+}
+
+cf_status cf_tstructure_cross(const cf_tcell *c, const int copies_in[2], int *hit, int cells[2], double where[3])
+{
+  *hit = 0;
+  int copies[2];
+  size_t ns, nv;
+  cross_layout(c, copies_in, copies, &ns, &nv);
+  cf_mesh m;
+  cf_status st = vmesh_build(c, copies, ns, nv, &m);
+  if (st != CF_OK) return st;
+  st = cross_mesh(&m, (ns + 1) * (1 + 2 * nv), hit, cells, where);
+  vmesh_free(&m);
+  return st;
+}
+
+/* both tests as the validation runs them (overlap first), on one mesh when their layouts agree:
+ * the statuses and reports of cf_tstructure_overlap and cf_tstructure_cross */
+static void overlap_and_cross(const cf_tcell *c, const int copies[2], cf_status *ost, int *ov, int oc[2], double ox[2],
+                              cf_status *cst, int *hit, int hc[2], double hx[3])
+{
+  int co[2], cc[2];
+  size_t nso, nvo, nsc, nvc;
+  overlap_layout(c, copies, co, &nso, &nvo);
+  cross_layout(c, copies, cc, &nsc, &nvc);
+  *ov = 0, *hit = 0, *cst = CF_OK;
+  /* room for the meshes and both tests' buffers (cf_heap_reserve) */
+  cf_heap_reserve((size_t)cc[0] * (size_t)cc[1] * 4 * nsc * nvc * 1024);
+  cf_mesh m;
+  *ost = vmesh_build(c, co, nso, nvo, &m);
+  if (*ost == CF_OK) {
+    *ost = overlap_mesh(&m, nso, (nso + 1) * (1 + 2 * nvo), ov, oc, ox);
+    if (*ost == CF_ENONFINITE) *ost = cf_tstructure_overlap_reference(c, copies, ov, oc, ox);
+  }
+  if (*ost == CF_OK && *ov) {
+    if (m.x) vmesh_free(&m);
+    return; /* the validation stops here */
+  }
+  int same = m.x && co[0] == cc[0] && co[1] == cc[1] && nso == nsc && nvo == nvc;
+  if (!same) {
+    if (m.x) vmesh_free(&m);
+    *cst = vmesh_build(c, cc, nsc, nvc, &m);
+    if (*cst != CF_OK) return;
+  }
+  *cst = cross_mesh(&m, (nsc + 1) * (1 + 2 * nvc), hit, hc, hx);
+  vmesh_free(&m);
 }
 
 /* ---------------------------------------------------------------- circle groups on both states (Algorithm 4) */
@@ -1605,11 +2164,12 @@ static cf_status rotation_build(cf_tcell *c, char *msg, size_t len)
 }
 
 /* ---------------------------------------------------------------- validity */
-cf_status cf_tstructure_validate(const cf_tcell *c, const int copies[2], cf_tcheck *r_out, char *msg, size_t len)
+static cf_status validate(const cf_tcell *c, const int copies[2], cf_tcheck *r_out, char *msg, size_t len, int reference)
 {
   cf_tcheck rr, *r = r_out ? r_out : &rr;
   int circle = c->kind == CF_CELL_CIRCLE, helical = c->kind == CF_CELL_HELICAL, conformal = c->kind == CF_CELL_CONFORMAL;
-  cf_tstructure_check(c, copies[0], r);
+  if (reference) cf_tstructure_check_reference(c, copies[0], r);
+  else cf_tstructure_check(c, copies[0], r);
   /* the cell must glue: the developability and isometry of its tiles, to the grid's accuracy */
   if (!(r->developability <= 1e-9) || !(r->isometry <= 1e-7) || !(r->position <= 1e-9) || !(r->closure <= 1e-9)) {
     snprintf(msg, len, "the cell does not close: developability %.3g, isometry %.3g, crease mismatch %.3g, closure %.3g; "
@@ -1682,26 +2242,36 @@ cf_status cf_tstructure_validate(const cf_tcell *c, const int copies[2], cf_tche
       return CF_EINVAL;
     }
   }
-  {
-    int ov = 0, oc[2];
-    double ox[2];
-    if (cf_tstructure_overlap(c, copies, &ov, oc, ox) == CF_OK && ov) {
-      snprintf(msg, len, "the flat cells %d and %d overlap at (%.6g, %.6g) on the flat sheet: the sheet would lie on itself; "
-              "expected fewer copies or a cell that tiles the plane (shorter rulings, a gentler crease)", oc[0] + 1,
-              oc[1] + 1, ox[0], ox[1]);
-      return CF_EINVAL;
-    }
+  int ov = 0, oc[2] = {0, 0}, hit = 0, hc[2] = {0, 0};
+  double ox[2] = {0, 0}, hx[3] = {0, 0, 0};
+  cf_status ost, cst = CF_OK;
+  if (reference) {
+    ost = cf_tstructure_overlap_reference(c, copies, &ov, oc, ox);
+    if (!(ost == CF_OK && ov)) cst = cf_tstructure_cross_reference(c, copies, &hit, hc, hx);
+  } else
+    overlap_and_cross(c, copies, &ost, &ov, oc, ox, &cst, &hit, hc, hx);
+  if (ost == CF_OK && ov) {
+    snprintf(msg, len, "the flat cells %d and %d overlap at (%.6g, %.6g) on the flat sheet: the sheet would lie on itself; "
+            "expected fewer copies or a cell that tiles the plane (shorter rulings, a gentler crease)", oc[0] + 1,
+            oc[1] + 1, ox[0], ox[1]);
+    return CF_EINVAL;
   }
-  {
-    int hit = 0, hc[2];
-    double hx[3];
-    if (cf_tstructure_cross(c, copies, &hit, hc, hx) == CF_OK && hit) {
-      snprintf(msg, len, "the folded cells %d and %d cross each other near (%.6g, %.6g, %.6g): the structure would pass "
-               "through itself; expected fewer copies or a gentler fold", hc[0] + 1, hc[1] + 1, hx[0], hx[1], hx[2]);
-      return CF_ETILES;
-    }
+  if (cst == CF_OK && hit) {
+    snprintf(msg, len, "the folded cells %d and %d cross each other near (%.6g, %.6g, %.6g): the structure would pass "
+             "through itself; expected fewer copies or a gentler fold", hc[0] + 1, hc[1] + 1, hx[0], hx[1], hx[2]);
+    return CF_ETILES;
   }
   return CF_OK;
+}
+
+cf_status cf_tstructure_validate(const cf_tcell *c, const int copies[2], cf_tcheck *r_out, char *msg, size_t len)
+{
+  return validate(c, copies, r_out, msg, len, 0);
+}
+
+cf_status cf_tstructure_validate_reference(const cf_tcell *c, const int copies[2], cf_tcheck *r_out, char *msg, size_t len)
+{
+  return validate(c, copies, r_out, msg, len, 1);
 }
 
 void cf_tstructure_cutout(const cf_tcell *c, const int copies[2], double *flat, double *folded)

@@ -30,13 +30,15 @@ cf_status cf_miura_mesh(const cf_miura *m, size_t ns, size_t nv, int copies, cf_
 
 /* the folded sectors crossing each other: a 32 x 4 block mesh of the column, triangles of
  * different blocks tested, neighbours along creases and at the vertex skipped */
-cf_status cf_miura_cross(const cf_miura *m, int *hit, double where[3])
+static cf_status miura_cross(const cf_miura *m, int *hit, double where[3], int reference)
 {
   *hit = 0;
   cf_mesh me;
   int copies = m->copies < 64 ? m->copies : 64;
   /* a loops cell: its first 8 x 8 copies (a closing group has at most p* x q* distinct ones) */
   int lc[2] = {m->lcopies[0] < 8 ? m->lcopies[0] : 8, m->lcopies[1] < 8 ? m->lcopies[1] : 8};
+  /* room for the mesh and the test's buffers (~1000 triangles a cell, ~1 kB each: cf_heap_reserve) */
+  cf_heap_reserve((size_t)(m->loops && m->lcell ? lc[0] * lc[1] : copies) * 1024 * 1024);
   cf_status st = m->loops && m->lcell ? cf_lcell_mesh(m, 32, 4, lc, &me) : cf_miura_mesh(m, 32, 4, copies, &me);
   if (st != CF_OK) return st;
   int *patch = malloc((me.nt + 1) * sizeof *patch);
@@ -46,13 +48,18 @@ cf_status cf_miura_cross(const cf_miura *m, int *hit, double where[3])
   }
   cf_mesh_block_patches(&me, patch);
   int pair[2];
-  st = cf_mesh_self_cross(&me, patch, 1e-9, 1, hit, pair, where);
+  st = (reference ? cf_mesh_self_cross_reference : cf_mesh_self_cross)(&me, patch, 1e-9, 1, hit, pair, where);
   free(patch);
   cf_mesh_clear(&me);
   return st;
 }
 
-cf_status cf_miura_validate(const cf_miura *m, cf_tcheck *r_out, double *thm, char *msg, size_t len)
+cf_status cf_miura_cross(const cf_miura *m, int *hit, double where[3])
+{
+  return miura_cross(m, hit, where, 0);
+}
+
+static cf_status validate(const cf_miura *m, cf_tcheck *r_out, double *thm, char *msg, size_t len, int reference)
 {
   cf_tcheck rr, *r = r_out ? r_out : &rr;
   cf_status st;
@@ -62,7 +69,7 @@ cf_status cf_miura_validate(const cf_miura *m, cf_tcheck *r_out, double *thm, ch
     if (st != CF_OK) return st;
     int hit = 0;
     double hx[3];
-    if (cf_miura_cross(m, &hit, hx) == CF_OK && hit) {
+    if (miura_cross(m, &hit, hx, reference) == CF_OK && hit) {
       if (m->lcell)
         snprintf(msg, len, "the folded tiles cross each other near (%.6g, %.6g, %.6g): the sheet of %d x %d cells would pass "
                  "through itself; expected fewer copies, another vertex.loops.cell.axis, or other folds or bending", hx[0],
@@ -74,13 +81,25 @@ cf_status cf_miura_validate(const cf_miura *m, cf_tcheck *r_out, double *thm, ch
     }
     return CF_OK;
   }
-  if ((st = cf_planar_validate(m, r, thm, msg, len)) != CF_OK) return st;
+  if ((st = reference ? cf_planar_validate_reference(m, r, thm, msg, len) : cf_planar_validate(m, r, thm, msg, len)) != CF_OK)
+    return st;
   int hit = 0;
   double hx[3];
-  if (cf_miura_cross(m, &hit, hx) == CF_OK && hit) {
+  if (miura_cross(m, &hit, hx, reference) == CF_OK && hit) {
     snprintf(msg, len, "the folded sectors cross each other near (%.6g, %.6g, %.6g): the sheet would pass through itself "
              "(a degree-4 vertex folds 3:1 when it does not); expected other crease directions or axis", hx[0], hx[1], hx[2]);
     return CF_ETILES;
   }
   return CF_OK;
+}
+
+cf_status cf_miura_validate(const cf_miura *m, cf_tcheck *r_out, double *thm, char *msg, size_t len)
+{
+  return validate(m, r_out, thm, msg, len, 0);
+}
+
+/* the validation as it was (tests/test_validate.c): the planar check and the crossing test's hash */
+cf_status cf_miura_validate_reference(const cf_miura *m, cf_tcheck *r_out, double *thm, char *msg, size_t len)
+{
+  return validate(m, r_out, thm, msg, len, 1);
 }
