@@ -236,6 +236,17 @@ class Problem:
                 "faces": faces.reshape(-1, 3), "tile": tile}
 
 
+def _result(out, stem, given):
+    """STEM.json of a command's folder as a dict, STEM.csv's columns as NumPy arrays in "arrays", and
+    "out" (the folder) when the caller gave it"""
+    r = json.load(open(os.path.join(out, stem + ".json")))
+    cols = np.genfromtxt(os.path.join(out, stem + ".csv"), delimiter=",", names=True, dtype=None, encoding="utf-8")
+    r["arrays"] = {name: np.asarray(cols[name]) for name in cols.dtype.names}
+    if given:
+        r["out"] = os.fspath(out)
+    return r
+
+
 def _path(self, out=None, objective="barrier", t=None, start_t=None, images=16, modes_kappa=1, modes_tau=1,
           reference=0, frames=0):
     """The least-energy folding path, as `curvefold path --out OUT` computes and writes it (OUT:
@@ -258,12 +269,7 @@ def _path(self, out=None, objective="barrier", t=None, start_t=None, images=16, 
                               msg, _MSG)
         if st != 0:
             _raise(st, msg)
-        r = json.load(open(os.path.join(out, "path.json")))
-        cols = np.genfromtxt(os.path.join(out, "path.csv"), delimiter=",", names=True, dtype=None, encoding="utf-8")
-        r["arrays"] = {name: np.asarray(cols[name]) for name in cols.dtype.names}
-        if tmp is None:
-            r["out"] = os.fspath(out)
-        return r
+        return _result(out, "path", tmp is None)
     finally:
         if tmp is not None:
             tmp.cleanup()
@@ -323,12 +329,7 @@ def _design(self, out=None, t=None, **options):
                                     os.fspath(out).encode(), msg, _MSG)
         if st != 0:
             _raise(st, msg)
-        r = json.load(open(os.path.join(out, "design.json")))
-        cols = np.genfromtxt(os.path.join(out, "design.csv"), delimiter=",", names=True, dtype=None, encoding="utf-8")
-        r["arrays"] = {name: np.asarray(cols[name]) for name in cols.dtype.names}
-        if tmp is None:
-            r["out"] = os.fspath(out)
-        return r
+        return _result(out, "design", tmp is None)
     finally:
         if tmp is not None:
             tmp.cleanup()
