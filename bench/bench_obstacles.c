@@ -59,11 +59,11 @@ int main(int argc, char **argv)
     double t[3] = {0}, value = NAN, ref = NAN, err = NAN;
     int verified = 0;
     for (int run = 0; run < 3; run++) {
-      cf_kpath r;
+      cf_path r;
       memset(&r, 0, sizeof r);
       int ok = obstacle_structure(argc > 2 ? argv[2] : "problems", ob ? CF_PATH_INTEGRAL : CF_PATH_BARRIER, &r, &t[run]) == 0;
       value = r.value, ref = r.reference, err = r.reference_err, verified = ok && r.verified;
-      cf_kpath_clear(&r);
+      cf_path_clear(&r);
     }
     qsort(t, 3, sizeof t[0], cmp);
     printf("%-12s %-8s %.10g %.10g %.2g %+.3f%% %s %.2f grid search (the structure path module)\n", "miura-vertex",

@@ -109,15 +109,15 @@ int main(int argc, char **argv)
         o.objective = CF_PATH_INTEGRAL;
         o.grid = grids[g];
         o.threads = th;
-        cf_kpath r;
+        cf_path r;
         double t0 = now();
         cf_status st = cf_kpath_run(&p, 2, keys, lo, hi, from, to, &o, &r, &d);
         double t = now() - t0;
         if (st == CF_OK)
-          printf("path  miura-vertex.yaml %4d %d %8.3f %6ld %8.0f  %.12g\n", grids[g], th, t, r.evals, r.evals / t, r.value);
+          printf("path  miura-vertex.yaml %4d %d %8.3f %6ld %8.0f  %.12g\n", grids[g], th, t, r.energy_evals, r.energy_evals / t, r.value);
         else
           fprintf(stderr, "bench_structure: path: %s\n", d.msg);
-        cf_kpath_clear(&r);
+        cf_path_clear(&r);
       }
     /* three keys: the string method (9 and 17 nodes, two threads); value against the catenary */
     const char *k3[3] = {"vertex.creases.0.direction", "vertex.creases.1.direction", "vertex.sheet.width"};
@@ -130,15 +130,15 @@ int main(int argc, char **argv)
       o.objective = CF_PATH_INTEGRAL;
       o.grid = nodes[g];
       o.threads = 2;
-      cf_kpath r;
+      cf_path r;
       double t0 = now();
       cf_status st = cf_kpath_run(&p, 3, k3, NULL, NULL, f3, t3, &o, &r, &d);
       double t = now() - t0;
       if (st == CF_OK)
-        printf("string miura-vertex.yaml %4d %d %8.3f %6ld %8.0f  %.12g\n", nodes[g], 2, t, r.evals, r.evals / t, r.value);
+        printf("string miura-vertex.yaml %4d %d %8.3f %6ld %8.0f  %.12g\n", nodes[g], 2, t, r.energy_evals, r.energy_evals / t, r.value);
       else
         fprintf(stderr, "bench_structure: string: %s\n", d.msg);
-      cf_kpath_clear(&r);
+      cf_path_clear(&r);
     }
     cf_problem_clear(&p);
   }

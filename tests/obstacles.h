@@ -112,7 +112,7 @@ static int obstacle_reference(const obstacle_case *c, cf_path_objective obj, int
  * crease (no valid vertex), and the path must keep clear of that region.  Its reference is the
  * path module's own grid search (minimax Dijkstra; fast marching, extrapolated), independent of the
  * NLopt polish of the integral's path. */
-static int obstacle_structure(const char *problems_dir, cf_path_objective obj, cf_kpath *r, double *secs)
+static int obstacle_structure(const char *problems_dir, cf_path_objective obj, cf_path *r, double *secs)
 {
   char path[4096];
   snprintf(path, sizeof path, "%s/miura-vertex.yaml", problems_dir);

@@ -200,7 +200,7 @@ int main(void)
   cf_kpath_opts o;
   cf_kpath_opts_default(&o);
   o.objective = CF_PATH_INTEGRAL;
-  cf_kpath r;
+  cf_path r;
   cf_diag d;
 
   /* one key: b from 1.2 to 1.6, E = C b linear, so the trapezoid is exact: rounding only */
@@ -212,17 +212,35 @@ int main(void)
     check_rel(r.value, C * (1.6 * 1.6 - 1.2 * 1.2) / 2, 1e-10, "the segment's integral is C (b1^2 - b0^2)/2 (E = C b: the cylinder's closed form)");
     check_rel(r.peak, C * 1.6, 1e-10, "its peak energy is the end's, C b1");
     check_true(r.verified && r.nsamples == 201 && r.reference_err < 1e-12 * r.value, "all 201 states valid; the Richardson estimate of a linear integrand vanishes");
-    cf_kpath_clear(&r);
+    /* the one path type: a key path says its kind and keeps its options, and the state at u is
+     * the problem with the key set (the ends exactly, u = 0.5 the mid value to rounding) */
+    check_true(r.kind == CF_PATH_KEYS && r.kopts.objective == CF_PATH_INTEGRAL && r.kopts.recheck == o.recheck,
+               "a key path is of kind CF_PATH_KEYS and keeps the options it was found with");
+    double us[3] = {0, 0.5, 1}, want[3] = {1.2, 1.4, 1.6};
+    for (int k = 0; k < 3; k++) {
+      cf_problem q;
+      double tq = -1, v = NAN;
+      char what[160];
+      snprintf(what, sizeof what, "cf_path_state_problem of a key path at u = %g sets the half-width to %g (1e-15)", us[k], want[k]);
+      if (check_int(cf_path_state_problem(&p, &r, us[k], &q, &tq), CF_OK, "cf_path_state_problem takes a key path")) {
+        cf_param_get(&q, &r.prm[0], &v);
+        check_rel(v, want[k], 1e-15, what);
+        check_true(tq == q.t, "the state's t is the copy's");
+        cf_problem_clear(&q);
+      }
+    }
+    cf_path_clear(&r);
+    check_true(r.kind == CF_PATH_CREASE && r.pts == NULL && r.E == NULL && r.samples == NULL, "cf_path_clear frees a key path and leaves it empty");
     o.objective = CF_PATH_BARRIER;
     st = cf_kpath_run(&p, 1, keys, NULL, NULL, to, from, &o, &r, &d);
     check_rel(r.value, C * 1.6, 1e-10, "the barrier of the segment run backwards is the start's energy");
-    cf_kpath_clear(&r);
+    cf_path_clear(&r);
     o.objective = CF_PATH_INTEGRAL;
     double low[1] = {1.0};
     st = cf_kpath_run(&p, 1, keys, NULL, NULL, from, low, &o, &r, &d);
     check_int(st, CF_ENOPATH, "a segment through invalid states (a crease leaving the sheet) has no path");
     check_true(strstr(d.msg, "vertex.sheet.width = ") && strstr(d.msg, "leaves the sheet"), "the message names the state and why it fails");
-    cf_kpath_clear(&r);
+    cf_path_clear(&r);
   }
 
   /* two keys: (crease 2's direction, b) from (-0.45, 1.5) to (0.45, 1.5): the catenary */
@@ -244,7 +262,7 @@ int main(void)
     double bmin = 10;
     for (long k = 0; k < r.nsamples; k++) bmin = fmin(bmin, r.samples[k].q[1]);
     check_rel(bmin, c, 2e-3, "the path's lowest half-width is the catenary's vertex c");
-    cf_kpath_clear(&r);
+    cf_path_clear(&r);
     /* the barrier between the same ends: no path stays below the ends' energy C b0, and the
      * minimax path never rises above it (the graph path, re-checked between the nodes) */
     o.objective = CF_PATH_BARRIER;
@@ -253,7 +271,7 @@ int main(void)
     check_rel(r.value, C * 1.5, 1e-10, "its barrier is the ends' energy C b0 (the re-checked peak)");
     check_rel(r.reference, C * 1.5, 1e-10, "and so is the grid's minimax");
     check_true(r.verified && strstr(r.method, "minimax") != NULL, "the minimax node path passes the re-check");
-    cf_kpath_clear(&r);
+    cf_path_clear(&r);
     o.objective = CF_PATH_INTEGRAL;
   }
 
@@ -279,7 +297,7 @@ int main(void)
     for (long k = 0; k < r.nsamples; k++) bmin = fmin(bmin, r.samples[k].q[1]);
     check_true(bmin >= bs && bmin <= bs + 2 * step, "the path runs along the edge b* of the valid states, within two grid steps");
     check_true(r.value < C * 1.2 * 0.9, "and below the straight line");
-    cf_kpath_clear(&r);
+    cf_path_clear(&r);
   }
 
   /* three keys (two crease directions and b; E = C b whatever the directions): the least integral
@@ -293,7 +311,7 @@ int main(void)
     cf_status st = cf_kpath_run(&p, 3, k3, NULL, NULL, from, to, &o, &r, &d);
     if (!check_int(st, CF_OK, "a vertex's path over three keys runs (the string method)")) printf("  %s\n", d.msg);
     printf("three keys: integral %.12g, catenary %.12g (%.2g), %ld states, %.3g s\n", r.value, want, r.value / want - 1,
-           r.evals, r.seconds);
+           r.energy_evals, r.seconds);
     /* a polyline of 8 segments along a curve of relative sag ~5%: its integral exceeds the curve's
      * by O((L/8)^2 kappa^2) ~ 3e-4 (measured 2.6e-4; 7e-5 with 16 segments) */
     check_rel(r.value, want, 5e-4, "the string's integral over three keys is the catenary's over their distance (5e-4, 8 segments)");
@@ -309,14 +327,14 @@ int main(void)
     }
     check_abs(off, 0, 1e-3 * Dd, "the path's directions stay on the line between the ends (1e-3 of D)");
     check_rel(bmin, c, 5e-3, "its lowest half-width is the catenary's vertex c (5e-3)");
-    cf_kpath_clear(&r);
+    cf_path_clear(&r);
     /* the barrier: the minimum-energy string only descends, so its peak is the ends' energy */
     o.objective = CF_PATH_BARRIER;
     st = cf_kpath_run(&p, 3, k3, NULL, NULL, from, to, &o, &r, &d);
     check_int(st, CF_OK, "the least-barrier path over three keys runs");
     check_rel(r.value, C * 1.5, 1e-10, "its barrier is the ends' energy C b0");
     check_true(r.verified && strstr(r.method, "minimum-energy") != NULL, "the minimum-energy string passes the re-check");
-    cf_kpath_clear(&r);
+    cf_path_clear(&r);
     /* a bound keeps the string inside it: the catenary cut off at b >= 1.45 */
     double lo3[3] = {-1, -1, 1.45}, hi3[3] = {1, 1, 2};
     o.objective = CF_PATH_INTEGRAL;
@@ -325,13 +343,13 @@ int main(void)
     bmin = 10;
     for (long k = 0; k < r.nsamples; k++) bmin = fmin(bmin, r.samples[k].q[2]);
     check_true(bmin >= 1.45 - 1e-12 && r.value > want, "it keeps b >= 1.45 and costs more than the free catenary");
-    cf_kpath_clear(&r);
+    cf_path_clear(&r);
     /* the straight line through invalid states (b = 1.0: a crease leaves the sheet) */
     double low3[3] = {-0.6, -0.45, 1.0}, hi4[3] = {-0.7, 0.45, 1.0};
     st = cf_kpath_run(&p, 3, k3, NULL, NULL, low3, hi4, &o, &r, &d);
     check_int(st, CF_ENOPATH, "a string whose straight start is invalid has no path");
     check_true(strstr(d.msg, "straight line") != NULL && strstr(d.msg, "leaves the sheet") != NULL, "the message names the state and why");
-    cf_kpath_clear(&r);
+    cf_path_clear(&r);
     /* one thread and two give the same string, bit for bit (every state is computed alone from the
      * same inputs; the optimiser is serial) */
     {
@@ -342,19 +360,19 @@ int main(void)
         st = cf_kpath_run(&p, 3, k3, NULL, NULL, from, to, &ot, &r, &d);
         v[th - 1] = st == CF_OK ? r.value : -1;
         for (int i = 0; i < 15; i++) p0[th - 1][i] = st == CF_OK && r.npts == 5 ? r.pts[i] : -1;
-        cf_kpath_clear(&r);
+        cf_path_clear(&r);
       }
       check_true(v[0] == v[1] && v[0] > 0 && memcmp(p0[0], p0[1], sizeof p0[0]) == 0,
                  "the string over three keys is the same for one and two threads, bit for bit");
     }
     const char *dup[3] = {"vertex.sheet.width", "vertex.creases.0.direction", "vertex.sheet.width"};
     check_int(cf_kpath_run(&p, 3, dup, NULL, NULL, from, to, &o, &r, &d), CF_EINVAL, "a key twice among three is refused");
-    cf_kpath_clear(&r);
+    cf_path_clear(&r);
     const char *seven[7] = {"t", "t", "t", "t", "t", "t", "t"};
     double f7[7] = {0}, t7[7] = {1, 1, 1, 1, 1, 1, 1};
     check_int(cf_kpath_run(&p, 7, seven, NULL, NULL, f7, t7, &o, &r, &d), CF_EINVAL, "seven keys are refused");
     check_true(strstr(d.msg, "expected 1 to 6") != NULL, "with how many are allowed");
-    cf_kpath_clear(&r);
+    cf_path_clear(&r);
     o.grid = 0;
   }
 
@@ -364,17 +382,17 @@ int main(void)
     const char *bad[2] = {"vertex.creases.1.direction", "vertex.order"};
     check_int(cf_kpath_run(&p, 2, bad, lo, hi, from, to, &o, &r, &d), CF_EINVAL, "a key that is not a number of the vertex is refused");
     check_true(strstr(d.msg, "vertex.order") != NULL, "the message names the key");
-    cf_kpath_clear(&r);
+    cf_path_clear(&r);
     double out_of_box[2] = {-0.7, 1.5};
     check_int(cf_kpath_run(&p, 2, keys, lo, hi, out_of_box, to, &o, &r, &d), CF_EINVAL, "a start outside the box is refused");
-    cf_kpath_clear(&r);
+    cf_path_clear(&r);
     double low[2] = {-0.45, 1.0}, lo2[2] = {-0.5, 0.9};
     check_int(cf_kpath_run(&p, 2, keys, lo2, hi, low, to, &o, &r, &d), CF_ENOPATH, "an invalid start state leaves no path");
     check_true(strstr(d.msg, "start state") != NULL && strstr(d.msg, "leaves the sheet") != NULL, "the message says the start is invalid and why");
-    cf_kpath_clear(&r);
+    cf_path_clear(&r);
     const char *same[2] = {"vertex.sheet.width", "vertex.sheet.width"};
     check_int(cf_kpath_run(&p, 2, same, lo, hi, from, to, &o, &r, &d), CF_EINVAL, "the same key twice is refused");
-    cf_kpath_clear(&r);
+    cf_path_clear(&r);
   }
   cf_problem_clear(&p);
 
@@ -398,7 +416,7 @@ int main(void)
     check_true(e1.status == CF_OK && e1.total == e2.total, "a helical state rebuilt after another gives a fresh build's bits");
     const char *k1[1] = {"parameters.amp"};
     double f1[1] = {0.15}, t1[1] = {0.18};
-    cf_kpath r1, r2;
+    cf_path r1, r2;
     o.grid = 21;
     o.threads = 1;
     cf_status s1 = cf_kpath_run(&hp, 1, k1, NULL, NULL, f1, t1, &o, &r1, &d);
@@ -406,15 +424,15 @@ int main(void)
     cf_status s2 = cf_kpath_run(&hp, 1, k1, NULL, NULL, f1, t1, &o, &r2, &d);
     check_true(s1 == CF_OK && s2 == CF_OK && r1.value == r2.value && r1.peak == r2.peak,
                "a path over a named parameter has the same bits on one and two threads");
-    cf_kpath_clear(&r1);
-    cf_kpath_clear(&r2);
+    cf_path_clear(&r1);
+    cf_path_clear(&r2);
     o.threads = 0;
     /* beyond amp ~ 0.19 tile 2 of a cell passes through its neighbour's (a crossing curve whose
      * triangle pairs double with the mesh: 19, 48, 102, 202 from 32 to 256 steps): no path */
     double t2[1] = {0.25};
     check_int(cf_kpath_run(&hp, 1, k1, NULL, NULL, f1, t2, &o, &r1, &d), CF_ENOPATH, "a path into states whose cells cross in space has none");
     check_true(strstr(d.msg, "cross each other") != NULL, "the message says the cells cross");
-    cf_kpath_clear(&r1);
+    cf_path_clear(&r1);
     cf_problem_clear(&q1);
     cf_problem_clear(&q2);
     cf_problem_clear(&hp);
@@ -425,7 +443,7 @@ int main(void)
     const char *k1[1] = {"t"};
     double f1[1] = {0}, t1[1] = {1};
     check_int(cf_kpath_run(&a, 1, k1, NULL, NULL, f1, t1, &o, &r, &d), CF_EINVAL, "a single crease is refused (its path is path.c's)");
-    cf_kpath_clear(&r);
+    cf_path_clear(&r);
     cf_problem_clear(&a);
   }
   return check_summary();

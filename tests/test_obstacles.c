@@ -110,7 +110,7 @@ int main(int argc, char **argv)
   }
   /* the structure case (slow: with `all`) */
   for (int ob = 0; all && argc <= 3 && ob < 2; ob++) {
-    cf_kpath r;
+    cf_path r;
     double secs = 0;
     memset(&r, 0, sizeof r);
     const char *on = ob ? "integral" : "barrier";
@@ -127,7 +127,7 @@ int main(int argc, char **argv)
     printf("%-12s %-8s value %.10g  reference %.10g (error %.2g)  %+.3f%%  %s  %.2f s\n", "miura-vertex", on, r.value,
            r.reference, r.reference_err, 100 * (r.value - r.reference) / r.reference, r.verified ? "verified" : "NOT verified",
            secs);
-    cf_kpath_clear(&r);
+    cf_path_clear(&r);
   }
   return check_summary();
 }

@@ -86,6 +86,8 @@ int main(void)
            100 * (r.integral - ref.reference) / ref.reference, r.nlopt_evals, r.seconds, r.verified);
     snprintf(what, sizeof what, "%s: the path passes the dense re-check", algs[k]);
     check_true(r.verified, what);
+    snprintf(what, sizeof what, "%s: the result is a crease path that keeps its options (the algorithm's name)", algs[k]);
+    check_true(r.kind == CF_PATH_CREASE && r.opts.algorithm == algs[k] && r.opts.images == 8, what);
     snprintf(what, sizeof what, "%s: the integral is within 0.5%% of the reference", algs[k]);
     check_abs((r.integral - ref.reference) / ref.reference, 0, REF_TOL, what);
     snprintf(what, sizeof what, "%s: the integral is not below the reference by more than its grid error", algs[k]);

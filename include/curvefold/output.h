@@ -58,15 +58,13 @@ cf_status cf_write_design_files(const cf_problem *p, const cf_design *r, const c
 cf_status cf_write_tdesign_files(const cf_tdesign *r, const cf_design_opts *o, const char *problem_file, const char *dir,
                                  int vertex);
 
-/* Outputs: path.csv, path.json, energy.png (energy against progress), landscape.png (two
- * parameters: the path on the energy map), motion.pvd with frames/frame-NNNN.vtp and .obj. */
-cf_status cf_write_path_files(const cf_problem *p, const cf_path *r, const cf_path_opts *o, const char *problem_file,
-                              const char *dir, int frames, cf_diag *d);
-
-/* Outputs: path.csv, path.json, energy.png, landscape.png (two keys: the path on the energy map;
- * one key: the energy against the key), motion.pvd with frames/frame-NNNN.vtp and .obj. */
-cf_status cf_write_kpath_files(const cf_problem *p, const cf_kpath *r, const cf_kpath_opts *o, const char *problem_file,
-                               const char *dir, int frames, cf_diag *d);
+/* The files of a path of either kind (cf_path.kind), with the options it was found with (r->opts,
+ * r->kopts): path.csv, path.json, energy.png (the energy against progress), landscape.png (a
+ * crease path of two parameters, or a key path of two keys: the path on the energy map; one key:
+ * the energy against the key), motion.pvd with frames/frame-NNNN.vtp and .obj (key paths: when
+ * verified). */
+cf_status cf_write_path_files(const cf_problem *p, const cf_path *r, const char *problem_file, const char *dir,
+                              int frames, cf_diag *d);
 
 /* A single crease's energy e at t as the JSON object of `curvefold energy --json` (one line, no
  * newline) into buf; CF_EINVAL when cap is too small.  The thickness model of a tile as it names

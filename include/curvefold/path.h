@@ -63,43 +63,86 @@ typedef struct {
 } cf_path_opts;
 void cf_path_opts_default(cf_path_opts *o);
 
+/* The options of a path of a structure or a vertex over its keys (cf_kpath_run, kpath.h). */
+#define CF_KPATH_MAX 6     /* keys of a path: 1 (the segment), 2 (a grid), 3..6 (the string method) */
 typedef struct {
-  double u;               /* progress 0..1 along the path */
+  cf_path_objective objective;
+  int grid;               /* nodes per axis (two keys; default 41), states on the segment (one key; default
+                           * 201) or nodes on the string (three keys or more; default 17) */
+  int recheck;            /* re-check states per grid step (default 4) */
+  double scale[CF_KPATH_MAX]; /* the metric's units per key (default 1) */
+  int iterations;         /* the string method's most optimiser evaluations (default 400) */
+  int threads;            /* OpenMP threads for the grid (0: all) */
+} cf_kpath_opts;
+void cf_kpath_opts_default(cf_kpath_opts *o);
+
+/* One result type for every folding path: a crease's path through its Legendre states
+ * (CF_PATH_CREASE: cf_path_optimize, cf_path_fixed, cf_path_quasistatic) and a structure's or
+ * vertex's path through the values of its keys (CF_PATH_KEYS: cf_kpath_run).  Both are a polyline
+ * pts from the start to the end, re-checked by the engine into samples; cf_path_state_problem
+ * gives the problem at any progress u of either, cf_write_path_files writes either, and
+ * cf_path_clear frees either. */
+typedef enum { CF_PATH_CREASE, CF_PATH_KEYS } cf_path_kind;
+
+typedef struct {
+  double u;               /* progress 0..1 along the path (key paths: of its metric length) */
   double t;               /* fixed paths: the folding time */
-  double q[32];           /* the state */
+  double q[32];           /* the state (key paths: the D keys' values) */
   double E[3];            /* left, right, total (0 where status != CF_OK) */
-  double margin_rulings, margin_kappa, margin_self, margin_tiles;
+  double margin_rulings, margin_kappa, margin_self, margin_tiles; /* crease paths */
   double force;           /* quasi-static: dE/dc along the steps */
   int status, image;
 } cf_path_sample;
 
 typedef struct {
-  int modes_kappa, modes_tau, D, images, npts;
-  double *pts;            /* npts x D: start, images, end */
+  cf_path_kind kind;
+  /* ---- both kinds */
+  int D, npts;            /* the state's dimension; the polyline's points */
+  double *pts;            /* npts x D: start, (images,) end */
+  cf_path_sample *samples;/* the engine's re-check along pts */
+  long nsamples;
+  int verified;           /* every re-checked sample is feasible (crease paths: with the margins) */
+  double fail_u;          /* the first infeasible re-check sample (when not verified) */
+  int fail_status;
+  double peak;            /* the highest re-checked energy */
+  double reference, reference_err; /* the graph search's value and its error estimate */
+  long energy_evals;      /* engine evaluations */
+  double seconds;
+  /* ---- crease paths (CF_PATH_CREASE) */
+  cf_path_opts opts;      /* the options it was found with (a copy; its strings are the caller's) */
+  int modes_kappa, modes_tau, images;
   int start_flat, fixed, quasistatic;
   double progress_start, progress_end;
   double start_deviation, end_deviation; /* max |state - its Legendre projection| */
-  /* the dense re-check */
-  cf_path_sample *samples;
-  long nsamples;
-  int verified;           /* every re-checked sample folds with the margins */
-  double fail_u;
-  int fail_status;
-  double peak, integral, worst_margin_rulings, worst_margin_kappa, worst_margin_self, worst_margin_tiles;
+  double integral, worst_margin_rulings, worst_margin_kappa, worst_margin_self, worst_margin_tiles;
   /* the optimiser */
   const char *algorithm, *initial, *nlopt_message;
   int nlopt_result, nlopt_evals;
-  long energy_evals, check_evals;
+  long check_evals;
   long check_refined;     /* states the re-check's segment test added between its samples */
-  double objective_value, seconds;
+  double objective_value;
   int samples_used;       /* samples per segment after refinement */
-  /* the graph-search reference */
-  double reference;       /* barrier: minimax Dijkstra; integral: fast marching, extrapolated */
-  double reference_err;   /* its difference to the grid of half the resolution */
+  /* the graph-search reference: barrier minimax Dijkstra, integral fast marching, extrapolated;
+   * reference_err its difference to the grid of half the resolution */
   double reference_fine;  /* the value on the finest grid */
   double *ref_path;       /* ref_n x 2 */
   int ref_n, ref_grid;
   double ref_box[4];
+  /* ---- paths of structures and vertices over their keys (CF_PATH_KEYS) */
+  cf_kpath_opts kopts;    /* the options it was found with (a copy) */
+  cf_param prm[CF_KPATH_MAX];
+  double from[CF_KPATH_MAX], to[CF_KPATH_MAX];
+  /* the grid (two keys): nx x ny states at a + h (i, j), E (0 where infeasible), status */
+  int nx, ny;
+  double a[2], h[2];
+  double *E;
+  int *status;
+  int feasible;           /* feasible grid states */
+  int *graph;             /* the Dijkstra node path (ngraph nodes) */
+  int ngraph;
+  double value, length;   /* the objective by the engine along the path; the metric length */
+  const char *method;     /* "segment", "minimax Dijkstra", "fast marching, descent of the arrival times", ... */
+  char fail_why[300];
 } cf_path;
 
 cf_status cf_path_optimize(const cf_problem *p, const cf_path_opts *o, cf_path *r, cf_diag *d);
@@ -113,6 +156,7 @@ cf_status cf_path_fixed(const cf_problem *p, double t0, double t1, int n, cf_pat
  * minimax Dijkstra for the barrier, Dijkstra with trapezoid edge costs on 16 neighbours for
  * the integral; r->reference and r->ref_path. */
 cf_status cf_path_graph(const cf_problem *p, const cf_path_opts *o, cf_path *r, cf_diag *d);
+/* frees either kind */
 void cf_path_clear(cf_path *r);
 /* Quasi-static actuation: the progress coordinate o->progress is stepped from its value at the
  * start to its value at the end in `steps` steps; at each step the energy is minimised over the
@@ -120,7 +164,8 @@ void cf_path_clear(cf_path *r);
  * the previous step).  samples[k].t is c_k, .force is dE/dc (central differences along the
  * steps): the curve an experiment would measure. */
 cf_status cf_path_quasistatic(const cf_problem *p, const cf_path_opts *o, int steps, cf_path *r, cf_diag *d);
-/* A copy of p in the state of the path at progress u in [0, 1] (a fixed path: p itself, at *t). */
+/* A copy of p in the state of the path at progress u in [0, 1] (a fixed path: p itself, at *t; a
+ * key path: between its re-check states linear, *t the copy's t).  t may be NULL. */
 cf_status cf_path_state_problem(const cf_problem *p, const cf_path *r, double u, cf_problem *out, double *t);
 /* The total energy on an n x n grid of (kappa, tau) over box = {k_lo, k_hi, t_lo, t_hi}; ok: 1
  * feasible, 0 not a fold, 2 a fold outside the margins, 3 the crease meets itself. */

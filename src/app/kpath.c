@@ -33,16 +33,6 @@ void cf_kpath_opts_default(cf_kpath_opts *o)
   o->iterations = 400;
 }
 
-void cf_kpath_clear(cf_kpath *r)
-{
-  free(r->E);
-  free(r->status);
-  free(r->pts);
-  free(r->graph);
-  free(r->samples);
-  memset(r, 0, sizeof *r);
-}
-
 static void dmsg(cf_diag *d, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 static void dmsg(cf_diag *d, const char *fmt, ...)
 {
@@ -53,7 +43,7 @@ static void dmsg(cf_diag *d, const char *fmt, ...)
 }
 
 /* the state x (D values) of q: its energies into e, the failure's reason into why */
-static cf_status state(cf_problem *q, const cf_kpath *r, const double *x, cf_energy *e, char *why, size_t len)
+static cf_status state(cf_problem *q, const cf_path *r, const double *x, cf_energy *e, char *why, size_t len)
 {
   memset(e, 0, sizeof *e);
   cf_status st = CF_OK;
@@ -79,7 +69,7 @@ static cf_status state(cf_problem *q, const cf_kpath *r, const double *x, cf_ene
 }
 
 /* n states X (n x D) into E3 (n x 3) and status, in parallel */
-static cf_status states(const cf_problem *p, const cf_kpath *r, long n, const double *X, double *E3, int *status,
+static cf_status states(const cf_problem *p, const cf_path *r, long n, const double *X, double *E3, int *status,
                         int threads)
 {
   cf_status result = CF_OK;
@@ -115,7 +105,7 @@ static cf_status states(const cf_problem *p, const cf_kpath *r, long n, const do
 }
 
 /* why the state x fails (one serial evaluation for the message) */
-static void why_not(const cf_problem *p, const cf_kpath *r, const double *x, char *why, size_t len)
+static void why_not(const cf_problem *p, const cf_path *r, const double *x, char *why, size_t len)
 {
   cf_problem q;
   why[0] = 0;
@@ -126,7 +116,7 @@ static void why_not(const cf_problem *p, const cf_kpath *r, const double *x, cha
   cf_problem_clear(&q);
 }
 
-static void name_state(const cf_kpath *r, const double *x, char *out, size_t len)
+static void name_state(const cf_path *r, const double *x, char *out, size_t len)
 {
   out[0] = 0;
   for (int k = 0; k < r->D; k++)
@@ -142,7 +132,7 @@ static double metric(const cf_kpath_opts *o, const double *dq, int D)
 
 /* the re-check: n states evenly spaced in metric length along the polyline r->pts into
  * r->samples; the path's value (trapezoid of E over the length, or the max), peak, verified */
-static cf_status recheck(const cf_problem *p, const cf_kpath_opts *o, cf_kpath *r, long n)
+static cf_status recheck(const cf_problem *p, const cf_kpath_opts *o, cf_path *r, long n)
 {
   int D = r->D;
   double *cum = malloc((size_t)r->npts * sizeof *cum);
@@ -178,13 +168,13 @@ static cf_status recheck(const cf_problem *p, const cf_kpath_opts *o, cf_kpath *
   st = states(p, r, n, X, E3, status, o->threads);
   if (st != CF_OK) goto out;
   r->nsamples = n;
-  r->evals += n;
+  r->energy_evals += n;
   r->verified = 1;
   r->fail_u = NAN;
   r->peak = 0;
   double integral = 0;
   for (long j = 0; j < n; j++) {
-    cf_kpath_sample *sm = &r->samples[j];
+    cf_path_sample *sm = &r->samples[j];
     sm->status = status[j];
     for (int k = 0; k < 3; k++) sm->E[k] = E3[3 * j + k];
     if (status[j] != CF_OK && r->verified) {
@@ -382,7 +372,7 @@ static void polish_cons(unsigned m, double *res, unsigned n, const double *x, do
 }
 
 /* polish r->pts (grid index coordinates: the descent) into *out (npts x 2 key values) */
-static int polish(const cf_kpath *r, const int *ok, const double H[2], const double *ip, int nip, double **out, int *nout)
+static int polish(const cf_path *r, const int *ok, const double H[2], const double *ip, int nip, double **out, int *nout)
 {
   int nx = r->nx, ny = r->ny, K = 24, n = 2 * K, st = 0;
   long nn = (long)nx * ny;
@@ -470,7 +460,7 @@ out:
 }
 
 /* lay the grid of one axis: the start and end nodes an even number of steps apart */
-static cf_status lay_axis(cf_kpath *r, int k, double lo, double hi, int n, cf_diag *d)
+static cf_status lay_axis(cf_path *r, int k, double lo, double hi, int n, cf_diag *d)
 {
   double h = (hi - lo) / (n - 1), span = r->to[k] - r->from[k];
   if (fabs(span) > 0) {
@@ -492,7 +482,7 @@ static cf_status lay_axis(cf_kpath *r, int k, double lo, double hi, int n, cf_di
   return CF_OK;
 }
 
-static cf_status fail_end(const cf_problem *p, cf_kpath *r, const double *x, const char *which, cf_diag *d)
+static cf_status fail_end(const cf_problem *p, cf_path *r, const double *x, const char *which, cf_diag *d)
 {
   char nm[400], why[300];
   name_state(r, x, nm, sizeof nm);
@@ -502,7 +492,7 @@ static cf_status fail_end(const cf_problem *p, cf_kpath *r, const double *x, con
 }
 
 /* one key: the segment's states, the value by the trapezoid rule with its Richardson estimate */
-static cf_status run_segment(const cf_problem *p, const cf_kpath_opts *o, cf_kpath *r, cf_diag *d)
+static cf_status run_segment(const cf_problem *p, const cf_kpath_opts *o, cf_path *r, cf_diag *d)
 {
   long n = o->grid > 2 ? o->grid : 201;
   if (n % 2 == 0) n++;
@@ -527,7 +517,7 @@ static cf_status run_segment(const cf_problem *p, const cf_kpath_opts *o, cf_kpa
   /* the trapezoid on every other state: T_n - T_{n/2} = 3 x the error of T_n (second order) */
   double coarse = 0, cmax = 0;
   for (long j = 2; j < n; j += 2) {
-    const cf_kpath_sample *a = &r->samples[j - 2], *b = &r->samples[j];
+    const cf_path_sample *a = &r->samples[j - 2], *b = &r->samples[j];
     coarse += 0.5 * (a->E[2] + b->E[2]) * r->length * (b->u - a->u);
   }
   for (long j = 0; j < n; j += 2) cmax = fmax(cmax, r->samples[j].E[2]);
@@ -541,7 +531,7 @@ static cf_status run_segment(const cf_problem *p, const cf_kpath_opts *o, cf_kpa
   return CF_OK;
 }
 
-static cf_status run_grid(const cf_problem *p, const double lo[], const double hi[], const cf_kpath_opts *o, cf_kpath *r,
+static cf_status run_grid(const cf_problem *p, const double lo[], const double hi[], const cf_kpath_opts *o, cf_path *r,
                           cf_diag *d)
 {
   int n = o->grid > 2 ? o->grid : 41;
@@ -567,7 +557,7 @@ static cf_status run_grid(const cf_problem *p, const double lo[], const double h
   X[2 * s0] = r->from[0], X[2 * s0 + 1] = r->from[1];
   X[2 * s1] = r->to[0], X[2 * s1 + 1] = r->to[1];
   if ((st = states(p, r, nn, X, E3, r->status, o->threads)) != CF_OK) goto out;
-  r->evals += nn;
+  r->energy_evals += nn;
   ok = malloc((size_t)nn * sizeof *ok);
   T = malloc((size_t)nn * sizeof *T);
   if (!ok || !T) {
@@ -632,7 +622,7 @@ static cf_status run_grid(const cf_problem *p, const double lo[], const double h
   double *ip = NULL, *pp = NULL;
   int nip = 0, npp = 0, descended = !barrier && descend(T, nx, ny, H, s0, s1, &ip, &nip);
   int polished = descended && polish(r, ok, H, ip, nip, &pp, &npp);
-  cf_kpath best; /* the lowest verified path so far: its arrays moved out of r (best.pts != NULL) */
+  cf_path best; /* the lowest verified path so far: its arrays moved out of r (best.pts != NULL) */
   memset(&best, 0, sizeof best);
   for (int attempt = 0; attempt < 3; attempt++) {
     if ((attempt == 0 && !polished) || (attempt == 1 && !descended)) continue;
@@ -716,7 +706,7 @@ out:
 typedef struct {
   const cf_problem *p;
   const cf_kpath_opts *o;
-  cf_kpath *r;
+  cf_path *r;
   int M, D;
   double *Q, *E3, *X;     /* nodes (M x D, key units), their energies (M x 3), scratch states */
   double *Eb, *Gb;        /* the objective's scratch: the nodes' energies (M) and gradients (M x D) */
@@ -746,7 +736,7 @@ static cf_status string_eval(string_ctx *c, const double *Q, double *E, double *
           c->X[(size_t)at * D + k] += sg * h * sc_of(c, k);
         }
   cf_status st = states(c->p, c->r, n, c->X, c->E3, c->status, c->o->threads);
-  c->r->evals += n;
+  c->r->energy_evals += n;
   if (st != CF_OK) return st;
   *allok = 1;
   for (int i = 0; i < M; i++) {
@@ -851,7 +841,7 @@ static void respace(const string_ctx *c, double *Q)
   free(cum), free(R);
 }
 
-static cf_status run_string(const cf_problem *p, const double lo[], const double hi[], const cf_kpath_opts *o, cf_kpath *r,
+static cf_status run_string(const cf_problem *p, const double lo[], const double hi[], const cf_kpath_opts *o, cf_path *r,
                             cf_diag *d)
 {
   int D = r->D, M = o->grid > 2 ? o->grid : 17, nx;
@@ -996,7 +986,7 @@ out:
 }
 
 cf_status cf_kpath_run(const cf_problem *p, int D, const char *const keys[], const double lo[], const double hi[],
-                       const double from[], const double to[], const cf_kpath_opts *o_in, cf_kpath *r, cf_diag *d)
+                       const double from[], const double to[], const cf_kpath_opts *o_in, cf_path *r, cf_diag *d)
 {
   cf_kpath_opts od;
   cf_kpath_opts_default(&od);
@@ -1005,6 +995,8 @@ cf_status cf_kpath_run(const cf_problem *p, int D, const char *const keys[], con
   if (!d) d = &dd;
   memset(d, 0, sizeof *d);
   memset(r, 0, sizeof *r);
+  r->kind = CF_PATH_KEYS;
+  r->kopts = *o;
   double t0 = cf_now_s();
   if (!p->structure && !p->vertex) {
     dmsg(d, "a path over keys is for structures and vertices (a single crease's path optimises "
@@ -1058,20 +1050,5 @@ cf_status cf_kpath_run(const cf_problem *p, int D, const char *const keys[], con
   }
   cf_status st = D == 1 ? run_segment(p, o, r, d) : D == 2 ? run_grid(p, lo, hi, o, r, d) : run_string(p, lo, hi, o, r, d);
   r->seconds = cf_now_s() - t0;
-  return st;
-}
-
-cf_status cf_kpath_state(const cf_problem *p, const cf_kpath *r, double u, cf_problem *out)
-{
-  if (r->nsamples < 2) return CF_EINVAL;
-  cf_status st = cf_problem_clone(p, out);
-  if (st != CF_OK) return st;
-  long j = 0;
-  while (j < r->nsamples - 2 && r->samples[j + 1].u < u) j++;
-  const cf_kpath_sample *a = &r->samples[j], *b = &r->samples[j + 1];
-  double w = b->u > a->u ? (u - a->u) / (b->u - a->u) : 0;
-  w = fmin(fmax(w, 0), 1);
-  for (int k = 0; k < r->D && st == CF_OK; k++) st = cf_param_set(out, &r->prm[k], (1 - w) * a->q[k] + w * b->q[k]);
-  if (st != CF_OK) cf_problem_clear(out);
   return st;
 }

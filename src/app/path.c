@@ -1249,7 +1249,19 @@ void cf_path_clear(cf_path *r)
   free(r->pts);
   free(r->samples);
   free(r->ref_path);
+  free(r->E);
+  free(r->status);
+  free(r->graph);
   memset(r, 0, sizeof *r);
+}
+
+/* a crease path's kind and the options it was asked with (as given: the writers resolve them
+ * again where they need them, as they did when they were handed the caller's options) */
+static void stamp(cf_path *r, const cf_path_opts *o_in)
+{
+  r->kind = CF_PATH_CREASE;
+  if (o_in) r->opts = *o_in;
+  else cf_path_opts_default(&r->opts);
 }
 
 /* The box of state coordinate k: the end points' box widened by their spread, by half their size,
@@ -1623,7 +1635,7 @@ static int better(const cf_path *a, const cf_path *b, cf_path_objective obj)
   return va < vb;
 }
 
-cf_status cf_path_optimize(const cf_problem *p, const cf_path_opts *o_in, cf_path *r, cf_diag *d)
+static cf_status path_optimize_run(const cf_problem *p, const cf_path_opts *o_in, cf_path *r, cf_diag *d)
 {
   cf_path_opts ocopy;
   const cf_path_opts *o = resolved(p, o_in, &ocopy);
@@ -1733,12 +1745,19 @@ cf_status cf_path_optimize(const cf_problem *p, const cf_path_opts *o_in, cf_pat
   return optimize_from(p, o, r, x0, x1);
 }
 
+cf_status cf_path_optimize(const cf_problem *p, const cf_path_opts *o_in, cf_path *r, cf_diag *d)
+{
+  cf_status st = path_optimize_run(p, o_in, r, d);
+  stamp(r, o_in);
+  return st;
+}
+
 static cf_status graph_once(const cf_problem *p, const cf_path_opts *o, int n, cf_path *r, cf_diag *d);
 
 /* The reference on n x n and on a grid of half the resolution: the barrier is the finer
  * value, the integral (first order in h) its Richardson extrapolation 2 T_n - T_{n/2}; the
  * difference of the two grids is the reference's error estimate. */
-cf_status cf_path_graph(const cf_problem *p, const cf_path_opts *o_in, cf_path *r, cf_diag *d)
+static cf_status path_graph_run(const cf_problem *p, const cf_path_opts *o_in, cf_path *r, cf_diag *d)
 {
   cf_path_opts ocopy;
   const cf_path_opts *o = resolved(p, o_in, &ocopy);
@@ -1764,8 +1783,15 @@ cf_status cf_path_graph(const cf_problem *p, const cf_path_opts *o_in, cf_path *
   return st;
 }
 
+cf_status cf_path_graph(const cf_problem *p, const cf_path_opts *o_in, cf_path *r, cf_diag *d)
+{
+  cf_status st = path_graph_run(p, o_in, r, d);
+  stamp(r, o_in);
+  return st;
+}
+
 /* ---------------------------------------------------------------- fixed paths */
-cf_status cf_path_fixed(const cf_problem *p, double t0, double t1, int n, cf_path *r, cf_diag *d)
+static cf_status path_fixed_run(const cf_problem *p, double t0, double t1, int n, cf_path *r, cf_diag *d)
 {
   memset(r, 0, sizeof *r);
   memset(d, 0, sizeof *d);
@@ -1812,6 +1838,13 @@ cf_status cf_path_fixed(const cf_problem *p, double t0, double t1, int n, cf_pat
   cf_problem_clear(&q);
   r->algorithm = "fixed (the problem's kappa(s,t), tau(s,t))";
   return CF_OK;
+}
+
+cf_status cf_path_fixed(const cf_problem *p, double t0, double t1, int n, cf_path *r, cf_diag *d)
+{
+  cf_status st = path_fixed_run(p, t0, t1, n, r, d);
+  stamp(r, NULL);
+  return st;
 }
 
 /* ---------------------------------------------------------------- graph search (grid.c) */
@@ -1977,8 +2010,28 @@ out:
 }
 
 /* ---------------------------------------------------------------- states as problems */
+/* a key path's state: the keys' values between the nearest two re-check states, linearly */
+static cf_status key_state(const cf_problem *p, const cf_path *r, double u, cf_problem *out, double *t)
+{
+  if (r->nsamples < 2) return CF_EINVAL;
+  cf_status st = cf_problem_clone(p, out);
+  if (st != CF_OK) return st;
+  long j = 0;
+  while (j < r->nsamples - 2 && r->samples[j + 1].u < u) j++;
+  const cf_path_sample *a = &r->samples[j], *b = &r->samples[j + 1];
+  double w = b->u > a->u ? (u - a->u) / (b->u - a->u) : 0;
+  w = fmin(fmax(w, 0), 1);
+  for (int k = 0; k < r->D && st == CF_OK; k++) st = cf_param_set(out, &r->prm[k], (1 - w) * a->q[k] + w * b->q[k]);
+  if (st != CF_OK) cf_problem_clear(out);
+  else if (t) *t = out->t;
+  return st;
+}
+
 cf_status cf_path_state_problem(const cf_problem *p, const cf_path *r, double u, cf_problem *out, double *t)
 {
+  double tt;
+  if (!t) t = &tt;
+  if (r->kind == CF_PATH_KEYS) return key_state(p, r, u, out, t);
   cf_status st = cf_problem_clone(p, out);
   if (st != CF_OK) return st;
   if (r->fixed) {
@@ -2156,7 +2209,7 @@ static void qs_ineq(unsigned m, double *res, unsigned n, const double *x, double
   }
 }
 
-cf_status cf_path_quasistatic(const cf_problem *p, const cf_path_opts *o_in, int steps, cf_path *r, cf_diag *d)
+static cf_status path_quasistatic_run(const cf_problem *p, const cf_path_opts *o_in, int steps, cf_path *r, cf_diag *d)
 {
   cf_path_opts oc;
   const cf_path_opts *o = resolved(p, o_in, &oc);
@@ -2285,6 +2338,13 @@ cf_status cf_path_quasistatic(const cf_problem *p, const cf_path_opts *o_in, int
   r->progress_end = c1;
   state_close(&c.st);
   return CF_OK;
+}
+
+cf_status cf_path_quasistatic(const cf_problem *p, const cf_path_opts *o_in, int steps, cf_path *r, cf_diag *d)
+{
+  cf_status st = path_quasistatic_run(p, o_in, steps, r, d);
+  stamp(r, o_in);
+  return st;
 }
 
 cf_status cf_path_optimize_ref(const cf_problem *p, const cf_path_opts *o, cf_path *r, cf_diag *d, char *warn,

@@ -1044,7 +1044,7 @@ static int cmd_path(args *a, cf_problem *p)
     cf_path_clear(&r);
     return EXIT_USAGE;
   }
-  st = cf_write_path_files(p, &r, o, a->file, a->out, a->frames, &d);
+  st = cf_write_path_files(p, &r, a->file, a->out, a->frames, &d);
   if (st != CF_OK) {
     fprintf(stderr, "curvefold: %s\n", d.msg[0] ? d.msg : cf_strerror(st));
     cf_path_clear(&r);
@@ -1474,24 +1474,24 @@ static int cmd_kpath(const args *a, cf_problem *p)
   if (a->grid) o.grid = a->grid;
   if (a->recheck) o.recheck = a->recheck;
   for (int k = 0; k < CF_KPATH_MAX; k++) o.scale[k] = a->scale[k];
-  cf_kpath r;
+  cf_path r;
   cf_diag d;
   cf_status st = cf_kpath_run(p, a->nkey, keys, lo, hi, from, to, &o, &r, &d);
   if (st != CF_OK) {
     fprintf(stderr, "%s: %s\n", a->file, d.msg[0] ? d.msg : cf_strerror(st));
-    cf_kpath_clear(&r);
+    cf_path_clear(&r);
     return st == CF_EINVAL ? EXIT_USAGE : cf_status_is_domain(st) ? EXIT_DOMAIN : EXIT_INTERNAL;
   }
   if (mkdir_p(a->out) != 0) {
     fprintf(stderr, "curvefold: cannot create the folder %s: %s\n", a->out, strerror(errno));
-    cf_kpath_clear(&r);
+    cf_path_clear(&r);
     return EXIT_USAGE;
   }
   memset(&d, 0, sizeof d);
-  st = cf_write_kpath_files(p, &r, &o, a->file, a->out, a->frames, &d);
+  st = cf_write_path_files(p, &r, a->file, a->out, a->frames, &d);
   if (st != CF_OK) {
     fprintf(stderr, "curvefold: %s\n", d.msg[0] ? d.msg : cf_strerror(st));
-    cf_kpath_clear(&r);
+    cf_path_clear(&r);
     return EXIT_INTERNAL;
   }
   if (d.msg[0]) fprintf(stderr, "curvefold: warning: %s\n", d.msg);
@@ -1511,13 +1511,13 @@ static int cmd_kpath(const args *a, cf_problem *p)
     printf("  %ld states on the segment; extrapolated %.17g (error estimate %.2g)\n", r.nsamples, r.reference,
            r.reference_err);
   printf("  %ld states re-checked, %ld in all, %.3g s; verified %s\n  -> %s/path.csv, path.json, energy.png, "
-         "landscape.png%s\n", r.nsamples, r.evals, r.seconds, r.verified ? "true" : "false", a->out,
+         "landscape.png%s\n", r.nsamples, r.energy_evals, r.seconds, r.verified ? "true" : "false", a->out,
          a->frames > 0 && r.verified ? ", motion.pvd" : "");
   int rc = r.verified ? EXIT_OK : EXIT_INTERNAL;
   if (!r.verified)
     fprintf(stderr, "%s: the path does not pass the re-check: at u=%.6g %s (reported as failed)\n", a->file, r.fail_u,
             r.fail_why);
-  cf_kpath_clear(&r);
+  cf_path_clear(&r);
   return rc;
 }
 

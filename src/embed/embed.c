@@ -305,7 +305,7 @@ cf_status cf_embed_path(cf_embed *h, int has_t, double t, double start_t, int ob
   char warn[600];
   st = cf_path_optimize_ref(&q, &o, &r, &d, warn, sizeof warn);
   if (st == CF_OK) {
-    st = cf_write_path_files(&q, &r, &o, h->name, dir, frames, &d);
+    st = cf_write_path_files(&q, &r, h->name, dir, frames, &d);
     if (st != CF_OK && msg && msglen) snprintf(msg, msglen, "%s", d.msg[0] ? d.msg : cf_strerror(st));
   } else if (msg && msglen) {
     snprintf(msg, msglen, "%s: %s", h->name, d.msg[0] ? d.msg : cf_strerror(st));

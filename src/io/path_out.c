@@ -14,8 +14,9 @@
 #include <unistd.h>
 
 /* ---------------------------------------------------------------- paths */
-static cf_status path_csv(const cf_path *r, const char *path)
+static cf_status path_csv(const cf_path *r, const char *problem, const char *path)
 {
+  (void)problem;
   char *tmp;
   FILE *f = cf_atomic_open(path, &tmp);
   if (!f) return CF_EIO;
@@ -56,8 +57,9 @@ static cf_status path_csv(const cf_path *r, const char *path)
   return cf_atomic_commit(f, tmp, path, 1);
 }
 
-static cf_status path_json(const cf_path *r, const cf_path_opts *o, const char *problem, const char *path)
+static cf_status path_json(const cf_path *r, const char *problem, const char *path)
 {
+  const cf_path_opts *o = &r->opts;
   char *tmp;
   FILE *f = cf_atomic_open(path, &tmp);
   if (!f) return CF_EIO;
@@ -161,8 +163,9 @@ static cf_status path_energy_png(const cf_path *r, const char *dir)
   return st;
 }
 
-static cf_status path_landscape_png(const cf_problem *p, const cf_path *r, const cf_path_opts *o, const char *dir)
+static cf_status path_landscape_png(const cf_problem *p, const cf_path *r, const char *dir)
 {
+  const cf_path_opts *o = &r->opts;
   cf_gpq gq = {0}; /* the script's quoted paths and names */
   double box[4];
   if (r->ref_grid > 0) memcpy(box, r->ref_box, sizeof box);
@@ -328,45 +331,33 @@ static cf_status path_frame(const void *data, int k, double u, cf_mesh *m, cf_di
   return st;
 }
 
-/* path.csv and path.json of a path (csv, json: their writers over data), the one that fails named
+/* path.csv and path.json of a path (csv, json: the writers of its kind), the one that fails named
  * in d with why (a full disk: input/output error) */
-static cf_status write_tables(const char *dir, cf_status (*csv)(const void *, const char *),
-                              cf_status (*json)(const void *, const char *), const void *data, cf_diag *d)
+typedef cf_status (*table_fn)(const cf_path *r, const char *problem_file, const char *file);
+static cf_status write_tables(const char *dir, table_fn csv, table_fn json, const cf_path *r, const char *problem_file,
+                              cf_diag *d)
 {
   size_t dl = strlen(dir) + 32;
   char *path = malloc(dl);
   if (!path) return CF_ENOMEM;
   snprintf(path, dl, "%s/path.csv", dir);
-  cf_status st = csv(data, path);
+  cf_status st = csv(r, problem_file, path);
   if (st == CF_OK) {
     snprintf(path, dl, "%s/path.json", dir);
-    st = json(data, path);
+    st = json(r, problem_file, path);
   }
   if (st != CF_OK && d) snprintf(d->msg, sizeof d->msg, "cannot write %s (%s)", path, cf_strerror(st));
   free(path);
   return st;
 }
 
-typedef struct {
-  const cf_path *r;
-  const cf_path_opts *o;
-  const char *problem_file;
-} path_tables;
-static cf_status path_tables_csv(const void *t, const char *f) { return path_csv(((const path_tables *)t)->r, f); }
-static cf_status path_tables_json(const void *t, const char *f)
+static cf_status crease_path_files(const cf_problem *p, const cf_path *r, const char *problem_file, const char *dir,
+                                   int frames, cf_diag *d)
 {
-  const path_tables *x = t;
-  return path_json(x->r, x->o, x->problem_file, f);
-}
-
-cf_status cf_write_path_files(const cf_problem *p, const cf_path *r, const cf_path_opts *o, const char *problem_file,
-                              const char *dir, int frames, cf_diag *d)
-{
-  path_tables tb = {r, o, problem_file};
-  cf_status st = write_tables(dir, path_tables_csv, path_tables_json, &tb, d);
+  cf_status st = write_tables(dir, path_csv, path_json, r, problem_file, d);
   if (st != CF_OK) return st;
   if (path_energy_png(r, dir) != CF_OK && d) snprintf(d->msg, sizeof d->msg, "no energy.png (gnuplot failed)");
-  if (!r->fixed && !r->quasistatic && r->D == 2 && path_landscape_png(p, r, o, dir) != CF_OK && d)
+  if (!r->fixed && !r->quasistatic && r->D == 2 && path_landscape_png(p, r, dir) != CF_OK && d)
     snprintf(d->msg, sizeof d->msg, "no landscape.png (gnuplot failed)");
   if (frames > 0) {
     path_frame_data fd = {p, r};
@@ -377,15 +368,16 @@ cf_status cf_write_path_files(const cf_problem *p, const cf_path *r, const cf_pa
 }
 
 /* ---------------------------------------------------------------- paths of structures and vertices */
-static cf_status kpath_csv(const cf_kpath *r, const char *path)
+static cf_status kpath_csv(const cf_path *r, const char *problem, const char *path)
 {
+  (void)problem;
   cf_buf o = {0};
   cf_bp(&o, "u");
   for (int k = 0; k < r->D; k++) cf_bp(&o, ",%s", r->prm[k].path);
   cf_bp(&o, ",status,E_left,E_right,E_total\n");
   char num[32];
   for (long i = 0; i < r->nsamples; i++) {
-    const cf_kpath_sample *s = &r->samples[i];
+    const cf_path_sample *s = &r->samples[i];
     cf_fmt17(s->u, num);
     cf_bp(&o, "%s", num);
     for (int k = 0; k < r->D; k++) {
@@ -410,8 +402,9 @@ static void json_num(cf_buf *o, double v)
   else cf_bp(o, "null");
 }
 
-static cf_status kpath_json(const cf_kpath *r, const cf_kpath_opts *opt, const char *problem_file, const char *path)
+static cf_status kpath_json(const cf_path *r, const char *problem_file, const char *path)
 {
+  const cf_kpath_opts *opt = &r->kopts;
   cf_buf o = {0};
   /* the names of a crease's path.json ("curvefold", "kind", "objective_value", "peak_energy"), and
    * "version", "value", "peak" as this file had them before (schema 1 keeps both) */
@@ -444,7 +437,7 @@ static cf_status kpath_json(const cf_kpath *r, const cf_kpath_opts *opt, const c
   cf_bp(&o, ",\n  \"length\": ");
   json_num(&o, r->length);
   cf_bp(&o, ",\n  \"verified\": %s,\n  \"samples\": %ld,\n  \"states\": %ld", r->verified ? "true" : "false", r->nsamples,
-     r->evals);
+     r->energy_evals);
   if (r->D == 2)
     cf_bp(&o, ",\n  \"grid\": {\"nodes\": [%d, %d], \"start\": [%.17g, %.17g], \"step\": [%.17g, %.17g], \"feasible\": %d}", r->nx,
        r->ny, r->a[0], r->a[1], r->h[0], r->h[1], r->feasible);
@@ -460,7 +453,7 @@ static cf_status kpath_json(const cf_kpath *r, const cf_kpath_opts *opt, const c
   return cf_buf_finish(&o, path);
 }
 
-static cf_status kpath_pictures(const cf_kpath *r, const char *dir)
+static cf_status kpath_pictures(const cf_path *r, const char *dir)
 {
   cf_gpq gq = {0}; /* the script's quoted paths and names */
   size_t dl = strlen(dir) + 64;
@@ -472,7 +465,7 @@ static cf_status kpath_pictures(const cf_kpath *r, const char *dir)
   st = CF_EIO;
   if (!f) goto out;
   for (long i = 0; i < r->nsamples; i++) {
-    const cf_kpath_sample *s = &r->samples[i];
+    const cf_path_sample *s = &r->samples[i];
     fprintf(f, "%.9g %.9g", s->u, s->q[0]);
     if (s->status == CF_OK) fprintf(f, " %.9g %.9g %.9g\n", s->E[0], s->E[1], s->E[2]);
     else fprintf(f, " NaN NaN NaN\n");
@@ -590,7 +583,7 @@ out:
 
 typedef struct {
   const cf_problem *p;
-  const cf_kpath *r;
+  const cf_path *r;
 } kpath_frame_data;
 
 /* a structure's or vertex's frame: the path's state at u, meshed coarser than shape's (32 steps
@@ -599,7 +592,7 @@ static cf_status kpath_frame(const void *data, int k, double u, cf_mesh *m, cf_d
 {
   const kpath_frame_data *fd = data;
   cf_problem q;
-  cf_status st = cf_kpath_state(fd->p, fd->r, u, &q);
+  cf_status st = cf_path_state_problem(fd->p, fd->r, u, &q, NULL);
   if (st != CF_OK) return st;
   cf_energy e;
   char why[300];
@@ -611,26 +604,21 @@ static cf_status kpath_frame(const void *data, int k, double u, cf_mesh *m, cf_d
   return st;
 }
 
-typedef struct {
-  const cf_kpath *r;
-  const cf_kpath_opts *o;
-  const char *problem_file;
-} kpath_tables;
-static cf_status kpath_tables_csv(const void *t, const char *f) { return kpath_csv(((const kpath_tables *)t)->r, f); }
-static cf_status kpath_tables_json(const void *t, const char *f)
+static cf_status key_path_files(const cf_problem *p, const cf_path *r, const char *problem_file, const char *dir,
+                                int frames, cf_diag *d)
 {
-  const kpath_tables *x = t;
-  return kpath_json(x->r, x->o, x->problem_file, f);
-}
-
-cf_status cf_write_kpath_files(const cf_problem *p, const cf_kpath *r, const cf_kpath_opts *o, const char *problem_file,
-                               const char *dir, int frames, cf_diag *d)
-{
-  kpath_tables tb = {r, o, problem_file};
-  cf_status st = write_tables(dir, kpath_tables_csv, kpath_tables_json, &tb, d);
+  cf_status st = write_tables(dir, kpath_csv, kpath_json, r, problem_file, d);
   if (st != CF_OK) return st;
   if (kpath_pictures(r, dir) != CF_OK && d) snprintf(d->msg, sizeof d->msg, "no energy.png or landscape.png (gnuplot failed)");
   kpath_frame_data fd = {p, r};
   if (frames > 0 && r->verified) return write_motion(dir, frames, kpath_frame, &fd, d);
   return CF_OK;
+}
+
+/* ---------------------------------------------------------------- either kind */
+cf_status cf_write_path_files(const cf_problem *p, const cf_path *r, const char *problem_file, const char *dir, int frames,
+                              cf_diag *d)
+{
+  return r->kind == CF_PATH_KEYS ? key_path_files(p, r, problem_file, dir, frames, d)
+                                 : crease_path_files(p, r, problem_file, dir, frames, d);
 }
