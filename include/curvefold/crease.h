@@ -45,10 +45,10 @@ cf_status cf_crease_eval(const cf_crease *c, double s, double t, cf_crease_point
 void cf_crease_clear(cf_crease *c); /* frees the fields */
 
 /* Ruling data of surface 1 or 2 at a crease point (T§2, T§3): alpha in the robust atan2
- * form, alpha' = d alpha/ds, a = x0'.e_perp = sin(alpha), b = e'.e_perp = kappa0 - alpha',
- * and |n'|^2. */
+ * form, alpha' = d alpha/ds, a = x0'.e_perp = sin(alpha), ca = cos(alpha) (both from the atan2's
+ * arguments, without a sine or cosine), b = e'.e_perp = kappa0 - alpha', and |n'|^2. */
 typedef struct {
-  double alpha, dalpha, a, b, nprime2;
+  double alpha, dalpha, a, b, nprime2, ca;
 } cf_ruling;
 void cf_ruling_eval(const cf_crease_point *p, int surface, cf_ruling *r);
 
@@ -65,6 +65,9 @@ cf_status cf_refcrease_alloc(const cf_crease *c, double t, cf_refcrease **out);
 /* Rebuild for another time t (only needed in design mode, where kappa0 depends on t). */
 cf_status cf_refcrease_update(cf_refcrease *r, const cf_crease *c, double t);
 void cf_refcrease_eval(const cf_refcrease *r, double s, double x0[2], double *theta0);
+/* and the unit tangent x0' = (cos theta0, sin theta0); a crease of constant kappa0 has it from the
+ * chord's angle by the addition formulas (no sine or cosine of theta0 of its own) */
+void cf_refcrease_eval_dir(const cf_refcrease *r, double s, double x0[2], double *theta0, double dir[2]);
 void cf_refcrease_free(cf_refcrease *r);
 
 #ifdef __cplusplus

@@ -32,6 +32,7 @@ void cf_expr_eval(const cf_expr *e, double s, double t, int order, double d[3]);
 /* tile.c: the hit with an id that distinguishes root brackets of curves (for kinks). */
 cf_status cf_boundary_hit_id(const cf_boundary *b, const double x[2], const double w[2], double *v,
                              size_t *id);
+cf_status cf_boundary_piece_hit(const cf_boundary *b, size_t i, const double x[2], const double w[2], double *v);
 
 /* energy.c: the quadrature nodes of an energy, for thickness design (design.c).  At node i of a
  * tile, E = (Em/24) sum_i w_i nprime2_i L_i H_i with H_i = h(s_i)^3 for a profile, or the mean of

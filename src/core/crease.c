@@ -91,10 +91,11 @@ void cf_ruling_eval(const cf_crease_point *p, int surface, cf_ruling *r)
     dX = sig * (p->ddgamma - p->dtau);
     w = p->dgamma - p->tau;
   }
-  double rr = X * X + Y * Y;
+  double rr = X * X + Y * Y, rn = sqrt(rr);
   r->alpha = atan2(Y, X);
   r->dalpha = (X * dY - Y * dX) / rr;
-  r->a = Y / sqrt(rr);
+  r->a = Y / rn;
+  r->ca = X / rn;
   r->b = p->kappa0 - r->dalpha;
   r->nprime2 = p->kappa * p->kappa * cg * cg + w * w;
 }
@@ -278,6 +279,25 @@ void cf_refcrease_eval(const cf_refcrease *r, double s, double x0[2], double *th
   *theta0 = cheb_eval(ct, y);
   x0[0] = cheb_eval(ct + CHEB_N + 1, y);
   x0[1] = cheb_eval(ct + 2 * (CHEB_N + 1), y);
+}
+
+void cf_refcrease_eval_dir(const cf_refcrease *r, double s, double x0[2], double *theta0, double dir[2])
+{
+  if (r->closed) {
+    /* theta0 = (h + k D/2) + k D/2: the chord's angle plus half the turn */
+    double D = s - r->s1, half = 0.5 * r->kappa0 * D, sh = sin(half), chh = cos(half);
+    double sinc = half == 0.0 ? 1.0 : sh / half;
+    double ang = r->heading + half, sa = sin(ang), ca = cos(ang);
+    x0[0] = r->start[0] + D * sinc * ca;
+    x0[1] = r->start[1] + D * sinc * sa;
+    *theta0 = r->heading + r->kappa0 * D;
+    dir[0] = ca * chh - sa * sh;
+    dir[1] = sa * chh + ca * sh;
+    return;
+  }
+  cf_refcrease_eval(r, s, x0, theta0);
+  dir[0] = cos(*theta0);
+  dir[1] = sin(*theta0);
 }
 
 void cf_refcrease_free(cf_refcrease *r)

@@ -47,6 +47,13 @@ struct cf_plan {
   cf_qnode cur[2];     /* the node of the last evaluation, per side */
   cf_qnode pan[2][64]; /* the nodes of the current panel's n-point rule */
   double hx_err;       /* sheet thickness: the largest relative error estimate of a ruling mean */
+  /* within one energy evaluation whose folded and reference fields are constant in s (to the
+   * bit: constants, expressions without s, Legendre series of degree 0), the crease point and
+   * the rulings are the same at every s: computed at the first s and kept (cp_cache) */
+  int cp_cache, cp_have, r_have[2];
+  cf_status cp_st;
+  cf_crease_point cp0;
+  cf_ruling r0[2];
 };
 
 /* The inputs of the reference crease; a constant kappa0 counts by value, an expression by
@@ -97,12 +104,13 @@ typedef struct {
 } side_geom;
 
 static cf_status geom(const cf_plan *pl, cf_side side, const cf_crease_point *cp, const double x0[2],
-                      double th, side_geom *g)
+                      const double dir[2], const cf_ruling *rc, side_geom *g)
 {
   const cf_problem *p = pl->p;
   g->d = cf_side_direction(p->branch, side);
-  cf_ruling_eval(cp, cf_side_surface(p->branch, side), &g->r);
-  double ct = cos(th), sn = sin(th), ca = cos(g->r.alpha), sa = sin(g->r.alpha);
+  if (rc) g->r = *rc;
+  else cf_ruling_eval(cp, cf_side_surface(p->branch, side), &g->r);
+  double ct = dir[0], sn = dir[1], ca = g->r.ca, sa = g->r.a;
   /* e = cos(a) x0' - sin(a) p0 with x0' = (cos th, sin th), p0 = (-sin th, cos th) */
   g->e[0] = ca * ct + sa * sn;
   g->e[1] = ca * sn - sa * ct;
@@ -228,11 +236,23 @@ static cf_status value(cf_plan *pl, cf_side side, double s, const side_geom *g, 
 /* The integrands of the sides in `mask` (bit 0 left, bit 1 right) at s: the crease
  * kinematics and the reference crease are evaluated once for both tiles.  On failure the
  * side and s are kept in the plan. */
-/* f NULL: the geometry only (the hit pieces, the margins), not the integrand */
-static cf_status eval_at(cf_plan *pl, unsigned mask, double s, double f[2], size_t piece[2])
+/* f NULL: the geometry only (the hit pieces, the margins), not the integrand; ray (when not NULL)
+ * gets each side's ruling as x0[0], x0[1], w[0], w[1] */
+static cf_status eval_ray(cf_plan *pl, unsigned mask, double s, double f[2], size_t piece[2], double ray[2][4])
 {
   cf_crease_point cp;
-  cf_status st = cf_crease_eval(&pl->p->crease, s, pl->t, &cp);
+  cf_status st;
+  if (pl->cp_cache) {
+    if (!pl->cp_have) {
+      pl->cp_st = cf_crease_eval(&pl->p->crease, s, pl->t, &pl->cp0);
+      pl->cp_have = 1;
+    }
+    cp = pl->cp0;
+    cp.s = s;
+    st = pl->cp_st;
+  } else {
+    st = cf_crease_eval(&pl->p->crease, s, pl->t, &cp);
+  }
   if (st == CF_OK || st == CF_EKAPPA || st == CF_EFLAT) {
     /* how far from |kappa0| = |kappa|, relative; negative when it cannot fold */
     double mk = (fabs(cp.kappa) - fabs(cp.kappa0)) / fabs(cp.kappa);
@@ -244,12 +264,20 @@ static cf_status eval_at(cf_plan *pl, unsigned mask, double s, double f[2], size
     pl->fail_s = s;
     return st;
   }
-  double x0[2], th;
-  cf_refcrease_eval(pl->ref, s, x0, &th);
+  double x0[2], th, dir[2];
+  cf_refcrease_eval_dir(pl->ref, s, x0, &th, dir);
   for (int side = 0; side < 2; side++) {
     if (!(mask & (1u << side))) continue;
     side_geom g;
-    st = geom(pl, (cf_side)side, &cp, x0, th, &g);
+    const cf_ruling *rc = NULL;
+    if (pl->cp_cache) {
+      if (!pl->r_have[side]) {
+        cf_ruling_eval(&cp, cf_side_surface(pl->p->branch, (cf_side)side), &pl->r0[side]);
+        pl->r_have[side] = 1;
+      }
+      rc = &pl->r0[side];
+    }
+    st = geom(pl, (cf_side)side, &cp, x0, dir, rc, &g);
     if (st == CF_OK || st == CF_ECROSS) {
       /* 1 + q = J(vtilde)/J(0) at the ruling's end (or where it meets the envelope) */
       double opq = g.r.a != 0 ? (st == CF_OK ? (g.r.a + g.d * g.r.b * g.vt) / g.r.a : 0.0) : 0.0;
@@ -262,10 +290,19 @@ static cf_status eval_at(cf_plan *pl, unsigned mask, double s, double f[2], size
       return st;
     }
     if (piece) piece[side] = g.piece;
+    if (ray) {
+      ray[side][0] = g.x0[0], ray[side][1] = g.x0[1];
+      ray[side][2] = g.d * g.e[0], ray[side][3] = g.d * g.e[1];
+    }
     pl->last_vt[side] = g.vt;
     pl->evals[side]++;
   }
   return CF_OK;
+}
+
+static cf_status eval_at(cf_plan *pl, unsigned mask, double s, double f[2], size_t piece[2])
+{
+  return eval_ray(pl, mask, s, f, piece, NULL);
 }
 
 /* One side at one (s, t), outside an energy evaluation: the reference crease follows t (design
@@ -281,9 +318,9 @@ static cf_status single(cf_plan *pl, cf_side side, double s, double t, cf_crease
   pl->t = t;
   cf_status st = cf_crease_eval(&pl->p->crease, s, t, cp);
   if (st != CF_OK) return st;
-  double th;
-  cf_refcrease_eval(pl->ref, s, x0, &th);
-  return geom(pl, side, cp, x0, th, g);
+  double th, dir[2];
+  cf_refcrease_eval_dir(pl->ref, s, x0, &th, dir);
+  return geom(pl, side, cp, x0, dir, NULL, g);
 }
 
 cf_status cf_plan_integrand(cf_plan *plan, cf_side side, double s, double t, double *f, double *vt)
@@ -482,6 +519,81 @@ void cf_plan_free(cf_plan *pl)
 }
 
 /* ---------------------------------------------------------------- kinks */
+/* The gap g(s) = v_from(s) - v_to(s) between the distances along the ruling at s to the piece hit
+ * before the switch and to the one hit after it: negative on the `from` side, zero at the switch;
+ * CF_EMISS when a piece is missed or is a curve (whose root brackets are ids of their own). */
+static cf_status switch_gap(const cf_plan *pl, cf_side side, size_t from, size_t to, const double ray[4], double *g)
+{
+  const cf_boundary *bd = &pl->p->tile[side].boundary;
+  size_t i = from >> 20, j = to >> 20;
+  if (i >= bd->n || j >= bd->n || bd->pieces[i].kind == CF_PIECE_CURVE || bd->pieces[j].kind == CF_PIECE_CURVE)
+    return CF_EMISS;
+  double vi, vj;
+  if (cf_boundary_piece_hit(bd, i, ray, ray + 2, &vi) != CF_OK || cf_boundary_piece_hit(bd, j, ray, ray + 2, &vj) != CF_OK)
+    return CF_EMISS;
+  *g = vi - vj;
+  return isfinite(*g) ? CF_OK : CF_EMISS;
+}
+
+/* The switch point between s = *a (hit piece `from`) and *b (`to`, or any other piece), narrowed
+ * to rounding: the bracket is always kept by the hit piece itself, as a bisection would keep it,
+ * so the point is the same floating-point transition.  Where both pieces are lines, circles,
+ * segments or constants, each step goes to the Illinois regula falsi point of their gap g (smooth
+ * in s, zero at the switch: superlinear, about 8 steps where bisection takes 50); a step that
+ * does not halve the bracket, a gap that disagrees with the hit piece, or a curve piece falls back
+ * to the midpoint. */
+static cf_status switch_point(cf_plan *pl, cf_side side, size_t from, size_t to, double *ap, double *bp)
+{
+  unsigned mask = 1u << side;
+  double a = *ap, b = *bp, ga = NAN, gb = NAN;
+  int secant = 1, last = 0, slow = 0, mid = 0;
+  double ray[2][4];
+  size_t pm[2];
+  /* the gaps at the bracket's ends (the geometry again: the samples kept no rays) */
+  cf_status st = eval_ray(pl, mask, a, NULL, pm, ray);
+  if (st != CF_OK) return st;
+  if (switch_gap(pl, side, from, to, ray[side], &ga) != CF_OK || pm[side] != from) secant = 0;
+  if (secant) {
+    st = eval_ray(pl, mask, b, NULL, pm, ray);
+    if (st != CF_OK) return st;
+    if (switch_gap(pl, side, from, to, ray[side], &gb) != CF_OK || !(ga < 0 && gb > 0)) secant = 0;
+  }
+  for (int it = 0; it < 200 && b - a > 4e-16 * (fabs(a) + fabs(b)); it++) {
+    double w0 = b - a, c = 0.5 * (a + b);
+    if (secant && !mid) {
+      double x = a - ga * (b - a) / (gb - ga);
+      if (x > a && x < b) c = x;
+    }
+    mid = 0;
+    st = eval_ray(pl, mask, c, NULL, pm, ray);
+    if (st != CF_OK) return st;
+    int at_from = pm[side] == from;
+    double gc = NAN;
+    /* a third piece, or the gap's rounding at the switch: bisect from here */
+    if (secant && (switch_gap(pl, side, from, to, ray[side], &gc) != CF_OK || at_from != (gc < 0))) secant = 0;
+    if (at_from) {
+      a = c;
+      if (secant) {
+        ga = gc;
+        if (last == 1) gb *= 0.5; /* Illinois: the end kept twice in a row has its value halved */
+      }
+      last = 1;
+    } else {
+      b = c;
+      if (secant) {
+        gb = gc;
+        if (last == 2) ga *= 0.5;
+      }
+      last = 2;
+    }
+    /* two steps in a row that did not halve the bracket: the next one bisects */
+    slow = b - a > 0.5 * w0 ? slow + 1 : 0;
+    if (slow >= 2) mid = 1, slow = 0;
+  }
+  *ap = a, *bp = b;
+  return CF_OK;
+}
+
 /* Sample s, and where the hit piece changes, bisect to the switch point, to rounding (a switch
  * where the ruling's length jumps -- a boundary that is not convex -- puts a jump in the
  * integrand, whose panel end must be exact; where it is continuous, 1e-10 would do).  The
@@ -500,16 +612,8 @@ static cf_status find_kinks(cf_plan *pl, cf_side side)
     if (i == 0 || i == K) pl->end_vt[i == K][side] = pl->last_vt[side]; /* for corner detection */
     if (i > 0 && pc[side] != prev && n < MAX_KINKS) {
       double a = sprev, b = s;
-      for (int it = 0; it < 200 && b - a > 4e-16 * (fabs(a) + fabs(b)); it++) {
-        double mid = 0.5 * (a + b);
-        size_t pm[2];
-        st = eval_at(pl, mask, mid, NULL, pm);
-        if (st != CF_OK) return st;
-        if (pm[side] == prev)
-          a = mid;
-        else
-          b = mid;
-      }
+      st = switch_point(pl, side, prev, pc[side], &a, &b);
+      if (st != CF_OK) return st;
       pl->kinks[side][n++] = 0.5 * (a + b);
     }
     prev = pc[side];
@@ -808,7 +912,26 @@ static cf_status integrate_open(cf_plan *pl, unsigned open, cf_energy *e)
   return CF_OK;
 }
 
+/* the fields of the crease give the same crease point at every s, to the bit */
+static int bitwise_const_in_s(const cf_field *f)
+{
+  return !f || (cf_field_get_kind(f) != CF_FIELD_BERNSTEIN && cf_field_is_const_in_s(f));
+}
+
+static cf_status plan_energy(cf_plan *pl, double t, cf_energy *e);
+
 cf_status cf_plan_energy(cf_plan *pl, double t, cf_energy *e)
+{
+  const cf_crease *c = &pl->p->crease;
+  pl->cp_cache = bitwise_const_in_s(c->kappa) && bitwise_const_in_s(c->tau) && bitwise_const_in_s(c->kappa0) &&
+                 bitwise_const_in_s(c->gamma);
+  pl->cp_have = pl->r_have[0] = pl->r_have[1] = 0;
+  cf_status st = plan_energy(pl, t, e);
+  pl->cp_cache = 0; /* the other entry points evaluate afresh: the problem may change between calls */
+  return st;
+}
+
+static cf_status plan_energy(cf_plan *pl, double t, cf_energy *e)
 {
   memset(e, 0, sizeof *e);
   e->method = "none";
@@ -917,7 +1040,7 @@ cf_status cf_plan_tile_point(cf_plan *pl, cf_side side, double s, double t, doub
   out->lambda2 = r->nprime2 / (J * J);
   if (fr) {
     int surface = cf_side_surface(pl->p->branch, side);
-    double cg = cp.cg, sg = cp.sg, ca = cos(r->alpha), sa = sin(r->alpha);
+    double cg = cp.cg, sg = cp.sg, ca = r->ca, sa = r->a;
     double sgn = surface == 1 ? 1.0 : -1.0;
     for (int i = 0; i < 3; i++) {
       double n = sgn * cg * fr->p[i] + sg * fr->b[i];

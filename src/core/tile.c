@@ -122,6 +122,29 @@ cf_status cf_boundary_hit(const cf_boundary *b, const double x[2], const double 
   return st;
 }
 
+/* piece p's nearest hit of the ray x + v w (v >= 0) into *best when nearer; 1 if it hit */
+static int piece_hit(const cf_piece *p, const double x[2], const double w[2], double *best, size_t *bracket)
+{
+  int hit = 0;
+  double vv, u;
+  switch (p->kind) {
+  case CF_PIECE_CIRCLE: hit_circle(p, x, w, best, &hit); break;
+  case CF_PIECE_LINE:
+    if (ray_line(x, w, p->p, p->q, &vv, &u) && take(vv, best)) hit = 1;
+    break;
+  case CF_PIECE_CONSTANT:
+    if (take(p->length, best)) hit = 1;
+    break;
+  case CF_PIECE_SEGMENT: {
+    double dq[2] = {p->q[0] - p->p[0], p->q[1] - p->p[1]};
+    if (ray_line(x, w, p->p, dq, &vv, &u) && u >= -1e-14 && u <= 1 + 1e-14 && take(vv, best)) hit = 1;
+    break;
+  }
+  case CF_PIECE_CURVE: hit_curve(p, x, w, best, &hit, bracket); break;
+  }
+  return hit;
+}
+
 /* As cf_boundary_hit, with an id that also changes when the ruling's hit on a curve moves to
  * another root bracket (a non-convex curve: vtilde jumps or kinks there): piece << 20 | bracket. */
 cf_status cf_boundary_hit_id(const cf_boundary *b, const double x[2], const double w[2], double *v,
@@ -131,25 +154,7 @@ cf_status cf_boundary_hit_id(const cf_boundary *b, const double x[2], const doub
   size_t which = 0, bracket = 0, which_bracket = 0;
   for (size_t i = 0; i < b->n; i++) {
     const cf_piece *p = &b->pieces[i];
-    int hit = 0;
-    double vv, u;
-    switch (p->kind) {
-    case CF_PIECE_CIRCLE: hit_circle(p, x, w, &best, &hit); break;
-    case CF_PIECE_LINE:
-      if (ray_line(x, w, p->p, p->q, &vv, &u) && take(vv, &best)) hit = 1;
-      break;
-    case CF_PIECE_CONSTANT:
-      if (take(p->length, &best)) hit = 1;
-      break;
-    case CF_PIECE_SEGMENT: {
-      double dq[2] = {p->q[0] - p->p[0], p->q[1] - p->p[1]};
-      if (ray_line(x, w, p->p, dq, &vv, &u) && u >= -1e-14 && u <= 1 + 1e-14 && take(vv, &best))
-        hit = 1;
-      break;
-    }
-    case CF_PIECE_CURVE: hit_curve(p, x, w, &best, &hit, &bracket); break;
-    }
-    if (hit) {
+    if (piece_hit(p, x, w, &best, &bracket)) {
       which = i;
       which_bracket = p->kind == CF_PIECE_CURVE ? bracket : 0;
     }
@@ -157,5 +162,17 @@ cf_status cf_boundary_hit_id(const cf_boundary *b, const double x[2], const doub
   if (!isfinite(best)) return CF_EMISS;
   *v = best;
   *id = (which << 20) | which_bracket;
+  return CF_OK;
+}
+
+/* Piece i alone: the distance v >= 0 along the ray to its nearest point, CF_EMISS when the ray
+ * misses it.  The switch-point search interpolates the difference of two pieces' distances,
+ * which is smooth in s where each is, and vanishes where the nearest piece changes. */
+cf_status cf_boundary_piece_hit(const cf_boundary *b, size_t i, const double x[2], const double w[2], double *v)
+{
+  double best = INFINITY;
+  size_t bracket = 0;
+  if (i >= b->n || !piece_hit(&b->pieces[i], x, w, &best, &bracket) || !isfinite(best)) return CF_EMISS;
+  *v = best;
   return CF_OK;
 }
