@@ -93,6 +93,47 @@ int main(void)
     check_rel(e.tile[1].energy, 3.0 / 24 * I, 1e-12,
               "circle + line boundary matches Simpson split at the analytic switch points");
     check_int((long)e.tile[1].nkinks, 2, "both switches between the circle and the line are found");
+    /* the switch points by regula falsi on the two pieces' gap: 65 samples, 84 Gauss nodes on the
+     * three panels and about 15 steps per switch (bisection to rounding took 47 each: 243 in all) */
+    if (m == 0) check_true(e.tile[1].evals <= 190, "the circle + line tile costs at most 190 evaluations (switch points by regula falsi)");
+  }
+
+  /* a jump: the ruling x = s (perpendicular to the straight crease) hits the segment y = 1 for s < 1
+   * and the line y = 2 beyond its end, so vtilde jumps from 1 to 2 at s = 1 and E = kappa^2 (1 + 2)/24
+   * exactly; an end of the panel off by d would show as 2.25 d/24 in the energy (the switch must be
+   * found to rounding: the gap between the pieces is not defined past the segment's end, so this is
+   * the bisection's case) */
+  {
+    const char *sets[1] = {"tiles.left.boundary=[{polyline: {points: [[-1, 1], [1, 1]]}}, {line: {point: [0, 2], direction: [1, 0]}}]"};
+    cf_status st = scene_energy(straight, sets, 1, 0, &e);
+    check_int(st, CF_OK, "the segment + line tile folds");
+    check_rel(e.tile[0].energy, 2.25 * 3 / 24, 1e-14, "a ruling length that jumps at s = 1: energy = kappa^2 (1 + 2)/24 (1e-14: the switch to rounding)");
+    check_int((long)e.tile[0].nkinks, 1, "the jump is found as one switch");
+  }
+
+  /* the crease point kept within one evaluation (fields constant in s) does not outlive it: the
+   * problem's kappa changed between two evaluations of one plan gives the new closed form */
+  {
+    cf_problem p;
+    cf_diag d;
+    cf_plan *pl = NULL;
+    check_int(cf_problem_parse(annulus, strlen(annulus), "annulus", NULL, 0, &p, &d), CF_OK, "the annulus parses");
+    check_int(cf_plan_alloc(&p, &pl), CF_OK, "its plan is made");
+    double Ek[2];
+    for (int k = 0; k < 2; k++) {
+      double kap = k ? 1.5 : 2, K = kap * kap - 1, c = 1.5707963267948966 / 24;
+      cf_param prm;
+      cf_param_resolve(&p, "crease.folded.kappa", &prm, &d);
+      cf_param_set(&p, &prm, kap);
+      cf_plan_energy(pl, 0, &e);
+      Ek[k] = e.tile[1].energy;
+      check_rel(e.tile[1].energy, c * K * log(1.5), 1e-13, /* (kappa^2 - 1)/24 int log(1.5) ds, radial rulings */
+                k ? "after kappa = 1.5 is set, the same plan gives its closed form (1e-13)"
+                  : "kappa = 2: the outer tile's closed form (1e-13)");
+    }
+    check_true(Ek[0] != Ek[1], "the two evaluations differ");
+    cf_plan_free(pl);
+    cf_problem_clear(&p);
   }
   /* a tile corner: the inner boundary circle passes through the crease's end x0(pi/2) = (0, 1),
    * so vtilde -> 0 like a square root there; tanh-sinh on the end segment against GSL's qags
