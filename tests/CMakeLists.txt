@@ -107,3 +107,6 @@ if(NOT CF_SANITIZE AND NOT CF_FUZZ)
 endif()
 # strings reach gnuplot as data (cf_gpq_str): printed back byte for byte, no injection runs
 cf_test(test_gnuplot)
+# straight crease segments: planar tiles, their energy, closing, the mesh (issue #22)
+cf_test(test_straight)
+target_compile_definitions(test_straight PRIVATE CF_PROBLEMS_DIR="${PROJECT_SOURCE_DIR}/problems")

@@ -19,6 +19,12 @@ typedef struct {
   double margin_rulings;  /* min over the evaluated s of 1 + q (<= 0: rulings cross), or inf */
 } cf_tile_energy;
 
+/* The most straight segments (intervals where kappa = kappa0 = 0, planar tiles) a crease may have. */
+#define CF_MAX_STRAIGHT 32
+/* The largest angle (radians) by which the normals of a straight segment's planar tile, as the
+ * curved parts on its two sides give them, may differ (their limits are extrapolated to ~1e-12). */
+#define CF_STRAIGHT_TOL 1e-9
+
 typedef struct {
   cf_tile_energy tile[2];
   double total, abserr;
@@ -29,6 +35,8 @@ typedef struct {
   double margin_kappa;    /* min over the evaluated s of (|kappa| - |kappa0|)/|kappa| (<= 0: no fold) */
   double margin_kappa_max;/* its max over the evaluated s: 1 - |sin gamma| there, so the largest fold
                            * angle pi - 2|gamma| is pi - 2 asin(1 - margin_kappa_max) */
+  size_t nstraight;       /* straight segments of the crease: planar tiles there, energy 0 */
+  double straight[CF_MAX_STRAIGHT][2]; /* their [s_a, s_b], increasing */
 } cf_energy;
 
 /* A plan owns everything one problem needs to be evaluated many times: quadrature tables,
@@ -55,7 +63,11 @@ cf_status cf_plan_integrand(cf_plan *plan, cf_side side, double s, double t, dou
                             double *vt);
 
 /* A point of a tile: reference position x = x0 + v d e and, when fr is not NULL (the folded
- * frame at s), the folded position y = y0 + v d t_sigma and normal n_sigma.  v in [0, vt]. */
+ * frame at s), the folded position y = y0 + v d t_sigma and normal n_sigma.  v in [0, vt].
+ * On a straight segment (s in [s_a, s_b] of cf_energy.straight) the tile is planar: e is the
+ * bounding ruling of the curved part next to it (interpolated in angle between the two bounding
+ * rulings when there is a curved part on each side), n the normal of that ruling, constant along
+ * the segment, and y = y0 + v d t the rigid motion continuous with the bounding ruling. */
 typedef struct {
   double x[2], y[3], n[3];
   double vt;              /* ruling length at this s */
@@ -63,6 +75,15 @@ typedef struct {
 } cf_tile_point;
 cf_status cf_plan_tile_point(cf_plan *plan, cf_side side, double s, double t, double vfrac,
                              const cf_frame_point *fr, cf_tile_point *out);
+/* Whether s lies on a straight segment at t (on), and then the end s_end whose curved part fixes
+ * the segment's planes. */
+cf_status cf_plan_straight_at(cf_plan *plan, double s, double t, int *on, double *s_end);
+/* cf_plan_tile_point on a straight segment with the frame at its end s_end (fr_end, from
+ * cf_plan_straight_at) instead of the frame at s: y = y0(s_end) + (s - s_end) T + v d t, the
+ * same rigid motion for every s of the segment (no frame solver's error between its points).
+ * CF_EINVAL when s is on no straight segment. */
+cf_status cf_plan_planar_point(cf_plan *plan, cf_side side, double s, double t, double vfrac,
+                               const cf_frame_point *fr_end, cf_tile_point *out);
 
 #ifdef __cplusplus
 }

@@ -27,6 +27,7 @@ extern "C" {
   X(CF_EDESIGN, 10, "no thickness within the bounds and the budget reaches the design goal")  \
   X(CF_EANGLE, 11, "the fold angle exceeds its bound")                                       \
   X(CF_ECLOSE, 12, "the cells do not close: creases mismatch, a tile is not isometric or the group does not close") \
+  X(CF_ESTRAIGHT, 13, "a straight crease segment (kappa = kappa0 = 0) cannot be closed: the planes of its tiles from its two sides differ, or no curved part fixes them") \
   X(CF_EINVAL, -1, "invalid argument")                                                      \
   X(CF_ENOMEM, -2, "out of memory")                                                         \
   X(CF_EEXPR, -3, "invalid expression")                                                     \
@@ -47,7 +48,7 @@ const char *cf_strerror(cf_status status);
 /* Nonzero for codes that mean "this state is not an isometric fold" (exit code 3 in the CLI). */
 int cf_status_is_domain(cf_status status);
 
-/* The short name of a status in CSV files: ok, kappa, flat, cross, miss, tangent, inflect, ... */
+/* The short name of a status in CSV files: ok, kappa, flat, cross, miss, tangent, inflect, ..., straight */
 const char *cf_status_name(cf_status st);
 
 #ifdef __cplusplus

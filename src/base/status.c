@@ -31,6 +31,7 @@ const char *cf_status_name(cf_status status)
   case CF_EDESIGN: return "design";
   case CF_EANGLE: return "angle";
   case CF_ECLOSE: return "close";
+  case CF_ESTRAIGHT: return "straight";
   case CF_EINVAL: return "invalid";
   case CF_ENOMEM: return "nomem";
   case CF_EEXPR: return "expr";

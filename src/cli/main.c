@@ -595,7 +595,7 @@ static int cmd_energy(const args *a, cf_problem *p, cf_plan *plan)
   cf_plan_energy(plan, t, &e);
   if (e.status != CF_OK) return report_energy_failure(a->file, &e);
   if (a->json) {
-    char json[2048];
+    char json[4096];
     if (cf_energy_json(p, &e, t, json, sizeof json) != CF_OK) return EXIT_INTERNAL;
     printf("%s\n", json);
   } else {
@@ -605,6 +605,8 @@ static int cmd_energy(const args *a, cf_problem *p, cf_plan *plan)
       printf("%-5s tile (surface %d): energy %.17g  +- %.2g\n", cf_side_name(e.tile[i].side),
              e.tile[i].surface, e.tile[i].energy, e.tile[i].abserr);
     printf("total: %.17g  +- %.2g\n", e.total, e.abserr);
+    for (size_t k = 0; k < e.nstraight; k++)
+      printf("straight segment: s in [%.17g, %.17g], planar tiles, energy 0\n", e.straight[k][0], e.straight[k][1]);
     if (p->tile[0].h || p->tile[0].hx || p->tile[1].h || p->tile[1].hx)
       printf("thickness: left %s; right %s\n", cf_tile_thickness_model(&p->tile[0]), cf_tile_thickness_model(&p->tile[1]));
   }

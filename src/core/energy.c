@@ -47,6 +47,18 @@ struct cf_plan {
   cf_qnode cur[2];     /* the node of the last evaluation, per side */
   cf_qnode pan[2][64]; /* the nodes of the current panel's n-point rule */
   double hx_err;       /* sheet thickness: the largest relative error estimate of a ruling mean */
+  /* straight segments (kappa = kappa0 = 0 on an interval) at seg_t: found by every energy
+   * evaluation, kept for the tile points of a mesh at the same t (seg_valid: the list is current) */
+  size_t nseg;
+  struct straight_seg {
+    double s[2];        /* ends; s[0] == s[1]: a zero at a crease end (no segment, an open end) */
+    int curved[2];      /* a curved part lies beyond this end */
+    double gamma[2];    /* the curved parts' limits of gamma at the ends */
+    double alpha[2][2]; /* [end][side]: the limits of each tile's ruling angle there */
+    double phi;         /* int tau ds over the segment: how far the Frenet frame turns about T */
+  } seg[CF_MAX_STRAIGHT];
+  int seg_valid;
+  double seg_t;
 };
 
 /* The inputs of the reference crease; a constant kappa0 counts by value, an expression by
@@ -286,8 +298,19 @@ static cf_status single(cf_plan *pl, cf_side side, double s, double t, cf_crease
   return geom(pl, side, cp, x0, th, g);
 }
 
+static cf_status planar_point(cf_plan *pl, cf_side side, double s, double t, double vfrac,
+                              const cf_frame_point *fr, int fr_at_end, cf_tile_point *out, int *planar);
+
 cf_status cf_plan_integrand(cf_plan *plan, cf_side side, double s, double t, double *f, double *vt)
 {
+  int planar;
+  cf_tile_point tp;
+  cf_status pst = planar_point(plan, side, s, t, 1.0, NULL, 0, &tp, &planar);
+  if (pst != CF_OK || planar) {
+    if (pst == CF_OK) *f = 0.0; /* a planar tile: no curvature, no energy */
+    if (pst == CF_OK && vt) *vt = tp.vt;
+    return pst;
+  }
   cf_crease_point cp;
   double x0[2];
   side_geom g;
@@ -375,6 +398,8 @@ static cf_status collect_knots(const cf_problem *p, cf_side side, double **out, 
   return CF_OK;
 }
 
+static cf_status find_kinks(cf_plan *pl, cf_side side, double lo, double hi, int olo, int ohi);
+
 static cf_status gl_table(int n, double **x, double **w)
 {
   gsl_integration_glfixed_table *tb = gsl_integration_glfixed_table_alloc((size_t)n);
@@ -451,6 +476,7 @@ cf_status cf_plan_update(cf_plan *pl)
     memcpy(pl->refkey, key, sizeof key);
     pl->ref_t = p->t;
   }
+  pl->seg_valid = 0; /* the straight segments are found anew */
   for (int i = 0; i < 2; i++) {
     pl->closed[i] = integrand_is_constant(p, (cf_side)i);
     pl->multi[i] = needs_kinks(p, (cf_side)i);
@@ -482,23 +508,26 @@ void cf_plan_free(cf_plan *pl)
 }
 
 /* ---------------------------------------------------------------- kinks */
-/* Sample s, and where the hit piece changes, bisect to the switch point, to rounding (a switch
- * where the ruling's length jumps -- a boundary that is not convex -- puts a jump in the
- * integrand, whose panel end must be exact; where it is continuous, 1e-10 would do).  The
- * bisection needs the hit piece only, not the integrand: half of an evaluation's cost. */
-static cf_status find_kinks(cf_plan *pl, cf_side side)
+/* Sample s on [lo, hi], and where the hit piece changes, bisect to the switch point, to rounding
+ * (a switch where the ruling's length jumps -- a boundary that is not convex -- puts a jump in
+ * the integrand, whose panel end must be exact; where it is continuous, 1e-10 would do).  The
+ * bisection needs the hit piece only, not the integrand: half of an evaluation's cost.  An open
+ * end (olo, ohi: the end of a straight segment, where kappa = 0 and the rulings exist only as a
+ * limit) is not sampled: the search starts at the first sample inside, so a switch closer to
+ * that end than (hi - lo)/K is not split (its panel converges by bisection all the same). */
+static cf_status find_kinks(cf_plan *pl, cf_side side, double lo, double hi, int olo, int ohi)
 {
-  const cf_crease *c = &pl->p->crease;
   int K = pl->p->quad.kink_samples;
   unsigned mask = 1u << side;
   size_t n = 0, prev = 0, pc[2];
-  double sprev = c->s1, f[2];
-  for (int i = 0; i <= K; i++) {
-    double s = i == K ? c->s2 : c->s1 + (c->s2 - c->s1) * i / K;
+  double sprev = lo, f[2];
+  int first = olo ? 1 : 0, last = ohi ? K - 1 : K;
+  for (int i = first; i <= last; i++) {
+    double s = i == K ? hi : lo + (hi - lo) * i / K;
     cf_status st = eval_at(pl, mask, s, f, pc);
     if (st != CF_OK) return st;
     if (i == 0 || i == K) pl->end_vt[i == K][side] = pl->last_vt[side]; /* for corner detection */
-    if (i > 0 && pc[side] != prev && n < MAX_KINKS) {
+    if (i > first && pc[side] != prev && n < MAX_KINKS) {
       double a = sprev, b = s;
       for (int it = 0; it < 200 && b - a > 4e-16 * (fabs(a) + fabs(b)); it++) {
         double mid = 0.5 * (a + b);
@@ -691,18 +720,23 @@ static double gsl_cb(double s, void *data)
   return f[pl->side];
 }
 
-/* The integrals of the open (non-constant) sides over [s1, s2], split at every kink and knot. */
-static cf_status integrate_open(cf_plan *pl, unsigned open, cf_energy *e)
+/* The integrals of the open (non-constant) sides over one curved interval [lo, hi] (the whole
+ * crease unless it has straight segments), split at every kink and knot, added to res and err
+ * (without Em/24); olo, ohi: an end of a straight segment, where the integrand is a limit and
+ * is never evaluated. */
+static cf_status integrate_range(cf_plan *pl, unsigned open, double lo, double hi, int olo, int ohi,
+                                 double res[2], double err[2], int *panels, size_t nk[2], cf_energy *e,
+                                 int *corner_seen)
 {
   const cf_problem *p = pl->p;
-  const cf_crease *c = &p->crease;
   double f[2];
   for (int side = 0; side < 2; side++) {
     pl->nkinks[side] = 0;
     if ((open & (1u << side)) && pl->multi[side]) {
-      cf_status st = find_kinks(pl, (cf_side)side);
+      cf_status st = find_kinks(pl, (cf_side)side, lo, hi, olo, ohi);
       if (st != CF_OK) return st;
     }
+    nk[side] += pl->nkinks[side];
   }
   /* the ends are outside every Gauss node: check that the fold exists there too (the kink
    * search samples them already) */
@@ -713,47 +747,47 @@ static cf_status integrate_open(cf_plan *pl, unsigned open, cf_energy *e)
     /* the kink search has evaluated its sides at both ends already */
     unsigned ends = open & ~((pl->multi[0] ? 1u : 0u) | (pl->multi[1] ? 2u : 0u));
     if (ends) {
-      cf_status st = eval_at(pl, ends, c->s1, f, NULL);
+      cf_status st = CF_OK;
+      if (!olo) st = eval_at(pl, ends, lo, f, NULL);
       for (int side = 0; side < 2; side++)
         if (ends & (1u << side)) pl->end_vt[0][side] = pl->last_vt[side];
-      if (st == CF_OK) st = eval_at(pl, ends, c->s2, f, NULL);
+      if (st == CF_OK && !ohi) st = eval_at(pl, ends, hi, f, NULL);
       for (int side = 0; side < 2; side++)
         if (ends & (1u << side)) pl->end_vt[1][side] = pl->last_vt[side];
       if (st != CF_OK) return st;
     }
-    double scale = c->s2 - c->s1;
+    double scale = p->crease.s2 - p->crease.s1;
     for (int side = 0; side < 2; side++)
       if (open & (1u << side)) {
-        corner_lo |= pl->end_vt[0][side] <= 1e-9 * scale;
-        corner_hi |= pl->end_vt[1][side] <= 1e-9 * scale;
+        corner_lo |= !olo && pl->end_vt[0][side] <= 1e-9 * scale;
+        corner_hi |= !ohi && pl->end_vt[1][side] <= 1e-9 * scale;
       }
   }
   size_t nb = 0;
-  pl->brk[nb++] = c->s1;
-  pl->brk[nb++] = c->s2;
+  pl->brk[nb++] = lo;
+  pl->brk[nb++] = hi;
   for (int side = 0; side < 2; side++) {
     if (!(open & (1u << side))) continue;
     for (size_t i = 0; i < pl->nkinks[side]; i++) pl->brk[nb++] = pl->kinks[side][i];
-    for (size_t i = 0; i < pl->nknots[side]; i++) pl->brk[nb++] = pl->knots[side][i];
+    for (size_t i = 0; i < pl->nknots[side]; i++)
+      if (pl->knots[side][i] > lo && pl->knots[side][i] < hi) pl->brk[nb++] = pl->knots[side][i];
   }
   qsort(pl->brk, nb, sizeof *pl->brk, cmp_double);
   size_t u = 0;
   for (size_t i = 0; i < nb; i++)
     if (u == 0 || pl->brk[i] > pl->brk[u - 1]) pl->brk[u++] = pl->brk[i];
   nb = u;
-  double res[2] = {0, 0}, err[2] = {0, 0};
-  int panels = 0;
   for (size_t i = 0; i + 1 < nb; i++) {
     double a = pl->brk[i], b = pl->brk[i + 1];
     if ((i == 0 && corner_lo) || (i + 2 == nb && corner_hi)) {
       cf_status st = tanh_sinh(pl, open, a, b, res, err);
       if (st != CF_OK) return st;
-      panels++;
+      (*panels)++;
       e->method = "tanh-sinh at a tile corner, gauss-legendre panels elsewhere";
       continue;
     }
     if (p->quad.method == CF_QUAD_GAUSS || pl->rec) {
-      cf_status st = gauss_adaptive(pl, open, a, b, res, err, &panels);
+      cf_status st = gauss_adaptive(pl, open, a, b, res, err, panels);
       if (st != CF_OK) return st;
       continue;
     }
@@ -788,6 +822,35 @@ static cf_status integrate_open(cf_plan *pl, unsigned open, cf_energy *e)
       err[side] += ee;
     }
   }
+  if (!corner_lo && !corner_hi && !*corner_seen)
+    e->method = p->quad.method == CF_QUAD_GAUSS      ? "gauss-legendre panels"
+                : p->quad.method == CF_QUAD_ADAPTIVE ? "gsl qag (Gauss-Kronrod 21)"
+                                                     : "cvodes quadrature";
+  else
+    *corner_seen = 1;
+  return CF_OK;
+}
+
+/* The integrals of the open (non-constant) sides over the curved parts of [s1, s2]: the whole
+ * crease, or the intervals between its straight segments (plan->seg), whose planar tiles store
+ * no energy. */
+static cf_status integrate_open(cf_plan *pl, unsigned open, cf_energy *e)
+{
+  const cf_problem *p = pl->p;
+  const cf_crease *c = &p->crease;
+  double res[2] = {0, 0}, err[2] = {0, 0};
+  int panels = 0, corner = 0;
+  size_t nk[2] = {0, 0};
+  double lo = c->s1;
+  int olo = 0;
+  cf_status st = CF_OK;
+  for (size_t k = 0; k <= pl->nseg && st == CF_OK; k++) {
+    double hi = k < pl->nseg ? pl->seg[k].s[0] : c->s2;
+    int ohi = k < pl->nseg;
+    if (hi > lo) st = integrate_range(pl, open, lo, hi, olo, ohi, res, err, &panels, nk, e, &corner);
+    if (k < pl->nseg) lo = pl->seg[k].s[1], olo = 1;
+  }
+  if (st != CF_OK) return st;
   double scale = p->modulus / 24.0;
   for (int side = 0; side < 2; side++) {
     if (!(open & (1u << side))) continue;
@@ -795,17 +858,233 @@ static cf_status integrate_open(cf_plan *pl, unsigned open, cf_energy *e)
     te->energy = scale * res[side];
     te->abserr = scale * err[side];
     if (p->quad.method == CF_QUAD_GAUSS || pl->rec) te->panels = panels;
-    te->nkinks = pl->nkinks[side];
+    te->nkinks = nk[side];
     if (!isfinite(te->energy) || !isfinite(te->abserr)) {
       pl->fail_side = (cf_side)side;
       return CF_ENONFINITE;
     }
   }
-  if (!corner_lo && !corner_hi)
-    e->method = p->quad.method == CF_QUAD_GAUSS      ? "gauss-legendre panels"
-                : p->quad.method == CF_QUAD_ADAPTIVE ? "gsl qag (Gauss-Kronrod 21)"
-                                                     : "cvodes quadrature";
   return CF_OK;
+}
+
+/* ---------------------------------------------------------------- straight segments */
+/* Where the folded crease is straight and was straight on the sheet (kappa = kappa0 = 0 on an
+ * interval; in design mode kappa = 0, since kappa0 = kappa sin(gamma)), each tile is planar: its
+ * two planes meet along the segment, their normals are the normals of the curved parts' last
+ * rulings on either side, and they store no energy (paper Sec. 3, the remark after eq.
+ * kappa0-1, and Fig. continuous_normal). */
+
+/* kappa = kappa0 = 0 exactly at s: no tolerance (a field that vanishes on an interval gives
+ * exact zeros there; one that only crosses zero is nonzero at the doubles next to its zero) */
+static int straight_at(const cf_crease *c, double s, double t)
+{
+  double k[3];
+  cf_field_eval(c->kappa, s, t, 0, k);
+  if (k[0] != 0.0) return 0;
+  if (c->gamma) return 1;
+  double k0[3];
+  cf_field_eval(c->kappa0, s, t, 0, k0);
+  return k0[0] == 0.0;
+}
+
+/* The end of a straight run between a, where the predicate holds, and b, where it does not:
+ * bisection on the exact predicate keeps that bracket, so it stops at the width of the rounding
+ * of s (4e-16 of |s1| + |s2|), and returns a, the last s seen to be straight.  Nothing but the
+ * representation of s limits it: the same argument as the boundary switch points (find_kinks).
+ * (A zero of high order that underflows, kappa = s^3 at |s| < 1e-108, counts as a zero there;
+ * that is below the stopping width unless the crease itself is that short.) */
+static double straight_end(const cf_crease *c, double a, double b, double t)
+{
+  double tol = 4e-16 * (fabs(c->s1) + fabs(c->s2));
+  for (int it = 0; it < 200 && fabs(b - a) > tol; it++) {
+    double mid = 0.5 * (a + b);
+    if (straight_at(c, mid, t))
+      a = mid;
+    else
+      b = mid;
+  }
+  return a;
+}
+
+/* int tau ds over [a, b]: exact for a constant tau, else Gauss-Legendre panels (the plan's n- and
+ * m-point rules) bisected until they agree to 1e-14 absolute */
+static cf_status tau_integral(cf_plan *pl, double a, double b, double t, double *phi)
+{
+  const cf_field *tau = pl->p->crease.tau;
+  double d[3];
+  if (cf_field_is_const_in_s(tau)) {
+    cf_field_eval(tau, a, t, 0, d);
+    *phi = d[0] * (b - a);
+    return isfinite(*phi) ? CF_OK : CF_ENONFINITE;
+  }
+  double stack[BISECT_STACK][2], sum = 0;
+  int top = 0;
+  stack[top][0] = a, stack[top][1] = b, top++;
+  while (top > 0) {
+    top--;
+    double lo = stack[top][0], hi = stack[top][1], m = 0.5 * (lo + hi), hl = 0.5 * (hi - lo), qn = 0, qm = 0;
+    for (int i = 0; i < pl->n; i++) cf_field_eval(tau, m + hl * pl->xn[i], t, 0, d), qn += pl->wn[i] * d[0];
+    for (int i = 0; i < pl->m; i++) cf_field_eval(tau, m + hl * pl->xm[i], t, 0, d), qm += pl->wm[i] * d[0];
+    qn *= hl, qm *= hl;
+    if (!isfinite(qn) || !isfinite(qm)) return CF_ENONFINITE;
+    if (fabs(qn - qm) <= 1e-14 || top + 2 > BISECT_STACK || hi - lo < 1e-12 * (fabs(lo) + fabs(hi) + 1)) {
+      sum += qn;
+    } else {
+      stack[top][0] = m, stack[top][1] = hi, top++;
+      stack[top][0] = lo, stack[top][1] = m, top++;
+    }
+  }
+  *phi = sum;
+  return CF_OK;
+}
+
+/* The curved part's limits at the end sE of a straight segment, from the side dir (+1: the curved
+ * part is at s > sE): gamma from sE + dir delta and sE + 2 dir delta, delta = 2^-20 of the
+ * crease, Richardson's 2 g(delta) - g(2 delta) (error O(delta^2) ~ 1e-12; gamma comes from
+ * kappa0/kappa, a ratio without cancellation however small both are); the ruling angles from
+ * three points H, 2H, 3H inside (H = 1/64 of the curved part), extrapolated quadratically
+ * (3 a1 - 3 a2 + a3): closer in, gamma' / kappa loses its digits to cancellation (the rulings of a
+ * crease about to straighten are ill-conditioned), so the bounding ruling of the mesh is an
+ * extrapolation to about H^3, not a value to rounding. */
+static cf_status straight_limits(cf_plan *pl, double sE, double dir, double len, double t, double *gamma,
+                                 double alpha[2])
+{
+  const cf_problem *p = pl->p;
+  const cf_crease *c = &p->crease;
+  double delta = ldexp(c->s2 - c->s1, -20);
+  if (delta > 0.25 * len) delta = 0.25 * len;
+  double g[2];
+  cf_crease_point cp;
+  for (int k = 0; k < 2; k++) {
+    double s = sE + dir * (k + 1) * delta;
+    cf_status st = cf_crease_eval(c, s, t, &cp);
+    if (st != CF_OK) {
+      pl->fail_s = s;
+      return st;
+    }
+    g[k] = cp.gamma;
+  }
+  *gamma = 2 * g[0] - g[1];
+  double H = len / 64, a[3][2];
+  for (int k = 0; k < 3; k++) {
+    double s = sE + dir * (k + 1) * H;
+    cf_status st = cf_crease_eval(c, s, t, &cp);
+    if (st != CF_OK) {
+      pl->fail_s = s;
+      return st;
+    }
+    for (int side = 0; side < 2; side++) {
+      cf_ruling r;
+      cf_ruling_eval(&cp, cf_side_surface(p->branch, (cf_side)side), &r);
+      a[k][side] = r.alpha;
+    }
+  }
+  for (int side = 0; side < 2; side++) alpha[side] = 3 * a[0][side] - 3 * a[1][side] + a[2][side];
+  return CF_OK;
+}
+
+/* The straight segments of the crease at t into pl->seg: kink_samples + 1 samples of the exact
+ * predicate, each run's ends bisected to rounding (straight_end); the curved parts' limits at
+ * each end; and whether each segment closes.  A run of one sample that bisects to a single
+ * point is an isolated zero (an inflection with matching zeros): inside the crease it is
+ * integrated through as before; at a crease end it is kept as an empty segment, an end that the
+ * quadrature does not evaluate.  A segment shorter than the sample spacing can be missed: a
+ * quadrature node inside it then fails as `inflect`. */
+static cf_status find_straight(cf_plan *pl, double t)
+{
+  const cf_problem *p = pl->p;
+  const cf_crease *c = &p->crease;
+  pl->nseg = 0;
+  pl->seg_valid = 0;
+  pl->seg_t = t;
+  double d[3];
+  if (cf_field_is_const_in_s(c->kappa)) {
+    cf_field_eval(c->kappa, c->s1, t, 0, d);
+    if (d[0] != 0.0) { /* the common case, and every crease of constant nonzero curvature */
+      pl->seg_valid = 1;
+      return CF_OK;
+    }
+  }
+  if (c->kappa0 && cf_field_is_const_in_s(c->kappa0)) {
+    cf_field_eval(c->kappa0, c->s1, t, 0, d);
+    if (d[0] != 0.0) {
+      pl->seg_valid = 1;
+      return CF_OK;
+    }
+  }
+  int K = p->quad.kink_samples;
+  unsigned char flag[MAX_KINKS + 1];
+  double sk[MAX_KINKS + 1];
+  for (int i = 0; i <= K; i++) {
+    sk[i] = i == K ? c->s2 : c->s1 + (c->s2 - c->s1) * i / K;
+    flag[i] = (unsigned char)straight_at(c, sk[i], t);
+  }
+  for (int i = 0; i <= K; i++) {
+    if (!flag[i] || (i > 0 && flag[i - 1])) continue;
+    int j = i;
+    while (j < K && flag[j + 1]) j++;
+    double sa = i == 0 ? c->s1 : straight_end(c, sk[i], sk[i - 1], t);
+    double sb = j == K ? c->s2 : straight_end(c, sk[j], sk[j + 1], t);
+    if (sa == c->s1 && sb == c->s2) {
+      pl->fail_side = CF_LEFT;
+      pl->fail_s = c->s1;
+      return CF_ESTRAIGHT; /* straight throughout: nothing fixes the angle of the two planes */
+    }
+    if (!(sb > sa) && sa != c->s1 && sb != c->s2) continue; /* an isolated zero inside */
+    if (pl->nseg == CF_MAX_STRAIGHT) {
+      pl->fail_side = CF_LEFT;
+      pl->fail_s = sa;
+      return CF_EINVAL;
+    }
+    struct straight_seg *g = &pl->seg[pl->nseg++];
+    memset(g, 0, sizeof *g);
+    g->s[0] = sa, g->s[1] = sb;
+    g->curved[0] = sa > c->s1, g->curved[1] = sb < c->s2;
+    i = j;
+  }
+  /* the limits need each curved part's extent: from the previous segment (or s1) to the next */
+  for (size_t k = 0; k < pl->nseg; k++) {
+    struct straight_seg *g = &pl->seg[k];
+    for (int end = 0; end < 2; end++) {
+      if (!g->curved[end]) continue;
+      double other = end == 0 ? (k > 0 ? pl->seg[k - 1].s[1] : c->s1) : (k + 1 < pl->nseg ? pl->seg[k + 1].s[0] : c->s2);
+      double len = fabs(g->s[end] - other);
+      cf_status st = straight_limits(pl, g->s[end], end == 0 ? -1.0 : 1.0, len, t, &g->gamma[end], g->alpha[end]);
+      if (st != CF_OK) {
+        pl->fail_side = CF_LEFT;
+        return st;
+      }
+    }
+    cf_status st = tau_integral(pl, g->s[0], g->s[1], t, &g->phi);
+    if (st != CF_OK) {
+      pl->fail_side = CF_LEFT, pl->fail_s = g->s[0];
+      return st;
+    }
+    if (g->curved[0] && g->curved[1]) {
+      /* In the Frenet frame (P, B) at s_a the frame at s_b is turned by phi about T, so surface
+       * 1's normal cos(g) p + sin(g) b arrives at the angle g_b + phi and surface 2's
+       * -cos(g) p + sin(g) b at g_b - phi: each tile's plane closes when its angle equals g_a
+       * (mod 2 pi), that is g_a = g_b and phi = 0 (mod 2 pi). */
+      double mis[3] = {0, fabs(remainder(g->gamma[0] - g->gamma[1] - g->phi, 2 * CF_PI)),
+                       fabs(remainder(g->gamma[0] - g->gamma[1] + g->phi, 2 * CF_PI))};
+      for (int side = 0; side < 2; side++)
+        if (!(mis[cf_side_surface(p->branch, (cf_side)side)] <= CF_STRAIGHT_TOL)) {
+          pl->fail_side = (cf_side)side;
+          pl->fail_s = g->s[0];
+          return CF_ESTRAIGHT;
+        }
+    }
+  }
+  pl->seg_valid = 1;
+  return CF_OK;
+}
+
+/* The straight segment that holds s (inclusive), or NULL */
+static const struct straight_seg *seg_at(const cf_plan *pl, double s)
+{
+  for (size_t k = 0; k < pl->nseg; k++)
+    if (s >= pl->seg[k].s[0] && s <= pl->seg[k].s[1]) return &pl->seg[k];
+  return NULL;
 }
 
 cf_status cf_plan_energy(cf_plan *pl, double t, cf_energy *e)
@@ -831,6 +1110,14 @@ cf_status cf_plan_energy(cf_plan *pl, double t, cf_energy *e)
     st = cf_refcrease_update(pl->ref, c, t);
     if (st == CF_OK) pl->ref_t = t;
   }
+  if (st == CF_OK) st = find_straight(pl, t);
+  if (st == CF_OK)
+    for (size_t k = 0; k < pl->nseg; k++)
+      if (pl->seg[k].s[1] > pl->seg[k].s[0]) {
+        e->straight[e->nstraight][0] = pl->seg[k].s[0];
+        e->straight[e->nstraight][1] = pl->seg[k].s[1];
+        e->nstraight++;
+      }
   unsigned open = 0;
   for (int side = 0; side < 2 && st == CF_OK; side++) {
     cf_tile_energy *te = &e->tile[side];
@@ -899,9 +1186,88 @@ cf_status cf_plan_record(cf_plan *pl, double t, int nodes, cf_qnodes rec[2], cf_
   return st;
 }
 
+/* The plan's straight segments at t: those of the last energy at t, else found anew */
+static cf_status segments_at(cf_plan *pl, double t)
+{
+  if (pl->ref_depends_on_t && t != pl->ref_t) {
+    cf_status st = cf_refcrease_update(pl->ref, &pl->p->crease, t);
+    if (st != CF_OK) return st;
+    pl->ref_t = t;
+  }
+  if (!pl->seg_valid || pl->seg_t != t) return find_straight(pl, t);
+  return CF_OK;
+}
+
+cf_status cf_plan_straight_at(cf_plan *pl, double s, double t, int *on, double *s_end)
+{
+  *on = 0;
+  cf_status st = segments_at(pl, t);
+  if (st != CF_OK) return st;
+  const struct straight_seg *g = seg_at(pl, s);
+  if (g) {
+    *on = 1;
+    *s_end = g->s[g->curved[0] ? 0 : 1];
+  }
+  return CF_OK;
+}
+
+/* A point of a planar tile on a straight segment (planar = 1), or planar = 0 when s is on no
+ * straight segment.  fr: the frame at s, or (fr_at_end) at the segment's bounding end s_E. */
+static cf_status planar_point(cf_plan *pl, cf_side side, double s, double t, double vfrac,
+                              const cf_frame_point *fr, int fr_at_end, cf_tile_point *out, int *planar)
+{
+  *planar = 0;
+  cf_status st0 = segments_at(pl, t);
+  if (st0 != CF_OK) return st0;
+  const struct straight_seg *g = seg_at(pl, s);
+  if (!g) return CF_OK;
+  *planar = 1;
+  const cf_problem *p = pl->p;
+  int E = g->curved[0] ? 0 : 1; /* the end whose curved part gives the plane */
+  double alpha = g->alpha[E][side];
+  if (g->curved[0] && g->curved[1] && g->s[1] > g->s[0])
+    alpha = g->alpha[0][side] + (g->alpha[1][side] - g->alpha[0][side]) * (s - g->s[0]) / (g->s[1] - g->s[0]);
+  double x0[2], th;
+  cf_refcrease_eval(pl->ref, s, x0, &th);
+  double ct = cos(th), sn = sin(th), ca = cos(alpha), sa = sin(alpha), d = cf_side_direction(p->branch, side);
+  double e[2] = {ca * ct + sa * sn, ca * sn - sa * ct}, w[2] = {d * e[0], d * e[1]}, vt;
+  size_t piece;
+  cf_status st = cf_boundary_hit_id(&p->tile[side].boundary, x0, w, &vt, &piece);
+  if (st != CF_OK) return st;
+  double v = vfrac * vt;
+  out->vt = vt;
+  out->x[0] = x0[0] + v * w[0];
+  out->x[1] = x0[1] + v * w[1];
+  out->lambda2 = 0.0;
+  if (fr) {
+    /* the Frenet frame at the bounding end s_E: given, or (p, b) at s turned by int_s^{s_E} tau
+     * about T (T is constant on the segment) */
+    double phi = 0, sE = g->s[E], y0[3];
+    if (!fr_at_end) {
+      st = s <= sE ? tau_integral(pl, s, sE, t, &phi) : tau_integral(pl, sE, s, t, &phi);
+      if (st != CF_OK) return st;
+      if (s > sE) phi = -phi;
+    }
+    for (int i = 0; i < 3; i++) y0[i] = fr_at_end ? fr->y[i] + (s - sE) * fr->T[i] : fr->y[i];
+    double cf = cos(phi), sf = sin(phi), cg = cos(g->gamma[E]), sg = sin(g->gamma[E]);
+    double sgn = cf_side_surface(p->branch, side) == 1 ? 1.0 : -1.0;
+    for (int i = 0; i < 3; i++) {
+      double pE = cf * fr->p[i] + sf * fr->b[i], bE = -sf * fr->p[i] + cf * fr->b[i];
+      double n = sgn * cg * pE + sg * bE;
+      double nxT = sg * pE - sgn * cg * bE; /* n x T */
+      out->n[i] = n;
+      out->y[i] = y0[i] + v * d * (ca * fr->T[i] - sa * nxT);
+    }
+  }
+  return CF_OK;
+}
+
 cf_status cf_plan_tile_point(cf_plan *pl, cf_side side, double s, double t, double vfrac,
                              const cf_frame_point *fr, cf_tile_point *out)
 {
+  int planar;
+  cf_status pst = planar_point(pl, side, s, t, vfrac, fr, 0, out, &planar);
+  if (pst != CF_OK || planar) return pst;
   cf_crease_point cp;
   double x0[2];
   side_geom g;
@@ -928,4 +1294,12 @@ cf_status cf_plan_tile_point(cf_plan *pl, cf_side side, double s, double t, doub
     }
   }
   return CF_OK;
+}
+
+cf_status cf_plan_planar_point(cf_plan *pl, cf_side side, double s, double t, double vfrac,
+                               const cf_frame_point *fr_end, cf_tile_point *out)
+{
+  int planar;
+  cf_status st = planar_point(pl, side, s, t, vfrac, fr_end, 1, out, &planar);
+  return st == CF_OK && !planar ? CF_EINVAL : st;
 }

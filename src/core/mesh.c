@@ -161,14 +161,31 @@ cf_status cf_mesh_build(cf_plan *plan, const cf_problem *p, double t, size_t ns,
   const cf_crease *c = &p->crease;
   cf_status st = cf_mesh_alloc(m, ns, nv, 1);
   if (st != CF_OK) return st;
-  double *s = calloc(ns + 1, sizeof *s);
-  cf_frame_point *fr = calloc(ns + 1, sizeof *fr);
+  double *s = calloc(ns + 1, sizeof *s), *send = calloc(ns + 1, sizeof *send);
+  cf_frame_point *fr = calloc(ns + 1, sizeof *fr), *frend = calloc(ns + 1, sizeof *frend);
+  size_t *which = calloc(ns + 1, sizeof *which), nend = 0; /* a straight segment's point: its end's frame */
   cf_frame *frame = NULL;
   st = CF_ENOMEM;
-  if (!s || !fr) goto out;
+  if (!s || !fr || !send || !frend || !which) goto out;
   for (size_t i = 0; i <= ns; i++) s[i] = i == ns ? c->s2 : c->s1 + (c->s2 - c->s1) * (double)i / (double)ns;
   if ((st = cf_frame_alloc(c, &p->frame, &frame)) != CF_OK) goto out;
   if ((st = cf_frame_solve(frame, t, ns + 1, s, fr)) != CF_OK) goto out;
+  /* the points on straight segments: planar tiles, placed by the frame at the segment's bounding
+   * end (one rigid motion per tile and segment); the ends increase with i, so the list is sorted */
+  for (size_t i = 0; i <= ns; i++) {
+    int on;
+    double se;
+    which[i] = (size_t)-1;
+    if ((st = cf_plan_straight_at(plan, s[i], t, &on, &se)) != CF_OK) {
+      if (fail_side) *fail_side = CF_LEFT;
+      if (fail_s) *fail_s = s[i];
+      goto out;
+    }
+    if (!on) continue;
+    if (nend == 0 || send[nend - 1] != se) send[nend++] = se;
+    which[i] = nend - 1;
+  }
+  if (nend && (st = cf_frame_solve(frame, t, nend, send, frend)) != CF_OK) goto out;
   double nL[3] = {0}, tR[3] = {0};
   for (int side = 0; side < 2; side++) {
     for (size_t i = 0; i <= ns; i++) {
@@ -180,7 +197,9 @@ cf_status cf_mesh_build(cf_plan *plan, const cf_problem *p, double t, size_t ns,
       }
       for (size_t j = 0; j <= nv; j++) {
         cf_tile_point tp;
-        st = cf_plan_tile_point(plan, (cf_side)side, s[i], t, (double)j / (double)nv, &fr[i], &tp);
+        st = which[i] != (size_t)-1
+                 ? cf_plan_planar_point(plan, (cf_side)side, s[i], t, (double)j / (double)nv, &frend[which[i]], &tp)
+                 : cf_plan_tile_point(plan, (cf_side)side, s[i], t, (double)j / (double)nv, &fr[i], &tp);
         if (st != CF_OK) {
           if (fail_side) *fail_side = (cf_side)side;
           if (fail_s) *fail_s = s[i];
@@ -203,7 +222,8 @@ cf_status cf_mesh_build(cf_plan *plan, const cf_problem *p, double t, size_t ns,
           tw[4] = p->modulus * hh * hh * hh / 24.0 * tp.lambda2;
           if (i == ns / 2 && nv >= 1) {
             cf_tile_point t1;
-            st = cf_plan_tile_point(plan, CF_RIGHT, s[i], t, 1.0, &fr[i], &t1);
+            st = which[i] != (size_t)-1 ? cf_plan_planar_point(plan, CF_RIGHT, s[i], t, 1.0, &frend[which[i]], &t1)
+                                        : cf_plan_tile_point(plan, CF_RIGHT, s[i], t, 1.0, &fr[i], &t1);
             if (st != CF_OK) goto out;
             for (int q = 0; q < 3; q++) tR[q] = t1.y[q] - tp.y[q];
           }
@@ -253,6 +273,9 @@ out:
   cf_frame_free(frame);
   free(s);
   free(fr);
+  free(send);
+  free(frend);
+  free(which);
   if (st != CF_OK) cf_mesh_clear(m);
   return st;
 }

@@ -17,7 +17,7 @@
 
 
 static const cf_status scan_causes[] = {CF_EKAPPA, CF_EFLAT, CF_ECROSS, CF_EMISS, CF_ETANGENT,
-                                        CF_EINFLECT, CF_EINVAL, CF_EQUAD, CF_ENONFINITE, CF_ESOLVER};
+                                        CF_EINFLECT, CF_ESTRAIGHT, CF_EINVAL, CF_EQUAD, CF_ENONFINITE, CF_ESOLVER};
 #define NCAUSES (sizeof scan_causes / sizeof scan_causes[0])
 
 cf_status cf_write_scan_json(const cf_scan *r, const char *problem, const char *const *sets,
@@ -153,13 +153,14 @@ static const char *cause_label(cf_status st)
   case CF_EMISS: return "ruling misses boundary";
   case CF_ETANGENT: return "tangent surface";
   case CF_EINFLECT: return "kappa = 0";
+  case CF_ESTRAIGHT: return "straight segment does not close";
   default: return "invalid or failed";
   }
 }
 static const char *cause_color(size_t c)
 {
   static const char *colors[] = {"#3b3b3b", "#bdbdbd", "#8c8c8c", "#a6761d", "#7570b3", "#e7298a",
-                                 "#ff00ff", "#ff00ff", "#ff00ff", "#ff00ff"};
+                                 "#1b9e77", "#ff00ff", "#ff00ff", "#ff00ff", "#ff00ff"};
   return colors[c];
 }
 
