@@ -74,6 +74,21 @@ expect 3 'flat state' "the flat state is reported" -- energy "$A" --t 0
 expect 3 'does not reach the tile boundary.*right tile at s=' "a ruling that misses its boundary is reported" -- energy "$A" --set tiles.right.boundary.circle.radius=0.8
 expect 3 'kappa = 0.*s=0.5' "an inflection without matching zeros is reported" -- energy "$A" --set 'crease.folded.kappa=s - 0.5' --set crease.s=[0.5,1] --set crease.reference.kappa0=0.1
 
+# straight crease segments (kappa = kappa0 = 0 on an interval): planar tiles with no energy
+ST="$PROBLEMS/straight.yaml"
+expect 0 'straight segment: s in \[-1, 0\], planar tiles, energy 0' "energy reports a straight segment" -- energy "$ST"
+expect 0 '"straight":\[\[-1,0\]\]\}$' "energy --json reports the segment as [s_a, s_b]" -- energy --json "$ST"
+ok "[ \"\$($CF energy --json "$PROBLEMS/annulus.yaml" | grep -c straight)\" = 0 ]" "a crease without straight segments has no straight key"
+Q='max(abs(s) - 0.25, 0)'
+expect 3 'straight crease segment .*cannot be closed.*left tile at s=-0.25' "a segment whose planes differ on its two sides exits 3 naming s" -- energy "$ST" \
+  --set "crease.reference.kappa0=if(s < 0, 0.6, 0.4)*$Q^3" --set "crease.folded.kappa=1.2*$Q^3" --set "crease.folded.tau=0.3*$Q^3"
+expect 3 'straight crease segment .*at s=-1' "a crease straight throughout exits 3" -- energy "$ST" --set crease.reference.kappa0=0 --set crease.folded.kappa=0
+expect 0 'wrote .*shape.fold' "shape writes a crease with a straight segment" -- shape "$ST" --out "$T/straight" --ns 16 --nv 4
+ok "[ -s $T/straight/flat.vtp ] && [ -s $T/straight/folded.vtp ] && [ -s $T/straight/folded.obj ] && [ -s $T/straight/shape.fold ] && [ -s $T/straight/pattern.svg ]" \
+  "the straight segment's shape files exist"
+ok "$PY -c 'import json; d=json.load(open(\"$T/straight/shape.fold\")); a=d[\"edges_assignment\"]; f=d[\"edges_foldAngle\"]; c=[f[i] for i in range(len(a)) if a[i] in \"MV\"]; assert len(c)==16 and all(x != 0 for x in c) and len(set(c[:8]))==1 and abs(abs(c[0])-120)<1e-6'" \
+  "shape.fold folds the whole crease; on the straight segment (its first 8 edges) at one angle, 120 degrees (n1.n2 = -1/2)"
+
 # invalid input: exit 2, FILE:LINE:COL or the key path, what is wrong and what was expected
 w() { printf '%s\n' "$2" > "$T/$1"; }
 base='material: {modulus: 1.0, thickness: 1.0}
