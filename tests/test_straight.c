@@ -159,6 +159,17 @@ static void check_mesh(const char *text, const char *const *sets, size_t nsets, 
           iso_ok = 0;
         }
       }
+    /* no triangle folds over on the sheet: every one counterclockwise (the planar tiles' lines,
+     * turning between two bounding rulings, do not cross) */
+    size_t flipped = 0;
+    for (size_t t = 0; t < m.nt; t++) {
+      const int *v = &m.tri[3 * t];
+      double ax = m.x[2 * v[1]] - m.x[2 * v[0]], ay = m.x[2 * v[1] + 1] - m.x[2 * v[0] + 1];
+      double bx = m.x[2 * v[2]] - m.x[2 * v[0]], by = m.x[2 * v[2] + 1] - m.x[2 * v[0] + 1];
+      if (!(ax * by - ay * bx > 0)) flipped++;
+    }
+    snprintf(msg, sizeof msg, "%s: every triangle is counterclockwise on the sheet (none folds over)", what);
+    check_int((long)flipped, 0, msg);
     snprintf(msg, sizeof msg, "%s: the planar tiles' edges keep their flat lengths (relative 1e-12; largest %.2g)",
              what, planar_len);
     check_abs(planar_len, 0, 1e-12, msg);
