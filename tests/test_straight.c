@@ -71,7 +71,7 @@ static double dot3(const double *a, const double *b) { return a[0] * b[0] + a[1]
  * n1.n2 = 2 sin^2 gamma - 1 = want_cos), and every edge as long as on the sheet: to rounding
  * on the planar tiles, elsewhere within the chord error of the curved tiles. */
 static void check_mesh(const char *text, const char *const *sets, size_t nsets, double sa, double sb, double want_cos,
-                       const char *what)
+                       size_t ns, const char *what)
 {
   cf_problem p;
   cf_diag d;
@@ -83,7 +83,7 @@ static void check_mesh(const char *text, const char *const *sets, size_t nsets, 
   cf_plan *plan = NULL;
   cf_mesh m;
   memset(&m, 0, sizeof m);
-  size_t ns = 64, nv = 8;
+  size_t nv = 8;
   cf_status st = cf_plan_alloc(&p, &plan);
   if (st == CF_OK) st = cf_mesh_build(plan, &p, p.t, ns, nv, &m, NULL, NULL);
   snprintf(msg, sizeof msg, "%s: the mesh is built", what);
@@ -281,16 +281,27 @@ int main(void)
       fclose(f);
     }
     check_true(text != NULL, "problems/straight.yaml is read");
-    if (text) check_mesh(text, NULL, 0, -1, 0, -0.5, "straight.yaml");
+    if (text) check_mesh(text, NULL, 0, -1, 0, -0.5, 64, "straight.yaml");
     free(text);
   }
   {
     /* line boundaries (not constant lengths) in the middle case, tau = 0 on the segment */
     const char *sets[] = {"tiles.left.boundary={line: {point: [0, 0.5], direction: [1, 0]}}",
                           "tiles.right.boundary={line: {point: [0, -0.5], direction: [1, 0]}}", BUMP("1")};
-    check_mesh(middle, sets, 2, -0.25, 0.25, -0.5, "curved, straight, curved");
+    check_mesh(middle, sets, 2, -0.25, 0.25, -0.5, 64, "curved, straight, curved");
     /* the frame turning by 2 pi on the segment (tau up to 2 pi^2) while the planes stay */
-    check_mesh(middle, sets, 3, -0.25, 0.25, -0.5, "curved, straight (frame turning 2 pi), curved");
+    check_mesh(middle, sets, 3, -0.25, 0.25, -0.5, 64, "curved, straight (frame turning 2 pi), curved");
+  }
+  {
+    /* ends that are no samples (s = -1.5 + 3i/64), found to within the bisection's width, while
+     * the mesh's grid (s = -1.5 + 3i/48) has points on the true ends -1/2 and 1/2: they belong
+     * to the segment, not to a curved part (where kappa = 0 would be an inflection) */
+    const char *sets[] = {"crease.s=[-1.5, 1.5]", "crease.reference.kappa0=0.8*max(abs(s) - 0.5, 0)^2",
+                          "crease.folded.kappa=1.6*max(abs(s) - 0.5, 0)^2", "crease.folded.tau=0.4*max(abs(s) - 0.5, 0)^2"};
+    check_int(scene_energy(middle, sets, 4, 0, &e), CF_OK, "a middle segment whose ends are no samples closes");
+    check_true(e.nstraight == 1 && fabs(e.straight[0][0] + 0.5) <= 1.2e-15 && fabs(e.straight[0][1] - 0.5) <= 1.2e-15,
+               "its ends are found within the bisection's width 4e-16 (|s1| + |s2|)");
+    check_mesh(middle, sets, 4, -0.5, 0.5, 2 * 0.25 - 1, 48, "ends between samples, grid points on them");
   }
   return check_summary();
 }

@@ -1079,11 +1079,18 @@ static cf_status find_straight(cf_plan *pl, double t)
   return CF_OK;
 }
 
-/* The straight segment that holds s (inclusive), or NULL */
+/* The straight segment that holds s (inclusive), or NULL.  An end is the last s seen straight,
+ * within the bisection's width w of the true end: an s beyond it by less than w that is straight
+ * too (a mesh's grid point on the true end) belongs to the segment. */
 static const struct straight_seg *seg_at(const cf_plan *pl, double s)
 {
-  for (size_t k = 0; k < pl->nseg; k++)
-    if (s >= pl->seg[k].s[0] && s <= pl->seg[k].s[1]) return &pl->seg[k];
+  const cf_crease *c = &pl->p->crease;
+  double w = 4e-16 * (fabs(c->s1) + fabs(c->s2));
+  for (size_t k = 0; k < pl->nseg; k++) {
+    const struct straight_seg *g = &pl->seg[k];
+    if (s >= g->s[0] && s <= g->s[1]) return g;
+    if (s >= g->s[0] - w && s <= g->s[1] + w && straight_at(c, s, pl->seg_t)) return g;
+  }
   return NULL;
 }
 
