@@ -61,10 +61,14 @@ FIGURES = [
      "buckled-cone.yaml", [], "shape", ["--ns", "16", "--nv", "4"]),
     ("rotation-rings", "Fig. cone buckling, Sec. 7", "a cone of four rings of eight cells (circle groups with a dilatation)",
      "rotation-rings.yaml", [], "shape", ["--ns", "16", "--nv", "2"]),
+    ("straight", "Fig. continuous_normal, Sec. 3", "planar regions (energy density 0) meeting at a straight crease segment "
+     "between two curved parts, bounded by their last rulings",
+     "straight.yaml", ["crease.s=[-1.5, 1.5]", "crease.reference.kappa0=1.5*max(abs(s) - 0.5, 0)^2",
+                       "crease.folded.kappa=3*max(abs(s) - 0.5, 0)^2", "crease.folded.tau=0.75*max(abs(s) - 0.5, 0)^2",
+                       "tiles.left.boundary={constant: {length: 0.5}}", "tiles.right.boundary={constant: {length: 0.5}}"],
+     "shape", ["--ns", "48", "--nv", "8"]),
 ]
 NOT_REPRODUCED = [
-    ("Fig. continuous_normal, Sec. 3", "planar regions meeting at a straight crease segment: a crease with kappa = 0 on "
-     "an interval is refused (exit 3) until straight segments are built (issue #22)"),
     ("Fig. general_case, Sec. 3", "two incompatible reference sheets joined at one folded crease: not a problem kind yet "
      "(issue #22)"),
     ("Figs. of the algorithms' schematics and formulas (Sec. 4-5)", "diagrams, not computed shapes"),
@@ -171,6 +175,8 @@ with tempfile.TemporaryDirectory() as T:
             run(args)
             shutil.copy(os.path.join(folder, "landscape.png"), os.path.join(out, name + ".png"))
         shown = ["curvefold"] + [a.replace(pdir, "problems").replace(folder, "DIR") for a in args]
+        # an override with spaces, braces or * is quoted as a shell needs it (not the snapshots' legend)
+        shown = [("'%s'" % a) if kind != "snapshots" and any(c in a for c in " {}*()[]") else a for a in shown]
         rows.append((name, fig, what, " ".join(shown)))
         print("gallery: %s.png (%s)" % (name, fig))
 
