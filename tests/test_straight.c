@@ -232,6 +232,15 @@ int main(void)
     check_true(e.nstraight == 1 && e.straight[0][0] == -1, "it starts at the crease's start");
     check_abs(e.straight[0][1], 0.3, 8e-16, "its end is found to rounding");
   }
+  /* design mode: gamma = pi/6 given, kappa0 = kappa sin(gamma) = 0.6 max(s, 0)^3 derived (and 0
+   * where kappa is): the same crease, the same segment; the reference crease is tabulated
+   * instead of evaluated, so 1e-12 */
+  {
+    const char *sets[] = {"crease.reference={gamma: 0.52359877559829887, start: [0, 0], heading_deg: 0}"};
+    check_int(file_energy(sets, 1, &e), CF_OK, "design mode: a straight segment folds");
+    check_true(e.nstraight == 1 && e.straight[0][0] == -1 && e.straight[0][1] == 0, "design mode finds the same segment");
+    check_rel(e.total, whole.total, 1e-12, "design mode stores the same energy as the sheet it designs");
+  }
   /* a crease that is straight throughout: nothing fixes the angle of its planes */
   {
     const char *sets[] = {"crease.reference.kappa0=0", "crease.folded.kappa=0"};
@@ -267,6 +276,11 @@ int main(void)
   check_int(scene_energy(middle, mismatch, 1, 0, &e), CF_ESTRAIGHT,
             "different kappa0/kappa on the two sides (gamma pi/6 and asin(1/3)) cannot close");
   check_true(e.fail_s == -0.25, "the failure names the segment's s");
+  const char *design_mismatch[] = {"crease.reference={gamma: \"if(s < 0, 0.5, 0.3)\", start: [0, 0], heading_deg: 0}"};
+  check_int(scene_energy(middle, design_mismatch, 1, 0, &e), CF_ESTRAIGHT,
+            "design mode: gamma 0.5 before the segment and 0.3 after it cannot close");
+  const char *design_match[] = {"crease.reference={gamma: \"if(s < 0, 0.5, 0.5)\", start: [0, 0], heading_deg: 0}"};
+  check_int(scene_energy(middle, design_match, 1, 0, &e), CF_OK, "design mode: the same gamma on both sides closes");
   check_true(cf_status_is_domain(CF_ESTRAIGHT) && strstr(cf_strerror(CF_ESTRAIGHT), "straight") != NULL &&
                  strcmp(cf_status_name(CF_ESTRAIGHT), "straight") == 0,
              "CF_ESTRAIGHT is a domain status (exit 3) named straight");

@@ -208,6 +208,8 @@ static cf_status ref_build(cf_refcrease *r, const cf_crease *c, double t)
       cf_crease_point p;
       if (c->gamma) {
         cf_status st = cf_crease_eval(c, sj, t, &p);
+        /* kappa = 0 (an inflection or a straight segment): kappa0 = kappa sin(gamma) = 0 exactly */
+        if (st == CF_EINFLECT) st = CF_OK, p.kappa0 = 0.0;
         if (st != CF_OK) return st;
         f[j] = p.kappa0;
       } else {
