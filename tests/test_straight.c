@@ -223,6 +223,17 @@ int main(void)
     check_int(file_energy(longer, 1, &e), CF_OK, "a longer straight segment folds");
     check_true(e.total == whole.total, "a longer planar part adds exactly nothing");
   }
+  /* the mirror: curved on [-1, 0), straight on [0, 1] (the segment at the crease's end) */
+  {
+    const char *sets[] = {"crease.reference.kappa0=0.6*max(-s, 0)^3", "crease.folded.kappa=1.2*max(-s, 0)^3",
+                          "crease.folded.tau=0.3*max(-s, 0)^3"};
+    const char *cutm[] = {sets[0], sets[1], sets[2], "crease.s=[-1, 0]"};
+    cf_energy m1, m2;
+    check_int(file_energy(sets, 3, &m1), CF_OK, "a straight segment at the crease's end folds");
+    check_true(m1.nstraight == 1 && m1.straight[0][0] == 0 && m1.straight[0][1] == 1, "the segment is s in [0, 1], exactly");
+    check_int(file_energy(cutm, 4, &m2), CF_OK, "the crease cut to its curved part s in [-1, 0] folds");
+    check_rel(m1.total, m2.total, 1e-12, "the energy is the curved part's alone (the segment at the end)");
+  }
   /* an end that is no sample: max(s - 0.3, 0) vanishes up to the double nearest 0.3, found by
    * bisection to its stopping width 4e-16 (|s1| + |s2|) = 8e-16 */
   {
@@ -296,6 +307,9 @@ int main(void)
     }
     check_true(text != NULL, "problems/straight.yaml is read");
     if (text) check_mesh(text, NULL, 0, -1, 0, -0.5, 64, "straight.yaml");
+    const char *sets[] = {"crease.reference.kappa0=0.6*max(-s, 0)^3", "crease.folded.kappa=1.2*max(-s, 0)^3",
+                          "crease.folded.tau=0.3*max(-s, 0)^3"};
+    if (text) check_mesh(text, sets, 3, 0, 1, -0.5, 64, "the segment at the crease's end");
     free(text);
   }
   {
