@@ -94,8 +94,8 @@ int main(void)
               "circle + line boundary matches Simpson split at the analytic switch points");
     check_int((long)e.tile[1].nkinks, 2, "both switches between the circle and the line are found");
     /* the switch points by regula falsi on the two pieces' gap: 65 samples, 84 Gauss nodes on the
-     * three panels and about 15 steps per switch (bisection to rounding took 47 each: 243 in all) */
-    if (m == 0) check_true(e.tile[1].evals <= 190, "the circle + line tile costs at most 190 evaluations (switch points by regula falsi)");
+     * three panels and 5 steps per switch (159 in all; bisection to rounding took 47 each: 243) */
+    if (m == 0) check_true(e.tile[1].evals <= 170, "the circle + line tile costs at most 170 evaluations (switch points by regula falsi)");
   }
 
   /* a jump: the ruling x = s (perpendicular to the straight crease) hits the segment y = 1 for s < 1
@@ -132,6 +132,75 @@ int main(void)
                   : "kappa = 2: the outer tile's closed form (1e-13)");
     }
     check_true(Ek[0] != Ek[1], "the two evaluations differ");
+    cf_plan_free(pl);
+    cf_problem_clear(&p);
+  }
+
+  /* a named parameter in an expression without s: a changed parameter is seen by the next
+   * evaluation (the expression's value kept for its t was the old parameter's: a scan over
+   * parameters.k gave the first point's energy everywhere; found by review) */
+  {
+    static const char *pk = "parameters: {k: 2}\n"
+                            "crease: {s: [0, 1.5707963267948966], reference: {kappa0: 1, start: [1, 0], heading_deg: 90},\n"
+                            "         folded: {kappa: \"k + 0*t\", tau: 0}}\n"
+                            "tiles: {left: {boundary: {circle: {center: [0, 0], radius: 0.5}}},\n"
+                            "        right: {boundary: {circle: {center: [0, 0], radius: 1.5}}}}\n";
+    cf_problem p;
+    cf_diag d;
+    cf_plan *pl = NULL;
+    cf_param prm;
+    check_int(cf_problem_parse(pk, strlen(pk), "pk", NULL, 0, &p, &d), CF_OK, "the annulus with kappa = k parses");
+    check_int(cf_param_resolve(&p, "parameters.k", &prm, &d), CF_OK, "parameters.k is a key");
+    check_int(cf_plan_alloc(&p, &pl), CF_OK, "its plan is made");
+    for (int k = 0; k < 3; k++) {
+      double kap = 2 + 0.5 * k, c = 1.5707963267948966 / 24;
+      cf_param_set(&p, &prm, kap);
+      cf_plan_update(pl);
+      cf_plan_energy(pl, 0, &e);
+      char what[160];
+      snprintf(what, sizeof what, "parameters.k = %g: the outer tile's closed form (kappa^2 - 1)/24 int log 1.5 ds (1e-13)", kap);
+      check_rel(e.tile[1].energy, c * (kap * kap - 1) * log(1.5), 1e-13, what);
+    }
+    cf_plan_free(pl);
+    cf_problem_clear(&p);
+  }
+
+  /* a tile corner at the crease's start with a rectangle's side through it: a straight crease
+   * entering the rectangle [0, 3] x [-1, 2] at 30 degrees, perpendicular rulings, so E = kappa^2
+   * area/24 (the areas by Simpson split at the corner's switch: 0.2165063509461094 and
+   * 0.3247595264191646 at kappa = 1.5).  The side x = 0 ties with the hit pieces at s = 0 (a hit
+   * just behind a ruling's start counts as v = 0): that switch is no switch, and splitting there
+   * left a sliver that failed as a quadrature error (found by review) */
+  {
+    static const char *rect = "crease: {s: [0, 2], reference: {kappa0: 0, start: [0, 0], heading_deg: 30}, folded: {kappa: 1.5, tau: 0}}\n"
+                              "tiles: {left:  {boundary: {polyline: {points: [[0, -1], [3, -1], [3, 2], [0, 2], [0, -1]]}}},\n"
+                              "        right: {boundary: {polyline: {points: [[0, -1], [3, -1], [3, 2], [0, 2], [0, -1]]}}}}\n";
+    cf_status st = scene_energy(rect, NULL, 0, 0, &e);
+    check_int(st, CF_OK, "a crease entering a rectangle at its side folds (no quadrature failure at the corner)");
+    check_rel(e.tile[0].energy, 0.2165063509461094, 1e-12, "the rectangle's left part: kappa^2 area/24 (1e-12)");
+    check_rel(e.tile[1].energy, 0.3247595264191646, 1e-12, "the rectangle's right part: kappa^2 area/24 (1e-12)");
+  }
+
+  /* design mode: a gamma so near pi/2 that the tiles coincide is CF_EFLAT, and its kappa margin is
+   * that state's 1 - |sin gamma| (about 0), not an earlier state's */
+  {
+    static const char *gm = "crease: {s: [0, 1.5707963267948966], reference: {gamma: 1, start: [1, 0], heading_deg: 90},\n"
+                            "         folded: {kappa: 2, tau: 0}}\n"
+                            "tiles: {left: {boundary: {circle: {center: [0, 0], radius: 0.5}}},\n"
+                            "        right: {boundary: {circle: {center: [0, 0], radius: 1.5}}}}\n";
+    cf_problem p;
+    cf_diag d;
+    cf_plan *pl = NULL;
+    cf_param prm;
+    check_int(cf_problem_parse(gm, strlen(gm), "gm", NULL, 0, &p, &d), CF_OK, "the design-mode annulus parses");
+    cf_param_resolve(&p, "crease.reference.gamma", &prm, &d);
+    check_int(cf_plan_alloc(&p, &pl), CF_OK, "its plan is made");
+    cf_plan_energy(pl, 0, &e);
+    check_rel(e.margin_kappa, 1 - sin(1.0), 1e-12, "gamma = 1: the kappa margin is 1 - sin(1)");
+    cf_param_set(&p, &prm, 1.5707963267945);
+    cf_plan_update(pl);
+    check_int(cf_plan_energy(pl, 0, &e), CF_EFLAT, "gamma = pi/2 - 4e-13: the tiles coincide (CF_EFLAT)");
+    check_abs(e.margin_kappa, 0, 1e-12, "and its kappa margin is that state's, 1 - |sin gamma| (1e-12)");
     cf_plan_free(pl);
     cf_problem_clear(&p);
   }

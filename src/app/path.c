@@ -2053,10 +2053,14 @@ cf_status cf_path_state_problem(const cf_problem *p, const cf_path *r, double u,
   }
   cf_field *k, *ta;
   st = cf_field_legendre((size_t)r->modes_kappa, q, p->crease.s1, p->crease.s2, &k);
-  if (st != CF_OK) return st;
+  if (st != CF_OK) {
+    cf_problem_clear(out); /* the clone is not handed out (found by review) */
+    return st;
+  }
   st = cf_field_legendre((size_t)r->modes_tau, q + r->modes_kappa, p->crease.s1, p->crease.s2, &ta);
   if (st != CF_OK) {
     cf_field_free(k);
+    cf_problem_clear(out);
     return st;
   }
   cf_field_free(out->crease.kappa);

@@ -27,15 +27,17 @@ cf_status cf_crease_eval(const cf_crease *c, double s, double t, cf_crease_point
     double g[3];
     cf_field_eval(c->gamma, s, t, 2, g);
     if (!isfinite(g[0]) || !isfinite(g[1]) || !isfinite(g[2])) return CF_ENONFINITE;
-    if (fabs(g[0]) >= CF_PI / 2) return CF_EFLAT;
     double cg = cos(g[0]), sg = sin(g[0]);
+    /* kappa0 before the flat returns: the energy's kappa margin reads it for CF_EFLAT too (it read
+     * what an earlier point left there: found by review) */
+    p->kappa0 = k[0] * sg;
+    if (fabs(g[0]) >= CF_PI / 2) return CF_EFLAT;
     if (cg < CF_FLAT_TOL) return CF_EFLAT;
     p->gamma = g[0];
     p->cg = cg;
     p->sg = sg;
     p->dgamma = g[1];
     p->ddgamma = g[2];
-    p->kappa0 = k[0] * sg;
     p->dkappa0 = k[1] * sg + k[0] * cg * g[1];
     return CF_OK;
   }

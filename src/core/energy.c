@@ -562,29 +562,31 @@ static cf_status switch_gap(const cf_plan *pl, cf_side side, size_t from, size_t
 }
 
 /* The switch point between s = *a (hit piece `from`) and *b (`to`, or any other piece), narrowed
- * to rounding: the bracket is always kept by the hit piece itself, as a bisection would keep it,
+ * to rounding (ray_a, ray_b: the rulings at the two ends): the bracket is always kept by the hit
+ * piece itself, as a bisection would keep it,
  * so the point is the same floating-point transition.  Where both pieces are lines, circles,
  * segments or constants, each step goes to the Illinois regula falsi point of their gap g (smooth
  * in s, zero at the switch: superlinear, about 8 steps where bisection takes 50); a step that
  * does not halve the bracket, a gap that disagrees with the hit piece, or a curve piece falls back
  * to the midpoint. */
-static cf_status switch_point(cf_plan *pl, cf_side side, size_t from, size_t to, double *ap, double *bp)
+static cf_status switch_point(cf_plan *pl, cf_side side, size_t from, size_t to, const double ray_a[4],
+                              const double ray_b[4], double *ap, double *bp)
 {
   unsigned mask = 1u << side;
   double a = *ap, b = *bp, ga = NAN, gb = NAN;
   int secant = 1, last = 0, slow = 0, mid = 0;
   double ray[2][4];
   size_t pm[2];
-  /* the gaps at the bracket's ends (the geometry again: the samples kept no rays) */
-  cf_status st = eval_ray(pl, mask, a, NULL, pm, ray);
-  if (st != CF_OK) return st;
-  if (switch_gap(pl, side, from, to, ray[side], &ga) != CF_OK || pm[side] != from) secant = 0;
-  if (secant) {
-    st = eval_ray(pl, mask, b, NULL, pm, ray);
-    if (st != CF_OK) return st;
-    if (switch_gap(pl, side, from, to, ray[side], &gb) != CF_OK || !(ga < 0 && gb > 0)) secant = 0;
-  }
-  for (int it = 0; it < 200 && b - a > 4e-16 * (fabs(a) + fabs(b)); it++) {
+  cf_status st;
+  /* the gaps at the bracket's ends, from the samples' rulings */
+  if (switch_gap(pl, side, from, to, ray_a, &ga) != CF_OK || switch_gap(pl, side, from, to, ray_b, &gb) != CF_OK ||
+      !(ga < 0 && gb > 0))
+    secant = 0;
+  /* to rounding of s, and near s = 0 to rounding of the crease's length (a bracket at 0 would
+   * otherwise narrow to the 200-step cap: found by review) */
+  const cf_crease *cr = &pl->p->crease;
+  double wmin = 4e-16 * fmax(fabs(a) + fabs(b), cr->s2 - cr->s1);
+  for (int it = 0; it < 200 && b - a > wmin; it++) {
     double w0 = b - a, c = 0.5 * (a + b);
     if (secant && !mid) {
       double x = a - ga * (b - a) / (gb - ga);
@@ -597,24 +599,28 @@ static cf_status switch_point(cf_plan *pl, cf_side side, size_t from, size_t to,
     double gc = NAN;
     /* a third piece, or the gap's rounding at the switch: bisect from here */
     if (secant && (switch_gap(pl, side, from, to, ray[side], &gc) != CF_OK || at_from != (gc < 0))) secant = 0;
+    /* Anderson-Bjorck: the end kept again has its value scaled by 1 - g_new/g_replaced (by 1/2
+     * when that is not positive), which moves the next point across the root */
     if (at_from) {
-      a = c;
-      if (secant) {
-        ga = gc;
-        if (last == 1) gb *= 0.5; /* Illinois: the end kept twice in a row has its value halved */
+      if (secant && last == 1) {
+        double m = 1 - gc / ga;
+        gb *= m > 0 ? m : 0.5;
       }
+      a = c;
+      if (secant) ga = gc;
       last = 1;
     } else {
-      b = c;
-      if (secant) {
-        gb = gc;
-        if (last == 2) ga *= 0.5;
+      if (secant && last == 2) {
+        double m = 1 - gc / gb;
+        ga *= m > 0 ? m : 0.5;
       }
+      b = c;
+      if (secant) gb = gc;
       last = 2;
     }
-    /* two steps in a row that did not halve the bracket: the next one bisects */
+    /* three steps in a row that did not halve the bracket: the next one bisects */
     slow = b - a > 0.5 * w0 ? slow + 1 : 0;
-    if (slow >= 2) mid = 1, slow = 0;
+    if (slow >= 3) mid = 1, slow = 0;
   }
   *ap = a, *bp = b;
   return CF_OK;
@@ -629,24 +635,32 @@ static cf_status switch_point(cf_plan *pl, cf_side side, size_t from, size_t to,
  * that end than (hi - lo)/K is not split (its panel converges by bisection all the same). */
 static cf_status find_kinks(cf_plan *pl, cf_side side, double lo, double hi, int olo, int ohi)
 {
+  const cf_crease *c = &pl->p->crease;
   int K = pl->p->quad.kink_samples;
   unsigned mask = 1u << side;
   size_t n = 0, prev = 0, pc[2];
-  double sprev = lo, f[2];
+  double sprev = lo, f[2], rprev[4] = {0, 0, 0, 0};
   int first = olo ? 1 : 0, last = ohi ? K - 1 : K;
   for (int i = first; i <= last; i++) {
     double s = i == K ? hi : lo + (hi - lo) * i / K;
-    cf_status st = eval_at(pl, mask, s, f, pc);
+    double ray[2][4];
+    cf_status st = eval_ray(pl, mask, s, f, pc, ray);
     if (st != CF_OK) return st;
     if (i == 0 || i == K) pl->end_vt[i == K][side] = pl->last_vt[side]; /* for corner detection */
     if (i > first && pc[side] != prev && n < MAX_KINKS) {
       double a = sprev, b = s;
-      st = switch_point(pl, side, prev, pc[side], &a, &b);
+      st = switch_point(pl, side, prev, pc[side], rprev, ray[side], &a, &b);
       if (st != CF_OK) return st;
-      pl->kinks[side][n++] = 0.5 * (a + b);
+      /* a switch within 1e-9 of the crease's length of an end is not one: there a boundary piece
+       * through the crease's end ties with the piece the rulings hit (a hit just behind the
+       * ruling's start counts as v = 0), and the sliver it would split off, its integrand about 0
+       * with a jump at its end, took tanh-sinh to its last level and failed (found by review) */
+      double k = 0.5 * (a + b), tol = 1e-9 * (c->s2 - c->s1);
+      if (k - lo > tol && hi - k > tol) pl->kinks[side][n++] = k;
     }
     prev = pc[side];
     sprev = s;
+    memcpy(rprev, ray[side], sizeof rprev);
   }
   pl->nkinks[side] = n;
   return CF_OK;

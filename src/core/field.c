@@ -40,7 +40,9 @@ cf_status cf_field_expr(const char *text, const char *vars, cf_field **out, char
 
 int cf_field_set_parameter(cf_field *f, const char *name, double v)
 {
-  return f && f->kind == CF_FIELD_EXPR && cf_expr_set_param(f->expr, name, v);
+  if (!(f && f->kind == CF_FIELD_EXPR && cf_expr_set_param(f->expr, name, v))) return 0;
+  f->cached = 0; /* the value kept for an expression without s is the old parameter's (found by review) */
+  return 1;
 }
 
 cf_status cf_field_expr_with(const char *text, const char *vars, const cf_parameters *prm, cf_field **out, char *err,
