@@ -9,7 +9,10 @@
  * flat sheet, with the ruling integral on 16 Gauss points in the log-uniform variable u).  A
  * design evaluation is then a sum over nodes, and its gradient 3 W_p (phi_p . c)^2 phi_p is exact.
  * The result is re-checked by the engine itself on the designed problem (its adaptive quadrature,
- * not the recorded nodes), the budget by a second recording with a different rule. */
+ * not the recorded nodes), the budget by a second recording with a different rule.
+ *
+ * This is the one optimiser of every thickness design: a structure's or vertex's tiles
+ * (tdesign.c) are a model of it (cf_design_pieces, at the end), recorded by their own engine. */
 #define _POSIX_C_SOURCE 200809L
 #include "app/app.h"
 
@@ -59,16 +62,25 @@ typedef struct {
   double *W, *phi;
 } pts;
 
+/* The design model: K designed pieces (a crease's two tiles, a structure's two cell tiles, a
+ * vertex's n sectors), each with nb coefficients, and per (state, piece) its recorded points.  A
+ * selection sums the pieces' energies: 0 / 1 / 2 = left / right / total.  A crease's tile k counts
+ * whole in selection k and 2 (sel NULL); a vertex's sector k counts in left and right by its parts
+ * there, which vary with the state, so those weights are per (state, piece, selection).  The
+ * callbacks below see only this, so one optimiser serves every kind of scene. */
+#define KMAX CF_MIURA_MAX
 typedef struct {
-  const cf_problem *p;
+  const cf_problem *p;             /* the crease's problem (NULL for pieces of a structure/vertex) */
   const cf_design_opts *o;
   cf_hmodel model;
-  int nb, designed[2], off[2], nc; /* nc: design coefficients (without z) */
+  int K;                           /* pieces (<= KMAX) */
+  int nb, designed[KMAX], off[KMAX], nc; /* nc: design coefficients (without z) */
   double box[2][4];
   int ns;                          /* states */
-  pts (*E)[2];                     /* per state and tile */
-  double (*fixed)[2];              /* engine energies of the undesigned tiles */
-  pts V[2], C[2];                  /* volume weights and bound check points (sheet), state at t1 */
+  pts (*E)[KMAX];                  /* per state and piece */
+  double (*sel)[KMAX][3];          /* per state, piece and selection: its weight (NULL: a crease's tiles) */
+  double (*fixed)[KMAX];           /* engine energies of the undesigned pieces */
+  pts V[KMAX], C[2];               /* volume weights and bound check points (sheet), state at t1 */
   /* goal data */
   int npath, *jt, *jo;             /* branch: the target/competitor state of each path sample */
   double *scale;                   /* per constraint normalisation */
@@ -88,6 +100,7 @@ typedef struct {
   double *gbuf;
   long evals;
   double h_min, h_max;
+  double xtol_rel, ftol_rel;       /* NLopt's stops (the options'; the pieces' tighter, see pieces_request) */
 } design;
 
 static void pts_free(pts *q)
@@ -183,22 +196,31 @@ static double pts_linear(const pts *q, const double *c, int nb, double *g)
   return V;
 }
 
-/* energy of tile k (0, 1) or the total (2) in state j; g (length nvar) gets the gradient */
+/* the weight of piece k in selection sel (0 left, 1 right, 2 total) in state j */
+static double sel_weight(const design *D, int j, int k, int sel)
+{
+  if (D->sel) return D->sel[j][k][sel];
+  return sel == 2 || sel == k ? 1.0 : 0.0;
+}
+
+/* energy of selection tile (0 left, 1 right, 2 total) in state j; g (length nvar) gets the
+ * gradient.  A crease's weights are 1, so its sums are those of the two tiles, bit for bit. */
 static double state_energy(const design *D, int j, int tile, const double *x, double *g, double gs)
 {
   double E = 0;
-  for (int k = 0; k < 2; k++) {
-    if (tile != 2 && tile != k) continue;
+  for (int k = 0; k < D->K; k++) {
+    double w = sel_weight(D, j, k, tile);
+    if (w == 0) continue;
     if (!D->designed[k]) {
-      E += D->fixed[j][k];
+      E += w * D->fixed[j][k];
       continue;
     }
     double tmp[128];
     double *gg = g ? tmp : NULL;
     if (gg) memset(tmp, 0, sizeof(double) * (size_t)D->nb);
-    E += pts_energy(&D->E[j][k], x + D->off[k], D->nb, gg);
+    E += w * pts_energy(&D->E[j][k], x + D->off[k], D->nb, gg);
     if (g)
-      for (int b = 0; b < D->nb; b++) g[D->off[k] + b] += gs * tmp[b];
+      for (int b = 0; b < D->nb; b++) g[D->off[k] + b] += gs * w * tmp[b];
   }
   return E;
 }
@@ -206,7 +228,7 @@ static double state_energy(const design *D, int j, int tile, const double *x, do
 static double volume(const design *D, const double *x, double *g)
 {
   double V = 0;
-  for (int k = 0; k < 2; k++) {
+  for (int k = 0; k < D->K; k++) {
     if (!D->designed[k]) continue;
     double tmp[128];
     memset(tmp, 0, sizeof tmp);
@@ -617,12 +639,11 @@ static void design_free(design *D)
 {
   if (D->E)
     for (int j = 0; j < D->ns; j++)
-      for (int k = 0; k < 2; k++) pts_free(&D->E[j][k]);
-  for (int k = 0; k < 2; k++) {
-    pts_free(&D->V[k]);
-    pts_free(&D->C[k]);
-  }
+      for (int k = 0; k < KMAX; k++) pts_free(&D->E[j][k]);
+  for (int k = 0; k < KMAX; k++) pts_free(&D->V[k]);
+  for (int k = 0; k < 2; k++) pts_free(&D->C[k]);
   free(D->E);
+  free(D->sel);
   free(D->fixed);
   free(D->jt);
   free(D->jo);
@@ -690,6 +711,7 @@ typedef struct {
   state_spec *ss;                  /* the states; ss[0] is the volume state */
   int nss, nodes, nvar;            /* nodes: per panel of the recording; nvar: nc and z */
   double Vfile, Afile, hmean;      /* the file's volume and area of the designed tiles; the start's h */
+  double hstart[KMAX];             /* the start's thickness per piece (hmean unless a model says) */
   double x[257], lb[257], ub[257]; /* the variables (the start, then the optimum) and their bounds */
 } run;
 
@@ -707,6 +729,25 @@ static void run_free(run *R)
     return CF_EINVAL;                                        \
   } while (0)
 
+/* the thickness bounds (default 0.2 and 5 times h0), the path (its end t unless given) and the
+ * target branch (b unless given), for every kind of model */
+static cf_status check_span(run *R, double h0, double t, cf_branch b)
+{
+  design *D = &R->D;
+  const cf_design_opts *o = D->o;
+  cf_diag *d = R->d;
+  D->h_min = isnan(o->h_min) ? 0.2 * h0 : o->h_min;
+  D->h_max = isnan(o->h_max) ? 5 * h0 : o->h_max;
+  if (!(D->h_min > 0) || !(D->h_max >= D->h_min) || !isfinite(D->h_max))
+    BAD(d, "thickness bounds [%g, %g]; expected 0 < h_min <= h_max", D->h_min, D->h_max);
+  R->t1 = isnan(o->t1) ? t : o->t1;
+  if (!isfinite(o->t0) || !isfinite(R->t1) || o->path_n < 1 || o->path_n > 4096)
+    BAD(d, "path t0=%g t1=%g with %d samples; expected finite times and 1 to 4096 samples", o->t0, R->t1, o->path_n);
+  int target = o->target < 0 ? (int)b : o->target;
+  R->tb = (cf_branch)target, R->ob = target == CF_BRANCH_A ? CF_BRANCH_B : CF_BRANCH_A;
+  return CF_OK;
+}
+
 /* the request on its face (the basis, the tiles, the thickness bounds, the path) and the model's
  * settings that follow from it into D */
 static cf_status check_request(run *R, const cf_problem *p, const cf_design_opts *o)
@@ -716,23 +757,15 @@ static cf_status check_request(run *R, const cf_problem *p, const cf_design_opts
   D->p = p;
   D->o = o;
   D->model = o->model;
+  D->K = 2;
+  D->xtol_rel = o->xtol_rel, D->ftol_rel = o->ftol_rel;
   D->nb = model_coefs(o);
   R->P = o->coefs < 0 ? 2 : o->coefs;
   if (o->model == CF_HMODEL_PROFILE && (D->nb < 1 || D->nb > 64)) BAD(d, "%d profile coefficients; expected 1 to 64", D->nb);
   if (o->model == CF_HMODEL_SHEET && (R->P < 0 || R->P > 6)) BAD(d, "sheet polynomial degree %d; expected 0 to 6", R->P);
   if (!(o->tiles & 3)) BAD(d, "no tile to design; expected left, right or both");
   for (int k = 0; k < 2; k++) D->designed[k] = (o->tiles >> k) & 1;
-  double h0 = p->thickness;
-  D->h_min = isnan(o->h_min) ? 0.2 * h0 : o->h_min;
-  D->h_max = isnan(o->h_max) ? 5 * h0 : o->h_max;
-  if (!(D->h_min > 0) || !(D->h_max >= D->h_min) || !isfinite(D->h_max))
-    BAD(d, "thickness bounds [%g, %g]; expected 0 < h_min <= h_max", D->h_min, D->h_max);
-  R->t1 = isnan(o->t1) ? p->t : o->t1;
-  if (!isfinite(o->t0) || !isfinite(R->t1) || o->path_n < 1 || o->path_n > 4096)
-    BAD(d, "path t0=%g t1=%g with %d samples; expected finite times and 1 to 4096 samples", o->t0, R->t1, o->path_n);
-  int target = o->target < 0 ? (int)p->branch : o->target;
-  R->tb = (cf_branch)target, R->ob = target == CF_BRANCH_A ? CF_BRANCH_B : CF_BRANCH_A;
-  return CF_OK;
+  return check_span(R, p->thickness, p->t, p->branch);
 }
 
 /* the goal on its face (the stiffness targets, the profile's expression into R->estar) and the
@@ -925,9 +958,11 @@ static cf_status record_states(run *R)
 static cf_status count_variables(run *R)
 {
   design *D = &R->D;
-  D->off[0] = 0;
-  D->off[1] = D->designed[0] ? D->nb : 0;
-  D->nc = (D->designed[0] + D->designed[1]) * D->nb;
+  D->nc = 0;
+  for (int k = 0; k < D->K; k++) {
+    D->off[k] = D->nc;
+    D->nc += D->designed[k] * D->nb;
+  }
   R->nvar = D->nc + (D->o->goal == CF_GOAL_BRANCH);
   if (R->nvar > 256) BAD(R->d, "%d design variables; expected at most 256", R->nvar);
   return CF_OK;
@@ -958,6 +993,7 @@ static cf_status set_budget(run *R)
     if (D->budget == CF_BUDGET_FIXED || D->V0 < Vfile) R->hmean = D->V0 / Afile;
   }
   R->hmean = fmin(fmax(R->hmean, D->h_min), D->h_max);
+  for (int k = 0; k < KMAX; k++) R->hstart[k] = R->hmean;
   return CF_OK;
 }
 
@@ -991,7 +1027,7 @@ static cf_status branch_start(run *R)
 static cf_status set_start(run *R)
 {
   design *D = &R->D;
-  for (int k = 0; k < 2; k++) {
+  for (int k = 0; k < D->K; k++) {
     if (!D->designed[k]) continue;
     for (int b = 0; b < D->nb; b++) {
       int i = D->off[k] + b;
@@ -1000,7 +1036,7 @@ static cf_status set_start(run *R)
         R->lb[i] = b == 0 ? D->h_min : -(D->h_max - D->h_min);
         R->ub[i] = b == 0 ? D->h_max : D->h_max - D->h_min;
       } else {
-        R->x[i] = R->hmean;
+        R->x[i] = R->hstart[k];
         R->lb[i] = D->h_min;
         R->ub[i] = D->h_max;
       }
@@ -1173,7 +1209,7 @@ static cf_status optimise(run *R, const pts dense[2], cf_nlopt_report *rep)
   design *D = &R->D;
   const cf_design_opts *o = D->o;
   cf_nlopt_problem q = {.algorithm = o->algorithm, .m_eq = D->eq_budget ? 1 : 0, .eq = eqc, .data = D, .ctol = 1e-12,
-                        .xtol_rel = o->xtol_rel, .ftol_rel = o->ftol_rel, .maxeval = o->maxeval};
+                        .xtol_rel = D->xtol_rel, .ftol_rel = D->ftol_rel, .maxeval = o->maxeval};
   double fbest = 0, y[257], ly[257], uy[257];
   cf_status st = CF_OK;
   D->elim = -1;
@@ -1242,6 +1278,26 @@ static cf_status fill_result(run *R, cf_status st)
   return st;
 }
 
+/* a state's engine energies against the model's: the worst relative difference into r->model_error */
+static void compare_state(cf_design *r, const cf_design_state *rs)
+{
+  for (int k = 0; k < 3; k++) {
+    double rel = fabs(rs->after[k] - rs->model[k]) / fmax(fabs(rs->after[k]), 1e-300);
+    if (rs->after[k] == 0 && rs->model[k] == 0) rel = 0;
+    r->model_error = fmax(r->model_error, rel);
+  }
+}
+
+/* not verified when the model and the engine differ by more than tol; the remedy in the message */
+static void judge_model(const design *D, cf_design *r, const char *remedy)
+{
+  if (r->verified && r->model_error > D->o->tol) {
+    r->verified = 0;
+    snprintf(r->why, sizeof r->why, "the design model and the engine differ by %.3g (relative) > %.3g; expected %s",
+             r->model_error, D->o->tol, remedy);
+  }
+}
+
 /* the re-check of every state: the engine on the designed problem des against the model, their
  * energies (and the file's) into Ea, Em, Eb; not verified if the engine fails or they differ by
  * more than tol */
@@ -1272,17 +1328,9 @@ static void recheck_states(run *R, const cf_problem *des, double (*Ea)[3], doubl
                s->t, branch_name(s->branch), cf_strerror(es), e.fail_s);
       break;
     }
-    for (int k = 0; k < 3; k++) {
-      double rel = fabs(rs->after[k] - rs->model[k]) / fmax(fabs(rs->after[k]), 1e-300);
-      if (rs->after[k] == 0 && rs->model[k] == 0) rel = 0;
-      r->model_error = fmax(r->model_error, rel);
-    }
+    compare_state(r, rs);
   }
-  if (r->verified && r->model_error > D->o->tol) {
-    r->verified = 0;
-    snprintf(r->why, sizeof r->why, "the design model and the engine differ by %.3g (relative) > %.3g; expected "
-             "more recording nodes (--nodes)", r->model_error, D->o->tol);
-  }
+  judge_model(D, r, "more recording nodes (--nodes)");
 }
 
 /* the designed thickness, as the engine's problem des has it, at a second rule's nodes: the
@@ -1326,6 +1374,8 @@ static cf_status measure_design(run *R, const cf_problem *des, double *Va)
   return st;
 }
 
+static void judge_budget(const design *D, cf_design *r, double Va);
+
 /* the re-check of the bounds, densely, and of the budget by an independent rule */
 static void recheck_volume(run *R, const cf_problem *des)
 {
@@ -1345,6 +1395,12 @@ static void recheck_volume(run *R, const cf_problem *des)
       snprintf(r->why, sizeof r->why, "the %s tile's thickness spans [%.9g, %.9g], outside the bounds [%g, %g]",
                cf_side_name((cf_side)k), r->h_lo[k], r->h_hi[k], D->h_min, D->h_max);
     }
+  judge_budget(D, r, Va);
+}
+
+/* not verified when the volume Va misses a fixed budget or exceeds a bound one (1e-8) */
+static void judge_budget(const design *D, cf_design *r, double Va)
+{
   if (r->verified && D->budget == CF_BUDGET_FIXED && fabs(Va - D->V0) > 1e-8 * D->V0) {
     r->verified = 0;
     snprintf(r->why, sizeof r->why, "the volume %.12g misses the fixed budget %.12g", Va, D->V0);
@@ -1429,9 +1485,149 @@ static cf_status report(run *R, cf_status st)
   return result;
 }
 
-#undef BAD
+/* ---------------------------------------------------------------- pieces: structures, vertices */
+/* A structure's or a vertex's thickness design is a model of this module, not a second optimiser:
+ * its energy sum_k h_k^3 U_k(t) is the tile model with one recorded point per (state, piece),
+ * W = U_k(t) (the engine at unit thickness, m->engine) and phi = 1, and its volume sum_k h_k A_k
+ * one point W = A_k per piece.  The goal's states (slopes by the same 4 states around t), the
+ * variables, the budget, the start (the uniform mean thickness), the gradient check and NLopt with
+ * its elimination are the crease's own phases above; only the recording and the re-check (the
+ * engine rebuilt with the designed thickness at every state, against the model to o->tol) are
+ * the pieces'. */
 
-cf_status cf_design_run(const cf_problem *p, const cf_design_opts *o, cf_design *r, cf_diag *d)
+/* one point of weight W and basis phi = 1 */
+static cf_status pts_one(pts *q, double W)
+{
+  q->np = 1;
+  q->W = malloc(sizeof *q->W);
+  q->phi = malloc(sizeof *q->phi);
+  if (!q->W || !q->phi) return CF_ENOMEM;
+  q->W[0] = W, q->phi[0] = 1;
+  return CF_OK;
+}
+
+static cf_status pieces_request(run *R, const cf_pieces *m, const cf_design_opts *o)
+{
+  design *D = &R->D;
+  D->o = o;
+  D->model = CF_HMODEL_TILE;
+  R->r->model_name = "tile";
+  R->r->goal_name = o->goal == CF_GOAL_BRANCH ? "branch" : o->goal == CF_GOAL_STIFFNESS ? "stiffness" : "profile";
+  D->nb = 1;
+  D->K = m->K;
+  /* a piece's thickness is small (a structure's ~1e-2) and a far target's relative misfit is
+   * flat in it (df/dh ~ E/T / h): SLSQP's first quasi-Newton steps then change f by less than
+   * 1e-14 relative and it stops at the start.  K <= 16 variables of one point each are cheap, so
+   * the stops are tighter (at least 1e-14 and 1e-16, what the structures' design always took). */
+  D->xtol_rel = fmin(o->xtol_rel, 1e-14), D->ftol_rel = fmin(o->ftol_rel, 1e-16);
+  if (m->K < 1 || m->K > KMAX) BAD(R->d, "%d pieces to design; expected 1 to %d", m->K, KMAX);
+  int any = 0;
+  for (int k = 0; k < m->K; k++) any |= D->designed[k] = m->designed[k] != 0;
+  if (!any) BAD(R->d, "no tile to design; expected left, right or both");
+  return check_span(R, m->thickness, m->t, CF_BRANCH_A);
+}
+
+/* every state built once by the engine with unit thickness: one point per designed piece, its
+ * selection weights, the undesigned pieces' energies at the file's thickness, the file's energies
+ * (exactly the model's at h0: E is linear in h^3); the volume weights from the pieces' areas */
+static cf_status pieces_record(run *R, const cf_pieces *m)
+{
+  design *D = &R->D;
+  cf_design *r = R->r;
+  D->sel = calloc((size_t)R->nss, sizeof *D->sel);
+  if (!D->sel) return CF_ENOMEM;
+  double one[KMAX];
+  for (int k = 0; k < KMAX; k++) one[k] = 1;
+  cf_status st = CF_OK;
+  for (int j = 0; j < R->nss && st == CF_OK; j++) {
+    const state_spec *s = &R->ss[j];
+    double E[3][KMAX];
+    st = m->engine(m->ctx, s->t, one, E);
+    if (st != CF_OK) {
+      if (R->d) snprintf(R->d->msg, sizeof R->d->msg, "%s does not build at t=%.17g: %s", m->what, s->t, cf_strerror(st));
+      return CF_EDESIGN;
+    }
+    cf_design_state *rs = &r->states[j];
+    rs->t = s->t, rs->branch = s->branch, rs->role = s->role;
+    for (int k = 0; k < D->K && st == CF_OK; k++) {
+      double U = E[2][k], h3 = m->h0[k] * m->h0[k] * m->h0[k];
+      for (int a = 0; a < 3; a++) {
+        D->sel[j][k][a] = U == 0 ? 0 : a == 2 ? 1 : E[a][k] / U;
+        rs->before[a] += h3 * E[a][k];
+      }
+      D->fixed[j][k] = h3 * U;
+      if (D->designed[k]) st = pts_one(&D->E[j][k], U);
+    }
+    r->nodes += D->K;
+  }
+  for (int k = 0; k < D->K && st == CF_OK; k++) {
+    if (!D->designed[k]) continue;
+    R->Vfile += m->h0[k] * m->area[k];
+    R->Afile += m->area[k];
+    st = pts_one(&D->V[k], m->area[k]);
+  }
+  return st;
+}
+
+/* the start: the file's thickness of each piece, scaled to the budget when set_budget scaled the
+ * uniform start (fixed, or bounded below the file's volume), within the bounds.  Not the crease's
+ * uniform mean: on a fixed volume the uniform thickness is where E is stationary when the pieces'
+ * energies per area agree (a symmetric cell), so a gradient method started there never leaves it */
+static void pieces_start(run *R, const cf_pieces *m)
+{
+  const design *D = &R->D;
+  double f = D->budget == CF_BUDGET_FIXED || (D->budget == CF_BUDGET_MAX && D->V0 < R->Vfile) ? D->V0 / R->Vfile : 1;
+  for (int k = 0; k < D->K; k++) R->hstart[k] = fmin(fmax(f * m->h0[k], D->h_min), D->h_max);
+}
+
+/* the re-check: the engine with the designed thickness h at every state against the model (to
+ * o->tol), the volume (exact in the model) against the budget, the goal before/after */
+static cf_status pieces_report(run *R, const cf_pieces *m, double *h, cf_status st)
+{
+  const design *D = &R->D;
+  cf_design *r = R->r;
+  r->nb = 1;
+  r->nstates = R->nss;
+  if (st != CF_OK) return st; /* not verified */
+  for (int k = 0; k < D->K; k++) h[k] = D->designed[k] ? R->x[D->off[k]] : m->h0[k];
+  double (*Ea)[3] = calloc((size_t)R->nss + 1, sizeof *Ea), (*Em)[3] = calloc((size_t)R->nss + 1, sizeof *Em);
+  double (*Eb)[3] = calloc((size_t)R->nss + 1, sizeof *Eb);
+  r->verified = Ea && Em && Eb;
+  if (!r->verified) snprintf(r->why, sizeof r->why, "%s", cf_strerror(CF_ENOMEM));
+  r->model_error = 0;
+  for (int j = 0; j < R->nss && r->verified; j++) {
+    const state_spec *s = &R->ss[j];
+    cf_design_state *rs = &r->states[j];
+    double E[3][KMAX];
+    cf_status es = m->engine(m->ctx, s->t, h, E);
+    if (es != CF_OK) {
+      r->verified = 0;
+      snprintf(r->why, sizeof r->why, "the design does not build at t=%.17g: %s", s->t, cf_strerror(es));
+      break;
+    }
+    for (int a = 0; a < 3; a++) {
+      rs->after[a] = 0;
+      for (int k = 0; k < D->K; k++) rs->after[a] += E[a][k];
+      rs->model[a] = state_energy(D, j, a, R->x, NULL, 0);
+      Ea[j][a] = rs->after[a], Em[j][a] = rs->model[a], Eb[j][a] = rs->before[a];
+    }
+    compare_state(r, rs);
+  }
+  judge_model(D, r, "a model that is not linear in h^3 (a bug)");
+  r->volume_after = volume(D, R->x, NULL);
+  judge_budget(D, r, r->volume_after);
+  if (Ea && Em && Eb) goal_values(R, (const double(*)[3])Ea, (const double(*)[3])Em, (const double(*)[3])Eb);
+  r->seconds = cf_now_s() - R->T0;
+  free(Ea);
+  free(Em);
+  free(Eb);
+  return CF_OK;
+}
+
+/* the phases, for a crease (p) or for pieces (m: then their thickness into h): the request, the
+ * goal, the states, their recording, the variables, the budget, the start, the solve, the report */
+static cf_status run_phases(const cf_problem *p, const cf_pieces *m, const cf_design_opts *o, cf_design *r, double *h,
+                            cf_diag *d)
 {
   memset(r, 0, sizeof *r);
   if (d) d->msg[0] = 0;
@@ -1440,20 +1636,33 @@ cf_status cf_design_run(const cf_problem *p, const cf_design_opts *o, cf_design 
   R.r = r;
   R.d = d;
   R.T0 = cf_now_s();
-  cf_status st = check_request(&R, p, o);
+  cf_status st = m ? pieces_request(&R, m, o) : check_request(&R, p, o);
   if (st == CF_OK) st = check_goal(&R);
   if (st == CF_OK) st = plan_states(&R);
   if (st == CF_OK) st = alloc_states(&R);
-  if (st == CF_OK) st = record_states(&R);
+  if (st == CF_OK) st = m ? pieces_record(&R, m) : record_states(&R);
   if (st == CF_OK) st = count_variables(&R);
   if (st == CF_OK) st = set_budget(&R);
+  if (st == CF_OK && m) pieces_start(&R, m);
   if (st == CF_OK) st = set_start(&R);
   if (st == CF_OK) {
     r->seconds_record = cf_now_s() - R.T0;
     st = solve(&R);
     /* a failed solve is still reported (not verified); only a refused algorithm stops here */
-    if (st != CF_EINVAL) st = report(&R, st);
+    if (st != CF_EINVAL) st = m ? pieces_report(&R, m, h, st) : report(&R, st);
   }
   run_free(&R);
   return st;
 }
+
+cf_status cf_design_run(const cf_problem *p, const cf_design_opts *o, cf_design *r, cf_diag *d)
+{
+  return run_phases(p, NULL, o, r, NULL, d);
+}
+
+cf_status cf_design_pieces(const cf_pieces *m, const cf_design_opts *o, cf_design *r, double *h, cf_diag *d)
+{
+  return run_phases(NULL, m, o, r, h, d);
+}
+
+#undef BAD
