@@ -469,7 +469,7 @@ expect 0 'gradient vs FD [0-9.e-]+; verified true' "design chooses a structure's
 ok "[ -s $T/sdes/design.json ] && [ -s $T/sdes/design.csv ] && grep -q '^structure.cell.thickness=' $T/sdes/overrides.txt" "the structure design writes design.json, design.csv and overrides.txt"
 out=$($RUN "$CF" energy "$S" --set-file "$T/sdes/overrides.txt" --json)
 ok "printf '%s' '$out' | $PY -c 'import json,sys; d=json.load(sys.stdin); t=[x[\"energy\"] for x in d[\"tiles\"]]; assert abs(t[0]-1e-6) < 1e-15 and abs(t[1]-2e-6) < 1e-15'" "energy with the designed thickness meets both targets (1e-9 relative)"
-expect 0 'rms misfit to E\*\(t\) 1\.877 -> 0\.0877' "a structure's energy profile E*(t) over a family" -- design "$C" --set 'structure.cell.crease.x=0.1*t*sin(2*pi*s)' --set 'structure.cell.offsets=[1.3, 1.3]' --goal profile --profile '5e-6*t^2' --path 0.5:1.5:6 --out "$T/sdes2"
+expect 0 'rms misfit to E\*\(t\) 1\.6616.* -> 0\.06948' "a structure's energy profile E*(t) over a family" -- design "$C" --set 'structure.cell.crease.x=0.1*t*sin(2*pi*s)' --set 'structure.cell.offsets=[1.3, 1.3]' --goal profile --profile '5e-6*t^2' --path 0.5:1.5:6 --out "$T/sdes2"
 ok "[ -s $T/sdes2/energy.png ]" "the profile design draws E(t) against the target"
 expect 2 'a structure has no branches' "the branch goal is refused for a structure" -- design "$S" --out "$T/bad"
 expect 3 'the targets are not reached' "a structure target beyond the thickness bounds exits 3" -- design "$S" --goal stiffness --target energy@0=1 --out "$T/sdes3"

@@ -28,6 +28,14 @@ static void energies(cf_problem *p, double t, double E[2])
   cf_tstructure_energy(p->structure, p->copies, E);
 }
 
+/* dE/dt at t of the structure's total energy: the 4-point central difference, step dl */
+static double slope4(cf_problem *p, double t, double dl)
+{
+  double E[4][2], off[4] = {-2, -1, 1, 2};
+  for (int q = 0; q < 4; q++) energies(p, t + off[q] * dl, E[q]);
+  return (8 * ((E[2][0] + E[2][1]) - (E[1][0] + E[1][1])) - ((E[3][0] + E[3][1]) - (E[0][0] + E[0][1]))) / (12 * dl);
+}
+
 int main(void)
 {
   cf_problem p;
@@ -81,6 +89,23 @@ int main(void)
   check_rel(r.h[1], p.thickness, 1e-15, "tile 2 keeps its thickness");
   (void)dU;
   cf_tdesign_clear(&r);
+  /* the slope rule is the design module's, the crease's: 4 states t +- d, t +- 2d with d = 1e-3
+   * max(1, |t|) (at t = 2: d = 2e-3); the designed structure's energies by the engine at those
+   * states give the row's slope to rounding (1e-12 relative); the target 1.5 times the file's */
+  {
+    double S0 = slope4(&p, 2, 2e-3);
+    cf_design_opts_default(&o);
+    o.goal = CF_GOAL_STIFFNESS;
+    o.ntargets = 1;
+    o.targets[0] = (cf_design_target){1, 2, 2, 1.5 * S0};
+    st = cf_tdesign_run(&p, &o, &r, &d);
+    check_int(st, CF_OK, "a slope target at t = 2 is designed");
+    check_rel(r.rows[0].before, S0, 1e-12, "the file's slope is the crease design's 4-point rule with step 1e-3 max(1, |t|) (1e-12)");
+    p.structure->htile[0] = r.h[0], p.structure->htile[1] = r.h[1];
+    check_rel(r.rows[0].after, slope4(&p, 2, 2e-3), 1e-12, "and so is the designed structure's (1e-12)");
+    check_rel(r.rows[0].after, 1.5 * S0, 1e-9, "which meets the target (1e-9)");
+  }
+  cf_tdesign_clear(&r);
   cf_problem_clear(&p);
   /* a profile 8 E(t) doubles both tiles' thickness */
   const char *cyl[] = {"structure.cell.crease.x=0.1*t*sin(2*pi*s)", "structure.cell.offsets=[1.3, 1.3]",
@@ -102,6 +127,29 @@ int main(void)
   check_int(st, CF_OK, "E* = 8 E1 + E2 at two states, tile 1 designed");
   check_rel(r.h[0], 0.02, 1e-10, "tile 1's thickness doubles (1e-10)");
   check_abs(r.worst, 0, 1e-12, "both targets met (1e-12)");
+  cf_tdesign_clear(&r);
+  /* the profile goal is the crease's: the rms of E - E* relative to the rms of E* over the path's
+   * samples (E* = 5e-5 t^2 is not met exactly: a misfit stays); the goal the
+   * design reports is that of its rows to rounding (1e-12), and the engine agrees with the model */
+  cf_design_opts_default(&o);
+  o.goal = CF_GOAL_PROFILE;
+  o.profile = "5e-5*t^2";
+  o.t0 = 0.5, o.t1 = 1.5, o.path_n = 4;
+  st = cf_tdesign_run(&p, &o, &r, &d);
+  check_int(st, CF_OK, "a structure's profile design");
+  {
+    double num0 = 0, num1 = 0, den = 0;
+    for (int i = 0; i < r.nrows; i++) {
+      num0 += pow(r.rows[i].before - r.rows[i].target, 2), num1 += pow(r.rows[i].after - r.rows[i].target, 2);
+      den += r.rows[i].target * r.rows[i].target;
+    }
+    check_true(r.nrows == 4 && r.rows[3].t == 1.5, "its rows are the path's samples t0 + (t1 - t0) k/n, k = 1..n");
+    check_rel(r.goal_before, sqrt(num0 / den), 1e-12, "goal before = rms(E - E*)/rms(E*) (1e-12)");
+    check_rel(r.goal_after, sqrt(num1 / den), 1e-12, "goal after = rms(E - E*)/rms(E*) (1e-12)");
+    check_true(r.goal_after < r.goal_before, "the design lowers it");
+    check_true(r.verified && r.model_error < 1e-12, "the structure's model = the engine at every state (1e-12)");
+    check_true(r.gradient_error < 1e-6, "the structure's exact gradient matches central differences (1e-6)");
+  }
   cf_tdesign_clear(&r);
   /* a fixed budget: the volume kept to 1e-9 while the total energy target is met */
   cf_design_opts_default(&o);
@@ -157,6 +205,10 @@ int main(void)
   st = cf_tdesign_run(&p, &o, &r, &d);
   check_int(st, CF_OK, "a vertex's sectors are designed for targets on either side of it");
   check_true(r.K == 4 && r.verified, "four sectors designed, verified by the engine");
+  /* the sectors' parts left and right of the vertex are per-state selection weights of the design
+   * module's model: rebuilt by the engine, the vertex agrees with it to rounding */
+  check_true(r.model_error < 1e-12, "the vertex's model (selection weights per state and sector) = the engine (1e-12)");
+  check_true(r.gradient_error < 1e-6, "the vertex design's exact gradient matches central differences (1e-6)");
   check_abs(r.worst, 0, 1e-10, "both targets met (1e-10)");
   /* the arc length of y = 0.3 (1 - cos s) over [-1, 1], Simpson on 2e5 steps */
   double arc = 0;

@@ -21,7 +21,7 @@ extern "C" {
  * Goals:
  *   branch:    maximise min over the path of E_other / E_target (or E_other - E_target);
  *   stiffness: least squares of (M_i - T_i)/T_i over targets: the energy (of a tile or the total)
- *              at t_i, or its slope dE/dt (a 4-point central difference, step 1e-3);
+ *              at t_i, or its slope dE/dt (a 4-point central difference, step 1e-3 max(1, |t|));
  *   profile:   least squares of E(t_k) - E*(t_k) along the path, relative to sum E*^2.
  * Budget: the volume int h dA of the designed tiles over the rulings of the state at t1 (target
  * branch), fixed or bounded. */
@@ -99,10 +99,12 @@ void cf_design_clear(cf_design *r);
 /* Thickness design of a structure or a Miura vertex (src/tdesign.c): one thickness per tile of the
  * unit cell (every copy; scaled conformal copies eta^p thicker) or per sector of the vertex, goals
  * stiffness (o->targets; TILE left = the cell's tile 1 / the sheet left of the vertex, right = tile
- * 2 / right of it) or profile (E*(t) = o->profile at o->t0 + (t1 - t0) k/path_n), bounds
- * o->h_min/h_max, budget none (default)/fixed/max on sum_k h_k (tile k's flat area over the
- * structure); E is exactly linear in h_k^3, so the states are built once with unit thickness and
- * the optimiser works on that model; the result is rebuilt by the engine (model vs engine <= 1e-9).
+ * 2 / right of it) or profile (E*(t) = o->profile at o->t0 + (t1 - t0) k/path_n, the misfit as
+ * cf_design_run's), bounds o->h_min/h_max, budget none (default)/fixed/max on sum_k h_k A_k over
+ * the designed tiles (A_k: tile k's flat area over the structure); E is exactly linear in h_k^3,
+ * so it is cf_design_run's tile model (one point per state and tile, built once with unit
+ * thickness) and the same optimiser runs on it, from the file's thickness; the result is rebuilt
+ * by the engine (model vs engine <= o->tol, 1e-9).
  * CF_EINVAL with d->msg for a request that cannot be made (a branch goal, another model, no
  * targets), CF_EDESIGN when a state does not build or the targets are not reached. */
 typedef struct {
