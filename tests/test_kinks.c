@@ -46,6 +46,18 @@ static double simpson(double a, double b, int n)
   return sum * h / 3;
 }
 
+/* text parsed, its key resolved and a plan made (each step a check) */
+static int keyed_plan(const char *text, const char *key, cf_problem *p, cf_param *prm, cf_plan **pl)
+{
+  cf_diag d;
+  char what[160];
+  snprintf(what, sizeof what, "the problem with the key %s parses", key);
+  if (!check_int(cf_problem_parse(text, strlen(text), key, NULL, 0, p, &d), CF_OK, what)) return 0;
+  snprintf(what, sizeof what, "%s is a key of it", key);
+  if (!check_int(cf_param_resolve(p, key, prm, &d), CF_OK, what)) return 0;
+  return check_int(cf_plan_alloc(p, pl), CF_OK, "its plan is made");
+}
+
 int main(void)
 {
   cf_energy e;
@@ -115,15 +127,12 @@ int main(void)
    * problem's kappa changed between two evaluations of one plan gives the new closed form */
   {
     cf_problem p;
-    cf_diag d;
     cf_plan *pl = NULL;
-    check_int(cf_problem_parse(annulus, strlen(annulus), "annulus", NULL, 0, &p, &d), CF_OK, "the annulus parses");
-    check_int(cf_plan_alloc(&p, &pl), CF_OK, "its plan is made");
+    cf_param prm;
+    keyed_plan(annulus, "crease.folded.kappa", &p, &prm, &pl);
     double Ek[2];
     for (int k = 0; k < 2; k++) {
       double kap = k ? 1.5 : 2, K = kap * kap - 1, c = 1.5707963267948966 / 24;
-      cf_param prm;
-      cf_param_resolve(&p, "crease.folded.kappa", &prm, &d);
       cf_param_set(&p, &prm, kap);
       cf_plan_energy(pl, 0, &e);
       Ek[k] = e.tile[1].energy;
@@ -146,12 +155,9 @@ int main(void)
                             "tiles: {left: {boundary: {circle: {center: [0, 0], radius: 0.5}}},\n"
                             "        right: {boundary: {circle: {center: [0, 0], radius: 1.5}}}}\n";
     cf_problem p;
-    cf_diag d;
     cf_plan *pl = NULL;
     cf_param prm;
-    check_int(cf_problem_parse(pk, strlen(pk), "pk", NULL, 0, &p, &d), CF_OK, "the annulus with kappa = k parses");
-    check_int(cf_param_resolve(&p, "parameters.k", &prm, &d), CF_OK, "parameters.k is a key");
-    check_int(cf_plan_alloc(&p, &pl), CF_OK, "its plan is made");
+    keyed_plan(pk, "parameters.k", &p, &prm, &pl);
     for (int k = 0; k < 3; k++) {
       double kap = 2 + 0.5 * k, c = 1.5707963267948966 / 24;
       cf_param_set(&p, &prm, kap);
@@ -189,12 +195,9 @@ int main(void)
                             "tiles: {left: {boundary: {circle: {center: [0, 0], radius: 0.5}}},\n"
                             "        right: {boundary: {circle: {center: [0, 0], radius: 1.5}}}}\n";
     cf_problem p;
-    cf_diag d;
     cf_plan *pl = NULL;
     cf_param prm;
-    check_int(cf_problem_parse(gm, strlen(gm), "gm", NULL, 0, &p, &d), CF_OK, "the design-mode annulus parses");
-    cf_param_resolve(&p, "crease.reference.gamma", &prm, &d);
-    check_int(cf_plan_alloc(&p, &pl), CF_OK, "its plan is made");
+    keyed_plan(gm, "crease.reference.gamma", &p, &prm, &pl);
     cf_plan_energy(pl, 0, &e);
     check_rel(e.margin_kappa, 1 - sin(1.0), 1e-12, "gamma = 1: the kappa margin is 1 - sin(1)");
     cf_param_set(&p, &prm, 1.5707963267945);

@@ -573,56 +573,45 @@ static cf_status switch_point(cf_plan *pl, cf_side side, size_t from, size_t to,
                               const double ray_b[4], double *ap, double *bp)
 {
   unsigned mask = 1u << side;
-  double a = *ap, b = *bp, ga = NAN, gb = NAN;
-  int secant = 1, last = 0, slow = 0, mid = 0;
+  double x[2] = {*ap, *bp}, g[2] = {NAN, NAN}; /* the bracket: x[0] hits `from`, x[1] does not */
+  int secant = 1, last = -1, slow = 0, mid = 0;
   double ray[2][4];
   size_t pm[2];
-  cf_status st;
   /* the gaps at the bracket's ends, from the samples' rulings */
-  if (switch_gap(pl, side, from, to, ray_a, &ga) != CF_OK || switch_gap(pl, side, from, to, ray_b, &gb) != CF_OK ||
-      !(ga < 0 && gb > 0))
+  if (switch_gap(pl, side, from, to, ray_a, &g[0]) != CF_OK || switch_gap(pl, side, from, to, ray_b, &g[1]) != CF_OK ||
+      !(g[0] < 0 && g[1] > 0))
     secant = 0;
   /* to rounding of s, and near s = 0 to rounding of the crease's length (a bracket at 0 would
    * otherwise narrow to the 200-step cap: found by review) */
   const cf_crease *cr = &pl->p->crease;
-  double wmin = 4e-16 * fmax(fabs(a) + fabs(b), cr->s2 - cr->s1);
-  for (int it = 0; it < 200 && b - a > wmin; it++) {
-    double w0 = b - a, c = 0.5 * (a + b);
+  double wmin = 4e-16 * fmax(fabs(x[0]) + fabs(x[1]), cr->s2 - cr->s1);
+  for (int it = 0; it < 200 && x[1] - x[0] > wmin; it++) {
+    double w0 = x[1] - x[0], c = 0.5 * (x[0] + x[1]);
     if (secant && !mid) {
-      double x = a - ga * (b - a) / (gb - ga);
-      if (x > a && x < b) c = x;
+      double r = x[0] - g[0] * (x[1] - x[0]) / (g[1] - g[0]);
+      if (r > x[0] && r < x[1]) c = r;
     }
     mid = 0;
-    st = eval_ray(pl, mask, c, NULL, pm, ray);
+    cf_status st = eval_ray(pl, mask, c, NULL, pm, ray);
     if (st != CF_OK) return st;
-    int at_from = pm[side] == from;
+    int k = pm[side] == from ? 0 : 1; /* the end that c replaces */
     double gc = NAN;
     /* a third piece, or the gap's rounding at the switch: bisect from here */
-    if (secant && (switch_gap(pl, side, from, to, ray[side], &gc) != CF_OK || at_from != (gc < 0))) secant = 0;
+    if (secant && (switch_gap(pl, side, from, to, ray[side], &gc) != CF_OK || (k == 0) != (gc < 0))) secant = 0;
     /* Anderson-Bjorck: the end kept again has its value scaled by 1 - g_new/g_replaced (by 1/2
      * when that is not positive), which moves the next point across the root */
-    if (at_from) {
-      if (secant && last == 1) {
-        double m = 1 - gc / ga;
-        gb *= m > 0 ? m : 0.5;
-      }
-      a = c;
-      if (secant) ga = gc;
-      last = 1;
-    } else {
-      if (secant && last == 2) {
-        double m = 1 - gc / gb;
-        ga *= m > 0 ? m : 0.5;
-      }
-      b = c;
-      if (secant) gb = gc;
-      last = 2;
+    if (secant && last == k) {
+      double m = 1 - gc / g[k];
+      g[1 - k] *= m > 0 ? m : 0.5;
     }
+    x[k] = c;
+    if (secant) g[k] = gc;
+    last = k;
     /* three steps in a row that did not halve the bracket: the next one bisects */
-    slow = b - a > 0.5 * w0 ? slow + 1 : 0;
+    slow = x[1] - x[0] > 0.5 * w0 ? slow + 1 : 0;
     if (slow >= 3) mid = 1, slow = 0;
   }
-  *ap = a, *bp = b;
+  *ap = x[0], *bp = x[1];
   return CF_OK;
 }
 
