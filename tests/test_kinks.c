@@ -171,6 +171,48 @@ int main(void)
     cf_problem_clear(&p);
   }
 
+  /* the reference crease follows what it is built from: a parameter in kappa0's expression, and in
+   * design mode (kappa0 = kappa sin(gamma)) kappa itself.  Each state of one plan, changed by
+   * cf_param_set and cf_plan_update as a scan changes it, against a fresh parse of the same state
+   * (the same code from scratch: equal to the bit); the reference crease was kept by the
+   * expression's address, so a scan gave the first state's geometry (found by review) */
+  {
+    static const char *texts[2] = {
+        "parameters: {a: 0.6}\n"
+        "crease: {s: [0, 1], reference: {kappa0: \"a*(1 + 0.2*s)\", start: [0, 0], heading_deg: 0},\n"
+        "         folded: {kappa: \"1.2*(1 + 0.2*s)\", tau: 0.3}}\n"
+        "tiles: {left: {boundary: {line: {point: [0, 0.5], direction: [1, 0]}}},\n"
+        "        right: {boundary: {line: {point: [0, -0.5], direction: [1, 0]}}}}\n",
+        "crease: {s: [0, 1], reference: {gamma: \"0.5 + 0.1*s\", start: [0, 0], heading_deg: 0},\n"
+        "         folded: {kappa: 1.2, tau: 0.3}}\n"
+        "tiles: {left: {boundary: {line: {point: [0, 0.5], direction: [1, 0]}}},\n"
+        "        right: {boundary: {line: {point: [0, -0.5], direction: [1, 0]}}}}\n"};
+    static const char *keys[2] = {"parameters.a", "crease.folded.kappa"};
+    static const double vals[2][3] = {{0.3, 0.9, 0.6}, {1.0, 1.4, 1.2}};
+    for (int m = 0; m < 2; m++) {
+      cf_problem p;
+      cf_plan *pl = NULL;
+      cf_param prm;
+      if (!keyed_plan(texts[m], keys[m], &p, &prm, &pl)) continue;
+      cf_energy e0;
+      cf_plan_energy(pl, 0, &e0);
+      for (int k = 0; k < 3; k++) {
+        cf_param_set(&p, &prm, vals[m][k]);
+        cf_plan_update(pl);
+        cf_plan_energy(pl, 0, &e);
+        char set[64], what[200];
+        snprintf(set, sizeof set, "%s=%.17g", keys[m], vals[m][k]);
+        const char *sets[1] = {set};
+        cf_energy ef;
+        scene_energy(texts[m], sets, 1, 0, &ef);
+        snprintf(what, sizeof what, "%s = %g set on a plan: the energy of a fresh parse of that state, to the bit", keys[m], vals[m][k]);
+        check_true(e.status == CF_OK && ef.status == CF_OK && e.total == ef.total, what);
+      }
+      cf_plan_free(pl);
+      cf_problem_clear(&p);
+    }
+  }
+
   /* a tile corner at the crease's start with a rectangle's side through it: a straight crease
    * entering the rectangle [0, 3] x [-1, 2] at 30 degrees, perpendicular rulings, so E = kappa^2
    * area/24 (the areas by Simpson split at the corner's switch: 0.2165063509461094 and

@@ -61,6 +61,10 @@ cf_field_kind cf_field_get_kind(const cf_field *f);
 int cf_field_set_const(cf_field *f, double value);
 /* Nonzero when the field does not depend on s (a number, or an expression without s). */
 int cf_field_is_const_in_s(const cf_field *f);
+/* A number unique to this field and its present values: given at creation (a clone gets its own)
+ * and anew by every change in place (cf_field_set_parameter, cf_field_set_coefs), so that what was
+ * derived from a field can tell when it is stale.  0 for NULL. */
+unsigned long long cf_field_stamp(const cf_field *f);
 /* The abscissae of a table (the knots, where the spline's third derivative jumps: the plan
  * splits its quadrature there); 0 for other fields. */
 size_t cf_field_knots(const cf_field *f, const double **s);

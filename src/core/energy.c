@@ -13,6 +13,7 @@
 #define MAX_KINKS 256
 #define BISECT_STACK 64
 
+#define CF_REFKEY 10 /* the doubles of a reference crease's key (ref_key) */
 struct cf_plan {
   const cf_problem *p;
   cf_refcrease *ref;
@@ -38,7 +39,7 @@ struct cf_plan {
   int evals[2];
   double margin_rulings[2], margin_kappa; /* minima over the evaluated s */
   double margin_kappa_max;                /* and the maximum of the kappa margin (the largest fold angle) */
-  double refkey[8];   /* what the reference crease was built from (cf_plan_update) */
+  double refkey[CF_REFKEY]; /* what the reference crease was built from (cf_plan_update) */
   double last_vt[2];  /* the ruling lengths of the last evaluation */
   double end_vt[2][2]; /* the ruling lengths at s1 and s2, per side */
   /* recording (cf_plan_record): unit thickness, every panel's nodes kept */
@@ -70,15 +71,31 @@ struct cf_plan {
 
 /* The inputs of the reference crease; a constant kappa0 counts by value, an expression by
  * identity (a scan replaces it by a constant when it is an axis). */
-static void ref_key(const cf_problem *p, double k[8])
+/* A field in the key: a constant by its value, any other by its stamp (unique to the field and
+ * its present values, so a parameter set in its expression or new coefficients count as a change;
+ * the field's address did not, found by review) */
+static double field_key(const cf_field *f, double s)
+{
+  double d[3] = {0, 0, 0};
+  if (!f) return 0;
+  if (cf_field_get_kind(f) == CF_FIELD_CONST) {
+    cf_field_eval(f, s, 0, 0, d);
+    return d[0];
+  }
+  unsigned long long st = cf_field_stamp(f);
+  memcpy(&d[0], &st, sizeof st < sizeof d[0] ? sizeof st : sizeof d[0]);
+  return d[0];
+}
+
+static void ref_key(const cf_problem *p, double k[CF_REFKEY])
 {
   const cf_crease *c = &p->crease;
-  double d[3] = {0, 0, 0};
   const cf_field *f = c->kappa0 ? c->kappa0 : c->gamma;
-  if (cf_field_get_kind(f) == CF_FIELD_CONST) cf_field_eval(f, c->s1, 0, 0, d);
-  else memcpy(&d[0], &f, sizeof f < sizeof d[0] ? sizeof f : sizeof d[0]);
-  k[0] = c->s1, k[1] = c->s2, k[2] = c->start[0], k[3] = c->start[1], k[4] = c->heading, k[5] = d[0];
+  k[0] = c->s1, k[1] = c->s2, k[2] = c->start[0], k[3] = c->start[1], k[4] = c->heading, k[5] = field_key(f, c->s1);
   k[6] = c->gamma ? 1 : 0, k[7] = (double)cf_field_get_kind(f);
+  /* design mode: kappa0 = kappa sin(gamma), so the reference follows kappa too */
+  k[8] = c->gamma ? field_key(c->kappa, c->s1) : 0;
+  k[9] = c->gamma ? (double)cf_field_get_kind(c->kappa) : 0;
 }
 
 void cf_quad_opts_default(cf_quad_opts *o)
@@ -504,7 +521,7 @@ cf_status cf_plan_update(cf_plan *pl)
 {
   const cf_problem *p = pl->p;
   if (!(p->crease.s1 < p->crease.s2)) return CF_EINVAL;
-  double key[8];
+  double key[CF_REFKEY];
   ref_key(p, key);
   cf_status st = CF_OK;
   if (memcmp(key, pl->refkey, sizeof key) != 0 || (pl->ref_depends_on_t && p->t != pl->ref_t)) {

@@ -21,12 +21,23 @@ struct cf_field {
   double ls1, ls2;       /* Legendre: the interval (coefficients in v, n of them) */
   int cached;            /* expression without s: the value at cache_t */
   double cache_t, cache_v;
+  unsigned long long stamp; /* unique to this field and its present values (cf_field_stamp) */
 };
+
+/* a new stamp, never given before (fields are made and changed on many threads) */
+static unsigned long long next_stamp(void)
+{
+  static unsigned long long counter;
+  return __atomic_add_fetch(&counter, 1, __ATOMIC_RELAXED);
+}
+
+unsigned long long cf_field_stamp(const cf_field *f) { return f ? f->stamp : 0; }
 
 cf_field *cf_field_const(double value)
 {
   cf_field *f = calloc(1, sizeof *f);
   if (!f) return NULL;
+  f->stamp = next_stamp();
   f->kind = CF_FIELD_CONST;
   f->value = value;
   return f;
@@ -42,6 +53,7 @@ int cf_field_set_parameter(cf_field *f, const char *name, double v)
 {
   if (!(f && f->kind == CF_FIELD_EXPR && cf_expr_set_param(f->expr, name, v))) return 0;
   f->cached = 0; /* the value kept for an expression without s is the old parameter's (found by review) */
+  f->stamp = next_stamp();
   return 1;
 }
 
@@ -57,6 +69,7 @@ cf_status cf_field_expr_with(const char *text, const char *vars, const cf_parame
     cf_expr_free(e);
     return CF_ENOMEM;
   }
+  f->stamp = next_stamp();
   f->kind = CF_FIELD_EXPR;
   f->expr = e;
   f->uses_s = cf_expr_uses(e, vars[0]);
@@ -84,6 +97,7 @@ cf_status cf_field_table(size_t n, const double *s, const double *values, cf_fie
   }
   cf_field *f = calloc(1, sizeof *f);
   if (!f) return CF_ENOMEM;
+  f->stamp = next_stamp();
   f->kind = CF_FIELD_TABLE;
   f->n = n;
   f->s = malloc(n * sizeof *f->s);
@@ -114,6 +128,7 @@ cf_status cf_field_legendre(size_t n, const double *c, double s1, double s2, cf_
   if (n < 1 || !(s1 < s2)) return CF_EINVAL;
   cf_field *f = calloc(1, sizeof *f);
   if (!f) return CF_ENOMEM;
+  f->stamp = next_stamp();
   f->kind = CF_FIELD_LEGENDRE;
   f->n = n;
   f->ls1 = s1;
@@ -189,6 +204,7 @@ void cf_field_set_coefs(cf_field *f, const double *c)
 {
   if (f->kind != CF_FIELD_LEGENDRE && f->kind != CF_FIELD_BERNSTEIN) return;
   for (size_t k = 0; k < f->n; k++) f->v[k] = c[k];
+  f->stamp = next_stamp();
 }
 
 /* sum c_k P_k and its derivatives by the three-term recurrence; order 0 skips the derivative
@@ -291,6 +307,7 @@ cf_field *cf_field_clone(const cf_field *f)
       return NULL;
     }
     c->kind = CF_FIELD_EXPR;
+    c->stamp = next_stamp();
     c->expr = e;
     c->uses_s = f->uses_s;
     return c;
