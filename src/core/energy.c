@@ -997,7 +997,7 @@ static int bitwise_const_in_s(const cf_field *f)
   return !f || (cf_field_get_kind(f) != CF_FIELD_BERNSTEIN && cf_field_is_const_in_s(f));
 }
 
-static cf_status plan_energy(cf_plan *pl, double t, cf_energy *e, int search);
+static cf_status plan_energy(cf_plan *pl, double t, cf_energy *e);
 /* ---------------------------------------------------------------- straight segments */
 /* Where the folded crease is straight and was straight on the sheet (kappa = kappa0 = 0 on an
  * interval; in design mode kappa = 0, since kappa0 = kappa sin(gamma)), each tile is planar: its
@@ -1225,30 +1225,18 @@ static const struct straight_seg *seg_at(const cf_plan *pl, double s)
   return NULL;
 }
 
-/* Straight segments are searched for only when an evaluation meets kappa = 0: a segment of the
- * crease holds quadrature nodes or samples, where kappa is exactly 0 (the status CF_EINFLECT),
- * and a crease without one then pays nothing for the search (its 65 samples of kappa cost 13 %
- * of a smooth crease's energy).  The first pass integrates the whole crease; on CF_EINFLECT the
- * search runs and the energy is computed again, between the segments it found.  (A segment that
- * holds no node is integrated through: its integrand is 0 there, and the curved parts' is
- * continuous into it.) */
 cf_status cf_plan_energy(cf_plan *pl, double t, cf_energy *e)
 {
   const cf_crease *c = &pl->p->crease;
   pl->cp_cache = bitwise_const_in_s(c->kappa) && bitwise_const_in_s(c->tau) && bitwise_const_in_s(c->kappa0) &&
                  bitwise_const_in_s(c->gamma);
   pl->cp_have = pl->r_have[0] = pl->r_have[1] = 0;
-  cf_status st = plan_energy(pl, t, e, 0);
-  if (st == CF_EINFLECT) {
-    if (pl->rec)
-      for (int k = 0; k < 2; k++) pl->recout[k].n = 0; /* the first pass's nodes go */
-    st = plan_energy(pl, t, e, 1);
-  }
+  cf_status st = plan_energy(pl, t, e);
   pl->cp_cache = 0; /* the other entry points evaluate afresh: the problem may change between calls */
   return st;
 }
 
-static cf_status plan_energy(cf_plan *pl, double t, cf_energy *e, int search)
+static cf_status plan_energy(cf_plan *pl, double t, cf_energy *e)
 {
   memset(e, 0, sizeof *e);
   e->method = "none";
@@ -1271,12 +1259,7 @@ static cf_status plan_energy(cf_plan *pl, double t, cf_energy *e, int search)
     st = cf_refcrease_update(pl->ref, c, t);
     if (st == CF_OK) pl->ref_t = t;
   }
-  if (st == CF_OK && search) {
-    st = find_straight(pl, t);
-  } else if (st == CF_OK) {
-    pl->nseg = 0; /* not searched: the tile points of a mesh search for themselves */
-    pl->seg_valid = 0;
-  }
+  if (st == CF_OK) st = find_straight(pl, t);
   if (st == CF_OK)
     for (size_t k = 0; k < pl->nseg; k++)
       if (pl->seg[k].s[1] > pl->seg[k].s[0]) {
