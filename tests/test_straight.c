@@ -287,6 +287,14 @@ int main(void)
   check_int(scene_energy(middle, mismatch, 1, 0, &e), CF_ESTRAIGHT,
             "different kappa0/kappa on the two sides (gamma pi/6 and asin(1/3)) cannot close");
   check_true(e.fail_s == -0.25, "the failure names the segment's s");
+  /* a segment of 2e-5 around s = 0: it holds the sample s = 0 but no quadrature node, and cannot
+   * close; it is found and refused all the same (a search only after a node met kappa = 0 missed
+   * it: found by review) */
+  const char *narrow[] = {"crease.reference.kappa0=if(s < 0, 0.6, 0.3)*max(abs(s) - 1e-5, 0)^3",
+                          "crease.folded.kappa=1.2*max(abs(s) - 1e-5, 0)^3", "crease.folded.tau=0.3*max(abs(s) - 1e-5, 0)^3"};
+  check_int(scene_energy(middle, narrow, 3, 0, &e), CF_ESTRAIGHT,
+            "a segment of 2e-5 holding a sample but no quadrature node that cannot close is refused");
+  check_abs(e.fail_s, -1e-5, 1e-15, "the failure names its first s, -1e-5");
   const char *design_mismatch[] = {"crease.reference={gamma: \"if(s < 0, 0.5, 0.3)\", start: [0, 0], heading_deg: 0}"};
   check_int(scene_energy(middle, design_mismatch, 1, 0, &e), CF_ESTRAIGHT,
             "design mode: gamma 0.5 before the segment and 0.3 after it cannot close");
