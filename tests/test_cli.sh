@@ -79,6 +79,7 @@ ST="$PROBLEMS/straight.yaml"
 expect 0 'straight segment: s in \[-1, 0\], planar tiles, energy 0' "energy reports a straight segment" -- energy "$ST"
 expect 0 '"straight":\[\[-1,0\]\]\}$' "energy --json reports the segment as [s_a, s_b]" -- energy --json "$ST"
 ok "[ \"\$($CF energy --json "$PROBLEMS/annulus.yaml" | grep -c straight)\" = 0 ]" "a crease without straight segments has no straight key"
+expect 2 'straight segment at t=1 \(s in \[-1, 0\], planar tiles\).*expected --model tile or profile' "design refuses the sheet model on a crease with a straight segment (its planar tiles' thickness would go unchecked)" -- design "$ST" --model sheet:3 --goal stiffness --target energy:left@1=0.03 --out "$T/bad"
 Q='max(abs(s) - 0.25, 0)'
 expect 3 'straight crease segment .*cannot be closed.*left tile at s=-0.25' "a segment whose planes differ on its two sides exits 3 naming s" -- energy "$ST" \
   --set "crease.reference.kappa0=if(s < 0, 0.6, 0.4)*$Q^3" --set "crease.folded.kappa=1.2*$Q^3" --set "crease.folded.tau=0.3*$Q^3"

@@ -276,6 +276,23 @@ int main(void)
   check_int(scene_energy(middle, turn2pi, 1, 0, &e), CF_OK, "a segment whose frame turns by 2 pi closes");
   check_rel(e.total, whole.total, 1e-12, "and stores the same energy (tau on the segment is no curvature)");
 
+  /* the energy's gradient in the folded crease is refused at a state with a segment: the segment's
+   * ends move with kappa (path refuses such creases too) */
+  {
+    cf_problem p;
+    cf_diag d;
+    cf_plan *plan = NULL;
+    double gk[2], gt[2];
+    if (check_int(cf_problem_load(CF_PROBLEMS_DIR "/straight.yaml", NULL, 0, &p, &d), CF_OK, "straight.yaml loads") &&
+        check_int(cf_plan_alloc(&p, &plan), CF_OK, "its plan is made")) {
+      check_int(cf_plan_energy_gradient(plan, p.t, 2, 2, gk, gt, &e), CF_EINVAL,
+                "the energy gradient at a state with a straight segment is refused (CF_EINVAL)");
+      check_true(e.status == CF_OK && e.nstraight == 1, "with the state's energy and its segment in e");
+      cf_plan_free(plan);
+      cf_problem_clear(&p);
+    }
+  }
+
   /* (3) segments that cannot close: exit status CF_ESTRAIGHT at the segment's first s */
   const char *turnpi[] = {BUMP("0.5")};
   check_int(scene_energy(middle, turnpi, 1, 0, &e), CF_ESTRAIGHT, "a frame turned by pi cannot close the planes");

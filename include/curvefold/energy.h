@@ -55,7 +55,7 @@ cf_status cf_plan_energy(cf_plan *plan, double t, cf_energy *e);
  * polynomials on [s1, s2] (the states of folding paths): the integrand's partials in kappa,
  * kappa', kappa'', tau, tau' by forward-mode differentiation, integrated on the engine's own
  * panels (src/gradient.c).  CF_EINVAL in design mode (gamma given), for sheet thickness fields,
- * or nk, nt > 64. */
+ * at a state with a straight segment (not differentiable there: e is the energy), or nk, nt > 64. */
 cf_status cf_plan_energy_gradient(cf_plan *plan, double t, size_t nk, size_t nt, double *gk, double *gt, cf_energy *e);
 
 /* The integrand h^3 |n'|^2 L at one s (without Em/24), with vtilde, for tests and outputs. */

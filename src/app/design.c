@@ -937,6 +937,16 @@ static cf_status record_states(run *R)
                  s->branch, &before, st);
       break;
     }
+    if (o->model == CF_HMODEL_SHEET && before.nstraight > 0) {
+      /* the sheet model's bounds are checked on the rulings of the curved parts, and a planar
+       * tile has none: its h(x, y) would go unchecked (found by review) */
+      if (R->d)
+        snprintf(R->d->msg, sizeof R->d->msg, "the crease has a straight segment at t=%g (s in [%.9g, %.9g], planar tiles), "
+                 "where the sheet model's thickness would not be checked; expected --model tile or profile", s->t,
+                 before.straight[0][0], before.straight[0][1]);
+      st = CF_EINVAL;
+      break;
+    }
     cf_design_state *rs = &r->states[j];
     rs->t = s->t;
     rs->branch = s->branch;

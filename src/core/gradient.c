@@ -236,6 +236,9 @@ cf_status cf_plan_energy_gradient(cf_plan *plan, double t, size_t nk, size_t nt,
     if (p->tile[k].hx) return CF_EINVAL;
   cf_status st = cf_plan_energy(plan, t, e);
   if (st != CF_OK) return st;
+  /* a straight segment: its ends move with kappa, and the energy is not differentiable there
+   * (a perturbation of kappa on the segment is no longer straight: found by review) */
+  if (e->nstraight > 0) return CF_EINVAL;
   double len = p->crease.s2 - p->crease.s1, scale = p->modulus / 24.0;
   double P[64], dP[64], ddP[64];
   size_t nmax = nk > nt ? nk : nt;
