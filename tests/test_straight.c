@@ -276,6 +276,17 @@ int main(void)
   check_int(scene_energy(middle, turn2pi, 1, 0, &e), CF_OK, "a segment whose frame turns by 2 pi closes");
   check_rel(e.total, whole.total, 1e-12, "and stores the same energy (tau on the segment is no curvature)");
 
+  /* quadrature.method=cvodes: the curved part next to the segment takes the Gauss panels (CVODES
+   * steps to its interval's ends, where kappa = 0; it failed there as an inflection: found by
+   * review), so the energy is the default's */
+  {
+    cf_energy eg, ec;
+    const char *cv[1] = {"quadrature.method=cvodes"};
+    check_int(file_energy(NULL, 0, &eg), CF_OK, "straight.yaml folds (default quadrature)");
+    check_int(file_energy(cv, 1, &ec), CF_OK, "straight.yaml folds with quadrature.method=cvodes");
+    check_rel(ec.total, eg.total, 1e-12, "and its energy is the default's (1e-12)");
+  }
+
   /* the energy's gradient in the folded crease is refused at a state with a segment: the segment's
    * ends move with kappa (path refuses such creases too) */
   {

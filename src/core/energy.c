@@ -910,9 +910,15 @@ static cf_status integrate_range(cf_plan *pl, unsigned open, double lo, double h
       e->method = "tanh-sinh at a tile corner, gauss-legendre panels elsewhere";
       continue;
     }
-    if (p->quad.method == CF_QUAD_GAUSS || pl->rec) {
+    /* next to a straight segment's end (open: kappa = 0 there, the integrand only a limit, its
+     * rulings ill-conditioned within ~1e-3 of it) CVODES, which evaluates its interval's ends and
+     * steps close to them, cannot integrate: that piece takes the Gauss panels, whose nodes keep
+     * away from the ends (found by review) */
+    int open_end = (i == 0 && olo) || (i + 2 == nb && ohi);
+    if (p->quad.method == CF_QUAD_GAUSS || pl->rec || (p->quad.method == CF_QUAD_CVODES && open_end)) {
       cf_status st = gauss_adaptive(pl, open, a, b, res, err, panels);
       if (st != CF_OK) return st;
+      if (p->quad.method == CF_QUAD_CVODES) *corner_seen = 1, e->method = "gauss-legendre panels next to straight segments, cvodes quadrature elsewhere";
       continue;
     }
     if (p->quad.method == CF_QUAD_CVODES) {
