@@ -362,6 +362,7 @@ expect 0 'wrote .*shape.fold' "shape writes a column of vertex cells" -- shape "
 ok "$PY -c 'import json; d=json.load(open(\"$T/mcol/shape.fold\")); a=d[\"edges_assignment\"]; assert a.count(\"M\")==32+96+32 and a.count(\"V\")==96+32+96'" "the column's FOLD file: the middle cell, a mirror image, folds 3 M 1 V where its neighbours fold 1 M 3 V; the edges between cells flat"
 expect 2 'expected a whole number of cells 1..10000' "fractional vertex copies are refused" -- energy "$Mv" --set vertex.copies=1.5
 expect 0 'sectors. thickness: vertex.thickness=\[' "design chooses a vertex's sector thicknesses" -- design "$Mv" --goal stiffness --target energy:left@0=1e-8 --target energy:right@0=1e-8 --out "$T/vdes"
+expect 2 "a vertex's thickness is designed in every sector; --tiles .* is for a structure's cell tiles" "design refuses --tiles on a vertex (it was ignored)" -- design "$Mv" --tiles left --goal stiffness --target energy:left@0=1e-8 --out "$T/bad"
 out=$($RUN "$CF" energy "$Mv" --set-file "$T/vdes/overrides.txt" --json)
 ok "printf '%s' '$out' | $PY -c 'import json,sys; d=json.load(sys.stdin); assert abs(d[\"total\"]-2e-8) < 1e-20'" "energy with the designed sectors meets the targets' total"
 expect 2 'expected a list of 4 thicknesses, one per sector' "a sector thickness list of the wrong length is refused" -- energy "$Mv" --set 'vertex.thickness=[0.01, 0.02]'

@@ -119,6 +119,13 @@ static cf_status t_check_request(const cf_problem *p0, const cf_design_opts *o, 
              p0->vertex ? "sector" : "tile of its cell");
     return CF_EINVAL;
   }
+  if (p0->vertex && (o->tiles & 3) != 3) {
+    /* every sector of a vertex is designed; --tiles left or right was taken and ignored (found by
+     * review) */
+    snprintf(d->msg, sizeof d->msg, "a vertex's thickness is designed in every sector; --tiles (left, right) is for a "
+             "structure's cell tiles");
+    return CF_EINVAL;
+  }
   double t1 = isnan(o->t1) ? p0->t : o->t1;
   if (o->goal == CF_GOAL_PROFILE && !(t1 != o->t0)) {
     snprintf(d->msg, sizeof d->msg, "--goal profile needs a path T0:T1:N with T0 != T1 (--path)");
