@@ -76,7 +76,8 @@ typedef struct {
 cf_status cf_plan_tile_point(cf_plan *plan, cf_side side, double s, double t, double vfrac,
                              const cf_frame_point *fr, cf_tile_point *out);
 /* Whether s lies on a straight segment at t (on), and then the end s_end whose curved part fixes
- * the segment's planes. */
+ * the segment's planes.  On failure (a segment that cannot close: CF_ESTRAIGHT) on is the side and
+ * s_end the s where it failed, as an energy's fail_side and fail_s. */
 cf_status cf_plan_straight_at(cf_plan *plan, double s, double t, int *on, double *s_end);
 /* cf_plan_tile_point on a straight segment with the frame at its end s_end (fr_end, from
  * cf_plan_straight_at) instead of the frame at s: y = y0(s_end) + (s - s_end) T + v d t, the

@@ -1357,7 +1357,11 @@ cf_status cf_plan_straight_at(cf_plan *pl, double s, double t, int *on, double *
 {
   *on = 0;
   cf_status st = segments_at(pl, t);
-  if (st != CF_OK) return st;
+  if (st != CF_OK) {
+    *on = (int)pl->fail_side; /* where the search failed: the side and s it names */
+    *s_end = pl->fail_s;
+    return st;
+  }
   const struct straight_seg *g = seg_at(pl, s);
   if (g) {
     *on = 1;

@@ -177,8 +177,8 @@ cf_status cf_mesh_build(cf_plan *plan, const cf_problem *p, double t, size_t ns,
     double se;
     which[i] = (size_t)-1;
     if ((st = cf_plan_straight_at(plan, s[i], t, &on, &se)) != CF_OK) {
-      if (fail_side) *fail_side = CF_LEFT;
-      if (fail_s) *fail_s = s[i];
+      if (fail_side) *fail_side = (cf_side)on; /* the segment's side and s, not the grid point's */
+      if (fail_s) *fail_s = se;
       goto out;
     }
     if (!on) continue;
