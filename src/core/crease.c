@@ -262,16 +262,28 @@ cf_status cf_refcrease_update(cf_refcrease *r, const cf_crease *c, double t)
   return ref_build(r, c, t);
 }
 
+/* A crease of constant kappa0: the chord form e^{i(h + k D/2)} D sinc(k D/2) (no 1/kappa0, exact for
+ * straight creases); with dir, the unit tangent at the angle theta0 = (h + k D/2) + k D/2 by the
+ * addition formulas from the chord's angle (no sine or cosine of theta0 of its own) */
+static void ref_closed(const cf_refcrease *r, double s, double x0[2], double *theta0, double dir[2])
+{
+  double D = s - r->s1, half = 0.5 * r->kappa0 * D, sh = sin(half);
+  double sinc = half == 0.0 ? 1.0 : sh / half;
+  double ang = r->heading + half, sa = sin(ang), ca = cos(ang);
+  x0[0] = r->start[0] + D * sinc * ca;
+  x0[1] = r->start[1] + D * sinc * sa;
+  *theta0 = r->heading + r->kappa0 * D;
+  if (dir) {
+    double chh = cos(half);
+    dir[0] = ca * chh - sa * sh;
+    dir[1] = sa * chh + ca * sh;
+  }
+}
+
 void cf_refcrease_eval(const cf_refcrease *r, double s, double x0[2], double *theta0)
 {
   if (r->closed) {
-    /* chord form e^{i(h + k D/2)} D sinc(k D/2): no 1/kappa0, exact for straight creases */
-    double D = s - r->s1, half = 0.5 * r->kappa0 * D;
-    double sinc = half == 0.0 ? 1.0 : sin(half) / half;
-    double ang = r->heading + half;
-    x0[0] = r->start[0] + D * sinc * cos(ang);
-    x0[1] = r->start[1] + D * sinc * sin(ang);
-    *theta0 = r->heading + r->kappa0 * D;
+    ref_closed(r, s, x0, theta0, NULL);
     return;
   }
   double u = (s - r->s1) / r->hp;
@@ -288,15 +300,7 @@ void cf_refcrease_eval(const cf_refcrease *r, double s, double x0[2], double *th
 void cf_refcrease_eval_dir(const cf_refcrease *r, double s, double x0[2], double *theta0, double dir[2])
 {
   if (r->closed) {
-    /* theta0 = (h + k D/2) + k D/2: the chord's angle plus half the turn */
-    double D = s - r->s1, half = 0.5 * r->kappa0 * D, sh = sin(half), chh = cos(half);
-    double sinc = half == 0.0 ? 1.0 : sh / half;
-    double ang = r->heading + half, sa = sin(ang), ca = cos(ang);
-    x0[0] = r->start[0] + D * sinc * ca;
-    x0[1] = r->start[1] + D * sinc * sa;
-    *theta0 = r->heading + r->kappa0 * D;
-    dir[0] = ca * chh - sa * sh;
-    dir[1] = sa * chh + ca * sh;
+    ref_closed(r, s, x0, theta0, dir);
     return;
   }
   cf_refcrease_eval(r, s, x0, theta0);

@@ -587,6 +587,32 @@ static inline void sector_point_fast(const cf_miura *m, int j, size_t k, double 
   for (int i = 0; i < 3; i++) y[i] = g->Q[3 * i] * p[0] + g->Q[3 * i + 1] * p[1] + g->Q[3 * i + 2] * p[2] + g->c[i];
 }
 
+/* what the check and its reference share: the closure, the energy and the column's edges */
+static cf_status planar_check_rest(const cf_miura *m, cf_tcheck *r)
+{
+  int n = m->n;
+  r->closure = m->closure;
+  r->energy = cf_miura_energy(m);
+  /* the column: the edge w = -b as placed by the sector holding it, moved by gen, against the edge
+   * w = b as placed by its sector (both must be the bottom and the top sector all along) */
+  for (size_t k = 0; k < m->np; k++) {
+    double lo[CF_MIURA_MAX], hi[CF_MIURA_MAX];
+    cf_miura_intervals(m, k, lo, hi);
+    int jb = -1, jt = -1;
+    for (int j = 0; j < n; j++) {
+      if (hi[j] > lo[j] && lo[j] == -m->b) jb = j;
+      if (hi[j] > lo[j] && hi[j] == m->b) jt = j;
+    }
+    if (jb < 0 || jt < 0) continue; /* at V the crease sectors have no width: top and bottom are there */
+    double yb[3], yt[3], g[3];
+    sector_point(m, jb, k, -m->b, yb);
+    sector_point(m, jt, k, m->b, yt);
+    cf_isometry_apply(&m->gen, yb, g);
+    for (int i = 0; i < 3; i++) r->stack_position = fmax(r->stack_position, fabs(g[i] - yt[i]));
+  }
+  return CF_OK;
+}
+
 /* fmax(a, v) for a running maximum a that is never NaN (a NaN v leaves a, as fmax does) */
 static inline double run_max(double a, double v) { return v > a ? v : a; }
 
@@ -640,26 +666,7 @@ cf_status cf_planar_check(const cf_miura *m, cf_tcheck *r)
       for (int jj = 1; jj < 8; jj++) iso = run_max(iso, fabs(4 * 0.5 * (e0[jj - 1] + e1[jj]) - e2[jj - 1]));
     }
   r->isometry = iso / 3;
-  r->closure = m->closure;
-  r->energy = cf_miura_energy(m);
-  /* the column: the edge w = -b as placed by the sector holding it, moved by gen, against the edge
-   * w = b as placed by its sector (both must be the bottom and the top sector all along) */
-  for (size_t k = 0; k < m->np; k++) {
-    double lo[CF_MIURA_MAX], hi[CF_MIURA_MAX];
-    cf_miura_intervals(m, k, lo, hi);
-    int jb = -1, jt = -1;
-    for (int j = 0; j < n; j++) {
-      if (hi[j] > lo[j] && lo[j] == -m->b) jb = j;
-      if (hi[j] > lo[j] && hi[j] == m->b) jt = j;
-    }
-    if (jb < 0 || jt < 0) continue; /* at V the crease sectors have no width: top and bottom are there */
-    double yb[3], yt[3], g[3];
-    sector_point(m, jb, k, -m->b, yb);
-    sector_point(m, jt, k, m->b, yt);
-    cf_isometry_apply(&m->gen, yb, g);
-    for (int i = 0; i < 3; i++) r->stack_position = fmax(r->stack_position, fabs(g[i] - yt[i]));
-  }
-  return CF_OK;
+  return planar_check_rest(m, r);
 }
 
 /* the check as it was (the reference of tests/test_validate.c: the same values bit for bit) */
@@ -700,26 +707,7 @@ cf_status cf_planar_check_reference(const cf_miura *m, cf_tcheck *r)
           }
           r->isometry = fmax(r->isometry, fabs((4 * 0.5 * (d[0] + d[1]) - d[2]) / 3));
         }
-  r->closure = m->closure;
-  r->energy = cf_miura_energy(m);
-  /* the column: the edge w = -b as placed by the sector holding it, moved by gen, against the edge
-   * w = b as placed by its sector (both must be the bottom and the top sector all along) */
-  for (size_t k = 0; k < m->np; k++) {
-    double lo[CF_MIURA_MAX], hi[CF_MIURA_MAX];
-    cf_miura_intervals(m, k, lo, hi);
-    int jb = -1, jt = -1;
-    for (int j = 0; j < n; j++) {
-      if (hi[j] > lo[j] && lo[j] == -m->b) jb = j;
-      if (hi[j] > lo[j] && hi[j] == m->b) jt = j;
-    }
-    if (jb < 0 || jt < 0) continue; /* at V the crease sectors have no width: top and bottom are there */
-    double yb[3], yt[3], g[3];
-    sector_point(m, jb, k, -m->b, yb);
-    sector_point(m, jt, k, m->b, yt);
-    cf_isometry_apply(&m->gen, yb, g);
-    for (int i = 0; i < 3; i++) r->stack_position = fmax(r->stack_position, fabs(g[i] - yt[i]));
-  }
-  return CF_OK;
+  return planar_check_rest(m, r);
 }
 
 cf_status cf_planar_mesh(const cf_miura *m, size_t ns, size_t nv, int copies, cf_mesh *out)

@@ -505,6 +505,44 @@ static void load_row(const cf_tcell *c, size_t k, int tile, double *Y, double *X
   }
 }
 
+/* what the check and its reference share: the energy, the stacked cells' end rulings and a circle
+ * group's closure */
+static cf_status check_rest(const cf_tcell *c, int copies, cf_tcheck *r)
+{
+  r->developability = c->developability;
+  int cp2[2] = {copies, 1};
+  r->energy = cf_tstructure_energy(c, cp2, NULL);
+  /* the straight end rulings of stacked cells: the ruling at s2 is the one at s1 moved by stack */
+  size_t e = c->n - 1;
+  for (int tile = 0; tile < 2 && (c->kind != CF_CELL_ROTATION || c->rings); tile++) /* rotation: rings only */
+    for (int j = 0; j <= 8; j++) {
+      double ya[3], xa[2], yb[3], xb[2], gy[3];
+      if (c->kind == CF_CELL_HELICAL) {
+        /* the s1 edge (tile 2's ruling) onto the s2 edge (tile 1's), in reverse */
+        cell_point(c, e, 0, 1 - j / 8.0, ya, xa);
+        cell_point(c, 0, 1, 1 - (1 - j / 8.0), yb, xb);
+        if (tile) break;
+      } else {
+        cell_point(c, e, tile, j / 8.0, ya, xa);
+        cell_point(c, 0, tile, j / 8.0, yb, xb);
+      }
+      cf_isometry_apply(&c->gen2, yb, gy);
+      double gx[2];
+      if (c->kind == CF_CELL_CONFORMAL || c->kind == CF_CELL_ROTATION) flat_copy(c, 0, 1, xb, gx);
+      else gx[0] = xb[0] + c->stackflat[0], gx[1] = xb[1] + c->stackflat[1];
+      for (int i = 0; i < 3; i++) r->stack_position = fmax(r->stack_position, fabs(ya[i] - gy[i]));
+      for (int i = 0; i < 2; i++) r->stack_position = fmax(r->stack_position, fabs(xa[i] - gx[i]));
+    }
+  /* a circle group closes: gen^n = I */
+  if (c->kind == CF_CELL_CIRCLE || (c->kind == CF_CELL_ROTATION && c->order >= 2 && !(c->turn > 0) && !c->use_alpha)) {
+    cf_isometry gn, id;
+    cf_isometry_power(&c->gen, c->order, &gn);
+    cf_isometry_identity(&id);
+    r->closure = cf_isometry_distance(&gn, &id);
+  }
+  return CF_OK;
+}
+
 /* chord_d from row 0's column j to row 1's column j + off into out[j], j = 0..n-1 (n <= RW - off,
  * a multiple of 4; the values past the chords used are of copied columns and unused).  sqrt, the
  * division and the sums are IEEE operations, exact in each lane of a vector: the same values bit
@@ -624,38 +662,7 @@ cf_status cf_tstructure_check(const cf_tcell *c, int copies, cf_tcheck *r)
     }
   }
   r->isometry = iso / 3;
-  r->developability = c->developability;
-  int cp2[2] = {copies, 1};
-  r->energy = cf_tstructure_energy(c, cp2, NULL);
-  /* the straight end rulings of stacked cells: the ruling at s2 is the one at s1 moved by stack */
-  size_t e = c->n - 1;
-  for (int tile = 0; tile < 2 && (c->kind != CF_CELL_ROTATION || c->rings); tile++) /* rotation: rings only */
-    for (int j = 0; j <= 8; j++) {
-      double ya[3], xa[2], yb[3], xb[2], gy[3];
-      if (c->kind == CF_CELL_HELICAL) {
-        /* the s1 edge (tile 2's ruling) onto the s2 edge (tile 1's), in reverse */
-        cell_point(c, e, 0, 1 - j / 8.0, ya, xa);
-        cell_point(c, 0, 1, 1 - (1 - j / 8.0), yb, xb);
-        if (tile) break;
-      } else {
-        cell_point(c, e, tile, j / 8.0, ya, xa);
-        cell_point(c, 0, tile, j / 8.0, yb, xb);
-      }
-      cf_isometry_apply(&c->gen2, yb, gy);
-      double gx[2];
-      if (c->kind == CF_CELL_CONFORMAL || c->kind == CF_CELL_ROTATION) flat_copy(c, 0, 1, xb, gx);
-      else gx[0] = xb[0] + c->stackflat[0], gx[1] = xb[1] + c->stackflat[1];
-      for (int i = 0; i < 3; i++) r->stack_position = fmax(r->stack_position, fabs(ya[i] - gy[i]));
-      for (int i = 0; i < 2; i++) r->stack_position = fmax(r->stack_position, fabs(xa[i] - gx[i]));
-    }
-  /* a circle group closes: gen^n = I */
-  if (c->kind == CF_CELL_CIRCLE || (c->kind == CF_CELL_ROTATION && c->order >= 2 && !(c->turn > 0) && !c->use_alpha)) {
-    cf_isometry gn, id;
-    cf_isometry_power(&c->gen, c->order, &gn);
-    cf_isometry_identity(&id);
-    r->closure = cf_isometry_distance(&gn, &id);
-  }
-  return CF_OK;
+  return check_rest(c, copies, r);
 }
 
 /* the check as it was (the reference of tests/test_validate.c: the same values bit for bit) */
@@ -715,38 +722,7 @@ cf_status cf_tstructure_check_reference(const cf_tcell *c, int copies, cf_tcheck
         }
     }
   }
-  r->developability = c->developability;
-  int cp2[2] = {copies, 1};
-  r->energy = cf_tstructure_energy(c, cp2, NULL);
-  /* the straight end rulings of stacked cells: the ruling at s2 is the one at s1 moved by stack */
-  size_t e = c->n - 1;
-  for (int tile = 0; tile < 2 && (c->kind != CF_CELL_ROTATION || c->rings); tile++) /* rotation: rings only */
-    for (int j = 0; j <= 8; j++) {
-      double ya[3], xa[2], yb[3], xb[2], gy[3];
-      if (c->kind == CF_CELL_HELICAL) {
-        /* the s1 edge (tile 2's ruling) onto the s2 edge (tile 1's), in reverse */
-        cell_point(c, e, 0, 1 - j / 8.0, ya, xa);
-        cell_point(c, 0, 1, 1 - (1 - j / 8.0), yb, xb);
-        if (tile) break;
-      } else {
-        cell_point(c, e, tile, j / 8.0, ya, xa);
-        cell_point(c, 0, tile, j / 8.0, yb, xb);
-      }
-      cf_isometry_apply(&c->gen2, yb, gy);
-      double gx[2];
-      if (c->kind == CF_CELL_CONFORMAL || c->kind == CF_CELL_ROTATION) flat_copy(c, 0, 1, xb, gx);
-      else gx[0] = xb[0] + c->stackflat[0], gx[1] = xb[1] + c->stackflat[1];
-      for (int i = 0; i < 3; i++) r->stack_position = fmax(r->stack_position, fabs(ya[i] - gy[i]));
-      for (int i = 0; i < 2; i++) r->stack_position = fmax(r->stack_position, fabs(xa[i] - gx[i]));
-    }
-  /* a circle group closes: gen^n = I */
-  if (c->kind == CF_CELL_CIRCLE || (c->kind == CF_CELL_ROTATION && c->order >= 2 && !(c->turn > 0) && !c->use_alpha)) {
-    cf_isometry gn, id;
-    cf_isometry_power(&c->gen, c->order, &gn);
-    cf_isometry_identity(&id);
-    r->closure = cf_isometry_distance(&gn, &id);
-  }
-  return CF_OK;
+  return check_rest(c, copies, r);
 }
 
 /* ---------------------------------------------------------------- circle groups (Algorithm 2) */
