@@ -24,7 +24,22 @@ typedef struct {
   double heading;           /* angle of x0'(s1) in radians */
   double y_start[3];        /* y0(s1) */
   double frame_T[3], frame_p[3]; /* right-handed initial frame; b = T x p */
+  /* The right tile's own flat sheet (paper Fig. "general_case": two incompatible sheets whose
+   * reference creases fold into the same space curve, T§2): its reference curvature or gamma
+   * (exactly one), x0(s1) and heading on that sheet.  Both NULL: the tiles are cut from one sheet,
+   * the reference above. */
+  struct {
+    cf_field *kappa0, *gamma;
+    double start[2], heading;
+  } right;
 } cf_crease;
+
+/* The crease has two sheets (right.kappa0 or right.gamma given). */
+int cf_crease_two_sheets(const cf_crease *c);
+/* The crease as the tile of side 0 (left) or 1 (right) sees it: on a two-sheet crease the right
+ * tile's reference (kappa0 or gamma, start, heading) in place of the left's, and no second sheet;
+ * else c itself.  A shallow copy: its fields are c's (never cf_crease_clear it).  Returns c or view. */
+const cf_crease *cf_crease_side(const cf_crease *c, int side, cf_crease *view);
 
 /* Kinematics of the crease at one s (T§2). */
 typedef struct {

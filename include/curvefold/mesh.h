@@ -42,6 +42,10 @@ typedef struct {
    * vertices with them (the same positions), so that normals, energies and thicknesses are each
    * tile's on both sides of a crease.  NULL: no such values (the copies repeat the left tile's). */
   double *twin;
+  /* a two-sheet crease (paper Fig. general_case): the right tile's own flat position of each crease
+   * vertex, on its own sheet (2 per crease vertex, as twin); NULL: one sheet, where the tiles share
+   * the crease's flat points */
+  double *twin_x;
 } cf_mesh;
 /* A block mesh's arrays (np vertices, nt triangles, nblock blocks), zeroed. */
 cf_status cf_mesh_alloc_blocks(cf_mesh *m, size_t np, size_t nt, size_t nblock);
@@ -58,6 +62,10 @@ cf_status cf_mesh_split_tiles(const cf_mesh *m, cf_mesh *out, int *point_tile[])
 /* Where vertex v's twin values are (index c of twin[6 c]), or (size_t)-1: not a crease vertex of a
  * layout mesh with twin values. */
 size_t cf_mesh_twin_index(const cf_mesh *m, size_t v);
+/* One tile of a mesh as a mesh of its own (its triangles and vertices, the crease vertices with the
+ * tile's own values and flat positions): a two-sheet crease's sheet, for its crease pattern and
+ * cutting file.  A plain vertex list, like cf_mesh_split_tiles's. */
+cf_status cf_mesh_tile(const cf_mesh *m, int tile, cf_mesh *out);
 
 cf_status cf_mesh_build(cf_plan *plan, const cf_problem *p, double t, size_t ns, size_t nv,
                         cf_mesh *m, cf_side *fail_side, double *fail_s);

@@ -11,7 +11,11 @@ extern "C" {
 
 /* ---------------------------------------------------------------- problems */
 typedef enum { CF_LEFT = 0, CF_RIGHT = 1 } cf_side;
-typedef enum { CF_BRANCH_A = 0, CF_BRANCH_B = 1 } cf_branch;
+/* A branch is a letter per tile, bit 0 the left tile's and bit 1 the right tile's (0: A, 1: B):
+ * the letter picks the tile's surface and direction (T§2).  One sheet folds in A (both tiles A)
+ * or B; the mixed branches AB (left A, right B) and BA exist with two sheets (paper
+ * Fig. "general_case", its four branches). */
+typedef enum { CF_BRANCH_A = 0, CF_BRANCH_BA = 1, CF_BRANCH_AB = 2, CF_BRANCH_B = 3 } cf_branch;
 
 typedef struct {
   cf_boundary boundary;
@@ -57,6 +61,10 @@ typedef struct {
 int cf_side_surface(cf_branch branch, cf_side side);
 double cf_side_direction(cf_branch branch, cf_side side);
 const char *cf_side_name(cf_side side);
+/* "A", "B", "AB", "BA" */
+const char *cf_branch_name(cf_branch branch);
+/* The branch with each tile's letter changed: A <-> B, AB <-> BA (the competitor of a design). */
+cf_branch cf_branch_other(cf_branch branch);
 
 #ifdef __cplusplus
 }

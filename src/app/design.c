@@ -461,7 +461,7 @@ static cf_status add_state(state_spec **v, int *n, int *cap, double t, cf_branch
   return CF_OK;
 }
 
-static const char *branch_name(cf_branch b) { return b == CF_BRANCH_A ? "A" : "B"; }
+static const char *branch_name(cf_branch b) { return cf_branch_name(b); }
 
 static cf_status fold_error(cf_diag *d, const char *what, double t, cf_branch b, const cf_energy *e, cf_status st)
 {
@@ -744,7 +744,10 @@ static cf_status check_span(run *R, double h0, double t, cf_branch b)
   if (!isfinite(o->t0) || !isfinite(R->t1) || o->path_n < 1 || o->path_n > 4096)
     BAD(d, "path t0=%g t1=%g with %d samples; expected finite times and 1 to 4096 samples", o->t0, R->t1, o->path_n);
   int target = o->target < 0 ? (int)b : o->target;
-  R->tb = (cf_branch)target, R->ob = target == CF_BRANCH_A ? CF_BRANCH_B : CF_BRANCH_A;
+  if ((target == CF_BRANCH_AB || target == CF_BRANCH_BA) && !cf_crease_two_sheets(&R->D.p->crease))
+    BAD(d, "target branch %s needs two sheets (tiles.right.reference); expected A or B", cf_branch_name((cf_branch)target));
+  /* the competitor: each tile on its other surface (B for A; with two sheets BA for AB) */
+  R->tb = (cf_branch)target, R->ob = cf_branch_other((cf_branch)target);
   return CF_OK;
 }
 

@@ -97,9 +97,11 @@ cf_status cf_design_opts_set(cf_design_opts *d, const char *name, const char *v,
     else if (strcmp(v, "profile") == 0) d->goal = CF_GOAL_PROFILE;
     else return bad(msg, len, "--goal is branch, stiffness or profile, got \"%s\"", v);
   } else if (strcmp(name, "target-branch") == 0) {
-    if (strcmp(v, "A") == 0) d->target = CF_BRANCH_A;
-    else if (strcmp(v, "B") == 0) d->target = CF_BRANCH_B;
-    else return bad(msg, len, "--target-branch is A or B, got \"%s\"", v);
+    d->target = -1;
+    for (int b = 0; b < 4; b++)
+      if (strcmp(v, cf_branch_name((cf_branch)b)) == 0) d->target = b;
+    /* AB and BA: a two-sheet crease's (the design checks that the problem has two sheets) */
+    if (d->target < 0) return bad(msg, len, "--target-branch is A or B (AB or BA with two sheets), got \"%s\"", v);
   } else if (strcmp(name, "margin") == 0) {
     if (strcmp(v, "ratio") == 0) d->difference = 0;
     else if (strcmp(v, "difference") == 0) d->difference = 1;

@@ -1169,6 +1169,12 @@ static cf_status endpoints(const cf_problem *p, const cf_path_opts *o, cf_path *
 {
   int mk = o->modes_kappa, mt = o->modes_tau, D = mk + mt;
   double tend = isfinite(o->t_end) ? o->t_end : p->t, resid;
+  if (cf_crease_two_sheets(&p->crease) && (!isnan(o->max_fold_angle) || o->progress == CF_PROGRESS_FOLD_ANGLE)) {
+    /* the fold angle pi - 2|gamma| is one sheet's (both tiles at the same gamma) */
+    snprintf(d->msg, sizeof d->msg, "the fold angle (--max-fold-angle, --progress fold-angle) is defined for one sheet; "
+             "this crease joins two (tiles.right.reference); expected the other margins and --progress end-distance");
+    return CF_EINVAL;
+  }
   double *x0 = r->pts, *x1 = r->pts + (size_t)(r->npts - 1) * (size_t)D;
   cf_status st = project_state(p, tend, mk, mt, x1, &resid);
   if (st != CF_OK) return st;
@@ -1186,6 +1192,12 @@ static cf_status endpoints(const cf_problem *p, const cf_path_opts *o, cf_path *
     /* the flat sheet: kappa = kappa0(s), tau = 0 */
     if (!p->crease.kappa0) {
       snprintf(d->msg, sizeof d->msg, "design mode has no flat start (kappa0 depends on the fold); expected --start-t");
+      return CF_EINVAL;
+    }
+    if (cf_crease_two_sheets(&p->crease)) {
+      /* each sheet is flat at kappa = its own kappa0: no folded crease is flat for both */
+      snprintf(d->msg, sizeof d->msg, "two sheets (tiles.right.reference) have no common flat start: the crease is "
+               "flat on one sheet only where kappa = its kappa0; expected --start-t");
       return CF_EINVAL;
     }
     double r1 = 0;

@@ -599,8 +599,7 @@ static int cmd_energy(const args *a, cf_problem *p, cf_plan *plan)
     if (cf_energy_json(p, &e, t, json, sizeof json) != CF_OK) return EXIT_INTERNAL;
     printf("%s\n", json);
   } else {
-    printf("problem: %s  t = %.17g  branch %c  method: %s\n", a->file, t,
-           p->branch == CF_BRANCH_A ? 'A' : 'B', e.method);
+    printf("problem: %s  t = %.17g  branch %s  method: %s\n", a->file, t, cf_branch_name(p->branch), e.method);
     for (int i = 0; i < 2; i++)
       printf("%-5s tile (surface %d): energy %.17g  +- %.2g\n", cf_side_name(e.tile[i].side),
              e.tile[i].surface, e.tile[i].energy, e.tile[i].abserr);
@@ -666,9 +665,17 @@ static int cmd_shape(const args *a, cf_problem *p, cf_plan *plan)
     fprintf(stderr, "%s: cannot build the folded shape: %s\n", a->file, cf_strerror(st));
     return EXIT_INTERNAL;
   }
-  const char *names[5] = {"flat.vtp", "folded.vtp", "folded.obj", "shape.fold", "pattern.svg"};
+  /* two sheets: a crease pattern and a cutting file per sheet (FOLD holds one sheet), each tile's
+   * mesh on its own sheet; the joined folded form is in folded.vtp and folded.obj */
+  int two = cf_crease_two_sheets(&p->crease);
+  const char *names[7] = {"flat.vtp", "folded.vtp", "folded.obj", "shape.fold", "pattern.svg", NULL, NULL};
+  if (two) names[3] = "sheet-left.fold", names[4] = "pattern-left.svg", names[5] = "sheet-right.fold", names[6] = "pattern-right.svg";
+  cf_mesh sheet[2];
+  memset(sheet, 0, sizeof sheet);
   int rc = EXIT_OK;
-  for (int i = 0; i < 5 && rc == EXIT_OK; i++) {
+  for (int k = 0; k < 2 && two && rc == EXIT_OK; k++)
+    if (cf_mesh_tile(&m, k, &sheet[k]) != CF_OK) rc = EXIT_INTERNAL;
+  for (int i = 0; i < 7 && names[i] && rc == EXIT_OK; i++) {
     size_t len = strlen(a->out) + strlen(names[i]) + 2;
     char *path = malloc(len);
     if (!path) {
@@ -676,11 +683,12 @@ static int cmd_shape(const args *a, cf_problem *p, cf_plan *plan)
       break;
     }
     snprintf(path, len, "%s/%s", a->out, names[i]);
+    const cf_mesh *mf = two ? &sheet[i >= 5] : &m; /* the crease pattern's mesh */
     st = i == 0   ? cf_write_vtp_format(&m, 0, a->ascii, path)
          : i == 1 ? cf_write_vtp_format(&m, 1, a->ascii, path)
          : i == 2 ? cf_write_obj(&m, path)
-         : i == 3 ? cf_write_fold(&m, path)
-                  : cf_write_svg(&m, a->svg_mm > 0 ? a->svg_mm : 100, path);
+         : (i == 3 || i == 5) ? cf_write_fold(mf, path)
+                  : cf_write_svg(mf, a->svg_mm > 0 ? a->svg_mm : 100, path);
     if (st != CF_OK) {
       fprintf(stderr, "curvefold: cannot write %s: %s\n", path, cf_strerror(st));
       rc = EXIT_INTERNAL;
@@ -703,6 +711,8 @@ static int cmd_shape(const args *a, cf_problem *p, cf_plan *plan)
     }
   }
   cf_mesh_clear(&m);
+  cf_mesh_clear(&sheet[0]);
+  cf_mesh_clear(&sheet[1]);
   if (rc == EXIT_OK)
     printf("energy: left %.17g  right %.17g  total %.17g  (%s crease)\n", e.tile[0].energy,
            e.tile[1].energy, e.total, m.valley ? "valley" : "mountain");
@@ -1126,7 +1136,7 @@ static int cmd_design(args *a, cf_problem *p)
          r.algorithm, r.nlopt_message);
   if (o->goal == CF_GOAL_BRANCH)
     printf("margin %s %.9g -> %.9g along %d states of branch %s\n", o->difference ? "E_other - E_target" : "E_other/E_target",
-           r.goal_before, r.goal_after, o->path_n, r.states[0].branch == CF_BRANCH_A ? "A" : "B");
+           r.goal_before, r.goal_after, o->path_n, cf_branch_name(r.states[0].branch));
   else if (o->goal == CF_GOAL_STIFFNESS)
     printf("worst target miss %.3g (relative), rms %.3g -> %.3g\n", r.worst_residual, r.goal_before, r.goal_after);
   else
@@ -1766,7 +1776,7 @@ static int cmd_check(const args *a, const cf_problem *p)
     for (int i = 0; i < 2; i++)
       printf("%s{\"side\":\"%s\",\"boundary_pieces\":%zu,\"thickness\":\"%s\"}", i ? "," : "", cf_side_name((cf_side)i),
              p->tile[i].boundary.n, p->tile[i].h ? "profile" : p->tile[i].hx ? "sheet field" : "constant");
-    printf("],\"branch\":\"%c\",\"modulus\":%.17g}\n", p->branch == CF_BRANCH_A ? 'A' : 'B', p->modulus);
+    printf("],\"branch\":\"%s\",\"modulus\":%.17g}\n", cf_branch_name(p->branch), p->modulus);
     return EXIT_OK;
   }
   printf("%s: valid problem\n", a->file);
@@ -1778,7 +1788,7 @@ static int cmd_check(const args *a, const cf_problem *p)
     printf("  %s tile: %zu boundary piece(s), thickness %s\n", cf_side_name((cf_side)i),
            p->tile[i].boundary.n, p->tile[i].h ? (cf_field_get_kind(p->tile[i].h) == CF_FIELD_BERNSTEIN ? "profile h(s) (Bernstein)" : "profile h(s)")
                                   : p->tile[i].hx ? "sheet field h(x, y)" : "constant");
-  printf("  branch %c, modulus %.17g\n", p->branch == CF_BRANCH_A ? 'A' : 'B', p->modulus);
+  printf("  branch %s, modulus %.17g\n", cf_branch_name(p->branch), p->modulus);
   return EXIT_OK;
 }
 

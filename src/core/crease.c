@@ -71,7 +71,24 @@ void cf_crease_clear(cf_crease *c)
   cf_field_free(c->tau);
   cf_field_free(c->kappa0);
   cf_field_free(c->gamma);
-  c->kappa = c->tau = c->kappa0 = c->gamma = NULL;
+  cf_field_free(c->right.kappa0);
+  cf_field_free(c->right.gamma);
+  c->kappa = c->tau = c->kappa0 = c->gamma = c->right.kappa0 = c->right.gamma = NULL;
+}
+
+int cf_crease_two_sheets(const cf_crease *c) { return c->right.kappa0 != NULL || c->right.gamma != NULL; }
+
+const cf_crease *cf_crease_side(const cf_crease *c, int side, cf_crease *view)
+{
+  if (side == 0 || !cf_crease_two_sheets(c)) return c;
+  *view = *c;
+  view->kappa0 = c->right.kappa0;
+  view->gamma = c->right.gamma;
+  view->start[0] = c->right.start[0];
+  view->start[1] = c->right.start[1];
+  view->heading = c->right.heading;
+  view->right.kappa0 = view->right.gamma = NULL;
+  return view;
 }
 
 void cf_ruling_eval(const cf_crease_point *p, int surface, cf_ruling *r)

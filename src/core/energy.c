@@ -16,9 +16,10 @@
 #define CF_REFKEY 10 /* the doubles of a reference crease's key (ref_key) */
 struct cf_plan {
   const cf_problem *p;
-  cf_refcrease *ref;
-  int ref_depends_on_t;
-  double ref_t;
+  cf_refcrease *ref;       /* the reference crease of the left tile's sheet (of both, on one sheet) */
+  cf_refcrease *ref_right; /* the right tile's own sheet (two sheets), or NULL */
+  int ref_depends_on_t[2]; /* per sheet: in design mode kappa0 = kappa sin(gamma) moves with t */
+  double ref_t[2];
   int n, m; /* Gauss-Legendre orders: value and (coarser) error estimate */
   double *xn, *wn, *xm, *wm;
   gsl_integration_workspace *ws;
@@ -39,7 +40,7 @@ struct cf_plan {
   int evals[2];
   double margin_rulings[2], margin_kappa; /* minima over the evaluated s */
   double margin_kappa_max;                /* and the maximum of the kappa margin (the largest fold angle) */
-  double refkey[CF_REFKEY]; /* what the reference crease was built from (cf_plan_update) */
+  double refkey[2][CF_REFKEY]; /* what each sheet's reference crease was built from (cf_plan_update) */
   double last_vt[2];  /* the ruling lengths of the last evaluation */
   double end_vt[2][2]; /* the ruling lengths at s1 and s2, per side */
   /* recording (cf_plan_record): unit thickness, every panel's nodes kept */
@@ -51,9 +52,9 @@ struct cf_plan {
   /* within one energy evaluation whose folded and reference fields are constant in s (to the
    * bit: constants, expressions without s, Legendre series of degree 0), the crease point and
    * the rulings are the same at every s: computed at the first s and kept (cp_cache) */
-  int cp_cache, cp_have, r_have[2];
-  cf_status cp_st;
-  cf_crease_point cp0;
+  int cp_cache, cp_have[2], r_have[2];
+  cf_status cp_st[2];
+  cf_crease_point cp0[2]; /* per sheet (one sheet: [0] for both tiles) */
   cf_ruling r0[2];
   /* straight segments (kappa = kappa0 = 0 on an interval) at seg_t: found by every energy
    * evaluation, kept for the tile points of a mesh at the same t (seg_valid: the list is current) */
@@ -61,7 +62,7 @@ struct cf_plan {
   struct straight_seg {
     double s[2];        /* ends; s[0] == s[1]: a zero at a crease end (no segment, an open end) */
     int curved[2];      /* a curved part lies beyond this end */
-    double gamma[2];    /* the curved parts' limits of gamma at the ends */
+    double gamma[2][2]; /* [end][side]: the curved parts' limits of each tile's gamma at the ends */
     double alpha[2][2]; /* [end][side]: the limits of each tile's ruling angle there */
     double phi;         /* int tau ds over the segment: how far the Frenet frame turns about T */
   } seg[CF_MAX_STRAIGHT];
@@ -87,15 +88,33 @@ static double field_key(const cf_field *f, double s)
   return d[0];
 }
 
-static void ref_key(const cf_problem *p, double k[CF_REFKEY])
+static void ref_key(const cf_problem *p, int side, double k[CF_REFKEY])
 {
-  const cf_crease *c = &p->crease;
+  cf_crease view;
+  const cf_crease *c = cf_crease_side(&p->crease, side, &view);
   const cf_field *f = c->kappa0 ? c->kappa0 : c->gamma;
   k[0] = c->s1, k[1] = c->s2, k[2] = c->start[0], k[3] = c->start[1], k[4] = c->heading, k[5] = field_key(f, c->s1);
   k[6] = c->gamma ? 1 : 0, k[7] = (double)cf_field_get_kind(f);
   /* design mode: kappa0 = kappa sin(gamma), so the reference follows kappa too */
   k[8] = c->gamma ? field_key(c->kappa, c->s1) : 0;
   k[9] = c->gamma ? (double)cf_field_get_kind(c->kappa) : 0;
+}
+
+/* the reference crease of a tile's sheet */
+static const cf_refcrease *side_ref(const cf_plan *pl, int side) { return side && pl->ref_right ? pl->ref_right : pl->ref; }
+
+/* Each sheet's reference crease at t: rebuilt where it follows t (design mode) */
+static cf_status refs_at(cf_plan *pl, double t)
+{
+  for (int k = 0; k < 2; k++) {
+    cf_refcrease *r = k ? pl->ref_right : pl->ref;
+    if (!r || !pl->ref_depends_on_t[k] || t == pl->ref_t[k]) continue;
+    cf_crease view;
+    cf_status st = cf_refcrease_update(r, cf_crease_side(&pl->p->crease, k, &view), t);
+    if (st != CF_OK) return st;
+    pl->ref_t[k] = t;
+  }
+  return CF_OK;
 }
 
 void cf_quad_opts_default(cf_quad_opts *o)
@@ -108,18 +127,28 @@ void cf_quad_opts_default(cf_quad_opts *o)
   o->kink_samples = 64;
 }
 
+/* the side's letter: 0 A, 1 B */
+static int side_letter(cf_branch branch, cf_side side) { return ((unsigned)branch >> (side == CF_LEFT ? 0 : 1)) & 1u; }
+
 int cf_side_surface(cf_branch branch, cf_side side)
 {
-  return (branch == CF_BRANCH_A) == (side == CF_LEFT) ? 1 : 2;
+  return (side_letter(branch, side) == 0) == (side == CF_LEFT) ? 1 : 2;
 }
 
 double cf_side_direction(cf_branch branch, cf_side side)
 {
-  (void)side;
-  return branch == CF_BRANCH_A ? 1.0 : -1.0;
+  return side_letter(branch, side) == 0 ? 1.0 : -1.0;
 }
 
 const char *cf_side_name(cf_side side) { return side == CF_LEFT ? "left" : "right"; }
+
+const char *cf_branch_name(cf_branch branch)
+{
+  static const char *const names[4] = {"A", "BA", "AB", "B"};
+  return names[(unsigned)branch & 3u];
+}
+
+cf_branch cf_branch_other(cf_branch branch) { return (cf_branch)((unsigned)branch ^ 3u); }
 
 /* ---------------------------------------------------------------- the integrand */
 /* The geometry of one side's ruling at a crease point (T§2). */
@@ -267,36 +296,52 @@ static cf_status value(cf_plan *pl, cf_side side, double s, const side_geom *g, 
  * side and s are kept in the plan. */
 /* f NULL: the geometry only (the hit pieces, the margins), not the integrand; ray (when not NULL)
  * gets each side's ruling as x0[0], x0[1], w[0], w[1] */
-static cf_status eval_ray(cf_plan *pl, unsigned mask, double s, double f[2], size_t piece[2], double ray[2][4])
+/* The crease point of a sheet (0: the left tile's or the only one, 1: the right tile's own) at s,
+ * with the kappa margins; kept within one evaluation of a crease constant in s */
+static cf_status sheet_point(cf_plan *pl, int sheet, cf_side side, double s, cf_crease_point *cp)
 {
-  cf_crease_point cp;
   cf_status st;
+  cf_crease view;
+  const cf_crease *c = cf_crease_side(&pl->p->crease, sheet, &view);
   if (pl->cp_cache) {
-    if (!pl->cp_have) {
-      pl->cp_st = cf_crease_eval(&pl->p->crease, s, pl->t, &pl->cp0);
-      pl->cp_have = 1;
+    if (!pl->cp_have[sheet]) {
+      pl->cp_st[sheet] = cf_crease_eval(c, s, pl->t, &pl->cp0[sheet]);
+      pl->cp_have[sheet] = 1;
     }
-    cp = pl->cp0;
-    cp.s = s;
-    st = pl->cp_st;
+    *cp = pl->cp0[sheet];
+    cp->s = s;
+    st = pl->cp_st[sheet];
   } else {
-    st = cf_crease_eval(&pl->p->crease, s, pl->t, &cp);
+    st = cf_crease_eval(c, s, pl->t, cp);
   }
   if (st == CF_OK || st == CF_EKAPPA || st == CF_EFLAT) {
     /* how far from |kappa0| = |kappa|, relative; negative when it cannot fold */
-    double mk = (fabs(cp.kappa) - fabs(cp.kappa0)) / fabs(cp.kappa);
+    double mk = (fabs(cp->kappa) - fabs(cp->kappa0)) / fabs(cp->kappa);
     if (mk < pl->margin_kappa) pl->margin_kappa = mk;
     if (mk > pl->margin_kappa_max) pl->margin_kappa_max = mk;
   }
   if (st != CF_OK) {
-    pl->fail_side = (mask & 1u) ? CF_LEFT : CF_RIGHT;
+    pl->fail_side = side;
     pl->fail_s = s;
-    return st;
   }
+  return st;
+}
+
+static cf_status eval_ray(cf_plan *pl, unsigned mask, double s, double f[2], size_t piece[2], double ray[2][4])
+{
+  cf_crease_point cp;
+  int two = pl->ref_right != NULL, have = 0;
+  cf_status st;
   double x0[2], th, dir[2];
-  cf_refcrease_eval_dir(pl->ref, s, x0, &th, dir);
   for (int side = 0; side < 2; side++) {
     if (!(mask & (1u << side))) continue;
+    if (!have || two) {
+      /* one sheet: one crease point for both tiles; two: each tile's own sheet */
+      int sheet = two ? side : 0;
+      if ((st = sheet_point(pl, sheet, (cf_side)side, s, &cp)) != CF_OK) return st;
+      cf_refcrease_eval_dir(side_ref(pl, sheet), s, x0, &th, dir);
+      have = 1;
+    }
     side_geom g;
     const cf_ruling *rc = NULL;
     if (pl->cp_cache) {
@@ -339,16 +384,14 @@ static cf_status eval_at(cf_plan *pl, unsigned mask, double s, double f[2], size
 static cf_status single(cf_plan *pl, cf_side side, double s, double t, cf_crease_point *cp,
                         double x0[2], side_geom *g)
 {
-  if (pl->ref_depends_on_t && t != pl->ref_t) {
-    cf_status st = cf_refcrease_update(pl->ref, &pl->p->crease, t);
-    if (st != CF_OK) return st;
-    pl->ref_t = t;
-  }
+  cf_status st = refs_at(pl, t);
+  if (st != CF_OK) return st;
   pl->t = t;
-  cf_status st = cf_crease_eval(&pl->p->crease, s, t, cp);
+  cf_crease view;
+  st = cf_crease_eval(cf_crease_side(&pl->p->crease, side, &view), s, t, cp);
   if (st != CF_OK) return st;
   double th, dir[2];
-  cf_refcrease_eval_dir(pl->ref, s, x0, &th, dir);
+  cf_refcrease_eval_dir(side_ref(pl, side), s, x0, &th, dir);
   return geom(pl, side, cp, x0, dir, NULL, g);
 }
 
@@ -382,7 +425,8 @@ static int field_const(const cf_field *f) { return !f || cf_field_is_const_in_s(
  * crease, or a constant length.  Then the integrand does not depend on s. */
 static int integrand_is_constant(const cf_problem *p, cf_side side)
 {
-  const cf_crease *c = &p->crease;
+  cf_crease view;
+  const cf_crease *c = cf_crease_side(&p->crease, side, &view);
   const cf_tile *tl = &p->tile[side];
   if (!field_const(c->kappa) || !field_const(c->tau) || !field_const(c->kappa0) ||
       !field_const(c->gamma) || !field_const(tl->h) || tl->hx || tl->boundary.n != 1)
@@ -417,10 +461,18 @@ static int cmp_double(const void *a, const void *b)
   return (x > y) - (x < y);
 }
 
+/* the fields a tile's integrand reads: the folded crease, its sheet's reference, its thickness */
+static void side_fields(const cf_problem *p, cf_side side, const cf_field *f[5])
+{
+  cf_crease view;
+  const cf_crease *c = cf_crease_side(&p->crease, side, &view);
+  f[0] = c->kappa, f[1] = c->tau, f[2] = c->kappa0, f[3] = c->gamma, f[4] = p->tile[side].h;
+}
+
 static int has_tables(const cf_problem *p, cf_side side)
 {
-  const cf_field *f[5] = {p->crease.kappa, p->crease.tau, p->crease.kappa0, p->crease.gamma,
-                          p->tile[side].h};
+  const cf_field *f[5];
+  side_fields(p, side, f);
   for (int i = 0; i < 5; i++)
     if (f[i] && cf_field_get_kind(f[i]) == CF_FIELD_TABLE) return 1;
   return 0;
@@ -428,8 +480,8 @@ static int has_tables(const cf_problem *p, cf_side side)
 
 static cf_status collect_knots(const cf_problem *p, cf_side side, double **out, size_t *n)
 {
-  const cf_field *f[5] = {p->crease.kappa, p->crease.tau, p->crease.kappa0, p->crease.gamma,
-                          p->tile[side].h};
+  const cf_field *f[5];
+  side_fields(p, side, f);
   size_t total = 0;
   for (int i = 0; i < 5; i++) {
     const double *k;
@@ -473,7 +525,8 @@ cf_status cf_plan_alloc(const cf_problem *p, cf_plan **out)
   *out = NULL;
   const cf_quad_opts *q = &p->quad;
   if (!(p->crease.s1 < p->crease.s2) || !p->crease.kappa || !p->crease.tau ||
-      (!p->crease.kappa0) == (!p->crease.gamma) || q->nodes < 2 || q->nodes > 64 ||
+      (!p->crease.kappa0) == (!p->crease.gamma) || (p->crease.right.kappa0 && p->crease.right.gamma) ||
+      q->nodes < 2 || q->nodes > 64 ||
       !(q->rtol > 0) || !(q->atol > 0) || q->max_panels < 1 || q->kink_samples < 2 ||
       q->kink_samples > MAX_KINKS || !(p->modulus > 0) || !isfinite(p->modulus))
     return CF_EINVAL;
@@ -492,10 +545,15 @@ cf_status cf_plan_alloc(const cf_problem *p, cf_plan **out)
     if (!pl->ws) st = CF_ENOMEM;
   }
   /* in design mode kappa0 = kappa sin(gamma) moves with t when kappa does */
-  pl->ref_depends_on_t = p->crease.gamma != NULL;
-  pl->ref_t = p->t;
-  if (st == CF_OK) st = cf_refcrease_alloc(&p->crease, p->t, &pl->ref);
-  ref_key(p, pl->refkey);
+  int sheets = cf_crease_two_sheets(&p->crease) ? 2 : 1;
+  for (int k = 0; k < sheets && st == CF_OK; k++) {
+    cf_crease view;
+    const cf_crease *c = cf_crease_side(&p->crease, k, &view);
+    pl->ref_depends_on_t[k] = c->gamma != NULL;
+    pl->ref_t[k] = p->t;
+    st = cf_refcrease_alloc(c, p->t, k ? &pl->ref_right : &pl->ref);
+    ref_key(p, k, pl->refkey[k]);
+  }
   if (st != CF_OK) {
     cf_plan_free(pl);
     return st;
@@ -521,14 +579,19 @@ cf_status cf_plan_update(cf_plan *pl)
 {
   const cf_problem *p = pl->p;
   if (!(p->crease.s1 < p->crease.s2)) return CF_EINVAL;
-  double key[CF_REFKEY];
-  ref_key(p, key);
+  /* the number of sheets is the plan's: a key cannot add or remove the right tile's sheet */
+  if (cf_crease_two_sheets(&p->crease) != (pl->ref_right != NULL)) return CF_EINVAL;
   cf_status st = CF_OK;
-  if (memcmp(key, pl->refkey, sizeof key) != 0 || (pl->ref_depends_on_t && p->t != pl->ref_t)) {
-    st = cf_refcrease_update(pl->ref, &p->crease, p->t);
-    if (st != CF_OK) return st;
-    memcpy(pl->refkey, key, sizeof key);
-    pl->ref_t = p->t;
+  for (int k = 0; k < (pl->ref_right ? 2 : 1); k++) {
+    double key[CF_REFKEY];
+    ref_key(p, k, key);
+    if (memcmp(key, pl->refkey[k], sizeof key) != 0 || (pl->ref_depends_on_t[k] && p->t != pl->ref_t[k])) {
+      cf_crease view;
+      st = cf_refcrease_update(k ? pl->ref_right : pl->ref, cf_crease_side(&p->crease, k, &view), p->t);
+      if (st != CF_OK) return st;
+      memcpy(pl->refkey[k], key, sizeof key);
+      pl->ref_t[k] = p->t;
+    }
   }
   pl->seg_valid = 0; /* the straight segments are found anew */
   for (int i = 0; i < 2; i++) {
@@ -555,6 +618,7 @@ void cf_plan_free(cf_plan *pl)
   free(pl->wm);
   if (pl->ws) gsl_integration_workspace_free(pl->ws);
   cf_refcrease_free(pl->ref);
+  cf_refcrease_free(pl->ref_right);
   free(pl->knots[0]);
   free(pl->knots[1]);
   free(pl->brk);
@@ -1018,10 +1082,15 @@ static int straight_at(const cf_crease *c, double s, double t)
   double k[3];
   cf_field_eval(c->kappa, s, t, 0, k);
   if (k[0] != 0.0) return 0;
-  if (c->gamma) return 1;
-  double k0[3];
-  cf_field_eval(c->kappa0, s, t, 0, k0);
-  return k0[0] == 0.0;
+  /* and each sheet straight there: kappa0 = 0, or gamma given (kappa0 = kappa sin(gamma) = 0) */
+  const cf_field *k0f[2] = {c->kappa0, c->right.kappa0};
+  for (int i = 0; i < 2; i++) {
+    if (!k0f[i]) continue;
+    double k0[3];
+    cf_field_eval(k0f[i], s, t, 0, k0);
+    if (k0[0] != 0.0) return 0;
+  }
+  return 1;
 }
 
 /* The end of a straight run between a, where the predicate holds, and b, where it does not:
@@ -1083,40 +1152,42 @@ static cf_status tau_integral(cf_plan *pl, double a, double b, double t, double 
  * (3 a1 - 3 a2 + a3): closer in, gamma' / kappa loses its digits to cancellation (the rulings of a
  * crease about to straighten are ill-conditioned), so the bounding ruling of the mesh is an
  * extrapolation to about H^3, not a value to rounding. */
-static cf_status straight_limits(cf_plan *pl, double sE, double dir, double len, double t, double *gamma,
+/* per side: each tile's own sheet gives its gamma (the same for both tiles of one sheet) */
+static cf_status straight_limits(cf_plan *pl, double sE, double dir, double len, double t, double gamma[2],
                                  double alpha[2])
 {
   const cf_problem *p = pl->p;
-  const cf_crease *c = &p->crease;
-  double delta = ldexp(c->s2 - c->s1, -20);
+  double delta = ldexp(p->crease.s2 - p->crease.s1, -20);
   if (delta > 0.25 * len) delta = 0.25 * len;
-  double g[2];
-  cf_crease_point cp;
-  for (int k = 0; k < 2; k++) {
-    double s = sE + dir * (k + 1) * delta;
-    cf_status st = cf_crease_eval(c, s, t, &cp);
-    if (st != CF_OK) {
-      pl->fail_s = s;
-      return st;
+  double H = len / 64;
+  for (int side = 0; side < 2; side++) {
+    cf_crease view;
+    const cf_crease *c = cf_crease_side(&p->crease, side, &view);
+    double g[2], a[3];
+    cf_crease_point cp;
+    for (int k = 0; k < 2; k++) {
+      double s = sE + dir * (k + 1) * delta;
+      cf_status st = cf_crease_eval(c, s, t, &cp);
+      if (st != CF_OK) {
+        pl->fail_side = (cf_side)side, pl->fail_s = s;
+        return st;
+      }
+      g[k] = cp.gamma;
     }
-    g[k] = cp.gamma;
-  }
-  *gamma = 2 * g[0] - g[1];
-  double H = len / 64, a[3][2];
-  for (int k = 0; k < 3; k++) {
-    double s = sE + dir * (k + 1) * H;
-    cf_status st = cf_crease_eval(c, s, t, &cp);
-    if (st != CF_OK) {
-      pl->fail_s = s;
-      return st;
-    }
-    for (int side = 0; side < 2; side++) {
+    gamma[side] = 2 * g[0] - g[1];
+    for (int k = 0; k < 3; k++) {
+      double s = sE + dir * (k + 1) * H;
+      cf_status st = cf_crease_eval(c, s, t, &cp);
+      if (st != CF_OK) {
+        pl->fail_side = (cf_side)side, pl->fail_s = s;
+        return st;
+      }
       cf_ruling r;
       cf_ruling_eval(&cp, cf_side_surface(p->branch, (cf_side)side), &r);
-      a[k][side] = r.alpha;
+      a[k] = r.alpha;
     }
+    alpha[side] = 3 * a[0] - 3 * a[1] + a[2];
   }
-  for (int side = 0; side < 2; side++) alpha[side] = 3 * a[0][side] - 3 * a[1][side] + a[2][side];
   return CF_OK;
 }
 
@@ -1186,11 +1257,8 @@ static cf_status find_straight(cf_plan *pl, double t)
       if (!g->curved[end]) continue;
       double other = end == 0 ? (k > 0 ? pl->seg[k - 1].s[1] : c->s1) : (k + 1 < pl->nseg ? pl->seg[k + 1].s[0] : c->s2);
       double len = fabs(g->s[end] - other);
-      cf_status st = straight_limits(pl, g->s[end], end == 0 ? -1.0 : 1.0, len, t, &g->gamma[end], g->alpha[end]);
-      if (st != CF_OK) {
-        pl->fail_side = CF_LEFT;
-        return st;
-      }
+      cf_status st = straight_limits(pl, g->s[end], end == 0 ? -1.0 : 1.0, len, t, g->gamma[end], g->alpha[end]);
+      if (st != CF_OK) return st;
     }
     cf_status st = tau_integral(pl, g->s[0], g->s[1], t, &g->phi);
     if (st != CF_OK) {
@@ -1202,14 +1270,16 @@ static cf_status find_straight(cf_plan *pl, double t)
        * 1's normal cos(g) p + sin(g) b arrives at the angle g_b + phi and surface 2's
        * -cos(g) p + sin(g) b at g_b - phi: each tile's plane closes when its angle equals g_a
        * (mod 2 pi), that is g_a = g_b and phi = 0 (mod 2 pi). */
-      double mis[3] = {0, fabs(remainder(g->gamma[0] - g->gamma[1] - g->phi, 2 * CF_PI)),
-                       fabs(remainder(g->gamma[0] - g->gamma[1] + g->phi, 2 * CF_PI))};
-      for (int side = 0; side < 2; side++)
-        if (!(mis[cf_side_surface(p->branch, (cf_side)side)] <= CF_STRAIGHT_TOL)) {
+      for (int side = 0; side < 2; side++) {
+        double dg = g->gamma[0][side] - g->gamma[1][side];
+        double mis = cf_side_surface(p->branch, (cf_side)side) == 1 ? fabs(remainder(dg - g->phi, 2 * CF_PI))
+                                                                    : fabs(remainder(dg + g->phi, 2 * CF_PI));
+        if (!(mis <= CF_STRAIGHT_TOL)) {
           pl->fail_side = (cf_side)side;
           pl->fail_s = g->s[0];
           return CF_ESTRAIGHT;
         }
+      }
     }
   }
   pl->seg_valid = 1;
@@ -1235,8 +1305,8 @@ cf_status cf_plan_energy(cf_plan *pl, double t, cf_energy *e)
 {
   const cf_crease *c = &pl->p->crease;
   pl->cp_cache = bitwise_const_in_s(c->kappa) && bitwise_const_in_s(c->tau) && bitwise_const_in_s(c->kappa0) &&
-                 bitwise_const_in_s(c->gamma);
-  pl->cp_have = pl->r_have[0] = pl->r_have[1] = 0;
+                 bitwise_const_in_s(c->gamma) && bitwise_const_in_s(c->right.kappa0) && bitwise_const_in_s(c->right.gamma);
+  pl->cp_have[0] = pl->cp_have[1] = pl->r_have[0] = pl->r_have[1] = 0;
   cf_status st = plan_energy(pl, t, e);
   pl->cp_cache = 0; /* the other entry points evaluate afresh: the problem may change between calls */
   return st;
@@ -1260,11 +1330,7 @@ static cf_status plan_energy(cf_plan *pl, double t, cf_energy *e)
   pl->margin_rulings[0] = pl->margin_rulings[1] = pl->margin_kappa = INFINITY;
   pl->margin_kappa_max = -INFINITY;
   pl->hx_err = 0;
-  cf_status st = CF_OK;
-  if (pl->ref_depends_on_t && t != pl->ref_t) {
-    st = cf_refcrease_update(pl->ref, c, t);
-    if (st == CF_OK) pl->ref_t = t;
-  }
+  cf_status st = refs_at(pl, t);
   if (st == CF_OK) st = find_straight(pl, t);
   if (st == CF_OK)
     for (size_t k = 0; k < pl->nseg; k++)
@@ -1344,11 +1410,8 @@ cf_status cf_plan_record(cf_plan *pl, double t, int nodes, cf_qnodes rec[2], cf_
 /* The plan's straight segments at t: those of the last energy at t, else found anew */
 static cf_status segments_at(cf_plan *pl, double t)
 {
-  if (pl->ref_depends_on_t && t != pl->ref_t) {
-    cf_status st = cf_refcrease_update(pl->ref, &pl->p->crease, t);
-    if (st != CF_OK) return st;
-    pl->ref_t = t;
-  }
+  cf_status st = refs_at(pl, t);
+  if (st != CF_OK) return st;
   if (!pl->seg_valid || pl->seg_t != t) return find_straight(pl, t);
   return CF_OK;
 }
@@ -1387,7 +1450,7 @@ static cf_status planar_point(cf_plan *pl, cf_side side, double s, double t, dou
   if (g->curved[0] && g->curved[1] && g->s[1] > g->s[0])
     alpha = g->alpha[0][side] + (g->alpha[1][side] - g->alpha[0][side]) * (s - g->s[0]) / (g->s[1] - g->s[0]);
   double x0[2], th;
-  cf_refcrease_eval(pl->ref, s, x0, &th);
+  cf_refcrease_eval(side_ref(pl, side), s, x0, &th);
   double ct = cos(th), sn = sin(th), ca = cos(alpha), sa = sin(alpha), d = cf_side_direction(p->branch, side);
   double e[2] = {ca * ct + sa * sn, ca * sn - sa * ct}, w[2] = {d * e[0], d * e[1]}, vt;
   size_t piece;
@@ -1408,7 +1471,7 @@ static cf_status planar_point(cf_plan *pl, cf_side side, double s, double t, dou
       if (s > sE) phi = -phi;
     }
     for (int i = 0; i < 3; i++) y0[i] = fr_at_end ? fr->y[i] + (s - sE) * fr->T[i] : fr->y[i];
-    double cf = cos(phi), sf = sin(phi), cg = cos(g->gamma[E]), sg = sin(g->gamma[E]);
+    double cf = cos(phi), sf = sin(phi), cg = cos(g->gamma[E][side]), sg = sin(g->gamma[E][side]);
     double sgn = cf_side_surface(p->branch, side) == 1 ? 1.0 : -1.0;
     for (int i = 0; i < 3; i++) {
       double pE = cf * fr->p[i] + sf * fr->b[i], bE = -sf * fr->p[i] + cf * fr->b[i];

@@ -142,7 +142,8 @@ static double dv_dphi(const cf_boundary *b, size_t id, const double x[2], const 
 /* |n'|^2 L and its five partials at one recorded node of one side */
 static cf_status node_jet(const cf_problem *p, cf_side side, const cf_qnode *q, double t, double *F, double dF[NJ])
 {
-  const cf_crease *c = &p->crease;
+  cf_crease view;
+  const cf_crease *c = cf_crease_side(&p->crease, side, &view); /* the tile's own sheet */
   double k[3], tu[3], k0[3];
   cf_field_eval(c->kappa, q->s, t, 2, k);
   cf_field_eval(c->tau, q->s, t, 1, tu);
@@ -231,7 +232,8 @@ cf_status cf_plan_energy_gradient(cf_plan *plan, double t, size_t nk, size_t nt,
   const cf_problem *p = cf_plan_problem(plan);
   memset(gk, 0, nk * sizeof *gk);
   memset(gt, 0, nt * sizeof *gt);
-  if (p->crease.gamma || nk > 64 || nt > 64) return CF_EINVAL; /* design mode: kappa0 moves with kappa */
+  /* design mode (either sheet): kappa0 moves with kappa */
+  if (p->crease.gamma || p->crease.right.gamma || nk > 64 || nt > 64) return CF_EINVAL;
   for (int k = 0; k < 2; k++)
     if (p->tile[k].hx) return CF_EINVAL;
   cf_status st = cf_plan_energy(plan, t, e);

@@ -18,6 +18,7 @@ void cf_mesh_clear(cf_mesh *m)
   free(m->tri_tile);
   free(m->blk);
   free(m->twin);
+  free(m->twin_x);
   memset(m, 0, sizeof *m);
 }
 
@@ -35,7 +36,7 @@ cf_status cf_mesh_alloc_blocks(cf_mesh *m, size_t np, size_t nt, size_t nblock)
   m->h = calloc(np, sizeof *m->h);
   m->tri = calloc(3 * nt, sizeof *m->tri);
   m->tri_tile = calloc(nt, sizeof *m->tri_tile);
-  m->blk = calloc(3 * nblock, sizeof *m->blk);
+  m->blk = calloc(3 * nblock + 1, sizeof *m->blk); /* + 1: a plain vertex list has no blocks */
   if (!m->x || !m->y || !m->n || !m->lambda || !m->density || !m->h || !m->tri || !m->tri_tile || !m->blk) {
     cf_mesh_clear(m);
     return CF_ENOMEM;
@@ -110,7 +111,7 @@ cf_status cf_mesh_split_tiles(const cf_mesh *m, cf_mesh *out, int *point_tile_ou
   for (size_t c = 0; c < ntw; c++) {
     /* copy c is crease point c % (ns + 1) of cell c / (ns + 1) (the layout: each cell's crease row first) */
     size_t i = m->np + c, v = (c / (m->ns + 1)) * per + c % (m->ns + 1);
-    for (int q = 0; q < 2; q++) out->x[2 * i + q] = m->x[2 * v + q];
+    for (int q = 0; q < 2; q++) out->x[2 * i + q] = m->twin_x ? m->twin_x[2 * c + q] : m->x[2 * v + q];
     for (int q = 0; q < 3; q++) out->y[3 * i + q] = m->y[3 * v + q], out->n[3 * i + q] = m->twin[6 * c + q];
     out->lambda[i] = m->twin[6 * c + 3], out->density[i] = m->twin[6 * c + 4];
     if (out->h) out->h[i] = m->twin[6 * c + 5];
@@ -128,6 +129,56 @@ cf_status cf_mesh_split_tiles(const cf_mesh *m, cf_mesh *out, int *point_tile_ou
   if (point_tile_out) *point_tile_out = pt;
   else free(pt);
   return CF_OK;
+}
+
+cf_status cf_mesh_tile(const cf_mesh *m, int tile, cf_mesh *out)
+{
+  cf_mesh sp;
+  int *pt = NULL;
+  memset(out, 0, sizeof *out);
+  cf_status st = cf_mesh_split_tiles(m, &sp, &pt);
+  if (st != CF_OK) return st;
+  size_t np = 0, nt = 0;
+  int *id = malloc(sp.np * sizeof *id + 1);
+  if (!id) {
+    free(pt);
+    cf_mesh_clear(&sp);
+    return CF_ENOMEM;
+  }
+  for (size_t i = 0; i < sp.np; i++) id[i] = -1;
+  for (size_t t = 0; t < sp.nt; t++) {
+    if (sp.tri_tile[t] != tile) continue;
+    nt++;
+    for (int k = 0; k < 3; k++)
+      if (id[sp.tri[3 * t + k]] < 0) id[sp.tri[3 * t + k]] = (int)np++;
+  }
+  /* the tile's vertices in their order in sp (a vertex list: no layout, no twin) */
+  np = 0;
+  for (size_t i = 0; i < sp.np; i++)
+    if (id[i] >= 0) id[i] = (int)np++;
+  st = cf_mesh_alloc_blocks(out, np, nt, 0);
+  if (st == CF_OK) {
+    out->ns = sp.ns, out->nv = sp.nv, out->valley = sp.valley;
+    for (size_t i = 0; i < sp.np; i++) {
+      if (id[i] < 0) continue;
+      size_t k = (size_t)id[i];
+      memcpy(&out->x[2 * k], &sp.x[2 * i], 2 * sizeof *out->x);
+      memcpy(&out->y[3 * k], &sp.y[3 * i], 3 * sizeof *out->y);
+      memcpy(&out->n[3 * k], &sp.n[3 * i], 3 * sizeof *out->n);
+      out->lambda[k] = sp.lambda[i], out->density[k] = sp.density[i];
+      out->h[k] = sp.h ? sp.h[i] : 0;
+    }
+    size_t q = 0;
+    for (size_t t = 0; t < sp.nt; t++) {
+      if (sp.tri_tile[t] != tile) continue;
+      for (int k = 0; k < 3; k++) out->tri[3 * q + k] = id[sp.tri[3 * t + k]];
+      out->tri_tile[q++] = tile;
+    }
+  }
+  free(id);
+  free(pt);
+  cf_mesh_clear(&sp);
+  return st;
 }
 
 cf_status cf_mesh_alloc(cf_mesh *m, size_t ns, size_t nv, size_t cells)
@@ -161,6 +212,10 @@ cf_status cf_mesh_build(cf_plan *plan, const cf_problem *p, double t, size_t ns,
   const cf_crease *c = &p->crease;
   cf_status st = cf_mesh_alloc(m, ns, nv, 1);
   if (st != CF_OK) return st;
+  if (cf_crease_two_sheets(c) && !(m->twin_x = calloc(2 * (ns + 1), sizeof *m->twin_x))) {
+    cf_mesh_clear(m);
+    return CF_ENOMEM;
+  }
   double *s = calloc(ns + 1, sizeof *s), *send = calloc(ns + 1, sizeof *send);
   cf_frame_point *fr = calloc(ns + 1, sizeof *fr), *frend = calloc(ns + 1, sizeof *frend);
   size_t *which = calloc(ns + 1, sizeof *which), nend = 0; /* a straight segment's point: its end's frame */
@@ -211,6 +266,7 @@ cf_status cf_mesh_build(cf_plan *plan, const cf_problem *p, double t, size_t ns,
            * twin (its normal, curvature, energy density and thickness there) */
           double *tw = &m->twin[6 * i];
           for (int q = 0; q < 3; q++) tw[q] = tp.n[q];
+          if (m->twin_x) m->twin_x[2 * i] = tp.x[0], m->twin_x[2 * i + 1] = tp.x[1]; /* its own sheet's point */
           tw[3] = sqrt(tp.lambda2);
           double hh = h;
           if (p->tile[side].hx) {

@@ -51,7 +51,7 @@ static cf_status design_json(const cf_problem *p, const cf_design *r, const cf_d
   fprintf(f, ",\n  \"coefficients_per_tile\": %d,\n  \"goal\": ", r->nb);
   cf_json_str(f, r->goal_name);
   if (o->goal == CF_GOAL_BRANCH) {
-    fprintf(f, ",\n  \"target_branch\": \"%s\",\n  \"margin\": \"%s\"", r->states[0].branch == CF_BRANCH_A ? "A" : "B",
+    fprintf(f, ",\n  \"target_branch\": \"%s\",\n  \"margin\": \"%s\"", cf_branch_name(r->states[0].branch),
             o->difference ? "E_other - E_target" : "E_other / E_target");
   }
   jfield(f, "goal_before", r->goal_before);
@@ -143,7 +143,7 @@ static cf_status design_csv(const cf_design *r, const char *path)
     const cf_design_state *s = &r->states[j];
     char b[32];
     cf_fmt17(s->t, b);
-    fprintf(f, "%s,%s,%s", b, s->branch == CF_BRANCH_A ? "A" : "B", role_name(s->role));
+    fprintf(f, "%s,%s,%s", b, cf_branch_name(s->branch), role_name(s->role));
     const double *v[3] = {s->before, s->after, s->model};
     for (int q = 0; q < 3; q++)
       for (int k = q == 2 ? 2 : 0; k < 3; k++) {

@@ -21,8 +21,8 @@ cf_status cf_energy_json(const cf_problem *p, const cf_energy *e, double t, char
           "\"evals\":%d,\"kinks\":%zu,\"thickness\":\"%s\"}",
           i ? "," : "", cf_side_name(e->tile[i].side), e->tile[i].surface, e->tile[i].energy, e->tile[i].abserr,
           e->tile[i].panels, e->tile[i].evals, e->tile[i].nkinks, cf_tile_thickness_model(&p->tile[i]));
-  cf_bp(&o, "],\"total\":%.17g,\"abserr\":%.3g,\"feasible\":true,\"t\":%.17g,\"branch\":\"%c\",\"method\":\"%s\"",
-        e->total, e->abserr, t, p->branch == CF_BRANCH_A ? 'A' : 'B', e->method);
+  cf_bp(&o, "],\"total\":%.17g,\"abserr\":%.3g,\"feasible\":true,\"t\":%.17g,\"branch\":\"%s\",\"method\":\"%s\"",
+        e->total, e->abserr, t, cf_branch_name(p->branch), e->method);
   /* only a crease with straight segments has the key: every other document stays as it was */
   if (e->nstraight) {
     cf_bp(&o, ",\"straight\":[");

@@ -193,6 +193,14 @@ static double tri_normal(const cf_mesh *m, size_t t, double n[3])
  * crease belongs to the tiles on both sides, each with its own normal, so that smooth shading
  * does not bend across the crease), every face wound counterclockwise on the flat sheet so that
  * its normal is the image of +z, as the mesh's normals. */
+/* the flat point of triangle t's corner k: its own sheet's (a two-sheet crease's right tile has its
+ * own flat crease points, twin_x) */
+static const double *flat_corner(const cf_mesh *m, size_t t, int k)
+{
+  size_t v = (size_t)m->tri[3 * t + k], tw = m->twin_x && m->tri_tile[t] == 1 ? cf_mesh_twin_index(m, v) : (size_t)-1;
+  return tw != (size_t)-1 ? &m->twin_x[2 * tw] : &m->x[2 * v];
+}
+
 cf_status cf_write_obj(const cf_mesh *m, const char *path)
 {
   size_t np = m->np, nt = m->nt;
@@ -208,9 +216,9 @@ cf_status cf_write_obj(const cf_mesh *m, const char *path)
     fa[t] = tri_degenerate(m, t) ? 0 : tri_normal(m, t, &fn[3 * t]);
     /* the image of +z: the normal of the triangle taken counterclockwise on the flat sheet (an
      * isometry keeps the orientation); a triangle clockwise there is written b, a, c */
-    const int *v = &m->tri[3 * t];
-    double ar = (m->x[2 * v[1]] - m->x[2 * v[0]]) * (m->x[2 * v[2] + 1] - m->x[2 * v[0] + 1]) -
-                (m->x[2 * v[1] + 1] - m->x[2 * v[0] + 1]) * (m->x[2 * v[2]] - m->x[2 * v[0]]);
+    const double *x[3];
+    for (int k = 0; k < 3; k++) x[k] = flat_corner(m, t, k);
+    double ar = (x[1][0] - x[0][0]) * (x[2][1] - x[0][1]) - (x[1][1] - x[0][1]) * (x[2][0] - x[0][0]);
     if (fa[t] > 0 && ar < 0) {
       for (int k = 0; k < 3; k++) fn[3 * t + k] = -fn[3 * t + k];
       fa[t] = -fa[t];
@@ -230,6 +238,9 @@ cf_status cf_write_obj(const cf_mesh *m, const char *path)
         CF_VERSION);
   for (size_t i = 0; i < np; i++) cf_bp(&o, "v %.17g %.17g %.17g\n", m->y[3 * i], m->y[3 * i + 1], m->y[3 * i + 2]);
   for (size_t i = 0; i < np; i++) cf_bp(&o, "vt %.17g %.17g\n", m->x[2 * i], m->x[2 * i + 1]);
+  /* two sheets: the right tile's own flat points of the crease vertices, after the others */
+  size_t ntx = m->twin_x ? m->ns + 1 : 0;
+  for (size_t c = 0; c < ntx; c++) cf_bp(&o, "vt %.17g %.17g\n", m->twin_x[2 * c], m->twin_x[2 * c + 1]);
   long nvn = 0;
   for (int tile = 0; tile <= maxtile; tile++) {
     int any = 0;
@@ -254,8 +265,13 @@ cf_status cf_write_obj(const cf_mesh *m, const char *path)
         id[k] = ++nvn;
       }
       int a = m->tri[3 * t] + 1, b = m->tri[3 * t + 1] + 1, c = m->tri[3 * t + 2] + 1;
-      if (fa[t] > 0) cf_bp(&o, "f %d/%d/%ld %d/%d/%ld %d/%d/%ld\n", a, a, id[0], b, b, id[1], c, c, id[2]);
-      else cf_bp(&o, "f %d/%d/%ld %d/%d/%ld %d/%d/%ld\n", b, b, id[1], a, a, id[0], c, c, id[2]);
+      size_t vt[3];
+      for (int k = 0; k < 3; k++) {
+        size_t v = (size_t)m->tri[3 * t + k], tw = ntx && m->tri_tile[t] == 1 ? cf_mesh_twin_index(m, v) : (size_t)-1;
+        vt[k] = tw != (size_t)-1 ? np + tw + 1 : v + 1;
+      }
+      if (fa[t] > 0) cf_bp(&o, "f %d/%zu/%ld %d/%zu/%ld %d/%zu/%ld\n", a, vt[0], id[0], b, vt[1], id[1], c, vt[2], id[2]);
+      else cf_bp(&o, "f %d/%zu/%ld %d/%zu/%ld %d/%zu/%ld\n", b, vt[1], id[1], a, vt[0], id[0], c, vt[2], id[2]);
     }
   }
   free(start), free(list), free(fill), free(fn), free(fa);

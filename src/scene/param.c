@@ -276,6 +276,34 @@ static cf_status vertex_key(const cf_miura *mv, const char *path, char **tok, in
 #undef IS
 }
 
+/* A sheet's reference keys (after crease.reference. or tiles.right.reference.): kappa0 or gamma,
+ * heading, heading_deg, start.i; side: the sheet (left: crease.reference) */
+static cf_status reference_key(const cf_problem *p, const char *path, char **tok, int nt, cf_side side, cf_param *out,
+                               cf_diag *d)
+{
+#define IS(i, w) (nt > (i) && strcmp(tok[i], (w)) == 0)
+  cf_crease view;
+  const cf_crease *c = cf_crease_side(&p->crease, side, &view);
+  out->side = side;
+  if (nt == 1 && (IS(0, "kappa0") || IS(0, "gamma"))) {
+    out->kind = IS(0, "kappa0") ? P_KAPPA0 : P_GAMMA;
+    if ((out->kind == P_KAPPA0) != (c->kappa0 != NULL))
+      return bad(d, path, "\"%s\" is not in this problem%s (kappa0 and gamma exclude each other)", path, "");
+    return CF_OK;
+  }
+  if (nt == 1 && (IS(0, "heading") || IS(0, "heading_deg"))) {
+    out->kind = IS(0, "heading") ? P_HEADING : P_HEADING_DEG;
+    return CF_OK;
+  }
+  if (nt == 2 && IS(0, "start") && (out->index = index_of(tok[1], 2)) >= 0) {
+    out->kind = P_START;
+    return CF_OK;
+  }
+  return bad(d, path, "unknown key \"%s\"%s; expected a sheet's kappa0 or gamma, heading, heading_deg, start.0 or start.1",
+             path, "");
+#undef IS
+}
+
 cf_status cf_param_resolve(const cf_problem *p, const char *path, cf_param *out, cf_diag *d)
 {
   memset(out, 0, sizeof *out);
@@ -321,20 +349,7 @@ cf_status cf_param_resolve(const cf_problem *p, const char *path, cf_param *out,
     if (IS(1, "folded") && (IS(2, "tangent") || IS(2, "normal")))
       return bad(d, path, "\"%s\" cannot be an axis%s: the initial frame is normalised as a whole "
                  "and the energy does not depend on it", path, "");
-    if (IS(1, "reference") && nt == 3 && (IS(2, "kappa0") || IS(2, "gamma"))) {
-      out->kind = IS(2, "kappa0") ? P_KAPPA0 : P_GAMMA;
-      if ((out->kind == P_KAPPA0) != (p->crease.kappa0 != NULL))
-        return bad(d, path, "\"%s\" is not in this problem%s (kappa0 and gamma exclude each other)", path, "");
-      return CF_OK;
-    }
-    if (IS(1, "reference") && nt == 3 && (IS(2, "heading") || IS(2, "heading_deg"))) {
-      out->kind = IS(2, "heading") ? P_HEADING : P_HEADING_DEG;
-      return CF_OK;
-    }
-    if (IS(1, "reference") && nt == 4 && IS(2, "start") && (out->index = index_of(tok[3], 2)) >= 0) {
-      out->kind = P_START;
-      return CF_OK;
-    }
+    if (IS(1, "reference")) return reference_key(p, path, tok + 2, nt - 2, CF_LEFT, out, d);
     return bad(d, path, UNKNOWN, path, "");
   }
   if (IS(0, "tiles") && nt >= 3 && (IS(1, "left") || IS(1, "right"))) {
@@ -342,6 +357,11 @@ cf_status cf_param_resolve(const cf_problem *p, const char *path, cf_param *out,
     if (IS(2, "thickness") && nt == 3) {
       out->kind = P_TILE_THICKNESS;
       return CF_OK;
+    }
+    if (IS(2, "reference") && out->side == CF_RIGHT) {
+      if (!cf_crease_two_sheets(&p->crease))
+        return bad(d, path, "\"%s\" is not in this problem%s (its right tile has no sheet of its own)", path, "");
+      return reference_key(p, path, tok + 3, nt - 3, CF_RIGHT, out, d);
     }
     if (!IS(2, "boundary")) return bad(d, path, UNKNOWN, path, "");
     const cf_boundary *b = &p->tile[out->side].boundary;
@@ -542,9 +562,9 @@ static cf_status set_named(cf_problem *p, int k, double v)
 {
   const char *name = p->params.name[k];
   p->params.value[k] = v;
-  cf_field *fs[8] = {p->crease.kappa, p->crease.tau, p->crease.kappa0, p->crease.gamma,
-                     p->tile[0].h, p->tile[0].hx, p->tile[1].h, p->tile[1].hx};
-  for (int i = 0; i < 8; i++) cf_field_set_parameter(fs[i], name, v);
+  cf_field *fs[10] = {p->crease.kappa, p->crease.tau, p->crease.kappa0, p->crease.gamma, p->crease.right.kappa0,
+                      p->crease.right.gamma, p->tile[0].h, p->tile[0].hx, p->tile[1].h, p->tile[1].hx};
+  for (int i = 0; i < 10; i++) cf_field_set_parameter(fs[i], name, v);
   for (int side = 0; side < 2; side++) {
     cf_boundary *b = &p->tile[side].boundary;
     for (size_t i = 0; i < b->n; i++) {
@@ -591,16 +611,16 @@ cf_status cf_param_set(cf_problem *p, const cf_param *prm, double v)
     return CF_OK;
   case P_KAPPA: return set_field(&c->kappa, v);
   case P_TAU: return set_field(&c->tau, v);
-  case P_KAPPA0: return set_field(&c->kappa0, v);
-  case P_GAMMA: return set_field(&c->gamma, v);
+  case P_KAPPA0: return set_field(prm->side == CF_RIGHT ? &c->right.kappa0 : &c->kappa0, v);
+  case P_GAMMA: return set_field(prm->side == CF_RIGHT ? &c->right.gamma : &c->gamma, v);
   case P_S:
     if (prm->index == 0) c->s1 = v;
     else c->s2 = v;
     /* the limit of a file's crease.s (problem.c), so that a scan row is what energy says */
     return c->s1 < c->s2 && c->s2 - c->s1 <= CF_CREASE_MAX_LENGTH ? CF_OK : CF_EINVAL;
-  case P_START: c->start[prm->index] = v; return CF_OK;
-  case P_HEADING: c->heading = v; return CF_OK;
-  case P_HEADING_DEG: c->heading = v * CF_PI / 180.0; return CF_OK;
+  case P_START: (prm->side == CF_RIGHT ? c->right.start : c->start)[prm->index] = v; return CF_OK;
+  case P_HEADING: *(prm->side == CF_RIGHT ? &c->right.heading : &c->heading) = v; return CF_OK;
+  case P_HEADING_DEG: *(prm->side == CF_RIGHT ? &c->right.heading : &c->heading) = v * CF_PI / 180.0; return CF_OK;
   case P_YSTART: c->y_start[prm->index] = v; return CF_OK;
   case P_PIECE: {
     cf_boundary *b = &p->tile[prm->side].boundary;

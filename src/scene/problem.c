@@ -679,7 +679,8 @@ static cf_status piece(const where *w, node *n, cf_boundary *b, int item)
   return CF_OK;
 }
 
-static cf_status tile(const where *w, node *n, cf_tile *t, double default_h, double s1, double s2)
+/* keys: the tile's keys (the right tile has its own reference sheet too) */
+static cf_status tile(const where *w, node *n, cf_tile *t, double default_h, double s1, double s2, const char *keys)
 {
   cf_status st = need_map(w, n);
   if (st != CF_OK) return st;
@@ -723,7 +724,7 @@ static cf_status tile(const where *w, node *n, cf_tile *t, double default_h, dou
         st = fail(w->c, bn2, wb2.path, CF_EINVAL, "%zu coefficients; expected 1 to 64", k);
       if (st == CF_OK) st = cf_field_bernstein(k, c, s1, s2, &t->h);
       free(c);
-      return st != CF_OK ? st : no_unknown(w, n, "boundary, thickness");
+      return st != CF_OK ? st : no_unknown(w, n, keys);
     }
     if (sh) {
       /* {sheet: "expression in x and y"}: a thickness over the flat sheet */
@@ -732,7 +733,7 @@ static cf_status tile(const where *w, node *n, cf_tile *t, double default_h, dou
       if (sh->kind != N_SCALAR) return fail(w->c, sh, ws2.path, CF_EINVAL, "wrong type at \"%s\"; expected a "
                                             "number or an expression in x and y", ws2.path);
       if ((st = field(&ws2, sh, "xy", &t->hx)) != CF_OK) return st;
-      return no_unknown(w, n, "boundary, thickness");
+      return no_unknown(w, n, keys);
     }
     if (hn->kind == N_MAP && !get(hn, "table"))
       return fail(w->c, hn, wh.path, CF_EINVAL, "\"%s\" is a mapping without table, bernstein or sheet; expected "
@@ -750,7 +751,7 @@ static cf_status tile(const where *w, node *n, cf_tile *t, double default_h, dou
       t->h = h;
     }
   }
-  return no_unknown(w, n, "boundary, thickness");
+  return no_unknown(w, n, keys);
 }
 
 
@@ -1467,6 +1468,31 @@ static cf_status parameters(const where *w, node *n, cf_parameters *prm)
   return CF_OK;
 }
 
+/* A flat sheet's reference crease {kappa0 | gamma, start, heading | heading_deg} (crease.reference,
+ * tiles.right.reference); start and heading keep their values when not given */
+static cf_status reference(const where *wr, node *rn, cf_field **kappa0, cf_field **gamma, double start[2],
+                           double *heading)
+{
+  cf_status st = need_map(wr, rn);
+  if (st != CF_OK) return st;
+  node *k0 = get(rn, "kappa0"), *gm = get(rn, "gamma");
+  if (!k0 == !gm)
+    return fail(wr->c, rn, wr->path, CF_EINVAL, "\"%s\" needs exactly one of kappa0 (folding a given "
+                "sheet) and gamma (design mode)", wr->path);
+  where wk;
+  sub(wr, k0 ? "kappa0" : "gamma", &wk);
+  /* kappa0 and gamma describe the flat sheet: functions of s only */
+  if ((st = field(&wk, k0 ? k0 : gm, "s", k0 ? kappa0 : gamma)) != CF_OK) return st;
+  if ((st = opt_vec(wr, rn, "start", 2, start)) != CF_OK) return st;
+  node *hdn = get(rn, "heading_deg"), *hrn = get(rn, "heading");
+  if (hdn && hrn) return fail(wr->c, hrn, wr->path, CF_EINVAL, "both heading and heading_deg given; expected one");
+  double hdeg = 0, hrad = *heading;
+  if ((st = opt_number(wr, rn, "heading_deg", &hdeg, -1e6, 1e6, 0)) != CF_OK) return st;
+  if ((st = opt_number(wr, rn, "heading", &hrad, -1e6, 1e6, 0)) != CF_OK) return st;
+  *heading = hdn ? hdeg * CF_PI / 180.0 : hrad;
+  return no_unknown(wr, rn, "kappa0, gamma, start, heading_deg, heading");
+}
+
 static cf_status build(ctx *c, node *root, cf_problem *p)
 {
   where w = {c, ""};
@@ -1548,26 +1574,10 @@ static cf_status build(ctx *c, node *root, cf_problem *p)
   if ((st = req(&wc, cn, "reference", &rn)) != CF_OK) return st;
   where wr, wf;
   sub(&wc, "reference", &wr);
-  if ((st = need_map(&wr, rn)) != CF_OK) return st;
-  node *k0 = get(rn, "kappa0"), *gm = get(rn, "gamma");
-  if (!k0 == !gm)
-    return fail(c, rn, wr.path, CF_EINVAL, "\"%s\" needs exactly one of kappa0 (folding a given "
-                "sheet) and gamma (design mode)", wr.path);
-  where wk;
-  sub(&wr, k0 ? "kappa0" : "gamma", &wk);
-  /* kappa0 and gamma describe the flat sheet: functions of s only */
-  if ((st = field(&wk, k0 ? k0 : gm, "s", k0 ? &cr->kappa0 : &cr->gamma)) != CF_OK) return st;
   cr->start[0] = cr->start[1] = 0; /* default x0(s1): the origin */
-  if ((st = opt_vec(&wr, rn, "start", 2, cr->start)) != CF_OK) return st;
-  double hd;
-  node *hdn = get(rn, "heading_deg"), *hrn = get(rn, "heading");
-  if (hdn && hrn) return fail(c, hrn, wr.path, CF_EINVAL, "both heading and heading_deg given; expected one");
-  double hdeg = 0, hrad = 0;
-  if ((st = opt_number(&wr, rn, "heading_deg", &hdeg, -1e6, 1e6, 0)) != CF_OK) return st;
-  if ((st = opt_number(&wr, rn, "heading", &hrad, -1e6, 1e6, 0)) != CF_OK) return st;
-  hd = hdn ? hdeg * CF_PI / 180.0 : hrad;
-  cr->heading = hd;
-  if ((st = no_unknown(&wr, rn, "kappa0, gamma, start, heading_deg, heading")) != CF_OK) return st;
+  cr->heading = 0;
+  if ((st = reference(&wr, rn, &cr->kappa0, &cr->gamma, cr->start, &cr->heading)) != CF_OK) return st;
+  double hd = cr->heading;
 
   if ((st = req(&wc, cn, "folded", &fn)) != CF_OK) return st;
   sub(&wc, "folded", &wf);
@@ -1607,7 +1617,22 @@ static cf_status build(ctx *c, node *root, cf_problem *p)
     if ((st = req(&wt, tl, names[i], &tn2)) != CF_OK) return st;
     where wi;
     sub(&wt, names[i], &wi);
-    if ((st = tile(&wi, tn2, &p->tile[i], h, p->crease.s1, p->crease.s2)) != CF_OK) return st;
+    node *ref = tn2->kind == N_MAP ? get(tn2, "reference") : NULL;
+    if (ref && i == 0)
+      return fail(c, ref, "tiles.left.reference", CF_EINVAL, "the left tile's sheet is crease.reference; expected "
+                  "tiles.right.reference for the right tile's own sheet");
+    if (ref) {
+      /* the right tile's own flat sheet (two sheets joined at the crease, paper Fig. general_case);
+       * x0(s1) and heading default to crease.reference's */
+      where wref;
+      sub(&wi, "reference", &wref);
+      cr->right.start[0] = cr->start[0], cr->right.start[1] = cr->start[1], cr->right.heading = cr->heading;
+      if ((st = reference(&wref, ref, &cr->right.kappa0, &cr->right.gamma, cr->right.start, &cr->right.heading)) != CF_OK)
+        return st;
+    }
+    if ((st = tile(&wi, tn2, &p->tile[i], h, p->crease.s1, p->crease.s2,
+                   i ? "boundary, thickness, reference" : "boundary, thickness")) != CF_OK)
+      return st;
   }
   if ((st = no_unknown(&wt, tl, "left, right")) != CF_OK) return st;
 
@@ -1615,10 +1640,16 @@ static cf_status build(ctx *c, node *root, cf_problem *p)
   if (bn) {
     where wb;
     sub(&w, "branch", &wb);
-    if (bn->kind != N_SCALAR || (strcmp(bn->text, "A") && strcmp(bn->text, "B")))
-      return fail(c, bn, wb.path, CF_EINVAL, "branch \"%s\"; expected A or B",
-                  bn->kind == N_SCALAR ? bn->text : "(not a value)");
-    p->branch = bn->text[0] == 'A' ? CF_BRANCH_A : CF_BRANCH_B;
+    int two = cf_crease_two_sheets(cr), found = -1;
+    for (int b = 0; b < 4 && bn->kind == N_SCALAR; b++)
+      if (strcmp(bn->text, cf_branch_name((cf_branch)b)) == 0) found = b;
+    if (found < 0)
+      return fail(c, bn, wb.path, CF_EINVAL, "branch \"%s\"; expected A or B%s",
+                  bn->kind == N_SCALAR ? bn->text : "(not a value)", two ? " (or AB, BA: each tile's letter)" : "");
+    if ((found == CF_BRANCH_AB || found == CF_BRANCH_BA) && !two)
+      return fail(c, bn, wb.path, CF_EINVAL, "branch %s puts the tiles on one surface of one sheet (no fold); expected A or "
+                  "B, or a second sheet (tiles.right.reference) for the mixed branches", bn->text);
+    p->branch = (cf_branch)found;
   }
   if ((st = opt_number(&w, root, "t", &p->t, -1e300, 1e300, 0)) != CF_OK) return st;
 
