@@ -55,6 +55,64 @@ def sub(a, b):
     return (a[0] - b[0], a[1] - b[1], a[2] - b[2])
 
 
+
+def check_fold(what, fold_path, svg_path):
+    """A FOLD crease pattern and its cutting file (what: the problem and file named in failures);
+    its vertices and edge assignments, or None."""
+    with open(fold_path) as f:
+        fold = json.load(f)
+    vc = fold.get('vertices_coords', [])
+    if 'creasePattern' not in fold.get('frame_classes', []) or any(len(x) != 2 for x in vc):
+        fail('%s: the FOLD root frame is not the 2-D crease pattern' % what)
+        return None
+    cw = 0
+    for face in fold['faces_vertices']:
+        a, b, c = (vc[i] for i in face)
+        if (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]) <= 0:
+            cw += 1
+    if cw:
+        fail('%s: %d FOLD faces not counterclockwise on the crease pattern' % (what, cw))
+    fr = fold.get('file_frames', [])
+    if len(fr) != 1 or 'foldedForm' not in fr[0].get('frame_classes', []) or fr[0].get('frame_parent') != 0 \
+            or not fr[0].get('frame_inherit') or len(fr[0]['vertices_coords']) != len(vc) \
+            or any(len(x) != 3 for x in fr[0]['vertices_coords']):
+        fail('%s: the FOLD folded form is not a 3-D child frame of the crease pattern' % what)
+    ea, fa = fold['edges_assignment'], fold.get('edges_foldAngle')
+    if fa is None or len(fa) != len(ea):
+        fail('%s: no edges_foldAngle for every edge' % what)
+        return None
+    wrong = sum(1 for s, x in zip(ea, fa) if (s == 'V' and not x > 0) or (s == 'M' and not x < 0)
+                or (s not in 'MV' and x != 0))
+    if wrong:
+        fail('%s: %d fold angles whose sign disagrees with their assignment' % (what, wrong))
+    # the cutting pattern: an XML parser reads it; its cut, mountain and valley lines are FOLD's
+    # B, M and V edges, at 100 mm per unit length (the default), y up, 5 mm margins
+    svg = ET.parse(svg_path).getroot()
+    ns = '{http://www.w3.org/2000/svg}'
+    lo = [min(v[k] for v in vc) for k in range(2)]
+    hi = [max(v[k] for v in vc) for k in range(2)]
+    # the writer's own arithmetic and its 4 decimals (printf and Python round alike)
+    to = lambda v: ('%.4f' % ((v[0] - lo[0]) * 100 + 5), '%.4f' % ((hi[1] - v[1]) * 100 + 5))
+    for gid, letter in (('cut', 'B'), ('mountain', 'M'), ('valley', 'V')):
+        g = svg.find('%sg[@id="%s"]' % (ns, gid))
+        got = sorted(tuple(sorted([(l.get('x1'), l.get('y1')), (l.get('x2'), l.get('y2'))]))
+                     for l in (g.findall(ns + 'line') if g is not None else []))
+        want = sorted(tuple(sorted([to(vc[a]), to(vc[b])]))
+                      for (a, b), s in zip(fold['edges_vertices'], fold['edges_assignment']) if s == letter)
+        if got != want:
+            fail('%s: %s\'s %s lines (%d) are not the FOLD %s edges (%d)' %
+                 (what, os.path.basename(svg_path), gid, len(got), letter, len(want)))
+    # the fold npm package (NODE_PATH: the set-up's node_modules)
+    if os.environ.get('NODE_PATH'):
+        q = subprocess.run(['node', os.path.join(os.path.dirname(os.path.abspath(__file__)), 'check_fold.js'),
+                            fold_path], capture_output=True, text=True)
+        if q.returncode != 0:
+            fail('%s: the fold package: %s' % (what, (q.stdout + q.stderr).strip()))
+    else:
+        fail('NODE_PATH is not set: the fold npm package is not found')
+    return vc, ea, fr[0]['vertices_coords'] if fr else []
+
+
 for name in names:
     with tempfile.TemporaryDirectory() as out:
         p = subprocess.run([cli, 'shape', os.path.join(pdir, name), '--out', out], capture_output=True, text=True)
@@ -146,57 +204,25 @@ for name in names:
             fail('%s: folded.obj has %d faces of no area' % (name, bad_area))
         if bad_normal:
             fail('%s: folded.obj has %d face-corner normals against their face' % (name, bad_normal))
-        # FOLD
-        with open(os.path.join(out, 'shape.fold')) as f:
-            fold = json.load(f)
-        vc = fold.get('vertices_coords', [])
-        if 'creasePattern' not in fold.get('frame_classes', []) or any(len(x) != 2 for x in vc):
-            fail('%s: the FOLD root frame is not the 2-D crease pattern' % name)
-            continue
-        cw = 0
-        for face in fold['faces_vertices']:
-            a, b, c = (vc[i] for i in face)
-            if (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]) <= 0:
-                cw += 1
-        if cw:
-            fail('%s: %d FOLD faces not counterclockwise on the crease pattern' % (name, cw))
-        fr = fold.get('file_frames', [])
-        if len(fr) != 1 or 'foldedForm' not in fr[0].get('frame_classes', []) or fr[0].get('frame_parent') != 0 \
-                or not fr[0].get('frame_inherit') or len(fr[0]['vertices_coords']) != len(vc) \
-                or any(len(x) != 3 for x in fr[0]['vertices_coords']):
-            fail('%s: the FOLD folded form is not a 3-D child frame of the crease pattern' % name)
-        ea, fa = fold['edges_assignment'], fold.get('edges_foldAngle')
-        if fa is None or len(fa) != len(ea):
-            fail('%s: no edges_foldAngle for every edge' % name)
-            continue
-        wrong = sum(1 for s, x in zip(ea, fa) if (s == 'V' and not x > 0) or (s == 'M' and not x < 0)
-                    or (s not in 'MV' and x != 0))
-        if wrong:
-            fail('%s: %d fold angles whose sign disagrees with their assignment' % (name, wrong))
-        # the cutting pattern: an XML parser reads it; its cut, mountain and valley lines are FOLD's
-        # B, M and V edges, at 100 mm per unit length (the default), y up, 5 mm margins
-        svg = ET.parse(os.path.join(out, 'pattern.svg')).getroot()
-        ns = '{http://www.w3.org/2000/svg}'
-        lo = [min(v[k] for v in vc) for k in range(2)]
-        hi = [max(v[k] for v in vc) for k in range(2)]
-        # the writer's own arithmetic and its 4 decimals (printf and Python round alike)
-        to = lambda v: ('%.4f' % ((v[0] - lo[0]) * 100 + 5), '%.4f' % ((hi[1] - v[1]) * 100 + 5))
-        for gid, letter in (('cut', 'B'), ('mountain', 'M'), ('valley', 'V')):
-            g = svg.find('%sg[@id="%s"]' % (ns, gid))
-            got = sorted(tuple(sorted([(l.get('x1'), l.get('y1')), (l.get('x2'), l.get('y2'))]))
-                         for l in (g.findall(ns + 'line') if g is not None else []))
-            want = sorted(tuple(sorted([to(vc[a]), to(vc[b])]))
-                          for (a, b), s in zip(fold['edges_vertices'], fold['edges_assignment']) if s == letter)
-            if got != want:
-                fail('%s: pattern.svg\'s %s lines (%d) are not the FOLD %s edges (%d)' % (name, gid, len(got), letter, len(want)))
-        # the fold npm package (NODE_PATH: the set-up's node_modules)
-        if os.environ.get('NODE_PATH'):
-            q = subprocess.run(['node', os.path.join(os.path.dirname(os.path.abspath(__file__)), 'check_fold.js'),
-                                os.path.join(out, 'shape.fold')], capture_output=True, text=True)
-            if q.returncode != 0:
-                fail('%s: the fold package: %s' % (name, (q.stdout + q.stderr).strip()))
+        # FOLD and the cutting pattern: one of each, or one per sheet (two sheets at one crease)
+        if os.path.exists(os.path.join(out, 'shape.fold')):
+            sheets = [('shape.fold', 'pattern.svg')]
         else:
-            fail('NODE_PATH is not set: the fold npm package is not found')
+            sheets = [('sheet-left.fold', 'pattern-left.svg'), ('sheet-right.fold', 'pattern-right.svg')]
+        got = [check_fold('%s %s' % (name, f), os.path.join(out, f), os.path.join(out, g)) for f, g in sheets]
+        if any(x is None for x in got):
+            continue
+        if len(got) == 2:
+            # the sheets meet along one space curve: the folded points of the right sheet's crease
+            # edge (its points on the left sheet's folded form) coincide with the left's to 1e-12
+            left3 = np.array(got[0][2])
+            right3 = np.array(got[1][2])
+            d = np.min(np.linalg.norm(right3[:, None, :] - left3[None, :, :], axis=2), axis=1)
+            common = int((d <= 1e-12 * max(1.0, np.abs(left3).max())).sum())
+            if common < 3:
+                fail('%s: the two sheets\' folded forms share %d points (the crease); expected its mesh points' % (name, common))
+        vc = [v for x in got for v in x[0]]
+        ea = [e for x in got for e in x[1]]
         print('%-22s %6d faces (OBJ = VTK), FOLD %d vertices, %d edges (%d M, %d V)' %
               (name, npoly, len(vc), len(ea), ea.count('M'), ea.count('V')))
 # a folding motion (path --frames): motion.pvd is a VTK collection whose every data set VTK reads, in

@@ -90,6 +90,27 @@ ok "[ -s $T/straight/flat.vtp ] && [ -s $T/straight/folded.vtp ] && [ -s $T/stra
 ok "$PY -c 'import json; d=json.load(open(\"$T/straight/shape.fold\")); a=d[\"edges_assignment\"]; f=d[\"edges_foldAngle\"]; c=[f[i] for i in range(len(a)) if a[i] in \"MV\"]; assert len(c)==16 and all(x != 0 for x in c) and len(set(c[:8]))==1 and abs(abs(c[0])-120)<1e-6'" \
   "shape.fold folds the whole crease; on the straight segment (its first 8 edges) at one angle, 120 degrees (n1.n2 = -1/2)"
 
+# two sheets joined at one crease (tiles.right.reference): each tile's closed form, the four
+# branches, a crease pattern per sheet, keys of the right sheet, the path's start
+TS="$PROBLEMS/two-sheets.yaml"
+expect 0 'left  tile \(surface 1\): energy 0\.149718801748149' "energy of two sheets: the left tile's closed form (docs/THEORY.md section 4)" -- energy "$TS"
+expect 0 'right tile \(surface 2\): energy 0\.149340566158086' "energy of two sheets: the right tile's closed form on its own sheet" -- energy "$TS"
+expect 0 'right tile \(surface 1\)' "branch AB puts the right tile on surface 1 of its own sheet" -- energy "$TS" --set branch=AB
+expect 0 '"branch":"BA"' "energy --json names a mixed branch" -- energy --json "$TS" --set branch=BA
+expect 0 'right tile from its own sheet: folding \(kappa0 given\), x0\(s1\) = \(1, 0\)' "check describes the right tile's own sheet" -- check "$TS"
+expect 0 'wrote .*sheet-right.fold' "shape writes a crease pattern per sheet" -- shape "$TS" --out "$T/sheets" --ns 16 --nv 4
+ok "[ -s $T/sheets/sheet-left.fold ] && [ -s $T/sheets/sheet-right.fold ] && [ -s $T/sheets/pattern-left.svg ] && [ -s $T/sheets/pattern-right.svg ] && [ ! -e $T/sheets/shape.fold ] && [ -s $T/sheets/folded.obj ]" \
+  "two sheets: sheet-left/right.fold and pattern-left/right.svg, no single shape.fold, and the joined folded.obj"
+ok "$PY -c 'import json; L=json.load(open(\"$T/sheets/sheet-left.fold\")); R=json.load(open(\"$T/sheets/sheet-right.fold\")); assert len(L[\"vertices_coords\"])==len(R[\"vertices_coords\"])==17*5; assert abs(min(v[0] for v in R[\"vertices_coords\"])-1.0) < 1e-12 and max(v[0] for v in L[\"vertices_coords\"]) <= 1+1e-12; assert set(L[\"edges_assignment\"]) <= {\"B\",\"F\"}'" \
+  "each sheet's FOLD holds its tile only (17 x 5 points), on its own side of x = 1, its crease an edge to join (B)"
+expect 0 'tiles.right.reference.kappa0' "scan runs over the right sheet's kappa0" -- scan "$TS" --axis tiles.right.reference.kappa0=-0.7:-0.3:3 --out "$T/sscan" --no-plots
+ok "[ \"\$(grep -c ',ok,' $T/sscan/scan.csv)\" = 3 ]" "the scan over the right sheet folds at its 3 points"
+expect 2 'have no common flat start.*expected --start-t' "path from the flat state is refused on two sheets (no state is flat on both)" -- path "$TS" --out "$T/spath"
+expect 2 'fold angle .* defined for one sheet' "path --max-fold-angle is refused on two sheets" -- path "$TS" --start-t 0.5 --max-fold-angle 90 --out "$T/spath"
+expect 0 'verified true' "path runs on two sheets from --start-t" -- path "$TS" --start-t 0.5 --out "$T/spath"
+expect 2 'branch AB puts the tiles on one surface of one sheet' "branch AB on one sheet is refused" -- energy "$A" --set branch=AB
+expect 2 'target branch AB needs two sheets' "design --target-branch AB on one sheet is refused" -- design "$A" --target-branch AB --out "$T/sdes"
+
 # invalid input: exit 2, FILE:LINE:COL or the key path, what is wrong and what was expected
 w() { printf '%s\n' "$2" > "$T/$1"; }
 base='material: {modulus: 1.0, thickness: 1.0}

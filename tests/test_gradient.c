@@ -106,6 +106,13 @@ static const char *curve =
     "tiles: {left: {boundary: {curve: {x: \"0.55*cos(u)\", y: \"0.5*sin(u)\", u: [-0.5, 2.2]}}},\n"
     "        right: {boundary: {circle: {center: [0.05, 0], radius: 1.45}}}}\n";
 
+/* two sheets at one crease: the right tile's kappa0 is its own sheet's (issue #22) */
+static const char *sheets =
+    "crease: {s: [0, 1.5], reference: {kappa0: \"0.6 + 0.2*s\"},\n"
+    "         folded: {kappa: \"1.5 + 0.3*sin(2*s)\", tau: \"0.4*cos(s)\"}}\n"
+    "tiles: {left: {boundary: {constant: {length: 0.3}}},\n"
+    "        right: {reference: {kappa0: \"-0.5 + 0.3*s\", heading: 0.2}, boundary: {line: {point: [0, -0.4], direction: [1, 0.1]}}}}\n";
+
 static double closed(double k, double tau)
 {
   double K = k * k + tau * tau - 1;
@@ -138,6 +145,10 @@ int main(void)
   scene("wavy crease, branch B", wavy, sb, 1);
   scene("circle + line and polyline boundaries (switch points)", switching, NULL, 0);
   scene("switch points, branch B", switching, sb, 1);
+  const char *sab[] = {"branch=AB"}, *sba[] = {"branch=BA"};
+  scene("two sheets, branch A", sheets, NULL, 0);
+  scene("two sheets, branch AB", sheets, sab, 1);
+  scene("two sheets, branch BA", sheets, sba, 1);
   scene("a parametric curve boundary (hit by central differences in the angle)", curve, NULL, 0);
   /* refused where the gradient is not defined by these formulas */
   {

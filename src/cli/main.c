@@ -1773,9 +1773,16 @@ static int cmd_check(const args *a, const cf_problem *p)
     printf(",\"valid\":true,\"kind\":\"crease\",\"s\":[%.17g,%.17g],\"mode\":\"%s\",\"kappa\":\"%s\",\"tau\":\"%s\",\"tiles\":[",
            p->crease.s1, p->crease.s2, p->crease.gamma ? "design" : "folding", kind[cf_field_get_kind(p->crease.kappa)],
            kind[cf_field_get_kind(p->crease.tau)]);
-    for (int i = 0; i < 2; i++)
-      printf("%s{\"side\":\"%s\",\"boundary_pieces\":%zu,\"thickness\":\"%s\"}", i ? "," : "", cf_side_name((cf_side)i),
+    for (int i = 0; i < 2; i++) {
+      printf("%s{\"side\":\"%s\",\"boundary_pieces\":%zu,\"thickness\":\"%s\"", i ? "," : "", cf_side_name((cf_side)i),
              p->tile[i].boundary.n, p->tile[i].h ? "profile" : p->tile[i].hx ? "sheet field" : "constant");
+      /* two sheets: the right tile's own sheet and its mode */
+      if (i == 1 && cf_crease_two_sheets(&p->crease))
+        printf(",\"sheet\":{\"mode\":\"%s\",\"start\":[%.17g,%.17g],\"heading\":%.17g}",
+               p->crease.right.gamma ? "design" : "folding", p->crease.right.start[0], p->crease.right.start[1],
+               p->crease.right.heading);
+      printf("}");
+    }
     printf("],\"branch\":\"%s\",\"modulus\":%.17g}\n", cf_branch_name(p->branch), p->modulus);
     return EXIT_OK;
   }
@@ -1788,6 +1795,10 @@ static int cmd_check(const args *a, const cf_problem *p)
     printf("  %s tile: %zu boundary piece(s), thickness %s\n", cf_side_name((cf_side)i),
            p->tile[i].boundary.n, p->tile[i].h ? (cf_field_get_kind(p->tile[i].h) == CF_FIELD_BERNSTEIN ? "profile h(s) (Bernstein)" : "profile h(s)")
                                   : p->tile[i].hx ? "sheet field h(x, y)" : "constant");
+  if (cf_crease_two_sheets(&p->crease))
+    printf("  right tile from its own sheet: %s, x0(s1) = (%.17g, %.17g), heading %.17g rad\n",
+           p->crease.right.gamma ? "design (gamma given)" : "folding (kappa0 given)", p->crease.right.start[0],
+           p->crease.right.start[1], p->crease.right.heading);
   printf("  branch %s, modulus %.17g\n", cf_branch_name(p->branch), p->modulus);
   return EXIT_OK;
 }

@@ -55,7 +55,7 @@ cf_status cf_problem_clone(const cf_problem *src, cf_problem *dst)
 {
   *dst = *src;
   cf_crease *c = &dst->crease;
-  c->kappa = c->tau = c->kappa0 = c->gamma = NULL;
+  c->kappa = c->tau = c->kappa0 = c->gamma = c->right.kappa0 = c->right.gamma = NULL;
   for (int i = 0; i < 2; i++) {
     dst->tile[i].h = dst->tile[i].hx = NULL;
     dst->tile[i].boundary.pieces = NULL;
@@ -64,7 +64,8 @@ cf_status cf_problem_clone(const cf_problem *src, cf_problem *dst)
     dst->tile[i].boundary.n = 0;
   }
   int ok = clone_field(src->crease.kappa, &c->kappa) && clone_field(src->crease.tau, &c->tau) &&
-           clone_field(src->crease.kappa0, &c->kappa0) && clone_field(src->crease.gamma, &c->gamma);
+           clone_field(src->crease.kappa0, &c->kappa0) && clone_field(src->crease.gamma, &c->gamma) &&
+           clone_field(src->crease.right.kappa0, &c->right.kappa0) && clone_field(src->crease.right.gamma, &c->right.gamma);
   for (int i = 0; i < 2 && ok; i++) {
     const cf_boundary *sb = &src->tile[i].boundary;
     ok = clone_field(src->tile[i].h, &dst->tile[i].h) && clone_field(src->tile[i].hx, &dst->tile[i].hx);
