@@ -67,17 +67,19 @@ FIGURES = [
                        "crease.folded.kappa=3*max(abs(s) - 0.5, 0)^2", "crease.folded.tau=0.75*max(abs(s) - 0.5, 0)^2",
                        "tiles.left.boundary={constant: {length: 0.5}}", "tiles.right.boundary={constant: {length: 0.5}}"],
      "shape", ["--ns", "48", "--nv", "8"]),
+    ("general-case", "Fig. general_case, Sec. 3", "two incompatible flat sheets (first panel: each tile on its own "
+     "sheet, the unit circle's and an arc of radius 2 bending the other way) joined at one folded crease, in its four "
+     "branches",
+     "two-sheets.yaml", [], "branches", ["A", "B", "AB", "BA"]),
 ]
 NOT_REPRODUCED = [
-    ("Fig. general_case, Sec. 3", "two incompatible reference sheets joined at one folded crease: not a problem kind yet "
-     "(issue #22)"),
     ("Figs. of the algorithms' schematics and formulas (Sec. 4-5)", "diagrams, not computed shapes"),
     ("Fig. buckling (c), Sec. 7", "the stored energy against shortening is `make buckling` (out/buckling/), not part of this "
      "page"),
     ("the photographs of buckled shells (Sec. 7)", "experiments, not computations"),
 ]
 if quick:
-    FIGURES = [FIGURES[0], FIGURES[2], FIGURES[9]]
+    FIGURES = [FIGURES[0], FIGURES[2], FIGURES[9], FIGURES[-1]]
     for k, f in enumerate(FIGURES):
         if f[5] == "shape":
             FIGURES[k] = f[:6] + (["--ns", "16", "--nv", "2"],)
@@ -124,9 +126,13 @@ def draw(ax, P, F, D, norm):
     ax.set_axis_off()
 
 
-def shape_picture(name, title, folders, labels=None):
+def shape_picture(name, title, folders, labels=None, flat=None):
+    """folded.vtp of each folder side by side; flat: a folder whose flat.vtp is drawn first (the sheets)"""
     import textwrap
     meshes = [read_vtp(os.path.join(f, "folded.vtp")) for f in folders]
+    if flat:
+        meshes = [read_vtp(os.path.join(flat, "flat.vtp"))] + meshes
+        labels = ["the flat sheets"] + list(labels)
     dmax = max(np.percentile(m[2], 98) for m in meshes) or 1.0
     norm = Normalize(0, dmax, clip=True)
     n = len(meshes)
@@ -134,7 +140,7 @@ def shape_picture(name, title, folders, labels=None):
     w = 6.0 / (6.0 * n + 1.2)
     for k, (P, F, D) in enumerate(meshes):
         ax = fig.add_axes([k * w, 0.0, w, 0.86], projection="3d")
-        ax.view_init(elev=28, azim=-60)
+        ax.view_init(elev=90 if flat and k == 0 else 28, azim=-90 if flat and k == 0 else -60)
         draw(ax, P, F, D, norm)
         if labels:
             ax.set_title(labels[k], fontsize=10, y=0.95)
@@ -166,6 +172,15 @@ with tempfile.TemporaryDirectory() as T:
                 labels.append("%s = %g" % (key, v))
             args = ["shape", path, "--set", "%s=V" % key, "--out", "DIR", "(V = %s)" % ", ".join("%g" % v for v in values)]
             shape_picture(name, "%s: %s" % (prob, what), folders, labels)
+        elif kind == "branches":
+            folders = []
+            for b in extra:
+                f = os.path.join(folder, b)
+                run(["shape", path, "--set", "branch=" + b, "--ns", "16" if quick else "48", "--nv", "4" if quick else "8",
+                     "--out", f])
+                folders.append(f)
+            args = ["shape", path, "--set", "branch=X", "--out", "DIR", "(X = %s)" % ", ".join(extra)]
+            shape_picture(name, "%s: %s" % (prob, what), folders, ["branch " + b for b in extra], flat=folders[0])
         elif kind == "scan":
             args = ["scan", path] + setargs + list(extra) + ["--quiet", "--no-csv", "--out", folder]
             run(args)
@@ -176,7 +191,7 @@ with tempfile.TemporaryDirectory() as T:
             shutil.copy(os.path.join(folder, "landscape.png"), os.path.join(out, name + ".png"))
         shown = ["curvefold"] + [a.replace(pdir, "problems").replace(folder, "DIR") for a in args]
         # an override with spaces, braces or * is quoted as a shell needs it (not the snapshots' legend)
-        shown = [("'%s'" % a) if kind != "snapshots" and any(c in a for c in " {}*()[]") else a for a in shown]
+        shown = [("'%s'" % a) if kind not in ("snapshots", "branches") and any(c in a for c in " {}*()[]") else a for a in shown]
         rows.append((name, fig, what, " ".join(shown)))
         print("gallery: %s.png (%s)" % (name, fig))
 

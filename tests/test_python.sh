@@ -18,8 +18,8 @@ case "$out" in "$T/curvefold/libcurvefold.so.0 0.2157120184514502") echo "ok: ma
 # against the engine's inside), the folded shape; two pictures
 MPLBACKEND=Agg /usr/bin/python3 "$S/examples/notebook.py" "$T/nb" > "$T/nb.log" 2>&1 || { cat "$T/nb.log"; echo "FAIL: examples/notebook.py"; exit 1; }
 if [ -s "$T/nb/landscape.png" ] && [ -s "$T/nb/shape.png" ]; then echo "ok: examples/notebook.py draws the landscape, the path and the shape"; else echo "FAIL: examples/notebook.py wrote no pictures"; exit 1; fi
-# the gallery (make gallery) on three figures at a coarse mesh: its pictures and its page
+# the gallery (make gallery) on four figures at a coarse mesh (the four branches of two sheets among them): its pictures and its page
 /usr/bin/python3 "$S/examples/gallery.py" "$CURVEFOLD_CLI" "$S/problems" "$T/gal" --quick > "$T/gal.log" 2>&1 || { cat "$T/gal.log"; echo "FAIL: examples/gallery.py"; exit 1; }
-if [ -s "$T/gal/branch-a.png" ] && [ -s "$T/gal/helical.png" ] && [ -s "$T/gal/landscape.png" ] && grep -q '^## Not reproduced' "$T/gal/README.md" && grep -q 'curvefold shape problems/two-branches.yaml' "$T/gal/README.md"; then
+if [ -s "$T/gal/branch-a.png" ] && [ -s "$T/gal/helical.png" ] && [ -s "$T/gal/landscape.png" ] && [ -s "$T/gal/general-case.png" ] && grep -q '^## Not reproduced' "$T/gal/README.md" && grep -q 'curvefold shape problems/two-branches.yaml' "$T/gal/README.md"; then
   echo "ok: the gallery draws its figures and writes its page"
 else echo "FAIL: the gallery's pictures or page"; exit 1; fi
