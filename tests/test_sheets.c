@@ -75,34 +75,19 @@ static void closed_forms(void)
     }
 }
 
-/* a crease whose fields vary (Gauss-Legendre panels, switch points on the polylines) */
-static const char *two =
-    "crease:\n"
-    "  s: [0, 1]\n"
-    "  reference: {kappa0: \"0.5 + 0.3*s\", start: [0, 0], heading_deg: 0}\n"
-    "  folded: {kappa: \"1.5 + 0.4*s^2\", tau: \"0.2 + 0.3*s\"}\n"
-    "tiles:\n"
-    "  left: {boundary: {polyline: {points: [[-1, 0.45], [0.5, 0.62], [1.5, 0.9]]}}}\n"
-    "  right:\n"
-    "    reference: {kappa0: \"-0.4 + 0.2*sin(3*s)\", start: [0.2, -0.1], heading_deg: 10}\n"
-    "    boundary: {line: {point: [0, -0.6], direction: [1, -0.15]}}\n";
-/* the same crease on one sheet, each sheet in turn (the other tile anything) */
-static const char *one_left =
-    "crease:\n"
-    "  s: [0, 1]\n"
-    "  reference: {kappa0: \"0.5 + 0.3*s\", start: [0, 0], heading_deg: 0}\n"
-    "  folded: {kappa: \"1.5 + 0.4*s^2\", tau: \"0.2 + 0.3*s\"}\n"
-    "tiles:\n"
-    "  left: {boundary: {polyline: {points: [[-1, 0.45], [0.5, 0.62], [1.5, 0.9]]}}}\n"
-    "  right: {boundary: {constant: {length: 0.2}}}\n";
-static const char *one_right =
-    "crease:\n"
-    "  s: [0, 1]\n"
-    "  reference: {kappa0: \"-0.4 + 0.2*sin(3*s)\", start: [0.2, -0.1], heading_deg: 10}\n"
-    "  folded: {kappa: \"1.5 + 0.4*s^2\", tau: \"0.2 + 0.3*s\"}\n"
-    "tiles:\n"
-    "  left: {boundary: {constant: {length: 0.2}}}\n"
-    "  right: {boundary: {line: {point: [0, -0.6], direction: [1, -0.15]}}}\n";
+/* a crease whose fields vary (Gauss-Legendre panels, switch points on the polylines), with two
+ * sheets; and the same crease on one sheet, each sheet in turn (the other tile anything) */
+#define SHEET_L "{kappa0: \"0.5 + 0.3*s\", start: [0, 0], heading_deg: 0}"
+#define SHEET_R "{kappa0: \"-0.4 + 0.2*sin(3*s)\", start: [0.2, -0.1], heading_deg: 10}"
+#define FOLDED "  folded: {kappa: \"1.5 + 0.4*s^2\", tau: \"0.2 + 0.3*s\"}\n"
+#define TILE_L "{boundary: {polyline: {points: [[-1, 0.45], [0.5, 0.62], [1.5, 0.9]]}}}"
+#define BOUND_R "{line: {point: [0, -0.6], direction: [1, -0.15]}}"
+static const char *two = "crease:\n  s: [0, 1]\n  reference: " SHEET_L "\n" FOLDED "tiles:\n  left: " TILE_L "\n"
+                         "  right: {reference: " SHEET_R ", boundary: " BOUND_R "}\n";
+static const char *one_left = "crease:\n  s: [0, 1]\n  reference: " SHEET_L "\n" FOLDED "tiles:\n  left: " TILE_L "\n"
+                              "  right: {boundary: {constant: {length: 0.2}}}\n";
+static const char *one_right = "crease:\n  s: [0, 1]\n  reference: " SHEET_R "\n" FOLDED
+                               "tiles:\n  left: {boundary: {constant: {length: 0.2}}}\n  right: {boundary: " BOUND_R "}\n";
 
 static void four_branches(void)
 {
@@ -141,16 +126,8 @@ static void four_branches(void)
 
 /* the built surface: tile points at (s, u) with the frame there; the metric of the flat and the
  * folded maps in the coordinates (s, u = v/vt) by central differences */
-static const char *helix_two =
-    "crease:\n"
-    "  s: [0, 1]\n"
-    "  reference: {kappa0: \"0.5 + 0.3*s\", start: [0, 0], heading_deg: 0}\n"
-    "  folded: {kappa: 1.6, tau: 0.35}\n"
-    "tiles:\n"
-    "  left: {boundary: {polyline: {points: [[-1, 0.45], [0.5, 0.62], [1.5, 0.9]]}}}\n"
-    "  right:\n"
-    "    reference: {kappa0: \"-0.4 + 0.2*sin(3*s)\", start: [0.2, -0.1], heading_deg: 10}\n"
-    "    boundary: {line: {point: [0, -0.6], direction: [1, -0.15]}}\n";
+static const char *helix_two = "crease:\n  s: [0, 1]\n  reference: " SHEET_L "\n  folded: {kappa: 1.6, tau: 0.35}\n"
+                               "tiles:\n  left: " TILE_L "\n  right: {reference: " SHEET_R ", boundary: " BOUND_R "}\n";
 
 static cf_status point_at(cf_plan *pl, cf_frame *fr, cf_side side, double s, double u, double x[2], double y[3])
 {
