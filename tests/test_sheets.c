@@ -387,6 +387,28 @@ static void refusals(void)
   }
 }
 
+/* a straight segment on two sheets: both sheets straight there (kappa0 = 0 on [-1, 0]), each tile's
+ * planes fixed by its own sheet's gamma; the curved parts' energies are the single sheets' */
+static void straight_two(void)
+{
+  const char *two_set[1] = {"tiles.right.reference={kappa0: \"0.3*max(s, 0)^3\"}"};
+  const char *one_set[1] = {"crease.reference.kappa0=0.3*max(s, 0)^3"};
+  cf_problem p;
+  cf_energy e2, e1, e0;
+  int ok = load(CF_PROBLEMS_DIR "/straight.yaml", two_set, 1, &p) == CF_OK && plan_energy(&p, 1, &e2) == CF_OK;
+  if (ok) cf_problem_clear(&p);
+  ok = ok && load(CF_PROBLEMS_DIR "/straight.yaml", one_set, 1, &p) == CF_OK && plan_energy(&p, 1, &e1) == CF_OK;
+  if (ok) cf_problem_clear(&p);
+  ok = ok && load(CF_PROBLEMS_DIR "/straight.yaml", NULL, 0, &p) == CF_OK && plan_energy(&p, 1, &e0) == CF_OK;
+  if (ok) cf_problem_clear(&p);
+  if (!check_true(ok, "straight.yaml folds on two sheets and on each sheet alone")) return;
+  check_true(e2.nstraight == 1 && e2.straight[0][0] == -1 && e2.straight[0][1] == 0,
+             "two sheets straight on [-1, 0]: the segment is found, to the bit");
+  /* the same integrand and panels on the curved part: 1e-13 */
+  check_rel(e2.tile[0].energy, e0.tile[0].energy, 1e-13, "straight on two sheets: the left tile is the left sheet's alone (1e-13)");
+  check_rel(e2.tile[1].energy, e1.tile[1].energy, 1e-13, "straight on two sheets: the right tile is the right sheet's alone (1e-13)");
+}
+
 int main(void)
 {
   closed_forms();
@@ -397,5 +419,6 @@ int main(void)
   keys_in_place();
   design_sheet();
   refusals();
+  straight_two();
   return check_summary();
 }
