@@ -87,6 +87,27 @@ def test_shape_is_the_cli_mesh_bit_for_bit(tmp_path):
     assert np.allclose(np.linalg.norm(m["normals"], axis=1), 1.0, atol=1e-12)
 
 
+def test_two_sheets_shape_has_each_tiles_own_flat_crease(tmp_path):
+    """two sheets at one crease: the right tile's copies of the crease points are its own sheet's on
+    the flat sheet (flat.vtp's reference points), the same points in space"""
+    two = os.path.join(PROBLEMS, "two-sheets.yaml")
+    rc, out, err = cli("shape", two, "--ns", "16", "--nv", "4", "--out", str(tmp_path / "ts"))
+    assert rc == 0, err
+    m = cf.Problem(two).shape(ns=16, nv=4)
+    import vtk
+    from vtk.util.numpy_support import vtk_to_numpy
+    r = vtk.vtkXMLPolyDataReader()
+    r.SetFileName(str(tmp_path / "ts" / "flat.vtp"))
+    r.Update()
+    flat = vtk_to_numpy(r.GetOutput().GetPoints().GetData())[:, :2]
+    assert np.array_equal(flat, m["flat"])
+    left, right = m["flat"][:17], m["flat"][17 * 9:]  # the crease row, and the right tile's copies of it
+    assert np.array_equal(left[0], right[0])  # both sheets start at x0(s1) = (1, 0)
+    assert np.abs(left - right).max() > 0.1  # then apart: two sheets
+    assert np.array_equal(m["vertices"][17 * 9:], m["vertices"][:17])  # one crease in space, bit for bit
+    assert cf.Problem(two, set={"branch": "AB"}).energy()["branch"] == "AB"
+
+
 def test_errors_carry_the_cli_exit_code_and_message():
     with pytest.raises(cf.InputError) as e:
         cf.Problem(A, set={"crease.folded.nope": 1})
