@@ -91,7 +91,8 @@ static const char *one_right = "crease:\n  s: [0, 1]\n  reference: " SHEET_R "\n
 
 static void four_branches(void)
 {
-  const char *names[4] = {"A", "BA", "AB", "B"};
+  const char *names[4] = {"A", "B", "AB", "BA"};
+  const int lletter[4] = {0, 1, 0, 1}, rletter[4] = {0, 1, 1, 0}; /* each tile's letter, 1: B */
   double el[2], er[2];
   for (int b = 0; b < 2; b++) {
     /* the single sheets in A and B */
@@ -112,7 +113,7 @@ static void four_branches(void)
     cf_energy e;
     snprintf(what, sizeof what, "two sheets in branch %s: a fold", names[b]);
     if (!check_true(scene_energy(two, &sp, 1, 0, &e) == CF_OK, what)) continue;
-    int lb = b & 1, rb = (b >> 1) & 1; /* each tile's letter */
+    int lb = lletter[b], rb = rletter[b];
     /* the same quadrature on the same integrand: rounding, but the panels may split differently
      * (the other tile's switch points are breakpoints too): 1e-11, 10x the default rtol of 1e-10 */
     snprintf(what, sizeof what, "branch %s: the left tile is the left sheet's alone in branch %c (1e-11)", names[b], lb ? 'B' : 'A');
@@ -278,6 +279,38 @@ static void keys_in_place(void)
     check_rel(e.tile[0].energy, tile_closed(1, 2, 0.3, 0.5, 1.5707963267948966), 1e-13, what);
   }
   cf_plan_free(pl);
+  cf_problem_clear(&p);
+  /* a key set in place gives what the file with that value gives (scan rows are what energy says):
+   * the right sheet, which gives no start or heading of its own, follows crease.reference's */
+  static const struct {
+    const char *key, *set;
+    double v;
+  } follow[] = {{"crease.reference.start.0", "crease.reference.start=[0.9, 0]", 0.9},
+                {"crease.reference.heading_deg", "crease.reference.heading_deg=95", 95},
+                {"tiles.right.reference.heading_deg", "tiles.right.reference.heading_deg=80", 80},
+                {"tiles.right.reference.start.1", "tiles.right.reference.start=[1, 0.05]", 0.05}};
+  for (size_t i = 0; i < sizeof follow / sizeof follow[0]; i++) {
+    cf_problem q, f;
+    cf_param prm;
+    cf_energy ei, ef;
+    char what[200];
+    if (load(CF_PROBLEMS_DIR "/two-sheets.yaml", NULL, 0, &q) != CF_OK) continue;
+    int good = cf_param_resolve(&q, follow[i].key, &prm, &d) == CF_OK && cf_plan_alloc(&q, &pl) == CF_OK;
+    if (good) {
+      good = cf_param_set(&q, &prm, follow[i].v) == CF_OK && cf_plan_update(pl) == CF_OK && cf_plan_energy(pl, 1, &ei) == CF_OK;
+      cf_plan_free(pl);
+    }
+    good = good && load(CF_PROBLEMS_DIR "/two-sheets.yaml", &follow[i].set, 1, &f) == CF_OK;
+    if (good) {
+      good = plan_energy(&f, 1, &ef) == CF_OK;
+      cf_problem_clear(&f);
+    }
+    snprintf(what, sizeof what, "%s = %g set in place folds as the file with %s does, bit for bit", follow[i].key, follow[i].v,
+             follow[i].set);
+    check_true(good && ei.tile[0].energy == ef.tile[0].energy && ei.tile[1].energy == ef.tile[1].energy, what);
+    cf_problem_clear(&q);
+  }
+  if (load(CF_PROBLEMS_DIR "/two-sheets.yaml", NULL, 0, &p) != CF_OK) return;
   /* a clone owns its own copy of the right sheet's fields (the path and the design work on clones) */
   cf_problem q;
   cf_energy e0, e1;
@@ -374,6 +407,20 @@ static void refusals(void)
     cf_status st = cf_problem_parse(bad[i].text, strlen(bad[i].text), "bad", NULL, 0, &p, &d);
     if (!check_true(st == CF_EINVAL && strstr(d.msg, bad[i].msg) != NULL, bad[i].what)) printf("  got %d: %s\n", st, d.msg);
     if (st == CF_OK) cf_problem_clear(&p);
+  }
+  /* the library refuses a branch that is not one (outside A, B, AB, BA) or a mixed one on one sheet */
+  cf_problem q;
+  if (load(CF_PROBLEMS_DIR "/annulus.yaml", NULL, 0, &q) == CF_OK) {
+    cf_plan *pl = NULL;
+    q.branch = CF_BRANCH_AB;
+    check_true(cf_plan_alloc(&q, &pl) == CF_EINVAL && !pl, "cf_plan_alloc refuses branch AB on one sheet (CF_EINVAL)");
+    q.branch = (cf_branch)7;
+    check_true(cf_plan_alloc(&q, &pl) == CF_EINVAL && !pl, "cf_plan_alloc refuses a branch outside A, B, AB, BA");
+    q.branch = CF_BRANCH_B;
+    check_true(cf_plan_alloc(&q, &pl) == CF_OK, "cf_plan_alloc takes branch B (the value 1, as before two sheets)");
+    check_int(CF_BRANCH_B, 1, "CF_BRANCH_B keeps its value 1");
+    cf_plan_free(pl);
+    cf_problem_clear(&q);
   }
   /* a fold that fails on the right sheet names the right tile: |kappa0| >= |kappa| there */
   const char *set = "tiles.right.reference.kappa0=-2.5";

@@ -27,10 +27,12 @@ typedef struct {
   /* The right tile's own flat sheet (paper Fig. "general_case": two incompatible sheets whose
    * reference creases fold into the same space curve, T§2): its reference curvature or gamma
    * (exactly one), x0(s1) and heading on that sheet.  Both NULL: the tiles are cut from one sheet,
-   * the reference above. */
+   * the reference above.  own_start, own_heading 0: that value is the reference's above, whatever
+   * it becomes (a scan of crease.reference.start moves both sheets, as the file would) */
   struct {
     cf_field *kappa0, *gamma;
     double start[2], heading;
+    int own_start, own_heading;
   } right;
 } cf_crease;
 

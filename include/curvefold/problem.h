@@ -11,11 +11,11 @@ extern "C" {
 
 /* ---------------------------------------------------------------- problems */
 typedef enum { CF_LEFT = 0, CF_RIGHT = 1 } cf_side;
-/* A branch is a letter per tile, bit 0 the left tile's and bit 1 the right tile's (0: A, 1: B):
- * the letter picks the tile's surface and direction (T§2).  One sheet folds in A (both tiles A)
- * or B; the mixed branches AB (left A, right B) and BA exist with two sheets (paper
- * Fig. "general_case", its four branches). */
-typedef enum { CF_BRANCH_A = 0, CF_BRANCH_BA = 1, CF_BRANCH_AB = 2, CF_BRANCH_B = 3 } cf_branch;
+/* A branch is a letter per tile (A or B), which picks the tile's surface and direction (T§2).  One
+ * sheet folds in A (both tiles A) or B; the mixed branches AB (left A, right B) and BA exist with
+ * two sheets (paper Fig. "general_case", its four branches).  A and B keep the values they had
+ * before the mixed branches existed. */
+typedef enum { CF_BRANCH_A = 0, CF_BRANCH_B = 1, CF_BRANCH_AB = 2, CF_BRANCH_BA = 3 } cf_branch;
 
 typedef struct {
   cf_boundary boundary;

@@ -58,9 +58,11 @@ static const char *usage_energy =
 static const char *usage_shape =
     "usage: curvefold shape FILE [--t T] [--set KEY.PATH=VALUE]... --out DIR [--ns N] [--nv N] [--ascii] [--svg-scale MM]\n"
     "  --out DIR      output folder (created if missing): flat.vtp folded.vtp folded.obj shape.fold\n"
+    "                 pattern.svg shape.png (two sheets: sheet-left.fold pattern-left.svg sheet-right.fold\n"
+    "                 pattern-right.svg in place of shape.fold and pattern.svg)\n"
     "  --ns N, --nv N mesh divisions along the crease (default 64) and along rulings (default 16)\n"
     "  --ascii        the VTK files as text (default: binary, zlib-compressed; the same values)\n"
-    "  --svg-scale MM pattern.svg, the cutting pattern, at MM millimetres per unit length (default 100)\n"
+    "  --svg-scale MM the cutting pattern(s) at MM millimetres per unit length (default 100)\n"
     "  --t T, --set   as for energy\n";
 static const char *usage_scan =
     "usage: curvefold scan FILE --x KEY=A:B:N [--y KEY=A:B:N] [--axis KEY=A:B:N]... --out DIR\n"
@@ -130,7 +132,7 @@ static const char *usage_design =
     "                     the file's); --volume-max V bounds it; --no-budget drops it\n"
     "  --goal G           branch (default): the target branch cheaper than the other along the path;\n"
     "                     stiffness: --target values; profile: E(t) close to --profile\n"
-    "  --target-branch B  A or B (default: the file's branch)\n"
+    "  --target-branch B  A or B, with two sheets also AB or BA (default: the file's branch)\n"
     "  --margin M         ratio (E_other/E_target, default) or difference (E_other - E_target)\n"
     "  --path T0:T1:N     the path: the file's motion at T0 + (T1 - T0) k/N, k = 1..N (default 0:t:16)\n"
     "  --target SPEC      stiffness target KIND[:TILE]@T=VALUE: KIND energy or slope (dE/dt),\n"
@@ -1777,10 +1779,11 @@ static int cmd_check(const args *a, const cf_problem *p)
       printf("%s{\"side\":\"%s\",\"boundary_pieces\":%zu,\"thickness\":\"%s\"", i ? "," : "", cf_side_name((cf_side)i),
              p->tile[i].boundary.n, p->tile[i].h ? "profile" : p->tile[i].hx ? "sheet field" : "constant");
       /* two sheets: the right tile's own sheet and its mode */
+      cf_crease rv;
+      const cf_crease *r = cf_crease_side(&p->crease, 1, &rv);
       if (i == 1 && cf_crease_two_sheets(&p->crease))
-        printf(",\"sheet\":{\"mode\":\"%s\",\"start\":[%.17g,%.17g],\"heading\":%.17g}",
-               p->crease.right.gamma ? "design" : "folding", p->crease.right.start[0], p->crease.right.start[1],
-               p->crease.right.heading);
+        printf(",\"sheet\":{\"mode\":\"%s\",\"start\":[%.17g,%.17g],\"heading\":%.17g}", r->gamma ? "design" : "folding",
+               r->start[0], r->start[1], r->heading);
       printf("}");
     }
     printf("],\"branch\":\"%s\",\"modulus\":%.17g}\n", cf_branch_name(p->branch), p->modulus);
@@ -1795,10 +1798,11 @@ static int cmd_check(const args *a, const cf_problem *p)
     printf("  %s tile: %zu boundary piece(s), thickness %s\n", cf_side_name((cf_side)i),
            p->tile[i].boundary.n, p->tile[i].h ? (cf_field_get_kind(p->tile[i].h) == CF_FIELD_BERNSTEIN ? "profile h(s) (Bernstein)" : "profile h(s)")
                                   : p->tile[i].hx ? "sheet field h(x, y)" : "constant");
+  cf_crease rv;
+  const cf_crease *r = cf_crease_side(&p->crease, 1, &rv);
   if (cf_crease_two_sheets(&p->crease))
     printf("  right tile from its own sheet: %s, x0(s1) = (%.17g, %.17g), heading %.17g rad\n",
-           p->crease.right.gamma ? "design (gamma given)" : "folding (kappa0 given)", p->crease.right.start[0],
-           p->crease.right.start[1], p->crease.right.heading);
+           r->gamma ? "design (gamma given)" : "folding (kappa0 given)", r->start[0], r->start[1], r->heading);
   printf("  branch %s, modulus %.17g\n", cf_branch_name(p->branch), p->modulus);
   return EXIT_OK;
 }
@@ -1820,8 +1824,17 @@ static int run_with_plan(run_ctx *r, int (*cmd)(const args *, cf_problem *, cf_p
   cf_plan *plan = NULL;
   cf_status st = cf_plan_alloc(r->p, &plan);
   if (st != CF_OK && cf_status_is_domain(st)) { /* e.g. gamma = pi/2: the state is no fold (exit 3) */
-    fprintf(stderr, "%s: not an isometric fold: %s (found while planning the crease)\n", r->a->file, cf_strerror(st));
-    json_error(st, EXIT_DOMAIN, cf_strerror(st), r->a->file, 0, 0, NULL, NULL, 0);
+    /* two sheets: the sheet whose reference crease cannot be built (the plan does not say which) */
+    int side = -1;
+    for (int k = 0; k < 2 && side < 0 && cf_crease_two_sheets(&r->p->crease); k++) {
+      cf_crease view;
+      cf_refcrease *rc = NULL;
+      if (cf_refcrease_alloc(cf_crease_side(&r->p->crease, k, &view), r->p->t, &rc) != CF_OK) side = k;
+      cf_refcrease_free(rc);
+    }
+    fprintf(stderr, "%s: not an isometric fold: %s (found while planning %s)\n", r->a->file, cf_strerror(st),
+            side < 0 ? "the crease" : side ? "the right tile's own sheet" : "the left tile's sheet");
+    json_error(st, EXIT_DOMAIN, cf_strerror(st), r->a->file, 0, 0, NULL, NULL, 0); /* no s to name: the sheet is in the text */
     return EXIT_DOMAIN;
   }
   if (st != CF_OK) {

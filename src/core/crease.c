@@ -84,9 +84,8 @@ const cf_crease *cf_crease_side(const cf_crease *c, int side, cf_crease *view)
   *view = *c;
   view->kappa0 = c->right.kappa0;
   view->gamma = c->right.gamma;
-  view->start[0] = c->right.start[0];
-  view->start[1] = c->right.start[1];
-  view->heading = c->right.heading;
+  if (c->right.own_start) view->start[0] = c->right.start[0], view->start[1] = c->right.start[1];
+  if (c->right.own_heading) view->heading = c->right.heading;
   view->right.kappa0 = view->right.gamma = NULL;
   return view;
 }

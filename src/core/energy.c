@@ -127,8 +127,12 @@ void cf_quad_opts_default(cf_quad_opts *o)
   o->kink_samples = 64;
 }
 
-/* the side's letter: 0 A, 1 B */
-static int side_letter(cf_branch branch, cf_side side) { return ((unsigned)branch >> (side == CF_LEFT ? 0 : 1)) & 1u; }
+/* the side's letter: 0 A, 1 B (branches A, B, AB, BA) */
+static int side_letter(cf_branch branch, cf_side side)
+{
+  static const unsigned char left[4] = {0, 1, 0, 1}, right[4] = {0, 1, 1, 0};
+  return (side == CF_LEFT ? left : right)[(unsigned)branch & 3u];
+}
 
 int cf_side_surface(cf_branch branch, cf_side side)
 {
@@ -144,11 +148,11 @@ const char *cf_side_name(cf_side side) { return side == CF_LEFT ? "left" : "righ
 
 const char *cf_branch_name(cf_branch branch)
 {
-  static const char *const names[4] = {"A", "BA", "AB", "B"};
-  return names[(unsigned)branch & 3u];
+  static const char *const names[4] = {"A", "B", "AB", "BA"};
+  return (unsigned)branch < 4 ? names[branch] : "?";
 }
 
-cf_branch cf_branch_other(cf_branch branch) { return (cf_branch)((unsigned)branch ^ 3u); }
+cf_branch cf_branch_other(cf_branch branch) { return (cf_branch)((unsigned)branch ^ 1u); }
 
 /* ---------------------------------------------------------------- the integrand */
 /* The geometry of one side's ruling at a crease point (T§2). */
@@ -526,6 +530,7 @@ cf_status cf_plan_alloc(const cf_problem *p, cf_plan **out)
   const cf_quad_opts *q = &p->quad;
   if (!(p->crease.s1 < p->crease.s2) || !p->crease.kappa || !p->crease.tau ||
       (!p->crease.kappa0) == (!p->crease.gamma) || (p->crease.right.kappa0 && p->crease.right.gamma) ||
+      (unsigned)p->branch > 3u || (p->branch >= CF_BRANCH_AB && !cf_crease_two_sheets(&p->crease)) ||
       q->nodes < 2 || q->nodes > 64 ||
       !(q->rtol > 0) || !(q->atol > 0) || q->max_panels < 1 || q->kink_samples < 2 ||
       q->kink_samples > MAX_KINKS || !(p->modulus > 0) || !isfinite(p->modulus))

@@ -300,8 +300,9 @@ static cf_status reference_key(const cf_problem *p, const char *path, char **tok
     out->kind = P_START;
     return CF_OK;
   }
-  return bad(d, path, "unknown key \"%s\"%s; expected a sheet's kappa0 or gamma, heading, heading_deg, start.0 or start.1",
-             path, "");
+  /* the message of any unknown key (cf_param_resolve's), as before there were two sheets */
+  return bad(d, path, "unknown key \"%s\"%s; expected t or a numeric key of the problem file "
+             "(e.g. crease.folded.kappa, tiles.left.boundary.circle.radius)", path, "");
 #undef IS
 }
 
@@ -619,9 +620,16 @@ cf_status cf_param_set(cf_problem *p, const cf_param *prm, double v)
     else c->s2 = v;
     /* the limit of a file's crease.s (problem.c), so that a scan row is what energy says */
     return c->s1 < c->s2 && c->s2 - c->s1 <= CF_CREASE_MAX_LENGTH ? CF_OK : CF_EINVAL;
-  case P_START: (prm->side == CF_RIGHT ? c->right.start : c->start)[prm->index] = v; return CF_OK;
-  case P_HEADING: *(prm->side == CF_RIGHT ? &c->right.heading : &c->heading) = v; return CF_OK;
-  case P_HEADING_DEG: *(prm->side == CF_RIGHT ? &c->right.heading : &c->heading) = v * CF_PI / 180.0; return CF_OK;
+  case P_START:
+    if (prm->side == CF_RIGHT && !c->right.own_start) /* from now on its own: the other coordinate as it stands */
+      c->right.start[0] = c->start[0], c->right.start[1] = c->start[1], c->right.own_start = 1;
+    (prm->side == CF_RIGHT ? c->right.start : c->start)[prm->index] = v;
+    return CF_OK;
+  case P_HEADING:
+  case P_HEADING_DEG:
+    if (prm->side == CF_RIGHT) c->right.own_heading = 1;
+    *(prm->side == CF_RIGHT ? &c->right.heading : &c->heading) = prm->kind == P_HEADING ? v : v * CF_PI / 180.0;
+    return CF_OK;
   case P_YSTART: c->y_start[prm->index] = v; return CF_OK;
   case P_PIECE: {
     cf_boundary *b = &p->tile[prm->side].boundary;

@@ -1471,7 +1471,7 @@ static cf_status parameters(const where *w, node *n, cf_parameters *prm)
 /* A flat sheet's reference crease {kappa0 | gamma, start, heading | heading_deg} (crease.reference,
  * tiles.right.reference); start and heading keep their values when not given */
 static cf_status reference(const where *wr, node *rn, cf_field **kappa0, cf_field **gamma, double start[2],
-                           double *heading)
+                           double *heading, int *got_start, int *got_heading)
 {
   cf_status st = need_map(wr, rn);
   if (st != CF_OK) return st;
@@ -1485,6 +1485,8 @@ static cf_status reference(const where *wr, node *rn, cf_field **kappa0, cf_fiel
   if ((st = field(&wk, k0 ? k0 : gm, "s", k0 ? kappa0 : gamma)) != CF_OK) return st;
   if ((st = opt_vec(wr, rn, "start", 2, start)) != CF_OK) return st;
   node *hdn = get(rn, "heading_deg"), *hrn = get(rn, "heading");
+  if (got_start) *got_start = get(rn, "start") != NULL;
+  if (got_heading) *got_heading = hdn || hrn;
   if (hdn && hrn) return fail(wr->c, hrn, wr->path, CF_EINVAL, "both heading and heading_deg given; expected one");
   double hdeg = 0, hrad = *heading;
   if ((st = opt_number(wr, rn, "heading_deg", &hdeg, -1e6, 1e6, 0)) != CF_OK) return st;
@@ -1576,7 +1578,7 @@ static cf_status build(ctx *c, node *root, cf_problem *p)
   sub(&wc, "reference", &wr);
   cr->start[0] = cr->start[1] = 0; /* default x0(s1): the origin */
   cr->heading = 0;
-  if ((st = reference(&wr, rn, &cr->kappa0, &cr->gamma, cr->start, &cr->heading)) != CF_OK) return st;
+  if ((st = reference(&wr, rn, &cr->kappa0, &cr->gamma, cr->start, &cr->heading, NULL, NULL)) != CF_OK) return st;
   double hd = cr->heading;
 
   if ((st = req(&wc, cn, "folded", &fn)) != CF_OK) return st;
@@ -1627,7 +1629,8 @@ static cf_status build(ctx *c, node *root, cf_problem *p)
       where wref;
       sub(&wi, "reference", &wref);
       cr->right.start[0] = cr->start[0], cr->right.start[1] = cr->start[1], cr->right.heading = cr->heading;
-      if ((st = reference(&wref, ref, &cr->right.kappa0, &cr->right.gamma, cr->right.start, &cr->right.heading)) != CF_OK)
+      if ((st = reference(&wref, ref, &cr->right.kappa0, &cr->right.gamma, cr->right.start, &cr->right.heading,
+                          &cr->right.own_start, &cr->right.own_heading)) != CF_OK)
         return st;
     }
     if ((st = tile(&wi, tn2, &p->tile[i], h, p->crease.s1, p->crease.s2,
