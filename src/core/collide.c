@@ -6,7 +6,6 @@
  * tiles meet by construction. */
 #include "core/core.h"
 
-#include <float.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -444,16 +443,6 @@ void cf_bvh_clear(cf_bvh *b)
   memset(b, 0, sizeof *b);
 }
 
-typedef struct {
-  cf_bvh *b;
-  const double *box;  /* the items' boxes */
-  const int *patch;
-  const int *runs;    /* the positions in order where a patch's run starts, ascending, then n */
-  int nruns, leaf;
-  float (*cen)[3], (*cen2)[3]; /* per position in order: the item's box centre (a heuristic only) */
-  int *order2;                 /* room for a partition */
-} bvh_ctx;
-
 /* node id over items lo..hi-1: the parent of l and r, their boxes merged (the node array does not
  * move: it is allocated for every node beforehand) */
 static int bvh_join(cf_bvh *b, int id, int l, int r, int lo, int hi)
@@ -471,142 +460,191 @@ static int bvh_join(cf_bvh *b, int id, int l, int r, int lo, int hi)
   return id;
 }
 
-static int bvh_node(bvh_ctx *x, int lo, int hi, const float *bl_in, const float *bh_in)
+/* ---------------------------------------------------------------- a hierarchy over a mesh's grids */
+/* A hierarchy in O(n), from what a mesh's order tells: the triangles of one patch come
+ * as a grid of quads (two triangles a quad, row-major; a loop vertex's first row a fan of one a
+ * quad), so a node of a patch is a range of rows and columns, halved along the one whose quads lie
+ * further apart (the items' box centres at its ends), with no sorting; the patches above it are
+ * split at the median of their boxes' centres along the widest spread.  Any grouping gives the
+ * same pairs to a traversal (a node's box holds its items'); this one only makes it a good one. */
+typedef struct {
+  int first, count, rows, cols, kind; /* kind 0: two triangles a quad; 1: the first row a fan; 2: one a row */
+  int patch;
+  double cen[3];
+} grid_piece;
+
+typedef struct {
+  cf_bvh *b;
+  const double *box;
+  grid_piece *pc;
+  int dim, leaf, npos;
+} grid_ctx;
+
+/* the triangles of quad (i, j) of a piece: their number (1 or 2), the first in *t */
+static inline int quad_tris(const grid_piece *p, int i, int j, int *t)
+{
+  if (p->kind == 2) return *t = p->first + i, 1;
+  if (p->kind == 1) {
+    if (i == 0) return *t = p->first + j, 1;
+    return *t = p->first + p->cols + 2 * ((i - 1) * p->cols + j), 2;
+  }
+  return *t = p->first + 2 * (i * p->cols + j), 2;
+}
+
+static inline int range_tris(const grid_piece *p, int i0, int i1, int j0, int j1)
+{
+  int n = (i1 - i0) * (j1 - j0);
+  if (p->kind == 2) return n;
+  return 2 * n - (p->kind == 1 && i0 == 0 ? j1 - j0 : 0);
+}
+
+/* squared distance of the box centres of two items (x 2: a heuristic only) */
+static double centre_d2(const grid_ctx *x, int t, int u)
+{
+  const double *a = &x->box[2 * (size_t)x->dim * (size_t)t], *c = &x->box[2 * (size_t)x->dim * (size_t)u];
+  double d2 = 0;
+  for (int i = 0; i < x->dim; i++) {
+    double d = (a[i] + a[x->dim + i]) - (c[i] + c[x->dim + i]);
+    d2 += d * d;
+  }
+  return d2;
+}
+
+static int grid_node(grid_ctx *x, const grid_piece *p, int i0, int i1, int j0, int j1)
 {
   cf_bvh *b = x->b;
   int d = b->dim, id = b->nnode++;
   cf_bvh_node *nd = &b->node[id];
+  if (range_tris(p, i0, i1, j0, j1) > x->leaf && (i1 - i0 > 1 || j1 - j0 > 1)) {
+    int along_i = j1 - j0 == 1;
+    if (i1 - i0 > 1 && j1 - j0 > 1) {
+      int ta, tb, tc, td, im = (i0 + i1) / 2, jm = (j0 + j1) / 2;
+      quad_tris(p, i0, jm, &ta), quad_tris(p, i1 - 1, jm, &tb);
+      quad_tris(p, im, j0, &tc), quad_tris(p, im, j1 - 1, &td);
+      /* the spread per quad of each direction, times the quads the node has in it */
+      double ei = centre_d2(x, ta, tb) / ((double)(i1 - i0 - 1) * (i1 - i0 - 1)) * (double)(i1 - i0) * (i1 - i0);
+      double ej = centre_d2(x, tc, td) / ((double)(j1 - j0 - 1) * (j1 - j0 - 1)) * (double)(j1 - j0) * (j1 - j0);
+      along_i = !(ej > ei);
+    }
+    int l, r;
+    if (along_i) {
+      int im = (i0 + i1) / 2;
+      l = grid_node(x, p, i0, im, j0, j1), r = grid_node(x, p, im, i1, j0, j1);
+    } else {
+      int jm = (j0 + j1) / 2;
+      l = grid_node(x, p, i0, i1, j0, jm), r = grid_node(x, p, i0, i1, jm, j1);
+    }
+    int first = b->node[l].first, hi = b->node[r].first + b->node[r].count;
+    return bvh_join(b, id, l, r, first, hi);
+  }
+  /* a leaf: its quads' triangles in order */
   double *bx = &b->box[2 * d * (size_t)id];
-  int p0 = x->patch[b->order[lo]], p1 = x->patch[b->order[hi - 1]];
-  if (p0 == p1 && hi - lo <= x->leaf) {
-    nd->left = nd->right = -1, nd->first = lo, nd->count = hi - lo, nd->patch = p0;
-    for (int i = 0; i < d; i++) bx[i] = INFINITY, bx[d + i] = -INFINITY;
-    for (int q = lo; q < hi; q++) {
-      const double *ib = &x->box[2 * d * (size_t)b->order[q]];
-      for (int i = 0; i < d; i++) {
-        if (ib[i] < bx[i]) bx[i] = ib[i];
-        if (ib[d + i] > bx[d + i]) bx[d + i] = ib[d + i];
-      }
-    }
-    return id;
-  }
-  int mid = lo + (hi - lo) / 2;
-  if (p0 == p1 && hi - lo > 8 * x->leaf) {
-    /* one patch, many items: split at the middle of the centres along their widest spread, the
-     * items keeping their order on each side (a mesh's neighbours: small ranges are halved) */
-    float cl[3] = {INFINITY, INFINITY, INFINITY}, ch[3] = {-INFINITY, -INFINITY, -INFINITY};
-    int dd = d < 3 ? d : 3;
-    if (bl_in) /* the parent's bounds, cut (a k-d split: no pass over the items) */
-      memcpy(cl, bl_in, sizeof cl), memcpy(ch, bh_in, sizeof ch);
-    else
-      for (int q = lo; q < hi; q++)
-        for (int i = 0; i < dd; i++) {
-          float cc = x->cen[q][i];
-          cl[i] = cc < cl[i] ? cc : cl[i], ch[i] = cc > ch[i] ? cc : ch[i];
+  nd->left = nd->right = -1, nd->first = x->npos, nd->patch = p->patch;
+  for (int i = 0; i < d; i++) bx[i] = INFINITY, bx[d + i] = -INFINITY;
+  for (int i = i0; i < i1; i++)
+    for (int j = j0; j < j1; j++) {
+      int t, k = quad_tris(p, i, j, &t);
+      for (int q = t; q < t + k; q++) {
+        b->order[x->npos++] = q;
+        const double *ib = &x->box[2 * d * (size_t)q];
+        for (int a = 0; a < d; a++) {
+          if (ib[a] < bx[a]) bx[a] = ib[a];
+          if (ib[d + a] > bx[d + a]) bx[d + a] = ib[d + a];
         }
-    int ax = 0;
-    for (int i = 1; i < dd; i++)
-      if (ch[i] - cl[i] > ch[ax] - cl[ax]) ax = i;
-    float cut = 0.5f * (cl[ax] + ch[ax]);
-    int nl = 0, nrr = 0;
-    for (int q = lo; q < hi; q++)
-      if (x->cen[q][ax] < cut) {
-        b->order[lo + nl] = b->order[q];
-        memcpy(x->cen[lo + nl], x->cen[q], sizeof x->cen[q]);
-        nl++;
-      } else {
-        x->order2[nrr] = b->order[q];
-        memcpy(x->cen2[nrr], x->cen[q], sizeof x->cen[q]);
-        nrr++;
       }
-    memcpy(&b->order[lo + nl], x->order2, (size_t)nrr * sizeof *x->order2);
-    memcpy(x->cen[lo + nl], x->cen2, (size_t)nrr * sizeof *x->cen2);
-    if (nl > 0 && nrr > 0) {
-      mid = lo + nl;
-      float lh[3], rl[3];
-      memcpy(lh, ch, sizeof lh), memcpy(rl, cl, sizeof rl);
-      lh[ax] = cut, rl[ax] = cut;
-      int l = bvh_node(x, lo, mid, cl, lh), r = bvh_node(x, mid, hi, rl, ch);
-      return bvh_join(b, id, l, r, lo, hi);
     }
-  }
-  if (p0 != p1) {
-    /* split at the start of a patch's run nearest the middle: the nodes below are of one patch
-     * soon, and a pair within one patch is never tested */
-    int a = 0, c = x->nruns;
-    while (a < c) {
-      int m = (a + c) / 2;
-      if (x->runs[m] < mid) a = m + 1;
-      else c = m;
-    }
-    int best = -1;
-    if (a < x->nruns && x->runs[a] > lo && x->runs[a] < hi) best = x->runs[a];
-    if (a > 0 && x->runs[a - 1] > lo && x->runs[a - 1] < hi && (best < 0 || mid - x->runs[a - 1] < best - mid))
-      best = x->runs[a - 1];
-    if (best > 0) mid = best;
-  }
-  int l = bvh_node(x, lo, mid, NULL, NULL), r = bvh_node(x, mid, hi, NULL, NULL);
-  return bvh_join(b, id, l, r, lo, hi);
+  nd->count = x->npos - nd->first;
+  return id;
 }
 
-static int cmp_patch_item(const void *a, const void *b)
+/* pieces lo..hi-1 (by their numbers in ids), split at the median of the centres along their widest
+ * spread (a quickselect) */
+static int pieces_node(grid_ctx *x, int *ids, int lo, int hi)
 {
-  const int *p = a, *q = b;
-  if (p[0] != q[0]) return p[0] < q[0] ? -1 : 1;
-  return (p[1] > q[1]) - (p[1] < q[1]);
+  if (hi - lo == 1) {
+    const grid_piece *p = &x->pc[ids[lo]];
+    return grid_node(x, p, 0, p->rows, 0, p->cols);
+  }
+  int id = x->b->nnode++, dd = x->dim < 3 ? x->dim : 3, ax = 0;
+  double cl[3] = {INFINITY, INFINITY, INFINITY}, ch[3] = {-INFINITY, -INFINITY, -INFINITY};
+  for (int q = lo; q < hi; q++)
+    for (int i = 0; i < dd; i++) {
+      double c = x->pc[ids[q]].cen[i];
+      cl[i] = c < cl[i] ? c : cl[i], ch[i] = c > ch[i] ? c : ch[i];
+    }
+  for (int i = 1; i < dd; i++)
+    if (ch[i] - cl[i] > ch[ax] - cl[ax]) ax = i;
+  int mid = lo + (hi - lo) / 2, a = lo, c = hi - 1;
+  while (a < c) { /* Hoare's selection: ids[mid] in its place, none after it below it, none before above */
+    double pv = x->pc[ids[(a + c) / 2]].cen[ax];
+    int i = a, j = c;
+    while (i <= j) {
+      while (x->pc[ids[i]].cen[ax] < pv) i++;
+      while (x->pc[ids[j]].cen[ax] > pv) j--;
+      if (i <= j) {
+        int t = ids[i];
+        ids[i] = ids[j], ids[j] = t;
+        i++, j--;
+      }
+    }
+    if (mid <= j) c = j;
+    else if (mid >= i) a = i;
+    else break;
+  }
+  int l = pieces_node(x, ids, lo, mid), r = pieces_node(x, ids, mid, hi);
+  /* the leaves take their positions in order as they are made: a node's items are contiguous */
+  return bvh_join(x->b, id, l, r, x->b->node[l].first, x->b->node[r].first + x->b->node[r].count);
 }
 
-cf_status cf_bvh_build(cf_bvh *b, int n, int dim, const double *box, const int *patch, int leaf)
+cf_status cf_bvh_build_mesh(cf_bvh *b, const cf_mesh *m, const int *patch, int dim, const double *box, int leaf)
 {
   memset(b, 0, sizeof *b);
-  if (n < 1 || dim < 1 || leaf < 1) return CF_EINVAL;
+  int n = (int)m->nt;
+  if (n < 1 || dim < 1 || leaf < 2 || m->nt > (size_t)(INT32_MAX / 4)) return CF_EINVAL;
   b->dim = dim;
-  /* the items by patch, each patch's in their order (the meshes' patches come sorted already) */
-  int sorted = 1, nr = 0;
-  for (int i = 1; i < n && sorted; i++) sorted = patch[i - 1] <= patch[i], nr += patch[i - 1] != patch[i];
-  int (*pi)[2] = NULL;
-  if (!sorted) {
-    if (!(pi = malloc((size_t)n * sizeof *pi))) return CF_ENOMEM;
-    for (int i = 0; i < n; i++) pi[i][0] = patch[i], pi[i][1] = i;
-    qsort(pi, (size_t)n, sizeof *pi, cmp_patch_item);
-    nr = 0;
-    for (int i = 1; i < n; i++) nr += pi[i - 1][0] != pi[i][0];
-  }
-  /* at most n leaves, 2 n - 1 nodes (the pages of the nodes not built are not touched).  One block
-   * (node boxes, nodes, order, run starts, centres): a validation's allocations stay few */
+  int np = 1;
+  for (int t = 1; t < n; t++) np += patch[t] != patch[t - 1];
   size_t nnode = 2 * (size_t)n;
-  char *mem = malloc(nnode * 2 * (size_t)dim * sizeof(double) + nnode * sizeof(cf_bvh_node) + ((size_t)n + (size_t)nr + 1) * sizeof(int) +
-                     (size_t)n * (6 * sizeof(float) + sizeof(int)));
-  if (!mem) {
-    free(pi);
-    return CF_ENOMEM;
-  }
+  char *mem = malloc(nnode * 2 * (size_t)dim * sizeof(double) + nnode * sizeof(cf_bvh_node) + (size_t)n * sizeof(int) +
+                     (size_t)np * (sizeof(grid_piece) + sizeof(int)));
+  if (!mem) return CF_ENOMEM;
   b->box = (double *)mem;
   b->node = (cf_bvh_node *)(mem + nnode * 2 * (size_t)dim * sizeof(double));
   b->order = (int *)(b->node + nnode);
-  int *runs = b->order + n;
-  if (sorted)
-    for (int i = 0; i < n; i++) b->order[i] = i;
-  else
-    for (int i = 0; i < n; i++) b->order[i] = pi[i][1];
-  free(pi);
-  int q = 0;
-  for (int i = 1; i < n; i++)
-    if (patch[b->order[i]] != patch[b->order[i - 1]]) runs[q++] = i;
-  runs[nr] = n;
-  /* per position: the item's box centre (x 2, as floats: a heuristic only), and room to partition */
-  float (*cen)[3] = (float (*)[3])(runs + nr + 1), (*cen2)[3] = cen + n;
-  int *order2 = (int *)(cen2 + n);
-  for (int i = 0; i < n; i++) {
-    const double *ib = &box[2 * (size_t)dim * (size_t)b->order[i]];
-    for (int a = 0; a < 3; a++) {
-      double cc = a < dim ? ib[a] + ib[dim + a] : 0.0; /* as a float within its range (a heuristic) */
-      const double big = (double)FLT_MAX;
-      cen[i][a] = cc < big ? (cc > -big ? (float)cc : -FLT_MAX) : cc == cc ? FLT_MAX : 0.0f;
+  grid_piece *pc = (grid_piece *)(b->order + n);
+  int *ids = (int *)(pc + np);
+  /* the runs of one patch, each a grid when its length is that of the mesh's layout or block */
+  int k = 0;
+  for (int t = 0; t < n; k++) {
+    int u = t;
+    while (u < n && patch[u] == patch[t]) u++;
+    grid_piece *p = &pc[k];
+    long L = u - t, R = 0, C = 0;
+    p->first = t, p->count = (int)L, p->patch = patch[t], p->kind = 2, p->rows = (int)L, p->cols = 1;
+    if (m->nblock) {
+      size_t bl = (size_t)patch[t];
+      if (bl < m->nblock) R = (long)m->blk[3 * bl + 1] - 1, C = (long)m->blk[3 * bl + 2] - 1;
+    } else
+      R = (long)m->ns, C = (long)m->nv;
+    if (R > 0 && C > 0 && L == 2 * R * C) p->kind = 0, p->rows = (int)R, p->cols = (int)C;
+    else if (R > 1 && C > 0 && L == (2 * R - 1) * C) p->kind = 1, p->rows = (int)R, p->cols = (int)C;
+    for (int i = 0; i < 3; i++) p->cen[i] = 0;
+    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    int dd = dim < 3 ? dim : 3;
+    for (int q = t; q < u; q++)
+      for (int i = 0; i < dd; i++) {
+        const double *ib = &box[2 * (size_t)dim * (size_t)q];
+        lo[i] = ib[i] < lo[i] ? ib[i] : lo[i], hi[i] = ib[dim + i] > hi[i] ? ib[dim + i] : hi[i];
+      }
+    for (int i = 0; i < dd; i++) {
+      double c = 0.5 * lo[i] + 0.5 * hi[i];
+      p->cen[i] = c == c ? c : 0; /* (a heuristic: a NaN centre sorts as 0) */
     }
+    ids[k] = k;
+    t = u;
   }
-  bvh_ctx x = {b, box, patch, runs, nr, leaf, cen, cen2, order2};
-  bvh_node(&x, 0, n, NULL, NULL);
+  grid_ctx x = {b, box, pc, dim, leaf, 0};
+  pieces_node(&x, ids, 0, np);
   return CF_OK;
 }
 
@@ -712,7 +750,7 @@ cf_status cf_mesh_self_cross(const cf_mesh *m, const int *patch, double tol, dou
     return cf_mesh_self_cross_reference(m, patch, tol, near, hit, pair, where);
   }
   cf_bvh b;
-  cf_status st = cf_bvh_build(&b, nt, 3, &tbox[0][0], patch, 4);
+  cf_status st = cf_bvh_build_mesh(&b, m, patch, 3, &tbox[0][0], 4);
   if (st != CF_OK) {
     free(tbox);
     return st;

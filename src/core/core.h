@@ -69,11 +69,13 @@ cf_status cf_mesh_self_cross_reference(const cf_mesh *m, const int *patch, doubl
 /* collide.c: room for a test's buffers of about `bytes` (a block taken and freed: with glibc the
  * buffers then stay mapped from one call to the next) */
 void cf_heap_reserve(size_t bytes);
-/* collide.c: a bounding-volume hierarchy over n items with boxes box[2 dim i ..] (lo[dim], then
- * hi[dim]) and patches: the items by patch (stable), each node's items order[first .. first + count
- * - 1], their box (box[2 dim node ..], as the items'), and their patch when they share one (else
- * -1); a leaf (left = right = -1) holds at most `leaf` items of one patch; node 0 is the root.
- * Built in O(n log n) from the items' order (a mesh's triangles come in rows: neighbours). */
+/* collide.c: a bounding-volume hierarchy over a mesh's triangles, with boxes box[2 dim t ..] (lo[dim],
+ * then hi[dim]) and patches patch[t]: each node's items order[first .. first + count - 1] (contiguous),
+ * their box (box[2 dim node ..], as the items'), and their patch when they share one (else -1); a
+ * leaf (left = right = -1) holds at most `leaf` >= 2 items of one run of a patch; node 0 is the root.
+ * Built in O(n) without sorting: each run of one patch is split as a grid of quads when its length
+ * is that of the mesh's layout (2 ns nv) or its block (a loop vertex's fan row included), the runs
+ * by their boxes' centres. */
 typedef struct {
   int left, right, first, count, patch;
 } cf_bvh_node;
@@ -83,7 +85,7 @@ typedef struct {
   int *order;
   int nnode, dim;
 } cf_bvh;
-cf_status cf_bvh_build(cf_bvh *b, int n, int dim, const double *box, const int *patch, int leaf);
+cf_status cf_bvh_build_mesh(cf_bvh *b, const cf_mesh *m, const int *patch, int dim, const double *box, int leaf);
 void cf_bvh_clear(cf_bvh *b);
 
 /* mesh.c: a zeroed mesh of `cells` copies of the (ns, nv) layout (CF_ENOMEM: nothing held) */

@@ -1680,7 +1680,7 @@ static cf_status overlap_mesh(const cf_mesh *m, size_t ns, size_t per, int *over
     }
   }
   cf_bvh b;
-  cf_status st = cf_bvh_build(&b, nt, 2, &qb[0][0], piece, 4);
+  cf_status st = cf_bvh_build_mesh(&b, m, piece, 2, &qb[0][0], 4);
   if (st != CF_OK) {
     free(mem);
     return st;
@@ -1770,7 +1770,7 @@ static cf_status overlap_mesh(const cf_mesh *m, size_t ns, size_t per, int *over
       stack[top][0] = a, stack[top][1] = nc->right, top++;
       continue;
     }
-    /* two leaves: the points of each against the triangles of the other */
+   
     for (int i = na->first; i < na->first + na->count; i++)
       for (int j = nc->first; j < nc->first + nc->count; j++)
         for (int dir = 0; dir < 2; dir++) {
