@@ -601,6 +601,153 @@ void cf_chord_row(const double *Y0, const double *Y1, const double *X0, const do
   chords_plain(Y0, Y1, X0, X1, off, n, out);
 }
 
+typedef void (*chord_fn)(const double *, const double *, const double *, const double *, int, int, double *);
+
+/* the check's terms at ruling k from the chords of rows k - 1 -> k (ha0, hd0), k -> k + 1 (ha1,
+ * hd1) and k - 1 -> k + 1 (a2, d2): along the crease at j = 0..8, diagonally at j = 1..7 (a chord
+ * along a ruling would be straight on both sides: no test; a diagonal one tests the metric's cross
+ * term y1'.t = x1'.e too); their running maximum */
+static inline double row_terms(double iso, const double *ha0, const double *ha1, const double *a2, const double *hd0,
+                               const double *hd1, const double *d2)
+{
+  for (int j = 0; j <= 8; j++) iso = run_max(iso, fabs(4 * 0.5 * (ha0[j] + ha1[j]) - a2[j]));
+  for (int j = 1; j <= 7; j++) iso = run_max(iso, fabs(4 * 0.5 * (hd0[j - 1] + hd1[j]) - d2[j - 1]));
+  return iso;
+}
+
+/* every ruling of a tile: the points of rulings k - 1, k, k + 1 at the fractions j/8 roll through a
+ * window of three rows, and each chord of one step is computed once (it serves the grid points at
+ * both its ends) */
+static double iso_rows(const cf_tcell *c, int tile, chord_fn chords, double iso)
+{
+  /* three rows (a ring buffer: slots r0, r1, r2 hold rulings k - 1, k, k + 1) */
+  double Y[3][3 * RW], X[3][2 * RW];
+  double ha[2][RW], hd[2][RW], a2[RW], d2[RW]; /* one step along (j -> j), diagonal (j -> j + 1); two steps */
+  for (int a = 0; a < 2; a++) load_row(c, (size_t)a, tile, Y[a + 1], X[a + 1]);
+  chords(Y[1], Y[2], X[1], X[2], 0, 12, ha[1]);
+  chords(Y[1], Y[2], X[1], X[2], 1, 8, hd[1]);
+  int r0 = 0, r1 = 1, r2 = 2; /* rulings -1 (none), 0, 1 */
+  for (size_t k = 1; k + 1 < c->n; k++) {
+    int rt = r0;
+    r0 = r1, r1 = r2, r2 = rt;
+    load_row(c, k + 1, tile, Y[r2], X[r2]);
+    memcpy(ha[0], ha[1], sizeof ha[0]);
+    memcpy(hd[0], hd[1], sizeof hd[0]);
+    chords(Y[r1], Y[r2], X[r1], X[r2], 0, 12, ha[1]);
+    chords(Y[r1], Y[r2], X[r1], X[r2], 1, 8, hd[1]);
+    chords(Y[r0], Y[r2], X[r0], X[r2], 0, 12, a2);
+    chords(Y[r0], Y[r2], X[r0], X[r2], 2, 8, d2);
+    iso = row_terms(iso, ha[0], ha[1], a2, hd[0], hd[1], d2);
+  }
+  return iso;
+}
+
+#if defined(CF_HAVE_AVX_PATH)
+/* ruling k's terms alone (the chords iso_rows computes for it, from its three rows) */
+static double iso_row(const cf_tcell *c, int tile, size_t k, chord_fn chords, double iso)
+{
+  double Y[3][3 * RW], X[3][2 * RW], ha[2][RW], hd[2][RW], a2[RW], d2[RW];
+  for (int a = 0; a < 3; a++) load_row(c, k - 1 + (size_t)a, tile, Y[a], X[a]);
+  chords(Y[0], Y[1], X[0], X[1], 0, 12, ha[0]);
+  chords(Y[0], Y[1], X[0], X[1], 1, 8, hd[0]);
+  chords(Y[1], Y[2], X[1], X[2], 0, 12, ha[1]);
+  chords(Y[1], Y[2], X[1], X[2], 1, 8, hd[1]);
+  chords(Y[0], Y[2], X[0], X[2], 0, 12, a2);
+  chords(Y[0], Y[2], X[0], X[2], 2, 8, d2);
+  return row_terms(iso, ha[0], ha[1], a2, hd[0], hd[1], d2);
+}
+
+/* Bounds on the terms without square roots.  A chord's d = fl(fl(fl(sqrt qy) - fl(sqrt qx)) /
+ * fl(sqrt qy)) is within 2.2u of d* = 1 - sqrt(qx/qy) (u = 2^-53: each root's rounding moves qx/qy's
+ * root by u, the subtraction and division by u |d*|), and with q = (qy - qx)/qy, d* = 1 - sqrt(1 -
+ * q) = q/2 + q^2/8 + q^3/16 + (a tail below q^4/25 for |q| <= 2^-14: 6e-19), the series evaluated
+ * from fl(fl(qy - qx)/qy) within 6u |d*| more: |d~ - d| < 3e-16 = E, from the same qy and qx (the
+ * same operations as chords_avx; a subnormal qy has a normal root, rounded as any).  A term |2 (d0
+ * + d1) - d2| of such d is then within 5 E + 4u (2 |d0| + 2 |d1| + |d2|) < 1.6e-15 of the term of
+ * the d~ (|d~| < 3.2e-5).  A chord outside that range (|q| > 2^-14, or q not a number: qy = 0 or
+ * not finite) makes its ruling's bound infinite: that ruling is computed exactly. */
+#define ISO_MARGIN 2e-15
+
+__attribute__((target("avx"))) static inline __m256d chord_bound4(const double *Y0, const double *Y1, const double *X0,
+                                                                 const double *X1, int j, int off, __m256d *bad)
+{
+  __m256d dy0 = _mm256_sub_pd(_mm256_loadu_pd(&Y1[j + off]), _mm256_loadu_pd(&Y0[j]));
+  __m256d dy1 = _mm256_sub_pd(_mm256_loadu_pd(&Y1[RW + j + off]), _mm256_loadu_pd(&Y0[RW + j]));
+  __m256d dy2 = _mm256_sub_pd(_mm256_loadu_pd(&Y1[2 * RW + j + off]), _mm256_loadu_pd(&Y0[2 * RW + j]));
+  __m256d dx0 = _mm256_sub_pd(_mm256_loadu_pd(&X1[j + off]), _mm256_loadu_pd(&X0[j]));
+  __m256d dx1 = _mm256_sub_pd(_mm256_loadu_pd(&X1[RW + j + off]), _mm256_loadu_pd(&X0[RW + j]));
+  __m256d qy = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dy0, dy0), _mm256_mul_pd(dy1, dy1)), _mm256_mul_pd(dy2, dy2));
+  __m256d qx = _mm256_add_pd(_mm256_mul_pd(dx0, dx0), _mm256_mul_pd(dx1, dx1));
+  __m256d q = _mm256_div_pd(_mm256_sub_pd(qy, qx), qy);
+  /* out of range: |q| > 2^-14 or unordered (qy = 0 or not finite make q so) */
+  __m256d aq = _mm256_andnot_pd(_mm256_set1_pd(-0.0), q);
+  *bad = _mm256_or_pd(*bad, _mm256_cmp_pd(aq, _mm256_set1_pd(0x1p-14), _CMP_NLE_UQ));
+  __m256d p = _mm256_add_pd(_mm256_set1_pd(0.125), _mm256_mul_pd(q, _mm256_set1_pd(0.0625)));
+  p = _mm256_add_pd(_mm256_set1_pd(0.5), _mm256_mul_pd(q, p));
+  return _mm256_mul_pd(q, p);
+}
+
+/* the approximate chords of rows Y0 -> Y1: along (12 lanes into ha) and diagonal (8 into hd);
+ * nonzero when one is out of range */
+__attribute__((target("avx"))) static int step_bounds(const double *Y0, const double *Y1, const double *X0, const double *X1,
+                                                     double *ha, double *hd)
+{
+  __m256d bad = _mm256_setzero_pd();
+  for (int j = 0; j < 12; j += 4) _mm256_storeu_pd(&ha[j], chord_bound4(Y0, Y1, X0, X1, j, 0, &bad));
+  for (int j = 0; j < 8; j += 4) _mm256_storeu_pd(&hd[j], chord_bound4(Y0, Y1, X0, X1, j, 1, &bad));
+  return _mm256_movemask_pd(bad);
+}
+
+/* per ruling k of a tile, U[k] >= every term there minus ISO_MARGIN (infinite when a chord is out of
+ * range), and *L raised to a term minus ISO_MARGIN: *L <= the maximum */
+__attribute__((target("avx"))) static void iso_bounds_avx(const cf_tcell *c, int tile, double *U, double *L)
+{
+  double Y[3][3 * RW], X[3][2 * RW];
+  double ha[2][RW], hd[2][RW + 4], a2[RW], d2[RW];
+  for (int a = 0; a < 2; a++) load_row(c, (size_t)a, tile, Y[a + 1], X[a + 1]);
+  memset(hd, 0, sizeof hd);
+  int bad1 = step_bounds(Y[1], Y[2], X[1], X[2], ha[1], hd[1]), bad0;
+  const __m256d sign = _mm256_set1_pd(-0.0), two = _mm256_set1_pd(2.0);
+  const __m256d keep3 = _mm256_castsi256_pd(_mm256_set_epi64x(0, -1, -1, -1)); /* lane 7 of the diagonals: none */
+  int r0 = 0, r1 = 1, r2 = 2;
+  double lo = *L;
+  for (size_t k = 1; k + 1 < c->n; k++) {
+    int rt = r0;
+    r0 = r1, r1 = r2, r2 = rt;
+    load_row(c, k + 1, tile, Y[r2], X[r2]);
+    memcpy(ha[0], ha[1], sizeof ha[0]);
+    memcpy(hd[0], hd[1], sizeof hd[0]);
+    bad0 = bad1;
+    bad1 = step_bounds(Y[r1], Y[r2], X[r1], X[r2], ha[1], hd[1]);
+    __m256d bad = _mm256_setzero_pd();
+    for (int j = 0; j < 12; j += 4) _mm256_storeu_pd(&a2[j], chord_bound4(Y[r0], Y[r2], X[r0], X[r2], j, 0, &bad));
+    for (int j = 0; j < 8; j += 4) _mm256_storeu_pd(&d2[j], chord_bound4(Y[r0], Y[r2], X[r0], X[r2], j, 2, &bad));
+    __m256d mx = _mm256_setzero_pd();
+    for (int j = 0; j < 12; j += 4) {
+      __m256d t = _mm256_sub_pd(_mm256_mul_pd(two, _mm256_add_pd(_mm256_loadu_pd(&ha[0][j]), _mm256_loadu_pd(&ha[1][j]))),
+                                _mm256_loadu_pd(&a2[j]));
+      mx = _mm256_max_pd(mx, _mm256_andnot_pd(sign, t));
+    }
+    for (int j = 0; j < 8; j += 4) {
+      __m256d t = _mm256_sub_pd(_mm256_mul_pd(two, _mm256_add_pd(_mm256_loadu_pd(&hd[0][j]), _mm256_loadu_pd(&hd[1][j + 1]))),
+                                _mm256_loadu_pd(&d2[j]));
+      t = _mm256_andnot_pd(sign, t);
+      mx = _mm256_max_pd(mx, j ? _mm256_and_pd(t, keep3) : t);
+    }
+    double m4[4];
+    _mm256_storeu_pd(m4, mx);
+    double u = m4[0] > m4[1] ? m4[0] : m4[1], v = m4[2] > m4[3] ? m4[2] : m4[3];
+    u = u > v ? u : v;
+    if (bad0 | bad1 | _mm256_movemask_pd(bad)) U[k] = INFINITY;
+    else {
+      U[k] = u;
+      if (u - ISO_MARGIN > lo) lo = u - ISO_MARGIN;
+    }
+  }
+  *L = lo;
+}
+#endif
+
 cf_status cf_tstructure_check(const cf_tcell *c, int copies, cf_tcheck *r)
 {
   memset(r, 0, sizeof *r);
@@ -627,40 +774,32 @@ cf_status cf_tstructure_check(const cf_tcell *c, int copies, cf_tcheck *r)
    * folded and a flat chord is C h^2 + O(h^4) even for an exact isometry (~1e-6 for tight waves):
    * the check is Richardson's (4 d(h) - d(2h))/3 = O(h^4), d(h) the mean over the two halves of
    * the chord of 2h centred on the same grid point -- along the crease and diagonally across it.
-   * The points of rulings k - 1, k, k + 1 at the fractions j/8 roll through a window of three rows,
-   * and each chord of one step is computed once (it serves the grid points at both its ends): the
-   * same chords, the same arithmetic, so the same maximum bit for bit; |x|/3 rounds monotonically,
-   * so the maximum of |x| is divided by 3 once */
+   * The same chords, the same arithmetic, so the same maximum bit for bit; |x|/3 rounds
+   * monotonically, so the maximum of |x| is divided by 3 once.  With AVX the maximum is found
+   * through bounds first (iso_bounds): only the rulings that can hold it are computed exactly. */
   double iso = 0;
-  void (*chords)(const double *, const double *, const double *, const double *, int, int, double *) = chords_plain;
+  chord_fn chords = chords_plain;
 #if defined(CF_HAVE_AVX_PATH)
   if (__builtin_cpu_supports("avx")) chords = chords_avx;
-#endif
-  for (int tile = 0; tile < 2 && c->n > 2; tile++) {
-    /* three rows (a ring buffer: slots r0, r1, r2 hold rulings k - 1, k, k + 1) */
-    double Y[3][3 * RW], X[3][2 * RW];
-    double ha[2][RW], hd[2][RW], a2[RW], d2[RW]; /* one step along (j -> j), diagonal (j -> j + 1); two steps */
-    for (int a = 0; a < 2; a++) load_row(c, (size_t)a, tile, Y[a + 1], X[a + 1]);
-    chords(Y[1], Y[2], X[1], X[2], 0, 12, ha[1]);
-    chords(Y[1], Y[2], X[1], X[2], 1, 8, hd[1]);
-    int r0 = 0, r1 = 1, r2 = 2; /* rulings -1 (none), 0, 1 */
-    for (size_t k = 1; k + 1 < c->n; k++) {
-      int rt = r0;
-      r0 = r1, r1 = r2, r2 = rt;
-      load_row(c, k + 1, tile, Y[r2], X[r2]);
-      memcpy(ha[0], ha[1], sizeof ha[0]);
-      memcpy(hd[0], hd[1], sizeof hd[0]);
-      chords(Y[r1], Y[r2], X[r1], X[r2], 0, 12, ha[1]);
-      chords(Y[r1], Y[r2], X[r1], X[r2], 1, 8, hd[1]);
-      chords(Y[r0], Y[r2], X[r0], X[r2], 0, 12, a2);
-      chords(Y[r0], Y[r2], X[r0], X[r2], 2, 8, d2);
-      /* along the crease: rows k - 1, k, k + 1 at j; diagonally: those rows at j - 1, j, j + 1 (a
-       * chord along a ruling would be straight on both sides: no test; a diagonal one tests the
-       * metric's cross term y1'.t = x1'.e too) */
-      for (int j = 0; j <= 8; j++) iso = run_max(iso, fabs(4 * 0.5 * (ha[0][j] + ha[1][j]) - a2[j]));
-      for (int j = 1; j <= 7; j++) iso = run_max(iso, fabs(4 * 0.5 * (hd[0][j - 1] + hd[1][j]) - d2[j - 1]));
+  double *U = c->n > 2 && __builtin_cpu_supports("avx") ? malloc(2 * c->n * sizeof *U) : NULL;
+  if (U) {
+    double L = -INFINITY;
+    for (int tile = 0; tile < 2; tile++) iso_bounds_avx(c, tile, &U[tile * c->n], &L);
+    for (int tile = 0; tile < 2; tile++) {
+      /* the rulings whose terms may reach the least of the maximum's bounds */
+      size_t nc = 0;
+      for (size_t k = 1; k + 1 < c->n; k++) nc += !(U[tile * c->n + k] + ISO_MARGIN < L);
+      if (nc > c->n / 8) {
+        iso = iso_rows(c, tile, chords, iso);
+        continue;
+      }
+      for (size_t k = 1; k + 1 < c->n; k++)
+        if (!(U[tile * c->n + k] + ISO_MARGIN < L)) iso = iso_row(c, tile, k, chords, iso);
     }
-  }
+    free(U);
+  } else
+#endif
+    for (int tile = 0; tile < 2 && c->n > 2; tile++) iso = iso_rows(c, tile, chords, iso);
   r->isometry = iso / 3;
   return check_rest(c, copies, r);
 }
