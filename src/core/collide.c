@@ -7,6 +7,9 @@
 #include "core/core.h"
 
 #include <math.h>
+#if defined(CF_HAVE_AVX)
+#include <immintrin.h>
+#endif
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -470,7 +473,8 @@ static int bvh_join(cf_bvh *b, int id, int l, int r, int lo, int hi)
 typedef struct {
   int first, count, rows, cols, kind; /* kind 0: two triangles a quad; 1: the first row a fan; 2: one a row */
   int patch;
-  double cen[3];
+  double cen[3]; /* its boxes' centre */
+  double sp[2];  /* the squared spacing of its rows and of its columns (box centres, x 2) */
 } grid_piece;
 
 typedef struct {
@@ -498,16 +502,16 @@ static inline int range_tris(const grid_piece *p, int i0, int i1, int j0, int j1
   return 2 * n - (p->kind == 1 && i0 == 0 ? j1 - j0 : 0);
 }
 
-/* squared distance of the box centres of two items (x 2: a heuristic only) */
-static double centre_d2(const grid_ctx *x, int t, int u)
+/* squared distance of the box centres of two items (x 2: a heuristic only; not a number: 0) */
+static double centre_d2(const double *box, int dim, int t, int u)
 {
-  const double *a = &x->box[2 * (size_t)x->dim * (size_t)t], *c = &x->box[2 * (size_t)x->dim * (size_t)u];
+  const double *a = &box[2 * (size_t)dim * (size_t)t], *c = &box[2 * (size_t)dim * (size_t)u];
   double d2 = 0;
-  for (int i = 0; i < x->dim; i++) {
-    double d = (a[i] + a[x->dim + i]) - (c[i] + c[x->dim + i]);
+  for (int i = 0; i < dim; i++) {
+    double d = (a[i] + a[dim + i]) - (c[i] + c[dim + i]);
     d2 += d * d;
   }
-  return d2;
+  return d2 == d2 ? d2 : 0;
 }
 
 static int grid_node(grid_ctx *x, const grid_piece *p, int i0, int i1, int j0, int j1)
@@ -516,18 +520,11 @@ static int grid_node(grid_ctx *x, const grid_piece *p, int i0, int i1, int j0, i
   int d = b->dim, id = b->nnode++;
   cf_bvh_node *nd = &b->node[id];
   if (range_tris(p, i0, i1, j0, j1) > x->leaf && (i1 - i0 > 1 || j1 - j0 > 1)) {
-    int along_i = j1 - j0 == 1;
-    if (i1 - i0 > 1 && j1 - j0 > 1) {
-      int ta, tb, tc, td, im = (i0 + i1) / 2, jm = (j0 + j1) / 2;
-      quad_tris(p, i0, jm, &ta), quad_tris(p, i1 - 1, jm, &tb);
-      quad_tris(p, im, j0, &tc), quad_tris(p, im, j1 - 1, &td);
-      /* the spread per quad of each direction, times the quads the node has in it */
-      double ei = centre_d2(x, ta, tb) / ((double)(i1 - i0 - 1) * (i1 - i0 - 1)) * (double)(i1 - i0) * (i1 - i0);
-      double ej = centre_d2(x, tc, td) / ((double)(j1 - j0 - 1) * (j1 - j0 - 1)) * (double)(j1 - j0) * (j1 - j0);
-      along_i = !(ej > ei);
-    }
+    /* halve the direction in which the node spans more: rows times the piece's row spacing against
+     * columns times its column spacing */
+    double ni = (double)(i1 - i0), nj = (double)(j1 - j0);
     int l, r;
-    if (along_i) {
+    if (j1 - j0 == 1 || (i1 - i0 > 1 && !(nj * nj * p->sp[1] > ni * ni * p->sp[0]))) {
       int im = (i0 + i1) / 2;
       l = grid_node(x, p, i0, im, j0, j1), r = grid_node(x, p, im, i1, j0, j1);
     } else {
@@ -538,21 +535,20 @@ static int grid_node(grid_ctx *x, const grid_piece *p, int i0, int i1, int j0, i
     return bvh_join(b, id, l, r, first, hi);
   }
   /* a leaf: its quads' triangles in order */
-  double *bx = &b->box[2 * d * (size_t)id];
+  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
   nd->left = nd->right = -1, nd->first = x->npos, nd->patch = p->patch;
-  for (int i = 0; i < d; i++) bx[i] = INFINITY, bx[d + i] = -INFINITY;
   for (int i = i0; i < i1; i++)
     for (int j = j0; j < j1; j++) {
       int t, k = quad_tris(p, i, j, &t);
       for (int q = t; q < t + k; q++) {
         b->order[x->npos++] = q;
         const double *ib = &x->box[2 * d * (size_t)q];
-        for (int a = 0; a < d; a++) {
-          if (ib[a] < bx[a]) bx[a] = ib[a];
-          if (ib[d + a] > bx[d + a]) bx[d + a] = ib[d + a];
-        }
+        for (int a = 0; a < 3; a++) /* (in registers, no branches: their outcome is hard to predict) */
+          if (a < d) lo[a] = ib[a] < lo[a] ? ib[a] : lo[a], hi[a] = ib[d + a] > hi[a] ? ib[d + a] : hi[a];
       }
     }
+  double *bx = &b->box[2 * d * (size_t)id];
+  for (int a = 0; a < d; a++) bx[a] = lo[a], bx[d + a] = hi[a];
   nd->count = x->npos - nd->first;
   return id;
 }
@@ -600,7 +596,7 @@ cf_status cf_bvh_build_mesh(cf_bvh *b, const cf_mesh *m, const int *patch, int d
 {
   memset(b, 0, sizeof *b);
   int n = (int)m->nt;
-  if (n < 1 || dim < 1 || leaf < 2 || m->nt > (size_t)(INT32_MAX / 4)) return CF_EINVAL;
+  if (n < 1 || dim < 1 || dim > 3 || leaf < 2 || m->nt > (size_t)(INT32_MAX / 4)) return CF_EINVAL;
   b->dim = dim;
   int np = 1;
   for (int t = 1; t < n; t++) np += patch[t] != patch[t - 1];
@@ -642,6 +638,18 @@ cf_status cf_bvh_build_mesh(cf_bvh *b, const cf_mesh *m, const int *patch, int d
     }
     ids[k] = k;
     t = u;
+    /* the spacing: along the middle column and along the middle row, end to end */
+    p->sp[0] = p->sp[1] = 0;
+    if (p->rows > 1) {
+      int ta, tb;
+      quad_tris(p, p->rows > 2 ? 1 : 0, p->cols / 2, &ta), quad_tris(p, p->rows - 1, p->cols / 2, &tb);
+      p->sp[0] = centre_d2(box, dim, ta, tb) / ((double)(p->rows - 1 - (p->rows > 2)) * (p->rows - 1 - (p->rows > 2)));
+    }
+    if (p->cols > 1) {
+      int ta, tb;
+      quad_tris(p, p->rows / 2, 0, &ta), quad_tris(p, p->rows / 2, p->cols - 1, &tb);
+      p->sp[1] = centre_d2(box, dim, ta, tb) / ((double)(p->cols - 1) * (p->cols - 1));
+    }
   }
   grid_ctx x = {b, box, pc, dim, leaf, 0};
   pieces_node(&x, ids, 0, np);
@@ -662,16 +670,6 @@ static inline int box3_apart(const double *p, const double *q)
   return (p[0] > q[3]) | (q[0] > p[3]) | (p[1] > q[4]) | (q[1] > p[4]) | (p[2] > q[5]) | (q[2] > p[5]);
 }
 
-/* flat_gap without the library's fmax (the same value for finite boxes) */
-static inline double flat_gap_fast(const double *a, const double *b)
-{
-  double g = 0;
-  for (int i = 0; i < 2; i++) {
-    double d1 = a[i] - b[2 + i], d2 = b[i] - a[2 + i], d = d1 > d2 ? d1 : d2;
-    if (d > 0) g += d * d;
-  }
-  return sqrt(g);
-}
 
 /* Room for a test's buffers: a block of `bytes` taken and given back at once.  glibc serves a block
  * above its mmap threshold by mmap and raises the threshold (and the heap's trim threshold, to twice
@@ -703,6 +701,106 @@ static double longest_flat_edge(const cf_mesh *m, const int *v)
   return e;
 }
 
+/* the same by sqrt(dx^2 + dy^2): within 2.5u of it (u = 2^-53; hypot's error below an ulp) when
+ * the longest edge lies within 1e-150..1e150 (no square under- or overflows) */
+static double longest_flat_edge_fast(const cf_mesh *m, const int *v)
+{
+  double e2 = 0;
+  for (int k = 0; k < 3; k++) {
+    const double *p = &m->x[2 * v[k]], *q = &m->x[2 * v[(k + 1) % 3]];
+    double dx = p[0] - q[0], dy = p[1] - q[1], d2 = dx * dx + dy * dy;
+    e2 = d2 > e2 ? d2 : e2;
+  }
+  return sqrt(e2);
+}
+
+/* the reference's skip of two triangles near on the sheet: flat gap < near max(e_t, e_u), their
+ * flat boxes' gap and longest edges (fb[t][0..3]; fb[t][4], [5]: the edge by
+ * longest_flat_edge_fast and by longest_flat_edge, -1 until needed).  The fast edges decide unless
+ * the two sides lie within 1e-13 of each other (well beyond their 2.5u and the rounding of the
+ * product): then the reference's */
+static int flat_near(const cf_mesh *m, double (*fb)[6], int t, int u, const int *va, const int *vb, double near)
+{
+  double g = 0;
+  for (int i = 0; i < 2; i++) {
+    double d1 = fb[t][i] - fb[u][2 + i], d2 = fb[u][i] - fb[t][2 + i], d = d1 > d2 ? d1 : d2;
+    if (d > 0) g += d * d;
+  }
+  /* gap 0 (its square 0): 0 < near max(e_t, e_u) exactly when a flat edge of either has a length */
+  if (g == 0 && near >= 1) return !flat_degenerate(m, va) || !flat_degenerate(m, vb);
+  double gap = sqrt(g);
+  if (near > 0 && near < 1e100) {
+    if (fb[t][4] < 0) fb[t][4] = longest_flat_edge_fast(m, va);
+    if (fb[u][4] < 0) fb[u][4] = longest_flat_edge_fast(m, vb);
+    double e = fb[t][4] > fb[u][4] ? fb[t][4] : fb[u][4];
+    if (e > 1e-150 && e < 1e150) {
+      double lim = near * e;
+      if (gap < lim * (1 - 1e-13)) return 1;
+      if (gap > lim * (1 + 1e-13)) return 0;
+    }
+  }
+  if (fb[t][5] < 0) fb[t][5] = longest_flat_edge(m, va);
+  if (fb[u][5] < 0) fb[u][5] = longest_flat_edge(m, vb);
+  return gap < near * (fb[t][5] > fb[u][5] ? fb[t][5] : fb[u][5]);
+}
+
+/* The leaf pairs' box tests: the hierarchy's items by position, coordinate apart (S[k][q]: lo x, y,
+ * z, hi x, y, z of the item at position q; 8 positions past the end), leaves of at most 8 items.
+ * The pairs (ia + i, ic + j) whose boxes meet (box3_apart false), as bits 8 i + j. */
+#define LEAF 8
+typedef uint64_t (*leaf_pairs_fn)(double *const *S, int ia, int na, int ic, int nc);
+
+static uint64_t leaf_pairs3_plain(double *const *S, int ia, int na, int ic, int nc)
+{
+  uint64_t mk = 0;
+  for (int i = 0; i < na; i++)
+    for (int j = 0; j < nc; j++) {
+      int p = ia + i, q = ic + j;
+      int apart = (S[0][p] > S[3][q]) | (S[0][q] > S[3][p]) | (S[1][p] > S[4][q]) | (S[1][q] > S[4][p]) | (S[2][p] > S[5][q]) |
+                  (S[2][q] > S[5][p]);
+      mk |= (uint64_t)!apart << (LEAF * i + j);
+    }
+  return mk;
+}
+
+#if defined(CF_HAVE_AVX)
+__attribute__((target("avx"))) static uint64_t leaf_pairs3_avx(double *const *S, int ia, int na, int ic, int nc)
+{
+  __m256d c[2][6];
+  for (int h = 0; h < 2; h++)
+    for (int k = 0; k < 6; k++) c[h][k] = _mm256_loadu_pd(&S[k][ic + 4 * h]);
+  uint64_t mk = 0;
+  unsigned lanes = (1u << nc) - 1;
+  for (int i = 0; i < na; i++) {
+    int p = ia + i;
+    unsigned row = 0;
+    for (int h = 0; h < 2 && 4 * h < nc; h++) {
+      __m256d ap = _mm256_setzero_pd();
+      for (int k = 0; k < 3; k++) {
+        ap = _mm256_or_pd(ap, _mm256_cmp_pd(_mm256_set1_pd(S[k][p]), c[h][3 + k], _CMP_GT_OQ));
+        ap = _mm256_or_pd(ap, _mm256_cmp_pd(c[h][k], _mm256_set1_pd(S[3 + k][p]), _CMP_GT_OQ));
+      }
+      row |= (unsigned)_mm256_movemask_pd(ap) << (4 * h);
+    }
+    mk |= (uint64_t)(~row & lanes) << (LEAF * i);
+  }
+  return mk;
+}
+#endif
+
+/* the reference's cell size: twice the mean diagonal of the folded boxes (their sum in its order),
+ * at least size/1e6 */
+static double cross_cell(const double (*tbox)[6], int nt, double size)
+{
+  double diag = 0;
+  for (int t = 0; t < nt; t++) {
+    double d2 = 0;
+    for (int i = 0; i < 3; i++) d2 += (tbox[t][3 + i] - tbox[t][i]) * (tbox[t][3 + i] - tbox[t][i]);
+    diag += sqrt(d2);
+  }
+  return fmax(2 * diag / (double)nt, size / 1e6);
+}
+
 cf_status cf_mesh_self_cross(const cf_mesh *m, const int *patch, double tol, double near, int *hit, int pair[2], double where[3])
 {
   *hit = 0;
@@ -710,15 +808,15 @@ cf_status cf_mesh_self_cross(const cf_mesh *m, const int *patch, double tol, dou
   if (m->nt > (size_t)(INT32_MAX / 4)) return cf_mesh_self_cross_reference(m, patch, tol, near, hit, pair, where);
   int nt = (int)m->nt;
   cf_heap_reserve((size_t)nt * 512);
-  /* the triangles' boxes, folded (lo, hi: 6) and flat (lo, hi, the longest flat edge: 5) as the
-   * reference computes them; the sum of the folded boxes' diagonals in the same order */
-  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY}, diag = 0;
-  double (*tbox)[6] = malloc((size_t)nt * (2 * sizeof *tbox + 5 * sizeof(double)) + (size_t)nt * sizeof(int)), (*fbox)[5], (*lbox)[6];
+  /* the triangles' boxes, folded (lo, hi: 6) and flat (lo, hi, the longest flat edge twice: 6) as
+   * the reference computes them */
+  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+  /* one block: the boxes by triangle, then the folded boxes by position (6 arrays of nt + LEAF) */
+  double (*tbox)[6] = malloc((size_t)nt * 2 * sizeof *tbox + 6 * ((size_t)nt + LEAF) * sizeof(double)), (*fbox)[6];
   if (!tbox) return CF_ENOMEM;
-  /* one block: the boxes by triangle, the folded boxes and patches again in the hierarchy's order */
-  lbox = tbox + nt;
-  fbox = (double (*)[5])(lbox + nt);
-  int *lpatch = (int *)(fbox + nt);
+  fbox = tbox + nt;
+  double *S[6];
+  for (int k = 0; k < 6; k++) S[k] = (double *)(fbox + nt) + (size_t)k * ((size_t)nt + LEAF);
   int finite = 1;
   for (int t = 0; t < nt && finite; t++) {
     const int *v = &m->tri[3 * t];
@@ -732,30 +830,36 @@ cf_status cf_mesh_self_cross(const cf_mesh *m, const int *patch, double tol, dou
       fbox[t][i] = a < x2[i] ? a : x2[i];
       fbox[t][2 + i] = b > x2[i] ? b : x2[i];
     }
-    fbox[t][4] = -1; /* the longest flat edge: when a pair needs it */
-    double d2 = 0;
+    fbox[t][4] = fbox[t][5] = -1; /* the longest flat edge: when a pair needs it */
     for (int i = 0; i < 3; i++) {
       double a = y0[i] < y1[i] ? y0[i] : y1[i], b = y0[i] > y1[i] ? y0[i] : y1[i];
       tbox[t][i] = a < y2[i] ? a : y2[i];
       tbox[t][3 + i] = b > y2[i] ? b : y2[i];
       lo[i] = tbox[t][i] < lo[i] ? tbox[t][i] : lo[i], hi[i] = tbox[t][3 + i] > hi[i] ? tbox[t][3 + i] : hi[i];
-      d2 += (tbox[t][3 + i] - tbox[t][i]) * (tbox[t][3 + i] - tbox[t][i]);
     }
-    diag += sqrt(d2);
   }
-  double size = fmax(fmax(hi[0] - lo[0], hi[1] - lo[1]), hi[2] - lo[2]);
-  double cell = fmax(2 * diag / (double)nt, size / 1e6), tol2 = tol * size * tol * size;
-  if (!finite || !(cell > 0) || !isfinite(cell) || !isfinite(tol2)) {
+  double size = fmax(fmax(hi[0] - lo[0], hi[1] - lo[1]), hi[2] - lo[2]), tol2 = tol * size * tol * size;
+  /* the reference's cell (its key orders the crossings) when a pair needs it: it is positive and
+   * finite for such a size (each diagonal at most 2 size), else computed now and the reference
+   * taken where it is not */
+  double cell = 0;
+  if (finite && !(size / 1e6 > 0 && size < 1e150)) cell = cross_cell((const double(*)[6])tbox, nt, size);
+  if (!finite || (cell != 0 && (!(cell > 0) || !isfinite(cell))) || !(size / 1e6 > 0 || cell > 0) || !isfinite(tol2)) {
     free(tbox);
     return cf_mesh_self_cross_reference(m, patch, tol, near, hit, pair, where);
   }
   cf_bvh b;
-  cf_status st = cf_bvh_build_mesh(&b, m, patch, 3, &tbox[0][0], 4);
+  cf_status st = cf_bvh_build_mesh(&b, m, patch, 3, &tbox[0][0], LEAF);
   if (st != CF_OK) {
     free(tbox);
     return st;
   }
-  for (int q = 0; q < nt; q++) memcpy(lbox[q], tbox[b.order[q]], sizeof lbox[q]), lpatch[q] = patch[b.order[q]];
+  for (int q = 0; q < nt + LEAF; q++)
+    for (int k = 0; k < 6; k++) S[k][q] = q < nt ? tbox[b.order[q]][k] : k < 3 ? HUGE_VAL : -HUGE_VAL;
+  leaf_pairs_fn pairs = leaf_pairs3_plain;
+#if defined(CF_HAVE_AVX)
+  if (__builtin_cpu_supports("avx")) pairs = leaf_pairs3_avx;
+#endif
   /* node pairs to visit (depth first) */
   size_t cap = 1024, top = 0;
   int (*stack)[2] = malloc(cap * sizeof *stack);
@@ -799,37 +903,25 @@ cf_status cf_mesh_self_cross(const cf_mesh *m, const int *patch, double tol, dou
       stack[top][0] = a, stack[top][1] = nc->right, top++;
       continue;
     }
-    /* two leaves */
-    for (int i = na->first; i < na->first + na->count; i++) {
-      for (int j = nc->first; j < nc->first + nc->count; j++) {
-        if (lpatch[i] == lpatch[j]) continue;
-        const double *p = lbox[i], *q = lbox[j];
-        if (box3_apart(p, q)) continue;
-        int t0 = b.order[i], u0 = b.order[j];
-        int t = t0 < u0 ? t0 : u0, u = t0 < u0 ? u0 : t0;
-        const int *va = &m->tri[3 * t], *vb = &m->tri[3 * u];
-        double gap = flat_gap_fast(fbox[t], fbox[u]);
-        if (gap == 0 && near >= 1) {
-          /* 0 < near max(e_t, e_u) exactly when a flat edge of either has a length (hypot > 0) */
-          if (!flat_degenerate(m, va) || !flat_degenerate(m, vb)) continue;
-        } else {
-          if (fbox[t][4] < 0) fbox[t][4] = longest_flat_edge(m, va);
-          if (fbox[u][4] < 0) fbox[u][4] = longest_flat_edge(m, vb);
-          if (gap < near * (fbox[t][4] > fbox[u][4] ? fbox[t][4] : fbox[u][4])) continue;
-        }
-        /* the reference's cell of this pair: its key orders the crossings */
-        long cx = (long)floor((fmax(p[0], q[0]) - lo[0]) / cell), cy = (long)floor((fmax(p[1], q[1]) - lo[1]) / cell);
-        long cz = (long)floor((fmax(p[2], q[2]) - lo[2]) / cell);
-        if (found) {
-          uint64_t key = cell_key(cx, cy, cz);
-          if (key > bkey || (key == bkey && (t > bt || (t == bt && u > bu)))) continue;
-        }
-        if (share_vertex(m, va, vb, tol2)) continue;
-        if (cf_triangles_intersect(&m->y[3 * va[0]], &m->y[3 * va[1]], &m->y[3 * va[2]], &m->y[3 * vb[0]], &m->y[3 * vb[1]],
-                                   &m->y[3 * vb[2]])) {
-          found = 1, bt = t, bu = u, bkey = cell_key(cx, cy, cz);
-        }
+    /* two leaves (each of one patch, different ones): their pairs whose boxes meet */
+    for (uint64_t mk = pairs(S, na->first, na->count, nc->first, nc->count); mk; mk &= mk - 1) {
+      int bit = __builtin_ctzll(mk), i = na->first + bit / LEAF, j = nc->first + bit % LEAF;
+      int t0 = b.order[i], u0 = b.order[j];
+      int t = t0 < u0 ? t0 : u0, u = t0 < u0 ? u0 : t0;
+      const int *va = &m->tri[3 * t], *vb = &m->tri[3 * u];
+      if (flat_near(m, fbox, t, u, va, vb, near)) continue;
+      /* the reference's cell of this pair: its key orders the crossings */
+      if (cell == 0) cell = cross_cell((const double(*)[6])tbox, nt, size);
+      long cx = (long)floor((fmax(S[0][i], S[0][j]) - lo[0]) / cell), cy = (long)floor((fmax(S[1][i], S[1][j]) - lo[1]) / cell);
+      long cz = (long)floor((fmax(S[2][i], S[2][j]) - lo[2]) / cell);
+      if (found) {
+        uint64_t key = cell_key(cx, cy, cz);
+        if (key > bkey || (key == bkey && (t > bt || (t == bt && u > bu)))) continue;
       }
+      if (share_vertex(m, va, vb, tol2)) continue;
+      if (cf_triangles_intersect(&m->y[3 * va[0]], &m->y[3 * va[1]], &m->y[3 * va[2]], &m->y[3 * vb[0]], &m->y[3 * vb[1]],
+                                 &m->y[3 * vb[2]]))
+        found = 1, bt = t, bu = u, bkey = cell_key(cx, cy, cz);
     }
   }
   if (st == CF_OK && found) {

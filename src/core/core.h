@@ -69,10 +69,16 @@ cf_status cf_mesh_self_cross_reference(const cf_mesh *m, const int *patch, doubl
 /* collide.c: room for a test's buffers of about `bytes` (a block taken and freed: with glibc the
  * buffers then stay mapped from one call to the next) */
 void cf_heap_reserve(size_t bytes);
+/* x86 with GCC's or clang's target attributes: a function may be compiled for AVX and taken when
+ * the processor has it (__builtin_cpu_supports("avx"), at run time) */
+#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
+#define CF_HAVE_AVX 1
+#endif
 /* collide.c: a bounding-volume hierarchy over a mesh's triangles, with boxes box[2 dim t ..] (lo[dim],
  * then hi[dim]) and patches patch[t]: each node's items order[first .. first + count - 1] (contiguous),
  * their box (box[2 dim node ..], as the items'), and their patch when they share one (else -1); a
- * leaf (left = right = -1) holds at most `leaf` >= 2 items of one run of a patch; node 0 is the root.
+ * leaf (left = right = -1) holds at most `leaf` >= 2 items of one run of a patch; node 0 is the root;
+ * dim 1 to 3.
  * Built in O(n) without sorting: each run of one patch is split as a grid of quads when its length
  * is that of the mesh's layout (2 ns nv) or its block (a loop vertex's fan row included), the runs
  * by their boxes' centres. */

@@ -547,9 +547,8 @@ static cf_status check_rest(const cf_tcell *c, int copies, cf_tcheck *r)
  * a multiple of 4; the values past the chords used are of copied columns and unused).  sqrt, the
  * division and the sums are IEEE operations, exact in each lane of a vector: the same values bit
  * for bit in each of the three versions (AVX, SSE2, plain) */
-#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
+#if defined(CF_HAVE_AVX)
 #include <immintrin.h>
-#define CF_HAVE_AVX_PATH 1
 __attribute__((target("avx"))) static void chords_avx(const double *Y0, const double *Y1, const double *X0,
                                                       const double *X1, int off, int n, double *out)
 {
@@ -592,7 +591,7 @@ static void chords_plain(const double *Y0, const double *Y1, const double *X0, c
 
 void cf_chord_row(const double *Y0, const double *Y1, const double *X0, const double *X1, int off, int n, double *out)
 {
-#if defined(CF_HAVE_AVX_PATH)
+#if defined(CF_HAVE_AVX)
   if (__builtin_cpu_supports("avx")) {
     chords_avx(Y0, Y1, X0, X1, off, n, out);
     return;
@@ -642,7 +641,7 @@ static double iso_rows(const cf_tcell *c, int tile, chord_fn chords, double iso)
   return iso;
 }
 
-#if defined(CF_HAVE_AVX_PATH)
+#if defined(CF_HAVE_AVX)
 /* ruling k's terms alone (the chords iso_rows computes for it, from its three rows) */
 static double iso_row(const cf_tcell *c, int tile, size_t k, chord_fn chords, double iso)
 {
@@ -779,7 +778,7 @@ cf_status cf_tstructure_check(const cf_tcell *c, int copies, cf_tcheck *r)
    * through bounds first (iso_bounds): only the rulings that can hold it are computed exactly. */
   double iso = 0;
   chord_fn chords = chords_plain;
-#if defined(CF_HAVE_AVX_PATH)
+#if defined(CF_HAVE_AVX)
   if (__builtin_cpu_supports("avx")) chords = chords_avx;
   double *U = c->n > 2 && __builtin_cpu_supports("avx") ? malloc(2 * c->n * sizeof *U) : NULL;
   if (U) {
