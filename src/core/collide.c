@@ -543,8 +543,11 @@ static int grid_node(grid_ctx *x, const grid_piece *p, int i0, int i1, int j0, i
       for (int q = t; q < t + k; q++) {
         b->order[x->npos++] = q;
         const double *ib = &x->box[2 * d * (size_t)q];
-        for (int a = 0; a < 3; a++) /* (in registers, no branches: their outcome is hard to predict) */
-          if (a < d) lo[a] = ib[a] < lo[a] ? ib[a] : lo[a], hi[a] = ib[d + a] > hi[a] ? ib[d + a] : hi[a];
+        /* (in registers, no branches: their outcome is hard to predict) */
+        if (d == 3)
+          for (int a = 0; a < 3; a++) lo[a] = ib[a] < lo[a] ? ib[a] : lo[a], hi[a] = ib[3 + a] > hi[a] ? ib[3 + a] : hi[a];
+        else
+          for (int a = 0; a < d; a++) lo[a] = ib[a] < lo[a] ? ib[a] : lo[a], hi[a] = ib[d + a] > hi[a] ? ib[d + a] : hi[a];
       }
     }
   double *bx = &b->box[2 * d * (size_t)id];
@@ -656,6 +659,61 @@ cf_status cf_bvh_build_mesh(cf_bvh *b, const cf_mesh *m, const int *patch, int d
   return CF_OK;
 }
 
+/* every pair of leaves of different patches whose boxes meet, each once, to fn (a dual descent
+ * from the root, the node of more items split first; a node of one patch is not paired with
+ * itself) */
+static inline int node_boxes_apart(const double *p, const double *q, int d)
+{
+  /* all comparisons, no branches (the outcome is hard to predict) */
+  if (d == 3) return (p[0] > q[3]) | (q[0] > p[3]) | (p[1] > q[4]) | (q[1] > p[4]) | (p[2] > q[5]) | (q[2] > p[5]);
+  int apart = 0;
+  for (int i = 0; i < d; i++) apart |= (p[i] > q[d + i]) | (q[i] > p[d + i]);
+  return apart;
+}
+
+cf_status cf_bvh_leaf_pairs(const cf_bvh *b, cf_bvh_leaf_fn fn, void *ctx)
+{
+  size_t cap = 1024, top = 0;
+  int (*stack)[2] = malloc(cap * sizeof *stack), d = b->dim;
+  if (!stack) return CF_ENOMEM;
+  stack[top][0] = 0, stack[top][1] = 0, top++;
+  while (top > 0) {
+    top--;
+    int a = stack[top][0], c = stack[top][1];
+    if (top + 3 > cap) {
+      int (*ns)[2] = realloc(stack, 2 * cap * sizeof *ns);
+      if (!ns) {
+        free(stack);
+        return CF_ENOMEM;
+      }
+      stack = ns, cap *= 2;
+    }
+    const cf_bvh_node *na = &b->node[a], *nc = &b->node[c];
+    if (a == c) {
+      if (na->patch >= 0 || na->left < 0) continue; /* one patch: no pair to test */
+      stack[top][0] = na->left, stack[top][1] = na->left, top++;
+      stack[top][0] = na->right, stack[top][1] = na->right, top++;
+      stack[top][0] = na->left, stack[top][1] = na->right, top++;
+      continue;
+    }
+    if (na->patch >= 0 && na->patch == nc->patch) continue;
+    if (node_boxes_apart(&b->box[2 * d * (size_t)a], &b->box[2 * d * (size_t)c], d)) continue;
+    if (na->left >= 0 && (nc->left < 0 || na->count >= nc->count)) {
+      stack[top][0] = na->left, stack[top][1] = c, top++;
+      stack[top][0] = na->right, stack[top][1] = c, top++;
+      continue;
+    }
+    if (nc->left >= 0) {
+      stack[top][0] = a, stack[top][1] = nc->left, top++;
+      stack[top][0] = a, stack[top][1] = nc->right, top++;
+      continue;
+    }
+    fn(ctx, a, c);
+  }
+  free(stack);
+  return CF_OK;
+}
+
 /* ---------------------------------------------------------------- a structure crossing itself, fast */
 /* The same test as cf_mesh_self_cross_reference, pair for pair: every pair of triangles of different
  * patches whose boxes overlap (closed comparisons) gets the same skips and the same crossing test;
@@ -664,12 +722,16 @@ cf_status cf_bvh_build_mesh(cf_bvh *b, const cf_mesh *m, const int *patch, int d
  * crossing pair of its first cell in key order (the lowest cell of the pair's common boxes, in its
  * grid of cells), lowest triangles first: of all crossing pairs this one reports the same, by that
  * key and the triangles' numbers.  Non-finite coordinates take the reference. */
-static inline int box3_apart(const double *p, const double *q)
-{
-  /* all six comparisons, no branches (the outcome is hard to predict) */
-  return (p[0] > q[3]) | (q[0] > p[3]) | (p[1] > q[4]) | (q[1] > p[4]) | (p[2] > q[5]) | (q[2] > p[5]);
-}
 
+int cf_all_finite(const double *a, size_t n)
+{
+  /* x - x is 0 for a finite x and NaN otherwise: one sum, no branch an element */
+  double z0 = 0, z1 = 0, z2 = 0, z3 = 0;
+  size_t i = 0;
+  for (; i + 4 <= n; i += 4) z0 += a[i] - a[i], z1 += a[i + 1] - a[i + 1], z2 += a[i + 2] - a[i + 2], z3 += a[i + 3] - a[i + 3];
+  for (; i < n; i++) z0 += a[i] - a[i];
+  return (z0 + z1 + z2 + z3) == 0;
+}
 
 /* Room for a test's buffers: a block of `bytes` taken and given back at once.  glibc serves a block
  * above its mmap threshold by mmap and raises the threshold (and the heap's trim threshold, to twice
@@ -744,43 +806,79 @@ static int flat_near(const cf_mesh *m, double (*fb)[6], int t, int u, const int 
   return gap < near * (fb[t][5] > fb[u][5] ? fb[t][5] : fb[u][5]);
 }
 
-/* The leaf pairs' box tests: the hierarchy's items by position, coordinate apart (S[k][q]: lo x, y,
- * z, hi x, y, z of the item at position q; 8 positions past the end), leaves of at most 8 items.
- * The pairs (ia + i, ic + j) whose boxes meet (box3_apart false), as bits 8 i + j. */
+/* The leaf pairs' first tests, by the hierarchy's items' positions, coordinates apart: S[k][q] the
+ * folded box (lo x, y, z, hi x, y, z) of the item at position q, F[k][q] its flat box (lo x, y, hi
+ * x, y), D[q] 1 when its flat corners are one point (flat_degenerate); 8 positions past the end.
+ * Of the pairs (ia + i, ic + j) of two leaves (at most 8 items each), those whose folded boxes meet
+ * (closed comparisons, as the reference) and that flat_near does not skip for their flat boxes touching (the square of
+ * their gap 0, near >= 1 and a flat edge of either with a length), as bits 8 i + j: flat_near
+ * decides the rest. */
 #define LEAF 8
-typedef uint64_t (*leaf_pairs_fn)(double *const *S, int ia, int na, int ic, int nc);
+typedef struct leaf_soa leaf_soa;
+typedef uint64_t (*leaf_pairs_fn)(const leaf_soa *L, int ia, int na, int ic, int nc);
+struct leaf_soa {
+  double *S[6], *F[4], *D;
+  int near1;          /* near >= 1 */
+  const double *cbox; /* the second leaf's folded box */
+  leaf_pairs_fn pairs;
+};
 
-static uint64_t leaf_pairs3_plain(double *const *S, int ia, int na, int ic, int nc)
+static uint64_t leaf_pairs3_plain(const leaf_soa *L, int ia, int na, int ic, int nc)
 {
+  double *const *S = L->S, *const *F = L->F;
   uint64_t mk = 0;
   for (int i = 0; i < na; i++)
     for (int j = 0; j < nc; j++) {
       int p = ia + i, q = ic + j;
       int apart = (S[0][p] > S[3][q]) | (S[0][q] > S[3][p]) | (S[1][p] > S[4][q]) | (S[1][q] > S[4][p]) | (S[2][p] > S[5][q]) |
                   (S[2][q] > S[5][p]);
-      mk |= (uint64_t)!apart << (LEAF * i + j);
+      if (apart) continue;
+      double g = 0;
+      for (int k = 0; k < 2; k++) {
+        double d1 = F[k][p] - F[2 + k][q], d2 = F[k][q] - F[2 + k][p], d = d1 > d2 ? d1 : d2;
+        if (d > 0) g += d * d;
+      }
+      if (g == 0 && L->near1 && !(L->D[p] != 0 && L->D[q] != 0)) continue;
+      mk |= (uint64_t)1 << (LEAF * i + j);
     }
   return mk;
 }
 
 #if defined(CF_HAVE_AVX)
-__attribute__((target("avx"))) static uint64_t leaf_pairs3_avx(double *const *S, int ia, int na, int ic, int nc)
+__attribute__((target("avx"))) static uint64_t leaf_pairs3_avx(const leaf_soa *L, int ia, int na, int ic, int nc)
 {
-  __m256d c[2][6];
-  for (int h = 0; h < 2; h++)
+  double *const *S = L->S, *const *F = L->F;
+  __m256d c[2][6], f[2][4], dc[2];
+  for (int h = 0; h < 2; h++) {
     for (int k = 0; k < 6; k++) c[h][k] = _mm256_loadu_pd(&S[k][ic + 4 * h]);
+    for (int k = 0; k < 4; k++) f[h][k] = _mm256_loadu_pd(&F[k][ic + 4 * h]);
+    dc[h] = _mm256_cmp_pd(_mm256_loadu_pd(&L->D[ic + 4 * h]), _mm256_setzero_pd(), _CMP_NEQ_UQ);
+  }
+  const __m256d zero = _mm256_setzero_pd(), ones = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
+  const __m256d near1 = L->near1 ? ones : zero;
   uint64_t mk = 0;
   unsigned lanes = (1u << nc) - 1;
+  const double *cb = L->cbox;
   for (int i = 0; i < na; i++) {
     int p = ia + i;
+    /* an item apart from the other leaf's box meets none of its items */
+    if ((S[0][p] > cb[3]) | (cb[0] > S[3][p]) | (S[1][p] > cb[4]) | (cb[1] > S[4][p]) | (S[2][p] > cb[5]) | (cb[2] > S[5][p])) continue;
     unsigned row = 0;
+    __m256d dp = L->D[p] != 0 ? ones : zero;
     for (int h = 0; h < 2 && 4 * h < nc; h++) {
-      __m256d ap = _mm256_setzero_pd();
+      __m256d ap = zero;
       for (int k = 0; k < 3; k++) {
         ap = _mm256_or_pd(ap, _mm256_cmp_pd(_mm256_set1_pd(S[k][p]), c[h][3 + k], _CMP_GT_OQ));
         ap = _mm256_or_pd(ap, _mm256_cmp_pd(c[h][k], _mm256_set1_pd(S[3 + k][p]), _CMP_GT_OQ));
       }
-      row |= (unsigned)_mm256_movemask_pd(ap) << (4 * h);
+      __m256d g = zero;
+      for (int k = 0; k < 2; k++) {
+        __m256d d1 = _mm256_sub_pd(_mm256_set1_pd(F[k][p]), f[h][2 + k]), d2 = _mm256_sub_pd(f[h][k], _mm256_set1_pd(F[2 + k][p]));
+        __m256d d = _mm256_max_pd(d1, d2); /* d1 > d2 ? d1 : d2 */
+        g = _mm256_add_pd(g, _mm256_and_pd(_mm256_cmp_pd(d, zero, _CMP_GT_OQ), _mm256_mul_pd(d, d)));
+      }
+      __m256d skip = _mm256_andnot_pd(_mm256_and_pd(dp, dc[h]), _mm256_and_pd(near1, _mm256_cmp_pd(g, zero, _CMP_EQ_OQ)));
+      row |= (unsigned)_mm256_movemask_pd(_mm256_or_pd(ap, skip)) << (4 * h);
     }
     mk |= (uint64_t)(~row & lanes) << (LEAF * i);
   }
@@ -801,6 +899,49 @@ static double cross_cell(const double (*tbox)[6], int nt, double size)
   return fmax(2 * diag / (double)nt, size / 1e6);
 }
 
+/* the crossing test's state over the leaf pairs: the crossing found first in the reference's order */
+typedef struct {
+  const cf_mesh *m;
+  const cf_bvh *b;
+  leaf_soa *L;
+  const double (*tbox)[6];
+  double (*fbox)[6];
+  const double *lo;
+  double size, cell, tol2, near;
+  int found, bt, bu;
+  uint64_t bkey;
+} cross_ctx;
+
+/* two leaves (each of one patch, different ones): their pairs whose boxes meet, less those near on
+ * the sheet, through the reference's skips and crossing test */
+static void cross_leaves(void *arg, int a, int c)
+{
+  cross_ctx *x = arg;
+  const cf_mesh *m = x->m;
+  const cf_bvh_node *na = &x->b->node[a], *nc = &x->b->node[c];
+  const leaf_soa *L = x->L;
+  x->L->cbox = &x->b->box[6 * (size_t)c];
+  for (uint64_t mk = L->pairs(L, na->first, na->count, nc->first, nc->count); mk; mk &= mk - 1) {
+    int bit = __builtin_ctzll(mk), i = na->first + bit / LEAF, j = nc->first + bit % LEAF;
+    int t0 = x->b->order[i], u0 = x->b->order[j];
+    int t = t0 < u0 ? t0 : u0, u = t0 < u0 ? u0 : t0;
+    const int *va = &m->tri[3 * t], *vb = &m->tri[3 * u];
+    if (flat_near(m, x->fbox, t, u, va, vb, x->near)) continue;
+    /* the reference's cell of this pair: its key orders the crossings */
+    if (x->cell == 0) x->cell = cross_cell(x->tbox, (int)m->nt, x->size);
+    const double *lo = x->lo;
+    long cx = (long)floor((fmax(L->S[0][i], L->S[0][j]) - lo[0]) / x->cell);
+    long cy = (long)floor((fmax(L->S[1][i], L->S[1][j]) - lo[1]) / x->cell);
+    long cz = (long)floor((fmax(L->S[2][i], L->S[2][j]) - lo[2]) / x->cell);
+    uint64_t key = cell_key(cx, cy, cz);
+    if (x->found && (key > x->bkey || (key == x->bkey && (t > x->bt || (t == x->bt && u > x->bu))))) continue;
+    if (share_vertex(m, va, vb, x->tol2)) continue;
+    if (cf_triangles_intersect(&m->y[3 * va[0]], &m->y[3 * va[1]], &m->y[3 * va[2]], &m->y[3 * vb[0]], &m->y[3 * vb[1]],
+                               &m->y[3 * vb[2]]))
+      x->found = 1, x->bt = t, x->bu = u, x->bkey = key;
+  }
+}
+
 cf_status cf_mesh_self_cross(const cf_mesh *m, const int *patch, double tol, double near, int *hit, int pair[2], double where[3])
 {
   *hit = 0;
@@ -811,20 +952,26 @@ cf_status cf_mesh_self_cross(const cf_mesh *m, const int *patch, double tol, dou
   /* the triangles' boxes, folded (lo, hi: 6) and flat (lo, hi, the longest flat edge twice: 6) as
    * the reference computes them */
   double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
-  /* one block: the boxes by triangle, then the folded boxes by position (6 arrays of nt + LEAF) */
-  double (*tbox)[6] = malloc((size_t)nt * 2 * sizeof *tbox + 6 * ((size_t)nt + LEAF) * sizeof(double)), (*fbox)[6];
+  /* one block: the boxes by triangle, then the leaves' arrays by position (11 of nt + LEAF) */
+  double (*tbox)[6] = malloc((size_t)nt * 2 * sizeof *tbox + 11 * ((size_t)nt + LEAF) * sizeof(double)), (*fbox)[6];
   if (!tbox) return CF_ENOMEM;
   fbox = tbox + nt;
-  double *S[6];
-  for (int k = 0; k < 6; k++) S[k] = (double *)(fbox + nt) + (size_t)k * ((size_t)nt + LEAF);
-  int finite = 1;
+  leaf_soa L;
+  double *col = (double *)(fbox + nt);
+  for (int k = 0; k < 11; k++) {
+    double *a = col + (size_t)k * ((size_t)nt + LEAF);
+    if (k < 6) L.S[k] = a;
+    else if (k < 10) L.F[k - 6] = a;
+    else L.D = a;
+  }
+  L.near1 = near >= 1;
+  /* every coordinate finite (of every vertex: a mesh's triangles use them all; one that does not
+   * only sends an unused point's infinity to the reference) */
+  int finite = cf_all_finite(m->x, 2 * m->np) && cf_all_finite(m->y, 3 * m->np);
   for (int t = 0; t < nt && finite; t++) {
     const int *v = &m->tri[3 * t];
     const double *x0 = &m->x[2 * v[0]], *x1 = &m->x[2 * v[1]], *x2 = &m->x[2 * v[2]];
     const double *y0 = &m->y[3 * v[0]], *y1 = &m->y[3 * v[1]], *y2 = &m->y[3 * v[2]];
-    for (int i = 0; i < 2; i++) finite &= isfinite(x0[i]) && isfinite(x1[i]) && isfinite(x2[i]);
-    for (int i = 0; i < 3; i++) finite &= isfinite(y0[i]) && isfinite(y1[i]) && isfinite(y2[i]);
-    if (!finite) break;
     for (int i = 0; i < 2; i++) {
       double a = x0[i] < x1[i] ? x0[i] : x1[i], b = x0[i] > x1[i] ? x0[i] : x1[i];
       fbox[t][i] = a < x2[i] ? a : x2[i];
@@ -844,93 +991,36 @@ cf_status cf_mesh_self_cross(const cf_mesh *m, const int *patch, double tol, dou
    * taken where it is not */
   double cell = 0;
   if (finite && !(size / 1e6 > 0 && size < 1e150)) cell = cross_cell((const double(*)[6])tbox, nt, size);
+  cf_status st;
   if (!finite || (cell != 0 && (!(cell > 0) || !isfinite(cell))) || !(size / 1e6 > 0 || cell > 0) || !isfinite(tol2)) {
     free(tbox);
     return cf_mesh_self_cross_reference(m, patch, tol, near, hit, pair, where);
   }
   cf_bvh b;
-  cf_status st = cf_bvh_build_mesh(&b, m, patch, 3, &tbox[0][0], LEAF);
-  if (st != CF_OK) {
+  if ((st = cf_bvh_build_mesh(&b, m, patch, 3, &tbox[0][0], LEAF)) != CF_OK) {
     free(tbox);
     return st;
   }
-  for (int q = 0; q < nt + LEAF; q++)
-    for (int k = 0; k < 6; k++) S[k][q] = q < nt ? tbox[b.order[q]][k] : k < 3 ? HUGE_VAL : -HUGE_VAL;
-  leaf_pairs_fn pairs = leaf_pairs3_plain;
+  for (int q = 0; q < nt + LEAF; q++) {
+    /* (past the end: empty boxes, never read as pairs) */
+    int t = q < nt ? b.order[q] : -1;
+    for (int k = 0; k < 6; k++) L.S[k][q] = t >= 0 ? tbox[t][k] : k < 3 ? HUGE_VAL : -HUGE_VAL;
+    for (int k = 0; k < 4; k++) L.F[k][q] = t >= 0 ? fbox[t][k] : k < 2 ? HUGE_VAL : -HUGE_VAL;
+    L.D[q] = t >= 0 && flat_degenerate(m, &m->tri[3 * t]);
+  }
+  L.pairs = leaf_pairs3_plain;
 #if defined(CF_HAVE_AVX)
-  if (__builtin_cpu_supports("avx")) pairs = leaf_pairs3_avx;
+  if (__builtin_cpu_supports("avx")) L.pairs = leaf_pairs3_avx;
 #endif
-  /* node pairs to visit (depth first) */
-  size_t cap = 1024, top = 0;
-  int (*stack)[2] = malloc(cap * sizeof *stack);
-  if (!stack) {
-    cf_bvh_clear(&b);
-    free(tbox);
-    return CF_ENOMEM;
-  }
-  int found = 0, bt = 0, bu = 0;
-  uint64_t bkey = 0;
-  stack[top][0] = 0, stack[top][1] = 0, top++;
-  while (top > 0) {
-    top--;
-    int a = stack[top][0], c = stack[top][1];
-    const cf_bvh_node *na = &b.node[a], *nc = &b.node[c];
-    if (top + 3 > cap) {
-      size_t nc2 = 2 * cap;
-      int (*ns)[2] = realloc(stack, nc2 * sizeof *ns);
-      if (!ns) {
-        st = CF_ENOMEM;
-        break;
-      }
-      stack = ns, cap = nc2, na = &b.node[a], nc = &b.node[c];
-    }
-    if (a == c) {
-      if (na->patch >= 0 || na->left < 0) continue; /* one patch: no pair to test */
-      stack[top][0] = na->left, stack[top][1] = na->left, top++;
-      stack[top][0] = na->right, stack[top][1] = na->right, top++;
-      stack[top][0] = na->left, stack[top][1] = na->right, top++;
-      continue;
-    }
-    if (na->patch >= 0 && na->patch == nc->patch) continue;
-    if (box3_apart(&b.box[6 * (size_t)a], &b.box[6 * (size_t)c])) continue;
-    if (na->left >= 0 && (nc->left < 0 || na->count >= nc->count)) {
-      stack[top][0] = na->left, stack[top][1] = c, top++;
-      stack[top][0] = na->right, stack[top][1] = c, top++;
-      continue;
-    }
-    if (nc->left >= 0) {
-      stack[top][0] = a, stack[top][1] = nc->left, top++;
-      stack[top][0] = a, stack[top][1] = nc->right, top++;
-      continue;
-    }
-    /* two leaves (each of one patch, different ones): their pairs whose boxes meet */
-    for (uint64_t mk = pairs(S, na->first, na->count, nc->first, nc->count); mk; mk &= mk - 1) {
-      int bit = __builtin_ctzll(mk), i = na->first + bit / LEAF, j = nc->first + bit % LEAF;
-      int t0 = b.order[i], u0 = b.order[j];
-      int t = t0 < u0 ? t0 : u0, u = t0 < u0 ? u0 : t0;
-      const int *va = &m->tri[3 * t], *vb = &m->tri[3 * u];
-      if (flat_near(m, fbox, t, u, va, vb, near)) continue;
-      /* the reference's cell of this pair: its key orders the crossings */
-      if (cell == 0) cell = cross_cell((const double(*)[6])tbox, nt, size);
-      long cx = (long)floor((fmax(S[0][i], S[0][j]) - lo[0]) / cell), cy = (long)floor((fmax(S[1][i], S[1][j]) - lo[1]) / cell);
-      long cz = (long)floor((fmax(S[2][i], S[2][j]) - lo[2]) / cell);
-      if (found) {
-        uint64_t key = cell_key(cx, cy, cz);
-        if (key > bkey || (key == bkey && (t > bt || (t == bt && u > bu)))) continue;
-      }
-      if (share_vertex(m, va, vb, tol2)) continue;
-      if (cf_triangles_intersect(&m->y[3 * va[0]], &m->y[3 * va[1]], &m->y[3 * va[2]], &m->y[3 * vb[0]], &m->y[3 * vb[1]],
-                                 &m->y[3 * vb[2]]))
-        found = 1, bt = t, bu = u, bkey = cell_key(cx, cy, cz);
-    }
-  }
+  cross_ctx x = {m, &b, &L, (const double(*)[6])tbox, fbox, lo, size, 0, tol2, near, 0, 0, 0, 0};
+  st = cf_bvh_leaf_pairs(&b, cross_leaves, &x);
+  int found = x.found, bt = x.bt, bu = x.bu;
   if (st == CF_OK && found) {
     *hit = 1;
     pair[0] = patch[bt], pair[1] = patch[bu];
     const int *va = &m->tri[3 * bt];
     for (int k = 0; k < 3; k++) where[k] = (m->y[3 * va[0] + k] + m->y[3 * va[1] + k] + m->y[3 * va[2] + k]) / 3;
   }
-  free(stack);
   cf_bvh_clear(&b);
   free(tbox);
   return st;

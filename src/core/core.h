@@ -66,6 +66,8 @@ cf_status cf_mesh_tile_distance_pair(const cf_mesh *m, double band_frac, double 
  * tests/test_validate.c: cf_mesh_self_cross reports the same crossing, or none) */
 cf_status cf_mesh_self_cross_reference(const cf_mesh *m, const int *patch, double tol, double near, int *hit, int pair[2],
                                        double where[3]);
+/* collide.c: every one of a[0 .. n-1] finite */
+int cf_all_finite(const double *a, size_t n);
 /* collide.c: room for a test's buffers of about `bytes` (a block taken and freed: with glibc the
  * buffers then stay mapped from one call to the next) */
 void cf_heap_reserve(size_t bytes);
@@ -92,6 +94,10 @@ typedef struct {
   int nnode, dim;
 } cf_bvh;
 cf_status cf_bvh_build_mesh(cf_bvh *b, const cf_mesh *m, const int *patch, int dim, const double *box, int leaf);
+/* every pair of leaves (node ids a, c) of different patches whose boxes meet (closed comparisons),
+ * each once, to fn; CF_ENOMEM */
+typedef void (*cf_bvh_leaf_fn)(void *ctx, int a, int c);
+cf_status cf_bvh_leaf_pairs(const cf_bvh *b, cf_bvh_leaf_fn fn, void *ctx);
 void cf_bvh_clear(cf_bvh *b);
 
 /* mesh.c: a zeroed mesh of `cells` copies of the (ns, nv) layout (CF_ENOMEM: nothing held) */

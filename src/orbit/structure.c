@@ -1795,8 +1795,7 @@ static cf_status overlap_mesh(const cf_mesh *m, size_t ns, size_t per, int *over
 {
   *overlap = 0;
   int nt = (int)m->nt;
-  for (size_t i = 0; i < 2 * m->np; i++)
-    if (!isfinite(m->x[i])) return CF_ENONFINITE;
+  if (!cf_all_finite(m->x, 2 * m->np)) return CF_ENONFINITE;
   if (nt < 1) return CF_OK;
   cf_heap_reserve((size_t)nt * 512);
   /* per triangle: its query box (the flat box with the centroid) and piece; the first triangle of
