@@ -1791,6 +1791,124 @@ static inline int in_tri_fast(const double *x, const int *v, const double p[2], 
   return l2 > margin && l3 > margin;
 }
 
+/* in the hierarchy's order (position q holds triangle t): the flat box, the points tested from the
+ * triangle (vertex k or the centroid, k = 3) packed */
+typedef struct {
+  double fb[4], pt[4][2];
+  int t, np;
+  unsigned char k[4];
+} qtri;
+
+/* The leaf pairs' box tests, by position, coordinates apart: QB[k][q] the query box (lo x, y, hi x,
+ * y) of the item at position q, FB[k][q] its flat box; OLEAF positions past the end, leaves of at
+ * most OLEAF items.  Of the pairs (ia + i, ic + j): bit OLEAF i + j of *m0 when i's query box meets
+ * j's flat box (i's points may lie in j's triangle), of *m1 when j's query box meets i's flat box
+ * (the closed comparisons of the reference's buckets) */
+#define OLEAF 8
+typedef void (*opairs_fn)(double *const *QB, double *const *FB, int ia, int na, int ic, int nc, uint64_t *m0, uint64_t *m1);
+
+static void opairs_plain(double *const *QB, double *const *FB, int ia, int na, int ic, int nc, uint64_t *m0, uint64_t *m1)
+{
+  *m0 = *m1 = 0;
+  for (int i = 0; i < na; i++)
+    for (int j = 0; j < nc; j++) {
+      int p = ia + i, q = ic + j;
+      int a0 = (QB[0][p] > FB[2][q]) | (FB[0][q] > QB[2][p]) | (QB[1][p] > FB[3][q]) | (FB[1][q] > QB[3][p]);
+      int a1 = (QB[0][q] > FB[2][p]) | (FB[0][p] > QB[2][q]) | (QB[1][q] > FB[3][p]) | (FB[1][p] > QB[3][q]);
+      *m0 |= (uint64_t)!a0 << (OLEAF * i + j), *m1 |= (uint64_t)!a1 << (OLEAF * i + j);
+    }
+}
+
+#if defined(CF_HAVE_AVX)
+__attribute__((target("avx"))) static void opairs_avx(double *const *QB, double *const *FB, int ia, int na, int ic, int nc,
+                                                      uint64_t *m0, uint64_t *m1)
+{
+  __m256d qc[2][4], fc[2][4];
+  for (int h = 0; h < 2; h++)
+    for (int k = 0; k < 4; k++) qc[h][k] = _mm256_loadu_pd(&QB[k][ic + 4 * h]), fc[h][k] = _mm256_loadu_pd(&FB[k][ic + 4 * h]);
+  unsigned lanes = (1u << nc) - 1;
+  uint64_t r0 = 0, r1 = 0;
+  for (int i = 0; i < na; i++) {
+    int p = ia + i;
+    __m256d qa[4], fa[4];
+    for (int k = 0; k < 4; k++) qa[k] = _mm256_set1_pd(QB[k][p]), fa[k] = _mm256_set1_pd(FB[k][p]);
+    unsigned w0 = 0, w1 = 0;
+    for (int h = 0; h < 2 && 4 * h < nc; h++) {
+      __m256d a0 = _mm256_or_pd(_mm256_or_pd(_mm256_cmp_pd(qa[0], fc[h][2], _CMP_GT_OQ), _mm256_cmp_pd(fc[h][0], qa[2], _CMP_GT_OQ)),
+                                _mm256_or_pd(_mm256_cmp_pd(qa[1], fc[h][3], _CMP_GT_OQ), _mm256_cmp_pd(fc[h][1], qa[3], _CMP_GT_OQ)));
+      __m256d a1 = _mm256_or_pd(_mm256_or_pd(_mm256_cmp_pd(qc[h][0], fa[2], _CMP_GT_OQ), _mm256_cmp_pd(fa[0], qc[h][2], _CMP_GT_OQ)),
+                                _mm256_or_pd(_mm256_cmp_pd(qc[h][1], fa[3], _CMP_GT_OQ), _mm256_cmp_pd(fa[1], qc[h][3], _CMP_GT_OQ)));
+      w0 |= (unsigned)_mm256_movemask_pd(a0) << (4 * h), w1 |= (unsigned)_mm256_movemask_pd(a1) << (4 * h);
+    }
+    r0 |= (uint64_t)(~w0 & lanes) << (OLEAF * i), r1 |= (uint64_t)(~w1 & lanes) << (OLEAF * i);
+  }
+  *m0 = r0, *m1 = r1;
+}
+#endif
+
+/* the overlap test's state over the leaf pairs: the least (triangle, point, other triangle) found */
+typedef struct {
+  const cf_mesh *m;
+  const cf_bvh *b;
+  const qtri *Q;
+  double *QB[4], *FB[4];
+  opairs_fn pairs;
+  int found, bt, bk, bu;
+  double bp[2];
+} overlap_ctx;
+
+/* v / per for the vertices of a mesh's triangles in turn: per copy a run of per vertices, the
+ * triangles in copy order (a step from the last copy, no division a triangle) */
+static inline int copy_of(size_t v, size_t per, int *c, size_t *base)
+{
+  while (v >= *base + per) ++*c, *base += per;
+  while (v < *base) --*c, *base -= per;
+  return *c;
+}
+
+/* the points of the triangle at position pt against the triangle at position pu */
+static void overlap_points(overlap_ctx *x, int pt, int pu)
+{
+  const qtri *et = &x->Q[pt], *eu = &x->Q[pu];
+  int t = et->t, u = eu->t;
+  if (x->found && t > x->bt) return;
+  const double *fu = eu->fb;
+  /* the points in u's flat box (closed), all four tested at once (no branch a point) */
+  unsigned in = 0;
+  for (int e = 0; e < 4; e++) {
+    const double *p = et->pt[e];
+    in |= (unsigned)(!(p[0] < fu[0]) & !(p[0] > fu[2]) & !(p[1] < fu[1]) & !(p[1] > fu[3])) << e;
+  }
+  for (in &= (1u << et->np) - 1; in; in &= in - 1) {
+    int e = __builtin_ctz(in);
+    const double *p = et->pt[e];
+    int k = et->k[e];
+    if (x->found && (t == x->bt && (k > x->bk || (k == x->bk && u > x->bu)))) continue;
+    if (in_tri_fast(x->m->x, &x->m->tri[3 * u], p, 1e-9)) {
+      x->found = 1, x->bt = t, x->bk = k, x->bu = u, x->bp[0] = p[0], x->bp[1] = p[1];
+      return;
+    }
+  }
+}
+
+/* two leaves (each of one piece, different ones): the points of each against the triangles of the
+ * other whose boxes may hold them */
+static void overlap_leaves(void *arg, int a, int c)
+{
+  overlap_ctx *x = arg;
+  const cf_bvh_node *na = &x->b->node[a], *nc = &x->b->node[c];
+  uint64_t m0, m1;
+  x->pairs(x->QB, x->FB, na->first, na->count, nc->first, nc->count, &m0, &m1);
+  for (; m0; m0 &= m0 - 1) {
+    int bit = __builtin_ctzll(m0);
+    overlap_points(x, na->first + bit / OLEAF, nc->first + bit % OLEAF);
+  }
+  for (; m1; m1 &= m1 - 1) {
+    int bit = __builtin_ctzll(m1);
+    overlap_points(x, nc->first + bit % OLEAF, na->first + bit / OLEAF);
+  }
+}
+
 static cf_status overlap_mesh(const cf_mesh *m, size_t ns, size_t per, int *overlap, int cells[2], double where[2])
 {
   *overlap = 0;
@@ -1799,14 +1917,17 @@ static cf_status overlap_mesh(const cf_mesh *m, size_t ns, size_t per, int *over
   if (nt < 1) return CF_OK;
   cf_heap_reserve((size_t)nt * 512);
   /* per triangle: its query box (the flat box with the centroid) and piece; the first triangle of
-   * each vertex */
-  char *mem = malloc((size_t)nt * (4 * sizeof(double) + sizeof(int)) + m->np * sizeof(int));
+   * each vertex; by position, the query and flat boxes (8 arrays of nt + OLEAF) */
+  size_t ncol = (size_t)nt + OLEAF;
+  char *mem = malloc((size_t)nt * (4 * sizeof(double) + sizeof(int)) + 8 * ncol * sizeof(double) + m->np * sizeof(int));
   if (!mem) return CF_ENOMEM;
-  double (*qb)[4] = (double (*)[4])mem;
-  int *piece = (int *)(qb + nt), *first = piece + nt;
+  double (*qb)[4] = (double (*)[4])mem, *col = (double *)(qb + nt);
+  int *piece = (int *)(col + 8 * ncol), *first = piece + nt;
+  int cp = 0;
+  size_t base = 0;
   for (int t = 0; t < nt; t++) {
     const int *v = &m->tri[3 * t];
-    piece[t] = 2 * (int)((size_t)v[0] / per) + m->tri_tile[t];
+    piece[t] = 2 * copy_of((size_t)v[0], per, &cp, &base) + m->tri_tile[t];
     double c0 = 0, c1 = 0;
     for (int a = 0; a < 3; a++) c0 += m->x[2 * v[a]] / 3, c1 += m->x[2 * v[a] + 1] / 3;
     for (int k = 0; k < 2; k++) {
@@ -1817,45 +1938,43 @@ static cf_status overlap_mesh(const cf_mesh *m, size_t ns, size_t per, int *over
     }
   }
   cf_bvh b;
-  cf_status st = cf_bvh_build_mesh(&b, m, piece, 2, &qb[0][0], 4);
+  cf_status st = cf_bvh_build_mesh(&b, m, piece, 2, &qb[0][0], OLEAF);
   if (st != CF_OK) {
     free(mem);
     return st;
   }
-  /* in the hierarchy's order (position q holds triangle b.order[q]): the flat box, the query box,
-   * the points tested from the triangle (vertex k or the centroid, k = 3) packed, and the piece */
-  typedef struct {
-    double fb[4], qb[4], pt[4][2];
-    int t, piece, np;
-    unsigned char k[4];
-  } qtri;
   qtri *Q = malloc((size_t)nt * sizeof *Q);
   if (!Q) {
     cf_bvh_clear(&b);
     free(mem);
     return CF_ENOMEM;
   }
-  for (size_t v = 0; v < m->np; v++) first[v] = -1;
+  overlap_ctx x;
+  memset(&x, 0, sizeof x);
+  x.m = m, x.b = &b, x.Q = Q;
+  for (int k = 0; k < 4; k++) x.QB[k] = col + (size_t)k * ncol, x.FB[k] = col + (size_t)(4 + k) * ncol;
+  /* first[v]: -2 for a crease vertex (index in its copy below ns + 1), else its first triangle */
+  for (size_t v = 0, i = 0; v < m->np; v++, i = i + 1 == per ? 0 : i + 1) first[v] = i < ns + 1 ? -2 : -1;
   for (int t = 0; t < nt; t++) {
     const int *v = &m->tri[3 * t];
     for (int k = 0; k < 3; k++)
-      if ((size_t)v[k] % per >= ns + 1 && first[v[k]] < 0) first[v[k]] = t;
+      if (first[v[k]] == -1) first[v[k]] = t;
   }
   for (int q = 0; q < nt; q++) {
     int t = b.order[q];
     const int *v = &m->tri[3 * t];
     qtri *e = &Q[q];
-    e->t = t, e->piece = piece[t], e->np = 0;
-    memcpy(e->qb, qb[t], sizeof e->qb);
+    e->t = t, e->np = 0;
     for (int k = 0; k < 2; k++) {
       double a = m->x[2 * v[0] + k], bb = m->x[2 * v[1] + k], cc = m->x[2 * v[2] + k];
       double lo = a < bb ? a : bb, hi = a > bb ? a : bb;
       e->fb[k] = lo < cc ? lo : cc, e->fb[2 + k] = hi > cc ? hi : cc;
     }
+    for (int k = 0; k < 4; k++) x.QB[k][q] = qb[t][k], x.FB[k][q] = e->fb[k];
     /* a vertex off the crease from the first triangle holding it (its other triangles are of the
      * same piece: the same tests), a crease vertex from each; the centroid as the reference sums it */
     for (int k = 0; k < 3; k++)
-      if ((size_t)v[k] % per < ns + 1 || first[v[k]] == t) {
+      if (first[v[k]] == -2 || first[v[k]] == t) {
         e->k[e->np] = (unsigned char)k;
         e->pt[e->np][0] = m->x[2 * v[k]], e->pt[e->np][1] = m->x[2 * v[k] + 1];
         e->np++;
@@ -1863,81 +1982,24 @@ static cf_status overlap_mesh(const cf_mesh *m, size_t ns, size_t per, int *over
     double c0 = 0, c1 = 0;
     for (int a = 0; a < 3; a++) c0 += m->x[2 * v[a]] / 3, c1 += m->x[2 * v[a] + 1] / 3;
     e->k[e->np] = 3, e->pt[e->np][0] = c0, e->pt[e->np][1] = c1, e->np++;
+    for (int k = e->np; k < 4; k++) e->pt[k][0] = e->pt[k][1] = 0, e->k[k] = 3; /* (read, never tested) */
   }
-  free(mem);
-  size_t cap = 1024, top = 0;
-  int (*stack)[2] = malloc(cap * sizeof *stack);
-  if (!stack) {
-    cf_bvh_clear(&b);
-    free(Q);
-    return CF_ENOMEM;
-  }
-  int found = 0, bt = 0, bk = 0, bu = 0;
-  double bp[2] = {0, 0};
-  stack[top][0] = 0, stack[top][1] = 0, top++;
-  while (top > 0) {
-    top--;
-    int a = stack[top][0], cc = stack[top][1];
-    if (top + 3 > cap) {
-      int (*ns2)[2] = realloc(stack, 2 * cap * sizeof *ns2);
-      if (!ns2) {
-        st = CF_ENOMEM;
-        break;
-      }
-      stack = ns2, cap *= 2;
-    }
-    const cf_bvh_node *na = &b.node[a], *nc = &b.node[cc];
-    if (a == cc) {
-      if (na->patch >= 0 || na->left < 0) continue;
-      stack[top][0] = na->left, stack[top][1] = na->left, top++;
-      stack[top][0] = na->right, stack[top][1] = na->right, top++;
-      stack[top][0] = na->left, stack[top][1] = na->right, top++;
-      continue;
-    }
-    if (na->patch >= 0 && na->patch == nc->patch) continue;
-    const double *ba = &b.box[4 * (size_t)a], *bc = &b.box[4 * (size_t)cc];
-    if ((ba[0] > bc[2]) | (bc[0] > ba[2]) | (ba[1] > bc[3]) | (bc[1] > ba[3])) continue;
-    if (na->left >= 0 && (nc->left < 0 || na->count >= nc->count)) {
-      stack[top][0] = na->left, stack[top][1] = cc, top++;
-      stack[top][0] = na->right, stack[top][1] = cc, top++;
-      continue;
-    }
-    if (nc->left >= 0) {
-      stack[top][0] = a, stack[top][1] = nc->left, top++;
-      stack[top][0] = a, stack[top][1] = nc->right, top++;
-      continue;
-    }
-   
-    for (int i = na->first; i < na->first + na->count; i++)
-      for (int j = nc->first; j < nc->first + nc->count; j++)
-        for (int dir = 0; dir < 2; dir++) {
-          const qtri *et = &Q[dir ? j : i], *eu = &Q[dir ? i : j];
-          if (et->piece == eu->piece) continue;
-          int t = et->t, u = eu->t;
-          if (found && t > bt) continue;
-          /* t's points all lie in its query box: none in u's box when the boxes are apart */
-          const double *fu = eu->fb, *qt = et->qb;
-          if ((qt[0] > fu[2]) | (fu[0] > qt[2]) | (qt[1] > fu[3]) | (fu[1] > qt[3])) continue;
-          for (int e = 0; e < et->np; e++) {
-            const double *pt = et->pt[e];
-            if (pt[0] < fu[0] || pt[0] > fu[2] || pt[1] < fu[1] || pt[1] > fu[3]) continue;
-            int k = et->k[e];
-            if (found && (t == bt && (k > bk || (k == bk && u > bu)))) continue;
-            if (in_tri_fast(m->x, &m->tri[3 * u], pt, 1e-9)) {
-              found = 1, bt = t, bk = k, bu = u, bp[0] = pt[0], bp[1] = pt[1];
-              break;
-            }
-          }
-        }
-  }
-  if (st == CF_OK && found) {
+  for (int q = nt; q < nt + OLEAF; q++) /* (past the end: empty boxes, never read as pairs) */
+    for (int k = 0; k < 4; k++) x.QB[k][q] = x.FB[k][q] = k < 2 ? HUGE_VAL : -HUGE_VAL;
+  x.pairs = opairs_plain;
+#if defined(CF_HAVE_AVX)
+  if (__builtin_cpu_supports("avx")) x.pairs = opairs_avx;
+#endif
+  st = cf_bvh_leaf_pairs(&b, overlap_leaves, &x);
+  if (st == CF_OK && x.found) {
     *overlap = 1;
+    int bt = x.bt, bu = x.bu;
     cells[0] = (int)((size_t)m->tri[3 * bt] / per), cells[1] = (2 * (int)((size_t)m->tri[3 * bu] / per) + m->tri_tile[bu]) / 2;
-    where[0] = bp[0], where[1] = bp[1];
+    where[0] = x.bp[0], where[1] = x.bp[1];
   }
-  free(stack);
   cf_bvh_clear(&b);
   free(Q);
+  free(mem);
   return st;
 }
 
@@ -1961,7 +2023,9 @@ static cf_status cross_mesh(const cf_mesh *m, size_t per, int *hit, int cells[2]
 {
   int *patch = malloc((m->nt + 1) * sizeof *patch);
   if (!patch) return CF_ENOMEM;
-  for (size_t t = 0; t < m->nt; t++) patch[t] = 2 * (int)((size_t)m->tri[3 * t] / per) + m->tri_tile[t];
+  int cp = 0;
+  size_t base = 0;
+  for (size_t t = 0; t < m->nt; t++) patch[t] = 2 * copy_of((size_t)m->tri[3 * t], per, &cp, &base) + m->tri_tile[t];
   int pair[2] = {0, 0};
   cf_status st = cf_mesh_self_cross(m, patch, 1e-9, 1, hit, pair, where);
   cells[0] = pair[0] / 2, cells[1] = pair[1] / 2;
