@@ -1794,16 +1794,16 @@ static inline int in_tri_fast(const double *x, const int *v, const double p[2], 
 /* in the hierarchy's order (position q holds triangle t): the flat box, the points tested from the
  * triangle (vertex k or the centroid, k = 3) packed */
 typedef struct {
-  double fb[4], pt[4][2];
+  double fb[4], px[4], py[4]; /* (points past np: never tested) */
   int t, np;
   unsigned char k[4];
 } qtri;
 
-/* The leaf pairs' box tests, by position, coordinates apart: QB[k][q] the query box (lo x, y, hi x,
- * y) of the item at position q, FB[k][q] its flat box; OLEAF positions past the end, leaves of at
- * most OLEAF items.  Of the pairs (ia + i, ic + j): bit OLEAF i + j of *m0 when i's query box meets
- * j's flat box (i's points may lie in j's triangle), of *m1 when j's query box meets i's flat box
- * (the closed comparisons of the reference's buckets) */
+/* The leaf pairs' box tests, by position, coordinates apart: QB[k][q] the box (lo x, y, hi x, y) of
+ * the points tested from the item at position q, FB[k][q] its flat box; OLEAF positions past the
+ * end, leaves of at most OLEAF items.  Of the pairs (ia + i, ic + j): bit OLEAF i + j of *m0 when
+ * i's points' box meets j's flat box (a point of i may lie in j's box), of *m1 when j's points' box
+ * meets i's flat box (the closed comparisons of the reference's buckets) */
 #define OLEAF 8
 typedef void (*opairs_fn)(double *const *QB, double *const *FB, int ia, int na, int ic, int nc, uint64_t *m0, uint64_t *m1);
 
@@ -1873,15 +1873,22 @@ static void overlap_points(overlap_ctx *x, int pt, int pu)
   int t = et->t, u = eu->t;
   if (x->found && t > x->bt) return;
   const double *fu = eu->fb;
-  /* the points in u's flat box (closed), all four tested at once (no branch a point) */
+  /* the points in u's flat box (closed: neither below nor above), all four at once */
   unsigned in = 0;
-  for (int e = 0; e < 4; e++) {
-    const double *p = et->pt[e];
-    in |= (unsigned)(!(p[0] < fu[0]) & !(p[0] > fu[2]) & !(p[1] < fu[1]) & !(p[1] > fu[3])) << e;
+#if defined(__SSE2__)
+  for (int h = 0; h < 4; h += 2) {
+    __m128d px = _mm_loadu_pd(&et->px[h]), py = _mm_loadu_pd(&et->py[h]);
+    __m128d ok = _mm_and_pd(_mm_and_pd(_mm_cmpnlt_pd(px, _mm_set1_pd(fu[0])), _mm_cmpngt_pd(px, _mm_set1_pd(fu[2]))),
+                            _mm_and_pd(_mm_cmpnlt_pd(py, _mm_set1_pd(fu[1])), _mm_cmpngt_pd(py, _mm_set1_pd(fu[3]))));
+    in |= (unsigned)_mm_movemask_pd(ok) << h;
   }
+#else
+  for (int e = 0; e < 4; e++)
+    in |= (unsigned)(!(et->px[e] < fu[0]) & !(et->px[e] > fu[2]) & !(et->py[e] < fu[1]) & !(et->py[e] > fu[3])) << e;
+#endif
   for (in &= (1u << et->np) - 1; in; in &= in - 1) {
     int e = __builtin_ctz(in);
-    const double *p = et->pt[e];
+    const double p[2] = {et->px[e], et->py[e]};
     int k = et->k[e];
     if (x->found && (t == x->bt && (k > x->bk || (k == x->bk && u > x->bu)))) continue;
     if (in_tri_fast(x->m->x, &x->m->tri[3 * u], p, 1e-9)) {
@@ -1916,22 +1923,26 @@ static cf_status overlap_mesh(const cf_mesh *m, size_t ns, size_t per, int *over
   if (!cf_all_finite(m->x, 2 * m->np)) return CF_ENONFINITE;
   if (nt < 1) return CF_OK;
   cf_heap_reserve((size_t)nt * 512);
-  /* per triangle: its query box (the flat box with the centroid) and piece; the first triangle of
-   * each vertex; by position, the query and flat boxes (8 arrays of nt + OLEAF) */
+  /* per triangle: its query box (the flat box with the centroid) and piece; per vertex x/3 (the
+   * centroids' terms) and its first triangle; by position, the query and flat boxes (8 arrays of
+   * nt + OLEAF) */
   size_t ncol = (size_t)nt + OLEAF;
-  char *mem = malloc((size_t)nt * (4 * sizeof(double) + sizeof(int)) + 8 * ncol * sizeof(double) + m->np * sizeof(int));
+  char *mem = malloc((size_t)nt * (4 * sizeof(double) + sizeof(int)) + 8 * ncol * sizeof(double) +
+                     m->np * (2 * sizeof(double) + sizeof(int)));
   if (!mem) return CF_ENOMEM;
-  double (*qb)[4] = (double (*)[4])mem, *col = (double *)(qb + nt);
-  int *piece = (int *)(col + 8 * ncol), *first = piece + nt;
+  double (*qb)[4] = (double (*)[4])mem, *col = (double *)(qb + nt), *x3 = col + 8 * ncol;
+  int *piece = (int *)(x3 + 2 * m->np), *first = piece + nt;
+  for (size_t i = 0; i < 2 * m->np; i++) x3[i] = m->x[i] / 3;
   int cp = 0;
   size_t base = 0;
   for (int t = 0; t < nt; t++) {
     const int *v = &m->tri[3 * t];
     piece[t] = 2 * copy_of((size_t)v[0], per, &cp, &base) + m->tri_tile[t];
-    double c0 = 0, c1 = 0;
-    for (int a = 0; a < 3; a++) c0 += m->x[2 * v[a]] / 3, c1 += m->x[2 * v[a] + 1] / 3;
     for (int k = 0; k < 2; k++) {
-      double a = m->x[2 * v[0] + k], b = m->x[2 * v[1] + k], cc = m->x[2 * v[2] + k], qc = k ? c1 : c0;
+      /* the centroid as the reference sums it */
+      double qc = 0;
+      for (int a = 0; a < 3; a++) qc += x3[2 * v[a] + k];
+      double a = m->x[2 * v[0] + k], b = m->x[2 * v[1] + k], cc = m->x[2 * v[2] + k];
       double lo = a < b ? a : b, hi = a > b ? a : b;
       lo = lo < cc ? lo : cc, hi = hi > cc ? hi : cc;
       qb[t][k] = lo < qc ? lo : qc, qb[t][2 + k] = hi > qc ? hi : qc;
@@ -1965,24 +1976,30 @@ static cf_status overlap_mesh(const cf_mesh *m, size_t ns, size_t per, int *over
     const int *v = &m->tri[3 * t];
     qtri *e = &Q[q];
     e->t = t, e->np = 0;
+    for (int k = 0; k < 4; k++) e->px[k] = e->py[k] = 0, e->k[k] = 3;
     for (int k = 0; k < 2; k++) {
       double a = m->x[2 * v[0] + k], bb = m->x[2 * v[1] + k], cc = m->x[2 * v[2] + k];
       double lo = a < bb ? a : bb, hi = a > bb ? a : bb;
       e->fb[k] = lo < cc ? lo : cc, e->fb[2 + k] = hi > cc ? hi : cc;
     }
-    for (int k = 0; k < 4; k++) x.QB[k][q] = qb[t][k], x.FB[k][q] = e->fb[k];
+    for (int k = 0; k < 4; k++) x.FB[k][q] = e->fb[k];
     /* a vertex off the crease from the first triangle holding it (its other triangles are of the
-     * same piece: the same tests), a crease vertex from each; the centroid as the reference sums it */
-    for (int k = 0; k < 3; k++)
-      if (first[v[k]] == -2 || first[v[k]] == t) {
-        e->k[e->np] = (unsigned char)k;
-        e->pt[e->np][0] = m->x[2 * v[k]], e->pt[e->np][1] = m->x[2 * v[k] + 1];
-        e->np++;
-      }
+     * same piece: the same tests), a crease vertex from each; the centroid */
+    for (int k = 0; k < 3; k++) { /* (written at np, kept by counting it: no branch) */
+      e->k[e->np] = (unsigned char)k;
+      e->px[e->np] = m->x[2 * v[k]], e->py[e->np] = m->x[2 * v[k] + 1];
+      e->np += (first[v[k]] == -2) | (first[v[k]] == t);
+    }
     double c0 = 0, c1 = 0;
-    for (int a = 0; a < 3; a++) c0 += m->x[2 * v[a]] / 3, c1 += m->x[2 * v[a] + 1] / 3;
-    e->k[e->np] = 3, e->pt[e->np][0] = c0, e->pt[e->np][1] = c1, e->np++;
-    for (int k = e->np; k < 4; k++) e->pt[k][0] = e->pt[k][1] = 0, e->k[k] = 3; /* (read, never tested) */
+    for (int a = 0; a < 3; a++) c0 += x3[2 * v[a]], c1 += x3[2 * v[a] + 1];
+    e->k[e->np] = 3, e->px[e->np] = c0, e->py[e->np] = c1, e->np++;
+    /* the leaf kernel's query box: the box of the points tested (inside the triangle's query box) */
+    double lo[2] = {e->px[0], e->py[0]}, hi[2] = {e->px[0], e->py[0]};
+    for (int k = 1; k < e->np; k++) {
+      lo[0] = e->px[k] < lo[0] ? e->px[k] : lo[0], hi[0] = e->px[k] > hi[0] ? e->px[k] : hi[0];
+      lo[1] = e->py[k] < lo[1] ? e->py[k] : lo[1], hi[1] = e->py[k] > hi[1] ? e->py[k] : hi[1];
+    }
+    x.QB[0][q] = lo[0], x.QB[1][q] = lo[1], x.QB[2][q] = hi[0], x.QB[3][q] = hi[1];
   }
   for (int q = nt; q < nt + OLEAF; q++) /* (past the end: empty boxes, never read as pairs) */
     for (int k = 0; k < 4; k++) x.QB[k][q] = x.FB[k][q] = k < 2 ? HUGE_VAL : -HUGE_VAL;
