@@ -2,7 +2,8 @@
  * cf_tstructure_validate and cf_miura_validate against cf_tstructure_validate_reference and
  * cf_miura_validate_reference (the old check, flat-overlap and crossing code, kept in the library
  * under those names), on every structure and vertex of problems/, on their copies varied, and on
- * 10^4 random states of their numeric keys (a fixed seed).  The tolerance is zero throughout: the
+ * 10^4 random states of their numeric keys (a fixed seed), with the AVX versions of the fast tests
+ * and again with their plain versions (cf_avx_set(0)).  The tolerance is zero throughout: the
  * same status, the same message byte for byte and the same checks (cf_tcheck, Theorem 5.1's
  * residual) bit for bit; the public overlap and crossing tests report the same cells and points.
  * The random states are spread over the files so that the whole runs in well under a minute on two
@@ -361,17 +362,26 @@ static void random_states(void)
 int main(int argc, char **argv)
 {
   gsl_set_error_handler_off();
-  /* 6000 of the 10^4 states (the first of each file's share; ~35 s on two idle threads: the
-   * reference costs ~10 ms a structure state); all 10^4 with the argument 10000 (~1 minute);
-   * fewer under valgrind and the sanitizers (their runs are of memory, not of verdicts) */
-  nstates_total = 6000;
+  /* 1600 of the 10^4 states (the first of each file's share; ~13 s on two idle threads: the
+   * reference costs ~10 ms a structure state), then the first 400 of them again with the plain
+   * (not AVX) versions of the fast tests; all 10^4 with the argument 10000 (~1.5 minutes); fewer
+   * under valgrind and the sanitizers (their runs are of memory, not of verdicts) */
+  int total = 1600;
 #if defined(__SANITIZE_ADDRESS__)
-  nstates_total = 1000;
+  total = 1000;
 #endif
-  if (getenv("CF_VALGRIND")) nstates_total = 60;
-  if (argc > 1) nstates_total = atoi(argv[1]);
+  if (getenv("CF_VALGRIND")) total = 60;
+  if (argc > 1) total = atoi(argv[1]);
   find_problems();
+  nstates_total = total;
+  printf("== with AVX where the processor has it (%s)\n", cf_avx() ? "it has" : "it has not");
   problem_files();
   random_states();
+  cf_avx_set(0);
+  nstates_total = total / 4 > 20 ? total / 4 : total;
+  printf("== the plain versions\n");
+  problem_files();
+  random_states();
+  cf_avx_set(1);
   return check_summary();
 }

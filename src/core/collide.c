@@ -723,6 +723,20 @@ cf_status cf_bvh_leaf_pairs(const cf_bvh *b, cf_bvh_leaf_fn fn, void *ctx)
  * grid of cells), lowest triangles first: of all crossing pairs this one reports the same, by that
  * key and the triangles' numbers.  Non-finite coordinates take the reference. */
 
+/* off only in tests (cf_avx_set), set before any thread reads it */
+static int avx_off;
+
+void cf_avx_set(int on) { avx_off = !on; }
+
+int cf_avx(void)
+{
+#if defined(CF_HAVE_AVX)
+  return !avx_off && __builtin_cpu_supports("avx");
+#else
+  return 0;
+#endif
+}
+
 int cf_all_finite(const double *a, size_t n)
 {
   /* x - x is 0 for a finite x and NaN otherwise: one sum, no branch an element */
@@ -1001,16 +1015,21 @@ cf_status cf_mesh_self_cross(const cf_mesh *m, const int *patch, double tol, dou
     free(tbox);
     return st;
   }
-  for (int q = 0; q < nt + LEAF; q++) {
-    /* (past the end: empty boxes, never read as pairs) */
-    int t = q < nt ? b.order[q] : -1;
-    for (int k = 0; k < 6; k++) L.S[k][q] = t >= 0 ? tbox[t][k] : k < 3 ? HUGE_VAL : -HUGE_VAL;
-    for (int k = 0; k < 4; k++) L.F[k][q] = t >= 0 ? fbox[t][k] : k < 2 ? HUGE_VAL : -HUGE_VAL;
-    L.D[q] = t >= 0 && flat_degenerate(m, &m->tri[3 * t]);
+  for (int q = 0; q < nt; q++) {
+    int t = b.order[q];
+    const double *tb = tbox[t], *fb = fbox[t];
+    L.S[0][q] = tb[0], L.S[1][q] = tb[1], L.S[2][q] = tb[2], L.S[3][q] = tb[3], L.S[4][q] = tb[4], L.S[5][q] = tb[5];
+    L.F[0][q] = fb[0], L.F[1][q] = fb[1], L.F[2][q] = fb[2], L.F[3][q] = fb[3];
+    L.D[q] = flat_degenerate(m, &m->tri[3 * t]);
+  }
+  for (int q = nt; q < nt + LEAF; q++) { /* (past the end: empty boxes, never read as pairs) */
+    for (int k = 0; k < 6; k++) L.S[k][q] = k < 3 ? HUGE_VAL : -HUGE_VAL;
+    for (int k = 0; k < 4; k++) L.F[k][q] = k < 2 ? HUGE_VAL : -HUGE_VAL;
+    L.D[q] = 0;
   }
   L.pairs = leaf_pairs3_plain;
 #if defined(CF_HAVE_AVX)
-  if (__builtin_cpu_supports("avx")) L.pairs = leaf_pairs3_avx;
+  if (cf_avx()) L.pairs = leaf_pairs3_avx;
 #endif
   cross_ctx x = {m, &b, &L, (const double(*)[6])tbox, fbox, lo, size, 0, tol2, near, 0, 0, 0, 0};
   st = cf_bvh_leaf_pairs(&b, cross_leaves, &x);

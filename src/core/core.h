@@ -76,6 +76,10 @@ void cf_heap_reserve(size_t bytes);
 #if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
 #define CF_HAVE_AVX 1
 #endif
+/* collide.c: the AVX versions are taken (built with them, the processor has AVX, and not turned
+ * off); cf_avx_set(0) turns them off, for the tests of the plain versions (before any thread) */
+int cf_avx(void);
+void cf_avx_set(int on);
 /* collide.c: a bounding-volume hierarchy over a mesh's triangles, with boxes box[2 dim t ..] (lo[dim],
  * then hi[dim]) and patches patch[t]: each node's items order[first .. first + count - 1] (contiguous),
  * their box (box[2 dim node ..], as the items'), and their patch when they share one (else -1); a

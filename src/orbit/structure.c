@@ -592,7 +592,7 @@ static void chords_plain(const double *Y0, const double *Y1, const double *X0, c
 void cf_chord_row(const double *Y0, const double *Y1, const double *X0, const double *X1, int off, int n, double *out)
 {
 #if defined(CF_HAVE_AVX)
-  if (__builtin_cpu_supports("avx")) {
+  if (cf_avx()) {
     chords_avx(Y0, Y1, X0, X1, off, n, out);
     return;
   }
@@ -779,8 +779,8 @@ cf_status cf_tstructure_check(const cf_tcell *c, int copies, cf_tcheck *r)
   double iso = 0;
   chord_fn chords = chords_plain;
 #if defined(CF_HAVE_AVX)
-  if (__builtin_cpu_supports("avx")) chords = chords_avx;
-  double *U = c->n > 2 && __builtin_cpu_supports("avx") ? malloc(2 * c->n * sizeof *U) : NULL;
+  if (cf_avx()) chords = chords_avx;
+  double *U = c->n > 2 && cf_avx() ? malloc(2 * c->n * sizeof *U) : NULL;
   if (U) {
     double L = -INFINITY;
     for (int tile = 0; tile < 2; tile++) iso_bounds_avx(c, tile, &U[tile * c->n], &L);
@@ -2005,7 +2005,7 @@ static cf_status overlap_mesh(const cf_mesh *m, size_t ns, size_t per, int *over
     for (int k = 0; k < 4; k++) x.QB[k][q] = x.FB[k][q] = k < 2 ? HUGE_VAL : -HUGE_VAL;
   x.pairs = opairs_plain;
 #if defined(CF_HAVE_AVX)
-  if (__builtin_cpu_supports("avx")) x.pairs = opairs_avx;
+  if (cf_avx()) x.pairs = opairs_avx;
 #endif
   st = cf_bvh_leaf_pairs(&b, overlap_leaves, &x);
   if (st == CF_OK && x.found) {
