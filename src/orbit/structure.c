@@ -549,17 +549,25 @@ static cf_status check_rest(const cf_tcell *c, int copies, cf_tcheck *r)
  * for bit in each of the three versions (AVX, SSE2, plain) */
 #if defined(CF_HAVE_AVX)
 #include <immintrin.h>
+/* the squared folded and flat lengths of the chords j..j+3 (the plain formula's sums, in order) */
+__attribute__((target("avx"))) static inline void chord_sq4(const double *Y0, const double *Y1, const double *X0,
+                                                           const double *X1, int j, int off, __m256d *qy, __m256d *qx)
+{
+  __m256d dy0 = _mm256_sub_pd(_mm256_loadu_pd(&Y1[j + off]), _mm256_loadu_pd(&Y0[j]));
+  __m256d dy1 = _mm256_sub_pd(_mm256_loadu_pd(&Y1[RW + j + off]), _mm256_loadu_pd(&Y0[RW + j]));
+  __m256d dy2 = _mm256_sub_pd(_mm256_loadu_pd(&Y1[2 * RW + j + off]), _mm256_loadu_pd(&Y0[2 * RW + j]));
+  __m256d dx0 = _mm256_sub_pd(_mm256_loadu_pd(&X1[j + off]), _mm256_loadu_pd(&X0[j]));
+  __m256d dx1 = _mm256_sub_pd(_mm256_loadu_pd(&X1[RW + j + off]), _mm256_loadu_pd(&X0[RW + j]));
+  *qy = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dy0, dy0), _mm256_mul_pd(dy1, dy1)), _mm256_mul_pd(dy2, dy2));
+  *qx = _mm256_add_pd(_mm256_mul_pd(dx0, dx0), _mm256_mul_pd(dx1, dx1));
+}
+
 __attribute__((target("avx"))) static void chords_avx(const double *Y0, const double *Y1, const double *X0,
                                                       const double *X1, int off, int n, double *out)
 {
   for (int j = 0; j < n; j += 4) {
-    __m256d dy0 = _mm256_sub_pd(_mm256_loadu_pd(&Y1[j + off]), _mm256_loadu_pd(&Y0[j]));
-    __m256d dy1 = _mm256_sub_pd(_mm256_loadu_pd(&Y1[RW + j + off]), _mm256_loadu_pd(&Y0[RW + j]));
-    __m256d dy2 = _mm256_sub_pd(_mm256_loadu_pd(&Y1[2 * RW + j + off]), _mm256_loadu_pd(&Y0[2 * RW + j]));
-    __m256d dx0 = _mm256_sub_pd(_mm256_loadu_pd(&X1[j + off]), _mm256_loadu_pd(&X0[j]));
-    __m256d dx1 = _mm256_sub_pd(_mm256_loadu_pd(&X1[RW + j + off]), _mm256_loadu_pd(&X0[RW + j]));
-    __m256d qy = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dy0, dy0), _mm256_mul_pd(dy1, dy1)), _mm256_mul_pd(dy2, dy2));
-    __m256d qx = _mm256_add_pd(_mm256_mul_pd(dx0, dx0), _mm256_mul_pd(dx1, dx1));
+    __m256d qy, qx;
+    chord_sq4(Y0, Y1, X0, X1, j, off, &qy, &qx);
     __m256d ly = _mm256_sqrt_pd(qy), lx = _mm256_sqrt_pd(qx);
     _mm256_storeu_pd(&out[j], _mm256_div_pd(_mm256_sub_pd(ly, lx), ly));
   }
@@ -614,6 +622,18 @@ static inline double row_terms(double iso, const double *ha0, const double *ha1,
   return iso;
 }
 
+/* the window moves to ruling k: its slots r[0..2] hold rulings k - 1, k, k + 1 (k + 1 loaded), and
+ * the one-step chords of k - 1 -> k (ha, hd: two rows of RW and of hn) become the older ones */
+static void roll_rows(const cf_tcell *c, size_t k, int tile, double (*Y)[3 * RW], double (*X)[2 * RW], int r[3], double *ha,
+                      double *hd, size_t hn)
+{
+  int rt = r[0];
+  r[0] = r[1], r[1] = r[2], r[2] = rt;
+  load_row(c, k + 1, tile, Y[r[2]], X[r[2]]);
+  memcpy(ha, ha + RW, RW * sizeof *ha);
+  memcpy(hd, hd + hn, hn * sizeof *hd);
+}
+
 /* every ruling of a tile: the points of rulings k - 1, k, k + 1 at the fractions j/8 roll through a
  * window of three rows, and each chord of one step is computed once (it serves the grid points at
  * both its ends) */
@@ -625,13 +645,10 @@ static double iso_rows(const cf_tcell *c, int tile, chord_fn chords, double iso)
   for (int a = 0; a < 2; a++) load_row(c, (size_t)a, tile, Y[a + 1], X[a + 1]);
   chords(Y[1], Y[2], X[1], X[2], 0, 12, ha[1]);
   chords(Y[1], Y[2], X[1], X[2], 1, 8, hd[1]);
-  int r0 = 0, r1 = 1, r2 = 2; /* rulings -1 (none), 0, 1 */
+  int r[3] = {0, 1, 2}; /* rulings -1 (none), 0, 1 */
   for (size_t k = 1; k + 1 < c->n; k++) {
-    int rt = r0;
-    r0 = r1, r1 = r2, r2 = rt;
-    load_row(c, k + 1, tile, Y[r2], X[r2]);
-    memcpy(ha[0], ha[1], sizeof ha[0]);
-    memcpy(hd[0], hd[1], sizeof hd[0]);
+    roll_rows(c, k, tile, Y, X, r, ha[0], hd[0], RW);
+    int r0 = r[0], r1 = r[1], r2 = r[2];
     chords(Y[r1], Y[r2], X[r1], X[r2], 0, 12, ha[1]);
     chords(Y[r1], Y[r2], X[r1], X[r2], 1, 8, hd[1]);
     chords(Y[r0], Y[r2], X[r0], X[r2], 0, 12, a2);
@@ -670,13 +687,8 @@ static double iso_row(const cf_tcell *c, int tile, size_t k, chord_fn chords, do
 __attribute__((target("avx"))) static inline __m256d chord_bound4(const double *Y0, const double *Y1, const double *X0,
                                                                  const double *X1, int j, int off, __m256d *bad)
 {
-  __m256d dy0 = _mm256_sub_pd(_mm256_loadu_pd(&Y1[j + off]), _mm256_loadu_pd(&Y0[j]));
-  __m256d dy1 = _mm256_sub_pd(_mm256_loadu_pd(&Y1[RW + j + off]), _mm256_loadu_pd(&Y0[RW + j]));
-  __m256d dy2 = _mm256_sub_pd(_mm256_loadu_pd(&Y1[2 * RW + j + off]), _mm256_loadu_pd(&Y0[2 * RW + j]));
-  __m256d dx0 = _mm256_sub_pd(_mm256_loadu_pd(&X1[j + off]), _mm256_loadu_pd(&X0[j]));
-  __m256d dx1 = _mm256_sub_pd(_mm256_loadu_pd(&X1[RW + j + off]), _mm256_loadu_pd(&X0[RW + j]));
-  __m256d qy = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dy0, dy0), _mm256_mul_pd(dy1, dy1)), _mm256_mul_pd(dy2, dy2));
-  __m256d qx = _mm256_add_pd(_mm256_mul_pd(dx0, dx0), _mm256_mul_pd(dx1, dx1));
+  __m256d qy, qx;
+  chord_sq4(Y0, Y1, X0, X1, j, off, &qy, &qx);
   __m256d q = _mm256_div_pd(_mm256_sub_pd(qy, qx), qy);
   /* out of range: |q| > 2^-14 or unordered (qy = 0 or not finite make q so) */
   __m256d aq = _mm256_andnot_pd(_mm256_set1_pd(-0.0), q);
@@ -708,14 +720,11 @@ __attribute__((target("avx"))) static void iso_bounds_avx(const cf_tcell *c, int
   int bad1 = step_bounds(Y[1], Y[2], X[1], X[2], ha[1], hd[1]), bad0;
   const __m256d sign = _mm256_set1_pd(-0.0), two = _mm256_set1_pd(2.0);
   const __m256d keep3 = _mm256_castsi256_pd(_mm256_set_epi64x(0, -1, -1, -1)); /* lane 7 of the diagonals: none */
-  int r0 = 0, r1 = 1, r2 = 2;
+  int r[3] = {0, 1, 2};
   double lo = *L;
   for (size_t k = 1; k + 1 < c->n; k++) {
-    int rt = r0;
-    r0 = r1, r1 = r2, r2 = rt;
-    load_row(c, k + 1, tile, Y[r2], X[r2]);
-    memcpy(ha[0], ha[1], sizeof ha[0]);
-    memcpy(hd[0], hd[1], sizeof hd[0]);
+    roll_rows(c, k, tile, Y, X, r, ha[0], hd[0], RW + 4);
+    int r0 = r[0], r1 = r[1], r2 = r[2];
     bad0 = bad1;
     bad1 = step_bounds(Y[r1], Y[r2], X[r1], X[r2], ha[1], hd[1]);
     __m256d bad = _mm256_setzero_pd();
