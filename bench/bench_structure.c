@@ -3,7 +3,11 @@
  * problem file:  file  kind  build_ms  check_ms  mesh_ms  validate_ms  energy  abserr (validate: all of
  * energy's checks, the flat overlaps and the crossings in space)
  * Each timing is the median of `reps` runs.  Then paths over two keys of the Miura vertex (grid
- * 21 and 41, one and two threads): seconds, states computed, states per second.  Run: make bench DIR=problems (never a timed test). */
+ * 21 and 41, one and two threads): seconds, states computed, states per second.  Run: make bench DIR=problems (never a timed test).
+ * validate_ms measured (docs/SPEED.md, issue #21; 2-core x86_64 VM, Debian 12, gcc 12, Release, the
+ * host busy; median of three runs): translation 1.26, buckled-cylinder 2.52, helical 1.56, conformal
+ * 1.02, buckled-cone 3.18, rotation 1.18, rotation-cone 1.11, rotation-rings 2.98, miura-vertex 0.75,
+ * miura-loops 0.54, miura-sheet 0.53, miura-cell 1.83, miura-tube 1.98 ms. */
 #define _POSIX_C_SOURCE 200809L
 #include "curvefold.h"
 
