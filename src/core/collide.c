@@ -6,8 +6,10 @@
  * tiles meet by construction. */
 #include "core/core.h"
 
-#include <float.h>
 #include <math.h>
+#if defined(CF_HAVE_AVX)
+#include <immintrin.h>
+#endif
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -444,16 +446,6 @@ void cf_bvh_clear(cf_bvh *b)
   memset(b, 0, sizeof *b);
 }
 
-typedef struct {
-  cf_bvh *b;
-  const double *box;  /* the items' boxes */
-  const int *patch;
-  const int *runs;    /* the positions in order where a patch's run starts, ascending, then n */
-  int nruns, leaf;
-  float (*cen)[3], (*cen2)[3]; /* per position in order: the item's box centre (a heuristic only) */
-  int *order2;                 /* room for a partition */
-} bvh_ctx;
-
 /* node id over items lo..hi-1: the parent of l and r, their boxes merged (the node array does not
  * move: it is allocated for every node beforehand) */
 static int bvh_join(cf_bvh *b, int id, int l, int r, int lo, int hi)
@@ -471,142 +463,254 @@ static int bvh_join(cf_bvh *b, int id, int l, int r, int lo, int hi)
   return id;
 }
 
-static int bvh_node(bvh_ctx *x, int lo, int hi, const float *bl_in, const float *bh_in)
+/* ---------------------------------------------------------------- a hierarchy over a mesh's grids */
+/* A hierarchy in O(n), from what a mesh's order tells: the triangles of one patch come
+ * as a grid of quads (two triangles a quad, row-major; a loop vertex's first row a fan of one a
+ * quad), so a node of a patch is a range of rows and columns, halved along the one whose quads lie
+ * further apart (the items' box centres at its ends), with no sorting; the patches above it are
+ * split at the median of their boxes' centres along the widest spread.  Any grouping gives the
+ * same pairs to a traversal (a node's box holds its items'); this one only makes it a good one. */
+typedef struct {
+  int first, count, rows, cols, kind; /* kind 0: two triangles a quad; 1: the first row a fan; 2: one a row */
+  int patch;
+  double cen[3]; /* its boxes' centre */
+  double sp[2];  /* the squared spacing of its rows and of its columns (box centres, x 2) */
+} grid_piece;
+
+typedef struct {
+  cf_bvh *b;
+  const double *box;
+  grid_piece *pc;
+  int dim, leaf, npos;
+} grid_ctx;
+
+/* the triangles of quad (i, j) of a piece: their number (1 or 2), the first in *t */
+static inline int quad_tris(const grid_piece *p, int i, int j, int *t)
+{
+  if (p->kind == 2) return *t = p->first + i, 1;
+  if (p->kind == 1) {
+    if (i == 0) return *t = p->first + j, 1;
+    return *t = p->first + p->cols + 2 * ((i - 1) * p->cols + j), 2;
+  }
+  return *t = p->first + 2 * (i * p->cols + j), 2;
+}
+
+static inline int range_tris(const grid_piece *p, int i0, int i1, int j0, int j1)
+{
+  int n = (i1 - i0) * (j1 - j0);
+  if (p->kind == 2) return n;
+  return 2 * n - (p->kind == 1 && i0 == 0 ? j1 - j0 : 0);
+}
+
+/* squared distance of the box centres of two items (x 2: a heuristic only; not a number: 0) */
+static double centre_d2(const double *box, int dim, int t, int u)
+{
+  const double *a = &box[2 * (size_t)dim * (size_t)t], *c = &box[2 * (size_t)dim * (size_t)u];
+  double d2 = 0;
+  for (int i = 0; i < dim; i++) {
+    double d = (a[i] + a[dim + i]) - (c[i] + c[dim + i]);
+    d2 += d * d;
+  }
+  return d2 == d2 ? d2 : 0;
+}
+
+static int grid_node(grid_ctx *x, const grid_piece *p, int i0, int i1, int j0, int j1)
 {
   cf_bvh *b = x->b;
   int d = b->dim, id = b->nnode++;
   cf_bvh_node *nd = &b->node[id];
+  if (range_tris(p, i0, i1, j0, j1) > x->leaf && (i1 - i0 > 1 || j1 - j0 > 1)) {
+    /* halve the direction in which the node spans more: rows times the piece's row spacing against
+     * columns times its column spacing */
+    double ni = (double)(i1 - i0), nj = (double)(j1 - j0);
+    int l, r;
+    if (j1 - j0 == 1 || (i1 - i0 > 1 && !(nj * nj * p->sp[1] > ni * ni * p->sp[0]))) {
+      int im = (i0 + i1) / 2;
+      l = grid_node(x, p, i0, im, j0, j1), r = grid_node(x, p, im, i1, j0, j1);
+    } else {
+      int jm = (j0 + j1) / 2;
+      l = grid_node(x, p, i0, i1, j0, jm), r = grid_node(x, p, i0, i1, jm, j1);
+    }
+    int first = b->node[l].first, hi = b->node[r].first + b->node[r].count;
+    return bvh_join(b, id, l, r, first, hi);
+  }
+  /* a leaf: its quads' triangles in order */
+  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+  nd->left = nd->right = -1, nd->first = x->npos, nd->patch = p->patch;
+  for (int i = i0; i < i1; i++)
+    for (int j = j0; j < j1; j++) {
+      int t, k = quad_tris(p, i, j, &t);
+      for (int q = t; q < t + k; q++) {
+        b->order[x->npos++] = q;
+        const double *ib = &x->box[2 * d * (size_t)q];
+        /* (in registers, no branches: their outcome is hard to predict) */
+        if (d == 3)
+          for (int a = 0; a < 3; a++) lo[a] = ib[a] < lo[a] ? ib[a] : lo[a], hi[a] = ib[3 + a] > hi[a] ? ib[3 + a] : hi[a];
+        else
+          for (int a = 0; a < d; a++) lo[a] = ib[a] < lo[a] ? ib[a] : lo[a], hi[a] = ib[d + a] > hi[a] ? ib[d + a] : hi[a];
+      }
+    }
   double *bx = &b->box[2 * d * (size_t)id];
-  int p0 = x->patch[b->order[lo]], p1 = x->patch[b->order[hi - 1]];
-  if (p0 == p1 && hi - lo <= x->leaf) {
-    nd->left = nd->right = -1, nd->first = lo, nd->count = hi - lo, nd->patch = p0;
-    for (int i = 0; i < d; i++) bx[i] = INFINITY, bx[d + i] = -INFINITY;
-    for (int q = lo; q < hi; q++) {
-      const double *ib = &x->box[2 * d * (size_t)b->order[q]];
-      for (int i = 0; i < d; i++) {
-        if (ib[i] < bx[i]) bx[i] = ib[i];
-        if (ib[d + i] > bx[d + i]) bx[d + i] = ib[d + i];
-      }
-    }
-    return id;
-  }
-  int mid = lo + (hi - lo) / 2;
-  if (p0 == p1 && hi - lo > 8 * x->leaf) {
-    /* one patch, many items: split at the middle of the centres along their widest spread, the
-     * items keeping their order on each side (a mesh's neighbours: small ranges are halved) */
-    float cl[3] = {INFINITY, INFINITY, INFINITY}, ch[3] = {-INFINITY, -INFINITY, -INFINITY};
-    int dd = d < 3 ? d : 3;
-    if (bl_in) /* the parent's bounds, cut (a k-d split: no pass over the items) */
-      memcpy(cl, bl_in, sizeof cl), memcpy(ch, bh_in, sizeof ch);
-    else
-      for (int q = lo; q < hi; q++)
-        for (int i = 0; i < dd; i++) {
-          float cc = x->cen[q][i];
-          cl[i] = cc < cl[i] ? cc : cl[i], ch[i] = cc > ch[i] ? cc : ch[i];
-        }
-    int ax = 0;
-    for (int i = 1; i < dd; i++)
-      if (ch[i] - cl[i] > ch[ax] - cl[ax]) ax = i;
-    float cut = 0.5f * (cl[ax] + ch[ax]);
-    int nl = 0, nrr = 0;
-    for (int q = lo; q < hi; q++)
-      if (x->cen[q][ax] < cut) {
-        b->order[lo + nl] = b->order[q];
-        memcpy(x->cen[lo + nl], x->cen[q], sizeof x->cen[q]);
-        nl++;
-      } else {
-        x->order2[nrr] = b->order[q];
-        memcpy(x->cen2[nrr], x->cen[q], sizeof x->cen[q]);
-        nrr++;
-      }
-    memcpy(&b->order[lo + nl], x->order2, (size_t)nrr * sizeof *x->order2);
-    memcpy(x->cen[lo + nl], x->cen2, (size_t)nrr * sizeof *x->cen2);
-    if (nl > 0 && nrr > 0) {
-      mid = lo + nl;
-      float lh[3], rl[3];
-      memcpy(lh, ch, sizeof lh), memcpy(rl, cl, sizeof rl);
-      lh[ax] = cut, rl[ax] = cut;
-      int l = bvh_node(x, lo, mid, cl, lh), r = bvh_node(x, mid, hi, rl, ch);
-      return bvh_join(b, id, l, r, lo, hi);
-    }
-  }
-  if (p0 != p1) {
-    /* split at the start of a patch's run nearest the middle: the nodes below are of one patch
-     * soon, and a pair within one patch is never tested */
-    int a = 0, c = x->nruns;
-    while (a < c) {
-      int m = (a + c) / 2;
-      if (x->runs[m] < mid) a = m + 1;
-      else c = m;
-    }
-    int best = -1;
-    if (a < x->nruns && x->runs[a] > lo && x->runs[a] < hi) best = x->runs[a];
-    if (a > 0 && x->runs[a - 1] > lo && x->runs[a - 1] < hi && (best < 0 || mid - x->runs[a - 1] < best - mid))
-      best = x->runs[a - 1];
-    if (best > 0) mid = best;
-  }
-  int l = bvh_node(x, lo, mid, NULL, NULL), r = bvh_node(x, mid, hi, NULL, NULL);
-  return bvh_join(b, id, l, r, lo, hi);
+  for (int a = 0; a < d; a++) bx[a] = lo[a], bx[d + a] = hi[a];
+  nd->count = x->npos - nd->first;
+  return id;
 }
 
-static int cmp_patch_item(const void *a, const void *b)
+/* pieces lo..hi-1 (by their numbers in ids), split at the median of the centres along their widest
+ * spread (a quickselect) */
+static int pieces_node(grid_ctx *x, int *ids, int lo, int hi)
 {
-  const int *p = a, *q = b;
-  if (p[0] != q[0]) return p[0] < q[0] ? -1 : 1;
-  return (p[1] > q[1]) - (p[1] < q[1]);
+  if (hi - lo == 1) {
+    const grid_piece *p = &x->pc[ids[lo]];
+    return grid_node(x, p, 0, p->rows, 0, p->cols);
+  }
+  int id = x->b->nnode++, dd = x->dim < 3 ? x->dim : 3, ax = 0;
+  double cl[3] = {INFINITY, INFINITY, INFINITY}, ch[3] = {-INFINITY, -INFINITY, -INFINITY};
+  for (int q = lo; q < hi; q++)
+    for (int i = 0; i < dd; i++) {
+      double c = x->pc[ids[q]].cen[i];
+      cl[i] = c < cl[i] ? c : cl[i], ch[i] = c > ch[i] ? c : ch[i];
+    }
+  for (int i = 1; i < dd; i++)
+    if (ch[i] - cl[i] > ch[ax] - cl[ax]) ax = i;
+  int mid = lo + (hi - lo) / 2, a = lo, c = hi - 1;
+  while (a < c) { /* Hoare's selection: ids[mid] in its place, none after it below it, none before above */
+    double pv = x->pc[ids[(a + c) / 2]].cen[ax];
+    int i = a, j = c;
+    while (i <= j) {
+      while (x->pc[ids[i]].cen[ax] < pv) i++;
+      while (x->pc[ids[j]].cen[ax] > pv) j--;
+      if (i <= j) {
+        int t = ids[i];
+        ids[i] = ids[j], ids[j] = t;
+        i++, j--;
+      }
+    }
+    if (mid <= j) c = j;
+    else if (mid >= i) a = i;
+    else break;
+  }
+  int l = pieces_node(x, ids, lo, mid), r = pieces_node(x, ids, mid, hi);
+  /* the leaves take their positions in order as they are made: a node's items are contiguous */
+  return bvh_join(x->b, id, l, r, x->b->node[l].first, x->b->node[r].first + x->b->node[r].count);
 }
 
-cf_status cf_bvh_build(cf_bvh *b, int n, int dim, const double *box, const int *patch, int leaf)
+cf_status cf_bvh_build_mesh(cf_bvh *b, const cf_mesh *m, const int *patch, int dim, const double *box, int leaf)
 {
   memset(b, 0, sizeof *b);
-  if (n < 1 || dim < 1 || leaf < 1) return CF_EINVAL;
+  int n = (int)m->nt;
+  if (n < 1 || dim < 1 || dim > 3 || leaf < 2 || m->nt > (size_t)(INT32_MAX / 4)) return CF_EINVAL;
   b->dim = dim;
-  /* the items by patch, each patch's in their order (the meshes' patches come sorted already) */
-  int sorted = 1, nr = 0;
-  for (int i = 1; i < n && sorted; i++) sorted = patch[i - 1] <= patch[i], nr += patch[i - 1] != patch[i];
-  int (*pi)[2] = NULL;
-  if (!sorted) {
-    if (!(pi = malloc((size_t)n * sizeof *pi))) return CF_ENOMEM;
-    for (int i = 0; i < n; i++) pi[i][0] = patch[i], pi[i][1] = i;
-    qsort(pi, (size_t)n, sizeof *pi, cmp_patch_item);
-    nr = 0;
-    for (int i = 1; i < n; i++) nr += pi[i - 1][0] != pi[i][0];
-  }
-  /* at most n leaves, 2 n - 1 nodes (the pages of the nodes not built are not touched).  One block
-   * (node boxes, nodes, order, run starts, centres): a validation's allocations stay few */
+  int np = 1;
+  for (int t = 1; t < n; t++) np += patch[t] != patch[t - 1];
   size_t nnode = 2 * (size_t)n;
-  char *mem = malloc(nnode * 2 * (size_t)dim * sizeof(double) + nnode * sizeof(cf_bvh_node) + ((size_t)n + (size_t)nr + 1) * sizeof(int) +
-                     (size_t)n * (6 * sizeof(float) + sizeof(int)));
-  if (!mem) {
-    free(pi);
-    return CF_ENOMEM;
-  }
+  char *mem = malloc(nnode * 2 * (size_t)dim * sizeof(double) + nnode * sizeof(cf_bvh_node) + (size_t)n * sizeof(int) +
+                     (size_t)np * (sizeof(grid_piece) + sizeof(int)));
+  if (!mem) return CF_ENOMEM;
   b->box = (double *)mem;
   b->node = (cf_bvh_node *)(mem + nnode * 2 * (size_t)dim * sizeof(double));
   b->order = (int *)(b->node + nnode);
-  int *runs = b->order + n;
-  if (sorted)
-    for (int i = 0; i < n; i++) b->order[i] = i;
-  else
-    for (int i = 0; i < n; i++) b->order[i] = pi[i][1];
-  free(pi);
-  int q = 0;
-  for (int i = 1; i < n; i++)
-    if (patch[b->order[i]] != patch[b->order[i - 1]]) runs[q++] = i;
-  runs[nr] = n;
-  /* per position: the item's box centre (x 2, as floats: a heuristic only), and room to partition */
-  float (*cen)[3] = (float (*)[3])(runs + nr + 1), (*cen2)[3] = cen + n;
-  int *order2 = (int *)(cen2 + n);
-  for (int i = 0; i < n; i++) {
-    const double *ib = &box[2 * (size_t)dim * (size_t)b->order[i]];
-    for (int a = 0; a < 3; a++) {
-      double cc = a < dim ? ib[a] + ib[dim + a] : 0.0; /* as a float within its range (a heuristic) */
-      const double big = (double)FLT_MAX;
-      cen[i][a] = cc < big ? (cc > -big ? (float)cc : -FLT_MAX) : cc == cc ? FLT_MAX : 0.0f;
+  grid_piece *pc = (grid_piece *)(b->order + n);
+  int *ids = (int *)(pc + np);
+  /* the runs of one patch, each a grid when its length is that of the mesh's layout or block */
+  int k = 0;
+  for (int t = 0; t < n; k++) {
+    int u = t;
+    while (u < n && patch[u] == patch[t]) u++;
+    grid_piece *p = &pc[k];
+    long L = u - t, R = 0, C = 0;
+    p->first = t, p->count = (int)L, p->patch = patch[t], p->kind = 2, p->rows = (int)L, p->cols = 1;
+    if (m->nblock) {
+      size_t bl = (size_t)patch[t];
+      if (bl < m->nblock) R = (long)m->blk[3 * bl + 1] - 1, C = (long)m->blk[3 * bl + 2] - 1;
+    } else
+      R = (long)m->ns, C = (long)m->nv;
+    if (R > 0 && C > 0 && L == 2 * R * C) p->kind = 0, p->rows = (int)R, p->cols = (int)C;
+    else if (R > 1 && C > 0 && L == (2 * R - 1) * C) p->kind = 1, p->rows = (int)R, p->cols = (int)C;
+    for (int i = 0; i < 3; i++) p->cen[i] = 0;
+    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    int dd = dim < 3 ? dim : 3;
+    for (int q = t; q < u; q++)
+      for (int i = 0; i < dd; i++) {
+        const double *ib = &box[2 * (size_t)dim * (size_t)q];
+        lo[i] = ib[i] < lo[i] ? ib[i] : lo[i], hi[i] = ib[dim + i] > hi[i] ? ib[dim + i] : hi[i];
+      }
+    for (int i = 0; i < dd; i++) {
+      double c = 0.5 * lo[i] + 0.5 * hi[i];
+      p->cen[i] = c == c ? c : 0; /* (a heuristic: a NaN centre sorts as 0) */
+    }
+    ids[k] = k;
+    t = u;
+    /* the spacing: along the middle column and along the middle row, end to end */
+    p->sp[0] = p->sp[1] = 0;
+    if (p->rows > 1) {
+      int ta, tb;
+      quad_tris(p, p->rows > 2 ? 1 : 0, p->cols / 2, &ta), quad_tris(p, p->rows - 1, p->cols / 2, &tb);
+      p->sp[0] = centre_d2(box, dim, ta, tb) / ((double)(p->rows - 1 - (p->rows > 2)) * (p->rows - 1 - (p->rows > 2)));
+    }
+    if (p->cols > 1) {
+      int ta, tb;
+      quad_tris(p, p->rows / 2, 0, &ta), quad_tris(p, p->rows / 2, p->cols - 1, &tb);
+      p->sp[1] = centre_d2(box, dim, ta, tb) / ((double)(p->cols - 1) * (p->cols - 1));
     }
   }
-  bvh_ctx x = {b, box, patch, runs, nr, leaf, cen, cen2, order2};
-  bvh_node(&x, 0, n, NULL, NULL);
+  grid_ctx x = {b, box, pc, dim, leaf, 0};
+  pieces_node(&x, ids, 0, np);
+  return CF_OK;
+}
+
+/* every pair of leaves of different patches whose boxes meet, each once, to fn (a dual descent
+ * from the root, the node of more items split first; a node of one patch is not paired with
+ * itself) */
+static inline int node_boxes_apart(const double *p, const double *q, int d)
+{
+  /* all comparisons, no branches (the outcome is hard to predict) */
+  if (d == 3) return (p[0] > q[3]) | (q[0] > p[3]) | (p[1] > q[4]) | (q[1] > p[4]) | (p[2] > q[5]) | (q[2] > p[5]);
+  int apart = 0;
+  for (int i = 0; i < d; i++) apart |= (p[i] > q[d + i]) | (q[i] > p[d + i]);
+  return apart;
+}
+
+cf_status cf_bvh_leaf_pairs(const cf_bvh *b, cf_bvh_leaf_fn fn, void *ctx)
+{
+  size_t cap = 1024, top = 0;
+  int (*stack)[2] = malloc(cap * sizeof *stack), d = b->dim;
+  if (!stack) return CF_ENOMEM;
+  stack[top][0] = 0, stack[top][1] = 0, top++;
+  while (top > 0) {
+    top--;
+    int a = stack[top][0], c = stack[top][1];
+    if (top + 3 > cap) {
+      int (*ns)[2] = realloc(stack, 2 * cap * sizeof *ns);
+      if (!ns) {
+        free(stack);
+        return CF_ENOMEM;
+      }
+      stack = ns, cap *= 2;
+    }
+    const cf_bvh_node *na = &b->node[a], *nc = &b->node[c];
+    if (a == c) {
+      if (na->patch >= 0 || na->left < 0) continue; /* one patch: no pair to test */
+      stack[top][0] = na->left, stack[top][1] = na->left, top++;
+      stack[top][0] = na->right, stack[top][1] = na->right, top++;
+      stack[top][0] = na->left, stack[top][1] = na->right, top++;
+      continue;
+    }
+    if (na->patch >= 0 && na->patch == nc->patch) continue;
+    if (node_boxes_apart(&b->box[2 * d * (size_t)a], &b->box[2 * d * (size_t)c], d)) continue;
+    if (na->left >= 0 && (nc->left < 0 || na->count >= nc->count)) {
+      stack[top][0] = na->left, stack[top][1] = c, top++;
+      stack[top][0] = na->right, stack[top][1] = c, top++;
+      continue;
+    }
+    if (nc->left >= 0) {
+      stack[top][0] = a, stack[top][1] = nc->left, top++;
+      stack[top][0] = a, stack[top][1] = nc->right, top++;
+      continue;
+    }
+    fn(ctx, a, c);
+  }
+  free(stack);
   return CF_OK;
 }
 
@@ -618,21 +722,29 @@ cf_status cf_bvh_build(cf_bvh *b, int n, int dim, const double *box, const int *
  * crossing pair of its first cell in key order (the lowest cell of the pair's common boxes, in its
  * grid of cells), lowest triangles first: of all crossing pairs this one reports the same, by that
  * key and the triangles' numbers.  Non-finite coordinates take the reference. */
-static inline int box3_apart(const double *p, const double *q)
+
+/* off only in tests (cf_avx_set), set before any thread reads it */
+static int avx_off;
+
+void cf_avx_set(int on) { avx_off = !on; }
+
+int cf_avx(void)
 {
-  /* all six comparisons, no branches (the outcome is hard to predict) */
-  return (p[0] > q[3]) | (q[0] > p[3]) | (p[1] > q[4]) | (q[1] > p[4]) | (p[2] > q[5]) | (q[2] > p[5]);
+#if defined(CF_HAVE_AVX)
+  return !avx_off && __builtin_cpu_supports("avx");
+#else
+  return 0;
+#endif
 }
 
-/* flat_gap without the library's fmax (the same value for finite boxes) */
-static inline double flat_gap_fast(const double *a, const double *b)
+int cf_all_finite(const double *a, size_t n)
 {
-  double g = 0;
-  for (int i = 0; i < 2; i++) {
-    double d1 = a[i] - b[2 + i], d2 = b[i] - a[2 + i], d = d1 > d2 ? d1 : d2;
-    if (d > 0) g += d * d;
-  }
-  return sqrt(g);
+  /* x - x is 0 for a finite x and NaN otherwise: one sum, no branch an element */
+  double z0 = 0, z1 = 0, z2 = 0, z3 = 0;
+  size_t i = 0;
+  for (; i + 4 <= n; i += 4) z0 += a[i] - a[i], z1 += a[i + 1] - a[i + 1], z2 += a[i + 2] - a[i + 2], z3 += a[i + 3] - a[i + 3];
+  for (; i < n; i++) z0 += a[i] - a[i];
+  return (z0 + z1 + z2 + z3) == 0;
 }
 
 /* Room for a test's buffers: a block of `bytes` taken and given back at once.  glibc serves a block
@@ -665,6 +777,185 @@ static double longest_flat_edge(const cf_mesh *m, const int *v)
   return e;
 }
 
+/* the same by sqrt(dx^2 + dy^2): within 2.5u of it (u = 2^-53; hypot's error below an ulp) when
+ * the longest edge lies within 1e-150..1e150 (no square under- or overflows) */
+static double longest_flat_edge_fast(const cf_mesh *m, const int *v)
+{
+  double e2 = 0;
+  for (int k = 0; k < 3; k++) {
+    const double *p = &m->x[2 * v[k]], *q = &m->x[2 * v[(k + 1) % 3]];
+    double dx = p[0] - q[0], dy = p[1] - q[1], d2 = dx * dx + dy * dy;
+    e2 = d2 > e2 ? d2 : e2;
+  }
+  return sqrt(e2);
+}
+
+/* the reference's skip of two triangles near on the sheet: flat gap < near max(e_t, e_u), their
+ * flat boxes' gap and longest edges (fb[t][0..3]; fb[t][4], [5]: the edge by
+ * longest_flat_edge_fast and by longest_flat_edge, -1 until needed).  The fast edges decide unless
+ * the two sides lie within 1e-13 of each other (well beyond their 2.5u and the rounding of the
+ * product): then the reference's */
+static int flat_near(const cf_mesh *m, double (*fb)[6], int t, int u, const int *va, const int *vb, double near)
+{
+  double g = 0;
+  for (int i = 0; i < 2; i++) {
+    double d1 = fb[t][i] - fb[u][2 + i], d2 = fb[u][i] - fb[t][2 + i], d = d1 > d2 ? d1 : d2;
+    if (d > 0) g += d * d;
+  }
+  /* gap 0 (its square 0): 0 < near max(e_t, e_u) exactly when a flat edge of either has a length */
+  if (g == 0 && near >= 1) return !flat_degenerate(m, va) || !flat_degenerate(m, vb);
+  double gap = sqrt(g);
+  if (near > 0 && near < 1e100) {
+    if (fb[t][4] < 0) fb[t][4] = longest_flat_edge_fast(m, va);
+    if (fb[u][4] < 0) fb[u][4] = longest_flat_edge_fast(m, vb);
+    double e = fb[t][4] > fb[u][4] ? fb[t][4] : fb[u][4];
+    if (e > 1e-150 && e < 1e150) {
+      double lim = near * e;
+      if (gap < lim * (1 - 1e-13)) return 1;
+      if (gap > lim * (1 + 1e-13)) return 0;
+    }
+  }
+  if (fb[t][5] < 0) fb[t][5] = longest_flat_edge(m, va);
+  if (fb[u][5] < 0) fb[u][5] = longest_flat_edge(m, vb);
+  return gap < near * (fb[t][5] > fb[u][5] ? fb[t][5] : fb[u][5]);
+}
+
+/* The leaf pairs' first tests, by the hierarchy's items' positions, coordinates apart: S[k][q] the
+ * folded box (lo x, y, z, hi x, y, z) of the item at position q, F[k][q] its flat box (lo x, y, hi
+ * x, y), D[q] 1 when its flat corners are one point (flat_degenerate); 8 positions past the end.
+ * Of the pairs (ia + i, ic + j) of two leaves (at most 8 items each), those whose folded boxes meet
+ * (closed comparisons, as the reference) and that flat_near does not skip for their flat boxes touching (the square of
+ * their gap 0, near >= 1 and a flat edge of either with a length), as bits 8 i + j: flat_near
+ * decides the rest. */
+#define LEAF 8
+typedef struct leaf_soa leaf_soa;
+typedef uint64_t (*leaf_pairs_fn)(const leaf_soa *L, int ia, int na, int ic, int nc);
+struct leaf_soa {
+  double *S[6], *F[4], *D;
+  int near1;          /* near >= 1 */
+  const double *cbox; /* the second leaf's folded box */
+  leaf_pairs_fn pairs;
+};
+
+static uint64_t leaf_pairs3_plain(const leaf_soa *L, int ia, int na, int ic, int nc)
+{
+  double *const *S = L->S, *const *F = L->F;
+  uint64_t mk = 0;
+  for (int i = 0; i < na; i++)
+    for (int j = 0; j < nc; j++) {
+      int p = ia + i, q = ic + j;
+      int apart = (S[0][p] > S[3][q]) | (S[0][q] > S[3][p]) | (S[1][p] > S[4][q]) | (S[1][q] > S[4][p]) | (S[2][p] > S[5][q]) |
+                  (S[2][q] > S[5][p]);
+      if (apart) continue;
+      double g = 0;
+      for (int k = 0; k < 2; k++) {
+        double d1 = F[k][p] - F[2 + k][q], d2 = F[k][q] - F[2 + k][p], d = d1 > d2 ? d1 : d2;
+        if (d > 0) g += d * d;
+      }
+      if (g == 0 && L->near1 && !(L->D[p] != 0 && L->D[q] != 0)) continue;
+      mk |= (uint64_t)1 << (LEAF * i + j);
+    }
+  return mk;
+}
+
+#if defined(CF_HAVE_AVX)
+__attribute__((target("avx"))) static uint64_t leaf_pairs3_avx(const leaf_soa *L, int ia, int na, int ic, int nc)
+{
+  double *const *S = L->S, *const *F = L->F;
+  __m256d c[2][6], f[2][4], dc[2];
+  for (int h = 0; h < 2; h++) {
+    for (int k = 0; k < 6; k++) c[h][k] = _mm256_loadu_pd(&S[k][ic + 4 * h]);
+    for (int k = 0; k < 4; k++) f[h][k] = _mm256_loadu_pd(&F[k][ic + 4 * h]);
+    dc[h] = _mm256_cmp_pd(_mm256_loadu_pd(&L->D[ic + 4 * h]), _mm256_setzero_pd(), _CMP_NEQ_UQ);
+  }
+  const __m256d zero = _mm256_setzero_pd(), ones = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
+  const __m256d near1 = L->near1 ? ones : zero;
+  uint64_t mk = 0;
+  unsigned lanes = (1u << nc) - 1;
+  const double *cb = L->cbox;
+  for (int i = 0; i < na; i++) {
+    int p = ia + i;
+    /* an item apart from the other leaf's box meets none of its items */
+    if ((S[0][p] > cb[3]) | (cb[0] > S[3][p]) | (S[1][p] > cb[4]) | (cb[1] > S[4][p]) | (S[2][p] > cb[5]) | (cb[2] > S[5][p])) continue;
+    unsigned row = 0;
+    __m256d dp = L->D[p] != 0 ? ones : zero;
+    for (int h = 0; h < 2 && 4 * h < nc; h++) {
+      __m256d ap = zero;
+      for (int k = 0; k < 3; k++) {
+        ap = _mm256_or_pd(ap, _mm256_cmp_pd(_mm256_set1_pd(S[k][p]), c[h][3 + k], _CMP_GT_OQ));
+        ap = _mm256_or_pd(ap, _mm256_cmp_pd(c[h][k], _mm256_set1_pd(S[3 + k][p]), _CMP_GT_OQ));
+      }
+      __m256d g = zero;
+      for (int k = 0; k < 2; k++) {
+        __m256d d1 = _mm256_sub_pd(_mm256_set1_pd(F[k][p]), f[h][2 + k]), d2 = _mm256_sub_pd(f[h][k], _mm256_set1_pd(F[2 + k][p]));
+        __m256d d = _mm256_max_pd(d1, d2); /* d1 > d2 ? d1 : d2 */
+        g = _mm256_add_pd(g, _mm256_and_pd(_mm256_cmp_pd(d, zero, _CMP_GT_OQ), _mm256_mul_pd(d, d)));
+      }
+      __m256d skip = _mm256_andnot_pd(_mm256_and_pd(dp, dc[h]), _mm256_and_pd(near1, _mm256_cmp_pd(g, zero, _CMP_EQ_OQ)));
+      row |= (unsigned)_mm256_movemask_pd(_mm256_or_pd(ap, skip)) << (4 * h);
+    }
+    mk |= (uint64_t)(~row & lanes) << (LEAF * i);
+  }
+  return mk;
+}
+#endif
+
+/* the reference's cell size: twice the mean diagonal of the folded boxes (their sum in its order),
+ * at least size/1e6 */
+static double cross_cell(const double (*tbox)[6], int nt, double size)
+{
+  double diag = 0;
+  for (int t = 0; t < nt; t++) {
+    double d2 = 0;
+    for (int i = 0; i < 3; i++) d2 += (tbox[t][3 + i] - tbox[t][i]) * (tbox[t][3 + i] - tbox[t][i]);
+    diag += sqrt(d2);
+  }
+  return fmax(2 * diag / (double)nt, size / 1e6);
+}
+
+/* the crossing test's state over the leaf pairs: the crossing found first in the reference's order */
+typedef struct {
+  const cf_mesh *m;
+  const cf_bvh *b;
+  leaf_soa *L;
+  const double (*tbox)[6];
+  double (*fbox)[6];
+  const double *lo;
+  double size, cell, tol2, near;
+  int found, bt, bu;
+  uint64_t bkey;
+} cross_ctx;
+
+/* two leaves (each of one patch, different ones): their pairs whose boxes meet, less those near on
+ * the sheet, through the reference's skips and crossing test */
+static void cross_leaves(void *arg, int a, int c)
+{
+  cross_ctx *x = arg;
+  const cf_mesh *m = x->m;
+  const cf_bvh_node *na = &x->b->node[a], *nc = &x->b->node[c];
+  const leaf_soa *L = x->L;
+  x->L->cbox = &x->b->box[6 * (size_t)c];
+  for (uint64_t mk = L->pairs(L, na->first, na->count, nc->first, nc->count); mk; mk &= mk - 1) {
+    int bit = __builtin_ctzll(mk), i = na->first + bit / LEAF, j = nc->first + bit % LEAF;
+    int t0 = x->b->order[i], u0 = x->b->order[j];
+    int t = t0 < u0 ? t0 : u0, u = t0 < u0 ? u0 : t0;
+    const int *va = &m->tri[3 * t], *vb = &m->tri[3 * u];
+    if (flat_near(m, x->fbox, t, u, va, vb, x->near)) continue;
+    /* the reference's cell of this pair: its key orders the crossings */
+    if (x->cell == 0) x->cell = cross_cell(x->tbox, (int)m->nt, x->size);
+    const double *lo = x->lo;
+    long cx = (long)floor((fmax(L->S[0][i], L->S[0][j]) - lo[0]) / x->cell);
+    long cy = (long)floor((fmax(L->S[1][i], L->S[1][j]) - lo[1]) / x->cell);
+    long cz = (long)floor((fmax(L->S[2][i], L->S[2][j]) - lo[2]) / x->cell);
+    uint64_t key = cell_key(cx, cy, cz);
+    if (x->found && (key > x->bkey || (key == x->bkey && (t > x->bt || (t == x->bt && u > x->bu))))) continue;
+    if (share_vertex(m, va, vb, x->tol2)) continue;
+    if (cf_triangles_intersect(&m->y[3 * va[0]], &m->y[3 * va[1]], &m->y[3 * va[2]], &m->y[3 * vb[0]], &m->y[3 * vb[1]],
+                               &m->y[3 * vb[2]]))
+      x->found = 1, x->bt = t, x->bu = u, x->bkey = key;
+  }
+}
+
 cf_status cf_mesh_self_cross(const cf_mesh *m, const int *patch, double tol, double near, int *hit, int pair[2], double where[3])
 {
   *hit = 0;
@@ -672,135 +963,83 @@ cf_status cf_mesh_self_cross(const cf_mesh *m, const int *patch, double tol, dou
   if (m->nt > (size_t)(INT32_MAX / 4)) return cf_mesh_self_cross_reference(m, patch, tol, near, hit, pair, where);
   int nt = (int)m->nt;
   cf_heap_reserve((size_t)nt * 512);
-  /* the triangles' boxes, folded (lo, hi: 6) and flat (lo, hi, the longest flat edge: 5) as the
-   * reference computes them; the sum of the folded boxes' diagonals in the same order */
-  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY}, diag = 0;
-  double (*tbox)[6] = malloc((size_t)nt * (2 * sizeof *tbox + 5 * sizeof(double)) + (size_t)nt * sizeof(int)), (*fbox)[5], (*lbox)[6];
+  /* the triangles' boxes, folded (lo, hi: 6) and flat (lo, hi, the longest flat edge twice: 6) as
+   * the reference computes them */
+  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+  /* one block: the boxes by triangle, then the leaves' arrays by position (11 of nt + LEAF) */
+  double (*tbox)[6] = malloc((size_t)nt * 2 * sizeof *tbox + 11 * ((size_t)nt + LEAF) * sizeof(double)), (*fbox)[6];
   if (!tbox) return CF_ENOMEM;
-  /* one block: the boxes by triangle, the folded boxes and patches again in the hierarchy's order */
-  lbox = tbox + nt;
-  fbox = (double (*)[5])(lbox + nt);
-  int *lpatch = (int *)(fbox + nt);
-  int finite = 1;
+  fbox = tbox + nt;
+  leaf_soa L;
+  double *col = (double *)(fbox + nt);
+  for (int k = 0; k < 11; k++) {
+    double *a = col + (size_t)k * ((size_t)nt + LEAF);
+    if (k < 6) L.S[k] = a;
+    else if (k < 10) L.F[k - 6] = a;
+    else L.D = a;
+  }
+  L.near1 = near >= 1;
+  /* every coordinate finite (of every vertex: a mesh's triangles use them all; one that does not
+   * only sends an unused point's infinity to the reference) */
+  int finite = cf_all_finite(m->x, 2 * m->np) && cf_all_finite(m->y, 3 * m->np);
   for (int t = 0; t < nt && finite; t++) {
     const int *v = &m->tri[3 * t];
     const double *x0 = &m->x[2 * v[0]], *x1 = &m->x[2 * v[1]], *x2 = &m->x[2 * v[2]];
     const double *y0 = &m->y[3 * v[0]], *y1 = &m->y[3 * v[1]], *y2 = &m->y[3 * v[2]];
-    for (int i = 0; i < 2; i++) finite &= isfinite(x0[i]) && isfinite(x1[i]) && isfinite(x2[i]);
-    for (int i = 0; i < 3; i++) finite &= isfinite(y0[i]) && isfinite(y1[i]) && isfinite(y2[i]);
-    if (!finite) break;
     for (int i = 0; i < 2; i++) {
       double a = x0[i] < x1[i] ? x0[i] : x1[i], b = x0[i] > x1[i] ? x0[i] : x1[i];
       fbox[t][i] = a < x2[i] ? a : x2[i];
       fbox[t][2 + i] = b > x2[i] ? b : x2[i];
     }
-    fbox[t][4] = -1; /* the longest flat edge: when a pair needs it */
-    double d2 = 0;
+    fbox[t][4] = fbox[t][5] = -1; /* the longest flat edge: when a pair needs it */
     for (int i = 0; i < 3; i++) {
       double a = y0[i] < y1[i] ? y0[i] : y1[i], b = y0[i] > y1[i] ? y0[i] : y1[i];
       tbox[t][i] = a < y2[i] ? a : y2[i];
       tbox[t][3 + i] = b > y2[i] ? b : y2[i];
       lo[i] = tbox[t][i] < lo[i] ? tbox[t][i] : lo[i], hi[i] = tbox[t][3 + i] > hi[i] ? tbox[t][3 + i] : hi[i];
-      d2 += (tbox[t][3 + i] - tbox[t][i]) * (tbox[t][3 + i] - tbox[t][i]);
     }
-    diag += sqrt(d2);
   }
-  double size = fmax(fmax(hi[0] - lo[0], hi[1] - lo[1]), hi[2] - lo[2]);
-  double cell = fmax(2 * diag / (double)nt, size / 1e6), tol2 = tol * size * tol * size;
-  if (!finite || !(cell > 0) || !isfinite(cell) || !isfinite(tol2)) {
+  double size = fmax(fmax(hi[0] - lo[0], hi[1] - lo[1]), hi[2] - lo[2]), tol2 = tol * size * tol * size;
+  /* the reference's cell (its key orders the crossings) when a pair needs it: it is positive and
+   * finite for such a size (each diagonal at most 2 size), else computed now and the reference
+   * taken where it is not */
+  double cell = 0;
+  if (finite && !(size / 1e6 > 0 && size < 1e150)) cell = cross_cell((const double(*)[6])tbox, nt, size);
+  cf_status st;
+  if (!finite || (cell != 0 && (!(cell > 0) || !isfinite(cell))) || !(size / 1e6 > 0 || cell > 0) || !isfinite(tol2)) {
     free(tbox);
     return cf_mesh_self_cross_reference(m, patch, tol, near, hit, pair, where);
   }
   cf_bvh b;
-  cf_status st = cf_bvh_build(&b, nt, 3, &tbox[0][0], patch, 4);
-  if (st != CF_OK) {
+  if ((st = cf_bvh_build_mesh(&b, m, patch, 3, &tbox[0][0], LEAF)) != CF_OK) {
     free(tbox);
     return st;
   }
-  for (int q = 0; q < nt; q++) memcpy(lbox[q], tbox[b.order[q]], sizeof lbox[q]), lpatch[q] = patch[b.order[q]];
-  /* node pairs to visit (depth first) */
-  size_t cap = 1024, top = 0;
-  int (*stack)[2] = malloc(cap * sizeof *stack);
-  if (!stack) {
-    cf_bvh_clear(&b);
-    free(tbox);
-    return CF_ENOMEM;
+  for (int q = 0; q < nt; q++) {
+    int t = b.order[q];
+    const double *tb = tbox[t], *fb = fbox[t];
+    L.S[0][q] = tb[0], L.S[1][q] = tb[1], L.S[2][q] = tb[2], L.S[3][q] = tb[3], L.S[4][q] = tb[4], L.S[5][q] = tb[5];
+    L.F[0][q] = fb[0], L.F[1][q] = fb[1], L.F[2][q] = fb[2], L.F[3][q] = fb[3];
+    L.D[q] = flat_degenerate(m, &m->tri[3 * t]);
   }
-  int found = 0, bt = 0, bu = 0;
-  uint64_t bkey = 0;
-  stack[top][0] = 0, stack[top][1] = 0, top++;
-  while (top > 0) {
-    top--;
-    int a = stack[top][0], c = stack[top][1];
-    const cf_bvh_node *na = &b.node[a], *nc = &b.node[c];
-    if (top + 3 > cap) {
-      size_t nc2 = 2 * cap;
-      int (*ns)[2] = realloc(stack, nc2 * sizeof *ns);
-      if (!ns) {
-        st = CF_ENOMEM;
-        break;
-      }
-      stack = ns, cap = nc2, na = &b.node[a], nc = &b.node[c];
-    }
-    if (a == c) {
-      if (na->patch >= 0 || na->left < 0) continue; /* one patch: no pair to test */
-      stack[top][0] = na->left, stack[top][1] = na->left, top++;
-      stack[top][0] = na->right, stack[top][1] = na->right, top++;
-      stack[top][0] = na->left, stack[top][1] = na->right, top++;
-      continue;
-    }
-    if (na->patch >= 0 && na->patch == nc->patch) continue;
-    if (box3_apart(&b.box[6 * (size_t)a], &b.box[6 * (size_t)c])) continue;
-    if (na->left >= 0 && (nc->left < 0 || na->count >= nc->count)) {
-      stack[top][0] = na->left, stack[top][1] = c, top++;
-      stack[top][0] = na->right, stack[top][1] = c, top++;
-      continue;
-    }
-    if (nc->left >= 0) {
-      stack[top][0] = a, stack[top][1] = nc->left, top++;
-      stack[top][0] = a, stack[top][1] = nc->right, top++;
-      continue;
-    }
-    /* two leaves */
-    for (int i = na->first; i < na->first + na->count; i++) {
-      for (int j = nc->first; j < nc->first + nc->count; j++) {
-        if (lpatch[i] == lpatch[j]) continue;
-        const double *p = lbox[i], *q = lbox[j];
-        if (box3_apart(p, q)) continue;
-        int t0 = b.order[i], u0 = b.order[j];
-        int t = t0 < u0 ? t0 : u0, u = t0 < u0 ? u0 : t0;
-        const int *va = &m->tri[3 * t], *vb = &m->tri[3 * u];
-        double gap = flat_gap_fast(fbox[t], fbox[u]);
-        if (gap == 0 && near >= 1) {
-          /* 0 < near max(e_t, e_u) exactly when a flat edge of either has a length (hypot > 0) */
-          if (!flat_degenerate(m, va) || !flat_degenerate(m, vb)) continue;
-        } else {
-          if (fbox[t][4] < 0) fbox[t][4] = longest_flat_edge(m, va);
-          if (fbox[u][4] < 0) fbox[u][4] = longest_flat_edge(m, vb);
-          if (gap < near * (fbox[t][4] > fbox[u][4] ? fbox[t][4] : fbox[u][4])) continue;
-        }
-        /* the reference's cell of this pair: its key orders the crossings */
-        long cx = (long)floor((fmax(p[0], q[0]) - lo[0]) / cell), cy = (long)floor((fmax(p[1], q[1]) - lo[1]) / cell);
-        long cz = (long)floor((fmax(p[2], q[2]) - lo[2]) / cell);
-        if (found) {
-          uint64_t key = cell_key(cx, cy, cz);
-          if (key > bkey || (key == bkey && (t > bt || (t == bt && u > bu)))) continue;
-        }
-        if (share_vertex(m, va, vb, tol2)) continue;
-        if (cf_triangles_intersect(&m->y[3 * va[0]], &m->y[3 * va[1]], &m->y[3 * va[2]], &m->y[3 * vb[0]], &m->y[3 * vb[1]],
-                                   &m->y[3 * vb[2]])) {
-          found = 1, bt = t, bu = u, bkey = cell_key(cx, cy, cz);
-        }
-      }
-    }
+  for (int q = nt; q < nt + LEAF; q++) { /* (past the end: empty boxes, never read as pairs) */
+    for (int k = 0; k < 6; k++) L.S[k][q] = k < 3 ? HUGE_VAL : -HUGE_VAL;
+    for (int k = 0; k < 4; k++) L.F[k][q] = k < 2 ? HUGE_VAL : -HUGE_VAL;
+    L.D[q] = 0;
   }
+  L.pairs = leaf_pairs3_plain;
+#if defined(CF_HAVE_AVX)
+  if (cf_avx()) L.pairs = leaf_pairs3_avx;
+#endif
+  cross_ctx x = {m, &b, &L, (const double(*)[6])tbox, fbox, lo, size, 0, tol2, near, 0, 0, 0, 0};
+  st = cf_bvh_leaf_pairs(&b, cross_leaves, &x);
+  int found = x.found, bt = x.bt, bu = x.bu;
   if (st == CF_OK && found) {
     *hit = 1;
     pair[0] = patch[bt], pair[1] = patch[bu];
     const int *va = &m->tri[3 * bt];
     for (int k = 0; k < 3; k++) where[k] = (m->y[3 * va[0] + k] + m->y[3 * va[1] + k] + m->y[3 * va[2] + k]) / 3;
   }
-  free(stack);
   cf_bvh_clear(&b);
   free(tbox);
   return st;

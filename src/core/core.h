@@ -66,14 +66,28 @@ cf_status cf_mesh_tile_distance_pair(const cf_mesh *m, double band_frac, double 
  * tests/test_validate.c: cf_mesh_self_cross reports the same crossing, or none) */
 cf_status cf_mesh_self_cross_reference(const cf_mesh *m, const int *patch, double tol, double near, int *hit, int pair[2],
                                        double where[3]);
+/* collide.c: every one of a[0 .. n-1] finite */
+int cf_all_finite(const double *a, size_t n);
 /* collide.c: room for a test's buffers of about `bytes` (a block taken and freed: with glibc the
  * buffers then stay mapped from one call to the next) */
 void cf_heap_reserve(size_t bytes);
-/* collide.c: a bounding-volume hierarchy over n items with boxes box[2 dim i ..] (lo[dim], then
- * hi[dim]) and patches: the items by patch (stable), each node's items order[first .. first + count
- * - 1], their box (box[2 dim node ..], as the items'), and their patch when they share one (else
- * -1); a leaf (left = right = -1) holds at most `leaf` items of one patch; node 0 is the root.
- * Built in O(n log n) from the items' order (a mesh's triangles come in rows: neighbours). */
+/* x86 with GCC's or clang's target attributes: a function may be compiled for AVX and taken when
+ * the processor has it (__builtin_cpu_supports("avx"), at run time) */
+#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
+#define CF_HAVE_AVX 1
+#endif
+/* collide.c: the AVX versions are taken (built with them, the processor has AVX, and not turned
+ * off); cf_avx_set(0) turns them off, for the tests of the plain versions (before any thread) */
+int cf_avx(void);
+void cf_avx_set(int on);
+/* collide.c: a bounding-volume hierarchy over a mesh's triangles, with boxes box[2 dim t ..] (lo[dim],
+ * then hi[dim]) and patches patch[t]: each node's items order[first .. first + count - 1] (contiguous),
+ * their box (box[2 dim node ..], as the items'), and their patch when they share one (else -1); a
+ * leaf (left = right = -1) holds at most `leaf` >= 2 items of one run of a patch; node 0 is the root;
+ * dim 1 to 3.
+ * Built in O(n) without sorting: each run of one patch is split as a grid of quads when its length
+ * is that of the mesh's layout (2 ns nv) or its block (a loop vertex's fan row included), the runs
+ * by their boxes' centres. */
 typedef struct {
   int left, right, first, count, patch;
 } cf_bvh_node;
@@ -83,7 +97,11 @@ typedef struct {
   int *order;
   int nnode, dim;
 } cf_bvh;
-cf_status cf_bvh_build(cf_bvh *b, int n, int dim, const double *box, const int *patch, int leaf);
+cf_status cf_bvh_build_mesh(cf_bvh *b, const cf_mesh *m, const int *patch, int dim, const double *box, int leaf);
+/* every pair of leaves (node ids a, c) of different patches whose boxes meet (closed comparisons),
+ * each once, to fn; CF_ENOMEM */
+typedef void (*cf_bvh_leaf_fn)(void *ctx, int a, int c);
+cf_status cf_bvh_leaf_pairs(const cf_bvh *b, cf_bvh_leaf_fn fn, void *ctx);
 void cf_bvh_clear(cf_bvh *b);
 
 /* mesh.c: a zeroed mesh of `cells` copies of the (ns, nv) layout (CF_ENOMEM: nothing held) */

@@ -547,20 +547,27 @@ static cf_status check_rest(const cf_tcell *c, int copies, cf_tcheck *r)
  * a multiple of 4; the values past the chords used are of copied columns and unused).  sqrt, the
  * division and the sums are IEEE operations, exact in each lane of a vector: the same values bit
  * for bit in each of the three versions (AVX, SSE2, plain) */
-#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
+#if defined(CF_HAVE_AVX)
 #include <immintrin.h>
-#define CF_HAVE_AVX_PATH 1
+/* the squared folded and flat lengths of the chords j..j+3 (the plain formula's sums, in order) */
+__attribute__((target("avx"))) static inline void chord_sq4(const double *Y0, const double *Y1, const double *X0,
+                                                           const double *X1, int j, int off, __m256d *qy, __m256d *qx)
+{
+  __m256d dy0 = _mm256_sub_pd(_mm256_loadu_pd(&Y1[j + off]), _mm256_loadu_pd(&Y0[j]));
+  __m256d dy1 = _mm256_sub_pd(_mm256_loadu_pd(&Y1[RW + j + off]), _mm256_loadu_pd(&Y0[RW + j]));
+  __m256d dy2 = _mm256_sub_pd(_mm256_loadu_pd(&Y1[2 * RW + j + off]), _mm256_loadu_pd(&Y0[2 * RW + j]));
+  __m256d dx0 = _mm256_sub_pd(_mm256_loadu_pd(&X1[j + off]), _mm256_loadu_pd(&X0[j]));
+  __m256d dx1 = _mm256_sub_pd(_mm256_loadu_pd(&X1[RW + j + off]), _mm256_loadu_pd(&X0[RW + j]));
+  *qy = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dy0, dy0), _mm256_mul_pd(dy1, dy1)), _mm256_mul_pd(dy2, dy2));
+  *qx = _mm256_add_pd(_mm256_mul_pd(dx0, dx0), _mm256_mul_pd(dx1, dx1));
+}
+
 __attribute__((target("avx"))) static void chords_avx(const double *Y0, const double *Y1, const double *X0,
                                                       const double *X1, int off, int n, double *out)
 {
   for (int j = 0; j < n; j += 4) {
-    __m256d dy0 = _mm256_sub_pd(_mm256_loadu_pd(&Y1[j + off]), _mm256_loadu_pd(&Y0[j]));
-    __m256d dy1 = _mm256_sub_pd(_mm256_loadu_pd(&Y1[RW + j + off]), _mm256_loadu_pd(&Y0[RW + j]));
-    __m256d dy2 = _mm256_sub_pd(_mm256_loadu_pd(&Y1[2 * RW + j + off]), _mm256_loadu_pd(&Y0[2 * RW + j]));
-    __m256d dx0 = _mm256_sub_pd(_mm256_loadu_pd(&X1[j + off]), _mm256_loadu_pd(&X0[j]));
-    __m256d dx1 = _mm256_sub_pd(_mm256_loadu_pd(&X1[RW + j + off]), _mm256_loadu_pd(&X0[RW + j]));
-    __m256d qy = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dy0, dy0), _mm256_mul_pd(dy1, dy1)), _mm256_mul_pd(dy2, dy2));
-    __m256d qx = _mm256_add_pd(_mm256_mul_pd(dx0, dx0), _mm256_mul_pd(dx1, dx1));
+    __m256d qy, qx;
+    chord_sq4(Y0, Y1, X0, X1, j, off, &qy, &qx);
     __m256d ly = _mm256_sqrt_pd(qy), lx = _mm256_sqrt_pd(qx);
     _mm256_storeu_pd(&out[j], _mm256_div_pd(_mm256_sub_pd(ly, lx), ly));
   }
@@ -592,14 +599,162 @@ static void chords_plain(const double *Y0, const double *Y1, const double *X0, c
 
 void cf_chord_row(const double *Y0, const double *Y1, const double *X0, const double *X1, int off, int n, double *out)
 {
-#if defined(CF_HAVE_AVX_PATH)
-  if (__builtin_cpu_supports("avx")) {
+#if defined(CF_HAVE_AVX)
+  if (cf_avx()) {
     chords_avx(Y0, Y1, X0, X1, off, n, out);
     return;
   }
 #endif
   chords_plain(Y0, Y1, X0, X1, off, n, out);
 }
+
+typedef void (*chord_fn)(const double *, const double *, const double *, const double *, int, int, double *);
+
+/* the check's terms at ruling k from the chords of rows k - 1 -> k (ha0, hd0), k -> k + 1 (ha1,
+ * hd1) and k - 1 -> k + 1 (a2, d2): along the crease at j = 0..8, diagonally at j = 1..7 (a chord
+ * along a ruling would be straight on both sides: no test; a diagonal one tests the metric's cross
+ * term y1'.t = x1'.e too); their running maximum */
+static inline double row_terms(double iso, const double *ha0, const double *ha1, const double *a2, const double *hd0,
+                               const double *hd1, const double *d2)
+{
+  for (int j = 0; j <= 8; j++) iso = run_max(iso, fabs(4 * 0.5 * (ha0[j] + ha1[j]) - a2[j]));
+  for (int j = 1; j <= 7; j++) iso = run_max(iso, fabs(4 * 0.5 * (hd0[j - 1] + hd1[j]) - d2[j - 1]));
+  return iso;
+}
+
+/* the window moves to ruling k: its slots r[0..2] hold rulings k - 1, k, k + 1 (k + 1 loaded), and
+ * the one-step chords of k - 1 -> k (ha, hd: two rows of RW and of hn) become the older ones */
+static void roll_rows(const cf_tcell *c, size_t k, int tile, double (*Y)[3 * RW], double (*X)[2 * RW], int r[3], double *ha,
+                      double *hd, size_t hn)
+{
+  int rt = r[0];
+  r[0] = r[1], r[1] = r[2], r[2] = rt;
+  load_row(c, k + 1, tile, Y[r[2]], X[r[2]]);
+  memcpy(ha, ha + RW, RW * sizeof *ha);
+  memcpy(hd, hd + hn, hn * sizeof *hd);
+}
+
+/* every ruling of a tile: the points of rulings k - 1, k, k + 1 at the fractions j/8 roll through a
+ * window of three rows, and each chord of one step is computed once (it serves the grid points at
+ * both its ends) */
+static double iso_rows(const cf_tcell *c, int tile, chord_fn chords, double iso)
+{
+  /* three rows (a ring buffer: slots r0, r1, r2 hold rulings k - 1, k, k + 1) */
+  double Y[3][3 * RW], X[3][2 * RW];
+  double ha[2][RW], hd[2][RW], a2[RW], d2[RW]; /* one step along (j -> j), diagonal (j -> j + 1); two steps */
+  for (int a = 0; a < 2; a++) load_row(c, (size_t)a, tile, Y[a + 1], X[a + 1]);
+  chords(Y[1], Y[2], X[1], X[2], 0, 12, ha[1]);
+  chords(Y[1], Y[2], X[1], X[2], 1, 8, hd[1]);
+  int r[3] = {0, 1, 2}; /* rulings -1 (none), 0, 1 */
+  for (size_t k = 1; k + 1 < c->n; k++) {
+    roll_rows(c, k, tile, Y, X, r, ha[0], hd[0], RW);
+    int r0 = r[0], r1 = r[1], r2 = r[2];
+    chords(Y[r1], Y[r2], X[r1], X[r2], 0, 12, ha[1]);
+    chords(Y[r1], Y[r2], X[r1], X[r2], 1, 8, hd[1]);
+    chords(Y[r0], Y[r2], X[r0], X[r2], 0, 12, a2);
+    chords(Y[r0], Y[r2], X[r0], X[r2], 2, 8, d2);
+    iso = row_terms(iso, ha[0], ha[1], a2, hd[0], hd[1], d2);
+  }
+  return iso;
+}
+
+#if defined(CF_HAVE_AVX)
+/* ruling k's terms alone (the chords iso_rows computes for it, from its three rows) */
+static double iso_row(const cf_tcell *c, int tile, size_t k, chord_fn chords, double iso)
+{
+  double Y[3][3 * RW], X[3][2 * RW], ha[2][RW], hd[2][RW], a2[RW], d2[RW];
+  for (int a = 0; a < 3; a++) load_row(c, k - 1 + (size_t)a, tile, Y[a], X[a]);
+  chords(Y[0], Y[1], X[0], X[1], 0, 12, ha[0]);
+  chords(Y[0], Y[1], X[0], X[1], 1, 8, hd[0]);
+  chords(Y[1], Y[2], X[1], X[2], 0, 12, ha[1]);
+  chords(Y[1], Y[2], X[1], X[2], 1, 8, hd[1]);
+  chords(Y[0], Y[2], X[0], X[2], 0, 12, a2);
+  chords(Y[0], Y[2], X[0], X[2], 2, 8, d2);
+  return row_terms(iso, ha[0], ha[1], a2, hd[0], hd[1], d2);
+}
+
+/* Bounds on the terms without square roots.  A chord's d = fl(fl(fl(sqrt qy) - fl(sqrt qx)) /
+ * fl(sqrt qy)) is within 2.2u of d* = 1 - sqrt(qx/qy) (u = 2^-53: each root's rounding moves qx/qy's
+ * root by u, the subtraction and division by u |d*|), and with q = (qy - qx)/qy, d* = 1 - sqrt(1 -
+ * q) = q/2 + q^2/8 + q^3/16 + (a tail below q^4/25 for |q| <= 2^-14: 6e-19), the series evaluated
+ * from fl(fl(qy - qx)/qy) within 6u |d*| more: |d~ - d| < 3e-16 = E, from the same qy and qx (the
+ * same operations as chords_avx; a subnormal qy has a normal root, rounded as any).  A term |2 (d0
+ * + d1) - d2| of such d is then within 5 E + 4u (2 |d0| + 2 |d1| + |d2|) < 1.6e-15 of the term of
+ * the d~ (|d~| < 3.2e-5).  A chord outside that range (|q| > 2^-14, or q not a number: qy = 0 or
+ * not finite) makes its ruling's bound infinite: that ruling is computed exactly. */
+#define ISO_MARGIN 2e-15
+
+__attribute__((target("avx"))) static inline __m256d chord_bound4(const double *Y0, const double *Y1, const double *X0,
+                                                                 const double *X1, int j, int off, __m256d *bad)
+{
+  __m256d qy, qx;
+  chord_sq4(Y0, Y1, X0, X1, j, off, &qy, &qx);
+  __m256d q = _mm256_div_pd(_mm256_sub_pd(qy, qx), qy);
+  /* out of range: |q| > 2^-14 or unordered (qy = 0 or not finite make q so) */
+  __m256d aq = _mm256_andnot_pd(_mm256_set1_pd(-0.0), q);
+  *bad = _mm256_or_pd(*bad, _mm256_cmp_pd(aq, _mm256_set1_pd(0x1p-14), _CMP_NLE_UQ));
+  __m256d p = _mm256_add_pd(_mm256_set1_pd(0.125), _mm256_mul_pd(q, _mm256_set1_pd(0.0625)));
+  p = _mm256_add_pd(_mm256_set1_pd(0.5), _mm256_mul_pd(q, p));
+  return _mm256_mul_pd(q, p);
+}
+
+/* the approximate chords of rows Y0 -> Y1: along (12 lanes into ha) and diagonal (8 into hd);
+ * nonzero when one is out of range */
+__attribute__((target("avx"))) static int step_bounds(const double *Y0, const double *Y1, const double *X0, const double *X1,
+                                                     double *ha, double *hd)
+{
+  __m256d bad = _mm256_setzero_pd();
+  for (int j = 0; j < 12; j += 4) _mm256_storeu_pd(&ha[j], chord_bound4(Y0, Y1, X0, X1, j, 0, &bad));
+  for (int j = 0; j < 8; j += 4) _mm256_storeu_pd(&hd[j], chord_bound4(Y0, Y1, X0, X1, j, 1, &bad));
+  return _mm256_movemask_pd(bad);
+}
+
+/* per ruling k of a tile, U[k] >= every term there minus ISO_MARGIN (infinite when a chord is out of
+ * range), and *L raised to a term minus ISO_MARGIN: *L <= the maximum */
+__attribute__((target("avx"))) static void iso_bounds_avx(const cf_tcell *c, int tile, double *U, double *L)
+{
+  double Y[3][3 * RW], X[3][2 * RW];
+  double ha[2][RW], hd[2][RW + 4], a2[RW], d2[RW];
+  for (int a = 0; a < 2; a++) load_row(c, (size_t)a, tile, Y[a + 1], X[a + 1]);
+  memset(hd, 0, sizeof hd);
+  int bad1 = step_bounds(Y[1], Y[2], X[1], X[2], ha[1], hd[1]), bad0;
+  const __m256d sign = _mm256_set1_pd(-0.0), two = _mm256_set1_pd(2.0);
+  const __m256d keep3 = _mm256_castsi256_pd(_mm256_set_epi64x(0, -1, -1, -1)); /* lane 7 of the diagonals: none */
+  int r[3] = {0, 1, 2};
+  double lo = *L;
+  for (size_t k = 1; k + 1 < c->n; k++) {
+    roll_rows(c, k, tile, Y, X, r, ha[0], hd[0], RW + 4);
+    int r0 = r[0], r1 = r[1], r2 = r[2];
+    bad0 = bad1;
+    bad1 = step_bounds(Y[r1], Y[r2], X[r1], X[r2], ha[1], hd[1]);
+    __m256d bad = _mm256_setzero_pd();
+    for (int j = 0; j < 12; j += 4) _mm256_storeu_pd(&a2[j], chord_bound4(Y[r0], Y[r2], X[r0], X[r2], j, 0, &bad));
+    for (int j = 0; j < 8; j += 4) _mm256_storeu_pd(&d2[j], chord_bound4(Y[r0], Y[r2], X[r0], X[r2], j, 2, &bad));
+    __m256d mx = _mm256_setzero_pd();
+    for (int j = 0; j < 12; j += 4) {
+      __m256d t = _mm256_sub_pd(_mm256_mul_pd(two, _mm256_add_pd(_mm256_loadu_pd(&ha[0][j]), _mm256_loadu_pd(&ha[1][j]))),
+                                _mm256_loadu_pd(&a2[j]));
+      mx = _mm256_max_pd(mx, _mm256_andnot_pd(sign, t));
+    }
+    for (int j = 0; j < 8; j += 4) {
+      __m256d t = _mm256_sub_pd(_mm256_mul_pd(two, _mm256_add_pd(_mm256_loadu_pd(&hd[0][j]), _mm256_loadu_pd(&hd[1][j + 1]))),
+                                _mm256_loadu_pd(&d2[j]));
+      t = _mm256_andnot_pd(sign, t);
+      mx = _mm256_max_pd(mx, j ? _mm256_and_pd(t, keep3) : t);
+    }
+    double m4[4];
+    _mm256_storeu_pd(m4, mx);
+    double u = m4[0] > m4[1] ? m4[0] : m4[1], v = m4[2] > m4[3] ? m4[2] : m4[3];
+    u = u > v ? u : v;
+    if (bad0 | bad1 | _mm256_movemask_pd(bad)) U[k] = INFINITY;
+    else {
+      U[k] = u;
+      if (u - ISO_MARGIN > lo) lo = u - ISO_MARGIN;
+    }
+  }
+  *L = lo;
+}
+#endif
 
 cf_status cf_tstructure_check(const cf_tcell *c, int copies, cf_tcheck *r)
 {
@@ -627,40 +782,32 @@ cf_status cf_tstructure_check(const cf_tcell *c, int copies, cf_tcheck *r)
    * folded and a flat chord is C h^2 + O(h^4) even for an exact isometry (~1e-6 for tight waves):
    * the check is Richardson's (4 d(h) - d(2h))/3 = O(h^4), d(h) the mean over the two halves of
    * the chord of 2h centred on the same grid point -- along the crease and diagonally across it.
-   * The points of rulings k - 1, k, k + 1 at the fractions j/8 roll through a window of three rows,
-   * and each chord of one step is computed once (it serves the grid points at both its ends): the
-   * same chords, the same arithmetic, so the same maximum bit for bit; |x|/3 rounds monotonically,
-   * so the maximum of |x| is divided by 3 once */
+   * The same chords, the same arithmetic, so the same maximum bit for bit; |x|/3 rounds
+   * monotonically, so the maximum of |x| is divided by 3 once.  With AVX the maximum is found
+   * through bounds first (iso_bounds): only the rulings that can hold it are computed exactly. */
   double iso = 0;
-  void (*chords)(const double *, const double *, const double *, const double *, int, int, double *) = chords_plain;
-#if defined(CF_HAVE_AVX_PATH)
-  if (__builtin_cpu_supports("avx")) chords = chords_avx;
-#endif
-  for (int tile = 0; tile < 2 && c->n > 2; tile++) {
-    /* three rows (a ring buffer: slots r0, r1, r2 hold rulings k - 1, k, k + 1) */
-    double Y[3][3 * RW], X[3][2 * RW];
-    double ha[2][RW], hd[2][RW], a2[RW], d2[RW]; /* one step along (j -> j), diagonal (j -> j + 1); two steps */
-    for (int a = 0; a < 2; a++) load_row(c, (size_t)a, tile, Y[a + 1], X[a + 1]);
-    chords(Y[1], Y[2], X[1], X[2], 0, 12, ha[1]);
-    chords(Y[1], Y[2], X[1], X[2], 1, 8, hd[1]);
-    int r0 = 0, r1 = 1, r2 = 2; /* rulings -1 (none), 0, 1 */
-    for (size_t k = 1; k + 1 < c->n; k++) {
-      int rt = r0;
-      r0 = r1, r1 = r2, r2 = rt;
-      load_row(c, k + 1, tile, Y[r2], X[r2]);
-      memcpy(ha[0], ha[1], sizeof ha[0]);
-      memcpy(hd[0], hd[1], sizeof hd[0]);
-      chords(Y[r1], Y[r2], X[r1], X[r2], 0, 12, ha[1]);
-      chords(Y[r1], Y[r2], X[r1], X[r2], 1, 8, hd[1]);
-      chords(Y[r0], Y[r2], X[r0], X[r2], 0, 12, a2);
-      chords(Y[r0], Y[r2], X[r0], X[r2], 2, 8, d2);
-      /* along the crease: rows k - 1, k, k + 1 at j; diagonally: those rows at j - 1, j, j + 1 (a
-       * chord along a ruling would be straight on both sides: no test; a diagonal one tests the
-       * metric's cross term y1'.t = x1'.e too) */
-      for (int j = 0; j <= 8; j++) iso = run_max(iso, fabs(4 * 0.5 * (ha[0][j] + ha[1][j]) - a2[j]));
-      for (int j = 1; j <= 7; j++) iso = run_max(iso, fabs(4 * 0.5 * (hd[0][j - 1] + hd[1][j]) - d2[j - 1]));
+  chord_fn chords = chords_plain;
+#if defined(CF_HAVE_AVX)
+  if (cf_avx()) chords = chords_avx;
+  double *U = c->n > 2 && cf_avx() ? malloc(2 * c->n * sizeof *U) : NULL;
+  if (U) {
+    double L = -INFINITY;
+    for (int tile = 0; tile < 2; tile++) iso_bounds_avx(c, tile, &U[tile * c->n], &L);
+    for (int tile = 0; tile < 2; tile++) {
+      /* the rulings whose terms may reach the least of the maximum's bounds */
+      size_t nc = 0;
+      for (size_t k = 1; k + 1 < c->n; k++) nc += !(U[tile * c->n + k] + ISO_MARGIN < L);
+      if (nc > c->n / 8) {
+        iso = iso_rows(c, tile, chords, iso);
+        continue;
+      }
+      for (size_t k = 1; k + 1 < c->n; k++)
+        if (!(U[tile * c->n + k] + ISO_MARGIN < L)) iso = iso_row(c, tile, k, chords, iso);
     }
-  }
+    free(U);
+  } else
+#endif
+    for (int tile = 0; tile < 2 && c->n > 2; tile++) iso = iso_rows(c, tile, chords, iso);
   r->isometry = iso / 3;
   return check_rest(c, copies, r);
 }
@@ -1653,154 +1800,232 @@ static inline int in_tri_fast(const double *x, const int *v, const double p[2], 
   return l2 > margin && l3 > margin;
 }
 
+/* in the hierarchy's order (position q holds triangle t): the flat box, the points tested from the
+ * triangle (vertex k or the centroid, k = 3) packed */
+typedef struct {
+  double fb[4], px[4], py[4]; /* (points past np: never tested) */
+  int t, np;
+  unsigned char k[4];
+} qtri;
+
+/* The leaf pairs' box tests, by position, coordinates apart: QB[k][q] the box (lo x, y, hi x, y) of
+ * the points tested from the item at position q, FB[k][q] its flat box; OLEAF positions past the
+ * end, leaves of at most OLEAF items.  Of the pairs (ia + i, ic + j): bit OLEAF i + j of *m0 when
+ * i's points' box meets j's flat box (a point of i may lie in j's box), of *m1 when j's points' box
+ * meets i's flat box (the closed comparisons of the reference's buckets) */
+#define OLEAF 8
+typedef void (*opairs_fn)(double *const *QB, double *const *FB, int ia, int na, int ic, int nc, uint64_t *m0, uint64_t *m1);
+
+static void opairs_plain(double *const *QB, double *const *FB, int ia, int na, int ic, int nc, uint64_t *m0, uint64_t *m1)
+{
+  *m0 = *m1 = 0;
+  for (int i = 0; i < na; i++)
+    for (int j = 0; j < nc; j++) {
+      int p = ia + i, q = ic + j;
+      int a0 = (QB[0][p] > FB[2][q]) | (FB[0][q] > QB[2][p]) | (QB[1][p] > FB[3][q]) | (FB[1][q] > QB[3][p]);
+      int a1 = (QB[0][q] > FB[2][p]) | (FB[0][p] > QB[2][q]) | (QB[1][q] > FB[3][p]) | (FB[1][p] > QB[3][q]);
+      *m0 |= (uint64_t)!a0 << (OLEAF * i + j), *m1 |= (uint64_t)!a1 << (OLEAF * i + j);
+    }
+}
+
+#if defined(CF_HAVE_AVX)
+__attribute__((target("avx"))) static void opairs_avx(double *const *QB, double *const *FB, int ia, int na, int ic, int nc,
+                                                      uint64_t *m0, uint64_t *m1)
+{
+  __m256d qc[2][4], fc[2][4];
+  for (int h = 0; h < 2; h++)
+    for (int k = 0; k < 4; k++) qc[h][k] = _mm256_loadu_pd(&QB[k][ic + 4 * h]), fc[h][k] = _mm256_loadu_pd(&FB[k][ic + 4 * h]);
+  unsigned lanes = (1u << nc) - 1;
+  uint64_t r0 = 0, r1 = 0;
+  for (int i = 0; i < na; i++) {
+    int p = ia + i;
+    __m256d qa[4], fa[4];
+    for (int k = 0; k < 4; k++) qa[k] = _mm256_set1_pd(QB[k][p]), fa[k] = _mm256_set1_pd(FB[k][p]);
+    unsigned w0 = 0, w1 = 0;
+    for (int h = 0; h < 2 && 4 * h < nc; h++) {
+      __m256d a0 = _mm256_or_pd(_mm256_or_pd(_mm256_cmp_pd(qa[0], fc[h][2], _CMP_GT_OQ), _mm256_cmp_pd(fc[h][0], qa[2], _CMP_GT_OQ)),
+                                _mm256_or_pd(_mm256_cmp_pd(qa[1], fc[h][3], _CMP_GT_OQ), _mm256_cmp_pd(fc[h][1], qa[3], _CMP_GT_OQ)));
+      __m256d a1 = _mm256_or_pd(_mm256_or_pd(_mm256_cmp_pd(qc[h][0], fa[2], _CMP_GT_OQ), _mm256_cmp_pd(fa[0], qc[h][2], _CMP_GT_OQ)),
+                                _mm256_or_pd(_mm256_cmp_pd(qc[h][1], fa[3], _CMP_GT_OQ), _mm256_cmp_pd(fa[1], qc[h][3], _CMP_GT_OQ)));
+      w0 |= (unsigned)_mm256_movemask_pd(a0) << (4 * h), w1 |= (unsigned)_mm256_movemask_pd(a1) << (4 * h);
+    }
+    r0 |= (uint64_t)(~w0 & lanes) << (OLEAF * i), r1 |= (uint64_t)(~w1 & lanes) << (OLEAF * i);
+  }
+  *m0 = r0, *m1 = r1;
+}
+#endif
+
+/* the overlap test's state over the leaf pairs: the least (triangle, point, other triangle) found */
+typedef struct {
+  const cf_mesh *m;
+  const cf_bvh *b;
+  const qtri *Q;
+  double *QB[4], *FB[4];
+  opairs_fn pairs;
+  int found, bt, bk, bu;
+  double bp[2];
+} overlap_ctx;
+
+/* v / per for the vertices of a mesh's triangles in turn: per copy a run of per vertices, the
+ * triangles in copy order (a step from the last copy, no division a triangle) */
+static inline int copy_of(size_t v, size_t per, int *c, size_t *base)
+{
+  while (v >= *base + per) ++*c, *base += per;
+  while (v < *base) --*c, *base -= per;
+  return *c;
+}
+
+/* the points of the triangle at position pt against the triangle at position pu */
+static void overlap_points(overlap_ctx *x, int pt, int pu)
+{
+  const qtri *et = &x->Q[pt], *eu = &x->Q[pu];
+  int t = et->t, u = eu->t;
+  if (x->found && t > x->bt) return;
+  const double *fu = eu->fb;
+  /* the points in u's flat box (closed: neither below nor above), all four at once */
+  unsigned in = 0;
+#if defined(__SSE2__)
+  for (int h = 0; h < 4; h += 2) {
+    __m128d px = _mm_loadu_pd(&et->px[h]), py = _mm_loadu_pd(&et->py[h]);
+    __m128d ok = _mm_and_pd(_mm_and_pd(_mm_cmpnlt_pd(px, _mm_set1_pd(fu[0])), _mm_cmpngt_pd(px, _mm_set1_pd(fu[2]))),
+                            _mm_and_pd(_mm_cmpnlt_pd(py, _mm_set1_pd(fu[1])), _mm_cmpngt_pd(py, _mm_set1_pd(fu[3]))));
+    in |= (unsigned)_mm_movemask_pd(ok) << h;
+  }
+#else
+  for (int e = 0; e < 4; e++)
+    in |= (unsigned)(!(et->px[e] < fu[0]) & !(et->px[e] > fu[2]) & !(et->py[e] < fu[1]) & !(et->py[e] > fu[3])) << e;
+#endif
+  for (in &= (1u << et->np) - 1; in; in &= in - 1) {
+    int e = __builtin_ctz(in);
+    const double p[2] = {et->px[e], et->py[e]};
+    int k = et->k[e];
+    if (x->found && (t == x->bt && (k > x->bk || (k == x->bk && u > x->bu)))) continue;
+    if (in_tri_fast(x->m->x, &x->m->tri[3 * u], p, 1e-9)) {
+      x->found = 1, x->bt = t, x->bk = k, x->bu = u, x->bp[0] = p[0], x->bp[1] = p[1];
+      return;
+    }
+  }
+}
+
+/* two leaves (each of one piece, different ones): the points of each against the triangles of the
+ * other whose boxes may hold them */
+static void overlap_leaves(void *arg, int a, int c)
+{
+  overlap_ctx *x = arg;
+  const cf_bvh_node *na = &x->b->node[a], *nc = &x->b->node[c];
+  uint64_t m0, m1;
+  x->pairs(x->QB, x->FB, na->first, na->count, nc->first, nc->count, &m0, &m1);
+  for (; m0; m0 &= m0 - 1) {
+    int bit = __builtin_ctzll(m0);
+    overlap_points(x, na->first + bit / OLEAF, nc->first + bit % OLEAF);
+  }
+  for (; m1; m1 &= m1 - 1) {
+    int bit = __builtin_ctzll(m1);
+    overlap_points(x, nc->first + bit % OLEAF, na->first + bit / OLEAF);
+  }
+}
+
 static cf_status overlap_mesh(const cf_mesh *m, size_t ns, size_t per, int *overlap, int cells[2], double where[2])
 {
   *overlap = 0;
   int nt = (int)m->nt;
-  for (size_t i = 0; i < 2 * m->np; i++)
-    if (!isfinite(m->x[i])) return CF_ENONFINITE;
+  if (!cf_all_finite(m->x, 2 * m->np)) return CF_ENONFINITE;
   if (nt < 1) return CF_OK;
   cf_heap_reserve((size_t)nt * 512);
-  /* per triangle: its query box (the flat box with the centroid) and piece; the first triangle of
-   * each vertex */
-  char *mem = malloc((size_t)nt * (4 * sizeof(double) + sizeof(int)) + m->np * sizeof(int));
+  /* per triangle: its query box (the flat box with the centroid) and piece; per vertex x/3 (the
+   * centroids' terms) and its first triangle; by position, the query and flat boxes (8 arrays of
+   * nt + OLEAF) */
+  size_t ncol = (size_t)nt + OLEAF;
+  char *mem = malloc((size_t)nt * (4 * sizeof(double) + sizeof(int)) + 8 * ncol * sizeof(double) +
+                     m->np * (2 * sizeof(double) + sizeof(int)));
   if (!mem) return CF_ENOMEM;
-  double (*qb)[4] = (double (*)[4])mem;
-  int *piece = (int *)(qb + nt), *first = piece + nt;
+  double (*qb)[4] = (double (*)[4])mem, *col = (double *)(qb + nt), *x3 = col + 8 * ncol;
+  int *piece = (int *)(x3 + 2 * m->np), *first = piece + nt;
+  for (size_t i = 0; i < 2 * m->np; i++) x3[i] = m->x[i] / 3;
+  int cp = 0;
+  size_t base = 0;
   for (int t = 0; t < nt; t++) {
     const int *v = &m->tri[3 * t];
-    piece[t] = 2 * (int)((size_t)v[0] / per) + m->tri_tile[t];
-    double c0 = 0, c1 = 0;
-    for (int a = 0; a < 3; a++) c0 += m->x[2 * v[a]] / 3, c1 += m->x[2 * v[a] + 1] / 3;
+    piece[t] = 2 * copy_of((size_t)v[0], per, &cp, &base) + m->tri_tile[t];
     for (int k = 0; k < 2; k++) {
-      double a = m->x[2 * v[0] + k], b = m->x[2 * v[1] + k], cc = m->x[2 * v[2] + k], qc = k ? c1 : c0;
+      /* the centroid as the reference sums it */
+      double qc = 0;
+      for (int a = 0; a < 3; a++) qc += x3[2 * v[a] + k];
+      double a = m->x[2 * v[0] + k], b = m->x[2 * v[1] + k], cc = m->x[2 * v[2] + k];
       double lo = a < b ? a : b, hi = a > b ? a : b;
       lo = lo < cc ? lo : cc, hi = hi > cc ? hi : cc;
       qb[t][k] = lo < qc ? lo : qc, qb[t][2 + k] = hi > qc ? hi : qc;
     }
   }
   cf_bvh b;
-  cf_status st = cf_bvh_build(&b, nt, 2, &qb[0][0], piece, 4);
+  cf_status st = cf_bvh_build_mesh(&b, m, piece, 2, &qb[0][0], OLEAF);
   if (st != CF_OK) {
     free(mem);
     return st;
   }
-  /* in the hierarchy's order (position q holds triangle b.order[q]): the flat box, the query box,
-   * the points tested from the triangle (vertex k or the centroid, k = 3) packed, and the piece */
-  typedef struct {
-    double fb[4], qb[4], pt[4][2];
-    int t, piece, np;
-    unsigned char k[4];
-  } qtri;
   qtri *Q = malloc((size_t)nt * sizeof *Q);
   if (!Q) {
     cf_bvh_clear(&b);
     free(mem);
     return CF_ENOMEM;
   }
-  for (size_t v = 0; v < m->np; v++) first[v] = -1;
+  overlap_ctx x;
+  memset(&x, 0, sizeof x);
+  x.m = m, x.b = &b, x.Q = Q;
+  for (int k = 0; k < 4; k++) x.QB[k] = col + (size_t)k * ncol, x.FB[k] = col + (size_t)(4 + k) * ncol;
+  /* first[v]: -2 for a crease vertex (index in its copy below ns + 1), else its first triangle */
+  for (size_t v = 0, i = 0; v < m->np; v++, i = i + 1 == per ? 0 : i + 1) first[v] = i < ns + 1 ? -2 : -1;
   for (int t = 0; t < nt; t++) {
     const int *v = &m->tri[3 * t];
     for (int k = 0; k < 3; k++)
-      if ((size_t)v[k] % per >= ns + 1 && first[v[k]] < 0) first[v[k]] = t;
+      if (first[v[k]] == -1) first[v[k]] = t;
   }
   for (int q = 0; q < nt; q++) {
     int t = b.order[q];
     const int *v = &m->tri[3 * t];
     qtri *e = &Q[q];
-    e->t = t, e->piece = piece[t], e->np = 0;
-    memcpy(e->qb, qb[t], sizeof e->qb);
+    e->t = t, e->np = 0;
+    for (int k = 0; k < 4; k++) e->px[k] = e->py[k] = 0, e->k[k] = 3;
     for (int k = 0; k < 2; k++) {
       double a = m->x[2 * v[0] + k], bb = m->x[2 * v[1] + k], cc = m->x[2 * v[2] + k];
       double lo = a < bb ? a : bb, hi = a > bb ? a : bb;
       e->fb[k] = lo < cc ? lo : cc, e->fb[2 + k] = hi > cc ? hi : cc;
     }
+    for (int k = 0; k < 4; k++) x.FB[k][q] = e->fb[k];
     /* a vertex off the crease from the first triangle holding it (its other triangles are of the
-     * same piece: the same tests), a crease vertex from each; the centroid as the reference sums it */
-    for (int k = 0; k < 3; k++)
-      if ((size_t)v[k] % per < ns + 1 || first[v[k]] == t) {
-        e->k[e->np] = (unsigned char)k;
-        e->pt[e->np][0] = m->x[2 * v[k]], e->pt[e->np][1] = m->x[2 * v[k] + 1];
-        e->np++;
-      }
+     * same piece: the same tests), a crease vertex from each; the centroid */
+    for (int k = 0; k < 3; k++) { /* (written at np, kept by counting it: no branch) */
+      e->k[e->np] = (unsigned char)k;
+      e->px[e->np] = m->x[2 * v[k]], e->py[e->np] = m->x[2 * v[k] + 1];
+      e->np += (first[v[k]] == -2) | (first[v[k]] == t);
+    }
     double c0 = 0, c1 = 0;
-    for (int a = 0; a < 3; a++) c0 += m->x[2 * v[a]] / 3, c1 += m->x[2 * v[a] + 1] / 3;
-    e->k[e->np] = 3, e->pt[e->np][0] = c0, e->pt[e->np][1] = c1, e->np++;
+    for (int a = 0; a < 3; a++) c0 += x3[2 * v[a]], c1 += x3[2 * v[a] + 1];
+    e->k[e->np] = 3, e->px[e->np] = c0, e->py[e->np] = c1, e->np++;
+    /* the leaf kernel's query box: the box of the points tested (inside the triangle's query box) */
+    double lo[2] = {e->px[0], e->py[0]}, hi[2] = {e->px[0], e->py[0]};
+    for (int k = 1; k < e->np; k++) {
+      lo[0] = e->px[k] < lo[0] ? e->px[k] : lo[0], hi[0] = e->px[k] > hi[0] ? e->px[k] : hi[0];
+      lo[1] = e->py[k] < lo[1] ? e->py[k] : lo[1], hi[1] = e->py[k] > hi[1] ? e->py[k] : hi[1];
+    }
+    x.QB[0][q] = lo[0], x.QB[1][q] = lo[1], x.QB[2][q] = hi[0], x.QB[3][q] = hi[1];
   }
-  free(mem);
-  size_t cap = 1024, top = 0;
-  int (*stack)[2] = malloc(cap * sizeof *stack);
-  if (!stack) {
-    cf_bvh_clear(&b);
-    free(Q);
-    return CF_ENOMEM;
-  }
-  int found = 0, bt = 0, bk = 0, bu = 0;
-  double bp[2] = {0, 0};
-  stack[top][0] = 0, stack[top][1] = 0, top++;
-  while (top > 0) {
-    top--;
-    int a = stack[top][0], cc = stack[top][1];
-    if (top + 3 > cap) {
-      int (*ns2)[2] = realloc(stack, 2 * cap * sizeof *ns2);
-      if (!ns2) {
-        st = CF_ENOMEM;
-        break;
-      }
-      stack = ns2, cap *= 2;
-    }
-    const cf_bvh_node *na = &b.node[a], *nc = &b.node[cc];
-    if (a == cc) {
-      if (na->patch >= 0 || na->left < 0) continue;
-      stack[top][0] = na->left, stack[top][1] = na->left, top++;
-      stack[top][0] = na->right, stack[top][1] = na->right, top++;
-      stack[top][0] = na->left, stack[top][1] = na->right, top++;
-      continue;
-    }
-    if (na->patch >= 0 && na->patch == nc->patch) continue;
-    const double *ba = &b.box[4 * (size_t)a], *bc = &b.box[4 * (size_t)cc];
-    if ((ba[0] > bc[2]) | (bc[0] > ba[2]) | (ba[1] > bc[3]) | (bc[1] > ba[3])) continue;
-    if (na->left >= 0 && (nc->left < 0 || na->count >= nc->count)) {
-      stack[top][0] = na->left, stack[top][1] = cc, top++;
-      stack[top][0] = na->right, stack[top][1] = cc, top++;
-      continue;
-    }
-    if (nc->left >= 0) {
-      stack[top][0] = a, stack[top][1] = nc->left, top++;
-      stack[top][0] = a, stack[top][1] = nc->right, top++;
-      continue;
-    }
-    /* two leaves: the points of each against the triangles of the other */
-    for (int i = na->first; i < na->first + na->count; i++)
-      for (int j = nc->first; j < nc->first + nc->count; j++)
-        for (int dir = 0; dir < 2; dir++) {
-          const qtri *et = &Q[dir ? j : i], *eu = &Q[dir ? i : j];
-          if (et->piece == eu->piece) continue;
-          int t = et->t, u = eu->t;
-          if (found && t > bt) continue;
-          /* t's points all lie in its query box: none in u's box when the boxes are apart */
-          const double *fu = eu->fb, *qt = et->qb;
-          if ((qt[0] > fu[2]) | (fu[0] > qt[2]) | (qt[1] > fu[3]) | (fu[1] > qt[3])) continue;
-          for (int e = 0; e < et->np; e++) {
-            const double *pt = et->pt[e];
-            if (pt[0] < fu[0] || pt[0] > fu[2] || pt[1] < fu[1] || pt[1] > fu[3]) continue;
-            int k = et->k[e];
-            if (found && (t == bt && (k > bk || (k == bk && u > bu)))) continue;
-            if (in_tri_fast(m->x, &m->tri[3 * u], pt, 1e-9)) {
-              found = 1, bt = t, bk = k, bu = u, bp[0] = pt[0], bp[1] = pt[1];
-              break;
-            }
-          }
-        }
-  }
-  if (st == CF_OK && found) {
+  for (int q = nt; q < nt + OLEAF; q++) /* (past the end: empty boxes, never read as pairs) */
+    for (int k = 0; k < 4; k++) x.QB[k][q] = x.FB[k][q] = k < 2 ? HUGE_VAL : -HUGE_VAL;
+  x.pairs = opairs_plain;
+#if defined(CF_HAVE_AVX)
+  if (cf_avx()) x.pairs = opairs_avx;
+#endif
+  st = cf_bvh_leaf_pairs(&b, overlap_leaves, &x);
+  if (st == CF_OK && x.found) {
     *overlap = 1;
+    int bt = x.bt, bu = x.bu;
     cells[0] = (int)((size_t)m->tri[3 * bt] / per), cells[1] = (2 * (int)((size_t)m->tri[3 * bu] / per) + m->tri_tile[bu]) / 2;
-    where[0] = bp[0], where[1] = bp[1];
+    where[0] = x.bp[0], where[1] = x.bp[1];
   }
-  free(stack);
   cf_bvh_clear(&b);
   free(Q);
+  free(mem);
   return st;
 }
 
@@ -1824,7 +2049,9 @@ static cf_status cross_mesh(const cf_mesh *m, size_t per, int *hit, int cells[2]
 {
   int *patch = malloc((m->nt + 1) * sizeof *patch);
   if (!patch) return CF_ENOMEM;
-  for (size_t t = 0; t < m->nt; t++) patch[t] = 2 * (int)((size_t)m->tri[3 * t] / per) + m->tri_tile[t];
+  int cp = 0;
+  size_t base = 0;
+  for (size_t t = 0; t < m->nt; t++) patch[t] = 2 * copy_of((size_t)m->tri[3 * t], per, &cp, &base) + m->tri_tile[t];
   int pair[2] = {0, 0};
   cf_status st = cf_mesh_self_cross(m, patch, 1e-9, 1, hit, pair, where);
   cells[0] = pair[0] / 2, cells[1] = pair[1] / 2;
