@@ -6,6 +6,7 @@
  * along the crease; keys of the right sheet set in place (the plan's per-sheet reference crease
  * follows them); design mode on one sheet; and the refusals. */
 #include "check.h"
+#include "core/core.h" /* cf_mesh_vid: the mesh layout */
 #include "curvefold.h"
 #include "scene.h"
 
@@ -220,6 +221,31 @@ static void isometry(const char *branch)
     }
     snprintf(what, sizeof what, "%s: the mesh's right crease points are the right sheet's (1e-15)", branch);
     check_abs(dev, 0, 1e-15, what);
+    /* on the mesh: every ruling edge keeps its flat length on its own sheet (rulings are straight
+     * and isometric: rounding, 1e-12 relative); the crease's chords on both sheets and in space span
+     * the same arc length h = 1/ns, and differ from it by the chord's O(h^3 kappa^2/24) only */
+    double rul = 0, chord = 0, hs = 1.0 / (double)m.ns, bound = hs * hs * hs * 1.6 * 1.6 / 24 * 1.01;
+    for (int side = 0; side < 2; side++)
+      for (size_t i = 0; i <= m.ns; i++)
+        for (size_t j = 0; j < m.nv; j++) {
+          size_t a = cf_mesh_vid(m.ns, m.nv, side, i, j), b = cf_mesh_vid(m.ns, m.nv, side, i, j + 1);
+          const double *xa = side && j == 0 ? &m.twin_x[2 * i] : &m.x[2 * a], *xb = &m.x[2 * b];
+          double lx = hypot(xb[0] - xa[0], xb[1] - xa[1]);
+          double ly = sqrt((m.y[3 * b] - m.y[3 * a]) * (m.y[3 * b] - m.y[3 * a]) + (m.y[3 * b + 1] - m.y[3 * a + 1]) * (m.y[3 * b + 1] - m.y[3 * a + 1]) +
+                           (m.y[3 * b + 2] - m.y[3 * a + 2]) * (m.y[3 * b + 2] - m.y[3 * a + 2]));
+          rul = fmax(rul, fabs(lx - ly) / ly);
+        }
+    for (size_t i = 0; i < m.ns; i++) {
+      const double *yl = &m.y[3 * i], *yr = &m.y[3 * (i + 1)];
+      double cy = sqrt((yr[0] - yl[0]) * (yr[0] - yl[0]) + (yr[1] - yl[1]) * (yr[1] - yl[1]) + (yr[2] - yl[2]) * (yr[2] - yl[2]));
+      double cl = hypot(m.x[2 * i + 2] - m.x[2 * i], m.x[2 * i + 3] - m.x[2 * i + 1]);
+      double cr = hypot(m.twin_x[2 * i + 2] - m.twin_x[2 * i], m.twin_x[2 * i + 3] - m.twin_x[2 * i + 1]);
+      chord = fmax(chord, fmax(fabs(hs - cy), fmax(fabs(hs - cl), fabs(hs - cr))));
+    }
+    snprintf(what, sizeof what, "%s: the mesh's ruling edges keep their lengths on each tile's own sheet (1e-12)", branch);
+    check_abs(rul, 0, 1e-12, what);
+    snprintf(what, sizeof what, "%s: the crease's chords on both sheets and in space are the arc length to h^3 kappa^2/24", branch);
+    check_abs(chord, 0, bound, what);
     for (int k = 0; k < 2; k++) {
       if (!check_true(cf_mesh_tile(&m, k, &sh) == CF_OK, "a sheet's mesh is built")) continue;
       /* (ns + 1)(nv + 1) points, 2 ns nv triangles, all the tile's; its crease row at the sheet's points */
