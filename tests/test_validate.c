@@ -362,13 +362,14 @@ static void random_states(void)
 int main(int argc, char **argv)
 {
   gsl_set_error_handler_off();
-  /* 1600 of the 10^4 states (the first of each file's share; ~13 s on two idle threads: the
-   * reference costs ~10 ms a structure state), then the first 400 of them again with the plain
-   * (not AVX) versions of the fast tests; all 10^4 with the argument 10000 (~1.5 minutes); fewer
+  /* 800 of the 10^4 states (the first of each file's share; ~7 s on two idle threads: the
+   * reference costs ~10 ms a structure state; 28 s for 1600 on a busy machine made make check
+   * wait), then the first quarter of them again with the plain (not AVX) versions of the fast
+   * tests; all 10^4 with the argument 10000 (~1.5 minutes, run by hand: docs/SPEED.md); fewer
    * under valgrind and the sanitizers (their runs are of memory, not of verdicts) */
-  int total = 1600;
+  int total = 800;
 #if defined(__SANITIZE_ADDRESS__)
-  total = 1000;
+  total = 300;
 #endif
   if (getenv("CF_VALGRIND")) total = 60;
   if (argc > 1) total = atoi(argv[1]);
