@@ -484,7 +484,10 @@ static inline double chord_d(const double *y0, const double *y1, const double *x
 /* ruling k's points at the fractions j/8 of the tile, coordinates apart: Y[12 a + j], X[12 a + j],
  * columns 9..11 copies of column 8 (so that the chords below run over whole vectors of columns) */
 #define RW CF_CHORD_RW
-static void load_row(const cf_tcell *c, size_t k, int tile, double *Y, double *X)
+/* (always inlined: a call from the AVX bounds' loop ran this SSE code with the vectors' upper halves
+ * dirty, gcc 12 -O2 placing no vzeroupper before it, and took 40% of the check; inlined, it is
+ * compiled for its caller's target) */
+static inline __attribute__((always_inline)) void load_row(const cf_tcell *c, size_t k, int tile, double *Y, double *X)
 {
   /* cell_point's arithmetic, unrolled over the fractions v = j/8 */
   const double *t = c->tdir ? &c->tdir[6 * k + 3 * tile] : tile ? c->t2n : c->t1n;
@@ -624,7 +627,7 @@ static inline double row_terms(double iso, const double *ha0, const double *ha1,
 
 /* the window moves to ruling k: its slots r[0..2] hold rulings k - 1, k, k + 1 (k + 1 loaded), and
  * the one-step chords of k - 1 -> k (ha, hd: two rows of RW and of hn) become the older ones */
-static void roll_rows(const cf_tcell *c, size_t k, int tile, double (*Y)[3 * RW], double (*X)[2 * RW], int r[3], double *ha,
+static inline __attribute__((always_inline)) void roll_rows(const cf_tcell *c, size_t k, int tile, double (*Y)[3 * RW], double (*X)[2 * RW], int r[3], double *ha,
                       double *hd, size_t hn)
 {
   int rt = r[0];
