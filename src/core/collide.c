@@ -446,20 +446,13 @@ void cf_bvh_clear(cf_bvh *b)
   memset(b, 0, sizeof *b);
 }
 
-/* node id over items lo..hi-1: the parent of l and r, their boxes merged (the node array does not
- * move: it is allocated for every node beforehand) */
+/* node id over items lo..hi-1: the parent of l and r (the node array does not move: it is allocated
+ * for every node beforehand; the boxes come later, cf_bvh_build_mesh) */
 static int bvh_join(cf_bvh *b, int id, int l, int r, int lo, int hi)
 {
-  int d = b->dim;
   cf_bvh_node *nd = &b->node[id];
-  double *bx = &b->box[2 * d * (size_t)id];
   nd->left = l, nd->right = r, nd->first = lo, nd->count = hi - lo;
   nd->patch = b->node[l].patch == b->node[r].patch ? b->node[l].patch : -1;
-  const double *bl = &b->box[2 * d * (size_t)l], *br = &b->box[2 * d * (size_t)r];
-  for (int i = 0; i < d; i++) {
-    bx[i] = bl[i] < br[i] ? bl[i] : br[i];
-    bx[d + i] = bl[d + i] > br[d + i] ? bl[d + i] : br[d + i];
-  }
   return id;
 }
 
@@ -467,21 +460,20 @@ static int bvh_join(cf_bvh *b, int id, int l, int r, int lo, int hi)
 /* A hierarchy in O(n), from what a mesh's order tells: the triangles of one patch come
  * as a grid of quads (two triangles a quad, row-major; a loop vertex's first row a fan of one a
  * quad), so a node of a patch is a range of rows and columns, halved along the one whose quads lie
- * further apart (the items' box centres at its ends), with no sorting; the patches above it are
- * split at the median of their boxes' centres along the widest spread.  Any grouping gives the
+ * further apart (the items' first corners at its ends), with no sorting; the patches above it are
+ * split at the median of their corners' centres along the widest spread.  Any grouping gives the
  * same pairs to a traversal (a node's box holds its items'); this one only makes it a good one. */
 typedef struct {
   int first, count, rows, cols, kind; /* kind 0: two triangles a quad; 1: the first row a fan; 2: one a row */
   int patch;
-  double cen[3]; /* its boxes' centre */
-  double sp[2];  /* the squared spacing of its rows and of its columns (box centres, x 2) */
+  double cen[3]; /* the centre of its triangles' first corners */
+  double sp[2];  /* the squared spacing of its rows and of its columns (first corners) */
 } grid_piece;
 
 typedef struct {
   cf_bvh *b;
-  const double *box;
   grid_piece *pc;
-  int dim, leaf, npos;
+  int leaf, npos;
 } grid_ctx;
 
 /* the triangles of quad (i, j) of a piece: their number (1 or 2), the first in *t */
@@ -502,22 +494,19 @@ static inline int range_tris(const grid_piece *p, int i0, int i1, int j0, int j1
   return 2 * n - (p->kind == 1 && i0 == 0 ? j1 - j0 : 0);
 }
 
-/* squared distance of the box centres of two items (x 2: a heuristic only; not a number: 0) */
-static double centre_d2(const double *box, int dim, int t, int u)
+/* squared distance of the first corners of two triangles (a heuristic only; not a number: 0) */
+static double corner_d2(const cf_mesh *m, const double *pos, int pdim, int t, int u)
 {
-  const double *a = &box[2 * (size_t)dim * (size_t)t], *c = &box[2 * (size_t)dim * (size_t)u];
+  const double *a = &pos[(size_t)pdim * (size_t)m->tri[3 * (size_t)t]], *c = &pos[(size_t)pdim * (size_t)m->tri[3 * (size_t)u]];
   double d2 = 0;
-  for (int i = 0; i < dim; i++) {
-    double d = (a[i] + a[dim + i]) - (c[i] + c[dim + i]);
-    d2 += d * d;
-  }
+  for (int i = 0; i < pdim; i++) d2 += (a[i] - c[i]) * (a[i] - c[i]);
   return d2 == d2 ? d2 : 0;
 }
 
 static int grid_node(grid_ctx *x, const grid_piece *p, int i0, int i1, int j0, int j1)
 {
   cf_bvh *b = x->b;
-  int d = b->dim, id = b->nnode++;
+  int id = b->nnode++;
   cf_bvh_node *nd = &b->node[id];
   if (range_tris(p, i0, i1, j0, j1) > x->leaf && (i1 - i0 > 1 || j1 - j0 > 1)) {
     /* halve the direction in which the node spans more: rows times the piece's row spacing against
@@ -535,23 +524,12 @@ static int grid_node(grid_ctx *x, const grid_piece *p, int i0, int i1, int j0, i
     return bvh_join(b, id, l, r, first, hi);
   }
   /* a leaf: its quads' triangles in order */
-  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
   nd->left = nd->right = -1, nd->first = x->npos, nd->patch = p->patch;
   for (int i = i0; i < i1; i++)
     for (int j = j0; j < j1; j++) {
       int t, k = quad_tris(p, i, j, &t);
-      for (int q = t; q < t + k; q++) {
-        b->order[x->npos++] = q;
-        const double *ib = &x->box[2 * d * (size_t)q];
-        /* (in registers, no branches: their outcome is hard to predict) */
-        if (d == 3)
-          for (int a = 0; a < 3; a++) lo[a] = ib[a] < lo[a] ? ib[a] : lo[a], hi[a] = ib[3 + a] > hi[a] ? ib[3 + a] : hi[a];
-        else
-          for (int a = 0; a < d; a++) lo[a] = ib[a] < lo[a] ? ib[a] : lo[a], hi[a] = ib[d + a] > hi[a] ? ib[d + a] : hi[a];
-      }
+      for (int q = t; q < t + k; q++) b->order[x->npos++] = q;
     }
-  double *bx = &b->box[2 * d * (size_t)id];
-  for (int a = 0; a < d; a++) bx[a] = lo[a], bx[d + a] = hi[a];
   nd->count = x->npos - nd->first;
   return id;
 }
@@ -564,14 +542,14 @@ static int pieces_node(grid_ctx *x, int *ids, int lo, int hi)
     const grid_piece *p = &x->pc[ids[lo]];
     return grid_node(x, p, 0, p->rows, 0, p->cols);
   }
-  int id = x->b->nnode++, dd = x->dim < 3 ? x->dim : 3, ax = 0;
+  int id = x->b->nnode++, ax = 0;
   double cl[3] = {INFINITY, INFINITY, INFINITY}, ch[3] = {-INFINITY, -INFINITY, -INFINITY};
   for (int q = lo; q < hi; q++)
-    for (int i = 0; i < dd; i++) {
+    for (int i = 0; i < 3; i++) {
       double c = x->pc[ids[q]].cen[i];
       cl[i] = c < cl[i] ? c : cl[i], ch[i] = c > ch[i] ? c : ch[i];
     }
-  for (int i = 1; i < dd; i++)
+  for (int i = 1; i < 3; i++)
     if (ch[i] - cl[i] > ch[ax] - cl[ax]) ax = i;
   int mid = lo + (hi - lo) / 2, a = lo, c = hi - 1;
   while (a < c) { /* Hoare's selection: ids[mid] in its place, none after it below it, none before above */
@@ -595,11 +573,11 @@ static int pieces_node(grid_ctx *x, int *ids, int lo, int hi)
   return bvh_join(x->b, id, l, r, x->b->node[l].first, x->b->node[r].first + x->b->node[r].count);
 }
 
-cf_status cf_bvh_build_mesh(cf_bvh *b, const cf_mesh *m, const int *patch, int dim, const double *box, int leaf)
+cf_status cf_bvh_build_mesh(cf_bvh *b, const cf_mesh *m, const int *patch, int dim, const double *pos, int pdim, int leaf)
 {
   memset(b, 0, sizeof *b);
   int n = (int)m->nt;
-  if (n < 1 || dim < 1 || dim > 3 || leaf < 2 || m->nt > (size_t)(INT32_MAX / 4)) return CF_EINVAL;
+  if (n < 1 || dim < 1 || pdim < 1 || pdim > 3 || leaf < 2 || m->nt > (size_t)(INT32_MAX / 4)) return CF_EINVAL;
   b->dim = dim;
   int np = 1;
   for (int t = 1; t < n; t++) np += patch[t] != patch[t - 1];
@@ -627,16 +605,13 @@ cf_status cf_bvh_build_mesh(cf_bvh *b, const cf_mesh *m, const int *patch, int d
       R = (long)m->ns, C = (long)m->nv;
     if (R > 0 && C > 0 && L == 2 * R * C) p->kind = 0, p->rows = (int)R, p->cols = (int)C;
     else if (R > 1 && C > 0 && L == (2 * R - 1) * C) p->kind = 1, p->rows = (int)R, p->cols = (int)C;
-    for (int i = 0; i < 3; i++) p->cen[i] = 0;
     double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
-    int dd = dim < 3 ? dim : 3;
-    for (int q = t; q < u; q++)
-      for (int i = 0; i < dd; i++) {
-        const double *ib = &box[2 * (size_t)dim * (size_t)q];
-        lo[i] = ib[i] < lo[i] ? ib[i] : lo[i], hi[i] = ib[dim + i] > hi[i] ? ib[dim + i] : hi[i];
-      }
-    for (int i = 0; i < dd; i++) {
-      double c = 0.5 * lo[i] + 0.5 * hi[i];
+    for (int q = t; q < u; q++) {
+      const double *c = &pos[(size_t)pdim * (size_t)m->tri[3 * (size_t)q]];
+      for (int i = 0; i < pdim; i++) lo[i] = c[i] < lo[i] ? c[i] : lo[i], hi[i] = c[i] > hi[i] ? c[i] : hi[i];
+    }
+    for (int i = 0; i < 3; i++) {
+      double c = i < pdim ? 0.5 * lo[i] + 0.5 * hi[i] : 0;
       p->cen[i] = c == c ? c : 0; /* (a heuristic: a NaN centre sorts as 0) */
     }
     ids[k] = k;
@@ -646,82 +621,29 @@ cf_status cf_bvh_build_mesh(cf_bvh *b, const cf_mesh *m, const int *patch, int d
     if (p->rows > 1) {
       int ta, tb;
       quad_tris(p, p->rows > 2 ? 1 : 0, p->cols / 2, &ta), quad_tris(p, p->rows - 1, p->cols / 2, &tb);
-      p->sp[0] = centre_d2(box, dim, ta, tb) / ((double)(p->rows - 1 - (p->rows > 2)) * (p->rows - 1 - (p->rows > 2)));
+      p->sp[0] = corner_d2(m, pos, pdim, ta, tb) / ((double)(p->rows - 1 - (p->rows > 2)) * (p->rows - 1 - (p->rows > 2)));
     }
     if (p->cols > 1) {
       int ta, tb;
       quad_tris(p, p->rows / 2, 0, &ta), quad_tris(p, p->rows / 2, p->cols - 1, &tb);
-      p->sp[1] = centre_d2(box, dim, ta, tb) / ((double)(p->cols - 1) * (p->cols - 1));
+      p->sp[1] = corner_d2(m, pos, pdim, ta, tb) / ((double)(p->cols - 1) * (p->cols - 1));
     }
   }
-  grid_ctx x = {b, box, pc, dim, leaf, 0};
+  grid_ctx x = {b, pc, leaf, 0};
   pieces_node(&x, ids, 0, np);
   return CF_OK;
 }
 
-/* every pair of leaves of different patches whose boxes meet, each once, to fn (a dual descent
- * from the root, the node of more items split first; a node of one patch is not paired with
- * itself) */
-static inline int node_boxes_apart(const double *p, const double *q, int d)
-{
-  /* all comparisons, no branches (the outcome is hard to predict) */
-  if (d == 3) return (p[0] > q[3]) | (q[0] > p[3]) | (p[1] > q[4]) | (q[1] > p[4]) | (p[2] > q[5]) | (q[2] > p[5]);
-  int apart = 0;
-  for (int i = 0; i < d; i++) apart |= (p[i] > q[d + i]) | (q[i] > p[d + i]);
-  return apart;
-}
-
-cf_status cf_bvh_leaf_pairs(const cf_bvh *b, cf_bvh_leaf_fn fn, void *ctx)
-{
-  size_t cap = 1024, top = 0;
-  int (*stack)[2] = malloc(cap * sizeof *stack), d = b->dim;
-  if (!stack) return CF_ENOMEM;
-  stack[top][0] = 0, stack[top][1] = 0, top++;
-  while (top > 0) {
-    top--;
-    int a = stack[top][0], c = stack[top][1];
-    if (top + 3 > cap) {
-      int (*ns)[2] = realloc(stack, 2 * cap * sizeof *ns);
-      if (!ns) {
-        free(stack);
-        return CF_ENOMEM;
-      }
-      stack = ns, cap *= 2;
-    }
-    const cf_bvh_node *na = &b->node[a], *nc = &b->node[c];
-    if (a == c) {
-      if (na->patch >= 0 || na->left < 0) continue; /* one patch: no pair to test */
-      stack[top][0] = na->left, stack[top][1] = na->left, top++;
-      stack[top][0] = na->right, stack[top][1] = na->right, top++;
-      stack[top][0] = na->left, stack[top][1] = na->right, top++;
-      continue;
-    }
-    if (na->patch >= 0 && na->patch == nc->patch) continue;
-    if (node_boxes_apart(&b->box[2 * d * (size_t)a], &b->box[2 * d * (size_t)c], d)) continue;
-    if (na->left >= 0 && (nc->left < 0 || na->count >= nc->count)) {
-      stack[top][0] = na->left, stack[top][1] = c, top++;
-      stack[top][0] = na->right, stack[top][1] = c, top++;
-      continue;
-    }
-    if (nc->left >= 0) {
-      stack[top][0] = a, stack[top][1] = nc->left, top++;
-      stack[top][0] = a, stack[top][1] = nc->right, top++;
-      continue;
-    }
-    fn(ctx, a, c);
-  }
-  free(stack);
-  return CF_OK;
-}
-
-/* ---------------------------------------------------------------- a structure crossing itself, fast */
-/* The same test as cf_mesh_self_cross_reference, pair for pair: every pair of triangles of different
- * patches whose boxes overlap (closed comparisons) gets the same skips and the same crossing test;
- * the pairs are found through a hierarchy of boxes over each patch's triangles in their order (no
- * pair within one patch is visited) instead of the hash of cells.  The reference reports the
- * crossing pair of its first cell in key order (the lowest cell of the pair's common boxes, in its
- * grid of cells), lowest triangles first: of all crossing pairs this one reports the same, by that
- * key and the triangles' numbers.  Non-finite coordinates take the reference. */
+/* ---------------------------------------------------------------- the tests on one hierarchy */
+/* The flat overlaps of cf_tstructure_overlap_reference and the crossings of
+ * cf_mesh_self_cross_reference, pair for pair: every pair of triangles of different patches whose
+ * boxes meet (closed comparisons, the flat boxes for the overlaps, the folded ones for the
+ * crossings) gets the same tests; the pairs are found through one hierarchy over each patch's
+ * triangles in their order (no pair within one patch is visited), whose nodes carry both boxes, in
+ * one descent that follows a pair of nodes while either test's boxes meet.  Each test keeps the
+ * least of what it finds in the reference's order (for the overlaps: triangle, point, other
+ * triangle; for the crossings: the key of the reference's cell, then the triangles), so the order
+ * of the visit does not matter. */
 
 /* off only in tests (cf_avx_set), set before any thread reads it */
 static int avx_off;
@@ -790,53 +712,68 @@ static double longest_flat_edge_fast(const cf_mesh *m, const int *v)
   return sqrt(e2);
 }
 
-/* the reference's skip of two triangles near on the sheet: flat gap < near max(e_t, e_u), their
- * flat boxes' gap and longest edges (fb[t][0..3]; fb[t][4], [5]: the edge by
- * longest_flat_edge_fast and by longest_flat_edge, -1 until needed).  The fast edges decide unless
+/* By the hierarchy's items' positions, coordinates apart (LEAF positions past the end: empty boxes,
+ * never read as pairs): S[k][q] the folded box (lo x, y, z, hi x, y, z) of the item at position q,
+ * F[k][q] its flat box (lo x, y, hi x, y), D[q] 1 when its flat corners are one point
+ * (flat_degenerate), E[0][q], E[1][q] its longest flat edge by longest_flat_edge_fast and by
+ * longest_flat_edge (-1 until a pair needs it); Q[q] the flat overlap's points of the item. */
+#define LEAF 8
+typedef struct {
+  double px[4], py[4]; /* the points tested from the triangle: its corners k[e] (3: the centroid) */
+  int vid[4];          /* their vertices (-1: the centroid) */
+  int t, np;
+  unsigned char k[4];
+} qpts;
+
+typedef struct leaf_soa leaf_soa;
+typedef uint64_t (*leaf_pairs_fn)(const leaf_soa *L, int ia, int na, int ic, int nc);
+/* of the points of items ia.. (na), the other leaf's items ic.. (nc) whose flat boxes hold each:
+ * bits j of in[LEAF i + e] (none for an item whose points' box is apart from the other leaf's
+ * flat box fc) */
+typedef void (*leaf_points_fn)(const leaf_soa *L, int ia, int na, int ic, int nc, const double *fc, unsigned char *in);
+struct leaf_soa {
+  double *S[6], *F[4], *D, *E[2], *QB[4]; /* QB: the box of the points of Q */
+  qpts *Q;
+  int near1;          /* near >= 1 */
+  const double *cbox; /* the second leaf's folded box */
+  leaf_pairs_fn pairs;
+  leaf_points_fn points;
+};
+
+/* the reference's skip of two triangles near on the sheet, the items at positions i and j: flat gap
+ * < near max(e_t, e_u), from their flat boxes' gap and longest edges.  The fast edges decide unless
  * the two sides lie within 1e-13 of each other (well beyond their 2.5u and the rounding of the
  * product): then the reference's */
-static int flat_near(const cf_mesh *m, double (*fb)[6], int t, int u, const int *va, const int *vb, double near)
+static int flat_near(const cf_mesh *m, const leaf_soa *L, int i, int j, const int *va, const int *vb, double near)
 {
+  double *const *F = L->F, *E0 = L->E[0], *E1 = L->E[1];
   double g = 0;
-  for (int i = 0; i < 2; i++) {
-    double d1 = fb[t][i] - fb[u][2 + i], d2 = fb[u][i] - fb[t][2 + i], d = d1 > d2 ? d1 : d2;
+  for (int k = 0; k < 2; k++) {
+    double d1 = F[k][i] - F[2 + k][j], d2 = F[k][j] - F[2 + k][i], d = d1 > d2 ? d1 : d2;
     if (d > 0) g += d * d;
   }
   /* gap 0 (its square 0): 0 < near max(e_t, e_u) exactly when a flat edge of either has a length */
   if (g == 0 && near >= 1) return !flat_degenerate(m, va) || !flat_degenerate(m, vb);
   double gap = sqrt(g);
   if (near > 0 && near < 1e100) {
-    if (fb[t][4] < 0) fb[t][4] = longest_flat_edge_fast(m, va);
-    if (fb[u][4] < 0) fb[u][4] = longest_flat_edge_fast(m, vb);
-    double e = fb[t][4] > fb[u][4] ? fb[t][4] : fb[u][4];
+    if (E0[i] < 0) E0[i] = longest_flat_edge_fast(m, va);
+    if (E0[j] < 0) E0[j] = longest_flat_edge_fast(m, vb);
+    double e = E0[i] > E0[j] ? E0[i] : E0[j];
     if (e > 1e-150 && e < 1e150) {
       double lim = near * e;
       if (gap < lim * (1 - 1e-13)) return 1;
       if (gap > lim * (1 + 1e-13)) return 0;
     }
   }
-  if (fb[t][5] < 0) fb[t][5] = longest_flat_edge(m, va);
-  if (fb[u][5] < 0) fb[u][5] = longest_flat_edge(m, vb);
-  return gap < near * (fb[t][5] > fb[u][5] ? fb[t][5] : fb[u][5]);
+  if (E1[i] < 0) E1[i] = longest_flat_edge(m, va);
+  if (E1[j] < 0) E1[j] = longest_flat_edge(m, vb);
+  return gap < near * (E1[i] > E1[j] ? E1[i] : E1[j]);
 }
 
-/* The leaf pairs' first tests, by the hierarchy's items' positions, coordinates apart: S[k][q] the
- * folded box (lo x, y, z, hi x, y, z) of the item at position q, F[k][q] its flat box (lo x, y, hi
- * x, y), D[q] 1 when its flat corners are one point (flat_degenerate); 8 positions past the end.
- * Of the pairs (ia + i, ic + j) of two leaves (at most 8 items each), those whose folded boxes meet
- * (closed comparisons, as the reference) and that flat_near does not skip for their flat boxes touching (the square of
- * their gap 0, near >= 1 and a flat edge of either with a length), as bits 8 i + j: flat_near
- * decides the rest. */
-#define LEAF 8
-typedef struct leaf_soa leaf_soa;
-typedef uint64_t (*leaf_pairs_fn)(const leaf_soa *L, int ia, int na, int ic, int nc);
-struct leaf_soa {
-  double *S[6], *F[4], *D;
-  int near1;          /* near >= 1 */
-  const double *cbox; /* the second leaf's folded box */
-  leaf_pairs_fn pairs;
-};
-
+/* The crossings' first tests of two leaves (at most 8 items each): of the pairs (ia + i, ic + j),
+ * those whose folded boxes meet (closed comparisons, as the reference) and that flat_near does not
+ * skip for their flat boxes touching (the square of their gap 0, near >= 1 and a flat edge of either
+ * with a length), as bits 8 i + j: flat_near decides the rest. */
 static uint64_t leaf_pairs3_plain(const leaf_soa *L, int ia, int na, int ic, int nc)
 {
   double *const *S = L->S, *const *F = L->F;
@@ -856,6 +793,26 @@ static uint64_t leaf_pairs3_plain(const leaf_soa *L, int ia, int na, int ic, int
       mk |= (uint64_t)1 << (LEAF * i + j);
     }
   return mk;
+}
+
+/* the overlaps' points in the boxes, one by one (closed comparisons: neither below nor above) */
+static void leaf_points_plain(const leaf_soa *L, int ia, int na, int ic, int nc, const double *fc, unsigned char *in)
+{
+  double *const *F = L->F, *const *QB = L->QB;
+  for (int i = 0; i < na; i++) {
+    int p = ia + i;
+    const qpts *e = &L->Q[p];
+    for (int k = 0; k < 4; k++) in[LEAF * i + k] = 0;
+    if ((QB[0][p] > fc[2]) | (fc[0] > QB[2][p]) | (QB[1][p] > fc[3]) | (fc[1] > QB[3][p])) continue;
+    for (int k = 0; k < e->np; k++) {
+      unsigned w = 0;
+      for (int j = 0; j < nc; j++) {
+        int q = ic + j;
+        w |= (unsigned)(!(e->px[k] < F[0][q]) & !(e->px[k] > F[2][q]) & !(e->py[k] < F[1][q]) & !(e->py[k] > F[3][q])) << j;
+      }
+      in[LEAF * i + k] = (unsigned char)w;
+    }
+  }
 }
 
 #if defined(CF_HAVE_AVX)
@@ -898,149 +855,366 @@ __attribute__((target("avx"))) static uint64_t leaf_pairs3_avx(const leaf_soa *L
   }
   return mk;
 }
+
+/* the same, each point against four boxes at a time (not less than and not greater than: the plain
+ * version's comparisons, unordered for a NaN as theirs) */
+__attribute__((target("avx"))) static void leaf_points_avx(const leaf_soa *L, int ia, int na, int ic, int nc, const double *fc,
+                                                           unsigned char *in)
+{
+  double *const *F = L->F, *const *QB = L->QB;
+  __m256d f[2][4];
+  for (int h = 0; h < 2; h++)
+    for (int k = 0; k < 4; k++) f[h][k] = _mm256_loadu_pd(&F[k][ic + 4 * h]);
+  unsigned lanes = (1u << nc) - 1;
+  for (int i = 0; i < na; i++) {
+    int p = ia + i;
+    const qpts *e = &L->Q[p];
+    for (int k = 0; k < 4; k++) in[LEAF * i + k] = 0;
+    if ((QB[0][p] > fc[2]) | (fc[0] > QB[2][p]) | (QB[1][p] > fc[3]) | (fc[1] > QB[3][p])) continue;
+    for (int k = 0; k < e->np; k++) {
+      __m256d x = _mm256_set1_pd(e->px[k]), y = _mm256_set1_pd(e->py[k]);
+      unsigned w = 0;
+      for (int h = 0; h < 2 && 4 * h < nc; h++) {
+        __m256d out = _mm256_or_pd(_mm256_or_pd(_mm256_cmp_pd(x, f[h][0], _CMP_LT_OQ), _mm256_cmp_pd(x, f[h][2], _CMP_GT_OQ)),
+                                   _mm256_or_pd(_mm256_cmp_pd(y, f[h][1], _CMP_LT_OQ), _mm256_cmp_pd(y, f[h][3], _CMP_GT_OQ)));
+        w |= (unsigned)_mm256_movemask_pd(out) << (4 * h);
+      }
+      in[LEAF * i + k] = (unsigned char)(~w & lanes);
+    }
+  }
+}
 #endif
 
-/* the reference's cell size: twice the mean diagonal of the folded boxes (their sum in its order),
- * at least size/1e6 */
-static double cross_cell(const double (*tbox)[6], int nt, double size)
+/* the reference's cell size of the crossings: twice the mean diagonal of the folded boxes (their
+ * sum in its order), at least size/1e6 */
+static double cross_cell(const cf_mesh *m, double size)
 {
   double diag = 0;
-  for (int t = 0; t < nt; t++) {
+  for (size_t t = 0; t < m->nt; t++) {
+    const int *v = &m->tri[3 * t];
     double d2 = 0;
-    for (int i = 0; i < 3; i++) d2 += (tbox[t][3 + i] - tbox[t][i]) * (tbox[t][3 + i] - tbox[t][i]);
+    for (int i = 0; i < 3; i++) {
+      double a = m->y[3 * v[0] + i], b = m->y[3 * v[1] + i], c = m->y[3 * v[2] + i];
+      double lo = a < b ? a : b, hi = a > b ? a : b;
+      lo = lo < c ? lo : c, hi = hi > c ? hi : c;
+      d2 += (hi - lo) * (hi - lo);
+    }
     diag += sqrt(d2);
   }
-  return fmax(2 * diag / (double)nt, size / 1e6);
+  return fmax(2 * diag / (double)m->nt, size / 1e6);
 }
 
-/* the crossing test's state over the leaf pairs: the crossing found first in the reference's order */
+/* in_tri of cf_tstructure_overlap_reference (p inside triangle v by more than margin in barycentric
+ * terms), l2 and l3 only when l1 passes (the same verdict: all three must pass) */
+static inline int in_tri(const double *x, const int *v, const double p[2], double margin)
+{
+  double ax = x[2 * v[0]], ay = x[2 * v[0] + 1], bx = x[2 * v[1]], by = x[2 * v[1] + 1], cx = x[2 * v[2]], cy = x[2 * v[2] + 1];
+  double d = (by - cy) * (ax - cx) + (cx - bx) * (ay - cy);
+  if (!(fabs(d) > 0)) return 0;
+  double l1 = ((by - cy) * (p[0] - cx) + (cx - bx) * (p[1] - cy)) / d;
+  if (!(l1 > margin)) return 0;
+  double l2 = ((cy - ay) * (p[0] - cx) + (ax - cx) * (p[1] - cy)) / d;
+  double l3 = 1 - l1 - l2;
+  return l2 > margin && l3 > margin;
+}
+
+/* both tests' state over the leaf pairs */
 typedef struct {
   const cf_mesh *m;
   const cf_bvh *b;
+  const double *nflat; /* the nodes' flat boxes (lo x, y, hi x, y): their items' flat boxes and points */
   leaf_soa *L;
-  const double (*tbox)[6];
-  double (*fbox)[6];
+  /* the overlaps found first: the least (triangle, point, other triangle) */
+  int ofound, ot, ok, ou;
+  double op[2];
+  /* the crossings: the least (key of the reference's cell, triangles) */
   const double *lo;
   double size, cell, tol2, near;
-  int found, bt, bu;
-  uint64_t bkey;
-} cross_ctx;
+  int cfound, ct, cu;
+  uint64_t ckey;
+} tests_ctx;
 
-/* two leaves (each of one patch, different ones): their pairs whose boxes meet, less those near on
- * the sheet, through the reference's skips and crossing test */
-static void cross_leaves(void *arg, int a, int c)
+/* the points of leaf a's items against the triangles of leaf c: the reference's test of a point in
+ * a triangle of another piece whose flat box holds it.  A point that is a corner of the other
+ * triangle (the same vertex: a crease's points, shared by the two tiles of a cell) is not tested:
+ * there in_tri's l1 and l2 are ((by - cy)(ax - cx) + (cx - bx)(ay - cy))/d = d/d = 1 and ((cy -
+ * ay)(ax - cx) + (ax - cx)(ay - cy))/d = 0 exactly (at corner a; at b or c l1 is 0), so it fails by
+ * any margin >= 0. */
+static void overlap_leaves(tests_ctx *x, int a, int c)
 {
-  cross_ctx *x = arg;
-  const cf_mesh *m = x->m;
   const cf_bvh_node *na = &x->b->node[a], *nc = &x->b->node[c];
   const leaf_soa *L = x->L;
-  x->L->cbox = &x->b->box[6 * (size_t)c];
+  const cf_mesh *m = x->m;
+  unsigned char in[LEAF * LEAF];
+  L->points(L, na->first, na->count, nc->first, nc->count, &x->nflat[4 * (size_t)c], in);
+  for (int i = 0; i < na->count; i++) {
+    const qpts *e = &L->Q[na->first + i];
+    int t = e->t;
+    if (x->ofound && t > x->ot) continue;
+    for (int k = 0; k < e->np; k++)
+      for (unsigned w = in[LEAF * i + k]; w; w &= w - 1) {
+        int u = x->b->order[nc->first + __builtin_ctz(w)], kk = e->k[k];
+        const int *vu = &m->tri[3 * u];
+        if (e->vid[k] == vu[0] || e->vid[k] == vu[1] || e->vid[k] == vu[2]) continue;
+        if (x->ofound && t == x->ot && (kk > x->ok || (kk == x->ok && u > x->ou))) continue;
+        const double p[2] = {e->px[k], e->py[k]};
+        if (in_tri(m->x, vu, p, 1e-9)) x->ofound = 1, x->ot = t, x->ok = kk, x->ou = u, x->op[0] = p[0], x->op[1] = p[1];
+      }
+  }
+}
+
+/* two leaves (each of one patch, different ones): their pairs whose folded boxes meet, less those
+ * near on the sheet, through the reference's skips and crossing test */
+static void cross_leaves(tests_ctx *x, int a, int c)
+{
+  const cf_mesh *m = x->m;
+  const cf_bvh_node *na = &x->b->node[a], *nc = &x->b->node[c];
+  leaf_soa *L = x->L;
+  L->cbox = &x->b->box[6 * (size_t)c];
   for (uint64_t mk = L->pairs(L, na->first, na->count, nc->first, nc->count); mk; mk &= mk - 1) {
     int bit = __builtin_ctzll(mk), i = na->first + bit / LEAF, j = nc->first + bit % LEAF;
     int t0 = x->b->order[i], u0 = x->b->order[j];
     int t = t0 < u0 ? t0 : u0, u = t0 < u0 ? u0 : t0;
     const int *va = &m->tri[3 * t], *vb = &m->tri[3 * u];
-    if (flat_near(m, x->fbox, t, u, va, vb, x->near)) continue;
-    /* the reference's cell of this pair: its key orders the crossings */
-    if (x->cell == 0) x->cell = cross_cell(x->tbox, (int)m->nt, x->size);
-    const double *lo = x->lo;
-    long cx = (long)floor((fmax(L->S[0][i], L->S[0][j]) - lo[0]) / x->cell);
-    long cy = (long)floor((fmax(L->S[1][i], L->S[1][j]) - lo[1]) / x->cell);
-    long cz = (long)floor((fmax(L->S[2][i], L->S[2][j]) - lo[2]) / x->cell);
-    uint64_t key = cell_key(cx, cy, cz);
-    if (x->found && (key > x->bkey || (key == x->bkey && (t > x->bt || (t == x->bt && u > x->bu))))) continue;
+    if (flat_near(m, L, t0 < u0 ? i : j, t0 < u0 ? j : i, va, vb, x->near)) continue;
+    /* the reference's cell of this pair: its key orders the crossings (its size only once one is
+     * found: before, any crossing is the least so far) */
+    uint64_t key = 0;
+    if (x->cfound) {
+      const double *lo = x->lo;
+      long cx = (long)floor((fmax(L->S[0][i], L->S[0][j]) - lo[0]) / x->cell);
+      long cy = (long)floor((fmax(L->S[1][i], L->S[1][j]) - lo[1]) / x->cell);
+      long cz = (long)floor((fmax(L->S[2][i], L->S[2][j]) - lo[2]) / x->cell);
+      key = cell_key(cx, cy, cz);
+      if (key > x->ckey || (key == x->ckey && (t > x->ct || (t == x->ct && u > x->cu)))) continue;
+    }
     if (share_vertex(m, va, vb, x->tol2)) continue;
-    if (cf_triangles_intersect(&m->y[3 * va[0]], &m->y[3 * va[1]], &m->y[3 * va[2]], &m->y[3 * vb[0]], &m->y[3 * vb[1]],
-                               &m->y[3 * vb[2]]))
-      x->found = 1, x->bt = t, x->bu = u, x->bkey = key;
+    if (!cf_triangles_intersect(&m->y[3 * va[0]], &m->y[3 * va[1]], &m->y[3 * va[2]], &m->y[3 * vb[0]], &m->y[3 * vb[1]],
+                                &m->y[3 * vb[2]]))
+      continue;
+    if (!x->cfound) {
+      if (x->cell == 0) x->cell = cross_cell(m, x->size);
+      const double *lo = x->lo;
+      long cx = (long)floor((fmax(L->S[0][i], L->S[0][j]) - lo[0]) / x->cell);
+      long cy = (long)floor((fmax(L->S[1][i], L->S[1][j]) - lo[1]) / x->cell);
+      long cz = (long)floor((fmax(L->S[2][i], L->S[2][j]) - lo[2]) / x->cell);
+      key = cell_key(cx, cy, cz);
+    }
+    x->cfound = 1, x->ct = t, x->cu = u, x->ckey = key;
   }
+}
+
+/* the descent: every pair of leaves of different patches whose folded boxes meet (crossings, flag
+ * 2) or whose flat boxes meet (overlaps, flag 1), each once, the node of more items split first; a
+ * node of one patch is not paired with itself */
+static cf_status tests_descend(tests_ctx *x, int flags)
+{
+  const cf_bvh *b = x->b;
+  size_t cap = 1024, top = 0;
+  int (*stack)[3] = malloc(cap * sizeof *stack);
+  if (!stack) return CF_ENOMEM;
+  stack[top][0] = 0, stack[top][1] = 0, stack[top][2] = flags, top++;
+  while (top > 0) {
+    top--;
+    int a = stack[top][0], c = stack[top][1], f = stack[top][2];
+    if (top + 3 > cap) {
+      int (*ns)[3] = realloc(stack, 2 * cap * sizeof *ns);
+      if (!ns) {
+        free(stack);
+        return CF_ENOMEM;
+      }
+      stack = ns, cap *= 2;
+    }
+    const cf_bvh_node *na = &b->node[a], *nc = &b->node[c];
+    if (a == c) {
+      if (na->patch >= 0 || na->left < 0) continue; /* one patch: no pair to test */
+      stack[top][0] = na->left, stack[top][1] = na->left, stack[top][2] = f, top++;
+      stack[top][0] = na->right, stack[top][1] = na->right, stack[top][2] = f, top++;
+      stack[top][0] = na->left, stack[top][1] = na->right, stack[top][2] = f, top++;
+      continue;
+    }
+    if (na->patch >= 0 && na->patch == nc->patch) continue;
+    /* each test's boxes: all comparisons, no branches (the outcome is hard to predict) */
+    const double *p = &b->box[6 * (size_t)a], *q = &b->box[6 * (size_t)c];
+    const double *g = &x->nflat[4 * (size_t)a], *h = &x->nflat[4 * (size_t)c];
+    int apart3 = (p[0] > q[3]) | (q[0] > p[3]) | (p[1] > q[4]) | (q[1] > p[4]) | (p[2] > q[5]) | (q[2] > p[5]);
+    int apart2 = (g[0] > h[2]) | (h[0] > g[2]) | (g[1] > h[3]) | (h[1] > g[3]);
+    f &= ~(apart3 << 1 | apart2);
+    if (!f) continue;
+    if (na->left >= 0 && (nc->left < 0 || na->count >= nc->count)) {
+      stack[top][0] = na->left, stack[top][1] = c, stack[top][2] = f, top++;
+      stack[top][0] = na->right, stack[top][1] = c, stack[top][2] = f, top++;
+      continue;
+    }
+    if (nc->left >= 0) {
+      stack[top][0] = a, stack[top][1] = nc->left, stack[top][2] = f, top++;
+      stack[top][0] = a, stack[top][1] = nc->right, stack[top][2] = f, top++;
+      continue;
+    }
+    if (f & 1) overlap_leaves(x, a, c), overlap_leaves(x, c, a);
+    if (f & 2) cross_leaves(x, a, c);
+  }
+  free(stack);
+  return CF_OK;
+}
+
+cf_status cf_mesh_tests_run(const cf_mesh *m, const int *patch, cf_mesh_tests *q)
+{
+  q->ofound = q->cfound = q->creference = 0;
+  int nt = (int)m->nt, ov = q->first != NULL, cr = q->cross;
+  if (m->nt < 1 || m->nt > (size_t)(INT32_MAX / 4)) return CF_ENONFINITE;
+  if (ov && !cf_all_finite(m->x, 2 * m->np)) return CF_ENONFINITE;
+  /* the crossings: every coordinate finite (of every vertex: a mesh's triangles use them all; one
+   * that does not only sends an unused point's infinity to the reference) */
+  if (cr && !(cf_all_finite(m->x, 2 * m->np) && cf_all_finite(m->y, 3 * m->np))) cr = 0, q->creference = 1;
+  if (!ov && !cr) return CF_OK;
+  cf_heap_reserve((size_t)nt * 512);
+  cf_bvh b;
+  cf_status st = cf_bvh_build_mesh(&b, m, patch, 3, cr ? m->y : m->x, cr ? 3 : 2, LEAF);
+  if (st != CF_OK) return st;
+  /* one block: the nodes' flat boxes; by position 17 arrays of nt + LEAF (S 6, F 4, D, E 2, QB 4),
+   * the points (Q); per vertex x/3 (the centroids' terms, as the reference sums them) */
+  size_t ncol = (size_t)nt + LEAF;
+  char *mem = malloc(4 * (size_t)b.nnode * sizeof(double) + 17 * ncol * sizeof(double) + ncol * sizeof(qpts) +
+                     (ov ? 2 * m->np * sizeof(double) : 0));
+  if (!mem) {
+    cf_bvh_clear(&b);
+    return CF_ENOMEM;
+  }
+  double *nflat = (double *)mem, *col = nflat + 4 * (size_t)b.nnode;
+  leaf_soa L;
+  for (int k = 0; k < 17; k++) {
+    double *a = col + (size_t)k * ncol;
+    if (k < 6) L.S[k] = a;
+    else if (k < 10) L.F[k - 6] = a;
+    else if (k == 10) L.D = a;
+    else if (k < 13) L.E[k - 11] = a;
+    else L.QB[k - 13] = a;
+  }
+  L.Q = (qpts *)(col + 17 * ncol);
+  double *x3 = (double *)(L.Q + ncol);
+  L.near1 = q->near >= 1;
+  int *first = q->first;
+  if (ov) {
+    for (size_t i = 0; i < 2 * m->np; i++) x3[i] = m->x[i] / 3;
+    /* a vertex tested from its first triangle only (the others around it are of the same piece: the
+     * same tests) */
+    for (int t = 0; t < nt; t++) {
+      const int *v = &m->tri[3 * t];
+      for (int k = 0; k < 3; k++)
+        if (first[v[k]] == -1) first[v[k]] = t;
+    }
+  }
+  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+  int fold = cr; /* the folded boxes are filled */
+  for (int p = 0; p < nt; p++) {
+    int t = b.order[p];
+    const int *v = &m->tri[3 * t];
+    const double *x0 = &m->x[2 * v[0]], *x1 = &m->x[2 * v[1]], *x2 = &m->x[2 * v[2]];
+    for (int i = 0; i < 2; i++) {
+      double a = x0[i] < x1[i] ? x0[i] : x1[i], c = x0[i] > x1[i] ? x0[i] : x1[i];
+      L.F[i][p] = a < x2[i] ? a : x2[i], L.F[2 + i][p] = c > x2[i] ? c : x2[i];
+    }
+    L.E[0][p] = L.E[1][p] = -1;
+    if (fold) {
+      const double *y0 = &m->y[3 * v[0]], *y1 = &m->y[3 * v[1]], *y2 = &m->y[3 * v[2]];
+      for (int i = 0; i < 3; i++) {
+        double a = y0[i] < y1[i] ? y0[i] : y1[i], c = y0[i] > y1[i] ? y0[i] : y1[i];
+        a = a < y2[i] ? a : y2[i], c = c > y2[i] ? c : y2[i];
+        L.S[i][p] = a, L.S[3 + i][p] = c;
+        lo[i] = a < lo[i] ? a : lo[i], hi[i] = c > hi[i] ? c : hi[i];
+      }
+      L.D[p] = flat_degenerate(m, v);
+    }
+    if (ov) {
+      /* a corner from the first triangle holding it, or from each (-2: a crease's); the centroid */
+      qpts *e = &L.Q[p];
+      e->t = t, e->np = 0;
+      for (int k = 0; k < 3; k++) { /* (written at np, kept by counting it: no branch) */
+        e->k[e->np] = (unsigned char)k, e->vid[e->np] = v[k];
+        e->px[e->np] = m->x[2 * v[k]], e->py[e->np] = m->x[2 * v[k] + 1];
+        e->np += (first[v[k]] == -2) | (first[v[k]] == t);
+      }
+      double c0 = 0, c1 = 0;
+      for (int a = 0; a < 3; a++) c0 += x3[2 * v[a]], c1 += x3[2 * v[a] + 1];
+      e->k[e->np] = 3, e->vid[e->np] = -1, e->px[e->np] = c0, e->py[e->np] = c1, e->np++;
+      double l0 = e->px[0], l1 = e->py[0], h0 = l0, h1 = l1;
+      for (int k = 1; k < e->np; k++) {
+        l0 = e->px[k] < l0 ? e->px[k] : l0, h0 = e->px[k] > h0 ? e->px[k] : h0;
+        l1 = e->py[k] < l1 ? e->py[k] : l1, h1 = e->py[k] > h1 ? e->py[k] : h1;
+      }
+      L.QB[0][p] = l0, L.QB[1][p] = l1, L.QB[2][p] = h0, L.QB[3][p] = h1;
+    } else
+      for (int k = 0; k < 4; k++) L.QB[k][p] = L.F[k][p];
+  }
+  for (int p = nt; p < nt + LEAF; p++) { /* (past the end: empty boxes, never read as pairs) */
+    for (int k = 0; k < 6; k++) L.S[k][p] = k < 3 ? HUGE_VAL : -HUGE_VAL;
+    for (int k = 0; k < 4; k++) L.F[k][p] = L.QB[k][p] = k < 2 ? HUGE_VAL : -HUGE_VAL;
+    L.D[p] = 0, L.E[0][p] = L.E[1][p] = -1;
+  }
+  tests_ctx x;
+  memset(&x, 0, sizeof x);
+  x.m = m, x.b = &b, x.nflat = nflat, x.L = &L, x.lo = lo, x.near = q->near;
+  if (cr) {
+    x.size = fmax(fmax(hi[0] - lo[0], hi[1] - lo[1]), hi[2] - lo[2]), x.tol2 = q->tol * x.size * q->tol * x.size;
+    /* the reference's cell (its key orders the crossings) when a crossing needs it: it is positive
+     * and finite for such a size (each diagonal at most 2 size), else computed now and the
+     * reference taken where it is not */
+    if (!(x.size / 1e6 > 0 && x.size < 1e150)) x.cell = cross_cell(m, x.size);
+    if ((x.cell != 0 && (!(x.cell > 0) || !isfinite(x.cell))) || !(x.size / 1e6 > 0 || x.cell > 0) || !isfinite(x.tol2))
+      cr = 0, q->creference = 1;
+  }
+  /* the nodes' boxes, children before parents (a node's children are made after it) */
+  for (int id = b.nnode - 1; id >= 0; id--) {
+    const cf_bvh_node *nd = &b.node[id];
+    double *bx = &b.box[6 * (size_t)id], *fx = &nflat[4 * (size_t)id];
+    if (nd->left >= 0) {
+      const double *l = &b.box[6 * (size_t)nd->left], *r = &b.box[6 * (size_t)nd->right];
+      for (int i = 0; i < 3; i++) bx[i] = l[i] < r[i] ? l[i] : r[i], bx[3 + i] = l[3 + i] > r[3 + i] ? l[3 + i] : r[3 + i];
+      l = &nflat[4 * (size_t)nd->left], r = &nflat[4 * (size_t)nd->right];
+      for (int i = 0; i < 2; i++) fx[i] = l[i] < r[i] ? l[i] : r[i], fx[2 + i] = l[2 + i] > r[2 + i] ? l[2 + i] : r[2 + i];
+      continue;
+    }
+    double s[6] = {INFINITY, INFINITY, INFINITY, -INFINITY, -INFINITY, -INFINITY}, g[4] = {INFINITY, INFINITY, -INFINITY, -INFINITY};
+    for (int p = nd->first; p < nd->first + nd->count; p++) {
+      if (fold) /* (the folded boxes: when the crossings are tested) */
+        for (int i = 0; i < 3; i++) s[i] = L.S[i][p] < s[i] ? L.S[i][p] : s[i], s[3 + i] = L.S[3 + i][p] > s[3 + i] ? L.S[3 + i][p] : s[3 + i];
+      for (int i = 0; i < 2; i++) {
+        double a = L.F[i][p] < L.QB[i][p] ? L.F[i][p] : L.QB[i][p], c = L.F[2 + i][p] > L.QB[2 + i][p] ? L.F[2 + i][p] : L.QB[2 + i][p];
+        g[i] = a < g[i] ? a : g[i], g[2 + i] = c > g[2 + i] ? c : g[2 + i];
+      }
+    }
+    memcpy(bx, s, sizeof s), memcpy(fx, g, sizeof g);
+  }
+  L.pairs = leaf_pairs3_plain, L.points = leaf_points_plain;
+#if defined(CF_HAVE_AVX)
+  if (cf_avx()) L.pairs = leaf_pairs3_avx, L.points = leaf_points_avx;
+#endif
+  int flags = (ov ? 1 : 0) | (cr ? 2 : 0);
+  if (flags) st = tests_descend(&x, flags);
+  if (st == CF_OK) {
+    q->ofound = x.ofound, q->ot = x.ot, q->ou = x.ou, q->op[0] = x.op[0], q->op[1] = x.op[1];
+    q->cfound = x.cfound, q->ct = x.ct, q->cu = x.cu;
+  }
+  cf_bvh_clear(&b);
+  free(mem);
+  return st;
 }
 
 cf_status cf_mesh_self_cross(const cf_mesh *m, const int *patch, double tol, double near, int *hit, int pair[2], double where[3])
 {
   *hit = 0;
   if (m->nt == 0) return CF_OK;
-  if (m->nt > (size_t)(INT32_MAX / 4)) return cf_mesh_self_cross_reference(m, patch, tol, near, hit, pair, where);
-  int nt = (int)m->nt;
-  cf_heap_reserve((size_t)nt * 512);
-  /* the triangles' boxes, folded (lo, hi: 6) and flat (lo, hi, the longest flat edge twice: 6) as
-   * the reference computes them */
-  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
-  /* one block: the boxes by triangle, then the leaves' arrays by position (11 of nt + LEAF) */
-  double (*tbox)[6] = malloc((size_t)nt * 2 * sizeof *tbox + 11 * ((size_t)nt + LEAF) * sizeof(double)), (*fbox)[6];
-  if (!tbox) return CF_ENOMEM;
-  fbox = tbox + nt;
-  leaf_soa L;
-  double *col = (double *)(fbox + nt);
-  for (int k = 0; k < 11; k++) {
-    double *a = col + (size_t)k * ((size_t)nt + LEAF);
-    if (k < 6) L.S[k] = a;
-    else if (k < 10) L.F[k - 6] = a;
-    else L.D = a;
-  }
-  L.near1 = near >= 1;
-  /* every coordinate finite (of every vertex: a mesh's triangles use them all; one that does not
-   * only sends an unused point's infinity to the reference) */
-  int finite = cf_all_finite(m->x, 2 * m->np) && cf_all_finite(m->y, 3 * m->np);
-  for (int t = 0; t < nt && finite; t++) {
-    const int *v = &m->tri[3 * t];
-    const double *x0 = &m->x[2 * v[0]], *x1 = &m->x[2 * v[1]], *x2 = &m->x[2 * v[2]];
-    const double *y0 = &m->y[3 * v[0]], *y1 = &m->y[3 * v[1]], *y2 = &m->y[3 * v[2]];
-    for (int i = 0; i < 2; i++) {
-      double a = x0[i] < x1[i] ? x0[i] : x1[i], b = x0[i] > x1[i] ? x0[i] : x1[i];
-      fbox[t][i] = a < x2[i] ? a : x2[i];
-      fbox[t][2 + i] = b > x2[i] ? b : x2[i];
-    }
-    fbox[t][4] = fbox[t][5] = -1; /* the longest flat edge: when a pair needs it */
-    for (int i = 0; i < 3; i++) {
-      double a = y0[i] < y1[i] ? y0[i] : y1[i], b = y0[i] > y1[i] ? y0[i] : y1[i];
-      tbox[t][i] = a < y2[i] ? a : y2[i];
-      tbox[t][3 + i] = b > y2[i] ? b : y2[i];
-      lo[i] = tbox[t][i] < lo[i] ? tbox[t][i] : lo[i], hi[i] = tbox[t][3 + i] > hi[i] ? tbox[t][3 + i] : hi[i];
-    }
-  }
-  double size = fmax(fmax(hi[0] - lo[0], hi[1] - lo[1]), hi[2] - lo[2]), tol2 = tol * size * tol * size;
-  /* the reference's cell (its key orders the crossings) when a pair needs it: it is positive and
-   * finite for such a size (each diagonal at most 2 size), else computed now and the reference
-   * taken where it is not */
-  double cell = 0;
-  if (finite && !(size / 1e6 > 0 && size < 1e150)) cell = cross_cell((const double(*)[6])tbox, nt, size);
-  cf_status st;
-  if (!finite || (cell != 0 && (!(cell > 0) || !isfinite(cell))) || !(size / 1e6 > 0 || cell > 0) || !isfinite(tol2)) {
-    free(tbox);
-    return cf_mesh_self_cross_reference(m, patch, tol, near, hit, pair, where);
-  }
-  cf_bvh b;
-  if ((st = cf_bvh_build_mesh(&b, m, patch, 3, &tbox[0][0], LEAF)) != CF_OK) {
-    free(tbox);
-    return st;
-  }
-  for (int q = 0; q < nt; q++) {
-    int t = b.order[q];
-    const double *tb = tbox[t], *fb = fbox[t];
-    L.S[0][q] = tb[0], L.S[1][q] = tb[1], L.S[2][q] = tb[2], L.S[3][q] = tb[3], L.S[4][q] = tb[4], L.S[5][q] = tb[5];
-    L.F[0][q] = fb[0], L.F[1][q] = fb[1], L.F[2][q] = fb[2], L.F[3][q] = fb[3];
-    L.D[q] = flat_degenerate(m, &m->tri[3 * t]);
-  }
-  for (int q = nt; q < nt + LEAF; q++) { /* (past the end: empty boxes, never read as pairs) */
-    for (int k = 0; k < 6; k++) L.S[k][q] = k < 3 ? HUGE_VAL : -HUGE_VAL;
-    for (int k = 0; k < 4; k++) L.F[k][q] = k < 2 ? HUGE_VAL : -HUGE_VAL;
-    L.D[q] = 0;
-  }
-  L.pairs = leaf_pairs3_plain;
-#if defined(CF_HAVE_AVX)
-  if (cf_avx()) L.pairs = leaf_pairs3_avx;
-#endif
-  cross_ctx x = {m, &b, &L, (const double(*)[6])tbox, fbox, lo, size, 0, tol2, near, 0, 0, 0, 0};
-  st = cf_bvh_leaf_pairs(&b, cross_leaves, &x);
-  int found = x.found, bt = x.bt, bu = x.bu;
-  if (st == CF_OK && found) {
+  cf_mesh_tests q;
+  memset(&q, 0, sizeof q);
+  q.cross = 1, q.tol = tol, q.near = near;
+  cf_status st = cf_mesh_tests_run(m, patch, &q);
+  if (st == CF_ENONFINITE || (st == CF_OK && q.creference)) return cf_mesh_self_cross_reference(m, patch, tol, near, hit, pair, where);
+  if (st == CF_OK && q.cfound) {
     *hit = 1;
-    pair[0] = patch[bt], pair[1] = patch[bu];
-    const int *va = &m->tri[3 * bt];
+    pair[0] = patch[q.ct], pair[1] = patch[q.cu];
+    const int *va = &m->tri[3 * q.ct];
     for (int k = 0; k < 3; k++) where[k] = (m->y[3 * va[0] + k] + m->y[3 * va[1] + k] + m->y[3 * va[2] + k]) / 3;
   }
-  cf_bvh_clear(&b);
-  free(tbox);
   return st;
 }

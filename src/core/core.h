@@ -80,14 +80,14 @@ void cf_heap_reserve(size_t bytes);
  * off); cf_avx_set(0) turns them off, for the tests of the plain versions (before any thread) */
 int cf_avx(void);
 void cf_avx_set(int on);
-/* collide.c: a bounding-volume hierarchy over a mesh's triangles, with boxes box[2 dim t ..] (lo[dim],
- * then hi[dim]) and patches patch[t]: each node's items order[first .. first + count - 1] (contiguous),
- * their box (box[2 dim node ..], as the items'), and their patch when they share one (else -1); a
- * leaf (left = right = -1) holds at most `leaf` >= 2 items of one run of a patch; node 0 is the root;
- * dim 1 to 3.
+/* collide.c: a bounding-volume hierarchy over a mesh's triangles with patches patch[t]: each node's
+ * items order[first .. first + count - 1] (contiguous) and their patch when they share one (else
+ * -1); a leaf (left = right = -1) holds at most `leaf` >= 2 items of one run of a patch; node 0 is
+ * the root, a node's children come after it; room for boxes of `dim` coordinates per node (box[2 dim
+ * node ..], lo then hi), left to the caller.
  * Built in O(n) without sorting: each run of one patch is split as a grid of quads when its length
  * is that of the mesh's layout (2 ns nv) or its block (a loop vertex's fan row included), the runs
- * by their boxes' centres. */
+ * by the centres of their triangles' first corners (pos: pdim coordinates per vertex, 1 to 3). */
 typedef struct {
   int left, right, first, count, patch;
 } cf_bvh_node;
@@ -97,12 +97,23 @@ typedef struct {
   int *order;
   int nnode, dim;
 } cf_bvh;
-cf_status cf_bvh_build_mesh(cf_bvh *b, const cf_mesh *m, const int *patch, int dim, const double *box, int leaf);
-/* every pair of leaves (node ids a, c) of different patches whose boxes meet (closed comparisons),
- * each once, to fn; CF_ENOMEM */
-typedef void (*cf_bvh_leaf_fn)(void *ctx, int a, int c);
-cf_status cf_bvh_leaf_pairs(const cf_bvh *b, cf_bvh_leaf_fn fn, void *ctx);
+cf_status cf_bvh_build_mesh(cf_bvh *b, const cf_mesh *m, const int *patch, int dim, const double *pos, int pdim, int leaf);
 void cf_bvh_clear(cf_bvh *b);
+/* collide.c: a mesh's flat overlaps and crossings in space between triangles of different patches,
+ * on one hierarchy in one descent.  The overlaps (when first is not NULL: per vertex -2 when it is
+ * tested from every triangle holding it, else -1, then its first triangle, filled in) as
+ * cf_tstructure_overlap_reference tests them: the least (triangle ot, its point k, triangle ou) with
+ * the point op; the crossings (when cross) as cf_mesh_self_cross_reference: its pair ct < cu.
+ * CF_ENONFINITE (nothing tested) for no triangles, too many, or with overlaps and flat coordinates
+ * that are not all finite; creference when the crossings need the reference (not tested). */
+typedef struct {
+  int *first;
+  int cross;
+  double tol, near;
+  int ofound, ot, ou, cfound, ct, cu, creference;
+  double op[2];
+} cf_mesh_tests;
+cf_status cf_mesh_tests_run(const cf_mesh *m, const int *patch, cf_mesh_tests *q);
 
 /* mesh.c: a zeroed mesh of `cells` copies of the (ns, nv) layout (CF_ENOMEM: nothing held) */
 cf_status cf_mesh_alloc(cf_mesh *m, size_t ns, size_t nv, size_t cells);

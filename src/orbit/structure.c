@@ -1787,87 +1787,8 @@ static void cross_layout(const cf_tcell *c, const int copies_in[2], int copies[2
  * only, a crease corner from each) against the triangles of the other pieces (cell x 2 + tile) whose
  * flat boxes hold the point, inside by 1e-9 (in_tri).  The reference's bucket grid holds every
  * triangle whose box holds the point, so its first overlap is the least (triangle, corner, other
- * triangle) of all overlaps: found here through a hierarchy of boxes (each triangle's box with its
- * centroid) over each piece, no pair within one piece visited.  CF_ENONFINITE for coordinates that
- * are not finite (the caller takes the reference). */
-/* in_tri's arithmetic, l2 and l3 only when l1 passes (the same verdict: all three must pass) */
-static inline int in_tri_fast(const double *x, const int *v, const double p[2], double margin)
-{
-  double ax = x[2 * v[0]], ay = x[2 * v[0] + 1], bx = x[2 * v[1]], by = x[2 * v[1] + 1], cx = x[2 * v[2]], cy = x[2 * v[2] + 1];
-  double d = (by - cy) * (ax - cx) + (cx - bx) * (ay - cy);
-  if (!(fabs(d) > 0)) return 0;
-  double l1 = ((by - cy) * (p[0] - cx) + (cx - bx) * (p[1] - cy)) / d;
-  if (!(l1 > margin)) return 0;
-  double l2 = ((cy - ay) * (p[0] - cx) + (ax - cx) * (p[1] - cy)) / d;
-  double l3 = 1 - l1 - l2;
-  return l2 > margin && l3 > margin;
-}
-
-/* in the hierarchy's order (position q holds triangle t): the flat box, the points tested from the
- * triangle (vertex k or the centroid, k = 3) packed */
-typedef struct {
-  double fb[4], px[4], py[4]; /* (points past np: never tested) */
-  int t, np;
-  unsigned char k[4];
-} qtri;
-
-/* The leaf pairs' box tests, by position, coordinates apart: QB[k][q] the box (lo x, y, hi x, y) of
- * the points tested from the item at position q, FB[k][q] its flat box; OLEAF positions past the
- * end, leaves of at most OLEAF items.  Of the pairs (ia + i, ic + j): bit OLEAF i + j of *m0 when
- * i's points' box meets j's flat box (a point of i may lie in j's box), of *m1 when j's points' box
- * meets i's flat box (the closed comparisons of the reference's buckets) */
-#define OLEAF 8
-typedef void (*opairs_fn)(double *const *QB, double *const *FB, int ia, int na, int ic, int nc, uint64_t *m0, uint64_t *m1);
-
-static void opairs_plain(double *const *QB, double *const *FB, int ia, int na, int ic, int nc, uint64_t *m0, uint64_t *m1)
-{
-  *m0 = *m1 = 0;
-  for (int i = 0; i < na; i++)
-    for (int j = 0; j < nc; j++) {
-      int p = ia + i, q = ic + j;
-      int a0 = (QB[0][p] > FB[2][q]) | (FB[0][q] > QB[2][p]) | (QB[1][p] > FB[3][q]) | (FB[1][q] > QB[3][p]);
-      int a1 = (QB[0][q] > FB[2][p]) | (FB[0][p] > QB[2][q]) | (QB[1][q] > FB[3][p]) | (FB[1][p] > QB[3][q]);
-      *m0 |= (uint64_t)!a0 << (OLEAF * i + j), *m1 |= (uint64_t)!a1 << (OLEAF * i + j);
-    }
-}
-
-#if defined(CF_HAVE_AVX)
-__attribute__((target("avx"))) static void opairs_avx(double *const *QB, double *const *FB, int ia, int na, int ic, int nc,
-                                                      uint64_t *m0, uint64_t *m1)
-{
-  __m256d qc[2][4], fc[2][4];
-  for (int h = 0; h < 2; h++)
-    for (int k = 0; k < 4; k++) qc[h][k] = _mm256_loadu_pd(&QB[k][ic + 4 * h]), fc[h][k] = _mm256_loadu_pd(&FB[k][ic + 4 * h]);
-  unsigned lanes = (1u << nc) - 1;
-  uint64_t r0 = 0, r1 = 0;
-  for (int i = 0; i < na; i++) {
-    int p = ia + i;
-    __m256d qa[4], fa[4];
-    for (int k = 0; k < 4; k++) qa[k] = _mm256_set1_pd(QB[k][p]), fa[k] = _mm256_set1_pd(FB[k][p]);
-    unsigned w0 = 0, w1 = 0;
-    for (int h = 0; h < 2 && 4 * h < nc; h++) {
-      __m256d a0 = _mm256_or_pd(_mm256_or_pd(_mm256_cmp_pd(qa[0], fc[h][2], _CMP_GT_OQ), _mm256_cmp_pd(fc[h][0], qa[2], _CMP_GT_OQ)),
-                                _mm256_or_pd(_mm256_cmp_pd(qa[1], fc[h][3], _CMP_GT_OQ), _mm256_cmp_pd(fc[h][1], qa[3], _CMP_GT_OQ)));
-      __m256d a1 = _mm256_or_pd(_mm256_or_pd(_mm256_cmp_pd(qc[h][0], fa[2], _CMP_GT_OQ), _mm256_cmp_pd(fa[0], qc[h][2], _CMP_GT_OQ)),
-                                _mm256_or_pd(_mm256_cmp_pd(qc[h][1], fa[3], _CMP_GT_OQ), _mm256_cmp_pd(fa[1], qc[h][3], _CMP_GT_OQ)));
-      w0 |= (unsigned)_mm256_movemask_pd(a0) << (4 * h), w1 |= (unsigned)_mm256_movemask_pd(a1) << (4 * h);
-    }
-    r0 |= (uint64_t)(~w0 & lanes) << (OLEAF * i), r1 |= (uint64_t)(~w1 & lanes) << (OLEAF * i);
-  }
-  *m0 = r0, *m1 = r1;
-}
-#endif
-
-/* the overlap test's state over the leaf pairs: the least (triangle, point, other triangle) found */
-typedef struct {
-  const cf_mesh *m;
-  const cf_bvh *b;
-  const qtri *Q;
-  double *QB[4], *FB[4];
-  opairs_fn pairs;
-  int found, bt, bk, bu;
-  double bp[2];
-} overlap_ctx;
+ * triangle) of all overlaps: found through a hierarchy of boxes over each piece (cf_mesh_tests_run),
+ * no pair within one piece visited; the crossings of the same pieces on the same hierarchy. */
 
 /* v / per for the vertices of a mesh's triangles in turn: per copy a run of per vertices, the
  * triangles in copy order (a step from the last copy, no division a triangle) */
@@ -1878,157 +1799,45 @@ static inline int copy_of(size_t v, size_t per, int *c, size_t *base)
   return *c;
 }
 
-/* the points of the triangle at position pt against the triangle at position pu */
-static void overlap_points(overlap_ctx *x, int pt, int pu)
+/* the tests' pieces (cell x 2 + tile) of m's triangles, and with first (np more ints) the overlap's
+ * vertices: -2 on the crease (index in its copy below ns + 1: tested from each triangle holding it),
+ * else -1; NULL without memory */
+static int *mesh_pieces(const cf_mesh *m, size_t ns, size_t per, int **first)
 {
-  const qtri *et = &x->Q[pt], *eu = &x->Q[pu];
-  int t = et->t, u = eu->t;
-  if (x->found && t > x->bt) return;
-  const double *fu = eu->fb;
-  /* the points in u's flat box (closed: neither below nor above), all four at once */
-  unsigned in = 0;
-#if defined(__SSE2__)
-  for (int h = 0; h < 4; h += 2) {
-    __m128d px = _mm_loadu_pd(&et->px[h]), py = _mm_loadu_pd(&et->py[h]);
-    __m128d ok = _mm_and_pd(_mm_and_pd(_mm_cmpnlt_pd(px, _mm_set1_pd(fu[0])), _mm_cmpngt_pd(px, _mm_set1_pd(fu[2]))),
-                            _mm_and_pd(_mm_cmpnlt_pd(py, _mm_set1_pd(fu[1])), _mm_cmpngt_pd(py, _mm_set1_pd(fu[3]))));
-    in |= (unsigned)_mm_movemask_pd(ok) << h;
+  int *patch = malloc((m->nt + 1 + (first ? m->np : 0)) * sizeof *patch);
+  if (!patch) return NULL;
+  int cp = 0;
+  size_t base = 0;
+  for (size_t t = 0; t < m->nt; t++) patch[t] = 2 * copy_of((size_t)m->tri[3 * t], per, &cp, &base) + m->tri_tile[t];
+  if (first) {
+    *first = patch + m->nt + 1;
+    for (size_t v = 0, i = 0; v < m->np; v++, i = i + 1 == per ? 0 : i + 1) (*first)[v] = i < ns + 1 ? -2 : -1;
   }
-#else
-  for (int e = 0; e < 4; e++)
-    in |= (unsigned)(!(et->px[e] < fu[0]) & !(et->px[e] > fu[2]) & !(et->py[e] < fu[1]) & !(et->py[e] > fu[3])) << e;
-#endif
-  for (in &= (1u << et->np) - 1; in; in &= in - 1) {
-    int e = __builtin_ctz(in);
-    const double p[2] = {et->px[e], et->py[e]};
-    int k = et->k[e];
-    if (x->found && (t == x->bt && (k > x->bk || (k == x->bk && u > x->bu)))) continue;
-    if (in_tri_fast(x->m->x, &x->m->tri[3 * u], p, 1e-9)) {
-      x->found = 1, x->bt = t, x->bk = k, x->bu = u, x->bp[0] = p[0], x->bp[1] = p[1];
-      return;
-    }
-  }
+  return patch;
 }
 
-/* two leaves (each of one piece, different ones): the points of each against the triangles of the
- * other whose boxes may hold them */
-static void overlap_leaves(void *arg, int a, int c)
+/* the overlap's report from the tests: the cells of its two triangles */
+static void overlap_report(const cf_mesh *m, size_t per, const cf_mesh_tests *q, int *overlap, int cells[2], double where[2])
 {
-  overlap_ctx *x = arg;
-  const cf_bvh_node *na = &x->b->node[a], *nc = &x->b->node[c];
-  uint64_t m0, m1;
-  x->pairs(x->QB, x->FB, na->first, na->count, nc->first, nc->count, &m0, &m1);
-  for (; m0; m0 &= m0 - 1) {
-    int bit = __builtin_ctzll(m0);
-    overlap_points(x, na->first + bit / OLEAF, nc->first + bit % OLEAF);
-  }
-  for (; m1; m1 &= m1 - 1) {
-    int bit = __builtin_ctzll(m1);
-    overlap_points(x, nc->first + bit % OLEAF, na->first + bit / OLEAF);
-  }
+  *overlap = q->ofound;
+  if (!q->ofound) return;
+  cells[0] = (int)((size_t)m->tri[3 * q->ot] / per), cells[1] = (2 * (int)((size_t)m->tri[3 * q->ou] / per) + m->tri_tile[q->ou]) / 2;
+  where[0] = q->op[0], where[1] = q->op[1];
 }
 
+/* CF_ENONFINITE for flat coordinates that are not finite (the caller takes the reference) */
 static cf_status overlap_mesh(const cf_mesh *m, size_t ns, size_t per, int *overlap, int cells[2], double where[2])
 {
   *overlap = 0;
-  int nt = (int)m->nt;
   if (!cf_all_finite(m->x, 2 * m->np)) return CF_ENONFINITE;
-  if (nt < 1) return CF_OK;
-  cf_heap_reserve((size_t)nt * 512);
-  /* per triangle: its query box (the flat box with the centroid) and piece; per vertex x/3 (the
-   * centroids' terms) and its first triangle; by position, the query and flat boxes (8 arrays of
-   * nt + OLEAF) */
-  size_t ncol = (size_t)nt + OLEAF;
-  char *mem = malloc((size_t)nt * (4 * sizeof(double) + sizeof(int)) + 8 * ncol * sizeof(double) +
-                     m->np * (2 * sizeof(double) + sizeof(int)));
-  if (!mem) return CF_ENOMEM;
-  double (*qb)[4] = (double (*)[4])mem, *col = (double *)(qb + nt), *x3 = col + 8 * ncol;
-  int *piece = (int *)(x3 + 2 * m->np), *first = piece + nt;
-  for (size_t i = 0; i < 2 * m->np; i++) x3[i] = m->x[i] / 3;
-  int cp = 0;
-  size_t base = 0;
-  for (int t = 0; t < nt; t++) {
-    const int *v = &m->tri[3 * t];
-    piece[t] = 2 * copy_of((size_t)v[0], per, &cp, &base) + m->tri_tile[t];
-    for (int k = 0; k < 2; k++) {
-      /* the centroid as the reference sums it */
-      double qc = 0;
-      for (int a = 0; a < 3; a++) qc += x3[2 * v[a] + k];
-      double a = m->x[2 * v[0] + k], b = m->x[2 * v[1] + k], cc = m->x[2 * v[2] + k];
-      double lo = a < b ? a : b, hi = a > b ? a : b;
-      lo = lo < cc ? lo : cc, hi = hi > cc ? hi : cc;
-      qb[t][k] = lo < qc ? lo : qc, qb[t][2 + k] = hi > qc ? hi : qc;
-    }
-  }
-  cf_bvh b;
-  cf_status st = cf_bvh_build_mesh(&b, m, piece, 2, &qb[0][0], OLEAF);
-  if (st != CF_OK) {
-    free(mem);
-    return st;
-  }
-  qtri *Q = malloc((size_t)nt * sizeof *Q);
-  if (!Q) {
-    cf_bvh_clear(&b);
-    free(mem);
-    return CF_ENOMEM;
-  }
-  overlap_ctx x;
-  memset(&x, 0, sizeof x);
-  x.m = m, x.b = &b, x.Q = Q;
-  for (int k = 0; k < 4; k++) x.QB[k] = col + (size_t)k * ncol, x.FB[k] = col + (size_t)(4 + k) * ncol;
-  /* first[v]: -2 for a crease vertex (index in its copy below ns + 1), else its first triangle */
-  for (size_t v = 0, i = 0; v < m->np; v++, i = i + 1 == per ? 0 : i + 1) first[v] = i < ns + 1 ? -2 : -1;
-  for (int t = 0; t < nt; t++) {
-    const int *v = &m->tri[3 * t];
-    for (int k = 0; k < 3; k++)
-      if (first[v[k]] == -1) first[v[k]] = t;
-  }
-  for (int q = 0; q < nt; q++) {
-    int t = b.order[q];
-    const int *v = &m->tri[3 * t];
-    qtri *e = &Q[q];
-    e->t = t, e->np = 0;
-    for (int k = 0; k < 4; k++) e->px[k] = e->py[k] = 0, e->k[k] = 3;
-    for (int k = 0; k < 2; k++) {
-      double a = m->x[2 * v[0] + k], bb = m->x[2 * v[1] + k], cc = m->x[2 * v[2] + k];
-      double lo = a < bb ? a : bb, hi = a > bb ? a : bb;
-      e->fb[k] = lo < cc ? lo : cc, e->fb[2 + k] = hi > cc ? hi : cc;
-    }
-    for (int k = 0; k < 4; k++) x.FB[k][q] = e->fb[k];
-    /* a vertex off the crease from the first triangle holding it (its other triangles are of the
-     * same piece: the same tests), a crease vertex from each; the centroid */
-    for (int k = 0; k < 3; k++) { /* (written at np, kept by counting it: no branch) */
-      e->k[e->np] = (unsigned char)k;
-      e->px[e->np] = m->x[2 * v[k]], e->py[e->np] = m->x[2 * v[k] + 1];
-      e->np += (first[v[k]] == -2) | (first[v[k]] == t);
-    }
-    double c0 = 0, c1 = 0;
-    for (int a = 0; a < 3; a++) c0 += x3[2 * v[a]], c1 += x3[2 * v[a] + 1];
-    e->k[e->np] = 3, e->px[e->np] = c0, e->py[e->np] = c1, e->np++;
-    /* the leaf kernel's query box: the box of the points tested (inside the triangle's query box) */
-    double lo[2] = {e->px[0], e->py[0]}, hi[2] = {e->px[0], e->py[0]};
-    for (int k = 1; k < e->np; k++) {
-      lo[0] = e->px[k] < lo[0] ? e->px[k] : lo[0], hi[0] = e->px[k] > hi[0] ? e->px[k] : hi[0];
-      lo[1] = e->py[k] < lo[1] ? e->py[k] : lo[1], hi[1] = e->py[k] > hi[1] ? e->py[k] : hi[1];
-    }
-    x.QB[0][q] = lo[0], x.QB[1][q] = lo[1], x.QB[2][q] = hi[0], x.QB[3][q] = hi[1];
-  }
-  for (int q = nt; q < nt + OLEAF; q++) /* (past the end: empty boxes, never read as pairs) */
-    for (int k = 0; k < 4; k++) x.QB[k][q] = x.FB[k][q] = k < 2 ? HUGE_VAL : -HUGE_VAL;
-  x.pairs = opairs_plain;
-#if defined(CF_HAVE_AVX)
-  if (cf_avx()) x.pairs = opairs_avx;
-#endif
-  st = cf_bvh_leaf_pairs(&b, overlap_leaves, &x);
-  if (st == CF_OK && x.found) {
-    *overlap = 1;
-    int bt = x.bt, bu = x.bu;
-    cells[0] = (int)((size_t)m->tri[3 * bt] / per), cells[1] = (2 * (int)((size_t)m->tri[3 * bu] / per) + m->tri_tile[bu]) / 2;
-    where[0] = x.bp[0], where[1] = x.bp[1];
-  }
-  cf_bvh_clear(&b);
-  free(Q);
-  free(mem);
+  if (m->nt < 1) return CF_OK;
+  cf_mesh_tests q;
+  memset(&q, 0, sizeof q);
+  int *patch = mesh_pieces(m, ns, per, &q.first);
+  if (!patch) return CF_ENOMEM;
+  cf_status st = cf_mesh_tests_run(m, patch, &q);
+  if (st == CF_OK) overlap_report(m, per, &q, overlap, cells, where);
+  free(patch);
   return st;
 }
 
@@ -2050,11 +1859,8 @@ cf_status cf_tstructure_overlap(const cf_tcell *c, const int copies_in[2], int *
 /* the crossing test on its mesh (cf_mesh_self_cross: the reference's pairs and report) */
 static cf_status cross_mesh(const cf_mesh *m, size_t per, int *hit, int cells[2], double where[3])
 {
-  int *patch = malloc((m->nt + 1) * sizeof *patch);
+  int *patch = mesh_pieces(m, 0, per, NULL);
   if (!patch) return CF_ENOMEM;
-  int cp = 0;
-  size_t base = 0;
-  for (size_t t = 0; t < m->nt; t++) patch[t] = 2 * copy_of((size_t)m->tri[3 * t], per, &cp, &base) + m->tri_tile[t];
   int pair[2] = {0, 0};
   cf_status st = cf_mesh_self_cross(m, patch, 1e-9, 1, hit, pair, where);
   cells[0] = pair[0] / 2, cells[1] = pair[1] / 2;
@@ -2076,6 +1882,38 @@ cf_status cf_tstructure_cross(const cf_tcell *c, const int copies_in[2], int *hi
   return st;
 }
 
+/* both tests on one mesh, one hierarchy and one descent (cf_mesh_tests_run): what overlap_mesh and
+ * cross_mesh give; nonzero when that cannot be (coordinates that are not finite, no memory: the
+ * caller runs them apart) */
+static int both_mesh(const cf_mesh *m, size_t ns, size_t per, int *ov, int oc[2], double ox[2], cf_status *cst, int *hit,
+                     int hc[2], double hx[3])
+{
+  cf_mesh_tests q;
+  memset(&q, 0, sizeof q);
+  q.cross = 1, q.tol = 1e-9, q.near = 1;
+  int *patch = mesh_pieces(m, ns, per, &q.first);
+  if (!patch) return 1;
+  cf_status st = cf_mesh_tests_run(m, patch, &q);
+  if (st != CF_OK) {
+    free(patch);
+    return 1;
+  }
+  overlap_report(m, per, &q, ov, oc, ox);
+  if (!*ov) {
+    int pair[2] = {0, 0};
+    *cst = CF_OK;
+    if (q.creference) *cst = cf_mesh_self_cross_reference(m, patch, 1e-9, 1, hit, pair, hx);
+    else if (q.cfound) {
+      *hit = 1, pair[0] = patch[q.ct], pair[1] = patch[q.cu];
+      const int *va = &m->tri[3 * q.ct];
+      for (int k = 0; k < 3; k++) hx[k] = (m->y[3 * va[0] + k] + m->y[3 * va[1] + k] + m->y[3 * va[2] + k]) / 3;
+    }
+    hc[0] = pair[0] / 2, hc[1] = pair[1] / 2;
+  }
+  free(patch);
+  return 0;
+}
+
 /* both tests as the validation runs them (overlap first), on one mesh when their layouts agree:
  * the statuses and reports of cf_tstructure_overlap and cf_tstructure_cross */
 static void overlap_and_cross(const cf_tcell *c, const int copies[2], cf_status *ost, int *ov, int oc[2], double ox[2],
@@ -2090,6 +1928,11 @@ static void overlap_and_cross(const cf_tcell *c, const int copies[2], cf_status 
   cf_heap_reserve((size_t)cc[0] * (size_t)cc[1] * 4 * nsc * nvc * 1024);
   cf_mesh m;
   *ost = vmesh_build(c, co, nso, nvo, &m);
+  int same = *ost == CF_OK && co[0] == cc[0] && co[1] == cc[1] && nso == nsc && nvo == nvc;
+  if (same && both_mesh(&m, nso, (nso + 1) * (1 + 2 * nvo), ov, oc, ox, cst, hit, hc, hx) == 0) {
+    vmesh_free(&m);
+    return;
+  }
   if (*ost == CF_OK) {
     *ost = overlap_mesh(&m, nso, (nso + 1) * (1 + 2 * nvo), ov, oc, ox);
     if (*ost == CF_ENONFINITE) *ost = cf_tstructure_overlap_reference(c, copies, ov, oc, ox);
@@ -2098,8 +1941,7 @@ static void overlap_and_cross(const cf_tcell *c, const int copies[2], cf_status 
     if (m.x) vmesh_free(&m);
     return; /* the validation stops here */
   }
-  int same = m.x && co[0] == cc[0] && co[1] == cc[1] && nso == nsc && nvo == nvc;
-  if (!same) {
+  if (!(m.x && same)) {
     if (m.x) vmesh_free(&m);
     *cst = vmesh_build(c, cc, nsc, nvc, &m);
     if (*cst != CF_OK) return;
