@@ -14,6 +14,7 @@
 #include "orbit/orbit.h"
 
 #include <gsl/gsl_errno.h>
+#include <math.h>
 #include <pthread.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -359,6 +360,45 @@ static void random_states(void)
   }
 }
 
+/* the crossing test's pair verdict (cf_triangles_intersect_fast, each plane once) against
+ * cf_triangles_intersect on random pairs of triangles: apart, crossing, sharing corners, nearly in
+ * one plane, near the 2% margin off the plane, degenerate */
+static void triangle_pairs(void)
+{
+  uint64_t s = 0x5eed;
+  long n = 0, hits = 0, bad = 0, pairs = getenv("CF_VALGRIND") ? 20000 : 200000; /* (~0.1 s; valgrind runs 50x slower) */
+  for (long i = 0; i < pairs; i++) {
+    double A[3][3], B[3][3];
+    for (int k = 0; k < 3; k++)
+      for (int c = 0; c < 3; c++) A[k][c] = uniform(&s), B[k][c] = uniform(&s);
+    int kind = i % 6;
+    double e = pow(10, -1 - 12 * uniform(&s)); /* a scale of the moves, 1e-13 .. 1e-1 */
+    if (kind == 1) memcpy(B[0], A[1], sizeof B[0]); /* a shared corner */
+    if (kind == 2) memcpy(B[0], A[0], sizeof B[0]), memcpy(B[1], A[2], sizeof B[1]); /* a shared edge */
+    if (kind == 3 || kind == 4) { /* near A's plane: A's corners moved within it and off it */
+      double nv[3] = {(A[1][1] - A[0][1]) * (A[2][2] - A[0][2]) - (A[1][2] - A[0][2]) * (A[2][1] - A[0][1]),
+                     (A[1][2] - A[0][2]) * (A[2][0] - A[0][0]) - (A[1][0] - A[0][0]) * (A[2][2] - A[0][2]),
+                     (A[1][0] - A[0][0]) * (A[2][1] - A[0][1]) - (A[1][1] - A[0][1]) * (A[2][0] - A[0][0])};
+      double len = sqrt(nv[0] * nv[0] + nv[1] * nv[1] + nv[2] * nv[2]), L = sqrt((A[1][0] - A[0][0]) * (A[1][0] - A[0][0]) +
+                                                                          (A[1][1] - A[0][1]) * (A[1][1] - A[0][1]) +
+                                                                          (A[1][2] - A[0][2]) * (A[1][2] - A[0][2]));
+      for (int k = 0; k < 3; k++) {
+        double w0 = uniform(&s), w1 = uniform(&s) * (1 - w0), off = (kind == 3 ? e : 0.02 * L * (1 + e)) * (uniform(&s) < 0.5 ? -1 : 1);
+        for (int c = 0; c < 3; c++)
+          B[k][c] = A[0][c] + w0 * (A[1][c] - A[0][c]) + w1 * (A[2][c] - A[0][c]) + (len > 0 ? off * nv[c] / len : 0) +
+                    (k == 0 ? 0.5 * (uniform(&s) - 0.5) : 0);
+      }
+    }
+    if (kind == 5) memcpy(B[2], B[1], sizeof B[2]); /* degenerate */
+    int a = cf_triangles_intersect(A[0], A[1], A[2], B[0], B[1], B[2]);
+    int b = cf_triangles_intersect_fast(A[0], A[1], A[2], B[0], B[1], B[2]);
+    n++, hits += a, bad += a != b;
+  }
+  printf("triangle pairs: %ld, %ld crossing, %ld verdicts differ\n", n, hits, bad);
+  check_true(hits > 1000 && hits < n - 1000, "triangle pairs: both verdicts occur");
+  check_int(bad, 0, "triangle pairs: cf_triangles_intersect_fast gives cf_triangles_intersect's verdict on every one");
+}
+
 int main(int argc, char **argv)
 {
   gsl_set_error_handler_off();
@@ -374,6 +414,7 @@ int main(int argc, char **argv)
   if (getenv("CF_VALGRIND")) total = 60;
   if (argc > 1) total = atoi(argv[1]);
   find_problems();
+  triangle_pairs();
   nstates_total = total;
   printf("== with AVX where the processor has it (%s)\n", cf_avx() ? "it has" : "it has not");
   problem_files();

@@ -292,6 +292,74 @@ int cf_triangles_intersect(const double *a0, const double *a1, const double *a2,
   return 0;
 }
 
+/* The same verdict with each triangle's plane computed once (segment_triangle computes it for each
+ * of the three segments against it) and each corner's distance to the other's plane once (a
+ * segment's end is the next one's start): the same operations on the same values, so the same
+ * bits; the six segment tests are pure, so their order does not change the verdict. */
+typedef struct {
+  const double *a;
+  double e1[3], e2[3], nrm[3], nn, eps;
+} tri_plane;
+
+static inline void tri_plane_of(const double *a, const double *b, const double *c, tri_plane *T)
+{
+  double *e1 = T->e1, *e2 = T->e2;
+  T->a = a;
+  for (int i = 0; i < 3; i++) e1[i] = b[i] - a[i], e2[i] = c[i] - a[i];
+  T->nrm[0] = e1[1] * e2[2] - e1[2] * e2[1], T->nrm[1] = e1[2] * e2[0] - e1[0] * e2[2], T->nrm[2] = e1[0] * e2[1] - e1[1] * e2[0];
+  T->nn = sqrt(T->nrm[0] * T->nrm[0] + T->nrm[1] * T->nrm[1] + T->nrm[2] * T->nrm[2]);
+  T->eps = 0.02 * sqrt(e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2]);
+}
+
+/* segment_triangle after its plane test: Moller-Trumbore */
+static int segment_mt(const tri_plane *T, const double *p, const double *q)
+{
+  const double *a = T->a, *e1 = T->e1, *e2 = T->e2;
+  double d[3], h[3], s[3], qq[3];
+  for (int i = 0; i < 3; i++) d[i] = q[i] - p[i];
+  h[0] = d[1] * e2[2] - d[2] * e2[1];
+  h[1] = d[2] * e2[0] - d[0] * e2[2];
+  h[2] = d[0] * e2[1] - d[1] * e2[0];
+  double det = e1[0] * h[0] + e1[1] * h[1] + e1[2] * h[2];
+  if (fabs(det) < 1e-300) return 0;
+  double inv = 1 / det;
+  for (int i = 0; i < 3; i++) s[i] = p[i] - a[i];
+  double u = inv * (s[0] * h[0] + s[1] * h[1] + s[2] * h[2]);
+  if (u < 0 || u > 1) return 0;
+  qq[0] = s[1] * e1[2] - s[2] * e1[1];
+  qq[1] = s[2] * e1[0] - s[0] * e1[2];
+  qq[2] = s[0] * e1[1] - s[1] * e1[0];
+  double v = inv * (d[0] * qq[0] + d[1] * qq[1] + d[2] * qq[2]);
+  if (v < 0 || u + v > 1) return 0;
+  double t = inv * (e2[0] * qq[0] + e2[1] * qq[1] + e2[2] * qq[2]);
+  return t >= 0 && t <= 1;
+}
+
+/* the three segments of triangle P against triangle T's plane */
+static int segments_cross(const tri_plane *T, const double *const P[3])
+{
+  if (!(T->nn > 0)) return 0; /* a degenerate triangle */
+  const double *a = T->a, *n = T->nrm;
+  double dist[3], eps = T->eps;
+  for (int k = 0; k < 3; k++) dist[k] = ((P[k][0] - a[0]) * n[0] + (P[k][1] - a[1]) * n[1] + (P[k][2] - a[2]) * n[2]) / T->nn;
+  for (int i = 0; i < 3; i++) {
+    double dp = dist[i], dq = dist[(i + 1) % 3];
+    if (((dp > eps && dq < -eps) || (dp < -eps && dq > eps)) && segment_mt(T, P[i], P[(i + 1) % 3])) return 1;
+  }
+  return 0;
+}
+
+int cf_triangles_intersect_fast(const double *a0, const double *a1, const double *a2, const double *b0, const double *b1,
+                                const double *b2)
+{
+  tri_plane ta, tb;
+  const double *A[3] = {a0, a1, a2}, *B[3] = {b0, b1, b2};
+  tri_plane_of(b0, b1, b2, &tb);
+  if (segments_cross(&tb, A)) return 1;
+  tri_plane_of(a0, a1, a2, &ta);
+  return segments_cross(&ta, B);
+}
+
 /* every pair of triangles of the two tiles away from the crease whose boxes overlap */
 int cf_mesh_tiles_intersect(const cf_mesh *m, double band_frac)
 {
@@ -989,8 +1057,8 @@ static void cross_leaves(tests_ctx *x, int a, int c)
       if (key > x->ckey || (key == x->ckey && (t > x->ct || (t == x->ct && u > x->cu)))) continue;
     }
     if (share_vertex(m, va, vb, x->tol2)) continue;
-    if (!cf_triangles_intersect(&m->y[3 * va[0]], &m->y[3 * va[1]], &m->y[3 * va[2]], &m->y[3 * vb[0]], &m->y[3 * vb[1]],
-                                &m->y[3 * vb[2]]))
+    if (!cf_triangles_intersect_fast(&m->y[3 * va[0]], &m->y[3 * va[1]], &m->y[3 * va[2]], &m->y[3 * vb[0]], &m->y[3 * vb[1]],
+                                     &m->y[3 * vb[2]]))
       continue;
     if (!x->cfound) {
       if (x->cell == 0) x->cell = cross_cell(m, x->size);

@@ -66,6 +66,9 @@ cf_status cf_mesh_tile_distance_pair(const cf_mesh *m, double band_frac, double 
  * tests/test_validate.c: cf_mesh_self_cross reports the same crossing, or none) */
 cf_status cf_mesh_self_cross_reference(const cf_mesh *m, const int *patch, double tol, double near, int *hit, int pair[2],
                                        double where[3]);
+/* collide.c: cf_triangles_intersect's verdict bit for bit, each triangle's plane computed once */
+int cf_triangles_intersect_fast(const double *a0, const double *a1, const double *a2, const double *b0, const double *b1,
+                                const double *b2);
 /* collide.c: every one of a[0 .. n-1] finite */
 int cf_all_finite(const double *a, size_t n);
 /* collide.c: room for a test's buffers of about `bytes` (a block taken and freed: with glibc the
