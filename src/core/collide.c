@@ -795,12 +795,16 @@ typedef struct {
 
 typedef struct leaf_soa leaf_soa;
 typedef uint64_t (*leaf_pairs_fn)(const leaf_soa *L, int ia, int na, int ic, int nc);
-/* of the points of items ia.. (na), the other leaf's items ic.. (nc) whose flat boxes hold each:
- * bits j of in[LEAF i + e] (none for an item whose points' box is apart from the other leaf's
- * flat box fc) */
+/* of the points of items ia.. (na), the other leaf's items ic.. (nc) whose flat boxes hold each and
+ * of which it is not a corner: bits j of in[LEAF i + e] (none for an item whose points' box is apart
+ * from the other leaf's flat box fc).  A point that is a corner of the other triangle (the same
+ * vertex: a crease's points, shared by the two tiles of a cell) needs no test: there in_tri's l1
+ * and l2 are ((by - cy)(ax - cx) + (cx - bx)(ay - cy))/d = d/d = 1 and ((cy - ay)(ax - cx) + (ax -
+ * cx)(ay - cy))/d = 0 exactly (at corner a; at b or c l1 is 0), so it fails by any margin >= 0. */
 typedef void (*leaf_points_fn)(const leaf_soa *L, int ia, int na, int ic, int nc, const double *fc, unsigned char *in);
 struct leaf_soa {
   double *S[6], *F[4], *D, *E[2], *QB[4]; /* QB: the box of the points of Q */
+  double *V[3];                           /* the item's corners' vertex numbers */
   qpts *Q;
   int near1;          /* near >= 1 */
   const double *cbox; /* the second leaf's folded box */
@@ -874,9 +878,12 @@ static void leaf_points_plain(const leaf_soa *L, int ia, int na, int ic, int nc,
     if ((QB[0][p] > fc[2]) | (fc[0] > QB[2][p]) | (QB[1][p] > fc[3]) | (fc[1] > QB[3][p])) continue;
     for (int k = 0; k < e->np; k++) {
       unsigned w = 0;
+      double vk = e->vid[k];
       for (int j = 0; j < nc; j++) {
         int q = ic + j;
-        w |= (unsigned)(!(e->px[k] < F[0][q]) & !(e->px[k] > F[2][q]) & !(e->py[k] < F[1][q]) & !(e->py[k] > F[3][q])) << j;
+        w |= (unsigned)(!(e->px[k] < F[0][q]) & !(e->px[k] > F[2][q]) & !(e->py[k] < F[1][q]) & !(e->py[k] > F[3][q]) &
+                        (vk != L->V[0][q]) & (vk != L->V[1][q]) & (vk != L->V[2][q]))
+             << j;
       }
       in[LEAF * i + k] = (unsigned char)w;
     }
@@ -930,9 +937,11 @@ __attribute__((target("avx"))) static void leaf_points_avx(const leaf_soa *L, in
                                                            unsigned char *in)
 {
   double *const *F = L->F, *const *QB = L->QB;
-  __m256d f[2][4];
-  for (int h = 0; h < 2; h++)
+  __m256d f[2][4], v[2][3];
+  for (int h = 0; h < 2; h++) {
     for (int k = 0; k < 4; k++) f[h][k] = _mm256_loadu_pd(&F[k][ic + 4 * h]);
+    for (int k = 0; k < 3; k++) v[h][k] = _mm256_loadu_pd(&L->V[k][ic + 4 * h]);
+  }
   unsigned lanes = (1u << nc) - 1;
   for (int i = 0; i < na; i++) {
     int p = ia + i;
@@ -940,11 +949,13 @@ __attribute__((target("avx"))) static void leaf_points_avx(const leaf_soa *L, in
     for (int k = 0; k < 4; k++) in[LEAF * i + k] = 0;
     if ((QB[0][p] > fc[2]) | (fc[0] > QB[2][p]) | (QB[1][p] > fc[3]) | (fc[1] > QB[3][p])) continue;
     for (int k = 0; k < e->np; k++) {
-      __m256d x = _mm256_set1_pd(e->px[k]), y = _mm256_set1_pd(e->py[k]);
+      __m256d x = _mm256_set1_pd(e->px[k]), y = _mm256_set1_pd(e->py[k]), vk = _mm256_set1_pd(e->vid[k]);
       unsigned w = 0;
       for (int h = 0; h < 2 && 4 * h < nc; h++) {
         __m256d out = _mm256_or_pd(_mm256_or_pd(_mm256_cmp_pd(x, f[h][0], _CMP_LT_OQ), _mm256_cmp_pd(x, f[h][2], _CMP_GT_OQ)),
                                    _mm256_or_pd(_mm256_cmp_pd(y, f[h][1], _CMP_LT_OQ), _mm256_cmp_pd(y, f[h][3], _CMP_GT_OQ)));
+        out = _mm256_or_pd(out, _mm256_or_pd(_mm256_cmp_pd(vk, v[h][0], _CMP_EQ_OQ),
+                                             _mm256_or_pd(_mm256_cmp_pd(vk, v[h][1], _CMP_EQ_OQ), _mm256_cmp_pd(vk, v[h][2], _CMP_EQ_OQ))));
         w |= (unsigned)_mm256_movemask_pd(out) << (4 * h);
       }
       in[LEAF * i + k] = (unsigned char)(~w & lanes);
@@ -1003,11 +1014,7 @@ typedef struct {
 } tests_ctx;
 
 /* the points of leaf a's items against the triangles of leaf c: the reference's test of a point in
- * a triangle of another piece whose flat box holds it.  A point that is a corner of the other
- * triangle (the same vertex: a crease's points, shared by the two tiles of a cell) is not tested:
- * there in_tri's l1 and l2 are ((by - cy)(ax - cx) + (cx - bx)(ay - cy))/d = d/d = 1 and ((cy -
- * ay)(ax - cx) + (ax - cx)(ay - cy))/d = 0 exactly (at corner a; at b or c l1 is 0), so it fails by
- * any margin >= 0. */
+ * a triangle of another piece whose flat box holds it (but of which it is not a corner) */
 static void overlap_leaves(tests_ctx *x, int a, int c)
 {
   const cf_bvh_node *na = &x->b->node[a], *nc = &x->b->node[c];
@@ -1022,11 +1029,9 @@ static void overlap_leaves(tests_ctx *x, int a, int c)
     for (int k = 0; k < e->np; k++)
       for (unsigned w = in[LEAF * i + k]; w; w &= w - 1) {
         int u = x->b->order[nc->first + __builtin_ctz(w)], kk = e->k[k];
-        const int *vu = &m->tri[3 * u];
-        if (e->vid[k] == vu[0] || e->vid[k] == vu[1] || e->vid[k] == vu[2]) continue;
         if (x->ofound && t == x->ot && (kk > x->ok || (kk == x->ok && u > x->ou))) continue;
         const double p[2] = {e->px[k], e->py[k]};
-        if (in_tri(m->x, vu, p, 1e-9)) x->ofound = 1, x->ot = t, x->ok = kk, x->ou = u, x->op[0] = p[0], x->op[1] = p[1];
+        if (in_tri(m->x, &m->tri[3 * u], p, 1e-9)) x->ofound = 1, x->ot = t, x->ok = kk, x->ou = u, x->op[0] = p[0], x->op[1] = p[1];
       }
   }
 }
@@ -1140,37 +1145,54 @@ cf_status cf_mesh_tests_run(const cf_mesh *m, const int *patch, cf_mesh_tests *q
   cf_bvh b;
   cf_status st = cf_bvh_build_mesh(&b, m, patch, 3, cr ? m->y : m->x, cr ? 3 : 2, LEAF);
   if (st != CF_OK) return st;
-  /* one block: the nodes' flat boxes; by position 17 arrays of nt + LEAF (S 6, F 4, D, E 2, QB 4),
-   * the points (Q); per vertex x/3 (the centroids' terms, as the reference sums them) */
+  /* one block: the nodes' flat boxes; by position 20 arrays of nt + LEAF (S 6, F 4, D, E 2, QB 4, V
+   * 3), the points (Q); per vertex x/3 (the centroids' terms, as the reference sums them) and the
+   * overlap's second triangle */
   size_t ncol = (size_t)nt + LEAF;
-  char *mem = malloc(4 * (size_t)b.nnode * sizeof(double) + 17 * ncol * sizeof(double) + ncol * sizeof(qpts) +
-                     (ov ? 2 * m->np * sizeof(double) : 0));
+  char *mem = malloc(4 * (size_t)b.nnode * sizeof(double) + 20 * ncol * sizeof(double) + ncol * sizeof(qpts) +
+                     (ov ? m->np * (2 * sizeof(double) + sizeof(int)) : 0));
   if (!mem) {
     cf_bvh_clear(&b);
     return CF_ENOMEM;
   }
   double *nflat = (double *)mem, *col = nflat + 4 * (size_t)b.nnode;
   leaf_soa L;
-  for (int k = 0; k < 17; k++) {
+  for (int k = 0; k < 20; k++) {
     double *a = col + (size_t)k * ncol;
     if (k < 6) L.S[k] = a;
     else if (k < 10) L.F[k - 6] = a;
     else if (k == 10) L.D = a;
     else if (k < 13) L.E[k - 11] = a;
-    else L.QB[k - 13] = a;
+    else if (k < 17) L.QB[k - 13] = a;
+    else L.V[k - 17] = a;
   }
-  L.Q = (qpts *)(col + 17 * ncol);
+  L.Q = (qpts *)(col + 20 * ncol);
   double *x3 = (double *)(L.Q + ncol);
+  int *second = (int *)(x3 + 2 * m->np);
   L.near1 = q->near >= 1;
   int *first = q->first;
   if (ov) {
     for (size_t i = 0; i < 2 * m->np; i++) x3[i] = m->x[i] / 3;
-    /* a vertex tested from its first triangle only (the others around it are of the same piece: the
-     * same tests) */
+    /* A vertex off the crease (-1) is tested from its first triangle only (the reference's rule: the
+     * others around it are of the same piece, the same tests).  One on the crease (-2) is tested
+     * by the reference from every triangle holding it; here from the first of each piece only:
+     * those of one piece test its point against the same triangles (of the other pieces, whose
+     * boxes hold it) with the same verdicts, so the least (triangle, point, other triangle) of
+     * their overlaps is the first triangle's.  first[v]: its first triangle t (-3 - t on the
+     * crease); second[v]: a crease vertex's first triangle of another piece (-1: none yet; -2: of a
+     * third piece, then from every triangle as the reference) */
+    for (size_t v = 0; v < m->np; v++) second[v] = -1;
     for (int t = 0; t < nt; t++) {
       const int *v = &m->tri[3 * t];
-      for (int k = 0; k < 3; k++)
-        if (first[v[k]] == -1) first[v[k]] = t;
+      for (int k = 0; k < 3; k++) {
+        int f = first[v[k]], *sc = &second[v[k]];
+        if (f == -1) first[v[k]] = t;
+        else if (f == -2) first[v[k]] = -3 - t;
+        else if (f <= -3 && patch[t] != patch[-3 - f] && *sc != -2) {
+          if (*sc == -1) *sc = t;
+          else if (patch[t] != patch[*sc]) *sc = -2;
+        }
+      }
     }
   }
   double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
@@ -1195,13 +1217,15 @@ cf_status cf_mesh_tests_run(const cf_mesh *m, const int *patch, cf_mesh_tests *q
       L.D[p] = flat_degenerate(m, v);
     }
     if (ov) {
-      /* a corner from the first triangle holding it, or from each (-2: a crease's); the centroid */
+      /* a corner from the first triangle holding it, on the crease of each piece; the centroid */
       qpts *e = &L.Q[p];
       e->t = t, e->np = 0;
       for (int k = 0; k < 3; k++) { /* (written at np, kept by counting it: no branch) */
+        int f = first[v[k]], sc = second[v[k]];
         e->k[e->np] = (unsigned char)k, e->vid[e->np] = v[k];
         e->px[e->np] = m->x[2 * v[k]], e->py[e->np] = m->x[2 * v[k] + 1];
-        e->np += (first[v[k]] == -2) | (first[v[k]] == t);
+        e->np += f >= 0 ? f == t : (t == -3 - f) | (t == sc) | (sc == -2);
+        L.V[k][p] = v[k];
       }
       double c0 = 0, c1 = 0;
       for (int a = 0; a < 3; a++) c0 += x3[2 * v[a]], c1 += x3[2 * v[a] + 1];
@@ -1218,7 +1242,7 @@ cf_status cf_mesh_tests_run(const cf_mesh *m, const int *patch, cf_mesh_tests *q
   for (int p = nt; p < nt + LEAF; p++) { /* (past the end: empty boxes, never read as pairs) */
     for (int k = 0; k < 6; k++) L.S[k][p] = k < 3 ? HUGE_VAL : -HUGE_VAL;
     for (int k = 0; k < 4; k++) L.F[k][p] = L.QB[k][p] = k < 2 ? HUGE_VAL : -HUGE_VAL;
-    L.D[p] = 0, L.E[0][p] = L.E[1][p] = -1;
+    L.D[p] = 0, L.E[0][p] = L.E[1][p] = -1, L.V[0][p] = L.V[1][p] = L.V[2][p] = -1;
   }
   tests_ctx x;
   memset(&x, 0, sizeof x);
