@@ -70,6 +70,14 @@ target_include_directories(curvefold_objects PUBLIC $<BUILD_INTERFACE:${PROJECT_
 target_compile_definitions(curvefold_objects PRIVATE CF_VERSION_STRING="${PROJECT_VERSION}")
 set(CF_DEPS GSL::gsl SUNDIALS::cvodes_shared NLopt::nlopt PkgConfig::YAML PkgConfig::NETCDF ZLIB::ZLIB Threads::Threads OpenMP::OpenMP_C)
 target_link_libraries(curvefold_objects PRIVATE ${CF_DEPS})
+# The validation's loops (the structure check's chords, the flat-overlap and crossing tests: issue
+# #21) at -O3 in the optimized builds: RelWithDebInfo's -O2 ran them 15-20% slower (docs/SPEED.md).
+# The same results: no fast-math (IEEE operations, which the vectorizer does not reorder) and no
+# contraction (-ffp-contract=off above).  Not in the sanitizer and fuzzer builds (their -O1).
+if(NOT CF_SANITIZE AND NOT CF_FUZZ)
+  set_source_files_properties(src/core/collide.c src/orbit/structure.c PROPERTIES
+                              COMPILE_OPTIONS "$<$<CONFIG:Release,RelWithDebInfo>:-O3>")
+endif()
 
 add_library(curvefold STATIC $<TARGET_OBJECTS:curvefold_objects>)
 target_include_directories(curvefold PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
