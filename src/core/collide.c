@@ -645,7 +645,7 @@ cf_status cf_bvh_build_mesh(cf_bvh *b, const cf_mesh *m, const int *patch, int d
 {
   memset(b, 0, sizeof *b);
   int n = (int)m->nt;
-  if (n < 1 || dim < 1 || pdim < 1 || pdim > 3 || leaf < 2 || m->nt > (size_t)(INT32_MAX / 4)) return CF_EINVAL;
+  if (n < 1 || dim < 0 || pdim < 1 || pdim > 3 || leaf < 2 || m->nt > (size_t)(INT32_MAX / 4)) return CF_EINVAL;
   b->dim = dim;
   int np = 1;
   for (int t = 1; t < n; t++) np += patch[t] != patch[t - 1];
@@ -796,12 +796,12 @@ typedef struct {
 typedef struct leaf_soa leaf_soa;
 typedef uint64_t (*leaf_pairs_fn)(const leaf_soa *L, int ia, int na, int ic, int nc);
 /* of the points of items ia.. (na), the other leaf's items ic.. (nc) whose flat boxes hold each and
- * of which it is not a corner: bits j of in[LEAF i + e] (none for an item whose points' box is apart
- * from the other leaf's flat box fc).  A point that is a corner of the other triangle (the same
+ * of which it is not a corner: bits j of in[4 i + e] (none for an item whose points' box is apart
+ * from the other leaf's flat box fc); returned, the entries of in[] that are not 0 as bits 4 i + e.  A point that is a corner of the other triangle (the same
  * vertex: a crease's points, shared by the two tiles of a cell) needs no test: there in_tri's l1
  * and l2 are ((by - cy)(ax - cx) + (cx - bx)(ay - cy))/d = d/d = 1 and ((cy - ay)(ax - cx) + (ax -
  * cx)(ay - cy))/d = 0 exactly (at corner a; at b or c l1 is 0), so it fails by any margin >= 0. */
-typedef void (*leaf_points_fn)(const leaf_soa *L, int ia, int na, int ic, int nc, const double *fc, unsigned char *in);
+typedef uint32_t (*leaf_points_fn)(const leaf_soa *L, int ia, int na, int ic, int nc, const double *fc, unsigned char *in);
 struct leaf_soa {
   double *S[6], *F[4], *D, *E[2], *QB[4]; /* QB: the box of the points of Q */
   double *V[3];                           /* the item's corners' vertex numbers */
@@ -868,13 +868,13 @@ static uint64_t leaf_pairs3_plain(const leaf_soa *L, int ia, int na, int ic, int
 }
 
 /* the overlaps' points in the boxes, one by one (closed comparisons: neither below nor above) */
-static void leaf_points_plain(const leaf_soa *L, int ia, int na, int ic, int nc, const double *fc, unsigned char *in)
+static uint32_t leaf_points_plain(const leaf_soa *L, int ia, int na, int ic, int nc, const double *fc, unsigned char *in)
 {
   double *const *F = L->F, *const *QB = L->QB;
+  uint32_t any = 0;
   for (int i = 0; i < na; i++) {
     int p = ia + i;
     const qpts *e = &L->Q[p];
-    for (int k = 0; k < 4; k++) in[LEAF * i + k] = 0;
     if ((QB[0][p] > fc[2]) | (fc[0] > QB[2][p]) | (QB[1][p] > fc[3]) | (fc[1] > QB[3][p])) continue;
     for (int k = 0; k < e->np; k++) {
       unsigned w = 0;
@@ -885,9 +885,11 @@ static void leaf_points_plain(const leaf_soa *L, int ia, int na, int ic, int nc,
                         (vk != L->V[0][q]) & (vk != L->V[1][q]) & (vk != L->V[2][q]))
              << j;
       }
-      in[LEAF * i + k] = (unsigned char)w;
+      in[4 * i + k] = (unsigned char)w;
+      any |= (uint32_t)(w != 0) << (4 * i + k);
     }
   }
+  return any;
 }
 
 #if defined(CF_HAVE_AVX)
@@ -933,8 +935,8 @@ __attribute__((target("avx"))) static uint64_t leaf_pairs3_avx(const leaf_soa *L
 
 /* the same, each point against four boxes at a time (not less than and not greater than: the plain
  * version's comparisons, unordered for a NaN as theirs) */
-__attribute__((target("avx"))) static void leaf_points_avx(const leaf_soa *L, int ia, int na, int ic, int nc, const double *fc,
-                                                           unsigned char *in)
+__attribute__((target("avx"))) static uint32_t leaf_points_avx(const leaf_soa *L, int ia, int na, int ic, int nc,
+                                                               const double *fc, unsigned char *in)
 {
   double *const *F = L->F, *const *QB = L->QB;
   __m256d f[2][4], v[2][3];
@@ -942,12 +944,20 @@ __attribute__((target("avx"))) static void leaf_points_avx(const leaf_soa *L, in
     for (int k = 0; k < 4; k++) f[h][k] = _mm256_loadu_pd(&F[k][ic + 4 * h]);
     for (int k = 0; k < 3; k++) v[h][k] = _mm256_loadu_pd(&L->V[k][ic + 4 * h]);
   }
-  unsigned lanes = (1u << nc) - 1;
-  for (int i = 0; i < na; i++) {
-    int p = ia + i;
-    const qpts *e = &L->Q[p];
-    for (int k = 0; k < 4; k++) in[LEAF * i + k] = 0;
-    if ((QB[0][p] > fc[2]) | (fc[0] > QB[2][p]) | (QB[1][p] > fc[3]) | (fc[1] > QB[3][p])) continue;
+  unsigned lanes = (1u << nc) - 1, items = 0;
+  uint32_t any = 0;
+  /* the items whose points' box meets the other leaf's flat box, four at a time */
+  for (int h = 0; h < 2 && 4 * h < na; h++) {
+    int p = ia + 4 * h;
+    __m256d out = _mm256_or_pd(_mm256_or_pd(_mm256_cmp_pd(_mm256_loadu_pd(&QB[0][p]), _mm256_set1_pd(fc[2]), _CMP_GT_OQ),
+                                            _mm256_cmp_pd(_mm256_set1_pd(fc[0]), _mm256_loadu_pd(&QB[2][p]), _CMP_GT_OQ)),
+                               _mm256_or_pd(_mm256_cmp_pd(_mm256_loadu_pd(&QB[1][p]), _mm256_set1_pd(fc[3]), _CMP_GT_OQ),
+                                            _mm256_cmp_pd(_mm256_set1_pd(fc[1]), _mm256_loadu_pd(&QB[3][p]), _CMP_GT_OQ)));
+    items |= (unsigned)_mm256_movemask_pd(out) << (4 * h);
+  }
+  for (items = ~items & ((1u << na) - 1); items; items &= items - 1) {
+    int i = __builtin_ctz(items);
+    const qpts *e = &L->Q[ia + i];
     for (int k = 0; k < e->np; k++) {
       __m256d x = _mm256_set1_pd(e->px[k]), y = _mm256_set1_pd(e->py[k]), vk = _mm256_set1_pd(e->vid[k]);
       unsigned w = 0;
@@ -958,9 +968,12 @@ __attribute__((target("avx"))) static void leaf_points_avx(const leaf_soa *L, in
                                              _mm256_or_pd(_mm256_cmp_pd(vk, v[h][1], _CMP_EQ_OQ), _mm256_cmp_pd(vk, v[h][2], _CMP_EQ_OQ))));
         w |= (unsigned)_mm256_movemask_pd(out) << (4 * h);
       }
-      in[LEAF * i + k] = (unsigned char)(~w & lanes);
+      w = ~w & lanes;
+      in[4 * i + k] = (unsigned char)w;
+      any |= (uint32_t)(w != 0) << (4 * i + k);
     }
   }
+  return any;
 }
 #endif
 
@@ -997,11 +1010,19 @@ static inline int in_tri(const double *x, const int *v, const double p[2], doubl
   return l2 > margin && l3 > margin;
 }
 
+/* a node of the descent: its folded box (lo x, y, z, hi x, y, z: its items'), its flat one (lo x, y,
+ * hi x, y: its items' flat boxes and points), as the hierarchy's node (one block: one or two cache
+ * lines a node) */
+typedef struct {
+  double b[10];
+  int left, right, first, count, patch;
+} tnode;
+
 /* both tests' state over the leaf pairs */
 typedef struct {
   const cf_mesh *m;
-  const cf_bvh *b;
-  const double *nflat; /* the nodes' flat boxes (lo x, y, hi x, y): their items' flat boxes and points */
+  const int *order; /* the hierarchy's items by position */
+  const tnode *N;
   leaf_soa *L;
   /* the overlaps found first: the least (triangle, point, other triangle) */
   int ofound, ot, ok, ou;
@@ -1017,22 +1038,21 @@ typedef struct {
  * a triangle of another piece whose flat box holds it (but of which it is not a corner) */
 static void overlap_leaves(tests_ctx *x, int a, int c)
 {
-  const cf_bvh_node *na = &x->b->node[a], *nc = &x->b->node[c];
+  const tnode *na = &x->N[a], *nc = &x->N[c];
   const leaf_soa *L = x->L;
   const cf_mesh *m = x->m;
-  unsigned char in[LEAF * LEAF];
-  L->points(L, na->first, na->count, nc->first, nc->count, &x->nflat[4 * (size_t)c], in);
-  for (int i = 0; i < na->count; i++) {
+  unsigned char in[4 * LEAF];
+  for (uint32_t any = L->points(L, na->first, na->count, nc->first, nc->count, nc->b + 6, in); any; any &= any - 1) {
+    int i = __builtin_ctz(any) / 4, k = __builtin_ctz(any) % 4;
     const qpts *e = &L->Q[na->first + i];
     int t = e->t;
     if (x->ofound && t > x->ot) continue;
-    for (int k = 0; k < e->np; k++)
-      for (unsigned w = in[LEAF * i + k]; w; w &= w - 1) {
-        int u = x->b->order[nc->first + __builtin_ctz(w)], kk = e->k[k];
-        if (x->ofound && t == x->ot && (kk > x->ok || (kk == x->ok && u > x->ou))) continue;
-        const double p[2] = {e->px[k], e->py[k]};
-        if (in_tri(m->x, &m->tri[3 * u], p, 1e-9)) x->ofound = 1, x->ot = t, x->ok = kk, x->ou = u, x->op[0] = p[0], x->op[1] = p[1];
-      }
+    for (unsigned w = in[4 * i + k]; w; w &= w - 1) {
+      int u = x->order[nc->first + __builtin_ctz(w)], kk = e->k[k];
+      if (x->ofound && t == x->ot && (kk > x->ok || (kk == x->ok && u > x->ou))) continue;
+      const double p[2] = {e->px[k], e->py[k]};
+      if (in_tri(m->x, &m->tri[3 * u], p, 1e-9)) x->ofound = 1, x->ot = t, x->ok = kk, x->ou = u, x->op[0] = p[0], x->op[1] = p[1];
+    }
   }
 }
 
@@ -1041,12 +1061,12 @@ static void overlap_leaves(tests_ctx *x, int a, int c)
 static void cross_leaves(tests_ctx *x, int a, int c)
 {
   const cf_mesh *m = x->m;
-  const cf_bvh_node *na = &x->b->node[a], *nc = &x->b->node[c];
+  const tnode *na = &x->N[a], *nc = &x->N[c];
   leaf_soa *L = x->L;
-  L->cbox = &x->b->box[6 * (size_t)c];
+  L->cbox = nc->b;
   for (uint64_t mk = L->pairs(L, na->first, na->count, nc->first, nc->count); mk; mk &= mk - 1) {
     int bit = __builtin_ctzll(mk), i = na->first + bit / LEAF, j = nc->first + bit % LEAF;
-    int t0 = x->b->order[i], u0 = x->b->order[j];
+    int t0 = x->order[i], u0 = x->order[j];
     int t = t0 < u0 ? t0 : u0, u = t0 < u0 ? u0 : t0;
     const int *va = &m->tri[3 * t], *vb = &m->tri[3 * u];
     if (flat_near(m, L, t0 < u0 ? i : j, t0 < u0 ? j : i, va, vb, x->near)) continue;
@@ -1077,19 +1097,36 @@ static void cross_leaves(tests_ctx *x, int a, int c)
   }
 }
 
+/* the tests whose boxes meet of f (1: the flat boxes, the overlaps; 2: the folded ones, the
+ * crossings) for two nodes of different patches: all comparisons, no branches (the outcome is hard
+ * to predict) */
+static inline int nodes_meet(const tnode *A, const tnode *C, int f)
+{
+  if (A->patch >= 0 && A->patch == C->patch) return 0;
+  const double *p = A->b, *q = C->b;
+  int apart3 = (p[0] > q[3]) | (q[0] > p[3]) | (p[1] > q[4]) | (q[1] > p[4]) | (p[2] > q[5]) | (q[2] > p[5]);
+  int apart2 = (p[6] > q[8]) | (q[6] > p[8]) | (p[7] > q[9]) | (q[7] > p[9]);
+  return f & ~(apart3 << 1 | apart2);
+}
+
+/* a node's pairs within itself: of more than one patch and split */
+static inline int node_mixed(const tnode *A) { return A->patch < 0 && A->left >= 0; }
+
 /* the descent: every pair of leaves of different patches whose folded boxes meet (crossings, flag
  * 2) or whose flat boxes meet (overlaps, flag 1), each once, the node of more items split first; a
- * node of one patch is not paired with itself */
+ * node of one patch is not paired with itself.  A pair is tested before it is kept (the stack holds
+ * pairs that meet, with the tests they meet for). */
 static cf_status tests_descend(tests_ctx *x, int flags)
 {
-  const cf_bvh *b = x->b;
+  const tnode *N = x->N;
   size_t cap = 1024, top = 0;
   int (*stack)[3] = malloc(cap * sizeof *stack);
   if (!stack) return CF_ENOMEM;
-  stack[top][0] = 0, stack[top][1] = 0, stack[top][2] = flags, top++;
+#define PUSH(a_, c_, f_) (stack[top][0] = (a_), stack[top][1] = (c_), stack[top][2] = (f_), top++)
+  if (node_mixed(&N[0])) PUSH(0, 0, flags);
   while (top > 0) {
     top--;
-    int a = stack[top][0], c = stack[top][1], f = stack[top][2];
+    int a = stack[top][0], c = stack[top][1], f = stack[top][2], g;
     if (top + 3 > cap) {
       int (*ns)[3] = realloc(stack, 2 * cap * sizeof *ns);
       if (!ns) {
@@ -1098,35 +1135,28 @@ static cf_status tests_descend(tests_ctx *x, int flags)
       }
       stack = ns, cap *= 2;
     }
-    const cf_bvh_node *na = &b->node[a], *nc = &b->node[c];
+    const tnode *na = &N[a], *nc = &N[c];
     if (a == c) {
-      if (na->patch >= 0 || na->left < 0) continue; /* one patch: no pair to test */
-      stack[top][0] = na->left, stack[top][1] = na->left, stack[top][2] = f, top++;
-      stack[top][0] = na->right, stack[top][1] = na->right, stack[top][2] = f, top++;
-      stack[top][0] = na->left, stack[top][1] = na->right, stack[top][2] = f, top++;
+      int l = na->left, r = na->right;
+      if (node_mixed(&N[l])) PUSH(l, l, f);
+      if (node_mixed(&N[r])) PUSH(r, r, f);
+      if ((g = nodes_meet(&N[l], &N[r], f))) PUSH(l, r, g);
       continue;
     }
-    if (na->patch >= 0 && na->patch == nc->patch) continue;
-    /* each test's boxes: all comparisons, no branches (the outcome is hard to predict) */
-    const double *p = &b->box[6 * (size_t)a], *q = &b->box[6 * (size_t)c];
-    const double *g = &x->nflat[4 * (size_t)a], *h = &x->nflat[4 * (size_t)c];
-    int apart3 = (p[0] > q[3]) | (q[0] > p[3]) | (p[1] > q[4]) | (q[1] > p[4]) | (p[2] > q[5]) | (q[2] > p[5]);
-    int apart2 = (g[0] > h[2]) | (h[0] > g[2]) | (g[1] > h[3]) | (h[1] > g[3]);
-    f &= ~(apart3 << 1 | apart2);
-    if (!f) continue;
     if (na->left >= 0 && (nc->left < 0 || na->count >= nc->count)) {
-      stack[top][0] = na->left, stack[top][1] = c, stack[top][2] = f, top++;
-      stack[top][0] = na->right, stack[top][1] = c, stack[top][2] = f, top++;
+      if ((g = nodes_meet(&N[na->left], nc, f))) PUSH(na->left, c, g);
+      if ((g = nodes_meet(&N[na->right], nc, f))) PUSH(na->right, c, g);
       continue;
     }
     if (nc->left >= 0) {
-      stack[top][0] = a, stack[top][1] = nc->left, stack[top][2] = f, top++;
-      stack[top][0] = a, stack[top][1] = nc->right, stack[top][2] = f, top++;
+      if ((g = nodes_meet(na, &N[nc->left], f))) PUSH(a, nc->left, g);
+      if ((g = nodes_meet(na, &N[nc->right], f))) PUSH(a, nc->right, g);
       continue;
     }
     if (f & 1) overlap_leaves(x, a, c), overlap_leaves(x, c, a);
     if (f & 2) cross_leaves(x, a, c);
   }
+#undef PUSH
   free(stack);
   return CF_OK;
 }
@@ -1143,19 +1173,20 @@ cf_status cf_mesh_tests_run(const cf_mesh *m, const int *patch, cf_mesh_tests *q
   if (!ov && !cr) return CF_OK;
   cf_heap_reserve((size_t)nt * 512);
   cf_bvh b;
-  cf_status st = cf_bvh_build_mesh(&b, m, patch, 3, cr ? m->y : m->x, cr ? 3 : 2, LEAF);
+  cf_status st = cf_bvh_build_mesh(&b, m, patch, 0, cr ? m->y : m->x, cr ? 3 : 2, LEAF);
   if (st != CF_OK) return st;
-  /* one block: the nodes' flat boxes; by position 20 arrays of nt + LEAF (S 6, F 4, D, E 2, QB 4, V
+  /* one block: the descent's nodes; by position 20 arrays of nt + LEAF (S 6, F 4, D, E 2, QB 4, V
    * 3), the points (Q); per vertex x/3 (the centroids' terms, as the reference sums them) and the
    * overlap's second triangle */
   size_t ncol = (size_t)nt + LEAF;
-  char *mem = malloc(4 * (size_t)b.nnode * sizeof(double) + 20 * ncol * sizeof(double) + ncol * sizeof(qpts) +
+  char *mem = malloc((size_t)b.nnode * sizeof(tnode) + 20 * ncol * sizeof(double) + ncol * sizeof(qpts) +
                      (ov ? m->np * (2 * sizeof(double) + sizeof(int)) : 0));
   if (!mem) {
     cf_bvh_clear(&b);
     return CF_ENOMEM;
   }
-  double *nflat = (double *)mem, *col = nflat + 4 * (size_t)b.nnode;
+  tnode *N = (tnode *)mem;
+  double *col = (double *)(N + b.nnode);
   leaf_soa L;
   for (int k = 0; k < 20; k++) {
     double *a = col + (size_t)k * ncol;
@@ -1246,7 +1277,7 @@ cf_status cf_mesh_tests_run(const cf_mesh *m, const int *patch, cf_mesh_tests *q
   }
   tests_ctx x;
   memset(&x, 0, sizeof x);
-  x.m = m, x.b = &b, x.nflat = nflat, x.L = &L, x.lo = lo, x.near = q->near;
+  x.m = m, x.order = b.order, x.N = N, x.L = &L, x.lo = lo, x.near = q->near;
   if (cr) {
     x.size = fmax(fmax(hi[0] - lo[0], hi[1] - lo[1]), hi[2] - lo[2]), x.tol2 = q->tol * x.size * q->tol * x.size;
     /* the reference's cell (its key orders the crossings) when a crossing needs it: it is positive
@@ -1259,12 +1290,13 @@ cf_status cf_mesh_tests_run(const cf_mesh *m, const int *patch, cf_mesh_tests *q
   /* the nodes' boxes, children before parents (a node's children are made after it) */
   for (int id = b.nnode - 1; id >= 0; id--) {
     const cf_bvh_node *nd = &b.node[id];
-    double *bx = &b.box[6 * (size_t)id], *fx = &nflat[4 * (size_t)id];
+    tnode *tn = &N[id];
+    tn->left = nd->left, tn->right = nd->right, tn->first = nd->first, tn->count = nd->count, tn->patch = nd->patch;
+    double *bx = tn->b, *fx = tn->b + 6;
     if (nd->left >= 0) {
-      const double *l = &b.box[6 * (size_t)nd->left], *r = &b.box[6 * (size_t)nd->right];
+      const double *l = N[nd->left].b, *r = N[nd->right].b;
       for (int i = 0; i < 3; i++) bx[i] = l[i] < r[i] ? l[i] : r[i], bx[3 + i] = l[3 + i] > r[3 + i] ? l[3 + i] : r[3 + i];
-      l = &nflat[4 * (size_t)nd->left], r = &nflat[4 * (size_t)nd->right];
-      for (int i = 0; i < 2; i++) fx[i] = l[i] < r[i] ? l[i] : r[i], fx[2 + i] = l[2 + i] > r[2 + i] ? l[2 + i] : r[2 + i];
+      for (int i = 6; i < 8; i++) bx[i] = l[i] < r[i] ? l[i] : r[i], bx[2 + i] = l[2 + i] > r[2 + i] ? l[2 + i] : r[2 + i];
       continue;
     }
     double s[6] = {INFINITY, INFINITY, INFINITY, -INFINITY, -INFINITY, -INFINITY}, g[4] = {INFINITY, INFINITY, -INFINITY, -INFINITY};

@@ -86,7 +86,7 @@ void cf_avx_set(int on);
 /* collide.c: a bounding-volume hierarchy over a mesh's triangles with patches patch[t]: each node's
  * items order[first .. first + count - 1] (contiguous) and their patch when they share one (else
  * -1); a leaf (left = right = -1) holds at most `leaf` >= 2 items of one run of a patch; node 0 is
- * the root, a node's children come after it; room for boxes of `dim` coordinates per node (box[2 dim
+ * the root, a node's children come after it; room for boxes of `dim` >= 0 coordinates per node (box[2 dim
  * node ..], lo then hi), left to the caller.
  * Built in O(n) without sorting: each run of one patch is split as a grid of quads when its length
  * is that of the mesh's layout (2 ns nv) or its block (a loop vertex's fan row included), the runs
