@@ -125,7 +125,7 @@ int main(void)
   /* the copies' sides match point by point (an independent test of the generators on the mesh) */
   int two[2] = {2, 2};
   cf_mesh me;
-  st = cf_lcell_mesh(m, 64, 8, two, &me);
+  st = cf_lcell_mesh(m, 64, 8, two, &me, 1);
   check_true(st == CF_OK && me.nblock == 16, "2 x 2 copies mesh into 16 blocks (4 tiles per cell)");
   double gy, gx;
   /* cell (0, 0) tile 3's outer row against cell (1, 0) = g_A (cell)'s tile 1, reversed */
@@ -282,7 +282,7 @@ int main(void)
   m->lcopies[0] = m->lcopies[1] = 1;
   st = cf_miura_build(m, msg, sizeof msg);
   check_true(st == CF_OK && fabs(m->ledge[0]) > 0.1, "axis 2.5 folds the cells across their sides (> 0.1 rad)");
-  if (st == CF_OK && cf_lcell_mesh(m, 64, 8, two, &me) == CF_OK) {
+  if (st == CF_OK && cf_lcell_mesh(m, 64, 8, two, &me, 1) == CF_OK) {
     edge_normal(&me, 2, 3, n1);
     edge_normal(&me, 4, 8 - 4, n2);
     printf("  side fold g_A %.6g rad, mesh %.6g\n", fabs(m->ledge[0]), angle(n1, n2));
@@ -372,7 +372,7 @@ int main(void)
              "the varied fold and bending factor are solved; the given ones are kept as the start");
   /* the mesh: cell 2 of a strip (g_B^2) is g_A's cell, so its tile 1 meets cell 0's tile 3 */
   int strip[2] = {1, 3};
-  st = cf_lcell_mesh(m, 64, 8, strip, &me);
+  st = cf_lcell_mesh(m, 64, 8, strip, &me, 1);
   if (st == CF_OK) {
     side_gap(&me, 2, 4 * 2 + 0, &gy, &gx);
     printf("  the tube's seam: folded %.3g\n", gy);

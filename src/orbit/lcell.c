@@ -644,12 +644,12 @@ cf_status cf_lcell_validate(const cf_miura *m, char *msg, size_t len)
 
 /* the cell's mesh (cf_loops_mesh), then copy (p, q): g_A^p g_B^q on the folded, + p t_A + q t_B on
  * the flat sheet, copy index q copies[0] + p */
-cf_status cf_lcell_mesh(const cf_miura *m, size_t ns, size_t nv, const int copies[2], cf_mesh *out)
+cf_status cf_lcell_mesh(const cf_miura *m, size_t ns, size_t nv, const int copies[2], cf_mesh *out, int normals)
 {
   memset(out, 0, sizeof *out);
   if (copies[0] < 1 || copies[1] < 1) return CF_EINVAL;
   cf_mesh cell;
-  cf_status st = cf_loops_mesh(m, ns, nv, &cell);
+  cf_status st = cf_loops_mesh(m, ns, nv, &cell, 0); /* (the copies' normals are made below) */
   if (st != CF_OK) return st;
   size_t nc = (size_t)copies[0] * (size_t)copies[1], np1 = cell.np, nt1 = cell.nt, nb = cell.nblock;
   st = cf_mesh_alloc_blocks(out, np1 * nc, nt1 * nc, nb * nc);
@@ -685,7 +685,7 @@ cf_status cf_lcell_mesh(const cf_miura *m, size_t ns, size_t nv, const int copie
     gq = next;
   }
   cf_mesh_clear(&cell);
-  cf_mesh_normals(out);
+  if (normals) cf_mesh_normals(out);
   /* 1e-9 rad: as the report calls the sides smooth; the chords next to a side still meet at the
    * strips' own turn, which is no crease */
   if (fabs(m->ledge[0]) < 1e-9 && fabs(m->ledge[1]) < 1e-9) out->cell_tris = nt1;

@@ -893,7 +893,7 @@ cf_status cf_loops_check(const cf_miura *m, cf_tcheck *r, double *thm)
 }
 
 /* ns rows along s (grid points), nv + 1 columns across each tile: one block per tile */
-cf_status cf_loops_mesh(const cf_miura *m, size_t ns, size_t nv, cf_mesh *out)
+cf_status cf_loops_mesh(const cf_miura *m, size_t ns, size_t nv, cf_mesh *out, int normals)
 {
   memset(out, 0, sizeof *out);
   int n = m->n;
@@ -940,7 +940,7 @@ cf_status cf_loops_mesh(const cf_miura *m, size_t ns, size_t nv, cf_mesh *out)
         out->tri_tile[t++] = j;
       }
   }
-  cf_mesh_normals(out);
+  if (normals) cf_mesh_normals(out);
   return CF_OK;
 }
 

@@ -710,7 +710,7 @@ cf_status cf_planar_check_reference(const cf_miura *m, cf_tcheck *r)
   return planar_check_rest(m, r);
 }
 
-cf_status cf_planar_mesh(const cf_miura *m, size_t ns, size_t nv, int copies, cf_mesh *out)
+cf_status cf_planar_mesh(const cf_miura *m, size_t ns, size_t nv, int copies, cf_mesh *out, int normals)
 {
   memset(out, 0, sizeof *out);
   int n = m->n;
@@ -790,7 +790,7 @@ cf_status cf_planar_mesh(const cf_miura *m, size_t ns, size_t nv, int copies, cf
       out->blk[3 * d] = out->blk[3 * bb] + ov, out->blk[3 * d + 1] = out->blk[3 * bb + 1], out->blk[3 * d + 2] = out->blk[3 * bb + 2];
     }
   }
-  cf_mesh_normals(out);
+  if (normals) cf_mesh_normals(out);
   return CF_OK;
 }
 

@@ -23,20 +23,21 @@ void cf_planar_jet(const cf_field *X, const cf_field *Y, const double origin[3],
 cf_status cf_planar_build(cf_miura *m, char *msg, size_t len);
 cf_status cf_planar_check(const cf_miura *m, cf_tcheck *r);
 cf_status cf_planar_check_reference(const cf_miura *m, cf_tcheck *r); /* as it was (tests/test_validate.c) */
-cf_status cf_planar_mesh(const cf_miura *m, size_t ns, size_t nv, int copies, cf_mesh *out);
+/* (the meshes' normals only with normals: the crossing test does not read them) */
+cf_status cf_planar_mesh(const cf_miura *m, size_t ns, size_t nv, int copies, cf_mesh *out, int normals);
 cf_status cf_planar_validate(const cf_miura *m, cf_tcheck *r, double *thm, char *msg, size_t len);
 cf_status cf_planar_validate_reference(const cf_miura *m, cf_tcheck *r, double *thm, char *msg, size_t len);
 /* loops.c: curved Miura vertices with ruling loops (cf_miura with loops = 1): one vertex, and its
  * validation without the crossing test */
 cf_status cf_loops_build(cf_miura *m, char *msg, size_t len);
 cf_status cf_loops_check(const cf_miura *m, cf_tcheck *r, double *thm);
-cf_status cf_loops_mesh(const cf_miura *m, size_t ns, size_t nv, cf_mesh *out);
+cf_status cf_loops_mesh(const cf_miura *m, size_t ns, size_t nv, cf_mesh *out, int normals);
 cf_status cf_loops_validate(const cf_miura *m, cf_tcheck *r, double *thm, char *msg, size_t len);
 void cf_loops_areas(const cf_miura *m, double *A);
 
 /* lcell.c: a loops vertex as the unit cell of a doubly periodic sheet (lcell = 1) */
 cf_status cf_lcell_build(cf_miura *m, char *msg, size_t len);
-cf_status cf_lcell_mesh(const cf_miura *m, size_t ns, size_t nv, const int copies[2], cf_mesh *out);
+cf_status cf_lcell_mesh(const cf_miura *m, size_t ns, size_t nv, const int copies[2], cf_mesh *out, int normals);
 cf_status cf_lcell_validate(const cf_miura *m, char *msg, size_t len);
 
 /* structure.c: the isometry checks' chords, d = (|dy| - |dx|)/|dy| from row 0's column j to row 1's

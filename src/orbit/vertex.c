@@ -21,11 +21,17 @@ cf_status cf_miura_check(const cf_miura *m, cf_tcheck *r)
   return cf_planar_check(m, r);
 }
 
-cf_status cf_miura_mesh(const cf_miura *m, size_t ns, size_t nv, int copies, cf_mesh *out)
+static cf_status vertex_mesh(const cf_miura *m, size_t ns, size_t nv, int copies, cf_mesh *out, int normals)
 {
   /* a loops cell: its own copies (lcopies) */
-  if (m->loops) return m->lcell ? cf_lcell_mesh(m, ns, nv, m->lcopies, out) : copies == 1 ? cf_loops_mesh(m, ns, nv, out) : CF_EINVAL;
-  return cf_planar_mesh(m, ns, nv, copies, out);
+  if (m->loops)
+    return m->lcell ? cf_lcell_mesh(m, ns, nv, m->lcopies, out, normals) : copies == 1 ? cf_loops_mesh(m, ns, nv, out, normals) : CF_EINVAL;
+  return cf_planar_mesh(m, ns, nv, copies, out, normals);
+}
+
+cf_status cf_miura_mesh(const cf_miura *m, size_t ns, size_t nv, int copies, cf_mesh *out)
+{
+  return vertex_mesh(m, ns, nv, copies, out, 1);
 }
 
 /* the folded sectors crossing each other: a 32 x 4 block mesh of the column, triangles of
@@ -39,7 +45,7 @@ static cf_status miura_cross(const cf_miura *m, int *hit, double where[3], int r
   int lc[2] = {m->lcopies[0] < 8 ? m->lcopies[0] : 8, m->lcopies[1] < 8 ? m->lcopies[1] : 8};
   /* room for the mesh and the test's buffers (~1000 triangles a cell, ~1 kB each: cf_heap_reserve) */
   cf_heap_reserve((size_t)(m->loops && m->lcell ? lc[0] * lc[1] : copies) * 1024 * 1024);
-  cf_status st = m->loops && m->lcell ? cf_lcell_mesh(m, 32, 4, lc, &me) : cf_miura_mesh(m, 32, 4, copies, &me);
+  cf_status st = m->loops && m->lcell ? cf_lcell_mesh(m, 32, 4, lc, &me, 0) : vertex_mesh(m, 32, 4, copies, &me, 0);
   if (st != CF_OK) return st;
   int *patch = malloc((me.nt + 1) * sizeof *patch);
   if (!patch) {
