@@ -1248,24 +1248,22 @@ cf_status cf_mesh_tests_run(const cf_mesh *m, const int *patch, cf_mesh_tests *q
       L.D[p] = flat_degenerate(m, v);
     }
     if (ov) {
-      /* a corner from the first triangle holding it, on the crease of each piece; the centroid */
+      /* a corner from the first triangle holding it, on the crease of each piece; the centroid; the
+       * box of these points (a corner left out counts as the centroid: no change) */
       qpts *e = &L.Q[p];
-      e->t = t, e->np = 0;
-      for (int k = 0; k < 3; k++) { /* (written at np, kept by counting it: no branch) */
-        int f = first[v[k]], sc = second[v[k]];
-        e->k[e->np] = (unsigned char)k, e->vid[e->np] = v[k];
-        e->px[e->np] = m->x[2 * v[k]], e->py[e->np] = m->x[2 * v[k] + 1];
-        e->np += f >= 0 ? f == t : (t == -3 - f) | (t == sc) | (sc == -2);
-        L.V[k][p] = v[k];
-      }
       double c0 = 0, c1 = 0;
       for (int a = 0; a < 3; a++) c0 += x3[2 * v[a]], c1 += x3[2 * v[a] + 1];
-      e->k[e->np] = 3, e->vid[e->np] = -1, e->px[e->np] = c0, e->py[e->np] = c1, e->np++;
-      double l0 = e->px[0], l1 = e->py[0], h0 = l0, h1 = l1;
-      for (int k = 1; k < e->np; k++) {
-        l0 = e->px[k] < l0 ? e->px[k] : l0, h0 = e->px[k] > h0 ? e->px[k] : h0;
-        l1 = e->py[k] < l1 ? e->py[k] : l1, h1 = e->py[k] > h1 ? e->py[k] : h1;
+      double l0 = c0, l1 = c1, h0 = c0, h1 = c1;
+      int np = 0;
+      for (int k = 0; k < 3; k++) { /* (written at np, kept by counting it: no branch) */
+        int f = first[v[k]], sc = second[v[k]], in = f >= 0 ? f == t : (t == -3 - f) | (t == sc) | (sc == -2);
+        double px = m->x[2 * v[k]], py = m->x[2 * v[k] + 1], bx = in ? px : c0, by = in ? py : c1;
+        e->k[np] = (unsigned char)k, e->vid[np] = v[k], e->px[np] = px, e->py[np] = py;
+        np += in;
+        l0 = bx < l0 ? bx : l0, h0 = bx > h0 ? bx : h0, l1 = by < l1 ? by : l1, h1 = by > h1 ? by : h1;
+        L.V[k][p] = v[k];
       }
+      e->k[np] = 3, e->vid[np] = -1, e->px[np] = c0, e->py[np] = c1, e->t = t, e->np = np + 1;
       L.QB[0][p] = l0, L.QB[1][p] = l1, L.QB[2][p] = h0, L.QB[3][p] = h1;
     } else
       for (int k = 0; k < 4; k++) L.QB[k][p] = L.F[k][p];

@@ -1738,8 +1738,12 @@ static cf_status vmesh_build(const cf_tcell *c, const int cps[2], size_t ns, siz
     cf_isometry_compose(&gp, &gq, &gp);
     flat_map fm;
     flat_map_init(c, pa, pb, &fm);
+    /* cf_isometry_apply's sums in its order, inline (a call a point was 5% of a validation) */
+    const double *Q = gp.Q, *gc = gp.c;
     for (size_t k = 0; k < per; k++) {
-      cf_isometry_apply(&gp, &cy[3 * k], &m->y[3 * (base + k)]);
+      const double *py = &cy[3 * k];
+      double *o = &m->y[3 * (base + k)];
+      for (int i = 0; i < 3; i++) o[i] = Q[3 * i] * py[0] + Q[3 * i + 1] * py[1] + Q[3 * i + 2] * py[2] + gc[i];
       flat_map_apply(&fm, &cx[2 * k], &m->x[2 * (base + k)]);
     }
     for (int tile = 0; tile < 2; tile++)
