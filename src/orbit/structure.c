@@ -703,7 +703,7 @@ __attribute__((target("avx"))) static inline __m256d chord_bound4(const double *
 
 /* the approximate chords of rows Y0 -> Y1: along (12 lanes into ha) and diagonal (8 into hd);
  * nonzero when one is out of range */
-__attribute__((target("avx"))) static int step_bounds(const double *Y0, const double *Y1, const double *X0, const double *X1,
+__attribute__((target("avx"))) static inline __attribute__((always_inline)) int step_bounds(const double *Y0, const double *Y1, const double *X0, const double *X1,
                                                      double *ha, double *hd)
 {
   __m256d bad = _mm256_setzero_pd();
@@ -712,8 +712,10 @@ __attribute__((target("avx"))) static int step_bounds(const double *Y0, const do
   return _mm256_movemask_pd(bad);
 }
 
-/* per ruling k of a tile, U[k] >= every term there minus ISO_MARGIN (infinite when a chord is out of
- * range), and *L raised to a term minus ISO_MARGIN: *L <= the maximum */
+/* per ruling k of a tile, the lanes U[4 k ..] of its bounds, whose maximum is >= every term there
+ * minus ISO_MARGIN (infinite when a chord is out of range), and *L raised to a term minus ISO_MARGIN:
+ * *L <= the maximum.  (The maximum of the rulings' lanes once at the end: x - ISO_MARGIN rounds
+ * monotonically, so the greatest of the rulings' u - ISO_MARGIN is that of the greatest u.) */
 __attribute__((target("avx"))) static void iso_bounds_avx(const cf_tcell *c, int tile, double *U, double *L)
 {
   double Y[3][3 * RW], X[3][2 * RW];
@@ -724,7 +726,7 @@ __attribute__((target("avx"))) static void iso_bounds_avx(const cf_tcell *c, int
   const __m256d sign = _mm256_set1_pd(-0.0), two = _mm256_set1_pd(2.0);
   const __m256d keep3 = _mm256_castsi256_pd(_mm256_set_epi64x(0, -1, -1, -1)); /* lane 7 of the diagonals: none */
   int r[3] = {0, 1, 2};
-  double lo = *L;
+  __m256d top = _mm256_set1_pd(-INFINITY);
   for (size_t k = 1; k + 1 < c->n; k++) {
     roll_rows(c, k, tile, Y, X, r, ha[0], hd[0], RW + 4);
     int r0 = r[0], r1 = r[1], r2 = r[2];
@@ -745,17 +747,21 @@ __attribute__((target("avx"))) static void iso_bounds_avx(const cf_tcell *c, int
       t = _mm256_andnot_pd(sign, t);
       mx = _mm256_max_pd(mx, j ? _mm256_and_pd(t, keep3) : t);
     }
-    double m4[4];
-    _mm256_storeu_pd(m4, mx);
-    double u = m4[0] > m4[1] ? m4[0] : m4[1], v = m4[2] > m4[3] ? m4[2] : m4[3];
-    u = u > v ? u : v;
-    if (bad0 | bad1 | _mm256_movemask_pd(bad)) U[k] = INFINITY;
-    else {
-      U[k] = u;
-      if (u - ISO_MARGIN > lo) lo = u - ISO_MARGIN;
-    }
+    if (bad0 | bad1 | _mm256_movemask_pd(bad)) _mm256_storeu_pd(&U[4 * k], _mm256_set1_pd(INFINITY));
+    else _mm256_storeu_pd(&U[4 * k], mx), top = _mm256_max_pd(top, mx);
   }
-  *L = lo;
+  double m4[4];
+  _mm256_storeu_pd(m4, top);
+  double u = m4[0] > m4[1] ? m4[0] : m4[1], v = m4[2] > m4[3] ? m4[2] : m4[3];
+  u = u > v ? u : v;
+  if (u - ISO_MARGIN > *L) *L = u - ISO_MARGIN;
+}
+
+/* ruling k's terms may reach L: the greatest of its lanes u (as iso_bounds_avx's) with u + ISO_MARGIN
+ * not below L (each lane's sum below L exactly when the greatest's is: the sum rounds monotonically) */
+static inline int iso_may_reach(const double *u4, double L)
+{
+  return !((u4[0] + ISO_MARGIN < L) & (u4[1] + ISO_MARGIN < L) & (u4[2] + ISO_MARGIN < L) & (u4[3] + ISO_MARGIN < L));
 }
 #endif
 
@@ -792,20 +798,21 @@ cf_status cf_tstructure_check(const cf_tcell *c, int copies, cf_tcheck *r)
   chord_fn chords = chords_plain;
 #if defined(CF_HAVE_AVX)
   if (cf_avx()) chords = chords_avx;
-  double *U = c->n > 2 && cf_avx() ? malloc(2 * c->n * sizeof *U) : NULL;
+  double *U = c->n > 2 && cf_avx() ? malloc(2 * 4 * c->n * sizeof *U) : NULL;
   if (U) {
     double L = -INFINITY;
-    for (int tile = 0; tile < 2; tile++) iso_bounds_avx(c, tile, &U[tile * c->n], &L);
+    for (int tile = 0; tile < 2; tile++) iso_bounds_avx(c, tile, &U[4 * tile * c->n], &L);
     for (int tile = 0; tile < 2; tile++) {
       /* the rulings whose terms may reach the least of the maximum's bounds */
+      const double *Ut = &U[4 * tile * c->n];
       size_t nc = 0;
-      for (size_t k = 1; k + 1 < c->n; k++) nc += !(U[tile * c->n + k] + ISO_MARGIN < L);
+      for (size_t k = 1; k + 1 < c->n; k++) nc += iso_may_reach(&Ut[4 * k], L);
       if (nc > c->n / 8) {
         iso = iso_rows(c, tile, chords, iso);
         continue;
       }
       for (size_t k = 1; k + 1 < c->n; k++)
-        if (!(U[tile * c->n + k] + ISO_MARGIN < L)) iso = iso_row(c, tile, k, chords, iso);
+        if (iso_may_reach(&Ut[4 * k], L)) iso = iso_row(c, tile, k, chords, iso);
     }
     free(U);
   } else
