@@ -245,57 +245,8 @@ out:
   return st;
 }
 
-/* segment pq against triangle abc (Moller-Trumbore on the segment's parameter in [0, 1]) */
-static int segment_triangle(const double *p, const double *q, const double *a, const double *b, const double *c)
-{
-  double d[3], e1[3], e2[3], h[3], s[3], qq[3];
-  for (int i = 0; i < 3; i++) d[i] = q[i] - p[i], e1[i] = b[i] - a[i], e2[i] = c[i] - a[i];
-  h[0] = d[1] * e2[2] - d[2] * e2[1];
-  h[1] = d[2] * e2[0] - d[0] * e2[2];
-  h[2] = d[0] * e2[1] - d[1] * e2[0];
-  double det = e1[0] * h[0] + e1[1] * h[1] + e1[2] * h[2];
-  /* a touch is not a crossing: the segment must pass from one side of the triangle's plane to the
-   * other, each end at least 2% of the triangle's edge off it.  A segment lying in the plane (two
-   * tiles meeting along a straight piece of crease) has det ~ rounding and u, v, t are then noise
-   * (-0.0 passed every test); the layers of a curved sheet folded flat lie on each other, and their
-   * chords, a sagitta L^2 kappa/8 off the surface, cross each other there (2% of L: kappa L < 0.16,
-   * triangles spanning less than 9 degrees of the tiles' curvature) */
-  double nrm[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
-  double nn = sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]), L = sqrt(e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2]);
-  if (!(nn > 0)) return 0; /* a degenerate triangle */
-  double dp = ((p[0] - a[0]) * nrm[0] + (p[1] - a[1]) * nrm[1] + (p[2] - a[2]) * nrm[2]) / nn;
-  double dq = ((q[0] - a[0]) * nrm[0] + (q[1] - a[1]) * nrm[1] + (q[2] - a[2]) * nrm[2]) / nn;
-  double eps = 0.02 * L;
-  if (!((dp > eps && dq < -eps) || (dp < -eps && dq > eps))) return 0;
-  if (fabs(det) < 1e-300) return 0;
-  double inv = 1 / det;
-  for (int i = 0; i < 3; i++) s[i] = p[i] - a[i];
-  double u = inv * (s[0] * h[0] + s[1] * h[1] + s[2] * h[2]);
-  if (u < 0 || u > 1) return 0;
-  qq[0] = s[1] * e1[2] - s[2] * e1[1];
-  qq[1] = s[2] * e1[0] - s[0] * e1[2];
-  qq[2] = s[0] * e1[1] - s[1] * e1[0];
-  double v = inv * (d[0] * qq[0] + d[1] * qq[1] + d[2] * qq[2]);
-  if (v < 0 || u + v > 1) return 0;
-  double t = inv * (e2[0] * qq[0] + e2[1] * qq[1] + e2[2] * qq[2]);
-  return t >= 0 && t <= 1;
-}
-
-int cf_triangles_intersect(const double *a0, const double *a1, const double *a2, const double *b0, const double *b1,
-                           const double *b2)
-{
-  const double *A[3] = {a0, a1, a2}, *B[3] = {b0, b1, b2};
-  for (int i = 0; i < 3; i++) {
-    if (segment_triangle(A[i], A[(i + 1) % 3], b0, b1, b2)) return 1;
-    if (segment_triangle(B[i], B[(i + 1) % 3], a0, a1, a2)) return 1;
-  }
-  return 0;
-}
-
-/* The same verdict with each triangle's plane computed once (segment_triangle computes it for each
- * of the three segments against it) and each corner's distance to the other's plane once (a
- * segment's end is the next one's start): the same operations on the same values, so the same
- * bits; the six segment tests are pure, so their order does not change the verdict. */
+/* a triangle's plane as the segment test computes it: a its first corner, e1 = b - a, e2 = c - a, the
+ * normal e1 x e2 and its length, 2% of |e1| */
 typedef struct {
   const double *a;
   double e1[3], e2[3], nrm[3], nn, eps;
@@ -335,13 +286,51 @@ static int segment_mt(const tri_plane *T, const double *p, const double *q)
   return t >= 0 && t <= 1;
 }
 
-/* the three segments of triangle P against triangle T's plane */
+/* p's signed distance to T's plane (T->nn > 0) */
+static inline double plane_dist(const tri_plane *T, const double *p)
+{
+  const double *a = T->a, *n = T->nrm;
+  return ((p[0] - a[0]) * n[0] + (p[1] - a[1]) * n[1] + (p[2] - a[2]) * n[2]) / T->nn;
+}
+
+/* segment pq against triangle abc (Moller-Trumbore on the segment's parameter in [0, 1]) */
+static int segment_triangle(const double *p, const double *q, const double *a, const double *b, const double *c)
+{
+  /* a touch is not a crossing: the segment must pass from one side of the triangle's plane to the
+   * other, each end at least 2% of the triangle's edge off it.  A segment lying in the plane (two
+   * tiles meeting along a straight piece of crease) has det ~ rounding and u, v, t are then noise
+   * (-0.0 passed every test); the layers of a curved sheet folded flat lie on each other, and their
+   * chords, a sagitta L^2 kappa/8 off the surface, cross each other there (2% of L: kappa L < 0.16,
+   * triangles spanning less than 9 degrees of the tiles' curvature) */
+  tri_plane T;
+  tri_plane_of(a, b, c, &T);
+  if (!(T.nn > 0)) return 0; /* a degenerate triangle */
+  double dp = plane_dist(&T, p), dq = plane_dist(&T, q), eps = T.eps;
+  if (!((dp > eps && dq < -eps) || (dp < -eps && dq > eps))) return 0;
+  return segment_mt(&T, p, q);
+}
+
+int cf_triangles_intersect(const double *a0, const double *a1, const double *a2, const double *b0, const double *b1,
+                           const double *b2)
+{
+  const double *A[3] = {a0, a1, a2}, *B[3] = {b0, b1, b2};
+  for (int i = 0; i < 3; i++) {
+    if (segment_triangle(A[i], A[(i + 1) % 3], b0, b1, b2)) return 1;
+    if (segment_triangle(B[i], B[(i + 1) % 3], a0, a1, a2)) return 1;
+  }
+  return 0;
+}
+
+/* The same verdict with each triangle's plane computed once (segment_triangle computes it for each
+ * of the three segments against it) and each corner's distance to the other's plane once (a
+ * segment's end is the next one's start): the same operations on the same values, so the same
+ * bits; the six segment tests are pure, so their order does not change the verdict.  Here: the three
+ * segments of triangle P against triangle T's plane. */
 static int segments_cross(const tri_plane *T, const double *const P[3])
 {
   if (!(T->nn > 0)) return 0; /* a degenerate triangle */
-  const double *a = T->a, *n = T->nrm;
   double dist[3], eps = T->eps;
-  for (int k = 0; k < 3; k++) dist[k] = ((P[k][0] - a[0]) * n[0] + (P[k][1] - a[1]) * n[1] + (P[k][2] - a[2]) * n[2]) / T->nn;
+  for (int k = 0; k < 3; k++) dist[k] = plane_dist(T, P[k]);
   for (int i = 0; i < 3; i++) {
     double dp = dist[i], dq = dist[(i + 1) % 3];
     if (((dp > eps && dq < -eps) || (dp < -eps && dq > eps)) && segment_mt(T, P[i], P[(i + 1) % 3])) return 1;
