@@ -4,10 +4,11 @@
  * energy's checks, the flat overlaps and the crossings in space)
  * Each timing is the median of `reps` runs.  Then paths over two keys of the Miura vertex (grid
  * 21 and 41, one and two threads): seconds, states computed, states per second.  Run: make bench DIR=problems (never a timed test).
- * validate_ms measured (docs/SPEED.md, issue #21; 2-core x86_64 VM, Debian 12, gcc 12, Release, the
- * host busy; median of three runs): translation 1.26, buckled-cylinder 2.52, helical 1.56, conformal
- * 1.02, buckled-cone 3.18, rotation 1.18, rotation-cone 1.11, rotation-rings 2.98, miura-vertex 0.75,
- * miura-loops 0.54, miura-sheet 0.53, miura-cell 1.83, miura-tube 1.98 ms. */
+ * validate_ms measured (docs/SPEED.md, issue #21, third pass; 2-core x86_64 VM, Debian 12, gcc 12, the
+ * default RelWithDebInfo build, the host busy; median of three runs): translation 0.99,
+ * buckled-cylinder 1.83, helical 1.17, conformal 0.80, buckled-cone 2.33, rotation 0.90, rotation-cone
+ * 0.87, rotation-rings 2.09, miura-vertex 1.10, miura-loops 0.60, miura-sheet 0.57, miura-cell 1.66,
+ * miura-tube 1.72 ms. */
 #define _POSIX_C_SOURCE 200809L
 #include "curvefold.h"
 

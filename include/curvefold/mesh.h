@@ -84,7 +84,7 @@ int cf_mesh_tiles_intersect(const cf_mesh *m, double band_frac);
  * share a vertex position within tol x the mesh's size skipped (neighbours along creases and at
  * vertices meet there), and pairs whose flat triangles lie within near x their longest flat edge
  * (at a sharp fold the chords of two tiles cross next to a curved crease where the surfaces do
- * not); a 3-D hash of the triangles' boxes.  hit, the first pair's pieces and a point of it. */
+ * not); a hierarchy of the triangles' boxes.  hit, the first pair's pieces and a point of it. */
 cf_status cf_mesh_self_cross(const cf_mesh *m, const int *patch, double tol, double near, int *hit, int pair[2],
                              double where[3]);
 double cf_point_triangle_distance(const double p[3], const double a[3], const double b[3], const double c[3]);
