@@ -10,6 +10,13 @@
 #include <gsl/gsl_integration.h>
 #include <string.h>
 
+/* the rest of an annulus scene (problems/annulus.yaml's placement and tiles) after its reference's
+ * kappa0 or gamma, with the folded kappa and tau */
+#define ANNULUS_REST(kappa, tau)                                                                               \
+  "start: [1, 0], heading_deg: 90},\n         folded: {kappa: \"" #kappa "\", tau: " #tau "}}\n"               \
+  "tiles: {left: {boundary: {circle: {center: [0, 0], radius: 0.5}}},\n"                                        \
+  "        right: {boundary: {circle: {center: [0, 0], radius: 1.5}}}}\n"
+
 
 static const char *straight =
     "crease:\n"
@@ -150,10 +157,7 @@ int main(void)
    * parameters.k gave the first point's energy everywhere; found by review) */
   {
     static const char *pk = "parameters: {k: 2}\n"
-                            "crease: {s: [0, 1.5707963267948966], reference: {kappa0: 1, start: [1, 0], heading_deg: 90},\n"
-                            "         folded: {kappa: \"k + 0*t\", tau: 0}}\n"
-                            "tiles: {left: {boundary: {circle: {center: [0, 0], radius: 0.5}}},\n"
-                            "        right: {boundary: {circle: {center: [0, 0], radius: 1.5}}}}\n";
+                            "crease: {s: [0, 1.5707963267948966], reference: {kappa0: 1, " ANNULUS_REST(k + 0*t, 0);
     cf_problem p;
     cf_plan *pl = NULL;
     cf_param prm;
@@ -232,10 +236,7 @@ int main(void)
   /* design mode: a gamma so near pi/2 that the tiles coincide is CF_EFLAT, and its kappa margin is
    * that state's 1 - |sin gamma| (about 0), not an earlier state's */
   {
-    static const char *gm = "crease: {s: [0, 1.5707963267948966], reference: {gamma: 1, start: [1, 0], heading_deg: 90},\n"
-                            "         folded: {kappa: 2, tau: 0}}\n"
-                            "tiles: {left: {boundary: {circle: {center: [0, 0], radius: 0.5}}},\n"
-                            "        right: {boundary: {circle: {center: [0, 0], radius: 1.5}}}}\n";
+    static const char *gm = "crease: {s: [0, 1.5707963267948966], reference: {gamma: 1, " ANNULUS_REST(2, 0);
     cf_problem p;
     cf_plan *pl = NULL;
     cf_param prm;

@@ -1775,12 +1775,12 @@ static int cmd_check(const args *a, const cf_problem *p)
     printf(",\"valid\":true,\"kind\":\"crease\",\"s\":[%.17g,%.17g],\"mode\":\"%s\",\"kappa\":\"%s\",\"tau\":\"%s\",\"tiles\":[",
            p->crease.s1, p->crease.s2, p->crease.gamma ? "design" : "folding", kind[cf_field_get_kind(p->crease.kappa)],
            kind[cf_field_get_kind(p->crease.tau)]);
+    cf_crease rv;
+    const cf_crease *r = cf_crease_side(&p->crease, 1, &rv); /* the right tile's sheet */
     for (int i = 0; i < 2; i++) {
       printf("%s{\"side\":\"%s\",\"boundary_pieces\":%zu,\"thickness\":\"%s\"", i ? "," : "", cf_side_name((cf_side)i),
              p->tile[i].boundary.n, p->tile[i].h ? "profile" : p->tile[i].hx ? "sheet field" : "constant");
       /* two sheets: the right tile's own sheet and its mode */
-      cf_crease rv;
-      const cf_crease *r = cf_crease_side(&p->crease, 1, &rv);
       if (i == 1 && cf_crease_two_sheets(&p->crease))
         printf(",\"sheet\":{\"mode\":\"%s\",\"start\":[%.17g,%.17g],\"heading\":%.17g}", r->gamma ? "design" : "folding",
                r->start[0], r->start[1], r->heading);

@@ -1157,7 +1157,9 @@ static cf_status tau_integral(cf_plan *pl, double a, double b, double t, double 
  * (3 a1 - 3 a2 + a3): closer in, gamma' / kappa loses its digits to cancellation (the rulings of a
  * crease about to straighten are ill-conditioned), so the bounding ruling of the mesh is an
  * extrapolation to about H^3, not a value to rounding. */
-/* per side: each tile's own sheet gives its gamma (the same for both tiles of one sheet) */
+/* per sheet: each tile's own sheet gives its gamma (one sheet: the same for both tiles, its crease
+ * points evaluated once); the five samples are sE + dir (k + 1) delta, k = 0, 1, then + dir (k + 1) H,
+ * k = 0, 1, 2 */
 static cf_status straight_limits(cf_plan *pl, double sE, double dir, double len, double t, double gamma[2],
                                  double alpha[2])
 {
@@ -1165,33 +1167,31 @@ static cf_status straight_limits(cf_plan *pl, double sE, double dir, double len,
   double delta = ldexp(p->crease.s2 - p->crease.s1, -20);
   if (delta > 0.25 * len) delta = 0.25 * len;
   double H = len / 64;
-  for (int side = 0; side < 2; side++) {
+  int two = pl->ref_right != NULL;
+  for (int sheet = 0; sheet < (two ? 2 : 1); sheet++) {
     cf_crease view;
-    const cf_crease *c = cf_crease_side(&p->crease, side, &view);
-    double g[2], a[3];
-    cf_crease_point cp;
-    for (int k = 0; k < 2; k++) {
-      double s = sE + dir * (k + 1) * delta;
+    const cf_crease *c = cf_crease_side(&p->crease, sheet, &view);
+    double g[2], a[3][2];
+    for (int k = 0; k < 5; k++) {
+      double s = sE + dir * (k < 2 ? (k + 1) * delta : (k - 1) * H);
+      cf_crease_point cp;
       cf_status st = cf_crease_eval(c, s, t, &cp);
       if (st != CF_OK) {
-        pl->fail_side = (cf_side)side, pl->fail_s = s;
+        pl->fail_side = (cf_side)sheet, pl->fail_s = s;
         return st;
       }
-      g[k] = cp.gamma;
-    }
-    gamma[side] = 2 * g[0] - g[1];
-    for (int k = 0; k < 3; k++) {
-      double s = sE + dir * (k + 1) * H;
-      cf_status st = cf_crease_eval(c, s, t, &cp);
-      if (st != CF_OK) {
-        pl->fail_side = (cf_side)side, pl->fail_s = s;
-        return st;
+      if (k < 2) g[k] = cp.gamma;
+      for (int side = 0; k >= 2 && side < 2; side++) {
+        cf_ruling r;
+        cf_ruling_eval(&cp, cf_side_surface(p->branch, (cf_side)side), &r);
+        a[k - 2][side] = r.alpha;
       }
-      cf_ruling r;
-      cf_ruling_eval(&cp, cf_side_surface(p->branch, (cf_side)side), &r);
-      a[k] = r.alpha;
     }
-    alpha[side] = 3 * a[0] - 3 * a[1] + a[2];
+    /* the tiles this sheet carries: both on one sheet, its own tile on two */
+    for (int side = two ? sheet : 0; side < (two ? sheet + 1 : 2); side++) {
+      gamma[side] = 2 * g[0] - g[1];
+      alpha[side] = 3 * a[0][side] - 3 * a[1][side] + a[2][side];
+    }
   }
   return CF_OK;
 }

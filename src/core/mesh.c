@@ -146,15 +146,12 @@ cf_status cf_mesh_tile(const cf_mesh *m, int tile, cf_mesh *out)
     return CF_ENOMEM;
   }
   for (size_t i = 0; i < sp.np; i++) id[i] = -1;
-  for (size_t t = 0; t < sp.nt; t++) {
+  for (size_t t = 0; t < sp.nt; t++) { /* the tile's vertices marked, */
     if (sp.tri_tile[t] != tile) continue;
     nt++;
-    for (int k = 0; k < 3; k++)
-      if (id[sp.tri[3 * t + k]] < 0) id[sp.tri[3 * t + k]] = (int)np++;
+    for (int k = 0; k < 3; k++) id[sp.tri[3 * t + k]] = 0;
   }
-  /* the tile's vertices in their order in sp (a vertex list: no layout, no twin) */
-  np = 0;
-  for (size_t i = 0; i < sp.np; i++)
+  for (size_t i = 0; i < sp.np; i++) /* then numbered in their order in sp (a vertex list: no layout, no twin) */
     if (id[i] >= 0) id[i] = (int)np++;
   st = cf_mesh_alloc_blocks(out, np, nt, 0);
   if (st == CF_OK) {
