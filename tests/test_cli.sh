@@ -163,6 +163,9 @@ ok "[ -s $T/path/path.csv ] && [ -s $T/path/energy.png ] && [ -s $T/path/landsca
 ok "$PY -c 'import json; d=json.load(open(\"$T/path/path.json\")); assert d[\"verified\"] is True and d[\"objective\"]==\"integral\" and d[\"algorithm\"]==\"LD_SLSQP\" and d[\"evaluations\"][\"nlopt\"]>0'" \
   "path.json records the objective, algorithm, evaluations and the verification"
 expect 0 'fixed path: peak energy' "path --fixed evaluates the file's motion" -- path "$A" --fixed --set 'crease.folded.tau=7*t^2*(t-1)^2' --frames 0 --out "$T/fixed"
+expect 2 'max-fold-angle shapes a searched path and is not read there' "path --fixed refuses an option only a searched path reads, never ignores it" -- path "$A" --fixed --max-fold-angle 30 --out "$T/fixed-opt"
+ok "[ ! -e $T/fixed-opt ]" "the refused --fixed path writes no folder"
+expect 2 't0 is the start of --fixed' "path refuses --t0 without --fixed (a searched path starts at --start-t)" -- path "$A" --t0 0.2 --out "$T/t0-only"
 ok "$PY -c '
 import csv, math
 rows = list(csv.DictReader(open(\"$T/fixed/path.csv\")))

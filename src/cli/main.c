@@ -170,6 +170,7 @@ typedef struct {
   char *setfile_buf[MAX_SET_FILES]; /* every --set-file's text: its overrides point into it */
   int nsetfiles;
   int fixed, has_t0, frames, has_start_t, quasistatic;
+  const char *searched; /* path: the first option given that shapes a searched path (not --fixed's) */
   double t0, start_t;
   const char *sets[MAX_SETS];
   size_t nsets;
@@ -323,11 +324,26 @@ static int parse_design_option(int argc, char **argv, int *ip, args *a, const ch
   return -1;
 }
 
+/* the path options of a searched path (optimised, quasi-static, over keys): --fixed evaluates the
+ * file's own motion and reads none of them */
+static int searched_path_option(const char *o)
+{
+  static const char *const opts[] = {"--objective", "--images", "--modes-kappa", "--modes-tau", "--samples", "--algorithm",
+                                     "--local-algorithm", "--maxeval", "--seed", "--margin-rulings", "--margin-kappa",
+                                     "--gap-self", "--gap-tiles", "--max-fold-angle", "--kappa-range", "--tau-range",
+                                     "--reference", "--quasistatic", "--progress", "--start-t", "--key", "--grid", "--scale",
+                                     "--recheck"};
+  for (size_t k = 0; k < sizeof opts / sizeof *opts; k++)
+    if (strcmp(o, opts[k]) == 0) return 1;
+  return 0;
+}
+
 static int parse_args(int argc, char **argv, args *a, const char *usage)
 {
   for (int i = 2; i < argc; i++) {
     const char *o = argv[i];
     int more = i + 1 < argc;
+    if (!a->searched && strcmp(a->cmd, "path") == 0 && searched_path_option(o)) a->searched = o;
     if (strcmp(o, "--help") == 0 || strcmp(o, "-h") == 0) {
       fputs(usage, stdout);
       return EXIT_OK; /* no exit(): the caller frees what the arguments read (found by fuzz_cli) */
@@ -847,7 +863,7 @@ static int cmd_scan(const args *a, cf_problem *p, int rank, int size)
    * --resume take another scan's chunks) */
   size_t cap = strlen(a->file) + 128 + 64 * (a->naxis + 1);
   for (size_t i = 0; i < a->nsets; i++) cap += strlen(a->sets[i]) + 8;
-  for (size_t k = 0; k < a->naxis; k++) cap += strlen(axes[k].param.path);
+  for (size_t k = 0; k < a->naxis; k++) cap += strnlen(axes[k].param.path, sizeof axes[k].param.path);
   char *sig = malloc(cap);
   if (!sig) return EXIT_INTERNAL;
   size_t n = (size_t)snprintf(sig, cap, "%s|%s|%016llx|t=%.17g", CF_VERSION, a->file, bytes_hash(a->text, a->textlen),
@@ -1024,6 +1040,13 @@ static int cmd_path(args *a, cf_problem *p)
   cf_diag d;
   cf_status st;
   memset(&d, 0, sizeof d);
+  if (a->fixed && a->searched) /* (an option --fixed would not read: refused, never ignored) */
+    return usage_error(usage_path, "--fixed evaluates the file's own motion kappa(s,t), tau(s,t): %s shapes a searched "
+                       "path and is not read there; expected --fixed with --t0, --t, --set, --frames only, or no "
+                       "--fixed", a->searched);
+  if (!a->fixed && a->has_t0)
+    return usage_error(usage_path, "--t0 is the start of --fixed's motion%s; expected --fixed, or --start-t for a "
+                       "searched path's start", "");
   if (a->fixed) {
     double t0 = a->has_t0 ? a->t0 : 0.0;
     if (!(p->t > t0)) {

@@ -1188,7 +1188,8 @@ static cf_status straight_limits(cf_plan *pl, double sE, double dir, double len,
       }
     }
     /* the tiles this sheet carries: both on one sheet, its own tile on two */
-    for (int side = two ? sheet : 0; side < (two ? sheet + 1 : 2); side++) {
+    for (int side = 0; side < 2; side++) {
+      if (two && side != sheet) continue;
       gamma[side] = 2 * g[0] - g[1];
       alpha[side] = 3 * a[0][side] - 3 * a[1][side] + a[2][side];
     }

@@ -177,7 +177,7 @@ static cf_status fit_resid(cf_miura *m, double *R, char *msg, size_t len)
 static cf_status fit(cf_miura *m, char *msg, size_t len)
 {
   int K = m->lfit[2] >= 0 ? 3 : 2, sing, failed;
-  double *slot[3], best;
+  double *slot[3], best = (double)NAN; /* (newton sets it; -O3 cannot see that) */
   for (int c = 0; c < K; c++) slot[c] = &m->lscale[m->lfit[c]];
   char why[400];
   cf_status st = newton(m, K, slot, fit_resid, 1e-13, &best, &sing, &failed, why, sizeof why);
@@ -382,9 +382,10 @@ static cf_status smooth_axis_search(cf_miura *m, char *msg, size_t len)
   enum { NS = 64 };
   double f[NS + 1], best = INFINITY, phi = (double)NAN;
   int ok[NS + 1];
+  char probe[512]; /* the probes' messages, unread (a buffer, not NULL: gcc -O3 warns of truncation into NULL) */
   for (int i = 0; i <= NS; i++) {
     m->laxis = CF_PI * i / NS;
-    ok[i] = generators(m, NULL, 0) == CF_OK;
+    ok[i] = generators(m, probe, sizeof probe) == CF_OK;
     f[i] = ok[i] ? m->ledge[0] : (double)NAN;
   }
   for (int i = 0; i < NS; i++) {
@@ -393,12 +394,12 @@ static cf_status smooth_axis_search(cf_miura *m, char *msg, size_t len)
     double lo = CF_PI * i / NS, hi = CF_PI * (i + 1) / NS, flo = f[i];
     for (int it = 0; it < 60 && hi - lo > 1e-15; it++) {
       m->laxis = (lo + hi) / 2;
-      if (generators(m, NULL, 0) != CF_OK) break;
+      if (generators(m, probe, sizeof probe) != CF_OK) break;
       if ((m->ledge[0] > 0) == (flo > 0)) lo = m->laxis, flo = m->ledge[0];
       else hi = m->laxis;
     }
     m->laxis = (lo + hi) / 2;
-    if (generators(m, NULL, 0) == CF_OK && fabs(m->ledge[1]) < best) best = fabs(m->ledge[1]), phi = m->laxis;
+    if (generators(m, probe, sizeof probe) == CF_OK && fabs(m->ledge[1]) < best) best = fabs(m->ledge[1]), phi = m->laxis;
   }
   if (!isfinite(phi)) {
     snprintf(msg, len, "vertex.loops.cell.axis: smooth: no axis angle makes the cells meet smoothly across the side of "
