@@ -1,7 +1,7 @@
 # curvefold: the two commands of the README, and the set-up they share.
 #   make demo   install what is missing, build, run the main job on problems/annulus.yaml
 #   make check  install what is missing, build, run the whole test suite (ctest)
-# Other targets: setup build install python bench accuracy buckling gallery check-sanitize check-valgrind fuzz clean
+# Other targets: setup build install python bench accuracy buckling gallery check-sanitize check-valgrind check-release fuzz clean
 
 PACKAGES := cmake make pkg-config gcc libc6-dev libgsl-dev libsundials-dev libmatheval-dev \
             libyaml-dev zlib1g-dev libnlopt-dev libnetcdf-dev gnuplot-nox valgrind clang libclang-rt-14-dev \
@@ -11,7 +11,7 @@ JOBS     ?= 2
 OUT      ?= out
 PREFIX   ?= /usr/local
 
-.PHONY: all setup build install python demo check bench accuracy buckling gallery check-sanitize check-valgrind fuzz clean
+.PHONY: all setup build install python demo check bench accuracy buckling gallery check-sanitize check-valgrind check-release fuzz clean
 
 all: build
 
@@ -155,6 +155,12 @@ check-sanitize: setup
 check-valgrind: build
 	cd $(BUILD) && CF_VALGRIND=1 ctest --no-tests=error --output-on-failure -L fast -j$(JOBS)
 
+# the Release build (-O3, what a packager builds) with warnings as errors, and its fast tests
+check-release: setup
+	cmake -S . -B $(BUILD)-release -DCMAKE_BUILD_TYPE=Release -DCF_WERROR=ON
+	cmake --build $(BUILD)-release -j$(JOBS)
+	cd $(BUILD)-release && ctest --no-tests=error --output-on-failure -L fast -j$(JOBS)
+
 # libFuzzer on the problem-file reader, the expression reader and the command line, FUZZ_SECONDS each
 FUZZ_SECONDS ?= 60
 fuzz: setup
@@ -169,4 +175,4 @@ fuzz: setup
 	  $(BUILD)-fuzz/corpus-cli tests/fuzz/seeds-cli
 
 clean:
-	rm -rf $(BUILD) $(BUILD)-asan $(BUILD)-fuzz $(OUT)
+	rm -rf $(BUILD) $(BUILD)-asan $(BUILD)-release $(BUILD)-fuzz $(OUT)
