@@ -110,6 +110,10 @@ expect 2 'fold angle .* defined for one sheet' "path --max-fold-angle is refused
 expect 0 'verified true' "path runs on two sheets from --start-t" -- path "$TS" --start-t 0.5 --out "$T/spath"
 expect 2 'branch AB puts the tiles on one surface of one sheet' "branch AB on one sheet is refused" -- energy "$A" --set branch=AB
 expect 2 'target branch AB needs two sheets' "design --target-branch AB on one sheet is refused" -- design "$A" --target-branch AB --out "$T/sdes"
+sed 's/reference: {kappa0: -0.5}/reference: {gamma: 1.5707963267948966}/' "$TS" > "$T/ts-flat.yaml"
+expect 3 'not an isometric fold: flat state.*found while planning the right tile.s own sheet' "a right sheet that cannot be planned is named (exit 3)" -- energy "$T/ts-flat.yaml"
+ok "$RUN \"$CF\" energy --json \"$T/ts-flat.yaml\" 2>/dev/null | $PY -c 'import json,sys; e=json.load(sys.stdin)[\"error\"]; assert e[\"exit\"]==3 and \"the right tile\x27s own sheet\" in e[\"message\"], e'" \
+  "energy --json names the sheet that cannot be planned in its error message"
 
 # invalid input: exit 2, FILE:LINE:COL or the key path, what is wrong and what was expected
 w() { printf '%s\n' "$2" > "$T/$1"; }

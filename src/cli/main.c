@@ -1855,9 +1855,11 @@ static int run_with_plan(run_ctx *r, int (*cmd)(const args *, cf_problem *, cf_p
       if (cf_refcrease_alloc(cf_crease_side(&r->p->crease, k, &view), r->p->t, &rc) != CF_OK) side = k;
       cf_refcrease_free(rc);
     }
-    fprintf(stderr, "%s: not an isometric fold: %s (found while planning %s)\n", r->a->file, cf_strerror(st),
-            side < 0 ? "the crease" : side ? "the right tile's own sheet" : "the left tile's sheet");
-    json_error(st, EXIT_DOMAIN, cf_strerror(st), r->a->file, 0, 0, NULL, NULL, 0); /* no s to name: the sheet is in the text */
+    char why[300];
+    snprintf(why, sizeof why, "%s (found while planning %s)", cf_strerror(st),
+             side < 0 ? "the crease" : side ? "the right tile's own sheet" : "the left tile's sheet");
+    fprintf(stderr, "%s: not an isometric fold: %s\n", r->a->file, why);
+    json_error(st, EXIT_DOMAIN, why, r->a->file, 0, 0, NULL, NULL, 0); /* no s to name: the sheet is in the message */
     return EXIT_DOMAIN;
   }
   if (st != CF_OK) {
