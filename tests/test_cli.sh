@@ -110,6 +110,27 @@ expect 2 'fold angle .* defined for one sheet' "path --max-fold-angle is refused
 expect 0 'verified true' "path runs on two sheets from --start-t" -- path "$TS" --start-t 0.5 --out "$T/spath"
 expect 2 'branch AB puts the tiles on one surface of one sheet' "branch AB on one sheet is refused" -- energy "$A" --set branch=AB
 expect 2 'target branch AB needs two sheets' "design --target-branch AB on one sheet is refused" -- design "$A" --target-branch AB --out "$T/sdes"
+# two-branches.yaml with the right tile on its own sheet (kappa0 0.8): per tile letter the energies
+# E_left(A) 0.194 < E_left(B) 0.237, E_right(B) 0.110 < E_right(A) 0.120, so AB is the cheapest of
+# the four; every other branch competes with the target, not only the one with both letters changed
+sed 's/  right: {boundary:/  right: {reference: {kappa0: 0.8}, boundary:/' "$PROBLEMS/two-branches.yaml" > "$T/tb2.yaml"
+expect 3 'target branch A is not cheaper than branch AB' "design on two sheets: target A fails against AB (one letter changed), though B costs more" -- design "$T/tb2.yaml" --target-branch A --out "$T/tb2-a"
+expect 0 'margin E_other/E_target 1\.0157.* along 16 states of branch AB' "design on two sheets: target AB's margin is against its cheapest competitor" -- design "$T/tb2.yaml" --target-branch AB --out "$T/tb2-ab"
+ok "$PY -c '
+import csv
+rows = list(csv.DictReader(open(\"$T/tb2-ab/design.csv\")))
+ts = sorted({r[\"t\"] for r in rows if r[\"role\"] == \"competitor\"})
+assert len(ts) == 16, ts
+for t in ts:
+    assert sorted(r[\"branch\"] for r in rows if r[\"t\"] == t and r[\"role\"] == \"competitor\") == [\"A\", \"B\", \"BA\"], t
+m = {}
+for key in (\"before\", \"after\"):
+    tgt = {r[\"t\"]: float(r[\"E_total_\" + key]) for r in rows if r[\"role\"] == \"target\"}
+    m[key] = min(float(r[\"E_total_\" + key]) / tgt[r[\"t\"]] for r in rows if r[\"role\"] == \"competitor\")
+import json
+d = json.load(open(\"$T/tb2-ab/design.json\"))
+assert abs(m[\"before\"] - 1.0157) < 1e-4 and m[\"after\"] > m[\"before\"], m
+'" "design.csv of a two-sheet branch design holds the three competitors at each of the 16 states, and the least ratio before is 1.0157"
 sed 's/reference: {kappa0: -0.5}/reference: {gamma: 1.5707963267948966}/' "$TS" > "$T/ts-flat.yaml"
 expect 3 'not an isometric fold: flat state.*found while planning the right tile.s own sheet' "a right sheet that cannot be planned is named (exit 3)" -- energy "$T/ts-flat.yaml"
 ok "$RUN \"$CF\" energy --json \"$T/ts-flat.yaml\" 2>/dev/null | $PY -c 'import json,sys; e=json.load(sys.stdin)[\"error\"]; assert e[\"exit\"]==3 and \"the right tile\x27s own sheet\" in e[\"message\"], e'" \

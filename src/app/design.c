@@ -82,7 +82,8 @@ typedef struct {
   double (*fixed)[KMAX];           /* engine energies of the undesigned pieces */
   pts V[KMAX], C[2];               /* volume weights and bound check points (sheet), state at t1 */
   /* goal data */
-  int npath, *jt, *jo;             /* branch: the target/competitor state of each path sample */
+  int npath, *jt, *jo;             /* branch: the target state of each path sample, and its competitors' */
+  int nob, npair;                  /* branch: competitors per sample (1 on one sheet, 3 on two), pairs */
   double *scale;                   /* per constraint normalisation */
   int *jtarget;                    /* stiffness: first state of target i (4 for slopes) */
   double delta[CF_DESIGN_MAX_TARGETS];
@@ -287,7 +288,7 @@ static double objective(unsigned n, const double *x, double *grad, void *data)
   return 0;
 }
 
-static unsigned n_goal_constraints(const design *D) { return D->o->goal == CF_GOAL_BRANCH ? (unsigned)D->npath : 0; }
+static unsigned n_goal_constraints(const design *D) { return D->o->goal == CF_GOAL_BRANCH ? (unsigned)D->npair : 0; }
 static unsigned n_budget_ineq(const design *D)
 {
   return D->budget == CF_BUDGET_MAX ? 1u : 0u;
@@ -312,18 +313,19 @@ static void ineq(unsigned m, double *res, unsigned n, const double *x, double *g
   unsigned r = 0;
   if (D->o->goal == CF_GOAL_BRANCH) {
     double z = x[D->nc];
-    for (int k = 0; k < D->npath; k++, r++) {
+    for (int i = 0; i < D->npair; i++, r++) { /* (pair i: sample i / nob against its competitor i % nob) */
       double *g = grad ? grad + (size_t)r * n : NULL;
-      double S = D->scale[k];
+      double S = D->scale[i];
+      int jt = D->jt[i / D->nob];
       if (!D->o->difference) {
         /* (z E_T - E_O) / E_T(c0) <= 0 */
-        double ET = state_energy(D, D->jt[k], 2, x, g, z / S);
-        double EO = state_energy(D, D->jo[k], 2, x, g, -1.0 / S);
+        double ET = state_energy(D, jt, 2, x, g, z / S);
+        double EO = state_energy(D, D->jo[i], 2, x, g, -1.0 / S);
         res[r] = (z * ET - EO) / S;
         if (g) g[D->nc] = ET / S;
       } else {
-        double ET = state_energy(D, D->jt[k], 2, x, g, 1.0 / S);
-        double EO = state_energy(D, D->jo[k], 2, x, g, -1.0 / S);
+        double ET = state_energy(D, jt, 2, x, g, 1.0 / S);
+        double EO = state_energy(D, D->jo[i], 2, x, g, -1.0 / S);
         res[r] = (z - (EO - ET)) / S;
         if (g) g[D->nc] = 1.0 / S;
       }
@@ -660,8 +662,8 @@ static double goal_from(const cf_design_opts *o, const design *D, const double (
   *worst = 0;
   if (o->goal == CF_GOAL_BRANCH) {
     double m = INFINITY;
-    for (int k = 0; k < D->npath; k++) {
-      double ET = E[D->jt[k]][2], EO = E[D->jo[k]][2];
+    for (int i = 0; i < D->npair; i++) {
+      double ET = E[D->jt[i / D->nob]][2], EO = E[D->jo[i]][2];
       double v = o->difference ? EO - ET : EO / ET;
       if (v < m) m = v;
     }
@@ -706,7 +708,7 @@ typedef struct {
   double T0;                       /* the run's start (its timings) */
   int P;                           /* sheet: the polynomial degree */
   double t1;                       /* the path's end, the volume state's time */
-  cf_branch tb, ob;                /* the target branch and the other */
+  cf_branch tb, ob[3];             /* the target branch and the others (D.nob of them) */
   cf_field *estar;                 /* profile goal: E*(t) */
   state_spec *ss;                  /* the states; ss[0] is the volume state */
   int nss, nodes, nvar;            /* nodes: per panel of the recording; nvar: nc and z */
@@ -744,10 +746,18 @@ static cf_status check_span(run *R, double h0, double t, cf_branch b)
   if (!isfinite(o->t0) || !isfinite(R->t1) || o->path_n < 1 || o->path_n > 4096)
     BAD(d, "path t0=%g t1=%g with %d samples; expected finite times and 1 to 4096 samples", o->t0, R->t1, o->path_n);
   int target = o->target < 0 ? (int)b : o->target;
-  if ((target == CF_BRANCH_AB || target == CF_BRANCH_BA) && !cf_crease_two_sheets(&R->D.p->crease))
+  if ((target == CF_BRANCH_AB || target == CF_BRANCH_BA) && !(R->D.p && cf_crease_two_sheets(&R->D.p->crease)))
     BAD(d, "target branch %s needs two sheets (tiles.right.reference); expected A or B", cf_branch_name((cf_branch)target));
-  /* the competitor: each tile on its other surface (B for A; with two sheets BA for AB) */
-  R->tb = (cf_branch)target, R->ob = cf_branch_other((cf_branch)target);
+  /* the competitors: on one sheet the other branch; on two every other (each tile's letter is
+   * its own: for AB the branches A and B change one tile, BA both, and any of them can be the
+   * cheaper; in the order of their values) */
+  R->tb = (cf_branch)target;
+  R->D.nob = 0;
+  if (R->D.p && cf_crease_two_sheets(&R->D.p->crease)) { /* (p: a crease's; NULL for a structure's pieces) */
+    for (int b2 = CF_BRANCH_A; b2 <= CF_BRANCH_BA; b2++)
+      if (b2 != target) R->ob[R->D.nob++] = (cf_branch)b2;
+  } else
+    R->ob[R->D.nob++] = cf_branch_other((cf_branch)target);
   return CF_OK;
 }
 
@@ -812,8 +822,9 @@ static cf_status plan_states(run *R)
   int npath = o->goal == CF_GOAL_STIFFNESS ? 0 : o->path_n;
   D->npath = npath;
   D->jt = calloc((size_t)npath + 1, sizeof *D->jt);
-  D->jo = calloc((size_t)npath + 1, sizeof *D->jo);
-  D->scale = calloc((size_t)npath + 1, sizeof *D->scale);
+  D->npair = o->goal == CF_GOAL_BRANCH ? npath * D->nob : 0;
+  D->jo = calloc((size_t)D->npair + 1, sizeof *D->jo);
+  D->scale = calloc((size_t)D->npair + 1, sizeof *D->scale);
   D->jtarget = calloc((size_t)o->ntargets + 1, sizeof *D->jtarget);
   D->estar = calloc((size_t)npath + 1, sizeof *D->estar);
   if (!D->jt || !D->jo || !D->scale || !D->jtarget || !D->estar) st = CF_ENOMEM;
@@ -822,9 +833,9 @@ static cf_status plan_states(run *R)
     double t = o->t0 + (R->t1 - o->t0) * (k + 1) / npath;
     D->jt[k] = R->nss;
     st = add_state(&R->ss, &R->nss, &cap, t, R->tb, 0);
-    if (st == CF_OK && o->goal == CF_GOAL_BRANCH) {
-      D->jo[k] = R->nss;
-      st = add_state(&R->ss, &R->nss, &cap, t, R->ob, 1);
+    for (int c = 0; st == CF_OK && o->goal == CF_GOAL_BRANCH && c < D->nob; c++) {
+      D->jo[k * D->nob + c] = R->nss;
+      st = add_state(&R->ss, &R->nss, &cap, t, R->ob[c], 1);
     }
     if (R->estar) {
       double v[3];
@@ -1017,17 +1028,18 @@ static cf_status branch_start(run *R)
   design *D = &R->D;
   const cf_design_opts *o = D->o;
   double m = INFINITY;
-  for (int k = 0; k < D->npath; k++) {
-    double ET = state_energy(D, D->jt[k], 2, R->x, NULL, 0), EO = state_energy(D, D->jo[k], 2, R->x, NULL, 0);
-    if (!(ET > 0)) BAD(R->d, "the target branch has no energy at t=%g; expected a folded state", R->r->states[D->jt[k]].t);
-    D->scale[k] = ET;
+  for (int i = 0; i < D->npair; i++) {
+    int jt = D->jt[i / D->nob];
+    double ET = state_energy(D, jt, 2, R->x, NULL, 0), EO = state_energy(D, D->jo[i], 2, R->x, NULL, 0);
+    if (!(ET > 0)) BAD(R->d, "the target branch has no energy at t=%g; expected a folded state", R->r->states[jt].t);
+    D->scale[i] = ET;
     double v = o->difference ? EO - ET : EO / ET;
     if (v < m) m = v;
   }
   if (o->difference) {
     double S = 0;
-    for (int k = 0; k < D->npath; k++) S = fmax(S, D->scale[k]);
-    for (int k = 0; k < D->npath; k++) D->scale[k] = S;
+    for (int i = 0; i < D->npair; i++) S = fmax(S, D->scale[i]);
+    for (int i = 0; i < D->npair; i++) D->scale[i] = S;
   }
   R->x[D->nc] = m;
   R->lb[D->nc] = o->difference ? -HUGE_VAL : 0;
@@ -1448,8 +1460,16 @@ static cf_status judge_goal(const run *R)
   const cf_design_opts *o = D->o;
   cf_design *r = R->r;
   if (o->goal == CF_GOAL_BRANCH && !(o->difference ? r->goal_after > 0 : r->goal_after > 1)) {
+    /* the competitor of the least margin after the design (the first of equals) */
+    int worst = 0;
+    double m = INFINITY;
+    for (int i = 0; i < D->npair; i++) {
+      double ET = r->states[D->jt[i / D->nob]].after[2], EO = r->states[D->jo[i]].after[2];
+      double v = o->difference ? EO - ET : EO / ET;
+      if (v < m) m = v, worst = i % D->nob;
+    }
     snprintf(r->why, sizeof r->why, "the target branch %s is not cheaper than branch %s along the path: the best margin is %.9g (%s), "
-             "expected %s", branch_name(R->tb), branch_name(R->ob), r->goal_after, o->difference ? "E_other - E_target" : "E_other/E_target",
+             "expected %s", branch_name(R->tb), branch_name(R->ob[worst]), r->goal_after, o->difference ? "E_other - E_target" : "E_other/E_target",
              o->difference ? "> 0" : "> 1");
     return CF_EDESIGN;
   }

@@ -261,18 +261,23 @@ static cf_status design_pictures(const cf_problem *p, const cf_problem *des, con
   for (int j = 1; j < r->nstates; j++) {
     const cf_design_state *a = &r->states[j];
     if (a->role != 0 && a->role != 3) continue;
-    const cf_design_state *b = j + 1 < r->nstates && r->states[j + 1].role == 1 ? &r->states[j + 1] : NULL;
-    fprintf(g, "%.12g %.12g %.12g %.12g %.12g\n", a->t, a->before[2], a->after[2], b ? b->before[2] : (double)NAN,
-            b ? b->after[2] : (double)NAN);
+    /* its competitors follow it (one on one sheet, three on two): the cheapest, before and after */
+    double ob = (double)NAN, oa = (double)NAN;
+    for (int c = j + 1; c < r->nstates && r->states[c].role == 1; c++) {
+      double vb = r->states[c].before[2], va = r->states[c].after[2];
+      if (!isnan(vb) && (isnan(ob) || vb < ob)) ob = vb;
+      if (!isnan(va) && (isnan(oa) || va < oa)) oa = va;
+    }
+    fprintf(g, "%.12g %.12g %.12g %.12g %.12g\n", a->t, a->before[2], a->after[2], ob, oa);
   }
   fclose(g);
   if (o->goal == CF_GOAL_BRANCH)
     snprintf(script, 8192,
-             "%sset datafile separator whitespace\nset title 'branch selection: the target branch and its competitor along the path' noenhanced\n"
+             "%sset datafile separator whitespace\nset title 'branch selection: the target branch and its cheapest competitor along the path' noenhanced\n"
              "plot %s using 1:2 with lines dt 2 lw 2 lc rgb '#1f77b4' title 'target, before' noenhanced, "
-             "'' using 1:4 with lines dt 2 lw 2 lc rgb '#d62728' title 'competitor, before' noenhanced, "
+             "'' using 1:4 with lines dt 2 lw 2 lc rgb '#d62728' title 'cheapest competitor, before' noenhanced, "
              "'' using 1:3 with linespoints pt 7 ps 0.6 lw 2 lc rgb '#1f77b4' title 'target, after' noenhanced, "
-             "'' using 1:5 with linespoints pt 7 ps 0.6 lw 2 lc rgb '#d62728' title 'competitor, after' noenhanced\n"
+             "'' using 1:5 with linespoints pt 7 ps 0.6 lw 2 lc rgb '#d62728' title 'cheapest competitor, after' noenhanced\n"
              "set output\n",
              h2, cf_gpq_str(&gq, dat));
   else if (o->goal == CF_GOAL_PROFILE) {
