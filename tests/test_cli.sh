@@ -110,6 +110,7 @@ expect 2 'fold angle .* defined for one sheet' "path --max-fold-angle is refused
 expect 0 'verified true' "path runs on two sheets from --start-t" -- path "$TS" --start-t 0.5 --out "$T/spath"
 expect 2 'branch AB puts the tiles on one surface of one sheet' "branch AB on one sheet is refused" -- energy "$A" --set branch=AB
 expect 2 'target branch AB needs two sheets' "design --target-branch AB on one sheet is refused" -- design "$A" --target-branch AB --out "$T/sdes"
+expect 2 'target branch AB needs two sheets' "design of a structure with --target-branch AB is refused (it crashed: no crease to ask)" -- design "$PROBLEMS/rotation.yaml" --goal stiffness --target energy@1=3e-6 --target-branch AB --out "$T/sdes2"
 # two-branches.yaml with the right tile on its own sheet (kappa0 0.8): per tile letter the energies
 # E_left(A) 0.194 < E_left(B) 0.237, E_right(B) 0.110 < E_right(A) 0.120, so AB is the cheapest of
 # the four; every other branch competes with the target, not only the one with both letters changed
