@@ -223,6 +223,13 @@ ea=$($RUN "$CF" energy "$W" --set branch=A --set-file "$T/des/overrides.txt" --j
 ok "$PY -c 'import json,csv; b=json.loads(\"\"\"$eb\"\"\"); a=json.loads(\"\"\"$ea\"\"\"); r=[x for x in csv.DictReader(open(\"$T/des/design.csv\")) if x[\"role\"]==\"target\" and float(x[\"t\"])==1.0][0]; assert abs(b[\"total\"]-float(r[\"E_total_after\"])) <= 1e-15*b[\"total\"]; assert a[\"total\"] > b[\"total\"]'" \
   "energy --set-file overrides.txt reproduces the designed energy bit for bit, and branch B is the cheaper"
 expect 0 'thickness in \[0\.2, ' "a Bernstein profile design keeps its bounds" -- design "$W" --target-branch B --model profile:6 --path 0:1:6 --out "$T/des2"
+# design mode (gamma given): the flat sheet follows kappa at each state, so h(x, y) must hold its bounds on
+# every state's tile, not only the design state's (a cubic went below 0 at t = 0.3 and failed the re-check)
+sed 's/reference: {kappa0: 1, start/reference: {gamma: 0.5, start/' "$W" > "$T/tbg.yaml"
+expect 0 'verified true' "a sheet-model design on a sheet in design mode keeps h(x, y) within its bounds at every state" -- design "$T/tbg.yaml" --model sheet:3 --target-branch B --path 0.2:1:8 --out "$T/des-g"
+ok "$PY -c 'import json; d=json.load(open(\"$T/des-g/design.json\")); assert d[\"verified\"] is True; lo=min(t[\"h_min\"] for t in d[\"tiles\"]); assert lo >= 0.2-1e-9, lo'" \
+  "the design-mode sheet design's design.json is verified, its least thickness over every state at least h_min 0.2"
+expect 0 'total: ' "the engine folds the designed design-mode sheet at t = 0.3 (h > 0 there)" -- energy "$T/tbg.yaml" --set-file "$T/des-g/overrides.txt" --t 0.3
 expect 0 'worst target miss [0-9.e-]+' "a stiffness design with an energy target per tile" -- design "$A" --goal stiffness --target energy:left@1=0.5 --target energy:right@1=0.1 --out "$T/des3"
 expect 2 'below h_min x area' "a budget too small for h_min exits 2" -- design "$A" --goal stiffness --target energy@1=0.3 --volume 0.1 --out "$T/bad"
 expect 3 'target 1 .* is not reached' "an energy no thickness reaches exits 3" -- design "$A" --goal stiffness --target energy@1=1e6 --out "$T/des4"

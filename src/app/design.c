@@ -1204,16 +1204,29 @@ static void restore_eliminated(run *R, const double *y)
   }
 }
 
+/* tile k's flat sheet moves with t (design mode: its reference crease follows from gamma and the
+ * folded kappa at each state), so the volume state's tile does not cover the others' */
+static int sheet_moves(const design *D, int k)
+{
+  cf_crease view;
+  return D->p && cf_crease_side(&D->p->crease, k, &view)->gamma != NULL;
+}
+
 /* the dense test: the points that violate the bounds (beyond 1e-12 h_max) become check points;
- * their number into *added */
+ * their number into *added.  The points: the dense set on the volume state's tile, and where the
+ * sheet moves with t every state's own energy points (h(x, y) is read there too: a polynomial
+ * bounded on one state's tile went below 0 on another's, which the engine refused) */
 static cf_status add_violators(run *R, const pts dense[2], size_t *added)
 {
   design *D = &R->D;
   for (int k = 0; k < 2; k++) {
     if (!D->designed[k]) continue;
     pts *C = &D->C[k];
-    for (size_t pnt = 0; pnt < dense[k].np; pnt++) {
-      const double *phi = dense[k].phi + pnt * (size_t)D->nb;
+    int nsets = sheet_moves(D, k) ? 1 + D->ns : 1;
+    for (int set = 0; set < nsets; set++) {
+    const pts *T = set == 0 ? &dense[k] : &D->E[set - 1][k];
+    for (size_t pnt = 0; pnt < T->np; pnt++) {
+      const double *phi = T->phi + pnt * (size_t)D->nb;
       double h = hval(phi, R->x + D->off[k], D->nb);
       if (h >= D->h_min - 1e-12 * D->h_max && h <= D->h_max * (1 + 1e-12)) continue;
       double *np2 = realloc(C->phi, (C->np + 1) * (size_t)D->nb * sizeof *np2);
@@ -1222,6 +1235,7 @@ static cf_status add_violators(run *R, const pts dense[2], size_t *added)
       memcpy(C->phi + C->np * (size_t)D->nb, phi, sizeof(double) * (size_t)D->nb);
       C->np++;
       (*added)++;
+    }
     }
   }
   return CF_OK;
@@ -1392,6 +1406,13 @@ static cf_status measure_design(run *R, const cf_problem *des, double *Va)
       for (int b = 0; b < D->nb; b++) {
         r->h_lo[k] = fmin(r->h_lo[k], r->coef[k][b]);
         r->h_hi[k] = fmax(r->h_hi[k], r->coef[k][b]);
+      }
+    /* a sheet that moves with t: every state's energy points too (the model's h there) */
+    for (int j = 0; D->model == CF_HMODEL_SHEET && sheet_moves(D, k) && j < D->ns; j++)
+      for (size_t q = 0; q < D->E[j][k].np; q++) {
+        double h = hval(D->E[j][k].phi + q * (size_t)D->nb, R->x + D->off[k], D->nb);
+        r->h_lo[k] = fmin(r->h_lo[k], h);
+        r->h_hi[k] = fmax(r->h_hi[k], h);
       }
   }
   free(rc[0].v);
