@@ -1344,6 +1344,10 @@ static void recheck_states(run *R, const cf_problem *des, double (*Ea)[3], doubl
 {
   const design *D = &R->D;
   cf_design *r = R->r;
+  /* the file's energies of every state (known from the recording): the goal before stands even
+   * when a state fails below; the engine's after, NaN until computed */
+  for (int j = 0; j < R->nss; j++)
+    for (int k = 0; k < 3; k++) Eb[j][k] = r->states[j].before[k], Ea[j][k] = (double)NAN;
   for (int j = 0; j < R->nss; j++) {
     const state_spec *s = &R->ss[j];
     cf_energy e;
@@ -1471,6 +1475,10 @@ static void goal_values(run *R, const double (*Ea)[3], const double (*Em)[3], co
   r->goal_after = goal_from(o, D, Ea, r->target_after, &w1);
   (void)goal_from(o, D, Em, r->target_model, &wm);
   r->worst_residual = w1;
+  /* a state the engine could not fold: no goal after (null in design.json), never one of the
+   * states before it only (a failed re-check printed "0 -> inf") */
+  for (int j = 0; j < R->nss; j++)
+    if (isnan(Ea[j][2])) r->goal_after = r->worst_residual = (double)NAN;
 }
 
 /* the goal itself, of a verified design: CF_EDESIGN with r->why when the target branch is not
