@@ -3,9 +3,11 @@
  * difference of the engine); a profile 8 E(t) doubles the thickness; a fixed budget kept; scaled
  * conformal copies; refused requests.  Tolerances: 1e-10 relative for the analytic designs (the
  * optimiser's ftol 1e-16 on a squared misfit gives h to ~1e-8 at worst; measured ~1e-15). */
+#define _POSIX_C_SOURCE 200809L
 #include "check.h"
 #include "curvefold.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -231,5 +233,35 @@ int main(void)
   check_true(strstr(d.msg, "a vertex has no branches") != NULL, "naming the vertex");
   cf_tdesign_clear(&r);
   cf_problem_clear(&p);
+  {
+    /* design.json holds JSON numbers only: a value that is not finite (a state the engine could
+     * not fold) is null, never printf's "nan" or "inf" (which no JSON reader takes) */
+    cf_tdesign w;
+    memset(&w, 0, sizeof w);
+    cf_tdesign_row row = {1.0, 0, 2, 1e-6, 2e-6, 1e-6, (double)NAN};
+    w.K = 2, w.h[0] = w.h[1] = 0.01, w.nrows = 1, w.rows = &row;
+    w.goal_before = 0.5, w.goal_after = (double)NAN, w.worst = (double)INFINITY, w.model_error = (double)NAN;
+    w.algorithm = "LD_SLSQP";
+    cf_design_opts_default(&o);
+    o.goal = CF_GOAL_STIFFNESS;
+    char dir[] = "/tmp/cf_tdesign_jsonXXXXXX";
+    check_true(mkdtemp(dir) != NULL, "a scratch folder");
+    check_int(cf_write_tdesign_files(&w, &o, "x.yaml", dir, 0), CF_OK, "design files with values that are not finite");
+    char path[256], buf[8192] = {0};
+    snprintf(path, sizeof path, "%s/design.json", dir);
+    FILE *f = fopen(path, "r");
+    size_t n = f ? fread(buf, 1, sizeof buf - 1, f) : 0;
+    if (f) fclose(f);
+    check_true(n > 0 && strstr(buf, "\"goal_after\":null") && strstr(buf, "\"worst_after\":null") &&
+                   strstr(buf, "\"model_vs_engine\":null") && strstr(buf, "\"after\":null") && strstr(buf, "\"goal_before\":0.5"),
+               "design.json writes null for NaN and infinity, the finite values as numbers");
+    check_true(!strstr(buf, "nan") && !strstr(buf, "inf"), "design.json has no nan or inf");
+    static const char *files[] = {"design.json", "design.csv", "overrides.txt"};
+    for (int k = 0; k < 3; k++) {
+      snprintf(path, sizeof path, "%s/%s", dir, files[k]);
+      remove(path);
+    }
+    remove(dir);
+  }
   return check_summary();
 }

@@ -22,6 +22,13 @@ static void jnum(FILE *f, double v)
   fputs(b, f);
 }
 
+/* a number into b as JSON has it: %.17g (cf_fmt17), or null when it is not finite */
+static void jn(char b[32], double v)
+{
+  if (isfinite(v)) cf_fmt17(v, b);
+  else strcpy(b, "null");
+}
+
 /* ,\n  "key": number */
 static void jfield(FILE *f, const char *key, double v)
 {
@@ -351,20 +358,28 @@ cf_status cf_write_tdesign_files(const cf_tdesign *r, const cf_design_opts *o, c
   }
   cf_tdesign_list(r, hl, sizeof hl);
   const char *goal = o->goal == CF_GOAL_STIFFNESS ? "stiffness" : "profile";
+  /* numbers as JSON has them: a value that is not finite (a state the engine could not fold) is null */
+  char n[8][32];
+  jn(n[0], r->goal_before), jn(n[1], r->goal_after), jn(n[2], r->worst), jn(n[3], r->volume_before), jn(n[4], r->volume_after);
+  for (int k = 0; k < 2; k++) {
+    double e = k ? r->gradient_error : r->model_error;
+    if (isfinite(e)) snprintf(n[5 + k], sizeof n[5 + k], "%.3g", e);
+    else strcpy(n[5 + k], "null");
+  }
   size_t L = (size_t)snprintf(b, cap,
                               "{\"schema_version\":1,\"curvefold\":\"" CF_VERSION "\",\"problem\":%s,\"goal\":\"%s\",\"model\":\"tile\",\"thickness\":[%s],"
-                              "\"goal_before\":%.17g,\"goal_after\":%.17g,\"worst_after\":%.17g,\"volume_before\":%.17g,"
-                              "\"volume_after\":%.17g,\"model_vs_engine\":%.3g,\"gradient_vs_fd\":%.3g,\"verified\":%s,"
+                              "\"goal_before\":%s,\"goal_after\":%s,\"worst_after\":%s,\"volume_before\":%s,"
+                              "\"volume_after\":%s,\"model_vs_engine\":%s,\"gradient_vs_fd\":%s,\"verified\":%s,"
                               "\"algorithm\":\"%s\",\"evaluations\":%d,\"rows\":[",
-                              qproblem, goal, hl, r->goal_before, r->goal_after, r->worst, r->volume_before,
-                              r->volume_after, r->model_error, r->gradient_error, r->verified ? "true" : "false", r->algorithm,
+                              qproblem, goal, hl, n[0], n[1], n[2], n[3], n[4], n[5], n[6], r->verified ? "true" : "false", r->algorithm,
                               r->evals);
   for (int i = 0; i < r->nrows && L < cap; i++) {
     const cf_tdesign_row *w = &r->rows[i];
-    L += (size_t)snprintf(b + L, cap - L, "%s{\"t\":%.17g,\"kind\":\"%s\",\"tile\":\"%s\",\"target\":%.17g,\"before\":%.17g,"
-                          "\"model\":%.17g,\"after\":%.17g}", i ? "," : "", w->t, w->slope ? "slope" : "energy",
-                          w->tile == 2 ? "total" : w->tile ? (vertex ? "right" : "tile2") : (vertex ? "left" : "tile1"), w->target,
-                          w->before, w->model, w->after);
+    jn(n[0], w->t), jn(n[1], w->target), jn(n[2], w->before), jn(n[3], w->model), jn(n[4], w->after);
+    L += (size_t)snprintf(b + L, cap - L, "%s{\"t\":%s,\"kind\":\"%s\",\"tile\":\"%s\",\"target\":%s,\"before\":%s,"
+                          "\"model\":%s,\"after\":%s}", i ? "," : "", n[0], w->slope ? "slope" : "energy",
+                          w->tile == 2 ? "total" : w->tile ? (vertex ? "right" : "tile2") : (vertex ? "left" : "tile1"), n[1],
+                          n[2], n[3], n[4]);
   }
   if (L < cap) L += (size_t)snprintf(b + L, cap - L, "]}\n");
   snprintf(path, sizeof path, "%s/design.json", dir);
