@@ -137,6 +137,17 @@ expect 3 'not an isometric fold: flat state.*found while planning the right tile
 ok "$RUN \"$CF\" energy --json \"$T/ts-flat.yaml\" 2>/dev/null | $PY -c 'import json,sys; e=json.load(sys.stdin)[\"error\"]; assert e[\"exit\"]==3 and \"the right tile\x27s own sheet\" in e[\"message\"], e'" \
   "energy --json names the sheet that cannot be planned in its error message"
 
+# an energy beyond doubles is refused (exit 2), never printed as inf or NaN (docs: never NaN or inf)
+BIG="--set material.modulus=1e308 --set material.thickness=100"
+expect 2 'energy is beyond doubles' "a crease's energy beyond doubles exits 2" -- energy "$A" $BIG
+ok "$RUN \"$CF\" energy --json \"$TS\" $BIG 2>/dev/null | $PY -c 'import json,sys; e=json.load(sys.stdin)[\"error\"]; assert e[\"exit\"]==2 and e[\"code\"]==\"nonfinite\", e'" \
+  "energy --json of an energy beyond doubles is a JSON error (no bare inf)"
+expect 2 'the cell.s energy is not finite' "a structure's energy beyond doubles exits 2" -- energy "$PROBLEMS/rotation.yaml" $BIG
+expect 2 'the vertex.s energy is not finite' "a vertex's energy beyond doubles exits 2" -- energy "$PROBLEMS/miura-vertex.yaml" $BIG
+# keys of a crease on a structure or a vertex: refused (they set fields nothing reads)
+expect 2 'crease.folded.kappa. is not a key of this problem \(a structure' "scan of a structure over a crease key is refused" -- scan "$PROBLEMS/rotation.yaml" --x crease.folded.kappa=1:2:3 --out "$T/sk1"
+expect 2 'tiles.left.thickness. is not a key of this problem \(a vertex' "path of a vertex over a tiles key is refused" -- path "$PROBLEMS/miura-vertex.yaml" --key tiles.left.thickness=1:2 --grid 5 --frames 0 --out "$T/sk2"
+
 # invalid input: exit 2, FILE:LINE:COL or the key path, what is wrong and what was expected
 w() { printf '%s\n' "$2" > "$T/$1"; }
 base='material: {modulus: 1.0, thickness: 1.0}

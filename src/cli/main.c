@@ -596,8 +596,9 @@ static int report_energy_failure_text(const char *file, const cf_energy *e)
     return EXIT_USAGE;
   }
   if (st == CF_ENONFINITE) {
-    fprintf(stderr, "%s: a field of the problem is not finite (NaN or inf) in the %s tile at "
-            "s=%.17g; expected expressions that are finite on the crease\n",
+    fprintf(stderr, "%s: a value is not finite (NaN or inf) in the %s tile from s=%.17g: a field of the problem is not "
+            "finite there, or the energy is beyond doubles (material.modulus x thickness^3 too large); expected "
+            "expressions that are finite on the crease and values in range\n",
             file, cf_side_name(e->fail_side), e->fail_s);
     return EXIT_USAGE;
   }

@@ -1381,6 +1381,17 @@ static cf_status plan_energy(cf_plan *pl, double t, cf_energy *e)
     if (p->tile[side].hx && !pl->rec) e->tile[side].abserr += pl->hx_err * e->tile[side].energy;
   e->total = e->tile[0].energy + e->tile[1].energy;
   e->abserr = e->tile[0].abserr + e->tile[1].abserr;
+  /* an energy beyond doubles (a modulus near 1e308, say): a status, never an inf or NaN result */
+  if (!isfinite(e->total) || !isfinite(e->abserr)) {
+    int bad = isfinite(e->tile[0].energy) && isfinite(e->tile[0].abserr) ? 1 : 0;
+    memset(e->tile, 0, sizeof e->tile);
+    for (int side = 0; side < 2; side++) e->tile[side].side = (cf_side)side, e->tile[side].surface = cf_side_surface(p->branch, (cf_side)side);
+    e->total = e->abserr = 0;
+    e->status = CF_ENONFINITE;
+    e->fail_side = (cf_side)bad;
+    e->fail_s = c->s1;
+    return CF_ENONFINITE;
+  }
   e->status = CF_OK;
   return CF_OK;
 }

@@ -168,12 +168,28 @@ static cf_status grid_alloc(cf_tcell *c, size_t np)
   return CF_OK;
 }
 
+static cf_status translation_build(cf_tcell *c, char *msg, size_t len);
+
+/* every kind's build; an energy beyond doubles (material.modulus x thickness^3 near 1e308) is
+ * refused, never an inf or NaN result */
 cf_status cf_tcell_build(cf_tcell *c, char *msg, size_t len)
 {
-  if (c->kind == CF_CELL_CIRCLE) return circle_build(c, msg, len);
-  if (c->kind == CF_CELL_HELICAL) return helical_build(c, msg, len);
-  if (c->kind == CF_CELL_CONFORMAL) return conformal_build(c, msg, len);
-  if (c->kind == CF_CELL_ROTATION) return rotation_build(c, msg, len);
+  cf_status st = c->kind == CF_CELL_CIRCLE      ? circle_build(c, msg, len)
+                 : c->kind == CF_CELL_HELICAL   ? helical_build(c, msg, len)
+                 : c->kind == CF_CELL_CONFORMAL ? conformal_build(c, msg, len)
+                 : c->kind == CF_CELL_ROTATION  ? rotation_build(c, msg, len)
+                                                : translation_build(c, msg, len);
+  if (st == CF_OK && !(isfinite(c->energy[0]) && isfinite(c->energy[1]) && isfinite(c->energy_err[0]) && isfinite(c->energy_err[1]))) {
+    if (msg)
+      snprintf(msg, len, "the cell's energy is not finite (%g, %g): material.modulus %g x thickness %g cubed is beyond "
+               "doubles; expected values in range (other units)", c->energy[0], c->energy[1], c->modulus, c->thickness);
+    return CF_EINVAL;
+  }
+  return st;
+}
+
+static cf_status translation_build(cf_tcell *c, char *msg, size_t len)
+{
   tctx x;
   x.c = c;
   if (!c->phi1 || !(c->s1 < c->s2) || !(c->v1 > 0) || !(c->v2 > 0)) {
@@ -2300,6 +2316,14 @@ static cf_status validate(const cf_tcell *c, const int copies[2], cf_tcheck *r_o
               abs(c->pq[0]), abs(c->pq[1]));
       return CF_EINVAL;
     }
+  }
+  /* the copies' energy beyond doubles (each cell's finite: cf_tcell_build) */
+  double Etot = cf_tstructure_energy(c, copies, NULL);
+  if (!isfinite(Etot)) {
+    snprintf(msg, len, "structure.copies = [%d, %d]: the structure's energy is not finite (the cells' %g, %g times the "
+             "copies' factor %g) beyond doubles; expected fewer copies or values in range (other units)", copies[0],
+             copies[1], c->energy[0], c->energy[1], cf_tstructure_factor(c, copies, -1));
+    return CF_EINVAL;
   }
   int ov = 0, oc[2] = {0, 0}, hit = 0, hc[2] = {0, 0};
   double ox[2] = {0, 0}, hx[3] = {0, 0, 0};

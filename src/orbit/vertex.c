@@ -5,14 +5,25 @@
  * composes what all kinds share: the crossing test of the folded sheet. */
 #include "orbit/orbit.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 cf_status cf_miura_build(cf_miura *m, char *msg, size_t len)
 {
-  if (m->loops) return m->lcell ? cf_lcell_build(m, msg, len) : cf_loops_build(m, msg, len);
-  return cf_planar_build(m, msg, len);
+  cf_status st = m->loops ? (m->lcell ? cf_lcell_build(m, msg, len) : cf_loops_build(m, msg, len)) : cf_planar_build(m, msg, len);
+  /* an energy beyond doubles (material.modulus x thickness^3 near 1e308) is refused, never an inf
+   * or NaN result */
+  int finite = isfinite(m->side_energy[0]) && isfinite(m->side_energy[1]) && isfinite(m->energy_err);
+  for (int j = 0; j < m->n && j < CF_MIURA_MAX; j++) finite &= isfinite(m->energy[j]) != 0;
+  if (st == CF_OK && !finite) {
+    if (msg)
+      snprintf(msg, len, "the vertex's energy is not finite: material.modulus %g x thickness %g cubed is beyond doubles; "
+               "expected values in range (other units)", m->modulus, m->thickness);
+    return CF_EINVAL;
+  }
+  return st;
 }
 
 cf_status cf_miura_check(const cf_miura *m, cf_tcheck *r)

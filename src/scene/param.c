@@ -334,6 +334,12 @@ cf_status cf_param_resolve(const cf_problem *p, const char *path, cf_param *out,
       return bad(d, path, "\"%s\" can only be scanned when the file gives young and poisson%s", path, "");
     return CF_OK;
   }
+  /* a structure or a vertex has no crease or tiles of this kind: such a key would set fields that
+   * nothing reads (a scan over it gave the same energy at every point) */
+  if ((IS(0, "crease") || IS(0, "tiles") || IS(0, "branch")) && (p->structure || p->vertex))
+    return bad(d, path, "\"%s\" is not a key of this problem%s; expected t, material.*, parameters.* or %s keys", path,
+               p->structure ? " (a structure: its crease is structure.cell.crease)" : " (a vertex: its creases are vertex.creases.*)",
+               p->structure ? "structure.*" : "vertex.*");
   if (IS(0, "crease")) {
     if (IS(1, "s") && nt == 3 && (out->index = index_of(tok[2], 2)) >= 0) {
       out->kind = P_S;
@@ -430,7 +436,8 @@ cf_status cf_param_resolve(const cf_problem *p, const char *path, cf_param *out,
   if (IS(0, "structure") && p->structure) return cell_key(p->structure, path, tok, nt, out, d);
   if (IS(0, "vertex") && p->vertex) return vertex_key(p->vertex, path, tok, nt, out, d);
   if (IS(0, "t") || IS(0, "quadrature") || IS(0, "frame"))
-    return bad(d, path, "\"%s\" cannot be an axis%s; expected t, material.*, crease.* or tiles.*", path, "");
+    return bad(d, path, "\"%s\" cannot be an axis%s; expected t, material.*, parameters.*, crease.* or tiles.* (a structure: "
+               "structure.*; a vertex: vertex.*)", path, "");
   return bad(d, path, UNKNOWN, path, "");
 #undef IS
 }
