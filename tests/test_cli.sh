@@ -234,6 +234,9 @@ ea=$($RUN "$CF" energy "$W" --set branch=A --set-file "$T/des/overrides.txt" --j
 ok "$PY -c 'import json,csv; b=json.loads(\"\"\"$eb\"\"\"); a=json.loads(\"\"\"$ea\"\"\"); r=[x for x in csv.DictReader(open(\"$T/des/design.csv\")) if x[\"role\"]==\"target\" and float(x[\"t\"])==1.0][0]; assert abs(b[\"total\"]-float(r[\"E_total_after\"])) <= 1e-15*b[\"total\"]; assert a[\"total\"] > b[\"total\"]'" \
   "energy --set-file overrides.txt reproduces the designed energy bit for bit, and branch B is the cheaper"
 expect 0 'thickness in \[0\.2, ' "a Bernstein profile design keeps its bounds" -- design "$W" --target-branch B --model profile:6 --path 0:1:6 --out "$T/des2"
+# a crease with a straight segment: each tile's area differs between the two quadrature rules by
+# 7e-7 of 0.5 (in opposite senses), so the fixed budget holds to that, not to 1e-8 (it failed every time)
+expect 0 'verified true' "the default design of problems/straight.yaml passes its re-check (the budget within the rules' disagreement)" -- design "$PROBLEMS/straight.yaml" --target-branch B --out "$T/des-st"
 # design mode (gamma given): the flat sheet follows kappa at each state, so h(x, y) must hold its bounds on
 # every state's tile, not only the design state's (a cubic went below 0 at t = 0.3 and failed the re-check)
 sed 's/reference: {kappa0: 1, start/reference: {gamma: 0.5, start/' "$W" > "$T/tbg.yaml"

@@ -714,6 +714,7 @@ typedef struct {
   int nss, nodes, nvar;            /* nodes: per panel of the recording; nvar: nc and z */
   double Vfile, Afile, hmean;      /* the file's volume and area of the designed tiles; the start's h */
   double hstart[KMAX];             /* the start's thickness per piece (hmean unless a model says) */
+  double Atile[2];                 /* the designed tiles' areas (the volume state's nodes) */
   double x[257], lb[257], ub[257]; /* the variables (the start, then the optimum) and their bounds */
 } run;
 
@@ -922,6 +923,7 @@ static cf_status volume_state(run *R, const cf_qnodes rec[2])
     file_volume(D->p, k, &rec[k], &V, &A);
     R->Vfile += V;
     R->Afile += A;
+    R->Atile[k] = A;
     tile_box(D, k, &rec[k]);
     cf_status st = make_pts(D, k, &rec[k], 1, &D->V[k]);
     if (st == CF_OK && D->model == CF_HMODEL_SHEET) st = check_points(D, k, &rec[k]);
@@ -1379,7 +1381,7 @@ static void recheck_states(run *R, const cf_problem *des, double (*Ea)[3], doubl
 /* the designed thickness, as the engine's problem des has it, at a second rule's nodes: the
  * volume into *Va (NU points per ruling), the range into r->h_lo, h_hi (17 points per ruling; a
  * profile's Bernstein coefficients bound it everywhere, the convex hull property) */
-static cf_status measure_design(run *R, const cf_problem *des, double *Va)
+static cf_status measure_design(run *R, const cf_problem *des, double *Va, double A2[2])
 {
   const design *D = &R->D;
   cf_design *r = R->r;
@@ -1395,8 +1397,9 @@ static cf_status measure_design(run *R, const cf_problem *des, double *Va)
       for (int j = 0; j < NU; j++) {
         double v = cf_ruling_v(n->A, n->B, n->L, gu_x[j]), J = n->A + n->B * v;
         double xx[2] = {n->x0[0] + v * n->dir[0], n->x0[1] + v * n->dir[1]};
-        double h = file_h(des, k, n->s, xx);
-        *Va += n->w * n->L * gu_w[j] * J * J * h;
+        double h = file_h(des, k, n->s, xx), w = n->w * n->L * gu_w[j] * J * J;
+        *Va += w * h;
+        if (A2) A2[k] += w;
       }
       for (int j = 0; j <= 16; j++) {
         double v = cf_ruling_v(n->A, n->B, n->L, j / 16.0);
@@ -1424,15 +1427,23 @@ static cf_status measure_design(run *R, const cf_problem *des, double *Va)
   return st;
 }
 
-static void judge_budget(const design *D, cf_design *r, double Va);
+static void judge_budget(const design *D, cf_design *r, double Va, double eq);
 
 /* the re-check of the bounds, densely, and of the budget by an independent rule */
 static void recheck_volume(run *R, const cf_problem *des)
 {
   const design *D = &R->D;
   cf_design *r = R->r;
-  double Va;
-  cf_status rs2 = measure_design(R, des, &Va);
+  double Va, A2[2] = {0, 0};
+  cf_status rs2 = measure_design(R, des, &Va, A2);
+  /* what the independent rule can tell: each designed tile's area by the two rules, their
+   * difference times its largest thickness.  (On problems/straight.yaml, whose crease is straight
+   * on [-1, 0], each tile's area differs between the rules by 7e-7 of 0.5, the two tiles' in
+   * opposite senses; a design that thickens one tile then missed the 1e-8 budget in every
+   * re-check, the model's own volume exact.) */
+  double eq = 0;
+  for (int k = 0; k < 2; k++)
+    if (D->designed[k] && isfinite(r->h_hi[k])) eq += fabs(r->h_hi[k]) * fabs(A2[k] - R->Atile[k]);
   r->volume_after = Va;
   if (rs2 != CF_OK && r->verified) {
     r->verified = 0;
@@ -1445,19 +1456,22 @@ static void recheck_volume(run *R, const cf_problem *des)
       snprintf(r->why, sizeof r->why, "the %s tile's thickness spans [%.9g, %.9g], outside the bounds [%g, %g]",
                cf_side_name((cf_side)k), r->h_lo[k], r->h_hi[k], D->h_min, D->h_max);
     }
-  judge_budget(D, r, Va);
+  judge_budget(D, r, Va, eq);
 }
 
-/* not verified when the volume Va misses a fixed budget or exceeds a bound one (1e-8) */
-static void judge_budget(const design *D, cf_design *r, double Va)
+/* not verified when the volume Va misses a fixed budget or exceeds a bound one by more than 1e-8
+ * and twice eq, the rules' disagreement on the designed tiles' areas weighted by their thickness */
+static void judge_budget(const design *D, cf_design *r, double Va, double eq)
 {
-  if (r->verified && D->budget == CF_BUDGET_FIXED && fabs(Va - D->V0) > 1e-8 * D->V0) {
+  double tol = 1e-8 * D->V0 + 2 * eq;
+  if (r->verified && D->budget == CF_BUDGET_FIXED && fabs(Va - D->V0) > tol) {
     r->verified = 0;
-    snprintf(r->why, sizeof r->why, "the volume %.12g misses the fixed budget %.12g", Va, D->V0);
+    snprintf(r->why, sizeof r->why, "the volume %.12g misses the fixed budget %.12g (by more than %.3g: 1e-8 and twice the "
+             "quadrature rules' disagreement %.3g)", Va, D->V0, tol, eq);
   }
-  if (r->verified && D->budget == CF_BUDGET_MAX && Va > D->V0 * (1 + 1e-8)) {
+  if (r->verified && D->budget == CF_BUDGET_MAX && Va > D->V0 + tol) {
     r->verified = 0;
-    snprintf(r->why, sizeof r->why, "the volume %.12g exceeds the budget %.12g", Va, D->V0);
+    snprintf(r->why, sizeof r->why, "the volume %.12g exceeds the budget %.12g (by more than %.3g)", Va, D->V0, tol);
   }
 }
 
@@ -1677,7 +1691,7 @@ static cf_status pieces_report(run *R, const cf_pieces *m, double *h, cf_status 
   }
   judge_model(D, r, "a model that is not linear in h^3 (a bug)");
   r->volume_after = volume(D, R->x, NULL);
-  judge_budget(D, r, r->volume_after);
+  judge_budget(D, r, r->volume_after, 0); /* (a structure's volume is exact: sum h_k A_k) */
   if (Ea && Em && Eb) goal_values(R, (const double(*)[3])Ea, (const double(*)[3])Em, (const double(*)[3])Eb);
   r->seconds = cf_now_s() - R->T0;
   free(Ea);
