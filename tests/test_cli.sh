@@ -203,6 +203,16 @@ expect 0 'fixed path: peak energy' "path --fixed evaluates the file's motion" --
 expect 2 'max-fold-angle shapes a searched path and is not read there' "path --fixed refuses an option only a searched path reads, never ignores it" -- path "$A" --fixed --max-fold-angle 30 --out "$T/fixed-opt"
 ok "[ ! -e $T/fixed-opt ]" "the refused --fixed path writes no folder"
 expect 2 't0 is the start of --fixed' "path refuses --t0 without --fixed (a searched path starts at --start-t)" -- path "$A" --t0 0.2 --out "$T/t0-only"
+# every path mode refuses what it does not read (each was ignored, the result as without it)
+expect 2 'algorithm NOT_AN_ALGO: the quasi-static steps minimise under an equality' "path --quasistatic refuses an unknown --algorithm (it ran LD_SLSQP)" -- path "$A" --quasistatic 4 --algorithm NOT_AN_ALGO --frames 0 --out "$T/qs-bad"
+expect 2 'algorithm LD_MMA: .*which it does not take' "path --quasistatic refuses an algorithm without equality constraints" -- path "$A" --quasistatic 4 --algorithm LD_MMA --frames 0 --out "$T/qs-mma"
+expect 2 'objective shapes an optimised path and is not read by --quasistatic' "path --quasistatic refuses --objective" -- path "$A" --quasistatic 4 --objective integral --frames 0 --out "$T/qs-obj"
+expect 2 'progress is the coordinate of --quasistatic' "path refuses --progress without --quasistatic" -- path "$A" --progress fold-angle:0.5 --images 4 --frames 0 --out "$T/pg"
+expect 2 'grid is an option of a path over keys' "a crease's path refuses --grid (a path over keys' option)" -- path "$A" --images 4 --grid 7 --frames 0 --out "$T/pgrid"
+expect 2 'fixed is an option of a crease.s path and is not read by a path over keys \(a structure\)' "a structure's path refuses --fixed" -- path "$PROBLEMS/rotation.yaml" --key t=0.5:1 --grid 5 --frames 0 --fixed --out "$T/kfix"
+expect 2 'max-fold-angle is an option of a crease.s path' "a vertex's path refuses --max-fold-angle" -- path "$PROBLEMS/miura-vertex.yaml" --key vertex.sheet.width=1.2:1.3 --grid 5 --frames 0 --max-fold-angle 10 --out "$T/kmfa"
+expect 0 'barrier path' "path --recheck 2 sets the crease path's dense re-check (2 samples per segment)" -- path "$A" --images 4 --recheck 2 --frames 0 --out "$T/prc"
+ok "[ \"\$(wc -l < $T/prc/path.csv)\" = 12 ]" "the path re-checked at 2 samples on each of its 5 segments: 11 rows and the header"
 ok "$PY -c '
 import csv, math
 rows = list(csv.DictReader(open(\"$T/fixed/path.csv\")))

@@ -2267,10 +2267,15 @@ static cf_status path_quasistatic_run(const cf_problem *p, const cf_path_opts *o
     double lo = fmin(x0[k], x1[k]), hi = fmax(x0[k], x1[k]), pad = fmax(fmax(hi - lo, 0.5 * fmax(fabs(lo), fabs(hi))), 0.5);
     lb[k] = lo - pad, ub[k] = hi + pad;
   }
-  const char *alg = o->algorithm;
+  const char *alg = o->algorithm ? o->algorithm : "LD_SLSQP";
   if (!cf_nlopt_known(alg) || !(cf_nlopt_same(alg, "LD_SLSQP") || cf_nlopt_same(alg, "LN_COBYLA") ||
                                 cf_nlopt_same(alg, "AUGLAG_EQ") || cf_nlopt_same(alg, "AUGLAG"))) {
-    alg = "LD_SLSQP"; /* equality constraints: SLSQP, COBYLA or AUGLAG */
+    /* (it was replaced by LD_SLSQP without a word: the path then said another algorithm ran) */
+    state_close(&c.st);
+    snprintf(d->msg, sizeof d->msg, "--algorithm %s: the quasi-static steps minimise under an equality (the progress "
+             "coordinate), which %s; expected LD_SLSQP (default), LN_COBYLA, AUGLAG or AUGLAG_EQ", alg,
+             cf_nlopt_known(alg) ? "it does not take" : "an unknown algorithm cannot");
+    return CF_EINVAL;
   }
   double t0 = cf_now_s();
   long evals = 0;

@@ -171,6 +171,8 @@ typedef struct {
   int nsetfiles;
   int fixed, has_t0, frames, has_start_t, quasistatic;
   const char *searched; /* path: the first option given that shapes a searched path (not --fixed's) */
+  const char *given[64]; /* the options given, in order (the first 64): what a mode does not read is refused */
+  int ngiven;
   double t0, start_t;
   const char *sets[MAX_SETS];
   size_t nsets;
@@ -338,12 +340,23 @@ static int searched_path_option(const char *o)
   return 0;
 }
 
+/* the first of the options in list that was given, else NULL */
+static const char *given_any(const args *a, const char *const *list, size_t n)
+{
+  for (int i = 0; i < a->ngiven; i++)
+    for (size_t k = 0; k < n; k++)
+      if (strcmp(a->given[i], list[k]) == 0) return a->given[i];
+  return NULL;
+}
+#define GIVEN_ANY(a_, ...) given_any((a_), (const char *const[]){__VA_ARGS__}, sizeof((const char *const[]){__VA_ARGS__}) / sizeof(const char *))
+
 static int parse_args(int argc, char **argv, args *a, const char *usage)
 {
   for (int i = 2; i < argc; i++) {
     const char *o = argv[i];
     int more = i + 1 < argc;
     if (!a->searched && strcmp(a->cmd, "path") == 0 && searched_path_option(o)) a->searched = o;
+    if (strncmp(o, "--", 2) == 0 && a->ngiven < 64) a->given[a->ngiven++] = o;
     if (strcmp(o, "--help") == 0 || strcmp(o, "-h") == 0) {
       fputs(usage, stdout);
       return EXIT_OK; /* no exit(): the caller frees what the arguments read (found by fuzz_cli) */
@@ -1048,6 +1061,21 @@ static int cmd_path(args *a, cf_problem *p)
   if (!a->fixed && a->has_t0)
     return usage_error(usage_path, "--t0 is the start of --fixed's motion%s; expected --fixed, or --start-t for a "
                        "searched path's start", "");
+  const char *x;
+  /* the options of a path over keys (structures and vertices) */
+  if ((x = GIVEN_ANY(a, "--key", "--grid", "--scale")))
+    return usage_error(usage_path, "%s is an option of a path over keys (structures and vertices); a crease's path runs "
+                       "over its states (kappa, tau): expected --images, --modes-kappa, ... instead", x);
+  if (!a->quasistatic && (x = GIVEN_ANY(a, "--progress")))
+    return usage_error(usage_path, "%s is the coordinate of --quasistatic and is not read without it; expected "
+                       "--quasistatic N with it", x);
+  /* quasi-static actuation: steps of the progress coordinate, each an equality-constrained minimum */
+  if (a->quasistatic && (x = GIVEN_ANY(a, "--objective", "--images", "--samples", "--reference", "--kappa-range",
+                                       "--tau-range", "--gap-tiles", "--local-algorithm", "--seed")))
+    return usage_error(usage_path, "%s shapes an optimised path and is not read by --quasistatic; expected --quasistatic "
+                       "with --progress, --modes-*, --margin-*, --gap-self, --max-fold-angle, --start-t, --algorithm, "
+                       "--maxeval", x);
+  if (a->recheck) o->recheck = a->recheck; /* dense re-check samples per segment (default 32) */
   if (a->fixed) {
     double t0 = a->has_t0 ? a->t0 : 0.0;
     if (!(p->t > t0)) {
@@ -1459,6 +1487,14 @@ static int cmd_kpath(const args *a, cf_problem *p)
   if (a->nkey == 0)
     return usage_error(usage_path, "a path of a %s runs over its numeric keys: give --key KEY=FROM:TO (one to six)%s",
                        p->vertex ? "vertex" : "structure", "");
+  const char *x = GIVEN_ANY(a, "--images", "--modes-kappa", "--modes-tau", "--samples", "--algorithm", "--local-algorithm",
+                            "--maxeval", "--seed", "--margin-rulings", "--margin-kappa", "--gap-self", "--gap-tiles",
+                            "--max-fold-angle", "--kappa-range", "--tau-range", "--reference", "--quasistatic", "--progress",
+                            "--start-t", "--fixed", "--t0");
+  if (x)
+    return usage_error(usage_path, "%s is an option of a crease's path and is not read by a path over keys (a %s); "
+                       "expected --key, --grid, --recheck, --scale, --objective, --frames", x,
+                       p->vertex ? "vertex" : "structure");
   if (a->has_t) p->t = a->t;
   const char *keys[CF_KPATH_MAX];
   char names[CF_KPATH_MAX][160];
