@@ -211,6 +211,8 @@ expect 2 'progress is the coordinate of --quasistatic' "path refuses --progress 
 expect 2 'grid is an option of a path over keys' "a crease's path refuses --grid (a path over keys' option)" -- path "$A" --images 4 --grid 7 --frames 0 --out "$T/pgrid"
 expect 2 'fixed is an option of a crease.s path and is not read by a path over keys \(a structure\)' "a structure's path refuses --fixed" -- path "$PROBLEMS/rotation.yaml" --key t=0.5:1 --grid 5 --frames 0 --fixed --out "$T/kfix"
 expect 2 'max-fold-angle is an option of a crease.s path' "a vertex's path refuses --max-fold-angle" -- path "$PROBLEMS/miura-vertex.yaml" --key vertex.sheet.width=1.2:1.3 --grid 5 --frames 0 --max-fold-angle 10 --out "$T/kmfa"
+expect 3 'the start state violates the kappa margin' "path checks --margin-kappa at its ends (it failed later with a wrong reason)" -- path "$A" --images 4 --frames 0 --margin-kappa 0.6 --start-t 0.9 --out "$T/pmk"
+expect 2 'margin-kappa 0.3: the flat start has' "path refuses --margin-kappa > 0 from the flat start (its margin is 0)" -- path "$A" --images 4 --frames 0 --margin-kappa 0.3 --out "$T/pmk2"
 expect 0 'barrier path' "path --recheck 2 sets the crease path's dense re-check (2 samples per segment)" -- path "$A" --images 4 --recheck 2 --frames 0 --out "$T/prc"
 ok "[ \"\$(wc -l < $T/prc/path.csv)\" = 12 ]" "the path re-checked at 2 samples on each of its 5 segments: 11 rows and the header"
 ok "$PY -c '

@@ -1200,6 +1200,12 @@ static cf_status endpoints(const cf_problem *p, const cf_path_opts *o, cf_path *
                "flat on one sheet only where kappa = its kappa0; expected --start-t");
       return CF_EINVAL;
     }
+    if (o->margin_kappa > 0) { /* the flat state's margin is 0: no path leaves it keeping more */
+      snprintf(d->msg, sizeof d->msg, "--margin-kappa %g: the flat start has (|kappa| - |kappa0|)/|kappa| = 0, and the "
+               "states next to it have less than %g; expected --start-t (a folded start) or --margin-kappa 0", o->margin_kappa,
+               o->margin_kappa);
+      return CF_EINVAL;
+    }
     double r1 = 0;
     st = cf_field_project_legendre(p->crease.kappa0, 0, (size_t)mk, p->crease.s1, p->crease.s2, x0, &r1);
     if (st != CF_OK) return st;
@@ -1243,6 +1249,11 @@ static cf_status check_state(const cf_problem *p, int mk, int mt, const double *
       snprintf(d->msg, sizeof d->msg, "the %s state violates the rulings margin (1 + q = %.3g < %.3g)", which, m,
                o->margin_rulings);
       return CF_ECROSS;
+    }
+    if (!(e.margin_kappa > o->margin_kappa)) { /* (the constraint every sample keeps: the ends too) */
+      snprintf(d->msg, sizeof d->msg, "the %s state violates the kappa margin ((|kappa| - |kappa0|)/|kappa| = %.3g, "
+               "expected > %.3g: --margin-kappa)", which, e.margin_kappa, o->margin_kappa);
+      return CF_EKAPPA;
     }
     if (!angle_ok(o, &e)) {
       snprintf(d->msg, sizeof d->msg, "the %s state folds to %.6g degrees somewhere on the crease, beyond the bound %.6g",
