@@ -110,7 +110,11 @@ expect 2 'fold angle .* defined for one sheet' "path --max-fold-angle is refused
 expect 0 'verified true' "path runs on two sheets from --start-t" -- path "$TS" --start-t 0.5 --out "$T/spath"
 expect 2 'branch AB puts the tiles on one surface of one sheet' "branch AB on one sheet is refused" -- energy "$A" --set branch=AB
 expect 2 'target branch AB needs two sheets' "design --target-branch AB on one sheet is refused" -- design "$A" --target-branch AB --out "$T/sdes"
-expect 2 'target branch AB needs two sheets' "design of a structure with --target-branch AB is refused (it crashed: no crease to ask)" -- design "$PROBLEMS/rotation.yaml" --goal stiffness --target energy@1=3e-6 --target-branch AB --out "$T/sdes2"
+expect 2 'target-branch is a crease design.s option; a structure has no branches' "design of a structure with --target-branch AB is refused (it crashed: no crease to ask)" -- design "$PROBLEMS/rotation.yaml" --goal stiffness --target energy@1=3e-6 --target-branch AB --out "$T/sdes2"
+expect 2 'target-branch is a crease design.s option' "design of a structure refuses --target-branch B too (it was ignored)" -- design "$PROBLEMS/rotation.yaml" --goal stiffness --target energy@1=3e-6 --target-branch B --path 0:1:4 --out "$T/sdes3"
+expect 2 'nodes is a crease design.s option; a vertex' "design of a vertex refuses --nodes (it was ignored)" -- design "$PROBLEMS/miura-vertex.yaml" --goal stiffness --target energy@1=1e-8 --nodes 8 --out "$T/sdes4"
+expect 2 'target is read by --goal stiffness, and this design.s goal is branch' "a branch design refuses --target (a forgotten --goal stiffness)" -- design "$PROBLEMS/two-branches.yaml" --target-branch B --target energy@1=5 --path 0:1:4 --out "$T/sdes5"
+expect 2 'profile is read by --goal profile' "a branch design refuses --profile" -- design "$PROBLEMS/two-branches.yaml" --profile t --path 0:1:4 --out "$T/sdes6"
 # two-branches.yaml with the right tile on its own sheet (kappa0 0.8): per tile letter the energies
 # E_left(A) 0.194 < E_left(B) 0.237, E_right(B) 0.110 < E_right(A) 0.120, so AB is the cheapest of
 # the four; every other branch competes with the target, not only the one with both letters changed

@@ -790,6 +790,17 @@ static cf_status check_goal(run *R)
   design *D = &R->D;
   const cf_design_opts *o = D->o;
   cf_diag *d = R->d;
+  /* what another goal reads is refused, never ignored (the run was the same as without it: the
+   * --goal was likely forgotten) */
+  if (o->goal != CF_GOAL_STIFFNESS && o->ntargets > 0)
+    BAD(d, "--target is read by --goal stiffness, and this design's goal is %s; expected --goal stiffness with it",
+        o->goal == CF_GOAL_BRANCH ? "branch" : "profile");
+  if (o->goal != CF_GOAL_PROFILE && o->profile)
+    BAD(d, "--profile is read by --goal profile, and this design's goal is %s; expected --goal profile with it",
+        o->goal == CF_GOAL_BRANCH ? "branch" : "stiffness");
+  if (o->goal != CF_GOAL_BRANCH && o->difference)
+    BAD(d, "--margin difference is the branch goal's margin, and this design's goal is %s; expected --goal branch with it",
+        o->goal == CF_GOAL_STIFFNESS ? "stiffness" : "profile");
   if (o->goal == CF_GOAL_STIFFNESS) {
     if (o->ntargets < 1) BAD(d, "the stiffness goal has no targets; expected at least one --target");
     for (int i = 0; i < o->ntargets; i++)
