@@ -250,6 +250,11 @@ ea=$($RUN "$CF" energy "$W" --set branch=A --set-file "$T/des/overrides.txt" --j
 ok "$PY -c 'import json,csv; b=json.loads(\"\"\"$eb\"\"\"); a=json.loads(\"\"\"$ea\"\"\"); r=[x for x in csv.DictReader(open(\"$T/des/design.csv\")) if x[\"role\"]==\"target\" and float(x[\"t\"])==1.0][0]; assert abs(b[\"total\"]-float(r[\"E_total_after\"])) <= 1e-15*b[\"total\"]; assert a[\"total\"] > b[\"total\"]'" \
   "energy --set-file overrides.txt reproduces the designed energy bit for bit, and branch B is the cheaper"
 expect 0 'thickness in \[0\.2, ' "a Bernstein profile design keeps its bounds" -- design "$W" --target-branch B --model profile:6 --path 0:1:6 --out "$T/des2"
+# a target 2e4 times below the file's energy: the start is scaled along the file's thickness first (E
+# is linear in h^3), so the design reaches the bound h_min = 0.2 (E = 0.2157 x 0.008); SLSQP stopped at
+# the start after one evaluation and the report called the start the best
+expect 3 'not reached within 1e-06: the best is 0\.00172569' "a stiffness target below reach: the design goes to the thickness bound and names the best there" -- design "$A" --goal stiffness --target energy@1=1e-5 --path 0:1:4 --out "$T/des-far"
+expect 0 'rms misfit to E\*\(t\) 185\.5.* -> 0\.4921' "a structure's profile design 1000 times below reach goes to the bound (it stayed at the start)" -- design "$PROBLEMS/conformal.yaml" --goal profile --profile 1e-7 --path 0:1:4 --out "$T/des-far2"
 # a crease with a straight segment: each tile's area differs between the two quadrature rules by
 # 7e-7 of 0.5 (in opposite senses), so the fixed budget holds to that, not to 1e-8 (it failed every time)
 expect 0 'verified true' "the default design of problems/straight.yaml passes its re-check (the budget within the rules' disagreement)" -- design "$PROBLEMS/straight.yaml" --target-branch B --out "$T/des-st"

@@ -1083,6 +1083,41 @@ static cf_status set_start(run *R)
   return D->o->goal == CF_GOAL_BRANCH ? branch_start(R) : CF_OK;
 }
 
+/* The stiffness and profile goals without a budget: the start scaled first along the line of the
+ * file's thickness.  Every designed h times lambda multiplies the designed tiles' energies by mu =
+ * lambda^3 (E is linear in h^3), so the misfit is exactly a quadratic in mu, fitted from mu = 0, 1
+ * and 8, and its least mu within the bounds is the start.  (From the file's thickness a target 1e4
+ * times below reach left SLSQP at its start after one evaluation, "failure", and the report named
+ * the start as the best.)  The tile and profile models: their coefficients are h's bounds. */
+static void scale_start(run *R)
+{
+  design *D = &R->D;
+  const cf_design_opts *o = D->o;
+  if (o->goal == CF_GOAL_BRANCH || D->budget != CF_BUDGET_NONE || D->model == CF_HMODEL_SHEET) return;
+  double lo = 0, hi = INFINITY, y[257];
+  for (int i = 0; i < D->nc; i++) {
+    if (!(R->x[i] > 0)) return;
+    lo = fmax(lo, R->lb[i] / R->x[i]), hi = fmin(hi, R->ub[i] / R->x[i]);
+  }
+  if (!(lo <= hi) || !(hi > 0)) return;
+  long evals = D->evals;
+  double f[3], mus[3] = {0, 1, 8};
+  for (int k = 0; k < 3; k++) {
+    for (int i = 0; i < D->nc; i++) y[i] = cbrt(mus[k]) * R->x[i];
+    f[k] = objective((unsigned)D->nc, y, NULL, D);
+  }
+  D->evals = evals; /* (the line's evaluations are not the optimiser's) */
+  /* f(mu) = c + b mu + a mu^2 through (0, f0), (1, f1), (8, f8) */
+  double c = f[0], a = (f[2] - c - 8 * (f[1] - c)) / 56, b = f[1] - c - a;
+  if (!(a > 0) || !isfinite(b)) return;
+  double mu = fmin(fmax(-b / (2 * a), lo * lo * lo), hi * hi * hi), lam = cbrt(mu);
+  for (int i = 0; i < D->nc; i++) y[i] = lam * R->x[i];
+  double fy = objective((unsigned)D->nc, y, NULL, D);
+  D->evals = evals;
+  if (!(fy < f[1])) return;
+  for (int i = 0; i < D->nc; i++) R->x[i] = fmin(fmax(y[i], R->lb[i]), R->ub[i]);
+}
+
 /* the volume state recorded again with another rule (8 nodes more, or fewer near the cap of 64):
  * the dense checks do not reuse the model's own nodes */
 static cf_status second_rule(const cf_problem *p, const run *R, cf_qnodes rc[2])
@@ -1294,7 +1329,8 @@ static cf_status solve(run *R)
   pts dense[2] = {{0}, {0}};
   cf_nlopt_report rep = {0};
   cf_status st = dense_points(R, dense);
-  if (st == CF_OK) st = check_gradients(R);
+  if (st == CF_OK) st = check_gradients(R); /* (at the file's thickness: at the scaled start the gradient may vanish) */
+  if (st == CF_OK) scale_start(R);
   if (st == CF_OK) st = optimise(R, dense, &rep);
   for (int k = 0; k < 2; k++) pts_free(&dense[k]);
   r->seconds_optimize = cf_now_s() - T1;
