@@ -217,6 +217,10 @@ expect 2 'fixed is an option of a crease.s path and is not read by a path over k
 expect 2 'max-fold-angle is an option of a crease.s path' "a vertex's path refuses --max-fold-angle" -- path "$PROBLEMS/miura-vertex.yaml" --key vertex.sheet.width=1.2:1.3 --grid 5 --frames 0 --max-fold-angle 10 --out "$T/kmfa"
 expect 3 'the start state violates the kappa margin' "path checks --margin-kappa at its ends (it failed later with a wrong reason)" -- path "$A" --images 4 --frames 0 --margin-kappa 0.6 --start-t 0.9 --out "$T/pmk"
 expect 2 'margin-kappa 0.3: the flat start has' "path refuses --margin-kappa > 0 from the flat start (its margin is 0)" -- path "$A" --images 4 --frames 0 --margin-kappa 0.3 --out "$T/pmk2"
+MANY=$(for i in $(seq 70); do printf -- '--set material.modulus=1 '; done)
+expect 2 'max-fold-angle is an option of a crease.s path' "a path over keys refuses a crease option after 70 overrides (the refusals once stopped at 64 options)" -- path "$PROBLEMS/rotation.yaml" --key t=0.5:1 --grid 5 --frames 0 $MANY --max-fold-angle 10 --out "$T/kmany"
+expect 2 'recheck shapes an optimised path and is not read by --quasistatic' "path --quasistatic refuses --recheck" -- path "$A" --quasistatic 4 --recheck 8 --frames 0 --out "$T/qsrc"
+expect 2 'goal-tol is the stiffness goal.s tolerance' "a branch design refuses --goal-tol" -- design "$PROBLEMS/two-branches.yaml" --goal-tol 1e-3 --out "$T/dgt"
 expect 0 'barrier path' "path --recheck 2 sets the crease path's dense re-check (2 samples per segment)" -- path "$A" --images 4 --recheck 2 --frames 0 --out "$T/prc"
 ok "[ \"\$(wc -l < $T/prc/path.csv)\" = 12 ]" "the path re-checked at 2 samples on each of its 5 segments: 11 rows and the header"
 ok "$PY -c '

@@ -81,6 +81,7 @@ typedef struct {
   double (*sel)[KMAX][3];          /* per state, piece and selection: its weight (NULL: a crease's tiles) */
   double (*fixed)[KMAX];           /* engine energies of the undesigned pieces */
   pts V[KMAX], C[2];               /* volume weights and bound check points (sheet), state at t1 */
+  pts (*B)[2];                     /* sheet model, a sheet that moves with t: each state's dense bound points */
   /* goal data */
   int npath, *jt, *jo;             /* branch: the target state of each path sample, and its competitors' */
   int nob, npair;                  /* branch: competitors per sample (1 on one sheet, 3 on two), pairs */
@@ -644,6 +645,10 @@ static void design_free(design *D)
       for (int k = 0; k < KMAX; k++) pts_free(&D->E[j][k]);
   for (int k = 0; k < KMAX; k++) pts_free(&D->V[k]);
   for (int k = 0; k < 2; k++) pts_free(&D->C[k]);
+  if (D->B)
+    for (int j = 0; j < D->ns; j++)
+      for (int k = 0; k < 2; k++) pts_free(&D->B[j][k]);
+  free(D->B);
   free(D->E);
   free(D->sel);
   free(D->fixed);
@@ -798,6 +803,9 @@ static cf_status check_goal(run *R)
   if (o->goal != CF_GOAL_PROFILE && o->profile)
     BAD(d, "--profile is read by --goal profile, and this design's goal is %s; expected --goal profile with it",
         o->goal == CF_GOAL_BRANCH ? "branch" : "stiffness");
+  if (o->goal != CF_GOAL_STIFFNESS && o->goal_tol != 1e-6) /* (1e-6: the default, cf_design_opts_default) */
+    BAD(d, "--goal-tol is the stiffness goal's tolerance, and this design's goal is %s; expected --goal stiffness with it",
+        o->goal == CF_GOAL_BRANCH ? "branch" : "profile");
   if (o->goal != CF_GOAL_BRANCH && o->difference)
     BAD(d, "--margin difference is the branch goal's margin, and this design's goal is %s; expected --goal branch with it",
         o->goal == CF_GOAL_STIFFNESS ? "stiffness" : "profile");
@@ -945,6 +953,9 @@ static cf_status volume_state(run *R, const cf_qnodes rec[2])
 
 /* every state recorded once with unit thickness: its engine energies (the file's, "before"; the
  * undesigned tiles' fixed ones) and its nodes' energy weights */
+static int sheet_moves(const design *D, int k);
+static cf_status ruling_points(const design *D, int k, const cf_qnodes *q, pts *C);
+
 static cf_status record_states(run *R)
 {
   design *D = &R->D;
@@ -984,6 +995,13 @@ static cf_status record_states(run *R)
     if (j == 0) st = volume_state(R, rec);
     for (int k = 0; k < 2 && st == CF_OK; k++)
       if (D->designed[k]) st = make_pts(D, k, &rec[k], 0, &D->E[j][k]);
+    /* a sheet that moves with t: this state's own tile holds h(x, y) too, its bounds tested at 17
+     * points on each of its rulings (as the volume state's) */
+    for (int k = 0; k < 2 && st == CF_OK && o->model == CF_HMODEL_SHEET; k++)
+      if (D->designed[k] && sheet_moves(D, k)) {
+        if (!D->B && !(D->B = calloc((size_t)R->nss, sizeof *D->B))) st = CF_ENOMEM;
+        if (st == CF_OK) st = ruling_points(D, k, &rec[k], &D->B[j][k]);
+      }
     r->nodes += (long)(rec[0].n + rec[1].n);
   }
   free(rec[0].v);
@@ -1127,6 +1145,22 @@ static cf_status second_rule(const cf_problem *p, const run *R, cf_qnodes rc[2])
   return record_state(p, R->ss[0].t, R->ss[0].branch, n2, rc, &b2, &u2);
 }
 
+/* 17 points on every ruling of the nodes q (its ends included): a dense bound test's points */
+static cf_status ruling_points(const design *D, int k, const cf_qnodes *q, pts *C)
+{
+  C->np = q->n * 17;
+  C->phi = malloc((C->np + 1) * (size_t)D->nb * sizeof *C->phi);
+  if (!C->phi) return CF_ENOMEM;
+  for (size_t i = 0; i < q->n; i++)
+    for (int u = 0; u <= 16; u++) {
+      const cf_qnode *nd = &q->v[i];
+      double v = cf_ruling_v(nd->A, nd->B, nd->L, u / 16.0);
+      double xx[2] = {nd->x0[0] + v * nd->dir[0], nd->x0[1] + v * nd->dir[1]};
+      basis(D, k, nd->s, xx, C->phi + (i * 17 + (size_t)u) * (size_t)D->nb);
+    }
+  return CF_OK;
+}
+
 /* the sheet model's bounds hold at check points; after each solve a denser set (17 points on
  * every ruling of a second rule) is tested and its violators join the check points */
 static cf_status dense_points(run *R, pts dense[2])
@@ -1135,23 +1169,8 @@ static cf_status dense_points(run *R, pts dense[2])
   if (D->model != CF_HMODEL_SHEET) return CF_OK;
   cf_qnodes rc[2] = {{0}, {0}};
   cf_status st = second_rule(D->p, R, rc);
-  for (int k = 0; k < 2 && st == CF_OK; k++) {
-    if (!D->designed[k]) continue;
-    pts *C = &dense[k];
-    C->np = rc[k].n * 17;
-    C->phi = malloc((C->np + 1) * (size_t)D->nb * sizeof *C->phi);
-    if (!C->phi) {
-      st = CF_ENOMEM;
-      break;
-    }
-    for (size_t i = 0; i < rc[k].n; i++)
-      for (int u = 0; u <= 16; u++) {
-        const cf_qnode *nd = &rc[k].v[i];
-        double v = cf_ruling_v(nd->A, nd->B, nd->L, u / 16.0);
-        double xx[2] = {nd->x0[0] + v * nd->dir[0], nd->x0[1] + v * nd->dir[1]};
-        basis(D, k, nd->s, xx, C->phi + (i * 17 + (size_t)u) * (size_t)D->nb);
-      }
-  }
+  for (int k = 0; k < 2 && st == CF_OK; k++)
+    if (D->designed[k]) st = ruling_points(D, k, &rc[k], &dense[k]);
   free(rc[0].v);
   free(rc[1].v);
   return st;
@@ -1270,9 +1289,9 @@ static cf_status add_violators(run *R, const pts dense[2], size_t *added)
   for (int k = 0; k < 2; k++) {
     if (!D->designed[k]) continue;
     pts *C = &D->C[k];
-    int nsets = sheet_moves(D, k) ? 1 + D->ns : 1;
+    int nsets = D->B ? 1 + D->ns : 1;
     for (int set = 0; set < nsets; set++) {
-    const pts *T = set == 0 ? &dense[k] : &D->E[set - 1][k];
+    const pts *T = set == 0 ? &dense[k] : &D->B[set - 1][k];
     for (size_t pnt = 0; pnt < T->np; pnt++) {
       const double *phi = T->phi + pnt * (size_t)D->nb;
       double h = hval(phi, R->x + D->off[k], D->nb);
@@ -1400,6 +1419,7 @@ static void recheck_states(run *R, const cf_problem *des, double (*Ea)[3], doubl
   for (int j = 0; j < R->nss; j++) {
     const state_spec *s = &R->ss[j];
     cf_energy e;
+    memset(&e, 0, sizeof e); /* (a clone or plan that fails leaves it unwritten) */
     cf_status es = engine_energy(des, s->t, s->branch, &e);
     cf_design_state *rs = &r->states[j];
     for (int k = 0; k < 2; k++) {
@@ -1418,6 +1438,7 @@ static void recheck_states(run *R, const cf_problem *des, double (*Ea)[3], doubl
       r->verified = 0;
       snprintf(r->why, sizeof r->why, "the designed sheet at t=%.17g (branch %s) fails in the engine: %s at s=%.17g",
                s->t, branch_name(s->branch), cf_strerror(es), e.fail_s);
+      for (int k = 0; k < 3; k++) Ea[j][k] = (double)NAN; /* no energy after: not the engine's zeros */
       break;
     }
     compare_state(r, rs);
@@ -1461,10 +1482,10 @@ static cf_status measure_design(run *R, const cf_problem *des, double *Va, doubl
         r->h_lo[k] = fmin(r->h_lo[k], r->coef[k][b]);
         r->h_hi[k] = fmax(r->h_hi[k], r->coef[k][b]);
       }
-    /* a sheet that moves with t: every state's energy points too (the model's h there) */
-    for (int j = 0; D->model == CF_HMODEL_SHEET && sheet_moves(D, k) && j < D->ns; j++)
-      for (size_t q = 0; q < D->E[j][k].np; q++) {
-        double h = hval(D->E[j][k].phi + q * (size_t)D->nb, R->x + D->off[k], D->nb);
+    /* a sheet that moves with t: every state's dense points too (the model's h there) */
+    for (int j = 0; D->B && j < D->ns; j++)
+      for (size_t q = 0; q < D->B[j][k].np; q++) {
+        double h = hval(D->B[j][k].phi + q * (size_t)D->nb, R->x + D->off[k], D->nb);
         r->h_lo[k] = fmin(r->h_lo[k], h);
         r->h_hi[k] = fmax(r->h_hi[k], h);
       }
@@ -1513,8 +1534,8 @@ static void judge_budget(const design *D, cf_design *r, double Va, double eq)
   double tol = 1e-8 * D->V0 + 2 * eq;
   if (r->verified && D->budget == CF_BUDGET_FIXED && fabs(Va - D->V0) > tol) {
     r->verified = 0;
-    snprintf(r->why, sizeof r->why, "the volume %.12g misses the fixed budget %.12g (by more than %.3g: 1e-8 and twice the "
-             "quadrature rules' disagreement %.3g)", Va, D->V0, tol, eq);
+    snprintf(r->why, sizeof r->why, "the volume %.12g misses the fixed budget %.12g (by more than %.3g: 1e-8 of it and twice "
+             "the quadrature rules' disagreement %.3g)", Va, D->V0, tol, eq);
   }
   if (r->verified && D->budget == CF_BUDGET_MAX && Va > D->V0 + tol) {
     r->verified = 0;
@@ -1718,6 +1739,14 @@ static cf_status pieces_report(run *R, const cf_pieces *m, double *h, cf_status 
   r->verified = Ea && Em && Eb;
   if (!r->verified) snprintf(r->why, sizeof r->why, "%s", cf_strerror(CF_ENOMEM));
   r->model_error = 0;
+  /* the file's energies of every state; the engine's after NaN until computed (a state that does
+   * not build has none: no goal after, null in design.json) */
+  for (int j = 0; j < R->nss && r->verified; j++)
+    for (int a = 0; a < 3; a++) {
+      Eb[j][a] = r->states[j].before[a], Ea[j][a] = (double)NAN;
+      Em[j][a] = r->states[j].model[a] = state_energy(D, j, a, R->x, NULL, 0);
+      r->states[j].after[a] = (double)NAN;
+    }
   for (int j = 0; j < R->nss && r->verified; j++) {
     const state_spec *s = &R->ss[j];
     cf_design_state *rs = &r->states[j];

@@ -1053,7 +1053,7 @@ cf_status cf_path_check(const cf_problem *p, cf_path *r, const cf_path_opts *o_i
     state_close(&c);
     return st;
   }
-  int D = r->D, M = o->recheck > 1 ? o->recheck : 32, segs = r->npts - 1;
+  int D = r->D, M = o->recheck >= 1 ? o->recheck : 32, segs = r->npts - 1;
   if (D < 2 || D > 32 || r->modes_kappa + r->modes_tau != D || segs < 1 || !r->pts) {
     state_close(&c);
     return CF_EINVAL;
@@ -1250,7 +1250,7 @@ static cf_status check_state(const cf_problem *p, int mk, int mt, const double *
                o->margin_rulings);
       return CF_ECROSS;
     }
-    if (!(e.margin_kappa > o->margin_kappa)) { /* (the constraint every sample keeps: the ends too) */
+    if (!(e.margin_kappa > o->margin_kappa - 1e-12)) { /* (the re-check's test, the ends too) */
       snprintf(d->msg, sizeof d->msg, "the %s state violates the kappa margin ((|kappa| - |kappa0|)/|kappa| = %.3g, "
                "expected > %.3g: --margin-kappa)", which, e.margin_kappa, o->margin_kappa);
       return CF_EKAPPA;

@@ -118,7 +118,8 @@ static cf_status t_check_request(const cf_problem *p0, const cf_design_opts *o, 
   if (o->target >= 0 || o->difference || o->nodes > 0) {
     snprintf(d->msg, sizeof d->msg, "%s is a crease design's option; %s has no branches and no quadrature nodes to "
              "record (its energy is linear in each tile's h^3); expected --goal, --target, --profile, --path, --h-range, "
-             "--volume, --tiles, --algorithm", o->target >= 0 ? "--target-branch" : o->difference ? "--margin difference" : "--nodes", what);
+             "--volume, %s--algorithm", o->target >= 0 ? "--target-branch" : o->difference ? "--margin difference" : "--nodes", what,
+             p0->vertex ? "" : "--tiles, ");
     return CF_EINVAL;
   }
   if (o->model != CF_HMODEL_TILE) {

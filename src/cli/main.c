@@ -171,7 +171,7 @@ typedef struct {
   int nsetfiles;
   int fixed, has_t0, frames, has_start_t, quasistatic;
   const char *searched; /* path: the first option given that shapes a searched path (not --fixed's) */
-  const char *given[64]; /* the options given, in order (the first 64): what a mode does not read is refused */
+  const char *given[64]; /* the options given but --set, --set-file (at most 64): what a mode does not read is refused */
   int ngiven;
   double t0, start_t;
   const char *sets[MAX_SETS];
@@ -356,7 +356,12 @@ static int parse_args(int argc, char **argv, args *a, const char *usage)
     const char *o = argv[i];
     int more = i + 1 < argc;
     if (!a->searched && strcmp(a->cmd, "path") == 0 && searched_path_option(o)) a->searched = o;
-    if (strncmp(o, "--", 2) == 0 && a->ngiven < 64) a->given[a->ngiven++] = o;
+    /* (the overrides are not a mode's options and may be many: not kept; any other beyond 64 is
+     * refused, so that no mode's refusal misses one) */
+    if (strncmp(o, "--", 2) == 0 && strcmp(o, "--set") != 0 && strcmp(o, "--set-file") != 0) {
+      if (a->ngiven == 64) return usage_error(usage, "more than 64 options besides --set and --set-file%s", "");
+      a->given[a->ngiven++] = o;
+    }
     if (strcmp(o, "--help") == 0 || strcmp(o, "-h") == 0) {
       fputs(usage, stdout);
       return EXIT_OK; /* no exit(): the caller frees what the arguments read (found by fuzz_cli) */
@@ -1071,7 +1076,7 @@ static int cmd_path(args *a, cf_problem *p)
                        "--quasistatic N with it", x);
   /* quasi-static actuation: steps of the progress coordinate, each an equality-constrained minimum */
   if (a->quasistatic && (x = GIVEN_ANY(a, "--objective", "--images", "--samples", "--reference", "--kappa-range",
-                                       "--tau-range", "--gap-tiles", "--local-algorithm", "--seed")))
+                                       "--tau-range", "--gap-tiles", "--local-algorithm", "--seed", "--recheck")))
     return usage_error(usage_path, "%s shapes an optimised path and is not read by --quasistatic; expected --quasistatic "
                        "with --progress, --modes-*, --margin-*, --gap-self, --max-fold-angle, --start-t, --algorithm, "
                        "--maxeval", x);
