@@ -141,6 +141,12 @@ expect 3 'not an isometric fold: flat state.*found while planning the right tile
 ok "$RUN \"$CF\" energy --json \"$T/ts-flat.yaml\" 2>/dev/null | $PY -c 'import json,sys; e=json.load(sys.stdin)[\"error\"]; assert e[\"exit\"]==3 and \"the right tile\x27s own sheet\" in e[\"message\"], e'" \
   "energy --json names the sheet that cannot be planned in its error message"
 
+# text after the first YAML value was never read: '"1 + t" + 3' ran with 1 + t, junk after "..." ran the file
+expect 2 'malformed value .*did not find expected <document start>' "a --set value with text after its YAML value is refused" -- energy "$A" --set 'crease.folded.kappa="1 + t" + 3'
+{ cat "$A"; printf -- '...\n]]] not yaml {{{\n'; } > "$T/junk.yaml"
+expect 2 "junk.yaml:$(($(wc -l < "$A") + 2)):1: malformed YAML" "text after the document's end is refused, at its line" -- energy "$T/junk.yaml"
+{ cat "$A"; printf '# comment \377\n'; } > "$T/nonutf8.yaml"
+expect 2 "nonutf8.yaml:$(($(wc -l < "$A") + 1)):11: malformed YAML: invalid leading UTF-8 octet" "a byte that is not UTF-8 is named at its line and column (it said 1:1)" -- energy "$T/nonutf8.yaml"
 # an energy beyond doubles is refused (exit 2), never printed as inf or NaN (docs: never NaN or inf)
 BIG="--set material.modulus=1e308 --set material.thickness=100"
 expect 2 'energy is beyond doubles' "a crease's energy beyond doubles exits 2" -- energy "$A" $BIG

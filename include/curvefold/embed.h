@@ -45,7 +45,7 @@ cf_status cf_embed_shape(cf_embed *h, int has_t, double t, long ns, long nv, lon
                          size_t msglen);
 void cf_embed_shape_copy(const cf_embed *h, double *flat, double *folded, double *normal, int *faces, int *tile);
 
-/* A single crease's least-energy folding path from the flat sheet (start_t < 0; else from the
+/* A single crease's least-energy folding path from the flat sheet (start_t NaN; else from the
  * state at start_t) to the state at t (has_t = 0: the file's t), as `curvefold path` computes it:
  * objective 0 barrier, 1 integral; images, modes (kappa, tau), reference grid (0: none); its files
  * (path.csv, path.json, pictures, frames of the motion) written into dir as `path --out dir`. */

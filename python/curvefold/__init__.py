@@ -19,6 +19,7 @@ package, `make python`), else the system's (ldconfig)."""
 import ctypes
 import ctypes.util
 import json
+import math
 import os
 import threading
 
@@ -132,11 +133,15 @@ class Problem:
         if (path is None) == (text is None):
             raise TypeError("curvefold.Problem: give a file path or text=, not both")
         sets = ["%s=%s" % (k, _value(v)) for k, v in (set or {}).items()]
-        arr = (ctypes.c_char_p * max(1, len(sets)))(*[s.encode() for s in sets])
+        arr = (ctypes.c_char_p * max(1, len(sets)))(*[s.encode("utf-8", "surrogateescape") for s in sets])
         h = ctypes.c_void_p()
         msg = ctypes.create_string_buffer(_MSG)
-        name = os.fspath(path).encode() if path is not None else b"<text>"
-        data = text.encode() if text is not None else None
+        name = os.fsencode(path) if path is not None else b"<text>"
+        if b"\0" in name:  # (C would read the name up to the NUL: another file)
+            raise InputError("curvefold: the file name %r holds a NUL byte" % (path,), -1)
+        if text is not None and not isinstance(text, (str, bytes)):
+            raise InputError("curvefold: text= is the problem's YAML as str or bytes, got %s" % type(text).__name__, -1)
+        data = (text if isinstance(text, bytes) else text.encode("utf-8", "surrogateescape")) if text is not None else None
         st = _c.cf_embed_open(name, data, len(data) if data else 0, arr, len(sets), ctypes.byref(h), msg, _MSG)
         if st != 0:
             _raise(st, msg)
@@ -183,9 +188,18 @@ class Problem:
         keys = list(axes)
         if not 1 <= len(keys) <= 6:
             raise InputError("curvefold: a scan takes 1 to 6 axes", -1)
+        for k in keys:  # (checked here: NumPy would raise its own errors allocating the results)
+            v = axes[k]
+            if not (isinstance(v, (tuple, list)) and len(v) == 3 and float(v[2]) == int(float(v[2])) and
+                    1 <= int(float(v[2])) <= 50_000_000):
+                raise InputError("curvefold: axis %s needs (a, b, n) with a whole n in 1..5e7, got %r" % (k, v), -1)
+        if not (isinstance(threads, (int, np.integer)) and not isinstance(threads, bool) and 0 <= threads <= 1024):
+            raise InputError("curvefold: threads needs an integer in 0..1024 (0: all cores), got %r" % (threads,), -1)
         a = np.array([float(axes[k][0]) for k in keys])
         b = np.array([float(axes[k][1]) for k in keys])
-        n = np.array([int(axes[k][2]) for k in keys], dtype=np.dtype(ctypes.c_long))
+        n = np.array([int(float(axes[k][2])) for k in keys], dtype=np.dtype(ctypes.c_long))
+        if float(np.prod(n.astype(float))) > 50_000_000:
+            raise InputError("curvefold: %.0f points is more than a scan holds (5e7)" % float(np.prod(n.astype(float))), -1)
         N = int(np.prod(n))
         E = np.empty(3 * N)
         abserr = np.empty(N)
@@ -240,7 +254,8 @@ def _result(out, stem, given):
     """STEM.json of a command's folder as a dict, STEM.csv's columns as NumPy arrays in "arrays", and
     "out" (the folder) when the caller gave it"""
     r = json.load(open(os.path.join(out, stem + ".json")))
-    cols = np.genfromtxt(os.path.join(out, stem + ".csv"), delimiter=",", names=True, dtype=None, encoding="utf-8")
+    cols = np.genfromtxt(os.path.join(out, stem + ".csv"), delimiter=",", names=True, dtype=None, encoding="utf-8",
+                         ndmin=1)  # (one row: 1-d arrays, not 0-d)
     r["arrays"] = {name: np.asarray(cols[name]) for name in cols.dtype.names}
     if given:
         r["out"] = os.fspath(out)
@@ -255,6 +270,11 @@ def _path(self, out=None, objective="barrier", t=None, start_t=None, images=16, 
     import tempfile
     if objective not in ("barrier", "integral"):
         raise InputError("curvefold: objective is barrier or integral, got %r" % (objective,), -1)
+    for name, v in (("t", t), ("start_t", start_t)):  # (a NaN start_t once meant the flat start)
+        if v is not None and not math.isfinite(float(v)):
+            raise InputError("curvefold: %s must be finite, got %r" % (name, v), -1)
+    if out is not None and os.path.exists(out) and not os.path.isdir(out):
+        raise InputError("curvefold: out=%r is a file, not a folder" % (out,), -1)
     tmp = None
     if out is None:
         tmp = tempfile.TemporaryDirectory(prefix="curvefold-path-")
@@ -264,7 +284,7 @@ def _path(self, out=None, objective="barrier", t=None, start_t=None, images=16, 
     try:
         with self._lock:
             st = _c.cf_embed_path(self._handle(), t is not None, float(t) if t is not None else 0.0,
-                              float(start_t) if start_t is not None else -1.0, objective == "integral", int(images),
+                              float(start_t) if start_t is not None else math.nan, objective == "integral", int(images),
                               int(modes_kappa), int(modes_tau), int(reference), int(frames), os.fspath(out).encode(),
                               msg, _MSG)
         if st != 0:
@@ -283,7 +303,7 @@ def _option_text(name, v):
     if isinstance(v, bool):
         raise InputError("curvefold: design option %s takes a value, not %r" % (name, v), -1)
     def count(x):  # a count must be a whole number: 1.5 is refused, not cut to 1
-        if float(x) != int(float(x)):
+        if not math.isfinite(float(x)) or float(x) != int(float(x)):
             raise InputError("curvefold: design option %s needs a whole number, got %r" % (name, x), -1)
         return repr(int(float(x)))
     if isinstance(v, (tuple, list)) and all(isinstance(x, (int, float, np.floating, np.integer)) for x in v):
@@ -314,6 +334,8 @@ def _design(self, out=None, t=None, **options):
         for x in (v if name == "target" and isinstance(v, (list, tuple)) and v and isinstance(v[0], str) else [v]):
             names.append(name)
             values.append(_option_text(name, x).encode())
+    if out is not None and os.path.exists(out) and not os.path.isdir(out):
+        raise InputError("curvefold: out=%r is a file, not a folder" % (out,), -1)
     tmp = None
     if out is None:
         tmp = tempfile.TemporaryDirectory(prefix="curvefold-design-")

@@ -235,3 +235,40 @@ def test_a_closed_problem_and_states_that_do_not_fold_raise():
         cf.Problem(A).shape(t=float("nan"))
     with pytest.raises(cf.InputError):
         cf.Problem(A).scan({"t": (0, 1, 10 ** 9)})
+
+
+def test_hostile_calls_raise_the_package_errors_never_abort_or_mislead(tmp_path):
+    """found by a red-team helper: each of these aborted Python, ran something else than asked, or
+    raised an exception that is not the package's"""
+    # GSL's default handler aborted the process (the CLI exits 1)
+    text = open(W).read() + "quadrature: {method: adaptive, max_panels: 1, rtol: 1e-15}\n"
+    with pytest.raises(cf.InternalError) as e:
+        cf.Problem(text=text).energy()
+    assert "quadrature did not reach its tolerance" in str(e.value)
+    # a negative or NaN start_t was taken as "not given": the path from the flat sheet
+    with pytest.raises(cf.NotAFoldError):
+        cf.Problem(A).path(images=4, start_t=-0.5)
+    with pytest.raises(cf.InputError):
+        cf.Problem(A).path(images=4, start_t=float("nan"))
+    # a missing file: the CLI's exit code 2, not 1
+    with pytest.raises(cf.InputError) as e:
+        cf.Problem(str(tmp_path / "missing.yaml"))
+    assert e.value.exit_code == 2
+    # a NUL in the name opened the file named by its start
+    with pytest.raises(cf.InputError):
+        cf.Problem(A + "\0junk")
+    # a non-finite t on a structure returned the file's energy
+    with pytest.raises(cf.InputError):
+        cf.Problem(os.path.join(PROBLEMS, "rotation.yaml")).energy(t=float("nan"))
+    # a scan's bad counts and threads: the package's error, not NumPy's
+    for axis in [(0, 0.1, -1), (0, 0.1, 2 ** 70), 0.1]:
+        with pytest.raises(cf.InputError):
+            cf.Problem(A).scan({"crease.folded.tau": axis})
+    with pytest.raises(cf.InputError):
+        cf.Problem(A).scan({"crease.folded.tau": (0, 0.1, 3)}, threads=-5)
+    with pytest.raises(cf.InputError):
+        cf.Problem(A).design(maxeval=float("nan"))
+    # one design target: design.csv's columns as 1-d arrays (a 0-d array could not be indexed)
+    r = cf.Problem(os.path.join(PROBLEMS, "translation.yaml")).design(out=str(tmp_path / "one"), goal="stiffness",
+                                                                       target="energy:left@0=1e-6")
+    assert r["arrays"]["t"].shape == (1,)

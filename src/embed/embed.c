@@ -52,7 +52,9 @@ cf_status cf_embed_open(const char *file, const char *text, size_t len, const ch
       else snprintf(msg, msglen, "%s: %s", d.file[0] ? d.file : h->name, d.msg[0] ? d.msg : cf_strerror(st));
     }
     free(h);
-    return st;
+    /* the CLI's exit code of a problem that does not load: 2, whatever the cause (a missing or
+     * unreadable file, CF_EIO, was 1 here), but for memory */
+    return st == CF_ENOMEM ? st : st == CF_EIO ? CF_EINVAL : st;
   }
   *out = h;
   return CF_OK;
@@ -119,6 +121,10 @@ static cf_status folded_energy(cf_embed *h, int has_t, double *t, cf_energy *e, 
  * objects (rotation, cone, cylinder, column, cell), which stay the CLI's */
 static cf_status scene_energy_json(cf_embed *h, int has_t, double t, char *json, size_t cap, char *msg, size_t msglen)
 {
+  if (has_t && !isfinite(t)) { /* (as the CLI's --t and a crease's energy) */
+    say(msg, msglen, "%s: %s", h->name, "t is not finite; expected a finite time");
+    return CF_EINVAL;
+  }
   cf_problem q;
   cf_status st = cf_problem_clone(&h->p, &q);
   if (st != CF_OK) return st;
@@ -290,6 +296,12 @@ cf_status cf_embed_path(cf_embed *h, int has_t, double t, double start_t, int ob
                                          "and an output folder are expected");
     return CF_EINVAL;
   }
+  /* start_t NaN: not given (the flat start); any other value must be finite (a negative time is
+   * a time: -1 once meant "not given", and the flat start was taken in its place) */
+  if ((has_t && !isfinite(t)) || (!isnan(start_t) && !isfinite(start_t))) {
+    say(msg, msglen, "%s: %s", h->name, "t and start_t must be finite");
+    return CF_EINVAL;
+  }
   cf_problem q;
   cf_status st = cf_problem_clone(&h->p, &q);
   if (st != CF_OK) return st;
@@ -298,7 +310,7 @@ cf_status cf_embed_path(cf_embed *h, int has_t, double t, double start_t, int ob
   cf_path_opts_default(&o);
   o.objective = objective ? CF_PATH_INTEGRAL : CF_PATH_BARRIER;
   o.images = images, o.modes_kappa = modes_kappa, o.modes_tau = modes_tau, o.reference_n = reference;
-  if (start_t >= 0) o.start_t_given = 1, o.t_start = start_t;
+  if (!isnan(start_t)) o.start_t_given = 1, o.t_start = start_t;
   cf_path r;
   cf_diag d;
   memset(&d, 0, sizeof d);
@@ -339,6 +351,10 @@ cf_status cf_embed_design(cf_embed *h, size_t nopt, const char *const *names, co
   if (msg && msglen) msg[0] = 0;
   if (!dir || !dir[0]) {
     say(msg, msglen, "%s: %s", h->name, "design needs an output folder");
+    return CF_EINVAL;
+  }
+  if (has_t && !isfinite(t)) {
+    say(msg, msglen, "%s: %s", h->name, "t is not finite; expected a finite time");
     return CF_EINVAL;
   }
   cf_design_opts o;

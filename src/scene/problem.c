@@ -174,8 +174,8 @@ nomem:
 /* A first pass over libyaml's events, before it builds the document: the nesting depth and the
  * number of values are refused as soon as they pass their bounds (libyaml would otherwise build
  * a document of any depth first: 10^5 levels took most of a minute), and a second document is
- * refused instead of being ignored.  0 when the text passes (or is malformed: the second pass
- * reports that, with its position). */
+ * refused instead of being ignored.  0 when the text passes; malformed text is reported here, with
+ * its position. */
 static int prescan(ctx *c, const char *text, size_t len, cf_status *st)
 {
   yaml_parser_t parser;
@@ -188,7 +188,26 @@ static int prescan(ctx *c, const char *text, size_t len, cf_status *st)
   long values = 0;
   for (;;) {
     yaml_event_t ev;
-    if (!yaml_parser_parse(&parser, &ev)) break; /* malformed: the loader says where */
+    if (!yaml_parser_parse(&parser, &ev)) {
+      /* malformed: said here, where it is (the loader reads the first document only, so text
+       * after its end -- "x" + 3, a stray "]]]" after "..." -- went unread, found by a red-team
+       * helper).  A reader error (bytes that are not UTF-8) has its offset only */
+      size_t off = parser.error == YAML_READER_ERROR ? parser.problem_offset : parser.problem_mark.index;
+      int line = (int)parser.problem_mark.line + 1, col = (int)parser.problem_mark.column + 1;
+      if (parser.error == YAML_READER_ERROR) {
+        line = 1, col = 1;
+        for (size_t i = 0; i < off && i < len; i++) {
+          if (text[i] == '\n') line++, col = 1;
+          else col++;
+        }
+      }
+      node where = {.line = line, .col = col};
+      *st = fail(c, &where, NULL, CF_EINVAL, "malformed YAML: %s%s%s; expected a YAML mapping",
+                 parser.problem ? parser.problem : "syntax error", parser.context ? " " : "",
+                 parser.context ? parser.context : "");
+      rc = -1;
+      break;
+    }
     yaml_event_type_t ty = ev.type;
     node where = {.line = (int)ev.start_mark.line + 1, .col = (int)ev.start_mark.column + 1};
     if (ty == YAML_MAPPING_START_EVENT || ty == YAML_SEQUENCE_START_EVENT) depth++;
