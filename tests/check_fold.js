@@ -24,6 +24,17 @@ for (const file of process.argv.slice(2)) {
   if (m !== mm || v !== vv) fail('the filters find ' + m + ' M and ' + v + ' V edges');
   if (FOLD.filter.mountainEdges(fold).some((e) => !(fa[e] < 0)) || FOLD.filter.valleyEdges(fold).some((e) => !(fa[e] > 0)))
     fail('a mountain fold angle is not negative or a valley one not positive');
+  // the boundary: the library's edges from the faces agree with the file's B edges (an edge of
+  // one face only) and its edge count with the file's (the helical cell once had 3 boundary edges
+  // marked F: the edges of triangles without area were counted)
+  const fromFaces = FOLD.convert.faces_vertices_to_edges({vertices_coords: fold.vertices_coords, faces_vertices: FOLD.convert.deepCopy(fold.faces_vertices)});
+  const key = (e) => (e[0] < e[1] ? e[0] + ',' + e[1] : e[1] + ',' + e[0]);
+  const libB = new Set(fromFaces.edges_vertices.filter((e, i) => fromFaces.edges_assignment[i] === 'B').map(key));
+  const fileB = new Set(fold.edges_vertices.filter((e, i) => fold.edges_assignment[i] === 'B').map(key));
+  const diff = [...libB].filter((k) => !fileB.has(k)).length + [...fileB].filter((k) => !libB.has(k)).length;
+  if (diff) fail(diff + ' edges the library finds on the boundary (one face) and the file does not, or the reverse');
+  if (fromFaces.edges_vertices.length !== fold.edges_vertices.length)
+    fail('the faces have ' + fromFaces.edges_vertices.length + ' edges, the file ' + fold.edges_vertices.length);
   // neighbours sorted around each vertex on the crease pattern (the planar-graph conversions)
   const copy = FOLD.convert.deepCopy(fold);
   delete copy.file_frames;

@@ -146,6 +146,8 @@ expect 2 'malformed value .*did not find expected <document start>' "a --set val
 { cat "$A"; printf -- '...\n]]] not yaml {{{\n'; } > "$T/junk.yaml"
 expect 2 "junk.yaml:$(($(wc -l < "$A") + 2)):1: malformed YAML" "text after the document's end is refused, at its line" -- energy "$T/junk.yaml"
 { cat "$A"; printf '# comment \377\n'; } > "$T/nonutf8.yaml"
+printf 'a: 1\rb: 2\r# \303\251\303\251 x\377\r' > "$T/cr.yaml"
+expect 2 "cr.yaml:3:7: malformed YAML: invalid leading UTF-8 octet" "a bad byte's position counts a lone CR as a line break and a 2-byte character as one column" -- check "$T/cr.yaml"
 expect 2 "nonutf8.yaml:$(($(wc -l < "$A") + 1)):11: malformed YAML: invalid leading UTF-8 octet" "a byte that is not UTF-8 is named at its line and column (it said 1:1)" -- energy "$T/nonutf8.yaml"
 # an energy beyond doubles is refused (exit 2), never printed as inf or NaN (docs: never NaN or inf)
 BIG="--set material.modulus=1e308 --set material.thickness=100"

@@ -133,6 +133,8 @@ class Problem:
         if (path is None) == (text is None):
             raise TypeError("curvefold.Problem: give a file path or text=, not both")
         sets = ["%s=%s" % (k, _value(v)) for k, v in (set or {}).items()]
+        if any("\0" in x for x in sets):  # (C would read each up to the NUL: another override)
+            raise InputError("curvefold: an override holds a NUL byte: %r" % ([x for x in sets if "\0" in x][0],), -1)
         arr = (ctypes.c_char_p * max(1, len(sets)))(*[s.encode("utf-8", "surrogateescape") for s in sets])
         h = ctypes.c_void_p()
         msg = ctypes.create_string_buffer(_MSG)
@@ -188,16 +190,30 @@ class Problem:
         keys = list(axes)
         if not 1 <= len(keys) <= 6:
             raise InputError("curvefold: a scan takes 1 to 6 axes", -1)
+        spec = {}
         for k in keys:  # (checked here: NumPy would raise its own errors allocating the results)
-            v = axes[k]
-            if not (isinstance(v, (tuple, list)) and len(v) == 3 and float(v[2]) == int(float(v[2])) and
-                    1 <= int(float(v[2])) <= 50_000_000):
-                raise InputError("curvefold: axis %s needs (a, b, n) with a whole n in 1..5e7, got %r" % (k, v), -1)
-        if not (isinstance(threads, (int, np.integer)) and not isinstance(threads, bool) and 0 <= threads <= 1024):
+            if not isinstance(k, str) or "\0" in k:
+                raise InputError("curvefold: an axis key is a string without NUL bytes, got %r" % (k,), -1)
+            try:
+                v = tuple(axes[k])
+                a_, b_, n_ = float(v[0]), float(v[1]), float(v[2])
+                ok = len(v) == 3 and math.isfinite(n_) and n_ == int(n_) and 1 <= n_ <= 50_000_000
+            except (TypeError, ValueError, IndexError, OverflowError):
+                ok = False
+            if not ok:
+                raise InputError("curvefold: axis %s needs (a, b, n) with a whole n in 1..5e7, got %r" % (k, axes[k]), -1)
+            spec[k] = (a_, b_, int(n_))
+        try:
+            th = float(threads)
+            ok = not isinstance(threads, bool) and th == int(th) and 0 <= th <= 1024
+        except (TypeError, ValueError, OverflowError):
+            ok = False
+        if not ok:
             raise InputError("curvefold: threads needs an integer in 0..1024 (0: all cores), got %r" % (threads,), -1)
-        a = np.array([float(axes[k][0]) for k in keys])
-        b = np.array([float(axes[k][1]) for k in keys])
-        n = np.array([int(float(axes[k][2])) for k in keys], dtype=np.dtype(ctypes.c_long))
+        threads = int(th)
+        a = np.array([spec[k][0] for k in keys])
+        b = np.array([spec[k][1] for k in keys])
+        n = np.array([spec[k][2] for k in keys], dtype=np.dtype(ctypes.c_long))
         if float(np.prod(n.astype(float))) > 50_000_000:
             raise InputError("curvefold: %.0f points is more than a scan holds (5e7)" % float(np.prod(n.astype(float))), -1)
         N = int(np.prod(n))

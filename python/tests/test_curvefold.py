@@ -261,13 +261,21 @@ def test_hostile_calls_raise_the_package_errors_never_abort_or_mislead(tmp_path)
     with pytest.raises(cf.InputError):
         cf.Problem(os.path.join(PROBLEMS, "rotation.yaml")).energy(t=float("nan"))
     # a scan's bad counts and threads: the package's error, not NumPy's
-    for axis in [(0, 0.1, -1), (0, 0.1, 2 ** 70), 0.1]:
+    for axis in [(0, 0.1, -1), (0, 0.1, 2 ** 70), 0.1, (0, 0.1, float("nan")), (0, 0.1, float("inf")), (0, 0.1, None)]:
         with pytest.raises(cf.InputError):
             cf.Problem(A).scan({"crease.folded.tau": axis})
     with pytest.raises(cf.InputError):
         cf.Problem(A).scan({"crease.folded.tau": (0, 0.1, 3)}, threads=-5)
     with pytest.raises(cf.InputError):
         cf.Problem(A).design(maxeval=float("nan"))
+    with pytest.raises(cf.InputError):
+        cf.Problem(A).scan({"crease.folded.tau\0junk": (0, 0.1, 3)})
+    with pytest.raises(cf.InputError):
+        cf.Problem(A, set={"crease.folded.tau=0.9\0": 0.5})
+    # any length-3 sequence is an axis, and whole floats count: as before the checks
+    r = cf.Problem(A).scan({"crease.folded.tau": np.array([0, 0.1, 3])}, threads=np.int32(1))
+    assert r["E_total"].shape == (3,)
+    assert cf.Problem(A).scan({"crease.folded.tau": (0, 0.1, 3.0)}, threads=1.0)["E_total"].shape == (3,)
     # one design target: design.csv's columns as 1-d arrays (a 0-d array could not be indexed)
     r = cf.Problem(os.path.join(PROBLEMS, "translation.yaml")).design(out=str(tmp_path / "one"), goal="stiffness",
                                                                        target="energy:left@0=1e-6")

@@ -13,9 +13,13 @@
 /* GSL's default error handler aborts the process; the library reads GSL's status codes instead
  * (quadrature that misses its tolerance is CF_EQUAD, ...).  The CLI turned the handler off in
  * main only, so a program embedding the library (the Python package) died on such an error (found
- * by a red-team helper: adaptive quadrature with max_panels 1).  Turned off when the library is
- * loaded; a host that wants a handler of its own sets it after. */
-__attribute__((constructor)) static void gsl_quiet(void) { gsl_set_error_handler_off(); }
+ * by a red-team helper: adaptive quadrature with max_panels 1).  When the library is loaded, the
+ * default handler is turned off; a handler the host set before is kept (found by review). */
+__attribute__((constructor)) static void gsl_quiet(void)
+{
+  gsl_error_handler_t *prev = gsl_set_error_handler_off();
+  if (prev) gsl_set_error_handler(prev);
+}
 
 struct cf_field {
   cf_field_kind kind;

@@ -471,13 +471,18 @@ static cf_status write_fold_generic(const cf_mesh *m, const char *path, double s
   }
   free(slot);
   size_t ne = 0;
-  for (size_t t = 0; t < nt; t++)
+  for (size_t t = 0; t < nt; t++) {
+    /* the faces' edges only: a triangle fold_json leaves out (merged corners, no area) adds none
+     * (its edges made a boundary edge of the helical cell count twice, F instead of B, and left out
+     * of the cutting pattern; its zero normal made a crease U at angle 0; found by a red-team helper) */
+    int ta = newid[m->tri[3 * t]], tb = newid[m->tri[3 * t + 1]], tc = newid[m->tri[3 * t + 2]];
+    if (ta == tb || tb == tc || ta == tc || tri_degenerate(m, t)) continue;
     for (int e = 0; e < 3; e++) {
       int a = newid[m->tri[3 * t + e]], b = newid[m->tri[3 * t + (e + 1) % 3]];
-      if (a == b) continue; /* a collapsed triangle at a Miura vertex */
       E[ne].a = a < b ? a : b, E[ne].b = a < b ? b : a, E[ne].t0 = (int)t, E[ne].t1 = -1, E[ne].count = 1;
       ne++;
     }
+  }
   qsort(E, ne, sizeof *E, cmp_edge);
   size_t nd = 0;
   for (size_t i = 0; i < ne; i++) {

@@ -39,7 +39,7 @@ static const char *key_units(const char *key)
   } table[] = {{"kappa", "1/length"},   {"kappa0", "1/length"}, {"tau", "1/length"},     {"t", "1"},
                {"thickness", "length"}, {"radius", "length"},   {"length", "length"},    {"s", "length"},
                {"center", "length"},    {"start", "length"},    {"point", "length"},     {"gap", "length"},
-               {"points", "length"},
+               {"points", "length"},    {"width", "length"},    {"fold", "radian"},
                {"modulus", "modulus"},  {"heading_deg", "degree"}, {"angle", "radian"}, {"angle_start", "radian"}};
   for (size_t k = 0; k < sizeof table / sizeof table[0]; k++)
     if (strcmp(name, table[k].name) == 0) return table[k].units;
