@@ -115,6 +115,23 @@ def _raise(st, msg):
     raise {1: InternalError, 2: InputError, 3: NotAFoldError}.get(code, Error)(text, st)
 
 
+def _whole(x, lo, hi):
+    """x as an int when it is a whole number in lo..hi (3, 3.0, numpy integers), else None"""
+    if isinstance(x, bool):
+        return None
+    try:
+        f = float(x)
+    except (TypeError, ValueError, OverflowError):
+        return None
+    return int(f) if math.isfinite(f) and f == int(f) and lo <= f <= hi else None
+
+
+def _out_folder(out):
+    """refuse an out= that is a file (os.makedirs would raise its own error, after the checks)"""
+    if out is not None and os.path.exists(out) and not os.path.isdir(out):
+        raise InputError("curvefold: out=%r is a file, not a folder" % (out,), -1)
+
+
 def _value(v):
     """a Python value as --set takes it (numbers exactly, strings quoted as YAML)"""
     if isinstance(v, bool):
@@ -196,26 +213,21 @@ class Problem:
                 raise InputError("curvefold: an axis key is a string without NUL bytes, got %r" % (k,), -1)
             try:
                 v = tuple(axes[k])
-                a_, b_, n_ = float(v[0]), float(v[1]), float(v[2])
-                ok = len(v) == 3 and math.isfinite(n_) and n_ == int(n_) and 1 <= n_ <= 50_000_000
-            except (TypeError, ValueError, IndexError, OverflowError):
-                ok = False
-            if not ok:
+                spec[k] = (float(v[0]), float(v[1]), _whole(v[2], 1, 50_000_000)) if len(v) == 3 else None
+            except (TypeError, ValueError, OverflowError):
+                spec[k] = None
+            if spec[k] is None or spec[k][2] is None:
                 raise InputError("curvefold: axis %s needs (a, b, n) with a whole n in 1..5e7, got %r" % (k, axes[k]), -1)
-            spec[k] = (a_, b_, int(n_))
-        try:
-            th = float(threads)
-            ok = not isinstance(threads, bool) and th == int(th) and 0 <= th <= 1024
-        except (TypeError, ValueError, OverflowError):
-            ok = False
-        if not ok:
+        nth = _whole(threads, 0, 1024)
+        if nth is None:
             raise InputError("curvefold: threads needs an integer in 0..1024 (0: all cores), got %r" % (threads,), -1)
-        threads = int(th)
+        threads = nth
         a = np.array([spec[k][0] for k in keys])
         b = np.array([spec[k][1] for k in keys])
         n = np.array([spec[k][2] for k in keys], dtype=np.dtype(ctypes.c_long))
-        if float(np.prod(n.astype(float))) > 50_000_000:
-            raise InputError("curvefold: %.0f points is more than a scan holds (5e7)" % float(np.prod(n.astype(float))), -1)
+        npts = float(np.prod(n.astype(float)))
+        if npts > 50_000_000:
+            raise InputError("curvefold: %.0f points is more than a scan holds (5e7)" % npts, -1)
         N = int(np.prod(n))
         E = np.empty(3 * N)
         abserr = np.empty(N)
@@ -289,8 +301,7 @@ def _path(self, out=None, objective="barrier", t=None, start_t=None, images=16, 
     for name, v in (("t", t), ("start_t", start_t)):  # (a NaN start_t once meant the flat start)
         if v is not None and not math.isfinite(float(v)):
             raise InputError("curvefold: %s must be finite, got %r" % (name, v), -1)
-    if out is not None and os.path.exists(out) and not os.path.isdir(out):
-        raise InputError("curvefold: out=%r is a file, not a folder" % (out,), -1)
+    _out_folder(out)
     tmp = None
     if out is None:
         tmp = tempfile.TemporaryDirectory(prefix="curvefold-path-")
@@ -319,9 +330,10 @@ def _option_text(name, v):
     if isinstance(v, bool):
         raise InputError("curvefold: design option %s takes a value, not %r" % (name, v), -1)
     def count(x):  # a count must be a whole number: 1.5 is refused, not cut to 1
-        if not math.isfinite(float(x)) or float(x) != int(float(x)):
+        c = _whole(x, -math.inf, math.inf)
+        if c is None:
             raise InputError("curvefold: design option %s needs a whole number, got %r" % (name, x), -1)
-        return repr(int(float(x)))
+        return repr(c)
     if isinstance(v, (tuple, list)) and all(isinstance(x, (int, float, np.floating, np.integer)) for x in v):
         return ":".join(count(x) if (name == "path" and i == 2) else repr(float(x)) for i, x in enumerate(v))
     if isinstance(v, (int, float, np.floating, np.integer)):
@@ -350,8 +362,7 @@ def _design(self, out=None, t=None, **options):
         for x in (v if name == "target" and isinstance(v, (list, tuple)) and v and isinstance(v[0], str) else [v]):
             names.append(name)
             values.append(_option_text(name, x).encode())
-    if out is not None and os.path.exists(out) and not os.path.isdir(out):
-        raise InputError("curvefold: out=%r is a file, not a folder" % (out,), -1)
+    _out_folder(out)
     tmp = None
     if out is None:
         tmp = tempfile.TemporaryDirectory(prefix="curvefold-design-")

@@ -660,19 +660,29 @@ static void design_free(design *D)
   free(D->gbuf);
 }
 
+/* the branch goal's margin, the least over the path's samples and their competitors; into *least
+ * (unless NULL) the competitor (its index in ob[]) of the first least */
+static double branch_margin(const cf_design_opts *o, const design *D, const double (*E)[3], int *least)
+{
+  double m = INFINITY;
+  for (int i = 0; i < D->npair; i++) {
+    double ET = E[D->jt[i / D->nob]][2], EO = E[D->jo[i]][2];
+    double v = o->difference ? EO - ET : EO / ET;
+    if (v < m) {
+      m = v;
+      if (least) *least = i % D->nob;
+    }
+  }
+  return m;
+}
+
 static double goal_from(const cf_design_opts *o, const design *D, const double (*E)[3], const double *tv, double *worst)
 {
   /* branch: min ratio (or difference) over the path; stiffness: rms relative residual (worst in
    * *worst); profile: rms of (E - E*) relative to the rms of E* */
   *worst = 0;
   if (o->goal == CF_GOAL_BRANCH) {
-    double m = INFINITY;
-    for (int i = 0; i < D->npair; i++) {
-      double ET = E[D->jt[i / D->nob]][2], EO = E[D->jo[i]][2];
-      double v = o->difference ? EO - ET : EO / ET;
-      if (v < m) m = v;
-    }
-    return m;
+    return branch_margin(o, D, E, NULL);
   }
   if (o->goal == CF_GOAL_STIFFNESS) {
     double f = 0;
@@ -714,6 +724,7 @@ typedef struct {
   int P;                           /* sheet: the polynomial degree */
   double t1;                       /* the path's end, the volume state's time */
   cf_branch tb, ob[3];             /* the target branch and the others (D.nob of them) */
+  int ob_least;                    /* the competitor of the least margin after the design (ob[]) */
   cf_field *estar;                 /* profile goal: E*(t) */
   state_spec *ss;                  /* the states; ss[0] is the volume state */
   int nss, nodes, nvar;            /* nodes: per panel of the recording; nvar: nc and z */
@@ -911,21 +922,19 @@ static void tile_box(design *D, int k, const cf_qnodes *q)
   }
 }
 
-/* the sheet model's bound check points of tile k: every node's ruling at NCHECK_U evenly spaced u
- * from 0 to 1 */
-static cf_status check_points(design *D, int k, const cf_qnodes *q)
+/* bound test points of tile k: nu evenly spaced u from 0 to 1 on every ruling of the nodes q (the
+ * sheet model's check points: NCHECK_U; a dense test's: 17); only their basis rows (phi) */
+static cf_status ruling_points(const design *D, int k, const cf_qnodes *q, int nu, pts *C)
 {
-  pts *C = &D->C[k];
-  C->np = q->n * NCHECK_U;
-  C->W = calloc(C->np + 1, sizeof *C->W);
+  C->np = q->n * (size_t)nu;
   C->phi = malloc((C->np + 1) * (size_t)D->nb * sizeof *C->phi);
-  if (!C->W || !C->phi) return CF_ENOMEM;
+  if (!C->phi) return CF_ENOMEM;
   for (size_t i = 0; i < q->n; i++)
-    for (int u = 0; u < NCHECK_U; u++) {
+    for (int u = 0; u < nu; u++) {
       const cf_qnode *n = &q->v[i];
-      double v = cf_ruling_v(n->A, n->B, n->L, (double)u / (NCHECK_U - 1));
+      double v = cf_ruling_v(n->A, n->B, n->L, (double)u / (nu - 1));
       double x[2] = {n->x0[0] + v * n->dir[0], n->x0[1] + v * n->dir[1]};
-      basis(D, k, n->s, x, C->phi + (i * NCHECK_U + (size_t)u) * (size_t)D->nb);
+      basis(D, k, n->s, x, C->phi + (i * (size_t)nu + (size_t)u) * (size_t)D->nb);
     }
   return CF_OK;
 }
@@ -945,7 +954,7 @@ static cf_status volume_state(run *R, const cf_qnodes rec[2])
     R->Atile[k] = A;
     tile_box(D, k, &rec[k]);
     cf_status st = make_pts(D, k, &rec[k], 1, &D->V[k]);
-    if (st == CF_OK && D->model == CF_HMODEL_SHEET) st = check_points(D, k, &rec[k]);
+    if (st == CF_OK && D->model == CF_HMODEL_SHEET) st = ruling_points(D, k, &rec[k], NCHECK_U, &D->C[k]);
     if (st != CF_OK) return st;
   }
   return CF_OK;
@@ -954,7 +963,6 @@ static cf_status volume_state(run *R, const cf_qnodes rec[2])
 /* every state recorded once with unit thickness: its engine energies (the file's, "before"; the
  * undesigned tiles' fixed ones) and its nodes' energy weights */
 static int sheet_moves(const design *D, int k);
-static cf_status ruling_points(const design *D, int k, const cf_qnodes *q, pts *C);
 
 static cf_status record_states(run *R)
 {
@@ -1000,7 +1008,7 @@ static cf_status record_states(run *R)
     for (int k = 0; k < 2 && st == CF_OK && o->model == CF_HMODEL_SHEET; k++)
       if (D->designed[k] && sheet_moves(D, k)) {
         if (!D->B && !(D->B = calloc((size_t)R->nss, sizeof *D->B))) st = CF_ENOMEM;
-        if (st == CF_OK) st = ruling_points(D, k, &rec[k], &D->B[j][k]);
+        if (st == CF_OK) st = ruling_points(D, k, &rec[k], 17, &D->B[j][k]);
       }
     r->nodes += (long)(rec[0].n + rec[1].n);
   }
@@ -1145,22 +1153,6 @@ static cf_status second_rule(const cf_problem *p, const run *R, cf_qnodes rc[2])
   return record_state(p, R->ss[0].t, R->ss[0].branch, n2, rc, &b2, &u2);
 }
 
-/* 17 points on every ruling of the nodes q (its ends included): a dense bound test's points */
-static cf_status ruling_points(const design *D, int k, const cf_qnodes *q, pts *C)
-{
-  C->np = q->n * 17;
-  C->phi = malloc((C->np + 1) * (size_t)D->nb * sizeof *C->phi);
-  if (!C->phi) return CF_ENOMEM;
-  for (size_t i = 0; i < q->n; i++)
-    for (int u = 0; u <= 16; u++) {
-      const cf_qnode *nd = &q->v[i];
-      double v = cf_ruling_v(nd->A, nd->B, nd->L, u / 16.0);
-      double xx[2] = {nd->x0[0] + v * nd->dir[0], nd->x0[1] + v * nd->dir[1]};
-      basis(D, k, nd->s, xx, C->phi + (i * 17 + (size_t)u) * (size_t)D->nb);
-    }
-  return CF_OK;
-}
-
 /* the sheet model's bounds hold at check points; after each solve a denser set (17 points on
  * every ruling of a second rule) is tested and its violators join the check points */
 static cf_status dense_points(run *R, pts dense[2])
@@ -1170,7 +1162,7 @@ static cf_status dense_points(run *R, pts dense[2])
   cf_qnodes rc[2] = {{0}, {0}};
   cf_status st = second_rule(D->p, R, rc);
   for (int k = 0; k < 2 && st == CF_OK; k++)
-    if (D->designed[k]) st = ruling_points(D, k, &rc[k], &dense[k]);
+    if (D->designed[k]) st = ruling_points(D, k, &rc[k], 17, &dense[k]);
   free(rc[0].v);
   free(rc[1].v);
   return st;
@@ -1283,29 +1275,34 @@ static int sheet_moves(const design *D, int k)
  * their number into *added.  The points: the dense set on the volume state's tile, and where the
  * sheet moves with t every state's own energy points (h(x, y) is read there too: a polynomial
  * bounded on one state's tile went below 0 on another's, which the engine refused) */
+static cf_status add_violators_of(run *R, int k, const pts *T, size_t *added)
+{
+  design *D = &R->D;
+  pts *C = &D->C[k];
+  for (size_t pnt = 0; pnt < T->np; pnt++) {
+    const double *phi = T->phi + pnt * (size_t)D->nb;
+    double h = hval(phi, R->x + D->off[k], D->nb);
+    if (h >= D->h_min - 1e-12 * D->h_max && h <= D->h_max * (1 + 1e-12)) continue;
+    double *np2 = realloc(C->phi, (C->np + 1) * (size_t)D->nb * sizeof *np2);
+    if (!np2) return CF_ENOMEM;
+    C->phi = np2;
+    memcpy(C->phi + C->np * (size_t)D->nb, phi, sizeof(double) * (size_t)D->nb);
+    C->np++;
+    (*added)++;
+  }
+  return CF_OK;
+}
+
 static cf_status add_violators(run *R, const pts dense[2], size_t *added)
 {
   design *D = &R->D;
-  for (int k = 0; k < 2; k++) {
+  cf_status st = CF_OK;
+  for (int k = 0; k < 2 && st == CF_OK; k++) {
     if (!D->designed[k]) continue;
-    pts *C = &D->C[k];
-    int nsets = D->B ? 1 + D->ns : 1;
-    for (int set = 0; set < nsets; set++) {
-    const pts *T = set == 0 ? &dense[k] : &D->B[set - 1][k];
-    for (size_t pnt = 0; pnt < T->np; pnt++) {
-      const double *phi = T->phi + pnt * (size_t)D->nb;
-      double h = hval(phi, R->x + D->off[k], D->nb);
-      if (h >= D->h_min - 1e-12 * D->h_max && h <= D->h_max * (1 + 1e-12)) continue;
-      double *np2 = realloc(C->phi, (C->np + 1) * (size_t)D->nb * sizeof *np2);
-      if (!np2) return CF_ENOMEM;
-      C->phi = np2;
-      memcpy(C->phi + C->np * (size_t)D->nb, phi, sizeof(double) * (size_t)D->nb);
-      C->np++;
-      (*added)++;
-    }
-    }
+    st = add_violators_of(R, k, &dense[k], added);
+    for (int j = 0; D->B && j < D->ns && st == CF_OK; j++) st = add_violators_of(R, k, &D->B[j][k], added);
   }
-  return CF_OK;
+  return st;
 }
 
 /* NLopt from the start in R->x, the optimum back into it: in rounds for the sheet model (at most
@@ -1554,7 +1551,8 @@ static void goal_values(run *R, const double (*Ea)[3], const double (*Em)[3], co
   targets_from(o, D, Ea, r->target_after);
   targets_from(o, D, Em, r->target_model);
   r->goal_before = goal_from(o, D, Eb, r->target_before, &w0);
-  r->goal_after = goal_from(o, D, Ea, r->target_after, &w1);
+  w1 = 0; /* (the branch goal's margin: its competitor of the least too, which judge_goal names) */
+  r->goal_after = o->goal == CF_GOAL_BRANCH ? branch_margin(o, D, Ea, &R->ob_least) : goal_from(o, D, Ea, r->target_after, &w1);
   (void)goal_from(o, D, Em, r->target_model, &wm);
   r->worst_residual = w1;
   /* a state the engine could not fold: no goal after (null in design.json), never one of the
@@ -1571,16 +1569,8 @@ static cf_status judge_goal(const run *R)
   const cf_design_opts *o = D->o;
   cf_design *r = R->r;
   if (o->goal == CF_GOAL_BRANCH && !(o->difference ? r->goal_after > 0 : r->goal_after > 1)) {
-    /* the competitor of the least margin after the design (the first of equals) */
-    int worst = 0;
-    double m = INFINITY;
-    for (int i = 0; i < D->npair; i++) {
-      double ET = r->states[D->jt[i / D->nob]].after[2], EO = r->states[D->jo[i]].after[2];
-      double v = o->difference ? EO - ET : EO / ET;
-      if (v < m) m = v, worst = i % D->nob;
-    }
     snprintf(r->why, sizeof r->why, "the target branch %s is not cheaper than branch %s along the path: the best margin is %.9g (%s), "
-             "expected %s", branch_name(R->tb), branch_name(R->ob[worst]), r->goal_after, o->difference ? "E_other - E_target" : "E_other/E_target",
+             "expected %s", branch_name(R->tb), branch_name(R->ob[R->ob_least]), r->goal_after, o->difference ? "E_other - E_target" : "E_other/E_target",
              o->difference ? "> 0" : "> 1");
     return CF_EDESIGN;
   }
@@ -1744,7 +1734,7 @@ static cf_status pieces_report(run *R, const cf_pieces *m, double *h, cf_status 
   for (int j = 0; j < R->nss && r->verified; j++)
     for (int a = 0; a < 3; a++) {
       Eb[j][a] = r->states[j].before[a], Ea[j][a] = (double)NAN;
-      Em[j][a] = r->states[j].model[a] = state_energy(D, j, a, R->x, NULL, 0);
+      Em[j][a] = r->states[j].model[a] = state_energy(D, j, a, R->x, NULL, 0); /* (once: the loop below reads it) */
       r->states[j].after[a] = (double)NAN;
     }
   for (int j = 0; j < R->nss && r->verified; j++) {
@@ -1760,8 +1750,7 @@ static cf_status pieces_report(run *R, const cf_pieces *m, double *h, cf_status 
     for (int a = 0; a < 3; a++) {
       rs->after[a] = 0;
       for (int k = 0; k < D->K; k++) rs->after[a] += E[a][k];
-      rs->model[a] = state_energy(D, j, a, R->x, NULL, 0);
-      Ea[j][a] = rs->after[a], Em[j][a] = rs->model[a], Eb[j][a] = rs->before[a];
+      Ea[j][a] = rs->after[a];
     }
     compare_state(r, rs);
   }

@@ -170,7 +170,6 @@ typedef struct {
   char *setfile_buf[MAX_SET_FILES]; /* every --set-file's text: its overrides point into it */
   int nsetfiles;
   int fixed, has_t0, frames, has_start_t, quasistatic;
-  const char *searched; /* path: the first option given that shapes a searched path (not --fixed's) */
   const char *given[64]; /* the options given but --set, --set-file (at most 64): what a mode does not read is refused */
   int ngiven;
   double t0, start_t;
@@ -326,20 +325,6 @@ static int parse_design_option(int argc, char **argv, int *ip, args *a, const ch
   return -1;
 }
 
-/* the path options of a searched path (optimised, quasi-static, over keys): --fixed evaluates the
- * file's own motion and reads none of them */
-static int searched_path_option(const char *o)
-{
-  static const char *const opts[] = {"--objective", "--images", "--modes-kappa", "--modes-tau", "--samples", "--algorithm",
-                                     "--local-algorithm", "--maxeval", "--seed", "--margin-rulings", "--margin-kappa",
-                                     "--gap-self", "--gap-tiles", "--max-fold-angle", "--kappa-range", "--tau-range",
-                                     "--reference", "--quasistatic", "--progress", "--start-t", "--key", "--grid", "--scale",
-                                     "--recheck"};
-  for (size_t k = 0; k < sizeof opts / sizeof *opts; k++)
-    if (strcmp(o, opts[k]) == 0) return 1;
-  return 0;
-}
-
 /* the first of the options in list that was given, else NULL */
 static const char *given_any(const args *a, const char *const *list, size_t n)
 {
@@ -349,13 +334,18 @@ static const char *given_any(const args *a, const char *const *list, size_t n)
   return NULL;
 }
 #define GIVEN_ANY(a_, ...) given_any((a_), (const char *const[]){__VA_ARGS__}, sizeof((const char *const[]){__VA_ARGS__}) / sizeof(const char *))
+/* the options only a crease's searched path reads (optimised or quasi-static): --fixed and a path
+ * over keys read none of them */
+#define CREASE_PATH_OPTIONS                                                                                            \
+  "--images", "--modes-kappa", "--modes-tau", "--samples", "--algorithm", "--local-algorithm", "--maxeval", "--seed", \
+      "--margin-rulings", "--margin-kappa", "--gap-self", "--gap-tiles", "--max-fold-angle", "--kappa-range",        \
+      "--tau-range", "--reference", "--quasistatic", "--progress", "--start-t"
 
 static int parse_args(int argc, char **argv, args *a, const char *usage)
 {
   for (int i = 2; i < argc; i++) {
     const char *o = argv[i];
     int more = i + 1 < argc;
-    if (!a->searched && strcmp(a->cmd, "path") == 0 && searched_path_option(o)) a->searched = o;
     /* (the overrides are not a mode's options and may be many: not kept; any other beyond 64 is
      * refused, so that no mode's refusal misses one) */
     if (strncmp(o, "--", 2) == 0 && strcmp(o, "--set") != 0 && strcmp(o, "--set-file") != 0) {
@@ -1059,14 +1049,15 @@ static int cmd_path(args *a, cf_problem *p)
   cf_diag d;
   cf_status st;
   memset(&d, 0, sizeof d);
-  if (a->fixed && a->searched) /* (an option --fixed would not read: refused, never ignored) */
+  const char *x;
+  /* (an option --fixed would not read: refused, never ignored) */
+  if (a->fixed && (x = GIVEN_ANY(a, CREASE_PATH_OPTIONS, "--objective", "--key", "--grid", "--scale", "--recheck")))
     return usage_error(usage_path, "--fixed evaluates the file's own motion kappa(s,t), tau(s,t): %s shapes a searched "
                        "path and is not read there; expected --fixed with --t0, --t, --set, --frames only, or no "
-                       "--fixed", a->searched);
+                       "--fixed", x);
   if (!a->fixed && a->has_t0)
     return usage_error(usage_path, "--t0 is the start of --fixed's motion%s; expected --fixed, or --start-t for a "
                        "searched path's start", "");
-  const char *x;
   /* the options of a path over keys (structures and vertices) */
   if ((x = GIVEN_ANY(a, "--key", "--grid", "--scale")))
     return usage_error(usage_path, "%s is an option of a path over keys (structures and vertices); a crease's path runs "
@@ -1492,10 +1483,7 @@ static int cmd_kpath(const args *a, cf_problem *p)
   if (a->nkey == 0)
     return usage_error(usage_path, "a path of a %s runs over its numeric keys: give --key KEY=FROM:TO (one to six)%s",
                        p->vertex ? "vertex" : "structure", "");
-  const char *x = GIVEN_ANY(a, "--images", "--modes-kappa", "--modes-tau", "--samples", "--algorithm", "--local-algorithm",
-                            "--maxeval", "--seed", "--margin-rulings", "--margin-kappa", "--gap-self", "--gap-tiles",
-                            "--max-fold-angle", "--kappa-range", "--tau-range", "--reference", "--quasistatic", "--progress",
-                            "--start-t", "--fixed", "--t0");
+  const char *x = GIVEN_ANY(a, CREASE_PATH_OPTIONS, "--fixed", "--t0");
   if (x)
     return usage_error(usage_path, "%s is an option of a crease's path and is not read by a path over keys (a %s); "
                        "expected --key, --grid, --recheck, --scale, --objective, --frames", x,

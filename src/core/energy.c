@@ -1370,6 +1370,17 @@ static cf_status plan_energy(cf_plan *pl, double t, cf_energy *e)
   }
   e->margin_kappa = pl->margin_kappa;
   e->margin_kappa_max = pl->margin_kappa_max;
+  if (st == CF_OK) {
+    for (int side = 0; side < 2; side++) /* a sheet thickness: its ruling means' error estimate */
+      if (p->tile[side].hx && !pl->rec) e->tile[side].abserr += pl->hx_err * e->tile[side].energy;
+    /* an energy beyond doubles (a modulus near 1e308, say): a status, as every failure, never an
+     * inf or NaN result */
+    if (!isfinite(e->tile[0].energy + e->tile[1].energy) || !isfinite(e->tile[0].abserr + e->tile[1].abserr)) {
+      st = CF_ENONFINITE;
+      pl->fail_side = isfinite(e->tile[0].energy) && isfinite(e->tile[0].abserr) ? CF_RIGHT : CF_LEFT;
+      pl->fail_s = c->s1;
+    }
+  }
   if (st != CF_OK) {
     e->status = st;
     e->fail_side = pl->fail_side;
@@ -1377,21 +1388,8 @@ static cf_status plan_energy(cf_plan *pl, double t, cf_energy *e)
     for (int side = 0; side < 2; side++) e->tile[side].energy = e->tile[side].abserr = 0; /* never half-valid */
     return st;
   }
-  for (int side = 0; side < 2; side++) /* a sheet thickness: its ruling means' error estimate */
-    if (p->tile[side].hx && !pl->rec) e->tile[side].abserr += pl->hx_err * e->tile[side].energy;
   e->total = e->tile[0].energy + e->tile[1].energy;
   e->abserr = e->tile[0].abserr + e->tile[1].abserr;
-  /* an energy beyond doubles (a modulus near 1e308, say): a status, never an inf or NaN result */
-  if (!isfinite(e->total) || !isfinite(e->abserr)) {
-    int bad = isfinite(e->tile[0].energy) && isfinite(e->tile[0].abserr) ? 1 : 0;
-    memset(e->tile, 0, sizeof e->tile);
-    for (int side = 0; side < 2; side++) e->tile[side].side = (cf_side)side, e->tile[side].surface = cf_side_surface(p->branch, (cf_side)side);
-    e->total = e->abserr = 0;
-    e->status = CF_ENONFINITE;
-    e->fail_side = (cf_side)bad;
-    e->fail_s = c->s1;
-    return CF_ENONFINITE;
-  }
   e->status = CF_OK;
   return CF_OK;
 }

@@ -54,7 +54,7 @@ cf_status cf_embed_open(const char *file, const char *text, size_t len, const ch
     free(h);
     /* the CLI's exit code of a problem that does not load: 2, whatever the cause (a missing or
      * unreadable file, CF_EIO, was 1 here), but for memory */
-    return st == CF_ENOMEM ? st : st == CF_EIO ? CF_EINVAL : st;
+    return st == CF_EIO ? CF_EINVAL : st;
   }
   *out = h;
   return CF_OK;

@@ -11,22 +11,18 @@
 
 
 /* ---------------------------------------------------------------- outputs */
-static void jnum(FILE *f, double v)
-{
-  char b[32];
-  if (!isfinite(v)) {
-    fputs("null", f);
-    return;
-  }
-  cf_fmt17(v, b);
-  fputs(b, f);
-}
-
 /* a number into b as JSON has it: %.17g (cf_fmt17), or null when it is not finite */
 static void jn(char b[32], double v)
 {
   if (isfinite(v)) cf_fmt17(v, b);
   else strcpy(b, "null");
+}
+
+static void jnum(FILE *f, double v)
+{
+  char b[32];
+  jn(b, v);
+  fputs(b, f);
 }
 
 /* ,\n  "key": number */

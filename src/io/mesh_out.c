@@ -112,6 +112,14 @@ static int tri_degenerate(const cf_mesh *m, size_t t)
   return !(area2 > 1e-24 * scale) || scale == 0;
 }
 
+/* triangle t is a face of the FOLD file: its corners three points after merging (newid), with an
+ * area (fold_json writes it; its edges are the file's) */
+static int fold_face(const cf_mesh *m, const int *newid, size_t t)
+{
+  int a = newid[m->tri[3 * t]], b = newid[m->tri[3 * t + 1]], c = newid[m->tri[3 * t + 2]];
+  return !(a == b || b == c || a == c || tri_degenerate(m, t));
+}
+
 /* VTK PolyData.  At a crease each tile has its own copy of the crease vertices
  * (cf_mesh_split_tiles: the same positions bit for bit, each with its tile's normal, curvature,
  * energy density and thickness), so that a renderer's shading and colours are each tile's up to
@@ -298,7 +306,7 @@ static void fold_json(cf_buf *o, const cf_mesh *m, int nu, const int *rep, const
   int first = 1;
   for (size_t t = 0; t < m->nt; t++) {
     int a = newid[m->tri[3 * t]], b = newid[m->tri[3 * t + 1]], c = newid[m->tri[3 * t + 2]];
-    if (a == b || b == c || a == c || tri_degenerate(m, t)) continue;
+    if (!fold_face(m, newid, t)) continue;
     const double *pa = &m->x[2 * rep[a]], *pb = &m->x[2 * rep[b]], *pc = &m->x[2 * rep[c]];
     double ar = (pb[0] - pa[0]) * (pc[1] - pa[1]) - (pb[1] - pa[1]) * (pc[0] - pa[0]);
     if (ar < 0) {
@@ -475,8 +483,7 @@ static cf_status write_fold_generic(const cf_mesh *m, const char *path, double s
     /* the faces' edges only: a triangle fold_json leaves out (merged corners, no area) adds none
      * (its edges made a boundary edge of the helical cell count twice, F instead of B, and left out
      * of the cutting pattern; its zero normal made a crease U at angle 0; found by a red-team helper) */
-    int ta = newid[m->tri[3 * t]], tb = newid[m->tri[3 * t + 1]], tc = newid[m->tri[3 * t + 2]];
-    if (ta == tb || tb == tc || ta == tc || tri_degenerate(m, t)) continue;
+    if (!fold_face(m, newid, t)) continue;
     for (int e = 0; e < 3; e++) {
       int a = newid[m->tri[3 * t + e]], b = newid[m->tri[3 * t + (e + 1) % 3]];
       E[ne].a = a < b ? a : b, E[ne].b = a < b ? b : a, E[ne].t0 = (int)t, E[ne].t1 = -1, E[ne].count = 1;

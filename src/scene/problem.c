@@ -176,6 +176,32 @@ nomem:
  * a document of any depth first: 10^5 levels took most of a minute), and a second document is
  * refused instead of being ignored.  0 when the text passes; malformed text is reported here, with
  * its position. */
+/* libyaml's error in parser (of text) as the problem's error, at its line and column */
+static cf_status yaml_fail(ctx *c, const yaml_parser_t *parser, const char *text, size_t len)
+{
+  if (parser->error == YAML_MEMORY_ERROR) return CF_ENOMEM;
+  int line = (int)parser->problem_mark.line + 1, col = (int)parser->problem_mark.column + 1;
+  if (parser->error == YAML_READER_ERROR) {
+    /* the line and column of the byte offset, as libyaml counts them: characters (not a UTF-8
+     * continuation byte), a break at \n and at a \r not before \n, no BOM; in UTF-16 no
+     * position (line 0: the message names the file only) */
+    size_t off = parser->problem_offset, i = 0;
+    line = 1, col = 1;
+    if (parser->encoding != YAML_UTF8_ENCODING && parser->encoding != YAML_ANY_ENCODING) line = 0;
+    if (len >= 3 && (unsigned char)text[0] == 0xEF && (unsigned char)text[1] == 0xBB && (unsigned char)text[2] == 0xBF)
+      i = 3;
+    for (; line > 0 && i < off && i < len; i++) {
+      unsigned char b = (unsigned char)text[i];
+      if (b == '\n' || (b == '\r' && !(i + 1 < len && text[i + 1] == '\n'))) line++, col = 1;
+      else if (b != '\r' && (b & 0xC0) != 0x80) col++;
+    }
+  }
+  node where = {.line = line, .col = col};
+  return fail(c, &where, NULL, CF_EINVAL, "malformed YAML: %s%s%s; expected a YAML mapping",
+              parser->problem ? parser->problem : "syntax error", parser->context ? " " : "",
+              parser->context ? parser->context : "");
+}
+
 static int prescan(ctx *c, const char *text, size_t len, cf_status *st)
 {
   yaml_parser_t parser;
@@ -192,31 +218,7 @@ static int prescan(ctx *c, const char *text, size_t len, cf_status *st)
       /* malformed: said here, where it is (the loader reads the first document only, so text
        * after its end -- "x" + 3, a stray "]]]" after "..." -- went unread, found by a red-team
        * helper).  A reader error (bytes that are not UTF-8) has its offset only */
-      if (parser.error == YAML_MEMORY_ERROR) {
-        *st = CF_ENOMEM;
-        rc = -1;
-        break;
-      }
-      int line = (int)parser.problem_mark.line + 1, col = (int)parser.problem_mark.column + 1;
-      if (parser.error == YAML_READER_ERROR) {
-        /* the line and column of the byte offset, as libyaml counts them: characters (not a UTF-8
-         * continuation byte), a break at \n and at a \r not before \n, no BOM; in UTF-16 no
-         * position (line 0: the message names the file only) */
-        size_t off = parser.problem_offset, i = 0;
-        line = 1, col = 1;
-        if (parser.encoding != YAML_UTF8_ENCODING && parser.encoding != YAML_ANY_ENCODING) line = 0;
-        if (len >= 3 && (unsigned char)text[0] == 0xEF && (unsigned char)text[1] == 0xBB && (unsigned char)text[2] == 0xBF)
-          i = 3;
-        for (; line > 0 && i < off && i < len; i++) {
-          unsigned char b = (unsigned char)text[i];
-          if (b == '\n' || (b == '\r' && !(i + 1 < len && text[i + 1] == '\n'))) line++, col = 1;
-          else if (b != '\r' && (b & 0xC0) != 0x80) col++;
-        }
-      }
-      node where = {.line = line, .col = col};
-      *st = fail(c, &where, NULL, CF_EINVAL, "malformed YAML: %s%s%s; expected a YAML mapping",
-                 parser.problem ? parser.problem : "syntax error", parser.context ? " " : "",
-                 parser.context ? parser.context : "");
+      *st = yaml_fail(c, &parser, text, len);
       rc = -1;
       break;
     }
@@ -257,10 +259,7 @@ static node *parse_yaml(ctx *c, const char *text, size_t len, cf_status *st)
   yaml_parser_set_input_string(&parser, (const unsigned char *)text, len);
   node *root = NULL;
   if (!yaml_parser_load(&parser, &doc)) {
-    node where = {.line = (int)parser.problem_mark.line + 1, .col = (int)parser.problem_mark.column + 1};
-    *st = fail(c, &where, NULL, CF_EINVAL, "malformed YAML: %s%s%s; expected a YAML mapping",
-               parser.problem ? parser.problem : "syntax error", parser.context ? " " : "",
-               parser.context ? parser.context : "");
+    *st = yaml_fail(c, &parser, text, len);
     yaml_parser_delete(&parser);
     return NULL;
   }
