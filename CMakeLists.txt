@@ -20,6 +20,10 @@ find_package(NLopt 2.7 CONFIG REQUIRED)
 pkg_check_modules(YAML REQUIRED IMPORTED_TARGET yaml-0.1)
 find_package(ZLIB REQUIRED) # CRC-32 of scan chunks, compressed binary VTK (src/base/zip.c)
 pkg_check_modules(NETCDF REQUIRED IMPORTED_TARGET netcdf) # scan.nc (src/io/netcdf_out.c)
+# NetCDF-4's own HDF5 (Debian: the serial one), asked where scan.nc's variables lie (src/io/netcdf_out.c)
+pkg_search_module(HDF5 REQUIRED IMPORTED_TARGET hdf5-serial hdf5)
+# the text of the scan's heat maps, drawn in process (src/io/raster.c)
+pkg_check_modules(FREETYPE REQUIRED IMPORTED_TARGET freetype2)
 find_package(Threads REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS C)
 find_package(MPI COMPONENTS C) # optional: curvefold scan across processes
@@ -55,7 +59,7 @@ set(CF_SRC_scene src/scene/problem.c src/scene/param.c src/scene/scene.c)
 set(CF_SRC_solve src/solve/nlopt.c src/solve/grid.c src/solve/roadmap.c)
 set(CF_SRC_app   src/app/scan.c src/app/path.c src/app/kpath.c src/app/design.c src/app/design_opts.c src/app/tdesign.c)
 set(CF_SRC_io    src/io/text.c src/io/plot.c src/io/mesh_out.c src/io/scan_out.c src/io/path_out.c src/io/design_out.c
-                 src/io/energy_out.c src/io/netcdf_out.c)
+                 src/io/energy_out.c src/io/netcdf_out.c src/io/raster.c)
 set(CF_SRC_embed src/embed/embed.c)
 set(CF_SOURCES)
 foreach(l ${CF_LAYERS})
@@ -68,14 +72,14 @@ add_library(curvefold_objects OBJECT ${CF_SOURCES})
 set_target_properties(curvefold_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(curvefold_objects PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> PRIVATE src)
 target_compile_definitions(curvefold_objects PRIVATE CF_VERSION_STRING="${PROJECT_VERSION}")
-set(CF_DEPS GSL::gsl SUNDIALS::cvodes_shared NLopt::nlopt PkgConfig::YAML PkgConfig::NETCDF ZLIB::ZLIB Threads::Threads OpenMP::OpenMP_C)
+set(CF_DEPS GSL::gsl SUNDIALS::cvodes_shared NLopt::nlopt PkgConfig::YAML PkgConfig::NETCDF PkgConfig::HDF5 PkgConfig::FREETYPE ZLIB::ZLIB Threads::Threads OpenMP::OpenMP_C)
 target_link_libraries(curvefold_objects PRIVATE ${CF_DEPS})
 # The validation's loops (the structure check's chords, the flat-overlap and crossing tests: issue
 # #21) at -O3 in the optimized builds: RelWithDebInfo's -O2 ran them 15-20% slower (docs/SPEED.md).
 # The same results: no fast-math (IEEE operations, which the vectorizer does not reorder) and no
 # contraction (-ffp-contract=off above).  Not in the sanitizer and fuzzer builds (their -O1).
 if(NOT CF_SANITIZE AND NOT CF_FUZZ)
-  set_source_files_properties(src/core/collide.c src/orbit/structure.c PROPERTIES
+  set_source_files_properties(src/core/collide.c src/orbit/structure.c src/io/raster.c src/io/scan_out.c PROPERTIES
                               COMPILE_OPTIONS "$<$<CONFIG:Release,RelWithDebInfo>:-O3>")
 endif()
 

@@ -4,8 +4,8 @@
 # Other targets: setup build install python bench accuracy buckling gallery check-sanitize check-valgrind check-release fuzz clean
 
 PACKAGES := cmake make pkg-config gcc libc6-dev libgsl-dev libsundials-dev libmatheval-dev \
-            libyaml-dev zlib1g-dev libnlopt-dev libnetcdf-dev gnuplot-nox valgrind clang libclang-rt-14-dev \
-            libopenmpi-dev openmpi-bin libomp-dev bc python3 python3-numpy python3-pytest python3-vtk9 python3-xarray python3-netcdf4 python3-jsonschema python3-matplotlib nodejs
+            libyaml-dev zlib1g-dev libnlopt-dev libnetcdf-dev libhdf5-dev libfreetype-dev fonts-dejavu-core gnuplot-nox valgrind clang libclang-rt-14-dev \
+            libopenmpi-dev openmpi-bin libomp-dev bc python3 python3-numpy python3-pytest python3-vtk9 python3-xarray python3-netcdf4 python3-jsonschema python3-matplotlib python3-pil nodejs
 BUILD    ?= build
 JOBS     ?= 2
 OUT      ?= out
@@ -124,7 +124,7 @@ check: build
 
 bench: build
 	$(BUILD)/bench/bench_energy
-	$(BUILD)/bench/bench_scan problems
+	$(BUILD)/bench/bench_scan problems $(BUILD)/curvefold
 	PYTHONPATH=python CURVEFOLD_LIB=$(BUILD)/libcurvefold.so.0 /usr/bin/python3 bench/bench_python.py problems
 	$(BUILD)/bench/bench_path
 	$(BUILD)/bench/bench_obstacles 801 problems

@@ -26,6 +26,16 @@ $RUN "$CF" scan "$W" --x crease.folded.tau=-0.4:0.4:5 --y t=0.5:1:3 --out "$T/w"
 ok "[ -s $T/w/scan.csv ] && [ -s $T/w/scan.json ] && [ -s $T/w/scan.nc ]" "a 2-D scan writes scan.nc, scan.csv and scan.json"
 ok "[ ! -e $T/w/chunks ]" "a finished scan removes its chunks"
 ok "[ -s $T/w/total.png ] && [ -s $T/w/left.png ] && [ -s $T/w/right.png ]" "a 2-D scan draws total, left and right maps"
+# the maps as Pillow reads them: whole PNGs, each cell in its colour, the colour bar, the text;
+# one scan without causes (wavy: no symmetry, a flipped axis shows), one with (the annulus)
+$PY "$(dirname "$0")/check_maps.py" "$T/w" > "$T/maps.log" 2>&1; rc=$?
+ok "[ $rc -eq 0 ]" "the wavy scan's maps: cells in their colours, colour bar, title and labels ($(tail -c 400 "$T/maps.log"))"
+$RUN "$CF" scan "$A" --x crease.folded.kappa=1:2:120 --y crease.folded.tau=-1:1:90 --out "$T/amap" --quiet > /dev/null
+$PY "$(dirname "$0")/check_maps.py" "$T/amap" > "$T/maps.log" 2>&1; rc=$?
+ok "[ $rc -eq 0 ]" "the annulus maps: feasible cells in the palette, the causes in their greys ($(tail -c 400 "$T/maps.log"))"
+# no font: the scan succeeds with a warning and without maps (none half-written, no temporary)
+out=$(CURVEFOLD_FONT=/nonexistent/font.ttf $RUN "$CF" scan "$W" --x crease.folded.tau=-0.4:0.4:5 --y t=0.5:1:3 --out "$T/nofont" --quiet 2>&1); rc=$?
+ok "[ $rc -eq 0 ] && printf '%s' \"\$out\" | grep -q 'warning: no pictures' && [ -s $T/nofont/scan.nc ] && [ -z \"\$(ls $T/nofont | grep -E 'png|tmp')\" ]" "without its font a scan warns and draws no maps ($rc: $out)"
 rows=$(tail -n +2 "$T/w/scan.csv" | awk 'NR % 4 == 1')
 n=0
 while IFS=, read -r tau t status el er et rest; do

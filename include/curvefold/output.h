@@ -37,15 +37,27 @@ cf_status cf_write_scan_csv(const cf_scan *r, const char *path, int threads);
  * failure, why (when not NULL) says NetCDF's reason. */
 cf_status cf_write_scan_nc(const cf_scan *r, const char *problem, const char *problem_text, const char *const *sets,
                            size_t nsets, double t, const char *path, char *why, size_t wl);
-/* Pictures of a scan through gnuplot: 1 axis: DIR/scan.png (energies against the axis, the
- * infeasible points marked by cause); 2 axes: DIR/total.png, left.png, right.png (heat maps
- * with contour lines and a colour bar, the infeasible region masked and labelled by cause).
- * More axes: no pictures (CF_OK).  CF_EIO when gnuplot fails. */
+/* The same in steps, for a scan whose points stream in (curvefold scan writes them as the chunks
+ * are computed): begin needs r's axes and npoints only, and writes the file's definitions to a
+ * temporary next to path; put writes the points [first, first + count) in cf_scan's layout (from
+ * any thread, each range once); end(ok) fsyncs and renames it to path, end(0) removes it.  The
+ * file is the one cf_write_scan_nc writes of the same values, byte for byte. */
+typedef struct cf_scan_nc cf_scan_nc;
+cf_status cf_scan_nc_begin(const cf_scan *r, const char *problem, const char *problem_text, const char *const *sets,
+                           size_t nsets, double t, const char *path, cf_scan_nc **out, char *why, size_t wl);
+cf_status cf_scan_nc_put(cf_scan_nc *s, long first, long count, const int *status, const double *E,
+                         const double *abserr, const double *margin, const double *fail_s);
+cf_status cf_scan_nc_end(cf_scan_nc *s, int ok, char *why, size_t wl);
+/* Pictures of a scan: 1 axis: DIR/scan.png through gnuplot (energies against the axis, the
+ * infeasible points marked by cause); 2 axes: DIR/total.png, left.png, right.png, drawn in process
+ * (heat maps with contour lines and a colour bar, the infeasible region masked and labelled by
+ * cause; the text in DejaVu Sans, the font file CURVEFOLD_FONT when set).  More axes: no pictures
+ * (CF_OK).  CF_EIO when gnuplot fails or no font is found (then no map is kept). */
 cf_status cf_plot_scan(const cf_scan *r, const char *dir, const char *title);
 /* The same in two steps, so that the pictures are drawn while the caller writes the other files:
- * start writes gnuplot's inputs and starts it (*job NULL for more than 2 axes), finish waits for
- * it and keeps the whole pictures (its status is cf_plot_scan's).  Every started job must be
- * finished; r may be freed in between. */
+ * start starts the drawing (gnuplot, or a thread for the maps; *job NULL for more than 2 axes),
+ * finish waits for it and keeps the whole pictures (its status is cf_plot_scan's).  Every started
+ * job must be finished, and r must stay as it is until then (the maps are drawn from it). */
 typedef struct cf_plot_job cf_plot_job;
 cf_status cf_plot_scan_start(const cf_scan *r, const char *dir, const char *title, cf_plot_job **job);
 cf_status cf_plot_scan_finish(cf_plot_job *job);

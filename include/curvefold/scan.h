@@ -31,6 +31,16 @@ typedef struct {
   /* called from one thread now and then with the points done so far by this process */
   void (*progress)(void *data, long done, long total);
   void *progress_data;
+  /* A copy of the points as they come, for a host that writes its files while the scan runs (NULL:
+   * none; curvefold scan streams scan.nc so).  sink_begin: once, when this process's chunks are
+   * known and the folder is cleared of an earlier scan's results, before any point; sink_put: each
+   * of this process's chunks, its points [first, first + count) in cf_scan's layout, from the
+   * thread that computed it (so from several at once), or, on resume, for a chunk kept.  A
+   * nonzero return fails the scan (CF_EIO; d says that the sink failed). */
+  int (*sink_begin)(void *data);
+  int (*sink_put)(void *data, long first, long count, const int *status, const double *E, const double *abserr,
+                  const double *margin, const double *fail_s);
+  void *sink_data;
 } cf_scan_opts;
 void cf_scan_opts_default(cf_scan_opts *o);
 
@@ -64,6 +74,12 @@ cf_status cf_scan_collect(size_t naxes, const cf_axis *axes, const cf_scan_opts 
  * written, unless the user keeps them (curvefold scan --keep-chunks). */
 void cf_scan_remove_chunks(size_t naxes, const cf_axis *axes, const cf_scan_opts *o, const char *dir);
 void cf_scan_clear(cf_scan *r);
+/* r's arrays for the grid of the axes (uninitialised; CF_ENOMEM, r cleared, when they cannot be had),
+ * and the points [first, first + count) copied into them with their axis values (what
+ * cf_scan_collect does per chunk; a sink_put may call it from several threads, for distinct ranges) */
+cf_status cf_scan_alloc(size_t naxes, const cf_axis *axes, cf_scan *r);
+void cf_scan_put(cf_scan *r, long first, long count, const int *status, const double *E, const double *abserr,
+                 const double *margin, const double *fail_s);
 
 /* A scan's lock on its folder (DIR/.curvefold.lock, flock): a second scan into the same folder
  * gets CF_EINVAL with d saying so, at once.  Hold it from before cf_scan_run to after

@@ -5,6 +5,7 @@
  * chunks by index.  Every point is computed alone, from the same inputs, by the same code:
  * the results are the same bits for any number of threads and processes. */
 #define _POSIX_C_SOURCE 200809L
+#define _DEFAULT_SOURCE /* madvise */
 #include "app/app.h"
 
 #include <dirent.h>
@@ -14,8 +15,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 #include <sys/file.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
 #include <stdint.h>
 #include <unistd.h>
 #ifdef _OPENMP
@@ -255,11 +257,11 @@ void cf_scan_unlock(int fd)
 }
 
 /* what a killed run can leave, by exact name (never a user's file): the atomic writer's
- * NAME.tmpXXXXXX of scan.csv, scan.json, scan.nc and the chunks (in chunks/: chunk-NNNNNNN.bin.tmpXXXXXX), and
+ * NAME.tmpXXXXXX of scan.csv, scan.json, scan.nc, the maps and the chunks (in chunks/: chunk-NNNNNNN.bin.tmpXXXXXX), and
  * the pictures' .NAME.tmp */
 static int is_temporary(const char *name, int in_chunks)
 {
-  static const char *atomic[] = {"scan.csv.tmp", "scan.json.tmp", "scan.nc.tmp"};
+  static const char *atomic[] = {"scan.csv.tmp", "scan.json.tmp", "scan.nc.tmp", "total.png.tmp", "left.png.tmp", "right.png.tmp"};
   static const char *plot[] = {".scan.png.tmp",  ".total.png.tmp", ".left.png.tmp",     ".right.png.tmp",
                                ".plot-grid.tmp", ".plot-mask.tmp", ".plot-contours.tmp",
                                ".plot-contours-left.tmp", ".plot-contours-right.tmp", ".plot-contours-total.tmp",
@@ -443,7 +445,12 @@ cf_status cf_scan_run(const cf_problem *p, size_t naxes, const cf_axis *axes, co
   unsigned long long sig = fnv1a(o->signature ? o->signature : "");
   /* this process's chunks that still need computing */
   long *todo = malloc((size_t)(nchunks / o->size + 1) * sizeof *todo), ntodo = 0, done0 = 0;
-  if (!todo) return CF_ENOMEM;
+  long *kept = o->sink_put ? malloc((size_t)(nchunks / o->size + 1) * sizeof *kept) : NULL, nkept = 0;
+  if (!todo || (o->sink_put && !kept)) {
+    free(todo);
+    free(kept);
+    return CF_ENOMEM;
+  }
   char path[4200];
   for (long c = o->rank; c < nchunks; c += o->size) {
     long first = c * K, count = first + K <= N ? K : N - first;
@@ -462,6 +469,7 @@ cf_status cf_scan_run(const cf_problem *p, size_t naxes, const cf_axis *axes, co
     }
     if (ok < 0) {
       free(todo);
+      free(kept);
       char msg[5600];
       snprintf(msg, sizeof msg, "chunk %s of another scan or damaged: %s; expected the chunks of the interrupted scan "
                "(the same problem, overrides and axes): remove the chunk to recompute it, or run without --resume",
@@ -471,6 +479,7 @@ cf_status cf_scan_run(const cf_problem *p, size_t naxes, const cf_axis *axes, co
     }
     if (ok == 1) {
       done0 += count;
+      if (kept) kept[nkept++] = c;
       continue;
     }
     if (!o->resume) unlink(path); /* a new scan: an old chunk must never be mixed in */
@@ -478,6 +487,31 @@ cf_status cf_scan_run(const cf_problem *p, size_t naxes, const cf_axis *axes, co
   }
   /* the chunks passed (nothing was written yet): now the earlier results go */
   if (o->rank == 0) clear_stale(dir, o->size == 1);
+  /* the host's sink: begun, then given the chunks kept (read again: verified again) */
+  int sink_failed = o->sink_begin && o->sink_begin(o->sink_data) != 0;
+  for (long j = 0; j < nkept && !sink_failed; j++) {
+    long c = kept[j], first = c * K, count = first + K <= N ? K : N - first;
+    unsigned char *b;
+    char why[1024] = "";
+    chunk_path(dir, c, path, sizeof path);
+    if (chunk_read(path, sig, c, first, count, &b, why, sizeof why) != 1) {
+      free(todo);
+      free(kept);
+      char msg[5600];
+      snprintf(msg, sizeof msg, "chunk %s changed while the scan resumed: %s", path, why);
+      diag(d, dir, msg);
+      return CF_EIO;
+    }
+    chunk_cols cc = chunk_columns(b, count);
+    sink_failed = o->sink_put(o->sink_data, first, count, cc.status, cc.E, cc.abserr, cc.margin, cc.fail_s) != 0;
+    free(b);
+  }
+  free(kept);
+  if (sink_failed) {
+    free(todo);
+    diag(d, dir, "the scan's outputs cannot be written (the sink failed)");
+    return CF_EIO;
+  }
   long done = done0, mine = 0;
   for (long c = o->rank; c < nchunks; c += o->size) mine += (c * K + K <= N) ? K : N - c * K;
   cf_status result = CF_OK;
@@ -513,7 +547,14 @@ cf_status cf_scan_run(const cf_problem *p, size_t naxes, const cf_axis *axes, co
       char cpath[4200];
       chunk_path(dir, c, cpath, sizeof cpath);
       cf_status ws = cf_write_atomic_unsynced(cpath, (const char *)buf, n + CHUNK_FOOT);
-      if (ws != CF_OK) {
+      if (ws == CF_OK && o->sink_put &&
+          o->sink_put(o->sink_data, first, count, cc.status, cc.E, cc.abserr, cc.margin, cc.fail_s) != 0) {
+#ifdef _OPENMP
+#pragma omp atomic write
+#endif
+        sink_failed = 1;
+        ws = CF_EIO;
+      } else if (ws != CF_OK) {
 #ifdef _OPENMP
 #pragma omp critical(cf_scan_failed_chunk)
 #endif
@@ -536,7 +577,9 @@ cf_status cf_scan_run(const cf_problem *p, size_t naxes, const cf_axis *axes, co
   }
   if (o->progress) o->progress(o->progress_data, done, mine);
   free(todo);
-  if (result == CF_EIO) {
+  if (result == CF_EIO && sink_failed && !failed[0])
+    diag(d, dir, "the scan's outputs cannot be written (the sink failed)");
+  else if (result == CF_EIO) {
     char msg[4400];
     snprintf(msg, sizeof msg, "cannot write the chunk file %s (a full disk, or the name taken by a folder)",
              failed[0] ? failed : "(unknown)");
@@ -556,26 +599,79 @@ void cf_scan_clear(cf_scan *r)
   memset(r, 0, sizeof *r);
 }
 
-cf_status cf_scan_collect(size_t naxes, const cf_axis *axes, const cf_scan_opts *o, const char *dir,
-                          cf_scan *r, cf_diag *d)
+/* An array of a scan (free()d as any): from 4 MB on, in 2 MB pages where the kernel gives them
+ * (transparent huge pages on request): the first touch of a 10^6-point scan's 84 MB took 20000
+ * page faults, 8% of its CPU (docs/SPEED.md) */
+static void *scan_array(size_t bytes)
+{
+  size_t huge = (size_t)2 << 20;
+  void *p = NULL;
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  if (bytes >= 2 * huge && posix_memalign(&p, huge, bytes) == 0) {
+    madvise(p, bytes / huge * huge, MADV_HUGEPAGE); /* (a request: refused, small pages as before) */
+    return p;
+  }
+#endif
+  return malloc(bytes ? bytes : 1);
+}
+
+cf_status cf_scan_alloc(size_t naxes, const cf_axis *axes, cf_scan *r)
 {
   memset(r, 0, sizeof *r);
   if (naxes < 1 || naxes > CF_SCAN_MAX_AXES || !points_ok(naxes, axes)) return CF_EINVAL;
-  long N = total_points(naxes, axes), K = chunk_size(o, N), nchunks = (N + K - 1) / K;
-  unsigned long long sig = fnv1a(o->signature ? o->signature : "");
+  long N = total_points(naxes, axes);
   r->naxes = naxes;
   memcpy(r->axes, axes, naxes * sizeof *axes);
   r->npoints = N;
-  r->x = malloc((size_t)N * naxes * sizeof *r->x);
-  r->status = malloc((size_t)N * sizeof *r->status);
-  r->energy = malloc((size_t)N * 3 * sizeof *r->energy);
-  r->abserr = malloc((size_t)N * sizeof *r->abserr);
-  r->margin = malloc((size_t)N * 3 * sizeof *r->margin);
-  r->fail_s = malloc((size_t)N * sizeof *r->fail_s);
+  r->x = scan_array((size_t)N * naxes * sizeof *r->x);
+  r->status = scan_array((size_t)N * sizeof *r->status);
+  r->energy = scan_array((size_t)N * 3 * sizeof *r->energy);
+  r->abserr = scan_array((size_t)N * sizeof *r->abserr);
+  r->margin = scan_array((size_t)N * 3 * sizeof *r->margin);
+  r->fail_s = scan_array((size_t)N * sizeof *r->fail_s);
   if (!r->x || !r->status || !r->energy || !r->abserr || !r->margin || !r->fail_s) {
     cf_scan_clear(r);
     return CF_ENOMEM;
   }
+  return CF_OK;
+}
+
+void cf_scan_put(cf_scan *r, long first, long count, const int *status, const double *E, const double *abserr,
+                 const double *margin, const double *fail_s)
+{
+  memcpy(r->status + first, status, (size_t)count * sizeof *status);
+  memcpy(r->energy + 3 * first, E, 3 * (size_t)count * sizeof(double));
+  memcpy(r->abserr + first, abserr, (size_t)count * sizeof(double));
+  memcpy(r->margin + 3 * first, margin, 3 * (size_t)count * sizeof(double));
+  memcpy(r->fail_s + first, fail_s, (size_t)count * sizeof(double));
+  /* the axis values by counting the indices along (no division a point; cf_axis_value's values) */
+  size_t naxes = r->naxes;
+  long idx[CF_SCAN_MAX_AXES], rest = first;
+  double val[CF_SCAN_MAX_AXES];
+  for (size_t k = 0; k < naxes; k++) {
+    idx[k] = rest % r->axes[k].n, rest /= r->axes[k].n;
+    val[k] = cf_axis_value(&r->axes[k], idx[k]);
+  }
+  for (long i = first; i < first + count; i++) {
+    double *x = &r->x[(size_t)i * naxes];
+    for (size_t k = 0; k < naxes; k++) x[k] = val[k];
+    for (size_t k = 0; k < naxes; k++) { /* the next point: the first axis on, carried over */
+      if (++idx[k] < r->axes[k].n) {
+        val[k] = cf_axis_value(&r->axes[k], idx[k]);
+        break;
+      }
+      idx[k] = 0, val[k] = cf_axis_value(&r->axes[k], 0);
+    }
+  }
+}
+
+cf_status cf_scan_collect(size_t naxes, const cf_axis *axes, const cf_scan_opts *o, const char *dir,
+                          cf_scan *r, cf_diag *d)
+{
+  cf_status as = cf_scan_alloc(naxes, axes, r);
+  if (as != CF_OK) return as;
+  long N = r->npoints, K = chunk_size(o, N), nchunks = (N + K - 1) / K;
+  unsigned long long sig = fnv1a(o->signature ? o->signature : "");
   /* every chunk read, verified and copied in place (chunks are independent: in parallel); the
    * first bad chunk by index is the one reported, whatever the threads' order */
   long bad = nchunks;
@@ -603,18 +699,7 @@ cf_status cf_scan_collect(size_t naxes, const cf_axis *axes, const cf_scan_opts 
       continue;
     }
     chunk_cols cc = chunk_columns(b, count);
-    for (long i = 0; i < count; i++) r->status[first + i] = cc.status[i];
-    memcpy(r->energy + 3 * first, cc.E, 3 * (size_t)count * sizeof(double));
-    memcpy(r->abserr + first, cc.abserr, (size_t)count * sizeof(double));
-    memcpy(r->margin + 3 * first, cc.margin, 3 * (size_t)count * sizeof(double));
-    memcpy(r->fail_s + first, cc.fail_s, (size_t)count * sizeof(double));
-    for (long i = first; i < first + count; i++) {
-      long rest = i;
-      for (size_t k = 0; k < naxes; k++) {
-        r->x[(size_t)i * naxes + k] = cf_axis_value(&axes[k], rest % axes[k].n);
-        rest /= axes[k].n;
-      }
-    }
+    cf_scan_put(r, first, count, cc.status, cc.E, cc.abserr, cc.margin, cc.fail_s);
     free(b);
   }
   if (bad < nchunks) {

@@ -24,6 +24,8 @@ int cf_fmt17(double v, char *out);
 unsigned long cf_crc32_start(void);
 unsigned long cf_crc32(unsigned long crc, const void *data, size_t n);
 cf_status cf_deflate(const void *in, size_t n, unsigned char **out, size_t *outn);
+/* the same at a zlib level (1 fastest .. 9 smallest; cf_deflate's is 6) */
+cf_status cf_deflate_level(const void *in, size_t n, int level, unsigned char **out, size_t *outn);
 
 /* clock.c: seconds on the monotonic clock, for the timings reports print */
 double cf_now_s(void);

@@ -937,6 +937,40 @@ static void show_phase(const progress *pr, const char *what)
  * values (--csv writes it anyway) */
 #define CSV_DEFAULT_MAX 100000L
 
+/* One process's scan streams: its points go into r and scan.nc as each chunk is computed (or kept on
+ * resume), so no merge follows and scan.nc's writeback runs while the points are computed. */
+typedef struct {
+  const args *a;
+  cf_scan *r;
+  double t;
+  const char *text; /* the problem's text for scan.nc, or NULL */
+  cf_scan_nc *nc;
+  char why[300]; /* scan.nc's failure to begin */
+  int put_failed; /* a write into it failed */
+} scan_sink;
+
+static int sink_begin(void *data)
+{
+  scan_sink *k = data;
+  char path[4200];
+  snprintf(path, sizeof path, "%s/scan.nc", k->a->out);
+  return cf_scan_nc_begin(k->r, k->a->file, k->text, k->a->sets, k->a->nsets, k->t, path, &k->nc, k->why,
+                          sizeof k->why) != CF_OK;
+}
+
+static int sink_put(void *data, long first, long count, const int *status, const double *E, const double *abserr,
+                    const double *margin, const double *fail_s)
+{
+  scan_sink *k = data;
+  cf_scan_put(k->r, first, count, status, E, abserr, margin, fail_s);
+  if (cf_scan_nc_put(k->nc, first, count, status, E, abserr, margin, fail_s) == CF_OK) return 0;
+#ifdef _OPENMP
+#pragma omp atomic write
+#endif
+  k->put_failed = 1;
+  return 1;
+}
+
 /* the scan itself, its folder locked */
 static int scan_locked(const args *a, cf_problem *p, cf_axis *axes, const cf_scan_opts *o_in, int rank, int size,
                        progress *ppr)
@@ -944,20 +978,51 @@ static int scan_locked(const args *a, cf_problem *p, cf_axis *axes, const cf_sca
   cf_scan_opts o = *o_in;
   cf_diag d;
   memset(&d, 0, sizeof d);
+  /* the problem's text as parsed, when it is text (no NUL byte) and at most 1 MB: an attribute */
+  const char *text = a->text && a->textlen <= (1u << 20) && !memchr(a->text, 0, a->textlen) ? a->text : NULL;
+  cf_scan r;
+  memset(&r, 0, sizeof r);
+  scan_sink sk = {a, &r, p->t, text, NULL, "", 0};
+  int stream = size == 1;
+  if (stream) {
+    cf_status as = cf_scan_alloc(a->naxis, axes, &r);
+    if (as != CF_OK) {
+      fprintf(stderr, "curvefold: scan failed: %s: %s\n", a->out, cf_strerror(as));
+      return EXIT_INTERNAL;
+    }
+    o.sink_begin = sink_begin, o.sink_put = sink_put, o.sink_data = &sk;
+  }
+  char path[4200], why[300];
   cf_status st = cf_scan_run(p, a->naxis, axes, &o, a->out, &d);
   int code = st == CF_OK ? EXIT_OK : st == CF_EINVAL ? EXIT_USAGE : EXIT_INTERNAL;
+  if (st != CF_OK && stream) {
+    /* scan.nc's temporary goes; when it was scan.nc that could not be written, that is the error */
+    int ncfail = sk.why[0] || sk.put_failed;
+    why[0] = 0;
+    cf_scan_nc_end(sk.nc, ncfail, why, sizeof why); /* (with ok = 1 after a failed write: its reason, nothing renamed) */
+    if (ncfail) {
+      if (ppr->tty) fprintf(stderr, "\n");
+      fprintf(stderr, "curvefold: cannot write %s/scan.nc: %s\n", a->out, sk.why[0] ? sk.why : why[0] ? why : "(unknown)");
+      cf_scan_clear(&r);
+      return EXIT_INTERNAL;
+    }
+  }
   if (st != CF_OK) fprintf(stderr, "curvefold: scan failed: %s: %s\n", d.file[0] ? d.file : a->out, d.msg[0] ? d.msg : cf_strerror(st));
   code = cf_mpi_worst(code); /* every process has written its chunks */
-  if (code != EXIT_OK || rank != 0) return code;
-  cf_scan r;
-  show_phase(ppr, "merging the chunks");
-  st = cf_scan_collect(a->naxis, axes, &o, a->out, &r, &d);
-  if (st != CF_OK) {
-    if (ppr->tty) fprintf(stderr, "\n");
-    fprintf(stderr, "curvefold: %s: %s\n", d.file, d.msg);
-    return EXIT_INTERNAL;
+  if (code != EXIT_OK || rank != 0) {
+    cf_scan_clear(&r);
+    return code;
   }
-  char path[4200], files[200] = "scan.nc, scan.json";
+  if (!stream) {
+    show_phase(ppr, "merging the chunks");
+    st = cf_scan_collect(a->naxis, axes, &o, a->out, &r, &d);
+    if (st != CF_OK) {
+      if (ppr->tty) fprintf(stderr, "\n");
+      fprintf(stderr, "curvefold: %s: %s\n", d.file, d.msg);
+      return EXIT_INTERNAL;
+    }
+  }
+  char files[200] = "scan.nc, scan.json";
   /* the pictures first: gnuplot draws them while scan.nc and scan.csv are written */
   /* the title says which motion: the file's own over t (with the overrides that change it), or the
    * state at the file's t with the axes' keys varied */
@@ -976,10 +1041,8 @@ static int scan_locked(const args *a, cf_problem *p, cf_axis *axes, const cf_sca
   }
   snprintf(path, sizeof path, "%s/scan.nc", a->out);
   show_phase(ppr, "writing scan.nc");
-  /* the problem's text as parsed, when it is text (no NUL byte) and at most 1 MB: an attribute */
-  const char *text = a->text && a->textlen <= (1u << 20) && !memchr(a->text, 0, a->textlen) ? a->text : NULL;
-  char why[300];
-  st = cf_write_scan_nc(&r, a->file, text, a->sets, a->nsets, p->t, path, why, sizeof why);
+  st = stream ? cf_scan_nc_end(sk.nc, 1, why, sizeof why)
+              : cf_write_scan_nc(&r, a->file, text, a->sets, a->nsets, p->t, path, why, sizeof why);
   int csv = a->csv > 0 || (a->csv == 0 && r.npoints <= CSV_DEFAULT_MAX);
   if (st == CF_OK && csv) {
     show_phase(ppr, "writing scan.csv");
@@ -994,7 +1057,7 @@ static int scan_locked(const args *a, cf_problem *p, cf_axis *axes, const cf_sca
     if (ps == CF_OK) ps = cf_plot_scan_finish(pj);
     if (ps != CF_OK) {
       if (ppr->tty) fprintf(stderr, "\n");
-      fprintf(stderr, "curvefold: warning: no pictures (gnuplot missing or failed)\n");
+      fprintf(stderr, "curvefold: warning: no pictures (gnuplot or the font DejaVu Sans missing, or a write failed)\n");
     } else {
       strcat(files, r.naxes == 1 ? ", scan.png" : ", total.png, left.png, right.png");
       pictures = 1;

@@ -1,4 +1,5 @@
-/* src/io: the output layer: VTK, OBJ, FOLD, CSV and JSON writers, pictures through gnuplot.
+/* src/io: the output layer: VTK, OBJ, FOLD, CSV and JSON writers, pictures through gnuplot and
+ * drawn in process (raster.c).
  * Internal to the library (not installed); a module includes the header of its own layer, which
  * includes those of the layers below. */
 #ifndef CF_IO_INTERNAL_H
@@ -35,6 +36,26 @@ void cf_gpq_free(cf_gpq *q);
 
 /* ascending doubles, for qsort */
 int cf_cmp_double(const void *a, const void *b);
+
+/* raster.c: pictures drawn in process.  An RGB canvas (3 bytes a pixel, rows from the top); rect
+ * fills [x0, x1) x [y0, y1); line is antialiased, alpha in [0, 1] its strength; text draws UTF-8
+ * text in a font of the given pixel size, y (for vertical text x) through its middle, align -1
+ * from x, 0 centred on x, 1 ending at x (vertical: from y upwards), and returns its width (0: none
+ * drawn; with im NULL it only measures); write_png writes it atomically.  cf_font_open: DejaVu
+ * Sans (or the font file CURVEFOLD_FONT names, when set), NULL when there is none; one per thread (FreeType's objects are not shared). */
+typedef struct {
+  int w, h;
+  unsigned char *px;
+} cf_img;
+typedef struct cf_font cf_font;
+cf_status cf_img_new(cf_img *im, int w, int h, unsigned bg);
+void cf_img_free(cf_img *im);
+void cf_img_rect(cf_img *im, int x0, int y0, int x1, int y1, unsigned rgb);
+void cf_img_line(cf_img *im, double x0, double y0, double x1, double y1, unsigned rgb, double alpha);
+cf_font *cf_font_open(int pixels);
+void cf_font_close(cf_font *f);
+int cf_img_text(cf_img *im, cf_font *f, int x, int y, const char *s, unsigned rgb, int align, int vertical);
+cf_status cf_img_write_png(const cf_img *im, const char *path);
 
 /* plot.c: run a gnuplot script (CF_EIO when gnuplot is missing or fails); or start one (NULL when
  * it cannot) and wait for it later, so that several draw at once */

@@ -1,9 +1,12 @@
-/* A scan's files: scan.json and the pictures (1-D curves, 2-D heat maps) through gnuplot. */
+/* A scan's files: scan.json and the pictures (1-D curves through gnuplot, 2-D heat maps drawn in
+ * process: io/raster.c). */
 #define _POSIX_C_SOURCE 200809L
 #include "io/io.h"
 
 #include <errno.h>
+#include <float.h>
 #include <math.h>
+#include <pthread.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdint.h>
@@ -47,18 +50,21 @@ cf_status cf_write_scan_json(const cf_scan *r, const char *problem, const char *
   }
   fprintf(f, "\"status\", \"E_left\", \"E_right\", \"E_total\", \"abserr\", \"margin_rulings_left\", "
              "\"margin_rulings_right\", \"margin_kappa\", \"fail_s\"],\n");
-  long ok = 0, best = -1;
+  /* the counts in one pass (a status's cause by its code's place in the list) */
+  long ok = 0, best = -1, count[NCAUSES] = {0};
   for (long i = 0; i < r->npoints; i++)
     if (r->status[i] == CF_OK) {
       ok++;
       if (best < 0 || r->energy[3 * i + 2] < r->energy[3 * best + 2]) best = i;
-    }
+    } else
+      for (size_t c = 0; c < NCAUSES; c++)
+        if (r->status[i] == (int)scan_causes[c]) {
+          count[c]++;
+          break;
+        }
   fprintf(f, "  \"status_counts\": {\"ok\": %ld", ok);
-  for (size_t c = 0; c < NCAUSES; c++) {
-    long n = 0;
-    for (long i = 0; i < r->npoints; i++) n += r->status[i] == (int)scan_causes[c];
-    if (n) fprintf(f, ", \"%s\": %ld", cf_status_name(scan_causes[c]), n);
-  }
+  for (size_t c = 0; c < NCAUSES; c++)
+    if (count[c]) fprintf(f, ", \"%s\": %ld", cf_status_name(scan_causes[c]), count[c]);
   fprintf(f, "},\n  \"min_total\": ");
   if (best < 0) fprintf(f, "null");
   else {
@@ -164,38 +170,114 @@ static const char *cause_color(size_t c)
   return colors[c];
 }
 
-/* the 98th percentile of the feasible energies of column e (0 when none): the k-th smallest by
- * selection (Hoare's quickselect, expected linear time), not a sort of all of them */
-static double percentile98(const cf_scan *r, int e, long *nfeasible)
+/* a double's bits as an unsigned key in the doubles' order (a monotone map: negatives reversed) */
+static inline uint64_t order_key(double x)
 {
-  double *v = malloc((size_t)(r->npoints > 0 ? r->npoints : 1) * sizeof *v);
+  uint64_t u;
+  memcpy(&u, &x, sizeof u);
+  return (u >> 63) ? ~u : u | ((uint64_t)1 << 63);
+}
+
+/* the k-th smallest of v[0..n) (Hoare's quickselect, expected linear time) */
+static double select_kth(double *v, long n, long want)
+{
+  long lo = 0, hi = n - 1;
+  while (lo < hi) {
+    double pivot = v[lo + (hi - lo) / 2];
+    long i = lo, j = hi;
+    while (i <= j) {
+      while (v[i] < pivot) i++;
+      while (v[j] > pivot) j--;
+      if (i <= j) {
+        double t = v[i];
+        v[i++] = v[j];
+        v[j--] = t;
+      }
+    }
+    if (want <= j) hi = j;
+    else if (want >= i) lo = i;
+    else break; /* v[want] == pivot */
+  }
+  return v[want];
+}
+
+/* The 98th percentiles of the feasible energies of the three columns (0 when none): the k-th
+ * smallest of each, k = floor(0.98 (n - 1)), exactly.  By the keys' top 16 bits first (one pass
+ * over the points counts them, the three columns at once, on the threads given), then among the
+ * values of the one bucket that holds the k-th (a second pass gathers them): no copy of all of
+ * them, no sort.  (Three copies and quickselects of 10^6 took two thirds of the maps' time; the
+ * passes are bound by memory, so the columns share them.) */
+#define PCT_BITS 16
+#define PCT_N ((size_t)1 << PCT_BITS)
+static void percentiles98(const cf_scan *r, int threads, double top[3], long *nfeasible)
+{
+  top[0] = top[1] = top[2] = 0;
+  *nfeasible = 0;
+  uint32_t *count = calloc(3 * PCT_N, sizeof *count);
+  if (!count) return;
   long n = 0;
-  for (long k = 0; v && k < r->npoints; k++)
-    if (r->status[k] == CF_OK && isfinite(r->energy[3 * k + e])) v[n++] = r->energy[3 * k + e];
-  *nfeasible = n;
-  double top = 0;
-  if (v && n > 0) {
-    long want = (long)(0.98 * (double)(n - 1)), lo = 0, hi = n - 1;
-    while (lo < hi) {
-      double pivot = v[lo + (hi - lo) / 2];
-      long i = lo, j = hi;
-      while (i <= j) {
-        while (v[i] < pivot) i++;
-        while (v[j] > pivot) j--;
-        if (i <= j) {
-          double t = v[i];
-          v[i++] = v[j];
-          v[j--] = t;
+#ifdef _OPENMP
+#pragma omp parallel num_threads(threads)
+#endif
+  {
+    uint32_t *mine = calloc(3 * PCT_N, sizeof *mine); /* (NULL: this thread counts into the shared one, locked) */
+    long nn = 0;
+#ifdef _OPENMP
+#pragma omp for schedule(static)
+#endif
+    for (long k = 0; k < r->npoints; k++) {
+      int ok = r->status[k] == CF_OK;
+      nn += ok;
+      for (int e = 0; e < 3; e++) {
+        double x = r->energy[3 * k + e];
+        uint32_t in = (uint32_t)(ok & (fabs(x) <= DBL_MAX)); /* feasible and finite */
+        if (mine) mine[e * PCT_N + (order_key(x) >> (64 - PCT_BITS))] += in;
+        else if (in) {
+#ifdef _OPENMP
+#pragma omp atomic
+#endif
+          count[e * PCT_N + (order_key(x) >> (64 - PCT_BITS))]++;
         }
       }
-      if (want <= j) hi = j;
-      else if (want >= i) lo = i;
-      else break; /* v[want] == pivot */
     }
-    top = v[want];
+#ifdef _OPENMP
+#pragma omp critical(cf_pct_merge)
+#endif
+    {
+      for (size_t q = 0; mine && q < 3 * PCT_N; q++) count[q] += mine[q];
+      n += nn;
+    }
+    free(mine);
   }
-  free(v);
-  return top;
+  *nfeasible = n;
+  /* each column's bucket of its k-th, and the values in it, the three gathered in one pass */
+  long want[3], got[3] = {0, 0, 0};
+  uint64_t bucket[3];
+  double *v[3] = {NULL, NULL, NULL};
+  int any = 0, bad = 0;
+  for (int e = 0; e < 3; e++) {
+    long m = 0, below = 0;
+    for (size_t q = 0; q < PCT_N; q++) m += count[e * PCT_N + q];
+    bucket[e] = PCT_N; /* none */
+    if (m == 0) continue;
+    want[e] = (long)(0.98 * (double)(m - 1));
+    size_t b = 0;
+    while (below + (long)count[e * PCT_N + b] <= want[e]) below += count[e * PCT_N + b++];
+    bucket[e] = b, want[e] -= below, any = 1;
+    bad |= !(v[e] = malloc((size_t)count[e * PCT_N + b] * sizeof *v[e]));
+  }
+  for (long k = 0; any && !bad && k < r->npoints; k++) {
+    if (r->status[k] != CF_OK) continue;
+    for (int e = 0; e < 3; e++) {
+      double x = r->energy[3 * k + e];
+      if (fabs(x) <= DBL_MAX && order_key(x) >> (64 - PCT_BITS) == bucket[e]) v[e][got[e]++] = x;
+    }
+  }
+  for (int e = 0; e < 3; e++) {
+    if (!bad && v[e]) top[e] = select_kth(v[e], got[e], want[e]);
+    free(v[e]);
+  }
+  free(count);
 }
 
 /* the heat maps' palette, as gnuplot's "set palette defined" interpolates it: value/top in [0, 1] */
@@ -226,26 +308,48 @@ static unsigned cause_rgb(int status, size_t *which)
   return 0xff00ff;
 }
 
-/* a scan's pictures while gnuplot draws them (cf_plot_scan_start .. cf_plot_scan_finish) */
+/* the same from a table of the causes' colours (cause_colors: made once per map) */
+static inline unsigned cause_rgb_of(const unsigned *cause_colors, int status, size_t *which)
+{
+  for (size_t c = 0; c < NCAUSES; c++)
+    if (status == (int)scan_causes[c]) {
+      *which = c;
+      return cause_colors[c];
+    }
+  *which = NCAUSES;
+  return 0xff00ff;
+}
+
+/* 2 axes: the three maps, drawn by a thread of their own while the caller writes the other files */
 typedef struct {
-  char *dat, *msk, *cnt[3], *png, *fin, *script;
+  const cf_scan *r;
+  char *dir, title[200];
+  pthread_t th;
+  int started;
+  cf_status st;
+} map_job;
+
+/* a scan's pictures while they are drawn (cf_plot_scan_start .. cf_plot_scan_finish): 1 axis by
+ * gnuplot (its files), 2 by map_job */
+typedef struct {
+  char *dat, *msk, *png, *fin, *script;
   size_t dl;
   int naxes;
-  FILE *g[3];   /* the gnuplots drawing the 2-D maps */
-  cf_status st; /* before waiting for them */
+  map_job *maps;
+  cf_status st; /* of the drawing started */
 } plot_bufs;
 struct cf_plot_job {
   plot_bufs b;
 };
 
 static cf_status plot_1d(const cf_scan *r, const char *dir, const char *safe, plot_bufs *b);
-static cf_status plot_2d(const cf_scan *r, const char *dir, const char *safe, plot_bufs *b);
+static cf_status plot_2d_start(const cf_scan *r, const char *dir, const char *safe, plot_bufs *b);
+static cf_status plot_2d_finish(plot_bufs *b);
 
 static void plot_bufs_free(plot_bufs *b)
 {
   free(b->dat);
   free(b->msk);
-  for (int e = 0; e < 3; e++) free(b->cnt[e]);
   free(b->png);
   free(b->fin);
   free(b->script);
@@ -262,27 +366,24 @@ cf_status cf_plot_scan_start(const cf_scan *r, const char *dir, const char *titl
   b->naxes = (int)r->naxes;
   /* zeroed: a name not yet set is "", never garbage, when a drawing stops early and finish removes
    * what it made (unlink of "" fails harmlessly) */
-  b->dat = calloc(3, b->dl);
+  b->dat = calloc(1, b->dl);
   b->msk = calloc(1, b->dl);
-  for (int e = 0; e < 3; e++) b->cnt[e] = calloc(1, b->dl);
-  b->png = calloc(3, b->dl);
-  b->fin = calloc(3, b->dl);
-  b->script = malloc(3 * 65536);
-  if (!(b->dat && b->msk && b->cnt[0] && b->cnt[1] && b->cnt[2] && b->png && b->fin && b->script)) {
+  b->png = calloc(1, b->dl);
+  b->fin = calloc(1, b->dl);
+  b->script = malloc(65536);
+  if (!(b->dat && b->msk && b->png && b->fin && b->script)) {
     plot_bufs_free(b);
     free(j);
     return CF_ENOMEM;
   }
-  static const char *names[3] = {"left", "right", "total"};
   snprintf(b->dat, b->dl, "%s/.plot-grid.tmp", dir);
   snprintf(b->msk, b->dl, "%s/.plot-mask.tmp", dir);
-  for (int e = 0; e < 3; e++) snprintf(b->cnt[e], b->dl, "%s/.plot-contours-%s.tmp", dir, names[e]);
   char safe[200];
   size_t q = 0;
   for (const char *c = title ? title : ""; *c && q + 1 < sizeof safe; c++)
     if (*c != '"' && *c != '\\' && *c != '\n' && *c != '\'') safe[q++] = *c;
   safe[q] = 0;
-  b->st = r->naxes == 1 ? plot_1d(r, dir, safe, b) : plot_2d(r, dir, safe, b);
+  b->st = r->naxes == 1 ? plot_1d(r, dir, safe, b) : plot_2d_start(r, dir, safe, b);
   *job = j;
   return CF_OK;
 }
@@ -292,19 +393,9 @@ cf_status cf_plot_scan_finish(cf_plot_job *j)
   if (!j) return CF_OK;
   plot_bufs *b = &j->b;
   cf_status st = b->st;
-  if (b->naxes == 2) { /* wait for the gnuplots, keep the whole pictures */
-    for (int e = 0; e < 3; e++) {
-      char *png = b->png + (size_t)e * b->dl, *fin = b->fin + (size_t)e * b->dl;
-      cf_status ge = b->g[e] ? cf_gnuplot_wait(b->g[e]) : CF_EIO;
-      if (b->g[e] || st == CF_OK) {
-        cf_status pe = cf_plot_commit(png, fin, st == CF_OK ? ge : CF_EIO);
-        if (st == CF_OK) st = pe;
-      }
-    }
-    for (int e = 0; e < 3; e++) unlink(b->dat + (size_t)e * b->dl);
-  } else unlink(b->dat);
+  if (b->naxes == 2) st = plot_2d_finish(b);
+  unlink(b->dat);
   unlink(b->msk);
-  for (int e = 0; e < 3; e++) unlink(b->cnt[e]);
   plot_bufs_free(b);
   free(j);
   return st;
@@ -370,19 +461,81 @@ static cf_status plot_1d(const cf_scan *r, const char *dir, const char *safe, pl
   return cf_plot_commit(b->png, b->fin, cf_gnuplot(script));
 }
 
-/* Contour lines of the sampled grid v (nx x ny, first index fastest, NaN where no fold) at the
- * given levels, by marching squares: each line piece as two points and a blank line, the file
- * gnuplot draws "with lines".  A cell with a NaN corner has no piece; a saddle is split by the
- * cell's mean.  (gnuplot's own contouring cost 0.25 s a picture; this costs a few ms.) */
-static int write_contours(FILE *f, const double *v, const double *xs, const double *ys, long nx, long ny,
-                          const double *levels, int nl)
+/* ---------------------------------------------------------------- 2 axes: the maps, in process */
+/* The canvas of a map (pixels; gnuplot's pngcairo layout of 1000 x 800 that these replace): the plot
+ * area [PL, PR) x [PT, PB), the colour bar [CL, CR) beside it */
+enum { MAP_W = 1000, MAP_H = 800, PL = 80, PR = 856, PT = 50, PB = 728, CL = 876, CR = 914, FONT_PX = 15 };
+
+/* gnuplot's automatic tic step for the range [lo, hi] (its quantize_normal_tics: about 5 to 10 tics,
+ * a step of 1, 2 or 5 times a power of ten) */
+static double tic_step(double lo, double hi)
 {
-  for (int l = 0; l < nl; l++) {
-    double z = levels[l];
-    for (long j = 0; j + 1 < ny; j++)
-      for (long i = 0; i + 1 < nx; i++) {
-        double c[4] = {v[i + nx * j], v[i + 1 + nx * j], v[i + 1 + nx * (j + 1)], v[i + nx * (j + 1)]};
-        if (!isfinite(c[0]) || !isfinite(c[1]) || !isfinite(c[2]) || !isfinite(c[3])) continue;
+  double r = fabs(hi - lo);
+  if (!(r > 0) || !isfinite(r)) return 0;
+  double power = pow(10, floor(log10(r))), xnorm = r / power, posns = 20 / xnorm, tics;
+  if (posns > 40) tics = 0.05;
+  else if (posns > 20) tics = 0.1;
+  else if (posns > 10) tics = 0.2;
+  else if (posns > 4) tics = 0.5;
+  else if (posns > 2) tics = 1;
+  else if (posns > 0.5) tics = 2;
+  else tics = ceil(xnorm);
+  return tics * power;
+}
+
+/* the tics of [lo, hi] on an axis from pixel p0 (at lo) to p1 (at hi): a mark inward from both
+ * borders (at q0 and q1, the other axis' ends) and a label by the first; axis 0 horizontal */
+static void draw_tics(cf_img *im, cf_font *f, int horizontal, double lo, double hi, int p0, int p1, int q0, int q1,
+                      int label_at, int align)
+{
+  double step = tic_step(lo, hi);
+  if (!(step > 0)) return;
+  long k0 = (long)ceil(lo / step - 1e-9), k1 = (long)floor(hi / step + 1e-9);
+  for (long k = k0; k <= k1 && k - k0 < 100; k++) {
+    double v = (double)k * step;
+    if (fabs(v) < 1e-9 * step) v = 0; /* "0", not "-1.1e-16" */
+    int p = (int)lround(p0 + (v - lo) / (hi - lo) * (p1 - p0));
+    char lab[32];
+    snprintf(lab, sizeof lab, "%g", v);
+    if (horizontal) {
+      cf_img_rect(im, p, q1 - 9, p + 1, q1, 0x000000), cf_img_rect(im, p, q0, p + 1, q0 + 9, 0x000000);
+      cf_img_text(im, f, p, label_at, lab, 0x000000, 0, 0);
+    } else {
+      cf_img_rect(im, q0, p, q0 + 9, p + 1, 0x000000), cf_img_rect(im, q1 - 9, p, q1, p + 1, 0x000000);
+      cf_img_text(im, f, label_at, p, lab, 0x000000, align, 0);
+    }
+  }
+}
+
+/* a 1-pixel black frame around [x0, x1) x [y0, y1) */
+static void frame(cf_img *im, int x0, int y0, int x1, int y1)
+{
+  cf_img_rect(im, x0, y0, x1, y0 + 1, 0), cf_img_rect(im, x0, y1 - 1, x1, y1, 0);
+  cf_img_rect(im, x0, y0, x0 + 1, y1, 0), cf_img_rect(im, x1 - 1, y0, x1, y1, 0);
+}
+
+/* Contour lines of the sampled grid v (nx x ny, first index fastest, NaN where no fold) at the
+ * given levels, by marching squares, drawn on the plot area (X, Y: a value's pixel).  A cell with a
+ * NaN corner has no piece; a saddle is split by the cell's mean.  (gnuplot's own contouring cost
+ * 0.25 s a picture; this costs a few ms.) */
+typedef struct {
+  double ax, bx, ay, by; /* pixel = a + b value */
+} pixmap;
+static void draw_contours(cf_img *im, const pixmap *pm, const double *v, const double *xs, const double *ys, long nx,
+                          long ny, const double *levels, int nl)
+{
+#define SEG(x0_, y0_, x1_, y1_)                                                                                         \
+  cf_img_line(im, pm->ax + pm->bx * (x0_), pm->ay + pm->by * (y0_), pm->ax + pm->bx * (x1_), pm->ay + pm->by * (y1_), \
+              0x000000, 0.85)
+  /* cell by cell, the levels between its least and greatest corner (levels ascending) */
+  for (long j = 0; j + 1 < ny; j++)
+    for (long i = 0; i + 1 < nx; i++) {
+      double c[4] = {v[i + nx * j], v[i + 1 + nx * j], v[i + 1 + nx * (j + 1)], v[i + nx * (j + 1)]};
+      if (!isfinite(c[0]) || !isfinite(c[1]) || !isfinite(c[2]) || !isfinite(c[3])) continue;
+      double cmin = fmin(fmin(c[0], c[1]), fmin(c[2], c[3])), cmax = fmax(fmax(c[0], c[1]), fmax(c[2], c[3]));
+      for (int l = 0; l < nl && levels[l] < cmax; l++) {
+        double z = levels[l];
+        if (z < cmin) continue; /* every corner above z: no line */
         int m = (c[0] > z) | (c[1] > z) << 1 | (c[2] > z) << 2 | (c[3] > z) << 3;
         if (m == 0 || m == 15) continue;
         /* the corners (x, y) and the crossing on each edge e (corner e to corner e + 1) */
@@ -402,116 +555,181 @@ static int write_contours(FILE *f, const double *v, const double *xs, const doub
           double mean = 0.25 * (c[0] + c[1] + c[2] + c[3]);
           int joined = (mean > z) == ((m & 1) != 0); /* corner 0's side holds the centre */
           int p0 = joined ? 1 : 0;
-          fprintf(f, "%.7g %.7g\n%.7g %.7g\n\n", ex[cut[p0]], ey[cut[p0]], ex[cut[p0 + 1]], ey[cut[p0 + 1]]);
-          fprintf(f, "%.7g %.7g\n%.7g %.7g\n\n", ex[cut[(p0 + 2) & 3]], ey[cut[(p0 + 2) & 3]], ex[cut[(p0 + 3) & 3]],
-                  ey[cut[(p0 + 3) & 3]]);
+          SEG(ex[cut[p0]], ey[cut[p0]], ex[cut[p0 + 1]], ey[cut[p0 + 1]]);
+          SEG(ex[cut[(p0 + 2) & 3]], ey[cut[(p0 + 2) & 3]], ex[cut[(p0 + 3) & 3]], ey[cut[(p0 + 3) & 3]]);
         } else if (nc == 2)
-          fprintf(f, "%.7g %.7g\n%.7g %.7g\n\n", ex[cut[0]], ey[cut[0]], ex[cut[1]], ey[cut[1]]);
+          SEG(ex[cut[0]], ey[cut[0]], ex[cut[1]], ey[cut[1]]);
       }
   }
-  return ferror(f) ? -1 : 0;
+#undef SEG
 }
 
 /* 2 axes: three heat maps (left, right, total), each with contour lines and a colour bar that ends
  * at the 98th percentile (the energy grows without bound where the rulings are about to cross, and
  * would wash out the rest of the map), the infeasible region in the colour of its cause.  A picture
  * needs no more than 250 x 250 cells: larger grids are sampled, so that the pictures cost the same
- * whatever the grid (about 0.25 s for the three on 2 cores).  The cells' colours are computed here
- * and handed to gnuplot as one binary RGB array, the contour lines too; the three gnuplots run at
- * once. */
+ * whatever the grid.  Map e of the scan into path. */
 #define MAP_CELLS 250
-static cf_status plot_2d(const cf_scan *r, const char *dir, const char *safe, plot_bufs *b)
+static cf_status draw_map(const cf_scan *r, int e, double top, long nfeas, const char *title, const char *path)
 {
   const cf_axis *ax = &r->axes[0], *ay = &r->axes[1];
   long nx = ax->n, ny = ay->n, sx = (nx + MAP_CELLS - 1) / MAP_CELLS, sy = (ny + MAP_CELLS - 1) / MAP_CELLS;
   long mx = (nx + sx - 1) / sx, my = (ny + sy - 1) / sy; /* the sampled cells */
-  double top[3];
-  long nfeas = 0;
-  for (int e = 0; e < 3; e++) top[e] = percentile98(r, e, &nfeas);
-  unsigned char *rgb = malloc((size_t)(mx * my) * 3);
+  int contours = nfeas > 0 && top > 0; /* else no contour line, no colour scale: nothing folds */
+  unsigned *col = malloc((size_t)(mx * my) * sizeof *col);
   double *v = malloc((size_t)(mx * my) * sizeof *v), *xs = malloc((size_t)mx * sizeof *xs),
          *ys = malloc((size_t)my * sizeof *ys);
+  int *ci = malloc((PR - PL) * sizeof *ci), *cj = malloc((PB - PT) * sizeof *cj);
   size_t present[NCAUSES] = {0};
-  cf_status st = rgb && v && xs && ys ? CF_OK : CF_ENOMEM;
-  for (long i = 0; st == CF_OK && i < mx; i++) xs[i] = r->x[2 * (i * sx)];
-  for (long j = 0; st == CF_OK && j < my; j++) ys[j] = r->x[2 * (nx * j * sy) + 1];
-  for (long j = 0; st == CF_OK && j < my; j++)
-    for (long i = 0; i < mx; i++) {
-      size_t which = NCAUSES;
-      int s = r->status[i * sx + nx * j * sy];
-      if (s != CF_OK) cause_rgb(s, &which);
-      if (which < NCAUSES) present[which]++;
-    }
-  const char *names[3] = {"left", "right", "total"}, *labels[3] = {"E_left", "E_right", "E_total"};
-  double dx = nx > 1 ? (double)sx * (ax->b - ax->a) / (double)(nx - 1) : 1.0;
-  double dy = ny > 1 ? (double)sy * (ay->b - ay->a) / (double)(ny - 1) : 1.0;
-  for (int e = 0; e < 3 && st == CF_OK; e++) {
-    /* this map's colours (binary, row by row from the first y) and contour lines */
+  cf_img im = {0, 0, NULL};
+  cf_font *f = NULL;
+  cf_status st = col && v && xs && ys && ci && cj ? cf_img_new(&im, MAP_W, MAP_H, 0xffffff) : CF_ENOMEM;
+  if (st == CF_OK && !(f = cf_font_open(FONT_PX))) st = CF_EIO; /* no DejaVu Sans: no pictures */
+  if (st == CF_OK) {
+    for (long i = 0; i < mx; i++) xs[i] = r->x[2 * (i * sx)];
+    for (long j = 0; j < my; j++) ys[j] = r->x[2 * (nx * j * sy) + 1];
+    /* the cells' colours and the contoured values */
+    unsigned cause_colors[NCAUSES];
+    for (size_t c = 0; c < NCAUSES; c++) cause_colors[c] = (unsigned)strtoul(cause_color(c) + 1, NULL, 16);
     for (long j = 0; j < my; j++)
       for (long i = 0; i < mx; i++) {
         long k = i * sx + nx * j * sy, c = i + mx * j;
-        size_t which;
+        size_t which = NCAUSES;
         int ok = r->status[k] == CF_OK;
         double E = r->energy[3 * k + e];
-        unsigned col = ok ? palette_rgb(top[e] > 0 ? E / top[e] : 0) : cause_rgb(r->status[k], &which);
-        rgb[3 * c] = (unsigned char)(col >> 16), rgb[3 * c + 1] = (unsigned char)(col >> 8), rgb[3 * c + 2] = (unsigned char)col;
+        col[c] = ok ? palette_rgb(top > 0 ? E / top : 0) : cause_rgb_of(cause_colors, r->status[k], &which);
+        if (which < NCAUSES) present[which]++;
         v[c] = ok ? E : (double)NAN;
       }
-    char *dat = b->dat + (size_t)e * b->dl;
-    snprintf(dat, b->dl, "%s/.plot-rgb-%s.tmp", dir, names[e]);
-    FILE *f = fopen(dat, "wb"), *fc = fopen(b->cnt[e], "w");
-    int bad = !f || !fc;
-    if (!bad) bad = fwrite(rgb, 3, (size_t)(mx * my), f) != (size_t)(mx * my);
+    /* the plot area: cell i spans a + dx (i -+ 1/2) (gnuplot's image), each pixel the cell at its centre */
+    double dx = nx > 1 ? (double)sx * (ax->b - ax->a) / (double)(nx - 1) : 1.0;
+    double dy = ny > 1 ? (double)sy * (ay->b - ay->a) / (double)(ny - 1) : 1.0;
+    double xlo = ax->a - dx / 2, xhi = ax->a + dx * ((double)mx - 0.5), ylo = ay->a - dy / 2, yhi = ay->a + dy * ((double)my - 0.5);
+    for (int px = 0; px < PR - PL; px++) {
+      long i = (long)((px + 0.5) * (double)mx / (PR - PL));
+      ci[px] = (int)(i < mx ? i : mx - 1);
+    }
+    for (int py = 0; py < PB - PT; py++) { /* from the bottom up */
+      long j = (long)((py + 0.5) * (double)my / (PB - PT));
+      cj[py] = (int)(j < my ? j : my - 1);
+    }
+    for (int py = 0; py < PB - PT; py++) {
+      unsigned char *row = &im.px[3 * ((size_t)(PB - 1 - py) * MAP_W + PL)];
+      if (py > 0 && cj[py] == cj[py - 1]) { /* the row of cells below: the same pixels */
+        memcpy(row, row + 3 * MAP_W, 3 * (size_t)(PR - PL));
+        continue;
+      }
+      const unsigned *cr = &col[(size_t)cj[py] * (size_t)mx];
+      for (int px = 0; px < PR - PL; px++) {
+        unsigned c = cr[ci[px]];
+        row[3 * px] = (unsigned char)(c >> 16), row[3 * px + 1] = (unsigned char)(c >> 8), row[3 * px + 2] = (unsigned char)c;
+      }
+    }
+    pixmap pm = {PL - xlo * (PR - PL) / (xhi - xlo), (PR - PL) / (xhi - xlo), PB + ylo * (PB - PT) / (yhi - ylo),
+                 -(PB - PT) / (yhi - ylo)};
     double levels[10];
-    for (int l = 0; l < 10; l++) levels[l] = top[e] * (l + 1) / 10.0;
-    if (!bad) bad = write_contours(fc, v, xs, ys, mx, my, levels, nfeas > 0 && top[e] > 0 ? 10 : 0) != 0;
-    if (!bad) fprintf(fc, "NaN NaN\n"); /* never an empty file: gnuplot refuses to plot one */
-    if (f) bad |= fclose(f) != 0;
-    if (fc) bad |= fclose(fc) != 0;
-    if (bad) {
-      st = CF_EIO;
-      break;
+    for (int l = 0; l < 10; l++) levels[l] = top * (l + 1) / 10.0;
+    if (contours) draw_contours(&im, &pm, v, xs, ys, mx, my, levels, 10);
+    frame(&im, PL - 1, PT - 1, PR + 1, PB + 1);
+    draw_tics(&im, f, 1, xlo, xhi, PL, PR, PT - 1, PB + 1, PB + 18, 0);
+    draw_tics(&im, f, 0, ylo, yhi, PB, PT, PL - 1, PR + 1, PL - 10, 1);
+    static const char *labels[3] = {"E_left", "E_right", "E_total"};
+    char ttl[300], cbl[80];
+    snprintf(ttl, sizeof ttl, "%s: %s", title, labels[e]);
+    cf_img_text(&im, f, MAP_W / 2, 24, ttl, 0, 0, 0);
+    cf_img_text(&im, f, (PL + PR) / 2, PB + 44, ax->param.path, 0, 0, 0);
+    cf_img_text(&im, f, 20, (PT + PB) / 2, ay->param.path, 0, 0, 1);
+    if (contours) { /* the colour bar, 0 at the bottom to the 98th percentile at the top */
+      for (int py = PT; py < PB; py++) {
+        unsigned c = palette_rgb((PB - py - 0.5) / (PB - PT));
+        cf_img_rect(&im, CL, py, CR, py + 1, c);
+      }
+      frame(&im, CL - 1, PT - 1, CR + 1, PB + 1);
+      draw_tics(&im, f, 0, 0, top, PB, PT, CL - 1, CR + 1, CR + 8, -1);
+      snprintf(cbl, sizeof cbl, "%s (units of Em length^3)", labels[e]);
+      cf_img_text(&im, f, 968, (PT + PB) / 2, cbl, 0, 0, 1);
     }
-    char *png = b->png + (size_t)e * b->dl, *fin = b->fin + (size_t)e * b->dl, *script = b->script + e * 65536;
-    snprintf(png, b->dl, "%s/.%s.png.tmp", dir, names[e]);
-    snprintf(fin, b->dl, "%s/%s.png", dir, names[e]);
-    char ttl[260];
-    snprintf(ttl, sizeof ttl, "%s: %s", safe, labels[e]);
-    cf_gpq gq = {0};
-    int contours = nfeas > 0 && top[e] > 0; /* else no contour line, no colour scale: nothing folds */
-    int n = snprintf(script, 65536,
-                     "set terminal pngcairo size 1000,800 font ',11'\n"
-                     "set output %s\nset title %s noenhanced\n"
-                     "set xlabel %s noenhanced\nset ylabel %s noenhanced\n"
-                     "set cblabel '%s (units of Em length^3)' noenhanced\nset cbrange [0:%.6g]\n%s"
-                     "set palette defined (0 '#2c3e91', 0.35 '#3f9fb5', 0.65 '#f7f7b0', 1 '#b2182b')\n"
-                     "set xrange [%.9g:%.9g]\nset yrange [%.9g:%.9g]\nset key outside bottom center horizontal\n"
-                     "plot %s binary array=(%ld,%ld) format='%%uchar%%uchar%%uchar' dx=%.9g dy=%.9g origin=(%.9g,%.9g) "
-                     "with rgbimage notitle",
-                     cf_gpq_str(&gq, png), cf_gpq_str(&gq, ttl), cf_gpq_str(&gq, ax->param.path),
-                     cf_gpq_str(&gq, ay->param.path), labels[e], top[e] > 0 ? top[e] : 1.0,
-                     contours ? "" : "unset colorbox\n", ax->a - dx / 2, ax->a + dx * ((double)mx - 0.5),
-                     ay->a - dy / 2, ay->a + dy * ((double)my - 0.5), cf_gpq_str(&gq, dat), mx, my, dx, dy, ax->a, ay->a);
-    if (contours) /* the contour lines, and one invisible point in the palette: the colour bar */
-      n += snprintf(script + n, (size_t)(65536 - n),
-                    ", %s with lines lc rgb 'black' lw 0.8 notitle, '+' every ::0::0 using (-1e30):(-1e30):(0) with "
-                    "points pt -1 lc palette notitle",
-                    cf_gpq_str(&gq, b->cnt[e]));
-    cf_gpq_free(&gq);
-    for (size_t c = 0; c < NCAUSES && n < 65000; c++)
-      if (present[c])
-        n += snprintf(script + n, (size_t)(65536 - n), ", NaN with boxes fs solid 1.0 lc rgb '%s' title '%s'",
-                      cause_color(c), cause_label(scan_causes[c]));
-    if (n >= 65000) { /* a cut script is never run */
-      st = CF_EIO;
-      break;
-    }
-    snprintf(script + n, (size_t)(65536 - n), "\nset output\n");
-    if (!(b->g[e] = cf_gnuplot_start(script))) st = CF_EIO;
+    /* the key: each cause present, its name and a box of its colour, in one centred row */
+    int total = 0, wdt[NCAUSES];
+    for (size_t c = 0; c < NCAUSES; c++)
+      if (present[c]) total += (wdt[c] = cf_img_text(NULL, f, 0, 0, cause_label(scan_causes[c]), 0, -1, 0)) + 80;
+    int x = (PL + PR) / 2 - total / 2;
+    for (size_t c = 0; c < NCAUSES; c++)
+      if (present[c]) {
+        cf_img_text(&im, f, x, MAP_H - 14, cause_label(scan_causes[c]), 0, -1, 0);
+        cf_img_rect(&im, x + wdt[c] + 10, MAP_H - 19, x + wdt[c] + 55, MAP_H - 9, cause_rgb((int)scan_causes[c], &(size_t){0}));
+        x += wdt[c] + 80;
+      }
+    st = cf_img_write_png(&im, path);
   }
-  free(rgb);
-  free(v);
-  free(xs);
-  free(ys);
+  cf_font_close(f);
+  cf_img_free(&im);
+  free(col), free(v), free(xs), free(ys), free(ci), free(cj);
+  return st;
+}
+
+static void *maps_thread(void *arg)
+{
+  map_job *m = arg;
+  static const char *names[3] = {"left", "right", "total"};
+  cf_status st = CF_OK;
+  int threads = 1;
+#ifdef _OPENMP
+  threads = omp_get_num_procs() < 3 ? omp_get_num_procs() : 3;
+#endif
+  double top[3];
+  long nfeas;
+  percentiles98(m->r, threads, top, &nfeas);
+  /* the three at once where there are cores (each its own font: FreeType's objects are per thread) */
+#ifdef _OPENMP
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+#endif
+  for (int e = 0; e < 3; e++) {
+    char path[4200];
+    snprintf(path, sizeof path, "%s/%s.png", m->dir, names[e]);
+    cf_status se = draw_map(m->r, e, top[e], nfeas, m->title, path);
+    if (se != CF_OK) {
+#ifdef _OPENMP
+#pragma omp critical(cf_maps_status)
+#endif
+      if (st == CF_OK) st = se;
+    }
+  }
+  m->st = st;
+  return NULL;
+}
+
+static cf_status plot_2d_start(const cf_scan *r, const char *dir, const char *safe, plot_bufs *b)
+{
+  map_job *m = calloc(1, sizeof *m);
+  if (!m || !(m->dir = malloc(strlen(dir) + 1))) {
+    free(m);
+    return CF_ENOMEM;
+  }
+  strcpy(m->dir, dir);
+  cf_copy_str(m->title, sizeof m->title, safe);
+  m->r = r;
+  b->maps = m;
+  if (pthread_create(&m->th, NULL, maps_thread, m) == 0) m->started = 1;
+  else maps_thread(m); /* no thread: drawn now */
+  return CF_OK;
+}
+
+/* wait for the maps; when one failed, none is kept (the three go together) */
+static cf_status plot_2d_finish(plot_bufs *b)
+{
+  map_job *m = b->maps;
+  if (!m) return CF_ENOMEM;
+  if (m->started) pthread_join(m->th, NULL);
+  cf_status st = m->st;
+  static const char *names[3] = {"left", "right", "total"};
+  for (int e = 0; e < 3 && st != CF_OK; e++) {
+    char path[4200];
+    snprintf(path, sizeof path, "%s/%s.png", m->dir, names[e]);
+    unlink(path);
+  }
+  free(m->dir);
+  free(m);
+  b->maps = NULL;
   return st;
 }
