@@ -64,7 +64,7 @@ static int axes2(cf_problem *p, cf_axis *ax, const char *k1, double a1, double b
   return 1;
 }
 
-/* the CLI's sink: each chunk into memory and into scan.nc */
+/* the CLI's sink: each chunk into scan.nc (the points computed into r: o.into) */
 typedef struct {
   cf_scan *r;
   cf_scan_nc *nc;
@@ -79,8 +79,7 @@ static int sink_begin(void *data)
 static int sink_put(void *data, long first, long count, const int *status, const double *E, const double *abserr,
                     const double *margin, const double *fail_s)
 {
-  sink *k = data;
-  cf_scan_put(k->r, first, count, status, E, abserr, margin, fail_s);
+  sink *k = data; /* (the points are in k->r already: o.into) */
   return cf_scan_nc_put(k->nc, first, count, status, E, abserr, margin, fail_s) != CF_OK;
 }
 
@@ -116,7 +115,7 @@ static void annulus(const char *file, int threads, const char *cli)
     cf_scan r;
     sink k = {&r, NULL, file, ncpath, p.t};
     if (cf_scan_alloc(2, ax, &r) != CF_OK) return;
-    o.sink_begin = sink_begin, o.sink_put = sink_put, o.sink_data = &k;
+    o.sink_begin = sink_begin, o.sink_put = sink_put, o.sink_data = &k, o.into = &r;
     if (cf_scan_run(&p, 2, ax, &o, dir, &d) != CF_OK) fprintf(stderr, "bench_scan: %s\n", d.msg);
     double b = now();
     cf_plot_job *job = NULL;

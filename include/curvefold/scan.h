@@ -38,14 +38,18 @@ typedef struct {
    * thread that computed it (so from several at once), or, on resume, for a chunk kept.  A
    * nonzero return fails the scan (CF_EIO; d says that the sink failed). */
   int (*sink_begin)(void *data);
+  /* with into (made by cf_scan_alloc for these axes; NULL: none), the points are computed into its
+   * arrays and the chunks written from there, the kept ones copied in (no merge needed after a
+   * one-process scan); sink_put's arrays then point into it */
   int (*sink_put)(void *data, long first, long count, const int *status, const double *E, const double *abserr,
                   const double *margin, const double *fail_s);
   void *sink_data;
+  struct cf_scan *into;
 } cf_scan_opts;
 void cf_scan_opts_default(cf_scan_opts *o);
 
 /* The result of a scan, point i = i0 + n0 (i1 + n1 (i2 + ...)): first axis fastest. */
-typedef struct {
+typedef struct cf_scan {
   size_t naxes;
   cf_axis axes[CF_SCAN_MAX_AXES];
   long npoints;

@@ -139,6 +139,34 @@ static void chunk_footer(unsigned char *b, size_t n, long count)
   memcpy(b + n + 20, &zero, 4);
 }
 
+/* A chunk written from its columns where they lie (a cf_scan's arrays): the same bytes as
+ * chunk_header + the columns + chunk_footer of one buffer, the CRC continued over the parts */
+static cf_status write_chunk_parts(const char *path, unsigned long long sig, long c, long first, long count,
+                                   const int32_t *status, const double *E, const double *abserr, const double *margin,
+                                   const double *fail_s)
+{
+  unsigned char head[CHUNK_HEAD], pad[8] = {0}, foot[CHUNK_FOOT];
+  chunk_header(head, sig, c, first, count);
+  const void *part[7] = {head, status, pad, E, abserr, margin, fail_s};
+  size_t len[7] = {CHUNK_HEAD, 4 * (size_t)count, status_bytes(count) - 4 * (size_t)count, 24 * (size_t)count,
+                   8 * (size_t)count, 24 * (size_t)count, 8 * (size_t)count};
+  unsigned long crc = cf_crc32_start();
+  for (int k = 0; k < 7; k++) crc = cf_crc32(crc, part[k], len[k]);
+  int64_t cn = count;
+  uint32_t crc32 = (uint32_t)crc, zero = 0;
+  memcpy(foot, chunk_end, 8);
+  memcpy(foot + 8, &cn, 8);
+  memcpy(foot + 16, &crc32, 4);
+  memcpy(foot + 20, &zero, 4);
+  char *tmp;
+  FILE *f = cf_atomic_open(path, &tmp);
+  if (!f) return CF_EIO;
+  int ok = 1;
+  for (int k = 0; k < 7 && ok; k++) ok = fwrite(part[k], 1, len[k], f) == len[k];
+  ok = ok && fwrite(foot, 1, CHUNK_FOOT, f) == CHUNK_FOOT;
+  return cf_atomic_commit_unsynced(f, tmp, path, ok);
+}
+
 static int known_status(int32_t s)
 {
   switch (s) {
@@ -410,6 +438,8 @@ static void diag(cf_diag *d, const char *file, const char *msg)
   cf_copy_str(d->msg, sizeof d->msg, msg);
 }
 
+static void put_x(cf_scan *r, long first, long count);
+
 /* A point's values as cf_scan and the chunks hold them (j: its index in the arrays) */
 static void store_point(const cf_energy *e, long j, int32_t *status, double *E, double *abserr, double *margin,
                         double *fail_s)
@@ -445,8 +475,13 @@ cf_status cf_scan_run(const cf_problem *p, size_t naxes, const cf_axis *axes, co
   unsigned long long sig = fnv1a(o->signature ? o->signature : "");
   /* this process's chunks that still need computing */
   long *todo = malloc((size_t)(nchunks / o->size + 1) * sizeof *todo), ntodo = 0, done0 = 0;
-  long *kept = o->sink_put ? malloc((size_t)(nchunks / o->size + 1) * sizeof *kept) : NULL, nkept = 0;
-  if (!todo || (o->sink_put && !kept)) {
+  cf_scan *into = o->into;
+  if (into && (into->npoints != N || into->naxes != naxes)) {
+    free(todo);
+    return CF_EINVAL;
+  }
+  long *kept = o->sink_put || into ? malloc((size_t)(nchunks / o->size + 1) * sizeof *kept) : NULL, nkept = 0;
+  if (!todo || ((o->sink_put || into) && !kept)) {
     free(todo);
     free(kept);
     return CF_ENOMEM;
@@ -503,7 +538,12 @@ cf_status cf_scan_run(const cf_problem *p, size_t naxes, const cf_axis *axes, co
       return CF_EIO;
     }
     chunk_cols cc = chunk_columns(b, count);
-    sink_failed = o->sink_put(o->sink_data, first, count, cc.status, cc.E, cc.abserr, cc.margin, cc.fail_s) != 0;
+    if (into) {
+      cf_scan_put(into, first, count, cc.status, cc.E, cc.abserr, cc.margin, cc.fail_s);
+      cc.status = into->status + first, cc.E = into->energy + 3 * first, cc.abserr = into->abserr + first;
+      cc.margin = into->margin + 3 * first, cc.fail_s = into->fail_s + first;
+    }
+    sink_failed = o->sink_put && o->sink_put(o->sink_data, first, count, cc.status, cc.E, cc.abserr, cc.margin, cc.fail_s) != 0;
     free(b);
   }
   free(kept);
@@ -525,8 +565,8 @@ cf_status cf_scan_run(const cf_problem *p, size_t naxes, const cf_axis *axes, co
     cf_plan *plan;
     unsigned char *buf = NULL;
     cf_status copied = thread_copy(p, &q, &plan), st = copied;
-    /* a chunk (never more than the grid's points, whatever --chunk says) */
-    if (st == CF_OK && !(buf = malloc(chunk_bytes(K < N ? K : N)))) st = CF_ENOMEM;
+    /* a chunk (never more than the grid's points, whatever --chunk says); none into the host's arrays */
+    if (st == CF_OK && !into && !(buf = malloc(chunk_bytes(K < N ? K : N)))) st = CF_ENOMEM;
     keep_first(&result, st);
 #ifdef _OPENMP
 #pragma omp for schedule(dynamic, 1)
@@ -534,19 +574,33 @@ cf_status cf_scan_run(const cf_problem *p, size_t naxes, const cf_axis *axes, co
     for (long j = 0; j < ntodo; j++) {
       if (st != CF_OK) continue;
       long c = todo[j], first = c * K, count = first + K <= N ? K : N - first;
-      memset(buf, 0, chunk_bytes(count)); /* the status padding too: the same bytes every time */
-      chunk_header(buf, sig, c, first, count);
-      chunk_cols cc = chunk_columns(buf, count);
-      for (long i = 0; i < count; i++) {
-        cf_energy e;
-        point_energy(&q, plan, naxes, axes, first + i, &e);
-        store_point(&e, i, cc.status, cc.E, cc.abserr, cc.margin, cc.fail_s);
-      }
-      size_t n = chunk_bytes(count) - CHUNK_FOOT;
-      chunk_footer(buf, n, count);
+      chunk_cols cc;
       char cpath[4200];
       chunk_path(dir, c, cpath, sizeof cpath);
-      cf_status ws = cf_write_atomic_unsynced(cpath, (const char *)buf, n + CHUNK_FOOT);
+      cf_status ws;
+      if (into) { /* the points into the host's arrays, the chunk written from there */
+        cc.status = into->status + first, cc.E = into->energy + 3 * first, cc.abserr = into->abserr + first;
+        cc.margin = into->margin + 3 * first, cc.fail_s = into->fail_s + first;
+        for (long i = 0; i < count; i++) {
+          cf_energy e;
+          point_energy(&q, plan, naxes, axes, first + i, &e);
+          store_point(&e, i, cc.status, cc.E, cc.abserr, cc.margin, cc.fail_s);
+        }
+        put_x(into, first, count);
+        ws = write_chunk_parts(cpath, sig, c, first, count, cc.status, cc.E, cc.abserr, cc.margin, cc.fail_s);
+      } else {
+        memset(buf, 0, chunk_bytes(count)); /* the status padding too: the same bytes every time */
+        chunk_header(buf, sig, c, first, count);
+        cc = chunk_columns(buf, count);
+        for (long i = 0; i < count; i++) {
+          cf_energy e;
+          point_energy(&q, plan, naxes, axes, first + i, &e);
+          store_point(&e, i, cc.status, cc.E, cc.abserr, cc.margin, cc.fail_s);
+        }
+        size_t n = chunk_bytes(count) - CHUNK_FOOT;
+        chunk_footer(buf, n, count);
+        ws = cf_write_atomic_unsynced(cpath, (const char *)buf, n + CHUNK_FOOT);
+      }
       if (ws == CF_OK && o->sink_put &&
           o->sink_put(o->sink_data, first, count, cc.status, cc.E, cc.abserr, cc.margin, cc.fail_s) != 0) {
 #ifdef _OPENMP
@@ -644,6 +698,11 @@ void cf_scan_put(cf_scan *r, long first, long count, const int *status, const do
   memcpy(r->abserr + first, abserr, (size_t)count * sizeof(double));
   memcpy(r->margin + 3 * first, margin, 3 * (size_t)count * sizeof(double));
   memcpy(r->fail_s + first, fail_s, (size_t)count * sizeof(double));
+  put_x(r, first, count);
+}
+
+static void put_x(cf_scan *r, long first, long count)
+{
   /* the axis values by counting the indices along (no division a point; cf_axis_value's values) */
   size_t naxes = r->naxes;
   long idx[CF_SCAN_MAX_AXES], rest = first;

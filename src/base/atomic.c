@@ -57,6 +57,11 @@ cf_status cf_atomic_commit(FILE *f, char *tmpname, const char *path, int ok)
   return commit(f, tmpname, path, ok, 1);
 }
 
+cf_status cf_atomic_commit_unsynced(FILE *f, char *tmpname, const char *path, int ok)
+{
+  return commit(f, tmpname, path, ok, 0);
+}
+
 /* Without the fsync (64 fsyncs cost a 10^6-point scan 0.2-0.3 s, more than writing the chunks):
  * for files whose reader checks them whole, as scan chunks are (size, identity, CRC-32).  The
  * rename is still atomic for a killed process; after a power loss such a file may be found

@@ -13,8 +13,10 @@
 /* atomic.c: a temporary file next to `path`, renamed over it by commit when ok (else removed). */
 FILE *cf_atomic_open(const char *path, char **tmpname);
 cf_status cf_atomic_commit(FILE *f, char *tmpname, const char *path, int ok);
-/* cf_write_atomic without the fsync, for files their reader verifies whole (atomic.c says when) */
+/* cf_write_atomic and cf_atomic_commit without the fsync, for files their reader verifies whole
+ * (atomic.c says when) */
 cf_status cf_write_atomic_unsynced(const char *path, const char *data, size_t len);
+cf_status cf_atomic_commit_unsynced(FILE *f, char *tmpname, const char *path, int ok);
 
 /* fmt.c: exactly printf's "%.17g", faster; returns the length written (at most 25 + 1). */
 int cf_fmt17(double v, char *out);
@@ -24,8 +26,12 @@ int cf_fmt17(double v, char *out);
 unsigned long cf_crc32_start(void);
 unsigned long cf_crc32(unsigned long crc, const void *data, size_t n);
 cf_status cf_deflate(const void *in, size_t n, unsigned char **out, size_t *outn);
-/* the same at a zlib level (1 fastest .. 9 smallest; cf_deflate's is 6) */
-cf_status cf_deflate_level(const void *in, size_t n, int level, unsigned char **out, size_t *outn);
+/* one zlib stream given piece by piece (put: -1 once out of memory, and after; finish: the whole
+ * stream, malloc'd, or CF_ENOMEM; either way the stream is gone) */
+typedef struct cf_zstream cf_zstream;
+cf_zstream *cf_zstream_open(int level);
+int cf_zstream_put(cf_zstream *s, const void *in, size_t n);
+cf_status cf_zstream_finish(cf_zstream *s, unsigned char **out, size_t *outn);
 
 /* clock.c: seconds on the monotonic clock, for the timings reports print */
 double cf_now_s(void);

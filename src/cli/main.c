@@ -961,8 +961,7 @@ static int sink_begin(void *data)
 static int sink_put(void *data, long first, long count, const int *status, const double *E, const double *abserr,
                     const double *margin, const double *fail_s)
 {
-  scan_sink *k = data;
-  cf_scan_put(k->r, first, count, status, E, abserr, margin, fail_s);
+  scan_sink *k = data; /* (the points are in k->r already: o.into) */
   if (cf_scan_nc_put(k->nc, first, count, status, E, abserr, margin, fail_s) == CF_OK) return 0;
 #ifdef _OPENMP
 #pragma omp atomic write
@@ -990,7 +989,7 @@ static int scan_locked(const args *a, cf_problem *p, cf_axis *axes, const cf_sca
       fprintf(stderr, "curvefold: scan failed: %s: %s\n", a->out, cf_strerror(as));
       return EXIT_INTERNAL;
     }
-    o.sink_begin = sink_begin, o.sink_put = sink_put, o.sink_data = &sk;
+    o.sink_begin = sink_begin, o.sink_put = sink_put, o.sink_data = &sk, o.into = &r;
   }
   char path[4200], why[300];
   cf_status st = cf_scan_run(p, a->naxis, axes, &o, a->out, &d);

@@ -226,22 +226,27 @@ static void png_chunk(unsigned char *out, size_t *n, const char *type, const uns
 cf_status cf_img_write_png(const cf_img *im, const char *path)
 {
   /* each row filtered "Up" (its difference from the row above: a map's repeated rows are zeros),
-   * the first "None"; then one zlib stream at a fast level */
-  size_t stride = 3 * (size_t)im->w, raw_n = (stride + 1) * (size_t)im->h;
-  unsigned char *raw = malloc(raw_n);
-  if (!raw) return CF_ENOMEM;
-  for (int y = 0; y < im->h; y++) {
-    unsigned char *o = raw + (size_t)y * (stride + 1);
-    const unsigned char *row = im->px + (size_t)y * stride, *up = row - stride;
-    o[0] = y ? 2 : 0;
-    if (y)
-      for (size_t k = 0; k < stride; k++) o[1 + k] = (unsigned char)(row[k] - up[k]);
-    else memcpy(o + 1, row, stride);
+   * the first "None", into one zlib stream row by row at a fast level (no copy of the whole image:
+   * the copies' fresh pages cost more than the compression) */
+  size_t stride = 3 * (size_t)im->w;
+  unsigned char *row = malloc(stride + 1);
+  cf_zstream *zs = row ? cf_zstream_open(3) : NULL;
+  if (!zs) {
+    free(row);
+    return CF_ENOMEM;
   }
+  for (int y = 0; y < im->h; y++) {
+    const unsigned char *cur = im->px + (size_t)y * stride, *up = cur - stride;
+    row[0] = y ? 2 : 0;
+    if (y)
+      for (size_t k = 0; k < stride; k++) row[1 + k] = (unsigned char)(cur[k] - up[k]);
+    else memcpy(row + 1, cur, stride);
+    cf_zstream_put(zs, row, stride + 1);
+  }
+  free(row);
   unsigned char *z;
   size_t zn;
-  cf_status st = cf_deflate_level(raw, raw_n, 3, &z, &zn); /* (zlib's Z_RLE was slower here, and larger) */
-  free(raw);
+  cf_status st = cf_zstream_finish(zs, &z, &zn);
   if (st != CF_OK) return st;
   unsigned char *out = malloc(zn + 64);
   if (!out) {

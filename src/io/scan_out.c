@@ -266,11 +266,35 @@ static void percentiles98(const cf_scan *r, int threads, double top[3], long *nf
     bucket[e] = b, want[e] -= below, any = 1;
     bad |= !(v[e] = malloc((size_t)count[e * PCT_N + b] * sizeof *v[e]));
   }
-  for (long k = 0; any && !bad && k < r->npoints; k++) {
-    if (r->status[k] != CF_OK) continue;
-    for (int e = 0; e < 3; e++) {
-      double x = r->energy[3 * k + e];
-      if (fabs(x) <= DBL_MAX && order_key(x) >> (64 - PCT_BITS) == bucket[e]) v[e][got[e]++] = x;
+  if (any && !bad) {
+#ifdef _OPENMP
+#pragma omp parallel num_threads(threads)
+#endif
+    { /* each thread's values of its points, then appended (their order does not matter) */
+      double *mv[3] = {NULL, NULL, NULL};
+      long mg[3] = {0, 0, 0};
+      int ok = 1;
+      for (int e = 0; e < 3; e++)
+        if (bucket[e] < PCT_N) ok &= (mv[e] = malloc((size_t)count[e * PCT_N + bucket[e]] * sizeof *mv[e])) != NULL;
+#ifdef _OPENMP
+#pragma omp for schedule(static)
+#endif
+      for (long k = 0; k < r->npoints; k++) {
+        if (!ok || r->status[k] != CF_OK) continue;
+        for (int e = 0; e < 3; e++) {
+          double x = r->energy[3 * k + e];
+          if (fabs(x) <= DBL_MAX && order_key(x) >> (64 - PCT_BITS) == bucket[e]) mv[e][mg[e]++] = x;
+        }
+      }
+#ifdef _OPENMP
+#pragma omp critical(cf_pct_gather)
+#endif
+      for (int e = 0; e < 3; e++) {
+        if (mv[e]) memcpy(v[e] + got[e], mv[e], (size_t)mg[e] * sizeof *mv[e]);
+        got[e] += mg[e];
+        bad |= !ok;
+        free(mv[e]);
+      }
     }
   }
   for (int e = 0; e < 3; e++) {
@@ -673,16 +697,17 @@ static void *maps_thread(void *arg)
   map_job *m = arg;
   static const char *names[3] = {"left", "right", "total"};
   cf_status st = CF_OK;
-  int threads = 1;
+  int cores = 1;
 #ifdef _OPENMP
-  threads = omp_get_num_procs() < 3 ? omp_get_num_procs() : 3;
+  cores = omp_get_num_procs();
 #endif
   double top[3];
   long nfeas;
-  percentiles98(m->r, threads, top, &nfeas);
-  /* the three at once where there are cores (each its own font: FreeType's objects are per thread) */
+  percentiles98(m->r, cores < 3 ? cores : 3, top, &nfeas);
+  /* the three at once, a thread each however many cores (on two, two rounds of maps would leave a
+   * core idle in the second; each thread its own font: FreeType's objects are per thread) */
 #ifdef _OPENMP
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+#pragma omp parallel for schedule(static, 1) num_threads(3)
 #endif
   for (int e = 0; e < 3; e++) {
     char path[4200];
