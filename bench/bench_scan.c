@@ -13,7 +13,10 @@
  *    crease's tau and t: the scan (cf_scan_run, chunks included) against the sum of its energy
  *    evaluations alone (each point's plan prepared untimed, then cf_plan_energy timed):
  *      wavy 200x200 THREADS scan_us_per_point energy_us_per_point ratio
- * Medians of 3 repetitions (the CLI's of 5).  Usage: bench_scan PROBLEMS_DIR [CURVEFOLD_CLI] */
+ * Medians of 3 repetitions (the CLI's of 5).  Usage: bench_scan PROBLEMS_DIR [CURVEFOLD_CLI]
+ * Measured (docs/SPEED.md, session 14; 2-core x86_64 VM, Debian 12, gcc 12, RelWithDebInfo, idle):
+ * 2 threads grid 0.248 s, run 0.318, nc_end 0.037, pictures_wait 0.004, total 0.364 (1.47x), the
+ * CLI 0.406 (1.64x); 1 thread 0.489 / 0.586 / 0.025 / 0.005 / 0.620 (1.27x), the CLI 0.674 (1.38x). */
 #define _POSIX_C_SOURCE 200809L
 #include "curvefold.h"
 
@@ -119,7 +122,7 @@ static void annulus(const char *file, int threads, const char *cli)
     if (cf_scan_run(&p, 2, ax, &o, dir, &d) != CF_OK) fprintf(stderr, "bench_scan: %s\n", d.msg);
     double b = now();
     cf_plot_job *job = NULL;
-    cf_plot_scan_start(&r, dir, "bench", &job);
+    cf_plot_scan_start(&r, dir, "bench", threads, &job);
     double c2 = now();
     cf_scan_nc_end(k.nc, 1, NULL, 0);
     snprintf(path, sizeof path, "%s/scan.json", dir);

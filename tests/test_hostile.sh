@@ -19,6 +19,7 @@ cd "$SB" || exit 1
 pass=0
 fail=0
 A=$PROBLEMS/annulus.yaml
+W=$PROBLEMS/wavy.yaml
 S=$PROBLEMS/translation.yaml
 V=$PROBLEMS/miura-vertex.yaml
 
@@ -301,6 +302,15 @@ rm -f "$SB/bad$(printf '\377').yaml"
 out=$( (trap '' XFSZ; ulimit -f 200; "$CF" scan "$A" --x crease.folded.kappa=1:2:20000 --no-csv --quiet --out "$SB/fsz") 2>&1); rc=$?
 if [ $rc -eq 1 ] && printf '%s' "$out" | grep -q 'cannot write .*scan.nc' && [ -z "$(find "$SB/fsz" -name '*.tmp*')" ] && [ ! -e "$SB/fsz/scan.nc" ] && [ ! -e "$SB/fsz/scan.png" ]; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL: a file-size limit on scan.nc: exit $rc: $out"; fi
 rm -rf "$SB/fsz"
+
+# a file-size limit met by scan.csv, the signal not ignored by the shell: exit 1 naming it, no
+# temporary (the process was killed by SIGXFSZ with its temporaries left: found by review); a
+# limit scan.nc fits in is no refusal (the size was estimated 2x over)
+out=$( (ulimit -f 800; "$CF" scan "$W" --x crease.folded.tau=-0.4:0.4:100 --y t=0.5:1:100 --no-plots --quiet --out "$SB/csvfsz") 2>&1); rc=$?
+if [ $rc -eq 1 ] && printf '%s' "$out" | grep -q 'cannot write .*scan.csv' && [ -z "$(find "$SB/csvfsz" -name '*.tmp*')" ] && [ ! -e "$SB/csvfsz/scan.json" ]; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL: a file-size limit on scan.csv: exit $rc: $out"; fi
+out=$( (ulimit -f 75; "$CF" scan "$A" --x crease.folded.kappa=1:2:20 --y crease.folded.tau=-1:1:15 --no-csv --no-plots --quiet --out "$SB/ncfits") 2>&1); rc=$?
+if [ $rc -eq 0 ] && [ -s "$SB/ncfits/scan.nc" ]; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL: a file-size limit scan.nc fits in: exit $rc: $out"; fi
+rm -rf "$SB/csvfsz" "$SB/ncfits"
 
 # ---------------------------------------------------------------- a full disk
 if [ "$(id -u)" -eq 0 ] && mkdir -p "$T/full" && mount -t tmpfs -o size=200k tmpfs "$T/full" 2> /dev/null; then

@@ -33,6 +33,31 @@ ok "[ $rc -eq 0 ]" "the wavy scan's maps: cells in their colours, colour bar, ti
 $RUN "$CF" scan "$A" --x crease.folded.kappa=1:2:120 --y crease.folded.tau=-1:1:90 --out "$T/amap" --quiet > /dev/null
 $PY "$(dirname "$0")/check_maps.py" "$T/amap" > "$T/maps.log" 2>&1; rc=$?
 ok "[ $rc -eq 0 ]" "the annulus maps: feasible cells in the palette, the causes in their greys ($(tail -c 400 "$T/maps.log"))"
+# seven causes: the key wraps into rows within the canvas (found by review: one row ran off both sides)
+$RUN "$CF" scan "$W" --x crease.folded.kappa=-3:3:41 --y crease.reference.kappa0=-3:3:41 --no-csv --out "$T/causes" --quiet > /dev/null
+ok "$PY -c \"
+from PIL import Image
+im = Image.open('$T/causes/total.png').convert('RGB')
+dark = lambda x, y: max(im.getpixel((x, y))) < 110
+edge = [(x, y) for y in range(740, 800) for x in list(range(0, 6)) + list(range(994, 1000)) if dark(x, y)]
+key = sum(dark(x, y) for y in range(760, 800) for x in range(0, 1000, 2))
+assert not edge and key > 300, (edge[:5], key)
+\"" "a key of seven causes wraps into rows within the canvas"
+# a long UTF-8 file name with quotes: the title is cut at a character and the maps are whole PNGs
+U="$T/ünï'cödé \"q\" 折り紙 $(printf 'é%.0s' $(seq 1 95)).yaml"
+cp "$A" "$U"
+$RUN "$CF" scan "$U" --x crease.folded.kappa=1:2:8 --y crease.folded.tau=-1:1:6 --out "$T/utf" --quiet > /dev/null 2>&1; rc=$?
+ok "[ $rc -eq 0 ] && $PY -c \"from PIL import Image; [Image.open('$T/utf/' + n + '.png').verify() for n in ('total', 'left', 'right')]\"" "a long UTF-8 file name with quotes gives whole maps ($rc)"
+# a bitmap font (1 bit a pixel) is refused, not read past its bitmaps
+$PY -c "
+g = ['STARTCHAR A', 'ENCODING 65', 'SWIDTH 533 0', 'DWIDTH 8 0', 'BBX 8 15 0 -3', 'BITMAP'] + ['FF'] * 15 + ['ENDCHAR']
+open('$T/box.bdf', 'w').write('\\n'.join(['STARTFONT 2.1', 'FONT -misc-box-medium-r-normal--15-150-75-75-c-80-iso10646-1', 'SIZE 15 75 75',
+    'FONTBOUNDINGBOX 8 15 0 -3', 'STARTPROPERTIES 2', 'FONT_ASCENT 12', 'FONT_DESCENT 3', 'ENDPROPERTIES', 'CHARS 1'] + g + ['ENDFONT', '']))"
+out=$(CURVEFOLD_FONT=$T/box.bdf $RUN "$CF" scan "$A" --x crease.folded.kappa=1:2:8 --y crease.folded.tau=-1:1:6 --out "$T/bdf" --quiet 2>&1); rc=$?
+ok "[ $rc -eq 0 ] && printf '%s' \"\$out\" | grep -q 'warning: no pictures' && [ -z \"\$(ls $T/bdf | grep -E 'png|tmp')\" ]" "a bitmap font is refused: no maps, a warning ($rc: $out)"
+# the files of a scan on many threads keep the umask (it was read by setting it, racing between threads)
+(umask 022; $RUN "$CF" scan "$A" --x crease.folded.kappa=1:2:30 --y crease.folded.tau=-1:1:30 --chunk 1 --threads 2 --keep-chunks --no-plots --out "$T/umask" --quiet > /dev/null)
+ok "[ -z \"\$(find $T/umask -type f -perm -o=w)\" ] && [ \$(ls $T/umask/chunks | wc -l) -eq 900 ]" "900 chunks written on 2 threads keep the umask 022"
 # no font: the scan succeeds with a warning and without maps (none half-written, no temporary)
 out=$(CURVEFOLD_FONT=/nonexistent/font.ttf $RUN "$CF" scan "$W" --x crease.folded.tau=-0.4:0.4:5 --y t=0.5:1:3 --out "$T/nofont" --quiet 2>&1); rc=$?
 ok "[ $rc -eq 0 ] && printf '%s' \"\$out\" | grep -q 'warning: no pictures' && [ -s $T/nofont/scan.nc ] && [ -z \"\$(ls $T/nofont | grep -E 'png|tmp')\" ]" "without its font a scan warns and draws no maps ($rc: $out)"

@@ -3,11 +3,28 @@
 #define _POSIX_C_SOURCE 200809L
 #include "base/base.h"
 
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
+
+/* The process's umask, read once: umask() can only be read by setting it, and the set-and-restore
+ * raced between threads (files written at once by the scan's threads came out 0666 whatever the
+ * umask: found by review). */
+static mode_t the_umask;
+static pthread_once_t umask_once = PTHREAD_ONCE_INIT;
+static void read_umask(void)
+{
+  the_umask = umask(0);
+  umask(the_umask);
+}
+mode_t cf_umask(void)
+{
+  pthread_once(&umask_once, read_umask);
+  return the_umask;
+}
 
 cf_status cf_write_atomic(const char *path, const char *data, size_t len)
 {
@@ -28,9 +45,7 @@ FILE *cf_atomic_open(const char *path, char **tmpname)
     free(tmp);
     return NULL;
   }
-  mode_t um = umask(0);
-  umask(um);
-  fchmod(fd, 0666 & ~um);
+  fchmod(fd, 0666 & ~cf_umask());
   FILE *f = fdopen(fd, "wb");
   if (!f) {
     close(fd);

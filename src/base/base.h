@@ -8,10 +8,13 @@
 #include "curvefold/atomic.h"
 #include <stdio.h>
 #include <math.h>
+#include <sys/types.h>
 #include <string.h>
 
 /* atomic.c: a temporary file next to `path`, renamed over it by commit when ok (else removed). */
 FILE *cf_atomic_open(const char *path, char **tmpname);
+/* the process's umask (read once; nothing in the library changes it) */
+mode_t cf_umask(void);
 cf_status cf_atomic_commit(FILE *f, char *tmpname, const char *path, int ok);
 /* cf_write_atomic and cf_atomic_commit without the fsync, for files their reader verifies whole
  * (atomic.c says when) */

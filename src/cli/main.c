@@ -9,6 +9,7 @@
 #include <errno.h>
 #include <gsl/gsl_errno.h>
 #include <math.h>
+#include <signal.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -1036,7 +1037,7 @@ static int scan_locked(const args *a, cf_problem *p, cf_axis *axes, const cf_sca
   cf_status ps = CF_OK;
   if (!a->no_plots && r.naxes <= 2) {
     show_phase(ppr, "drawing the pictures");
-    ps = cf_plot_scan_start(&r, a->out, title, &pj);
+    ps = cf_plot_scan_start(&r, a->out, title, a->threads, &pj);
   }
   snprintf(path, sizeof path, "%s/scan.nc", a->out);
   show_phase(ppr, "writing scan.nc");
@@ -1056,7 +1057,7 @@ static int scan_locked(const args *a, cf_problem *p, cf_axis *axes, const cf_sca
     if (ps == CF_OK) ps = cf_plot_scan_finish(pj);
     if (ps != CF_OK) {
       if (ppr->tty) fprintf(stderr, "\n");
-      fprintf(stderr, "curvefold: warning: no pictures (gnuplot or the font DejaVu Sans missing, or a write failed)\n");
+      fprintf(stderr, "curvefold: warning: no pictures (gnuplot missing, no usable font: DejaVu Sans or the file CURVEFOLD_FONT names, or a write failed)\n");
     } else {
       strcat(files, r.naxes == 1 ? ", scan.png" : ", total.png, left.png, right.png");
       pictures = 1;
@@ -2054,6 +2055,9 @@ int cf_cli_parse(int argc, char **argv)
 int main(int argc, char **argv)
 {
   gsl_set_error_handler_off();
+  /* a file-size limit (ulimit -f) fails the write that meets it (EFBIG), which each writer reports
+   * and cleans up after, instead of killing the process with its temporaries left (found by review) */
+  signal(SIGXFSZ, SIG_IGN);
   args a;
   size_t c = 0;
   int rc = read_command_line(argc, argv, &a, &c);

@@ -41,7 +41,7 @@ int cf_cmp_double(const void *a, const void *b);
  * fills [x0, x1) x [y0, y1); line is antialiased, alpha in [0, 1] its strength; text draws UTF-8
  * text in a font of the given pixel size, y (for vertical text x) through its middle, align -1
  * from x, 0 centred on x, 1 ending at x (vertical: from y upwards), and returns its width (0: none
- * drawn; with im NULL it only measures); write_png writes it atomically.  cf_font_open: DejaVu
+ * drawn; with im NULL it only measures); encode_png makes its PNG file (malloc'd).  cf_font_open: DejaVu
  * Sans (or the font file CURVEFOLD_FONT names, when set), NULL when there is none; one per thread (FreeType's objects are not shared). */
 typedef struct {
   int w, h;
@@ -55,7 +55,7 @@ void cf_img_line(cf_img *im, double x0, double y0, double x1, double y1, unsigne
 cf_font *cf_font_open(int pixels);
 void cf_font_close(cf_font *f);
 int cf_img_text(cf_img *im, cf_font *f, int x, int y, const char *s, unsigned rgb, int align, int vertical);
-cf_status cf_img_write_png(const cf_img *im, const char *path);
+cf_status cf_img_encode_png(const cf_img *im, unsigned char **png, size_t *pngn);
 
 /* plot.c: run a gnuplot script (CF_EIO when gnuplot is missing or fails); or start one (NULL when
  * it cannot) and wait for it later, so that several draw at once */

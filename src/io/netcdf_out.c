@@ -266,12 +266,16 @@ cf_status cf_scan_nc_begin(const cf_scan *r, const char *problem, const char *pr
   char tmpwhy[200];
   if (!why || !wl) why = tmpwhy, wl = sizeof tmpwhy;
   why[0] = 0;
-  if (r->naxes < 1 || r->naxes > CF_SCAN_MAX_AXES || r->npoints < 1 || !distinct_names(r)) return CF_EINVAL;
+  if (r->naxes < 1 || r->naxes > CF_SCAN_MAX_AXES || r->npoints < 1 || !distinct_names(r)) {
+    snprintf(why, wl, "two axes have one NetCDF name (a '/' in a key is '_' there), or no point");
+    return CF_EINVAL;
+  }
   cf_scan_nc *s = calloc(1, sizeof *s);
   size_t pl = strlen(path);
   if (!s || !(s->tmp = malloc(pl + 16)) || !(s->path = malloc(pl + 1))) {
     if (s) free(s->tmp);
     free(s);
+    snprintf(why, wl, "out of memory");
     return CF_ENOMEM;
   }
   memcpy(s->path, path, pl + 1);
@@ -287,20 +291,19 @@ cf_status cf_scan_nc_begin(const cf_scan *r, const char *problem, const char *pr
     snprintf(why, wl, "cannot create it: %s", strerror(errno));
     free(s->tmp), s->tmp = NULL, st = CF_EIO;
   } else {
-    mode_t um = umask(0);
-    umask(um);
-    fchmod(fd, 0666 & ~um);
+    fchmod(fd, 0666 & ~cf_umask());
     close(fd);
   }
-  /* the file's size, about (its data, the coordinates, the attributes and HDF5's metadata): a
-   * file-size limit is met here, not by HDF5 halfway (which once crashed at exit after a failed
-   * write); the space is taken below, before HDF5 writes */
-  double est = (double)r->npoints * 65 + 65536 + 2.0 * (double)(problem_text ? strlen(problem_text) : 0);
-  for (size_t k = 0; k < r->naxes; k++) est += 8.0 * (double)r->axes[k].n + 1024;
+  /* the file's data (the points and the coordinates: what it holds at least) and its size with
+   * the attributes and HDF5's metadata, about: a file-size limit the data cannot fit in is met
+   * here, not by HDF5 halfway (which once crashed at exit after a failed write); the space is
+   * taken below, before HDF5 writes (the excess given back at the end) */
+  double data = (double)r->npoints * 65, est = data + 65536 + 2.0 * (double)(problem_text ? strlen(problem_text) : 0);
+  for (size_t k = 0; k < r->naxes; k++) data += 8.0 * (double)r->axes[k].n, est += 8.0 * (double)r->axes[k].n + 1024;
   for (size_t i = 0; i < nsets; i++) est += 2.0 * (double)strlen(sets[i]) + 8;
   struct rlimit rl;
-  if (st == CF_OK && getrlimit(RLIMIT_FSIZE, &rl) == 0 && rl.rlim_cur != RLIM_INFINITY && est > (double)rl.rlim_cur) {
-    snprintf(why, wl, "it needs about %.3g bytes, over the file-size limit of %.3g", est, (double)rl.rlim_cur);
+  if (st == CF_OK && getrlimit(RLIMIT_FSIZE, &rl) == 0 && rl.rlim_cur != RLIM_INFINITY && data > (double)rl.rlim_cur) {
+    snprintf(why, wl, "its data needs %.3g bytes, over the file-size limit of %.3g", data, (double)rl.rlim_cur);
     st = CF_EIO;
   }
   int nc = -1, e = NC_NOERR;
@@ -401,11 +404,16 @@ cf_status cf_scan_nc_end(cf_scan_nc *s, int ok, char *why, size_t wl)
   }
   int good = ok && !s->failed && s->fd >= 0;
   if (s->failed && why && wl) snprintf(why, wl, "%s", s->why);
+  struct stat sb; /* the blocks taken past the end for HDF5 go back (a truncation to its own size) */
+  if (good && fstat(s->fd, &sb) == 0) (void)!ftruncate(s->fd, sb.st_size);
   if (good && fsync(s->fd) != 0) {
     if (why && wl) snprintf(why, wl, "%s", strerror(errno));
     good = 0;
   }
-  if (s->fd >= 0 && close(s->fd) != 0) good = 0;
+  if (s->fd >= 0 && close(s->fd) != 0 && good) {
+    if (why && wl) snprintf(why, wl, "%s", strerror(errno));
+    good = 0;
+  }
   if (good && s->tmp && rename(s->tmp, s->path) != 0) {
     if (why && wl) snprintf(why, wl, "cannot rename it: %s", strerror(errno));
     good = 0;

@@ -109,7 +109,9 @@ cf_font *cf_font_open(int pixels)
   int ok = env && *env && FT_New_Face(f->lib, env, 0, &f->face) == 0;
   for (size_t k = 0; !ok && !(env && *env) && k < sizeof font_paths / sizeof font_paths[0]; k++)
     ok = FT_New_Face(f->lib, font_paths[k], 0, &f->face) == 0;
-  if (!ok || FT_Set_Pixel_Sizes(f->face, 0, (FT_UInt)pixels) != 0) {
+  /* outlines only: a bitmap font's glyphs are 1 bit a pixel (or colour), not the grey this draws
+   * (a BDF font read past its bitmaps: found by review) */
+  if (!ok || !FT_IS_SCALABLE(f->face) || FT_Set_Pixel_Sizes(f->face, 0, (FT_UInt)pixels) != 0) {
     if (ok) FT_Done_Face(f->face);
     FT_Done_FreeType(f->lib);
     free(f);
@@ -158,7 +160,7 @@ static unsigned char *text_coverage(cf_font *f, const char *s, int *w, int *h, i
   long width = 0;
   for (const unsigned char *p = (const unsigned char *)s; *p;) {
     unsigned long c = utf8_next(&p);
-    if (FT_Load_Char(face, c, FT_LOAD_DEFAULT) == 0) width += face->glyph->advance.x >> 6;
+    if (FT_Load_Char(face, c, FT_LOAD_DEFAULT | FT_LOAD_NO_BITMAP) == 0) width += face->glyph->advance.x >> 6;
   }
   if (width <= 0 || width > 8192) return NULL;
   *w = (int)width + 2, *h = asc + desc, *base = asc;
@@ -167,9 +169,13 @@ static unsigned char *text_coverage(cf_font *f, const char *s, int *w, int *h, i
   int pen = 0;
   for (const unsigned char *p = (const unsigned char *)s; *p;) {
     unsigned long c = utf8_next(&p);
-    if (FT_Load_Char(face, c, FT_LOAD_RENDER) != 0) continue;
+    if (FT_Load_Char(face, c, FT_LOAD_RENDER | FT_LOAD_NO_BITMAP) != 0) continue;
     FT_GlyphSlot g = face->glyph;
     const FT_Bitmap *bm = &g->bitmap;
+    if (bm->pixel_mode != FT_PIXEL_MODE_GRAY) { /* (never from an outline at the default target) */
+      pen += (int)(g->advance.x >> 6);
+      continue;
+    }
     for (unsigned r = 0; r < bm->rows; r++)
       for (unsigned q = 0; q < bm->width; q++) {
         int x = pen + g->bitmap_left + (int)q, y = asc - g->bitmap_top + (int)r;
@@ -223,7 +229,7 @@ static void png_chunk(unsigned char *out, size_t *n, const char *type, const uns
   *n += 12 + len;
 }
 
-cf_status cf_img_write_png(const cf_img *im, const char *path)
+cf_status cf_img_encode_png(const cf_img *im, unsigned char **png, size_t *pngn)
 {
   /* each row filtered "Up" (its difference from the row above: a map's repeated rows are zeros),
    * the first "None", into one zlib stream row by row at a fast level (no copy of the whole image:
@@ -231,6 +237,7 @@ cf_status cf_img_write_png(const cf_img *im, const char *path)
   size_t stride = 3 * (size_t)im->w;
   unsigned char *row = malloc(stride + 1);
   cf_zstream *zs = row ? cf_zstream_open(3) : NULL;
+  *png = NULL, *pngn = 0;
   if (!zs) {
     free(row);
     return CF_ENOMEM;
@@ -263,8 +270,6 @@ cf_status cf_img_write_png(const cf_img *im, const char *path)
   png_chunk(out, &n, "IDAT", z, zn);
   png_chunk(out, &n, "IEND", NULL, 0);
   free(z);
-  /* unsynced, as gnuplot's pictures always were: a PNG's reader checks its CRCs */
-  st = cf_write_atomic_unsynced(path, (const char *)out, n);
-  free(out);
-  return st;
+  *png = out, *pngn = n;
+  return CF_OK;
 }

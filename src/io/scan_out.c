@@ -321,18 +321,8 @@ static unsigned palette_rgb(double f)
   return out;
 }
 
-static unsigned cause_rgb(int status, size_t *which)
-{
-  for (size_t c = 0; c < NCAUSES; c++)
-    if (status == (int)scan_causes[c]) {
-      *which = c;
-      return (unsigned)strtoul(cause_color(c) + 1, NULL, 16);
-    }
-  *which = NCAUSES;
-  return 0xff00ff;
-}
-
-/* the same from a table of the causes' colours (cause_colors: made once per map) */
+/* a cause's colour from a table of the causes' colours (made once per map), *which its place in
+ * the list (NCAUSES and magenta for a status of none) */
 static inline unsigned cause_rgb_of(const unsigned *cause_colors, int status, size_t *which)
 {
   for (size_t c = 0; c < NCAUSES; c++)
@@ -347,10 +337,13 @@ static inline unsigned cause_rgb_of(const unsigned *cause_colors, int status, si
 /* 2 axes: the three maps, drawn by a thread of their own while the caller writes the other files */
 typedef struct {
   const cf_scan *r;
-  char *dir, title[200];
+  char *dir, *title;
+  int threads; /* the caller's (0: all cores) */
   pthread_t th;
   int started;
   cf_status st;
+  unsigned char *png[3]; /* the three encoded, written by finish */
+  size_t pngn[3];
 } map_job;
 
 /* a scan's pictures while they are drawn (cf_plot_scan_start .. cf_plot_scan_finish): 1 axis by
@@ -367,7 +360,7 @@ struct cf_plot_job {
 };
 
 static cf_status plot_1d(const cf_scan *r, const char *dir, const char *safe, plot_bufs *b);
-static cf_status plot_2d_start(const cf_scan *r, const char *dir, const char *safe, plot_bufs *b);
+static cf_status plot_2d_start(const cf_scan *r, const char *dir, const char *title, int threads, plot_bufs *b);
 static cf_status plot_2d_finish(plot_bufs *b);
 
 static void plot_bufs_free(plot_bufs *b)
@@ -379,7 +372,7 @@ static void plot_bufs_free(plot_bufs *b)
   free(b->script);
 }
 
-cf_status cf_plot_scan_start(const cf_scan *r, const char *dir, const char *title, cf_plot_job **job)
+cf_status cf_plot_scan_start(const cf_scan *r, const char *dir, const char *title, int threads, cf_plot_job **job)
 {
   *job = NULL;
   if (r->naxes > 2) return CF_OK;
@@ -407,7 +400,8 @@ cf_status cf_plot_scan_start(const cf_scan *r, const char *dir, const char *titl
   for (const char *c = title ? title : ""; *c && q + 1 < sizeof safe; c++)
     if (*c != '"' && *c != '\\' && *c != '\n' && *c != '\'') safe[q++] = *c;
   safe[q] = 0;
-  b->st = r->naxes == 1 ? plot_1d(r, dir, safe, b) : plot_2d_start(r, dir, safe, b);
+  /* (the maps take the title as it is: no gnuplot reads it) */
+  b->st = r->naxes == 1 ? plot_1d(r, dir, safe, b) : plot_2d_start(r, dir, title ? title : "", threads, b);
   *job = j;
   return CF_OK;
 }
@@ -428,7 +422,7 @@ cf_status cf_plot_scan_finish(cf_plot_job *j)
 cf_status cf_plot_scan(const cf_scan *r, const char *dir, const char *title)
 {
   cf_plot_job *j;
-  cf_status st = cf_plot_scan_start(r, dir, title, &j);
+  cf_status st = cf_plot_scan_start(r, dir, title, 0, &j);
   return st == CF_OK ? cf_plot_scan_finish(j) : st;
 }
 
@@ -588,13 +582,33 @@ static void draw_contours(cf_img *im, const pixmap *pm, const double *v, const d
 #undef SEG
 }
 
+/* "TITLE: LABEL" in at most `width` pixels: the title cut at a character (UTF-8) and ended by an
+ * ellipsis when the whole is wider (malloc'd; NULL out of memory) */
+static char *fit_title(cf_font *f, const char *title, const char *label, int width)
+{
+  size_t tl = strlen(title), ll = strlen(label);
+  char *t = malloc(tl + ll + 8);
+  if (!t) return NULL;
+  size_t keep = tl;
+  for (;;) {
+    memcpy(t, title, keep);
+    size_t n = keep;
+    if (keep < tl) memcpy(t + n, "\xe2\x80\xa6", 3), n += 3; /* U+2026 */
+    memcpy(t + n, ": ", 2), memcpy(t + n + 2, label, ll + 1);
+    if (keep == 0 || cf_img_text(NULL, f, 0, 0, t, 0, 0, 0) <= width) return t;
+    do keep--; /* back to the start of a character */
+    while (keep > 0 && ((unsigned char)title[keep] & 0xc0) == 0x80);
+  }
+}
+
 /* 2 axes: three heat maps (left, right, total), each with contour lines and a colour bar that ends
  * at the 98th percentile (the energy grows without bound where the rulings are about to cross, and
  * would wash out the rest of the map), the infeasible region in the colour of its cause.  A picture
  * needs no more than 250 x 250 cells: larger grids are sampled, so that the pictures cost the same
  * whatever the grid.  Map e of the scan into path. */
 #define MAP_CELLS 250
-static cf_status draw_map(const cf_scan *r, int e, double top, long nfeas, const char *title, const char *path)
+static cf_status draw_map(const cf_scan *r, int e, double top, long nfeas, const char *title, unsigned char **png,
+                          size_t *pngn)
 {
   const cf_axis *ax = &r->axes[0], *ay = &r->axes[1];
   long nx = ax->n, ny = ay->n, sx = (nx + MAP_CELLS - 1) / MAP_CELLS, sy = (ny + MAP_CELLS - 1) / MAP_CELLS;
@@ -603,7 +617,7 @@ static cf_status draw_map(const cf_scan *r, int e, double top, long nfeas, const
   unsigned *col = malloc((size_t)(mx * my) * sizeof *col);
   double *v = malloc((size_t)(mx * my) * sizeof *v), *xs = malloc((size_t)mx * sizeof *xs),
          *ys = malloc((size_t)my * sizeof *ys);
-  int *ci = malloc((PR - PL) * sizeof *ci), *cj = malloc((PB - PT) * sizeof *cj);
+  int *ci = malloc((PR - PL) * sizeof *ci), *cj = malloc((PB - PT) * sizeof *cj), pb = PB;
   size_t present[NCAUSES] = {0};
   cf_img im = {0, 0, NULL};
   cf_font *f = NULL;
@@ -625,6 +639,18 @@ static cf_status draw_map(const cf_scan *r, int e, double top, long nfeas, const
         if (which < NCAUSES) present[which]++;
         v[c] = ok ? E : (double)NAN;
       }
+    /* the key: each cause present, its name and a box of its colour, in rows as wide as the
+     * canvas allows (the plot area shortened by a row for each row past the first) */
+    enum { KEY_ROWS = 4 };
+    int wdt[NCAUSES], row_of[NCAUSES], roww[KEY_ROWS] = {0}, rows = 0;
+    for (size_t c = 0; c < NCAUSES; c++) {
+      row_of[c] = -1;
+      if (!present[c]) continue;
+      wdt[c] = cf_img_text(NULL, f, 0, 0, cause_label(scan_causes[c]), 0, -1, 0) + 80;
+      if (rows == 0 || (roww[rows - 1] + wdt[c] > MAP_W - 40 && rows < KEY_ROWS)) rows++;
+      row_of[c] = rows - 1, roww[rows - 1] += wdt[c];
+    }
+    pb = PB - 18 * (rows > 1 ? rows - 1 : 0);
     /* the plot area: cell i spans a + dx (i -+ 1/2) (gnuplot's image), each pixel the cell at its centre */
     double dx = nx > 1 ? (double)sx * (ax->b - ax->a) / (double)(nx - 1) : 1.0;
     double dy = ny > 1 ? (double)sy * (ay->b - ay->a) / (double)(ny - 1) : 1.0;
@@ -633,12 +659,12 @@ static cf_status draw_map(const cf_scan *r, int e, double top, long nfeas, const
       long i = (long)((px + 0.5) * (double)mx / (PR - PL));
       ci[px] = (int)(i < mx ? i : mx - 1);
     }
-    for (int py = 0; py < PB - PT; py++) { /* from the bottom up */
-      long j = (long)((py + 0.5) * (double)my / (PB - PT));
+    for (int py = 0; py < pb - PT; py++) { /* from the bottom up */
+      long j = (long)((py + 0.5) * (double)my / (pb - PT));
       cj[py] = (int)(j < my ? j : my - 1);
     }
-    for (int py = 0; py < PB - PT; py++) {
-      unsigned char *row = &im.px[3 * ((size_t)(PB - 1 - py) * MAP_W + PL)];
+    for (int py = 0; py < pb - PT; py++) {
+      unsigned char *row = &im.px[3 * ((size_t)(pb - 1 - py) * MAP_W + PL)];
       if (py > 0 && cj[py] == cj[py - 1]) { /* the row of cells below: the same pixels */
         memcpy(row, row + 3 * MAP_W, 3 * (size_t)(PR - PL));
         continue;
@@ -649,42 +675,41 @@ static cf_status draw_map(const cf_scan *r, int e, double top, long nfeas, const
         row[3 * px] = (unsigned char)(c >> 16), row[3 * px + 1] = (unsigned char)(c >> 8), row[3 * px + 2] = (unsigned char)c;
       }
     }
-    pixmap pm = {PL - xlo * (PR - PL) / (xhi - xlo), (PR - PL) / (xhi - xlo), PB + ylo * (PB - PT) / (yhi - ylo),
-                 -(PB - PT) / (yhi - ylo)};
+    pixmap pm = {PL - xlo * (PR - PL) / (xhi - xlo), (PR - PL) / (xhi - xlo), pb + ylo * (pb - PT) / (yhi - ylo),
+                 -(pb - PT) / (yhi - ylo)};
     double levels[10];
     for (int l = 0; l < 10; l++) levels[l] = top * (l + 1) / 10.0;
     if (contours) draw_contours(&im, &pm, v, xs, ys, mx, my, levels, 10);
-    frame(&im, PL - 1, PT - 1, PR + 1, PB + 1);
-    draw_tics(&im, f, 1, xlo, xhi, PL, PR, PT - 1, PB + 1, PB + 18, 0);
-    draw_tics(&im, f, 0, ylo, yhi, PB, PT, PL - 1, PR + 1, PL - 10, 1);
+    frame(&im, PL - 1, PT - 1, PR + 1, pb + 1);
+    draw_tics(&im, f, 1, xlo, xhi, PL, PR, PT - 1, pb + 1, pb + 18, 0);
+    draw_tics(&im, f, 0, ylo, yhi, pb, PT, PL - 1, PR + 1, PL - 10, 1);
     static const char *labels[3] = {"E_left", "E_right", "E_total"};
-    char ttl[300], cbl[80];
-    snprintf(ttl, sizeof ttl, "%s: %s", title, labels[e]);
-    cf_img_text(&im, f, MAP_W / 2, 24, ttl, 0, 0, 0);
-    cf_img_text(&im, f, (PL + PR) / 2, PB + 44, ax->param.path, 0, 0, 0);
-    cf_img_text(&im, f, 20, (PT + PB) / 2, ay->param.path, 0, 0, 1);
+    char cbl[80];
+    char *ttl = fit_title(f, title, labels[e], MAP_W - 40);
+    cf_img_text(&im, f, MAP_W / 2, 24, ttl ? ttl : labels[e], 0, 0, 0);
+    free(ttl);
+    cf_img_text(&im, f, (PL + PR) / 2, pb + 44, ax->param.path, 0, 0, 0);
+    cf_img_text(&im, f, 20, (PT + pb) / 2, ay->param.path, 0, 0, 1);
     if (contours) { /* the colour bar, 0 at the bottom to the 98th percentile at the top */
-      for (int py = PT; py < PB; py++) {
-        unsigned c = palette_rgb((PB - py - 0.5) / (PB - PT));
+      for (int py = PT; py < pb; py++) {
+        unsigned c = palette_rgb((pb - py - 0.5) / (pb - PT));
         cf_img_rect(&im, CL, py, CR, py + 1, c);
       }
-      frame(&im, CL - 1, PT - 1, CR + 1, PB + 1);
-      draw_tics(&im, f, 0, 0, top, PB, PT, CL - 1, CR + 1, CR + 8, -1);
+      frame(&im, CL - 1, PT - 1, CR + 1, pb + 1);
+      draw_tics(&im, f, 0, 0, top, pb, PT, CL - 1, CR + 1, CR + 8, -1);
       snprintf(cbl, sizeof cbl, "%s (units of Em length^3)", labels[e]);
-      cf_img_text(&im, f, 968, (PT + PB) / 2, cbl, 0, 0, 1);
+      cf_img_text(&im, f, 968, (PT + pb) / 2, cbl, 0, 0, 1);
     }
-    /* the key: each cause present, its name and a box of its colour, in one centred row */
-    int total = 0, wdt[NCAUSES];
+    int kx[KEY_ROWS];
+    for (int q = 0; q < rows; q++) kx[q] = MAP_W / 2 - roww[q] / 2;
     for (size_t c = 0; c < NCAUSES; c++)
-      if (present[c]) total += (wdt[c] = cf_img_text(NULL, f, 0, 0, cause_label(scan_causes[c]), 0, -1, 0)) + 80;
-    int x = (PL + PR) / 2 - total / 2;
-    for (size_t c = 0; c < NCAUSES; c++)
-      if (present[c]) {
-        cf_img_text(&im, f, x, MAP_H - 14, cause_label(scan_causes[c]), 0, -1, 0);
-        cf_img_rect(&im, x + wdt[c] + 10, MAP_H - 19, x + wdt[c] + 55, MAP_H - 9, cause_rgb((int)scan_causes[c], &(size_t){0}));
-        x += wdt[c] + 80;
+      if (row_of[c] >= 0) {
+        int q = row_of[c], y = MAP_H - 14 - 18 * (rows - 1 - q), w = wdt[c] - 80;
+        cf_img_text(&im, f, kx[q], y, cause_label(scan_causes[c]), 0, -1, 0);
+        cf_img_rect(&im, kx[q] + w + 10, y - 5, kx[q] + w + 55, y + 5, cause_colors[c]);
+        kx[q] += wdt[c];
       }
-    st = cf_img_write_png(&im, path);
+    st = cf_img_encode_png(&im, png, pngn);
   }
   cf_font_close(f);
   cf_img_free(&im);
@@ -701,18 +726,22 @@ static void *maps_thread(void *arg)
 #ifdef _OPENMP
   cores = omp_get_num_procs();
 #endif
+  int cap = m->threads > 0 ? m->threads : cores;
   double top[3];
   long nfeas;
-  percentiles98(m->r, cores < 3 ? cores : 3, top, &nfeas);
-  /* the three at once, a thread each however many cores (on two, two rounds of maps would leave a
-   * core idle in the second; each thread its own font: FreeType's objects are per thread) */
+  percentiles98(m->r, cap < 3 ? cap : 3, top, &nfeas);
+  /* the three at once: with all cores (the default), a thread each however many cores (on two,
+   * two rounds of maps would leave a core idle in the second); else as many as the caller's
+   * threads.  Each thread its own font: FreeType's objects are per thread. */
+  int team = m->threads > 0 ? (m->threads < 3 ? m->threads : 3) : 3;
+  (void)names;
 #ifdef _OPENMP
-#pragma omp parallel for schedule(static, 1) num_threads(3)
+#pragma omp parallel for schedule(static, 1) num_threads(team)
+#else
+  (void)team;
 #endif
   for (int e = 0; e < 3; e++) {
-    char path[4200];
-    snprintf(path, sizeof path, "%s/%s.png", m->dir, names[e]);
-    cf_status se = draw_map(m->r, e, top[e], nfeas, m->title, path);
+    cf_status se = draw_map(m->r, e, top[e], nfeas, m->title, &m->png[e], &m->pngn[e]);
     if (se != CF_OK) {
 #ifdef _OPENMP
 #pragma omp critical(cf_maps_status)
@@ -724,23 +753,25 @@ static void *maps_thread(void *arg)
   return NULL;
 }
 
-static cf_status plot_2d_start(const cf_scan *r, const char *dir, const char *safe, plot_bufs *b)
+static cf_status plot_2d_start(const cf_scan *r, const char *dir, const char *title, int threads, plot_bufs *b)
 {
   map_job *m = calloc(1, sizeof *m);
-  if (!m || !(m->dir = malloc(strlen(dir) + 1))) {
+  if (!m || !(m->dir = malloc(strlen(dir) + 1)) || !(m->title = malloc(strlen(title) + 1))) {
+    if (m) free(m->dir);
     free(m);
     return CF_ENOMEM;
   }
   strcpy(m->dir, dir);
-  cf_copy_str(m->title, sizeof m->title, safe);
-  m->r = r;
+  strcpy(m->title, title);
+  m->r = r, m->threads = threads;
   b->maps = m;
   if (pthread_create(&m->th, NULL, maps_thread, m) == 0) m->started = 1;
   else maps_thread(m); /* no thread: drawn now */
   return CF_OK;
 }
 
-/* wait for the maps; when one failed, none is kept (the three go together) */
+/* wait for the maps and write them (here, next to scan.json: a killed scan leaves no maps of its
+ * own beside an earlier scan's files); when one failed, none is kept (the three go together) */
 static cf_status plot_2d_finish(plot_bufs *b)
 {
   map_job *m = b->maps;
@@ -748,12 +779,21 @@ static cf_status plot_2d_finish(plot_bufs *b)
   if (m->started) pthread_join(m->th, NULL);
   cf_status st = m->st;
   static const char *names[3] = {"left", "right", "total"};
-  for (int e = 0; e < 3 && st != CF_OK; e++) {
+  int written = 0;
+  for (int e = 0; e < 3 && st == CF_OK; e++, written++) {
+    char path[4200];
+    snprintf(path, sizeof path, "%s/%s.png", m->dir, names[e]);
+    /* unsynced, as gnuplot's pictures always were: a PNG's reader checks its CRCs */
+    st = cf_write_atomic_unsynced(path, (const char *)m->png[e], m->pngn[e]);
+  }
+  for (int e = 0; e < written && st != CF_OK; e++) {
     char path[4200];
     snprintf(path, sizeof path, "%s/%s.png", m->dir, names[e]);
     unlink(path);
   }
+  for (int e = 0; e < 3; e++) free(m->png[e]);
   free(m->dir);
+  free(m->title);
   free(m);
   b->maps = NULL;
   return st;
