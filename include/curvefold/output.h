@@ -58,7 +58,7 @@ cf_status cf_plot_scan(const cf_scan *r, const char *dir, const char *title);
  * start starts the drawing (gnuplot, or a thread for the maps; *job NULL for more than 2 axes),
  * finish waits for it and keeps the whole pictures (its status is cf_plot_scan's).  Every started
  * job must be finished, and r must stay as it is until then (the maps are drawn from it).  The
- * maps are drawn on at most `threads` threads (0: all cores; three, one a map, on fewer). */
+ * maps are drawn on one thread when `threads` is 1, else on three at once (one a map). */
 typedef struct cf_plot_job cf_plot_job;
 cf_status cf_plot_scan_start(const cf_scan *r, const char *dir, const char *title, int threads, cf_plot_job **job);
 cf_status cf_plot_scan_finish(cf_plot_job *job);

@@ -730,10 +730,10 @@ static void *maps_thread(void *arg)
   double top[3];
   long nfeas;
   percentiles98(m->r, cap < 3 ? cap : 3, top, &nfeas);
-  /* the three at once: with all cores (the default), a thread each however many cores (on two,
-   * two rounds of maps would leave a core idle in the second); else as many as the caller's
-   * threads.  Each thread its own font: FreeType's objects are per thread. */
-  int team = m->threads > 0 ? (m->threads < 3 ? m->threads : 3) : 3;
+  /* the three at once, a thread each however many cores (on two, two rounds of maps would leave a
+   * core idle in the second: 8 ms more for 10^6 points); one after the other on one thread when
+   * the caller asks for one.  Each thread its own font: FreeType's objects are per thread. */
+  int team = m->threads == 1 ? 1 : 3;
   (void)names;
 #ifdef _OPENMP
 #pragma omp parallel for schedule(static, 1) num_threads(team)
