@@ -115,6 +115,13 @@ static chunk_cols chunk_columns(unsigned char *b, long count)
   return c;
 }
 
+/* the columns of the points from first on, in a cf_scan's arrays */
+static chunk_cols scan_columns(cf_scan *r, long first)
+{
+  chunk_cols c = {r->status + first, r->energy + 3 * first, r->abserr + first, r->margin + 3 * first, r->fail_s + first};
+  return c;
+}
+
 static void chunk_header(unsigned char *b, unsigned long long sig, long c, long first, long count)
 {
   uint32_t fmt = CHUNK_FORMAT, cols = 9;
@@ -128,19 +135,26 @@ static void chunk_header(unsigned char *b, unsigned long long sig, long c, long 
   memcpy(b + 48, &zero, 8);
 }
 
+/* the footer of a chunk of count points whose bytes before it have the CRC crc */
+static void footer_of(unsigned long crc, long count, unsigned char *foot)
+{
+  int64_t cn = count;
+  uint32_t c32 = (uint32_t)crc, zero = 0;
+  memcpy(foot, chunk_end, 8);
+  memcpy(foot + 8, &cn, 8);
+  memcpy(foot + 16, &c32, 4);
+  memcpy(foot + 20, &zero, 4);
+}
+
 /* the footer after n bytes (the CRC over them) */
 static void chunk_footer(unsigned char *b, size_t n, long count)
 {
-  int64_t cn = count;
-  uint32_t crc = (uint32_t)cf_crc32(cf_crc32_start(), b, n), zero = 0;
-  memcpy(b + n, chunk_end, 8);
-  memcpy(b + n + 8, &cn, 8);
-  memcpy(b + n + 16, &crc, 4);
-  memcpy(b + n + 20, &zero, 4);
+  footer_of(cf_crc32(cf_crc32_start(), b, n), count, b + n);
 }
 
-/* A chunk written from its columns where they lie (a cf_scan's arrays): the same bytes as
- * chunk_header + the columns + chunk_footer of one buffer, the CRC continued over the parts */
+/* A chunk written from its columns where they lie (a cf_scan's arrays, or a thread's buffer): the
+ * same bytes as chunk_header + the columns + chunk_footer of one buffer, the CRC continued over the
+ * parts */
 static cf_status write_chunk_parts(const char *path, unsigned long long sig, long c, long first, long count,
                                    const int32_t *status, const double *E, const double *abserr, const double *margin,
                                    const double *fail_s)
@@ -152,12 +166,7 @@ static cf_status write_chunk_parts(const char *path, unsigned long long sig, lon
                    8 * (size_t)count, 24 * (size_t)count, 8 * (size_t)count};
   unsigned long crc = cf_crc32_start();
   for (int k = 0; k < 7; k++) crc = cf_crc32(crc, part[k], len[k]);
-  int64_t cn = count;
-  uint32_t crc32 = (uint32_t)crc, zero = 0;
-  memcpy(foot, chunk_end, 8);
-  memcpy(foot + 8, &cn, 8);
-  memcpy(foot + 16, &crc32, 4);
-  memcpy(foot + 20, &zero, 4);
+  footer_of(crc, count, foot);
   char *tmp;
   FILE *f = cf_atomic_open(path, &tmp);
   if (!f) return CF_EIO;
@@ -540,8 +549,7 @@ cf_status cf_scan_run(const cf_problem *p, size_t naxes, const cf_axis *axes, co
     chunk_cols cc = chunk_columns(b, count);
     if (into) {
       cf_scan_put(into, first, count, cc.status, cc.E, cc.abserr, cc.margin, cc.fail_s);
-      cc.status = into->status + first, cc.E = into->energy + 3 * first, cc.abserr = into->abserr + first;
-      cc.margin = into->margin + 3 * first, cc.fail_s = into->fail_s + first;
+      cc = scan_columns(into, first);
     }
     sink_failed = o->sink_put && o->sink_put(o->sink_data, first, count, cc.status, cc.E, cc.abserr, cc.margin, cc.fail_s) != 0;
     free(b);
@@ -565,7 +573,8 @@ cf_status cf_scan_run(const cf_problem *p, size_t naxes, const cf_axis *axes, co
     cf_plan *plan;
     unsigned char *buf = NULL;
     cf_status copied = thread_copy(p, &q, &plan), st = copied;
-    /* a chunk (never more than the grid's points, whatever --chunk says); none into the host's arrays */
+    /* a chunk's columns (never more than the grid's points, whatever --chunk says); none into the
+     * host's arrays */
     if (st == CF_OK && !into && !(buf = malloc(chunk_bytes(K < N ? K : N)))) st = CF_ENOMEM;
     keep_first(&result, st);
 #ifdef _OPENMP
@@ -574,33 +583,17 @@ cf_status cf_scan_run(const cf_problem *p, size_t naxes, const cf_axis *axes, co
     for (long j = 0; j < ntodo; j++) {
       if (st != CF_OK) continue;
       long c = todo[j], first = c * K, count = first + K <= N ? K : N - first;
-      chunk_cols cc;
       char cpath[4200];
       chunk_path(dir, c, cpath, sizeof cpath);
-      cf_status ws;
-      if (into) { /* the points into the host's arrays, the chunk written from there */
-        cc.status = into->status + first, cc.E = into->energy + 3 * first, cc.abserr = into->abserr + first;
-        cc.margin = into->margin + 3 * first, cc.fail_s = into->fail_s + first;
-        for (long i = 0; i < count; i++) {
-          cf_energy e;
-          point_energy(&q, plan, naxes, axes, first + i, &e);
-          store_point(&e, i, cc.status, cc.E, cc.abserr, cc.margin, cc.fail_s);
-        }
-        put_x(into, first, count);
-        ws = write_chunk_parts(cpath, sig, c, first, count, cc.status, cc.E, cc.abserr, cc.margin, cc.fail_s);
-      } else {
-        memset(buf, 0, chunk_bytes(count)); /* the status padding too: the same bytes every time */
-        chunk_header(buf, sig, c, first, count);
-        cc = chunk_columns(buf, count);
-        for (long i = 0; i < count; i++) {
-          cf_energy e;
-          point_energy(&q, plan, naxes, axes, first + i, &e);
-          store_point(&e, i, cc.status, cc.E, cc.abserr, cc.margin, cc.fail_s);
-        }
-        size_t n = chunk_bytes(count) - CHUNK_FOOT;
-        chunk_footer(buf, n, count);
-        ws = cf_write_atomic_unsynced(cpath, (const char *)buf, n + CHUNK_FOOT);
+      /* the points into the host's arrays or this thread's buffer, the chunk written from there */
+      chunk_cols cc = into ? scan_columns(into, first) : chunk_columns(buf, count);
+      for (long i = 0; i < count; i++) {
+        cf_energy e;
+        point_energy(&q, plan, naxes, axes, first + i, &e);
+        store_point(&e, i, cc.status, cc.E, cc.abserr, cc.margin, cc.fail_s);
       }
+      if (into) put_x(into, first, count);
+      cf_status ws = write_chunk_parts(cpath, sig, c, first, count, cc.status, cc.E, cc.abserr, cc.margin, cc.fail_s);
       if (ws == CF_OK && o->sink_put &&
           o->sink_put(o->sink_data, first, count, cc.status, cc.E, cc.abserr, cc.margin, cc.fail_s) != 0) {
 #ifdef _OPENMP

@@ -152,16 +152,22 @@ static unsigned long utf8_next(const unsigned char **s)
 
 /* The text's coverage (0..255, w x h, row 0 at the top) and its baseline's row: malloc'd, NULL when
  * out of memory or empty */
+/* the text's width: its glyphs' advances (none rendered) */
+static long text_width(cf_font *f, const char *s)
+{
+  long width = 0;
+  for (const unsigned char *p = (const unsigned char *)s; *p;) {
+    unsigned long c = utf8_next(&p);
+    if (FT_Load_Char(f->face, c, FT_LOAD_DEFAULT | FT_LOAD_NO_BITMAP) == 0) width += f->face->glyph->advance.x >> 6;
+  }
+  return width;
+}
+
 static unsigned char *text_coverage(cf_font *f, const char *s, int *w, int *h, int *base)
 {
   FT_Face face = f->face;
   int asc = (int)((face->size->metrics.ascender + 63) >> 6), desc = (int)((-face->size->metrics.descender + 63) >> 6);
-  /* the width: the glyphs' advances */
-  long width = 0;
-  for (const unsigned char *p = (const unsigned char *)s; *p;) {
-    unsigned long c = utf8_next(&p);
-    if (FT_Load_Char(face, c, FT_LOAD_DEFAULT | FT_LOAD_NO_BITMAP) == 0) width += face->glyph->advance.x >> 6;
-  }
+  long width = text_width(f, s);
   if (width <= 0 || width > 8192) return NULL;
   *w = (int)width + 2, *h = asc + desc, *base = asc;
   unsigned char *cov = calloc((size_t)*w * (size_t)*h, 1);
@@ -191,13 +197,14 @@ static unsigned char *text_coverage(cf_font *f, const char *s, int *w, int *h, i
 
 int cf_img_text(cf_img *im, cf_font *f, int x, int y, const char *s, unsigned rgb, int align, int vertical)
 {
-  int w, h, base;
-  unsigned char *cov = f && s && *s ? text_coverage(f, s, &w, &h, &base) : NULL;
-  if (!cov) return 0;
-  if (!im) { /* measured only */
-    free(cov);
-    return w;
+  if (!f || !s || !*s) return 0;
+  if (!im) { /* measured only: the width text_coverage gives, nothing rendered */
+    long width = text_width(f, s);
+    return width <= 0 || width > 8192 ? 0 : (int)width + 2;
   }
+  int w, h, base;
+  unsigned char *cov = text_coverage(f, s, &w, &h, &base);
+  if (!cov) return 0;
   /* align -1: starts at x (or y, upwards); 0: centred there; 1: ends there; y (x) the text's middle */
   int off = align < 0 ? 0 : align == 0 ? w / 2 : w;
   for (int r = 0; r < h; r++)
